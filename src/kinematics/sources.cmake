@@ -1,0 +1,4 @@
+list(APPEND ARAMIS_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/frame.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/dh_chain.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/robot_ik.cpp)

@@ -1,0 +1,86 @@
+#include "aramis/model/robot_description.hpp"
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis {
+
+namespace {
+
+kin::DhConvention parseConvention(const JsonReader& dh) {
+  const std::string c = dh.string("convention");
+  if (c == "standard") return kin::DhConvention::Standard;
+  if (c == "modified") return kin::DhConvention::Modified;
+  dh.child("convention").fail("must be 'standard' or 'modified', not '" + c + "'");
+}
+
+kin::DhRow parseRow(const JsonReader& row, const JsonReader& joint) {
+  kin::DhRow r;
+  r.a_mm = row.number("a");
+  r.alpha_rad = kin::deg2rad(row.number("alpha"));
+  r.d_mm = row.number("d");
+  r.offset_rad = kin::deg2rad(row.number("offset", 0.0));
+  r.sign = row.number("sign", 1.0);
+  if (r.sign != 1.0 && r.sign != -1.0) row.child("sign").fail("must be +1 or -1");
+  r.limits.min_rad = kin::deg2rad(joint.number("min"));
+  r.limits.max_rad = kin::deg2rad(joint.number("max"));
+  r.limits.max_speed_rad_s = kin::deg2rad(joint.number("max_speed"));
+  if (r.limits.min_rad >= r.limits.max_rad) joint.fail("min must be below max");
+  if (r.limits.max_speed_rad_s <= 0.0) joint.child("max_speed").fail("must be positive");
+  return r;
+}
+
+kin::Branch parseBranch(const JsonReader& b) {
+  kin::Branch out;
+  const std::string shoulder = b.string("shoulder", "front");
+  const std::string elbow = b.string("elbow", "up");
+  const std::string wrist = b.string("wrist", "no-flip");
+  if (shoulder != "front" && shoulder != "back") b.child("shoulder").fail("must be 'front' or 'back'");
+  if (elbow != "up" && elbow != "down") b.child("elbow").fail("must be 'up' or 'down'");
+  if (wrist != "flip" && wrist != "no-flip") b.child("wrist").fail("must be 'flip' or 'no-flip'");
+  out.shoulder_back = shoulder == "back";
+  out.elbow_down = elbow == "down";
+  out.wrist_flip = wrist == "flip";
+  return out;
+}
+
+}  // namespace
+
+RobotDescription RobotDescription::load(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  if (root.string("schema") != "aramis.robot/1") root.child("schema").fail("expected 'aramis.robot/1'");
+  RobotDescription d;
+  d.name = root.string("name");
+  d.vendor = root.string("vendor", "");
+  d.model = root.string("model", "");
+  const JsonReader dh = root.child("dh");
+  const JsonReader rows = dh.child("rows");
+  const JsonReader joints = root.child("joints");
+  if (rows.size() != kin::kRobotDof) rows.fail("expected 6 rows");
+  if (joints.size() != kin::kRobotDof) joints.fail("expected 6 joints");
+  std::array<kin::DhRow, kin::kRobotDof> parsed;
+  for (int i = 0; i < kin::kRobotDof; ++i) {
+    const auto idx = static_cast<std::size_t>(i);
+    parsed[idx] = parseRow(rows.element(idx), joints.element(idx));
+    d.joint_names[i] = joints.element(idx).string("name", "J" + std::to_string(i + 1));
+  }
+  d.chain = kin::DhChain(parseConvention(dh), parsed);
+  if (root.has("preferred_branch")) d.preferred_branch = parseBranch(root.child("preferred_branch"));
+  if (root.has("home")) {
+    const auto home = root.numbers<kin::kRobotDof>("home");
+    for (int i = 0; i < kin::kRobotDof; ++i) d.home[i] = kin::deg2rad(home[static_cast<std::size_t>(i)]);
+    if (const std::string v = d.chain.limitViolation(d.home); !v.empty()) root.child("home").fail(v);
+  }
+  if (root.has("controller")) d.controller_cycle_s = root.child("controller").number("cycle_ms") / 1000.0;
+  try {
+    kin::SphericalWristIk check(d.chain);
+  } catch (const std::invalid_argument& e) {
+    dh.fail(e.what());
+  }
+  return d;
+}
+
+RobotDescription RobotDescription::loadNamed(const std::string& name_or_path) {
+  return load(resolveModel("robots", name_or_path));
+}
+
+}  // namespace aramis

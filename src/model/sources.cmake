@@ -1,0 +1,3 @@
+list(APPEND ARAMIS_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/json_reader.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/robot_description.cpp)

@@ -1,0 +1,15 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Test-only references (never linked into the product): Orocos KDL for numeric IK.
+find_package(orocos_kdl REQUIRED)
+
+add_executable(aramis_unit_tests
+  unit/test_main.cpp
+  unit/frame_test.cpp
+  unit/robot_ik_test.cpp)
+target_link_libraries(aramis_unit_tests PRIVATE aramis_core GTest::gtest ${orocos_kdl_LIBRARIES})
+target_include_directories(aramis_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
+target_compile_definitions(aramis_unit_tests PRIVATE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+aramis_warnings(aramis_unit_tests)
+gtest_discover_tests(aramis_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "unit")
