@@ -1,0 +1,48 @@
+#pragma once
+// A set-up as data (models/setups/*.json, docs/formats/setup.md): which robot
+// with which instrument bears which track, where it stands on the gantry, its
+// port, its calibration, and the fixed scene objects.
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "aramis/kinematics/frame.hpp"
+#include "aramis/kinematics/trocar.hpp"
+#include "aramis/model/instrument_description.hpp"
+#include "aramis/model/robot_description.hpp"
+
+namespace aramis {
+
+// A fixed box of the scene (table, patient surface, gantry beam).
+struct SceneBox {
+  std::string name;
+  kin::Transform basis_T_box = kin::Transform::Identity();  // centre and orientation
+  kin::Vector3 half_extent_mm = kin::Vector3::Zero();
+  std::string color = "#a0a0a0";
+};
+
+struct Track {
+  int id = 0;            // 1 right, 2 left, 3 assistant, 4 camera (formats.md 1)
+  std::string name;      // "right"
+  kin::Vector3 port_mm;  // trocar point in the basis frame
+  RobotDescription robot;
+  InstrumentDescription instrument;
+  kin::RobotMounting mounting;  // gantry position and calibration displacement
+  kin::Excentricity excentricity;
+  kin::Joints home = kin::Joints::Zero();  // posture before moving into the situs
+  bool robot_roll = false;                 // the robot's last axis turns the shaft
+};
+
+struct SetUp {
+  std::string name;
+  std::filesystem::path file;
+  kin::Vector3 situs_center_mm = kin::Vector3(0.0, 1050.0, 0.0);
+  std::vector<Track> tracks;
+  std::vector<SceneBox> scene;
+
+  const Track& track(int id) const;  // throws ConfigError for an unknown id
+  static SetUp load(const std::filesystem::path& file);
+  static SetUp loadNamed(const std::string& name_or_path);  // "default" or a path
+};
+
+}  // namespace aramis
