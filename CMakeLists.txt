@@ -29,6 +29,7 @@ find_package(nlohmann_json 3 REQUIRED)
 set(ARAMIS_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+add_subdirectory(tools)
 if(ARAMIS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

@@ -7,7 +7,9 @@ find_package(orocos_kdl REQUIRED)
 add_executable(aramis_unit_tests
   unit/test_main.cpp
   unit/frame_test.cpp
-  unit/robot_ik_test.cpp)
+  unit/robot_ik_test.cpp
+  unit/trocar_test.cpp
+  unit/setup_test.cpp)
 target_link_libraries(aramis_unit_tests PRIVATE aramis_core GTest::gtest ${orocos_kdl_LIBRARIES})
 target_include_directories(aramis_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(aramis_unit_tests PRIVATE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

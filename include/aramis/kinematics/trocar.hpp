@@ -48,6 +48,7 @@ struct TrocarSolution {
   Transform basis_T_flange = Transform::Identity();
   Vector3 wrist_point_mm = Vector3::Zero();  // L
   double insertion_mm = 0.0;                 // |L - P|
+  double view_error_rad = 0.0;               // wrist-less instruments: x_V off the shaft
   std::string message;
   bool ok() const { return status == TrocarStatus::Ok; }
 };

@@ -6,8 +6,10 @@
 #include <string>
 #include <vector>
 
+#include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/kinematics/frame.hpp"
 #include "aramis/kinematics/trocar.hpp"
+#include "aramis/model/config_error.hpp"
 #include "aramis/model/instrument_description.hpp"
 #include "aramis/model/robot_description.hpp"
 
@@ -31,6 +33,8 @@ struct Track {
   kin::Excentricity excentricity;
   kin::Joints home = kin::Joints::Zero();  // posture before moving into the situs
   bool robot_roll = false;                 // the robot's last axis turns the shaft
+
+  kin::ArmKinematics kinematics() const;
 };
 
 struct SetUp {

@@ -1,0 +1,52 @@
+#include "aramis/model/instrument_description.hpp"
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis {
+
+namespace {
+
+kin::JointLimits parseLimits(const JsonReader& j, bool allow_fixed) {
+  kin::JointLimits l;
+  l.min_rad = kin::deg2rad(j.number("min"));
+  l.max_rad = kin::deg2rad(j.number("max"));
+  l.max_speed_rad_s = kin::deg2rad(j.number("max_speed"));
+  if (l.min_rad > l.max_rad || (!allow_fixed && l.min_rad == l.max_rad)) j.fail("min must be below max");
+  if (l.max_speed_rad_s <= 0.0) j.child("max_speed").fail("must be positive");
+  return l;
+}
+
+double positive(const JsonReader& root, const std::string& key, bool allow_zero = false) {
+  const double v = root.number(key);
+  if (v < 0.0 || (!allow_zero && v == 0.0)) root.child(key).fail(allow_zero ? "must not be negative" : "must be positive");
+  return v;
+}
+
+}  // namespace
+
+InstrumentDescription InstrumentDescription::load(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  if (root.string("schema") != "aramis.instrument/1") root.child("schema").fail("expected 'aramis.instrument/1'");
+  InstrumentDescription d;
+  d.name = root.string("name");
+  d.has_wrist = !root.has("has_wrist") || root.raw().at("has_wrist").get<bool>();
+  d.geometry.shaft_length_mm = positive(root, "shaft_length");
+  d.geometry.wrist_length_mm = positive(root, "wrist_length", !d.has_wrist);
+  d.geometry.has_wrist = d.has_wrist;
+  d.shaft_diameter_mm = positive(root, "shaft_diameter");
+  d.geometry.min_insertion_mm = positive(root, "min_insertion", true);
+  d.geometry.min_outside_mm = positive(root, "min_outside", true);
+  const JsonReader joints = root.child("joints");
+  d.geometry.yaw = parseLimits(joints.child("yaw"), !d.has_wrist);
+  d.geometry.pitch = parseLimits(joints.child("pitch"), !d.has_wrist);
+  d.geometry.roll = parseLimits(joints.child("roll"), false);
+  if (d.geometry.min_insertion_mm + d.geometry.min_outside_mm >= d.geometry.shaft_length_mm)
+    root.fail("min_insertion + min_outside must be shorter than the shaft");
+  return d;
+}
+
+InstrumentDescription InstrumentDescription::loadNamed(const std::string& name_or_path) {
+  return load(resolveModel("instruments", name_or_path));
+}
+
+}  // namespace aramis

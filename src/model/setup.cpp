@@ -1,0 +1,103 @@
+#include "aramis/model/setup.hpp"
+
+#include <set>
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis {
+
+namespace {
+
+kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
+  const auto v = j.numbers<3>(key);
+  return {v[0], v[1], v[2]};
+}
+
+// {"position": [x,y,z], "quaternion": [w,x,y,z]} (quaternion optional).
+kin::Transform parseFrame(const JsonReader& j, const std::string& position_key) {
+  kin::Transform t = kin::translation(vec3(j, position_key));
+  if (j.has("quaternion")) {
+    const auto q = j.numbers<4>("quaternion");
+    const kin::Quaternion quat(q[0], q[1], q[2], q[3]);
+    if (std::abs(quat.norm() - 1.0) > 1e-3) j.child("quaternion").fail("not a unit quaternion");
+    t.linear() = quat.normalized().toRotationMatrix();
+  }
+  return t;
+}
+
+kin::Joints parseJointsDeg(const JsonReader& j, const std::string& key) {
+  const auto v = j.numbers<kin::kRobotDof>(key);
+  kin::Joints q;
+  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = kin::deg2rad(v[static_cast<std::size_t>(i)]);
+  return q;
+}
+
+Track parseTrack(const JsonReader& j) {
+  Track t;
+  t.id = static_cast<int>(j.number("id"));
+  if (t.id < 1 || t.id > 4) j.child("id").fail("track ids are 1 (right), 2 (left), 3 (assistant), 4 (camera)");
+  t.name = j.string("name");
+  t.port_mm = vec3(j, "port");
+  try {
+    t.robot = RobotDescription::loadNamed(j.string("robot"));
+    t.instrument = InstrumentDescription::loadNamed(j.string("instrument"));
+  } catch (const ConfigError& e) {
+    j.fail(e.what());
+  }
+  t.mounting.basis_T_mount = parseFrame(j.child("mount"), "position");
+  if (j.has("calibration")) t.mounting.displacement = parseFrame(j.child("calibration"), "position");
+  if (j.has("excentricity")) {
+    const JsonReader e = j.child("excentricity");
+    t.excentricity = {e.number("dx", 0.0), e.number("dy", 0.0)};
+  }
+  t.home = j.has("home") ? parseJointsDeg(j, "home") : t.robot.home;
+  if (const std::string v = t.robot.chain.limitViolation(t.home); !v.empty()) j.child("home").fail(v);
+  t.robot_roll = j.has("robot_roll") && j.raw().at("robot_roll").get<bool>();
+  return t;
+}
+
+SceneBox parseBox(const JsonReader& j) {
+  SceneBox b;
+  b.name = j.string("name");
+  b.basis_T_box = parseFrame(j, "center");
+  b.half_extent_mm = vec3(j, "half");
+  if ((b.half_extent_mm.array() <= 0.0).any()) j.child("half").fail("half extents must be positive");
+  b.color = j.string("color", b.color);
+  return b;
+}
+
+}  // namespace
+
+kin::ArmKinematics Track::kinematics() const {
+  return kin::ArmKinematics(robot.chain, mounting, instrument.geometry, port_mm, excentricity, robot_roll);
+}
+
+const Track& SetUp::track(int id) const {
+  for (const Track& t : tracks)
+    if (t.id == id) return t;
+  throw ConfigError("set-up '" + name + "' has no track " + std::to_string(id));
+}
+
+SetUp SetUp::load(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  if (root.string("schema") != "aramis.setup/1") root.child("schema").fail("expected 'aramis.setup/1'");
+  SetUp s;
+  s.name = root.string("name");
+  s.file = file;
+  if (root.has("situs_center")) s.situs_center_mm = vec3(root, "situs_center");
+  const JsonReader tracks = root.child("tracks");
+  std::set<int> ids;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    s.tracks.push_back(parseTrack(tracks.element(i)));
+    if (!ids.insert(s.tracks.back().id).second) tracks.element(i).fail("duplicate track id");
+  }
+  if (root.has("scene")) {
+    const JsonReader scene = root.child("scene");
+    for (std::size_t i = 0; i < scene.size(); ++i) s.scene.push_back(parseBox(scene.element(i)));
+  }
+  return s;
+}
+
+SetUp SetUp::loadNamed(const std::string& name_or_path) { return load(resolveModel("setups", name_or_path)); }
+
+}  // namespace aramis

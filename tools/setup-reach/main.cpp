@@ -1,0 +1,89 @@
+// setup-reach: how much of the required surgical workspace a set-up reaches,
+// per track, and (with --search) a grid search for a track's gantry mounting.
+//   setup-reach [--setup NAME] [--samples N] [--search TRACK]
+#include <cstdlib>
+#include <iostream>
+#include <string>
+
+#include "aramis/kinematics/workspace_sampler.hpp"
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/setup.hpp"
+
+using namespace aramis;
+
+namespace {
+
+struct Reach {
+  int solved = 0;
+  int samples = 0;
+  std::string first_failure;
+};
+
+Reach evaluate(const Track& track, const kin::Vector3& situs, int samples) {
+  const kin::ArmKinematics arm = track.kinematics();
+  kin::WorkspaceSampler sampler({situs, 60.0, kin::deg2rad(40.0)}, track.port_mm, 7);
+  Reach r;
+  kin::ArmJoints current{track.home, {}};
+  for (int i = 0; i < samples; ++i) {
+    const kin::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), current);
+    ++r.samples;
+    if (s.ok) ++r.solved;
+    else if (r.first_failure.empty()) r.first_failure = s.message;
+  }
+  return r;
+}
+
+void search(SetUp& setup, int id, int samples) {
+  Track* track = nullptr;
+  for (Track& t : setup.tracks)
+    if (t.id == id) track = &t;
+  if (!track) throw ConfigError("no track " + std::to_string(id));
+  const kin::Vector3 start = track->mounting.basis_T_mount.translation();
+  int best = -1;
+  kin::Vector3 best_pos = start;
+  for (double dx = -400; dx <= 400; dx += 100)
+    for (double dy = -300; dy <= 300; dy += 100)
+      for (double dz = -400; dz <= 400; dz += 100) {
+        track->mounting.basis_T_mount.translation() = start + kin::Vector3(dx, dy, dz);
+        const Reach r = evaluate(*track, setup.situs_center_mm, samples);
+        if (r.solved > best) {
+          best = r.solved;
+          best_pos = track->mounting.basis_T_mount.translation();
+          std::cout << "  " << best_pos.transpose() << ": " << r.solved << "/" << r.samples << "\n";
+        }
+      }
+  std::cout << "track " << id << " best mount " << best_pos.transpose() << " reaches " << best << "/" << samples << "\n";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string setup_name = "default";
+  int samples = 2000, search_track = 0;
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--setup" && i + 1 < argc) setup_name = argv[++i];
+    else if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
+    else if (a == "--search" && i + 1 < argc) search_track = std::atoi(argv[++i]);
+    else {
+      std::cerr << "usage: setup-reach [--setup NAME] [--samples N] [--search TRACK]\n";
+      return 2;
+    }
+  }
+  try {
+    SetUp setup = SetUp::loadNamed(setup_name);
+    if (search_track) {
+      search(setup, search_track, samples);
+      return 0;
+    }
+    for (const Track& t : setup.tracks) {
+      const Reach r = evaluate(t, setup.situs_center_mm, samples);
+      std::cout << "track " << t.id << " (" << t.name << "): " << r.solved << "/" << r.samples
+                << (r.first_failure.empty() ? "" : "  first failure: " + r.first_failure) << "\n";
+    }
+  } catch (const std::exception& e) {
+    std::cerr << "setup-reach: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}
