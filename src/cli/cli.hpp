@@ -1,0 +1,60 @@
+#pragma once
+// aramis-cli plumbing: exit codes of formats.md 3, argument parsing, and the
+// command table. Each subcommand lives in its own *_command.cpp.
+#include <map>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace aramis::cli {
+
+enum ExitCode : int {
+  kExitOk = 0,
+  kExitBadInput = 2,    // bad arguments or malformed input
+  kExitRejected = 3,    // a demonstration that is not an instance of the task
+  kExitUnsafe = 4,      // no safe plan or instantiation (collision, speed, reach)
+  kExitLinkLost = 5,    // a controller stopped answering
+};
+
+// Bad arguments or malformed input: printed on stderr, exit 2.
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// `--key value` options and `--flag`s, parsed against what a command declares.
+class Args {
+ public:
+  Args(const std::vector<std::string>& argv, const std::vector<std::string>& options,
+       const std::vector<std::string>& flags);
+  bool help() const { return help_; }
+  bool flag(const std::string& name) const;
+  std::optional<std::string> get(const std::string& name) const;
+  std::string require(const std::string& name) const;
+  double number(const std::string& name, double fallback) const;
+  const std::vector<std::string>& positional() const { return positional_; }
+
+ private:
+  std::map<std::string, std::string> values_;
+  std::vector<std::string> flags_set_;
+  std::vector<std::string> positional_;
+  bool help_ = false;
+};
+
+struct Command {
+  std::string name;
+  std::string summary;
+  std::string usage;  // full help text
+  std::vector<std::string> options;
+  std::vector<std::string> flags;
+  int (*run)(const Args&);
+};
+
+const std::vector<Command>& commands();
+
+// Command definitions (one per file).
+Command ikCommand();
+Command reachCommand();
+
+}  // namespace aramis::cli

@@ -1,0 +1,51 @@
+// aramis-cli reach: how much of the required surgical workspace (hardware.md:
+// tips within 60 mm of the situs centre, jaw axis within 40 deg of the port
+// line) a set-up reaches with full trocar + robot IK, per track.
+#include <cstdio>
+
+#include "aramis/kinematics/workspace_sampler.hpp"
+#include "aramis/model/setup.hpp"
+#include "cli.hpp"
+
+namespace aramis::cli {
+
+namespace {
+
+int runReach(const Args& args) {
+  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const double samples = args.number("samples", 10000);
+  if (samples < 1 || samples > 1e7) throw UsageError("--samples must be between 1 and 10000000");
+  const kin::WorkspaceSpec spec{setup.situs_center_mm, args.number("radius", 60.0),
+                                kin::deg2rad(args.number("cone-deg", 40.0))};
+  std::printf("{\"setup\":\"%s\",\"tracks\":[", setup.name.c_str());
+  bool all = true;
+  for (std::size_t i = 0; i < setup.tracks.size(); ++i) {
+    const Track& t = setup.tracks[i];
+    const kin::ArmKinematics arm = t.kinematics();
+    kin::WorkspaceSampler sampler(spec, t.port_mm, 1000 + static_cast<std::uint64_t>(t.id));
+    kin::ArmJoints current{t.home, {}};
+    int solved = 0;
+    for (int k = 0; k < static_cast<int>(samples); ++k) solved += arm.solve(sampler.next(t.instrument.has_wrist), current).ok;
+    all = all && solved == static_cast<int>(samples);
+    std::printf("%s{\"track\":%d,\"name\":\"%s\",\"samples\":%d,\"solved\":%d}", i ? "," : "", t.id, t.name.c_str(),
+                static_cast<int>(samples), solved);
+  }
+  std::printf("],\"complete\":%s}\n", all ? "true" : "false");
+  return all ? kExitOk : kExitUnsafe;
+}
+
+}  // namespace
+
+Command reachCommand() {
+  return {"reach", "check that a set-up reaches the required surgical workspace",
+          "usage: aramis-cli reach [--setup NAME|FILE] [--samples N] [--radius MM] [--cone-deg DEG]\n\n"
+          "Samples tip poses within RADIUS (60) mm of the situs centre whose jaw axis lies within CONE (40) deg\n"
+          "of the line from the track's port (the camera track looks along that line), solves trocar and\n"
+          "robot IK for each and prints {\"tracks\":[{\"track\":1,\"samples\":N,\"solved\":K},...],\"complete\":B}.\n"
+          "Exit 0 when every sample is solved, 4 otherwise.\n",
+          {"setup", "samples", "radius", "cone-deg"},
+          {},
+          runReach};
+}
+
+}  // namespace aramis::cli
