@@ -9,9 +9,26 @@ add_executable(aramis_unit_tests
   unit/frame_test.cpp
   unit/robot_ik_test.cpp
   unit/trocar_test.cpp
-  unit/setup_test.cpp)
+  unit/setup_test.cpp
+  unit/phantom_test.cpp)
 target_link_libraries(aramis_unit_tests PRIVATE aramis_core GTest::gtest ${orocos_kdl_LIBRARIES})
 target_include_directories(aramis_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(aramis_unit_tests PRIVATE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 aramis_warnings(aramis_unit_tests)
 gtest_discover_tests(aramis_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "unit")
+if(ARAMIS_BUILD_GUI)
+  add_subdirectory(gui)
+endif()
+
+# Command-line contracts on the real aramis-cli binary.
+add_executable(aramis_cli_tests unit/test_main.cpp cli/cli_test.cpp)
+target_link_libraries(aramis_cli_tests PRIVATE aramis_core GTest::gtest)
+target_compile_definitions(aramis_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+add_dependencies(aramis_cli_tests aramis-cli)
+aramis_warnings(aramis_cli_tests)
+gtest_discover_tests(aramis_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "cli")
+
+if(ARAMIS_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()
+add_subdirectory(checks)

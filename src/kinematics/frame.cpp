@@ -42,8 +42,12 @@ PoseError poseError(const Transform& a, const Transform& b) {
 }
 
 double wrapAngle(double angle_rad) {
-  double w = std::remainder(angle_rad, 2.0 * kPi);
-  if (w <= -kPi) w += 2.0 * kPi;
+  // Fast path for the common case of at most a few turns off.
+  double w = angle_rad;
+  if (w > kPi || w <= -kPi) {
+    w = std::remainder(angle_rad, 2.0 * kPi);
+    if (w <= -kPi) w += 2.0 * kPi;
+  }
   return w;
 }
 

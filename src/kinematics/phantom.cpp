@@ -10,11 +10,11 @@ namespace aramis::kin {
 
 namespace {
 
-constexpr double kReachTolMm = 1e-9;     // positions this far beyond full stretch/fold count as reachable
-constexpr double kAxisTolMm = 1e-12;     // closer to the axis of servo 1 q1 is undetermined
-constexpr double kLimitTolRad = 1e-9;    // IK results this close to a limit are clamped onto it
-constexpr double kFadeSnap = 1e-9;       // relative: a summed elapsed time this close to the duration ends the ramp
-constexpr int kMaxEquivalents = 4;       // 2*pi representatives per joint kept by the IK
+constexpr double kReachTolMm = 1e-9;   // positions this far beyond full stretch/fold count as reachable
+constexpr double kAxisTolMm = 1e-12;   // closer to the axis of servo 1 q1 is undetermined
+constexpr double kLimitTolRad = 1e-9;  // IK results this close to a limit are clamped onto it
+constexpr double kFadeSnap = 1e-9;     // relative: a summed elapsed time this close to the duration ends the ramp
+constexpr int kMaxEquivalents = 4;     // 2*pi representatives per joint kept by the IK
 
 void require(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument("PHANToM geometry: " + what);
@@ -44,9 +44,12 @@ bool naturalBranch(const PhantomArmJoints& q) { return std::cos(q[2] - q[1]) > 0
 
 const char* toString(ServoStatus s) {
   switch (s) {
-    case ServoStatus::Ok: return "ok";
-    case ServoStatus::NearAxis: return "switched off: wrist near the axis of servo 1";
-    case ServoStatus::InvalidInput: return "switched off: non-finite force or joints";
+    case ServoStatus::Ok:
+      return "ok";
+    case ServoStatus::NearAxis:
+      return "switched off: wrist near the axis of servo 1";
+    case ServoStatus::InvalidInput:
+      return "switched off: non-finite force or joints";
   }
   return "unknown";
 }
@@ -189,8 +192,8 @@ PhantomIkResult PhantomKinematics::pick(const Vector3& p_mm, const PhantomArmJoi
   double best_score = std::numeric_limits<double>::infinity();
   for (int i = 0; i < all.size(); ++i) {
     const PhantomArmJoints& q = all[i];
-    const double score = reference ? jointDistance(q, *reference)
-                                   : (naturalBranch(q) ? 0.0 : 10.0) + q.cwiseAbs().maxCoeff();
+    const double score =
+        reference ? jointDistance(q, *reference) : (naturalBranch(q) ? 0.0 : 10.0) + q.cwiseAbs().maxCoeff();
     if (score < best_score) {
       best_score = score;
       best = i;
@@ -242,7 +245,7 @@ std::optional<Matrix3> PhantomKinematics::forceBasis(const PhantomArmJoints& q) 
   if (!q.allFinite()) return std::nullopt;
   const Matrix3 j = jacobian(q);
   const double l1 = geometry_.l1_mm, l2 = geometry_.l2_mm;
-  // det J = -l1 l2 d cos(q2 - q3) (up to the flip's sign): relative to its scale.
+  // |det J| = l1 l2 |d cos(q2 - q3)|: zero on the axis and for the stretched or folded arm.
   if (std::abs(j.determinant()) <= 1e-12 * l1 * l2 * (l1 + l2)) return std::nullopt;
   return Matrix3(l1 * j.transpose().inverse());
 }

@@ -18,9 +18,8 @@ void require(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument("closed-form IK needs a spherical-wrist arm: " + what);
 }
 
-Matrix3 dhRotation(double theta, double alpha) {
-  const double ct = std::cos(theta), st = std::sin(theta);
-  const double ca = std::cos(alpha), sa = std::sin(alpha);
+Matrix3 dhRotation(const Angle& theta, const Angle& alpha) {
+  const double ct = theta.c, st = theta.s, ca = alpha.c, sa = alpha.s;
   Matrix3 r;
   r << ct, -st * ca, st * sa,  //
       st, ct * ca, -ct * sa,   //
@@ -68,9 +67,11 @@ SphericalWristIk::SphericalWristIk(const DhChain& chain) : chain_(chain), base_i
   d6_ = r[5].d_mm;
   lateral_ = r[1].d_mm + r[2].d_mm;
   r_alpha6_t_ = rotX(r[5].alpha_rad).transpose();
-  const double forearm = std::hypot(a3_, d4_);
-  reach_min_ = std::abs(a2_ - forearm);
-  reach_max_ = a2_ + forearm;
+  for (int i = 0; i < kRobotDof; ++i) alpha_[i] = Angle::of(r[i].alpha_rad);
+  forearm_ = std::hypot(a3_, d4_);
+  phi_v_ = Angle::of(std::atan2(-s3_ * d4_, a3_));
+  reach_min_ = std::abs(a2_ - forearm_);
+  reach_max_ = a2_ + forearm_;
 }
 
 IkStatus SphericalWristIk::solveAll(const Transform& robot_T_flange, IkSolutions& out) const {
@@ -85,36 +86,35 @@ IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints
   const Transform t = base_inv_ * robot_T_flange;
   const Vector3 z5 = t.linear() * (r_alpha6_t_ * Vector3::UnitZ());
   const Vector3 w = t.translation() - d6_ * z5;  // wrist centre
-  const double rho2 = w.x() * w.x() + w.y() * w.y() - lateral_ * lateral_;
+  const double r2 = w.x() * w.x() + w.y() * w.y();
+  const double rho2 = r2 - lateral_ * lateral_;
   if (rho2 < -1e-9) return IkStatus::Unreachable;
   const double rho_abs = std::sqrt(std::max(rho2, 0.0));
-  const double forearm = std::hypot(a3_, d4_);
-  const double phi_v = std::atan2(-s3_ * d4_, a3_);
   bool any_geometric = false;
   for (int sh = 0; sh < 2; ++sh) {
     const double rho = sh == 0 ? rho_abs : -rho_abs;
-    double theta1 = std::atan2(w.y(), w.x()) - std::atan2(-s1_ * lateral_, rho);
-    if (rho_abs < kSingular && std::abs(lateral_) < kSingular) {
+    // theta_1 = atan2(w_y, w_x) - atan2(-s1 h, rho), kept as (cos, sin).
+    Angle theta1{(w.x() * rho - s1_ * lateral_ * w.y()) / r2, (w.y() * rho + s1_ * lateral_ * w.x()) / r2};
+    if (r2 < kSingular * kSingular) {
       // Wrist centre on axis 1: theta_1 is free; keep the current one.
-      theta1 = reference ? chain_.theta(0, (*reference)[0]) : 0.0;
-      if (sh == 1) theta1 += kPi;
+      theta1 = Angle::of((reference ? chain_.theta(0, (*reference)[0]) : 0.0) + (sh == 1 ? kPi : 0.0));
     }
     const double px = rho - a1_;
     const double py = s1_ * (w.z() - d1_);
-    const double cos_e = (px * px + py * py - a2_ * a2_ - forearm * forearm) / (2.0 * a2_ * forearm);
+    const double cos_e = (px * px + py * py - a2_ * a2_ - forearm_ * forearm_) / (2.0 * a2_ * forearm_);
     if (std::abs(cos_e) > 1.0 + 1e-12) continue;
     any_geometric = true;
     const double c = std::clamp(cos_e, -1.0, 1.0);
     const double s_abs = std::sqrt(std::max(0.0, 1.0 - c * c));
     for (int el = 0; el < 2; ++el) {
-      const double e = std::atan2(el == 0 ? s_abs : -s_abs, c);  // theta_3 + phi_v
-      const double theta3 = e - phi_v;
-      const double bx = a2_ + forearm * std::cos(e), by = forearm * std::sin(e);
-      const double theta2 = std::atan2(py, px) - std::atan2(by, bx);
-      const double ex = a2_ * std::cos(theta2), ey = a2_ * std::sin(theta2);
+      const Angle e{c, el == 0 ? s_abs : -s_abs};  // theta_3 + phi_v
+      const Angle theta3 = e.minus(phi_v_);
+      const double bx = a2_ + forearm_ * e.c, by = forearm_ * e.s;
+      const Angle theta2 = Angle::between(bx, by, px, py);  // atan2(py, px) - atan2(by, bx)
+      const double ex = a2_ * theta2.c, ey = a2_ * theta2.s;
       const bool elbow_down = !(s1_ * px * (px * ey - py * ex) > 0.0);
-      const double t123[3] = {theta1, theta2, theta3};
-      wristSolutions(t, t123, sh == 1, elbow_down, reference, out);
+      const Angle t123[3] = {theta1, theta2, theta3};
+      wristSolutions(t, t123, Branch{sh == 1, elbow_down, false}, reference, out);
       if (s_abs < kSingular) break;  // stretched or folded: both elbows coincide
     }
   }
@@ -122,32 +122,31 @@ IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints
   return out.empty() ? IkStatus::OutOfLimits : IkStatus::Ok;
 }
 
-void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const double theta123[3],
-                                      bool shoulder_back, bool elbow_down, const Joints* reference,
-                                      IkSolutions& out) const {
-  const auto& r = chain_.standardRows();
-  const Matrix3 r03 = dhRotation(theta123[0], r[0].alpha_rad) * dhRotation(theta123[1], r[1].alpha_rad) *
-                      dhRotation(theta123[2], r[2].alpha_rad);
+void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const Angle theta123[3], Branch branch,
+                                      const Joints* reference, IkSolutions& out) const {
+  // alpha_2 = 0, so links 2 and 3 rotate about parallel axes: R_13 = Rz(theta2 + theta3) Rx(alpha3).
+  const Matrix3 r03 = dhRotation(theta123[0], alpha_[0]) * dhRotation(theta123[1].plus(theta123[2]), alpha_[2]);
   const Matrix3 m = r03.transpose() * base_T_flange.linear() * r_alpha6_t_;
   const double sin5_abs = std::hypot(m(0, 2), m(1, 2));
-  const double cos5 = -s4_ * s5_ * m(2, 2);
-  for (int wf = 0; wf < 2; ++wf) {
-    const double sigma = wf == 0 ? 1.0 : -1.0;
-    double theta4 = 0.0;
-    if (sin5_abs < kSingular) {
-      // Axes 4 and 6 aligned: only theta_4 + theta_6 is determined; keep theta_4.
-      theta4 = reference ? chain_.theta(3, (*reference)[3]) : 0.0;
-    } else {
-      theta4 = std::atan2(sigma * s5_ * m(1, 2), sigma * s5_ * m(0, 2));
-    }
-    const double theta5 = std::atan2(sigma * sin5_abs, cos5);
-    const Matrix3 r45 = dhRotation(theta4, r[3].alpha_rad) * dhRotation(theta5, r[4].alpha_rad);
-    const Matrix3 n = r45.transpose() * m;
-    const double theta6 = std::atan2(n(1, 0), n(0, 0));
-    const double theta[6] = {theta123[0], theta123[1], theta123[2], theta4, theta5, theta6};
-    emitWithEquivalents(theta, Branch{shoulder_back, elbow_down, wf == 1}, out);
-    if (sin5_abs < kSingular) break;
+  Angle theta4;
+  if (sin5_abs < kSingular) {
+    // Axes 4 and 6 aligned: only theta_4 + theta_6 is determined; keep theta_4.
+    theta4 = Angle::of(reference ? chain_.theta(3, (*reference)[3]) : 0.0);
+  } else {
+    theta4 = {s5_ * m(0, 2) / sin5_abs, s5_ * m(1, 2) / sin5_abs};
   }
+  const Angle theta5{-s4_ * s5_ * m(2, 2), sin5_abs};
+  const Matrix3 n = (dhRotation(theta4, alpha_[3]) * dhRotation(theta5, alpha_[4])).transpose() * m;
+  const double th4 = theta4.rad(), th5 = theta5.rad(), th6 = std::atan2(n(1, 0), n(0, 0));
+  const double th1 = theta123[0].rad(), th2 = theta123[1].rad(), th3 = theta123[2].rad();
+  const double theta[6] = {th1, th2, th3, th4, th5, th6};
+  emitWithEquivalents(theta, branch, out);
+  if (sin5_abs < kSingular) return;
+  // The flipped wrist: (theta4 + pi, -theta5, theta6 + pi) gives the same
+  // rotation when |alpha_4| = |alpha_5| = 90 deg (docs/kinematics.md).
+  const double flipped[6] = {th1, th2, th3, th4 + kPi, -th5, th6 + kPi};
+  branch.wrist_flip = true;
+  emitWithEquivalents(flipped, branch, out);
 }
 
 void SphericalWristIk::emitWithEquivalents(const double theta[6], const Branch& b, IkSolutions& out) const {

@@ -118,7 +118,7 @@ TrocarSolution TrocarKinematics::solve(const Transform& basis_T_tip, const Instr
     if (!geometry_.has_wrist && sign < 0.0) break;  // one solution without a wrist
     TrocarSolution s;
     if (!solveBranch(basis_T_tip, sign, s)) continue;
-    s.message = check(s);
+    s.status = classify(s);
     const double cost = std::abs(wrapAngle(s.joints.yaw_rad - hint.yaw_rad)) +
                         std::abs(wrapAngle(s.joints.pitch_rad - hint.pitch_rad));
     // A valid branch beats an invalid one; among equals the one nearer the hint.
@@ -131,31 +131,38 @@ TrocarSolution TrocarKinematics::solve(const Transform& basis_T_tip, const Instr
   if (!have) {
     best.status = TrocarStatus::PortSingular;
     best.message = "tip pose degenerate for the port: the yaw axis points at the port or the wrist sits in it";
+  } else if (!best.ok()) {
+    best.message = describe(best);
   }
   return best;
 }
 
-std::string TrocarKinematics::check(TrocarSolution& s) const {
+TrocarStatus TrocarKinematics::classify(const TrocarSolution& s) const {
+  const InstrumentGeometry& g = geometry_;
+  if (s.view_error_rad > 1e-6) return TrocarStatus::OutOfLimits;
+  if (s.insertion_mm < g.min_insertion_mm) return TrocarStatus::InsertionTooShallow;
+  if (s.insertion_mm > g.shaft_length_mm - g.min_outside_mm) return TrocarStatus::InsertionTooDeep;
+  if (!g.yaw.contains(s.joints.yaw_rad) || !g.pitch.contains(s.joints.pitch_rad) || !g.roll.contains(s.joints.roll_rad))
+    return TrocarStatus::OutOfLimits;
+  return TrocarStatus::Ok;
+}
+
+// The message is built only for a failure: streams are too slow for the 1 kHz path.
+std::string TrocarKinematics::describe(const TrocarSolution& s) const {
   std::ostringstream os;
   const InstrumentGeometry& g = geometry_;
-  s.status = TrocarStatus::Ok;
   if (s.view_error_rad > 1e-6) {
-    s.status = TrocarStatus::OutOfLimits;
     os << "an instrument without a wrist looks along its shaft: the requested axis is "
        << rad2deg(s.view_error_rad) << " deg off the line from the port";
-  } else if (s.insertion_mm < g.min_insertion_mm) {
-    s.status = TrocarStatus::InsertionTooShallow;
+  } else if (s.status == TrocarStatus::InsertionTooShallow) {
     os << "wrist joint only " << s.insertion_mm << " mm beyond the port (at least " << g.min_insertion_mm << ")";
-  } else if (s.insertion_mm > g.shaft_length_mm - g.min_outside_mm) {
-    s.status = TrocarStatus::InsertionTooDeep;
+  } else if (s.status == TrocarStatus::InsertionTooDeep) {
     os << "insertion " << s.insertion_mm << " mm leaves less than " << g.min_outside_mm << " mm of shaft outside";
   } else if (!g.yaw.contains(s.joints.yaw_rad) || !g.pitch.contains(s.joints.pitch_rad)) {
-    s.status = TrocarStatus::OutOfLimits;
     os << "wrist needs yaw " << rad2deg(s.joints.yaw_rad) << " deg, pitch " << rad2deg(s.joints.pitch_rad)
        << " deg, outside [" << rad2deg(g.yaw.min_rad) << ", " << rad2deg(g.yaw.max_rad) << "] / ["
        << rad2deg(g.pitch.min_rad) << ", " << rad2deg(g.pitch.max_rad) << "] deg";
   } else if (!g.roll.contains(s.joints.roll_rad)) {
-    s.status = TrocarStatus::OutOfLimits;
     os << "shaft roll " << rad2deg(s.joints.roll_rad) << " deg outside [" << rad2deg(g.roll.min_rad) << ", "
        << rad2deg(g.roll.max_rad) << "] deg";
   }

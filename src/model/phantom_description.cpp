@@ -1,6 +1,7 @@
 #include "aramis/model/phantom_description.hpp"
 
 #include <stdexcept>
+#include <string>
 
 #include "aramis/model/json_reader.hpp"
 

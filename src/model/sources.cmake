@@ -2,4 +2,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/json_reader.cpp
   ${CMAKE_CURRENT_LIST_DIR}/robot_description.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instrument_description.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/setup.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/setup.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/phantom_description.cpp)

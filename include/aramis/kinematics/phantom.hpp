@@ -63,8 +63,8 @@
 
 namespace aramis::kin {
 
-using PhantomArmJoints = Eigen::Vector3d;              // q1, q2, q3 (rad)
-using PhantomEncoders = Eigen::Matrix<double, 6, 1>;   // q1, q2, q3 arm, q4, q5, q6 gimbal (rad)
+using PhantomArmJoints = Eigen::Vector3d;             // q1, q2, q3 (rad)
+using PhantomEncoders = Eigen::Matrix<double, 6, 1>;  // q1, q2, q3 arm, q4, q5, q6 gimbal (rad)
 inline constexpr int kPhantomArmDof = 3;
 
 struct PhantomGeometry {
@@ -87,8 +87,8 @@ struct PhantomGeometry {
 struct PhantomIkResult {
   IkStatus status = IkStatus::InvalidInput;
   PhantomArmJoints q = PhantomArmJoints::Zero();  // zero unless status == Ok
-  int solutions = 0;        // solutions within the limits (q picks one of them)
-  int blocked_joint = -1;   // OutOfLimits: 0-based joint that excluded a geometric solution
+  int solutions = 0;                              // solutions within the limits (q picks one of them)
+  int blocked_joint = -1;                         // OutOfLimits: 0-based joint that excluded a geometric solution
   bool ok() const { return status == IkStatus::Ok; }
 };
 
@@ -124,11 +124,11 @@ const char* toString(ServoStatus s);
 
 struct ServoTorques {
   ServoStatus status = ServoStatus::InvalidInput;
-  Vector3 sigma = Vector3::Zero();        // servo scale factors: torque_i / (1 N * l1)
-  Vector3 torque_nmm = Vector3::Zero();   // J^T F (N mm)
-  Vector3 force_n = Vector3::Zero();      // the force the torques produce (after the clamp; 0 when off)
-  bool clamped = false;                   // the request exceeded max_force_n and was scaled down
-  double axis_distance_mm = 0.0;          // |d|, distance of the wrist from the axis of servo 1
+  Vector3 sigma = Vector3::Zero();       // servo scale factors: torque_i / (1 N * l1)
+  Vector3 torque_nmm = Vector3::Zero();  // J^T F (N mm)
+  Vector3 force_n = Vector3::Zero();     // the force the torques produce (after the clamp; 0 when off)
+  bool clamped = false;                  // the request exceeded max_force_n and was scaled down
+  double axis_distance_mm = 0.0;         // |d|, distance of the wrist from the axis of servo 1
   bool on() const { return status == ServoStatus::Ok; }
 };
 

@@ -10,6 +10,7 @@
 // Every pose has up to eight geometric branches (shoulder front/back, elbow
 // up/down, wrist flip/no flip); joints with a range wider than 360 degrees add
 // their 2*pi equivalents. solveAll returns every branch within the joint limits.
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -71,6 +72,21 @@ struct IkResult {
 
 const char* toString(IkStatus s);
 
+// An angle kept as its cosine and sine: the IK composes angles algebraically
+// and calls atan2 only for the joint values it returns.
+struct Angle {
+  double c = 1.0, s = 0.0;
+  static Angle of(double rad) { return {std::cos(rad), std::sin(rad)}; }
+  // The angle from direction (ax, ay) to direction (bx, by).
+  static Angle between(double ax, double ay, double bx, double by) {
+    const double n = std::sqrt((ax * ax + ay * ay) * (bx * bx + by * by));
+    return {(ax * bx + ay * by) / n, (ax * by - ay * bx) / n};
+  }
+  Angle plus(const Angle& o) const { return {c * o.c - s * o.s, s * o.c + c * o.s}; }
+  Angle minus(const Angle& o) const { return {c * o.c + s * o.s, s * o.c - c * o.s}; }
+  double rad() const { return std::atan2(s, c); }
+};
+
 class SphericalWristIk {
  public:
   // Throws std::invalid_argument naming the violated condition when the chain is
@@ -96,8 +112,8 @@ class SphericalWristIk {
 
  private:
   IkStatus solveDh(const Transform& robot_T_flange, const Joints* reference, IkSolutions& out) const;
-  void wristSolutions(const Transform& base_T_flange, const double theta123[3], bool shoulder_back,
-                      bool elbow_down, const Joints* reference, IkSolutions& out) const;
+  void wristSolutions(const Transform& base_T_flange, const Angle theta123[3], Branch branch,
+                      const Joints* reference, IkSolutions& out) const;
   void emitWithEquivalents(const double theta[6], const Branch& b, IkSolutions& out) const;
   std::string failureMessage(const Transform& robot_T_flange, IkStatus status, const IkSolutions& all) const;
 
@@ -106,6 +122,9 @@ class SphericalWristIk {
   double s1_, s3_, s4_, s5_;  // sin(alpha_i) = +-1
   double d1_, a1_, a2_, a3_, d4_, d6_, lateral_;
   Matrix3 r_alpha6_t_;  // Rx(alpha_6)^T
+  Angle alpha_[kRobotDof];
+  Angle phi_v_;  // direction of the forearm (a3, -sin(alpha3) d4) in the arm plane
+  double forearm_ = 0.0;
   double reach_min_ = 0.0, reach_max_ = 0.0;
 };
 

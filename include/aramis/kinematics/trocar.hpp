@@ -76,7 +76,8 @@ class TrocarKinematics {
 
  private:
   bool solveBranch(const Transform& tip, double sign, TrocarSolution& out) const;
-  std::string check(TrocarSolution& s) const;
+  TrocarStatus classify(const TrocarSolution& s) const;
+  std::string describe(const TrocarSolution& s) const;
 
   InstrumentGeometry geometry_;
   Vector3 port_;
