@@ -78,8 +78,8 @@ IkStatus SphericalWristIk::solveAll(const Transform& robot_T_flange, IkSolutions
   return solveDh(robot_T_flange, nullptr, out);
 }
 
-IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints* reference,
-                                   IkSolutions& out) const {
+IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints* reference, IkSolutions& out,
+                                   bool nearest_only) const {
   out.clear();
   if (!robot_T_flange.translation().allFinite() || !validRotation(robot_T_flange.linear()))
     return IkStatus::InvalidInput;
@@ -91,6 +91,8 @@ IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints
   if (rho2 < -1e-9) return IkStatus::Unreachable;
   const double rho_abs = std::sqrt(std::max(rho2, 0.0));
   bool any_geometric = false;
+  ArmSolution arms[4];
+  int arm_count = 0;
   for (int sh = 0; sh < 2; ++sh) {
     const double rho = sh == 0 ? rho_abs : -rho_abs;
     // theta_1 = atan2(w_y, w_x) - atan2(-s1 h, rho), kept as (cos, sin).
@@ -104,6 +106,8 @@ IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints
     const double cos_e = (px * px + py * py - a2_ * a2_ - forearm_ * forearm_) / (2.0 * a2_ * forearm_);
     if (std::abs(cos_e) > 1.0 + 1e-12) continue;
     any_geometric = true;
+    JointCandidates cand[kRobotDof];
+    if (!candidates(0, theta1.rad(), cand[0], out)) continue;
     const double c = std::clamp(cos_e, -1.0, 1.0);
     const double s_abs = std::sqrt(std::max(0.0, 1.0 - c * c));
     for (int el = 0; el < 2; ++el) {
@@ -113,17 +117,51 @@ IkStatus SphericalWristIk::solveDh(const Transform& robot_T_flange, const Joints
       const Angle theta2 = Angle::between(bx, by, px, py);  // atan2(py, px) - atan2(by, bx)
       const double ex = a2_ * theta2.c, ey = a2_ * theta2.s;
       const bool elbow_down = !(s1_ * px * (px * ey - py * ex) > 0.0);
-      const Angle t123[3] = {theta1, theta2, theta3};
-      wristSolutions(t, t123, Branch{sh == 1, elbow_down, false}, reference, out);
+      if (candidates(1, theta2.rad(), cand[1], out) && candidates(2, theta3.rad(), cand[2], out))
+        arms[arm_count++] = {{theta1, theta2, theta3}, {cand[0], cand[1], cand[2]}, Branch{sh == 1, elbow_down, false}};
       if (s_abs < kSingular) break;  // stretched or folded: both elbows coincide
     }
   }
   if (!any_geometric) return IkStatus::Unreachable;
+  if (nearest_only && reference) {
+    wristNearest(t, arms, arm_count, *reference, out);
+  } else {
+    for (int i = 0; i < arm_count; ++i) wristSolutions(t, arms[i], reference, out);
+  }
   return out.empty() ? IkStatus::OutOfLimits : IkStatus::Ok;
 }
 
-void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const Angle theta123[3], Branch branch,
+// Branch and bound for the nearest solution: the distance of the first three
+// joints bounds the total, so wrists are solved in order of that bound and the
+// rest skipped once no arm solution can beat the best found.
+void SphericalWristIk::wristNearest(const Transform& t, ArmSolution* arms, int count, const Joints& reference,
+                                    IkSolutions& out) const {
+  double bound[4] = {0.0, 0.0, 0.0, 0.0};
+  int order[4] = {0, 1, 2, 3};
+  for (int i = 0; i < count; ++i) {
+    bound[i] = 0.0;
+    for (int j = 0; j < 3; ++j) {
+      double best = std::numeric_limits<double>::infinity();
+      for (int k = 0; k < arms[i].cand[j].n; ++k) best = std::min(best, std::abs(arms[i].cand[j].v[k] - reference[j]));
+      bound[i] += best * best;
+    }
+    order[i] = i;
+  }
+  for (int i = 1; i < count; ++i)  // insertion sort of at most four
+    for (int k = i; k > 0 && bound[order[k]] < bound[order[k - 1]]; --k) std::swap(order[k], order[k - 1]);
+  double best = std::numeric_limits<double>::infinity();
+  for (int i = 0; i < count && bound[order[i]] < best; ++i) {
+    const int first = out.size();
+    wristSolutions(t, arms[order[i]], &reference, out);
+    for (int k = first; k < out.size(); ++k) best = std::min(best, (out[k].q - reference).squaredNorm());
+  }
+}
+
+void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const ArmSolution& arm_solution,
                                       const Joints* reference, IkSolutions& out) const {
+  const Angle* theta123 = arm_solution.theta;
+  Branch branch = arm_solution.branch;
+  JointCandidates arm[kRobotDof] = {arm_solution.cand[0], arm_solution.cand[1], arm_solution.cand[2], {}, {}, {}};
   // alpha_2 = 0, so links 2 and 3 rotate about parallel axes: R_13 = Rz(theta2 + theta3) Rx(alpha3).
   const Matrix3 r03 = dhRotation(theta123[0], alpha_[0]) * dhRotation(theta123[1].plus(theta123[2]), alpha_[2]);
   const Matrix3 m = r03.transpose() * base_T_flange.linear() * r_alpha6_t_;
@@ -138,42 +176,42 @@ void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const Angl
   const Angle theta5{-s4_ * s5_ * m(2, 2), sin5_abs};
   const Matrix3 n = (dhRotation(theta4, alpha_[3]) * dhRotation(theta5, alpha_[4])).transpose() * m;
   const double th4 = theta4.rad(), th5 = theta5.rad(), th6 = std::atan2(n(1, 0), n(0, 0));
-  const double th1 = theta123[0].rad(), th2 = theta123[1].rad(), th3 = theta123[2].rad();
-  const double theta[6] = {th1, th2, th3, th4, th5, th6};
-  emitWithEquivalents(theta, branch, out);
+  if (candidates(3, th4, arm[3], out) && candidates(4, th5, arm[4], out) && candidates(5, th6, arm[5], out))
+    emit(arm, branch, out);
   if (sin5_abs < kSingular) return;
   // The flipped wrist: (theta4 + pi, -theta5, theta6 + pi) gives the same
   // rotation when |alpha_4| = |alpha_5| = 90 deg (docs/kinematics.md).
-  const double flipped[6] = {th1, th2, th3, th4 + kPi, -th5, th6 + kPi};
   branch.wrist_flip = true;
-  emitWithEquivalents(flipped, branch, out);
+  if (candidates(3, th4 + kPi, arm[3], out) && candidates(4, -th5, arm[4], out) &&
+      candidates(5, th6 + kPi, arm[5], out))
+    emit(arm, branch, out);
 }
 
-void SphericalWristIk::emitWithEquivalents(const double theta[6], const Branch& b, IkSolutions& out) const {
-  // Candidate controller values per joint: the wrapped value and its 2pi shifts.
-  double values[kRobotDof][3];
-  int counts[kRobotDof];
-  for (int j = 0; j < kRobotDof; ++j) {
-    const double base = wrapAngle(chain_.jointFromTheta(j, theta[j]));
-    counts[j] = 0;
-    for (int k = -1; k <= 1; ++k) {
-      const double q = base + 2.0 * kPi * k;
-      if (chain_.limits(j).contains(q, 1e-9)) values[j][counts[j]++] = q;
-    }
-    if (counts[j] == 0) {
-      out.blocked_joint = j;
-      out.blocked_value_rad = base;
-      return;
-    }
+bool SphericalWristIk::candidates(int joint, double theta, JointCandidates& c, IkSolutions& out) const {
+  // Controller values q + 2 pi k within the joint's limits (one for ranges
+  // under a turn, up to three for the multi-turn axes).
+  const double q = chain_.jointFromTheta(joint, theta);
+  const JointLimits& l = chain_.limits(joint);
+  constexpr double kTurn = 2.0 * kPi, kTol = 1e-9;
+  double v = q + kTurn * std::ceil((l.min_rad - kTol - q) / kTurn);
+  c.n = 0;
+  for (; v <= l.max_rad + kTol && c.n < 3; v += kTurn) c.v[c.n++] = v;
+  if (c.n == 0) {
+    out.blocked_joint = joint;
+    out.blocked_value_rad = wrapAngle(q);
   }
+  return c.n > 0;
+}
+
+void SphericalWristIk::emit(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const {
   int idx[kRobotDof] = {0, 0, 0, 0, 0, 0};
   while (true) {
     IkSolution s;
-    for (int j = 0; j < kRobotDof; ++j) s.q[j] = values[j][idx[j]];
+    for (int j = 0; j < kRobotDof; ++j) s.q[j] = c[j].v[idx[j]];
     s.branch = b;
     out.push(s);
     int j = kRobotDof - 1;
-    while (j >= 0 && ++idx[j] == counts[j]) idx[j--] = 0;
+    while (j >= 0 && ++idx[j] == c[j].n) idx[j--] = 0;
     if (j < 0) break;
   }
 }
@@ -209,7 +247,7 @@ double SphericalWristIk::singularityDistance(const Joints& q) const {
 IkResult SphericalWristIk::solveNearest(const Transform& robot_T_flange, const Joints& current) const {
   IkSolutions all;
   IkResult result;
-  result.status = solveDh(robot_T_flange, &current, all);
+  result.status = solveDh(robot_T_flange, &current, all, true);
   double best = std::numeric_limits<double>::infinity();
   for (const IkSolution& s : all) {
     const double dist = (s.q - current).squaredNorm();

@@ -111,10 +111,24 @@ class SphericalWristIk {
   const DhChain& chain() const { return chain_; }
 
  private:
-  IkStatus solveDh(const Transform& robot_T_flange, const Joints* reference, IkSolutions& out) const;
-  void wristSolutions(const Transform& base_T_flange, const Angle theta123[3], Branch branch,
-                      const Joints* reference, IkSolutions& out) const;
-  void emitWithEquivalents(const double theta[6], const Branch& b, IkSolutions& out) const;
+  IkStatus solveDh(const Transform& robot_T_flange, const Joints* reference, IkSolutions& out,
+                   bool nearest_only = false) const;
+  struct JointCandidates {
+    double v[3];
+    int n = 0;
+  };
+  // Joints 1-3 of one shoulder/elbow branch and their in-limit values.
+  struct ArmSolution {
+    Angle theta[3];
+    JointCandidates cand[3];
+    Branch branch;
+  };
+  void wristSolutions(const Transform& base_T_flange, const ArmSolution& arm, const Joints* reference,
+                      IkSolutions& out) const;
+  void wristNearest(const Transform& t, ArmSolution* arms, int count, const Joints& reference,
+                    IkSolutions& out) const;
+  bool candidates(int joint, double theta, JointCandidates& c, IkSolutions& out) const;
+  void emit(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const;
   std::string failureMessage(const Transform& robot_T_flange, IkStatus status, const IkSolutions& all) const;
 
   DhChain chain_;
