@@ -177,14 +177,14 @@ void SphericalWristIk::wristSolutions(const Transform& base_T_flange, const ArmS
   const Matrix3 n = (dhRotation(theta4, alpha_[3]) * dhRotation(theta5, alpha_[4])).transpose() * m;
   const double th4 = theta4.rad(), th5 = theta5.rad(), th6 = std::atan2(n(1, 0), n(0, 0));
   if (candidates(3, th4, arm[3], out) && candidates(4, th5, arm[4], out) && candidates(5, th6, arm[5], out))
-    emit(arm, branch, out);
+    emitSolutions(arm, branch, out);
   if (sin5_abs < kSingular) return;
   // The flipped wrist: (theta4 + pi, -theta5, theta6 + pi) gives the same
   // rotation when |alpha_4| = |alpha_5| = 90 deg (docs/kinematics.md).
   branch.wrist_flip = true;
   if (candidates(3, th4 + kPi, arm[3], out) && candidates(4, -th5, arm[4], out) &&
       candidates(5, th6 + kPi, arm[5], out))
-    emit(arm, branch, out);
+    emitSolutions(arm, branch, out);
 }
 
 bool SphericalWristIk::candidates(int joint, double theta, JointCandidates& c, IkSolutions& out) const {
@@ -203,7 +203,7 @@ bool SphericalWristIk::candidates(int joint, double theta, JointCandidates& c, I
   return c.n > 0;
 }
 
-void SphericalWristIk::emit(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const {
+void SphericalWristIk::emitSolutions(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const {
   int idx[kRobotDof] = {0, 0, 0, 0, 0, 0};
   while (true) {
     IkSolution s;

@@ -128,7 +128,7 @@ class SphericalWristIk {
   void wristNearest(const Transform& t, ArmSolution* arms, int count, const Joints& reference,
                     IkSolutions& out) const;
   bool candidates(int joint, double theta, JointCandidates& c, IkSolutions& out) const;
-  void emit(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const;
+  void emitSolutions(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const;
   std::string failureMessage(const Transform& robot_T_flange, IkStatus status, const IkSolutions& all) const;
 
   DhChain chain_;

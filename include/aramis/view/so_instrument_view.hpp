@@ -2,7 +2,8 @@
 // Coin3D view of an instrument in the flange frame: the shaft, a thin cylinder
 // from the flange along z of the instrument frame I (= flange frame tilted by the
 // excentricity, thesis 3.3.6) of the shaft length, a wrist sphere at its end and
-// a short tip. Rigid for now (instrument joints are not drawn yet).
+// a short tip. Rigid for now (instrument joints are not drawn yet). The wrist
+// sphere's separator is named "wrist": its first child places it at L.
 #include <Inventor/SbColor.h>
 
 #include "aramis/kinematics/trocar.hpp"

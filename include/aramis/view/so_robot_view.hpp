@@ -17,7 +17,7 @@ class SoTransform;
 namespace aramis::view {
 
 struct RobotViewStyle {
-  SbColor link_color{0.91f, 0.54f, 0.17f};  // orange links
+  SbColor link_color{0.91f, 0.54f, 0.17f};   // orange links
   SbColor joint_color{0.25f, 0.28f, 0.31f};  // dark grey joints and base
   float link_radius_mm = 38.0f;
   float joint_radius_mm = 52.0f;

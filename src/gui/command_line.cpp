@@ -1,0 +1,76 @@
+#include "command_line.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <sstream>
+
+namespace aramis::gui {
+
+namespace {
+
+constexpr double kScreenshotOnlyDelayS = 1.0;
+
+double parseSeconds(const std::string& text) {
+  double value = 0.0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || !std::isfinite(value) || value < 0.0) {
+    throw UsageError("--quit-after expects a non-negative number of seconds, not '" + text + "'");
+  }
+  return value;
+}
+
+}  // namespace
+
+std::optional<double> GuiOptions::quitTime() const {
+  if (quit_after_s) return quit_after_s;
+  if (screenshot) return kScreenshotOnlyDelayS;
+  return std::nullopt;
+}
+
+GuiOptions parseCommandLine(const std::vector<std::string>& args) {
+  GuiOptions options;
+  for (std::size_t i = 0; i < args.size(); ++i) {
+    std::string name = args[i];
+    std::optional<std::string> value;
+    if (const auto eq = name.find('='); name.rfind("--", 0) == 0 && eq != std::string::npos) {
+      value = name.substr(eq + 1);
+      name.resize(eq);
+    }
+    const auto take_value = [&]() -> std::string {
+      if (value) return *value;
+      if (i + 1 >= args.size()) throw UsageError(name + " expects a value");
+      return args[++i];
+    };
+    if (name == "--help" || name == "-h") {
+      options.help = true;
+    } else if (name == "--setup") {
+      options.setup = take_value();
+      if (options.setup.empty()) throw UsageError("--setup expects a set-up name or file");
+    } else if (name == "--screenshot") {
+      const std::string file = take_value();
+      if (file.empty()) throw UsageError("--screenshot expects a file name");
+      options.screenshot = file;
+    } else if (name == "--quit-after") {
+      options.quit_after_s = parseSeconds(take_value());
+    } else {
+      throw UsageError("unknown argument '" + args[i] + "'");
+    }
+  }
+  return options;
+}
+
+std::string usage(const std::string& program) {
+  std::ostringstream os;
+  os << "Usage: " << program << " [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS]\n"
+     << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
+     << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
+     << "  --screenshot FILE.png  write a picture of the main window before quitting\n"
+     << "                         (after --quit-after, else after " << kScreenshotOnlyDelayS << " s)\n"
+     << "  --quit-after SECONDS   quit this long after the start\n"
+     << "  -h, --help             show this help\n\n"
+     << "Exit status: 0 ok, 1 the screenshot could not be written, 2 bad arguments or set-up.\n";
+  return os.str();
+}
+
+}  // namespace aramis::gui

@@ -1,0 +1,32 @@
+#pragma once
+// Command line of the GUI application (shared/spec/formats.md 6):
+//   aramis [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS] [--help]
+// Parsed without Qt so that --help and argument errors need no display.
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace aramis::gui {
+
+class UsageError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct GuiOptions {
+  std::string setup = "default";                    // set-up name or file
+  std::optional<std::filesystem::path> screenshot;  // PNG of the main window written before quitting
+  std::optional<double> quit_after_s;               // quit this long after the start
+  bool help = false;
+
+  // When to quit: --quit-after, else shortly after the start when only a screenshot is asked for.
+  std::optional<double> quitTime() const;
+};
+
+// args without the program name; throws UsageError.
+GuiOptions parseCommandLine(const std::vector<std::string>& args);
+std::string usage(const std::string& program);
+
+}  // namespace aramis::gui
