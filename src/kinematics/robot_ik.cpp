@@ -216,32 +216,31 @@ void SphericalWristIk::emitSolutions(const JointCandidates c[kRobotDof], const B
   }
 }
 
-Branch SphericalWristIk::classify(const Joints& q) const {
+SphericalWristIk::Posture SphericalWristIk::posture(const Joints& q) const {
   const auto& r = chain_.standardRows();
-  double theta[kRobotDof];
-  for (int j = 0; j < kRobotDof; ++j) theta[j] = chain_.theta(j, q[j]);
-  // Wrist centre expressed after joint 1's rotation: x is rho, the signed reach.
-  const Transform t03 = DhChain::link(theta[0], r[0].d_mm, r[0].a_mm, r[0].alpha_rad) *
-                        DhChain::link(theta[1], r[1].d_mm, r[1].a_mm, r[1].alpha_rad) *
-                        DhChain::link(theta[2], r[2].d_mm, r[2].a_mm, r[2].alpha_rad);
-  const Vector3 w = t03 * Vector3(0.0, 0.0, d4_);
-  const double rho = std::cos(theta[0]) * w.x() + std::sin(theta[0]) * w.y();
+  Posture p;
+  for (int j = 0; j < kRobotDof; ++j) p.theta[j] = chain_.theta(j, q[j]);
+  Transform t03 = Transform::Identity();
+  for (int j = 0; j < 3; ++j) t03 = t03 * DhChain::link(p.theta[j], r[j].d_mm, r[j].a_mm, r[j].alpha_rad);
+  p.wrist_centre = t03 * Vector3(0.0, 0.0, d4_);
+  return p;
+}
+
+Branch SphericalWristIk::classify(const Joints& q) const {
+  const Posture p = posture(q);
+  const Vector3& w = p.wrist_centre;
+  // The wrist centre after joint 1's rotation: x is rho, the signed reach.
+  const double rho = std::cos(p.theta[0]) * w.x() + std::sin(p.theta[0]) * w.y();
   const double px = rho - a1_, py = s1_ * (w.z() - d1_);
-  const double ex = a2_ * std::cos(theta[1]), ey = a2_ * std::sin(theta[1]);
-  return Branch{rho < 0.0, !(s1_ * px * (px * ey - py * ex) > 0.0), std::sin(theta[4]) < 0.0};
+  const double ex = a2_ * std::cos(p.theta[1]), ey = a2_ * std::sin(p.theta[1]);
+  return Branch{rho < 0.0, !(s1_ * px * (px * ey - py * ex) > 0.0), std::sin(p.theta[4]) < 0.0};
 }
 
 double SphericalWristIk::singularityDistance(const Joints& q) const {
-  const auto& r = chain_.standardRows();
-  double theta[kRobotDof];
-  for (int j = 0; j < kRobotDof; ++j) theta[j] = chain_.theta(j, q[j]);
-  const Transform t03 = DhChain::link(theta[0], r[0].d_mm, r[0].a_mm, r[0].alpha_rad) *
-                        DhChain::link(theta[1], r[1].d_mm, r[1].a_mm, r[1].alpha_rad) *
-                        DhChain::link(theta[2], r[2].d_mm, r[2].a_mm, r[2].alpha_rad);
-  const Vector3 w = t03 * Vector3(0.0, 0.0, d4_);
-  const double axis1_m = std::hypot(w.x(), w.y()) / 1000.0;
-  const double elbow = std::abs(std::sin(theta[2] + std::atan2(-s3_ * d4_, a3_)));
-  return std::min({axis1_m, elbow, std::abs(std::sin(theta[4]))});
+  const Posture p = posture(q);
+  const double axis1_m = std::hypot(p.wrist_centre.x(), p.wrist_centre.y()) / 1000.0;
+  const double elbow = std::abs(std::sin(p.theta[2] + std::atan2(-s3_ * d4_, a3_)));
+  return std::min({axis1_m, elbow, std::abs(std::sin(p.theta[4]))});
 }
 
 IkResult SphericalWristIk::solveNearest(const Transform& robot_T_flange, const Joints& current) const {
@@ -301,9 +300,8 @@ std::string SphericalWristIk::failureMessage(const Transform& robot_T_flange, Ik
   }
   const Transform t = base_inv_ * robot_T_flange;
   const Vector3 w = t.translation() - d6_ * (t.linear() * (r_alpha6_t_ * Vector3::UnitZ()));
-  os << "flange at (" << robot_T_flange.translation().transpose() << ") mm: wrist centre ("
-     << w.transpose() << ") mm; the arm reaches " << reach_min_ << ".." << reach_max_
-     << " mm from the shoulder";
+  os << "flange at (" << robot_T_flange.translation().transpose() << ") mm: wrist centre (" << w.transpose()
+     << ") mm; the arm reaches " << reach_min_ << ".." << reach_max_ << " mm from the shoulder";
   return os.str();
 }
 

@@ -113,6 +113,12 @@ class SphericalWristIk {
  private:
   IkStatus solveDh(const Transform& robot_T_flange, const Joints* reference, IkSolutions& out,
                    bool nearest_only = false) const;
+  // DH angles of a posture and its wrist centre (base of the standard chain).
+  struct Posture {
+    double theta[kRobotDof];
+    Vector3 wrist_centre;
+  };
+  Posture posture(const Joints& q) const;
   struct JointCandidates {
     double v[3];
     int n = 0;
@@ -125,8 +131,7 @@ class SphericalWristIk {
   };
   void wristSolutions(const Transform& base_T_flange, const ArmSolution& arm, const Joints* reference,
                       IkSolutions& out) const;
-  void wristNearest(const Transform& t, ArmSolution* arms, int count, const Joints& reference,
-                    IkSolutions& out) const;
+  void wristNearest(const Transform& t, ArmSolution* arms, int count, const Joints& reference, IkSolutions& out) const;
   bool candidates(int joint, double theta, JointCandidates& c, IkSolutions& out) const;
   void emitSolutions(const JointCandidates c[kRobotDof], const Branch& b, IkSolutions& out) const;
   std::string failureMessage(const Transform& robot_T_flange, IkStatus status, const IkSolutions& all) const;
