@@ -11,10 +11,10 @@ namespace aramis::cli {
 
 enum ExitCode : int {
   kExitOk = 0,
-  kExitBadInput = 2,    // bad arguments or malformed input
-  kExitRejected = 3,    // a demonstration that is not an instance of the task
-  kExitUnsafe = 4,      // no safe plan or instantiation (collision, speed, reach)
-  kExitLinkLost = 5,    // a controller stopped answering
+  kExitBadInput = 2,  // bad arguments or malformed input
+  kExitRejected = 3,  // a demonstration that is not an instance of the task
+  kExitUnsafe = 4,    // no safe plan or instantiation (collision, speed, reach)
+  kExitLinkLost = 5,  // a controller stopped answering
 };
 
 // Bad arguments or malformed input: printed on stderr, exit 2.
@@ -55,6 +55,7 @@ const std::vector<Command>& commands();
 
 // Command definitions (one per file).
 Command ikCommand();
+Command obbCommand();
 Command reachCommand();
 
 }  // namespace aramis::cli

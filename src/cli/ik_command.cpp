@@ -27,8 +27,8 @@ std::vector<kin::Transform> readPoses(const std::string& file) {
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw UsageError(file + ":" + std::to_string(r.line) + ": quaternion norm " + std::to_string(q.norm()) +
                        " is not 1 (tolerance 1e-3)");
-    poses.push_back(kin::makeTransform(q.normalized().toRotationMatrix(),
-                                       kin::Vector3(r.values[0], r.values[1], r.values[2])));
+    poses.push_back(
+        kin::makeTransform(q.normalized().toRotationMatrix(), kin::Vector3(r.values[0], r.values[1], r.values[2])));
   }
   return poses;
 }
@@ -59,9 +59,12 @@ int runIk(const Args& args) {
     const kin::IkResult r = solveInSequence(ik, robot, pose, have_last ? &last : nullptr);
     if (!r.ok()) {
       std::fprintf(out.handle(), "0,,,,,,\n");
-      if (r.status == kin::IkStatus::Unreachable) ++counts.unreachable;
-      else if (r.status == kin::IkStatus::OutOfLimits) ++counts.out_of_limits;
-      else ++counts.invalid;
+      if (r.status == kin::IkStatus::Unreachable)
+        ++counts.unreachable;
+      else if (r.status == kin::IkStatus::OutOfLimits)
+        ++counts.out_of_limits;
+      else
+        ++counts.invalid;
       continue;
     }
     std::fprintf(out.handle(), "1");
@@ -81,7 +84,8 @@ int runIk(const Args& args) {
 }  // namespace
 
 Command ikCommand() {
-  return {"ik", "closed-form robot IK of flange poses (CSV in, CSV out)",
+  return {"ik",
+          "closed-form robot IK of flange poses (CSV in, CSV out)",
           "usage: aramis-cli ik --robot melfa6sl|kr6|FILE.json --in POSES.csv --out JOINTS.csv\n\n"
           "POSES.csv header x,y,z,qw,qx,qy,qz: flange poses in the robot's base frame (mm, unit quaternion).\n"
           "JOINTS.csv header ok,j1,...,j6: ok=1 with controller joint angles in rad where a solution within\n"

@@ -25,7 +25,8 @@ int runReach(const Args& args) {
     kin::WorkspaceSampler sampler(spec, t.port_mm, 1000 + static_cast<std::uint64_t>(t.id));
     kin::ArmJoints current{t.home, {}};
     int solved = 0;
-    for (int k = 0; k < static_cast<int>(samples); ++k) solved += arm.solve(sampler.next(t.instrument.has_wrist), current).ok;
+    for (int k = 0; k < static_cast<int>(samples); ++k)
+      solved += arm.solve(sampler.next(t.instrument.has_wrist), current).ok;
     all = all && solved == static_cast<int>(samples);
     std::printf("%s{\"track\":%d,\"name\":\"%s\",\"samples\":%d,\"solved\":%d}", i ? "," : "", t.id, t.name.c_str(),
                 static_cast<int>(samples), solved);
@@ -37,7 +38,8 @@ int runReach(const Args& args) {
 }  // namespace
 
 Command reachCommand() {
-  return {"reach", "check that a set-up reaches the required surgical workspace",
+  return {"reach",
+          "check that a set-up reaches the required surgical workspace",
           "usage: aramis-cli reach [--setup NAME|FILE] [--samples N] [--radius MM] [--cone-deg DEG]\n\n"
           "Samples tip poses within RADIUS (60) mm of the situs centre whose jaw axis lies within CONE (40) deg\n"
           "of the line from the track's port (the camera track looks along that line), solves trocar and\n"

@@ -29,8 +29,8 @@ DemoMotion::DemoMotion(const SetUp& setup) {
   for (std::size_t i = 0; i < setup.tracks.size(); ++i) {
     const Track& t = setup.tracks[i];
     track_ids_.push_back(t.id);
-    tracks_.push_back({t.kinematics(), t.port_mm, workCenter(t, setup.situs_center_mm),
-                       1.3 * static_cast<double>(i), kin::ArmJoints{t.home, {}}});
+    tracks_.push_back({t.kinematics(), t.port_mm, workCenter(t, setup.situs_center_mm), 1.3 * static_cast<double>(i),
+                       kin::ArmJoints{t.home, {}}});
   }
   advanceTo(0.0);
 }

@@ -4,7 +4,9 @@ namespace aramis::kin {
 
 ArmKinematics::ArmKinematics(const DhChain& chain, const RobotMounting& mounting, const InstrumentGeometry& instrument,
                              const Vector3& port_mm, const Excentricity& excentricity, bool robot_roll)
-    : ik_(chain), mounting_(mounting), robot_T_basis_(mounting.basisTRobot().inverse()),
+    : ik_(chain),
+      mounting_(mounting),
+      robot_T_basis_(mounting.basisTRobot().inverse()),
       trocar_(instrument, port_mm, excentricity, robot_roll) {}
 
 ArmSolution ArmKinematics::solve(const Transform& basis_T_tip, const ArmJoints& current) const {

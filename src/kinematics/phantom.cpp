@@ -44,12 +44,9 @@ bool naturalBranch(const PhantomArmJoints& q) { return std::cos(q[2] - q[1]) > 0
 
 const char* toString(ServoStatus s) {
   switch (s) {
-    case ServoStatus::Ok:
-      return "ok";
-    case ServoStatus::NearAxis:
-      return "switched off: wrist near the axis of servo 1";
-    case ServoStatus::InvalidInput:
-      return "switched off: non-finite force or joints";
+    case ServoStatus::Ok: return "ok";
+    case ServoStatus::NearAxis: return "switched off: wrist near the axis of servo 1";
+    case ServoStatus::InvalidInput: return "switched off: non-finite force or joints";
   }
   return "unknown";
 }

@@ -52,7 +52,9 @@ Matrix3 Excentricity::tilt(double shaft_length_mm) const {
 
 TrocarKinematics::TrocarKinematics(const InstrumentGeometry& geometry, const Vector3& port_mm,
                                    const Excentricity& excentricity, bool robot_roll)
-    : geometry_(geometry), port_(port_mm), tilt_(excentricity.tilt(geometry.shaft_length_mm)),
+    : geometry_(geometry),
+      port_(port_mm),
+      tilt_(excentricity.tilt(geometry.shaft_length_mm)),
       robot_roll_(robot_roll) {}
 
 Transform TrocarKinematics::tipPose(const Transform& basis_T_flange, const InstrumentJoints& joints) const {
@@ -62,10 +64,9 @@ Transform TrocarKinematics::tipPose(const Transform& basis_T_flange, const Instr
 std::array<Transform, 3> TrocarKinematics::instrumentFrames(const Transform& basis_T_flange,
                                                             const InstrumentJoints& joints) const {
   const Transform base = basis_T_flange * makeTransform(tilt_ * rotZ(joints.roll_rad), Vector3::Zero());
-  const Transform wrist = base * makeTransform(wristBase() * rotZ(joints.pitch_rad),
-                                               Vector3(0.0, 0.0, geometry_.shaft_length_mm));
-  const Transform tip =
-      wrist * makeTransform(rotY(joints.yaw_rad), Vector3(geometry_.wrist_length_mm, 0.0, 0.0));
+  const Transform wrist =
+      base * makeTransform(wristBase() * rotZ(joints.pitch_rad), Vector3(0.0, 0.0, geometry_.shaft_length_mm));
+  const Transform tip = wrist * makeTransform(rotY(joints.yaw_rad), Vector3(geometry_.wrist_length_mm, 0.0, 0.0));
   return {base, wrist, tip};
 }
 
@@ -119,8 +120,8 @@ TrocarSolution TrocarKinematics::solve(const Transform& basis_T_tip, const Instr
     TrocarSolution s;
     if (!solveBranch(basis_T_tip, sign, s)) continue;
     s.status = classify(s);
-    const double cost = std::abs(wrapAngle(s.joints.yaw_rad - hint.yaw_rad)) +
-                        std::abs(wrapAngle(s.joints.pitch_rad - hint.pitch_rad));
+    const double cost =
+        std::abs(wrapAngle(s.joints.yaw_rad - hint.yaw_rad)) + std::abs(wrapAngle(s.joints.pitch_rad - hint.pitch_rad));
     // A valid branch beats an invalid one; among equals the one nearer the hint.
     if (!have || (s.ok() && !best.ok()) || (s.ok() == best.ok() && cost < best_cost)) {
       best = s;
@@ -152,8 +153,8 @@ std::string TrocarKinematics::describe(const TrocarSolution& s) const {
   std::ostringstream os;
   const InstrumentGeometry& g = geometry_;
   if (s.view_error_rad > 1e-6) {
-    os << "an instrument without a wrist looks along its shaft: the requested axis is "
-       << rad2deg(s.view_error_rad) << " deg off the line from the port";
+    os << "an instrument without a wrist looks along its shaft: the requested axis is " << rad2deg(s.view_error_rad)
+       << " deg off the line from the port";
   } else if (s.status == TrocarStatus::InsertionTooShallow) {
     os << "wrist joint only " << s.insertion_mm << " mm beyond the port (at least " << g.min_insertion_mm << ")";
   } else if (s.status == TrocarStatus::InsertionTooDeep) {
@@ -169,7 +170,9 @@ std::string TrocarKinematics::describe(const TrocarSolution& s) const {
   return os.str();
 }
 
-Vector3 gaugeToBasis(const Matrix3& basis_R_gauge, const Vector3& force_gauge_n) { return basis_R_gauge * force_gauge_n; }
+Vector3 gaugeToBasis(const Matrix3& basis_R_gauge, const Vector3& force_gauge_n) {
+  return basis_R_gauge * force_gauge_n;
+}
 
 Vector3 basisToPhantom(const Matrix3& basis_R_phantom, const Vector3& force_basis_n) {
   return basis_R_phantom.transpose() * force_basis_n;

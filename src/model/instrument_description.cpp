@@ -18,7 +18,8 @@ kin::JointLimits parseLimits(const JsonReader& j, bool allow_fixed) {
 
 double positive(const JsonReader& root, const std::string& key, bool allow_zero = false) {
   const double v = root.number(key);
-  if (v < 0.0 || (!allow_zero && v == 0.0)) root.child(key).fail(allow_zero ? "must not be negative" : "must be positive");
+  if (v < 0.0 || (!allow_zero && v == 0.0))
+    root.child(key).fail(allow_zero ? "must not be negative" : "must be positive");
   return v;
 }
 

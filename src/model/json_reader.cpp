@@ -43,8 +43,7 @@ JsonReader JsonReader::fromFile(const std::filesystem::path& file) {
   }
 }
 
-JsonReader::JsonReader(const nlohmann::json& node, std::string context)
-    : node_(node), context_(std::move(context)) {}
+JsonReader::JsonReader(const nlohmann::json& node, std::string context) : node_(node), context_(std::move(context)) {}
 
 void JsonReader::fail(const std::string& what) const { throw ConfigError(context_ + ": " + what); }
 
@@ -75,9 +74,7 @@ double JsonReader::asNumber() const {
 
 double JsonReader::number(const std::string& key) const { return child(key).asNumber(); }
 
-double JsonReader::number(const std::string& key, double fallback) const {
-  return has(key) ? number(key) : fallback;
-}
+double JsonReader::number(const std::string& key, double fallback) const { return has(key) ? number(key) : fallback; }
 
 std::string JsonReader::string(const std::string& key) const {
   const JsonReader c = child(key);

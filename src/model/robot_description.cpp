@@ -1,5 +1,7 @@
 #include "aramis/model/robot_description.hpp"
 
+#include <cmath>
+
 #include "aramis/model/json_reader.hpp"
 
 namespace aramis {
@@ -43,6 +45,28 @@ kin::Branch parseBranch(const JsonReader& b) {
   return out;
 }
 
+// {"link": i, "name": "...", "center": [x,y,z], "half": [hx,hy,hz], "quaternion": [w,x,y,z]} in link-frame mm.
+LinkBox parseLinkBox(const JsonReader& j) {
+  LinkBox b;
+  const double link = j.number("link");
+  if (link < 0.0 || link > kin::kRobotDof || link != std::floor(link))
+    j.child("link").fail("must be a link index 0 (base) .. 6 (flange)");
+  b.link = static_cast<int>(link);
+  b.name = j.string("name", "link" + std::to_string(b.link));
+  const auto c = j.numbers<3>("center");
+  const auto h = j.numbers<3>("half");
+  b.link_T_box = kin::translation(kin::Vector3(c[0], c[1], c[2]));
+  b.half_mm = kin::Vector3(h[0], h[1], h[2]);
+  if ((b.half_mm.array() < 0.0).any()) j.child("half").fail("half extents must not be negative");
+  if (j.has("quaternion")) {
+    const auto q = j.numbers<4>("quaternion");
+    const kin::Quaternion quat(q[0], q[1], q[2], q[3]);
+    if (std::abs(quat.norm() - 1.0) > 1e-3) j.child("quaternion").fail("not a unit quaternion");
+    b.link_T_box.linear() = quat.normalized().toRotationMatrix();
+  }
+  return b;
+}
+
 }  // namespace
 
 RobotDescription RobotDescription::load(const std::filesystem::path& file) {
@@ -71,6 +95,10 @@ RobotDescription RobotDescription::load(const std::filesystem::path& file) {
     if (const std::string v = d.chain.limitViolation(d.home); !v.empty()) root.child("home").fail(v);
   }
   if (root.has("controller")) d.controller_cycle_s = root.child("controller").number("cycle_ms") / 1000.0;
+  if (root.has("collision")) {
+    const JsonReader boxes = root.child("collision");
+    for (std::size_t i = 0; i < boxes.size(); ++i) d.collision_boxes.push_back(parseLinkBox(boxes.element(i)));
+  }
   try {
     kin::SphericalWristIk check(d.chain);
   } catch (const std::invalid_argument& e) {

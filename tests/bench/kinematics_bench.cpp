@@ -120,8 +120,9 @@ void BM_TrocarOnly(benchmark::State& state) {
 }
 
 void withPercentiles(benchmark::internal::Benchmark* b) {
-  b->ComputeStatistics("p50", [](const std::vector<double>& v) { return percentile(v, 0.50); })
-      ->ComputeStatistics("p99", [](const std::vector<double>& v) { return percentile(v, 0.99); });
+  b->ComputeStatistics("p50", [](const std::vector<double>& v) {
+     return percentile(v, 0.50);
+   })->ComputeStatistics("p99", [](const std::vector<double>& v) { return percentile(v, 0.99); });
 }
 
 }  // namespace

@@ -21,8 +21,7 @@ Transform smallDisplacement(aramis::test::Random& rnd) {
 }
 
 // The trihedron: its origin and the ends of its three 100 mm arms.
-const std::vector<Vector3> kTrihedron = {Vector3::Zero(), Vector3(100, 0, 0), Vector3(0, 100, 0),
-                                         Vector3(0, 0, 100)};
+const std::vector<Vector3> kTrihedron = {Vector3::Zero(), Vector3(100, 0, 0), Vector3(0, 100, 0), Vector3(0, 0, 100)};
 
 }  // namespace
 
@@ -90,7 +89,8 @@ TEST(Calibration, DisplacementRecoveredAndIkCorrectedAfterCalibration) {
     const double err_after = poseError(truth.toBasis(other.robot.chain.forward(corrected.q)), goal).position_mm;
     EXPECT_LT(err_after, 0.25) << trial;  // thesis: ~1 mm absolute accuracy of the robots
     // Without calibration the real robot misses by what the displacement moves the flange.
-    const double effect = (truth.toBasis(other.robot.chain.forward(other.home)).translation() - goal.translation()).norm();
+    const double effect =
+        (truth.toBasis(other.robot.chain.forward(other.home)).translation() - goal.translation()).norm();
     EXPECT_NEAR(err_before, effect, 1e-6) << trial;
     worst_after = std::max(worst_after, err_after);
   }

@@ -152,8 +152,7 @@ TEST_P(PhantomMounting, InverseOfRandomPositionsIsExactOrAnErrorNeverNaN) {
         ASSERT_GE(r.blocked_joint, 0);
         ASSERT_EQ(r.q, PhantomArmJoints::Zero());
         break;
-      case IkStatus::InvalidInput:
-        FAIL() << "finite input reported invalid";
+      case IkStatus::InvalidInput: FAIL() << "finite input reported invalid";
     }
   }
   EXPECT_GT(ok, 0);

@@ -27,8 +27,10 @@ Reach evaluate(const Track& track, const kin::Vector3& situs, int samples) {
   for (int i = 0; i < samples; ++i) {
     const kin::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), current);
     ++r.samples;
-    if (s.ok) ++r.solved;
-    else if (r.first_failure.empty()) r.first_failure = s.message;
+    if (s.ok)
+      ++r.solved;
+    else if (r.first_failure.empty())
+      r.first_failure = s.message;
   }
   return r;
 }
@@ -52,7 +54,8 @@ void search(SetUp& setup, int id, int samples) {
           std::cout << "  " << best_pos.transpose() << ": " << r.solved << "/" << r.samples << "\n";
         }
       }
-  std::cout << "track " << id << " best mount " << best_pos.transpose() << " reaches " << best << "/" << samples << "\n";
+  std::cout << "track " << id << " best mount " << best_pos.transpose() << " reaches " << best << "/" << samples
+            << "\n";
 }
 
 }  // namespace
@@ -62,9 +65,12 @@ int main(int argc, char** argv) {
   int samples = 2000, search_track = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--setup" && i + 1 < argc) setup_name = argv[++i];
-    else if (a == "--samples" && i + 1 < argc) samples = std::atoi(argv[++i]);
-    else if (a == "--search" && i + 1 < argc) search_track = std::atoi(argv[++i]);
+    if (a == "--setup" && i + 1 < argc)
+      setup_name = argv[++i];
+    else if (a == "--samples" && i + 1 < argc)
+      samples = std::atoi(argv[++i]);
+    else if (a == "--search" && i + 1 < argc)
+      search_track = std::atoi(argv[++i]);
     else {
       std::cerr << "usage: setup-reach [--setup NAME] [--samples N] [--search TRACK]\n";
       return 2;

@@ -19,7 +19,7 @@ namespace aramis::kin {
 struct RigidFit {
   bool ok = false;
   Transform a_T_b = Transform::Identity();  // maps points given in b into a
-  double rms_mm = 0.0;                       // residual of the fit
+  double rms_mm = 0.0;                      // residual of the fit
   std::string message;
 };
 

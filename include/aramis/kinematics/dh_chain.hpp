@@ -55,9 +55,7 @@ class DhChain {
   const std::array<DhRow, kRobotDof>& standardRows() const { return rows_; }
   const Transform& base() const { return base_; }
   double theta(int joint, double q) const { return rows_[joint].sign * q + rows_[joint].offset_rad; }
-  double jointFromTheta(int joint, double theta) const {
-    return (theta - rows_[joint].offset_rad) * rows_[joint].sign;
-  }
+  double jointFromTheta(int joint, double theta) const { return (theta - rows_[joint].offset_rad) * rows_[joint].sign; }
   const JointLimits& limits(int joint) const { return rows_[joint].limits; }
   bool withinLimits(const Joints& q, double tolerance = 1e-12) const;
   // Name of the first joint outside its limits, or empty.

@@ -40,7 +40,14 @@ struct InstrumentJoints {
   double roll_rad = 0.0;   // gamma_M (instrument share of the shaft roll)
 };
 
-enum class TrocarStatus : std::uint8_t { Ok, PortSingular, InsertionTooShallow, InsertionTooDeep, OutOfLimits, InvalidInput };
+enum class TrocarStatus : std::uint8_t {
+  Ok,
+  PortSingular,
+  InsertionTooShallow,
+  InsertionTooDeep,
+  OutOfLimits,
+  InvalidInput
+};
 
 struct TrocarSolution {
   TrocarStatus status = TrocarStatus::InvalidInput;

@@ -1,0 +1,26 @@
+# Code-base checks (label "checks"): formatting, clang-tidy and the layering rule. They read the sources, not the
+# configuration, so tools/dev.sh runs them once, in the main build (ctest -LE checks elsewhere).
+find_program(ARAMIS_CLANG_FORMAT clang-format)
+find_program(ARAMIS_CLANG_TIDY clang-tidy)
+set(ARAMIS_CHECKS_DIR ${CMAKE_CURRENT_SOURCE_DIR})
+
+add_test(NAME format COMMAND bash ${ARAMIS_CHECKS_DIR}/check_format.sh ${PROJECT_SOURCE_DIR})
+if(ARAMIS_CLANG_FORMAT)
+  set_tests_properties(format PROPERTIES ENVIRONMENT "CLANG_FORMAT=${ARAMIS_CLANG_FORMAT}")
+endif()
+
+add_test(NAME tidy COMMAND bash ${ARAMIS_CHECKS_DIR}/check_tidy.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+if(ARAMIS_CLANG_TIDY)
+  set_tests_properties(tidy PROPERTIES ENVIRONMENT "CLANG_TIDY=${ARAMIS_CLANG_TIDY}")
+endif()
+set_tests_properties(tidy PROPERTIES TIMEOUT 900)
+
+# An executable that links only aramis_core (with every library on the link line recorded, so ldd shows all).
+add_executable(aramis_layering_probe layering_probe.cpp)
+target_link_libraries(aramis_layering_probe PRIVATE aramis_core)
+target_link_options(aramis_layering_probe PRIVATE -Wl,--no-as-needed)
+aramis_warnings(aramis_layering_probe)
+add_test(NAME layering
+  COMMAND bash ${ARAMIS_CHECKS_DIR}/check_layering.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:aramis_layering_probe>)
+
+set_tests_properties(format tidy layering PROPERTIES LABELS "checks")

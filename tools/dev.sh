@@ -1,0 +1,265 @@
+#!/usr/bin/env bash
+# ARAMIS developer entry point: one command to set up, build, run and test.
+#
+#   tools/dev.sh deps          install the Debian packages in tools/debian-packages.txt that are missing
+#   tools/dev.sh build         deps + configure build/ (RelWithDebInfo, Ninja) + build
+#   tools/dev.sh run [ARGS]    deps + build + start the GUI (build/src/gui/aramis ARGS); headless under xvfb-run
+#   tools/dev.sh test          deps + build + the whole suite (ctest), then the ASan+UBSan build and its ctest
+#   tools/dev.sh format        apply clang-format to all project C++ files
+#   tools/dev.sh help          this text
+#
+# Environment (all optional): ARAMIS_BUILD_DIR (default build), ARAMIS_ASAN_BUILD_DIR (default build-asan),
+# ARAMIS_TSAN_BUILD_DIR (default build-tsan), ARAMIS_JOBS (default nproc).
+# Nothing outside this repository is used except Debian packages.
+set -euo pipefail
+
+ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+cd "$ROOT"
+
+PACKAGES_FILE="$ROOT/tools/debian-packages.txt"
+BUILD_DIR="${ARAMIS_BUILD_DIR:-build}"
+ASAN_BUILD_DIR="${ARAMIS_ASAN_BUILD_DIR:-build-asan}"
+TSAN_BUILD_DIR="${ARAMIS_TSAN_BUILD_DIR:-build-tsan}"
+JOBS="${ARAMIS_JOBS:-$(nproc)}"
+XVFB_SCREEN="-screen 0 1280x1024x24"
+
+log() { printf '==> %s\n' "$*" >&2; }
+die() {
+  printf 'dev.sh: %s\n' "$*" >&2
+  exit 1
+}
+
+usage() {
+  sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+# deps
+# ---------------------------------------------------------------------------------------------------------------
+package_list() {
+  sed -e 's/#.*//' -e 's/[[:space:]]//g' "$PACKAGES_FILE" | grep -v '^$'
+}
+
+missing_packages() {
+  local -a wanted
+  mapfile -t wanted < <(package_list)
+  # One dpkg-query for all packages; unknown ones print nothing (error to /dev/null).
+  local installed
+  installed="$(dpkg-query -W -f='${Package} ${Status}\n' "${wanted[@]}" 2>/dev/null |
+    awk '$2 == "install" && $4 == "installed" { print $1 }' || true)"
+  local p
+  for p in "${wanted[@]}"; do
+    grep -qxF "$p" <<<"$installed" || printf '%s\n' "$p"
+  done
+}
+
+cmd_deps() {
+  local -a missing
+  mapfile -t missing < <(missing_packages)
+  if ((${#missing[@]} == 0)); then
+    log "deps: all $(package_list | wc -l) Debian packages present"
+    return 0
+  fi
+  log "deps: installing ${missing[*]}"
+  local -a sudo=()
+  if ((EUID != 0)); then
+    command -v sudo >/dev/null || die "need root (or sudo) to install: ${missing[*]}"
+    sudo=(sudo)
+  fi
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get update -q
+  "${sudo[@]}" env DEBIAN_FRONTEND=noninteractive apt-get install -y -q --no-install-recommends "${missing[@]}"
+  mapfile -t missing < <(missing_packages)
+  ((${#missing[@]} == 0)) || die "deps: still missing after apt-get: ${missing[*]}"
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+# configure + build
+# ---------------------------------------------------------------------------------------------------------------
+# configure DIR [cmake -D options...]: (re)configure DIR with Ninja; a cache made by another generator is dropped.
+configure() {
+  local dir="$1"
+  shift
+  if [[ -f "$dir/CMakeCache.txt" ]] && ! grep -q '^CMAKE_GENERATOR:INTERNAL=Ninja$' "$dir/CMakeCache.txt"; then
+    log "configure: $dir was made by another generator; starting it afresh"
+    rm -rf "$dir/CMakeCache.txt" "$dir/CMakeFiles"
+  fi
+  cmake -S "$ROOT" -B "$dir" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo "$@"
+}
+
+build_dir() {
+  cmake --build "$1" -j "$JOBS"
+}
+
+configure_main() {
+  configure "$BUILD_DIR" -DARAMIS_SANITIZE= -DARAMIS_BUILD_GUI=ON -DARAMIS_BUILD_BENCHMARKS=ON -DARAMIS_BUILD_TESTS=ON
+}
+
+cmd_build() {
+  cmd_deps
+  configure_main
+  build_dir "$BUILD_DIR"
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+# run
+# ---------------------------------------------------------------------------------------------------------------
+cmd_run() {
+  cmd_build
+  local app="$BUILD_DIR/src/gui/aramis"
+  [[ -x "$app" ]] || die "run: $app was not built (is ARAMIS_BUILD_GUI on and src/gui present?)"
+  if [[ -z "${DISPLAY:-}" ]]; then
+    log "run: no DISPLAY set; running ARAMIS headless under xvfb-run -a"
+    COIN_GLXGLUE_NO_PBUFFERS="${COIN_GLXGLUE_NO_PBUFFERS:-1}" exec xvfb-run -a -s "$XVFB_SCREEN" "$app" "$@"
+  fi
+  exec "$app" "$@"
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+# test: stages with a summary
+# ---------------------------------------------------------------------------------------------------------------
+declare -a SUMMARY=()
+FAILED=0
+
+# stage NAME FUNCTION [ARGS...]: run FUNCTION in a subshell with errexit, record its result and duration in
+# SUMMARY and its exit status in STAGE_RC. It always returns 0: errexit is ignored in a function called from a
+# condition (if, ||, &&), so it must be called as a plain command and STAGE_RC tested afterwards.
+STAGE_RC=0
+stage() {
+  local name="$1"
+  shift
+  local start=$SECONDS rc
+  log "stage $name"
+  set +e
+  (
+    set -e
+    "$@"
+  )
+  rc=$?
+  set -e
+  local secs=$((SECONDS - start))
+  if ((rc == 0)); then
+    SUMMARY+=("$(printf '%-12s passed  %5ds' "$name" "$secs")")
+  else
+    SUMMARY+=("$(printf '%-12s FAILED  %5ds (exit %d)' "$name" "$secs" "$rc")")
+    FAILED=1
+  fi
+  STAGE_RC=$rc
+}
+
+skip_stage() {
+  SUMMARY+=("$(printf '%-12s skipped        (%s)' "$1" "$2")")
+  FAILED=1
+}
+
+stage_build() {
+  configure_main
+  build_dir "$BUILD_DIR"
+}
+
+stage_ctest() {
+  # GUI tests need a display: one Xvfb server for the whole run.
+  COIN_GLXGLUE_NO_PBUFFERS="${COIN_GLXGLUE_NO_PBUFFERS:-1}" \
+    xvfb-run -a -s "$XVFB_SCREEN" \
+    ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" 2>&1 | tee "$BUILD_DIR/ctest.log"
+}
+
+stage_asan_build() {
+  # ASan+UBSan (cmake/Sanitizers.cmake) on everything headless; -O1 keeps the build and the run quick.
+  configure "$ASAN_BUILD_DIR" -DARAMIS_SANITIZE=address -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
+    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG"
+  build_dir "$ASAN_BUILD_DIR"
+}
+
+stage_asan_ctest() {
+  # The source checks (label "checks") do not depend on the configuration and already ran in the main build.
+  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$' 2>&1 |
+    tee "$ASAN_BUILD_DIR/ctest.log"
+}
+
+# ThreadSanitizer stage, for when ControlUnit has real threads (docs: design "ControlUnit and threads").
+# Not called yet. To enable, add to cmd_test:
+#   stage tsan-build stage_tsan_build
+#   if ((STAGE_RC == 0)); then stage tsan-ctest stage_tsan_ctest; else skip_stage tsan-ctest "tsan-build failed"; fi
+stage_tsan_build() {
+  configure "$TSAN_BUILD_DIR" -DARAMIS_SANITIZE=thread -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
+    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG"
+  build_dir "$TSAN_BUILD_DIR"
+}
+
+stage_tsan_ctest() {
+  TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" \
+    ctest --test-dir "$TSAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$' 2>&1 |
+    tee "$TSAN_BUILD_DIR/ctest.log"
+}
+
+print_summary() {
+  printf '\n==== tools/dev.sh test summary ====\n'
+  printf '%s\n' "${SUMMARY[@]}"
+  if ((FAILED)); then
+    printf 'RESULT: FAILED\n'
+  else
+    printf 'RESULT: all stages passed\n'
+  fi
+}
+
+# Adds up ctest's "N% tests passed, F tests failed out of T" over the logs of this run's ctest stages.
+test_counts() {
+  local passed=0 failed=0 log line t f
+  for log in "$@"; do
+    [[ -f "$log" ]] || continue
+    line="$(grep -E '^[0-9]+% tests passed, [0-9]+ tests? failed out of [0-9]+' "$log" | tail -n 1 || true)"
+    [[ -n "$line" ]] || continue
+    f="$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\1/' <<<"$line")"
+    t="$(sed -E 's/.* ([0-9]+) tests? failed out of ([0-9]+).*/\2/' <<<"$line")"
+    passed=$((passed + t - f))
+    failed=$((failed + f))
+  done
+  printf 'tests: %d passed, %d failed\n' "$passed" "$failed"
+}
+
+cmd_test() {
+  local start=$SECONDS
+  rm -f "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log"
+  stage deps cmd_deps
+  if ((STAGE_RC != 0)); then
+    print_summary
+    exit 1
+  fi
+  stage build stage_build
+  if ((STAGE_RC == 0)); then stage ctest stage_ctest; else skip_stage ctest "build failed"; fi
+  stage asan-build stage_asan_build
+  if ((STAGE_RC == 0)); then stage asan-ctest stage_asan_ctest; else skip_stage asan-ctest "asan-build failed"; fi
+  print_summary
+  printf 'total %ds\n' "$((SECONDS - start))"
+  test_counts "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log"
+  ((FAILED == 0))
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+# format
+# ---------------------------------------------------------------------------------------------------------------
+cmd_format() {
+  command -v clang-format >/dev/null || cmd_deps
+  exec "$ROOT/tests/checks/check_format.sh" --fix
+}
+
+# ---------------------------------------------------------------------------------------------------------------
+main() {
+  local cmd="${1:-help}"
+  (($# > 0)) && shift
+  case "$cmd" in
+    deps) cmd_deps ;;
+    build) cmd_build ;;
+    run) cmd_run "$@" ;;
+    test) cmd_test ;;
+    format) cmd_format ;;
+    help | -h | --help) usage ;;
+    *)
+      usage >&2
+      die "unknown command '$cmd'"
+      ;;
+  esac
+}
+
+main "$@"
