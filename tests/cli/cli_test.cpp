@@ -1,7 +1,5 @@
 // aramis-cli contracts (formats.md 3, 3.1) exercised on the real binary.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
@@ -11,42 +9,16 @@
 #include "../unit/test_support.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/model/robot_description.hpp"
-
-#ifndef ARAMIS_CLI
-#error "ARAMIS_CLI must name the aramis-cli binary"
-#endif
+#include "cli_runner.hpp"
 
 using namespace aramis;
 using namespace aramis::kin;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-// Each test process has its own stderr capture (ctest runs tests in parallel).
-std::string errFile() {
-  return (std::filesystem::temp_directory_path() / ("aramis_cli_test." + std::to_string(getpid()) + ".err")).string();
-}
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ARAMIS_CLI) + " " + args + " 2>" + errFile();
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string stderrText() {
-  std::ifstream in(errFile());
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using aramis::test::CliRun;
+CliRun run(const std::string& args) { return aramis::test::runCli(args); }
+std::string stderrText() { return aramis::test::cliStderr(); }
 
 class CliDir : public ::testing::Test {
  protected:

@@ -1,51 +1,24 @@
 // aramis-cli obb (formats.md 3.2) on the real binary: the answers of the library for every pair family, the
 // header and summary, and malformed input refused with file and line and nothing written.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 
+#include "../cli/cli_runner.hpp"
 #include "aramis/collision/obb.hpp"
 #include "obb_reference.hpp"
-
-#ifndef ARAMIS_CLI
-#error "ARAMIS_CLI must name the aramis-cli binary"
-#endif
 
 using namespace aramis;
 using namespace aramis::collision;
 
 namespace {
 
-struct CliRun {
-  int code;
-  std::string out;
-};
-
-std::string errFile() {
-  return (std::filesystem::temp_directory_path() / ("aramis_obb_cli." + std::to_string(getpid()) + ".err")).string();
-}
-
-CliRun run(const std::string& args) {
-  const std::string cmd = std::string(ARAMIS_CLI) + " " + args + " 2>" + errFile();
-  std::FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
-  const int status = pclose(p);
-  return {WEXITSTATUS(status), out};
-}
-
-std::string stderrText() {
-  std::ifstream in(errFile());
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using aramis::test::CliRun;
+CliRun run(const std::string& args) { return aramis::test::runCli(args); }
+std::string stderrText() { return aramis::test::cliStderr(); }
 
 const char* kHeader = "ax,ay,az,aqw,aqx,aqy,aqz,ahx,ahy,ahz,bx,by,bz,bqw,bqx,bqy,bqz,bhx,bhy,bhz\n";
 
