@@ -16,9 +16,9 @@ constexpr double kPeriodS = 8.0;
 // assistant behind it, the camera 60 mm short of it on its port line.
 kin::Vector3 workCenter(const Track& t, const kin::Vector3& situs) {
   switch (t.id) {
-    case 1: return situs + kin::Vector3(20.0, 0.0, 0.0);
-    case 2: return situs + kin::Vector3(-20.0, 0.0, 0.0);
-    case 3: return situs + kin::Vector3(0.0, 0.0, -20.0);
+    case 1: return situs + kin::Vector3(25.0, 0.0, 0.0);
+    case 2: return situs + kin::Vector3(-25.0, 0.0, 0.0);
+    case 3: return situs + kin::Vector3(0.0, 0.0, -25.0);
     default: return situs + 60.0 * (t.port_mm - situs).normalized();
   }
 }

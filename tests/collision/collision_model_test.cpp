@@ -426,12 +426,10 @@ TEST(SetupCollisionModel, MinimumSeparationIsTheExactMinimum) {
 TEST(SetupCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
   const aramis::SetUp& setup = defaultSetup();
   SetupCollisionModel model(setup);
-  // At home no robot link touches anything (the default set-up points the instruments at the situs centre,
-  // so their wrists meet there: only instrument parts may be in contact).
-  const CollisionReport home = model.check(model.homeJoints());
-  for (const PartPair& p : home.pairs)
-    EXPECT_TRUE(model.instrumentPart(p.a) && model.instrumentPart(p.b))
-        << model.partName(p.a) << " - " << model.partName(p.b);
+  // The home postures of the default set-up are collision free, with a margin.
+  const CollisionReport home = model.check(model.homeJoints(), true);
+  for (const PartPair& p : home.pairs) ADD_FAILURE() << model.partName(p.a) << " - " << model.partName(p.b);
+  EXPECT_GT(home.min_separation_mm, 10.0);
   // Each track alone over its required workspace (tips within 60 mm of the situs centre, jaw within 40 deg
   // of the port line): never against itself or the scene.
   for (const Track& t : setup.tracks) {
