@@ -27,7 +27,7 @@ double positive(const JsonReader& root, const std::string& key, bool allow_zero 
 
 InstrumentDescription InstrumentDescription::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
-  if (root.string("schema") != "aramis.instrument/1") root.child("schema").fail("expected 'aramis.instrument/1'");
+  root.expectSchema("aramis.instrument/1");
   InstrumentDescription d;
   d.name = root.string("name");
   d.has_wrist = !root.has("has_wrist") || root.raw().at("has_wrist").get<bool>();

@@ -86,4 +86,16 @@ std::string JsonReader::string(const std::string& key, const std::string& fallba
   return has(key) ? string(key) : fallback;
 }
 
+void JsonReader::expectSchema(const std::string& expected) const {
+  if (string("schema") != expected) child("schema").fail("expected '" + expected + "'");
+}
+
+std::array<double, 4> JsonReader::unitQuaternion(const std::string& key) const {
+  std::array<double, 4> q = numbers<4>(key);
+  const double norm = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+  if (std::abs(norm - 1.0) > 1e-3) child(key).fail("not a unit quaternion (length " + std::to_string(norm) + ")");
+  for (double& c : q) c /= norm;
+  return q;
+}
+
 }  // namespace aramis

@@ -33,7 +33,7 @@ kin::JointLimits parseLimits(const JsonReader& joint) {
 
 kin::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
-  if (root.string("schema") != "aramis.phantom/1") root.child("schema").fail("expected 'aramis.phantom/1'");
+  root.expectSchema("aramis.phantom/1");
   kin::PhantomGeometry g;
   const JsonReader lengths = root.child("lengths_mm");
   g.l1_mm = positive(lengths, "l1");

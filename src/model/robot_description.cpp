@@ -59,10 +59,8 @@ LinkBox parseLinkBox(const JsonReader& j) {
   b.half_mm = kin::Vector3(h[0], h[1], h[2]);
   if ((b.half_mm.array() < 0.0).any()) j.child("half").fail("half extents must not be negative");
   if (j.has("quaternion")) {
-    const auto q = j.numbers<4>("quaternion");
-    const kin::Quaternion quat(q[0], q[1], q[2], q[3]);
-    if (std::abs(quat.norm() - 1.0) > 1e-3) j.child("quaternion").fail("not a unit quaternion");
-    b.link_T_box.linear() = quat.normalized().toRotationMatrix();
+    const auto q = j.unitQuaternion("quaternion");
+    b.link_T_box.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
   }
   return b;
 }
@@ -71,7 +69,7 @@ LinkBox parseLinkBox(const JsonReader& j) {
 
 RobotDescription RobotDescription::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
-  if (root.string("schema") != "aramis.robot/1") root.child("schema").fail("expected 'aramis.robot/1'");
+  root.expectSchema("aramis.robot/1");
   RobotDescription d;
   d.name = root.string("name");
   d.vendor = root.string("vendor", "");

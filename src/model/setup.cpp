@@ -17,10 +17,8 @@ kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
 kin::Transform parseFrame(const JsonReader& j, const std::string& position_key) {
   kin::Transform t = kin::translation(vec3(j, position_key));
   if (j.has("quaternion")) {
-    const auto q = j.numbers<4>("quaternion");
-    const kin::Quaternion quat(q[0], q[1], q[2], q[3]);
-    if (std::abs(quat.norm() - 1.0) > 1e-3) j.child("quaternion").fail("not a unit quaternion");
-    t.linear() = quat.normalized().toRotationMatrix();
+    const auto q = j.unitQuaternion("quaternion");
+    t.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
   }
   return t;
 }
@@ -80,7 +78,7 @@ const Track& SetUp::track(int id) const {
 
 SetUp SetUp::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
-  if (root.string("schema") != "aramis.setup/1") root.child("schema").fail("expected 'aramis.setup/1'");
+  root.expectSchema("aramis.setup/1");
   SetUp s;
   s.name = root.string("name");
   s.file = file;

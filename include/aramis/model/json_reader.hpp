@@ -27,6 +27,10 @@ class JsonReader {
   std::array<double, N> numbers(const std::string& key) const;
   // The value of an array element that is itself a number.
   double asNumber() const;
+  // Fails unless the file's "schema" key names `expected` (e.g. "aramis.robot/1").
+  void expectSchema(const std::string& expected) const;
+  // [w, x, y, z] of a unit quaternion (length 1 within 1e-3), normalised.
+  std::array<double, 4> unitQuaternion(const std::string& key) const;
 
   [[noreturn]] void fail(const std::string& what) const;
   const std::string& context() const { return context_; }
