@@ -1,20 +1,11 @@
 #include "aramis/model/instrument_description.hpp"
 
 #include "aramis/model/json_reader.hpp"
+#include "joint_limits_reader.hpp"
 
 namespace aramis {
 
 namespace {
-
-kin::JointLimits parseLimits(const JsonReader& j, bool allow_fixed) {
-  kin::JointLimits l;
-  l.min_rad = kin::deg2rad(j.number("min"));
-  l.max_rad = kin::deg2rad(j.number("max"));
-  l.max_speed_rad_s = kin::deg2rad(j.number("max_speed"));
-  if (l.min_rad > l.max_rad || (!allow_fixed && l.min_rad == l.max_rad)) j.fail("min must be below max");
-  if (l.max_speed_rad_s <= 0.0) j.child("max_speed").fail("must be positive");
-  return l;
-}
 
 double positive(const JsonReader& root, const std::string& key, bool allow_zero = false) {
   const double v = root.number(key);
@@ -38,9 +29,9 @@ InstrumentDescription InstrumentDescription::load(const std::filesystem::path& f
   d.geometry.min_insertion_mm = positive(root, "min_insertion", true);
   d.geometry.min_outside_mm = positive(root, "min_outside", true);
   const JsonReader joints = root.child("joints");
-  d.geometry.yaw = parseLimits(joints.child("yaw"), !d.has_wrist);
-  d.geometry.pitch = parseLimits(joints.child("pitch"), !d.has_wrist);
-  d.geometry.roll = parseLimits(joints.child("roll"), false);
+  d.geometry.yaw = readJointLimits(joints.child("yaw"), !d.has_wrist);
+  d.geometry.pitch = readJointLimits(joints.child("pitch"), !d.has_wrist);
+  d.geometry.roll = readJointLimits(joints.child("roll"), false);
   if (d.geometry.min_insertion_mm + d.geometry.min_outside_mm >= d.geometry.shaft_length_mm)
     root.fail("min_insertion + min_outside must be shorter than the shaft");
   return d;

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "aramis/model/json_reader.hpp"
+#include "joint_limits_reader.hpp"
 
 namespace aramis {
 
@@ -23,11 +24,7 @@ kin::DhRow parseRow(const JsonReader& row, const JsonReader& joint) {
   r.offset_rad = kin::deg2rad(row.number("offset", 0.0));
   r.sign = row.number("sign", 1.0);
   if (r.sign != 1.0 && r.sign != -1.0) row.child("sign").fail("must be +1 or -1");
-  r.limits.min_rad = kin::deg2rad(joint.number("min"));
-  r.limits.max_rad = kin::deg2rad(joint.number("max"));
-  r.limits.max_speed_rad_s = kin::deg2rad(joint.number("max_speed"));
-  if (r.limits.min_rad >= r.limits.max_rad) joint.fail("min must be below max");
-  if (r.limits.max_speed_rad_s <= 0.0) joint.child("max_speed").fail("must be positive");
+  r.limits = readJointLimits(joint);
   return r;
 }
 

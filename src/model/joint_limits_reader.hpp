@@ -1,0 +1,20 @@
+#pragma once
+// Joint ranges as the model files write them: {"min": deg, "max": deg,
+// "max_speed": deg/s}. Shared by the robot and instrument loaders.
+#include "aramis/kinematics/dh_chain.hpp"
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis {
+
+// allow_fixed: min == max is accepted (a joint an instrument does not have).
+inline kin::JointLimits readJointLimits(const JsonReader& j, bool allow_fixed = false) {
+  kin::JointLimits l;
+  l.min_rad = kin::deg2rad(j.number("min"));
+  l.max_rad = kin::deg2rad(j.number("max"));
+  l.max_speed_rad_s = kin::deg2rad(j.number("max_speed"));
+  if (l.min_rad > l.max_rad || (!allow_fixed && l.min_rad == l.max_rad)) j.fail("min must be below max");
+  if (l.max_speed_rad_s <= 0.0) j.child("max_speed").fail("must be positive");
+  return l;
+}
+
+}  // namespace aramis
