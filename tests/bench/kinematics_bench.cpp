@@ -4,6 +4,8 @@
 // p50/p99 rows (statistics over repetitions).
 #include <benchmark/benchmark.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <vector>
 
@@ -11,6 +13,7 @@
 #include "../unit/test_support.hpp"
 #include "aramis/kinematics/workspace_sampler.hpp"
 #include "aramis/model/setup.hpp"
+#include "bench_support.hpp"
 
 using namespace aramis;
 using namespace aramis::kin;
@@ -18,13 +21,6 @@ using namespace aramis::kin;
 namespace {
 
 constexpr int kPoses = 1024;
-
-double percentile(const std::vector<double>& v, double p) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  const auto idx = static_cast<std::size_t>(p * static_cast<double>(s.size() - 1) + 0.5);
-  return s[std::min(idx, s.size() - 1)];
-}
 
 struct RobotCase {
   RobotDescription robot;
@@ -53,12 +49,7 @@ const RobotCase& robotCase(const std::string& name) {
 
 template <class Fn>
 void perPose(benchmark::State& state, Fn&& fn) {
-  std::size_t i = 0;
-  for (auto _ : state) {
-    fn(i);
-    i = (i + 1) % kPoses;
-  }
-  state.SetItemsProcessed(state.iterations());
+  aramis::bench::cycleCases(state, static_cast<std::size_t>(kPoses), std::forward<Fn>(fn));
 }
 
 void BM_RobotIkNearest(benchmark::State& state, const std::string& name) {
@@ -119,20 +110,14 @@ void BM_TrocarOnly(benchmark::State& state) {
   perPose(state, [&](std::size_t i) { benchmark::DoNotOptimize(arm.trocar().solve(c.tips[i])); });
 }
 
-void withPercentiles(benchmark::internal::Benchmark* b) {
-  b->ComputeStatistics("p50", [](const std::vector<double>& v) {
-     return percentile(v, 0.50);
-   })->ComputeStatistics("p99", [](const std::vector<double>& v) { return percentile(v, 0.99); });
-}
-
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_RobotIkNearest, melfa6sl, std::string("melfa6sl"))->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_RobotIkAllBranches, melfa6sl, std::string("melfa6sl"))->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_RobotIkNearest, kr6, std::string("kr6"))->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_KdlLma, melfa6sl, std::string("melfa6sl"))->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_KdlLma, kr6, std::string("kr6"))->Apply(withPercentiles);
-BENCHMARK(BM_TrocarAndRobotIk)->Apply(withPercentiles);
-BENCHMARK(BM_TrocarOnly)->Apply(withPercentiles);
+BENCHMARK_CAPTURE(BM_RobotIkNearest, melfa6sl, std::string("melfa6sl"))->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_RobotIkAllBranches, melfa6sl, std::string("melfa6sl"))->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_RobotIkNearest, kr6, std::string("kr6"))->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_KdlLma, melfa6sl, std::string("melfa6sl"))->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_KdlLma, kr6, std::string("kr6"))->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_TrocarAndRobotIk)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_TrocarOnly)->Apply(aramis::bench::withPercentiles);
 
 BENCHMARK_MAIN();

@@ -4,9 +4,12 @@
 // rows (statistics over repetitions).
 #include <benchmark/benchmark.h>
 
+#include <utility>
+
 #include <algorithm>
 #include <vector>
 
+#include "../bench/bench_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/kinematics/workspace_sampler.hpp"
 #include "obb_reference.hpp"
@@ -17,19 +20,6 @@ using namespace aramis::collision;
 namespace {
 
 constexpr std::size_t kCases = 1024;
-
-double percentile(const std::vector<double>& v, double p) {
-  std::vector<double> s = v;
-  std::sort(s.begin(), s.end());
-  const auto idx = static_cast<std::size_t>(p * static_cast<double>(s.size() - 1) + 0.5);
-  return s[std::min(idx, s.size() - 1)];
-}
-
-void withPercentiles(benchmark::internal::Benchmark* b) {
-  b->ComputeStatistics("p50", [](const std::vector<double>& v) {
-     return percentile(v, 0.50);
-   })->ComputeStatistics("p99", [](const std::vector<double>& v) { return percentile(v, 0.99); });
-}
 
 // Random pairs of general boxes (about half of them intersect) and, for the mixed set, every family.
 const std::vector<test::BoxPair>& pairs(bool mixed) {
@@ -49,12 +39,7 @@ const std::vector<test::BoxPair>& pairs(bool mixed) {
 
 template <class Fn>
 void perCase(benchmark::State& state, Fn&& fn) {
-  std::size_t i = 0;
-  for (auto _ : state) {
-    fn(i);
-    i = (i + 1) % kCases;
-  }
-  state.SetItemsProcessed(state.iterations());
+  aramis::bench::cycleCases(state, static_cast<std::size_t>(kCases), std::forward<Fn>(fn));
 }
 
 void BM_ObbSat(benchmark::State& state, bool mixed) {
@@ -171,16 +156,16 @@ void BM_SetupMinSeparation(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK_CAPTURE(BM_ObbSat, general, false)->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_FclBoxBox, general, false)->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_ObbSat, every_family, true)->Apply(withPercentiles);
-BENCHMARK_CAPTURE(BM_FclBoxBox, every_family, true)->Apply(withPercentiles);
-BENCHMARK(BM_ObbSeparatingGap)->Apply(withPercentiles);
-BENCHMARK(BM_ObbSeparation)->Apply(withPercentiles);
-BENCHMARK(BM_ThesisCornerEdge)->Apply(withPercentiles);
-BENCHMARK(BM_SetupUpdateOnly)->Apply(withPercentiles);
-BENCHMARK(BM_SetupCheck)->Apply(withPercentiles);
-BENCHMARK(BM_SetupCollides)->Apply(withPercentiles);
-BENCHMARK(BM_SetupMinSeparation)->Apply(withPercentiles);
+BENCHMARK_CAPTURE(BM_ObbSat, general, false)->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_FclBoxBox, general, false)->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_ObbSat, every_family, true)->Apply(aramis::bench::withPercentiles);
+BENCHMARK_CAPTURE(BM_FclBoxBox, every_family, true)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_ObbSeparatingGap)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_ObbSeparation)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_ThesisCornerEdge)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_SetupUpdateOnly)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_SetupCheck)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_SetupCollides)->Apply(aramis::bench::withPercentiles);
+BENCHMARK(BM_SetupMinSeparation)->Apply(aramis::bench::withPercentiles);
 
 BENCHMARK_MAIN();
