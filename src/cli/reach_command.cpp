@@ -3,8 +3,7 @@
 // line) a set-up reaches with full trocar + robot IK, per track.
 #include <cstdio>
 
-#include "aramis/kinematics/workspace_sampler.hpp"
-#include "aramis/model/setup.hpp"
+#include "aramis/model/workspace_reach.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -21,15 +20,10 @@ int runReach(const Args& args) {
   bool all = true;
   for (std::size_t i = 0; i < setup.tracks.size(); ++i) {
     const Track& t = setup.tracks[i];
-    const kin::ArmKinematics arm = t.kinematics();
-    kin::WorkspaceSampler sampler(spec, t.port_mm, 1000 + static_cast<std::uint64_t>(t.id));
-    kin::ArmJoints current{t.home, {}};
-    int solved = 0;
-    for (int k = 0; k < static_cast<int>(samples); ++k)
-      solved += arm.solve(sampler.next(t.instrument.has_wrist), current).ok;
-    all = all && solved == static_cast<int>(samples);
+    const WorkspaceReach r = measureReach(t, spec, static_cast<int>(samples), 1000 + static_cast<std::uint64_t>(t.id));
+    all = all && r.complete();
     std::printf("%s{\"track\":%d,\"name\":\"%s\",\"samples\":%d,\"solved\":%d}", i ? "," : "", t.id, t.name.c_str(),
-                static_cast<int>(samples), solved);
+                r.samples, r.solved);
   }
   std::printf("],\"complete\":%s}\n", all ? "true" : "false");
   return all ? kExitOk : kExitUnsafe;

@@ -5,34 +5,16 @@
 #include <iostream>
 #include <string>
 
-#include "aramis/kinematics/workspace_sampler.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/model/workspace_reach.hpp"
 
 using namespace aramis;
 
 namespace {
 
-struct Reach {
-  int solved = 0;
-  int samples = 0;
-  std::string first_failure;
-};
-
-Reach evaluate(const Track& track, const kin::Vector3& situs, int samples) {
-  const kin::ArmKinematics arm = track.kinematics();
-  kin::WorkspaceSampler sampler({situs, 60.0, kin::deg2rad(40.0)}, track.port_mm, 7);
-  Reach r;
-  kin::ArmJoints current{track.home, {}};
-  for (int i = 0; i < samples; ++i) {
-    const kin::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), current);
-    ++r.samples;
-    if (s.ok)
-      ++r.solved;
-    else if (r.first_failure.empty())
-      r.first_failure = s.message;
-  }
-  return r;
+WorkspaceReach evaluate(const Track& track, const kin::Vector3& situs, int samples) {
+  return measureReach(track, {situs, 60.0, kin::deg2rad(40.0)}, samples, 7);
 }
 
 void search(SetUp& setup, int id, int samples) {
@@ -47,7 +29,7 @@ void search(SetUp& setup, int id, int samples) {
     for (double dy = -300; dy <= 300; dy += 100)
       for (double dz = -400; dz <= 400; dz += 100) {
         track->mounting.basis_T_mount.translation() = start + kin::Vector3(dx, dy, dz);
-        const Reach r = evaluate(*track, setup.situs_center_mm, samples);
+        const WorkspaceReach r = evaluate(*track, setup.situs_center_mm, samples);
         if (r.solved > best) {
           best = r.solved;
           best_pos = track->mounting.basis_T_mount.translation();
@@ -83,7 +65,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     for (const Track& t : setup.tracks) {
-      const Reach r = evaluate(t, setup.situs_center_mm, samples);
+      const WorkspaceReach r = evaluate(t, setup.situs_center_mm, samples);
       std::cout << "track " << t.id << " (" << t.name << "): " << r.solved << "/" << r.samples
                 << (r.first_failure.empty() ? "" : "  first failure: " + r.first_failure) << "\n";
     }

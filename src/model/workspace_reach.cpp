@@ -1,0 +1,21 @@
+#include "aramis/model/workspace_reach.hpp"
+
+namespace aramis {
+
+WorkspaceReach measureReach(const Track& track, const kin::WorkspaceSpec& spec, int samples, std::uint64_t seed) {
+  const kin::ArmKinematics arm = track.kinematics();
+  kin::WorkspaceSampler sampler(spec, track.port_mm, seed);
+  const kin::ArmJoints home{track.home, {}};
+  WorkspaceReach r;
+  for (; r.samples < samples; ++r.samples) {
+    const kin::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), home);
+    if (s.ok) {
+      ++r.solved;
+    } else if (r.first_failure.empty()) {
+      r.first_failure = s.message;
+    }
+  }
+  return r;
+}
+
+}  // namespace aramis
