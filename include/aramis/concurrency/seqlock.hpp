@@ -1,0 +1,63 @@
+#pragma once
+// Single-writer seqlock for small trivially copyable values (design.md,
+// "ControlUnit and threads"): one thread publishes, any number read the latest
+// complete value without locks or allocation. The payload is kept in relaxed
+// atomic words framed by the sequence counter and fences (the construction of
+// H.-J. Boehm, "Can seqlocks get along with programming language memory
+// models?", 2012), so there is no data race under the C++ memory model and
+// ThreadSanitizer sees none.
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <cstring>
+#include <type_traits>
+
+namespace aramis::concurrency {
+
+template <class T>
+requires std::is_trivially_copyable_v<T> && std::is_default_constructible_v<T>
+class Seqlock {
+ public:
+  Seqlock() { store(T{}); }
+  explicit Seqlock(const T& initial) { store(initial); }
+  Seqlock(const Seqlock&) = delete;
+  Seqlock& operator=(const Seqlock&) = delete;
+
+  // Writer side: exactly one thread may call store().
+  void store(const T& value) {
+    Words words{};
+    std::memcpy(words.data(), &value, sizeof(T));
+    const std::uint64_t s = seq_.load(std::memory_order_relaxed);
+    seq_.store(s + 1, std::memory_order_relaxed);  // odd: write in progress
+    std::atomic_thread_fence(std::memory_order_release);
+    for (std::size_t i = 0; i < kWords; ++i) data_[i].store(words[i], std::memory_order_relaxed);
+    seq_.store(s + 2, std::memory_order_release);
+  }
+
+  // Reader side: returns the latest complete value (retries while a store overlaps).
+  T load() const {
+    Words words{};
+    for (;;) {
+      const std::uint64_t before = seq_.load(std::memory_order_acquire);
+      if (before & 1U) continue;
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = data_[i].load(std::memory_order_relaxed);
+      std::atomic_thread_fence(std::memory_order_acquire);
+      if (seq_.load(std::memory_order_relaxed) == before) break;
+    }
+    T value;
+    std::memcpy(static_cast<void*>(&value), words.data(), sizeof(T));
+    return value;
+  }
+
+  // Completed stores, the initial value included.
+  std::uint64_t version() const { return seq_.load(std::memory_order_acquire) / 2; }
+
+ private:
+  static constexpr std::size_t kWords = (sizeof(T) + sizeof(std::uint64_t) - 1) / sizeof(std::uint64_t);
+  using Words = std::array<std::uint64_t, kWords>;
+
+  std::atomic<std::uint64_t> seq_{0};
+  std::array<std::atomic<std::uint64_t>, kWords> data_{};
+};
+
+}  // namespace aramis::concurrency
