@@ -1,0 +1,3 @@
+list(APPEND ARAMIS_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/biquad.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/tremor_canceller.cpp)
