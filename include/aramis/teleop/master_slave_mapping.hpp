@@ -1,0 +1,59 @@
+#pragma once
+// Stylus to virtual instrument (thesis 3.3.3, eq. before fig. 3.12):
+//   0_V T = 0_P T * P_V T * Y_V T
+// 0_P T places the PHANToM frame P in the basis frame 0 (rotation from the
+// program file, translation set when the master is clutched in so that the
+// instrument does not jump), P_V T is the stylus pose with its translation
+// scaled by the motion scale and its rotation turned by -90 degrees about y so
+// that x_V points along the stylus (the stylus points along its own z axis), and
+// Y_V T is the per-instrument offset, a translation in the stylus frame.
+// On top of the mapping: a tip speed limit and a spherical workspace limit.
+#include "aramis/kinematics/frame.hpp"
+
+namespace aramis::teleop {
+
+struct MappingParams {
+  kin::Matrix3 basis_R_phantom = kin::Matrix3::Identity();   // rotation of 0_P T
+  double motion_scale = 0.5;                                 // tip mm per stylus mm
+  kin::Vector3 instrument_offset_mm = kin::Vector3::Zero();  // Y_V T (stylus frame)
+  double max_tip_speed_mm_s = 150.0;
+  kin::Vector3 workspace_centre_mm = kin::Vector3(0.0, 1050.0, 0.0);
+  double workspace_radius_mm = 80.0;
+};
+
+// The thesis' 0_P T rotation: x_P -> z_0, y_P -> y_0, z_P -> -x_0.
+kin::Matrix3 thesisBasisRPhantom();
+// Ry(-90 deg): carries x onto the stylus' pointing axis z.
+kin::Matrix3 stylusToInstrumentRotation();
+
+struct MappedTip {
+  kin::Transform basis_T_tip = kin::Transform::Identity();
+  bool speed_limited = false;
+  bool workspace_limited = false;
+};
+
+class MasterSlaveMapping {
+ public:
+  explicit MasterSlaveMapping(const MappingParams& params);
+
+  // Clutch-in: choose the translation of 0_P T so that the stylus maps onto `basis_T_tip` now.
+  void engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip);
+  // The virtual instrument pose for a stylus pose, without limits.
+  kin::Transform map(const kin::Transform& phantom_T_stylus) const;
+  // The pose to command this cycle: the mapped pose, moved at most max speed * dt from
+  // `previous` and kept inside the workspace sphere.
+  MappedTip command(const kin::Transform& phantom_T_stylus, const kin::Transform& previous, double dt_s) const;
+
+  // Orientation difference (equivalent angle-axis angle, rad) between the stylus mapped to the
+  // basis and an instrument orientation: the snap-mode criterion (thesis 3.4.2).
+  double orientationError(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip) const;
+
+  const MappingParams& params() const { return params_; }
+  const kin::Vector3& placement() const { return basis_p_phantom_; }
+
+ private:
+  MappingParams params_;
+  kin::Vector3 basis_p_phantom_ = kin::Vector3::Zero();  // translation of 0_P T
+};
+
+}  // namespace aramis::teleop

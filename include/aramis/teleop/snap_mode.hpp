@@ -1,0 +1,55 @@
+#pragma once
+// Snap mode (thesis 3.4.2): two masters, up to four manipulators. Per master:
+//   Engaged --clutch--> Declutched (the instrument holds its pose)
+//   Declutched --clutch--> Returning: the next manipulator of the master's list is
+//       selected and returns to its initial posture (one the stylus can easily
+//       resemble)
+//   Returning --manipulator at its initial posture--> Aligning: the operator moves the
+//       stylus; the equivalent angle-axis difference between stylus and instrument is
+//       shown
+//   Aligning --difference below the threshold--> Engaged (clutched in automatically)
+// The pedal is edge-triggered (a press, not the held state, switches). The class
+// is a pure state machine; the caller moves the manipulators and reports back.
+#include <string>
+#include <vector>
+
+namespace aramis::teleop {
+
+enum class SnapState { Disconnected, Engaged, Declutched, Returning, Aligning };
+const char* toString(SnapState s);
+
+struct SnapParams {
+  double align_threshold_rad = 10.0 * 3.14159265358979323846 / 180.0;
+};
+
+class SnapMode {
+ public:
+  // `tracks`: the manipulators this master may drive, in switching order; `first` among them.
+  SnapMode(std::vector<int> tracks, int first, const SnapParams& params = {});
+
+  // startstop: connect (to Aligning on the current track: the first clutch-in also needs the
+  // stylus aligned) or disconnect.
+  void connect();
+  void disconnect();
+
+  // Per cycle: the clutch pedal level, whether the selected manipulator has reached its
+  // initial posture (Returning), and the current stylus/instrument orientation difference.
+  void update(bool clutch_pressed, bool at_initial_posture, double orientation_error_rad);
+
+  SnapState state() const { return state_; }
+  int track() const { return tracks_[index_]; }  // the selected (driven or to-be-driven) manipulator
+  bool drives() const { return state_ == SnapState::Engaged; }
+  bool justEngaged() const { return just_engaged_; }  // true in the cycle of the clutch-in
+  double lastOrientationError() const { return last_error_; }
+
+ private:
+  std::vector<int> tracks_;
+  std::size_t index_ = 0;
+  SnapParams params_;
+  SnapState state_ = SnapState::Disconnected;
+  bool clutch_was_pressed_ = false;
+  bool just_engaged_ = false;
+  double last_error_ = 0.0;
+};
+
+}  // namespace aramis::teleop
