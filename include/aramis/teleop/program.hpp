@@ -1,0 +1,67 @@
+#pragma once
+// Teleoperation programs (thesis 3.4.1: "pre-assembled settings"), as data in
+// models/programs/*.json (docs/formats/program.md): which master drives which
+// manipulators (in snap-mode order), what each pedal does, the camera, the
+// options of the online GUI (fig. 3.19) and the mapping, tremor, force-feedback
+// and snap-mode parameters.
+#include <filesystem>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "aramis/teleop/force_feedback.hpp"
+#include "aramis/teleop/master_slave_mapping.hpp"
+#include "aramis/teleop/snap_mode.hpp"
+#include "aramis/teleop/tremor_canceller.hpp"
+
+namespace aramis::teleop {
+
+struct MasterConnection {
+  std::string master;       // "phantom-right", "phantom-left"
+  std::vector<int> tracks;  // manipulators it may drive, in switching order
+  int first_track = 0;      // driven after start
+};
+
+enum class CameraMode { Fixed, Operator, Follow };
+const char* toString(CameraMode m);
+
+struct CameraSettings {
+  int track = 0;  // 0: no camera manipulator in this program
+  CameraMode mode = CameraMode::Fixed;
+  double follow_deadband_deg = 8.0;  // Follow: re-aim when the instruments leave this cone
+  double follow_distance_mm = 60.0;  // Follow: distance kept from the midpoint of the tips
+};
+
+// The check boxes of the online GUI (fig. 3.19).
+struct ProgramOptions {
+  bool simulation_only = false;
+  bool collision_detection = true;
+  bool measure_forces = false;
+  bool force_feedback = false;  // switchable while running
+  bool write_data = false;
+  std::string data_set;  // name of the recording when write_data
+};
+
+struct Program {
+  std::string name;
+  std::vector<MasterConnection> connections;
+  std::map<std::string, std::string> pedals;  // role (startstop, clutch, offset, estop) -> pedal name
+  CameraSettings camera;
+  ProgramOptions options;
+  MappingParams mapping;
+  TremorFilterParams tremor;
+  ForceFeedbackParams force_feedback;
+  SnapParams snap;
+  double move_in_s = 2.0;                 // duration of the move into the situs (and of the retraction)
+  std::map<int, std::string> activities;  // current-activity annotation codes (3.4.1)
+
+  const MasterConnection* connectionOf(const std::string& master) const;
+  std::string pedal(const std::string& role) const;  // the pedal name for a role ("" if none)
+
+  // Throws ConfigError naming the file and key.
+  static Program load(const std::filesystem::path& file);
+  // "two-arms-manual" or a path.
+  static Program loadNamed(const std::string& name_or_path);
+};
+
+}  // namespace aramis::teleop

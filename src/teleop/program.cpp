@@ -1,0 +1,190 @@
+#include "aramis/teleop/program.hpp"
+
+#include <algorithm>
+#include <set>
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis::teleop {
+
+namespace {
+
+const std::set<std::string> kRoles = {"startstop", "clutch", "offset", "estop"};
+
+bool flag(const JsonReader& j, const std::string& key, bool fallback) {
+  if (!j.has(key)) return fallback;
+  if (!j.raw().at(key).is_boolean()) j.child(key).fail("expected true or false");
+  return j.raw().at(key).get<bool>();
+}
+
+MasterConnection parseConnection(const JsonReader& j) {
+  MasterConnection c;
+  c.master = j.string("master");
+  const JsonReader tracks = j.child("tracks");
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const double t = tracks.element(i).asNumber();
+    if (t != static_cast<int>(t) || t < 1 || t > 4) tracks.element(i).fail("track ids are 1..4");
+    c.tracks.push_back(static_cast<int>(t));
+  }
+  if (c.tracks.empty()) tracks.fail("a master needs at least one track");
+  c.first_track = static_cast<int>(j.number("first", c.tracks.front()));
+  if (std::find(c.tracks.begin(), c.tracks.end(), c.first_track) == c.tracks.end())
+    j.child("first").fail("must be one of the master's tracks");
+  return c;
+}
+
+void checkConnections(const JsonReader& j, const std::vector<MasterConnection>& all) {
+  std::set<std::string> masters;
+  std::set<int> firsts;
+  for (const MasterConnection& c : all) {
+    if (!masters.insert(c.master).second) j.fail("master '" + c.master + "' appears twice");
+    if (!firsts.insert(c.first_track).second) j.fail("two masters start on track " + std::to_string(c.first_track));
+  }
+}
+
+CameraSettings parseCamera(const JsonReader& j) {
+  CameraSettings c;
+  c.track = static_cast<int>(j.number("track"));
+  const std::string mode = j.string("mode", "fixed");
+  if (mode == "fixed")
+    c.mode = CameraMode::Fixed;
+  else if (mode == "operator")
+    c.mode = CameraMode::Operator;
+  else if (mode == "follow")
+    c.mode = CameraMode::Follow;
+  else
+    j.child("mode").fail("expected fixed, operator or follow, found '" + mode + "'");
+  c.follow_deadband_deg = j.number("follow_deadband_deg", c.follow_deadband_deg);
+  c.follow_distance_mm = j.number("follow_distance_mm", c.follow_distance_mm);
+  return c;
+}
+
+ProgramOptions parseOptions(const JsonReader& j) {
+  ProgramOptions o;
+  o.simulation_only = flag(j, "simulation_only", o.simulation_only);
+  o.collision_detection = flag(j, "collision_detection", o.collision_detection);
+  o.measure_forces = flag(j, "measure_forces", o.measure_forces);
+  o.force_feedback = flag(j, "force_feedback", o.force_feedback);
+  o.write_data = flag(j, "write_data", o.write_data);
+  o.data_set = j.string("data_set", "");
+  return o;
+}
+
+MappingParams parseMapping(const JsonReader& j) {
+  MappingParams m;
+  m.basis_R_phantom = thesisBasisRPhantom();
+  if (j.has("basis_R_phantom")) {
+    const JsonReader rows = j.child("basis_R_phantom");
+    if (rows.size() != 3) rows.fail("expected 3 rows");
+    for (std::size_t r = 0; r < 3; ++r) {
+      const JsonReader row = rows.element(r);
+      if (row.size() != 3) row.fail("expected 3 numbers");
+      for (std::size_t c = 0; c < 3; ++c)
+        m.basis_R_phantom(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row.element(c).asNumber();
+    }
+  }
+  m.motion_scale = j.number("motion_scale", m.motion_scale);
+  m.max_tip_speed_mm_s = j.number("max_tip_speed_mm_s", m.max_tip_speed_mm_s);
+  m.workspace_radius_mm = j.number("workspace_radius_mm", m.workspace_radius_mm);
+  if (j.has("instrument_offset_mm")) {
+    const auto v = j.numbers<3>("instrument_offset_mm");
+    m.instrument_offset_mm = {v[0], v[1], v[2]};
+  }
+  try {
+    MasterSlaveMapping check(m);
+  } catch (const std::invalid_argument& e) {
+    j.fail(e.what());
+  }
+  return m;
+}
+
+TremorFilterParams parseTremor(const JsonReader& j) {
+  TremorFilterParams t;
+  t.enabled = flag(j, "enabled", t.enabled);
+  t.highpass_hz = j.number("highpass_hz", t.highpass_hz);
+  t.band_min_hz = j.number("band_min_hz", t.band_min_hz);
+  t.band_max_hz = j.number("band_max_hz", t.band_max_hz);
+  t.initial_hz = j.number("initial_hz", t.initial_hz);
+  t.harmonics = static_cast<int>(j.number("harmonics", t.harmonics));
+  t.amplitude_time_constant_s = j.number("amplitude_time_constant_s", t.amplitude_time_constant_s);
+  t.frequency_time_constant_s = j.number("frequency_time_constant_s", t.frequency_time_constant_s);
+  try {
+    validate(t, 1000.0);
+  } catch (const std::invalid_argument& e) {
+    j.fail(e.what());
+  }
+  return t;
+}
+
+void parseSections(const JsonReader& root, Program& p) {
+  if (root.has("camera")) p.camera = parseCamera(root.child("camera"));
+  if (root.has("options")) p.options = parseOptions(root.child("options"));
+  if (root.has("mapping"))
+    p.mapping = parseMapping(root.child("mapping"));
+  else
+    p.mapping.basis_R_phantom = thesisBasisRPhantom();
+  if (root.has("tremor")) p.tremor = parseTremor(root.child("tremor"));
+  if (root.has("force_feedback")) {
+    const JsonReader f = root.child("force_feedback");
+    p.force_feedback.amplification = f.number("amplification", p.force_feedback.amplification);
+    p.force_feedback.fade_in_s = f.number("fade_in_s", p.force_feedback.fade_in_s);
+    p.force_feedback.peak_force_n = f.number("peak_force_n", p.force_feedback.peak_force_n);
+    if (!(p.force_feedback.amplification > 0.0)) f.child("amplification").fail("must be positive");
+  }
+  if (root.has("snap")) {
+    const JsonReader s = root.child("snap");
+    p.snap.align_threshold_rad =
+        kin::deg2rad(s.number("align_threshold_deg", kin::rad2deg(p.snap.align_threshold_rad)));
+    if (!(p.snap.align_threshold_rad > 0.0)) s.child("align_threshold_deg").fail("must be positive");
+  }
+  p.move_in_s = root.number("move_in_s", p.move_in_s);
+}
+
+}  // namespace
+
+const char* toString(CameraMode m) {
+  switch (m) {
+    case CameraMode::Fixed: return "fixed";
+    case CameraMode::Operator: return "operator";
+    case CameraMode::Follow: return "follow";
+  }
+  return "unknown";
+}
+
+const MasterConnection* Program::connectionOf(const std::string& master) const {
+  for (const MasterConnection& c : connections)
+    if (c.master == master) return &c;
+  return nullptr;
+}
+
+std::string Program::pedal(const std::string& role) const {
+  const auto it = pedals.find(role);
+  return it == pedals.end() ? std::string() : it->second;
+}
+
+Program Program::load(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  root.expectSchema("aramis.program/1");
+  Program p;
+  p.name = root.string("name");
+  const JsonReader conns = root.child("connections");
+  for (std::size_t i = 0; i < conns.size(); ++i) p.connections.push_back(parseConnection(conns.element(i)));
+  checkConnections(conns, p.connections);
+  const JsonReader pedals = root.child("pedals");
+  for (const auto& [role, name] : pedals.raw().items()) {
+    if (!kRoles.count(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop)");
+    p.pedals[role] = pedals.string(role);
+  }
+  if (p.pedal("estop").empty()) pedals.fail("every program needs an estop pedal");
+  if (root.has("activities")) {
+    const JsonReader a = root.child("activities");
+    for (std::size_t i = 0; i < a.size(); ++i)
+      p.activities[static_cast<int>(a.element(i).number("code"))] = a.element(i).string("label");
+  }
+  parseSections(root, p);
+  return p;
+}
+
+Program Program::loadNamed(const std::string& name_or_path) { return load(resolveModel("programs", name_or_path)); }
+
+}  // namespace aramis::teleop
