@@ -26,13 +26,19 @@ MasterSlaveMapping::MasterSlaveMapping(const MappingParams& params) : params_(pa
 
 kin::Transform MasterSlaveMapping::map(const kin::Transform& phantom_T_stylus) const {
   kin::Transform p_t_v = kin::Transform::Identity();
-  p_t_v.linear() = phantom_T_stylus.linear() * stylusToInstrumentRotation();
+  p_t_v.linear() = phantom_T_stylus.linear() * stylusToInstrumentRotation() * orientation_reset_;
   p_t_v.translation() = params_.motion_scale * phantom_T_stylus.translation();
   const kin::Transform basis_t_p = kin::makeTransform(params_.basis_R_phantom, basis_p_phantom_);
   return basis_t_p * p_t_v * kin::translation(params_.instrument_offset_mm);
 }
 
-void MasterSlaveMapping::engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip) {
+void MasterSlaveMapping::engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip,
+                                bool reset_orientation) {
+  if (reset_orientation) {
+    orientation_reset_ = kin::Matrix3::Identity();
+    const kin::Matrix3 mapped = params_.basis_R_phantom * phantom_T_stylus.linear() * stylusToInstrumentRotation();
+    orientation_reset_ = mapped.transpose() * basis_T_tip.linear();
+  }
   basis_p_phantom_ = kin::Vector3::Zero();
   basis_p_phantom_ = basis_T_tip.translation() - map(phantom_T_stylus).translation();
 }

@@ -138,6 +138,9 @@ void parseSections(const JsonReader& root, Program& p) {
     if (!(p.snap.align_threshold_rad > 0.0)) s.child("align_threshold_deg").fail("must be positive");
   }
   p.move_in_s = root.number("move_in_s", p.move_in_s);
+  if (!(p.move_in_s > 0.0)) root.child("move_in_s").fail("must be positive");
+  p.retract_depth_mm = root.number("retract_depth_mm", p.retract_depth_mm);
+  if (!(p.retract_depth_mm > 0.0)) root.child("retract_depth_mm").fail("must be positive");
 }
 
 }  // namespace

@@ -26,7 +26,7 @@ SnapMode::SnapMode(std::vector<int> tracks, int first, const SnapParams& params)
 }
 
 void SnapMode::connect() {
-  if (state_ == SnapState::Disconnected) state_ = SnapState::Aligning;
+  if (state_ == SnapState::Disconnected) state_ = SnapState::Engaged;
 }
 
 void SnapMode::disconnect() { state_ = SnapState::Disconnected; }

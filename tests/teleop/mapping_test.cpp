@@ -103,11 +103,9 @@ TEST(SnapMode, DeclutchSwitchReturnAlignEngage) {
   SnapMode snap({1, 3}, 1, {0.2});
   EXPECT_EQ(snap.state(), SnapState::Disconnected);
   snap.connect();
+  EXPECT_TRUE(snap.drives()) << "connecting resets the PHANToM onto the instrument";
   snap.update(false, false, 0.5);
-  EXPECT_EQ(snap.state(), SnapState::Aligning) << "not within the threshold: no clutch-in";
-  snap.update(false, false, 0.1);
   EXPECT_TRUE(snap.drives());
-  EXPECT_TRUE(snap.justEngaged());
   snap.update(true, false, 0.0);
   EXPECT_EQ(snap.state(), SnapState::Declutched);
   snap.update(true, false, 0.0);  // still held: no second press
@@ -124,6 +122,7 @@ TEST(SnapMode, DeclutchSwitchReturnAlignEngage) {
   EXPECT_FALSE(snap.drives());
   snap.update(false, true, 0.15);
   EXPECT_TRUE(snap.drives());
+  EXPECT_TRUE(snap.justEngaged());
   EXPECT_EQ(snap.track(), 3);
 }
 

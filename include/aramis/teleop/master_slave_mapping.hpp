@@ -37,7 +37,10 @@ class MasterSlaveMapping {
   explicit MasterSlaveMapping(const MappingParams& params);
 
   // Clutch-in: choose the translation of 0_P T so that the stylus maps onto `basis_T_tip` now.
-  void engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip);
+  // With reset_orientation (the PHANToM reset of thesis 3.4.2 at connection and snap clutch-in),
+  // also a rotation appended to P_V T so that the orientations agree now.
+  void engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip,
+              bool reset_orientation = false);
   // The virtual instrument pose for a stylus pose, without limits.
   kin::Transform map(const kin::Transform& phantom_T_stylus) const;
   // The pose to command this cycle: the mapped pose, moved at most max speed * dt from
@@ -54,6 +57,7 @@ class MasterSlaveMapping {
  private:
   MappingParams params_;
   kin::Vector3 basis_p_phantom_ = kin::Vector3::Zero();  // translation of 0_P T
+  kin::Matrix3 orientation_reset_ = kin::Matrix3::Identity();
 };
 
 }  // namespace aramis::teleop

@@ -27,8 +27,8 @@ class SnapMode {
   // `tracks`: the manipulators this master may drive, in switching order; `first` among them.
   SnapMode(std::vector<int> tracks, int first, const SnapParams& params = {});
 
-  // startstop: connect (to Aligning on the current track: the first clutch-in also needs the
-  // stylus aligned) or disconnect.
+  // startstop: connect (the PHANToM is reset onto the current track's instrument, thesis
+  // 3.4.1 step 3, so the master is Engaged at once) or disconnect.
   void connect();
   void disconnect();
 

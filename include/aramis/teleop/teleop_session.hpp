@@ -1,0 +1,132 @@
+#pragma once
+// The online cycle of thesis 3.4.1 for one program on one set-up, as a pure
+// per-cycle computation (no I/O, no threads): stylus poses and pedal states in,
+// instrument poses, robot and instrument joints and master forces out. The same
+// object runs behind the GUI, `aramis-cli teleop` and the ControlUnit binding;
+// the caller sends the joints to the robots (or only to the simulation).
+//
+// Phases:
+//   Idle --start()--> MovingIn: the instruments are inserted along their shafts
+//       from the retracted posture to their initial posture (the set-up's home)
+//   MovingIn --done--> Ready
+//   Ready --startstop press--> Operating: the masters connect; each clutches in
+//       when its stylus is aligned with its instrument (snap mode, 3.4.2)
+//   Operating --startstop press--> Retracting --done--> Idle
+//   any --estop pressed--> Stopped: every command frozen, emergencyStop() reported;
+//       the caller halts every robot within one cycle and switches the servos off.
+// Per cycle in Operating: tremor cancellation on the stylus position, the
+// master-slave mapping with speed and workspace limits, trocar and robot IK, and
+// collision gating: a cycle whose commands would collide (or that cannot be
+// solved) keeps the previous commands and is flagged.
+#include <array>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aramis/collision/collision_model.hpp"
+#include "aramis/model/setup.hpp"
+#include "aramis/teleop/program.hpp"
+
+namespace aramis::teleop {
+
+inline constexpr int kMaxMasters = 4;
+inline constexpr int kMaxTracks = collision::kMaxTracks;
+
+enum class SessionPhase { Idle, MovingIn, Ready, Operating, Retracting, Stopped };
+const char* toString(SessionPhase p);
+
+enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kPedalRoles = 4 };
+
+struct MasterInput {
+  bool present = false;  // a stylus sample this cycle (else the last one holds)
+  kin::Transform phantom_T_stylus = kin::Transform::Identity();
+  bool button = false;
+};
+
+struct ConsoleInput {
+  double t_s = 0.0;
+  std::array<MasterInput, kMaxMasters> masters{};                       // in the program's connection order
+  std::array<bool, kPedalRoles> pedals{};                               // by PedalRole
+  std::array<std::optional<kin::Vector3>, kMaxTracks> gauge_force_n{};  // by track id - 1
+  int activity = 0;                                                     // current-activity annotation (3.4.1)
+};
+
+struct TrackCommand {
+  bool present = false;  // the set-up has this track
+  kin::Transform basis_T_tip = kin::Transform::Identity();
+  kin::ArmJoints joints;
+  bool driven = false;  // a master drives it this cycle
+  bool speed_limited = false, workspace_limited = false;
+  bool unreachable = false;  // IK failed: the previous command holds
+};
+
+struct CycleFlags {
+  bool collision_blocked = false;    // the cycle's commands would collide: previous commands hold
+  bool estop = false;                // emergency stop: the caller halts every robot now
+  bool reset_force_offsets = false;  // the offset pedal was pressed this cycle
+  bool phase_changed = false;
+};
+
+struct TeleopOutput {
+  double t_s = 0.0;
+  SessionPhase phase = SessionPhase::Idle;
+  std::array<TrackCommand, kMaxTracks> tracks{};
+  std::array<kin::Vector3, kMaxMasters> master_force_n{};  // frame P of each master
+  std::array<SnapState, kMaxMasters> snap{};
+  std::array<double, kMaxMasters> alignment_error_rad{};  // what the operator sees while aligning
+  CycleFlags flags;
+  int activity = 0;
+};
+
+class TeleopSession {
+ public:
+  // `rate_hz`: the rate step() is called at (the PHANToM servo rate, 1 kHz).
+  TeleopSession(const SetUp& setup, const Program& program, double rate_hz = 1000.0);
+  ~TeleopSession();
+  TeleopSession(const TeleopSession&) = delete;
+  TeleopSession& operator=(const TeleopSession&) = delete;
+
+  // The GUI's Start button (or the CLI before t = 0): begin moving into the situs.
+  void start(double t_s);
+  const TeleopOutput& step(const ConsoleInput& in);
+  void setForceFeedback(bool on);  // switchable while running
+
+  SessionPhase phase() const { return phase_; }
+  const TeleopOutput& last() const { return out_; }
+  const Program& program() const { return program_; }
+  double retractDepthMm() const { return program_.retract_depth_mm; }
+  // Commands of a track at its initial (home) and retracted postures, for tests and views.
+  kin::Transform initialTip(int track) const;
+  kin::Transform retractedTip(int track) const;
+
+ private:
+  struct TrackState;
+  struct MasterState;
+
+  void setPhase(SessionPhase p, double t);
+  void startRetracted();
+  void stepMotion(double t, bool inward);
+  void beginRetraction(double t);
+  void stepOperating(const ConsoleInput& in, double dt);
+  void stepMaster(std::size_t m, const ConsoleInput& in, double dt);
+  void stepCameraFollow(double dt);
+  void moveTowards(TrackState& ts, const kin::Transform& target, double dt);
+  bool solve(TrackState& ts, const kin::Transform& tip);
+  void gateCollisions();
+  void feedBackForces(const ConsoleInput& in, double dt);
+  bool pressed(const ConsoleInput& in, PedalRole role);
+
+  const SetUp& setup_;
+  Program program_;
+  std::unique_ptr<collision::SetupCollisionModel> collision_;
+  std::vector<TrackState> tracks_;  // by track id - 1 (absent ids have present = false)
+  std::vector<MasterState> masters_;
+  SessionPhase phase_ = SessionPhase::Idle;
+  double phase_start_s_ = 0.0, last_t_s_ = 0.0;
+  std::array<bool, kPedalRoles> pedal_was_{};
+  std::array<kin::ArmJoints, kMaxTracks> previous_joints_{};
+  TeleopOutput out_;
+};
+
+}  // namespace aramis::teleop

@@ -1,0 +1,357 @@
+#include "aramis/teleop/teleop_session.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+namespace aramis::teleop {
+
+namespace {
+
+// Smooth start and stop: 0 -> 1 with zero slope at both ends.
+double smoothProgress(double u) {
+  const double c = std::clamp(u, 0.0, 1.0);
+  return 0.5 - 0.5 * std::cos(kin::kPi * c);
+}
+
+kin::Transform interpolate(const kin::Transform& a, const kin::Transform& b, double s) {
+  kin::Transform out = kin::Transform::Identity();
+  out.translation() = (1.0 - s) * a.translation() + s * b.translation();
+  out.linear() = kin::Quaternion(a.linear()).slerp(s, kin::Quaternion(b.linear())).toRotationMatrix();
+  return out;
+}
+
+}  // namespace
+
+const char* toString(SessionPhase p) {
+  switch (p) {
+    case SessionPhase::Idle: return "idle";
+    case SessionPhase::MovingIn: return "moving-in";
+    case SessionPhase::Ready: return "ready";
+    case SessionPhase::Operating: return "operating";
+    case SessionPhase::Retracting: return "retracting";
+    case SessionPhase::Stopped: return "stopped";
+  }
+  return "unknown";
+}
+
+struct TeleopSession::TrackState {
+  int id = 0;
+  bool present = false;
+  bool has_wrist = true;
+  std::optional<kin::ArmKinematics> kinematics;
+  kin::Transform initial_tip = kin::Transform::Identity(), retracted_tip = kin::Transform::Identity();
+  kin::Transform tip = kin::Transform::Identity();  // current command
+  kin::ArmJoints joints;
+  kin::Transform motion_from = kin::Transform::Identity();  // start of a return to the initial posture
+  kin::Transform phase_from = kin::Transform::Identity(), phase_to = kin::Transform::Identity();  // move-in/out
+  double motion_start_s = -1.0;  // < 0: no return in progress
+  bool at_initial = false;
+};
+
+struct TeleopSession::MasterState {
+  MasterConnection connection;
+  SnapMode snap;
+  MasterSlaveMapping mapping;
+  TremorCanceller3 tremor;
+  ForceFeedback force;
+  kin::Transform stylus = kin::Transform::Identity();
+  bool seen = false;
+  bool pending_engage = false;  // connected or clutched in: reset the mapping on the next stylus sample
+};
+
+TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double rate_hz)
+    : setup_(setup), program_(program), tracks_(kMaxTracks) {
+  if (program.connections.size() > static_cast<std::size_t>(kMaxMasters))
+    throw std::invalid_argument("program '" + program.name + "' connects more than 4 masters");
+  if (program_.options.collision_detection) collision_ = std::make_unique<collision::SetupCollisionModel>(setup);
+  for (const Track& t : setup.tracks) {
+    TrackState& ts = tracks_[static_cast<std::size_t>(t.id - 1)];
+    ts.id = t.id;
+    ts.present = true;
+    ts.kinematics.emplace(t.kinematics());
+    ts.has_wrist = t.instrument.has_wrist;
+    ts.joints.robot = t.home;
+    ts.initial_tip = ts.kinematics->tipPose(ts.joints);
+    const kin::Vector3 axis = (ts.initial_tip.translation() - t.port_mm).normalized();
+    ts.retracted_tip = ts.initial_tip;
+    ts.retracted_tip.translation() = t.port_mm + axis * program_.retract_depth_mm;
+    ts.tip = ts.initial_tip;
+    previous_joints_[static_cast<std::size_t>(t.id - 1)] = ts.joints;
+  }
+  for (const MasterConnection& c : program.connections) {
+    for (int id : c.tracks)
+      if (!tracks_[static_cast<std::size_t>(id - 1)].present)
+        throw std::invalid_argument("program '" + program.name + "': master " + c.master + " drives track " +
+                                    std::to_string(id) + ", which set-up '" + setup.name + "' lacks");
+    masters_.push_back({c, SnapMode(c.tracks, c.first_track, program.snap), MasterSlaveMapping(program.mapping),
+                        TremorCanceller3(program.tremor, rate_hz),
+                        ForceFeedback(program.force_feedback, program.mapping.basis_R_phantom)});
+  }
+  setForceFeedback(program.options.force_feedback);
+  startRetracted();
+}
+
+// The instruments are outside the situs until start(): the retracted posture must be reachable and free.
+void TeleopSession::startRetracted() {
+  for (TrackState& ts : tracks_)
+    if (ts.present && !solve(ts, ts.retracted_tip))
+      throw std::invalid_argument("set-up '" + setup_.name + "': track " + std::to_string(ts.id) +
+                                  " cannot reach its retracted posture (retract_depth_mm " +
+                                  std::to_string(program_.retract_depth_mm) + ")");
+  if (!collision_) return;
+  collision::TrackJoints joints{};
+  for (const TrackState& ts : tracks_)
+    if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
+  const collision::CollisionReport r = collision_->check(joints);
+  if (r.collision())
+    throw std::invalid_argument("set-up '" + setup_.name + "': the retracted posture collides (" +
+                                collision_->partName(r.pairs.front().a) + " with " +
+                                collision_->partName(r.pairs.front().b) + "); raise retract_depth_mm");
+}
+
+TeleopSession::~TeleopSession() = default;
+
+kin::Transform TeleopSession::initialTip(int track) const {
+  return tracks_.at(static_cast<std::size_t>(track - 1)).initial_tip;
+}
+
+kin::Transform TeleopSession::retractedTip(int track) const {
+  return tracks_.at(static_cast<std::size_t>(track - 1)).retracted_tip;
+}
+
+void TeleopSession::setForceFeedback(bool on) {
+  for (MasterState& m : masters_) m.force.setEnabled(on);
+}
+
+void TeleopSession::setPhase(SessionPhase p, double t) {
+  phase_ = p;
+  phase_start_s_ = t;
+  out_.flags.phase_changed = true;
+}
+
+void TeleopSession::start(double t_s) {
+  if (phase_ != SessionPhase::Idle) return;
+  last_t_s_ = t_s;
+  for (TrackState& ts : tracks_) {
+    ts.phase_from = ts.tip;
+    ts.phase_to = ts.initial_tip;
+  }
+  setPhase(SessionPhase::MovingIn, t_s);
+}
+
+bool TeleopSession::pressed(const ConsoleInput& in, PedalRole role) {
+  const bool now = in.pedals[static_cast<std::size_t>(role)];
+  const bool edge = now && !pedal_was_[static_cast<std::size_t>(role)];
+  pedal_was_[static_cast<std::size_t>(role)] = now;
+  return edge;
+}
+
+bool TeleopSession::solve(TrackState& ts, const kin::Transform& requested) {
+  kin::Transform tip = requested;
+  if (!ts.has_wrist) {
+    // An instrument without a wrist (the endoscope) looks along its shaft: turn x_V onto the port line.
+    const kin::Vector3 axis = (tip.translation() - ts.kinematics->trocar().port()).normalized();
+    tip.linear() = kin::Quaternion::FromTwoVectors(tip.linear().col(0), axis).toRotationMatrix() * tip.linear();
+  }
+  const kin::ArmSolution s = ts.kinematics->solve(tip, ts.joints);
+  if (!s.ok) return false;
+  ts.tip = tip;
+  ts.joints = s.joints;
+  return true;
+}
+
+void TeleopSession::stepMotion(double t, bool inward) {
+  const double s = smoothProgress((t - phase_start_s_) / std::max(program_.move_in_s, 1e-6));
+  for (TrackState& ts : tracks_) {
+    if (!ts.present) continue;
+    const kin::Transform target =
+        inward ? interpolate(ts.retracted_tip, ts.initial_tip, s) : interpolate(ts.initial_tip, ts.retracted_tip, s);
+    out_.tracks[static_cast<std::size_t>(ts.id - 1)].unreachable = !solve(ts, target);
+  }
+  if (s >= 1.0) setPhase(inward ? SessionPhase::Ready : SessionPhase::Idle, t);
+}
+
+// Out along each shaft: from the current tip back to retract depth beyond the port, orientation kept.
+void TeleopSession::beginRetraction(double t) {
+  for (TrackState& ts : tracks_) {
+    if (!ts.present) continue;
+    const kin::Vector3 port = setup_.track(ts.id).port_mm;
+    ts.phase_from = ts.tip;
+    ts.phase_to = ts.tip;
+    ts.phase_to.translation() = port + (ts.tip.translation() - port).normalized() * program_.retract_depth_mm;
+  }
+  setPhase(SessionPhase::Retracting, t);
+}
+
+void TeleopSession::moveTowards(TrackState& ts, const kin::Transform& target, double t) {
+  if (ts.motion_start_s < 0.0) {
+    ts.motion_start_s = t;
+    ts.motion_from = ts.tip;
+  }
+  const double s = smoothProgress((t - ts.motion_start_s) / std::max(program_.move_in_s, 1e-6));
+  out_.tracks[static_cast<std::size_t>(ts.id - 1)].unreachable = !solve(ts, interpolate(ts.motion_from, target, s));
+  ts.at_initial = s >= 1.0;
+}
+
+void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt) {
+  MasterState& ms = masters_[m];
+  TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
+  const bool clutch = in.pedals[kClutch];
+  const double error = ms.seen ? ms.mapping.orientationError(ms.stylus, ts.tip) : kin::kPi;
+  ms.snap.update(clutch, ts.at_initial, error);
+  TrackState& target = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];  // may have switched
+  out_.snap[m] = ms.snap.state();
+  out_.alignment_error_rad[m] = ms.snap.lastOrientationError();
+  if (ms.snap.state() == SnapState::Returning) {
+    moveTowards(target, target.initial_tip, in.t_s);
+    return;
+  }
+  target.motion_start_s = -1.0;
+  target.at_initial = false;
+  if (!ms.seen) return;
+  if (ms.snap.justEngaged()) ms.pending_engage = true;
+  if (!ms.snap.drives()) return;
+  if (ms.pending_engage) {
+    ms.mapping.engage(ms.stylus, target.tip, true);
+    ms.tremor.settle(ms.stylus.translation());
+    ms.pending_engage = false;
+  }
+  kin::Transform filtered = ms.stylus;
+  filtered.translation() = ms.tremor.step(ms.stylus.translation());
+  const MappedTip cmd = ms.mapping.command(filtered, target.tip, dt);
+  TrackCommand& tc = out_.tracks[static_cast<std::size_t>(target.id - 1)];
+  tc.driven = true;
+  tc.speed_limited = cmd.speed_limited;
+  tc.workspace_limited = cmd.workspace_limited;
+  tc.unreachable = !solve(target, cmd.basis_T_tip);
+}
+
+void TeleopSession::stepCameraFollow(double dt) {
+  const CameraSettings& cam = program_.camera;
+  if (cam.mode != CameraMode::Follow || cam.track < 1) return;
+  TrackState& camera = tracks_[static_cast<std::size_t>(cam.track - 1)];
+  if (!camera.present || out_.tracks[static_cast<std::size_t>(cam.track - 1)].driven) return;
+  kin::Vector3 mid = kin::Vector3::Zero();
+  int n = 0;
+  for (const TrackState& ts : tracks_)
+    if (ts.present && ts.id != cam.track && ts.id <= 2) {
+      mid += ts.tip.translation();
+      ++n;
+    }
+  if (n == 0) return;
+  mid /= n;
+  const kin::Vector3 port = setup_.track(cam.track).port_mm;
+  const kin::Vector3 view = camera.tip.linear().col(0);
+  const kin::Vector3 to_mid = (mid - camera.tip.translation()).normalized();
+  if (std::acos(std::clamp(view.dot(to_mid), -1.0, 1.0)) < kin::deg2rad(cam.follow_deadband_deg)) return;
+  const kin::Vector3 axis = (mid - port).normalized();
+  kin::Transform goal = camera.tip;
+  goal.translation() = mid - axis * cam.follow_distance_mm;
+  goal.linear() = kin::Quaternion::FromTwoVectors(view, axis).toRotationMatrix() * camera.tip.linear();
+  // At most the mapping's tip speed and 90 deg/s, so the view moves calmly.
+  kin::Vector3 step = goal.translation() - camera.tip.translation();
+  const double max_step = program_.mapping.max_tip_speed_mm_s * dt;
+  if (step.norm() > max_step) step *= max_step / step.norm();
+  const kin::Quaternion q0(camera.tip.linear()), q1(goal.linear());
+  const double angle = q0.angularDistance(q1);
+  const double s = angle > 1e-12 ? std::min(1.0, kin::deg2rad(90.0) * dt / angle) : 1.0;
+  kin::Transform next = camera.tip;
+  next.translation() += step;
+  next.linear() = q0.slerp(s, q1).toRotationMatrix();
+  out_.tracks[static_cast<std::size_t>(cam.track - 1)].unreachable = !solve(camera, next);
+}
+
+void TeleopSession::gateCollisions() {
+  if (!collision_) return;
+  collision::TrackJoints joints{};
+  for (const TrackState& ts : tracks_)
+    if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
+  if (!collision_->collides(joints)) return;
+  out_.flags.collision_blocked = true;
+  for (TrackState& ts : tracks_) {
+    if (!ts.present) continue;
+    ts.joints = previous_joints_[static_cast<std::size_t>(ts.id - 1)];
+    ts.tip = ts.kinematics->tipPose(ts.joints);
+  }
+}
+
+void TeleopSession::feedBackForces(const ConsoleInput& in, double dt) {
+  for (std::size_t m = 0; m < masters_.size(); ++m) {
+    MasterState& ms = masters_[m];
+    const int id = ms.snap.track();
+    const auto& f = in.gauge_force_n[static_cast<std::size_t>(id - 1)];
+    if (!ms.snap.drives() || !f) {
+      out_.master_force_n[m] = ms.force.step(kin::Vector3::Zero(), kin::Matrix3::Identity(), dt);
+      continue;
+    }
+    const TrackState& ts = tracks_[static_cast<std::size_t>(id - 1)];
+    const kin::Transform flange = ts.kinematics->flangePose(ts.joints.robot);
+    const kin::Matrix3 basis_r_gauge =
+        ts.kinematics->trocar().instrumentFrames(flange, ts.joints.instrument)[0].linear();
+    out_.master_force_n[m] = ms.force.step(*f, basis_r_gauge, dt);
+  }
+}
+
+void TeleopSession::stepOperating(const ConsoleInput& in, double dt) {
+  for (std::size_t m = 0; m < masters_.size(); ++m) stepMaster(m, in, dt);
+  stepCameraFollow(dt);
+  feedBackForces(in, dt);
+}
+
+const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
+  const double dt = std::max(0.0, in.t_s - last_t_s_);
+  last_t_s_ = in.t_s;
+  out_.flags = {};
+  out_.t_s = in.t_s;
+  out_.activity = in.activity;
+  for (TrackCommand& tc : out_.tracks) tc = {};
+  for (std::size_t m = 0; m < masters_.size(); ++m) {
+    if (!in.masters[m].present) continue;
+    masters_[m].stylus = in.masters[m].phantom_T_stylus;
+    masters_[m].seen = true;
+  }
+  const bool estop = in.pedals[kEstop];
+  const bool startstop = pressed(in, kStartStop);
+  out_.flags.reset_force_offsets = pressed(in, kOffset);
+  if (estop && phase_ != SessionPhase::Stopped) {
+    setPhase(SessionPhase::Stopped, in.t_s);
+    out_.flags.estop = true;
+  }
+  switch (phase_) {
+    case SessionPhase::Idle:
+    case SessionPhase::Stopped: break;
+    case SessionPhase::MovingIn: stepMotion(in.t_s, true); break;
+    case SessionPhase::Ready:
+      if (startstop) {
+        setPhase(SessionPhase::Operating, in.t_s);
+        for (MasterState& ms : masters_) {
+          ms.snap.connect();
+          ms.pending_engage = true;
+        }
+      }
+      break;
+    case SessionPhase::Operating:
+      if (startstop) {
+        for (MasterState& ms : masters_) ms.snap.disconnect();
+        beginRetraction(in.t_s);
+        break;
+      }
+      stepOperating(in, dt);
+      break;
+    case SessionPhase::Retracting: stepMotion(in.t_s, false); break;
+  }
+  if (phase_ != SessionPhase::Stopped) gateCollisions();
+  for (const TrackState& ts : tracks_) {
+    const auto i = static_cast<std::size_t>(std::max(ts.id, 1) - 1);
+    if (!ts.present) continue;
+    out_.tracks[i].present = true;
+    out_.tracks[i].basis_T_tip = ts.tip;
+    out_.tracks[i].joints = ts.joints;
+    previous_joints_[i] = ts.joints;
+  }
+  out_.phase = phase_;
+  return out_;
+}
+
+}  // namespace aramis::teleop
