@@ -43,6 +43,7 @@ struct TeleopSession::TrackState {
   kin::Transform initial_tip = kin::Transform::Identity(), retracted_tip = kin::Transform::Identity();
   kin::Transform tip = kin::Transform::Identity();  // current command
   kin::ArmJoints joints;
+  double grip = 0.0;
   kin::Transform motion_from = kin::Transform::Identity();  // start of a return to the initial posture
   kin::Transform phase_from = kin::Transform::Identity(), phase_to = kin::Transform::Identity();  // move-in/out
   double motion_start_s = -1.0;  // < 0: no return in progress
@@ -222,6 +223,7 @@ void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt)
   const MappedTip cmd = ms.mapping.command(filtered, target.tip, dt);
   TrackCommand& tc = out_.tracks[static_cast<std::size_t>(target.id - 1)];
   tc.driven = true;
+  if (in.masters[m].present) target.grip = in.masters[m].button ? 1.0 : 0.0;
   tc.speed_limited = cmd.speed_limited;
   tc.workspace_limited = cmd.workspace_limited;
   tc.unreachable = !solve(target, cmd.basis_T_tip);
@@ -348,6 +350,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
     out_.tracks[i].present = true;
     out_.tracks[i].basis_T_tip = ts.tip;
     out_.tracks[i].joints = ts.joints;
+    out_.tracks[i].grip = ts.grip;
     previous_joints_[i] = ts.joints;
   }
   out_.phase = phase_;

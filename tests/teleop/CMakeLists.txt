@@ -3,3 +3,11 @@ add_executable(aramis_teleop_tests ../unit/test_main.cpp tremor_test.cpp mapping
 target_link_libraries(aramis_teleop_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_teleop_tests)
 gtest_discover_tests(aramis_teleop_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "teleop")
+
+# aramis-cli teleop on the real binary.
+add_executable(aramis_teleop_cli_tests ../unit/test_main.cpp teleop_cli_test.cpp)
+target_link_libraries(aramis_teleop_cli_tests PRIVATE aramis_core GTest::gtest)
+target_compile_definitions(aramis_teleop_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+add_dependencies(aramis_teleop_cli_tests aramis-cli)
+aramis_warnings(aramis_teleop_cli_tests)
+gtest_discover_tests(aramis_teleop_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "teleop;cli")

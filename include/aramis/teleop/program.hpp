@@ -53,7 +53,7 @@ struct Program {
   ForceFeedbackParams force_feedback;
   SnapParams snap;
   double move_in_s = 2.0;                 // duration of the move into the situs (and of the retraction)
-  double retract_depth_mm = 60.0;  // retracted posture: the tip this far beyond the port, on the shaft line
+  double retract_depth_mm = 60.0;         // retracted posture: the tip this far beyond the port, on the shaft line
   std::map<int, std::string> activities;  // current-activity annotation codes (3.4.1)
 
   const MasterConnection* connectionOf(const std::string& master) const;

@@ -1,0 +1,40 @@
+#pragma once
+// Plays a master-console script (formats.md 4) through a TeleopSession at the
+// PHANToM rate, the way `aramis-cli teleop` and the GUI's replay do: the
+// instruments move into the situs before t = 0, the masters connect on the
+// script's startstop pedal (or at t = 0 when the script never presses it), and
+// what the instruments did is sampled in format 1 in the script's time base.
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/teleop/console_script.hpp"
+#include "aramis/teleop/teleop_session.hpp"
+
+namespace aramis::teleop {
+
+struct PlayOptions {
+  double session_rate_hz = 1000.0;  // PHANToM servo rate: session steps
+  double output_rate_hz = 1000.0;   // format-1 rows per track per second
+};
+
+struct PlayReport {
+  io::Recording run;  // every present track, t from the script's first row to its last
+  std::size_t cycles = 0;
+  std::size_t collision_blocked_cycles = 0;
+  std::size_t unreachable_cycles = 0;  // cycles in which some track's IK failed (its command held)
+  double estop_at_s = -1.0;            // < 0: never
+  bool auto_connected = false;         // the script has no startstop pedal: connected at t = 0
+  std::vector<double> step_us;         // wall time of every session step (stylus sample -> joint command)
+  SessionPhase final_phase = SessionPhase::Idle;
+};
+
+// Called after every session step with its output (the binding to robots or a recorder).
+using CycleSink = std::function<void(const TeleopOutput&)>;
+
+// Throws std::invalid_argument naming the script line for a device or pedal the program does not know.
+PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const PlayOptions& options,
+                      const CycleSink& sink = {});
+
+}  // namespace aramis::teleop

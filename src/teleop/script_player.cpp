@@ -1,0 +1,133 @@
+#include "aramis/teleop/script_player.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+
+namespace aramis::teleop {
+
+namespace {
+
+// Maps script devices onto the session's console input.
+class ConsoleState {
+ public:
+  ConsoleState(const Program& program, const ConsoleScript& script) {
+    for (const auto& [role, name] : program.pedals) pedal_role_[name] = roleOf(role);
+    for (const ScriptEvent& e : script.events) check(program, e);
+    program_ = &program;
+  }
+
+  void apply(const ScriptEvent& e) {
+    if (e.is_pedal) {
+      const auto it = pedal_role_.find(e.device.substr(6));
+      if (it != pedal_role_.end()) input_.pedals[static_cast<std::size_t>(it->second)] = e.button;
+      return;
+    }
+    const std::size_t m = masterIndex(*program_, e.device);
+    input_.masters[m].phantom_T_stylus = e.phantom_T_stylus;
+    input_.masters[m].button = e.button;
+    seen_[m] = true;
+  }
+
+  ConsoleInput at(double t) {
+    ConsoleInput in = input_;
+    in.t_s = t;
+    for (std::size_t m = 0; m < seen_.size(); ++m) in.masters[m].present = seen_[m];
+    return in;
+  }
+
+ private:
+  static PedalRole roleOf(const std::string& role) {
+    if (role == "startstop") return kStartStop;
+    if (role == "clutch") return kClutch;
+    if (role == "offset") return kOffset;
+    return kEstop;
+  }
+
+  static std::size_t masterIndex(const Program& program, const std::string& device) {
+    for (std::size_t i = 0; i < program.connections.size(); ++i)
+      if (program.connections[i].master == device) return i;
+    return program.connections.size();
+  }
+
+  void check(const Program& program, const ScriptEvent& e) const {
+    const std::string at = "script line " + std::to_string(e.line) + ": ";
+    if (e.is_pedal && !pedal_role_.count(e.device.substr(6)))
+      throw std::invalid_argument(at + "pedal '" + e.device.substr(6) + "' has no role in program '" + program.name +
+                                  "'");
+    if (!e.is_pedal && masterIndex(program, e.device) >= program.connections.size())
+      throw std::invalid_argument(at + "program '" + program.name + "' does not connect " + e.device);
+  }
+
+  std::map<std::string, PedalRole> pedal_role_;
+  const Program* program_ = nullptr;
+  ConsoleInput input_;
+  std::array<bool, kMaxMasters> seen_{};
+};
+
+void record(const TeleopOutput& out, io::Recording& run) {
+  for (std::size_t i = 0; i < out.tracks.size(); ++i) {
+    const TrackCommand& tc = out.tracks[i];
+    if (!tc.present) continue;
+    io::TrajectorySample s;
+    s.t = out.t_s;
+    s.position = tc.basis_T_tip.translation();
+    s.orientation = kin::Quaternion(tc.basis_T_tip.linear()).normalized();
+    s.grip = tc.grip;
+    run.tracks[static_cast<int>(i) + 1].push_back(s);
+  }
+}
+
+void count(const TeleopOutput& out, PlayReport& report) {
+  ++report.cycles;
+  if (out.flags.collision_blocked) ++report.collision_blocked_cycles;
+  for (const TrackCommand& tc : out.tracks)
+    if (tc.unreachable) {
+      ++report.unreachable_cycles;
+      break;
+    }
+  if (out.flags.estop && report.estop_at_s < 0.0) report.estop_at_s = out.t_s;
+}
+
+}  // namespace
+
+PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const PlayOptions& options,
+                      const CycleSink& sink) {
+  if (!(options.session_rate_hz > 0.0) || !(options.output_rate_hz > 0.0))
+    throw std::invalid_argument("play: rates must be positive");
+  ConsoleState console(session.program(), script);
+  PlayReport report;
+  report.auto_connected = !script.hasPedal(session.program().pedal("startstop"));
+  const double dt = 1.0 / options.session_rate_hz;
+  const double t0 = script.start_s();
+  // Move into the situs before t0.
+  const double t_in = t0 - session.program().move_in_s - 10.0 * dt;
+  session.start(t_in);
+  const auto n_in = static_cast<long>(std::ceil((t0 - t_in) / dt));
+  for (long k = 0; k < n_in; ++k) session.step(console.at(t_in + static_cast<double>(k) * dt));
+  std::size_t next = 0;
+  const auto cycles = static_cast<long>(std::floor((script.end_s() - t0) / dt + 1e-9)) + 1;
+  const double output_every = options.session_rate_hz / options.output_rate_hz;
+  double next_output = 0.0;
+  report.step_us.reserve(static_cast<std::size_t>(cycles));
+  for (long k = 0; k < cycles; ++k) {
+    const double t = t0 + static_cast<double>(k) * dt;
+    while (next < script.events.size() && script.events[next].t_s <= t + 1e-12) console.apply(script.events[next++]);
+    ConsoleInput in = console.at(t);
+    if (report.auto_connected && k == 0) in.pedals[kStartStop] = true;
+    const auto start = std::chrono::steady_clock::now();
+    const TeleopOutput& out = session.step(in);
+    report.step_us.push_back(
+        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
+    count(out, report);
+    if (sink) sink(out);
+    if (static_cast<double>(k) + 1e-9 >= next_output) {
+      record(out, report.run);
+      next_output += output_every;
+    }
+  }
+  report.final_phase = session.phase();
+  return report;
+}
+
+}  // namespace aramis::teleop

@@ -1,0 +1,102 @@
+// aramis-cli teleop (formats.md 4) on the real binary: a scripted console drives
+// the instruments, the tips follow the scaled stylus (checked against the script
+// and the thesis' mapping, independently of the session code), the stylus button
+// closes the gripper, the emergency stop freezes everything, bad scripts are refused.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+
+#include "../cli/cli_runner.hpp"
+#include "aramis/io/trajectory_csv.hpp"
+
+using aramis::test::cliStderr;
+using aramis::test::runCli;
+using Eigen::Vector3d;
+
+namespace {
+
+std::filesystem::path temp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("aramis_teleop_" + std::to_string(::getpid()) + "_" + name);
+}
+
+Vector3d stylus(double t) {
+  return {15.0 * std::sin(1.3 * t), 8.0 * std::sin(0.7 * t), 10.0 * std::cos(0.9 * t) - 10.0};
+}
+
+// A 100 Hz script: phantom-right moves smoothly, its button pressed from t = 1 s; phantom-left rests.
+void writeScript(const std::filesystem::path& file, double seconds, double estop_at = -1.0) {
+  std::ofstream out(file);
+  out << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-left,0,0,0,1,0,0,0,0\n";
+  for (int i = 0; i <= static_cast<int>(seconds * 100); ++i) {
+    const double t = i / 100.0;
+    const Vector3d p = stylus(t);
+    out << t << ",phantom-right," << p.x() << "," << p.y() << "," << p.z() << ",1,0,0,0," << (t >= 1.0 ? 1 : 0) << "\n";
+    if (estop_at >= 0.0 && std::abs(t - estop_at) < 1e-9) out << t << ",pedal-estop,,,,,,,,1\n";
+  }
+}
+
+}  // namespace
+
+TEST(TeleopCli, TipsFollowTheScaledStylus) {
+  const auto script = temp("follow.csv"), run = temp("follow_run.csv");
+  writeScript(script, 6.0);
+  const auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  EXPECT_NE(r.out.find("\"auto_connected\":true"), std::string::npos) << r.out;
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  ASSERT_EQ(rec.tracks.size(), 4U);
+  const auto& right = rec.tracks.at(1);
+  // Thesis 3.3.3 mapping with the default program: tip displacement = 0.5 * R_P * stylus displacement,
+  // R_P = [[0,0,-1],[0,1,0],[1,0,0]]; the script's pose holds between its rows (10 ms).
+  Eigen::Matrix3d rp;
+  rp << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  const Vector3d tip0 = right.front().position;
+  std::vector<double> errors;
+  for (const auto& s : right) {
+    if (s.t < 0.5) continue;
+    const Vector3d held = stylus(std::floor(s.t * 100.0 + 1e-6) / 100.0);
+    errors.push_back((s.position - (tip0 + 0.5 * rp * (held - stylus(0.0)))).norm());
+    EXPECT_EQ(s.grip, s.t >= 1.0 ? 1.0 : 0.0) << s.t;
+  }
+  std::sort(errors.begin(), errors.end());
+  EXPECT_LT(errors[errors.size() * 99 / 100], 0.5) << "p99 mm";
+  const auto& left = rec.tracks.at(2);
+  EXPECT_LT((left.back().position - left.front().position).norm(), 1e-6) << "a resting stylus holds its instrument";
+}
+
+TEST(TeleopCli, EmergencyStopFreezesEveryInstrument) {
+  const auto script = temp("estop.csv"), run = temp("estop_run.csv");
+  writeScript(script, 3.0, 1.5);
+  const auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  EXPECT_NE(r.out.find("\"estop_at\":1.5"), std::string::npos) << r.out;
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  for (const auto& [track, samples] : rec.tracks) {
+    const aramis::io::TrajectorySample* frozen = nullptr;
+    for (const auto& s : samples) {
+      if (s.t < 1.5) continue;
+      if (!frozen) frozen = &s;
+      ASSERT_EQ(s.position, frozen->position) << "track " << track << " t " << s.t;
+    }
+  }
+}
+
+TEST(TeleopCli, BadScriptsAreRefusedNamingTheLine) {
+  const auto script = temp("bad.csv"), run = temp("bad_run.csv");
+  std::ofstream(script)
+      << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0.1,joystick,0,0,0,1,0,0,0,0\n";
+  auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(cliStderr().find(":3: unknown device 'joystick'"), std::string::npos) << cliStderr();
+  EXPECT_FALSE(std::filesystem::exists(run));
+  std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,2,0,0,0,0\n";
+  r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(cliStderr().find(":2: quaternion"), std::string::npos) << cliStderr();
+  std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,pedal-jump,,,,,,,,1\n";
+  r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(cliStderr().find("pedal 'jump'"), std::string::npos) << cliStderr();
+  EXPECT_FALSE(std::filesystem::exists(run));
+}
