@@ -1,0 +1,28 @@
+# Storage layer (issue 4, docs/storage.md). The suite runs against SQLite and against a private MariaDB server
+# that the ctest fixture below starts (mariadb_server.sh: own data directory, socket and loopback port) and
+# stops afterwards; the MariaDB cases fail, never skip, when its env file is missing.
+find_package(SQLite3 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MARIADB_TEST REQUIRED IMPORTED_TARGET libmariadb)
+
+set(ARAMIS_MARIADB_DIR ${CMAKE_CURRENT_BINARY_DIR}/mariadb)
+set(ARAMIS_MARIADB_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/mariadb_server.sh)
+
+add_test(NAME storage.mariadb.start COMMAND ${ARAMIS_MARIADB_SCRIPT} start ${ARAMIS_MARIADB_DIR})
+set_tests_properties(storage.mariadb.start PROPERTIES FIXTURES_SETUP mariadb LABELS "storage" TIMEOUT 120)
+add_test(NAME storage.mariadb.stop COMMAND ${ARAMIS_MARIADB_SCRIPT} stop ${ARAMIS_MARIADB_DIR})
+set_tests_properties(storage.mariadb.stop PROPERTIES FIXTURES_CLEANUP mariadb LABELS "storage" TIMEOUT 60)
+
+add_executable(aramis_storage_tests
+  ../unit/test_main.cpp
+  spsc_ring_test.cpp
+  store_test.cpp
+  store_errors_test.cpp)
+target_link_libraries(aramis_storage_tests PRIVATE aramis_core GTest::gtest SQLite::SQLite3 PkgConfig::MARIADB_TEST)
+target_include_directories(aramis_storage_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
+target_compile_definitions(aramis_storage_tests PRIVATE ARAMIS_TEST_MARIADB_ENV="${ARAMIS_MARIADB_DIR}/env"
+                                                        ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+add_dependencies(aramis_storage_tests aramis-cli)
+aramis_warnings(aramis_storage_tests)
+gtest_discover_tests(aramis_storage_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "storage."
+                     PROPERTIES LABELS "storage" FIXTURES_REQUIRED mariadb TIMEOUT 300)
