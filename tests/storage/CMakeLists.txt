@@ -17,7 +17,8 @@ add_executable(aramis_storage_tests
   ../unit/test_main.cpp
   spsc_ring_test.cpp
   store_test.cpp
-  store_errors_test.cpp)
+  store_errors_test.cpp
+  recorder_test.cpp)
 target_link_libraries(aramis_storage_tests PRIVATE aramis_core GTest::gtest SQLite::SQLite3 PkgConfig::MARIADB_TEST)
 target_include_directories(aramis_storage_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit)
 target_compile_definitions(aramis_storage_tests PRIVATE ARAMIS_TEST_MARIADB_ENV="${ARAMIS_MARIADB_DIR}/env"
