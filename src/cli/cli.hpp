@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace aramis::storage {
+class StoreError;
+}
+
 namespace aramis::cli {
 
 enum ExitCode : int {
@@ -57,5 +61,7 @@ const std::vector<Command>& commands();
 Command ikCommand();
 Command obbCommand();
 Command reachCommand();
+Command dbCommand();  // db_command.cpp; storeExitCode maps a StoreError to the exit code
+int storeExitCode(const storage::StoreError& e);
 
 }  // namespace aramis::cli

@@ -6,12 +6,13 @@
 #include <vector>
 
 #include "aramis/model/config_error.hpp"
+#include "aramis/storage/store_error.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> all = {ikCommand(), obbCommand(), reachCommand()};
+  static const std::vector<Command> all = {ikCommand(), obbCommand(), reachCommand(), dbCommand()};
   return all;
 }
 
@@ -57,6 +58,9 @@ int main(int argc, char** argv) {
   } catch (const aramis::ConfigError& e) {
     std::cerr << "aramis-cli: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const aramis::storage::StoreError& e) {
+    std::cerr << "aramis-cli: " << e.what() << "\n";
+    return storeExitCode(e);
   } catch (const std::exception& e) {
     std::cerr << "aramis-cli: error: " << e.what() << "\n";
     return 1;
