@@ -304,32 +304,21 @@ class SqlStore final : public Store {
     return out;
   }
 
+  // Idempotent: rows already stored are skipped. On MySQL the duplicate-skipping clause costs
+  // about a third of the server's time per row, so the plain INSERT goes first and only a batch
+  // that hits a duplicate key (a retry whose first commit did land) is written again with it.
   void insertSamples(Id session, const SampleRow* rows, std::size_t count) override {
     if (count == 0) return;
-    const char* ignore =
-        c_->dialect() == Dialect::kSqlite ? " ON CONFLICT DO NOTHING" : " ON DUPLICATE KEY UPDATE seq = seq";
-    inTransaction(*c_, [&] {
-      insertRows("samples", kSampleColumns, kSampleColumnCount, ignore, count,
-                 [&](SqlStatement& st, std::size_t i, int p) {
-                   const SampleRow& r = rows[i];
-                   st.bindInt(p++, session);
-                   st.bindInt(p++, r.track);
-                   st.bindInt(p++, r.seq);
-                   st.bindDouble(p++, r.t);
-                   for (double v : r.pose) st.bindDouble(p++, v);
-                   for (double v : r.joints) {
-                     if (r.has_joints)
-                       st.bindDouble(p++, v);
-                     else
-                       st.bindNull(p++);
-                   }
-                   st.bindDouble(p++, r.grip);
-                   for (double v : r.force) st.bindDouble(p++, v);
-                   st.bindInt(p++, r.pedals);
-                   st.bindInt(p++, r.switches);
-                   st.bindInt(p++, r.activity);
-                 });
-    });
+    if (c_->dialect() == Dialect::kSqlite) {
+      insertSampleRows(session, rows, count, " ON CONFLICT DO NOTHING");
+      return;
+    }
+    try {
+      insertSampleRows(session, rows, count, "");
+    } catch (const StoreError& e) {
+      if (e.kind() != Kind::kBadInput) throw;
+      insertSampleRows(session, rows, count, " ON DUPLICATE KEY UPDATE seq = seq");
+    }
   }
 
   std::vector<SampleRow> loadSamples(Id session, int track) override {
@@ -391,6 +380,31 @@ class SqlStore final : public Store {
   }
 
  private:
+  void insertSampleRows(Id session, const SampleRow* rows, std::size_t count, const char* suffix) {
+    inTransaction(*c_, [&] {
+      insertRows("samples", kSampleColumns, kSampleColumnCount, suffix, count,
+                 [&](SqlStatement& st, std::size_t i, int p) {
+                   const SampleRow& r = rows[i];
+                   st.bindInt(p++, session);
+                   st.bindInt(p++, r.track);
+                   st.bindInt(p++, r.seq);
+                   st.bindDouble(p++, r.t);
+                   for (double v : r.pose) st.bindDouble(p++, v);
+                   for (double v : r.joints) {
+                     if (r.has_joints)
+                       st.bindDouble(p++, v);
+                     else
+                       st.bindNull(p++);
+                   }
+                   st.bindDouble(p++, r.grip);
+                   for (double v : r.force) st.bindDouble(p++, v);
+                   st.bindInt(p++, r.pedals);
+                   st.bindInt(p++, r.switches);
+                   st.bindInt(p++, r.activity);
+                 });
+    });
+  }
+
   SqlStatement& stmt(const std::string& sql) {
     auto it = cache_.find(sql);
     if (it == cache_.end()) it = cache_.emplace(sql, c_->prepare(sql)).first;

@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "aramis/storage/store.hpp"
 #include "bench_support.hpp"
@@ -41,6 +42,7 @@ class MariadbServer {
       env = (own_dir_ / "env").string();
     }
     const auto e = readEnv(env);
+    pid_file_ = e.at("ARAMIS_TEST_MARIADB_DIR") + "/mariadbd.pid";
     url_ = "mysql://" + e.at("ARAMIS_TEST_MARIADB_USER") + ":" + e.at("ARAMIS_TEST_MARIADB_PASSWORD") +
            "@127.0.0.1:" + e.at("ARAMIS_TEST_MARIADB_PORT") + "/aramis_test";
   }
@@ -54,15 +56,52 @@ class MariadbServer {
   MariadbServer& operator=(const MariadbServer&) = delete;
   const std::string& url() const { return url_; }
 
+  // CPU seconds (user + system) the server process has used so far, from /proc; -1 if unknown.
+  double serverCpuSeconds() const {
+    std::ifstream pid_in(pid_file_);
+    long pid = 0;
+    if (!(pid_in >> pid)) return -1;
+    std::ifstream stat("/proc/" + std::to_string(pid) + "/stat");
+    std::string text;
+    std::getline(stat, text);
+    const auto close = text.rfind(')');
+    if (close == std::string::npos) return -1;
+    std::istringstream fields(text.substr(close + 2));
+    std::string f;
+    double utime = 0, stime = 0;
+    for (int i = 3; i <= 15 && fields >> f; ++i) {  // fields 14 and 15: utime, stime (clock ticks)
+      if (i == 14) utime = std::stod(f);
+      if (i == 15) stime = std::stod(f);
+    }
+    return (utime + stime) / static_cast<double>(::sysconf(_SC_CLK_TCK));
+  }
+
  private:
   std::filesystem::path own_dir_;
   std::string url_;
+  std::string pid_file_;
 };
 
-const std::string& mariadbUrl() {
+MariadbServer& mariadb() {
   static MariadbServer server;
-  return server.url();
+  return server;
 }
+
+const std::string& mariadbUrl() { return mariadb().url(); }
+
+// Adds server_cpu_us (server CPU time per sample, load-independent unlike wall time) for MariaDB runs.
+class ServerCpu {
+ public:
+  explicit ServerCpu(bool on) : on_(on), start_(on ? mariadb().serverCpuSeconds() : 0.0) {}
+  void report(benchmark::State& state, std::int64_t samples) const {
+    if (!on_ || start_ < 0 || samples == 0) return;
+    state.counters["server_cpu_us"] = (mariadb().serverCpuSeconds() - start_) * 1e6 / static_cast<double>(samples);
+  }
+
+ private:
+  bool on_;
+  double start_;
+};
 
 std::string sqliteUrl() {
   static const std::string path =
@@ -97,6 +136,7 @@ void insertBatched(benchmark::State& state, const std::string& url) {
   const Id session = store->startSession({0, "bench-batched", "default", "bench", "", 0, {}, 0});
   std::vector<SampleRow> rows(static_cast<std::size_t>(state.range(0)));
   std::int64_t seq = 0;
+  const ServerCpu cpu(url.rfind("mysql:", 0) == 0);
   for (auto _ : state) {
     state.PauseTiming();
     nextBatch(rows, seq);
@@ -104,17 +144,20 @@ void insertBatched(benchmark::State& state, const std::string& url) {
     store->insertSamples(session, rows.data(), rows.size());
   }
   state.SetItemsProcessed(state.iterations() * state.range(0));
+  cpu.report(state, state.iterations() * state.range(0));
 }
 
 void insertRowByRow(benchmark::State& state, const std::string& url) {
   auto store = openStore(url);
   const Id session = store->startSession({0, "bench-row-by-row", "default", "bench", "", 0, {}, 0});
   std::int64_t seq = 0;
+  const ServerCpu cpu(url.rfind("mysql:", 0) == 0);
   for (auto _ : state) {
     const SampleRow row = sample(1, seq++);
     store->insertSamples(session, &row, 1);  // one statement and one commit per sample
   }
   state.SetItemsProcessed(state.iterations());
+  cpu.report(state, state.iterations());
 }
 
 void BM_MariadbInsertBatched(benchmark::State& s) { insertBatched(s, mariadbUrl()); }
