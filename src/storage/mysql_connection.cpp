@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cstring>
 #include <mutex>
+#include <unordered_map>
 
 #include "aramis/storage/store_url.hpp"
 #include "sql_connection.hpp"
@@ -264,7 +265,10 @@ class MysqlConnection final : public SqlConnection {
     exec("SET SESSION sql_mode = 'STRICT_ALL_TABLES,NO_ZERO_DATE,NO_ENGINE_SUBSTITUTION'");
     exec("SET SESSION TRANSACTION ISOLATION LEVEL READ COMMITTED");
   }
-  ~MysqlConnection() override { mysql_close(db_); }
+  ~MysqlConnection() override {
+    for (auto& [sql, stmt] : bulk_) mysql_stmt_close(stmt);
+    mysql_close(db_);
+  }
 
   Dialect dialect() const override { return Dialect::kMysql; }
   std::string maskedUrl() const override { return url_; }
@@ -290,6 +294,47 @@ class MysqlConnection final : public SqlConnection {
     while (s->next()) names.push_back(s->getText(0));
     return names;
   }
+  bool bulkExecute(const std::string& sql, const std::vector<BulkColumn>& columns, std::size_t rows) override {
+    if (!bulk_supported_) return false;
+    MYSQL_STMT*& stmt = bulk_[sql];
+    if (!stmt) {
+      stmt = mysql_stmt_init(db_);
+      if (!stmt) fail();
+      if (mysql_stmt_prepare(stmt, sql.data(), sql.size())) {
+        const unsigned err = mysql_stmt_errno(stmt);
+        const std::string why = mysql_stmt_error(stmt);
+        mysql_stmt_close(stmt);
+        bulk_.erase(sql);
+        throw StoreError(classify(err), url_ + ": cannot prepare a statement: " + why);
+      }
+    }
+    std::vector<MYSQL_BIND> binds(columns.size(), MYSQL_BIND{});
+    for (std::size_t i = 0; i < columns.size(); ++i) {
+      const BulkColumn& c = columns[i];
+      MYSQL_BIND& b = binds[i];
+      // The API takes non-const pointers but only reads parameter buffers.
+      if (c.ints) {
+        b.buffer_type = MYSQL_TYPE_LONGLONG;
+        b.buffer = const_cast<std::int64_t*>(c.ints);
+      } else {
+        b.buffer_type = MYSQL_TYPE_DOUBLE;
+        b.buffer = const_cast<double*>(c.doubles);
+      }
+      b.u.indicator = const_cast<char*>(c.null_flags);
+    }
+    auto size = static_cast<unsigned int>(rows);
+    if (mysql_stmt_attr_set(stmt, STMT_ATTR_ARRAY_SIZE, &size) || mysql_stmt_bind_param(stmt, binds.data()) ||
+        mysql_stmt_execute(stmt)) {
+      const unsigned err = mysql_stmt_errno(stmt);
+      if (err == CR_FUNCTION_NOT_SUPPORTED) {  // a server without bulk execution (MySQL): use multi-row INSERTs
+        bulk_supported_ = false;
+        return false;
+      }
+      throw StoreError(classify(err), url_ + ": " + mysql_stmt_error(stmt));
+    }
+    return true;
+  }
+
   std::size_t maxRowsPerInsert(std::size_t columns) const override {
     return std::max<std::size_t>(1, std::min<std::size_t>(1000, 65535 / columns));
   }
@@ -302,6 +347,8 @@ class MysqlConnection final : public SqlConnection {
 
   std::string url_;
   MYSQL* db_ = nullptr;
+  std::unordered_map<std::string, MYSQL_STMT*> bulk_;
+  bool bulk_supported_ = true;
 };
 
 }  // namespace

@@ -37,6 +37,13 @@ class SqlStatement {
   virtual std::int64_t affectedRows() = 0;
 };
 
+// One column of a columnar bulk execution: `rows` values in ints or doubles, optional NULL flags.
+struct BulkColumn {
+  const std::int64_t* ints = nullptr;
+  const double* doubles = nullptr;
+  const char* null_flags = nullptr;  // non-zero: the value of that row is NULL
+};
+
 class SqlConnection {
  public:
   virtual ~SqlConnection() = default;
@@ -52,6 +59,12 @@ class SqlConnection {
   virtual std::vector<std::string> tableNames() = 0;
   // Most rows one multi-row INSERT should carry (placeholder limits, packet size).
   virtual std::size_t maxRowsPerInsert(std::size_t columns) const = 0;
+  // Runs the one-row statement `sql` once per row of the columns in one round trip (MariaDB
+  // bulk execution, array binding). False, doing nothing, where the back end has no such path.
+  virtual bool bulkExecute(const std::string& /*sql*/, const std::vector<BulkColumn>& /*columns*/,
+                           std::size_t /*rows*/) {
+    return false;
+  }
 
   void begin() { exec(dialect() == Dialect::kSqlite ? "BEGIN IMMEDIATE" : "START TRANSACTION"); }
   void commit() { exec("COMMIT"); }

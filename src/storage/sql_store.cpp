@@ -380,8 +380,39 @@ class SqlStore final : public Store {
   }
 
  private:
+  // MariaDB: one bulk execution of the one-row INSERT over columnar arrays (array binding).
+  bool bulkInsertSamples(Id session, const SampleRow* rows, std::size_t count, const char* suffix) {
+    std::vector<std::vector<std::int64_t>> ints(6, std::vector<std::int64_t>(count));
+    std::vector<std::vector<double>> doubles(18, std::vector<double>(count));
+    std::vector<char> joint_null(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      const SampleRow& r = rows[i];
+      ints[0][i] = session;
+      ints[1][i] = r.track;
+      ints[2][i] = r.seq;
+      ints[3][i] = r.pedals;
+      ints[4][i] = r.switches;
+      ints[5][i] = r.activity;
+      doubles[0][i] = r.t;
+      for (int k = 0; k < 7; ++k) doubles[static_cast<std::size_t>(1 + k)][i] = r.pose[k];
+      for (int k = 0; k < 6; ++k) doubles[static_cast<std::size_t>(8 + k)][i] = r.has_joints ? r.joints[k] : 0.0;
+      doubles[14][i] = r.grip;
+      for (int k = 0; k < 3; ++k) doubles[static_cast<std::size_t>(15 + k)][i] = r.force[k];
+      joint_null[i] = r.has_joints ? 0 : 1;
+    }
+    std::vector<BulkColumn> cols;
+    for (int k = 0; k < 3; ++k) cols.push_back({ints[static_cast<std::size_t>(k)].data(), nullptr, nullptr});
+    for (int k = 0; k < 8; ++k) cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), nullptr});
+    for (int k = 8; k < 14; ++k)
+      cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), joint_null.data()});
+    for (int k = 14; k < 18; ++k) cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), nullptr});
+    for (int k = 3; k < 6; ++k) cols.push_back({ints[static_cast<std::size_t>(k)].data(), nullptr, nullptr});
+    return c_->bulkExecute(insertSql("samples", kSampleColumns, kSampleColumnCount, 1, suffix), cols, count);
+  }
+
   void insertSampleRows(Id session, const SampleRow* rows, std::size_t count, const char* suffix) {
     inTransaction(*c_, [&] {
+      if (bulkInsertSamples(session, rows, count, suffix)) return;
       insertRows("samples", kSampleColumns, kSampleColumnCount, suffix, count,
                  [&](SqlStatement& st, std::size_t i, int p) {
                    const SampleRow& r = rows[i];
