@@ -394,25 +394,26 @@ class SqlStore final : public Store {
       ints[4][i] = r.switches;
       ints[5][i] = r.activity;
       doubles[0][i] = r.t;
-      for (int k = 0; k < 7; ++k) doubles[static_cast<std::size_t>(1 + k)][i] = r.pose[k];
-      for (int k = 0; k < 6; ++k) doubles[static_cast<std::size_t>(8 + k)][i] = r.has_joints ? r.joints[k] : 0.0;
+      for (std::size_t k = 0; k < 7; ++k) doubles[1 + k][i] = r.pose[k];
+      for (std::size_t k = 0; k < 6; ++k) doubles[8 + k][i] = r.has_joints ? r.joints[k] : 0.0;
       doubles[14][i] = r.grip;
-      for (int k = 0; k < 3; ++k) doubles[static_cast<std::size_t>(15 + k)][i] = r.force[k];
+      for (std::size_t k = 0; k < 3; ++k) doubles[15 + k][i] = r.force[k];
       joint_null[i] = r.has_joints ? 0 : 1;
     }
+    // Column order of kSampleColumns: 3 ints, t and the pose, 6 nullable joints, grip and force, 3 ints.
     std::vector<BulkColumn> cols;
-    for (int k = 0; k < 3; ++k) cols.push_back({ints[static_cast<std::size_t>(k)].data(), nullptr, nullptr});
-    for (int k = 0; k < 8; ++k) cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), nullptr});
-    for (int k = 8; k < 14; ++k)
-      cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), joint_null.data()});
-    for (int k = 14; k < 18; ++k) cols.push_back({nullptr, doubles[static_cast<std::size_t>(k)].data(), nullptr});
-    for (int k = 3; k < 6; ++k) cols.push_back({ints[static_cast<std::size_t>(k)].data(), nullptr, nullptr});
+    cols.reserve(kSampleColumnCount);
+    for (std::size_t k = 0; k < 3; ++k) cols.push_back({ints[k].data(), nullptr, nullptr});
+    for (std::size_t k = 0; k < 8; ++k) cols.push_back({nullptr, doubles[k].data(), nullptr});
+    for (std::size_t k = 8; k < 14; ++k) cols.push_back({nullptr, doubles[k].data(), joint_null.data()});
+    for (std::size_t k = 14; k < 18; ++k) cols.push_back({nullptr, doubles[k].data(), nullptr});
+    for (std::size_t k = 3; k < 6; ++k) cols.push_back({ints[k].data(), nullptr, nullptr});
     return c_->bulkExecute(insertSql("samples", kSampleColumns, kSampleColumnCount, 1, suffix), cols, count);
   }
 
   void insertSampleRows(Id session, const SampleRow* rows, std::size_t count, const char* suffix) {
     inTransaction(*c_, [&] {
-      if (bulkInsertSamples(session, rows, count, suffix)) return;
+      if (c_->dialect() == Dialect::kMysql && bulkInsertSamples(session, rows, count, suffix)) return;
       insertRows("samples", kSampleColumns, kSampleColumnCount, suffix, count,
                  [&](SqlStatement& st, std::size_t i, int p) {
                    const SampleRow& r = rows[i];
