@@ -7,6 +7,10 @@
 #include <string>
 #include <vector>
 
+namespace aramis::storage {
+class StoreError;
+}
+
 namespace aramis::cli {
 
 enum ExitCode : int {
@@ -58,5 +62,7 @@ Command ikCommand();
 Command obbCommand();
 Command reachCommand();
 Command teleopCommand();
+Command dbCommand();  // db_command.cpp; storeExitCode maps a StoreError to the exit code
+int storeExitCode(const storage::StoreError& e);
 
 }  // namespace aramis::cli
