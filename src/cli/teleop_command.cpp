@@ -3,9 +3,12 @@
 // the instruments did in format 1.
 #include <algorithm>
 #include <cstdio>
+#include <filesystem>
+#include <memory>
 
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/storage/recorder.hpp"
 #include "aramis/teleop/script_player.hpp"
 #include "cli.hpp"
 
@@ -27,6 +30,46 @@ teleop::ConsoleScript loadScript(const std::string& file) {
   }
 }
 
+// One recorded sample per track and session cycle (thesis 3.4.1): pose, joints, grip, pedals, activity.
+storage::SampleRow sampleOf(const teleop::TrackCommand& tc, const teleop::TeleopOutput& out, double t0) {
+  storage::SampleRow row;
+  row.t = out.t_s - t0;
+  const kin::Vector3& p = tc.basis_T_tip.translation();
+  const kin::Quaternion q(tc.basis_T_tip.linear());
+  const double pose[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
+  std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
+  row.has_joints = true;
+  for (int j = 0; j < kin::kRobotDof; ++j) row.joints[j] = tc.joints.robot[j];
+  row.grip = tc.grip;
+  row.switches = (tc.driven ? 1U : 0U) | (out.flags.collision_blocked ? 2U : 0U) | (out.flags.estop ? 4U : 0U);
+  row.activity = out.activity;
+  return row;
+}
+
+struct Recording {
+  std::unique_ptr<storage::Recorder> recorder;
+  double t0 = 0.0;
+  void push(const teleop::TeleopOutput& out) {
+    for (std::size_t i = 0; i < out.tracks.size(); ++i)
+      if (out.tracks[i].present) recorder->producer(static_cast<int>(i) + 1).push(sampleOf(out.tracks[i], out, t0));
+  }
+};
+
+std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& setup, const teleop::Program& program,
+                                                 const std::string& script) {
+  storage::RecorderConfig config;
+  config.url = *args.get("db");
+  config.session.name = args.get("name").value_or(std::filesystem::path(script).stem().string());
+  config.session.setup = setup.name;
+  config.session.program = program.name;
+  config.session.operator_name = "aramis-cli teleop";
+  config.tracks.clear();
+  for (const Track& t : setup.tracks) config.tracks.push_back(t.id);
+  return std::make_unique<storage::Recorder>(config, storage::Recorder::Connector{}, [](const std::string& line) {
+    std::fprintf(stderr, "%s\n", line.c_str());
+  });
+}
+
 void printSummary(const teleop::PlayReport& r, const std::string& program) {
   const std::size_t rows = r.run.rowCount();
   std::printf(
@@ -39,7 +82,17 @@ void printSummary(const teleop::PlayReport& r, const std::string& program) {
   } else {
     std::printf("null");
   }
-  std::printf(",\"step_us\":{\"p50\":%.2f,\"p99\":%.2f}}\n", percentile(r.step_us, 0.5), percentile(r.step_us, 0.99));
+  std::printf(",\"step_us\":{\"p50\":%.2f,\"p99\":%.2f}", percentile(r.step_us, 0.5), percentile(r.step_us, 0.99));
+}
+
+void printRecording(const storage::Recorder* recorder) {
+  if (recorder) {
+    const storage::RecorderCounters c = recorder->counters();
+    std::printf(",\"recording\":{\"session\":%lld,\"generated\":%lld,\"stored\":%lld,\"lost\":%lld}",
+                static_cast<long long>(recorder->session()), static_cast<long long>(c.generated),
+                static_cast<long long>(c.stored), static_cast<long long>(c.lost));
+  }
+  std::printf("}\n");
 }
 
 int runTeleop(const Args& args) {
@@ -50,35 +103,48 @@ int runTeleop(const Args& args) {
   options.output_rate_hz = args.number("rate", options.output_rate_hz);
   if (!(options.output_rate_hz > 0.0 && options.output_rate_hz <= options.session_rate_hz))
     throw UsageError("--rate must lie in (0, 1000] Hz");
+  const std::string out = args.require("out");
+  Recording recording;
+  if (args.get("db")) {
+    recording.recorder = startRecorder(args, setup, program, args.require("script"));
+    recording.t0 = script.start_s();
+  }
   teleop::PlayReport report;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
-    report = teleop::playScript(session, script, options);
+    teleop::CycleSink sink;
+    if (recording.recorder) sink = [&recording](const teleop::TeleopOutput& o) { recording.push(o); };
+    report = teleop::playScript(session, script, options, sink);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   }
-  io::writeTrajectoryCsv(args.require("out"), report.run);
+  if (recording.recorder) recording.recorder->stop();
+  io::writeTrajectoryCsv(out, report.run);
   printSummary(report, program.name);
+  printRecording(recording.recorder.get());
   return kExitOk;
 }
 
 }  // namespace
 
 Command teleopCommand() {
-  return {"teleop",
-          "play a master-console script against the set-up's robots (formats.md 4)",
-          "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
-          "                         [--rate HZ] [--db URL]\n\n"
-          "SCRIPT.csv: t,device,x,y,z,qw,qx,qy,qz,button with device phantom-left, phantom-right or\n"
-          "pedal-NAME; stylus poses in the PHANToM frame P (mm). The instruments move into the situs before\n"
-          "the script's first row; the masters connect on the startstop pedal (at the first row when the\n"
-          "script never presses it). The stylus button closes the driven instrument's gripper. Default\n"
-          "program: two-arms-manual (phantom-right -> track 1, phantom-left -> track 2).\n"
-          "RUN.csv: format 1, every track of the set-up, at --rate (1000) Hz in the script's time base.\n"
-          "stdout: {\"ok\":true,\"rows\":N,\"cycles\":C,...,\"step_us\":{\"p50\":..,\"p99\":..}}.\n",
-          {"script", "setup", "out", "program", "rate", "db"},
-          {},
-          runTeleop};
+  return {
+      "teleop",
+      "play a master-console script against the set-up's robots (formats.md 4)",
+      "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
+      "                         [--rate HZ] [--db URL [--name NAME]]\n\n"
+      "SCRIPT.csv: t,device,x,y,z,qw,qx,qy,qz,button with device phantom-left, phantom-right or\n"
+      "pedal-NAME; stylus poses in the PHANToM frame P (mm). The instruments move into the situs before\n"
+      "the script's first row; the masters connect on the startstop pedal (at the first row when the\n"
+      "script never presses it). The stylus button closes the driven instrument's gripper. Default\n"
+      "program: two-arms-manual (phantom-right -> track 1, phantom-left -> track 2).\n"
+      "RUN.csv: format 1, every track of the set-up, at --rate (1000) Hz in the script's time base.\n"
+      "--db URL records every session cycle of every track (pose, joints, grip, switches, activity) to the\n"
+      "store as session NAME (default: the script's file name), through the real-time recorder.\n"
+      "stdout: {\"ok\":true,\"rows\":N,\"cycles\":C,...,\"step_us\":{\"p50\":..,\"p99\":..}[,\"recording\":{..}]}.\n",
+      {"script", "setup", "out", "program", "rate", "db", "name"},
+      {},
+      runTeleop};
 }
 
 }  // namespace aramis::cli

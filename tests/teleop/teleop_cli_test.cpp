@@ -9,6 +9,7 @@
 
 #include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/storage/store.hpp"
 
 using aramis::test::cliStderr;
 using aramis::test::runCli;
@@ -99,4 +100,25 @@ TEST(TeleopCli, BadScriptsAreRefusedNamingTheLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(cliStderr().find("pedal 'jump'"), std::string::npos) << cliStderr();
   EXPECT_FALSE(std::filesystem::exists(run));
+}
+
+TEST(TeleopCli, EveryCycleOfEveryTrackIsRecorded) {
+  const auto script = temp("rec.csv"), run = temp("rec_run.csv"), db = temp("rec.db");
+  std::filesystem::remove(db);
+  writeScript(script, 2.0);
+  const auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string() +
+                        " --db sqlite:" + db.string() + " --name scripted-run");
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  const auto store = aramis::storage::openStore("sqlite:" + db.string());
+  const auto sessions = store->listSessions();
+  ASSERT_EQ(sessions.size(), 1U);
+  EXPECT_EQ(sessions[0].name, "scripted-run");
+  EXPECT_TRUE(sessions[0].ended.has_value());
+  // 2 s of script at 1 kHz (2001 cycles) for each of the set-up's 4 tracks.
+  EXPECT_EQ(store->countSamples(sessions[0].id), 4 * 2001);
+  const auto right = store->loadSamples(sessions[0].id, 1);
+  ASSERT_EQ(right.size(), 2001U);
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  EXPECT_NEAR(right.back().pose[0], rec.tracks.at(1).back().position.x(), 1e-6) << "the store holds what RUN.csv holds";
+  EXPECT_TRUE(right.back().has_joints);
 }
