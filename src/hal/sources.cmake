@@ -1,2 +1,7 @@
 list(APPEND ARAMIS_CORE_SOURCES
-  ${CMAKE_CURRENT_LIST_DIR}/link_state.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/link_state.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/posix_io.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/force_amplifier.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/force_datagram.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/can_source.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/force_forwarder.cpp)

@@ -1,0 +1,2 @@
+list(APPEND ARAMIS_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/force_profile.cpp)
