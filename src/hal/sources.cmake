@@ -4,4 +4,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/force_amplifier.cpp
   ${CMAKE_CURRENT_LIST_DIR}/force_datagram.cpp
   ${CMAKE_CURRENT_LIST_DIR}/can_source.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/force_forwarder.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/force_forwarder.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/udp_force_sensor.cpp)
