@@ -5,4 +5,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/force_datagram.cpp
   ${CMAKE_CURRENT_LIST_DIR}/can_source.cpp
   ${CMAKE_CURRENT_LIST_DIR}/force_forwarder.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/udp_force_sensor.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/udp_force_sensor.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/serial_port.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kuka_protocol.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kuka_kr6.cpp)

@@ -4,7 +4,8 @@ find_package(Threads REQUIRED)
 add_executable(aramis_devices_tests
   ../unit/test_main.cpp
   force_decoder_test.cpp
-  forced_test.cpp)
+  forced_test.cpp
+  kuka_test.cpp)
 target_link_libraries(aramis_devices_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
 target_compile_definitions(aramis_devices_tests PRIVATE
   ARAMIS_FORCED="$<TARGET_FILE:aramis-forced>"
