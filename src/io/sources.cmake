@@ -1,3 +1,4 @@
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/csv.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/trajectory_csv.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory_csv.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/master_script.cpp)

@@ -1,0 +1,19 @@
+#pragma once
+// A PHANToM back end chosen by configuration (formats.md 3.6): a device file with
+// schema "aramis.phantom-device/1" (docs/formats/phantom-device.md) whose "backend" is
+//   simulated                 SimulatedPhantom (optional "script": a formats.md 4 script)
+//   kernel                    KernelDriverPhantom (the ported driver of thesis A.6)
+//   openhaptics-unavailable   a placeholder whose open() fails with a LinkError saying
+//                             that the OpenHaptics HD API is not part of this build
+#include <filesystem>
+#include <memory>
+
+#include "aramis/hal/phantom_device.hpp"
+
+namespace aramis::hal {
+
+// Throws ConfigError naming the file and the key for a bad file (unknown backend, missing
+// calibration, unreadable script, ...). Relative paths in the file are relative to it.
+std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file);
+
+}  // namespace aramis::hal

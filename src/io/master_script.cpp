@@ -1,0 +1,88 @@
+#include "aramis/io/master_script.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <map>
+
+#include "aramis/io/csv.hpp"
+
+namespace aramis::io {
+
+namespace {
+
+constexpr const char* kHeader = "t,device,x,y,z,qw,qx,qy,qz,button";
+
+bool validDevice(const std::string& d) {
+  if (d == "phantom-left" || d == "phantom-right") return true;
+  if (d.rfind("pedal-", 0) != 0 || d.size() == 6) return false;
+  for (char c : d.substr(6))
+    if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_')) return false;
+  return true;
+}
+
+}  // namespace
+
+std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw CsvError(file.string() + ": cannot open file");
+  std::vector<MasterScriptRow> rows;
+  std::map<std::string, double> last_t;
+  std::string text;
+  bool header = false;
+  for (int number = 1; std::getline(in, text); ++number) {
+    if (!text.empty() && text.back() == '\r') text.pop_back();
+    if (text.empty() || text[0] == '#') continue;
+    const std::string where = file.string() + ":" + std::to_string(number) + ": ";
+    auto cells = splitCsvLine(text);
+    if (!header) {
+      std::string joined;
+      for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
+      if (joined != kHeader) throw CsvError(where + "header must be '" + kHeader + "', found '" + text + "'");
+      header = true;
+      continue;
+    }
+    if (cells.size() != 10) throw CsvError(where + "expected 10 columns, found " + std::to_string(cells.size()));
+    MasterScriptRow row;
+    row.line = number;
+    if (!parseFinite(cells[0], row.t_s)) throw CsvError(where + "column 't': '" + cells[0] + "' is not a number");
+    row.device = cells[1];
+    if (!validDevice(row.device))
+      throw CsvError(where + "column 'device': '" + row.device + "' is not phantom-left, phantom-right or pedal-NAME");
+    const bool pedal = row.device.rfind("pedal-", 0) == 0;
+    double v[7] = {};
+    static const char* names[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
+    for (int i = 0; i < 7; ++i) {
+      const std::string& cell = cells[2 + static_cast<std::size_t>(i)];
+      if (pedal) {
+        if (!cell.empty()) throw CsvError(where + "column '" + names[i] + "' must be empty for a pedal");
+      } else if (!parseFinite(cell, v[i])) {
+        throw CsvError(where + "column '" + names[i] + "': '" + cell + "' is not a number");
+      }
+    }
+    if (cells[9] != "0" && cells[9] != "1") throw CsvError(where + "column 'button': '" + cells[9] + "' is not 0 or 1");
+    row.button = cells[9] == "1";
+    if (!pedal) {
+      const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
+      if (std::abs(norm - 1.0) > 1e-3)
+        throw CsvError(where + "quaternion (qw,qx,qy,qz) has norm " + std::to_string(norm) + ", expected 1");
+      row.has_pose = true;
+      row.pose.position_mm = kin::Vector3(v[0], v[1], v[2]);
+      row.pose.orientation = kin::Quaternion(v[3], v[4], v[5], v[6]).normalized();
+    }
+    if (auto it = last_t.find(row.device); it != last_t.end() && !(row.t_s > it->second))
+      throw CsvError(where + "time " + std::to_string(row.t_s) + " of " + row.device + " does not increase");
+    last_t[row.device] = row.t_s;
+    rows.push_back(std::move(row));
+  }
+  if (!header) throw CsvError(file.string() + ": empty file, expected header '" + kHeader + "'");
+  return rows;
+}
+
+std::vector<MasterScriptRow> rowsOf(const std::vector<MasterScriptRow>& rows, const std::string& device) {
+  std::vector<MasterScriptRow> out;
+  for (const auto& r : rows)
+    if (r.device == device || r.device == "pedal-" + device) out.push_back(r);
+  return out;
+}
+
+}  // namespace aramis::io
