@@ -44,6 +44,7 @@ void SimulatedPhantom::open() {
   open_ = true;
   frame_ = 0;
   outside_ = 0;
+  invalid_forces_ = 0;
   outside_now_ = false;
   forces_.clear();
   forces_.reserve(config_.record_capacity);
@@ -89,9 +90,10 @@ StylusState SimulatedPhantom::servoFrame(const kin::Vector3& force_N) {
   last_.button = sample.button;
   last_.frame = frame_;
 
-  ForceRecord rec{t, force_N, kin::Vector3::Zero()};
-  const kin::ServoTorques servo =
-      kinematics_.servoTorques(force_N.allFinite() ? force_N : kin::Vector3::Zero(), last_.joints_rad);
+  const bool finite = force_N.allFinite();
+  if (!finite) ++invalid_forces_;
+  ForceRecord rec{t, finite ? force_N : kin::Vector3::Zero(), kin::Vector3::Zero()};
+  const kin::ServoTorques servo = kinematics_.servoTorques(rec.requested_n, last_.joints_rad);
   if (servo.on()) rec.applied_n = servo.force_n;
   if (forces_.size() < config_.record_capacity)
     forces_.push_back(rec);

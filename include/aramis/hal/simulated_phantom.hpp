@@ -31,7 +31,7 @@ using StylusScript = std::function<StylusSample(double t_s)>;
 
 struct ForceRecord {
   double t_s = 0.0;
-  kin::Vector3 requested_n = kin::Vector3::Zero();  // what servoFrame() was given
+  kin::Vector3 requested_n = kin::Vector3::Zero();  // what servoFrame() was given (0 if not finite)
   kin::Vector3 applied_n = kin::Vector3::Zero();    // after the clamp and the servo mapping
 };
 
@@ -60,6 +60,8 @@ class SimulatedPhantom final : public PhantomDevice {
   const std::vector<ForceRecord>& forces() const { return forces_; }
   std::uint64_t forcesNotRecorded() const { return not_recorded_; }
   std::uint64_t outsideWorkspace() const { return outside_; }
+  // Non-finite force requests: displayed and recorded as zero.
+  std::uint64_t invalidForces() const { return invalid_forces_; }
   // Writes the recorded forces as CSV "t,fx,fy,fz,requested_fx,requested_fy,requested_fz" (atomic).
   void writeForcesCsv(const std::filesystem::path& file) const;
 
@@ -74,6 +76,7 @@ class SimulatedPhantom final : public PhantomDevice {
   std::uint64_t outside_ = 0;
   std::vector<ForceRecord> forces_;
   std::uint64_t not_recorded_ = 0;
+  std::uint64_t invalid_forces_ = 0;
 };
 
 }  // namespace aramis::hal
