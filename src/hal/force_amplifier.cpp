@@ -75,7 +75,8 @@ AmplifierConfig AmplifierConfig::load(const std::filesystem::path& file) {
     set.offset_n = readTriple(entry, "offset_n", 0.0);
     for (double fs : set.full_scale_n)
       if (!(fs > 0.0)) entry.child("full_scale_n").fail("full scale must be positive");
-    if (!instruments.insert(set.instrument).second) entry.fail("instrument " + std::to_string(set.instrument) + " twice");
+    if (!instruments.insert(set.instrument).second)
+      entry.fail("instrument " + std::to_string(set.instrument) + " twice");
     if (!ids.insert(set.can_id).second) entry.fail("CAN identifier used twice");
     config.instruments.push_back(set);
   }

@@ -56,8 +56,8 @@ void ForceForwarder::run(const std::atomic<bool>& stop, std::atomic<bool>& reset
   const double start = monotonicSeconds();
   last_frame_s_ = start;
   for (auto& b : buckets_) b = {config_.flood_factor * config_.rate_hz * 0.05 + 1.0, start};
-  logLine(kLog, "forwarding " + source_->describe() + " to udp:" + config_.udp_host + ":" +
-                    std::to_string(config_.udp_port));
+  logLine(kLog,
+          "forwarding " + source_->describe() + " to udp:" + config_.udp_host + ":" + std::to_string(config_.udp_port));
   while (!stop.load(std::memory_order_acquire)) {
     pollfd fds[2] = {{source_open_ ? source_->fd() : -1, POLLIN, 0}, {udp_.get(), POLLIN, 0}};
     const int n = ::poll(fds, 2, 10);

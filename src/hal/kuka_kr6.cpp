@@ -57,8 +57,7 @@ void KukaKR6::fail(const std::string& what) {
 
 void KukaKR6::requireState(LinkState wanted, const char* operation) const {
   if (state_ != wanted)
-    throw LinkError(name() + ": " + operation + " needs the link " + toString(wanted) + ", it is " +
-                    toString(state_));
+    throw LinkError(name() + ": " + operation + " needs the link " + toString(wanted) + ", it is " + toString(state_));
 }
 
 void KukaKR6::send(const std::string& body) { port_->writeAll(kuka::encodeFrame(body), config_.reply_timeout); }
@@ -185,7 +184,8 @@ void KukaKR6::handleRealTimeFrame(const std::vector<std::string>& t, CycleResult
       return;
     }
     const std::uint64_t cycle = std::stoull(t[1]);
-    if (have_cycle_ && cycle > controller_cycle_ + 1) lost_ += static_cast<std::uint32_t>(cycle - controller_cycle_ - 1);
+    if (have_cycle_ && cycle > controller_cycle_ + 1)
+      lost_ += static_cast<std::uint32_t>(cycle - controller_cycle_ - 1);
     have_cycle_ = true;
     controller_cycle_ = cycle;
     measured_ = *q;

@@ -16,8 +16,9 @@ class UnavailablePhantom final : public PhantomDevice {
   UnavailablePhantom(std::string name, double peak) : name_(std::move(name)), peak_(peak) {}
   std::string name() const override { return name_; }
   void open() override {
-    throw LinkError(name_ + ": backend 'openhaptics-unavailable': the OpenHaptics HD API is not part of this build "
-                            "(it is not in the package registries); use backend 'simulated' or 'kernel'");
+    throw LinkError(name_ +
+                    ": backend 'openhaptics-unavailable': the OpenHaptics HD API is not part of this build "
+                    "(it is not in the package registries); use backend 'simulated' or 'kernel'");
   }
   void close() noexcept override {}
   StylusState servoFrame(const kin::Vector3& /*force_N*/) override { throw LinkError(name_ + ": not open"); }
@@ -44,7 +45,8 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
   const JsonReader root = JsonReader::fromFile(device_file);
   root.expectSchema("aramis.phantom-device/1");
   const std::string name = root.string("name");
-  if (name != "phantom-left" && name != "phantom-right") root.child("name").fail("expected phantom-left or phantom-right");
+  if (name != "phantom-left" && name != "phantom-right")
+    root.child("name").fail("expected phantom-left or phantom-right");
   const kin::PhantomGeometry geometry =
       loadPhantomGeometry(resolveModel("phantoms", root.string("model", "premium15")));
   const std::string backend = root.string("backend");

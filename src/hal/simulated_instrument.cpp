@@ -9,11 +9,14 @@ namespace aramis::hal {
 
 namespace {
 double toward(double from, double to, double max_step) { return from + std::clamp(to - from, -max_step, max_step); }
-double within(double v, const kin::JointLimits& l) { return std::isfinite(v) ? std::clamp(v, l.min_rad, l.max_rad) : 0.0; }
+double within(double v, const kin::JointLimits& l) {
+  return std::isfinite(v) ? std::clamp(v, l.min_rad, l.max_rad) : 0.0;
+}
 }  // namespace
 
 SimulatedInstrument::SimulatedInstrument(InstrumentDescription description, std::function<double()> clock)
-    : description_(std::move(description)), clock_(clock ? std::move(clock) : std::function<double()>(monotonicSeconds)) {
+    : description_(std::move(description)),
+      clock_(clock ? std::move(clock) : std::function<double()>(monotonicSeconds)) {
   current_ = target_ = clamp({});
   last_t_ = clock_();
 }

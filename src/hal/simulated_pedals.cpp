@@ -5,9 +5,7 @@
 
 namespace aramis::hal {
 
-std::vector<std::string> standardPedals() {
-  return {kPedalStartStop, kPedalClutch, kPedalOffset, kPedalEmergencyStop};
-}
+std::vector<std::string> standardPedals() { return {kPedalStartStop, kPedalClutch, kPedalOffset, kPedalEmergencyStop}; }
 
 namespace {
 void addName(std::vector<std::string>& names, const std::string& n) {

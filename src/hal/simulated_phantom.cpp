@@ -51,8 +51,8 @@ void SimulatedPhantom::open() {
   not_recorded_ = 0;
   const kin::PhantomIkResult rest = kinematics_.inverse(config_.workspace_center_mm);
   if (!rest.ok())
-    throw LinkError(config_.name + ": the workspace centre (" + std::to_string(config_.workspace_center_mm.x()) +
-                    ", " + std::to_string(config_.workspace_center_mm.y()) + ", " +
+    throw LinkError(config_.name + ": the workspace centre (" + std::to_string(config_.workspace_center_mm.x()) + ", " +
+                    std::to_string(config_.workspace_center_mm.y()) + ", " +
                     std::to_string(config_.workspace_center_mm.z()) + ") mm is outside the device's workspace");
   last_ = {};
   last_.pose = kin::translation(config_.workspace_center_mm);
@@ -77,7 +77,8 @@ StylusState SimulatedPhantom::servoFrame(const kin::Vector3& force_N) {
   if (ik.ok()) {
     last_.pose = kin::makeTransform(sample.pose.rotation(), p);
     last_.joints_rad = ik.q;
-    if (outside_now_) logLine("phantom", config_.name + ": stylus back inside the workspace at t = " + std::to_string(t));
+    if (outside_now_)
+      logLine("phantom", config_.name + ": stylus back inside the workspace at t = " + std::to_string(t));
     outside_now_ = false;
   } else {
     ++outside_;

@@ -53,10 +53,11 @@ int UdpForceSensor::receiveAvailable() {
   for (;;) {
     sockaddr_in from{};
     socklen_t len = sizeof from;
-    const ssize_t n = ::recvfrom(fd_.get(), buffer, sizeof buffer, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from),
-                                 &len);
+    const ssize_t n =
+        ::recvfrom(fd_.get(), buffer, sizeof buffer, MSG_DONTWAIT, reinterpret_cast<sockaddr*>(&from), &len);
     if (n < 0) return taken;  // EAGAIN: drained
-    const std::uint64_t sender = (static_cast<std::uint64_t>(ntohl(from.sin_addr.s_addr)) << 16U) | ntohs(from.sin_port);
+    const std::uint64_t sender =
+        (static_cast<std::uint64_t>(ntohl(from.sin_addr.s_addr)) << 16U) | ntohs(from.sin_port);
     take(buffer, static_cast<std::size_t>(n), sender);
     ++taken;
   }
@@ -84,8 +85,7 @@ void UdpForceSensor::take(const std::uint8_t* data, std::size_t size, std::uint6
   sender_.store(sender, std::memory_order_relaxed);
   datagrams_.fetch_add(1, std::memory_order_relaxed);
   const double now = monotonicSeconds();
-  for (const auto& e : d->entries)
-    samples_[e.instrument].store({e.fx, e.fy, e.fz, d->t_s, now, d->seq, 1});
+  for (const auto& e : d->entries) samples_[e.instrument].store({e.fx, e.fy, e.fz, d->t_s, now, d->seq, 1});
 }
 
 std::optional<ForceReading> UdpForceSensor::latest(int instrument) {

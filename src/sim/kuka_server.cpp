@@ -66,8 +66,10 @@ void KukaServer::reply(const std::string& body) {
   const auto deadline = Clock::now() + std::chrono::milliseconds(100);
   while (done < frame.size() && Clock::now() < deadline) {
     const ssize_t n = ::write(line_.get(), frame.data() + done, frame.size() - done);
-    if (n > 0) done += static_cast<std::size_t>(n);
-    else if (n < 0 && errno != EAGAIN && errno != EINTR) return;
+    if (n > 0)
+      done += static_cast<std::size_t>(n);
+    else if (n < 0 && errno != EAGAIN && errno != EINTR)
+      return;
   }
 }
 

@@ -122,8 +122,7 @@ TEST(ForceDecoder, BadAmplifierFilesNameTheKey) {
       EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
     }
   };
-  expectError(R"({"schema": "aramis.amplifiers/1", "instruments": [{"instrument": 1, "can_id": "0x800"}]})",
-              "can_id");
+  expectError(R"({"schema": "aramis.amplifiers/1", "instruments": [{"instrument": 1, "can_id": "0x800"}]})", "can_id");
   expectError(R"({"schema": "aramis.amplifiers/1", "instruments": [{"instrument": 1, "can_id": 16},
               {"instrument": 2, "can_id": 16}]})",
               "twice");

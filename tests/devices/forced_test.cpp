@@ -3,8 +3,8 @@
 // the datagram with its own reader written from the spec. Faults: stall, flood,
 // malformed frames, a source that goes away; the UdpForceSensor on the receiving side.
 #include <arpa/inet.h>
-#include <linux/can.h>
 #include <gtest/gtest.h>
+#include <linux/can.h>
 #include <netinet/in.h>
 #include <sys/socket.h>
 #include <sys/un.h>
@@ -265,8 +265,8 @@ TEST_F(ForcedTest, SourceThatGoesAwayIsReconnected) {
   auto forced = startForced(rx);
   ASSERT_FALSE(rx.collect(milliseconds(300)).empty());
   EXPECT_EQ(amp->wait(milliseconds(3000)), 0);
-  EXPECT_TRUE(eventually([&] { return forced->err().find("closed; reconnecting") != std::string::npos; },
-                         milliseconds(2000)))
+  EXPECT_TRUE(
+      eventually([&] { return forced->err().find("closed; reconnecting") != std::string::npos; }, milliseconds(2000)))
       << forced->err();
   auto amp2 = startAmp({"--rate", "200"}, "simamp2");
   EXPECT_TRUE(eventually([&] { return forced->err().find("reconnected") != std::string::npos; }, milliseconds(3000)))
@@ -309,9 +309,9 @@ TEST_F(ForcedTest, UdpForceSensorPublishesLatestReadingsAndResetsRemotely) {
   hal::UdpForceSensor sensor({"127.0.0.1", 0, 0.05});
   sensor.start();
   auto amp = startAmp({"--profile", "constant:2,0,-1", "--rate", "300"});
-  ChildProcess forced({ARAMIS_FORCED, "--can", "seqpacket:" + sock_, "--udp",
-                       "127.0.0.1:" + std::to_string(sensor.port())},
-                      dir_, "forced");
+  ChildProcess forced(
+      {ARAMIS_FORCED, "--can", "seqpacket:" + sock_, "--udp", "127.0.0.1:" + std::to_string(sensor.port())}, dir_,
+      "forced");
   std::atomic<bool> done{false};
   std::atomic<int> readings{0};
   std::thread reader([&] {  // a PHANToM thread reading concurrently with the receiver thread

@@ -75,10 +75,10 @@ class DocClient {
   std::string receiveStarting(const std::string& prefix, std::chrono::milliseconds timeout = 500ms) {
     const auto end = std::chrono::steady_clock::now() + timeout;
     while (std::chrono::steady_clock::now() < end) {
-      std::string r = receive(end - std::chrono::steady_clock::now() > 0ms
-                                  ? std::chrono::duration_cast<std::chrono::milliseconds>(
-                                        end - std::chrono::steady_clock::now())
-                                  : 1ms);
+      std::string r =
+          receive(end - std::chrono::steady_clock::now() > 0ms
+                      ? std::chrono::duration_cast<std::chrono::milliseconds>(end - std::chrono::steady_clock::now())
+                      : 1ms);
       if (r.rfind(prefix, 0) == 0) return r;
     }
     return "";

@@ -69,8 +69,7 @@ TEST(SimulatedInstrument, ServosFollowCommandsWithinRangesAndSpeeds) {
   Random rng(71);
   hal::InstrumentJoints prev = tool.read();
   for (int i = 0; i < 2000; ++i) {
-    if (i % 50 == 0)
-      tool.write({rng.uniform(-6, 6), rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)});
+    if (i % 50 == 0) tool.write({rng.uniform(-6, 6), rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)});
     const hal::InstrumentJoints target = tool.target();
     EXPECT_TRUE(g.roll.contains(target.shaft_roll_rad) && g.pitch.contains(target.wrist_rad) &&
                 g.yaw.contains(target.finger1_rad) && g.yaw.contains(target.finger2_rad))

@@ -107,8 +107,8 @@ TEST(SimulatedPhantom, ForcesAreRecordedAndClampedToThePeakForce) {
 
   const auto dir = makeTempDir("phantom");
   device.writeForcesCsv(dir / "forces.csv");
-  const auto rows = io::readNumericCsv(dir / "forces.csv", {"t", "fx", "fy", "fz", "requested_fx", "requested_fy",
-                                                            "requested_fz"});
+  const auto rows =
+      io::readNumericCsv(dir / "forces.csv", {"t", "fx", "fy", "fz", "requested_fx", "requested_fy", "requested_fz"});
   ASSERT_EQ(rows.size(), device.forces().size());
   EXPECT_NEAR(rows[3].values[4], asked[3].x(), 1e-6);
   std::filesystem::remove_all(dir);

@@ -69,8 +69,8 @@ Options parse(int argc, char** argv) {
       std::cout << kUsage;
       std::exit(0);
     }
-    static const char* known[] = {"--seqpacket", "--rate",      "--instruments", "--profile",
-                                  "--seconds",   "--stall-after", "--stall-for",  "--bad-every"};
+    static const char* known[] = {"--seqpacket", "--rate",        "--instruments", "--profile",
+                                  "--seconds",   "--stall-after", "--stall-for",   "--bad-every"};
     bool ok = false;
     for (const char* k : known) ok = ok || a == k;
     if (!ok) usage("unknown option '" + a + "'");

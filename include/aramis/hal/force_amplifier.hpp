@@ -22,8 +22,8 @@
 namespace aramis::hal {
 
 struct AmplifierChannelSet {
-  int instrument = 1;                             // 1..3 (formats.md 1 tracks)
-  std::uint32_t can_id = 0x610;                   // standard 11-bit identifier of the measurement frames
+  int instrument = 1;                              // 1..3 (formats.md 1 tracks)
+  std::uint32_t can_id = 0x610;                    // standard 11-bit identifier of the measurement frames
   std::array<double, 3> full_scale_n{10, 10, 10};  // x, y, z
   std::array<double, 3> offset_n{0, 0, 0};         // subtracted after scaling
 };

@@ -23,7 +23,7 @@ struct PhnEncoders {
   std::uint32_t status;   // bit 0 amplifiers enabled, bit 1 over-temperature (motors cut by the card)
 };
 struct PhnForces {
-  std::int32_t dac[3];  // motor values of servos 1..3, signed, |dac| <= dac_limit
+  std::int32_t dac[3];   // motor values of servos 1..3, signed, |dac| <= dac_limit
   std::uint32_t enable;  // 1 amplifiers on, 0 off
 };
 static_assert(sizeof(PhnEncoders) == 32 && sizeof(PhnForces) == 16, "the assumed driver ABI");
@@ -32,10 +32,10 @@ inline constexpr unsigned long kPhnIocGetEncoders = _IOR(kPhnIocMagic, 0x01, Phn
 inline constexpr unsigned long kPhnIocSetForces = _IOW(kPhnIocMagic, 0x02, PhnForces);
 
 struct KernelPhantomCalibration {
-  std::array<double, 6> counts_per_rad{};   // encoder counts per radian (sign = direction)
-  std::array<double, 6> zero_counts{};      // counts at q = 0 (read in the inkwell, A.5 calibration position)
-  std::array<double, 3> dac_per_sigma{};    // motor value for sigma = 1 (1 N at the elbow, spring-scale calibrated)
-  std::int32_t dac_limit = 2047;            // the card's motor value range
+  std::array<double, 6> counts_per_rad{};  // encoder counts per radian (sign = direction)
+  std::array<double, 6> zero_counts{};     // counts at q = 0 (read in the inkwell, A.5 calibration position)
+  std::array<double, 3> dac_per_sigma{};   // motor value for sigma = 1 (1 N at the elbow, spring-scale calibrated)
+  std::int32_t dac_limit = 2047;           // the card's motor value range
 };
 
 struct KernelPhantomConfig {

@@ -39,7 +39,7 @@ struct SimulatedPhantomConfig {
   std::string name = "phantom-right";
   kin::PhantomGeometry geometry;
   kin::Vector3 workspace_center_mm = kin::Vector3::Zero();  // in P; see defaultWorkspaceCenter()
-  std::size_t record_capacity = 600000;                      // forces kept (10 min at 1 kHz), reserved at open()
+  std::size_t record_capacity = 600000;                     // forces kept (10 min at 1 kHz), reserved at open()
 };
 
 // FK of the arm posture q = (0, 20, 40) deg: a central, well-conditioned point of the workspace.

@@ -71,7 +71,7 @@ class UdpForceSensor final : public ForceSensor {
   UniqueFd fd_;
   std::uint16_t port_ = 0;
   std::unique_ptr<concurrency::Seqlock<Sample>[]> samples_;  // index = instrument
-  std::atomic<std::uint64_t> sender_{0};                      // IPv4 address << 16 | port of the last sender
+  std::atomic<std::uint64_t> sender_{0};                     // IPv4 address << 16 | port of the last sender
   std::atomic<std::uint64_t> datagrams_{0}, malformed_{0}, missing_{0}, stale_{0};
   bool have_seq_ = false;  // receiver thread only
   std::uint32_t last_seq_ = 0;
