@@ -4,7 +4,9 @@ if(ARAMIS_SANITIZE STREQUAL "address")
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
 elseif(ARAMIS_SANITIZE STREQUAL "thread")
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  # -Wno-tsan: GCC warns that TSan does not model std::atomic_thread_fence (the seqlock's fences); every
+  # shared word there is an atomic, so TSan has nothing to misreport, and the warning would fail -Werror.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
   add_link_options(-fsanitize=thread)
 elseif(NOT ARAMIS_SANITIZE STREQUAL "")
   message(FATAL_ERROR "ARAMIS_SANITIZE must be '', 'address' or 'thread', not '${ARAMIS_SANITIZE}'")

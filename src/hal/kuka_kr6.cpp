@@ -87,7 +87,12 @@ std::vector<std::string> KukaKR6::request(const std::string& body, const std::st
       if (t[0] == expect && (expect != "OK" || (t.size() > 1 && t[1] == command))) return t;
       if (t[0] == "ERR" && t.size() > 1 && t[1] == command) {
         const std::string reason = t.size() > 2 ? t[2] : "unknown";
-        throw LinkError(name() + ": server refused " + command + ": " + reason);
+        std::string message = name();
+        message += ": server refused ";
+        message += command;
+        message += ": ";
+        message += reason;
+        throw LinkError(message);
       }
       // ACK/DROP left over from real-time mode, or a reply to an earlier request: skip.
     }

@@ -14,7 +14,8 @@ void addName(std::vector<std::string>& names, const std::string& n) {
 [[noreturn]] void unknown(const std::string& pedal) { throw std::out_of_range("unknown foot pedal '" + pedal + "'"); }
 }  // namespace
 
-ScriptedFootPedals::ScriptedFootPedals(const std::vector<io::MasterScriptRow>& script, std::vector<std::string> extra)
+ScriptedFootPedals::ScriptedFootPedals(const std::vector<io::MasterScriptRow>& script,
+                                       const std::vector<std::string>& extra)
     : names_(standardPedals()) {
   for (const auto& n : extra) addName(names_, n);
   for (const auto& r : script) {

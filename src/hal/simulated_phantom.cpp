@@ -37,7 +37,8 @@ StylusScript replay(const std::vector<io::MasterScriptRow>& all, const std::stri
 
 }  // namespace
 
-SimulatedPhantom::SimulatedPhantom(SimulatedPhantomConfig config, const std::vector<io::MasterScriptRow>& script_rows)
+SimulatedPhantom::SimulatedPhantom(const SimulatedPhantomConfig& config,
+                                   const std::vector<io::MasterScriptRow>& script_rows)
     : SimulatedPhantom(config, replay(script_rows, config.name)) {}
 
 void SimulatedPhantom::open() {

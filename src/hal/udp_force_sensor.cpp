@@ -85,7 +85,9 @@ void UdpForceSensor::take(const std::uint8_t* data, std::size_t size, std::uint6
   sender_.store(sender, std::memory_order_relaxed);
   datagrams_.fetch_add(1, std::memory_order_relaxed);
   const double now = monotonicSeconds();
-  for (const auto& e : d->entries) samples_[e.instrument].store({e.fx, e.fy, e.fz, d->t_s, now, d->seq, 1});
+  for (const auto& e : d->entries)
+    samples_[e.instrument].store(
+        {static_cast<double>(e.fx), static_cast<double>(e.fy), static_cast<double>(e.fz), d->t_s, now, d->seq, 1});
 }
 
 std::optional<ForceReading> UdpForceSensor::latest(int instrument) {

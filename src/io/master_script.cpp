@@ -10,6 +10,14 @@ namespace aramis::io {
 
 namespace {
 
+// Joins message parts without temporaries (these messages are built inside the line loop).
+template <class... Parts>
+std::string cat(const Parts&... parts) {
+  std::string out;
+  (out += ... += parts);
+  return out;
+}
+
 constexpr const char* kHeader = "t,device,x,y,z,qw,qx,qy,qz,button";
 
 bool validDevice(const std::string& d) {
@@ -37,7 +45,7 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
     if (!header) {
       std::string joined;
       for (std::size_t i = 0; i < cells.size(); ++i) joined += (i ? "," : "") + cells[i];
-      if (joined != kHeader) throw CsvError(where + "header must be '" + kHeader + "', found '" + text + "'");
+      if (joined != kHeader) throw CsvError(cat(where, "header must be '", kHeader, "', found '", text, "'"));
       header = true;
       continue;
     }
@@ -56,7 +64,7 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
       if (pedal) {
         if (!cell.empty()) throw CsvError(where + "column '" + names[i] + "' must be empty for a pedal");
       } else if (!parseFinite(cell, v[i])) {
-        throw CsvError(where + "column '" + names[i] + "': '" + cell + "' is not a number");
+        throw CsvError(cat(where, "column '", names[i], "': '", cell, "' is not a number"));
       }
     }
     if (cells[9] != "0" && cells[9] != "1") throw CsvError(where + "column 'button': '" + cells[9] + "' is not 0 or 1");

@@ -27,7 +27,8 @@ std::vector<double> numbersAfterColon(const std::string& spec, std::size_t expec
         used = 0;
       }
       if (used == 0 || used != item.size() || !std::isfinite(v))
-        throw std::invalid_argument("force profile '" + spec + "': '" + item + "' is not a number");
+        throw std::invalid_argument(
+            std::string("force profile '").append(spec).append("': '").append(item).append("' is not a number"));
       values.push_back(v);
     }
   }

@@ -1,11 +1,11 @@
 #include "aramis/sim/kuka_server.hpp"
 
 #include <fcntl.h>
-#include <stdlib.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <stdexcept>
 
 #include "aramis/hal/serial_port.hpp"
@@ -49,7 +49,7 @@ void KukaServer::stop() {
   if (thread_.joinable()) thread_.join();
 }
 
-void KukaServer::injectNoise(std::string bytes) {
+void KukaServer::injectNoise(const std::string& bytes) {
   const std::lock_guard<std::mutex> lock(noise_mutex_);
   noise_ += bytes;
 }

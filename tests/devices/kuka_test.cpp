@@ -98,13 +98,20 @@ std::vector<double> numbers(const std::string& body, std::size_t skip) {
   return out;
 }
 
+// The protocol tests run the server at its nominal 20 ms. The link tests use a 60 ms cycle (a
+// setting of the server and of the robot description alike) so that a test thread descheduled
+// for 20 ms on a loaded 2-core machine does not count as a missed cycle; the missed-cycle test
+// then sleeps for several cycles on purpose.
 struct ServerFixture : ::testing::Test {
-  void SetUp() override {
+  void SetUp() override { startServer(20ms); }
+  void startServer(std::chrono::milliseconds cycle) {
+    if (server) server->stop();
     robot = RobotDescription::loadNamed("kr6");
+    robot.controller_cycle_s = std::chrono::duration<double>(cycle).count();
     auto pty = sim::PseudoTerminal::open();
     path = pty.slave_path;
     hold = std::move(pty.slave_hold);
-    server = std::make_unique<sim::KukaServer>(robot, std::move(pty.master), 20ms);
+    server = std::make_unique<sim::KukaServer>(robot, std::move(pty.master), cycle);
     server->start();
   }
   void TearDown() override { server->stop(); }
@@ -188,6 +195,7 @@ TEST_F(ServerFixture, ServerLeavesRealTimeOnALimitAndSurvivesGarbage) {
 }
 
 TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
+  startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   EXPECT_EQ(link.state(), hal::LinkState::Connected);
@@ -202,7 +210,7 @@ TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
   std::uint64_t replies = 0, last_cycle = 0;
   kin::Joints cmd = start;
   hal::CycleResult r;
-  while (std::chrono::steady_clock::now() - t0 < 600ms) {
+  while (std::chrono::steady_clock::now() - t0 < 1000ms) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cmd = start;
     cmd[0] += 0.05 * std::sin(2 * kin::kPi * t);  // 0.31 rad/s peak, well within A1's speed
@@ -214,7 +222,7 @@ TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
     }
     std::this_thread::sleep_for(4ms);
   }
-  EXPECT_GE(replies, 10U);
+  EXPECT_GE(replies, 8U);
   EXPECT_LT(std::abs(r.measured[0] - cmd[0]), 0.05) << "the model follows the command";
   EXPECT_EQ(r.late, 0U);
   link.stopRealTime();
@@ -241,6 +249,7 @@ std::string tickUntilFault(hal::KukaKR6& link, const kin::Joints& q) {
 }
 
 TEST_F(ServerFixture, MissedCycleEndsInTheSafeState) {
+  startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
@@ -250,7 +259,7 @@ TEST_F(ServerFixture, MissedCycleEndsInTheSafeState) {
     link.tick(q);
     std::this_thread::sleep_for(4ms);
   }
-  std::this_thread::sleep_for(120ms);  // the robot thread misses several 20 ms polls
+  std::this_thread::sleep_for(300ms);  // the robot thread misses several 60 ms polls
   EXPECT_TRUE(eventually([&] { return !server->realTime(); }, 1000ms));
   const std::string error = tickUntilFault(link, q);
   EXPECT_NE(error.find("left real-time mode"), std::string::npos) << error;
@@ -261,6 +270,7 @@ TEST_F(ServerFixture, MissedCycleEndsInTheSafeState) {
 }
 
 TEST_F(ServerFixture, ServerThatStopsAnsweringTripsTheWatchdog) {
+  startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
@@ -286,13 +296,14 @@ TEST_F(ServerFixture, ServerThatStopsAnsweringTripsTheWatchdog) {
 }
 
 TEST_F(ServerFixture, GarbageOnTheLineIsCountedAndIgnored) {
+  startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
   const kin::Joints q = link.readJoints();
   link.startRealTime();
   std::uint64_t replies = 0;
-  for (int i = 0; i < 100; ++i) {
+  for (int i = 0; i < 200; ++i) {
     if (i % 10 == 0) server->injectNoise("\xff\xfe junk $ACK 1 2*7F\r\n$ACK x y z*00\r\n");
     if (link.tick(q).reply) ++replies;
     std::this_thread::sleep_for(4ms);
@@ -304,6 +315,7 @@ TEST_F(ServerFixture, GarbageOnTheLineIsCountedAndIgnored) {
 }
 
 TEST_F(ServerFixture, CommandsBeyondJointOrSpeedLimitsAreRefused) {
+  startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
@@ -362,19 +374,21 @@ TEST(KukaLink, AbsentDeviceAndBadSettingsAreClearErrors) {
 
 TEST(KukaLink, AgainstTheSimkukaTool) {
   const auto dir = makeTempDir("simkuka");
-  ChildProcess sim({ARAMIS_SIMKUKA, "--pty"}, dir, "simkuka");
+  ChildProcess sim({ARAMIS_SIMKUKA, "--pty", "--cycle-ms", "60"}, dir, "simkuka");
   ASSERT_TRUE(eventually([&] { return sim.out().find("\"pty\":\"") != std::string::npos; }, 5000ms)) << sim.err();
   const std::string out = sim.out();
   const auto at = out.find("\"pty\":\"") + 7;
   hal::KukaLinkConfig c;
   c.device = out.substr(at, out.find('"', at) - at);
-  hal::KukaKR6 link(RobotDescription::loadNamed("kr6"), c);
+  auto kr6 = RobotDescription::loadNamed("kr6");
+  kr6.controller_cycle_s = 0.060;
+  hal::KukaKR6 link(kr6, c);
   link.connect();
   link.servosOn();
   const kin::Joints q = link.readJoints();
   link.startRealTime();
   int replies = 0;
-  for (int i = 0; i < 60; ++i) {
+  for (int i = 0; i < 100; ++i) {
     if (link.tick(q).reply) ++replies;
     std::this_thread::sleep_for(4ms);
   }

@@ -22,7 +22,8 @@ std::vector<std::string> standardPedals();
 class ScriptedFootPedals final : public FootPedals {
  public:
   // Pedals: the standard four, those in the script and `extra` (the set-up's own).
-  explicit ScriptedFootPedals(const std::vector<io::MasterScriptRow>& script, std::vector<std::string> extra = {});
+  explicit ScriptedFootPedals(const std::vector<io::MasterScriptRow>& script,
+                              const std::vector<std::string>& extra = {});
   std::vector<std::string> names() const override { return names_; }
   bool pressed(const std::string& pedal) const override;
   void advanceTo(double t_s) { t_s_.store(t_s, std::memory_order_release); }

@@ -49,7 +49,7 @@ class SimulatedPhantom final : public PhantomDevice {
  public:
   SimulatedPhantom(SimulatedPhantomConfig config, StylusScript script);
   // Replays the rows of `config.name` in a master-console script (other devices' rows are ignored).
-  SimulatedPhantom(SimulatedPhantomConfig config, const std::vector<io::MasterScriptRow>& script_rows);
+  SimulatedPhantom(const SimulatedPhantomConfig& config, const std::vector<io::MasterScriptRow>& script_rows);
 
   std::string name() const override { return config_.name; }
   void open() override;

@@ -51,7 +51,7 @@ class KukaServer {
   void stop();
 
   void mute(bool on) { mute_.store(on, std::memory_order_release); }
-  void injectNoise(std::string bytes);  // written to the line at the next loop turn
+  void injectNoise(const std::string& bytes);  // written to the line at the next loop turn
 
   bool realTime() const { return real_time_.load(std::memory_order_acquire); }
   bool servosOn() const { return servo_.load(std::memory_order_acquire); }
