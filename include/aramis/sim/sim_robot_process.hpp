@@ -1,0 +1,39 @@
+#pragma once
+// Starts aramis-simrobot as a child process on free ports and ends it (SIGTERM,
+// then SIGKILL): for aramis-cli rt-bench and the tests.
+#include <sys/types.h>
+
+#include <chrono>
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace aramis::sim {
+
+class SimRobotProcess {
+ public:
+  // Runs `executable --model melfa6sl --bind 127.0.0.1 --tcp 0 --udp 0 <extra>` and waits (up to `timeout`) for its
+  // port line. stderr goes to `stderr_file` when given. Throws std::runtime_error.
+  SimRobotProcess(const std::filesystem::path& executable, const std::vector<std::string>& extra = {},
+                  const std::filesystem::path& stderr_file = {},
+                  std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
+  ~SimRobotProcess();
+  SimRobotProcess(const SimRobotProcess&) = delete;
+  SimRobotProcess& operator=(const SimRobotProcess&) = delete;
+
+  std::uint16_t tcpPort() const { return tcp_; }
+  std::uint16_t udpPort() const { return udp_; }
+  pid_t pid() const { return pid_; }
+  // SIGTERM and wait; returns the exit status (or -1).
+  int stop();
+
+  // $ARAMIS_SIMROBOT, else aramis-simrobot beside the running executable or in ../sim from it.
+  static std::filesystem::path locate();
+
+ private:
+  pid_t pid_ = -1;
+  std::uint16_t tcp_ = 0, udp_ = 0;
+};
+
+}  // namespace aramis::sim

@@ -1,0 +1,297 @@
+#include "aramis/control/control_unit.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <stdexcept>
+
+namespace aramis::control {
+
+namespace {
+
+JointArray toArray(const kin::Joints& q) {
+  JointArray a{};
+  for (int i = 0; i < kin::kRobotDof; ++i) a[static_cast<std::size_t>(i)] = q[i];
+  return a;
+}
+
+kin::Joints toJoints(const JointArray& a) {
+  kin::Joints q;
+  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = a[static_cast<std::size_t>(i)];
+  return q;
+}
+
+}  // namespace
+
+// ---- CollisionGate ----
+
+CollisionGate::CollisionGate(const SetUp& setup, collision::CollisionRules rules) : model_(setup, std::move(rules)) {
+  model_.check(model_.homeJoints(), report_);  // sizes the report's storage before the loop
+}
+
+std::string CollisionGate::check(const collision::TrackJoints& commanded) {
+  if (!model_.collides(commanded)) return {};
+  model_.check(commanded, report_);
+  if (!report_.collision()) return {};
+  const auto& p = report_.pairs.front();
+  return "predicted collision " + model_.partName(p.a) + " / " + model_.partName(p.b);
+}
+
+// ---- slots ----
+
+struct ControlUnit::RobotSlot {
+  int track = 0;
+  std::unique_ptr<hal::Robot> robot;
+  concurrency::Seqlock<JointCommand> command;
+  concurrency::Seqlock<RobotSample> sample;
+  PeriodHistogram periods;
+  std::unique_ptr<CycleGate> gate;
+  std::chrono::nanoseconds period{};
+  std::thread thread;
+  std::atomic<bool> halted{false};
+};
+
+struct ControlUnit::PhantomSlot {
+  std::unique_ptr<hal::PhantomDevice> device;
+  concurrency::Seqlock<ForceCommand> force;
+  concurrency::Seqlock<PhantomSample> sample;
+  PeriodHistogram periods;
+  std::thread thread;
+};
+
+ControlUnit::ControlUnit(SetUp setup, ControlUnitOptions options) : setup_(std::move(setup)), options_(std::move(options)) {
+  if (!options_.log) options_.log = [](const std::string& line) { std::cerr << "aramis: " << line << std::endl; };
+}
+
+ControlUnit::~ControlUnit() { stop(); }
+
+void ControlUnit::log(const std::string& line) const { options_.log(line); }
+
+void ControlUnit::attachRobot(int track, std::unique_ptr<hal::Robot> robot) {
+  if (started_) throw std::logic_error("ControlUnit::attachRobot after start()");
+  setup_.track(track);  // throws ConfigError for a track the set-up lacks
+  for (const auto& s : robots_)
+    if (s->track == track) throw std::invalid_argument("track " + std::to_string(track) + " already has a robot");
+  auto s = std::make_unique<RobotSlot>();
+  s->track = track;
+  s->robot = std::move(robot);
+  robots_.push_back(std::move(s));
+}
+
+void ControlUnit::attachPhantom(std::unique_ptr<hal::PhantomDevice> device) {
+  if (started_) throw std::logic_error("ControlUnit::attachPhantom after start()");
+  auto s = std::make_unique<PhantomSlot>();
+  s->device = std::move(device);
+  phantoms_.push_back(std::move(s));
+}
+
+void ControlUnit::setGate(GateFactory factory) {
+  if (started_) throw std::logic_error("ControlUnit::setGate after start()");
+  gate_factory_ = std::move(factory);
+}
+
+void ControlUnit::useCollisionGate() {
+  const SetUp* s = &setup_;
+  setGate([s] { return std::make_unique<CollisionGate>(*s); });
+}
+
+ControlUnit::RobotSlot& ControlUnit::slot(int track) const {
+  for (const auto& s : robots_)
+    if (s->track == track) return *s;
+  throw std::invalid_argument("no robot on track " + std::to_string(track));
+}
+
+hal::Robot& ControlUnit::link(int track) { return *slot(track).robot; }
+
+std::vector<int> ControlUnit::tracks() const {
+  std::vector<int> t;
+  for (const auto& s : robots_) t.push_back(s->track);
+  return t;
+}
+
+void ControlUnit::start() {
+  if (started_) throw std::logic_error("ControlUnit::start twice");
+  started_ = true;
+  if (options_.lock_memory) lockMemory(options_.log);
+  for (auto& s : robots_) {
+    s->period = options_.robot_period.count() > 0 ? options_.robot_period
+                                                  : robotThreadPeriod(s->robot->controllerCycle());
+    if (gate_factory_) s->gate = gate_factory_();
+    RobotSample initial;
+    initial.commanded = toArray(setup_.track(s->track).home);
+    initial.measured = initial.commanded;
+    s->sample.store(initial);
+  }
+  for (auto& s : robots_) s->thread = std::thread([this, p = s.get()] { robotLoop(*p); });
+  for (auto& s : phantoms_) s->thread = std::thread([this, p = s.get()] { phantomLoop(*p); });
+}
+
+void ControlUnit::stop() {
+  stop_.store(true, std::memory_order_release);
+  for (auto& s : robots_)
+    if (s->thread.joinable()) s->thread.join();
+  for (auto& s : phantoms_)
+    if (s->thread.joinable()) s->thread.join();
+}
+
+void ControlUnit::waitRobotsHalted() {
+  for (auto& s : robots_)
+    if (s->thread.joinable()) s->thread.join();
+}
+
+void ControlUnit::emergencyStop(std::string_view reason) noexcept {
+  bool expected = false;
+  if (!estop_.compare_exchange_strong(expected, true, std::memory_order_acq_rel)) return;
+  const std::size_t n = std::min(reason.size(), reason_.size() - 1);
+  std::memcpy(reason_.data(), reason.data(), n);
+  reason_[n] = '\0';
+  reason_ready_.store(true, std::memory_order_release);
+}
+
+std::string ControlUnit::stopReason() const {
+  if (!reason_ready_.load(std::memory_order_acquire)) return {};
+  return std::string(reason_.data());
+}
+
+void ControlUnit::command(int track, const kin::Joints& q) { slot(track).command.store({toArray(q), true}); }
+
+RobotSample ControlUnit::robot(int track) const { return slot(track).sample.load(); }
+
+void ControlUnit::setForce(std::size_t phantom, const kin::Vector3& f) {
+  phantoms_.at(phantom)->force.store({{f.x(), f.y(), f.z()}});
+}
+
+PhantomSample ControlUnit::phantom(std::size_t index) const { return phantoms_.at(index)->sample.load(); }
+
+PeriodSummary ControlUnit::robotPeriods(int track) const { return slot(track).periods.summary(); }
+PeriodSummary ControlUnit::phantomPeriods(std::size_t index) const { return phantoms_.at(index)->periods.summary(); }
+std::string ControlUnit::sched() const { return not_fifo_.load() == 0 ? "fifo" : "other"; }
+
+// ---- the robot thread ----
+
+void ControlUnit::robotLoop(RobotSlot& s) {
+  const std::string name = "robot-track" + std::to_string(s.track);
+  if (!options_.realtime || !requestFifo(options_.robot_priority, name, options_.log)) not_fifo_.fetch_add(1);
+  hal::Robot& robot = *s.robot;
+  const RobotDescription& desc = robot.description();
+  const double cycle_s = std::chrono::duration<double>(robot.controllerCycle()).count();
+  RobotSample sample = s.sample.load();
+  kin::Joints sent;
+  try {
+    robot.startRealTime();
+    sent = robot.readJoints();
+  } catch (const std::exception& e) {
+    emergencyStop("track " + std::to_string(s.track) + ": " + e.what());
+    robot.safeStop();
+    s.halted.store(true, std::memory_order_release);
+    return;
+  }
+  sample.measured = sample.commanded = toArray(sent);
+  sample.running = true;
+  sample.link = robot.state();
+  s.sample.store(sample);
+
+  // Other tracks not driven here stay at their home posture in the gate's view.
+  collision::TrackJoints all{};
+  for (const Track& t : setup_.tracks)
+    if (t.id >= 1 && t.id <= collision::kMaxTracks) all[static_cast<std::size_t>(t.id - 1)].robot = t.home;
+
+  PeriodicTimer timer(s.period);
+  bool first = true;
+  for (;;) {
+    const auto elapsed = timer.wait();
+    if (!first) s.periods.add(elapsed);
+    first = false;
+    if (estop_.load(std::memory_order_acquire)) {
+      robot.safeStop();
+      break;
+    }
+    if (stop_.load(std::memory_order_acquire)) {
+      robot.stopRealTime();
+      break;
+    }
+    // Target: the latest command, held; limited to the joint limits and the speed limit per controller cycle.
+    const JointCommand cmd = s.command.load();
+    kin::Joints q = cmd.valid ? toJoints(cmd.q) : sent;
+    for (int j = 0; j < kin::kRobotDof; ++j) {
+      const kin::JointLimits& lim = desc.chain.limits(j);
+      const double step = lim.max_speed_rad_s * cycle_s * options_.speed_margin;
+      q[j] = std::clamp(q[j], lim.min_rad, lim.max_rad);
+      q[j] = std::clamp(q[j], sent[j] - step, sent[j] + step);
+    }
+    if (s.gate) {
+      for (const auto& other : robots_) {
+        if (other->track < 1 || other->track > collision::kMaxTracks) continue;
+        const auto i = static_cast<std::size_t>(other->track - 1);
+        all[i].robot = other.get() == &s ? q : toJoints(other->sample.load().commanded);
+      }
+      const std::string why = s.gate->check(all);
+      if (!why.empty()) {
+        emergencyStop("track " + std::to_string(s.track) + ": " + why);
+        robot.safeStop();
+        break;
+      }
+    }
+    hal::CycleResult r;
+    try {
+      r = robot.tick(q);
+    } catch (const std::exception& e) {
+      emergencyStop("track " + std::to_string(s.track) + ": " + e.what());
+      robot.safeStop();
+      break;
+    }
+    if (r.sent) sent = q;
+    sample.measured = toArray(r.measured);
+    sample.commanded = toArray(sent);
+    ++sample.ticks;
+    sample.controller_cycle = r.controller_cycle;
+    sample.lost = r.lost;
+    sample.late = r.late;
+    sample.link = robot.state();
+    s.sample.store(sample);
+  }
+  sample.running = false;
+  sample.link = robot.state();
+  s.sample.store(sample);
+  s.halted.store(true, std::memory_order_release);
+  if (estop_.load(std::memory_order_acquire))
+    log("track " + std::to_string(s.track) + " robot thread halted (central stop: " + stopReason() + ")");
+}
+
+// ---- the PHANToM thread ----
+
+void ControlUnit::phantomLoop(PhantomSlot& s) {
+  const std::string name = "phantom-" + s.device->name();
+  if (!options_.realtime || !requestFifo(options_.phantom_priority, name, options_.log)) not_fifo_.fetch_add(1);
+  PeriodicTimer timer(options_.phantom_period);
+  PhantomSample out;
+  bool first = true;
+  while (!stop_.load(std::memory_order_acquire)) {
+    const auto elapsed = timer.wait();
+    if (!first) s.periods.add(elapsed);
+    first = false;
+    const ForceCommand f = s.force.load();
+    // After the central stop the devices output no force.
+    const kin::Vector3 force = estop_.load(std::memory_order_acquire)
+                                   ? kin::Vector3::Zero()
+                                   : kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]);
+    hal::StylusState st;
+    try {
+      st = s.device->servoFrame(force);
+    } catch (const std::exception& e) {
+      emergencyStop("PHANToM " + s.device->name() + ": " + e.what());
+      break;
+    }
+    out.t_s = st.t_s;
+    const Eigen::Matrix4d m = st.pose.matrix();
+    std::memcpy(out.pose.data(), m.data(), sizeof(double) * 16);
+    for (int i = 0; i < 3; ++i) out.joints_rad[static_cast<std::size_t>(i)] = st.joints_rad[i];
+    out.button = st.button;
+    out.in_inkwell = st.in_inkwell;
+    out.frame = st.frame;
+    s.sample.store(out);
+  }
+}
+
+}  // namespace aramis::control
