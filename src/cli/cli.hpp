@@ -57,5 +57,7 @@ const std::vector<Command>& commands();
 Command ikCommand();
 Command obbCommand();
 Command reachCommand();
+Command robotCommand();
+Command rtBenchCommand();
 
 }  // namespace aramis::cli

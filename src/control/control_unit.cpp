@@ -166,6 +166,18 @@ PhantomSample ControlUnit::phantom(std::size_t index) const { return phantoms_.a
 
 PeriodSummary ControlUnit::robotPeriods(int track) const { return slot(track).periods.summary(); }
 PeriodSummary ControlUnit::phantomPeriods(std::size_t index) const { return phantoms_.at(index)->periods.summary(); }
+PeriodSummary ControlUnit::robotPeriodsAll() const {
+  PeriodHistogram all;
+  for (const auto& s : robots_) all.merge(s->periods);
+  return all.summary();
+}
+
+PeriodSummary ControlUnit::phantomPeriodsAll() const {
+  PeriodHistogram all;
+  for (const auto& s : phantoms_) all.merge(s->periods);
+  return all.summary();
+}
+
 std::string ControlUnit::sched() const { return not_fifo_.load() == 0 ? "fifo" : "other"; }
 
 // ---- the robot thread ----

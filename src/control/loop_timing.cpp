@@ -23,6 +23,13 @@ void PeriodHistogram::add(std::chrono::nanoseconds period) {
   max_ns_ = std::max(max_ns_, ns);
 }
 
+void PeriodHistogram::merge(const PeriodHistogram& other) {
+  const std::size_t n = std::min(bins_.size(), other.bins_.size());
+  for (std::size_t i = 0; i < n; ++i) bins_[i] += other.bins_[i];
+  count_ += other.count_;
+  max_ns_ = std::max(max_ns_, other.max_ns_);
+}
+
 double PeriodHistogram::percentileMs(double p) const {
   if (count_ == 0) return 0.0;
   const auto rank = static_cast<std::uint64_t>(std::ceil(p * static_cast<double>(count_)));

@@ -345,8 +345,13 @@ struct Mitsubishi6SL::Impl {
       sendPacket(mxt::Command::End, nullptr);
       ++stats.end_sent;
       stats.last_ccount = ccount;
+      // The controller confirms END with one last reply; wait for it at most as long as for any reply.
+      awaiting = true;
+      const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(cycle * cfg.lost_after_cycles);
+      while (awaiting && net::waitReadable(udp.get(), deadline)) receive();
     } catch (...) {
     }
+    awaiting = false;
     state = LinkState::Connected;
   }
 };

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <optional>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "../hal/mxt_packet.hpp"
@@ -87,8 +88,9 @@ struct SimRobot::Impl {
     listener = hal::net::tcpListen(hal::net::resolve(opt.bind, opt.tcp_port));
     udp = hal::net::udpBind(hal::net::resolve(opt.bind, opt.udp_port));
     foreign_udp = hal::net::udpBind(hal::net::resolve(opt.bind, 0));
-    command = desc.home;
-    encoder = desc.home;
+    command = opt.initial.value_or(desc.home);
+    encoder = command;
+    if (!desc.chain.withinLimits(command)) throw std::runtime_error("initial joints outside the joint limits");
   }
 
   void log(const std::string& line) const { std::cerr << "simrobot " << desc.name << ": " << line << std::endl; }
@@ -306,6 +308,8 @@ struct SimRobot::Impl {
       const auto p = size <= buf.size() ? mxt::decode(std::span<const std::uint8_t>(buf.data(), size)) : std::nullopt;
       if (!p) continue;  // not an MXT packet: ignored, no reply
       ++received;
+      if (p->command == static_cast<std::uint16_t>(mxt::Command::End))
+        log("END packet received (CCount " + std::to_string(p->ccount) + ")");
       if (pending) ++dropped_fast;  // a second packet within one controller cycle: only the latest is used
       pending = p;
       pending_from = from;
@@ -385,7 +389,7 @@ struct SimRobot::Impl {
     const auto cmd = static_cast<mxt::Command>(in.command);
     if (cmd == mxt::Command::Move && !accept(in)) return;
     if (cmd == mxt::Command::End) {
-      log("END received (CCount " + std::to_string(in.ccount) + "), Mxt mode ended");
+      log("Mxt mode ended by END (CCount " + std::to_string(in.ccount) + ")");
       mxt_active = false;
       running.clear();
     } else if (cmd != mxt::Command::Null && cmd != mxt::Command::Move) {

@@ -20,7 +20,7 @@ extern "C" void onSignal(int /*sig*/) { g_stop.store(true); }
 const char* kUsage =
     "usage: aramis-simrobot --model melfa6sl [--bind 127.0.0.1] [--tcp 10001] [--udp 10000] [--cycle-ms MS]\n"
     "       [--servo-on-delay-ms 50] [--drop-pct P] [--delay-ms MS] [--duplicate-pct P] [--reorder-pct P]\n"
-    "       [--garbage-pct P] [--foreign-pct P] [--silent-after S] [--seed N]\n\n"
+    "       [--garbage-pct P] [--foreign-pct P] [--silent-after S] [--seed N] [--initial-deg J1,..,J6]\n\n"
     "A simulated MELFA controller: R3 data link on TCP, MXT real-time packets on UDP\n"
     "(docs/protocols/melfa.md). Port 0 picks a free port; the ports are printed as {\"tcp\":P,\"udp\":Q}.\n"
     "Fault injection (tests): drop, delay, duplicate, reorder or garble replies, send copies from a\n"
@@ -42,13 +42,29 @@ std::uint16_t port(const std::map<std::string, std::string>& a, const std::strin
   return static_cast<std::uint16_t>(v);
 }
 
+aramis::kin::Joints jointsDeg(const std::string& text) {
+  aramis::kin::Joints q;
+  std::size_t at = 0;
+  for (int j = 0; j < aramis::kin::kRobotDof; ++j) {
+    const std::size_t comma = text.find(',', at);
+    const std::string field = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
+    char* end = nullptr;
+    const double v = std::strtod(field.c_str(), &end);
+    if (field.empty() || *end != '\0' || (j < aramis::kin::kRobotDof - 1 && comma == std::string::npos))
+      throw std::invalid_argument("--initial-deg needs six comma-separated numbers (deg), not '" + text + "'");
+    q[j] = v * aramis::kin::kPi / 180.0;
+    at = comma + 1;
+  }
+  return q;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> args;
   const std::string known[] = {"model",      "bind",     "tcp",           "udp",         "cycle-ms",
                                "servo-on-delay-ms", "drop-pct", "delay-ms", "duplicate-pct", "reorder-pct",
-                               "garbage-pct", "foreign-pct", "silent-after", "seed"};
+                               "garbage-pct", "foreign-pct", "silent-after", "seed", "initial-deg"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {
@@ -85,6 +101,7 @@ int main(int argc, char** argv) {
     f.foreign_pct = number(args, "foreign-pct", 0);
     f.silent_after_s = number(args, "silent-after", -1);
     f.seed = static_cast<std::uint64_t>(number(args, "seed", 1));
+    if (args.count("initial-deg")) opt.initial = jointsDeg(args["initial-deg"]);
     aramis::sim::SimRobot sim(aramis::RobotDescription::loadNamed(model), opt);
     std::signal(SIGTERM, onSignal);
     std::signal(SIGINT, onSignal);

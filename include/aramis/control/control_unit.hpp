@@ -129,6 +129,8 @@ class ControlUnit {
   // After stop() or waitRobotsHalted(): loop periods of each thread.
   PeriodSummary robotPeriods(int track) const;
   PeriodSummary phantomPeriods(std::size_t index) const;
+  PeriodSummary robotPeriodsAll() const;  // every robot thread's periods together
+  PeriodSummary phantomPeriodsAll() const;
   // "fifo" when every thread got SCHED_FIFO, else "other" (after start()).
   std::string sched() const;
   hal::Robot& link(int track);

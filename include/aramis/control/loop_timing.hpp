@@ -22,6 +22,7 @@ class PeriodHistogram {
   void add(std::chrono::nanoseconds period);
   PeriodSummary summary() const;
   std::uint64_t count() const { return count_; }
+  void merge(const PeriodHistogram& other);  // same range
 
  private:
   double percentileMs(double p) const;

@@ -7,6 +7,7 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "aramis/model/robot_description.hpp"
@@ -30,6 +31,7 @@ struct SimRobotOptions {
   std::uint16_t udp_port = 10000;
   double cycle_ms = 0.0;           // 0: the robot description's controller cycle
   double servo_on_delay_ms = 50;   // SRVON takes effect this much later (brakes released)
+  std::optional<kin::Joints> initial;  // joints at start; default: the robot description's home
   SimFaults faults;
 };
 

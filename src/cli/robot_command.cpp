@@ -1,0 +1,118 @@
+// aramis-cli robot (formats.md 3.8): opens the data link of a robot controller,
+// switches servos on, streams a small joint-space sine around the current posture
+// in real-time mode, ends real-time mode and switches servos off.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+#include "aramis/control/loop_timing.hpp"
+#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "cli.hpp"
+
+namespace aramis::cli {
+
+namespace {
+
+constexpr double kAmplitudeRad = 3.0 * kin::kPi / 180.0;  // per joint
+constexpr double kFrequencyHz = 0.5;
+
+struct RunSummary {
+  std::uint64_t cycles = 0, late = 0, lost = 0;
+  double p99_ms = 0.0;
+};
+
+void print(const RunSummary& s, const std::string& error) {
+  std::printf("{\"cycles\":%llu,\"late\":%llu,\"lost\":%llu,\"p99_period_ms\":%.3f", static_cast<unsigned long long>(s.cycles),
+              static_cast<unsigned long long>(s.late), static_cast<unsigned long long>(s.lost), s.p99_ms);
+  if (!error.empty()) {
+    std::string e;
+    for (const char c : error) {
+      if (c == '"' || c == '\\') e += '\\';
+      e += c;
+    }
+    std::printf(",\"error\":\"%s\"", e.c_str());
+  }
+  std::printf("}\n");
+}
+
+std::uint16_t portOption(const Args& args, const std::string& name) {
+  const double v = args.number(name, -1);
+  if (v < 1 || v > 65535 || v != std::floor(v)) throw UsageError("--" + name + " must be a port number 1..65535");
+  return static_cast<std::uint16_t>(v);
+}
+
+int runRobot(const Args& args) {
+  const std::string model = args.get("model").value_or("melfa6sl");
+  if (model != "melfa6sl") throw UsageError("--model: only melfa6sl has a link so far, not '" + model + "'");
+  if (args.require("motion") != "sine") throw UsageError("--motion: only 'sine' is defined");
+  const double seconds = args.number("seconds", -1);
+  if (!(seconds > 0 && seconds <= 86400)) throw UsageError("--seconds must be in (0, 86400]");
+  const double cycle_ms = args.number("cycle-ms", 0.0);
+  if (cycle_ms < 0 || cycle_ms > 1000) throw UsageError("--cycle-ms must be in (0, 1000]");
+  hal::Mitsubishi6SLConfig cfg;
+  cfg.name = model;
+  cfg.host = args.require("host");
+  cfg.tcp_port = portOption(args, "tcp");
+  cfg.udp_port = portOption(args, "udp");
+  cfg.cycle_ms = cycle_ms;
+  const RobotDescription desc = RobotDescription::loadNamed(model);
+  hal::Mitsubishi6SL link(desc, cfg);
+  control::PeriodHistogram periods;
+  RunSummary sum;
+  try {
+    link.connect();
+    link.servosOn();
+    const kin::Joints q0 = link.readJoints();
+    link.startRealTime();
+    control::PeriodicTimer timer(control::robotThreadPeriod(link.controllerCycle()));
+    const std::int64_t t0 = control::monotonicNs();
+    std::int64_t last_send = 0;
+    for (;;) {
+      timer.wait();
+      const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
+      if (t >= seconds) break;
+      kin::Joints q = q0;
+      for (int j = 0; j < kin::kRobotDof; ++j) {
+        const kin::JointLimits& lim = desc.chain.limits(j);
+        q[j] = std::clamp(q0[j] + kAmplitudeRad * std::sin(2.0 * kin::kPi * kFrequencyHz * t), lim.min_rad, lim.max_rad);
+      }
+      const hal::CycleResult r = link.tick(q);
+      if (r.sent) {
+        const std::int64_t now = control::monotonicNs();
+        if (last_send != 0) periods.add(std::chrono::nanoseconds(now - last_send));
+        last_send = now;
+      }
+    }
+    link.stopRealTime();
+    link.servosOff();
+    link.disconnect();
+  } catch (const hal::LinkError& e) {
+    sum = {link.stats().sent, link.stats().late, link.stats().lost, periods.summary().p99_ms};
+    print(sum, e.what());
+    return kExitLinkLost;
+  }
+  sum = {link.stats().sent, link.stats().late, link.stats().lost, periods.summary().p99_ms};
+  print(sum, {});
+  return kExitOk;
+}
+
+}  // namespace
+
+Command robotCommand() {
+  return {"robot",
+          "stream a joint-space sine to a robot controller in real-time mode",
+          "usage: aramis-cli robot --model melfa6sl --host H --tcp PORT --udp PORT --motion sine --seconds S\n"
+          "                        [--cycle-ms 7.11]\n\n"
+          "Opens the R3 data link (TCP), switches the servos on, streams a sine of 3 deg amplitude at 0.5 Hz on\n"
+          "every joint around the current posture over MXT (UDP, one packet per controller cycle), then ends\n"
+          "real-time mode and switches the servos off. Prints\n"
+          "{\"cycles\":N,\"late\":L,\"lost\":M,\"p99_period_ms\":P}: command packets sent, sends more than 1.5\n"
+          "controller cycles after the previous one, replies lost, and the p99 of the interval between command\n"
+          "packets. A controller that stops answering ends it with exit 5 (servos off attempted; the summary\n"
+          "then carries \"error\").\n",
+          {"model", "host", "tcp", "udp", "motion", "seconds", "cycle-ms"},
+          {},
+          runRobot};
+}
+
+}  // namespace aramis::cli

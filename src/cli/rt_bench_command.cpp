@@ -1,0 +1,118 @@
+// aramis-cli rt-bench (formats.md 3.10): runs the ControlUnit with the default
+// simulated set-up (one aramis-simrobot process per track, free ports) and two
+// PHANToM threads, and prints the loop periods of the robot and PHANToM threads.
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <thread>
+#include <vector>
+
+#include "aramis/control/control_unit.hpp"
+#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/sim/sim_robot_process.hpp"
+#include "cli.hpp"
+
+namespace aramis::cli {
+
+namespace {
+
+// Stand-in PHANToM for the benchmark: a stylus at rest (the simulated devices of the PHANToM branch replace it).
+class RestingPhantom final : public hal::PhantomDevice {
+ public:
+  explicit RestingPhantom(std::string name) : name_(std::move(name)) {}
+  std::string name() const override { return name_; }
+  void open() override {}
+  void close() noexcept override {}
+  hal::StylusState servoFrame(const kin::Vector3& /*force_N*/) override {
+    hal::StylusState s;
+    s.frame = ++frame_;
+    s.t_s = static_cast<double>(frame_) * 1e-3;
+    return s;
+  }
+  double peakForceN() const override { return 8.5; }
+
+ private:
+  std::string name_;
+  std::uint64_t frame_ = 0;
+};
+
+void printSummary(const char* key, const control::PeriodSummary& s) {
+  std::printf("\"%s\":{\"p50\":%.3f,\"p99\":%.3f,\"max\":%.3f}", key, s.p50_ms, s.p99_ms, s.max_ms);
+}
+
+int runRtBench(const Args& args) {
+  const double seconds = args.number("seconds", -1);
+  if (!(seconds > 0 && seconds <= 3600)) throw UsageError("--seconds must be in (0, 3600]");
+  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const auto exe = sim::SimRobotProcess::locate();
+  std::vector<std::unique_ptr<sim::SimRobotProcess>> sims;
+  control::ControlUnit unit(setup);
+  for (const Track& t : setup.tracks) {
+    std::string home;
+    for (int j = 0; j < kin::kRobotDof; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180.0 / kin::kPi);
+    sims.push_back(std::make_unique<sim::SimRobotProcess>(exe, std::vector<std::string>{"--initial-deg", home}));
+    hal::Mitsubishi6SLConfig cfg;
+    cfg.name = "track " + std::to_string(t.id) + " (" + t.name + ")";
+    cfg.tcp_port = sims.back()->tcpPort();
+    cfg.udp_port = sims.back()->udpPort();
+    auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
+    try {
+      link->connect();
+      link->servosOn();
+    } catch (const hal::LinkError& e) {
+      std::fprintf(stderr, "aramis-cli: %s\n", e.what());
+      return kExitLinkLost;
+    }
+    unit.attachRobot(t.id, std::move(link));
+  }
+  unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-right"));
+  unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-left"));
+  unit.useCollisionGate();
+  unit.start();
+  // A small motion of the last robot joint of every track, commanded at 100 Hz from this (non-real-time) thread.
+  const std::int64_t t0 = control::monotonicNs();
+  for (;;) {
+    const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
+    if (t >= seconds || unit.emergencyStopped()) break;
+    for (const Track& tr : setup.tracks) {
+      kin::Joints q = tr.home;
+      q[5] += 0.02 * std::sin(2.0 * kin::kPi * 0.5 * t);
+      unit.command(tr.id, q);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const bool estop = unit.emergencyStopped();
+  unit.stop();
+  for (const Track& tr : setup.tracks) {
+    try {
+      unit.link(tr.id).servosOff();
+    } catch (const hal::LinkError&) {
+    }
+  }
+  std::printf("{");
+  printSummary("robot_period_ms", unit.robotPeriodsAll());
+  std::printf(",");
+  printSummary("phantom_period_ms", unit.phantomPeriodsAll());
+  std::printf(",\"sched\":\"%s\"", unit.sched().c_str());
+  if (estop) std::printf(",\"stopped\":\"%s\"", unit.stopReason().c_str());
+  std::printf("}\n");
+  return estop ? kExitLinkLost : kExitOk;
+}
+
+}  // namespace
+
+Command rtBenchCommand() {
+  return {"rt-bench",
+          "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
+          "usage: aramis-cli rt-bench --seconds S [--setup default]\n\n"
+          "Starts one aramis-simrobot per track of the set-up (free ports), connects a MELFA link to each, runs\n"
+          "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
+          "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
+          "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|\"other\"}.\n"
+          "Exit 5 when a link failed or the central stop fired (then \"stopped\" names the reason).\n",
+          {"seconds", "setup"},
+          {},
+          runRtBench};
+}
+
+}  // namespace aramis::cli
