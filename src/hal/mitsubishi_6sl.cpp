@@ -2,6 +2,7 @@
 
 #include <sys/socket.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -328,12 +329,20 @@ struct Mitsubishi6SL::Impl {
     sendPacket(mxt::Command::Null, nullptr);
     awaiting = true;
     last_send = Clock::now();
+    // The first packet is resent (still CCount 0) every controller cycle until the controller answers.
     const auto deadline = last_send + cfg.realtime_timeout;
+    auto resend = last_send + cycle;
     while (awaiting) {
-      if (!net::waitReadable(udp.get(), deadline))
+      const bool readable = net::waitReadable(udp.get(), std::min(deadline, resend));
+      if (readable) receive();
+      if (!awaiting) break;
+      if (Clock::now() >= deadline)
         fault("no MXT reply to the first packet within " + std::to_string(cfg.realtime_timeout.count()) +
               " ms (is the Mxt program running?)");
-      receive();
+      if (Clock::now() >= resend) {
+        sendPacket(mxt::Command::Null, nullptr);
+        resend += cycle;
+      }
     }
     last_command = measured;
   }

@@ -1,0 +1,323 @@
+// ControlUnit: the central stop halts every robot thread within one cycle and brings every link to its safe state;
+// the collision gate stops the threads before a commanded collision is sent; the seqlock exchange under load
+// (the suite also runs under ThreadSanitizer).
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <thread>
+
+#include "aramis/control/control_unit.hpp"
+#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "hal_test_support.hpp"
+
+namespace aramis::test {
+namespace {
+
+// A robot that records what the robot thread asks of it (all fields touched by that thread only, but the counters
+// the test reads while it runs are atomics).
+class RecordingRobot final : public hal::Robot {
+ public:
+  explicit RecordingRobot(const Track& t) : desc_(t.robot), q_(t.home) {}
+  const RobotDescription& description() const override { return desc_; }
+  hal::LinkState state() const override { return state_.load(); }
+  std::string lastFault() const override { return {}; }
+  void connect() override { state_ = hal::LinkState::Connected; }
+  void disconnect() noexcept override { state_ = hal::LinkState::Disconnected; }
+  void servosOn() override {}
+  void servosOff() override {}
+  bool servosAreOn() override { return true; }
+  kin::Joints readJoints() override { return q_; }
+  void startRealTime() override { state_ = hal::LinkState::RealTime; }
+  hal::CycleResult tick(const kin::Joints& command) override {
+    ticks.fetch_add(1);
+    hal::CycleResult r;
+    r.sent = true;
+    r.reply = true;
+    r.measured = q_;
+    q_ = command;
+    return r;
+  }
+  void stopRealTime() noexcept override { state_ = hal::LinkState::Connected; }
+  void safeStop() noexcept override {
+    end_sent.store(true);
+    state_ = hal::LinkState::Connected;
+  }
+  std::chrono::nanoseconds controllerCycle() const override { return std::chrono::microseconds(7110); }
+
+  std::atomic<std::uint64_t> ticks{0};
+  std::atomic<bool> end_sent{false};
+
+ private:
+  RobotDescription desc_;
+  kin::Joints q_;
+  std::atomic<hal::LinkState> state_{hal::LinkState::Connected};
+};
+
+// A simulated PHANToM whose every pose entry equals the frame number: a torn read would show mixed entries.
+class CountingPhantom final : public hal::PhantomDevice {
+ public:
+  std::string name() const override { return "phantom-test"; }
+  void open() override {}
+  void close() noexcept override {}
+  hal::StylusState servoFrame(const kin::Vector3& /*force*/) override {
+    hal::StylusState s;
+    ++frame_;
+    s.frame = frame_;
+    s.pose.matrix().setConstant(static_cast<double>(frame_));
+    s.joints_rad.setConstant(static_cast<double>(frame_));
+    return s;
+  }
+  double peakForceN() const override { return 8.5; }
+
+ private:
+  std::uint64_t frame_ = 0;
+};
+
+control::ControlUnitOptions quietOptions(LogSink& sink) {
+  control::ControlUnitOptions o;
+  o.lock_memory = false;
+  o.log = sink.fn();
+  return o;
+}
+
+TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  LogSink sink;
+  control::ControlUnit unit(setup, quietOptions(sink));
+  std::vector<RecordingRobot*> robots;
+  for (const Track& t : setup.tracks) {
+    auto r = std::make_unique<RecordingRobot>(t);
+    robots.push_back(r.get());
+    unit.attachRobot(t.id, std::move(r));
+  }
+  unit.start();
+  const std::int64_t t0 = control::monotonicNs();
+  while (control::monotonicNs() - t0 < 200000000LL) {
+    const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
+    for (const Track& tr : setup.tracks) {
+      kin::Joints q = tr.home;
+      q[5] += 0.05 * std::sin(2 * kin::kPi * t);
+      unit.command(tr.id, q);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  unit.emergencyStop("test: pedal");
+  std::vector<std::uint64_t> at_stop;
+  for (auto* r : robots) at_stop.push_back(r->ticks.load());
+  std::vector<control::RobotSample> samples_at_stop;
+  for (const Track& tr : setup.tracks) samples_at_stop.push_back(unit.robot(tr.id));
+  // Commands keep coming after the stop: they must not move anything.
+  for (int i = 0; i < 20; ++i) {
+    for (const Track& tr : setup.tracks) unit.command(tr.id, tr.home);
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  unit.waitRobotsHalted();
+  for (std::size_t i = 0; i < robots.size(); ++i) {
+    EXPECT_GT(at_stop[i], 20U) << "track " << setup.tracks[i].id << " ran";
+    EXPECT_LE(robots[i]->ticks.load(), at_stop[i] + 1) << "at most the tick in progress when the stop came";
+    EXPECT_TRUE(robots[i]->end_sent.load()) << "safe stop on track " << setup.tracks[i].id;
+    const control::RobotSample after = unit.robot(setup.tracks[i].id);
+    EXPECT_FALSE(after.running);
+    EXPECT_LE(after.ticks, samples_at_stop[i].ticks + 1);
+    if (after.ticks == samples_at_stop[i].ticks) {
+      EXPECT_EQ(after.commanded, samples_at_stop[i].commanded);
+    }
+  }
+  EXPECT_EQ(unit.stopReason(), "test: pedal");
+  EXPECT_NE(sink.all().find("central stop: test: pedal"), std::string::npos) << sink.all();
+  unit.stop();
+}
+
+TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  LogSink sink;
+  control::ControlUnit unit(setup, quietOptions(sink));
+  std::vector<std::unique_ptr<Sim>> sims;
+  std::vector<hal::Mitsubishi6SL*> links;
+  for (int id : {1, 2}) {
+    const Track& t = setup.track(id);
+    std::string home;
+    for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kin::kPi);
+    sims.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", home}));
+    hal::Mitsubishi6SLConfig cfg;
+    cfg.name = t.name;
+    cfg.tcp_port = sims.back()->tcp();
+    cfg.udp_port = sims.back()->udp();
+    cfg.log = sink.fn();
+    auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
+    link->connect();
+    link->servosOn();
+    links.push_back(link.get());
+    unit.attachRobot(id, std::move(link));
+  }
+  unit.useCollisionGate();
+  unit.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  unit.emergencyStop("test: estop");
+  unit.waitRobotsHalted();
+  for (std::size_t i = 0; i < links.size(); ++i) {
+    EXPECT_EQ(links[i]->stats().end_sent, 1U);
+    EXPECT_GT(links[i]->stats().sent, 20U);
+    EXPECT_EQ(links[i]->state(), hal::LinkState::Connected);
+    EXPECT_FALSE(links[i]->servosAreOn());
+    const std::string log = sims[i]->stopAndLog();
+    EXPECT_NE(log.find("END packet received"), std::string::npos) << log;
+    EXPECT_NE(log.find("servos off (SRVOFF)"), std::string::npos) << log;
+  }
+  EXPECT_NE(sink.all().find("safe stop"), std::string::npos);
+  unit.stop();
+}
+
+TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  collision::SetupCollisionModel model(setup);
+  // Independently of the ControlUnit: find a J1 offset of track 1 that collides with the others at home.
+  collision::TrackJoints joints = model.homeJoints();
+  ASSERT_FALSE(model.collides(joints));
+  double hit = 0;
+  for (double d = 0.01; d < 1.5 && hit == 0; d += 0.01) {
+    for (const double sign : {1.0, -1.0}) {
+      joints = model.homeJoints();
+      joints[0].robot[0] += sign * d;
+      if (setup.track(1).robot.chain.withinLimits(joints[0].robot) && model.collides(joints)) {
+        hit = sign * d;
+        break;
+      }
+    }
+  }
+  ASSERT_NE(hit, 0.0) << "no colliding J1 offset found for track 1";
+  LogSink sink;
+  control::ControlUnit unit(setup, quietOptions(sink));
+  std::vector<RecordingRobot*> robots;
+  for (const Track& t : setup.tracks) {
+    auto r = std::make_unique<RecordingRobot>(t);
+    robots.push_back(r.get());
+    unit.attachRobot(t.id, std::move(r));
+  }
+  unit.useCollisionGate();
+  unit.start();
+  kin::Joints target = setup.track(1).home;
+  target[0] += hit * 1.5;
+  unit.command(1, target);
+  for (int i = 0; i < 5000 && !unit.emergencyStopped(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  ASSERT_TRUE(unit.emergencyStopped()) << "no stop on a commanded collision";
+  unit.waitRobotsHalted();
+  EXPECT_NE(unit.stopReason().find("predicted collision right."), std::string::npos) << unit.stopReason();
+  for (auto* r : robots) EXPECT_TRUE(r->end_sent.load());
+  // What was sent last is collision free: the gate stopped before the colliding command.
+  collision::TrackJoints sent = model.homeJoints();
+  const control::RobotSample s = unit.robot(1);
+  for (int j = 0; j < 6; ++j) sent[0].robot[j] = s.commanded[static_cast<std::size_t>(j)];
+  EXPECT_FALSE(model.collides(sent));
+  EXPECT_GT(std::abs(s.commanded[0] - setup.track(1).home[0]), 0.5 * std::abs(hit)) << "it did move towards it";
+  unit.stop();
+}
+
+TEST(ControlUnit, CommandsAreLimitedToJointAndSpeedLimits) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  LogSink sink;
+  control::ControlUnit unit(setup, quietOptions(sink));
+  const Track& t = setup.track(1);
+  unit.attachRobot(1, std::make_unique<RecordingRobot>(t));
+  unit.start();
+  kin::Joints far = t.home;
+  far[0] = 10.0;  // beyond +170 deg
+  unit.command(1, far);
+  const double step = t.robot.chain.limits(0).max_speed_rad_s * 0.00711;
+  control::RobotSample prev = unit.robot(1);
+  for (int i = 0; i < 300; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    const control::RobotSample s = unit.robot(1);
+    EXPECT_LE(s.commanded[0], t.robot.chain.limits(0).max_rad + 1e-12);
+    if (s.ticks == prev.ticks + 1) {
+      EXPECT_LE(std::abs(s.commanded[0] - prev.commanded[0]), step + 1e-12);
+    }
+    prev = s;
+  }
+  unit.stop();
+}
+
+TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  LogSink sink;
+  auto o = quietOptions(sink);
+  o.robot_period = std::chrono::microseconds(500);
+  o.phantom_period = std::chrono::microseconds(200);
+  control::ControlUnit unit(setup, o);
+  for (const Track& t : setup.tracks) unit.attachRobot(t.id, std::make_unique<RecordingRobot>(t));
+  unit.attachPhantom(std::make_unique<CountingPhantom>());
+  unit.attachPhantom(std::make_unique<CountingPhantom>());
+  unit.start();
+  std::atomic<bool> done{false};
+  std::thread writer([&] {
+    std::uint64_t n = 0;
+    while (!done.load()) {
+      for (const Track& t : setup.tracks) {
+        kin::Joints q = t.home;
+        q[5] += 1e-3 * static_cast<double>(n % 100);
+        unit.command(t.id, q);
+      }
+      unit.setForce(0, kin::Vector3(1, 2, 3));
+      ++n;
+    }
+  });
+  std::atomic<int> torn{0};
+  std::vector<std::thread> readers;
+  for (int k = 0; k < 2; ++k) {
+    readers.emplace_back([&] {
+      std::uint64_t last_ticks[5] = {};
+      std::uint64_t last_frame[2] = {};
+      while (!done.load()) {
+        for (std::size_t p = 0; p < 2; ++p) {
+          const control::PhantomSample s = unit.phantom(p);
+          for (double v : s.pose)
+            if (v != static_cast<double>(s.frame)) torn.fetch_add(1);
+          if (s.frame < last_frame[p]) torn.fetch_add(1);
+          last_frame[p] = s.frame;
+        }
+        for (const Track& t : setup.tracks) {
+          const control::RobotSample s = unit.robot(t.id);
+          if (s.ticks < last_ticks[t.id]) torn.fetch_add(1);
+          last_ticks[t.id] = s.ticks;
+          if (std::abs(s.commanded[5] - t.home[5]) > 0.1 + 1e-9) torn.fetch_add(1);
+        }
+      }
+    });
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  done.store(true);
+  writer.join();
+  for (auto& r : readers) r.join();
+  unit.stop();
+  EXPECT_EQ(torn.load(), 0);
+  for (const Track& t : setup.tracks) EXPECT_GT(unit.robotPeriods(t.id).count, 100U);
+  EXPECT_GT(unit.phantom(0).frame, 100U);
+  EXPECT_GT(unit.phantomPeriods(0).count, 100U);
+}
+
+TEST(ControlUnit, FallsBackToSchedOtherWhenNotAskedOrNotPermitted) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  LogSink sink;
+  auto o = quietOptions(sink);
+  o.realtime = false;
+  control::ControlUnit unit(setup, o);
+  unit.attachRobot(1, std::make_unique<RecordingRobot>(setup.track(1)));
+  unit.start();
+  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  unit.stop();
+  EXPECT_EQ(unit.sched(), "other");
+  const auto p = unit.robotPeriods(1);
+  EXPECT_GT(p.count, 3U);
+  EXPECT_GT(p.p50_ms, 1.0);  // 3 ms for the 7.11 ms controller, generous bounds
+  EXPECT_LT(p.p50_ms, 10.0);
+}
+
+TEST(ControlUnit, RobotThreadPeriodFollowsTheControllerCycle) {
+  EXPECT_EQ(control::robotThreadPeriod(std::chrono::microseconds(7110)), std::chrono::microseconds(3000));
+  EXPECT_LT(control::robotThreadPeriod(std::chrono::microseconds(3500)), std::chrono::microseconds(1750));
+  EXPECT_GE(control::robotThreadPeriod(std::chrono::microseconds(100)), std::chrono::microseconds(500));
+}
+
+}  // namespace
+}  // namespace aramis::test
