@@ -177,10 +177,7 @@ stage_asan_ctest() {
     tee "$ASAN_BUILD_DIR/ctest.log"
 }
 
-# ThreadSanitizer stage, for when ControlUnit has real threads (docs: design "ControlUnit and threads").
-# Not called yet. To enable, add to cmd_test:
-#   stage tsan-build stage_tsan_build
-#   if ((STAGE_RC == 0)); then stage tsan-ctest stage_tsan_ctest; else skip_stage tsan-ctest "tsan-build failed"; fi
+# ThreadSanitizer stage: the ControlUnit's real-time threads and their lock-free exchange (docs/control.md).
 stage_tsan_build() {
   configure "$TSAN_BUILD_DIR" -DARAMIS_SANITIZE=thread -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
     -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG"
@@ -220,7 +217,7 @@ test_counts() {
 
 cmd_test() {
   local start=$SECONDS
-  rm -f "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log"
+  rm -f "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log" "$TSAN_BUILD_DIR/ctest.log"
   stage deps cmd_deps
   if ((STAGE_RC != 0)); then
     print_summary
@@ -230,9 +227,11 @@ cmd_test() {
   if ((STAGE_RC == 0)); then stage ctest stage_ctest; else skip_stage ctest "build failed"; fi
   stage asan-build stage_asan_build
   if ((STAGE_RC == 0)); then stage asan-ctest stage_asan_ctest; else skip_stage asan-ctest "asan-build failed"; fi
+  stage tsan-build stage_tsan_build
+  if ((STAGE_RC == 0)); then stage tsan-ctest stage_tsan_ctest; else skip_stage tsan-ctest "tsan-build failed"; fi
   print_summary
   printf 'total %ds\n' "$((SECONDS - start))"
-  test_counts "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log"
+  test_counts "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log" "$TSAN_BUILD_DIR/ctest.log"
   ((FAILED == 0))
 }
 

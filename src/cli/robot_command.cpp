@@ -22,8 +22,9 @@ struct RunSummary {
 };
 
 void print(const RunSummary& s, const std::string& error) {
-  std::printf("{\"cycles\":%llu,\"late\":%llu,\"lost\":%llu,\"p99_period_ms\":%.3f", static_cast<unsigned long long>(s.cycles),
-              static_cast<unsigned long long>(s.late), static_cast<unsigned long long>(s.lost), s.p99_ms);
+  std::printf("{\"cycles\":%llu,\"late\":%llu,\"lost\":%llu,\"p99_period_ms\":%.3f",
+              static_cast<unsigned long long>(s.cycles), static_cast<unsigned long long>(s.late),
+              static_cast<unsigned long long>(s.lost), s.p99_ms);
   if (!error.empty()) {
     std::string e;
     for (const char c : error) {
@@ -74,7 +75,8 @@ int runRobot(const Args& args) {
       kin::Joints q = q0;
       for (int j = 0; j < kin::kRobotDof; ++j) {
         const kin::JointLimits& lim = desc.chain.limits(j);
-        q[j] = std::clamp(q0[j] + kAmplitudeRad * std::sin(2.0 * kin::kPi * kFrequencyHz * t), lim.min_rad, lim.max_rad);
+        q[j] =
+            std::clamp(q0[j] + kAmplitudeRad * std::sin(2.0 * kin::kPi * kFrequencyHz * t), lim.min_rad, lim.max_rad);
       }
       const hal::CycleResult r = link.tick(q);
       if (r.sent) {

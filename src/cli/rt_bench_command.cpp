@@ -108,7 +108,8 @@ Command rtBenchCommand() {
           "Starts one aramis-simrobot per track of the set-up (free ports), connects a MELFA link to each, runs\n"
           "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
           "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
-          "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|\"other\"}.\n"
+          "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"
+          "\"other\"}.\n"
           "Exit 5 when a link failed or the central stop fired (then \"stopped\" names the reason).\n",
           {"seconds", "setup"},
           {},

@@ -60,7 +60,8 @@ struct ControlUnit::PhantomSlot {
   std::thread thread;
 };
 
-ControlUnit::ControlUnit(SetUp setup, ControlUnitOptions options) : setup_(std::move(setup)), options_(std::move(options)) {
+ControlUnit::ControlUnit(SetUp setup, ControlUnitOptions options)
+    : setup_(std::move(setup)), options_(std::move(options)) {
   if (!options_.log) options_.log = [](const std::string& line) { std::cerr << "aramis: " << line << std::endl; };
 }
 
@@ -115,8 +116,8 @@ void ControlUnit::start() {
   started_ = true;
   if (options_.lock_memory) lockMemory(options_.log);
   for (auto& s : robots_) {
-    s->period = options_.robot_period.count() > 0 ? options_.robot_period
-                                                  : robotThreadPeriod(s->robot->controllerCycle());
+    s->period =
+        options_.robot_period.count() > 0 ? options_.robot_period : robotThreadPeriod(s->robot->controllerCycle());
     if (gate_factory_) s->gate = gate_factory_();
     RobotSample initial;
     initial.commanded = toArray(setup_.track(s->track).home);

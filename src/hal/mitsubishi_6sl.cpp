@@ -175,8 +175,9 @@ struct Mitsubishi6SL::Impl {
     const bool was_realtime = state == LinkState::RealTime;
     const bool off = toSafeState();
     std::ostringstream line;
-    line << who() << " FAULT at controller cycle " << ccount << ": " << cause << "; safe state: "
-         << (was_realtime ? "END sent, " : "") << (off ? "servos off" : "servos-off attempted, not confirmed");
+    line << who() << " FAULT at controller cycle " << ccount << ": " << cause
+         << "; safe state: " << (was_realtime ? "END sent, " : "")
+         << (off ? "servos off" : "servos-off attempted, not confirmed");
     last_fault = line.str();
     state = LinkState::Fault;
     cfg.log(last_fault);
@@ -284,8 +285,7 @@ struct Mitsubishi6SL::Impl {
     requireState(LinkState::RealTime, "tick");
     const auto now = Clock::now();
     receive();
-    const auto lost_after =
-        std::chrono::duration_cast<Clock::duration>(cycle * cfg.lost_after_cycles);
+    const auto lost_after = std::chrono::duration_cast<Clock::duration>(cycle * cfg.lost_after_cycles);
     if (awaiting && now - last_send > lost_after) {
       awaiting = false;
       ++stats.lost;

@@ -17,9 +17,9 @@ inline constexpr std::size_t kMonitorBlocks = 3;
 inline constexpr std::size_t kJointSlots = 8;  // JOINT: 8 float32, rad (6 used by a six-axis robot)
 
 // Offsets of hardware.md.
-inline constexpr std::size_t kOffCommand = 0, kOffSendType = 2, kOffRecvType = 4, kOffData = 8,
-                             kOffSendIoType = 48, kOffRecvIoType = 50, kOffBitTop = 52, kOffBitMask = 54,
-                             kOffIoData = 56, kOffTCount = 58, kOffCCount = 60;
+inline constexpr std::size_t kOffCommand = 0, kOffSendType = 2, kOffRecvType = 4, kOffData = 8, kOffSendIoType = 48,
+                             kOffRecvIoType = 50, kOffBitTop = 52, kOffBitMask = 54, kOffIoData = 56, kOffTCount = 58,
+                             kOffCCount = 60;
 inline constexpr std::array<std::size_t, kMonitorBlocks> kOffMonitor = {64, 108, 152};
 
 enum class Command : std::uint16_t { Null = 0, Move = 1, End = 255 };

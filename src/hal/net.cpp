@@ -75,8 +75,9 @@ Fd tcpConnect(const sockaddr_in& to, std::chrono::milliseconds timeout) {
     if (errno != EINPROGRESS) throw sysError("connect to " + toString(to));
     pollfd p{fd.get(), POLLOUT, 0};
     const int r = ::poll(&p, 1, static_cast<int>(timeout.count()));
-    if (r == 0) throw std::runtime_error("connect to " + toString(to) + ": no answer within " +
-                                         std::to_string(timeout.count()) + " ms");
+    if (r == 0)
+      throw std::runtime_error("connect to " + toString(to) + ": no answer within " + std::to_string(timeout.count()) +
+                               " ms");
     int err = 0;
     socklen_t len = sizeof err;
     ::getsockopt(fd.get(), SOL_SOCKET, SO_ERROR, &err, &len);

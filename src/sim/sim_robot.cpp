@@ -26,7 +26,7 @@ using hal::net::Clock;
 namespace mxt = hal::mxt;
 namespace r3 = hal::r3;
 
-constexpr std::uint8_t kRunning = 0x01;   // DSTATE run-status bits (0x20 from hardware.md; the others assumed)
+constexpr std::uint8_t kRunning = 0x01;  // DSTATE run-status bits (0x20 from hardware.md; the others assumed)
 constexpr std::uint8_t kServoOn = 0x20;
 constexpr std::uint8_t kErrorBit = 0x80;
 
@@ -154,8 +154,9 @@ struct SimRobot::Impl {
     if (cmd == "SRVON") {
       if (!operation_right) return refuse(kErrorNeedsOperationRight);
       if (error) return refuse(kErrorActive);
-      if (!servo_requested) servo_on_at = now + std::chrono::duration_cast<Clock::duration>(
-                                                    std::chrono::duration<double, std::milli>(opt.servo_on_delay_ms));
+      if (!servo_requested)
+        servo_on_at = now + std::chrono::duration_cast<Clock::duration>(
+                                std::chrono::duration<double, std::milli>(opt.servo_on_delay_ms));
       servo_requested = true;
       return ok();
     }
@@ -167,8 +168,8 @@ struct SimRobot::Impl {
       return ok();
     }
     if (cmd == "DSTATE") {
-      const std::uint8_t status = static_cast<std::uint8_t>((servoOn(now) ? kServoOn : 0) | (running.empty() ? 0 : kRunning) |
-                                                            (error ? kErrorBit : 0));
+      const std::uint8_t status = static_cast<std::uint8_t>((servoOn(now) ? kServoOn : 0) |
+                                                            (running.empty() ? 0 : kRunning) | (error ? kErrorBit : 0));
       char buf[64];
       std::snprintf(buf, sizeof buf, "%02X;%s;%d", status, running.c_str(), override_pct);
       return ok(buf);
@@ -232,8 +233,8 @@ struct SimRobot::Impl {
       const int mode = mxtMode(*p);
       mxt_active = mode == 1;
       if (mode >= 0 && mode != 1) {
-        raise(kErrorBadArgument, "program " + name + ": Mxt mode " + std::to_string(mode) +
-                                     " is not simulated (joint mode 1 only)");
+        raise(kErrorBadArgument,
+              "program " + name + ": Mxt mode " + std::to_string(mode) + " is not simulated (joint mode 1 only)");
         return refuse(kErrorBadArgument);
       }
       log("program " + name + " running" + (mxt_active ? ", Mxt joint mode" : ""));
@@ -326,10 +327,14 @@ struct SimRobot::Impl {
       case mxt::DataType::PoseEncoder: {
         const kin::Transform t = desc.chain.forward(type == 7 ? encoder : command);
         const kin::Vector3 cba = t.rotation().eulerAngles(2, 1, 0);
-        const mxt::JointValues v = {static_cast<float>(t.translation().x()), static_cast<float>(t.translation().y()),
-                                    static_cast<float>(t.translation().z()), static_cast<float>(cba[2]),
-                                    static_cast<float>(cba[1]),              static_cast<float>(cba[0]),
-                                    0.0F,                                    0.0F};
+        const mxt::JointValues v = {static_cast<float>(t.translation().x()),
+                                    static_cast<float>(t.translation().y()),
+                                    static_cast<float>(t.translation().z()),
+                                    static_cast<float>(cba[2]),
+                                    static_cast<float>(cba[1]),
+                                    static_cast<float>(cba[0]),
+                                    0.0F,
+                                    0.0F};
         data = mxt::jointData(v);
         break;
       }
@@ -414,7 +419,8 @@ struct SimRobot::Impl {
   void queueReply(const mxt::Bytes& bytes, Clock::time_point now) {
     const SimFaults& f = opt.faults;
     if (silent(now) || chance(f.drop_pct)) return;
-    const auto due = now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(f.delay_ms));
+    const auto due =
+        now + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double, std::milli>(f.delay_ms));
     Outgoing o{due, std::vector<std::uint8_t>(bytes.begin(), bytes.end()), false};
     if (chance(f.garbage_pct)) {
       const std::size_t len = std::uniform_int_distribution<std::size_t>(1, 400)(rng);

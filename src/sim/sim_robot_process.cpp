@@ -22,7 +22,8 @@ std::string readLine(int fd, std::chrono::milliseconds timeout) {
   std::string line;
   const auto deadline = std::chrono::steady_clock::now() + timeout;
   while (line.find('\n') == std::string::npos) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) break;
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) break;
@@ -44,8 +45,8 @@ std::uint16_t field(const std::string& json, const std::string& key) {
 
 SimRobotProcess::SimRobotProcess(const std::filesystem::path& executable, const std::vector<std::string>& extra,
                                  const std::filesystem::path& stderr_file, std::chrono::milliseconds timeout) {
-  std::vector<std::string> args = {executable.string(), "--model", "melfa6sl", "--bind", "127.0.0.1",
-                                   "--tcp", "0", "--udp", "0"};
+  std::vector<std::string> args = {
+      executable.string(), "--model", "melfa6sl", "--bind", "127.0.0.1", "--tcp", "0", "--udp", "0"};
   args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
@@ -100,9 +101,9 @@ std::filesystem::path SimRobotProcess::locate() {
   std::error_code ec;
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
-    for (const auto& candidate : {self.parent_path() / "aramis-simrobot", self.parent_path() / "../sim/aramis-simrobot",
-                                  self.parent_path() / "../src/sim/aramis-simrobot",
-                                  self.parent_path() / "../../src/sim/aramis-simrobot"})
+    for (const auto& candidate :
+         {self.parent_path() / "aramis-simrobot", self.parent_path() / "../sim/aramis-simrobot",
+          self.parent_path() / "../src/sim/aramis-simrobot", self.parent_path() / "../../src/sim/aramis-simrobot"})
       if (std::filesystem::exists(candidate, ec)) return std::filesystem::weakly_canonical(candidate, ec);
   }
   throw std::runtime_error("aramis-simrobot not found beside " + self.string() + " (set ARAMIS_SIMROBOT)");

@@ -31,7 +31,8 @@ double number(const std::map<std::string, std::string>& a, const std::string& ke
   if (it == a.end()) return fallback;
   char* end = nullptr;
   const double v = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end != '\0') throw std::invalid_argument("--" + key + ": not a number: " + it->second);
+  if (end == it->second.c_str() || *end != '\0')
+    throw std::invalid_argument("--" + key + ": not a number: " + it->second);
   return v;
 }
 
@@ -62,9 +63,10 @@ aramis::kin::Joints jointsDeg(const std::string& text) {
 
 int main(int argc, char** argv) {
   std::map<std::string, std::string> args;
-  const std::string known[] = {"model",      "bind",     "tcp",           "udp",         "cycle-ms",
-                               "servo-on-delay-ms", "drop-pct", "delay-ms", "duplicate-pct", "reorder-pct",
-                               "garbage-pct", "foreign-pct", "silent-after", "seed", "initial-deg"};
+  const std::string known[] = {
+      "model",        "bind",     "tcp",           "udp",         "cycle-ms",    "servo-on-delay-ms",
+      "drop-pct",     "delay-ms", "duplicate-pct", "reorder-pct", "garbage-pct", "foreign-pct",
+      "silent-after", "seed",     "initial-deg"};
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--help" || a == "-h") {

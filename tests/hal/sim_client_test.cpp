@@ -24,7 +24,8 @@ struct Wire {
     b[off + 1] = static_cast<unsigned char>((v >> 8) & 0xFF);
   }
   void u32(std::size_t off, std::uint32_t v) {
-    for (int i = 0; i < 4; ++i) b[off + static_cast<std::size_t>(i)] = static_cast<unsigned char>((v >> (8 * i)) & 0xFF);
+    for (int i = 0; i < 4; ++i)
+      b[off + static_cast<std::size_t>(i)] = static_cast<unsigned char>((v >> (8 * i)) & 0xFF);
   }
   void f32(std::size_t off, float f) {
     std::uint32_t v = 0;
@@ -69,7 +70,9 @@ class RawUdp {
   ~RawUdp() { ::close(fd_); }
   RawUdp(const RawUdp&) = delete;
   RawUdp& operator=(const RawUdp&) = delete;
-  void send(const Wire& w) { ::sendto(fd_, w.b, sizeof w.b, 0, reinterpret_cast<sockaddr*>(&to_), sizeof to_); }  // NOLINT
+  void send(const Wire& w) {
+    ::sendto(fd_, w.b, sizeof w.b, 0, reinterpret_cast<sockaddr*>(&to_), sizeof to_);
+  }  // NOLINT
   // The next datagram within `ms`, or false.
   bool receive(Wire& w, int ms, long* size = nullptr) {
     pollfd p{fd_, POLLIN, 0};
@@ -90,7 +93,10 @@ class RawUdp {
 bool startProgram(RawR3& r3) {
   // The start sequence of hardware.md with the program upload.
   for (const char* c : {"OPEN=TEST", "NEW", "LOAD=MXTT", "ECLR"}) EXPECT_EQ(r3.ask(c).substr(0, 3), "QoK") << c;
-  EXPECT_EQ(r3.ask("EMDAT1 OPEN \"ENET:2\" AS #1\x0b" "2 MXT 1,1,0\x0b" "3 HLT"), "QoK");
+  EXPECT_EQ(r3.ask("EMDAT1 OPEN \"ENET:2\" AS #1\x0b"
+                   "2 MXT 1,1,0\x0b"
+                   "3 HLT"),
+            "QoK");
   EXPECT_EQ(r3.ask("SAVE"), "QoK");
   for (const char* c : {"CNTLON", "SRVON", "CNTLOFF"}) EXPECT_EQ(r3.ask(c), "QoK") << c;
   bool on = false;

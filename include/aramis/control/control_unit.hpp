@@ -85,8 +85,8 @@ using GateFactory = std::function<std::unique_ptr<CycleGate>()>;
 struct ControlUnitOptions {
   bool realtime = true;  // ask for SCHED_FIFO
   int robot_priority = 80;
-  int phantom_priority = 70;  // lower than the robot threads
-  bool lock_memory = true;    // mlockall where permitted
+  int phantom_priority = 70;                 // lower than the robot threads
+  bool lock_memory = true;                   // mlockall where permitted
   std::chrono::nanoseconds robot_period{0};  // 0: robotThreadPeriod(the link's controller cycle)
   std::chrono::nanoseconds phantom_period{1000000};
   double speed_margin = 0.95;  // fraction of the joint speed limit a robot thread allows per controller cycle

@@ -34,29 +34,29 @@ struct Mitsubishi6SLConfig {
   bool upload_program = true;
   std::vector<std::string> program_lines = {"1 OPEN \"ENET:2\" AS #1", "2 MXT 1,1,0", "3 HLT", "4 END"};
   std::chrono::milliseconds connect_timeout{2000};
-  std::chrono::milliseconds reply_timeout{500};       // every R3 request
-  std::chrono::milliseconds servo_on_timeout{5000};   // DSTATE polling after SRVON
-  std::chrono::milliseconds realtime_timeout{500};    // first MXT reply after the NULL packet
-  double cycle_ms = 0.0;                              // controller cycle; 0 = the robot description's
-  double lost_after_cycles = 2.0;                     // a reply later than this is counted lost
-  std::uint32_t max_consecutive_lost = 10;            // then: fault "controller stopped answering"
-  std::uint32_t max_malformed = 20;                   // bad datagrams in a row from the controller: fault
-  double speed_tolerance = 1e-6;                      // relative slack on the joint speed limit
+  std::chrono::milliseconds reply_timeout{500};      // every R3 request
+  std::chrono::milliseconds servo_on_timeout{5000};  // DSTATE polling after SRVON
+  std::chrono::milliseconds realtime_timeout{500};   // first MXT reply after the NULL packet
+  double cycle_ms = 0.0;                             // controller cycle; 0 = the robot description's
+  double lost_after_cycles = 2.0;                    // a reply later than this is counted lost
+  std::uint32_t max_consecutive_lost = 10;           // then: fault "controller stopped answering"
+  std::uint32_t max_malformed = 20;                  // bad datagrams in a row from the controller: fault
+  double speed_tolerance = 1e-6;                     // relative slack on the joint speed limit
   // Where log lines go (default: stderr with the prefix "aramis: ").
   std::function<void(const std::string&)> log;
 };
 
 // What the real-time link has seen (for statistics, tests and the CLI).
 struct MxtStats {
-  std::uint64_t sent = 0;             // MOVE packets
-  std::uint64_t replies = 0;          // valid replies from the controller
-  std::uint64_t lost = 0;             // replies not received in time
-  std::uint64_t late = 0;             // sends that came more than 1.5 controller cycles after the previous one
-  std::uint64_t stale = 0;            // replies to an older packet (duplicated or reordered), ignored
-  std::uint64_t malformed = 0;        // wrong size or command from the controller's address
-  std::uint64_t foreign = 0;          // datagrams from any other address, ignored
-  std::uint64_t end_sent = 0;         // END packets
-  std::uint32_t last_ccount = 0;      // CCount of the last packet sent
+  std::uint64_t sent = 0;         // MOVE packets
+  std::uint64_t replies = 0;      // valid replies from the controller
+  std::uint64_t lost = 0;         // replies not received in time
+  std::uint64_t late = 0;         // sends that came more than 1.5 controller cycles after the previous one
+  std::uint64_t stale = 0;        // replies to an older packet (duplicated or reordered), ignored
+  std::uint64_t malformed = 0;    // wrong size or command from the controller's address
+  std::uint64_t foreign = 0;      // datagrams from any other address, ignored
+  std::uint64_t end_sent = 0;     // END packets
+  std::uint32_t last_ccount = 0;  // CCount of the last packet sent
 };
 
 class Mitsubishi6SL final : public Robot {
