@@ -87,6 +87,20 @@ void ControlUnit::attachPhantom(std::unique_ptr<hal::PhantomDevice> device) {
   phantoms_.push_back(std::move(s));
 }
 
+void ControlUnit::attachInstrument(int track, std::unique_ptr<hal::Instrument> instrument) {
+  if (started_) throw std::logic_error("ControlUnit::attachInstrument after start()");
+  setup_.track(track);
+  if (this->instrument(track))
+    throw std::invalid_argument("track " + std::to_string(track) + " already has an instrument");
+  instruments_.emplace_back(track, std::move(instrument));
+}
+
+hal::Instrument* ControlUnit::instrument(int track) const {
+  for (const auto& [t, i] : instruments_)
+    if (t == track) return i.get();
+  return nullptr;
+}
+
 void ControlUnit::setGate(GateFactory factory) {
   if (started_) throw std::logic_error("ControlUnit::setGate after start()");
   gate_factory_ = std::move(factory);

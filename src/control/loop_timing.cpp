@@ -3,7 +3,7 @@
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
-#include <time.h>
+#include <ctime>
 
 #include <algorithm>
 #include <cerrno>

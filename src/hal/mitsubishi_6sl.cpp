@@ -196,12 +196,14 @@ struct Mitsubishi6SL::Impl {
     request("ECLR");
     std::string chunk;
     for (const std::string& line : cfg.program_lines) {
-      const std::string next = chunk.empty() ? line : chunk + r3::kLineSeparator + line;
+      std::string next = chunk;
+      if (!next.empty()) next += r3::kLineSeparator;
+      next += line;
       if (next.size() + 16 > r3::kMaxMessage && !chunk.empty()) {
         request("EMDAT" + chunk);
         chunk = line;
       } else {
-        chunk = next;
+        chunk = std::move(next);
       }
     }
     if (!chunk.empty()) request("EMDAT" + chunk);

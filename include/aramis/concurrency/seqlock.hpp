@@ -1,11 +1,12 @@
 #pragma once
 // Single-writer seqlock for small trivially copyable values (design.md,
 // "ControlUnit and threads"): one thread publishes, any number read the latest
-// complete value without locks or allocation. The payload is kept in relaxed
-// atomic words framed by the sequence counter and fences (the construction of
-// H.-J. Boehm, "Can seqlocks get along with programming language memory
-// models?", 2012), so there is no data race under the C++ memory model and
-// ThreadSanitizer sees none.
+// complete value without locks or allocation. The payload is kept in
+// atomic words framed by the sequence counter (after H.-J. Boehm, "Can seqlocks
+// get along with programming language memory models?", 2012), with release
+// stores and acquire loads of the words instead of fences (free on x86; GCC's
+// ThreadSanitizer does not support atomic_thread_fence), so there is no data
+// race under the C++ memory model and ThreadSanitizer sees none.
 #include <array>
 #include <atomic>
 #include <cstdint>
@@ -29,8 +30,8 @@ class Seqlock {
     std::memcpy(words.data(), &value, sizeof(T));
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);  // odd: write in progress
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) data_[i].store(words[i], std::memory_order_relaxed);
+    // Release on every word: a reader that sees any new word also sees the odd count stored before it.
+    for (std::size_t i = 0; i < kWords; ++i) data_[i].store(words[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -40,8 +41,8 @@ class Seqlock {
     for (;;) {
       const std::uint64_t before = seq_.load(std::memory_order_acquire);
       if (before & 1U) continue;
-      for (std::size_t i = 0; i < kWords; ++i) words[i] = data_[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
+      // Acquire on every word keeps the second count load after them (and synchronises with the writer's word).
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = data_[i].load(std::memory_order_acquire);
       if (seq_.load(std::memory_order_relaxed) == before) break;
     }
     T value;

@@ -25,6 +25,7 @@
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/concurrency/seqlock.hpp"
 #include "aramis/control/loop_timing.hpp"
+#include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/hal/robot.hpp"
 #include "aramis/model/setup.hpp"
@@ -105,8 +106,11 @@ class ControlUnit {
   // Before start(): the link of a track (connected, servos on) and the PHANToMs (opened).
   void attachRobot(int track, std::unique_ptr<hal::Robot> robot);
   void attachPhantom(std::unique_ptr<hal::PhantomDevice> device);
-  void setGate(GateFactory factory);  // called once per robot thread at start(); empty: no gating
-  void useCollisionGate();            // setGate with a CollisionGate of the set-up
+  // The instrument servo link of a track: owned here; driven by the instrument branch's loop (not yet a thread).
+  void attachInstrument(int track, std::unique_ptr<hal::Instrument> instrument);
+  hal::Instrument* instrument(int track) const;  // nullptr when the track has none
+  void setGate(GateFactory factory);             // called once per robot thread at start(); empty: no gating
+  void useCollisionGate();                       // setGate with a CollisionGate of the set-up
 
   void start();  // starts every thread; each robot thread calls startRealTime() on its link
   void stop();   // ends real-time mode on every link (not a fault) and joins; idempotent
@@ -148,6 +152,7 @@ class ControlUnit {
   GateFactory gate_factory_;
   std::vector<std::unique_ptr<RobotSlot>> robots_;
   std::vector<std::unique_ptr<PhantomSlot>> phantoms_;
+  std::vector<std::pair<int, std::unique_ptr<hal::Instrument>>> instruments_;
   std::atomic<bool> stop_{false};
   std::atomic<bool> estop_{false};
   std::atomic<bool> reason_ready_{false};
