@@ -89,6 +89,11 @@ bool requestFifo(int priority, const std::string& thread_name, const std::functi
 }
 
 bool lockMemory(const std::function<void(const std::string&)>& log) {
+#if defined(__SANITIZE_THREAD__) || defined(__SANITIZE_ADDRESS__)
+  // The sanitizers' shadow memory spans terabytes of reserved address space: never lock it.
+  if (log) log("mlockall skipped in a sanitizer build; memory stays pageable");
+  return false;
+#endif
   if (::mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return true;
   if (log) log(std::string("mlockall not permitted (") + std::strerror(errno) + "); memory stays pageable");
   return false;
