@@ -59,5 +59,6 @@ Command obbCommand();
 Command reachCommand();
 Command robotCommand();
 Command rtBenchCommand();
+unsigned maxLost(const Args& args);  // --max-lost of robot and rt-bench (robot_command.cpp)
 
 }  // namespace aramis::cli

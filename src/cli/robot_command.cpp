@@ -42,6 +42,16 @@ std::uint16_t portOption(const Args& args, const std::string& name) {
   return static_cast<std::uint16_t>(v);
 }
 
+}  // namespace
+
+unsigned maxLost(const Args& args) {
+  const double v = args.number("max-lost", 10);
+  if (v < 1 || v > 100000 || v != std::floor(v)) throw UsageError("--max-lost must be an integer 1..100000");
+  return static_cast<unsigned>(v);
+}
+
+namespace {
+
 int runRobot(const Args& args) {
   const std::string model = args.get("model").value_or("melfa6sl");
   if (model != "melfa6sl") throw UsageError("--model: only melfa6sl has a link so far, not '" + model + "'");
@@ -56,6 +66,7 @@ int runRobot(const Args& args) {
   cfg.tcp_port = portOption(args, "tcp");
   cfg.udp_port = portOption(args, "udp");
   cfg.cycle_ms = cycle_ms;
+  cfg.max_consecutive_lost = maxLost(args);
   const RobotDescription desc = RobotDescription::loadNamed(model);
   hal::Mitsubishi6SL link(desc, cfg);
   control::PeriodHistogram periods;
@@ -104,15 +115,16 @@ Command robotCommand() {
   return {"robot",
           "stream a joint-space sine to a robot controller in real-time mode",
           "usage: aramis-cli robot --model melfa6sl --host H --tcp PORT --udp PORT --motion sine --seconds S\n"
-          "                        [--cycle-ms 7.11]\n\n"
+          "                        [--cycle-ms 7.11] [--max-lost 10]\n\n"
           "Opens the R3 data link (TCP), switches the servos on, streams a sine of 3 deg amplitude at 0.5 Hz on\n"
           "every joint around the current posture over MXT (UDP, one packet per controller cycle), then ends\n"
           "real-time mode and switches the servos off. Prints\n"
           "{\"cycles\":N,\"late\":L,\"lost\":M,\"p99_period_ms\":P}: command packets sent, sends more than 1.5\n"
           "controller cycles after the previous one, replies lost, and the p99 of the interval between command\n"
           "packets. A controller that stops answering ends it with exit 5 (servos off attempted; the summary\n"
-          "then carries \"error\").\n",
-          {"model", "host", "tcp", "udp", "motion", "seconds", "cycle-ms"},
+          "then carries \"error\"). --max-lost: consecutive lost replies that count as a controller that stopped\n"
+          "answering (default 10; a reply counts lost after 2 controller cycles, so 10 is about 142 ms at 7.11 ms).\n",
+          {"model", "host", "tcp", "udp", "motion", "seconds", "cycle-ms", "max-lost"},
           {},
           runRobot};
 }

@@ -55,6 +55,7 @@ int runRtBench(const Args& args) {
     cfg.name = "track " + std::to_string(t.id) + " (" + t.name + ")";
     cfg.tcp_port = sims.back()->tcpPort();
     cfg.udp_port = sims.back()->udpPort();
+    cfg.max_consecutive_lost = maxLost(args);
     auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
     try {
       link->connect();
@@ -104,14 +105,14 @@ int runRtBench(const Args& args) {
 Command rtBenchCommand() {
   return {"rt-bench",
           "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
-          "usage: aramis-cli rt-bench --seconds S [--setup default]\n\n"
+          "usage: aramis-cli rt-bench --seconds S [--setup default] [--max-lost 10]\n\n"
           "Starts one aramis-simrobot per track of the set-up (free ports), connects a MELFA link to each, runs\n"
           "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
           "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
           "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"
           "\"other\"}.\n"
           "Exit 5 when a link failed or the central stop fired (then \"stopped\" names the reason).\n",
-          {"seconds", "setup"},
+          {"seconds", "setup", "max-lost"},
           {},
           runRtBench};
 }

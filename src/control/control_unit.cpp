@@ -225,6 +225,8 @@ void ControlUnit::robotLoop(RobotSlot& s) {
     if (t.id >= 1 && t.id <= collision::kMaxTracks) all[static_cast<std::size_t>(t.id - 1)].robot = t.home;
 
   PeriodicTimer timer(s.period);
+  JointCommand cmd;
+  RobotSample other_sample;
   bool first = true;
   for (;;) {
     const auto elapsed = timer.wait();
@@ -239,7 +241,8 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       break;
     }
     // Target: the latest command, held; limited to the joint limits and the speed limit per controller cycle.
-    const JointCommand cmd = s.command.load();
+    // Bounded reads: a writer preempted mid-store (a lower-priority thread) only delays the new value a period.
+    s.command.tryLoad(cmd);
     kin::Joints q = cmd.valid ? toJoints(cmd.q) : sent;
     for (int j = 0; j < kin::kRobotDof; ++j) {
       const kin::JointLimits& lim = desc.chain.limits(j);
@@ -251,7 +254,11 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       for (const auto& other : robots_) {
         if (other->track < 1 || other->track > collision::kMaxTracks) continue;
         const auto i = static_cast<std::size_t>(other->track - 1);
-        all[i].robot = other.get() == &s ? q : toJoints(other->sample.load().commanded);
+        if (other.get() == &s) {
+          all[i].robot = q;
+        } else if (other->sample.tryLoad(other_sample)) {
+          all[i].robot = toJoints(other_sample.commanded);
+        }
       }
       const std::string why = s.gate->check(all);
       if (!why.empty()) {
@@ -293,12 +300,13 @@ void ControlUnit::phantomLoop(PhantomSlot& s) {
   if (!options_.realtime || !requestFifo(options_.phantom_priority, name, options_.log)) not_fifo_.fetch_add(1);
   PeriodicTimer timer(options_.phantom_period);
   PhantomSample out;
+  ForceCommand f;
   bool first = true;
   while (!stop_.load(std::memory_order_acquire)) {
     const auto elapsed = timer.wait();
     if (!first) s.periods.add(elapsed);
     first = false;
-    const ForceCommand f = s.force.load();
+    s.force.tryLoad(f);
     // After the central stop the devices output no force.
     const kin::Vector3 force = estop_.load(std::memory_order_acquire)
                                    ? kin::Vector3::Zero()

@@ -2,6 +2,9 @@
 //   aramis-simrobot --model melfa6sl --bind 127.0.0.1 --tcp PORT --udp PORT [--cycle-ms 7.11] [faults]
 // Port 0 picks a free port; the chosen ports are printed on stdout as one JSON line
 // {"tcp":P,"udp":Q} once the sockets are bound. SIGTERM or SIGINT ends it.
+#include <sys/prctl.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -20,7 +23,8 @@ extern "C" void onSignal(int /*sig*/) { g_stop.store(true); }
 const char* kUsage =
     "usage: aramis-simrobot --model melfa6sl [--bind 127.0.0.1] [--tcp 10001] [--udp 10000] [--cycle-ms MS]\n"
     "       [--servo-on-delay-ms 50] [--drop-pct P] [--delay-ms MS] [--duplicate-pct P] [--reorder-pct P]\n"
-    "       [--garbage-pct P] [--foreign-pct P] [--silent-after S] [--seed N] [--initial-deg J1,..,J6]\n\n"
+    "       [--garbage-pct P] [--foreign-pct P] [--silent-after S] [--seed N] [--initial-deg J1,..,J6]\n"
+    "       [--parent-pid PID]   (ends with that process: SIGTERM when it dies)\n\n"
     "A simulated MELFA controller: R3 data link on TCP, MXT real-time packets on UDP\n"
     "(docs/protocols/melfa.md). Port 0 picks a free port; the ports are printed as {\"tcp\":P,\"udp\":Q}.\n"
     "Fault injection (tests): drop, delay, duplicate, reorder or garble replies, send copies from a\n"
@@ -104,6 +108,11 @@ int main(int argc, char** argv) {
     f.silent_after_s = number(args, "silent-after", -1);
     f.seed = static_cast<std::uint64_t>(number(args, "seed", 1));
     if (args.count("initial-deg")) opt.initial = jointsDeg(args["initial-deg"]);
+    if (args.count("parent-pid")) {
+      const auto parent = static_cast<pid_t>(number(args, "parent-pid", 0));
+      ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+      if (::getppid() != parent) return 0;  // the parent is already gone
+    }
     aramis::sim::SimRobot sim(aramis::RobotDescription::loadNamed(model), opt);
     std::signal(SIGTERM, onSignal);
     std::signal(SIGINT, onSignal);

@@ -144,6 +144,7 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
     cfg.name = t.name;
     cfg.tcp_port = sims.back()->tcp();
     cfg.udp_port = sims.back()->udp();
+    cfg.max_consecutive_lost = 100;  // a starved simulator on a loaded machine is not a dead one here
     cfg.log = sink.fn();
     auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
     link->connect();
@@ -153,7 +154,10 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
   }
   unit.useCollisionGate();
   unit.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  for (int i = 0; i < 500; ++i) {
+    if (unit.robot(1).controller_cycle >= 25 && unit.robot(2).controller_cycle >= 25) break;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   unit.emergencyStop("test: estop");
   unit.waitRobotsHalted();
   for (std::size_t i = 0; i < links.size(); ++i) {

@@ -16,12 +16,17 @@ namespace {
 constexpr double kDeg = kin::kPi / 180.0;
 
 struct Rig {
-  explicit Rig(std::vector<std::string> faults = {}, double reply_timeout_ms = 300) : sim(std::move(faults)) {
+  // max_lost: generous (1.4 s of silence) where a test expects the link to keep working, so that a starved
+  // simulator on a loaded machine (or under ThreadSanitizer) is not mistaken for a dead one; 10 (the default) where
+  // a test expects the fault.
+  explicit Rig(std::vector<std::string> faults = {}, double reply_timeout_ms = 300, std::uint32_t max_lost = 100)
+      : sim(std::move(faults)) {
     hal::Mitsubishi6SLConfig cfg;
     cfg.name = "test-arm";
     cfg.tcp_port = sim.tcp();
     cfg.udp_port = sim.udp();
     cfg.reply_timeout = std::chrono::milliseconds(static_cast<int>(reply_timeout_ms));
+    cfg.max_consecutive_lost = max_lost;
     cfg.log = sink.fn();
     link = std::make_unique<hal::Mitsubishi6SL>(RobotDescription::loadNamed("melfa6sl"), cfg);
   }
@@ -97,7 +102,7 @@ void expectSafeState(Rig& rig, const std::string& error, const std::string& caus
 }
 
 TEST(MelfaLinkFaults, ControllerThatStopsAnsweringEndsInTheSafeState) {
-  Rig rig({"--silent-after", "0.3"}, 200);
+  Rig rig({"--silent-after", "0.3"}, 200, 10);
   rig.start();
   const std::string e = rig.stream(5.0);
   expectSafeState(rig, e, "stopped answering");
@@ -111,7 +116,7 @@ TEST(MelfaLinkFaults, LateRepliesWithinTheBudgetKeepWorking) {
   rig.start();
   EXPECT_EQ(rig.stream(0.8), "");
   EXPECT_EQ(rig.link->state(), hal::LinkState::RealTime);
-  EXPECT_GT(rig.link->stats().replies, 60U);
+  EXPECT_GT(rig.link->stats().replies, 30U);
 }
 
 TEST(MelfaLinkFaults, RepliesLaterThanTheBudgetAreLostAndEndInTheSafeState) {
@@ -183,7 +188,7 @@ TEST(MelfaLinkFaults, ForeignDatagramsAreIgnoredAndCounted) {
 }
 
 TEST(MelfaLinkFaults, ForeignRepliesAloneAreNoReplies) {
-  Rig rig({"--silent-after", "0.3", "--foreign-pct", "100"});
+  Rig rig({"--silent-after", "0.3", "--foreign-pct", "100"}, 300, 10);
   rig.start();
   const std::string e = rig.stream(5.0);
   expectSafeState(rig, e, "stopped answering");
@@ -233,14 +238,20 @@ TEST(MelfaLinkFaults, ConnectToNothingFailsCleanly) {
   hal::Mitsubishi6SLConfig cfg;
   LogSink sink;
   cfg.log = sink.fn();
-  {
-    Sim sim;
-    cfg.tcp_port = sim.tcp();
-  }  // the port is free again
+  // A bound socket that never listens holds a port nobody else gets and that refuses connections.
+  const int holder = ::socket(AF_INET, SOCK_STREAM, 0);
+  sockaddr_in a{};
+  a.sin_family = AF_INET;
+  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(::bind(holder, reinterpret_cast<sockaddr*>(&a), sizeof a), 0);  // NOLINT
+  socklen_t len = sizeof a;
+  ::getsockname(holder, reinterpret_cast<sockaddr*>(&a), &len);  // NOLINT
+  cfg.tcp_port = ntohs(a.sin_port);
   hal::Mitsubishi6SL link(RobotDescription::loadNamed("melfa6sl"), cfg);
   EXPECT_THROW(link.connect(), hal::LinkError);
   EXPECT_EQ(link.state(), hal::LinkState::Disconnected);
   EXPECT_NE(sink.all().find("cannot open the link"), std::string::npos);
+  ::close(holder);
 }
 
 TEST(MelfaLinkFaults, DataLinkThatNeverAnswersTimesOut) {

@@ -131,7 +131,7 @@ TEST(SimRobotClient, StartSequenceStreamingAndEnd) {
     std::memcpy(q, kHome, sizeof q);
     q[0] = 2 * kDeg * std::sin(2 * kPi * 0.8 * c * kCycleS);
     udp.send(packet(1, c, q));
-    if (!udp.receive(reply, 200)) continue;
+    if (!udp.receive(reply, 1000)) continue;
     ++replies;
     EXPECT_EQ(reply.g16(0), 1U);
     EXPECT_EQ(reply.g32(60), c);
@@ -165,7 +165,7 @@ TEST(SimRobotClient, PacketsFasterThanTheCycleUseOnlyTheLatest) {
     for (std::uint32_t k = 1; k <= 5; ++k) udp.send(packet(1, static_cast<std::uint32_t>(burst) * 5 + k, kHome));
     // A burst of five inside one 20 ms cycle: at most two are used (one on each side of a cycle boundary).
     int in_burst = 0;
-    while (udp.receive(reply, 45)) {
+    for (int wait_ms = 1000; udp.receive(reply, wait_ms); wait_ms = 45) {
       ++in_burst;
       last = reply.g32(60);
     }

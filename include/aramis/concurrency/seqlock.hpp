@@ -50,6 +50,21 @@ class Seqlock {
     return value;
   }
 
+  // Bounded reader for real-time threads: at most `attempts` tries; false (and `value` untouched) while a store
+  // overlaps each of them. A high-priority reader must not spin on a preempted lower-priority writer.
+  bool tryLoad(T& value, int attempts = 4) const {
+    Words words{};
+    for (int a = 0; a < attempts; ++a) {
+      const std::uint64_t before = seq_.load(std::memory_order_acquire);
+      if (before & 1U) continue;
+      for (std::size_t i = 0; i < kWords; ++i) words[i] = data_[i].load(std::memory_order_acquire);
+      if (seq_.load(std::memory_order_relaxed) != before) continue;
+      std::memcpy(static_cast<void*>(&value), words.data(), sizeof(T));
+      return true;
+    }
+    return false;
+  }
+
   // Completed stores, the initial value included.
   std::uint64_t version() const { return seq_.load(std::memory_order_acquire) / 2; }
 

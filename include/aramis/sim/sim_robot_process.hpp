@@ -13,7 +13,8 @@ namespace aramis::sim {
 
 class SimRobotProcess {
  public:
-  // Runs `executable --model melfa6sl --bind 127.0.0.1 --tcp 0 --udp 0 <extra>` and waits (up to `timeout`) for its
+  // Runs `executable --model melfa6sl --bind 127.0.0.1 --tcp 0 --udp 0 --parent-pid <this> <extra>` (the child
+  // ends with this process) and waits (up to `timeout`) for its
   // port line. stderr goes to `stderr_file` when given. Throws std::runtime_error.
   SimRobotProcess(const std::filesystem::path& executable, const std::vector<std::string>& extra = {},
                   const std::filesystem::path& stderr_file = {},
