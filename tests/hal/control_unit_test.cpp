@@ -93,7 +93,12 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
   }
   unit.start();
   const std::int64_t t0 = control::monotonicNs();
-  while (control::monotonicNs() - t0 < 200000000LL) {
+  auto ran = [&] {
+    for (auto* r : robots)
+      if (r->ticks.load() <= 20) return false;
+    return true;
+  };
+  while ((control::monotonicNs() - t0 < 200000000LL || !ran()) && control::monotonicNs() - t0 < 10000000000LL) {
     const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
     for (const Track& tr : setup.tracks) {
       kin::Joints q = tr.home;
@@ -289,7 +294,15 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
       }
     });
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  // At least 0.7 s and until every loop ran a few hundred times (a loaded machine or TSan is slower).
+  const std::int64_t t0 = control::monotonicNs();
+  auto enough = [&] {
+    for (const Track& t : setup.tracks)
+      if (unit.robot(t.id).ticks < 200) return false;
+    return unit.phantom(0).frame > 200 && unit.phantom(1).frame > 200;
+  };
+  while ((control::monotonicNs() - t0 < 700000000LL || !enough()) && control::monotonicNs() - t0 < 20000000000LL)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
   done.store(true);
   writer.join();
   for (auto& r : readers) r.join();
@@ -308,7 +321,7 @@ TEST(ControlUnit, FallsBackToSchedOtherWhenNotAskedOrNotPermitted) {
   control::ControlUnit unit(setup, o);
   unit.attachRobot(1, std::make_unique<RecordingRobot>(setup.track(1)));
   unit.start();
-  std::this_thread::sleep_for(std::chrono::milliseconds(30));
+  for (int i = 0; i < 500 && unit.robot(1).ticks < 10; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   unit.stop();
   EXPECT_EQ(unit.sched(), "other");
   const auto p = unit.robotPeriods(1);
