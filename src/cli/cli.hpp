@@ -59,6 +59,7 @@ Command obbCommand();
 Command reachCommand();
 Command robotCommand();
 Command rtBenchCommand();
-unsigned maxLost(const Args& args);  // --max-lost of robot and rt-bench (robot_command.cpp)
+unsigned maxLost(const Args& args);  // --max-lost, --reply-timeout-ms of robot and rt-bench (robot_command.cpp)
+long long replyTimeoutMs(const Args& args);
 
 }  // namespace aramis::cli

@@ -50,6 +50,12 @@ unsigned maxLost(const Args& args) {
   return static_cast<unsigned>(v);
 }
 
+long long replyTimeoutMs(const Args& args) {
+  const double v = args.number("reply-timeout-ms", 500);
+  if (v < 1 || v > 60000 || v != std::floor(v)) throw UsageError("--reply-timeout-ms must be an integer 1..60000");
+  return static_cast<long long>(v);
+}
+
 namespace {
 
 int runRobot(const Args& args) {
@@ -67,6 +73,7 @@ int runRobot(const Args& args) {
   cfg.udp_port = portOption(args, "udp");
   cfg.cycle_ms = cycle_ms;
   cfg.max_consecutive_lost = maxLost(args);
+  cfg.reply_timeout = cfg.realtime_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
   const RobotDescription desc = RobotDescription::loadNamed(model);
   hal::Mitsubishi6SL link(desc, cfg);
   control::PeriodHistogram periods;
@@ -115,7 +122,7 @@ Command robotCommand() {
   return {"robot",
           "stream a joint-space sine to a robot controller in real-time mode",
           "usage: aramis-cli robot --model melfa6sl --host H --tcp PORT --udp PORT --motion sine --seconds S\n"
-          "                        [--cycle-ms 7.11] [--max-lost 10]\n\n"
+          "                        [--cycle-ms 7.11] [--max-lost 10] [--reply-timeout-ms 500]\n\n"
           "Opens the R3 data link (TCP), switches the servos on, streams a sine of 3 deg amplitude at 0.5 Hz on\n"
           "every joint around the current posture over MXT (UDP, one packet per controller cycle), then ends\n"
           "real-time mode and switches the servos off. Prints\n"
@@ -123,8 +130,9 @@ Command robotCommand() {
           "controller cycles after the previous one, replies lost, and the p99 of the interval between command\n"
           "packets. A controller that stops answering ends it with exit 5 (servos off attempted; the summary\n"
           "then carries \"error\"). --max-lost: consecutive lost replies that count as a controller that stopped\n"
-          "answering (default 10; a reply counts lost after 2 controller cycles, so 10 is about 142 ms at 7.11 ms).\n",
-          {"model", "host", "tcp", "udp", "motion", "seconds", "cycle-ms", "max-lost"},
+          "answering (default 10; a reply counts lost after 2 controller cycles, so 10 is about 142 ms at 7.11 ms).\n"
+          "--reply-timeout-ms: the data link's reply timeout and the wait for the first MXT reply (default 500).\n",
+          {"model", "host", "tcp", "udp", "motion", "seconds", "cycle-ms", "max-lost", "reply-timeout-ms"},
           {},
           runRobot};
 }

@@ -56,6 +56,7 @@ int runRtBench(const Args& args) {
     cfg.tcp_port = sims.back()->tcpPort();
     cfg.udp_port = sims.back()->udpPort();
     cfg.max_consecutive_lost = maxLost(args);
+    cfg.reply_timeout = cfg.realtime_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
     auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
     try {
       link->connect();
@@ -105,14 +106,14 @@ int runRtBench(const Args& args) {
 Command rtBenchCommand() {
   return {"rt-bench",
           "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
-          "usage: aramis-cli rt-bench --seconds S [--setup default] [--max-lost 10]\n\n"
+          "usage: aramis-cli rt-bench --seconds S [--setup default] [--max-lost 10] [--reply-timeout-ms 500]\n\n"
           "Starts one aramis-simrobot per track of the set-up (free ports), connects a MELFA link to each, runs\n"
           "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
           "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
           "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"
           "\"other\"}.\n"
           "Exit 5 when a link failed or the central stop fired (then \"stopped\" names the reason).\n",
-          {"seconds", "setup", "max-lost"},
+          {"seconds", "setup", "max-lost", "reply-timeout-ms"},
           {},
           runRtBench};
 }

@@ -14,8 +14,8 @@ std::string ports(const Sim& sim) {
 
 TEST(CliRobot, StreamsASineAndReportsCycles) {
   Sim sim;
-  const CliRun r =
-      runCli("robot --model melfa6sl --host 127.0.0.1 " + ports(sim) + " --motion sine --seconds 1.5 --max-lost 100");
+  const CliRun r = runCli("robot --model melfa6sl --host 127.0.0.1 " + ports(sim) +
+                          " --motion sine --seconds 1.5 --max-lost 100 --reply-timeout-ms 3000");
   ASSERT_EQ(r.code, 0) << cliStderr();
   const auto j = nlohmann::json::parse(r.out);
   // 1.5 s of 7.11 ms controller cycles: about 211 (fewer when replies are lost on a loaded machine, never more).
@@ -32,7 +32,8 @@ TEST(CliRobot, StreamsASineAndReportsCycles) {
 
 TEST(CliRobot, SilentControllerEndsWithExit5AndServosOffAttempted) {
   Sim sim({"--silent-after", "0.5"});
-  const CliRun r = runCli("robot --model melfa6sl --host 127.0.0.1 " + ports(sim) + " --motion sine --seconds 10");
+  const CliRun r = runCli("robot --model melfa6sl --host 127.0.0.1 " + ports(sim) +
+                          " --motion sine --seconds 10 --reply-timeout-ms 3000");
   EXPECT_EQ(r.code, 5) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j.at("cycles").get<int>(), 20);
@@ -49,7 +50,7 @@ TEST(CliRobot, BadArgumentsExit2) {
 }
 
 TEST(CliRtBench, RunsTheDefaultSimulatedSetUp) {
-  const CliRun r = runCli("rt-bench --seconds 1.5 --max-lost 100");
+  const CliRun r = runCli("rt-bench --seconds 1.5 --max-lost 100 --reply-timeout-ms 3000");
   ASSERT_EQ(r.code, 0) << r.out << cliStderr();
   const auto j = nlohmann::json::parse(r.out);
   for (const char* k : {"robot_period_ms", "phantom_period_ms"})

@@ -74,8 +74,11 @@ class CountingPhantom final : public hal::PhantomDevice {
   std::uint64_t frame_ = 0;
 };
 
+// SCHED_OTHER in the tests: they check the exchange and the stop, not scheduling (rt-bench covers SCHED_FIFO), and
+// FIFO threads would starve the test's own threads on a shared 2-CPU machine.
 control::ControlUnitOptions quietOptions(LogSink& sink) {
   control::ControlUnitOptions o;
+  o.realtime = false;
   o.lock_memory = false;
   o.log = sink.fn();
   return o;
@@ -150,6 +153,8 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
     cfg.tcp_port = sims.back()->tcp();
     cfg.udp_port = sims.back()->udp();
     cfg.max_consecutive_lost = 100;  // a starved simulator on a loaded machine is not a dead one here
+    cfg.reply_timeout = std::chrono::milliseconds(3000);
+    cfg.realtime_timeout = std::chrono::milliseconds(3000);
     cfg.log = sink.fn();
     auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
     link->connect();
