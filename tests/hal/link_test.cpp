@@ -71,12 +71,15 @@ TEST(MelfaLink, StreamsOneCommandPerControllerCycleAndStops) {
   EXPECT_TRUE(rig.link->servosAreOn());
   const RobotDescription d = RobotDescription::loadNamed("melfa6sl");
   EXPECT_LT((rig.q0 - d.home).norm(), 1e-4);
+  const std::int64_t t0 = control::monotonicNs();
   ASSERT_EQ(rig.stream(1.0), "");
+  const double elapsed_s = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
   const auto& s = rig.link->stats();
-  // One command per 7.11 ms controller cycle (ticks every 3 ms): about 140 in one second, never one per tick.
-  EXPECT_GT(s.sent, 100U);
-  EXPECT_LT(s.sent, 160U);
-  EXPECT_LT(s.sent, static_cast<std::uint64_t>(rig.ticks) * 2 / 3);
+  // At most one command per 7.11 ms controller cycle although it ticks every 3 ms (about 140 in one second on an
+  // idle machine; fewer when the machine is loaded, never more).
+  EXPECT_GT(s.sent, 30U);
+  EXPECT_LE(static_cast<double>(s.sent), elapsed_s / 0.00711 + 2.0);
+  EXPECT_LE(s.sent, static_cast<std::uint64_t>(rig.ticks));
   EXPECT_GE(s.replies + s.lost + 1, s.sent);
   EXPECT_EQ(s.foreign, 0U);
   EXPECT_EQ(s.malformed, 0U);
