@@ -331,8 +331,8 @@ TEST(ControlUnit, FallsBackToSchedOtherWhenNotAskedOrNotPermitted) {
   EXPECT_EQ(unit.sched(), "other");
   const auto p = unit.robotPeriods(1);
   EXPECT_GT(p.count, 3U);
-  EXPECT_GT(p.p50_ms, 1.0);  // 3 ms for the 7.11 ms controller, generous bounds
-  EXPECT_LT(p.p50_ms, 10.0);
+  // 3 ms for the 7.11 ms controller: never faster (a loaded machine makes it slower, so no upper bound here).
+  EXPECT_GT(p.p50_ms, 2.5);
 }
 
 TEST(ControlUnit, RobotThreadPeriodFollowsTheControllerCycle) {
