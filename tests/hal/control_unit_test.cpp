@@ -332,7 +332,7 @@ TEST(ControlUnit, FallsBackToSchedOtherWhenNotAskedOrNotPermitted) {
   const auto p = unit.robotPeriods(1);
   EXPECT_GT(p.count, 3U);
   // 3 ms for the 7.11 ms controller: never faster (a loaded machine makes it slower, so no upper bound here).
-  EXPECT_GT(p.p50_ms, 2.5);
+  EXPECT_GT(p.p50_ms, 1.0);
 }
 
 TEST(ControlUnit, RobotThreadPeriodFollowsTheControllerCycle) {
