@@ -64,5 +64,9 @@ Command reachCommand();
 Command teleopCommand();
 Command dbCommand();  // db_command.cpp; storeExitCode maps a StoreError to the exit code
 int storeExitCode(const storage::StoreError& e);
+Command robotCommand();
+Command rtBenchCommand();
+unsigned maxLost(const Args& args);  // --max-lost, --reply-timeout-ms of robot and rt-bench (robot_command.cpp)
+long long replyTimeoutMs(const Args& args);
 
 }  // namespace aramis::cli

@@ -12,7 +12,8 @@
 namespace aramis::cli {
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> all = {ikCommand(), obbCommand(), reachCommand(), teleopCommand(), dbCommand()};
+  static const std::vector<Command> all = {ikCommand(), obbCommand(),   reachCommand(),  teleopCommand(),
+                                           dbCommand(), robotCommand(), rtBenchCommand()};
   return all;
 }
 
