@@ -1,0 +1,114 @@
+#include "aramis/fluid/stirred_flow.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "aramis/fluid/particle_tracer.hpp"
+#include "aramis/fluid/path_detour.hpp"
+
+namespace aramis::fluid {
+
+StirredFlow::StirredFlow(const FlagGrid& flags, const StirringPath& path, const FluidParams& fluid,
+                         const StirringParams& stirring, int threads)
+    : flags_(flags),
+      path_(detourAroundObstacles(path, flags)),
+      fluid_params_(fluid),
+      params_(stirring),
+      pool_(threads),
+      solver_(flags_, fluid_params_, pool_),
+      sink_(projectIntoFluid(flags_, path.end())),
+      target_end_(path.end()) {}
+
+double StirredFlow::outflowFraction(double t_s) const {
+  return 1.0 / (1.0 + std::exp(-(t_s - path_.endTime()) / params_.fade_s));
+}
+
+// The group: group_points points centred on the lead point of the path at time t, moving with the path's
+// velocity there; each point relaxes the four nearest u and v faces (bilinear weights) towards it.
+void StirredFlow::stir(double t_s, double dt) {
+  const double weight_in_time = 1.0 - outflowFraction(t_s);
+  const double lead = path_.arcAtTime(t_s);
+  const double speed = path_.speedAtTime(std::min(t_s, path_.endTime()));
+  const double relax = std::min(1.0, params_.forcing_rate_per_s * dt) * weight_in_time;
+  if (relax <= 0.0) return;
+  const int n = params_.group_points;
+  for (int k = 0; k < n; ++k) {
+    const double s = lead - (k - params_.group_lead * (n - 1)) * params_.group_spacing_cells;
+    if (s < 0.0 || s > path_.length()) continue;
+    // A smooth window over the group: full weight at its centre, falling off towards both ends.
+    const double window = std::pow(std::sin(3.14159265358979323846 * (k + 0.5) / n), 2.0);
+    // Thesis 5.7.4: a stirring point outside the fluid is projected to the nearest fluid point.
+    const Vec2 p = projectIntoFluid(flags_, path_.pointAtArc(s));
+    const Vec2 vel = speed * path_.tangentAtArc(s);
+    // u faces at (i, j - 0.5)
+    {
+      const double gx = p.x(), gy = p.y() + 0.5;
+      const int i0 = static_cast<int>(std::floor(gx)), j0 = static_cast<int>(std::floor(gy));
+      const double fx = gx - i0, fy = gy - j0;
+      solver_.addUForcing(i0, j0, relax * window * (1 - fx) * (1 - fy), vel.x());
+      solver_.addUForcing(i0 + 1, j0, relax * window * fx * (1 - fy), vel.x());
+      solver_.addUForcing(i0, j0 + 1, relax * window * (1 - fx) * fy, vel.x());
+      solver_.addUForcing(i0 + 1, j0 + 1, relax * window * fx * fy, vel.x());
+    }
+    {
+      const double gx = p.x() + 0.5, gy = p.y();
+      const int i0 = static_cast<int>(std::floor(gx)), j0 = static_cast<int>(std::floor(gy));
+      const double fx = gx - i0, fy = gy - j0;
+      solver_.addVForcing(i0, j0, relax * window * (1 - fx) * (1 - fy), vel.y());
+      solver_.addVForcing(i0 + 1, j0, relax * window * fx * (1 - fy), vel.y());
+      solver_.addVForcing(i0, j0 + 1, relax * window * (1 - fx) * fy, vel.y());
+      solver_.addVForcing(i0 + 1, j0 + 1, relax * window * fx * fy, vel.y());
+    }
+  }
+}
+
+// The outflow: a sink in the fluid cell at the path end, compensated by a uniform source over all other
+// fluid cells so that the Neumann pressure problem stays solvable (the domain is closed).
+void StirredFlow::setOutflow(double t_s) {
+  const double q = params_.outflow_rate * outflowFraction(t_s);
+  std::vector<double> source(solver_.uField().size(), 0.0);
+  const int si = static_cast<int>(std::floor(sink_.x())) + 1, sj = static_cast<int>(std::floor(sink_.y())) + 1;
+  const int others = solver_.fluidCellCount() - 1;
+  if (others > 0 && q > 0.0) {
+    for (int j = 1; j <= solver_.jmax(); ++j)
+      for (int i = 1; i <= solver_.imax(); ++i)
+        if (solver_.fluid(i, j)) source[solver_.idx(i, j)] = (i == si && j == sj) ? -q : q / others;
+  }
+  solver_.setMassSource(std::move(source));
+}
+
+TracedPath StirredFlow::run() {
+  TracedPath out;
+  const ParticleTracer tracer(flags_, solver_);
+  Vec2 particle = projectIntoFluid(flags_, path_.start());  // the detour keeps start and end
+  double t = path_.startTime();
+  const double t_end = path_.endTime() + params_.settle_s;
+  out.samples.push_back({t, particle});
+  std::vector<double> u0, v0;
+  while (t < t_end - 1e-12) {
+    // The CFL condition includes the stirring velocity that the step is about to impose.
+    const double speed = path_.speedAtTime(std::min(t, path_.endTime()));
+    double dt = std::min(solver_.stableTimeStep(), t_end - t);
+    if (speed > 0.0) dt = std::min(dt, fluid_params_.tau / speed);
+    stir(t, dt);
+    setOutflow(t + dt);
+    u0 = solver_.uField();
+    v0 = solver_.vField();
+    const StepReport r = solver_.step(dt);
+    particle = tracer.advance(u0, v0, solver_.uField(), solver_.vField(), t, t + dt, particle);
+    t += dt;
+    out.samples.push_back({t, particle});
+    ++out.steps;
+    out.sor_iterations += r.sor_iterations;
+    // The outflow absorbs the particle once it is open: that stops the particle at the right place (5.8).
+    if (outflowFraction(t) >= 0.5 && (particle - sink_).norm() <= params_.absorb_radius_cells) {
+      out.absorbed = true;
+      break;
+    }
+  }
+  out.end_distance_cells = (particle - target_end_).norm();
+  out.reached_end = out.end_distance_cells <= params_.end_tolerance_cells;
+  return out;
+}
+
+}  // namespace aramis::fluid
