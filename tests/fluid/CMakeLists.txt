@@ -1,7 +1,8 @@
 # Fluid solver, stirring, particle tracing and virtual obstacles (issue 9, docs/fluid.md).
 add_executable(aramis_fluid_tests
   ../unit/test_main.cpp
-  fluid_test.cpp)
+  fluid_test.cpp
+  vobs_test.cpp)
 target_link_libraries(aramis_fluid_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_fluid_tests)
 gtest_discover_tests(aramis_fluid_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid" TIMEOUT 600)

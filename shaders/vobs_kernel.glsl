@@ -1,0 +1,514 @@
+// Virtual-obstacle kernel (thesis 5.7.5, docs/fluid.md): one sub-cell sample of the fluid grid -> trocar IK,
+// robot IK on a fixed branch, forward kinematics of the arm's collision boxes and OBB separating-axis tests
+// against the other arms, the fixed scene and its own non-adjacent parts; scene obstacles by containment.
+//
+// This one file is both GLSL 4.50 (the fragment shader of the OSMesa back end prepends the GLSL prelude) and
+// C++ (src/fluid/vobs_cpu_kernel.cpp includes it inside a struct with a C++ prelude). Both preludes define
+//   P            "precise" in GLSL (no fused or reassociated arithmetic), empty in C++
+//   INOUT(T)     an in/out parameter ("inout T" / "T&")
+//   DATA(k)      float k of the problem buffer (an SSBO / a std::vector<float>)
+//   vec3         GLSL's vec3 / a float struct with the same component-wise operators
+// and nothing else is used but + - * / sqrt and comparisons, all correctly rounded IEEE binary32 in both
+// (llvmpipe and x86-64 SSE, C++ compiled with -ffp-contract=off), in the same order: the maps are equal bit
+// for bit. Keep it that way: no built-in trigonometry, dot, normalize, length, min/max of vectors, fma.
+//
+// Problem buffer layout (offsets in floats; written by VirtualObstacleProblem, vobs_problem.cpp):
+#define VO_ORIGIN 0      // sample (0, 0) corner of the grid (vec3); sample (a, b) = O + (a + .5) dU + (b + .5) dV
+#define VO_DU 3
+#define VO_DV 6
+#define VO_TIP_R 9       // tip orientation: columns x_V, y_V, z_V (9)
+#define VO_PORT 18
+#define VO_SHAFT 21      // l
+#define VO_WRIST 22      // w
+#define VO_INS_MIN 23
+#define VO_INS_MAX 24
+#define VO_YAW 25        // min, max
+#define VO_PITCH 27
+#define VO_ROLL 29
+#define VO_TROCAR_SIGN 31
+#define VO_ROBOT_ROLL 32
+#define VO_TILT_T 33     // (F_R_I)^T columns (9)
+#define VO_TILT 42       // F_R_I columns (9)
+#define VO_ROBOT_FROM_BASIS 51  // chain-base_T_basis: rotation columns (9), translation (3)
+#define VO_BASIS_FROM_CHAIN 63  // basis_T_chain-base: rotation columns (9), translation (3)
+#define VO_DH 75         // 6 joints x 9: cos alpha, sin alpha, a, d, sign, offset, q min, q max, q reference
+#define VO_IK 129        // s1, s3, s4, s5, d1, a1, a2, d6, lateral, forearm, cos phi_v, sin phi_v, c6 (3)
+#define VO_BRANCH 144    // shoulder (0/1), elbow (0/1), wrist flip (0/1)
+#define VO_TOL 147       // SAT touch tolerance (mm)
+#define VO_COUNTS 148    // parts, others, pairs, obstacles
+#define VO_LISTS 152
+#define VO_PART_SIZE 16  // frame, rotation columns (9), translation (3), half (3)
+#define VO_BOX_SIZE 15   // centre (3), axes (9), half (3)
+#define VO_PAIR_SIZE 2   // part index, other index (>= 0: other box; < 0: own part -1 - index)
+#define VO_OBST_SIZE 17  // type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
+#define VO_MAX_PARTS 16
+#define VO_PI 3.14159265f
+#define VO_TWO_PI 6.28318531f
+
+struct M3 {
+  vec3 c0;
+  vec3 c1;
+  vec3 c2;
+};
+
+struct Box {
+  vec3 c;
+  vec3 a0;
+  vec3 a1;
+  vec3 a2;
+  vec3 h;
+};
+
+float absf(float x) { return x < 0.0f ? -x : x; }
+float maxf(float a, float b) { return a > b ? a : b; }
+float minf(float a, float b) { return a < b ? a : b; }
+
+float dot3(vec3 a, vec3 b) {
+  P float r = a.x * b.x + a.y * b.y + a.z * b.z;
+  return r;
+}
+
+vec3 cross3(vec3 a, vec3 b) {
+  P float x = a.y * b.z - a.z * b.y;
+  P float y = a.z * b.x - a.x * b.z;
+  P float z = a.x * b.y - a.y * b.x;
+  return vec3(x, y, z);
+}
+
+vec3 scale3(float s, vec3 v) {
+  P float x = s * v.x;
+  P float y = s * v.y;
+  P float z = s * v.z;
+  return vec3(x, y, z);
+}
+
+vec3 add3(vec3 a, vec3 b) {
+  P float x = a.x + b.x;
+  P float y = a.y + b.y;
+  P float z = a.z + b.z;
+  return vec3(x, y, z);
+}
+
+vec3 sub3(vec3 a, vec3 b) {
+  P float x = a.x - b.x;
+  P float y = a.y - b.y;
+  P float z = a.z - b.z;
+  return vec3(x, y, z);
+}
+
+// s * a + t * b
+vec3 comb3(float s, vec3 a, float t, vec3 b) { return add3(scale3(s, a), scale3(t, b)); }
+
+vec3 mulMV(M3 m, vec3 v) { return add3(add3(scale3(v.x, m.c0), scale3(v.y, m.c1)), scale3(v.z, m.c2)); }
+vec3 mulTV(M3 m, vec3 v) { return vec3(dot3(m.c0, v), dot3(m.c1, v), dot3(m.c2, v)); }
+
+M3 mulMM(M3 a, M3 b) {
+  M3 r;
+  r.c0 = mulMV(a, b.c0);
+  r.c1 = mulMV(a, b.c1);
+  r.c2 = mulMV(a, b.c2);
+  return r;
+}
+
+vec3 readV(int k) { return vec3(DATA(k), DATA(k + 1), DATA(k + 2)); }
+
+M3 readM(int k) {
+  M3 r;
+  r.c0 = readV(k);
+  r.c1 = readV(k + 3);
+  r.c2 = readV(k + 6);
+  return r;
+}
+
+// atan2 from + - * / only (|error| < 1.2e-5 rad): octant reduction and a minimax polynomial of atan on [0, 1].
+float atan2f(float y, float x) {
+  P float ax = absf(x);
+  P float ay = absf(y);
+  P float mx = maxf(ax, ay);
+  P float mn = minf(ax, ay);
+  if (mx == 0.0f) return 0.0f;
+  P float a = mn / mx;
+  P float s = a * a;
+  P float r = (((-0.0464964749f * s + 0.15931422f) * s - 0.327622764f) * s) * a + a;
+  if (ay > ax) r = 1.57079637f - r;
+  if (x < 0.0f) r = VO_PI - r;
+  if (y < 0.0f) r = -r;
+  return r;
+}
+
+float wrapToNear(float q, float ref) {
+  // q + 2 pi k nearest to ref (k from a rounded quotient; comparisons keep it exact in both languages)
+  P float d = (ref - q) / VO_TWO_PI;
+  P float k = d < 0.0f ? -float(int(0.5f - d)) : float(int(d + 0.5f));
+  P float r = q + k * VO_TWO_PI;
+  return r;
+}
+
+bool within(float v, int k) { return v >= DATA(k) && v <= DATA(k + 1); }
+
+// Standard DH rotation columns of (theta, alpha) given as cos/sin pairs.
+M3 dhRot(float ct, float st, float ca, float sa) {
+  M3 r;
+  r.c0 = vec3(ct, st, 0.0f);
+  P float m0 = -st * ca;
+  P float m1 = ct * ca;
+  P float m2 = st * sa;
+  P float m3 = -ct * sa;
+  r.c1 = vec3(m0, m1, sa);
+  r.c2 = vec3(m2, m3, ca);
+  return r;
+}
+
+struct ArmState {
+  float q[6];
+  float ct[6];
+  float st[6];
+  float yaw;
+  float pitch;
+  float roll;
+  float cp;  // cos, sin of the pitch and of the instrument roll
+  float sp;
+  float cr;
+  float sr;
+  M3 flange_r;  // basis frame
+  vec3 flange_p;
+};
+
+// Trocar kinematics (thesis 3.3.4, trocar.cpp) for the tip at v with the scene orientation; false when the
+// pose is degenerate, the insertion out of range or an instrument joint out of its limits.
+bool solveTrocar(vec3 v, INOUT(ArmState) st) {
+  M3 r = readM(VO_TIP_R);
+  vec3 port = readV(VO_PORT);
+  vec3 d = sub3(v, port);
+  vec3 pa = cross3(r.c1, d);
+  P float pn = sqrt(dot3(pa, pa));
+  if (!(pn > 1e-6f)) return false;
+  pa = scale3(DATA(VO_TROCAR_SIGN) / pn, pa);
+  P float yc = dot3(pa, r.c2);
+  P float ys = -dot3(pa, r.c0);
+  P float yn = sqrt(yc * yc + ys * ys);
+  if (!(yn > 0.0f)) return false;
+  st.yaw = atan2f(ys, yc);
+  vec3 u = comb3(yc / yn, r.c0, ys / yn, r.c2);  // wrist link direction L -> V
+  vec3 l_point = sub3(v, scale3(DATA(VO_WRIST), u));
+  vec3 shaft = sub3(l_point, port);
+  P float ins = sqrt(dot3(shaft, shaft));
+  if (!(ins >= DATA(VO_INS_MIN) && ins <= DATA(VO_INS_MAX))) return false;
+  vec3 s = scale3(1.0f / ins, shaft);
+  P float pitch_s = dot3(cross3(s, u), pa);
+  P float pitch_c = dot3(s, u);
+  P float pitch_h = sqrt(pitch_s * pitch_s + pitch_c * pitch_c);
+  if (!(pitch_h > 0.0f)) return false;
+  st.pitch = atan2f(pitch_s, pitch_c);
+  st.cp = pitch_c / pitch_h;
+  st.sp = pitch_s / pitch_h;
+  // roll reference Rz(alpha) Ry(beta) of the shaft axis (Z-Y-Z Euler angles with gamma_F = 0)
+  P float rho = sqrt(s.x * s.x + s.y * s.y);
+  if (!(rho > 1e-6f)) return false;
+  P float ca = s.x / rho;
+  P float sa = s.y / rho;
+  M3 ref;
+  P float r00 = ca * s.z;
+  P float r01 = sa * s.z;
+  P float nrho = -rho;
+  P float nsa = -sa;
+  ref.c0 = vec3(r00, r01, nrho);
+  ref.c1 = vec3(nsa, ca, 0.0f);
+  ref.c2 = s;
+  P float roll_s = dot3(cross3(ref.c1, pa), s);
+  P float roll_c = dot3(ref.c1, pa);
+  P float roll_h = sqrt(roll_s * roll_s + roll_c * roll_c);
+  if (!(roll_h > 0.0f)) return false;
+  P float roll_total = atan2f(roll_s, roll_c);
+  bool robot_roll = DATA(VO_ROBOT_ROLL) > 0.5f;
+  // The robot's share of the roll turns the flange; the instrument roll joint turns the rest.
+  P float cf = robot_roll ? roll_c / roll_h : 1.0f;
+  P float sf = robot_roll ? roll_s / roll_h : 0.0f;
+  st.roll = robot_roll ? 0.0f : roll_total;
+  st.cr = robot_roll ? 1.0f : roll_c / roll_h;
+  st.sr = robot_roll ? 0.0f : roll_s / roll_h;
+  if (!within(st.yaw, VO_YAW) || !within(st.pitch, VO_PITCH) || !within(st.roll, VO_ROLL)) return false;
+  // flange rotation: reference * Rz(robot share) * tilt^T
+  M3 rz;
+  P float nsf = -sf;
+  rz.c0 = vec3(cf, sf, 0.0f);
+  rz.c1 = vec3(nsf, cf, 0.0f);
+  rz.c2 = vec3(0.0f, 0.0f, 1.0f);
+  st.flange_r = mulMM(mulMM(ref, rz), readM(VO_TILT_T));
+  st.flange_p = sub3(l_point, scale3(DATA(VO_SHAFT), s));
+  return true;
+}
+
+// Joint value of DH angle (c, s) for joint j, shifted by whole turns next to the reference, within limits.
+bool jointValue(int j, float c, float s, INOUT(ArmState) st) {
+  int k = VO_DH + 9 * j;
+  P float theta = atan2f(s, c);
+  P float q = (theta - DATA(k + 5)) * DATA(k + 4);
+  q = wrapToNear(q, DATA(k + 8));
+  st.q[j] = q;
+  st.ct[j] = c;
+  st.st[j] = s;
+  return q >= DATA(k + 6) && q <= DATA(k + 7);
+}
+
+// Closed-form spherical-wrist IK (robot_ik.cpp) on one branch: shoulder sh, elbow el, wrist flip fl.
+bool solveRobot(int sh, int el, int fl, INOUT(ArmState) st) {
+  M3 rr = readM(VO_ROBOT_FROM_BASIS);
+  vec3 rt = readV(VO_ROBOT_FROM_BASIS + 9);
+  M3 tr = mulMM(rr, st.flange_r);
+  vec3 tp = add3(mulMV(rr, st.flange_p), rt);
+  int k = VO_IK;
+  P float s1 = DATA(k);
+  P float s4 = DATA(k + 2);
+  P float s5 = DATA(k + 3);
+  P float d1 = DATA(k + 4);
+  P float a1 = DATA(k + 5);
+  P float a2 = DATA(k + 6);
+  P float d6 = DATA(k + 7);
+  P float lat = DATA(k + 8);
+  P float fa = DATA(k + 9);
+  P float cphi = DATA(k + 10);
+  P float sphi = DATA(k + 11);
+  vec3 z5 = mulMV(tr, readV(k + 12));
+  vec3 w = sub3(tp, scale3(d6, z5));
+  P float r2 = w.x * w.x + w.y * w.y;
+  P float rho2 = r2 - lat * lat;
+  if (!(rho2 >= 0.0f) || !(r2 > 1e-6f)) return false;
+  P float rho = sqrt(rho2);
+  if (sh == 1) rho = -rho;
+  P float c1 = (w.x * rho - s1 * lat * w.y) / r2;
+  P float sn1 = (w.y * rho + s1 * lat * w.x) / r2;
+  P float px = rho - a1;
+  P float py = s1 * (w.z - d1);
+  P float ce = (px * px + py * py - a2 * a2 - fa * fa) / (2.0f * a2 * fa);
+  if (ce > 1.0f || ce < -1.0f) return false;
+  P float se = sqrt(1.0f - ce * ce);
+  if (el == 1) se = -se;
+  // theta3 = e - phi_v
+  P float c3 = ce * cphi + se * sphi;
+  P float s3 = se * cphi - ce * sphi;
+  // theta2 = angle from b to p, b = (a2 + fa ce, fa se)
+  P float bx = a2 + fa * ce;
+  P float by = fa * se;
+  P float nb = sqrt((bx * bx + by * by) * (px * px + py * py));
+  if (!(nb > 0.0f)) return false;
+  P float c2 = (bx * px + by * py) / nb;
+  P float s2 = (bx * py - by * px) / nb;
+  if (!jointValue(0, c1, sn1, st) || !jointValue(1, c2, s2, st) || !jointValue(2, c3, s3, st)) return false;
+  // wrist: R_03 = dh(theta1, alpha1) dh(theta2 + theta3, alpha3)
+  P float c23 = c2 * c3 - s2 * s3;
+  P float s23 = s2 * c3 + c2 * s3;
+  int d0 = VO_DH;
+  M3 r03 = mulMM(dhRot(c1, sn1, DATA(d0), DATA(d0 + 1)), dhRot(c23, s23, DATA(d0 + 18), DATA(d0 + 19)));
+  // m = R03^T R Rx(alpha6)^T; Rx(alpha6)^T has columns (1,0,0), (0, c6, -s6), (0, s6, c6)
+  P float ca6 = DATA(d0 + 45);
+  P float sa6 = DATA(d0 + 46);
+  P float nsa6 = -sa6;
+  M3 ra6;
+  ra6.c0 = vec3(1.0f, 0.0f, 0.0f);
+  ra6.c1 = vec3(0.0f, ca6, nsa6);
+  ra6.c2 = vec3(0.0f, sa6, ca6);
+  M3 rt3 = mulMM(tr, ra6);
+  M3 m;
+  m.c0 = mulTV(r03, rt3.c0);
+  m.c1 = mulTV(r03, rt3.c1);
+  m.c2 = mulTV(r03, rt3.c2);
+  P float sin5 = sqrt(m.c2.x * m.c2.x + m.c2.y * m.c2.y);
+  if (!(sin5 > 1e-6f)) return false;  // wrist singular: counted as unreachable
+  P float c4 = s5 * m.c2.x / sin5;
+  P float sn4 = s5 * m.c2.y / sin5;
+  P float c5 = -s4 * s5 * m.c2.z;
+  P float sn5 = sin5;
+  M3 r45 = mulMM(dhRot(c4, sn4, DATA(d0 + 27), DATA(d0 + 28)), dhRot(c5, sn5, DATA(d0 + 36), DATA(d0 + 37)));
+  vec3 n0 = mulTV(r45, m.c0);
+  P float hn = sqrt(n0.x * n0.x + n0.y * n0.y);
+  if (!(hn > 0.0f)) return false;
+  P float c6 = n0.x / hn;
+  P float sn6 = n0.y / hn;
+  if (fl == 1) {
+    c4 = -c4;
+    sn4 = -sn4;
+    sn5 = -sn5;
+    c6 = -c6;
+    sn6 = -sn6;
+  }
+  return jointValue(3, c4, sn4, st) && jointValue(4, c5, sn5, st) && jointValue(5, c6, sn6, st);
+}
+
+// The frames the arm's boxes hang on (collision_model.cpp armFrames): 0 base, 1..6 links, 7 I, 8 L.
+void armFrame(int f, ArmState st, INOUT(M3) r, INOUT(vec3) p) {
+  r = readM(VO_BASIS_FROM_CHAIN);
+  p = readV(VO_BASIS_FROM_CHAIN + 9);
+  int links = f < 6 ? f : 6;
+  for (int i = 0; i < links; ++i) {
+    int k = VO_DH + 9 * i;
+    P float ct = st.ct[i];
+    P float sn = st.st[i];
+    vec3 x = comb3(ct, r.c0, sn, r.c1);
+    vec3 y = sub3(scale3(ct, r.c1), scale3(sn, r.c0));
+    vec3 z = r.c2;
+    p = add3(p, comb3(DATA(k + 3), z, DATA(k + 2), x));
+    r.c0 = x;
+    r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
+    r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
+  }
+  if (f < 7) return;
+  r = mulMM(r, readM(VO_TILT));
+  P float cr = st.cr;
+  P float sr = st.sr;
+  vec3 ix = comb3(cr, r.c0, sr, r.c1);
+  vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
+  r.c0 = ix;
+  r.c1 = iy;
+  if (f == 7) return;
+  P float cp = st.cp;
+  P float sp = st.sp;
+  p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
+  vec3 w0 = comb3(cp, r.c2, sp, r.c0);
+  vec3 w1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
+  vec3 w2 = r.c1;
+  r.c0 = w0;
+  r.c1 = w1;
+  r.c2 = w2;
+}
+
+Box readBox(int k) {
+  Box b;
+  b.c = readV(k);
+  b.a0 = readV(k + 3);
+  b.a1 = readV(k + 6);
+  b.a2 = readV(k + 9);
+  b.h = readV(k + 12);
+  return b;
+}
+
+// Separating-axis test of two closed boxes (15 axes); true when no axis separates them by more than tol.
+bool boxesOverlap(Box a, Box b, float tol) {
+  float rm[9];
+  float am[9];
+  vec3 d = sub3(b.c, a.c);
+  vec3 t = vec3(dot3(d, a.a0), dot3(d, a.a1), dot3(d, a.a2));
+  rm[0] = dot3(a.a0, b.a0);
+  rm[1] = dot3(a.a0, b.a1);
+  rm[2] = dot3(a.a0, b.a2);
+  rm[3] = dot3(a.a1, b.a0);
+  rm[4] = dot3(a.a1, b.a1);
+  rm[5] = dot3(a.a1, b.a2);
+  rm[6] = dot3(a.a2, b.a0);
+  rm[7] = dot3(a.a2, b.a1);
+  rm[8] = dot3(a.a2, b.a2);
+  for (int i = 0; i < 9; ++i) {
+    P float q = absf(rm[i]) + 1e-6f;
+    am[i] = q;
+  }
+  float ha[3];
+  float hb[3];
+  float ta[3];
+  ha[0] = a.h.x;
+  ha[1] = a.h.y;
+  ha[2] = a.h.z;
+  hb[0] = b.h.x;
+  hb[1] = b.h.y;
+  hb[2] = b.h.z;
+  ta[0] = t.x;
+  ta[1] = t.y;
+  ta[2] = t.z;
+  for (int i = 0; i < 3; ++i) {
+    P float ra = ha[i];
+    P float rb = hb[0] * am[3 * i] + hb[1] * am[3 * i + 1] + hb[2] * am[3 * i + 2];
+    if (absf(ta[i]) > ra + rb + tol) return false;
+  }
+  for (int j = 0; j < 3; ++j) {
+    P float ra = ha[0] * am[j] + ha[1] * am[3 + j] + ha[2] * am[6 + j];
+    P float rb = hb[j];
+    P float tj = ta[0] * rm[j] + ta[1] * rm[3 + j] + ta[2] * rm[6 + j];
+    if (absf(tj) > ra + rb + tol) return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    int i1 = i == 2 ? 0 : i + 1;
+    int i2 = i == 0 ? 2 : i - 1;
+    for (int j = 0; j < 3; ++j) {
+      int j1 = j == 2 ? 0 : j + 1;
+      int j2 = j == 0 ? 2 : j - 1;
+      P float ra = ha[i1] * am[3 * i2 + j] + ha[i2] * am[3 * i1 + j];
+      P float rb = hb[j1] * am[3 * i + j2] + hb[j2] * am[3 * i + j1];
+      P float tl = ta[i2] * rm[3 * i1 + j] - ta[i1] * rm[3 * i2 + j];
+      if (absf(tl) > ra + rb + tol) return false;
+    }
+  }
+  return true;
+}
+
+bool insideObstacle(vec3 v) {
+  int n = int(DATA(VO_COUNTS + 3));
+  int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS)) + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1)) +
+             VO_PAIR_SIZE * int(DATA(VO_COUNTS + 2));
+  for (int i = 0; i < n; ++i) {
+    int k = base + VO_OBST_SIZE * i;
+    vec3 d = sub3(v, readV(k + 1));
+    if (DATA(k) < 0.5f) {
+      P float r = DATA(k + 4);
+      if (dot3(d, d) <= r * r) return true;
+    } else {
+      vec3 l = mulTV(readM(k + 8), d);
+      if (absf(l.x) <= DATA(k + 5) && absf(l.y) <= DATA(k + 6) && absf(l.z) <= DATA(k + 7)) return true;
+    }
+  }
+  return false;
+}
+
+// The arm of the track for a tip at v on the problem's branch; false where trocar or robot IK fails.
+bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
+  if (!solveTrocar(v, st)) return false;
+  return solveRobot(sh, el, fl, st);
+}
+
+// Whether the arm in state st collides with another arm, the fixed scene or itself.
+bool armCollides(ArmState st) {
+  int parts = int(DATA(VO_COUNTS));
+  int others = int(DATA(VO_COUNTS + 1));
+  int pairs = int(DATA(VO_COUNTS + 2));
+  Box mine[VO_MAX_PARTS];
+  for (int i = 0; i < parts && i < VO_MAX_PARTS; ++i) {
+    int k = VO_LISTS + VO_PART_SIZE * i;
+    M3 r;
+    vec3 p;
+    armFrame(int(DATA(k)), st, r, p);
+    M3 br = mulMM(r, readM(k + 1));
+    mine[i].c = add3(mulMV(r, readV(k + 10)), p);
+    mine[i].a0 = br.c0;
+    mine[i].a1 = br.c1;
+    mine[i].a2 = br.c2;
+    mine[i].h = readV(k + 13);
+  }
+  int box_base = VO_LISTS + VO_PART_SIZE * parts;
+  int pair_base = box_base + VO_BOX_SIZE * others;
+  float tol = DATA(VO_TOL);
+  for (int n = 0; n < pairs; ++n) {
+    int i = int(DATA(pair_base + 2 * n));
+    int j = int(DATA(pair_base + 2 * n + 1));
+    Box other;
+    if (j >= 0) {
+      other = readBox(box_base + VO_BOX_SIZE * j);
+    } else {
+      other = mine[-1 - j];
+    }
+    if (boxesOverlap(mine[i], other, tol)) return true;
+  }
+  return false;
+}
+
+vec3 samplePoint(int a, int b) {
+  P float fa = float(a) + 0.5f;
+  P float fb = float(b) + 0.5f;
+  return add3(readV(VO_ORIGIN), add3(scale3(fa, readV(VO_DU)), scale3(fb, readV(VO_DV))));
+}
+
+// 1 where sample (a, b) is an obstacle (unreachable, colliding, or inside a scene obstacle), else 0.
+int vobsSample(int a, int b) {
+  vec3 v = samplePoint(a, b);
+  if (insideObstacle(v)) return 1;
+  ArmState st;
+  if (!solveArm(v, int(DATA(VO_BRANCH)), int(DATA(VO_BRANCH + 1)), int(DATA(VO_BRANCH + 2)), st)) return 1;
+  return armCollides(st) ? 1 : 0;
+}

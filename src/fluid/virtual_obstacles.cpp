@@ -1,0 +1,230 @@
+#include "aramis/fluid/virtual_obstacles.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "aramis/collision/collision_model.hpp"
+#include "aramis/fluid/row_pool.hpp"
+#include "vobs_cpu_kernel.hpp"
+
+namespace aramis::fluid {
+
+namespace {
+
+// Offsets of shaders/vobs_kernel.glsl (the kernel's #defines; kept in step by the layout test).
+constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
+              kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
+              kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144,
+              kTol = 147, kCounts = 148, kLists = 152;
+constexpr float kTouchToleranceMm = 1e-3f;
+
+class Writer {
+ public:
+  explicit Writer(std::vector<float>& d) : d_(d) {}
+  void at(int k, double v) {
+    if (static_cast<std::size_t>(k) >= d_.size()) d_.resize(static_cast<std::size_t>(k) + 1, 0.0f);
+    d_[static_cast<std::size_t>(k)] = static_cast<float>(v);
+  }
+  void vec(int k, const kin::Vector3& v) {
+    for (int i = 0; i < 3; ++i) at(k + i, v[i]);
+  }
+  void mat(int k, const kin::Matrix3& m) {  // columns
+    for (int c = 0; c < 3; ++c) vec(k + 3 * c, m.col(c));
+  }
+  void push(double v) { d_.push_back(static_cast<float>(v)); }
+  void pushVec(const kin::Vector3& v) {
+    for (int i = 0; i < 3; ++i) push(v[i]);
+  }
+  void pushMat(const kin::Matrix3& m) {
+    for (int c = 0; c < 3; ++c) pushVec(m.col(c));
+  }
+
+ private:
+  std::vector<float>& d_;
+};
+
+kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
+  const kin::ArmSolution s = track.kinematics().solve(scene.track(track.id).basis_T_tip, {track.home, {}});
+  if (!s.ok)
+    throw VobsError(scene.file.string() + ".tracks." + std::to_string(track.id) + ".pose: not reachable (" +
+                    s.message + ")");
+  return s.joints;
+}
+
+}  // namespace
+
+VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub)
+    : cells_(plane.cells()), sub_(sub) {
+  if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
+  if (cells_ * sub_ > 4096) throw std::invalid_argument("at most 4096 samples per side");
+  if (!scene.tracks.count(track_id))
+    throw std::invalid_argument("track " + std::to_string(track_id) + " has no pose in " + scene.file.string());
+  const Track& track = scene.setup.track(track_id);
+  if (!track.instrument.geometry.has_wrist)
+    throw std::invalid_argument("track " + std::to_string(track_id) + ": the virtual-obstacle kernel needs a wristed instrument");
+
+  // Every arm at its scene pose (home where the scene gives none); the target's pose fixes branch and 2 pi turns.
+  collision::TrackJoints joints;
+  for (const Track& t : scene.setup.tracks)
+    joints[static_cast<std::size_t>(t.id - 1)] = scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{track.home, {}};
+  for (const Track& t : scene.setup.tracks)
+    if (!scene.tracks.count(t.id)) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+  const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
+  collision::SetupCollisionModel model(scene.setup);
+  model.update(joints);
+
+  Writer w(data_);
+  const double step = plane.size() / samples();
+  w.vec(kOrigin, plane.centre() - 0.5 * plane.size() * (plane.axisU() + plane.axisV()));
+  w.vec(kDu, step * plane.axisU());
+  w.vec(kDv, step * plane.axisV());
+  const kin::Transform& tip = scene.track(track_id).basis_T_tip;
+  w.mat(kTipR, tip.linear());
+  w.vec(kPort, track.port_mm);
+  const kin::InstrumentGeometry& g = track.instrument.geometry;
+  w.at(kShaft, g.shaft_length_mm);
+  w.at(kWrist, g.wrist_length_mm);
+  w.at(kInsMin, g.min_insertion_mm);
+  w.at(kInsMax, g.shaft_length_mm - g.min_outside_mm);
+  w.at(kYaw, g.yaw.min_rad);
+  w.at(kYaw + 1, g.yaw.max_rad);
+  w.at(kPitch, g.pitch.min_rad);
+  w.at(kPitch + 1, g.pitch.max_rad);
+  w.at(kRoll, g.roll.min_rad);
+  w.at(kRoll + 1, g.roll.max_rad);
+  {  // the trocar branch of the scene pose: the sign of the pitch axis that reproduces its yaw
+    const kin::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
+    const double yaw_plus = std::atan2(-pa.dot(tip.linear().col(0)), pa.dot(tip.linear().col(2)));
+    w.at(kTrocarSign, std::abs(kin::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
+  }
+  w.at(kRobotRoll, track.robot_roll ? 1.0 : 0.0);
+  const kin::Matrix3 tilt = track.excentricity.tilt(g.shaft_length_mm);
+  w.mat(kTiltT, tilt.transpose());
+  w.mat(kTilt, tilt);
+  const kin::DhChain& chain = track.robot.chain;
+  const kin::Transform basis_T_robot = track.mounting.basisTRobot();
+  const kin::Transform chain_T_basis = chain.base().inverse() * basis_T_robot.inverse();
+  w.mat(kRobotFromBasis, chain_T_basis.linear());
+  w.vec(kRobotFromBasis + 9, chain_T_basis.translation());
+  const kin::Transform basis_T_chain = basis_T_robot * chain.base();
+  w.mat(kBasisFromChain, basis_T_chain.linear());
+  w.vec(kBasisFromChain + 9, basis_T_chain.translation());
+  const auto& rows = chain.standardRows();
+  for (int j = 0; j < kin::kRobotDof; ++j) {
+    const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
+    const int k = kDh + 9 * j;
+    w.at(k, std::cos(r.alpha_rad));
+    w.at(k + 1, std::sin(r.alpha_rad));
+    w.at(k + 2, r.a_mm);
+    w.at(k + 3, r.d_mm);
+    w.at(k + 4, r.sign);
+    w.at(k + 5, r.offset_rad);
+    w.at(k + 6, r.limits.min_rad);
+    w.at(k + 7, r.limits.max_rad);
+    w.at(k + 8, ref.robot[j]);
+  }
+  const double s3 = std::sin(rows[2].alpha_rad), d4 = rows[3].d_mm, a3 = rows[2].a_mm;
+  const double phi_v = std::atan2(-s3 * d4, a3);
+  const double ik[] = {std::sin(rows[0].alpha_rad), s3, std::sin(rows[3].alpha_rad), std::sin(rows[4].alpha_rad),
+                       rows[0].d_mm, rows[0].a_mm, rows[1].a_mm, rows[5].d_mm, rows[1].d_mm + rows[2].d_mm,
+                       std::hypot(a3, d4), std::cos(phi_v), std::sin(phi_v), 0.0, std::sin(rows[5].alpha_rad),
+                       std::cos(rows[5].alpha_rad)};
+  for (int i = 0; i < 15; ++i) w.at(kIk + i, ik[i]);
+  w.at(kTol, kTouchToleranceMm);
+
+  // Lists: the arm's parts, the other boxes (other arms and the fixed scene), the pairs the rules select.
+  const std::vector<collision::PartShape> parts = collision::armParts(track.robot, track.instrument);
+  if (parts.size() > 16) throw std::invalid_argument("more than 16 collision parts on one arm");
+  std::vector<const collision::WorldBox*> others;
+  for (const collision::WorldBox& b : model.worldBoxes())
+    if (b.part.track != track_id) others.push_back(&b);
+  std::vector<std::pair<int, int>> pairs;
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const collision::PartRef mine{track_id, static_cast<int>(i)};
+    for (std::size_t j = 0; j < others.size(); ++j)
+      if (model.tested(mine, others[j]->part)) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    for (std::size_t j = i + 1; j < parts.size(); ++j)
+      if (model.tested(mine, {track_id, static_cast<int>(j)})) pairs.emplace_back(static_cast<int>(i), -1 - static_cast<int>(j));
+  }
+  pairs_ = static_cast<int>(pairs.size());
+  w.at(kCounts, static_cast<double>(parts.size()));
+  w.at(kCounts + 1, static_cast<double>(others.size()));
+  w.at(kCounts + 2, static_cast<double>(pairs.size()));
+  w.at(kCounts + 3, static_cast<double>(scene.obstacles.size()));
+  data_.resize(kLists);
+  for (const collision::PartShape& p : parts) {
+    w.push(p.frame);
+    w.pushMat(p.frame_T_box.linear());
+    w.pushVec(p.frame_T_box.translation());
+    w.pushVec(p.half_mm);
+  }
+  for (const collision::WorldBox* b : others) {
+    w.pushVec(b->box.center);
+    w.pushMat(b->box.axes);
+    w.pushVec(b->box.half);
+  }
+  for (const auto& [i, j] : pairs) {
+    w.push(i);
+    w.push(j);
+  }
+  for (const SceneObstacle& o : scene.obstacles) {
+    w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
+    w.pushVec(o.center_mm);
+    w.push(o.radius_mm);
+    w.pushVec(o.half_mm);
+    w.pushMat(o.orientation.toRotationMatrix());
+  }
+
+  // The robot branch: of the kernel's eight, the one whose joints at the scene pose are nearest the set-up's
+  // solution (the double-precision ArmKinematics), so that both back ends and the CPU model agree on it.
+  const std::array<float, 3> v{static_cast<float>(tip.translation().x()), static_cast<float>(tip.translation().y()),
+                               static_cast<float>(tip.translation().z())};
+  double best = std::numeric_limits<double>::infinity();
+  bool found = false;
+  for (int b = 0; b < 8; ++b) {
+    const detail::KernelArm arm = detail::kernelSolveArm(data_.data(), v, b & 1, (b >> 1) & 1, (b >> 2) & 1);
+    if (!arm.ok) continue;
+    double d = 0.0;
+    for (int j = 0; j < kin::kRobotDof; ++j) d += std::pow(static_cast<double>(arm.q[static_cast<std::size_t>(j)]) - ref.robot[j], 2);
+    if (d < best) {
+      best = d;
+      branch_ = {b & 1, (b >> 1) & 1, (b >> 2) & 1};
+      found = true;
+    }
+  }
+  if (!found || best > 1e-4)
+    throw VobsError("track " + std::to_string(track_id) + ": the binary32 kernel does not reproduce the scene pose's IK");
+  w.at(kBranch, branch_.shoulder);
+  w.at(kBranch + 1, branch_.elbow);
+  w.at(kBranch + 2, branch_.wrist_flip);
+}
+
+bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b) {
+  return detail::kernelSample(problem.data().data(), a, b) != 0;
+}
+
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads) {
+  const int n = problem.samples();
+  SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
+  RowPool pool(threads);
+  const float* data = problem.data().data();
+  pool.forRows(0, n, [&](int b) {
+    for (int a = 0; a < n; ++a)
+      out[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] =
+          static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
+  });
+  return out;
+}
+
+FlagGrid obstacleCells(const SampleMap& samples, int cells, int sub) {
+  const int n = cells * sub;
+  FlagGrid grid(cells, cells);
+  for (int b = 0; b < n; ++b)
+    for (int a = 0; a < n; ++a)
+      if (samples[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)])
+        grid.setObstacle(a / sub, b / sub);
+  applyNeighbourRule(grid);
+  return grid;
+}
+
+}  // namespace aramis::fluid

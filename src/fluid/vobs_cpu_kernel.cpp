@@ -1,0 +1,44 @@
+// The C++ instance of the virtual-obstacle kernel: shaders/vobs_kernel.glsl compiled as C++ inside a struct,
+// with a prelude that gives it GLSL's vec3 and the problem buffer. This file is compiled with
+// -ffp-contract=off (src/fluid/sources.cmake).
+#include "vobs_cpu_kernel.hpp"
+
+#include <cmath>
+
+namespace aramis::fluid::detail {
+
+namespace {
+
+struct vec3 {  // NOLINT(readability-identifier-naming): GLSL's name
+  float x = 0.0f, y = 0.0f, z = 0.0f;
+  vec3() = default;
+  vec3(float a, float b, float c) : x(a), y(b), z(c) {}
+};
+
+struct Kernel {
+  const float* data_;
+  static float sqrt(float v) { return std::sqrt(v); }
+
+#define P
+#define INOUT(T) T&
+#define DATA(k) data_[k]
+#include "../../shaders/vobs_kernel.glsl"
+#undef P
+#undef INOUT
+#undef DATA
+};
+
+}  // namespace
+
+int kernelSample(const float* data, int a, int b) { return Kernel{data}.vobsSample(a, b); }
+
+KernelArm kernelSolveArm(const float* data, const std::array<float, 3>& v, int shoulder, int elbow, int flip) {
+  Kernel k{data};
+  Kernel::ArmState st;
+  KernelArm out;
+  out.ok = k.solveArm(vec3(v[0], v[1], v[2]), shoulder, elbow, flip, st);
+  for (int j = 0; j < 6; ++j) out.q[static_cast<std::size_t>(j)] = st.q[j];
+  return out;
+}
+
+}  // namespace aramis::fluid::detail

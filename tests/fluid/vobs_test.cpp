@@ -1,0 +1,95 @@
+// Virtual obstacles, CPU reference (thesis 5.7.5): against an independent double-precision evaluation of the
+// same question with ArmKinematics and SetupCollisionModel, thread independence, the cell rule.
+#include <gtest/gtest.h>
+
+#include "aramis/fluid/virtual_obstacles.hpp"
+#include "vobs_scenes.hpp"
+
+namespace aramis::fluid {
+namespace {
+
+// The same question asked with the double-precision model: tip at the sample with the scene orientation,
+// ArmKinematics from the scene joints, SetupCollisionModel with every other arm at its scene pose.
+bool referenceObstacle(const test::VobsCase& c, int track, const collision::TrackJoints& scene_joints,
+                       collision::SetupCollisionModel& model, const kin::Vector3& p) {
+  if (c.scene.insideObstacle(p)) return true;
+  kin::Transform tip = c.scene.track(track).basis_T_tip;
+  tip.translation() = p;
+  const kin::ArmSolution s =
+      c.scene.setup.track(track).kinematics().solve(tip, scene_joints[static_cast<std::size_t>(track - 1)]);
+  if (!s.ok) return true;
+  collision::TrackJoints joints = scene_joints;
+  joints[static_cast<std::size_t>(track - 1)] = s.joints;
+  return model.collides(joints);
+}
+
+TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(11);
+  int scenes = 0, samples = 0, disagree = 0, obstacles = 0;
+  for (int attempt = 0; attempt < 200 && scenes < 12; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 10, 40.0, attempt % 2 == 1);
+    if (!c) continue;
+    const VirtualObstacleProblem problem(c->scene, 1, c->plane, 3);
+    collision::TrackJoints joints;
+    for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+    for (const auto& [id, st] : c->scene.tracks)
+      joints[static_cast<std::size_t>(id - 1)] = setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
+    collision::SetupCollisionModel model(setup);
+    const SampleMap map = computeSamplesCpu(problem, 1);
+    const int n = problem.samples();
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
+        const bool ref = referenceObstacle(*c, 1, joints, model, p);
+        const bool got = map[static_cast<std::size_t>(b * n + a)] != 0;
+        disagree += ref != got;
+        obstacles += got;
+        ++samples;
+      }
+    ++scenes;
+  }
+  ASSERT_GE(scenes, 10);
+  // Disagreement only in the rounding band of a boundary (float vs double, atan2 within 1.2e-5 rad).
+  EXPECT_LE(disagree, samples / 100) << disagree << " of " << samples << " samples, " << obstacles << " obstacles";
+  EXPECT_GT(obstacles, 0);
+}
+
+TEST(VirtualObstacles, SamePoseIsFreeAndThreadsDoNotMatter) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(12);
+  int scenes = 0;
+  for (int attempt = 0; attempt < 200 && scenes < 5; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 20);
+    if (!c) continue;
+    const VirtualObstacleProblem problem(c->scene, 1, c->plane, 5);
+    EXPECT_EQ(computeSamplesCpu(problem, 1), computeSamplesCpu(problem, 2));
+    // the grid centre is track 1's scene pose: reachable and collision free
+    const int mid = problem.samples() / 2;
+    const kin::Vector3 centre = c->plane.toBasis({(mid + 0.5) / 5.0, (mid + 0.5) / 5.0});
+    if ((centre - c->plane.centre()).norm() < 0.3) {
+      EXPECT_FALSE(sampleObstacle(problem, mid, mid));
+    }
+    ++scenes;
+  }
+  EXPECT_EQ(scenes, 5);
+}
+
+TEST(VirtualObstacles, CellIsObstacleWhenAnySubCellIs) {
+  test::Random rnd(13);
+  for (int c = 0; c < 200; ++c) {
+    const int cells = 8, sub = 3, n = cells * sub;
+    SampleMap s(static_cast<std::size_t>(n * n), 0);
+    for (int k = 0; k < 10; ++k) s[static_cast<std::size_t>(rnd.uniform(0, n * n))] = 1;
+    const FlagGrid g = obstacleCells(s, cells, sub);
+    EXPECT_TRUE(satisfiesNeighbourRule(g));
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a)
+        if (s[static_cast<std::size_t>(b * n + a)]) {
+          EXPECT_TRUE(g.obstacle(a / sub, b / sub));
+        }
+  }
+}
+
+}  // namespace
+}  // namespace aramis::fluid
