@@ -35,12 +35,15 @@
 #define VO_IK 129        // s1, s3, s4, s5, d1, a1, a2, d6, lateral, forearm, cos phi_v, sin phi_v, c6 (3)
 #define VO_BRANCH 144    // shoulder (0/1), elbow (0/1), wrist flip (0/1)
 #define VO_TOL 147       // SAT touch tolerance (mm)
-#define VO_COUNTS 148    // parts, others, pairs, obstacles
-#define VO_LISTS 152
-#define VO_PART_SIZE 16  // frame, rotation columns (9), translation (3), half (3)
-#define VO_BOX_SIZE 15   // centre (3), axes (9), half (3)
-#define VO_PAIR_SIZE 2   // part index, other index (>= 0: other box; < 0: own part -1 - index)
-#define VO_OBST_SIZE 17  // type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
+#define VO_COUNTS 148    // parts, other boxes, bodies, length of the group list, obstacles
+#define VO_LISTS 153     // then, in this order:
+#define VO_PART_SIZE 17  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius
+#define VO_BOX_SIZE 19   //   other boxes (basis frame): centre (3), axes (9), half (3), bounding radius,
+                         //   AABB half extents (3)
+#define VO_BODY_SIZE 4   //   bodies (groups of other boxes): bounding sphere centre (3), radius
+                         //   groups: part i, body k (-1: the arm itself), count m, then m box indices
+                         //   (>= 0: other box; < 0: own part -1 - index)
+#define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
 #define VO_MAX_PARTS 16
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
@@ -57,6 +60,8 @@ struct Box {
   vec3 a1;
   vec3 a2;
   vec3 h;
+  float r;  // bounding-sphere radius (>= |h|)
+  vec3 e;   // half extents of the axis-aligned box around it
 };
 
 float absf(float x) { return x < 0.0f ? -x : x; }
@@ -172,6 +177,8 @@ struct ArmState {
   float sr;
   M3 flange_r;  // basis frame
   vec3 flange_p;
+  M3 fr[9];  // the frames the boxes hang on (armFrames)
+  vec3 fp[9];
 };
 
 // Trocar kinematics (thesis 3.3.4, trocar.cpp) for the tip at v with the scene orientation; false when the
@@ -336,11 +343,12 @@ bool solveRobot(int sh, int el, int fl, INOUT(ArmState) st) {
 }
 
 // The frames the arm's boxes hang on (collision_model.cpp armFrames): 0 base, 1..6 links, 7 I, 8 L.
-void armFrame(int f, ArmState st, INOUT(M3) r, INOUT(vec3) p) {
-  r = readM(VO_BASIS_FROM_CHAIN);
-  p = readV(VO_BASIS_FROM_CHAIN + 9);
-  int links = f < 6 ? f : 6;
-  for (int i = 0; i < links; ++i) {
+void computeFrames(INOUT(ArmState) st) {
+  M3 r = readM(VO_BASIS_FROM_CHAIN);
+  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
+  st.fr[0] = r;
+  st.fp[0] = p;
+  for (int i = 0; i < 6; ++i) {
     int k = VO_DH + 9 * i;
     P float ct = st.ct[i];
     P float sn = st.st[i];
@@ -351,8 +359,9 @@ void armFrame(int f, ArmState st, INOUT(M3) r, INOUT(vec3) p) {
     r.c0 = x;
     r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
     r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
+    st.fr[i + 1] = r;
+    st.fp[i + 1] = p;
   }
-  if (f < 7) return;
   r = mulMM(r, readM(VO_TILT));
   P float cr = st.cr;
   P float sr = st.sr;
@@ -360,16 +369,37 @@ void armFrame(int f, ArmState st, INOUT(M3) r, INOUT(vec3) p) {
   vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  if (f == 7) return;
+  st.fr[7] = r;
+  st.fp[7] = p;
   P float cp = st.cp;
   P float sp = st.sp;
   p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
-  vec3 w0 = comb3(cp, r.c2, sp, r.c0);
-  vec3 w1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
-  vec3 w2 = r.c1;
-  r.c0 = w0;
-  r.c1 = w1;
-  r.c2 = w2;
+  M3 w;
+  w.c0 = comb3(cp, r.c2, sp, r.c0);
+  w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
+  w.c2 = r.c1;
+  st.fr[8] = w;
+  st.fp[8] = p;
+}
+
+// Bounding spheres apart by more than tol: the boxes cannot touch (a conservative early out).
+bool spheresApart(vec3 a, float ra, vec3 b, float rb, float tol) {
+  vec3 d = sub3(b, a);
+  P float s = ra + rb + tol;
+  return dot3(d, d) > s * s;
+}
+
+vec3 aabbHalf(Box b) {
+  P float x = absf(b.a0.x) * b.h.x + absf(b.a1.x) * b.h.y + absf(b.a2.x) * b.h.z;
+  P float y = absf(b.a0.y) * b.h.x + absf(b.a1.y) * b.h.y + absf(b.a2.y) * b.h.z;
+  P float z = absf(b.a0.z) * b.h.x + absf(b.a1.z) * b.h.y + absf(b.a2.z) * b.h.z;
+  return vec3(x, y, z);
+}
+
+// Axis-aligned boxes around a and b apart by more than tol on some axis (conservative early out).
+bool aabbsApart(Box a, Box b, float tol) {
+  vec3 d = sub3(b.c, a.c);
+  return absf(d.x) > a.e.x + b.e.x + tol || absf(d.y) > a.e.y + b.e.y + tol || absf(d.z) > a.e.z + b.e.z + tol;
 }
 
 Box readBox(int k) {
@@ -379,6 +409,8 @@ Box readBox(int k) {
   b.a1 = readV(k + 6);
   b.a2 = readV(k + 9);
   b.h = readV(k + 12);
+  b.r = DATA(k + 15);
+  b.e = readV(k + 16);
   return b;
 }
 
@@ -440,9 +472,9 @@ bool boxesOverlap(Box a, Box b, float tol) {
 }
 
 bool insideObstacle(vec3 v) {
-  int n = int(DATA(VO_COUNTS + 3));
+  int n = int(DATA(VO_COUNTS + 4));
   int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS)) + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1)) +
-             VO_PAIR_SIZE * int(DATA(VO_COUNTS + 2));
+             VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
   for (int i = 0; i < n; ++i) {
     int k = base + VO_OBST_SIZE * i;
     vec3 d = sub3(v, readV(k + 1));
@@ -464,36 +496,51 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
 }
 
 // Whether the arm in state st collides with another arm, the fixed scene or itself.
-bool armCollides(ArmState st) {
+bool armCollides(INOUT(ArmState) st) {
+  computeFrames(st);
   int parts = int(DATA(VO_COUNTS));
   int others = int(DATA(VO_COUNTS + 1));
-  int pairs = int(DATA(VO_COUNTS + 2));
+  int bodies = int(DATA(VO_COUNTS + 2));
+  int group_len = int(DATA(VO_COUNTS + 3));
   Box mine[VO_MAX_PARTS];
   for (int i = 0; i < parts && i < VO_MAX_PARTS; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
-    M3 r;
-    vec3 p;
-    armFrame(int(DATA(k)), st, r, p);
-    M3 br = mulMM(r, readM(k + 1));
-    mine[i].c = add3(mulMV(r, readV(k + 10)), p);
+    int f = int(DATA(k));
+    M3 br = mulMM(st.fr[f], readM(k + 1));
+    mine[i].c = add3(mulMV(st.fr[f], readV(k + 10)), st.fp[f]);
     mine[i].a0 = br.c0;
     mine[i].a1 = br.c1;
     mine[i].a2 = br.c2;
     mine[i].h = readV(k + 13);
+    mine[i].r = DATA(k + 16);
+    mine[i].e = aabbHalf(mine[i]);
   }
   int box_base = VO_LISTS + VO_PART_SIZE * parts;
-  int pair_base = box_base + VO_BOX_SIZE * others;
+  int body_base = box_base + VO_BOX_SIZE * others;
+  int g = body_base + VO_BODY_SIZE * bodies;
+  int g_end = g + group_len;
   float tol = DATA(VO_TOL);
-  for (int n = 0; n < pairs; ++n) {
-    int i = int(DATA(pair_base + 2 * n));
-    int j = int(DATA(pair_base + 2 * n + 1));
-    Box other;
-    if (j >= 0) {
-      other = readBox(box_base + VO_BOX_SIZE * j);
-    } else {
-      other = mine[-1 - j];
+  while (g < g_end) {
+    int i = int(DATA(g));
+    int body = int(DATA(g + 1));
+    int m = int(DATA(g + 2));
+    int first = g + 3;
+    g = first + m;
+    if (body >= 0) {
+      int kb = body_base + VO_BODY_SIZE * body;
+      if (spheresApart(mine[i].c, mine[i].r, readV(kb), DATA(kb + 3), tol)) continue;
     }
-    if (boxesOverlap(mine[i], other, tol)) return true;
+    for (int n = 0; n < m; ++n) {
+      int j = int(DATA(first + n));
+      Box other;
+      if (j >= 0) {
+        other = readBox(box_base + VO_BOX_SIZE * j);
+      } else {
+        other = mine[-1 - j];
+      }
+      if (aabbsApart(mine[i], other, tol)) continue;
+      if (boxesOverlap(mine[i], other, tol)) return true;
+    }
   }
   return false;
 }

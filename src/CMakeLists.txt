@@ -10,6 +10,7 @@ target_link_libraries(aramis_core PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_j
 target_compile_definitions(aramis_core PRIVATE ARAMIS_SOURCE_DATA_DIR="${ARAMIS_SOURCE_DATA_DIR}")
 aramis_warnings(aramis_core)
 
+add_subdirectory(osmesa)
 add_subdirectory(cli)
 if(ARAMIS_BUILD_GUI)
   add_subdirectory(view)

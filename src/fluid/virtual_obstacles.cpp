@@ -1,5 +1,6 @@
 #include "aramis/fluid/virtual_obstacles.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -15,7 +16,7 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144,
-              kTol = 147, kCounts = 148, kLists = 152;
+              kTol = 147, kCounts = 148, kLists = 153;
 constexpr float kTouchToleranceMm = 1e-3f;
 
 class Writer {
@@ -138,35 +139,75 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   std::vector<const collision::WorldBox*> others;
   for (const collision::WorldBox& b : model.worldBoxes())
     if (b.part.track != track_id) others.push_back(&b);
-  std::vector<std::pair<int, int>> pairs;
+  // Bodies: each other arm, each scene object; a bounding sphere around each box and each body (padded so
+  // that binary32 rounding cannot make them smaller than the boxes).
+  auto boxRadius = [](const kin::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; };
+  std::vector<int> body_of(others.size());
+  std::vector<std::pair<int, int>> body_keys;  // (track, scene index or -1)
+  for (std::size_t j = 0; j < others.size(); ++j) {
+    const collision::PartRef r = others[j]->part;
+    const std::pair<int, int> key = r.scene() ? std::pair{0, r.index} : std::pair{r.track, -1};
+    auto it = std::find(body_keys.begin(), body_keys.end(), key);
+    if (it == body_keys.end()) it = body_keys.insert(body_keys.end(), key);
+    body_of[j] = static_cast<int>(it - body_keys.begin());
+  }
+  std::vector<float> groups;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const collision::PartRef mine{track_id, static_cast<int>(i)};
-    for (std::size_t j = 0; j < others.size(); ++j)
-      if (model.tested(mine, others[j]->part)) pairs.emplace_back(static_cast<int>(i), static_cast<int>(j));
+    for (std::size_t k = 0; k < body_keys.size(); ++k) {
+      std::vector<int> js;
+      for (std::size_t j = 0; j < others.size(); ++j)
+        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part)) js.push_back(static_cast<int>(j));
+      if (js.empty()) continue;
+      groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
+      for (int j : js) groups.push_back(static_cast<float>(j));
+      pairs_ += static_cast<int>(js.size());
+    }
+    std::vector<int> self;
     for (std::size_t j = i + 1; j < parts.size(); ++j)
-      if (model.tested(mine, {track_id, static_cast<int>(j)})) pairs.emplace_back(static_cast<int>(i), -1 - static_cast<int>(j));
+      if (model.tested(mine, {track_id, static_cast<int>(j)})) self.push_back(-1 - static_cast<int>(j));
+    if (!self.empty()) {
+      groups.insert(groups.end(), {static_cast<float>(i), -1.0f, static_cast<float>(self.size())});
+      for (int j : self) groups.push_back(static_cast<float>(j));
+      pairs_ += static_cast<int>(self.size());
+    }
   }
-  pairs_ = static_cast<int>(pairs.size());
   w.at(kCounts, static_cast<double>(parts.size()));
   w.at(kCounts + 1, static_cast<double>(others.size()));
-  w.at(kCounts + 2, static_cast<double>(pairs.size()));
-  w.at(kCounts + 3, static_cast<double>(scene.obstacles.size()));
+  w.at(kCounts + 2, static_cast<double>(body_keys.size()));
+  w.at(kCounts + 3, static_cast<double>(groups.size()));
+  w.at(kCounts + 4, static_cast<double>(scene.obstacles.size()));
   data_.resize(kLists);
   for (const collision::PartShape& p : parts) {
     w.push(p.frame);
     w.pushMat(p.frame_T_box.linear());
     w.pushVec(p.frame_T_box.translation());
     w.pushVec(p.half_mm);
+    w.push(boxRadius(p.half_mm));
   }
   for (const collision::WorldBox* b : others) {
     w.pushVec(b->box.center);
     w.pushMat(b->box.axes);
     w.pushVec(b->box.half);
+    w.push(boxRadius(b->box.half));
+    // AABB half extents, padded like the radii
+    const kin::Vector3 e = b->box.axes.cwiseAbs() * b->box.half;
+    w.pushVec(e * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3));
   }
-  for (const auto& [i, j] : pairs) {
-    w.push(i);
-    w.push(j);
+  for (std::size_t k = 0; k < body_keys.size(); ++k) {
+    kin::Vector3 centre = kin::Vector3::Zero();
+    int n = 0;
+    for (std::size_t j = 0; j < others.size(); ++j)
+      if (body_of[j] == static_cast<int>(k)) centre += others[j]->box.center, ++n;
+    centre /= n;
+    double radius = 0.0;
+    for (std::size_t j = 0; j < others.size(); ++j)
+      if (body_of[j] == static_cast<int>(k))
+        radius = std::max(radius, (others[j]->box.center - centre).norm() + boxRadius(others[j]->box.half));
+    w.pushVec(centre);
+    w.push(radius * (1.0 + 1e-5) + 1e-2);
   }
+  data_.insert(data_.end(), groups.begin(), groups.end());
   for (const SceneObstacle& o : scene.obstacles) {
     w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
     w.pushVec(o.center_mm);

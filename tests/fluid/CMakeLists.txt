@@ -6,3 +6,9 @@ add_executable(aramis_fluid_tests
 target_link_libraries(aramis_fluid_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_fluid_tests)
 gtest_discover_tests(aramis_fluid_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid" TIMEOUT 600)
+
+# CPU and OSMesa back ends, bit for bit (needs no display: OSMesa renders into memory).
+add_executable(aramis_vobs_osmesa_tests ../unit/test_main.cpp vobs_osmesa_test.cpp)
+target_link_libraries(aramis_vobs_osmesa_tests PRIVATE aramis_osmesa GTest::gtest)
+aramis_warnings(aramis_vobs_osmesa_tests)
+gtest_discover_tests(aramis_vobs_osmesa_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid" TIMEOUT 900)

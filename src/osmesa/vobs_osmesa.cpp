@@ -1,0 +1,141 @@
+#include "aramis/osmesa/vobs_osmesa.hpp"
+
+#define GL_GLEXT_PROTOTYPES 1
+#include <GL/osmesa.h>
+// glcorearb after osmesa.h (which pulls in GL/gl.h): the core-profile entry points, exported by libOSMesa.
+#include <GL/glcorearb.h>
+
+#include <fstream>
+#include <sstream>
+#include <vector>
+
+#include "aramis/model/config_error.hpp"
+
+namespace aramis::osmesa {
+
+namespace {
+
+std::string readFile(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  if (!in) throw GlError(file.string() + ": cannot open shader source");
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+GLuint compile(GLenum type, const std::string& source, const std::string& what) {
+  const GLuint shader = glCreateShader(type);
+  const char* text = source.c_str();
+  glShaderSource(shader, 1, &text, nullptr);
+  glCompileShader(shader);
+  GLint ok = 0;
+  glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+  if (!ok) {
+    std::vector<char> log(8192);
+    glGetShaderInfoLog(shader, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    throw GlError(what + ": compile error: " + log.data());
+  }
+  return shader;
+}
+
+}  // namespace
+
+struct OsmesaVobs::Impl {
+  OSMesaContext context = nullptr;
+  std::vector<unsigned char> backing = std::vector<unsigned char>(4);  // 1 x 1 default framebuffer
+  GLuint program = 0, vao = 0, ssbo = 0, texture = 0, framebuffer = 0;
+  int size = 0;  // current render-target side
+};
+
+OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::make_unique<Impl>()) {
+  const std::filesystem::path dir = shader_dir.empty() ? dataDir() / "shaders" : shader_dir;
+  const int attributes[] = {OSMESA_FORMAT,
+                            OSMESA_RGBA,
+                            OSMESA_DEPTH_BITS,
+                            0,
+                            OSMESA_PROFILE,
+                            OSMESA_CORE_PROFILE,
+                            OSMESA_CONTEXT_MAJOR_VERSION,
+                            4,
+                            OSMESA_CONTEXT_MINOR_VERSION,
+                            5,
+                            0};
+  impl_->context = OSMesaCreateContextAttribs(attributes, nullptr);
+  if (!impl_->context) throw GlError("OSMesa: no core-profile GL 4.5 context (OSMesaCreateContextAttribs failed)");
+  if (!OSMesaMakeCurrent(impl_->context, impl_->backing.data(), GL_UNSIGNED_BYTE, 1, 1))
+    throw GlError("OSMesa: OSMesaMakeCurrent failed");
+  const std::string fragment = readFile(dir / "vobs_prelude.frag") + "#line 1 1\n" + readFile(dir / "vobs_kernel.glsl") +
+                               "#line 1 2\n" + readFile(dir / "vobs_main.frag");
+  const GLuint vs = compile(GL_VERTEX_SHADER, readFile(dir / "vobs.vert"), (dir / "vobs.vert").string());
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, (dir / "vobs_kernel.glsl").string() + " (fragment pass)");
+  impl_->program = glCreateProgram();
+  glAttachShader(impl_->program, vs);
+  glAttachShader(impl_->program, fs);
+  glLinkProgram(impl_->program);
+  GLint ok = 0;
+  glGetProgramiv(impl_->program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    std::vector<char> log(8192);
+    glGetProgramInfoLog(impl_->program, static_cast<GLsizei>(log.size()), nullptr, log.data());
+    throw GlError(std::string("virtual-obstacle program: link error: ") + log.data());
+  }
+  glDeleteShader(vs);
+  glDeleteShader(fs);
+  glGenVertexArrays(1, &impl_->vao);
+  glGenBuffers(1, &impl_->ssbo);
+  glGenFramebuffers(1, &impl_->framebuffer);
+}
+
+OsmesaVobs::~OsmesaVobs() {
+  if (!impl_->context) return;
+  OSMesaMakeCurrent(impl_->context, impl_->backing.data(), GL_UNSIGNED_BYTE, 1, 1);
+  if (impl_->texture) glDeleteTextures(1, &impl_->texture);
+  glDeleteFramebuffers(1, &impl_->framebuffer);
+  glDeleteBuffers(1, &impl_->ssbo);
+  glDeleteVertexArrays(1, &impl_->vao);
+  glDeleteProgram(impl_->program);
+  OSMesaDestroyContext(impl_->context);
+}
+
+std::string OsmesaVobs::renderer() const {
+  OSMesaMakeCurrent(impl_->context, impl_->backing.data(), GL_UNSIGNED_BYTE, 1, 1);
+  const GLubyte* r = glGetString(GL_RENDERER);
+  return r ? reinterpret_cast<const char*>(r) : "";
+}
+
+fluid::SampleMap OsmesaVobs::compute(const fluid::VirtualObstacleProblem& problem) {
+  Impl& g = *impl_;
+  OSMesaMakeCurrent(g.context, g.backing.data(), GL_UNSIGNED_BYTE, 1, 1);
+  const int n = problem.samples();
+  if (n != g.size) {
+    if (g.texture) glDeleteTextures(1, &g.texture);
+    glGenTextures(1, &g.texture);
+    glBindTexture(GL_TEXTURE_2D, g.texture);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, n, n);
+    glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffer);
+    glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.texture, 0);
+    if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
+      throw GlError("virtual-obstacle render target (R32UI " + std::to_string(n) + "x" + std::to_string(n) +
+                    ") is not complete");
+    g.size = n;
+  }
+  glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffer);
+  const std::vector<float>& data = problem.data();
+  glBindBuffer(GL_SHADER_STORAGE_BUFFER, g.ssbo);
+  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
+               GL_DYNAMIC_DRAW);
+  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, g.ssbo);
+  glUseProgram(g.program);
+  glBindVertexArray(g.vao);
+  glViewport(0, 0, n, n);
+  glDrawArrays(GL_TRIANGLES, 0, 3);
+  std::vector<GLuint> pixels(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  glPixelStorei(GL_PACK_ALIGNMENT, 1);
+  glReadPixels(0, 0, n, n, GL_RED_INTEGER, GL_UNSIGNED_INT, pixels.data());
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw GlError("virtual-obstacle pass: GL error " + std::to_string(e));
+  fluid::SampleMap out(pixels.size());
+  for (std::size_t k = 0; k < pixels.size(); ++k) out[k] = pixels[k] != 0 ? 1 : 0;  // row b = V, column a = U
+  return out;
+}
+
+}  // namespace aramis::osmesa
