@@ -1,6 +1,7 @@
 // Virtual-obstacle kernel (thesis 5.7.5, docs/fluid.md): one sub-cell sample of the fluid grid -> trocar IK,
 // robot IK on a fixed branch, forward kinematics of the arm's collision boxes and OBB separating-axis tests
-// against the other arms, the fixed scene and its own non-adjacent parts; scene obstacles by containment.
+// against the other arms and the fixed scene (the pairs SetupCollisionModel's rules select; self collision
+// of the moving arm is left to the full check of the instantiated skill); scene obstacles by containment.
 //
 // This one file is both GLSL 4.50 (the fragment shader of the OSMesa back end prepends the GLSL prelude) and
 // C++ (src/fluid/vobs_cpu_kernel.cpp includes it inside a struct with a C++ prelude). Both preludes define
@@ -36,15 +37,15 @@
 #define VO_BRANCH 144    // shoulder (0/1), elbow (0/1), wrist flip (0/1)
 #define VO_TOL 147       // SAT touch tolerance (mm)
 #define VO_COUNTS 148    // parts, other boxes, bodies, length of the group list, obstacles
-#define VO_LISTS 153     // then, in this order:
+#define VO_FRAME_PARTS 153  // first part of each of the 9 frames, then the part count (10): parts are sorted
+                            // by frame so that the frames are built in one unrolled loop without arrays
+#define VO_LISTS 163     // then, in this order:
 #define VO_PART_SIZE 17  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius
 #define VO_BOX_SIZE 19   //   other boxes (basis frame): centre (3), axes (9), half (3), bounding radius,
                          //   AABB half extents (3)
 #define VO_BODY_SIZE 4   //   bodies (groups of other boxes): bounding sphere centre (3), radius
-                         //   groups: part i, body k (-1: the arm itself), count m, then m box indices
-                         //   (>= 0: other box; < 0: own part -1 - index)
+                         //   groups, ordered by part: part i, body k, count m, then m other-box indices
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
-#define VO_MAX_PARTS 16
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -177,8 +178,6 @@ struct ArmState {
   float sr;
   M3 flange_r;  // basis frame
   vec3 flange_p;
-  M3 fr[9];  // the frames the boxes hang on (armFrames)
-  vec3 fp[9];
 };
 
 // Trocar kinematics (thesis 3.3.4, trocar.cpp) for the tip at v with the scene orientation; false when the
@@ -342,46 +341,6 @@ bool solveRobot(int sh, int el, int fl, INOUT(ArmState) st) {
   return jointValue(3, c4, sn4, st) && jointValue(4, c5, sn5, st) && jointValue(5, c6, sn6, st);
 }
 
-// The frames the arm's boxes hang on (collision_model.cpp armFrames): 0 base, 1..6 links, 7 I, 8 L.
-void computeFrames(INOUT(ArmState) st) {
-  M3 r = readM(VO_BASIS_FROM_CHAIN);
-  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  st.fr[0] = r;
-  st.fp[0] = p;
-  for (int i = 0; i < 6; ++i) {
-    int k = VO_DH + 9 * i;
-    P float ct = st.ct[i];
-    P float sn = st.st[i];
-    vec3 x = comb3(ct, r.c0, sn, r.c1);
-    vec3 y = sub3(scale3(ct, r.c1), scale3(sn, r.c0));
-    vec3 z = r.c2;
-    p = add3(p, comb3(DATA(k + 3), z, DATA(k + 2), x));
-    r.c0 = x;
-    r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
-    r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
-    st.fr[i + 1] = r;
-    st.fp[i + 1] = p;
-  }
-  r = mulMM(r, readM(VO_TILT));
-  P float cr = st.cr;
-  P float sr = st.sr;
-  vec3 ix = comb3(cr, r.c0, sr, r.c1);
-  vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
-  r.c0 = ix;
-  r.c1 = iy;
-  st.fr[7] = r;
-  st.fp[7] = p;
-  P float cp = st.cp;
-  P float sp = st.sp;
-  p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
-  M3 w;
-  w.c0 = comb3(cp, r.c2, sp, r.c0);
-  w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
-  w.c2 = r.c1;
-  st.fr[8] = w;
-  st.fp[8] = p;
-}
-
 // Bounding spheres apart by more than tol: the boxes cannot touch (a conservative early out).
 bool spheresApart(vec3 a, float ra, vec3 b, float rb, float tol) {
   vec3 d = sub3(b, a);
@@ -495,54 +454,78 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
   return solveRobot(sh, el, fl, st);
 }
 
-// Whether the arm in state st collides with another arm, the fixed scene or itself.
-bool armCollides(INOUT(ArmState) st) {
-  computeFrames(st);
-  int parts = int(DATA(VO_COUNTS));
-  int others = int(DATA(VO_COUNTS + 1));
-  int bodies = int(DATA(VO_COUNTS + 2));
-  int group_len = int(DATA(VO_COUNTS + 3));
-  Box mine[VO_MAX_PARTS];
-  for (int i = 0; i < parts && i < VO_MAX_PARTS; ++i) {
+// The parts on frame f (r, p) against the other boxes their groups list; g walks the group list in part order.
+bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol) {
+  int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
+  int g_end = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
+  for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
-    int f = int(DATA(k));
-    M3 br = mulMM(st.fr[f], readM(k + 1));
-    mine[i].c = add3(mulMV(st.fr[f], readV(k + 10)), st.fp[f]);
-    mine[i].a0 = br.c0;
-    mine[i].a1 = br.c1;
-    mine[i].a2 = br.c2;
-    mine[i].h = readV(k + 13);
-    mine[i].r = DATA(k + 16);
-    mine[i].e = aabbHalf(mine[i]);
-  }
-  int box_base = VO_LISTS + VO_PART_SIZE * parts;
-  int body_base = box_base + VO_BOX_SIZE * others;
-  int g = body_base + VO_BODY_SIZE * bodies;
-  int g_end = g + group_len;
-  float tol = DATA(VO_TOL);
-  while (g < g_end) {
-    int i = int(DATA(g));
-    int body = int(DATA(g + 1));
-    int m = int(DATA(g + 2));
-    int first = g + 3;
-    g = first + m;
-    if (body >= 0) {
+    M3 br = mulMM(r, readM(k + 1));
+    Box mine;
+    mine.c = add3(mulMV(r, readV(k + 10)), p);
+    mine.a0 = br.c0;
+    mine.a1 = br.c1;
+    mine.a2 = br.c2;
+    mine.h = readV(k + 13);
+    mine.r = DATA(k + 16);
+    mine.e = aabbHalf(mine);
+    while (g < g_end && int(DATA(g)) == i) {
+      int body = int(DATA(g + 1));
+      int m = int(DATA(g + 2));
+      int first = g + 3;
+      g = first + m;
       int kb = body_base + VO_BODY_SIZE * body;
-      if (spheresApart(mine[i].c, mine[i].r, readV(kb), DATA(kb + 3), tol)) continue;
-    }
-    for (int n = 0; n < m; ++n) {
-      int j = int(DATA(first + n));
-      Box other;
-      if (j >= 0) {
-        other = readBox(box_base + VO_BOX_SIZE * j);
-      } else {
-        other = mine[-1 - j];
+      if (spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol)) continue;
+      for (int n = 0; n < m; ++n) {
+        Box other = readBox(box_base + VO_BOX_SIZE * int(DATA(first + n)));
+        if (aabbsApart(mine, other, tol)) continue;
+        if (boxesOverlap(mine, other, tol)) return true;
       }
-      if (aabbsApart(mine[i], other, tol)) continue;
-      if (boxesOverlap(mine[i], other, tol)) return true;
     }
   }
   return false;
+}
+
+// Whether the arm in state st collides with another arm or the fixed scene. The frames the boxes hang on
+// (collision_model.cpp armFrames: 0 base, 1..6 links, 7 instrument base I, 8 wrist joint L) are built one
+// after the other and the parts on each are tested as soon as their frame is known.
+bool armCollides(ArmState st) {
+  int box_base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS));
+  int body_base = box_base + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1));
+  int g = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2));
+  float tol = DATA(VO_TOL);
+  M3 r = readM(VO_BASIS_FROM_CHAIN);
+  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
+  if (framePartsCollide(0, r, p, g, box_base, body_base, tol)) return true;
+  for (int i = 0; i < 6; ++i) {
+    int k = VO_DH + 9 * i;
+    P float ct = st.ct[i];
+    P float sn = st.st[i];
+    vec3 x = comb3(ct, r.c0, sn, r.c1);
+    vec3 y = sub3(scale3(ct, r.c1), scale3(sn, r.c0));
+    vec3 z = r.c2;
+    p = add3(p, comb3(DATA(k + 3), z, DATA(k + 2), x));
+    r.c0 = x;
+    r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
+    r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
+    if (framePartsCollide(i + 1, r, p, g, box_base, body_base, tol)) return true;
+  }
+  r = mulMM(r, readM(VO_TILT));
+  P float cr = st.cr;
+  P float sr = st.sr;
+  vec3 ix = comb3(cr, r.c0, sr, r.c1);
+  vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
+  r.c0 = ix;
+  r.c1 = iy;
+  if (framePartsCollide(7, r, p, g, box_base, body_base, tol)) return true;
+  P float cp = st.cp;
+  P float sp = st.sp;
+  p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
+  M3 w;
+  w.c0 = comb3(cp, r.c2, sp, r.c0);
+  w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
+  w.c2 = r.c1;
+  return framePartsCollide(8, w, p, g, box_base, body_base, tol);
 }
 
 vec3 samplePoint(int a, int b) {

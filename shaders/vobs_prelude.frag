@@ -1,9 +1,11 @@
 #version 450 core
 // GLSL prelude of the virtual-obstacle pass (see vobs_kernel.glsl): the host-language macros and the
 // problem buffer. The back end concatenates vobs_prelude.frag, vobs_kernel.glsl and vobs_main.frag.
+// The buffer is a uniform block (the same for every fragment: llvmpipe loads it once per SIMD group
+// instead of gathering per fragment as from an SSBO), 4096 vec4 = 64 KiB, GL_MAX_UNIFORM_BLOCK_SIZE.
 #define P precise
 #define INOUT(T) inout T
-layout(std430, binding = 0) readonly buffer VobsData {
-  float vo_data[];
+layout(std140, binding = 0) uniform VobsData {
+  vec4 vo_data[4096];
 };
-#define DATA(k) vo_data[k]
+#define DATA(k) vo_data[(k) >> 2][(k) & 3]

@@ -16,7 +16,7 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144,
-              kTol = 147, kCounts = 148, kLists = 153;
+              kTol = 147, kCounts = 148, kFrameParts = 153, kLists = 163;
 constexpr float kTouchToleranceMm = 1e-3f;
 
 class Writer {
@@ -134,8 +134,20 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   w.at(kTol, kTouchToleranceMm);
 
   // Lists: the arm's parts, the other boxes (other arms and the fixed scene), the pairs the rules select.
-  const std::vector<collision::PartShape> parts = collision::armParts(track.robot, track.instrument);
-  if (parts.size() > 16) throw std::invalid_argument("more than 16 collision parts on one arm");
+  // Parts sorted by the frame they hang on (the kernel builds the frames in order); PartRef keeps the index.
+  const std::vector<collision::PartShape> all_parts = collision::armParts(track.robot, track.instrument);
+  std::vector<int> order(all_parts.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+    return all_parts[static_cast<std::size_t>(x)].frame < all_parts[static_cast<std::size_t>(y)].frame;
+  });
+  std::vector<collision::PartShape> parts;
+  for (int i : order) parts.push_back(all_parts[static_cast<std::size_t>(i)]);
+  for (int f = 0; f <= collision::kArmFrames; ++f) {
+    int first = 0;
+    while (first < static_cast<int>(parts.size()) && parts[static_cast<std::size_t>(first)].frame < f) ++first;
+    w.at(kFrameParts + f, first);
+  }
   std::vector<const collision::WorldBox*> others;
   for (const collision::WorldBox& b : model.worldBoxes())
     if (b.part.track != track_id) others.push_back(&b);
@@ -153,7 +165,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   }
   std::vector<float> groups;
   for (std::size_t i = 0; i < parts.size(); ++i) {
-    const collision::PartRef mine{track_id, static_cast<int>(i)};
+    const collision::PartRef mine{track_id, order[i]};
     for (std::size_t k = 0; k < body_keys.size(); ++k) {
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
@@ -162,14 +174,6 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
       for (int j : js) groups.push_back(static_cast<float>(j));
       pairs_ += static_cast<int>(js.size());
-    }
-    std::vector<int> self;
-    for (std::size_t j = i + 1; j < parts.size(); ++j)
-      if (model.tested(mine, {track_id, static_cast<int>(j)})) self.push_back(-1 - static_cast<int>(j));
-    if (!self.empty()) {
-      groups.insert(groups.end(), {static_cast<float>(i), -1.0f, static_cast<float>(self.size())});
-      for (int j : self) groups.push_back(static_cast<float>(j));
-      pairs_ += static_cast<int>(self.size());
     }
   }
   w.at(kCounts, static_cast<double>(parts.size()));

@@ -5,6 +5,7 @@
 // glcorearb after osmesa.h (which pulls in GL/gl.h): the core-profile entry points, exported by libOSMesa.
 #include <GL/glcorearb.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -14,6 +15,8 @@
 namespace aramis::osmesa {
 
 namespace {
+
+constexpr std::size_t kBlockFloats = 4096 * 4;  // vobs_prelude.frag: vec4 vo_data[4096]
 
 std::string readFile(const std::filesystem::path& file) {
   std::ifstream in(file);
@@ -43,7 +46,8 @@ GLuint compile(GLenum type, const std::string& source, const std::string& what) 
 struct OsmesaVobs::Impl {
   OSMesaContext context = nullptr;
   std::vector<unsigned char> backing = std::vector<unsigned char>(4);  // 1 x 1 default framebuffer
-  GLuint program = 0, vao = 0, ssbo = 0, texture = 0, framebuffer = 0;
+  GLuint program = 0, vao = 0, ssbo = 0,  // ssbo: the problem's uniform buffer
+         texture = 0, framebuffer = 0;
   int size = 0;  // current render-target side
 };
 
@@ -120,11 +124,16 @@ fluid::SampleMap OsmesaVobs::compute(const fluid::VirtualObstacleProblem& proble
     g.size = n;
   }
   glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffer);
+  // The problem buffer as the uniform block of vobs_prelude.frag (4096 vec4, zero padded).
+  std::vector<float> block(kBlockFloats, 0.0f);
   const std::vector<float>& data = problem.data();
-  glBindBuffer(GL_SHADER_STORAGE_BUFFER, g.ssbo);
-  glBufferData(GL_SHADER_STORAGE_BUFFER, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data(),
-               GL_DYNAMIC_DRAW);
-  glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, g.ssbo);
+  if (data.size() > block.size())
+    throw GlError("virtual-obstacle problem of " + std::to_string(data.size()) + " floats exceeds the " +
+                  std::to_string(kBlockFloats) + " of the uniform block");
+  std::copy(data.begin(), data.end(), block.begin());
+  glBindBuffer(GL_UNIFORM_BUFFER, g.ssbo);
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(block.size() * sizeof(float)), block.data(), GL_DYNAMIC_DRAW);
+  glBindBufferBase(GL_UNIFORM_BUFFER, 0, g.ssbo);
   glUseProgram(g.program);
   glBindVertexArray(g.vao);
   glViewport(0, 0, n, n);

@@ -35,7 +35,9 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
     for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
     for (const auto& [id, st] : c->scene.tracks)
       joints[static_cast<std::size_t>(id - 1)] = setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
-    collision::SetupCollisionModel model(setup);
+    collision::CollisionRules rules;
+    rules.self_collision = false;  // the map leaves self collision to the check of the instantiated skill
+    collision::SetupCollisionModel model(setup, rules);
     const SampleMap map = computeSamplesCpu(problem, 1);
     const int n = problem.samples();
     for (int b = 0; b < n; ++b)
