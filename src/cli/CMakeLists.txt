@@ -1,3 +1,4 @@
-add_executable(aramis-cli main.cpp args.cpp ik_command.cpp obb_command.cpp reach_command.cpp)
-target_link_libraries(aramis-cli PRIVATE aramis_core)
+add_executable(aramis-cli main.cpp args.cpp ik_command.cpp obb_command.cpp reach_command.cpp vobs_command.cpp)
+# aramis_osmesa for `vobs --backend osmesa` (GL through OSMesa, no display; still no Qt or Coin)
+target_link_libraries(aramis-cli PRIVATE aramis_core aramis_osmesa)
 aramis_warnings(aramis-cli)

@@ -12,3 +12,12 @@ add_executable(aramis_vobs_osmesa_tests ../unit/test_main.cpp vobs_osmesa_test.c
 target_link_libraries(aramis_vobs_osmesa_tests PRIVATE aramis_osmesa GTest::gtest)
 aramis_warnings(aramis_vobs_osmesa_tests)
 gtest_discover_tests(aramis_vobs_osmesa_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid" TIMEOUT 900)
+
+# aramis-cli vobs (formats.md 3.5) and the scene loader (formats.md 3.4).
+add_executable(aramis_vobs_cli_tests ../unit/test_main.cpp vobs_cli_test.cpp)
+target_link_libraries(aramis_vobs_cli_tests PRIVATE aramis_core GTest::gtest)
+target_compile_definitions(aramis_vobs_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
+                                                         ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+add_dependencies(aramis_vobs_cli_tests aramis-cli)
+aramis_warnings(aramis_vobs_cli_tests)
+gtest_discover_tests(aramis_vobs_cli_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid;cli" TIMEOUT 600)
