@@ -53,9 +53,11 @@ int runVobs(const Args& args) {
   const int cells = positiveInt(args, "cells", 50, 1000);
   const int sub = positiveInt(args, "sub", 5, 50);
   if (cells * sub > 4096) throw UsageError("--cells x --sub must be at most 4096 samples per side");
-  const int threads = positiveInt(args, "threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 256);
+  const int threads =
+      positiveInt(args, "threads", static_cast<int>(std::max(1u, std::thread::hardware_concurrency())), 256);
   const std::string backend = args.get("backend").value_or("cpu");
-  if (backend != "cpu" && backend != "osmesa") throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
+  if (backend != "cpu" && backend != "osmesa")
+    throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
   const std::string out = args.require("out");
   fluid::GridPlane plane = [&] {
     try {
@@ -91,25 +93,26 @@ int runVobs(const Args& args) {
 }  // namespace
 
 Command vobsCommand() {
-  return {"vobs",
-          "virtual-obstacle map of a fluid grid (CPU or GLSL on OSMesa)",
-          "usage: aramis-cli vobs --scene SCENE.json --track N --grid \"CX CY CZ NX NY NZ UX UY UZ SIZE\" --out MAP.pgm\n"
-          "                       [--backend cpu|osmesa] [--cells 50] [--sub 5] [--threads N]\n\n"
-          "The virtual obstacles of thesis 5.7.5 (formats.md 3.5, docs/fluid.md): a square grid of side SIZE mm\n"
-          "centred at C, normal N, first axis U (made orthogonal to N), V = N x U, of cells x cells cells with\n"
-          "sub x sub samples each. At every sample the tip of track N is placed with the orientation of its\n"
-          "scene pose; trocar and robot IK are solved on the branch of the scene pose and the arm is tested for\n"
-          "collisions with the other arms at their scene poses and the set-up's scene; samples inside a scene\n"
-          "obstacle count too. MAP.pgm: binary PGM (P5) of (cells*sub)^2 samples, 255 where the sample collides\n"
-          "or is unreachable, 0 elsewhere; file row r = sample row r along V (first row at the V-minimum edge),\n"
-          "column c along U. A cell is an obstacle when any of its samples is, grown by the neighbour rule.\n"
-          "Both back ends give the same map bit for bit. --threads: CPU back end threads (default: all cores).\n"
-          "stdout: {\"cells\":[W,H],\"subcells\":[w,h],\"obstacle_cells\":K,\"ms\":T}, T the map's time in ms\n"
-          "(without loading files or creating the GL context). Exit 2 on bad arguments or malformed input\n"
-          "(naming the file and key), also when a scene pose of the set-up cannot be solved.\n",
-          {"scene", "track", "grid", "out", "backend", "cells", "sub", "threads"},
-          {},
-          runVobs};
+  return {
+      "vobs",
+      "virtual-obstacle map of a fluid grid (CPU or GLSL on OSMesa)",
+      "usage: aramis-cli vobs --scene SCENE.json --track N --grid \"CX CY CZ NX NY NZ UX UY UZ SIZE\" --out MAP.pgm\n"
+      "                       [--backend cpu|osmesa] [--cells 50] [--sub 5] [--threads N]\n\n"
+      "The virtual obstacles of thesis 5.7.5 (formats.md 3.5, docs/fluid.md): a square grid of side SIZE mm\n"
+      "centred at C, normal N, first axis U (made orthogonal to N), V = N x U, of cells x cells cells with\n"
+      "sub x sub samples each. At every sample the tip of track N is placed with the orientation of its\n"
+      "scene pose; trocar and robot IK are solved on the branch of the scene pose and the arm is tested for\n"
+      "collisions with the other arms at their scene poses and the set-up's scene; samples inside a scene\n"
+      "obstacle count too. MAP.pgm: binary PGM (P5) of (cells*sub)^2 samples, 255 where the sample collides\n"
+      "or is unreachable, 0 elsewhere; file row r = sample row r along V (first row at the V-minimum edge),\n"
+      "column c along U. A cell is an obstacle when any of its samples is, grown by the neighbour rule.\n"
+      "Both back ends give the same map bit for bit. --threads: CPU back end threads (default: all cores).\n"
+      "stdout: {\"cells\":[W,H],\"subcells\":[w,h],\"obstacle_cells\":K,\"ms\":T}, T the map's time in ms\n"
+      "(without loading files or creating the GL context). Exit 2 on bad arguments or malformed input\n"
+      "(naming the file and key), also when a scene pose of the set-up cannot be solved.\n",
+      {"scene", "track", "grid", "out", "backend", "cells", "sub", "threads"},
+      {},
+      runVobs};
 }
 
 }  // namespace aramis::cli

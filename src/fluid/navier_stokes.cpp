@@ -74,16 +74,20 @@ void NavierStokes2D::applyVelocityBoundary() {
       if (i <= imax_ && !uFace(i, j)) {
         double value = 0.0;
         if (!fluid(i, j) && !fluid(i + 1, j)) {
-          if (j + 1 <= jmax_ + 1 && uFace(i, j + 1)) value = -u_[idx(i, j + 1)];
-          else if (j - 1 >= 0 && uFace(i, j - 1)) value = -u_[idx(i, j - 1)];
+          if (j + 1 <= jmax_ + 1 && uFace(i, j + 1))
+            value = -u_[idx(i, j + 1)];
+          else if (j - 1 >= 0 && uFace(i, j - 1))
+            value = -u_[idx(i, j - 1)];
         }
         u_[k] = value;
       }
       if (j <= jmax_ && !vFace(i, j)) {
         double value = 0.0;
         if (!fluid(i, j) && !fluid(i, j + 1)) {
-          if (i + 1 <= imax_ + 1 && vFace(i + 1, j)) value = -v_[idx(i + 1, j)];
-          else if (i - 1 >= 0 && vFace(i - 1, j)) value = -v_[idx(i - 1, j)];
+          if (i + 1 <= imax_ + 1 && vFace(i + 1, j))
+            value = -v_[idx(i + 1, j)];
+          else if (i - 1 >= 0 && vFace(i - 1, j))
+            value = -v_[idx(i - 1, j)];
         }
         v_[k] = value;
       }
@@ -106,8 +110,8 @@ void NavierStokes2D::tentativeVelocities(double dt) {
                              gm * (std::abs(uc + ue) * (uc - ue) - std::abs(uw + uc) * (uw - uc)) / 4.0;
         const double vn = v_[k] + v_[idx(i + 1, j)];
         const double vs = v_[idx(i, j - 1)] + v_[idx(i + 1, j - 1)];
-        const double duvdy = (vn * (uc + un) - vs * (us + uc)) / 4.0 +
-                             gm * (std::abs(vn) * (uc - un) - std::abs(vs) * (us - uc)) / 4.0;
+        const double duvdy =
+            (vn * (uc + un) - vs * (us + uc)) / 4.0 + gm * (std::abs(vn) * (uc - un) - std::abs(vs) * (us - uc)) / 4.0;
         f_[k] = uc + dt * (nu * lap - du2dx - duvdy);
       }
       if (j <= jmax_ && vFace(i, j)) {
@@ -118,8 +122,8 @@ void NavierStokes2D::tentativeVelocities(double dt) {
                              gm * (std::abs(vc + vn) * (vc - vn) - std::abs(vs + vc) * (vs - vc)) / 4.0;
         const double ue = u_[k] + u_[idx(i, j + 1)];
         const double uw = u_[idx(i - 1, j)] + u_[idx(i - 1, j + 1)];
-        const double duvdx = (ue * (vc + ve) - uw * (vw + vc)) / 4.0 +
-                             gm * (std::abs(ue) * (vc - ve) - std::abs(uw) * (vw - vc)) / 4.0;
+        const double duvdx =
+            (ue * (vc + ve) - uw * (vw + vc)) / 4.0 + gm * (std::abs(ue) * (vc - ve) - std::abs(uw) * (vw - vc)) / 4.0;
         g_[k] = vc + dt * (nu * lap - duvdx - dv2dy);
       }
     }

@@ -111,7 +111,9 @@ StirringPath detourAroundObstacles(const StirringPath& path, const FlagGrid& fla
     while (e < n && blocked[static_cast<std::size_t>(e)]) ++e;
     // run [k, e): needs a free sample on both sides to be detoured; else keep the samples (projected later)
     std::vector<Vec2> cells;
-    if (k > 0 && e < n) cells = route(free, w, h, cellOf(fine[static_cast<std::size_t>(k - 1)].xy), cellOf(fine[static_cast<std::size_t>(e)].xy));
+    if (k > 0 && e < n)
+      cells = route(free, w, h, cellOf(fine[static_cast<std::size_t>(k - 1)].xy),
+                    cellOf(fine[static_cast<std::size_t>(e)].xy));
     if (cells.size() >= 2) {
       const double t0 = fine[static_cast<std::size_t>(k - 1)].t_s, t1 = fine[static_cast<std::size_t>(e)].t_s;
       const std::size_t m = cells.size();

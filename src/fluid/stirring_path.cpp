@@ -21,8 +21,8 @@ StirringPath::StirringPath(std::vector<PathSample> samples) : samples_(std::move
 }
 
 std::size_t StirringPath::segmentAtTime(double t_s) const {
-  const auto it = std::upper_bound(samples_.begin(), samples_.end(), t_s,
-                                   [](double t, const PathSample& p) { return t < p.t_s; });
+  const auto it =
+      std::upper_bound(samples_.begin(), samples_.end(), t_s, [](double t, const PathSample& p) { return t < p.t_s; });
   const auto k = static_cast<std::size_t>(std::distance(samples_.begin(), it));
   return std::clamp<std::size_t>(k == 0 ? 0 : k - 1, 0, samples_.size() - 2);
 }

@@ -15,8 +15,8 @@ namespace {
 // Offsets of shaders/vobs_kernel.glsl (the kernel's #defines; kept in step by the layout test).
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
-              kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144,
-              kTol = 147, kCounts = 148, kFrameParts = 153, kLists = 163;
+              kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
+              kCounts = 148, kFrameParts = 153, kLists = 163;
 constexpr float kTouchToleranceMm = 1e-3f;
 
 class Writer {
@@ -47,8 +47,8 @@ class Writer {
 kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
   const kin::ArmSolution s = track.kinematics().solve(scene.track(track.id).basis_T_tip, {track.home, {}});
   if (!s.ok)
-    throw VobsError(scene.file.string() + ".tracks." + std::to_string(track.id) + ".pose: not reachable (" +
-                    s.message + ")");
+    throw VobsError(scene.file.string() + ".tracks." + std::to_string(track.id) + ".pose: not reachable (" + s.message +
+                    ")");
   return s.joints;
 }
 
@@ -62,12 +62,14 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     throw std::invalid_argument("track " + std::to_string(track_id) + " has no pose in " + scene.file.string());
   const Track& track = scene.setup.track(track_id);
   if (!track.instrument.geometry.has_wrist)
-    throw std::invalid_argument("track " + std::to_string(track_id) + ": the virtual-obstacle kernel needs a wristed instrument");
+    throw std::invalid_argument("track " + std::to_string(track_id) +
+                                ": the virtual-obstacle kernel needs a wristed instrument");
 
   // Every arm at its scene pose (home where the scene gives none); the target's pose fixes branch and 2 pi turns.
   collision::TrackJoints joints;
   for (const Track& t : scene.setup.tracks)
-    joints[static_cast<std::size_t>(t.id - 1)] = scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{track.home, {}};
+    joints[static_cast<std::size_t>(t.id - 1)] =
+        scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{track.home, {}};
   for (const Track& t : scene.setup.tracks)
     if (!scene.tracks.count(t.id)) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
   const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
@@ -126,9 +128,20 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   }
   const double s3 = std::sin(rows[2].alpha_rad), d4 = rows[3].d_mm, a3 = rows[2].a_mm;
   const double phi_v = std::atan2(-s3 * d4, a3);
-  const double ik[] = {std::sin(rows[0].alpha_rad), s3, std::sin(rows[3].alpha_rad), std::sin(rows[4].alpha_rad),
-                       rows[0].d_mm, rows[0].a_mm, rows[1].a_mm, rows[5].d_mm, rows[1].d_mm + rows[2].d_mm,
-                       std::hypot(a3, d4), std::cos(phi_v), std::sin(phi_v), 0.0, std::sin(rows[5].alpha_rad),
+  const double ik[] = {std::sin(rows[0].alpha_rad),
+                       s3,
+                       std::sin(rows[3].alpha_rad),
+                       std::sin(rows[4].alpha_rad),
+                       rows[0].d_mm,
+                       rows[0].a_mm,
+                       rows[1].a_mm,
+                       rows[5].d_mm,
+                       rows[1].d_mm + rows[2].d_mm,
+                       std::hypot(a3, d4),
+                       std::cos(phi_v),
+                       std::sin(phi_v),
+                       0.0,
+                       std::sin(rows[5].alpha_rad),
                        std::cos(rows[5].alpha_rad)};
   for (int i = 0; i < 15; ++i) w.at(kIk + i, ik[i]);
   w.at(kTol, kTouchToleranceMm);
@@ -230,7 +243,8 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     const detail::KernelArm arm = detail::kernelSolveArm(data_.data(), v, b & 1, (b >> 1) & 1, (b >> 2) & 1);
     if (!arm.ok) continue;
     double d = 0.0;
-    for (int j = 0; j < kin::kRobotDof; ++j) d += std::pow(static_cast<double>(arm.q[static_cast<std::size_t>(j)]) - ref.robot[j], 2);
+    for (int j = 0; j < kin::kRobotDof; ++j)
+      d += std::pow(static_cast<double>(arm.q[static_cast<std::size_t>(j)]) - ref.robot[j], 2);
     if (d < best) {
       best = d;
       branch_ = {b & 1, (b >> 1) & 1, (b >> 2) & 1};
@@ -238,7 +252,8 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     }
   }
   if (!found || best > 1e-4)
-    throw VobsError("track " + std::to_string(track_id) + ": the binary32 kernel does not reproduce the scene pose's IK");
+    throw VobsError("track " + std::to_string(track_id) +
+                    ": the binary32 kernel does not reproduce the scene pose's IK");
   w.at(kBranch, branch_.shoulder);
   w.at(kBranch + 1, branch_.elbow);
   w.at(kBranch + 2, branch_.wrist_flip);

@@ -46,8 +46,8 @@ GLuint compile(GLenum type, const std::string& source, const std::string& what) 
 struct OsmesaVobs::Impl {
   OSMesaContext context = nullptr;
   std::vector<unsigned char> backing = std::vector<unsigned char>(4);  // 1 x 1 default framebuffer
-  GLuint program = 0, vao = 0, ssbo = 0,  // ssbo: the problem's uniform buffer
-         texture = 0, framebuffer = 0;
+  GLuint program = 0, vao = 0, ssbo = 0,                               // ssbo: the problem's uniform buffer
+      texture = 0, framebuffer = 0;
   int size = 0;  // current render-target side
 };
 
@@ -68,8 +68,8 @@ OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::mak
   if (!impl_->context) throw GlError("OSMesa: no core-profile GL 4.5 context (OSMesaCreateContextAttribs failed)");
   if (!OSMesaMakeCurrent(impl_->context, impl_->backing.data(), GL_UNSIGNED_BYTE, 1, 1))
     throw GlError("OSMesa: OSMesaMakeCurrent failed");
-  const std::string fragment = readFile(dir / "vobs_prelude.frag") + "#line 1 1\n" + readFile(dir / "vobs_kernel.glsl") +
-                               "#line 1 2\n" + readFile(dir / "vobs_main.frag");
+  const std::string fragment = readFile(dir / "vobs_prelude.frag") + "#line 1 1\n" +
+                               readFile(dir / "vobs_kernel.glsl") + "#line 1 2\n" + readFile(dir / "vobs_main.frag");
   const GLuint vs = compile(GL_VERTEX_SHADER, readFile(dir / "vobs.vert"), (dir / "vobs.vert").string());
   const GLuint fs = compile(GL_FRAGMENT_SHADER, fragment, (dir / "vobs_kernel.glsl").string() + " (fragment pass)");
   impl_->program = glCreateProgram();
@@ -141,7 +141,8 @@ fluid::SampleMap OsmesaVobs::compute(const fluid::VirtualObstacleProblem& proble
   std::vector<GLuint> pixels(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
   glReadPixels(0, 0, n, n, GL_RED_INTEGER, GL_UNSIGNED_INT, pixels.data());
-  if (const GLenum e = glGetError(); e != GL_NO_ERROR) throw GlError("virtual-obstacle pass: GL error " + std::to_string(e));
+  if (const GLenum e = glGetError(); e != GL_NO_ERROR)
+    throw GlError("virtual-obstacle pass: GL error " + std::to_string(e));
   fluid::SampleMap out(pixels.size());
   for (std::size_t k = 0; k < pixels.size(); ++k) out[k] = pixels[k] != 0 ? 1 : 0;  // row b = V, column a = U
   return out;

@@ -21,3 +21,13 @@ target_compile_definitions(aramis_vobs_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FI
 add_dependencies(aramis_vobs_cli_tests aramis-cli)
 aramis_warnings(aramis_vobs_cli_tests)
 gtest_discover_tests(aramis_vobs_cli_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid;cli" TIMEOUT 600)
+
+if(ARAMIS_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(aramis_fluid_bench fluid_bench.cpp)
+  target_link_libraries(aramis_fluid_bench PRIVATE aramis_osmesa benchmark::benchmark)
+  aramis_warnings(aramis_fluid_bench)
+  # Smoke run in the suite; the figures in docs/fluid.md come from --benchmark_repetitions=10.
+  add_test(NAME bench.fluid.smoke COMMAND aramis_fluid_bench --benchmark_min_time=0.001 --benchmark_filter=Step|Cpu/2)
+  set_tests_properties(bench.fluid.smoke PROPERTIES LABELS "bench" TIMEOUT 600)
+endif()

@@ -56,7 +56,9 @@ TEST(NavierStokes, DivergenceFreeAfterProjection) {
       ns.step(dt);
       for (int j = 1; j <= ns.jmax(); ++j)
         for (int i = 1; i <= ns.imax(); ++i)
-          if (ns.fluid(i, j)) { ASSERT_LT(std::abs(ns.divergenceDefect(i, j)), 1e-6) << "case " << c << " cell " << i << "," << j; }
+          if (ns.fluid(i, j)) {
+            ASSERT_LT(std::abs(ns.divergenceDefect(i, j)), 1e-6) << "case " << c << " cell " << i << "," << j;
+          }
     }
   }
 }
@@ -91,7 +93,9 @@ TEST(NavierStokes, NoSlipOnObstacleFaces) {
       }
     for (int j = 0; j <= ns.jmax(); ++j)
       for (int i = 0; i <= ns.imax() + 1; ++i) {
-        if (ns.fluid(i, j) != ns.fluid(i, j + 1)) { ASSERT_EQ(ns.v(i, j), 0.0) << "normal v on wall face"; }
+        if (ns.fluid(i, j) != ns.fluid(i, j + 1)) {
+          ASSERT_EQ(ns.v(i, j), 0.0) << "normal v on wall face";
+        }
         if (i <= ns.imax() && !ns.fluid(i, j) && !ns.fluid(i + 1, j) && ns.vFace(i + 1, j)) {
           ASSERT_NEAR(ns.v(i, j) + ns.v(i + 1, j), 0.0, 1e-12);
         }
@@ -144,13 +148,16 @@ TEST(NeighbourRule, RepairedGridsSatisfyItAndKeepEveryObstacle) {
   test::Random rnd(3);
   for (int c = 0; c < 500; ++c) {
     FlagGrid g(20, 20);
-    for (int k = 0; k < 40; ++k) g.setObstacle(static_cast<int>(rnd.uniform(0, 20)), static_cast<int>(rnd.uniform(0, 20)));
+    for (int k = 0; k < 40; ++k)
+      g.setObstacle(static_cast<int>(rnd.uniform(0, 20)), static_cast<int>(rnd.uniform(0, 20)));
     const FlagGrid before = g;
     applyNeighbourRule(g);
     ASSERT_TRUE(satisfiesNeighbourRule(g));
     for (int y = 0; y < 20; ++y)
       for (int x = 0; x < 20; ++x) {
-        if (before.obstacle(x, y)) { ASSERT_TRUE(g.obstacle(x, y)); }
+        if (before.obstacle(x, y)) {
+          ASSERT_TRUE(g.obstacle(x, y));
+        }
         if (!g.obstacle(x, y)) continue;
         // the thesis' wording: at least two direct neighbours (the wall counts)
         const int n = g.obstacleOrOutside(x - 1, y) + g.obstacleOrOutside(x + 1, y) + g.obstacleOrOutside(x, y - 1) +
@@ -201,7 +208,8 @@ TEST(StirredFlow, ParticleNeverEntersAnObstacle) {
     const Vec2 b(rnd.uniform(3, 37), rnd.uniform(3, 37));
     StirredFlow flow(flags, straightPath(a, b, 1.5));
     for (const PathSample& s : flow.run().samples) {
-      ASSERT_FALSE(flags.obstacleOrOutside(static_cast<int>(std::floor(s.xy.x())), static_cast<int>(std::floor(s.xy.y()))))
+      ASSERT_FALSE(
+          flags.obstacleOrOutside(static_cast<int>(std::floor(s.xy.x())), static_cast<int>(std::floor(s.xy.y()))))
           << "case " << c << " at t " << s.t_s << ": " << s.xy.transpose();
     }
   }

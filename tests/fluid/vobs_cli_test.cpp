@@ -107,7 +107,8 @@ TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
        ".obstacles[0].type"},
       {R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [0,0,0], "obstacles": [{"type": "sphere", "center": [0,0,0], "radius": -1}]})",
        ".obstacles[0].radius"},
-      {R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [0,0,0], "ports": {"1": [0,0]}})", ".ports.1"},
+      {R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [0,0,0], "ports": {"1": [0,0]}})",
+       ".ports.1"},
       {R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [0,0,0], "robots": {"2": {"robot": "nosuchrobot"}}})",
        ".robots.2"},
   };

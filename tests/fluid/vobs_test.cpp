@@ -34,7 +34,8 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
     collision::TrackJoints joints;
     for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
     for (const auto& [id, st] : c->scene.tracks)
-      joints[static_cast<std::size_t>(id - 1)] = setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
+      joints[static_cast<std::size_t>(id - 1)] =
+          setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
     collision::CollisionRules rules;
     rules.self_collision = false;  // the map leaves self collision to the check of the instantiated skill
     collision::SetupCollisionModel model(setup, rules);

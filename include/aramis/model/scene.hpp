@@ -22,8 +22,8 @@ struct SceneObstacle {
   enum class Type { Sphere, Box };
   Type type = Type::Sphere;
   kin::Vector3 center_mm = kin::Vector3::Zero();
-  double radius_mm = 0.0;                                // sphere
-  kin::Vector3 half_mm = kin::Vector3::Zero();           // box
+  double radius_mm = 0.0;                                     // sphere
+  kin::Vector3 half_mm = kin::Vector3::Zero();                // box
   kin::Quaternion orientation = kin::Quaternion::Identity();  // box
 
   // Closed containment of a point (mm, basis frame).

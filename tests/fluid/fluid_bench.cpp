@@ -1,0 +1,89 @@
+// Benchmarks of the fluid layer (docs/fluid.md): one virtual-obstacle map per back end (50 x 50 cells,
+// 5 x 5 sub-cells: 62,500 samples) and one fluid instantiation of a 2D path at 50 x 50 (solver run and
+// particle trace), plus one solver time step. Figures: --benchmark_repetitions=10, p50/p99.
+#include <benchmark/benchmark.h>
+
+#include <cmath>
+
+#include "../bench/bench_support.hpp"
+#include "aramis/fluid/stirred_flow.hpp"
+#include "aramis/fluid/virtual_obstacles.hpp"
+#include "aramis/osmesa/vobs_osmesa.hpp"
+#include "vobs_scenes.hpp"
+
+namespace {
+
+using namespace aramis;
+
+const fluid::VirtualObstacleProblem& problem() {
+  static const fluid::VirtualObstacleProblem p = [] {
+    const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+    test::Random rnd(21);
+    for (int attempt = 0;; ++attempt) {
+      auto c = test::randomVobsCase(rnd, setup, 50, 40.0, true);
+      if (c) return fluid::VirtualObstacleProblem(c->scene, 1, c->plane, 5);
+    }
+  }();
+  return p;
+}
+
+void BM_VobsMapCpu(benchmark::State& state) {
+  const auto& p = problem();
+  const int threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(fluid::computeSamplesCpu(p, threads));
+}
+BENCHMARK(BM_VobsMapCpu)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+
+void BM_VobsMapOsmesa(benchmark::State& state) {
+  const auto& p = problem();
+  static osmesa::OsmesaVobs gpu;
+  benchmark::DoNotOptimize(gpu.compute(p));  // the driver compiles the shader on the first draw
+  for (auto _ : state) benchmark::DoNotOptimize(gpu.compute(p));
+}
+BENCHMARK(BM_VobsMapOsmesa)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+
+// A winding 2D path (one loop, as tasklet 1.3 of the knot) around an obstacle block, 2.5 s.
+fluid::StirringPath windingPath() {
+  std::vector<fluid::PathSample> s;
+  for (int k = 0; k < 60; ++k) {
+    const double f = k / 59.0, a = 2.0 * 3.14159265358979 * f;
+    s.push_back({2.5 * f, fluid::Vec2(25 + 14 * std::cos(a) * (1 - 0.3 * f), 25 + 14 * std::sin(a) * (1 - 0.3 * f))});
+  }
+  return fluid::StirringPath(s);
+}
+
+void BM_FluidInstantiation50(benchmark::State& state) {
+  fluid::FlagGrid flags(50, 50);
+  for (int y = 22; y < 28; ++y)
+    for (int x = 36; x < 42; ++x) flags.setObstacle(x, y);
+  const fluid::StirringPath path = windingPath();
+  const int threads = static_cast<int>(state.range(0));
+  int steps = 0;
+  for (auto _ : state) {
+    fluid::StirredFlow flow(flags, path, {}, {}, threads);
+    const fluid::TracedPath t = flow.run();
+    steps = t.steps;
+    benchmark::DoNotOptimize(t);
+  }
+  state.counters["steps"] = steps;
+}
+BENCHMARK(BM_FluidInstantiation50)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+
+void BM_FluidStep50(benchmark::State& state) {
+  const fluid::FlagGrid flags(50, 50);
+  fluid::RowPool pool(1);
+  fluid::NavierStokes2D ns(flags, {}, pool);
+  int sor = 0, steps = 0;
+  for (auto _ : state) {
+    for (int i = 20; i < 30; ++i) ns.addUForcing(i, 25, 1.0, 10.0);
+    const fluid::StepReport r = ns.step(ns.stableTimeStep());
+    sor += r.sor_iterations;
+    ++steps;
+  }
+  state.counters["sor_per_step"] = steps ? static_cast<double>(sor) / steps : 0.0;
+}
+BENCHMARK(BM_FluidStep50)->Unit(benchmark::kMicrosecond)->Apply(bench::withPercentiles);
+
+}  // namespace
+
+BENCHMARK_MAIN();
