@@ -69,9 +69,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   collision::TrackJoints joints;
   for (const Track& t : scene.setup.tracks)
     joints[static_cast<std::size_t>(t.id - 1)] =
-        scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{track.home, {}};
-  for (const Track& t : scene.setup.tracks)
-    if (!scene.tracks.count(t.id)) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+        scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{t.home, {}};
   const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
   collision::SetupCollisionModel model(scene.setup);
   model.update(joints);

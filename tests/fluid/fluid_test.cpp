@@ -3,7 +3,9 @@
 // (traced particles stay in the fluid, go around obstacles, reach the end; results independent of threads).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "../unit/test_support.hpp"
 #include "aramis/fluid/flag_grid.hpp"
@@ -197,6 +199,42 @@ TEST(StirredFlow, ParticleFollowsAStraightPathToItsEnd) {
   const TracedPath traced = flow.run();
   EXPECT_TRUE(traced.reached_end) << traced.end_distance_cells;
   for (const PathSample& s : traced.samples) EXPECT_NEAR(s.xy.y(), 25.0, 1.0);
+}
+
+double distanceToPolyline(const StirringPath& p, const Vec2& x) {
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t k = 0; k + 1 < p.samples().size(); ++k) {
+    const Vec2 a = p.samples()[k].xy, b = p.samples()[k + 1].xy;
+    const double t = std::clamp((x - a).dot(b - a) / std::max(1e-12, (b - a).squaredNorm()), 0.0, 1.0);
+    best = std::min(best, (a + t * (b - a) - x).norm());
+  }
+  return best;
+}
+
+// A winding path (one loop of a shrinking spiral, like tasklet 1.3) without obstacles: the trace stays close
+// to the path all along and covers all of it (both directed Hausdorff distances under 1.5 cells).
+TEST(StirredFlow, TracesAWindingPathClosely) {
+  for (double duration : {1.5, 2.5, 4.0}) {
+    std::vector<PathSample> s;
+    for (int k = 0; k < 60; ++k) {
+      const double f = k / 59.0, a = 2.0 * 3.14159265358979 * f;
+      s.push_back({duration * f, Vec2(25 + 14 * std::cos(a) * (1 - 0.3 * f), 25 + 14 * std::sin(a) * (1 - 0.3 * f))});
+    }
+    const StirringPath path(s);
+    StirredFlow flow(FlagGrid(50, 50), path);
+    const TracedPath t = flow.run();
+    EXPECT_TRUE(t.absorbed);
+    EXPECT_TRUE(t.reached_end);
+    double off = 0.0, uncovered = 0.0;
+    for (const PathSample& q : t.samples) off = std::max(off, distanceToPolyline(path, q.xy));
+    for (const PathSample& q : path.samples()) {
+      double nearest = std::numeric_limits<double>::infinity();
+      for (const PathSample& r : t.samples) nearest = std::min(nearest, (r.xy - q.xy).norm());
+      uncovered = std::max(uncovered, nearest);
+    }
+    EXPECT_LT(off, 1.5) << duration;
+    EXPECT_LT(uncovered, 1.5) << duration;
+  }
 }
 
 // A particle never enters an obstacle cell, whatever the obstacles and the path.

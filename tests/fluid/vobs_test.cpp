@@ -2,6 +2,8 @@
 // same question with ArmKinematics and SetupCollisionModel, thread independence, the cell rule.
 #include <gtest/gtest.h>
 
+#include <cstdio>
+
 #include "aramis/fluid/virtual_obstacles.hpp"
 #include "vobs_scenes.hpp"
 
@@ -53,6 +55,8 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
     ++scenes;
   }
   ASSERT_GE(scenes, 10);
+  std::printf("[ info ] %d scenes, %d samples, %d obstacle samples, %d differ from the double model\n", scenes, samples,
+              obstacles, disagree);
   // Disagreement only in the rounding band of a boundary (float vs double, atan2 within 1.2e-5 rad).
   EXPECT_LE(disagree, samples / 100) << disagree << " of " << samples << " samples, " << obstacles << " obstacles";
   EXPECT_GT(obstacles, 0);
