@@ -9,7 +9,7 @@
 //   INOUT(T)     an in/out parameter ("inout T" / "T&")
 //   DATA(k)      float k of the problem buffer (an SSBO / a std::vector<float>)
 //   vec3         GLSL's vec3 / a float struct with the same component-wise operators
-// and nothing else is used but + - * / sqrt and comparisons, all correctly rounded IEEE binary32 in both
+// and nothing else is used but + - * / sqrt floor and comparisons, all correctly rounded IEEE binary32 in both
 // (llvmpipe and x86-64 SSE, C++ compiled with -ffp-contract=off), in the same order: the maps are equal bit
 // for bit. Keep it that way: no built-in trigonometry, dot, normalize, length, min/max of vectors, fma.
 //
@@ -143,9 +143,9 @@ float atan2f(float y, float x) {
 }
 
 float wrapToNear(float q, float ref) {
-  // q + 2 pi k nearest to ref (k from a rounded quotient; comparisons keep it exact in both languages)
+  // q + 2 pi k nearest to ref (floor is exact in both languages)
   P float d = (ref - q) / VO_TWO_PI;
-  P float k = d < 0.0f ? -float(int(0.5f - d)) : float(int(d + 0.5f));
+  P float k = floor(d + 0.5f);
   P float r = q + k * VO_TWO_PI;
   return r;
 }

@@ -17,7 +17,7 @@ constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
               kCounts = 148, kFrameParts = 153, kLists = 163;
-constexpr float kTouchToleranceMm = 1e-3f;
+constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
 class Writer {
  public:
@@ -153,6 +153,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     return all_parts[static_cast<std::size_t>(x)].frame < all_parts[static_cast<std::size_t>(y)].frame;
   });
   std::vector<collision::PartShape> parts;
+  parts.reserve(order.size());
   for (int i : order) parts.push_back(all_parts[static_cast<std::size_t>(i)]);
   for (int f = 0; f <= collision::kArmFrames; ++f) {
     int first = 0;

@@ -18,6 +18,7 @@ struct vec3 {  // NOLINT(readability-identifier-naming): GLSL's name
 struct Kernel {
   const float* data_;
   static float sqrt(float v) { return std::sqrt(v); }
+  static float floor(float v) { return std::floor(v); }
 
 #define P
 #define INOUT(T) T&
