@@ -12,6 +12,15 @@
 
 #include "aramis/model/config_error.hpp"
 
+#if defined(__SANITIZE_ADDRESS__)
+// Mesa 22's OSMesa keeps the framebuffer that OSMesaMakeCurrent allocates after OSMesaDestroyContext (inside
+// libOSMesa, not ours); the ASan+UBSan stage runs with detect_leaks=1, so that one library is suppressed.
+extern "C" const char* __lsan_default_suppressions();   // NOLINT(bugprone-reserved-identifier)
+extern "C" const char* __lsan_default_suppressions() {  // NOLINT(bugprone-reserved-identifier)
+  return "leak:libOSMesa.so\n";
+}
+#endif
+
 namespace aramis::osmesa {
 
 namespace {
