@@ -68,5 +68,6 @@ Command robotCommand();
 Command rtBenchCommand();
 unsigned maxLost(const Args& args);  // --max-lost, --reply-timeout-ms of robot and rt-bench (robot_command.cpp)
 long long replyTimeoutMs(const Args& args);
+Command vobsCommand();
 
 }  // namespace aramis::cli

@@ -12,8 +12,18 @@
 namespace aramis::cli {
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> all = {ikCommand(), obbCommand(),   reachCommand(),  teleopCommand(),
-                                           dbCommand(), robotCommand(), rtBenchCommand()};
+  // clang-format off
+  static const std::vector<Command> all = {
+      ikCommand(),
+      obbCommand(),
+      reachCommand(),
+      vobsCommand(),
+      teleopCommand(),
+      dbCommand(),
+      robotCommand(),
+      rtBenchCommand(),
+  };
+  // clang-format on
   return all;
 }
 
