@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "aramis/control/control_unit.hpp"
+#include "aramis/control/simulated_robots.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
 #include "cli.hpp"
@@ -44,28 +45,16 @@ int runRtBench(const Args& args) {
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 3600)) throw UsageError("--seconds must be in (0, 3600]");
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
-  const auto exe = sim::SimRobotProcess::locate();
-  std::vector<std::unique_ptr<sim::SimRobotProcess>> sims;
   control::ControlUnit unit(setup);
-  for (const Track& t : setup.tracks) {
-    std::string home;
-    for (int j = 0; j < kin::kRobotDof; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180.0 / kin::kPi);
-    sims.push_back(std::make_unique<sim::SimRobotProcess>(exe, std::vector<std::string>{"--initial-deg", home}));
-    hal::Mitsubishi6SLConfig cfg;
-    cfg.name = "track " + std::to_string(t.id) + " (" + t.name + ")";
-    cfg.tcp_port = sims.back()->tcpPort();
-    cfg.udp_port = sims.back()->udpPort();
-    cfg.max_consecutive_lost = maxLost(args);
-    cfg.reply_timeout = cfg.realtime_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
-    auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
-    try {
-      link->connect();
-      link->servosOn();
-    } catch (const hal::LinkError& e) {
-      std::fprintf(stderr, "aramis-cli: %s\n", e.what());
-      return kExitLinkLost;
-    }
-    unit.attachRobot(t.id, std::move(link));
+  control::SimulatedRobotsOptions sim_options;
+  sim_options.max_consecutive_lost = maxLost(args);
+  sim_options.reply_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
+  std::unique_ptr<control::SimulatedRobots> sims;
+  try {
+    sims = std::make_unique<control::SimulatedRobots>(unit, sim_options);
+  } catch (const hal::LinkError& e) {
+    std::fprintf(stderr, "aramis-cli: %s\n", e.what());
+    return kExitLinkLost;
   }
   unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-right"));
   unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-left"));
@@ -85,12 +74,7 @@ int runRtBench(const Args& args) {
   }
   const bool estop = unit.emergencyStopped();
   unit.stop();
-  for (const Track& tr : setup.tracks) {
-    try {
-      unit.link(tr.id).servosOff();
-    } catch (const hal::LinkError&) {
-    }
-  }
+  sims->servosOff();
   std::printf("{");
   printSummary("robot_period_ms", unit.robotPeriodsAll());
   std::printf(",");

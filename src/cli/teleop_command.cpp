@@ -4,8 +4,11 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <map>
 #include <memory>
+#include <thread>
 
+#include "aramis/control/simulated_robots.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/storage/recorder.hpp"
@@ -50,6 +53,7 @@ struct Recording {
   std::unique_ptr<storage::Recorder> recorder;
   double t0 = 0.0;
   void push(const teleop::TeleopOutput& out) {
+    if (out.t_s < t0 - 1e-9) return;  // the move into the situs is not part of the recording
     for (std::size_t i = 0; i < out.tracks.size(); ++i)
       if (out.tracks[i].present) recorder->producer(static_cast<int>(i) + 1).push(sampleOf(out.tracks[i], out, t0));
   }
@@ -68,6 +72,93 @@ std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& 
   return std::make_unique<storage::Recorder>(config, storage::Recorder::Connector{}, [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());
   });
+}
+
+// The simulated robots in the loop: one aramis-simrobot per track behind a ControlUnit. The session's commands
+// stream to the robot threads; RUN.csv holds what the robots did (FK of the measured joints).
+class RobotLoop {
+ public:
+  RobotLoop(const SetUp& setup, const std::map<int, kin::Joints>& initial) : unit_(setup) {
+    control::SimulatedRobotsOptions options;
+    options.initial = initial;
+    sims_ = std::make_unique<control::SimulatedRobots>(unit_, options);
+    unit_.useCollisionGate();
+    unit_.start();
+    waitRunning();
+    for (const Track& t : setup.tracks) kinematics_.emplace(t.id, t.kinematics());
+  }
+  ~RobotLoop() {
+    unit_.stop();
+    sims_->servosOff();
+  }
+  RobotLoop(const RobotLoop&) = delete;
+  RobotLoop& operator=(const RobotLoop&) = delete;
+
+  // Streams the cycle's commands to the robot threads and returns the cycle as the robots did it: each
+  // track's tip from its measured joints (the instrument joints as commanded).
+  const teleop::TeleopOutput& command(const teleop::TeleopOutput& out, double t0, double output_every_s) {
+    if (out.flags.estop) unit_.emergencyStop("emergency-stop pedal");
+    measured_ = out;
+    for (std::size_t i = 0; i < out.tracks.size(); ++i) {
+      if (!out.tracks[i].present) continue;
+      const int id = static_cast<int>(i) + 1;
+      if (!unit_.emergencyStopped()) unit_.command(id, out.tracks[i].joints.robot);
+      const control::RobotSample r = unit_.robot(id);
+      teleop::TrackCommand& m = measured_.tracks[i];
+      for (int k = 0; k < kin::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];
+      m.basis_T_tip = kinematics_.at(id).tipPose(m.joints);
+    }
+    if (out.t_s >= t0 - 1e-9 && out.t_s + 1e-9 >= next_output_) {
+      next_output_ = out.t_s + output_every_s - 1e-9;
+      record(measured_);
+    }
+    return measured_;
+  }
+  io::Recording& run() { return run_; }
+  bool linkLost() const { return unit_.emergencyStopped() && unit_.stopReason() != "emergency-stop pedal"; }
+  std::string stopReason() const { return unit_.stopReason(); }
+
+ private:
+  void waitRunning() {
+    for (int i = 0; i < 500; ++i) {
+      bool all = true;
+      for (int id : unit_.tracks()) all = all && unit_.robot(id).running;
+      if (all) return;
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    throw std::runtime_error("the simulated robots did not start streaming within 5 s");
+  }
+
+  void record(const teleop::TeleopOutput& out) {
+    for (std::size_t i = 0; i < out.tracks.size(); ++i) {
+      const teleop::TrackCommand& tc = out.tracks[i];
+      if (!tc.present) continue;
+      io::TrajectorySample s;
+      s.t = out.t_s;
+      s.position = tc.basis_T_tip.translation();
+      s.orientation = kin::Quaternion(tc.basis_T_tip.linear()).normalized();
+      s.grip = tc.grip;
+      run_.tracks[static_cast<int>(i) + 1].push_back(s);
+    }
+  }
+
+  control::ControlUnit unit_;
+  std::unique_ptr<control::SimulatedRobots> sims_;
+  std::map<int, kin::ArmKinematics> kinematics_;
+  io::Recording run_;
+  teleop::TeleopOutput measured_;
+  double next_output_ = -1e300;
+};
+
+// The joints of every track in the session's first (retracted) posture: where the simulators start.
+std::map<int, kin::Joints> retractedPostures(teleop::TeleopSession& session, double t) {
+  teleop::ConsoleInput in;
+  in.t_s = t;
+  const teleop::TeleopOutput& out = session.step(in);
+  std::map<int, kin::Joints> q;
+  for (std::size_t i = 0; i < out.tracks.size(); ++i)
+    if (out.tracks[i].present) q[static_cast<int>(i) + 1] = out.tracks[i].joints.robot;
+  return q;
 }
 
 void printSummary(const teleop::PlayReport& r, const std::string& program) {
@@ -109,17 +200,34 @@ int runTeleop(const Args& args) {
     recording.recorder = startRecorder(args, setup, program, args.require("script"));
     recording.t0 = script.start_s();
   }
+  const std::string robots = args.get("robots").value_or("sim");
+  if (robots != "sim" && robots != "model") throw UsageError("--robots must be sim or model");
   teleop::PlayReport report;
+  std::unique_ptr<RobotLoop> loop;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
-    teleop::CycleSink sink;
-    if (recording.recorder) sink = [&recording](const teleop::TeleopOutput& o) { recording.push(o); };
+    if (robots == "sim") {
+      loop = std::make_unique<RobotLoop>(setup, retractedPostures(session, script.start_s()));
+      options.realtime = true;
+    }
+    const double output_every = 1.0 / options.output_rate_hz;
+    const teleop::CycleSink sink = [&](const teleop::TeleopOutput& o) {
+      const teleop::TeleopOutput& done = loop ? loop->command(o, script.start_s(), output_every) : o;
+      if (recording.recorder) recording.push(done);
+    };
     report = teleop::playScript(session, script, options, sink);
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
+  } catch (const hal::LinkError& e) {
+    std::fprintf(stderr, "aramis-cli: %s\n", e.what());
+    return kExitLinkLost;
   }
   if (recording.recorder) recording.recorder->stop();
-  io::writeTrajectoryCsv(out, report.run);
+  if (loop && loop->linkLost()) {
+    std::fprintf(stderr, "aramis-cli: robots stopped: %s\n", loop->stopReason().c_str());
+    return kExitLinkLost;
+  }
+  io::writeTrajectoryCsv(out, loop ? loop->run() : report.run);
   printSummary(report, program.name);
   printRecording(recording.recorder.get());
   return kExitOk;
@@ -142,7 +250,7 @@ Command teleopCommand() {
       "--db URL records every session cycle of every track (pose, joints, grip, switches, activity) to the\n"
       "store as session NAME (default: the script's file name), through the real-time recorder.\n"
       "stdout: {\"ok\":true,\"rows\":N,\"cycles\":C,...,\"step_us\":{\"p50\":..,\"p99\":..}[,\"recording\":{..}]}.\n",
-      {"script", "setup", "out", "program", "rate", "db", "name"},
+      {"script", "setup", "out", "program", "rate", "db", "name", "robots"},
       {},
       runTeleop};
 }

@@ -3,6 +3,7 @@
 #include <chrono>
 #include <cmath>
 #include <stdexcept>
+#include <thread>
 
 namespace aramis::teleop {
 
@@ -104,7 +105,16 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
   const double t_in = t0 - session.program().move_in_s - 10.0 * dt;
   session.start(t_in);
   const auto n_in = static_cast<long>(std::ceil((t0 - t_in) / dt));
-  for (long k = 0; k < n_in; ++k) session.step(console.at(t_in + static_cast<double>(k) * dt));
+  const auto wall0 = std::chrono::steady_clock::now();
+  const auto pace = [&](long k) {
+    if (options.realtime)
+      std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(static_cast<double>(k) * dt));
+  };
+  for (long k = 0; k < n_in; ++k) {
+    pace(k);
+    const TeleopOutput& out = session.step(console.at(t_in + static_cast<double>(k) * dt));
+    if (sink) sink(out);
+  }
   std::size_t next = 0;
   const auto cycles = static_cast<long>(std::floor((script.end_s() - t0) / dt + 1e-9)) + 1;
   const double output_every = options.session_rate_hz / options.output_rate_hz;
@@ -115,6 +125,7 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
     while (next < script.events.size() && script.events[next].t_s <= t + 1e-12) console.apply(script.events[next++]);
     ConsoleInput in = console.at(t);
     if (report.auto_connected && k == 0) in.pedals[kStartStop] = true;
+    pace(n_in + k);
     const auto start = std::chrono::steady_clock::now();
     const TeleopOutput& out = session.step(in);
     report.step_us.push_back(

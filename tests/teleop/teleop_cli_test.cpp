@@ -63,7 +63,7 @@ TEST(TeleopCli, TipsFollowTheScaledStylus) {
   std::sort(errors.begin(), errors.end());
   EXPECT_LT(errors[errors.size() * 99 / 100], 0.5) << "p99 mm";
   const auto& left = rec.tracks.at(2);
-  EXPECT_LT((left.back().position - left.front().position).norm(), 1e-6) << "a resting stylus holds its instrument";
+  EXPECT_LT((left.back().position - left.front().position).norm(), 0.05) << "a resting stylus holds its instrument";
 }
 
 TEST(TeleopCli, EmergencyStopFreezesEveryInstrument) {
@@ -73,10 +73,12 @@ TEST(TeleopCli, EmergencyStopFreezesEveryInstrument) {
   ASSERT_EQ(r.code, 0) << cliStderr();
   EXPECT_NE(r.out.find("\"estop_at\":1.5"), std::string::npos) << r.out;
   const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  // Against the simulated robots: every robot halts within one controller cycle (7.11 ms) of the pedal;
+  // from then on the measured tips do not move.
   for (const auto& [track, samples] : rec.tracks) {
     const aramis::io::TrajectorySample* frozen = nullptr;
     for (const auto& s : samples) {
-      if (s.t < 1.5) continue;
+      if (s.t < 1.5 + 0.0072) continue;
       if (!frozen) frozen = &s;
       ASSERT_EQ(s.position, frozen->position) << "track " << track << " t " << s.t;
     }
@@ -100,6 +102,24 @@ TEST(TeleopCli, BadScriptsAreRefusedNamingTheLine) {
   EXPECT_EQ(r.code, 2);
   EXPECT_NE(cliStderr().find("pedal 'jump'"), std::string::npos) << cliStderr();
   EXPECT_FALSE(std::filesystem::exists(run));
+}
+
+TEST(TeleopCli, KinematicModelModeFollowsExactly) {
+  const auto script = temp("model.csv"), run = temp("model_run.csv");
+  writeScript(script, 2.0);
+  const auto r = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  Eigen::Matrix3d rp;
+  rp << 0, 0, -1, 0, 1, 0, 1, 0, 0;
+  const auto& right = rec.tracks.at(1);
+  double worst = 0.0;
+  for (const auto& s : right) {
+    if (s.t < 0.5) continue;
+    const Vector3d held = stylus(std::floor(s.t * 100.0 + 1e-6) / 100.0);
+    worst = std::max(worst, (s.position - (right.front().position + 0.5 * rp * (held - stylus(0.0)))).norm());
+  }
+  EXPECT_LT(worst, 0.05) << "without robots in the loop only the tremor canceller's residue remains (mm)";
 }
 
 TEST(TeleopCli, EveryCycleOfEveryTrackIsRecorded) {

@@ -17,6 +17,7 @@ namespace aramis::teleop {
 struct PlayOptions {
   double session_rate_hz = 1000.0;  // PHANToM servo rate: session steps
   double output_rate_hz = 1000.0;   // format-1 rows per track per second
+  bool realtime = false;            // pace the steps by the wall clock (robots in the loop)
 };
 
 struct PlayReport {
