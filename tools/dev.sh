@@ -170,10 +170,12 @@ stage_asan_build() {
   build_dir "$ASAN_BUILD_DIR"
 }
 
+# Label "slow" marks the long end-to-end runs (the 60 s record-bench under server kills, the OSMesa shader pass);
+# they run once, in the main build, and the sanitizer stages leave them out to keep the suite within its time budget.
 stage_asan_ctest() {
   # The source checks (label "checks") do not depend on the configuration and already ran in the main build.
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$' 2>&1 |
+    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$|^slow$' 2>&1 |
     tee "$ASAN_BUILD_DIR/ctest.log"
 }
 
@@ -185,8 +187,10 @@ stage_tsan_build() {
 }
 
 stage_tsan_ctest() {
+  # The layers with threads: lock-free exchange, recorder, robot links and ControlUnit, devices, teleoperation.
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" \
-    ctest --test-dir "$TSAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$' 2>&1 |
+    ctest --test-dir "$TSAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" \
+    -L '^(concurrency|storage|hal|devices|teleop)$' -LE '^checks$|^slow$' 2>&1 |
     tee "$TSAN_BUILD_DIR/ctest.log"
 }
 

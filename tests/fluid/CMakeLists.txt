@@ -11,7 +11,7 @@ gtest_discover_tests(aramis_fluid_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "flu
 add_executable(aramis_vobs_osmesa_tests ../unit/test_main.cpp vobs_osmesa_test.cpp)
 target_link_libraries(aramis_vobs_osmesa_tests PRIVATE aramis_osmesa GTest::gtest)
 aramis_warnings(aramis_vobs_osmesa_tests)
-gtest_discover_tests(aramis_vobs_osmesa_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid" TIMEOUT 900)
+gtest_discover_tests(aramis_vobs_osmesa_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid;osmesa;slow" TIMEOUT 900)
 
 # aramis-cli vobs (formats.md 3.5) and the scene loader (formats.md 3.4).
 add_executable(aramis_vobs_cli_tests ../unit/test_main.cpp vobs_cli_test.cpp)

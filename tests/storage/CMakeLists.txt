@@ -33,14 +33,14 @@ gtest_discover_tests(aramis_storage_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "s
 # it disturbs no other test) is SIGKILLed and restarted twice.
 set(ARAMIS_MARIADB_KILL_DIR ${CMAKE_CURRENT_BINARY_DIR}/mariadb-kill)
 add_test(NAME storage.mariadb_kill.start COMMAND ${ARAMIS_MARIADB_SCRIPT} start ${ARAMIS_MARIADB_KILL_DIR})
-set_tests_properties(storage.mariadb_kill.start PROPERTIES FIXTURES_SETUP mariadb_kill LABELS "storage" TIMEOUT 120)
+set_tests_properties(storage.mariadb_kill.start PROPERTIES FIXTURES_SETUP mariadb_kill LABELS "storage;slow" TIMEOUT 120)
 add_test(NAME storage.mariadb_kill.stop COMMAND ${ARAMIS_MARIADB_SCRIPT} stop ${ARAMIS_MARIADB_KILL_DIR})
-set_tests_properties(storage.mariadb_kill.stop PROPERTIES FIXTURES_CLEANUP mariadb_kill LABELS "storage" TIMEOUT 60)
+set_tests_properties(storage.mariadb_kill.stop PROPERTIES FIXTURES_CLEANUP mariadb_kill LABELS "storage;slow" TIMEOUT 60)
 add_test(NAME storage.record_bench_survives_server_kills
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/record_bench_kill_test.sh $<TARGET_FILE:aramis-cli> ${ARAMIS_MARIADB_SCRIPT}
                  ${ARAMIS_MARIADB_KILL_DIR})
 set_tests_properties(storage.record_bench_survives_server_kills PROPERTIES
-                     FIXTURES_REQUIRED mariadb_kill LABELS "storage" TIMEOUT 300)
+                     FIXTURES_REQUIRED mariadb_kill LABELS "storage;slow" TIMEOUT 300)
 
 if(ARAMIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
