@@ -1,0 +1,95 @@
+#pragma once
+// Task patterns of thesis 5.5/5.6 (eq. 5.4): tracks of tasklets, each delimited by an
+// end event, relations between tasklets of different tracks, the initial condition
+// and the thresholds of event detection and checking. Loaded from JSON files
+// (schema aramis.task/1, docs/formats/task.md); a self-contradictory task is refused
+// with a ConfigError naming the file and the element.
+#include <filesystem>
+#include <nlohmann/json_fwd.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace aramis::skill {
+
+enum class TaskletType { kLinear, k2d, kForce, kSync, kRelease };
+enum class EventType { kNone, kCluster, kGripOpen, kGripClose, kTurningPoint, kSynced, kRecordingEnd };
+
+const char* toString(TaskletType t);
+const char* toString(EventType e);
+
+// "track.index", e.g. 1.3 = third tasklet of track 1.
+struct TaskletRef {
+  int track = 0;
+  int index = 0;
+  std::string str() const { return std::to_string(track) + "." + std::to_string(index); }
+  bool operator==(const TaskletRef&) const = default;
+  auto operator<=>(const TaskletRef&) const = default;
+};
+
+struct TaskletDef {
+  TaskletRef id;
+  TaskletType type = TaskletType::kLinear;
+  EventType end = EventType::kNone;
+  std::optional<TaskletRef> end_ref;  // kSynced: the tasklet whose end is copied to this track
+  std::optional<TaskletRef> partner;  // kSync: the 2d tasklet this one follows
+  double min_duration_s = 0.0;        // plausibility: shorter candidates are refused
+  double min_loops = 0.0;             // 2d: winding number around `loops_around` (0: not checked)
+  int loops_around = 0;               // track whose tip the loops are counted around
+  double stop_force_n = 0.0;          // programmed force tasklets
+  std::string doc;
+};
+
+struct TrackDef {
+  int id = 0;
+  std::string name;
+  bool learned = true;   // false: programmed (scaffolding), not decomposed from demonstrations
+  int initial_grip = 0;  // initial condition Theta_0: 0 open, 1 closed
+  std::vector<TaskletDef> tasklets;
+};
+
+enum class RelationKind { kBefore, kSame, kExclusive };  // <, =, != of eq. 5.4
+struct Relation {
+  TaskletRef a, b;
+  RelationKind kind = RelationKind::kBefore;
+  std::string str() const;
+};
+
+// Detection and checking thresholds (thesis 5.7.1 defaults), in time and distance units.
+struct Thresholds {
+  double cluster_radius_mm = 1.5;
+  double cluster_min_s = 0.2;
+  int turn_runs = 10;
+  int turn_disturbances = 3;
+  double turn_step_mm = 1.0;         // arc-length resampling step of the turning-point search
+  double turn_epsilon_rad = 0.002;   // angle changes smaller than this count as disturbances
+  double tremor_sigma_s = 0.04;      // Gaussian low-pass against 8-12 Hz tremor
+  double resample_dt_s = 0.01;       // internal uniform time grid
+  double grip_level = 0.5;           // grip above: closed
+  double plane_rms_mm = 2.0;         // 2d primitives: plane-fit RMS above rejects
+  double linear_max_deviation = 0.35;  // linear/force: RMS distance from the chord / max(chord, 10 mm)
+  double sync_tolerance_s = 0.5;     // '=' relations: end times agree within
+  double before_tolerance_s = 0.1;   // '<' relations: slack
+  double initial_hold_s = 0.2;       // initial condition must hold this long
+  int resample_points = 64;          // 2d/sync primitives are stored with this many points
+};
+
+struct Task {
+  std::string name;
+  std::string source;  // file it was read from
+  std::string description;
+  std::vector<TrackDef> tracks;
+  std::vector<Relation> relations;
+  Thresholds thresholds;
+
+  const TrackDef* track(int id) const;
+  const TaskletDef* tasklet(const TaskletRef& ref) const;
+};
+
+// Parses and checks a task; `source` prefixes error messages. Throws ConfigError.
+Task parseTask(const nlohmann::json& doc, const std::string& source);
+Task loadTask(const std::filesystem::path& file);
+// A path, or the name of a shipped task (models/tasks/NAME.json), e.g. "knot-tying".
+Task loadTaskNamed(const std::string& name_or_path);
+
+}  // namespace aramis::skill

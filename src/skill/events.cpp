@@ -1,0 +1,309 @@
+#include "aramis/skill/events.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+namespace aramis::skill {
+
+std::size_t Signal::index(double time) const {
+  if (t.empty()) return 0;
+  const double k = std::round((time - t.front()) / dt);
+  if (k <= 0.0) return 0;
+  return std::min(static_cast<std::size_t>(k), t.size() - 1);
+}
+
+Eigen::Vector3d Signal::positionAt(double time) const { return p[index(time)]; }
+
+std::string Event::str() const {
+  std::ostringstream o;
+  o << toString(type) << "@" << t;
+  return o.str();
+}
+
+Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& raw, const Thresholds& th) {
+  Signal s;
+  s.track = track;
+  s.dt = th.resample_dt_s;
+  if (raw.empty()) return s;
+  const double t0 = raw.front().t;
+  const double t1 = raw.back().t;
+  const auto n = static_cast<std::size_t>(std::floor((t1 - t0) / s.dt + 1e-9)) + 1;
+  const double sigma = th.tremor_sigma_s;
+  const double reach = 3.0 * sigma;
+  std::size_t lo = 0, step = 0;
+  s.t.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const double tk = t0 + static_cast<double>(k) * s.dt;
+    while (lo < raw.size() && raw[lo].t < tk - reach) ++lo;
+    Eigen::Vector3d p = Eigen::Vector3d::Zero(), f = Eigen::Vector3d::Zero();
+    double w = 0.0;
+    for (std::size_t i = lo; i < raw.size() && raw[i].t <= tk + reach; ++i) {
+      const double d = (raw[i].t - tk) / sigma;
+      const double wi = std::exp(-0.5 * d * d);
+      p += wi * raw[i].position;
+      f += wi * raw[i].force;
+      w += wi;
+    }
+    while (step + 1 < raw.size() && raw[step + 1].t <= tk + 1e-12) ++step;
+    std::size_t nearest = step;
+    if (step + 1 < raw.size() && raw[step + 1].t - tk < tk - raw[step].t) nearest = step + 1;
+    if (w <= 0.0) {
+      p = raw[nearest].position;
+      f = raw[nearest].force;
+      w = 1.0;
+    }
+    s.t.push_back(tk);
+    s.p.push_back(p / w);
+    s.f.push_back(f / w);
+    s.q.push_back(raw[nearest].orientation);
+    s.grip.push_back(raw[step].grip > th.grip_level ? 1 : 0);
+  }
+  return s;
+}
+
+std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
+  std::vector<Event> out;
+  const std::size_t n = s.size();
+  const auto w = static_cast<std::size_t>(std::ceil(th.cluster_min_s / s.dt));
+  if (n <= w) return out;
+  std::vector<char> marked(n, 0);
+  for (std::size_t i = 0; i + w < n; ++i) {
+    Eigen::Vector3d c = Eigen::Vector3d::Zero();
+    for (std::size_t k = i; k <= i + w; ++k) c += s.p[k];
+    c /= static_cast<double>(w + 1);
+    bool inside = true;
+    for (std::size_t k = i; k <= i + w && inside; ++k) inside = (s.p[k] - c).norm() <= th.cluster_radius_mm;
+    if (inside) std::fill(marked.begin() + static_cast<std::ptrdiff_t>(i),
+                          marked.begin() + static_cast<std::ptrdiff_t>(i + w + 1), 1);
+  }
+  for (std::size_t i = 0; i < n;) {
+    if (!marked[i]) {
+      ++i;
+      continue;
+    }
+    std::size_t j = i;
+    while (j + 1 < n && marked[j + 1]) ++j;
+    out.push_back({EventType::kCluster, s.t[i], s.t[j]});
+    i = j + 1;
+  }
+  return out;
+}
+
+std::vector<Event> gripChanges(const Signal& s) {
+  std::vector<Event> out;
+  for (std::size_t i = 1; i < s.size(); ++i)
+    if (s.grip[i] != s.grip[i - 1]) {
+      const EventType e = s.grip[i] ? EventType::kGripClose : EventType::kGripOpen;
+      out.push_back({e, s.t[i], s.t[i]});
+    }
+  return out;
+}
+
+namespace {
+
+// Counts steps of sign `dir` walking from k in direction `way` (+1/-1) through delta,
+// stopping when more than `allowed` disturbances were met.
+int tolerantRun(const std::vector<double>& delta, std::ptrdiff_t k, int way, int dir, int allowed, double eps) {
+  int count = 0, disturbances = 0;
+  for (std::ptrdiff_t i = k; i >= 0 && i < static_cast<std::ptrdiff_t>(delta.size()); i += way) {
+    const double d = delta[static_cast<std::size_t>(i)] * dir;
+    if (d > eps) {
+      ++count;
+    } else if (++disturbances > allowed) {
+      break;
+    }
+  }
+  return count;
+}
+
+}  // namespace
+
+std::vector<Event> turningPoints(const Signal& s, const Eigen::Vector3d& up, const Thresholds& th) {
+  std::vector<Event> out;
+  if (s.size() < 3) return out;
+  // Arc-length resampling of the path.
+  std::vector<Eigen::Vector3d> pts{s.p.front()};
+  std::vector<double> times{s.t.front()};
+  double carried = 0.0;
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    const Eigen::Vector3d a = s.p[i - 1], b = s.p[i];
+    const double len = (b - a).norm();
+    double pos = th.turn_step_mm - carried;
+    while (pos <= len) {
+      const double u = pos / len;
+      pts.push_back(a + u * (b - a));
+      times.push_back(s.t[i - 1] + u * (s.t[i] - s.t[i - 1]));
+      pos += th.turn_step_mm;
+    }
+    carried = len - (pos - th.turn_step_mm);
+  }
+  if (pts.size() < 4) return out;
+  std::vector<double> angle;
+  for (std::size_t k = 0; k + 1 < pts.size(); ++k) {
+    const Eigen::Vector3d d = (pts[k + 1] - pts[k]).normalized();
+    angle.push_back(std::acos(std::clamp(d.dot(up), -1.0, 1.0)));
+  }
+  std::vector<double> delta;
+  for (std::size_t k = 0; k + 1 < angle.size(); ++k) delta.push_back(angle[k + 1] - angle[k]);
+  // delta[k] leads from angle[k] to angle[k+1]; an extremum at angle[k] has delta[k-1] and delta[k] of opposite sign.
+  std::ptrdiff_t last = -1000000;
+  for (std::size_t k = 1; k < delta.size(); ++k) {
+    for (int dir : {+1, -1}) {  // +1: maximum (ascents before, descents after)
+      if (delta[k - 1] * dir <= th.turn_epsilon_rad || delta[k] * dir >= -th.turn_epsilon_rad) continue;
+      const int before = tolerantRun(delta, static_cast<std::ptrdiff_t>(k) - 1, -1, dir, th.turn_disturbances,
+                                     th.turn_epsilon_rad);
+      const int after =
+          tolerantRun(delta, static_cast<std::ptrdiff_t>(k), +1, -dir, th.turn_disturbances, th.turn_epsilon_rad);
+      if (before < th.turn_runs || after < th.turn_runs) continue;
+      if (static_cast<std::ptrdiff_t>(k) - last < th.turn_runs) continue;  // one event per extremum
+      last = static_cast<std::ptrdiff_t>(k);
+      // The vertex between the two displacement vectors.
+      out.push_back({EventType::kTurningPoint, times[k], times[k]});
+    }
+  }
+  return out;
+}
+
+Eigen::Isometry3d taskFrame(const Eigen::Vector3d& first, const Eigen::Vector3d& second) {
+  Eigen::Vector3d x = second - first;
+  if (x.norm() < 1e-6) x = Eigen::Vector3d::UnitX();
+  x.normalize();
+  Eigen::Vector3d up = Eigen::Vector3d::UnitY();
+  if (std::abs(x.dot(up)) > 0.99) up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d y = (up - up.dot(x) * x).normalized();
+  Eigen::Matrix3d r;
+  r.col(0) = x;
+  r.col(1) = y;
+  r.col(2) = x.cross(y);
+  Eigen::Isometry3d T = Eigen::Isometry3d::Identity();
+  T.linear() = r;
+  T.translation() = first;
+  return T;
+}
+
+namespace {
+
+int gripAt(const Signal& s, double time) { return s.grip[s.index(time)]; }
+
+const Event* clusterAt(const std::vector<Event>& clusters, double time, double slack) {
+  for (const Event& c : clusters)
+    if (c.t <= time + slack && c.t_leave >= time - slack) return &c;
+  return nullptr;
+}
+
+}  // namespace
+
+PrepareResult prepare(const Task& task, const io::Recording& recording) {
+  PrepareResult out;
+  Prepared& pr = out.prepared;
+  const Thresholds& th = task.thresholds;
+  std::vector<int> learned;
+  for (const TrackDef& t : task.tracks) {
+    if (!t.learned) continue;
+    const auto it = recording.tracks.find(t.id);
+    if (it == recording.tracks.end() || it->second.size() < 2) {
+      out.reason = "track " + std::to_string(t.id) + ": missing from the demonstration (the task learns it)";
+      return out;
+    }
+    pr.signals[t.id] = resampleTrack(t.id, it->second, th);
+    learned.push_back(t.id);
+  }
+  // The initial condition: every learned track in its initial grip state for initial_hold_s.
+  double first = -1e300, last = 1e300;
+  for (int id : learned) {
+    first = std::max(first, pr.signals[id].t.front());
+    last = std::min(last, pr.signals[id].t.back());
+  }
+  double held_since = -1.0;
+  bool found = false;
+  for (double t = first; t <= last && !found; t += th.resample_dt_s) {
+    bool ok = true;
+    for (int id : learned) ok = ok && gripAt(pr.signals[id], t) == task.track(id)->initial_grip;
+    if (!ok) {
+      held_since = -1.0;
+      continue;
+    }
+    if (held_since < 0.0) held_since = t;
+    if (t - held_since >= th.initial_hold_s) found = true;
+  }
+  if (!found) {
+    std::string states;
+    for (int id : learned)
+      states += " track " + std::to_string(id) + (task.track(id)->initial_grip ? " closed" : " open") + ";";
+    out.reason = "initial condition: never held for " + std::to_string(th.initial_hold_s) +
+                 " s (expected grippers:" + states + ")";
+    return out;
+  }
+  pr.condition_t = held_since;
+  for (int id : learned) {
+    const Signal& s = pr.signals[id];
+    const std::vector<Event> clusters = movementClusters(s, th);
+    TrackSpan span{std::max(held_since, s.t.front()), s.t.back()};
+    if (const Event* c = clusterAt(clusters, span.t0, s.dt)) span.t0 = std::max(span.t0, c->t_leave);
+    if (!clusters.empty() && clusters.back().t_leave >= s.t.back() - s.dt && clusters.back().t > span.t0)
+      span.t1 = clusters.back().t;
+    if (span.t1 - span.t0 < 2.0 * th.cluster_min_s) {
+      out.reason = "track " + std::to_string(id) + ": no motion after the initial condition holds (t=" +
+                   std::to_string(held_since) + " s)";
+      return out;
+    }
+    pr.spans[id] = span;
+  }
+  const Eigen::Vector3d a = pr.signals[learned[0]].positionAt(pr.spans[learned[0]].t0);
+  const Eigen::Vector3d b =
+      learned.size() > 1 ? pr.signals[learned[1]].positionAt(pr.spans[learned[1]].t0) : a + Eigen::Vector3d::UnitX();
+  pr.basis_T_task = taskFrame(a, b);
+  const Eigen::Vector3d up = pr.basis_T_task.linear().col(1);
+  for (int id : learned) {
+    const Signal& s = pr.signals[id];
+    const TrackSpan span = pr.spans[id];
+    std::vector<Event> all = movementClusters(s, th);
+    for (const Event& e : gripChanges(s)) all.push_back(e);
+    for (const Event& e : turningPoints(s, up, th)) all.push_back(e);
+    std::vector<Event> inside;
+    for (const Event& e : all)
+      if (e.t > span.t0 + 1e-9 && e.t <= span.t1 + 1e-9) inside.push_back(e);
+    std::sort(inside.begin(), inside.end(), [](const Event& x, const Event& y) { return x.t < y.t; });
+    pr.events[id] = std::move(inside);
+  }
+  return out;
+}
+
+std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, const std::vector<double>& keep, int n,
+                                        double knot_spacing_s) {
+  std::vector<double> knots;
+  for (double t = t0; t < t1 - 0.5 * knot_spacing_s; t += knot_spacing_s) knots.push_back(t);
+  knots.push_back(t1);
+  for (double k : keep)
+    if (k > t0 && k < t1) knots.push_back(k);
+  std::sort(knots.begin(), knots.end());
+  knots.erase(std::unique(knots.begin(), knots.end(), [&](double a, double b) { return b - a < 0.25 * s.dt; }),
+              knots.end());
+  std::vector<Eigen::Vector3d> values;
+  for (double k : knots) values.push_back(s.positionAt(k));
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(static_cast<std::size_t>(n));
+  std::size_t seg = 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = n == 1 ? t0 : t0 + (t1 - t0) * i / (n - 1);
+    while (seg + 2 < knots.size() && knots[seg + 1] < t) ++seg;
+    if (knots.size() == 1) {
+      out.push_back(values[0]);
+      continue;
+    }
+    const std::size_t i1 = seg, i2 = seg + 1;
+    const std::size_t i0 = i1 == 0 ? 0 : i1 - 1, i3 = std::min(i2 + 1, knots.size() - 1);
+    const double h = knots[i2] - knots[i1];
+    const double u = h > 0 ? std::clamp((t - knots[i1]) / h, 0.0, 1.0) : 0.0;
+    // Catmull-Rom tangents from non-uniform knot spacing (finite differences).
+    const Eigen::Vector3d m1 = (values[i2] - values[i0]) / std::max(knots[i2] - knots[i0], 1e-9) * h;
+    const Eigen::Vector3d m2 = (values[i3] - values[i1]) / std::max(knots[i3] - knots[i1], 1e-9) * h;
+    const double u2 = u * u, u3 = u2 * u;
+    out.push_back((2 * u3 - 3 * u2 + 1) * values[i1] + (u3 - 2 * u2 + u) * m1 + (-2 * u3 + 3 * u2) * values[i2] +
+                  (u3 - u2) * m2);
+  }
+  return out;
+}
+
+}  // namespace aramis::skill

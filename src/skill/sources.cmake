@@ -1,0 +1,9 @@
+# Skill transfer I (issue 8, docs/skill.md): task patterns, event detection, decomposition,
+# features, the knowledge-base interface, the demonstration synthesizer and the JIGSAWS importer.
+list(APPEND ARAMIS_CORE_SOURCES
+  ${CMAKE_CURRENT_LIST_DIR}/task.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/events.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/decomposition.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/demo_synth.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/features.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/sync_network.cpp)

@@ -1,0 +1,337 @@
+#include "aramis/skill/task.hpp"
+
+#include <algorithm>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis::skill {
+
+const char* toString(TaskletType t) {
+  switch (t) {
+    case TaskletType::kLinear: return "linear";
+    case TaskletType::k2d: return "2d";
+    case TaskletType::kForce: return "force";
+    case TaskletType::kSync: return "sync";
+    case TaskletType::kRelease: return "release";
+  }
+  return "?";
+}
+
+const char* toString(EventType e) {
+  switch (e) {
+    case EventType::kNone: return "none";
+    case EventType::kCluster: return "cluster";
+    case EventType::kGripOpen: return "grip_open";
+    case EventType::kGripClose: return "grip_close";
+    case EventType::kTurningPoint: return "turning_point";
+    case EventType::kSynced: return "synced";
+    case EventType::kRecordingEnd: return "recording_end";
+  }
+  return "?";
+}
+
+std::string Relation::str() const {
+  const char* op = kind == RelationKind::kBefore ? " < " : kind == RelationKind::kSame ? " = " : " != ";
+  return a.str() + op + b.str();
+}
+
+const TrackDef* Task::track(int id) const {
+  for (const TrackDef& t : tracks)
+    if (t.id == id) return &t;
+  return nullptr;
+}
+
+const TaskletDef* Task::tasklet(const TaskletRef& ref) const {
+  const TrackDef* t = track(ref.track);
+  if (!t || ref.index < 1 || ref.index > static_cast<int>(t->tasklets.size())) return nullptr;
+  return &t->tasklets[static_cast<std::size_t>(ref.index - 1)];
+}
+
+namespace {
+
+TaskletRef parseRef(const JsonReader& r, const std::string& text) {
+  const auto dot = text.find('.');
+  TaskletRef ref;
+  try {
+    if (dot == std::string::npos) throw std::invalid_argument("no dot");
+    std::size_t used = 0;
+    ref.track = std::stoi(text.substr(0, dot), &used);
+    if (used != dot) throw std::invalid_argument("track");
+    ref.index = std::stoi(text.substr(dot + 1), &used);
+    if (used != text.size() - dot - 1) throw std::invalid_argument("index");
+  } catch (const std::exception&) {
+    r.fail("'" + text + "' is not a tasklet id of the form TRACK.INDEX (e.g. \"1.3\")");
+  }
+  return ref;
+}
+
+TaskletType parseType(const JsonReader& r, const std::string& s) {
+  static const std::map<std::string, TaskletType> types = {{"linear", TaskletType::kLinear},
+                                                           {"2d", TaskletType::k2d},
+                                                           {"force", TaskletType::kForce},
+                                                           {"sync", TaskletType::kSync},
+                                                           {"release", TaskletType::kRelease}};
+  const auto it = types.find(s);
+  if (it == types.end()) r.fail("unknown tasklet type '" + s + "' (known: linear, 2d, force, sync, release)");
+  return it->second;
+}
+
+void parseEnd(const JsonReader& r, TaskletDef& def) {
+  const JsonReader end = r.child("end");
+  if (end.raw().is_object()) {
+    if (!end.has("synced")) end.fail("an end object must be {\"synced\": \"TRACK.INDEX\"}");
+    def.end = EventType::kSynced;
+    const JsonReader ref = end.child("synced");
+    if (!ref.raw().is_string()) ref.fail("expected a tasklet id string");
+    def.end_ref = parseRef(ref, ref.raw().get<std::string>());
+    return;
+  }
+  if (!end.raw().is_string()) end.fail("expected an event name or {\"synced\": ...}");
+  static const std::map<std::string, EventType> events = {{"none", EventType::kNone},
+                                                          {"cluster", EventType::kCluster},
+                                                          {"grip_open", EventType::kGripOpen},
+                                                          {"grip_close", EventType::kGripClose},
+                                                          {"turning_point", EventType::kTurningPoint},
+                                                          {"recording_end", EventType::kRecordingEnd}};
+  const std::string name = end.raw().get<std::string>();
+  const auto it = events.find(name);
+  if (it == events.end())
+    end.fail("unknown event '" + name +
+             "' (known: cluster, grip_open, grip_close, turning_point, recording_end, none, {\"synced\": id})");
+  def.end = it->second;
+}
+
+TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
+  TaskletDef def;
+  const std::string id = r.string("id");
+  def.id = parseRef(r.child("id"), id);
+  if (def.id.track != track || def.id.index != index)
+    r.child("id").fail("tasklet '" + id + "' must be numbered " + std::to_string(track) + "." + std::to_string(index) +
+                       " (track, then position in the track)");
+  def.type = parseType(r.child("type"), r.string("type"));
+  parseEnd(r, def);
+  if (r.has("partner")) {
+    const JsonReader p = r.child("partner");
+    if (!p.raw().is_string()) p.fail("expected a tasklet id string");
+    def.partner = parseRef(p, p.raw().get<std::string>());
+  }
+  def.min_duration_s = r.number("min_duration_s", 0.1);
+  def.min_loops = r.number("min_loops", 0.0);
+  def.loops_around = static_cast<int>(r.number("loops_around", 0.0));
+  def.stop_force_n = r.number("stop_force_n", 0.0);
+  def.doc = r.string("doc", "");
+  if (def.min_duration_s < 0.0) r.child("min_duration_s").fail("must not be negative");
+  return def;
+}
+
+void parseThresholds(const JsonReader& r, Thresholds& t) {
+  if (!r.raw().is_object()) r.fail("expected an object");
+  static const std::set<std::string> known = {
+      "cluster_radius_mm", "cluster_min_s",  "turn_runs",        "turn_disturbances",    "turn_step_mm", "turn_epsilon_rad",
+      "tremor_sigma_s",    "resample_dt_s",  "grip_level",       "plane_rms_mm",         "linear_max_deviation",
+      "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s", "resample_points"};
+  for (const auto& [key, value] : r.raw().items())
+    if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
+  auto positive = [&](const char* key, double& v) {
+    v = r.number(key, v);
+    if (!(v > 0.0)) r.child(key).fail("must be positive");
+  };
+  positive("cluster_radius_mm", t.cluster_radius_mm);
+  positive("cluster_min_s", t.cluster_min_s);
+  positive("turn_step_mm", t.turn_step_mm);
+  positive("turn_epsilon_rad", t.turn_epsilon_rad);
+  positive("tremor_sigma_s", t.tremor_sigma_s);
+  positive("resample_dt_s", t.resample_dt_s);
+  positive("grip_level", t.grip_level);
+  positive("plane_rms_mm", t.plane_rms_mm);
+  positive("linear_max_deviation", t.linear_max_deviation);
+  positive("sync_tolerance_s", t.sync_tolerance_s);
+  t.before_tolerance_s = r.number("before_tolerance_s", t.before_tolerance_s);
+  t.initial_hold_s = r.number("initial_hold_s", t.initial_hold_s);
+  t.turn_runs = static_cast<int>(r.number("turn_runs", t.turn_runs));
+  t.turn_disturbances = static_cast<int>(r.number("turn_disturbances", t.turn_disturbances));
+  t.resample_points = static_cast<int>(r.number("resample_points", t.resample_points));
+  if (t.turn_runs < 2) r.child("turn_runs").fail("must be at least 2");
+  if (t.turn_disturbances < 0) r.child("turn_disturbances").fail("must not be negative");
+  if (t.resample_points < 8) r.child("resample_points").fail("must be at least 8");
+  if (t.resample_dt_s > 0.05) r.child("resample_dt_s").fail("must be at most 0.05 s");
+}
+
+// Nodes: the start and end instants of every tasklet. Equal instants are merged
+// ('=' relations, synced ends); edges order them (a tasklet lasts > 0, the next one on
+// its track starts at or after its end, '<' puts an end before a start). Every cycle
+// contains a tasklet's own start->end edge, so any cycle is a contradiction.
+class PrecedenceCheck {
+ public:
+  explicit PrecedenceCheck(const Task& task) : task_(task) {
+    for (const TrackDef& t : task.tracks)
+      for (const TaskletDef& d : t.tasklets) {
+        ids_.push_back(d.id);
+        parent_.push_back(static_cast<int>(parent_.size()));
+        parent_.push_back(static_cast<int>(parent_.size()));
+      }
+  }
+
+  void run(const JsonReader& where) {
+    for (const TrackDef& t : task_.tracks)
+      for (const TaskletDef& d : t.tasklets)
+        if (d.end_ref) unite(end(d.id), end(*d.end_ref));
+    for (const Relation& r : task_.relations)
+      if (r.kind == RelationKind::kSame) {
+        unite(start(r.a), start(r.b));
+        unite(end(r.a), end(r.b));
+      }
+    std::map<int, std::vector<std::pair<int, std::string>>> edges;
+    for (const TaskletRef& id : ids_) {
+      if (find(start(id)) == find(end(id)))
+        where.fail("tasklet " + id.str() + " would start and end at the same instant (its synced end or '=' relations tie them)");
+      edges[find(start(id))].push_back({find(end(id)), id.str()});
+    }
+    for (const TrackDef& t : task_.tracks)  // a pause may follow a tasklet (eq. 5.11): end <= next start
+      for (std::size_t i = 1; i < t.tasklets.size(); ++i)
+        edges[find(end(t.tasklets[i - 1].id))].push_back(
+            {find(start(t.tasklets[i].id)), t.tasklets[i - 1].id.str() + " then " + t.tasklets[i].id.str()});
+    for (const Relation& r : task_.relations) {
+      if (r.kind == RelationKind::kBefore) edges[find(end(r.a))].push_back({find(start(r.b)), r.str()});
+      if (r.kind == RelationKind::kExclusive && find(start(r.a)) == find(start(r.b)))
+        where.fail("relation " + r.str() + " contradicts the task: both tasklets start at the same instant");
+    }
+    std::map<int, int> state;
+    std::vector<std::string> path;
+    std::function<void(int)> visit = [&](int n) {
+      state[n] = 1;
+      for (const auto& [next, label] : edges[n]) {
+        path.push_back(label);
+        if (state[next] == 1) {
+          std::string cycle;
+          for (const std::string& p : path) cycle += (cycle.empty() ? "" : " -> ") + p;
+          where.fail("cyclic precedence: " + cycle + " returns to where it started");
+        }
+        if (state[next] == 0) visit(next);
+        path.pop_back();
+      }
+      state[n] = 2;
+    };
+    for (const auto& [n, e] : edges)
+      if (state[n] == 0) visit(n);
+  }
+
+ private:
+  int slot(const TaskletRef& r) const {
+    return 2 * static_cast<int>(std::find(ids_.begin(), ids_.end(), r) - ids_.begin());
+  }
+  int start(const TaskletRef& r) const { return slot(r); }
+  int end(const TaskletRef& r) const { return slot(r) + 1; }
+  int find(int n) {
+    while (parent_[static_cast<std::size_t>(n)] != n) n = parent_[static_cast<std::size_t>(n)];
+    return n;
+  }
+  void unite(int a, int b) { parent_[static_cast<std::size_t>(find(a))] = find(b); }
+
+  const Task& task_;
+  std::vector<TaskletRef> ids_;
+  std::vector<int> parent_;
+};
+
+void checkReferences(const Task& task, const JsonReader& root) {
+  for (std::size_t ti = 0; ti < task.tracks.size(); ++ti) {
+    const TrackDef& t = task.tracks[ti];
+    for (std::size_t k = 0; k < t.tasklets.size(); ++k) {
+      const TaskletDef& d = t.tasklets[k];
+      const JsonReader r = root.child("tracks").element(ti).child("tasklets").element(k);
+      if (d.end_ref) {
+        const TaskletDef* ref = task.tasklet(*d.end_ref);
+        if (!ref) r.child("end").fail("synced event of unknown tasklet " + d.end_ref->str());
+        if (ref->id.track == d.id.track) r.child("end").fail("a synced event must come from another track");
+      }
+      if (d.type == TaskletType::kSync) {
+        if (!d.partner) r.fail("sync tasklet " + d.id.str() + " needs a \"partner\": the 2d tasklet it follows");
+        const TaskletDef* p = task.tasklet(*d.partner);
+        if (!p) r.child("partner").fail("unknown partner tasklet " + d.partner->str());
+        if (p->type != TaskletType::k2d)
+          r.child("partner").fail("partner " + d.partner->str() + " of sync tasklet " + d.id.str() + " is " +
+                                  toString(p->type) + ", not a 2d tasklet");
+      } else if (d.partner) {
+        r.child("partner").fail("only sync tasklets take a partner");
+      }
+      if (t.learned && d.type == TaskletType::kRelease)
+        r.child("type").fail("release tasklets are programmed only (put them on a track with \"learned\": false)");
+      if (t.learned && d.end == EventType::kNone)
+        r.child("end").fail("a learned tasklet needs a delimiting end event");
+      if (d.min_loops > 0.0 && !task.track(d.loops_around))
+        r.child("loops_around").fail("unknown track " + std::to_string(d.loops_around));
+    }
+  }
+  for (std::size_t i = 0; i < task.relations.size(); ++i) {
+    const Relation& rel = task.relations[i];
+    const JsonReader r = root.child("relations").element(i);
+    if (!task.tasklet(rel.a)) r.fail("relation " + rel.str() + ": unknown tasklet " + rel.a.str());
+    if (!task.tasklet(rel.b)) r.fail("relation " + rel.str() + ": unknown tasklet " + rel.b.str());
+    if (rel.a.track == rel.b.track) r.fail("relation " + rel.str() + " must relate tasklets of different tracks");
+  }
+}
+
+}  // namespace
+
+Task parseTask(const nlohmann::json& doc, const std::string& source) {
+  const JsonReader root(doc, source);
+  root.expectSchema("aramis.task/1");
+  Task task;
+  task.source = source;
+  task.name = root.string("name");
+  task.description = root.string("description", "");
+  if (root.has("thresholds")) parseThresholds(root.child("thresholds"), task.thresholds);
+  const JsonReader tracks = root.child("tracks");
+  if (tracks.size() == 0) tracks.fail("a task needs at least one track");
+  std::set<int> seen;
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const JsonReader tr = tracks.element(i);
+    TrackDef t;
+    t.id = static_cast<int>(tr.number("track"));
+    if (t.id < 1 || t.id > 4) tr.child("track").fail("track must be 1..4 (formats.md 1)");
+    if (!seen.insert(t.id).second) tr.child("track").fail("track " + std::to_string(t.id) + " is defined twice");
+    t.name = tr.string("name", "");
+    t.learned = !tr.has("learned") || tr.child("learned").raw().get<bool>();
+    t.initial_grip = static_cast<int>(tr.child("initial").number("grip"));
+    if (t.initial_grip != 0 && t.initial_grip != 1) tr.child("initial").child("grip").fail("must be 0 or 1");
+    const JsonReader list = tr.child("tasklets");
+    if (list.size() == 0) list.fail("a track needs at least one tasklet");
+    for (std::size_t k = 0; k < list.size(); ++k)
+      t.tasklets.push_back(parseTasklet(list.element(k), t.id, static_cast<int>(k) + 1));
+    task.tracks.push_back(std::move(t));
+  }
+  if (root.has("relations")) {
+    const JsonReader rels = root.child("relations");
+    for (std::size_t i = 0; i < rels.size(); ++i) {
+      const JsonReader r = rels.element(i);
+      if (r.size() != 3) r.fail("a relation is [\"A\", \"<\"|\"=\"|\"!=\", \"B\"]");
+      const auto& raw = r.raw();
+      if (!raw[0].is_string() || !raw[1].is_string() || !raw[2].is_string()) r.fail("relation entries are strings");
+      Relation rel;
+      rel.a = parseRef(r.element(0), raw[0].get<std::string>());
+      rel.b = parseRef(r.element(2), raw[2].get<std::string>());
+      const std::string op = raw[1].get<std::string>();
+      if (op == "<") rel.kind = RelationKind::kBefore;
+      else if (op == "=") rel.kind = RelationKind::kSame;
+      else if (op == "!=") rel.kind = RelationKind::kExclusive;
+      else r.element(1).fail("unknown relation '" + op + "' (known: <, =, !=)");
+      task.relations.push_back(rel);
+    }
+  }
+  checkReferences(task, root);
+  PrecedenceCheck(task).run(root.has("relations") ? root.child("relations") : root);
+  return task;
+}
+
+Task loadTask(const std::filesystem::path& file) {
+  const JsonReader r = JsonReader::fromFile(file);
+  return parseTask(r.raw(), file.string());
+}
+
+Task loadTaskNamed(const std::string& name_or_path) { return loadTask(resolveModel("tasks", name_or_path)); }
+
+}  // namespace aramis::skill
