@@ -82,7 +82,7 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
   TaskletCheck c;
   const Signal& s = demo.signals.at(def.id.track);
   const double duration = t1 - t0;
-  if (duration < std::max(def.min_duration_s, s.dt)) {
+  if (duration < std::max(def.min_duration_s, s.dt) - 1e-9) {
     c.detail = "lasts " + fmt(duration) + " s, shorter than its minimum " + fmt(def.min_duration_s) + " s";
     return c;
   }

@@ -102,13 +102,18 @@ std::vector<Event> gripChanges(const Signal& s) {
 
 namespace {
 
-// Counts steps of sign `dir` walking from k in direction `way` (+1/-1) through delta,
-// stopping when more than `allowed` disturbances were met.
-int tolerantRun(const std::vector<double>& delta, std::ptrdiff_t k, int way, int dir, int allowed, double eps) {
+// A significant change of the direction angle: its step index and sign.
+struct Step {
+  std::size_t index;
+  int sign;
+};
+
+// Counts steps of sign `dir` walking from j in direction `way` through the significant
+// steps, stopping when more than `allowed` steps of the other sign were met.
+int tolerantRun(const std::vector<Step>& steps, std::ptrdiff_t j, int way, int dir, int allowed) {
   int count = 0, disturbances = 0;
-  for (std::ptrdiff_t i = k; i >= 0 && i < static_cast<std::ptrdiff_t>(delta.size()); i += way) {
-    const double d = delta[static_cast<std::size_t>(i)] * dir;
-    if (d > eps) {
+  for (std::ptrdiff_t i = j; i >= 0 && i < static_cast<std::ptrdiff_t>(steps.size()); i += way) {
+    if (steps[static_cast<std::size_t>(i)].sign == dir) {
       ++count;
     } else if (++disturbances > allowed) {
       break;
@@ -144,23 +149,27 @@ std::vector<Event> turningPoints(const Signal& s, const Eigen::Vector3d& up, con
     const Eigen::Vector3d d = (pts[k + 1] - pts[k]).normalized();
     angle.push_back(std::acos(std::clamp(d.dot(up), -1.0, 1.0)));
   }
-  std::vector<double> delta;
-  for (std::size_t k = 0; k + 1 < angle.size(); ++k) delta.push_back(angle[k + 1] - angle[k]);
-  // delta[k] leads from angle[k] to angle[k+1]; an extremum at angle[k] has delta[k-1] and delta[k] of opposite sign.
-  std::ptrdiff_t last = -1000000;
-  for (std::size_t k = 1; k < delta.size(); ++k) {
-    for (int dir : {+1, -1}) {  // +1: maximum (ascents before, descents after)
-      if (delta[k - 1] * dir <= th.turn_epsilon_rad || delta[k] * dir >= -th.turn_epsilon_rad) continue;
-      const int before = tolerantRun(delta, static_cast<std::ptrdiff_t>(k) - 1, -1, dir, th.turn_disturbances,
-                                     th.turn_epsilon_rad);
-      const int after =
-          tolerantRun(delta, static_cast<std::ptrdiff_t>(k), +1, -dir, th.turn_disturbances, th.turn_epsilon_rad);
-      if (before < th.turn_runs || after < th.turn_runs) continue;
-      if (static_cast<std::ptrdiff_t>(k) - last < th.turn_runs) continue;  // one event per extremum
-      last = static_cast<std::ptrdiff_t>(k);
-      // The vertex between the two displacement vectors.
-      out.push_back({EventType::kTurningPoint, times[k], times[k]});
-    }
+  // Ascents and descents; changes below turn_epsilon_rad are neither (a straight line has none).
+  std::vector<Step> steps;
+  for (std::size_t k = 0; k + 1 < angle.size(); ++k) {
+    const double d = angle[k + 1] - angle[k];
+    if (std::abs(d) > th.turn_epsilon_rad) steps.push_back({k, d > 0 ? 1 : -1});
+  }
+  std::size_t last = 0;
+  bool any = false;
+  for (std::size_t j = 1; j < steps.size(); ++j) {
+    const int dir = steps[j - 1].sign;  // +1: a maximum (ascents, then descents)
+    if (steps[j].sign != -dir) continue;
+    const int before = tolerantRun(steps, static_cast<std::ptrdiff_t>(j) - 1, -1, dir, th.turn_disturbances);
+    const int after = tolerantRun(steps, static_cast<std::ptrdiff_t>(j), +1, -dir, th.turn_disturbances);
+    if (before < th.turn_runs || after < th.turn_runs) continue;
+    // The vertex where the angle turns: between the last ascent and the first descent.
+    const std::size_t vertex = (steps[j - 1].index + 1 + steps[j].index + 1) / 2;
+    if (any && vertex - last < static_cast<std::size_t>(th.turn_runs)) continue;  // one event per extremum
+    any = true;
+    last = vertex;
+    out.push_back({EventType::kTurningPoint, times[std::min(vertex, times.size() - 1)],
+                   times[std::min(vertex, times.size() - 1)]});
   }
   return out;
 }
@@ -215,16 +224,17 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     first = std::max(first, pr.signals[id].t.front());
     last = std::min(last, pr.signals[id].t.back());
   }
-  double held_since = -1.0;
-  bool found = false;
+  double held_since = 0.0;
+  bool holding = false, found = false;
   for (double t = first; t <= last && !found; t += th.resample_dt_s) {
     bool ok = true;
     for (int id : learned) ok = ok && gripAt(pr.signals[id], t) == task.track(id)->initial_grip;
     if (!ok) {
-      held_since = -1.0;
+      holding = false;
       continue;
     }
-    if (held_since < 0.0) held_since = t;
+    if (!holding) held_since = t;
+    holding = true;
     if (t - held_since >= th.initial_hold_s) found = true;
   }
   if (!found) {
@@ -272,9 +282,9 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
 
 std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, const std::vector<double>& keep, int n,
                                         double knot_spacing_s) {
-  std::vector<double> knots;
-  for (double t = t0; t < t1 - 0.5 * knot_spacing_s; t += knot_spacing_s) knots.push_back(t);
-  knots.push_back(t1);
+  std::vector<double> knots{t0};
+  for (double t = t0 + knot_spacing_s; t < t1 - 0.5 * knot_spacing_s; t += knot_spacing_s) knots.push_back(t);
+  if (t1 > t0) knots.push_back(t1);
   for (double k : keep)
     if (k > t0 && k < t1) knots.push_back(k);
   std::sort(knots.begin(), knots.end());

@@ -6,4 +6,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/decomposition.cpp
   ${CMAKE_CURRENT_LIST_DIR}/demo_synth.cpp
   ${CMAKE_CURRENT_LIST_DIR}/features.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/sync_network.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/sync_network.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/learner.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/jigsaws.cpp)

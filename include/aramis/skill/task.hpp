@@ -63,7 +63,7 @@ struct Thresholds {
   int turn_disturbances = 3;
   double turn_step_mm = 1.0;         // arc-length resampling step of the turning-point search
   double turn_epsilon_rad = 0.002;   // angle changes smaller than this count as disturbances
-  double tremor_sigma_s = 0.04;      // Gaussian low-pass against 8-12 Hz tremor
+  double tremor_sigma_s = 0.06;      // Gaussian low-pass against 8-12 Hz tremor
   double resample_dt_s = 0.01;       // internal uniform time grid
   double grip_level = 0.5;           // grip above: closed
   double plane_rms_mm = 2.0;         // 2d primitives: plane-fit RMS above rejects

@@ -1,0 +1,27 @@
+#pragma once
+// The skill-learning pipeline of thesis 5.7 for one demonstration: prepare (resample,
+// initial condition, idle chunks, events), decompose against the task, extract the
+// features of every primitive. Storing is the knowledge base's job (knowledge_base.hpp).
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/skill/decomposition.hpp"
+#include "aramis/skill/task.hpp"
+
+namespace aramis::skill {
+
+struct LearnOutcome {
+  bool accepted = false;
+  std::string reason;                   // rejected: names track, tasklet and what failed
+  Decomposition decomposition;          // accepted: the primitives, by track then index
+  std::vector<nlohmann::json> features;  // one per primitive, same order
+};
+
+LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording);
+
+// The primitives list of formats.md 3.3: [{"track":1,"index":1,"type":"linear","t0":..,"t1":..},...].
+nlohmann::json primitivesJson(const Decomposition& d);
+
+}  // namespace aramis::skill

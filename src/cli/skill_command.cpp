@@ -1,0 +1,131 @@
+// aramis-cli skill (formats.md 3.3): learning demonstrations into the knowledge base.
+// One command, dispatched on its first positional word: learn, list, knowledge,
+// import-jigsaws (apply is issue 9's and plugs in here).
+#include <cstdio>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "aramis/io/csv.hpp"
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/skill/jigsaws.hpp"
+#include "aramis/skill/knowledge_base.hpp"
+#include "aramis/skill/learner.hpp"
+#include "aramis/storage/store.hpp"
+#include "cli.hpp"
+
+namespace aramis::cli {
+
+namespace {
+
+void print(const nlohmann::json& j) { std::printf("%s\n", j.dump().c_str()); }
+
+io::Recording readDemo(const std::string& file) {
+  try {
+    return io::readTrajectoryCsv(file);
+  } catch (const io::CsvError& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::unique_ptr<storage::Store> openDb(const std::string& url) {
+  try {
+    return storage::openStore(url);
+  } catch (const storage::StoreError& e) {
+    if (e.kind() == storage::StoreError::Kind::kBadUrl) throw UsageError(std::string("--db: ") + e.what());
+    throw;
+  }
+}
+
+int learn(const Args& args) {
+  const skill::Task task = skill::loadTaskNamed(args.require("task"));  // ConfigError: exit 2
+  const std::string demo_file = args.require("demo");
+  const std::string url = args.require("db");
+  try {
+    storage::StoreUrl::parse(url);
+  } catch (const storage::StoreError& e) {
+    throw UsageError(std::string("--db: ") + e.what());
+  }  // a malformed URL is exit 2 even when the demonstration is rejected
+  const io::Recording recording = readDemo(demo_file);
+  const skill::LearnOutcome outcome = skill::learnDemonstration(task, recording);
+  if (!outcome.accepted) {
+    print({{"accepted", false}, {"reason", outcome.reason}});
+    return kExitRejected;
+  }
+  const auto store = openDb(url);
+  skill::KnowledgeBase kb(*store);
+  const std::string name = args.get("name").value_or(std::filesystem::path(demo_file).stem().string());
+  const storage::Id id = kb.save(task, name, recording, outcome);
+  print({{"accepted", true}, {"demonstration", id}, {"primitives", skill::primitivesJson(outcome.decomposition)}});
+  return kExitOk;
+}
+
+int list(const Args& args) {
+  const auto store = openDb(args.require("db"));
+  skill::KnowledgeBase kb(*store);
+  print({{"demonstrations", kb.list()}});
+  return kExitOk;
+}
+
+int knowledge(const Args& args) {
+  const skill::Task task = skill::loadTaskNamed(args.require("task"));
+  const auto store = openDb(args.require("db"));
+  skill::KnowledgeBase kb(*store);
+  print(kb.knowledge(task));
+  return kExitOk;
+}
+
+int importJigsaws(const Args& args) {
+  skill::JigsawsOptions o;
+  o.rate_hz = args.number("rate", o.rate_hz);
+  o.grip_closed_below_rad = args.number("grip-closed-below", o.grip_closed_below_rad);
+  io::Recording rec;
+  try {
+    rec = skill::importJigsaws(args.require("in"), o);
+  } catch (const io::CsvError& e) {
+    throw UsageError(e.what());
+  }
+  const std::string out = args.require("out");
+  io::writeTrajectoryCsv(out, rec);
+  print({{"rows", rec.rowCount()}, {"tracks", rec.tracks.size()}, {"out", out}});
+  return kExitOk;
+}
+
+int runSkill(const Args& args) {
+  static const std::map<std::string, int (*)(const Args&)> verbs = {
+      {"learn", learn}, {"list", list}, {"knowledge", knowledge}, {"import-jigsaws", importJigsaws}};
+  if (args.positional().size() != 1)
+    throw UsageError("skill needs one verb: learn, list, knowledge or import-jigsaws (aramis-cli skill --help)");
+  const auto it = verbs.find(args.positional()[0]);
+  if (it == verbs.end()) throw UsageError("unknown skill verb '" + args.positional()[0] + "'");
+  return it->second(args);
+}
+
+}  // namespace
+
+Command skillCommand() {
+  return {"skill",
+          "learn demonstrations against a task, list the knowledge base, import JIGSAWS",
+          "usage:\n"
+          "  aramis-cli skill learn --task TASK.json|knot-tying --demo DEMO.csv --db URL [--name NAME]\n"
+          "  aramis-cli skill list --db URL\n"
+          "  aramis-cli skill knowledge --task TASK.json|NAME --db URL\n"
+          "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n\n"
+          "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
+          "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
+          "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
+          "\"primitives\":[{\"track\",\"index\",\"type\",\"t0\",\"t1\"},...]} (t0/t1 in the CSV's time base); exit 3 with\n"
+          "{\"accepted\":false,\"reason\":\"...\"} naming track, tasklet and what failed, nothing stored; exit 2 on\n"
+          "bad arguments, a malformed task or CSV (file:line named).\n"
+          "list: every stored demonstration. knowledge: the task's knowledge combined over its demonstrations\n"
+          "(linear/force averaged, 2d from the best plane fit, sync fitted on all points).\n"
+          "import-jigsaws: a JIGSAWS kinematics file (76 columns, no time column) into format 1: SLAVE_RIGHT ->\n"
+          "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, grip 1 where the gripper\n"
+          "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n",
+          {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below"},
+          {},
+          runSkill};
+}
+
+}  // namespace aramis::cli
