@@ -99,7 +99,7 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
                fmt(100 * changed, 2) + "% of its time";
     return c;
   }
-  c.cost += 3.0 * changed;
+  c.cost += changed;
   if (changed > 0) why << ", gripper toggled " << fmt(100 * changed, 2) << "% of the time";
   switch (def.type) {
     case TaskletType::kLinear:

@@ -181,7 +181,7 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   double hold = 0.0, h_frac = 0.0;
   if (o.hesitation) {
     hold = 0.45 + 0.15 * (1 + uni(rng));
-    h_frac = (lb + (0.3 + 0.25 * (1 + uni(rng))) * 2 * kPi * r) / (lb + lc);
+    h_frac = (lb + (0.3 + 0.2 * (1 + uni(rng))) * 2 * kPi * r) / (lb + lc);
   }
   const double e13 = s12 + d_side_wind + hold;
   const double split = o.hesitation ? h_frac : 1.0;
@@ -241,7 +241,9 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   // 1.6: back towards the initial pose; the left hand retreats too (trailing chunk).
   const double s16 = o15 + dur(0.4);
   const double e16 = s16 + dur(1.5);
-  right.line(s16, e16, R5, R0 + Vec(2, 8, 0) + jitter(2.0));
+  Vec back = R0 + Vec(2, 8, 0) + jitter(2.0);  // towards the initial pose, at least 25 mm
+  if ((back - R5).norm() < 25.0) back = R5 + 25.0 * (back - R5 + Vec(-1e-3, 0, 0)).normalized();
+  right.line(s16, e16, R5, back);
   left.line(o15 + 0.3, o15 + 1.8, left.endOf(), L0 + Vec(-5, 10, 0));
   double t_end = std::max(e16, o15 + 1.8) + o.idle_end_s;
   if (o.truncated) t_end = s15 + 0.5 * (o15 - s15);

@@ -164,7 +164,12 @@ std::vector<Event> turningPoints(const Signal& s, const Eigen::Vector3d& up, con
     const int after = tolerantRun(steps, static_cast<std::ptrdiff_t>(j), +1, -dir, th.turn_disturbances);
     if (before < th.turn_runs || after < th.turn_runs) continue;
     // The vertex where the angle turns: between the last ascent and the first descent.
-    const std::size_t vertex = (steps[j - 1].index + 1 + steps[j].index + 1) / 2;
+    std::size_t vertex = (steps[j - 1].index + 1 + steps[j].index + 1) / 2;
+    // Disturbances may let the runs pass a few steps early: take the extreme angle nearby.
+    const auto reach = static_cast<std::size_t>(th.turn_runs);
+    const std::size_t lo = vertex > reach ? vertex - reach : 0, hi = std::min(vertex + reach, angle.size() - 1);
+    for (std::size_t k = lo; k <= hi; ++k)
+      if (dir * (angle[k] - angle[vertex]) > 0) vertex = k;
     if (any && vertex - last < static_cast<std::size_t>(th.turn_runs)) continue;  // one event per extremum
     any = true;
     last = vertex;
@@ -253,6 +258,10 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     if (const Event* c = clusterAt(clusters, span.t0, s.dt)) span.t0 = std::max(span.t0, c->t_leave);
     if (!clusters.empty() && clusters.back().t_leave >= s.t.back() - s.dt && clusters.back().t > span.t0)
       span.t1 = clusters.back().t;
+    // The trailing chunk never swallows a gripper change: a slow last motion that merged
+    // with the final rest then ends with the recording.
+    for (const Event& g : gripChanges(s))
+      if (g.t > span.t1) span.t1 = s.t.back();
     if (span.t1 - span.t0 < 2.0 * th.cluster_min_s) {
       out.reason = "track " + std::to_string(id) + ": no motion after the initial condition holds (t=" +
                    std::to_string(held_since) + " s)";

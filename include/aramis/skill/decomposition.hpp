@@ -34,7 +34,7 @@ struct Decomposition {
 
 struct SearchOptions {
   std::size_t max_nodes = 20000;
-  double earliness_weight = 0.02;  // tie-break towards earlier events (the thesis' preference)
+  double earliness_weight = 0.05;  // tie-break towards earlier events (the thesis' preference)
 };
 
 Decomposition decompose(const Task& task, const Prepared& demo, const SearchOptions& options = {});
