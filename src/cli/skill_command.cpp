@@ -19,7 +19,7 @@ namespace aramis::cli {
 
 namespace {
 
-void print(const nlohmann::json& j) { std::printf("%s\n", j.dump().c_str()); }
+void print(const nlohmann::ordered_json& j) { std::printf("%s\n", j.dump().c_str()); }
 
 io::Recording readDemo(const std::string& file) {
   try {
@@ -50,21 +50,30 @@ int learn(const Args& args) {
   const io::Recording recording = readDemo(demo_file);
   const skill::LearnOutcome outcome = skill::learnDemonstration(task, recording);
   if (!outcome.accepted) {
-    print({{"accepted", false}, {"reason", outcome.reason}});
+    nlohmann::ordered_json out;
+    out["accepted"] = false;
+    out["reason"] = outcome.reason;
+    print(out);
     return kExitRejected;
   }
   const auto store = openDb(url);
   skill::KnowledgeBase kb(*store);
   const std::string name = args.get("name").value_or(std::filesystem::path(demo_file).stem().string());
   const storage::Id id = kb.save(task, name, recording, outcome);
-  print({{"accepted", true}, {"demonstration", id}, {"primitives", skill::primitivesJson(outcome.decomposition)}});
+  nlohmann::ordered_json out;
+  out["accepted"] = true;
+  out["demonstration"] = id;
+  out["primitives"] = skill::primitivesJson(outcome.decomposition);
+  print(out);
   return kExitOk;
 }
 
 int list(const Args& args) {
   const auto store = openDb(args.require("db"));
   skill::KnowledgeBase kb(*store);
-  print({{"demonstrations", kb.list()}});
+  nlohmann::ordered_json out;
+  out["demonstrations"] = kb.list();
+  print(out);
   return kExitOk;
 }
 
@@ -88,7 +97,11 @@ int importJigsaws(const Args& args) {
   }
   const std::string out = args.require("out");
   io::writeTrajectoryCsv(out, rec);
-  print({{"rows", rec.rowCount()}, {"tracks", rec.tracks.size()}, {"out", out}});
+  nlohmann::ordered_json summary;
+  summary["rows"] = rec.rowCount();
+  summary["tracks"] = rec.tracks.size();
+  summary["out"] = out;
+  print(summary);
   return kExitOk;
 }
 
@@ -105,27 +118,28 @@ int runSkill(const Args& args) {
 }  // namespace
 
 Command skillCommand() {
-  return {"skill",
-          "learn demonstrations against a task, list the knowledge base, import JIGSAWS",
-          "usage:\n"
-          "  aramis-cli skill learn --task TASK.json|knot-tying --demo DEMO.csv --db URL [--name NAME]\n"
-          "  aramis-cli skill list --db URL\n"
-          "  aramis-cli skill knowledge --task TASK.json|NAME --db URL\n"
-          "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n\n"
-          "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
-          "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
-          "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
-          "\"primitives\":[{\"track\",\"index\",\"type\",\"t0\",\"t1\"},...]} (t0/t1 in the CSV's time base); exit 3 with\n"
-          "{\"accepted\":false,\"reason\":\"...\"} naming track, tasklet and what failed, nothing stored; exit 2 on\n"
-          "bad arguments, a malformed task or CSV (file:line named).\n"
-          "list: every stored demonstration. knowledge: the task's knowledge combined over its demonstrations\n"
-          "(linear/force averaged, 2d from the best plane fit, sync fitted on all points).\n"
-          "import-jigsaws: a JIGSAWS kinematics file (76 columns, no time column) into format 1: SLAVE_RIGHT ->\n"
-          "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, grip 1 where the gripper\n"
-          "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n",
-          {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below"},
-          {},
-          runSkill};
+  return {
+      "skill",
+      "learn demonstrations against a task, list the knowledge base, import JIGSAWS",
+      "usage:\n"
+      "  aramis-cli skill learn --task TASK.json|knot-tying --demo DEMO.csv --db URL [--name NAME]\n"
+      "  aramis-cli skill list --db URL\n"
+      "  aramis-cli skill knowledge --task TASK.json|NAME --db URL\n"
+      "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n\n"
+      "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
+      "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
+      "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
+      "\"primitives\":[{\"track\",\"index\",\"type\",\"t0\",\"t1\"},...]} (t0/t1 in the CSV's time base); exit 3 with\n"
+      "{\"accepted\":false,\"reason\":\"...\"} naming track, tasklet and what failed, nothing stored; exit 2 on\n"
+      "bad arguments, a malformed task or CSV (file:line named).\n"
+      "list: every stored demonstration. knowledge: the task's knowledge combined over its demonstrations\n"
+      "(linear/force averaged, 2d from the best plane fit, sync fitted on all points).\n"
+      "import-jigsaws: a JIGSAWS kinematics file (76 columns, no time column) into format 1: SLAVE_RIGHT ->\n"
+      "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, grip 1 where the gripper\n"
+      "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n",
+      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below"},
+      {},
+      runSkill};
 }
 
 }  // namespace aramis::cli

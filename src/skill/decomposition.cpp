@@ -133,8 +133,8 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
         for (std::size_t i = i0; i <= i1 && i < s.size(); ++i) centre.push_back(it->second.positionAt(s.t[i]));
         const double w = std::abs(windingNumber(pts, centre, plane.normal));
         if (w < def.min_loops) {
-          c.detail = "winds " + fmt(w) + " loops around track " + std::to_string(def.loops_around) +
-                     ", fewer than " + fmt(def.min_loops);
+          c.detail = "winds " + fmt(w) + " loops around track " + std::to_string(def.loops_around) + ", fewer than " +
+                     fmt(def.min_loops);
           return c;
         }
         why << ", " << fmt(w) << " loops around track " << def.loops_around;
@@ -299,8 +299,8 @@ class Search {
     const std::vector<Candidate> cands = candidates(d, t0);
     if (cands.empty()) {
       fail(k, label(d) + ": missing event " + toString(d.end == EventType::kSynced ? EventType::kSynced : d.end) +
-                  " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" +
-                  fmt(demo_.spans.at(d.id.track).t1, 6) + " s)");
+                  " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" + fmt(demo_.spans.at(d.id.track).t1, 6) +
+                  " s)");
       return;
     }
     struct Option {

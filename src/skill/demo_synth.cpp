@@ -21,7 +21,7 @@ double minJerk(double u) {
 // One track as a script: motion segments (path over a time profile), grip changes, forces.
 struct Segment {
   double t0, t1;
-  std::function<Vec(double)> path;                 // s in [0,1] -> position
+  std::function<Vec(double)> path;                  // s in [0,1] -> position
   std::function<double(double)> profile = minJerk;  // time fraction -> path parameter
   std::function<Vec(double)> force;                 // time fraction -> force (empty: none)
 };
@@ -34,7 +34,8 @@ class Script {
     segs_.push_back({t0, t1, std::move(path), std::move(profile), std::move(force)});
   }
   void line(double t0, double t1, const Vec& a, const Vec& b, std::function<Vec(double)> force = {}) {
-    move(t0, t1, [a, b](double s) { return Vec(a + s * (b - a)); }, minJerk, std::move(force));
+    move(
+        t0, t1, [a, b](double s) { return Vec(a + s * (b - a)); }, minJerk, std::move(force));
   }
   void grip(double t, int state) { grips_.push_back({t, state}); }
   Vec pos(double t) const {
@@ -132,8 +133,8 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   const Vec R0 = Vec::Zero();
   const Vec L0(80.0 + 10 * uni(rng), 0.0, 0.0);
   const Vec W = Vec(55, 35, 0) + jitter(3.0);  // winding position of the left jaw
-  const double r = 12.0 + 2.0 * uni(rng);       // winding radius
-  const Vec C = W - Vec(r, 0, 0);               // first tangential contact (leftmost point of the loop)
+  const double r = 12.0 + 2.0 * uni(rng);      // winding radius
+  const Vec C = W - Vec(r, 0, 0);              // first tangential contact (leftmost point of the loop)
   const double tilt = (35.0 + 10 * uni(rng)) * kPi / 180.0;
   const Vec yp(0, std::cos(tilt), std::sin(tilt));  // the sidestep's plane is spanned by x and yp
   const Vec R1 = C - (35.0 + 5 * uni(rng)) * Vec::UnitX() - 5.0 * yp;
@@ -205,8 +206,9 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   const double tC = s12 + lo * (e13 - s12);
   // 2.2 follows 1.3 as a scaled, point-mirrored copy.
   const double k = 0.3;
-  left.move(tC, e13, [=](double s) { return Vec(W - k * (windingPoint(s * lc) - C)); },
-            [=](double u) { return (profile((tC - s12 + u * (e13 - tC)) / (e13 - s12)) - c_frac) / (1 - c_frac); });
+  left.move(
+      tC, e13, [=](double s) { return Vec(W - k * (windingPoint(s * lc) - C)); },
+      [=](double u) { return (profile((tC - s12 + u * (e13 - tC)) / (e13 - s12)) - c_frac) / (1 - c_frac); });
   const Vec L2 = W - k * (windingPoint(lc) - C);
   const Vec R3 = windingPoint(lc);
   // 2.3 with the grasp; 1.4 compensates.

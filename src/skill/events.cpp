@@ -74,8 +74,9 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
     c /= static_cast<double>(w + 1);
     bool inside = true;
     for (std::size_t k = i; k <= i + w && inside; ++k) inside = (s.p[k] - c).norm() <= th.cluster_radius_mm;
-    if (inside) std::fill(marked.begin() + static_cast<std::ptrdiff_t>(i),
-                          marked.begin() + static_cast<std::ptrdiff_t>(i + w + 1), 1);
+    if (inside)
+      std::fill(marked.begin() + static_cast<std::ptrdiff_t>(i),
+                marked.begin() + static_cast<std::ptrdiff_t>(i + w + 1), 1);
   }
   for (std::size_t i = 0; i < n;) {
     if (!marked[i]) {
@@ -263,8 +264,8 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     for (const Event& g : gripChanges(s))
       if (g.t > span.t1) span.t1 = s.t.back();
     if (span.t1 - span.t0 < 2.0 * th.cluster_min_s) {
-      out.reason = "track " + std::to_string(id) + ": no motion after the initial condition holds (t=" +
-                   std::to_string(held_since) + " s)";
+      out.reason = "track " + std::to_string(id) +
+                   ": no motion after the initial condition holds (t=" + std::to_string(held_since) + " s)";
       return out;
     }
     pr.spans[id] = span;

@@ -242,8 +242,11 @@ nlohmann::json extractFeatures(const Task& task, const Prepared& demo, const Pri
         const std::size_t a = i == 0 ? 0 : i - 1, b = std::min(i + 1, pts.size() - 1);
         speed.push_back((pts[b] - pts[a]).norm() / (static_cast<double>(b - a) * dt));
       }
-      f["plane"] = {{"centroid", vec(plane.centroid)}, {"normal", vec(plane.normal)}, {"u", vec(ux)},
-                    {"v", vec(vy)}, {"rms_mm", plane.rms}};
+      f["plane"] = {{"centroid", vec(plane.centroid)},
+                    {"normal", vec(plane.normal)},
+                    {"u", vec(ux)},
+                    {"v", vec(vy)},
+                    {"rms_mm", plane.rms}};
       f["path2d"] = path;
       f["speed_mm_s"] = speed;
       f["points"] = pointsJson(pts);
@@ -288,9 +291,10 @@ nlohmann::json combineKnowledge(const Task& task, const std::vector<DemoFeatures
       k["from_demonstrations"] = fs.size();
       if (d.type == TaskletType::k2d) {
         // One demonstration (thesis 6.2): averaging would break the dependencies between 2d primitives.
-        const nlohmann::json* best = *std::min_element(fs.begin(), fs.end(), [](const nlohmann::json* a, const nlohmann::json* b) {
-          return a->at("plane").at("rms_mm").get<double>() < b->at("plane").at("rms_mm").get<double>();
-        });
+        const nlohmann::json* best =
+            *std::min_element(fs.begin(), fs.end(), [](const nlohmann::json* a, const nlohmann::json* b) {
+              return a->at("plane").at("rms_mm").get<double>() < b->at("plane").at("rms_mm").get<double>();
+            });
         k.update(*best);
       } else if (d.type == TaskletType::kSync) {
         std::vector<std::vector<Vec>> from, to;

@@ -56,13 +56,14 @@ io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOpti
       // Project onto the nearest rotation (the recorded matrices are orthonormal to ~1e-6).
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
       Eigen::Matrix3d rot = svd.matrixU() * svd.matrixV().transpose();
-      if (rot.determinant() < 0) throw io::CsvError(where + "rotation of track " + std::to_string(track) + " is a reflection");
+      if (rot.determinant() < 0)
+        throw io::CsvError(where + "rotation of track " + std::to_string(track) + " is a reflection");
       rot = o.basis_T_jigsaws.linear() * rot;
       const Eigen::Vector3d p = o.basis_T_jigsaws * (1000.0 * Eigen::Vector3d(v[base], v[base + 1], v[base + 2]));
       const Eigen::Quaterniond q(rot);
       const double grip = v[base + kGripOffset] < o.grip_closed_below_rad ? 1.0 : 0.0;
-      io::appendTrajectoryRow(rec, {t, static_cast<double>(track), p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), grip, 0, 0, 0},
-                              where);
+      io::appendTrajectoryRow(
+          rec, {t, static_cast<double>(track), p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), grip, 0, 0, 0}, where);
     }
   }
   if (rec.empty()) throw io::CsvError(file.string() + ": no kinematics rows");

@@ -65,7 +65,8 @@ double ElmanNetwork::train(const std::vector<std::vector<Eigen::Vector3d>>& inpu
   Adam awx, awh, awy, ad, ab, ac;
   double mse = 0.0;
   for (int epoch = 1; epoch <= epochs; ++epoch) {
-    Eigen::MatrixXd gwx = Eigen::MatrixXd::Zero(wx_.rows(), wx_.cols()), gwh = Eigen::MatrixXd::Zero(wh_.rows(), wh_.cols());
+    Eigen::MatrixXd gwx = Eigen::MatrixXd::Zero(wx_.rows(), wx_.cols()),
+                    gwh = Eigen::MatrixXd::Zero(wh_.rows(), wh_.cols());
     Eigen::MatrixXd gwy = Eigen::MatrixXd::Zero(wy_.rows(), wy_.cols()), gd = Eigen::MatrixXd::Zero(3, 3);
     Eigen::MatrixXd gb = Eigen::MatrixXd::Zero(hidden_, 1), gc = Eigen::MatrixXd::Zero(3, 1);
     mse = 0.0;

@@ -131,9 +131,9 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
 void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (!r.raw().is_object()) r.fail("expected an object");
   static const std::set<std::string> known = {
-      "cluster_radius_mm", "cluster_min_s",  "turn_runs",        "turn_disturbances",    "turn_step_mm", "turn_epsilon_rad",
-      "tremor_sigma_s",    "resample_dt_s",  "grip_level",       "plane_rms_mm",         "linear_max_deviation",
-      "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s", "resample_points"};
+      "cluster_radius_mm",    "cluster_min_s",    "turn_runs",          "turn_disturbances", "turn_step_mm",
+      "turn_epsilon_rad",     "tremor_sigma_s",   "resample_dt_s",      "grip_level",        "plane_rms_mm",
+      "linear_max_deviation", "sync_tolerance_s", "before_tolerance_s", "initial_hold_s",    "resample_points"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
   auto positive = [&](const char* key, double& v) {
@@ -188,7 +188,8 @@ class PrecedenceCheck {
     std::map<int, std::vector<std::pair<int, std::string>>> edges;
     for (const TaskletRef& id : ids_) {
       if (find(start(id)) == find(end(id)))
-        where.fail("tasklet " + id.str() + " would start and end at the same instant (its synced end or '=' relations tie them)");
+        where.fail("tasklet " + id.str() +
+                   " would start and end at the same instant (its synced end or '=' relations tie them)");
       edges[find(start(id))].push_back({find(end(id)), id.str()});
     }
     for (const TrackDef& t : task_.tracks)  // a pause may follow a tasklet (eq. 5.11): end <= next start
@@ -260,8 +261,7 @@ void checkReferences(const Task& task, const JsonReader& root) {
       }
       if (t.learned && d.type == TaskletType::kRelease)
         r.child("type").fail("release tasklets are programmed only (put them on a track with \"learned\": false)");
-      if (t.learned && d.end == EventType::kNone)
-        r.child("end").fail("a learned tasklet needs a delimiting end event");
+      if (t.learned && d.end == EventType::kNone) r.child("end").fail("a learned tasklet needs a delimiting end event");
       if (d.min_loops > 0.0 && !task.track(d.loops_around))
         r.child("loops_around").fail("unknown track " + std::to_string(d.loops_around));
     }
@@ -315,10 +315,14 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
       rel.a = parseRef(r.element(0), raw[0].get<std::string>());
       rel.b = parseRef(r.element(2), raw[2].get<std::string>());
       const std::string op = raw[1].get<std::string>();
-      if (op == "<") rel.kind = RelationKind::kBefore;
-      else if (op == "=") rel.kind = RelationKind::kSame;
-      else if (op == "!=") rel.kind = RelationKind::kExclusive;
-      else r.element(1).fail("unknown relation '" + op + "' (known: <, =, !=)");
+      if (op == "<")
+        rel.kind = RelationKind::kBefore;
+      else if (op == "=")
+        rel.kind = RelationKind::kSame;
+      else if (op == "!=")
+        rel.kind = RelationKind::kExclusive;
+      else
+        r.element(1).fail("unknown relation '" + op + "' (known: <, =, !=)");
       task.relations.push_back(rel);
     }
   }

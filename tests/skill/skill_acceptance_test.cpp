@@ -90,8 +90,8 @@ TEST(SkillAcceptance, SynthesizedDemonstrationsAcrossRatesPosesAndNoise) {
     const Decomposition greedy = decomposeGreedy(task, pr.prepared);
     auto& c = counts[kind];
     ++c[0];
-    const std::string ctx = std::string(name(kind)) + " seed " + std::to_string(o.seed) + " rate " +
-                            std::to_string(o.rate_hz);
+    const std::string ctx =
+        std::string(name(kind)) + " seed " + std::to_string(o.seed) + " rate " + std::to_string(o.rate_hz);
     if (demo.valid) {
       const std::string err = segmentationError(ours, demo);
       EXPECT_EQ(err, "") << ctx;
@@ -103,10 +103,12 @@ TEST(SkillAcceptance, SynthesizedDemonstrationsAcrossRatesPosesAndNoise) {
     } else {
       EXPECT_FALSE(ours.accepted) << ctx;
       bool named = false;
-      for (const std::string& id : demo.expect_reason) named = named || ours.reason.find("tasklet " + id) != std::string::npos;
+      for (const std::string& id : demo.expect_reason)
+        named = named || ours.reason.find("tasklet " + id) != std::string::npos;
       if (kind == Kind::kNonPlanar) {  // the winding leaves its plane: a 2d plane fit of 1.2 or 1.3 fails
         named = ours.reason.find("plane-fit") != std::string::npos &&
-                (ours.reason.find("tasklet 1.3") != std::string::npos || ours.reason.find("tasklet 1.2") != std::string::npos);
+                (ours.reason.find("tasklet 1.3") != std::string::npos ||
+                 ours.reason.find("tasklet 1.2") != std::string::npos);
       }
       if (kind == Kind::kMissingGrasp || kind == Kind::kTruncated)
         named = named && ours.reason.find("missing event") != std::string::npos;
@@ -159,7 +161,8 @@ TEST(SkillAcceptance, KnowledgeAveragesLinearAndForceParameters) {
   test::Random rng(10);
   std::vector<DemoFeatures> demos;
   for (std::uint64_t seed = 20; seed < 23; ++seed) {
-    const LearnOutcome out = learnDemonstration(task, synthesizeKnotDemo(randomOptions(seed, Kind::kValid, rng)).recording);
+    const LearnOutcome out =
+        learnDemonstration(task, synthesizeKnotDemo(randomOptions(seed, Kind::kValid, rng)).recording);
     ASSERT_TRUE(out.accepted) << out.reason;
     DemoFeatures f;
     for (const nlohmann::json& j : out.features) f[j.at("tasklet")] = j;
@@ -169,7 +172,8 @@ TEST(SkillAcceptance, KnowledgeAveragesLinearAndForceParameters) {
   EXPECT_EQ(k.at("demonstrations"), 3);
   for (int axis = 0; axis < 3; ++axis) {
     double mean = 0;
-    for (const DemoFeatures& d : demos) mean += d.at("2.3").at("end").at("p")[static_cast<std::size_t>(axis)].get<double>() / 3;
+    for (const DemoFeatures& d : demos)
+      mean += d.at("2.3").at("end").at("p")[static_cast<std::size_t>(axis)].get<double>() / 3;
     EXPECT_NEAR(k.at("tasklets").at("2.3").at("end").at("p")[static_cast<std::size_t>(axis)].get<double>(), mean, 1e-9);
   }
   double force = 0;

@@ -18,14 +18,16 @@ using Vec = Eigen::Vector3d;
 
 // A track sampled at `rate` from a position function, with 8-12 Hz tremor of `tremor` mm.
 std::vector<io::TrajectorySample> sampled(double rate, double duration, const std::function<Vec(double)>& pos,
-                                          double tremor, test::Random& rng, const std::function<int(double)>& grip = {}) {
+                                          double tremor, test::Random& rng,
+                                          const std::function<int(double)>& grip = {}) {
   const double f1 = rng.uniform(8, 12), f2 = rng.uniform(8, 12), ph = rng.uniform(0, 6);
   std::vector<io::TrajectorySample> out;
   for (double t = 0; t <= duration; t += 1.0 / rate) {
     io::TrajectorySample s;
     s.t = t;
-    s.position = pos(t) + tremor * Vec(std::sin(2 * std::numbers::pi * f1 * t + ph),
-                                       std::sin(2 * std::numbers::pi * f2 * t), std::cos(2 * std::numbers::pi * f1 * t));
+    s.position =
+        pos(t) + tremor * Vec(std::sin(2 * std::numbers::pi * f1 * t + ph), std::sin(2 * std::numbers::pi * f2 * t),
+                              std::cos(2 * std::numbers::pi * f1 * t));
     s.grip = grip ? grip(t) : 0;
     out.push_back(s);
   }
@@ -58,7 +60,8 @@ TEST(SkillEvents, ClustersAtKnownStopsForAnyRateAndTremor) {
     auto pos = [&](double tt) {
       Vec p = pts[0];
       for (std::size_t k = 0; k < moves.size(); ++k)
-        if (tt >= moves[k][0]) p = pts[k] + smooth01((tt - moves[k][0]) / (moves[k][1] - moves[k][0])) * (pts[k + 1] - pts[k]);
+        if (tt >= moves[k][0])
+          p = pts[k] + smooth01((tt - moves[k][0]) / (moves[k][1] - moves[k][0])) * (pts[k + 1] - pts[k]);
       return p;
     };
     const double rate = std::array{100.0, 250.0, 1000.0}[c % 3];
@@ -81,7 +84,9 @@ TEST(SkillEvents, GripChangesAtTheirTimes) {
     const double a = rng.uniform(0.5, 2), b = a + rng.uniform(0.2, 2);
     const double rate = rng.uniform(100, 1000);
     const Signal s = resampleTrack(
-        1, sampled(rate, b + 1, [](double) { return Vec::Zero(); }, 0.2, rng, [&](double t) { return t >= a && t < b; }),
+        1,
+        sampled(
+            rate, b + 1, [](double) { return Vec::Zero(); }, 0.2, rng, [&](double t) { return t >= a && t < b; }),
         th);
     const std::vector<Event> g = gripChanges(s);
     ASSERT_EQ(g.size(), 2U);
@@ -116,7 +121,10 @@ TEST(SkillEvents, NoTurningPointsOnAStraightTrembledLine) {
   const Thresholds th;
   for (int c = 0; c < 20; ++c) {
     const Vec dir = rng.unitVector();
-    const Signal s = resampleTrack(1, sampled(500, 3, [&](double t) { return Vec(30.0 * t * dir); }, 0.5, rng), th);
+    const Signal s = resampleTrack(1,
+                                   sampled(
+                                       500, 3, [&](double t) { return Vec(30.0 * t * dir); }, 0.5, rng),
+                                   th);
     EXPECT_TRUE(turningPoints(s, Vec::UnitY(), th).empty());
   }
 }
@@ -124,8 +132,11 @@ TEST(SkillEvents, NoTurningPointsOnAStraightTrembledLine) {
 TEST(SkillEvents, SmoothingKeepsTheEventPoints) {
   test::Random rng(85);
   const Thresholds th;
-  const Signal s = resampleTrack(
-      1, sampled(200, 4, [](double t) { return Vec(10 * t, 5 * std::sin(3 * t), t * t); }, 0.3, rng), th);
+  const Signal s =
+      resampleTrack(1,
+                    sampled(
+                        200, 4, [](double t) { return Vec(10 * t, 5 * std::sin(3 * t), t * t); }, 0.3, rng),
+                    th);
   for (int c = 0; c < 50; ++c) {
     const double keep = rng.uniform(0.5, 3.5);
     // Sample the spline exactly at the kept instant: n points over [0.5, keep] end there.

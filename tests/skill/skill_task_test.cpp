@@ -105,16 +105,15 @@ TEST(SkillTask, EqualEndsThatForceZeroDurationAreRefused) {
 }
 
 TEST(SkillTask, OtherTasksLoadWithoutCodeChanges) {
-  const nlohmann::json d = {
-      {"schema", "aramis.task/1"},
-      {"name", "reach-and-circle"},
-      {"tracks",
-       {{{"track", 1},
-         {"initial", {{"grip", 0}}},
-         {"tasklets",
-          {{{"id", "1.1"}, {"type", "linear"}, {"end", "grip_close"}},
-           {{"id", "1.2"}, {"type", "2d"}, {"end", "cluster"}},
-           {{"id", "1.3"}, {"type", "linear"}, {"end", "recording_end"}}}}}}}};
+  const nlohmann::json d = {{"schema", "aramis.task/1"},
+                            {"name", "reach-and-circle"},
+                            {"tracks",
+                             {{{"track", 1},
+                               {"initial", {{"grip", 0}}},
+                               {"tasklets",
+                                {{{"id", "1.1"}, {"type", "linear"}, {"end", "grip_close"}},
+                                 {{"id", "1.2"}, {"type", "2d"}, {"end", "cluster"}},
+                                 {{"id", "1.3"}, {"type", "linear"}, {"end", "recording_end"}}}}}}}};
   const Task t = parseTask(d, "inline");
   EXPECT_EQ(t.tracks.size(), 1U);
   EXPECT_EQ(t.tasklet({1, 2})->type, TaskletType::k2d);

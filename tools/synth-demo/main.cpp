@@ -52,20 +52,34 @@ int main(int argc, char** argv) {
     for (std::size_t i = 0; i < a.size(); ++i) {
       const std::string& f = a[i];
       if (f == "--help" || f == "-h") return usage(0);
-      if (f == "--out") out = value(i);
-      else if (f == "--truth") truth = value(i);
-      else if (f == "--seed") opt["seed"] = static_cast<std::uint64_t>(number(i));
-      else if (f == "--rate") opt["rate"] = number(i);
-      else if (f == "--rpy-deg") opt["rpy_deg"] = numbers(f, value(i), 3);
-      else if (f == "--rotation") opt["rotation"] = numbers(f, value(i), 4);
-      else if (f == "--translation") opt["translation"] = numbers(f, value(i), 3);
-      else if (f == "--speed-variation") opt["speed_variation"] = number(i);
-      else if (f == "--tremor") opt["tremor"] = number(i);
-      else if (f == "--idle-start") opt["idle_start"] = number(i);
-      else if (f == "--idle-end") opt["idle_end"] = number(i);
-      else if (f == "--loops") opt["loops"] = number(i);
-      else if (f == "--time-offset") opt["time_offset"] = number(i);
-      else if (f == "--pre-grasp") opt["pre_grasp"] = true;
+      if (f == "--out")
+        out = value(i);
+      else if (f == "--truth")
+        truth = value(i);
+      else if (f == "--seed")
+        opt["seed"] = static_cast<std::uint64_t>(number(i));
+      else if (f == "--rate")
+        opt["rate"] = number(i);
+      else if (f == "--rpy-deg")
+        opt["rpy_deg"] = numbers(f, value(i), 3);
+      else if (f == "--rotation")
+        opt["rotation"] = numbers(f, value(i), 4);
+      else if (f == "--translation")
+        opt["translation"] = numbers(f, value(i), 3);
+      else if (f == "--speed-variation")
+        opt["speed_variation"] = number(i);
+      else if (f == "--tremor")
+        opt["tremor"] = number(i);
+      else if (f == "--idle-start")
+        opt["idle_start"] = number(i);
+      else if (f == "--idle-end")
+        opt["idle_end"] = number(i);
+      else if (f == "--loops")
+        opt["loops"] = number(i);
+      else if (f == "--time-offset")
+        opt["time_offset"] = number(i);
+      else if (f == "--pre-grasp")
+        opt["pre_grasp"] = true;
       else if (f == "--fault") {
         for (std::string name : aramis::io::splitCsvLine(value(i))) {
           for (char& c : name)

@@ -27,7 +27,7 @@ struct PrimitiveSpan {
 
 struct Decomposition {
   bool accepted = false;
-  std::string reason;  // rejection: names track, tasklet and what failed
+  std::string reason;                     // rejection: names track, tasklet and what failed
   std::vector<PrimitiveSpan> primitives;  // by track, then index
   std::size_t nodes = 0;                  // search nodes expanded
 };

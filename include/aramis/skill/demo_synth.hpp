@@ -17,15 +17,15 @@ namespace aramis::skill {
 
 struct SynthOptions {
   std::uint64_t seed = 1;
-  double rate_hz = 200.0;                 // 100 Hz .. 1 kHz (any positive rate works)
+  double rate_hz = 200.0;                                        // 100 Hz .. 1 kHz (any positive rate works)
   Eigen::Quaterniond rotation = Eigen::Quaterniond::Identity();  // basis_R_task
-  Eigen::Vector3d translation{0.0, 120.0, 0.0};                   // basis position of the task origin, mm
-  double time_offset_s = 0.0;             // origin of the CSV time base
-  double speed_variation = 0.15;          // each segment's duration scaled by 1 +- this
-  double tremor_mm = 0.3;                 // amplitude of the 8-12 Hz tremor
+  Eigen::Vector3d translation{0.0, 120.0, 0.0};                  // basis position of the task origin, mm
+  double time_offset_s = 0.0;                                    // origin of the CSV time base
+  double speed_variation = 0.15;                                 // each segment's duration scaled by 1 +- this
+  double tremor_mm = 0.3;                                        // amplitude of the 8-12 Hz tremor
   double idle_start_s = 1.0, idle_end_s = 1.0;
-  bool pre_grasp = false;                 // the recording starts before the initial condition holds
-  double loops = 0.0;                     // winding loops of 1.3 (0: random in 1.2..1.6)
+  bool pre_grasp = false;  // the recording starts before the initial condition holds
+  double loops = 0.0;      // winding loops of 1.3 (0: random in 1.2..1.6)
   // Faults.
   bool missing_grasp = false;  // the left gripper never closes on the thread (2.3)
   bool non_planar = false;     // the winding 1.3 leaves its plane
@@ -42,7 +42,7 @@ struct TruthWindow {
 struct SynthDemo {
   io::Recording recording;
   std::vector<TruthWindow> truth;
-  bool valid = true;                      // an instance of the task
+  bool valid = true;                       // an instance of the task
   std::vector<std::string> expect_reason;  // invalid: the reason must name one of these tasklets
   nlohmann::json truthJson() const;
 };

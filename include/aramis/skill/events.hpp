@@ -77,7 +77,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording);
 // Spline approximation that keeps the event points: a Catmull-Rom spline through knots
 // every `knot_spacing_s` plus the given event instants (exact interpolation points),
 // sampled at n points evenly in time over [t0, t1].
-std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, const std::vector<double>& keep,
-                                        int n, double knot_spacing_s = 0.1);
+std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, const std::vector<double>& keep, int n,
+                                        double knot_spacing_s = 0.1);
 
 }  // namespace aramis::skill

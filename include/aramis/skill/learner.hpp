@@ -14,14 +14,14 @@ namespace aramis::skill {
 
 struct LearnOutcome {
   bool accepted = false;
-  std::string reason;                   // rejected: names track, tasklet and what failed
-  Decomposition decomposition;          // accepted: the primitives, by track then index
+  std::string reason;                    // rejected: names track, tasklet and what failed
+  Decomposition decomposition;           // accepted: the primitives, by track then index
   std::vector<nlohmann::json> features;  // one per primitive, same order
 };
 
 LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording);
 
 // The primitives list of formats.md 3.3: [{"track":1,"index":1,"type":"linear","t0":..,"t1":..},...].
-nlohmann::json primitivesJson(const Decomposition& d);
+nlohmann::ordered_json primitivesJson(const Decomposition& d);  // keys in formats.md order
 
 }  // namespace aramis::skill

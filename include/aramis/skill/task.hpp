@@ -61,17 +61,17 @@ struct Thresholds {
   double cluster_min_s = 0.2;
   int turn_runs = 10;
   int turn_disturbances = 3;
-  double turn_step_mm = 1.0;         // arc-length resampling step of the turning-point search
-  double turn_epsilon_rad = 0.002;   // angle changes smaller than this count as disturbances
-  double tremor_sigma_s = 0.06;      // Gaussian low-pass against 8-12 Hz tremor
-  double resample_dt_s = 0.01;       // internal uniform time grid
-  double grip_level = 0.5;           // grip above: closed
-  double plane_rms_mm = 2.0;         // 2d primitives: plane-fit RMS above rejects
+  double turn_step_mm = 1.0;           // arc-length resampling step of the turning-point search
+  double turn_epsilon_rad = 0.002;     // angle changes smaller than this count as disturbances
+  double tremor_sigma_s = 0.06;        // Gaussian low-pass against 8-12 Hz tremor
+  double resample_dt_s = 0.01;         // internal uniform time grid
+  double grip_level = 0.5;             // grip above: closed
+  double plane_rms_mm = 2.0;           // 2d primitives: plane-fit RMS above rejects
   double linear_max_deviation = 0.35;  // linear/force: RMS distance from the chord / max(chord, 10 mm)
-  double sync_tolerance_s = 0.5;     // '=' relations: end times agree within
-  double before_tolerance_s = 0.1;   // '<' relations: slack
-  double initial_hold_s = 0.2;       // initial condition must hold this long
-  int resample_points = 64;          // 2d/sync primitives are stored with this many points
+  double sync_tolerance_s = 0.5;       // '=' relations: end times agree within
+  double before_tolerance_s = 0.1;     // '<' relations: slack
+  double initial_hold_s = 0.2;         // initial condition must hold this long
+  int resample_points = 64;            // 2d/sync primitives are stored with this many points
 };
 
 struct Task {
