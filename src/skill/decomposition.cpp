@@ -63,7 +63,8 @@ std::vector<Eigen::Vector3d> pointsBetween(const Signal& s, double t0, double t1
 }
 
 double chordDeviation(const std::vector<Eigen::Vector3d>& pts, double& rms_mm) {
-  const Eigen::Vector3d a = pts.front(), b = pts.back();
+  const Eigen::Vector3d& a = pts.front();
+  const Eigen::Vector3d& b = pts.back();
   const Eigen::Vector3d ab = b - a;
   const double len2 = std::max(ab.squaredNorm(), 1e-12);
   double sum = 0.0;

@@ -37,7 +37,7 @@ class Script {
     move(
         t0, t1, [a, b](double s) { return Vec(a + s * (b - a)); }, minJerk, std::move(force));
   }
-  void grip(double t, int state) { grips_.push_back({t, state}); }
+  void grip(double t, int state) { grips_.emplace_back(t, state); }
   Vec pos(double t) const {
     Vec p = start_;
     for (const Segment& s : segs_) {
@@ -97,7 +97,7 @@ class Tremor {
     for (int axis = 0; axis < 3; ++axis) {
       double s = 0;
       for (int k = 0; k < 2; ++k) {
-        const auto& c = comps_[static_cast<std::size_t>(2 * axis + k)];
+        const auto& c = comps_[2 * static_cast<std::size_t>(axis) + static_cast<std::size_t>(k)];
         s += c[2] * std::sin(2 * kPi * c[0] * t + c[1]);
       }
       v[axis] = s + (noise_ > 0 ? std::normal_distribution<double>(0.0, noise_)(rng) : 0.0);
@@ -287,6 +287,7 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   const std::array<const Script*, 3> scripts{&right, &left, &assistant};
   const std::array<Eigen::Quaterniond, 3> quats{q1, q2, q3};
   std::vector<Tremor> tremors;
+  tremors.reserve(3);
   for (int i = 0; i < 3; ++i) tremors.emplace_back(rng, o.tremor_mm);
   const double dt = 1.0 / o.rate_hz;
   const auto n = static_cast<std::size_t>(std::floor(t_end / dt)) + 1;

@@ -54,8 +54,8 @@ Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& raw, co
       w = 1.0;
     }
     s.t.push_back(tk);
-    s.p.push_back(p / w);
-    s.f.push_back(f / w);
+    s.p.emplace_back(p / w);
+    s.f.emplace_back(f / w);
     s.q.push_back(raw[nearest].orientation);
     s.grip.push_back(raw[step].grip > th.grip_level ? 1 : 0);
   }
@@ -138,7 +138,7 @@ std::vector<Event> turningPoints(const Signal& s, const Eigen::Vector3d& up, con
     double pos = th.turn_step_mm - carried;
     while (pos <= len) {
       const double u = pos / len;
-      pts.push_back(a + u * (b - a));
+      pts.emplace_back(a + u * (b - a));
       times.push_back(s.t[i - 1] + u * (s.t[i] - s.t[i - 1]));
       pos += th.turn_step_mm;
     }
@@ -301,6 +301,7 @@ std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, c
   knots.erase(std::unique(knots.begin(), knots.end(), [&](double a, double b) { return b - a < 0.25 * s.dt; }),
               knots.end());
   std::vector<Eigen::Vector3d> values;
+  values.reserve(knots.size());
   for (double k : knots) values.push_back(s.positionAt(k));
   std::vector<Eigen::Vector3d> out;
   out.reserve(static_cast<std::size_t>(n));
@@ -320,8 +321,8 @@ std::vector<Eigen::Vector3d> smoothPath(const Signal& s, double t0, double t1, c
     const Eigen::Vector3d m1 = (values[i2] - values[i0]) / std::max(knots[i2] - knots[i0], 1e-9) * h;
     const Eigen::Vector3d m2 = (values[i3] - values[i1]) / std::max(knots[i3] - knots[i1], 1e-9) * h;
     const double u2 = u * u, u3 = u2 * u;
-    out.push_back((2 * u3 - 3 * u2 + 1) * values[i1] + (u3 - 2 * u2 + u) * m1 + (-2 * u3 + 3 * u2) * values[i2] +
-                  (u3 - u2) * m2);
+    out.emplace_back((2 * u3 - 3 * u2 + 1) * values[i1] + (u3 - 2 * u2 + u) * m1 + (-2 * u3 + 3 * u2) * values[i2] +
+                     (u3 - u2) * m2);
   }
   return out;
 }

@@ -50,11 +50,12 @@ SimilarityFit fitSimilarity(const std::vector<Vec>& from, const std::vector<Vec>
   Eigen::Matrix3d s = Eigen::Matrix3d::Identity();
   if ((svd.matrixU() * svd.matrixV().transpose()).determinant() < 0) s(2, 2) = -1;  // the sign of s3
   fit.rotation = svd.matrixU() * s * svd.matrixV().transpose();                     // eq. 5.19
-  const Vec sv = svd.singularValues();
+  const Vec& sv = svd.singularValues();
   fit.scale = sigma2 > 0 ? (sv(0) + sv(1) + s(2, 2) * sv(2)) / sigma2 : 1.0;  // eq. 5.18
   fit.translation = mt - fit.scale * fit.rotation * mf;                       // eq. 5.20
   std::vector<Vec> mapped;
-  for (const Vec& p : from) mapped.push_back(fit.scale * fit.rotation * p + fit.translation);
+  mapped.reserve(from.size());
+  for (const Vec& p : from) mapped.emplace_back(fit.scale * fit.rotation * p + fit.translation);
   fit.rms = rmsOf(mapped, to);
   return fit;
 }
@@ -78,6 +79,7 @@ AffineFit fitAffine(const std::vector<Vec>& from, const std::vector<Vec>& to) {
   const Eigen::MatrixXd x = a.completeOrthogonalDecomposition().solve(b);  // 4x3
   fit.map = x.transpose();
   std::vector<Vec> mapped;
+  mapped.reserve(from.size());
   for (const Vec& p : from) mapped.push_back(fit.apply(p));
   fit.rms = rmsOf(mapped, to);
   return fit;

@@ -114,7 +114,7 @@ std::vector<Eigen::Vector3d> ElmanNetwork::predict(const std::vector<Eigen::Vect
   for (const Eigen::Vector3d& p : inputs) {
     const Eigen::Vector3d x = (p - in_mean_) / in_scale_;
     h = (wx_ * x + wh_ * h + b_).array().tanh();
-    out.push_back(Eigen::Vector3d(wy_ * h + d_ * x + c_) * out_scale_ + out_mean_);
+    out.emplace_back(Eigen::Vector3d(wy_ * h + d_ * x + c_) * out_scale_ + out_mean_);
   }
   return out;
 }

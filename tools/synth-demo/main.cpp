@@ -21,7 +21,13 @@ std::vector<double> numbers(const std::string& flag, const std::string& text, st
   std::vector<double> out;
   for (const std::string& cell : aramis::io::splitCsvLine(text)) {
     double v = 0;
-    if (!aramis::io::parseFinite(cell, v)) throw std::invalid_argument(flag + ": '" + cell + "' is not a number");
+    if (!aramis::io::parseFinite(cell, v)) {
+      std::string what = flag;
+      what += ": '";
+      what += cell;
+      what += "' is not a number";
+      throw std::invalid_argument(what);
+    }
     out.push_back(v);
   }
   if (out.size() != n) throw std::invalid_argument(flag + " needs " + std::to_string(n) + " comma-separated numbers");

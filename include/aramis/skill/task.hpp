@@ -24,7 +24,7 @@ struct TaskletRef {
   int index = 0;
   std::string str() const { return std::to_string(track) + "." + std::to_string(index); }
   bool operator==(const TaskletRef&) const = default;
-  auto operator<=>(const TaskletRef&) const = default;
+  bool operator<(const TaskletRef& o) const { return track != o.track ? track < o.track : index < o.index; }
 };
 
 struct TaskletDef {
