@@ -69,5 +69,6 @@ Command rtBenchCommand();
 unsigned maxLost(const Args& args);  // --max-lost, --reply-timeout-ms of robot and rt-bench (robot_command.cpp)
 long long replyTimeoutMs(const Args& args);
 Command vobsCommand();
+Command skillCommand();
 
 }  // namespace aramis::cli

@@ -22,6 +22,8 @@ const std::vector<Command>& commands() {
       dbCommand(),
       robotCommand(),
       rtBenchCommand(),
+      skillCommand(),
+      keyframesCommand(),
   };
   // clang-format on
   return all;
