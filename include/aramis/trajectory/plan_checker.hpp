@@ -1,0 +1,44 @@
+#pragma once
+// The checks every key-frame program passes before it may run (thesis 3.4.4): every sample through the
+// track's ArmKinematics (trocar and robot IK, joint limits), the joint speed limits of the robot and instrument
+// descriptions and the Cartesian tip speed limit of the planning settings, and the collision check of all tracks
+// at every sample (SetupCollisionModel; tracks without a plan stay at their home posture). A segment that is too
+// fast gets the factor by which its duration must grow: found by replanning the track with the stretched segment
+// until the segment passes, so that applying the suggestion does make it pass.
+#include "aramis/collision/collision_model.hpp"
+#include "aramis/model/setup.hpp"
+#include "aramis/trajectory/keyframe_plan.hpp"
+#include "aramis/trajectory/plan_check.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+
+namespace aramis::traj {
+
+class PlanChecker {
+ public:
+  PlanChecker(const SetUp& setup, const PlanningConfig& config);
+
+  // The robot cycle of a program: the shortest controller cycle of the robots bearing its tracks.
+  double robotCycle(const KeyFrameProgram& program) const;
+  // cycle_s <= 0: the robot cycle. Throws ConfigError when a plan names a track the set-up lacks, or when
+  // cycle_s is longer than the robot cycle (checks must see every set-point the controller gets).
+  PlanCheck check(const KeyFrameProgram& program, double cycle_s = 0.0);
+
+  const SetUp& setup() const { return setup_; }
+  const PlanningConfig& config() const { return config_; }
+
+ private:
+  struct TrackPass;
+  TrackPass kinematicsPass(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times) const;
+  // Peak speed ratio per segment into verdicts[first .. first + segments).
+  void speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
+                 SegmentVerdict* verdicts) const;
+  void collisionPass(PlanCheck& check);
+  void suggestTime(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+                   SegmentVerdict& verdict) const;
+
+  SetUp setup_;
+  PlanningConfig config_;
+  collision::SetupCollisionModel collisions_;
+};
+
+}  // namespace aramis::traj

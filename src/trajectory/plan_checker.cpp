@@ -1,0 +1,292 @@
+#include "aramis/trajectory/plan_checker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace aramis::traj {
+
+namespace {
+
+constexpr double kFactorMargin = 1.01;  // each estimate of the stretch factor aims 1 % below the limit
+constexpr int kMaxFactorRounds = 12;
+
+// A number with a fixed count of decimals.
+std::string fixed(double value, int decimals) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, value);
+  return buf;
+}
+
+}  // namespace
+
+struct PlanChecker::TrackPass {
+  KeyFrameTrajectory trajectory;
+  std::vector<PoseSample> poses;
+  std::vector<kin::ArmJoints> joints;
+  std::vector<unsigned char> solved;
+  // First IK failure per segment: sample index (or -1) and the stage's message.
+  std::vector<std::ptrdiff_t> first_failure;
+  std::vector<std::string> failure_reason;
+};
+
+const char* toString(Problem p) {
+  switch (p) {
+    case Problem::None: return "ok";
+    case Problem::Unreachable: return "unreachable";
+    case Problem::Collision: return "collision";
+    case Problem::TooFast: return "too fast";
+  }
+  return "?";
+}
+
+Problem SegmentVerdict::problem() const {
+  if (!reachable) return Problem::Unreachable;
+  if (!collision_free) return Problem::Collision;
+  if (tooFast()) return Problem::TooFast;
+  return Problem::None;
+}
+
+std::string SegmentVerdict::message() const {
+  const std::string where = "track " + std::to_string(track) + " (" + track_name + ") segment " +
+                            std::to_string(segment) + ".." + std::to_string(segment + 1) + " (" +
+                            fixed(t0, 3) + " s to " + fixed(t1, 3) + " s)";
+  switch (problem()) {
+    case Problem::None: return {};
+    case Problem::Unreachable:
+      return where + ": unreachable at t = " + fixed(unreachable_at_s, 3) + " s (" + unreachable_reason +
+             "); move key-frame " + std::to_string(segment) + " or " + std::to_string(segment + 1) +
+             " nearer the situs or turn its jaws towards the port line";
+    case Problem::Collision:
+      return where + ": collision at t = " + fixed(collision_at_s, 3) + " s between " + colliding_parts +
+             "; replan the segment (move key-frame " + std::to_string(segment + 1) +
+             " or change the timing of the other track)";
+    case Problem::TooFast: {
+      const bool tip = peak_limit == "tip";
+      const char* unit = tip ? "mm/s" : "deg/s";
+      return where + ": " + (tip ? std::string("the tip") : "joint " + peak_limit) + " would move at " +
+             fixed(peak_speed, 1) + " " + unit + " at t = " + fixed(peak_at_s, 3) + " s, " +
+             fixed(100.0 * peak_speed_ratio, 0) + " % of its limit " + fixed(limit_speed, 1) + " " +
+             unit + "; extend the time between key-frame " + std::to_string(segment) + " and " +
+             std::to_string(segment + 1) + " by at least " + fixed(extra_time_s, 2) + " s (" +
+             fixed(duration(), 3) + " s -> " + fixed(duration() + extra_time_s, 3) + " s, x" +
+             fixed(required_factor, 2) + ")";
+    }
+  }
+  return {};
+}
+
+bool PlanCheck::ok() const {
+  return std::all_of(segments.begin(), segments.end(), [](const SegmentVerdict& v) { return v.ok(); });
+}
+
+std::vector<std::string> PlanCheck::problems() const {
+  std::vector<const SegmentVerdict*> bad;
+  for (const SegmentVerdict& v : segments)
+    if (!v.ok()) bad.push_back(&v);
+  const auto when = [](const SegmentVerdict* v) {
+    switch (v->problem()) {
+      case Problem::Unreachable: return v->unreachable_at_s;
+      case Problem::Collision: return v->collision_at_s;
+      default: return v->peak_at_s;
+    }
+  };
+  std::stable_sort(bad.begin(), bad.end(), [&](auto* a, auto* b) { return when(a) < when(b); });
+  std::vector<std::string> out;
+  for (const SegmentVerdict* v : bad) out.push_back(v->message());
+  return out;
+}
+
+const TrackSamples* PlanCheck::track(int id) const {
+  for (const TrackSamples& t : tracks)
+    if (t.track == id) return &t;
+  return nullptr;
+}
+
+PlanChecker::PlanChecker(const SetUp& setup, const PlanningConfig& config)
+    : setup_(setup), config_(config), collisions_(setup_) {}
+
+double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
+  double cycle = 0.0;
+  for (const KeyFramePlan& p : program.plans) {
+    const double c = setup_.track(p.track).robot.controller_cycle_s;
+    cycle = cycle == 0.0 ? c : std::min(cycle, c);
+  }
+  return cycle;
+}
+
+PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, const Track& track,
+                                                   const std::vector<double>& times) const {
+  TrackPass pass{KeyFrameTrajectory(plan, config_.interpolation), {}, {}, {}, {}, {}};
+  const kin::ArmKinematics arm = track.kinematics();
+  pass.poses.reserve(times.size());
+  pass.joints.reserve(times.size());
+  pass.solved.reserve(times.size());
+  pass.first_failure.assign(plan.segments(), -1);
+  pass.failure_reason.resize(plan.segments());
+  kin::ArmJoints current{track.home, {}};
+  for (std::size_t k = 0; k < times.size(); ++k) {
+    pass.poses.push_back(pass.trajectory.at(times[k]));
+    const PoseSample& p = pass.poses.back();
+    const kin::ArmSolution s = arm.solve(p.transform(), current);
+    if (s.ok) current = s.joints;
+    pass.joints.push_back(current);
+    pass.solved.push_back(s.ok ? 1 : 0);
+    if (!s.ok && pass.first_failure[p.segment] < 0) {
+      pass.first_failure[p.segment] = static_cast<std::ptrdiff_t>(k);
+      pass.failure_reason[p.segment] = s.message;
+    }
+  }
+  return pass;
+}
+
+void PlanChecker::speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
+                            SegmentVerdict* verdicts) const {
+  const kin::DhChain& chain = track.robot.chain;
+  const kin::InstrumentGeometry& ig = track.instrument.geometry;
+  const auto consider = [&](SegmentVerdict& v, double speed, double limit, const std::string& name, double t,
+                            double unit) {
+    const double ratio = speed / limit;
+    if (ratio <= v.peak_speed_ratio) return;
+    v.peak_speed_ratio = ratio;
+    v.peak_at_s = t;
+    v.peak_limit = name;
+    v.peak_speed = speed * unit;
+    v.limit_speed = limit * unit;
+  };
+  const double deg = kin::rad2deg(1.0);
+  for (std::size_t k = 0; k + 1 < times.size(); ++k) {
+    if (!pass.solved[k] || !pass.solved[k + 1]) continue;
+    const double dt = times[k + 1] - times[k];
+    const double mid = 0.5 * (times[k] + times[k + 1]);
+    if (mid < pass.trajectory.startTime() || mid > pass.trajectory.endTime()) continue;
+    SegmentVerdict& v = verdicts[pass.trajectory.segmentAt(mid)];
+    const kin::ArmJoints& a = pass.joints[k];
+    const kin::ArmJoints& b = pass.joints[k + 1];
+    for (int j = 0; j < kin::kRobotDof; ++j)
+      consider(v, std::abs(b.robot[j] - a.robot[j]) / dt, chain.limits(j).max_speed_rad_s, track.robot.joint_names[j],
+               mid, deg);
+    if (track.instrument.has_wrist) {
+      consider(v, std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt, ig.yaw.max_speed_rad_s,
+               "instrument yaw", mid, deg);
+      consider(v, std::abs(b.instrument.pitch_rad - a.instrument.pitch_rad) / dt, ig.pitch.max_speed_rad_s,
+               "instrument pitch", mid, deg);
+    }
+    consider(v, std::abs(b.instrument.roll_rad - a.instrument.roll_rad) / dt, ig.roll.max_speed_rad_s,
+             "instrument roll", mid, deg);
+    consider(v, (pass.poses[k + 1].position_mm - pass.poses[k].position_mm).norm() / dt, config_.tip_speed_max_mm_s,
+             "tip", mid, 1.0);
+  }
+}
+
+void PlanChecker::collisionPass(PlanCheck& check) {
+  collision::TrackJoints joints = collisions_.homeJoints();
+  collision::CollisionReport report;
+  // Index of each track's first verdict (segments are stored by track).
+  std::array<std::ptrdiff_t, collision::kMaxTracks> first{-1, -1, -1, -1};
+  for (std::size_t i = 0; i < check.segments.size(); ++i) {
+    const int id = check.segments[i].track;
+    if (first[static_cast<std::size_t>(id - 1)] < 0) first[static_cast<std::size_t>(id - 1)] = static_cast<std::ptrdiff_t>(i);
+  }
+  std::array<std::ptrdiff_t, collision::kMaxTracks> track_index{-1, -1, -1, -1};
+  for (std::size_t i = 0; i < check.tracks.size(); ++i)
+    if (check.tracks[i].planned) track_index[static_cast<std::size_t>(check.tracks[i].track - 1)] = static_cast<std::ptrdiff_t>(i);
+  for (std::size_t k = 0; k < check.times.size(); ++k) {
+    for (const TrackSamples& t : check.tracks)
+      if (t.planned) joints[static_cast<std::size_t>(t.track - 1)] = t.joints[k];
+    collisions_.check(joints, report);
+    if (!report.collision()) continue;
+    for (const collision::PartPair& pair : report.pairs) {
+      const std::string parts = collisions_.partName(pair.a) + " / " + collisions_.partName(pair.b);
+      for (const int id : {pair.a.track, pair.b.track}) {
+        if (id < 1 || first[static_cast<std::size_t>(id - 1)] < 0 || track_index[static_cast<std::size_t>(id - 1)] < 0) continue;
+        const TrackSamples& ts = check.tracks[static_cast<std::size_t>(track_index[static_cast<std::size_t>(id - 1)])];
+        SegmentVerdict& v =
+            check.segments[static_cast<std::size_t>(first[static_cast<std::size_t>(id - 1)]) + ts.poses[k].segment];
+        if (!v.collision_free) continue;
+        v.collision_free = false;
+        v.collision_at_s = check.times[k];
+        v.colliding_parts = parts;
+      }
+    }
+  }
+}
+
+void PlanChecker::suggestTime(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+                              SegmentVerdict& verdict) const {
+  const double duration = verdict.duration();
+  double factor = verdict.peak_speed_ratio * kFactorMargin;
+  for (int round = 0; round < kMaxFactorRounds; ++round) {
+    KeyFramePlan stretched = plan;
+    const double extra = std::ceil((factor - 1.0) * duration * 100.0) / 100.0;
+    stretched.stretchSegment(verdict.segment, extra);
+    const std::vector<double> times = sampleTimes(std::min(start_s, stretched.startTime()), stretched.endTime(), cycle_s);
+    const TrackPass pass = kinematicsPass(stretched, track, times);
+    std::vector<SegmentVerdict> v(stretched.segments());
+    speedPass(track, pass, times, v.data());
+    const double ratio = v[verdict.segment].peak_speed_ratio;
+    verdict.extra_time_s = extra;
+    verdict.required_factor = (duration + extra) / duration;
+    if (ratio <= 1.0 || pass.first_failure[verdict.segment] >= 0) return;
+    factor = verdict.required_factor * ratio * kFactorMargin;
+  }
+}
+
+PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
+  if (program.plans.empty()) throw ConfigError("key-frame program: no plan");
+  const double robot_cycle = robotCycle(program);
+  if (cycle_s <= 0.0) cycle_s = robot_cycle;
+  if (cycle_s > robot_cycle * (1.0 + 1e-9))
+    throw ConfigError("cycle " + fixed(cycle_s * 1000.0, 3) + " ms is longer than the robot cycle " +
+                      fixed(robot_cycle * 1000.0, 3) + " ms: the checks must see every set-point");
+  PlanCheck out;
+  out.cycle_s = cycle_s;
+  out.times = sampleTimes(program.startTime(), program.endTime(), cycle_s);
+  std::vector<std::size_t> sorted(program.plans.size());
+  for (std::size_t i = 0; i < sorted.size(); ++i) sorted[i] = i;
+  std::sort(sorted.begin(), sorted.end(),
+            [&](std::size_t a, std::size_t b) { return program.plans[a].track < program.plans[b].track; });
+  for (const std::size_t pi : sorted) {
+    const KeyFramePlan& plan = program.plans[pi];
+    const Track& track = setup_.track(plan.track);
+    TrackPass pass = kinematicsPass(plan, track, out.times);
+    const std::size_t first = out.segments.size();
+    for (std::size_t s = 0; s < plan.segments(); ++s) {
+      SegmentVerdict v;
+      v.track = plan.track;
+      v.track_name = track.name;
+      v.segment = s;
+      v.t0 = plan.keyframes[s].t;
+      v.t1 = plan.keyframes[s + 1].t;
+      if (pass.first_failure[s] >= 0) {
+        v.reachable = false;
+        v.unreachable_at_s = out.times[static_cast<std::size_t>(pass.first_failure[s])];
+        v.unreachable_reason = pass.failure_reason[s];
+      }
+      out.segments.push_back(v);
+    }
+    speedPass(track, pass, out.times, out.segments.data() + first);
+    for (std::size_t s = first; s < out.segments.size(); ++s)
+      if (out.segments[s].reachable && out.segments[s].tooFast())
+        suggestTime(plan, track, program.startTime(), cycle_s, out.segments[s]);
+    TrackSamples ts;
+    ts.track = plan.track;
+    ts.planned = true;
+    ts.poses = std::move(pass.poses);
+    ts.joints = std::move(pass.joints);
+    ts.solved = std::move(pass.solved);
+    out.tracks.push_back(std::move(ts));
+  }
+  for (const Track& t : setup_.tracks) {
+    if (program.plan(t.id)) continue;
+    TrackSamples ts;
+    ts.track = t.id;
+    ts.joints.assign(out.times.size(), kin::ArmJoints{t.home, {}});
+    out.tracks.push_back(std::move(ts));
+  }
+  std::sort(out.tracks.begin(), out.tracks.end(), [](const auto& a, const auto& b) { return a.track < b.track; });
+  collisionPass(out);
+  return out;
+}
+
+}  // namespace aramis::traj
