@@ -57,5 +57,6 @@ const std::vector<Command>& commands();
 Command ikCommand();
 Command obbCommand();
 Command reachCommand();
+Command keyframesCommand();
 
 }  // namespace aramis::cli

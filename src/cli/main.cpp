@@ -11,7 +11,7 @@
 namespace aramis::cli {
 
 const std::vector<Command>& commands() {
-  static const std::vector<Command> all = {ikCommand(), obbCommand(), reachCommand()};
+  static const std::vector<Command> all = {ikCommand(), obbCommand(), reachCommand(), keyframesCommand()};
   return all;
 }
 

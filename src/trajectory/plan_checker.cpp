@@ -18,6 +18,14 @@ std::string fixed(double value, int decimals) {
   return buf;
 }
 
+// The trocar solution's roll lies in (-pi, pi]; a roll joint with a wider range takes the 2 pi equivalent nearest
+// the previous sample (the same tip pose), so that a motion through +-180 deg does not jump a full turn.
+void unwrapRoll(double& roll, double previous, const kin::JointLimits& limits) {
+  const double turn = 2.0 * kin::kPi;
+  const double nearest = roll + turn * std::round((previous - roll) / turn);
+  if (limits.contains(nearest)) roll = nearest;
+}
+
 }  // namespace
 
 struct PlanChecker::TrackPass {
@@ -128,8 +136,11 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
   for (std::size_t k = 0; k < times.size(); ++k) {
     pass.poses.push_back(pass.trajectory.at(times[k]));
     const PoseSample& p = pass.poses.back();
-    const kin::ArmSolution s = arm.solve(p.transform(), current);
-    if (s.ok) current = s.joints;
+    kin::ArmSolution s = arm.solve(p.transform(), current);
+    if (s.ok) {
+      unwrapRoll(s.joints.instrument.roll_rad, current.instrument.roll_rad, track.instrument.geometry.roll);
+      current = s.joints;
+    }
     pass.joints.push_back(current);
     pass.solved.push_back(s.ok ? 1 : 0);
     if (!s.ok && pass.first_failure[p.segment] < 0) {

@@ -1,0 +1,193 @@
+// The checks of thesis 3.4.4 on the default set-up: reachable, slow plans pass and their joint trajectory
+// realises the sampled poses (forward kinematics); a too-fast plan is refused naming its segment, and the extra
+// time it suggests, once applied, makes it pass; a plan that drives a tip into another track's instrument is
+// refused naming the parts; an unreachable plan is refused; the executor refuses every refused plan.
+#include "aramis/trajectory/plan_checker.hpp"
+
+#include <gtest/gtest.h>
+
+#include "aramis/trajectory/trajectory_executor.hpp"
+#include "plan_support.hpp"
+
+using namespace aramis;
+using namespace aramis::traj;
+
+namespace {
+
+const aramis::SetUp& defaultSetUp() {
+  static const aramis::SetUp s = SetUp::loadNamed("default");
+  return s;
+}
+
+PlanChecker makeChecker() { return PlanChecker(defaultSetUp(), PlanningConfig::loadNamed("default")); }
+
+KeyFrameProgram single(const KeyFramePlan& p) { return KeyFrameProgram{{p}}; }
+
+const Interpolation kInterp[] = {Interpolation::Linear, Interpolation::Spline};
+const Mode kModes[] = {Mode::Stop, Mode::NonStop};
+
+std::string allProblems(const PlanCheck& c) {
+  std::string s;
+  for (const std::string& p : c.problems()) s += p + "\n";
+  return s;
+}
+
+// A plan of the track whose segment `fast` covers at least 20 mm in `duration_s`.
+KeyFramePlan planWithFastSegment(test::Random& rnd, const Track& track, Interpolation in, Mode m, std::size_t fast,
+                                 double duration_s) {
+  for (;;) {
+    KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 4, in, m);
+    const auto& kf = plan.keyframes;
+    if ((kf[fast + 1].pose.position_mm - kf[fast].pose.position_mm).norm() < 20.0) continue;
+    plan.stretchSegment(fast, duration_s - (kf[fast + 1].t - kf[fast].t));
+    return plan;
+  }
+}
+
+}  // namespace
+
+TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
+  test::Random rnd(81);
+  PlanChecker checker = makeChecker();
+  const aramis::SetUp& setup = defaultSetUp();
+  int cases = 0;
+  for (const Interpolation in : kInterp)
+    for (const Mode m : kModes)
+      for (const Track& track : setup.tracks) {
+        if (track.id == 4) continue;  // the camera (no wrist) looks along its port line: planned below
+        for (int c = 0; c < 3; ++c, ++cases) {
+          const KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3 + c, in, m);
+          const PlanCheck check = checker.check(single(plan));
+          ASSERT_TRUE(check.ok()) << "track " << track.id << " case " << c << "\n" << allProblems(check);
+          ASSERT_EQ(check.segments.size(), plan.segments());
+          ASSERT_NEAR(check.cycle_s, track.robot.controller_cycle_s, 1e-15);
+          const JointTrajectory joints(check);
+          ASSERT_EQ(joints.cycles(), check.times.size());
+          const kin::ArmKinematics arm = track.kinematics();
+          const TrackSamples* ts = check.track(track.id);
+          ASSERT_TRUE(ts && ts->planned);
+          Setpoints sp;
+          for (std::size_t k = 0; k < joints.cycles(); k += 7) {
+            ASSERT_TRUE(joints.setpoint(k, sp));
+            ASSERT_TRUE(sp.active[static_cast<std::size_t>(track.id - 1)]);
+            const kin::Transform fk = arm.tipPose(sp.joints[static_cast<std::size_t>(track.id - 1)]);
+            const kin::PoseError e = kin::poseError(fk, ts->poses[k].transform());
+            ASSERT_LT(e.position_mm, 1e-6) << "sample " << k;
+            ASSERT_LT(e.orientation_rad, 1e-8) << "sample " << k;
+            ASSERT_TRUE(setup.track(track.id).robot.chain.withinLimits(sp.joints[static_cast<std::size_t>(track.id - 1)].robot));
+          }
+          ASSERT_FALSE(joints.setpoint(joints.cycles(), sp));
+        }
+      }
+  EXPECT_EQ(cases, 36);
+}
+
+TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesItPass) {
+  test::Random rnd(82);
+  PlanChecker checker = makeChecker();
+  const Track& track = defaultSetUp().track(1);
+  for (const Interpolation in : kInterp)
+    for (const Mode m : kModes)
+      for (int c = 0; c < 4; ++c) {
+        const std::size_t fast = static_cast<std::size_t>(c % 3);
+        KeyFramePlan plan = planWithFastSegment(rnd, track, in, m, fast, 0.08);
+        const PlanCheck check = checker.check(single(plan));
+        ASSERT_FALSE(check.ok());
+        const SegmentVerdict& v = check.segments[fast];
+        ASSERT_EQ(v.problem(), Problem::TooFast) << allProblems(check);
+        ASSERT_GT(v.extra_time_s, 0.0);
+        ASSERT_NEAR(v.required_factor, (v.duration() + v.extra_time_s) / v.duration(), 1e-12);
+        const std::string msg = v.message();
+        const std::string seg = "segment " + std::to_string(fast) + ".." + std::to_string(fast + 1);
+        ASSERT_NE(msg.find(seg), std::string::npos) << msg;
+        ASSERT_NE(msg.find("extend the time between key-frame"), std::string::npos) << msg;
+        ASSERT_NE(check.problems().front().find("segment"), std::string::npos);
+        // Apply the suggestion: the segment passes (in stop mode the segments are independent: the whole plan).
+        plan.stretchSegment(fast, v.extra_time_s);
+        const PlanCheck again = checker.check(single(plan));
+        ASSERT_TRUE(again.segments[fast].ok()) << again.segments[fast].message();
+        if (m == Mode::Stop) { ASSERT_TRUE(again.ok()) << allProblems(again); }
+        // The suggestion is not wildly generous: 15 % less extra time is still too fast (peak ratio > 1).
+        KeyFramePlan less = plan;
+        less.stretchSegment(fast, -0.15 * v.extra_time_s);
+        if (m == Mode::Stop) { ASSERT_TRUE(checker.check(single(less)).segments[fast].tooFast()); }
+      }
+}
+
+TEST(PlanChecker, PlanDrivingATipIntoAnotherInstrumentIsRefusedNamingTheParts) {
+  const aramis::SetUp& setup = defaultSetUp();
+  PlanChecker checker = makeChecker();
+  const Track& right = setup.track(1);
+  const Track& left = setup.track(2);
+  const kin::Vector3 s = setup.situs_center_mm;
+  test::Random rnd(83);
+  for (int c = 0; c < 8; ++c) {
+    // The left instrument holds still with its jaws on its port line; the right tip is driven onto the left
+    // shaft, 10 to 25 mm behind the left wrist.
+    // Both below and behind the situs centre (z < 0), away from the camera, which looks in from z > 0.
+    const kin::Vector3 left_tip = s + kin::Vector3(rnd.uniform(-25, -10), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
+    const kin::Vector3 dir = (left_tip - left.port_mm).normalized();
+    const kin::Vector3 target = left_tip - (9.0 + rnd.uniform(10.0, 25.0)) * dir;
+    const kin::Pose left_pose = test::tipPose(left.port_mm, left_tip, 0.0, 0.0, 0.0);
+    KeyFramePlan hold{2, Interpolation::Linear, Mode::Stop, {{0.0, left_pose, 0.0, {}}, {4.0, left_pose, 0.0, {}}}};
+    const kin::Vector3 start = s + kin::Vector3(rnd.uniform(20, 35), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
+    KeyFramePlan drive{1,
+                       c % 2 ? Interpolation::Spline : Interpolation::Linear,
+                       c % 2 ? Mode::NonStop : Mode::Stop,
+                       {{0.0, test::tipPose(right.port_mm, start, 0.0, 0.0, 0.3), 0.0, {}},
+                        {3.0, test::tipPose(right.port_mm, target, 0.0, 0.0, 0.3), 1.0, {}}}};
+    // Each plan alone is fine.
+    ASSERT_TRUE(checker.check(single(hold)).ok());
+    const PlanCheck check = checker.check(KeyFrameProgram{{drive, hold}});
+    ASSERT_FALSE(check.ok()) << "case " << c;
+    const SegmentVerdict& v = check.segments[0];
+    ASSERT_EQ(v.track, 1);
+    ASSERT_EQ(v.problem(), Problem::Collision) << allProblems(check);
+    ASSERT_NE(v.colliding_parts.find("right."), std::string::npos) << v.colliding_parts;
+    ASSERT_NE(v.colliding_parts.find("left."), std::string::npos) << v.colliding_parts;
+    ASSERT_GT(v.collision_at_s, 0.0);
+    ASSERT_LE(v.collision_at_s, 3.0);
+    ASSERT_NE(v.message().find("segment 0..1"), std::string::npos);
+    ASSERT_NE(v.message().find("collision at t ="), std::string::npos);
+    ASSERT_THROW(JointTrajectory{check}, PlanRefused);
+  }
+}
+
+TEST(PlanChecker, UnreachablePlanIsRefused) {
+  const aramis::SetUp& setup = defaultSetUp();
+  PlanChecker checker = makeChecker();
+  test::Random rnd(84);
+  for (int c = 0; c < 6; ++c) {
+    const Track& track = setup.tracks[static_cast<std::size_t>(c % 3)];
+    KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3, Interpolation::Spline,
+                                            c % 2 ? Mode::Stop : Mode::NonStop);
+    // The last key-frame 450 mm below the situs centre: deeper than the shaft reaches through the port.
+    plan.keyframes[2].pose.position_mm = setup.situs_center_mm - kin::Vector3(0.0, 450.0, 0.0);
+    const PlanCheck check = checker.check(single(plan));
+    ASSERT_FALSE(check.ok());
+    ASSERT_EQ(check.segments[1].problem(), Problem::Unreachable) << allProblems(check);
+    // In stop mode the segments are independent: the first one is fine. (In non-stop mode its tangent already
+    // heads for the unreachable key-frame.)
+    if (c % 2) { ASSERT_TRUE(check.segments[0].ok()) << allProblems(check); }
+    ASSERT_NE(check.segments[1].message().find("segment 1..2"), std::string::npos);
+    ASSERT_NE(check.segments[1].message().find("unreachable"), std::string::npos);
+    ASSERT_THROW(JointTrajectory{check}, PlanRefused);
+  }
+}
+
+TEST(PlanChecker, CycleAndTracksAreChecked) {
+  const aramis::SetUp& setup = defaultSetUp();
+  PlanChecker checker = makeChecker();
+  test::Random rnd(85);
+  const KeyFramePlan plan = test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear,
+                                                Mode::Stop);
+  EXPECT_NEAR(checker.robotCycle(single(plan)), 0.00711, 1e-12);
+  EXPECT_THROW(checker.check(single(plan), 0.02), ConfigError);  // coarser than the robot cycle
+  const PlanCheck fine = checker.check(single(plan), 0.005);
+  EXPECT_TRUE(fine.ok());
+  EXPECT_NEAR(fine.times[1] - fine.times[0], 0.005, 1e-12);
+  // Tracks without a plan stay at their home posture.
+  for (const TrackSamples& t : fine.tracks)
+    if (!t.planned) { EXPECT_EQ(t.joints.front().robot, setup.track(t.track).home); }
+  EXPECT_EQ(fine.tracks.size(), setup.tracks.size());
+}

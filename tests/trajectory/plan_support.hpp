@@ -1,0 +1,84 @@
+#pragma once
+// Random key-frame plans for the trajectory tests: free poses for the interpolation properties, and plans the
+// default set-up can run (hardware.md: tips within 60 mm of the situs centre, jaw axis within 40 deg of the
+// port line; we stay inside that with margin and keep the rotation between key-frames moderate).
+#include <cmath>
+
+#include "../unit/test_support.hpp"
+#include "aramis/model/setup.hpp"
+#include "aramis/trajectory/keyframe_plan.hpp"
+
+namespace aramis::test {
+
+// A pose whose jaw axis x_V lies within cone_rad of the line from the port to the tip, rolled by `roll`.
+inline kin::Pose tipPose(const kin::Vector3& port, const kin::Vector3& tip, double tilt_rad, double tilt_dir_rad,
+                         double roll_rad) {
+  const kin::Vector3 axis = (tip - port).normalized();
+  const kin::Vector3 helper = std::abs(axis.x()) < 0.9 ? kin::Vector3::UnitX() : kin::Vector3::UnitY();
+  const kin::Vector3 e1 = axis.cross(helper).normalized();
+  const kin::Vector3 e2 = axis.cross(e1);
+  const kin::Vector3 x_v =
+      std::cos(tilt_rad) * axis + std::sin(tilt_rad) * (std::cos(tilt_dir_rad) * e1 + std::sin(tilt_dir_rad) * e2);
+  const kin::Vector3 h2 = std::abs(x_v.x()) < 0.9 ? kin::Vector3::UnitX() : kin::Vector3::UnitY();
+  const kin::Vector3 y0 = x_v.cross(h2).normalized();
+  const kin::Vector3 y_v = Eigen::AngleAxisd(roll_rad, x_v) * y0;
+  kin::Matrix3 r;
+  r.col(0) = x_v;
+  r.col(1) = y_v;
+  r.col(2) = x_v.cross(y_v);
+  return {tip, kin::Quaternion(r).normalized()};
+}
+
+// A plan of `count` key-frames with arbitrary poses (interpolation properties need no robot).
+inline traj::KeyFramePlan freePlan(Random& rnd, int count, traj::Interpolation i, traj::Mode m) {
+  traj::KeyFramePlan plan;
+  plan.track = 1 + static_cast<int>(rnd.uniform(0.0, 3.999));
+  plan.interpolation = i;
+  plan.mode = m;
+  double t = rnd.uniform(-2.0, 2.0);
+  kin::Quaternion q = rnd.rotation();
+  for (int k = 0; k < count; ++k) {
+    traj::KeyFrame kf;
+    kf.t = t;
+    kf.pose.position_mm = kin::Vector3(0.0, 1050.0, 0.0) + rnd.unitVector() * rnd.uniform(0.0, 80.0);
+    q = (q * kin::Quaternion(Eigen::AngleAxisd(rnd.uniform(0.0, 2.5), rnd.unitVector()))).normalized();
+    kf.pose.orientation = q;
+    kf.grip = rnd.uniform(0.0, 1.0) < 0.5 ? 0.0 : 1.0;
+    plan.keyframes.push_back(kf);
+    t += rnd.uniform(0.2, 2.0);
+  }
+  return plan;
+}
+
+// Where the track's tip is at its home posture (the default set-up's instruments rest in the situs there).
+inline kin::Vector3 homeTip(const Track& track) {
+  return track.kinematics().tipPose(kin::ArmJoints{track.home, {}}).translation();
+}
+
+// A plan the default set-up reaches, slow enough for every speed limit: tips within `radius` of `centre` (use
+// homeTip(track) so that the tracks at home stay clear of it), the jaw axis within 15 deg of the port line, the roll within +-0.5 rad of a random base roll.
+inline traj::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const kin::Vector3& centre, int count,
+                                        traj::Interpolation i, traj::Mode m, double radius_mm = 12.0,
+                                        double min_step_s = 1.5) {
+  traj::KeyFramePlan plan;
+  plan.track = track.id;
+  plan.interpolation = i;
+  plan.mode = m;
+  const double base_roll = rnd.uniform(-kin::kPi, kin::kPi);
+  double t = 0.0;
+  for (int k = 0; k < count; ++k) {
+    kin::Vector3 d;
+    do d = kin::Vector3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1));
+    while (d.squaredNorm() > 1.0);
+    traj::KeyFrame kf;
+    kf.t = t;
+    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, kin::deg2rad(rnd.uniform(0.0, 15.0)),
+                      rnd.uniform(0.0, 2.0 * kin::kPi), base_roll + rnd.uniform(-0.5, 0.5));
+    kf.grip = k % 2 == 0 ? 0.0 : 1.0;
+    plan.keyframes.push_back(kf);
+    t += rnd.uniform(min_step_s, min_step_s + 1.0);
+  }
+  return plan;
+}
+
+}  // namespace aramis::test
