@@ -2,12 +2,15 @@
 // limits, collisions of all tracks) and written as a format-1 trajectory at the robot cycle.
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <cstdio>
+#include <memory>
 #include <iostream>
 #include <string>
 
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/storage/store.hpp"
 #include "aramis/trajectory/plan_checker.hpp"
 #include "cli.hpp"
 
@@ -33,10 +36,45 @@ io::Recording toRecording(const traj::PlanCheck& check) {
   return rec;
 }
 
+// Store errors about the request (URL, unknown plan id, a name the store refuses) are bad input (exit 2).
+[[noreturn]] void rethrowStoreError(const storage::StoreError& e) {
+  using K = storage::StoreError::Kind;
+  if (e.kind() == K::kBadUrl || e.kind() == K::kNotFound || e.kind() == K::kBadInput) throw UsageError(e.what());
+  throw;
+}
+
+std::unique_ptr<storage::Store> openDb(const Args& args) {
+  const auto url = args.get("db");
+  if (!url) {
+    if (args.get("save") || args.get("from-db")) throw UsageError("--save and --from-db need --db URL (formats.md 2)");
+    return nullptr;
+  }
+  try {
+    return storage::openStore(*url);
+  } catch (const storage::StoreError& e) {
+    rethrowStoreError(e);
+  }
+}
+
+// The program from --in KF.json or from the store (--from-db ID).
+traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
+  const auto id = args.get("from-db");
+  if (args.get("in") && id) throw UsageError("give either --in or --from-db, not both");
+  if (!id) return traj::loadKeyFrames(args.require("in"));
+  const double number = args.number("from-db", 0.0);
+  if (!(number >= 1.0) || number != std::floor(number)) throw UsageError("--from-db needs a plan id (1, 2, ...)");
+  try {
+    const storage::KeyframePlanRecord rec = db->loadKeyframePlan(static_cast<storage::Id>(number));
+    return traj::parseKeyFrames(rec.json, "db key-frame plan " + *id + " ('" + rec.name + "')");
+  } catch (const storage::StoreError& e) {
+    rethrowStoreError(e);
+  }
+}
+
 int runKeyframes(const Args& args) {
-  const std::string in = args.require("in");
   const std::string out = args.require("out");
-  const traj::KeyFrameProgram program = traj::loadKeyFrames(in);
+  const std::unique_ptr<storage::Store> db = openDb(args);
+  const traj::KeyFrameProgram program = loadProgram(args, db.get());
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
   const traj::PlanningConfig config = traj::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
   const double cycle_ms = args.number("cycle-ms", 0.0);
@@ -50,6 +88,16 @@ int runKeyframes(const Args& args) {
     return kExitUnsafe;
   }
   io::writeTrajectoryCsv(out, toRecording(check));
+  storage::Id saved = 0;
+  if (const auto name = args.get("save")) {
+    // One record per program; track 0 marks a program of several tracks (the "plans" form).
+    const int track = program.plans.size() == 1 ? program.plans.front().track : 0;
+    try {
+      saved = db->saveKeyframePlan(*name, track, traj::keyFramesJson(program));
+    } catch (const storage::StoreError& e) {
+      rethrowStoreError(e);
+    }
+  }
   nlohmann::ordered_json summary;
   summary["ok"] = true;
   summary["duration"] = check.duration();
@@ -57,6 +105,7 @@ int runKeyframes(const Args& args) {
   summary["segments"] = check.segments.size();
   summary["tracks"] = program.plans.size();
   summary["cycle_ms"] = check.cycle_s * 1000.0;
+  if (saved != 0) summary["plan_id"] = saved;
   std::printf("%s\n", summary.dump().c_str());
   return kExitOk;
 }
@@ -66,8 +115,8 @@ int runKeyframes(const Args& args) {
 Command keyframesCommand() {
   return {"keyframes",
           "interpolate and check a key-frame plan, write its trajectory",
-          "usage: aramis-cli keyframes --in KF.json --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
-          "                            [--planning NAME|FILE]\n\n"
+          "usage: aramis-cli keyframes --in KF.json|--from-db ID --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
+          "                            [--planning NAME|FILE] [--db URL [--save NAME]]\n\n"
           "KF.json (formats.md 5, docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
           "\"mode\":\"nonstop\"|\"stop\",\"keyframes\":[{\"t\":0,\"pose\":[x,y,z,qw,qx,qy,qz],\"grip\":0},...]}, or\n"
           "{\"plans\":[...]} for several tracks. Poses are the tip frame V in the basis frame (mm, unit quaternion).\n"
@@ -79,8 +128,10 @@ Command keyframesCommand() {
           "stdout: {\"ok\":true,\"duration\":S,\"samples\":N,\"segments\":K,\"tracks\":T,\"cycle_ms\":C}, or\n"
           "{\"ok\":false,\"reason\":\"...\"} with exit 4 when a segment is unreachable, collides or is too fast: the\n"
           "reason names the track, the segment (key-frame i..i+1) and what to change (for a speed limit the time\n"
-          "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n",
-          {"in", "out", "setup", "cycle-ms", "planning"},
+          "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n"
+          "--db URL (formats.md 2: sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
+          "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n",
+          {"in", "out", "setup", "cycle-ms", "planning", "db", "save", "from-db"},
           {},
           runKeyframes};
 }
