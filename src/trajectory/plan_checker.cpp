@@ -26,6 +26,16 @@ void unwrapRoll(double& roll, double previous, const kin::JointLimits& limits) {
   if (limits.contains(nearest)) roll = nearest;
 }
 
+// An instrument without a wrist (the endoscope) looks along its shaft: its x_V must lie on the line from the
+// port to the tip. Interpolated orientations between key-frames on that line leave it slightly; the minimal
+// rotation that takes x_V back onto it keeps the roll about the view axis.
+void alignWithPort(PoseSample& p, const kin::Vector3& port) {
+  const kin::Vector3 axis = p.position_mm - port;
+  if (axis.norm() < 1e-9) return;
+  const kin::Vector3 x_v = p.orientation * kin::Vector3::UnitX();
+  p.orientation = (kin::Quaternion::FromTwoVectors(x_v, axis.normalized()) * p.orientation).normalized();
+}
+
 }  // namespace
 
 struct PlanChecker::TrackPass {
@@ -135,6 +145,7 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
   kin::ArmJoints current{track.home, {}};
   for (std::size_t k = 0; k < times.size(); ++k) {
     pass.poses.push_back(pass.trajectory.at(times[k]));
+    if (!track.instrument.has_wrist) alignWithPort(pass.poses.back(), track.port_mm);
     const PoseSample& p = pass.poses.back();
     kin::ArmSolution s = arm.solve(p.transform(), current);
     if (s.ok) {

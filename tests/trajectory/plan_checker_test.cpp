@@ -54,9 +54,11 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
   for (const Interpolation in : kInterp)
     for (const Mode m : kModes)
       for (const Track& track : setup.tracks) {
-        if (track.id == 4) continue;  // the camera (no wrist) looks along its port line: planned below
         for (int c = 0; c < 3; ++c, ++cases) {
-          const KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3 + c, in, m);
+          // The camera pivots in its port with a long lever to its elbow, which rests 23 mm from the
+          // neighbouring elbows at home: it gets small moves only.
+          const double radius = track.instrument.has_wrist ? 12.0 : 4.0;
+          const KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3 + c, in, m, radius);
           const PlanCheck check = checker.check(single(plan));
           ASSERT_TRUE(check.ok()) << "track " << track.id << " case " << c << "\n" << allProblems(check);
           ASSERT_EQ(check.segments.size(), plan.segments());
@@ -79,7 +81,7 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
           ASSERT_FALSE(joints.setpoint(joints.cycles(), sp));
         }
       }
-  EXPECT_EQ(cases, 36);
+  EXPECT_EQ(cases, 48);
 }
 
 TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesItPass) {

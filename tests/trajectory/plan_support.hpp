@@ -72,7 +72,9 @@ inline traj::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const k
     while (d.squaredNorm() > 1.0);
     traj::KeyFrame kf;
     kf.t = t;
-    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, kin::deg2rad(rnd.uniform(0.0, 15.0)),
+    // An instrument without a wrist (the camera) can only look along its port line.
+    const double tilt = track.instrument.has_wrist ? kin::deg2rad(rnd.uniform(0.0, 15.0)) : 0.0;
+    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, tilt,
                       rnd.uniform(0.0, 2.0 * kin::kPi), base_roll + rnd.uniform(-0.5, 0.5));
     kf.grip = k % 2 == 0 ? 0.0 : 1.0;
     plan.keyframes.push_back(kf);
