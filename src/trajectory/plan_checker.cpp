@@ -9,7 +9,8 @@ namespace aramis::traj {
 namespace {
 
 constexpr double kFactorMargin = 1.01;  // each estimate of the stretch factor aims 1 % below the limit
-constexpr int kMaxFactorRounds = 12;
+constexpr int kMaxFactorRounds = 40;  // replanning rounds of suggestTimes
+constexpr double kMaxStretch = 50.0;  // a segment that would need more than 51 times its duration is hopeless
 
 // A number with a fixed count of decimals.
 std::string fixed(double value, int decimals) {
@@ -20,10 +21,15 @@ std::string fixed(double value, int decimals) {
 
 // The trocar solution's roll lies in (-pi, pi]; a roll joint with a wider range takes the 2 pi equivalent nearest
 // the previous sample (the same tip pose), so that a motion through +-180 deg does not jump a full turn.
-void unwrapRoll(double& roll, double previous, const kin::JointLimits& limits) {
+// False when the continuous roll would leave the joint's range (the solver's value is then a full turn away).
+bool unwrapRoll(double& roll, double previous, const kin::JointLimits& limits) {
   const double turn = 2.0 * kin::kPi;
   const double nearest = roll + turn * std::round((previous - roll) / turn);
-  if (limits.contains(nearest)) roll = nearest;
+  if (limits.contains(nearest)) {
+    roll = nearest;
+    return true;
+  }
+  return std::abs(roll - previous) <= kin::kPi;
 }
 
 // An instrument without a wrist (the endoscope) looks along its shaft: its x_V must lie on the line from the
@@ -81,6 +87,17 @@ std::string SegmentVerdict::message() const {
              " or change the timing of the other track)";
     case Problem::TooFast: {
       const bool tip = peak_limit == "tip";
+      if (!time_helps)
+        return where + ": " + (tip ? std::string("the tip") : "joint " + peak_limit) + " would move at " +
+               fixed(peak_speed, 1) + (tip ? " mm/s" : " deg/s") + " at t = " + fixed(peak_at_s, 3) + " s, " +
+               fixed(100.0 * peak_speed_ratio, 0) + " % of its limit, and more time does not help (the arm passes" +
+               " a singularity or changes its posture there); move key-frame " + std::to_string(segment) + " or " +
+               std::to_string(segment + 1) + " or change its orientation";
+      if (extra_time_s <= 0.0)
+        return where + ": " + (tip ? std::string("the tip") : "joint " + peak_limit) + " would move at " +
+               fixed(peak_speed, 1) + (tip ? " mm/s" : " deg/s") + " at t = " + fixed(peak_at_s, 3) + " s, " +
+               fixed(100.0 * peak_speed_ratio, 0) + " % of its limit, because a neighbouring segment is too short: it" +
+               " passes once the extra time suggested for that segment is given";
       const char* unit = tip ? "mm/s" : "deg/s";
       return where + ": " + (tip ? std::string("the tip") : "joint " + peak_limit) + " would move at " +
              fixed(peak_speed, 1) + " " + unit + " at t = " + fixed(peak_at_s, 3) + " s, " +
@@ -148,10 +165,14 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
     if (!track.instrument.has_wrist) alignWithPort(pass.poses.back(), track.port_mm);
     const PoseSample& p = pass.poses.back();
     kin::ArmSolution s = arm.solve(p.transform(), current);
-    if (s.ok) {
-      unwrapRoll(s.joints.instrument.roll_rad, current.instrument.roll_rad, track.instrument.geometry.roll);
-      current = s.joints;
+    if (s.ok && k > 0 &&
+        !unwrapRoll(s.joints.instrument.roll_rad, current.instrument.roll_rad, track.instrument.geometry.roll)) {
+      s.ok = false;
+      s.message = "instrument roll would turn past the end of its range [" +
+                  fixed(kin::rad2deg(track.instrument.geometry.roll.min_rad), 0) + ", " +
+                  fixed(kin::rad2deg(track.instrument.geometry.roll.max_rad), 0) + "] deg";
     }
+    if (s.ok) current = s.joints;
     pass.joints.push_back(current);
     pass.solved.push_back(s.ok ? 1 : 0);
     if (!s.ok && pass.first_failure[p.segment] < 0) {
@@ -234,23 +255,55 @@ void PlanChecker::collisionPass(PlanCheck& check) {
   }
 }
 
-void PlanChecker::suggestTime(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
-                              SegmentVerdict& verdict) const {
-  const double duration = verdict.duration();
-  double factor = verdict.peak_speed_ratio * kFactorMargin;
+void PlanChecker::suggestTimes(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+                               SegmentVerdict* verdicts) const {
+  // Replan with the worst too-fast segment stretched by its ratio (and 1 %), until no segment is too fast. One
+  // segment at a time, worst first: in non-stop mode a key-frame's tangent depends on both segments beside it,
+  // so the speed that a too-short segment causes near its ends shows up in its neighbours too, and stretching
+  // the worst one first keeps the neighbours' suggestions small. In stop mode the segments are independent and
+  // every segment needs exactly one round. A segment whose peak does not fall with more time (a joint that
+  // jumps: the arm passes a singularity or changes its branch) is marked so and left as it is.
+  const std::size_t n = plan.segments();
+  KeyFramePlan stretched = plan;
+  std::vector<double> extra(n, 0.0);
+  std::vector<unsigned char> hopeless(n, 0);
+  std::vector<SegmentVerdict> v(verdicts, verdicts + n);
   for (int round = 0; round < kMaxFactorRounds; ++round) {
-    KeyFramePlan stretched = plan;
-    const double extra = std::ceil((factor - 1.0) * duration * 100.0) / 100.0;
-    stretched.stretchSegment(verdict.segment, extra);
-    const std::vector<double> times = sampleTimes(std::min(start_s, stretched.startTime()), stretched.endTime(), cycle_s);
-    const TrackPass pass = kinematicsPass(stretched, track, times);
-    std::vector<SegmentVerdict> v(stretched.segments());
-    speedPass(track, pass, times, v.data());
-    const double ratio = v[verdict.segment].peak_speed_ratio;
-    verdict.extra_time_s = extra;
-    verdict.required_factor = (duration + extra) / duration;
-    if (ratio <= 1.0 || pass.first_failure[verdict.segment] >= 0) return;
-    factor = verdict.required_factor * ratio * kFactorMargin;
+    std::size_t worst = n;
+    for (std::size_t i = 0; i < n; ++i)
+      if (!hopeless[i] && v[i].reachable && v[i].tooFast() &&
+          (worst == n || v[i].peak_speed_ratio > v[worst].peak_speed_ratio))
+        worst = i;
+    if (worst == n) break;
+    const double duration = stretched.keyframes[worst + 1].t - stretched.keyframes[worst].t;
+    const double more = std::ceil((v[worst].peak_speed_ratio * kFactorMargin - 1.0) * duration * 100.0) / 100.0;
+    if (extra[worst] + more > kMaxStretch * verdicts[worst].duration()) {
+      hopeless[worst] = 1;
+      continue;
+    }
+    KeyFramePlan trial = stretched;
+    trial.stretchSegment(worst, more);
+    const std::vector<double> times = sampleTimes(std::min(start_s, trial.startTime()), trial.endTime(), cycle_s);
+    const TrackPass pass = kinematicsPass(trial, track, times);
+    std::vector<SegmentVerdict> w(n);
+    for (std::size_t i = 0; i < n; ++i) w[i].reachable = pass.first_failure[i] < 0;
+    speedPass(track, pass, times, w.data());
+    // Speeds scale with 1 / factor when time helps; a jump keeps its ratio. Hopeless: still too fast and less
+    // than a third of the expected drop.
+    const double old_ratio = v[worst].peak_speed_ratio, new_ratio = w[worst].peak_speed_ratio;
+    const double expected_drop = old_ratio * (1.0 - duration / (duration + more));
+    if (new_ratio > 1.0 && old_ratio - new_ratio < expected_drop / 3.0) {
+      hopeless[worst] = 1;
+      continue;
+    }
+    stretched = std::move(trial);
+    extra[worst] += more;
+    v = std::move(w);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    verdicts[i].time_helps = !hopeless[i];
+    verdicts[i].extra_time_s = hopeless[i] ? 0.0 : extra[i];
+    verdicts[i].required_factor = (verdicts[i].duration() + verdicts[i].extra_time_s) / verdicts[i].duration();
   }
 }
 
@@ -288,9 +341,7 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
       out.segments.push_back(v);
     }
     speedPass(track, pass, out.times, out.segments.data() + first);
-    for (std::size_t s = first; s < out.segments.size(); ++s)
-      if (out.segments[s].reachable && out.segments[s].tooFast())
-        suggestTime(plan, track, program.startTime(), cycle_s, out.segments[s]);
+    suggestTimes(plan, track, program.startTime(), cycle_s, out.segments.data() + first);
     TrackSamples ts;
     ts.track = plan.track;
     ts.planned = true;

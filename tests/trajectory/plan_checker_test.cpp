@@ -97,6 +97,7 @@ TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesIt
         ASSERT_FALSE(check.ok());
         const SegmentVerdict& v = check.segments[fast];
         ASSERT_EQ(v.problem(), Problem::TooFast) << allProblems(check);
+        ASSERT_TRUE(v.time_helps) << v.message();
         ASSERT_GT(v.extra_time_s, 0.0);
         ASSERT_NEAR(v.required_factor, (v.duration() + v.extra_time_s) / v.duration(), 1e-12);
         const std::string msg = v.message();
@@ -104,10 +105,14 @@ TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesIt
         ASSERT_NE(msg.find(seg), std::string::npos) << msg;
         ASSERT_NE(msg.find("extend the time between key-frame"), std::string::npos) << msg;
         ASSERT_NE(check.problems().front().find("segment"), std::string::npos);
-        // Apply the suggestion: the segment passes (in stop mode the segments are independent: the whole plan).
-        plan.stretchSegment(fast, v.extra_time_s);
+        // Apply the suggestions (in stop mode only the fast segment has one; in non-stop mode its neighbours
+        // may have small ones too, since they share its key-frames' tangents): the plan passes.
+        for (std::size_t i = 0; i < plan.segments(); ++i) {
+          if (m == Mode::Stop && i != fast) { ASSERT_EQ(check.segments[i].extra_time_s, 0.0); }
+          plan.stretchSegment(i, check.segments[i].extra_time_s);
+        }
         const PlanCheck again = checker.check(single(plan));
-        ASSERT_TRUE(again.segments[fast].ok()) << again.segments[fast].message();
+        for (const SegmentVerdict& w : again.segments) { ASSERT_FALSE(w.tooFast()) << allProblems(again); }
         if (m == Mode::Stop) { ASSERT_TRUE(again.ok()) << allProblems(again); }
         // The suggestion is not wildly generous: 15 % less extra time is still too fast (peak ratio > 1).
         KeyFramePlan less = plan;

@@ -37,8 +37,14 @@ struct SegmentVerdict {
   std::string peak_limit;          // "J2", "instrument yaw", "tip"
   double peak_speed = 0.0;         // deg/s for joints, mm/s for the tip
   double limit_speed = 0.0;        // same unit
-  double required_factor = 1.0;    // the segment's duration must grow by this factor
-  double extra_time_s = 0.0;       // = (required_factor - 1) * duration, rounded up to 10 ms
+  // The segment's duration must grow by this factor; with the extra times of all segments of the track applied
+  // the track is within every speed limit. 1 (extra 0) for a segment that is only too fast because a neighbour
+  // is too short (non-stop mode: the key-frame tangents are shared).
+  double required_factor = 1.0;
+  double extra_time_s = 0.0;  // = (required_factor - 1) * duration, in steps of 10 ms
+  // false: the peak does not fall with more time (a joint jumps: singularity or posture change); the key-frames
+  // must move instead.
+  bool time_helps = true;
 
   bool tooFast() const { return peak_speed_ratio > 1.0; }
   Problem problem() const;  // the most serious one: unreachable, then collision, then speed

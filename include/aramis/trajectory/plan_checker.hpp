@@ -3,8 +3,8 @@
 // track's ArmKinematics (trocar and robot IK, joint limits), the joint speed limits of the robot and instrument
 // descriptions and the Cartesian tip speed limit of the planning settings, and the collision check of all tracks
 // at every sample (SetupCollisionModel; tracks without a plan stay at their home posture). A segment that is too
-// fast gets the factor by which its duration must grow: found by replanning the track with the stretched segment
-// until the segment passes, so that applying the suggestion does make it pass.
+// fast gets the factor by which its duration must grow: found by replanning the track with its worst segment
+// stretched until no segment is too fast, so that applying the suggestions does make the track pass.
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
@@ -33,8 +33,9 @@ class PlanChecker {
   void speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
                  SegmentVerdict* verdicts) const;
   void collisionPass(PlanCheck& check);
-  void suggestTime(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
-                   SegmentVerdict& verdict) const;
+  // The extra time of every too-fast segment of one track (verdicts[0 .. plan.segments())).
+  void suggestTimes(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+                    SegmentVerdict* verdicts) const;
 
   SetUp setup_;
   PlanningConfig config_;
