@@ -126,7 +126,15 @@ std::vector<std::string> PlanCheck::problems() const {
       default: return v->peak_at_s;
     }
   };
-  std::stable_sort(bad.begin(), bad.end(), [&](auto* a, auto* b) { return when(a) < when(b); });
+  // Earliest first, but a segment that is only too fast because of its neighbour after the others: the first
+  // line is then always one that says what to change.
+  const auto follower = [](const SegmentVerdict* v) {
+    return v->problem() == Problem::TooFast && v->time_helps && v->extra_time_s <= 0.0;
+  };
+  std::stable_sort(bad.begin(), bad.end(), [&](auto* a, auto* b) {
+    if (follower(a) != follower(b)) return !follower(a);
+    return when(a) < when(b);
+  });
   std::vector<std::string> out;
   for (const SegmentVerdict* v : bad) out.push_back(v->message());
   return out;
@@ -299,6 +307,9 @@ void PlanChecker::suggestTimes(const KeyFramePlan& plan, const Track& track, dou
     stretched = std::move(trial);
     extra[worst] += more;
     v = std::move(w);
+    // The neighbours share this segment's key-frame tangents: give them another chance.
+    if (worst > 0) hopeless[worst - 1] = 0;
+    if (worst + 1 < n) hopeless[worst + 1] = 0;
   }
   for (std::size_t i = 0; i < n; ++i) {
     verdicts[i].time_helps = !hopeless[i];
