@@ -4,8 +4,8 @@
 
 #include <cmath>
 #include <cstdio>
-#include <memory>
 #include <iostream>
+#include <memory>
 #include <string>
 
 #include "aramis/io/trajectory_csv.hpp"

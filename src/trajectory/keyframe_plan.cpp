@@ -88,7 +88,8 @@ void KeyFramePlan::validate(const std::string& context) const {
       fail(at + ".t", "time " + std::to_string(k.t) + " s is not after key-frame " + std::to_string(i - 1) + " (" +
                           std::to_string(keyframes[i - 1].t) + " s)");
     if (!k.pose.position_mm.allFinite()) fail(at + ".pose", "position not finite");
-    if (!(std::abs(k.pose.orientation.norm() - 1.0) <= kQuaternionTolerance)) fail(at + ".pose", "not a unit quaternion");
+    if (!(std::abs(k.pose.orientation.norm() - 1.0) <= kQuaternionTolerance))
+      fail(at + ".pose", "not a unit quaternion");
     if (!(k.grip >= 0.0 && k.grip <= 1.0)) fail(at + ".grip", "must be between 0 (open) and 1 (closed)");
     for (const double v : {k.tcb.tension, k.tcb.continuity, k.tcb.bias})
       if (!(std::abs(v) <= 1.0)) fail(at + ".tcb", "tension, continuity and bias must lie in [-1, 1]");

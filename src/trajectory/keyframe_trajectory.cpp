@@ -68,8 +68,7 @@ kin::Matrix3 rightJacobian(const kin::Vector3& v) {
   return kin::Matrix3::Identity() - (1.0 - std::cos(theta)) / t2 * k + (theta - std::sin(theta)) / (t2 * theta) * k * k;
 }
 
-KeyFrameTrajectory::KeyFrameTrajectory(const KeyFramePlan& plan, const InterpolationSettings& settings)
-    : plan_(plan) {
+KeyFrameTrajectory::KeyFrameTrajectory(const KeyFramePlan& plan, const InterpolationSettings& settings) : plan_(plan) {
   plan_.validate();
   for (KeyFrame& k : plan_.keyframes) k.pose.orientation.normalize();
   build(settings);

@@ -9,8 +9,8 @@ namespace aramis::traj {
 namespace {
 
 constexpr double kFactorMargin = 1.01;  // each estimate of the stretch factor aims 1 % below the limit
-constexpr int kMaxFactorRounds = 40;  // replanning rounds of suggestTimes
-constexpr double kMaxStretch = 50.0;  // a segment that would need more than 51 times its duration is hopeless
+constexpr int kMaxFactorRounds = 40;    // replanning rounds of suggestTimes
+constexpr double kMaxStretch = 50.0;    // a segment that would need more than 51 times its duration is hopeless
 
 // A number with a fixed count of decimals.
 std::string fixed(double value, int decimals) {
@@ -73,8 +73,8 @@ Problem SegmentVerdict::problem() const {
 
 std::string SegmentVerdict::message() const {
   const std::string where = "track " + std::to_string(track) + " (" + track_name + ") segment " +
-                            std::to_string(segment) + ".." + std::to_string(segment + 1) + " (" +
-                            fixed(t0, 3) + " s to " + fixed(t1, 3) + " s)";
+                            std::to_string(segment) + ".." + std::to_string(segment + 1) + " (" + fixed(t0, 3) +
+                            " s to " + fixed(t1, 3) + " s)";
   switch (problem()) {
     case Problem::None: return {};
     case Problem::Unreachable:
@@ -101,11 +101,10 @@ std::string SegmentVerdict::message() const {
       const char* unit = tip ? "mm/s" : "deg/s";
       return where + ": " + (tip ? std::string("the tip") : "joint " + peak_limit) + " would move at " +
              fixed(peak_speed, 1) + " " + unit + " at t = " + fixed(peak_at_s, 3) + " s, " +
-             fixed(100.0 * peak_speed_ratio, 0) + " % of its limit " + fixed(limit_speed, 1) + " " +
-             unit + "; extend the time between key-frame " + std::to_string(segment) + " and " +
-             std::to_string(segment + 1) + " by at least " + fixed(extra_time_s, 2) + " s (" +
-             fixed(duration(), 3) + " s -> " + fixed(duration() + extra_time_s, 3) + " s, x" +
-             fixed(required_factor, 2) + ")";
+             fixed(100.0 * peak_speed_ratio, 0) + " % of its limit " + fixed(limit_speed, 1) + " " + unit +
+             "; extend the time between key-frame " + std::to_string(segment) + " and " + std::to_string(segment + 1) +
+             " by at least " + fixed(extra_time_s, 2) + " s (" + fixed(duration(), 3) + " s -> " +
+             fixed(duration() + extra_time_s, 3) + " s, x" + fixed(required_factor, 2) + ")";
     }
   }
   return {};
@@ -218,8 +217,8 @@ void PlanChecker::speedPass(const Track& track, const TrackPass& pass, const std
       consider(v, std::abs(b.robot[j] - a.robot[j]) / dt, chain.limits(j).max_speed_rad_s, track.robot.joint_names[j],
                mid, deg);
     if (track.instrument.has_wrist) {
-      consider(v, std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt, ig.yaw.max_speed_rad_s,
-               "instrument yaw", mid, deg);
+      consider(v, std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt, ig.yaw.max_speed_rad_s, "instrument yaw",
+               mid, deg);
       consider(v, std::abs(b.instrument.pitch_rad - a.instrument.pitch_rad) / dt, ig.pitch.max_speed_rad_s,
                "instrument pitch", mid, deg);
     }
@@ -237,11 +236,13 @@ void PlanChecker::collisionPass(PlanCheck& check) {
   std::array<std::ptrdiff_t, collision::kMaxTracks> first{-1, -1, -1, -1};
   for (std::size_t i = 0; i < check.segments.size(); ++i) {
     const int id = check.segments[i].track;
-    if (first[static_cast<std::size_t>(id - 1)] < 0) first[static_cast<std::size_t>(id - 1)] = static_cast<std::ptrdiff_t>(i);
+    if (first[static_cast<std::size_t>(id - 1)] < 0)
+      first[static_cast<std::size_t>(id - 1)] = static_cast<std::ptrdiff_t>(i);
   }
   std::array<std::ptrdiff_t, collision::kMaxTracks> track_index{-1, -1, -1, -1};
   for (std::size_t i = 0; i < check.tracks.size(); ++i)
-    if (check.tracks[i].planned) track_index[static_cast<std::size_t>(check.tracks[i].track - 1)] = static_cast<std::ptrdiff_t>(i);
+    if (check.tracks[i].planned)
+      track_index[static_cast<std::size_t>(check.tracks[i].track - 1)] = static_cast<std::ptrdiff_t>(i);
   for (std::size_t k = 0; k < check.times.size(); ++k) {
     for (const TrackSamples& t : check.tracks)
       if (t.planned) joints[static_cast<std::size_t>(t.track - 1)] = t.joints[k];
@@ -250,7 +251,8 @@ void PlanChecker::collisionPass(PlanCheck& check) {
     for (const collision::PartPair& pair : report.pairs) {
       const std::string parts = collisions_.partName(pair.a) + " / " + collisions_.partName(pair.b);
       for (const int id : {pair.a.track, pair.b.track}) {
-        if (id < 1 || first[static_cast<std::size_t>(id - 1)] < 0 || track_index[static_cast<std::size_t>(id - 1)] < 0) continue;
+        if (id < 1 || first[static_cast<std::size_t>(id - 1)] < 0 || track_index[static_cast<std::size_t>(id - 1)] < 0)
+          continue;
         const TrackSamples& ts = check.tracks[static_cast<std::size_t>(track_index[static_cast<std::size_t>(id - 1)])];
         SegmentVerdict& v =
             check.segments[static_cast<std::size_t>(first[static_cast<std::size_t>(id - 1)]) + ts.poses[k].segment];

@@ -110,7 +110,9 @@ TEST(KeyFrameInterpolation, ZeroVelocityAtTheEndsAndAtEveryKeyFrameInStopMode) {
           if (k + 1 < plan.keyframes.size()) {
             ASSERT_LT((traj.at(t + h).position_mm - s.position_mm).norm() / h, 1e-3) << "plan " << c;
           }
-          if (k > 0) { ASSERT_LT((s.position_mm - traj.at(t - h).position_mm).norm() / h, 1e-3) << "plan " << c; }
+          if (k > 0) {
+            ASSERT_LT((s.position_mm - traj.at(t - h).position_mm).norm() / h, 1e-3) << "plan " << c;
+          }
         }
       }
 }
@@ -137,7 +139,9 @@ TEST(KeyFrameInterpolation, DistanceCoveredWhileAcceleratingIsHalfTaTimesVc) {
       const double braking = (b.pose.position_mm - traj.at(b.t - td).position_mm).norm();
       ASSERT_NEAR(braking, td * vc / 2, 1e-9 * (1.0 + length)) << "plan " << c << " segment " << i;
       // Between the ramps the speed is v_c; at t_a / 2 it is v_c / 2 (the sigmoid's midpoint).
-      if (T > ta + td + 1e-3) { ASSERT_NEAR(traj.at(a.t + T / 2).velocity_mm_s.norm(), vc, 1e-9 * (1.0 + vc)); }
+      if (T > ta + td + 1e-3) {
+        ASSERT_NEAR(traj.at(a.t + T / 2).velocity_mm_s.norm(), vc, 1e-9 * (1.0 + vc));
+      }
       ASSERT_NEAR(traj.at(a.t + ta / 2).velocity_mm_s.norm(), vc / 2, 1e-9 * (1.0 + vc));
     }
   }
@@ -173,8 +177,12 @@ TEST(SigmoidRamp, ClosedFormWarpEqualsTheIntegralOfItsRate) {
     }
     ASSERT_DOUBLE_EQ(ramp.tau(T), T);
     ASSERT_EQ(ramp.tau(0.0), 0.0);
-    if (ta > 0.0) { ASSERT_EQ(ramp.rate(0.0), 0.0); }
-    if (td > 0.0) { ASSERT_EQ(ramp.rate(T), 0.0); }
+    if (ta > 0.0) {
+      ASSERT_EQ(ramp.rate(0.0), 0.0);
+    }
+    if (td > 0.0) {
+      ASSERT_EQ(ramp.rate(T), 0.0);
+    }
   }
 }
 
@@ -235,7 +243,9 @@ TEST(KeyFrameInterpolation, SampleTimesRunAtTheCycleAndIncludeTheEnd) {
     for (std::size_t k = 1; k < t.size(); ++k) {
       ASSERT_GT(t[k], t[k - 1]);
       ASSERT_LE(t[k] - t[k - 1], cycle * (1 + 1e-9));
-      if (k + 1 < t.size()) { ASSERT_NEAR(t[k] - t[k - 1], cycle, 1e-9); }
+      if (k + 1 < t.size()) {
+        ASSERT_NEAR(t[k] - t[k - 1], cycle, 1e-9);
+      }
     }
   }
 }

@@ -152,11 +152,13 @@ TEST(KeyFramePlanFile, InsertingAStoredPartShiftsItAndTheLaterKeyFrames) {
     const KeyFramePlan into = test::freePlan(rnd, 2 + c % 6, Interpolation::Spline, Mode::NonStop);
     const KeyFramePlan part = test::freePlan(rnd, 2 + c % 5, Interpolation::Linear, Mode::Stop);
     // A sub-range of the part's key-frames and a place between two key-frames of `into`.
-    const std::size_t first = static_cast<std::size_t>(rnd.uniform(0.0, static_cast<double>(part.keyframes.size()) - 1e-9));
+    const std::size_t first =
+        static_cast<std::size_t>(rnd.uniform(0.0, static_cast<double>(part.keyframes.size()) - 1e-9));
     const std::size_t last =
         first + static_cast<std::size_t>(rnd.uniform(0.0, static_cast<double>(part.keyframes.size() - first) - 1e-9));
     const double from = part.keyframes[first].t, to = part.keyframes[last].t;
-    const std::size_t after = static_cast<std::size_t>(rnd.uniform(0.0, static_cast<double>(into.keyframes.size()) - 1e-9));
+    const std::size_t after =
+        static_cast<std::size_t>(rnd.uniform(0.0, static_cast<double>(into.keyframes.size()) - 1e-9));
     const double room = after + 1 < into.keyframes.size() ? into.keyframes[after + 1].t - into.keyframes[after].t : 1.0;
     const double at = into.keyframes[after].t + rnd.uniform(0.05, 0.95) * room;
     const double gap = rnd.uniform(0.1, 1.0);

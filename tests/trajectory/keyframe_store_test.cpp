@@ -46,9 +46,9 @@ TEST(KeyFrameStore, ProgramsSurviveTheSqliteStore) {
         plan.track = p + 1;
         program.plans.push_back(plan);
       }
-      saved.emplace_back(store->saveKeyframePlan("plan" + std::to_string(c), program.plans.front().track,
-                                                 keyFramesJson(program)),
-                         program);
+      saved.emplace_back(
+          store->saveKeyframePlan("plan" + std::to_string(c), program.plans.front().track, keyFramesJson(program)),
+          program);
     }
     for (const auto& [id, program] : saved) {
       const storage::KeyframePlanRecord rec = store->loadKeyframePlan(id);
@@ -81,17 +81,18 @@ TEST(KeyFrameStore, CliSavesAndPlansAStoredProgram) {
   const auto kf = tempPath("kf.json"), a = tempPath("a.csv"), b = tempPath("b.csv");
   std::filesystem::remove(db);
   test::Random rnd(96);
-  const KeyFramePlan plan = test::reachablePlan(rnd, setup.track(3), test::homeTip(setup.track(3)), 3,
-                                                Interpolation::Spline, Mode::NonStop);
+  const KeyFramePlan plan =
+      test::reachablePlan(rnd, setup.track(3), test::homeTip(setup.track(3)), 3, Interpolation::Spline, Mode::NonStop);
   saveKeyFrames(kf, KeyFrameProgram{{plan}});
   const std::string url = "sqlite:" + db.string();
-  const auto saved = test::runCli("keyframes --in " + kf.string() + " --out " + a.string() + " --db " + url +
-                                  " --save knot-approach");
+  const auto saved =
+      test::runCli("keyframes --in " + kf.string() + " --out " + a.string() + " --db " + url + " --save knot-approach");
   ASSERT_EQ(saved.code, 0) << test::cliStderr();
   const nlohmann::json s = nlohmann::json::parse(saved.out);
   ASSERT_TRUE(s.contains("plan_id"));
   const auto id = s["plan_id"].get<long long>();
-  const auto loaded = test::runCli("keyframes --from-db " + std::to_string(id) + " --db " + url + " --out " + b.string());
+  const auto loaded =
+      test::runCli("keyframes --from-db " + std::to_string(id) + " --db " + url + " --out " + b.string());
   ASSERT_EQ(loaded.code, 0) << test::cliStderr();
   EXPECT_EQ(readText(a), readText(b));
   {

@@ -19,9 +19,8 @@ namespace {
 class KeyframesCli : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir = std::filesystem::temp_directory_path() /
-          ("aramis_kfcli_" + std::to_string(::getpid()) + "_" +
-           ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir = std::filesystem::temp_directory_path() / ("aramis_kfcli_" + std::to_string(::getpid()) + "_" +
+                                                    ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir);
     setup = aramis::SetUp::loadNamed("default");
   }
@@ -38,9 +37,9 @@ nlohmann::json summary(const std::string& out) { return nlohmann::json::parse(ou
 TEST_F(KeyframesCli, ReachablePlanGivesAFormat1TrajectoryAtTheRobotCycle) {
   test::Random rnd(91);
   for (int c = 0; c < 4; ++c) {
-    const KeyFramePlan plan = test::reachablePlan(rnd, setup.track(1 + c % 3), test::homeTip(setup.track(1 + c % 3)), 3 + c % 2,
-                                                  c % 2 ? Interpolation::Linear : Interpolation::Spline,
-                                                  c % 2 ? Mode::Stop : Mode::NonStop);
+    const KeyFramePlan plan =
+        test::reachablePlan(rnd, setup.track(1 + c % 3), test::homeTip(setup.track(1 + c % 3)), 3 + c % 2,
+                            c % 2 ? Interpolation::Linear : Interpolation::Spline, c % 2 ? Mode::Stop : Mode::NonStop);
     saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
     const auto r = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("traj.csv"));
     ASSERT_EQ(r.code, 0) << test::cliStderr();
@@ -60,8 +59,8 @@ TEST_F(KeyframesCli, ReachablePlanGivesAFormat1TrajectoryAtTheRobotCycle) {
     ASSERT_EQ(rows.back().grip, plan.keyframes.back().grip);
   }
   // A finer cycle is accepted, a coarser one is bad input.
-  const KeyFramePlan plan = test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear,
-                                                Mode::Stop);
+  const KeyFramePlan plan =
+      test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear, Mode::Stop);
   saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
   const auto fine = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("fine.csv") + " --cycle-ms 2");
   ASSERT_EQ(fine.code, 0) << test::cliStderr();
@@ -75,7 +74,9 @@ TEST_F(KeyframesCli, ReachablePlanGivesAFormat1TrajectoryAtTheRobotCycle) {
 TEST_F(KeyframesCli, TooFastPlanExits4NamingTheSegmentAndWritesNothing) {
   test::Random rnd(92);
   KeyFramePlan plan;
-  do plan = test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 3, Interpolation::Linear, Mode::Stop);
+  do
+    plan =
+        test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 3, Interpolation::Linear, Mode::Stop);
   while ((plan.keyframes[2].pose.position_mm - plan.keyframes[1].pose.position_mm).norm() < 20.0);
   plan.keyframes[2].t = plan.keyframes[1].t + 0.08;
   saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
@@ -92,8 +93,8 @@ TEST_F(KeyframesCli, TooFastPlanExits4NamingTheSegmentAndWritesNothing) {
 
 TEST_F(KeyframesCli, UnreachableAndCollidingPlansExit4) {
   test::Random rnd(93);
-  KeyFramePlan plan = test::reachablePlan(rnd, setup.track(2), test::homeTip(setup.track(2)), 2, Interpolation::Spline,
-                                          Mode::NonStop);
+  KeyFramePlan plan =
+      test::reachablePlan(rnd, setup.track(2), test::homeTip(setup.track(2)), 2, Interpolation::Spline, Mode::NonStop);
   plan.keyframes[1].pose.position_mm = setup.situs_center_mm - kin::Vector3(0, 450, 0);
   saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
   auto r = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("traj.csv"));

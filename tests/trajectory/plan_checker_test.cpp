@@ -76,7 +76,8 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
             const kin::PoseError e = kin::poseError(fk, ts->poses[k].transform());
             ASSERT_LT(e.position_mm, 1e-6) << "sample " << k;
             ASSERT_LT(e.orientation_rad, 1e-8) << "sample " << k;
-            ASSERT_TRUE(setup.track(track.id).robot.chain.withinLimits(sp.joints[static_cast<std::size_t>(track.id - 1)].robot));
+            ASSERT_TRUE(setup.track(track.id).robot.chain.withinLimits(
+                sp.joints[static_cast<std::size_t>(track.id - 1)].robot));
           }
           ASSERT_FALSE(joints.setpoint(joints.cycles(), sp));
         }
@@ -108,16 +109,24 @@ TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesIt
         // Apply the suggestions (in stop mode only the fast segment has one; in non-stop mode its neighbours
         // may have small ones too, since they share its key-frames' tangents): the plan passes.
         for (std::size_t i = 0; i < plan.segments(); ++i) {
-          if (m == Mode::Stop && i != fast) { ASSERT_EQ(check.segments[i].extra_time_s, 0.0); }
+          if (m == Mode::Stop && i != fast) {
+            ASSERT_EQ(check.segments[i].extra_time_s, 0.0);
+          }
           plan.stretchSegment(i, check.segments[i].extra_time_s);
         }
         const PlanCheck again = checker.check(single(plan));
-        for (const SegmentVerdict& w : again.segments) { ASSERT_FALSE(w.tooFast()) << allProblems(again); }
-        if (m == Mode::Stop) { ASSERT_TRUE(again.ok()) << allProblems(again); }
+        for (const SegmentVerdict& w : again.segments) {
+          ASSERT_FALSE(w.tooFast()) << allProblems(again);
+        }
+        if (m == Mode::Stop) {
+          ASSERT_TRUE(again.ok()) << allProblems(again);
+        }
         // The suggestion is not wildly generous: 15 % less extra time is still too fast (peak ratio > 1).
         KeyFramePlan less = plan;
         less.stretchSegment(fast, -0.15 * v.extra_time_s);
-        if (m == Mode::Stop) { ASSERT_TRUE(checker.check(single(less)).segments[fast].tooFast()); }
+        if (m == Mode::Stop) {
+          ASSERT_TRUE(checker.check(single(less)).segments[fast].tooFast());
+        }
       }
 }
 
@@ -175,7 +184,9 @@ TEST(PlanChecker, UnreachablePlanIsRefused) {
     ASSERT_EQ(check.segments[1].problem(), Problem::Unreachable) << allProblems(check);
     // In stop mode the segments are independent: the first one is fine. (In non-stop mode its tangent already
     // heads for the unreachable key-frame.)
-    if (c % 2) { ASSERT_TRUE(check.segments[0].ok()) << allProblems(check); }
+    if (c % 2) {
+      ASSERT_TRUE(check.segments[0].ok()) << allProblems(check);
+    }
     ASSERT_NE(check.segments[1].message().find("segment 1..2"), std::string::npos);
     ASSERT_NE(check.segments[1].message().find("unreachable"), std::string::npos);
     ASSERT_THROW(JointTrajectory{check}, PlanRefused);
@@ -186,8 +197,8 @@ TEST(PlanChecker, CycleAndTracksAreChecked) {
   const aramis::SetUp& setup = defaultSetUp();
   PlanChecker checker = makeChecker();
   test::Random rnd(85);
-  const KeyFramePlan plan = test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear,
-                                                Mode::Stop);
+  const KeyFramePlan plan =
+      test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear, Mode::Stop);
   EXPECT_NEAR(checker.robotCycle(single(plan)), 0.00711, 1e-12);
   EXPECT_THROW(checker.check(single(plan), 0.02), ConfigError);  // coarser than the robot cycle
   const PlanCheck fine = checker.check(single(plan), 0.005);
@@ -195,6 +206,8 @@ TEST(PlanChecker, CycleAndTracksAreChecked) {
   EXPECT_NEAR(fine.times[1] - fine.times[0], 0.005, 1e-12);
   // Tracks without a plan stay at their home posture.
   for (const TrackSamples& t : fine.tracks)
-    if (!t.planned) { EXPECT_EQ(t.joints.front().robot, setup.track(t.track).home); }
+    if (!t.planned) {
+      EXPECT_EQ(t.joints.front().robot, setup.track(t.track).home);
+    }
   EXPECT_EQ(fine.tracks.size(), setup.tracks.size());
 }

@@ -56,7 +56,8 @@ inline kin::Vector3 homeTip(const Track& track) {
 }
 
 // A plan the default set-up reaches, slow enough for every speed limit: tips within `radius` of `centre` (use
-// homeTip(track) so that the tracks at home stay clear of it), the jaw axis within 15 deg of the port line, the roll within +-0.5 rad of a random base roll.
+// homeTip(track) so that the tracks at home stay clear of it), the jaw axis within 15 deg of the port line, the roll
+// within +-0.5 rad of a random base roll.
 inline traj::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const kin::Vector3& centre, int count,
                                         traj::Interpolation i, traj::Mode m, double radius_mm = 12.0,
                                         double min_step_s = 1.5) {
@@ -74,8 +75,8 @@ inline traj::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const k
     kf.t = t;
     // An instrument without a wrist (the camera) can only look along its port line.
     const double tilt = track.instrument.has_wrist ? kin::deg2rad(rnd.uniform(0.0, 15.0)) : 0.0;
-    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, tilt,
-                      rnd.uniform(0.0, 2.0 * kin::kPi), base_roll + rnd.uniform(-0.5, 0.5));
+    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, tilt, rnd.uniform(0.0, 2.0 * kin::kPi),
+                      base_roll + rnd.uniform(-0.5, 0.5));
     kf.grip = k % 2 == 0 ? 0.0 : 1.0;
     plan.keyframes.push_back(kf);
     t += rnd.uniform(min_step_s, min_step_s + 1.0);

@@ -27,8 +27,8 @@ struct Tcb {
 };
 
 struct KeyFrame {
-  double t = 0.0;  // s on the plan's timeline
-  kin::Pose pose;  // frame V, basis frame 0, mm and unit quaternion
+  double t = 0.0;     // s on the plan's timeline
+  kin::Pose pose;     // frame V, basis frame 0, mm and unit quaternion
   double grip = 0.0;  // 0 open, 1 closed; a step at t (formats.md 1)
   Tcb tcb;
 };

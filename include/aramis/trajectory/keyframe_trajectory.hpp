@@ -27,7 +27,7 @@
 namespace aramis::traj {
 
 struct InterpolationSettings {
-  double ramp_s = 0.3;    // t_a = t_d of eq. 3.8, at most half of the segment that ramps
+  double ramp_s = 0.3;     // t_a = t_d of eq. 3.8, at most half of the segment that ramps
   double sigmoid_n = 6.0;  // the acclivity n of eq. 3.8
 };
 

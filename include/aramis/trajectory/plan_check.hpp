@@ -34,9 +34,9 @@ struct SegmentVerdict {
   // Speed: the highest ratio of speed to limit over the segment and which limit it is.
   double peak_speed_ratio = 0.0;  // <= 1 within the limits
   double peak_at_s = 0.0;
-  std::string peak_limit;          // "J2", "instrument yaw", "tip"
-  double peak_speed = 0.0;         // deg/s for joints, mm/s for the tip
-  double limit_speed = 0.0;        // same unit
+  std::string peak_limit;    // "J2", "instrument yaw", "tip"
+  double peak_speed = 0.0;   // deg/s for joints, mm/s for the tip
+  double limit_speed = 0.0;  // same unit
   // The segment's duration must grow by this factor; with the extra times of all segments of the track applied
   // the track is within every speed limit. 1 (extra 0) for a segment that is only too fast because a neighbour
   // is too short (non-stop mode: the key-frame tangents are shared).
@@ -56,16 +56,16 @@ struct SegmentVerdict {
 
 struct TrackSamples {
   int track = 0;
-  bool planned = false;             // false: the track stays at its home posture
-  std::vector<PoseSample> poses;    // at PlanCheck::times (planned tracks only)
+  bool planned = false;                // false: the track stays at its home posture
+  std::vector<PoseSample> poses;       // at PlanCheck::times (planned tracks only)
   std::vector<kin::ArmJoints> joints;  // at PlanCheck::times
   std::vector<unsigned char> solved;   // IK solved at that time (planned tracks)
 };
 
 struct PlanCheck {
   double cycle_s = 0.0;
-  std::vector<double> times;          // common sample times of all tracks
-  std::vector<TrackSamples> tracks;   // every track of the set-up, ascending id
+  std::vector<double> times;             // common sample times of all tracks
+  std::vector<TrackSamples> tracks;      // every track of the set-up, ascending id
   std::vector<SegmentVerdict> segments;  // every segment of every planned track, by track then segment
 
   bool ok() const;
