@@ -135,6 +135,7 @@ std::vector<std::string> PlanCheck::problems() const {
     return when(a) < when(b);
   });
   std::vector<std::string> out;
+  out.reserve(bad.size());
   for (const SegmentVerdict* v : bad) out.push_back(v->message());
   return out;
 }
