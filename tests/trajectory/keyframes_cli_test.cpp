@@ -64,7 +64,8 @@ TEST_F(KeyframesCli, ReachablePlanGivesAFormat1TrajectoryAtTheRobotCycle) {
   saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
   const auto fine = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("fine.csv") + " --cycle-ms 2");
   ASSERT_EQ(fine.code, 0) << test::cliStderr();
-  const auto& rows = io::readTrajectoryCsv(path("fine.csv")).tracks.at(1);
+  const io::Recording fine_rec = io::readTrajectoryCsv(path("fine.csv"));
+  const auto& rows = fine_rec.tracks.at(1);
   EXPECT_NEAR(rows[1].t - rows[0].t, 0.002, 1e-9);
   EXPECT_EQ(test::runCli("keyframes --in " + path("kf.json") + " --out " + path("c.csv") + " --cycle-ms 20").code, 2);
   EXPECT_NE(test::cliStderr().find("robot cycle"), std::string::npos);
