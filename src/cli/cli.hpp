@@ -70,5 +70,6 @@ unsigned maxLost(const Args& args);  // --max-lost, --reply-timeout-ms of robot 
 long long replyTimeoutMs(const Args& args);
 Command vobsCommand();
 Command skillCommand();
+Command keyframesCommand();
 
 }  // namespace aramis::cli

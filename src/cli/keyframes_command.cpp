@@ -1,0 +1,139 @@
+// aramis-cli keyframes (formats.md 5): a key-frame program interpolated, checked (IK, joint and tip speed
+// limits, collisions of all tracks) and written as a format-1 trajectory at the robot cycle.
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/model/setup.hpp"
+#include "aramis/storage/store.hpp"
+#include "aramis/trajectory/plan_checker.hpp"
+#include "cli.hpp"
+
+namespace aramis::cli {
+
+namespace {
+
+io::Recording toRecording(const traj::PlanCheck& check) {
+  io::Recording rec;
+  for (const traj::TrackSamples& t : check.tracks) {
+    if (!t.planned) continue;
+    std::vector<io::TrajectorySample>& rows = rec.tracks[t.track];
+    rows.reserve(t.poses.size());
+    for (const traj::PoseSample& p : t.poses) {
+      io::TrajectorySample s;
+      s.t = p.t;
+      s.position = p.position_mm;
+      s.orientation = p.orientation;
+      s.grip = p.grip;
+      rows.push_back(s);
+    }
+  }
+  return rec;
+}
+
+// Store errors about the request (URL, unknown plan id, a name the store refuses) are bad input (exit 2).
+[[noreturn]] void rethrowStoreError(const storage::StoreError& e) {
+  using K = storage::StoreError::Kind;
+  if (e.kind() == K::kBadUrl || e.kind() == K::kNotFound || e.kind() == K::kBadInput) throw UsageError(e.what());
+  throw;
+}
+
+std::unique_ptr<storage::Store> openDb(const Args& args) {
+  const auto url = args.get("db");
+  if (!url) {
+    if (args.get("save") || args.get("from-db")) throw UsageError("--save and --from-db need --db URL (formats.md 2)");
+    return nullptr;
+  }
+  try {
+    return storage::openStore(*url);
+  } catch (const storage::StoreError& e) {
+    rethrowStoreError(e);
+  }
+}
+
+// The program from --in KF.json or from the store (--from-db ID).
+traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
+  const auto id = args.get("from-db");
+  if (args.get("in") && id) throw UsageError("give either --in or --from-db, not both");
+  if (!id) return traj::loadKeyFrames(args.require("in"));
+  const double number = args.number("from-db", 0.0);
+  if (!(number >= 1.0) || number != std::floor(number)) throw UsageError("--from-db needs a plan id (1, 2, ...)");
+  try {
+    const storage::KeyframePlanRecord rec = db->loadKeyframePlan(static_cast<storage::Id>(number));
+    return traj::parseKeyFrames(rec.json, "db key-frame plan " + *id + " ('" + rec.name + "')");
+  } catch (const storage::StoreError& e) {
+    rethrowStoreError(e);
+  }
+}
+
+int runKeyframes(const Args& args) {
+  const std::string out = args.require("out");
+  const std::unique_ptr<storage::Store> db = openDb(args);
+  const traj::KeyFrameProgram program = loadProgram(args, db.get());
+  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const traj::PlanningConfig config = traj::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
+  const double cycle_ms = args.number("cycle-ms", 0.0);
+  if (args.get("cycle-ms") && !(cycle_ms > 0.0)) throw UsageError("--cycle-ms must be positive");
+  traj::PlanChecker checker(setup, config);
+  const traj::PlanCheck check = checker.check(program, cycle_ms / 1000.0);
+  if (!check.ok()) {
+    const std::vector<std::string> problems = check.problems();
+    for (const std::string& p : problems) std::cerr << "aramis-cli: " << p << "\n";
+    std::printf("%s\n", nlohmann::json({{"ok", false}, {"reason", problems.front()}}).dump().c_str());
+    return kExitUnsafe;
+  }
+  io::writeTrajectoryCsv(out, toRecording(check));
+  storage::Id saved = 0;
+  if (const auto name = args.get("save")) {
+    // One record per program; track 0 marks a program of several tracks (the "plans" form).
+    const int track = program.plans.size() == 1 ? program.plans.front().track : 0;
+    try {
+      saved = db->saveKeyframePlan(*name, track, traj::keyFramesJson(program));
+    } catch (const storage::StoreError& e) {
+      rethrowStoreError(e);
+    }
+  }
+  nlohmann::ordered_json summary;
+  summary["ok"] = true;
+  summary["duration"] = check.duration();
+  summary["samples"] = check.times.size();
+  summary["segments"] = check.segments.size();
+  summary["tracks"] = program.plans.size();
+  summary["cycle_ms"] = check.cycle_s * 1000.0;
+  if (saved != 0) summary["plan_id"] = saved;
+  std::printf("%s\n", summary.dump().c_str());
+  return kExitOk;
+}
+
+}  // namespace
+
+Command keyframesCommand() {
+  return {"keyframes",
+          "interpolate and check a key-frame plan, write its trajectory",
+          "usage: aramis-cli keyframes --in KF.json|--from-db ID --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
+          "                            [--planning NAME|FILE] [--db URL [--save NAME]]\n\n"
+          "KF.json (formats.md 5, docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
+          "\"mode\":\"nonstop\"|\"stop\",\"keyframes\":[{\"t\":0,\"pose\":[x,y,z,qw,qx,qy,qz],\"grip\":0},...]}, or\n"
+          "{\"plans\":[...]} for several tracks. Poses are the tip frame V in the basis frame (mm, unit quaternion).\n"
+          "The plan is interpolated (docs/trajectory.md), sampled every C ms (default: the robot cycle,\n"
+          "controller.cycle_ms of the robot description; C may only be shorter), and every sample is checked:\n"
+          "trocar and robot IK within the joint limits, the joint speed limits (joints[].max_speed) and the tip\n"
+          "speed limit of the planning settings (models/planning/default.json), collisions of all tracks (tracks\n"
+          "without a plan stay at their home posture). TRAJ.csv is format 1 (formats.md 1) at that cycle.\n"
+          "stdout: {\"ok\":true,\"duration\":S,\"samples\":N,\"segments\":K,\"tracks\":T,\"cycle_ms\":C}, or\n"
+          "{\"ok\":false,\"reason\":\"...\"} with exit 4 when a segment is unreachable, collides or is too fast: the\n"
+          "reason names the track, the segment (key-frame i..i+1) and what to change (for a speed limit the time\n"
+          "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n"
+          "--db URL (formats.md 2: sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
+          "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n",
+          {"in", "out", "setup", "cycle-ms", "planning", "db", "save", "from-db"},
+          {},
+          runKeyframes};
+}
+
+}  // namespace aramis::cli
