@@ -28,7 +28,7 @@ NavierStokes2D::NavierStokes2D(const FlagGrid& flags, const FluidParams& params,
   fu_target_.assign(n, 0.0);
   fv_weight_.assign(n, 0.0);
   fv_target_.assign(n, 0.0);
-  row_sum_.assign(static_cast<std::size_t>(jmax_ + 2), 0.0);
+  row_sum_.assign(static_cast<std::size_t>(jmax_) + 2, 0.0);
 }
 
 double NavierStokes2D::stableTimeStep() const {

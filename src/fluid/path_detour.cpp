@@ -24,7 +24,7 @@ std::vector<std::uint8_t> freeCells(const FlagGrid& flags, int clearance) {
           const int nx = x + dx, ny = y + dy;
           if (nx >= 0 && ny >= 0 && nx < w && ny < h) ok = !flags.obstacle(nx, ny);
         }
-      free[static_cast<std::size_t>(y * w + x)] = ok ? 1 : 0;
+      free[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = ok ? 1 : 0;
     }
   return free;
 }
@@ -51,7 +51,8 @@ std::vector<Vec2> route(const std::vector<std::uint8_t>& free, int w, int h, int
         if (!free[static_cast<std::size_t>(n)]) continue;
         // no corner cutting between two blocked cells
         if (dx != 0 && dy != 0 &&
-            (!free[static_cast<std::size_t>(cy * w + nx)] || !free[static_cast<std::size_t>(ny * w + cx)]))
+            (!free[static_cast<std::size_t>(cy) * static_cast<std::size_t>(w) + static_cast<std::size_t>(nx)] ||
+             !free[static_cast<std::size_t>(ny) * static_cast<std::size_t>(w) + static_cast<std::size_t>(cx)]))
           continue;
         const double nd = d + ((dx != 0 && dy != 0) ? std::sqrt(2.0) : 1.0);
         if (nd < dist[static_cast<std::size_t>(n)]) {
@@ -63,7 +64,10 @@ std::vector<Vec2> route(const std::vector<std::uint8_t>& free, int w, int h, int
   }
   std::vector<Vec2> cells;
   if (!std::isfinite(dist[static_cast<std::size_t>(b)])) return cells;
-  for (int c = b; c != -1; c = from[static_cast<std::size_t>(c)]) cells.emplace_back(c % w + 0.5, c / w + 0.5);
+  for (int c = b; c != -1; c = from[static_cast<std::size_t>(c)]) {
+    const int row = c / w;  // the cell's centre: column and row plus one half
+    cells.emplace_back(c % w + 0.5, row + 0.5);
+  }
   std::reverse(cells.begin(), cells.end());
   return cells;
 }

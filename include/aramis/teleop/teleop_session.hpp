@@ -57,7 +57,7 @@ struct TrackCommand {
   kin::Transform basis_T_tip = kin::Transform::Identity();
   kin::ArmJoints joints;
   bool driven = false;  // a master drives it this cycle
-  double grip = 0.0;  // 0 open, 1 closed: the stylus button of the driving master
+  double grip = 0.0;    // 0 open, 1 closed: the stylus button of the driving master
   bool speed_limited = false, workspace_limited = false;
   bool unreachable = false;  // IK failed: the previous command holds
 };
