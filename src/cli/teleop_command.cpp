@@ -110,7 +110,7 @@ class RobotLoop {
     }
     if (out.t_s >= t0 - 1e-9 && out.t_s + 1e-9 >= next_output_) {
       next_output_ = out.t_s + output_every_s - 1e-9;
-      record(measured_);
+      teleop::appendToRecording(measured_, run_);
     }
     return measured_;
   }
@@ -127,19 +127,6 @@ class RobotLoop {
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     }
     throw std::runtime_error("the simulated robots did not start streaming within 5 s");
-  }
-
-  void record(const teleop::TeleopOutput& out) {
-    for (std::size_t i = 0; i < out.tracks.size(); ++i) {
-      const teleop::TrackCommand& tc = out.tracks[i];
-      if (!tc.present) continue;
-      io::TrajectorySample s;
-      s.t = out.t_s;
-      s.position = tc.basis_T_tip.translation();
-      s.orientation = kin::Quaternion(tc.basis_T_tip.linear()).normalized();
-      s.grip = tc.grip;
-      run_.tracks[static_cast<int>(i) + 1].push_back(s);
-    }
   }
 
   control::ControlUnit unit_;

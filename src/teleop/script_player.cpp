@@ -66,7 +66,9 @@ class ConsoleState {
   std::array<bool, kMaxMasters> seen_{};
 };
 
-void record(const TeleopOutput& out, io::Recording& run) {
+}  // namespace
+
+void appendToRecording(const TeleopOutput& out, io::Recording& run) {
   for (std::size_t i = 0; i < out.tracks.size(); ++i) {
     const TrackCommand& tc = out.tracks[i];
     if (!tc.present) continue;
@@ -78,6 +80,8 @@ void record(const TeleopOutput& out, io::Recording& run) {
     run.tracks[static_cast<int>(i) + 1].push_back(s);
   }
 }
+
+namespace {
 
 void count(const TeleopOutput& out, PlayReport& report) {
   ++report.cycles;
@@ -133,7 +137,7 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
     count(out, report);
     if (sink) sink(out);
     if (static_cast<double>(k) + 1e-9 >= next_output) {
-      record(out, report.run);
+      appendToRecording(out, report.run);
       next_output += output_every;
     }
   }

@@ -31,6 +31,9 @@ struct PlayReport {
   SessionPhase final_phase = SessionPhase::Idle;
 };
 
+// One format-1 row per present track of a cycle output (tip pose and grip), appended to `run`.
+void appendToRecording(const TeleopOutput& out, io::Recording& run);
+
 // Called after every session step with its output (the binding to robots or a recorder).
 using CycleSink = std::function<void(const TeleopOutput&)>;
 
