@@ -2,16 +2,21 @@
 // limits, collisions of all tracks) and written as a format-1 trajectory at the robot cycle.
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
 #include <string>
+#include <thread>
 
+#include "aramis/control/simulated_robots.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/trajectory/plan_checker.hpp"
+#include "aramis/trajectory/trajectory_executor.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -71,8 +76,57 @@ traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
   }
 }
 
+// Streams a checked plan to one aramis-simrobot per track behind the ControlUnit, in real time, and reports
+// how closely the robots ended on the plan's last set-points.
+nlohmann::ordered_json executeOnSimulatedRobots(const SetUp& setup, const traj::PlanCheck& check, int& exit_code) {
+  const traj::JointTrajectory trajectory(check);
+  traj::Setpoints sp;
+  trajectory.setpoint(0, sp);
+  control::ControlUnit unit(setup);
+  control::SimulatedRobotsOptions options;
+  for (const Track& t : setup.tracks)
+    if (sp.active[static_cast<std::size_t>(t.id - 1)])
+      options.initial[t.id] = sp.joints[static_cast<std::size_t>(t.id - 1)].robot;
+  control::SimulatedRobots robots(unit, options);
+  unit.useCollisionGate();
+  unit.start();
+  robots.waitStreaming();
+  const auto start = std::chrono::steady_clock::now();
+  for (std::size_t k = 0; k < trajectory.cycles() && !unit.emergencyStopped(); ++k) {
+    std::this_thread::sleep_until(start +
+                                  std::chrono::duration<double>(static_cast<double>(k) * trajectory.cycleSeconds()));
+    trajectory.setpoint(k, sp);
+    for (const Track& t : setup.tracks)
+      if (sp.active[static_cast<std::size_t>(t.id - 1)])
+        unit.command(t.id, sp.joints[static_cast<std::size_t>(t.id - 1)].robot);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the controllers settle on the last set-point
+  double worst = 0.0;
+  for (const Track& t : setup.tracks) {
+    if (!sp.active[static_cast<std::size_t>(t.id - 1)]) continue;
+    const control::RobotSample r = unit.robot(t.id);
+    for (int j = 0; j < kin::kRobotDof; ++j)
+      worst = std::max(worst, std::abs(r.measured[static_cast<std::size_t>(j)] -
+                                       sp.joints[static_cast<std::size_t>(t.id - 1)].robot[j]));
+  }
+  const bool stopped = unit.emergencyStopped();
+  const std::string reason = stopped ? unit.stopReason() : "";
+  unit.stop();
+  robots.servosOff();
+  nlohmann::ordered_json e;
+  e["cycles"] = trajectory.cycles();
+  e["final_error_deg"] = kin::rad2deg(worst);
+  if (stopped) {
+    e["stopped"] = reason;
+    exit_code = kExitLinkLost;
+  }
+  return e;
+}
+
 int runKeyframes(const Args& args) {
   const std::string out = args.require("out");
+  if (args.get("execute") && *args.get("execute") != "sim")
+    throw UsageError("--execute takes 'sim' (the simulated robots of the set-up)");
   const std::unique_ptr<storage::Store> db = openDb(args);
   const traj::KeyFrameProgram program = loadProgram(args, db.get());
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
@@ -106,8 +160,17 @@ int runKeyframes(const Args& args) {
   summary["tracks"] = program.plans.size();
   summary["cycle_ms"] = check.cycle_s * 1000.0;
   if (saved != 0) summary["plan_id"] = saved;
+  int exit_code = kExitOk;
+  if (const auto where = args.get("execute")) {
+    try {
+      summary["executed"] = executeOnSimulatedRobots(setup, check, exit_code);
+    } catch (const hal::LinkError& e) {
+      std::cerr << "aramis-cli: " << e.what() << "\n";
+      return kExitLinkLost;
+    }
+  }
   std::printf("%s\n", summary.dump().c_str());
-  return kExitOk;
+  return exit_code;
 }
 
 }  // namespace
@@ -116,7 +179,7 @@ Command keyframesCommand() {
   return {"keyframes",
           "interpolate and check a key-frame plan, write its trajectory",
           "usage: aramis-cli keyframes --in KF.json|--from-db ID --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
-          "                            [--planning NAME|FILE] [--db URL [--save NAME]]\n\n"
+          "                            [--planning NAME|FILE] [--db URL [--save NAME]] [--execute sim]\n\n"
           "KF.json (formats.md 5, docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
           "\"mode\":\"nonstop\"|\"stop\",\"keyframes\":[{\"t\":0,\"pose\":[x,y,z,qw,qx,qy,qz],\"grip\":0},...]}, or\n"
           "{\"plans\":[...]} for several tracks. Poses are the tip frame V in the basis frame (mm, unit quaternion).\n"
@@ -130,8 +193,11 @@ Command keyframesCommand() {
           "reason names the track, the segment (key-frame i..i+1) and what to change (for a speed limit the time\n"
           "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n"
           "--db URL (formats.md 2: sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
-          "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n",
-          {"in", "out", "setup", "cycle-ms", "planning", "db", "save", "from-db"},
+          "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n"
+          "--execute sim: after the checks pass, streams the joint trajectory in real time through the ControlUnit\n"
+          "to one aramis-simrobot per track (starting at the plan's first set-point) and adds\n"
+          "\"executed\":{\"cycles\":N,\"final_error_deg\":E} (exit 5 if a robot stops answering or is stopped).\n",
+          {"in", "out", "setup", "cycle-ms", "planning", "db", "save", "from-db", "execute"},
           {},
           runKeyframes};
 }

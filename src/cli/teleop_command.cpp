@@ -84,7 +84,7 @@ class RobotLoop {
     sims_ = std::make_unique<control::SimulatedRobots>(unit_, options);
     unit_.useCollisionGate();
     unit_.start();
-    waitRunning();
+    sims_->waitStreaming();
     for (const Track& t : setup.tracks) kinematics_.emplace(t.id, t.kinematics());
   }
   ~RobotLoop() {
@@ -119,16 +119,6 @@ class RobotLoop {
   std::string stopReason() const { return unit_.stopReason(); }
 
  private:
-  void waitRunning() {
-    for (int i = 0; i < 500; ++i) {
-      bool all = true;
-      for (int id : unit_.tracks()) all = all && unit_.robot(id).running;
-      if (all) return;
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
-    }
-    throw std::runtime_error("the simulated robots did not start streaming within 5 s");
-  }
-
   control::ControlUnit unit_;
   std::unique_ptr<control::SimulatedRobots> sims_;
   std::map<int, kin::ArmKinematics> kinematics_;

@@ -1,6 +1,8 @@
 #include "aramis/control/simulated_robots.hpp"
 
+#include <stdexcept>
 #include <string>
+#include <thread>
 
 #include "aramis/hal/mitsubishi_6sl.hpp"
 
@@ -37,6 +39,19 @@ SimulatedRobots::SimulatedRobots(ControlUnit& unit, const SimulatedRobotsOptions
 }
 
 SimulatedRobots::~SimulatedRobots() = default;
+
+void SimulatedRobots::waitStreaming(std::chrono::milliseconds timeout) const {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  for (;;) {
+    bool all = true;
+    for (int id : unit_.tracks()) all = all && unit_.robot(id).running;
+    if (all) return;
+    if (std::chrono::steady_clock::now() > until)
+      throw std::runtime_error("the simulated robots did not start streaming within " +
+                               std::to_string(timeout.count()) + " ms");
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+}
 
 void SimulatedRobots::servosOff() {
   for (const Track& t : unit_.setup().tracks) {

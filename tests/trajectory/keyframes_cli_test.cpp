@@ -140,3 +140,21 @@ TEST_F(KeyframesCli, MalformedInputExits2NamingFileAndKey) {
   EXPECT_EQ(help.code, 0);
   EXPECT_NE(help.out.find("usage: aramis-cli keyframes"), std::string::npos);
 }
+
+TEST_F(KeyframesCli, CheckedPlanExecutesOnTheSimulatedRobots) {
+  // A reachable plan streamed through the ControlUnit to one aramis-simrobot per track: the robots end on the
+  // plan's last set-point (the file's last row, solved here independently through the set-up's kinematics).
+  test::Random rnd(93);
+  const KeyFramePlan plan =
+      test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 3, Interpolation::Spline, Mode::NonStop);
+  saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
+  const auto r = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("traj.csv") + " --execute sim");
+  ASSERT_EQ(r.code, 0) << test::cliStderr();
+  const nlohmann::json s = summary(r.out);
+  ASSERT_TRUE(s.contains("executed")) << r.out;
+  EXPECT_EQ(s["executed"]["cycles"], s["samples"]);
+  EXPECT_LT(s["executed"]["final_error_deg"].get<double>(), 0.01) << r.out;
+  EXPECT_FALSE(s["executed"].contains("stopped")) << r.out;
+  EXPECT_EQ(test::runCli("keyframes --in " + path("kf.json") + " --out " + path("t2.csv") + " --execute real").code, 2);
+  EXPECT_FALSE(std::filesystem::exists(path("t2.csv")));
+}

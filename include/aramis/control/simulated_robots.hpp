@@ -27,6 +27,9 @@ class SimulatedRobots {
   SimulatedRobots(const SimulatedRobots&) = delete;
   SimulatedRobots& operator=(const SimulatedRobots&) = delete;
 
+  // After unit.start(): waits until every robot thread streams; throws std::runtime_error after `timeout`.
+  void waitStreaming(std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) const;
+
   // After unit.stop() or a halt: servos off on every link (errors ignored: the link may be gone).
   void servosOff();
 
