@@ -1,14 +1,24 @@
-# ---- aramis: the Qt GUI application (views from aramis_view, widgets from Qt, SoQt glue).
-find_package(Qt5 REQUIRED COMPONENTS Widgets OpenGL)
+# ---- aramis_gui: the Qt widgets and windows of the application (views from aramis_view, SoQt glue), as a
+# library so that the QTest GUI tests drive the same classes; aramis: the executable (main.cpp only).
+find_package(Qt5 REQUIRED COMPONENTS Widgets OpenGL Test)
 find_package(SoQt REQUIRED)
 
-add_executable(aramis
-  main.cpp
+set(ARAMIS_GUI_SOURCES
   command_line.cpp
   demo_motion.cpp
   main_window.cpp
   scene_snapshot.cpp)
-target_link_libraries(aramis PRIVATE aramis_view SoQt::SoQt Qt5::Widgets Qt5::OpenGL)
+# Panels (key-frame editor, learning panel, task editor, online GUI, plots) list their files here.
+include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
+
+add_library(aramis_gui STATIC ${ARAMIS_GUI_SOURCES})
+target_include_directories(aramis_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(aramis_gui PUBLIC aramis_view SoQt::SoQt Qt5::Widgets Qt5::OpenGL)
 # No Qt keyword macros (emit, signals, slots): the domain headers use such words; write Q_EMIT, Q_SLOTS.
-target_compile_definitions(aramis PRIVATE QT_NO_KEYWORDS)
+target_compile_definitions(aramis_gui PUBLIC QT_NO_KEYWORDS)
+set_target_properties(aramis_gui PROPERTIES AUTOMOC ON)
+aramis_warnings(aramis_gui)
+
+add_executable(aramis main.cpp)
+target_link_libraries(aramis PRIVATE aramis_gui)
 aramis_warnings(aramis)
