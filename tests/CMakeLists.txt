@@ -43,3 +43,14 @@ add_subdirectory(devices)
 add_subdirectory(hal)
 add_subdirectory(fluid)
 add_subdirectory(skill)
+
+# The test programs of the threaded layers and the processes they start: the ThreadSanitizer stage of
+# tools/dev.sh builds only this target (its ctest selects the same labels), not the whole tree.
+add_custom_target(aramis_threaded_tests)
+foreach(dir concurrency storage hal devices teleop)
+  get_directory_property(dir_targets DIRECTORY ${dir} BUILDSYSTEM_TARGETS)
+  if(dir_targets)
+    add_dependencies(aramis_threaded_tests ${dir_targets})
+  endif()
+endforeach()
+add_dependencies(aramis_threaded_tests aramis-cli aramis-simrobot aramis-forced aramis-simamp)

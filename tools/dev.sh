@@ -163,10 +163,14 @@ stage_ctest() {
     ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" 2>&1 | tee "$BUILD_DIR/ctest.log"
 }
 
+# Sanitizer builds: -O1 keeps the build and the run quick; -g1 (line tables) is all a sanitizer report needs for
+# file:line in its stack traces, and compiles about a quarter faster than full debug information.
+SANITIZER_FLAGS="-O1 -g1 -DNDEBUG"
+
 stage_asan_build() {
-  # ASan+UBSan (cmake/Sanitizers.cmake) on everything headless; -O1 keeps the build and the run quick.
+  # ASan+UBSan (cmake/Sanitizers.cmake) on everything headless.
   configure "$ASAN_BUILD_DIR" -DARAMIS_SANITIZE=address -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
-    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG"
+    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS"
   build_dir "$ASAN_BUILD_DIR"
 }
 
@@ -180,10 +184,12 @@ stage_asan_ctest() {
 }
 
 # ThreadSanitizer stage: the ControlUnit's real-time threads and their lock-free exchange (docs/control.md).
+# Only the threaded layers' tests and the processes they start are built (target aramis_threaded_tests in
+# tests/CMakeLists.txt); the other test programs stay unbuilt and their labels are not selected.
 stage_tsan_build() {
   configure "$TSAN_BUILD_DIR" -DARAMIS_SANITIZE=thread -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
-    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g -DNDEBUG"
-  build_dir "$TSAN_BUILD_DIR"
+    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS"
+  cmake --build "$TSAN_BUILD_DIR" -j "$JOBS" --target aramis_threaded_tests
 }
 
 stage_tsan_ctest() {
