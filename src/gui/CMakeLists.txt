@@ -4,16 +4,22 @@ find_package(Qt5 REQUIRED COMPONENTS Widgets OpenGL Test)
 find_package(SoQt REQUIRED)
 
 set(ARAMIS_GUI_SOURCES
+  background_task.cpp
   command_line.cpp
-  demo_motion.cpp
+  device_widgets.cpp
   main_window.cpp
-  scene_snapshot.cpp)
+  robot_widget.cpp
+  scene_browser.cpp
+  scene_snapshot.cpp
+  setup_model.cpp
+  simulated_setup_model.cpp
+  so_console_views.cpp)
 # Panels (key-frame editor, learning panel, task editor, online GUI, plots) list their files here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
 
 add_library(aramis_gui STATIC ${ARAMIS_GUI_SOURCES})
 target_include_directories(aramis_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aramis_gui PUBLIC aramis_view SoQt::SoQt Qt5::Widgets Qt5::OpenGL)
+target_link_libraries(aramis_gui PUBLIC aramis_view aramis_core SoQt::SoQt Qt5::Widgets Qt5::OpenGL)
 # No Qt keyword macros (emit, signals, slots): the domain headers use such words; write Q_EMIT, Q_SLOTS.
 target_compile_definitions(aramis_gui PUBLIC QT_NO_KEYWORDS)
 set_target_properties(aramis_gui PROPERTIES AUTOMOC ON)
@@ -22,3 +28,5 @@ aramis_warnings(aramis_gui)
 add_executable(aramis main.cpp)
 target_link_libraries(aramis PRIVATE aramis_gui)
 aramis_warnings(aramis)
+# The application starts one simulated robot controller per track (control::SimulatedRobots finds it beside).
+add_dependencies(aramis aramis-simrobot)

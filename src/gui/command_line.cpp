@@ -3,6 +3,7 @@
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 namespace aramis::gui {
 
@@ -20,7 +21,28 @@ double parseSeconds(const std::string& text) {
   return value;
 }
 
+constexpr std::pair<StereoMode, const char*> kStereoNames[] = {
+    {StereoMode::Off, "off"},
+    {StereoMode::Anaglyph, "anaglyph"},
+    {StereoMode::QuadBuffer, "quad-buffer"},
+    {StereoMode::InterleavedRows, "interleaved-rows"},
+    {StereoMode::InterleavedColumns, "interleaved-columns"},
+};
+
 }  // namespace
+
+StereoMode parseStereoMode(const std::string& text) {
+  for (const auto& [mode, name] : kStereoNames)
+    if (text == name) return mode;
+  throw UsageError("--stereo expects off, anaglyph, quad-buffer, interleaved-rows or interleaved-columns, not '" +
+                   text + "'");
+}
+
+const char* toString(StereoMode mode) {
+  for (const auto& [m, name] : kStereoNames)
+    if (m == mode) return name;
+  return "off";
+}
 
 std::optional<double> GuiOptions::quitTime() const {
   if (quit_after_s) return quit_after_s;
@@ -51,6 +73,10 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       const std::string file = take_value();
       if (file.empty()) throw UsageError("--screenshot expects a file name");
       options.screenshot = file;
+    } else if (name == "--stereo") {
+      options.stereo = parseStereoMode(take_value());
+    } else if (name == "--offline") {
+      options.offline = true;
     } else if (name == "--quit-after") {
       options.quit_after_s = parseSeconds(take_value());
     } else {
@@ -63,11 +89,16 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
 std::string usage(const std::string& program) {
   std::ostringstream os;
   os << "Usage: " << program << " [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS]\n"
+     << "       [--stereo MODE] [--offline]\n"
      << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
      << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
      << "  --screenshot FILE.png  write a picture of the main window before quitting\n"
      << "                         (after --quit-after, else after " << kScreenshotOnlyDelayS << " s)\n"
      << "  --quit-after SECONDS   quit this long after the start\n"
+     << "  --stereo MODE          stereo for the console's 3D screen: off, anaglyph, quad-buffer,\n"
+     << "                         interleaved-rows, interleaved-columns (also in the View menu)\n"
+     << "  --offline              do not start the simulated robot controllers: the robots hold the\n"
+     << "                         set-up's home postures and commands take effect at once\n"
      << "  -h, --help             show this help\n\n"
      << "Exit status: 0 ok, 1 the screenshot could not be written, 2 bad arguments or set-up.\n";
   return os.str();

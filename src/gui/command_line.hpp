@@ -1,6 +1,7 @@
 #pragma once
 // Command line of the GUI application (shared/spec/formats.md 6):
-//   aramis [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS] [--help]
+//   aramis [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS] [--stereo MODE]
+//          [--offline] [--help]
 // Parsed without Qt so that --help and argument errors need no display.
 #include <filesystem>
 #include <optional>
@@ -15,10 +16,18 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Coin3D stereo modes for the console's 3D screen (SoQtViewer::setStereoType).
+enum class StereoMode { Off, Anaglyph, QuadBuffer, InterleavedRows, InterleavedColumns };
+// "off", "anaglyph", "quad-buffer", "interleaved-rows", "interleaved-columns"; throws UsageError.
+StereoMode parseStereoMode(const std::string& text);
+const char* toString(StereoMode mode);
+
 struct GuiOptions {
   std::string setup = "default";                    // set-up name or file
   std::optional<std::filesystem::path> screenshot;  // PNG of the main window written before quitting
   std::optional<double> quit_after_s;               // quit this long after the start
+  StereoMode stereo = StereoMode::Off;
+  bool offline = false;  // no simulated robot controllers: the models hold the set-up's home postures
   bool help = false;
 
   // When to quit: --quit-after, else shortly after the start when only a screenshot is asked for.

@@ -1,8 +1,12 @@
-// aramis: the Qt/Coin3D GUI of the ARAMIS four-arm surgical robot, here with the
-// simulated default set-up (formats.md 6 for the command line).
+// aramis: the Qt/Coin3D GUI of the ARAMIS four-arm surgical robot. On start it runs the default simulated
+// set-up for real (one simulated robot controller per track behind the ControlUnit, the console's
+// simulated PHANToMs); formats.md 6 and docs/gui.md for the command line.
+#include <chrono>
+#include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -13,21 +17,46 @@
 #include "aramis/model/setup.hpp"
 #include "command_line.hpp"
 #include "main_window.hpp"
+#include "simulated_setup_model.hpp"
 
 namespace {
 
 constexpr int kExitScreenshotFailed = 1;
 constexpr int kExitUsage = 2;
 
-int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui::GuiOptions& options) {
+using Clock = std::chrono::steady_clock;
+
+// The live simulated set-up, or (with --offline, or when it cannot start) the offline model.
+std::unique_ptr<aramis::gui::SetupModel> makeModel(const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
+                                                   const std::vector<aramis::gui::ConsolePlacement>& console) {
+  if (!options.offline) {
+    try {
+      return std::make_unique<aramis::gui::SimulatedSetupModel>(setup, console);
+    } catch (const std::exception& e) {
+      std::cerr << "aramis: the simulated set-up did not start (" << e.what() << "); showing it offline\n";
+    }
+  }
+  return std::make_unique<aramis::gui::OfflineSetupModel>(setup, console);
+}
+
+int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
+           const std::vector<aramis::gui::ConsolePlacement>& console, Clock::time_point started) {
   SoQt::init(argc, argv, "aramis", "Aramis");
   int exit_code = 0;
   {
-    aramis::gui::MainWindow window(setup);
+    aramis::gui::MainWindow window(makeModel(setup, options, console));
+    if (options.stereo != aramis::gui::StereoMode::Off && !window.setStereo(options.stereo))
+      std::cerr << "aramis: stereo mode " << aramis::gui::toString(options.stereo)
+                << " is not available with this display; stereo is off\n";
     window.show();
+    QTimer::singleShot(0, &window, [&] {
+      const double ready_s = std::chrono::duration<double>(Clock::now() - started).count();
+      std::fprintf(stderr, "aramis: ready in %.2f s (%s)\n", ready_s, window.model().status().c_str());
+    });
     if (const auto quit_s = options.quitTime()) {
       QTimer::singleShot(static_cast<int>(*quit_s * 1000.0), &window, [&] {
         if (options.screenshot) {
+          window.updateGUI();
           const QImage picture = window.screenshot();
           if (picture.isNull() || !picture.save(QString::fromStdString(options.screenshot->string()), "PNG")) {
             std::cerr << "aramis: could not write the screenshot " << *options.screenshot << "\n";
@@ -46,6 +75,7 @@ int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui:
 }  // namespace
 
 int main(int argc, char** argv) {
+  const Clock::time_point started = Clock::now();
   const std::string program = argc > 0 ? argv[0] : "aramis";
   aramis::gui::GuiOptions options;
   try {
@@ -59,11 +89,13 @@ int main(int argc, char** argv) {
     return 0;
   }
   aramis::SetUp setup;
+  std::vector<aramis::gui::ConsolePlacement> console;
   try {
     setup = aramis::SetUp::loadNamed(options.setup);
+    console = aramis::gui::loadConsole();
   } catch (const std::exception& e) {
     std::cerr << "aramis: cannot load set-up '" << options.setup << "': " << e.what() << "\n";
     return kExitUsage;
   }
-  return runGui(argc, argv, setup, options);
+  return runGui(argc, argv, setup, options, console, started);
 }

@@ -1,19 +1,31 @@
 #pragma once
-// The main window of the ARAMIS GUI: the 3D view of the set-up (SoQt examiner
-// viewer), a File menu and a status bar. The views pull model state on a timer
-// (thesis 3.5, updateGUI): the models never know their views.
+// The main window of the ARAMIS GUI (QSimulation, thesis 3.5): the 3D view of the operating room (SoQt
+// examiner viewer over the set-up view, the console's PHANToMs, the collision boxes on demand, the user's
+// scene objects and the panels' overlay), the scene browser dock, the device widgets and the panels.
+// The views pull the model state on a timer (updateGUI): the models never know their views, and widgets
+// talk to the models only through the SetupModel interface (setup_model.hpp).
+//
+// Panels dock through addPanel(); they put previews and trajectory displays under overlayRoot() and read
+// the joint state of each track through model() / trackJoints().
+#include <map>
 #include <memory>
+#include <vector>
 
-#include <QElapsedTimer>
 #include <QImage>
 #include <QMainWindow>
 #include <QTimer>
 
-#include "aramis/model/setup.hpp"
-#include "demo_motion.hpp"
+#include "aramis/collision/collision_model.hpp"
+#include "command_line.hpp"
+#include "setup_model.hpp"
 
+class QAction;
+class QDockWidget;
 class QLabel;
+class QMenu;
+class SoNode;
 class SoQtExaminerViewer;
+class SoSelection;
 class SoSeparator;
 
 namespace aramis::view {
@@ -22,29 +34,82 @@ class SoSetupView;
 
 namespace aramis::gui {
 
+class QInstrumentWidget;
+class QPhantomWidget;
+class QRobotWidget;
+class SceneBrowser;
+class SoCollisionBoxesView;
+class SoPhantomView;
+
 class MainWindow : public QMainWindow {
  public:
+  static constexpr int kUpdatePeriodMs = 33;  // updateGUI at 30 Hz
+
   // Coin must be initialised (SoQt::init) before.
-  explicit MainWindow(const SetUp& setup, QWidget* parent = nullptr);
+  explicit MainWindow(std::unique_ptr<SetupModel> model, QWidget* parent = nullptr);
   ~MainWindow() override;
   MainWindow(const MainWindow&) = delete;
   MainWindow& operator=(const MainWindow&) = delete;
 
+  // ---- for the panels ----
+  // Docks `panel` (the window takes ownership) with a toggle entry in the Panels menu; returns its dock.
+  QDockWidget* addPanel(const QString& title, QWidget* panel, Qt::DockWidgetArea area);
+  // A group in the 3D scene for previews and trajectory displays (drawn after the set-up, not editable in
+  // the scene browser).
+  SoSeparator* overlayRoot() const { return overlay_; }
+  SetupModel& model() { return *model_; }
+  const SetupModel& model() const { return *model_; }
+  // The measured joints of a track (throws std::out_of_range for an unknown track).
+  kin::Joints trackJoints(int track_id) const;
+
+  // ---- views and widgets ----
+  QRobotWidget* openRobotWidget(int track_id);
+  QInstrumentWidget* openInstrumentWidget(int track_id);
+  QPhantomWidget* openPhantomWidget(std::size_t index);
+  void setCollisionBoxesVisible(bool visible);
+  const SoCollisionBoxesView& collisionBoxes() const { return *collision_view_; }
+  const collision::CollisionReport& collisionReport() const { return collision_report_; }
+  // False when the GL context cannot do it (quad-buffer needs a stereo visual); the mode is then off.
+  bool setStereo(StereoMode mode);
+  StereoMode stereo() const { return stereo_; }
+
+  SceneBrowser& sceneBrowser() { return *browser_; }
+  const view::SoSetupView& setupView() const { return *setup_view_; }
+  SoQtExaminerViewer& viewer() { return *viewer_; }
+  SoSelection* sceneRoot() const { return stage_; }
+
+  void updateGUI();  // timer slot: copy the models' state into the views and widgets
   // The window with the current 3D scene (see scene_snapshot.hpp); null on failure.
   QImage screenshot();
 
  private:
+  void buildScene();
   void buildMenus();
-  void updateGUI();  // timer slot: advance the models, copy their state into the views
+  void addDeviceMenuEntries(SoNode* node, QMenu& menu);
+  QDockWidget* dockFor(const QString& key, const QString& title, QWidget* widget);
+  void updateCollisions();
 
-  SetUp setup_;
-  DemoMotion motion_;
+  std::unique_ptr<SetupModel> model_;
   std::unique_ptr<view::SoSetupView> setup_view_;
-  SoSeparator* stage_ = nullptr;  // camera + set-up view; referenced while the window lives
+  std::vector<std::unique_ptr<SoPhantomView>> phantom_views_;
+  std::unique_ptr<SoCollisionBoxesView> collision_view_;
+  collision::SetupCollisionModel collision_model_;
+  collision::CollisionReport collision_report_;
+  SoSelection* stage_ = nullptr;    // camera, set-up, console, boxes, scene objects, overlay
+  SoSeparator* objects_ = nullptr;  // the user's scene objects (scene browser)
+  SoSeparator* overlay_ = nullptr;  // the panels' previews
   SoQtExaminerViewer* viewer_ = nullptr;
-  QLabel* status_time_ = nullptr;
+  SceneBrowser* browser_ = nullptr;
+  QMenu* panels_menu_ = nullptr;
+  QAction* boxes_action_ = nullptr;
+  std::map<StereoMode, QAction*> stereo_actions_;
+  StereoMode stereo_ = StereoMode::Off;
+  std::map<QString, QDockWidget*> docks_;
+  std::map<int, QRobotWidget*> robot_widgets_;
+  std::map<int, QInstrumentWidget*> instrument_widgets_;
+  std::map<std::size_t, QPhantomWidget*> phantom_widgets_;
+  QLabel* status_model_ = nullptr;
   QTimer update_timer_;
-  QElapsedTimer clock_;
 };
 
 }  // namespace aramis::gui

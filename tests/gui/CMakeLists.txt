@@ -24,3 +24,18 @@ add_test(NAME gui_bad_setup COMMAND sh -c "\"$0\" --setup /nonexistent/setup.jso
 add_test(NAME gui_help COMMAND aramis --help)
 set_tests_properties(gui_bad_arguments gui_bad_setup PROPERTIES LABELS "gui")
 set_tests_properties(gui_help PROPERTIES LABELS "gui" PASS_REGULAR_EXPRESSION "--screenshot")
+
+# QTest-driven tests of the application's windows (real windows: ctest runs inside xvfb-run -a). The
+# screenshots they keep land in this build folder (gui_*.png).
+add_executable(aramis_gui_tests gui_test.cpp)
+target_link_libraries(aramis_gui_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_compile_definitions(aramis_gui_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(aramis_gui_tests aramis-simrobot)
+aramis_warnings(aramis_gui_tests)
+gtest_discover_tests(aramis_gui_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+
+# Start-up time through the real binary, live simulated set-up (figures in gui_startup.json).
+add_test(NAME gui_startup
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_startup_test.sh $<TARGET_FILE:aramis> ${CMAKE_CURRENT_BINARY_DIR}/gui_startup.json)
+set_tests_properties(gui_startup PROPERTIES LABELS "gui" TIMEOUT 60 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")

@@ -1,0 +1,98 @@
+#include "background_task.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <exception>
+
+#include <QEventLoop>
+#include <QProgressDialog>
+#include <QThread>
+
+namespace aramis::gui {
+
+namespace {
+constexpr int kPollMs = 50;
+}
+
+void TaskProgress::setFraction(double fraction) {
+  const double f = std::isfinite(fraction) ? std::clamp(fraction, 0.0, 1.0) : 0.0;
+  steps_.store(static_cast<int>(std::lround(f * kSteps)), std::memory_order_relaxed);
+}
+
+double TaskProgress::fraction() const { return steps_.load(std::memory_order_relaxed) / double{kSteps}; }
+
+BackgroundTask::BackgroundTask(QWidget* parent, const QString& title, Work work)
+    : QObject(parent),
+      work_(std::move(work)),
+      dialog_(new QProgressDialog(title, tr("Cancel"), 0, TaskProgress::kSteps, parent)) {
+  dialog_->setWindowTitle(title);
+  dialog_->setWindowModality(Qt::WindowModal);
+  dialog_->setAutoClose(false);
+  dialog_->setAutoReset(false);
+  dialog_->setMinimumDuration(0);
+  dialog_->reset();  // hidden until start()
+  connect(dialog_, &QProgressDialog::canceled, this, [this] { progress_.cancel(); });
+  connect(&poll_, &QTimer::timeout, this,
+          [this] { dialog_->setValue(static_cast<int>(std::lround(progress_.fraction() * TaskProgress::kSteps))); });
+}
+
+BackgroundTask::~BackgroundTask() {
+  if (thread_ != nullptr) {
+    progress_.cancel();
+    thread_->wait();
+    delete thread_;
+  }
+  delete dialog_;
+}
+
+void BackgroundTask::start() {
+  if (thread_ != nullptr) return;
+  worker_failed_ = false;
+  worker_error_.clear();
+  thread_ = QThread::create([this] {
+    try {
+      work_(progress_);
+    } catch (const std::exception& e) {
+      worker_failed_ = true;
+      worker_error_ = e.what();
+    } catch (...) {
+      worker_failed_ = true;
+      worker_error_ = "unknown error";
+    }
+  });
+  // Emitted by the worker thread as it ends; queued to this object's (the GUI) thread.
+  connect(thread_, &QThread::finished, this, &BackgroundTask::onWorkerDone, Qt::QueuedConnection);
+  dialog_->setValue(0);
+  dialog_->show();
+  poll_.start(kPollMs);
+  thread_->start();
+}
+
+void BackgroundTask::onWorkerDone() {
+  if (thread_ == nullptr) return;
+  thread_->wait();  // joined: the worker's writes are visible from here on
+  delete thread_;
+  thread_ = nullptr;
+  poll_.stop();
+  dialog_->hide();
+  if (worker_failed_) {
+    outcome_ = Outcome::Failed;
+    error_ = QString::fromStdString(worker_error_);
+  } else {
+    outcome_ = progress_.cancelled() ? Outcome::Cancelled : Outcome::Finished;
+    error_.clear();
+  }
+  Q_EMIT finished(outcome_);
+}
+
+BackgroundTask::Outcome BackgroundTask::run(QWidget* parent, const QString& title, const Work& work, QString* error) {
+  BackgroundTask task(parent, title, work);
+  QEventLoop loop;
+  connect(&task, &BackgroundTask::finished, &loop, &QEventLoop::quit);
+  task.start();
+  loop.exec();
+  if (error != nullptr) *error = task.error();
+  return task.outcome();
+}
+
+}  // namespace aramis::gui

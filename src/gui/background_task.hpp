@@ -1,0 +1,80 @@
+#pragma once
+// Long work off the GUI thread (learning, virtual-obstacle maps, fluid instantiation): the work runs on a
+// worker thread while a progress dialog with a Cancel button shows how far it got. The work function
+// reports progress and polls for cancellation through TaskProgress (atomics only, so it may be called at
+// any rate); it must not touch widgets. finished() is emitted on the GUI thread once the worker has ended.
+//
+//   auto* task = new BackgroundTask(this, tr("Learning"), [=](TaskProgress& p) {
+//     for (int i = 0; i < n && !p.cancelled(); ++i) { step(i); p.setFraction((i + 1.0) / n); }
+//   });
+//   connect(task, &BackgroundTask::finished, this, [=](BackgroundTask::Outcome o) { ...; task->deleteLater(); });
+//   task->start();
+#include <atomic>
+#include <functional>
+#include <string>
+
+#include <QObject>
+#include <QString>
+#include <QTimer>
+
+class QProgressDialog;
+class QThread;
+class QWidget;
+
+namespace aramis::gui {
+
+class TaskProgress {
+ public:
+  static constexpr int kSteps = 1000;  // resolution of the fraction
+  void setFraction(double fraction);   // clamped to [0, 1]
+  double fraction() const;
+  bool cancelled() const { return cancel_.load(std::memory_order_acquire); }
+  void cancel() { cancel_.store(true, std::memory_order_release); }
+
+ private:
+  std::atomic<int> steps_{0};
+  std::atomic<bool> cancel_{false};
+};
+
+class BackgroundTask : public QObject {
+  Q_OBJECT
+
+ public:
+  enum class Outcome { Finished, Cancelled, Failed };
+  using Work = std::function<void(TaskProgress&)>;
+
+  // `parent` owns the task and its dialog (window-modal); the work is not started yet.
+  BackgroundTask(QWidget* parent, const QString& title, Work work);
+  ~BackgroundTask() override;  // cancels and waits for a running worker
+  BackgroundTask(const BackgroundTask&) = delete;
+  BackgroundTask& operator=(const BackgroundTask&) = delete;
+
+  void start();
+  bool running() const { return thread_ != nullptr; }
+  void cancel() { progress_.cancel(); }
+  Outcome outcome() const { return outcome_; }
+  QString error() const { return error_; }  // the exception's message for Outcome::Failed
+  const TaskProgress& progress() const { return progress_; }
+  QProgressDialog* dialog() const { return dialog_; }
+
+  // Runs `work` with the dialog and waits (in a local event loop, so the GUI stays live) for its outcome.
+  static Outcome run(QWidget* parent, const QString& title, const Work& work, QString* error = nullptr);
+
+ Q_SIGNALS:
+  void finished(aramis::gui::BackgroundTask::Outcome outcome);
+
+ private:
+  void onWorkerDone();
+
+  Work work_;
+  TaskProgress progress_;
+  std::string worker_error_;  // written by the worker, read after it has been joined
+  bool worker_failed_ = false;
+  QThread* thread_ = nullptr;
+  QProgressDialog* dialog_;
+  QTimer poll_;
+  Outcome outcome_ = Outcome::Finished;
+  QString error_;
+};
+
+}  // namespace aramis::gui

@@ -1,0 +1,34 @@
+#include "setup_model.hpp"
+
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis::gui {
+
+std::vector<int> SetupModel::trackIds() const {
+  std::vector<int> ids;
+  for (const Track& t : setup().tracks) ids.push_back(t.id);
+  return ids;
+}
+
+kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo) {
+  kin::InstrumentJoints j;
+  j.roll_rad = servo.shaft_roll_rad;
+  j.pitch_rad = servo.wrist_rad;
+  j.yaw_rad = 0.5 * (servo.finger1_rad + servo.finger2_rad);
+  return j;
+}
+
+std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path) {
+  const JsonReader root = JsonReader::fromFile(resolveModel("gui", name_or_path));
+  root.expectSchema("aramis.gui-console/1");
+  const JsonReader list = root.child("phantoms");
+  std::vector<ConsolePlacement> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader p = list.element(i);
+    const auto base = p.numbers<3>("base_mm");
+    out.push_back({p.string("device"), kin::translation(kin::Vector3(base[0], base[1], base[2]))});
+  }
+  return out;
+}
+
+}  // namespace aramis::gui

@@ -1,0 +1,72 @@
+#pragma once
+// The model interface the GUI's views and widgets talk to (thesis 3.5): the state of
+// the robots, instruments and PHANToMs of a set-up and the commands a person may give.
+// Models never know their views: the main window reads them on its timer (updateGUI).
+// No Qt here. Every method is called from the GUI thread.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "aramis/hal/instrument.hpp"
+#include "aramis/hal/phantom_device.hpp"
+#include "aramis/kinematics/frame.hpp"
+#include "aramis/kinematics/trocar.hpp"
+#include "aramis/model/setup.hpp"
+
+namespace aramis::gui {
+
+struct TrackState {
+  kin::Joints measured = kin::Joints::Zero();   // what the robot reports
+  kin::Joints commanded = kin::Joints::Zero();  // what was sent to it (after limits and gating)
+  hal::InstrumentJoints instrument;             // the instrument's servo joints (read back)
+};
+
+struct PhantomState {
+  std::string name;                                       // "phantom-right"
+  kin::Transform basis_T_p = kin::Transform::Identity();  // where the device stands in the 3D view
+  hal::StylusState stylus;                                // pose in the device frame P
+  kin::Vector3 force_N = kin::Vector3::Zero();            // the force last asked for
+};
+
+class SetupModel {
+ public:
+  virtual ~SetupModel() = default;
+  SetupModel() = default;
+  SetupModel(const SetupModel&) = delete;
+  SetupModel& operator=(const SetupModel&) = delete;
+
+  virtual const SetUp& setup() const = 0;
+  std::vector<int> trackIds() const;
+
+  // Throws std::out_of_range for a track the set-up lacks.
+  virtual TrackState track(int track_id) const = 0;
+  // The target posture of a robot; it moves there within its joint and speed limits.
+  virtual void command(int track_id, const kin::Joints& q) = 0;
+  virtual void commandInstrument(int track_id, const hal::InstrumentJoints& q) = 0;
+
+  // Servo power of all robots (the control unit switches every link together).
+  virtual bool servosOn() const = 0;
+  virtual void setServos(bool on) = 0;
+
+  virtual std::size_t phantomCount() const = 0;
+  virtual PhantomState phantom(std::size_t index) const = 0;
+  virtual void setPhantomForce(std::size_t index, const kin::Vector3& force_N) = 0;
+
+  // One line for the status bar: "streaming", "stopped: <reason>", "offline".
+  virtual std::string status() const = 0;
+};
+
+// The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as
+// hal/simulated_instrument.hpp maps them: shaft roll -> roll, wrist -> pitch, the mean of the fingers -> yaw.
+kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo);
+
+// The PHANToMs of the master console as the GUI shows them (models/gui/console.json,
+// docs/formats/gui-console.md): device file and base position in the basis frame.
+struct ConsolePlacement {
+  std::string device;  // a name under models/devices/ or a path
+  kin::Transform basis_T_p = kin::Transform::Identity();
+};
+// Throws ConfigError naming the file and key.
+std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path = "console");
+
+}  // namespace aramis::gui

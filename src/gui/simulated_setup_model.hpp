@@ -1,0 +1,75 @@
+#pragma once
+// The GUI's models over the simulated set-up (thesis 3.5):
+//  * SimulatedSetupModel: the default simulated set-up for real. One aramis-simrobot process per track
+//    (control::SimulatedRobots), a ControlUnit streaming to them with the collision gate, a simulated
+//    instrument per track and the console's simulated PHANToMs. It is the adapter between the GUI and the
+//    control layer, so that a launcher of the whole simulated set-up (amplifier included) can replace it.
+//  * OfflineSetupModel: no processes; commands take effect at once (within the joint limits). For
+//    deterministic pictures (--offline) and for tests of views that need no robot controller.
+#include <map>
+#include <memory>
+#include <vector>
+
+#include "setup_model.hpp"
+
+namespace aramis::control {
+class ControlUnit;
+class SimulatedRobots;
+}  // namespace aramis::control
+
+namespace aramis::gui {
+
+class SimulatedSetupModel final : public SetupModel {
+ public:
+  // Starts the simulators and the control unit and waits until every robot streams; throws
+  // std::runtime_error (or hal::LinkError) when the simulated set-up would not come up.
+  SimulatedSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console);
+  ~SimulatedSetupModel() override;
+
+  const SetUp& setup() const override { return setup_; }
+  TrackState track(int track_id) const override;
+  void command(int track_id, const kin::Joints& q) override;
+  void commandInstrument(int track_id, const hal::InstrumentJoints& q) override;
+  bool servosOn() const override { return unit_ != nullptr; }
+  void setServos(bool on) override;
+  std::size_t phantomCount() const override { return console_.size(); }
+  PhantomState phantom(std::size_t index) const override;
+  void setPhantomForce(std::size_t index, const kin::Vector3& force_N) override;
+  std::string status() const override;
+
+ private:
+  void start(const std::map<int, kin::Joints>& initial);
+  void stop();
+
+  SetUp setup_;
+  std::vector<ConsolePlacement> console_;
+  std::vector<kin::Vector3> forces_;
+  std::map<int, kin::Joints> last_;  // measured joints when the servos went off
+  std::unique_ptr<control::ControlUnit> unit_;
+  std::unique_ptr<control::SimulatedRobots> robots_;
+};
+
+class OfflineSetupModel final : public SetupModel {
+ public:
+  OfflineSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console);
+
+  const SetUp& setup() const override { return setup_; }
+  TrackState track(int track_id) const override;
+  void command(int track_id, const kin::Joints& q) override;
+  void commandInstrument(int track_id, const hal::InstrumentJoints& q) override;
+  bool servosOn() const override { return servos_; }
+  void setServos(bool on) override { servos_ = on; }
+  std::size_t phantomCount() const override { return phantoms_.size(); }
+  PhantomState phantom(std::size_t index) const override { return phantoms_.at(index); }
+  void setPhantomForce(std::size_t index, const kin::Vector3& force_N) override;
+  std::string status() const override { return "offline (no robot controllers)"; }
+
+ private:
+  TrackState& state(int track_id);
+  SetUp setup_;
+  std::map<int, TrackState> tracks_;
+  std::vector<PhantomState> phantoms_;
+  bool servos_ = true;
+};
+
+}  // namespace aramis::gui

@@ -1,0 +1,605 @@
+// QTest-driven tests of the application's windows under a real X server (Xvfb; label "gui"): the main
+// window over the live simulated set-up and over the offline model, the device widgets, the scene browser,
+// selection sync, collision boxes, stereo and the background worker. Screenshots of the windows are kept
+// in the build folder (ARAMIS_GUI_ARTIFACTS) as test artifacts.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <set>
+#include <string>
+#include <thread>
+
+#include <Inventor/Qt/SoQt.h>
+#include <Inventor/Qt/viewers/SoQtExaminerViewer.h>
+#include <Inventor/SbViewVolume.h>
+#include <Inventor/SoPath.h>
+#include <Inventor/actions/SoGetMatrixAction.h>
+#include <Inventor/actions/SoSearchAction.h>
+#include <Inventor/nodes/SoCamera.h>
+#include <Inventor/nodes/SoCube.h>
+#include <Inventor/nodes/SoSelection.h>
+#include <Inventor/nodes/SoSeparator.h>
+#include <Inventor/nodes/SoTransform.h>
+#include <QAbstractSlider>
+#include <QApplication>
+#include <QCheckBox>
+#include <QDockWidget>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QMenu>
+#include <QMenuBar>
+#include <QProgressDialog>
+#include <QPushButton>
+#include <QSlider>
+#include <QTest>
+#include <QThread>
+#include <QTimer>
+#include <QTreeWidget>
+
+#include "../unit/test_support.hpp"
+#include "aramis/view/so_robot_view.hpp"
+#include "aramis/view/so_setup_view.hpp"
+#include "background_task.hpp"
+#include "device_widgets.hpp"
+#include "main_window.hpp"
+#include "robot_widget.hpp"
+#include "scene_browser.hpp"
+#include "simulated_setup_model.hpp"
+#include "so_console_views.hpp"
+
+namespace aramis::gui {
+namespace {
+
+const std::filesystem::path kArtifacts = ARAMIS_GUI_ARTIFACTS;
+
+SetUp defaultSetup() { return SetUp::loadNamed("default"); }
+
+std::unique_ptr<MainWindow> offlineWindow() {
+  auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetupModel>(defaultSetup(), loadConsole()));
+  w->show();
+  EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
+  return w;
+}
+
+void keepScreenshot(MainWindow& w, const std::string& name) {
+  w.updateGUI();
+  QApplication::processEvents();
+  const QImage picture = w.screenshot();
+  ASSERT_FALSE(picture.isNull());
+  std::filesystem::create_directories(kArtifacts);
+  EXPECT_TRUE(picture.save(QString::fromStdString((kArtifacts / (name + ".png")).string()), "PNG"));
+}
+
+double maxAbsDeg(const kin::Joints& a, const kin::Joints& b) { return kin::rad2deg((a - b).cwiseAbs().maxCoeff()); }
+
+// The rotation a robot view's link-1 transform holds, as a matrix, for comparing before and after.
+SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
+  SbMatrix m;
+  SoTransform* t = robot.linkTransform(link);
+  m.setTransform(t->translation.getValue(), t->rotation.getValue(), t->scaleFactor.getValue());
+  return m;
+}
+
+// ---- the live simulated set-up ----------------------------------------------------------------------------
+
+TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
+  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
+  SimulatedSetupModel& live = *model;
+  MainWindow w(std::move(model));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_TRUE(live.servosOn());
+  const int track = 1;
+  QRobotWidget* robot = w.openRobotWidget(track);
+  int asked = 0;
+  robot->setConfirm([&](const QString&) { return ++asked > 1; });  // the first move is refused, then allowed
+  EXPECT_FALSE(robot->realtimeBox()->isChecked()) << "real-time slider motion is off by default";
+
+  const kin::Joints before = live.track(track).measured;
+  const SbMatrix view_before = linkMatrix(w.setupView().robot(track), 1);
+  QSlider* s = robot->slider(0);
+  s->setFocus();
+  for (int i = 0; i < 2; ++i) QTest::keyClick(s, Qt::Key_PageUp);  // 2 x 10 deg
+  const double target_rad = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
+  ASSERT_GT(std::abs(target_rad - before[0]), kin::deg2rad(15.0));
+
+  // Offline move: nothing happens until "Move" is confirmed.
+  QTest::qWait(300);
+  EXPECT_LT(maxAbsDeg(live.track(track).measured, before), 0.05);
+  auto* move = robot->findChild<QPushButton*>("move");
+  ASSERT_NE(move, nullptr);
+  QTest::mouseClick(move, Qt::LeftButton);
+  EXPECT_EQ(asked, 1);
+  QTest::qWait(300);
+  EXPECT_LT(maxAbsDeg(live.track(track).measured, before), 0.05) << "a refused move must not move the robot";
+  QTest::mouseClick(move, Qt::LeftButton);
+  EXPECT_EQ(asked, 2);
+  EXPECT_TRUE(
+      QTest::qWaitFor([&] { return std::abs(live.track(track).measured[0] - target_rad) < kin::deg2rad(0.05); }, 8000))
+      << "joint 1 at " << kin::rad2deg(live.track(track).measured[0]) << " deg, target " << kin::rad2deg(target_rad);
+  for (int j = 1; j < kin::kRobotDof; ++j) EXPECT_NEAR(live.track(track).measured[j], before[j], kin::deg2rad(0.05));
+  w.updateGUI();
+  // The view follows the model: its joints are the measured ones and link 1's transform turned.
+  EXPECT_LT(maxAbsDeg(w.setupView().robot(track).joints(), live.track(track).measured), 1e-9);
+  EXPECT_FALSE(linkMatrix(w.setupView().robot(track), 1).equals(view_before, 1e-4f));
+  keepScreenshot(w, "gui_live_joint_moved");
+
+  // Real-time mode: a slider change is commanded at once, without asking.
+  robot->realtimeBox()->setChecked(true);
+  QTest::keyClick(s, Qt::Key_PageDown);
+  const double rt_target = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
+  EXPECT_TRUE(
+      QTest::qWaitFor([&] { return std::abs(live.track(track).measured[0] - rt_target) < kin::deg2rad(0.05); }, 8000));
+  EXPECT_EQ(asked, 2);
+}
+
+TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
+  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
+  SimulatedSetupModel& live = *model;
+  MainWindow w(std::move(model));
+  QRobotWidget* robot = w.openRobotWidget(2);
+  robot->setConfirm([](const QString&) { return true; });
+  robot->realtimeBox()->setChecked(true);
+  robot->slider(1)->setValue(robot->slider(1)->value() + 80);
+  const kin::Joints target = robot->sliderJoints();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return maxAbsDeg(live.track(2).measured, target) < 0.05; }, 8000));
+  robot->servosBox()->setChecked(false);
+  EXPECT_FALSE(live.servosOn());
+  EXPECT_LT(maxAbsDeg(live.track(2).measured, target), 0.05);
+  robot->servosBox()->setChecked(true);
+  EXPECT_TRUE(live.servosOn());
+  EXPECT_LT(maxAbsDeg(live.track(2).measured, target), 0.05) << "the restarted simulator starts where the robot was";
+}
+
+TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
+  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
+  SimulatedSetupModel& live = *model;
+  MainWindow w(std::move(model));
+  ASSERT_EQ(live.phantomCount(), 2u);
+  QPhantomWidget* p = w.openPhantomWidget(0);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return live.phantom(0).stylus.frame > 10; }, 3000)) << "the PHANToM thread runs";
+  p->refresh();
+  const kin::Vector3 at = live.phantom(0).stylus.pose.translation();
+  EXPECT_TRUE(p->poseText().contains(QString::number(at.x(), 'f', 1))) << p->poseText().toStdString();
+  p->findChild<QDoubleSpinBox*>("fx")->setValue(1.5);
+  QTest::mouseClick(p->findChild<QPushButton*>("apply_force"), Qt::LeftButton);
+  EXPECT_DOUBLE_EQ(live.phantom(0).force_N.x(), 1.5);
+  // The stylus view is placed at the device's pose in the basis frame.
+  w.updateGUI();
+}
+
+// ---- widgets over the offline model -----------------------------------------------------------------------
+
+TEST(RobotWidget, SlidersSpanTheJointLimitsOfTheRobotDescription) {
+  OfflineSetupModel model(defaultSetup(), loadConsole());
+  test::Random random(10);
+  for (const Track& t : model.setup().tracks) {
+    QRobotWidget w(model, t.id);
+    w.realtimeBox()->setChecked(true);
+    for (int j = 0; j < kin::kRobotDof; ++j) {
+      const kin::JointLimits& l = t.robot.chain.limits(j);
+      EXPECT_NEAR(w.slider(j)->minimum() / QRobotWidget::kSliderStepsPerDeg, kin::rad2deg(l.min_rad), 0.1);
+      EXPECT_NEAR(w.slider(j)->maximum() / QRobotWidget::kSliderStepsPerDeg, kin::rad2deg(l.max_rad), 0.1);
+    }
+    for (int k = 0; k < 20; ++k) {  // anything asked beyond the range stays within the limits
+      const int j = static_cast<int>(random.uniform(0.0, kin::kRobotDof - 1e-9));
+      w.slider(j)->setValue(static_cast<int>(random.uniform(-4000.0, 4000.0)));
+      const kin::Joints q = model.track(t.id).measured;
+      EXPECT_TRUE(t.robot.chain.limits(j).contains(q[j], 1e-9)) << "track " << t.id << " joint " << j + 1;
+      EXPECT_NEAR(q[j], w.sliderJoints()[j], 1e-12);
+    }
+  }
+}
+
+TEST(RobotWidget, TipMovesInBasisAndToolFrameGoThroughTheArmIk) {
+  OfflineSetupModel model(defaultSetup(), loadConsole());
+  test::Random random(11);
+  for (const int track : {1, 2}) {
+    const Track& t = model.setup().track(track);
+    const kin::ArmKinematics arm = t.kinematics();
+    // Into the situs first: the tip 60 mm beyond the port on the line to the situs centre.
+    const kin::Vector3 dir = (model.setup().situs_center_mm - t.port_mm).normalized();
+    const kin::Vector3 y = kin::Vector3::UnitY().cross(dir).normalized();
+    kin::Matrix3 r;
+    r << dir, y, dir.cross(y);
+    const kin::ArmSolution in = arm.solve(kin::makeTransform(r, t.port_mm + 60.0 * dir), {t.home, {}});
+    ASSERT_TRUE(in.ok) << in.message;
+    model.command(track, in.joints.robot);
+    hal::InstrumentJoints servo{in.joints.instrument.roll_rad, in.joints.instrument.pitch_rad,
+                                in.joints.instrument.yaw_rad, in.joints.instrument.yaw_rad};
+    model.commandInstrument(track, servo);
+    QRobotWidget w(model, track);
+    int asked = 0;
+    w.setConfirm([&](const QString&) { return ++asked > 0; });
+    for (int k = 0; k < 6; ++k) {
+      const bool tool = k % 2 == 1;
+      const kin::Transform before =
+          arm.tipPose({model.track(track).measured, armInstrumentJoints(model.track(track).instrument)});
+      const kin::Vector3 d = 4.0 * random.unitVector();
+      const kin::Transform delta = kin::translation(d);
+      ASSERT_TRUE(w.moveTip(delta, tool)) << w.lastMessage().toStdString();
+      const kin::Transform after =
+          arm.tipPose({model.track(track).measured, armInstrumentJoints(model.track(track).instrument)});
+      const kin::Vector3 expected = tool ? kin::Vector3(before * d) : kin::Vector3(before.translation() + d);
+      EXPECT_LT((after.translation() - expected).norm(), 1e-3) << "track " << track << " move " << k;
+      EXPECT_LT(kin::rotationAngle(after.linear(), before.linear()), 1e-6);
+    }
+    EXPECT_EQ(asked, 6) << "every Cartesian move is confirmed first";
+  }
+}
+
+TEST(InstrumentWidget, SlidersCommandTheInstrumentWithinItsRanges) {
+  OfflineSetupModel model(defaultSetup(), loadConsole());
+  QInstrumentWidget w(model, 1);
+  const InstrumentDescription& d = model.setup().track(1).instrument;
+  w.slider(QInstrumentWidget::kWrist)->setValue(w.slider(QInstrumentWidget::kWrist)->maximum() + 500);
+  w.slider(QInstrumentWidget::kFinger1)->setValue(200);
+  w.slider(QInstrumentWidget::kFinger2)->setValue(-150);
+  w.slider(QInstrumentWidget::kShaftRoll)->setValue(300);
+  const hal::InstrumentJoints q = model.track(1).instrument;
+  EXPECT_NEAR(q.wrist_rad, d.geometry.pitch.max_rad, kin::deg2rad(0.1));
+  EXPECT_NEAR(q.finger1_rad, kin::deg2rad(20.0), 1e-9);
+  EXPECT_NEAR(q.finger2_rad, kin::deg2rad(-15.0), 1e-9);
+  EXPECT_NEAR(q.shaft_roll_rad, kin::deg2rad(30.0), 1e-9);
+}
+
+// ---- scene browser ----------------------------------------------------------------------------------------
+
+// The structure below a node as text, from Coin's graph itself: type and name of every node, nested.
+std::string signature(SoNode* node) {
+  std::string s = std::string(node->getTypeId().getName().getString()) + ":" + node->getName().getString();
+  if (node->isOfType(SoGroup::getClassTypeId())) {
+    auto* g = static_cast<SoGroup*>(node);
+    s += "(";
+    for (int i = 0; i < g->getNumChildren(); ++i) s += (i ? "," : "") + signature(g->getChild(i));
+    s += ")";
+  }
+  return s;
+}
+
+int countNodes(SoNode* node) {
+  int n = 1;
+  if (node->isOfType(SoGroup::getClassTypeId())) {
+    auto* g = static_cast<SoGroup*>(node);
+    for (int i = 0; i < g->getNumChildren(); ++i) n += countNodes(g->getChild(i));
+  }
+  return n;
+}
+
+int countItems(QTreeWidgetItem* item) {
+  int n = 1;
+  for (int i = 0; i < item->childCount(); ++i) n += countItems(item->child(i));
+  return n;
+}
+
+TEST(SceneBrowser, InsertGroupMoveCopyPasteDeleteSaveLoadRoundTrip) {
+  auto w = offlineWindow();
+  SceneBrowser& b = w->sceneBrowser();
+  SoSeparator* root = b.editableRoot();
+  ASSERT_EQ(root->getNumChildren(), 0);
+  b.selectNode(root);
+  SoNode* cube = b.insertShape(SceneBrowser::Shape::Cube);
+  b.selectNode(root);
+  SoNode* sphere = b.insertShape(SceneBrowser::Shape::Sphere);
+  b.selectNode(root);
+  SoNode* cylinder = b.insertShape(SceneBrowser::Shape::Cylinder);
+  b.selectNode(root);
+  SoNode* cone = b.insertShape(SceneBrowser::Shape::Cone);
+  ASSERT_EQ(root->getNumChildren(), 4);
+  EXPECT_EQ(root->getChild(0), cube);
+  EXPECT_EQ(root->getChild(3), cone);
+
+  // Group the sphere and the cylinder (multi-selection in the tree).
+  b.tree()->clearSelection();
+  b.itemOf(sphere)->setSelected(true);
+  b.itemOf(cylinder)->setSelected(true);
+  SoNode* group = b.groupSelected();
+  ASSERT_NE(group, nullptr);
+  ASSERT_EQ(root->getNumChildren(), 3);
+  EXPECT_EQ(root->getChild(1), group);
+  ASSERT_TRUE(group->isOfType(SoGroup::getClassTypeId()));
+  EXPECT_EQ(static_cast<SoGroup*>(group)->getNumChildren(), 2);
+
+  // Move: the cone up before the group, then into the cube's place... and in and out of the group.
+  b.selectNode(cone);
+  EXPECT_EQ(b.moveSelected(-1), cone);
+  EXPECT_EQ(root->findChild(cone), 1);
+  EXPECT_EQ(b.moveSelected(-5), nullptr) << "no move past the start";
+  b.selectNode(cone);
+  EXPECT_EQ(b.moveSelected(+1), cone);
+  EXPECT_EQ(b.indentSelected(), cone);  // into the group above it
+  EXPECT_EQ(static_cast<SoGroup*>(group)->findChild(cone), 2);
+  EXPECT_EQ(b.outdentSelected(), cone);
+  EXPECT_EQ(root->findChild(cone), 2);
+  EXPECT_EQ(b.indentSelected(), cone);
+
+  // Copy the group, paste it at the top level: a deep copy.
+  b.selectNode(group);
+  ASSERT_TRUE(b.copySelected());
+  b.selectNode(root);
+  SoNode* pasted = b.paste();
+  ASSERT_NE(pasted, nullptr);
+  EXPECT_NE(pasted, group);
+  EXPECT_EQ(root->getNumChildren(), 3);
+  EXPECT_EQ(countNodes(pasted), countNodes(group));
+
+  // Delete the cube.
+  b.selectNode(cube);
+  EXPECT_EQ(b.deleteSelected(), 1);
+  EXPECT_EQ(root->findChild(cube), -1);
+  ASSERT_EQ(root->getNumChildren(), 2);
+
+  // The tree mirrors the graph.
+  EXPECT_EQ(countItems(b.itemOf(root)), countNodes(root));
+  keepScreenshot(*w, "gui_scene_browser");
+
+  // Save, clear, load: the same structure comes back.
+  const std::string before = signature(root);
+  const QString file = QString::fromStdString((kArtifacts / "gui_scene_roundtrip.iv").string());
+  std::filesystem::create_directories(kArtifacts);
+  ASSERT_TRUE(b.saveScene(file)) << b.message().toStdString();
+  b.selectNode(root);
+  b.tree()->selectAll();
+  while (root->getNumChildren() > 0) root->removeChild(0);
+  b.rebuild();
+  ASSERT_TRUE(b.loadScene(file)) << b.message().toStdString();
+  EXPECT_EQ(signature(root), before);
+  EXPECT_EQ(countItems(b.itemOf(root)), countNodes(root));
+  EXPECT_FALSE(b.loadScene(QString::fromStdString((kArtifacts / "no-such-scene.iv").string())));
+}
+
+TEST(SceneBrowser, ImportsOpenInventorAndVrmlFiles) {
+  auto w = offlineWindow();
+  SceneBrowser& b = w->sceneBrowser();
+  std::filesystem::create_directories(kArtifacts);
+  const auto iv = kArtifacts / "gui_import_box.iv";
+  std::ofstream(iv) << "#Inventor V2.1 ascii\n\nSeparator { Translation { translation 0 1300 300 } Cube { width 42 "
+                       "height 10 depth 10 } }\n";
+  const auto wrl = kArtifacts / "gui_import_ball.wrl";
+  std::ofstream(wrl)
+      << "#VRML V2.0 utf8\nTransform { translation 200 1300 0 children [ Shape { geometry Sphere { radius 33 } } ] }\n";
+  SoNode* a = b.importFile(QString::fromStdString(iv.string()));
+  ASSERT_NE(a, nullptr) << b.message().toStdString();
+  SoNode* c = b.importFile(QString::fromStdString(wrl.string()));
+  ASSERT_NE(c, nullptr) << b.message().toStdString();
+  SoSearchAction search;
+  search.setType(SoCube::getClassTypeId());
+  search.apply(a);
+  ASSERT_NE(search.getPath(), nullptr);
+  EXPECT_FLOAT_EQ(static_cast<SoCube*>(search.getPath()->getTail())->width.getValue(), 42.0f);
+  EXPECT_EQ(b.editableRoot()->getNumChildren(), 2);
+  const auto bad = kArtifacts / "gui_import_bad.iv";
+  std::ofstream(bad) << "this is not a scene {";
+  EXPECT_EQ(b.importFile(QString::fromStdString(bad.string())), nullptr);
+  EXPECT_EQ(b.editableRoot()->getNumChildren(), 2);
+}
+
+TEST(SceneBrowser, SelectionInTheTreeAndInTheViewStayInSync) {
+  auto w = offlineWindow();
+  SceneBrowser& b = w->sceneBrowser();
+  b.selectNode(b.editableRoot());
+  SoNode* cube = b.insertShape(SceneBrowser::Shape::Cube);
+  // Tree -> 3D view.
+  b.selectNode(cube);
+  SoSelection* sel = w->sceneRoot();
+  ASSERT_EQ(sel->getNumSelected(), 1);
+  EXPECT_EQ(sel->getPath(0)->getTail(), cube);
+  b.tree()->clearSelection();
+  EXPECT_EQ(sel->getNumSelected(), 0);
+
+  // 3D view -> tree: a click on the cube in the viewer's pick mode.
+  SoQtExaminerViewer& viewer = w->viewer();
+  viewer.setViewing(FALSE);
+  QWidget* gl = viewer.getGLWidget();
+  SoCamera* camera = viewer.getCamera();
+  const SbVec2s size = viewer.getViewportRegion().getViewportSizePixels();
+  const SbViewVolume volume = camera->getViewVolume(static_cast<float>(size[0]) / static_cast<float>(size[1]));
+  SoGetMatrixAction matrix(viewer.getViewportRegion());
+  SoSearchAction find;
+  find.setNode(cube);
+  find.apply(sel);
+  ASSERT_NE(find.getPath(), nullptr);
+  // Centre of the cube: the translation of its own transform (first child).
+  auto* sep = static_cast<SoSeparator*>(cube);
+  const SbVec3f centre = static_cast<SoTransform*>(sep->getChild(0))->translation.getValue();
+  SbVec3f screen;
+  volume.projectToScreen(centre, screen);
+  const QPoint at(static_cast<int>(screen[0] * static_cast<float>(gl->width())),
+                  static_cast<int>((1.0f - screen[1]) * static_cast<float>(gl->height())));
+  QTest::mouseClick(gl, Qt::LeftButton, Qt::NoModifier, at);
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !b.selectedNodes().empty() && b.selectedNodes().front() == cube; }, 2000))
+      << "clicked at " << at.x() << "," << at.y() << " of " << gl->width() << "x" << gl->height();
+  // A robot link picked in the tree selects it in the view.
+  SoNode* link = SoNode::getByName("right_link2");
+  if (link != nullptr) {
+    b.selectNode(link);
+    ASSERT_EQ(sel->getNumSelected(), 1);
+    EXPECT_EQ(sel->getPath(0)->getTail(), link);
+    QMenu menu;
+    b.fillContextMenu(menu);
+    bool has_robot = false;
+    for (QAction* a : menu.actions()) has_robot = has_robot || a->text().startsWith("Robot 1");
+    EXPECT_TRUE(has_robot) << "the context menu of a robot part offers its robot widget";
+  }
+  keepScreenshot(*w, "gui_selection");
+}
+
+// ---- collision boxes --------------------------------------------------------------------------------------
+
+TEST(CollisionBoxes, HighlightWhenTwoArmsAreDrivenTogether) {
+  auto w = offlineWindow();
+  SetupModel& model = w->model();
+  w->setCollisionBoxesVisible(true);
+  w->updateGUI();
+  const SoCollisionBoxesView& view = w->collisionBoxes();
+  ASSERT_GT(view.boxCount(), 0u);
+  for (std::size_t i = 0; i < view.boxCount(); ++i) EXPECT_FALSE(view.highlighted(i)) << "nothing collides at home";
+
+  // Drive the right and left arms towards each other with joint 1 (real-time sliders) until their boxes
+  // meet, as an independent collision model of the set-up says.
+  QRobotWidget* right = w->openRobotWidget(1);
+  QRobotWidget* left = w->openRobotWidget(2);
+  right->realtimeBox()->setChecked(true);
+  left->realtimeBox()->setChecked(true);
+  collision::SetupCollisionModel reference(model.setup());
+  bool met = false;
+  for (int step = 0; step < 180 && !met; ++step) {
+    for (QRobotWidget* r : {right, left}) {
+      QSlider* s = r->slider(0);
+      const int dir = r == right ? +1 : -1;
+      s->setValue(s->value() + dir * 10);
+      collision::TrackJoints joints = reference.homeJoints();
+      for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = model.track(id).measured;
+      if (reference.check(joints).collision()) {
+        met = true;
+        break;
+      }
+    }
+  }
+  if (!met) {  // the other way round
+    for (QRobotWidget* r : {right, left})
+      r->slider(0)->setValue(
+          static_cast<int>(std::lround(kin::rad2deg(model.setup().track(r->trackId()).home[0]) * 10)));
+    for (int step = 0; step < 180 && !met; ++step) {
+      for (QRobotWidget* r : {right, left}) {
+        QSlider* s = r->slider(0);
+        s->setValue(s->value() + (r == right ? -10 : +10));
+        collision::TrackJoints joints = reference.homeJoints();
+        for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = model.track(id).measured;
+        met = met || reference.check(joints).collision();
+      }
+    }
+  }
+  ASSERT_TRUE(met) << "the arms never met";
+  w->updateGUI();
+  collision::TrackJoints joints = reference.homeJoints();
+  for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = model.track(id).measured;
+  const collision::CollisionReport expected = reference.check(joints);
+  ASSERT_TRUE(w->collisionReport().collision());
+  std::set<int> highlighted_tracks;
+  std::size_t highlighted = 0;
+  const auto& boxes = reference.worldBoxes();
+  ASSERT_EQ(view.boxCount(), boxes.size());
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    EXPECT_EQ(view.highlighted(i), boxes[i].colliding) << reference.partName(boxes[i].part);
+    if (view.highlighted(i)) {
+      ++highlighted;
+      highlighted_tracks.insert(boxes[i].part.track);
+    }
+  }
+  EXPECT_GT(highlighted, 0u);
+  for (const collision::PartPair& p : expected.pairs) {
+    EXPECT_TRUE(highlighted_tracks.count(p.a.track));
+    EXPECT_TRUE(highlighted_tracks.count(p.b.track));
+  }
+  keepScreenshot(*w, "gui_collision_boxes");
+  w->setCollisionBoxesVisible(false);
+  EXPECT_FALSE(view.visible());
+}
+
+// ---- stereo -----------------------------------------------------------------------------------------------
+
+TEST(Stereo, ModesAreSetOnTheViewer) {
+  auto w = offlineWindow();
+  EXPECT_EQ(w->stereo(), StereoMode::Off);
+  ASSERT_TRUE(w->setStereo(StereoMode::Anaglyph));
+  EXPECT_EQ(w->viewer().getStereoType(), SoQtViewer::STEREO_ANAGLYPH);
+  EXPECT_EQ(w->stereo(), StereoMode::Anaglyph);
+  keepScreenshot(*w, "gui_stereo_anaglyph");
+  for (const StereoMode m : {StereoMode::InterleavedRows, StereoMode::InterleavedColumns, StereoMode::QuadBuffer}) {
+    const bool ok = w->setStereo(m);
+    // Quad-buffer needs a stereo visual (none under Xvfb): then stereo is off, never half set.
+    EXPECT_EQ(w->stereo(), ok ? m : StereoMode::Off);
+    if (!ok) {
+      EXPECT_EQ(w->viewer().getStereoType(), SoQtViewer::STEREO_NONE);
+    }
+  }
+  EXPECT_TRUE(w->setStereo(StereoMode::Off));
+  EXPECT_EQ(w->viewer().getStereoType(), SoQtViewer::STEREO_NONE);
+  EXPECT_THROW(parseStereoMode("3d"), UsageError);
+  for (const StereoMode m : {StereoMode::Off, StereoMode::Anaglyph, StereoMode::QuadBuffer, StereoMode::InterleavedRows,
+                             StereoMode::InterleavedColumns})
+    EXPECT_EQ(parseStereoMode(toString(m)), m);
+}
+
+// ---- panels API -------------------------------------------------------------------------------------------
+
+TEST(MainWindowApi, PanelsDockAndReachTheOverlayAndTheJointState) {
+  auto w = offlineWindow();
+  auto* panel = new QLabel("a panel");
+  QDockWidget* dock = w->addPanel("Test panel", panel, Qt::BottomDockWidgetArea);
+  ASSERT_NE(dock, nullptr);
+  EXPECT_EQ(dock->widget(), panel);
+  EXPECT_EQ(w->dockWidgetArea(dock), Qt::BottomDockWidgetArea);
+  SoSearchAction search;
+  search.setNode(w->overlayRoot());
+  search.apply(w->sceneRoot());
+  EXPECT_NE(search.getPath(), nullptr) << "the overlay is part of the 3D scene";
+  for (const Track& t : w->model().setup().tracks) EXPECT_LT(maxAbsDeg(w->trackJoints(t.id), t.home), 1e-12);
+  EXPECT_THROW(w->trackJoints(9), std::exception);
+  keepScreenshot(*w, "gui_offline_home");
+}
+
+// ---- background work --------------------------------------------------------------------------------------
+
+TEST(BackgroundTask, RunsOffTheGuiThreadWithProgressCancelAndErrors) {
+  QWidget parent;
+  const auto gui_thread = std::this_thread::get_id();
+  std::atomic<bool> off_gui{false};
+  QString error;
+  auto outcome = BackgroundTask::run(
+      &parent, "work",
+      [&](TaskProgress& p) {
+        off_gui.store(std::this_thread::get_id() != gui_thread);
+        for (int i = 1; i <= 20; ++i) {
+          std::this_thread::sleep_for(std::chrono::milliseconds(5));
+          p.setFraction(i / 20.0);
+        }
+      },
+      &error);
+  EXPECT_EQ(outcome, BackgroundTask::Outcome::Finished);
+  EXPECT_TRUE(off_gui.load());
+
+  BackgroundTask task(&parent, "cancel me", [](TaskProgress& p) {
+    while (!p.cancelled()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  });
+  bool done = false;
+  QObject::connect(&task, &BackgroundTask::finished, [&](BackgroundTask::Outcome) { done = true; });
+  task.start();
+  EXPECT_TRUE(task.running());
+  QTimer::singleShot(100, task.dialog(), [&] { task.dialog()->cancel(); });  // the dialog's Cancel
+  EXPECT_TRUE(QTest::qWaitFor([&] { return done; }, 5000));
+  EXPECT_EQ(task.outcome(), BackgroundTask::Outcome::Cancelled);
+  EXPECT_FALSE(task.running());
+
+  outcome = BackgroundTask::run(
+      &parent, "fails", [](TaskProgress&) { throw std::runtime_error("no data"); }, &error);
+  EXPECT_EQ(outcome, BackgroundTask::Outcome::Failed);
+  EXPECT_EQ(error, "no data");
+
+  TaskProgress p;
+  test::Random random(12);
+  for (int i = 0; i < 50; ++i) {
+    const double f = random.uniform(-1.0, 2.0);
+    p.setFraction(f);
+    EXPECT_NEAR(p.fraction(), std::clamp(f, 0.0, 1.0), 1.0 / TaskProgress::kSteps);
+  }
+}
+
+}  // namespace
+}  // namespace aramis::gui
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (::testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();  // test discovery needs no display
+  SoQt::init(argc, argv, "aramis_gui_tests", "AramisTest");
+  const int rc = RUN_ALL_TESTS();
+  SoQt::done();
+  return rc;
+}
