@@ -22,18 +22,11 @@ void TaskProgress::setFraction(double fraction) {
 double TaskProgress::fraction() const { return steps_.load(std::memory_order_relaxed) / double{kSteps}; }
 
 BackgroundTask::BackgroundTask(QWidget* parent, const QString& title, Work work)
-    : QObject(parent),
-      work_(std::move(work)),
-      dialog_(new QProgressDialog(title, tr("Cancel"), 0, TaskProgress::kSteps, parent)) {
-  dialog_->setWindowTitle(title);
-  dialog_->setWindowModality(Qt::WindowModal);
-  dialog_->setAutoClose(false);
-  dialog_->setAutoReset(false);
-  dialog_->setMinimumDuration(0);
-  dialog_->reset();  // hidden until start()
-  connect(dialog_, &QProgressDialog::canceled, this, [this] { progress_.cancel(); });
-  connect(&poll_, &QTimer::timeout, this,
-          [this] { dialog_->setValue(static_cast<int>(std::lround(progress_.fraction() * TaskProgress::kSteps))); });
+    : QObject(parent), work_(std::move(work)), parent_widget_(parent), title_(title) {
+  connect(&poll_, &QTimer::timeout, this, [this] {
+    if (dialog_ != nullptr)
+      dialog_->setValue(static_cast<int>(std::lround(progress_.fraction() * TaskProgress::kSteps)));
+  });
 }
 
 BackgroundTask::~BackgroundTask() {
@@ -62,6 +55,16 @@ void BackgroundTask::start() {
   });
   // Emitted by the worker thread as it ends; queued to this object's (the GUI) thread.
   connect(thread_, &QThread::finished, this, &BackgroundTask::onWorkerDone, Qt::QueuedConnection);
+  if (dialog_ == nullptr) {
+    // Made here, not in the constructor: a QProgressDialog shows itself a while after it is made.
+    dialog_ = new QProgressDialog(title_, tr("Cancel"), 0, TaskProgress::kSteps, parent_widget_);
+    dialog_->setWindowTitle(title_);
+    dialog_->setWindowModality(Qt::WindowModal);
+    dialog_->setAutoClose(false);
+    dialog_->setAutoReset(false);
+    dialog_->setMinimumDuration(0);
+    connect(dialog_, &QProgressDialog::canceled, this, [this] { progress_.cancel(); });
+  }
   dialog_->setValue(0);
   dialog_->show();
   poll_.start(kPollMs);

@@ -55,7 +55,7 @@ class BackgroundTask : public QObject {
   Outcome outcome() const { return outcome_; }
   QString error() const { return error_; }  // the exception's message for Outcome::Failed
   const TaskProgress& progress() const { return progress_; }
-  QProgressDialog* dialog() const { return dialog_; }
+  QProgressDialog* dialog() const { return dialog_; }  // null before start()
 
   // Runs `work` with the dialog and waits (in a local event loop, so the GUI stays live) for its outcome.
   static Outcome run(QWidget* parent, const QString& title, const Work& work, QString* error = nullptr);
@@ -71,7 +71,9 @@ class BackgroundTask : public QObject {
   std::string worker_error_;  // written by the worker, read after it has been joined
   bool worker_failed_ = false;
   QThread* thread_ = nullptr;
-  QProgressDialog* dialog_;
+  QWidget* parent_widget_;
+  QString title_;
+  QProgressDialog* dialog_ = nullptr;
   QTimer poll_;
   Outcome outcome_ = Outcome::Finished;
   QString error_;

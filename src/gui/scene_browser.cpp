@@ -436,14 +436,15 @@ SoNode* SceneBrowser::paste() {
 
 int SceneBrowser::deleteSelected() {
   int removed = 0;
-  for (SoNode* n : selectedNodes()) {
+  const std::vector<SoNode*> nodes = selectedNodes();
+  selection_->deselectAll();  // no selected path may run through a removed node
+  for (SoNode* n : nodes) {
     if (!editable(n)) continue;
     if (SoGroup* parent = parentOf(n)) {
       parent->removeChild(n);
       ++removed;
     }
   }
-  selection_->deselectAll();
   message_ = QString("Deleted %1 objects").arg(removed);
   rebuild();
   return removed;

@@ -7,7 +7,7 @@ target_link_libraries(aramis_view_tests PRIVATE aramis_view GTest::gtest_main)
 aramis_warnings(aramis_view_tests)
 gtest_discover_tests(aramis_view_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "gui")
 
-find_package(Qt5 REQUIRED COMPONENTS Gui)
+find_package(Qt5 REQUIRED COMPONENTS Gui Test)
 add_executable(aramis_screenshot_check screenshot_check.cpp)
 target_link_libraries(aramis_screenshot_check PRIVATE Qt5::Gui)
 aramis_warnings(aramis_screenshot_check)

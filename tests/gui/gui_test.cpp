@@ -19,7 +19,6 @@
 #include <Inventor/Qt/viewers/SoQtExaminerViewer.h>
 #include <Inventor/SbViewVolume.h>
 #include <Inventor/SoPath.h>
-#include <Inventor/actions/SoGetMatrixAction.h>
 #include <Inventor/actions/SoSearchAction.h>
 #include <Inventor/nodes/SoCamera.h>
 #include <Inventor/nodes/SoCube.h>
@@ -102,12 +101,15 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   EXPECT_FALSE(robot->realtimeBox()->isChecked()) << "real-time slider motion is off by default";
 
   const kin::Joints before = live.track(track).measured;
-  const SbMatrix view_before = linkMatrix(w.setupView().robot(track), 1);
-  QSlider* s = robot->slider(0);
+  // Joint 6 (the flange roll): it turns the instrument about its own axis, far from the other arms.
+  constexpr int kJoint = 5;
+  const SbMatrix view_before = linkMatrix(w.setupView().robot(track), kJoint + 1);
+  QSlider* s = robot->slider(kJoint);
   s->setFocus();
-  for (int i = 0; i < 2; ++i) QTest::keyClick(s, Qt::Key_PageUp);  // 2 x 10 deg
+  const auto key = s->maximum() - s->value() > 300 ? Qt::Key_PageUp : Qt::Key_PageDown;
+  for (int i = 0; i < 2; ++i) QTest::keyClick(s, key);  // 2 x 10 deg
   const double target_rad = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
-  ASSERT_GT(std::abs(target_rad - before[0]), kin::deg2rad(15.0));
+  ASSERT_GT(std::abs(target_rad - before[kJoint]), kin::deg2rad(15.0));
 
   // Offline move: nothing happens until "Move" is confirmed.
   QTest::qWait(300);
@@ -120,22 +122,24 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   EXPECT_LT(maxAbsDeg(live.track(track).measured, before), 0.05) << "a refused move must not move the robot";
   QTest::mouseClick(move, Qt::LeftButton);
   EXPECT_EQ(asked, 2);
-  EXPECT_TRUE(
-      QTest::qWaitFor([&] { return std::abs(live.track(track).measured[0] - target_rad) < kin::deg2rad(0.05); }, 8000))
-      << "joint 1 at " << kin::rad2deg(live.track(track).measured[0]) << " deg, target " << kin::rad2deg(target_rad);
-  for (int j = 1; j < kin::kRobotDof; ++j) EXPECT_NEAR(live.track(track).measured[j], before[j], kin::deg2rad(0.05));
+  EXPECT_TRUE(QTest::qWaitFor(
+      [&] { return std::abs(live.track(track).measured[kJoint] - target_rad) < kin::deg2rad(0.05); }, 8000))
+      << "joint 6 at " << kin::rad2deg(live.track(track).measured[kJoint]) << " deg, target "
+      << kin::rad2deg(target_rad) << "; " << live.status();
+  for (int j = 0; j < kJoint; ++j) EXPECT_NEAR(live.track(track).measured[j], before[j], kin::deg2rad(0.05));
   w.updateGUI();
-  // The view follows the model: its joints are the measured ones and link 1's transform turned.
+  // The view follows the model: its joints are the measured ones and link 6's transform turned.
   EXPECT_LT(maxAbsDeg(w.setupView().robot(track).joints(), live.track(track).measured), 1e-9);
-  EXPECT_FALSE(linkMatrix(w.setupView().robot(track), 1).equals(view_before, 1e-4f));
+  EXPECT_FALSE(linkMatrix(w.setupView().robot(track), kJoint + 1).equals(view_before, 1e-4f));
   keepScreenshot(w, "gui_live_joint_moved");
 
   // Real-time mode: a slider change is commanded at once, without asking.
   robot->realtimeBox()->setChecked(true);
-  QTest::keyClick(s, Qt::Key_PageDown);
+  QTest::keyClick(s, key == Qt::Key_PageUp ? Qt::Key_PageDown : Qt::Key_PageUp);
   const double rt_target = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
-  EXPECT_TRUE(
-      QTest::qWaitFor([&] { return std::abs(live.track(track).measured[0] - rt_target) < kin::deg2rad(0.05); }, 8000));
+  EXPECT_NE(rt_target, target_rad);
+  EXPECT_TRUE(QTest::qWaitFor(
+      [&] { return std::abs(live.track(track).measured[kJoint] - rt_target) < kin::deg2rad(0.05); }, 8000));
   EXPECT_EQ(asked, 2);
 }
 
@@ -146,7 +150,8 @@ TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
   QRobotWidget* robot = w.openRobotWidget(2);
   robot->setConfirm([](const QString&) { return true; });
   robot->realtimeBox()->setChecked(true);
-  robot->slider(1)->setValue(robot->slider(1)->value() + 80);
+  QSlider* roll = robot->slider(5);  // joint 6: clear of the other arms
+  roll->setValue(roll->value() + (roll->maximum() - roll->value() > 100 ? 80 : -80));
   const kin::Joints target = robot->sliderJoints();
   ASSERT_TRUE(QTest::qWaitFor([&] { return maxAbsDeg(live.track(2).measured, target) < 0.05; }, 8000));
   robot->servosBox()->setChecked(false);
@@ -366,6 +371,7 @@ TEST(SceneBrowser, ImportsOpenInventorAndVrmlFiles) {
       << "#VRML V2.0 utf8\nTransform { translation 200 1300 0 children [ Shape { geometry Sphere { radius 33 } } ] }\n";
   SoNode* a = b.importFile(QString::fromStdString(iv.string()));
   ASSERT_NE(a, nullptr) << b.message().toStdString();
+  b.selectNode(b.editableRoot());  // else the file goes into the group just imported
   SoNode* c = b.importFile(QString::fromStdString(wrl.string()));
   ASSERT_NE(c, nullptr) << b.message().toStdString();
   SoSearchAction search;
@@ -393,21 +399,24 @@ TEST(SceneBrowser, SelectionInTheTreeAndInTheViewStayInSync) {
   b.tree()->clearSelection();
   EXPECT_EQ(sel->getNumSelected(), 0);
 
-  // 3D view -> tree: a click on the cube in the viewer's pick mode.
+  // 3D view -> tree: a click on the cube in the viewer's pick mode. The cube goes between the camera and
+  // the set-up first, so that nothing hides it.
   SoQtExaminerViewer& viewer = w->viewer();
   viewer.setViewing(FALSE);
   QWidget* gl = viewer.getGLWidget();
   SoCamera* camera = viewer.getCamera();
+  SbVec3f ahead;
+  camera->orientation.getValue().multVec(SbVec3f(0.0f, 0.0f, -1.0f), ahead);
+  auto* place = static_cast<SoTransform*>(static_cast<SoSeparator*>(cube)->getChild(0));
+  place->translation = camera->position.getValue() + ahead * (0.4f * camera->focalDistance.getValue());
+  QApplication::processEvents();
   const SbVec2s size = viewer.getViewportRegion().getViewportSizePixels();
   const SbViewVolume volume = camera->getViewVolume(static_cast<float>(size[0]) / static_cast<float>(size[1]));
-  SoGetMatrixAction matrix(viewer.getViewportRegion());
   SoSearchAction find;
   find.setNode(cube);
   find.apply(sel);
   ASSERT_NE(find.getPath(), nullptr);
-  // Centre of the cube: the translation of its own transform (first child).
-  auto* sep = static_cast<SoSeparator*>(cube);
-  const SbVec3f centre = static_cast<SoTransform*>(sep->getChild(0))->translation.getValue();
+  const SbVec3f centre = place->translation.getValue();
   SbVec3f screen;
   volume.projectToScreen(centre, screen);
   const QPoint at(static_cast<int>(screen[0] * static_cast<float>(gl->width())),
@@ -416,17 +425,18 @@ TEST(SceneBrowser, SelectionInTheTreeAndInTheViewStayInSync) {
   EXPECT_TRUE(QTest::qWaitFor([&] { return !b.selectedNodes().empty() && b.selectedNodes().front() == cube; }, 2000))
       << "clicked at " << at.x() << "," << at.y() << " of " << gl->width() << "x" << gl->height();
   // A robot link picked in the tree selects it in the view.
-  SoNode* link = SoNode::getByName("right_link2");
-  if (link != nullptr) {
-    b.selectNode(link);
-    ASSERT_EQ(sel->getNumSelected(), 1);
-    EXPECT_EQ(sel->getPath(0)->getTail(), link);
-    QMenu menu;
-    b.fillContextMenu(menu);
-    bool has_robot = false;
-    for (QAction* a : menu.actions()) has_robot = has_robot || a->text().startsWith("Robot 1");
-    EXPECT_TRUE(has_robot) << "the context menu of a robot part offers its robot widget";
-  }
+  // A robot part picked in the tree is selected in the view, and its context menu offers its widgets.
+  SoNode* link = w->setupView().robot(1).linkTransform(2);
+  b.selectNode(link);
+  ASSERT_EQ(sel->getNumSelected(), 1);
+  EXPECT_EQ(sel->getPath(0)->getTail(), link);
+  QMenu menu;
+  b.fillContextMenu(menu);
+  QStringList entries;
+  for (QAction* a : menu.actions()) entries << a->text();
+  EXPECT_TRUE(entries.contains("Robot 1...")) << entries.join(", ").toStdString();
+  EXPECT_TRUE(entries.contains("Instrument 1...")) << entries.join(", ").toStdString();
+  EXPECT_FALSE(entries.contains("Robot 2..."));
   keepScreenshot(*w, "gui_selection");
 }
 
@@ -573,7 +583,10 @@ TEST(BackgroundTask, RunsOffTheGuiThreadWithProgressCancelAndErrors) {
   QObject::connect(&task, &BackgroundTask::finished, [&](BackgroundTask::Outcome) { done = true; });
   task.start();
   EXPECT_TRUE(task.running());
-  QTimer::singleShot(100, task.dialog(), [&] { task.dialog()->cancel(); });  // the dialog's Cancel
+  ASSERT_NE(task.dialog(), nullptr);
+  auto* cancel = task.dialog()->findChild<QPushButton*>();
+  ASSERT_NE(cancel, nullptr);
+  QTimer::singleShot(100, cancel, [cancel] { QTest::mouseClick(cancel, Qt::LeftButton); });  // the dialog's Cancel
   EXPECT_TRUE(QTest::qWaitFor([&] { return done; }, 5000));
   EXPECT_EQ(task.outcome(), BackgroundTask::Outcome::Cancelled);
   EXPECT_FALSE(task.running());
