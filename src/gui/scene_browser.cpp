@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <filesystem>
+#include <functional>
 #include <stdexcept>
 
 #include <Inventor/SoDB.h>
@@ -19,6 +20,7 @@
 #include <Inventor/nodes/SoSeparator.h>
 #include <Inventor/nodes/SoSphere.h>
 #include <Inventor/nodes/SoTransform.h>
+#include <QDropEvent>
 #include <QMenu>
 #include <QTreeWidget>
 #include <QVBoxLayout>
@@ -102,10 +104,47 @@ const char* stemOf(SceneBrowser::Shape shape) {
   return "shape";
 }
 
+// Where a drop puts the dragged node, relative to the item under the mouse.
+enum DropPlace { kDropInto, kDropBefore, kDropAfter, kDropEnd };
+
+// The tree of the browser: drops move the Coin nodes (the browser rebuilds the items), Qt's own item move
+// is never applied.
+class SceneTree : public QTreeWidget {
+ public:
+  using OnDrop = std::function<void(QTreeWidgetItem* target, int where)>;
+  SceneTree(QWidget* parent, OnDrop on_drop) : QTreeWidget(parent), on_drop_(std::move(on_drop)) {
+    setDragDropMode(QAbstractItemView::InternalMove);
+    setDragEnabled(true);
+    setAcceptDrops(true);
+    setDropIndicatorShown(true);
+  }
+
+ protected:
+  void dropEvent(QDropEvent* event) override {
+    QTreeWidgetItem* target = itemAt(event->pos());
+    int where = kDropEnd;
+    switch (dropIndicatorPosition()) {
+      case OnItem: where = kDropInto; break;
+      case AboveItem: where = kDropBefore; break;
+      case BelowItem: where = kDropAfter; break;
+      case OnViewport: where = kDropEnd; break;
+    }
+    event->setDropAction(Qt::IgnoreAction);
+    event->accept();
+    on_drop_(target, where);
+  }
+
+ private:
+  OnDrop on_drop_;
+};
+
 }  // namespace
 
 SceneBrowser::SceneBrowser(SoSelection* selection, SoSeparator* editable, QWidget* parent)
-    : QWidget(parent), selection_(selection), editable_(editable), tree_(new QTreeWidget(this)) {
+    : QWidget(parent),
+      selection_(selection),
+      editable_(editable),
+      tree_(new SceneTree(this, [this](QTreeWidgetItem* target, int where) { onDrop(target, where); })) {
   setObjectName("scene_browser");
   selection_->ref();
   editable_->ref();
@@ -410,6 +449,46 @@ SoNode* SceneBrowser::outdentSelected() {
   rebuild();
   selectNode(node);
   return node;
+}
+
+SoNode* SceneBrowser::moveNode(SoNode* node, SoGroup* parent, int index) {
+  if (node == nullptr || parent == nullptr || !editable(node) || (parent != editable_ && !editable(parent))) {
+    message_ = tr("Only scene objects can be moved, and only among the scene objects");
+    return nullptr;
+  }
+  if (SoPath* inside = pathTo(node, parent)) {  // parent is the node itself or below it
+    inside->unref();
+    message_ = tr("An object cannot move into itself");
+    return nullptr;
+  }
+  SoGroup* from = parentOf(node);
+  node->ref();
+  const int at = from->findChild(node);
+  from->removeChild(at);
+  if (from == parent && at < index) --index;
+  parent->insertChild(node, std::clamp(index, 0, parent->getNumChildren()));
+  node->unrefNoDelete();
+  rebuild();
+  selectNode(node);
+  return node;
+}
+
+void SceneBrowser::onDrop(QTreeWidgetItem* target, int where) {
+  const std::vector<SoNode*> nodes = selectedNodes();
+  if (nodes.empty()) return;
+  SoNode* node = nodes.front();
+  SoNode* on = nodeOf(target);
+  if (on == nullptr || where == kDropEnd) {
+    moveNode(node, editable_, editable_->getNumChildren());
+  } else if (where == kDropInto && on->isOfType(SoGroup::getClassTypeId())) {
+    auto* group = static_cast<SoGroup*>(on);
+    moveNode(node, group, group->getNumChildren());
+  } else if (SoGroup* parent = parentOf(on)) {
+    const int at = parent->findChild(on);
+    moveNode(node, parent, where == kDropAfter ? at + 1 : at);
+  } else {
+    message_ = tr("Drop scene objects among the scene objects");
+  }
 }
 
 bool SceneBrowser::copySelected() {

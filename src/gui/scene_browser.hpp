@@ -47,6 +47,9 @@ class SceneBrowser : public QWidget {
   SoNode* moveSelected(int delta);          // up (-1) or down (+1) among its siblings
   SoNode* indentSelected();                 // into the group just above it
   SoNode* outdentSelected();                // out of its group, after it
+  // Moves an editable node to `index` in the editable group `parent` (what a drag and drop in the tree
+  // does); refused into the node's own subtree.
+  SoNode* moveNode(SoNode* node, SoGroup* parent, int index);
   bool copySelected();
   SoNode* paste();
   int deleteSelected();                 // number of nodes removed
@@ -66,6 +69,7 @@ class SceneBrowser : public QWidget {
  private:
   void addItems(QTreeWidgetItem* parent_item, SoNode* node, bool editable);
   void onTreeSelectionChanged();
+  void onDrop(QTreeWidgetItem* target, int where);  // where: a DropPlace (scene_browser.cpp)
   void onPicked(SoPath* path);
   void onUnpicked();
   SoGroup* parentOf(SoNode* node) const;  // its group within the editable group, or nullptr

@@ -39,3 +39,11 @@ gtest_discover_tests(aramis_gui_tests DISCOVERY_MODE PRE_TEST
 add_test(NAME gui_startup
   COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_startup_test.sh $<TARGET_FILE:aramis> ${CMAKE_CURRENT_BINARY_DIR}/gui_startup.json)
 set_tests_properties(gui_startup PROPERTIES LABELS "gui" TIMEOUT 60 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+
+# --stereo: a mode the display has (anaglyph) starts and writes its picture; an unknown mode is a usage error.
+add_test(NAME gui_stereo_option
+  COMMAND $<TARGET_FILE:aramis> --offline --stereo anaglyph --screenshot ${CMAKE_CURRENT_BINARY_DIR}/gui_stereo_option.png
+          --quit-after 0.5)
+add_test(NAME gui_stereo_bad_mode COMMAND sh -c "\"$0\" --stereo 3d; test $? -eq 2" $<TARGET_FILE:aramis>)
+set_tests_properties(gui_stereo_option PROPERTIES LABELS "gui" TIMEOUT 60 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+set_tests_properties(gui_stereo_bad_mode PROPERTIES LABELS "gui")

@@ -324,6 +324,16 @@ TEST(SceneBrowser, InsertGroupMoveCopyPasteDeleteSaveLoadRoundTrip) {
   EXPECT_EQ(root->findChild(cone), 2);
   EXPECT_EQ(b.indentSelected(), cone);
 
+  // What a drag and drop does: the cone to the front of the group and back out; never into itself.
+  auto* g = static_cast<SoGroup*>(group);
+  EXPECT_EQ(b.moveNode(cone, g, 0), cone);
+  EXPECT_EQ(g->getChild(0), cone);
+  EXPECT_EQ(b.moveNode(group, g, 1), nullptr);
+  EXPECT_EQ(b.moveNode(root->getChild(0), root, 0), root->getChild(0)) << "a move to its own place is a no-op";
+  EXPECT_EQ(b.moveNode(cone, g, g->getNumChildren()), cone);
+  EXPECT_EQ(g->findChild(cone), g->getNumChildren() - 1);
+  EXPECT_EQ(b.moveNode(w->setupView().robot(1).root(), root, 0), nullptr) << "the set-up view is not editable";
+
   // Copy the group, paste it at the top level: a deep copy.
   b.selectNode(group);
   ASSERT_TRUE(b.copySelected());
