@@ -88,7 +88,7 @@ QPhantomWidget::QPhantomWidget(SetupModel& model, std::size_t index, QWidget* pa
   layout->addWidget(force_);
   auto* box = new QGroupBox(tr("Test force (N, frame P)"), this);
   auto* row = new QHBoxLayout(box);
-  const double peak = 8.5;
+  const double peak = model_.phantom(index_).peak_force_n;
   for (std::size_t i = 0; i < 3; ++i) {
     auto* spin = new QDoubleSpinBox(box);
     spin->setObjectName(QString("f%1").arg(QChar("xyz"[i])));

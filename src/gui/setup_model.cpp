@@ -1,6 +1,7 @@
 #include "setup_model.hpp"
 
 #include "aramis/model/json_reader.hpp"
+#include "aramis/model/phantom_description.hpp"
 
 namespace aramis::gui {
 
@@ -26,7 +27,10 @@ std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path) {
   for (std::size_t i = 0; i < list.size(); ++i) {
     const JsonReader p = list.element(i);
     const auto base = p.numbers<3>("base_mm");
-    out.push_back({p.string("device"), kin::translation(kin::Vector3(base[0], base[1], base[2]))});
+    const std::string device = p.string("device");
+    const JsonReader device_file = JsonReader::fromFile(resolveModel("devices", device));
+    out.push_back({device, kin::translation(kin::Vector3(base[0], base[1], base[2])),
+                   loadPhantomGeometry(resolveModel("phantoms", device_file.string("model", "premium15")))});
   }
   return out;
 }

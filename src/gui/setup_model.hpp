@@ -10,6 +10,7 @@
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/kinematics/frame.hpp"
+#include "aramis/kinematics/phantom.hpp"
 #include "aramis/kinematics/trocar.hpp"
 #include "aramis/model/setup.hpp"
 
@@ -26,6 +27,7 @@ struct PhantomState {
   kin::Transform basis_T_p = kin::Transform::Identity();  // where the device stands in the 3D view
   hal::StylusState stylus;                                // pose in the device frame P
   kin::Vector3 force_N = kin::Vector3::Zero();            // the force last asked for
+  double peak_force_n = 0.0;                              // the device's peak force
 };
 
 class SetupModel {
@@ -65,6 +67,7 @@ kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo);
 struct ConsolePlacement {
   std::string device;  // a name under models/devices/ or a path
   kin::Transform basis_T_p = kin::Transform::Identity();
+  kin::PhantomGeometry geometry;  // of the device's "model" (models/phantoms/)
 };
 // Throws ConfigError naming the file and key.
 std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path = "console");

@@ -10,7 +10,6 @@
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
 #include "aramis/model/config_error.hpp"
-#include "aramis/model/phantom_description.hpp"
 
 namespace aramis::gui {
 
@@ -120,6 +119,7 @@ PhantomState SimulatedSetupModel::phantom(std::size_t index) const {
   s.name = console_.at(index).device;
   s.basis_T_p = console_.at(index).basis_T_p;
   s.force_N = forces_.at(index);
+  s.peak_force_n = console_.at(index).geometry.max_force_n;
   if (!unit_ || index >= unit_->phantomCount()) return s;
   const control::PhantomSample p = unit_->phantom(index);
   s.stylus.t_s = p.t_s;
@@ -148,11 +148,11 @@ OfflineSetupModel::OfflineSetupModel(const SetUp& setup, const std::vector<Conso
   for (const Track& t : setup_.tracks) tracks_[t.id] = TrackState{t.home, t.home, {}};
   for (const ConsolePlacement& p : console) {
     // At rest in the middle of the device's workspace (the simulated device's own rest pose).
-    const kin::PhantomGeometry g = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
     PhantomState s;
     s.name = p.device;
     s.basis_T_p = p.basis_T_p;
-    s.stylus.pose = kin::translation(hal::defaultWorkspaceCenter(g));
+    s.peak_force_n = p.geometry.max_force_n;
+    s.stylus.pose = kin::translation(hal::defaultWorkspaceCenter(p.geometry));
     phantoms_.push_back(s);
   }
 }

@@ -42,6 +42,8 @@
 #include <QTreeWidget>
 
 #include "../unit/test_support.hpp"
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/phantom_description.hpp"
 #include "aramis/view/so_robot_view.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "background_task.hpp"
@@ -172,6 +174,10 @@ TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
   p->refresh();
   const kin::Vector3 at = live.phantom(0).stylus.pose.translation();
   EXPECT_TRUE(p->poseText().contains(QString::number(at.x(), 'f', 1))) << p->poseText().toStdString();
+  // The test force is bounded by the device's peak force (models/phantoms/premium15.json).
+  const double peak = loadPhantomGeometry(resolveModel("phantoms", "premium15")).max_force_n;
+  EXPECT_DOUBLE_EQ(p->findChild<QDoubleSpinBox*>("fx")->maximum(), peak);
+  EXPECT_DOUBLE_EQ(live.phantom(0).peak_force_n, peak);
   p->findChild<QDoubleSpinBox*>("fx")->setValue(1.5);
   QTest::mouseClick(p->findChild<QPushButton*>("apply_force"), Qt::LeftButton);
   EXPECT_DOUBLE_EQ(live.phantom(0).force_N.x(), 1.5);
