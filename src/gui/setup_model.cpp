@@ -1,0 +1,38 @@
+#include "setup_model.hpp"
+
+#include "aramis/model/json_reader.hpp"
+#include "aramis/model/phantom_description.hpp"
+
+namespace aramis::gui {
+
+std::vector<int> SetupModel::trackIds() const {
+  std::vector<int> ids;
+  for (const Track& t : setup().tracks) ids.push_back(t.id);
+  return ids;
+}
+
+kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo) {
+  kin::InstrumentJoints j;
+  j.roll_rad = servo.shaft_roll_rad;
+  j.pitch_rad = servo.wrist_rad;
+  j.yaw_rad = 0.5 * (servo.finger1_rad + servo.finger2_rad);
+  return j;
+}
+
+std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path) {
+  const JsonReader root = JsonReader::fromFile(resolveModel("gui", name_or_path));
+  root.expectSchema("aramis.gui-console/1");
+  const JsonReader list = root.child("phantoms");
+  std::vector<ConsolePlacement> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader p = list.element(i);
+    const auto base = p.numbers<3>("base_mm");
+    const std::string device = p.string("device");
+    const JsonReader device_file = JsonReader::fromFile(resolveModel("devices", device));
+    out.push_back({device, kin::translation(kin::Vector3(base[0], base[1], base[2])),
+                   loadPhantomGeometry(resolveModel("phantoms", device_file.string("model", "premium15")))});
+  }
+  return out;
+}
+
+}  // namespace aramis::gui
