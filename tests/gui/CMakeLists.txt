@@ -24,3 +24,4 @@ add_test(NAME gui_bad_setup COMMAND sh -c "\"$0\" --setup /nonexistent/setup.jso
 add_test(NAME gui_help COMMAND aramis --help)
 set_tests_properties(gui_bad_arguments gui_bad_setup PROPERTIES LABELS "gui")
 set_tests_properties(gui_help PROPERTIES LABELS "gui" PASS_REGULAR_EXPRESSION "--screenshot")
+add_subdirectory(panels)

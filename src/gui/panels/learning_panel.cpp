@@ -1,0 +1,356 @@
+#include "panels/learning_panel.hpp"
+
+#include <QCheckBox>
+#include <QDateTime>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPlainTextEdit>
+#include <QPushButton>
+#include <QSplitter>
+#include <QTableWidget>
+#include <QTimer>
+#include <QVBoxLayout>
+#include <algorithm>
+#include <set>
+
+#include "aramis/skill/features.hpp"
+#include "panels/background_job.hpp"
+
+namespace aramis::gui {
+
+namespace {
+
+QTableWidgetItem* cell(const QString& text, const QVariant& data = {}) {
+  auto* item = new QTableWidgetItem(text);
+  item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
+  if (data.isValid()) item->setData(Qt::UserRole, data);
+  return item;
+}
+
+QTableWidget* table(const QStringList& headers) {
+  auto* t = new QTableWidget(0, headers.size());
+  t->setHorizontalHeaderLabels(headers);
+  t->setSelectionBehavior(QAbstractItemView::SelectRows);
+  t->setSelectionMode(QAbstractItemView::ExtendedSelection);
+  t->horizontalHeader()->setStretchLastSection(true);
+  t->verticalHeader()->hide();
+  return t;
+}
+
+std::vector<int> selectedRows(const QTableWidget* t) {
+  std::set<int> rows;
+  for (const QModelIndex& i : t->selectionModel()->selectedRows()) rows.insert(i.row());
+  return {rows.begin(), rows.end()};
+}
+
+// The sample of a track at time t: the last one at or before t.
+const io::TrajectorySample& sampleAt(const std::vector<io::TrajectorySample>& s, double t) {
+  const auto it = std::upper_bound(s.begin(), s.end(), t, [](double v, const auto& x) { return v < x.t; });
+  return it == s.begin() ? s.front() : *(it - 1);
+}
+
+}  // namespace
+
+LearningPanel::LearningPanel(const PanelContext& context, const std::string& task, QWidget* parent)
+    : QWidget(parent),
+      context_(context),
+      task_(skill::loadTaskNamed(task)),
+      overlay_(std::make_unique<OverlayLayer>(context.overlay, "learning_preview")) {
+  for (const Track& t : context_.setup.tracks) kinematics_.emplace(t.id, t.kinematics());
+  buildUi();
+  task_edit_->setText(QString::fromStdString(task));
+  refresh();
+}
+
+LearningPanel::~LearningPanel() {
+  if (job_) job_->cancel();
+}
+
+void LearningPanel::buildUi() {
+  auto* layout = new QVBoxLayout(this);
+  auto* task_row = new QHBoxLayout;
+  task_edit_ = new QLineEdit;
+  auto* task_button = new QPushButton(tr("Use task"));
+  connect(task_button, &QPushButton::clicked, this, [this] {
+    try {
+      setTask(task_edit_->text().toStdString());
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, tr("Task"), QString::fromStdString(e.what()));
+    }
+  });
+  task_row->addWidget(new QLabel(tr("Task")));
+  task_row->addWidget(task_edit_, 1);
+  task_row->addWidget(task_button);
+  layout->addLayout(task_row);
+
+  trajectories_ = table({tr("id"), tr("name"), tr("rows"), tr("recorded")});
+  trajectories_->setObjectName("trajectories");
+  connect(trajectories_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
+    const std::vector<storage::Id> ids = selectedTrajectories();
+    if (!ids.empty() && ids.front() != shown_) showRecording(ids.front());
+  });
+  primitives_ = table({tr("track"), tr("tasklet"), tr("type"), tr("t0 [s]"), tr("t1 [s]"), tr("end")});
+  primitives_->setObjectName("primitives");
+  connect(primitives_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
+    QStringList text;
+    for (int row : selectedRows(primitives_))
+      text << primitives_->item(row, 1)->text() + ": " + primitives_->item(row, 0)->data(Qt::UserRole).toString();
+    features_->setPlainText(text.join("\n\n"));
+    redrawOverlay();
+  });
+  features_ = new QPlainTextEdit;
+  features_->setReadOnly(true);
+  features_->setPlaceholderText(tr("features of the selected primitives"));
+
+  auto* buttons = new QHBoxLayout;
+  auto* refresh_button = new QPushButton(tr("Refresh"));
+  connect(refresh_button, &QPushButton::clicked, this, [this] { refresh(); });
+  auto* replay_button = new QPushButton(tr("Replay"));
+  connect(replay_button, &QPushButton::clicked, this, [this] { replaying() ? stopReplay() : replay(); });
+  auto* learn_button = new QPushButton(tr("Get Primitives"));
+  learn_button->setObjectName("get_primitives");
+  connect(learn_button, &QPushButton::clicked, this, [this] { getPrimitives(); });
+  auto* hints = new QCheckBox(tr("Display hints"));
+  connect(hints, &QCheckBox::toggled, this, [this](bool on) { displayHints(on); });
+  for (QWidget* w : std::initializer_list<QWidget*>{refresh_button, replay_button, learn_button, hints})
+    buttons->addWidget(w);
+  buttons->addStretch();
+
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(trajectories_);
+  split->addWidget(primitives_);
+  split->addWidget(features_);
+  layout->addWidget(split, 1);
+  layout->addLayout(buttons);
+  hints_label_ = new QLabel;
+  hints_label_->setWordWrap(true);
+  layout->addWidget(hints_label_);
+  status_ = new QLabel;
+  status_->setObjectName("learn_status");
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
+
+  replay_timer_ = new QTimer(this);
+  replay_timer_->setInterval(40);
+  connect(replay_timer_, &QTimer::timeout, this, [this] { replayStep(); });
+}
+
+void LearningPanel::refresh() {
+  const std::vector<storage::Id> keep = selectedTrajectories();
+  trajectories_->setRowCount(0);
+  for (const storage::TrajectoryInfo& t : context_.store.listTrajectories()) {
+    const int row = trajectories_->rowCount();
+    trajectories_->insertRow(row);
+    trajectories_->setItem(row, 0, cell(QString::number(t.id), QVariant::fromValue<qlonglong>(t.id)));
+    trajectories_->setItem(row, 1, cell(QString::fromStdString(t.name)));
+    trajectories_->setItem(row, 2, cell(QString::number(t.rows)));
+    trajectories_->setItem(
+        row, 3, cell(QDateTime::fromMSecsSinceEpoch(static_cast<qint64>(t.created * 1000.0)).toString(Qt::ISODate)));
+  }
+  selectTrajectories(keep);
+}
+
+void LearningPanel::setTask(const std::string& name_or_path) {
+  task_ = skill::loadTaskNamed(name_or_path);
+  results_.clear();
+  primitives_->setRowCount(0);
+  redrawOverlay();
+}
+
+void LearningPanel::selectTrajectories(const std::vector<storage::Id>& ids) {
+  trajectories_->clearSelection();
+  for (int row = 0; row < trajectories_->rowCount(); ++row) {
+    const storage::Id id = trajectories_->item(row, 0)->data(Qt::UserRole).toLongLong();
+    if (std::find(ids.begin(), ids.end(), id) != ids.end())
+      trajectories_->selectionModel()->select(trajectories_->model()->index(row, 0),
+                                              QItemSelectionModel::Select | QItemSelectionModel::Rows);
+  }
+}
+
+std::vector<storage::Id> LearningPanel::selectedTrajectories() const {
+  std::vector<storage::Id> ids;
+  for (int row : selectedRows(trajectories_)) ids.push_back(trajectories_->item(row, 0)->data(Qt::UserRole).toLongLong());
+  return ids;
+}
+
+void LearningPanel::showRecording(storage::Id id) {
+  stopReplay();
+  recording_ = context_.store.loadTrajectory(id);
+  shown_ = id;
+  showPrimitives(id);
+  redrawOverlay();
+}
+
+void LearningPanel::showPrimitives(storage::Id id) {
+  primitives_->setRowCount(0);
+  const auto it = results_.find(id);
+  if (it == results_.end()) return;
+  const skill::LearnOutcome& o = it->second.outcome;
+  for (std::size_t i = 0; i < o.decomposition.primitives.size(); ++i) {
+    const skill::PrimitiveSpan& p = o.decomposition.primitives[i];
+    const int row = primitives_->rowCount();
+    primitives_->insertRow(row);
+    primitives_->setItem(row, 0, cell(QString::number(p.id.track), QString::fromStdString(o.features[i].dump(1))));
+    primitives_->setItem(row, 1, cell(QString::fromStdString(p.id.str())));
+    primitives_->setItem(row, 2, cell(QString::fromLatin1(skill::toString(p.type))));
+    primitives_->setItem(row, 3, cell(QString::number(p.t0, 'f', 2)));
+    primitives_->setItem(row, 4, cell(QString::number(p.t1, 'f', 2)));
+    primitives_->setItem(row, 5, cell(QString::fromLatin1(skill::toString(p.end))));
+  }
+}
+
+void LearningPanel::redrawOverlay() {
+  std::vector<OverlayLine> lines;
+  std::vector<OverlayMarker> markers;
+  for (const auto& [track, samples] : recording_.tracks) {
+    OverlayLine line;
+    line.color = toSbColor(track);
+    for (const io::TrajectorySample& s : samples) line.points.push_back(s.position);
+    lines.push_back(std::move(line));
+  }
+  const LearnResult* result = nullptr;
+  if (shown_ && results_.count(*shown_)) result = &results_.at(*shown_);
+  if (result) {
+    // Selected primitives: their stretch of the tip path in white, over the track's line.
+    for (int row : selectedRows(primitives_)) {
+      const skill::PrimitiveSpan& p = result->outcome.decomposition.primitives.at(static_cast<std::size_t>(row));
+      const auto t = recording_.tracks.find(p.id.track);
+      if (t == recording_.tracks.end()) continue;
+      OverlayLine line;
+      line.color = SbColor(1.0f, 1.0f, 1.0f);
+      for (const io::TrajectorySample& s : t->second)
+        if (s.t >= p.t0 && s.t <= p.t1) line.points.push_back(s.position);
+      lines.push_back(std::move(line));
+    }
+  }
+  QStringList hint_lines;
+  if (hints_ && result) {
+    for (const auto& [track, events] : result->events) {
+      const auto t = recording_.tracks.find(track);
+      for (const skill::Event& e : events) {
+        hint_lines << tr("track %1: %2").arg(track).arg(QString::fromStdString(e.str()));
+        if (t != recording_.tracks.end())
+          markers.push_back({sampleAt(t->second, e.t).position, SbColor(1.0f, 0.0f, 1.0f), 2.0f});
+      }
+    }
+  }
+  hints_label_->setText(hint_lines.join("; "));
+  overlay_->show(lines, markers);
+}
+
+BackgroundJob* LearningPanel::getPrimitives() {
+  const std::vector<storage::Id> ids = selectedTrajectories();
+  if (ids.empty() || job_) return nullptr;
+  // The store is read here, on the GUI thread; the thread only computes.
+  auto inputs = std::make_shared<std::vector<std::pair<storage::Id, io::Recording>>>();
+  for (storage::Id id : ids) inputs->emplace_back(id, context_.store.loadTrajectory(id));
+  auto out = std::make_shared<std::vector<LearnResult>>();
+  status_->setText(tr("learning %1 demonstrations against %2 ...").arg(ids.size()).arg(QString::fromStdString(task_.name)));
+  job_ = BackgroundJob::start(
+      this, tr("Learning primitives"), static_cast<int>(ids.size()),
+      [task = task_, inputs, out](Progress& progress) {
+        for (std::size_t i = 0; i < inputs->size() && !progress.cancelled(); ++i) {
+          LearnResult r;
+          r.trajectory = (*inputs)[i].first;
+          r.outcome = skill::learnDemonstration(task, (*inputs)[i].second);
+          const skill::PrepareResult prepared = skill::prepare(task, (*inputs)[i].second);
+          if (prepared.reason.empty()) r.events = prepared.prepared.events;
+          out->push_back(std::move(r));
+          progress.step(static_cast<int>(i + 1));
+        }
+      },
+      [this, out](bool cancelled) { learned(cancelled, out); });
+  return job_;
+}
+
+void LearningPanel::learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out) {
+  job_ = nullptr;
+  QStringList lines;
+  for (LearnResult& r : *out) {
+    if (r.outcome.accepted) {
+      try {
+        r.demonstration = saveDemonstration(r.trajectory, r.outcome);
+      } catch (const std::exception& e) {
+        lines << tr("#%1: not saved: %2").arg(r.trajectory).arg(QString::fromStdString(e.what()));
+      }
+      lines << tr("#%1: %2 primitives").arg(r.trajectory).arg(r.outcome.decomposition.primitives.size());
+    } else {
+      lines << tr("#%1 rejected: %2").arg(r.trajectory).arg(QString::fromStdString(r.outcome.reason));
+    }
+    results_[r.trajectory] = std::move(r);
+  }
+  if (cancelled) lines << tr("cancelled after %1").arg(out->size());
+  status_->setText(lines.join("\n"));
+  context_.say(lines.join("; ").toStdString());
+  if (shown_) showPrimitives(*shown_);
+  redrawOverlay();
+}
+
+storage::Id LearningPanel::saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome) {
+  // As skill::KnowledgeBase::save, against the trajectory that is already stored.
+  storage::DemonstrationRecord rec;
+  rec.trajectory_id = trajectory;
+  rec.task_name = task_.name;
+  rec.accepted = true;
+  for (std::size_t i = 0; i < outcome.decomposition.primitives.size(); ++i) {
+    const skill::PrimitiveSpan& p = outcome.decomposition.primitives[i];
+    storage::PrimitiveRecord pr;
+    pr.track = p.id.track;
+    pr.index = p.id.index;
+    pr.type = storage::parsePrimitiveType(skill::toString(p.type));
+    pr.t0 = p.t0;
+    pr.t1 = p.t1;
+    pr.features_json = outcome.features[i].dump();
+    rec.primitives.push_back(pr);
+  }
+  return context_.store.saveDemonstration(rec);
+}
+
+void LearningPanel::selectPrimitives(const std::vector<int>& rows) {
+  primitives_->clearSelection();
+  for (int row : rows)
+    primitives_->selectionModel()->select(primitives_->model()->index(row, 0),
+                                          QItemSelectionModel::Select | QItemSelectionModel::Rows);
+}
+
+void LearningPanel::displayHints(bool on) {
+  hints_ = on;
+  redrawOverlay();
+}
+
+QString LearningPanel::hintsText() const { return hints_label_->text(); }
+
+void LearningPanel::replay() {
+  if (recording_.empty()) return;
+  replay_t_ = 1e300;
+  for (const auto& [track, s] : recording_.tracks) replay_t_ = std::min(replay_t_, s.front().t);
+  replay_joints_.clear();
+  for (const Track& t : context_.setup.tracks) replay_joints_[t.id] = kin::ArmJoints{t.home, {}};
+  replay_timer_->start();
+}
+
+void LearningPanel::stopReplay() {
+  if (replay_timer_) replay_timer_->stop();
+}
+
+bool LearningPanel::replaying() const { return replay_timer_->isActive(); }
+
+void LearningPanel::replayStep() {
+  double end = -1e300;
+  for (const auto& [track, samples] : recording_.tracks) {
+    end = std::max(end, samples.back().t);
+    if (!replay_joints_.count(track)) continue;  // a track the set-up lacks
+    const io::TrajectorySample& s = sampleAt(samples, replay_t_);
+    const kin::Transform tip = kin::Pose{s.position, s.orientation}.toTransform();
+    const kin::ArmSolution sol = kinematics_.at(track).solve(tip, replay_joints_[track]);
+    if (sol.ok) replay_joints_[track] = sol.joints;
+    context_.showJoints(track, replay_joints_[track]);
+  }
+  replay_t_ += 0.04;
+  if (replay_t_ > end) stopReplay();
+}
+
+}  // namespace aramis::gui

@@ -1,0 +1,92 @@
+#pragma once
+// The trajectory and learning panel of thesis 3.4.5 (fig. 3.27): the recorded trajectories of the store in a
+// table, the spline of the selected one in the 3D overlay, Replay (the robots follow the recorded tips through
+// trocar and robot IK), Get Primitives (the selected demonstrations are learned against the task off the GUI
+// thread, with progress and cancel, and the accepted ones are saved into the knowledge base), the primitives
+// table with multi-selection (the selected primitives are highlighted in the overlay) and their features, and
+// Display hints: the detected events (clusters, grip changes, turning points) as markers and a list.
+#include <QWidget>
+#include <map>
+#include <memory>
+#include <optional>
+
+#include "aramis/skill/events.hpp"
+#include "aramis/skill/learner.hpp"
+#include "panels/overlay.hpp"
+#include "panels/panel_context.hpp"
+
+class QLabel;
+class QLineEdit;
+class QPlainTextEdit;
+class QTableWidget;
+class QTimer;
+
+namespace aramis::gui {
+
+class BackgroundJob;
+
+struct LearnResult {
+  storage::Id trajectory = 0;
+  skill::LearnOutcome outcome;
+  std::map<int, std::vector<skill::Event>> events;  // the hints
+  std::optional<storage::Id> demonstration;         // saved into the knowledge base
+};
+
+class LearningPanel : public QWidget {
+ public:
+  LearningPanel(const PanelContext& context, const std::string& task = "knot-tying", QWidget* parent = nullptr);
+  ~LearningPanel() override;
+
+  void refresh();  // re-reads the trajectory list from the store
+  void setTask(const std::string& name_or_path);
+  const skill::Task& task() const { return task_; }
+  // Selects trajectories by store id (replaces the selection); the first one is shown in the overlay.
+  void selectTrajectories(const std::vector<storage::Id>& ids);
+  std::vector<storage::Id> selectedTrajectories() const;
+  // Learns the selected trajectories in the background; null when nothing is selected.
+  BackgroundJob* getPrimitives();
+  bool learning() const { return job_ != nullptr; }
+  const std::map<storage::Id, LearnResult>& results() const { return results_; }
+  // Selects rows of the primitives table (multi-selection); the overlay highlights them.
+  void selectPrimitives(const std::vector<int>& rows);
+  void displayHints(bool on);
+  void replay();
+  void stopReplay();
+  bool replaying() const;
+
+  QTableWidget* trajectoryTable() const { return trajectories_; }
+  QTableWidget* primitiveTable() const { return primitives_; }
+  QString hintsText() const;
+  const OverlayLayer& overlay() const { return *overlay_; }
+
+ private:
+  void buildUi();
+  void showRecording(storage::Id id);
+  void showPrimitives(storage::Id id);
+  void redrawOverlay();
+  void replayStep();
+  void learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out);
+  storage::Id saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome);
+
+  PanelContext context_;
+  skill::Task task_;
+  std::unique_ptr<OverlayLayer> overlay_;
+  std::optional<storage::Id> shown_;
+  io::Recording recording_;  // the shown trajectory
+  std::map<storage::Id, LearnResult> results_;
+  bool hints_ = false;
+  BackgroundJob* job_ = nullptr;
+  double replay_t_ = 0.0;
+  std::map<int, kin::ArmJoints> replay_joints_;
+  std::map<int, kin::ArmKinematics> kinematics_;  // of every track of the set-up
+
+  QTableWidget* trajectories_ = nullptr;
+  QTableWidget* primitives_ = nullptr;
+  QLineEdit* task_edit_ = nullptr;
+  QPlainTextEdit* features_ = nullptr;
+  QLabel* hints_label_ = nullptr;
+  QLabel* status_ = nullptr;
+  QTimer* replay_timer_ = nullptr;
+};
+
+}  // namespace aramis::gui

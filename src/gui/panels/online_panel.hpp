@@ -1,0 +1,102 @@
+#pragma once
+// The online GUI of thesis 3.4.1 (fig. 3.19) bound to teleop::TeleopSession: program selection, the options of
+// the program (simulation only, collision detection, measure forces, force feedback -- switchable while
+// running --, write data with the data-set name, the current-activity annotation), Start and Stop, the session
+// phase, and the force progression of the session (fig. 2.8): the measured force of every instrument and the
+// force fed back to every master, over time.
+//
+// The session runs on the GUI thread in simulated time: a timer steps it at the program's servo rate (1 kHz),
+// 20 ms per tick, and the robots of the 3D view follow through PanelContext::show_joints. The master console
+// is a console script (formats.md 4): the recorded or scripted styli and pedals; the instruments' measured forces
+// come from a force profile (sim::ForceProfile, the simulated strain-gauge amplifier) when "measure forces" is on.
+// With "write data" the session's tip trajectories (format 1, forces included) are stored under the data-set
+// name when the session ends, so that they appear in the trajectory & learning panel.
+#include <QWidget>
+#include <memory>
+#include <optional>
+
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/sim/force_profile.hpp"
+#include "aramis/teleop/console_script.hpp"
+#include "aramis/teleop/teleop_session.hpp"
+#include "panels/panel_context.hpp"
+
+class QCheckBox;
+class QComboBox;
+class QLabel;
+class QLineEdit;
+class QPushButton;
+class QTimer;
+
+namespace aramis::gui {
+
+class PlotWidget;
+
+class OnlinePanel : public QWidget {
+ public:
+  explicit OnlinePanel(const PanelContext& context, QWidget* parent = nullptr);
+  ~OnlinePanel() override;
+
+  void setProgram(const std::string& name_or_path);
+  const teleop::Program& program() const { return program_; }
+  void setScript(const std::filesystem::path& file);  // the master console (formats.md 4)
+  void setForceProfile(const std::string& spec);      // "" : no force measurement source
+  teleop::ProgramOptions options() const;             // as the check boxes say
+  void setOptions(const teleop::ProgramOptions& options);
+  void setForceFeedback(bool on);  // also while running
+  void setActivity(int code);
+
+  // Start: the session moves the instruments in; once they are in, the masters connect (the script's
+  // startstop pedal, or at once when the script has none). Stop: retract; the session ends when they are out.
+  void start();
+  void stop();
+  bool running() const { return session_ != nullptr; }
+  teleop::SessionPhase phase() const;
+  // Steps the running session by `seconds` of simulated time (what the timer does every 20 ms).
+  void advance(double seconds);
+  double time() const { return t_s_; }
+
+  const io::Recording& run() const { return run_; }          // of the running or last session
+  std::optional<storage::Id> storedRun() const { return stored_; }
+  std::size_t cycles() const { return cycles_; }
+  std::size_t collisionBlockedCycles() const { return blocked_; }
+  PlotWidget* forcePlot() const { return force_plot_; }
+
+ private:
+  struct Console;
+  void buildUi();
+  void step(double t);
+  void finish();
+  void showPhase();
+
+  PanelContext context_;
+  teleop::Program program_;
+  std::optional<teleop::ConsoleScript> script_;
+  std::optional<sim::ForceProfile> forces_;
+  std::unique_ptr<teleop::TeleopSession> session_;
+  std::unique_ptr<Console> console_;
+  double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
+  bool connected_ = false, stopping_ = false, last_startstop_ = false;
+  int activity_ = 0;
+  io::Recording run_;
+  std::optional<storage::Id> stored_;
+  std::size_t cycles_ = 0, blocked_ = 0;
+
+  QComboBox* program_box_ = nullptr;
+  QLineEdit* script_edit_ = nullptr;
+  QLineEdit* force_edit_ = nullptr;
+  QCheckBox* simulation_only_ = nullptr;
+  QCheckBox* collision_ = nullptr;
+  QCheckBox* measure_ = nullptr;
+  QCheckBox* feedback_ = nullptr;
+  QCheckBox* write_ = nullptr;
+  QLineEdit* data_set_ = nullptr;
+  QComboBox* activity_box_ = nullptr;
+  QPushButton* start_ = nullptr;
+  QPushButton* stop_ = nullptr;
+  QLabel* phase_ = nullptr;
+  PlotWidget* force_plot_ = nullptr;
+  QTimer* timer_ = nullptr;
+};
+
+}  // namespace aramis::gui

@@ -1,0 +1,40 @@
+#pragma once
+// What every panel of the GUI (key-frame editor, trajectory & learning panel, task editor, online GUI) is built
+// from: the set-up, the store (recordings, key-frame plans, knowledge base), the overlay group of the 3D view for
+// previews, and the hooks through which the main window shows what a panel computes. Panels never reach into the
+// main window: the hooks are plain functions, any of them may be empty (tests, a panel shown on its own).
+#include <functional>
+#include <optional>
+#include <string>
+
+#include "aramis/kinematics/arm_kinematics.hpp"
+#include "aramis/model/setup.hpp"
+#include "aramis/storage/store.hpp"
+
+class SoSeparator;
+
+namespace aramis::gui {
+
+struct PanelContext {
+  const SetUp& setup;
+  storage::Store& store;
+  // Group of the 3D view that previews go into (trajectory lines, event hints); may be null.
+  SoSeparator* overlay = nullptr;
+  // Moves the track's robot and instrument in the 3D view (preview and replay; the model, not the robot).
+  std::function<void(int track, const kin::ArmJoints& joints)> show_joints;
+  // The pose of the track's tip frame V in the 3D view now (a new key-frame takes it); empty: the home tip.
+  std::function<std::optional<kin::Pose>(int track)> current_tip;
+  // A line for the status bar.
+  std::function<void(const std::string& message)> status;
+
+  void showJoints(int track, const kin::ArmJoints& joints) const {
+    if (show_joints) show_joints(track, joints);
+  }
+  void say(const std::string& message) const {
+    if (status) status(message);
+  }
+  // current_tip, or the tip at the track's home posture.
+  kin::Pose tipOf(int track) const;
+};
+
+}  // namespace aramis::gui

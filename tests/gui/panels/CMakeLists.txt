@@ -1,0 +1,16 @@
+# GUI tests of the panels (label "gui"): QTest in real windows, so they need an X server (ctest inside
+# xvfb-run -a, COIN_GLXGLUE_NO_PBUFFERS=1). Each test saves a screenshot of its panel as
+# panel_<name>.png in this build folder.
+find_package(Qt5 REQUIRED COMPONENTS Test)
+add_executable(aramis_gui_panels_tests panels_test.cpp)
+target_link_libraries(aramis_gui_panels_tests PRIVATE aramis_gui Qt5::Test)
+target_include_directories(aramis_gui_panels_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+set_target_properties(aramis_gui_panels_tests PROPERTIES AUTOMOC ON)
+aramis_warnings(aramis_gui_panels_tests)
+foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert learnFromTable learnCancel
+             taskByDragAndDrop taskRoundTrip onlineRun)
+  add_test(NAME gui_panels_${test} COMMAND aramis_gui_panels_tests ${test} -platform xcb
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(gui_panels_${test} PROPERTIES LABELS "gui" TIMEOUT 180
+                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+endforeach()

@@ -1,0 +1,508 @@
+// QTest GUI tests of the panels (docs/gui-panels.md), in real windows under Xvfb. Each test drives a panel the
+// way a user does (buttons, the timeline, drag and drop) and checks the result against the core library's own
+// models: key-frames reach the preview hook and the overlay, the PlanChecker's message for a too-fast plan,
+// learning a synthesized demonstration (skill::demo_synth ground truth), a task built by drag and drop read
+// back by skill::loadTask, and a scripted teleoperation session. Screenshots: panel_<test>.png.
+#include <Inventor/SoDB.h>
+#include <Inventor/nodes/SoSeparator.h>
+#include <unistd.h>
+
+#include <QApplication>
+#include <QDoubleSpinBox>
+#include <QLabel>
+#include <QMimeData>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QtTest/QtTest>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "aramis/skill/demo_synth.hpp"
+#include "aramis/skill/learner.hpp"
+#include "panels/background_job.hpp"
+#include "panels/keyframe_editor.hpp"
+#include "panels/learning_panel.hpp"
+#include "panels/online_panel.hpp"
+#include "panels/plot_widget.hpp"
+#include "panels/task_editor.hpp"
+#include "trajectory/plan_support.hpp"
+
+using namespace aramis;
+using aramis::gui::KeyFrameEditor;
+using aramis::gui::KeyFrameRef;
+
+namespace {
+
+std::filesystem::path temp(const std::string& name) {
+  return std::filesystem::temp_directory_path() / ("aramis_panels_" + std::to_string(::getpid()) + "_" + name);
+}
+
+void screenshot(QWidget& w, const QString& name) {
+  w.repaint();
+  QCoreApplication::processEvents();
+  const QImage image = w.grab().toImage();
+  QVERIFY(!image.isNull());
+  QVERIFY(image.save("panel_" + name + ".png"));
+}
+
+// The set-up, a fresh store and an overlay, with hooks that record what the panels show.
+struct Fixture {
+  SetUp setup = SetUp::loadNamed("default");
+  std::filesystem::path db = temp("store.sqlite");
+  std::unique_ptr<storage::Store> store;
+  SoSeparator* overlay = new SoSeparator;
+  std::map<int, kin::ArmJoints> shown;  // last joints per track
+  std::size_t show_calls = 0;
+  std::optional<kin::Pose> next_tip;
+
+  Fixture() {
+    std::filesystem::remove(db);
+    store = storage::openStore("sqlite:" + db.string());
+    overlay->ref();
+  }
+  ~Fixture() {
+    overlay->unref();
+    store.reset();
+    std::filesystem::remove(db);
+  }
+  gui::PanelContext context() {
+    gui::PanelContext c{setup, *store};
+    c.overlay = overlay;
+    c.show_joints = [this](int track, const kin::ArmJoints& j) {
+      shown[track] = j;
+      ++show_calls;
+    };
+    c.current_tip = [this](int) { return next_tip; };
+    return c;
+  }
+};
+
+QDoubleSpinBox* spinNamed(QWidget& w, const char* name) {
+  auto* s = w.findChild<QDoubleSpinBox*>(name);
+  if (!s) qFatal("no spin box %s", name);
+  return s;
+}
+
+QPushButton* buttonNamed(QWidget& w, const char* name) {
+  auto* b = w.findChild<QPushButton*>(name);
+  if (!b) qFatal("no button %s", name);
+  return b;
+}
+
+// The spin boxes hold milliseconds.
+traj::KeyFramePlan roundTimes(traj::KeyFramePlan plan) {
+  for (traj::KeyFrame& k : plan.keyframes) k.t = std::round(k.t * 1000.0) / 1000.0;
+  return plan;
+}
+
+// Adds the key-frames of `plan` through the editor's controls: time spin box, current tip (the hook), Add.
+void addThroughUi(KeyFrameEditor& editor, Fixture& f, const traj::KeyFramePlan& plan) {
+  editor.setEditTrack(plan.track);
+  for (const traj::KeyFrame& k : plan.keyframes) {
+    f.next_tip = k.pose;
+    spinNamed(editor, "new_time")->setValue(k.t);
+    QTest::mouseClick(buttonNamed(editor, "add_keyframe"), Qt::LeftButton);
+  }
+}
+
+// A synthesized demonstration (two learned tracks) as one stored trajectory.
+storage::Id storeDemo(storage::Store& store, std::uint64_t seed, skill::SynthDemo* out) {
+  skill::SynthOptions o;
+  o.seed = seed;
+  *out = skill::synthesizeKnotDemo(o);
+  return store.importTrajectory("synth-" + std::to_string(seed), out->recording);
+}
+
+void writeScript(const std::filesystem::path& file, double seconds) {
+  std::ofstream out(file);
+  out << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-left,0,0,0,1,0,0,0,0\n";
+  for (int i = 0; i <= static_cast<int>(seconds * 100); ++i) {
+    const double t = i / 100.0;
+    out << t << ",phantom-right," << 10.0 * std::sin(1.3 * t) << "," << 6.0 * std::sin(0.7 * t) << ","
+        << 8.0 * std::cos(0.9 * t) - 8.0 << ",1,0,0,0," << (t >= 1.0 ? 1 : 0) << "\n";
+  }
+}
+
+}  // namespace
+
+class PanelsTest : public QObject {
+  Q_OBJECT
+
+ private Q_SLOTS:
+  void initTestCase() { SoDB::init(); }
+
+  // Key-frames added through the buttons, with the pose of the 3D view's tip, reach the preview: the overlay
+  // line has one vertex per checked sample, the robots are driven to the first key-frame, and the speed
+  // profile stays under the tip limit the plot shows.
+  void keyframesAddAndPreview() {
+    Fixture f;
+    KeyFrameEditor editor(f.context());
+    editor.resize(900, 700);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    test::Random rnd(101);
+    for (int round = 0; round < 3; ++round) {
+      const Track& track = f.setup.tracks.at(static_cast<std::size_t>(round) % f.setup.tracks.size());
+      if (!track.instrument.has_wrist) continue;
+      const traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 4,
+                                                                     traj::Interpolation::Spline, traj::Mode::NonStop));
+      for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
+      editor.deleteKeyFrame({track.id, 0});
+      while (!editor.plans().at(track.id).keyframes.empty()) editor.deleteKeyFrame({track.id, 0});
+      addThroughUi(editor, f, plan);
+      const traj::KeyFramePlan& got = editor.plans().at(track.id);
+      QCOMPARE(got.keyframes.size(), plan.keyframes.size());
+      for (std::size_t i = 0; i < got.keyframes.size(); ++i) {
+        QCOMPARE(got.keyframes[i].t, plan.keyframes[i].t);
+        QVERIFY((got.keyframes[i].pose.position_mm - plan.keyframes[i].pose.position_mm).norm() < 1e-9);
+      }
+      f.show_calls = 0;
+      QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
+      QVERIFY2(editor.lastCheck() && editor.lastCheck()->ok(), qPrintable(editor.message()));
+      QVERIFY(editor.message().startsWith("ok"));
+      const traj::PlanCheck& check = *editor.lastCheck();
+      QCOMPARE(editor.overlay().vertexCount(), check.times.size());
+      QCOMPARE(editor.overlay().markerCount(), plan.keyframes.size());
+      QVERIFY(f.overlay->getNumChildren() > 0);
+      QVERIFY(f.show_calls >= f.setup.tracks.size());
+      // The shown joints put the tip on the first key-frame (forward kinematics, independent of the planner).
+      const kin::Vector3 tip = track.kinematics().tipPose(f.shown.at(track.id)).translation();
+      QVERIFY2((tip - plan.keyframes.front().pose.position_mm).norm() < 0.5, qPrintable(QString::number((tip - plan.keyframes.front().pose.position_mm).norm())));
+      // Speed profile: one series, its peak within the limit it is drawn against.
+      const gui::PlotWidget* plot = editor.speedPlot();
+      QCOMPARE(plot->series().size(), std::size_t{1});
+      QCOMPARE(plot->series()[0].x.size(), check.times.size());
+      const double peak = *std::max_element(plot->series()[0].y.begin(), plot->series()[0].y.end());
+      QVERIFY(peak > 0.0);
+      QVERIFY(peak <= plot->limits().at(0).y);
+    }
+    screenshot(editor, "keyframes");
+  }
+
+  // A plan whose key-frames are far apart in little time is refused with the checker's speed-limit message,
+  // which names the segment.
+  void keyframesTooFast() {
+    Fixture f;
+    KeyFrameEditor editor(f.context());
+    editor.resize(900, 700);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    test::Random rnd(202);
+    const Track& track = f.setup.tracks.front();
+    for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
+    traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 3,
+                                                             traj::Interpolation::Linear, traj::Mode::Stop, 12.0));
+    plan.keyframes[1].t = plan.keyframes[0].t + 0.05;  // ~12 mm in 50 ms, ramped: beyond 150 mm/s
+    plan.keyframes[1].pose.position_mm = plan.keyframes[0].pose.position_mm + kin::Vector3(12.0, 0.0, 0.0);
+    addThroughUi(editor, f, plan);
+    QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
+    QVERIFY(editor.lastCheck().has_value());
+    QVERIFY(!editor.lastCheck()->ok());
+    // The message is what an independent checker says about the same program.
+    traj::PlanChecker reference(f.setup, traj::PlanningConfig::loadNamed("default"));
+    const traj::PlanCheck ref = reference.check(editor.program());
+    QVERIFY(!ref.ok());
+    QStringList lines;
+    for (const std::string& p : ref.problems()) lines << QString::fromStdString(p);
+    QCOMPARE(editor.message(), lines.join('\n'));
+    QVERIFY(editor.message().contains("segment 0..1"));
+    QVERIFY(editor.findChild<QLabel*>("check_message")->isVisible());
+    screenshot(editor, "keyframes_too_fast");
+  }
+
+  // Dragging a marker on the timeline moves its key-frame (kept between its neighbours); interpolation and
+  // mode, save and load of a format-5 file, saving to the store and inserting a stored part.
+  void keyframesDragSaveLoadInsert() {
+    Fixture f;
+    KeyFrameEditor editor(f.context());
+    editor.resize(900, 700);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    test::Random rnd(303);
+    const Track& track = f.setup.tracks.front();
+    const traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 4,
+                                                                   traj::Interpolation::Spline, traj::Mode::NonStop));
+    addThroughUi(editor, f, plan);
+    gui::KeyFrameTimeline* timeline = editor.timeline();
+    for (int k = 0; k < 10; ++k) {
+      const std::size_t index = 1 + static_cast<std::size_t>(rnd.uniform(0.0, 1.999));
+      const QPoint from = timeline->markerPosition({track.id, index});
+      const QPoint to = from + QPoint(static_cast<int>(rnd.uniform(-200.0, 200.0)), 0);
+      const std::vector<traj::KeyFrame> before = editor.plans().at(track.id).keyframes;
+      QTest::mousePress(timeline, Qt::LeftButton, {}, from);
+      QTest::mouseMove(timeline, to);
+      QTest::mouseRelease(timeline, Qt::LeftButton, {}, to);
+      const std::vector<traj::KeyFrame>& after = editor.plans().at(track.id).keyframes;
+      QCOMPARE(after.size(), before.size());
+      QVERIFY(editor.timeline()->selection() == (KeyFrameRef{track.id, index}));
+      for (std::size_t i = 0; i + 1 < after.size(); ++i) QVERIFY(after[i + 1].t - after[i].t >= 0.01 - 1e-9);
+      for (std::size_t i = 0; i < after.size(); ++i)
+        if (i != index) QCOMPARE(after[i].t, before[i].t);
+      // Moved towards the mouse: the new time is where the mouse is, unless a neighbour stops it.
+      const double wanted = timeline->timeAt(to.x());
+      const double lo = before[index - 1].t + 0.01, hi = before[index + 1].t - 0.01;
+      QVERIFY(std::abs(after[index].t - std::clamp(wanted, lo, hi)) < 0.02);
+    }
+    editor.setInterpolation(traj::Interpolation::Linear);
+    editor.setMode(traj::Mode::Stop);
+    const auto file = temp("kf.json");
+    editor.save(file);
+    const traj::KeyFrameProgram saved = traj::loadKeyFrames(file);
+    QCOMPARE(saved.plans.size(), std::size_t{1});
+    QVERIFY(saved.plans[0].interpolation == traj::Interpolation::Linear);
+    QVERIFY(saved.plans[0].mode == traj::Mode::Stop);
+    Fixture g;
+    KeyFrameEditor other(g.context());
+    other.load(file);
+    const traj::KeyFramePlan& loaded = other.plans().at(track.id);
+    QCOMPARE(loaded.keyframes.size(), editor.plans().at(track.id).keyframes.size());
+    for (std::size_t i = 0; i < loaded.keyframes.size(); ++i) {
+      QVERIFY(std::abs(loaded.keyframes[i].t - editor.plans().at(track.id).keyframes[i].t) < 1e-6);
+      QVERIFY((loaded.keyframes[i].pose.position_mm - editor.plans().at(track.id).keyframes[i].pose.position_mm).norm() <
+              1e-4);
+    }
+    std::filesystem::remove(file);
+    // Store and insert: the stored plan's middle part goes into the plan at its end.
+    const storage::Id id = editor.saveToStore("part");
+    const traj::KeyFramePlan into = editor.plans().at(track.id);
+    const double from_s = into.keyframes[1].t, to_s = into.keyframes[2].t, at_s = into.keyframes.back().t + 1.0;
+    editor.insertFromStore(id, from_s, to_s, at_s, 1.0);
+    const traj::KeyFramePlan expect = traj::insertPart(into, into, from_s, to_s, at_s, 1.0);
+    QCOMPARE(editor.plans().at(track.id).keyframes.size(), expect.keyframes.size());
+    QCOMPARE(editor.plans().at(track.id).keyframes.size(), into.keyframes.size() + 2);
+    screenshot(editor, "keyframes_timeline");
+  }
+
+  // Get Primitives on a synthesized demonstration selected in the table: learned off the GUI thread, the
+  // primitives appear in the table with ends inside the generator's ground-truth windows, the demonstration
+  // lands in the knowledge base; selecting primitives highlights them, hints show the events.
+  void learnFromTable() {
+    Fixture f;
+    skill::SynthDemo demo;
+    const storage::Id id = storeDemo(*f.store, 7, &demo);
+    gui::LearningPanel panel(f.context());
+    panel.resize(800, 800);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    QCOMPARE(panel.trajectoryTable()->rowCount(), 1);
+    QTest::mouseClick(panel.trajectoryTable()->viewport(), Qt::LeftButton, {},
+                      panel.trajectoryTable()->visualItemRect(panel.trajectoryTable()->item(0, 1)).center());
+    QCOMPARE(panel.selectedTrajectories(), std::vector<storage::Id>{id});
+    const std::size_t line_vertices = panel.overlay().vertexCount();
+    QCOMPARE(line_vertices, demo.recording.rowCount());
+    QTest::mouseClick(buttonNamed(panel, "get_primitives"), Qt::LeftButton);
+    QVERIFY(panel.learning());
+    QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);
+    const gui::LearnResult& r = panel.results().at(id);
+    QVERIFY2(r.outcome.accepted, r.outcome.reason.c_str());
+    QVERIFY(r.demonstration.has_value());
+    const std::size_t n = r.outcome.decomposition.primitives.size();
+    QCOMPARE(static_cast<std::size_t>(panel.primitiveTable()->rowCount()), n);
+    // Every learned tasklet's end in its true window (demo_synth ground truth).
+    for (const skill::TruthWindow& w : demo.truth) {
+      bool found = false;
+      for (int row = 0; row < panel.primitiveTable()->rowCount(); ++row)
+        if (panel.primitiveTable()->item(row, 1)->text().toStdString() == w.id.str()) {
+          const double t1 = panel.primitiveTable()->item(row, 4)->text().toDouble();
+          QVERIFY2(t1 >= w.lo - 0.01 && t1 <= w.hi + 0.01, qPrintable(QString::fromStdString(w.id.str())));
+          found = true;
+        }
+      QVERIFY2(found, w.id.str().c_str());
+    }
+    // The knowledge base holds the demonstration against the stored trajectory (not a copy of it).
+    const std::vector<storage::DemonstrationRecord> kb = f.store->loadKnowledge(panel.task().name);
+    QCOMPARE(kb.size(), std::size_t{1});
+    QCOMPARE(kb[0].trajectory_id, id);
+    QCOMPARE(kb[0].primitives.size(), n);
+    QCOMPARE(f.store->listTrajectories().size(), std::size_t{1});
+    // Multi-selection highlights the selected primitives' stretch of the path.
+    panel.selectPrimitives({0, 2});
+    QCOMPARE(panel.primitiveTable()->selectionModel()->selectedRows().size(), 2);
+    QVERIFY(panel.overlay().vertexCount() > line_vertices);
+    panel.displayHints(true);
+    QVERIFY(panel.overlay().markerCount() > 0);
+    QVERIFY(!panel.hintsText().isEmpty());
+    screenshot(panel, "learning");
+    // Replay drives the robots.
+    f.show_calls = 0;
+    panel.replay();
+    QTRY_VERIFY_WITH_TIMEOUT(f.show_calls > 10, 5000);
+    panel.stopReplay();
+  }
+
+  // Learning several demonstrations can be cancelled: the job stops at its next step and reports it.
+  void learnCancel() {
+    Fixture f;
+    skill::SynthDemo demo;
+    std::vector<storage::Id> ids;
+    for (std::uint64_t s = 11; s < 15; ++s) ids.push_back(storeDemo(*f.store, s, &demo));
+    gui::LearningPanel panel(f.context());
+    panel.show();
+    panel.selectTrajectories(ids);
+    gui::BackgroundJob* job = panel.getPrimitives();
+    QVERIFY(job);
+    job->cancel();
+    QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);
+    QVERIFY(panel.results().size() < ids.size());
+  }
+
+  // A task built by dragging tasklets from the palette onto two tracks (a real drop event on each track's
+  // list), reordered by a drop within a track, with ends, a sync partner and a relation: saved, then read back
+  // by skill::loadTask with the same structure.
+  void taskByDragAndDrop() {
+    gui::TaskEditor editor;
+    editor.resize(1100, 650);
+    editor.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&editor));
+    editor.setName("gui-task");
+    QListWidget* right = editor.addTrack(1, "right", true, 1);
+    QListWidget* left = editor.addTrack(2, "left", true, 0);
+    QListWidget* palette = editor.palette();
+    const auto drop = [&](QListWidget* target, const QString& type) {
+      QListWidgetItem* source = palette->findItems(type, Qt::MatchExactly).at(0);
+      const QModelIndex index = palette->model()->index(palette->row(source), 0);
+      std::unique_ptr<QMimeData> mime(palette->model()->mimeData({index}));
+      const QPoint at = target->viewport()->rect().bottomRight() - QPoint(4, 4);
+      QDragEnterEvent enter(at, Qt::CopyAction, mime.get(), Qt::LeftButton, {});
+      QApplication::sendEvent(target->viewport(), &enter);
+      QDragMoveEvent move(at, Qt::CopyAction, mime.get(), Qt::LeftButton, {});
+      QApplication::sendEvent(target->viewport(), &move);
+      QDropEvent dropped(at, Qt::CopyAction, mime.get(), Qt::LeftButton, {});
+      QApplication::sendEvent(target->viewport(), &dropped);
+      QVERIFY(dropped.isAccepted());
+      QCoreApplication::processEvents();
+    };
+    for (const char* t : {"linear", "2d", "linear"}) drop(right, t);
+    for (const char* t : {"linear", "sync"}) drop(left, t);
+    QCOMPARE(right->count(), 3);
+    QCOMPARE(left->count(), 2);
+    QCOMPARE(palette->count(), 5);  // the palette copies, it is not emptied
+    QVERIFY(editor.tasklet("1.2") && editor.tasklet("2.2"));
+    QCOMPARE(editor.tasklet("1.2")->data(gui::kTypeRole).toString(), QString("2d"));
+    editor.setEnd(editor.tasklet("1.2"), "turning_point");
+    editor.setEnd(editor.tasklet("1.3"), "recording_end");
+    editor.setPartner(editor.tasklet("2.2"), editor.tasklet("1.2"));
+    editor.setEnd(editor.tasklet("2.2"), "synced", editor.tasklet("1.2"));
+    editor.setEnd(editor.tasklet("2.1"), "grip_close");
+    editor.addRelation(editor.tasklet("2.1"), "<", editor.tasklet("1.2"));
+    const auto file = temp("task.json");
+    editor.save(file);
+    const skill::Task task = skill::loadTask(file);
+    QCOMPARE(task.name, std::string("gui-task"));
+    QCOMPARE(task.tracks.size(), std::size_t{2});
+    QCOMPARE(task.tracks[0].initial_grip, 1);
+    QCOMPARE(task.tracks[0].tasklets.size(), std::size_t{3});
+    QVERIFY(task.tracks[0].tasklets[1].type == skill::TaskletType::k2d);
+    QVERIFY(task.tracks[0].tasklets[1].end == skill::EventType::kTurningPoint);
+    const skill::TaskletDef& sync = task.tracks[1].tasklets[1];
+    QVERIFY(sync.type == skill::TaskletType::kSync);
+    QVERIFY(sync.partner && sync.partner->str() == "1.2");
+    QVERIFY(sync.end == skill::EventType::kSynced && sync.end_ref->str() == "1.2");
+    QCOMPARE(task.relations.size(), std::size_t{1});
+    QCOMPARE(task.relations[0].str(), std::string("2.1 < 1.2"));
+    screenshot(editor, "task_editor");
+    // A refused task writes nothing: a relation within one track.
+    const auto refused = temp("refused.json");
+    editor.addRelation(editor.tasklet("1.1"), "<", editor.tasklet("1.3"));
+    QVERIFY_EXCEPTION_THROWN(editor.save(refused), ConfigError);
+    QVERIFY(!std::filesystem::exists(refused));
+    std::filesystem::remove(file);
+  }
+
+  // The shipped knot-tying task through the editor and back: the same task.
+  void taskRoundTrip() {
+    gui::TaskEditor editor;
+    const skill::Task original = skill::loadTaskNamed("knot-tying");
+    editor.setTask(original);
+    const auto file = temp("knot.json");
+    editor.save(file);
+    const skill::Task back = skill::loadTask(file);
+    std::filesystem::remove(file);
+    QCOMPARE(back.name, original.name);
+    QCOMPARE(back.tracks.size(), original.tracks.size());
+    for (std::size_t i = 0; i < back.tracks.size(); ++i) {
+      const skill::TrackDef &a = back.tracks[i], &b = original.tracks[i];
+      QCOMPARE(a.id, b.id);
+      QCOMPARE(a.name, b.name);
+      QCOMPARE(a.learned, b.learned);
+      QCOMPARE(a.initial_grip, b.initial_grip);
+      QCOMPARE(a.tasklets.size(), b.tasklets.size());
+      for (std::size_t k = 0; k < a.tasklets.size(); ++k) {
+        const skill::TaskletDef &x = a.tasklets[k], &y = b.tasklets[k];
+        QVERIFY(x.id == y.id && x.type == y.type && x.end == y.end && x.end_ref == y.end_ref &&
+                x.partner == y.partner);
+        QCOMPARE(x.min_duration_s, y.min_duration_s);
+        QCOMPARE(x.min_loops, y.min_loops);
+        QCOMPARE(x.loops_around, y.loops_around);
+        QCOMPARE(x.stop_force_n, y.stop_force_n);
+        QCOMPARE(x.doc, y.doc);
+      }
+    }
+    QCOMPARE(back.relations.size(), original.relations.size());
+    for (std::size_t i = 0; i < back.relations.size(); ++i) QCOMPARE(back.relations[i].str(), original.relations[i].str());
+    QCOMPARE(back.thresholds.cluster_radius_mm, original.thresholds.cluster_radius_mm);
+    QCOMPARE(back.thresholds.resample_points, original.thresholds.resample_points);
+  }
+
+  // A scripted session through the online panel: Start moves in and connects, the right tip follows the
+  // stylus, force feedback switches while running, the measured forces are plotted and recorded, Stop
+  // retracts, and the run is stored under the data-set name.
+  void onlineRun() {
+    Fixture f;
+    gui::OnlinePanel panel(f.context());
+    panel.resize(700, 700);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    const auto script = temp("console.csv");
+    writeScript(script, 4.0);
+    panel.setScript(script);
+    panel.setForceProfile("sine:1.5,0.5");
+    teleop::ProgramOptions o = panel.options();
+    o.measure_forces = true;
+    o.force_feedback = false;
+    o.write_data = true;
+    o.data_set = "gui-online";
+    panel.setOptions(o);
+    QTest::mouseClick(buttonNamed(panel, "start"), Qt::LeftButton);
+    QVERIFY(panel.running());
+    panel.advance(panel.program().move_in_s + 0.5);
+    QCOMPARE(panel.phase(), teleop::SessionPhase::Operating);
+    panel.advance(1.0);
+    panel.setForceFeedback(true);  // while running
+    QVERIFY(panel.findChild<QCheckBox*>("force_feedback")->isChecked());
+    panel.setActivity(2);
+    panel.advance(2.0);
+    QTest::mouseClick(buttonNamed(panel, "stop"), Qt::LeftButton);
+    panel.advance(panel.program().move_in_s + 1.0);
+    QVERIFY(!panel.running());
+    QVERIFY(f.show_calls > 0);
+    // The run: the right tip moved, the recorded forces are the profile's at those times.
+    const io::Recording& run = panel.run();
+    QVERIFY(run.tracks.count(1));
+    const auto& right = run.tracks.at(1);
+    QVERIFY(right.size() > 200);
+    double travel = 0.0;
+    for (std::size_t i = 1; i < right.size(); ++i) travel += (right[i].position - right[i - 1].position).norm();
+    QVERIFY(travel > 5.0);
+    const sim::ForceProfile profile = sim::ForceProfile::parse("sine:1.5,0.5");
+    for (const auto& s : right) {
+      const std::array<double, 3> fp = profile.at(s.t, 1);
+      QVERIFY((s.force - kin::Vector3(fp[0], fp[1], fp[2])).norm() < 1e-9);
+    }
+    QVERIFY(panel.storedRun().has_value());
+    const io::Recording stored = f.store->loadTrajectory(*panel.storedRun());
+    QCOMPARE(stored.rowCount(), run.rowCount());
+    // The force progression plot: the instruments' measured forces and the masters' fed-back ones.
+    const auto& series = panel.forcePlot()->series();
+    QVERIFY(series.size() >= f.setup.tracks.size());
+    QVERIFY(series[0].x.size() > 100);
+    QVERIFY(*std::max_element(series[0].y.begin(), series[0].y.end()) > 0.5);
+    screenshot(panel, "online");
+    std::filesystem::remove(script);
+  }
+};
+
+QTEST_MAIN(PanelsTest)
+#include "panels_test.moc"
