@@ -32,8 +32,8 @@ class BackgroundJob : public QObject {
  public:
   // Starts `work` at once on its own thread; `steps` sizes the progress bar. `done(cancelled)` runs on the
   // GUI thread after the work returned. The job deletes itself afterwards.
-  static BackgroundJob* start(QWidget* parent, const QString& label, int steps,
-                              std::function<void(Progress&)> work, std::function<void(bool cancelled)> done);
+  static BackgroundJob* start(QWidget* parent, const QString& label, int steps, std::function<void(Progress&)> work,
+                              std::function<void(bool cancelled)> done);
   bool running() const;
   void cancel() { progress_->cancel(); }
   QProgressDialog* dialog() const { return dialog_; }

@@ -117,9 +117,8 @@ void KeyFrameEditor::buildUi() {
   new_time_->setObjectName("new_time");
   auto* add = new QPushButton(tr("Add key-frame"));
   add->setObjectName("add_keyframe");
-  connect(add, &QPushButton::clicked, this, [this] {
-    guarded(this, tr("Add key-frame"), [this] { addKeyFrame(new_time_->value()); });
-  });
+  connect(add, &QPushButton::clicked, this,
+          [this] { guarded(this, tr("Add key-frame"), [this] { addKeyFrame(new_time_->value()); }); });
   auto* del = new QPushButton(tr("Delete"));
   del->setObjectName("delete_keyframe");
   connect(del, &QPushButton::clicked, this, [this] {
@@ -244,8 +243,10 @@ void KeyFrameEditor::setEditTrack(int track) {
 }
 
 void KeyFrameEditor::setIncluded(int track, bool on) {
-  if (on) included_.insert(track);
-  else included_.erase(track);
+  if (on)
+    included_.insert(track);
+  else
+    included_.erase(track);
   QCheckBox* box = include_boxes_.at(track);
   if (box->isChecked() != on) box->setChecked(on);
   if (selection_ && !included(selection_->track)) selection_.reset();
@@ -272,13 +273,15 @@ std::size_t KeyFrameEditor::addKeyFrame(double t_s) {
 
 std::size_t KeyFrameEditor::addKeyFrame(int track, const traj::KeyFrame& keyframe) {
   std::vector<traj::KeyFrame>& kfs = plans_.at(track).keyframes;
-  const auto same = std::find_if(kfs.begin(), kfs.end(), [&](const auto& k) { return std::abs(k.t - keyframe.t) < 1e-3; });
+  const auto same =
+      std::find_if(kfs.begin(), kfs.end(), [&](const auto& k) { return std::abs(k.t - keyframe.t) < 1e-3; });
   std::size_t index = 0;
   if (same != kfs.end()) {
     *same = keyframe;
     index = static_cast<std::size_t>(same - kfs.begin());
   } else {
-    const auto at = std::upper_bound(kfs.begin(), kfs.end(), keyframe.t, [](double t, const auto& k) { return t < k.t; });
+    const auto at =
+        std::upper_bound(kfs.begin(), kfs.end(), keyframe.t, [](double t, const auto& k) { return t < k.t; });
     index = static_cast<std::size_t>(kfs.insert(at, keyframe) - kfs.begin());
   }
   check_.reset();
@@ -400,7 +403,8 @@ void KeyFrameEditor::insertFromStore(storage::Id plan, double from_s, double to_
     // Nothing to insert into: the part itself, moved to at_s, in this track's settings.
     result = into;
     for (const traj::KeyFrame& k : part->keyframes)
-      if (k.t >= from_s - 1e-9 && k.t <= to_s + 1e-9) result.keyframes.push_back(k), result.keyframes.back().t += at_s - from_s;
+      if (k.t >= from_s - 1e-9 && k.t <= to_s + 1e-9)
+        result.keyframes.push_back(k), result.keyframes.back().t += at_s - from_s;
     result.validate("insert");
   } else {
     result = traj::insertPart(into, *part, from_s, to_s, at_s, gap_s);
@@ -486,8 +490,7 @@ void KeyFrameEditor::plotSpeeds(const traj::PlanCheck& check) {
 void KeyFrameEditor::showAt(double t_s) {
   if (!check_ || check_->times.empty()) return;
   const auto it = std::lower_bound(check_->times.begin(), check_->times.end(), t_s);
-  const std::size_t i =
-      std::min(static_cast<std::size_t>(it - check_->times.begin()), check_->times.size() - 1);
+  const std::size_t i = std::min(static_cast<std::size_t>(it - check_->times.begin()), check_->times.size() - 1);
   for (const traj::TrackSamples& ts : check_->tracks)
     if (i < ts.joints.size()) context_.showJoints(ts.track, ts.joints[i]);
   timeline_->setCursor(check_->times[i]);

@@ -172,7 +172,8 @@ void LearningPanel::selectTrajectories(const std::vector<storage::Id>& ids) {
 
 std::vector<storage::Id> LearningPanel::selectedTrajectories() const {
   std::vector<storage::Id> ids;
-  for (int row : selectedRows(trajectories_)) ids.push_back(trajectories_->item(row, 0)->data(Qt::UserRole).toLongLong());
+  for (int row : selectedRows(trajectories_))
+    ids.push_back(trajectories_->item(row, 0)->data(Qt::UserRole).toLongLong());
   return ids;
 }
 
@@ -248,7 +249,8 @@ BackgroundJob* LearningPanel::getPrimitives() {
   auto inputs = std::make_shared<std::vector<std::pair<storage::Id, io::Recording>>>();
   for (storage::Id id : ids) inputs->emplace_back(id, context_.store.loadTrajectory(id));
   auto out = std::make_shared<std::vector<LearnResult>>();
-  status_->setText(tr("learning %1 demonstrations against %2 ...").arg(ids.size()).arg(QString::fromStdString(task_.name)));
+  status_->setText(
+      tr("learning %1 demonstrations against %2 ...").arg(ids.size()).arg(QString::fromStdString(task_.name)));
   job_ = BackgroundJob::start(
       this, tr("Learning primitives"), static_cast<int>(ids.size()),
       [task = task_, inputs, out](Progress& progress) {

@@ -22,7 +22,7 @@
 namespace aramis::gui {
 
 namespace {
-constexpr double kTick_s = 0.02;          // one timer tick of simulated time
+constexpr double kTick_s = 0.02;         // one timer tick of simulated time
 constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the force plot
 }  // namespace
 
@@ -31,17 +31,17 @@ constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the fo
 struct OnlinePanel::Console {
   Console(const teleop::Program& program, const teleop::ConsoleScript& s) : script(s) {
     const std::map<std::string, teleop::PedalRole> roles = {{"startstop", teleop::kStartStop},
-                                                           {"clutch", teleop::kClutch},
-                                                           {"offset", teleop::kOffset},
-                                                           {"estop", teleop::kEstop}};
+                                                            {"clutch", teleop::kClutch},
+                                                            {"offset", teleop::kOffset},
+                                                            {"estop", teleop::kEstop}};
     for (const auto& [role, pedal] : program.pedals)
       if (roles.count(role)) pedal_role["pedal-" + pedal] = roles.at(role);
     for (std::size_t i = 0; i < program.connections.size() && i < teleop::kMaxMasters; ++i)
       master[program.connections[i].master] = i;
     for (const teleop::ScriptEvent& e : script.events)
       if ((e.is_pedal && !pedal_role.count(e.device)) || (!e.is_pedal && !master.count(e.device)))
-        throw ConfigError("console script line " + std::to_string(e.line) + ": program '" + program.name +
-                          "' has no " + e.device);
+        throw ConfigError("console script line " + std::to_string(e.line) + ": program '" + program.name + "' has no " +
+                          e.device);
   }
   // The console at script time t.
   teleop::ConsoleInput at(double t) {
@@ -220,9 +220,7 @@ void OnlinePanel::setActivity(int code) {
   activity_box_->setCurrentIndex(i);
 }
 
-teleop::SessionPhase OnlinePanel::phase() const {
-  return session_ ? session_->phase() : teleop::SessionPhase::Idle;
-}
+teleop::SessionPhase OnlinePanel::phase() const { return session_ ? session_->phase() : teleop::SessionPhase::Idle; }
 
 void OnlinePanel::start() {
   if (running()) return;
@@ -262,24 +260,22 @@ void OnlinePanel::advance(double seconds) {
 void OnlinePanel::step(double t) {
   t_s_ = t;
   const teleop::SessionPhase before = session_->phase();
+  // The operator's pedal: connect once moved in (unless the script has its own), retract on Stop.
+  const bool connect_now = before == teleop::SessionPhase::Ready && !connected_;
+  if (connect_now) {
+    connected_ = true;
+    script_offset_s_ = t - console_->script.start_s();
+  }
   teleop::ConsoleInput in;
   if (connected_) in = console_->at(t - script_offset_s_);
   in.t_s = t;
   in.activity = activity_;
+  if (connect_now && !console_->hasStartStop(session_->program())) in.pedals[teleop::kStartStop] = true;
   if (measure_->isChecked() && forces_)
     for (const Track& tr : context_.setup.tracks) {
       const std::array<double, 3> f = forces_->at(t, tr.id);
       in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kin::Vector3(f[0], f[1], f[2]);
     }
-  // The operator's pedal: connect once moved in (unless the script has its own), retract on Stop.
-  if (before == teleop::SessionPhase::Ready && !connected_) {
-    connected_ = true;
-    script_offset_s_ = t - console_->script.start_s();
-    in = console_->at(console_->script.start_s());
-    in.t_s = t;
-    in.activity = activity_;
-    if (!console_->hasStartStop(session_->program())) in.pedals[teleop::kStartStop] = true;
-  }
   // Stop: a press of the startstop pedal (a release first when it is held).
   if (stopping_ && before == teleop::SessionPhase::Operating) in.pedals[teleop::kStartStop] = !last_startstop_;
   last_startstop_ = in.pedals[teleop::kStartStop];
@@ -296,7 +292,8 @@ void OnlinePanel::step(double t) {
     }
     std::size_t series = 0;
     for (std::size_t i = 0; i < out.tracks.size(); ++i)
-      if (out.tracks[i].present && in.gauge_force_n[i]) force_plot_->appendPoint(series++, t, in.gauge_force_n[i]->norm());
+      if (out.tracks[i].present && in.gauge_force_n[i])
+        force_plot_->appendPoint(series++, t, in.gauge_force_n[i]->norm());
     for (std::size_t m = 0; m < session_->program().connections.size() && m < teleop::kMaxMasters; ++m)
       force_plot_->appendPoint(series++, t, out.master_force_n[m].norm());
   }

@@ -56,7 +56,7 @@ class OnlinePanel : public QWidget {
   void advance(double seconds);
   double time() const { return t_s_; }
 
-  const io::Recording& run() const { return run_; }          // of the running or last session
+  const io::Recording& run() const { return run_; }  // of the running or last session
   std::optional<storage::Id> storedRun() const { return stored_; }
   std::size_t cycles() const { return cycles_; }
   std::size_t collisionBlockedCycles() const { return blocked_; }

@@ -86,8 +86,10 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     QPainterPath path;
     for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
       const QPointF q = map(s.x[i], s.y[i]);
-      if (i == 0) path.moveTo(q);
-      else path.lineTo(q);
+      if (i == 0)
+        path.moveTo(q);
+      else
+        path.lineTo(q);
     }
     p.setPen(QPen(s.color, 1.5));
     p.drawPath(path);

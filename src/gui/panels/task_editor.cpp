@@ -49,13 +49,20 @@ QString opOf(skill::RelationKind k) {
 }
 
 nlohmann::json thresholdsJson(const skill::Thresholds& t) {
-  return {{"cluster_radius_mm", t.cluster_radius_mm}, {"cluster_min_s", t.cluster_min_s},
-          {"turn_runs", t.turn_runs},                 {"turn_disturbances", t.turn_disturbances},
-          {"turn_step_mm", t.turn_step_mm},           {"turn_epsilon_rad", t.turn_epsilon_rad},
-          {"tremor_sigma_s", t.tremor_sigma_s},       {"resample_dt_s", t.resample_dt_s},
-          {"grip_level", t.grip_level},               {"plane_rms_mm", t.plane_rms_mm},
-          {"linear_max_deviation", t.linear_max_deviation}, {"sync_tolerance_s", t.sync_tolerance_s},
-          {"before_tolerance_s", t.before_tolerance_s},     {"initial_hold_s", t.initial_hold_s},
+  return {{"cluster_radius_mm", t.cluster_radius_mm},
+          {"cluster_min_s", t.cluster_min_s},
+          {"turn_runs", t.turn_runs},
+          {"turn_disturbances", t.turn_disturbances},
+          {"turn_step_mm", t.turn_step_mm},
+          {"turn_epsilon_rad", t.turn_epsilon_rad},
+          {"tremor_sigma_s", t.tremor_sigma_s},
+          {"resample_dt_s", t.resample_dt_s},
+          {"grip_level", t.grip_level},
+          {"plane_rms_mm", t.plane_rms_mm},
+          {"linear_max_deviation", t.linear_max_deviation},
+          {"sync_tolerance_s", t.sync_tolerance_s},
+          {"before_tolerance_s", t.before_tolerance_s},
+          {"initial_hold_s", t.initial_hold_s},
           {"resample_points", t.resample_points}};
 }
 
@@ -229,7 +236,8 @@ QListWidget* TaskEditor::addTrack(int id, const std::string& name, bool learned,
     if (item) select(item);
   });
   // Tracks stay sorted by id.
-  const auto pos = std::lower_bound(tracks_.begin(), tracks_.end(), id, [](const TrackUi& a, int b) { return a.id < b; });
+  const auto pos =
+      std::lower_bound(tracks_.begin(), tracks_.end(), id, [](const TrackUi& a, int b) { return a.id < b; });
   track_layout_->insertWidget(static_cast<int>(pos - tracks_.begin()), t.box);
   tracks_.insert(pos, t);
   renumber();
@@ -341,9 +349,11 @@ void TaskEditor::renumber() {
   relation_table_->setRowCount(static_cast<int>(relations_.size()));
   for (std::size_t i = 0; i < relations_.size(); ++i) {
     const int row = static_cast<int>(i);
-    relation_table_->setItem(row, 0, new QTableWidgetItem(QString::fromStdString(idOf(byUid(relations_[i][0].toInt())))));
+    relation_table_->setItem(row, 0,
+                             new QTableWidgetItem(QString::fromStdString(idOf(byUid(relations_[i][0].toInt())))));
     relation_table_->setItem(row, 1, new QTableWidgetItem(relations_[i][1].toString()));
-    relation_table_->setItem(row, 2, new QTableWidgetItem(QString::fromStdString(idOf(byUid(relations_[i][2].toInt())))));
+    relation_table_->setItem(row, 2,
+                             new QTableWidgetItem(QString::fromStdString(idOf(byUid(relations_[i][2].toInt())))));
   }
   fillTaskletCombos();
   renumbering_ = false;
@@ -417,8 +427,10 @@ nlohmann::ordered_json TaskEditor::toJson() const {
       k["id"] = idOf(item);
       k["type"] = item->data(kTypeRole).toString().toStdString();
       if (item->data(kPartnerRole).isValid()) k["partner"] = idOfUid(item->data(kPartnerRole));
-      if (item->data(kEndRole).toString() == "synced") k["end"] = {{"synced", idOfUid(item->data(kEndRefRole))}};
-      else k["end"] = item->data(kEndRole).toString().toStdString();
+      if (item->data(kEndRole).toString() == "synced")
+        k["end"] = {{"synced", idOfUid(item->data(kEndRefRole))}};
+      else
+        k["end"] = item->data(kEndRole).toString().toStdString();
       if (item->data(kMinDurationRole).isValid()) k["min_duration_s"] = item->data(kMinDurationRole).toDouble();
       if (item->data(kMinLoopsRole).toDouble() > 0.0) {
         k["min_loops"] = item->data(kMinLoopsRole).toDouble();

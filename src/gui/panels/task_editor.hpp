@@ -27,9 +27,9 @@ namespace aramis::gui {
 // Item data roles of a tasklet item.
 enum TaskletRole : int {
   kTypeRole = Qt::UserRole,
-  kEndRole,        // event name of docs/formats/task.md, or "synced"
-  kEndRefRole,     // synced: uid of the tasklet whose end is copied
-  kPartnerRole,    // sync: uid of the 2d tasklet followed
+  kEndRole,      // event name of docs/formats/task.md, or "synced"
+  kEndRefRole,   // synced: uid of the tasklet whose end is copied
+  kPartnerRole,  // sync: uid of the 2d tasklet followed
   kMinDurationRole,
   kMinLoopsRole,
   kLoopsAroundRole,

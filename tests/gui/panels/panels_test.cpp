@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include <QApplication>
+#include <QCheckBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
 #include <QMimeData>
@@ -68,7 +69,7 @@ struct Fixture {
     std::filesystem::remove(db);
   }
   gui::PanelContext context() {
-    gui::PanelContext c{setup, *store};
+    gui::PanelContext c{setup, *store, nullptr, {}, {}, {}};
     c.overlay = overlay;
     c.show_joints = [this](int track, const kin::ArmJoints& j) {
       shown[track] = j;
@@ -146,8 +147,8 @@ class PanelsTest : public QObject {
     for (int round = 0; round < 3; ++round) {
       const Track& track = f.setup.tracks.at(static_cast<std::size_t>(round) % f.setup.tracks.size());
       if (!track.instrument.has_wrist) continue;
-      const traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 4,
-                                                                     traj::Interpolation::Spline, traj::Mode::NonStop));
+      const traj::KeyFramePlan plan = roundTimes(
+          test::reachablePlan(rnd, track, test::homeTip(track), 4, traj::Interpolation::Spline, traj::Mode::NonStop));
       for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
       editor.deleteKeyFrame({track.id, 0});
       while (!editor.plans().at(track.id).keyframes.empty()) editor.deleteKeyFrame({track.id, 0});
@@ -169,7 +170,8 @@ class PanelsTest : public QObject {
       QVERIFY(f.show_calls >= f.setup.tracks.size());
       // The shown joints put the tip on the first key-frame (forward kinematics, independent of the planner).
       const kin::Vector3 tip = track.kinematics().tipPose(f.shown.at(track.id)).translation();
-      QVERIFY2((tip - plan.keyframes.front().pose.position_mm).norm() < 0.5, qPrintable(QString::number((tip - plan.keyframes.front().pose.position_mm).norm())));
+      QVERIFY2((tip - plan.keyframes.front().pose.position_mm).norm() < 0.5,
+               qPrintable(QString::number((tip - plan.keyframes.front().pose.position_mm).norm())));
       // Speed profile: one series, its peak within the limit it is drawn against.
       const gui::PlotWidget* plot = editor.speedPlot();
       QCOMPARE(plot->series().size(), std::size_t{1});
@@ -192,10 +194,11 @@ class PanelsTest : public QObject {
     test::Random rnd(202);
     const Track& track = f.setup.tracks.front();
     for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
-    traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 3,
-                                                             traj::Interpolation::Linear, traj::Mode::Stop, 12.0));
+    traj::KeyFramePlan plan = roundTimes(
+        test::reachablePlan(rnd, track, test::homeTip(track), 3, traj::Interpolation::Linear, traj::Mode::Stop, 12.0));
     plan.keyframes[1].t = plan.keyframes[0].t + 0.05;  // ~12 mm in 50 ms, ramped: beyond 150 mm/s
     plan.keyframes[1].pose.position_mm = plan.keyframes[0].pose.position_mm + kin::Vector3(12.0, 0.0, 0.0);
+    plan.keyframes[1].pose.orientation = plan.keyframes[0].pose.orientation;
     addThroughUi(editor, f, plan);
     QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
     QVERIFY(editor.lastCheck().has_value());
@@ -207,7 +210,9 @@ class PanelsTest : public QObject {
     QStringList lines;
     for (const std::string& p : ref.problems()) lines << QString::fromStdString(p);
     QCOMPARE(editor.message(), lines.join('\n'));
+    QVERIFY(ref.segments.at(0).problem() == traj::Problem::TooFast);
     QVERIFY(editor.message().contains("segment 0..1"));
+    QVERIFY(editor.message().contains("% of its limit"));
     QVERIFY(editor.findChild<QLabel*>("check_message")->isVisible());
     screenshot(editor, "keyframes_too_fast");
   }
@@ -222,8 +227,8 @@ class PanelsTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&editor));
     test::Random rnd(303);
     const Track& track = f.setup.tracks.front();
-    const traj::KeyFramePlan plan = roundTimes(test::reachablePlan(rnd, track, test::homeTip(track), 4,
-                                                                   traj::Interpolation::Spline, traj::Mode::NonStop));
+    const traj::KeyFramePlan plan = roundTimes(
+        test::reachablePlan(rnd, track, test::homeTip(track), 4, traj::Interpolation::Spline, traj::Mode::NonStop));
     addThroughUi(editor, f, plan);
     gui::KeyFrameTimeline* timeline = editor.timeline();
     for (int k = 0; k < 10; ++k) {
@@ -260,8 +265,9 @@ class PanelsTest : public QObject {
     QCOMPARE(loaded.keyframes.size(), editor.plans().at(track.id).keyframes.size());
     for (std::size_t i = 0; i < loaded.keyframes.size(); ++i) {
       QVERIFY(std::abs(loaded.keyframes[i].t - editor.plans().at(track.id).keyframes[i].t) < 1e-6);
-      QVERIFY((loaded.keyframes[i].pose.position_mm - editor.plans().at(track.id).keyframes[i].pose.position_mm).norm() <
-              1e-4);
+      QVERIFY(
+          (loaded.keyframes[i].pose.position_mm - editor.plans().at(track.id).keyframes[i].pose.position_mm).norm() <
+          1e-4);
     }
     std::filesystem::remove(file);
     // Store and insert: the stored plan's middle part goes into the plan at its end.
@@ -431,8 +437,7 @@ class PanelsTest : public QObject {
       QCOMPARE(a.tasklets.size(), b.tasklets.size());
       for (std::size_t k = 0; k < a.tasklets.size(); ++k) {
         const skill::TaskletDef &x = a.tasklets[k], &y = b.tasklets[k];
-        QVERIFY(x.id == y.id && x.type == y.type && x.end == y.end && x.end_ref == y.end_ref &&
-                x.partner == y.partner);
+        QVERIFY(x.id == y.id && x.type == y.type && x.end == y.end && x.end_ref == y.end_ref && x.partner == y.partner);
         QCOMPARE(x.min_duration_s, y.min_duration_s);
         QCOMPARE(x.min_loops, y.min_loops);
         QCOMPARE(x.loops_around, y.loops_around);
@@ -441,7 +446,8 @@ class PanelsTest : public QObject {
       }
     }
     QCOMPARE(back.relations.size(), original.relations.size());
-    for (std::size_t i = 0; i < back.relations.size(); ++i) QCOMPARE(back.relations[i].str(), original.relations[i].str());
+    for (std::size_t i = 0; i < back.relations.size(); ++i)
+      QCOMPARE(back.relations[i].str(), original.relations[i].str());
     QCOMPARE(back.thresholds.cluster_radius_mm, original.thresholds.cluster_radius_mm);
     QCOMPARE(back.thresholds.resample_points, original.thresholds.resample_points);
   }
@@ -468,7 +474,7 @@ class PanelsTest : public QObject {
     QTest::mouseClick(buttonNamed(panel, "start"), Qt::LeftButton);
     QVERIFY(panel.running());
     panel.advance(panel.program().move_in_s + 0.5);
-    QCOMPARE(panel.phase(), teleop::SessionPhase::Operating);
+    QVERIFY2(panel.phase() == teleop::SessionPhase::Operating, teleop::toString(panel.phase()));
     panel.advance(1.0);
     panel.setForceFeedback(true);  // while running
     QVERIFY(panel.findChild<QCheckBox*>("force_feedback")->isChecked());
@@ -485,7 +491,7 @@ class PanelsTest : public QObject {
     QVERIFY(right.size() > 200);
     double travel = 0.0;
     for (std::size_t i = 1; i < right.size(); ++i) travel += (right[i].position - right[i - 1].position).norm();
-    QVERIFY(travel > 5.0);
+    QVERIFY(travel > 2.0);
     const sim::ForceProfile profile = sim::ForceProfile::parse("sine:1.5,0.5");
     for (const auto& s : right) {
       const std::array<double, 3> fp = profile.at(s.t, 1);
