@@ -172,7 +172,7 @@ void OnlinePanel::buildUi() {
 void OnlinePanel::setProgram(const std::string& name_or_path) {
   if (running()) throw ConfigError("the program cannot change while a session runs");
   program_ = teleop::Program::loadNamed(name_or_path);
-  program_box_->setCurrentText(QString::fromStdString(program_.name));
+  program_box_->setCurrentText(QString::fromStdString(std::filesystem::path(name_or_path).stem().string()));
   setOptions(program_.options);
   activity_box_->clear();
   for (const auto& [code, label] : program_.activities) activity_box_->addItem(QString::fromStdString(label), code);
@@ -237,7 +237,15 @@ void OnlinePanel::start() {
   cycles_ = blocked_ = 0;
   run_ = {};
   stored_.reset();
+  // The force progression: the instruments' measured forces (when measured), then the masters' fed-back ones.
+  std::vector<PlotSeries> series;
+  if (o.measure_forces && forces_)
+    for (const Track& t : context_.setup.tracks)
+      series.push_back({tr("instrument %1").arg(t.id), trackColor(t.id), {}, {}});
+  for (const teleop::MasterConnection& c : program.connections)
+    series.push_back({tr("fed back to %1").arg(QString::fromStdString(c.master)), Qt::darkGray, {}, {}});
   force_plot_->clear();
+  force_plot_->setSeries(std::move(series));
   session_->start(t_s_);
   timer_->start();
   showPhase();
@@ -271,7 +279,7 @@ void OnlinePanel::step(double t) {
   in.t_s = t;
   in.activity = activity_;
   if (connect_now && !console_->hasStartStop(session_->program())) in.pedals[teleop::kStartStop] = true;
-  if (measure_->isChecked() && forces_)
+  if (session_->program().options.measure_forces && forces_)
     for (const Track& tr : context_.setup.tracks) {
       const std::array<double, 3> f = forces_->at(t, tr.id);
       in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kin::Vector3(f[0], f[1], f[2]);
@@ -303,16 +311,6 @@ void OnlinePanel::step(double t) {
 
 void OnlinePanel::finish() {
   timer_->stop();
-  // Name the plot's series now that the session is over (track forces first, then the masters).
-  std::vector<PlotSeries> series = force_plot_->series();
-  std::size_t k = 0;
-  if (measure_->isChecked() && forces_)
-    for (const Track& t : context_.setup.tracks)
-      if (k < series.size()) series[k].name = tr("instrument %1").arg(t.id), series[k++].color = trackColor(t.id);
-  for (const teleop::MasterConnection& c : session_->program().connections)
-    if (k < series.size())
-      series[k].name = tr("fed back to %1").arg(QString::fromStdString(c.master)), series[k++].color = Qt::darkGray;
-  force_plot_->setSeries(std::move(series));
   const teleop::ProgramOptions o = session_->program().options;
   const teleop::SessionPhase last = session_->phase();
   session_.reset();
@@ -329,6 +327,7 @@ void OnlinePanel::finish() {
                       .arg(QString::fromLatin1(teleop::toString(last)))
                       .arg(cycles_)
                       .arg(blocked_));
+  showPhase();
 }
 
 void OnlinePanel::showPhase() {

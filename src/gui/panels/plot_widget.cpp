@@ -93,7 +93,7 @@ void PlotWidget::paintEvent(QPaintEvent*) {
     }
     p.setPen(QPen(s.color, 1.5));
     p.drawPath(path);
-    p.drawText(QPointF(area.right() - 110.0, legend_y), s.name);
+    p.drawText(QPointF(area.right() - 160.0, legend_y), s.name);
     legend_y += 14.0;
   }
 }
