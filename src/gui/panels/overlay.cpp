@@ -16,7 +16,7 @@ SbColor toSbColor(int track) {
   return {static_cast<float>(c.redF()), static_cast<float>(c.greenF()), static_cast<float>(c.blueF())};
 }
 
-OverlayLayer::OverlayLayer(SoSeparator* overlay, std::string name) : overlay_(overlay) {
+OverlayLayer::OverlayLayer(SoSeparator* overlay, const std::string& name) : overlay_(overlay) {
   if (!overlay_) return;
   layer_ = new SoSeparator;
   layer_->ref();

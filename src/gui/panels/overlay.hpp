@@ -27,7 +27,7 @@ struct OverlayMarker {
 class OverlayLayer {
  public:
   // `overlay` may be null: then every call is a no-op.
-  OverlayLayer(SoSeparator* overlay, std::string name);
+  OverlayLayer(SoSeparator* overlay, const std::string& name);
   ~OverlayLayer();
   OverlayLayer(const OverlayLayer&) = delete;
   OverlayLayer& operator=(const OverlayLayer&) = delete;
