@@ -157,7 +157,7 @@ void LearningPanel::setTask(const std::string& name_or_path) {
   task_ = skill::loadTaskNamed(name_or_path);
   results_.clear();
   primitives_->setRowCount(0);
-  redrawOverlay();
+  if (shown_) showRecording(*shown_);  // the spline follows the task's thresholds
 }
 
 void LearningPanel::selectTrajectories(const std::vector<storage::Id>& ids) {
@@ -180,6 +180,9 @@ std::vector<storage::Id> LearningPanel::selectedTrajectories() const {
 void LearningPanel::showRecording(storage::Id id) {
   stopReplay();
   recording_ = context_.store.loadTrajectory(id);
+  signals_.clear();
+  for (const auto& [track, samples] : recording_.tracks)
+    signals_.emplace(track, skill::resampleTrack(track, samples, task_.thresholds));
   shown_ = id;
   showPrimitives(id);
   redrawOverlay();
@@ -206,27 +209,16 @@ void LearningPanel::showPrimitives(storage::Id id) {
 void LearningPanel::redrawOverlay() {
   std::vector<OverlayLine> lines;
   std::vector<OverlayMarker> markers;
-  for (const auto& [track, samples] : recording_.tracks) {
-    OverlayLine line;
-    line.color = toSbColor(track);
-    for (const io::TrajectorySample& s : samples) line.points.push_back(s.position);
-    lines.push_back(std::move(line));
-  }
   const LearnResult* result = nullptr;
   if (shown_ && results_.count(*shown_)) result = &results_.at(*shown_);
-  if (result) {
-    // Selected primitives: their stretch of the tip path in white, over the track's line.
+  for (const auto& [track, s] : signals_)
+    if (s.size() > 1) lines.push_back({spline(track, s.t.front(), s.t.back()), toSbColor(track)});
+  // Selected primitives: their stretch of the spline in white, over the track's line.
+  if (result)
     for (int row : selectedRows(primitives_)) {
       const skill::PrimitiveSpan& p = result->outcome.decomposition.primitives.at(static_cast<std::size_t>(row));
-      const auto t = recording_.tracks.find(p.id.track);
-      if (t == recording_.tracks.end()) continue;
-      OverlayLine line;
-      line.color = SbColor(1.0f, 1.0f, 1.0f);
-      for (const io::TrajectorySample& s : t->second)
-        if (s.t >= p.t0 && s.t <= p.t1) line.points.push_back(s.position);
-      lines.push_back(std::move(line));
+      if (signals_.count(p.id.track)) lines.push_back({spline(p.id.track, p.t0, p.t1), SbColor(1.0f, 1.0f, 1.0f)});
     }
-  }
   QStringList hint_lines;
   if (hints_ && result) {
     for (const auto& [track, events] : result->events) {
@@ -240,6 +232,18 @@ void LearningPanel::redrawOverlay() {
   }
   hints_label_->setText(hint_lines.join("; "));
   overlay_->show(lines, markers);
+}
+
+std::vector<kin::Vector3> LearningPanel::spline(int track, double t0, double t1) const {
+  const skill::Signal& s = signals_.at(track);
+  std::vector<double> keep;
+  if (shown_ && results_.count(*shown_)) {
+    const auto events = results_.at(*shown_).events.find(track);
+    if (events != results_.at(*shown_).events.end())
+      for (const skill::Event& e : events->second) keep.push_back(e.t);
+  }
+  const int n = std::max(2, static_cast<int>((t1 - t0) / 0.02) + 1);  // a vertex every 20 ms
+  return skill::smoothPath(s, t0, t1, keep, n);
 }
 
 BackgroundJob* LearningPanel::getPrimitives() {

@@ -1,6 +1,7 @@
 #pragma once
 // The trajectory and learning panel of thesis 3.4.5 (fig. 3.27): the recorded trajectories of the store in a
-// table, the spline of the selected one in the 3D overlay, Replay (the robots follow the recorded tips through
+// table, the spline of the selected one in the 3D overlay (a Catmull-Rom spline through the low-passed tip path,
+// skill::smoothPath, through the detected events once learned), Replay (the robots follow the recorded tips through
 // trocar and robot IK), Get Primitives (the selected demonstrations are learned against the task off the GUI
 // thread, with progress and cancel, and the accepted ones are saved into the knowledge base), the primitives
 // table with multi-selection (the selected primitives are highlighted in the overlay) and their features, and
@@ -64,6 +65,8 @@ class LearningPanel : public QWidget {
   void showRecording(storage::Id id);
   void showPrimitives(storage::Id id);
   void redrawOverlay();
+  // The spline of a track over [t0, t1] (skill::smoothPath through the low-passed track, the events kept).
+  std::vector<kin::Vector3> spline(int track, double t0, double t1) const;
   void replayStep();
   void learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out);
   storage::Id saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome);
@@ -72,7 +75,8 @@ class LearningPanel : public QWidget {
   skill::Task task_;
   std::unique_ptr<OverlayLayer> overlay_;
   std::optional<storage::Id> shown_;
-  io::Recording recording_;  // the shown trajectory
+  io::Recording recording_;               // the shown trajectory
+  std::map<int, skill::Signal> signals_;  // its tracks, low-passed on a uniform grid
   std::map<storage::Id, LearnResult> results_;
   bool hints_ = false;
   BackgroundJob* job_ = nullptr;

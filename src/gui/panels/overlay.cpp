@@ -32,6 +32,7 @@ OverlayLayer::~OverlayLayer() {
 
 void OverlayLayer::clear() {
   vertices_ = markers_ = 0;
+  lines_.clear();
   if (layer_) layer_->removeAllChildren();
 }
 
@@ -39,6 +40,7 @@ void OverlayLayer::show(const std::vector<OverlayLine>& lines, const std::vector
   clear();
   for (const OverlayLine& l : lines) vertices_ += l.points.size();
   markers_ = markers.size();
+  lines_ = lines;
   if (!layer_) return;
   auto* style = new SoDrawStyle;
   style->lineWidth = 2.0f;

@@ -37,11 +37,13 @@ class OverlayLayer {
   // What is shown now (for tests): the number of line vertices and of markers.
   std::size_t vertexCount() const { return vertices_; }
   std::size_t markerCount() const { return markers_; }
+  const std::vector<OverlayLine>& lines() const { return lines_; }
 
  private:
   SoSeparator* overlay_ = nullptr;
   SoSeparator* layer_ = nullptr;  // child of overlay_, referenced by us
   std::size_t vertices_ = 0, markers_ = 0;
+  std::vector<OverlayLine> lines_;
 };
 
 SbColor toSbColor(int track);

@@ -296,8 +296,23 @@ class PanelsTest : public QObject {
     QTest::mouseClick(panel.trajectoryTable()->viewport(), Qt::LeftButton, {},
                       panel.trajectoryTable()->visualItemRect(panel.trajectoryTable()->item(0, 1)).center());
     QCOMPARE(panel.selectedTrajectories(), std::vector<storage::Id>{id});
+    // The spline of every track follows the recorded tip path (within the tremor and the low-pass).
     const std::size_t line_vertices = panel.overlay().vertexCount();
-    QCOMPARE(line_vertices, demo.recording.rowCount());
+    const std::vector<gui::OverlayLine>& lines = panel.overlay().lines();
+    QCOMPARE(lines.size(), demo.recording.tracks.size());
+    std::size_t line = 0;
+    double worst = 0.0;
+    for (const auto& [track, samples] : demo.recording.tracks) {
+      QVERIFY(lines[line].points.size() > 100);
+      for (std::size_t v = 0; v < lines[line].points.size(); v += 7) {
+        double nearest = 1e300;
+        for (const io::TrajectorySample& s : samples)
+          nearest = std::min(nearest, (s.position - lines[line].points[v]).norm());
+        worst = std::max(worst, nearest);
+      }
+      ++line;
+    }
+    QVERIFY2(worst < 3.0, qPrintable(QString::number(worst)));
     QTest::mouseClick(buttonNamed(panel, "get_primitives"), Qt::LeftButton);
     QVERIFY(panel.learning());
     QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);
