@@ -403,8 +403,10 @@ void KeyFrameEditor::insertFromStore(storage::Id plan, double from_s, double to_
     // Nothing to insert into: the part itself, moved to at_s, in this track's settings.
     result = into;
     for (const traj::KeyFrame& k : part->keyframes)
-      if (k.t >= from_s - 1e-9 && k.t <= to_s + 1e-9)
-        result.keyframes.push_back(k), result.keyframes.back().t += at_s - from_s;
+      if (k.t >= from_s - 1e-9 && k.t <= to_s + 1e-9) {
+        result.keyframes.push_back(k);
+        result.keyframes.back().t += at_s - from_s;
+      }
     result.validate("insert");
   } else {
     result = traj::insertPart(into, *part, from_s, to_s, at_s, gap_s);

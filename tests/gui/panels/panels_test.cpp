@@ -159,6 +159,9 @@ class PanelsTest : public QObject {
         QCOMPARE(got.keyframes[i].t, plan.keyframes[i].t);
         QVERIFY((got.keyframes[i].pose.position_mm - plan.keyframes[i].pose.position_mm).norm() < 1e-9);
       }
+      // Only the included robot is in the program, though other tracks kept their key-frames.
+      QCOMPARE(editor.program().plans.size(), std::size_t{1});
+      QCOMPARE(editor.program().plans[0].track, track.id);
       f.show_calls = 0;
       QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
       QVERIFY2(editor.lastCheck() && editor.lastCheck()->ok(), qPrintable(editor.message()));
@@ -181,6 +184,11 @@ class PanelsTest : public QObject {
       QVERIFY(peak <= plot->limits().at(0).y);
     }
     screenshot(editor, "keyframes");
+    // Play walks the robots along the preview.
+    const std::size_t before = f.show_calls;
+    editor.play();
+    QVERIFY(editor.playing());
+    QTRY_VERIFY_WITH_TIMEOUT(f.show_calls > before + 5 * f.setup.tracks.size(), 5000);
   }
 
   // A plan whose key-frames are far apart in little time is refused with the checker's speed-limit message,
