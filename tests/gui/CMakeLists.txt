@@ -47,3 +47,4 @@ add_test(NAME gui_stereo_option
 add_test(NAME gui_stereo_bad_mode COMMAND sh -c "\"$0\" --stereo 3d; test $? -eq 2" $<TARGET_FILE:aramis>)
 set_tests_properties(gui_stereo_option PROPERTIES LABELS "gui" TIMEOUT 60 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
 set_tests_properties(gui_stereo_bad_mode PROPERTIES LABELS "gui")
+add_subdirectory(panels)
