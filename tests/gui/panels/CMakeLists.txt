@@ -12,5 +12,5 @@ foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert
   add_test(NAME gui_panels_${test} COMMAND aramis_gui_panels_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(gui_panels_${test} PROPERTIES LABELS "gui" TIMEOUT 180
-                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
