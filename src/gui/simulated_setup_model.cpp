@@ -25,8 +25,7 @@ kin::Joints toJoints(const control::JointArray& a) {
 
 kin::Transform poseOf(const std::array<double, 16>& m) {
   kin::Transform t = kin::Transform::Identity();
-  for (int c = 0; c < 4; ++c)
-    for (int r = 0; r < 4; ++r) t.matrix()(r, c) = m[static_cast<std::size_t>(4 * c + r)];
+  for (std::size_t k = 0; k < m.size(); ++k) t.matrix()(static_cast<int>(k % 4), static_cast<int>(k / 4)) = m[k];
   return t;
 }
 
