@@ -75,6 +75,7 @@ class MainWindow : public QMainWindow {
 
   SceneBrowser& sceneBrowser() { return *browser_; }
   const view::SoSetupView& setupView() const { return *setup_view_; }
+  const SoPhantomView& phantomView(std::size_t index) const { return *phantom_views_.at(index); }
   SoQtExaminerViewer& viewer() { return *viewer_; }
   SoSelection* sceneRoot() const { return stage_; }
 

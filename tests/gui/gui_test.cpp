@@ -181,8 +181,11 @@ TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
   p->findChild<QDoubleSpinBox*>("fx")->setValue(1.5);
   QTest::mouseClick(p->findChild<QPushButton*>("apply_force"), Qt::LeftButton);
   EXPECT_DOUBLE_EQ(live.phantom(0).force_N.x(), 1.5);
-  // The stylus view is placed at the device's pose in the basis frame.
+  // The stylus view follows the model: its transform holds the stylus pose in P, under the device's place.
   w.updateGUI();
+  const SbVec3f drawn = w.phantomView(0).stylusTransform()->translation.getValue();
+  const kin::Vector3 now = live.phantom(0).stylus.pose.translation();
+  for (int k = 0; k < 3; ++k) EXPECT_NEAR(static_cast<double>(drawn[k]), now[k], 1e-3);
 }
 
 // ---- widgets over the offline model -----------------------------------------------------------------------
