@@ -80,12 +80,11 @@ void SimulatedSetupModel::stop() {
 
 void SimulatedSetupModel::setServos(bool on) {
   if (on == servosOn()) return;
-  if (on) {
-    start(last_);
-  } else {
-    stop();
-  }
+  stop();  // also after an emergency stop: the halted unit is replaced
+  if (on) start(last_);
 }
+
+bool SimulatedSetupModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
 
 TrackState SimulatedSetupModel::track(int track_id) const {
   const Track& t = setup_.track(track_id);

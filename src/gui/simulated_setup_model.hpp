@@ -30,7 +30,8 @@ class SimulatedSetupModel final : public SetupModel {
   TrackState track(int track_id) const override;
   void command(int track_id, const kin::Joints& q) override;
   void commandInstrument(int track_id, const hal::InstrumentJoints& q) override;
-  bool servosOn() const override { return unit_ != nullptr; }
+  // Off after servos off and after an emergency stop (collision gate, link fault); on again restarts.
+  bool servosOn() const override;
   void setServos(bool on) override;
   std::size_t phantomCount() const override { return console_.size(); }
   PhantomState phantom(std::size_t index) const override;

@@ -11,9 +11,11 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <optional>
 #include <set>
 #include <string>
 #include <thread>
+#include <utility>
 
 #include <Inventor/Qt/SoQt.h>
 #include <Inventor/Qt/viewers/SoQtExaminerViewer.h>
@@ -162,6 +164,49 @@ TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
   robot->servosBox()->setChecked(true);
   EXPECT_TRUE(live.servosOn());
   EXPECT_LT(maxAbsDeg(live.track(2).measured, target), 0.05) << "the restarted simulator starts where the robot was";
+}
+
+// Joint-1 postures of the right and left arms, turned towards each other from home, at which the set-up's
+// collision model first reports a collision (the independent search the tests drive towards).
+std::optional<std::pair<kin::Joints, kin::Joints>> meetingPostures(const SetUp& setup) {
+  collision::SetupCollisionModel model(setup);
+  for (const double sign : {+1.0, -1.0}) {
+    for (int k = 1; k <= 180; ++k) {
+      collision::TrackJoints joints = model.homeJoints();
+      joints[0].robot[0] += sign * kin::deg2rad(k);
+      joints[1].robot[0] -= sign * kin::deg2rad(k);
+      if (!setup.track(1).robot.chain.limits(0).contains(joints[0].robot[0]) ||
+          !setup.track(2).robot.chain.limits(0).contains(joints[1].robot[0]))
+        break;
+      if (model.collides(joints)) return std::make_pair(joints[0].robot, joints[1].robot);
+    }
+  }
+  return std::nullopt;
+}
+
+TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
+  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
+  SimulatedSetupModel& live = *model;
+  MainWindow w(std::move(model));
+  QRobotWidget* robot = w.openRobotWidget(1);
+  const auto meet = meetingPostures(live.setup());
+  ASSERT_TRUE(meet.has_value()) << "the right and left arms never meet turning joint 1";
+  live.command(1, meet->first);
+  live.command(2, meet->second);
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !live.servosOn(); }, 10000)) << live.status();
+  EXPECT_EQ(live.status().rfind("stopped: ", 0), 0u) << live.status();
+  w.updateGUI();
+  EXPECT_FALSE(robot->servosBox()->isChecked());
+  // The robots stopped short of the collision: their measured joints are collision free.
+  collision::SetupCollisionModel reference(live.setup());
+  collision::TrackJoints joints = reference.homeJoints();
+  for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = live.track(id).measured;
+  EXPECT_FALSE(reference.collides(joints));
+  robot->servosBox()->setChecked(true);  // servos on: fresh simulators where the robots stopped
+  EXPECT_TRUE(live.servosOn());
+  EXPECT_EQ(live.status().rfind("streaming", 0), 0u) << live.status();
+  for (const int id : {1, 2})
+    EXPECT_LT(maxAbsDeg(live.track(id).measured, kin::Joints(joints[static_cast<std::size_t>(id - 1)].robot)), 0.05);
 }
 
 TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
