@@ -105,6 +105,7 @@ MainWindow::~MainWindow() {
   delete action;
   delete browser_;  // holds references into the stage
   browser_ = nullptr;
+  stage_->deselectAll();  // selected paths reference the stage itself: without this it is never freed
   stage_->unref();
 }
 
