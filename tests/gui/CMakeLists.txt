@@ -1,6 +1,7 @@
-# GUI-layer tests (label "gui"): headless scene-graph tests of aramis_view, and a
-# screenshot smoke test of the application (needs an X server: ctest runs inside
-# xvfb-run -a, or the script starts its own).
+# GUI-layer tests (label "gui"): headless scene-graph tests of aramis_view, QTest tests of the application's
+# windows over the live simulated set-up and the offline model (aramis_gui_tests), the start-up time and a
+# screenshot smoke test of the real binary. They need an X server: ctest runs inside xvfb-run -a (with
+# COIN_GLXGLUE_NO_PBUFFERS=1), or the scripts start their own.
 
 add_executable(aramis_view_tests view_test.cpp)
 target_link_libraries(aramis_view_tests PRIVATE aramis_view GTest::gtest_main)
