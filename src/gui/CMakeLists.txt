@@ -8,6 +8,7 @@ set(ARAMIS_GUI_SOURCES
   command_line.cpp
   device_widgets.cpp
   main_window.cpp
+  panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp
   scene_snapshot.cpp

@@ -2,6 +2,8 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <sstream>
 #include <utility>
 
@@ -77,6 +79,9 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       options.stereo = parseStereoMode(take_value());
     } else if (name == "--offline") {
       options.offline = true;
+    } else if (name == "--db") {
+      options.db = take_value();
+      if (options.db.empty()) throw UsageError("--db expects a store URL (sqlite:PATH or mysql://...)");
     } else if (name == "--quit-after") {
       options.quit_after_s = parseSeconds(take_value());
     } else {
@@ -86,10 +91,24 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
   return options;
 }
 
+std::string defaultStoreUrl() {
+  std::filesystem::path dir;
+  if (const char* xdg = std::getenv("XDG_DATA_HOME"); xdg && *xdg) {
+    dir = std::filesystem::path(xdg) / "aramis";
+  } else if (const char* home = std::getenv("HOME"); home && *home) {
+    dir = std::filesystem::path(home) / ".local" / "share" / "aramis";
+  } else {
+    return "sqlite:aramis.sqlite";
+  }
+  std::error_code ignored;  // an uncreatable folder shows up when the store is opened, naming the file
+  std::filesystem::create_directories(dir, ignored);
+  return "sqlite:" + (dir / "aramis.sqlite").string();
+}
+
 std::string usage(const std::string& program) {
   std::ostringstream os;
   os << "Usage: " << program << " [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS]\n"
-     << "       [--stereo MODE] [--offline]\n"
+     << "       [--stereo MODE] [--offline] [--db URL]\n"
      << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
      << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
      << "  --screenshot FILE.png  write a picture of the main window before quitting\n"
@@ -99,6 +118,9 @@ std::string usage(const std::string& program) {
      << "                         interleaved-rows, interleaved-columns (also in the View menu)\n"
      << "  --offline              do not start the simulated robot controllers: the robots hold the\n"
      << "                         set-up's home postures and commands take effect at once\n"
+     << "  --db URL               the store of recordings, key-frame plans and the knowledge base:\n"
+     << "                         sqlite:PATH or mysql://USER@HOST/DB (default: sqlite: in the user's\n"
+     << "                         data folder, " << defaultStoreUrl() << ")\n"
      << "  -h, --help             show this help\n\n"
      << "Exit status: 0 ok, 1 the screenshot could not be written, 2 bad arguments or set-up.\n";
   return os.str();

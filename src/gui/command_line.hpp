@@ -28,11 +28,16 @@ struct GuiOptions {
   std::optional<double> quit_after_s;               // quit this long after the start
   StereoMode stereo = StereoMode::Off;
   bool offline = false;  // no simulated robot controllers: the models hold the set-up's home postures
+  std::string db;        // store URL (formats.md 2); empty: the embedded SQLite file, defaultStoreUrl()
   bool help = false;
 
   // When to quit: --quit-after, else shortly after the start when only a screenshot is asked for.
   std::optional<double> quitTime() const;
 };
+
+// sqlite:$XDG_DATA_HOME/aramis/aramis.sqlite (else ~/.local/share/..., else ./aramis.sqlite); the folder is
+// created.
+std::string defaultStoreUrl();
 
 // args without the program name; throws UsageError.
 GuiOptions parseCommandLine(const std::vector<std::string>& args);

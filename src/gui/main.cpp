@@ -15,8 +15,10 @@
 #include <QTimer>
 
 #include "aramis/model/setup.hpp"
+#include "aramis/storage/store.hpp"
 #include "command_line.hpp"
 #include "main_window.hpp"
+#include "panel_docking.hpp"
 #include "simulated_setup_model.hpp"
 
 namespace {
@@ -40,11 +42,13 @@ std::unique_ptr<aramis::gui::SetupModel> makeModel(const aramis::SetUp& setup, c
 }
 
 int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
-           const std::vector<aramis::gui::ConsolePlacement>& console, Clock::time_point started) {
+           const std::vector<aramis::gui::ConsolePlacement>& console, aramis::storage::Store& store,
+           Clock::time_point started) {
   SoQt::init(argc, argv, "aramis", "Aramis");
   int exit_code = 0;
   {
     aramis::gui::MainWindow window(makeModel(setup, options, console));
+    aramis::gui::dockPanels(window, store);
     if (options.stereo != aramis::gui::StereoMode::Off && !window.setStereo(options.stereo))
       std::cerr << "aramis: stereo mode " << aramis::gui::toString(options.stereo)
                 << " is not available with this display; stereo is off\n";
@@ -90,6 +94,7 @@ int main(int argc, char** argv) {
   }
   aramis::SetUp setup;
   std::vector<aramis::gui::ConsolePlacement> console;
+  std::unique_ptr<aramis::storage::Store> store;
   try {
     setup = aramis::SetUp::loadNamed(options.setup);
     console = aramis::gui::loadConsole();
@@ -97,5 +102,12 @@ int main(int argc, char** argv) {
     std::cerr << "aramis: cannot load set-up '" << options.setup << "': " << e.what() << "\n";
     return kExitUsage;
   }
-  return runGui(argc, argv, setup, options, console, started);
+  const std::string db = options.db.empty() ? aramis::gui::defaultStoreUrl() : options.db;
+  try {
+    store = aramis::storage::openStore(db);
+  } catch (const std::exception& e) {
+    std::cerr << "aramis: cannot open the store: " << e.what() << "\n";
+    return kExitUsage;
+  }
+  return runGui(argc, argv, setup, options, console, *store, started);
 }

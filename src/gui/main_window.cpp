@@ -105,6 +105,9 @@ MainWindow::~MainWindow() {
   delete action;
   delete browser_;  // holds references into the stage
   browser_ = nullptr;
+  // The other docks (panels, device widgets) too, before the stage: panel previews hang under its overlay.
+  for (QDockWidget* dock : findChildren<QDockWidget*>(QString(), Qt::FindDirectChildrenOnly)) delete dock;
+  docks_.clear();
   stage_->deselectAll();  // selected paths reference the stage itself: without this it is never freed
   stage_->unref();
 }
@@ -309,8 +312,20 @@ void MainWindow::updateCollisions() {
   collision_view_->setBoxes(collision_model_.worldBoxes());
 }
 
+void MainWindow::showPreview(int track_id, const kin::Joints& q) {
+  (void)model_->track(track_id);  // std::out_of_range for a track the set-up lacks
+  Preview& p = previews_[track_id];
+  p.q = q;
+  p.since.start();
+  setup_view_->setJoints(track_id, q);
+}
+
 void MainWindow::updateGUI() {
-  for (const int id : setup_view_->trackIds()) setup_view_->setJoints(id, model_->track(id).measured);
+  for (const int id : setup_view_->trackIds()) {
+    const auto preview = previews_.find(id);
+    const bool previewing = preview != previews_.end() && preview->second.since.elapsed() < kPreviewHoldMs;
+    setup_view_->setJoints(id, previewing ? preview->second.q : model_->track(id).measured);
+  }
   for (std::size_t i = 0; i < phantom_views_.size(); ++i) {
     const PhantomState p = model_->phantom(i);
     phantom_views_[i]->setStylus(p.stylus.pose, p.stylus.button);

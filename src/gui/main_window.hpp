@@ -11,6 +11,7 @@
 #include <memory>
 #include <vector>
 
+#include <QElapsedTimer>
 #include <QImage>
 #include <QMainWindow>
 #include <QTimer>
@@ -61,6 +62,10 @@ class MainWindow : public QMainWindow {
   const SetupModel& model() const { return *model_; }
   // The measured joints of a track (throws std::out_of_range for an unknown track).
   kin::Joints trackJoints(int track_id) const;
+  // Shows a track's robot at `q` in the 3D view instead of the model's measured joints (a panel's preview or
+  // replay: the view, never the robot) until kPreviewHoldMs pass without a new preview of that track.
+  void showPreview(int track_id, const kin::Joints& q);
+  static constexpr qint64 kPreviewHoldMs = 1500;
 
   // ---- views and widgets ----
   QRobotWidget* openRobotWidget(int track_id);
@@ -111,6 +116,11 @@ class MainWindow : public QMainWindow {
   std::map<std::size_t, QPhantomWidget*> phantom_widgets_;
   QLabel* status_model_ = nullptr;
   QTimer update_timer_;
+  struct Preview {
+    kin::Joints q;
+    QElapsedTimer since;
+  };
+  std::map<int, Preview> previews_;  // by track
 };
 
 }  // namespace aramis::gui

@@ -1,0 +1,50 @@
+#include "panel_docking.hpp"
+
+#include <QDockWidget>
+#include <QStatusBar>
+#include <vector>
+
+#include "main_window.hpp"
+#include "panels/keyframe_editor.hpp"
+#include "panels/learning_panel.hpp"
+#include "panels/online_panel.hpp"
+#include "panels/panel_context.hpp"
+#include "panels/task_editor.hpp"
+
+namespace aramis::gui {
+
+namespace {
+
+PanelContext contextFor(MainWindow& window, storage::Store& store) {
+  const SetUp& setup = window.model().setup();
+  return PanelContext{
+      setup,
+      store,
+      window.overlayRoot(),
+      [&window](int track, const kin::ArmJoints& joints) { window.showPreview(track, joints.robot); },
+      [&window](int track) -> std::optional<kin::Pose> {
+        const kin::ArmJoints joints{window.model().track(track).measured, {}};
+        return kin::Pose::fromTransform(window.model().setup().track(track).kinematics().tipPose(joints));
+      },
+      [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); }};
+}
+
+}  // namespace
+
+void dockPanels(MainWindow& window, storage::Store& store) {
+  const PanelContext context = contextFor(window, store);
+  // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
+  QDockWidget* first = window.addPanel(QObject::tr("Online"), new OnlinePanel(context), Qt::RightDockWidgetArea);
+  std::vector<QDockWidget*> docks{first};
+  for (QDockWidget* dock :
+       {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
+        window.addPanel(QObject::tr("Trajectories and learning"), new LearningPanel(context), Qt::RightDockWidgetArea),
+        window.addPanel(QObject::tr("Task editor"), new TaskEditor, Qt::RightDockWidgetArea)}) {
+    window.tabifyDockWidget(first, dock);
+    docks.push_back(dock);
+  }
+  first->raise();
+  for (QDockWidget* dock : docks) dock->hide();
+}
+
+}  // namespace aramis::gui

@@ -1,0 +1,15 @@
+#pragma once
+// Docks the work panels of src/gui/panels (key-frame editor, trajectory & learning panel, task editor, online
+// GUI) in the main window, each built from a PanelContext bound to the window: previews go into its overlay
+// group, shown joints into its preview state, the tip of a track is the forward kinematics of the model's
+// measured joints (docs/gui-panels.md).
+#include "aramis/storage/store.hpp"
+
+namespace aramis::gui {
+
+class MainWindow;
+
+// `store` must outlive the window's panels.
+void dockPanels(MainWindow& window, storage::Store& store);
+
+}  // namespace aramis::gui
