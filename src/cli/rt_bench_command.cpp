@@ -8,9 +8,8 @@
 #include <vector>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/control/simulated_robots.hpp"
+#include "aramis/control/simulated_setup.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
-#include "aramis/sim/sim_robot_process.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -45,13 +44,16 @@ int runRtBench(const Args& args) {
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 3600)) throw UsageError("--seconds must be in (0, 3600]");
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
-  control::ControlUnit unit(setup);
-  control::SimulatedRobotsOptions sim_options;
-  sim_options.max_consecutive_lost = maxLost(args);
-  sim_options.reply_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
-  std::unique_ptr<control::SimulatedRobots> sims;
+  // Every address, port and rate from the set-up's link settings; the options override the link watchdogs.
+  control::LinkSettings links = control::LinkSettings::load(setup);
+  for (auto& r : links.robots) {
+    if (args.get("max-lost")) r.max_consecutive_lost = maxLost(args);
+    if (args.get("reply-timeout-ms")) r.reply_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
+  }
+  control::ControlUnit unit(setup, links.unitOptions());
+  std::unique_ptr<control::SimulatedSetUp> sims;
   try {
-    sims = std::make_unique<control::SimulatedRobots>(unit, sim_options);
+    sims = std::make_unique<control::SimulatedSetUp>(unit, links);
   } catch (const hal::LinkError& e) {
     std::fprintf(stderr, "aramis-cli: %s\n", e.what());
     return kExitLinkLost;
@@ -60,6 +62,7 @@ int runRtBench(const Args& args) {
   unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-left"));
   unit.useCollisionGate();
   unit.start();
+  sims->waitReady();
   // A small motion of the last robot joint of every track, commanded at 100 Hz from this (non-real-time) thread.
   const std::int64_t t0 = control::monotonicNs();
   for (;;) {
@@ -91,7 +94,8 @@ Command rtBenchCommand() {
   return {"rt-bench",
           "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
           "usage: aramis-cli rt-bench --seconds S [--setup default] [--max-lost 10] [--reply-timeout-ms 500]\n\n"
-          "Starts one aramis-simrobot per track of the set-up (free ports), connects a MELFA link to each, runs\n"
+          "Starts the simulators the set-up's link settings name (one aramis-simrobot per track on free ports, the\n"
+          "simulated amplifier and aramis-forced), connects a MELFA link to each robot, runs\n"
           "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
           "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
           "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"

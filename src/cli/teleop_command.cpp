@@ -8,7 +8,7 @@
 #include <memory>
 #include <thread>
 
-#include "aramis/control/simulated_robots.hpp"
+#include "aramis/control/simulated_setup.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/storage/recorder.hpp"
@@ -27,7 +27,7 @@ double percentile(std::vector<double> v, double p) {
 
 teleop::ConsoleScript loadScript(const std::string& file) {
   try {
-    return teleop::readConsoleScript(file);
+    return teleop::ConsoleScript::read(file);
   } catch (const io::CsvError& e) {
     throw UsageError(e.what());
   }
@@ -74,29 +74,44 @@ std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& 
   });
 }
 
-// The simulated robots in the loop: one aramis-simrobot per track behind a ControlUnit. The session's commands
+// The simulated set-up in the loop (control::SimulatedSetUp, from the set-up's link settings): one
+// aramis-simrobot per track behind a ControlUnit (--robots sim) and, with "measure forces", the simulated
+// amplifier -> aramis-forced -> UDP chain into the unit's force-acquisition thread. The session's commands
 // stream to the robot threads; RUN.csv holds what the robots did (FK of the measured joints).
 class RobotLoop {
  public:
-  RobotLoop(const SetUp& setup, const std::map<int, kin::Joints>& initial) : unit_(setup) {
-    control::SimulatedRobotsOptions options;
+  RobotLoop(const SetUp& setup, const std::map<int, kin::Joints>& initial, bool robots, bool forces,
+            const std::string& force_profile)
+      : links_(control::LinkSettings::load(setup)), unit_(setup, links_.unitOptions()), robots_(robots) {
+    control::SimulatedSetUpOptions options;
     options.initial = initial;
-    sims_ = std::make_unique<control::SimulatedRobots>(unit_, options);
-    unit_.useCollisionGate();
+    options.robots = robots;
+    options.forces = forces;
+    options.force_profile = force_profile;
+    sims_ = std::make_unique<control::SimulatedSetUp>(unit_, links_, options);
+    if (robots) unit_.useCollisionGate();
     unit_.start();
-    sims_->waitStreaming();
+    sims_->waitReady();
     for (const Track& t : setup.tracks) kinematics_.emplace(t.id, t.kinematics());
   }
-  ~RobotLoop() {
-    unit_.stop();
-    sims_->servosOff();
-  }
+  ~RobotLoop() { sims_.reset(); }
   RobotLoop(const RobotLoop&) = delete;
   RobotLoop& operator=(const RobotLoop&) = delete;
+
+  // "Measure forces": each track's force from the unit's force exchange (instrument k on track k), faded by the
+  // force link's gain; no force while the link is silent and the gain is down.
+  void takeForces(teleop::ConsoleInput& in) const {
+    if (!sims_->forces()) return;
+    for (std::size_t i = 0; i < in.gauge_force_n.size(); ++i)
+      in.gauge_force_n[i] = unit_.feedbackForce(static_cast<int>(i) + 1);
+  }
 
   // Streams the cycle's commands to the robot threads and returns the cycle as the robots did it: each
   // track's tip from its measured joints (the instrument joints as commanded).
   const teleop::TeleopOutput& command(const teleop::TeleopOutput& out, double t0, double output_every_s) {
+    if (out.flags.reset_force_offsets) unit_.resetForceOffsets();
+    unit_.setActivity(out.activity);
+    if (!robots_) return out;
     if (out.flags.estop) unit_.emergencyStop("emergency-stop pedal");
     measured_ = out;
     for (std::size_t i = 0; i < out.tracks.size(); ++i) {
@@ -114,13 +129,16 @@ class RobotLoop {
     }
     return measured_;
   }
+  bool robots() const { return robots_; }
   io::Recording& run() { return run_; }
   bool linkLost() const { return unit_.emergencyStopped() && unit_.stopReason() != "emergency-stop pedal"; }
   std::string stopReason() const { return unit_.stopReason(); }
 
  private:
+  control::LinkSettings links_;
   control::ControlUnit unit_;
-  std::unique_ptr<control::SimulatedRobots> sims_;
+  bool robots_;
+  std::unique_ptr<control::SimulatedSetUp> sims_;
   std::map<int, kin::ArmKinematics> kinematics_;
   io::Recording run_;
   teleop::TeleopOutput measured_;
@@ -179,13 +197,17 @@ int runTeleop(const Args& args) {
   }
   const std::string robots = args.get("robots").value_or("sim");
   if (robots != "sim" && robots != "model") throw UsageError("--robots must be sim or model");
+  const bool forces = args.flag("measure-forces") || program.options.measure_forces;
   teleop::PlayReport report;
   std::unique_ptr<RobotLoop> loop;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
-    if (robots == "sim") {
-      loop = std::make_unique<RobotLoop>(setup, retractedPostures(session, script.start_s()));
+    if (args.flag("force-feedback")) session.setForceFeedback(true);
+    if (robots == "sim" || forces) {
+      loop = std::make_unique<RobotLoop>(setup, retractedPostures(session, script.start_s()), robots == "sim", forces,
+                                         args.get("force-profile").value_or(""));
       options.realtime = true;
+      if (forces) options.before_step = [&loop](teleop::ConsoleInput& in) { loop->takeForces(in); };
     }
     const double output_every = 1.0 / options.output_rate_hz;
     const teleop::CycleSink sink = [&](const teleop::TeleopOutput& o) {
@@ -204,7 +226,7 @@ int runTeleop(const Args& args) {
     std::fprintf(stderr, "aramis-cli: robots stopped: %s\n", loop->stopReason().c_str());
     return kExitLinkLost;
   }
-  io::writeTrajectoryCsv(out, loop ? loop->run() : report.run);
+  io::writeTrajectoryCsv(out, loop && loop->robots() ? loop->run() : report.run);
   printSummary(report, program.name);
   printRecording(recording.recorder.get());
   return kExitOk;
@@ -217,9 +239,10 @@ Command teleopCommand() {
       "teleop",
       "play a master-console script against the set-up's robots (formats.md 4)",
       "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
-      "                         [--rate HZ] [--db URL [--name NAME]]\n\n"
+      "                         [--rate HZ] [--db URL [--name NAME]] [--robots sim|model]\n"
+      "                         [--measure-forces [--force-profile SPEC]] [--force-feedback]\n\n"
       "SCRIPT.csv: t,device,x,y,z,qw,qx,qy,qz,button with device phantom-left, phantom-right or\n"
-      "pedal-NAME; stylus poses in the PHANToM frame P (mm). The instruments move into the situs before\n"
+      "pedal-NAME, and activity rows (the current-activity number in button); stylus poses in the PHANToM frame P (mm). The instruments move into the situs before\n"
       "the script's first row; the masters connect on the startstop pedal (at the first row when the\n"
       "script never presses it). The stylus button closes the driven instrument's gripper. Default\n"
       "program: two-arms-manual (phantom-right -> track 1, phantom-left -> track 2).\n"
@@ -227,8 +250,12 @@ Command teleopCommand() {
       "--db URL records every session cycle of every track (pose, joints, grip, switches, activity) to the\n"
       "store as session NAME (default: the script's file name), through the real-time recorder.\n"
       "stdout: {\"ok\":true,\"rows\":N,\"cycles\":C,...,\"step_us\":{\"p50\":..,\"p99\":..}[,\"recording\":{..}]}.\n",
-      {"script", "setup", "out", "program", "rate", "db", "name", "robots"},
-      {},
+      "--measure-forces (or the program's measure_forces) starts the set-up's force chain (simulated\n"
+      "amplifier, aramis-forced, UDP) and feeds its forces to the session; --force-profile SPEC sets the\n"
+      "simulated contact force (aramis-simamp --profile); --force-feedback switches feedback on.\n"
+      "Every simulator address, port and rate comes from the set-up's link settings.\n",
+      {"script", "setup", "out", "program", "rate", "db", "name", "robots", "force-profile"},
+      {"measure-forces", "force-feedback"},
       runTeleop};
 }
 

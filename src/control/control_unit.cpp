@@ -6,6 +6,8 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "aramis/hal/posix_io.hpp"
+
 namespace aramis::control {
 
 namespace {
@@ -50,6 +52,8 @@ struct ControlUnit::RobotSlot {
   std::chrono::nanoseconds period{};
   std::thread thread;
   std::atomic<bool> halted{false};
+  storage::Recorder::Producer* producer = nullptr;  // this thread's recorder hand-off (nullptr: not recorded)
+  std::unique_ptr<kin::ArmKinematics> kinematics;   // tip pose of the recorded samples
 };
 
 struct ControlUnit::PhantomSlot {
@@ -61,7 +65,9 @@ struct ControlUnit::PhantomSlot {
 };
 
 ControlUnit::ControlUnit(SetUp setup, ControlUnitOptions options)
-    : setup_(std::move(setup)), options_(std::move(options)) {
+    : setup_(std::move(setup)),
+      options_(std::move(options)),
+      forces_(std::make_unique<concurrency::Seqlock<ForceSample>[]>(kForceInstruments + 1)) {
   if (!options_.log) options_.log = [](const std::string& line) { std::cerr << "aramis: " << line << std::endl; };
 }
 
@@ -101,6 +107,20 @@ hal::Instrument* ControlUnit::instrument(int track) const {
   return nullptr;
 }
 
+void ControlUnit::attachForceSensor(std::unique_ptr<hal::ForceSensor> sensor, ForceLinkOptions options) {
+  if (started_) throw std::logic_error("ControlUnit::attachForceSensor after start()");
+  if (force_sensor_) throw std::invalid_argument("the ControlUnit already has a force sensor");
+  if (!(options.silence_s > 0.0) || !(options.fade_s > 0.0) || options.period.count() <= 0)
+    throw std::invalid_argument("force link: period, silence_s and fade_s must be positive");
+  force_sensor_ = std::move(sensor);
+  force_options_ = options;
+}
+
+void ControlUnit::attachRecorder(std::unique_ptr<storage::Recorder> recorder) {
+  if (started_) throw std::logic_error("ControlUnit::attachRecorder after start()");
+  recorder_ = std::move(recorder);
+}
+
 void ControlUnit::setGate(GateFactory factory) {
   if (started_) throw std::logic_error("ControlUnit::setGate after start()");
   gate_factory_ = std::move(factory);
@@ -133,6 +153,14 @@ void ControlUnit::start() {
     s->period =
         options_.robot_period.count() > 0 ? options_.robot_period : robotThreadPeriod(s->robot->controllerCycle());
     if (gate_factory_) s->gate = gate_factory_();
+    if (recorder_) {
+      try {
+        s->producer = &recorder_->producer(s->track);
+        s->kinematics = std::make_unique<kin::ArmKinematics>(setup_.track(s->track).kinematics());
+      } catch (const std::out_of_range&) {
+        s->producer = nullptr;  // the recorder does not record this track
+      }
+    }
     RobotSample initial;
     initial.commanded = toArray(setup_.track(s->track).home);
     initial.measured = initial.commanded;
@@ -140,6 +168,7 @@ void ControlUnit::start() {
   }
   for (auto& s : robots_) s->thread = std::thread([this, p = s.get()] { robotLoop(*p); });
   for (auto& s : phantoms_) s->thread = std::thread([this, p = s.get()] { phantomLoop(*p); });
+  if (force_sensor_) force_thread_ = std::thread([this] { forceLoop(); });
 }
 
 void ControlUnit::stop() {
@@ -148,6 +177,8 @@ void ControlUnit::stop() {
     if (s->thread.joinable()) s->thread.join();
   for (auto& s : phantoms_)
     if (s->thread.joinable()) s->thread.join();
+  if (force_thread_.joinable()) force_thread_.join();
+  if (recorder_) recorder_->stop();  // every producer has stopped: drain and end the session
 }
 
 void ControlUnit::waitRobotsHalted() {
@@ -178,6 +209,17 @@ void ControlUnit::setForce(std::size_t phantom, const kin::Vector3& f) {
 }
 
 PhantomSample ControlUnit::phantom(std::size_t index) const { return phantoms_.at(index)->sample.load(); }
+
+std::optional<kin::Vector3> ControlUnit::feedbackForce(int instrument) const {
+  const ForceSample f = force(instrument);
+  if (!(f.gain > 0.0)) return std::nullopt;
+  return kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]) * f.gain;
+}
+
+ForceSample ControlUnit::force(int instrument) const {
+  if (instrument < 1 || instrument > kForceInstruments) return {};
+  return forces_[static_cast<std::size_t>(instrument)].load();
+}
 
 PeriodSummary ControlUnit::robotPeriods(int track) const { return slot(track).periods.summary(); }
 PeriodSummary ControlUnit::phantomPeriods(std::size_t index) const { return phantoms_.at(index)->periods.summary(); }
@@ -224,6 +266,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   for (const Track& t : setup_.tracks)
     if (t.id >= 1 && t.id <= collision::kMaxTracks) all[static_cast<std::size_t>(t.id - 1)].robot = t.home;
 
+  const std::int64_t t0_ns = monotonicNs();
   PeriodicTimer timer(s.period);
   JointCommand cmd;
   RobotSample other_sample;
@@ -284,6 +327,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
     sample.late = r.late;
     sample.link = robot.state();
     s.sample.store(sample);
+    if (s.producer) record(s, sample, t0_ns);
   }
   sample.running = false;
   sample.link = robot.state();
@@ -291,6 +335,75 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   s.halted.store(true, std::memory_order_release);
   if (estop_.load(std::memory_order_acquire))
     log("track " + std::to_string(s.track) + " robot thread halted (central stop: " + stopReason() + ")");
+}
+
+// One recorded sample per tick: measured joints and the tip pose from them, the track's force, the annotation.
+void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t0_ns) {
+  storage::SampleRow row;
+  row.t = static_cast<double>(monotonicNs() - t0_ns) * 1e-9;
+  kin::ArmJoints q;
+  q.robot = toJoints(sample.measured);
+  row.has_joints = true;
+  for (int j = 0; j < kin::kRobotDof; ++j) row.joints[j] = q.robot[j];
+  const kin::Transform tip = s.kinematics->tipPose(q);
+  const kin::Quaternion r(tip.linear());
+  const kin::Vector3& p = tip.translation();
+  const double pose[7] = {p.x(), p.y(), p.z(), r.w(), r.x(), r.y(), r.z()};
+  std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
+  const ForceSample f = force(s.track);
+  for (std::size_t i = 0; i < 3; ++i) row.force[i] = f.force_N[i] * f.gain;
+  row.switches = (f.valid ? 1U : 0U) | (estop_.load(std::memory_order_relaxed) ? 4U : 0U);
+  row.activity = activity_.load(std::memory_order_relaxed);
+  s.producer->push(row);
+}
+
+// ---- the force-acquisition thread ----
+
+void ControlUnit::forceLoop() {
+  if (!options_.realtime || !requestFifo(force_options_.priority, "force-acquisition", options_.log))
+    not_fifo_.fetch_add(1);
+  hal::ForceSensor& sensor = *force_sensor_;
+  PeriodicTimer timer(force_options_.period);
+  std::array<ForceSample, kForceInstruments + 1> state{};
+  double last_valid_s = hal::monotonicSeconds();
+  double last_s = last_valid_s;
+  bool silent = false;
+  while (!stop_.load(std::memory_order_acquire)) {
+    timer.wait();
+    if (force_reset_.exchange(false, std::memory_order_acq_rel)) sensor.resetOffsets();
+    try {
+      sensor.poll();
+    } catch (const std::exception& e) {
+      log(std::string("force link: ") + e.what());
+    }
+    const double now = hal::monotonicSeconds();
+    const double dt = now - last_s;
+    last_s = now;
+    bool any = false;
+    for (int k = 1; k <= kForceInstruments; ++k) {
+      ForceSample& f = state[static_cast<std::size_t>(k)];
+      const std::optional<hal::ForceReading> r = sensor.latest(k);
+      if (r) {
+        any = true;
+        f.force_N = {r->force_N.x(), r->force_N.y(), r->force_N.z()};
+        f.t_s = r->t_s;
+        f.seq = r->seq;
+      }
+      const double step = dt / force_options_.fade_s;
+      f.gain = std::clamp(f.gain + (r ? step : -step), 0.0, 1.0);
+      f.valid = r.has_value();
+      forces_[static_cast<std::size_t>(k)].store(f);
+    }
+    if (any) last_valid_s = now;
+    const bool now_silent = now - last_valid_s > force_options_.silence_s;
+    if (now_silent != silent) {
+      silent = now_silent;
+      force_silent_.store(silent, std::memory_order_release);
+      log(silent ? "force link silent for " + std::to_string(static_cast<int>(force_options_.silence_s * 1000)) +
+                       " ms: forces invalid, force feedback fading out"
+                 : std::string("force link back: forces valid, force feedback fading in"));
+    }
+  }
 }
 
 // ---- the PHANToM thread ----

@@ -1,5 +1,6 @@
 #include "aramis/io/master_script.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -21,7 +22,7 @@ std::string cat(const Parts&... parts) {
 constexpr const char* kHeader = "t,device,x,y,z,qw,qx,qy,qz,button";
 
 bool validDevice(const std::string& d) {
-  if (d == "phantom-left" || d == "phantom-right") return true;
+  if (d == "phantom-left" || d == "phantom-right" || d == "activity") return true;
   if (d.rfind("pedal-", 0) != 0 || d.size() == 6) return false;
   for (char c : d.substr(6))
     if (!((c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || c == '-' || c == '_')) return false;
@@ -55,19 +56,29 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
     if (!parseFinite(cells[0], row.t_s)) throw CsvError(where + "column 't': '" + cells[0] + "' is not a number");
     row.device = cells[1];
     if (!validDevice(row.device))
-      throw CsvError(where + "column 'device': '" + row.device + "' is not phantom-left, phantom-right or pedal-NAME");
-    const bool pedal = row.device.rfind("pedal-", 0) == 0;
+      throw CsvError(where + "column 'device': '" + row.device +
+                     "' is not phantom-left, phantom-right, pedal-NAME or activity");
+    row.is_pedal = row.device.rfind("pedal-", 0) == 0;
+    row.is_activity = row.device == "activity";
+    const bool pedal = row.is_pedal || row.is_activity;
     double v[7] = {};
     static const char* names[] = {"x", "y", "z", "qw", "qx", "qy", "qz"};
     for (int i = 0; i < 7; ++i) {
       const std::string& cell = cells[2 + static_cast<std::size_t>(i)];
       if (pedal) {
-        if (!cell.empty()) throw CsvError(where + "column '" + names[i] + "' must be empty for a pedal");
+        if (!cell.empty()) throw CsvError(cat(where, "column '", names[i], "' must be empty for ", row.device));
       } else if (!parseFinite(cell, v[i])) {
         throw CsvError(cat(where, "column '", names[i], "': '", cell, "' is not a number"));
       }
     }
-    if (cells[9] != "0" && cells[9] != "1") throw CsvError(where + "column 'button': '" + cells[9] + "' is not 0 or 1");
+    if (row.is_activity) {
+      double code = -1.0;
+      if (!parseFinite(cells[9], code) || code < 0.0 || code > 1e9 || code != std::floor(code))
+        throw CsvError(where + "column 'button': '" + cells[9] + "' is not an activity number (a whole number >= 0)");
+      row.activity = static_cast<int>(code);
+    } else if (cells[9] != "0" && cells[9] != "1") {
+      throw CsvError(where + "column 'button': '" + cells[9] + "' is not 0 or 1");
+    }
     row.button = cells[9] == "1";
     if (!pedal) {
       const double norm = std::sqrt(v[3] * v[3] + v[4] * v[4] + v[5] * v[5] + v[6] * v[6]);
@@ -83,6 +94,12 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
     rows.push_back(std::move(row));
   }
   if (!header) throw CsvError(file.string() + ": empty file, expected header '" + kHeader + "'");
+  return rows;
+}
+
+std::vector<MasterScriptRow> timeOrdered(std::vector<MasterScriptRow> rows) {
+  std::stable_sort(rows.begin(), rows.end(),
+                   [](const MasterScriptRow& a, const MasterScriptRow& b) { return a.t_s < b.t_s; });
   return rows;
 }
 

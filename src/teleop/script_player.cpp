@@ -5,6 +5,8 @@
 #include <stdexcept>
 #include <thread>
 
+#include "aramis/io/csv.hpp"
+
 namespace aramis::teleop {
 
 namespace {
@@ -14,18 +16,22 @@ class ConsoleState {
  public:
   ConsoleState(const Program& program, const ConsoleScript& script) {
     for (const auto& [role, name] : program.pedals) pedal_role_[name] = roleOf(role);
-    for (const ScriptEvent& e : script.events) check(program, e);
+    for (const io::MasterScriptRow& e : script.rows) check(program, e);
     program_ = &program;
   }
 
-  void apply(const ScriptEvent& e) {
+  void apply(const io::MasterScriptRow& e) {
+    if (e.is_activity) {
+      input_.activity = e.activity;
+      return;
+    }
     if (e.is_pedal) {
       const auto it = pedal_role_.find(e.device.substr(6));
       if (it != pedal_role_.end()) input_.pedals[static_cast<std::size_t>(it->second)] = e.button;
       return;
     }
     const std::size_t m = masterIndex(*program_, e.device);
-    input_.masters[m].phantom_T_stylus = e.phantom_T_stylus;
+    input_.masters[m].phantom_T_stylus = e.pose.toTransform();
     input_.masters[m].button = e.button;
     seen_[m] = true;
   }
@@ -51,8 +57,14 @@ class ConsoleState {
     return program.connections.size();
   }
 
-  void check(const Program& program, const ScriptEvent& e) const {
+  void check(const Program& program, const io::MasterScriptRow& e) const {
     const std::string at = "script line " + std::to_string(e.line) + ": ";
+    if (e.is_activity) {
+      if (e.activity != 0 && !program.activities.empty() && !program.activities.count(e.activity))
+        throw std::invalid_argument(at + "activity " + std::to_string(e.activity) + " is not an activity code of program '" +
+                                    program.name + "'");
+      return;
+    }
     if (e.is_pedal && !pedal_role_.count(e.device.substr(6)))
       throw std::invalid_argument(at + "pedal '" + e.device.substr(6) + "' has no role in program '" + program.name +
                                   "'");
@@ -67,6 +79,19 @@ class ConsoleState {
 };
 
 }  // namespace
+
+bool ConsoleScript::hasPedal(const std::string& name) const {
+  for (const io::MasterScriptRow& e : rows)
+    if (e.is_pedal && e.device == "pedal-" + name) return true;
+  return false;
+}
+
+ConsoleScript ConsoleScript::read(const std::filesystem::path& file) {
+  ConsoleScript script;
+  script.rows = io::timeOrdered(io::readMasterScript(file));
+  if (script.rows.empty()) throw io::CsvError(file.string() + ": no rows");
+  return script;
+}
 
 void appendToRecording(const TeleopOutput& out, io::Recording& run) {
   for (std::size_t i = 0; i < out.tracks.size(); ++i) {
@@ -116,7 +141,9 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
   };
   for (long k = 0; k < n_in; ++k) {
     pace(k);
-    const TeleopOutput& out = session.step(console.at(t_in + static_cast<double>(k) * dt));
+    ConsoleInput in = console.at(t_in + static_cast<double>(k) * dt);
+    if (options.before_step) options.before_step(in);
+    const TeleopOutput& out = session.step(in);
     if (sink) sink(out);
   }
   std::size_t next = 0;
@@ -126,9 +153,10 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
   report.step_us.reserve(static_cast<std::size_t>(cycles));
   for (long k = 0; k < cycles; ++k) {
     const double t = t0 + static_cast<double>(k) * dt;
-    while (next < script.events.size() && script.events[next].t_s <= t + 1e-12) console.apply(script.events[next++]);
+    while (next < script.rows.size() && script.rows[next].t_s <= t + 1e-12) console.apply(script.rows[next++]);
     ConsoleInput in = console.at(t);
     if (report.auto_connected && k == 0) in.pedals[kStartStop] = true;
+    if (options.before_step) options.before_step(in);
     pace(n_in + k);
     const auto start = std::chrono::steady_clock::now();
     const TeleopOutput& out = session.step(in);

@@ -1,6 +1,5 @@
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/biquad.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/console_script.cpp
   ${CMAKE_CURRENT_LIST_DIR}/force_feedback.cpp
   ${CMAKE_CURRENT_LIST_DIR}/master_slave_mapping.cpp
   ${CMAKE_CURRENT_LIST_DIR}/program.cpp

@@ -7,12 +7,14 @@ add_executable(aramis_hal_tests
   sim_client_test.cpp
   link_test.cpp
   control_unit_test.cpp
+  force_acquisition_test.cpp
+  simulated_setup_test.cpp
   cli_robot_test.cpp)
 target_link_libraries(aramis_hal_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
 # The wire-format units are private to src/hal.
 target_include_directories(aramis_hal_tests PRIVATE ${PROJECT_SOURCE_DIR}/src)
 target_compile_definitions(aramis_hal_tests PRIVATE ARAMIS_SIMROBOT="$<TARGET_FILE:aramis-simrobot>"
                                                     ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
-add_dependencies(aramis_hal_tests aramis-simrobot aramis-cli)
+add_dependencies(aramis_hal_tests aramis-simrobot aramis-cli aramis-simamp aramis-forced)
 aramis_warnings(aramis_hal_tests)
 gtest_discover_tests(aramis_hal_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "hal." PROPERTIES LABELS "hal" TIMEOUT 60)

@@ -9,6 +9,7 @@
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/storage/store.hpp"
 #include "hal_test_support.hpp"
 
 namespace aramis::test {
@@ -339,6 +340,57 @@ TEST(ControlUnit, RobotThreadPeriodFollowsTheControllerCycle) {
   EXPECT_EQ(control::robotThreadPeriod(std::chrono::microseconds(7110)), std::chrono::microseconds(3000));
   EXPECT_LT(control::robotThreadPeriod(std::chrono::microseconds(3500)), std::chrono::microseconds(1750));
   EXPECT_GE(control::robotThreadPeriod(std::chrono::microseconds(100)), std::chrono::microseconds(500));
+}
+
+// The recorder hosted by the unit: every tick of every robot thread is one stored sample of its track, with the
+// measured joints, their tip pose and the current-activity annotation set from another thread.
+TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const auto db = std::filesystem::temp_directory_path() / ("aramis_cu_rec_" + std::to_string(::getpid()) + ".db");
+  std::filesystem::remove(db);
+  LogSink sink;
+  std::uint64_t ticks[2] = {};
+  storage::Id session = 0;
+  {
+    control::ControlUnit unit(setup, quietOptions(sink));
+    unit.attachRobot(1, std::make_unique<RecordingRobot>(setup.track(1)));
+    unit.attachRobot(2, std::make_unique<RecordingRobot>(setup.track(2)));
+    storage::RecorderConfig rc;
+    rc.url = "sqlite:" + db.string();
+    rc.session.name = "control-unit";
+    rc.tracks = {1, 2};
+    unit.attachRecorder(std::make_unique<storage::Recorder>(rc));
+    session = unit.recorder()->session();
+    unit.setActivity(2);
+    unit.start();
+    for (int i = 0; i < 500 && unit.robot(2).ticks < 50; ++i)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    unit.stop();  // joins the loops, then drains the recorder
+    ticks[0] = unit.robot(1).ticks;
+    ticks[1] = unit.robot(2).ticks;
+    const storage::RecorderCounters c = unit.recorder()->counters();
+    EXPECT_EQ(c.lost, 0);
+    EXPECT_EQ(c.generated, c.stored);
+  }
+  const auto store = storage::openStore("sqlite:" + db.string());
+  for (int track = 1; track <= 2; ++track) {
+    const auto rows = store->loadSamples(session, track);
+    ASSERT_EQ(rows.size(), ticks[track - 1]) << "one sample per tick, track " << track;
+    ASSERT_GT(rows.size(), 10U);
+    const kin::ArmKinematics k = setup.track(track).kinematics();
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_EQ(rows[i].activity, 2);
+      ASSERT_TRUE(rows[i].has_joints);
+      if (i > 0) ASSERT_GE(rows[i].t, rows[i - 1].t);
+      kin::ArmJoints q;
+      for (int j = 0; j < kin::kRobotDof; ++j) q.robot[j] = rows[i].joints[j];
+      const kin::Vector3 p = k.tipPose(q).translation();
+      ASSERT_NEAR(rows[i].pose[0], p.x(), 1e-6);
+      ASSERT_NEAR(rows[i].pose[1], p.y(), 1e-6);
+      ASSERT_NEAR(rows[i].pose[2], p.z(), 1e-6);
+    }
+  }
+  std::filesystem::remove(db);
 }
 
 }  // namespace

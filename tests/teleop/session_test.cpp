@@ -283,3 +283,61 @@ TEST(TeleopSession, StartStopRetractsAlongTheShafts) {
   EXPECT_LT(((after - port).normalized() - (before.translation() - port).normalized()).norm(), 1e-9)
       << "out along the same shaft line";
 }
+
+// Camera follow (two-arms-camera-follow): over a scripted bimanual session that moves both tips far apart and
+// around, the camera keeps both instrument tips in view: the angle between the endoscope's view axis and the
+// line to each tip stays below half the field of view. Checked on the camera's commanded joints through the arm's
+// forward kinematics, independently of the session's own tip bookkeeping.
+TEST(TeleopSession, CameraFollowKeepsBothTipsInView) {
+  const Program program = Program::loadNamed("two-arms-camera-follow");
+  ASSERT_EQ(program.camera.mode, CameraMode::Follow);
+  const double half_fov = kin::deg2rad(program.camera.field_of_view_deg / 2.0);
+  TeleopSession s(defaultSetup(), program, kRate);
+  Driver d{s};
+  double t_connect = 1e9;
+  aramis::test::Random rng(77);
+  // Random smooth motions of both styluses (sums of sines, up to 30 mm per axis at the stylus).
+  std::array<std::array<double, 9>, 2> c{};
+  for (auto& m : c)
+    for (double& v : m) v = rng.uniform(-1.0, 1.0);
+  auto stylus = [&](int m, double t) {
+    const double u = std::max(0.0, t - t_connect);
+    const auto& k = c[static_cast<std::size_t>(m)];
+    Vector3 p;
+    for (int a = 0; a < 3; ++a)
+      p[a] = 30.0 * k[static_cast<std::size_t>(a)] * std::sin(2 * kin::kPi * (0.1 + 0.1 * std::abs(k[3 + a])) * u +
+                                                                3.0 * k[static_cast<std::size_t>(6 + a)]);
+    return p;
+  };
+  d.input = [&](ConsoleInput& in) {
+    in.masters[0] = {true, stylusAt(stylus(0, in.t_s) - stylus(0, t_connect)), false};
+    in.masters[1] = {true, stylusAt(stylus(1, in.t_s) - stylus(1, t_connect)), false};
+  };
+  moveInAndConnect(s, d, &t_connect);
+  const kin::ArmKinematics cam = defaultSetup().track(4).kinematics();
+  const kin::ArmKinematics right = defaultSetup().track(1).kinematics();
+  const kin::ArmKinematics left = defaultSetup().track(2).kinematics();
+  const Vector3 cam0 = cam.tipPose(s.last().tracks[3].joints).translation();
+  double worst = 0.0, moved = 0.0, spread = 0.0;
+  std::size_t checked = 0;
+  d.observe = [&](const TeleopOutput& out) {
+    if (out.t_s < t_connect + 0.2) return;
+    const Transform view = cam.tipPose(out.tracks[3].joints);
+    moved = std::max(moved, (view.translation() - cam0).norm());
+    const Vector3 a = right.tipPose(out.tracks[0].joints).translation();
+    const Vector3 b = left.tipPose(out.tracks[1].joints).translation();
+    spread = std::max(spread, (a - b).norm());
+    for (const Vector3& tip : {a, b}) {
+      const Vector3 to_tip = (tip - view.translation()).normalized();
+      const double angle = std::acos(std::clamp(view.linear().col(0).dot(to_tip), -1.0, 1.0));
+      worst = std::max(worst, angle);
+    }
+    ++checked;
+    ASSERT_FALSE(out.tracks[3].unreachable) << "t " << out.t_s;
+  };
+  d.runUntil(d.t + 10.0);
+  ASSERT_GT(checked, 9000U);
+  EXPECT_LT(worst, half_fov) << "worst angle " << kin::rad2deg(worst) << " deg";
+  EXPECT_GT(moved, 1.0) << "the camera re-aimed (mm)";
+  EXPECT_GT(spread, 20.0) << "the tips moved apart (mm)";
+}

@@ -91,7 +91,7 @@ TEST(TeleopCli, BadScriptsAreRefusedNamingTheLine) {
       << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0.1,joystick,0,0,0,1,0,0,0,0\n";
   auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
   EXPECT_EQ(r.code, 2);
-  EXPECT_NE(cliStderr().find(":3: unknown device 'joystick'"), std::string::npos) << cliStderr();
+  EXPECT_NE(cliStderr().find(":3: column 'device': 'joystick'"), std::string::npos) << cliStderr();
   EXPECT_FALSE(std::filesystem::exists(run));
   std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,2,0,0,0,0\n";
   r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
@@ -141,4 +141,42 @@ TEST(TeleopCli, EveryCycleOfEveryTrackIsRecorded) {
   const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
   EXPECT_NEAR(right.back().pose[0], rec.tracks.at(1).back().position.x(), 1e-6) << "the store holds what RUN.csv holds";
   EXPECT_TRUE(right.back().has_joints);
+}
+
+// The current-activity annotation (fig. 3.19): `activity` rows of the script (formats.md 4, the number in
+// `button`) are recorded with every sample, holding until the next activity row.
+TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
+  const auto script = temp("act.csv"), run = temp("act_run.csv"), db = temp("act.db");
+  std::filesystem::remove(db);
+  writeScript(script, 2.0);
+  {
+    std::ofstream out(script, std::ios::app);  // rows need not be in time order across devices
+    out << "0,activity,,,,,,,,1
+0.75,activity,,,,,,,,3
+1.5,activity,,,,,,,,0
+";
+  }
+  const auto r = runCli("teleop --robots model --script " + script.string() + " --setup default --out " +
+                        run.string() + " --db sqlite:" + db.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  const auto store = aramis::storage::openStore("sqlite:" + db.string());
+  const auto sessions = store->listSessions();
+  ASSERT_EQ(sessions.size(), 1U);
+  for (int track = 1; track <= 4; ++track) {
+    const auto samples = store->loadSamples(sessions[0].id, track);
+    ASSERT_EQ(samples.size(), 2001U);
+    for (const auto& s : samples) {
+      const int expected = s.t < 0.75 - 1e-9 ? 1 : (s.t < 1.5 - 1e-9 ? 3 : 0);
+      ASSERT_EQ(s.activity, expected) << "track " << track << " t " << s.t;
+    }
+  }
+  // A code the program does not define, and a number that is no activity, are refused naming the line.
+  std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0,activity,,,,,,,,9\n";
+  auto bad = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(cliStderr().find("activity 9"), std::string::npos) << cliStderr();
+  std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0,activity,,,,,,,,1.5\n";
+  bad = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string());
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_NE(cliStderr().find(":3: column 'button'"), std::string::npos) << cliStderr();
 }

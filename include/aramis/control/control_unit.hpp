@@ -12,11 +12,24 @@
 // stop: emergencyStop() (any thread, also the gate or a link fault) makes every
 // robot thread bring its link to the safe state (END, servos off) at its next
 // wake-up, that is within one robot-thread period.
+//
+// Force acquisition (thesis 2.6, 3.4.1 "Measure Forces"): one thread polls the
+// attached ForceSensor (UdpForceSensor fed by aramis-forced) every force period
+// and publishes each instrument's calibrated force with a feedback gain through a
+// single-writer seqlock. A reading older than the silence limit is invalid; while
+// invalid the gain ramps down to 0 over fade_s (the last force fades out), and
+// back up when readings return. The link going silent and coming back is logged.
+//
+// Recording: an attached storage::Recorder gets one sample per robot-thread tick
+// of each track (measured joints and tip pose, commanded-joint flag bits, the
+// track's force and the current-activity annotation); its writer thread is the
+// unit's recorder thread, stopped (drained) by stop() after the loops ended.
 #include <array>
 #include <atomic>
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <thread>
@@ -28,7 +41,9 @@
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/hal/robot.hpp"
+#include "aramis/hal/force_sensor.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/storage/recorder.hpp"
 
 namespace aramis::control {
 
@@ -81,6 +96,22 @@ class CollisionGate final : public CycleGate {
   collision::CollisionReport report_;
 };
 
+// What the force-acquisition thread publishes per instrument (1..4).
+struct ForceSample {
+  std::array<double, 3> force_N{};  // gauge frame G: the latest valid reading (held while it fades out)
+  double gain = 0.0;                // feedback gain 0..1: multiply force_N by it before feeding it back
+  double t_s = 0.0;                 // sender clock of the reading
+  std::uint32_t seq = 0;
+  bool valid = false;  // a reading within the silence limit
+};
+
+struct ForceLinkOptions {
+  std::chrono::nanoseconds period{1000000};  // the force-acquisition thread's period
+  double silence_s = 0.05;                   // no reading for this long: forces invalid, feedback fades out
+  double fade_s = 0.25;                      // gain ramp 0 <-> 1 (fade-out on silence, fade-in on return)
+  int priority = 60;                         // SCHED_FIFO priority, below the PHANToM threads
+};
+
 using GateFactory = std::function<std::unique_ptr<CycleGate>()>;
 
 struct ControlUnitOptions {
@@ -111,6 +142,12 @@ class ControlUnit {
   hal::Instrument* instrument(int track) const;  // nullptr when the track has none
   void setGate(GateFactory factory);             // called once per robot thread at start(); empty: no gating
   void useCollisionGate();                       // setGate with a CollisionGate of the set-up
+  // Before start(): the force sensor the force-acquisition thread polls (at most one).
+  void attachForceSensor(std::unique_ptr<hal::ForceSensor> sensor, ForceLinkOptions options = {});
+  hal::ForceSensor* forceSensor() const { return force_sensor_.get(); }
+  // Before start(): the recorder fed from the robot threads (one producer per track it is configured with).
+  void attachRecorder(std::unique_ptr<storage::Recorder> recorder);
+  storage::Recorder* recorder() const { return recorder_.get(); }
 
   void start();  // starts every thread; each robot thread calls startRealTime() on its link
   void stop();   // ends real-time mode on every link (not a fault) and joins; idempotent
@@ -127,6 +164,15 @@ class ControlUnit {
   RobotSample robot(int track) const;
   void setForce(std::size_t phantom, const kin::Vector3& force_N);
   PhantomSample phantom(std::size_t index) const;
+  // The force exchange (any thread); an instrument outside 1..4 or without a sensor gives an invalid sample.
+  ForceSample force(int instrument) const;
+  // What force feedback should use for an instrument: its force times the gain, nothing once the gain is 0.
+  std::optional<kin::Vector3> feedbackForce(int instrument) const;
+  bool forceLinkSilent() const { return force_silent_.load(std::memory_order_acquire); }
+  // The offset-reset pedal: the force thread asks the sensor to zero its offsets (any thread, never blocks).
+  void resetForceOffsets() noexcept { force_reset_.store(true, std::memory_order_release); }
+  // The current-activity annotation recorded with every sample (fig. 3.19), any thread.
+  void setActivity(int activity) noexcept { activity_.store(activity, std::memory_order_relaxed); }
   std::size_t phantomCount() const { return phantoms_.size(); }
   std::vector<int> tracks() const;
 
@@ -144,6 +190,8 @@ class ControlUnit {
   struct PhantomSlot;
   void robotLoop(RobotSlot& slot);
   void phantomLoop(PhantomSlot& slot);
+  void forceLoop();
+  void record(RobotSlot& slot, const RobotSample& sample, std::int64_t t0_ns);
   RobotSlot& slot(int track) const;
   void log(const std::string& line) const;
 
@@ -158,6 +206,15 @@ class ControlUnit {
   std::atomic<bool> reason_ready_{false};
   std::array<char, 256> reason_{};
   std::atomic<int> not_fifo_{0};
+  static constexpr int kForceInstruments = 4;
+  std::unique_ptr<hal::ForceSensor> force_sensor_;
+  ForceLinkOptions force_options_;
+  std::unique_ptr<concurrency::Seqlock<ForceSample>[]> forces_;  // index = instrument (0 unused)
+  std::thread force_thread_;
+  std::atomic<bool> force_silent_{false};
+  std::atomic<bool> force_reset_{false};
+  std::atomic<int> activity_{0};
+  std::unique_ptr<storage::Recorder> recorder_;
   bool started_ = false;
 };
 

@@ -26,6 +26,9 @@ class ForceSensor {
   virtual std::optional<ForceReading> latest(int instrument) = 0;
   // The offset-reset pedal (3.3.5): the current readings become the zero.
   virtual void resetOffsets() = 0;
+  // Takes in whatever arrived (non-blocking), for a sensor read by the ControlUnit's force-acquisition thread
+  // rather than by a thread of its own; returns how many messages were taken.
+  virtual int poll() { return 0; }
 };
 
 }  // namespace aramis::hal

@@ -60,6 +60,7 @@ class UdpForceSensor final : public ForceSensor {
   // Sends the reset-offsets control datagram to the forwarder that sent the last datagram;
   // without one yet it logs that nothing could be reset.
   void resetOffsets() override;
+  int poll() override { return receiveAvailable(); }
 
   UdpForceCounts counts() const;
 

@@ -9,15 +9,29 @@
 #include <vector>
 
 #include "aramis/io/trajectory_csv.hpp"
-#include "aramis/teleop/console_script.hpp"
+#include "aramis/io/master_script.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 
 namespace aramis::teleop {
+
+// A master-console script (formats.md 4) as the player applies it: the rows of io::readMasterScript, the one
+// reader of the format, in time order (stable for equal times).
+struct ConsoleScript {
+  std::vector<io::MasterScriptRow> rows;
+  double start_s() const { return rows.empty() ? 0.0 : rows.front().t_s; }
+  double end_s() const { return rows.empty() ? 0.0 : rows.back().t_s; }
+  bool hasPedal(const std::string& name) const;
+  // Throws io::CsvError naming the file and line; a script without rows is refused.
+  static ConsoleScript read(const std::filesystem::path& file);
+};
 
 struct PlayOptions {
   double session_rate_hz = 1000.0;  // PHANToM servo rate: session steps
   double output_rate_hz = 1000.0;   // format-1 rows per track per second
   bool realtime = false;            // pace the steps by the wall clock (robots in the loop)
+  // Called with each cycle's console input just before the session steps on it: where the binding to the
+  // ControlUnit puts the measured forces (\"measure forces\") in.
+  std::function<void(ConsoleInput&)> before_step;
 };
 
 struct PlayReport {

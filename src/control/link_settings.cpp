@@ -1,0 +1,159 @@
+#include "aramis/control/link_settings.hpp"
+
+#include <arpa/inet.h>
+
+#include <cmath>
+#include <initializer_list>
+
+namespace aramis::control {
+
+namespace {
+
+// Refuses keys outside `known` (a typo must not silently fall back to a default).
+void onlyKeys(const JsonReader& j, std::initializer_list<const char*> known) {
+  if (!j.raw().is_object()) j.fail("expected an object");
+  for (const auto& item : j.raw().items()) {
+    bool ok = false;
+    for (const char* k : known) ok = ok || item.key() == k;
+    if (!ok) j.fail("unknown key '" + item.key() + "'");
+  }
+}
+
+bool flag(const JsonReader& j, const std::string& key, bool fallback) {
+  if (!j.has(key)) return fallback;
+  if (!j.raw().at(key).is_boolean()) j.child(key).fail("expected true or false");
+  return j.raw().at(key).get<bool>();
+}
+
+std::uint16_t port(const JsonReader& j, const std::string& key, std::uint16_t fallback) {
+  const double v = j.number(key, fallback);
+  if (v < 0 || v > 65535 || v != std::floor(v)) j.child(key).fail("a port is a whole number 0..65535");
+  return static_cast<std::uint16_t>(v);
+}
+
+double positive(const JsonReader& j, const std::string& key, double fallback) {
+  const double v = j.number(key, fallback);
+  if (!(v > 0.0)) j.child(key).fail("must be positive");
+  return v;
+}
+
+std::string ipv4(const JsonReader& j, const std::string& key, const std::string& fallback) {
+  std::string v = j.string(key, fallback);
+  in_addr a{};
+  if (::inet_pton(AF_INET, v.c_str(), &a) != 1) j.child(key).fail("'" + v + "' is not an IPv4 address");
+  return v;
+}
+
+std::chrono::nanoseconds fromMs(double ms) {
+  return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(ms * 1e6)));
+}
+
+RobotLinkSettings parseRobot(const JsonReader& j, RobotLinkSettings r) {
+  r.controller = ipv4(j, "controller", r.controller);
+  r.tcp_port = port(j, "tcp_port", r.tcp_port);
+  r.udp_port = port(j, "udp_port", r.udp_port);
+  r.reply_timeout =
+      std::chrono::milliseconds(std::llround(positive(j, "reply_timeout_ms", static_cast<double>(r.reply_timeout.count()))));
+  r.max_consecutive_lost =
+      static_cast<std::uint32_t>(positive(j, "max_consecutive_lost", static_cast<double>(r.max_consecutive_lost)));
+  return r;
+}
+
+ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
+  onlyKeys(j, {"measure", "receive_host", "udp_port", "can", "amplifiers", "rate_hz", "silence_ms", "fade_ms",
+               "period_ms"});
+  ForceLinkSettings f;
+  f.measure = flag(j, "measure", f.measure);
+  f.receive_host = ipv4(j, "receive_host", f.receive_host);
+  f.udp_port = port(j, "udp_port", f.udp_port);
+  f.can = j.string("can", f.can);
+  if (f.can.rfind("socketcan:", 0) != 0 && f.can.rfind("seqpacket:", 0) != 0)
+    j.child("can").fail("expected socketcan:IFACE or seqpacket:PATH, not '" + f.can + "'");
+  if (j.has("amplifiers")) {
+    f.amplifiers = j.string("amplifiers");
+    if (f.amplifiers.is_relative()) f.amplifiers = setup.file.parent_path() / f.amplifiers;
+  }
+  f.rate_hz = positive(j, "rate_hz", f.rate_hz);
+  f.link.silence_s = positive(j, "silence_ms", f.link.silence_s * 1e3) * 1e-3;
+  f.link.fade_s = positive(j, "fade_ms", f.link.fade_s * 1e3) * 1e-3;
+  f.link.period = fromMs(positive(j, "period_ms", static_cast<double>(f.link.period.count()) * 1e-6));
+  return f;
+}
+
+SimulatorSettings parseSimulators(const JsonReader& j) {
+  onlyKeys(j, {"robots", "amplifier", "force_profile", "instruments"});
+  SimulatorSettings s;
+  s.robots = flag(j, "robots", s.robots);
+  s.amplifier = flag(j, "amplifier", s.amplifier);
+  s.force_profile = j.string("force_profile", s.force_profile);
+  if (j.has("instruments")) {
+    const JsonReader a = j.child("instruments");
+    s.instruments.clear();
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      const double k = a.element(i).asNumber();
+      if (k < 1 || k > 4 || k != std::floor(k)) a.element(i).fail("instruments are 1..4");
+      s.instruments.push_back(static_cast<int>(k));
+    }
+    if (s.instruments.empty()) a.fail("at least one instrument");
+  }
+  return s;
+}
+
+}  // namespace
+
+const RobotLinkSettings& LinkSettings::robot(int track) const {
+  for (const auto& r : robots)
+    if (r.track == track) return r;
+  throw ConfigError("no link settings for track " + std::to_string(track));
+}
+
+ControlUnitOptions LinkSettings::unitOptions(ControlUnitOptions base) const {
+  base.robot_period = robot_thread_period;
+  base.phantom_period = phantom_period;
+  return base;
+}
+
+LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
+  onlyKeys(j, {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force",
+               "simulators"});
+  LinkSettings s;
+  RobotLinkSettings defaults;
+  if (j.has("robot_defaults")) {
+    const JsonReader d = j.child("robot_defaults");
+    onlyKeys(d, {"controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost"});
+    defaults = parseRobot(d, defaults);
+  }
+  for (const Track& t : setup.tracks) {
+    RobotLinkSettings r = defaults;
+    r.track = t.id;
+    s.robots.push_back(r);
+  }
+  if (j.has("robots")) {
+    const JsonReader list = j.child("robots");
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const JsonReader e = list.element(i);
+      onlyKeys(e, {"track", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost"});
+      const int track = static_cast<int>(e.number("track"));
+      bool found = false;
+      for (auto& r : s.robots) {
+        if (r.track != track) continue;
+        r = parseRobot(e, r);
+        found = true;
+      }
+      if (!found) e.child("track").fail("the set-up has no track " + std::to_string(track));
+    }
+  }
+  if (j.has("robot_thread_period_ms")) s.robot_thread_period = fromMs(positive(j, "robot_thread_period_ms", 3.0));
+  s.phantom_period = fromMs(1e3 / positive(j, "phantom_rate_hz", 1000.0));
+  if (j.has("force")) s.force = parseForce(j.child("force"), setup);
+  if (j.has("simulators")) s.simulators = parseSimulators(j.child("simulators"));
+  return s;
+}
+
+LinkSettings LinkSettings::load(const SetUp& setup) {
+  const JsonReader root = JsonReader::fromFile(setup.file);
+  if (!root.has("links")) return parse(JsonReader(nlohmann::json::object(), setup.file.string() + ": links"), setup);
+  return parse(root.child("links"), setup);
+}
+
+}  // namespace aramis::control
