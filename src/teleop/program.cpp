@@ -56,9 +56,6 @@ CameraSettings parseCamera(const JsonReader& j) {
     j.child("mode").fail("expected fixed, operator or follow, found '" + mode + "'");
   c.follow_deadband_deg = j.number("follow_deadband_deg", c.follow_deadband_deg);
   c.follow_distance_mm = j.number("follow_distance_mm", c.follow_distance_mm);
-  c.field_of_view_deg = j.number("field_of_view_deg", c.field_of_view_deg);
-  if (!(c.field_of_view_deg > 2.0 * c.follow_deadband_deg && c.field_of_view_deg < 180.0))
-    j.child("field_of_view_deg").fail("must lie between twice the follow dead band and 180 deg");
   return c;
 }
 

@@ -381,7 +381,9 @@ TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
     for (std::size_t i = 0; i < rows.size(); ++i) {
       ASSERT_EQ(rows[i].activity, 2);
       ASSERT_TRUE(rows[i].has_joints);
-      if (i > 0) ASSERT_GE(rows[i].t, rows[i - 1].t);
+      if (i > 0) {
+        ASSERT_GE(rows[i].t, rows[i - 1].t);
+      }
       kin::ArmJoints q;
       for (int j = 0; j < kin::kRobotDof; ++j) q.robot[j] = rows[i].joints[j];
       const kin::Vector3 p = k.tipPose(q).translation();

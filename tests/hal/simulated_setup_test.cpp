@@ -46,7 +46,7 @@ bool processGone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
 class EditedSetUp {
  public:
   explicit EditedSetUp(const std::function<void(nlohmann::json&)>& edit) {
-    const SetUp base = SetUp::loadNamed("default");
+    const aramis::SetUp base = aramis::SetUp::loadNamed("default");
     std::ifstream in(base.file);
     nlohmann::json j = nlohmann::json::parse(in);
     edit(j);
@@ -78,7 +78,7 @@ std::string configError(const EditedSetUp& s) {
 }
 
 TEST(LinkSettings, DefaultSetUpNamesEveryLinkAndSimulator) {
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const control::LinkSettings l = control::LinkSettings::load(setup);
   ASSERT_EQ(l.robots.size(), setup.tracks.size());
   for (const Track& t : setup.tracks) {
@@ -141,7 +141,7 @@ TEST(LinkSettings, RefusesUnknownKeysAndBadValuesNamingFileAndKey) {
 }
 
 TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   std::vector<pid_t> helpers;
@@ -181,7 +181,7 @@ TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
 }
 
 TEST(SimulatedSetUp, DeadForwarderPutsTheForcePathInItsSilentState) {
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   control::ControlUnit unit(setup, quiet(sink, links));
@@ -201,7 +201,7 @@ TEST(SimulatedSetUp, DeadForwarderPutsTheForcePathInItsSilentState) {
 }
 
 TEST(SimulatedSetUp, NoHelperSurvivesAFailedStart) {
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(setup);
   links.force.receive_host = "127.0.0.1";
   LogSink sink;

@@ -38,7 +38,7 @@ bool waitFor(Pred pred, std::chrono::milliseconds timeout = std::chrono::millise
 class ForceChain : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    setup_ = new SetUp(SetUp::loadNamed("default"));
+    setup_ = new aramis::SetUp(aramis::SetUp::loadNamed("default"));
     links_ = new control::LinkSettings(control::LinkSettings::load(*setup_));
     control::ControlUnitOptions o = links_->unitOptions();
     o.realtime = false;
@@ -51,6 +51,8 @@ class ForceChain : public ::testing::Test {
     sims_ = new control::SimulatedSetUp(*unit_, *links_, so);
     unit_->start();
     sims_->waitReady();
+    // Valid, and faded in: the session below runs faster than real time.
+    ASSERT_TRUE(waitFor([] { return unit_->force(1).gain == 1.0; }));
   }
   static void TearDownTestSuite() {
     delete sims_;
@@ -88,13 +90,13 @@ class ForceChain : public ::testing::Test {
     ASSERT_EQ(s.phase(), SessionPhase::Operating);
   }
 
-  static SetUp* setup_;
+  static aramis::SetUp* setup_;
   static control::LinkSettings* links_;
   static control::ControlUnit* unit_;
   static control::SimulatedSetUp* sims_;
 };
 
-SetUp* ForceChain::setup_ = nullptr;
+aramis::SetUp* ForceChain::setup_ = nullptr;
 control::LinkSettings* ForceChain::links_ = nullptr;
 control::ControlUnit* ForceChain::unit_ = nullptr;
 control::SimulatedSetUp* ForceChain::sims_ = nullptr;
@@ -108,8 +110,9 @@ TEST_F(ForceChain, ContactForcesComeBackWithTheChosenAmplification) {
     Driver d{s};
     moveInAndConnect(s, d);
     d.runUntil(d.t + program.force_feedback.fade_in_s + 0.1);
-    const std::optional<Vector3> measured = unit_->feedbackForce(1);
-    ASSERT_TRUE(measured.has_value());
+    const control::ForceSample sample = unit_->force(1);
+    ASSERT_TRUE(sample.valid);
+    const std::optional<Vector3> measured = Vector3(sample.force_N[0], sample.force_N[1], sample.force_N[2]);
     EXPECT_NEAR((*measured - kContact).norm(), 0.0, 2 * kQuantum) << "the UDP chain carries the contact force";
     // The master force is the gauge force carried into frame P and amplified: its magnitude is the amplified one.
     EXPECT_NEAR(s.last().master_force_n[0].norm(), amplification * kContact.norm(), amplification * 4 * kQuantum)

@@ -151,10 +151,7 @@ TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
   writeScript(script, 2.0);
   {
     std::ofstream out(script, std::ios::app);  // rows need not be in time order across devices
-    out << "0,activity,,,,,,,,1
-0.75,activity,,,,,,,,3
-1.5,activity,,,,,,,,0
-";
+    out << "0,activity,,,,,,,,1\n0.75,activity,,,,,,,,3\n1.5,activity,,,,,,,,0\n";
   }
   const auto r = runCli("teleop --robots model --script " + script.string() + " --setup default --out " +
                         run.string() + " --db sqlite:" + db.string());

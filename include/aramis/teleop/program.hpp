@@ -30,7 +30,6 @@ struct CameraSettings {
   CameraMode mode = CameraMode::Fixed;
   double follow_deadband_deg = 8.0;  // Follow: re-aim when the instruments leave this cone
   double follow_distance_mm = 60.0;  // Follow: distance kept from the midpoint of the tips
-  double field_of_view_deg = 70.0;   // the endoscope's full (diagonal) field of view
 };
 
 // The check boxes of the online GUI (fig. 3.19).
