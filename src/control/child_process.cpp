@@ -57,7 +57,8 @@ std::string ChildProcess::waitForLine(const std::string& marker, std::chrono::mi
       buffered_.erase(0, nl + 1);
       if (line.find(marker) != std::string::npos) return line;
     }
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) throw std::runtime_error(name_ + " printed no '" + marker + "' line in time");
     pollfd p{out_, POLLIN, 0};
     if (::poll(&p, 1, static_cast<int>(left.count())) <= 0) continue;
@@ -101,8 +102,8 @@ std::filesystem::path ChildProcess::locate(const std::string& name, const char* 
   const auto self = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec) {
     const auto dir = self.parent_path();
-    for (const auto& candidate : {dir / name, dir / "../tools" / name, dir / "../../tools" / name,
-                                  dir / "../../../tools" / name})
+    for (const auto& candidate :
+         {dir / name, dir / "../tools" / name, dir / "../../tools" / name, dir / "../../../tools" / name})
       if (std::filesystem::exists(candidate, ec)) return std::filesystem::weakly_canonical(candidate, ec);
   }
   throw std::runtime_error(name + " not found beside " + self.string() + " (set " + env_var + ")");

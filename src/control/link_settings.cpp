@@ -52,16 +52,16 @@ RobotLinkSettings parseRobot(const JsonReader& j, RobotLinkSettings r) {
   r.controller = ipv4(j, "controller", r.controller);
   r.tcp_port = port(j, "tcp_port", r.tcp_port);
   r.udp_port = port(j, "udp_port", r.udp_port);
-  r.reply_timeout =
-      std::chrono::milliseconds(std::llround(positive(j, "reply_timeout_ms", static_cast<double>(r.reply_timeout.count()))));
+  r.reply_timeout = std::chrono::milliseconds(
+      std::llround(positive(j, "reply_timeout_ms", static_cast<double>(r.reply_timeout.count()))));
   r.max_consecutive_lost =
       static_cast<std::uint32_t>(positive(j, "max_consecutive_lost", static_cast<double>(r.max_consecutive_lost)));
   return r;
 }
 
 ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
-  onlyKeys(j, {"measure", "receive_host", "udp_port", "can", "amplifiers", "rate_hz", "silence_ms", "fade_ms",
-               "period_ms"});
+  onlyKeys(
+      j, {"measure", "receive_host", "udp_port", "can", "amplifiers", "rate_hz", "silence_ms", "fade_ms", "period_ms"});
   ForceLinkSettings f;
   f.measure = flag(j, "measure", f.measure);
   f.receive_host = ipv4(j, "receive_host", f.receive_host);
@@ -114,8 +114,8 @@ ControlUnitOptions LinkSettings::unitOptions(ControlUnitOptions base) const {
 }
 
 LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
-  onlyKeys(j, {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force",
-               "simulators"});
+  onlyKeys(j,
+           {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force", "simulators"});
   LinkSettings s;
   RobotLinkSettings defaults;
   if (j.has("robot_defaults")) {

@@ -14,7 +14,8 @@ namespace {
 
 std::filesystem::path makePrivateDir() {
   std::string pattern = (std::filesystem::temp_directory_path() / "aramis-simsetup-XXXXXX").string();
-  if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("cannot make a directory for the amplifier socket");
+  if (::mkdtemp(pattern.data()) == nullptr)
+    throw std::runtime_error("cannot make a directory for the amplifier socket");
   return pattern;
 }
 
@@ -26,7 +27,7 @@ std::string joinInstruments(const std::vector<int>& v) {
 
 }  // namespace
 
-SimulatedSetUp::SimulatedSetUp(ControlUnit& unit, const LinkSettings& settings, SimulatedSetUpOptions options)
+SimulatedSetUp::SimulatedSetUp(ControlUnit& unit, const LinkSettings& settings, const SimulatedSetUpOptions& options)
     : unit_(unit) {
   try {
     if (options.robots && settings.simulators.robots) {

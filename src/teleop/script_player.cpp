@@ -61,8 +61,8 @@ class ConsoleState {
     const std::string at = "script line " + std::to_string(e.line) + ": ";
     if (e.is_activity) {
       if (e.activity != 0 && !program.activities.empty() && !program.activities.count(e.activity))
-        throw std::invalid_argument(at + "activity " + std::to_string(e.activity) + " is not an activity code of program '" +
-                                    program.name + "'");
+        throw std::invalid_argument(at + "activity " + std::to_string(e.activity) +
+                                    " is not an activity code of program '" + program.name + "'");
       return;
     }
     if (e.is_pedal && !pedal_role_.count(e.device.substr(6)))

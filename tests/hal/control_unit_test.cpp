@@ -363,8 +363,7 @@ TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
     session = unit.recorder()->session();
     unit.setActivity(2);
     unit.start();
-    for (int i = 0; i < 500 && unit.robot(2).ticks < 50; ++i)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    for (int i = 0; i < 500 && unit.robot(2).ticks < 50; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(5));
     unit.stop();  // joins the loops, then drains the recorder
     ticks[0] = unit.robot(1).ticks;
     ticks[1] = unit.robot(2).ticks;

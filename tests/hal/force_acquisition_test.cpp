@@ -80,7 +80,8 @@ TEST(ForceAcquisition, PublishesEveryReadingThroughTheExchange) {
     ASSERT_TRUE(waitFor([&] {
       const control::ForceSample s = u.unit.force(1);
       return s.valid && s.force_N[0] == x && s.force_N[1] == y && s.force_N[2] == z;
-    })) << "case " << i;
+    })) << "case "
+        << i;
   }
   EXPECT_GT(u.sensor->polls.load(), 0) << "the force thread takes the sensor's input itself";
   EXPECT_FALSE(u.unit.force(2).valid) << "an instrument that sends nothing is invalid";

@@ -174,7 +174,8 @@ TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
           return false;
       }
       return true;
-    })) << "forces after the offset reset: " << unit.force(1).force_N[0] << " " << unit.force(1).force_N[1];
+    })) << "forces after the offset reset: "
+        << unit.force(1).force_N[0] << " " << unit.force(1).force_N[1];
     EXPECT_FALSE(unit.emergencyStopped()) << unit.stopReason();
   }
   for (pid_t p : helpers) EXPECT_TRUE(processGone(p)) << "helper " << p << " reaped";

@@ -153,8 +153,8 @@ TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
     std::ofstream out(script, std::ios::app);  // rows need not be in time order across devices
     out << "0,activity,,,,,,,,1\n0.75,activity,,,,,,,,3\n1.5,activity,,,,,,,,0\n";
   }
-  const auto r = runCli("teleop --robots model --script " + script.string() + " --setup default --out " +
-                        run.string() + " --db sqlite:" + db.string());
+  const auto r = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string() +
+                        " --db sqlite:" + db.string());
   ASSERT_EQ(r.code, 0) << cliStderr();
   const auto store = aramis::storage::openStore("sqlite:" + db.string());
   const auto sessions = store->listSessions();
@@ -172,7 +172,8 @@ TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
   auto bad = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(cliStderr().find("activity 9"), std::string::npos) << cliStderr();
-  std::ofstream(script) << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0,activity,,,,,,,,1.5\n";
+  std::ofstream(script)
+      << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-right,0,0,0,1,0,0,0,0\n0,activity,,,,,,,,1.5\n";
   bad = runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string());
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(cliStderr().find(":3: column 'button'"), std::string::npos) << cliStderr();

@@ -38,10 +38,10 @@
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/concurrency/seqlock.hpp"
 #include "aramis/control/loop_timing.hpp"
+#include "aramis/hal/force_sensor.hpp"
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/hal/robot.hpp"
-#include "aramis/hal/force_sensor.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/recorder.hpp"
 

@@ -27,24 +27,24 @@ struct RobotLinkSettings {
 };
 
 struct ForceLinkSettings {
-  bool measure = true;                // start force acquisition with the unit
+  bool measure = true;                     // start force acquisition with the unit
   std::string receive_host = "127.0.0.1";  // where the control computer receives the datagrams (formats.md 3.9)
-  std::uint16_t udp_port = 0;         // 0: an ephemeral port, handed to the forwarder
-  std::string can = "socketcan:can0";  // the forwarder's source on the second computer (hardware)
-  std::filesystem::path amplifiers;    // amplifier file (CAN IDs, calibration); empty: the defaults of 3.9
-  double rate_hz = 1220.0;             // nominal frame rate per instrument
-  ForceLinkOptions link;               // silence limit, fade, thread period
+  std::uint16_t udp_port = 0;              // 0: an ephemeral port, handed to the forwarder
+  std::string can = "socketcan:can0";      // the forwarder's source on the second computer (hardware)
+  std::filesystem::path amplifiers;        // amplifier file (CAN IDs, calibration); empty: the defaults of 3.9
+  double rate_hz = 1220.0;                 // nominal frame rate per instrument
+  ForceLinkOptions link;                   // silence limit, fade, thread period
 };
 
 struct SimulatorSettings {
   bool robots = true;     // one aramis-simrobot per track on ephemeral loopback ports (controller addresses unused)
   bool amplifier = true;  // aramis-simamp over a private seqpacket socket, aramis-forced forwarding over UDP
   std::string force_profile = "constant:0,0,0";  // aramis-simamp --profile
-  std::vector<int> instruments{1, 2, 3};          // instruments the simulated amplifier sends for
+  std::vector<int> instruments{1, 2, 3};         // instruments the simulated amplifier sends for
 };
 
 struct LinkSettings {
-  std::vector<RobotLinkSettings> robots;          // one per track of the set-up
+  std::vector<RobotLinkSettings> robots;            // one per track of the set-up
   std::chrono::nanoseconds robot_thread_period{0};  // 0: from each controller's cycle (3 ms for 7.11 ms)
   std::chrono::nanoseconds phantom_period{1000000};
   ForceLinkSettings force;

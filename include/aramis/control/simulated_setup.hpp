@@ -41,7 +41,7 @@ class SimulatedSetUp {
  public:
   // Throws std::runtime_error (a simulator would not start) or hal::LinkError (a link would not come up);
   // whatever was started is ended before the exception leaves.
-  SimulatedSetUp(ControlUnit& unit, const LinkSettings& settings, SimulatedSetUpOptions options = {});
+  SimulatedSetUp(ControlUnit& unit, const LinkSettings& settings, const SimulatedSetUpOptions& options = {});
   ~SimulatedSetUp();  // unit.stop(), servos off, every child ended and reaped
   SimulatedSetUp(const SimulatedSetUp&) = delete;
   SimulatedSetUp& operator=(const SimulatedSetUp&) = delete;

@@ -24,9 +24,9 @@ struct MasterScriptRow {
   bool has_pose = false;
   kin::Pose pose;  // frame P, when has_pose
   bool button = false;
-  bool is_pedal = false;  // device "pedal-NAME"
+  bool is_pedal = false;     // device "pedal-NAME"
   bool is_activity = false;  // device "activity"
-  int activity = 0;  // the annotation of an activity row
+  int activity = 0;          // the annotation of an activity row
 };
 
 std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file);

@@ -8,8 +8,8 @@
 #include <string>
 #include <vector>
 
-#include "aramis/io/trajectory_csv.hpp"
 #include "aramis/io/master_script.hpp"
+#include "aramis/io/trajectory_csv.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 
 namespace aramis::teleop {
