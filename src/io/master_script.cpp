@@ -66,7 +66,9 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
     for (int i = 0; i < 7; ++i) {
       const std::string& cell = cells[2 + static_cast<std::size_t>(i)];
       if (pedal) {
-        if (!cell.empty()) throw CsvError(cat(where, "column '", names[i], "' must be empty for ", row.device));
+        if (!cell.empty())
+          throw CsvError(cat(where, "column '", names[i], "' must be empty for ",
+                             row.is_activity ? "an activity row" : "a pedal"));
       } else if (!parseFinite(cell, v[i])) {
         throw CsvError(cat(where, "column '", names[i], "': '", cell, "' is not a number"));
       }

@@ -151,6 +151,30 @@ TEST(SimulatedPhantom, ReplaysTheRowsOfItsDeviceHoldingEachPose) {
   std::filesystem::remove_all(dir);
 }
 
+// Activity rows (formats.md 4, the current-activity annotation in `button`) and the time order a player applies
+// rows in: stable for equal times, whatever the order of the devices in the file.
+TEST(MasterScript, ActivityRowsAndTimeOrder) {
+  const auto dir = makeTempDir("script");
+  std::ofstream(dir / "s.csv") << "t,device,x,y,z,qw,qx,qy,qz,button\n"
+                                  "0.5,phantom-right,1,2,3,1,0,0,0,1\n"
+                                  "0,activity,,,,,,,,4\n"
+                                  "0.5,activity,,,,,,,,0\n"
+                                  "0.25,pedal-clutch,,,,,,,,1\n";
+  const auto rows = io::readMasterScript(dir / "s.csv");
+  ASSERT_EQ(rows.size(), 4U);
+  EXPECT_TRUE(rows[1].is_activity);
+  EXPECT_FALSE(rows[1].has_pose);
+  EXPECT_EQ(rows[1].activity, 4);
+  EXPECT_EQ(rows[2].activity, 0);
+  EXPECT_TRUE(rows[3].is_pedal);
+  EXPECT_FALSE(rows[0].is_pedal || rows[0].is_activity);
+  const auto ordered = io::timeOrdered(rows);
+  ASSERT_EQ(ordered.size(), 4U);
+  const int lines[] = {3, 5, 2, 4};  // by time; the two rows at 0.5 s keep their file order
+  for (std::size_t i = 0; i < 4; ++i) EXPECT_EQ(ordered[i].line, lines[i]) << i;
+  std::filesystem::remove_all(dir);
+}
+
 TEST(MasterScript, MalformedScriptsNameFileLineAndProblem) {
   const auto dir = makeTempDir("script");
   const auto expectError = [&](const std::string& body, const std::string& needle) {
@@ -168,6 +192,9 @@ TEST(MasterScript, MalformedScriptsNameFileLineAndProblem) {
   expectError("0,phantom-middle,0,0,0,1,0,0,0,0\n", "device");
   expectError("0,phantom-right,0,0,0,1,0,0,0,2\n", "button");
   expectError("0,phantom-right,0,0,nan,1,0,0,0,0\n", "'z'");
+  expectError("0,activity,1,,,,,,,2\n", "must be empty for an activity row");
+  expectError("0,activity,,,,,,,,-1\n", "not an activity number");
+  expectError("0,activity,,,,,,,,2.5\n", "not an activity number");
   std::ofstream(dir / "s.csv") << "t,device,x,y,z,qw,qx,qy,qz,button\n1,pedal-estop,,,,,,,,1\n1,pedal-estop,,,,,,,,0\n";
   EXPECT_THROW(io::readMasterScript(dir / "s.csv"), io::CsvError);
   std::filesystem::remove_all(dir);
