@@ -151,6 +151,8 @@ LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
 }
 
 LinkSettings LinkSettings::load(const SetUp& setup) {
+  if (setup.file.empty())
+    return parse(JsonReader(nlohmann::json::object(), "set-up '" + setup.name + "': links"), setup);
   const JsonReader root = JsonReader::fromFile(setup.file);
   if (!root.has("links")) return parse(JsonReader(nlohmann::json::object(), setup.file.string() + ": links"), setup);
   return parse(root.child("links"), setup);

@@ -55,6 +55,7 @@ struct LinkSettings {
   ControlUnitOptions unitOptions(ControlUnitOptions base = {}) const;
 
   // The set-up's "links" object; every key optional, unknown keys refused (ConfigError naming file and key).
+  // A set-up made in code (no file) gets the defaults.
   static LinkSettings load(const SetUp& setup);
   static LinkSettings parse(const JsonReader& links, const SetUp& setup);
 };
