@@ -1,6 +1,6 @@
 // aramis-cli skill (formats.md 3.3): learning demonstrations into the knowledge base.
 // One command, dispatched on its first positional word: learn, list, knowledge,
-// import-jigsaws (apply is issue 9's and plugs in here).
+// import-jigsaws, apply (formats.md 3.4, instantiation.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -9,9 +9,13 @@
 
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/model/scene.hpp"
+#include "aramis/osmesa/vobs_osmesa.hpp"
+#include "aramis/skill/instantiation.hpp"
 #include "aramis/skill/jigsaws.hpp"
 #include "aramis/skill/knowledge_base.hpp"
 #include "aramis/skill/learner.hpp"
+#include "aramis/skill/skill_preview.hpp"
 #include "aramis/storage/store.hpp"
 #include "cli.hpp"
 
@@ -105,11 +109,47 @@ int importJigsaws(const Args& args) {
   return kExitOk;
 }
 
+skill::VobsBackend vobsBackend(const Args& args, std::unique_ptr<osmesa::OsmesaVobs>& gl) {
+  const std::string backend = args.get("backend").value_or("cpu");
+  if (backend == "cpu") return skill::cpuVobsBackend(1);
+  if (backend != "osmesa") throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
+  gl = std::make_unique<osmesa::OsmesaVobs>();
+  osmesa::OsmesaVobs* ctx = gl.get();
+  return [ctx](const fluid::VirtualObstacleProblem& p) { return ctx->compute(p); };
+}
+
+int apply(const Args& args) {
+  const skill::Task task = skill::loadTaskNamed(args.require("task"));  // ConfigError: exit 2
+  const skill::ApplySettings settings = skill::loadApplySettings(task);
+  const std::string url = args.require("db");
+  const Scene scene = Scene::load(args.require("scene"));
+  const std::string out_file = args.require("out");
+  std::unique_ptr<osmesa::OsmesaVobs> gl;
+  const skill::VobsBackend vobs = vobsBackend(args, gl);
+  const auto store = openDb(url);
+  skill::KnowledgeBase kb(*store);
+  const nlohmann::json knowledge = kb.knowledge(task);
+  if (knowledge.value("demonstrations", 0) == 0)
+    throw UsageError("--db: the knowledge base holds no demonstrations of task '" + task.name + "'");
+  const skill::SkillResult result = skill::Instantiator(task, settings, vobs).apply(knowledge, scene);
+  if (!result.ok) {
+    print(skill::resultJson(result));
+    return kExitUnsafe;
+  }
+  io::writeTrajectoryCsv(out_file, result.recording);  // io::AtomicFile inside: all or nothing
+  if (const auto png = args.get("preview")) skill::writeSkillPreview(*png, result, scene);
+  print(skill::resultJson(result));
+  return kExitOk;
+}
+
 int runSkill(const Args& args) {
-  static const std::map<std::string, int (*)(const Args&)> verbs = {
-      {"learn", learn}, {"list", list}, {"knowledge", knowledge}, {"import-jigsaws", importJigsaws}};
+  static const std::map<std::string, int (*)(const Args&)> verbs = {{"learn", learn},
+                                                                     {"list", list},
+                                                                     {"knowledge", knowledge},
+                                                                     {"import-jigsaws", importJigsaws},
+                                                                     {"apply", apply}};
   if (args.positional().size() != 1)
-    throw UsageError("skill needs one verb: learn, list, knowledge or import-jigsaws (aramis-cli skill --help)");
+    throw UsageError("skill needs one verb: learn, list, knowledge, import-jigsaws or apply (aramis-cli skill --help)");
   const auto it = verbs.find(args.positional()[0]);
   if (it == verbs.end()) throw UsageError("unknown skill verb '" + args.positional()[0] + "'");
   return it->second(args);
@@ -125,7 +165,9 @@ Command skillCommand() {
       "  aramis-cli skill learn --task TASK.json|knot-tying --demo DEMO.csv --db URL [--name NAME]\n"
       "  aramis-cli skill list --db URL\n"
       "  aramis-cli skill knowledge --task TASK.json|NAME --db URL\n"
-      "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n\n"
+      "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n"
+      "  aramis-cli skill apply --task TASK.json|NAME --db URL --scene SCENE.json --out SKILL.csv\n"
+      "                         [--preview FILE.png] [--backend cpu|osmesa]\n\n"
       "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
       "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
       "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
@@ -136,8 +178,13 @@ Command skillCommand() {
       "(linear/force averaged, 2d from the best plane fit, sync fitted on all points).\n"
       "import-jigsaws: a JIGSAWS kinematics file (76 columns, no time column) into format 1: SLAVE_RIGHT ->\n"
       "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, grip 1 where the gripper\n"
-      "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n",
-      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below"},
+      "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n"
+      "apply (formats.md 3.4): instantiates the learned task in the scene (task frame from the scene's initial\n"
+      "poses, 2d tasklets by the fluid with virtual and scene obstacles, relations with waiting times), checks\n"
+      "IK, speeds and collisions, and writes every track in format 1 at the robot cycle from t=0. Exit 0 with\n"
+      "{\"ok\":true,\"duration\",\"primitives\",\"timing_ms\"}; exit 4 with {\"ok\":false,\"reason\"} and no file;\n"
+      "exit 2 on bad input (file and key named). --preview: a PNG of the tip paths, obstacles and ports.\n",
+      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below", "scene", "preview", "backend"},
       {},
       runSkill};
 }

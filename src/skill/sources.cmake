@@ -9,4 +9,14 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/sync_network.cpp
   ${CMAKE_CURRENT_LIST_DIR}/learner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/jigsaws.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/jigsaws.cpp
+  # Skill transfer II (issue 9): instantiation of a learned task in a new scene (skill apply).
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_settings.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_linear.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_sync.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_fluid.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_programmed.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_schedule.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_check.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp)

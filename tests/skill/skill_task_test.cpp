@@ -43,7 +43,7 @@ TEST(SkillTask, KnotTyingShipsUnderItsName) {
   EXPECT_EQ(t.tasklet({2, 2})->type, TaskletType::kSync);
   EXPECT_EQ(*t.tasklet({2, 2})->partner, (TaskletRef{1, 3}));
   EXPECT_EQ(t.tasklet({1, 4})->end, EventType::kSynced);
-  EXPECT_EQ(t.relations.size(), 6U);
+  EXPECT_EQ(t.relations.size(), 7U);  // 3.2 < 2.3: the assistant delivers before the left jaw grasps
   EXPECT_DOUBLE_EQ(t.thresholds.cluster_radius_mm, 1.5);
   EXPECT_DOUBLE_EQ(t.thresholds.cluster_min_s, 0.2);
   EXPECT_EQ(t.thresholds.turn_runs, 10);

@@ -1,0 +1,111 @@
+#pragma once
+// Instantiation of a learned task in a new scene (thesis 5.7.4-5.7.6, 5.8; formats.md 3.4): the task frame is
+// rebuilt from the scene's initial poses, every tasklet is instantiated by its type (linear, force-controlled,
+// synchronized, 2d by the fluid, and the programmed tasklets of non-learned tracks), the tracks are
+// synchronized by the task's relations with waiting times, the whole skill is sampled at the robot cycle and
+// checked (IK, joint and Cartesian speed limits, collisions, scene obstacles) before it is offered. Where no safe
+// instantiation exists the result is a refusal that names the track, the tasklet and what failed.
+//
+// Everything task specific comes from the task file: tasklet types, relations and tracks from the task itself,
+// the instantiation settings and the programmed assistant tasklets from its "apply" keys (docs/formats/task.md).
+#include <Eigen/Geometry>
+#include <functional>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "aramis/fluid/flag_grid.hpp"
+#include "aramis/fluid/grid_plane.hpp"
+#include "aramis/fluid/virtual_obstacles.hpp"
+#include "aramis/io/trajectory_csv.hpp"
+#include "aramis/model/scene.hpp"
+#include "aramis/skill/task.hpp"
+
+namespace aramis::skill {
+
+// A programmed tasklet's parameters (tasklet key "apply").
+struct ProgrammedSettings {
+  double duration_s = 0.5;               // force strain / release: how long it takes
+  double pull_mm = 3.0;                  // force strain: how far it may pull at most
+  int away_from_track = 0;               // force strain: pull away from this track's initial tip (0: along -y of V)
+  std::optional<TaskletRef> target_end;  // linear: go to where this tasklet ends
+  Eigen::Vector3d offset_mm = Eigen::Vector3d::Zero();  // added to the target, task frame
+  double speed_mm_s = 20.0;                             // linear: mean speed
+};
+
+// The task file's instantiation settings (top-level key "apply" and per-tasklet "apply").
+struct ApplySettings {
+  int cells = 50;                        // fluid grid cells per side (thesis 5.7.5: 50)
+  int sub = 5;                           // virtual-obstacle sub-cells per cell side (5)
+  double grid_margin_mm = 12.0;          // free border of the fluid grid around the learned path
+  double obstacle_clearance_mm = 1.0;    // scene obstacles grow by this when they become obstacle cells
+  double link_speed_mm_s = 20.0;         // straight link moves (into a 2d or sync primitive)
+  double link_tolerance_mm = 0.05;       // gaps below this need no link move
+  double elongation = 0.25;              // force-controlled pull: planned beyond the learned end by this fraction
+  double cycle_s = 0.0;                  // output sample period; 0: the shortest robot cycle of the set-up
+  bool instrument_contacts = false;      // instruments may touch each other (thread wound round a jaw, hand-over)
+  int threads = 1;                       // fluid solver threads
+  std::string planning = "default";      // planning settings with the Cartesian tip speed limit
+  std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
+};
+
+// Reads the "apply" keys of a task file (the file the task was loaded from: Task::source). Throws ConfigError
+// naming file and key.
+ApplySettings loadApplySettings(const Task& task);
+ApplySettings parseApplySettings(const nlohmann::json& task_doc, const std::string& source);
+
+// One instantiated tasklet in the output time base.
+struct InstantiatedPrimitive {
+  TaskletRef id;
+  TaskletType type = TaskletType::kLinear;
+  double t0 = 0.0, t1 = 0.0;
+};
+
+// The fluid grid of one instantiated 2d primitive (for the preview and tests).
+struct FluidInstance {
+  TaskletRef id;
+  fluid::GridPlane plane;
+  fluid::FlagGrid flags;
+  std::vector<Eigen::Vector3d> learned;  // the learned path mapped into the new task frame (basis, mm)
+  std::vector<Eigen::Vector3d> traced;   // the instantiated path (basis, mm)
+  double stretch = 1.0;                  // duration factor (a longer detour keeps the learned speeds)
+};
+
+struct SkillResult {
+  bool ok = false;
+  std::string reason;  // refusal: track, tasklet, what failed
+  io::Recording recording;
+  std::vector<InstantiatedPrimitive> primitives;  // by track, then index
+  std::vector<FluidInstance> fluids;
+  Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
+  double duration = 0.0;
+  std::map<std::string, double> timing_ms;  // frame, vobs, fluid, schedule, sample, check, total
+};
+
+// The virtual-obstacle back end: samples of one problem (fluid::computeSamplesCpu or the OSMesa pass).
+using VobsBackend = std::function<fluid::SampleMap(const fluid::VirtualObstacleProblem&)>;
+VobsBackend cpuVobsBackend(int threads = 1);
+
+class Instantiator {
+ public:
+  // `knowledge`: KnowledgeBase::knowledge(task) (schema aramis.knowledge/1).
+  Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs = cpuVobsBackend());
+
+  SkillResult apply(const nlohmann::json& knowledge, const Scene& scene) const;
+
+  const Task& task() const { return task_; }
+  const ApplySettings& settings() const { return settings_; }
+
+ private:
+  Task task_;
+  ApplySettings settings_;
+  VobsBackend vobs_;
+};
+
+// The formats.md 3.4 stdout object of a result: {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}}
+// or {"ok":false,"reason":".."}.
+nlohmann::ordered_json resultJson(const SkillResult& result);
+
+}  // namespace aramis::skill

@@ -1,0 +1,259 @@
+// skill::Instantiator (thesis 5.7.4-5.7.6): task frame, per-tasklet instantiation in dependency order,
+// scheduling, sampling, checking. The per-type parts live in instantiation_<type>.cpp.
+#include "aramis/skill/instantiation.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/json_reader.hpp"
+#include "aramis/skill/events.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+#include "instantiation_detail.hpp"
+
+namespace aramis::skill {
+
+namespace inst {
+
+Piece::Piece(std::vector<Waypoint> pts) : pts_(std::move(pts)) {}
+
+Waypoint Piece::at(double t) const {
+  if (pts_.empty()) return {};
+  if (t <= pts_.front().t) return pts_.front();
+  if (t >= pts_.back().t) return pts_.back();
+  const auto it = std::upper_bound(pts_.begin(), pts_.end(), t, [](double v, const Waypoint& w) { return v < w.t; });
+  const Waypoint& b = *it;
+  const Waypoint& a = *(it - 1);
+  const double span = b.t - a.t;
+  const double s = span > 0.0 ? (t - a.t) / span : 1.0;
+  Waypoint w;
+  w.t = t;
+  w.p = a.p + s * (b.p - a.p);
+  w.q = a.q.slerp(s, b.q).normalized();
+  w.grip = a.grip;
+  w.f = a.f + s * (b.f - a.f);
+  return w;
+}
+
+void Piece::scaleTime(double factor) {
+  for (Waypoint& w : pts_) w.t *= factor;
+}
+
+TrackState endState(const Piece& piece) { return {piece.back().p, piece.back().q, piece.back().grip}; }
+
+const nlohmann::json& Context::learned(const TaskletDef& def) const {
+  const std::string id = def.id.str();
+  if (!knowledge.contains("tasklets") || !knowledge.at("tasklets").contains(id))
+    throw Refusal(describe(task, def.id) + ": the knowledge base has nothing learned for it");
+  return knowledge.at("tasklets").at(id);
+}
+
+Quat Context::toBasis(const Quat& task_q) const {
+  return Quat(basis_T_task.linear() * task_q.toRotationMatrix()).normalized();
+}
+
+std::string describe(const Task& task, const TaskletRef& id) {
+  std::string s = "track " + std::to_string(id.track);
+  if (const TrackDef* t = task.track(id.track); t && !t->name.empty()) s += " (" + t->name + ")";
+  s += ", tasklet " + id.str();
+  if (const TaskletDef* d = task.tasklet(id)) s += std::string(" (") + toString(d->type) + ")";
+  return s;
+}
+
+Vec vecOf(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
+
+Quat quatOf(const nlohmann::json& j) {
+  return Quat(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>())
+      .normalized();
+}
+
+Piece straightMove(const TrackState& from, const Vec& to_p, const Quat& to_q, double duration, double step_s) {
+  const int n = std::max(2, static_cast<int>(std::ceil(duration / step_s)) + 1);
+  Quat target = to_q;
+  if (target.dot(from.q) < 0.0) target.coeffs() *= -1.0;
+  std::vector<Waypoint> pts;
+  pts.reserve(static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) / (n - 1);
+    const double s = u * u * u * (10.0 + u * (-15.0 + 6.0 * u));  // minimum jerk
+    Waypoint w;
+    w.t = u * duration;
+    w.p = from.p + s * (to_p - from.p);
+    w.q = from.q.slerp(s, target).normalized();
+    w.grip = from.grip;
+    pts.push_back(w);
+  }
+  return Piece(std::move(pts));
+}
+
+Piece linkMove(const Context& c, const TrackState& from, const Vec& to_p, const Quat& to_q) {
+  const double gap = (to_p - from.p).norm();
+  if (gap < c.settings.link_tolerance_mm && from.q.angularDistance(to_q) < 1e-3) return {};
+  const double duration = std::max(0.1, 1.875 * gap / c.settings.link_speed_mm_s);  // peak speed = link speed
+  return straightMove(from, to_p, to_q, duration);
+}
+
+void applyEndGrip(const TaskletDef& def, Piece& piece) {
+  if (def.end != EventType::kGripClose && def.end != EventType::kGripOpen) return;
+  std::vector<Waypoint> pts = piece.points();
+  Waypoint last = pts.back();
+  last.grip = def.end == EventType::kGripClose ? 1.0 : 0.0;
+  last.f = Vec::Zero();
+  pts.push_back(last);  // same time: the change happens at the end
+  piece = Piece(std::move(pts));
+}
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+TaskletInstance instantiateOne(Context& c, const TrackDef& track, const TaskletDef& def, const TrackState& current) {
+  if (!track.learned) return instantiateProgrammed(c, def, current);
+  switch (def.type) {
+    case TaskletType::kLinear: return instantiateLinear(c, def, current);
+    case TaskletType::kForce: return instantiateForce(c, def, current);
+    case TaskletType::kSync: return instantiateSync(c, def, current);
+    case TaskletType::k2d: return instantiate2d(c, def, current);
+    case TaskletType::kRelease: return instantiateProgrammed(c, def, current);
+  }
+  return {};
+}
+
+// Instantiates every tasklet: track by track, each tasklet once its geometric dependencies are done.
+void instantiateAll(Context& c) {
+  std::map<int, std::size_t> next;
+  std::map<int, TrackState> state = c.initial;
+  std::size_t remaining = 0;
+  for (const TrackDef& t : c.task.tracks) remaining += t.tasklets.size();
+  while (remaining > 0) {
+    bool progress = false;
+    for (const TrackDef& t : c.task.tracks) {
+      std::size_t& k = next[t.id];
+      while (k < t.tasklets.size()) {
+        const TaskletDef& def = t.tasklets[k];
+        const auto deps = geometryDependencies(c, def);
+        if (!std::all_of(deps.begin(), deps.end(), [&](const TaskletRef& r) { return c.done.count(r.str()) > 0; }))
+          break;
+        TaskletInstance inst = instantiateOne(c, t, def, state[t.id]);
+        inst.def = &def;
+        state[t.id] = endState(inst.main.empty() ? inst.lead_in : inst.main);
+        c.done[def.id.str()] = std::move(inst);
+        ++k;
+        --remaining;
+        progress = true;
+      }
+    }
+    if (!progress) throw Refusal("the tasklets' geometric dependencies form a cycle (sync partner or programmed target)");
+  }
+}
+
+std::vector<InstantiatedPrimitive> primitiveList(const Task& task, const std::map<std::string, TaskletInstance>& all) {
+  std::vector<InstantiatedPrimitive> out;
+  for (const TrackDef& t : task.tracks)
+    for (const TaskletDef& d : t.tasklets) {
+      const TaskletInstance& i = all.at(d.id.str());
+      out.push_back({d.id, d.type, i.start, i.end()});
+    }
+  return out;
+}
+
+double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
+  if (s.cycle_s > 0.0) return s.cycle_s;
+  double cycle = 0.0071;
+  for (const TrackDef& t : task.tracks) cycle = std::min(cycle, scene.setup.track(t.id).robot.controller_cycle_s);
+  return cycle;
+}
+
+}  // namespace
+
+}  // namespace inst
+
+VobsBackend cpuVobsBackend(int threads) {
+  return [threads](const fluid::VirtualObstacleProblem& p) { return fluid::computeSamplesCpu(p, threads); };
+}
+
+Instantiator::Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs)
+    : task_(task), settings_(std::move(settings)), vobs_(std::move(vobs)) {}
+
+SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& scene) const {
+  using Clock = std::chrono::steady_clock;
+  const auto t_total = Clock::now();
+  SkillResult result;
+  inst::Context c{task_, settings_, knowledge, scene, vobs_};
+  c.fluids = &result.fluids;
+  c.timing = &result.timing_ms;
+  c.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;
+  for (const TrackDef& t : task_.tracks) {
+    const SceneTrackState& s = scene.track(t.id);  // ConfigError naming the scene file when missing
+    c.initial[t.id] = {s.basis_T_tip.translation(), inst::Quat(s.basis_T_tip.linear()).normalized(),
+                       s.grip_closed ? 1.0 : 0.0};
+  }
+  // The task frame of learning (events.hpp taskFrame) from the first two learned tracks' initial tips.
+  std::vector<int> learned;
+  for (const TrackDef& t : task_.tracks)
+    if (t.learned) learned.push_back(t.id);
+  if (!learned.empty()) {
+    const inst::Vec a = c.initial[learned[0]].p;
+    const inst::Vec b = learned.size() > 1 ? c.initial[learned[1]].p : a + inst::Vec::UnitX();
+    c.basis_T_task = taskFrame(a, b);
+  }
+  result.basis_T_task = c.basis_T_task;
+  result.timing_ms["vobs"] = 0.0;
+  result.timing_ms["fluid"] = 0.0;
+  try {
+    auto t = Clock::now();
+    inst::instantiateAll(c);
+    result.timing_ms["instantiate"] = inst::msSince(t);
+    t = Clock::now();
+    inst::schedule(task_, c.done);
+    result.primitives = inst::primitiveList(task_, c.done);
+    result.timing_ms["schedule"] = inst::msSince(t);
+    t = Clock::now();
+    result.recording = inst::sampleTracks(task_, c.initial, c.done, inst::cycleOf(settings_, scene, task_));
+    result.timing_ms["sample"] = inst::msSince(t);
+    t = Clock::now();
+    inst::checkSkill(c, result.recording, result.primitives);
+    result.timing_ms["check"] = inst::msSince(t);
+  } catch (const inst::Refusal& e) {
+    result.ok = false;
+    result.reason = e.what();
+    result.recording = {};
+    result.timing_ms["total"] = inst::msSince(t_total);
+    return result;
+  }
+  result.ok = true;
+  for (const auto& [id, samples] : result.recording.tracks)
+    if (!samples.empty()) result.duration = std::max(result.duration, samples.back().t);
+  result.timing_ms["total"] = inst::msSince(t_total);
+  return result;
+}
+
+nlohmann::ordered_json resultJson(const SkillResult& r) {
+  nlohmann::ordered_json out;
+  out["ok"] = r.ok;
+  if (!r.ok) {
+    out["reason"] = r.reason;
+    return out;
+  }
+  out["duration"] = r.duration;
+  nlohmann::ordered_json prims = nlohmann::ordered_json::array();
+  for (const InstantiatedPrimitive& p : r.primitives) {
+    nlohmann::ordered_json j;
+    j["track"] = p.id.track;
+    j["index"] = p.id.index;
+    j["type"] = toString(p.type);
+    j["t0"] = p.t0;
+    j["t1"] = p.t1;
+    prims.push_back(j);
+  }
+  out["primitives"] = prims;
+  nlohmann::ordered_json timing;
+  for (const auto& [k, v] : r.timing_ms) timing[k] = v;
+  out["timing_ms"] = timing;
+  return out;
+}
+
+}  // namespace aramis::skill

@@ -1,0 +1,122 @@
+// The check of the whole instantiated skill before it is offered (thesis 5.7.4, 3.4.4): at every sample of every
+// track trocar and robot IK within the joint limits (continuous with the previous sample), the joint speed limits
+// of the robot and instrument descriptions, the Cartesian tip speed limit of the planning settings, the scene
+// obstacles no tip may enter, and the collision model of the whole set-up (tracks outside the task at their
+// scene pose, or home).
+#include <cmath>
+#include <sstream>
+
+#include "aramis/collision/collision_model.hpp"
+#include "instantiation_detail.hpp"
+
+namespace aramis::skill::inst {
+
+namespace {
+
+// Which tasklet a time of a track belongs to, for the message.
+std::string where(const Context& c, int track, double t, const std::vector<InstantiatedPrimitive>& prims) {
+  const InstantiatedPrimitive* last = nullptr;
+  for (const InstantiatedPrimitive& p : prims) {
+    if (p.id.track != track) continue;
+    if (t >= p.t0 - 1e-9 && t <= p.t1 + 1e-9) return describe(c.task, p.id);
+    if (p.t1 < t) last = &p;
+  }
+  const std::string tr = "track " + std::to_string(track);
+  if (!last) return tr + ", before its first tasklet";
+  return tr + ", between " + last->id.str() + " and the next tasklet (waiting or link move)";
+}
+
+std::string at(double t) {
+  std::ostringstream s;
+  s << " at t=" << t << " s";
+  return s.str();
+}
+
+struct JointLimit {
+  double speed;
+  const char* name;
+};
+
+void checkJointSpeeds(const Context& c, const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b,
+                      double dt, const std::string& place, double t) {
+  for (int j = 0; j < kin::kRobotDof; ++j) {
+    const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
+    const double limit = track.robot.chain.limits(j).max_speed_rad_s;
+    if (v > limit)
+      throw Refusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
+                    std::to_string(kin::rad2deg(v)) + " deg/s, limit " + std::to_string(kin::rad2deg(limit)) +
+                    "): a posture change or singularity");
+  }
+  if (!track.instrument.has_wrist) return;
+  const kin::InstrumentGeometry& g = track.instrument.geometry;
+  const double yaw = std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt;
+  const double pitch = std::abs(b.instrument.pitch_rad - a.instrument.pitch_rad) / dt;
+  const double roll = std::abs(b.instrument.roll_rad - a.instrument.roll_rad) / dt;
+  if (yaw > g.yaw.max_speed_rad_s || pitch > g.pitch.max_speed_rad_s || roll > g.roll.max_speed_rad_s)
+    throw Refusal(place + at(t) + ": instrument wrist joints too fast (yaw " + std::to_string(kin::rad2deg(yaw)) +
+                  ", pitch " + std::to_string(kin::rad2deg(pitch)) + ", roll " + std::to_string(kin::rad2deg(roll)) +
+                  " deg/s)");
+}
+
+// IK of every sample of one track, with the speed and obstacle checks on the way.
+std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vector<io::TrajectorySample>& samples,
+                                       const std::vector<InstantiatedPrimitive>& prims) {
+  const Track& track = c.scene.setup.track(id);
+  const kin::ArmKinematics arm = track.kinematics();
+  std::vector<kin::ArmJoints> joints;
+  joints.reserve(samples.size());
+  kin::ArmJoints current{track.home, {}};
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const io::TrajectorySample& s = samples[i];
+    kin::Transform pose = kin::Transform::Identity();
+    pose.linear() = s.orientation.toRotationMatrix();
+    pose.translation() = s.position;
+    const kin::ArmSolution sol = arm.solve(pose, current);
+    if (!sol.ok) throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")");
+    for (std::size_t k = 0; k < c.scene.obstacles.size(); ++k)
+      if (c.scene.obstacles[k].contains(s.position))
+        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": the tip enters scene obstacle " + std::to_string(k));
+    if (i > 0) {
+      const double dt = s.t - samples[i - 1].t;
+      const double v = (s.position - samples[i - 1].position).norm() / dt;
+      if (v > c.tip_speed_max_mm_s * (1.0 + 1e-9))
+        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) + " mm/s above the limit " +
+                      std::to_string(c.tip_speed_max_mm_s) + " mm/s");
+      checkJointSpeeds(c, track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
+    }
+    current = sol.joints;
+    joints.push_back(sol.joints);
+  }
+  return joints;
+}
+
+}  // namespace
+
+void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
+  collision::CollisionRules rules;
+  rules.instrument_vs_instrument = !c.settings.instrument_contacts;
+  collision::SetupCollisionModel model(c.scene.setup, rules);
+  collision::TrackJoints fixed = model.homeJoints();
+  for (const Track& t : c.scene.setup.tracks) {
+    if (rec.tracks.count(t.id) || !c.scene.tracks.count(t.id)) continue;
+    const kin::ArmSolution s = t.kinematics().solve(c.scene.track(t.id).basis_T_tip, {t.home, {}});
+    if (!s.ok) throw Refusal("track " + std::to_string(t.id) + ": its scene pose is not reachable (" + s.message + ")");
+    fixed[static_cast<std::size_t>(t.id - 1)] = s.joints;
+  }
+  std::map<int, std::vector<kin::ArmJoints>> joints;
+  for (const auto& [id, samples] : rec.tracks) joints[id] = solveTrack(c, id, samples, prims);
+  const std::size_t n = rec.tracks.empty() ? 0 : rec.tracks.begin()->second.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    collision::TrackJoints tj = fixed;
+    for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
+    if (!model.collides(tj)) continue;
+    const collision::CollisionReport report = model.check(tj);
+    const collision::PartPair& pair = report.pairs.front();
+    const double t = rec.tracks.begin()->second[i].t;
+    const int track = pair.a.scene() ? pair.b.track : pair.a.track;
+    throw Refusal(where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " +
+                  model.partName(pair.b));
+  }
+}
+
+}  // namespace aramis::skill::inst

@@ -1,0 +1,120 @@
+#pragma once
+// Internals of skill::Instantiator (instantiation.hpp), shared by its source files: the motion of one track
+// over a tasklet (Piece), the per-type instantiation functions, scheduling, sampling and the final check.
+#include <Eigen/Geometry>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "aramis/skill/instantiation.hpp"
+
+namespace aramis::skill::inst {
+
+using Vec = Eigen::Vector3d;
+using Quat = Eigen::Quaterniond;
+
+// A refusal: no safe instantiation; the message names track, tasklet and what failed.
+class Refusal : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Waypoint {
+  double t = 0.0;  // local time of the piece, s
+  Vec p = Vec::Zero();
+  Quat q = Quat::Identity();
+  double grip = 0.0;  // a step function: the value of the last waypoint at or before t
+  Vec f = Vec::Zero();
+};
+
+// The motion of one track over local time [0, duration()]: positions and forces interpolated linearly,
+// orientations by slerp, the grip held from waypoint to waypoint.
+class Piece {
+ public:
+  Piece() = default;
+  explicit Piece(std::vector<Waypoint> pts);
+  bool empty() const { return pts_.empty(); }
+  double duration() const { return pts_.empty() ? 0.0 : pts_.back().t; }
+  Waypoint at(double t) const;
+  const Waypoint& front() const { return pts_.front(); }
+  const Waypoint& back() const { return pts_.back(); }
+  const std::vector<Waypoint>& points() const { return pts_; }
+  void scaleTime(double factor);
+
+ private:
+  std::vector<Waypoint> pts_;
+};
+
+// Pose and grip of a track between tasklets.
+struct TrackState {
+  Vec p = Vec::Zero();
+  Quat q = Quat::Identity();
+  double grip = 0.0;
+};
+TrackState endState(const Piece& piece);
+
+struct TaskletInstance {
+  const TaskletDef* def = nullptr;
+  Piece lead_in;  // straight link move right before the tasklet (may be empty)
+  Piece main;
+  double start = 0.0;  // scheduled start of `main`; the lead-in runs in [start - lead, start]
+  double end() const { return start + main.duration(); }
+  double lead() const { return lead_in.duration(); }
+};
+
+// What the per-type functions read and write.
+struct Context {
+  const Task& task;
+  const ApplySettings& settings;
+  const nlohmann::json& knowledge;  // aramis.knowledge/1
+  const Scene& scene;
+  const VobsBackend& vobs;
+  Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
+  double tip_speed_max_mm_s = 150.0;
+  std::map<int, TrackState> initial;              // scene state per track
+  std::map<std::string, TaskletInstance> done;    // instantiated so far, by id
+  std::vector<FluidInstance>* fluids = nullptr;   // 2d primitives' grids
+  std::map<std::string, double>* timing = nullptr;  // accumulated ms
+
+  const nlohmann::json& learned(const TaskletDef& def) const;  // Refusal when missing
+  Vec toBasis(const Vec& task_p) const { return basis_T_task * task_p; }
+  Vec dirToBasis(const Vec& task_d) const { return basis_T_task.linear() * task_d; }
+  Quat toBasis(const Quat& task_q) const;
+};
+
+// "track 2 (left), tasklet 2.3 (linear)"
+std::string describe(const Task& task, const TaskletRef& id);
+
+// Helpers over knowledge JSON.
+Vec vecOf(const nlohmann::json& j);
+Quat quatOf(const nlohmann::json& j);  // [w, x, y, z]
+
+// A minimum-jerk straight move (rest to rest) with slerped orientation, sampled every `step_s`.
+Piece straightMove(const TrackState& from, const Vec& to_p, const Quat& to_q, double duration, double step_s = 0.005);
+// A link move at the settings' link speed (empty when the gap is below the link tolerance).
+Piece linkMove(const Context& c, const TrackState& from, const Vec& to_p, const Quat& to_q);
+// Applies the tasklet's end event to the grip: grip_close closes, grip_open opens at the end of the piece.
+void applyEndGrip(const TaskletDef& def, Piece& piece);
+
+// Per tasklet type (instantiation_<type>.cpp). `current` is the track's state where the tasklet begins.
+TaskletInstance instantiateLinear(Context& c, const TaskletDef& def, const TrackState& current);
+TaskletInstance instantiateForce(Context& c, const TaskletDef& def, const TrackState& current);
+TaskletInstance instantiateSync(Context& c, const TaskletDef& def, const TrackState& current);
+TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current);
+TaskletInstance instantiateProgrammed(Context& c, const TaskletDef& def, const TrackState& current);
+// Tasklets whose geometry needs another tasklet first (sync partner, programmed target).
+std::vector<TaskletRef> geometryDependencies(const Context& c, const TaskletDef& def);
+
+// Start times from the track order and the relations (thesis 5.7.6); '=' partners get equal durations.
+void schedule(const Task& task, std::map<std::string, TaskletInstance>& instances);
+
+// The tracks sampled every cycle_s from 0 to the end of the last tasklet (formats.md 1 rows).
+io::Recording sampleTracks(const Task& task, const std::map<int, TrackState>& initial,
+                           const std::map<std::string, TaskletInstance>& instances, double cycle_s);
+
+// IK, joint speeds, Cartesian tip speed, collisions and scene obstacles at every sample; throws Refusal.
+void checkSkill(const Context& c, const io::Recording& recording, const std::vector<InstantiatedPrimitive>& primitives);
+
+}  // namespace aramis::skill::inst

@@ -1,0 +1,189 @@
+// 2d tasklets by fluid simulation (thesis 5.7.4, 5.7.5, 5.8): a grid on the learned plane in the new task frame,
+// the virtual obstacles of the track and the scene obstacles as obstacle cells, the fluid stirred along the
+// learned path, the traced particle mapped back onto the plane and timed with the learned speed profile.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "aramis/fluid/stirred_flow.hpp"
+#include "instantiation_detail.hpp"
+
+namespace aramis::skill::inst {
+
+namespace {
+
+double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// The learned path on its plane, in the basis frame.
+struct LearnedPath {
+  Vec centre, normal, u, v;         // plane (basis)
+  std::vector<Eigen::Vector2d> uv;  // in-plane coordinates relative to the centroid
+  std::vector<Vec> points;          // basis
+  double duration = 0.0;
+};
+
+LearnedPath learnedPath(const Context& c, const nlohmann::json& k) {
+  LearnedPath l;
+  const nlohmann::json& plane = k.at("plane");
+  l.centre = c.toBasis(vecOf(plane.at("centroid")));
+  l.normal = c.dirToBasis(vecOf(plane.at("normal"))).normalized();
+  l.u = c.dirToBasis(vecOf(plane.at("u"))).normalized();
+  l.v = c.dirToBasis(vecOf(plane.at("v"))).normalized();
+  for (const auto& p : k.at("path2d")) {
+    l.uv.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
+    l.points.push_back(l.centre + l.uv.back().x() * l.u + l.uv.back().y() * l.v);
+  }
+  l.duration = k.at("duration_s").get<double>();
+  return l;
+}
+
+fluid::GridPlane gridFor(const LearnedPath& l, const ApplySettings& s) {
+  Eigen::Vector2d lo = l.uv.front(), hi = l.uv.front();
+  for (const auto& p : l.uv) {
+    lo = lo.cwiseMin(p);
+    hi = hi.cwiseMax(p);
+  }
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  const double size = (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm;
+  return fluid::GridPlane(l.centre + mid.x() * l.u + mid.y() * l.v, l.normal, l.u, size, s.cells);
+}
+
+bool nearObstacle(const SceneObstacle& o, const Vec& p, double inflate) {
+  if (o.type == SceneObstacle::Type::Sphere) return (p - o.center_mm).norm() <= o.radius_mm + inflate;
+  const Vec local = o.orientation.conjugate() * (p - o.center_mm);
+  return (local.cwiseAbs() - o.half_mm).maxCoeff() <= inflate;
+}
+
+// Scene obstacles as obstacle cells: a cell whose centre lies within the clearance plus half a cell diagonal.
+void addSceneObstacles(const Scene& scene, const fluid::GridPlane& plane, double clearance, fluid::FlagGrid& flags) {
+  const double inflate = clearance + 0.5 * std::sqrt(2.0) * plane.cellSize();
+  for (int iy = 0; iy < flags.height(); ++iy)
+    for (int ix = 0; ix < flags.width(); ++ix) {
+      const Vec p = plane.toBasis({ix + 0.5, iy + 0.5});
+      for (const SceneObstacle& o : scene.obstacles)
+        if (nearObstacle(o, p, inflate)) flags.setObstacle(ix, iy);
+    }
+}
+
+bool cellBlocked(const fluid::FlagGrid& f, const fluid::Vec2& g) {
+  return f.obstacleOrOutside(static_cast<int>(std::floor(g.x())), static_cast<int>(std::floor(g.y())));
+}
+
+// Cumulative arc length of a polyline, normalised to [0, 1].
+std::vector<double> arcFractions(const std::vector<Vec>& pts) {
+  std::vector<double> s(pts.size(), 0.0);
+  for (std::size_t i = 1; i < pts.size(); ++i) s[i] = s[i - 1] + (pts[i] - pts[i - 1]).norm();
+  if (s.back() > 0.0)
+    for (double& x : s) x /= s.back();
+  return s;
+}
+
+double length(const std::vector<Vec>& pts) {
+  double L = 0.0;
+  for (std::size_t i = 1; i < pts.size(); ++i) L += (pts[i] - pts[i - 1]).norm();
+  return L;
+}
+
+Vec pointAtFraction(const std::vector<Vec>& pts, const std::vector<double>& frac, double f) {
+  const auto it = std::lower_bound(frac.begin(), frac.end(), f);
+  if (it == frac.begin()) return pts.front();
+  if (it == frac.end()) return pts.back();
+  const auto i = static_cast<std::size_t>(it - frac.begin());
+  const double span = frac[i] - frac[i - 1];
+  const double s = span > 0.0 ? (f - frac[i - 1]) / span : 1.0;
+  return pts[i - 1] + s * (pts[i] - pts[i - 1]);
+}
+
+// The traced path timed like the learned one: at each learned time the same fraction of the arc length, the
+// duration stretched by the length ratio where the detour is longer (the learned speeds are kept, not exceeded).
+Piece timedPiece(const LearnedPath& l, const std::vector<Vec>& traced, const TrackState& from, const Quat& end_q,
+                 double& stretch) {
+  const std::vector<double> learned_frac = arcFractions(l.points);
+  const std::vector<double> traced_frac = arcFractions(traced);
+  stretch = std::max(1.0, length(traced) / std::max(length(l.points), 1e-9));
+  const double duration = l.duration * stretch;
+  const int n = std::max(2, static_cast<int>(std::ceil(duration / 0.005)) + 1);
+  Quat target = end_q;
+  if (target.dot(from.q) < 0.0) target.coeffs() *= -1.0;
+  std::vector<Waypoint> pts;
+  const double m = static_cast<double>(l.points.size() - 1);
+  for (int i = 0; i < n; ++i) {
+    const double u = static_cast<double>(i) / (n - 1);
+    const double x = u * m;
+    const auto a = static_cast<std::size_t>(std::min(std::floor(x), m - 1));
+    const double frac = learned_frac[a] + (x - static_cast<double>(a)) * (learned_frac[a + 1] - learned_frac[a]);
+    Waypoint w;
+    w.t = u * duration;
+    w.p = pointAtFraction(traced, traced_frac, frac);
+    w.q = from.q.slerp(u, target).normalized();
+    w.grip = from.grip;
+    pts.push_back(w);
+  }
+  return Piece(std::move(pts));
+}
+
+std::string cells(double v) {
+  std::ostringstream s;
+  s << v;
+  return s.str();
+}
+
+fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid::GridPlane& plane) {
+  auto t = std::chrono::steady_clock::now();
+  fluid::FlagGrid flags;
+  try {
+    const fluid::VirtualObstacleProblem problem(c.scene, def.id.track, plane, c.settings.sub);
+    flags = fluid::obstacleCells(c.vobs(problem), plane.cells(), c.settings.sub);
+  } catch (const fluid::VobsError& e) {
+    throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what());
+  }
+  addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, flags);
+  fluid::applyNeighbourRule(flags);
+  (*c.timing)["vobs"] += msSince(t);
+  return flags;
+}
+
+}  // namespace
+
+TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current) {
+  const nlohmann::json& k = c.learned(def);
+  const LearnedPath l = learnedPath(c, k);
+  if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
+  const fluid::GridPlane plane = gridFor(l, c.settings);
+  const fluid::FlagGrid flags = obstacleCellsFor(c, def, plane);
+  const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
+  if (cellBlocked(flags, g0))
+    throw Refusal(describe(c.task, def.id) + ": its learned start lies in an obstacle cell (scene obstacle, or the "
+                  "arm cannot reach it or collides there)");
+  if (cellBlocked(flags, g1))
+    throw Refusal(describe(c.task, def.id) + ": its learned end lies in an obstacle cell (scene obstacle, or the "
+                  "arm cannot reach it or collides there)");
+  std::vector<fluid::PathSample> samples;
+  for (std::size_t i = 0; i < l.points.size(); ++i)
+    samples.push_back({l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
+                       plane.toGrid(l.points[i])});
+  const auto t = std::chrono::steady_clock::now();
+  fluid::StirredFlow flow(flags, fluid::StirringPath(samples), {}, {}, c.settings.threads);
+  const fluid::TracedPath traced = flow.run();
+  (*c.timing)["fluid"] += msSince(t);
+  if (!traced.reached_end)
+    throw Refusal(describe(c.task, def.id) + ": the fluid does not carry the tip to the learned end (" +
+                  cells(traced.end_distance_cells) + " cells short): the way is blocked");
+  FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
+  fi.traced.push_back(l.points.front());
+  for (const fluid::PathSample& s : traced.samples) fi.traced.push_back(plane.toBasis(s.xy));
+  fi.traced.push_back(l.points.back());  // the outflow absorbs within a cell: finish exactly on the learned end
+  TaskletInstance inst;
+  const Quat start_q = c.toBasis(quatOf(k.at("start").at("q")));
+  inst.lead_in = linkMove(c, current, l.points.front(), start_q);
+  const TrackState from{l.points.front(), start_q, current.grip};
+  inst.main = timedPiece(l, fi.traced, from, c.toBasis(quatOf(k.at("end").at("q"))), fi.stretch);
+  applyEndGrip(def, inst.main);
+  c.fluids->push_back(std::move(fi));
+  return inst;
+}
+
+}  // namespace aramis::skill::inst

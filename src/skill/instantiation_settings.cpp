@@ -1,0 +1,111 @@
+// The "apply" keys of a task file (docs/formats/task.md): instantiation settings and programmed tasklets.
+#include <set>
+
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/json_reader.hpp"
+#include "aramis/skill/instantiation.hpp"
+
+namespace aramis::skill {
+
+namespace {
+
+void onlyKeys(const JsonReader& r, const std::set<std::string>& known) {
+  if (!r.raw().is_object()) r.fail("expected an object");
+  for (const auto& [key, value] : r.raw().items())
+    if (!known.count(key)) r.fail("unknown key '" + key + "'");
+}
+
+double positive(const JsonReader& r, const std::string& key, double fallback) {
+  const double v = r.number(key, fallback);
+  if (!(v > 0.0)) r.child(key).fail("must be positive");
+  return v;
+}
+
+bool boolean(const JsonReader& r, const std::string& key, bool fallback) {
+  if (!r.has(key)) return fallback;
+  const JsonReader v = r.child(key);
+  if (!v.raw().is_boolean()) v.fail("expected true or false");
+  return v.raw().get<bool>();
+}
+
+TaskletRef refOf(const JsonReader& r) {
+  if (!r.raw().is_string()) r.fail("expected a tasklet id \"TRACK.INDEX\"");
+  const std::string s = r.raw().get<std::string>();
+  const auto dot = s.find('.');
+  try {
+    if (dot == std::string::npos) throw std::invalid_argument(s);
+    return {std::stoi(s.substr(0, dot)), std::stoi(s.substr(dot + 1))};
+  } catch (const std::exception&) {
+    r.fail("expected a tasklet id \"TRACK.INDEX\", got '" + s + "'");
+  }
+}
+
+ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
+  onlyKeys(r, {"duration_s", "pull_mm", "away_from", "target_end_of", "offset_mm", "speed_mm_s"});
+  ProgrammedSettings p;
+  p.duration_s = positive(r, "duration_s", p.duration_s);
+  p.pull_mm = r.number("pull_mm", p.pull_mm);
+  if (p.pull_mm < 0.0) r.child("pull_mm").fail("must not be negative");
+  p.speed_mm_s = positive(r, "speed_mm_s", p.speed_mm_s);
+  if (r.has("away_from")) {
+    p.away_from_track = static_cast<int>(r.number("away_from"));
+    if (!task.track(p.away_from_track)) r.child("away_from").fail("unknown track " + std::to_string(p.away_from_track));
+  }
+  if (r.has("target_end_of")) {
+    p.target_end = refOf(r.child("target_end_of"));
+    if (!task.tasklet(*p.target_end)) r.child("target_end_of").fail("unknown tasklet " + p.target_end->str());
+  }
+  if (r.has("offset_mm")) {
+    const auto o = r.numbers<3>("offset_mm");
+    p.offset_mm = Eigen::Vector3d(o[0], o[1], o[2]);
+  }
+  return p;
+}
+
+void parseTop(const JsonReader& r, ApplySettings& s) {
+  onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "link_speed_mm_s", "link_tolerance_mm",
+               "elongation", "cycle_s", "instrument_contacts", "threads", "planning", "comment"});
+  s.cells = static_cast<int>(r.number("cells", s.cells));
+  if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
+  s.sub = static_cast<int>(r.number("sub", s.sub));
+  if (s.sub < 1 || s.cells * s.sub > 4096) r.child("sub").fail("must be at least 1 and cells * sub <= 4096");
+  s.grid_margin_mm = positive(r, "grid_margin_mm", s.grid_margin_mm);
+  s.obstacle_clearance_mm = r.number("obstacle_clearance_mm", s.obstacle_clearance_mm);
+  if (s.obstacle_clearance_mm < 0.0) r.child("obstacle_clearance_mm").fail("must not be negative");
+  s.link_speed_mm_s = positive(r, "link_speed_mm_s", s.link_speed_mm_s);
+  s.link_tolerance_mm = positive(r, "link_tolerance_mm", s.link_tolerance_mm);
+  s.elongation = r.number("elongation", s.elongation);
+  if (s.elongation < 0.0 || s.elongation > 2.0) r.child("elongation").fail("must be within 0..2");
+  s.cycle_s = r.number("cycle_s", s.cycle_s);
+  if (s.cycle_s < 0.0 || s.cycle_s > 0.0071) r.child("cycle_s").fail("must be within 0..0.0071 s (0: the robot cycle)");
+  s.instrument_contacts = boolean(r, "instrument_contacts", s.instrument_contacts);
+  s.threads = static_cast<int>(r.number("threads", s.threads));
+  if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
+  s.planning = r.string("planning", s.planning);
+}
+
+}  // namespace
+
+ApplySettings parseApplySettings(const nlohmann::json& doc, const std::string& source) {
+  const Task task = parseTask(doc, source);
+  const JsonReader root(doc, source);
+  ApplySettings s;
+  if (root.has("apply")) parseTop(root.child("apply"), s);
+  const JsonReader tracks = root.child("tracks");
+  for (std::size_t i = 0; i < tracks.size(); ++i) {
+    const JsonReader list = tracks.element(i).child("tasklets");
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const JsonReader t = list.element(k);
+      if (!t.has("apply")) continue;
+      s.programmed[t.string("id")] = parseProgrammed(t.child("apply"), task);
+    }
+  }
+  return s;
+}
+
+ApplySettings loadApplySettings(const Task& task) {
+  const JsonReader r = JsonReader::fromFile(task.source);
+  return parseApplySettings(r.raw(), task.source);
+}
+
+}  // namespace aramis::skill
