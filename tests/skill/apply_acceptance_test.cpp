@@ -1,0 +1,49 @@
+// Issue 9 acceptance (label slow): knot skills learnt from synthesized demonstrations, applied in 30 new scenes
+// (seeded: rotated up to 20 degrees about a random axis through the situs centre, moved up to 25 mm, every
+// second one with a sphere or a box on a learned 2d path), every point of spec/knot-task.md's "What a correct
+// instantiation shows" checked by apply_support.hpp's independent code.
+#include <gtest/gtest.h>
+
+#include "../unit/test_support.hpp"
+#include "apply_support.hpp"
+
+namespace aramis::skill::apply_test {
+namespace {
+
+TEST(SkillApplyAcceptance, ThirtyNewScenesMeetEveryCriterion) {
+  const fs::path dir = tempDir("acceptance");
+  const LearnedSkill learned = learnKnot(dir, 3);
+  const SetUp setup = SetUp::loadNamed("default");
+  const Instantiator inst(learned.task, learned.settings);
+  test::Random rnd(2026);
+  int with_obstacle = 0, ok = 0;
+  for (int i = 0; i < 30; ++i) {
+    SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
+                           setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
+    if (i % 2 == 1) {
+      const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+      const std::vector<Vec> path = learnedPath(learned.knowledge.at("tasklets").at(i % 4 == 1 ? "1.2" : "1.3"), frame);
+      const Vec c = path[static_cast<std::size_t>(rnd.uniform(0.3, 0.6) * static_cast<double>(path.size()))];
+      if (i % 3 == 0)
+        spec.obstacles.push_back({{"type", "box"},
+                                  {"center", {c.x(), c.y(), c.z()}},
+                                  {"half", {1.5, 1.5, 1.5}},
+                                  {"q", {1.0, 0.0, 0.0, 0.0}}});
+      else
+        spec.obstacles.push_back({{"type", "sphere"}, {"center", {c.x(), c.y(), c.z()}}, {"radius", 2.0}});
+      ++with_obstacle;
+    }
+    const Scene scene = Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
+    const SkillResult r = inst.apply(learned.knowledge, scene);
+    EXPECT_TRUE(r.ok) << "scene " << i << ": " << r.reason;
+    if (!r.ok) continue;
+    ++ok;
+    expectCorrect(r.recording, r.primitives, spec, learned.knowledge, "scene " + std::to_string(i));
+  }
+  EXPECT_EQ(with_obstacle, 15);
+  EXPECT_EQ(ok, 30);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace aramis::skill::apply_test

@@ -1,0 +1,183 @@
+// skill::Instantiator on knot skills learnt from synthesized demonstrations: the demonstration's own scene and a
+// few moved ones (the 30-scene acceptance run is apply_acceptance_test.cpp, label slow), the relations of the
+// task in the schedule, refusals, the settings of the task file and the preview encoder.
+#include <gtest/gtest.h>
+
+#include "../unit/test_support.hpp"
+#include "aramis/model/config_error.hpp"
+#include "aramis/skill/skill_preview.hpp"
+#include "apply_support.hpp"
+
+namespace aramis::skill::apply_test {
+namespace {
+
+class SkillApply : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(tempDir("lib"));
+    learned_ = new LearnedSkill(learnKnot(*dir_, 2));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete learned_;
+    delete dir_;
+  }
+  static SkillResult run(const SceneSpec& spec, const std::string& name) {
+    const Scene scene = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
+    return Instantiator(learned_->task, learned_->settings).apply(learned_->knowledge, scene);
+  }
+  static SceneSpec base() { return demoScene(learned_->first_demo); }
+  static const nlohmann::json& knowledge(const std::string& id) { return learned_->knowledge.at("tasklets").at(id); }
+  static fs::path* dir_;
+  static LearnedSkill* learned_;
+};
+fs::path* SkillApply::dir_ = nullptr;
+LearnedSkill* SkillApply::learned_ = nullptr;
+
+TEST_F(SkillApply, KnowledgeHoldsEveryLearnedTasklet) {
+  EXPECT_EQ(learned_->knowledge.at("demonstrations"), 2);
+  for (const char* id : {"1.1", "1.2", "1.3", "1.4", "1.5", "1.6", "2.1", "2.2", "2.3", "2.4"})
+    EXPECT_TRUE(learned_->knowledge.at("tasklets").contains(id)) << id;
+}
+
+TEST_F(SkillApply, DemonstrationSceneMeetsEveryCriterion) {
+  const SceneSpec spec = base();
+  const SkillResult r = run(spec, "demo");
+  ASSERT_TRUE(r.ok) << r.reason;
+  EXPECT_EQ(r.primitives.size(), 13U);
+  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "demonstration scene");
+}
+
+TEST_F(SkillApply, MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
+  test::Random rnd(91);
+  const SetUp setup = SetUp::loadNamed("default");
+  for (int i = 0; i < 4; ++i) {
+    SceneSpec spec = moved(base(), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0, setup.situs_center_mm,
+                           rnd.unitVector() * rnd.uniform(0.0, 25.0));
+    if (i % 2 == 1) {
+      const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+      const std::vector<Vec> path = learnedPath(knowledge(i == 1 ? "1.2" : "1.3"), frame);
+      const Vec c = path[path.size() * 2 / 5];
+      spec.obstacles.push_back({{"type", "sphere"}, {"center", {c.x(), c.y(), c.z()}}, {"radius", 2.0}});
+    }
+    const SkillResult r = run(spec, "moved" + std::to_string(i));
+    ASSERT_TRUE(r.ok) << "scene " << i << ": " << r.reason;
+    expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene " + std::to_string(i));
+  }
+}
+
+TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
+  const SkillResult r = run(base(), "relations");
+  ASSERT_TRUE(r.ok) << r.reason;
+  const auto s = [&](int t, int i) { return spanOf(r.primitives, t, i); };
+  constexpr double eps = 1e-9;
+  EXPECT_LE(s(2, 1).t1, s(1, 2).t0 + eps);             // 2.1 < 1.2
+  EXPECT_NEAR(s(1, 3).t0, s(2, 2).t0, eps);            // 1.3 = 2.2
+  EXPECT_NEAR(s(1, 3).t1, s(2, 2).t1, eps);
+  EXPECT_NEAR(s(1, 4).t0, s(2, 3).t0, eps);            // 1.4 = 2.3
+  EXPECT_NEAR(s(1, 4).t1, s(2, 3).t1, eps);
+  EXPECT_LE(s(3, 1).t1, s(2, 3).t0 + eps);             // 3.1 < 2.3
+  EXPECT_LE(s(3, 2).t1, s(2, 3).t0 + eps);             // 3.2 < 2.3
+  EXPECT_LE(s(2, 3).t1, s(3, 3).t0 + eps);             // 2.3 < 3.3
+  EXPECT_NEAR(s(1, 5).t0, s(2, 4).t0, eps);            // 1.5 = 2.4
+  for (int track = 1; track <= 3; ++track)
+    for (int i = 2; i <= 6; ++i) {
+      bool has = false;
+      for (const auto& p : r.primitives) has |= p.id.track == track && p.id.index == i;
+      if (has) EXPECT_LE(s(track, i - 1).t1, s(track, i).t0 + eps) << track << "." << i;
+    }
+  // The assistant waits holding its pose between delivering (3.2) and releasing (3.3).
+  const auto& a = r.recording.tracks.at(3);
+  const Vec held = a[indexAt(a, s(3, 2).t1) + 1].position;
+  for (const auto& sample : a)
+    if (sample.t > s(3, 2).t1 + 0.01 && sample.t < s(3, 3).t0) ASSERT_LT((sample.position - held).norm(), 1e-9);
+  // The released assistant is open at the end; the 2d primitives of track 1 took the fluid path.
+  EXPECT_LT(a.back().grip, 0.5);
+  EXPECT_EQ(r.fluids.size(), 2U);
+}
+
+TEST_F(SkillApply, RefusesAnObstacleOnTheGoalNamingTheTasklet) {
+  SceneSpec spec = base();
+  const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+  const Vec goal = learnedPath(knowledge("1.3"), frame).back();
+  spec.obstacles.push_back({{"type", "box"},
+                            {"center", {goal.x(), goal.y(), goal.z()}},
+                            {"half", {4.0, 4.0, 4.0}},
+                            {"q", {1.0, 0.0, 0.0, 0.0}}});
+  const SkillResult r = run(spec, "goal");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("1.3"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("obstacle"), std::string::npos) << r.reason;
+  EXPECT_TRUE(r.recording.empty());
+}
+
+TEST_F(SkillApply, RefusesAnUnreachableScene) {
+  const SceneSpec spec = moved(base(), Vec::UnitY(), 0.0, Vec::Zero(), Vec(0, 0, 400));
+  const SkillResult r = run(spec, "far");
+  ASSERT_FALSE(r.ok);
+  EXPECT_NE(r.reason.find("reach"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("track"), std::string::npos) << r.reason;
+}
+
+TEST_F(SkillApply, ResultJsonFollowsFormats34) {
+  const SkillResult r = run(base(), "json");
+  ASSERT_TRUE(r.ok) << r.reason;
+  const nlohmann::ordered_json j = resultJson(r);
+  EXPECT_EQ(j.begin().key(), "ok");
+  EXPECT_EQ(j.at("ok"), true);
+  EXPECT_GT(j.at("duration").get<double>(), 5.0);
+  ASSERT_EQ(j.at("primitives").size(), 13U);
+  const auto& p = j.at("primitives")[0];
+  std::vector<std::string> keys;
+  for (const auto& [k, v] : p.items()) keys.push_back(k);
+  EXPECT_EQ(keys, (std::vector<std::string>{"track", "index", "type", "t0", "t1"}));
+  EXPECT_TRUE(j.at("timing_ms").contains("total"));
+  EXPECT_TRUE(j.at("timing_ms").contains("fluid"));
+  EXPECT_TRUE(j.at("timing_ms").contains("vobs"));
+  double last = 0;
+  for (const auto& [id, s] : r.recording.tracks) last = std::max(last, s.back().t);
+  EXPECT_NEAR(j.at("duration").get<double>(), last, 1e-12);
+}
+
+TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
+  const Task task = loadTaskNamed("knot-tying");
+  nlohmann::json doc = nlohmann::json::parse(std::ifstream(task.source));
+  const ApplySettings s = parseApplySettings(doc, "knot.json");
+  EXPECT_TRUE(s.instrument_contacts);
+  EXPECT_EQ(s.cells, 50);
+  ASSERT_TRUE(s.programmed.count("3.2"));
+  EXPECT_EQ(s.programmed.at("3.2").target_end, (TaskletRef{2, 3}));
+  auto expectError = [&](nlohmann::json d, const std::string& part) {
+    try {
+      parseApplySettings(d, "knot.json");
+      ADD_FAILURE() << "accepted, expected " << part;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
+    }
+  };
+  nlohmann::json bad = doc;
+  bad["apply"]["wobble"] = 1;
+  expectError(bad, "knot.json.apply: unknown key 'wobble'");
+  bad = doc;
+  bad["apply"]["cells"] = 3;
+  expectError(bad, "knot.json.apply.cells");
+  bad = doc;
+  bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";
+  expectError(bad, "unknown tasklet 9.9");
+}
+
+TEST(SkillPreview, PngIsWellFormed) {
+  RgbImage img{3, 2, std::vector<std::uint8_t>(18, 7)};
+  const std::vector<std::uint8_t> png = encodePng(img);
+  const std::vector<std::uint8_t> sig = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1A, '\n'};
+  ASSERT_GT(png.size(), 8U + 25U + 12U);
+  EXPECT_TRUE(std::equal(sig.begin(), sig.end(), png.begin()));
+  EXPECT_EQ(png[19], 3);  // IHDR width (big-endian, last byte)
+  EXPECT_EQ(png[23], 2);  // height
+  // IEND with its fixed CRC (the PNG specification's value for an empty IEND chunk).
+  const std::vector<std::uint8_t> iend = {0, 0, 0, 0, 'I', 'E', 'N', 'D', 0xAE, 0x42, 0x60, 0x82};
+  EXPECT_TRUE(std::equal(iend.begin(), iend.end(), png.end() - 12));
+}
+
+}  // namespace
+}  // namespace aramis::skill::apply_test
