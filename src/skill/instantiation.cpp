@@ -182,7 +182,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   using Clock = std::chrono::steady_clock;
   const auto t_total = Clock::now();
   SkillResult result;
-  inst::Context c{task_, settings_, knowledge, scene, vobs_};
+  inst::Context c(task_, settings_, knowledge, scene, vobs_);
   c.fluids = &result.fluids;
   c.timing = &result.timing_ms;
   c.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;

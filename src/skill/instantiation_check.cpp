@@ -3,6 +3,7 @@
 // of the robot and instrument descriptions, the Cartesian tip speed limit of the planning settings, the scene
 // obstacles no tip may enter, and the collision model of the whole set-up (tracks outside the task at their
 // scene pose, or home).
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -32,12 +33,7 @@ std::string at(double t) {
   return s.str();
 }
 
-struct JointLimit {
-  double speed;
-  const char* name;
-};
-
-void checkJointSpeeds(const Context& c, const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b,
+void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b,
                       double dt, const std::string& place, double t) {
   for (int j = 0; j < kin::kRobotDof; ++j) {
     const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
@@ -82,7 +78,7 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
       if (v > c.tip_speed_max_mm_s * (1.0 + 1e-9))
         throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) + " mm/s above the limit " +
                       std::to_string(c.tip_speed_max_mm_s) + " mm/s");
-      checkJointSpeeds(c, track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
+      checkJointSpeeds(track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
     }
     current = sol.joints;
     joints.push_back(sol.joints);
@@ -90,12 +86,21 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   return joints;
 }
 
+// A contact of one instrument's wrist (the jaws) with another instrument: the thread wound round a jaw, a
+// hand-over. Shaft against shaft is never a task contact.
+bool wristContact(const collision::SetupCollisionModel& model, const collision::PartPair& p) {
+  if (!model.instrumentPart(p.a) || !model.instrumentPart(p.b)) return false;
+  const auto wrist = [&](const collision::PartRef& r) {
+    const std::string n = model.partName(r);
+    return n.size() >= 6 && n.compare(n.size() - 6, 6, ".wrist") == 0;
+  };
+  return wrist(p.a) || wrist(p.b);
+}
+
 }  // namespace
 
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
-  collision::CollisionRules rules;
-  rules.instrument_vs_instrument = !c.settings.instrument_contacts;
-  collision::SetupCollisionModel model(c.scene.setup, rules);
+  collision::SetupCollisionModel model(c.scene.setup);
   collision::TrackJoints fixed = model.homeJoints();
   for (const Track& t : c.scene.setup.tracks) {
     if (rec.tracks.count(t.id) || !c.scene.tracks.count(t.id)) continue;
@@ -111,7 +116,10 @@ void checkSkill(const Context& c, const io::Recording& rec, const std::vector<In
     for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
     if (!model.collides(tj)) continue;
     const collision::CollisionReport report = model.check(tj);
-    const collision::PartPair& pair = report.pairs.front();
+    const auto allowed = [&](const collision::PartPair& p) { return c.settings.instrument_contacts && wristContact(model, p); };
+    const auto it = std::find_if_not(report.pairs.begin(), report.pairs.end(), allowed);
+    if (it == report.pairs.end()) continue;
+    const collision::PartPair& pair = *it;
     const double t = rec.tracks.begin()->second[i].t;
     const int track = pair.a.scene() ? pair.b.track : pair.a.track;
     throw Refusal(where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " +

@@ -66,6 +66,8 @@ struct TaskletInstance {
 
 // What the per-type functions read and write.
 struct Context {
+  Context(const Task& t, const ApplySettings& s, const nlohmann::json& k, const Scene& sc, const VobsBackend& v)
+      : task(t), settings(s), knowledge(k), scene(sc), vobs(v) {}
   const Task& task;
   const ApplySettings& settings;
   const nlohmann::json& knowledge;  // aramis.knowledge/1

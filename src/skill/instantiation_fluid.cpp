@@ -161,9 +161,12 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   if (cellBlocked(flags, g1))
     throw Refusal(describe(c.task, def.id) + ": its learned end lies in an obstacle cell (scene obstacle, or the "
                   "arm cannot reach it or collides there)");
+  // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
+  // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
+  const double slow = std::max(1.0, length(l.points) / plane.cellSize() / (c.settings.fluid_speed_cells_s * l.duration));
   std::vector<fluid::PathSample> samples;
   for (std::size_t i = 0; i < l.points.size(); ++i)
-    samples.push_back({l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
+    samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
                        plane.toGrid(l.points[i])});
   const auto t = std::chrono::steady_clock::now();
   fluid::StirredFlow flow(flags, fluid::StirringPath(samples), {}, {}, c.settings.threads);

@@ -63,7 +63,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 }
 
 void parseTop(const JsonReader& r, ApplySettings& s) {
-  onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "link_speed_mm_s", "link_tolerance_mm",
+  onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s", "link_tolerance_mm",
                "elongation", "cycle_s", "instrument_contacts", "threads", "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
@@ -72,6 +72,7 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   s.grid_margin_mm = positive(r, "grid_margin_mm", s.grid_margin_mm);
   s.obstacle_clearance_mm = r.number("obstacle_clearance_mm", s.obstacle_clearance_mm);
   if (s.obstacle_clearance_mm < 0.0) r.child("obstacle_clearance_mm").fail("must not be negative");
+  s.fluid_speed_cells_s = positive(r, "fluid_speed_cells_s", s.fluid_speed_cells_s);
   s.link_speed_mm_s = positive(r, "link_speed_mm_s", s.link_speed_mm_s);
   s.link_tolerance_mm = positive(r, "link_tolerance_mm", s.link_tolerance_mm);
   s.elongation = r.number("elongation", s.elongation);

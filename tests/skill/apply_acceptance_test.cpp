@@ -13,7 +13,7 @@ namespace {
 TEST(SkillApplyAcceptance, ThirtyNewScenesMeetEveryCriterion) {
   const fs::path dir = tempDir("acceptance");
   const LearnedSkill learned = learnKnot(dir, 3);
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Instantiator inst(learned.task, learned.settings);
   test::Random rnd(2026);
   int with_obstacle = 0, ok = 0;

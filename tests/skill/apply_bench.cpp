@@ -43,7 +43,7 @@ void instantiateOne2d(benchmark::State& state) {
   bench::cycleCases(state, f.scenes.size(), [&](std::size_t i) {
     std::vector<FluidInstance> fluids;
     std::map<std::string, double> timing;
-    inst::Context c{f.learned.task, f.learned.settings, f.learned.knowledge, f.scenes[i], vobs};
+    inst::Context c(f.learned.task, f.learned.settings, f.learned.knowledge, f.scenes[i], vobs);
     c.fluids = &fluids;
     c.timing = &timing;
     const auto& t1 = f.scenes[i].track(1).basis_T_tip;

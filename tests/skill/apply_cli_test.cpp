@@ -15,7 +15,7 @@ class SkillApplyCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(tempDir("cli"));
-    const Eigen::Isometry3d place = reachablePlacement(SetUp::loadNamed("default"));
+    const Eigen::Isometry3d place = reachablePlacement(aramis::SetUp::loadNamed("default"));
     for (int i = 0; i < 2; ++i) {
       const SynthDemo demo = synthesizeKnotDemo(demoOptions(100 + static_cast<std::uint64_t>(i), place));
       const std::string file = (*dir_ / ("demo" + std::to_string(i) + ".csv")).string();
@@ -43,7 +43,7 @@ io::Recording* SkillApplyCli::first_ = nullptr;
 
 TEST_F(SkillApplyCli, WritesAFormat1SkillThatMeetsEveryCriterionAndAPreview) {
   const SceneSpec spec = moved(demoScene(*first_), Vec(0.3, 1, 0.2), 12.0 * M_PI / 180.0,
-                               SetUp::loadNamed("default").situs_center_mm, Vec(10, -8, 12));
+                               aramis::SetUp::loadNamed("default").situs_center_mm, Vec(10, -8, 12));
   const std::string scene = writeScene(path("scene.json"), spec);
   const auto r = runCli(apply(scene, path("skill.csv"), " --preview " + path("skill.png")));
   ASSERT_EQ(r.code, 0) << r.out << test::cliStderr();

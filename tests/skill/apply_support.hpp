@@ -37,25 +37,20 @@ inline fs::path tempDir(const std::string& tag) {
   return d;
 }
 
-// A placement of the synthesizer's task frame in the basis where the default set-up reaches it: the knot's
-// centre at the situs centre, the rotation chosen (Wahba / SVD, iterated) so that every track's jaw axis x_V
-// points along the line from its port to its tip.
-inline Eigen::Isometry3d reachablePlacement(const SetUp& setup) {
-  const Vec axes[3] = {Quat(Eigen::AngleAxisd(0.5, Vec::UnitY())) * Vec::UnitX(),
-                       Quat(Eigen::AngleAxisd(-M_PI / 2, Vec::UnitY())) * Vec::UnitX(),
-                       Quat(Eigen::AngleAxisd(0.3, Vec::UnitX())) * Vec::UnitX()};
-  const Vec tips[3] = {Vec(10, 10, 0), Vec(60, 20, 0), Vec(40, -12, 18)};  // typical task-frame tip positions
+// A placement of the synthesizer's task frame in the basis where the default set-up performs the knot: the
+// knot's centre at the situs centre; the rotation (a half turn about basis y, then roll 30, pitch -15 and yaw
+// 300 degrees) was found by a search over rotations in 15-degree steps for which every sample of a synthesized
+// demonstration is reachable by trocar and robot IK with the wrist within 45 degrees of straight (margin for the
+// moved scenes) and free of collisions except contacts of an instrument's wrist with another instrument (the
+// thread wound round the left jaw, the hand-over), which the knot task allows (apply.instrument_contacts).
+inline Eigen::Isometry3d reachablePlacement(const aramis::SetUp& setup) {
   const Vec centre(45, 10, 5);
-  Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
-  for (int it = 0; it < 30; ++it) {
-    const Vec t = setup.situs_center_mm - r * centre;
-    Eigen::Matrix3d h = Eigen::Matrix3d::Zero();
-    for (int k = 0; k < 3; ++k) h += (r * tips[k] + t - setup.track(k + 1).port_mm).normalized() * axes[k].transpose();
-    const Eigen::JacobiSVD<Eigen::Matrix3d> svd(h, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    Eigen::Matrix3d d = Eigen::Matrix3d::Identity();
-    d(2, 2) = (svd.matrixU() * svd.matrixV().transpose()).determinant() < 0 ? -1.0 : 1.0;
-    r = svd.matrixU() * d * svd.matrixV().transpose();
-  }
+  const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, 1, -1).asDiagonal();
+  const Eigen::Matrix3d r = (Eigen::AngleAxisd(300.0 * M_PI / 180, Vec::UnitY()) *
+                             Eigen::AngleAxisd(-15.0 * M_PI / 180, Vec::UnitX()) *
+                             Eigen::AngleAxisd(30.0 * M_PI / 180, Vec::UnitZ()))
+                                .toRotationMatrix() *
+                            half_turn;
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = r;
   out.translation() = setup.situs_center_mm - r * centre;
@@ -104,7 +99,9 @@ inline LearnedSkill learnKnot(const fs::path& dir, int count) {
   return s;
 }
 
-// The initial condition of a demonstration as scene tracks.
+// The initial condition of a demonstration as scene tracks. The assistant is programmed, not learned: its
+// orientation in the demonstration is the synthesizer's constant; the scene gives it jaws along its port-to-tip
+// line (the middle of its wrist range).
 struct SceneSpec {
   std::map<int, Eigen::Isometry3d> poses;
   std::map<int, int> grips;
@@ -122,6 +119,10 @@ inline SceneSpec demoScene(const io::Recording& demo) {
     s.grips[id] = samples.front().grip > 0.5 ? 1 : 0;
   }
   s.thread_end = s.poses.at(3).translation();
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const Vec x = (s.thread_end - setup.track(3).port_mm).normalized();
+  const Vec y = (Vec::UnitY() - Vec::UnitY().dot(x) * x).normalized();
+  s.poses.at(3).linear() << x, y, x.cross(y);
   return s;
 }
 
@@ -307,7 +308,7 @@ inline void expectCorrect(const io::Recording& rec, const std::vector<Instantiat
   // 5. during 1.5 / 2.4 the tips move apart and both grippers end open.
   {
     const Span f = spanOf(prims, 1, 5);
-    const std::size_t a = indexAt(right, f.t0), b = indexAt(right, f.t1);
+    const std::size_t a = indexAt(right, f.t0) + 1, b = indexAt(right, f.t1);  // +1: after the grasp's sample
     EXPECT_GT((right[b].position - left[b].position).norm(), (right[a].position - left[a].position).norm() + 1.0);
     EXPECT_GT(right[a].grip, 0.5);
     EXPECT_GT(left[a].grip, 0.5);

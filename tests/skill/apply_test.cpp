@@ -50,7 +50,7 @@ TEST_F(SkillApply, DemonstrationSceneMeetsEveryCriterion) {
 
 TEST_F(SkillApply, MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
   test::Random rnd(91);
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   for (int i = 0; i < 4; ++i) {
     SceneSpec spec = moved(base(), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0, setup.situs_center_mm,
                            rnd.unitVector() * rnd.uniform(0.0, 25.0));
@@ -84,13 +84,17 @@ TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
     for (int i = 2; i <= 6; ++i) {
       bool has = false;
       for (const auto& p : r.primitives) has |= p.id.track == track && p.id.index == i;
-      if (has) EXPECT_LE(s(track, i - 1).t1, s(track, i).t0 + eps) << track << "." << i;
+      if (has) {
+        EXPECT_LE(s(track, i - 1).t1, s(track, i).t0 + eps) << track << "." << i;
+      }
     }
   // The assistant waits holding its pose between delivering (3.2) and releasing (3.3).
   const auto& a = r.recording.tracks.at(3);
   const Vec held = a[indexAt(a, s(3, 2).t1) + 1].position;
   for (const auto& sample : a)
-    if (sample.t > s(3, 2).t1 + 0.01 && sample.t < s(3, 3).t0) ASSERT_LT((sample.position - held).norm(), 1e-9);
+    if (sample.t > s(3, 2).t1 + 0.01 && sample.t < s(3, 3).t0) {
+      ASSERT_LT((sample.position - held).norm(), 1e-9);
+    }
   // The released assistant is open at the end; the 2d primitives of track 1 took the fluid path.
   EXPECT_LT(a.back().grip, 0.5);
   EXPECT_EQ(r.fluids.size(), 2U);
