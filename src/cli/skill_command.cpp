@@ -143,11 +143,8 @@ int apply(const Args& args) {
 }
 
 int runSkill(const Args& args) {
-  static const std::map<std::string, int (*)(const Args&)> verbs = {{"learn", learn},
-                                                                     {"list", list},
-                                                                     {"knowledge", knowledge},
-                                                                     {"import-jigsaws", importJigsaws},
-                                                                     {"apply", apply}};
+  static const std::map<std::string, int (*)(const Args&)> verbs = {
+      {"learn", learn}, {"list", list}, {"knowledge", knowledge}, {"import-jigsaws", importJigsaws}, {"apply", apply}};
   if (args.positional().size() != 1)
     throw UsageError("skill needs one verb: learn, list, knowledge, import-jigsaws or apply (aramis-cli skill --help)");
   const auto it = verbs.find(args.positional()[0]);

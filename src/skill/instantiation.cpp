@@ -64,8 +64,7 @@ std::string describe(const Task& task, const TaskletRef& id) {
 Vec vecOf(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
 Quat quatOf(const nlohmann::json& j) {
-  return Quat(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>())
-      .normalized();
+  return Quat(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>()).normalized();
 }
 
 Piece straightMove(const TrackState& from, const Vec& to_p, const Quat& to_q, double duration, double step_s) {
@@ -146,7 +145,8 @@ void instantiateAll(Context& c) {
         progress = true;
       }
     }
-    if (!progress) throw Refusal("the tasklets' geometric dependencies form a cycle (sync partner or programmed target)");
+    if (!progress)
+      throw Refusal("the tasklets' geometric dependencies form a cycle (sync partner or programmed target)");
   }
 }
 

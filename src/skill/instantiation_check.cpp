@@ -33,8 +33,8 @@ std::string at(double t) {
   return s.str();
 }
 
-void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b,
-                      double dt, const std::string& place, double t) {
+void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b, double dt,
+                      const std::string& place, double t) {
   for (int j = 0; j < kin::kRobotDof; ++j) {
     const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
     const double limit = track.robot.chain.limits(j).max_speed_rad_s;
@@ -76,8 +76,8 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
       const double dt = s.t - samples[i - 1].t;
       const double v = (s.position - samples[i - 1].position).norm() / dt;
       if (v > c.tip_speed_max_mm_s * (1.0 + 1e-9))
-        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) + " mm/s above the limit " +
-                      std::to_string(c.tip_speed_max_mm_s) + " mm/s");
+        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) +
+                      " mm/s above the limit " + std::to_string(c.tip_speed_max_mm_s) + " mm/s");
       checkJointSpeeds(track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
     }
     current = sol.joints;
@@ -116,7 +116,9 @@ void checkSkill(const Context& c, const io::Recording& rec, const std::vector<In
     for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
     if (!model.collides(tj)) continue;
     const collision::CollisionReport report = model.check(tj);
-    const auto allowed = [&](const collision::PartPair& p) { return c.settings.instrument_contacts && wristContact(model, p); };
+    const auto allowed = [&](const collision::PartPair& p) {
+      return c.settings.instrument_contacts && wristContact(model, p);
+    };
     const auto it = std::find_if_not(report.pairs.begin(), report.pairs.end(), allowed);
     if (it == report.pairs.end()) continue;
     const collision::PartPair& pair = *it;

@@ -75,9 +75,9 @@ struct Context {
   const VobsBackend& vobs;
   Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
   double tip_speed_max_mm_s = 150.0;
-  std::map<int, TrackState> initial;              // scene state per track
-  std::map<std::string, TaskletInstance> done;    // instantiated so far, by id
-  std::vector<FluidInstance>* fluids = nullptr;   // 2d primitives' grids
+  std::map<int, TrackState> initial;                // scene state per track
+  std::map<std::string, TaskletInstance> done;      // instantiated so far, by id
+  std::vector<FluidInstance>* fluids = nullptr;     // 2d primitives' grids
   std::map<std::string, double>* timing = nullptr;  // accumulated ms
 
   const nlohmann::json& learned(const TaskletDef& def) const;  // Refusal when missing

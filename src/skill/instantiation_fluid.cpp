@@ -131,7 +131,19 @@ std::string cells(double v) {
   return s.str();
 }
 
-fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid::GridPlane& plane) {
+// Frees the cells within `radius` cells of a grid point.
+void clearAround(fluid::FlagGrid& flags, const fluid::Vec2& g, double radius) {
+  for (int iy = 0; iy < flags.height(); ++iy)
+    for (int ix = 0; ix < flags.width(); ++ix)
+      if ((fluid::Vec2(ix + 0.5, iy + 0.5) - g).norm() <= radius) flags.setObstacle(ix, iy, false);
+}
+
+// Virtual obstacles (the track's scene orientation, the other arms at their scene poses: an approximation of
+// the motion, checked exactly at the end) and scene obstacles as obstacle cells. Where the track starts and
+// where the learned path ends must stay fluid: virtual-obstacle cells around them are freed (the final check
+// decides about the real motion there), a scene obstacle there refuses.
+fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid::GridPlane& plane,
+                                 const fluid::Vec2& start, const fluid::Vec2& end) {
   auto t = std::chrono::steady_clock::now();
   fluid::FlagGrid flags;
   try {
@@ -140,9 +152,19 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   } catch (const fluid::VobsError& e) {
     throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what());
   }
-  addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, flags);
-  fluid::applyNeighbourRule(flags);
   (*c.timing)["vobs"] += msSince(t);
+  fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
+  addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, scene_cells);
+  if (cellBlocked(scene_cells, start))
+    throw Refusal(describe(c.task, def.id) + ": its start lies in a scene obstacle (with the clearance)");
+  if (cellBlocked(scene_cells, end))
+    throw Refusal(describe(c.task, def.id) + ": its learned end lies in a scene obstacle (with the clearance)");
+  clearAround(flags, start, 2.5);
+  clearAround(flags, end, 2.5);
+  for (int iy = 0; iy < flags.height(); ++iy)
+    for (int ix = 0; ix < flags.width(); ++ix)
+      if (scene_cells.obstacle(ix, iy)) flags.setObstacle(ix, iy);
+  fluid::applyNeighbourRule(flags);
   return flags;
 }
 
@@ -153,17 +175,14 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   const LearnedPath l = learnedPath(c, k);
   if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
   const fluid::GridPlane plane = gridFor(l, c.settings);
-  const fluid::FlagGrid flags = obstacleCellsFor(c, def, plane);
   const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
-  if (cellBlocked(flags, g0))
-    throw Refusal(describe(c.task, def.id) + ": its learned start lies in an obstacle cell (scene obstacle, or the "
-                  "arm cannot reach it or collides there)");
-  if (cellBlocked(flags, g1))
-    throw Refusal(describe(c.task, def.id) + ": its learned end lies in an obstacle cell (scene obstacle, or the "
-                  "arm cannot reach it or collides there)");
+  const fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1);
+  if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
+    throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
   // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
   // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
-  const double slow = std::max(1.0, length(l.points) / plane.cellSize() / (c.settings.fluid_speed_cells_s * l.duration));
+  const double slow =
+      std::max(1.0, length(l.points) / plane.cellSize() / (c.settings.fluid_speed_cells_s * l.duration));
   std::vector<fluid::PathSample> samples;
   for (std::size_t i = 0; i < l.points.size(); ++i)
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),

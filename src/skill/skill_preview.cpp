@@ -50,7 +50,8 @@ class Canvas {
   explicit Canvas(RgbImage& img) : img_(img) {}
   void dot(int x, int y, const Rgb& c) {
     if (x < 0 || y < 0 || x >= img_.width || y >= img_.height) return;
-    const auto i = 3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img_.width) + static_cast<std::size_t>(x));
+    const auto i =
+        3 * (static_cast<std::size_t>(y) * static_cast<std::size_t>(img_.width) + static_cast<std::size_t>(x));
     for (std::size_t k = 0; k < 3; ++k) img_.rgb[i + k] = c[k];
   }
   void disc(const Eigen::Vector2d& p, double r, const Rgb& c) {
@@ -74,7 +75,8 @@ void drawFluidCells(Canvas& cv, const View& v, const SkillResult& r) {
     for (int iy = 0; iy < f.flags.height(); ++iy)
       for (int ix = 0; ix < f.flags.width(); ++ix)
         if (f.flags.obstacle(ix, iy))
-          cv.disc(v.pixel(f.plane.toBasis({ix + 0.5, iy + 0.5})), 0.5 * f.plane.cellSize() * v.scale(), {205, 205, 205});
+          cv.disc(v.pixel(f.plane.toBasis({ix + 0.5, iy + 0.5})), 0.5 * f.plane.cellSize() * v.scale(),
+                  {205, 205, 205});
 }
 
 void drawObstacles(Canvas& cv, const View& v, const Scene& scene) {
@@ -141,7 +143,8 @@ std::vector<std::uint8_t> zlibStored(const std::vector<std::uint8_t>& raw) {
     z.push_back(static_cast<std::uint8_t>(n >> 8));
     z.push_back(static_cast<std::uint8_t>(~n & 0xFF));
     z.push_back(static_cast<std::uint8_t>((~n >> 8) & 0xFF));
-    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos), raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
+    z.insert(z.end(), raw.begin() + static_cast<std::ptrdiff_t>(pos),
+             raw.begin() + static_cast<std::ptrdiff_t>(pos + n));
     pos += n;
   } while (pos < raw.size());
   std::uint32_t a = 1, b = 0;

@@ -16,9 +16,7 @@ struct Fixture {
   fs::path dir = tempDir("bench");
   LearnedSkill learned = learnKnot(dir, 2);
   std::vector<Scene> scenes;
-  Fixture() {
-    makeScenes();
-  }
+  Fixture() { makeScenes(); }
   void makeScenes() {
     const SetUp setup = SetUp::loadNamed("default");
     std::mt19937_64 gen(7);

@@ -46,11 +46,11 @@ inline fs::path tempDir(const std::string& tag) {
 inline Eigen::Isometry3d reachablePlacement(const aramis::SetUp& setup) {
   const Vec centre(45, 10, 5);
   const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, 1, -1).asDiagonal();
-  const Eigen::Matrix3d r = (Eigen::AngleAxisd(300.0 * M_PI / 180, Vec::UnitY()) *
-                             Eigen::AngleAxisd(-15.0 * M_PI / 180, Vec::UnitX()) *
-                             Eigen::AngleAxisd(30.0 * M_PI / 180, Vec::UnitZ()))
-                                .toRotationMatrix() *
-                            half_turn;
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(300.0 * M_PI / 180, Vec::UnitY()) * Eigen::AngleAxisd(-15.0 * M_PI / 180, Vec::UnitX()) *
+       Eigen::AngleAxisd(30.0 * M_PI / 180, Vec::UnitZ()))
+          .toRotationMatrix() *
+      half_turn;
   Eigen::Isometry3d out = Eigen::Isometry3d::Identity();
   out.linear() = r;
   out.translation() = setup.situs_center_mm - r * centre;
