@@ -146,8 +146,12 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
                                  const fluid::Vec2& start, const fluid::Vec2& end) {
   auto t = std::chrono::steady_clock::now();
   fluid::FlagGrid flags;
+  // The kernel takes the robot branch from the track's scene pose; near a wrist singularity that branch need not
+  // be the one the motion uses, so the track's pose is moved to where the primitive starts (its orientation kept).
+  Scene scene = c.scene;
+  scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
   try {
-    const fluid::VirtualObstacleProblem problem(c.scene, def.id.track, plane, c.settings.sub);
+    const fluid::VirtualObstacleProblem problem(scene, def.id.track, plane, c.settings.sub);
     flags = fluid::obstacleCells(c.vobs(problem), plane.cells(), c.settings.sub);
   } catch (const fluid::VobsError& e) {
     throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what());
