@@ -34,7 +34,7 @@ LearnedPath learnedPath(const Context& c, const nlohmann::json& k) {
   l.v = c.dirToBasis(vecOf(plane.at("v"))).normalized();
   for (const auto& p : k.at("path2d")) {
     l.uv.emplace_back(p.at(0).get<double>(), p.at(1).get<double>());
-    l.points.push_back(l.centre + l.uv.back().x() * l.u + l.uv.back().y() * l.v);
+    l.points.emplace_back(l.centre + l.uv.back().x() * l.u + l.uv.back().y() * l.v);
   }
   l.duration = k.at("duration_s").get<double>();
   return l;

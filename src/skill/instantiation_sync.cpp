@@ -13,8 +13,9 @@ Eigen::Matrix<double, 3, 4> affineOf(const Context& c, const TaskletDef& def, co
     throw Refusal(describe(c.task, def.id) + ": the knowledge base holds no affine map for it");
   const nlohmann::json& m = k.at("affine").at("map");
   Eigen::Matrix<double, 3, 4> a;
-  for (int i = 0; i < 3; ++i)
-    for (int j = 0; j < 4; ++j) a(i, j) = m.at(static_cast<std::size_t>(4 * i + j)).get<double>();
+  for (std::size_t i = 0; i < 3; ++i)
+    for (std::size_t j = 0; j < 4; ++j)
+      a(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = m.at(4 * i + j).get<double>();
   return a;
 }
 
