@@ -5,7 +5,8 @@
 #include <string>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/control/simulated_robots.hpp"
+#include "aramis/control/link_settings.hpp"
+#include "aramis/control/simulated_setup.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
@@ -48,13 +49,16 @@ SimulatedSetupModel::SimulatedSetupModel(const SetUp& setup, const std::vector<C
 SimulatedSetupModel::~SimulatedSetupModel() { stop(); }
 
 void SimulatedSetupModel::start(const std::map<int, kin::Joints>& initial) {
+  // Addresses, ports and rates from the set-up's link settings (docs/formats/setup.md); every simulator they name
+  // (robot controllers, the amplifier and the force forwarder) is started by control::SimulatedSetUp.
+  const control::LinkSettings links = control::LinkSettings::load(setup_);
   control::ControlUnitOptions options;
   options.realtime = false;     // a desktop process: normal scheduling, no SCHED_FIFO warnings
   options.lock_memory = false;  // and no mlockall of the whole Qt/GL process
-  auto unit = std::make_unique<control::ControlUnit>(setup_, options);
-  control::SimulatedRobotsOptions robot_options;
-  robot_options.initial = initial;
-  auto robots = std::make_unique<control::SimulatedRobots>(*unit, robot_options);
+  auto unit = std::make_unique<control::ControlUnit>(setup_, links.unitOptions(options));
+  control::SimulatedSetUpOptions sim_options;
+  sim_options.initial = initial;
+  auto robots = std::make_unique<control::SimulatedSetUp>(*unit, links, sim_options);
   for (const Track& t : setup_.tracks)
     unit->attachInstrument(t.id, std::make_unique<hal::SimulatedInstrument>(t.instrument));
   for (const ConsolePlacement& p : console_) {
@@ -64,7 +68,7 @@ void SimulatedSetupModel::start(const std::map<int, kin::Joints>& initial) {
   }
   unit->useCollisionGate();
   unit->start();
-  robots->waitStreaming();
+  robots->waitReady();
   unit_ = std::move(unit);
   robots_ = std::move(robots);
 }

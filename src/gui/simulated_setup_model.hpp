@@ -1,9 +1,10 @@
 #pragma once
 // The GUI's models over the simulated set-up (thesis 3.5):
-//  * SimulatedSetupModel: the default simulated set-up for real. One aramis-simrobot process per track
-//    (control::SimulatedRobots), a ControlUnit streaming to them with the collision gate, a simulated
-//    instrument per track and the console's simulated PHANToMs. It is the adapter between the GUI and the
-//    control layer, so that a launcher of the whole simulated set-up (amplifier included) can replace it.
+//  * SimulatedSetupModel: the default simulated set-up for real. control::SimulatedSetUp starts every
+//    simulator the set-up's link settings name (one aramis-simrobot per track, the simulated amplifier and
+//    aramis-forced forwarding its forces); a ControlUnit streams to them with the collision gate, with a
+//    simulated instrument per track and the console's simulated PHANToMs. The adapter between the GUI and
+//    the control layer.
 //  * OfflineSetupModel: no processes; commands take effect at once (within the joint limits). For
 //    deterministic pictures (--offline) and for tests of views that need no robot controller.
 #include <map>
@@ -14,7 +15,7 @@
 
 namespace aramis::control {
 class ControlUnit;
-class SimulatedRobots;
+class SimulatedSetUp;
 }  // namespace aramis::control
 
 namespace aramis::gui {
@@ -47,7 +48,7 @@ class SimulatedSetupModel final : public SetupModel {
   std::vector<kin::Vector3> forces_;
   std::map<int, kin::Joints> last_;  // measured joints when the servos went off
   std::unique_ptr<control::ControlUnit> unit_;
-  std::unique_ptr<control::SimulatedRobots> robots_;
+  std::unique_ptr<control::SimulatedSetUp> robots_;
 };
 
 class OfflineSetupModel final : public SetupModel {
