@@ -76,6 +76,9 @@ case $cmd in
   start)
     if pid=$(server_pid) && kill -0 "$pid" 2>/dev/null; then "$0" stop "$dir"; mkdir -p "$dir"; fi
     rm -rf "${dir:?}"/*
+    # A private tmpdir: two instances bootstrapping at once (ctest -j starts both fixtures together) would otherwise
+    # share /tmp and collide on the bootstrap server's temporary table names.
+    mkdir -p "$dir/tmp"
     port=$(free_port)
     runas=$(id -un)
     cat >"$cnf" <<CNF
@@ -87,12 +90,13 @@ log-error=$log
 port=$port
 bind-address=127.0.0.1
 user=$runas
+tmpdir=$dir/tmp
 skip-name-resolve
 innodb_buffer_pool_size=64M
 innodb_log_file_size=32M
 max_connections=200
 CNF
-    "$(find_bin mariadb-install-db mysql_install_db)" --no-defaults --auth-root-authentication-method=normal \
+    TMPDIR="$dir/tmp" "$(find_bin mariadb-install-db mysql_install_db)" --no-defaults --auth-root-authentication-method=normal \
       --datadir="$dir/data" --user="$runas" --skip-test-db >"$dir/install.log" 2>&1 ||
       { cat "$dir/install.log" >&2; die "mariadb-install-db failed"; }
     launch
