@@ -29,7 +29,7 @@ constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the fo
 // The script's devices on the session's console input (as teleop::playScript maps them): each device's pose
 // and each pedal's state hold until its next row.
 struct OnlinePanel::Console {
-  Console(const teleop::Program& program, const std::vector<io::MasterScriptRow>& s) : script(s) {
+  Console(const teleop::Program& program, const teleop::ConsoleScript& s) : script(s) {
     const std::map<std::string, teleop::PedalRole> roles = {{"startstop", teleop::kStartStop},
                                                             {"clutch", teleop::kClutch},
                                                             {"offset", teleop::kOffset},
@@ -38,7 +38,7 @@ struct OnlinePanel::Console {
       if (roles.count(role)) pedal_role["pedal-" + pedal] = roles.at(role);
     for (std::size_t i = 0; i < program.connections.size() && i < teleop::kMaxMasters; ++i)
       master[program.connections[i].master] = i;
-    for (const io::MasterScriptRow& e : script) {
+    for (const io::MasterScriptRow& e : script.rows) {
       const bool known = e.is_activity || (e.is_pedal ? pedal_role.count(e.device) > 0 : master.count(e.device) > 0);
       if (!known)
         throw ConfigError("console script line " + std::to_string(e.line) + ": program '" + program.name + "' has no " +
@@ -47,8 +47,8 @@ struct OnlinePanel::Console {
   }
   // The console at script time t.
   teleop::ConsoleInput at(double t) {
-    for (; next < script.size() && script[next].t_s <= t + 1e-9; ++next) {
-      const io::MasterScriptRow& e = script[next];
+    for (; next < script.rows.size() && script.rows[next].t_s <= t + 1e-9; ++next) {
+      const io::MasterScriptRow& e = script.rows[next];
       if (e.is_activity) continue;
       if (e.is_pedal) {
         input.pedals[static_cast<std::size_t>(pedal_role.at(e.device))] = e.button;
@@ -61,12 +61,9 @@ struct OnlinePanel::Console {
     }
     return input;
   }
-  bool hasStartStop(const teleop::Program& program) const {
-    return !io::rowsOf(script, "pedal-" + program.pedal("startstop")).empty();
-  }
-  double start_s() const { return script.empty() ? 0.0 : script.front().t_s; }
+  bool hasStartStop(const teleop::Program& program) const { return script.hasPedal(program.pedal("startstop")); }
 
-  std::vector<io::MasterScriptRow> script;  // in time order
+  teleop::ConsoleScript script;
   std::map<std::string, teleop::PedalRole> pedal_role;
   std::map<std::string, std::size_t> master;
   std::size_t next = 0;
@@ -185,7 +182,7 @@ void OnlinePanel::setProgram(const std::string& name_or_path) {
 }
 
 void OnlinePanel::setScript(const std::filesystem::path& file) {
-  script_ = io::timeOrdered(io::readMasterScript(file));
+  script_ = teleop::ConsoleScript::read(file);
   script_edit_->setText(QString::fromStdString(file.string()));
 }
 
@@ -278,7 +275,7 @@ void OnlinePanel::step(double t) {
   const bool connect_now = before == teleop::SessionPhase::Ready && !connected_;
   if (connect_now) {
     connected_ = true;
-    script_offset_s_ = t - console_->start_s();
+    script_offset_s_ = t - console_->script.start_s();
   }
   teleop::ConsoleInput in;
   if (connected_) in = console_->at(t - script_offset_s_);

@@ -15,9 +15,9 @@
 #include <memory>
 #include <optional>
 
-#include "aramis/io/master_script.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/sim/force_profile.hpp"
+#include "aramis/teleop/script_player.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "panels/panel_context.hpp"
 
@@ -71,7 +71,7 @@ class OnlinePanel : public QWidget {
 
   PanelContext context_;
   teleop::Program program_;
-  std::optional<std::vector<io::MasterScriptRow>> script_;
+  std::optional<teleop::ConsoleScript> script_;
   std::optional<sim::ForceProfile> forces_;
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<Console> console_;
