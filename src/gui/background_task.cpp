@@ -23,10 +23,7 @@ double TaskProgress::fraction() const { return steps_.load(std::memory_order_rel
 
 BackgroundTask::BackgroundTask(QWidget* parent, const QString& title, Work work)
     : QObject(parent), work_(std::move(work)), parent_widget_(parent), title_(title) {
-  connect(&poll_, &QTimer::timeout, this, [this] {
-    if (dialog_ != nullptr)
-      dialog_->setValue(static_cast<int>(std::lround(progress_.fraction() * TaskProgress::kSteps)));
-  });
+  connect(&poll_, &QTimer::timeout, this, [this] { showProgress(); });
 }
 
 BackgroundTask::~BackgroundTask() {
@@ -35,7 +32,15 @@ BackgroundTask::~BackgroundTask() {
     thread_->wait();
     delete thread_;
   }
-  delete dialog_;
+  delete dialog_.data();
+}
+
+void BackgroundTask::showProgress() {
+  const double f = progress_.fraction();
+  if (f == shown_fraction_) return;
+  shown_fraction_ = f;
+  if (dialog_ != nullptr) dialog_->setValue(static_cast<int>(std::lround(f * TaskProgress::kSteps)));
+  Q_EMIT progressed(f);
 }
 
 void BackgroundTask::start() {
@@ -55,7 +60,7 @@ void BackgroundTask::start() {
   });
   // Emitted by the worker thread as it ends; queued to this object's (the GUI) thread.
   connect(thread_, &QThread::finished, this, &BackgroundTask::onWorkerDone, Qt::QueuedConnection);
-  if (dialog_ == nullptr) {
+  if (dialog_ == nullptr && show_dialog_) {
     // Made here, not in the constructor: a QProgressDialog shows itself a while after it is made.
     dialog_ = new QProgressDialog(title_, tr("Cancel"), 0, TaskProgress::kSteps, parent_widget_);
     dialog_->setWindowTitle(title_);
@@ -65,8 +70,11 @@ void BackgroundTask::start() {
     dialog_->setMinimumDuration(0);
     connect(dialog_, &QProgressDialog::canceled, this, [this] { progress_.cancel(); });
   }
-  dialog_->setValue(0);
-  dialog_->show();
+  if (dialog_ != nullptr) {
+    dialog_->setValue(0);
+    dialog_->show();
+  }
+  shown_fraction_ = -1.0;
   poll_.start(kPollMs);
   thread_->start();
 }
@@ -77,12 +85,17 @@ void BackgroundTask::onWorkerDone() {
   delete thread_;
   thread_ = nullptr;
   poll_.stop();
-  dialog_->hide();
-  if (worker_failed_) {
+  showProgress();
+  if (dialog_ != nullptr) dialog_->hide();
+  // A work that stops on cancel by throwing (from deep inside a library call) was cancelled, not failed.
+  if (progress_.cancelled()) {
+    outcome_ = Outcome::Cancelled;
+    error_.clear();
+  } else if (worker_failed_) {
     outcome_ = Outcome::Failed;
     error_ = QString::fromStdString(worker_error_);
   } else {
-    outcome_ = progress_.cancelled() ? Outcome::Cancelled : Outcome::Finished;
+    outcome_ = Outcome::Finished;
     error_.clear();
   }
   Q_EMIT finished(outcome_);

@@ -1,8 +1,10 @@
 #pragma once
-// Long work off the GUI thread (learning, virtual-obstacle maps, fluid instantiation): the work runs on a
-// worker thread while a progress dialog with a Cancel button shows how far it got. The work function
-// reports progress and polls for cancellation through TaskProgress (atomics only, so it may be called at
-// any rate); it must not touch widgets. finished() is emitted on the GUI thread once the worker has ended.
+// The one class for long work off the GUI thread (learning demonstrations, virtual-obstacle maps, applying a
+// skill by the fluid): the work runs on a worker thread while a progress dialog with a Cancel button shows how
+// far it got. The work function reports progress and polls for cancellation through TaskProgress (atomics only,
+// so it may be called at any rate); it must not touch widgets or the Coin scene graph. progressed() and
+// finished() are emitted on the GUI thread; finished() comes once the worker has been joined, so everything the
+// work wrote is visible to its slots. Cancel is cooperative: the work stops at its next cancelled() check.
 //
 //   auto* task = new BackgroundTask(this, tr("Learning"), [=](TaskProgress& p) {
 //     for (int i = 0; i < n && !p.cancelled(); ++i) { step(i); p.setFraction((i + 1.0) / n); }
@@ -14,6 +16,7 @@
 #include <string>
 
 #include <QObject>
+#include <QPointer>
 #include <QString>
 #include <QTimer>
 
@@ -56,15 +59,20 @@ class BackgroundTask : public QObject {
   QString error() const { return error_; }  // the exception's message for Outcome::Failed
   const TaskProgress& progress() const { return progress_; }
   QProgressDialog* dialog() const { return dialog_; }  // null before start()
+  // Without the dialog (before start()): a panel that shows progress itself, through progressed().
+  void setDialogShown(bool shown) { show_dialog_ = shown; }
 
   // Runs `work` with the dialog and waits (in a local event loop, so the GUI stays live) for its outcome.
   static Outcome run(QWidget* parent, const QString& title, const Work& work, QString* error = nullptr);
 
  Q_SIGNALS:
   void finished(aramis::gui::BackgroundTask::Outcome outcome);
+  // The fraction done, when it changed (polled every 50 ms while the worker runs).
+  void progressed(double fraction);
 
  private:
   void onWorkerDone();
+  void showProgress();
 
   Work work_;
   TaskProgress progress_;
@@ -73,7 +81,9 @@ class BackgroundTask : public QObject {
   QThread* thread_ = nullptr;
   QWidget* parent_widget_;
   QString title_;
-  QProgressDialog* dialog_ = nullptr;
+  QPointer<QProgressDialog> dialog_;  // a child of the parent widget, which may delete it first
+  bool show_dialog_ = true;
+  double shown_fraction_ = -1.0;
   QTimer poll_;
   Outcome outcome_ = Outcome::Finished;
   QString error_;

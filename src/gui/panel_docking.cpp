@@ -9,13 +9,12 @@
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
 #include "panels/panel_context.hpp"
+#include "panels/skill_apply_panel.hpp"
 #include "panels/task_editor.hpp"
 
 namespace aramis::gui {
 
-namespace {
-
-PanelContext contextFor(MainWindow& window, storage::Store& store) {
+PanelContext panelContext(MainWindow& window, storage::Store& store) {
   const SetUp& setup = window.model().setup();
   return PanelContext{
       setup,
@@ -29,16 +28,15 @@ PanelContext contextFor(MainWindow& window, storage::Store& store) {
       [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); }};
 }
 
-}  // namespace
-
 void dockPanels(MainWindow& window, storage::Store& store) {
-  const PanelContext context = contextFor(window, store);
+  const PanelContext context = panelContext(window, store);
   // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
   QDockWidget* first = window.addPanel(QObject::tr("Online"), new OnlinePanel(context), Qt::RightDockWidgetArea);
   std::vector<QDockWidget*> docks{first};
   for (QDockWidget* dock :
        {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Trajectories and learning"), new LearningPanel(context), Qt::RightDockWidgetArea),
+        window.addPanel(QObject::tr("Apply skill"), new SkillApplyPanel(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Task editor"), new TaskEditor, Qt::RightDockWidgetArea)}) {
     window.tabifyDockWidget(first, dock);
     docks.push_back(dock);

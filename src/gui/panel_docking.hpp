@@ -4,10 +4,14 @@
 // group, shown joints into its preview state, the tip of a track is the forward kinematics of the model's
 // measured joints (docs/gui-panels.md).
 #include "aramis/storage/store.hpp"
+#include "panels/panel_context.hpp"
 
 namespace aramis::gui {
 
 class MainWindow;
+
+// The context the docked panels are built from (tests build a panel against a real window with it).
+PanelContext panelContext(MainWindow& window, storage::Store& store);
 
 // `store` must outlive the window's panels.
 void dockPanels(MainWindow& window, storage::Store& store);

@@ -49,3 +49,12 @@ add_test(NAME gui_stereo_bad_mode COMMAND sh -c "\"$0\" --stereo 3d; test $? -eq
 set_tests_properties(gui_stereo_option PROPERTIES LABELS "gui" TIMEOUT 60 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
 set_tests_properties(gui_stereo_bad_mode PROPERTIES LABELS "gui")
 add_subdirectory(panels)
+
+# Applying a learned skill with its preview (SkillApplyPanel) in a real main window; learns a synthesized knot
+# demonstration first (tests/skill/apply_support.hpp). Screenshots gui_skill_apply_*.png.
+add_executable(aramis_gui_skill_apply_tests skill_apply_test.cpp)
+target_link_libraries(aramis_gui_skill_apply_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_compile_definitions(aramis_gui_skill_apply_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
+aramis_warnings(aramis_gui_skill_apply_tests)
+gtest_discover_tests(aramis_gui_skill_apply_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS "gui" TIMEOUT 300 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")

@@ -504,6 +504,131 @@ TEST(SceneBrowser, SelectionInTheTreeAndInTheViewStayInSync) {
   keepScreenshot(*w, "gui_selection");
 }
 
+
+// The entries of the context menu that `open` pops up (QMenu::exec, which blocks): read from the active popup
+// by a timer inside the menu's own event loop, then the menu is closed.
+QStringList poppedUpMenu(const std::function<void()>& open) {
+  QStringList entries;
+  QTimer poll;
+  poll.setInterval(20);
+  QObject::connect(&poll, &QTimer::timeout, [&] {
+    auto* menu = qobject_cast<QMenu*>(QApplication::activePopupWidget());
+    if (menu == nullptr) return;
+    for (QAction* a : menu->actions())
+      if (!a->isSeparator()) entries << a->text();
+    menu->close();
+  });
+  poll.start();
+  open();
+  poll.stop();
+  return entries;
+}
+
+// A cube of the scene objects placed between the camera and the set-up, and where it is on the GL widget.
+QPoint cubeInFrontOfTheCamera(MainWindow& w, SoNode* cube) {
+  SoQtExaminerViewer& viewer = w.viewer();
+  QWidget* gl = viewer.getGLWidget();
+  SoCamera* camera = viewer.getCamera();
+  SbVec3f ahead;
+  camera->orientation.getValue().multVec(SbVec3f(0.0f, 0.0f, -1.0f), ahead);
+  auto* place = static_cast<SoTransform*>(static_cast<SoSeparator*>(cube)->getChild(0));
+  place->translation = camera->position.getValue() + ahead * (0.4f * camera->focalDistance.getValue());
+  QApplication::processEvents();
+  const SbVec2s size = viewer.getViewportRegion().getViewportSizePixels();
+  const SbViewVolume volume = camera->getViewVolume(static_cast<float>(size[0]) / static_cast<float>(size[1]));
+  SbVec3f screen;
+  volume.projectToScreen(place->translation.getValue(), screen);
+  return {static_cast<int>(screen[0] * static_cast<float>(gl->width())),
+          static_cast<int>((1.0f - screen[1]) * static_cast<float>(gl->height()))};
+}
+
+// Picked in the 3D view (a real click in pick mode), the item's context menu (right button on the GL widget)
+// is the one the tree shows for it.
+TEST(SceneBrowser, ThePickedItemsContextMenuInTheViewIsTheTreesMenu) {
+  auto w = offlineWindow();
+  SceneBrowser& b = w->sceneBrowser();
+  b.selectNode(b.editableRoot());
+  SoNode* cube = b.insertShape(SceneBrowser::Shape::Cube);
+  b.selectNode(b.editableRoot());
+  b.insertShape(SceneBrowser::Shape::Sphere);  // selected now: the pick has to change the selection
+  w->viewer().setViewing(FALSE);
+  QWidget* gl = w->viewer().getGLWidget();
+  const QPoint at = cubeInFrontOfTheCamera(*w, cube);
+  QTest::mouseClick(gl, Qt::LeftButton, Qt::NoModifier, at);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !b.selectedNodes().empty() && b.selectedNodes().front() == cube; }, 2000));
+  // The right button on the view: the widget's context-menu event, as the window system sends it.
+  const QStringList in_view = poppedUpMenu([&] {
+    QContextMenuEvent event(QContextMenuEvent::Mouse, at, gl->mapToGlobal(at));
+    QApplication::sendEvent(gl, &event);
+  });
+  const QRect rect = b.tree()->visualItemRect(b.itemOf(cube));
+  const QStringList in_tree = poppedUpMenu([&] {
+    QContextMenuEvent event(QContextMenuEvent::Mouse, rect.center(), b.tree()->viewport()->mapToGlobal(rect.center()));
+    QApplication::sendEvent(b.tree()->viewport(), &event);
+  });
+  EXPECT_FALSE(in_view.isEmpty()) << "no context menu popped up over the view";
+  EXPECT_EQ(in_view, in_tree) << in_view.join(", ").toStdString() << " | " << in_tree.join(", ").toStdString();
+  EXPECT_TRUE(in_view.contains("Delete")) << in_view.join(", ").toStdString();
+  EXPECT_EQ(b.selectedNodes().front(), cube) << "the menu did not change the selection";
+  keepScreenshot(*w, "gui_view_context_menu");
+}
+
+// A real drag in the tree: press on the cube's item, move (Qt's drag starts, QDrag::exec), and inside Qt's drag
+// loop (QBasicDrag filters the application's mouse events) move onto the group's item and release: the cube is
+// reparented into the group in the Coin graph, and the tree is rebuilt to match. The mouse events are QTest's
+// synthesized ones (sent through QApplication::notify, so the drag loop's filter sees them); the drop target is
+// found by the xcb drag code on the real X windows of Xvfb.
+TEST(SceneBrowser, ARealMouseDragInTheTreeReparentsTheItem) {
+  auto w = offlineWindow();
+  SceneBrowser& b = w->sceneBrowser();
+  SoSeparator* root = b.editableRoot();
+  b.selectNode(root);
+  SoNode* cube = b.insertShape(SceneBrowser::Shape::Cube);
+  b.selectNode(root);
+  SoNode* sphere = b.insertShape(SceneBrowser::Shape::Sphere);
+  b.selectNode(root);
+  SoNode* cone = b.insertShape(SceneBrowser::Shape::Cone);
+  b.tree()->clearSelection();
+  b.itemOf(sphere)->setSelected(true);
+  b.itemOf(cone)->setSelected(true);
+  auto* group = static_cast<SoGroup*>(b.groupSelected());
+  ASSERT_NE(group, nullptr);
+  ASSERT_EQ(root->getNumChildren(), 2);
+  b.tree()->collapseItem(b.itemOf(group));
+  b.tree()->scrollToItem(b.itemOf(group));
+  b.tree()->scrollToItem(b.itemOf(cube));
+  QApplication::processEvents();
+  QWidget* viewport = b.tree()->viewport();
+  const QPoint from = b.tree()->visualItemRect(b.itemOf(cube)).center();
+  const QPoint onto = b.tree()->visualItemRect(b.itemOf(group)).center();
+  ASSERT_NE(from, onto);
+  const auto send = [&](QEvent::Type type, const QPoint& pos, Qt::MouseButtons buttons) {
+    QMouseEvent event(type, pos, viewport->mapToGlobal(pos), Qt::LeftButton, buttons, Qt::NoModifier);
+    QApplication::instance()->notify(viewport, &event);
+  };
+  send(QEvent::MouseButtonPress, from, Qt::LeftButton);
+  ASSERT_EQ(b.selectedNodes().front(), cube);
+  bool in_drag_loop = false;
+  QTimer::singleShot(100, [&] {  // runs inside QDrag::exec's loop
+    in_drag_loop = true;
+    const QPoint step = (from + onto) / 2;
+    send(QEvent::MouseMove, step, Qt::LeftButton);
+    send(QEvent::MouseMove, onto, Qt::LeftButton);
+    QTest::qWait(50);
+    send(QEvent::MouseButtonRelease, onto, Qt::NoButton);
+  });
+  // Beyond the start distance: QAbstractItemView starts the drag here and returns when it ended.
+  send(QEvent::MouseMove, from + QPoint(0, 3 * QApplication::startDragDistance()), Qt::LeftButton);
+  QTest::qWait(200);
+  EXPECT_TRUE(in_drag_loop);
+  ASSERT_EQ(root->getNumChildren(), 1) << b.message().toStdString();
+  EXPECT_EQ(root->getChild(0), group);
+  EXPECT_EQ(group->findChild(cube), group->getNumChildren() - 1) << "dropped onto the group: its last child";
+  EXPECT_EQ(b.itemOf(cube)->parent(), b.itemOf(group)) << "the tree follows the graph";
+  EXPECT_EQ(countItems(b.itemOf(root)), countNodes(root));
+  keepScreenshot(*w, "gui_tree_drag");
+}
+
 // ---- collision boxes --------------------------------------------------------------------------------------
 
 TEST(CollisionBoxes, HighlightWhenTwoArmsAreDrivenTogether) {
@@ -667,6 +792,46 @@ TEST(BackgroundTask, RunsOffTheGuiThreadWithProgressCancelAndErrors) {
     p.setFraction(f);
     EXPECT_NEAR(p.fraction(), std::clamp(f, 0.0, 1.0), 1.0 / TaskProgress::kSteps);
   }
+}
+
+// Cancel really stops the worker (its counter stands still once finished() came), and progress reaches the
+// GUI thread through progressed(), emitted there.
+TEST(BackgroundTask, CancelStopsTheWorkerAndProgressArrivesOnTheGuiThread) {
+  QWidget parent;
+  std::atomic<long> steps{0};
+  BackgroundTask task(&parent, "endless", [&steps](TaskProgress& p) {
+    for (long i = 1; !p.cancelled(); ++i) {
+      steps.store(i, std::memory_order_relaxed);
+      p.setFraction(static_cast<double>(i % 1000) / 1000.0);
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    }
+  });
+  task.setDialogShown(false);
+  std::vector<bool> on_gui_thread;
+  std::vector<double> fractions;
+  QObject::connect(&task, &BackgroundTask::progressed, [&](double f) {
+    on_gui_thread.push_back(QThread::currentThread() == QApplication::instance()->thread());
+    fractions.push_back(f);
+  });
+  bool done = false;
+  long steps_at_finish = -1;
+  QObject::connect(&task, &BackgroundTask::finished, [&](BackgroundTask::Outcome) {
+    done = true;
+    steps_at_finish = steps.load(std::memory_order_relaxed);
+  });
+  task.start();
+  EXPECT_EQ(task.dialog(), nullptr);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return on_gui_thread.size() >= 3; }, 10000));
+  EXPECT_FALSE(done);
+  task.cancel();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return done; }, 10000));
+  EXPECT_EQ(task.outcome(), BackgroundTask::Outcome::Cancelled);
+  EXPECT_FALSE(task.running());
+  QTest::qWait(100);
+  EXPECT_EQ(steps.load(), steps_at_finish) << "the worker went on after finished()";
+  EXPECT_GT(steps_at_finish, 0);
+  for (bool b : on_gui_thread) EXPECT_TRUE(b);
+  for (double f : fractions) EXPECT_TRUE(f >= 0.0 && f <= 1.0);
 }
 
 }  // namespace

@@ -17,7 +17,7 @@
 #include <set>
 
 #include "aramis/skill/features.hpp"
-#include "panels/background_job.hpp"
+#include "background_task.hpp"
 
 namespace aramis::gui {
 
@@ -66,7 +66,7 @@ LearningPanel::LearningPanel(const PanelContext& context, const std::string& tas
 }
 
 LearningPanel::~LearningPanel() {
-  if (job_) job_->cancel();
+  delete job_;  // cancels and joins the worker while the panel is whole
 }
 
 void LearningPanel::buildUi() {
@@ -246,7 +246,7 @@ std::vector<kin::Vector3> LearningPanel::spline(int track, double t0, double t1)
   return skill::smoothPath(s, t0, t1, keep, n);
 }
 
-BackgroundJob* LearningPanel::getPrimitives() {
+BackgroundTask* LearningPanel::getPrimitives() {
   const std::vector<storage::Id> ids = selectedTrajectories();
   if (ids.empty() || job_) return nullptr;
   // The store is read here, on the GUI thread; the thread only computes.
@@ -255,25 +255,30 @@ BackgroundJob* LearningPanel::getPrimitives() {
   auto out = std::make_shared<std::vector<LearnResult>>();
   status_->setText(
       tr("learning %1 demonstrations against %2 ...").arg(ids.size()).arg(QString::fromStdString(task_.name)));
-  job_ = BackgroundJob::start(
-      this, tr("Learning primitives"), static_cast<int>(ids.size()),
-      [task = task_, inputs, out](Progress& progress) {
-        for (std::size_t i = 0; i < inputs->size() && !progress.cancelled(); ++i) {
-          LearnResult r;
-          r.trajectory = (*inputs)[i].first;
-          r.outcome = skill::learnDemonstration(task, (*inputs)[i].second);
-          const skill::PrepareResult prepared = skill::prepare(task, (*inputs)[i].second);
-          if (prepared.reason.empty()) r.events = prepared.prepared.events;
-          out->push_back(std::move(r));
-          progress.step(static_cast<int>(i + 1));
-        }
-      },
-      [this, out](bool cancelled) { learned(cancelled, out); });
+  job_ = new BackgroundTask(this, tr("Learning primitives"), [task = task_, inputs, out](TaskProgress& progress) {
+    for (std::size_t i = 0; i < inputs->size() && !progress.cancelled(); ++i) {
+      LearnResult r;
+      r.trajectory = (*inputs)[i].first;
+      r.outcome = skill::learnDemonstration(task, (*inputs)[i].second);
+      const skill::PrepareResult prepared = skill::prepare(task, (*inputs)[i].second);
+      if (prepared.reason.empty()) r.events = prepared.prepared.events;
+      out->push_back(std::move(r));
+      progress.setFraction(static_cast<double>(i + 1) / static_cast<double>(inputs->size()));
+    }
+  });
+  connect(job_, &BackgroundTask::finished, this, [this, out](BackgroundTask::Outcome outcome) {
+    const QString error = job_->error();
+    job_->deleteLater();
+    job_ = nullptr;
+    learned(outcome == BackgroundTask::Outcome::Cancelled, out);
+    if (outcome == BackgroundTask::Outcome::Failed)
+      status_->setText(status_->text() + "\n" + tr("learning failed: %1").arg(error));
+  });
+  job_->start();
   return job_;
 }
 
 void LearningPanel::learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out) {
-  job_ = nullptr;
   QStringList lines;
   for (LearnResult& r : *out) {
     if (r.outcome.accepted) {

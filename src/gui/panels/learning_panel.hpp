@@ -24,7 +24,7 @@ class QTimer;
 
 namespace aramis::gui {
 
-class BackgroundJob;
+class BackgroundTask;
 
 struct LearnResult {
   storage::Id trajectory = 0;
@@ -45,7 +45,7 @@ class LearningPanel : public QWidget {
   void selectTrajectories(const std::vector<storage::Id>& ids);
   std::vector<storage::Id> selectedTrajectories() const;
   // Learns the selected trajectories in the background; null when nothing is selected.
-  BackgroundJob* getPrimitives();
+  BackgroundTask* getPrimitives();
   bool learning() const { return job_ != nullptr; }
   const std::map<storage::Id, LearnResult>& results() const { return results_; }
   // Selects rows of the primitives table (multi-selection); the overlay highlights them.
@@ -79,7 +79,7 @@ class LearningPanel : public QWidget {
   std::map<int, skill::Signal> signals_;  // its tracks, low-passed on a uniform grid
   std::map<storage::Id, LearnResult> results_;
   bool hints_ = false;
-  BackgroundJob* job_ = nullptr;
+  BackgroundTask* job_ = nullptr;
   double replay_t_ = 0.0;
   std::map<int, kin::ArmJoints> replay_joints_;
   std::map<int, kin::ArmKinematics> kinematics_;  // of every track of the set-up

@@ -1,7 +1,6 @@
 # The panels of the GUI (key-frame editor, trajectory & learning panel, task editor, online GUI, plots):
 # docs/gui-panels.md. Included by src/gui/CMakeLists.txt before aramis_gui is defined.
 list(APPEND ARAMIS_GUI_SOURCES
-  panels/background_job.cpp
   panels/keyframe_editor.cpp
   panels/keyframe_timeline.cpp
   panels/learning_panel.cpp
@@ -9,4 +8,5 @@ list(APPEND ARAMIS_GUI_SOURCES
   panels/overlay.cpp
   panels/panel_context.cpp
   panels/plot_widget.cpp
+  panels/skill_apply_panel.cpp
   panels/task_editor.cpp)

@@ -22,7 +22,7 @@
 
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/learner.hpp"
-#include "panels/background_job.hpp"
+#include "background_task.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
@@ -361,7 +361,7 @@ class PanelsTest : public QObject {
     panel.stopReplay();
   }
 
-  // Learning several demonstrations can be cancelled: the job stops at its next step and reports it.
+  // Learning several demonstrations can be cancelled: the task stops at its next step and reports it.
   void learnCancel() {
     Fixture f;
     skill::SynthDemo demo;
@@ -370,7 +370,7 @@ class PanelsTest : public QObject {
     gui::LearningPanel panel(f.context());
     panel.show();
     panel.selectTrajectories(ids);
-    gui::BackgroundJob* job = panel.getPrimitives();
+    gui::BackgroundTask* job = panel.getPrimitives();
     QVERIFY(job);
     job->cancel();
     QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);

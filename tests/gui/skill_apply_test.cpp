@@ -1,0 +1,232 @@
+// "Applying a learned skill with its preview" (SkillApplyPanel, fig. 3.27) in a real main window under Xvfb:
+// a knot skill learnt from a synthesized demonstration (tests/skill/apply_support.hpp) applied in the
+// demonstration's scene through the panel's button, checked against the criteria of knot-task.md computed
+// independently of the instantiation code (expectCorrect); the overlay holds the instantiated paths, the preview
+// moves the robots of the 3D view so that their tips (forward kinematics of the shown joints) lie on the paths;
+// a scene with an obstacle on a learned goal is refused with the instantiator's reason; cancel stops the
+// instantiation between its virtual-obstacle maps. Screenshots: gui_skill_apply*.png in the build folder.
+#include <gtest/gtest.h>
+
+#include <Inventor/Qt/SoQt.h>
+#include <Inventor/nodes/SoTransform.h>
+
+#include <QApplication>
+#include <QDockWidget>
+#include <QPushButton>
+#include <QTableWidget>
+#include <QTest>
+
+#include "../skill/apply_support.hpp"
+#include "aramis/view/so_robot_view.hpp"
+#include "aramis/view/so_setup_view.hpp"
+#include "main_window.hpp"
+#include "panel_docking.hpp"
+#include "panels/skill_apply_panel.hpp"
+#include "simulated_setup_model.hpp"
+
+namespace aramis::gui {
+namespace {
+
+namespace at = aramis::skill::apply_test;
+const std::filesystem::path kArtifacts = ARAMIS_GUI_ARTIFACTS;
+
+class SkillApplyPanelTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new std::filesystem::path(at::tempDir("gui"));
+    learned_ = new at::LearnedSkill(at::learnKnot(*dir_, 1));
+  }
+  static void TearDownTestSuite() {
+    std::filesystem::remove_all(*dir_);
+    delete learned_;
+    delete dir_;
+  }
+
+  void SetUp() override {
+    store_ = storage::openStore(learned_->db_url);
+    window_ = std::make_unique<MainWindow>(std::make_unique<OfflineSetupModel>(SetUp::loadNamed("default"), loadConsole()));
+    window_->resize(1400, 900);
+    window_->show();
+    ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
+    PanelContext context = panelContext(*window_, *store_);
+    const auto show = context.show_joints;
+    context.show_joints = [this, show](int track, const kin::ArmJoints& joints) {
+      show(track, joints);
+      ++show_calls_;
+    };
+    panel_ = new SkillApplyPanel(context);
+    QDockWidget* dock = window_->addPanel("Apply skill", panel_, Qt::RightDockWidgetArea);
+    dock->show();
+    QApplication::processEvents();
+  }
+  void TearDown() override {
+    window_.reset();
+    store_.reset();
+  }
+
+  std::string sceneFile(const at::SceneSpec& spec, const std::string& name) const {
+    return at::writeScene(*dir_ / (name + ".json"), spec);
+  }
+  // Clicks Apply and waits for the worker; the GUI thread stays live meanwhile.
+  void applyThroughTheButton() {
+    QPushButton* button = panel_->findChild<QPushButton*>("apply_skill");
+    ASSERT_NE(button, nullptr);
+    QTest::mouseClick(button, Qt::LeftButton);
+    ASSERT_TRUE(panel_->applying()) << panel_->message().toStdString();
+    EXPECT_FALSE(button->isEnabled());
+    EXPECT_TRUE(QTest::qWaitFor([&] { return !panel_->applying(); }, 120000));
+  }
+  void keepScreenshot(const std::string& name) {
+    window_->updateGUI();
+    QApplication::processEvents();
+    const QImage picture = window_->screenshot();
+    ASSERT_FALSE(picture.isNull());
+    std::filesystem::create_directories(kArtifacts);
+    EXPECT_TRUE(picture.save(QString::fromStdString((kArtifacts / (name + ".png")).string()), "PNG"));
+  }
+
+  static std::filesystem::path* dir_;
+  static at::LearnedSkill* learned_;
+  std::unique_ptr<storage::Store> store_;
+  std::unique_ptr<MainWindow> window_;
+  SkillApplyPanel* panel_ = nullptr;
+  std::size_t show_calls_ = 0;
+};
+std::filesystem::path* SkillApplyPanelTest::dir_ = nullptr;
+at::LearnedSkill* SkillApplyPanelTest::learned_ = nullptr;
+
+SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
+  SbMatrix m;
+  SoTransform* t = robot.linkTransform(link);
+  m.setTransform(t->translation.getValue(), t->rotation.getValue(), t->scaleFactor.getValue());
+  return m;
+}
+
+double nearestOnPath(const std::vector<io::TrajectorySample>& path, const kin::Vector3& p) {
+  double best = 1e300;
+  for (const io::TrajectorySample& s : path) best = std::min(best, (s.position - p).norm());
+  return best;
+}
+
+TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTheModel) {
+  EXPECT_EQ(panel_->demonstrations(), 1);
+  const at::SceneSpec spec = at::demoScene(learned_->first_demo);
+  panel_->loadScene(sceneFile(spec, "demo"));
+  ASSERT_TRUE(panel_->scene().has_value());
+  applyThroughTheButton();
+  ASSERT_TRUE(panel_->result().has_value()) << panel_->message().toStdString();
+  const skill::SkillResult& r = *panel_->result();
+  ASSERT_TRUE(r.ok) << r.reason;
+  // The skill itself meets knot-task.md's criteria (computed by apply_support, not by the instantiator).
+  at::expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "gui demonstration scene");
+  EXPECT_TRUE(panel_->message().startsWith("ok")) << panel_->message().toStdString();
+  EXPECT_EQ(static_cast<std::size_t>(panel_->primitiveTable()->rowCount()), r.primitives.size());
+
+  // The overlay holds one line per track along its instantiated tip path (plus the fluid paths), from its
+  // first to its last sample, every vertex on the path.
+  const std::vector<OverlayLine>& lines = panel_->overlay().lines();
+  ASSERT_GE(lines.size(), r.recording.tracks.size());
+  std::size_t line = 0;
+  for (const auto& [track, samples] : r.recording.tracks) {
+    const std::vector<kin::Vector3>& pts = lines[line++].points;
+    ASSERT_GT(pts.size(), 100U) << "track " << track;
+    EXPECT_LT((pts.front() - samples.front().position).norm(), 1e-9);
+    EXPECT_LT((pts.back() - samples.back().position).norm(), 1e-9);
+    for (std::size_t v = 0; v < pts.size(); v += 13) EXPECT_LT(nearestOnPath(samples, pts[v]), 1e-9);
+  }
+  EXPECT_EQ(lines.size(), r.recording.tracks.size() + r.fluids.size());
+  keepScreenshot("gui_skill_apply_paths");
+
+  // The preview moves the robots of the 3D view; their tips follow the instantiated paths.
+  window_->updateGUI();
+  const SbMatrix home = linkMatrix(window_->setupView().robot(1), 1);
+  QPushButton* preview = panel_->findChild<QPushButton*>("apply_preview");
+  ASSERT_NE(preview, nullptr);
+  QTest::mouseClick(preview, Qt::LeftButton);
+  ASSERT_TRUE(panel_->playing());
+  EXPECT_TRUE(QTest::qWaitFor([&] { return panel_->playTime() > 0.4 * r.duration; }, 30000));
+  window_->updateGUI();
+  const SbMatrix moved = linkMatrix(window_->setupView().robot(1), 1);
+  EXPECT_FALSE(moved.equals(home, 1e-4f)) << "robot 1 did not move in the view";
+  EXPECT_GT(show_calls_, 10U);
+  const SetUp setup = SetUp::loadNamed("default");
+  for (const auto& [track, joints] : panel_->shownJoints()) {
+    if (!r.recording.tracks.count(track)) continue;
+    const kin::Vector3 tip = setup.track(track).kinematics().tipPose(joints).translation();
+    EXPECT_LT(nearestOnPath(r.recording.tracks.at(track), tip), 0.5) << "track " << track;
+  }
+  keepScreenshot("gui_skill_apply_preview");
+  panel_->stopPlay();
+
+  // Save skill: format 1, read back by the io reader with every row.
+  const auto file = *dir_ / "skill.csv";
+  ASSERT_TRUE(panel_->saveSkill(file)) << panel_->message().toStdString();
+  EXPECT_EQ(io::readTrajectoryCsv(file).rowCount(), r.recording.rowCount());
+}
+
+TEST_F(SkillApplyPanelTest, AnObstacleOnALearnedGoalIsRefusedWithTheReason) {
+  at::SceneSpec spec = at::demoScene(learned_->first_demo);
+  const Eigen::Isometry3d frame = at::frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+  const at::Vec goal = at::learnedPath(learned_->knowledge.at("tasklets").at("1.3"), frame).back();
+  spec.obstacles.push_back({{"type", "box"},
+                            {"center", {goal.x(), goal.y(), goal.z()}},
+                            {"half", {4.0, 4.0, 4.0}},
+                            {"q", {1.0, 0.0, 0.0, 0.0}}});
+  panel_->loadScene(sceneFile(spec, "goal"));
+  applyThroughTheButton();
+  ASSERT_TRUE(panel_->result().has_value());
+  EXPECT_FALSE(panel_->result()->ok);
+  const std::string shown = panel_->message().toStdString();
+  EXPECT_NE(shown.find("refused"), std::string::npos) << shown;
+  EXPECT_NE(shown.find(panel_->result()->reason), std::string::npos) << shown;
+  EXPECT_NE(shown.find("1.3"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("obstacle"), std::string::npos) << shown;
+  EXPECT_EQ(panel_->overlay().vertexCount(), 0U) << "no paths for a refused skill";
+  EXPECT_EQ(panel_->overlay().markerCount(), spec.poses.size() + 1) << "the start tips and the obstacle";
+  EXPECT_EQ(panel_->primitiveTable()->rowCount(), 0);
+  EXPECT_FALSE(panel_->saveSkill(*dir_ / "refused.csv"));
+  EXPECT_FALSE(std::filesystem::exists(*dir_ / "refused.csv"));
+  keepScreenshot("gui_skill_apply_refused");
+}
+
+TEST_F(SkillApplyPanelTest, CancelStopsTheInstantiationBetweenItsMaps) {
+  panel_->loadScene(sceneFile(at::demoScene(learned_->first_demo), "cancel"));
+  QPushButton* button = panel_->findChild<QPushButton*>("apply_skill");
+  QTest::mouseClick(button, Qt::LeftButton);
+  ASSERT_TRUE(panel_->applying());
+  QTest::mouseClick(panel_->findChild<QPushButton*>("apply_cancel"), Qt::LeftButton);
+  EXPECT_TRUE(QTest::qWaitFor([&] { return !panel_->applying(); }, 60000));
+  EXPECT_FALSE(panel_->result().has_value());
+  EXPECT_EQ(panel_->message(), "cancelled");
+  EXPECT_TRUE(button->isEnabled());
+}
+
+TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
+  panel_->sceneFromSetup();
+  ASSERT_TRUE(panel_->scene().has_value());
+  const Scene& scene = *panel_->scene();
+  EXPECT_EQ(scene.tracks.size(), panel_->task().tracks.size());
+  for (const auto& [id, state] : scene.tracks) {
+    const Track& t = window_->model().setup().track(id);
+    const kin::Transform tip = t.kinematics().tipPose(kin::ArmJoints{window_->model().track(id).measured, {}});
+    EXPECT_LT((tip.translation() - state.basis_T_tip.translation()).norm(), 1e-9) << "track " << id;
+  }
+  // Whatever the instantiator makes of the home postures, the panel shows it: a skill or a refusal with reason.
+  applyThroughTheButton();
+  ASSERT_TRUE(panel_->result().has_value());
+  if (!panel_->result()->ok) {
+    EXPECT_NE(panel_->message().toStdString().find(panel_->result()->reason), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace aramis::gui
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (::testing::GTEST_FLAG(list_tests)) return RUN_ALL_TESTS();  // test discovery needs no display
+  SoQt::init(argc, argv, "aramis_gui_skill_apply_tests", "AramisTest");
+  const int rc = RUN_ALL_TESTS();
+  SoQt::done();
+  return rc;
+}
