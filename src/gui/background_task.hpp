@@ -17,10 +17,10 @@
 
 #include <QObject>
 #include <QPointer>
+#include <QProgressDialog>
 #include <QString>
 #include <QTimer>
 
-class QProgressDialog;
 class QThread;
 class QWidget;
 

@@ -504,7 +504,6 @@ TEST(SceneBrowser, SelectionInTheTreeAndInTheViewStayInSync) {
   keepScreenshot(*w, "gui_selection");
 }
 
-
 // The entries of the context menu that `open` pops up (QMenu::exec, which blocks): read from the active popup
 // by a timer inside the menu's own event loop, then the menu is closed.
 QStringList poppedUpMenu(const std::function<void()>& open) {
@@ -608,19 +607,23 @@ TEST(SceneBrowser, ARealMouseDragInTheTreeReparentsTheItem) {
   };
   send(QEvent::MouseButtonPress, from, Qt::LeftButton);
   ASSERT_EQ(b.selectedNodes().front(), cube);
-  bool in_drag_loop = false;
-  QTimer::singleShot(100, [&] {  // runs inside QDrag::exec's loop
-    in_drag_loop = true;
+  bool in_drag_loop = false, drag_returned = false;
+  QTimer::singleShot(100, [&] {  // runs inside QDrag::exec's loop: the move below has not returned yet
+    in_drag_loop = !drag_returned;
     const QPoint step = (from + onto) / 2;
     send(QEvent::MouseMove, step, Qt::LeftButton);
     send(QEvent::MouseMove, onto, Qt::LeftButton);
     QTest::qWait(50);
     send(QEvent::MouseButtonRelease, onto, Qt::NoButton);
   });
-  // Beyond the start distance: QAbstractItemView starts the drag here and returns when it ended.
-  send(QEvent::MouseMove, from + QPoint(0, 3 * QApplication::startDragDistance()), Qt::LeftButton);
+  // Beyond the start distance: the first move puts the view into its dragging state, the next starts the drag
+  // (QDrag::exec) and returns when it ended.
+  const QPoint away = from + QPoint(0, 2 * QApplication::startDragDistance());
+  send(QEvent::MouseMove, away, Qt::LeftButton);
+  send(QEvent::MouseMove, away + QPoint(0, 2), Qt::LeftButton);
+  drag_returned = true;
   QTest::qWait(200);
-  EXPECT_TRUE(in_drag_loop);
+  EXPECT_TRUE(in_drag_loop) << "the drop was not made inside Qt's drag loop";
   ASSERT_EQ(root->getNumChildren(), 1) << b.message().toStdString();
   EXPECT_EQ(root->getChild(0), group);
   EXPECT_EQ(group->findChild(cube), group->getNumChildren() - 1) << "dropped onto the group: its last child";

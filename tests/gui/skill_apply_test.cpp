@@ -44,7 +44,8 @@ class SkillApplyPanelTest : public ::testing::Test {
 
   void SetUp() override {
     store_ = storage::openStore(learned_->db_url);
-    window_ = std::make_unique<MainWindow>(std::make_unique<OfflineSetupModel>(SetUp::loadNamed("default"), loadConsole()));
+    window_ = std::make_unique<MainWindow>(
+        std::make_unique<OfflineSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
     window_->resize(1400, 900);
     window_->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
@@ -149,7 +150,7 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   const SbMatrix moved = linkMatrix(window_->setupView().robot(1), 1);
   EXPECT_FALSE(moved.equals(home, 1e-4f)) << "robot 1 did not move in the view";
   EXPECT_GT(show_calls_, 10U);
-  const SetUp setup = SetUp::loadNamed("default");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   for (const auto& [track, joints] : panel_->shownJoints()) {
     if (!r.recording.tracks.count(track)) continue;
     const kin::Vector3 tip = setup.track(track).kinematics().tipPose(joints).translation();

@@ -169,9 +169,8 @@ void SkillApplyPanel::buildUi() {
 
 void SkillApplyPanel::refresh() {
   demonstrations_ = skill::KnowledgeBase(context_.store).knowledge(task_).value("demonstrations", 0);
-  knowledge_label_->setText(tr("knowledge of %1: %2 demonstrations")
-                                .arg(QString::fromStdString(task_.name))
-                                .arg(demonstrations_));
+  knowledge_label_->setText(
+      tr("knowledge of %1: %2 demonstrations").arg(QString::fromStdString(task_.name)).arg(demonstrations_));
 }
 
 void SkillApplyPanel::setTask(const std::string& name_or_path) {
@@ -217,14 +216,14 @@ void SkillApplyPanel::showScene() {
     for (const auto& [id, state] : scene_->tracks)
       markers.push_back({state.basis_T_tip.translation(), toSbColor(id), 2.5f});
     for (const SceneObstacle& o : scene_->obstacles)
-      markers.push_back({o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
-                         static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm
-                                                                                  : o.boundingHalf().maxCoeff())});
-    scene_label_->setText(tr("%1: %2 tracks, %3 obstacles")
-                              .arg(scene_->file.empty() ? tr("the set-up now")
-                                                        : QString::fromStdString(scene_->file.string()))
-                              .arg(scene_->tracks.size())
-                              .arg(scene_->obstacles.size()));
+      markers.push_back(
+          {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
+           static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
+    scene_label_->setText(
+        tr("%1: %2 tracks, %3 obstacles")
+            .arg(scene_->file.empty() ? tr("the set-up now") : QString::fromStdString(scene_->file.string()))
+            .arg(scene_->tracks.size())
+            .arg(scene_->obstacles.size()));
   }
   overlay_->show({}, markers);
 }
@@ -257,9 +256,8 @@ BackgroundTask* SkillApplyPanel::apply() {
                               progress.setFraction(1.0);
                             });
   job_->setDialogShown(false);  // the panel has its own bar and Cancel button
-  connect(job_, &BackgroundTask::progressed, this, [this](double f) {
-    progress_->setValue(static_cast<int>(f * TaskProgress::kSteps));
-  });
+  connect(job_, &BackgroundTask::progressed, this,
+          [this](double f) { progress_->setValue(static_cast<int>(f * TaskProgress::kSteps)); });
   connect(job_, &BackgroundTask::finished, this, [this, out](BackgroundTask::Outcome outcome) {
     const QString error = job_->error();
     job_->deleteLater();
@@ -277,7 +275,8 @@ void SkillApplyPanel::cancel() {
   if (job_) job_->cancel();
 }
 
-void SkillApplyPanel::applied(BackgroundTask::Outcome outcome, const QString& error, const std::shared_ptr<skill::SkillResult>& out) {
+void SkillApplyPanel::applied(BackgroundTask::Outcome outcome, const QString& error,
+                              const std::shared_ptr<skill::SkillResult>& out) {
   apply_button_->setEnabled(true);
   cancel_button_->setEnabled(false);
   switch (outcome) {
@@ -326,18 +325,22 @@ void SkillApplyPanel::showResult() {
     if (f.traced.size() > 1) lines.push_back({f.traced, SbColor(1.0f, 1.0f, 1.0f)});
   std::vector<OverlayMarker> markers;
   for (const SceneObstacle& o : scene_->obstacles)
-    markers.push_back({o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
-                       static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm
-                                                                                : o.boundingHalf().maxCoeff())});
+    markers.push_back(
+        {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
+         static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
   overlay_->show(lines, markers);
   QStringList timing;
-  for (const auto& [key, ms] : r.timing_ms) timing << QString("%1 %2 ms").arg(QString::fromStdString(key)).arg(ms, 0, 'f', 0);
+  for (const auto& [key, ms] : r.timing_ms)
+    timing << QString("%1 %2 ms").arg(QString::fromStdString(key)).arg(ms, 0, 'f', 0);
   say(tr("ok: %1 s, %2 primitives on %3 tracks; %4")
           .arg(r.duration, 0, 'f', 2)
           .arg(r.primitives.size())
           .arg(r.recording.tracks.size())
           .arg(timing.join(", ")));
-  context_.say(QString("skill %1 applied: %2 s").arg(QString::fromStdString(task_.name)).arg(r.duration, 0, 'f', 2).toStdString());
+  context_.say(QString("skill %1 applied: %2 s")
+                   .arg(QString::fromStdString(task_.name))
+                   .arg(r.duration, 0, 'f', 2)
+                   .toStdString());
 }
 
 QString SkillApplyPanel::message() const { return summary_->text(); }
