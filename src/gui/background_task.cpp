@@ -87,18 +87,15 @@ void BackgroundTask::onWorkerDone() {
   poll_.stop();
   showProgress();
   if (dialog_ != nullptr) dialog_->hide();
-  // A work that stops on cancel by throwing (from deep inside a library call) was cancelled, not failed.
-  if (progress_.cancelled()) {
-    outcome_ = Outcome::Cancelled;
-    error_.clear();
-  } else if (worker_failed_) {
-    outcome_ = Outcome::Failed;
-    error_ = QString::fromStdString(worker_error_);
-  } else {
-    outcome_ = Outcome::Finished;
-    error_.clear();
-  }
+  outcome_ = workerOutcome();
+  error_ = outcome_ == Outcome::Failed ? QString::fromStdString(worker_error_) : QString();
   Q_EMIT finished(outcome_);
+}
+
+BackgroundTask::Outcome BackgroundTask::workerOutcome() const {
+  // A work that stops on cancel by throwing (from deep inside a library call) was cancelled, not failed.
+  if (progress_.cancelled()) return Outcome::Cancelled;
+  return worker_failed_ ? Outcome::Failed : Outcome::Finished;
 }
 
 BackgroundTask::Outcome BackgroundTask::run(QWidget* parent, const QString& title, const Work& work, QString* error) {

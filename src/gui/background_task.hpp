@@ -73,6 +73,7 @@ class BackgroundTask : public QObject {
  private:
   void onWorkerDone();
   void showProgress();
+  Outcome workerOutcome() const;  // after the worker was joined
 
   Work work_;
   TaskProgress progress_;
