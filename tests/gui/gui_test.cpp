@@ -21,6 +21,8 @@
 #include <Inventor/Qt/viewers/SoQtExaminerViewer.h>
 #include <Inventor/SbViewVolume.h>
 #include <Inventor/SoPath.h>
+#include <Inventor/SoPickedPoint.h>
+#include <Inventor/actions/SoRayPickAction.h>
 #include <Inventor/actions/SoSearchAction.h>
 #include <Inventor/nodes/SoCamera.h>
 #include <Inventor/nodes/SoCube.h>
@@ -541,6 +543,21 @@ QPoint cubeInFrontOfTheCamera(MainWindow& w, SoNode* cube) {
           static_cast<int>((1.0f - screen[1]) * static_cast<float>(gl->height()))};
 }
 
+// A pixel of the GL widget where a ray pick of the 3D view hits something below `part` (searched on a grid).
+std::optional<QPoint> pixelShowing(MainWindow& w, SoNode* part) {
+  SoQtExaminerViewer& viewer = w.viewer();
+  QWidget* gl = viewer.getGLWidget();
+  for (int y = gl->height() / 20; y < gl->height(); y += gl->height() / 20)
+    for (int x = gl->width() / 20; x < gl->width(); x += gl->width() / 20) {
+      SoRayPickAction pick(viewer.getViewportRegion());
+      pick.setPoint(SbVec2s(static_cast<short>(x), static_cast<short>(gl->height() - 1 - y)));
+      pick.apply(w.sceneRoot());
+      const SoPickedPoint* hit = pick.getPickedPoint();
+      if (hit != nullptr && hit->getPath()->containsNode(part)) return QPoint(x, y);
+    }
+  return std::nullopt;
+}
+
 // Picked in the 3D view (a real click in pick mode), the item's context menu (right button on the GL widget)
 // is the one the tree shows for it.
 TEST(SceneBrowser, ThePickedItemsContextMenuInTheViewIsTheTreesMenu) {
@@ -569,6 +586,28 @@ TEST(SceneBrowser, ThePickedItemsContextMenuInTheViewIsTheTreesMenu) {
   EXPECT_EQ(in_view, in_tree) << in_view.join(", ").toStdString() << " | " << in_tree.join(", ").toStdString();
   EXPECT_TRUE(in_view.contains("Delete")) << in_view.join(", ").toStdString();
   EXPECT_EQ(b.selectedNodes().front(), cube) << "the menu did not change the selection";
+
+  // A robot part picked by a click where the view shows robot 1: its menu in the view offers robot 1's
+  // widgets, as the tree's does.
+  SoNode* robot = w->setupView().robot(1).root();
+  const std::optional<QPoint> on_robot = pixelShowing(*w, robot);
+  ASSERT_TRUE(on_robot.has_value()) << "robot 1 is nowhere in the view";
+  QTest::mouseClick(gl, Qt::LeftButton, Qt::NoModifier, *on_robot);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !b.selectedNodes().empty() && b.selectedNodes().front() != cube; }, 2000));
+  SoNode* part = b.selectedNodes().front();
+  const QStringList robot_in_view = poppedUpMenu([&] {
+    QContextMenuEvent event(QContextMenuEvent::Mouse, *on_robot, gl->mapToGlobal(*on_robot));
+    QApplication::sendEvent(gl, &event);
+  });
+  const QRect part_rect = b.tree()->visualItemRect(b.itemOf(part));
+  const QStringList robot_in_tree = poppedUpMenu([&] {
+    QContextMenuEvent event(QContextMenuEvent::Mouse, part_rect.center(),
+                            b.tree()->viewport()->mapToGlobal(part_rect.center()));
+    QApplication::sendEvent(b.tree()->viewport(), &event);
+  });
+  EXPECT_EQ(robot_in_view, robot_in_tree) << robot_in_view.join(", ").toStdString();
+  EXPECT_TRUE(robot_in_view.contains("Robot 1...")) << robot_in_view.join(", ").toStdString();
+  EXPECT_FALSE(robot_in_view.contains("Robot 2..."));
   keepScreenshot(*w, "gui_view_context_menu");
 }
 
