@@ -202,6 +202,24 @@ TEST_F(SkillApplyPanelTest, CancelStopsTheInstantiationBetweenItsMaps) {
   EXPECT_TRUE(button->isEnabled());
 }
 
+// Nothing learned, or no scene: said in the panel, no worker started.
+TEST_F(SkillApplyPanelTest, NothingLearnedOrNoSceneIsSaidAndNothingRuns) {
+  const auto empty_db = *dir_ / "empty.sqlite";
+  std::filesystem::remove(empty_db);
+  const auto empty = storage::openStore("sqlite:" + empty_db.string());
+  SkillApplyPanel nothing_learned(panelContext(*window_, *empty));
+  EXPECT_EQ(nothing_learned.demonstrations(), 0);
+  nothing_learned.loadScene(sceneFile(at::demoScene(learned_->first_demo), "empty"));
+  EXPECT_EQ(nothing_learned.apply(), nullptr);
+  EXPECT_FALSE(nothing_learned.applying());
+  EXPECT_TRUE(nothing_learned.message().contains("no demonstrations of task 'knot-tying'"))
+      << nothing_learned.message().toStdString();
+  EXPECT_EQ(panel_->apply(), nullptr) << "no scene yet";
+  EXPECT_TRUE(panel_->message().startsWith("no scene")) << panel_->message().toStdString();
+  EXPECT_FALSE(panel_->saveSkill(*dir_ / "none.csv"));
+  EXPECT_FALSE(std::filesystem::exists(*dir_ / "none.csv"));
+}
+
 TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
   panel_->sceneFromSetup();
   ASSERT_TRUE(panel_->scene().has_value());

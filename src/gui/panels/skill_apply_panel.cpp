@@ -168,9 +168,14 @@ void SkillApplyPanel::buildUi() {
 }
 
 void SkillApplyPanel::refresh() {
-  demonstrations_ = skill::KnowledgeBase(context_.store).knowledge(task_).value("demonstrations", 0);
-  knowledge_label_->setText(
-      tr("knowledge of %1: %2 demonstrations").arg(QString::fromStdString(task_.name)).arg(demonstrations_));
+  try {
+    demonstrations_ = skill::KnowledgeBase(context_.store).knowledge(task_).value("demonstrations", 0);
+    knowledge_label_->setText(
+        tr("knowledge of %1: %2 demonstrations").arg(QString::fromStdString(task_.name)).arg(demonstrations_));
+  } catch (const std::exception& e) {  // a store that cannot be read: said, not fatal to the window
+    demonstrations_ = 0;
+    knowledge_label_->setText(tr("knowledge base not readable: %1").arg(QString::fromStdString(e.what())));
+  }
 }
 
 void SkillApplyPanel::setTask(const std::string& name_or_path) {
@@ -234,8 +239,16 @@ BackgroundTask* SkillApplyPanel::apply() {
     say(tr("no scene: load a SCENE.json or take the scene from the set-up"));
     return nullptr;
   }
-  // The store is read here, on the GUI thread; the worker only computes.
-  const nlohmann::json knowledge = skill::KnowledgeBase(context_.store).knowledge(task_);
+  // The store and the task's apply settings are read here, on the GUI thread; the worker only computes.
+  nlohmann::json knowledge;
+  skill::ApplySettings settings;
+  try {
+    knowledge = skill::KnowledgeBase(context_.store).knowledge(task_);
+    settings = skill::loadApplySettings(task_);
+  } catch (const std::exception& e) {  // ConfigError names file and key
+    say(QString::fromStdString(e.what()), true);
+    return nullptr;
+  }
   demonstrations_ = knowledge.value("demonstrations", 0);
   refresh();
   if (demonstrations_ == 0) {
@@ -246,7 +259,6 @@ BackgroundTask* SkillApplyPanel::apply() {
   result_.reset();
   primitives_->setRowCount(0);
   say(tr("applying %1 ...").arg(QString::fromStdString(task_.name)));
-  skill::ApplySettings settings = skill::loadApplySettings(task_);
   auto out = std::make_shared<skill::SkillResult>();
   const int maps = count2d(task_);
   job_ = new BackgroundTask(this, tr("Applying the skill"),
