@@ -1,5 +1,10 @@
 #include "panel_docking.hpp"
 
+#include <Inventor/SbBox.h>
+#include <Inventor/SbViewportRegion.h>
+#include <Inventor/actions/SoGetBoundingBoxAction.h>
+#include <Inventor/nodes/SoSeparator.h>
+
 #include <QDockWidget>
 #include <QStatusBar>
 #include <vector>
@@ -11,8 +16,19 @@
 #include "panels/panel_context.hpp"
 #include "panels/skill_apply_panel.hpp"
 #include "panels/task_editor.hpp"
+#include "scene_browser.hpp"
 
 namespace aramis::gui {
+
+namespace {
+
+SkillApplyPanel* skillApplyPanel(MainWindow& window, const PanelContext& context) {
+  auto* panel = new SkillApplyPanel(context);
+  panel->setObstacleSource([&window] { return sceneObjectObstacles(window); });
+  return panel;
+}
+
+}  // namespace
 
 PanelContext panelContext(MainWindow& window, storage::Store& store) {
   const SetUp& setup = window.model().setup();
@@ -28,6 +44,27 @@ PanelContext panelContext(MainWindow& window, storage::Store& store) {
       [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); }};
 }
 
+std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window) {
+  std::vector<SceneObstacle> out;
+  SoSeparator* objects = window.sceneBrowser().editableRoot();
+  for (int i = 0; i < objects->getNumChildren(); ++i) {
+    SoGetBoundingBoxAction box{SbViewportRegion()};
+    box.apply(objects->getChild(i));  // the scene objects' group has no transform above it in the stage
+    const SbBox3f b = box.getBoundingBox();
+    if (b.isEmpty()) continue;
+    float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
+    b.getBounds(x0, y0, z0, x1, y1, z1);
+    SceneObstacle o;
+    o.type = SceneObstacle::Type::Box;
+    o.center_mm =
+        kin::Vector3(0.5 * (double{x0} + double{x1}), 0.5 * (double{y0} + double{y1}), 0.5 * (double{z0} + double{z1}));
+    o.half_mm =
+        kin::Vector3(0.5 * (double{x1} - double{x0}), 0.5 * (double{y1} - double{y0}), 0.5 * (double{z1} - double{z0}));
+    out.push_back(o);
+  }
+  return out;
+}
+
 void dockPanels(MainWindow& window, storage::Store& store) {
   const PanelContext context = panelContext(window, store);
   // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
@@ -36,7 +73,7 @@ void dockPanels(MainWindow& window, storage::Store& store) {
   for (QDockWidget* dock :
        {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Trajectories and learning"), new LearningPanel(context), Qt::RightDockWidgetArea),
-        window.addPanel(QObject::tr("Apply skill"), new SkillApplyPanel(context), Qt::RightDockWidgetArea),
+        window.addPanel(QObject::tr("Apply skill"), skillApplyPanel(window, context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Task editor"), new TaskEditor, Qt::RightDockWidgetArea)}) {
     window.tabifyDockWidget(first, dock);
     docks.push_back(dock);

@@ -4,10 +4,15 @@
 // independently of the instantiation code (expectCorrect); the overlay holds the instantiated paths, the preview
 // moves the robots of the 3D view so that their tips (forward kinematics of the shown joints) lie on the paths;
 // a scene with an obstacle on a learned goal is refused with the instantiator's reason; cancel stops the
-// instantiation between its virtual-obstacle maps. Screenshots: gui_skill_apply*.png in the build folder.
+// instantiation between its virtual-obstacle maps; the scene from the set-up takes the tips of the view and the
+// scene objects as obstacles. Screenshots: gui_skill_apply*.png in the build folder.
 #include <gtest/gtest.h>
 
 #include <Inventor/Qt/SoQt.h>
+#include <Inventor/SoPath.h>
+#include <Inventor/actions/SoSearchAction.h>
+#include <Inventor/nodes/SoCube.h>
+#include <Inventor/nodes/SoSeparator.h>
 #include <Inventor/nodes/SoTransform.h>
 
 #include <QApplication>
@@ -17,11 +22,13 @@
 #include <QTest>
 
 #include "../skill/apply_support.hpp"
+#include "../unit/test_support.hpp"
 #include "aramis/view/so_robot_view.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "main_window.hpp"
 #include "panel_docking.hpp"
 #include "panels/skill_apply_panel.hpp"
+#include "scene_browser.hpp"
 #include "simulated_setup_model.hpp"
 
 namespace aramis::gui {
@@ -221,9 +228,34 @@ TEST_F(SkillApplyPanelTest, NothingLearnedOrNoSceneIsSaidAndNothingRuns) {
 }
 
 TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
+  // A cube of the scene objects, moved to a random place and size: the scene's one obstacle is its box.
+  SceneBrowser& browser = window_->sceneBrowser();
+  browser.selectNode(browser.editableRoot());
+  auto* cube = static_cast<SoSeparator*>(browser.insertShape(SceneBrowser::Shape::Cube));
+  test::Random rnd(31);
+  const kin::Vector3 where = rnd.unitVector() * rnd.uniform(0.0, 300.0) + kin::Vector3(0, 1200, 0);
+  const kin::Vector3 size(rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0));
+  static_cast<SoTransform*>(cube->getChild(0))
+      ->translation.setValue(static_cast<float>(where.x()), static_cast<float>(where.y()),
+                             static_cast<float>(where.z()));
+  SoSearchAction find;
+  find.setType(SoCube::getClassTypeId());
+  find.apply(cube);
+  ASSERT_NE(find.getPath(), nullptr);
+  auto* shape = static_cast<SoCube*>(find.getPath()->getTail());
+  shape->width = static_cast<float>(size.x());
+  shape->height = static_cast<float>(size.y());
+  shape->depth = static_cast<float>(size.z());
+  panel_->setObstacleSource([this] { return sceneObjectObstacles(*window_); });
   panel_->sceneFromSetup();
   ASSERT_TRUE(panel_->scene().has_value());
   const Scene& scene = *panel_->scene();
+  ASSERT_EQ(scene.obstacles.size(), 1U);
+  EXPECT_TRUE(scene.obstacles[0].type == SceneObstacle::Type::Box);
+  EXPECT_LT((scene.obstacles[0].center_mm - where).norm(), 1e-3);
+  EXPECT_LT((scene.obstacles[0].half_mm - 0.5 * size).norm(), 1e-3);
+  EXPECT_TRUE(scene.obstacles[0].contains(where));
+  EXPECT_EQ(panel_->overlay().markerCount(), scene.tracks.size() + 1) << "start tips and the obstacle";
   EXPECT_EQ(scene.tracks.size(), panel_->task().tracks.size());
   for (const auto& [id, state] : scene.tracks) {
     const Track& t = window_->model().setup().track(id);

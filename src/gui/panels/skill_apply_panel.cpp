@@ -208,6 +208,8 @@ void SkillApplyPanel::sceneFromSetup() {
   }
   if (!s.tracks.empty()) s.thread_end_mm = s.tracks.rbegin()->second.basis_T_tip.translation();
   s.obstacles = obstacles_;
+  if (obstacle_source_)
+    for (const SceneObstacle& o : obstacle_source_()) s.obstacles.push_back(o);
   scene_ = std::move(s);
   showScene();
 }

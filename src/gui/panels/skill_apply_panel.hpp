@@ -10,6 +10,7 @@
 // (io::writeTrajectoryCsv, atomic).
 #include <QWidget>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <optional>
@@ -42,8 +43,10 @@ class SkillApplyPanel : public QWidget {
   void setTask(const std::string& name_or_path);
   void loadScene(const std::filesystem::path& file);
   // The scene of the set-up now: each task track's current tip (closed grip where the task starts closed),
-  // the obstacles of the last loaded scene kept.
+  // the obstacles of the last loaded scene and those of the obstacle source (the 3D view's scene objects).
   void sceneFromSetup();
+  using ObstacleSource = std::function<std::vector<SceneObstacle>()>;
+  void setObstacleSource(ObstacleSource source) { obstacle_source_ = std::move(source); }
   const skill::Task& task() const { return task_; }
   const std::optional<Scene>& scene() const { return scene_; }
   // Demonstrations the store holds for the task (re-read by refresh()).
@@ -84,6 +87,7 @@ class SkillApplyPanel : public QWidget {
   std::unique_ptr<OverlayLayer> overlay_;
   std::optional<Scene> scene_;
   std::vector<SceneObstacle> obstacles_;  // of the last loaded scene
+  ObstacleSource obstacle_source_;
   int demonstrations_ = 0;
   std::optional<skill::SkillResult> result_;
   BackgroundTask* job_ = nullptr;
