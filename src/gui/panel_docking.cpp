@@ -53,13 +53,12 @@ std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window) {
     const SbBox3f b = box.getBoundingBox();
     if (b.isEmpty()) continue;
     float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
+    const auto d = [](float v) { return static_cast<double>(v); };
     b.getBounds(x0, y0, z0, x1, y1, z1);
     SceneObstacle o;
     o.type = SceneObstacle::Type::Box;
-    o.center_mm =
-        kin::Vector3(0.5 * (double{x0} + double{x1}), 0.5 * (double{y0} + double{y1}), 0.5 * (double{z0} + double{z1}));
-    o.half_mm =
-        kin::Vector3(0.5 * (double{x1} - double{x0}), 0.5 * (double{y1} - double{y0}), 0.5 * (double{z1} - double{z0}));
+    o.center_mm = kin::Vector3(0.5 * (d(x0) + d(x1)), 0.5 * (d(y0) + d(y1)), 0.5 * (d(z0) + d(z1)));
+    o.half_mm = kin::Vector3(0.5 * (d(x1) - d(x0)), 0.5 * (d(y1) - d(y0)), 0.5 * (d(z1) - d(z0)));
     out.push_back(o);
   }
   return out;
