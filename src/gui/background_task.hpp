@@ -52,7 +52,7 @@ class BackgroundTask : public QObject {
   BackgroundTask(const BackgroundTask&) = delete;
   BackgroundTask& operator=(const BackgroundTask&) = delete;
 
-  void start();
+  void start();  // once per task: a cancelled task stays cancelled (make a new one to run again)
   bool running() const { return thread_ != nullptr; }
   void cancel() { progress_.cancel(); }
   Outcome outcome() const { return outcome_; }
