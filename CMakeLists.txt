@@ -17,6 +17,14 @@ option(ARAMIS_BUILD_GUI "Build the Coin3D views and the Qt application" ON)
 option(ARAMIS_BUILD_BENCHMARKS "Build Google Benchmark binaries" ON)
 option(ARAMIS_BUILD_TESTS "Build the GoogleTest suite" ON)
 set(ARAMIS_SANITIZE "" CACHE STRING "Sanitizer set: '', 'address' (ASan+UBSan) or 'thread'")
+option(ARAMIS_UNITY_BUILD "Compile each target's sources in batches of 8 (one compiler run parses the shared \
+Eigen/gtest headers once per batch); tools/dev.sh uses it for the sanitizer builds" OFF)
+if(ARAMIS_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 8)
+  # A batch includes its sources, so g++ judges their anonymous-namespace types as if they sat in a header.
+  add_compile_options(-Wno-subobject-linkage)
+endif()
 
 include(cmake/Warnings.cmake)
 include(cmake/Sanitizers.cmake)

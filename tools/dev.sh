@@ -90,8 +90,13 @@ build_dir() {
   cmake --build "$1" -j "$JOBS"
 }
 
+# -O2 with line tables only (-g1): stack traces and profiles keep file:line, and the build takes about a quarter
+# less compile time than with full debug information (configure your own tree with -g to step through locals).
+MAIN_FLAGS="-O2 -g1 -DNDEBUG"
+
 configure_main() {
-  configure "$BUILD_DIR" -DARAMIS_SANITIZE= -DARAMIS_BUILD_GUI=ON -DARAMIS_BUILD_BENCHMARKS=ON -DARAMIS_BUILD_TESTS=ON
+  configure "$BUILD_DIR" -DARAMIS_SANITIZE= -DARAMIS_BUILD_GUI=ON -DARAMIS_BUILD_BENCHMARKS=ON -DARAMIS_BUILD_TESTS=ON \
+    -DARAMIS_UNITY_BUILD=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$MAIN_FLAGS"
 }
 
 cmd_build() {
@@ -166,11 +171,14 @@ stage_ctest() {
 # Sanitizer builds: -O1 keeps the build and the run quick; -g1 (line tables) is all a sanitizer report needs for
 # file:line in its stack traces, and compiles about a quarter faster than full debug information.
 SANITIZER_FLAGS="-O1 -g1 -DNDEBUG"
+# The sanitizer builds compile in unity batches (ARAMIS_UNITY_BUILD): a clean build takes about half the CPU time.
+# The main build stays one source per compiler run, so clang-tidy's compile database names every file.
+SANITIZER_CMAKE=(-DARAMIS_UNITY_BUILD=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS")
 
 stage_asan_build() {
   # ASan+UBSan (cmake/Sanitizers.cmake) on everything headless.
   configure "$ASAN_BUILD_DIR" -DARAMIS_SANITIZE=address -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
-    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS"
+    -DARAMIS_BUILD_TESTS=ON "${SANITIZER_CMAKE[@]}"
   build_dir "$ASAN_BUILD_DIR"
 }
 
@@ -188,7 +196,7 @@ stage_asan_ctest() {
 # tests/CMakeLists.txt); the other test programs stay unbuilt and their labels are not selected.
 stage_tsan_build() {
   configure "$TSAN_BUILD_DIR" -DARAMIS_SANITIZE=thread -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
-    -DARAMIS_BUILD_TESTS=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS"
+    -DARAMIS_BUILD_TESTS=ON "${SANITIZER_CMAKE[@]}"
   cmake --build "$TSAN_BUILD_DIR" -j "$JOBS" --target aramis_threaded_tests
 }
 

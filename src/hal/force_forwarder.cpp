@@ -16,7 +16,7 @@ namespace aramis::hal {
 
 namespace {
 
-constexpr const char* kLog = "aramis-forced";
+constexpr const char* kForwarderLog = "aramis-forced";
 constexpr int kMaxRecordsPerWake = 512;  // bounded work per wake-up, so control and stall checks keep running
 
 UniqueFd connectUdp(const std::string& host, std::uint16_t port) {
@@ -56,7 +56,7 @@ void ForceForwarder::run(const std::atomic<bool>& stop, std::atomic<bool>& reset
   const double start = monotonicSeconds();
   last_frame_s_ = start;
   for (auto& b : buckets_) b = {config_.flood_factor * config_.rate_hz * 0.05 + 1.0, start};
-  logLine(kLog,
+  logLine(kForwarderLog,
           "forwarding " + source_->describe() + " to udp:" + config_.udp_host + ":" + std::to_string(config_.udp_port));
   while (!stop.load(std::memory_order_acquire)) {
     pollfd fds[2] = {{source_open_ ? source_->fd() : -1, POLLIN, 0}, {udp_.get(), POLLIN, 0}};
@@ -68,7 +68,7 @@ void ForceForwarder::run(const std::atomic<bool>& stop, std::atomic<bool>& reset
     if (!source_open_) tryReconnect(now);
     checkStall(now);
   }
-  logLine(kLog, "stopped: " + summaryJson());
+  logLine(kForwarderLog, "stopped: " + summaryJson());
 }
 
 void ForceForwarder::drainSource(double now) {
@@ -79,7 +79,7 @@ void ForceForwarder::drainSource(double now) {
     if (r == CanRead::Closed) {
       source_open_ = false;
       last_reconnect_s_ = now;
-      logLine(kLog, "source " + source_->describe() + " closed; reconnecting every " +
+      logLine(kForwarderLog, "source " + source_->describe() + " closed; reconnecting every " +
                         std::to_string(static_cast<int>(config_.reconnect_period_s * 1000)) + " ms");
       return;
     }
@@ -103,7 +103,7 @@ void ForceForwarder::handleFrame(const can_frame& frame, double now) {
     return;
   }
   if (stalled_) {
-    logLine(kLog, "resumed: frames from " + source_->describe() + " again after " +
+    logLine(kForwarderLog, "resumed: frames from " + source_->describe() + " again after " +
                       std::to_string(now - last_frame_s_) + " s");
     stalled_ = false;
   }
@@ -111,7 +111,7 @@ void ForceForwarder::handleFrame(const can_frame& frame, double now) {
   if (!admit(m.instrument, now)) {
     ++counts_.dropped_flood;
     if (now - flood_logged_s_ >= 1.0) {
-      logLine(kLog, "flood: frames above " + std::to_string(config_.flood_factor * config_.rate_hz) +
+      logLine(kForwarderLog, "flood: frames above " + std::to_string(config_.flood_factor * config_.rate_hz) +
                         " Hz per instrument dropped (" + std::to_string(counts_.dropped_flood) + " so far)");
       flood_logged_s_ = now;
     }
@@ -146,21 +146,21 @@ void ForceForwarder::handleControl() {
     if (command == kForceControlResetOffsets)
       applyReset("control datagram");
     else
-      logLine(kLog, "ignored a control datagram of " + std::to_string(n) + " bytes (not a known command)");
+      logLine(kForwarderLog, "ignored a control datagram of " + std::to_string(n) + " bytes (not a known command)");
   }
 }
 
 void ForceForwarder::applyReset(const char* why) {
   const int reset = decoder_.resetOffsets();
   ++counts_.offset_resets;
-  logLine(kLog, std::string("offset reset (") + why + "): " + std::to_string(reset) + " instrument(s) zeroed");
+  logLine(kForwarderLog, std::string("offset reset (") + why + "): " + std::to_string(reset) + " instrument(s) zeroed");
 }
 
 void ForceForwarder::checkStall(double now) {
   if (stalled_ || !source_open_ || now - last_frame_s_ < config_.stall_timeout_s) return;
   stalled_ = true;
   ++counts_.stalls;
-  logLine(kLog, "stall: no measurement frame from " + source_->describe() + " for " +
+  logLine(kForwarderLog, "stall: no measurement frame from " + source_->describe() + " for " +
                     std::to_string(static_cast<int>(config_.stall_timeout_s * 1000)) + " ms; still waiting");
 }
 
@@ -173,7 +173,7 @@ void ForceForwarder::tryReconnect(double now) {
     ++counts_.reconnects;
     last_frame_s_ = now;
     stalled_ = false;
-    logLine(kLog, "reconnected to " + source_->describe());
+    logLine(kForwarderLog, "reconnected to " + source_->describe());
   }
 }
 

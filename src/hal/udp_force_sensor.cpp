@@ -12,7 +12,7 @@
 namespace aramis::hal {
 
 namespace {
-constexpr const char* kLog = "force-sensor";
+constexpr const char* kSensorLog = "force-sensor";
 }
 
 UdpForceSensor::UdpForceSensor(UdpForceSensorConfig config)
@@ -105,7 +105,7 @@ std::optional<ForceReading> UdpForceSensor::latest(int instrument) {
 void UdpForceSensor::resetOffsets() {
   const std::uint64_t sender = sender_.load(std::memory_order_relaxed);
   if (sender == 0) {
-    logLine(kLog, "offset reset: no force datagram received yet, nothing to reset");
+    logLine(kSensorLog, "offset reset: no force datagram received yet, nothing to reset");
     return;
   }
   sockaddr_in to{};
@@ -114,7 +114,7 @@ void UdpForceSensor::resetOffsets() {
   to.sin_port = htons(static_cast<std::uint16_t>(sender & 0xFFFFU));
   const auto packet = encodeForceControl(kForceControlResetOffsets);
   if (::sendto(fd_.get(), packet.data(), packet.size(), 0, reinterpret_cast<const sockaddr*>(&to), sizeof to) < 0)
-    logLine(kLog, "offset reset: cannot send the control datagram: " + errnoText(errno));
+    logLine(kSensorLog, "offset reset: cannot send the control datagram: " + errnoText(errno));
 }
 
 UdpForceCounts UdpForceSensor::counts() const {

@@ -37,15 +37,16 @@ std::string upper(std::string s) {
   return s;
 }
 
-struct Outgoing {
-  Clock::time_point due;
-  std::vector<std::uint8_t> bytes;
-  bool foreign = false;
-};
-
 }  // namespace
 
 struct SimRobot::Impl {
+  // A reply waiting for its (simulated) transport delay.
+  struct Outgoing {
+    Clock::time_point due;
+    std::vector<std::uint8_t> bytes;
+    bool foreign = false;
+  };
+
   RobotDescription desc;
   SimRobotOptions opt;
   hal::net::Fd listener, udp, foreign_udp;

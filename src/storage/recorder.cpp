@@ -7,14 +7,13 @@
 #include <condition_variable>
 
 #include "sample_spool.hpp"
+#include "schema.hpp"
 
 namespace aramis::storage {
 
 namespace {
 
 using Clock = std::chrono::steady_clock;
-
-double unixNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 Clock::duration seconds(double s) {
   return std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s));

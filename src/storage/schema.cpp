@@ -11,8 +11,6 @@ namespace {
 
 using Kind = StoreError::Kind;
 
-double unixNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
-
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r\n");
   if (b == std::string::npos) return {};
@@ -21,6 +19,8 @@ std::string trim(const std::string& s) {
 }
 
 }  // namespace
+
+double unixNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
 
 std::vector<std::string> splitStatements(const std::string& sql) {
   std::string code;

@@ -23,4 +23,7 @@ int migrate(SqlConnection& connection);
 // Statements of one migration file: '--' comments dropped, split at ';'.
 std::vector<std::string> splitStatements(const std::string& sql);
 
+// Seconds since the Unix epoch (the store's time stamps of sessions, trajectories and migrations).
+double unixNow();
+
 }  // namespace aramis::storage

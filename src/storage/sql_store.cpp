@@ -13,8 +13,6 @@ namespace {
 
 using Kind = StoreError::Kind;
 
-double unixNow() { return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count(); }
-
 const char* const kSampleColumns =
     "session_id, track, seq, t, x, y, z, qw, qx, qy, qz, j1, j2, j3, j4, j5, j6, grip, fx, fy, fz, pedals, "
     "switches, activity";
