@@ -15,8 +15,10 @@ namespace aramis::gui {
 
 namespace {
 
-int toSteps(double rad) { return static_cast<int>(std::lround(kin::rad2deg(rad) * QInstrumentWidget::kStepsPerDeg)); }
-double toRad(int steps) { return kin::deg2rad(static_cast<double>(steps) / QInstrumentWidget::kStepsPerDeg); }
+int instrumentSteps(double rad) {
+  return static_cast<int>(std::lround(kin::rad2deg(rad) * QInstrumentWidget::kStepsPerDeg));
+}
+double instrumentRad(int steps) { return kin::deg2rad(static_cast<double>(steps) / QInstrumentWidget::kStepsPerDeg); }
 
 double jointOf(const hal::InstrumentJoints& q, int joint) {
   switch (joint) {
@@ -45,9 +47,9 @@ QInstrumentWidget::QInstrumentWidget(SetupModel& model, int track_id, QWidget* p
     auto* s = new QSlider(Qt::Horizontal, box);
     s->setObjectName(names[j]);
     const bool fixed = !d.has_wrist && j != kShaftRoll;  // an endoscope has only its shaft rotation
-    s->setRange(fixed ? 0 : toSteps(limits[j]->min_rad), fixed ? 0 : toSteps(limits[j]->max_rad));
+    s->setRange(fixed ? 0 : instrumentSteps(limits[j]->min_rad), fixed ? 0 : instrumentSteps(limits[j]->max_rad));
     s->setEnabled(!fixed);
-    s->setValue(toSteps(jointOf(now, j)));
+    s->setValue(instrumentSteps(jointOf(now, j)));
     connect(s, &QSlider::valueChanged, this, [this] { model_.commandInstrument(track_id_, sliderJoints()); });
     sliders_[i] = s;
     values_[i] = new QLabel(box);
@@ -62,7 +64,7 @@ QInstrumentWidget::QInstrumentWidget(SetupModel& model, int track_id, QWidget* p
 }
 
 hal::InstrumentJoints QInstrumentWidget::sliderJoints() const {
-  const auto v = [this](int j) { return toRad(sliders_[static_cast<std::size_t>(j)]->value()); };
+  const auto v = [this](int j) { return instrumentRad(sliders_[static_cast<std::size_t>(j)]->value()); };
   return {v(kShaftRoll), v(kWrist), v(kFinger1), v(kFinger2)};
 }
 
