@@ -103,6 +103,33 @@ void applyEndGrip(const TaskletDef& def, Piece& piece) {
   piece = Piece(std::move(pts));
 }
 
+Scene sceneWithStartPostures(const Context& c) {
+  Scene scene = c.scene;
+  for (Track& t : scene.setup.tracks)
+    if (const auto it = c.start_joints.find(t.id); it != c.start_joints.end()) t.home = it->second.robot;
+  return scene;
+}
+
+std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transform& basis_T_tip) {
+  const kin::ArmKinematics arm = track.kinematics();
+  const kin::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
+  if (!nearest.ok) return {};
+  std::vector<kin::ArmJoints> out{nearest.joints};
+  kin::IkSolutions all;
+  arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
+  const kin::Branch b = arm.robotIk().classify(nearest.joints.robot);
+  std::vector<kin::Joints> others;
+  for (const kin::IkSolution& s : all)
+    if (s.branch.shoulder_back == b.shoulder_back && s.branch.elbow_down == b.elbow_down &&
+        (s.q - nearest.joints.robot).norm() > 1e-6)
+      others.push_back(s.q);
+  std::sort(others.begin(), others.end(), [&](const kin::Joints& x, const kin::Joints& y) {
+    return (x - track.home).norm() < (y - track.home).norm();
+  });
+  for (const kin::Joints& q : others) out.push_back({q, nearest.joints.instrument});
+  return out;
+}
+
 namespace {
 
 double msSince(std::chrono::steady_clock::time_point t0) {
@@ -169,6 +196,24 @@ double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
 
 }  // namespace
 
+// One instantiation with the context's start postures: tasklets, schedule, sampling, check (throws Refusal).
+void attempt(Context& c, SkillResult& result) {
+  using Clock = std::chrono::steady_clock;
+  auto t = Clock::now();
+  instantiateAll(c);
+  result.timing_ms["instantiate"] += msSince(t);
+  t = Clock::now();
+  schedule(c.task, c.done);
+  result.primitives = primitiveList(c.task, c.done);
+  result.timing_ms["schedule"] += msSince(t);
+  t = Clock::now();
+  result.recording = sampleTracks(c.task, c.initial, c.done, cycleOf(c.settings, c.scene, c.task));
+  result.timing_ms["sample"] += msSince(t);
+  t = Clock::now();
+  checkSkill(c, result.recording, result.primitives);
+  result.timing_ms["check"] += msSince(t);
+}
+
 }  // namespace inst
 
 VobsBackend cpuVobsBackend(int threads) {
@@ -203,26 +248,42 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   result.basis_T_task = c.basis_T_task;
   result.timing_ms["vobs"] = 0.0;
   result.timing_ms["fluid"] = 0.0;
-  try {
-    auto t = Clock::now();
-    inst::instantiateAll(c);
-    result.timing_ms["instantiate"] = inst::msSince(t);
-    t = Clock::now();
-    inst::schedule(task_, c.done);
-    result.primitives = inst::primitiveList(task_, c.done);
-    result.timing_ms["schedule"] = inst::msSince(t);
-    t = Clock::now();
-    result.recording = inst::sampleTracks(task_, c.initial, c.done, inst::cycleOf(settings_, scene, task_));
-    result.timing_ms["sample"] = inst::msSince(t);
-    t = Clock::now();
-    inst::checkSkill(c, result.recording, result.primitives);
-    result.timing_ms["check"] = inst::msSince(t);
-  } catch (const inst::Refusal& e) {
-    result.ok = false;
-    result.reason = e.what();
-    result.recording = {};
-    result.timing_ms["total"] = inst::msSince(t_total);
-    return result;
+  // Start postures per track (the scene gives tip poses, not joints): the one nearest home first; a refusal that
+  // names a track's posture (a joint limit or speed along its motion, its fluid blocked) is retried from that
+  // track's next posture, so that a wrist on the wrong side of its singularity does not refuse a feasible scene.
+  std::map<int, std::vector<kin::ArmJoints>> postures;
+  std::map<int, std::size_t> choice;
+  for (const TrackDef& t : task_.tracks)
+    postures[t.id] = inst::startPostures(scene.setup.track(t.id), scene.track(t.id).basis_T_tip);
+  std::string first_reason;
+  int tried = 0;
+  for (;;) {
+    ++tried;
+    c.done.clear();
+    result.fluids.clear();
+    c.start_joints.clear();
+    for (const auto& [id, list] : postures)
+      if (!list.empty()) c.start_joints[id] = list[std::min(choice[id], list.size() - 1)];
+    try {
+      inst::attempt(c, result);
+      break;
+    } catch (const inst::Refusal& e) {
+      if (first_reason.empty()) first_reason = e.what();
+      const int k = e.postureTrack();
+      if (k > 0 && choice[k] + 1 < postures[k].size() && tried < settings_.max_postures_tried) {
+        ++choice[k];
+        continue;
+      }
+      result.ok = false;
+      result.reason = first_reason;
+      if (tried > 1)
+        result.reason += " (refused from " + std::to_string(tried) + " combinations of start postures; last: " +
+                         e.what() + ")";
+      result.recording = {};
+      result.primitives.clear();
+      result.timing_ms["total"] = inst::msSince(t_total);
+      return result;
+    }
   }
   result.ok = true;
   for (const auto& [id, samples] : result.recording.tracks)

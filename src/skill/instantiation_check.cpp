@@ -35,13 +35,15 @@ std::string at(double t) {
 
 void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b, double dt,
                       const std::string& place, double t) {
+  const int id = track.id;
   for (int j = 0; j < kin::kRobotDof; ++j) {
     const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
     const double limit = track.robot.chain.limits(j).max_speed_rad_s;
     if (v > limit)
       throw Refusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
                     std::to_string(kin::rad2deg(v)) + " deg/s, limit " + std::to_string(kin::rad2deg(limit)) +
-                    "): a posture change or singularity");
+                    "): a posture change or singularity",
+                    id);
   }
   if (!track.instrument.has_wrist) return;
   const kin::InstrumentGeometry& g = track.instrument.geometry;
@@ -51,7 +53,8 @@ void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::Ar
   if (yaw > g.yaw.max_speed_rad_s || pitch > g.pitch.max_speed_rad_s || roll > g.roll.max_speed_rad_s)
     throw Refusal(place + at(t) + ": instrument wrist joints too fast (yaw " + std::to_string(kin::rad2deg(yaw)) +
                   ", pitch " + std::to_string(kin::rad2deg(pitch)) + ", roll " + std::to_string(kin::rad2deg(roll)) +
-                  " deg/s)");
+                  " deg/s)",
+                  id);
 }
 
 // IK of every sample of one track, with the speed and obstacle checks on the way.
@@ -61,14 +64,15 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   const kin::ArmKinematics arm = track.kinematics();
   std::vector<kin::ArmJoints> joints;
   joints.reserve(samples.size());
-  kin::ArmJoints current{track.home, {}};
+  const auto start = c.start_joints.find(id);
+  kin::ArmJoints current = start != c.start_joints.end() ? start->second : kin::ArmJoints{track.home, {}};
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const io::TrajectorySample& s = samples[i];
     kin::Transform pose = kin::Transform::Identity();
     pose.linear() = s.orientation.toRotationMatrix();
     pose.translation() = s.position;
     const kin::ArmSolution sol = arm.solve(pose, current);
-    if (!sol.ok) throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")");
+    if (!sol.ok) throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")", id);
     for (std::size_t k = 0; k < c.scene.obstacles.size(); ++k)
       if (c.scene.obstacles[k].contains(s.position))
         throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": the tip enters scene obstacle " + std::to_string(k));

@@ -15,10 +15,17 @@ namespace aramis::skill::inst {
 using Vec = Eigen::Vector3d;
 using Quat = Eigen::Quaterniond;
 
-// A refusal: no safe instantiation; the message names track, tasklet and what failed.
+// A refusal: no safe instantiation; the message names track, tasklet and what failed. `posture_track` names the
+// track whose robot posture failed (joint limit or speed, a blocked fluid), where another start posture of that
+// track may succeed; 0 otherwise.
 class Refusal : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit Refusal(const std::string& what, int posture_track = 0)
+      : std::runtime_error(what), posture_track_(posture_track) {}
+  int postureTrack() const { return posture_track_; }
+
+ private:
+  int posture_track_ = 0;
 };
 
 struct Waypoint {
@@ -76,6 +83,7 @@ struct Context {
   Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
   double tip_speed_max_mm_s = 150.0;
   std::map<int, TrackState> initial;                // scene state per track
+  std::map<int, kin::ArmJoints> start_joints;       // the posture chosen at the scene pose, per track
   std::map<std::string, TaskletInstance> done;      // instantiated so far, by id
   std::vector<FluidInstance>* fluids = nullptr;     // 2d primitives' grids
   std::map<std::string, double>* timing = nullptr;  // accumulated ms
@@ -85,6 +93,15 @@ struct Context {
   Vec dirToBasis(const Vec& task_d) const { return basis_T_task.linear() * task_d; }
   Quat toBasis(const Quat& task_q) const;
 };
+
+// The scene with every track's set-up home replaced by its chosen start posture: the virtual-obstacle problem
+// takes each arm's branch from the IK solution nearest home at the scene pose.
+Scene sceneWithStartPostures(const Context& c);
+
+// The robot postures at a track's scene pose that a skill may start from: the solution nearest the set-up's home
+// first, then the other in-limit solutions of the same shoulder and elbow branch (wrist flipped, joint turns of
+// 2 pi), nearest home first. Empty when the pose is not reachable.
+std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transform& basis_T_tip);
 
 // "track 2 (left), tasklet 2.3 (linear)"
 std::string describe(const Task& task, const TaskletRef& id);

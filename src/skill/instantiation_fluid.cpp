@@ -148,13 +148,13 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   fluid::FlagGrid flags;
   // The kernel takes the robot branch from the track's scene pose; near a wrist singularity that branch need not
   // be the one the motion uses, so the track's pose is moved to where the primitive starts (its orientation kept).
-  Scene scene = c.scene;
+  Scene scene = sceneWithStartPostures(c);
   scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
   try {
     const fluid::VirtualObstacleProblem problem(scene, def.id.track, plane, c.settings.sub);
     flags = fluid::obstacleCells(c.vobs(problem), plane.cells(), c.settings.sub);
   } catch (const fluid::VobsError& e) {
-    throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what());
+    throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what(), def.id.track);
   }
   (*c.timing)["vobs"] += msSince(t);
   fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
@@ -197,7 +197,8 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   (*c.timing)["fluid"] += msSince(t);
   if (!traced.reached_end)
     throw Refusal(describe(c.task, def.id) + ": the fluid does not carry the tip to the learned end (" +
-                  cells(traced.end_distance_cells) + " cells short): the way is blocked");
+                  cells(traced.end_distance_cells) + " cells short): the way is blocked",
+                  def.id.track);
   FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
   fi.traced.push_back(l.points.front());
   for (const fluid::PathSample& s : traced.samples) fi.traced.push_back(plane.toBasis(s.xy));

@@ -64,7 +64,8 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
-               "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "planning", "comment"});
+               "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried", "planning",
+               "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));
@@ -82,6 +83,8 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   s.instrument_contacts = boolean(r, "instrument_contacts", s.instrument_contacts);
   s.threads = static_cast<int>(r.number("threads", s.threads));
   if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
+  s.max_postures_tried = static_cast<int>(r.number("max_postures_tried", s.max_postures_tried));
+  if (s.max_postures_tried < 1 || s.max_postures_tried > 64) r.child("max_postures_tried").fail("must be within 1..64");
   s.planning = r.string("planning", s.planning);
 }
 

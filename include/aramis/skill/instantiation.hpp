@@ -48,6 +48,7 @@ struct ApplySettings {
   double cycle_s = 0.0;                // output sample period; 0: the shortest robot cycle of the set-up
   bool instrument_contacts = false;    // an instrument's wrist may touch another instrument (thread round a jaw)
   int threads = 1;                     // fluid solver threads
+  int max_postures_tried = 8;          // instantiations tried from other start postures after a posture refusal
   std::string planning = "default";    // planning settings with the Cartesian tip speed limit
   std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
 };
