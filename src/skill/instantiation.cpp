@@ -277,8 +277,8 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
       result.ok = false;
       result.reason = first_reason;
       if (tried > 1)
-        result.reason += " (refused from " + std::to_string(tried) + " combinations of start postures; last: " +
-                         e.what() + ")";
+        result.reason +=
+            " (refused from " + std::to_string(tried) + " combinations of start postures; last: " + e.what() + ")";
       result.recording = {};
       result.primitives.clear();
       result.timing_ms["total"] = inst::msSince(t_total);

@@ -41,8 +41,8 @@ void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::Ar
     const double limit = track.robot.chain.limits(j).max_speed_rad_s;
     if (v > limit)
       throw Refusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
-                    std::to_string(kin::rad2deg(v)) + " deg/s, limit " + std::to_string(kin::rad2deg(limit)) +
-                    "): a posture change or singularity",
+                        std::to_string(kin::rad2deg(v)) + " deg/s, limit " + std::to_string(kin::rad2deg(limit)) +
+                        "): a posture change or singularity",
                     id);
   }
   if (!track.instrument.has_wrist) return;
@@ -52,8 +52,8 @@ void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::Ar
   const double roll = std::abs(b.instrument.roll_rad - a.instrument.roll_rad) / dt;
   if (yaw > g.yaw.max_speed_rad_s || pitch > g.pitch.max_speed_rad_s || roll > g.roll.max_speed_rad_s)
     throw Refusal(place + at(t) + ": instrument wrist joints too fast (yaw " + std::to_string(kin::rad2deg(yaw)) +
-                  ", pitch " + std::to_string(kin::rad2deg(pitch)) + ", roll " + std::to_string(kin::rad2deg(roll)) +
-                  " deg/s)",
+                      ", pitch " + std::to_string(kin::rad2deg(pitch)) + ", roll " +
+                      std::to_string(kin::rad2deg(roll)) + " deg/s)",
                   id);
 }
 

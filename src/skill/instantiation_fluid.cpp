@@ -197,7 +197,7 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   (*c.timing)["fluid"] += msSince(t);
   if (!traced.reached_end)
     throw Refusal(describe(c.task, def.id) + ": the fluid does not carry the tip to the learned end (" +
-                  cells(traced.end_distance_cells) + " cells short): the way is blocked",
+                      cells(traced.end_distance_cells) + " cells short): the way is blocked",
                   def.id.track);
   FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
   fi.traced.push_back(l.points.front());

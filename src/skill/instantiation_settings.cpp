@@ -64,8 +64,8 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
-               "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried", "planning",
-               "comment"});
+               "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried",
+               "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));

@@ -69,6 +69,42 @@ TEST_F(SkillApply, DISABLED_MovedScenesWithAndWithoutAnObstacleMeetEveryCriterio
   }
 }
 
+// The scene gives tip poses, not joints. In this moved scene (the first of the 30-scene acceptance run) the right
+// robot's posture nearest home runs into its J4 limit during 1.1 (its wrist is near the singularity, J5 about
+// -12 deg), where IK continuity can only go on by flipping the wrist; the instantiator starts from the flipped
+// posture instead. Checked here by following the instantiated right track with nearest-solution IK from the
+// posture nearest home: somewhere a joint jumps by more than 90 degrees, so the skill that passes every criterion
+// cannot have started there.
+TEST(SkillApplyPosture, MovedSceneStartsFromTheWristPostureThatStaysWithinTheJointLimits) {
+  const fs::path dir = tempDir("posture");
+  const LearnedSkill learned = learnKnot(dir, 3);  // the acceptance run's knowledge
+  test::Random rnd(2026);
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  // The acceptance run's expression, so that the draws come in the same order.
+  const SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
+                               setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
+  const Scene scene = Scene::load(writeScene(dir / "posture.json", spec));
+  const SkillResult r = Instantiator(learned.task, learned.settings).apply(learned.knowledge, scene);
+  fs::remove_all(dir);
+  ASSERT_TRUE(r.ok) << r.reason;
+  expectCorrect(r.recording, r.primitives, spec, learned.knowledge, "moved scene");
+  const kin::ArmKinematics arm = setup.track(1).kinematics();
+  kin::ArmJoints current{setup.track(1).home, {}};
+  double worst_step = 0.0;
+  bool first = true;
+  for (const io::TrajectorySample& s : r.recording.tracks.at(1)) {
+    kin::Transform pose = kin::Transform::Identity();
+    pose.linear() = s.orientation.toRotationMatrix();
+    pose.translation() = s.position;
+    const kin::ArmSolution sol = arm.solve(pose, current);
+    if (!sol.ok) break;  // out of reach from this posture: no continuous motion either
+    if (!first) worst_step = std::max(worst_step, (sol.joints.robot - current.robot).cwiseAbs().maxCoeff());
+    first = false;
+    current = sol.joints;
+  }
+  EXPECT_GT(kin::rad2deg(worst_step), 90.0) << "the posture nearest home would have carried the skill";
+}
+
 TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
   const SkillResult r = run(base(), "relations");
   ASSERT_TRUE(r.ok) << r.reason;
