@@ -138,7 +138,7 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   const double tilt = (35.0 + 10 * uni(rng)) * kPi / 180.0;
   const Vec yp(0, std::cos(tilt), std::sin(tilt));  // the sidestep's plane is spanned by x and yp
   const Vec R1 = C - (35.0 + 5 * uni(rng)) * Vec::UnitX() - 5.0 * yp;
-  const Vec T = Vec(40, -12, 18) + jitter(3.0);  // loose thread end, held by the assistant
+  const Vec T = o.thread_end + jitter(3.0);  // loose thread end, held by the assistant
   const double loops = o.loops > 0 ? o.loops : 1.2 + 0.2 * (1 + uni(rng));
 
   Bezier side{R1, R1 + 28.0 * yp, C + 28.0 * yp, C, {}};
@@ -332,6 +332,11 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
   flag("truncated", o.truncated);
   flag("hesitation", o.hesitation);
   flag("toggle", o.toggle);
+  if (j.contains("thread_end")) {
+    const auto v = j.at("thread_end").get<std::vector<double>>();
+    if (v.size() != 3) throw std::invalid_argument("thread_end needs 3 numbers x,y,z (task frame, mm)");
+    o.thread_end = Vec(v[0], v[1], v[2]);
+  }
   if (j.contains("rotation")) {
     const auto q = j.at("rotation").get<std::vector<double>>();
     if (q.size() != 4) throw std::invalid_argument("rotation needs 4 numbers qw,qx,qy,qz");

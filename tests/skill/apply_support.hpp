@@ -66,6 +66,10 @@ inline SynthOptions demoOptions(std::uint64_t seed, const Eigen::Isometry3d& pla
   o.tremor_mm = 0.2;
   o.speed_variation = 0.1;
   o.loops = 1.6;  // the criterion asks for a full loop during 1.3 (from the contact on)
+  // The assistant holds the thread end 16 mm further along the task frame's z than the synthesizer's default: its
+  // shaft (from its port, about (52, 137, 18) in this placement's task frame) then leans away from the winding,
+  // where at z = 18 it crossed the right shaft at the end of 1.3 in most moved scenes (docs/skill.md "Status").
+  o.thread_end = Vec(40, -12, 34);
   return o;
 }
 

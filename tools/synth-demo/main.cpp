@@ -3,6 +3,7 @@
 //   synth-demo --out DEMO.csv [--truth TRUTH.json] [--seed N] [--rate HZ] [--rpy-deg R,P,Y |
 //              --rotation QW,QX,QY,QZ] [--translation X,Y,Z] [--speed-variation F] [--tremor MM]
 //              [--idle-start S] [--idle-end S] [--loops L] [--time-offset S] [--pre-grasp]
+//              [--thread-end X,Y,Z]
 //              [--fault missing-grasp|non-planar|truncated|hesitation|toggle[,...]]
 #include <cstdio>
 #include <iostream>
@@ -39,6 +40,7 @@ int usage(int code) {
                "usage: synth-demo --out DEMO.csv [--truth TRUTH.json] [--seed N] [--rate HZ]\n"
                "       [--rpy-deg R,P,Y | --rotation QW,QX,QY,QZ] [--translation X,Y,Z] [--speed-variation F]\n"
                "       [--tremor MM] [--idle-start S] [--idle-end S] [--loops L] [--time-offset S] [--pre-grasp]\n"
+               "       [--thread-end X,Y,Z]\n"
                "       [--fault missing-grasp|non-planar|truncated|hesitation|toggle[,...]]\n");
   return code;
 }
@@ -80,6 +82,8 @@ int main(int argc, char** argv) {
         opt["idle_start"] = number(i);
       else if (f == "--idle-end")
         opt["idle_end"] = number(i);
+      else if (f == "--thread-end")
+        opt["thread_end"] = numbers(f, value(i), 3);
       else if (f == "--loops")
         opt["loops"] = number(i);
       else if (f == "--time-offset")

@@ -24,8 +24,9 @@ struct SynthOptions {
   double speed_variation = 0.15;                                 // each segment's duration scaled by 1 +- this
   double tremor_mm = 0.3;                                        // amplitude of the 8-12 Hz tremor
   double idle_start_s = 1.0, idle_end_s = 1.0;
-  bool pre_grasp = false;  // the recording starts before the initial condition holds
-  double loops = 0.0;      // winding loops of 1.3 (0: random in 1.2..1.6)
+  bool pre_grasp = false;                         // the recording starts before the initial condition holds
+  double loops = 0.0;                             // winding loops of 1.3 (0: random in 1.2..1.6)
+  Eigen::Vector3d thread_end{40.0, -12.0, 18.0};  // loose thread end held by the assistant (task frame, mm; +-3 jitter)
   // Faults.
   bool missing_grasp = false;  // the left gripper never closes on the thread (2.3)
   bool non_planar = false;     // the winding 1.3 leaves its plane
