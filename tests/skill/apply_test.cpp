@@ -49,7 +49,7 @@ TEST_F(SkillApply, DemonstrationSceneMeetsEveryCriterion) {
 }
 
 // Known gap (docs/skill.md "Instantiation", limits): in moved scenes the fluid often does not carry the tip through
-// the obstacle cells of 1.2 / 1.3 (9 of 30 scenes of the slow acceptance run succeed). Disabled until fixed; the
+// the obstacle cells of 1.2 / 1.3 (18 of 30 scenes of the slow acceptance run succeed). Disabled until fixed; the
 // acceptance run (apply_acceptance_test.cpp, label slow) keeps the full requirement.
 TEST_F(SkillApply, DISABLED_MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
   test::Random rnd(91);
