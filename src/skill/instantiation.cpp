@@ -132,10 +132,6 @@ std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transfo
 
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 TaskletInstance instantiateOne(Context& c, const TrackDef& track, const TaskletDef& def, const TrackState& current) {
   if (!track.learned) return instantiateProgrammed(c, def, current);
   switch (def.type) {

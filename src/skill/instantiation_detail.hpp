@@ -2,6 +2,7 @@
 // Internals of skill::Instantiator (instantiation.hpp), shared by its source files: the motion of one track
 // over a tasklet (Piece), the per-type instantiation functions, scheduling, sampling and the final check.
 #include <Eigen/Geometry>
+#include <chrono>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
@@ -135,5 +136,10 @@ io::Recording sampleTracks(const Task& task, const std::map<int, TrackState>& in
 
 // IK, joint speeds, Cartesian tip speed, collisions and scene obstacles at every sample; throws Refusal.
 void checkSkill(const Context& c, const io::Recording& recording, const std::vector<InstantiatedPrimitive>& primitives);
+
+// Milliseconds since t0 (the timing_ms entries of the result).
+inline double msSince(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+}
 
 }  // namespace aramis::skill::inst

@@ -13,10 +13,6 @@ namespace aramis::skill::inst {
 
 namespace {
 
-double msSince(std::chrono::steady_clock::time_point t0) {
-  return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-}
-
 // The learned path on its plane, in the basis frame.
 struct LearnedPath {
   Vec centre, normal, u, v;         // plane (basis)
