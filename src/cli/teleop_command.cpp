@@ -8,7 +8,7 @@
 #include <memory>
 #include <thread>
 
-#include "aramis/control/simulated_setup.hpp"
+#include "aramis/control/teleop_link.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/storage/recorder.hpp"
@@ -74,77 +74,6 @@ std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& 
   });
 }
 
-// The simulated set-up in the loop (control::SimulatedSetUp, from the set-up's link settings): one
-// aramis-simrobot per track behind a ControlUnit (--robots sim) and, with "measure forces", the simulated
-// amplifier -> aramis-forced -> UDP chain into the unit's force-acquisition thread. The session's commands
-// stream to the robot threads; RUN.csv holds what the robots did (FK of the measured joints).
-class RobotLoop {
- public:
-  RobotLoop(const SetUp& setup, const std::map<int, kin::Joints>& initial, bool robots, bool forces,
-            const std::string& force_profile)
-      : links_(control::LinkSettings::load(setup)), unit_(setup, links_.unitOptions()), robots_(robots) {
-    control::SimulatedSetUpOptions options;
-    options.initial = initial;
-    options.robots = robots;
-    options.forces = forces;
-    options.force_profile = force_profile;
-    sims_ = std::make_unique<control::SimulatedSetUp>(unit_, links_, options);
-    if (robots) unit_.useCollisionGate();
-    unit_.start();
-    sims_->waitReady();
-    for (const Track& t : setup.tracks) kinematics_.emplace(t.id, t.kinematics());
-  }
-  ~RobotLoop() { sims_.reset(); }
-  RobotLoop(const RobotLoop&) = delete;
-  RobotLoop& operator=(const RobotLoop&) = delete;
-
-  // "Measure forces": each track's force from the unit's force exchange (instrument k on track k), faded by the
-  // force link's gain; no force while the link is silent and the gain is down.
-  void takeForces(teleop::ConsoleInput& in) const {
-    if (!sims_->forces()) return;
-    for (std::size_t i = 0; i < in.gauge_force_n.size(); ++i)
-      in.gauge_force_n[i] = unit_.feedbackForce(static_cast<int>(i) + 1);
-  }
-
-  // Streams the cycle's commands to the robot threads and returns the cycle as the robots did it: each
-  // track's tip from its measured joints (the instrument joints as commanded).
-  const teleop::TeleopOutput& command(const teleop::TeleopOutput& out, double t0, double output_every_s) {
-    if (out.flags.reset_force_offsets) unit_.resetForceOffsets();
-    unit_.setActivity(out.activity);
-    if (!robots_) return out;
-    if (out.flags.estop) unit_.emergencyStop("emergency-stop pedal");
-    measured_ = out;
-    for (std::size_t i = 0; i < out.tracks.size(); ++i) {
-      if (!out.tracks[i].present) continue;
-      const int id = static_cast<int>(i) + 1;
-      if (!unit_.emergencyStopped()) unit_.command(id, out.tracks[i].joints.robot);
-      const control::RobotSample r = unit_.robot(id);
-      teleop::TrackCommand& m = measured_.tracks[i];
-      for (int k = 0; k < kin::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];
-      m.basis_T_tip = kinematics_.at(id).tipPose(m.joints);
-    }
-    if (out.t_s >= t0 - 1e-9 && out.t_s + 1e-9 >= next_output_) {
-      next_output_ = out.t_s + output_every_s - 1e-9;
-      teleop::appendToRecording(measured_, run_);
-    }
-    return measured_;
-  }
-  bool robots() const { return robots_; }
-  io::Recording& run() { return run_; }
-  bool linkLost() const { return unit_.emergencyStopped() && unit_.stopReason() != "emergency-stop pedal"; }
-  std::string stopReason() const { return unit_.stopReason(); }
-
- private:
-  control::LinkSettings links_;
-  control::ControlUnit unit_;
-  bool robots_;
-  std::unique_ptr<control::SimulatedSetUp> sims_;
-  std::map<int, kin::ArmKinematics> kinematics_;
-  io::Recording run_;
-  teleop::TeleopOutput measured_;
-  double next_output_ = -1e300;
-};
-
 // The joints of every track in the session's first (retracted) posture: where the simulators start.
 std::map<int, kin::Joints> retractedPostures(teleop::TeleopSession& session, double t) {
   teleop::ConsoleInput in;
@@ -190,31 +119,45 @@ int runTeleop(const Args& args) {
   if (!(options.output_rate_hz > 0.0 && options.output_rate_hz <= options.session_rate_hz))
     throw UsageError("--rate must lie in (0, 1000] Hz");
   const std::string out = args.require("out");
-  Recording recording;
-  if (args.get("db")) {
-    recording.recorder = startRecorder(args, setup, program, args.require("script"));
-    recording.t0 = script.start_s();
-  }
   const std::string robots = args.get("robots").value_or("sim");
   if (robots != "sim" && robots != "model") throw UsageError("--robots must be sim or model");
   const bool forces = args.flag("measure-forces") || program.options.measure_forces;
+  // --db: with the simulated robots the unit's robot threads record every tick (what the robots did); with
+  // --robots model the session thread records every cycle (what was commanded).
+  Recording recording;
+  std::unique_ptr<storage::Recorder> unit_recorder;
+  if (args.get("db")) {
+    auto recorder = startRecorder(args, setup, program, args.require("script"));
+    if (robots == "sim") {
+      unit_recorder = std::move(recorder);
+    } else {
+      recording.recorder = std::move(recorder);
+      recording.t0 = script.start_s();
+    }
+  }
   teleop::PlayReport report;
-  std::unique_ptr<RobotLoop> loop;
+  std::unique_ptr<control::TeleopLink> link;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
     if (args.flag("force-feedback")) session.setForceFeedback(true);
     if (robots == "sim" || forces) {
-      loop = std::make_unique<RobotLoop>(setup, retractedPostures(session, script.start_s()), robots == "sim", forces,
-                                         args.get("force-profile").value_or(""));
+      control::TeleopLinkOptions lo;
+      lo.initial = retractedPostures(session, script.start_s());
+      lo.robots = robots == "sim";
+      lo.forces = forces;
+      lo.force_profile = args.get("force-profile").value_or("");
+      lo.recorder = std::move(unit_recorder);
+      link = std::make_unique<control::TeleopLink>(setup, std::move(lo));
+      link->sampleRun(script.start_s(), 1.0 / options.output_rate_hz);
       options.realtime = true;
-      if (forces) options.before_step = [&loop](teleop::ConsoleInput& in) { loop->takeForces(in); };
+      if (forces) options.before_step = [&link](teleop::ConsoleInput& in) { link->takeForces(in); };
     }
-    const double output_every = 1.0 / options.output_rate_hz;
     const teleop::CycleSink sink = [&](const teleop::TeleopOutput& o) {
-      const teleop::TeleopOutput& done = loop ? loop->command(o, script.start_s(), output_every) : o;
+      const teleop::TeleopOutput& done = link ? link->command(o) : o;
       if (recording.recorder) recording.push(done);
     };
     report = teleop::playScript(session, script, options, sink);
+    if (link) link->stop();
   } catch (const std::invalid_argument& e) {
     throw UsageError(e.what());
   } catch (const hal::LinkError& e) {
@@ -222,13 +165,13 @@ int runTeleop(const Args& args) {
     return kExitLinkLost;
   }
   if (recording.recorder) recording.recorder->stop();
-  if (loop && loop->linkLost()) {
-    std::fprintf(stderr, "aramis-cli: robots stopped: %s\n", loop->stopReason().c_str());
+  if (link && link->linkLost()) {
+    std::fprintf(stderr, "aramis-cli: robots stopped: %s\n", link->stopReason().c_str());
     return kExitLinkLost;
   }
-  io::writeTrajectoryCsv(out, loop && loop->robots() ? loop->run() : report.run);
+  io::writeTrajectoryCsv(out, link && link->robots() ? link->run() : report.run);
   printSummary(report, program.name);
-  printRecording(recording.recorder.get());
+  printRecording(link && link->recorder() ? link->recorder() : recording.recorder.get());
   return kExitOk;
 }
 

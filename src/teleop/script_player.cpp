@@ -134,13 +134,24 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
   const double t_in = t0 - session.program().move_in_s - 10.0 * dt;
   session.start(t_in);
   const auto n_in = static_cast<long>(std::ceil((t0 - t_in) / dt));
-  const auto wall0 = std::chrono::steady_clock::now();
-  const auto pace = [&](long k) {
-    if (options.realtime)
-      std::this_thread::sleep_until(wall0 + std::chrono::duration<double>(static_cast<double>(k) * dt));
+  // Real-time pacing: one step per period. A step that comes late is taken at once, but the schedule never runs
+  // more than one period ahead of the wall clock: after a stall (a loaded machine) the session does not catch up
+  // in a burst of steps faster than the robots can follow, which made the tips lag the session's time stamps.
+  using Clock = std::chrono::steady_clock;
+  const auto period = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(dt));
+  Clock::time_point due = Clock::now();
+  const auto pace = [&] {
+    if (!options.realtime) return;
+    due += period;
+    const Clock::time_point now = Clock::now();
+    if (now > due + period) {
+      due = now;
+    } else {
+      std::this_thread::sleep_until(due);
+    }
   };
   for (long k = 0; k < n_in; ++k) {
-    pace(k);
+    pace();
     ConsoleInput in = console.at(t_in + static_cast<double>(k) * dt);
     if (options.before_step) options.before_step(in);
     const TeleopOutput& out = session.step(in);
@@ -157,13 +168,13 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
     ConsoleInput in = console.at(t);
     if (report.auto_connected && k == 0) in.pedals[kStartStop] = true;
     if (options.before_step) options.before_step(in);
-    pace(n_in + k);
-    const auto start = std::chrono::steady_clock::now();
+    pace();
+    // Stylus sample -> joint command sent: the session step and the sink (which streams to the robot threads).
+    const auto start = Clock::now();
     const TeleopOutput& out = session.step(in);
-    report.step_us.push_back(
-        std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count());
-    count(out, report);
     if (sink) sink(out);
+    report.step_us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - start).count());
+    count(out, report);
     if (static_cast<double>(k) + 1e-9 >= next_output) {
       appendToRecording(out, report.run);
       next_output += output_every;

@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <set>
 
 #include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
@@ -122,25 +123,53 @@ TEST(TeleopCli, KinematicModelModeFollowsExactly) {
   EXPECT_LT(worst, 0.05) << "without robots in the loop only the tremor canceller's residue remains (mm)";
 }
 
-TEST(TeleopCli, EveryCycleOfEveryTrackIsRecorded) {
+long long summaryNumber(const std::string& out, const std::string& key) {
+  const auto at = out.find("\"" + key + "\":");
+  if (at == std::string::npos) return -1;
+  return std::stoll(out.substr(at + key.size() + 3));
+}
+
+// With the simulated robots the recording comes from the unit's robot threads (ControlUnit::attachRecorder):
+// every tick of every track, measured joints and the tip from them, the activity annotation; nothing lost.
+TEST(TeleopCli, EveryRobotTickOfEveryTrackIsRecorded) {
   const auto script = temp("rec.csv"), run = temp("rec_run.csv"), db = temp("rec.db");
   std::filesystem::remove(db);
   writeScript(script, 2.0);
+  {
+    std::ofstream out(script, std::ios::app);
+    out << "0,activity,,,,,,,,1\n1.0,activity,,,,,,,,3\n";
+  }
   const auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string() +
                         " --db sqlite:" + db.string() + " --name scripted-run");
   ASSERT_EQ(r.code, 0) << cliStderr();
+  const long long generated = summaryNumber(r.out, "generated");
+  EXPECT_EQ(summaryNumber(r.out, "lost"), 0) << r.out;
+  EXPECT_EQ(summaryNumber(r.out, "stored"), generated) << r.out;
   const auto store = aramis::storage::openStore("sqlite:" + db.string());
   const auto sessions = store->listSessions();
   ASSERT_EQ(sessions.size(), 1U);
   EXPECT_EQ(sessions[0].name, "scripted-run");
   EXPECT_TRUE(sessions[0].ended.has_value());
-  // 2 s of script at 1 kHz (2001 cycles) for each of the set-up's 4 tracks.
-  EXPECT_EQ(store->countSamples(sessions[0].id), 4 * 2001);
-  const auto right = store->loadSamples(sessions[0].id, 1);
-  ASSERT_EQ(right.size(), 2001U);
+  EXPECT_EQ(store->countSamples(sessions[0].id), generated) << "every generated sample is in the store";
   const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
-  EXPECT_NEAR(right.back().pose[0], rec.tracks.at(1).back().position.x(), 1e-6) << "the store holds what RUN.csv holds";
-  EXPECT_TRUE(right.back().has_joints);
+  long long rows = 0;
+  for (int track = 1; track <= 4; ++track) {
+    const auto samples = store->loadSamples(sessions[0].id, track);
+    rows += static_cast<long long>(samples.size());
+    // The robot threads tick every 3 ms (7.11 ms controller): the 2 s script and the 2 s move-in at least.
+    EXPECT_GT(samples.size(), 4.0 / 0.0036) << "track " << track;
+    std::set<int> activities;
+    for (std::size_t i = 0; i < samples.size(); ++i) {
+      ASSERT_EQ(samples[i].seq, static_cast<std::int64_t>(i)) << "track " << track << ": no gap in the sequence";
+      ASSERT_TRUE(samples[i].has_joints);
+      if (i > 0) ASSERT_GE(samples[i].t, samples[i - 1].t);
+      activities.insert(samples[i].activity);
+    }
+    EXPECT_TRUE(activities.count(1) && activities.count(3)) << "track " << track << ": the activity is recorded";
+    // The last sample is the robot at rest after the script: the tip RUN.csv ends with (both from measured joints).
+    EXPECT_NEAR(samples.back().pose[0], rec.tracks.at(track).back().position.x(), 0.5) << "track " << track;
+  }
+  EXPECT_EQ(rows, generated);
 }
 
 // The current-activity annotation (fig. 3.19): `activity` rows of the script (formats.md 4, the number in

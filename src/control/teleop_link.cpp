@@ -1,0 +1,87 @@
+#include "aramis/control/teleop_link.hpp"
+
+#include "aramis/control/simulated_setup.hpp"
+#include "aramis/teleop/script_player.hpp"
+
+namespace aramis::control {
+
+TeleopLink::TeleopLink(const SetUp& setup, TeleopLinkOptions options)
+    : links_(std::make_unique<LinkSettings>(LinkSettings::load(setup))),
+      owned_(std::make_unique<ControlUnit>(setup, links_->unitOptions())),
+      unit_(owned_.get()),
+      robots_(options.robots) {
+  SimulatedSetUpOptions sim;
+  sim.initial = options.initial;
+  sim.robots = options.robots;
+  sim.forces = options.forces;
+  sim.force_profile = options.force_profile;
+  sims_ = std::make_unique<SimulatedSetUp>(*unit_, *links_, sim);
+  forces_ = sims_->forces();
+  if (robots_) {
+    unit_->useCollisionGate();
+    if (options.recorder) unit_->attachRecorder(std::move(options.recorder));
+  }
+  unit_->start();
+  sims_->waitReady();
+  bindKinematics();
+}
+
+TeleopLink::TeleopLink(ControlUnit& unit, bool robots)
+    : unit_(&unit), robots_(robots), forces_(unit.forceSensor() != nullptr) {
+  bindKinematics();
+}
+
+TeleopLink::~TeleopLink() {
+  sims_.reset();  // stops the owned unit, servos off, simulators ended
+}
+
+void TeleopLink::bindKinematics() {
+  for (const Track& t : unit_->setup().tracks) kinematics_.emplace(t.id, t.kinematics());
+}
+
+bool TeleopLink::forces() const { return forces_; }
+
+void TeleopLink::takeForces(teleop::ConsoleInput& in) const {
+  if (!forces_) return;
+  for (std::size_t i = 0; i < in.gauge_force_n.size(); ++i)
+    in.gauge_force_n[i] = unit_->feedbackForce(static_cast<int>(i) + 1);
+}
+
+void TeleopLink::sampleRun(double from_s, double every_s) {
+  run_from_s_ = from_s;
+  run_every_s_ = every_s;
+  next_row_s_ = -1e300;
+}
+
+const teleop::TeleopOutput& TeleopLink::command(const teleop::TeleopOutput& out) {
+  if (out.flags.reset_force_offsets) unit_->resetForceOffsets();
+  unit_->setActivity(out.activity);
+  const teleop::TeleopOutput* done = &out;
+  if (robots_) {
+    if (out.flags.estop) unit_->emergencyStop(kPedalReason);
+    measured_ = out;
+    for (std::size_t i = 0; i < out.tracks.size(); ++i) {
+      if (!out.tracks[i].present) continue;
+      const int id = static_cast<int>(i) + 1;
+      if (!unit_->emergencyStopped()) unit_->command(id, out.tracks[i].joints.robot);
+      const RobotSample r = unit_->robot(id);
+      teleop::TrackCommand& m = measured_.tracks[i];
+      for (int k = 0; k < kin::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];
+      m.basis_T_tip = kinematics_.at(id).tipPose(m.joints);
+    }
+    done = &measured_;
+  }
+  if (out.t_s >= run_from_s_ - 1e-9 && out.t_s + 1e-9 >= next_row_s_) {
+    next_row_s_ = out.t_s + run_every_s_ - 1e-9;
+    teleop::appendToRecording(*done, run_);
+  }
+  return *done;
+}
+
+void TeleopLink::stop() {
+  if (owned_) owned_->stop();
+}
+
+bool TeleopLink::linkLost() const { return unit_->emergencyStopped() && unit_->stopReason() != kPedalReason; }
+
+}  // namespace aramis::control
