@@ -32,6 +32,12 @@ InstrumentDescription InstrumentDescription::load(const std::filesystem::path& f
   d.geometry.yaw = readJointLimits(joints.child("yaw"), !d.has_wrist);
   d.geometry.pitch = readJointLimits(joints.child("pitch"), !d.has_wrist);
   d.geometry.roll = readJointLimits(joints.child("roll"), false);
+  // A camera's view cone (read where it is used: teleop::cameraFieldOfViewDeg); checked here on every load.
+  if (root.has("field_of_view")) {
+    if (d.has_wrist) root.child("field_of_view").fail("only an instrument without a wrist (a camera) has a view");
+    const double fov = root.number("field_of_view");
+    if (!(fov > 0.0 && fov < 180.0)) root.child("field_of_view").fail("must lie in (0, 180) deg");
+  }
   if (d.geometry.min_insertion_mm + d.geometry.min_outside_mm >= d.geometry.shaft_length_mm)
     root.fail("min_insertion + min_outside must be shorter than the shaft");
   return d;

@@ -54,8 +54,15 @@ CameraSettings parseCamera(const JsonReader& j) {
     c.mode = CameraMode::Follow;
   else
     j.child("mode").fail("expected fixed, operator or follow, found '" + mode + "'");
-  c.follow_deadband_deg = j.number("follow_deadband_deg", c.follow_deadband_deg);
-  c.follow_distance_mm = j.number("follow_distance_mm", c.follow_distance_mm);
+  const auto positive = [&j](const char* key, double& v) {
+    v = j.number(key, v);
+    if (!(v > 0.0)) j.child(key).fail("must be positive");
+  };
+  positive("follow_margin_deg", c.follow_margin_deg);
+  positive("follow_deadband_deg", c.follow_deadband_deg);
+  positive("follow_distance_mm", c.follow_distance_mm);
+  positive("follow_turn_deg_s", c.follow_turn_deg_s);
+  positive("follow_speed_mm_s", c.follow_speed_mm_s);
   return c;
 }
 

@@ -6,4 +6,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/script_player.cpp
   ${CMAKE_CURRENT_LIST_DIR}/snap_mode.cpp
   ${CMAKE_CURRENT_LIST_DIR}/teleop_session.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/camera_follow.cpp
   ${CMAKE_CURRENT_LIST_DIR}/tremor_canceller.cpp)

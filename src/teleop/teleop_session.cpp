@@ -90,7 +90,25 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
                         ForceFeedback(program.force_feedback, program.mapping.basis_R_phantom)});
   }
   setForceFeedback(program.options.force_feedback);
+  setUpCameraFollow();
   startRetracted();
+}
+
+// Follow mode needs the camera track and its endoscope's field of view (docs/formats/instrument.md).
+void TeleopSession::setUpCameraFollow() {
+  const CameraSettings& cam = program_.camera;
+  if (cam.mode != CameraMode::Follow) return;
+  if (cam.track < 1 || cam.track > kMaxTracks || !tracks_[static_cast<std::size_t>(cam.track - 1)].present)
+    throw std::invalid_argument("program '" + program_.name + "': the camera track " + std::to_string(cam.track) +
+                                " is not in set-up '" + setup_.name + "'");
+  const Track& t = setup_.track(cam.track);
+  const std::optional<double> fov = cameraFieldOfViewDeg(t.instrument.name);
+  if (!fov)
+    throw std::invalid_argument("program '" + program_.name +
+                                "': camera follow needs the field_of_view of instrument '" + t.instrument.name +
+                                "' (track " + std::to_string(cam.track) + ")");
+  follow_tips_.reserve(static_cast<std::size_t>(kMaxMasters));
+  follow_.emplace(cam, t.port_mm, *fov, t.instrument.geometry.min_insertion_mm);
 }
 
 // The instruments are outside the situs until start(): the retracted posture must be reachable and free.
@@ -229,47 +247,42 @@ void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt)
   tc.unreachable = !solve(target, cmd.basis_T_tip);
 }
 
+// The camera keeps the tips of the instruments the masters drive in view (CameraFollow).
 void TeleopSession::stepCameraFollow(double dt) {
-  const CameraSettings& cam = program_.camera;
-  if (cam.mode != CameraMode::Follow || cam.track < 1) return;
-  TrackState& camera = tracks_[static_cast<std::size_t>(cam.track - 1)];
-  if (!camera.present || out_.tracks[static_cast<std::size_t>(cam.track - 1)].driven) return;
-  kin::Vector3 mid = kin::Vector3::Zero();
-  int n = 0;
-  for (const TrackState& ts : tracks_)
-    if (ts.present && ts.id != cam.track && ts.id <= 2) {
-      mid += ts.tip.translation();
-      ++n;
-    }
-  if (n == 0) return;
-  mid /= n;
-  const kin::Vector3 port = setup_.track(cam.track).port_mm;
-  const kin::Vector3 view = camera.tip.linear().col(0);
-  const kin::Vector3 to_mid = (mid - camera.tip.translation()).normalized();
-  if (std::acos(std::clamp(view.dot(to_mid), -1.0, 1.0)) < kin::deg2rad(cam.follow_deadband_deg)) return;
-  const kin::Vector3 axis = (mid - port).normalized();
-  kin::Transform goal = camera.tip;
-  goal.translation() = mid - axis * cam.follow_distance_mm;
-  goal.linear() = kin::Quaternion::FromTwoVectors(view, axis).toRotationMatrix() * camera.tip.linear();
-  // At most the mapping's tip speed and 90 deg/s, so the view moves calmly.
-  kin::Vector3 step = goal.translation() - camera.tip.translation();
-  const double max_step = program_.mapping.max_tip_speed_mm_s * dt;
-  if (step.norm() > max_step) step *= max_step / step.norm();
-  const kin::Quaternion q0(camera.tip.linear()), q1(goal.linear());
-  const double angle = q0.angularDistance(q1);
-  const double s = angle > 1e-12 ? std::min(1.0, kin::deg2rad(90.0) * dt / angle) : 1.0;
-  kin::Transform next = camera.tip;
-  next.translation() += step;
-  next.linear() = q0.slerp(s, q1).toRotationMatrix();
-  out_.tracks[static_cast<std::size_t>(cam.track - 1)].unreachable = !solve(camera, next);
+  if (!follow_) return;
+  const int id = program_.camera.track;
+  TrackState& camera = tracks_[static_cast<std::size_t>(id - 1)];
+  if (out_.tracks[static_cast<std::size_t>(id - 1)].driven) return;
+  std::vector<kin::Vector3>& tips = follow_tips_;  // reserved: no allocation in the cycle
+  tips.clear();
+  for (const MasterState& ms : masters_)
+    if (ms.snap.track() != id) tips.push_back(tracks_[static_cast<std::size_t>(ms.snap.track() - 1)].tip.translation());
+  const kin::Transform next = follow_->step(camera.tip, tips, dt);
+  if (next.matrix() == camera.tip.matrix()) return;
+  out_.tracks[static_cast<std::size_t>(id - 1)].unreachable = !solve(camera, next);
 }
 
+// A cycle whose commands would collide keeps the previous commands of every track. The camera's follow motion
+// gives way first: when only it makes the cycle collide, the camera holds and the instruments move on (else a
+// camera that keeps steering into a collision would freeze the whole session).
 void TeleopSession::gateCollisions() {
   if (!collision_) return;
   collision::TrackJoints joints{};
   for (const TrackState& ts : tracks_)
     if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
   if (!collision_->collides(joints)) return;
+  if (follow_) {
+    const auto cam = static_cast<std::size_t>(program_.camera.track - 1);
+    TrackState& camera = tracks_[cam];
+    if (camera.joints.robot != previous_joints_[cam].robot) {
+      joints[cam] = previous_joints_[cam];
+      if (!collision_->collides(joints)) {
+        camera.joints = previous_joints_[cam];
+        camera.tip = camera.kinematics->tipPose(camera.joints);
+        return;
+      }
+    }
+  }
   out_.flags.collision_blocked = true;
   for (TrackState& ts : tracks_) {
     if (!ts.present) continue;

@@ -162,7 +162,9 @@ TEST(TeleopCli, EveryRobotTickOfEveryTrackIsRecorded) {
     for (std::size_t i = 0; i < samples.size(); ++i) {
       ASSERT_EQ(samples[i].seq, static_cast<std::int64_t>(i)) << "track " << track << ": no gap in the sequence";
       ASSERT_TRUE(samples[i].has_joints);
-      if (i > 0) ASSERT_GE(samples[i].t, samples[i - 1].t);
+      if (i > 0) {
+        ASSERT_GE(samples[i].t, samples[i - 1].t);
+      }
       activities.insert(samples[i].activity);
     }
     EXPECT_TRUE(activities.count(1) && activities.count(3)) << "track " << track << ": the activity is recorded";

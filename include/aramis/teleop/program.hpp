@@ -28,8 +28,16 @@ const char* toString(CameraMode m);
 struct CameraSettings {
   int track = 0;  // 0: no camera manipulator in this program
   CameraMode mode = CameraMode::Fixed;
-  double follow_deadband_deg = 8.0;  // Follow: re-aim when the instruments leave this cone
-  double follow_distance_mm = 60.0;  // Follow: distance kept from the midpoint of the tips
+  // Follow (docs/teleop.md "Camera follow"): the camera re-aims when a driven tip comes within `follow_margin_deg`
+  // of the edge of the endoscope's view cone (its instrument's field_of_view) and stops once both tips lie
+  // `follow_deadband_deg` further inside, aimed at their midpoint; it never comes closer than
+  // `follow_distance_mm` to the midpoint, turns at most `follow_turn_deg_s` about the port and moves along its
+  // shaft at most `follow_speed_mm_s`.
+  double follow_margin_deg = 10.0;
+  double follow_deadband_deg = 8.0;
+  double follow_distance_mm = 60.0;
+  double follow_turn_deg_s = 60.0;
+  double follow_speed_mm_s = 100.0;
 };
 
 // The check boxes of the online GUI (fig. 3.19).

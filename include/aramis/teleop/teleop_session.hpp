@@ -26,6 +26,7 @@
 
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/teleop/camera_follow.hpp"
 #include "aramis/teleop/program.hpp"
 
 namespace aramis::teleop {
@@ -112,6 +113,7 @@ class TeleopSession {
   void stepOperating(const ConsoleInput& in, double dt);
   void stepMaster(std::size_t m, const ConsoleInput& in, double dt);
   void stepCameraFollow(double dt);
+  void setUpCameraFollow();
   void moveTowards(TrackState& ts, const kin::Transform& target, double dt);
   bool solve(TrackState& ts, const kin::Transform& tip);
   void gateCollisions();
@@ -121,6 +123,8 @@ class TeleopSession {
   const SetUp& setup_;
   Program program_;
   std::unique_ptr<collision::SetupCollisionModel> collision_;
+  std::optional<CameraFollow> follow_;  // program camera mode "follow"
+  std::vector<kin::Vector3> follow_tips_;
   std::vector<TrackState> tracks_;  // by track id - 1 (absent ids have present = false)
   std::vector<MasterState> masters_;
   SessionPhase phase_ = SessionPhase::Idle;
