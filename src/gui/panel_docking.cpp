@@ -26,7 +26,8 @@ PanelContext contextFor(MainWindow& window, storage::Store& store) {
         const kin::ArmJoints joints{window.model().track(track).measured, {}};
         return kin::Pose::fromTransform(window.model().setup().track(track).kinematics().tipPose(joints));
       },
-      [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); }};
+      [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); },
+      &window.model()};
 }
 
 }  // namespace

@@ -14,6 +14,10 @@
 #include "aramis/kinematics/trocar.hpp"
 #include "aramis/model/setup.hpp"
 
+namespace aramis::control {
+class ControlUnit;
+}
+
 namespace aramis::gui {
 
 struct TrackState {
@@ -56,6 +60,9 @@ class SetupModel {
 
   // One line for the status bar: "streaming", "stopped: <reason>", "offline".
   virtual std::string status() const = 0;
+  // The running control unit behind the robots (the online panel binds its teleoperation to it); nullptr when
+  // there is none (offline, servos off).
+  virtual control::ControlUnit* controlUnit() { return nullptr; }
 };
 
 // The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as

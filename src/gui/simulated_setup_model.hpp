@@ -38,6 +38,7 @@ class SimulatedSetupModel final : public SetupModel {
   PhantomState phantom(std::size_t index) const override;
   void setPhantomForce(std::size_t index, const kin::Vector3& force_N) override;
   std::string status() const override;
+  control::ControlUnit* controlUnit() override { return unit_.get(); }
 
  private:
   void start(const std::map<int, kin::Joints>& initial);

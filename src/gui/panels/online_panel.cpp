@@ -15,9 +15,11 @@
 #include <cmath>
 #include <map>
 
+#include "aramis/control/teleop_link.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/teleop/script_player.hpp"
 #include "panels/plot_widget.hpp"
+#include "setup_model.hpp"
 
 namespace aramis::gui {
 
@@ -146,8 +148,12 @@ void OnlinePanel::buildUi() {
   auto* buttons = new QHBoxLayout;
   start_ = new QPushButton(tr("Start"));
   start_->setObjectName("start");
-  stop_ = new QPushButton(tr("Stop"));
+  stop_ = new QPushButton(tr("Stop (start/stop pedal)"));
   stop_->setObjectName("stop");
+  estop_ = new QPushButton(tr("Emergency stop"));
+  estop_->setObjectName("estop");
+  estop_->setStyleSheet("QPushButton { color: white; background: #b00000; font-weight: bold; }");
+  connect(estop_, &QPushButton::clicked, this, [this] { emergencyStop(); });
   connect(start_, &QPushButton::clicked, this, [this] {
     try {
       start();
@@ -160,6 +166,7 @@ void OnlinePanel::buildUi() {
   phase_->setObjectName("phase");
   buttons->addWidget(start_);
   buttons->addWidget(stop_);
+  buttons->addWidget(estop_);
   buttons->addWidget(phase_, 1);
   layout->addLayout(buttons);
 
@@ -234,6 +241,15 @@ void OnlinePanel::start() {
   program.options = o;
   console_ = std::make_unique<Console>(program, *script_);
   session_ = std::make_unique<teleop::TeleopSession>(context_.setup, program, 1000.0);
+  link_.reset();
+  control::ControlUnit* unit = o.simulation_only || !context_.robots ? nullptr : context_.robots->controlUnit();
+  if (unit && !unit->emergencyStopped()) {
+    link_ = std::make_unique<control::TeleopLink>(*unit, true);
+  } else if (!o.simulation_only) {
+    context_.say("no running robots: the session runs as simulation only");
+  }
+  done_ = nullptr;
+  estop_pending_ = false;
   t_s_ = 0.0;
   next_sample_s_ = 0.0;
   connected_ = stopping_ = last_startstop_ = false;
@@ -242,7 +258,8 @@ void OnlinePanel::start() {
   stored_.reset();
   // The force progression: the instruments' measured forces (when measured), then the masters' fed-back ones.
   std::vector<PlotSeries> series;
-  if (o.measure_forces && forces_)
+  plot_forces_ = o.measure_forces && (forces_ || (link_ && link_->forces()));
+  if (plot_forces_)
     for (const Track& t : context_.setup.tracks)
       series.push_back({tr("instrument %1").arg(t.id), trackColor(t.id), {}, {}});
   for (const teleop::MasterConnection& c : program.connections)
@@ -258,11 +275,17 @@ void OnlinePanel::stop() {
   if (running()) stopping_ = true;
 }
 
+void OnlinePanel::emergencyStop() {
+  if (!running()) return;
+  estop_pending_ = true;
+  advance(0.001);  // at once, not at the next timer tick
+}
+
 void OnlinePanel::advance(double seconds) {
   const auto n = static_cast<long>(std::lround(seconds * 1000.0));
   for (long k = 0; k < n && session_; ++k) step(t_s_ + 0.001);
-  if (!session_) return;
-  const teleop::TeleopOutput& out = session_->last();
+  if (!session_ || !done_) return;
+  const teleop::TeleopOutput& out = *done_;
   for (std::size_t i = 0; i < out.tracks.size(); ++i)
     if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
   showPhase();
@@ -270,6 +293,11 @@ void OnlinePanel::advance(double seconds) {
 
 void OnlinePanel::step(double t) {
   t_s_ = t;
+  // The servos switched off under the session (the model ends its unit): the session goes on as simulation only.
+  if (link_ && (!context_.robots || context_.robots->controlUnit() != &link_->unit())) {
+    link_.reset();
+    context_.say("the robots went away: the session goes on as simulation only");
+  }
   const teleop::SessionPhase before = session_->phase();
   // The operator's pedal: connect once moved in (unless the script has its own), retract on Stop.
   const bool connect_now = before == teleop::SessionPhase::Ready && !connected_;
@@ -282,15 +310,20 @@ void OnlinePanel::step(double t) {
   in.t_s = t;
   in.activity = activity_;
   if (connect_now && !console_->hasStartStop(session_->program())) in.pedals[teleop::kStartStop] = true;
-  if (session_->program().options.measure_forces && forces_)
+  if (session_->program().options.measure_forces && link_ && link_->forces()) {
+    link_->takeForces(in);
+  } else if (session_->program().options.measure_forces && forces_) {
     for (const Track& tr : context_.setup.tracks) {
       const std::array<double, 3> f = forces_->at(t, tr.id);
       in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kin::Vector3(f[0], f[1], f[2]);
     }
+  }
+  if (estop_pending_) in.pedals[teleop::kEstop] = true;
   // Stop: a press of the startstop pedal (a release first when it is held).
   if (stopping_ && before == teleop::SessionPhase::Operating) in.pedals[teleop::kStartStop] = !last_startstop_;
   last_startstop_ = in.pedals[teleop::kStartStop];
-  const teleop::TeleopOutput& out = session_->step(in);
+  const teleop::TeleopOutput& out = link_ ? link_->command(session_->step(in)) : session_->step(in);
+  done_ = &out;
   ++cycles_;
   if (out.flags.collision_blocked) ++blocked_;
   if (t + 1e-9 >= next_sample_s_) {
@@ -301,10 +334,14 @@ void OnlinePanel::step(double t) {
         if (out.tracks[i].present && in.gauge_force_n[i])
           run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
     }
+    // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
     std::size_t series = 0;
-    for (std::size_t i = 0; i < out.tracks.size(); ++i)
-      if (out.tracks[i].present && in.gauge_force_n[i])
-        force_plot_->appendPoint(series++, t, in.gauge_force_n[i]->norm());
+    if (plot_forces_)
+      for (const Track& tr : context_.setup.tracks) {
+        const auto& f = in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)];
+        if (f) force_plot_->appendPoint(series, t, f->norm());
+        ++series;
+      }
     for (std::size_t m = 0; m < session_->program().connections.size() && m < teleop::kMaxMasters; ++m)
       force_plot_->appendPoint(series++, t, out.master_force_n[m].norm());
   }
@@ -318,6 +355,8 @@ void OnlinePanel::finish() {
   const teleop::SessionPhase last = session_->phase();
   session_.reset();
   console_.reset();
+  link_.reset();  // the unit and its robots stay with the main window's model
+  done_ = nullptr;
   if (o.write_data && !run_.empty()) {
     try {
       stored_ = context_.store.importTrajectory(o.data_set, run_);

@@ -5,10 +5,15 @@
 // phase, and the force progression of the session (fig. 2.8): the measured force of every instrument and the
 // force fed back to every master, over time.
 //
-// The session runs on the GUI thread in simulated time: a timer steps it at the program's servo rate (1 kHz),
-// 20 ms per tick, and the robots of the 3D view follow through PanelContext::show_joints. The master console
+// The session runs on the GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick.
+// Unless "simulation only" is chosen, the panel drives the main window's robots: a control::TeleopLink bound to
+// the SetupModel's running ControlUnit (PanelContext::robots) streams every cycle's joints to the robot
+// threads, takes the measured forces from the unit's force exchange ("measure forces"), passes the activity,
+// the offset pedal and the emergency stop on; the run and the 3D view then show what the robots did (their
+// measured joints). Without a unit (OfflineSetupModel, servos off) it runs "simulation only". The master console
 // is a console script (formats.md 4): the recorded or scripted styli and pedals; the instruments' measured forces
-// come from a force profile (sim::ForceProfile, the simulated strain-gauge amplifier) when "measure forces" is on.
+// come from the unit's force chain, or without robots from a force profile (sim::ForceProfile) when "measure
+// forces" is on.
 // With "write data" the session's tip trajectories (format 1, forces included) are stored under the data-set
 // name when the session ends, so that they appear in the trajectory & learning panel.
 #include <QWidget>
@@ -27,6 +32,10 @@ class QLabel;
 class QLineEdit;
 class QPushButton;
 class QTimer;
+
+namespace aramis::control {
+class TeleopLink;
+}
 
 namespace aramis::gui {
 
@@ -50,7 +59,10 @@ class OnlinePanel : public QWidget {
   // startstop pedal, or at once when the script has none). Stop: retract; the session ends when they are out.
   void start();
   void stop();
+  // The emergency-stop pedal: the session freezes and, with robots, the unit halts them and the servos go off.
+  void emergencyStop();
   bool running() const { return session_ != nullptr; }
+  bool drivesRobots() const { return link_ != nullptr; }  // the running session streams to the robots
   teleop::SessionPhase phase() const;
   // Steps the running session by `seconds` of simulated time (what the timer does every 20 ms).
   void advance(double seconds);
@@ -75,8 +87,11 @@ class OnlinePanel : public QWidget {
   std::optional<sim::ForceProfile> forces_;
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<Console> console_;
+  std::unique_ptr<control::TeleopLink> link_;
+  const teleop::TeleopOutput* done_ = nullptr;  // the last cycle as the robots did it (valid until the next step)
   double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
-  bool connected_ = false, stopping_ = false, last_startstop_ = false;
+  bool connected_ = false, stopping_ = false, last_startstop_ = false, estop_pending_ = false;
+  bool plot_forces_ = false;  // the force plot has one series per track before the masters' ones
   int activity_ = 0;
   io::Recording run_;
   std::optional<storage::Id> stored_;
@@ -94,6 +109,7 @@ class OnlinePanel : public QWidget {
   QComboBox* activity_box_ = nullptr;
   QPushButton* start_ = nullptr;
   QPushButton* stop_ = nullptr;
+  QPushButton* estop_ = nullptr;
   QLabel* phase_ = nullptr;
   PlotWidget* force_plot_ = nullptr;
   QTimer* timer_ = nullptr;

@@ -15,6 +15,8 @@ class SoSeparator;
 
 namespace aramis::gui {
 
+class SetupModel;
+
 struct PanelContext {
   const SetUp& setup;
   storage::Store& store;
@@ -26,6 +28,8 @@ struct PanelContext {
   std::function<std::optional<kin::Pose>(int track)> current_tip;
   // A line for the status bar.
   std::function<void(const std::string& message)> status;
+  // The main window's robots: the online panel drives their ControlUnit (nullptr or no unit: simulation only).
+  SetupModel* robots = nullptr;
 
   void showJoints(int track, const kin::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);

@@ -14,3 +14,16 @@ foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert
   set_tests_properties(gui_panels_${test} PROPERTIES LABELS "gui" TIMEOUT 180
                        ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endforeach()
+
+# The online panel driving the live simulated set-up (tests/gui/panels/online_panel_test.cpp).
+add_executable(aramis_gui_online_panel_tests online_panel_test.cpp)
+target_link_libraries(aramis_gui_online_panel_tests PRIVATE aramis_gui Qt5::Test)
+set_target_properties(aramis_gui_online_panel_tests PROPERTIES AUTOMOC ON)
+add_dependencies(aramis_gui_online_panel_tests aramis-simrobot aramis-simamp aramis-forced)
+aramis_warnings(aramis_gui_online_panel_tests)
+foreach(test onlineDrivesTheSimulatedRobots onlineWithoutRobotsIsSimulationOnly)
+  add_test(NAME gui_online_panel_${test} COMMAND aramis_gui_online_panel_tests ${test} -platform xcb
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(gui_online_panel_${test} PROPERTIES LABELS "gui" TIMEOUT 180
+                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endforeach()
