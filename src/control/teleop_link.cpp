@@ -59,11 +59,14 @@ const teleop::TeleopOutput& TeleopLink::command(const teleop::TeleopOutput& out)
   const teleop::TeleopOutput* done = &out;
   if (robots_) {
     if (out.flags.estop) unit_->emergencyStop(kPedalReason);
+    // Every command leaves first; then the measured joints are read back.
+    if (!unit_->emergencyStopped())
+      for (std::size_t i = 0; i < out.tracks.size(); ++i)
+        if (out.tracks[i].present) unit_->command(static_cast<int>(i) + 1, out.tracks[i].joints.robot);
     measured_ = out;
     for (std::size_t i = 0; i < out.tracks.size(); ++i) {
       if (!out.tracks[i].present) continue;
       const int id = static_cast<int>(i) + 1;
-      if (!unit_->emergencyStopped()) unit_->command(id, out.tracks[i].joints.robot);
       const RobotSample r = unit_->robot(id);
       teleop::TrackCommand& m = measured_.tracks[i];
       for (int k = 0; k < kin::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];

@@ -321,6 +321,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   out_.t_s = in.t_s;
   out_.activity = in.activity;
   for (TrackCommand& tc : out_.tracks) tc = {};
+  out_.master_force_n.fill(kin::Vector3::Zero());  // Eigen vectors are not zeroed by {}: no force outside Operating
   for (std::size_t m = 0; m < masters_.size(); ++m) {
     if (!in.masters[m].present) continue;
     masters_[m].stylus = in.masters[m].phantom_T_stylus;

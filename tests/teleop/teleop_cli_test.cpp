@@ -51,13 +51,20 @@ TEST(TeleopCli, TipsFollowTheScaledStylus) {
   const auto& right = rec.tracks.at(1);
   // Thesis 3.3.3 mapping with the default program: tip displacement = 0.5 * R_P * stylus displacement,
   // R_P = [[0,0,-1],[0,1,0],[1,0,0]]; the script's pose holds between its rows (10 ms).
+  // RUN.csv holds the tips of the robots' measured joints, read in the session cycle of time t; they show the
+  // command of an earlier cycle, by the known transport delay: up to one robot-thread period (3 ms) until the
+  // command leaves, one controller cycle (7.11 ms, models/robots/melfa6sl.json) until the controller takes it
+  // and one more until its reply reports the joints reached. At steady state the tip at t is compared with the
+  // stylus at t minus that delay (before, it was compared with the stylus at t, so the delay itself, 0.27 mm
+  // p99 at the script's speed, used up half the 0.5 mm and a loaded machine the rest).
+  const double transport_delay_s = 0.003 + 2.0 * 0.00711;
   Eigen::Matrix3d rp;
   rp << 0, 0, -1, 0, 1, 0, 1, 0, 0;
   const Vector3d tip0 = right.front().position;
   std::vector<double> errors;
   for (const auto& s : right) {
     if (s.t < 0.5) continue;
-    const Vector3d held = stylus(std::floor(s.t * 100.0 + 1e-6) / 100.0);
+    const Vector3d held = stylus(std::floor((s.t - transport_delay_s) * 100.0 + 1e-6) / 100.0);
     errors.push_back((s.position - (tip0 + 0.5 * rp * (held - stylus(0.0)))).norm());
     EXPECT_EQ(s.grip, s.t >= 1.0 ? 1.0 : 0.0) << s.t;
   }

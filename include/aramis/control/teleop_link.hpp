@@ -33,10 +33,10 @@ namespace aramis::control {
 class SimulatedSetUp;
 
 struct TeleopLinkOptions {
-  std::map<int, kin::Joints> initial;  // where the simulated robots start (the session's retracted posture)
-  bool robots = true;                  // stream to the simulated robots; false: the session's commands only
-  bool forces = false;                 // start the force chain ("measure forces")
-  std::string force_profile;           // the simulated contact force (aramis-simamp --profile), "" default
+  std::map<int, kin::Joints> initial;           // where the simulated robots start (the session's retracted posture)
+  bool robots = true;                           // stream to the simulated robots; false: the session's commands only
+  bool forces = false;                          // start the force chain ("measure forces")
+  std::string force_profile;                    // the simulated contact force (aramis-simamp --profile), "" default
   std::unique_ptr<storage::Recorder> recorder;  // attached to the unit before it starts (robots only)
 };
 

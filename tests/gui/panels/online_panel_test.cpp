@@ -117,6 +117,13 @@ class OnlinePanelTest : public QObject {
     QVERIFY(series.size() >= setup.tracks.size());
     QVERIFY(series[0].x.size() > 100);
     for (double y : series[0].y) QVERIFY(std::isfinite(y));
+    // What the masters were sent: finite and within the device's peak force, also before they connected.
+    for (std::size_t k = setup.tracks.size(); k < series.size(); ++k) {
+      QVERIFY(series[k].x.size() > 100);
+      for (double y : series[k].y)
+        QVERIFY2(std::isfinite(y) && y <= panel.program().force_feedback.peak_force_n + 1e-9,
+                 qPrintable(QString::number(y)));
+    }
     panel.setForceFeedback(false);  // switchable while running
     QVERIFY(!panel.findChild<QCheckBox*>("force_feedback")->isChecked());
     screenshot(panel, "online_robots");
