@@ -41,7 +41,7 @@ struct PlayReport {
   std::size_t unreachable_cycles = 0;  // cycles in which some track's IK failed (its command held)
   double estop_at_s = -1.0;            // < 0: never
   bool auto_connected = false;         // the script has no startstop pedal: connected at t = 0
-  std::vector<double> step_us;         // wall time of every session step and its sink (stylus sample -> joint command sent)
+  std::vector<double> step_us;         // session step + sink per cycle: stylus sample -> joint command sent
   SessionPhase final_phase = SessionPhase::Idle;
 };
 
