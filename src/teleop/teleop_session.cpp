@@ -256,7 +256,8 @@ void TeleopSession::stepCameraFollow(double dt) {
   std::vector<kin::Vector3>& tips = follow_tips_;  // reserved: no allocation in the cycle
   tips.clear();
   for (const MasterState& ms : masters_)
-    if (ms.snap.track() != id) tips.push_back(tracks_[static_cast<std::size_t>(ms.snap.track() - 1)].tip.translation());
+    if (ms.snap.track() != id)
+      tips.emplace_back(tracks_[static_cast<std::size_t>(ms.snap.track() - 1)].tip.translation());
   const kin::Transform next = follow_->step(camera.tip, tips, dt);
   if (next.matrix() == camera.tip.matrix()) return;
   out_.tracks[static_cast<std::size_t>(id - 1)].unreachable = !solve(camera, next);
