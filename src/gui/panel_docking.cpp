@@ -41,7 +41,8 @@ PanelContext panelContext(MainWindow& window, storage::Store& store) {
         const kin::ArmJoints joints{window.model().track(track).measured, {}};
         return kin::Pose::fromTransform(window.model().setup().track(track).kinematics().tipPose(joints));
       },
-      [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); }};
+      [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); },
+      &window.model()};
 }
 
 std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window) {
