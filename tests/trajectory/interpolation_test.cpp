@@ -16,8 +16,6 @@ using namespace aramis::traj;
 namespace {
 
 constexpr int kPlans = 400;
-const Interpolation kInterp[] = {Interpolation::Linear, Interpolation::Spline};
-const Mode kModes[] = {Mode::Stop, Mode::NonStop};
 
 double angleBetween(const kin::Quaternion& a, const kin::Quaternion& b) { return a.angularDistance(b); }
 
@@ -31,8 +29,8 @@ kin::Vector3 angularRate(const kin::Quaternion& a, const kin::Quaternion& b, dou
 
 TEST(KeyFrameInterpolation, KeyFramesMetExactlyInPositionOrientationAndTime) {
   test::Random rnd(71);
-  for (const Interpolation in : kInterp)
-    for (const Mode m : kModes)
+  for (const Interpolation in : test::kInterpolations)
+    for (const Mode m : test::kModes)
       for (int c = 0; c < kPlans; ++c) {
         const KeyFramePlan plan = test::freePlan(rnd, 2 + c % 6, in, m);
         const KeyFrameTrajectory traj(plan);
@@ -74,8 +72,8 @@ TEST(KeyFrameInterpolation, VelocityContinuousAtInteriorKeyFramesInNonStopSpline
 TEST(KeyFrameInterpolation, AnalyticVelocityMatchesFiniteDifferencesEverywhere) {
   test::Random rnd(73);
   const double h = 1e-6;
-  for (const Interpolation in : kInterp)
-    for (const Mode m : kModes)
+  for (const Interpolation in : test::kInterpolations)
+    for (const Mode m : test::kModes)
       for (int c = 0; c < kPlans / 4; ++c) {
         const KeyFramePlan plan = test::freePlan(rnd, 2 + c % 5, in, m);
         const KeyFrameTrajectory traj(plan);
@@ -94,8 +92,8 @@ TEST(KeyFrameInterpolation, AnalyticVelocityMatchesFiniteDifferencesEverywhere) 
 TEST(KeyFrameInterpolation, ZeroVelocityAtTheEndsAndAtEveryKeyFrameInStopMode) {
   test::Random rnd(74);
   const double h = 1e-6;
-  for (const Interpolation in : kInterp)
-    for (const Mode m : kModes)
+  for (const Interpolation in : test::kInterpolations)
+    for (const Mode m : test::kModes)
       for (int c = 0; c < kPlans; ++c) {
         const KeyFramePlan plan = test::freePlan(rnd, 2 + c % 6, in, m);
         const KeyFrameTrajectory traj(plan);
@@ -188,7 +186,7 @@ TEST(SigmoidRamp, ClosedFormWarpEqualsTheIntegralOfItsRate) {
 
 TEST(KeyFrameInterpolation, OrientationsAreUnitAndLinearModeIsTheSlerpOfTheKeyFrames) {
   test::Random rnd(77);
-  for (const Mode m : kModes)
+  for (const Mode m : test::kModes)
     for (int c = 0; c < kPlans; ++c) {
       const KeyFramePlan plan = test::freePlan(rnd, 2 + c % 5, Interpolation::Linear, m);
       const KeyFrameTrajectory traj(plan);

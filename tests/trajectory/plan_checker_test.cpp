@@ -23,9 +23,6 @@ PlanChecker makeChecker() { return PlanChecker(defaultSetUp(), PlanningConfig::l
 
 KeyFrameProgram single(const KeyFramePlan& p) { return KeyFrameProgram{{p}}; }
 
-const Interpolation kInterp[] = {Interpolation::Linear, Interpolation::Spline};
-const Mode kModes[] = {Mode::Stop, Mode::NonStop};
-
 std::string allProblems(const PlanCheck& c) {
   std::string s;
   for (const std::string& p : c.problems()) s += p + "\n";
@@ -51,8 +48,8 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
   PlanChecker checker = makeChecker();
   const aramis::SetUp& setup = defaultSetUp();
   int cases = 0;
-  for (const Interpolation in : kInterp)
-    for (const Mode m : kModes)
+  for (const Interpolation in : test::kInterpolations)
+    for (const Mode m : test::kModes)
       for (const Track& track : setup.tracks) {
         for (int c = 0; c < 3; ++c, ++cases) {
           // The camera pivots in its port with a long lever to its elbow, which rests 23 mm from the
@@ -89,8 +86,8 @@ TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesIt
   test::Random rnd(82);
   PlanChecker checker = makeChecker();
   const Track& track = defaultSetUp().track(1);
-  for (const Interpolation in : kInterp)
-    for (const Mode m : kModes)
+  for (const Interpolation in : test::kInterpolations)
+    for (const Mode m : test::kModes)
       for (int c = 0; c < 4; ++c) {
         const std::size_t fast = static_cast<std::size_t>(c % 3);
         KeyFramePlan plan = planWithFastSegment(rnd, track, in, m, fast, 0.08);

@@ -10,6 +10,10 @@
 
 namespace aramis::test {
 
+// Every interpolation and every key-frame mode, for tests that run over all combinations.
+inline constexpr traj::Interpolation kInterpolations[] = {traj::Interpolation::Linear, traj::Interpolation::Spline};
+inline constexpr traj::Mode kModes[] = {traj::Mode::Stop, traj::Mode::NonStop};
+
 // A pose whose jaw axis x_V lies within cone_rad of the line from the port to the tip, rolled by `roll`.
 inline kin::Pose tipPose(const kin::Vector3& port, const kin::Vector3& tip, double tilt_rad, double tilt_dir_rad,
                          double roll_rad) {
