@@ -9,6 +9,9 @@
 //   INOUT(T)     an in/out parameter ("inout T" / "T&")
 //   DATA(k)      float k of the problem buffer (an SSBO / a std::vector<float>)
 //   vec3         GLSL's vec3 / a float struct with the same component-wise operators
+//   VO_EXIT_IF(hit), VO_SEPARATES(c)   early returns in C++ (a sample's tests stop at the first answer);
+//                in GLSL nothing / a flag, so that the loops' control flow stays uniform over a SIMD group
+//                (the answer is the same: only the amount of work differs)
 // and nothing else is used but + - * / sqrt floor and comparisons, all correctly rounded IEEE binary32 in both
 // (llvmpipe and x86-64 SSE, C++ compiled with -ffp-contract=off), in the same order: the maps are equal bit
 // for bit. Keep it that way: no built-in trigonometry, dot, normalize, length, min/max of vectors, fma.
@@ -355,10 +358,11 @@ vec3 aabbHalf(Box b) {
   return vec3(x, y, z);
 }
 
-// Axis-aligned boxes around a and b apart by more than tol on some axis (conservative early out).
-bool aabbsApart(Box a, Box b, float tol) {
-  vec3 d = sub3(b.c, a.c);
-  return absf(d.x) > a.e.x + b.e.x + tol || absf(d.y) > a.e.y + b.e.y + tol || absf(d.z) > a.e.z + b.e.z + tol;
+// Axis-aligned boxes around a and around the box at centre c with half extents e apart by more than tol on
+// some axis (conservative early out).
+bool aabbsApart(Box a, vec3 c, vec3 e, float tol) {
+  vec3 d = sub3(c, a.c);
+  return absf(d.x) > a.e.x + e.x + tol || absf(d.y) > a.e.y + e.y + tol || absf(d.z) > a.e.z + e.z + tol;
 }
 
 Box readBox(int k) {
@@ -374,60 +378,104 @@ Box readBox(int k) {
 }
 
 // Separating-axis test of two closed boxes (15 axes); true when no axis separates them by more than tol.
+// Written out without arrays or loops (constant indices: the shader keeps everything in registers);
+// VO_SEPARATES(s) is the early return of the C++ instance and a masked flag in GLSL (a SIMD group of
+// fragments rarely separates on the same axis, so the shader tests all 15: the same answer).
 bool boxesOverlap(Box a, Box b, float tol) {
-  float rm[9];
-  float am[9];
+  bool apart = false;
   vec3 d = sub3(b.c, a.c);
-  vec3 t = vec3(dot3(d, a.a0), dot3(d, a.a1), dot3(d, a.a2));
-  rm[0] = dot3(a.a0, b.a0);
-  rm[1] = dot3(a.a0, b.a1);
-  rm[2] = dot3(a.a0, b.a2);
-  rm[3] = dot3(a.a1, b.a0);
-  rm[4] = dot3(a.a1, b.a1);
-  rm[5] = dot3(a.a1, b.a2);
-  rm[6] = dot3(a.a2, b.a0);
-  rm[7] = dot3(a.a2, b.a1);
-  rm[8] = dot3(a.a2, b.a2);
-  for (int i = 0; i < 9; ++i) {
-    P float q = absf(rm[i]) + 1e-6f;
-    am[i] = q;
+  P float t0 = dot3(d, a.a0);
+  P float t1 = dot3(d, a.a1);
+  P float t2 = dot3(d, a.a2);
+  P float r00 = dot3(a.a0, b.a0);
+  P float r01 = dot3(a.a0, b.a1);
+  P float r02 = dot3(a.a0, b.a2);
+  P float r10 = dot3(a.a1, b.a0);
+  P float r11 = dot3(a.a1, b.a1);
+  P float r12 = dot3(a.a1, b.a2);
+  P float r20 = dot3(a.a2, b.a0);
+  P float r21 = dot3(a.a2, b.a1);
+  P float r22 = dot3(a.a2, b.a2);
+  P float m00 = absf(r00) + 1e-6f;
+  P float m01 = absf(r01) + 1e-6f;
+  P float m02 = absf(r02) + 1e-6f;
+  P float m10 = absf(r10) + 1e-6f;
+  P float m11 = absf(r11) + 1e-6f;
+  P float m12 = absf(r12) + 1e-6f;
+  P float m20 = absf(r20) + 1e-6f;
+  P float m21 = absf(r21) + 1e-6f;
+  P float m22 = absf(r22) + 1e-6f;
+  P float rb0 = b.h.x * m00 + b.h.y * m01 + b.h.z * m02;
+  P float s0 = a.h.x + rb0 + tol;
+  VO_SEPARATES(absf(t0) > s0)
+  P float rb1 = b.h.x * m10 + b.h.y * m11 + b.h.z * m12;
+  P float s1 = a.h.y + rb1 + tol;
+  VO_SEPARATES(absf(t1) > s1)
+  P float rb2 = b.h.x * m20 + b.h.y * m21 + b.h.z * m22;
+  P float s2 = a.h.z + rb2 + tol;
+  VO_SEPARATES(absf(t2) > s2)
+  if (!apart) {  // skipped when every fragment of the group is separated already
+  P float ra0 = a.h.x * m00 + a.h.y * m10 + a.h.z * m20;
+  P float u0 = t0 * r00 + t1 * r10 + t2 * r20;
+  P float s3 = ra0 + b.h.x + tol;
+  VO_SEPARATES(absf(u0) > s3)
+  P float ra1 = a.h.x * m01 + a.h.y * m11 + a.h.z * m21;
+  P float u1 = t0 * r01 + t1 * r11 + t2 * r21;
+  P float s4 = ra1 + b.h.y + tol;
+  VO_SEPARATES(absf(u1) > s4)
+  P float ra2 = a.h.x * m02 + a.h.y * m12 + a.h.z * m22;
+  P float u2 = t0 * r02 + t1 * r12 + t2 * r22;
+  P float s5 = ra2 + b.h.z + tol;
+  VO_SEPARATES(absf(u2) > s5)
+  if (!apart) {
+  P float ea00 = a.h.y * m20 + a.h.z * m10;
+  P float eb00 = b.h.y * m02 + b.h.z * m01;
+  P float el00 = t2 * r10 - t1 * r20;
+  P float s6 = ea00 + eb00 + tol;
+  VO_SEPARATES(absf(el00) > s6)
+  P float ea01 = a.h.y * m21 + a.h.z * m11;
+  P float eb01 = b.h.z * m00 + b.h.x * m02;
+  P float el01 = t2 * r11 - t1 * r21;
+  P float s7 = ea01 + eb01 + tol;
+  VO_SEPARATES(absf(el01) > s7)
+  P float ea02 = a.h.y * m22 + a.h.z * m12;
+  P float eb02 = b.h.x * m01 + b.h.y * m00;
+  P float el02 = t2 * r12 - t1 * r22;
+  P float s8 = ea02 + eb02 + tol;
+  VO_SEPARATES(absf(el02) > s8)
+  P float ea10 = a.h.z * m00 + a.h.x * m20;
+  P float eb10 = b.h.y * m12 + b.h.z * m11;
+  P float el10 = t0 * r20 - t2 * r00;
+  P float s9 = ea10 + eb10 + tol;
+  VO_SEPARATES(absf(el10) > s9)
+  P float ea11 = a.h.z * m01 + a.h.x * m21;
+  P float eb11 = b.h.z * m10 + b.h.x * m12;
+  P float el11 = t0 * r21 - t2 * r01;
+  P float s10 = ea11 + eb11 + tol;
+  VO_SEPARATES(absf(el11) > s10)
+  P float ea12 = a.h.z * m02 + a.h.x * m22;
+  P float eb12 = b.h.x * m11 + b.h.y * m10;
+  P float el12 = t0 * r22 - t2 * r02;
+  P float s11 = ea12 + eb12 + tol;
+  VO_SEPARATES(absf(el12) > s11)
+  P float ea20 = a.h.x * m10 + a.h.y * m00;
+  P float eb20 = b.h.y * m22 + b.h.z * m21;
+  P float el20 = t1 * r00 - t0 * r10;
+  P float s12 = ea20 + eb20 + tol;
+  VO_SEPARATES(absf(el20) > s12)
+  P float ea21 = a.h.x * m11 + a.h.y * m01;
+  P float eb21 = b.h.z * m20 + b.h.x * m22;
+  P float el21 = t1 * r01 - t0 * r11;
+  P float s13 = ea21 + eb21 + tol;
+  VO_SEPARATES(absf(el21) > s13)
+  P float ea22 = a.h.x * m12 + a.h.y * m02;
+  P float eb22 = b.h.x * m21 + b.h.y * m20;
+  P float el22 = t1 * r02 - t0 * r12;
+  P float s14 = ea22 + eb22 + tol;
+  VO_SEPARATES(absf(el22) > s14)
   }
-  float ha[3];
-  float hb[3];
-  float ta[3];
-  ha[0] = a.h.x;
-  ha[1] = a.h.y;
-  ha[2] = a.h.z;
-  hb[0] = b.h.x;
-  hb[1] = b.h.y;
-  hb[2] = b.h.z;
-  ta[0] = t.x;
-  ta[1] = t.y;
-  ta[2] = t.z;
-  for (int i = 0; i < 3; ++i) {
-    P float ra = ha[i];
-    P float rb = hb[0] * am[3 * i] + hb[1] * am[3 * i + 1] + hb[2] * am[3 * i + 2];
-    if (absf(ta[i]) > ra + rb + tol) return false;
   }
-  for (int j = 0; j < 3; ++j) {
-    P float ra = ha[0] * am[j] + ha[1] * am[3 + j] + ha[2] * am[6 + j];
-    P float rb = hb[j];
-    P float tj = ta[0] * rm[j] + ta[1] * rm[3 + j] + ta[2] * rm[6 + j];
-    if (absf(tj) > ra + rb + tol) return false;
-  }
-  for (int i = 0; i < 3; ++i) {
-    int i1 = i == 2 ? 0 : i + 1;
-    int i2 = i == 0 ? 2 : i - 1;
-    for (int j = 0; j < 3; ++j) {
-      int j1 = j == 2 ? 0 : j + 1;
-      int j2 = j == 0 ? 2 : j - 1;
-      P float ra = ha[i1] * am[3 * i2 + j] + ha[i2] * am[3 * i1 + j];
-      P float rb = hb[j1] * am[3 * i + j2] + hb[j2] * am[3 * i + j1];
-      P float tl = ta[i2] * rm[3 * i1 + j] - ta[i1] * rm[3 * i2 + j];
-      if (absf(tl) > ra + rb + tol) return false;
-    }
-  }
-  return true;
+  return !apart;
 }
 
 bool insideObstacle(vec3 v) {
@@ -455,7 +503,11 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
 }
 
 // The parts on frame f (r, p) against the other boxes their groups list; g walks the group list in part order.
-bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol) {
+// `hit` in, hit out: once a sample has hit, its remaining tests are masked off. The loops' control flow and
+// g never depend on the sample (no sample-dependent break, continue or return inside them), so the SIMD
+// code of the shader walks the lists with uniform indices; VO_EXIT_IF is the early return of the C++
+// instance (the answer is the same: any tested pair that overlaps).
+bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol, bool hit) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
   int g_end = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
   for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
@@ -475,15 +527,17 @@ bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body
       int first = g + 3;
       g = first + m;
       int kb = body_base + VO_BODY_SIZE * body;
-      if (spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol)) continue;
-      for (int n = 0; n < m; ++n) {
-        Box other = readBox(box_base + VO_BOX_SIZE * int(DATA(first + n)));
-        if (aabbsApart(mine, other, tol)) continue;
-        if (boxesOverlap(mine, other, tol)) return true;
+      if (!hit && !spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol)) {
+        for (int n = 0; n < m; ++n) {
+          int kbox = box_base + VO_BOX_SIZE * int(DATA(first + n));
+          if (!hit && !aabbsApart(mine, readV(kbox), readV(kbox + 16), tol))
+            hit = boxesOverlap(mine, readBox(kbox), tol);
+          VO_EXIT_IF(hit)
+        }
       }
     }
   }
-  return false;
+  return hit;
 }
 
 // Whether the arm in state st collides with another arm or the fixed scene. The frames the boxes hang on
@@ -496,7 +550,8 @@ bool armCollides(ArmState st) {
   float tol = DATA(VO_TOL);
   M3 r = readM(VO_BASIS_FROM_CHAIN);
   vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  if (framePartsCollide(0, r, p, g, box_base, body_base, tol)) return true;
+  bool hit = framePartsCollide(0, r, p, g, box_base, body_base, tol, false);
+  VO_EXIT_IF(hit)
   for (int i = 0; i < 6; ++i) {
     int k = VO_DH + 9 * i;
     P float ct = st.ct[i];
@@ -508,7 +563,8 @@ bool armCollides(ArmState st) {
     r.c0 = x;
     r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
     r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
-    if (framePartsCollide(i + 1, r, p, g, box_base, body_base, tol)) return true;
+    hit = framePartsCollide(i + 1, r, p, g, box_base, body_base, tol, hit);
+    VO_EXIT_IF(hit)
   }
   r = mulMM(r, readM(VO_TILT));
   P float cr = st.cr;
@@ -517,7 +573,8 @@ bool armCollides(ArmState st) {
   vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  if (framePartsCollide(7, r, p, g, box_base, body_base, tol)) return true;
+  hit = framePartsCollide(7, r, p, g, box_base, body_base, tol, hit);
+  VO_EXIT_IF(hit)
   P float cp = st.cp;
   P float sp = st.sp;
   p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
@@ -525,7 +582,7 @@ bool armCollides(ArmState st) {
   w.c0 = comb3(cp, r.c2, sp, r.c0);
   w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
   w.c2 = r.c1;
-  return framePartsCollide(8, w, p, g, box_base, body_base, tol);
+  return framePartsCollide(8, w, p, g, box_base, body_base, tol, hit);
 }
 
 vec3 samplePoint(int a, int b) {

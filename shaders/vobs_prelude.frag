@@ -9,3 +9,8 @@ layout(std140, binding = 0) uniform VobsData {
   vec4 vo_data[4096];
 };
 #define DATA(k) vo_data[(k) >> 2][(k) & 3]
+// No early returns in GLSL: the fragments of a SIMD group run every test anyway, and sample-dependent
+// control flow inside the list loops would make their indices non-uniform (per-lane gathers).
+#define VO_EXIT_IF(hit)
+#define VO_SEPARATES(c) \
+  if (c) apart = true;

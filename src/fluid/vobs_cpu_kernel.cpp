@@ -23,10 +23,16 @@ struct Kernel {
 #define P
 #define INOUT(T) T&
 #define DATA(k) data_[k]
+#define VO_EXIT_IF(hit) \
+  if (hit) return true;
+#define VO_SEPARATES(c) \
+  if (c) return false;
 #include "../../shaders/vobs_kernel.glsl"
 #undef P
 #undef INOUT
 #undef DATA
+#undef VO_EXIT_IF
+#undef VO_SEPARATES
 };
 
 }  // namespace

@@ -4,6 +4,8 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 
 #include "../bench/bench_support.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
@@ -27,20 +29,52 @@ const fluid::VirtualObstacleProblem& problem() {
   return p;
 }
 
+// Wall time ("Time") and the CPU time of the whole process ("CPU", MeasureProcessCPUTime: the pool's and
+// llvmpipe's threads included). Divide the CPU column by the cores for the wall time on an idle machine.
 void BM_VobsMapCpu(benchmark::State& state) {
   const auto& p = problem();
   const int threads = static_cast<int>(state.range(0));
   for (auto _ : state) benchmark::DoNotOptimize(fluid::computeSamplesCpu(p, threads));
 }
-BENCHMARK(BM_VobsMapCpu)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+BENCHMARK(BM_VobsMapCpu)
+    ->Arg(1)
+    ->Arg(2)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Apply(bench::withPercentiles);
 
+std::filesystem::path shaderDir() {  // ARAMIS_VOBS_SHADERS: try a variant of the shaders without a rebuild
+  const char* dir = std::getenv("ARAMIS_VOBS_SHADERS");
+  return dir ? std::filesystem::path(dir) : std::filesystem::path();
+}
+
+// Cold: a new back end per map (context, compile and link, the driver's JIT on the first draw, the map).
+void BM_VobsMapOsmesaCold(benchmark::State& state) {
+  const auto& p = problem();
+  for (auto _ : state) {
+    osmesa::OsmesaVobs gpu(shaderDir());
+    benchmark::DoNotOptimize(gpu.compute(p));
+  }
+}
+BENCHMARK(BM_VobsMapOsmesaCold)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Apply(bench::withPercentiles);
+
+// Warm: the next map on a back end that has drawn before (what the instantiator and the CLI pay per map).
 void BM_VobsMapOsmesa(benchmark::State& state) {
   const auto& p = problem();
-  static osmesa::OsmesaVobs gpu;
+  static osmesa::OsmesaVobs gpu(shaderDir());
   benchmark::DoNotOptimize(gpu.compute(p));  // the driver compiles the shader on the first draw
   for (auto _ : state) benchmark::DoNotOptimize(gpu.compute(p));
 }
-BENCHMARK(BM_VobsMapOsmesa)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+BENCHMARK(BM_VobsMapOsmesa)
+    ->Unit(benchmark::kMillisecond)
+    ->MeasureProcessCPUTime()
+    ->UseRealTime()
+    ->Apply(bench::withPercentiles);
 
 // A winding 2D path (one loop, as tasklet 1.3 of the knot) around an obstacle block, 2.5 s.
 fluid::StirringPath windingPath() {
