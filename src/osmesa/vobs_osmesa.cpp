@@ -6,6 +6,9 @@
 #include <GL/glcorearb.h>
 
 #include <algorithm>
+#include <cstdlib>
+#include <string>
+#include <thread>
 #include <fstream>
 #include <sstream>
 #include <vector>
@@ -61,6 +64,10 @@ struct OsmesaVobs::Impl {
 };
 
 OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::make_unique<Impl>()) {
+  // llvmpipe's rasterizer threads: one per core unless the caller chose (read when the first context of the
+  // process creates the driver screen; an LP_NUM_THREADS already set wins).
+  if (const unsigned cores = std::thread::hardware_concurrency(); cores > 0)
+    setenv("LP_NUM_THREADS", std::to_string(cores).c_str(), 0);  // NOLINT(concurrency-mt-unsafe): before GL starts
   const std::filesystem::path dir = shader_dir.empty() ? dataDir() / "shaders" : shader_dir;
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
@@ -96,6 +103,9 @@ OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::mak
   glDeleteShader(fs);
   glGenVertexArrays(1, &impl_->vao);
   glGenBuffers(1, &impl_->ssbo);
+  const std::vector<float> zeros(kBlockFloats, 0.0f);
+  glBindBuffer(GL_UNIFORM_BUFFER, impl_->ssbo);
+  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(), GL_DYNAMIC_DRAW);
   glGenFramebuffers(1, &impl_->framebuffer);
 }
 
@@ -124,36 +134,34 @@ fluid::SampleMap OsmesaVobs::compute(const fluid::VirtualObstacleProblem& proble
     if (g.texture) glDeleteTextures(1, &g.texture);
     glGenTextures(1, &g.texture);
     glBindTexture(GL_TEXTURE_2D, g.texture);
-    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R32UI, n, n);
+    glTexStorage2D(GL_TEXTURE_2D, 1, GL_R8UI, n, n);
     glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffer);
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_TEXTURE_2D, g.texture, 0);
     if (glCheckFramebufferStatus(GL_FRAMEBUFFER) != GL_FRAMEBUFFER_COMPLETE)
-      throw GlError("virtual-obstacle render target (R32UI " + std::to_string(n) + "x" + std::to_string(n) +
+      throw GlError("virtual-obstacle render target (R8UI " + std::to_string(n) + "x" + std::to_string(n) +
                     ") is not complete");
     g.size = n;
   }
   glBindFramebuffer(GL_FRAMEBUFFER, g.framebuffer);
   // The problem buffer as the uniform block of vobs_prelude.frag (4096 vec4, zero padded).
-  std::vector<float> block(kBlockFloats, 0.0f);
+  // The block is allocated once (zero padded, in the constructor); each map uploads only its own floats.
   const std::vector<float>& data = problem.data();
-  if (data.size() > block.size())
+  if (data.size() > kBlockFloats)
     throw GlError("virtual-obstacle problem of " + std::to_string(data.size()) + " floats exceeds the " +
                   std::to_string(kBlockFloats) + " of the uniform block");
-  std::copy(data.begin(), data.end(), block.begin());
   glBindBuffer(GL_UNIFORM_BUFFER, g.ssbo);
-  glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(block.size() * sizeof(float)), block.data(), GL_DYNAMIC_DRAW);
+  glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data());
   glBindBufferBase(GL_UNIFORM_BUFFER, 0, g.ssbo);
   glUseProgram(g.program);
   glBindVertexArray(g.vao);
   glViewport(0, 0, n, n);
   glDrawArrays(GL_TRIANGLES, 0, 3);
-  std::vector<GLuint> pixels(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
+  // One byte per sample, read straight into the map (row b = V, column a = U; the shader writes 0 or 1).
+  fluid::SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n));
   glPixelStorei(GL_PACK_ALIGNMENT, 1);
-  glReadPixels(0, 0, n, n, GL_RED_INTEGER, GL_UNSIGNED_INT, pixels.data());
+  glReadPixels(0, 0, n, n, GL_RED_INTEGER, GL_UNSIGNED_BYTE, out.data());
   if (const GLenum e = glGetError(); e != GL_NO_ERROR)
     throw GlError("virtual-obstacle pass: GL error " + std::to_string(e));
-  fluid::SampleMap out(pixels.size());
-  for (std::size_t k = 0; k < pixels.size(); ++k) out[k] = pixels[k] != 0 ? 1 : 0;  // row b = V, column a = U
   return out;
 }
 

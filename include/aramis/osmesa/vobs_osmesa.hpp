@@ -1,7 +1,7 @@
 #pragma once
 // The OSMesa back end of the virtual-obstacle map (thesis 5.7.5): a core-profile GL 4.5 context on Mesa's
 // llvmpipe without a display, the kernel of shaders/vobs_kernel.glsl as a fragment shader over an n x n
-// R32UI render target, the problem buffer as a uniform block, the samples read back. Same samples as
+// R8UI render target, the problem buffer as a uniform block, the samples read back. Same samples as
 // computeSamplesCpu(), bit for bit. Lives in aramis_osmesa (links OSMesa) so that aramis_core stays free
 // of GL.
 #include <filesystem>
