@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <string>
-#include <thread>
 #include <fstream>
 #include <sstream>
+#include <string>
+#include <thread>
 #include <vector>
 
 #include "aramis/model/config_error.hpp"

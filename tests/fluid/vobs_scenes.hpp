@@ -1,7 +1,8 @@
 #pragma once
 // Random but reachable scenes for the virtual-obstacle tests: tracks 1-3 at tip poses of the workspace the
 // default set-up must reach (WorkspaceSampler), kept when every arm's IK solves and the set-up is collision
-// free at those poses; a grid of 20 mm centred at track 1's tip, its normal tilted at random.
+// free at those poses; a grid of size_mm (20 mm) centred at track 1's tip, its normal tilted at random;
+// `obstacles` scene obstacles (spheres and boxes of 1-4 mm) scattered around the grid centre.
 #include <optional>
 
 #include "../unit/test_support.hpp"
@@ -18,7 +19,7 @@ struct VobsCase {
 };
 
 inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, int cells, double radius_mm = 30.0,
-                                              bool obstacle = false) {
+                                              int obstacles = 0, double size_mm = 20.0) {
   Scene scene;
   scene.file = "random-scene";
   scene.setup = setup;
@@ -43,16 +44,17 @@ inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, i
   scene.thread_end_mm = scene.tracks[3].basis_T_tip.translation();
   kin::Vector3 n = kin::Vector3::UnitY() + 0.5 * rnd.unitVector();
   const kin::Vector3 u = n.cross(rnd.unitVector());
-  if (obstacle) {
+  const double spread = size_mm / 20.0;
+  for (int k = 0; k < obstacles; ++k) {
     SceneObstacle o;
     o.type = rnd.uniform(0, 1) < 0.5 ? SceneObstacle::Type::Sphere : SceneObstacle::Type::Box;
-    o.center_mm = c + kin::Vector3(rnd.uniform(-6, 6), rnd.uniform(-2, 2), rnd.uniform(-6, 6));
+    o.center_mm = c + spread * kin::Vector3(rnd.uniform(-6, 6), rnd.uniform(-2, 2), rnd.uniform(-6, 6));
     o.radius_mm = rnd.uniform(1, 4);
     o.half_mm = kin::Vector3(rnd.uniform(1, 4), rnd.uniform(1, 4), rnd.uniform(1, 4));
     o.orientation = rnd.rotation();
     scene.obstacles.push_back(o);
   }
-  return VobsCase{scene, fluid::GridPlane(c, n, u, 20.0, cells)};
+  return VobsCase{scene, fluid::GridPlane(c, n, u, size_mm, cells)};
 }
 
 }  // namespace aramis::test

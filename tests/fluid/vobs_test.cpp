@@ -30,7 +30,12 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
   test::Random rnd(11);
   int scenes = 0, samples = 0, disagree = 0, obstacles = 0;
   for (int attempt = 0; attempt < 200 && scenes < 12; ++attempt) {
-    auto c = test::randomVobsCase(rnd, setup, 10, 40.0, attempt % 2 == 1);
+    // none, one or four scene obstacles; every fourth grid 40 mm wide (more unreachable and colliding samples)
+    auto c = test::randomVobsCase(rnd, setup, 10, 40.0,
+                                  attempt % 4 == 1   ? 1
+                                  : attempt % 4 == 3 ? 4
+                                                     : 0,
+                                  attempt % 4 == 2 ? 40.0 : 20.0);
     if (!c) continue;
     const VirtualObstacleProblem problem(c->scene, 1, c->plane, 3);
     collision::TrackJoints joints;

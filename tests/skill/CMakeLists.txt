@@ -20,6 +20,13 @@ target_compile_definitions(aramis_skill_apply_tests PRIVATE ARAMIS_CLI="$<TARGET
 add_dependencies(aramis_skill_apply_tests aramis-cli)
 aramis_warnings(aramis_skill_apply_tests)
 gtest_discover_tests(aramis_skill_apply_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
+# Both virtual-obstacle back ends through aramis-cli skill apply (tests/skill/apply_backend_test.cpp).
+add_executable(aramis_skill_backend_tests ../unit/test_main.cpp apply_backend_test.cpp)
+target_link_libraries(aramis_skill_backend_tests PRIVATE aramis_core GTest::gtest)
+target_compile_definitions(aramis_skill_backend_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+add_dependencies(aramis_skill_backend_tests aramis-cli)
+aramis_warnings(aramis_skill_backend_tests)
+gtest_discover_tests(aramis_skill_backend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill;osmesa" TIMEOUT 600)
 # The 30-scene acceptance run (about a minute on the shared 2-core machine): label slow.
 add_executable(aramis_skill_apply_slow_tests ../unit/test_main.cpp apply_acceptance_test.cpp)
 target_link_libraries(aramis_skill_apply_slow_tests PRIVATE aramis_core GTest::gtest)
