@@ -4,9 +4,11 @@
 #include <cstdio>
 #include <filesystem>
 #include <map>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "aramis/fluid/virtual_obstacles.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/scene.hpp"
@@ -111,7 +113,10 @@ int importJigsaws(const Args& args) {
 
 skill::VobsBackend vobsBackend(const Args& args, std::unique_ptr<osmesa::OsmesaVobs>& gl) {
   const std::string backend = args.get("backend").value_or("cpu");
-  if (backend == "cpu") return skill::cpuVobsBackend(1);
+  if (backend == "cpu") {  // one worker per core, kept for every map of the skill
+    auto cpu = std::make_shared<fluid::CpuVobs>();
+    return [cpu](const fluid::VirtualObstacleProblem& p) { return cpu->compute(p); };
+  }
   if (backend != "osmesa") throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
   gl = std::make_unique<osmesa::OsmesaVobs>();
   osmesa::OsmesaVobs* ctx = gl.get();

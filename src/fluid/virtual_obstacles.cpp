@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/fluid/row_pool.hpp"
@@ -262,18 +263,24 @@ bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b) {
   return detail::kernelSample(problem.data().data(), a, b) != 0;
 }
 
-SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads) {
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool) {
   const int n = problem.samples();
   SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
-  RowPool pool(threads);
   const float* data = problem.data().data();
   pool.forRows(0, n, [&](int b) {
-    for (int a = 0; a < n; ++a)
-      out[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] =
-          static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
+    std::uint8_t* row = out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n);
+    for (int a = 0; a < n; ++a) row[a] = static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
   });
   return out;
 }
+
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads) {
+  RowPool pool(threads);
+  return computeSamplesCpu(problem, pool);
+}
+
+CpuVobs::CpuVobs(int threads)
+    : pool_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
 
 FlagGrid obstacleCells(const SampleMap& samples, int cells, int sub) {
   const int n = cells * sub;

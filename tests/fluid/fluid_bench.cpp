@@ -33,8 +33,13 @@ const fluid::VirtualObstacleProblem& problem() {
 // llvmpipe's threads included). Divide the CPU column by the cores for the wall time on an idle machine.
 void BM_VobsMapCpu(benchmark::State& state) {
   const auto& p = problem();
-  const int threads = static_cast<int>(state.range(0));
-  for (auto _ : state) benchmark::DoNotOptimize(fluid::computeSamplesCpu(p, threads));
+  fluid::CpuVobs cpu(static_cast<int>(state.range(0)));  // its threads kept across maps
+  for (auto _ : state) benchmark::DoNotOptimize(cpu.compute(p));
+  // The problem's size (kernel layout VO_COUNTS): moving parts, other boxes, bodies, tested pairs.
+  state.counters["parts"] = p.data()[148];
+  state.counters["boxes"] = p.data()[149];
+  state.counters["bodies"] = p.data()[150];
+  state.counters["pairs"] = p.pairCount();
 }
 BENCHMARK(BM_VobsMapCpu)
     ->Arg(1)

@@ -15,6 +15,7 @@
 
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/fluid/grid_plane.hpp"
+#include "aramis/fluid/row_pool.hpp"
 #include "aramis/model/scene.hpp"
 
 namespace aramis::fluid {
@@ -53,8 +54,23 @@ class VirtualObstacleProblem {
 // Sample (a, b) at index b * samples + a; a along U, b along V; 1 = obstacle.
 using SampleMap = std::vector<std::uint8_t>;
 
-// The CPU reference back end (threads <= 1: the calling thread only).
+// The CPU reference back end (threads <= 1: the calling thread only); the pool's threads are started and
+// joined by the call. The map does not depend on the thread count.
 SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads);
+// The same on a pool that the caller keeps across maps.
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool);
+
+// The CPU back end as an object that keeps its worker threads across maps (what the instantiator and the
+// CLI hold, like osmesa::OsmesaVobs). One map at a time: compute() is not reentrant.
+class CpuVobs {
+ public:
+  explicit CpuVobs(int threads = 0);  // 0: one per core
+  SampleMap compute(const VirtualObstacleProblem& problem) { return computeSamplesCpu(problem, pool_); }
+  int threads() const { return pool_.threads(); }
+
+ private:
+  RowPool pool_;
+};
 // One sample through the CPU kernel (tests, branch selection).
 bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b);
 
