@@ -7,7 +7,7 @@
 // C++ (src/fluid/vobs_cpu_kernel.cpp includes it inside a struct with a C++ prelude). Both preludes define
 //   P            "precise" in GLSL (no fused or reassociated arithmetic), empty in C++
 //   INOUT(T)     an in/out parameter ("inout T" / "T&")
-//   DATA(k)      float k of the problem buffer (an SSBO / a std::vector<float>)
+//   DATA(k)      float k of the problem buffer (a uniform block / a std::vector<float>)
 //   vec3         GLSL's vec3 / a float struct with the same component-wise operators
 //   VO_EXIT_IF(hit), VO_SEPARATES(c)   early returns in C++ (a sample's tests stop at the first answer);
 //                in GLSL nothing / a flag, so that the loops' control flow stays uniform over a SIMD group
@@ -16,7 +16,7 @@
 // (llvmpipe and x86-64 SSE, C++ compiled with -ffp-contract=off), in the same order: the maps are equal bit
 // for bit. Keep it that way: no built-in trigonometry, dot, normalize, length, min/max of vectors, fma.
 //
-// Problem buffer layout (offsets in floats; written by VirtualObstacleProblem, vobs_problem.cpp):
+// Problem buffer layout (offsets in floats; written by VirtualObstacleProblem, src/fluid/virtual_obstacles.cpp):
 #define VO_ORIGIN 0      // sample (0, 0) corner of the grid (vec3); sample (a, b) = O + (a + .5) dU + (b + .5) dV
 #define VO_DU 3
 #define VO_DV 6
