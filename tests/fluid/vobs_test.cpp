@@ -52,7 +52,8 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
       for (int a = 0; a < n; ++a) {
         const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
         const bool ref = referenceObstacle(*c, 1, joints, model, p);
-        const bool got = map[static_cast<std::size_t>(b * n + a)] != 0;
+        const bool got =
+            map[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] != 0;
         disagree += ref != got;
         obstacles += got;
         ++samples;
@@ -97,7 +98,7 @@ TEST(VirtualObstacles, CellIsObstacleWhenAnySubCellIs) {
     EXPECT_TRUE(satisfiesNeighbourRule(g));
     for (int b = 0; b < n; ++b)
       for (int a = 0; a < n; ++a)
-        if (s[static_cast<std::size_t>(b * n + a)]) {
+        if (s[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)]) {
           EXPECT_TRUE(g.obstacle(a / sub, b / sub));
         }
   }

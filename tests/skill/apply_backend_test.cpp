@@ -37,8 +37,15 @@ TEST(SkillApplyBackends, CpuAndOsmesaWriteTheSameSkill) {
   const char* backends[2] = {"cpu", "osmesa"};
   for (int k = 0; k < 2; ++k) {
     const std::string out = (dir / (std::string("skill-") + backends[k] + ".csv")).string();
-    const auto r = runCli("skill apply --task knot-tying --db " + db + " --scene " + scene + " --out " + out +
-                          " --backend " + backends[k]);
+    std::string args = "skill apply --task knot-tying --db ";
+    args += db;
+    args += " --scene ";
+    args += scene;
+    args += " --out ";
+    args += out;
+    args += " --backend ";
+    args += backends[k];
+    const auto r = runCli(args);
     ASSERT_EQ(r.code, 0) << backends[k] << ": " << r.out << test::cliStderr();
     EXPECT_EQ(nlohmann::json::parse(r.out).at("ok"), true) << backends[k];
     skills[k] = slurp(out);
