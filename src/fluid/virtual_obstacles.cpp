@@ -1,6 +1,7 @@
 #include "aramis/fluid/virtual_obstacles.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <thread>
@@ -52,6 +53,54 @@ kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
                     ")");
   return s.joints;
 }
+
+// Balls that hold the origin of each frame the moving arm's parts hang on (collision_model.cpp armFrames:
+// 0 base, 1..6 links, 7 instrument base I, 8 wrist joint L) for every tip on the grid, from the kernel's
+// geometry: the base is fixed; link frame f is within sum_{j<f} |(a_j, d_j)| of it and, counted from the
+// flange, within sum_{j>=f} |(a_j, d_j)| of the flange; the flange (= I) is on the shaft line behind the
+// port, |flange - port| = l - insertion <= l - insertion_min; L = port + insertion * s is within the
+// largest insertion of the port and within w of the tip, which is on the grid square. A frame's origin
+// lies in every one of its balls; a part (offset t from its frame, bounding radius r) lies within
+// |t| + r of that origin.
+class ReachBalls {
+ public:
+  ReachBalls(const GridPlane& plane, const Track& track, const kin::Vector3& base) : base_(base) {
+    const kin::InstrumentGeometry& g = track.instrument.geometry;
+    const auto& rows = track.robot.chain.standardRows();
+    port_ = track.port_mm;
+    grid_centre_ = plane.centre();
+    grid_radius_ = 0.5 * plane.size() * std::sqrt(2.0);
+    const double flange = g.shaft_length_mm - g.min_insertion_mm;
+    for (int f = 0; f <= kin::kRobotDof; ++f) {
+      double from_base = 0.0, from_flange = flange;
+      for (int j = 0; j < kin::kRobotDof; ++j) {
+        const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
+        (j < f ? from_base : from_flange) += std::hypot(r.a_mm, r.d_mm);
+      }
+      base_radius_[static_cast<std::size_t>(f)] = from_base;
+      port_radius_[static_cast<std::size_t>(f)] = from_flange;
+    }
+    port_radius_[collision::kInstrumentBaseFrame] = flange;
+    port_radius_[collision::kWristFrame] = g.shaft_length_mm - g.min_outside_mm;
+    wrist_ = g.wrist_length_mm;
+  }
+
+  // Whether a part within `extent` of its frame's origin may come within reach of the sphere (c, r).
+  bool mayTouch(int frame, double extent, const kin::Vector3& c, double r) const {
+    const double slack = extent + r + kMarginMm;
+    const auto f = static_cast<std::size_t>(frame);
+    if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + slack) return false;
+    if ((c - port_).norm() > port_radius_[f] + slack) return false;
+    if (frame == collision::kWristFrame && (c - grid_centre_).norm() > grid_radius_ + wrist_ + slack) return false;
+    return true;
+  }
+
+ private:
+  static constexpr double kMarginMm = 1.0;  // far above the binary32 kernel's rounding and its SAT slack
+  kin::Vector3 base_, port_, grid_centre_;
+  double grid_radius_ = 0.0, wrist_ = 0.0;
+  std::array<double, collision::kArmFrames> base_radius_{}, port_radius_{};
+};
 
 }  // namespace
 
@@ -176,13 +225,20 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     if (it == body_keys.end()) it = body_keys.insert(body_keys.end(), key);
     body_of[j] = static_cast<int>(it - body_keys.begin());
   }
+  // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
+  // bounding spheres lie outside it are not listed for that part (neither back end tests them).
+  const ReachBalls reach(plane, track, basis_T_chain.translation());
   std::vector<float> groups;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const collision::PartRef mine{track_id, order[i]};
+    const collision::PartShape& part = parts[i];
     for (std::size_t k = 0; k < body_keys.size(); ++k) {
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
-        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part)) js.push_back(static_cast<int>(j));
+        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
+            reach.mayTouch(part.frame, part.frame_T_box.translation().norm() + boxRadius(part.half_mm),
+                           others[j]->box.center, boxRadius(others[j]->box.half)))
+          js.push_back(static_cast<int>(j));
       if (js.empty()) continue;
       groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
       for (int j : js) groups.push_back(static_cast<float>(j));
