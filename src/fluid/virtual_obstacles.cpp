@@ -70,9 +70,10 @@ class ReachBalls {
     port_ = track.port_mm;
     grid_centre_ = plane.centre();
     grid_radius_ = 0.5 * plane.size() * std::sqrt(2.0);
-    const double flange = g.shaft_length_mm - g.min_insertion_mm;
+    wrist_ = g.wrist_length_mm;
+    flangeBall(g);
     for (int f = 0; f <= kin::kRobotDof; ++f) {
-      double from_base = 0.0, from_flange = flange;
+      double from_base = 0.0, from_flange = flange_radius_;
       for (int j = 0; j < kin::kRobotDof; ++j) {
         const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
         (j < f ? from_base : from_flange) += std::hypot(r.a_mm, r.d_mm);
@@ -80,31 +81,48 @@ class ReachBalls {
       base_radius_[static_cast<std::size_t>(f)] = from_base;
       port_radius_[static_cast<std::size_t>(f)] = from_flange;
     }
-    port_radius_[collision::kInstrumentBaseFrame] = flange;
-    port_radius_[collision::kWristFrame] = g.shaft_length_mm - g.min_outside_mm;
-    wrist_ = g.wrist_length_mm;
+    port_radius_[collision::kInstrumentBaseFrame] = flange_radius_;
   }
 
   // Whether a part within `extent` of its frame's origin may come within reach of the sphere (c, r).
   bool mayTouch(int frame, double extent, const kin::Vector3& c, double r) const {
     const double slack = extent + r + kMarginMm;
     const auto f = static_cast<std::size_t>(frame);
+    if (frame == collision::kWristFrame) return (c - grid_centre_).norm() <= grid_radius_ + wrist_ + slack;
     if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + slack) return false;
-    if ((c - port_).norm() > port_radius_[f] + slack) return false;
-    if (frame == collision::kWristFrame && (c - grid_centre_).norm() > grid_radius_ + wrist_ + slack) return false;
-    return true;
+    return (c - flange_centre_).norm() <= port_radius_[f] + slack;
   }
 
  private:
+  // The flange is port - lambda s, lambda = l - insertion in [l - insertion_max, l - insertion_min], s the unit
+  // direction from the port to L, and L is within w of the grid: s lies in the cone from the port around the
+  // grid's ball (axis -a, half angle theta), the flange in the opposite cone. Ball around port + mu a with
+  // mu = lambda_max cos theta: |lambda u - mu a|^2 <= lambda^2 + mu^2 - 2 lambda mu cos theta, largest at an
+  // end of the lambda range. Without a cone (the port inside the grid's ball), the ball around the port.
+  void flangeBall(const kin::InstrumentGeometry& g) {
+    const double lo = g.min_outside_mm, hi = g.shaft_length_mm - g.min_insertion_mm;
+    const kin::Vector3 to_grid = grid_centre_ - port_;
+    const double dist = to_grid.norm(), reach = grid_radius_ + wrist_;
+    flange_centre_ = port_;
+    flange_radius_ = hi;
+    if (!(dist > reach)) return;
+    const double cos_t = std::sqrt(1.0 - (reach / dist) * (reach / dist));
+    const double mu = hi * cos_t;
+    auto r2 = [&](double l) { return l * l + mu * mu - 2.0 * l * mu * cos_t; };
+    flange_centre_ = port_ - (mu / dist) * to_grid;
+    flange_radius_ = std::sqrt(std::max(r2(lo), r2(hi)));
+  }
+
   static constexpr double kMarginMm = 1.0;  // far above the binary32 kernel's rounding and its SAT slack
-  kin::Vector3 base_, port_, grid_centre_;
-  double grid_radius_ = 0.0, wrist_ = 0.0;
+  kin::Vector3 base_, port_, grid_centre_, flange_centre_;
+  double grid_radius_ = 0.0, wrist_ = 0.0, flange_radius_ = 0.0;
   std::array<double, collision::kArmFrames> base_radius_{}, port_radius_{};
 };
 
 }  // namespace
 
-VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub)
+VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
+                                               VobsPairs pairs)
     : cells_(plane.cells()), sub_(sub) {
   if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
   if (cells_ * sub_ > 4096) throw std::invalid_argument("at most 4096 samples per side");
@@ -236,8 +254,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
         if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
-            reach.mayTouch(part.frame, part.frame_T_box.translation().norm() + boxRadius(part.half_mm),
-                           others[j]->box.center, boxRadius(others[j]->box.half)))
+            (pairs == VobsPairs::AllSelected ||
+             reach.mayTouch(part.frame, part.frame_T_box.translation().norm() + boxRadius(part.half_mm),
+                           others[j]->box.center, boxRadius(others[j]->box.half))))
           js.push_back(static_cast<int>(j));
       if (js.empty()) continue;
       groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});

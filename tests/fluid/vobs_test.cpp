@@ -88,6 +88,36 @@ TEST(VirtualObstacles, SamePoseIsFreeAndThreadsDoNotMatter) {
   EXPECT_EQ(scenes, 5);
 }
 
+// The per-map broad phase only drops pairs that cannot touch anywhere on the grid: the map is the one of all
+// the pairs the collision rules select, on grids from 20 mm to 200 mm wide (the wide ones reach out of the
+// workspace and into the other arms, where the bound is tight), tracks 1-3, with and without scene obstacles.
+TEST(VirtualObstacles, ReachableBroadPhaseKeepsTheMap) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(14);
+  const double sizes[] = {20.0, 60.0, 120.0, 200.0};
+  int scenes = 0, all_pairs = 0, kept_pairs = 0;
+  long obstacles = 0;
+  for (int attempt = 0; attempt < 400 && scenes < 16; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 40, 40.0, scenes % 2 == 0 ? 0 : 3, sizes[scenes % 4]);
+    if (!c) continue;
+    const int track = 1 + scenes % 3;
+    const VirtualObstacleProblem reach(c->scene, track, c->plane, 2, VobsPairs::Reachable);
+    const VirtualObstacleProblem all(c->scene, track, c->plane, 2, VobsPairs::AllSelected);
+    EXPECT_LE(reach.pairCount(), all.pairCount());
+    const SampleMap got = computeSamplesCpu(reach, 2);
+    ASSERT_EQ(got, computeSamplesCpu(all, 2)) << "scene " << scenes << " (attempt " << attempt << ")";
+    for (std::uint8_t v : got) obstacles += v;
+    all_pairs += all.pairCount();
+    kept_pairs += reach.pairCount();
+    ++scenes;
+  }
+  std::printf("[ info ] %d scenes, %ld obstacle samples, %d of %d pairs kept\n", scenes, obstacles, kept_pairs,
+              all_pairs);
+  EXPECT_EQ(scenes, 16);
+  EXPECT_GT(obstacles, 0);
+  EXPECT_LT(kept_pairs, all_pairs);  // it does drop pairs
+}
+
 TEST(VirtualObstacles, CellIsObstacleWhenAnySubCellIs) {
   test::Random rnd(13);
   for (int c = 0; c < 200; ++c) {

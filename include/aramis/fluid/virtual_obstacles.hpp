@@ -30,12 +30,18 @@ struct VobsBranch {
   int shoulder = 0, elbow = 0, wrist_flip = 0;
 };
 
+// Which (moving part, other box) pairs the problem lists: all that the collision rules select, or only those
+// whose bounding spheres come within reach of the part somewhere on the grid (the default; the same map,
+// fewer tests: docs/fluid.md).
+enum class VobsPairs { Reachable, AllSelected };
+
 // Everything the kernel reads, flattened into the float buffer of the layout in vobs_kernel.glsl.
 class VirtualObstacleProblem {
  public:
   // plane.cells() cells per side, `sub` sub-cells per cell side. Throws VobsError when a scene pose of the
   // set-up cannot be solved, std::invalid_argument for bad sizes or a track that is not in the scene.
-  VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub);
+  VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub,
+                         VobsPairs pairs = VobsPairs::Reachable);
 
   const std::vector<float>& data() const { return data_; }
   int cells() const { return cells_; }
