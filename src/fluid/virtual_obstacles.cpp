@@ -67,6 +67,7 @@ class ReachBalls {
   ReachBalls(const GridPlane& plane, const Track& track, const kin::Vector3& base) : base_(base) {
     const kin::InstrumentGeometry& g = track.instrument.geometry;
     const auto& rows = track.robot.chain.standardRows();
+    rows_ = rows;
     port_ = track.port_mm;
     grid_centre_ = plane.centre();
     grid_radius_ = 0.5 * plane.size() * std::sqrt(2.0);
@@ -84,13 +85,23 @@ class ReachBalls {
     port_radius_[collision::kInstrumentBaseFrame] = flange_radius_;
   }
 
-  // Whether a part within `extent` of its frame's origin may come within reach of the sphere (c, r).
-  bool mayTouch(int frame, double extent, const kin::Vector3& c, double r) const {
-    const double slack = extent + r + kMarginMm;
+  // Whether a part (frame, offset t from the frame's origin, bounding radius pr) may come within reach of
+  // the sphere (c, r). Seen from the flange, a link part is also within |t - d_f z| + |a_f| of the next
+  // frame's origin (origin_f+1 = origin_f + d_f z_f + a_f x_f+1, x_f+1 normal to z_f).
+  bool mayTouch(const collision::PartShape& part, double pr, const kin::Vector3& c, double r) const {
+    const int frame = part.frame;
+    const kin::Vector3 t = part.frame_T_box.translation();
+    const double slack = pr + r + kMarginMm;
     const auto f = static_cast<std::size_t>(frame);
     if (frame == collision::kWristFrame) return (c - grid_centre_).norm() <= grid_radius_ + wrist_ + slack;
-    if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + slack) return false;
-    return (c - flange_centre_).norm() <= port_radius_[f] + slack;
+    if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + t.norm() + slack) return false;
+    double from_flange = port_radius_[f] + t.norm();
+    if (frame < kin::kRobotDof) {
+      const kin::DhRow& row = rows_[f];
+      from_flange = std::min(from_flange,
+                             port_radius_[f + 1] + (t - row.d_mm * kin::Vector3::UnitZ()).norm() + std::abs(row.a_mm));
+    }
+    return (c - flange_centre_).norm() <= from_flange + slack;
   }
 
  private:
@@ -117,6 +128,7 @@ class ReachBalls {
   kin::Vector3 base_, port_, grid_centre_, flange_centre_;
   double grid_radius_ = 0.0, wrist_ = 0.0, flange_radius_ = 0.0;
   std::array<double, collision::kArmFrames> base_radius_{}, port_radius_{};
+  std::array<kin::DhRow, kin::kRobotDof> rows_{};
 };
 
 }  // namespace
@@ -255,8 +267,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       for (std::size_t j = 0; j < others.size(); ++j)
         if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
             (pairs == VobsPairs::AllSelected ||
-             reach.mayTouch(part.frame, part.frame_T_box.translation().norm() + boxRadius(part.half_mm),
-                           others[j]->box.center, boxRadius(others[j]->box.half))))
+             reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
           js.push_back(static_cast<int>(j));
       if (js.empty()) continue;
       groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
