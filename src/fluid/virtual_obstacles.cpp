@@ -1,8 +1,10 @@
 #include "aramis/fluid/virtual_obstacles.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
+#include <thread>
 
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/fluid/row_pool.hpp"
@@ -52,9 +54,87 @@ kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
   return s.joints;
 }
 
+// Balls that hold the origin of each frame the moving arm's parts hang on (collision_model.cpp armFrames:
+// 0 base, 1..6 links, 7 instrument base I, 8 wrist joint L) for every tip on the grid, from the kernel's
+// geometry: the base is fixed; link frame f is within sum_{j<f} |(a_j, d_j)| of it and, counted from the
+// flange, within sum_{j>=f} |(a_j, d_j)| of the flange; the flange (= I) is on the shaft line behind the
+// port, |flange - port| = l - insertion <= l - insertion_min; L = port + insertion * s is within the
+// largest insertion of the port and within w of the tip, which is on the grid square. A frame's origin
+// lies in every one of its balls; a part (offset t from its frame, bounding radius r) lies within
+// |t| + r of that origin.
+class ReachBalls {
+ public:
+  ReachBalls(const GridPlane& plane, const Track& track, const kin::Vector3& base) : base_(base) {
+    const kin::InstrumentGeometry& g = track.instrument.geometry;
+    const auto& rows = track.robot.chain.standardRows();
+    rows_ = rows;
+    port_ = track.port_mm;
+    grid_centre_ = plane.centre();
+    grid_radius_ = 0.5 * plane.size() * std::sqrt(2.0);
+    wrist_ = g.wrist_length_mm;
+    flangeBall(g);
+    for (int f = 0; f <= kin::kRobotDof; ++f) {
+      double from_base = 0.0, from_flange = flange_radius_;
+      for (int j = 0; j < kin::kRobotDof; ++j) {
+        const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
+        (j < f ? from_base : from_flange) += std::hypot(r.a_mm, r.d_mm);
+      }
+      base_radius_[static_cast<std::size_t>(f)] = from_base;
+      port_radius_[static_cast<std::size_t>(f)] = from_flange;
+    }
+    port_radius_[collision::kInstrumentBaseFrame] = flange_radius_;
+  }
+
+  // Whether a part (frame, offset t from the frame's origin, bounding radius pr) may come within reach of
+  // the sphere (c, r). Seen from the flange, a link part is also within |t - d_f z| + |a_f| of the next
+  // frame's origin (origin_f+1 = origin_f + d_f z_f + a_f x_f+1, x_f+1 normal to z_f).
+  bool mayTouch(const collision::PartShape& part, double pr, const kin::Vector3& c, double r) const {
+    const int frame = part.frame;
+    const kin::Vector3 t = part.frame_T_box.translation();
+    const double slack = pr + r + kMarginMm;
+    const auto f = static_cast<std::size_t>(frame);
+    if (frame == collision::kWristFrame) return (c - grid_centre_).norm() <= grid_radius_ + wrist_ + slack;
+    if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + t.norm() + slack) return false;
+    double from_flange = port_radius_[f] + t.norm();
+    if (frame < kin::kRobotDof) {
+      const kin::DhRow& row = rows_[f];
+      from_flange = std::min(from_flange,
+                             port_radius_[f + 1] + (t - row.d_mm * kin::Vector3::UnitZ()).norm() + std::abs(row.a_mm));
+    }
+    return (c - flange_centre_).norm() <= from_flange + slack;
+  }
+
+ private:
+  // The flange is port - lambda s, lambda = l - insertion in [l - insertion_max, l - insertion_min], s the unit
+  // direction from the port to L, and L is within w of the grid: s lies in the cone from the port around the
+  // grid's ball (axis -a, half angle theta), the flange in the opposite cone. Ball around port + mu a with
+  // mu = lambda_max cos theta: |lambda u - mu a|^2 <= lambda^2 + mu^2 - 2 lambda mu cos theta, largest at an
+  // end of the lambda range. Without a cone (the port inside the grid's ball), the ball around the port.
+  void flangeBall(const kin::InstrumentGeometry& g) {
+    const double lo = g.min_outside_mm, hi = g.shaft_length_mm - g.min_insertion_mm;
+    const kin::Vector3 to_grid = grid_centre_ - port_;
+    const double dist = to_grid.norm(), reach = grid_radius_ + wrist_;
+    flange_centre_ = port_;
+    flange_radius_ = hi;
+    if (!(dist > reach)) return;
+    const double cos_t = std::sqrt(1.0 - (reach / dist) * (reach / dist));
+    const double mu = hi * cos_t;
+    auto r2 = [&](double l) { return l * l + mu * mu - 2.0 * l * mu * cos_t; };
+    flange_centre_ = port_ - (mu / dist) * to_grid;
+    flange_radius_ = std::sqrt(std::max(r2(lo), r2(hi)));
+  }
+
+  static constexpr double kMarginMm = 1.0;  // far above the binary32 kernel's rounding and its SAT slack
+  kin::Vector3 base_, port_, grid_centre_, flange_centre_;
+  double grid_radius_ = 0.0, wrist_ = 0.0, flange_radius_ = 0.0;
+  std::array<double, collision::kArmFrames> base_radius_{}, port_radius_{};
+  std::array<kin::DhRow, kin::kRobotDof> rows_{};
+};
+
 }  // namespace
 
-VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub)
+VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
+                                               VobsPairs pairs)
     : cells_(plane.cells()), sub_(sub) {
   if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
   if (cells_ * sub_ > 4096) throw std::invalid_argument("at most 4096 samples per side");
@@ -175,13 +255,20 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     if (it == body_keys.end()) it = body_keys.insert(body_keys.end(), key);
     body_of[j] = static_cast<int>(it - body_keys.begin());
   }
+  // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
+  // bounding spheres lie outside it are not listed for that part (neither back end tests them).
+  const ReachBalls reach(plane, track, basis_T_chain.translation());
   std::vector<float> groups;
   for (std::size_t i = 0; i < parts.size(); ++i) {
     const collision::PartRef mine{track_id, order[i]};
+    const collision::PartShape& part = parts[i];
     for (std::size_t k = 0; k < body_keys.size(); ++k) {
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
-        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part)) js.push_back(static_cast<int>(j));
+        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
+            (pairs == VobsPairs::AllSelected ||
+             reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
+          js.push_back(static_cast<int>(j));
       if (js.empty()) continue;
       groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
       for (int j : js) groups.push_back(static_cast<float>(j));
@@ -262,18 +349,24 @@ bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b) {
   return detail::kernelSample(problem.data().data(), a, b) != 0;
 }
 
-SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads) {
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool) {
   const int n = problem.samples();
   SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
-  RowPool pool(threads);
   const float* data = problem.data().data();
   pool.forRows(0, n, [&](int b) {
-    for (int a = 0; a < n; ++a)
-      out[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] =
-          static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
+    std::uint8_t* row = out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n);
+    for (int a = 0; a < n; ++a) row[a] = static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
   });
   return out;
 }
+
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads) {
+  RowPool pool(threads);
+  return computeSamplesCpu(problem, pool);
+}
+
+CpuVobs::CpuVobs(int threads)
+    : pool_(threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()))) {}
 
 FlagGrid obstacleCells(const SampleMap& samples, int cells, int sub) {
   const int n = cells * sub;

@@ -15,6 +15,7 @@
 
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/fluid/grid_plane.hpp"
+#include "aramis/fluid/row_pool.hpp"
 #include "aramis/model/scene.hpp"
 
 namespace aramis::fluid {
@@ -29,12 +30,18 @@ struct VobsBranch {
   int shoulder = 0, elbow = 0, wrist_flip = 0;
 };
 
+// Which (moving part, other box) pairs the problem lists: all that the collision rules select, or only those
+// whose bounding spheres come within reach of the part somewhere on the grid (the default; the same map,
+// fewer tests: docs/fluid.md).
+enum class VobsPairs { Reachable, AllSelected };
+
 // Everything the kernel reads, flattened into the float buffer of the layout in vobs_kernel.glsl.
 class VirtualObstacleProblem {
  public:
   // plane.cells() cells per side, `sub` sub-cells per cell side. Throws VobsError when a scene pose of the
   // set-up cannot be solved, std::invalid_argument for bad sizes or a track that is not in the scene.
-  VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub);
+  VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub,
+                         VobsPairs pairs = VobsPairs::Reachable);
 
   const std::vector<float>& data() const { return data_; }
   int cells() const { return cells_; }
@@ -53,8 +60,23 @@ class VirtualObstacleProblem {
 // Sample (a, b) at index b * samples + a; a along U, b along V; 1 = obstacle.
 using SampleMap = std::vector<std::uint8_t>;
 
-// The CPU reference back end (threads <= 1: the calling thread only).
+// The CPU reference back end (threads <= 1: the calling thread only); the pool's threads are started and
+// joined by the call. The map does not depend on the thread count.
 SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, int threads);
+// The same on a pool that the caller keeps across maps.
+SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool);
+
+// The CPU back end as an object that keeps its worker threads across maps (what the instantiator and the
+// CLI hold, like osmesa::OsmesaVobs). One map at a time: compute() is not reentrant.
+class CpuVobs {
+ public:
+  explicit CpuVobs(int threads = 0);  // 0: one per core
+  SampleMap compute(const VirtualObstacleProblem& problem) { return computeSamplesCpu(problem, pool_); }
+  int threads() const { return pool_.threads(); }
+
+ private:
+  RowPool pool_;
+};
 // One sample through the CPU kernel (tests, branch selection).
 bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b);
 
