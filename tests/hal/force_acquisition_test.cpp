@@ -47,16 +47,6 @@ control::ControlUnitOptions quiet(LogSink& sink) {
   return o;
 }
 
-template <class Pred>
-bool waitFor(Pred pred, milliseconds timeout = milliseconds(5000)) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(milliseconds(1));
-  }
-  return pred();
-}
-
 struct Unit {
   LogSink sink;
   control::ControlUnit unit;

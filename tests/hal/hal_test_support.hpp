@@ -15,8 +15,10 @@
 #include <mutex>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
+#include "aramis/kinematics/frame.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
 
 #ifndef ARAMIS_SIMROBOT
@@ -24,6 +26,19 @@
 #endif
 
 namespace aramis::test {
+
+inline constexpr double kDeg = kin::kPi / 180.0;
+
+// Polls pred every 2 ms until it holds or the timeout passes; returns its last value.
+template <class Pred>
+bool waitFor(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
+  const auto until = std::chrono::steady_clock::now() + timeout;
+  while (std::chrono::steady_clock::now() < until) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  }
+  return pred();
+}
 
 inline std::string readText(const std::filesystem::path& p) {
   std::ifstream in(p);

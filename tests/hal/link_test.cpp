@@ -13,8 +13,6 @@
 namespace aramis::test {
 namespace {
 
-constexpr double kDeg = kin::kPi / 180.0;
-
 struct Rig {
   // max_lost: generous (1.4 s of silence) where a test expects the link to keep working, so that a starved
   // simulator on a loaded machine (or under ThreadSanitizer) is not mistaken for a dead one; 10 (the default) where

@@ -13,7 +13,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kCycleS = 0.00711;
-constexpr double kDeg = kPi / 180.0;
 // hardware.md: J1 speed limit 250 deg/s; home (the robot file's) is 0, 0, 90, 0, 90, 0 deg.
 const double kHome[6] = {0, 0, 90 * kDeg, 0, 90 * kDeg, 0};
 

@@ -30,16 +30,6 @@ control::ControlUnitOptions quiet(LogSink& sink, const control::LinkSettings& li
   return links.unitOptions(o);
 }
 
-template <class Pred>
-bool waitFor(Pred pred, milliseconds timeout = milliseconds(5000)) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(milliseconds(2));
-  }
-  return pred();
-}
-
 bool processGone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
 
 // A copy of the default set-up file with its "links" object edited, in a temporary directory.

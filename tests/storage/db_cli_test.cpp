@@ -59,14 +59,7 @@ class DbCli : public ::testing::Test {
   Backend backend;
 };
 using Backends = ::testing::Types<test::SqliteBackend, test::MariadbBackend>;
-class BackendNames {
- public:
-  template <class T>
-  static std::string GetName(int) {
-    return T::kName;
-  }
-};
-TYPED_TEST_SUITE(DbCli, Backends, BackendNames);
+TYPED_TEST_SUITE(DbCli, Backends, test::BackendNames);
 
 }  // namespace
 

@@ -161,4 +161,12 @@ struct MariadbBackend {
   long long scalar(const std::string& sql) { return MariadbRaw(database).scalar(sql); }
 };
 
+// Names the typed tests' instances after the back end (StoreSuite/sqlite, StoreSuite/mariadb).
+struct BackendNames {
+  template <class T>
+  static std::string GetName(int) {
+    return T::kName;
+  }
+};
+
 }  // namespace aramis::test

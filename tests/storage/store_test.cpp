@@ -96,14 +96,7 @@ class StoreSuite : public ::testing::Test {
 };
 
 using Backends = ::testing::Types<test::SqliteBackend, test::MariadbBackend>;
-class BackendNames {
- public:
-  template <class T>
-  static std::string GetName(int) {
-    return T::kName;
-  }
-};
-TYPED_TEST_SUITE(StoreSuite, Backends, BackendNames);
+TYPED_TEST_SUITE(StoreSuite, Backends, test::BackendNames);
 
 }  // namespace
 

@@ -17,6 +17,7 @@
 #include "aramis/model/instrument_description.hpp"
 #include "aramis/teleop/camera_follow.hpp"
 #include "aramis/teleop/teleop_session.hpp"
+#include "teleop_test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;
@@ -24,12 +25,8 @@ using kin::Vector3;
 
 namespace {
 
-constexpr double kRate = 1000.0;
-
-const SetUp& defaultSetup() {
-  static const SetUp s = SetUp::loadNamed("default");
-  return s;
-}
+using test::defaultSetup;
+using test::kRate;
 
 double fieldOfViewFromFile() {
   std::ifstream in(resolveModel("instruments", "endoscope"));

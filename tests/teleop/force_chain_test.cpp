@@ -11,6 +11,7 @@
 
 #include "aramis/control/simulated_setup.hpp"
 #include "aramis/teleop/teleop_session.hpp"
+#include "teleop_test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;
@@ -19,7 +20,7 @@ using kin::Vector3;
 
 namespace {
 
-constexpr double kRate = 1000.0;
+using test::kRate;
 constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (formats.md 3.9)
 const Vector3 kContact(0.4, -0.3, 0.2);      // the simulated contact force, gauge frame G
 

@@ -12,6 +12,7 @@
 
 #include "../unit/test_support.hpp"
 #include "signal_fit.hpp"
+#include "teleop_test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;
@@ -20,12 +21,8 @@ using kin::Vector3;
 
 namespace {
 
-constexpr double kRate = 1000.0;
-
-const SetUp& defaultSetup() {
-  static const SetUp s = SetUp::loadNamed("default");
-  return s;
-}
+using test::defaultSetup;
+using test::kRate;
 
 // Runs the session from t0 to t1 at 1 kHz; `input` fills the console state of each cycle.
 struct Driver {
