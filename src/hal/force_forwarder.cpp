@@ -80,7 +80,7 @@ void ForceForwarder::drainSource(double now) {
       source_open_ = false;
       last_reconnect_s_ = now;
       logLine(kForwarderLog, "source " + source_->describe() + " closed; reconnecting every " +
-                        std::to_string(static_cast<int>(config_.reconnect_period_s * 1000)) + " ms");
+                                 std::to_string(static_cast<int>(config_.reconnect_period_s * 1000)) + " ms");
       return;
     }
     ++counts_.records;
@@ -104,7 +104,7 @@ void ForceForwarder::handleFrame(const can_frame& frame, double now) {
   }
   if (stalled_) {
     logLine(kForwarderLog, "resumed: frames from " + source_->describe() + " again after " +
-                      std::to_string(now - last_frame_s_) + " s");
+                               std::to_string(now - last_frame_s_) + " s");
     stalled_ = false;
   }
   last_frame_s_ = now;
@@ -112,7 +112,7 @@ void ForceForwarder::handleFrame(const can_frame& frame, double now) {
     ++counts_.dropped_flood;
     if (now - flood_logged_s_ >= 1.0) {
       logLine(kForwarderLog, "flood: frames above " + std::to_string(config_.flood_factor * config_.rate_hz) +
-                        " Hz per instrument dropped (" + std::to_string(counts_.dropped_flood) + " so far)");
+                                 " Hz per instrument dropped (" + std::to_string(counts_.dropped_flood) + " so far)");
       flood_logged_s_ = now;
     }
     return;
@@ -161,7 +161,7 @@ void ForceForwarder::checkStall(double now) {
   stalled_ = true;
   ++counts_.stalls;
   logLine(kForwarderLog, "stall: no measurement frame from " + source_->describe() + " for " +
-                    std::to_string(static_cast<int>(config_.stall_timeout_s * 1000)) + " ms; still waiting");
+                             std::to_string(static_cast<int>(config_.stall_timeout_s * 1000)) + " ms; still waiting");
 }
 
 void ForceForwarder::tryReconnect(double now) {
