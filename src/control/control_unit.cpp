@@ -52,6 +52,7 @@ struct ControlUnit::RobotSlot {
   std::chrono::nanoseconds period{};
   std::thread thread;
   std::atomic<bool> halted{false};
+  std::atomic<double> grip{0.0};                    // the commanded grip, for the recording
   storage::Recorder::Producer* producer = nullptr;  // this thread's recorder hand-off (nullptr: not recorded)
   std::unique_ptr<kin::ArmKinematics> kinematics;   // tip pose of the recorded samples
 };
@@ -138,6 +139,8 @@ ControlUnit::RobotSlot& ControlUnit::slot(int track) const {
 }
 
 hal::Robot& ControlUnit::link(int track) { return *slot(track).robot; }
+
+void ControlUnit::setGrip(int track, double grip) { slot(track).grip.store(grip, std::memory_order_relaxed); }
 
 std::vector<int> ControlUnit::tracks() const {
   std::vector<int> t;
@@ -354,6 +357,7 @@ void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t
   for (std::size_t i = 0; i < 3; ++i) row.force[i] = f.force_N[i] * f.gain;
   row.switches = (f.valid ? 1U : 0U) | (estop_.load(std::memory_order_relaxed) ? 4U : 0U);
   row.activity = activity_.load(std::memory_order_relaxed);
+  row.grip = s.grip.load(std::memory_order_relaxed);
   s.producer->push(row);
 }
 

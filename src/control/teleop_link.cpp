@@ -62,7 +62,10 @@ const teleop::TeleopOutput& TeleopLink::command(const teleop::TeleopOutput& out)
     // Every command leaves first; then the measured joints are read back.
     if (!unit_->emergencyStopped())
       for (std::size_t i = 0; i < out.tracks.size(); ++i)
-        if (out.tracks[i].present) unit_->command(static_cast<int>(i) + 1, out.tracks[i].joints.robot);
+        if (out.tracks[i].present) {
+          unit_->command(static_cast<int>(i) + 1, out.tracks[i].joints.robot);
+          unit_->setGrip(static_cast<int>(i) + 1, out.tracks[i].grip);
+        }
     measured_ = out;
     for (std::size_t i = 0; i < out.tracks.size(); ++i) {
       if (!out.tracks[i].present) continue;

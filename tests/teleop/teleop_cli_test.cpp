@@ -177,6 +177,13 @@ TEST(TeleopCli, EveryRobotTickOfEveryTrackIsRecorded) {
     EXPECT_TRUE(activities.count(1) && activities.count(3)) << "track " << track << ": the activity is recorded";
     // The last sample is the robot at rest after the script: the tip RUN.csv ends with (both from measured joints).
     EXPECT_NEAR(samples.back().pose[0], rec.tracks.at(track).back().position.x(), 0.5) << "track " << track;
+    // The grip the session commanded is recorded with the robot's samples: track 1's stylus button closes it from
+    // t = 1 s of the script, so its recording starts open and ends as closed as RUN.csv ends.
+    if (track == 1) {
+      EXPECT_NEAR(samples.front().grip, rec.tracks.at(track).front().grip, 1e-6);
+      EXPECT_NEAR(samples.back().grip, rec.tracks.at(track).back().grip, 1e-6);
+      EXPECT_GT(rec.tracks.at(track).back().grip, rec.tracks.at(track).front().grip) << "the script closes it";
+    }
   }
   EXPECT_EQ(rows, generated);
 }

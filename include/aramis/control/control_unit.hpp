@@ -173,6 +173,9 @@ class ControlUnit {
   void resetForceOffsets() noexcept { force_reset_.store(true, std::memory_order_release); }
   // The current-activity annotation recorded with every sample (fig. 3.19), any thread.
   void setActivity(int activity) noexcept { activity_.store(activity, std::memory_order_relaxed); }
+  // The track's commanded grip (0 open .. 1 closed), recorded with its samples; any thread. The robot thread does
+  // not drive the instrument, so whoever commands the gripper says what it commanded.
+  void setGrip(int track, double grip);
   std::size_t phantomCount() const { return phantoms_.size(); }
   std::vector<int> tracks() const;
 
