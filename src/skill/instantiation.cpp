@@ -198,16 +198,31 @@ void attempt(Context& c, SkillResult& result) {
   auto t = Clock::now();
   instantiateAll(c);
   result.timing_ms["instantiate"] += msSince(t);
-  t = Clock::now();
-  schedule(c.task, c.done);
-  result.primitives = primitiveList(c.task, c.done);
-  result.timing_ms["schedule"] += msSince(t);
-  t = Clock::now();
-  result.recording = sampleTracks(c.task, c.initial, c.done, cycleOf(c.settings, c.scene, c.task));
-  result.timing_ms["sample"] += msSince(t);
-  t = Clock::now();
-  checkSkill(c, result.recording, result.primitives);
-  result.timing_ms["check"] += msSince(t);
+  // A piece too fast for a joint is slowed down and the whole skill scheduled and checked again (the other
+  // tracks' waits follow from the new timing); the refusal stays when the slow-down would exceed its bound.
+  std::map<std::string, double> stretch;
+  for (;;) {
+    t = Clock::now();
+    schedule(c.task, c.done);
+    result.primitives = primitiveList(c.task, c.done);
+    result.timing_ms["schedule"] += msSince(t);
+    t = Clock::now();
+    result.recording = sampleTracks(c.task, c.initial, c.done, cycleOf(c.settings, c.scene, c.task));
+    result.timing_ms["sample"] += msSince(t);
+    t = Clock::now();
+    try {
+      checkSkill(c, result.recording, result.primitives);
+      result.timing_ms["check"] += msSince(t);
+      return;
+    } catch (const JointSpeedRefusal& e) {
+      result.timing_ms["check"] += msSince(t);
+      if (!slowDownAt(c, e, stretch))
+        throw Refusal(std::string(e.what()) + " (slowing the motion there down by " + std::to_string(e.ratio()) +
+                          " more would exceed apply.max_slowdown " + std::to_string(c.settings.max_slowdown) +
+                          ", or no motion of the track runs there)",
+                      e.postureTrack());
+    }
+  }
 }
 
 }  // namespace inst

@@ -36,25 +36,28 @@ std::string at(double t) {
 void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b, double dt,
                       const std::string& place, double t) {
   const int id = track.id;
+  const double t_mid = t - 0.5 * dt;
   for (int j = 0; j < kin::kRobotDof; ++j) {
     const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
     const double limit = track.robot.chain.limits(j).max_speed_rad_s;
     if (v > limit)
-      throw Refusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
-                        std::to_string(kin::rad2deg(v)) + " deg/s, limit " + std::to_string(kin::rad2deg(limit)) +
-                        "): a posture change or singularity",
-                    id);
+      throw JointSpeedRefusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
+                                  std::to_string(kin::rad2deg(v)) + " deg/s, limit " +
+                                  std::to_string(kin::rad2deg(limit)) + "): a posture change or singularity",
+                              id, t_mid, v / limit);
   }
   if (!track.instrument.has_wrist) return;
   const kin::InstrumentGeometry& g = track.instrument.geometry;
   const double yaw = std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt;
   const double pitch = std::abs(b.instrument.pitch_rad - a.instrument.pitch_rad) / dt;
   const double roll = std::abs(b.instrument.roll_rad - a.instrument.roll_rad) / dt;
-  if (yaw > g.yaw.max_speed_rad_s || pitch > g.pitch.max_speed_rad_s || roll > g.roll.max_speed_rad_s)
-    throw Refusal(place + at(t) + ": instrument wrist joints too fast (yaw " + std::to_string(kin::rad2deg(yaw)) +
-                      ", pitch " + std::to_string(kin::rad2deg(pitch)) + ", roll " +
-                      std::to_string(kin::rad2deg(roll)) + " deg/s)",
-                  id);
+  const double ratio =
+      std::max({yaw / g.yaw.max_speed_rad_s, pitch / g.pitch.max_speed_rad_s, roll / g.roll.max_speed_rad_s});
+  if (ratio > 1.0)
+    throw JointSpeedRefusal(place + at(t) + ": instrument wrist joints too fast (yaw " +
+                                std::to_string(kin::rad2deg(yaw)) + ", pitch " + std::to_string(kin::rad2deg(pitch)) +
+                                ", roll " + std::to_string(kin::rad2deg(roll)) + " deg/s)",
+                            id, t_mid, ratio);
 }
 
 // IK of every sample of one track, with the speed and obstacle checks on the way.

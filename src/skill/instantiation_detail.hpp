@@ -29,6 +29,23 @@ class Refusal : public std::runtime_error {
   int posture_track_ = 0;
 };
 
+// A joint speed limit exceeded between two samples of a track: `ratio` is the worst speed over its limit (> 1),
+// `t_mid` the middle of the sample interval. The instantiation slows the piece there down (slowDownAt) and
+// refuses only when that would exceed apply.max_slowdown.
+class JointSpeedRefusal : public Refusal {
+ public:
+  JointSpeedRefusal(const std::string& what, int track, double t_mid, double ratio)
+      : Refusal(what, track), track_(track), t_mid_(t_mid), ratio_(ratio) {}
+  int track() const { return track_; }
+  double tMid() const { return t_mid_; }
+  double ratio() const { return ratio_; }
+
+ private:
+  int track_ = 0;
+  double t_mid_ = 0.0;
+  double ratio_ = 1.0;
+};
+
 struct Waypoint {
   double t = 0.0;  // local time of the piece, s
   Vec p = Vec::Zero();
@@ -129,6 +146,13 @@ std::vector<TaskletRef> geometryDependencies(const Context& c, const TaskletDef&
 
 // Start times from the track order and the relations (thesis 5.7.6); '=' partners get equal durations.
 void schedule(const Task& task, std::map<std::string, TaskletInstance>& instances);
+
+// Slows down the piece (a tasklet's main motion or its lead-in) of the refusal's track that runs at its time:
+// that piece's time base stretched by ratio * (1 + apply.slowdown_margin), its path kept. `stretch` accumulates
+// the factor per piece ("1.2" main, "1.2/lead" lead-in). Returns false (nothing changed) when no piece runs
+// there (a jump while holding) or the accumulated factor would exceed apply.max_slowdown. The caller schedules
+// again: the waits of the other tracks follow from the new timing.
+bool slowDownAt(Context& c, const JointSpeedRefusal& e, std::map<std::string, double>& stretch);
 
 // The tracks sampled every cycle_s from 0 to the end of the last tasklet (formats.md 1 rows).
 io::Recording sampleTracks(const Task& task, const std::map<int, TrackState>& initial,

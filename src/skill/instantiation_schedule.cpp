@@ -1,4 +1,5 @@
-// Synchronization of the tracks (thesis 5.7.6) and sampling at the robot cycle. A track waits, holding its
+// Synchronization of the tracks (thesis 5.7.6), the slowing down of a piece too fast for a joint, and sampling
+// at the robot cycle. A track waits, holding its
 // pose, until the event its next tasklet relates to: '<' starts B (its link move included) after A ends, '='
 // starts both together with equal durations (the shorter one is slowed down), '!=' moves the later one
 // behind the other. Start times only ever grow, and the task's precedence graph is acyclic (checked when the
@@ -85,6 +86,29 @@ void schedule(const Task& task, std::map<std::string, TaskletInstance>& all) {
     if (!a && !b) return;
   }
   throw Refusal("the relations of the task cannot be met together (scheduling did not settle)");
+}
+
+bool slowDownAt(Context& c, const JointSpeedRefusal& e, std::map<std::string, double>& stretch) {
+  const TrackDef* track = c.task.track(e.track());
+  if (!track) return false;
+  for (const TaskletDef& d : track->tasklets) {
+    TaskletInstance& i = c.done.at(d.id.str());
+    const bool in_lead = !i.lead_in.empty() && e.tMid() >= i.start - i.lead() && e.tMid() <= i.start;
+    const bool in_main = !i.main.empty() && e.tMid() >= i.start && e.tMid() <= i.end();
+    if (!in_lead && !in_main) continue;
+    Piece& piece = in_main ? i.main : i.lead_in;
+    const std::string key = d.id.str() + (in_main ? "" : "/lead");
+    const double factor = e.ratio() * (1.0 + c.settings.slowdown_margin);
+    double& total = stretch.try_emplace(key, 1.0).first->second;
+    if (total * factor > c.settings.max_slowdown) return false;
+    total *= factor;
+    piece.scaleTime(factor);
+    if (in_main && c.fluids)
+      for (FluidInstance& f : *c.fluids)
+        if (f.id == d.id) f.stretch *= factor;
+    return true;
+  }
+  return false;
 }
 
 namespace {

@@ -65,7 +65,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
                "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried",
-               "planning", "comment"});
+               "max_slowdown", "slowdown_margin", "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));
@@ -85,6 +85,10 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
   s.max_postures_tried = static_cast<int>(r.number("max_postures_tried", s.max_postures_tried));
   if (s.max_postures_tried < 1 || s.max_postures_tried > 64) r.child("max_postures_tried").fail("must be within 1..64");
+  s.max_slowdown = r.number("max_slowdown", s.max_slowdown);
+  if (s.max_slowdown < 1.0 || s.max_slowdown > 100.0) r.child("max_slowdown").fail("must be within 1..100");
+  s.slowdown_margin = r.number("slowdown_margin", s.slowdown_margin);
+  if (s.slowdown_margin < 0.0 || s.slowdown_margin > 1.0) r.child("slowdown_margin").fail("must be within 0..1");
   s.planning = r.string("planning", s.planning);
 }
 

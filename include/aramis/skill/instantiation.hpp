@@ -49,6 +49,8 @@ struct ApplySettings {
   bool instrument_contacts = false;    // an instrument's wrist may touch another instrument (thread round a jaw)
   int threads = 1;                     // fluid solver threads
   int max_postures_tried = 8;          // instantiations tried from other start postures after a posture refusal
+  double max_slowdown = 3.0;           // a piece too fast for a joint is slowed down by at most this factor
+  double slowdown_margin = 0.05;       // ... by the needed factor times (1 + margin)
   std::string planning = "default";    // planning settings with the Cartesian tip speed limit
   std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
 };
