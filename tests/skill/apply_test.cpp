@@ -139,6 +139,96 @@ TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
   EXPECT_EQ(r.fluids.size(), 2U);
 }
 
+// Robot joint speeds of one track's samples (rad/s, per joint, between sample i-1 and i), by nearest-solution IK
+// from the posture nearest home: written here again rather than taken from the instantiator's check.
+std::vector<kin::Joints> jointSpeeds(const Track& track, const std::vector<io::TrajectorySample>& samples) {
+  const kin::ArmKinematics arm = track.kinematics();
+  kin::ArmJoints current{track.home, {}};
+  std::vector<kin::Joints> out;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    kin::Transform pose = kin::Transform::Identity();
+    pose.linear() = samples[i].orientation.toRotationMatrix();
+    pose.translation() = samples[i].position;
+    const kin::ArmSolution sol = arm.solve(pose, current);
+    EXPECT_TRUE(sol.ok) << "sample " << i << ": " << sol.message;
+    if (!sol.ok) return out;
+    if (i > 0) out.push_back((sol.joints.robot - current.robot).cwiseAbs() / (samples[i].t - samples[i - 1].t));
+    current = sol.joints;
+  }
+  return out;
+}
+
+// A joint of the right robot given a speed limit 0.6 times the fastest it moves in the demonstration scene: the
+// primitive where it moved fastest is not refused but instantiated slower (thesis 5.7.6: the other tracks' waits
+// follow), and every sample stays under the new limit.
+TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
+  const SceneSpec spec = base();
+  const SkillResult fast = run(spec, "speed_fast");
+  ASSERT_TRUE(fast.ok) << fast.reason;
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const std::vector<kin::Joints> v0 = jointSpeeds(setup.track(1), fast.recording.tracks.at(1));
+  ASSERT_FALSE(v0.empty());
+  // The joint nearest its limit, its fastest sample interval and the primitive that holds it.
+  int joint = 0;
+  std::size_t worst = 0;
+  double worst_ratio = 0.0;
+  for (std::size_t i = 0; i < v0.size(); ++i)
+    for (int j = 0; j < kin::kRobotDof; ++j) {
+      const double ratio = v0[i][j] / setup.track(1).robot.chain.limits(j).max_speed_rad_s;
+      if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        joint = j;
+        worst = i;
+      }
+    }
+  const double t_worst = fast.recording.tracks.at(1)[worst + 1].t;
+  const InstantiatedPrimitive* slowed = nullptr;
+  for (const InstantiatedPrimitive& p : fast.primitives)
+    if (p.id.track == 1 && t_worst > p.t0 && t_worst <= p.t1) slowed = &p;
+  ASSERT_NE(slowed, nullptr) << "the fastest joint motion lies in a tasklet, not a link move";
+  const double limit = 0.6 * v0[worst][joint];
+
+  // The same robot with that joint's limit lowered, as a robot file the scene names for track 1.
+  nlohmann::json robot = nlohmann::json::parse(std::ifstream(aramis::resolveModel("robots", "melfa6sl")));
+  robot["joints"][static_cast<std::size_t>(joint)]["max_speed"] = kin::rad2deg(limit);
+  const fs::path robot_file = *dir_ / "slow_robot.json";
+  std::ofstream(robot_file) << robot.dump(2);
+  const fs::path scene_file = writeScene(*dir_ / "speed_slow.json", spec);
+  nlohmann::json scene_doc = nlohmann::json::parse(std::ifstream(scene_file));
+  scene_doc["robots"]["1"] = {{"robot", robot_file.string()}};
+  std::ofstream(scene_file) << scene_doc.dump(2);
+  const Scene scene = Scene::load(scene_file);
+  ASSERT_NEAR(scene.setup.track(1).robot.chain.limits(joint).max_speed_rad_s, limit, 1e-9);
+  const SkillResult slow = Instantiator(learned_->task, learned_->settings).apply(learned_->knowledge, scene);
+  ASSERT_TRUE(slow.ok) << slow.reason;
+
+  const std::vector<kin::Joints> v1 = jointSpeeds(scene.setup.track(1), slow.recording.tracks.at(1));
+  ASSERT_EQ(v1.size() + 1, slow.recording.tracks.at(1).size());
+  for (std::size_t i = 0; i < v1.size(); ++i)
+    for (int j = 0; j < kin::kRobotDof; ++j)
+      ASSERT_LE(v1[i][j], scene.setup.track(1).robot.chain.limits(j).max_speed_rad_s * (1.0 + 1e-9))
+          << "joint " << j + 1 << " at t=" << slow.recording.tracks.at(1)[i + 1].t;
+  // The primitive took at least the factor the speed had to come down by (1 / 0.6, less 5 % for the sampling).
+  const Span before = spanOf(fast.primitives, slowed->id.track, slowed->id.index);
+  const Span after = spanOf(slow.primitives, slowed->id.track, slowed->id.index);
+  EXPECT_GE(after.t1 - after.t0, 0.95 / 0.6 * (before.t1 - before.t0)) << slowed->id.str();
+  EXPECT_GT(slow.duration, fast.duration);
+  // The relations still hold in the new timing.
+  constexpr double eps = 1e-9;
+  for (const Relation& rel : learned_->task.relations) {
+    const Span a = spanOf(slow.primitives, rel.a.track, rel.a.index);
+    const Span b = spanOf(slow.primitives, rel.b.track, rel.b.index);
+    if (rel.kind == RelationKind::kBefore) {
+      EXPECT_LE(a.t1, b.t0 + eps) << rel.a.str() << " < " << rel.b.str();
+    }
+    if (rel.kind == RelationKind::kSame) {
+      EXPECT_NEAR(a.t0, b.t0, eps) << rel.a.str() << " = " << rel.b.str();
+      EXPECT_NEAR(a.t1, b.t1, eps) << rel.a.str() << " = " << rel.b.str();
+    }
+  }
+  expectCorrect(slow.recording, slow.primitives, spec, learned_->knowledge, "slowed demonstration scene");
+}
+
 TEST_F(SkillApply, RefusesAnObstacleOnTheGoalNamingTheTasklet) {
   SceneSpec spec = base();
   const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
