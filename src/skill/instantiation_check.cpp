@@ -5,6 +5,7 @@
 // scene pose, or home).
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "aramis/collision/collision_model.hpp"
@@ -69,27 +70,47 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   joints.reserve(samples.size());
   const auto start = c.start_joints.find(id);
   kin::ArmJoints current = start != c.start_joints.end() ? start->second : kin::ArmJoints{track.home, {}};
+  // A joint speed above its limit is thrown once the piece where it happened ends, with the worst ratio over
+  // that piece, so that one slow-down of the piece (slowDownAt) can cover all of it.
+  std::optional<JointSpeedRefusal> too_fast;
+  std::string too_fast_place;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const io::TrajectorySample& s = samples[i];
+    if (too_fast && where(c, id, s.t, prims) != too_fast_place) throw *too_fast;
     kin::Transform pose = kin::Transform::Identity();
     pose.linear() = s.orientation.toRotationMatrix();
     pose.translation() = s.position;
     const kin::ArmSolution sol = arm.solve(pose, current);
-    if (!sol.ok) throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")", id);
+    // Any other refusal in the piece comes after a joint speed refusal found before it.
+    const auto refuse = [&](const Refusal& r) {
+      if (too_fast) throw *too_fast;
+      throw r;
+    };
+    if (!sol.ok) refuse(Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")", id));
     for (std::size_t k = 0; k < c.scene.obstacles.size(); ++k)
       if (c.scene.obstacles[k].contains(s.position))
-        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": the tip enters scene obstacle " + std::to_string(k));
+        refuse(Refusal(where(c, id, s.t, prims) + at(s.t) + ": the tip enters scene obstacle " + std::to_string(k)));
     if (i > 0) {
       const double dt = s.t - samples[i - 1].t;
       const double v = (s.position - samples[i - 1].position).norm() / dt;
       if (v > c.tip_speed_max_mm_s * (1.0 + 1e-9))
-        throw Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) +
-                      " mm/s above the limit " + std::to_string(c.tip_speed_max_mm_s) + " mm/s");
-      checkJointSpeeds(track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
+        refuse(Refusal(where(c, id, s.t, prims) + at(s.t) + ": tip speed " + std::to_string(v) +
+                       " mm/s above the limit " + std::to_string(c.tip_speed_max_mm_s) + " mm/s"));
+      try {
+        checkJointSpeeds(track, joints.back(), sol.joints, dt, where(c, id, s.t, prims), s.t);
+      } catch (const JointSpeedRefusal& e) {
+        if (!too_fast) {
+          too_fast = e;
+          too_fast_place = where(c, id, s.t, prims);
+        } else if (e.ratio() > too_fast->ratio()) {
+          too_fast = JointSpeedRefusal(e.what(), id, too_fast->tMid(), e.ratio(), too_fast->firstRatio());
+        }
+      }
     }
     current = sol.joints;
     joints.push_back(sol.joints);
   }
+  if (too_fast) throw *too_fast;
   return joints;
 }
 

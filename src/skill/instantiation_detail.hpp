@@ -29,21 +29,27 @@ class Refusal : public std::runtime_error {
   int posture_track_ = 0;
 };
 
-// A joint speed limit exceeded between two samples of a track: `ratio` is the worst speed over its limit (> 1),
-// `t_mid` the middle of the sample interval. The instantiation slows the piece there down (slowDownAt) and
-// refuses only when that would exceed apply.max_slowdown.
+// A joint speed limit exceeded in a piece of a track: `ratio` is the worst speed over its limit (> 1) in that piece,
+// `first_ratio` the one at the first sample interval that exceeded it, `t_mid` the middle of that interval. The
+// instantiation slows the piece there down (slowDownAt) and refuses only when that would exceed apply.max_slowdown.
 class JointSpeedRefusal : public Refusal {
  public:
-  JointSpeedRefusal(const std::string& what, int track, double t_mid, double ratio)
-      : Refusal(what, track), track_(track), t_mid_(t_mid), ratio_(ratio) {}
+  JointSpeedRefusal(const std::string& what, int track, double t_mid, double ratio, double first_ratio = 0.0)
+      : Refusal(what, track),
+        track_(track),
+        t_mid_(t_mid),
+        ratio_(ratio),
+        first_ratio_(first_ratio > 0.0 ? first_ratio : ratio) {}
   int track() const { return track_; }
   double tMid() const { return t_mid_; }
   double ratio() const { return ratio_; }
+  double firstRatio() const { return first_ratio_; }
 
  private:
   int track_ = 0;
   double t_mid_ = 0.0;
   double ratio_ = 1.0;
+  double first_ratio_ = 1.0;
 };
 
 struct Waypoint {
@@ -148,7 +154,9 @@ std::vector<TaskletRef> geometryDependencies(const Context& c, const TaskletDef&
 void schedule(const Task& task, std::map<std::string, TaskletInstance>& instances);
 
 // Slows down the piece (a tasklet's main motion or its lead-in) of the refusal's track that runs at its time:
-// that piece's time base stretched by ratio * (1 + apply.slowdown_margin), its path kept. `stretch` accumulates
+// that piece's time base stretched by the worst ratio * (1 + apply.slowdown_margin), its path kept; where that
+// exceeds the bound, by the first ratio only (near the wrist singularity a jump of the nearest IK solution at the
+// coarser timing can vanish once the motion is slower, so a further check decides). `stretch` accumulates
 // the factor per piece ("1.2" main, "1.2/lead" lead-in). Returns false (nothing changed) when no piece runs
 // there (a jump while holding) or the accumulated factor would exceed apply.max_slowdown. The caller schedules
 // again: the waits of the other tracks follow from the new timing.

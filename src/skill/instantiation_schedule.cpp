@@ -98,8 +98,9 @@ bool slowDownAt(Context& c, const JointSpeedRefusal& e, std::map<std::string, do
     if (!in_lead && !in_main) continue;
     Piece& piece = in_main ? i.main : i.lead_in;
     const std::string key = d.id.str() + (in_main ? "" : "/lead");
-    const double factor = e.ratio() * (1.0 + c.settings.slowdown_margin);
     double& total = stretch.try_emplace(key, 1.0).first->second;
+    double factor = e.ratio() * (1.0 + c.settings.slowdown_margin);
+    if (total * factor > c.settings.max_slowdown) factor = e.firstRatio() * (1.0 + c.settings.slowdown_margin);
     if (total * factor > c.settings.max_slowdown) return false;
     total *= factor;
     piece.scaleTime(factor);

@@ -22,21 +22,8 @@ TEST(SkillApplyAcceptance, DISABLED_ThirtyNewScenesMeetEveryCriterion) {
   test::Random rnd(2026);
   int with_obstacle = 0, ok = 0;
   for (int i = 0; i < 30; ++i) {
-    SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
-                           setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
-    if (i % 2 == 1) {
-      const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
-      const std::vector<Vec> path = learnedPath(learned.knowledge.at("tasklets").at(i % 4 == 1 ? "1.2" : "1.3"), frame);
-      const Vec c = path[static_cast<std::size_t>(rnd.uniform(0.3, 0.6) * static_cast<double>(path.size()))];
-      if (i % 3 == 0)
-        spec.obstacles.push_back({{"type", "box"},
-                                  {"center", {c.x(), c.y(), c.z()}},
-                                  {"half", {1.5, 1.5, 1.5}},
-                                  {"q", {1.0, 0.0, 0.0, 0.0}}});
-      else
-        spec.obstacles.push_back({{"type", "sphere"}, {"center", {c.x(), c.y(), c.z()}}, {"radius", 2.0}});
-      ++with_obstacle;
-    }
+    const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
+    if (i % 2 == 1) ++with_obstacle;
     const Scene scene = Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
     const SkillResult r = inst.apply(learned.knowledge, scene);
     EXPECT_TRUE(r.ok) << "scene " << i << ": " << r.reason;

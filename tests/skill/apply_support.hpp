@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "../unit/test_support.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/scene.hpp"
 #include "aramis/model/setup.hpp"
@@ -180,6 +181,25 @@ inline std::vector<Vec> learnedPath(const nlohmann::json& k, const Eigen::Isomet
   std::vector<Vec> out;
   for (const auto& p : k.at("path2d")) out.push_back(frame * (c + p[0].get<double>() * u + p[1].get<double>() * w));
   return out;
+}
+
+// Scene `i` of the 30-scene acceptance run (apply_acceptance_test.cpp), drawn from `rnd` (seed 2026) in the run's
+// order, so that the scenes 0..i-1 must be drawn first: rotated up to 20 degrees about a random axis through the
+// situs centre, moved up to 25 mm, every second one with a box or a sphere on a learned 2d path (1.2 or 1.3).
+inline SceneSpec acceptanceScene(const LearnedSkill& learned, const aramis::SetUp& setup, test::Random& rnd, int i) {
+  SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
+                         setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
+  if (i % 2 == 1) {
+    const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+    const std::vector<Vec> path = learnedPath(learned.knowledge.at("tasklets").at(i % 4 == 1 ? "1.2" : "1.3"), frame);
+    const Vec c = path[static_cast<std::size_t>(rnd.uniform(0.3, 0.6) * static_cast<double>(path.size()))];
+    if (i % 3 == 0)
+      spec.obstacles.push_back(
+          {{"type", "box"}, {"center", {c.x(), c.y(), c.z()}}, {"half", {1.5, 1.5, 1.5}}, {"q", {1.0, 0.0, 0.0, 0.0}}});
+    else
+      spec.obstacles.push_back({{"type", "sphere"}, {"center", {c.x(), c.y(), c.z()}}, {"radius", 2.0}});
+  }
+  return spec;
 }
 
 inline std::vector<Vec> densify(const std::vector<Vec>& pts, double step) {

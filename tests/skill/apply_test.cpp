@@ -278,6 +278,7 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   const ApplySettings s = parseApplySettings(doc, "knot.json");
   EXPECT_TRUE(s.instrument_contacts);
   EXPECT_EQ(s.cells, 50);
+  EXPECT_GE(s.max_slowdown, 1.0);
   ASSERT_TRUE(s.programmed.count("3.2"));
   EXPECT_EQ(s.programmed.at("3.2").target_end, (TaskletRef{2, 3}));
   auto expectError = [&](nlohmann::json d, const std::string& part) {
@@ -294,6 +295,12 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   bad = doc;
   bad["apply"]["cells"] = 3;
   expectError(bad, "knot.json.apply.cells");
+  bad = doc;
+  bad["apply"]["max_slowdown"] = 0.5;
+  expectError(bad, "knot.json.apply.max_slowdown");
+  bad = doc;
+  bad["apply"]["slowdown_margin"] = -0.1;
+  expectError(bad, "knot.json.apply.slowdown_margin");
   bad = doc;
   bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";
   expectError(bad, "unknown tasklet 9.9");

@@ -1,0 +1,148 @@
+// Issue 9 diagnostic (label slow, disabled: run it with --gtest_also_run_disabled_tests): in scene 3 of the 30-scene
+// acceptance run the fluid of 1.2 finds its way blocked although the learned path looked free. Here the
+// virtual-obstacle map the instantiator builds for 1.2 and 1.3 (binary32 kernel, fluid::computeSamplesCpu) is
+// compared, at the centre of every cell, with the double-precision collision model of the whole set-up
+// (collision::SetupCollisionModel, trocar and robot IK of kin::ArmKinematics) for the same tip pose: the right tip at
+// the cell centre with its scene orientation, the other arms at their scene poses. Each cell's cause in the model is
+// counted (unreachable and why, scene obstacle, the first colliding pair), so the output says what fills the map.
+#include <gtest/gtest.h>
+
+#include <iostream>
+#include <map>
+
+#include "../unit/test_support.hpp"
+#include "apply_support.hpp"
+#include "aramis/collision/collision_model.hpp"
+#include "aramis/fluid/virtual_obstacles.hpp"
+
+namespace aramis::skill::apply_test {
+namespace {
+
+// The fluid grid of a learned 2d primitive in a scene, built like the instantiator's (docs/skill.md, step 4): the
+// learned plane in the scene's task frame, square around the learned path plus the margin.
+fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d& frame, const ApplySettings& s) {
+  auto v = [](const nlohmann::json& j) { return Vec(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); };
+  const nlohmann::json& pl = k.at("plane");
+  const Vec c = frame * v(pl.at("centroid"));
+  const Vec n = (frame.linear() * v(pl.at("normal"))).normalized();
+  const Vec u = (frame.linear() * v(pl.at("u"))).normalized();
+  const Vec w = (frame.linear() * v(pl.at("v"))).normalized();
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& p : k.at("path2d")) {
+    const Eigen::Vector2d q(p[0].get<double>(), p[1].get<double>());
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  return fluid::GridPlane(c + mid.x() * u + mid.y() * w, n, u, (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm, s.cells);
+}
+
+// What the double-precision model says about the right tip at `p` with orientation `r`: "free" or the cause.
+std::string modelCause(const Scene& scene, collision::SetupCollisionModel& model, const collision::TrackJoints& fixed,
+                       const kin::ArmJoints& seed, const Vec& p, const Eigen::Matrix3d& r,
+                       const fluid::VobsBranch& branch) {
+  for (const SceneObstacle& o : scene.obstacles)
+    if (o.contains(p)) return "scene obstacle";
+  kin::Transform pose = kin::Transform::Identity();
+  pose.linear() = r;
+  pose.translation() = p;
+  const kin::ArmSolution sol = scene.setup.track(1).kinematics().solve(pose, seed);
+  if (!sol.ok) return "unreachable: " + sol.message.substr(0, sol.message.find_first_of("(0123456789"));
+  collision::TrackJoints tj = fixed;
+  tj[0] = sol.joints;
+  const collision::CollisionReport report = model.check(tj);
+  if (report.pairs.empty()) {
+    // Free with the nearest solution; which wrist branch is that, and has the kernel's branch one within limits?
+    const kin::ArmKinematics arm = scene.setup.track(1).kinematics();
+    kin::IkSolutions all;
+    arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * sol.basis_T_flange, all);
+    bool kernel_branch = false;
+    for (const kin::IkSolution& q : all)
+      kernel_branch |= q.branch.shoulder_back == (branch.shoulder != 0) && q.branch.elbow_down == (branch.elbow != 0) &&
+                       q.branch.wrist_flip == (branch.wrist_flip != 0);
+    const kin::Branch used = arm.robotIk().classify(sol.joints.robot);
+    return std::string("free (nearest solution ") + (used.wrist_flip ? "wrist flipped" : "wrist not flipped") +
+           (kernel_branch ? "; the kernel's branch has an in-limit solution)"
+                          : "; no in-limit solution in the kernel's branch)");
+  }
+  return model.partName(report.pairs.front().a) + " / " + model.partName(report.pairs.front().b);
+}
+
+TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfScene3AgreeWithTheCollisionModelAtEveryCellCentre) {
+  const fs::path dir = tempDir("vobs_diag");
+  const LearnedSkill learned = learnKnot(dir, 3);  // the acceptance run's knowledge
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(2026);
+  SceneSpec spec;
+  for (int i = 0; i <= 3; ++i) spec = acceptanceScene(learned, setup, rnd, i);
+  const Scene scene = Scene::load(writeScene(dir / "scene3.json", spec));
+  fs::remove_all(dir);
+  const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+
+  // Every arm at its scene pose, from the IK solution nearest home (the instantiator's first start posture).
+  collision::SetupCollisionModel model(scene.setup);
+  collision::TrackJoints fixed = model.homeJoints();
+  Scene problem_scene = scene;
+  for (Track& t : problem_scene.setup.tracks) {
+    if (!scene.tracks.count(t.id)) continue;
+    const kin::ArmSolution s = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
+    ASSERT_TRUE(s.ok) << "track " << t.id << ": " << s.message;
+    fixed[static_cast<std::size_t>(t.id - 1)] = s.joints;
+    t.home = s.joints.robot;
+  }
+  const kin::ArmJoints right_start = fixed[0];
+  const Eigen::Matrix3d right_r = scene.track(1).basis_T_tip.linear();
+
+  for (const char* id : {"1.2", "1.3"}) {
+    const nlohmann::json& k = learned.knowledge.at("tasklets").at(id);
+    const fluid::GridPlane plane = gridOf(k, frame, learned.settings);
+    const std::vector<Vec> path = learnedPath(k, frame);
+    // The instantiator puts the right tip where the primitive starts (orientation kept) for the kernel's branch.
+    Scene s = problem_scene;
+    s.tracks[1].basis_T_tip.translation() = plane.toBasis(plane.toGrid(path.front()));
+    const int sub = learned.settings.sub;
+    const fluid::VirtualObstacleProblem problem(s, 1, plane, sub);
+    const fluid::SampleMap map = fluid::computeSamplesCpu(problem, 1);
+    const int n = plane.cells(), side = problem.samples();
+    ASSERT_EQ(map.size(), static_cast<std::size_t>(side * side));
+    int kernel_blocked = 0, model_blocked = 0, kernel_only = 0, model_only = 0, cells_any = 0;
+    std::map<std::string, int> causes, causes_kernel_only;
+    for (int iy = 0; iy < n; ++iy)
+      for (int ix = 0; ix < n; ++ix) {
+        const int a = ix * sub + sub / 2, b = iy * sub + sub / 2;  // the sub-cell at the cell centre (odd sub)
+        bool any = false;
+        for (int dy = 0; dy < sub; ++dy)
+          for (int dx = 0; dx < sub; ++dx)
+            any |= map[static_cast<std::size_t>((iy * sub + dy) * side + ix * sub + dx)] != 0;
+        cells_any += any ? 1 : 0;
+        const bool kernel = map[static_cast<std::size_t>(b * side + a)] != 0;
+        const std::string cause =
+            modelCause(s, model, fixed, right_start, plane.toBasis({ix + 0.5, iy + 0.5}), right_r, problem.branch());
+        const bool blocked = cause.rfind("free", 0) != 0;
+        kernel_blocked += kernel ? 1 : 0;
+        model_blocked += blocked ? 1 : 0;
+        if (blocked) ++causes[cause];
+        if (kernel && !blocked) {
+          ++kernel_only;
+          ++causes_kernel_only[cause];
+        }
+        if (!kernel && blocked) {
+          ++model_only;
+          ++causes_kernel_only["(model only) " + cause];
+        }
+      }
+    std::cout << "scene 3, " << id << ": kernel branch shoulder " << problem.branch().shoulder << " elbow "
+              << problem.branch().elbow << " wrist_flip " << problem.branch().wrist_flip << "; " << n << " x " << n
+              << " cells of " << plane.cellSize() << " mm; at the cell centres the kernel blocks " << kernel_blocked
+              << ", the double model " << model_blocked << "; kernel only " << kernel_only << ", model only "
+              << model_only << "; cells with any blocked sub-cell " << cells_any << "\n";
+    for (const auto& [cause, count] : causes) std::cout << "  model: " << cause << ": " << count << "\n";
+    for (const auto& [cause, count] : causes_kernel_only) std::cout << "  disagree: " << cause << ": " << count << "\n";
+    EXPECT_GT(kernel_blocked, 0) << id;
+    EXPECT_EQ(kernel_only, 0) << id << ": the kernel blocks cells the double-precision model finds free";
+    EXPECT_EQ(model_only, 0) << id << ": the kernel frees cells the double-precision model finds blocked";
+  }
+}
+
+}  // namespace
+}  // namespace aramis::skill::apply_test
