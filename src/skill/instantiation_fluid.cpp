@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "aramis/fluid/stirred_flow.hpp"
@@ -134,12 +135,36 @@ void clearAround(fluid::FlagGrid& flags, const fluid::Vec2& g, double radius) {
       if ((fluid::Vec2(ix + 0.5, iy + 0.5) - g).norm() <= radius) flags.setObstacle(ix, iy, false);
 }
 
+// The set-up with the track's home moved to the posture at its (moved) scene pose on the other wrist branch
+// (sin theta5 of the other sign, same shoulder and elbow): the virtual-obstacle kernel takes its robot branch from
+// the solution nearest home, so this scene gives the map of the other wrist branch. Empty when there is none.
+std::optional<Scene> otherWristScene(const Scene& scene, int track_id) {
+  Scene out = scene;
+  const auto it = std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(),
+                               [&](const Track& t) { return t.id == track_id; });
+  if (it == out.setup.tracks.end()) return std::nullopt;
+  Track& track = *it;
+  const std::vector<kin::ArmJoints> postures = startPostures(track, scene.track(track_id).basis_T_tip);
+  if (postures.empty()) return std::nullopt;
+  const kin::ArmKinematics arm = track.kinematics();
+  const bool flip = arm.robotIk().classify(postures.front().robot).wrist_flip;
+  for (const kin::ArmJoints& q : postures)
+    if (arm.robotIk().classify(q.robot).wrist_flip != flip) {
+      track.home = q.robot;
+      return out;
+    }
+  return std::nullopt;
+}
+
 // Virtual obstacles (the track's scene orientation, the other arms at their scene poses: an approximation of
 // the motion, checked exactly at the end) and scene obstacles as obstacle cells. Where the track starts and
 // where the learned path ends must stay fluid: virtual-obstacle cells around them are freed (the final check
-// decides about the real motion there), a scene obstacle there refuses.
+// decides about the real motion there), a scene obstacle there refuses. With `both_wrists` a sample is an
+// obstacle only where it is one for both wrist branches of the track's robot: near the wrist singularity the
+// arm passes from one branch to the other continuously (theta5 through 0), while the kernel keeps one branch and
+// finds the other side out of the joint limits (docs/skill.md "Status", scene 3).
 fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid::GridPlane& plane,
-                                 const fluid::Vec2& start, const fluid::Vec2& end) {
+                                 const fluid::Vec2& start, const fluid::Vec2& end, bool both_wrists) {
   auto t = std::chrono::steady_clock::now();
   fluid::FlagGrid flags;
   // The kernel takes the robot branch from the track's scene pose; near a wrist singularity that branch need not
@@ -147,8 +172,14 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   Scene scene = sceneWithStartPostures(c);
   scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
   try {
-    const fluid::VirtualObstacleProblem problem(scene, def.id.track, plane, c.settings.sub);
-    flags = fluid::obstacleCells(c.vobs(problem), plane.cells(), c.settings.sub);
+    fluid::SampleMap samples = c.vobs(fluid::VirtualObstacleProblem(scene, def.id.track, plane, c.settings.sub));
+    if (both_wrists)
+      if (const std::optional<Scene> other = otherWristScene(scene, def.id.track)) {
+        const fluid::SampleMap more =
+            c.vobs(fluid::VirtualObstacleProblem(*other, def.id.track, plane, c.settings.sub));
+        for (std::size_t i = 0; i < samples.size() && i < more.size(); ++i) samples[i] = samples[i] && more[i];
+      }
+    flags = fluid::obstacleCells(samples, plane.cells(), c.settings.sub);
   } catch (const fluid::VobsError& e) {
     throw Refusal(describe(c.task, def.id) + ": virtual obstacles: " + e.what(), def.id.track);
   }
@@ -168,17 +199,8 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   return flags;
 }
 
-}  // namespace
-
-TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current) {
-  const nlohmann::json& k = c.learned(def);
-  const LearnedPath l = learnedPath(c, k);
-  if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
-  const fluid::GridPlane plane = gridFor(l, c.settings);
-  const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
-  const fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1);
-  if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
-    throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
+// The fluid stirred along the learned path over `flags`.
+fluid::TracedPath stir(Context& c, const LearnedPath& l, const fluid::GridPlane& plane, const fluid::FlagGrid& flags) {
   // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
   // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
   const double slow =
@@ -189,8 +211,27 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
                        plane.toGrid(l.points[i])});
   const auto t = std::chrono::steady_clock::now();
   fluid::StirredFlow flow(flags, fluid::StirringPath(samples), {}, {}, c.settings.threads);
-  const fluid::TracedPath traced = flow.run();
+  fluid::TracedPath traced = flow.run();
   (*c.timing)["fluid"] += msSince(t);
+  return traced;
+}
+
+}  // namespace
+
+TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current) {
+  const nlohmann::json& k = c.learned(def);
+  const LearnedPath l = learnedPath(c, k);
+  if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
+  const fluid::GridPlane plane = gridFor(l, c.settings);
+  const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
+  fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, false);
+  if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
+    throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
+  fluid::TracedPath traced = stir(c, l, plane, flags);
+  if (!traced.reached_end) {  // blocked for the start posture's wrist branch: both wrist branches (see above)
+    flags = obstacleCellsFor(c, def, plane, g0, g1, true);
+    traced = stir(c, l, plane, flags);
+  }
   if (!traced.reached_end)
     throw Refusal(describe(c.task, def.id) + ": the fluid does not carry the tip to the learned end (" +
                       cells(traced.end_distance_cells) + " cells short): the way is blocked",
