@@ -105,6 +105,35 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfScene3AgreeWithTheCollisio
     const fluid::SampleMap map = fluid::computeSamplesCpu(problem, 1);
     const int n = plane.cells(), side = problem.samples();
     ASSERT_EQ(map.size(), static_cast<std::size_t>(side * side));
+    // The map of the other wrist branch: the set-up's home moved to the in-limit posture at the primitive's start
+    // with the other sign of sin(theta5) (same shoulder and elbow, nearest home), which the kernel then takes.
+    Scene s2 = s;
+    bool has_other = false;
+    for (Track& t : s2.setup.tracks) {
+      if (t.id != 1) continue;
+      const kin::ArmKinematics arm = t.kinematics();
+      const kin::ArmSolution nearest = arm.solve(s.tracks[1].basis_T_tip, {t.home, {}});
+      ASSERT_TRUE(nearest.ok) << nearest.message;
+      const kin::Branch own = arm.robotIk().classify(nearest.joints.robot);
+      kin::IkSolutions all;
+      arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
+      const kin::Joints home = t.home;
+      double best = 1e300;
+      for (const kin::IkSolution& q : all)
+        if (q.branch.shoulder_back == own.shoulder_back && q.branch.elbow_down == own.elbow_down &&
+            q.branch.wrist_flip != own.wrist_flip && (q.q - home).norm() < best) {
+          best = (q.q - home).norm();
+          t.home = q.q;
+        }
+      has_other = best < 1e300;
+    }
+    // Without a posture on the other wrist branch at the start, the one map stands for both.
+    const fluid::VirtualObstacleProblem problem2(has_other ? s2 : s, 1, plane, sub);
+    if (has_other) {
+      ASSERT_NE(problem2.branch().wrist_flip, problem.branch().wrist_flip);
+    }
+    const fluid::SampleMap map2 = fluid::computeSamplesCpu(problem2, 1);
+    int both_blocked = 0, both_kernel_only = 0, both_model_only = 0;
     int kernel_blocked = 0, model_blocked = 0, kernel_only = 0, model_only = 0, cells_any = 0;
     std::map<std::string, int> causes, causes_kernel_only;
     for (int iy = 0; iy < n; ++iy)
@@ -119,6 +148,10 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfScene3AgreeWithTheCollisio
         const std::string cause =
             modelCause(s, model, fixed, right_start, plane.toBasis({ix + 0.5, iy + 0.5}), right_r, problem.branch());
         const bool blocked = cause.rfind("free", 0) != 0;
+        const bool both = kernel && map2[static_cast<std::size_t>(b * side + a)] != 0;
+        both_blocked += both ? 1 : 0;
+        both_kernel_only += both && !blocked ? 1 : 0;
+        both_model_only += !both && blocked ? 1 : 0;
         kernel_blocked += kernel ? 1 : 0;
         model_blocked += blocked ? 1 : 0;
         if (blocked) ++causes[cause];
@@ -138,9 +171,12 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfScene3AgreeWithTheCollisio
               << model_only << "; cells with any blocked sub-cell " << cells_any << "\n";
     for (const auto& [cause, count] : causes) std::cout << "  model: " << cause << ": " << count << "\n";
     for (const auto& [cause, count] : causes_kernel_only) std::cout << "  disagree: " << cause << ": " << count << "\n";
+    std::cout << "  both wrist branches" << (has_other ? "" : " (none other at the start)")
+              << " (an obstacle where both maps have one): " << both_blocked << " blocked; kernel only "
+              << both_kernel_only << ", model only " << both_model_only << "\n";
     EXPECT_GT(kernel_blocked, 0) << id;
-    EXPECT_EQ(kernel_only, 0) << id << ": the kernel blocks cells the double-precision model finds free";
-    EXPECT_EQ(model_only, 0) << id << ": the kernel frees cells the double-precision model finds blocked";
+    EXPECT_EQ(both_kernel_only, 0) << id << ": both kernel maps block cells the double-precision model finds free";
+    EXPECT_EQ(both_model_only, 0) << id << ": the kernel maps free cells the double-precision model finds blocked";
   }
 }
 
