@@ -76,15 +76,15 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   std::string too_fast_place;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const io::TrajectorySample& s = samples[i];
-    if (too_fast && where(c, id, s.t, prims) != too_fast_place) throw *too_fast;
+    if (too_fast && where(c, id, s.t, prims) != too_fast_place) throw JointSpeedRefusal(*too_fast);
     kin::Transform pose = kin::Transform::Identity();
     pose.linear() = s.orientation.toRotationMatrix();
     pose.translation() = s.position;
     const kin::ArmSolution sol = arm.solve(pose, current);
     // Any other refusal in the piece comes after a joint speed refusal found before it.
     const auto refuse = [&](const Refusal& r) {
-      if (too_fast) throw *too_fast;
-      throw r;
+      if (too_fast) throw JointSpeedRefusal(*too_fast);
+      throw Refusal(r);
     };
     if (!sol.ok) refuse(Refusal(where(c, id, s.t, prims) + at(s.t) + ": not reachable (" + sol.message + ")", id));
     for (std::size_t k = 0; k < c.scene.obstacles.size(); ++k)
@@ -110,7 +110,7 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
     current = sol.joints;
     joints.push_back(sol.joints);
   }
-  if (too_fast) throw *too_fast;
+  if (too_fast) throw JointSpeedRefusal(*too_fast);
   return joints;
 }
 

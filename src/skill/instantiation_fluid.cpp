@@ -140,8 +140,8 @@ void clearAround(fluid::FlagGrid& flags, const fluid::Vec2& g, double radius) {
 // the solution nearest home, so this scene gives the map of the other wrist branch. Empty when there is none.
 std::optional<Scene> otherWristScene(const Scene& scene, int track_id) {
   Scene out = scene;
-  const auto it = std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(),
-                               [&](const Track& t) { return t.id == track_id; });
+  const auto it =
+      std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(), [&](const Track& t) { return t.id == track_id; });
   if (it == out.setup.tracks.end()) return std::nullopt;
   Track& track = *it;
   const std::vector<kin::ArmJoints> postures = startPostures(track, scene.track(track_id).basis_T_tip);
