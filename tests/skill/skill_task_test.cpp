@@ -1,6 +1,7 @@
 // Task patterns (docs/formats/task.md): the shipped knot-tying task and the refusal of
 // self-contradictory tasks with the file and element named.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -18,7 +19,10 @@ nlohmann::json shippedKnot() {
 }
 
 std::string refusal(const nlohmann::json& doc) {
-  const auto file = std::filesystem::temp_directory_path() / "aramis_skill_task_test.json";
+  // One file per test process: ctest runs this file's tests in parallel processes.
+  const auto file = std::filesystem::temp_directory_path() /
+                    ("aramis_skill_task_test_" + std::to_string(::getpid()) + "_" +
+                     ::testing::UnitTest::GetInstance()->current_test_info()->name() + ".json");
   std::ofstream(file) << doc.dump(2);
   try {
     loadTask(file);
