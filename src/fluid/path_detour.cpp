@@ -72,11 +72,71 @@ std::vector<Vec2> route(const std::vector<std::uint8_t>& free, int w, int h, int
   return cells;
 }
 
+// The fluid cells within `radius` cells of `g` become free too: the path's start and end are fluid by
+// construction, but may lie closer to an obstacle than the clearance (a detour must still reach them).
+void freeAround(const FlagGrid& flags, const Vec2& g, double radius, std::vector<std::uint8_t>& free) {
+  const int w = flags.width(), h = flags.height();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x)
+      if (!flags.obstacle(x, y) && (Vec2(x + 0.5, y + 0.5) - g).norm() <= radius)
+        free[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] = 1;
+}
+
+bool freeAt(const std::vector<std::uint8_t>& free, int w, int h, const Vec2& p) {
+  const int x = static_cast<int>(std::floor(p.x())), y = static_cast<int>(std::floor(p.y()));
+  return x >= 0 && y >= 0 && x < w && y < h &&
+         free[static_cast<std::size_t>(y) * static_cast<std::size_t>(w) + static_cast<std::size_t>(x)] != 0;
+}
+
+bool segmentFree(const std::vector<std::uint8_t>& free, int w, int h, const Vec2& a, const Vec2& b) {
+  const int n = std::max(1, static_cast<int>(std::ceil((b - a).norm() / 0.2)));
+  for (int k = 0; k <= n; ++k)
+    if (!freeAt(free, w, h, a + (b - a) * (static_cast<double>(k) / n))) return false;
+  return true;
+}
+
+// The route pulled taut (each point joined to the farthest later one in sight through free cells), then its corners
+// cut (Chaikin, where the cut stays free): the group stirring round a right-angled corner of the cell route drives a
+// vortex into it that catches the particle.
+std::vector<Vec2> smoothRoute(const std::vector<Vec2>& route, const std::vector<std::uint8_t>& free, int w, int h) {
+  std::vector<Vec2> taut{route.front()};
+  std::size_t i = 0;
+  while (i + 1 < route.size()) {
+    std::size_t j = route.size() - 1;
+    while (j > i + 1 && !segmentFree(free, w, h, route[i], route[j])) --j;
+    taut.push_back(route[j]);
+    i = j;
+  }
+  for (int pass = 0; pass < 3 && taut.size() > 2; ++pass) {
+    std::vector<Vec2> cut{taut.front()};
+    for (std::size_t k = 1; k + 1 < taut.size(); ++k) {
+      const Vec2 a = 0.75 * taut[k] + 0.25 * taut[k - 1], b = 0.75 * taut[k] + 0.25 * taut[k + 1];
+      if (segmentFree(free, w, h, a, b)) {
+        cut.push_back(a);
+        cut.push_back(b);
+      } else {
+        cut.push_back(taut[k]);
+      }
+    }
+    cut.push_back(taut.back());
+    taut = std::move(cut);
+  }
+  // resampled every half cell, so that the stirring group's spacing sees the curve
+  std::vector<Vec2> out{taut.front()};
+  for (std::size_t k = 1; k < taut.size(); ++k) {
+    const int n = std::max(1, static_cast<int>(std::ceil((taut[k] - taut[k - 1]).norm() / 0.5)));
+    for (int m = 1; m <= n; ++m) out.push_back(taut[k - 1] + (taut[k] - taut[k - 1]) * (static_cast<double>(m) / n));
+  }
+  return out;
+}
+
 }  // namespace
 
 StirringPath detourAroundObstacles(const StirringPath& path, const FlagGrid& flags, double clearance_cells) {
   const int w = flags.width(), h = flags.height();
-  const auto free = freeCells(flags, static_cast<int>(std::ceil(clearance_cells)));
+  auto free = freeCells(flags, static_cast<int>(std::ceil(clearance_cells)));
+  freeAround(flags, path.start(), clearance_cells + 1.5, free);
+  freeAround(flags, path.end(), clearance_cells + 1.5, free);
   auto cellOf = [&](const Vec2& p) {
     const int x = std::clamp(static_cast<int>(std::floor(p.x())), 0, w - 1);
     const int y = std::clamp(static_cast<int>(std::floor(p.y())), 0, h - 1);
@@ -118,6 +178,11 @@ StirringPath detourAroundObstacles(const StirringPath& path, const FlagGrid& fla
     if (k > 0 && e < n)
       cells = route(free, w, h, cellOf(fine[static_cast<std::size_t>(k - 1)].xy),
                     cellOf(fine[static_cast<std::size_t>(e)].xy));
+    if (cells.size() >= 2) {
+      cells.front() = fine[static_cast<std::size_t>(k - 1)].xy;  // from and to the path itself, not cell centres
+      cells.back() = fine[static_cast<std::size_t>(e)].xy;
+      cells = smoothRoute(cells, free, w, h);
+    }
     if (cells.size() >= 2) {
       const double t0 = fine[static_cast<std::size_t>(k - 1)].t_s, t1 = fine[static_cast<std::size_t>(e)].t_s;
       const std::size_t m = cells.size();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "aramis/fluid/particle_tracer.hpp"
 #include "aramis/fluid/path_detour.hpp"
@@ -11,13 +12,16 @@ namespace aramis::fluid {
 StirredFlow::StirredFlow(const FlagGrid& flags, const StirringPath& path, const FluidParams& fluid,
                          const StirringParams& stirring, int threads)
     : flags_(flags),
-      path_(detourAroundObstacles(path, flags)),
+      path_(detourAroundObstacles(path, flags, stirring.detour_clearance_cells)),
       fluid_params_(fluid),
       params_(stirring),
       pool_(threads),
       solver_(flags_, fluid_params_, pool_),
       sink_(projectIntoFluid(flags_, path.end())),
-      target_end_(path.end()) {}
+      target_end_(path.end()),
+      paced_(path_.samples().size() != path.samples().size() ||
+             !std::equal(path_.samples().begin(), path_.samples().end(), path.samples().begin(),
+                         [](const PathSample& a, const PathSample& b) { return a.t_s == b.t_s && a.xy == b.xy; })) {}
 
 double StirredFlow::outflowFraction(double t_s) const {
   return 1.0 / (1.0 + std::exp(-(t_s - path_.endTime()) / params_.fade_s));
@@ -77,31 +81,48 @@ void StirredFlow::setOutflow(double t_s) {
   solver_.setMassSource(std::move(source));
 }
 
+double StirredFlow::paceRate(double lag_cells) const {
+  const double span = std::max(params_.pace_stop_cells - params_.pace_lag_cells, 1e-9);
+  return std::clamp((params_.pace_stop_cells - lag_cells) / span, 0.0, 1.0);
+}
+
 TracedPath StirredFlow::run() {
   TracedPath out;
   const ParticleTracer tracer(flags_, solver_);
   Vec2 particle = projectIntoFluid(flags_, path_.start());  // the detour keeps start and end
-  double t = path_.startTime();
-  const double t_end = path_.endTime() + params_.settle_s;
+  double t = path_.startTime();                             // simulated time
+  double clock = path_.startTime();                         // the group's clock (pacing)
+  const double clock_end = path_.endTime() + params_.settle_s;
+  const double t_bound =
+      path_.startTime() + params_.max_time_factor * (path_.endTime() - path_.startTime()) + params_.settle_s;
+  const double ahead = params_.group_lead * (params_.group_points - 1) * params_.group_spacing_cells + 2.0;
+  double particle_arc = 0.0;
   out.samples.push_back({t, particle});
   std::vector<double> u0, v0;
-  while (t < t_end - 1e-12) {
+  while (clock < clock_end - 1e-12 && t < t_bound - 1e-12) {
     // The CFL condition includes the stirring velocity that the step is about to impose.
-    const double speed = path_.speedAtTime(std::min(t, path_.endTime()));
-    double dt = std::min(solver_.stableTimeStep(), t_end - t);
+    const double speed = path_.speedAtTime(std::min(clock, path_.endTime()));
+    double dt = std::min({solver_.stableTimeStep(), clock_end - clock, t_bound - t});
     if (speed > 0.0) dt = std::min(dt, fluid_params_.tau / speed);
-    stir(t, dt);
-    setOutflow(t + dt);
+    const double lead = path_.arcAtTime(clock);
+    particle_arc = path_.nearestArcWithin(particle, particle_arc - 2.0, lead + ahead);
+    const double lag = lead - particle_arc;
+    out.max_lag_cells = std::max(out.max_lag_cells, lag);
+    const double rate = paced_ ? paceRate(lag) : 1.0;
+    out.waited_s += (1.0 - rate) * dt;
+    stir(clock, dt);
+    setOutflow(clock + rate * dt);
     u0 = solver_.uField();
     v0 = solver_.vField();
     const StepReport r = solver_.step(dt);
     particle = tracer.advance(u0, v0, solver_.uField(), solver_.vField(), t, t + dt, particle);
     t += dt;
+    clock += rate * dt;
     out.samples.push_back({t, particle});
     ++out.steps;
     out.sor_iterations += r.sor_iterations;
     // The outflow absorbs the particle once it is open: that stops the particle at the right place (5.8).
-    if (outflowFraction(t) >= 0.5 && (particle - sink_).norm() <= params_.absorb_radius_cells) {
+    if (outflowFraction(clock) >= 0.5 && (particle - sink_).norm() <= params_.absorb_radius_cells) {
       out.absorbed = true;
       break;
     }
@@ -109,6 +130,41 @@ TracedPath StirredFlow::run() {
   out.end_distance_cells = (particle - target_end_).norm();
   out.reached_end = out.end_distance_cells <= params_.end_tolerance_cells;
   return out;
+}
+
+double turningNumber(const std::vector<PathSample>& points, double step) {
+  std::vector<Vec2> resampled;
+  double since = 0.0;
+  for (const PathSample& p : points) {
+    if (!resampled.empty()) since += (p.xy - resampled.back()).norm();
+    if (resampled.empty() || since >= step) {
+      resampled.push_back(p.xy);
+      since = 0.0;
+    }
+  }
+  double total = 0.0;
+  for (std::size_t k = 2; k < resampled.size(); ++k) {
+    const Vec2 a = resampled[k - 1] - resampled[k - 2], b = resampled[k] - resampled[k - 1];
+    total += std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
+  }
+  return total / (2.0 * 3.14159265358979323846);
+}
+
+StirredRun stirAroundObstacles(const FlagGrid& flags, const StirringPath& path, const std::vector<double>& clearances,
+                               const FluidParams& fluid, StirringParams stirring, int threads) {
+  StirredRun run;
+  for (const double clearance : clearances) {
+    stirring.detour_clearance_cells = clearance;
+    StirredFlow flow(flags, path, fluid, stirring, threads);
+    run.traced = flow.run();
+    run.stirred = flow.stirringPath().samples();
+    run.clearance_cells = clearance;
+    run.turning_difference = turningNumber(run.traced.samples) - turningNumber(run.stirred);
+    ++run.runs;
+    run.accepted = run.traced.reached_end && std::abs(run.turning_difference) < 0.5;
+    if (run.accepted || !flow.paced()) break;
+  }
+  return run;
 }
 
 }  // namespace aramis::fluid

@@ -69,4 +69,23 @@ Vec2 StirringPath::tangentAtArc(double s) const {
   return Vec2::Zero();
 }
 
+double StirringPath::nearestArcWithin(const Vec2& p, double lo, double hi) const {
+  lo = std::clamp(lo, 0.0, length());
+  hi = std::clamp(hi, lo, length());
+  double best_arc = lo, best = (pointAtArc(lo) - p).squaredNorm();
+  for (std::size_t k = segmentAtArc(lo); k + 1 < samples_.size() && arc_[k] <= hi; ++k) {
+    const double span = arc_[k + 1] - arc_[k];
+    if (span <= 0.0) continue;
+    const Vec2 d = samples_[k + 1].xy - samples_[k].xy;
+    const double f = std::clamp((p - samples_[k].xy).dot(d) / d.squaredNorm(), 0.0, 1.0);
+    const double s = std::clamp(arc_[k] + f * span, lo, hi);
+    const double e = (pointAtArc(s) - p).squaredNorm();
+    if (e < best) {
+      best = e;
+      best_arc = s;
+    }
+  }
+  return best_arc;
+}
+
 }  // namespace aramis::fluid

@@ -135,6 +135,27 @@ void clearAround(fluid::FlagGrid& flags, const fluid::Vec2& g, double radius) {
       if ((fluid::Vec2(ix + 0.5, iy + 0.5) - g).norm() <= radius) flags.setObstacle(ix, iy, false);
 }
 
+// The primitive's start or learned end inside a scene obstacle refuses: the task puts the tip there. Near one, in a
+// cell that the cell-wise growth (clearance plus half a cell diagonal) blocks, the cells round the point whose
+// centres keep half the clearance are freed: the particle leaves from there, the clearance applies to the way in
+// between (and the final check refuses a tip that enters an obstacle).
+void checkEndClear(const Context& c, const TaskletDef& def, const fluid::GridPlane& plane, const fluid::Vec2& g,
+                   const char* what, fluid::FlagGrid& scene_cells) {
+  auto near = [&](const Vec& p, double grow) {
+    return std::any_of(c.scene.obstacles.begin(), c.scene.obstacles.end(),
+                       [&](const SceneObstacle& o) { return nearObstacle(o, p, grow); });
+  };
+  if (near(plane.toBasis(g), 0.0))
+    throw Refusal(describe(c.task, def.id) + ": its " + what + " lies in a scene obstacle");
+  if (!cellBlocked(scene_cells, g)) return;
+  const double half = 0.5 * c.settings.obstacle_clearance_mm;
+  for (int iy = 0; iy < scene_cells.height(); ++iy)
+    for (int ix = 0; ix < scene_cells.width(); ++ix) {
+      const fluid::Vec2 centre(ix + 0.5, iy + 0.5);
+      if ((centre - g).norm() <= 1.5 && !near(plane.toBasis(centre), half)) scene_cells.setObstacle(ix, iy, false);
+    }
+}
+
 // The set-up with the track's home moved to the posture at its (moved) scene pose on the other wrist branch
 // (sin theta5 of the other sign, same shoulder and elbow): the virtual-obstacle kernel takes its robot branch from
 // the solution nearest home, so this scene gives the map of the other wrist branch. Empty when there is none.
@@ -186,10 +207,8 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   (*c.timing)["vobs"] += msSince(t);
   fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
   addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, scene_cells);
-  if (cellBlocked(scene_cells, start))
-    throw Refusal(describe(c.task, def.id) + ": its start lies in a scene obstacle (with the clearance)");
-  if (cellBlocked(scene_cells, end))
-    throw Refusal(describe(c.task, def.id) + ": its learned end lies in a scene obstacle (with the clearance)");
+  checkEndClear(c, def, plane, start, "start", scene_cells);
+  checkEndClear(c, def, plane, end, "learned end", scene_cells);
   clearAround(flags, start, 2.5);
   clearAround(flags, end, 2.5);
   for (int iy = 0; iy < flags.height(); ++iy)
@@ -199,8 +218,10 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   return flags;
 }
 
-// The fluid stirred along the learned path over `flags`.
-fluid::TracedPath stir(Context& c, const LearnedPath& l, const fluid::GridPlane& plane, const fluid::FlagGrid& flags) {
+// The fluid stirred along the learned path over `flags`, round obstacles on the path with each detour clearance of
+// the settings in turn until the particle reaches the learned end (a wider detour keeps the group off the no-slip
+// walls, a narrower one passes where a wide one finds no way; docs/fluid.md).
+fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane& plane, const fluid::FlagGrid& flags) {
   // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
   // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
   const double slow =
@@ -210,10 +231,18 @@ fluid::TracedPath stir(Context& c, const LearnedPath& l, const fluid::GridPlane&
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
                        plane.toGrid(l.points[i])});
   const auto t = std::chrono::steady_clock::now();
-  fluid::StirredFlow flow(flags, fluid::StirringPath(samples), {}, {}, c.settings.threads);
-  fluid::TracedPath traced = flow.run();
+  fluid::StirredRun run = fluid::stirAroundObstacles(flags, fluid::StirringPath(samples),
+                                                     c.settings.detour_clearances_cells, {}, {}, c.settings.threads);
   (*c.timing)["fluid"] += msSince(t);
-  return traced;
+  return run;
+}
+
+std::string whyNotCarried(const fluid::StirredRun& run) {
+  if (!run.traced.reached_end)
+    return "the fluid does not carry the tip to the learned end (" + cells(run.traced.end_distance_cells) +
+           " cells short): the way is blocked";
+  return "the traced path turns " + cells(run.turning_difference) +
+         " times more than the stirring path (the tip circles in a recirculation)";
 }
 
 }  // namespace
@@ -227,15 +256,13 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, false);
   if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
     throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
-  fluid::TracedPath traced = stir(c, l, plane, flags);
-  if (!traced.reached_end) {  // blocked for the start posture's wrist branch: both wrist branches (see above)
+  fluid::StirredRun run = stir(c, l, plane, flags);
+  if (!run.accepted) {  // blocked for the start posture's wrist branch: both wrist branches (see above)
     flags = obstacleCellsFor(c, def, plane, g0, g1, true);
-    traced = stir(c, l, plane, flags);
+    run = stir(c, l, plane, flags);
   }
-  if (!traced.reached_end)
-    throw Refusal(describe(c.task, def.id) + ": the fluid does not carry the tip to the learned end (" +
-                      cells(traced.end_distance_cells) + " cells short): the way is blocked",
-                  def.id.track);
+  if (!run.accepted) throw Refusal(describe(c.task, def.id) + ": " + whyNotCarried(run), def.id.track);
+  const fluid::TracedPath& traced = run.traced;
   FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
   fi.traced.push_back(l.points.front());
   for (const fluid::PathSample& s : traced.samples) fi.traced.push_back(plane.toBasis(s.xy));

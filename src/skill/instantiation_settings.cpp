@@ -62,10 +62,22 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
   return p;
 }
 
+// 1 to 8 clearances (cells, 0..8): the fluid's detours round obstacles, tried in this order.
+std::vector<double> detourClearances(const JsonReader& r) {
+  if (!r.raw().is_array() || r.size() < 1 || r.size() > 8) r.fail("must be an array of 1 to 8 numbers");
+  std::vector<double> out;
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double c = r.element(i).asNumber();
+    if (c < 0.0 || c > 8.0) r.element(i).fail("must be within 0..8 cells");
+    out.push_back(c);
+  }
+  return out;
+}
+
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
                "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried",
-               "max_slowdown", "slowdown_margin", "planning", "comment"});
+               "max_slowdown", "slowdown_margin", "detour_clearances_cells", "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));
@@ -90,6 +102,8 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   s.slowdown_margin = r.number("slowdown_margin", s.slowdown_margin);
   if (s.slowdown_margin < 0.0 || s.slowdown_margin > 1.0) r.child("slowdown_margin").fail("must be within 0..1");
   s.planning = r.string("planning", s.planning);
+  if (r.has("detour_clearances_cells"))
+    s.detour_clearances_cells = detourClearances(r.child("detour_clearances_cells"));
 }
 
 }  // namespace

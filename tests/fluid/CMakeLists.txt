@@ -2,6 +2,7 @@
 add_executable(aramis_fluid_tests
   ../unit/test_main.cpp
   fluid_test.cpp
+  stirring_test.cpp
   vobs_test.cpp)
 target_link_libraries(aramis_fluid_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_fluid_tests)

@@ -185,14 +185,27 @@ inline std::vector<Vec> learnedPath(const nlohmann::json& k, const Eigen::Isomet
 
 // Scene `i` of the 30-scene acceptance run (apply_acceptance_test.cpp), drawn from `rnd` (seed 2026) in the run's
 // order, so that the scenes 0..i-1 must be drawn first: rotated up to 20 degrees about a random axis through the
-// situs centre, moved up to 25 mm, every second one with a box or a sphere on a learned 2d path (1.2 or 1.3).
+// situs centre, moved up to 25 mm, every second one with a box or a sphere on a learned 2d path (1.2 or 1.3), off the
+// primitives' start and end points.
 inline SceneSpec acceptanceScene(const LearnedSkill& learned, const aramis::SetUp& setup, test::Random& rnd, int i) {
   SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
                          setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
   if (i % 2 == 1) {
     const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
     const std::vector<Vec> path = learnedPath(learned.knowledge.at("tasklets").at(i % 4 == 1 ? "1.2" : "1.3"), frame);
-    const Vec c = path[static_cast<std::size_t>(rnd.uniform(0.3, 0.6) * static_cast<double>(path.size()))];
+    // On the path, but not over a point where the task puts the tip (the start or end of 1.2 or 1.3: the winding
+    // passes its start again after one turn): an obstacle there makes the scene infeasible (a refusal, tested in
+    // apply_test.cpp). 4 mm: the box's half diagonal 2.6 mm (the sphere's radius 2 mm) plus 1.4 mm.
+    auto clearOfEnds = [&](const Vec& c) {
+      for (const char* id : {"1.2", "1.3"}) {
+        const std::vector<Vec> p = learnedPath(learned.knowledge.at("tasklets").at(id), frame);
+        if ((c - p.front()).norm() < 4.0 || (c - p.back()).norm() < 4.0) return false;
+      }
+      return true;
+    };
+    Vec c;
+    do c = path[static_cast<std::size_t>(rnd.uniform(0.3, 0.6) * static_cast<double>(path.size()))];
+    while (!clearOfEnds(c));
     if (i % 3 == 0)
       spec.obstacles.push_back(
           {{"type", "box"}, {"center", {c.x(), c.y(), c.z()}}, {"half", {1.5, 1.5, 1.5}}, {"q", {1.0, 0.0, 0.0, 0.0}}});

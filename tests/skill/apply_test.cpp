@@ -302,6 +302,13 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   bad["apply"]["slowdown_margin"] = -0.1;
   expectError(bad, "knot.json.apply.slowdown_margin");
   bad = doc;
+  bad["apply"]["detour_clearances_cells"] = {1.0, 9.0};
+  expectError(bad, "knot.json.apply.detour_clearances_cells[1]");
+  bad["apply"]["detour_clearances_cells"] = nlohmann::json::array();
+  expectError(bad, "knot.json.apply.detour_clearances_cells");
+  doc["apply"]["detour_clearances_cells"] = {2.0};
+  EXPECT_EQ(parseApplySettings(doc, "knot.json").detour_clearances_cells, std::vector<double>{2.0});
+  bad = doc;
   bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";
   expectError(bad, "unknown tasklet 9.9");
 }

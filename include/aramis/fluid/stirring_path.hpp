@@ -32,6 +32,9 @@ class StirringPath {
   double speedAtTime(double t_s) const;
   Vec2 pointAtArc(double s) const;    // clamped to [0, length]
   Vec2 tangentAtArc(double s) const;  // unit direction of the segment holding s
+  // Arc length of the point of the path nearest to p among the points with arc length in [lo, hi] (a window,
+  // so that a self-crossing path is followed along, not jumped across).
+  double nearestArcWithin(const Vec2& p, double lo, double hi) const;
 
  private:
   std::size_t segmentAtArc(double s) const;
