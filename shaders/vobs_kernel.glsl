@@ -43,12 +43,14 @@
 #define VO_FRAME_PARTS 153  // first part of each of the 9 frames, then the part count (10): parts are sorted
                             // by frame so that the frames are built in one unrolled loop without arrays
 #define VO_LISTS 163     // then, in this order:
-#define VO_PART_SIZE 17  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius
+#define VO_PART_SIZE 18  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius,
+                         //   offset of its entry list (at most 32 entries: a part with more is listed twice)
 #define VO_BOX_SIZE 19   //   other boxes (basis frame): centre (3), axes (9), half (3), bounding radius,
                          //   AABB half extents (3)
 #define VO_BODY_SIZE 4   //   bodies (groups of other boxes): bounding sphere centre (3), radius
-                         //   groups, ordered by part: part i, body k, count m, then m other-box indices
+                         //   groups, ordered by part: part i, body k, count m >= 1, then m other-box indices
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
+                         //   entry lists: per part the other-box indices of its groups, in group order
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -503,10 +505,14 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
 }
 
 // The parts on frame f (r, p) against the other boxes their groups list; g walks the group list in part order.
-// `hit` in, hit out: once a sample has hit, its remaining tests are masked off. The loops' control flow and
-// g never depend on the sample (no sample-dependent break, continue or return inside them), so the SIMD
-// code of the shader walks the lists with uniform indices; VO_EXIT_IF is the early return of the C++
-// instance (the answer is the same: any tested pair that overlaps).
+// `hit` in, hit out. Two stages per part: (1) the bounding-sphere and AABB tests of every listed pair mark
+// the pair's bit in `cand` (bit n: the part's n-th entry, whose other box is at its entry list + n); the
+// loops' control flow and g never depend on the sample, so the shader walks the lists with uniform
+// indices; (2) the separating-axis test of the marked pairs only, lowest bit first, until one overlaps.
+// llvmpipe runs both sides of every `if` (masked) and leaves a loop only when none of a SIMD group's
+// fragments goes on: stage 2 costs as many separating-axis tests as the busiest fragment of the group has
+// candidates, not one per listed pair. VO_EXIT_IF is the early return of the C++ instance. Either way the
+// answer is the same: whether any listed pair overlaps.
 bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol, bool hit) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
   int g_end = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
@@ -521,21 +527,30 @@ bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body
     mine.h = readV(k + 13);
     mine.r = DATA(k + 16);
     mine.e = aabbHalf(mine);
+    uint cand = 0u;
+    uint bit = 1u;
     while (g < g_end && int(DATA(g)) == i) {
       int body = int(DATA(g + 1));
       int m = int(DATA(g + 2));
       int first = g + 3;
       g = first + m;
       int kb = body_base + VO_BODY_SIZE * body;
-      if (!hit && !spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol)) {
-        for (int n = 0; n < m; ++n) {
-          int kbox = box_base + VO_BOX_SIZE * int(DATA(first + n));
-          if (!hit && !aabbsApart(mine, readV(kbox), readV(kbox + 16), tol))
-            hit = boxesOverlap(mine, readBox(kbox), tol);
-          VO_EXIT_IF(hit)
-        }
-      }
+      bool near = !hit && !spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol);
+      int n = 0;
+      do {  // m >= 1: the test at the end spares llvmpipe a masked pass through the body
+        int kbox = box_base + VO_BOX_SIZE * int(DATA(first + n));
+        if (near && !aabbsApart(mine, readV(kbox), readV(kbox + 16), tol)) cand = cand | bit;
+        bit = bit << 1;
+        ++n;
+      } while (n < m);
     }
+    int entries = int(DATA(k + 17));
+    while (cand != 0u && !hit) {
+      int n = findLSB(cand);
+      cand = cand & (cand - 1u);
+      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + n))), tol);
+    }
+    VO_EXIT_IF(hit)
   }
   return hit;
 }

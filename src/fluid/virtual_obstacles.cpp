@@ -18,7 +18,9 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
-              kCounts = 148, kFrameParts = 153, kLists = 163;
+              kCounts = 148, kFrameParts = 153, kLists = 163, kPartSize = 18, kBoxSize = 19, kBodySize = 4,
+              kObstacleSize = 17;
+constexpr int kMaxEntriesPerRecord = 32;  // the kernel's candidate mask (one uint per part record)
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
 class Writer {
@@ -232,14 +234,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
     return all_parts[static_cast<std::size_t>(x)].frame < all_parts[static_cast<std::size_t>(y)].frame;
   });
-  std::vector<collision::PartShape> parts;
-  parts.reserve(order.size());
-  for (int i : order) parts.push_back(all_parts[static_cast<std::size_t>(i)]);
-  for (int f = 0; f <= collision::kArmFrames; ++f) {
-    int first = 0;
-    while (first < static_cast<int>(parts.size()) && parts[static_cast<std::size_t>(first)].frame < f) ++first;
-    w.at(kFrameParts + f, first);
-  }
+  std::vector<collision::PartShape> sorted;
+  sorted.reserve(order.size());
+  for (int i : order) sorted.push_back(all_parts[static_cast<std::size_t>(i)]);
   std::vector<const collision::WorldBox*> others;
   for (const collision::WorldBox& b : model.worldBoxes())
     if (b.part.track != track_id) others.push_back(&b);
@@ -257,11 +254,23 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   }
   // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
   // bounding spheres lie outside it are not listed for that part (neither back end tests them).
+  // The kernel marks a part's candidate pairs in one 32-bit mask: a part with more entries is listed as
+  // several records (the same box, consecutive, on the same frame), each with at most 32.
+  struct Group {
+    int body;
+    std::vector<int> boxes;
+  };
+  struct Record {
+    std::size_t part;
+    std::vector<Group> groups;
+    int entries = 0;
+  };
+  std::vector<Record> records;
   const ReachBalls reach(plane, track, basis_T_chain.translation());
-  std::vector<float> groups;
-  for (std::size_t i = 0; i < parts.size(); ++i) {
+  for (std::size_t i = 0; i < sorted.size(); ++i) {
     const collision::PartRef mine{track_id, order[i]};
-    const collision::PartShape& part = parts[i];
+    const collision::PartShape& part = sorted[i];
+    records.push_back({i, {}, 0});
     for (std::size_t k = 0; k < body_keys.size(); ++k) {
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
@@ -269,24 +278,48 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
             (pairs == VobsPairs::AllSelected ||
              reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
           js.push_back(static_cast<int>(j));
-      if (js.empty()) continue;
-      groups.insert(groups.end(), {static_cast<float>(i), static_cast<float>(k), static_cast<float>(js.size())});
-      for (int j : js) groups.push_back(static_cast<float>(j));
       pairs_ += static_cast<int>(js.size());
+      for (int j : js) {
+        if (records.back().entries == kMaxEntriesPerRecord) records.push_back({i, {}, 0});
+        Record& r = records.back();
+        if (r.groups.empty() || r.groups.back().body != static_cast<int>(k)) r.groups.push_back({static_cast<int>(k), {}});
+        r.groups.back().boxes.push_back(j);
+        ++r.entries;
+      }
     }
   }
-  w.at(kCounts, static_cast<double>(parts.size()));
+  for (int f = 0; f <= collision::kArmFrames; ++f) {
+    int first = 0;
+    while (first < static_cast<int>(records.size()) && sorted[records[static_cast<std::size_t>(first)].part].frame < f)
+      ++first;
+    w.at(kFrameParts + f, first);
+  }
+  std::vector<float> groups;
+  for (std::size_t r = 0; r < records.size(); ++r)
+    for (const Group& gr : records[r].groups) {
+      groups.insert(groups.end(),
+                    {static_cast<float>(r), static_cast<float>(gr.body), static_cast<float>(gr.boxes.size())});
+      for (int j : gr.boxes) groups.push_back(static_cast<float>(j));
+    }
+  w.at(kCounts, static_cast<double>(records.size()));
   w.at(kCounts + 1, static_cast<double>(others.size()));
   w.at(kCounts + 2, static_cast<double>(body_keys.size()));
   w.at(kCounts + 3, static_cast<double>(groups.size()));
   w.at(kCounts + 4, static_cast<double>(scene.obstacles.size()));
+  // The entry lists follow the obstacles (the last block of the buffer).
+  int entry_list = kLists + kPartSize * static_cast<int>(records.size()) + kBoxSize * static_cast<int>(others.size()) +
+                   kBodySize * static_cast<int>(body_keys.size()) + static_cast<int>(groups.size()) +
+                   kObstacleSize * static_cast<int>(scene.obstacles.size());
   data_.resize(kLists);
-  for (const collision::PartShape& p : parts) {
+  for (const Record& r : records) {
+    const collision::PartShape& p = sorted[r.part];
     w.push(p.frame);
     w.pushMat(p.frame_T_box.linear());
     w.pushVec(p.frame_T_box.translation());
     w.pushVec(p.half_mm);
     w.push(boxRadius(p.half_mm));
+    w.push(entry_list);
+    entry_list += r.entries;
   }
   for (const collision::WorldBox* b : others) {
     w.pushVec(b->box.center);
@@ -318,6 +351,11 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.pushVec(o.half_mm);
     w.pushMat(o.orientation.toRotationMatrix());
   }
+  for (const Record& r : records)
+    for (const Group& gr : r.groups)
+      for (int j : gr.boxes) w.push(j);
+  if (static_cast<int>(data_.size()) != entry_list)
+    throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");
 
   // The robot branch: of the kernel's eight, the one whose joints at the scene pose are nearest the set-up's
   // solution (the double-precision ArmKinematics), so that both back ends and the CPU model agree on it.

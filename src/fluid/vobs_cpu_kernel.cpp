@@ -3,7 +3,9 @@
 // -ffp-contract=off (src/fluid/sources.cmake).
 #include "vobs_cpu_kernel.hpp"
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 
 namespace aramis::fluid::detail {
 
@@ -16,9 +18,11 @@ struct vec3 {  // NOLINT(readability-identifier-naming): GLSL's name
 };
 
 struct Kernel {
+  using uint = std::uint32_t;  // NOLINT(readability-identifier-naming): GLSL's name
   const float* data_;
   static float sqrt(float v) { return std::sqrt(v); }
   static float floor(float v) { return std::floor(v); }
+  static int findLSB(uint v) { return std::countr_zero(v); }  // v != 0 (GLSL gives -1 for 0)
 
 #define P
 #define INOUT(T) T&
