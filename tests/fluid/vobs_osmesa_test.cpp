@@ -52,5 +52,27 @@ TEST(VobsBackends, OsmesaEqualsCpuBitForBitOnRandomScenes) {
   EXPECT_GT(total, 0);
 }
 
+// Parts with more than 32 listed pairs (14 small scene boxes around the grid, every selected pair listed):
+// the kernel's split part records, bit for bit in both back ends.
+TEST(VobsBackends, OsmesaEqualsCpuWithSplitPartRecords) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  osmesa::OsmesaVobs gpu;
+  test::Random rnd(22);
+  int scenes = 0;
+  long ones = 0;
+  for (int attempt = 0; attempt < 200 && scenes < 3; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 50, 40.0, 0, 20.0);
+    if (!c) continue;
+    test::addSceneBoxes(rnd, *c, 14, 40.0);
+    const VirtualObstacleProblem problem(c->scene, 1 + scenes % 3, c->plane, 5, VobsPairs::AllSelected);
+    const SampleMap cpu = computeSamplesCpu(problem, 2);
+    ASSERT_EQ(cpu, gpu.compute(problem)) << "scene " << scenes << " (attempt " << attempt << ")";
+    for (std::uint8_t v : cpu) ones += v;
+    ++scenes;
+  }
+  EXPECT_EQ(scenes, 3);
+  EXPECT_GT(ones, 0);
+}
+
 }  // namespace
 }  // namespace aramis::fluid

@@ -57,4 +57,30 @@ inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, i
   return VobsCase{scene, fluid::GridPlane(c, n, u, size_mm, cells)};
 }
 
+// `count` small fixed scene boxes (half extents 1-3 mm) added to the case's set-up within `spread_mm` of the
+// grid centre, each kept only where the set-up stays collision free at the scene poses (the map tests the
+// moving arm only): with them every arm part has more than 32 rule-selected pairs (the kernel's part records
+// are split, virtual_obstacles.cpp), and the instrument parts collide with some of them on the grid.
+inline void addSceneBoxes(Random& rnd, VobsCase& c, int count, double spread_mm = 12.0) {
+  SetUp& setup = c.scene.setup;
+  collision::TrackJoints joints;
+  for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+  for (const auto& [id, st] : c.scene.tracks)
+    joints[static_cast<std::size_t>(id - 1)] = setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
+  for (int added = 0, tries = 0; added < count && tries < 50 * count; ++tries) {
+    SceneBox b;
+    b.name = "clutter-" + std::to_string(added);
+    b.basis_T_box.linear() = rnd.rotation().toRotationMatrix();
+    b.basis_T_box.translation() =
+        c.plane.centre() + kin::Vector3(rnd.uniform(-spread_mm, spread_mm), rnd.uniform(-spread_mm, spread_mm),
+                                        rnd.uniform(-spread_mm, spread_mm));
+    b.half_extent_mm = kin::Vector3(rnd.uniform(1, 3), rnd.uniform(1, 3), rnd.uniform(1, 3));
+    setup.scene.push_back(b);
+    if (collision::SetupCollisionModel(setup).collides(joints))
+      setup.scene.pop_back();
+    else
+      ++added;
+  }
+}
+
 }  // namespace aramis::test

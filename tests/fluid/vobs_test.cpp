@@ -118,6 +118,52 @@ TEST(VirtualObstacles, ReachableBroadPhaseKeepsTheMap) {
   EXPECT_LT(kept_pairs, all_pairs);  // it does drop pairs
 }
 
+// A part with more than 32 listed pairs is split into several records of at most 32 (the kernel's candidate
+// mask): 14 small scene boxes around the grid give every part more than 32 rule-selected pairs. The map
+// with every selected pair (split records) is the map of the per-map broad phase and agrees with the
+// double-precision model.
+TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(15);
+  int scenes = 0, samples = 0, disagree = 0, obstacles = 0;
+  for (int attempt = 0; attempt < 200 && scenes < 4; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 10, 40.0, 0, 20.0);
+    if (!c) continue;
+    test::addSceneBoxes(rnd, *c, 14, 40.0);
+    const VirtualObstacleProblem all(c->scene, 1, c->plane, 3, VobsPairs::AllSelected);
+    const VirtualObstacleProblem reach(c->scene, 1, c->plane, 3, VobsPairs::Reachable);
+    const Track& track = c->scene.setup.track(1);
+    const auto parts = static_cast<float>(collision::armParts(track.robot, track.instrument).size());
+    EXPECT_GT(all.data()[148], parts) << "no part record was split";  // kernel layout VO_COUNTS: part records
+    const SampleMap map = computeSamplesCpu(all, 1);
+    ASSERT_EQ(map, computeSamplesCpu(reach, 2)) << "scene " << scenes;
+    collision::TrackJoints joints;
+    for (const Track& t : c->scene.setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+    for (const auto& [id, st] : c->scene.tracks)
+      joints[static_cast<std::size_t>(id - 1)] =
+          c->scene.setup.track(id).kinematics().solve(st.basis_T_tip, {c->scene.setup.track(id).home, {}}).joints;
+    collision::CollisionRules rules;
+    rules.self_collision = false;
+    collision::SetupCollisionModel model(c->scene.setup, rules);
+    const int n = all.samples();
+    for (int b = 0; b < n; ++b)
+      for (int a = 0; a < n; ++a) {
+        const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
+        const bool got = map[static_cast<std::size_t>(b * n + a)] != 0;
+        disagree += referenceObstacle(*c, 1, joints, model, p) != got;
+        obstacles += got;
+        ++samples;
+      }
+    ++scenes;
+  }
+  std::printf("[ info ] %d scenes, %d samples, %d obstacle samples, %d differ from the double model\n", scenes, samples,
+              obstacles, disagree);
+  EXPECT_EQ(scenes, 4);
+  EXPECT_GT(obstacles, 0);
+  EXPECT_LT(obstacles, samples);
+  EXPECT_LE(disagree, samples / 100);
+}
+
 TEST(VirtualObstacles, CellIsObstacleWhenAnySubCellIs) {
   test::Random rnd(13);
   for (int c = 0; c < 200; ++c) {
