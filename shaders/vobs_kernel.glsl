@@ -416,7 +416,7 @@ bool boxesOverlap(Box a, Box b, float tol) {
   P float rb2 = b.h.x * m20 + b.h.y * m21 + b.h.z * m22;
   P float s2 = a.h.z + rb2 + tol;
   VO_SEPARATES(absf(t2) > s2)
-  if (!apart) {  // skipped when every fragment of the group is separated already
+  if (!apart) {  // (llvmpipe runs both sides of an if, masked: in GLSL this only groups the code)
   P float ra0 = a.h.x * m00 + a.h.y * m10 + a.h.z * m20;
   P float u0 = t0 * r00 + t1 * r10 + t2 * r20;
   P float s3 = ra0 + b.h.x + tol;

@@ -20,7 +20,7 @@ constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
               kCounts = 148, kFrameParts = 153, kLists = 163, kPartSize = 18, kBoxSize = 19, kBodySize = 4,
               kObstacleSize = 17;
-constexpr int kMaxEntriesPerRecord = 32;  // the kernel's candidate mask (one uint per part record)
+constexpr int kMaxEntriesPerRecord = 32;    // the kernel's candidate mask (one uint per part record)
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
 class Writer {
@@ -282,7 +282,8 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       for (int j : js) {
         if (records.back().entries == kMaxEntriesPerRecord) records.push_back({i, {}, 0});
         Record& r = records.back();
-        if (r.groups.empty() || r.groups.back().body != static_cast<int>(k)) r.groups.push_back({static_cast<int>(k), {}});
+        if (r.groups.empty() || r.groups.back().body != static_cast<int>(k))
+          r.groups.push_back({static_cast<int>(k), {}});
         r.groups.back().boxes.push_back(j);
         ++r.entries;
       }

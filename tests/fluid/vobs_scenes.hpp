@@ -66,7 +66,8 @@ inline void addSceneBoxes(Random& rnd, VobsCase& c, int count, double spread_mm 
   collision::TrackJoints joints;
   for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
   for (const auto& [id, st] : c.scene.tracks)
-    joints[static_cast<std::size_t>(id - 1)] = setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
+    joints[static_cast<std::size_t>(id - 1)] =
+        setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
   for (int added = 0, tries = 0; added < count && tries < 50 * count; ++tries) {
     SceneBox b;
     b.name = "clutter-" + std::to_string(added);

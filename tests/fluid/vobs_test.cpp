@@ -149,7 +149,8 @@ TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
     for (int b = 0; b < n; ++b)
       for (int a = 0; a < n; ++a) {
         const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
-        const bool got = map[static_cast<std::size_t>(b * n + a)] != 0;
+        const bool got =
+            map[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] != 0;
         disagree += referenceObstacle(*c, 1, joints, model, p) != got;
         obstacles += got;
         ++samples;
