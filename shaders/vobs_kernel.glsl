@@ -43,14 +43,16 @@
 #define VO_FRAME_PARTS 153  // first part of each of the 9 frames, then the part count (10): parts are sorted
                             // by frame so that the frames are built in one unrolled loop without arrays
 #define VO_LISTS 163     // then, in this order:
-#define VO_PART_SIZE 18  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius,
-                         //   offset of its entry list (at most 32 entries: a part with more is listed twice)
+#define VO_PART_SIZE 19  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius,
+                         //   offset of its entry list, number of its groups (at most 32 entries: a part
+                         //   with more is listed as several records)
 #define VO_BOX_SIZE 19   //   other boxes (basis frame): centre (3), axes (9), half (3), bounding radius,
                          //   AABB half extents (3)
 #define VO_BODY_SIZE 4   //   bodies (groups of other boxes): bounding sphere centre (3), radius
-                         //   groups, ordered by part: part i, body k, count m >= 1, then m other-box indices
+                         //   groups, ordered by part record: body k, count m >= 1 of its entries
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
-                         //   entry lists: per part the other-box indices of its groups, in group order
+#define VO_ENTRY_SIZE 7  //   entry lists, per part record in group order: other-box index, the box's centre
+                         //   (3) and AABB half extents (3) (copies: stage 1 reads them without the index)
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -515,7 +517,6 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
 // answer is the same: whether any listed pair overlaps.
 bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol, bool hit) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
-  int g_end = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
   for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
     M3 br = mulMM(r, readM(k + 1));
@@ -527,28 +528,28 @@ bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body
     mine.h = readV(k + 13);
     mine.r = DATA(k + 16);
     mine.e = aabbHalf(mine);
+    int entries = int(DATA(k + 17));
+    int groups = int(DATA(k + 18));
+    int e = entries;
     uint cand = 0u;
     uint bit = 1u;
-    while (g < g_end && int(DATA(g)) == i) {
-      int body = int(DATA(g + 1));
-      int m = int(DATA(g + 2));
-      int first = g + 3;
-      g = first + m;
-      int kb = body_base + VO_BODY_SIZE * body;
+    for (int q = 0; q < groups; ++q) {
+      int kb = body_base + VO_BODY_SIZE * int(DATA(g));
+      int m = int(DATA(g + 1));
+      g = g + 2;
       bool near = !hit && !spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol);
       int n = 0;
       do {  // m >= 1: the test at the end spares llvmpipe a masked pass through the body
-        int kbox = box_base + VO_BOX_SIZE * int(DATA(first + n));
-        if (near && !aabbsApart(mine, readV(kbox), readV(kbox + 16), tol)) cand = cand | bit;
+        if (near && !aabbsApart(mine, readV(e + 1), readV(e + 4), tol)) cand = cand | bit;
         bit = bit << 1;
+        e = e + VO_ENTRY_SIZE;
         ++n;
       } while (n < m);
     }
-    int entries = int(DATA(k + 17));
     while (cand != 0u && !hit) {
       int n = findLSB(cand);
       cand = cand & (cand - 1u);
-      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + n))), tol);
+      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + VO_ENTRY_SIZE * n))), tol);
     }
     VO_EXIT_IF(hit)
   }

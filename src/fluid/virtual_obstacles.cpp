@@ -18,8 +18,8 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
-              kCounts = 148, kFrameParts = 153, kLists = 163, kPartSize = 18, kBoxSize = 19, kBodySize = 4,
-              kObstacleSize = 17;
+              kCounts = 148, kFrameParts = 153, kLists = 163, kPartSize = 19, kBoxSize = 19, kBodySize = 4,
+              kObstacleSize = 17, kEntrySize = 7;
 constexpr int kMaxEntriesPerRecord = 32;    // the kernel's candidate mask (one uint per part record)
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
@@ -296,12 +296,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.at(kFrameParts + f, first);
   }
   std::vector<float> groups;
-  for (std::size_t r = 0; r < records.size(); ++r)
-    for (const Group& gr : records[r].groups) {
-      groups.insert(groups.end(),
-                    {static_cast<float>(r), static_cast<float>(gr.body), static_cast<float>(gr.boxes.size())});
-      for (int j : gr.boxes) groups.push_back(static_cast<float>(j));
-    }
+  for (const Record& r : records)
+    for (const Group& gr : r.groups)
+      groups.insert(groups.end(), {static_cast<float>(gr.body), static_cast<float>(gr.boxes.size())});
   w.at(kCounts, static_cast<double>(records.size()));
   w.at(kCounts + 1, static_cast<double>(others.size()));
   w.at(kCounts + 2, static_cast<double>(body_keys.size()));
@@ -320,16 +317,20 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.pushVec(p.half_mm);
     w.push(boxRadius(p.half_mm));
     w.push(entry_list);
-    entry_list += r.entries;
+    w.push(static_cast<double>(r.groups.size()));
+    entry_list += kEntrySize * r.entries;
   }
-  for (const collision::WorldBox* b : others) {
+  // AABB half extents of the other boxes, padded like the radii (in the box records and the entry lists)
+  std::vector<kin::Vector3> aabb(others.size());
+  for (std::size_t j = 0; j < others.size(); ++j)
+    aabb[j] = (others[j]->box.axes.cwiseAbs() * others[j]->box.half) * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3);
+  for (std::size_t j = 0; j < others.size(); ++j) {
+    const collision::WorldBox* b = others[j];
     w.pushVec(b->box.center);
     w.pushMat(b->box.axes);
     w.pushVec(b->box.half);
     w.push(boxRadius(b->box.half));
-    // AABB half extents, padded like the radii
-    const kin::Vector3 e = b->box.axes.cwiseAbs() * b->box.half;
-    w.pushVec(e * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3));
+    w.pushVec(aabb[j]);
   }
   for (std::size_t k = 0; k < body_keys.size(); ++k) {
     kin::Vector3 centre = kin::Vector3::Zero();
@@ -354,7 +355,11 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   }
   for (const Record& r : records)
     for (const Group& gr : r.groups)
-      for (int j : gr.boxes) w.push(j);
+      for (int j : gr.boxes) {
+        w.push(j);
+        w.pushVec(others[static_cast<std::size_t>(j)]->box.center);
+        w.pushVec(aabb[static_cast<std::size_t>(j)]);
+      }
   if (static_cast<int>(data_.size()) != entry_list)
     throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");
 
