@@ -10,7 +10,7 @@
 namespace aramis::skill::apply_test {
 namespace {
 
-// Disabled while it fails: on 2026-12-13, 14:20 UTC, 23 of the 30 scenes are instantiated and meet every criterion
+// Disabled while it fails: on 2026-12-13, 13:30 UTC, 23 of the 30 scenes are instantiated and meet every criterion
 // (was 19: the fluid is paced round obstacles on the winding); of the 7 refusals 5 are right/left shaft contacts
 // (1.3, 1.4) and 2 joint-speed jumps of the right robot; docs/skill.md "Status". Issue 9 stays open until it passes;
 // run it with --gtest_also_run_disabled_tests.
