@@ -129,7 +129,23 @@ TracedPath StirredFlow::run() {
   }
   out.end_distance_cells = (particle - target_end_).norm();
   out.reached_end = out.end_distance_cells <= params_.end_tolerance_cells;
+  if (!out.reached_end && out.end_distance_cells <= params_.end_reach_cells && straightThroughFluid(particle)) {
+    out.samples.push_back(
+        {t + out.end_distance_cells / std::max(path_.speedAtTime(path_.endTime()), 1.0), target_end_});
+    out.finished_straight = true;
+    out.reached_end = true;
+  }
   return out;
+}
+
+bool StirredFlow::straightThroughFluid(const Vec2& from) const {
+  const int n = std::max(1, static_cast<int>(std::ceil((target_end_ - from).norm() / 0.1)));
+  for (int k = 0; k <= n; ++k) {
+    const Vec2 p = from + (target_end_ - from) * (static_cast<double>(k) / n);
+    if (flags_.obstacleOrOutside(static_cast<int>(std::floor(p.x())), static_cast<int>(std::floor(p.y()))))
+      return false;
+  }
+  return true;
 }
 
 double turningNumber(const std::vector<PathSample>& points, double step) {

@@ -114,6 +114,30 @@ TEST(StirredFlow, TurningNumberCountsLoopsNotWiggles) {
   EXPECT_LT(std::abs(turningNumber(zigzag)), 0.5);  // first to last heading only: under the ladder's 0.5
 }
 
+// A particle that the simulated time leaves short of the end (no settle time after the path's end here) finishes
+// along a straight line through fluid when it is within end_reach_cells of the end, and not otherwise.
+TEST(StirredFlow, AParticleHeldUpShortOfTheEndFinishesStraightWithinReach) {
+  std::vector<PathSample> s;
+  for (int k = 0; k <= 20; ++k) s.push_back({0.15 * k, Vec2(6.0 + 1.9 * k, 25.0)});
+  const StirringPath path(s);
+  StirringParams short_of_end;
+  short_of_end.settle_s = 0.0;
+  short_of_end.end_reach_cells = 0.0;
+  const TracedPath held = StirredFlow(FlagGrid(50, 50), path, {}, short_of_end).run();
+  ASSERT_FALSE(held.reached_end);
+  ASSERT_GT(held.end_distance_cells, short_of_end.end_tolerance_cells);
+  StirringParams within = short_of_end;
+  within.end_reach_cells = held.end_distance_cells + 0.5;
+  const TracedPath finished = StirredFlow(FlagGrid(50, 50), path, {}, within).run();
+  EXPECT_TRUE(finished.reached_end);
+  EXPECT_TRUE(finished.finished_straight);
+  EXPECT_EQ(finished.samples.back().xy, path.end());
+  EXPECT_GT(finished.samples.back().t_s, finished.samples[finished.samples.size() - 2].t_s);
+  StirringParams beyond = short_of_end;
+  beyond.end_reach_cells = held.end_distance_cells - 0.5;
+  EXPECT_FALSE(StirredFlow(FlagGrid(50, 50), path, {}, beyond).run().reached_end);
+}
+
 // Without an obstacle on the path the group is not paced: the clock is the simulated time.
 TEST(StirredFlow, AFreePathIsNotPaced) {
   StirredFlow flow(FlagGrid(50, 50), windingPath(1));

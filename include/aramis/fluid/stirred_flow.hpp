@@ -22,6 +22,9 @@ struct StirringParams {
   double settle_s = 1.5;              // simulated time after the path's end time
   double absorb_radius_cells = 1.0;   // the open outflow absorbs the particle within this distance
   double end_tolerance_cells = 1.5;   // "reached the end": final particle within this of the path end
+  // A particle held up short of the end (by the flow round an obstacle next to it) within this distance, with a
+  // straight way to the end through fluid cells, finishes along that line (TracedPath::finished_straight).
+  double end_reach_cells = 3.0;
   // Pacing, where the path was detoured round obstacles: the group moves along the path by a clock of its own that
   // runs with the simulated time while the particle is at most pace_lag_cells (arc length) behind the group's lead
   // point, slows down linearly beyond and stops at pace_stop_cells, so that a particle held back by an obstacle's
@@ -40,9 +43,10 @@ struct TracedPath {
   bool absorbed = false;  // the particle ended in the outflow (else the simulated time ran out)
   double end_distance_cells = 0.0;
   int steps = 0;
-  int sor_iterations = 0;      // summed over the steps
-  double max_lag_cells = 0.0;  // the particle's largest arc-length lag behind the group's lead point
-  double waited_s = 0.0;       // simulated time by which the pacing held the group back
+  int sor_iterations = 0;          // summed over the steps
+  double max_lag_cells = 0.0;      // the particle's largest arc-length lag behind the group's lead point
+  double waited_s = 0.0;           // simulated time by which the pacing held the group back
+  bool finished_straight = false;  // the last sample is the path's end, reached by a straight line (end_reach_cells)
 };
 
 class StirredFlow {
@@ -65,6 +69,7 @@ class StirredFlow {
  private:
   void stir(double t_s, double dt);
   void setOutflow(double t_s);
+  bool straightThroughFluid(const Vec2& from) const;  // the segment from `from` to the path end: fluid cells only
 
   FlagGrid flags_;
   StirringPath path_;
