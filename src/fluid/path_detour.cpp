@@ -125,7 +125,7 @@ std::vector<Vec2> smoothRoute(const std::vector<Vec2>& route, const std::vector<
   std::vector<Vec2> out{taut.front()};
   for (std::size_t k = 1; k < taut.size(); ++k) {
     const int n = std::max(1, static_cast<int>(std::ceil((taut[k] - taut[k - 1]).norm() / 0.5)));
-    for (int m = 1; m <= n; ++m) out.push_back(taut[k - 1] + (taut[k] - taut[k - 1]) * (static_cast<double>(m) / n));
+    for (int m = 1; m <= n; ++m) out.emplace_back(taut[k - 1] + (taut[k] - taut[k - 1]) * (static_cast<double>(m) / n));
   }
   return out;
 }

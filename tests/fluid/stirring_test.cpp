@@ -52,8 +52,9 @@ double turnsAroundCentre(const std::vector<PathSample>& samples) {
 TEST(StirringPath, NearestArcWithinAWindowIsTheNearestPointOfTheWindow) {
   test::Random rnd(41);
   for (int c = 0; c < 200; ++c) {
-    std::vector<PathSample> s;
-    for (int k = 0; k < 12; ++k) s.push_back({0.1 * k, Vec2(rnd.uniform(0, 40), rnd.uniform(0, 40))});
+    std::vector<PathSample> s(12);
+    for (int k = 0; k < 12; ++k)
+      s[static_cast<std::size_t>(k)] = {0.1 * k, Vec2(rnd.uniform(0, 40), rnd.uniform(0, 40))};
     const StirringPath path(s);
     const double lo = rnd.uniform(-5.0, path.length()), hi = lo + rnd.uniform(0.0, 0.5 * path.length());
     const Vec2 p(rnd.uniform(0, 40), rnd.uniform(0, 40));

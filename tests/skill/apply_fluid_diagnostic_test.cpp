@@ -107,8 +107,8 @@ void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const Scene& s
       fluid::stirAroundObstacles(flags, fluid::StirringPath(samples), st.detour_clearances_cells);
   const fluid::TracedPath& traced = run.traced;
   std::vector<Vec> inst, learned_path;
-  for (const auto& q : traced.samples) inst.push_back(Vec(q.xy.x(), q.xy.y(), 0.0));
-  for (const auto& q : samples) learned_path.push_back(Vec(q.xy.x(), q.xy.y(), 0.0));
+  for (const auto& q : traced.samples) inst.emplace_back(q.xy.x(), q.xy.y(), 0.0);
+  for (const auto& q : samples) learned_path.emplace_back(q.xy.x(), q.xy.y(), 0.0);
   std::cout << title << " " << id << (vobs ? " (virtual and scene obstacles)" : " (scene obstacles)") << ": cell "
             << plane.cellSize() << " mm, " << flags.obstacleCount() << " obstacle cells, path "
             << len / plane.cellSize() << " cells in " << slow * duration << " s; stirred path "
