@@ -18,23 +18,6 @@
 namespace aramis::skill::apply_test {
 namespace {
 
-fluid::GridPlane planeOf(const nlohmann::json& k, const Eigen::Isometry3d& frame, const ApplySettings& s) {
-  auto v = [](const nlohmann::json& j) { return Vec(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); };
-  const nlohmann::json& pl = k.at("plane");
-  const Vec c = frame * v(pl.at("centroid"));
-  const Vec n = (frame.linear() * v(pl.at("normal"))).normalized();
-  const Vec u = (frame.linear() * v(pl.at("u"))).normalized();
-  const Vec w = (frame.linear() * v(pl.at("v"))).normalized();
-  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& p : k.at("path2d")) {
-    const Eigen::Vector2d q(p[0].get<double>(), p[1].get<double>());
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  const Eigen::Vector2d mid = 0.5 * (lo + hi);
-  return fluid::GridPlane(c + mid.x() * u + mid.y() * w, n, u, (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm, s.cells);
-}
-
 void print(const fluid::FlagGrid& flags, const fluid::StirringPath& stirred, const fluid::TracedPath& traced) {
   const int n = flags.width();
   std::vector<std::string> rows(static_cast<std::size_t>(n), std::string(static_cast<std::size_t>(n), ' '));
@@ -92,7 +75,7 @@ void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const Scene& s
   const ApplySettings& st = learned.settings;
   const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
   const nlohmann::json& k = learned.knowledge.at("tasklets").at(id);
-  const fluid::GridPlane plane = planeOf(k, frame, st);
+  const fluid::GridPlane plane = gridOf(k, frame, st);
   const std::vector<Vec> path = learnedPath(k, frame);
   const fluid::FlagGrid flags = cellsOf(scene, plane, path, st, vobs);
   double len = 0.0;

@@ -4,6 +4,7 @@
 // spec/knot-task.md "What a correct instantiation shows", computed here independently of the instantiation code
 // (own task frame, own winding number, own discrete Frechet distance, own obstacle containment).
 #include <gtest/gtest.h>
+
 #include <unistd.h>
 
 #include <Eigen/Dense>
@@ -16,6 +17,7 @@
 #include <vector>
 
 #include "../unit/test_support.hpp"
+#include "aramis/fluid/grid_plane.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/scene.hpp"
 #include "aramis/model/setup.hpp"
@@ -181,6 +183,25 @@ inline std::vector<Vec> learnedPath(const nlohmann::json& k, const Eigen::Isomet
   std::vector<Vec> out;
   for (const auto& p : k.at("path2d")) out.push_back(frame * (c + p[0].get<double>() * u + p[1].get<double>() * w));
   return out;
+}
+
+// The fluid grid of a learned 2d primitive in a scene, built like the instantiator's (docs/skill.md, step 4): the
+// learned plane in the scene's task frame, square around the learned path plus the margin.
+inline fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d& frame, const ApplySettings& s) {
+  auto v = [](const nlohmann::json& j) { return Vec(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); };
+  const nlohmann::json& pl = k.at("plane");
+  const Vec c = frame * v(pl.at("centroid"));
+  const Vec n = (frame.linear() * v(pl.at("normal"))).normalized();
+  const Vec u = (frame.linear() * v(pl.at("u"))).normalized();
+  const Vec w = (frame.linear() * v(pl.at("v"))).normalized();
+  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
+  for (const auto& p : k.at("path2d")) {
+    const Eigen::Vector2d q(p[0].get<double>(), p[1].get<double>());
+    lo = lo.cwiseMin(q);
+    hi = hi.cwiseMax(q);
+  }
+  const Eigen::Vector2d mid = 0.5 * (lo + hi);
+  return fluid::GridPlane(c + mid.x() * u + mid.y() * w, n, u, (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm, s.cells);
 }
 
 // Scene `i` of the 30-scene acceptance run (apply_acceptance_test.cpp), drawn from `rnd` (seed 2026) in the run's

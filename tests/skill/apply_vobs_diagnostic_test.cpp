@@ -18,25 +18,6 @@
 namespace aramis::skill::apply_test {
 namespace {
 
-// The fluid grid of a learned 2d primitive in a scene, built like the instantiator's (docs/skill.md, step 4): the
-// learned plane in the scene's task frame, square around the learned path plus the margin.
-fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d& frame, const ApplySettings& s) {
-  auto v = [](const nlohmann::json& j) { return Vec(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); };
-  const nlohmann::json& pl = k.at("plane");
-  const Vec c = frame * v(pl.at("centroid"));
-  const Vec n = (frame.linear() * v(pl.at("normal"))).normalized();
-  const Vec u = (frame.linear() * v(pl.at("u"))).normalized();
-  const Vec w = (frame.linear() * v(pl.at("v"))).normalized();
-  Eigen::Vector2d lo(1e9, 1e9), hi(-1e9, -1e9);
-  for (const auto& p : k.at("path2d")) {
-    const Eigen::Vector2d q(p[0].get<double>(), p[1].get<double>());
-    lo = lo.cwiseMin(q);
-    hi = hi.cwiseMax(q);
-  }
-  const Eigen::Vector2d mid = 0.5 * (lo + hi);
-  return fluid::GridPlane(c + mid.x() * u + mid.y() * w, n, u, (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm, s.cells);
-}
-
 // What the double-precision model says about the right tip at `p` with orientation `r`: "free" or the cause.
 std::string modelCause(const Scene& scene, collision::SetupCollisionModel& model, const collision::TrackJoints& fixed,
                        const kin::ArmJoints& seed, const Vec& p, const Eigen::Matrix3d& r,
