@@ -130,6 +130,39 @@ std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transfo
   return out;
 }
 
+std::vector<kin::ArmJoints> startPosturesAllBranches(const Track& track, const kin::Transform& basis_T_tip) {
+  std::vector<kin::ArmJoints> out = startPostures(track, basis_T_tip);
+  if (out.empty()) return out;
+  const kin::ArmKinematics arm = track.kinematics();
+  const kin::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
+  kin::IkSolutions all;
+  arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
+  const kin::Branch b = arm.robotIk().classify(nearest.joints.robot);
+  // Per other shoulder/elbow branch, its solutions nearest home first; the branches in the order of their best.
+  std::vector<std::vector<kin::Joints>> branches;
+  for (const kin::IkSolution& s : all) {
+    if (s.branch.shoulder_back == b.shoulder_back && s.branch.elbow_down == b.elbow_down) continue;
+    const auto same = [&](const std::vector<kin::Joints>& list) {
+      const kin::Branch o = arm.robotIk().classify(list.front());
+      return o.shoulder_back == s.branch.shoulder_back && o.elbow_down == s.branch.elbow_down;
+    };
+    const auto it = std::find_if(branches.begin(), branches.end(), same);
+    if (it == branches.end())
+      branches.push_back({s.q});
+    else
+      it->push_back(s.q);
+  }
+  const auto home_distance = [&](const kin::Joints& q) { return (q - track.home).norm(); };
+  for (auto& list : branches)
+    std::sort(list.begin(), list.end(),
+              [&](const kin::Joints& x, const kin::Joints& y) { return home_distance(x) < home_distance(y); });
+  std::sort(branches.begin(), branches.end(),
+            [&](const auto& x, const auto& y) { return home_distance(x.front()) < home_distance(y.front()); });
+  for (const auto& list : branches)
+    for (const kin::Joints& q : list) out.push_back({q, nearest.joints.instrument});
+  return out;
+}
+
 namespace {
 
 TaskletInstance instantiateOne(Context& c, const TrackDef& track, const TaskletDef& def, const TrackState& current) {
@@ -192,6 +225,25 @@ double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
 
 }  // namespace
 
+// Whether a link move of a task track of the pair runs at the collision's time.
+bool inLinkMove(const Context& c, const CollisionRefusal& e) {
+  for (const collision::PartRef& r : {e.pair().a, e.pair().b}) {
+    const TrackDef* track = r.scene() ? nullptr : c.task.track(r.track);
+    if (!track) continue;
+    for (const TaskletDef& d : track->tasklets) {
+      const TaskletInstance& i = c.done.at(d.id.str());
+      if (!i.lead_in.empty() && e.t() >= i.start - i.lead() - 1e-9 && e.t() <= i.start + 1e-9) return true;
+    }
+  }
+  return false;
+}
+
+std::string linkDetourFailure(const Context& c) {
+  return " (no detour of the link move via a point up to apply.link_detour_mm " +
+         std::to_string(c.settings.link_detour_mm) + " mm off its middle keeps the parts " +
+         std::to_string(c.settings.link_detour_clearance_mm) + " mm apart and free of other collisions)";
+}
+
 // One instantiation with the context's start postures: tasklets, schedule, sampling, check (throws Refusal).
 void attempt(Context& c, SkillResult& result) {
   using Clock = std::chrono::steady_clock;
@@ -201,6 +253,7 @@ void attempt(Context& c, SkillResult& result) {
   // A piece too fast for a joint is slowed down and the whole skill scheduled and checked again (the other
   // tracks' waits follow from the new timing); the refusal stays when the slow-down would exceed its bound.
   std::map<std::string, double> stretch;
+  std::map<std::string, int> detours;
   for (;;) {
     t = Clock::now();
     schedule(c.task, c.done);
@@ -214,6 +267,12 @@ void attempt(Context& c, SkillResult& result) {
       checkSkill(c, result.recording, result.primitives);
       result.timing_ms["check"] += msSince(t);
       return;
+    } catch (const CollisionRefusal& e) {
+      // A link move that collides is led round the collision, the skill scheduled and checked again.
+      result.timing_ms["check"] += msSince(t);
+      if (!detourLinkAt(c, e, detours))
+        throw Refusal(std::string(e.what()) + (inLinkMove(c, e) ? linkDetourFailure(c) : std::string()),
+                      e.postureTrack());
     } catch (const JointSpeedRefusal& e) {
       result.timing_ms["check"] += msSince(t);
       if (!slowDownAt(c, e, stretch))
@@ -265,7 +324,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   std::map<int, std::vector<kin::ArmJoints>> postures;
   std::map<int, std::size_t> choice;
   for (const TrackDef& t : task_.tracks)
-    postures[t.id] = inst::startPostures(scene.setup.track(t.id), scene.track(t.id).basis_T_tip);
+    postures[t.id] = inst::startPosturesAllBranches(scene.setup.track(t.id), scene.track(t.id).basis_T_tip);
   std::string first_reason;
   int tried = 0;
   for (;;) {

@@ -114,18 +114,16 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   return joints;
 }
 
-// A contact of one instrument's wrist (the jaws) with another instrument: the thread wound round a jaw, a
-// hand-over. Shaft against shaft is never a task contact.
-bool wristContact(const collision::SetupCollisionModel& model, const collision::PartPair& p) {
-  if (!model.instrumentPart(p.a) || !model.instrumentPart(p.b)) return false;
+}  // namespace
+
+bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p) {
+  if (!c.settings.instrument_contacts || !model.instrumentPart(p.a) || !model.instrumentPart(p.b)) return false;
   const auto wrist = [&](const collision::PartRef& r) {
     const std::string n = model.partName(r);
     return n.size() >= 6 && n.compare(n.size() - 6, 6, ".wrist") == 0;
   };
   return wrist(p.a) || wrist(p.b);
 }
-
-}  // namespace
 
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
   collision::SetupCollisionModel model(c.scene.setup);
@@ -144,16 +142,29 @@ void checkSkill(const Context& c, const io::Recording& rec, const std::vector<In
     for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
     if (!model.collides(tj)) continue;
     const collision::CollisionReport report = model.check(tj);
-    const auto allowed = [&](const collision::PartPair& p) {
-      return c.settings.instrument_contacts && wristContact(model, p);
-    };
+    const auto allowed = [&](const collision::PartPair& p) { return allowedContact(c, model, p); };
     const auto it = std::find_if_not(report.pairs.begin(), report.pairs.end(), allowed);
     if (it == report.pairs.end()) continue;
     const collision::PartPair& pair = *it;
     const double t = rec.tracks.begin()->second[i].t;
     const int track = pair.a.scene() ? pair.b.track : pair.a.track;
-    throw Refusal(where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " +
-                  model.partName(pair.b));
+    // A robot link of a task track in the pair depends on the track's posture: another start posture may miss it.
+    int posture_track = 0;
+    for (const collision::PartRef& r : {pair.a, pair.b})
+      if (!r.scene() && !model.instrumentPart(r) && joints.count(r.track) && !posture_track) posture_track = r.track;
+    std::vector<double> times;
+    std::vector<collision::TrackJoints> all;
+    times.reserve(n);
+    all.reserve(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      times.push_back(rec.tracks.begin()->second[k].t);
+      collision::TrackJoints tk = fixed;
+      for (const auto& [id, js] : joints) tk[static_cast<std::size_t>(id - 1)] = js[k];
+      all.push_back(tk);
+    }
+    throw CollisionRefusal(
+        where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " + model.partName(pair.b),
+        posture_track, pair, i, std::move(times), std::move(all));
   }
 }
 

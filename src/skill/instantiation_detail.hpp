@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "aramis/collision/collision_model.hpp"
 #include "aramis/skill/instantiation.hpp"
 
 namespace aramis::skill::inst {
@@ -50,6 +51,29 @@ class JointSpeedRefusal : public Refusal {
   double t_mid_ = 0.0;
   double ratio_ = 1.0;
   double first_ratio_ = 1.0;
+};
+
+// A collision found by the final check at sample `index` (time t) between `pair`: with the joints of every track at
+// every sample (`joints`, `times`), so that a link move there can be led round it (detourLinkAt).
+class CollisionRefusal : public Refusal {
+ public:
+  CollisionRefusal(const std::string& what, int posture_track, collision::PartPair pair, std::size_t index,
+                   std::vector<double> times, std::vector<collision::TrackJoints> joints)
+      : Refusal(what, posture_track),
+        pair_(pair),
+        index_(index),
+        times_(std::move(times)),
+        joints_(std::move(joints)) {}
+  const collision::PartPair& pair() const { return pair_; }
+  double t() const { return times_.at(index_); }
+  const std::vector<double>& times() const { return times_; }
+  const std::vector<collision::TrackJoints>& joints() const { return joints_; }
+
+ private:
+  collision::PartPair pair_;
+  std::size_t index_ = 0;
+  std::vector<double> times_;
+  std::vector<collision::TrackJoints> joints_;
 };
 
 struct Waypoint {
@@ -126,6 +150,11 @@ Scene sceneWithStartPostures(const Context& c);
 // first, then the other in-limit solutions of the same shoulder and elbow branch (wrist flipped, joint turns of
 // 2 pi), nearest home first. Empty when the pose is not reachable.
 std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transform& basis_T_tip);
+// The start postures a skill is tried from: startPostures, then the in-limit solutions of the other shoulder and
+// elbow branches (branch by branch, the branch whose best solution lies nearest home first; within a branch
+// nearest home first). Near the wrist singularity of one elbow branch the other may hold the wrist far from it
+// (scene 2 of the acceptance run: J5 -5 deg elbow down, -103 deg elbow up, docs/skill.md "Status").
+std::vector<kin::ArmJoints> startPosturesAllBranches(const Track& track, const kin::Transform& basis_T_tip);
 
 // "track 2 (left), tasklet 2.3 (linear)"
 std::string describe(const Task& task, const TaskletRef& id);
@@ -168,6 +197,19 @@ io::Recording sampleTracks(const Task& task, const std::map<int, TrackState>& in
 
 // IK, joint speeds, Cartesian tip speed, collisions and scene obstacles at every sample; throws Refusal.
 void checkSkill(const Context& c, const io::Recording& recording, const std::vector<InstantiatedPrimitive>& primitives);
+
+// Whether the settings allow this colliding pair: with apply.instrument_contacts, an instrument's wrist (the jaws)
+// touching another instrument (the thread wound round a jaw, a hand-over); shaft against shaft never.
+bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p);
+
+// Leads the link move (a tasklet's lead-in) of a task track of the refusal's pair that runs at its time round the
+// collision: two straight moves via a point off the middle of the link, in 8 directions normal to it and at
+// distances up to apply.link_detour_mm, the shortest detour that, with the other tracks as they were at each time,
+// keeps the colliding pair apply.link_detour_clearance_mm apart (or 0.9 of their distance at the link's start or
+// end where that is less), collides with nothing else, stays reachable and
+// enters no scene obstacle. `detours` counts the detours per lead-in; each one may be replaced at most 3 times.
+// Returns false (nothing changed) when no link move runs there or no detour qualifies; the caller schedules again.
+bool detourLinkAt(Context& c, const CollisionRefusal& e, std::map<std::string, int>& detours);
 
 // Milliseconds since t0 (the timing_ms entries of the result).
 inline double msSince(std::chrono::steady_clock::time_point t0) {

@@ -65,7 +65,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
                "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried",
-               "max_slowdown", "slowdown_margin", "planning", "comment"});
+               "max_slowdown", "slowdown_margin", "link_detour_mm", "link_detour_clearance_mm", "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));
@@ -89,6 +89,11 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   if (s.max_slowdown < 1.0 || s.max_slowdown > 100.0) r.child("max_slowdown").fail("must be within 1..100");
   s.slowdown_margin = r.number("slowdown_margin", s.slowdown_margin);
   if (s.slowdown_margin < 0.0 || s.slowdown_margin > 1.0) r.child("slowdown_margin").fail("must be within 0..1");
+  s.link_detour_mm = r.number("link_detour_mm", s.link_detour_mm);
+  if (s.link_detour_mm < 0.0 || s.link_detour_mm > 100.0) r.child("link_detour_mm").fail("must be within 0..100");
+  s.link_detour_clearance_mm = r.number("link_detour_clearance_mm", s.link_detour_clearance_mm);
+  if (s.link_detour_clearance_mm < 0.0 || s.link_detour_clearance_mm > 20.0)
+    r.child("link_detour_clearance_mm").fail("must be within 0..20");
   s.planning = r.string("planning", s.planning);
 }
 

@@ -19,4 +19,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_programmed.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_check.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation_detour.cpp
   ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp)

@@ -14,7 +14,7 @@ aramis_warnings(aramis_skill_tests)
 gtest_discover_tests(aramis_skill_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
 
 # Skill transfer II (issue 9, docs/skill.md "Instantiation"): skill::Instantiator and aramis-cli skill apply.
-add_executable(aramis_skill_apply_tests ../unit/test_main.cpp apply_test.cpp apply_cli_test.cpp)
+add_executable(aramis_skill_apply_tests ../unit/test_main.cpp apply_test.cpp apply_route_test.cpp apply_cli_test.cpp)
 target_link_libraries(aramis_skill_apply_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_skill_apply_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_skill_apply_tests aramis-cli)
@@ -28,7 +28,8 @@ add_dependencies(aramis_skill_backend_tests aramis-cli)
 aramis_warnings(aramis_skill_backend_tests)
 gtest_discover_tests(aramis_skill_backend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill;osmesa" TIMEOUT 600)
 # The 30-scene acceptance run (about a minute on the shared 2-core machine): label slow.
-add_executable(aramis_skill_apply_slow_tests ../unit/test_main.cpp apply_acceptance_test.cpp apply_vobs_diagnostic_test.cpp)
+add_executable(aramis_skill_apply_slow_tests ../unit/test_main.cpp apply_acceptance_test.cpp apply_vobs_diagnostic_test.cpp
+                                             apply_scene_diagnostic_test.cpp)
 target_link_libraries(aramis_skill_apply_slow_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_skill_apply_slow_tests)
 gtest_discover_tests(aramis_skill_apply_slow_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill;slow" TIMEOUT 1200)

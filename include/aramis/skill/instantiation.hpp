@@ -37,21 +37,23 @@ struct ProgrammedSettings {
 
 // The task file's instantiation settings (top-level key "apply" and per-tasklet "apply").
 struct ApplySettings {
-  int cells = 50;                      // fluid grid cells per side (thesis 5.7.5: 50)
-  int sub = 5;                         // virtual-obstacle sub-cells per cell side (5)
-  double grid_margin_mm = 12.0;        // free border of the fluid grid around the learned path
-  double obstacle_clearance_mm = 1.0;  // scene obstacles grow by this when they become obstacle cells
-  double fluid_speed_cells_s = 10.0;   // the fluid is stirred at most this fast (mean); the trace is re-timed
-  double link_speed_mm_s = 20.0;       // straight link moves (into a 2d or sync primitive)
-  double link_tolerance_mm = 0.05;     // gaps below this need no link move
-  double elongation = 0.25;            // force-controlled pull: planned beyond the learned end by this fraction
-  double cycle_s = 0.0;                // output sample period; 0: the shortest robot cycle of the set-up
-  bool instrument_contacts = false;    // an instrument's wrist may touch another instrument (thread round a jaw)
-  int threads = 1;                     // fluid solver threads
-  int max_postures_tried = 8;          // instantiations tried from other start postures after a posture refusal
-  double max_slowdown = 3.0;           // a piece too fast for a joint is slowed down by at most this factor
-  double slowdown_margin = 0.05;       // ... by the needed factor times (1 + margin)
-  std::string planning = "default";    // planning settings with the Cartesian tip speed limit
+  int cells = 50;                         // fluid grid cells per side (thesis 5.7.5: 50)
+  int sub = 5;                            // virtual-obstacle sub-cells per cell side (5)
+  double grid_margin_mm = 12.0;           // free border of the fluid grid around the learned path
+  double obstacle_clearance_mm = 1.0;     // scene obstacles grow by this when they become obstacle cells
+  double fluid_speed_cells_s = 10.0;      // the fluid is stirred at most this fast (mean); the trace is re-timed
+  double link_speed_mm_s = 20.0;          // straight link moves (into a 2d or sync primitive)
+  double link_tolerance_mm = 0.05;        // gaps below this need no link move
+  double elongation = 0.25;               // force-controlled pull: planned beyond the learned end by this fraction
+  double cycle_s = 0.0;                   // output sample period; 0: the shortest robot cycle of the set-up
+  bool instrument_contacts = false;       // an instrument's wrist may touch another instrument (thread round a jaw)
+  int threads = 1;                        // fluid solver threads
+  int max_postures_tried = 8;             // instantiations tried from other start postures after a posture refusal
+  double max_slowdown = 3.0;              // a piece too fast for a joint is slowed down by at most this factor
+  double slowdown_margin = 0.05;          // ... by the needed factor times (1 + margin)
+  double link_detour_mm = 16.0;           // a link move that collides is led round via a point at most this far off
+  double link_detour_clearance_mm = 1.0;  // ... keeping at least this distance between the parts that collided
+  std::string planning = "default";       // planning settings with the Cartesian tip speed limit
   std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
 };
 

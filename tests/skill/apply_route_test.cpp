@@ -1,0 +1,184 @@
+// Issue 9: the mechanisms that carry the acceptance run's joint-jump and link-collision scenes, each on the scene
+// that needed it, checked by the test's own kinematics: the right robot's start posture on another elbow branch
+// (scene 2, its wrist far from the singularity where the home branch's passes through it) and a link move led
+// round another instrument's shaft (scene 26, the right shaft sweeping through the camera's between 1.1 and 1.2).
+#include <gtest/gtest.h>
+
+#include "../unit/test_support.hpp"
+#include "apply_support.hpp"
+
+namespace aramis::skill::apply_test {
+namespace {
+
+class SkillApplyRoute : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new fs::path(tempDir("route"));
+    learned_ = new LearnedSkill(learnKnot(*dir_, 3));  // the acceptance run's knowledge
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*dir_);
+    delete learned_;
+    delete dir_;
+  }
+  // Scene i of the acceptance run (scenes 0..i drawn in order).
+  static SceneSpec scene(int i) {
+    test::Random rnd(2026);
+    const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+    SceneSpec spec;
+    for (int k = 0; k <= i; ++k) spec = acceptanceScene(*learned_, setup, rnd, k);
+    return spec;
+  }
+  static SkillResult apply(const SceneSpec& spec, const ApplySettings& settings, const std::string& name) {
+    const Scene s = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
+    return Instantiator(learned_->task, settings).apply(learned_->knowledge, s);
+  }
+  static fs::path* dir_;
+  static LearnedSkill* learned_;
+};
+fs::path* SkillApplyRoute::dir_ = nullptr;
+LearnedSkill* SkillApplyRoute::learned_ = nullptr;
+
+kin::Transform poseOf(const io::TrajectorySample& s) {
+  kin::Transform p = kin::Transform::Identity();
+  p.linear() = s.orientation.toRotationMatrix();
+  p.translation() = s.position;
+  return p;
+}
+
+// The largest joint step over the track's samples divided by what the joint's speed limit allows per sample,
+// following nearest-solution IK from `start`; infinity where a sample is out of reach.
+double worstStepRatio(const Track& track, const std::vector<io::TrajectorySample>& samples, const kin::Joints& start) {
+  const kin::ArmKinematics arm = track.kinematics();
+  kin::ArmJoints current{start, {}};
+  double worst = 0.0;
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const kin::ArmSolution sol = arm.solve(poseOf(samples[i]), current);
+    if (!sol.ok) return std::numeric_limits<double>::infinity();
+    if (i > 0) {
+      const double dt = samples[i].t - samples[i - 1].t;
+      for (int j = 0; j < kin::kRobotDof; ++j)
+        worst = std::max(worst, std::abs(sol.joints.robot[j] - current.robot[j]) /
+                                    (track.robot.chain.limits(j).max_speed_rad_s * dt));
+    }
+    current = sol.joints;
+  }
+  return worst;
+}
+
+// Scene 2: near the right robot's wrist singularity (J5 about -5 deg in the home branch, elbow down) 1.1 cannot be
+// followed from any posture of that branch (a jump of the nearest solution, J4 at 70 times its limit); the
+// instantiator starts the right robot on its other elbow branch, whose wrist stays far from the singularity.
+// Checked with the test's own IK: every in-limit solution at the right's scene pose, followed sample by sample
+// along the instantiated track; from each one of the home branch some joint steps more than max_slowdown times
+// its speed limit, from one of another branch none exceeds its limit.
+TEST_F(SkillApplyRoute, StartPostureOnAnotherElbowBranchKeepsTheWristOffItsSingularity) {
+  const SceneSpec spec = scene(2);
+  const SkillResult r = apply(spec, learned_->settings, "scene2");
+  ASSERT_TRUE(r.ok) << r.reason;
+  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 2");
+  const Track& right = aramis::SetUp::loadNamed("default").track(1);
+  const kin::ArmKinematics arm = right.kinematics();
+  const kin::ArmSolution at_home = arm.solve(poseOf(r.recording.tracks.at(1).front()), {right.home, {}});
+  ASSERT_TRUE(at_home.ok);
+  kin::IkSolutions all;
+  arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * at_home.basis_T_flange, all);
+  const kin::Branch home = arm.robotIk().classify(at_home.joints.robot);
+  double best_home = std::numeric_limits<double>::infinity(), best_other = best_home;
+  for (const kin::IkSolution& s : all) {
+    const double ratio = worstStepRatio(right, r.recording.tracks.at(1), s.q);
+    const bool home_branch = s.branch.shoulder_back == home.shoulder_back && s.branch.elbow_down == home.elbow_down;
+    (home_branch ? best_home : best_other) = std::min(home_branch ? best_home : best_other, ratio);
+  }
+  EXPECT_GT(best_home, learned_->settings.max_slowdown) << "a posture of the home branch would have carried it";
+  EXPECT_LE(best_other, 1.0) << "no posture of another branch follows the skill within the joint speed limits";
+}
+
+// A box: centre, axes (columns), half extents.
+struct Box {
+  Vec c;
+  Eigen::Matrix3d r;
+  Vec h;
+};
+
+// The largest gap between the boxes' projections over the 15 axes of the separating axis theorem: positive when
+// the boxes are apart (a lower bound of their distance), negative or zero when they overlap.
+double separatingGap(const Box& a, const Box& b) {
+  std::vector<Vec> axes;
+  for (int i = 0; i < 3; ++i) {
+    axes.push_back(a.r.col(i));
+    axes.push_back(b.r.col(i));
+    for (int j = 0; j < 3; ++j) {
+      const Vec x = a.r.col(i).cross(b.r.col(j));
+      if (x.norm() > 1e-9) axes.push_back(x.normalized());
+    }
+  }
+  double gap = -std::numeric_limits<double>::infinity();
+  for (const Vec& l : axes) {
+    double ra = 0.0, rb = 0.0;
+    for (int i = 0; i < 3; ++i) {
+      ra += a.h[i] * std::abs(a.r.col(i).dot(l));
+      rb += b.h[i] * std::abs(b.r.col(i).dot(l));
+    }
+    gap = std::max(gap, std::abs((b.c - a.c).dot(l)) - ra - rb);
+  }
+  return gap;
+}
+
+// The shaft as the set-up's collision boxes describe it (docs/collision.md): a square prism of the shaft diameter
+// along z of the instrument base frame I, from the flange to the wrist joint L; the frames from the trocar
+// kinematics of the tip pose.
+Box shaftBox(const kin::TrocarKinematics& trocar, const kin::Transform& basis_T_flange,
+             const kin::InstrumentJoints& joints, double diameter) {
+  const auto frames = trocar.instrumentFrames(basis_T_flange, joints);
+  const Vec from = frames[0].translation(), to = frames[1].translation();
+  return {0.5 * (from + to), frames[0].linear(), Vec(0.5 * diameter, 0.5 * diameter, 0.5 * (to - from).norm())};
+}
+
+// Scene 26: the learned end of 1.1 and the start of 1.2 both lie next to the camera's shaft (at its home), and
+// the right shaft, moved straight between them, sweeps through it; the instantiator leads that link move round via
+// a point off its middle. Checked with the test's own shaft boxes (trocar frames: instrument base to wrist joint,
+// shaft diameter square) and its own separating-axis test: the instantiated right shaft's box stays apart from the
+// camera's at every sample, while along the straight move between the same two poses they overlap; with detours
+// switched off the scene is refused naming that pair.
+TEST_F(SkillApplyRoute, LinkMoveIsLedRoundAnotherInstrumentsShaft) {
+  const SceneSpec spec = scene(26);
+  const SkillResult r = apply(spec, learned_->settings, "scene26");
+  ASSERT_TRUE(r.ok) << r.reason;
+  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 26");
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const Track& right = setup.track(1);
+  const Track& camera = setup.track(4);
+  const kin::ArmKinematics right_arm = right.kinematics(), camera_arm = camera.kinematics();
+  const Box cam =
+      shaftBox(camera_arm.trocar(), camera_arm.flangePose(camera.home), {}, camera.instrument.shaft_diameter_mm);
+  const auto gap = [&](const kin::Transform& tip) {
+    const kin::TrocarSolution s = right_arm.trocar().solve(tip);
+    return separatingGap(shaftBox(right_arm.trocar(), s.basis_T_flange, s.joints, right.instrument.shaft_diameter_mm),
+                         cam);
+  };
+  double closest = std::numeric_limits<double>::infinity();
+  for (const io::TrajectorySample& s : r.recording.tracks.at(1)) closest = std::min(closest, gap(poseOf(s)));
+  EXPECT_GT(closest, 0.0) << "the right shaft's box overlaps the camera shaft's";
+  // The straight move from where 1.1 ends to where 1.2 starts.
+  const auto& rt = r.recording.tracks.at(1);
+  const io::TrajectorySample a = rt[indexAt(rt, spanOf(r.primitives, 1, 1).t1)];
+  const io::TrajectorySample b = rt[indexAt(rt, spanOf(r.primitives, 1, 2).t0)];
+  double straight = std::numeric_limits<double>::infinity();
+  for (int k = 0; k <= 200; ++k) {
+    const double u = k / 200.0;
+    kin::Transform tip = kin::Transform::Identity();
+    tip.linear() = a.orientation.slerp(u, b.orientation).toRotationMatrix();
+    tip.translation() = a.position + u * (b.position - a.position);
+    straight = std::min(straight, gap(tip));
+  }
+  EXPECT_LE(straight, 0.0) << "the straight link move would not have touched the camera's shaft";
+  ApplySettings off = learned_->settings;
+  off.link_detour_mm = 0.0;
+  const SkillResult refused = apply(spec, off, "scene26_off");
+  ASSERT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("right.shaft / camera.shaft"), std::string::npos) << refused.reason;
+}
+
+}  // namespace
+}  // namespace aramis::skill::apply_test
