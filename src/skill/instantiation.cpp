@@ -225,7 +225,46 @@ double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
 
 }  // namespace
 
-// Whether a link move of a task track of the pair runs at the collision's time.
+bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model) {
+  const auto shaft = [&](const collision::PartRef& r) {
+    const std::string n = r.scene() ? std::string() : model.partName(r);
+    return model.instrumentPart(r) && n.size() >= 6 && n.compare(n.size() - 6, 6, ".shaft") == 0;
+  };
+  if (c.settings.sync_retract_mm <= 0.0 || !shaft(e.pair().a) || !shaft(e.pair().b)) return false;
+  for (const int id : {e.pair().a.track, e.pair().b.track}) {
+    const TrackDef* track = c.task.track(id);
+    if (!track || !track->learned) continue;
+    for (std::size_t k = 0; k < track->tasklets.size(); ++k) {
+      const TaskletDef& def = track->tasklets[k];
+      if (def.type != TaskletType::kSync) continue;
+      // While the sync tasklet runs (its link move included) or the tasklet after it, which starts where it ends.
+      const TaskletInstance& i = c.done.at(def.id.str());
+      const double until = k + 1 < track->tasklets.size() ? c.done.at(track->tasklets[k + 1].id.str()).end() : i.end();
+      if (e.t() < i.start - i.lead() - 1e-9 || e.t() > until + 1e-9) continue;
+      const bool later_2d = std::any_of(track->tasklets.begin() + static_cast<std::ptrdiff_t>(k), track->tasklets.end(),
+                                        [](const TaskletDef& d) { return d.type == TaskletType::k2d; });
+      double& retract = c.sync_retract_mm[def.id.str()];
+      if (later_2d || retract + 2.0 > c.settings.sync_retract_mm + 1e-9) return false;
+      retract += 2.0;
+      TrackState state = c.initial.at(id);
+      if (k > 0) {
+        const TaskletInstance& prev = c.done.at(track->tasklets[k - 1].id.str());
+        state = endState(prev.main.empty() ? prev.lead_in : prev.main);
+      }
+      for (std::size_t j = k; j < track->tasklets.size(); ++j) {
+        const TaskletDef& d = track->tasklets[j];
+        TaskletInstance inst = instantiateOne(c, *track, d, state);
+        inst.def = &d;
+        state = endState(inst.main.empty() ? inst.lead_in : inst.main);
+        c.done[d.id.str()] = std::move(inst);
+      }
+      return true;
+    }
+  }
+  return false;
+}
+
+// Whether a link move or a learned linear move of a task track of the pair runs at the collision's time.
 bool inLinkMove(const Context& c, const CollisionRefusal& e) {
   for (const collision::PartRef& r : {e.pair().a, e.pair().b}) {
     const TrackDef* track = r.scene() ? nullptr : c.task.track(r.track);
@@ -233,15 +272,25 @@ bool inLinkMove(const Context& c, const CollisionRefusal& e) {
     for (const TaskletDef& d : track->tasklets) {
       const TaskletInstance& i = c.done.at(d.id.str());
       if (!i.lead_in.empty() && e.t() >= i.start - i.lead() - 1e-9 && e.t() <= i.start + 1e-9) return true;
+      const bool linear = track->learned && d.type == TaskletType::kLinear && !i.main.empty();
+      if (linear && e.t() >= i.start - 1e-9 && e.t() <= i.end() + 1e-9) return true;
     }
   }
   return false;
 }
 
 std::string linkDetourFailure(const Context& c) {
-  return " (no detour of the link move via a point up to apply.link_detour_mm " +
+  return " (no detour of its straight move via a point up to apply.link_detour_mm " +
          std::to_string(c.settings.link_detour_mm) + " mm off its middle keeps the parts " +
          std::to_string(c.settings.link_detour_clearance_mm) + " mm apart and free of other collisions)";
+}
+
+std::string syncRetractFailure(const Context& c) {
+  std::string out;
+  for (const auto& [id, mm] : c.sync_retract_mm)
+    out += " (tasklet " + id + " held back " + std::to_string(mm) +
+           " mm along its jaw axis, at most apply.sync_retract_mm)";
+  return out;
 }
 
 // One instantiation with the context's start postures: tasklets, schedule, sampling, check (throws Refusal).
@@ -270,9 +319,11 @@ void attempt(Context& c, SkillResult& result) {
     } catch (const CollisionRefusal& e) {
       // A link move that collides is led round the collision, the skill scheduled and checked again.
       result.timing_ms["check"] += msSince(t);
-      if (!detourLinkAt(c, e, detours))
-        throw Refusal(std::string(e.what()) + (inLinkMove(c, e) ? linkDetourFailure(c) : std::string()),
-                      e.postureTrack());
+      if (detourLinkAt(c, e, detours)) continue;
+      if (retractSyncAt(c, e, collision::SetupCollisionModel(c.scene.setup))) continue;
+      throw Refusal(
+          std::string(e.what()) + (inLinkMove(c, e) ? linkDetourFailure(c) : std::string()) + syncRetractFailure(c),
+          e.postureTrack());
     } catch (const JointSpeedRefusal& e) {
       result.timing_ms["check"] += msSince(t);
       if (!slowDownAt(c, e, stretch))
@@ -330,6 +381,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   for (;;) {
     ++tried;
     c.done.clear();
+    c.sync_retract_mm.clear();
     result.fluids.clear();
     c.start_joints.clear();
     for (const auto& [id, list] : postures)

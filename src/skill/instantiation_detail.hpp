@@ -133,6 +133,7 @@ struct Context {
   std::map<int, TrackState> initial;                // scene state per track
   std::map<int, kin::ArmJoints> start_joints;       // the posture chosen at the scene pose, per track
   std::map<std::string, TaskletInstance> done;      // instantiated so far, by id
+  std::map<std::string, double> sync_retract_mm;    // sync tasklets held back along their jaw axis (retractSyncAt)
   std::vector<FluidInstance>* fluids = nullptr;     // 2d primitives' grids
   std::map<std::string, double>* timing = nullptr;  // accumulated ms
 
@@ -210,6 +211,13 @@ bool allowedContact(const Context& c, const collision::SetupCollisionModel& mode
 // enters no scene obstacle. `detours` counts the detours per lead-in; each one may be replaced at most 3 times.
 // Returns false (nothing changed) when no link move runs there or no detour qualifies; the caller schedules again.
 bool detourLinkAt(Context& c, const CollisionRefusal& e, std::map<std::string, int>& detours);
+
+// Where the refusal is a shaft of a task track meeting another task track's shaft while one of them runs a sync
+// tasklet (the left jaw following the winding of 1.3): that sync tasklet is held back by 2 mm more along its jaw
+// axis x_V (at most apply.sync_retract_mm in all), which moves its shaft's end away from where the other shaft
+// crosses while leaving every winding number around the jaw axis unchanged (the axis is moved along itself); the
+// sync tasklet and the rest of its track are instantiated again. Returns false (nothing changed) otherwise.
+bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model);
 
 // Milliseconds since t0 (the timing_ms entries of the result).
 inline double msSince(std::chrono::steady_clock::time_point t0) {

@@ -118,15 +118,22 @@ bool detourLinkAt(Context& c, const CollisionRefusal& e, std::map<std::string, i
     if (!track) continue;
     for (const TaskletDef& d : track->tasklets) {
       TaskletInstance& i = c.done.at(d.id.str());
-      if (i.lead_in.empty()) continue;
       const double t0 = i.start - i.lead();
-      if (e.t() < t0 - 1e-9 || e.t() > i.start + 1e-9) continue;
-      int& count = detours[d.id.str()];
-      if (count >= 3) return false;
-      std::optional<Piece> best = bestDetour(c, e, r.track, t0, i.lead_in);
-      if (!best) return false;
+      // The link move into the tasklet, or the main motion of a learned linear tasklet (a straight move whose
+      // learned end is what counts; its end event is kept).
+      const bool in_lead = !i.lead_in.empty() && e.t() >= t0 - 1e-9 && e.t() <= i.start + 1e-9;
+      const bool linear = track->learned && d.type == TaskletType::kLinear && !i.main.empty();
+      const bool in_main = linear && e.t() >= i.start - 1e-9 && e.t() <= i.end() + 1e-9;
+      if (!in_lead && !in_main) continue;
+      const std::string key = d.id.str() + (in_lead ? "/lead" : "");
+      int& count = detours[key];
+      if (count >= 3) break;
+      Piece& piece = in_lead ? i.lead_in : i.main;
+      std::optional<Piece> best = bestDetour(c, e, r.track, in_lead ? t0 : i.start, piece);
+      if (!best) break;
       ++count;
-      i.lead_in = std::move(*best);
+      piece = std::move(*best);
+      if (in_main) applyEndGrip(d, piece);
       return true;
     }
   }

@@ -65,7 +65,8 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 void parseTop(const JsonReader& r, ApplySettings& s) {
   onlyKeys(r, {"cells", "sub", "grid_margin_mm", "obstacle_clearance_mm", "fluid_speed_cells_s", "link_speed_mm_s",
                "link_tolerance_mm", "elongation", "cycle_s", "instrument_contacts", "threads", "max_postures_tried",
-               "max_slowdown", "slowdown_margin", "link_detour_mm", "link_detour_clearance_mm", "planning", "comment"});
+               "max_slowdown", "slowdown_margin", "link_detour_mm", "link_detour_clearance_mm", "sync_retract_mm",
+               "planning", "comment"});
   s.cells = static_cast<int>(r.number("cells", s.cells));
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = static_cast<int>(r.number("sub", s.sub));
@@ -94,6 +95,8 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   s.link_detour_clearance_mm = r.number("link_detour_clearance_mm", s.link_detour_clearance_mm);
   if (s.link_detour_clearance_mm < 0.0 || s.link_detour_clearance_mm > 20.0)
     r.child("link_detour_clearance_mm").fail("must be within 0..20");
+  s.sync_retract_mm = r.number("sync_retract_mm", s.sync_retract_mm);
+  if (s.sync_retract_mm < 0.0 || s.sync_retract_mm > 30.0) r.child("sync_retract_mm").fail("must be within 0..30");
   s.planning = r.string("planning", s.planning);
 }
 

@@ -26,11 +26,14 @@ TaskletInstance instantiateSync(Context& c, const TaskletDef& def, const TrackSt
   const Eigen::Matrix<double, 3, 4> map = affineOf(c, def, k);
   const TaskletInstance& partner = c.done.at(def.partner->str());
   const Eigen::Isometry3d task_T_basis = c.basis_T_task.inverse();
+  const auto retract = c.sync_retract_mm.find(def.id.str());
+  const Vec back =
+      retract == c.sync_retract_mm.end() ? Vec::Zero() : Vec(-retract->second * (current.q * Vec::UnitX()));
   std::vector<Waypoint> pts;
   for (const Waypoint& w : partner.main.points()) {
     Waypoint o;
     o.t = w.t;
-    o.p = c.toBasis(Vec(map.leftCols<3>() * (task_T_basis * w.p) + map.col(3)));
+    o.p = c.toBasis(Vec(map.leftCols<3>() * (task_T_basis * w.p) + map.col(3))) + back;
     o.q = current.q;
     o.grip = current.grip;
     pts.push_back(o);

@@ -1,7 +1,9 @@
-// Issue 9: the mechanisms that carry the acceptance run's joint-jump and link-collision scenes, each on the scene
+// Issue 9: the mechanisms that carry the acceptance run's joint-jump and shaft-contact scenes, each on the scene
 // that needed it, checked by the test's own kinematics: the right robot's start posture on another elbow branch
-// (scene 2, its wrist far from the singularity where the home branch's passes through it) and a link move led
-// round another instrument's shaft (scene 26, the right shaft sweeping through the camera's between 1.1 and 1.2).
+// (scene 2, its wrist far from the singularity where the home branch's passes through it), a link move led round
+// another instrument's shaft (scene 26, the right shaft sweeping through the camera's between 1.1 and 1.2), the
+// sync partner held back along its jaw axis (scene 18, the right shaft clipping the left shaft's end during the
+// winding) and linear moves led round the partner's shaft (scene 13, 1.4 / 2.3).
 #include <gtest/gtest.h>
 
 #include "../unit/test_support.hpp"
@@ -178,6 +180,62 @@ TEST_F(SkillApplyRoute, LinkMoveIsLedRoundAnotherInstrumentsShaft) {
   const SkillResult refused = apply(spec, off, "scene26_off");
   ASSERT_FALSE(refused.ok);
   EXPECT_NE(refused.reason.find("right.shaft / camera.shaft"), std::string::npos) << refused.reason;
+}
+
+// The smallest gap between the right and the left shaft boxes over the instantiated skill (test's own trocar
+// frames and separating-axis test).
+double closestShafts(const io::Recording& rec) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const Track& right = setup.track(1);
+  const Track& left = setup.track(2);
+  const kin::ArmKinematics ra = right.kinematics(), la = left.kinematics();
+  const auto box = [](const kin::ArmKinematics& arm, const Track& t, const io::TrajectorySample& s) {
+    const kin::TrocarSolution sol = arm.trocar().solve(poseOf(s));
+    return shaftBox(arm.trocar(), sol.basis_T_flange, sol.joints, t.instrument.shaft_diameter_mm);
+  };
+  double closest = std::numeric_limits<double>::infinity();
+  const auto& r = rec.tracks.at(1);
+  const auto& l = rec.tracks.at(2);
+  for (std::size_t i = 0; i < r.size() && i < l.size(); ++i)
+    closest = std::min(closest, separatingGap(box(ra, right, r[i]), box(la, left, l[i])));
+  return closest;
+}
+
+// Scene 18: during the winding (1.3) the right shaft crosses the left instrument's wrist about 5 mm beyond the end
+// of the left shaft and clips that end; the instantiator holds the left (its sync tasklet 2.2 and what follows)
+// back along its jaw axis, which leaves the winding around that axis as it was. Checked: every criterion (the
+// winding number by the test's own code), the two shaft boxes apart at every sample by the test's own
+// separating-axis test, and without the hold-back (sync_retract_mm 0) the scene refused naming the two shafts.
+TEST_F(SkillApplyRoute, SyncPartnerHeldBackAlongItsJawAxisKeepsTheShaftsApart) {
+  const SceneSpec spec = scene(18);
+  const SkillResult r = apply(spec, learned_->settings, "scene18");
+  ASSERT_TRUE(r.ok) << r.reason;
+  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 18");
+  EXPECT_GT(closestShafts(r.recording), 0.0);
+  ApplySettings off = learned_->settings;
+  off.sync_retract_mm = 0.0;
+  const SkillResult refused = apply(spec, off, "scene18_off");
+  ASSERT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("tasklet 1.3 (2d)"), std::string::npos) << refused.reason;
+  EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
+}
+
+// Scene 13: while the left jaw goes to the thread end (2.3) its shaft sweeps into the right shaft, which rests over
+// the left wrist in 1.4 (both learned linear moves); the instantiator leads the linear moves round via points off
+// their middle (their learned ends kept). Checked: every criterion, the shaft boxes apart at every sample, and
+// with neither detours nor the hold-back the scene refused naming the two shafts.
+TEST_F(SkillApplyRoute, LinearMoveIsLedRoundThePartnersShaft) {
+  const SceneSpec spec = scene(13);
+  const SkillResult r = apply(spec, learned_->settings, "scene13");
+  ASSERT_TRUE(r.ok) << r.reason;
+  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 13");
+  EXPECT_GT(closestShafts(r.recording), 0.0);
+  ApplySettings off = learned_->settings;
+  off.link_detour_mm = 0.0;
+  off.sync_retract_mm = 0.0;
+  const SkillResult refused = apply(spec, off, "scene13_off");
+  ASSERT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
 }
 
 }  // namespace

@@ -53,7 +53,8 @@ struct ApplySettings {
   double slowdown_margin = 0.05;          // ... by the needed factor times (1 + margin)
   double link_detour_mm = 16.0;           // a link move that collides is led round via a point at most this far off
   double link_detour_clearance_mm = 1.0;  // ... keeping at least this distance between the parts that collided
-  std::string planning = "default";       // planning settings with the Cartesian tip speed limit
+  double sync_retract_mm = 6.0;      // a sync tasklet whose shaft meets its partner's is held back along its jaw axis
+  std::string planning = "default";  // planning settings with the Cartesian tip speed limit
   std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
 };
 
