@@ -10,11 +10,12 @@
 namespace aramis::skill::apply_test {
 namespace {
 
-// Disabled while it fails: on 2026-12-13, with the start postures chosen per track, the thread end moved out of
-// the winding region (apply_support.hpp) and pieces too fast for a joint slowed down, 19 of the 30 scenes are
-// instantiated (was 10) and meet every criterion; of the 11 refusals 7 are the fluid blocked in 1.2/1.3 (every scene
-// with an obstacle on 1.3), two joint-speed jumps of the right robot, two right/left shaft contacts; docs/skill.md
-// "Status". Issue 9 stays open until it passes; run it with --gtest_also_run_disabled_tests.
+// Disabled while it fails: on 2026-12-13, with the start postures chosen per track (other elbow branches
+// included), the thread end moved out of the winding region (apply_support.hpp), pieces too fast for a joint slowed
+// down, colliding link and linear moves led round and a sync partner held back along its jaw axis, 23 of the 30
+// scenes are instantiated (was 10) and meet every criterion; the 7 refusals are the fluid blocked in 1.2/1.3 (every
+// scene with an obstacle on 1.3); docs/skill.md "Status". Issue 9 stays open until it passes; run it with
+// --gtest_also_run_disabled_tests.
 TEST(SkillApplyAcceptance, DISABLED_ThirtyNewScenesMeetEveryCriterion) {
   const fs::path dir = tempDir("acceptance");
   const LearnedSkill learned = learnKnot(dir, 3);

@@ -108,8 +108,8 @@ struct Box {
 double separatingGap(const Box& a, const Box& b) {
   std::vector<Vec> axes;
   for (int i = 0; i < 3; ++i) {
-    axes.push_back(a.r.col(i));
-    axes.push_back(b.r.col(i));
+    axes.emplace_back(a.r.col(i));
+    axes.emplace_back(b.r.col(i));
     for (int j = 0; j < 3; ++j) {
       const Vec x = a.r.col(i).cross(b.r.col(j));
       if (x.norm() > 1e-9) axes.push_back(x.normalized());

@@ -302,6 +302,14 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   bad["apply"]["slowdown_margin"] = -0.1;
   expectError(bad, "knot.json.apply.slowdown_margin");
   bad = doc;
+  for (const char* key : {"link_detour_mm", "link_detour_clearance_mm", "sync_retract_mm"}) {
+    bad = doc;
+    bad["apply"][key] = -1.0;
+    expectError(bad, std::string("knot.json.apply.") + key);
+    bad["apply"][key] = 0.0;  // 0 switches the mechanism off
+    EXPECT_EQ(parseApplySettings(bad, "knot.json").link_detour_mm, std::string(key) == "link_detour_mm" ? 0.0 : 16.0);
+  }
+  bad = doc;
   bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";
   expectError(bad, "unknown tasklet 9.9");
 }
