@@ -317,7 +317,8 @@ void attempt(Context& c, SkillResult& result) {
       result.timing_ms["check"] += msSince(t);
       return;
     } catch (const CollisionRefusal& e) {
-      // A link move that collides is led round the collision, the skill scheduled and checked again.
+      // A link or linear move that collides is led round the collision, or a sync tasklet whose shaft meets its
+      // partner's is held back along its jaw axis; then the skill is scheduled and checked again.
       result.timing_ms["check"] += msSince(t);
       if (detourLinkAt(c, e, detours)) continue;
       if (retractSyncAt(c, e, collision::SetupCollisionModel(c.scene.setup))) continue;
