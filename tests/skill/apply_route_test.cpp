@@ -79,7 +79,8 @@ TEST_F(SkillApplyRoute, StartPostureOnAnotherElbowBranchKeepsTheWristOffItsSingu
   const SkillResult r = apply(spec, learned_->settings, "scene2");
   ASSERT_TRUE(r.ok) << r.reason;
   expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 2");
-  const Track& right = aramis::SetUp::loadNamed("default").track(1);
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const Track& right = setup.track(1);
   const kin::ArmKinematics arm = right.kinematics();
   const kin::ArmSolution at_home = arm.solve(poseOf(r.recording.tracks.at(1).front()), {right.home, {}});
   ASSERT_TRUE(at_home.ok);
