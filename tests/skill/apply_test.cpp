@@ -48,10 +48,9 @@ TEST_F(SkillApply, DemonstrationSceneMeetsEveryCriterion) {
   expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "demonstration scene");
 }
 
-// Known gap (docs/skill.md "Instantiation", limits): in moved scenes the fluid often does not carry the tip through
-// the obstacle cells of 1.2 / 1.3 (18 of 30 scenes of the slow acceptance run succeed). Disabled until fixed; the
-// acceptance run (apply_acceptance_test.cpp, label slow) keeps the full requirement.
-TEST_F(SkillApply, DISABLED_MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
+// Four moved scenes (seed 91, not the acceptance run's), the second with a sphere on 1.2, the fourth on 1.3: every
+// criterion (the full 30-scene run is apply_acceptance_test.cpp, label slow).
+TEST_F(SkillApply, MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
   test::Random rnd(91);
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   for (int i = 0; i < 4; ++i) {
@@ -308,6 +307,14 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   expectError(bad, "knot.json.apply.detour_clearances_cells");
   doc["apply"]["detour_clearances_cells"] = {2.0};
   EXPECT_EQ(parseApplySettings(doc, "knot.json").detour_clearances_cells, std::vector<double>{2.0});
+  bad = doc;
+  for (const char* key : {"link_detour_mm", "link_detour_clearance_mm", "sync_retract_mm"}) {
+    bad = doc;
+    bad["apply"][key] = -1.0;
+    expectError(bad, std::string("knot.json.apply.") + key);
+    bad["apply"][key] = 0.0;  // 0 switches the mechanism off
+    EXPECT_EQ(parseApplySettings(bad, "knot.json").link_detour_mm, std::string(key) == "link_detour_mm" ? 0.0 : 16.0);
+  }
   bad = doc;
   bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";
   expectError(bad, "unknown tasklet 9.9");

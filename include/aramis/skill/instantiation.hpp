@@ -45,13 +45,16 @@ struct ApplySettings {
   std::vector<double> detour_clearances_cells = {1.0, 2.0, 3.0};  // the stirring detours tried, in this order
   double link_speed_mm_s = 20.0;                                  // straight link moves (into a 2d or sync primitive)
   double link_tolerance_mm = 0.05;                                // gaps below this need no link move
-  double elongation = 0.25;          // force-controlled pull: planned beyond the learned end by this fraction
-  double cycle_s = 0.0;              // output sample period; 0: the shortest robot cycle of the set-up
-  bool instrument_contacts = false;  // an instrument's wrist may touch another instrument (thread round a jaw)
-  int threads = 1;                   // fluid solver threads
-  int max_postures_tried = 8;        // instantiations tried from other start postures after a posture refusal
-  double max_slowdown = 3.0;         // a piece too fast for a joint is slowed down by at most this factor
-  double slowdown_margin = 0.05;     // ... by the needed factor times (1 + margin)
+  double elongation = 0.25;               // force-controlled pull: planned beyond the learned end by this fraction
+  double cycle_s = 0.0;                   // output sample period; 0: the shortest robot cycle of the set-up
+  bool instrument_contacts = false;       // an instrument's wrist may touch another instrument (thread round a jaw)
+  int threads = 1;                        // fluid solver threads
+  int max_postures_tried = 8;             // instantiations tried from other start postures after a posture refusal
+  double max_slowdown = 3.0;              // a piece too fast for a joint is slowed down by at most this factor
+  double slowdown_margin = 0.05;          // ... by the needed factor times (1 + margin)
+  double link_detour_mm = 16.0;           // a link move that collides is led round via a point at most this far off
+  double link_detour_clearance_mm = 1.0;  // ... keeping at least this distance between the parts that collided
+  double sync_retract_mm = 6.0;      // a sync tasklet whose shaft meets its partner's is held back along its jaw axis
   std::string planning = "default";  // planning settings with the Cartesian tip speed limit
   std::map<std::string, ProgrammedSettings> programmed;  // by tasklet id
 };
