@@ -1,5 +1,6 @@
 // Issue 9 diagnostic (label slow, disabled): instantiates chosen scenes of the 30-scene acceptance run
-// (ARAMIS_SCENES="2,13,18,26"; default those four) and prints each result.
+// (ARAMIS_SCENES="2,13,18,26"; default those four; "all": the 30) and prints each result; ARAMIS_SEED draws the scenes
+// with another seed than the run's 2026 (scenes the instantiator was not tuned on).
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -15,7 +16,10 @@ namespace {
 
 TEST(SkillApplyDiagnostic, DISABLED_ChosenScenesOfTheThirtyPrintTheirResult) {
   std::set<int> chosen{2, 13, 18, 26};
-  if (const char* e = std::getenv("ARAMIS_SCENES")) {
+  if (const char* e = std::getenv("ARAMIS_SCENES"); e != nullptr && std::string(e) == "all") {
+    chosen.clear();
+    for (int i = 0; i < 30; ++i) chosen.insert(i);
+  } else if (e != nullptr) {
     chosen.clear();
     std::stringstream ss(e);
     std::string item;
@@ -25,16 +29,20 @@ TEST(SkillApplyDiagnostic, DISABLED_ChosenScenesOfTheThirtyPrintTheirResult) {
   const LearnedSkill learned = learnKnot(dir, 3);
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Instantiator inst(learned.task, learned.settings);
-  test::Random rnd(2026);
+  const char* seed = std::getenv("ARAMIS_SEED");
+  test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
+  int ok = 0;
   for (int i = 0; i < 30; ++i) {
     const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
     if (!chosen.count(i)) continue;
     const Scene scene = Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
     const SkillResult r = inst.apply(learned.knowledge, scene);
     std::cout << "scene " << i << ": " << (r.ok ? "ok" : r.reason) << std::endl;
+    ok += r.ok ? 1 : 0;
     if (r.ok) expectCorrect(r.recording, r.primitives, spec, learned.knowledge, "scene " + std::to_string(i));
   }
   fs::remove_all(dir);
+  std::cout << ok << " of " << chosen.size() << " instantiated" << std::endl;
   SUCCEED();
 }
 
