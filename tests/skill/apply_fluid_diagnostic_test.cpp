@@ -4,10 +4,13 @@
 // "Pacing"). Here the fluid of 1.2 and 1.3 of every obstacle scene (and scene 0) is run over the grid built like the
 // instantiator's first map (the learned plane in the scene's task frame, the right track's virtual obstacles, the
 // scene obstacles within clearance plus half a cell diagonal, the neighbour rule), and the grid is printed with the
-// stirring path after the detour ('.'), the traced particle ('o') and the obstacle cells ('#').
+// stirring path after the detour ('.'), the traced particle ('o') and the obstacle cells ('#'). ARAMIS_SEED draws
+// the scenes with another seed, ARAMIS_SCENE picks one.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <iostream>
+#include <string>
 
 #include "../unit/test_support.hpp"
 #include "apply_support.hpp"
@@ -109,10 +112,12 @@ TEST(SkillApplyDiagnostic, DISABLED_FluidOfTheObstacleScenes) {
   const fs::path dir = tempDir("fluid_diag");
   const LearnedSkill learned = learnKnot(dir, 3);
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  test::Random rnd(2026);
+  const char* seed = std::getenv("ARAMIS_SEED");   // another draw than the acceptance run's
+  const char* only = std::getenv("ARAMIS_SCENE");  // one scene, obstacle or not
+  test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
   for (int i = 0; i < 30; ++i) {
     const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
-    if (i % 2 == 0 && i != 0) continue;
+    if (only != nullptr ? i != std::stoi(only) : i % 2 == 0 && i != 0) continue;
     const Scene scene = Scene::load(writeScene(dir / "scene.json", spec));
     for (const char* id : {"1.2", "1.3"}) runFluid(learned, spec, scene, id, true, "scene " + std::to_string(i));
   }
