@@ -7,8 +7,11 @@
 // counted (unreachable and why, scene obstacle, the first colliding pair), so the output says what fills the map.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <iostream>
 #include <map>
+#include <string>
+#include <vector>
 
 #include "../unit/test_support.hpp"
 #include "apply_support.hpp"
@@ -53,10 +56,13 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
   const fs::path dir = tempDir("vobs_diag");
   const LearnedSkill learned = learnKnot(dir, 3);  // the acceptance run's knowledge
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  test::Random rnd(2026);
+  const char* seed = std::getenv("ARAMIS_SEED");   // another draw than the acceptance run's
+  const char* only = std::getenv("ARAMIS_SCENE");  // one scene instead of 3, 19, 27
+  test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
   std::map<int, SceneSpec> specs;
-  for (int i = 0; i <= 27; ++i) specs[i] = acceptanceScene(learned, setup, rnd, i);
-  for (const int number : {3, 19, 27}) {
+  for (int i = 0; i < 30; ++i) specs[i] = acceptanceScene(learned, setup, rnd, i);
+  const std::vector<int> numbers = only != nullptr ? std::vector<int>{std::stoi(only)} : std::vector<int>{3, 19, 27};
+  for (const int number : numbers) {
     const SceneSpec& spec = specs.at(number);
     const Scene scene = Scene::load(writeScene(dir / "scene.json", spec));
     const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
@@ -157,7 +163,9 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
       std::cout << "  both wrist branches" << (has_other ? "" : " (none other at the start)")
                 << " (an obstacle where both maps have one): " << both_blocked << " blocked; kernel only "
                 << both_kernel_only << ", model only " << both_model_only << "\n";
-      EXPECT_GT(kernel_blocked, 0) << id;
+      if (only == nullptr) {  // the three scenes have an obstacle on 1.2 and 1.3
+        EXPECT_GT(kernel_blocked, 0) << id;
+      }
       // binary32 against double: a cell centre on the boundary of a colliding region may fall either way
       const int boundary = n * n / 200;
       EXPECT_LE(both_kernel_only, boundary) << id << ": both kernel maps block cells the double model finds free";
