@@ -237,12 +237,21 @@ fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane&
   return run;
 }
 
-std::string whyNotCarried(const fluid::StirredRun& run) {
+// What the refusal says: how the fluid failed, and what fills the grid (scene obstacles, the rest virtual obstacles).
+std::string whyNotCarried(const Context& c, const fluid::GridPlane& plane, const fluid::FlagGrid& flags,
+                          const fluid::StirredRun& run) {
+  fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
+  addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, scene_cells);
+  const int total = flags.obstacleCount(), scene = scene_cells.obstacleCount();
+  const std::string grid = " (the grid holds " + std::to_string(total) + " obstacle cells of " +
+                           std::to_string(flags.width() * flags.height()) + ": " + std::to_string(scene) +
+                           " of scene obstacles, " + std::to_string(std::max(0, total - scene)) +
+                           " of virtual obstacles, i.e. reach, joint limits or collisions of the set-up)";
   if (!run.traced.reached_end)
     return "the fluid does not carry the tip to the learned end (" + cells(run.traced.end_distance_cells) +
-           " cells short): the way is blocked";
+           " cells short): the way is blocked" + grid;
   return "the traced path turns " + cells(run.turning_difference) +
-         " times more than the stirring path (the tip circles in a recirculation)";
+         " times more than the stirring path (the tip circles in a recirculation)" + grid;
 }
 
 }  // namespace
@@ -261,7 +270,7 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
     flags = obstacleCellsFor(c, def, plane, g0, g1, true);
     run = stir(c, l, plane, flags);
   }
-  if (!run.accepted) throw Refusal(describe(c.task, def.id) + ": " + whyNotCarried(run), def.id.track);
+  if (!run.accepted) throw Refusal(describe(c.task, def.id) + ": " + whyNotCarried(c, plane, flags, run), def.id.track);
   const fluid::TracedPath& traced = run.traced;
   FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
   fi.traced.push_back(l.points.front());
