@@ -1,6 +1,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# gtest_discover_tests(... PROPERTIES LABELS "a;b" TIMEOUT n) keeps only the first label and drops the properties
+# after it (CMake 3.25 splits the list into separate arguments), so the "slow" label did not reach the tests that
+# carry it and the sanitizer stages ran them. aramis_discover_tests sets the whole list and the timeout on every
+# test discovered from `target` (its TEST_LIST), from an include file that ctest reads after the discovery's own.
+function(aramis_discover_tests target prefix timeout)
+  set(labels ${ARGN})
+  gtest_discover_tests(${target} DISCOVERY_MODE PRE_TEST TEST_PREFIX "${prefix}" TEST_LIST ${target}_TESTS)
+  set(file "${CMAKE_CURRENT_BINARY_DIR}/${target}_labels.cmake")
+  file(WRITE "${file}" "set_tests_properties(\${${target}_TESTS} PROPERTIES LABELS \"${labels}\" TIMEOUT ${timeout})\n")
+  set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES "${file}")
+endfunction()
+
 # Test-only references (never linked into the product): Orocos KDL for numeric IK.
 find_package(orocos_kdl REQUIRED)
 

@@ -12,7 +12,7 @@ gtest_discover_tests(aramis_fluid_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "flu
 add_executable(aramis_vobs_osmesa_tests ../unit/test_main.cpp vobs_osmesa_test.cpp)
 target_link_libraries(aramis_vobs_osmesa_tests PRIVATE aramis_osmesa GTest::gtest)
 aramis_warnings(aramis_vobs_osmesa_tests)
-gtest_discover_tests(aramis_vobs_osmesa_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid;osmesa;slow" TIMEOUT 900)
+aramis_discover_tests(aramis_vobs_osmesa_tests "fluid." 900 fluid osmesa slow)
 
 # aramis-cli vobs (formats.md 3.5) and the scene loader (formats.md 3.4).
 add_executable(aramis_vobs_cli_tests ../unit/test_main.cpp vobs_cli_test.cpp)
@@ -21,7 +21,7 @@ target_compile_definitions(aramis_vobs_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FI
                                                          ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(aramis_vobs_cli_tests aramis-cli)
 aramis_warnings(aramis_vobs_cli_tests)
-gtest_discover_tests(aramis_vobs_cli_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "fluid." PROPERTIES LABELS "fluid;cli" TIMEOUT 600)
+aramis_discover_tests(aramis_vobs_cli_tests "fluid." 600 fluid cli)
 
 if(ARAMIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

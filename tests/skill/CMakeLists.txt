@@ -26,13 +26,13 @@ target_link_libraries(aramis_skill_backend_tests PRIVATE aramis_core GTest::gtes
 target_compile_definitions(aramis_skill_backend_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_skill_backend_tests aramis-cli)
 aramis_warnings(aramis_skill_backend_tests)
-gtest_discover_tests(aramis_skill_backend_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill;osmesa" TIMEOUT 600)
+aramis_discover_tests(aramis_skill_backend_tests "skill." 600 skill osmesa)
 # The 30-scene acceptance run (about a minute on the shared 2-core machine): label slow.
 add_executable(aramis_skill_apply_slow_tests ../unit/test_main.cpp apply_acceptance_test.cpp apply_vobs_diagnostic_test.cpp
   apply_fluid_diagnostic_test.cpp apply_scene_diagnostic_test.cpp)
 target_link_libraries(aramis_skill_apply_slow_tests PRIVATE aramis_core GTest::gtest)
 aramis_warnings(aramis_skill_apply_slow_tests)
-gtest_discover_tests(aramis_skill_apply_slow_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill;slow" TIMEOUT 1200)
+aramis_discover_tests(aramis_skill_apply_slow_tests "skill." 1200 skill slow)
 
 if(ARAMIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)

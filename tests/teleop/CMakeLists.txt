@@ -10,11 +10,11 @@ target_link_libraries(aramis_teleop_cli_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_teleop_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_teleop_cli_tests aramis-cli)
 aramis_warnings(aramis_teleop_cli_tests)
-gtest_discover_tests(aramis_teleop_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "teleop;cli")
+aramis_discover_tests(aramis_teleop_cli_tests "" 600 teleop cli)
 
 # "Measure forces" through the real simulated chain (aramis-simamp -> aramis-forced -> UDP -> ControlUnit).
 add_executable(aramis_teleop_force_tests ../unit/test_main.cpp force_chain_test.cpp)
 target_link_libraries(aramis_teleop_force_tests PRIVATE aramis_core GTest::gtest)
 add_dependencies(aramis_teleop_force_tests aramis-simamp aramis-forced)
 aramis_warnings(aramis_teleop_force_tests)
-gtest_discover_tests(aramis_teleop_force_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "teleop;devices" TIMEOUT 60)
+aramis_discover_tests(aramis_teleop_force_tests "" 60 teleop devices)
