@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 #include "aramis/fluid/particle_tracer.hpp"
 #include "aramis/fluid/path_detour.hpp"

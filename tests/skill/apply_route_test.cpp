@@ -35,6 +35,20 @@ class SkillApplyRoute : public ::testing::Test {
     const Scene s = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
     return Instantiator(learned_->task, settings).apply(learned_->knowledge, s);
   }
+  // Scene i instantiated with the task's settings: every criterion met.
+  static SkillResult applied(int i) {
+    const SceneSpec spec = scene(i);
+    SkillResult r = apply(spec, learned_->settings, "scene" + std::to_string(i));
+    EXPECT_TRUE(r.ok) << r.reason;
+    if (r.ok) expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene " + std::to_string(i));
+    return r;
+  }
+  // Scene i with a mechanism switched off (`off`): refused, the reason naming every one of `names`.
+  static void expectRefusedWithout(int i, const ApplySettings& off, const std::vector<std::string>& names) {
+    const SkillResult refused = apply(scene(i), off, "scene" + std::to_string(i) + "_off");
+    ASSERT_FALSE(refused.ok);
+    for (const std::string& name : names) EXPECT_NE(refused.reason.find(name), std::string::npos) << refused.reason;
+  }
   static fs::path* dir_;
   static LearnedSkill* learned_;
 };
@@ -145,10 +159,8 @@ Box shaftBox(const kin::TrocarKinematics& trocar, const kin::Transform& basis_T_
 // camera's at every sample, while along the straight move between the same two poses they overlap; with detours
 // switched off the scene is refused naming that pair.
 TEST_F(SkillApplyRoute, LinkMoveIsLedRoundAnotherInstrumentsShaft) {
-  const SceneSpec spec = scene(26);
-  const SkillResult r = apply(spec, learned_->settings, "scene26");
-  ASSERT_TRUE(r.ok) << r.reason;
-  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 26");
+  const SkillResult r = applied(26);
+  ASSERT_TRUE(r.ok);
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Track& right = setup.track(1);
   const Track& camera = setup.track(4);
@@ -178,9 +190,7 @@ TEST_F(SkillApplyRoute, LinkMoveIsLedRoundAnotherInstrumentsShaft) {
   EXPECT_LE(straight, 0.0) << "the straight link move would not have touched the camera's shaft";
   ApplySettings off = learned_->settings;
   off.link_detour_mm = 0.0;
-  const SkillResult refused = apply(spec, off, "scene26_off");
-  ASSERT_FALSE(refused.ok);
-  EXPECT_NE(refused.reason.find("right.shaft / camera.shaft"), std::string::npos) << refused.reason;
+  expectRefusedWithout(26, off, {"right.shaft / camera.shaft"});
 }
 
 // The smallest gap between the right and the left shaft boxes over the instantiated skill (test's own trocar
@@ -208,17 +218,12 @@ double closestShafts(const io::Recording& rec) {
 // winding number by the test's own code), the two shaft boxes apart at every sample by the test's own
 // separating-axis test, and without the hold-back (sync_retract_mm 0) the scene refused naming the two shafts.
 TEST_F(SkillApplyRoute, SyncPartnerHeldBackAlongItsJawAxisKeepsTheShaftsApart) {
-  const SceneSpec spec = scene(18);
-  const SkillResult r = apply(spec, learned_->settings, "scene18");
-  ASSERT_TRUE(r.ok) << r.reason;
-  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 18");
+  const SkillResult r = applied(18);
+  ASSERT_TRUE(r.ok);
   EXPECT_GT(closestShafts(r.recording), 0.0);
   ApplySettings off = learned_->settings;
   off.sync_retract_mm = 0.0;
-  const SkillResult refused = apply(spec, off, "scene18_off");
-  ASSERT_FALSE(refused.ok);
-  EXPECT_NE(refused.reason.find("tasklet 1.3 (2d)"), std::string::npos) << refused.reason;
-  EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
+  expectRefusedWithout(18, off, {"tasklet 1.3 (2d)", "right.shaft / left.shaft"});
 }
 
 // Scene 13: while the left jaw goes to the thread end (2.3) its shaft sweeps into the right shaft, which rests over
@@ -226,17 +231,13 @@ TEST_F(SkillApplyRoute, SyncPartnerHeldBackAlongItsJawAxisKeepsTheShaftsApart) {
 // their middle (their learned ends kept). Checked: every criterion, the shaft boxes apart at every sample, and
 // with neither detours nor the hold-back the scene refused naming the two shafts.
 TEST_F(SkillApplyRoute, LinearMoveIsLedRoundThePartnersShaft) {
-  const SceneSpec spec = scene(13);
-  const SkillResult r = apply(spec, learned_->settings, "scene13");
-  ASSERT_TRUE(r.ok) << r.reason;
-  expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 13");
+  const SkillResult r = applied(13);
+  ASSERT_TRUE(r.ok);
   EXPECT_GT(closestShafts(r.recording), 0.0);
   ApplySettings off = learned_->settings;
   off.link_detour_mm = 0.0;
   off.sync_retract_mm = 0.0;
-  const SkillResult refused = apply(spec, off, "scene13_off");
-  ASSERT_FALSE(refused.ok);
-  EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
+  expectRefusedWithout(13, off, {"right.shaft / left.shaft"});
 }
 
 }  // namespace
