@@ -200,6 +200,7 @@ class Search {
     dfs(0, 0.0);
     Decomposition d;
     d.nodes = nodes_;
+    d.trace = trace();
     if (!best_.empty()) {
       d.accepted = true;
       for (const auto& [ref, span] : best_) d.primitives.push_back(span);
@@ -279,11 +280,39 @@ class Search {
     return {};
   }
 
-  void fail(std::size_t depth, const std::string& why) {
+  void fail(std::size_t depth, const std::string& why, double from_t) {
     if (failure_.empty() || depth > failure_depth_) {
       failure_depth_ = depth;
       failure_ = why;
+      stopped_at_ = order_[depth]->id;
+      stopped_from_ = from_t;
     }
+  }
+
+  // Remembers a weighed candidate (its first visit) for the trace.
+  void note(const TaskletRef& id, const Candidate& c, bool ok, double cost, const std::string& detail) {
+    auto& list = weighed_[id];
+    for (const CandidateTrace& w : list)
+      if (std::abs(w.t1 - c.t1) < 1e-9) return;
+    list.push_back({c.t1, c.type, ok, cost, detail});
+  }
+
+  SearchTrace trace() const {
+    SearchTrace tr;
+    tr.stopped_at = best_.empty() ? stopped_at_ : TaskletRef{};
+    tr.stopped_from_t = best_.empty() ? stopped_from_ : 0.0;
+    for (const TaskletDef* d : order_) {
+      TaskletTrace t{d->id, {}, false, 0.0};
+      if (const auto it = weighed_.find(d->id); it != weighed_.end()) t.candidates = it->second;
+      std::sort(t.candidates.begin(), t.candidates.end(),
+                [](const CandidateTrace& a, const CandidateTrace& b) { return a.t1 < b.t1; });
+      if (const auto it = best_.find(d->id); it != best_.end()) {
+        t.chosen = true;
+        t.chosen_t1 = it->second.t1;
+      }
+      tr.tasklets.push_back(std::move(t));
+    }
+    return tr;
   }
 
   void dfs(std::size_t k, double cost) {
@@ -299,9 +328,11 @@ class Search {
     const auto [t0, motion_t0] = startOf(d);
     const std::vector<Candidate> cands = candidates(d, t0);
     if (cands.empty()) {
-      fail(k, label(d) + ": missing event " + toString(d.end == EventType::kSynced ? EventType::kSynced : d.end) +
-                  " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" + fmt(demo_.spans.at(d.id.track).t1, 6) +
-                  " s)");
+      fail(k,
+           label(d) + ": missing event " + toString(d.end == EventType::kSynced ? EventType::kSynced : d.end) +
+               " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" + fmt(demo_.spans.at(d.id.track).t1, 6) +
+               " s)",
+           motion_t0);
       return;
     }
     struct Option {
@@ -323,6 +354,7 @@ class Search {
       } else {
         failure = relationFailure(span);
       }
+      note(d.id, c, failure.empty(), check.cost, failure.empty() ? check.detail : failure);
       if (!failure.empty()) {
         if (first_failure.empty() || first_failure.find("shorter than") != std::string::npos)
           first_failure = failure + " (candidate end " + toString(c.type) + " at t=" + fmt(c.t1, 6) + " s)";
@@ -334,7 +366,7 @@ class Search {
       options.push_back({span, span.cost});
     }
     if (options.empty()) {
-      fail(k, label(d) + ": " + first_failure);
+      fail(k, label(d) + ": " + first_failure, motion_t0);
       return;
     }
     std::stable_sort(options.begin(), options.end(), [](const Option& a, const Option& b) { return a.cost < b.cost; });
@@ -355,6 +387,9 @@ class Search {
   std::size_t nodes_ = 0;
   std::size_t failure_depth_ = 0;
   std::string failure_;
+  TaskletRef stopped_at_;
+  double stopped_from_ = 0.0;
+  std::map<TaskletRef, std::vector<CandidateTrace>> weighed_;
   std::map<std::tuple<TaskletRef, std::size_t, std::size_t>, TaskletCheck> cache_;
 };
 

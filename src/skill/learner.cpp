@@ -12,13 +12,15 @@ LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording
     out.reason = prepared.reason;
     return out;
   }
-  out.decomposition = decompose(task, prepared.prepared);
+  out.prepared = prepared.prepared;
+  out.prepared_ok = true;
+  out.decomposition = decompose(task, out.prepared);
   if (!out.decomposition.accepted) {
     out.reason = out.decomposition.reason;
     return out;
   }
   for (const PrimitiveSpan& p : out.decomposition.primitives)
-    out.features.push_back(extractFeatures(task, prepared.prepared, p, out.decomposition.primitives));
+    out.features.push_back(extractFeatures(task, out.prepared, p, out.decomposition.primitives));
   out.accepted = true;
   return out;
 }

@@ -25,11 +25,33 @@ struct PrimitiveSpan {
   std::string why;  // what was checked, with the figures
 };
 
+// What the search weighed for one tasklet (the learning panel's time line, reports).
+struct CandidateTrace {
+  double t1 = 0.0;  // candidate end, CSV time base
+  EventType type = EventType::kNone;
+  bool ok = false;      // passed the tasklet's own checks and the relations (at its first visit)
+  double cost = 0.0;    // its cost where ok
+  std::string detail;   // the figures, or what failed
+};
+struct TaskletTrace {
+  TaskletRef id;
+  std::vector<CandidateTrace> candidates;  // every distinct end weighed, by time
+  bool chosen = false;                     // part of the accepted decomposition
+  double chosen_t1 = 0.0;
+};
+struct SearchTrace {
+  std::vector<TaskletTrace> tasklets;  // in search order
+  // Rejection: the deepest tasklet the search reached, and the time it searched from.
+  TaskletRef stopped_at;
+  double stopped_from_t = 0.0;
+};
+
 struct Decomposition {
   bool accepted = false;
   std::string reason;                     // rejection: names track, tasklet and what failed
   std::vector<PrimitiveSpan> primitives;  // by track, then index
   std::size_t nodes = 0;                  // search nodes expanded
+  SearchTrace trace;                      // what was weighed (decompose only)
 };
 
 struct SearchOptions {

@@ -17,6 +17,8 @@ struct LearnOutcome {
   std::string reason;                    // rejected: names track, tasklet and what failed
   Decomposition decomposition;           // accepted: the primitives, by track then index
   std::vector<nlohmann::json> features;  // one per primitive, same order
+  Prepared prepared;                     // the resampled tracks, spans and detected events (when prepare passed)
+  bool prepared_ok = false;              // prepare passed (events and spans are set)
 };
 
 LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording);
