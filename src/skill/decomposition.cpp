@@ -189,6 +189,7 @@ std::vector<const TaskletDef*> searchOrder(const Task& task) {
 struct Candidate {
   double t1 = 0.0, t_leave = 0.0;
   EventType type = EventType::kNone;
+  double weakness = 0.0;  // clusters: see Event::weakness
 };
 
 class Search {
@@ -244,9 +245,20 @@ class Search {
       if (e > t0) out.push_back({e, e, EventType::kRecordingEnd});
       return out;
     }
-    for (const Event& e : demo_.events.at(d.id.track))
-      if (e.type == d.end && e.t > t0) out.push_back({e.t, e.t_leave, e.type});
+    const bool at_leave = task_.thresholds.cluster_time == ClusterTime::kLeave;
+    for (const Event& e : demo_.events.at(d.id.track)) {
+      const double end = e.type == EventType::kCluster && at_leave ? e.t_leave : e.t;
+      if (e.type == d.end && end > t0) out.push_back({end, e.t_leave, e.type, e.weakness});
+    }
     return out;
+  }
+
+  // Earlier candidates at least as strong as candidate i: the thesis takes the first event,
+  // so skipping one of those costs; skipping a weaker one (slow motion) does not.
+  static double strongerBefore(const std::vector<Candidate>& cands, std::size_t i) {
+    double n = 0.0;
+    for (std::size_t k = 0; k < i; ++k) n += cands[k].weakness <= cands[i].weakness + 1e-9 ? 1.0 : 0.0;
+    return n;
   }
 
   TaskletCheck cachedCheck(const TaskletDef& d, double t0, double t1) {
@@ -330,8 +342,7 @@ class Search {
     if (cands.empty()) {
       fail(k,
            label(d) + ": missing event " + toString(d.end == EventType::kSynced ? EventType::kSynced : d.end) +
-               " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" + fmt(demo_.spans.at(d.id.track).t1, 6) +
-               " s)",
+               " after t=" + fmt(motion_t0, 6) + " s (track ends at t=" + fmt(demo_.spans.at(d.id.track).t1, 6) + " s)",
            motion_t0);
       return;
     }
@@ -360,7 +371,7 @@ class Search {
           first_failure = failure + " (candidate end " + toString(c.type) + " at t=" + fmt(c.t1, 6) + " s)";
         continue;
       }
-      span.cost = check.cost + opt_.earliness_weight * static_cast<double>(i);
+      span.cost = check.cost + opt_.weakness_weight * c.weakness + opt_.earliness_weight * strongerBefore(cands, i);
       span.why = "end " + std::string(toString(c.type)) + " at t=" + fmt(c.t1, 6) + " s (candidate " +
                  std::to_string(i + 1) + " of " + std::to_string(cands.size()) + "): " + check.detail;
       options.push_back({span, span.cost});
@@ -399,8 +410,29 @@ Decomposition decompose(const Task& task, const Prepared& demo, const SearchOpti
   return Search(task, demo, options).run();
 }
 
+namespace {
+
+// The plain thesis events of a track: clusters by the single-radius rule around the window's
+// first sample, the other events as detected.
+std::vector<Event> greedyEvents(const Task& task, const Prepared& demo, int track) {
+  Thresholds th = task.thresholds;
+  th.cluster_reference = ClusterReference::kFirstSample;
+  const TrackSpan span = demo.spans.at(track);
+  std::vector<Event> out;
+  for (const Event& e : demo.events.at(track))
+    if (e.type != EventType::kCluster) out.push_back(e);
+  for (const Event& e : plainClusters(demo.signals.at(track), th, th.cluster_radius_mm))
+    if (e.t > span.t0 + 1e-9 && e.t <= span.t1 + 1e-9) out.push_back(e);
+  std::stable_sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+  return out;
+}
+
+}  // namespace
+
 Decomposition decomposeGreedy(const Task& task, const Prepared& demo) {
   Decomposition out;
+  std::map<int, std::vector<Event>> events;
+  for (const auto& [track, list] : demo.events) events[track] = greedyEvents(task, demo, track);
   std::map<TaskletRef, PrimitiveSpan> assigned;
   for (const TaskletDef* d : searchOrder(task)) {
     double t0 = demo.spans.at(d->id.track).t0;
@@ -417,7 +449,7 @@ Decomposition decomposeGreedy(const Task& task, const Prepared& demo) {
       span.t1 = span.t_leave = demo.spans.at(d->id.track).t1;
       found = span.t1 > t0;
     } else {
-      for (const Event& e : demo.events.at(d->id.track))
+      for (const Event& e : events.at(d->id.track))
         if (e.type == d->end && e.t > t0) {
           span.t1 = e.t;
           span.t_leave = e.t_leave;

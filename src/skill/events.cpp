@@ -62,18 +62,29 @@ Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& raw, co
   return s;
 }
 
-std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
-  std::vector<Event> out;
+namespace {
+
+// A stretch [first, last] of grid indices.
+struct Stretch {
+  std::size_t first = 0, last = 0;
+};
+
+// Marks every window of w + 1 samples whose points lie within `radius` of its reference
+// point and merges the marked samples into stretches.
+std::vector<Stretch> markedStretches(const Signal& s, std::size_t w, double radius, ClusterReference ref) {
   const std::size_t n = s.size();
-  const auto w = static_cast<std::size_t>(std::ceil(th.cluster_min_s / s.dt));
+  std::vector<Stretch> out;
   if (n <= w) return out;
   std::vector<char> marked(n, 0);
   for (std::size_t i = 0; i + w < n; ++i) {
-    Eigen::Vector3d c = Eigen::Vector3d::Zero();
-    for (std::size_t k = i; k <= i + w; ++k) c += s.p[k];
-    c /= static_cast<double>(w + 1);
+    Eigen::Vector3d c = s.p[i];
+    if (ref == ClusterReference::kCentroid) {
+      c.setZero();
+      for (std::size_t k = i; k <= i + w; ++k) c += s.p[k];
+      c /= static_cast<double>(w + 1);
+    }
     bool inside = true;
-    for (std::size_t k = i; k <= i + w && inside; ++k) inside = (s.p[k] - c).norm() <= th.cluster_radius_mm;
+    for (std::size_t k = i; k <= i + w && inside; ++k) inside = (s.p[k] - c).norm() <= radius;
     if (inside)
       std::fill(marked.begin() + static_cast<std::ptrdiff_t>(i),
                 marked.begin() + static_cast<std::ptrdiff_t>(i + w + 1), 1);
@@ -85,9 +96,47 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
     }
     std::size_t j = i;
     while (j + 1 < n && marked[j + 1]) ++j;
-    out.push_back({EventType::kCluster, s.t[i], s.t[j]});
+    out.push_back({i, j});
     i = j + 1;
   }
+  return out;
+}
+
+std::size_t windowSamples(const Signal& s, const Thresholds& th) {
+  return static_cast<std::size_t>(std::ceil(th.cluster_min_s / s.dt - 1e-9));
+}
+
+bool holdsAny(const std::vector<Stretch>& finer, const Stretch& r) {
+  return std::any_of(finer.begin(), finer.end(),
+                     [&](const Stretch& f) { return f.first <= r.last && f.last >= r.first; });
+}
+
+}  // namespace
+
+std::vector<Event> plainClusters(const Signal& s, const Thresholds& th, double radius_mm) {
+  std::vector<Event> out;
+  for (const Stretch& r : markedStretches(s, windowSamples(s, th), radius_mm, th.cluster_reference))
+    out.push_back({EventType::kCluster, s.t[r.first], s.t[r.last], 0.0});
+  return out;
+}
+
+std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
+  const std::size_t w = windowSamples(s, th);
+  const int levels = std::max(th.cluster_levels, 1);
+  std::vector<std::vector<Stretch>> at(static_cast<std::size_t>(levels));
+  for (int k = 0; k < levels; ++k)
+    at[static_cast<std::size_t>(k)] =
+        markedStretches(s, w, th.cluster_radius_mm / std::pow(2.0, k), th.cluster_reference);
+  std::vector<Event> out;
+  for (int k = 0; k < levels; ++k) {
+    const auto& here = at[static_cast<std::size_t>(k)];
+    const bool finest = k + 1 == levels;
+    const double weakness = levels > 1 ? static_cast<double>(levels - 1 - k) / (levels - 1) : 0.0;
+    for (const Stretch& r : here)
+      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r))
+        out.push_back({EventType::kCluster, s.t[r.first], s.t[r.last], weakness});
+  }
+  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
   return out;
 }
 
@@ -121,6 +170,43 @@ int tolerantRun(const std::vector<Step>& steps, std::ptrdiff_t j, int way, int d
     }
   }
   return count;
+}
+
+// How far the angle at k stands out over [lo, hi] on the side of an extremum of sign dir.
+double prominence(const std::vector<double>& angle, std::size_t k, std::size_t lo, std::size_t hi, int dir) {
+  double far = angle[k];
+  for (std::size_t i = lo; i <= hi; ++i) far = dir > 0 ? std::min(far, angle[i]) : std::max(far, angle[i]);
+  return dir * (angle[k] - far);
+}
+
+// The second reading of "extremum of the angle": a vertex that is the extreme angle within
+// turn_runs steps on both sides and stands out by turn_prominence_rad on each side. A
+// corner (the tip coming down onto the contact and winding on at once) turns in two or
+// three big steps, so it never shows ten ascents, yet it is the turn the task means; a
+// smooth turn is found by both readings. Added where no event of the first reading lies
+// within turn_runs steps; the tasklet patterns decide among them.
+void addSharpTurns(const std::vector<double>& angle, const std::vector<double>& times, const Thresholds& th,
+                   std::vector<Event>& out) {
+  const auto w = static_cast<std::size_t>(th.turn_runs);
+  if (angle.size() < 2 * w + 1) return;
+  const std::size_t first_rule = out.size();
+  std::vector<std::size_t> found;
+  for (std::size_t k = w; k + w < angle.size(); ++k)
+    for (int dir : {1, -1}) {
+      if (prominence(angle, k, k - w, k + w, -dir) > 0.0) continue;  // not the extreme of its window
+      if (std::min(prominence(angle, k, k - w, k, dir), prominence(angle, k, k, k + w, dir)) < th.turn_prominence_rad)
+        continue;
+      if (!found.empty() && k - found.back() <= w) continue;
+      found.push_back(k);
+    }
+  for (std::size_t k : found) {
+    const double t = times[std::min(k, times.size() - 1)];
+    const double reach = times[std::min(k + w, times.size() - 1)] - times[k > w ? k - w : 0];
+    const bool near_rule = std::any_of(out.begin(), out.begin() + static_cast<std::ptrdiff_t>(first_rule),
+                                       [&](const Event& e) { return std::abs(e.t - t) <= 0.5 * reach; });
+    if (!near_rule) out.push_back({EventType::kTurningPoint, t, t, 0.0});
+  }
+  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
 }
 
 }  // namespace
@@ -177,6 +263,7 @@ std::vector<Event> turningPoints(const Signal& s, const Eigen::Vector3d& up, con
     out.push_back({EventType::kTurningPoint, times[std::min(vertex, times.size() - 1)],
                    times[std::min(vertex, times.size() - 1)]});
   }
+  addSharpTurns(angle, times, th, out);
   return out;
 }
 
@@ -201,10 +288,36 @@ namespace {
 
 int gripAt(const Signal& s, double time) { return s.grip[s.index(time)]; }
 
-const Event* clusterAt(const std::vector<Event>& clusters, double time, double slack) {
-  for (const Event& c : clusters)
-    if (c.t <= time + slack && c.t_leave >= time - slack) return &c;
-  return nullptr;
+// The finest cluster radius: a tip within it of a point has not moved off it.
+double stillRadius(const Thresholds& th) {
+  return th.cluster_radius_mm / std::pow(2.0, std::max(th.cluster_levels, 1) - 1);
+}
+
+// Leaving the leading idle chunk: the tip first goes further than cluster_radius_mm from
+// where it is at `from`; the departure is the last instant before that at which it was
+// still within the finest radius of that point. No window length or speed is involved, so
+// slow and fast first motions leave at the same place.
+double departure(const Signal& s, double from, const Thresholds& th) {
+  const std::size_t i0 = s.index(from);
+  std::size_t exit = i0;
+  while (exit + 1 < s.size() && (s.p[exit] - s.p[i0]).norm() <= th.cluster_radius_mm) ++exit;
+  std::size_t still = i0;
+  for (std::size_t i = i0; i < exit; ++i)
+    if ((s.p[i] - s.p[i0]).norm() <= stillRadius(th)) still = i;
+  return s.t[still];
+}
+
+// Arriving in the trailing idle chunk: the mirror image of departure() from the last
+// sample; the recording's end where the tip rests there for less than cluster_min_s.
+double arrival(const Signal& s, const Thresholds& th) {
+  const std::size_t last = s.size() - 1;
+  std::size_t entry = last;
+  while (entry > 0 && (s.p[entry - 1] - s.p[last]).norm() <= th.cluster_radius_mm) --entry;
+  std::size_t still = last;
+  for (std::size_t i = last + 1; i-- > entry;)
+    if ((s.p[i] - s.p[last]).norm() <= stillRadius(th)) still = i;
+  if (s.t[last] - s.t[entry] < th.cluster_min_s) return s.t[last];
+  return s.t[still];
 }
 
 }  // namespace
@@ -254,11 +367,9 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
   pr.condition_t = held_since;
   for (int id : learned) {
     const Signal& s = pr.signals[id];
-    const std::vector<Event> clusters = movementClusters(s, th);
     TrackSpan span{std::max(held_since, s.t.front()), s.t.back()};
-    if (const Event* c = clusterAt(clusters, span.t0, s.dt)) span.t0 = std::max(span.t0, c->t_leave);
-    if (!clusters.empty() && clusters.back().t_leave >= s.t.back() - s.dt && clusters.back().t > span.t0)
-      span.t1 = clusters.back().t;
+    span.t0 = departure(s, span.t0, th);
+    span.t1 = std::max(arrival(s, th), span.t0);
     // The trailing chunk never swallows a gripper change: a slow last motion that merged
     // with the final rest then ends with the recording.
     for (const Event& g : gripChanges(s))

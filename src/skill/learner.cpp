@@ -28,8 +28,12 @@ LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording
 nlohmann::ordered_json primitivesJson(const Decomposition& d) {
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (const PrimitiveSpan& p : d.primitives)
-    list.push_back(
-        {{"track", p.id.track}, {"index", p.id.index}, {"type", toString(p.type)}, {"t0", p.t0}, {"t1", p.t1}});
+    list.push_back({{"track", p.id.track},
+                    {"index", p.id.index},
+                    {"type", toString(p.type)},
+                    {"t0", p.t0},
+                    {"t1", p.t1},
+                    {"why", p.why}});
   return list;
 }
 

@@ -128,12 +128,33 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
   return def;
 }
 
+// The cluster keys whose choice the decomposition must not hinge on (docs/formats/task.md).
+void parseClusterChoices(const JsonReader& r, Thresholds& t) {
+  t.cluster_levels = static_cast<int>(r.number("cluster_levels", t.cluster_levels));
+  if (t.cluster_levels < 1 || t.cluster_levels > 8) r.child("cluster_levels").fail("must be 1 .. 8");
+  const std::string ref = r.string("cluster_reference", "centroid");
+  if (ref == "centroid")
+    t.cluster_reference = ClusterReference::kCentroid;
+  else if (ref == "first_sample")
+    t.cluster_reference = ClusterReference::kFirstSample;
+  else
+    r.child("cluster_reference").fail("expected \"centroid\" or \"first_sample\", got \"" + ref + "\"");
+  const std::string when = r.string("cluster_time", "arrival");
+  if (when == "arrival")
+    t.cluster_time = ClusterTime::kArrival;
+  else if (when == "leave")
+    t.cluster_time = ClusterTime::kLeave;
+  else
+    r.child("cluster_time").fail("expected \"arrival\" or \"leave\", got \"" + when + "\"");
+}
+
 void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (!r.raw().is_object()) r.fail("expected an object");
   static const std::set<std::string> known = {
-      "cluster_radius_mm",    "cluster_min_s",    "turn_runs",          "turn_disturbances", "turn_step_mm",
-      "turn_epsilon_rad",     "tremor_sigma_s",   "resample_dt_s",      "grip_level",        "plane_rms_mm",
-      "linear_max_deviation", "sync_tolerance_s", "before_tolerance_s", "initial_hold_s",    "resample_points"};
+      "cluster_radius_mm",    "cluster_min_s",     "turn_runs",          "turn_disturbances",  "turn_step_mm",
+      "turn_epsilon_rad",     "tremor_sigma_s",    "resample_dt_s",      "grip_level",         "plane_rms_mm",
+      "linear_max_deviation", "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s",     "resample_points",
+      "cluster_levels",       "cluster_reference", "cluster_time",       "turn_prominence_rad"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
   auto positive = [&](const char* key, double& v) {
@@ -144,6 +165,7 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
   positive("cluster_min_s", t.cluster_min_s);
   positive("turn_step_mm", t.turn_step_mm);
   positive("turn_epsilon_rad", t.turn_epsilon_rad);
+  positive("turn_prominence_rad", t.turn_prominence_rad);
   positive("tremor_sigma_s", t.tremor_sigma_s);
   positive("resample_dt_s", t.resample_dt_s);
   positive("grip_level", t.grip_level);
@@ -158,6 +180,7 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (t.turn_runs < 2) r.child("turn_runs").fail("must be at least 2");
   if (t.turn_disturbances < 0) r.child("turn_disturbances").fail("must not be negative");
   if (t.resample_points < 8) r.child("resample_points").fail("must be at least 8");
+  parseClusterChoices(r, t);
   if (t.resample_dt_s > 0.05) r.child("resample_dt_s").fail("must be at most 0.05 s");
 }
 

@@ -29,9 +29,9 @@ struct PrimitiveSpan {
 struct CandidateTrace {
   double t1 = 0.0;  // candidate end, CSV time base
   EventType type = EventType::kNone;
-  bool ok = false;      // passed the tasklet's own checks and the relations (at its first visit)
-  double cost = 0.0;    // its cost where ok
-  std::string detail;   // the figures, or what failed
+  bool ok = false;     // passed the tasklet's own checks and the relations (at its first visit)
+  double cost = 0.0;   // its cost where ok
+  std::string detail;  // the figures, or what failed
 };
 struct TaskletTrace {
   TaskletRef id;
@@ -57,6 +57,7 @@ struct Decomposition {
 struct SearchOptions {
   std::size_t max_nodes = 20000;
   double earliness_weight = 0.05;  // tie-break towards earlier events (the thesis' preference)
+  double weakness_weight = 1.0;    // a cluster found only at the coarse radii (slow motion) costs this much more
 };
 
 Decomposition decompose(const Task& task, const Prepared& demo, const SearchOptions& options = {});

@@ -33,14 +33,25 @@ Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& samples
 
 struct Event {
   EventType type = EventType::kNone;
-  double t = 0.0;        // the event instant (clusters: arrival, when the tip comes to rest)
-  double t_leave = 0.0;  // clusters: when the tip moves on; else = t
+  double t = 0.0;         // the event instant (clusters: arrival, when the tip comes to rest)
+  double t_leave = 0.0;   // clusters: when the tip moves on; else = t
+  double weakness = 0.0;  // clusters: 0 a rest at every scale, 1 found only at cluster_radius_mm (slow motion)
   std::string str() const;
 };
 
-// Stretches where the tip stays within cluster_radius_mm for more than cluster_min_s,
-// merged into one event each.
+// Movement clusters, over-detected on purpose (thesis 5.8: sensitivity first). Windows of
+// cluster_min_s whose points lie within a radius of their reference point (the window's
+// centroid or its first sample, Thresholds::cluster_reference) are marked at the radii
+// cluster_radius_mm / 2^k, k = 0 .. cluster_levels - 1; marked windows merge into stretches.
+// At 1.5 mm a slow motion (up to 2r / cluster_min_s = 15 mm/s) is one long stretch that
+// swallows the real stops inside it; at the finer radii it falls apart into the rests. The
+// events are the leaves of that nesting: every stretch that holds no finer one, with
+// `weakness` k-from-the-finest over levels - 1, so a real rest weighs 0 and a slowly
+// moving stretch 1. The search (decomposition.hpp) lets the tasklet patterns decide.
 std::vector<Event> movementClusters(const Signal& s, const Thresholds& th);
+// The thesis' single-radius rule (stretches of windows within cluster_radius_mm of the
+// reference point, merged): the greedy scan's events and the idle chunks.
+std::vector<Event> plainClusters(const Signal& s, const Thresholds& th, double radius_mm);
 std::vector<Event> gripChanges(const Signal& s);
 // Extrema of the angle between consecutive displacement vectors (arc-length steps of
 // turn_step_mm) and `up`: >= turn_runs ascents then descents (or the reverse), with at
