@@ -245,11 +245,8 @@ class Search {
       if (e > t0) out.push_back({e, e, EventType::kRecordingEnd});
       return out;
     }
-    const bool at_leave = task_.thresholds.cluster_time == ClusterTime::kLeave;
-    for (const Event& e : demo_.events.at(d.id.track)) {
-      const double end = e.type == EventType::kCluster && at_leave ? e.t_leave : e.t;
-      if (e.type == d.end && end > t0) out.push_back({end, e.t_leave, e.type, e.weakness});
-    }
+    for (const Event& e : demo_.events.at(d.id.track))
+      if (e.type == d.end && e.t > t0) out.push_back({e.t, e.t_leave, e.type, e.weakness});
     return out;
   }
 

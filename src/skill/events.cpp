@@ -57,7 +57,8 @@ Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& raw, co
     s.p.emplace_back(p / w);
     s.f.emplace_back(f / w);
     s.q.push_back(raw[nearest].orientation);
-    s.grip.push_back(raw[step].grip > th.grip_level ? 1 : 0);
+    // The nearest sample: a change shows half way between the samples either side of it.
+    s.grip.push_back(raw[nearest].grip > th.grip_level ? 1 : 0);
   }
   return s;
 }

@@ -128,7 +128,7 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
   return def;
 }
 
-// The cluster keys whose choice the decomposition must not hinge on (docs/formats/task.md).
+// The cluster keys of the multi-radius detection (docs/formats/task.md); the result must not hinge on them.
 void parseClusterChoices(const JsonReader& r, Thresholds& t) {
   t.cluster_levels = static_cast<int>(r.number("cluster_levels", t.cluster_levels));
   if (t.cluster_levels < 1 || t.cluster_levels > 8) r.child("cluster_levels").fail("must be 1 .. 8");
@@ -139,13 +139,6 @@ void parseClusterChoices(const JsonReader& r, Thresholds& t) {
     t.cluster_reference = ClusterReference::kFirstSample;
   else
     r.child("cluster_reference").fail("expected \"centroid\" or \"first_sample\", got \"" + ref + "\"");
-  const std::string when = r.string("cluster_time", "arrival");
-  if (when == "arrival")
-    t.cluster_time = ClusterTime::kArrival;
-  else if (when == "leave")
-    t.cluster_time = ClusterTime::kLeave;
-  else
-    r.child("cluster_time").fail("expected \"arrival\" or \"leave\", got \"" + when + "\"");
 }
 
 void parseThresholds(const JsonReader& r, Thresholds& t) {
@@ -154,7 +147,7 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
       "cluster_radius_mm",    "cluster_min_s",     "turn_runs",          "turn_disturbances",  "turn_step_mm",
       "turn_epsilon_rad",     "tremor_sigma_s",    "resample_dt_s",      "grip_level",         "plane_rms_mm",
       "linear_max_deviation", "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s",     "resample_points",
-      "cluster_levels",       "cluster_reference", "cluster_time",       "turn_prominence_rad"};
+      "cluster_levels",       "cluster_reference", "turn_prominence_rad"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
   auto positive = [&](const char* key, double& v) {

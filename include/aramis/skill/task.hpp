@@ -57,14 +57,12 @@ struct Relation {
 
 // Detection and checking thresholds (thesis 5.7.1 defaults), in time and distance units.
 enum class ClusterReference { kCentroid, kFirstSample };  // the point a cluster window's radius is measured from
-enum class ClusterTime { kArrival, kLeave };              // which instant of a cluster ends a tasklet
 
 struct Thresholds {
   double cluster_radius_mm = 1.5;
   double cluster_min_s = 0.2;
   int cluster_levels = 4;  // radii cluster_radius_mm / 2^k searched (events.hpp movementClusters)
   ClusterReference cluster_reference = ClusterReference::kCentroid;
-  ClusterTime cluster_time = ClusterTime::kArrival;
   int turn_runs = 10;
   int turn_disturbances = 3;
   double turn_step_mm = 1.0;           // arc-length resampling step of the turning-point search
