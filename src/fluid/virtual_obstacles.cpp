@@ -136,7 +136,7 @@ class ReachBalls {
 }  // namespace
 
 VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
-                                               VobsPairs pairs)
+                                               VobsPairs pairs, const VobsAllowedPair& allowed)
     : cells_(plane.cells()), sub_(sub) {
   if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
   if (cells_ * sub_ > 4096) throw std::invalid_argument("at most 4096 samples per side");
@@ -275,6 +275,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       std::vector<int> js;
       for (std::size_t j = 0; j < others.size(); ++j)
         if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
+            !(allowed && allowed(model, mine, others[j]->part)) &&
             (pairs == VobsPairs::AllSelected ||
              reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
           js.push_back(static_cast<int>(j));

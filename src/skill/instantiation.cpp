@@ -225,6 +225,28 @@ double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
 
 }  // namespace
 
+// The first tasklet of a track that a hold-back of its sync tasklet k changes: the learned linear tasklet before it
+// (whose end is held back with it, heldBackBeforeSync), else k itself.
+std::size_t firstHeldBack(const TrackDef& track, std::size_t k) {
+  return k > 0 && track.tasklets[k - 1].type == TaskletType::kLinear ? k - 1 : k;
+}
+
+// Instantiates the track's tasklets from index `from` on again, from where the tasklet before it ends.
+void reinstantiateFrom(Context& c, const TrackDef& track, std::size_t from) {
+  TrackState state = c.initial.at(track.id);
+  if (from > 0) {
+    const TaskletInstance& prev = c.done.at(track.tasklets[from - 1].id.str());
+    state = endState(prev.main.empty() ? prev.lead_in : prev.main);
+  }
+  for (std::size_t j = from; j < track.tasklets.size(); ++j) {
+    const TaskletDef& d = track.tasklets[j];
+    TaskletInstance inst = instantiateOne(c, track, d, state);
+    inst.def = &d;
+    state = endState(inst.main.empty() ? inst.lead_in : inst.main);
+    c.done[d.id.str()] = std::move(inst);
+  }
+}
+
 bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model) {
   const auto shaft = [&](const collision::PartRef& r) {
     const std::string n = r.scene() ? std::string() : model.partName(r);
@@ -237,27 +259,19 @@ bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::Setup
     for (std::size_t k = 0; k < track->tasklets.size(); ++k) {
       const TaskletDef& def = track->tasklets[k];
       if (def.type != TaskletType::kSync) continue;
-      // While the sync tasklet runs (its link move included) or the tasklet after it, which starts where it ends.
+      // From where the track waits for the sync tasklet (the end of the linear tasklet before it; else the start
+      // of its link move) to the end of the tasklet after it, which starts where it ends.
       const TaskletInstance& i = c.done.at(def.id.str());
+      const std::size_t first = firstHeldBack(*track, k);
+      const double from = first < k ? c.done.at(track->tasklets[first].id.str()).end() : i.start - i.lead();
       const double until = k + 1 < track->tasklets.size() ? c.done.at(track->tasklets[k + 1].id.str()).end() : i.end();
-      if (e.t() < i.start - i.lead() - 1e-9 || e.t() > until + 1e-9) continue;
+      if (e.t() < from - 1e-9 || e.t() > until + 1e-9) continue;
       const bool later_2d = std::any_of(track->tasklets.begin() + static_cast<std::ptrdiff_t>(k), track->tasklets.end(),
                                         [](const TaskletDef& d) { return d.type == TaskletType::k2d; });
       double& retract = c.sync_retract_mm[def.id.str()];
       if (later_2d || retract + 2.0 > c.settings.sync_retract_mm + 1e-9) return false;
       retract += 2.0;
-      TrackState state = c.initial.at(id);
-      if (k > 0) {
-        const TaskletInstance& prev = c.done.at(track->tasklets[k - 1].id.str());
-        state = endState(prev.main.empty() ? prev.lead_in : prev.main);
-      }
-      for (std::size_t j = k; j < track->tasklets.size(); ++j) {
-        const TaskletDef& d = track->tasklets[j];
-        TaskletInstance inst = instantiateOne(c, *track, d, state);
-        inst.def = &d;
-        state = endState(inst.main.empty() ? inst.lead_in : inst.main);
-        c.done[d.id.str()] = std::move(inst);
-      }
+      reinstantiateFrom(c, *track, first);
       return true;
     }
   }

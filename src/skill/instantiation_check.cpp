@@ -114,15 +114,20 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   return joints;
 }
 
+bool endsWith(const std::string& n, const std::string& suffix) {
+  return n.size() >= suffix.size() && n.compare(n.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
 }  // namespace
 
+bool allowedWristContact(const ApplySettings& s, const collision::SetupCollisionModel& model,
+                         const collision::PartRef& a, const collision::PartRef& b) {
+  if (!s.instrument_contacts || !model.instrumentPart(a) || !model.instrumentPart(b)) return false;
+  return endsWith(model.partName(a), ".wrist") || endsWith(model.partName(b), ".wrist");
+}
+
 bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p) {
-  if (!c.settings.instrument_contacts || !model.instrumentPart(p.a) || !model.instrumentPart(p.b)) return false;
-  const auto wrist = [&](const collision::PartRef& r) {
-    const std::string n = model.partName(r);
-    return n.size() >= 6 && n.compare(n.size() - 6, 6, ".wrist") == 0;
-  };
-  return wrist(p.a) || wrist(p.b);
+  return allowedWristContact(c.settings, model, p.a, p.b);
 }
 
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {

@@ -177,6 +177,9 @@ TaskletInstance instantiateForce(Context& c, const TaskletDef& def, const TrackS
 TaskletInstance instantiateSync(Context& c, const TaskletDef& def, const TrackState& current);
 TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current);
 TaskletInstance instantiateProgrammed(Context& c, const TaskletDef& def, const TrackState& current);
+// Where a learned linear tasklet leads to a sync tasklet that is held back along its jaw axis (retractSyncAt): the
+// same hold-back for its end (the pose the track waits at for the sync), along x_V of its end orientation `q`.
+Vec heldBackBeforeSync(const Context& c, const TaskletDef& def, const Quat& q);
 // Tasklets whose geometry needs another tasklet first (sync partner, programmed target).
 std::vector<TaskletRef> geometryDependencies(const Context& c, const TaskletDef& def);
 
@@ -202,6 +205,10 @@ void checkSkill(const Context& c, const io::Recording& recording, const std::vec
 // Whether the settings allow this colliding pair: with apply.instrument_contacts, an instrument's wrist (the jaws)
 // touching another instrument (the thread wound round a jaw, a hand-over); shaft against shaft never.
 bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p);
+// The part of that rule that needs no boxes: with apply.instrument_contacts, an instrument's wrist against another
+// instrument. The virtual-obstacle maps leave these pairs out, as the final check allows them.
+bool allowedWristContact(const ApplySettings& s, const collision::SetupCollisionModel& model,
+                         const collision::PartRef& a, const collision::PartRef& b);
 
 // Leads the link move (a tasklet's lead-in) of a task track of the refusal's pair that runs at its time round the
 // collision: two straight moves via a point off the middle of the link, in 8 directions normal to it and at
@@ -213,10 +220,12 @@ bool allowedContact(const Context& c, const collision::SetupCollisionModel& mode
 bool detourLinkAt(Context& c, const CollisionRefusal& e, std::map<std::string, int>& detours);
 
 // Where the refusal is a shaft of a task track meeting another task track's shaft while one of them runs a sync
-// tasklet (the left jaw following the winding of 1.3): that sync tasklet is held back by 2 mm more along its jaw
-// axis x_V (at most apply.sync_retract_mm in all), which moves its shaft's end away from where the other shaft
-// crosses while leaving every winding number around the jaw axis unchanged (the axis is moved along itself); the
-// sync tasklet and the rest of its track are instantiated again. Returns false (nothing changed) otherwise.
+// tasklet (the left jaw following the winding of 1.3), waits for it at the end of the learned linear tasklet before
+// it (2.1: the right tip reaching the jaw at the end of 1.2), or runs the tasklet after it: that sync tasklet, and
+// the end of a learned linear tasklet before it, are held back by 2 mm more along the jaw axis x_V (at most
+// apply.sync_retract_mm in all), which moves the shaft's end away from where the other shaft crosses while leaving
+// every winding number around the jaw axis unchanged (the axis is moved along itself); those tasklets and the
+// rest of the track are instantiated again. Returns false (nothing changed) otherwise.
 bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model);
 
 // Milliseconds since t0 (the timing_ms entries of the result).

@@ -185,19 +185,31 @@ std::optional<Scene> otherWristScene(const Scene& scene, int track_id) {
 // arm passes from one branch to the other continuously (theta5 through 0), while the kernel keeps one branch and
 // finds the other side out of the joint limits (docs/skill.md "Status", scene 3).
 fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid::GridPlane& plane,
-                                 const fluid::Vec2& start, const fluid::Vec2& end, bool both_wrists) {
+                                 const fluid::Vec2& start, const fluid::Vec2& end, bool both_wrists,
+                                 bool without_allowed) {
   auto t = std::chrono::steady_clock::now();
   fluid::FlagGrid flags;
   // The kernel takes the robot branch from the track's scene pose; near a wrist singularity that branch need not
   // be the one the motion uses, so the track's pose is moved to where the primitive starts (its orientation kept).
   Scene scene = sceneWithStartPostures(c);
   scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
+  // With `without_allowed`, contacts the final check allows (an instrument's wrist against another instrument)
+  // make no obstacle.
+  const ApplySettings& settings = c.settings;
+  fluid::VobsAllowedPair allowed;
+  if (without_allowed)
+    allowed = [&settings](const collision::SetupCollisionModel& model, const collision::PartRef& mine,
+                          const collision::PartRef& other) {
+      return allowedWristContact(settings, model, mine, other);
+    };
+  const auto problem = [&](const Scene& s) {
+    return fluid::VirtualObstacleProblem(s, def.id.track, plane, c.settings.sub, fluid::VobsPairs::Reachable, allowed);
+  };
   try {
-    fluid::SampleMap samples = c.vobs(fluid::VirtualObstacleProblem(scene, def.id.track, plane, c.settings.sub));
+    fluid::SampleMap samples = c.vobs(problem(scene));
     if (both_wrists)
       if (const std::optional<Scene> other = otherWristScene(scene, def.id.track)) {
-        const fluid::SampleMap more =
-            c.vobs(fluid::VirtualObstacleProblem(*other, def.id.track, plane, c.settings.sub));
+        const fluid::SampleMap more = c.vobs(problem(*other));
         for (std::size_t i = 0; i < samples.size() && i < more.size(); ++i) samples[i] = samples[i] && more[i];
       }
     flags = fluid::obstacleCells(samples, plane.cells(), c.settings.sub);
@@ -262,12 +274,18 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
   const fluid::GridPlane plane = gridFor(l, c.settings);
   const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
-  fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, false);
+  fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, false, false);
   if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
     throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
   fluid::StirredRun run = stir(c, l, plane, flags);
   if (!run.accepted) {  // blocked for the start posture's wrist branch: both wrist branches (see above)
-    flags = obstacleCellsFor(c, def, plane, g0, g1, true);
+    flags = obstacleCellsFor(c, def, plane, g0, g1, true, false);
+    run = stir(c, l, plane, flags);
+  }
+  // Still blocked where the task allows instrument contacts: without the contacts the final check allows (with
+  // the other arms at their scene poses, the left wrist where it starts, not where the winding finds it).
+  if (!run.accepted && c.settings.instrument_contacts) {
+    flags = obstacleCellsFor(c, def, plane, g0, g1, true, true);
     run = stir(c, l, plane, flags);
   }
   if (!run.accepted) throw Refusal(describe(c.task, def.id) + ": " + whyNotCarried(c, plane, flags, run), def.id.track);

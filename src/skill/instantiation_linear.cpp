@@ -16,10 +16,17 @@ double safeDuration(const Context& c, double learned_s, double distance_mm) {
 
 }  // namespace
 
+Vec heldBackBeforeSync(const Context& c, const TaskletDef& def, const Quat& q) {
+  const TaskletDef* next = c.task.tasklet({def.id.track, def.id.index + 1});
+  if (!next || next->type != TaskletType::kSync) return Vec::Zero();
+  const auto it = c.sync_retract_mm.find(next->id.str());
+  return it == c.sync_retract_mm.end() ? Vec::Zero() : Vec(-it->second * (q * Vec::UnitX()));
+}
+
 TaskletInstance instantiateLinear(Context& c, const TaskletDef& def, const TrackState& current) {
   const nlohmann::json& k = c.learned(def);
-  const Vec p = c.toBasis(vecOf(k.at("end").at("p")));
   const Quat q = c.toBasis(quatOf(k.at("end").at("q")));
+  const Vec p = c.toBasis(vecOf(k.at("end").at("p"))) + heldBackBeforeSync(c, def, q);
   TaskletInstance inst;
   inst.main = straightMove(current, p, q, safeDuration(c, k.at("duration_s").get<double>(), (p - current.p).norm()));
   applyEndGrip(def, inst.main);

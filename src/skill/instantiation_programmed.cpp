@@ -39,10 +39,26 @@ Piece deliver(const Context& c, const TaskletDef& def, const TrackState& current
   return straightMove(current, target, current.q, std::max(0.2, 1.875 * d / s.speed_mm_s));
 }
 
+// Opens; then, with withdraw_mm, the tip draws back along the line from it to its port (at speed_mm_s), so that the
+// instrument that let go leaves the way of the others (the left jaw pulling the thread end away from it, 2.4): its
+// shaft stays on its line and only its end moves back, towards where it entered.
 Piece release(const Context& c, const TaskletDef& def, const TrackState& current) {
+  const ProgrammedSettings& s = settingsOf(c, def);
   TrackState opened = current;
   opened.grip = 0.0;
-  return straightMove(opened, current.p, current.q, settingsOf(c, def).duration_s);
+  Piece open = straightMove(opened, current.p, current.q, s.duration_s);
+  const Vec to_port = c.scene.setup.track(def.id.track).port_mm - current.p;
+  if (s.withdraw_mm <= 0.0 || to_port.norm() < 1e-6) return open;
+  const Vec back = current.p + s.withdraw_mm * to_port.normalized();
+  const Piece away = straightMove(opened, back, current.q, std::max(0.2, 1.875 * s.withdraw_mm / s.speed_mm_s));
+  std::vector<Waypoint> pts = open.points();
+  const double t0 = pts.back().t;
+  for (std::size_t i = 1; i < away.points().size(); ++i) {
+    Waypoint w = away.points()[i];
+    w.t += t0;
+    pts.push_back(w);
+  }
+  return Piece(std::move(pts));
 }
 
 }  // namespace

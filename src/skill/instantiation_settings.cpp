@@ -41,12 +41,14 @@ TaskletRef refOf(const JsonReader& r) {
 }
 
 ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
-  onlyKeys(r, {"duration_s", "pull_mm", "away_from", "target_end_of", "offset_mm", "speed_mm_s"});
+  onlyKeys(r, {"duration_s", "pull_mm", "away_from", "target_end_of", "offset_mm", "speed_mm_s", "withdraw_mm"});
   ProgrammedSettings p;
   p.duration_s = positive(r, "duration_s", p.duration_s);
   p.pull_mm = r.number("pull_mm", p.pull_mm);
   if (p.pull_mm < 0.0) r.child("pull_mm").fail("must not be negative");
   p.speed_mm_s = positive(r, "speed_mm_s", p.speed_mm_s);
+  p.withdraw_mm = r.number("withdraw_mm", p.withdraw_mm);
+  if (p.withdraw_mm < 0.0 || p.withdraw_mm > 50.0) r.child("withdraw_mm").fail("must lie in 0..50");
   if (r.has("away_from")) {
     p.away_from_track = static_cast<int>(r.number("away_from"));
     if (!task.track(p.away_from_track)) r.child("away_from").fail("unknown track " + std::to_string(p.away_from_track));

@@ -63,3 +63,12 @@ foreach(_gz IN LISTS _knot_sample_gz)
     endif()
   endif()
 endforeach()
+
+# Issue 17 (docs/skill.md "Learn, then apply"): each valid demonstration of the sample learnt and applied in both of
+# its scenes, every criterion of spec/knot-task.md checked by apply_support.hpp.
+add_executable(aramis_skill_sample_tests ../unit/test_main.cpp apply_sample_test.cpp)
+target_link_libraries(aramis_skill_sample_tests PRIVATE aramis_core GTest::gtest)
+target_compile_definitions(aramis_skill_sample_tests PRIVATE ARAMIS_KNOT_SAMPLE_DIR="${ARAMIS_KNOT_SAMPLE_DIR}"
+                                                             ARAMIS_KNOT_SCENE_DIR="${PROJECT_SOURCE_DIR}/tests/data/knot-demos-sample")
+aramis_warnings(aramis_skill_sample_tests)
+gtest_discover_tests(aramis_skill_sample_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)

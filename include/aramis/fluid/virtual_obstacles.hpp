@@ -9,10 +9,12 @@
 // two back ends: the CPU reference here (multi-threaded over sample rows) and the GLSL fragment-shader pass
 // of aramis_osmesa (include/aramis/osmesa/vobs_osmesa.hpp). Both produce the same samples, bit for bit.
 #include <cstdint>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include "aramis/collision/collision_model.hpp"
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/fluid/row_pool.hpp"
@@ -35,13 +37,18 @@ struct VobsBranch {
 // fewer tests: docs/fluid.md).
 enum class VobsPairs { Reachable, AllSelected };
 
+// Pairs (a part of the moving arm, another box) that the caller allows to touch (e.g. an instrument's wrist
+// against another instrument where the task allows such contacts): not listed, so they never make an obstacle.
+using VobsAllowedPair = std::function<bool(const collision::SetupCollisionModel& model, const collision::PartRef& mine,
+                                           const collision::PartRef& other)>;
+
 // Everything the kernel reads, flattened into the float buffer of the layout in vobs_kernel.glsl.
 class VirtualObstacleProblem {
  public:
   // plane.cells() cells per side, `sub` sub-cells per cell side. Throws VobsError when a scene pose of the
   // set-up cannot be solved, std::invalid_argument for bad sizes or a track that is not in the scene.
   VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub,
-                         VobsPairs pairs = VobsPairs::Reachable);
+                         VobsPairs pairs = VobsPairs::Reachable, const VobsAllowedPair& allowed = {});
 
   const std::vector<float>& data() const { return data_; }
   int cells() const { return cells_; }

@@ -33,6 +33,7 @@ struct ProgrammedSettings {
   std::optional<TaskletRef> target_end;  // linear: go to where this tasklet ends
   Eigen::Vector3d offset_mm = Eigen::Vector3d::Zero();  // added to the target, task frame
   double speed_mm_s = 20.0;                             // linear: mean speed
+  double withdraw_mm = 0.0;  // release: once open, the tip withdraws this far along the line to its port
 };
 
 // The task file's instantiation settings (top-level key "apply" and per-tasklet "apply").
