@@ -5,10 +5,12 @@ add_executable(aramis_skill_tests
   skill_task_test.cpp
   skill_events_test.cpp
   skill_acceptance_test.cpp
-  skill_cli_test.cpp)
+  skill_cli_test.cpp
+  skill_sample_test.cpp)
 target_link_libraries(aramis_skill_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_skill_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
-                                                      ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+                                                      ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"
+                                                      ARAMIS_KNOT_SAMPLE_DIR="${CMAKE_CURRENT_BINARY_DIR}/knot-demos-sample")
 add_dependencies(aramis_skill_tests aramis-cli)
 aramis_warnings(aramis_skill_tests)
 gtest_discover_tests(aramis_skill_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
