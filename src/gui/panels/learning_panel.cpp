@@ -18,6 +18,7 @@
 
 #include "aramis/skill/features.hpp"
 #include "background_task.hpp"
+#include "panels/decomposition_timeline.hpp"
 
 namespace aramis::gui {
 
@@ -44,6 +45,24 @@ std::vector<int> selectedRows(const QTableWidget* t) {
   std::set<int> rows;
   for (const QModelIndex& i : t->selectionModel()->selectedRows()) rows.insert(i.row());
   return {rows.begin(), rows.end()};
+}
+
+// The recording's time: the first to the last sample of any track ({0, 1} when empty).
+std::pair<double, double> timeRange(const io::Recording& r) {
+  double t0 = 1e300, t1 = -1e300;
+  for (const auto& [track, s] : r.tracks)
+    if (!s.empty()) t0 = std::min(t0, s.front().t), t1 = std::max(t1, s.back().t);
+  return t0 <= t1 ? std::pair{t0, t1} : std::pair{0.0, 1.0};
+}
+
+// The summary under the time line: what learning said about the demonstration.
+QString summary(const skill::LearnOutcome& o) {
+  if (o.accepted)
+    return QObject::tr("accepted: %1 primitives (%2 search nodes)")
+        .arg(o.decomposition.primitives.size())
+        .arg(o.decomposition.nodes);
+  if (!o.prepared_ok) return QObject::tr("rejected before decomposition: %1").arg(QString::fromStdString(o.reason));
+  return QObject::tr("rejected: %1").arg(QString::fromStdString(o.reason));
 }
 
 // The sample of a track at time t: the last one at or before t.
@@ -104,6 +123,22 @@ void LearningPanel::buildUi() {
   features_ = new QPlainTextEdit;
   features_->setReadOnly(true);
   features_->setPlaceholderText(tr("features of the selected primitives"));
+  auto* timeline_box = new QWidget;
+  auto* timeline_layout = new QVBoxLayout(timeline_box);
+  timeline_layout->setContentsMargins(0, 0, 0, 0);
+  timeline_ = new DecompositionTimeline;
+  timeline_->setObjectName("decomposition_timeline");
+  why_ = new QLabel;
+  why_->setObjectName("learn_why");
+  why_->setWordWrap(true);
+  why_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  timeline_detail_ = new QLabel;
+  timeline_detail_->setObjectName("timeline_detail");
+  timeline_detail_->setWordWrap(true);
+  timeline_detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  timeline_->on_explain = [this](const QString& text) { timeline_detail_->setText(text); };
+  for (QWidget* w : std::initializer_list<QWidget*>{timeline_, why_, timeline_detail_}) timeline_layout->addWidget(w);
+  timeline_layout->addStretch();
 
   auto* buttons = new QHBoxLayout;
   auto* refresh_button = new QPushButton(tr("Refresh"));
@@ -121,8 +156,10 @@ void LearningPanel::buildUi() {
 
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(trajectories_);
+  split->addWidget(timeline_box);
   split->addWidget(primitives_);
   split->addWidget(features_);
+  split->setCollapsible(1, false);
   layout->addWidget(split, 1);
   layout->addLayout(buttons);
   hints_label_ = new QLabel;
@@ -157,6 +194,7 @@ void LearningPanel::setTask(const std::string& name_or_path) {
   task_ = skill::loadTaskNamed(name_or_path);
   results_.clear();
   primitives_->setRowCount(0);
+  showTimeline();
   if (shown_) showRecording(*shown_);  // the spline follows the task's thresholds
 }
 
@@ -185,6 +223,7 @@ void LearningPanel::showRecording(storage::Id id) {
     signals_.emplace(track, skill::resampleTrack(track, samples, task_.thresholds));
   shown_ = id;
   showPrimitives(id);
+  showTimeline();
   redrawOverlay();
 }
 
@@ -205,6 +244,20 @@ void LearningPanel::showPrimitives(storage::Id id) {
     primitives_->setItem(row, 5, cell(QString::fromLatin1(skill::toString(p.end))));
   }
 }
+
+void LearningPanel::showTimeline() {
+  const auto it = shown_ ? results_.find(*shown_) : results_.end();
+  const skill::LearnOutcome* outcome = it != results_.end() ? &it->second.outcome : nullptr;
+  const auto [t0, t1] = timeRange(recording_);
+  timeline_->setModel(timelineModel(task_, outcome, t0, t1));
+  why_->setText(outcome ? summary(*outcome) : QString());
+  why_->setStyleSheet(outcome && !outcome->accepted ? "color: #c00000; font-weight: bold" : "color: #006a2a");
+  timeline_detail_->setText(outcome ? tr("hover or click a mark on the time line for its figures") : QString());
+}
+
+QString LearningPanel::whyText() const { return why_->text(); }
+
+QString LearningPanel::timelineDetail() const { return timeline_detail_->text(); }
 
 void LearningPanel::redrawOverlay() {
   std::vector<OverlayLine> lines;
@@ -260,8 +313,7 @@ BackgroundTask* LearningPanel::getPrimitives() {
       LearnResult r;
       r.trajectory = (*inputs)[i].first;
       r.outcome = skill::learnDemonstration(task, (*inputs)[i].second);
-      const skill::PrepareResult prepared = skill::prepare(task, (*inputs)[i].second);
-      if (prepared.reason.empty()) r.events = prepared.prepared.events;
+      if (r.outcome.prepared_ok) r.events = r.outcome.prepared.events;
       out->push_back(std::move(r));
       progress.setFraction(static_cast<double>(i + 1) / static_cast<double>(inputs->size()));
     }
@@ -297,6 +349,7 @@ void LearningPanel::learned(bool cancelled, const std::shared_ptr<std::vector<Le
   status_->setText(lines.join("\n"));
   context_.say(lines.join("; ").toStdString());
   if (shown_) showPrimitives(*shown_);
+  showTimeline();
   redrawOverlay();
 }
 

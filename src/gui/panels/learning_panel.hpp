@@ -5,7 +5,9 @@
 // trocar and robot IK), Get Primitives (the selected demonstrations are learned against the task off the GUI
 // thread, with progress and cancel, and the accepted ones are saved into the knowledge base), the primitives
 // table with multi-selection (the selected primitives are highlighted in the overlay) and their features, and
-// Display hints: the detected events (clusters, grip changes, turning points) as markers and a list.
+// Display hints: the detected events (clusters, grip changes, turning points) as markers and a list. The time
+// line (DecompositionTimeline) shows why the shown demonstration was accepted or rejected: per learned track the
+// events, the candidate ends the search weighed per tasklet, the chosen ends, and where a rejected search stopped.
 #include <QWidget>
 #include <map>
 #include <memory>
@@ -25,11 +27,12 @@ class QTimer;
 namespace aramis::gui {
 
 class BackgroundTask;
+class DecompositionTimeline;
 
 struct LearnResult {
   storage::Id trajectory = 0;
   skill::LearnOutcome outcome;
-  std::map<int, std::vector<skill::Event>> events;  // the hints
+  std::map<int, std::vector<skill::Event>> events;  // the hints (outcome.prepared's events)
   std::optional<storage::Id> demonstration;         // saved into the knowledge base
 };
 
@@ -58,12 +61,18 @@ class LearningPanel : public QWidget {
   QTableWidget* trajectoryTable() const { return trajectories_; }
   QTableWidget* primitiveTable() const { return primitives_; }
   QString hintsText() const;
+  // The time line of the shown trajectory's result, the summary under it (accepted, or the rejection's reason)
+  // and the explanation of the last thing clicked on it.
+  DecompositionTimeline* timeline() const { return timeline_; }
+  QString whyText() const;
+  QString timelineDetail() const;
   const OverlayLayer& overlay() const { return *overlay_; }
 
  private:
   void buildUi();
   void showRecording(storage::Id id);
   void showPrimitives(storage::Id id);
+  void showTimeline();  // the shown trajectory's result (or its empty lanes) on the time line
   void redrawOverlay();
   // The spline of a track over [t0, t1] (skill::smoothPath through the low-passed track, the events kept).
   std::vector<kin::Vector3> spline(int track, double t0, double t1) const;
@@ -89,6 +98,9 @@ class LearningPanel : public QWidget {
   QLineEdit* task_edit_ = nullptr;
   QPlainTextEdit* features_ = nullptr;
   QLabel* hints_label_ = nullptr;
+  DecompositionTimeline* timeline_ = nullptr;
+  QLabel* why_ = nullptr;
+  QLabel* timeline_detail_ = nullptr;
   QLabel* status_ = nullptr;
   QTimer* replay_timer_ = nullptr;
 };

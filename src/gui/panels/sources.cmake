@@ -1,6 +1,7 @@
 # The panels of the GUI (key-frame editor, trajectory & learning panel, task editor, online GUI, plots):
 # docs/gui-panels.md. Included by src/gui/CMakeLists.txt before aramis_gui is defined.
 list(APPEND ARAMIS_GUI_SOURCES
+  panels/decomposition_timeline.cpp
   panels/keyframe_editor.cpp
   panels/keyframe_timeline.cpp
   panels/learning_panel.cpp

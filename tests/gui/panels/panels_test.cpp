@@ -19,10 +19,12 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/learner.hpp"
 #include "background_task.hpp"
+#include "panels/decomposition_timeline.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
@@ -114,6 +116,89 @@ storage::Id storeDemo(storage::Store& store, std::uint64_t seed, skill::SynthDem
   o.seed = seed;
   *out = skill::synthesizeKnotDemo(o);
   return store.importTrajectory("synth-" + std::to_string(seed), out->recording);
+}
+
+// Pixels of an image that satisfy `is`.
+template <class Pred>
+long countPixels(const QImage& image, Pred is) {
+  long n = 0;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) n += is(QColor(image.pixel(x, y))) ? 1 : 0;
+  return n;
+}
+
+bool isPassedGreen(const QColor& c) { return c.hueF() > 0.36 && c.hueF() < 0.45 && c.saturation() > 150; }
+bool isStopRed(const QColor& c) { return (c.hue() <= 3 || c.hue() >= 357) && c.saturation() > 200 && c.value() > 170; }
+
+// The time line's lanes, without the legend above them (it shows every mark).
+QImage lanesImage(gui::DecompositionTimeline& timeline) {
+  const QImage image = timeline.grab().toImage();
+  const int top = timeline.eventY(0) - 12;
+  return image.copy(0, top, image.width(), image.height() - top);
+}
+
+// A screenshot of the panel that is worth looking at: the panel's size, many colours, not mostly one colour.
+void checkedScreenshot(QWidget& w, const QString& name) {
+  screenshot(w, name);
+  const QImage image("panel_" + name + ".png");
+  QCOMPARE(image.size(), w.size());
+  std::map<QRgb, long> count;
+  for (int y = 0; y < image.height(); ++y)
+    for (int x = 0; x < image.width(); ++x) ++count[image.pixel(x, y) & 0xffffffu];
+  long most = 0;
+  for (const auto& [rgb, n] : count) most = std::max(most, n);
+  QVERIFY2(count.size() >= 64, qPrintable(QString::number(count.size())));
+  QVERIFY(most < static_cast<long>(image.width()) * image.height() * 3 / 4);
+}
+
+// The time line shows the learner's outcome: a lane per learned track, its events, every candidate the search
+// weighed, the chosen ends at the primitives' ends; a candidate's tool tip and a click on it give its figures.
+void checkTimeline(gui::LearningPanel& panel, const skill::LearnOutcome& o) {
+  gui::DecompositionTimeline& timeline = *panel.timeline();
+  const gui::TimelineModel& m = timeline.model();
+  QVERIFY(m.learned);
+  QCOMPARE(m.accepted, o.accepted);
+  std::size_t learned = 0;
+  for (const skill::TrackDef& t : panel.task().tracks) learned += t.learned ? 1 : 0;
+  QCOMPARE(m.lanes.size(), learned);
+  QVERIFY(o.prepared_ok);
+  for (std::size_t l = 0; l < m.lanes.size(); ++l) {
+    const gui::TimelineLane& lane = m.lanes[l];
+    QCOMPARE(lane.events.size(), o.prepared.events.at(lane.track).size());
+    QVERIFY(lane.span.has_value());
+    QCOMPARE(lane.span->t0, o.prepared.spans.at(lane.track).t0);
+    QVERIFY(timeline.eventY(l) > 0 && timeline.eventY(l) < timeline.height());
+    for (const skill::Event& e : lane.events) QVERIFY(timeline.xOf(e.t) > 0 && timeline.xOf(e.t) < timeline.width());
+  }
+  QVERIFY(m.eventCount() > 0);
+  std::size_t weighed = 0;
+  for (const skill::TaskletTrace& t : o.decomposition.trace.tasklets) {
+    weighed += t.candidates.size();
+    const gui::TimelineRow* row = m.row(t.id);
+    QVERIFY2(row, t.id.str().c_str());
+    QCOMPARE(row->candidates.size(), t.candidates.size());
+    QCOMPARE(row->chosen.has_value(), t.chosen);
+    if (t.chosen) QCOMPARE(row->chosen->t1, t.chosen_t1);
+  }
+  QCOMPARE(m.candidateCount(), weighed);
+  QVERIFY(weighed > 0);
+  // The chosen ends are the primitives' ends, one per primitive.
+  std::set<std::pair<std::string, double>> chosen, ends;
+  for (const gui::TimelineLane& lane : m.lanes)
+    for (const gui::TimelineRow& row : lane.rows)
+      if (row.chosen) chosen.insert({row.id.str(), row.chosen->t1});
+  for (const skill::PrimitiveSpan& p : o.decomposition.primitives) ends.insert({p.id.str(), p.t1});
+  QVERIFY(chosen == ends);
+  // A candidate under the mouse: its figures in the tool tip and, clicked, under the time line.
+  for (const gui::TimelineLane& lane : m.lanes)
+    for (const gui::TimelineRow& row : lane.rows) {
+      if (row.candidates.empty()) continue;
+      const gui::TimelineCandidate& c = row.candidates.front();
+      const QPoint at(timeline.xOf(c.t), timeline.rowY(row.id));
+      QVERIFY2(timeline.explain(at).contains(QString::fromStdString(c.detail)), qPrintable(timeline.explain(at)));
+      QTest::mouseClick(&timeline, Qt::LeftButton, {}, at);
+      QVERIFY(panel.timelineDetail().contains(QString::fromStdString(c.detail)));
+    }
 }
 
 void writeScript(const std::filesystem::path& file, double seconds) {
@@ -359,6 +444,105 @@ class PanelsTest : public QObject {
     panel.replay();
     QTRY_VERIFY_WITH_TIMEOUT(f.show_calls > 10, 5000);
     panel.stopReplay();
+  }
+
+  // The time line shows why: an accepted and a rejected synthesized demonstration (the left gripper never closes
+  // on the thread, 2.3) learned together; whichever is selected, the time line holds the learner's outcome
+  // (checkTimeline), the rejected one still shows its events and candidates, its stop mark is at the trace's
+  // stopped_at (a tasklet the generator says the reason must name) with the reason under the time line.
+  // Screenshots panel_learning_timeline_{accepted,rejected}.png.
+  void learnTimeline() {
+    Fixture f;
+    skill::SynthDemo good;
+    const storage::Id good_id = storeDemo(*f.store, 7, &good);
+    skill::SynthOptions faulty;
+    faulty.seed = 8;
+    faulty.missing_grasp = true;
+    const skill::SynthDemo bad = skill::synthesizeKnotDemo(faulty);
+    QVERIFY(!bad.valid);
+    const storage::Id bad_id = f.store->importTrajectory("synth-missing-grasp", bad.recording);
+    gui::LearningPanel panel(f.context());
+    panel.resize(900, 1000);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    panel.selectTrajectories({good_id});
+    QVERIFY(!panel.timeline()->model().learned);  // not learned yet: the lanes, empty
+    QVERIFY(!panel.timeline()->model().lanes.empty());
+    QCOMPARE(panel.timeline()->model().eventCount(), std::size_t{0});
+    panel.selectTrajectories({good_id, bad_id});
+    QTest::mouseClick(buttonNamed(panel, "get_primitives"), Qt::LeftButton);
+    QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);
+    QCOMPARE(panel.results().size(), std::size_t{2});
+
+    panel.selectTrajectories({good_id});
+    const skill::LearnOutcome& accepted = panel.results().at(good_id).outcome;
+    QVERIFY2(accepted.accepted, accepted.reason.c_str());
+    checkTimeline(panel, accepted);
+    if (QTest::currentTestFailed()) return;
+    QVERIFY(!panel.timeline()->model().stop);
+    QVERIFY(panel.whyText().startsWith("accepted"));
+    checkedScreenshot(panel, "learning_timeline_accepted");
+    QVERIFY(countPixels(lanesImage(*panel.timeline()), isPassedGreen) > 50);
+    QCOMPARE(countPixels(lanesImage(*panel.timeline()), isStopRed), 0L);
+
+    panel.selectTrajectories({bad_id});
+    const skill::LearnOutcome& rejected = panel.results().at(bad_id).outcome;
+    QVERIFY(!rejected.accepted);
+    checkTimeline(panel, rejected);
+    if (QTest::currentTestFailed()) return;
+    const gui::TimelineModel& m = panel.timeline()->model();
+    const skill::SearchTrace& trace = rejected.decomposition.trace;
+    QVERIFY(m.stop.has_value());
+    QVERIFY(m.stop->id == trace.stopped_at);
+    QCOMPARE(m.stop->t, trace.stopped_from_t);
+    QVERIFY2(std::find(bad.expect_reason.begin(), bad.expect_reason.end(), m.stop->id.str()) != bad.expect_reason.end(),
+             m.stop->id.str().c_str());
+    QVERIFY(panel.whyText().contains(QString::fromStdString(rejected.reason)));
+    const QPoint stop(panel.timeline()->xOf(m.stop->t), panel.timeline()->rowY(m.stop->id));
+    QVERIFY(panel.timeline()->explain(stop).contains("search stopped at " + QString::fromStdString(m.stop->id.str())));
+    checkedScreenshot(panel, "learning_timeline_rejected");
+    QVERIFY(countPixels(lanesImage(*panel.timeline()), isStopRed) > 30);
+  }
+
+  // Over-detected events stay readable: a learned outcome with 40 more failed candidates per tasklet and a
+  // cluster every 0.25 s keeps the time line's height (a row per tasklet, whatever the count), and every
+  // candidate is still explained at its mark. Screenshot panel_timeline_crowded.png.
+  void timelineCrowded() {
+    Fixture f;
+    skill::SynthDemo demo;
+    const storage::Id id = storeDemo(*f.store, 7, &demo);
+    const skill::Task task = skill::loadTaskNamed("knot-tying");
+    skill::LearnOutcome o = skill::learnDemonstration(task, f.store->loadTrajectory(id));
+    QVERIFY2(o.accepted, o.reason.c_str());
+    gui::DecompositionTimeline timeline;
+    timeline.resize(900, 300);
+    timeline.setModel(gui::timelineModel(task, &o, 0.0, 1.0));
+    const int height = timeline.minimumHeight();
+    for (skill::TaskletTrace& t : o.decomposition.trace.tasklets) {
+      const skill::TrackSpan span = o.prepared.spans.at(t.id.track);
+      for (int i = 0; i < 40; ++i)
+        t.candidates.push_back({span.t0 + (span.t1 - span.t0) * (i + 0.5) / 40.0, skill::EventType::kCluster, false,
+                                0.0, "crowd " + std::to_string(i) + " of " + t.id.str()});
+    }
+    for (auto& [track, events] : o.prepared.events)
+      for (double t = o.prepared.spans.at(track).t0; t < o.prepared.spans.at(track).t1; t += 0.25)
+        events.push_back({skill::EventType::kCluster, t, t + 0.05});
+    timeline.setModel(gui::timelineModel(task, &o, 0.0, 1.0));
+    QCOMPARE(timeline.minimumHeight(), height);
+    timeline.resize(900, height);
+    timeline.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&timeline));
+    std::size_t crowd = 0;
+    for (const gui::TimelineLane& lane : timeline.model().lanes)
+      for (const gui::TimelineRow& row : lane.rows)
+        for (const gui::TimelineCandidate& c : row.candidates) {
+          if (c.detail.rfind("crowd ", 0) != 0) continue;
+          ++crowd;
+          const QString text = timeline.explain({timeline.xOf(c.t), timeline.rowY(row.id)});
+          QVERIFY2(text.contains(QString::fromStdString(c.detail)), qPrintable(text));
+        }
+    QCOMPARE(crowd, 40 * o.decomposition.trace.tasklets.size());
+    checkedScreenshot(timeline, "timeline_crowded");
   }
 
   // Learning several demonstrations can be cancelled: the task stops at its next step and reports it.
