@@ -7,7 +7,7 @@ target_link_libraries(aramis_gui_panels_tests PRIVATE aramis_gui Qt5::Test)
 target_include_directories(aramis_gui_panels_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
 set_target_properties(aramis_gui_panels_tests PROPERTIES AUTOMOC ON)
 aramis_warnings(aramis_gui_panels_tests)
-foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert learnFromTable learnTimeline timelineCrowded learnCancel
+foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert learnFromTable learnTimeline timelinePrepareRefused timelineCrowded learnCancel
              taskByDragAndDrop taskRoundTrip onlineRun)
   add_test(NAME gui_panels_${test} COMMAND aramis_gui_panels_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})

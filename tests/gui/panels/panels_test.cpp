@@ -504,6 +504,30 @@ class PanelsTest : public QObject {
     QVERIFY(countPixels(lanesImage(*panel.timeline()), isStopRed) > 30);
   }
 
+  // A demonstration refused before decomposition (a learned track missing): the time line still has the task's
+  // lanes, learned but without events, candidates or a stop mark, and the text under it says so.
+  void timelinePrepareRefused() {
+    Fixture f;
+    skill::SynthDemo demo = skill::synthesizeKnotDemo({});
+    demo.recording.tracks.erase(2);
+    const storage::Id id = f.store->importTrajectory("synth-no-left", demo.recording);
+    gui::LearningPanel panel(f.context());
+    panel.show();
+    panel.selectTrajectories({id});
+    QVERIFY(panel.getPrimitives());
+    QTRY_VERIFY_WITH_TIMEOUT(!panel.learning(), 120000);
+    const skill::LearnOutcome& o = panel.results().at(id).outcome;
+    QVERIFY(!o.accepted && !o.prepared_ok);
+    const gui::TimelineModel& m = panel.timeline()->model();
+    QVERIFY(m.learned && !m.accepted && !m.stop);
+    QCOMPARE(m.lanes.size(), std::size_t{2});
+    for (const gui::TimelineLane& lane : m.lanes) QVERIFY(!lane.span);
+    QCOMPARE(m.eventCount(), std::size_t{0});
+    QCOMPARE(m.candidateCount(), std::size_t{0});
+    QVERIFY(panel.whyText().startsWith("rejected before decomposition"));
+    QVERIFY(panel.whyText().contains(QString::fromStdString(o.reason)));
+  }
+
   // Over-detected events stay readable: a learned outcome with 40 more failed candidates per tasklet and a
   // cluster every 0.25 s keeps the time line's height (a row per tasklet, whatever the count), and every
   // candidate is still explained at its mark. Screenshot panel_timeline_crowded.png.
