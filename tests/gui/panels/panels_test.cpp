@@ -14,6 +14,7 @@
 #include <QMimeData>
 #include <QPushButton>
 #include <QTableWidget>
+#include <QToolTip>
 #include <QtTest/QtTest>
 #include <cmath>
 #include <filesystem>
@@ -198,7 +199,11 @@ void checkTimeline(gui::LearningPanel& panel, const skill::LearnOutcome& o) {
       QVERIFY2(timeline.explain(at).contains(QString::fromStdString(c.detail)), qPrintable(timeline.explain(at)));
       QTest::mouseClick(&timeline, Qt::LeftButton, {}, at);
       QVERIFY(panel.timelineDetail().contains(QString::fromStdString(c.detail)));
+      QHelpEvent help(QEvent::ToolTip, at, timeline.mapToGlobal(at));
+      QApplication::sendEvent(&timeline, &help);
+      QVERIFY2(QToolTip::text().contains(QString::fromStdString(c.detail)), qPrintable(QToolTip::text()));
     }
+  QToolTip::hideText();
 }
 
 void writeScript(const std::filesystem::path& file, double seconds) {
