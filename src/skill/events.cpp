@@ -107,6 +107,20 @@ std::size_t windowSamples(const Signal& s, const Thresholds& th) {
   return static_cast<std::size_t>(std::ceil(th.cluster_min_s / s.dt - 1e-9));
 }
 
+// The rest a leaf stretch belongs to: from when the tip comes within `radius` of the leaf's
+// centroid and stays there until the leaf, to when it leaves that ball after it (bounded by
+// the neighbouring leaves). So the event is the arrival "within 1.5 mm of where it stops"
+// whichever radius found the leaf: a slow approach does not move it by the creep at its end.
+Stretch restAround(const Signal& s, const Stretch& leaf, std::size_t lo, std::size_t hi, double radius) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t k = leaf.first; k <= leaf.last; ++k) c += s.p[k];
+  c /= static_cast<double>(leaf.last - leaf.first + 1);
+  Stretch out = leaf;
+  while (out.first > lo && (s.p[out.first - 1] - c).norm() <= radius) --out.first;
+  while (out.last < hi && (s.p[out.last + 1] - c).norm() <= radius) ++out.last;
+  return out;
+}
+
 bool holdsAny(const std::vector<Stretch>& finer, const Stretch& r) {
   return std::any_of(finer.begin(), finer.end(),
                      [&](const Stretch& f) { return f.first <= r.last && f.last >= r.first; });
@@ -128,16 +142,22 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
   for (int k = 0; k < levels; ++k)
     at[static_cast<std::size_t>(k)] =
         markedStretches(s, w, th.cluster_radius_mm / std::pow(2.0, k), th.cluster_reference);
-  std::vector<Event> out;
+  std::vector<std::pair<Stretch, double>> leaves;
   for (int k = 0; k < levels; ++k) {
     const auto& here = at[static_cast<std::size_t>(k)];
     const bool finest = k + 1 == levels;
     const double weakness = levels > 1 ? static_cast<double>(levels - 1 - k) / (levels - 1) : 0.0;
     for (const Stretch& r : here)
-      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r))
-        out.push_back({EventType::kCluster, s.t[r.first], s.t[r.last], weakness});
+      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r)) leaves.emplace_back(r, weakness);
   }
-  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+  std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a.first.first < b.first.first; });
+  std::vector<Event> out;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    const std::size_t lo = i > 0 ? leaves[i - 1].first.last : 0;
+    const std::size_t hi = i + 1 < leaves.size() ? leaves[i + 1].first.first : s.size() - 1;
+    const Stretch rest = restAround(s, leaves[i].first, lo, hi, th.cluster_radius_mm);
+    out.push_back({EventType::kCluster, s.t[rest.first], s.t[rest.last], leaves[i].second});
+  }
   return out;
 }
 

@@ -204,6 +204,24 @@ inline fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d&
   return fluid::GridPlane(c + mid.x() * u + mid.y() * w, n, u, (hi - lo).maxCoeff() + 2.0 * s.grid_margin_mm, s.cells);
 }
 
+// Where an instantiated path is furthest from the learned one: the distance and the fraction of the
+// instantiated samples at which it is (a diagnostic for criterion 7's message).
+inline std::string worstPoint(const std::vector<Vec>& inst, const std::vector<Vec>& learned) {
+  double worst = 0.0;
+  std::size_t at = 0;
+  for (std::size_t i = 0; i < inst.size(); ++i) {
+    double d = 1e300;
+    for (std::size_t k = 0; k + 1 < learned.size(); ++k) {
+      const Vec ab = learned[k + 1] - learned[k];
+      const double u = std::clamp((inst[i] - learned[k]).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+      d = std::min(d, (inst[i] - (learned[k] + u * ab)).norm());
+    }
+    if (d > worst) worst = d, at = i;
+  }
+  return "furthest " + std::to_string(worst) + " mm from the learned path at sample " + std::to_string(at) + " of " +
+         std::to_string(inst.size());
+}
+
 // Scene `i` of the 30-scene acceptance run (apply_acceptance_test.cpp), drawn from `rnd` (seed 2026) in the run's
 // order, so that the scenes 0..i-1 must be drawn first: rotated up to 20 degrees about a random axis through the
 // situs centre, moved up to 25 mm, every second one with a box or a sphere on a learned 2d path (1.2 or 1.3), off the
@@ -392,7 +410,7 @@ inline void expectCorrect(const io::Recording& rec, const std::vector<Instantiat
     for (const auto& sample : s)
       if (sample.t >= sp.t0 - 1e-9 && sample.t <= sp.t1 + 1e-9) inst.push_back(sample.position);
     ASSERT_GE(inst.size(), 2U);
-    EXPECT_LE(discreteFrechet(densify(inst, 0.25), densify(learned, 0.25)), 2.0) << key;
+    EXPECT_LE(discreteFrechet(densify(inst, 0.25), densify(learned, 0.25)), 2.0) << key << ": " << worstPoint(inst, learned);
   }
 }
 
