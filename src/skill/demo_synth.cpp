@@ -5,6 +5,7 @@
 #include <functional>
 #include <numbers>
 #include <random>
+#include <stdexcept>
 
 namespace aramis::skill {
 
@@ -66,10 +67,13 @@ class Script {
   std::vector<std::pair<double, int>> grips_;
 };
 
-// Cubic Bezier with an arc-length table.
+// Cubic Bezier with an arc-length table. The original lookup steps to the table entry at or after s
+// (0.15 mm steps: visible as speed spikes at slow speeds and high rates); `smooth` interpolates
+// between entries instead (used with the widened motion, so the defaults keep their recordings).
 struct Bezier {
   Vec p0, p1, p2, p3;
   std::vector<double> arc;
+  bool smooth = false;
   Vec at(double u) const {
     const double v = 1 - u;
     return v * v * v * p0 + 3 * v * v * u * p1 + 3 * v * u * u * p2 + u * u * u * p3;
@@ -82,7 +86,9 @@ struct Bezier {
   Vec atLength(double s) const {
     const auto it = std::lower_bound(arc.begin(), arc.end(), s);
     const auto i = static_cast<double>(std::max<std::ptrdiff_t>(0, it - arc.begin()));
-    return at(std::min(1.0, i / 400.0));
+    if (!smooth || it == arc.begin() || it == arc.end()) return at(std::min(1.0, i / 400.0));
+    const double a0 = *(it - 1), a1 = *it;
+    return at((i - 1.0 + (a1 > a0 ? (s - a0) / (a1 - a0) : 1.0)) / 400.0);
   }
 };
 
@@ -110,6 +116,401 @@ class Tremor {
   std::array<std::array<double, 3>, 6> comps_{};
 };
 
+// Arc length over time of a motion from rest to rest along a path of given length: one minimum-jerk motion whose mean
+// speed is `speed`, or a constant cruise at `speed` with 0.3 s smooth ramps (the speed follows 3u^2 - 2u^3 in a ramp).
+// An optional stop at arc `stop_at` holds for `hold` seconds.
+class ArcMotion {
+ public:
+  ArcMotion(double length, double speed, SpeedStyle style, double stop_at = -1.0, double hold = 0.0)
+      : speed_(speed), style_(style) {
+    if (stop_at <= 0.0 || stop_at >= length) {
+      pieces_.push_back({0.0, duration(length), 0.0, length});
+      return;
+    }
+    pieces_.push_back({0.0, duration(stop_at), 0.0, stop_at});
+    const double t1 = pieces_.back().t1 + hold;
+    pieces_.push_back({t1, t1 + duration(length - stop_at), stop_at, length});
+  }
+  double duration(double length) const {
+    return style_ == SpeedStyle::kMinJerk ? length / speed_ : length / speed_ + ramp(length);
+  }
+  double end() const { return pieces_.back().t1; }
+  double length() const { return pieces_.back().a1; }
+  double at(double t) const {  // arc length at time t (from the motion's start)
+    for (std::size_t i = 0; i < pieces_.size(); ++i) {
+      const Piece& p = pieces_[i];
+      if (t <= p.t0) return p.a0;
+      if (t <= p.t1) return p.a0 + along(p, t - p.t0);
+    }
+    return length();
+  }
+  // Path fraction over time fraction, for Script::move over [t0, t0 + end()].
+  std::function<double(double)> profile() const {
+    return [m = *this](double u) { return m.at(u * m.end()) / m.length(); };
+  }
+
+ private:
+  struct Piece {
+    double t0, t1, a0, a1;
+  };
+  double ramp(double length) const { return std::min(0.3, length / speed_); }
+  double along(const Piece& p, double x) const {
+    const double len = p.a1 - p.a0, d = p.t1 - p.t0;
+    if (style_ == SpeedStyle::kMinJerk) return len * minJerk(x / d);
+    const double tau = ramp(len), v = len / (d - tau);  // v: the cruise speed (= speed_)
+    auto rise = [&](double u) { return v * tau * (u * u * u - 0.5 * u * u * u * u); };
+    if (x < tau) return rise(x / tau);
+    if (x > d - tau) return len - rise((d - x) / tau);
+    return 0.5 * v * tau + v * (x - tau);
+  }
+  std::vector<Piece> pieces_;
+  double speed_;
+  SpeedStyle style_;
+};
+
+// Time from which the tip stays within the cluster radius (1.5 mm) of where it is at t_stop.
+double restTime(const Script& sc, double t_stop) {
+  const Vec end = sc.pos(t_stop);
+  double lo = t_stop - 3.0, hi = t_stop;
+  for (int i = 0; i < 50; ++i) {
+    const double mid = 0.5 * (lo + hi);
+    bool inside = true;
+    for (double u = mid; u <= t_stop && inside; u += 0.005) inside = (sc.pos(u) - end).norm() <= 1.5;
+    (inside ? hi : lo) = mid;
+  }
+  return hi;
+}
+
+// First time after t_stop when the tip is more than the cluster radius from where it is at t_stop (the departure from
+// that rest), or t_end.
+double departureTime(const Script& sc, double t_stop, double t_end) {
+  const Vec end = sc.pos(t_stop);
+  for (double u = t_stop; u < t_end; u += 0.005)
+    if ((sc.pos(u) - end).norm() > 1.5) return u;
+  return t_end;
+}
+
+double speedAt(const Script& sc, double t) { return (sc.pos(t + 0.005) - sc.pos(t - 0.005)).norm() / 0.01; }
+
+void checkOptions(const SynthOptions& o) {
+  auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  need(o.rate_hz > 0.0, "rate must be positive");
+  need(o.speed_mm_s == 0.0 || (o.speed_mm_s >= 2.0 && o.speed_mm_s <= 200.0), "speed must be 0 or 2..200 mm/s");
+  need(o.sync_scale > 0.0 && o.sync_scale < 1.0, "sync_scale must lie in (0, 1)");
+  need(std::abs(o.sync_rotation_deg) <= 90.0, "sync_rotation_deg must lie in -90..90");
+  need(o.time_jitter >= 0.0 && o.time_jitter <= 0.45, "time_jitter must lie in 0..0.45 (of the period)");
+  need(o.dwell_s >= 0.0 && o.dwell_s <= 5.0, "dwell must lie in 0..5 s");
+  need(o.radius_mm == 0.0 || (o.radius_mm >= 3.0 && o.radius_mm <= 30.0), "radius must be 0 or 3..30 mm");
+  need(o.side_tilt_deg == 0.0 || (o.side_tilt_deg >= 10.0 && o.side_tilt_deg <= 80.0),
+       "side_tilt_deg must be 0 or 10..80");
+  need(o.loops >= 0.0 && o.loops <= 3.0, "loops must lie in 0..3");
+  need(o.hesitation_s >= 0.0 && o.hesitation_s <= 5.0, "hesitation_s must lie in 0..5 s");
+  need(o.left_drift_mm >= 0.0 && o.left_drift_mm <= 10.0, "left_drift must lie in 0..10 mm");
+}
+
+// Builds one demonstration step by step. The random draws of the original synthesizer come from `rng` in their original
+// order whatever the options (an option given overrides the drawn value), so the defaults reproduce the earlier
+// demonstrations; draws that only the widened options need come from `rng2`.
+class KnotBuilder {
+ public:
+  explicit KnotBuilder(const SynthOptions& o)
+      : o_(o),
+        rng_(o.seed * 0x9E3779B97F4A7C15ULL + 7),
+        rng2_(o.seed * 0xD1B54A32D192ED03ULL + 11),
+        right_(R0 + (o.pre_grasp ? Vec(6, 8, 4) : Vec::Zero()), o.pre_grasp ? 0 : 1),
+        left_(Vec::Zero(), 0),
+        assistant_(Vec::Zero(), 1) {}
+
+  SynthDemo build() {
+    geometry();
+    reachAndPull();
+    sideAndWind();
+    grasp();
+    tighten();
+    returnAndEnd();
+    truth();
+    figures();
+    sample();
+    return std::move(demo_);
+  }
+
+ private:
+  double uni() { return uni_(rng_); }
+  double dur(double base) { return base * (1.0 + o_.speed_variation * uni()); }
+  Vec jitter(double mm) { return Vec(mm * uni(), mm * uni(), mm * uni()); }
+  double gap(double drawn) const { return o_.dwell_s > 0 ? o_.dwell_s : drawn; }
+  double moveTime(double drawn, double length) const { return o_.speed_mm_s > 0 ? length / o_.speed_mm_s : drawn; }
+  void window(int track, int index, double lo, double hi) { demo_.truth.push_back({{track, index}, lo, hi}); }
+  Vec windingPoint(double s) const {  // s: arc length from C along the loop
+    const double phi = kPi + s / r_;
+    Vec p = W_ + r_ * Vec(std::cos(phi), std::sin(phi), 0.0);
+    if (o_.non_planar) p.z() += 7.0 * std::sin(2.0 * (phi - kPi));
+    return p;
+  }
+
+  // Geometry in the task frame (mm): right tip at the origin, left tip on +x, y up.
+  void geometry() {
+    L0_ = Vec(80.0 + 10 * uni(), 0.0, 0.0);
+    W_ = Vec(55, 35, 0) + jitter(3.0);  // winding position of the left jaw
+    r_ = 12.0 + 2.0 * uni();            // winding radius
+    if (o_.radius_mm > 0) r_ = o_.radius_mm;
+    C_ = W_ - Vec(r_, 0, 0);  // first tangential contact (leftmost point of the loop)
+    double tilt = (35.0 + 10 * uni()) * kPi / 180.0;
+    if (o_.side_tilt_deg > 0) tilt = o_.side_tilt_deg * kPi / 180.0;
+    const Vec yp(0, std::cos(tilt), std::sin(tilt));  // the sidestep's plane is spanned by x and yp
+    R1_ = C_ - (35.0 + 5 * uni()) * Vec::UnitX() - 5.0 * yp;
+    T_ = o_.thread_end + jitter(3.0);  // loose thread end, held by the assistant
+    loops_ = o_.loops > 0 ? o_.loops : 1.2 + 0.2 * (1 + uni());
+    side_ = Bezier{R1_, R1_ + 28.0 * yp, C_ + 28.0 * yp, C_, {}, o_.speed_mm_s > 0};
+    side_.tabulate();
+    lb_ = side_.length();
+    lc_ = loops_ * 2 * kPi * r_;
+    left_ = Script(L0_, 0);
+    assistant_ = Script(T_ + Vec(2.0, 0, 0), 1);
+  }
+
+  // 2.1 to the winding position and 1.1 pulling, after the idle start (and the pre-grasp chunk).
+  void reachAndPull() {
+    double t = 0.0;
+    if (o_.pre_grasp) {  // the surgeon is still taking hold of the needle
+      right_.line(0.1, 0.9, R0 + Vec(6, 8, 4), R0);
+      right_.grip(1.0, 1);
+      t = 1.0;
+    }
+    const double ts = t + o_.idle_start_s;
+    e21_ = ts + moveTime(dur(1.2), (W_ - L0_).norm());
+    left_.line(ts, e21_, L0_, W_);
+    const double s11 = ts + 0.2;
+    e11_ = s11 + moveTime(dur(1.4), R1_.norm());
+    right_.line(s11, e11_, R0, R1_);
+    s12_ = std::max(e11_ + gap(dur(0.6)), e21_ + 0.3);
+  }
+
+  // 1.2 + 1.3 as one motion over arc length; with a hesitation it stops once inside the loop.
+  void sideAndWind() {
+    const double total = lb_ + lc_;
+    const double d_side_wind = dur(1.6) + dur(3.0) * loops_ / 1.4;
+    double hold = 0.0, h_frac = 0.0;
+    if (o_.hesitation) {
+      hold = 0.45 + 0.15 * (1 + uni());
+      if (o_.hesitation_s > 0) hold = o_.hesitation_s;
+      h_frac = (lb_ + (0.3 + 0.2 * (1 + uni())) * 2 * kPi * r_) / total;
+    }
+    if (o_.speed_mm_s > 0) {
+      const ArcMotion m(total, o_.speed_mm_s, o_.style, o_.hesitation ? h_frac * total : -1.0, hold);
+      e13_ = s12_ + m.end();
+      profile_ = m.profile();
+    } else {
+      e13_ = s12_ + d_side_wind + hold;
+      profile_ = legacyProfile(d_side_wind, hold, h_frac);
+    }
+    right_.move(
+        s12_, e13_, [this, total](double s) { return pathAt(s * total); }, profile_);
+    // When the path passes C (end of 1.2): invert the profile.
+    c_frac_ = lb_ / total;
+    double lo = 0, hi = 1;
+    for (int i = 0; i < 60; ++i) {
+      const double mid = 0.5 * (lo + hi);
+      (profile_(mid) < c_frac_ ? lo : hi) = mid;
+    }
+    tC_ = s12_ + lo * (e13_ - s12_);
+    followWinding();
+  }
+  Vec pathAt(double arc) const { return arc <= lb_ ? side_.atLength(arc) : windingPoint(arc - lb_); }
+  std::function<double(double)> legacyProfile(double d_side_wind, double hold, double h_frac) const {
+    const double s12 = s12_, e13 = e13_;
+    const bool hes = o_.hesitation;
+    const double split = hes ? h_frac : 1.0;
+    const double d1 = d_side_wind * (hes ? 0.5 + 0.5 * h_frac : 1.0);
+    const double t_hold0 = s12 + d1, t_hold1 = t_hold0 + hold;
+    return [=](double u) {  // time fraction of [s12, e13] -> path fraction
+      const double tt = s12 + u * (e13 - s12);
+      if (!hes) return minJerk(u);
+      if (tt <= t_hold0) return split * minJerk((tt - s12) / d1);
+      if (tt <= t_hold1) return split;
+      return split + (1 - split) * minJerk((tt - t_hold1) / (e13 - t_hold1));
+    };
+  }
+
+  // 2.2 follows 1.3 as a scaled copy, point-mirrored (or reflected) and rotated in the winding plane; the left tip may
+  // drift besides.
+  void followWinding() {
+    const double k = o_.sync_scale;
+    Eigen::Matrix3d mirror = -Eigen::Matrix3d::Identity();  // point mirror (in the winding plane and along z)
+    if (o_.sync_flip) mirror(1, 1) = 1.0;                   // reflection about the plane's y axis instead
+    const Eigen::Matrix3d M = Eigen::AngleAxisd(o_.sync_rotation_deg * kPi / 180.0, Vec::UnitZ()) * mirror;
+    Vec drift = Vec::Zero();
+    if (o_.left_drift_mm > 0) {
+      const double a = std::uniform_real_distribution<double>(0.0, 2 * kPi)(rng2_);
+      drift = o_.left_drift_mm * Vec(std::cos(a), std::sin(a), 0.0);
+    }
+    const double s12 = s12_, e13 = e13_, tC = tC_, c_frac = c_frac_, lc = lc_;
+    const Vec W = W_, C = C_;
+    const auto profile = profile_;
+    left_.move(
+        tC, e13,
+        [this, k, M, W, C, lc, drift](double s) {
+          return Vec(W + k * (M * (windingPoint(s * lc) - C)) + drift * minJerk(s));
+        },
+        [=](double u) { return (profile((tC - s12 + u * (e13 - tC)) / (e13 - s12)) - c_frac) / (1 - c_frac); });
+  }
+
+  // 2.3 with the grasp; 1.4 compensates and ends just before the close.
+  void grasp() {
+    const Vec L2 = left_.endOf();
+    R3_ = windingPoint(lc_);
+    s23_ = e13_ + gap(dur(0.3));
+    a23_ = s23_ + moveTime(dur(1.5), (T_ - L2).norm());
+    c23_ = a23_ + 0.15;
+    left_.line(s23_, a23_, L2, T_);
+    if (o_.toggle) {
+      const double tt = s23_ + (0.35 + 0.15 * (1 + uni())) * (a23_ - s23_);
+      left_.grip(tt, 1);
+      left_.grip(tt + 0.15 + 0.05 * (1 + uni()), 0);
+    }
+    if (!o_.missing_grasp) left_.grip(c23_, 1);
+    R4_ = R3_ + Vec(-16, -10, 6) + jitter(2.0);
+    const double s14 = e13_ + gap(dur(0.4)), e14 = c23_ - 0.1;
+    if (o_.speed_mm_s > 0) {  // 1.4 starts with 2.3 (1.4 = 2.3) and, being shorter, rests before the close
+      const double len = (R4_ - R3_).norm();
+      const ArcMotion m(len, o_.speed_mm_s, o_.style);
+      const Vec a = R3_, b = R4_;
+      right_.move(
+          s23_, std::min(s23_ + m.end(), e14), [a, b](double s) { return Vec(a + s * (b - a)); }, m.profile());
+    } else {
+      right_.line(s14, e14, R3_, R4_);
+    }
+    assistant_.grip(c23_ + 0.4, 0);
+    assistant_.line(c23_ + 0.5, c23_ + 1.5, T_ + Vec(2, 0, 0), T_ + Vec(2, -15, 10));
+  }
+
+  // 1.5 / 2.4: tighten apart until the force is reached, both open together.
+  void tighten() {
+    s15_ = c23_ + gap(dur(0.5));
+    o15_ = s15_ + dur(1.2);
+    const double fpeak = 2.0 + 0.5 * uni();
+    const Vec pull = Vec(-22, 4, 0).normalized();
+    R5_ = R4_ + 22.0 * pull;
+    const Vec T5 = T_ - 22.0 * pull;
+    if (!o_.missing_grasp) {
+      right_.line(s15_, o15_, R4_, R5_, [=](double u) { return Vec(-fpeak * minJerk(u) * pull); });
+      left_.line(s15_, o15_, T_, T5, [=](double u) { return Vec(fpeak * minJerk(u) * pull); });
+      right_.grip(o15_, 0);
+      left_.grip(o15_ + 0.01, 0);
+    } else {
+      left_.line(s15_, o15_, T_, T5);
+    }
+  }
+
+  // 1.6: back towards the initial pose; the left hand retreats too (trailing chunk).
+  void returnAndEnd() {
+    const double s16 = o15_ + gap(dur(0.4));
+    e16_ = s16 + dur(1.5);
+    Vec back = R0 + Vec(2, 8, 0) + jitter(2.0);  // towards the initial pose, at least 25 mm
+    if ((back - R5_).norm() < 25.0) back = R5_ + 25.0 * (back - R5_ + Vec(-1e-3, 0, 0)).normalized();
+    right_.line(s16, e16_, R5_, back);
+    left_.line(o15_ + 0.3, o15_ + 1.8, left_.endOf(), L0_ + Vec(-5, 10, 0));
+    t_end_ = std::max(e16_, o15_ + 1.8) + o_.idle_end_s;
+    if (o_.truncated) t_end_ = o_.truncate_in_grasp ? s23_ + 0.5 * (a23_ - s23_) : s15_ + 0.5 * (o15_ - s15_);
+  }
+
+  // Ground truth, from the motion. A motion ending in a movement cluster ends when the tip comes to rest (from then on
+  // within the cluster radius of its final point) and the cluster lasts until the tip departs again: the end lies in
+  // [rest - 0.5 s, departure + 0.4 s]. The turning point ending 1.2 lies within max(0.35 s, 5 mm / speed) of passing C
+  // (its position is found on an arc-length resampling, so its time error grows as the tip slows). A grip event lies
+  // within 0.05 s of the change, plus one sample period late (the first sample that shows it).
+  void truth() {
+    auto cluster = [&](int track, int index, const Script& sc, double t_stop) {
+      window(track, index, restTime(sc, t_stop) - 0.5, departureTime(sc, t_stop, t_end_) + 0.4);
+    };
+    const double late = (1.0 + o_.time_jitter) / o_.rate_hz;
+    const double w12 = std::max(0.35, 5.0 / std::max(speedAt(right_, tC_), 1e-3));
+    cluster(1, 1, right_, e11_);
+    window(1, 2, tC_ - w12, tC_ + w12);
+    cluster(1, 3, right_, e13_);
+    window(1, 4, c23_ - 0.05, c23_ + 0.05 + late);
+    window(1, 5, o15_ - 0.05, o15_ + 0.05 + late);
+    window(1, 6, restTime(right_, e16_) - 0.5, t_end_ + 0.5);
+    cluster(2, 1, left_, e21_);
+    demo_.truth.push_back({{2, 2}, demo_.truth[2].lo, demo_.truth[2].hi});  // synced with the end of 1.3
+    window(2, 3, c23_ - 0.05, c23_ + 0.05 + late);
+    window(2, 4, o15_ - 0.05, o15_ + 0.06 + late);
+    demo_.valid = !(o_.missing_grasp || o_.non_planar || o_.truncated);
+    if (o_.missing_grasp) demo_.expect_reason = {"2.3"};
+    if (o_.non_planar) demo_.expect_reason = {"1.3", "1.2"};  // 1.2 where the tilted loop hides the turning point
+    if (o_.truncated) demo_.expect_reason = {"1.5", "2.4", "1.6"};
+    if (o_.truncated && o_.truncate_in_grasp) demo_.expect_reason = {"2.3", "1.4"};
+  }
+
+  void figures() {
+    demo_.loops = loops_;
+    demo_.contact_speed_mm_s = speedAt(right_, tC_);
+    double turned = 0.0;
+    Vec prev = right_.pos(tC_) - left_.pos(tC_);
+    for (double t = tC_ + 0.005; t <= e13_; t += 0.005) {
+      const Vec d = right_.pos(t) - left_.pos(t);
+      turned += std::atan2(prev.x() * d.y() - prev.y() * d.x(), prev.x() * d.x() + prev.y() * d.y());
+      prev = d;
+    }
+    demo_.relative_loops = std::abs(turned) / (2 * kPi);
+    std::vector<double> v;
+    for (double t = s12_ + 0.05; t < e13_ - 0.05; t += 0.01)
+      if (const double s = speedAt(right_, t); s > 0.5) v.push_back(s);
+    if (!v.empty()) {
+      std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
+      demo_.winding_speed_mm_s = v[v.size() / 2];
+    }
+  }
+
+  // Samples in the basis: tremor, per-track time jitter, the task frame's pose and time origin.
+  void sample() {
+    // Orientation of frame V in the task frame: track 2's jaws along z (the winding axis).
+    const Eigen::Quaterniond q1(Eigen::AngleAxisd(0.5, Vec::UnitY()));
+    const Eigen::Quaterniond q2(Eigen::AngleAxisd(-kPi / 2, Vec::UnitY()));
+    const Eigen::Quaterniond q3(Eigen::AngleAxisd(0.3, Vec::UnitX()));
+    const Eigen::Quaterniond rot = o_.rotation.normalized();
+    const std::array<const Script*, 3> scripts{&right_, &left_, &assistant_};
+    const std::array<Eigen::Quaterniond, 3> quats{q1, q2, q3};
+    std::vector<Tremor> tremors;
+    tremors.reserve(3);
+    for (int i = 0; i < 3; ++i) tremors.emplace_back(rng_, o_.tremor_mm);
+    const double dt = 1.0 / o_.rate_hz;
+    const auto n = static_cast<std::size_t>(std::floor(t_end_ / dt)) + 1;
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t k2 = 0; k2 < 3; ++k2) {
+        double tt = static_cast<double>(i) * dt;
+        if (o_.time_jitter > 0 && i > 0) tt += o_.time_jitter * dt * uni_(rng2_);
+        io::TrajectorySample s;
+        s.t = tt + o_.time_offset_s;
+        s.position = rot * scripts[k2]->pos(tt) + o_.translation + tremors[k2].at(tt, rng_);
+        s.orientation = rot * quats[k2];
+        s.grip = scripts[k2]->gripAt(tt);
+        s.force = rot * scripts[k2]->force(tt);
+        demo_.recording.tracks[static_cast<int>(k2) + 1].push_back(s);
+      }
+    }
+    for (TruthWindow& w : demo_.truth) {
+      w.lo += o_.time_offset_s;
+      w.hi += o_.time_offset_s;
+    }
+  }
+
+  inline static const Vec R0 = Vec::Zero();
+  const SynthOptions& o_;
+  std::mt19937_64 rng_, rng2_;
+  std::uniform_real_distribution<double> uni_{-1.0, 1.0};
+  Script right_, left_, assistant_;
+  SynthDemo demo_;
+  Vec L0_, W_, C_, R1_, T_, R3_, R4_, R5_;
+  double r_ = 0, loops_ = 0, lb_ = 0, lc_ = 0, c_frac_ = 0;
+  Bezier side_;
+  std::function<double(double)> profile_;
+  double e11_ = 0, e21_ = 0, s12_ = 0, tC_ = 0, e13_ = 0, s23_ = 0, a23_ = 0, c23_ = 0, s15_ = 0, o15_ = 0;
+  double e16_ = 0, t_end_ = 0;
+};
+
 }  // namespace
 
 nlohmann::json SynthDemo::truthJson() const {
@@ -120,194 +521,16 @@ nlohmann::json SynthDemo::truthJson() const {
   nlohmann::json w = nlohmann::json::array();
   for (const TruthWindow& t : truth) w.push_back({{"tasklet", t.id.str()}, {"lo", t.lo}, {"hi", t.hi}});
   j["windows"] = w;
+  j["figures"] = {{"loops", loops},
+                  {"relative_loops", relative_loops},
+                  {"contact_speed_mm_s", contact_speed_mm_s},
+                  {"winding_speed_mm_s", winding_speed_mm_s}};
   return j;
 }
 
 SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
-  std::mt19937_64 rng(o.seed * 0x9E3779B97F4A7C15ULL + 7);
-  std::uniform_real_distribution<double> uni(-1.0, 1.0);
-  auto dur = [&](double base) { return base * (1.0 + o.speed_variation * uni(rng)); };
-  auto jitter = [&](double mm) { return Vec(mm * uni(rng), mm * uni(rng), mm * uni(rng)); };
-
-  // Geometry in the task frame (mm): right tip at the origin, left tip on +x, y up.
-  const Vec R0 = Vec::Zero();
-  const Vec L0(80.0 + 10 * uni(rng), 0.0, 0.0);
-  const Vec W = Vec(55, 35, 0) + jitter(3.0);  // winding position of the left jaw
-  const double r = 12.0 + 2.0 * uni(rng);      // winding radius
-  const Vec C = W - Vec(r, 0, 0);              // first tangential contact (leftmost point of the loop)
-  const double tilt = (35.0 + 10 * uni(rng)) * kPi / 180.0;
-  const Vec yp(0, std::cos(tilt), std::sin(tilt));  // the sidestep's plane is spanned by x and yp
-  const Vec R1 = C - (35.0 + 5 * uni(rng)) * Vec::UnitX() - 5.0 * yp;
-  const Vec T = o.thread_end + jitter(3.0);  // loose thread end, held by the assistant
-  const double loops = o.loops > 0 ? o.loops : 1.2 + 0.2 * (1 + uni(rng));
-
-  Bezier side{R1, R1 + 28.0 * yp, C + 28.0 * yp, C, {}};
-  side.tabulate();
-  const double lb = side.length();
-  const double lc = loops * 2 * kPi * r;
-  auto windingPoint = [&](double s) {  // s: arc length from C along the loop
-    const double phi = kPi + s / r;
-    Vec p = W + r * Vec(std::cos(phi), std::sin(phi), 0.0);
-    if (o.non_planar) p.z() += 7.0 * std::sin(2.0 * (phi - kPi));
-    return p;
-  };
-  auto sideAndWind = [&](double s) {  // s in [0,1] over the whole 1.2 + 1.3 path
-    const double arc = s * (lb + lc);
-    return arc <= lb ? side.atLength(arc) : windingPoint(arc - lb);
-  };
-
-  double t = 0.0;
-  Script right(R0 + (o.pre_grasp ? Vec(6, 8, 4) : Vec::Zero()), o.pre_grasp ? 0 : 1);
-  Script left(L0, 0);
-  Script assistant(T + Vec(2.0, 0, 0), 1);
-  if (o.pre_grasp) {  // the surgeon is still taking hold of the needle
-    right.line(0.1, 0.9, R0 + Vec(6, 8, 4), R0);
-    right.grip(1.0, 1);
-    t = 1.0;
-  }
-  t += o.idle_start_s;
-  const double ts = t;
-  SynthDemo demo;
-  auto window = [&](int track, int index, double lo, double hi) { demo.truth.push_back({{track, index}, lo, hi}); };
-
-  // 2.1 and 1.1.
-  const double e21 = ts + dur(1.2);
-  left.line(ts, e21, L0, W);
-  const double s11 = ts + 0.2;
-  const double e11 = s11 + dur(1.4);
-  right.line(s11, e11, R0, R1);
-  const double s12 = std::max(e11 + dur(0.6), e21 + 0.3);
-  // 1.2 + 1.3 as one motion over arc length; with a hesitation the profile stops once inside the loop.
-  const double d_side_wind = dur(1.6) + dur(3.0) * loops / 1.4;
-  double hold = 0.0, h_frac = 0.0;
-  if (o.hesitation) {
-    hold = 0.45 + 0.15 * (1 + uni(rng));
-    h_frac = (lb + (0.3 + 0.2 * (1 + uni(rng))) * 2 * kPi * r) / (lb + lc);
-  }
-  const double e13 = s12 + d_side_wind + hold;
-  const double split = o.hesitation ? h_frac : 1.0;
-  const double d1 = d_side_wind * (o.hesitation ? 0.5 + 0.5 * h_frac : 1.0);
-  const double t_hold0 = s12 + d1, t_hold1 = t_hold0 + hold;
-  auto profile = [=](double u) {  // time fraction of [s12, e13] -> path fraction
-    const double tt = s12 + u * (e13 - s12);
-    if (!o.hesitation) return minJerk(u);
-    if (tt <= t_hold0) return split * minJerk((tt - s12) / d1);
-    if (tt <= t_hold1) return split;
-    return split + (1 - split) * minJerk((tt - t_hold1) / (e13 - t_hold1));
-  };
-  right.move(s12, e13, sideAndWind, profile);
-  // When the path passes C (end of 1.2): invert the profile.
-  const double c_frac = lb / (lb + lc);
-  double lo = 0, hi = 1;
-  for (int i = 0; i < 60; ++i) {
-    const double mid = 0.5 * (lo + hi);
-    (profile(mid) < c_frac ? lo : hi) = mid;
-  }
-  const double tC = s12 + lo * (e13 - s12);
-  // 2.2 follows 1.3 as a scaled, point-mirrored copy.
-  const double k = 0.3;
-  left.move(
-      tC, e13, [=](double s) { return Vec(W - k * (windingPoint(s * lc) - C)); },
-      [=](double u) { return (profile((tC - s12 + u * (e13 - tC)) / (e13 - s12)) - c_frac) / (1 - c_frac); });
-  const Vec L2 = W - k * (windingPoint(lc) - C);
-  const Vec R3 = windingPoint(lc);
-  // 2.3 with the grasp; 1.4 compensates.
-  const double s23 = e13 + dur(0.3);
-  const double a23 = s23 + dur(1.5);
-  const double c23 = a23 + 0.15;
-  left.line(s23, a23, L2, T);
-  if (o.toggle) {
-    const double tt = s23 + (0.35 + 0.15 * (1 + uni(rng))) * (a23 - s23);
-    left.grip(tt, 1);
-    left.grip(tt + 0.15 + 0.05 * (1 + uni(rng)), 0);
-  }
-  if (!o.missing_grasp) left.grip(c23, 1);
-  const Vec R4 = R3 + Vec(-16, -10, 6) + jitter(2.0);
-  right.line(e13 + dur(0.4), c23 - 0.1, R3, R4);
-  assistant.grip(c23 + 0.4, 0);
-  assistant.line(c23 + 0.5, c23 + 1.5, T + Vec(2, 0, 0), T + Vec(2, -15, 10));
-  // 1.5 / 2.4: tighten apart until the force is reached, both open together.
-  const double s15 = c23 + dur(0.5);
-  const double o15 = s15 + dur(1.2);
-  const double fpeak = 2.0 + 0.5 * uni(rng);
-  const Vec pull = Vec(-22, 4, 0).normalized();
-  const Vec R5 = R4 + 22.0 * pull, T5 = T - 22.0 * pull;
-  if (!o.missing_grasp) {
-    right.line(s15, o15, R4, R5, [=](double u) { return Vec(-fpeak * minJerk(u) * pull); });
-    left.line(s15, o15, T, T5, [=](double u) { return Vec(fpeak * minJerk(u) * pull); });
-    right.grip(o15, 0);
-    left.grip(o15 + 0.01, 0);
-  } else {
-    left.line(s15, o15, T, T5);
-  }
-  // 1.6: back towards the initial pose; the left hand retreats too (trailing chunk).
-  const double s16 = o15 + dur(0.4);
-  const double e16 = s16 + dur(1.5);
-  Vec back = R0 + Vec(2, 8, 0) + jitter(2.0);  // towards the initial pose, at least 25 mm
-  if ((back - R5).norm() < 25.0) back = R5 + 25.0 * (back - R5 + Vec(-1e-3, 0, 0)).normalized();
-  right.line(s16, e16, R5, back);
-  left.line(o15 + 0.3, o15 + 1.8, left.endOf(), L0 + Vec(-5, 10, 0));
-  double t_end = std::max(e16, o15 + 1.8) + o.idle_end_s;
-  if (o.truncated) t_end = s15 + 0.5 * (o15 - s15);
-
-  // Ground truth. A motion ending in a movement cluster ends when the tip comes to rest:
-  // from then on it stays within the cluster radius of its final position.
-  auto rest = [](const Script& sc, double t_stop) {
-    const Vec end = sc.pos(t_stop);
-    double lo2 = t_stop - 3.0, hi2 = t_stop;
-    for (int i = 0; i < 50; ++i) {
-      const double mid = 0.5 * (lo2 + hi2);
-      bool inside = true;
-      for (double u = mid; u <= t_stop && inside; u += 0.005) inside = (sc.pos(u) - end).norm() <= 1.5;
-      (inside ? hi2 : lo2) = mid;
-    }
-    return hi2;
-  };
-  const double r11 = rest(right, e11), r13 = rest(right, e13), r16 = rest(right, e16), r21 = rest(left, e21);
-  window(1, 1, r11 - 0.5, s12 + 0.05);
-  window(1, 2, tC - 0.3, tC + 0.3);
-  window(1, 3, r13 - 0.5, e13 + 0.2);
-  window(1, 4, c23 - 0.05, c23 + 0.05);
-  window(1, 5, o15 - 0.05, o15 + 0.05);
-  window(1, 6, r16 - 0.5, e16 + 0.2);
-  window(2, 1, r21 - 0.5, e21 + 0.2);
-  window(2, 2, r13 - 0.5, e13 + 0.2);
-  window(2, 3, c23 - 0.05, c23 + 0.05);
-  window(2, 4, o15 - 0.05, o15 + 0.06);
-  demo.valid = !(o.missing_grasp || o.non_planar || o.truncated);
-  if (o.missing_grasp) demo.expect_reason = {"2.3"};
-  if (o.non_planar) demo.expect_reason = {"1.3"};
-  if (o.truncated) demo.expect_reason = {"1.5", "2.4", "1.6"};
-
-  // Orientation of frame V in the task frame: track 2's jaws along z (the winding axis).
-  const Eigen::Quaterniond q1(Eigen::AngleAxisd(0.5, Vec::UnitY()));
-  const Eigen::Quaterniond q2(Eigen::AngleAxisd(-kPi / 2, Vec::UnitY()));
-  const Eigen::Quaterniond q3(Eigen::AngleAxisd(0.3, Vec::UnitX()));
-  const Eigen::Quaterniond rot = o.rotation.normalized();
-  const std::array<const Script*, 3> scripts{&right, &left, &assistant};
-  const std::array<Eigen::Quaterniond, 3> quats{q1, q2, q3};
-  std::vector<Tremor> tremors;
-  tremors.reserve(3);
-  for (int i = 0; i < 3; ++i) tremors.emplace_back(rng, o.tremor_mm);
-  const double dt = 1.0 / o.rate_hz;
-  const auto n = static_cast<std::size_t>(std::floor(t_end / dt)) + 1;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double tt = static_cast<double>(i) * dt;
-    for (std::size_t k2 = 0; k2 < 3; ++k2) {
-      io::TrajectorySample s;
-      s.t = tt + o.time_offset_s;
-      s.position = rot * scripts[k2]->pos(tt) + o.translation + tremors[k2].at(tt, rng);
-      s.orientation = rot * quats[k2];
-      s.grip = scripts[k2]->gripAt(tt);
-      s.force = rot * scripts[k2]->force(tt);
-      demo.recording.tracks[static_cast<int>(k2) + 1].push_back(s);
-    }
-  }
-  for (TruthWindow& w : demo.truth) {
-    w.lo += o.time_offset_s;
-    w.hi += o.time_offset_s;
-  }
-  return demo;
+  checkOptions(o);
+  return KnotBuilder(o).build();
 }
 
 SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
@@ -332,6 +555,23 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
   flag("truncated", o.truncated);
   flag("hesitation", o.hesitation);
   flag("toggle", o.toggle);
+  if (j.value("truncated_grasp", false)) o.truncated = o.truncate_in_grasp = true;
+  num("speed", o.speed_mm_s);
+  num("radius", o.radius_mm);
+  num("side_tilt_deg", o.side_tilt_deg);
+  num("sync_scale", o.sync_scale);
+  num("sync_rotation_deg", o.sync_rotation_deg);
+  flag("sync_flip", o.sync_flip);
+  num("left_drift", o.left_drift_mm);
+  num("dwell", o.dwell_s);
+  num("time_jitter", o.time_jitter);
+  num("hesitation_s", o.hesitation_s);
+  if (j.contains("style")) {
+    const std::string style = j.at("style").get<std::string>();
+    if (style != "min-jerk" && style != "constant")
+      throw std::invalid_argument("style must be min-jerk or constant, not '" + style + "'");
+    o.style = style == "constant" ? SpeedStyle::kConstant : SpeedStyle::kMinJerk;
+  }
   if (j.contains("thread_end")) {
     const auto v = j.at("thread_end").get<std::vector<double>>();
     if (v.size() != 3) throw std::invalid_argument("thread_end needs 3 numbers x,y,z (task frame, mm)");
@@ -354,6 +594,7 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
     if (v.size() != 3) throw std::invalid_argument("translation needs 3 numbers");
     o.translation = Vec(v[0], v[1], v[2]);
   }
+  checkOptions(o);
   return o;
 }
 

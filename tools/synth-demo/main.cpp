@@ -3,8 +3,10 @@
 //   synth-demo --out DEMO.csv [--truth TRUTH.json] [--seed N] [--rate HZ] [--rpy-deg R,P,Y |
 //              --rotation QW,QX,QY,QZ] [--translation X,Y,Z] [--speed-variation F] [--tremor MM]
 //              [--idle-start S] [--idle-end S] [--loops L] [--time-offset S] [--pre-grasp]
-//              [--thread-end X,Y,Z]
-//              [--fault missing-grasp|non-planar|truncated|hesitation|toggle[,...]]
+//              [--thread-end X,Y,Z] [--speed MM_S] [--style min-jerk|constant] [--radius MM]
+//              [--side-tilt-deg D] [--sync-scale K] [--sync-rotation-deg D] [--sync-flip]
+//              [--left-drift MM] [--dwell S] [--time-jitter F] [--hesitation-s S]
+//              [--fault missing-grasp|non-planar|truncated|truncated-grasp|hesitation|toggle[,...]]
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -35,13 +37,31 @@ std::vector<double> numbers(const std::string& flag, const std::string& text, st
   return out;
 }
 
+// The widened options that take one number: flag -> key of synthOptionsFromJson (docs/skill.md).
+const char* numberKey(const std::string& flag) {
+  static const std::vector<std::pair<std::string, const char*>> keys{{"--speed", "speed"},
+                                                                     {"--radius", "radius"},
+                                                                     {"--side-tilt-deg", "side_tilt_deg"},
+                                                                     {"--sync-scale", "sync_scale"},
+                                                                     {"--sync-rotation-deg", "sync_rotation_deg"},
+                                                                     {"--left-drift", "left_drift"},
+                                                                     {"--dwell", "dwell"},
+                                                                     {"--time-jitter", "time_jitter"},
+                                                                     {"--hesitation-s", "hesitation_s"}};
+  for (const auto& [f, key] : keys)
+    if (f == flag) return key;
+  return nullptr;
+}
+
 int usage(int code) {
   std::fprintf(code ? stderr : stdout,
                "usage: synth-demo --out DEMO.csv [--truth TRUTH.json] [--seed N] [--rate HZ]\n"
                "       [--rpy-deg R,P,Y | --rotation QW,QX,QY,QZ] [--translation X,Y,Z] [--speed-variation F]\n"
                "       [--tremor MM] [--idle-start S] [--idle-end S] [--loops L] [--time-offset S] [--pre-grasp]\n"
-               "       [--thread-end X,Y,Z]\n"
-               "       [--fault missing-grasp|non-planar|truncated|hesitation|toggle[,...]]\n");
+               "       [--thread-end X,Y,Z] [--speed MM_S] [--style min-jerk|constant] [--radius MM]\n"
+               "       [--side-tilt-deg D] [--sync-scale K] [--sync-rotation-deg D] [--sync-flip]\n"
+               "       [--left-drift MM] [--dwell S] [--time-jitter F] [--hesitation-s S]\n"
+               "       [--fault missing-grasp|non-planar|truncated|truncated-grasp|hesitation|toggle[,...]]\n");
   return code;
 }
 
@@ -90,12 +110,18 @@ int main(int argc, char** argv) {
         opt["time_offset"] = number(i);
       else if (f == "--pre-grasp")
         opt["pre_grasp"] = true;
+      else if (f == "--sync-flip")
+        opt["sync_flip"] = true;
+      else if (f == "--style")
+        opt["style"] = value(i);
+      else if (const char* key = numberKey(f))
+        opt[key] = number(i);
       else if (f == "--fault") {
         for (std::string name : aramis::io::splitCsvLine(value(i))) {
           for (char& c : name)
             if (c == '-') c = '_';
-          if (name != "missing_grasp" && name != "non_planar" && name != "truncated" && name != "hesitation" &&
-              name != "toggle")
+          if (name != "missing_grasp" && name != "non_planar" && name != "truncated" && name != "truncated_grasp" &&
+              name != "hesitation" && name != "toggle")
             throw std::invalid_argument("unknown fault '" + name + "'");
           opt[name] = true;
         }
