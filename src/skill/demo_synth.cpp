@@ -441,7 +441,7 @@ class KnotBuilder {
     if (o_.missing_grasp) demo_.expect_reason = {"2.3"};
     if (o_.non_planar) demo_.expect_reason = {"1.3", "1.2"};  // 1.2 where the tilted loop hides the turning point
     if (o_.truncated) demo_.expect_reason = {"1.5", "2.4", "1.6"};
-    if (o_.truncated && o_.truncate_in_grasp) demo_.expect_reason = {"2.3", "1.4"};
+    if (o_.truncated && o_.truncate_in_grasp) demo_.expect_reason = {"2.3", "1.4", "1.5", "2.4", "1.6"};
   }
 
   void figures() {

@@ -5,7 +5,7 @@
 // the synthesizer's truth by this file's own code. Asserted: the search is at least as good as the
 // greedy scan in every region and right on every demonstration.
 //
-// ARAMIS_SWEEP_SEEDS=N runs N seeds per region (default 3) for a wider run outside the suite;
+// ARAMIS_SWEEP_SEEDS=N runs N seeds per region (default 5) for a wider run outside the suite;
 // ARAMIS_SWEEP_DUMP=DIR writes every demonstration the search gets wrong (DIR/<region>-<seed>.csv and
 // .truth.json) for a look with aramis-cli skill learn.
 #include <gtest/gtest.h>
@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <random>
 #include <sstream>
 
@@ -173,9 +174,9 @@ Outcome learnBoth(const Task& task, const SynthDemo& demo, double t_origin) {
 
 std::size_t seedsPerRegion() {
   const char* env = std::getenv("ARAMIS_SWEEP_SEEDS");
-  if (!env || !*env) return 3;
+  if (!env || !*env) return 5;
   const long n = std::strtol(env, nullptr, 10);
-  return n > 0 ? static_cast<std::size_t>(n) : 3;
+  return n > 0 ? static_cast<std::size_t>(n) : 5;
 }
 
 void dump(const SynthDemo& demo, const std::string& region, std::uint64_t seed) {
@@ -192,45 +193,72 @@ void dump(const SynthDemo& demo, const std::string& region, std::uint64_t seed) 
 
 struct Tally {
   int n = 0, search = 0, greedy = 0;
+  void add(const Outcome& o) {
+    ++n;
+    search += o.search.empty();
+    greedy += o.greedy.empty();
+  }
 };
+
+// The valid regions' demonstrations again, by speed profile and row timing (the cross-cut the
+// regions leave out).
+std::string styleAndRows(const SynthOptions& o) {
+  return std::string(o.style == SpeedStyle::kConstant ? "constant" : "min-jerk") + ", " +
+         (o.time_jitter > 0 ? "jittered rows" : "equal-time rows");
+}
+
+struct Sweep {
+  std::vector<Tally> regions;
+  std::map<std::string, Tally> by_style;
+  std::ostringstream failures;
+};
+
+void runRegion(const Task& task, const Region& region, std::size_t r, std::size_t seeds, Sweep& sweep) {
+  for (std::size_t s = 0; s < seeds; ++s) {
+    const std::uint64_t seed = 17000 + 100 * r + s;
+    const SynthOptions o = optionsFor(region, seed, r + s);
+    const SynthDemo demo = synthesizeKnotDemo(o);
+    const Outcome out = learnBoth(task, demo, o.time_offset_s);
+    sweep.regions[r].add(out);
+    if (region.fault == Fault::kNone) sweep.by_style[styleAndRows(o)].add(out);
+    if (out.search.empty() && out.greedy.empty()) continue;
+    sweep.failures << region.name << " " << describe(o)
+                   << "\n    search: " << (out.search.empty() ? "right" : out.search)
+                   << "\n    greedy: " << (out.greedy.empty() ? "right" : out.greedy) << "\n";
+    if (!out.search.empty()) dump(demo, region.name, seed);
+  }
+}
+
+void printRow(const std::string& name, const Tally& t) {
+  std::printf("| %s | %d | %d | %d |\n", name.c_str(), t.n, t.search, t.greedy);
+}
 
 TEST(SkillSweep, SearchIsRightAndAtLeastAsGoodAsGreedyInEveryRegion) {
   const Task task = loadTaskNamed("knot-tying");
   const std::vector<Region> all = regions();
   const std::size_t seeds = seedsPerRegion();
   const auto t0 = std::chrono::steady_clock::now();
-  std::vector<Tally> tally(all.size());
-  std::ostringstream failures;
-  for (std::size_t r = 0; r < all.size(); ++r) {
-    for (std::size_t s = 0; s < seeds; ++s) {
-      const std::uint64_t seed = 17000 + 100 * r + s;
-      const SynthOptions o = optionsFor(all[r], seed, r + s);
-      const SynthDemo demo = synthesizeKnotDemo(o);
-      const Outcome out = learnBoth(task, demo, o.time_offset_s);
-      Tally& t = tally[r];
-      ++t.n;
-      t.search += out.search.empty();
-      t.greedy += out.greedy.empty();
-      if (out.search.empty() && out.greedy.empty()) continue;
-      failures << all[r].name << " " << describe(o) << "\n    search: " << (out.search.empty() ? "right" : out.search)
-               << "\n    greedy: " << (out.greedy.empty() ? "right" : out.greedy) << "\n";
-      if (!out.search.empty()) dump(demo, all[r].name, seed);
-    }
-  }
+  Sweep sweep;
+  sweep.regions.resize(all.size());
+  for (std::size_t r = 0; r < all.size(); ++r) runRegion(task, all[r], r, seeds, sweep);
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   Tally total;
   std::printf("| region | n | search correct | greedy correct |\n|---|---|---|---|\n");
   for (std::size_t r = 0; r < all.size(); ++r) {
-    std::printf("| %s | %d | %d | %d |\n", all[r].name.c_str(), tally[r].n, tally[r].search, tally[r].greedy);
-    total.n += tally[r].n;
-    total.search += tally[r].search;
-    total.greedy += tally[r].greedy;
-    EXPECT_GE(tally[r].search, tally[r].greedy) << "region " << all[r].name << ": the search is worse than greedy";
+    const Tally& t = sweep.regions[r];
+    printRow(all[r].name, t);
+    total.n += t.n;
+    total.search += t.search;
+    total.greedy += t.greedy;
+    EXPECT_GE(t.search, t.greedy) << "region " << all[r].name << ": the search is worse than greedy";
   }
-  std::printf("| all | %d | %d | %d |\n", total.n, total.search, total.greedy);
+  printRow("all", total);
+  std::printf("\nvalid regions by profile and rows:\n| profile, rows | n | search correct | greedy correct |\n");
+  std::printf("|---|---|---|---|\n");
+  for (const auto& [name, t] : sweep.by_style) printRow(name, t);
   std::printf("%d demonstrations in %.1f s wall (%zu seeds per region)\n", total.n, wall, seeds);
   std::cout << "demonstrations not right (region, options, verdicts; times from the recording's start):\n"
-            << failures.str();
+            << sweep.failures.str();
   EXPECT_EQ(total.n, static_cast<int>(all.size() * seeds));
   EXPECT_EQ(total.search, total.n) << "the search is not right on every demonstration of the sweep";
 }
