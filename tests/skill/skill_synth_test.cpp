@@ -1,9 +1,11 @@
 // The synthesizer's widened parameters (issue 17, docs/skill.md "Synthesizer"), checked on the
 // recordings it writes: the tip speed it is asked for, equal-time and jittered rows, the truth
-// windows against an ideal detector at every speed and rate, the winding kept around the moving
-// left tip by the scaled, rotated and flipped copies, and the option checks.
+// windows against the recorded motion at every speed and rate, the winding kept around the moving
+// left tip by the scaled, rotated and flipped copies, the faults over the speed range, and the
+// option checks.
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -155,6 +157,65 @@ TEST(SkillSynth, CopiesOfTheWindingScaledRotatedOrFlippedStillWindAroundTheLeftT
         EXPECT_NEAR(relativeLoops(d, tC, windowOf(d, 1, 3).lo + 0.8), o.loops, 0.1)
             << "scale " << k << " rotation " << rot << (flip ? " flipped" : "");
       }
+}
+
+int gripChanges(const std::vector<io::TrajectorySample>& s, int to) {
+  int n = 0;
+  for (std::size_t i = 1; i < s.size(); ++i) n += s[i].grip == to && s[i - 1].grip != to;
+  return n;
+}
+
+// Longest stretch (s) in [from, to] over which the noiseless tip moves under 0.5 mm/s.
+double longestStop(const std::vector<io::TrajectorySample>& s, double from, double to) {
+  double best = 0.0, start = std::nan("");
+  for (std::size_t i = 1; i < s.size(); ++i) {
+    if (s[i].t < from || s[i].t > to) continue;
+    const bool still = (s[i].position - s[i - 1].position).norm() / (s[i].t - s[i - 1].t) < 0.5;
+    if (still && std::isnan(start)) start = s[i].t;
+    if (!still) start = std::nan("");
+    if (!std::isnan(start)) best = std::max(best, s[i].t - start);
+  }
+  return best;
+}
+
+// RMS distance of track 1's points in [from, to] from their total-least-squares plane.
+double planeRms(const std::vector<io::TrajectorySample>& s, double from, double to) {
+  std::vector<Vec> p;
+  for (const io::TrajectorySample& x : s)
+    if (x.t >= from && x.t <= to) p.push_back(x.position);
+  Vec c = Vec::Zero();
+  for (const Vec& v : p) c += v / static_cast<double>(p.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (const Vec& v : p) cov += (v - c) * (v - c).transpose() / static_cast<double>(p.size());
+  return std::sqrt(std::max(0.0, Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues()(0)));
+}
+
+// Every fault is still that fault at the slow and the fast end of the speed range, in both styles.
+TEST(SkillSynth, FaultsHoldOverTheWholeSpeedRange) {
+  for (const double v : {8.0, 30.0})
+    for (const SpeedStyle style : {SpeedStyle::kMinJerk, SpeedStyle::kConstant}) {
+      const std::string ctx = std::to_string(v) + " mm/s" + (style == SpeedStyle::kConstant ? " constant" : "");
+      SynthOptions o = quiet(v, style);
+      o.missing_grasp = true;
+      EXPECT_EQ(gripChanges(track(synthesizeKnotDemo(o), 2), 1), 0) << ctx;
+      o = quiet(v, style);
+      o.toggle = true;
+      EXPECT_EQ(gripChanges(track(synthesizeKnotDemo(o), 2), 1), 2) << ctx;
+      o = quiet(v, style);
+      o.truncated = o.truncate_in_grasp = true;
+      SynthDemo d = synthesizeKnotDemo(o);
+      EXPECT_LT(track(d, 2).back().t, windowOf(d, 2, 3).lo) << ctx << ": ends before the close";
+      o = quiet(v, style);
+      o.hesitation = true;
+      o.hesitation_s = 0.35;
+      d = synthesizeKnotDemo(o);
+      EXPECT_GE(longestStop(track(d, 1), windowOf(d, 1, 2).hi, windowOf(d, 1, 3).lo), 0.3) << ctx;
+      o = quiet(v, style);
+      o.non_planar = true;
+      d = synthesizeKnotDemo(o);
+      const double tC = 0.5 * (windowOf(d, 1, 2).lo + windowOf(d, 1, 2).hi);
+      EXPECT_GT(planeRms(track(d, 1), tC, windowOf(d, 1, 3).lo + 0.5), 2.0) << ctx;
+    }
 }
 
 TEST(SkillSynth, OptionsOutsideTheirRangesAreRefused) {
