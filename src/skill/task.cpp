@@ -144,9 +144,9 @@ void parseClusterChoices(const JsonReader& r, Thresholds& t) {
 void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (!r.raw().is_object()) r.fail("expected an object");
   static const std::set<std::string> known = {
-      "cluster_radius_mm",    "cluster_min_s",     "turn_runs",          "turn_disturbances",  "turn_step_mm",
-      "turn_epsilon_rad",     "tremor_sigma_s",    "resample_dt_s",      "grip_level",         "plane_rms_mm",
-      "linear_max_deviation", "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s",     "resample_points",
+      "cluster_radius_mm",    "cluster_min_s",     "turn_runs",          "turn_disturbances", "turn_step_mm",
+      "turn_epsilon_rad",     "tremor_sigma_s",    "resample_dt_s",      "grip_level",        "plane_rms_mm",
+      "linear_max_deviation", "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s",    "resample_points",
       "cluster_levels",       "cluster_reference", "turn_prominence_rad"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");

@@ -410,7 +410,8 @@ inline void expectCorrect(const io::Recording& rec, const std::vector<Instantiat
     for (const auto& sample : s)
       if (sample.t >= sp.t0 - 1e-9 && sample.t <= sp.t1 + 1e-9) inst.push_back(sample.position);
     ASSERT_GE(inst.size(), 2U);
-    EXPECT_LE(discreteFrechet(densify(inst, 0.25), densify(learned, 0.25)), 2.0) << key << ": " << worstPoint(inst, learned);
+    EXPECT_LE(discreteFrechet(densify(inst, 0.25), densify(learned, 0.25)), 2.0)
+        << key << ": " << worstPoint(inst, learned);
   }
 }
 
