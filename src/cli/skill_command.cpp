@@ -94,7 +94,9 @@ int knowledge(const Args& args) {
 int importJigsaws(const Args& args) {
   skill::JigsawsOptions o;
   o.rate_hz = args.number("rate", o.rate_hz);
-  o.grip_closed_below_rad = args.number("grip-closed-below", o.grip_closed_below_rad);
+  if (args.get("grip-closed-below")) o.grip_closed_below_rad = args.number("grip-closed-below", 0.0);
+  o.grip_close_fraction = args.number("grip-close-fraction", o.grip_close_fraction);
+  o.grip_open_fraction = args.number("grip-open-fraction", o.grip_open_fraction);
   io::Recording rec;
   try {
     rec = skill::importJigsaws(args.require("in"), o);
@@ -167,7 +169,8 @@ Command skillCommand() {
       "  aramis-cli skill learn --task TASK.json|knot-tying --demo DEMO.csv --db URL [--name NAME]\n"
       "  aramis-cli skill list --db URL\n"
       "  aramis-cli skill knowledge --task TASK.json|NAME --db URL\n"
-      "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30] [--grip-closed-below 0]\n"
+      "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30]\n"
+      "                         [--grip-close-fraction 0.25] [--grip-open-fraction 0.6] [--grip-closed-below RAD]\n"
       "  aramis-cli skill apply --task TASK.json|NAME --db URL --scene SCENE.json --out SKILL.csv\n"
       "                         [--preview FILE.png] [--backend cpu|osmesa]\n\n"
       "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
@@ -179,14 +182,16 @@ Command skillCommand() {
       "list: every stored demonstration. knowledge: the task's knowledge combined over its demonstrations\n"
       "(linear/force averaged, 2d from the best plane fit, sync fitted on all points).\n"
       "import-jigsaws: a JIGSAWS kinematics file (76 columns, no time column) into format 1: SLAVE_RIGHT ->\n"
-      "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, grip 1 where the gripper\n"
-      "angle is below --grip-closed-below rad, t = row / --rate (docs/skill.md).\n"
+      "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, t = row / --rate; grip from each\n"
+      "arm's gripper angle range over the trial: closed below min + close-fraction * range, open again above\n"
+      "min + open-fraction * range; --grip-closed-below RAD: a fixed threshold instead (docs/skill.md).\n"
       "apply (formats.md 3.4): instantiates the learned task in the scene (task frame from the scene's initial\n"
       "poses, 2d tasklets by the fluid with virtual and scene obstacles, relations with waiting times), checks\n"
       "IK, speeds and collisions, and writes every track in format 1 at the robot cycle from t=0. Exit 0 with\n"
       "{\"ok\":true,\"duration\",\"primitives\",\"timing_ms\"}; exit 4 with {\"ok\":false,\"reason\"} and no file;\n"
       "exit 2 on bad input (file and key named). --preview: a PNG of the tip paths, obstacles and ports.\n",
-      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below", "scene", "preview", "backend"},
+      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below", "grip-close-fraction",
+       "grip-open-fraction", "scene", "preview", "backend"},
       {},
       runSkill};
 }

@@ -76,6 +76,29 @@ double chordDeviation(const std::vector<Eigen::Vector3d>& pts, double& rms_mm) {
   return rms_mm / std::max(std::sqrt(len2), 10.0);
 }
 
+// The tasklet's grip rule (task.md `grip`) other than `held`: empty when it holds.
+std::string gripRuleFailure(const TaskletDef& def, const Signal& s, std::size_t i1) {
+  const int at_end = s.grip[std::min(i1, s.size() - 1)];
+  if (def.grip == GripRule::kEndsClosed && at_end != 1) return "does not end with the gripper closed";
+  if (def.grip == GripRule::kEndsOpen && at_end != 0) return "does not end with the gripper open";
+  return {};
+}
+
+// The centre the loops are counted around, per point of the primitive: the other track's
+// tip, or (not registered) the loop's own centroid carried along by the other track's motion.
+std::vector<Eigen::Vector3d> loopCentres(const TaskletDef& def, const Signal& s, const Signal& other,
+                                         const std::vector<Eigen::Vector3d>& pts, std::size_t i0, std::size_t i1) {
+  std::vector<Eigen::Vector3d> centre;
+  for (std::size_t i = i0; i <= i1 && i < s.size(); ++i) centre.push_back(other.positionAt(s.t[i]));
+  if (def.loops_registered || centre.empty()) return centre;
+  const Eigen::Vector3d start = centre.front();
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (std::size_t k = 0; k < pts.size() && k < centre.size(); ++k) mean += pts[k] - (centre[k] - start);
+  mean /= static_cast<double>(std::min(pts.size(), centre.size()));
+  for (Eigen::Vector3d& c : centre) c = mean + (c - start);
+  return centre;
+}
+
 }  // namespace
 
 TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepared& demo, double t0, double t1) {
@@ -92,9 +115,14 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
   why << "t " << fmt(t0, 6) << ".." << fmt(t1, 6) << " s";
   // The gripper state is held from the start up to the end event.
   const std::size_t i0 = s.index(t0), i1 = s.index(t1);
+  if (const std::string bad = gripRuleFailure(def, s, i1); !bad.empty()) {
+    c.detail = bad;
+    return c;
+  }
   std::size_t differ = 0;
   for (std::size_t i = i0; i < i1; ++i) differ += s.grip[i] != s.grip[i0];
-  const double changed = i1 > i0 ? static_cast<double>(differ) / static_cast<double>(i1 - i0) : 0.0;
+  const double changed =
+      i1 > i0 && def.grip == GripRule::kHeld ? static_cast<double>(differ) / static_cast<double>(i1 - i0) : 0.0;
   if (changed > 0.5) {
     c.detail = "does not hold the gripper " + std::string(s.grip[i0] ? "closed" : "open") + ": changed for " +
                fmt(100 * changed, 2) + "% of its time";
@@ -130,8 +158,7 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
           c.detail = "track " + std::to_string(def.loops_around) + " to wind around is not in the demonstration";
           return c;
         }
-        std::vector<Eigen::Vector3d> centre;
-        for (std::size_t i = i0; i <= i1 && i < s.size(); ++i) centre.push_back(it->second.positionAt(s.t[i]));
+        const std::vector<Eigen::Vector3d> centre = loopCentres(def, s, it->second, pts, i0, i1);
         const double w = std::abs(windingNumber(pts, centre, plane.normal));
         if (w < def.min_loops) {
           c.detail = "winds " + fmt(w) + " loops around track " + std::to_string(def.loops_around) + ", fewer than " +
@@ -191,6 +218,18 @@ struct Candidate {
   EventType type = EventType::kNone;
 };
 
+// A tasklet with `until_departure_s` (task.md) ends where the tip leaves the movement cluster
+// its end event lies in, when that follows within the given time: the hand rests while its
+// jaws act and the next motion begins at the departure.
+Candidate endCandidate(const TaskletDef& d, const std::vector<Event>& events, const Event& e) {
+  Candidate c{e.t, e.t_leave, e.type};
+  if (d.until_departure_s <= 0.0) return c;
+  for (const Event& k : events)
+    if (k.type == EventType::kCluster && k.t <= e.t && k.t_leave > e.t && k.t_leave - e.t <= d.until_departure_s)
+      c.t1 = c.t_leave = k.t_leave;
+  return c;
+}
+
 class Search {
  public:
   Search(const Task& task, const Prepared& demo, const SearchOptions& opt)
@@ -245,7 +284,7 @@ class Search {
       return out;
     }
     for (const Event& e : demo_.events.at(d.id.track))
-      if (e.type == d.end && e.t > t0) out.push_back({e.t, e.t_leave, e.type});
+      if (e.type == d.end && e.t > t0) out.push_back(endCandidate(d, demo_.events.at(d.id.track), e));
     return out;
   }
 

@@ -91,6 +91,13 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
   return out;
 }
 
+std::vector<Event> departures(const std::vector<Event>& clusters) {
+  std::vector<Event> out;
+  for (const Event& c : clusters)
+    if (c.type == EventType::kCluster) out.push_back({EventType::kDeparture, c.t_leave, c.t_leave});
+  return out;
+}
+
 std::vector<Event> gripChanges(const Signal& s) {
   std::vector<Event> out;
   for (std::size_t i = 1; i < s.size(); ++i)
@@ -201,6 +208,21 @@ namespace {
 
 int gripAt(const Signal& s, double time) { return s.grip[s.index(time)]; }
 
+bool endsOnDeparture(const Task& task) {
+  for (const TrackDef& t : task.tracks)
+    for (const TaskletDef& d : t.tasklets)
+      if (d.end == EventType::kDeparture) return true;
+  return false;
+}
+
+// Where a track leaves its leading idle chunk: when the tip moves on, or earlier at a gripper
+// change inside the chunk (a hand that grasps without moving has begun the task).
+double leadingStart(const Signal& s, double from, double leave) {
+  for (const Event& g : gripChanges(s))
+    if (g.t > from && g.t < leave) return g.t;
+  return std::max(from, leave);
+}
+
 const Event* clusterAt(const std::vector<Event>& clusters, double time, double slack) {
   for (const Event& c : clusters)
     if (c.t <= time + slack && c.t_leave >= time - slack) return &c;
@@ -256,7 +278,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     const Signal& s = pr.signals[id];
     const std::vector<Event> clusters = movementClusters(s, th);
     TrackSpan span{std::max(held_since, s.t.front()), s.t.back()};
-    if (const Event* c = clusterAt(clusters, span.t0, s.dt)) span.t0 = std::max(span.t0, c->t_leave);
+    if (const Event* c = clusterAt(clusters, span.t0, s.dt)) span.t0 = leadingStart(s, span.t0, c->t_leave);
     if (!clusters.empty() && clusters.back().t_leave >= s.t.back() - s.dt && clusters.back().t > span.t0)
       span.t1 = clusters.back().t;
     // The trailing chunk never swallows a gripper change: a slow last motion that merged
@@ -279,6 +301,8 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     const Signal& s = pr.signals[id];
     const TrackSpan span = pr.spans[id];
     std::vector<Event> all = movementClusters(s, th);
+    if (endsOnDeparture(task))  // only then: every event is a knot of the stored splines
+      for (const Event& e : departures(all)) all.push_back(e);
     for (const Event& e : gripChanges(s)) all.push_back(e);
     for (const Event& e : turningPoints(s, up, th)) all.push_back(e);
     std::vector<Event> inside;

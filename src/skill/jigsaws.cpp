@@ -1,7 +1,11 @@
 #include "aramis/skill/jigsaws.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "aramis/io/csv.hpp"
 
@@ -19,23 +23,24 @@ bool isHeader(const std::vector<std::string>& cells) {
   return !cells.empty() && cells[0].find("MASTER_LEFT_POS_X") != std::string::npos;
 }
 
-}  // namespace
+struct Row {
+  std::vector<double> v;
+  std::string where;  // "FILE:LINE: "
+};
 
-io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOptions& o) {
+std::vector<Row> readRows(const std::filesystem::path& file) {
   std::ifstream in(file);
   if (!in) throw io::CsvError(file.string() + ": cannot open file");
-  if (!(o.rate_hz > 0)) throw io::CsvError(file.string() + ": rate must be positive");
-  io::Recording rec;
+  std::vector<Row> rows;
   std::string line;
   int line_no = 0;
-  std::size_t frame = 0;
   while (std::getline(in, line)) {
     ++line_no;
     if (!line.empty() && line.back() == '\r') line.pop_back();
     if (line.empty() || line[0] == '#') continue;
     const std::vector<std::string> cells = io::splitCsvLine(line);
     const std::string where = file.string() + ":" + std::to_string(line_no) + ": ";
-    if (frame == 0 && isHeader(cells)) {
+    if (rows.empty() && isHeader(cells)) {
       if (cells.size() != kColumns)
         throw io::CsvError(where + "header has " + std::to_string(cells.size()) + " columns, JIGSAWS has 76");
       if (cells[kSlaveRight].find("SLAVE_RIGHT_POS_X") == std::string::npos)
@@ -44,11 +49,59 @@ io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOpti
     }
     if (cells.size() != kColumns)
       throw io::CsvError(where + std::to_string(cells.size()) + " columns, JIGSAWS kinematics rows have 76");
-    std::vector<double> v(kColumns);
+    Row row{std::vector<double>(kColumns), where};
     for (std::size_t i = 0; i < kColumns; ++i)
-      if (!io::parseFinite(cells[i], v[i]))
+      if (!io::parseFinite(cells[i], row.v[i]))
         throw io::CsvError(where + "column " + std::to_string(i + 1) + ": '" + cells[i] + "' is not a finite number");
-    const double t = static_cast<double>(frame++) / o.rate_hz;
+    rows.push_back(std::move(row));
+  }
+  if (rows.empty()) throw io::CsvError(file.string() + ": no kinematics rows");
+  return rows;
+}
+
+void checkOptions(const std::filesystem::path& file, const JigsawsOptions& o) {
+  if (!(o.rate_hz > 0)) throw io::CsvError(file.string() + ": rate must be positive");
+  if (!(o.grip_close_fraction > 0.0 && o.grip_close_fraction <= o.grip_open_fraction && o.grip_open_fraction < 1.0))
+    throw io::CsvError(file.string() + ": grip fractions must satisfy 0 < close (" +
+                       std::to_string(o.grip_close_fraction) + ") <= open (" + std::to_string(o.grip_open_fraction) +
+                       ") < 1");
+}
+
+}  // namespace
+
+std::vector<int> jigsawsGrip(const std::vector<double>& angle, const JigsawsOptions& o) {
+  std::vector<int> grip(angle.size(), 0);
+  if (angle.empty()) return grip;
+  if (o.grip_closed_below_rad) {
+    for (std::size_t i = 0; i < angle.size(); ++i) grip[i] = angle[i] < *o.grip_closed_below_rad ? 1 : 0;
+    return grip;
+  }
+  const auto [lo, hi] = std::minmax_element(angle.begin(), angle.end());
+  const double close_below = *lo + o.grip_close_fraction * (*hi - *lo);
+  const double open_above = *lo + o.grip_open_fraction * (*hi - *lo);
+  int state = angle.front() < 0.5 * (close_below + open_above) ? 1 : 0;
+  for (std::size_t i = 0; i < angle.size(); ++i) {
+    if (state == 0 && angle[i] < close_below) state = 1;
+    if (state == 1 && angle[i] > open_above) state = 0;
+    grip[i] = state;
+  }
+  return grip;
+}
+
+io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOptions& o) {
+  checkOptions(file, o);
+  const std::vector<Row> rows = readRows(file);
+  std::map<int, std::vector<int>> grips;
+  for (const auto& [track, base] : {std::pair{1, kSlaveRight}, std::pair{2, kSlaveLeft}}) {
+    std::vector<double> angle;
+    for (const Row& r : rows) angle.push_back(r.v[base + kGripOffset]);
+    grips[track] = jigsawsGrip(angle, o);
+  }
+  io::Recording rec;
+  for (std::size_t frame = 0; frame < rows.size(); ++frame) {
+    const std::vector<double>& v = rows[frame].v;
+    const std::string& where = rows[frame].where;
+    const double t = static_cast<double>(frame) / o.rate_hz;
     for (const auto& [track, base] : {std::pair{1, kSlaveRight}, std::pair{2, kSlaveLeft}}) {
       Eigen::Matrix3d r;
       for (int i = 0; i < 3; ++i)
@@ -61,12 +114,11 @@ io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOpti
       rot = o.basis_T_jigsaws.linear() * rot;
       const Eigen::Vector3d p = o.basis_T_jigsaws * (1000.0 * Eigen::Vector3d(v[base], v[base + 1], v[base + 2]));
       const Eigen::Quaterniond q(rot);
-      const double grip = v[base + kGripOffset] < o.grip_closed_below_rad ? 1.0 : 0.0;
+      const double grip = grips[track][frame];
       io::appendTrajectoryRow(
           rec, {t, static_cast<double>(track), p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z(), grip, 0, 0, 0}, where);
     }
   }
-  if (rec.empty()) throw io::CsvError(file.string() + ": no kinematics rows");
   return rec;
 }
 

@@ -2,6 +2,7 @@
 # features, the knowledge-base interface, the demonstration synthesizer and the JIGSAWS importer.
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/task.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/task_expand.cpp
   ${CMAKE_CURRENT_LIST_DIR}/events.cpp
   ${CMAKE_CURRENT_LIST_DIR}/decomposition.cpp
   ${CMAKE_CURRENT_LIST_DIR}/demo_synth.cpp

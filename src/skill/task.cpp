@@ -30,6 +30,17 @@ const char* toString(EventType e) {
     case EventType::kTurningPoint: return "turning_point";
     case EventType::kSynced: return "synced";
     case EventType::kRecordingEnd: return "recording_end";
+    case EventType::kDeparture: return "departure";
+  }
+  return "?";
+}
+
+const char* toString(GripRule g) {
+  switch (g) {
+    case GripRule::kHeld: return "held";
+    case GripRule::kAny: return "any";
+    case GripRule::kEndsClosed: return "ends_closed";
+    case GripRule::kEndsOpen: return "ends_open";
   }
   return "?";
 }
@@ -96,13 +107,47 @@ void parseEnd(const JsonReader& r, TaskletDef& def) {
                                                           {"grip_open", EventType::kGripOpen},
                                                           {"grip_close", EventType::kGripClose},
                                                           {"turning_point", EventType::kTurningPoint},
-                                                          {"recording_end", EventType::kRecordingEnd}};
+                                                          {"recording_end", EventType::kRecordingEnd},
+                                                          {"departure", EventType::kDeparture}};
   const std::string name = end.raw().get<std::string>();
   const auto it = events.find(name);
   if (it == events.end())
     end.fail("unknown event '" + name +
-             "' (known: cluster, grip_open, grip_close, turning_point, recording_end, none, {\"synced\": id})");
+             "' (known: cluster, departure, grip_open, grip_close, turning_point, recording_end, none, "
+             "{\"synced\": id})");
   def.end = it->second;
+}
+
+GripRule parseGripRule(const JsonReader& r) {
+  static const std::map<std::string, GripRule> rules = {{"held", GripRule::kHeld},
+                                                        {"any", GripRule::kAny},
+                                                        {"ends_closed", GripRule::kEndsClosed},
+                                                        {"ends_open", GripRule::kEndsOpen}};
+  if (!r.raw().is_string()) r.fail("expected one of held, any, ends_closed, ends_open");
+  const auto it = rules.find(r.raw().get<std::string>());
+  if (it == rules.end())
+    r.fail("unknown grip rule '" + r.raw().get<std::string>() + "' (known: held, any, ends_closed, ends_open)");
+  return it->second;
+}
+
+// "loops_around": TRACK, or {"track": TRACK, "registered": false} for a track whose frame is
+// not registered to this one's (the loop is measured relative to its motion).
+void parseLoopsAround(const JsonReader& r, TaskletDef& def) {
+  if (!r.has("loops_around")) return;
+  const JsonReader l = r.child("loops_around");
+  if (l.raw().is_number()) {
+    def.loops_around = static_cast<int>(l.asNumber());
+    return;
+  }
+  if (!l.raw().is_object()) l.fail("expected a track number or {\"track\": N, \"registered\": false}");
+  for (const auto& [key, value] : l.raw().items())
+    if (key != "track" && key != "registered") l.fail("unknown key '" + key + "' (known: track, registered)");
+  def.loops_around = static_cast<int>(l.number("track"));
+  if (l.has("registered")) {
+    const JsonReader reg = l.child("registered");
+    if (!reg.raw().is_boolean()) reg.fail("expected true or false");
+    def.loops_registered = reg.raw().get<bool>();
+  }
 }
 
 TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
@@ -121,10 +166,14 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
   }
   def.min_duration_s = r.number("min_duration_s", 0.1);
   def.min_loops = r.number("min_loops", 0.0);
-  def.loops_around = static_cast<int>(r.number("loops_around", 0.0));
+  parseLoopsAround(r, def);
+  if (r.has("grip")) def.grip = parseGripRule(r.child("grip"));
   def.stop_force_n = r.number("stop_force_n", 0.0);
   def.doc = r.string("doc", "");
+  def.label = r.string("label", "");
   if (def.min_duration_s < 0.0) r.child("min_duration_s").fail("must not be negative");
+  def.until_departure_s = r.number("until_departure_s", 0.0);
+  if (def.until_departure_s < 0.0) r.child("until_departure_s").fail("must not be negative");
   return def;
 }
 
@@ -278,7 +327,8 @@ void checkReferences(const Task& task, const JsonReader& root) {
 }  // namespace
 
 Task parseTask(const nlohmann::json& doc, const std::string& source) {
-  const JsonReader root(doc, source);
+  const nlohmann::json expanded = expandTask(doc, source);
+  const JsonReader root(expanded, source);
   root.expectSchema("aramis.task/1");
   Task task;
   task.source = source;

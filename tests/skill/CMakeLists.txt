@@ -1,11 +1,13 @@
 # Skill transfer I (issue 8, docs/skill.md): task patterns, events, decomposition, features,
-# the acceptance run on synthesized demonstrations, aramis-cli skill and the knowledge base.
+# the acceptance run on synthesized demonstrations, aramis-cli skill and the knowledge base, and
+# the JIGSAWS knot-tying trials (tests/data/jigsaws, issue 17) through the real CLI.
 add_executable(aramis_skill_tests
   ../unit/test_main.cpp
   skill_task_test.cpp
   skill_events_test.cpp
   skill_acceptance_test.cpp
-  skill_cli_test.cpp)
+  skill_cli_test.cpp
+  skill_jigsaws_test.cpp)
 target_link_libraries(aramis_skill_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_skill_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
                                                       ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -123,5 +123,125 @@ TEST(SkillTask, OtherTasksLoadWithoutCodeChanges) {
   EXPECT_EQ(t.tasklet({1, 2})->type, TaskletType::k2d);
 }
 
+// Two tracks, a repeated throw on each, labels for the references (docs/formats/task.md
+// "Repeats and labels").
+nlohmann::json repeatedThrows() {
+  return nlohmann::json::parse(R"({
+    "schema": "aramis.task/1", "name": "throws",
+    "tracks": [
+      {"track": 1, "initial": {"grip": 0}, "tasklets": [
+        {"repeat": 2, "tasklets": [
+          {"label": "take", "type": "linear", "end": "departure", "grip": "ends_closed"},
+          {"label": "loop", "type": "2d", "end": {"synced": "hold"}, "min_loops": 0.4,
+           "loops_around": {"track": 2, "registered": false}},
+          {"label": "pull_r", "type": "linear", "end": "grip_open"}]},
+        {"label": "rest", "type": "linear", "end": "recording_end"}]},
+      {"track": 2, "initial": {"grip": 1}, "tasklets": [
+        {"repeat": 2, "tasklets": [
+          {"label": "hold", "type": "linear", "end": "grip_open", "grip": "any"},
+          {"label": "pull_l", "type": "linear", "end": "grip_open"}]}]}],
+    "relations": [["pull_r", "=", "pull_l"], ["loop#2", "<", "pull_l#2"], ["rest", "!=", "2.1"]]})");
+}
+
+TEST(SkillTask, RepeatBlocksExpandIntoNumberedTaskletsAndOneRelationPerCopy) {
+  const Task t = parseTask(repeatedThrows(), "inline");
+  ASSERT_EQ(t.tracks[0].tasklets.size(), 7U);
+  ASSERT_EQ(t.tracks[1].tasklets.size(), 4U);
+  EXPECT_EQ(t.tasklet({1, 4})->label, "take#2");
+  EXPECT_EQ(t.tasklet({1, 7})->label, "rest");
+  EXPECT_EQ(t.tasklet({1, 1})->end, EventType::kDeparture);
+  EXPECT_EQ(t.tasklet({1, 1})->grip, GripRule::kEndsClosed);
+  EXPECT_EQ(t.tasklet({2, 1})->grip, GripRule::kAny);
+  EXPECT_EQ(t.tasklet({2, 2})->grip, GripRule::kHeld);
+  // A label inside a repeat names the copy of the same repetition.
+  EXPECT_EQ(*t.tasklet({1, 2})->end_ref, (TaskletRef{2, 1}));
+  EXPECT_EQ(*t.tasklet({1, 5})->end_ref, (TaskletRef{2, 3}));
+  EXPECT_EQ(t.tasklet({1, 5})->loops_around, 2);
+  EXPECT_FALSE(t.tasklet({1, 5})->loops_registered);
+  ASSERT_EQ(t.relations.size(), 4U);
+  EXPECT_EQ(t.relations[0].str(), "1.3 = 2.2");
+  EXPECT_EQ(t.relations[1].str(), "1.6 = 2.4");
+  EXPECT_EQ(t.relations[2].str(), "1.5 < 2.4");
+  EXPECT_EQ(t.relations[3].str(), "1.7 != 2.1");
+  // Written out by hand, the same task parses to the same tasklets.
+  const Task shipped = loadTaskNamed("knot-tying");
+  EXPECT_TRUE(shipped.tasklet({1, 3})->loops_registered);
+  EXPECT_EQ(shipped.tasklet({1, 3})->grip, GripRule::kHeld);
+}
+
+TEST(SkillTask, JigsawsKnotTyingShipsTwoThrowsOnTwoTracks) {
+  const Task t = loadTaskNamed("jigsaws-knot-tying");
+  ASSERT_EQ(t.tracks.size(), 2U);
+  ASSERT_EQ(t.tracks[0].tasklets.size(), 6U);
+  ASSERT_EQ(t.tracks[1].tasklets.size(), 6U);
+  EXPECT_EQ(t.tracks[0].initial_grip, 0);
+  EXPECT_EQ(t.tracks[1].initial_grip, 1);
+  for (int copy = 0; copy < 2; ++copy) {
+    const TaskletDef& loop = *t.tasklet({1, 2 + 3 * copy});
+    EXPECT_EQ(loop.type, TaskletType::k2d);
+    EXPECT_FALSE(loop.loops_registered);
+    EXPECT_EQ(*loop.end_ref, (TaskletRef{2, 1 + 3 * copy}));
+  }
+  EXPECT_EQ(t.relations.size(), 2U);
+}
+
+TEST(SkillTask, MalformedRepeatsAndLabelsAreNamedByKey) {
+  auto refusedWith = [](const nlohmann::json& d, const std::string& key, const std::string& what) {
+    const std::string why = refusal(d);
+    EXPECT_NE(why.find(key), std::string::npos) << why;
+    EXPECT_NE(why.find(what), std::string::npos) << why;
+  };
+  nlohmann::json d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["repeat"] = 0;
+  refusedWith(d, "tracks[0].tasklets[0].repeat", "at least 1");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["repeat"] = "twice";
+  refusedWith(d, "tracks[0].tasklets[0].repeat", "integer");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"] = nlohmann::json::array();
+  refusedWith(d, "tracks[0].tasklets[0].tasklets", "non-empty");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["times"] = 2;
+  refusedWith(d, "tracks[0].tasklets[0]", "unknown key 'times'");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"][0]["id"] = "1.1";
+  refusedWith(d, "tracks[0].tasklets[0].tasklets[0].id", "give a \"label\"");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"].push_back(d["tracks"][1]["tasklets"][0]);
+  refusedWith(d, "tracks[0].tasklets[0].tasklets[3]", "do not nest");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"][1]["end"]["synced"] = "grasp";
+  refusedWith(d, "tracks[0].tasklets[0].tasklets[1].end.synced", "unknown tasklet or label 'grasp'");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][1]["end"] = {{"synced", "hold"}};
+  refusedWith(d, "tracks[0].tasklets[1].end.synced", "name the copy as hold#K");
+  d = repeatedThrows();
+  d["relations"].push_back({"loop#3", "<", "2.4"});
+  refusedWith(d, "relations[3][0]", "has 2 copies");
+  d = repeatedThrows();
+  d["relations"].push_back({"rest#1", "<", "2.4"});
+  refusedWith(d, "relations[3][0]", "not repeated");
+  d = repeatedThrows();
+  d["tracks"][1]["tasklets"][0]["tasklets"][1]["label"] = "hold";
+  refusedWith(d, "tracks[1].tasklets[0].tasklets[1].label", "used twice");
+  d = repeatedThrows();
+  d["tracks"][1]["tasklets"][0]["tasklets"][1]["label"] = "2.2";
+  refusedWith(d, "tracks[1].tasklets[0].tasklets[1].label", "without '.' or '#'");
+  d = repeatedThrows();
+  d["tracks"][1]["tasklets"][0]["repeat"] = 3;
+  refusedWith(d, "tracks[0].tasklets[0].tasklets[1].end.synced", "repeated 3 times, this tasklet's repeat block 2");
+  d["tracks"][0]["tasklets"][0]["tasklets"][1]["end"] = "cluster";
+  refusedWith(d, "relations[0]", "repeated 2 and 3 times");
+  d = repeatedThrows();
+  d["tracks"][1]["tasklets"][0]["tasklets"][0]["grip"] = "tight";
+  refusedWith(d, "tracks[1].tasklets[0].grip", "unknown grip rule 'tight'");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"][1]["loops_around"] = {{"track", 2}, {"frame", "own"}};
+  refusedWith(d, "loops_around", "unknown key 'frame'");
+  d = repeatedThrows();
+  d["tracks"][0]["tasklets"][0]["tasklets"][1]["loops_around"] = {{"track", 2}, {"registered", "no"}};
+  refusedWith(d, "loops_around.registered", "true or false");
+}
+
 }  // namespace
 }  // namespace aramis::skill

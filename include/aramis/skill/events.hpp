@@ -41,6 +41,8 @@ struct Event {
 // Stretches where the tip stays within cluster_radius_mm for more than cluster_min_s,
 // merged into one event each.
 std::vector<Event> movementClusters(const Signal& s, const Thresholds& th);
+// The departure out of each movement cluster (its t_leave): where the tip moves on after a pause.
+std::vector<Event> departures(const std::vector<Event>& clusters);
 std::vector<Event> gripChanges(const Signal& s);
 // Extrema of the angle between consecutive displacement vectors (arc-length steps of
 // turn_step_mm) and `up`: >= turn_runs ascents then descents (or the reverse), with at

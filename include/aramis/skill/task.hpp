@@ -13,10 +13,14 @@
 namespace aramis::skill {
 
 enum class TaskletType { kLinear, k2d, kForce, kSync, kRelease };
-enum class EventType { kNone, kCluster, kGripOpen, kGripClose, kTurningPoint, kSynced, kRecordingEnd };
+enum class EventType { kNone, kCluster, kGripOpen, kGripClose, kTurningPoint, kSynced, kRecordingEnd, kDeparture };
+// What a tasklet requires of its gripper (task.md `grip`): the state at its start held
+// (the default), nothing, or closed / open at its end (a grasp or release somewhere inside).
+enum class GripRule { kHeld, kAny, kEndsClosed, kEndsOpen };
 
 const char* toString(TaskletType t);
 const char* toString(EventType e);
+const char* toString(GripRule g);
 
 // "track.index", e.g. 1.3 = third tasklet of track 1.
 struct TaskletRef {
@@ -36,8 +40,12 @@ struct TaskletDef {
   double min_duration_s = 0.0;        // plausibility: shorter candidates are refused
   double min_loops = 0.0;             // 2d: winding number around `loops_around` (0: not checked)
   int loops_around = 0;               // track whose tip the loops are counted around
+  bool loops_registered = true;       // false: around the other track's motion, not its position
+  GripRule grip = GripRule::kHeld;    // what the gripper must do during the tasklet
+  double until_departure_s = 0.0;     // > 0: end where the tip leaves the rest its end event lies in
   double stop_force_n = 0.0;          // programmed force tasklets
   std::string doc;
+  std::string label;  // optional name; copies of a repeated tasklet are LABEL#K
 };
 
 struct TrackDef {
@@ -86,7 +94,11 @@ struct Task {
   const TaskletDef* tasklet(const TaskletRef& ref) const;
 };
 
-// Parses and checks a task; `source` prefixes error messages. Throws ConfigError.
+// Expands `repeat` blocks and resolves labels (docs/formats/task.md "Repeats and labels")
+// into the plain form: every tasklet numbered, every reference a TRACK.INDEX id, relations
+// on repeated tasklets one per copy. A document without either is returned unchanged.
+nlohmann::json expandTask(const nlohmann::json& doc, const std::string& source);
+// Parses and checks a task (after expandTask); `source` prefixes error messages. Throws ConfigError.
 Task parseTask(const nlohmann::json& doc, const std::string& source);
 Task loadTask(const std::filesystem::path& file);
 // A path, or the name of a shipped task (models/tasks/NAME.json), e.g. "knot-tying".

@@ -1,0 +1,235 @@
+// The shipped jigsaws-knot-tying task on the four JIGSAWS sample trials (tests/data/jigsaws,
+// copied from the public release): the real aramis-cli imports each trial and learns it;
+// the primitive ends are scored against the human gesture transcriptions with this test's
+// own code (docs/skill.md, "JIGSAWS knot tying").
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../cli/cli_runner.hpp"
+#include "aramis/skill/decomposition.hpp"
+#include "aramis/skill/events.hpp"
+#include "aramis/skill/jigsaws.hpp"
+
+namespace aramis::skill {
+namespace {
+
+namespace fs = std::filesystem;
+using test::runCli;
+
+constexpr double kFrameRate = 30.0;  // JIGSAWS kinematics and transcriptions
+constexpr double kMergeS = 0.2;      // primitive ends of both tracks closer than this are one boundary
+constexpr double kToleranceS = 0.5;  // a detected boundary matches a transcribed one within this
+
+const fs::path kData = fs::path(ARAMIS_TEST_DATA_DIR) / "jigsaws";
+
+// Transcribed boundaries: the end of every gesture but the last. A line is `FIRST LAST
+// GESTURE`, frames counted from 1 at 30 Hz; the next gesture starts at frame LAST + 1, i.e.
+// t = LAST / 30 in the importer's time base (t = row / 30, rows from 0).
+std::vector<double> transcribedBoundaries(const std::string& trial) {
+  std::ifstream in(kData / "transcriptions" / (trial + ".txt"));
+  EXPECT_TRUE(in.good()) << trial;
+  std::vector<double> ends;
+  int first = 0, last = 0;
+  std::string gesture;
+  while (in >> first >> last >> gesture) ends.push_back(last / kFrameRate);
+  if (!ends.empty()) ends.pop_back();
+  return ends;
+}
+
+// The t1 of every primitive, both tracks, merged where closer than kMergeS.
+std::vector<double> detectedBoundaries(const nlohmann::json& learned) {
+  std::vector<double> t1;
+  for (const auto& p : learned.at("primitives")) t1.push_back(p.at("t1").get<double>());
+  std::sort(t1.begin(), t1.end());
+  std::vector<double> merged;
+  for (double t : t1)
+    if (merged.empty() || t - merged.back() > kMergeS) merged.push_back(t);
+  return merged;
+}
+
+struct Score {
+  std::size_t matched = 0, detected = 0, transcribed = 0;
+  double recall() const { return transcribed ? static_cast<double>(matched) / static_cast<double>(transcribed) : 0; }
+  double precision() const { return detected ? static_cast<double>(matched) / static_cast<double>(detected) : 0; }
+};
+
+// One-to-one matching within kToleranceS, closest pairs first.
+Score score(const std::vector<double>& detected, const std::vector<double>& truth) {
+  struct Pair {
+    double d;
+    std::size_t i, k;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t i = 0; i < detected.size(); ++i)
+    for (std::size_t k = 0; k < truth.size(); ++k)
+      if (std::abs(detected[i] - truth[k]) <= kToleranceS) pairs.push_back({std::abs(detected[i] - truth[k]), i, k});
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+  std::vector<char> used_d(detected.size(), 0), used_t(truth.size(), 0);
+  Score s{0, detected.size(), truth.size()};
+  for (const Pair& p : pairs)
+    if (!used_d[p.i] && !used_t[p.k]) {
+      used_d[p.i] = used_t[p.k] = 1;
+      ++s.matched;
+    }
+  return s;
+}
+
+class SkillJigsaws : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("aramis_skill_jigsaws_" + std::to_string(getpid()) + "_" +
+                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+
+  // import-jigsaws with its defaults, then learn with the shipped task; the learn output.
+  nlohmann::json importAndLearn(const std::string& trial) const {
+    const std::string demo = (dir_ / (trial + ".csv")).string();
+    const auto imported = runCli("skill import-jigsaws --in " + (kData / (trial + ".csv")).string() + " --out " + demo);
+    EXPECT_EQ(imported.code, 0) << trial << ": " << test::cliStderr();
+    const auto learned = runCli("skill learn --task jigsaws-knot-tying --demo " + demo +
+                                " --db sqlite:" + (dir_ / "kb.sqlite").string());
+    EXPECT_EQ(learned.code, 0) << trial << ": " << learned.out << test::cliStderr();
+    return nlohmann::json::parse(learned.out);
+  }
+
+  fs::path dir_;
+};
+
+TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundaries) {
+  Score all;
+  for (const std::string trial : {"Knot_Tying_B001", "Knot_Tying_C002", "Knot_Tying_E003", "Knot_Tying_G003"}) {
+    const nlohmann::json learned = importAndLearn(trial);
+    ASSERT_EQ(learned.at("accepted"), true) << trial << ": " << learned.dump();
+    const Score s = score(detectedBoundaries(learned), transcribedBoundaries(trial));
+    std::printf("%s: recall %.2f precision %.2f (%zu matched, %zu detected, %zu transcribed)\n", trial.c_str(),
+                s.recall(), s.precision(), s.matched, s.detected, s.transcribed);
+    all.matched += s.matched;
+    all.detected += s.detected;
+    all.transcribed += s.transcribed;
+  }
+  std::printf("all four: recall %.2f precision %.2f\n", all.recall(), all.precision());
+  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.64 / 0.64 pooled
+  // (docs/skill.md gives the figures per trial and what is missed). The floor keeps what is reached.
+  EXPECT_GE(all.recall(), 0.6);
+  EXPECT_GE(all.precision(), 0.6);
+}
+
+TEST_F(SkillJigsaws, TheScoringCountsEachBoundaryOnce) {
+  // Two detections within the tolerance of one boundary: one matches, the other is a false one.
+  const Score s = score({1.0, 1.3, 5.0}, {1.1, 3.0});
+  EXPECT_EQ(s.matched, 1U);
+  EXPECT_DOUBLE_EQ(s.recall(), 0.5);
+  EXPECT_NEAR(s.precision(), 1.0 / 3.0, 1e-12);
+  nlohmann::json learned = {{"primitives", {{{"t1", 2.0}}, {{"t1", 2.15}}, {{"t1", 2.5}}}}};
+  EXPECT_EQ(detectedBoundaries(learned).size(), 2U);  // 2.0 and 2.15 merge
+  EXPECT_EQ(transcribedBoundaries("Knot_Tying_C002").size(), 9U);
+  EXPECT_NEAR(transcribedBoundaries("Knot_Tying_C002").front(), 82 / 30.0, 1e-12);
+}
+
+TEST(SkillJigsawsGrip, RangeRelativeWithHysteresisOrAFixedThreshold) {
+  // Range -1.0 .. 0.5 rad: closed below -0.625, open again above -0.1.
+  const std::vector<double> angle = {0.2, -1.0, -0.5, -0.2, 0.0, 0.5, -0.3, -0.7, 0.5};
+  EXPECT_EQ(jigsawsGrip(angle, {}), (std::vector<int>{0, 1, 1, 1, 0, 0, 0, 1, 0}));
+  JigsawsOptions fixed;
+  fixed.grip_closed_below_rad = -0.4;
+  EXPECT_EQ(jigsawsGrip(angle, fixed), (std::vector<int>{0, 1, 1, 0, 0, 0, 0, 1, 0}));
+  EXPECT_EQ(jigsawsGrip({-0.9, -0.9}, {}), (std::vector<int>{0, 0}));  // no range, no gripper action: open
+}
+
+TEST_F(SkillJigsaws, GripFractionsOutOfOrderExitTwo) {
+  const auto r = runCli("skill import-jigsaws --in " + (kData / "Knot_Tying_C002.csv").string() + " --out " +
+                        (dir_ / "x.csv").string() + " --grip-close-fraction 0.7 --grip-open-fraction 0.3");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_NE(test::cliStderr().find("grip fractions"), std::string::npos) << test::cliStderr();
+  EXPECT_FALSE(fs::exists(dir_ / "x.csv"));
+}
+
+// A hand-made two-track demonstration on a 10 ms grid for the tasklet checks.
+Signal gridSignal(int track, double seconds) {
+  Signal s;
+  s.track = track;
+  for (double t = 0; t <= seconds + 1e-9; t += s.dt) {
+    s.t.push_back(t);
+    s.p.emplace_back(Eigen::Vector3d::Zero());
+    s.q.emplace_back(Eigen::Quaterniond::Identity());
+    s.grip.push_back(0);
+    s.f.emplace_back(Eigen::Vector3d::Zero());
+  }
+  return s;
+}
+
+TEST(SkillJigsawsLanguage, GripRulesLoopsAgainstAnUnregisteredTrackAndDepartures) {
+  const Task task = parseTask(nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+      {"track": 1, "initial": {"grip": 0}, "tasklets": [{"label": "a", "type": "2d", "end": "cluster"}]},
+      {"track": 2, "initial": {"grip": 0}, "tasklets": [{"label": "b", "type": "linear", "end": "cluster"}]}]})"),
+                              "inline");
+  Prepared demo;
+  Signal right = gridSignal(1, 2.0), left = gridSignal(2, 2.0);
+  for (std::size_t i = 0; i < right.size(); ++i) {
+    const double a = 2 * 3.14159265358979 * right.t[i] / 2.0;  // one loop in 2 s
+    left.p[i] = Eigen::Vector3d(10.0 * right.t[i], 0, 0);      // the left tip moves along x
+    // The loop is laid round the left tip, but the left's frame is 30 mm off (not registered).
+    right.p[i] = left.p[i] + Eigen::Vector3d(30.0 + 8.0 * std::cos(a), 8.0 * std::sin(a), 0);
+    right.grip[i] = right.t[i] >= 1.5 ? 1 : 0;  // closes at 1.5 s
+  }
+  demo.signals = {{1, right}, {2, left}};
+  TaskletDef loop = task.tracks[0].tasklets[0];
+  loop.min_loops = 0.8;
+  loop.loops_around = 2;
+  loop.grip = GripRule::kAny;
+  EXPECT_FALSE(checkTasklet(task, loop, demo, 0.0, 2.0).ok);  // around the recorded left tip: none
+  loop.loops_registered = false;
+  const TaskletCheck relative = checkTasklet(task, loop, demo, 0.0, 2.0);
+  EXPECT_TRUE(relative.ok) << relative.detail;
+  loop.min_loops = 0.0;         // the grip rules alone
+  loop.grip = GripRule::kHeld;  // closed for a quarter of the time: allowed, at a cost
+  EXPECT_TRUE(checkTasklet(task, loop, demo, 0.0, 2.0).ok);
+  EXPECT_NE(checkTasklet(task, loop, demo, 1.2, 2.0).detail.find("does not hold the gripper"), std::string::npos);
+  loop.grip = GripRule::kEndsClosed;
+  EXPECT_TRUE(checkTasklet(task, loop, demo, 1.2, 2.0).ok);
+  EXPECT_NE(checkTasklet(task, loop, demo, 0.0, 1.2).detail.find("does not end with the gripper closed"),
+            std::string::npos);
+  loop.grip = GripRule::kEndsOpen;
+  EXPECT_FALSE(checkTasklet(task, loop, demo, 0.0, 2.0).ok);
+  EXPECT_TRUE(checkTasklet(task, loop, demo, 0.0, 1.2).ok);
+  const std::vector<Event> d = departures({{EventType::kCluster, 1.0, 1.4}, {EventType::kGripOpen, 2.0, 2.0}});
+  ASSERT_EQ(d.size(), 1U);
+  EXPECT_EQ(d[0].type, EventType::kDeparture);
+  EXPECT_DOUBLE_EQ(d[0].t, 1.4);
+}
+
+TEST(SkillJigsawsLanguage, AnEndEventDuringARestMovesToTheDepartureWithinTheLimit) {
+  auto endWith = [](double until_s) {
+    nlohmann::json doc = nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+        {"track": 1, "initial": {"grip": 1}, "tasklets": [{"type": "linear", "end": "grip_open"}]}]})");
+    doc["tracks"][0]["tasklets"][0]["until_departure_s"] = until_s;
+    const Task task = parseTask(doc, "inline");
+    Prepared demo;
+    Signal s = gridSignal(1, 2.0);
+    for (std::size_t i = 0; i < s.size(); ++i) s.grip[i] = s.t[i] < 1.0 ? 1 : 0;
+    demo.signals = {{1, s}};
+    demo.spans = {{1, TrackSpan{0.0, 2.0}}};
+    demo.events = {{1, {{EventType::kCluster, 0.8, 1.3}, {EventType::kGripOpen, 1.0, 1.0}}}};
+    const Decomposition d = decompose(task, demo);
+    EXPECT_TRUE(d.accepted) << d.reason;
+    return d.primitives.empty() ? -1.0 : d.primitives[0].t1;
+  };
+  EXPECT_DOUBLE_EQ(endWith(0.0), 1.0);
+  EXPECT_DOUBLE_EQ(endWith(0.5), 1.3);  // the hand rests while it opens, then moves on
+  EXPECT_DOUBLE_EQ(endWith(0.2), 1.0);  // the departure comes too late
+}
+
+}  // namespace
+}  // namespace aramis::skill
