@@ -76,12 +76,15 @@ double chordDeviation(const std::vector<Eigen::Vector3d>& pts, double& rms_mm) {
   return rms_mm / std::max(std::sqrt(len2), 10.0);
 }
 
-// The tasklet's grip rule (task.md `grip`) other than `held`: empty when it holds.
-std::string gripRuleFailure(const TaskletDef& def, const Signal& s, std::size_t i1) {
-  const int at_end = s.grip[std::min(i1, s.size() - 1)];
-  if (def.grip == GripRule::kEndsClosed && at_end != 1) return "does not end with the gripper closed";
-  if (def.grip == GripRule::kEndsOpen && at_end != 0) return "does not end with the gripper open";
-  return {};
+// The tasklet's grip rule (task.md `grip`) other than `held`: empty when it holds. A synced end
+// is another track's event: the state may follow it within the sync tolerance.
+std::string gripRuleFailure(const TaskletDef& def, const Signal& s, std::size_t i1, double sync_tolerance_s) {
+  if (def.grip != GripRule::kEndsClosed && def.grip != GripRule::kEndsOpen) return {};
+  const int wanted = def.grip == GripRule::kEndsClosed ? 1 : 0;
+  const double until = s.t[std::min(i1, s.size() - 1)] + (def.end == EventType::kSynced ? sync_tolerance_s : 0.0);
+  for (std::size_t i = std::min(i1, s.size() - 1); i < s.size() && s.t[i] <= until + 1e-9; ++i)
+    if (s.grip[i] == wanted) return {};
+  return wanted ? "does not end with the gripper closed" : "does not end with the gripper open";
 }
 
 // The centre the loops are counted around, per point of the primitive: the other track's
@@ -115,7 +118,7 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
   why << "t " << fmt(t0, 6) << ".." << fmt(t1, 6) << " s";
   // The gripper state is held from the start up to the end event.
   const std::size_t i0 = s.index(t0), i1 = s.index(t1);
-  if (const std::string bad = gripRuleFailure(def, s, i1); !bad.empty()) {
+  if (const std::string bad = gripRuleFailure(def, s, i1, th.sync_tolerance_s); !bad.empty()) {
     c.detail = bad;
     return c;
   }

@@ -120,10 +120,10 @@ TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundar
     all.transcribed += s.transcribed;
   }
   std::printf("all four: recall %.2f precision %.2f\n", all.recall(), all.precision());
-  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.64 / 0.64 pooled
-  // (docs/skill.md gives the figures per trial and what is missed). The floor keeps what is reached.
+  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.64 / 0.72 pooled
+  // (docs/skill.md gives the figures per trial and what is missed). The floors keep what is reached.
   EXPECT_GE(all.recall(), 0.6);
-  EXPECT_GE(all.precision(), 0.6);
+  EXPECT_GE(all.precision(), 0.7);
 }
 
 TEST_F(SkillJigsaws, TheScoringCountsEachBoundaryOnce) {
@@ -204,6 +204,10 @@ TEST(SkillJigsawsLanguage, GripRulesLoopsAgainstAnUnregisteredTrackAndDepartures
   loop.grip = GripRule::kEndsOpen;
   EXPECT_FALSE(checkTasklet(task, loop, demo, 0.0, 2.0).ok);
   EXPECT_TRUE(checkTasklet(task, loop, demo, 0.0, 1.2).ok);
+  loop.grip = GripRule::kEndsClosed;  // a synced end: closed within the sync tolerance (0.5 s) after it
+  loop.end = EventType::kSynced;
+  EXPECT_TRUE(checkTasklet(task, loop, demo, 0.0, 1.2).ok);
+  EXPECT_FALSE(checkTasklet(task, loop, demo, 0.0, 0.9).ok);
   const std::vector<Event> d = departures({{EventType::kCluster, 1.0, 1.4}, {EventType::kGripOpen, 2.0, 2.0}});
   ASSERT_EQ(d.size(), 1U);
   EXPECT_EQ(d[0].type, EventType::kDeparture);
