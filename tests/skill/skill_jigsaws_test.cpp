@@ -120,7 +120,7 @@ TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundar
     all.transcribed += s.transcribed;
   }
   std::printf("all four: recall %.2f precision %.2f\n", all.recall(), all.precision());
-  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.64 / 0.72 pooled
+  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.67 / 0.75 pooled
   // (docs/skill.md gives the figures per trial and what is missed). The floors keep what is reached.
   EXPECT_GE(all.recall(), 0.6);
   EXPECT_GE(all.precision(), 0.7);
