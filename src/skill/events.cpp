@@ -161,6 +161,13 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
   return out;
 }
 
+std::vector<Event> departures(const std::vector<Event>& clusters) {
+  std::vector<Event> out;
+  for (const Event& c : clusters)
+    if (c.type == EventType::kCluster) out.push_back({EventType::kDeparture, c.t_leave, c.t_leave});
+  return out;
+}
+
 std::vector<Event> gripChanges(const Signal& s) {
   std::vector<Event> out;
   for (std::size_t i = 1; i < s.size(); ++i)
@@ -341,6 +348,22 @@ double arrival(const Signal& s, const Thresholds& th) {
   return s.t[still];
 }
 
+// Whether a tasklet of the task ends on a departure (only then are departures events).
+bool endsOnDeparture(const Task& task) {
+  for (const TrackDef& t : task.tracks)
+    for (const TaskletDef& d : t.tasklets)
+      if (d.end == EventType::kDeparture) return true;
+  return false;
+}
+
+// Where a track leaves its leading idle chunk: when the tip moves on, or earlier at a gripper
+// change inside the chunk (a hand that grasps without moving has begun the task).
+double leadingStart(const Signal& s, double from, double leave) {
+  for (const Event& g : gripChanges(s))
+    if (g.t > from && g.t < leave) return g.t;
+  return std::max(from, leave);
+}
+
 }  // namespace
 
 PrepareResult prepare(const Task& task, const io::Recording& recording) {
@@ -389,7 +412,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
   for (int id : learned) {
     const Signal& s = pr.signals[id];
     TrackSpan span{std::max(held_since, s.t.front()), s.t.back()};
-    span.t0 = departure(s, span.t0, th);
+    span.t0 = leadingStart(s, span.t0, departure(s, span.t0, th));
     span.t1 = std::max(arrival(s, th), span.t0);
     // The trailing chunk never swallows a gripper change: a slow last motion that merged
     // with the final rest then ends with the recording.
@@ -411,6 +434,8 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     const Signal& s = pr.signals[id];
     const TrackSpan span = pr.spans[id];
     std::vector<Event> all = movementClusters(s, th);
+    if (endsOnDeparture(task))  // only then: every event is a knot of the stored splines
+      for (const Event& e : departures(all)) all.push_back(e);
     for (const Event& e : gripChanges(s)) all.push_back(e);
     for (const Event& e : turningPoints(s, up, th)) all.push_back(e);
     std::vector<Event> inside;
