@@ -78,17 +78,6 @@ std::vector<double> arcFractions(const std::vector<Vec>& pts) {
   return s;
 }
 
-// The 90th percentile of the speeds (mm/s) between consecutive learned points (evenly spaced in time).
-double fastSpeed(const LearnedPath& l) {
-  std::vector<double> v;
-  const double dt = l.duration / static_cast<double>(std::max<std::size_t>(l.points.size(), 2) - 1);
-  for (std::size_t i = 1; i < l.points.size(); ++i) v.push_back((l.points[i] - l.points[i - 1]).norm() / dt);
-  if (v.empty()) return 0.0;
-  const auto k = static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(v.size() - 1));
-  std::nth_element(v.begin(), v.begin() + k, v.end());
-  return v[static_cast<std::size_t>(k)];
-}
-
 double length(const std::vector<Vec>& pts) {
   double L = 0.0;
   for (std::size_t i = 1; i < pts.size(); ++i) L += (pts[i] - pts[i - 1]).norm();
@@ -235,10 +224,8 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
 fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane& plane, const fluid::FlagGrid& flags) {
   // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
   // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
-  // The bound is on the speed where the hand was fast (the 90th percentile of the learned points' speeds), not on
-  // the mean: a demonstration that creeps into its rest has a low mean and a fast middle, where the particle would
-  // lag and cut the loop.
-  const double slow = std::max(1.0, fastSpeed(l) / plane.cellSize() / c.settings.fluid_speed_cells_s);
+  const double slow =
+      std::max(1.0, length(l.points) / plane.cellSize() / (c.settings.fluid_speed_cells_s * l.duration));
   std::vector<fluid::PathSample> samples;
   for (std::size_t i = 0; i < l.points.size(); ++i)
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
