@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -76,6 +77,21 @@ std::vector<double> arcFractions(const std::vector<Vec>& pts) {
   if (s.back() > 0.0)
     for (double& x : s) x /= s.back();
   return s;
+}
+
+// How far (mm) an instantiated 2d primitive may stray from the learned one where no scene obstacle lies: under
+// the 2 mm of the criterion, which the discrete Frechet distance measures (at least the furthest point's distance).
+constexpr double kFaithfulMm = 1.8;
+
+// The 90th percentile of the speeds (mm/s) between consecutive learned points (evenly spaced in time).
+double fastSpeed(const LearnedPath& l) {
+  std::vector<double> v;
+  const double dt = l.duration / static_cast<double>(std::max<std::size_t>(l.points.size(), 2) - 1);
+  for (std::size_t i = 1; i < l.points.size(); ++i) v.push_back((l.points[i] - l.points[i - 1]).norm() / dt);
+  if (v.empty()) return 0.0;
+  const auto k = static_cast<std::ptrdiff_t>(0.9 * static_cast<double>(v.size() - 1));
+  std::nth_element(v.begin(), v.begin() + k, v.end());
+  return v[static_cast<std::size_t>(k)];
 }
 
 double length(const std::vector<Vec>& pts) {
@@ -224,8 +240,10 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
 fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane& plane, const fluid::FlagGrid& flags) {
   // The fluid parameters suit paths of up to a few tens of cells per second; a faster learned path is stirred
   // slowed down (its geometry is what the trace keeps: timedPiece gives it the learned speed profile again).
-  const double slow =
-      std::max(1.0, length(l.points) / plane.cellSize() / (c.settings.fluid_speed_cells_s * l.duration));
+  // The bound is on the speed where the hand was fast (the 90th percentile of the learned points' speeds), not on
+  // the mean: a demonstration that creeps into its rest has a low mean and a fast middle, where the particle would
+  // lag and cut the loop.
+  const double slow = std::max(1.0, fastSpeed(l) / plane.cellSize() / c.settings.fluid_speed_cells_s);
   std::vector<fluid::PathSample> samples;
   for (std::size_t i = 0; i < l.points.size(); ++i)
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
@@ -254,6 +272,36 @@ std::string whyNotCarried(const Context& c, const fluid::GridPlane& plane, const
          " times more than the stirring path (the tip circles in a recirculation)" + grid;
 }
 
+// The furthest a path's point lies from a polyline (mm).
+double furthestFrom(const std::vector<Vec>& path, const std::vector<Vec>& line) {
+  double worst = 0.0;
+  for (const Vec& p : path) {
+    double d = std::numeric_limits<double>::infinity();
+    for (std::size_t k = 0; k + 1 < line.size(); ++k) {
+      const Vec ab = line[k + 1] - line[k];
+      const double u = std::clamp((p - line[k]).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+      d = std::min(d, (p - (line[k] + u * ab)).norm());
+    }
+    worst = std::max(worst, d);
+  }
+  return worst;
+}
+
+// Where no scene obstacle lies on the grid the instantiated primitive must follow the learned one (knot-task.md,
+// "What a correct instantiation shows", 7: within 2 mm): a traced path that strays further (the particle caught in
+// a recirculation behind virtual obstacles) is refused naming the track, so the next start posture is tried.
+void checkFaithful(const Context& c, const TaskletDef& def, const fluid::GridPlane& plane, const LearnedPath& l,
+                   const std::vector<Vec>& traced) {
+  fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
+  addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, scene_cells);
+  if (scene_cells.obstacleCount() > 0) return;
+  const double strays = furthestFrom(traced, l.points);
+  if (strays > kFaithfulMm)
+    throw Refusal(describe(c.task, def.id) + ": the fluid's path strays " + cells(strays) +
+                      " mm from the learned one where no scene obstacle lies (virtual obstacles of the set-up)",
+                  def.id.track);
+}
+
 }  // namespace
 
 TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackState& current) {
@@ -276,6 +324,7 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   fi.traced.push_back(l.points.front());
   for (const fluid::PathSample& s : traced.samples) fi.traced.push_back(plane.toBasis(s.xy));
   fi.traced.push_back(l.points.back());  // the outflow absorbs within a cell: finish exactly on the learned end
+  checkFaithful(c, def, plane, l, fi.traced);
   TaskletInstance inst;
   const Quat start_q = c.toBasis(quatOf(k.at("start").at("q")));
   inst.lead_in = linkMove(c, current, l.points.front(), start_q);
