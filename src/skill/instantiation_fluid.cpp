@@ -287,7 +287,7 @@ double furthestFrom(const std::vector<Vec>& path, const std::vector<Vec>& line) 
   return worst;
 }
 
-// Where no scene obstacle lies on the grid the instantiated primitive must follow the learned one (knot-task.md,
+// Where no scene obstacle lies on the grid the instantiated primitive must follow the learned one (docs/skill.md,
 // "What a correct instantiation shows", 7: within 2 mm): a traced path that strays further (the particle caught in
 // a recirculation behind virtual obstacles) is refused naming the track, so the next start posture is tried.
 void checkFaithful(const Context& c, const TaskletDef& def, const fluid::GridPlane& plane, const LearnedPath& l,

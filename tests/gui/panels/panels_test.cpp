@@ -555,7 +555,7 @@ class PanelsTest : public QObject {
     }
     for (auto& [track, events] : o.prepared.events)
       for (double t = o.prepared.spans.at(track).t0; t < o.prepared.spans.at(track).t1; t += 0.25)
-        events.push_back({skill::EventType::kCluster, t, t + 0.05});
+        events.push_back({skill::EventType::kCluster, t, t + 0.05, 0.0});
     timeline.setModel(gui::timelineModel(task, &o, 0.0, 1.0));
     QCOMPARE(timeline.minimumHeight(), height);
     timeline.resize(900, height);
