@@ -107,6 +107,20 @@ std::size_t windowSamples(const Signal& s, const Thresholds& th) {
   return static_cast<std::size_t>(std::ceil(th.cluster_min_s / s.dt - 1e-9));
 }
 
+// The rest a leaf stretch belongs to: from when the tip comes within `radius` of the leaf's
+// centroid and stays there until the leaf, to when it leaves that ball after it (bounded by
+// the neighbouring leaves). So the event is the arrival "within 1.5 mm of where it stops"
+// whichever radius found the leaf: a slow approach does not move it by the creep at its end.
+Stretch restAround(const Signal& s, const Stretch& leaf, std::size_t lo, std::size_t hi, double radius) {
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (std::size_t k = leaf.first; k <= leaf.last; ++k) c += s.p[k];
+  c /= static_cast<double>(leaf.last - leaf.first + 1);
+  Stretch out = leaf;
+  while (out.first > lo && (s.p[out.first - 1] - c).norm() <= radius) --out.first;
+  while (out.last < hi && (s.p[out.last + 1] - c).norm() <= radius) ++out.last;
+  return out;
+}
+
 bool holdsAny(const std::vector<Stretch>& finer, const Stretch& r) {
   return std::any_of(finer.begin(), finer.end(),
                      [&](const Stretch& f) { return f.first <= r.last && f.last >= r.first; });
@@ -128,16 +142,29 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
   for (int k = 0; k < levels; ++k)
     at[static_cast<std::size_t>(k)] =
         markedStretches(s, w, th.cluster_radius_mm / std::pow(2.0, k), th.cluster_reference);
-  std::vector<Event> out;
+  std::vector<std::pair<Stretch, double>> leaves;
   for (int k = 0; k < levels; ++k) {
     const auto& here = at[static_cast<std::size_t>(k)];
     const bool finest = k + 1 == levels;
     const double weakness = levels > 1 ? static_cast<double>(levels - 1 - k) / (levels - 1) : 0.0;
     for (const Stretch& r : here)
-      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r))
-        out.push_back({EventType::kCluster, s.t[r.first], s.t[r.last], weakness});
+      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r)) leaves.emplace_back(r, weakness);
   }
-  std::sort(out.begin(), out.end(), [](const Event& a, const Event& b) { return a.t < b.t; });
+  std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a.first.first < b.first.first; });
+  std::vector<Event> out;
+  for (std::size_t i = 0; i < leaves.size(); ++i) {
+    const std::size_t lo = i > 0 ? leaves[i - 1].first.last : 0;
+    const std::size_t hi = i + 1 < leaves.size() ? leaves[i + 1].first.first : s.size() - 1;
+    const Stretch rest = restAround(s, leaves[i].first, lo, hi, th.cluster_radius_mm);
+    out.push_back({EventType::kCluster, s.t[rest.first], s.t[rest.last], leaves[i].second});
+  }
+  return out;
+}
+
+std::vector<Event> departures(const std::vector<Event>& clusters) {
+  std::vector<Event> out;
+  for (const Event& c : clusters)
+    if (c.type == EventType::kCluster) out.push_back({EventType::kDeparture, c.t_leave, c.t_leave});
   return out;
 }
 
@@ -321,6 +348,22 @@ double arrival(const Signal& s, const Thresholds& th) {
   return s.t[still];
 }
 
+// Whether a tasklet of the task ends on a departure (only then are departures events).
+bool endsOnDeparture(const Task& task) {
+  for (const TrackDef& t : task.tracks)
+    for (const TaskletDef& d : t.tasklets)
+      if (d.end == EventType::kDeparture) return true;
+  return false;
+}
+
+// Where a track leaves its leading idle chunk: when the tip moves on, or earlier at a gripper
+// change inside the chunk (a hand that grasps without moving has begun the task).
+double leadingStart(const Signal& s, double from, double leave) {
+  for (const Event& g : gripChanges(s))
+    if (g.t > from && g.t < leave) return g.t;
+  return std::max(from, leave);
+}
+
 }  // namespace
 
 PrepareResult prepare(const Task& task, const io::Recording& recording) {
@@ -369,7 +412,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
   for (int id : learned) {
     const Signal& s = pr.signals[id];
     TrackSpan span{std::max(held_since, s.t.front()), s.t.back()};
-    span.t0 = departure(s, span.t0, th);
+    span.t0 = leadingStart(s, span.t0, departure(s, span.t0, th));
     span.t1 = std::max(arrival(s, th), span.t0);
     // The trailing chunk never swallows a gripper change: a slow last motion that merged
     // with the final rest then ends with the recording.
@@ -391,6 +434,8 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
     const Signal& s = pr.signals[id];
     const TrackSpan span = pr.spans[id];
     std::vector<Event> all = movementClusters(s, th);
+    if (endsOnDeparture(task))  // only then: every event is a knot of the stored splines
+      for (const Event& e : departures(all)) all.push_back(e);
     for (const Event& e : gripChanges(s)) all.push_back(e);
     for (const Event& e : turningPoints(s, up, th)) all.push_back(e);
     std::vector<Event> inside;

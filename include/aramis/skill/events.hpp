@@ -52,6 +52,8 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th);
 // The thesis' single-radius rule (stretches of windows within cluster_radius_mm of the
 // reference point, merged): the greedy scan's events and the idle chunks.
 std::vector<Event> plainClusters(const Signal& s, const Thresholds& th, double radius_mm);
+// The departure out of each movement cluster (its t_leave): where the tip moves on after a pause.
+std::vector<Event> departures(const std::vector<Event>& clusters);
 std::vector<Event> gripChanges(const Signal& s);
 // Extrema of the angle between consecutive displacement vectors (arc-length steps of
 // turn_step_mm) and `up`: >= turn_runs ascents then descents (or the reverse), with at
