@@ -300,18 +300,53 @@ double furthestFrom(const std::vector<Vec>& path, const std::vector<Vec>& line) 
 }
 
 // Where no scene obstacle lies on the grid the instantiated primitive must follow the learned one (docs/skill.md,
-// "What a correct instantiation shows", 7: within 2 mm): a traced path that strays further (the particle caught in
-// a recirculation behind virtual obstacles) is refused naming the track, so the next start posture is tried.
-void checkFaithful(const Context& c, const TaskletDef& def, const fluid::GridPlane& plane, const LearnedPath& l,
-                   const std::vector<Vec>& traced) {
+// "What a correct instantiation shows", 7: within 2 mm): how far a traced path strays beyond kFaithfulMm (the
+// particle caught in a recirculation behind virtual obstacles), 0 where it does not or a scene obstacle lies there.
+double strayingOf(const Context& c, const fluid::GridPlane& plane, const LearnedPath& l,
+                  const std::vector<Vec>& traced) {
   fluid::FlagGrid scene_cells(plane.cells(), plane.cells());
   addSceneObstacles(c.scene, plane, c.settings.obstacle_clearance_mm, scene_cells);
-  if (scene_cells.obstacleCount() > 0) return;
+  if (scene_cells.obstacleCount() > 0) return 0.0;
   const double strays = furthestFrom(traced, l.points);
-  if (strays > kFaithfulMm)
-    throw Refusal(describe(c.task, def.id) + ": the fluid's path strays " + cells(strays) +
-                      " mm from the learned one where no scene obstacle lies (virtual obstacles of the set-up)",
-                  def.id.track);
+  return strays > kFaithfulMm ? strays : 0.0;
+}
+
+// The traced particle on the plane, from the learned start to the learned end (the outflow absorbs within a cell:
+// it finishes exactly on the learned end).
+std::vector<Vec> tracedOf(const LearnedPath& l, const fluid::GridPlane& plane, const fluid::StirredRun& run) {
+  std::vector<Vec> out{l.points.front()};
+  for (const fluid::PathSample& s : run.traced.samples) out.push_back(plane.toBasis(s.xy));
+  out.push_back(l.points.back());
+  return out;
+}
+
+// The fluid over the maps tried in turn: the start posture's wrist branch, both wrist branches (see above) and,
+// where the task allows instrument contacts, that map without the contacts the final check allows (the other arms
+// stand at their scene poses there, the left wrist where it starts, not where the winding finds it). The first run
+// that reaches the end and, where no scene obstacle lies on the grid, follows the learned path is taken; otherwise
+// the refusal says why the last one failed.
+FluidInstance fluidFor(Context& c, const TaskletDef& def, const LearnedPath& l, const fluid::GridPlane& plane) {
+  const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
+  const int maps = c.settings.instrument_contacts ? 3 : 2;
+  std::string why;
+  for (int m = 0; m < maps; ++m) {
+    fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, m > 0, m > 1);
+    if (m == 0 && (cellBlocked(flags, g0) || cellBlocked(flags, g1)))
+      throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
+    const fluid::StirredRun run = stir(c, l, plane, flags);
+    if (!run.accepted) {
+      why = whyNotCarried(c, plane, flags, run);
+      continue;
+    }
+    std::vector<Vec> traced = tracedOf(l, plane, run);
+    if (const double strays = strayingOf(c, plane, l, traced); strays > 0.0) {
+      why = "the fluid's path strays " + cells(strays) +
+            " mm from the learned one where no scene obstacle lies (virtual obstacles of the set-up)";
+      continue;
+    }
+    return FluidInstance{def.id, plane, std::move(flags), l.points, std::move(traced), 1.0};
+  }
+  throw Refusal(describe(c.task, def.id) + ": " + why, def.id.track);
 }
 
 }  // namespace
@@ -321,28 +356,7 @@ TaskletInstance instantiate2d(Context& c, const TaskletDef& def, const TrackStat
   const LearnedPath l = learnedPath(c, k);
   if (l.points.size() < 2) throw Refusal(describe(c.task, def.id) + ": the learned path has fewer than 2 points");
   const fluid::GridPlane plane = gridFor(l, c.settings);
-  const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
-  fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, false, false);
-  if (cellBlocked(flags, g0) || cellBlocked(flags, g1))
-    throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
-  fluid::StirredRun run = stir(c, l, plane, flags);
-  if (!run.accepted) {  // blocked for the start posture's wrist branch: both wrist branches (see above)
-    flags = obstacleCellsFor(c, def, plane, g0, g1, true, false);
-    run = stir(c, l, plane, flags);
-  }
-  // Still blocked where the task allows instrument contacts: without the contacts the final check allows (with
-  // the other arms at their scene poses, the left wrist where it starts, not where the winding finds it).
-  if (!run.accepted && c.settings.instrument_contacts) {
-    flags = obstacleCellsFor(c, def, plane, g0, g1, true, true);
-    run = stir(c, l, plane, flags);
-  }
-  if (!run.accepted) throw Refusal(describe(c.task, def.id) + ": " + whyNotCarried(c, plane, flags, run), def.id.track);
-  const fluid::TracedPath& traced = run.traced;
-  FluidInstance fi{def.id, plane, flags, l.points, {}, 1.0};
-  fi.traced.push_back(l.points.front());
-  for (const fluid::PathSample& s : traced.samples) fi.traced.push_back(plane.toBasis(s.xy));
-  fi.traced.push_back(l.points.back());  // the outflow absorbs within a cell: finish exactly on the learned end
-  checkFaithful(c, def, plane, l, fi.traced);
+  FluidInstance fi = fluidFor(c, def, l, plane);
   TaskletInstance inst;
   const Quat start_q = c.toBasis(quatOf(k.at("start").at("q")));
   inst.lead_in = linkMove(c, current, l.points.front(), start_q);

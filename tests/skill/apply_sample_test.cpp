@@ -151,7 +151,8 @@ TEST(SkillApplySampleRelease, TheAssistantDrawsBackAlongItsPortLineOnceOpen) {
   const Vec port = SetUp::loadNamed("default").track(3).port_mm;
   EXPECT_NEAR((port - opened).norm() - (port - last).norm(), withdraw, 1e-6);
   EXPECT_LT((last - opened).cross((port - opened).normalized()).norm(), 1e-6);
-  EXPECT_LT(at(assistant, release.t0 + 1e-3).grip, 0.5);
+  EXPECT_GT(at(assistant, release.t0 - 0.05).grip, 0.5);  // holds the thread end until the release
+  EXPECT_LT(at(assistant, release.t0 + 0.05).grip, 0.5);
   fs::remove_all(dir);
 }
 
