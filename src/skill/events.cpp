@@ -143,12 +143,12 @@ std::vector<Event> movementClusters(const Signal& s, const Thresholds& th) {
     at[static_cast<std::size_t>(k)] =
         markedStretches(s, w, th.cluster_radius_mm / std::pow(2.0, k), th.cluster_reference);
   std::vector<std::pair<Stretch, double>> leaves;
-  for (int k = 0; k < levels; ++k) {
-    const auto& here = at[static_cast<std::size_t>(k)];
-    const bool finest = k + 1 == levels;
-    const double weakness = levels > 1 ? static_cast<double>(levels - 1 - k) / (levels - 1) : 0.0;
-    for (const Stretch& r : here)
-      if (finest || !holdsAny(at[static_cast<std::size_t>(k + 1)], r)) leaves.emplace_back(r, weakness);
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const bool finest = k + 1 == at.size();
+    const double weakness =
+        at.size() > 1 ? static_cast<double>(at.size() - 1 - k) / static_cast<double>(at.size() - 1) : 0.0;
+    for (const Stretch& r : at[k])
+      if (finest || !holdsAny(at[k + 1], r)) leaves.emplace_back(r, weakness);
   }
   std::sort(leaves.begin(), leaves.end(), [](const auto& a, const auto& b) { return a.first.first < b.first.first; });
   std::vector<Event> out;

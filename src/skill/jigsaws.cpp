@@ -94,6 +94,7 @@ io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOpti
   std::map<int, std::vector<int>> grips;
   for (const auto& [track, base] : {std::pair{1, kSlaveRight}, std::pair{2, kSlaveLeft}}) {
     std::vector<double> angle;
+    angle.reserve(rows.size());
     for (const Row& r : rows) angle.push_back(r.v[base + kGripOffset]);
     grips[track] = jigsawsGrip(angle, o);
   }
