@@ -325,6 +325,18 @@ std::vector<Vec> tracedOf(const LearnedPath& l, const fluid::GridPlane& plane, c
 // stand at their scene poses there, the left wrist where it starts, not where the winding finds it). The first run
 // that reaches the end and, where no scene obstacle lies on the grid, follows the learned path is taken; otherwise
 // the refusal says why the last one failed.
+// Whether a path crosses no obstacle cell of the grid (sampled at a quarter cell): the fluid would only reproduce
+// it, less closely (its particle lags where the hand was fast: up to 2.2 mm discrete Frechet on an empty grid).
+bool pathFree(const fluid::FlagGrid& flags, const fluid::GridPlane& plane, const std::vector<Vec>& pts) {
+  for (std::size_t i = 1; i < pts.size(); ++i) {
+    const fluid::Vec2 a = plane.toGrid(pts[i - 1]), b = plane.toGrid(pts[i]);
+    const int n = std::max(1, static_cast<int>(std::ceil(4.0 * (b - a).norm())));
+    for (int k = 0; k <= n; ++k)
+      if (cellBlocked(flags, a + (b - a) * (static_cast<double>(k) / n))) return false;
+  }
+  return true;
+}
+
 FluidInstance fluidFor(Context& c, const TaskletDef& def, const LearnedPath& l, const fluid::GridPlane& plane) {
   const fluid::Vec2 g0 = plane.toGrid(l.points.front()), g1 = plane.toGrid(l.points.back());
   const int maps = c.settings.instrument_contacts ? 3 : 2;
@@ -333,6 +345,8 @@ FluidInstance fluidFor(Context& c, const TaskletDef& def, const LearnedPath& l, 
     fluid::FlagGrid flags = obstacleCellsFor(c, def, plane, g0, g1, m > 0, m > 1);
     if (m == 0 && (cellBlocked(flags, g0) || cellBlocked(flags, g1)))
       throw Refusal(describe(c.task, def.id) + ": its start or learned end lies in an obstacle cell");
+    if (pathFree(flags, plane, l.points))  // nothing in the way: the learned path itself (the final check is exact)
+      return FluidInstance{def.id, plane, std::move(flags), l.points, l.points, 1.0};
     const fluid::StirredRun run = stir(c, l, plane, flags);
     if (!run.accepted) {
       why = whyNotCarried(c, plane, flags, run);
