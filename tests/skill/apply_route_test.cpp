@@ -8,7 +8,8 @@
 // Issue 17 (the learning's new event timing, 2026-12-20): with the skills now learnt, none of the 12 acceptance
 // scenes that needed a route before is refused with the link detours or the sync hold-back switched off, so the
 // three tests of those routes are disabled (run them with --gtest_also_run_disabled_tests: each scans the scenes,
-// sceneNeeding) until scenes are built that need them; the elbow-branch test still runs.
+// sceneNeeding) until scenes are built that need them; the elbow-branch test still runs. The sync hold-back is
+// tested on a foreign demonstration that needs it (apply_sample_test.cpp, SkillApplySampleRoute).
 #include <gtest/gtest.h>
 
 #include "../unit/test_support.hpp"

@@ -156,5 +156,27 @@ TEST(SkillApplySampleRelease, TheAssistantDrawsBackAlongItsPortLineOnceOpen) {
   fs::remove_all(dir);
 }
 
+// The sync hold-back (docs/skill.md "Instantiation", step 8) on a scene that needs it: demo07's winding lays the
+// right tip behind the left one, so the right shaft meets the left shaft during 1.3. With the hold-back the skill
+// meets every criterion and the left jaw waits back along its axis; without it (sync_retract_mm 0) the scene is
+// refused naming the two shafts. (The acceptance scenes of the project's own synthesizer no longer need this route:
+// tests/skill/apply_route_test.cpp.)
+TEST(SkillApplySampleRoute, TheSyncPartnerHeldBackKeepsTheShaftsApartWhereTheDemonstrationCrossedThem) {
+  const Task task = loadTaskNamed("knot-tying");
+  const ApplySettings settings = loadApplySettings(task);
+  const fs::path dir = tempDir("sample_holdback");
+  const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
+  const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json";
+  const SkillResult held = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
+  ASSERT_TRUE(held.ok) << held.reason;
+  expectCorrect(held.recording, held.primitives, specOf(file), knowledge, "demo07 scene0");
+  ApplySettings off = settings;
+  off.sync_retract_mm = 0.0;
+  const SkillResult refused = Instantiator(task, off, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
+  ASSERT_FALSE(refused.ok);
+  EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace aramis::skill::apply_test
