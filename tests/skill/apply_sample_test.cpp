@@ -64,15 +64,7 @@ std::string figures(const SkillResult& r, const SceneSpec& scene, const nlohmann
   const auto& assistant = r.recording.tracks.at(3);
   std::ostringstream o;
   o.precision(3);
-  const Span w = spanOf(r.primitives, 1, 3);
-  std::vector<Vec> p, c, a;
-  for (std::size_t i = 0; i < right.size(); ++i)
-    if (right[i].t >= w.t0 && right[i].t <= w.t1) {
-      p.push_back(right[i].position);
-      c.push_back(left[i].position);
-      a.push_back(left[i].orientation * Vec::UnitX());
-    }
-  o << "winding " << windingAround(p, c, a);
+  o << "winding " << windingDuring13(r.recording, r.primitives);
   const double close = spanOf(r.primitives, 2, 3).t1;
   o << "; grasp " << (at(left, close).position - at(assistant, close).position).norm() << " mm";
   const Span f = spanOf(r.primitives, 1, 5);

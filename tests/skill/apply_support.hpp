@@ -325,6 +325,21 @@ inline Span spanOf(const std::vector<InstantiatedPrimitive>& prims, int track, i
   return {};
 }
 
+// The winding number of the right tip around the left jaw axis (x_V of track 2) during 1.3 of an instantiated skill.
+inline double windingDuring13(const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
+  const auto& right = rec.tracks.at(1);
+  const auto& left = rec.tracks.at(2);
+  const Span w = spanOf(prims, 1, 3);
+  std::vector<Vec> p, c, a;
+  for (std::size_t i = 0; i < right.size() && i < left.size(); ++i)
+    if (right[i].t >= w.t0 && right[i].t <= w.t1) {
+      p.push_back(right[i].position);
+      c.push_back(left[i].position);
+      a.push_back(left[i].orientation * Vec::UnitX());
+    }
+  return windingAround(p, c, a);
+}
+
 inline std::size_t indexAt(const std::vector<io::TrajectorySample>& s, double t) {
   std::size_t best = 0;
   for (std::size_t i = 0; i < s.size(); ++i)
@@ -361,17 +376,7 @@ inline void expectCorrect(const io::Recording& rec, const std::vector<Instantiat
   const auto& left = rec.tracks.at(2);
   const auto& assistant = rec.tracks.at(3);
   // 3. the right tip winds at least once around the left jaw axis during 1.3.
-  {
-    const Span w = spanOf(prims, 1, 3);
-    std::vector<Vec> p, c, a;
-    for (std::size_t i = 0; i < right.size(); ++i)
-      if (right[i].t >= w.t0 && right[i].t <= w.t1) {
-        p.push_back(right[i].position);
-        c.push_back(left[i].position);
-        a.push_back(left[i].orientation * Vec::UnitX());
-      }
-    EXPECT_GE(std::abs(windingAround(p, c, a)), 1.0);
-  }
+  EXPECT_GE(std::abs(windingDuring13(rec, prims)), 1.0);
   // 4. when track 2 closes (end of 2.3) its tip is within 3 mm of the assistant's.
   {
     std::size_t close = 0;
