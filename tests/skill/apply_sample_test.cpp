@@ -1,7 +1,7 @@
 // Issue 17, "Learn, then apply": the independent generator's valid knot demonstrations (tests/data/knot-demos-sample,
 // README.md there) are each learnt into a temporary SQLite knowledge base and applied in both of their scenes (the
 // demonstration's initial condition moved; scene1 with a 4 mm sphere on the moved 1.2 path). Every point of
-// spec/knot-task.md "What a correct instantiation shows" is checked by apply_support.hpp's own code; the figures of
+// "What a correct instantiation shows" (docs/skill.md) is checked by apply_support.hpp's own code; the figures of
 // each case are printed (docs/skill.md "Learn, then apply").
 #include <cstdio>
 #include <sstream>
