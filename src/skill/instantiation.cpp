@@ -67,6 +67,15 @@ Quat quatOf(const nlohmann::json& j) {
   return Quat(j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>(), j.at(3).get<double>()).normalized();
 }
 
+void appendAfter(std::vector<Waypoint>& pts, const Piece& next) {
+  const double t0 = pts.empty() ? 0.0 : pts.back().t;
+  for (std::size_t i = pts.empty() ? 0 : 1; i < next.points().size(); ++i) {
+    Waypoint w = next.points()[i];
+    w.t += t0;
+    pts.push_back(w);
+  }
+}
+
 Piece straightMove(const TrackState& from, const Vec& to_p, const Quat& to_q, double duration, double step_s) {
   const int n = std::max(2, static_cast<int>(std::ceil(duration / step_s)) + 1);
   Quat target = to_q;

@@ -166,6 +166,8 @@ Quat quatOf(const nlohmann::json& j);  // [w, x, y, z]
 
 // A minimum-jerk straight move (rest to rest) with slerped orientation, sampled every `step_s`.
 Piece straightMove(const TrackState& from, const Vec& to_p, const Quat& to_q, double duration, double step_s = 0.005);
+// Appends `next` (its own time from 0, its first waypoint where `pts` ends) after the last waypoint of `pts`.
+void appendAfter(std::vector<Waypoint>& pts, const Piece& next);
 // A link move at the settings' link speed (empty when the gap is below the link tolerance).
 Piece linkMove(const Context& c, const TrackState& from, const Vec& to_p, const Quat& to_q);
 // Applies the tasklet's end event to the grip: grip_close closes, grip_open opens at the end of the piece.

@@ -24,12 +24,7 @@ Piece viaMove(const Context& c, const Piece& link, const Vec& via) {
   const Piece second =
       straightMove({via, mid_q, from.grip}, link.back().p, to_q, duration((link.back().p - via).norm()));
   std::vector<Waypoint> pts = first.points();
-  const double t0 = pts.back().t;
-  for (std::size_t i = 1; i < second.points().size(); ++i) {
-    Waypoint w = second.points()[i];
-    w.t += t0;
-    pts.push_back(w);
-  }
+  appendAfter(pts, second);
   return Piece(std::move(pts));
 }
 

@@ -57,13 +57,7 @@ TaskletInstance instantiateForce(Context& c, const TaskletDef& def, const TrackS
   at_open.f = Vec::Zero();
   pts.push_back(at_open);
   if (e > 0.0) {
-    const Piece ret = straightMove(opened, back, current.q, safeDuration(c, learned_s * e, e * pull.norm()));
-    const double t0 = pts.back().t;
-    for (std::size_t i = 1; i < ret.points().size(); ++i) {
-      Waypoint w = ret.points()[i];
-      w.t += t0;
-      pts.push_back(w);
-    }
+    appendAfter(pts, straightMove(opened, back, current.q, safeDuration(c, learned_s * e, e * pull.norm())));
   }
   TaskletInstance inst;
   inst.main = Piece(std::move(pts));

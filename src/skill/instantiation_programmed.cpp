@@ -52,12 +52,7 @@ Piece release(const Context& c, const TaskletDef& def, const TrackState& current
   const Vec back = current.p + s.withdraw_mm * to_port.normalized();
   const Piece away = straightMove(opened, back, current.q, std::max(0.2, 1.875 * s.withdraw_mm / s.speed_mm_s));
   std::vector<Waypoint> pts = open.points();
-  const double t0 = pts.back().t;
-  for (std::size_t i = 1; i < away.points().size(); ++i) {
-    Waypoint w = away.points()[i];
-    w.t += t0;
-    pts.push_back(w);
-  }
+  appendAfter(pts, away);
   return Piece(std::move(pts));
 }
 
