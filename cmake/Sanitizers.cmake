@@ -6,7 +6,10 @@ if(ARAMIS_SANITIZE STREQUAL "address")
 elseif(ARAMIS_SANITIZE STREQUAL "thread")
   # -Wno-tsan: GCC warns that TSan does not model std::atomic_thread_fence (the seqlock's fences); every
   # shared word there is an atomic, so TSan has nothing to misreport, and the warning would fail -Werror.
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan)
+  # -Wno-null-dereference: at -O1 with TSan's instrumentation GCC 12 loses track of nlohmann::json's non-null
+  # object pointer in json::value(key, default) and reports a "potential null pointer dereference" inside the
+  # library header (json.hpp is_string/is_boolean); the main and ASan builds keep the warning as an error.
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -Wno-tsan -Wno-null-dereference)
   add_link_options(-fsanitize=thread)
 elseif(NOT ARAMIS_SANITIZE STREQUAL "")
   message(FATAL_ERROR "ARAMIS_SANITIZE must be '', 'address' or 'thread', not '${ARAMIS_SANITIZE}'")
