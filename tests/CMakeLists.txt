@@ -35,9 +35,11 @@ if(ARAMIS_BUILD_GUI)
 endif()
 
 # Command-line contracts on the real aramis-cli binary.
-add_executable(aramis_cli_tests unit/test_main.cpp cli/cli_test.cpp)
+add_executable(aramis_cli_tests unit/test_main.cpp cli/cli_test.cpp cli/bad_input_test.cpp cli/json_reader_test.cpp
+                                 cli/atomic_file_test.cpp)
 target_link_libraries(aramis_cli_tests PRIVATE aramis_core GTest::gtest)
-target_compile_definitions(aramis_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+target_compile_definitions(aramis_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
+                                                   ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(aramis_cli_tests aramis-cli)
 aramis_warnings(aramis_cli_tests)
 gtest_discover_tests(aramis_cli_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "cli")

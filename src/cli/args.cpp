@@ -1,7 +1,9 @@
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 
 #include "aramis/io/csv.hpp"
+#include "aramis/model/json_reader.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -26,7 +28,8 @@ Args::Args(const std::vector<std::string>& argv, const std::vector<std::string>&
         flags_set_.push_back(name);
       } else if (contains(options, name)) {
         if (i + 1 >= argv.size()) throw UsageError("option --" + name + " needs a value");
-        values_[name] = argv[++i];
+        if (!values_.emplace(name, argv[i + 1]).second) throw UsageError("option --" + name + " is given twice");
+        ++i;
       } else {
         throw UsageError("unknown option '" + a + "'");
       }
@@ -56,6 +59,26 @@ double Args::number(const std::string& name, double fallback) const {
   double out = 0.0;
   if (!io::parseFinite(*v, out)) throw UsageError("option --" + name + ": '" + *v + "' is not a number");
   return out;
+}
+
+double Args::numberIn(const std::string& name, double fallback, double lo, double hi) const {
+  const double v = number(name, fallback);
+  if (get(name) && !(v >= lo && v <= hi)) throw UsageError("option --" + name + ": " + formatRange(v, lo, hi));
+  return v;
+}
+
+long long Args::integer(const std::string& name, long long fallback, long long lo, long long hi) const {
+  const auto text = get(name);
+  if (!text) return fallback;
+  long long v = 0;
+  const char* begin = text->data();
+  const char* end = begin + text->size();
+  const auto [ptr, ec] = std::from_chars(begin, end, v);
+  const bool digits = !text->empty() && std::all_of(begin, end, [](char c) { return c >= '0' && c <= '9'; });
+  if (!digits || ec != std::errc() || ptr != end || v < lo || v > hi)
+    throw UsageError("option --" + name + ": '" + *text + "' is not a whole number from " + std::to_string(lo) +
+                     " to " + std::to_string(hi));
+  return v;
 }
 
 }  // namespace aramis::cli

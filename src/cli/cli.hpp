@@ -37,7 +37,13 @@ class Args {
   std::optional<std::string> get(const std::string& name) const;
   std::string require(const std::string& name) const;
   double number(const std::string& name, double fallback) const;
+  // A number within [lo, hi] (UsageError naming the option, the value and the range).
+  double numberIn(const std::string& name, double fallback, double lo, double hi) const;
+  // A whole number within [lo, hi], written as digits (no sign, fraction or exponent); the message quotes the
+  // text as given ("99999999999999999999", not an overflowed value).
+  long long integer(const std::string& name, long long fallback, long long lo, long long hi) const;
   const std::vector<std::string>& positional() const { return positional_; }
+  const std::map<std::string, std::string>& values() const { return values_; }
 
  private:
   std::map<std::string, std::string> values_;

@@ -1,11 +1,18 @@
 // aramis-cli db (formats.md 3.7): import and export of format-1 trajectories,
 // listings of the store, and record-bench, which drives the real recorder with
 // synthetic samples at the online mode's rates.
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
 #include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdio>
+#include <cstring>
+#include <filesystem>
 #include <iostream>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -46,8 +53,8 @@ int runImport(const Args& args) {
 }
 
 int runExport(const Args& args) {
-  const double id = args.number("trajectory", -1);
-  if (id < 1 || id != std::floor(id)) throw UsageError("db export needs --trajectory ID (a positive integer)");
+  if (!args.get("trajectory")) throw UsageError("db export needs --trajectory ID (a positive integer)");
+  const long long id = args.integer("trajectory", 0, 1, std::numeric_limits<storage::Id>::max());
   const std::string out = args.require("out");
   auto store = storage::openStore(dbUrl(args));
   const io::Recording recording = store->loadTrajectory(static_cast<storage::Id>(id));
@@ -113,6 +120,16 @@ storage::SampleRow syntheticSample(int track, std::int64_t i, double rate) {
   return s;
 }
 
+// Fails unless `path` can be created or appended to; leaves no file behind that was not there.
+void probeWritable(const std::string& path) {
+  std::error_code ec;
+  const bool existed = std::filesystem::exists(path, ec);
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+  if (fd < 0) throw UsageError("--spool " + path + ": cannot be written (" + std::strerror(errno) + ")");
+  ::close(fd);
+  if (!existed) ::unlink(path.c_str());
+}
+
 int runRecordBench(const Args& args) {
   const double rate = args.number("rate", 1000);
   const double tracks = args.number("tracks", 4);
@@ -128,10 +145,12 @@ int runRecordBench(const Args& args) {
   config.session = {0, args.get("name").value_or("record-bench"), "default", "record-bench", "", 0, {}, 0};
   config.tracks.clear();
   for (int k = 1; k <= static_cast<int>(tracks); ++k) config.tracks.push_back(k);
-  config.batch_rows = static_cast<std::size_t>(args.number("batch", 2000));
-  config.drain_timeout_s = args.number("drain-timeout", 120);
-  if (const auto spool = args.get("spool")) config.spool_path = *spool;
-  if (config.batch_rows < 1) throw UsageError("--batch must be at least 1");
+  config.batch_rows = static_cast<std::size_t>(args.integer("batch", 2000, 1, 1000000));
+  config.drain_timeout_s = args.numberIn("drain-timeout", 120, 0.0, 86400.0);
+  if (const auto spool = args.get("spool")) {
+    config.spool_path = *spool;
+    probeWritable(*spool);  // now, not when the store first goes down
+  }
 
   storage::Recorder recorder(config, {}, [](const std::string& line) { std::cerr << "aramis-cli: " << line << "\n"; });
   const auto per_track = static_cast<std::int64_t>(std::llround(rate * seconds));
@@ -180,8 +199,7 @@ int runDb(const Args& args) {
 int storeExitCode(const StoreError& e) {
   switch (e.kind()) {
     case StoreError::Kind::kUnreachable: return kExitLinkLost;
-    case StoreError::Kind::kQuery: return 1;
-    default: return kExitBadInput;  // the URL, the credentials, the schema or the data given is wrong
+    default: return kExitBadInput;  // the URL, the credentials, the schema, the store file or the data is wrong
   }
 }
 

@@ -7,11 +7,13 @@
 #include <cmath>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "aramis/control/simulated_robots.hpp"
+#include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/store.hpp"
@@ -66,8 +68,7 @@ traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
   const auto id = args.get("from-db");
   if (args.get("in") && id) throw UsageError("give either --in or --from-db, not both");
   if (!id) return traj::loadKeyFrames(args.require("in"));
-  const double number = args.number("from-db", 0.0);
-  if (!(number >= 1.0) || number != std::floor(number)) throw UsageError("--from-db needs a plan id (1, 2, ...)");
+  const long long number = args.integer("from-db", 0, 1, std::numeric_limits<storage::Id>::max());
   try {
     const storage::KeyframePlanRecord rec = db->loadKeyframePlan(static_cast<storage::Id>(number));
     return traj::parseKeyFrames(rec.json, "db key-frame plan " + *id + " ('" + rec.name + "')");
@@ -124,15 +125,17 @@ nlohmann::ordered_json executeOnSimulatedRobots(const SetUp& setup, const traj::
 }
 
 int runKeyframes(const Args& args) {
-  const std::string out = args.require("out");
   if (args.get("execute") && *args.get("execute") != "sim")
     throw UsageError("--execute takes 'sim' (the simulated robots of the set-up)");
+  // Opened first (an unwritable --out fails before any work) and committed last: a refused plan or a failed
+  // execution leaves no file.
+  io::AtomicFile out(args.require("out"));
   const std::unique_ptr<storage::Store> db = openDb(args);
   const traj::KeyFrameProgram program = loadProgram(args, db.get());
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
   const traj::PlanningConfig config = traj::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
-  const double cycle_ms = args.number("cycle-ms", 0.0);
-  if (args.get("cycle-ms") && !(cycle_ms > 0.0)) throw UsageError("--cycle-ms must be positive");
+  // 0.1 ms: far below any controller's cycle, and a bound on the samples a checked plan may need.
+  const double cycle_ms = args.numberIn("cycle-ms", 0.0, 0.1, 1000.0);
   traj::PlanChecker checker(setup, config);
   const traj::PlanCheck check = checker.check(program, cycle_ms / 1000.0);
   if (!check.ok()) {
@@ -141,7 +144,8 @@ int runKeyframes(const Args& args) {
     std::printf("%s\n", nlohmann::json({{"ok", false}, {"reason", problems.front()}}).dump().c_str());
     return kExitUnsafe;
   }
-  io::writeTrajectoryCsv(out, toRecording(check));
+  if (!io::writeTrajectoryCsv(out.handle(), toRecording(check)))
+    throw io::OutputError(args.require("out") + ": write failed");
   storage::Id saved = 0;
   if (const auto name = args.get("save")) {
     // One record per program; track 0 marks a program of several tracks (the "plans" form).
@@ -167,8 +171,12 @@ int runKeyframes(const Args& args) {
     } catch (const hal::LinkError& e) {
       std::cerr << "aramis-cli: " << e.what() << "\n";
       return kExitLinkLost;
+    } catch (const std::runtime_error& e) {  // the simulated robots could not be started
+      std::cerr << "aramis-cli: simulated robots: " << e.what() << "\n";
+      return kExitLinkLost;
     }
   }
+  if (exit_code == kExitOk) out.commit();
   std::printf("%s\n", summary.dump().c_str());
   return exit_code;
 }

@@ -28,6 +28,12 @@ collision::Obb parseBox(const std::string& file, const io::CsvRow& row, std::siz
   b.center = kin::Vector3(v[first], v[first + 1], v[first + 2]);
   b.axes = q.normalized().toRotationMatrix();
   b.half = kin::Vector3(v[first + 7], v[first + 8], v[first + 9]);
+  // 1e9 mm (1000 km): beyond it the separating-axis products overflow double precision near 1e308 and a
+  // test on such boxes would report nonsense.
+  for (std::size_t i = 0; i < 10; ++i)
+    if (!(std::abs(v[first + i]) <= 1e9) && i != 3 && i != 4 && i != 5 && i != 6)
+      throw UsageError(where + "column '" + kPairHeader[first + i] + "': " + io::formatNumber(v[first + i]) +
+                       " mm is beyond the +-1e9 mm a box may span");
   for (std::size_t i = 0; i < 3; ++i)
     if (b.half[static_cast<Eigen::Index>(i)] < 0.0)
       throw UsageError(where + "column '" + kPairHeader[first + 7 + i] + "': half extent " +

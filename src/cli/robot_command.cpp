@@ -1,6 +1,8 @@
 // aramis-cli robot (formats.md 3.8): opens the data link of a robot controller,
 // switches servos on, streams a small joint-space sine around the current posture
 // in real-time mode, ends real-time mode and switches servos off.
+#include <arpa/inet.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -42,6 +44,15 @@ std::uint16_t portOption(const Args& args, const std::string& name) {
   return static_cast<std::uint16_t>(v);
 }
 
+// The controller's address: an IPv4 dotted quad or localhost (the R3 link speaks IPv4 only, docs/hal.md).
+std::string hostOption(const Args& args) {
+  const std::string host = args.require("host");
+  in_addr a{};
+  if (host != "localhost" && ::inet_pton(AF_INET, host.c_str(), &a) != 1)
+    throw UsageError("--host '" + host + "' is not an IPv4 address (a dotted quad such as 192.168.0.20, or localhost)");
+  return host;
+}
+
 }  // namespace
 
 unsigned maxLost(const Args& args) {
@@ -64,11 +75,10 @@ int runRobot(const Args& args) {
   if (args.require("motion") != "sine") throw UsageError("--motion: only 'sine' is defined");
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 86400)) throw UsageError("--seconds must be in (0, 86400]");
-  const double cycle_ms = args.number("cycle-ms", 0.0);
-  if (cycle_ms < 0 || cycle_ms > 1000) throw UsageError("--cycle-ms must be in (0, 1000]");
+  const double cycle_ms = args.numberIn("cycle-ms", 0.0, 0.1, 1000.0);
   hal::Mitsubishi6SLConfig cfg;
   cfg.name = model;
-  cfg.host = args.require("host");
+  cfg.host = hostOption(args);
   cfg.tcp_port = portOption(args, "tcp");
   cfg.udp_port = portOption(args, "udp");
   cfg.cycle_ms = cycle_ms;

@@ -6,6 +6,7 @@
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "aramis/fluid/virtual_obstacles.hpp"
@@ -130,7 +131,11 @@ int apply(const Args& args) {
   const skill::ApplySettings settings = skill::loadApplySettings(task);
   const std::string url = args.require("db");
   const Scene scene = Scene::load(args.require("scene"));
-  const std::string out_file = args.require("out");
+  // Both outputs are opened (and so checked) before any work, and committed together after it: an unwritable
+  // --preview costs no skill file, and nothing is written when the instantiation fails.
+  io::AtomicFile out(args.require("out"));
+  std::optional<io::AtomicFile> preview;
+  if (const auto png = args.get("preview")) preview.emplace(*png);
   std::unique_ptr<osmesa::OsmesaVobs> gl;
   const skill::VobsBackend vobs = vobsBackend(args, gl);
   const auto store = openDb(url);
@@ -143,8 +148,15 @@ int apply(const Args& args) {
     print(skill::resultJson(result));
     return kExitUnsafe;
   }
-  io::writeTrajectoryCsv(out_file, result.recording);  // io::AtomicFile inside: all or nothing
-  if (const auto png = args.get("preview")) skill::writeSkillPreview(*png, result, scene);
+  if (!io::writeTrajectoryCsv(out.handle(), result.recording))
+    throw io::OutputError(args.require("out") + ": write failed");
+  if (preview) {
+    const std::vector<std::uint8_t> png = skill::encodePng(skill::renderSkillPreview(result, scene));
+    if (std::fwrite(png.data(), 1, png.size(), preview->handle()) != png.size())
+      throw io::OutputError(*args.get("preview") + ": write failed");
+  }
+  out.commit();
+  if (preview) preview->commit();
   print(skill::resultJson(result));
   return kExitOk;
 }

@@ -159,7 +159,7 @@ int runTeleop(const Args& args) {
     report = teleop::playScript(session, script, options, sink);
     if (link) link->stop();
   } catch (const std::invalid_argument& e) {
-    throw UsageError(e.what());
+    throw UsageError(args.require("script") + ": " + e.what());
   } catch (const hal::LinkError& e) {
     std::fprintf(stderr, "aramis-cli: %s\n", e.what());
     return kExitLinkLost;

@@ -19,11 +19,7 @@ void onlyKeys(const JsonReader& j, std::initializer_list<const char*> known) {
   }
 }
 
-bool flag(const JsonReader& j, const std::string& key, bool fallback) {
-  if (!j.has(key)) return fallback;
-  if (!j.raw().at(key).is_boolean()) j.child(key).fail("expected true or false");
-  return j.raw().at(key).get<bool>();
-}
+bool flag(const JsonReader& j, const std::string& key, bool fallback) { return j.boolean(key, fallback); }
 
 std::uint16_t port(const JsonReader& j, const std::string& key, std::uint16_t fallback) {
   const double v = j.number(key, fallback);
@@ -133,7 +129,7 @@ LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
     for (std::size_t i = 0; i < list.size(); ++i) {
       const JsonReader e = list.element(i);
       onlyKeys(e, {"track", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost"});
-      const int track = static_cast<int>(e.number("track"));
+      const int track = e.integer("track");
       bool found = false;
       for (auto& r : s.robots) {
         if (r.track != track) continue;

@@ -107,9 +107,16 @@ StylusState SimulatedPhantom::servoFrame(const kin::Vector3& force_N) {
 void SimulatedPhantom::writeForcesCsv(const std::filesystem::path& file) const {
   io::AtomicFile out(file);
   std::fprintf(out.handle(), "t,fx,fy,fz,requested_fx,requested_fy,requested_fz\n");
-  for (const ForceRecord& r : forces_)
-    std::fprintf(out.handle(), "%.6f,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", r.t_s, r.applied_n.x(), r.applied_n.y(),
-                 r.applied_n.z(), r.requested_n.x(), r.requested_n.y(), r.requested_n.z());
+  for (const ForceRecord& r : forces_) {
+    std::string line;
+    for (const double v : {r.t_s, r.applied_n.x(), r.applied_n.y(), r.applied_n.z(), r.requested_n.x(),
+                           r.requested_n.y(), r.requested_n.z()}) {
+      if (!line.empty()) line += ',';
+      io::appendNumber(line, v);
+    }
+    line += '\n';
+    std::fputs(line.c_str(), out.handle());
+  }
   out.commit();
 }
 

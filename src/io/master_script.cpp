@@ -11,6 +11,10 @@ namespace aramis::io {
 
 namespace {
 
+// A console script of an hour at most: the session is played every millisecond, and a row at 1e6 s would ask for
+// a billion cycles.
+constexpr double kMaxScriptSpanS = 3600.0;
+
 // Joins message parts without temporaries (these messages are built inside the line loop).
 template <class... Parts>
 std::string cat(const Parts&... parts) {
@@ -32,8 +36,7 @@ bool validDevice(const std::string& d) {
 }  // namespace
 
 std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw CsvError(file.string() + ": cannot open file");
+  std::ifstream in = openTextInput(file);
   std::vector<MasterScriptRow> rows;
   std::map<std::string, double> last_t;
   std::string text;
@@ -91,10 +94,16 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
       row.pose.orientation = kin::Quaternion(v[3], v[4], v[5], v[6]).normalized();
     }
     if (auto it = last_t.find(row.device); it != last_t.end() && !(row.t_s > it->second))
-      throw CsvError(where + "time " + std::to_string(row.t_s) + " of " + row.device + " does not increase");
+      throw CsvError(where + "time " + formatNumber(row.t_s) + " of " + row.device + " does not increase (previous " +
+                     formatNumber(last_t[row.device]) + ")");
+    if (!rows.empty() && std::abs(row.t_s - rows.front().t_s) > kMaxScriptSpanS)
+      throw CsvError(where + "time " + formatNumber(row.t_s) + " s is more than " + formatNumber(kMaxScriptSpanS) +
+                     " s from the first row's " + formatNumber(rows.front().t_s) + " s (a console script lasts at " +
+                     "most an hour)");
     last_t[row.device] = row.t_s;
     rows.push_back(std::move(row));
   }
+  throwIfReadFailed(in, file);
   if (!header) throw CsvError(file.string() + ": empty file, expected header '" + kHeader + "'");
   return rows;
 }

@@ -35,9 +35,16 @@ double gripOf(double value, const std::string& where) {
 
 bool writeRow(std::FILE* out, int track, const TrajectorySample& s) {
   const Eigen::Quaterniond& q = s.orientation;
-  return std::fprintf(out, "%.9g,%d,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", s.t, track,
-                      s.position.x(), s.position.y(), s.position.z(), q.w(), q.x(), q.y(), q.z(), s.grip, s.force.x(),
-                      s.force.y(), s.force.z()) > 0;
+  std::string line;
+  appendNumber(line, s.t);
+  line += "," + std::to_string(track);
+  for (const double v : {s.position.x(), s.position.y(), s.position.z(), q.w(), q.x(), q.y(), q.z(), s.grip,
+                         s.force.x(), s.force.y(), s.force.z()}) {
+    line += ',';
+    appendNumber(line, v);
+  }
+  line += '\n';
+  return std::fputs(line.c_str(), out) >= 0;
 }
 
 }  // namespace
@@ -66,8 +73,8 @@ void appendTrajectoryRow(Recording& into, const std::vector<double>& v, const st
   s.force = Eigen::Vector3d(v[kFx], v[kFy], v[kFz]);
   std::vector<TrajectorySample>& samples = into.tracks[track];
   if (!samples.empty() && !(s.t > samples.back().t))
-    throw CsvError(where + "time " + std::to_string(s.t) + " of track " + std::to_string(track) +
-                   " does not increase (previous " + std::to_string(samples.back().t) + ")");
+    throw CsvError(where + "time " + formatNumber(s.t) + " of track " + std::to_string(track) +
+                   " does not increase (previous " + formatNumber(samples.back().t) + ")");
   samples.push_back(s);
 }
 

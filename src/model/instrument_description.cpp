@@ -21,7 +21,7 @@ InstrumentDescription InstrumentDescription::load(const std::filesystem::path& f
   root.expectSchema("aramis.instrument/1");
   InstrumentDescription d;
   d.name = root.string("name");
-  d.has_wrist = !root.has("has_wrist") || root.raw().at("has_wrist").get<bool>();
+  d.has_wrist = root.boolean("has_wrist", true);
   d.geometry.shaft_length_mm = positive(root, "shaft_length");
   d.geometry.wrist_length_mm = positive(root, "wrist_length", !d.has_wrist);
   d.geometry.has_wrist = d.has_wrist;

@@ -9,11 +9,7 @@ namespace aramis {
 
 namespace {
 
-bool boolean(const JsonReader& node, const std::string& key) {
-  const JsonReader value = node.child(key);
-  if (!value.raw().is_boolean()) value.fail("expected true or false");
-  return value.raw().get<bool>();
-}
+bool boolean(const JsonReader& node, const std::string& key) { return node.boolean(key); }
 
 double positive(const JsonReader& node, const std::string& key) {
   const double v = node.number(key);

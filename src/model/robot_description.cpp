@@ -89,7 +89,8 @@ RobotDescription RobotDescription::load(const std::filesystem::path& file) {
     for (int i = 0; i < kin::kRobotDof; ++i) d.home[i] = kin::deg2rad(home[static_cast<std::size_t>(i)]);
     if (const std::string v = d.chain.limitViolation(d.home); !v.empty()) root.child("home").fail(v);
   }
-  if (root.has("controller")) d.controller_cycle_s = root.child("controller").number("cycle_ms") / 1000.0;
+  if (root.has("controller"))
+    d.controller_cycle_s = root.child("controller").numberIn("cycle_ms", 0.1, 1000.0) / 1000.0;
   if (root.has("collision")) {
     const JsonReader boxes = root.child("collision");
     for (std::size_t i = 0; i < boxes.size(); ++i) d.collision_boxes.push_back(parseLinkBox(boxes.element(i)));

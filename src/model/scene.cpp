@@ -14,14 +14,8 @@ kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
 }
 
 int trackId(const JsonReader& where, const std::string& key) {
-  std::size_t used = 0;
   int id = 0;
-  try {
-    id = std::stoi(key, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used != key.size() || id < 1 || id > 4)
+  if (!parseCanonicalInt(key, id) || id < 1 || id > 4)
     where.fail("track key '" + key + "' must be 1 (right), 2 (left), 3 (assistant) or 4 (camera)");
   return id;
 }

@@ -32,7 +32,7 @@ kin::Joints parseJointsDeg(const JsonReader& j, const std::string& key) {
 
 Track parseTrack(const JsonReader& j) {
   Track t;
-  t.id = static_cast<int>(j.number("id"));
+  t.id = j.integer("id");
   if (t.id < 1 || t.id > 4) j.child("id").fail("track ids are 1 (right), 2 (left), 3 (assistant), 4 (camera)");
   t.name = j.string("name");
   t.port_mm = vec3(j, "port");
@@ -50,7 +50,7 @@ Track parseTrack(const JsonReader& j) {
   }
   t.home = j.has("home") ? parseJointsDeg(j, "home") : t.robot.home;
   if (const std::string v = t.robot.chain.limitViolation(t.home); !v.empty()) j.child("home").fail(v);
-  t.robot_roll = j.has("robot_roll") && j.raw().at("robot_roll").get<bool>();
+  t.robot_roll = j.boolean("robot_roll", false);
   return t;
 }
 

@@ -21,23 +21,18 @@ double positive(const JsonReader& r, const std::string& key, double fallback) {
   return v;
 }
 
-bool boolean(const JsonReader& r, const std::string& key, bool fallback) {
-  if (!r.has(key)) return fallback;
-  const JsonReader v = r.child(key);
-  if (!v.raw().is_boolean()) v.fail("expected true or false");
-  return v.raw().get<bool>();
-}
+bool boolean(const JsonReader& r, const std::string& key, bool fallback) { return r.boolean(key, fallback); }
 
 TaskletRef refOf(const JsonReader& r) {
   if (!r.raw().is_string()) r.fail("expected a tasklet id \"TRACK.INDEX\"");
   const std::string s = r.raw().get<std::string>();
   const auto dot = s.find('.');
-  try {
-    if (dot == std::string::npos) throw std::invalid_argument(s);
-    return {std::stoi(s.substr(0, dot)), std::stoi(s.substr(dot + 1))};
-  } catch (const std::exception&) {
+  int track = 0;
+  int index = 0;
+  if (dot == std::string::npos || !parseCanonicalInt(s.substr(0, dot), track) ||
+      !parseCanonicalInt(s.substr(dot + 1), index))
     r.fail("expected a tasklet id \"TRACK.INDEX\", got '" + s + "'");
-  }
+  return {track, index};
 }
 
 ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
@@ -50,7 +45,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
   p.withdraw_mm = r.number("withdraw_mm", p.withdraw_mm);
   if (p.withdraw_mm < 0.0 || p.withdraw_mm > 50.0) r.child("withdraw_mm").fail("must lie in 0..50");
   if (r.has("away_from")) {
-    p.away_from_track = static_cast<int>(r.number("away_from"));
+    p.away_from_track = r.integer("away_from");
     if (!task.track(p.away_from_track)) r.child("away_from").fail("unknown track " + std::to_string(p.away_from_track));
   }
   if (r.has("target_end_of")) {
@@ -97,9 +92,9 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
                "detour_clearances_cells",
                "planning",
                "comment"});
-  s.cells = static_cast<int>(r.number("cells", s.cells));
+  s.cells = r.integer("cells", s.cells);
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
-  s.sub = static_cast<int>(r.number("sub", s.sub));
+  s.sub = r.integer("sub", s.sub);
   if (s.sub < 1 || s.cells * s.sub > 4096) r.child("sub").fail("must be at least 1 and cells * sub <= 4096");
   s.grid_margin_mm = positive(r, "grid_margin_mm", s.grid_margin_mm);
   s.obstacle_clearance_mm = r.number("obstacle_clearance_mm", s.obstacle_clearance_mm);
@@ -112,9 +107,9 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   s.cycle_s = r.number("cycle_s", s.cycle_s);
   if (s.cycle_s < 0.0 || s.cycle_s > 0.0071) r.child("cycle_s").fail("must be within 0..0.0071 s (0: the robot cycle)");
   s.instrument_contacts = boolean(r, "instrument_contacts", s.instrument_contacts);
-  s.threads = static_cast<int>(r.number("threads", s.threads));
+  s.threads = r.integer("threads", s.threads);
   if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
-  s.max_postures_tried = static_cast<int>(r.number("max_postures_tried", s.max_postures_tried));
+  s.max_postures_tried = r.integer("max_postures_tried", s.max_postures_tried);
   if (s.max_postures_tried < 1 || s.max_postures_tried > 64) r.child("max_postures_tried").fail("must be within 1..64");
   s.max_slowdown = r.number("max_slowdown", s.max_slowdown);
   if (s.max_slowdown < 1.0 || s.max_slowdown > 100.0) r.child("max_slowdown").fail("must be within 1..100");

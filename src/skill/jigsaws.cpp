@@ -13,6 +13,11 @@ namespace aramis::skill {
 
 namespace {
 
+// Tolerances of an imported pose: recorded rotations are orthonormal to about 1e-6 (5e-2 still reads as a noisy
+// rotation), and a da Vinci tip stays within metres of its base (10 m: any bigger value is a broken row).
+constexpr double kMaxRotationError = 5e-2;
+constexpr double kMaxPositionM = 10.0;
+
 constexpr std::size_t kColumns = 76;
 constexpr std::size_t kSlaveLeft = 38;   // SLAVE_LEFT_POS_X (0-based)
 constexpr std::size_t kSlaveRight = 57;  // SLAVE_RIGHT_POS_X
@@ -29,8 +34,7 @@ struct Row {
 };
 
 std::vector<Row> readRows(const std::filesystem::path& file) {
-  std::ifstream in(file);
-  if (!in) throw io::CsvError(file.string() + ": cannot open file");
+  std::ifstream in = io::openTextInput(file);
   std::vector<Row> rows;
   std::string line;
   int line_no = 0;
@@ -55,6 +59,7 @@ std::vector<Row> readRows(const std::filesystem::path& file) {
         throw io::CsvError(where + "column " + std::to_string(i + 1) + ": '" + cells[i] + "' is not a finite number");
     rows.push_back(std::move(row));
   }
+  io::throwIfReadFailed(in, file);
   if (rows.empty()) throw io::CsvError(file.string() + ": no kinematics rows");
   return rows;
 }
@@ -107,13 +112,23 @@ io::Recording importJigsaws(const std::filesystem::path& file, const JigsawsOpti
       Eigen::Matrix3d r;
       for (int i = 0; i < 3; ++i)
         for (int k = 0; k < 3; ++k) r(i, k) = v[base + 3 + static_cast<std::size_t>(3 * i + k)];
-      // Project onto the nearest rotation (the recorded matrices are orthonormal to ~1e-6).
+      // Project onto the nearest rotation (the recorded matrices are orthonormal to ~1e-6); a matrix far from
+      // any rotation (all zeros, a scaled one) is an error, not something to guess a rotation for.
+      const double off = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+      if (!(off <= kMaxRotationError))
+        throw io::CsvError(where + "rotation of track " + std::to_string(track) + " is not a rotation matrix (R^T R " +
+                           "differs from I by " + io::formatNumber(off) + ", allowed " +
+                           io::formatNumber(kMaxRotationError) + ")");
+      const Eigen::Vector3d raw_p(v[base], v[base + 1], v[base + 2]);
+      if (!(raw_p.cwiseAbs().maxCoeff() <= kMaxPositionM))
+        throw io::CsvError(where + "position of track " + std::to_string(track) + " lies more than " +
+                           io::formatNumber(kMaxPositionM) + " m from the origin");
       const Eigen::JacobiSVD<Eigen::Matrix3d> svd(r, Eigen::ComputeFullU | Eigen::ComputeFullV);
       Eigen::Matrix3d rot = svd.matrixU() * svd.matrixV().transpose();
       if (rot.determinant() < 0)
         throw io::CsvError(where + "rotation of track " + std::to_string(track) + " is a reflection");
       rot = o.basis_T_jigsaws.linear() * rot;
-      const Eigen::Vector3d p = o.basis_T_jigsaws * (1000.0 * Eigen::Vector3d(v[base], v[base + 1], v[base + 2]));
+      const Eigen::Vector3d p = o.basis_T_jigsaws * (1000.0 * raw_p);
       const Eigen::Quaterniond q(rot);
       const double grip = grips[track][frame];
       io::appendTrajectoryRow(

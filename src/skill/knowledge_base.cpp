@@ -1,5 +1,6 @@
 #include "aramis/skill/knowledge_base.hpp"
 
+#include "aramis/model/json_reader.hpp"
 #include "aramis/skill/features.hpp"
 
 namespace aramis::skill {
@@ -30,7 +31,8 @@ nlohmann::json KnowledgeBase::knowledge(const Task& task) {
     if (!d.accepted) continue;
     DemoFeatures f;
     for (const storage::PrimitiveRecord& p : d.primitives)
-      f[std::to_string(p.track) + "." + std::to_string(p.index)] = nlohmann::json::parse(p.features_json);
+      f[std::to_string(p.track) + "." + std::to_string(p.index)] =
+          parseJson(p.features_json, "knowledge of task '" + task.name + "', demonstration " + std::to_string(d.id));
     demos.push_back(std::move(f));
   }
   return combineKnowledge(task, demos);

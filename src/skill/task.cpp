@@ -67,14 +67,8 @@ namespace {
 TaskletRef parseRef(const JsonReader& r, const std::string& text) {
   const auto dot = text.find('.');
   TaskletRef ref;
-  try {
-    if (dot == std::string::npos) throw std::invalid_argument("no dot");
-    std::size_t used = 0;
-    ref.track = std::stoi(text.substr(0, dot), &used);
-    if (used != dot) throw std::invalid_argument("track");
-    ref.index = std::stoi(text.substr(dot + 1), &used);
-    if (used != text.size() - dot - 1) throw std::invalid_argument("index");
-  } catch (const std::exception&) {
+  if (dot == std::string::npos || !parseCanonicalInt(text.substr(0, dot), ref.track) ||
+      !parseCanonicalInt(text.substr(dot + 1), ref.index)) {
     r.fail("'" + text + "' is not a tasklet id of the form TRACK.INDEX (e.g. \"1.3\")");
   }
   return ref;
@@ -136,18 +130,14 @@ void parseLoopsAround(const JsonReader& r, TaskletDef& def) {
   if (!r.has("loops_around")) return;
   const JsonReader l = r.child("loops_around");
   if (l.raw().is_number()) {
-    def.loops_around = static_cast<int>(l.asNumber());
+    def.loops_around = l.asInteger();
     return;
   }
   if (!l.raw().is_object()) l.fail("expected a track number or {\"track\": N, \"registered\": false}");
   for (const auto& [key, value] : l.raw().items())
     if (key != "track" && key != "registered") l.fail("unknown key '" + key + "' (known: track, registered)");
-  def.loops_around = static_cast<int>(l.number("track"));
-  if (l.has("registered")) {
-    const JsonReader reg = l.child("registered");
-    if (!reg.raw().is_boolean()) reg.fail("expected true or false");
-    def.loops_registered = reg.raw().get<bool>();
-  }
+  def.loops_around = l.integer("track");
+  def.loops_registered = l.boolean("registered", def.loops_registered);
 }
 
 TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
@@ -179,7 +169,7 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
 
 // The cluster keys of the multi-radius detection (docs/formats/task.md); the result must not hinge on them.
 void parseClusterChoices(const JsonReader& r, Thresholds& t) {
-  t.cluster_levels = static_cast<int>(r.number("cluster_levels", t.cluster_levels));
+  t.cluster_levels = r.integer("cluster_levels", t.cluster_levels);
   if (t.cluster_levels < 1 || t.cluster_levels > 8) r.child("cluster_levels").fail("must be 1 .. 8");
   const std::string ref = r.string("cluster_reference", "centroid");
   if (ref == "centroid")
@@ -199,31 +189,29 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
       "cluster_levels",       "cluster_reference", "turn_prominence_rad"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
-  auto positive = [&](const char* key, double& v) {
-    v = r.number(key, v);
-    if (!(v > 0.0)) r.child(key).fail("must be positive");
-  };
-  positive("cluster_radius_mm", t.cluster_radius_mm);
-  positive("cluster_min_s", t.cluster_min_s);
-  positive("turn_step_mm", t.turn_step_mm);
-  positive("turn_epsilon_rad", t.turn_epsilon_rad);
-  positive("turn_prominence_rad", t.turn_prominence_rad);
-  positive("tremor_sigma_s", t.tremor_sigma_s);
-  positive("resample_dt_s", t.resample_dt_s);
-  positive("grip_level", t.grip_level);
-  positive("plane_rms_mm", t.plane_rms_mm);
-  positive("linear_max_deviation", t.linear_max_deviation);
-  positive("sync_tolerance_s", t.sync_tolerance_s);
-  t.before_tolerance_s = r.number("before_tolerance_s", t.before_tolerance_s);
-  t.initial_hold_s = r.number("initial_hold_s", t.initial_hold_s);
-  t.turn_runs = static_cast<int>(r.number("turn_runs", t.turn_runs));
-  t.turn_disturbances = static_cast<int>(r.number("turn_disturbances", t.turn_disturbances));
-  t.resample_points = static_cast<int>(r.number("resample_points", t.resample_points));
-  if (t.turn_runs < 2) r.child("turn_runs").fail("must be at least 2");
-  if (t.turn_disturbances < 0) r.child("turn_disturbances").fail("must not be negative");
-  if (t.resample_points < 8) r.child("resample_points").fail("must be at least 8");
+  // Ranges (docs/formats/task.md): wide enough for any recording of a surgical task, narrow enough that no
+  // value asks for unbounded time or memory (a step of 1e-6 mm, a resampling at 1e-12 s).
+  auto in = [&](const char* key, double& v, double lo, double hi) { v = r.numberIn(key, v, lo, hi); };
+  in("cluster_radius_mm", t.cluster_radius_mm, 0.01, 100.0);
+  in("cluster_min_s", t.cluster_min_s, 0.001, 10.0);
+  in("turn_step_mm", t.turn_step_mm, 0.01, 100.0);
+  in("turn_epsilon_rad", t.turn_epsilon_rad, 1e-6, 3.15);
+  in("turn_prominence_rad", t.turn_prominence_rad, 1e-3, 3.15);
+  in("tremor_sigma_s", t.tremor_sigma_s, 1e-4, 2.0);
+  in("resample_dt_s", t.resample_dt_s, 1e-4, 0.05);
+  in("grip_level", t.grip_level, 1e-3, 1.0);
+  in("plane_rms_mm", t.plane_rms_mm, 1e-3, 100.0);
+  in("linear_max_deviation", t.linear_max_deviation, 1e-4, 10.0);
+  in("sync_tolerance_s", t.sync_tolerance_s, 1e-4, 60.0);
+  in("before_tolerance_s", t.before_tolerance_s, -60.0, 60.0);
+  in("initial_hold_s", t.initial_hold_s, 0.0, 60.0);
+  t.turn_runs = r.integer("turn_runs", t.turn_runs);
+  t.turn_disturbances = r.integer("turn_disturbances", t.turn_disturbances);
+  t.resample_points = r.integer("resample_points", t.resample_points);
+  if (t.turn_runs < 2 || t.turn_runs > 1000) r.child("turn_runs").fail("must be 2 .. 1000");
+  if (t.turn_disturbances < 0 || t.turn_disturbances > 1000) r.child("turn_disturbances").fail("must be 0 .. 1000");
+  if (t.resample_points < 8 || t.resample_points > 100000) r.child("resample_points").fail("must be 8 .. 100000");
   parseClusterChoices(r, t);
-  if (t.resample_dt_s > 0.05) r.child("resample_dt_s").fail("must be at most 0.05 s");
 }
 
 // Nodes: the start and end instants of every tasklet. Equal instants are merged
@@ -357,12 +345,12 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     const JsonReader tr = tracks.element(i);
     TrackDef t;
-    t.id = static_cast<int>(tr.number("track"));
+    t.id = tr.integer("track");
     if (t.id < 1 || t.id > 4) tr.child("track").fail("track must be 1..4 (formats.md 1)");
     if (!seen.insert(t.id).second) tr.child("track").fail("track " + std::to_string(t.id) + " is defined twice");
     t.name = tr.string("name", "");
-    t.learned = !tr.has("learned") || tr.child("learned").raw().get<bool>();
-    t.initial_grip = static_cast<int>(tr.child("initial").number("grip"));
+    t.learned = tr.boolean("learned", true);
+    t.initial_grip = tr.child("initial").integer("grip");
     if (t.initial_grip != 0 && t.initial_grip != 1) tr.child("initial").child("grip").fail("must be 0 or 1");
     const JsonReader list = tr.child("tasklets");
     if (list.size() == 0) list.fail("a track needs at least one tasklet");

@@ -59,7 +59,7 @@ class Expander {
     if (!tr.raw().is_object() || !tr.has("tasklets") || !tr.has("track")) return;  // parseTask names it
     const JsonReader list = tr.child("tasklets");
     if (!list.raw().is_array()) return;
-    const int track = static_cast<int>(tr.number("track"));
+    const int track = tr.integer("track");
     json flat = json::array();
     for (std::size_t k = 0; k < list.size(); ++k) {
       const JsonReader item = list.element(k);
@@ -77,11 +77,11 @@ class Expander {
       if (key != "repeat" && key != "tasklets" && key != "doc")
         block.fail("unknown key '" + key + "' in a repeat block (known: repeat, tasklets, doc)");
     const JsonReader n = block.child("repeat");
-    if (!n.raw().is_number_integer() || n.raw().get<int>() < 1)
+    if (!n.raw().is_number_integer() || n.asInteger() < 1)
       n.fail("expected the number of copies, an integer of at least 1");
+    const int count = n.asInteger();
     const JsonReader inner = block.child("tasklets");
     if (!inner.raw().is_array() || inner.size() == 0) inner.fail("a repeat block needs a non-empty tasklets array");
-    const int count = n.raw().get<int>();
     for (int copy = 1; copy <= count; ++copy)
       for (std::size_t k = 0; k < inner.size(); ++k) {
         const JsonReader item = inner.element(k);
@@ -152,14 +152,9 @@ class Expander {
   std::pair<std::string, std::optional<int>> split(const JsonReader& r, const std::string& ref) const {
     const auto hash = ref.find('#');
     if (hash == std::string::npos) return {ref, std::nullopt};
-    try {
-      std::size_t used = 0;
-      const int k = std::stoi(ref.substr(hash + 1), &used);
-      if (used != ref.size() - hash - 1) throw std::invalid_argument("copy");
-      return {ref.substr(0, hash), k};
-    } catch (const std::exception&) {
-      r.fail("'" + ref + "' is not LABEL#COPY (e.g. \"loop#2\")");
-    }
+    int k = 0;
+    if (!parseCanonicalInt(ref.substr(hash + 1), k)) r.fail("'" + ref + "' is not LABEL#COPY (e.g. \"loop#2\")");
+    return {ref.substr(0, hash), k};
   }
 
   const LabelInfo& lookup(const JsonReader& r, const std::string& label) const {

@@ -246,6 +246,12 @@ class MysqlConnection final : public SqlConnection {
     mysql_options(db_, MYSQL_SET_CHARSET_NAME, "utf8mb4");
     const my_bool no = 0;
     mysql_options(db_, MYSQL_OPT_RECONNECT, &no);
+    if (url.has_port) {
+      // Connector/C takes "localhost" as the Unix socket and ignores the port: a URL that names a port means
+      // that server, so the connection is made over TCP.
+      const unsigned tcp = MYSQL_PROTOCOL_TCP;
+      mysql_options(db_, MYSQL_OPT_PROTOCOL, &tcp);
+    }
     if (!mysql_real_connect(db_, url.host.c_str(), url.user.c_str(), url.has_password ? url.password.c_str() : nullptr,
                             url.database.c_str(), url.port, nullptr, 0)) {
       const unsigned err = mysql_errno(db_);

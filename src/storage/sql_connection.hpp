@@ -52,6 +52,8 @@ class SqlConnection {
   SqlConnection& operator=(const SqlConnection&) = delete;
 
   virtual Dialect dialect() const = 0;
+  // Opened read-only (a SQLite file or folder without write permission): reads work, writes fail.
+  virtual bool readOnly() const { return false; }
   virtual std::string maskedUrl() const = 0;
   // One statement without parameters (DDL, BEGIN/COMMIT).
   virtual void exec(const std::string& sql) = 0;

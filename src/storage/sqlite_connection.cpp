@@ -1,7 +1,10 @@
 // SqlConnection on libsqlite3: one database file, WAL journal, foreign keys on.
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <algorithm>
+#include <cctype>
+#include <cstdio>
 #include <filesystem>
 
 #include "aramis/storage/store_url.hpp"
@@ -12,6 +15,37 @@ namespace aramis::storage {
 namespace {
 
 using Kind = StoreError::Kind;
+
+// An existing file that this process may not write, or whose folder it may not write (SQLite needs to create
+// its journal there): opened read-only.
+bool onlyReadable(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) return false;
+  const std::filesystem::path dir = std::filesystem::absolute(path, ec).parent_path();
+  return ::access(path.c_str(), W_OK) != 0 || ::access(dir.c_str(), W_OK) != 0;
+}
+
+// A read-only file in a read-only folder without its -shm: WAL cannot be read through shared memory, so the
+// file is opened as immutable (nobody may change it meanwhile, which a read-only folder ensures).
+std::string readOnlyName(const std::string& path, int& flags) {
+  std::error_code ec;
+  const std::string abs = std::filesystem::absolute(path, ec).string();
+  const std::filesystem::path dir = std::filesystem::path(abs).parent_path();
+  if (std::filesystem::exists(abs + "-shm", ec) || ::access(dir.c_str(), W_OK) == 0) return path;
+  std::string uri = "file:";
+  for (const char ch : abs) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (std::isalnum(c) || c == '/' || c == '.' || c == '-' || c == '_') {
+      uri += ch;
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      uri += hex;
+    }
+  }
+  flags |= SQLITE_OPEN_URI;
+  return uri + "?immutable=1";
+}
 
 class SqliteStatement final : public SqlStatement {
  public:
@@ -90,8 +124,10 @@ class SqliteStatement final : public SqlStatement {
 
 class SqliteConnection final : public SqlConnection {
  public:
-  explicit SqliteConnection(const StoreUrl& url) : url_(url.masked()) {
-    const int rc = sqlite3_open_v2(url.path.c_str(), &db_, SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE, nullptr);
+  explicit SqliteConnection(const StoreUrl& url) : url_(url.masked()), read_only_(onlyReadable(url.path)) {
+    int flags = read_only_ ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE;
+    const std::string name = read_only_ ? readOnlyName(url.path, flags) : url.path;
+    const int rc = sqlite3_open_v2(name.c_str(), &db_, flags, nullptr);
     if (rc != SQLITE_OK) {
       const std::string why = db_ ? sqlite3_errmsg(db_) : sqlite3_errstr(rc);
       sqlite3_close(db_);
@@ -102,7 +138,8 @@ class SqliteConnection final : public SqlConnection {
     exec("PRAGMA foreign_keys = ON");
     // A file that is not SQLite fails here ("file is not a database").
     try {
-      exec("PRAGMA journal_mode = WAL");
+      // Read-only: WAL needs a writable -shm beside the file, so the journal mode is left as the file has it.
+      exec(read_only_ ? "SELECT COUNT(*) FROM sqlite_master" : "PRAGMA journal_mode = WAL");
     } catch (const StoreError& e) {
       sqlite3_close(db_);
       db_ = nullptr;
@@ -113,6 +150,7 @@ class SqliteConnection final : public SqlConnection {
   ~SqliteConnection() override { sqlite3_close(db_); }
 
   Dialect dialect() const override { return Dialect::kSqlite; }
+  bool readOnly() const override { return read_only_; }
   std::string maskedUrl() const override { return url_; }
   void exec(const std::string& sql) override {
     char* err = nullptr;
@@ -143,6 +181,7 @@ class SqliteConnection final : public SqlConnection {
 
  private:
   std::string url_;
+  bool read_only_ = false;
   sqlite3* db_ = nullptr;
 };
 

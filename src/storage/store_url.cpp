@@ -60,6 +60,8 @@ StoreUrl StoreUrl::parse(const std::string& url) {
     u.backend = Backend::kSqlite;
     u.path = url.substr(std::string(kSqlitePrefix).size());
     if (u.path.empty()) bad(url, "no file path after 'sqlite:'");
+    if (u.path == ":memory:" || u.path.rfind("file:", 0) == 0)
+      bad(url, "name a database file: an in-memory or URI database would keep nothing after the command");
     return u;
   }
   if (url.rfind(kMysqlPrefix, 0) != 0) bad(url, "unknown scheme");
@@ -92,6 +94,7 @@ StoreUrl StoreUrl::parse(const std::string& url) {
     const unsigned long p = std::strtoul(port.c_str(), &end, 10);
     if (port.empty() || *end != '\0' || p < 1 || p > 65535) bad(url, "the port must be a number from 1 to 65535");
     u.port = static_cast<unsigned>(p);
+    u.has_port = true;
     hostport.resize(pc);
   }
   if (hostport.empty()) bad(url, "empty host");

@@ -11,11 +11,7 @@ namespace {
 
 const std::set<std::string> kRoles = {"startstop", "clutch", "offset", "estop"};
 
-bool flag(const JsonReader& j, const std::string& key, bool fallback) {
-  if (!j.has(key)) return fallback;
-  if (!j.raw().at(key).is_boolean()) j.child(key).fail("expected true or false");
-  return j.raw().at(key).get<bool>();
-}
+bool flag(const JsonReader& j, const std::string& key, bool fallback) { return j.boolean(key, fallback); }
 
 MasterConnection parseConnection(const JsonReader& j) {
   MasterConnection c;
@@ -27,7 +23,7 @@ MasterConnection parseConnection(const JsonReader& j) {
     c.tracks.push_back(static_cast<int>(t));
   }
   if (c.tracks.empty()) tracks.fail("a master needs at least one track");
-  c.first_track = static_cast<int>(j.number("first", c.tracks.front()));
+  c.first_track = j.integer("first", c.tracks.front());
   if (std::find(c.tracks.begin(), c.tracks.end(), c.first_track) == c.tracks.end())
     j.child("first").fail("must be one of the master's tracks");
   return c;
@@ -44,7 +40,7 @@ void checkConnections(const JsonReader& j, const std::vector<MasterConnection>& 
 
 CameraSettings parseCamera(const JsonReader& j) {
   CameraSettings c;
-  c.track = static_cast<int>(j.number("track"));
+  c.track = j.integer("track");
   const std::string mode = j.string("mode", "fixed");
   if (mode == "fixed")
     c.mode = CameraMode::Fixed;
@@ -112,7 +108,7 @@ TremorFilterParams parseTremor(const JsonReader& j) {
   t.band_min_hz = j.number("band_min_hz", t.band_min_hz);
   t.band_max_hz = j.number("band_max_hz", t.band_max_hz);
   t.initial_hz = j.number("initial_hz", t.initial_hz);
-  t.harmonics = static_cast<int>(j.number("harmonics", t.harmonics));
+  t.harmonics = j.integer("harmonics", t.harmonics);
   t.amplitude_time_constant_s = j.number("amplitude_time_constant_s", t.amplitude_time_constant_s);
   t.frequency_time_constant_s = j.number("frequency_time_constant_s", t.frequency_time_constant_s);
   try {
@@ -189,7 +185,7 @@ Program Program::load(const std::filesystem::path& file) {
   if (root.has("activities")) {
     const JsonReader a = root.child("activities");
     for (std::size_t i = 0; i < a.size(); ++i)
-      p.activities[static_cast<int>(a.element(i).number("code"))] = a.element(i).string("label");
+      p.activities[a.element(i).integer("code")] = a.element(i).string("label");
   }
   parseSections(root, p);
   return p;

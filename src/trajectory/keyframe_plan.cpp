@@ -17,6 +17,10 @@ const char* toString(Mode m) { return m == Mode::Stop ? "stop" : "nonstop"; }
 namespace {
 
 constexpr double kQuaternionTolerance = 1e-3;  // formats.md 1 and 5
+// Key-frames at most an hour after the plan's first (a checked plan samples every controller cycle: 0.5 million
+// set-points at 7.11 ms) and at least 1 ms apart (a segment shorter than any controller cycle has no set-point
+// to check).
+constexpr double kMinKeyFrameGap = 1e-3;
 
 void rejectUnknownKeys(const JsonReader& node, const std::set<std::string>& known) {
   if (!node.raw().is_object()) node.fail("expected an object");
@@ -84,9 +88,13 @@ void KeyFramePlan::validate(const std::string& context) const {
     const KeyFrame& k = keyframes[i];
     const std::string at = ".keyframes[" + std::to_string(i) + "]";
     if (!std::isfinite(k.t)) fail(at + ".t", "not finite");
-    if (i > 0 && !(k.t > keyframes[i - 1].t))
-      fail(at + ".t", "time " + std::to_string(k.t) + " s is not after key-frame " + std::to_string(i - 1) + " (" +
-                          std::to_string(keyframes[i - 1].t) + " s)");
+    if (!(k.t - keyframes.front().t <= kMaxPlanSpan))
+      fail(at + ".t", "time " + io::formatNumber(k.t) + " s is more than " + io::formatNumber(kMaxPlanSpan) +
+                          " s after the first key-frame (docs/formats/keyframes.md)");
+    if (i > 0 && !(k.t >= keyframes[i - 1].t + kMinKeyFrameGap))
+      fail(at + ".t", "time " + io::formatNumber(k.t) + " s is not at least " + io::formatNumber(kMinKeyFrameGap) +
+                          " s after key-frame " + std::to_string(i - 1) + " (" + io::formatNumber(keyframes[i - 1].t) +
+                          " s)");
     if (!k.pose.position_mm.allFinite()) fail(at + ".pose", "position not finite");
     if (!(std::abs(k.pose.orientation.norm() - 1.0) <= kQuaternionTolerance))
       fail(at + ".pose", "not a unit quaternion");
@@ -135,13 +143,7 @@ KeyFramePlan parsePlan(const JsonReader& node) {
 }
 
 KeyFrameProgram parseKeyFrames(const std::string& json_text, const std::string& context) {
-  nlohmann::json doc;
-  try {
-    doc = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw ConfigError(context + ": JSON syntax error: " + e.what());
-  }
-  const JsonReader root(doc, context);
+  const JsonReader root = JsonReader::fromText(json_text, context);
   KeyFrameProgram program;
   if (root.has("plans")) {
     rejectUnknownKeys(root, {"plans", "comment"});

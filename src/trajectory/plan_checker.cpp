@@ -328,6 +328,9 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
   if (cycle_s > robot_cycle * (1.0 + 1e-9))
     throw ConfigError("cycle " + fixed(cycle_s * 1000.0, 3) + " ms is longer than the robot cycle " +
                       fixed(robot_cycle * 1000.0, 3) + " ms: the checks must see every set-point");
+  if (!(program.endTime() - program.startTime() <= kMaxPlanSpan))
+    throw ConfigError("key-frame program spans " + fixed(program.endTime() - program.startTime(), 3) +
+                      " s from its first to its last key-frame; at most " + fixed(kMaxPlanSpan, 0) + " s");
   PlanCheck out;
   out.cycle_s = cycle_s;
   out.times = sampleTimes(program.startTime(), program.endTime(), cycle_s);

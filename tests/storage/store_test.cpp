@@ -6,7 +6,10 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <atomic>
 #include <functional>
+#include <mutex>
+#include <thread>
 #include <type_traits>
 
 #include "aramis/storage/store.hpp"
@@ -114,6 +117,37 @@ TYPED_TEST(StoreSuite, FreshStoreGetsTheLatestSchemaAndReopens) {
   auto again = this->open();  // migrations are not applied twice
   EXPECT_EQ(again->schemaVersion(), latestSchemaVersion());
   EXPECT_EQ(this->backend.scalar("SELECT COUNT(*) FROM schema_version"), latestSchemaVersion());
+}
+
+// Processes that open a new store at the same moment (two imports, a recorder and the GUI): the schema is
+// created once under the dialect's lock (SQLite: BEGIN IMMEDIATE; MariaDB: GET_LOCK), and every opener's
+// write lands. It used to fail with "table schema_version already exists" and lose that import.
+TYPED_TEST(StoreSuite, ConcurrentOpensOfANewStoreMigrateOnceAndLoseNothing) {
+  for (int trial = 0; trial < 4; ++trial) {
+    TypeParam fresh;
+    constexpr int kOpeners = 4;
+    std::vector<std::thread> openers;
+    std::atomic<int> failures{0};
+    std::mutex what_mutex;
+    std::string what;
+    for (int k = 0; k < kOpeners; ++k)
+      openers.emplace_back([&, k] {
+        try {
+          auto store = openStore(fresh.url());
+          io::Recording r;
+          r.tracks[1].push_back({});
+          store->importTrajectory("opener-" + std::to_string(k), r);
+        } catch (const StoreError& e) {
+          ++failures;
+          const std::lock_guard<std::mutex> lock(what_mutex);
+          what = e.what();
+        }
+      });
+    for (auto& t : openers) t.join();
+    EXPECT_EQ(failures.load(), 0) << what;
+    EXPECT_EQ(fresh.scalar("SELECT COUNT(*) FROM schema_version"), latestSchemaVersion());
+    EXPECT_EQ(fresh.scalar("SELECT COUNT(*) FROM trajectories"), kOpeners);
+  }
 }
 
 TYPED_TEST(StoreSuite, RandomTrajectoriesRoundTripBitForBit) {

@@ -4,6 +4,7 @@
 // file, the line and the problem; a table is read whole or not at all.
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,25 +25,51 @@ struct CsvRow {
 // (comma separated, surrounding spaces ignored). Throws CsvError.
 std::vector<CsvRow> readNumericCsv(const std::filesystem::path& file, const std::vector<std::string>& expected_header);
 
+// Opens a text input: CsvError naming the file when it is missing, a directory or unreadable.
+std::ifstream openTextInput(const std::filesystem::path& file);
+// After a reader's getline loop: CsvError when the loop ended on a read error rather than at the end of file.
+void throwIfReadFailed(const std::istream& in, const std::filesystem::path& file);
+
 // Splits one CSV line (no quoting: the project's formats have none).
 std::vector<std::string> splitCsvLine(const std::string& line);
 // Parses a finite double; false on anything else (trailing text, NaN, Inf).
 bool parseFinite(const std::string& text, double& out);
 
-// Writes to FILE.tmp and renames on commit(), so that a failed run leaves no
-// half-written output. Destruction without commit() removes the temporary.
+// Appends the shortest decimal text that reads back as exactly `value` (std::to_chars): every digit a reader
+// needs and no more, so a unix-time stamp at 1 kHz keeps its milliseconds.
+void appendNumber(std::string& line, double value);
+std::string formatNumber(double value);
+
+// An output that cannot be written: the target is an input of this run, its folder is missing or not
+// writable, or the disk filled up. The message names the file (aramis-cli: exit 2).
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Marks a file this process reads (an input, the SQLite store): AtomicFile refuses to write over it.
+void protectFromOutput(const std::filesystem::path& input);
+// SIGINT, SIGTERM and SIGHUP remove the temporaries of AtomicFiles not yet committed, then end the process as
+// the signal would have (aramis-cli installs this; the GUI handles its own shutdown).
+void removeTemporariesOnSignal();
+
+// Writes to a fresh temporary beside the target (TARGET.XXXXXX.tmp, created with O_EXCL, never through a
+// link), fsyncs it and renames it over the target on commit(), so that a failed or interrupted run leaves no
+// half-written output and two writers never mix their rows. Destruction without commit() removes the temporary.
 class AtomicFile {
  public:
-  explicit AtomicFile(std::filesystem::path target);
+  explicit AtomicFile(std::filesystem::path target);  // throws OutputError
   ~AtomicFile();
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   std::FILE* handle() { return file_; }
-  void commit();  // throws std::runtime_error on a write or rename failure
+  void commit();  // throws OutputError on a write, sync or rename failure
+  const std::filesystem::path& temporary() const { return temp_; }
 
  private:
   std::filesystem::path target_, temp_;
   std::FILE* file_ = nullptr;
+  int slot_ = -1;  // in the signal handler's table of live temporaries
   bool committed_ = false;
 };
 

@@ -14,6 +14,7 @@ struct StoreUrl {
   std::string path;  // sqlite
   std::string user, password, host, database;
   unsigned port = 3306;
+  bool has_port = false;  // a :PORT was given: the connection goes over TCP even to localhost
   bool has_password = false;
 
   // Parses; throws StoreError(kBadUrl) naming the problem (with the URL masked).

@@ -13,6 +13,9 @@
 
 namespace aramis::traj {
 
+// The longest plan or program, first key-frame to last (docs/formats/keyframes.md).
+inline constexpr double kMaxPlanSpan = 3600.0;
+
 enum class Interpolation { Linear, Spline };  // straight lines + slerp, or Hermite/TCB + quaternion spline
 enum class Mode { Stop, NonStop };            // zero velocity at every key-frame, or only at the ends
 
