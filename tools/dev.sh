@@ -94,9 +94,11 @@ build_dir() {
 # less compile time than with full debug information (configure your own tree with -g to step through locals).
 MAIN_FLAGS="-O2 -g1 -DNDEBUG"
 
+# Unity batches of eight sources (ARAMIS_UNITY_BUILD): one compiler run parses the Eigen, Qt, gtest and standard
+# headers once per batch; clang-tidy (tests/checks/check_tidy.sh) then runs once per batch too.
 configure_main() {
   configure "$BUILD_DIR" -DARAMIS_SANITIZE= -DARAMIS_BUILD_GUI=ON -DARAMIS_BUILD_BENCHMARKS=ON -DARAMIS_BUILD_TESTS=ON \
-    -DARAMIS_UNITY_BUILD=OFF -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$MAIN_FLAGS"
+    -DARAMIS_UNITY_BUILD=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$MAIN_FLAGS"
 }
 
 cmd_build() {
@@ -161,18 +163,23 @@ stage_build() {
   build_dir "$BUILD_DIR"
 }
 
+# The main build's ctest runs what the ASan+UBSan stage cannot: the GUI under Xvfb, the benchmark smoke runs, the
+# source checks and the slow end-to-end runs. Every other test runs in the ASan+UBSan stage (the same code with the
+# sanitizers' checks on top), so the suite runs whole and each test once. `ctest` in build/ by hand runs everything.
+MAIN_LABELS='^(gui|bench|checks|slow)$'
+
 stage_ctest() {
   # GUI tests need a display: one Xvfb server for the whole run.
   COIN_GLXGLUE_NO_PBUFFERS="${COIN_GLXGLUE_NO_PBUFFERS:-1}" \
     xvfb-run -a -s "$XVFB_SCREEN" \
-    ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" 2>&1 | tee "$BUILD_DIR/ctest.log"
+    ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -L "$MAIN_LABELS" 2>&1 |
+    tee "$BUILD_DIR/ctest.log"
 }
 
 # Sanitizer builds: -O1 keeps the build and the run quick; -g1 (line tables) is all a sanitizer report needs for
 # file:line in its stack traces, and compiles about a quarter faster than full debug information.
 SANITIZER_FLAGS="-O1 -g1 -DNDEBUG"
-# The sanitizer builds compile in unity batches (ARAMIS_UNITY_BUILD): a clean build takes about half the CPU time.
-# The main build stays one source per compiler run, so clang-tidy's compile database names every file.
+# The sanitizer builds compile in unity batches (ARAMIS_UNITY_BUILD) like the main build.
 SANITIZER_CMAKE=(-DARAMIS_UNITY_BUILD=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS")
 
 stage_asan_build() {

@@ -1,6 +1,7 @@
 #include "aramis/hal/mitsubishi_6sl.hpp"
 
 #include <sys/socket.h>
+#include <cerrno>
 
 #include <algorithm>
 #include <cmath>
@@ -108,7 +109,8 @@ struct Mitsubishi6SL::Impl {
     drainTcp();
     const std::string req = r3::formatRequest({cfg.robot, cfg.slot, command});
     if (!net::sendAll(tcp.get(), req, deadline)) {
-      why = "sending " + command + " failed";
+      why = errno == EPIPE || errno == ECONNRESET ? "controller closed the data link before " + command
+                                                  : "sending " + command + " failed";
       return std::nullopt;
     }
     bool closed = false;

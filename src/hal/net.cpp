@@ -128,6 +128,10 @@ std::optional<std::string> recvSome(int fd, std::size_t max, Clock::time_point d
       closed = true;
       return std::string();
     }
+    if (errno == ECONNRESET || errno == ECONNABORTED || errno == ENOTCONN || errno == EPIPE) {
+      closed = true;  // the peer went away: say so, not "no reply within the timeout"
+      return std::string();
+    }
     if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return std::nullopt;
     if (!waitReadable(fd, deadline)) return std::nullopt;
   }

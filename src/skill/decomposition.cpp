@@ -182,7 +182,10 @@ TaskletCheck checkTasklet(const Task& task, const TaskletDef& def, const Prepare
 
 namespace {
 
-bool isLearned(const Task& task, const TaskletRef& r) { return task.track(r.track)->learned; }
+bool isLearned(const Task& task, const TaskletRef& r) {
+  const TrackDef* track = task.track(r.track);
+  return track != nullptr && track->learned;
+}
 
 // Tasklets in an order where every tasklet's start and synced end are known when it is reached.
 std::vector<const TaskletDef*> searchOrder(const Task& task) {
@@ -504,7 +507,7 @@ Decomposition decomposeGreedy(const Task& task, const Prepared& demo) {
     assigned[d->id] = span;
   }
   for (const auto& [ref, span] : assigned) {
-    const TaskletDef& d = *task.tasklet(ref);
+    const TaskletDef& d = task.taskletAt(ref);
     if (d.type != TaskletType::k2d) continue;
     const PlaneFit plane = fitPlane(pointsBetween(demo.signals.at(ref.track), span.motion_t0, span.t1));
     if (plane.rms > task.thresholds.plane_rms_mm) {

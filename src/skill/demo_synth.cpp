@@ -555,7 +555,9 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
   flag("truncated", o.truncated);
   flag("hesitation", o.hesitation);
   flag("toggle", o.toggle);
-  if (j.value("truncated_grasp", false)) o.truncated = o.truncate_in_grasp = true;
+  bool truncated_grasp = false;
+  flag("truncated_grasp", truncated_grasp);
+  if (truncated_grasp) o.truncated = o.truncate_in_grasp = true;
   num("speed", o.speed_mm_s);
   num("radius", o.radius_mm);
   num("side_tilt_deg", o.side_tilt_deg);

@@ -402,7 +402,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
   bool holding = false, found = false;
   for (double t = first; t <= last && !found; t += th.resample_dt_s) {
     bool ok = true;
-    for (int id : learned) ok = ok && gripAt(pr.signals[id], t) == task.track(id)->initial_grip;
+    for (int id : learned) ok = ok && gripAt(pr.signals[id], t) == task.trackAt(id).initial_grip;
     if (!ok) {
       holding = false;
       continue;
@@ -414,7 +414,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
   if (!found) {
     std::string states;
     for (int id : learned)
-      states += " track " + std::to_string(id) + (task.track(id)->initial_grip ? " closed" : " open") + ";";
+      states += " track " + std::to_string(id) + (task.trackAt(id).initial_grip ? " closed" : " open") + ";";
     out.reason = "initial condition: never held for " + std::to_string(th.initial_hold_s) +
                  " s (expected grippers:" + states + ")";
     return out;

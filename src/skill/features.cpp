@@ -257,7 +257,7 @@ nlohmann::json extractFeatures(const Task& task, const Prepared& demo, const Pri
     case TaskletType::kSync: {
       const PrimitiveSpan* partner = nullptr;
       for (const PrimitiveSpan& p : all)
-        if (prim.id.track != p.id.track && task.tasklet(prim.id)->partner == p.id) partner = &p;
+        if (prim.id.track != p.id.track && task.taskletAt(prim.id).partner == p.id) partner = &p;
       if (!partner) break;
       // Both resampled over the same interval with the same number of points (eq. 5.15).
       const double t0 = partner->motion_t0, t1 = prim.t1;

@@ -5,6 +5,8 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "aramis/model/json_reader.hpp"
 
@@ -60,6 +62,20 @@ const TaskletDef* Task::tasklet(const TaskletRef& ref) const {
   const TrackDef* t = track(ref.track);
   if (!t || ref.index < 1 || ref.index > static_cast<int>(t->tasklets.size())) return nullptr;
   return &t->tasklets[static_cast<std::size_t>(ref.index - 1)];
+}
+
+const TrackDef& Task::trackAt(int id) const {
+  const TrackDef* t = track(id);
+  if (t == nullptr) throw std::out_of_range("task '" + name + "' has no track " + std::to_string(id));
+  return *t;
+}
+
+const TaskletDef& Task::taskletAt(const TaskletRef& ref) const {
+  const TaskletDef* d = tasklet(ref);
+  if (d == nullptr)
+    throw std::out_of_range("task '" + name + "' has no tasklet " + std::to_string(ref.track) + "." +
+                            std::to_string(ref.index));
+  return *d;
 }
 
 namespace {

@@ -103,7 +103,8 @@ class Expander {
       if (ctx.copy <= 1) checkLabelName(l, label);
       LabelInfo& info = labels_[label];
       if (ctx.copy <= 1 && !info.ids.empty()) l.fail("label '" + label + "' is used twice");
-      info.ids.push_back(t.value("id", id));
+      const auto given = t.find("id");
+      info.ids.push_back(given != t.end() && given->is_string() ? given->get<std::string>() : id);
       info.repeated = ctx.inside;
       if (ctx.inside) t["label"] = label + "#" + std::to_string(ctx.copy);
     }

@@ -24,7 +24,7 @@ using aramis::test::CliRun;
 
 namespace {
 
-CliRun run(const std::string& args) { return aramis::test::runCli(args); }
+CliRun cli(const std::string& args) { return aramis::test::runCli(args); }
 std::string err() { return aramis::test::cliStderr(); }
 bool mentions(const std::string& text, const std::string& what) { return text.find(what) != std::string::npos; }
 
@@ -114,13 +114,13 @@ TEST_F(BadInput, DeeplyNestedJsonIsRefusedByEveryReader) {
       "teleop --script " + script + " --setup default --program " + deep + " --out " + path("o.csv"),
   };
   for (const std::string& c : commands) {
-    const CliRun r = run(c);
+    const CliRun r = cli(c);
     EXPECT_EQ(r.code, 2) << c << "\n" << err();
     EXPECT_TRUE(mentions(err(), "nested deeper than 64")) << c << "\n" << err();
   }
   // 64 levels are fine for the parser (the reader then names the unexpected structure instead).
   write("ok.json", nested(63));
-  EXPECT_FALSE(mentions((run("keyframes --in " + path("ok.json") + " --out " + path("o.csv")), err()), "deeper"));
+  EXPECT_FALSE(mentions((cli("keyframes --in " + path("ok.json") + " --out " + path("o.csv")), err()), "deeper"));
   EXPECT_EQ(leftovers({"deep.json", "deeparr.json", "d.csv", "script.csv", "ok.json"}), std::vector<std::string>{});
 }
 
@@ -129,7 +129,7 @@ TEST_F(BadInput, DuplicateKeysAreRefused) {
   std::string kf = keyframes("1.5");
   kf.insert(1, "\"track\": 2, ");
   const std::string f = write("kf.json", kf);
-  EXPECT_EQ(run("keyframes --in " + f + " --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("keyframes --in " + f + " --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), "'track' appears twice")) << err();
   EXPECT_FALSE(std::filesystem::exists(path("o.csv")));
 }
@@ -138,16 +138,16 @@ TEST_F(BadInput, DuplicateKeysAreRefused) {
 TEST_F(BadInput, DegenerateCyclesAndPlansAreRefused) {
   const std::string kf = write("kf.json", keyframes("1.5"));
   for (const char* cycle : {"1e-300", "1e-9", "0", "-1", "nan"}) {
-    EXPECT_EQ(run("keyframes --in " + kf + " --cycle-ms " + cycle + " --out " + path("o.csv")).code, 2) << cycle;
+    EXPECT_EQ(cli("keyframes --in " + kf + " --cycle-ms " + cycle + " --out " + path("o.csv")).code, 2) << cycle;
     EXPECT_TRUE(mentions(err(), "--cycle-ms")) << err();
   }
   // A plan 1e-10 s long has no set-point between its ends to check.
   const std::string tiny = write("tiny.json", keyframes("1e-10"));
-  EXPECT_EQ(run("keyframes --in " + tiny + " --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("keyframes --in " + tiny + " --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), "keyframes[1].t")) << err();
   // A key-frame at t = 1e7 s asks for a billion set-points.
   const std::string far = write("far.json", keyframes("1e7"));
-  EXPECT_EQ(run("keyframes --in " + far + " --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("keyframes --in " + far + " --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), "3600")) << err();
   // controller.cycle_ms 0 in a robot file.
   nlohmann::ordered_json robot = shippedModel("robots", "melfa6sl");
@@ -155,7 +155,7 @@ TEST_F(BadInput, DegenerateCyclesAndPlansAreRefused) {
   robot["controller"]["cycle_ms"] = 0;
   const std::string rf = write("robot.json", robot.dump());
   const std::string poses = write("p.csv", "x,y,z,qw,qx,qy,qz\n0,0,1000,1,0,0,0\n");
-  EXPECT_EQ(run("ik --robot " + rf + " --in " + poses + " --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("ik --robot " + rf + " --in " + poses + " --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), "cycle_ms")) << err();
   EXPECT_EQ(leftovers({"kf.json", "tiny.json", "far.json", "robot.json", "p.csv"}), std::vector<std::string>{});
 }
@@ -165,17 +165,17 @@ TEST_F(BadInput, OutputNeverReplacesAnInputOrTheStore) {
   const std::string d = demo("d.csv", 0.0, 0.01, 5);
   const std::string before = read("d.csv");
   const std::string poses = write("p.csv", "x,y,z,qw,qx,qy,qz\n0,0,1000,1,0,0,0\n");
-  EXPECT_EQ(run("ik --robot melfa6sl --in " + poses + " --out " + poses).code, 2);
+  EXPECT_EQ(cli("ik --robot melfa6sl --in " + poses + " --out " + poses).code, 2);
   EXPECT_TRUE(mentions(err(), "input of this run")) << err();
   const std::string store = "sqlite:" + path("s.db");
-  ASSERT_EQ(run("db import --db " + store + " " + d).code, 0) << err();
-  EXPECT_EQ(run("db export --db " + store + " --trajectory 1 --out " + path("s.db")).code, 2);
+  ASSERT_EQ(cli("db import --db " + store + " " + d).code, 0) << err();
+  EXPECT_EQ(cli("db export --db " + store + " --trajectory 1 --out " + path("s.db")).code, 2);
   EXPECT_TRUE(mentions(err(), "input of this run")) << err();
-  EXPECT_EQ(run("db list --db " + store + " trajectories").code, 0) << "the store survived";
+  EXPECT_EQ(cli("db list --db " + store + " trajectories").code, 0) << "the store survived";
   EXPECT_EQ(read("d.csv"), before);
-  EXPECT_EQ(run("db export --db " + store + " --trajectory 1 --out /nonexistent-dir/o.csv").code, 2);
+  EXPECT_EQ(cli("db export --db " + store + " --trajectory 1 --out /nonexistent-dir/o.csv").code, 2);
   EXPECT_TRUE(mentions(err(), "/nonexistent-dir/o.csv")) << err();
-  EXPECT_EQ(run("db export --db " + store + " --trajectory 1 --out " + dir.string()).code, 2);
+  EXPECT_EQ(cli("db export --db " + store + " --trajectory 1 --out " + dir.string()).code, 2);
   EXPECT_TRUE(mentions(err(), "is a directory")) << err();
 }
 
@@ -185,8 +185,8 @@ TEST_F(BadInput, OutputDoesNotFollowALinkAtTheTemporaryName) {
   const std::string victim = write("victim.txt", "keep me");
   std::filesystem::create_symlink(victim, path("o.csv.tmp"));
   const std::string store = "sqlite:" + path("s.db");
-  ASSERT_EQ(run("db import --db " + store + " " + d).code, 0) << err();
-  ASSERT_EQ(run("db export --db " + store + " --trajectory 1 --out " + path("o.csv")).code, 0) << err();
+  ASSERT_EQ(cli("db import --db " + store + " " + d).code, 0) << err();
+  ASSERT_EQ(cli("db export --db " + store + " --trajectory 1 --out " + path("o.csv")).code, 0) << err();
   EXPECT_EQ(read("victim.txt"), "keep me");
   EXPECT_EQ(aramis::io::readTrajectoryCsv(path("o.csv")).rowCount(), 10u);
 }
@@ -208,7 +208,7 @@ TEST_F(BadInput, ConcurrentImportsIntoANewStoreBothLand) {
       ::waitpid(pid, &status, 0);
       EXPECT_EQ(WEXITSTATUS(status), 0) << "trial " << trial;
     }
-    const CliRun list = run("db list --db " + store + " trajectories");
+    const CliRun list = cli("db list --db " + store + " trajectories");
     EXPECT_EQ(list.code, 0);
     EXPECT_TRUE(mentions(list.out, "\"id\":3")) << list.out;
   }
@@ -218,13 +218,13 @@ TEST_F(BadInput, ConcurrentImportsIntoANewStoreBothLand) {
 TEST_F(BadInput, ExportKeepsEveryDigitOfUnixTime) {
   const std::string d = demo("d.csv", 1766400000.0, 0.001, 50);
   const std::string store = "sqlite:" + path("s.db");
-  ASSERT_EQ(run("db import --db " + store + " " + d).code, 0) << err();
-  ASSERT_EQ(run("db export --db " + store + " --trajectory 1 --out " + path("o.csv")).code, 0) << err();
+  ASSERT_EQ(cli("db import --db " + store + " " + d).code, 0) << err();
+  ASSERT_EQ(cli("db export --db " + store + " --trajectory 1 --out " + path("o.csv")).code, 0) << err();
   const aramis::io::Recording back = aramis::io::readTrajectoryCsv(path("o.csv"));
   const aramis::io::Recording orig = aramis::io::readTrajectoryCsv(d);
   ASSERT_EQ(back.tracks.at(1).size(), 50u);
   for (std::size_t k = 0; k < 50; ++k) EXPECT_EQ(back.tracks.at(1)[k].t, orig.tracks.at(1)[k].t) << k;
-  EXPECT_EQ(run("db import --db " + store + " " + path("o.csv")).code, 0) << err();
+  EXPECT_EQ(cli("db import --db " + store + " " + path("o.csv")).code, 0) << err();
 }
 
 // 8. One value must not ask for unbounded time or memory.
@@ -235,7 +235,7 @@ TEST_F(BadInput, ValuesThatWouldNeedUnboundedWorkAreRefused) {
     task["thresholds"][key] = value;
     const std::string f = write("task.json", task.dump());
     const CliRun r =
-        run("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db"));
+        cli("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db"));
     EXPECT_EQ(r.code, 2) << key << "\n" << err();
     EXPECT_TRUE(mentions(err(), key) && mentions(err(), "allowed range")) << err();
   }
@@ -243,17 +243,17 @@ TEST_F(BadInput, ValuesThatWouldNeedUnboundedWorkAreRefused) {
   std::string late = read("d.csv");
   late += "1000000,1,0,0,0,1,0,0,0,0,0,0,0\n";
   const std::string f = write("late.csv", late);
-  EXPECT_EQ(run("skill learn --task knot-tying --demo " + f + " --db sqlite:" + path("s2.db")).code, 2);
+  EXPECT_EQ(cli("skill learn --task knot-tying --demo " + f + " --db sqlite:" + path("s2.db")).code, 2);
   EXPECT_TRUE(mentions(err(), "spans")) << err();
   // A console script row at 1e6 s.
   const std::string script = write("script.csv",
                                    "t,device,x,y,z,qw,qx,qy,qz,button\n0,pedal-clutch,,,,,,,,0\n"
                                    "1000000,pedal-clutch,,,,,,,,1\n");
-  EXPECT_EQ(run("teleop --script " + script + " --setup default --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("teleop --script " + script + " --setup default --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), "an hour")) << err();
   EXPECT_FALSE(std::filesystem::exists(path("o.csv")));
   for (const char* batch : {"-5", "1e12", "1.5"}) {
-    EXPECT_EQ(run(std::string("db record-bench --db sqlite:") + path("r.db") +
+    EXPECT_EQ(cli(std::string("db record-bench --db sqlite:") + path("r.db") +
                   " --rate 10 --tracks 1 --seconds 1 --batch " + batch)
                   .code,
               2)
@@ -265,33 +265,33 @@ TEST_F(BadInput, ValuesThatWouldNeedUnboundedWorkAreRefused) {
 // 9. Inputs that used to exit 1 with a raw library message.
 TEST_F(BadInput, NoExitOneOnBadInput) {
   std::filesystem::create_directories(path("model.json"));
-  EXPECT_EQ(run("reach --setup " + path("model.json") + " --samples 1").code, 2);
+  EXPECT_EQ(cli("reach --setup " + path("model.json") + " --samples 1").code, 2);
   EXPECT_TRUE(mentions(err(), "is a directory")) << err();
   nlohmann::ordered_json task = shippedModel("tasks", "knot-tying");
   task["tracks"][0]["learned"] = "yes";
   const std::string f = write("task.json", task.dump());
   EXPECT_EQ(
-      run("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db")).code,
+      cli("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db")).code,
       2);
   EXPECT_TRUE(mentions(err(), "learned")) << err();
   EXPECT_TRUE(mentions(err(), "true or false")) << err();
   const std::string sf =
       write("scene.json", R"({"schema": "aramis.scene/1", "tracks": {"1": {"pose": [1e308, 0, 0, 1, 0, 0, 0]}}})");
-  const CliRun r = run("vobs --scene " + sf + " --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --out " + path("o.pgm"));
+  const CliRun r = cli("vobs --scene " + sf + " --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --out " + path("o.pgm"));
   EXPECT_EQ(r.code, 2) << err();
   const std::string garbled = write("garbled.db", std::string(8192, 'x'));
-  EXPECT_EQ(run("db list --db sqlite:" + garbled + " trajectories").code, 2) << err();
+  EXPECT_EQ(cli("db list --db sqlite:" + garbled + " trajectories").code, 2) << err();
 }
 
 // 10. A name that is not UTF-8 is refused, and the store stays readable.
 TEST_F(BadInput, NonUtf8NamesAreRefused) {
   const std::string d = demo("d.csv", 0.0, 0.01, 5);
   const std::string store = "sqlite:" + path("s.db");
-  EXPECT_EQ(run("db import --db " + store + " --name 'bad\xff' " + d).code, 2);
+  EXPECT_EQ(cli("db import --db " + store + " --name 'bad\xff' " + d).code, 2);
   EXPECT_TRUE(mentions(err(), "UTF-8")) << err();
   const std::string latin1 = demo("caf\xe9.csv", 0.0, 0.01, 5);
-  EXPECT_EQ(run("db import --db " + store + " '" + latin1 + "'").code, 2);
-  EXPECT_EQ(run("db list --db " + store + " trajectories").code, 0) << err();
+  EXPECT_EQ(cli("db import --db " + store + " '" + latin1 + "'").code, 2);
+  EXPECT_EQ(cli("db list --db " + store + " trajectories").code, 0) << err();
 }
 
 // 11. import-jigsaws writes no invalid number and guesses no rotation.
@@ -317,7 +317,7 @@ TEST_F(BadInput, JigsawsRowsThatAreNotPosesAreRefused) {
        std::vector<std::tuple<std::size_t, std::size_t, std::string, std::string>>{{57, 1, "1e308", "position"},
                                                                                    {60, 9, "0", "rotation"}}) {
     const std::string f = write("k.csv", rowWith(from, count, value));
-    EXPECT_EQ(run("skill import-jigsaws --in " + f + " --out " + path("o.csv")).code, 2) << what << "\n" << err();
+    EXPECT_EQ(cli("skill import-jigsaws --in " + f + " --out " + path("o.csv")).code, 2) << what << "\n" << err();
     EXPECT_TRUE(mentions(err(), what)) << err();
     EXPECT_FALSE(std::filesystem::exists(path("o.csv")));
   }
@@ -326,20 +326,20 @@ TEST_F(BadInput, JigsawsRowsThatAreNotPosesAreRefused) {
 // 12, 14. Arguments that make no sense.
 TEST_F(BadInput, NonsenseArgumentsAreRefused) {
   for (const char* host : {"999.1.1.1", "''", "::1", "robot.example"}) {
-    EXPECT_EQ(run(std::string("robot --host ") + host + " --tcp 1 --udp 2 --motion sine --seconds 1").code, 2) << host;
+    EXPECT_EQ(cli(std::string("robot --host ") + host + " --tcp 1 --udp 2 --motion sine --seconds 1").code, 2) << host;
     EXPECT_TRUE(mentions(err(), "--host")) << err();
   }
   for (const char* opt : {"--radius -1", "--radius 0", "--cone-deg 720"}) {
-    EXPECT_EQ(run(std::string("reach --samples 1 ") + opt).code, 2) << opt;
+    EXPECT_EQ(cli(std::string("reach --samples 1 ") + opt).code, 2) << opt;
   }
   const std::string pairs = write("pairs.csv",
                                   "ax,ay,az,aqw,aqx,aqy,aqz,ahx,ahy,ahz,bx,by,bz,bqw,bqx,bqy,bqz,bhx,bhy,bhz\n"
                                   "1.7e308,0,0,1,0,0,0,1,1,1,-1.7e308,0,0,1,0,0,0,1,1,1\n");
-  EXPECT_EQ(run("obb --in " + pairs + " --out " + path("h.csv")).code, 2);
+  EXPECT_EQ(cli("obb --in " + pairs + " --out " + path("h.csv")).code, 2);
   EXPECT_FALSE(std::filesystem::exists(path("h.csv")));
-  EXPECT_EQ(run("db import --db sqlite::memory: " + demo("d.csv", 0, 0.01, 5)).code, 2);
+  EXPECT_EQ(cli("db import --db sqlite::memory: " + demo("d.csv", 0, 0.01, 5)).code, 2);
   EXPECT_TRUE(mentions(err(), "keep nothing")) << err();
-  EXPECT_EQ(run("ik --robot melfa6sl --robot kr6 --in x --out y").code, 2);
+  EXPECT_EQ(cli("ik --robot melfa6sl --robot kr6 --in x --out y").code, 2);
   EXPECT_TRUE(mentions(err(), "given twice")) << err();
 }
 
@@ -349,13 +349,13 @@ TEST_F(BadInput, TracksAreWholeNumbersAndKeysCanonical) {
   task["tracks"][0]["track"] = 1.5;
   const std::string f = write("task.json", task.dump());
   EXPECT_EQ(
-      run("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db")).code,
+      cli("skill learn --task " + f + " --demo " + demo("d.csv", 0, 0.01, 10) + " --db sqlite:" + path("s.db")).code,
       2);
   EXPECT_TRUE(mentions(err(), "whole number")) << err();
   for (const char* key : {"01", " 1", "+1"}) {
     const std::string sf =
         write("scene.json", std::string(R"({"schema": "aramis.scene/1", "tracks": {")") + key + R"(": {}}})");
-    EXPECT_EQ(run("vobs --scene " + sf + " --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --out " + path("o.pgm")).code,
+    EXPECT_EQ(cli("vobs --scene " + sf + " --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --out " + path("o.pgm")).code,
               2)
         << key;
     EXPECT_TRUE(mentions(err(), "track key")) << err();
@@ -365,18 +365,18 @@ TEST_F(BadInput, TracksAreWholeNumbersAndKeysCanonical) {
 // 16. Messages that used to mislead.
 TEST_F(BadInput, MessagesSayWhatIsWrong) {
   const std::string bom = write("bom.csv", "\xEF\xBB\xBFt,track,x,y,z,qw,qx,qy,qz,grip,fx,fy,fz\n");
-  EXPECT_EQ(run("db import --db sqlite:" + path("s.db") + " " + bom).code, 2);
+  EXPECT_EQ(cli("db import --db sqlite:" + path("s.db") + " " + bom).code, 2);
   EXPECT_TRUE(mentions(err(), "byte-order mark")) << err();
   const std::string close = write("close.csv",
                                   "t,track,x,y,z,qw,qx,qy,qz,grip,fx,fy,fz\n0.01,1,0,0,0,1,0,0,0,0,0,0,0\n"
                                   "0.009999999999,1,0,0,0,1,0,0,0,0,0,0,0\n");
-  EXPECT_EQ(run("db import --db sqlite:" + path("s.db") + " " + close).code, 2);
+  EXPECT_EQ(cli("db import --db sqlite:" + path("s.db") + " " + close).code, 2);
   EXPECT_TRUE(mentions(err(), "0.009999999999")) << err();
   EXPECT_EQ(
-      run("db export --db sqlite:" + path("s.db") + " --trajectory 99999999999999999999 --out " + path("o.csv")).code,
+      cli("db export --db sqlite:" + path("s.db") + " --trajectory 99999999999999999999 --out " + path("o.csv")).code,
       2);
   EXPECT_TRUE(mentions(err(), "99999999999999999999")) << err();
   const std::string script = write("script.csv", "t,device,x,y,z,qw,qx,qy,qz,button\n0,pedal-nosuch,,,,,,,,1\n");
-  EXPECT_EQ(run("teleop --script " + script + " --setup default --out " + path("o.csv")).code, 2);
+  EXPECT_EQ(cli("teleop --script " + script + " --setup default --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), script)) << err();
 }

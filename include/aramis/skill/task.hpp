@@ -97,6 +97,9 @@ struct Task {
 
   const TrackDef* track(int id) const;
   const TaskletDef* tasklet(const TaskletRef& ref) const;
+  // The same for an id the caller knows is defined (a parsed task's own ids): std::out_of_range otherwise.
+  const TrackDef& trackAt(int id) const;
+  const TaskletDef& taskletAt(const TaskletRef& ref) const;
 };
 
 // Expands `repeat` blocks and resolves labels (docs/formats/task.md "Repeats and labels")

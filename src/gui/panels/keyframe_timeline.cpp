@@ -10,7 +10,7 @@
 namespace aramis::gui {
 
 namespace {
-constexpr int kLeft = 70, kRight = 16, kTop = 18, kRowHeight = 24, kMarker = 6;
+constexpr int kTimelineLeft = 70, kTimelineRight = 16, kTop = 18, kRowHeight = 24, kMarker = 6;
 }
 
 KeyFrameTimeline::KeyFrameTimeline(QWidget* parent) : QWidget(parent) {
@@ -49,12 +49,14 @@ std::pair<double, double> KeyFrameTimeline::span() const {
 
 int KeyFrameTimeline::xOf(double t) const {
   const auto [t0, t1] = span();
-  return kLeft + static_cast<int>(std::lround((t - t0) / (t1 - t0) * (width() - kLeft - kRight)));
+  return kTimelineLeft +
+         static_cast<int>(std::lround((t - t0) / (t1 - t0) * (width() - kTimelineLeft - kTimelineRight)));
 }
 
 double KeyFrameTimeline::timeAt(int x) const {
   const auto [t0, t1] = span();
-  return t0 + (t1 - t0) * static_cast<double>(x - kLeft) / static_cast<double>(std::max(1, width() - kLeft - kRight));
+  return t0 + (t1 - t0) * static_cast<double>(x - kTimelineLeft) /
+                  static_cast<double>(std::max(1, width() - kTimelineLeft - kTimelineRight));
 }
 
 int KeyFrameTimeline::rowY(std::size_t row) const { return kTop + static_cast<int>(row) * kRowHeight + kRowHeight / 2; }
@@ -83,7 +85,7 @@ void KeyFrameTimeline::paintEvent(QPaintEvent*) {
     p.setPen(Qt::black);
     p.drawText(4, rowY(r) + 5, tr("track %1").arg(track));
     p.setPen(QPen(trackColor(track), 2.0));
-    p.drawLine(kLeft, rowY(r), width() - kRight, rowY(r));
+    p.drawLine(kTimelineLeft, rowY(r), width() - kTimelineRight, rowY(r));
     if (!plans_ || !plans_->count(track)) continue;
     const traj::KeyFramePlan& plan = plans_->at(track);
     for (std::size_t i = 0; i < plan.keyframes.size(); ++i) {
