@@ -4,12 +4,14 @@
 #   tools/dev.sh deps          install the Debian packages in tools/debian-packages.txt that are missing
 #   tools/dev.sh build         deps + configure build/ (RelWithDebInfo, Ninja) + build
 #   tools/dev.sh run [ARGS]    deps + build + start the GUI (build/src/gui/aramis ARGS); headless under xvfb-run
-#   tools/dev.sh test          deps + build + the whole suite (ctest), then the ASan+UBSan build and its ctest
+#   tools/dev.sh test          deps + build + the whole suite (ctest), the ASan+UBSan and TSan builds and their ctest,
+#                              then the fuzz targets for a bounded time
 #   tools/dev.sh format        apply clang-format to all project C++ files
 #   tools/dev.sh help          this text
 #
 # Environment (all optional): ARAMIS_BUILD_DIR (default build), ARAMIS_ASAN_BUILD_DIR (default build-asan),
-# ARAMIS_TSAN_BUILD_DIR (default build-tsan), ARAMIS_JOBS (default nproc).
+# ARAMIS_TSAN_BUILD_DIR (default build-tsan), ARAMIS_FUZZ_BUILD_DIR (default build-fuzz), ARAMIS_FUZZ_SECONDS
+# (default 10 per fuzz target), ARAMIS_JOBS (default nproc).
 # Nothing outside this repository is used except Debian packages.
 set -euo pipefail
 
@@ -30,7 +32,7 @@ die() {
 }
 
 usage() {
-  sed -n '2,13p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -215,6 +217,15 @@ stage_tsan_ctest() {
     tee "$TSAN_BUILD_DIR/ctest.log"
 }
 
+# libFuzzer targets of every reader (tests/fuzz), built with clang, ASan and UBSan, each run for a bounded time on
+# its seed corpus in tests/data/fuzz (docs/testing.md "Fuzzing").
+FUZZ_BUILD_DIR="${ARAMIS_FUZZ_BUILD_DIR:-build-fuzz}"
+FUZZ_SECONDS="${ARAMIS_FUZZ_SECONDS:-10}"
+
+stage_fuzz() {
+  "$ROOT/tests/fuzz/run_fuzz.sh" "$ROOT" "$FUZZ_BUILD_DIR" "$FUZZ_SECONDS"
+}
+
 print_summary() {
   printf '\n==== tools/dev.sh test summary ====\n'
   printf '%s\n' "${SUMMARY[@]}"
@@ -254,6 +265,7 @@ cmd_test() {
   if ((STAGE_RC == 0)); then stage asan-ctest stage_asan_ctest; else skip_stage asan-ctest "asan-build failed"; fi
   stage tsan-build stage_tsan_build
   if ((STAGE_RC == 0)); then stage tsan-ctest stage_tsan_ctest; else skip_stage tsan-ctest "tsan-build failed"; fi
+  stage fuzz stage_fuzz
   print_summary
   printf 'total %ds\n' "$((SECONDS - start))"
   test_counts "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log" "$TSAN_BUILD_DIR/ctest.log"

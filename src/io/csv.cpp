@@ -13,6 +13,7 @@
 #include <csignal>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <mutex>
 #include <random>
 #include <sstream>
@@ -73,12 +74,13 @@ void throwIfReadFailed(const std::istream& in, const std::filesystem::path& file
   if (in.bad()) throw CsvError(file.string() + ": read error (the file could not be read to its end)");
 }
 
-std::vector<CsvRow> readNumericCsv(const std::filesystem::path& file, const std::vector<std::string>& expected_header) {
+void forEachNumericCsvRow(const std::filesystem::path& file, const std::vector<std::string>& expected_header,
+                          const std::function<void(const CsvRow&)>& row_fn) {
   std::ifstream in = openTextInput(file);
-  std::vector<CsvRow> rows;
   std::string line;
   int number = 0;
   bool header_seen = false;
+  CsvRow row{0, std::vector<double>(expected_header.size())};
   while (std::getline(in, line)) {
     ++number;
     if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
@@ -95,16 +97,21 @@ std::vector<CsvRow> readNumericCsv(const std::filesystem::path& file, const std:
     if (cells.size() != expected_header.size())
       throw CsvError(where(file, number) + "expected " + std::to_string(expected_header.size()) + " columns, found " +
                      std::to_string(cells.size()));
-    CsvRow row{number, std::vector<double>(cells.size())};
+    row.line = number;
     for (std::size_t c = 0; c < cells.size(); ++c) {
       if (!parseFinite(cells[c], row.values[c]))
         throw CsvError(where(file, number) + "column '" + expected_header[c] + "': '" + cells[c] +
                        "' is not a finite number");
     }
-    rows.push_back(std::move(row));
+    row_fn(row);
   }
   throwIfReadFailed(in, file);
   if (!header_seen) throw CsvError(file.string() + ": empty file, expected header '" + joined(expected_header) + "'");
+}
+
+std::vector<CsvRow> readNumericCsv(const std::filesystem::path& file, const std::vector<std::string>& expected_header) {
+  std::vector<CsvRow> rows;
+  forEachNumericCsvRow(file, expected_header, [&rows](const CsvRow& row) { rows.push_back(row); });
   return rows;
 }
 

@@ -79,10 +79,11 @@ void appendTrajectoryRow(Recording& into, const std::vector<double>& v, const st
 }
 
 Recording readTrajectoryCsv(const std::filesystem::path& file) {
-  const std::vector<CsvRow> rows = readNumericCsv(file, trajectoryHeader());
   Recording recording;
-  for (const CsvRow& row : rows)
-    appendTrajectoryRow(recording, row.values, file.string() + ":" + std::to_string(row.line) + ": ");
+  const std::string name = file.string();
+  forEachNumericCsvRow(file, trajectoryHeader(), [&](const CsvRow& row) {
+    appendTrajectoryRow(recording, row.values, name + ":" + std::to_string(row.line) + ": ");
+  });
   return recording;
 }
 

@@ -380,3 +380,39 @@ TEST_F(BadInput, MessagesSayWhatIsWrong) {
   EXPECT_EQ(cli("teleop --script " + script + " --setup default --out " + path("o.csv")).code, 2);
   EXPECT_TRUE(mentions(err(), script)) << err();
 }
+
+// 17. A store on read-only media (file and folder without write permission) can be listed and exported; an
+// import into it is refused (exit 2) instead of "attempt to write a readonly database" on every read.
+TEST_F(BadInput, ReadOnlyStoreCanBeRead) {
+  const std::string d = demo("d.csv", 0.0, 0.01, 5);
+  const std::filesystem::path ro = dir / "ro";
+  std::filesystem::create_directories(ro);
+  const std::string store = "sqlite:" + (ro / "s.db").string();
+  ASSERT_EQ(cli("db import --db " + store + " " + d).code, 0) << err();
+  namespace fs = std::filesystem;
+  fs::permissions(ro / "s.db", fs::perms::owner_read | fs::perms::group_read | fs::perms::others_read);
+  fs::permissions(ro, fs::perms::owner_read | fs::perms::owner_exec | fs::perms::group_read | fs::perms::group_exec |
+                          fs::perms::others_read | fs::perms::others_exec);
+  fs::permissions(dir, fs::perms::others_exec | fs::perms::others_read, fs::perm_options::add);
+  fs::permissions(d, fs::perms::others_read, fs::perm_options::add);
+  // root may write anything: run the reader as nobody, to whom the folder is read-only.
+  const bool root = ::geteuid() == 0;
+  auto runAs = [&](const std::string& args) {
+    if (!root) return cli(args);
+    const std::string cmd = "setpriv --reuid=65534 --regid=65534 --clear-groups " + std::string(ARAMIS_CLI) + " " +
+                            args + " 2>" + aramis::test::cliErrFile();
+    std::FILE* p = popen(cmd.c_str(), "r");
+    std::string out;
+    char buf[4096];
+    while (std::size_t n = std::fread(buf, 1, sizeof buf, p)) out.append(buf, n);
+    const int status = pclose(p);
+    return CliRun{WEXITSTATUS(status), out};
+  };
+  const CliRun list = runAs("db list --db " + store + " trajectories");
+  EXPECT_EQ(list.code, 0) << err();
+  EXPECT_TRUE(mentions(list.out, "\"rows\":10")) << list.out;
+  const CliRun imp = runAs("db import --db " + store + " " + d);
+  EXPECT_EQ(imp.code, 2) << err();
+  EXPECT_TRUE(mentions(err(), "readonly") || mentions(err(), "read-only")) << err();
+  fs::permissions(ro, fs::perms::owner_all, fs::perm_options::add);
+}

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -24,6 +25,10 @@ struct CsvRow {
 // Reads a numeric table whose header must equal `expected_header` exactly
 // (comma separated, surrounding spaces ignored). Throws CsvError.
 std::vector<CsvRow> readNumericCsv(const std::filesystem::path& file, const std::vector<std::string>& expected_header);
+// The same, streamed: `row_fn` sees each data row as it is read (the row is reused; copy what you keep), so a
+// reader that builds its own structure holds no second copy of the table.
+void forEachNumericCsvRow(const std::filesystem::path& file, const std::vector<std::string>& expected_header,
+                          const std::function<void(const CsvRow&)>& row_fn);
 
 // Opens a text input: CsvError naming the file when it is missing, a directory or unreadable.
 std::ifstream openTextInput(const std::filesystem::path& file);

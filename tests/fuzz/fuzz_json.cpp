@@ -1,0 +1,27 @@
+// The bounded JSON reader and the readers on top of it: task (with repeat blocks) and key-frame programs.
+// Anything but a ConfigError escaping is a finding.
+#include <cstddef>
+#include <cstdint>
+
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/json_reader.hpp"
+#include "aramis/skill/task.hpp"
+#include "aramis/trajectory/keyframe_plan.hpp"
+#include "fuzz_support.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  const std::string text = aramis::fuzz::text(data, size);
+  try {
+    const aramis::JsonReader r = aramis::JsonReader::fromText(text, "fuzz.json");
+    try {
+      (void)aramis::skill::parseTask(r.raw(), "fuzz.json");
+    } catch (const aramis::ConfigError&) {
+    }
+  } catch (const aramis::ConfigError&) {
+  }
+  try {
+    (void)aramis::traj::parseKeyFrames(text, "fuzz.json");
+  } catch (const aramis::ConfigError&) {
+  }
+  return 0;
+}
