@@ -36,7 +36,7 @@ endif()
 
 # Command-line contracts on the real aramis-cli binary.
 add_executable(aramis_cli_tests unit/test_main.cpp cli/cli_test.cpp cli/bad_input_test.cpp cli/json_reader_test.cpp
-                                 cli/atomic_file_test.cpp)
+                                 cli/atomic_file_test.cpp cli/bad_input_corpus_test.cpp)
 target_link_libraries(aramis_cli_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
                                                    ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
