@@ -171,7 +171,7 @@ int runKeyframes(const Args& args) {
     } catch (const hal::LinkError& e) {
       std::cerr << "aramis-cli: " << e.what() << "\n";
       return kExitLinkLost;
-    } catch (const std::runtime_error& e) {  // the simulated robots could not be started
+    } catch (const sim::SimulatorUnavailable& e) {
       std::cerr << "aramis-cli: simulated robots: " << e.what() << "\n";
       return kExitLinkLost;
     }

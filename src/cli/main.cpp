@@ -10,6 +10,7 @@
 
 #include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
+#include "aramis/sim/sim_robot_process.hpp"
 #include "aramis/storage/store_error.hpp"
 #include "cli.hpp"
 
@@ -107,6 +108,9 @@ int main(int argc, char** argv) {
   } catch (const aramis::storage::StoreError& e) {
     std::cerr << "aramis-cli: " << e.what() << "\n";
     return storeExitCode(e);
+  } catch (const aramis::sim::SimulatorUnavailable& e) {
+    std::cerr << "aramis-cli: simulated robots: " << e.what() << "\n";
+    return kExitLinkLost;
   } catch (const std::filesystem::filesystem_error& e) {
     std::cerr << "aramis-cli: " << e.path1().string() << ": " << e.code().message() << "\n";
     return kExitBadInput;

@@ -47,8 +47,8 @@ void SimulatedRobots::waitStreaming(std::chrono::milliseconds timeout) const {
     for (int id : unit_.tracks()) all = all && unit_.robot(id).running;
     if (all) return;
     if (std::chrono::steady_clock::now() > until)
-      throw std::runtime_error("the simulated robots did not start streaming within " +
-                               std::to_string(timeout.count()) + " ms");
+      throw sim::SimulatorUnavailable("the simulated robots did not start streaming within " +
+                                      std::to_string(timeout.count()) + " ms");
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
 }

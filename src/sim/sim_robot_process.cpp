@@ -37,7 +37,7 @@ std::string readLine(int fd, std::chrono::milliseconds timeout) {
 
 std::uint16_t field(const std::string& json, const std::string& key) {
   const std::size_t at = json.find("\"" + key + "\":");
-  if (at == std::string::npos) throw std::runtime_error("aramis-simrobot printed no port line: '" + json + "'");
+  if (at == std::string::npos) throw SimulatorUnavailable("aramis-simrobot printed no port line: '" + json + "'");
   return static_cast<std::uint16_t>(std::strtoul(json.c_str() + at + key.size() + 3, nullptr, 10));
 }
 
@@ -53,7 +53,7 @@ SimRobotProcess::SimRobotProcess(const std::filesystem::path& executable, const 
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   int out[2];
-  if (::pipe2(out, O_CLOEXEC) != 0) throw std::runtime_error("pipe: " + std::string(std::strerror(errno)));
+  if (::pipe2(out, O_CLOEXEC) != 0) throw SimulatorUnavailable("pipe: " + std::string(std::strerror(errno)));
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_adddup2(&fa, out[1], STDOUT_FILENO);
@@ -65,7 +65,7 @@ SimRobotProcess::SimRobotProcess(const std::filesystem::path& executable, const 
   if (rc != 0) {
     ::close(out[0]);
     pid_ = -1;
-    throw std::runtime_error("cannot start " + executable.string() + ": " + std::strerror(rc));
+    throw SimulatorUnavailable("cannot start " + executable.string() + ": " + std::strerror(rc));
   }
   const std::string line = readLine(out[0], timeout);
   ::close(out[0]);
@@ -107,7 +107,7 @@ std::filesystem::path SimRobotProcess::locate() {
           self.parent_path() / "../src/sim/aramis-simrobot", self.parent_path() / "../../src/sim/aramis-simrobot"})
       if (std::filesystem::exists(candidate, ec)) return std::filesystem::weakly_canonical(candidate, ec);
   }
-  throw std::runtime_error("aramis-simrobot not found beside " + self.string() + " (set ARAMIS_SIMROBOT)");
+  throw SimulatorUnavailable("aramis-simrobot not found beside " + self.string() + " (set ARAMIS_SIMROBOT)");
 }
 
 }  // namespace aramis::sim

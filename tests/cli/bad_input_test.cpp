@@ -416,3 +416,15 @@ TEST_F(BadInput, ReadOnlyStoreCanBeRead) {
   EXPECT_TRUE(mentions(err(), "readonly") || mentions(err(), "read-only")) << err();
   fs::permissions(ro, fs::perms::owner_all, fs::perm_options::add);
 }
+
+// 9. A missing simulator binary is a controller that cannot be reached: exit 5 (docs/cli.md), never 1, and no
+// output file is left.
+TEST_F(BadInput, MissingSimulatorIsExit5) {
+  const std::string script =
+      write("s.csv", "t,device,x,y,z,qw,qx,qy,qz,button\n0,pedal-startstop,,,,,,,,1\n0.05,pedal-startstop,,,,,,,,0\n");
+  const std::string env = "env ARAMIS_SIMROBOT=" + path("no-such-simrobot") + " ";
+  const std::string cmd = env + ARAMIS_CLI + " teleop --script " + script + " --setup default --out " + path("o.csv");
+  EXPECT_EQ(WEXITSTATUS(std::system((cmd + " 2>/dev/null").c_str())), 5);
+  EXPECT_EQ(WEXITSTATUS(std::system((env + ARAMIS_CLI + " rt-bench --seconds 1 >/dev/null 2>&1").c_str())), 5);
+  EXPECT_FALSE(std::filesystem::exists(path("o.csv")));
+}

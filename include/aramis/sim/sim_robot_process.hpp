@@ -6,10 +6,18 @@
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
 namespace aramis::sim {
+
+// A simulated controller that could not be started (the aramis-simrobot binary is missing or failed before it
+// reported its ports): for the caller, like a controller that does not answer (aramis-cli: exit 5).
+class SimulatorUnavailable : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class SimRobotProcess {
  public:
