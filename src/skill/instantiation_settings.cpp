@@ -15,12 +15,6 @@ void onlyKeys(const JsonReader& r, const std::set<std::string>& known) {
     if (!known.count(key)) r.fail("unknown key '" + key + "'");
 }
 
-double positive(const JsonReader& r, const std::string& key, double fallback) {
-  const double v = r.number(key, fallback);
-  if (!(v > 0.0)) r.child(key).fail("must be positive");
-  return v;
-}
-
 bool boolean(const JsonReader& r, const std::string& key, bool fallback) { return r.boolean(key, fallback); }
 
 TaskletRef refOf(const JsonReader& r) {
@@ -38,10 +32,11 @@ TaskletRef refOf(const JsonReader& r) {
 ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
   onlyKeys(r, {"duration_s", "pull_mm", "away_from", "target_end_of", "offset_mm", "speed_mm_s", "withdraw_mm"});
   ProgrammedSettings p;
-  p.duration_s = positive(r, "duration_s", p.duration_s);
-  p.pull_mm = r.number("pull_mm", p.pull_mm);
-  if (p.pull_mm < 0.0) r.child("pull_mm").fail("must not be negative");
-  p.speed_mm_s = positive(r, "speed_mm_s", p.speed_mm_s);
+  // Ranges (docs/formats/task.md): a programmed motion of a surgical task lasts at most minutes and moves at
+  // most centimetres; slower or longer would be sampled every controller cycle without end.
+  p.duration_s = r.numberIn("duration_s", p.duration_s, 0.01, 600.0);
+  p.pull_mm = r.numberIn("pull_mm", p.pull_mm, 0.0, 200.0);
+  p.speed_mm_s = r.numberIn("speed_mm_s", p.speed_mm_s, 0.1, 1000.0);
   p.withdraw_mm = r.number("withdraw_mm", p.withdraw_mm);
   if (p.withdraw_mm < 0.0 || p.withdraw_mm > 50.0) r.child("withdraw_mm").fail("must lie in 0..50");
   if (r.has("away_from")) {
@@ -55,6 +50,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
   if (r.has("offset_mm")) {
     const auto o = r.numbers<3>("offset_mm");
     p.offset_mm = Eigen::Vector3d(o[0], o[1], o[2]);
+    if (!(p.offset_mm.norm() <= 200.0)) r.child("offset_mm").fail("must be at most 200 mm long");
   }
   return p;
 }
@@ -96,12 +92,11 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   if (s.cells < 8 || s.cells > 512) r.child("cells").fail("must be within 8..512");
   s.sub = r.integer("sub", s.sub);
   if (s.sub < 1 || s.cells * s.sub > 4096) r.child("sub").fail("must be at least 1 and cells * sub <= 4096");
-  s.grid_margin_mm = positive(r, "grid_margin_mm", s.grid_margin_mm);
-  s.obstacle_clearance_mm = r.number("obstacle_clearance_mm", s.obstacle_clearance_mm);
-  if (s.obstacle_clearance_mm < 0.0) r.child("obstacle_clearance_mm").fail("must not be negative");
-  s.fluid_speed_cells_s = positive(r, "fluid_speed_cells_s", s.fluid_speed_cells_s);
-  s.link_speed_mm_s = positive(r, "link_speed_mm_s", s.link_speed_mm_s);
-  s.link_tolerance_mm = positive(r, "link_tolerance_mm", s.link_tolerance_mm);
+  s.grid_margin_mm = r.numberIn("grid_margin_mm", s.grid_margin_mm, 0.1, 200.0);
+  s.obstacle_clearance_mm = r.numberIn("obstacle_clearance_mm", s.obstacle_clearance_mm, 0.0, 50.0);
+  s.fluid_speed_cells_s = r.numberIn("fluid_speed_cells_s", s.fluid_speed_cells_s, 0.1, 1000.0);
+  s.link_speed_mm_s = r.numberIn("link_speed_mm_s", s.link_speed_mm_s, 0.1, 1000.0);
+  s.link_tolerance_mm = r.numberIn("link_tolerance_mm", s.link_tolerance_mm, 1e-3, 10.0);
   s.elongation = r.number("elongation", s.elongation);
   if (s.elongation < 0.0 || s.elongation > 2.0) r.child("elongation").fail("must be within 0..2");
   s.cycle_s = r.number("cycle_s", s.cycle_s);
