@@ -29,6 +29,10 @@ add_library(aramis_fuzz_readers STATIC
   ${ARAMIS_ROOT}/src/hal/force_datagram.cpp
   ${ARAMIS_ROOT}/src/hal/kuka_protocol.cpp
   ${ARAMIS_ROOT}/src/hal/force_amplifier.cpp)
+# Scenes, set-ups, robots and instruments: the model layer and the kinematics it builds.
+file(GLOB model_sources ${ARAMIS_ROOT}/src/model/*.cpp ${ARAMIS_ROOT}/src/kinematics/*.cpp)
+list(REMOVE_ITEM model_sources ${ARAMIS_ROOT}/src/model/json_reader.cpp)
+target_sources(aramis_fuzz_readers PRIVATE ${model_sources})
 target_include_directories(aramis_fuzz_readers PUBLIC ${ARAMIS_ROOT}/include)
 target_compile_definitions(aramis_fuzz_readers PRIVATE ARAMIS_SOURCE_DATA_DIR="${ARAMIS_ROOT}")
 target_link_libraries(aramis_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)

@@ -1,10 +1,14 @@
-// The bounded JSON reader and the readers on top of it: task (with repeat blocks) and key-frame programs.
+// The bounded JSON reader and the readers on top of it: tasks (with repeat blocks), key-frame programs, scenes,
+// set-ups and robot descriptions.
 // Anything but a ConfigError escaping is a finding.
 #include <cstddef>
 #include <cstdint>
 
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/json_reader.hpp"
+#include "aramis/model/robot_description.hpp"
+#include "aramis/model/scene.hpp"
+#include "aramis/model/setup.hpp"
 #include "aramis/skill/task.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
 #include "fuzz_support.hpp"
@@ -21,6 +25,20 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     (void)aramis::traj::parseKeyFrames(text, "fuzz.json");
+  } catch (const aramis::ConfigError&) {
+  }
+  // The same bytes as a scene, a set-up and a robot file.
+  const auto& file = aramis::fuzz::writeInput(data, size, ".json");
+  try {
+    (void)aramis::Scene::load(file);
+  } catch (const aramis::ConfigError&) {
+  }
+  try {
+    (void)aramis::SetUp::load(file);
+  } catch (const aramis::ConfigError&) {
+  }
+  try {
+    (void)aramis::RobotDescription::load(file);
   } catch (const aramis::ConfigError&) {
   }
   return 0;
