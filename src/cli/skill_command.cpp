@@ -94,10 +94,10 @@ int knowledge(const Args& args) {
 
 int importJigsaws(const Args& args) {
   skill::JigsawsOptions o;
-  o.rate_hz = args.number("rate", o.rate_hz);
-  if (args.get("grip-closed-below")) o.grip_closed_below_rad = args.number("grip-closed-below", 0.0);
-  o.grip_close_fraction = args.number("grip-close-fraction", o.grip_close_fraction);
-  o.grip_open_fraction = args.number("grip-open-fraction", o.grip_open_fraction);
+  o.rate_hz = args.numberIn("rate", o.rate_hz, 1.0, 10000.0);
+  if (args.get("grip-closed-below")) o.grip_closed_below_rad = args.numberIn("grip-closed-below", 0.0, -3.2, 3.2);
+  o.grip_close_fraction = args.numberIn("grip-close-fraction", o.grip_close_fraction, 0.0, 1.0);
+  o.grip_open_fraction = args.numberIn("grip-open-fraction", o.grip_open_fraction, 0.0, 1.0);
   io::Recording rec;
   try {
     rec = skill::importJigsaws(args.require("in"), o);
