@@ -129,21 +129,18 @@ void parseSections(const JsonReader& root, Program& p) {
   if (root.has("tremor")) p.tremor = parseTremor(root.child("tremor"));
   if (root.has("force_feedback")) {
     const JsonReader f = root.child("force_feedback");
-    p.force_feedback.amplification = f.number("amplification", p.force_feedback.amplification);
-    p.force_feedback.fade_in_s = f.number("fade_in_s", p.force_feedback.fade_in_s);
-    p.force_feedback.peak_force_n = f.number("peak_force_n", p.force_feedback.peak_force_n);
-    if (!(p.force_feedback.amplification > 0.0)) f.child("amplification").fail("must be positive");
+    // Ranges (docs/formats/program.md): the PHANToM's own force limit is a few newtons.
+    p.force_feedback.amplification = f.numberIn("amplification", p.force_feedback.amplification, 1e-3, 100.0);
+    p.force_feedback.fade_in_s = f.numberIn("fade_in_s", p.force_feedback.fade_in_s, 0.0, 60.0);
+    p.force_feedback.peak_force_n = f.numberIn("peak_force_n", p.force_feedback.peak_force_n, 0.0, 50.0);
   }
   if (root.has("snap")) {
     const JsonReader s = root.child("snap");
     p.snap.align_threshold_rad =
-        kin::deg2rad(s.number("align_threshold_deg", kin::rad2deg(p.snap.align_threshold_rad)));
-    if (!(p.snap.align_threshold_rad > 0.0)) s.child("align_threshold_deg").fail("must be positive");
+        kin::deg2rad(s.numberIn("align_threshold_deg", kin::rad2deg(p.snap.align_threshold_rad), 0.01, 180.0));
   }
-  p.move_in_s = root.number("move_in_s", p.move_in_s);
-  if (!(p.move_in_s > 0.0)) root.child("move_in_s").fail("must be positive");
-  p.retract_depth_mm = root.number("retract_depth_mm", p.retract_depth_mm);
-  if (!(p.retract_depth_mm > 0.0)) root.child("retract_depth_mm").fail("must be positive");
+  p.move_in_s = root.numberIn("move_in_s", p.move_in_s, 0.01, 60.0);
+  p.retract_depth_mm = root.numberIn("retract_depth_mm", p.retract_depth_mm, 0.1, 300.0);
 }
 
 }  // namespace

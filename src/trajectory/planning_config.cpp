@@ -14,8 +14,7 @@ PlanningConfig PlanningConfig::load(const std::filesystem::path& file) {
   c.interpolation.sigmoid_n = root.number("sigmoid_n");
   if (!(c.interpolation.sigmoid_n >= 0.5 && c.interpolation.sigmoid_n <= 50.0))
     root.child("sigmoid_n").fail("must be between 0.5 and 50");
-  c.tip_speed_max_mm_s = root.number("tip_speed_max_mm_s");
-  if (!(c.tip_speed_max_mm_s > 0.0)) root.child("tip_speed_max_mm_s").fail("must be positive");
+  c.tip_speed_max_mm_s = root.numberIn("tip_speed_max_mm_s", 0.1, 10000.0);
   return c;
 }
 
