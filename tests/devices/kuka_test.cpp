@@ -149,15 +149,36 @@ TEST_F(ServerFixture, ServerAgainstAnIndependentClient) {
   c.send("RT 1");
   EXPECT_EQ(c.receive(), "OK RT 1");
 
-  // Command A1 = 30 deg at once: the model follows at <= 152 deg/s, i.e. 3.04 deg per 20 ms poll.
+  // Command A1 = 30 deg at once: the model follows at <= 152 deg/s, i.e. 3.04 deg per 20 ms poll. The client
+  // sends a position about every 5 ms. A DROP while it kept that pace is the server's fault and fails the test; a
+  // DROP after the client itself stalled for 10 ms or more (a loaded machine, a sanitizer build) is the client's
+  // miss, which the server must answer exactly so: the client then re-enters real-time mode and polls again (at
+  // most 3 tries).
   std::vector<std::vector<double>> acks;
-  const auto end = std::chrono::steady_clock::now() + 400ms;
   int seq = 0;
-  while (std::chrono::steady_clock::now() < end) {
-    c.send("POS " + std::to_string(++seq) + " 30 -90 90 0 45 0");
-    std::string r = c.receive(5ms);
-    if (r.rfind("ACK", 0) == 0) acks.push_back(numbers(r, 1));
-    ASSERT_EQ(r.rfind("DROP", 0), std::string::npos) << r;
+  for (int attempt = 0; attempt < 3; ++attempt) {
+    acks.clear();
+    bool client_stalled = false;
+    auto last = std::chrono::steady_clock::now();
+    const auto end = last + 400ms;
+    std::chrono::steady_clock::duration worst_gap{};
+    while (std::chrono::steady_clock::now() < end) {
+      const auto now = std::chrono::steady_clock::now();
+      worst_gap = std::max(worst_gap, now - last);
+      last = now;
+      c.send("POS " + std::to_string(++seq) + " 30 -90 90 0 45 0");
+      std::string r = c.receive(5ms);
+      if (r.rfind("ACK", 0) == 0) acks.push_back(numbers(r, 1));
+      if (r.rfind("DROP", 0) == 0) {
+        ASSERT_GE(worst_gap, 10ms) << r << " although the client sent a position at least every "
+                                   << std::chrono::duration<double, std::milli>(worst_gap).count() << " ms";
+        client_stalled = true;
+        break;
+      }
+    }
+    if (!client_stalled) break;
+    c.send("RT 1");
+    ASSERT_EQ(c.receiveStarting("OK RT"), "OK RT 1");
   }
   ASSERT_GE(acks.size(), 5U);
   for (std::size_t i = 1; i < acks.size(); ++i) {
