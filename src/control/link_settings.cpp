@@ -19,8 +19,6 @@ void onlyKeys(const JsonReader& j, std::initializer_list<const char*> known) {
   }
 }
 
-bool flag(const JsonReader& j, const std::string& key, bool fallback) { return j.boolean(key, fallback); }
-
 std::uint16_t port(const JsonReader& j, const std::string& key, std::uint16_t fallback) {
   const double v = j.number(key, fallback);
   if (v < 0 || v > 65535 || v != std::floor(v)) j.child(key).fail("a port is a whole number 0..65535");
@@ -59,7 +57,7 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
   onlyKeys(
       j, {"measure", "receive_host", "udp_port", "can", "amplifiers", "rate_hz", "silence_ms", "fade_ms", "period_ms"});
   ForceLinkSettings f;
-  f.measure = flag(j, "measure", f.measure);
+  f.measure = j.boolean("measure", f.measure);
   f.receive_host = ipv4(j, "receive_host", f.receive_host);
   f.udp_port = port(j, "udp_port", f.udp_port);
   f.can = j.string("can", f.can);
@@ -79,8 +77,8 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
 SimulatorSettings parseSimulators(const JsonReader& j) {
   onlyKeys(j, {"robots", "amplifier", "force_profile", "instruments"});
   SimulatorSettings s;
-  s.robots = flag(j, "robots", s.robots);
-  s.amplifier = flag(j, "amplifier", s.amplifier);
+  s.robots = j.boolean("robots", s.robots);
+  s.amplifier = j.boolean("amplifier", s.amplifier);
   s.force_profile = j.string("force_profile", s.force_profile);
   if (j.has("instruments")) {
     const JsonReader a = j.child("instruments");

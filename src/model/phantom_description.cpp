@@ -9,8 +9,6 @@ namespace aramis {
 
 namespace {
 
-bool boolean(const JsonReader& node, const std::string& key) { return node.boolean(key); }
-
 double positive(const JsonReader& node, const std::string& key) {
   const double v = node.number(key);
   if (v <= 0.0) node.child(key).fail("must be positive");
@@ -39,7 +37,7 @@ kin::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file) {
   const JsonReader joints = root.child("joints");
   if (joints.size() != kin::kPhantomArmDof) joints.fail("expected 3 joints (q1, q2, q3)");
   for (std::size_t i = 0; i < g.limits.size(); ++i) g.limits[i] = parseLimits(joints.element(i));
-  g.upside_down = boolean(root, "upside_down");
+  g.upside_down = root.boolean("upside_down");
   g.max_force_n = positive(root, "max_force_n");
   g.singularity_radius_mm = root.number("singularity_radius_mm");
   if (g.singularity_radius_mm < 0.0) root.child("singularity_radius_mm").fail("must not be negative");

@@ -15,8 +15,6 @@ void onlyKeys(const JsonReader& r, const std::set<std::string>& known) {
     if (!known.count(key)) r.fail("unknown key '" + key + "'");
 }
 
-bool boolean(const JsonReader& r, const std::string& key, bool fallback) { return r.boolean(key, fallback); }
-
 TaskletRef refOf(const JsonReader& r) {
   if (!r.raw().is_string()) r.fail("expected a tasklet id \"TRACK.INDEX\"");
   const std::string s = r.raw().get<std::string>();
@@ -101,7 +99,7 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   if (s.elongation < 0.0 || s.elongation > 2.0) r.child("elongation").fail("must be within 0..2");
   s.cycle_s = r.number("cycle_s", s.cycle_s);
   if (s.cycle_s < 0.0 || s.cycle_s > 0.0071) r.child("cycle_s").fail("must be within 0..0.0071 s (0: the robot cycle)");
-  s.instrument_contacts = boolean(r, "instrument_contacts", s.instrument_contacts);
+  s.instrument_contacts = r.boolean("instrument_contacts", s.instrument_contacts);
   s.threads = r.integer("threads", s.threads);
   if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
   s.max_postures_tried = r.integer("max_postures_tried", s.max_postures_tried);

@@ -11,8 +11,6 @@ namespace {
 
 const std::set<std::string> kRoles = {"startstop", "clutch", "offset", "estop"};
 
-bool flag(const JsonReader& j, const std::string& key, bool fallback) { return j.boolean(key, fallback); }
-
 MasterConnection parseConnection(const JsonReader& j) {
   MasterConnection c;
   c.master = j.string("master");
@@ -64,11 +62,11 @@ CameraSettings parseCamera(const JsonReader& j) {
 
 ProgramOptions parseOptions(const JsonReader& j) {
   ProgramOptions o;
-  o.simulation_only = flag(j, "simulation_only", o.simulation_only);
-  o.collision_detection = flag(j, "collision_detection", o.collision_detection);
-  o.measure_forces = flag(j, "measure_forces", o.measure_forces);
-  o.force_feedback = flag(j, "force_feedback", o.force_feedback);
-  o.write_data = flag(j, "write_data", o.write_data);
+  o.simulation_only = j.boolean("simulation_only", o.simulation_only);
+  o.collision_detection = j.boolean("collision_detection", o.collision_detection);
+  o.measure_forces = j.boolean("measure_forces", o.measure_forces);
+  o.force_feedback = j.boolean("force_feedback", o.force_feedback);
+  o.write_data = j.boolean("write_data", o.write_data);
   o.data_set = j.string("data_set", "");
   return o;
 }
@@ -103,7 +101,7 @@ MappingParams parseMapping(const JsonReader& j) {
 
 TremorFilterParams parseTremor(const JsonReader& j) {
   TremorFilterParams t;
-  t.enabled = flag(j, "enabled", t.enabled);
+  t.enabled = j.boolean("enabled", t.enabled);
   t.highpass_hz = j.number("highpass_hz", t.highpass_hz);
   t.band_min_hz = j.number("band_min_hz", t.band_min_hz);
   t.band_max_hz = j.number("band_max_hz", t.band_max_hz);
