@@ -56,6 +56,18 @@ std::string label(const TaskletDef& d) {
   return "track " + std::to_string(d.id.track) + ", tasklet " + d.id.str() + " (" + toString(d.type) + ")";
 }
 
+// The lead-in primitives (task.md "Lead-in") of the tracks that start outside their initial
+// grip state, TRACK.0, for a decomposition keyed by tasklet.
+void addLeadIns(const Task& task, const Prepared& demo, std::map<TaskletRef, PrimitiveSpan>& spans) {
+  for (const auto& [track, lead] : demo.lead_ins) {
+    const TaskletDef& def = *task.trackAt(track).lead_in;
+    spans[def.id] =
+        PrimitiveSpan{def.id,  def.type, lead.t0,
+                      lead.t1, lead.t0,  lead.t1,
+                      def.end, 0.0,      "lead-in: reaches the initial grip state at t=" + fmt(lead.t1, 6) + " s"};
+  }
+}
+
 std::vector<Eigen::Vector3d> pointsBetween(const Signal& s, double t0, double t1) {
   std::vector<Eigen::Vector3d> pts;
   for (std::size_t i = s.index(t0); i <= s.index(t1) && i < s.size(); ++i) pts.push_back(s.p[i]);
@@ -249,6 +261,7 @@ class Search {
     d.trace = trace();
     if (!best_.empty()) {
       d.accepted = true;
+      addLeadIns(task_, demo_, best_);
       for (const auto& [ref, span] : best_) d.primitives.push_back(span);
       return d;
     }
@@ -516,6 +529,7 @@ Decomposition decomposeGreedy(const Task& task, const Prepared& demo) {
     }
   }
   out.accepted = true;
+  addLeadIns(task, demo, assigned);
   for (const auto& [ref, span] : assigned) out.primitives.push_back(span);
   return out;
 }

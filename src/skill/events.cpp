@@ -377,6 +377,22 @@ double leadingStart(const Signal& s, double from, double leave) {
 
 }  // namespace
 
+namespace {
+
+// The reach into the initial condition (task.md "Lead-in") of a track with a lead-in, where the
+// demonstration does not start in it: from the track's departure out of its first rest to the
+// instant the condition first holds. Empty where it holds from the first sample, or the reach
+// is shorter than the lead-in's minimum duration.
+std::optional<TrackSpan> leadIn(const TrackDef& track, const Signal& s, double condition_t, const Thresholds& th) {
+  if (!track.lead_in || s.size() < 2 || condition_t <= s.t.front() + 0.5 * s.dt) return std::nullopt;
+  TrackSpan span{s.t.front(), condition_t};
+  span.t0 = std::min(std::max(departure(s, span.t0, th), span.t0), span.t1);
+  if (span.t1 - span.t0 < std::max(track.lead_in->min_duration_s, 2.0 * s.dt)) return std::nullopt;
+  return span;
+}
+
+}  // namespace
+
 PrepareResult prepare(const Task& task, const io::Recording& recording) {
   PrepareResult out;
   Prepared& pr = out.prepared;
@@ -435,6 +451,7 @@ PrepareResult prepare(const Task& task, const io::Recording& recording) {
       return out;
     }
     pr.spans[id] = span;
+    if (const auto lead = leadIn(task.trackAt(id), s, held_since, th)) pr.lead_ins[id] = *lead;
   }
   const Eigen::Vector3d a = pr.signals[learned[0]].positionAt(pr.spans[learned[0]].t0);
   const Eigen::Vector3d b =

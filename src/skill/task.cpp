@@ -156,6 +156,28 @@ void parseLoopsAround(const JsonReader& r, TaskletDef& def) {
   def.loops_registered = l.boolean("registered", def.loops_registered);
 }
 
+// "initial": {"grip": G, "lead_in": {"label", "doc", "min_duration_s"}}: the optional reach into
+// the initial state, primitive TRACK.0 (task.md "Lead-in").
+std::optional<TaskletDef> parseLeadIn(const JsonReader& initial, const TrackDef& t) {
+  for (const auto& [key, value] : initial.raw().items())
+    if (key != "grip" && key != "lead_in") initial.fail("unknown key '" + key + "' (known: grip, lead_in)");
+  if (!initial.has("lead_in")) return std::nullopt;
+  const JsonReader r = initial.child("lead_in");
+  if (!r.raw().is_object()) r.fail("expected an object {\"label\", \"doc\", \"min_duration_s\"}");
+  for (const auto& [key, value] : r.raw().items())
+    if (key != "label" && key != "doc" && key != "min_duration_s")
+      r.fail("unknown key '" + key + "' (known: label, doc, min_duration_s)");
+  TaskletDef def;
+  def.id = {t.id, 0};
+  def.type = TaskletType::kLinear;
+  def.end = t.initial_grip ? EventType::kGripClose : EventType::kGripOpen;
+  def.grip = GripRule::kAny;
+  def.label = r.string("label", "lead_in");
+  def.doc = r.string("doc", "");
+  def.min_duration_s = r.numberIn("min_duration_s", 0.1, 0.0, 3600.0);
+  return def;
+}
+
 TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
   TaskletDef def;
   const std::string id = r.string("id");
@@ -368,6 +390,7 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
     t.learned = tr.boolean("learned", true);
     t.initial_grip = tr.child("initial").integer("grip");
     if (t.initial_grip != 0 && t.initial_grip != 1) tr.child("initial").child("grip").fail("must be 0 or 1");
+    t.lead_in = parseLeadIn(tr.child("initial"), t);
     const JsonReader list = tr.child("tasklets");
     if (list.size() == 0) list.fail("a track needs at least one tasklet");
     for (std::size_t k = 0; k < list.size(); ++k)

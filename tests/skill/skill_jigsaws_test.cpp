@@ -120,10 +120,10 @@ TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundar
     all.transcribed += s.transcribed;
   }
   std::printf("all four: recall %.2f precision %.2f\n", all.recall(), all.precision());
-  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.67 / 0.75 pooled
+  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.75 / 0.77 pooled
   // (docs/skill.md gives the figures per trial and what is missed). The floors keep what is reached.
-  EXPECT_GE(all.recall(), 0.6);
-  EXPECT_GE(all.precision(), 0.7);
+  EXPECT_GE(all.recall(), 0.72);
+  EXPECT_GE(all.precision(), 0.74);
 }
 
 TEST_F(SkillJigsaws, TheScoringCountsEachBoundaryOnce) {
@@ -233,6 +233,91 @@ TEST(SkillJigsawsLanguage, AnEndEventDuringARestMovesToTheDepartureWithinTheLimi
   EXPECT_DOUBLE_EQ(endWith(0.0), 1.0);
   EXPECT_DOUBLE_EQ(endWith(0.5), 1.3);  // the hand rests while it opens, then moves on
   EXPECT_DOUBLE_EQ(endWith(0.2), 1.0);  // the departure comes too late
+}
+
+// Two tracks: track 1, open, moves along y from 2.5 s to 5 s; track 2 (initial grip `closed`) rests 0.5 s, then moves
+// along x at 20 mm/s, its gripper closed from `closes_at` on (from the start where negative), and
+// opens at 4 s.
+io::Recording leadInRecording(double closes_at) {
+  io::Recording rec;
+  for (int k = 0; k <= 600; ++k) {
+    const double t = 0.01 * k;
+    io::TrajectorySample still, moving;
+    still.t = moving.t = t;
+    still.position = Eigen::Vector3d(0, 20.0 * std::clamp(t - 2.5, 0.0, 2.5), 50);
+    moving.position = Eigen::Vector3d(20.0 * std::clamp(t - 0.5, 0.0, 5.0), 0, 0);
+    moving.grip = (t >= closes_at && t < 4.0) ? 1.0 : 0.0;
+    rec.tracks[1].push_back(still);
+    rec.tracks[2].push_back(moving);
+  }
+  return rec;
+}
+
+Task leadInTask(bool with_lead_in) {
+  nlohmann::json doc = nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+      {"track": 1, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "recording_end"}]},
+      {"track": 2, "initial": {"grip": 1}, "tasklets": [{"type": "linear", "end": "grip_open"}]}]})");
+  if (with_lead_in) doc["tracks"][1]["initial"]["lead_in"] = {{"label", "take_suture"}, {"min_duration_s", 0.3}};
+  return parseTask(doc, "inline");
+}
+
+// The primitive TRACK.0 of a decomposition, if any.
+const PrimitiveSpan* leadInOf(const Decomposition& d, int track) {
+  for (const PrimitiveSpan& p : d.primitives)
+    if (p.id == TaskletRef{track, 0}) return &p;
+  return nullptr;
+}
+
+TEST(SkillJigsawsLanguage, ALeadInIsLearntOnlyWhereTheDemonstrationStartsOutsideTheInitialCondition) {
+  const Task task = leadInTask(true);
+  ASSERT_TRUE(task.trackAt(2).lead_in.has_value());
+  EXPECT_EQ(task.trackAt(2).lead_in->label, "take_suture");
+  EXPECT_EQ(task.trackAt(2).lead_in->end, EventType::kGripClose);
+  for (const double closes_at : {1.5, 2.25}) {
+    const PrepareResult prepared = prepare(task, leadInRecording(closes_at));
+    ASSERT_TRUE(prepared.reason.empty()) << prepared.reason;
+    const Decomposition d = decompose(task, prepared.prepared);
+    ASSERT_TRUE(d.accepted) << d.reason;
+    const PrimitiveSpan* lead = leadInOf(d, 2);
+    ASSERT_NE(lead, nullptr) << "closes at " << closes_at;
+    EXPECT_NEAR(lead->t1, closes_at, 0.011);  // where the initial condition first holds
+    EXPECT_NEAR(lead->t0, 0.5, 0.05);         // the departure out of the first rest
+    const Decomposition greedy = decomposeGreedy(task, prepared.prepared);
+    const PrimitiveSpan* greedy_lead = leadInOf(greedy, 2);
+    ASSERT_NE(greedy_lead, nullptr) << greedy.reason;
+    EXPECT_EQ(greedy_lead->t1, lead->t1);
+    // The tasklets proper start where the condition holds, as without a lead-in.
+    for (const PrimitiveSpan& p : d.primitives) {
+      if (p.id.index > 0) {
+        EXPECT_GE(p.t0, closes_at - 1e-9) << p.id.str();
+      }
+    }
+  }
+  // Closed from the first sample: the condition holds at the start, no lead-in.
+  EXPECT_EQ(leadInOf(decompose(task, prepare(task, leadInRecording(-1.0)).prepared), 2), nullptr);
+  // A reach shorter than the minimum duration (0.3 s after the departure at 0.5 s) is no lead-in.
+  EXPECT_EQ(leadInOf(decompose(task, prepare(task, leadInRecording(0.7)).prepared), 2), nullptr);
+  // Without `lead_in` the time before the condition is cut, as always.
+  const Task plain = leadInTask(false);
+  EXPECT_EQ(leadInOf(decompose(plain, prepare(plain, leadInRecording(1.5)).prepared), 2), nullptr);
+}
+
+TEST(SkillJigsawsLanguage, ALeadInWithUnknownKeysOrBadValuesIsRefusedNamingTheKey) {
+  auto refusal = [](const std::string& initial) {
+    const std::string text = R"({"schema": "aramis.task/1", "name": "t", "tracks": [{"track": 1, "initial": )" +
+                             initial + R"(, "tasklets": [{"type": "linear", "end": "grip_open"}]}]})";
+    try {
+      parseTask(nlohmann::json::parse(text), "inline");
+    } catch (const std::exception& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal(R"({"grip": 1, "lead_in": {"lable": "x"}})").find("unknown key 'lable'"), std::string::npos);
+  EXPECT_NE(refusal(R"({"grip": 1, "lead_in": true})").find("lead_in"), std::string::npos);
+  EXPECT_NE(refusal(R"({"grip": 1, "lead_in": {"min_duration_s": -1}})").find("min_duration_s"), std::string::npos);
+  EXPECT_NE(refusal(R"({"grip": 1, "hold": 2})").find("unknown key 'hold'"), std::string::npos);
+  EXPECT_EQ(refusal(R"({"grip": 1, "lead_in": {}})"), "accepted");
 }
 
 }  // namespace

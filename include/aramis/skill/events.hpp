@@ -75,6 +75,9 @@ struct Prepared {
   std::map<int, Signal> signals;
   std::map<int, TrackSpan> spans;
   std::map<int, std::vector<Event>> events;  // per track, sorted by t, inside the span
+  // Tracks with a lead-in (task.md "Lead-in") that start outside their initial grip state: from
+  // the departure out of the recording's first rest to the gripper's first change into the state.
+  std::map<int, TrackSpan> lead_ins;
   Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
   double condition_t = 0.0;  // when the initial condition first holds
 };

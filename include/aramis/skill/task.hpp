@@ -53,6 +53,10 @@ struct TrackDef {
   std::string name;
   bool learned = true;   // false: programmed (scaffolding), not decomposed from demonstrations
   int initial_grip = 0;  // initial condition Theta_0: 0 open, 1 closed
+  // initial.lead_in (task.md "Lead-in"): a demonstration in which this track starts outside its
+  // initial grip state reaches into it first; that reach is learnt as primitive TRACK.0 (linear,
+  // ending where the gripper first takes the state). Absent: the time before is cut, as always.
+  std::optional<TaskletDef> lead_in;
   std::vector<TaskletDef> tasklets;
 };
 

@@ -47,7 +47,7 @@ PrimitiveType parsePrimitiveType(const std::string& name);  // throws StoreError
 
 struct PrimitiveRecord {
   int track = 0;
-  int index = 0;  // 1-based per track
+  int index = 0;  // 1-based per track; 0 a lead-in (docs/formats/task.md "Lead-in")
   PrimitiveType type = PrimitiveType::kLinear;
   double t0 = 0.0, t1 = 0.0;  // in the trajectory's own time base
   std::string features_json;  // extracted features, JSON text
