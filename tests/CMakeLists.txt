@@ -22,6 +22,7 @@ add_executable(aramis_unit_tests
   unit/robot_ik_test.cpp
   unit/trocar_test.cpp
   unit/setup_test.cpp
+  unit/config_ranges_test.cpp
   unit/phantom_test.cpp
   unit/calibration_test.cpp
   unit/trajectory_csv_test.cpp)

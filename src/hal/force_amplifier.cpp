@@ -1,5 +1,6 @@
 #include "aramis/hal/force_amplifier.hpp"
 
+#include <cmath>
 #include <set>
 #include <string>
 
@@ -74,7 +75,9 @@ AmplifierConfig AmplifierConfig::load(const std::filesystem::path& file) {
     set.full_scale_n = readTriple(entry, "full_scale_n", 10.0);
     set.offset_n = readTriple(entry, "offset_n", 0.0);
     for (double fs : set.full_scale_n)
-      if (!(fs > 0.0)) entry.child("full_scale_n").fail("full scale must be positive");
+      if (!(fs > 0.0 && fs <= 1000.0)) entry.child("full_scale_n").fail("full scale must be in (0, 1000] N");
+    for (double off : set.offset_n)
+      if (!(std::abs(off) <= 1000.0)) entry.child("offset_n").fail("offset must be within -1000 .. 1000 N");
     if (!instruments.insert(set.instrument).second)
       entry.fail("instrument " + std::to_string(set.instrument) + " twice");
     if (!ids.insert(set.can_id).second) entry.fail("CAN identifier used twice");

@@ -20,12 +20,10 @@ KukaLinkConfig KukaLinkConfig::load(const std::filesystem::path& file) {
   c.baud = static_cast<int>(baud);
   if (c.baud != baud) root.child("baud").fail("baud must be an integer");
   if (!SerialPort::supportedBaud(c.baud)) root.child("baud").fail("unsupported baud rate " + std::to_string(c.baud));
-  const double reply = root.number("reply_timeout_ms", 100);
-  if (!(reply > 0)) root.child("reply_timeout_ms").fail("must be positive");
-  c.reply_timeout = std::chrono::milliseconds(static_cast<long>(reply));
-  const double watchdog = root.number("watchdog_cycles", 3);
-  if (!(watchdog >= 1)) root.child("watchdog_cycles").fail("must be at least 1");
-  c.watchdog_cycles = static_cast<int>(watchdog);
+  c.reply_timeout = std::chrono::milliseconds(std::lround(root.numberIn("reply_timeout_ms", 100, 1, 60000)));
+  c.watchdog_cycles = root.integer("watchdog_cycles", 3);
+  if (c.watchdog_cycles < 1 || c.watchdog_cycles > 1000)
+    root.child("watchdog_cycles").fail("must be a whole number 1 .. 1000");
   c.send_period_fraction = root.number("send_period_fraction", 0.5);
   if (!(c.send_period_fraction > 0 && c.send_period_fraction <= 1))
     root.child("send_period_fraction").fail("must be in (0, 1]");

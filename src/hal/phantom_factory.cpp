@@ -1,5 +1,7 @@
 #include "aramis/hal/phantom_factory.hpp"
 
+#include <cmath>
+
 #include "aramis/hal/kernel_driver_phantom.hpp"
 #include "aramis/hal/robot.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
@@ -62,8 +64,8 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
         const auto v = sim.numbers<3>("workspace_center_mm");
         c.workspace_center_mm = kin::Vector3(v[0], v[1], v[2]);
       }
-      const double capacity = sim.number("record_capacity", static_cast<double>(c.record_capacity));
-      if (!(capacity >= 0)) sim.child("record_capacity").fail("must be >= 0");
+      const double capacity = sim.numberIn("record_capacity", static_cast<double>(c.record_capacity), 0, 1e7);
+      if (capacity != std::floor(capacity)) sim.child("record_capacity").fail("must be a whole number");
       c.record_capacity = static_cast<std::size_t>(capacity);
       if (sim.has("script")) {
         try {

@@ -7,8 +7,9 @@ namespace aramis {
 
 namespace {
 
+// A length in mm, positive (or zero) and at most 2 m (docs/formats/instrument.md).
 double positive(const JsonReader& root, const std::string& key, bool allow_zero = false) {
-  const double v = root.number(key);
+  const double v = root.numberIn(key, 0.0, 2000.0);
   if (v < 0.0 || (!allow_zero && v == 0.0))
     root.child(key).fail(allow_zero ? "must not be negative" : "must be positive");
   return v;

@@ -9,16 +9,17 @@ namespace aramis {
 
 namespace {
 
-double positive(const JsonReader& node, const std::string& key) {
-  const double v = node.number(key);
+// Positive and at most `hi` (docs/formats/phantom.md, the ranges).
+double positive(const JsonReader& node, const std::string& key, double hi) {
+  const double v = node.numberIn(key, 0.0, hi);
   if (v <= 0.0) node.child(key).fail("must be positive");
   return v;
 }
 
 kin::JointLimits parseLimits(const JsonReader& joint) {
   kin::JointLimits l;
-  l.min_rad = kin::deg2rad(joint.number("min"));
-  l.max_rad = kin::deg2rad(joint.number("max"));
+  l.min_rad = kin::deg2rad(joint.numberIn("min", -360.0, 360.0));
+  l.max_rad = kin::deg2rad(joint.numberIn("max", -360.0, 360.0));
   if (l.min_rad >= l.max_rad) joint.fail("min must be below max");
   return l;
 }
@@ -30,18 +31,16 @@ kin::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file) {
   root.expectSchema("aramis.phantom/1");
   kin::PhantomGeometry g;
   const JsonReader lengths = root.child("lengths_mm");
-  g.l1_mm = positive(lengths, "l1");
-  g.l2_mm = positive(lengths, "l2");
-  g.l3_mm = lengths.number("l3");
-  if (g.l3_mm < 0.0) lengths.child("l3").fail("must not be negative");
+  g.l1_mm = positive(lengths, "l1", 2000.0);
+  g.l2_mm = positive(lengths, "l2", 2000.0);
+  g.l3_mm = lengths.numberIn("l3", 0.0, 2000.0);
   const JsonReader joints = root.child("joints");
   if (joints.size() != kin::kPhantomArmDof) joints.fail("expected 3 joints (q1, q2, q3)");
   for (std::size_t i = 0; i < g.limits.size(); ++i) g.limits[i] = parseLimits(joints.element(i));
   g.upside_down = root.boolean("upside_down");
-  g.max_force_n = positive(root, "max_force_n");
-  g.singularity_radius_mm = root.number("singularity_radius_mm");
-  if (g.singularity_radius_mm < 0.0) root.child("singularity_radius_mm").fail("must not be negative");
-  if (root.has("servo_rate_hz")) g.servo_rate_hz = positive(root, "servo_rate_hz");
+  g.max_force_n = positive(root, "max_force_n", 100.0);
+  g.singularity_radius_mm = root.numberIn("singularity_radius_mm", 0.0, 1000.0);
+  if (root.has("servo_rate_hz")) g.servo_rate_hz = root.numberIn("servo_rate_hz", 1.0, 10000.0);
   try {
     const kin::PhantomKinematics check(g);
   } catch (const std::invalid_argument& e) {

@@ -1,5 +1,6 @@
 #include "aramis/model/setup.hpp"
 
+#include <cmath>
 #include <set>
 
 #include "aramis/model/json_reader.hpp"
@@ -8,8 +9,13 @@ namespace aramis {
 
 namespace {
 
+// Positions and extents in mm: within 10 m of the basis origin (docs/formats/setup.md).
+constexpr double kRoomMm = 1e4;
+
 kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
   const auto v = j.numbers<3>(key);
+  for (double x : v)
+    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
   return {v[0], v[1], v[2]};
 }
 
@@ -46,7 +52,7 @@ Track parseTrack(const JsonReader& j) {
   if (j.has("calibration")) t.mounting.displacement = parseFrame(j.child("calibration"), "position");
   if (j.has("excentricity")) {
     const JsonReader e = j.child("excentricity");
-    t.excentricity = {e.number("dx", 0.0), e.number("dy", 0.0)};
+    t.excentricity = {e.numberIn("dx", 0.0, -500.0, 500.0), e.numberIn("dy", 0.0, -500.0, 500.0)};
   }
   t.home = j.has("home") ? parseJointsDeg(j, "home") : t.robot.home;
   if (const std::string v = t.robot.chain.limitViolation(t.home); !v.empty()) j.child("home").fail(v);
