@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 namespace aramis::traj {
 
@@ -72,6 +73,15 @@ Problem SegmentVerdict::problem() const {
 }
 
 std::string SegmentVerdict::message() const {
+  std::string text = ownMessage();
+  if (induced && !text.empty())
+    text += "; alone between its own key-frames (at rest at both) it passes: the spline's tangents come from segment " +
+            std::to_string(induced_by) + ".." + std::to_string(induced_by + 1) +
+            ", which fails even alone, so change that one first";
+  return text;
+}
+
+std::string SegmentVerdict::ownMessage() const {
   const std::string where = "track " + std::to_string(track) + " (" + track_name + ") segment " +
                             std::to_string(segment) + ".." + std::to_string(segment + 1) + " (" + fixed(t0, 3) +
                             " s to " + fixed(t1, 3) + " s)";
@@ -128,7 +138,7 @@ std::vector<std::string> PlanCheck::problems() const {
   // Earliest first, but a segment that is only too fast because of its neighbour after the others: the first
   // line is then always one that says what to change.
   const auto follower = [](const SegmentVerdict* v) {
-    return v->problem() == Problem::TooFast && v->time_helps && v->extra_time_s <= 0.0;
+    return v->induced || (v->problem() == Problem::TooFast && v->time_helps && v->extra_time_s <= 0.0);
   };
   std::stable_sort(bad.begin(), bad.end(), [&](auto* a, auto* b) {
     if (follower(a) != follower(b)) return !follower(a);
@@ -159,7 +169,7 @@ double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
 }
 
 PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, const Track& track,
-                                                   const std::vector<double>& times) const {
+                                                   const std::vector<double>& times, const kin::ArmJoints* seed) const {
   TrackPass pass{KeyFrameTrajectory(plan, config_.interpolation), {}, {}, {}, {}, {}};
   const kin::ArmKinematics arm = track.kinematics();
   pass.poses.reserve(times.size());
@@ -167,7 +177,7 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
   pass.solved.reserve(times.size());
   pass.first_failure.assign(plan.segments(), -1);
   pass.failure_reason.resize(plan.segments());
-  kin::ArmJoints current{track.home, {}};
+  kin::ArmJoints current = seed ? *seed : kin::ArmJoints{track.home, {}};
   for (std::size_t k = 0; k < times.size(); ++k) {
     pass.poses.push_back(pass.trajectory.at(times[k]));
     if (!track.instrument.has_wrist) alignWithPort(pass.poses.back(), track.port_mm);
@@ -321,6 +331,59 @@ void PlanChecker::suggestTimes(const KeyFramePlan& plan, const Track& track, dou
   }
 }
 
+SegmentVerdict PlanChecker::alone(const KeyFramePlan& plan, std::size_t segment, const Track& track,
+                                  const std::vector<double>& times, const TrackPass& pass) const {
+  KeyFramePlan own = plan;
+  own.mode = Mode::Stop;
+  own.keyframes = {plan.keyframes[segment], plan.keyframes[segment + 1]};
+  std::vector<double> inside;
+  std::size_t first = times.size();
+  for (std::size_t k = 0; k < times.size(); ++k)
+    if (times[k] >= own.startTime() - 1e-12 && times[k] <= own.endTime() + 1e-12) {
+      if (first == times.size()) first = k;
+      inside.push_back(times[k]);
+    }
+  SegmentVerdict v;
+  if (inside.size() < 2) return v;
+  // The posture the plan holds just before the segment: the IK branch the segment really starts on.
+  const kin::ArmJoints* seed = first > 0 ? &pass.joints[first - 1] : nullptr;
+  const TrackPass own_pass = kinematicsPass(own, track, inside, seed);
+  v.reachable = own_pass.first_failure[0] < 0;
+  speedPass(track, own_pass, inside, &v);
+  return v;
+}
+
+void PlanChecker::markInduced(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+                              const TrackPass& pass, SegmentVerdict* verdicts) const {
+  const std::size_t n = plan.segments();
+  if (plan.interpolation != Interpolation::Spline || plan.mode != Mode::NonStop || n < 2) return;
+  const auto ownFault = [](const SegmentVerdict& v) { return !v.reachable || (v.tooFast() && !v.time_helps); };
+  std::vector<std::optional<SegmentVerdict>> single(n);
+  const auto by_itself = [&](std::size_t i) -> const SegmentVerdict& {
+    if (!single[i]) single[i] = alone(plan, i, track, times, pass);
+    return *single[i];
+  };
+  // Alone a segment rests at both key-frames, so it is slower than in the plan: a joint that jumps (3x its
+  // limit) is its own fault, mere speed is not.
+  const auto failsAlone = [&](std::size_t i) {
+    const SegmentVerdict& w = by_itself(i);
+    return !w.reachable || w.peak_speed_ratio > 3.0;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!ownFault(verdicts[i])) continue;
+    const SegmentVerdict& w = by_itself(i);
+    if (!w.reachable || w.peak_speed_ratio > 1.0) continue;
+    std::size_t culprit = n;
+    for (const std::size_t j : {i - 1, i + 1})  // i - 1 wraps past n for i == 0
+      if (j < n && failsAlone(j) &&
+          (culprit == n || by_itself(j).peak_speed_ratio > by_itself(culprit).peak_speed_ratio))
+        culprit = j;
+    if (culprit == n) continue;
+    verdicts[i].induced = true;
+    verdicts[i].induced_by = culprit;
+  }
+}
+
 PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
   if (program.plans.empty()) throw ConfigError("key-frame program: no plan");
   const double robot_cycle = robotCycle(program);
@@ -359,6 +422,7 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
     }
     speedPass(track, pass, out.times, out.segments.data() + first);
     suggestTimes(plan, track, program.startTime(), cycle_s, out.segments.data() + first);
+    markInduced(plan, track, out.times, pass, out.segments.data() + first);
     TrackSamples ts;
     ts.track = plan.track;
     ts.planned = true;

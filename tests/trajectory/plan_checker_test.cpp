@@ -190,6 +190,69 @@ TEST(PlanChecker, UnreachablePlanIsRefused) {
   }
 }
 
+// Four key-frames of the right track: 0 -> 1 a slow move, 1 -> 2 a turn of `turn_deg` about `axis` (frame V) in
+// `turn_s`, 2 -> 3 a slow move holding the turned orientation. Positions near the documented example pose.
+KeyFramePlan turnPlan(test::Random& rnd, Interpolation in, double turn_deg, const kin::Vector3& axis, double turn_s) {
+  const kin::Quaternion q0 = kin::Quaternion(0.254, 0.475, -0.398, -0.743).normalized();
+  const kin::Quaternion q1 = q0 * kin::Quaternion(Eigen::AngleAxisd(kin::deg2rad(turn_deg), axis.normalized()));
+  const auto at = [&](double x, double y, double z) {
+    return kin::Vector3(x + rnd.uniform(-3, 3), y + rnd.uniform(-3, 3), z + rnd.uniform(-3, 3));
+  };
+  KeyFramePlan plan;
+  plan.track = 1;
+  plan.interpolation = in;
+  plan.mode = Mode::NonStop;
+  plan.keyframes = {{0.0, {at(20, 1050, 0), q0}, 0.0, {}},
+                    {1.5, {at(30, 1040, 20), q0}, 0.0, {}},
+                    {1.5 + turn_s, {at(32, 1040, 20), q1}, 0.0, {}},
+                    {3.0 + turn_s, {at(40, 1045, 10), q1}, 0.0, {}}};
+  return plan;
+}
+
+// A segment that turns the jaws too fast for its time bends its neighbours through the spline's shared tangents:
+// the neighbours then fail too (here: unreachable, or a jump of the roll), though each passes between its own
+// key-frames. The first problem reported is the segment that fails even alone, and the neighbours' messages say
+// where their problem comes from. Straight segments are never induced, and an induced problem always points at a
+// failing neighbour.
+TEST(PlanChecker, AProblemTheNeighboursSplineTangentsCauseIsBlamedOnTheNeighbour) {
+  PlanChecker checker = makeChecker();
+  test::Random rnd(85);
+  int induced = 0;
+  for (int c = 0; c < 8; ++c) {
+    const kin::Vector3 axis = c % 2 ? kin::Vector3::UnitX() : kin::Vector3::UnitZ();
+    const double deg = c % 2 ? 180.0 : 90.0;
+    const double turn_s = rnd.uniform(0.03, 0.08);
+    const PlanCheck check = checker.check(single(turnPlan(rnd, Interpolation::Spline, deg, axis, turn_s)));
+    ASSERT_FALSE(check.ok());
+    ASSERT_FALSE(check.segments[1].ok()) << allProblems(check);
+    EXPECT_FALSE(check.segments[1].induced);
+    EXPECT_NE(check.problems().front().find("segment 1..2"), std::string::npos) << allProblems(check);
+    for (const std::size_t s : {std::size_t{0}, std::size_t{2}}) {
+      const SegmentVerdict& v = check.segments[s];
+      if (v.ok()) continue;
+      EXPECT_TRUE(v.induced) << allProblems(check);
+      EXPECT_EQ(v.induced_by, 1U);
+      EXPECT_NE(v.message().find("come from segment 1..2"), std::string::npos) << v.message();
+      ++induced;
+    }
+    // Straight lines and slerp: every segment stands alone, nothing is induced.
+    const PlanCheck linear = checker.check(single(turnPlan(rnd, Interpolation::Linear, deg, axis, turn_s)));
+    for (const SegmentVerdict& v : linear.segments) EXPECT_FALSE(v.induced) << allProblems(linear);
+    // Three seconds for the turn: whatever is still wrong, an induced problem always points at a neighbour that
+    // fails and is not itself induced.
+    const PlanCheck slow = checker.check(single(turnPlan(rnd, Interpolation::Spline, deg, axis, 3.0)));
+    for (std::size_t s = 0; s < slow.segments.size(); ++s) {
+      const SegmentVerdict& v = slow.segments[s];
+      if (!v.induced) continue;
+      ASSERT_LT(v.induced_by, slow.segments.size());
+      EXPECT_EQ(std::max(s, v.induced_by) - std::min(s, v.induced_by), 1U);
+      EXPECT_FALSE(slow.segments[v.induced_by].ok()) << allProblems(slow);
+      EXPECT_FALSE(slow.segments[v.induced_by].induced) << allProblems(slow);
+    }
+  }
+  EXPECT_GT(induced, 0) << "no case made a neighbour fail: the test does not exercise the rule";
+}
+
 TEST(PlanChecker, CycleAndTracksAreChecked) {
   const aramis::SetUp& setup = defaultSetUp();
   PlanChecker checker = makeChecker();

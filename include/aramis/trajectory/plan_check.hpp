@@ -45,6 +45,12 @@ struct SegmentVerdict {
   // false: the peak does not fall with more time (a joint jumps: singularity or posture change); the key-frames
   // must move instead.
   bool time_helps = true;
+  // Non-stop spline plans: a key-frame's tangent comes from both segments beside it, so a segment whose own
+  // key-frames move or turn too fast bends its neighbours too. A segment that is unreachable or too fast
+  // (without help from more time) here but passes between its own key-frames alone (stop mode) while the
+  // neighbour named here fails alone is that neighbour's doing: `induced` and the neighbour's index.
+  bool induced = false;
+  std::size_t induced_by = 0;
 
   bool tooFast() const { return peak_speed_ratio > 1.0; }
   Problem problem() const;  // the most serious one: unreachable, then collision, then speed
@@ -52,6 +58,7 @@ struct SegmentVerdict {
   double duration() const { return t1 - t0; }
   // One line for the user: which segment, what is wrong and what to change (empty when ok).
   std::string message() const;
+  std::string ownMessage() const;  // message() without the note on an induced problem
 };
 
 struct TrackSamples {

@@ -28,7 +28,9 @@ class PlanChecker {
 
  private:
   struct TrackPass;
-  TrackPass kinematicsPass(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times) const;
+  // IK of every sample, each seeded by the last solved one (the first by `seed`, default the home posture).
+  TrackPass kinematicsPass(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+                           const kin::ArmJoints* seed = nullptr) const;
   // Peak speed ratio per segment into verdicts[first .. first + segments).
   void speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
                  SegmentVerdict* verdicts) const;
@@ -36,6 +38,12 @@ class PlanChecker {
   // The extra time of every too-fast segment of one track (verdicts[0 .. plan.segments())).
   void suggestTimes(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
                     SegmentVerdict* verdicts) const;
+  // SegmentVerdict::induced for the segments of one track whose problem is a neighbour's doing.
+  void markInduced(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+                   const TrackPass& pass, SegmentVerdict* verdicts) const;
+  // One segment between its own two key-frames, at rest at both, from the posture the plan has at its start.
+  SegmentVerdict alone(const KeyFramePlan& plan, std::size_t segment, const Track& track,
+                       const std::vector<double>& times, const TrackPass& pass) const;
 
   SetUp setup_;
   PlanningConfig config_;
