@@ -8,8 +8,13 @@ namespace aramis {
 
 namespace {
 
+// Positions and extents in mm, within 10 m of the basis origin (docs/formats/scene.md).
+constexpr double kRoomMm = 1e4;
+
 kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
   const auto v = j.numbers<3>(key);
+  for (double x : v)
+    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
   return {v[0], v[1], v[2]};
 }
 
@@ -24,6 +29,8 @@ SceneTrackState parseTrack(const JsonReader& j, int id) {
   SceneTrackState s;
   s.id = id;
   const auto p = j.numbers<7>("pose");
+  for (std::size_t i = 0; i < 3; ++i)
+    if (!(std::abs(p[i]) <= kRoomMm)) j.child("pose").fail("x, y, z must lie within +-10000 mm");
   const double norm = std::sqrt(p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]);
   if (std::abs(norm - 1.0) > 1e-3)
     j.child("pose").fail("quaternion qw,qx,qy,qz is not a unit quaternion (length " + std::to_string(norm) + ")");
@@ -41,7 +48,7 @@ SceneObstacle parseObstacle(const JsonReader& j) {
   o.center_mm = vec3(j, "center");
   if (type == "sphere") {
     o.type = SceneObstacle::Type::Sphere;
-    o.radius_mm = j.number("radius");
+    o.radius_mm = j.numberIn("radius", 0.0, kRoomMm);
     if (!(o.radius_mm > 0.0)) j.child("radius").fail("radius must be positive");
   } else if (type == "box") {
     o.type = SceneObstacle::Type::Box;

@@ -21,6 +21,7 @@
 #include "aramis/model/instrument_description.hpp"
 #include "aramis/model/phantom_description.hpp"
 #include "aramis/model/robot_description.hpp"
+#include "aramis/model/scene.hpp"
 #include "aramis/model/setup.hpp"
 
 namespace aramis {
@@ -125,6 +126,15 @@ TEST_F(ConfigRanges, SetUpAndItsLinks) {
                 {"/links/force/period_ms", 1e-9, "period_ms"},
                 {"/links/force/rate_hz", 1e9, "rate_hz"},
                 {"/links/force/silence_ms", 0, "silence_ms"}});
+}
+
+TEST_F(ConfigRanges, Scene) {
+  expectRanges(readJson(fs::path(ARAMIS_TEST_DATA_DIR) / "scenes" / "knot_default.json"), "scene.json",
+               [](const fs::path& f) { (void)Scene::load(f); },
+               {{"/tracks/1/pose/0", 1e6, "pose"},
+                {"/obstacles/0/radius", 1e7, "radius"},
+                {"/obstacles/0/center/2", -1e9, "center"},
+                {"/obstacles/1/half/0", 1e5, "half"}});
 }
 
 TEST_F(ConfigRanges, KukaLinkAndAmplifiers) {
