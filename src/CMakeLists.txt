@@ -1,7 +1,7 @@
 # ---- aramis_core: headless models and algorithms (no Qt widgets, no Coin) ----
 # Each layer folder lists its own sources in sources.cmake (appended to ARAMIS_CORE_SOURCES).
 set(ARAMIS_CORE_SOURCES)
-foreach(layer io model kinematics collision hal teleop storage sim control fluid skill trajectory)
+foreach(layer io model kinematics collision hal teleop storage sim control fluid skill trajectory study)
   include(${CMAKE_CURRENT_SOURCE_DIR}/${layer}/sources.cmake)
 endforeach()
 add_library(aramis_core STATIC ${ARAMIS_CORE_SOURCES})

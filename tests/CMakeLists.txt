@@ -58,6 +58,7 @@ add_subdirectory(devices)
 add_subdirectory(hal)
 add_subdirectory(fluid)
 add_subdirectory(skill)
+add_subdirectory(study)
 
 # The test programs of the threaded layers and the processes they start: the ThreadSanitizer stage of
 # tools/dev.sh builds only this target (its ctest selects the same labels), not the whole tree.

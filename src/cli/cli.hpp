@@ -77,5 +77,6 @@ long long replyTimeoutMs(const Args& args);
 Command vobsCommand();
 Command skillCommand();
 Command keyframesCommand();
+Command studyCommand();
 
 }  // namespace aramis::cli

@@ -29,6 +29,7 @@ const std::vector<Command>& commands() {
       rtBenchCommand(),
       skillCommand(),
       keyframesCommand(),
+      studyCommand(),
   };
   // clang-format on
   return all;

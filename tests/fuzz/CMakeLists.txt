@@ -12,6 +12,7 @@ endif()
 get_filename_component(ARAMIS_ROOT "${CMAKE_CURRENT_SOURCE_DIR}/../.." ABSOLUTE)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(nlohmann_json REQUIRED)
+find_package(GSL REQUIRED)
 
 set(sanitize -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
 add_library(aramis_fuzz_readers STATIC
@@ -19,6 +20,9 @@ add_library(aramis_fuzz_readers STATIC
   ${ARAMIS_ROOT}/src/io/csv.cpp
   ${ARAMIS_ROOT}/src/io/trajectory_csv.cpp
   ${ARAMIS_ROOT}/src/io/master_script.cpp
+  ${ARAMIS_ROOT}/src/io/utf8.cpp
+  ${ARAMIS_ROOT}/src/study/measures.cpp
+  ${ARAMIS_ROOT}/src/study/statistics.cpp
   ${ARAMIS_ROOT}/src/skill/jigsaws.cpp
   ${ARAMIS_ROOT}/src/skill/task.cpp
   ${ARAMIS_ROOT}/src/skill/task_expand.cpp
@@ -35,7 +39,7 @@ list(REMOVE_ITEM model_sources ${ARAMIS_ROOT}/src/model/json_reader.cpp)
 target_sources(aramis_fuzz_readers PRIVATE ${model_sources})
 target_include_directories(aramis_fuzz_readers PUBLIC ${ARAMIS_ROOT}/include)
 target_compile_definitions(aramis_fuzz_readers PRIVATE ARAMIS_SOURCE_DATA_DIR="${ARAMIS_ROOT}")
-target_link_libraries(aramis_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json)
+target_link_libraries(aramis_fuzz_readers PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json GSL::gsl)
 target_compile_options(aramis_fuzz_readers PUBLIC -O1 -g1 ${sanitize})
 
 foreach(name json csv protocols)

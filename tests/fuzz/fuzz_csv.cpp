@@ -1,5 +1,5 @@
-// The CSV readers: format-1 trajectories, master-console scripts, JIGSAWS kinematics. Anything but a CsvError
-// escaping is a finding.
+// The CSV readers: format-1 trajectories, master-console scripts, JIGSAWS kinematics, study measures (read and
+// their statistics computed and written as JSON). Anything but a CsvError escaping is a finding.
 #include <cstddef>
 #include <cstdint>
 
@@ -8,6 +8,7 @@
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/skill/jigsaws.hpp"
+#include "aramis/study/measures.hpp"
 #include "fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -24,6 +25,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     (void)aramis::skill::importJigsaws(file, aramis::skill::JigsawsOptions{});
   } catch (const aramis::io::CsvError&) {
   } catch (const aramis::ConfigError&) {
+  }
+  try {
+    (void)aramis::study::studyStats(aramis::study::readMeasuresCsv(file)).dump();
+  } catch (const aramis::io::CsvError&) {
   }
   return 0;
 }

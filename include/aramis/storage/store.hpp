@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/io/utf8.hpp"
 #include "aramis/storage/store_error.hpp"
 #include "aramis/storage/store_url.hpp"
 
@@ -38,10 +39,9 @@ struct KeyframePlanRecord {
 
 // ---- knowledge base ----
 enum class PrimitiveType { kLinear, k2d, kForce, kSync };
-// Names in the store are UTF-8 (both back ends store utf8mb4 text): the offset of the first byte that is not
-// part of a well-formed, non-NUL UTF-8 sequence, or s.size() when there is none.
-std::size_t firstInvalidUtf8(const std::string& s);
-bool validUtf8(const std::string& s);
+// Names in the store are UTF-8 (both back ends store utf8mb4 text): io/utf8.hpp checks them.
+using io::firstInvalidUtf8;
+using io::validUtf8;
 const char* primitiveTypeName(PrimitiveType type);          // "linear", "2d", "force", "sync"
 PrimitiveType parsePrimitiveType(const std::string& name);  // throws StoreError(kBadInput)
 
