@@ -1,6 +1,7 @@
 #include "aramis/control/teleop_link.hpp"
 
 #include "aramis/control/simulated_setup.hpp"
+#include "aramis/kinematics/trocar.hpp"
 #include "aramis/teleop/script_player.hpp"
 
 namespace aramis::control {
@@ -80,8 +81,25 @@ const teleop::TeleopOutput& TeleopLink::command(const teleop::TeleopOutput& out)
   if (out.t_s >= run_from_s_ - 1e-9 && out.t_s + 1e-9 >= next_row_s_) {
     next_row_s_ = out.t_s + run_every_s_ - 1e-9;
     teleop::appendToRecording(*done, run_);
+    if (forces_) addMeasuredForces(*done);
   }
   return *done;
+}
+
+// The rows just appended get each instrument's measured force (times its feedback gain, as the store's samples
+// have it), turned from the gauge frame G into the basis frame as format 1 has it: f_0 = basis_R_G f_G.
+void TeleopLink::addMeasuredForces(const teleop::TeleopOutput& done) {
+  for (std::size_t i = 0; i < done.tracks.size(); ++i) {
+    const teleop::TrackCommand& tc = done.tracks[i];
+    const int id = static_cast<int>(i) + 1;
+    if (!tc.present || run_.tracks[id].empty()) continue;
+    const ForceSample f = unit_->force(id);
+    const kin::ArmKinematics& arm = kinematics_.at(id);
+    const kin::Matrix3 basis_r_gauge =
+        arm.trocar().instrumentFrames(arm.flangePose(tc.joints.robot), tc.joints.instrument)[0].linear();
+    run_.tracks[id].back().force =
+        kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+  }
 }
 
 void TeleopLink::stop() {

@@ -223,3 +223,42 @@ TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(cliStderr().find(":3: column 'button'"), std::string::npos) << cliStderr();
 }
+
+// --measure-forces: RUN.csv carries each instrument's measured force as format 1 has it (basis frame), the same
+// force the store's samples hold (gauge frame, times the feedback gain): a constant simulated contact force of
+// (1, 2, 3) N reaches RUN.csv with its magnitude once the feedback gain has faded in (250 ms), on the three
+// instruments with gauges (simulators.instruments [1, 2, 3]) and not on the camera; without the flag RUN.csv
+// has no force.
+TEST(TeleopCli, MeasuredForcesReachRunCsvInTheBasisFrame) {
+  const auto script = temp("force.csv"), run = temp("force_run.csv"), db = temp("force.db");
+  std::filesystem::remove(db);
+  writeScript(script, 1.5);
+  const auto r = runCli("teleop --script " + script.string() + " --setup default --out " + run.string() +
+                        " --measure-forces --force-profile constant:1,2,3 --db sqlite:" + db.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  const double magnitude = std::sqrt(1.0 + 4.0 + 9.0);
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  const auto store = aramis::storage::openStore("sqlite:" + db.string());
+  const auto session = store->listSessions().at(0).id;
+  for (int track = 1; track <= 4; ++track) {
+    const auto& rows = rec.tracks.at(track);
+    const auto samples = store->loadSamples(session, track);
+    ASSERT_FALSE(samples.empty());
+    const auto& last = samples.back();
+    const double stored =
+        std::sqrt(last.force[0] * last.force[0] + last.force[1] * last.force[1] + last.force[2] * last.force[2]);
+    const double written = rows.back().force.norm();
+    if (track == 4) {
+      EXPECT_EQ(written, 0.0) << "the camera has no gauge";
+      continue;
+    }
+    EXPECT_NEAR(written, magnitude, 0.01) << "track " << track;  // the amplifier's 16-bit steps
+    EXPECT_NEAR(written, stored, 0.01) << "track " << track << ": RUN.csv and the store agree";
+    // The basis frame, not the gauge frame: the instruments stand at angles, so the components differ from (1,2,3).
+    EXPECT_GT((rows.back().force - Eigen::Vector3d(1, 2, 3)).norm(), 0.1) << "track " << track;
+  }
+  const auto plain = runCli("teleop --script " + script.string() + " --setup default --out " + run.string());
+  ASSERT_EQ(plain.code, 0) << cliStderr();
+  for (const auto& [track, rows] : aramis::io::readTrajectoryCsv(run).tracks)
+    for (const auto& s : rows) ASSERT_EQ(s.force.norm(), 0.0) << "track " << track;
+}

@@ -73,6 +73,7 @@ class TeleopLink {
 
  private:
   void bindKinematics();
+  void addMeasuredForces(const teleop::TeleopOutput& done);
 
   std::unique_ptr<LinkSettings> links_;  // owned unit only
   std::unique_ptr<ControlUnit> owned_;
