@@ -4,6 +4,7 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <chrono>
 #include <cmath>
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
@@ -52,8 +54,83 @@ int runImport(const Args& args) {
   return kExitOk;
 }
 
+// The annotation channels of a sample that comment lines carry (they change rarely; format 1 has no column).
+struct Channel {
+  const char* name;
+  long long (*of)(const storage::SampleRow&);
+};
+const Channel kChannels[] = {
+    {"activity", [](const storage::SampleRow& s) { return static_cast<long long>(s.activity); }},
+    {"pedals", [](const storage::SampleRow& s) { return static_cast<long long>(s.pedals); }},
+    {"switches", [](const storage::SampleRow& s) { return static_cast<long long>(s.switches); }},
+};
+
+std::string sessionComment(const storage::SessionInfo& s) {
+  json meta = {{"name", s.name},       {"setup", s.setup},
+               {"program", s.program}, {"operator", s.operator_name},
+               {"started", s.started}, {"ended", s.ended ? json(*s.ended) : json(nullptr)}};
+  return "# aramis session " + std::to_string(s.id) + ": " + meta.dump() + "\n";
+}
+
+// One comment line per change of each annotation channel (and its first value), then one per event.
+std::string annotationComments(const std::map<int, std::vector<storage::SampleRow>>& samples,
+                               const std::vector<storage::EventRecord>& events) {
+  std::string text;
+  for (const Channel& c : kChannels)
+    for (const auto& [track, rows] : samples)
+      for (std::size_t i = 0; i < rows.size(); ++i)
+        if (i == 0 || c.of(rows[i]) != c.of(rows[i - 1]))
+          text += std::string("# ") + c.name + " track=" + std::to_string(track) + " t=" + io::formatNumber(rows[i].t) +
+                  " value=" + std::to_string(c.of(rows[i])) + "\n";
+  for (const storage::EventRecord& e : events)
+    text += "# event track=" + std::to_string(e.track) + " t=" + io::formatNumber(e.t) + " kind=" + e.kind +
+            " data=" + e.data_json + "\n";
+  return text;
+}
+
+io::TrajectorySample formatOneSample(const storage::SampleRow& s) {
+  io::TrajectorySample out;
+  out.t = s.t;
+  out.position = {s.pose[0], s.pose[1], s.pose[2]};
+  out.orientation = kin::Quaternion(s.pose[3], s.pose[4], s.pose[5], s.pose[6]);
+  out.grip = s.grip;
+  out.force = {s.force[0], s.force[1], s.force[2]};
+  return out;
+}
+
+// db export --session: every recorded sample in format 1 (t since the session start), the session and its
+// annotations (activity, pedals, switches, events) as comment lines that readers skip (docs/storage.md).
+int runExportSession(const Args& args) {
+  const long long id = args.integer("session", 0, 1, std::numeric_limits<storage::Id>::max());
+  const std::string out = args.require("out");
+  auto store = storage::openStore(dbUrl(args));
+  const std::vector<storage::SessionInfo> sessions = store->listSessions();
+  const auto session = std::find_if(sessions.begin(), sessions.end(), [&](const auto& s) { return s.id == id; });
+  if (session == sessions.end()) throw UsageError("--session " + std::to_string(id) + ": no such session in the store");
+  std::map<int, std::vector<storage::SampleRow>> samples;
+  io::Recording recording;
+  for (int track = 1; track <= 16; ++track) {  // the recorder's tracks (record-bench: up to 16)
+    std::vector<storage::SampleRow> rows = store->loadSamples(session->id, track);
+    if (rows.empty()) continue;
+    if (track > io::kMaxTrack)
+      throw UsageError("--session " + std::to_string(id) + ": track " + std::to_string(track) +
+                       " has samples, and format 1 has tracks 1..4 only (nothing written)");
+    for (const storage::SampleRow& s : rows) recording.tracks[track].push_back(formatOneSample(s));
+    samples.emplace(track, std::move(rows));
+  }
+  io::AtomicFile file(out);
+  const std::string comments = sessionComment(*session) + annotationComments(samples, store->loadEvents(session->id));
+  if (std::fputs(comments.c_str(), file.handle()) < 0 || !io::writeTrajectoryCsv(file.handle(), recording))
+    throw io::OutputError(out + ": write failed");
+  file.commit();
+  printJson({{"session", session->id}, {"rows", recording.rowCount()}, {"out", out}});
+  return kExitOk;
+}
+
 int runExport(const Args& args) {
-  if (!args.get("trajectory")) throw UsageError("db export needs --trajectory ID (a positive integer)");
+  if (args.get("session") && args.get("trajectory")) throw UsageError("db export: --trajectory or --session, not both");
+  if (args.get("session")) return runExportSession(args);
+  if (!args.get("trajectory")) throw UsageError("db export needs --trajectory ID or --session ID (a positive integer)");
   const long long id = args.integer("trajectory", 0, 1, std::numeric_limits<storage::Id>::max());
   const std::string out = args.require("out");
   auto store = storage::openStore(dbUrl(args));
@@ -204,27 +281,31 @@ int storeExitCode(const StoreError& e) {
 }
 
 Command dbCommand() {
-  return {"db",
-          "recording and knowledge-base store: import, export, list, record-bench",
-          "usage: aramis-cli db import --db URL DEMO.csv [--name NAME]\n"
-          "       aramis-cli db export --db URL --trajectory ID --out OUT.csv\n"
-          "       aramis-cli db list --db URL sessions|trajectories|knowledge|plans\n"
-          "       aramis-cli db record-bench --db URL --rate HZ --tracks N --seconds S\n"
-          "                                  [--spool FILE] [--batch ROWS] [--drain-timeout S] [--name NAME]\n\n"
-          "URL: sqlite:PATH or mysql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (password also from\n"
-          "ARAMIS_DB_PASSWORD; never printed). The schema is created or migrated on open.\n"
-          "import: reads a format-1 CSV whole (malformed: exit 2, nothing imported), stores it in one\n"
-          "  transaction, prints {\"trajectory\":ID,\"rows\":N}. NAME defaults to the file's stem.\n"
-          "export: writes the trajectory back in format 1 (atomically), prints {\"trajectory\":ID,\"rows\":N,...}.\n"
-          "list: one JSON object with the listing.\n"
-          "record-bench: drives the real recorder with N synthetic 1-kHz-style tracks for S seconds, keeps\n"
-          "  going while the server is down (local spool, reconnects), prints\n"
-          "  {\"generated\":G,\"stored\":K,\"lost\":G-K,\"max_queue\":Q,\"reconnects\":R,\"session\":ID}; exit 0 when\n"
-          "  nothing was lost, 5 otherwise (the reason on stderr).\n"
-          "Exit codes: 2 bad arguments, input, URL, credentials or schema; 5 server unreachable.\n",
-          {"db", "name", "trajectory", "out", "rate", "tracks", "seconds", "spool", "batch", "drain-timeout"},
-          {},
-          runDb};
+  return {
+      "db",
+      "recording and knowledge-base store: import, export, list, record-bench",
+      "usage: aramis-cli db import --db URL DEMO.csv [--name NAME]\n"
+      "       aramis-cli db export --db URL --trajectory ID|--session ID --out OUT.csv\n"
+      "       aramis-cli db list --db URL sessions|trajectories|knowledge|plans\n"
+      "       aramis-cli db record-bench --db URL --rate HZ --tracks N --seconds S\n"
+      "                                  [--spool FILE] [--batch ROWS] [--drain-timeout S] [--name NAME]\n\n"
+      "URL: sqlite:PATH or mysql://USER[:PASSWORD]@HOST[:PORT]/DATABASE (password also from\n"
+      "ARAMIS_DB_PASSWORD; never printed). The schema is created or migrated on open.\n"
+      "import: reads a format-1 CSV whole (malformed: exit 2, nothing imported), stores it in one\n"
+      "  transaction, prints {\"trajectory\":ID,\"rows\":N}. NAME defaults to the file's stem.\n"
+      "export: writes the trajectory back in format 1 (atomically), prints {\"trajectory\":ID,\"rows\":N,...}.\n"
+      "  --session: every recorded sample of the session in format 1 (t since its start, forces as recorded),\n"
+      "  the session and its annotations (activity, pedals, switches, events) as '#' comment lines; prints\n"
+      "  {\"session\":ID,\"rows\":N,\"out\":...}.\n"
+      "list: one JSON object with the listing.\n"
+      "record-bench: drives the real recorder with N synthetic 1-kHz-style tracks for S seconds, keeps\n"
+      "  going while the server is down (local spool, reconnects), prints\n"
+      "  {\"generated\":G,\"stored\":K,\"lost\":G-K,\"max_queue\":Q,\"reconnects\":R,\"session\":ID}; exit 0 when\n"
+      "  nothing was lost, 5 otherwise (the reason on stderr).\n"
+      "Exit codes: 2 bad arguments, input, URL, credentials or schema; 5 server unreachable.\n",
+      {"db", "name", "trajectory", "session", "out", "rate", "tracks", "seconds", "spool", "batch", "drain-timeout"},
+      {},
+      runDb};
 }
 
 }  // namespace aramis::cli

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "aramis/hal/posix_io.hpp"
+#include "aramis/kinematics/trocar.hpp"
 
 namespace aramis::control {
 
@@ -353,8 +354,14 @@ void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t
   const kin::Vector3& p = tip.translation();
   const double pose[7] = {p.x(), p.y(), p.z(), r.w(), r.x(), r.y(), r.z()};
   std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
+  // The force as format 1 has it: basis frame, f_0 = basis_R_G f_G (instrument frame after the roll), times the
+  // feedback gain.
   const ForceSample f = force(s.track);
-  for (std::size_t i = 0; i < 3; ++i) row.force[i] = f.force_N[i] * f.gain;
+  const kin::Matrix3 basis_r_gauge =
+      s.kinematics->trocar().instrumentFrames(s.kinematics->flangePose(q.robot), q.instrument)[0].linear();
+  const kin::Vector3 f0 =
+      kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+  for (int i = 0; i < 3; ++i) row.force[i] = f0[i];
   row.switches = (f.valid ? 1U : 0U) | (estop_.load(std::memory_order_relaxed) ? 4U : 0U);
   row.activity = activity_.load(std::memory_order_relaxed);
   row.grip = s.grip.load(std::memory_order_relaxed);

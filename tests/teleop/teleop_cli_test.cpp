@@ -262,3 +262,78 @@ TEST(TeleopCli, MeasuredForcesReachRunCsvInTheBasisFrame) {
   for (const auto& [track, rows] : aramis::io::readTrajectoryCsv(run).tracks)
     for (const auto& s : rows) ASSERT_EQ(s.force.norm(), 0.0) << "track " << track;
 }
+
+// db export --session: a recorded session comes out in format 1 with every sample (forces included) and its
+// annotations as comment lines; `db import` of that file stores the same rows, exported again equal to the digit.
+TEST(TeleopCli, ARecordedSessionExportsInFormatOneAndReimportsEqual) {
+  const auto script = temp("exp.csv"), run = temp("exp_run.csv"), db = temp("exp.db"), out = temp("exp_out.csv"),
+             again = temp("exp_again.csv");
+  std::filesystem::remove(db);
+  writeScript(script, 1.0);
+  {
+    std::ofstream s(script, std::ios::app);
+    s << "0,activity,,,,,,,,1\n0.5,activity,,,,,,,,3\n";
+  }
+  ASSERT_EQ(runCli("teleop --robots model --script " + script.string() + " --setup default --out " + run.string() +
+                   " --db sqlite:" + db.string() + " --name exported")
+                .code,
+            0)
+      << cliStderr();
+  const auto store = aramis::storage::openStore("sqlite:" + db.string());
+  const auto session = store->listSessions().at(0).id;
+  const auto exported = runCli("db export --db sqlite:" + db.string() + " --session " + std::to_string(session) +
+                               " --out " + out.string());
+  ASSERT_EQ(exported.code, 0) << cliStderr();
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(out);
+  for (int track = 1; track <= 4; ++track) {
+    const auto samples = store->loadSamples(session, track);
+    const auto& rows = rec.tracks.at(track);
+    ASSERT_EQ(rows.size(), samples.size()) << "track " << track;
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_EQ(rows[i].t, samples[i].t);
+      ASSERT_EQ(rows[i].position.x(), samples[i].pose[0]);
+      ASSERT_EQ(rows[i].position.z(), samples[i].pose[2]);
+      ASSERT_EQ(rows[i].grip, samples[i].grip);
+      ASSERT_EQ(rows[i].force.y(), samples[i].force[1]);
+    }
+  }
+  // The annotations: the session line and every change of the activity (1, then 3 from 0.5 s) on each track.
+  std::ifstream text(out);
+  std::string line, comments;
+  while (std::getline(text, line))
+    if (!line.empty() && line[0] == '#') comments += line + "\n";
+  EXPECT_NE(comments.find("# aramis session " + std::to_string(session) + ": {\"name\":\"exported\""),
+            std::string::npos)
+      << comments;
+  for (int track = 1; track <= 4; ++track) {
+    EXPECT_NE(comments.find("# activity track=" + std::to_string(track) + " t=0 value=1"), std::string::npos)
+        << comments;
+    EXPECT_NE(comments.find("# activity track=" + std::to_string(track) + " t=0.5 value=3"), std::string::npos)
+        << comments;
+  }
+  // Re-imported and exported again: the same rows, to the digit.
+  const auto imported = runCli("db import --db sqlite:" + db.string() + " " + out.string());
+  ASSERT_EQ(imported.code, 0) << cliStderr();
+  const auto trajectory = store->findTrajectory(out.stem().string());
+  ASSERT_TRUE(trajectory.has_value());
+  ASSERT_EQ(runCli("db export --db sqlite:" + db.string() + " --trajectory " + std::to_string(*trajectory) + " --out " +
+                   again.string())
+                .code,
+            0)
+      << cliStderr();
+  const aramis::io::Recording back = aramis::io::readTrajectoryCsv(again);
+  for (const auto& [track, rows] : rec.tracks) {
+    ASSERT_EQ(back.tracks.at(track).size(), rows.size());
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      ASSERT_EQ(back.tracks.at(track)[i].t, rows[i].t);
+      ASSERT_EQ(back.tracks.at(track)[i].position, rows[i].position);
+      ASSERT_EQ(back.tracks.at(track)[i].force, rows[i].force);
+    }
+  }
+  // A session that is not there, or both selectors: exit 2, nothing written.
+  std::filesystem::remove(again);
+  EXPECT_EQ(runCli("db export --db sqlite:" + db.string() + " --session 99 --out " + again.string()).code, 2);
+  EXPECT_EQ(runCli("db export --db sqlite:" + db.string() + " --session 1 --trajectory 1 --out " + again.string()).code,
+            2);
+  EXPECT_FALSE(std::filesystem::exists(again));
+}
