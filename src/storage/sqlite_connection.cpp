@@ -1,6 +1,8 @@
 // SqlConnection on libsqlite3: one database file, WAL journal, foreign keys on.
 #include <sqlite3.h>
 #include <unistd.h>
+#include <chrono>
+#include <thread>
 
 #include <algorithm>
 #include <cctype>
@@ -122,6 +124,8 @@ class SqliteStatement final : public SqlStatement {
   std::int64_t changes_ = 0, last_id_ = 0;
 };
 
+constexpr int kBusyTimeoutMs = 10000;  // how long a connection waits for another's lock
+
 class SqliteConnection final : public SqlConnection {
  public:
   explicit SqliteConnection(const StoreUrl& url) : url_(url.masked()), read_only_(onlyReadable(url.path)) {
@@ -134,12 +138,15 @@ class SqliteConnection final : public SqlConnection {
       db_ = nullptr;
       throw StoreError(Kind::kIo, url_ + ": cannot open the database file: " + why);
     }
-    sqlite3_busy_timeout(db_, 10000);
+    sqlite3_busy_timeout(db_, kBusyTimeoutMs);
     exec("PRAGMA foreign_keys = ON");
     // A file that is not SQLite fails here ("file is not a database").
     try {
       // Read-only: WAL needs a writable -shm beside the file, so the journal mode is left as the file has it.
-      exec(read_only_ ? "SELECT COUNT(*) FROM sqlite_master" : "PRAGMA journal_mode = WAL");
+      if (read_only_)
+        exec("SELECT COUNT(*) FROM sqlite_master");
+      else
+        switchToWal();
     } catch (const StoreError& e) {
       sqlite3_close(db_);
       db_ = nullptr;
@@ -148,6 +155,20 @@ class SqliteConnection final : public SqlConnection {
     exec("PRAGMA synchronous = NORMAL");
   }
   ~SqliteConnection() override { sqlite3_close(db_); }
+
+  // The journal mode changes under an exclusive lock. While another process opening the same new store holds
+  // the write lock (its migration), SQLite answers SQLITE_BUSY at once instead of calling the busy handler (a
+  // reader that wants to upgrade could deadlock), so the switch is retried here within the busy timeout.
+  void switchToWal() {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::milliseconds(kBusyTimeoutMs);
+    for (;;) {
+      const int rc = sqlite3_exec(db_, "PRAGMA journal_mode = WAL", nullptr, nullptr, nullptr);
+      if (rc == SQLITE_OK) return;
+      if ((rc & 0xFF) != SQLITE_BUSY || std::chrono::steady_clock::now() > give_up)
+        throw StoreError(Kind::kQuery, url_ + ": " + sqlite3_errmsg(db_));
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    }
+  }
 
   Dialect dialect() const override { return Dialect::kSqlite; }
   bool readOnly() const override { return read_only_; }
