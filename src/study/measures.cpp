@@ -1,5 +1,6 @@
 #include "aramis/study/measures.hpp"
 
+#include <algorithm>
 #include <map>
 #include <utility>
 
@@ -142,8 +143,8 @@ nlohmann::ordered_json measureStats(const Measure& m, const std::vector<std::str
       pairs.push_back(wilcoxonSignedRank(x, y));
       names.emplace_back(a, b);
     }
-  std::vector<double> p;
-  for (const WilcoxonResult& w : pairs) p.push_back(w.p);
+  std::vector<double> p(pairs.size());
+  std::transform(pairs.begin(), pairs.end(), p.begin(), [](const WilcoxonResult& w) { return w.p; });
   const std::vector<double> adjusted = holm(p);
   nlohmann::ordered_json list = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < pairs.size(); ++i)
