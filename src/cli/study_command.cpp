@@ -1,12 +1,22 @@
-// aramis-cli study (docs/study.md): the statistics of a repeated-measures study.
+// aramis-cli study (docs/study.md): the task measures of recorded runs and the statistics of a
+// repeated-measures study over them.
 //   study stats --in MEASURES.csv --out STATS.json
+//   study measures --db URL --session ID --subject S --condition C --out MEASURES.csv [--append]
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <string>
 
 #include "aramis/io/csv.hpp"
+#include "aramis/io/utf8.hpp"
+#include "aramis/storage/store.hpp"
 #include "aramis/study/measures.hpp"
+#include "aramis/study/run_measures.hpp"
+#include "aramis/study/study_design.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -30,11 +40,89 @@ int stats(const Args& args) {
   return kExitOk;
 }
 
+// A subject or condition name as MEASURES.csv can hold it: non-empty UTF-8 without a comma, a line break or a
+// leading '#'.
+std::string measureName(const Args& args, const std::string& option) {
+  const std::string v = args.require(option);
+  if (v.empty() || v.find_first_of(",\r\n") != std::string::npos || v.front() == '#' || !io::validUtf8(v) ||
+      v != io::splitCsvLine(v).front())
+    throw UsageError("--" + option + " '" + v +
+                     "': a name in MEASURES.csv is non-empty UTF-8 without commas, line breaks, a leading '#' or "
+                     "surrounding spaces");
+  return v;
+}
+
+// study measures: the task measures of one recorded session as rows of MEASURES.csv, appended to what the file
+// holds (a study collects run after run); a row that is there already is refused.
+int measures(const Args& args) {
+  const std::string subject = measureName(args, "subject"), condition = measureName(args, "condition");
+  const long long id = args.integer("session", 0, 1, std::numeric_limits<storage::Id>::max());
+  study::MeasureOptions options;
+  options.force_threshold_n = args.numberIn("force-threshold", options.force_threshold_n, 0.0, 1000.0);
+  const std::string out = args.require("out");
+  std::vector<study::MeasureRow> rows;
+  if (args.flag("append") && std::filesystem::exists(out)) rows = study::readMeasureRows(out);
+  auto store = storage::openStore(args.require("db"));
+  const std::vector<storage::SessionInfo> sessions = store->listSessions();
+  if (std::none_of(sessions.begin(), sessions.end(), [&](const auto& s) { return s.id == id; }))
+    throw UsageError("--session " + std::to_string(id) + ": no such session in the store");
+  std::map<int, std::vector<storage::SampleRow>> samples;
+  for (int track = 1; track <= 16; ++track)
+    if (auto list = store->loadSamples(id, track); !list.empty()) samples.emplace(track, std::move(list));
+  if (samples.empty()) throw UsageError("--session " + std::to_string(id) + ": the session has no samples");
+  const auto values = study::runMeasures(samples, options);
+  for (const auto& [name, value] : values) {
+    for (const study::MeasureRow& r : rows)
+      if (r.subject == subject && r.condition == condition && r.measure == name)
+        throw UsageError(out + ":" + std::to_string(r.line) + ": subject '" + subject + "', condition '" + condition +
+                         "', measure '" + name + "' is there already (nothing written)");
+    rows.push_back({subject, condition, name, value, 0});
+  }
+  io::AtomicFile file(out);
+  if (!study::writeMeasureRows(file.handle(), rows)) throw io::OutputError(out + ": write failed");
+  file.commit();
+  nlohmann::ordered_json summary;
+  summary["ok"] = true;
+  summary["session"] = id;
+  summary["measures"] = values.size();
+  summary["rows"] = rows.size();
+  summary["out"] = out;
+  std::printf("%s\n", summary.dump().c_str());
+  return kExitOk;
+}
+
+// study schedule: the seeded, counter-balanced order of a study's runs (docs/study.md "Study files").
+int scheduleRuns(const Args& args) {
+  const study::StudyDesign design = study::loadStudy(args.require("study"));
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, std::numeric_limits<long long>::max()));
+  const std::vector<study::ScheduledRun> runs = study::schedule(design, seed);
+  const std::string out = args.require("out");
+  std::string text = "# aramis study '" + design.name + "' schedule, seed " + std::to_string(seed) + "\n" +
+                     "run,subject,task,condition,repetition\n";
+  for (const study::ScheduledRun& r : runs)
+    text += std::to_string(r.run) + "," + r.subject + "," + r.task + "," + r.condition + "," +
+            std::to_string(r.repetition) + "\n";
+  io::AtomicFile file(out);
+  if (std::fwrite(text.data(), 1, text.size(), file.handle()) != text.size())
+    throw io::OutputError(out + ": write failed");
+  file.commit();
+  nlohmann::ordered_json summary;
+  summary["ok"] = true;
+  summary["study"] = design.name;
+  summary["seed"] = seed;
+  summary["runs"] = runs.size();
+  summary["out"] = out;
+  std::printf("%s\n", summary.dump().c_str());
+  return kExitOk;
+}
+
 int runStudy(const Args& args) {
-  static const std::map<std::string, int (*)(const Args&)> verbs = {{"stats", stats}};
-  if (args.positional().size() != 1) throw UsageError("study needs one verb: stats (aramis-cli study --help)");
+  static const std::map<std::string, int (*)(const Args&)> verbs = {
+      {"stats", stats}, {"measures", measures}, {"schedule", scheduleRuns}};
+  if (args.positional().size() != 1)
+    throw UsageError("study needs one verb: schedule, measures or stats (aramis-cli study --help)");
   const auto it = verbs.find(args.positional()[0]);
-  if (it == verbs.end()) throw UsageError("unknown study verb '" + args.positional()[0] + "' (known: stats)");
+  if (it == verbs.end()) throw UsageError("unknown study verb '" + args.positional()[0] + "' (known: stats, measures)");
   return it->second(args);
 }
 
@@ -45,7 +133,13 @@ Command studyCommand() {
       "study",
       "statistics of a study: Friedman over the conditions, pairwise Wilcoxon with Holm",
       "usage:\n"
-      "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n\n"
+      "  aramis-cli study schedule --study STUDY.json --seed N --out SCHEDULE.csv\n"
+      "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n"
+      "  aramis-cli study measures --db URL --session ID --subject S --condition C --out MEASURES.csv [--append]\n"
+      "                            [--force-threshold N]\n\n"
+      "schedule (docs/study.md \"Study files\"): the runs of the study in order, one row run,subject,task,\n"
+      "condition,repetition each: condition orders from a Williams design, subjects assigned to its rows by a\n"
+      "shuffle seeded by N (the same N gives the same schedule), task orders rotated across subjects.\n"
       "stats (docs/study.md): MEASURES.csv has the header subject,condition,measure,value and one row per\n"
       "subject, condition and measure. Per measure: the Friedman test over the conditions (in order of first\n"
       "appearance) and the Wilcoxon signed-rank test of every pair of conditions, its p-values adjusted by\n"
@@ -56,9 +150,13 @@ Command studyCommand() {
       "\"p_holm\",\"effect_size\",\"n\",\"method\"},...]},...}. stdout: "
       "{\"ok\":true,\"measures\",\"conditions\",\"out\"}.\n"
       "Exit 2 naming the file and line (or the subject) on a malformed file, a repeated row or an incomplete\n"
-      "block (a subject missing a condition); nothing is written then.\n",
-      {"in", "out"},
-      {},
+      "block (a subject missing a condition); nothing is written then.\n"
+      "measures (docs/study.md \"Task measures\"): the task measures of one recorded session (completion time,\n"
+      "per track path length, peak and mean force, time above --force-threshold (2 N), per activity code how\n"
+      "often and how long) as MEASURES.csv rows of subject S under condition C; --append keeps the rows the\n"
+      "file has (a row there already is refused). stdout: {\"ok\":true,\"session\",\"measures\",\"rows\",\"out\"}.\n",
+      {"in", "out", "db", "session", "subject", "condition", "force-threshold", "study", "seed"},
+      {"append"},
       runStudy,
   };
 }

@@ -22,22 +22,11 @@ std::size_t indexOf(std::vector<std::string>& list, const std::string& name) {
   return list.size() - 1;
 }
 
-struct Cell {
-  double value = 0.0;
-  int line = 0;
-};
-
-// One measure while reading: cells[subject][condition].
-struct Collecting {
-  std::vector<std::string> subjects;
-  std::map<std::pair<std::size_t, std::size_t>, Cell> cells;
-};
-
 class Reader {
  public:
   explicit Reader(const std::filesystem::path& file) : file_(file) {}
 
-  MeasureTable read() {
+  std::vector<MeasureRow> read() {
     std::ifstream in = io::openTextInput(file_);
     std::string line;
     int number = 0;
@@ -55,8 +44,7 @@ class Reader {
     }
     io::throwIfReadFailed(in, file_);
     if (!header) fail(number, "empty file: expected the header 'subject,condition,measure,value'");
-    if (measures_.empty()) fail(number, "no data rows");
-    return table();
+    return std::move(rows_);
   }
 
  private:
@@ -80,52 +68,54 @@ class Reader {
     const std::vector<std::string> cells = io::splitCsvLine(text);
     if (cells.size() != kHeader.size())
       fail(line, "expected 4 cells (subject,condition,measure,value), found " + std::to_string(cells.size()));
-    const std::string subject = name(cells[0], "subject", line);
-    const std::string condition = name(cells[1], "condition", line);
-    const std::string measure = name(cells[2], "measure", line);
-    double value = 0.0;
-    if (!io::parseFinite(cells[3], value)) fail(line, "value '" + cells[3] + "' is not a finite number");
-    const std::size_t m = indexOf(measure_names_, measure);
-    if (m == measures_.size()) measures_.emplace_back();
-    Collecting& c = measures_[m];
-    const std::size_t s = indexOf(c.subjects, subject);
-    const std::size_t k = indexOf(conditions_, condition);
-    const auto [it, fresh] = c.cells.try_emplace({s, k}, Cell{value, line});
+    MeasureRow r{name(cells[0], "subject", line), name(cells[1], "condition", line), name(cells[2], "measure", line),
+                 0.0, line};
+    if (!io::parseFinite(cells[3], r.value)) fail(line, "value '" + cells[3] + "' is not a finite number");
+    const auto [it, fresh] = seen_.try_emplace(r.subject + '\n' + r.condition + '\n' + r.measure, line);
     if (!fresh)
-      fail(line, "subject '" + subject + "', condition '" + condition + "', measure '" + measure +
-                     "' given twice (first on line " + std::to_string(it->second.line) + ")");
-  }
-
-  MeasureTable table() const {
-    MeasureTable t;
-    t.conditions = conditions_;
-    for (std::size_t m = 0; m < measures_.size(); ++m) {
-      const Collecting& c = measures_[m];
-      Measure out{measure_names_[m], c.subjects, {}};
-      for (std::size_t s = 0; s < c.subjects.size(); ++s) {
-        std::vector<double> block;
-        for (std::size_t k = 0; k < conditions_.size(); ++k) {
-          const auto it = c.cells.find({s, k});
-          if (it == c.cells.end())
-            throw io::CsvError(file_.string() + ": subject '" + c.subjects[s] + "' has no value for condition '" +
-                               conditions_[k] + "' in measure '" + measure_names_[m] +
-                               "' (incomplete block: every subject needs every condition)");
-          block.push_back(it->second.value);
-        }
-        out.values.push_back(std::move(block));
-      }
-      t.measures.push_back(std::move(out));
-    }
-    if (t.conditions.size() < 2)
-      throw io::CsvError(file_.string() + ": only one condition ('" + t.conditions.front() +
-                         "'): the tests compare at least two");
-    return t;
+      fail(line, "subject '" + r.subject + "', condition '" + r.condition + "', measure '" + r.measure +
+                     "' given twice (first on line " + std::to_string(it->second) + ")");
+    rows_.push_back(std::move(r));
   }
 
   std::filesystem::path file_;
-  std::vector<std::string> conditions_, measure_names_;
-  std::vector<Collecting> measures_;
+  std::vector<MeasureRow> rows_;
+  std::map<std::string, int> seen_;  // subject, condition, measure -> line
 };
+
+// The table of complete blocks: conditions, measures and subjects in order of first appearance.
+MeasureTable tableOf(const std::vector<MeasureRow>& rows, const std::filesystem::path& file) {
+  if (rows.empty()) throw io::CsvError(file.string() + ": no data rows");
+  MeasureTable t;
+  std::vector<std::string> measure_names;
+  std::vector<std::map<std::pair<std::size_t, std::size_t>, double>> cells;
+  for (const MeasureRow& r : rows) {
+    const std::size_t m = indexOf(measure_names, r.measure);
+    if (m == t.measures.size()) {
+      t.measures.push_back(Measure{r.measure, {}, {}});
+      cells.emplace_back();
+    }
+    const std::size_t s = indexOf(t.measures[m].subjects, r.subject);
+    cells[m][{s, indexOf(t.conditions, r.condition)}] = r.value;
+  }
+  if (t.conditions.size() < 2)
+    throw io::CsvError(file.string() + ": only one condition ('" + t.conditions.front() +
+                       "'): the tests compare at least two");
+  for (std::size_t m = 0; m < t.measures.size(); ++m)
+    for (std::size_t s = 0; s < t.measures[m].subjects.size(); ++s) {
+      std::vector<double> block;
+      for (std::size_t k = 0; k < t.conditions.size(); ++k) {
+        const auto it = cells[m].find({s, k});
+        if (it == cells[m].end())
+          throw io::CsvError(file.string() + ": subject '" + t.measures[m].subjects[s] +
+                             "' has no value for condition '" + t.conditions[k] + "' in measure '" +
+                             t.measures[m].name + "' (incomplete block: every subject needs every condition)");
+        block.push_back(it->second);
+      }
+      t.measures[m].values.push_back(std::move(block));
+    }
+  return t;
+}
 
 nlohmann::ordered_json measureStats(const Measure& m, const std::vector<std::string>& conditions) {
   const FriedmanResult f = friedman(m.values);
@@ -162,7 +152,19 @@ nlohmann::ordered_json measureStats(const Measure& m, const std::vector<std::str
 
 }  // namespace
 
-MeasureTable readMeasuresCsv(const std::filesystem::path& file) { return Reader(file).read(); }
+std::vector<MeasureRow> readMeasureRows(const std::filesystem::path& file) { return Reader(file).read(); }
+
+MeasureTable readMeasuresCsv(const std::filesystem::path& file) { return tableOf(readMeasureRows(file), file); }
+
+bool writeMeasureRows(std::FILE* out, const std::vector<MeasureRow>& rows) {
+  std::string text = "subject,condition,measure,value\n";
+  for (const MeasureRow& r : rows) {
+    text += r.subject + "," + r.condition + "," + r.measure + ",";
+    io::appendNumber(text, r.value);
+    text += "\n";
+  }
+  return std::fwrite(text.data(), 1, text.size(), out) == text.size();
+}
 
 nlohmann::ordered_json studyStats(const MeasureTable& table) {
   nlohmann::ordered_json out = nlohmann::ordered_json::object();

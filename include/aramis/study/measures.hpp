@@ -2,6 +2,7 @@
 // Task measures of a study as `aramis-cli study stats` reads them (docs/study.md): a CSV with the header
 // `subject,condition,measure,value`, one row per subject, condition and measure, and the statistics over them
 // (Friedman over the conditions, pairwise Wilcoxon with Holm) as the STATS.json of docs/study.md.
+#include <cstdio>
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -19,6 +20,19 @@ struct MeasureTable {
   std::vector<std::string> conditions;  // order of first appearance in the file
   std::vector<Measure> measures;        // order of first appearance
 };
+
+// One row of MEASURES.csv.
+struct MeasureRow {
+  std::string subject, condition, measure;
+  double value = 0.0;
+  int line = 0;  // in the file it was read from (0: not read)
+};
+
+// The rows of MEASURES.csv, each checked (header, cells, names, value, no row given twice), in file order; blocks
+// need not be complete (a file that collects run after run). io::CsvError naming the file and the line.
+std::vector<MeasureRow> readMeasureRows(const std::filesystem::path& file);
+// Writes MEASURES.csv (header, then the rows; shortest round-trip numbers). False on a write error.
+bool writeMeasureRows(std::FILE* out, const std::vector<MeasureRow>& rows);
 
 // Reads MEASURES.csv. io::CsvError naming the file and the line (bad header or row, a value that is not a
 // finite number, a name that is empty or not UTF-8, a row given twice) or the subject and measure whose block

@@ -1,0 +1,48 @@
+#pragma once
+// A repeated-measures study as data (docs/study.md "Study files"): subjects, tasks, conditions (each with the
+// program keys it sets: force-feedback level and amplification, snap mode, ...) and repetitions, and the
+// seeded, counter-balanced schedule of its runs: condition orders from a Williams design (every condition at
+// every position, and after every other condition, equally often), subjects assigned to its rows by a seeded
+// shuffle, task orders rotated across subjects.
+#include <cstdint>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+namespace aramis::study {
+
+struct StudyCondition {
+  std::string name;
+  nlohmann::json program = nlohmann::json::object();  // program keys this condition sets (docs/formats/program.md)
+};
+
+struct StudyDesign {
+  std::string name;
+  std::vector<std::string> subjects;
+  std::vector<std::string> tasks;
+  std::vector<StudyCondition> conditions;
+  int repetitions = 1;
+};
+
+// Reads a study file (schema aramis.study/1); ConfigError naming the file and the key.
+StudyDesign loadStudy(const std::filesystem::path& file);
+
+// Row `row` of a Williams design for k conditions: a permutation of 0..k-1. Rows 0..k-1 (k even) or 0..2k-1
+// (k odd: the square and its mirror image) put every condition at every position once and every condition
+// directly after every other once (twice for k odd).
+std::vector<int> williamsRow(int k, int row);
+int williamsRows(int k);
+
+struct ScheduledRun {
+  int run = 0;  // 1, 2, ... in the order the runs happen
+  std::string subject, task, condition;
+  int repetition = 1;
+};
+
+// Subject by subject in the study's order: for each of the subject's tasks (its rotation of the task list), each
+// repetition, the conditions in the subject's Williams row (repetition r shifted by r - 1 rows, so blocks differ).
+// The subjects' rows come from a shuffle seeded by `seed`: the same seed gives the same schedule.
+std::vector<ScheduledRun> schedule(const StudyDesign& design, std::uint64_t seed);
+
+}  // namespace aramis::study

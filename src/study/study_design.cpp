@@ -1,0 +1,130 @@
+#include "aramis/study/study_design.hpp"
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+#include <set>
+
+#include "aramis/io/csv.hpp"
+#include "aramis/io/utf8.hpp"
+#include "aramis/model/json_reader.hpp"
+
+namespace aramis::study {
+
+namespace {
+
+void onlyKeys(const JsonReader& r, const std::vector<std::string>& known) {
+  for (const auto& [key, value] : r.raw().items())
+    if (std::find(known.begin(), known.end(), key) == known.end()) {
+      std::string list;
+      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
+      r.fail("unknown key '" + key + "' (known: " + list + ")");
+    }
+}
+
+// A name as the schedule and MEASURES.csv hold it: non-empty UTF-8 without commas, line breaks, a leading '#'
+// or surrounding spaces.
+std::string csvName(const JsonReader& r) {
+  if (!r.raw().is_string()) r.fail("expected a name string");
+  const std::string v = r.raw().get<std::string>();
+  if (v.empty() || v.find_first_of(",\r\n") != std::string::npos || v.front() == '#' || !io::validUtf8(v) ||
+      io::splitCsvLine(v).front() != v)
+    r.fail("'" + v + "': a name is non-empty UTF-8 without commas, line breaks, a leading '#' or surrounding spaces");
+  return v;
+}
+
+std::vector<std::string> names(const JsonReader& list, const char* what, std::size_t at_least) {
+  if (!list.raw().is_array()) list.fail(std::string("expected an array of ") + what);
+  if (list.size() < at_least) list.fail(std::string("needs at least ") + std::to_string(at_least) + " " + what);
+  std::vector<std::string> out;
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    out.push_back(csvName(list.element(i)));
+    if (!seen.insert(out.back()).second) list.element(i).fail("'" + out.back() + "' is named twice");
+  }
+  return out;
+}
+
+// "subjects": ["s1", ...] or {"count": N, "prefix": "s"} (s1 .. sN).
+std::vector<std::string> subjects(const JsonReader& r) {
+  if (r.raw().is_array()) return names(r, "subjects", 1);
+  if (!r.raw().is_object()) r.fail("expected an array of names or {\"count\": N, \"prefix\": \"s\"}");
+  onlyKeys(r, {"count", "prefix"});
+  const int count = r.integer("count");
+  if (count < 1 || count > 10000) r.child("count").fail("must be a whole number 1 .. 10000");
+  const std::string prefix = r.string("prefix", "s");
+  std::vector<std::string> out;
+  for (int i = 1; i <= count; ++i) out.push_back(prefix + std::to_string(i));
+  nlohmann::json check = out;
+  (void)names(JsonReader(check, r.context()), "subjects", 1);  // the prefix makes valid names
+  return out;
+}
+
+}  // namespace
+
+StudyDesign loadStudy(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  root.expectSchema("aramis.study/1");
+  onlyKeys(root, {"schema", "name", "comment", "subjects", "tasks", "conditions", "repetitions"});
+  StudyDesign d;
+  d.name = root.string("name");
+  d.subjects = subjects(root.child("subjects"));
+  d.tasks = names(root.child("tasks"), "tasks", 1);
+  const JsonReader conditions = root.child("conditions");
+  if (!conditions.raw().is_array() || conditions.size() < 2)
+    conditions.fail("needs an array of at least 2 conditions (the tests compare conditions)");
+  std::set<std::string> seen;
+  for (std::size_t i = 0; i < conditions.size(); ++i) {
+    const JsonReader c = conditions.element(i);
+    if (!c.raw().is_object()) c.fail("expected {\"name\": ..., \"program\": {...}}");
+    onlyKeys(c, {"name", "program", "comment"});
+    StudyCondition sc{csvName(c.child("name")), nlohmann::json::object()};
+    if (!seen.insert(sc.name).second) c.child("name").fail("'" + sc.name + "' is named twice");
+    if (c.has("program")) {
+      if (!c.child("program").isObject()) c.child("program").fail("expected an object of program keys");
+      sc.program = c.child("program").raw();
+    }
+    d.conditions.push_back(std::move(sc));
+  }
+  d.repetitions = root.integer("repetitions", 1);
+  if (d.repetitions < 1 || d.repetitions > 100) root.child("repetitions").fail("must be a whole number 1 .. 100");
+  return d;
+}
+
+int williamsRows(int k) { return k % 2 == 0 ? k : 2 * k; }
+
+std::vector<int> williamsRow(int k, int row) {
+  // First row 0, 1, k-1, 2, k-2, ...; row r adds r (mod k); for odd k rows k .. 2k-1 are rows 0 .. k-1 reversed.
+  std::vector<int> first(static_cast<std::size_t>(k));
+  for (int i = 0, lo = 1, hi = k - 1; i < k; ++i)
+    first[static_cast<std::size_t>(i)] = i == 0 ? 0 : (i % 2 ? lo++ : hi--);
+  const int r = row % williamsRows(k);
+  std::vector<int> out(static_cast<std::size_t>(k));
+  for (int i = 0; i < k; ++i) out[static_cast<std::size_t>(i)] = (first[static_cast<std::size_t>(i)] + r % k) % k;
+  if (r >= k) std::reverse(out.begin(), out.end());
+  return out;
+}
+
+std::vector<ScheduledRun> schedule(const StudyDesign& design, std::uint64_t seed) {
+  const int k = static_cast<int>(design.conditions.size());
+  const int rows = williamsRows(k);
+  // Row of each subject: a seeded shuffle of 0, 1, ..., rows-1, 0, 1, ... over the subjects, so that every row is
+  // used equally often (within one) whatever the number of subjects.
+  std::vector<int> row_of(design.subjects.size());
+  for (std::size_t i = 0; i < row_of.size(); ++i) row_of[i] = static_cast<int>(i) % rows;
+  std::mt19937_64 rng(seed);
+  std::shuffle(row_of.begin(), row_of.end(), rng);
+  std::vector<ScheduledRun> out;
+  const std::size_t tasks = design.tasks.size();
+  for (std::size_t s = 0; s < design.subjects.size(); ++s)
+    for (std::size_t t = 0; t < tasks; ++t) {
+      const std::string& task = design.tasks[(t + static_cast<std::size_t>(row_of[s])) % tasks];
+      for (int rep = 1; rep <= design.repetitions; ++rep)
+        for (const int c : williamsRow(k, row_of[s] + rep - 1))
+          out.push_back({static_cast<int>(out.size()) + 1, design.subjects[s], task,
+                         design.conditions[static_cast<std::size_t>(c)].name, rep});
+    }
+  return out;
+}
+
+}  // namespace aramis::study
