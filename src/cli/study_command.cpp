@@ -71,13 +71,14 @@ int measures(const Args& args) {
     if (auto list = store->loadSamples(id, track); !list.empty()) samples.emplace(track, std::move(list));
   if (samples.empty()) throw UsageError("--session " + std::to_string(id) + ": the session has no samples");
   const auto values = study::runMeasures(samples, options);
-  for (const auto& [name, value] : values) {
-    for (const study::MeasureRow& r : rows)
-      if (r.subject == subject && r.condition == condition && r.measure == name)
-        throw UsageError(out + ":" + std::to_string(r.line) + ": subject '" + subject + "', condition '" + condition +
-                         "', measure '" + name + "' is there already (nothing written)");
-    rows.push_back({subject, condition, name, value, 0});
-  }
+  const auto there = std::find_if(rows.begin(), rows.end(), [&](const study::MeasureRow& r) {
+    return r.subject == subject && r.condition == condition &&
+           std::any_of(values.begin(), values.end(), [&](const auto& v) { return v.first == r.measure; });
+  });
+  if (there != rows.end())
+    throw UsageError(out + ":" + std::to_string(there->line) + ": subject '" + subject + "', condition '" + condition +
+                     "', measure '" + there->measure + "' is there already (nothing written)");
+  for (const auto& [name, value] : values) rows.push_back({subject, condition, name, value, 0});
   io::AtomicFile file(out);
   if (!study::writeMeasureRows(file.handle(), rows)) throw io::OutputError(out + ": write failed");
   file.commit();

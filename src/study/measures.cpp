@@ -159,7 +159,10 @@ MeasureTable readMeasuresCsv(const std::filesystem::path& file) { return tableOf
 bool writeMeasureRows(std::FILE* out, const std::vector<MeasureRow>& rows) {
   std::string text = "subject,condition,measure,value\n";
   for (const MeasureRow& r : rows) {
-    text += r.subject + "," + r.condition + "," + r.measure + ",";
+    for (const std::string* cell : {&r.subject, &r.condition, &r.measure}) {
+      text += *cell;
+      text += ',';
+    }
     io::appendNumber(text, r.value);
     text += "\n";
   }

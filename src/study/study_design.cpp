@@ -13,13 +13,24 @@ namespace aramis::study {
 
 namespace {
 
+constexpr double kMaxRuns = 1e6;  // a study's schedule stays a file one can read
+
+// "a, b, c"
+std::string joined(const std::vector<std::string>& names) {
+  std::string list;
+  for (const std::string& k : names) {
+    if (!list.empty()) list += ", ";
+    list += k;
+  }
+  return list;
+}
+
 void onlyKeys(const JsonReader& r, const std::vector<std::string>& known) {
-  for (const auto& [key, value] : r.raw().items())
-    if (std::find(known.begin(), known.end(), key) == known.end()) {
-      std::string list;
-      for (const std::string& k : known) list += (list.empty() ? "" : ", ") + k;
-      r.fail("unknown key '" + key + "' (known: " + list + ")");
-    }
+  const auto& items = r.raw().items();
+  const auto unknown = std::find_if(items.begin(), items.end(), [&](const auto& item) {
+    return std::find(known.begin(), known.end(), item.key()) == known.end();
+  });
+  if (unknown != items.end()) r.fail("unknown key '" + unknown.key() + "' (known: " + joined(known) + ")");
 }
 
 // A name as the schedule and MEASURES.csv hold it: non-empty UTF-8 without commas, line breaks, a leading '#'
@@ -88,6 +99,11 @@ StudyDesign loadStudy(const std::filesystem::path& file) {
   }
   d.repetitions = root.integer("repetitions", 1);
   if (d.repetitions < 1 || d.repetitions > 100) root.child("repetitions").fail("must be a whole number 1 .. 100");
+  const double runs = static_cast<double>(d.subjects.size()) * static_cast<double>(d.tasks.size()) *
+                      static_cast<double>(d.conditions.size()) * d.repetitions;
+  if (runs > kMaxRuns)
+    root.fail("subjects x tasks x conditions x repetitions is " + std::to_string(static_cast<long long>(runs)) +
+              " runs, more than " + std::to_string(static_cast<long long>(kMaxRuns)));
   return d;
 }
 

@@ -23,6 +23,7 @@ add_library(aramis_fuzz_readers STATIC
   ${ARAMIS_ROOT}/src/io/utf8.cpp
   ${ARAMIS_ROOT}/src/study/measures.cpp
   ${ARAMIS_ROOT}/src/study/statistics.cpp
+  ${ARAMIS_ROOT}/src/study/study_design.cpp
   ${ARAMIS_ROOT}/src/skill/jigsaws.cpp
   ${ARAMIS_ROOT}/src/skill/task.cpp
   ${ARAMIS_ROOT}/src/skill/task_expand.cpp

@@ -1,5 +1,5 @@
 // The bounded JSON reader and the readers on top of it: tasks (with repeat blocks), key-frame programs, scenes,
-// set-ups and robot descriptions.
+// set-ups, robot descriptions and study files (with the schedule they give).
 // Anything but a ConfigError escaping is a finding.
 #include <cstddef>
 #include <cstdint>
@@ -10,6 +10,7 @@
 #include "aramis/model/scene.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/skill/task.hpp"
+#include "aramis/study/study_design.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
 #include "fuzz_support.hpp"
 
@@ -39,6 +40,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   }
   try {
     (void)aramis::RobotDescription::load(file);
+  } catch (const aramis::ConfigError&) {
+  }
+  try {
+    (void)aramis::study::schedule(aramis::study::loadStudy(file), 1);
   } catch (const aramis::ConfigError&) {
   }
   return 0;

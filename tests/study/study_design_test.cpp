@@ -125,6 +125,8 @@ TEST_F(StudyFiles, TheShippedStudyLoadsAndMalformedOnesAreRefusedNamingTheKey) {
        "unknown key 'programme'"},
       {head + R"("subjects": ["a"], "conditions": [{"name": "c1"}, {"name": "c2"}], "repetitions": 0})", "repetitions"},
       {head + R"("subjects": ["a"], "conditions": [{"name": "c1"}, {"name": "c2"}], "seed": 3})", "unknown key 'seed'"},
+      {head + R"("subjects": {"count": 10000}, "conditions": [{"name": "c1"}, {"name": "c2"}], "repetitions": 100})",
+       "2000000 runs, more than 1000000"},
   };
   for (const auto& [text, needle] : cases) {
     try {
