@@ -9,6 +9,8 @@
 #include <utility>
 #include <vector>
 
+#include "aramis/io/csv.hpp"
+
 #ifndef ARAMIS_SOURCE_DATA_DIR
 #define ARAMIS_SOURCE_DATA_DIR ""
 #endif
@@ -122,13 +124,9 @@ std::string describe(const nlohmann::json& node) {
 }  // namespace
 
 std::string formatRange(double value, double lo, double hi) {
-  const auto text = [](double v) {
-    std::ostringstream s;
-    s.precision(17);
-    s << v;
-    return s.str();
-  };
-  return text(value) + " is outside the allowed range [" + text(lo) + ", " + text(hi) + "]";
+  // Shortest round-trip text: every digit that tells two values apart (1e-12 steps stay visible), and 0.1 is 0.1.
+  return io::formatNumber(value) + " is outside the allowed range [" + io::formatNumber(lo) + ", " +
+         io::formatNumber(hi) + "]";
 }
 
 bool parseCanonicalInt(const std::string& text, int& out) {
