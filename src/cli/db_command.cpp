@@ -66,9 +66,13 @@ const Channel kChannels[] = {
 };
 
 std::string sessionComment(const storage::SessionInfo& s) {
-  json meta = {{"name", s.name},       {"setup", s.setup},
-               {"program", s.program}, {"operator", s.operator_name},
-               {"started", s.started}, {"ended", s.ended ? json(*s.ended) : json(nullptr)}};
+  json meta = {{"name", s.name},
+               {"setup", s.setup},
+               {"program", s.program},
+               {"operator", s.operator_name},
+               {"started", s.started},
+               {"ended", s.ended ? json(*s.ended) : json(nullptr)},
+               {"tags", json::parse(s.tags_json)}};
   return "# aramis session " + std::to_string(s.id) + ": " + meta.dump() + "\n";
 }
 
@@ -154,7 +158,8 @@ int runList(const Args& args) {
                        {"operator", s.operator_name},
                        {"started", s.started},
                        {"ended", s.ended ? json(*s.ended) : json(nullptr)},
-                       {"samples", s.samples}});
+                       {"samples", s.samples},
+                       {"tags", json::parse(s.tags_json)}});
   } else if (what == "trajectories") {
     for (const auto& t : store->listTrajectories())
       items.push_back({{"id", t.id}, {"name", t.name}, {"rows", t.rows}, {"created", t.created}});

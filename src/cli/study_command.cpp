@@ -41,9 +41,15 @@ int stats(const Args& args) {
 }
 
 // A subject or condition name as MEASURES.csv can hold it: non-empty UTF-8 without a comma, a line break or a
-// leading '#'.
-std::string measureName(const Args& args, const std::string& option) {
-  const std::string v = args.require(option);
+// leading '#'. From the option, else from the session's tag of that name (a run of a study).
+std::string measureName(const Args& args, const std::string& option, const nlohmann::json& tags) {
+  std::string v;
+  if (args.get(option))
+    v = *args.get(option);
+  else if (tags.contains(option) && tags.at(option).is_string())
+    v = tags.at(option).get<std::string>();
+  else
+    throw UsageError("--" + option + " is needed: the session has no '" + option + "' tag (not a run of a study)");
   if (v.empty() || v.find_first_of(",\r\n") != std::string::npos || v.front() == '#' || !io::validUtf8(v) ||
       v != io::splitCsvLine(v).front())
     throw UsageError("--" + option + " '" + v +
@@ -55,7 +61,6 @@ std::string measureName(const Args& args, const std::string& option) {
 // study measures: the task measures of one recorded session as rows of MEASURES.csv, appended to what the file
 // holds (a study collects run after run); a row that is there already is refused.
 int measures(const Args& args) {
-  const std::string subject = measureName(args, "subject"), condition = measureName(args, "condition");
   const long long id = args.integer("session", 0, 1, std::numeric_limits<storage::Id>::max());
   study::MeasureOptions options;
   options.force_threshold_n = args.numberIn("force-threshold", options.force_threshold_n, 0.0, 1000.0);
@@ -64,13 +69,19 @@ int measures(const Args& args) {
   if (args.flag("append") && std::filesystem::exists(out)) rows = study::readMeasureRows(out);
   auto store = storage::openStore(args.require("db"));
   const std::vector<storage::SessionInfo> sessions = store->listSessions();
-  if (std::none_of(sessions.begin(), sessions.end(), [&](const auto& s) { return s.id == id; }))
-    throw UsageError("--session " + std::to_string(id) + ": no such session in the store");
+  const auto session = std::find_if(sessions.begin(), sessions.end(), [&](const auto& s) { return s.id == id; });
+  if (session == sessions.end()) throw UsageError("--session " + std::to_string(id) + ": no such session in the store");
+  const nlohmann::json tags = nlohmann::json::parse(session->tags_json);
+  const std::string subject = measureName(args, "subject", tags), condition = measureName(args, "condition", tags);
+  // A run of a study with several tasks: its measures are named per task ("knot.completion_time_s").
+  const std::string prefix =
+      tags.contains("task") && tags.at("task").is_string() ? measureName(args, "task", tags) + "." : "";
   std::map<int, std::vector<storage::SampleRow>> samples;
   for (int track = 1; track <= 16; ++track)
     if (auto list = store->loadSamples(id, track); !list.empty()) samples.emplace(track, std::move(list));
   if (samples.empty()) throw UsageError("--session " + std::to_string(id) + ": the session has no samples");
-  const auto values = study::runMeasures(samples, options);
+  auto values = study::runMeasures(samples, options);
+  for (auto& v : values) v.first = prefix + v.first;
   const auto there = std::find_if(rows.begin(), rows.end(), [&](const study::MeasureRow& r) {
     return r.subject == subject && r.condition == condition &&
            std::any_of(values.begin(), values.end(), [&](const auto& v) { return v.first == r.measure; });
@@ -136,7 +147,7 @@ Command studyCommand() {
       "usage:\n"
       "  aramis-cli study schedule --study STUDY.json --seed N --out SCHEDULE.csv\n"
       "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n"
-      "  aramis-cli study measures --db URL --session ID --subject S --condition C --out MEASURES.csv [--append]\n"
+      "  aramis-cli study measures --db URL --session ID [--subject S --condition C] --out MEASURES.csv [--append]\n"
       "                            [--force-threshold N]\n\n"
       "schedule (docs/study.md \"Study files\"): the runs of the study in order, one row run,subject,task,\n"
       "condition,repetition each: condition orders from a Williams design, subjects assigned to its rows by a\n"
@@ -154,9 +165,11 @@ Command studyCommand() {
       "block (a subject missing a condition); nothing is written then.\n"
       "measures (docs/study.md \"Task measures\"): the task measures of one recorded session (completion time,\n"
       "per track path length, peak and mean force, time above --force-threshold (2 N), per activity code how\n"
-      "often and how long) as MEASURES.csv rows of subject S under condition C; --append keeps the rows the\n"
-      "file has (a row there already is refused). stdout: {\"ok\":true,\"session\",\"measures\",\"rows\",\"out\"}.\n",
-      {"in", "out", "db", "session", "subject", "condition", "force-threshold", "study", "seed"},
+      "often and how long) as MEASURES.csv rows of subject S under condition C (default: the session's tags, a\n"
+      "run of a study recorded by teleop --study; its task tag prefixes the measure names, \"knot.\"); --append\n"
+      "keeps the rows the file has (a row there already is refused).\n"
+      "stdout: {\"ok\":true,\"session\",\"measures\",\"rows\",\"out\"}.\n",
+      {"in", "out", "db", "session", "subject", "condition", "task", "force-threshold", "study", "seed"},
       {"append"},
       runStudy,
   };

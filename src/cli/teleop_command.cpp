@@ -2,16 +2,22 @@
 // same TeleopSession the GUI runs, against the set-up's robots, and writes what
 // the instruments did in format 1.
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <limits>
 #include <map>
 #include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
 #include <thread>
 
 #include "aramis/control/teleop_link.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/model/json_reader.hpp"
 #include "aramis/storage/recorder.hpp"
+#include "aramis/study/study_design.hpp"
 #include "aramis/teleop/script_player.hpp"
 #include "cli.hpp"
 
@@ -59,11 +65,54 @@ struct Recording {
   }
 };
 
+// One run of a study's schedule (docs/study.md "Study files"): --study FILE --seed N --run K recomputes the
+// schedule and takes its K-th run; the condition's program keys are merged into the program file, and the
+// recorded session is tagged with the study, subject, task, condition and repetition.
+struct StudyRun {
+  study::ScheduledRun run;
+  std::string study;
+  nlohmann::json program_patch = nlohmann::json::object();
+  nlohmann::json tags = nlohmann::json::object();
+};
+
+std::optional<StudyRun> studyRun(const Args& args) {
+  if (!args.get("study")) {
+    if (args.get("run") || args.get("seed")) throw UsageError("--run and --seed belong to --study");
+    return std::nullopt;
+  }
+  const study::StudyDesign design = study::loadStudy(args.require("study"));
+  const auto seed = static_cast<std::uint64_t>(args.integer("seed", 1, 0, std::numeric_limits<long long>::max()));
+  const std::vector<study::ScheduledRun> runs = study::schedule(design, seed);
+  if (!args.get("run")) throw UsageError("--study needs --run K (1 .. " + std::to_string(runs.size()) + ")");
+  const long long k = args.integer("run", 0, 1, static_cast<long long>(runs.size()));
+  StudyRun r{runs[static_cast<std::size_t>(k - 1)], design.name, {}, {}};
+  for (const study::StudyCondition& c : design.conditions)
+    if (c.name == r.run.condition) r.program_patch = c.program;
+  r.tags = {{"study", design.name},          {"seed", seed},       {"run", r.run.run},
+            {"subject", r.run.subject},      {"task", r.run.task}, {"condition", r.run.condition},
+            {"repetition", r.run.repetition}};
+  return r;
+}
+
+// The program file, with a study condition's keys merged in (RFC 7386 merge patch) where there is one.
+teleop::Program loadProgram(const Args& args, const std::optional<StudyRun>& run) {
+  const std::string name = args.get("program").value_or("two-arms-manual");
+  if (!run) return teleop::Program::loadNamed(name);
+  const std::filesystem::path file = resolveModel("programs", name);
+  nlohmann::json doc = JsonReader::fromFile(file).raw();
+  doc.merge_patch(run->program_patch);
+  return teleop::Program::parse(JsonReader(
+      doc, file.string() + " with the keys of condition '" + run->run.condition + "' (" + args.require("study") + ")"));
+}
+
 std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& setup, const teleop::Program& program,
-                                                 const std::string& script) {
+                                                 const std::string& script, const std::optional<StudyRun>& run) {
   storage::RecorderConfig config;
   config.url = *args.get("db");
-  config.session.name = args.get("name").value_or(std::filesystem::path(script).stem().string());
+  const std::string fallback =
+      run ? run->study + " run " + std::to_string(run->run.run) : std::filesystem::path(script).stem().string();
+  config.session.name = args.get("name").value_or(fallback);
+  if (run) config.session.tags_json = run->tags.dump();
   config.session.setup = setup.name;
   config.session.program = program.name;
   config.session.operator_name = "aramis-cli teleop";
@@ -113,7 +162,8 @@ void printRecording(const storage::Recorder* recorder) {
 int runTeleop(const Args& args) {
   const teleop::ConsoleScript script = loadScript(args.require("script"));
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
-  const teleop::Program program = teleop::Program::loadNamed(args.get("program").value_or("two-arms-manual"));
+  const std::optional<StudyRun> run = studyRun(args);
+  const teleop::Program program = loadProgram(args, run);
   teleop::PlayOptions options;
   options.output_rate_hz = args.number("rate", options.output_rate_hz);
   if (!(options.output_rate_hz > 0.0 && options.output_rate_hz <= options.session_rate_hz))
@@ -127,7 +177,7 @@ int runTeleop(const Args& args) {
   Recording recording;
   std::unique_ptr<storage::Recorder> unit_recorder;
   if (args.get("db")) {
-    auto recorder = startRecorder(args, setup, program, args.require("script"));
+    auto recorder = startRecorder(args, setup, program, args.require("script"), run);
     if (robots == "sim") {
       unit_recorder = std::move(recorder);
     } else {
@@ -183,7 +233,8 @@ Command teleopCommand() {
       "play a master-console script against the set-up's robots (formats.md 4)",
       "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
       "                         [--rate HZ] [--db URL [--name NAME]] [--robots sim|model]\n"
-      "                         [--measure-forces [--force-profile SPEC]] [--force-feedback]\n\n"
+      "                         [--measure-forces [--force-profile SPEC]] [--force-feedback]\n"
+      "                         [--study STUDY.json --run K [--seed N]]\n\n"
       "SCRIPT.csv: t,device,x,y,z,qw,qx,qy,qz,button with device phantom-left, phantom-right or\n"
       "pedal-NAME, and activity rows (the current-activity number in button); stylus poses in the PHANToM frame P "
       "(mm).\nThe instruments move into the situs before\n"
@@ -197,8 +248,11 @@ Command teleopCommand() {
       "--measure-forces (or the program's measure_forces) starts the set-up's force chain (simulated\n"
       "amplifier, aramis-forced, UDP) and feeds its forces to the session; --force-profile SPEC sets the\n"
       "simulated contact force (aramis-simamp --profile); --force-feedback switches feedback on.\n"
+      "--study: run K of the study's schedule for seed N (aramis-cli study schedule): the condition's program keys\n"
+      "are merged into the program, and with --db the session is tagged with study, seed, run, subject, task,\n"
+      "condition and repetition (docs/study.md).\n"
       "Every simulator address, port and rate comes from the set-up's link settings.\n",
-      {"script", "setup", "out", "program", "rate", "db", "name", "robots", "force-profile"},
+      {"script", "setup", "out", "program", "rate", "db", "name", "robots", "force-profile", "study", "seed", "run"},
       {"measure-forces", "force-feedback"},
       runTeleop};
 }

@@ -1,6 +1,7 @@
 // The generic Store over an SqlConnection: every SQL text here is shared by
 // both back ends except the duplicate-ignoring and upsert clauses.
 #include <chrono>
+#include <nlohmann/json.hpp>
 #include <unordered_map>
 
 #include "aramis/storage/store.hpp"
@@ -260,15 +261,19 @@ class SqlStore final : public Store {
   // ---- sessions, samples, events ----
   Id startSession(const SessionInfo& info) override {
     requireName(info.name, "session");
+    if (!validUtf8(info.tags_json) || !nlohmann::json::accept(info.tags_json) ||
+        !nlohmann::json::parse(info.tags_json).is_object())
+      throw StoreError(Kind::kBadInput, url() + ": session tags must be a JSON object of UTF-8 text");
     return inTransaction(*c_, [&] {
       SqlStatement& s = stmt(
-          "INSERT INTO sessions (name, setup, program, operator_name, started_at, ended_at) VALUES (?, ?, ?, ?, ?, "
-          "NULL)");
+          "INSERT INTO sessions (name, setup, program, operator_name, started_at, ended_at, tags_json) VALUES (?, ?, "
+          "?, ?, ?, NULL, ?)");
       s.bindText(0, info.name);
       s.bindText(1, info.setup);
       s.bindText(2, info.program);
       s.bindText(3, info.operator_name);
       s.bindDouble(4, info.started > 0 ? info.started : unixNow());
+      s.bindText(5, info.tags_json);
       s.execute();
       return s.lastInsertId();
     });
@@ -284,7 +289,7 @@ class SqlStore final : public Store {
   std::vector<SessionInfo> listSessions() override {
     SqlStatement& s = stmt(
         "SELECT s.id, s.name, s.setup, s.program, s.operator_name, s.started_at, s.ended_at, (SELECT COUNT(*) FROM "
-        "samples m WHERE m.session_id = s.id) FROM sessions s ORDER BY s.id");
+        "samples m WHERE m.session_id = s.id), s.tags_json FROM sessions s ORDER BY s.id");
     s.execute();
     std::vector<SessionInfo> out;
     while (s.next()) {
@@ -297,6 +302,7 @@ class SqlStore final : public Store {
       i.started = s.getDouble(5);
       if (!s.isNull(6)) i.ended = s.getDouble(6);
       i.samples = s.getInt(7);
+      if (!s.isNull(8)) i.tags_json = s.getText(8);
       out.push_back(std::move(i));
     }
     return out;

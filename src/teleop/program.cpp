@@ -163,8 +163,9 @@ std::string Program::pedal(const std::string& role) const {
   return it == pedals.end() ? std::string() : it->second;
 }
 
-Program Program::load(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
+Program Program::load(const std::filesystem::path& file) { return parse(JsonReader::fromFile(file)); }
+
+Program Program::parse(const JsonReader& root) {
   root.expectSchema("aramis.program/1");
   Program p;
   p.name = root.string("name");

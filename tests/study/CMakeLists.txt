@@ -1,6 +1,7 @@
 # Studies (issue 20, docs/study.md): aramis-cli study stats against SciPy, the oracle
 # (scipy_oracle.py, run with the system python3 and python3-scipy; tests only).
-add_executable(aramis_study_tests ../unit/test_main.cpp study_stats_test.cpp run_measures_test.cpp study_design_test.cpp)
+add_executable(aramis_study_tests ../unit/test_main.cpp study_stats_test.cpp run_measures_test.cpp study_design_test.cpp
+                                  study_pipeline_test.cpp)
 target_link_libraries(aramis_study_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_study_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
                                                       ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data"

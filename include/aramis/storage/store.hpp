@@ -83,9 +83,10 @@ struct SkillRecord {
 struct SessionInfo {
   Id id = 0;
   std::string name, setup, program, operator_name;
-  double started = 0.0;         // unix time, s
-  std::optional<double> ended;  // unset while running
-  std::int64_t samples = 0;     // in listings
+  double started = 0.0;          // unix time, s
+  std::optional<double> ended;   // unset while running
+  std::int64_t samples = 0;      // in listings
+  std::string tags_json = "{}";  // a JSON object: the run's study, subject, task, condition, ... (schema 2)
 };
 
 // One recorded sample of one track (thesis 3.4.1: postures, joints, forces,

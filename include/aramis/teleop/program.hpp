@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "aramis/model/json_reader.hpp"
 #include "aramis/teleop/force_feedback.hpp"
 #include "aramis/teleop/master_slave_mapping.hpp"
 #include "aramis/teleop/snap_mode.hpp"
@@ -69,6 +70,9 @@ struct Program {
 
   // Throws ConfigError naming the file and key.
   static Program load(const std::filesystem::path& file);
+  // The same from a parsed document (a program file with a study condition's keys merged in); the reader's
+  // context names it in messages.
+  static Program parse(const JsonReader& root);
   // "two-arms-manual" or a path.
   static Program loadNamed(const std::string& name_or_path);
 };
