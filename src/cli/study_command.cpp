@@ -81,6 +81,9 @@ int measures(const Args& args) {
     if (auto list = store->loadSamples(id, track); !list.empty()) samples.emplace(track, std::move(list));
   if (samples.empty()) throw UsageError("--session " + std::to_string(id) + ": the session has no samples");
   auto values = study::runMeasures(samples, options);
+  if (tags.contains("entries") && tags.at("entries").is_object())
+    for (const auto& [name, value] : tags.at("entries").items())
+      if (value.is_number()) values.emplace_back("entry_" + name, value.get<double>());
   for (auto& v : values) v.first = prefix + v.first;
   const auto there = std::find_if(rows.begin(), rows.end(), [&](const study::MeasureRow& r) {
     return r.subject == subject && r.condition == condition &&
@@ -99,6 +102,32 @@ int measures(const Args& args) {
   summary["measures"] = values.size();
   summary["rows"] = rows.size();
   summary["out"] = out;
+  std::printf("%s\n", summary.dump().c_str());
+  return kExitOk;
+}
+
+// study enter: what the operator enters after a run (knot quality, breaking force, detection errors, CFF before
+// and after, ...), numbers by name, stored with the session (its tags' "entries"); study measures reports them.
+int enter(const Args& args) {
+  const long long id = args.integer("session", 0, 1, std::numeric_limits<storage::Id>::max());
+  const JsonReader entries = JsonReader::fromText(args.require("entries"), "--entries");
+  if (!entries.isObject() || entries.raw().empty())
+    entries.fail("expected an object of numbers by name, e.g. {\"knot_quality\": 4, \"breaking_force_n\": 12.5}");
+  auto store = storage::openStore(args.require("db"));
+  const std::vector<storage::SessionInfo> sessions = store->listSessions();
+  const auto session = std::find_if(sessions.begin(), sessions.end(), [&](const auto& s) { return s.id == id; });
+  if (session == sessions.end()) throw UsageError("--session " + std::to_string(id) + ": no such session in the store");
+  nlohmann::json tags = nlohmann::json::parse(session->tags_json);
+  for (const auto& [name, value] : entries.raw().items()) {
+    if (name.empty() || name.find_first_of(",\r\n ") != std::string::npos || !io::validUtf8(name))
+      entries.fail("'" + name + "': an entry's name is non-empty UTF-8 without commas, spaces or line breaks");
+    tags["entries"][name] = entries.numberIn(name, -1e12, 1e12);
+  }
+  store->setSessionTags(id, tags.dump());
+  nlohmann::ordered_json summary;
+  summary["ok"] = true;
+  summary["session"] = id;
+  summary["entries"] = tags["entries"];
   std::printf("%s\n", summary.dump().c_str());
   return kExitOk;
 }
@@ -130,11 +159,12 @@ int scheduleRuns(const Args& args) {
 
 int runStudy(const Args& args) {
   static const std::map<std::string, int (*)(const Args&)> verbs = {
-      {"stats", stats}, {"measures", measures}, {"schedule", scheduleRuns}};
+      {"stats", stats}, {"measures", measures}, {"schedule", scheduleRuns}, {"enter", enter}};
   if (args.positional().size() != 1)
-    throw UsageError("study needs one verb: schedule, measures or stats (aramis-cli study --help)");
+    throw UsageError("study needs one verb: schedule, enter, measures or stats (aramis-cli study --help)");
   const auto it = verbs.find(args.positional()[0]);
-  if (it == verbs.end()) throw UsageError("unknown study verb '" + args.positional()[0] + "' (known: stats, measures)");
+  if (it == verbs.end())
+    throw UsageError("unknown study verb '" + args.positional()[0] + "' (known: schedule, enter, measures, stats)");
   return it->second(args);
 }
 
@@ -146,6 +176,7 @@ Command studyCommand() {
       "statistics of a study: Friedman over the conditions, pairwise Wilcoxon with Holm",
       "usage:\n"
       "  aramis-cli study schedule --study STUDY.json --seed N --out SCHEDULE.csv\n"
+      "  aramis-cli study enter --db URL --session ID --entries '{\"knot_quality\": 4, ...}'\n"
       "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n"
       "  aramis-cli study measures --db URL --session ID [--subject S --condition C] --out MEASURES.csv [--append]\n"
       "                            [--force-threshold N]\n\n"
@@ -167,9 +198,11 @@ Command studyCommand() {
       "per track path length, peak and mean force, time above --force-threshold (2 N), per activity code how\n"
       "often and how long) as MEASURES.csv rows of subject S under condition C (default: the session's tags, a\n"
       "run of a study recorded by teleop --study; its task tag prefixes the measure names, \"knot.\"); --append\n"
-      "keeps the rows the file has (a row there already is refused).\n"
+      "keeps the rows the file has (a row there already is refused); the operator's entries (study enter) come as\n"
+      "entry_NAME rows.\n"
+      "enter: numbers the operator gives after a run, stored with the session (tags \"entries\"), merged by name.\n"
       "stdout: {\"ok\":true,\"session\",\"measures\",\"rows\",\"out\"}.\n",
-      {"in", "out", "db", "session", "subject", "condition", "task", "force-threshold", "study", "seed"},
+      {"in", "out", "db", "session", "subject", "condition", "task", "force-threshold", "study", "seed", "entries"},
       {"append"},
       runStudy,
   };

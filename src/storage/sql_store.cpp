@@ -261,9 +261,7 @@ class SqlStore final : public Store {
   // ---- sessions, samples, events ----
   Id startSession(const SessionInfo& info) override {
     requireName(info.name, "session");
-    if (!validUtf8(info.tags_json) || !nlohmann::json::accept(info.tags_json) ||
-        !nlohmann::json::parse(info.tags_json).is_object())
-      throw StoreError(Kind::kBadInput, url() + ": session tags must be a JSON object of UTF-8 text");
+    requireTags(info.tags_json);
     return inTransaction(*c_, [&] {
       SqlStatement& s = stmt(
           "INSERT INTO sessions (name, setup, program, operator_name, started_at, ended_at, tags_json) VALUES (?, ?, "
@@ -276,6 +274,20 @@ class SqlStore final : public Store {
       s.bindText(5, info.tags_json);
       s.execute();
       return s.lastInsertId();
+    });
+  }
+  void setSessionTags(Id session, const std::string& tags_json) override {
+    requireTags(tags_json);
+    inTransaction(*c_, [&] {
+      SqlStatement& q = stmt("SELECT COUNT(*) FROM sessions WHERE id = ?");
+      q.bindInt(0, session);
+      q.execute();
+      // (MariaDB counts an UPDATE that changes nothing as 0 rows: the session's existence is asked first.)
+      if (!q.next() || q.getInt(0) == 0) notFound("session " + std::to_string(session));
+      SqlStatement& s = stmt("UPDATE sessions SET tags_json = ? WHERE id = ?");
+      s.bindText(0, tags_json);
+      s.bindInt(1, session);
+      s.execute();
     });
   }
   void endSession(Id session, double ended) override {
@@ -498,6 +510,11 @@ class SqlStore final : public Store {
       throw StoreError(Kind::kBadInput, url() + ": the " + what + " name is not valid UTF-8 (byte " +
                                             std::to_string(firstInvalidUtf8(name)) + "); rename it, e.g. --name");
   }
+  void requireTags(const std::string& tags_json) const {
+    if (!validUtf8(tags_json) || !nlohmann::json::accept(tags_json) || !nlohmann::json::parse(tags_json).is_object())
+      throw StoreError(Kind::kBadInput, url() + ": session tags must be a JSON object of UTF-8 text");
+  }
+
   [[noreturn]] void notFound(const std::string& what) const {
     throw StoreError(Kind::kNotFound, url() + ": no " + what);
   }

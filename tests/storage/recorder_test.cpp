@@ -54,6 +54,7 @@ class FlakyStore final : public Store {
   Id startSession(const SessionInfo& i) override { return up().startSession(i); }
   void endSession(Id s, double e) override { up().endSession(s, e); }
   std::vector<SessionInfo> listSessions() override { return up().listSessions(); }
+  void setSessionTags(Id s, const std::string& tags) override { up().setSessionTags(s, tags); }
   void insertSamples(Id session, const SampleRow* rows, std::size_t count) override {
     if (const int ms = f_.stall_ms.load()) std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     up().insertSamples(session, rows, count);

@@ -77,6 +77,13 @@ TEST_F(StudyPipeline, ScheduledRunsAreTaggedMeasuredAndCompared) {
     EXPECT_EQ(tags.at("study"), "scale");
     EXPECT_EQ(tags.at("run"), s.id);
     EXPECT_EQ(s.name, "scale run " + std::to_string(s.id));
+    // The operator's entries after the run: a knot quality that depends on the run, stored with the session.
+    const std::string entries = "'{\"knot_quality\": " + std::to_string(s.id % 5) + ", \"cff_hz\": 38.5}'";
+    ASSERT_EQ(runCli("study enter --db sqlite:" + db.string() + " --session " + std::to_string(s.id) + " --entries " +
+                     entries)
+                  .code,
+              0)
+        << test::cliStderr();
     ASSERT_EQ(runCli("study measures --db sqlite:" + db.string() + " --session " + std::to_string(s.id) + " --out " +
                      measures.string() + " --append")
                   .code,
@@ -88,6 +95,18 @@ TEST_F(StudyPipeline, ScheduledRunsAreTaggedMeasuredAndCompared) {
   for (const MeasureRow& r : readMeasureRows(measures))
     if (r.measure == "stroke.path_length_mm_t1") path[{r.subject, r.condition}] = r.value;
   ASSERT_EQ(path.size(), 8U);
+  // The entries come back as measures of their run, and they are kept in the session's tags.
+  int entries = 0;
+  for (const MeasureRow& r : readMeasureRows(measures))
+    if (r.measure == "stroke.entry_knot_quality") {
+      ++entries;
+      EXPECT_GE(r.value, 0.0);
+      EXPECT_LE(r.value, 4.0);
+    }
+  EXPECT_EQ(entries, 8);
+  EXPECT_EQ(nlohmann::json::parse(store->listSessions().at(2).tags_json).at("entries").at("knot_quality"), 3);
+  EXPECT_EQ(runCli("study enter --db sqlite:" + db.string() + " --session 99 --entries '{\"a\": 1}'").code, 2);
+  EXPECT_EQ(runCli("study enter --db sqlite:" + db.string() + " --session 1 --entries '{\"a\": \"x\"}'").code, 2);
   for (int k = 1; k <= 4; ++k) {
     const std::string s = "s" + std::to_string(k);
     const double ratio = path[{s, "coarse"}] / path[{s, "fine"}];

@@ -154,6 +154,8 @@ class Store {
   virtual Id startSession(const SessionInfo& info) = 0;
   virtual void endSession(Id session, double ended) = 0;
   virtual std::vector<SessionInfo> listSessions() = 0;
+  // Replaces a session's tags (a JSON object of UTF-8 text, else kBadInput; an unknown session is kNotFound).
+  virtual void setSessionTags(Id session, const std::string& tags_json) = 0;
   // Inserts the rows in one transaction; rows already stored are skipped.
   virtual void insertSamples(Id session, const SampleRow* rows, std::size_t count) = 0;
   virtual std::vector<SampleRow> loadSamples(Id session, int track) = 0;
