@@ -50,11 +50,8 @@ std::string measureName(const Args& args, const std::string& option, const nlohm
     v = tags.at(option).get<std::string>();
   else
     throw UsageError("--" + option + " is needed: the session has no '" + option + "' tag (not a run of a study)");
-  if (v.empty() || v.find_first_of(",\r\n") != std::string::npos || v.front() == '#' || !io::validUtf8(v) ||
-      v != io::splitCsvLine(v).front())
-    throw UsageError("--" + option + " '" + v +
-                     "': a name in MEASURES.csv is non-empty UTF-8 without commas, line breaks, a leading '#' or "
-                     "surrounding spaces");
+  if (!study::csvSafeName(v))
+    throw UsageError("--" + option + " '" + v + "': a name in MEASURES.csv is " + study::kCsvNameRule);
   return v;
 }
 

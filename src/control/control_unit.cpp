@@ -341,6 +341,11 @@ void ControlUnit::robotLoop(RobotSlot& s) {
     log("track " + std::to_string(s.track) + " robot thread halted (central stop: " + stopReason() + ")");
 }
 
+kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f) {
+  const kin::Matrix3 basis_r_gauge = arm.trocar().instrumentFrames(arm.flangePose(q.robot), q.instrument)[0].linear();
+  return kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+}
+
 // One recorded sample per tick: measured joints and the tip pose from them, the track's force, the annotation.
 void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t0_ns) {
   storage::SampleRow row;
@@ -354,13 +359,8 @@ void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t
   const kin::Vector3& p = tip.translation();
   const double pose[7] = {p.x(), p.y(), p.z(), r.w(), r.x(), r.y(), r.z()};
   std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
-  // The force as format 1 has it: basis frame, f_0 = basis_R_G f_G (instrument frame after the roll), times the
-  // feedback gain.
   const ForceSample f = force(s.track);
-  const kin::Matrix3 basis_r_gauge =
-      s.kinematics->trocar().instrumentFrames(s.kinematics->flangePose(q.robot), q.instrument)[0].linear();
-  const kin::Vector3 f0 =
-      kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+  const kin::Vector3 f0 = basisForce(*s.kinematics, q, f);
   for (int i = 0; i < 3; ++i) row.force[i] = f0[i];
   row.switches = (f.valid ? 1U : 0U) | (estop_.load(std::memory_order_relaxed) ? 4U : 0U);
   row.activity = activity_.load(std::memory_order_relaxed);

@@ -25,11 +25,6 @@ std::uint16_t port(const JsonReader& j, const std::string& key, std::uint16_t fa
   return static_cast<std::uint16_t>(v);
 }
 
-// A positive value with an upper bound (docs/formats/setup.md "links", the ranges).
-double positive(const JsonReader& j, const std::string& key, double fallback, double lo, double hi) {
-  return j.numberIn(key, fallback, lo, hi);
-}
-
 std::string ipv4(const JsonReader& j, const std::string& key, const std::string& fallback) {
   std::string v = j.string(key, fallback);
   in_addr a{};
@@ -46,7 +41,7 @@ RobotLinkSettings parseRobot(const JsonReader& j, RobotLinkSettings r) {
   r.tcp_port = port(j, "tcp_port", r.tcp_port);
   r.udp_port = port(j, "udp_port", r.udp_port);
   r.reply_timeout = std::chrono::milliseconds(
-      std::llround(positive(j, "reply_timeout_ms", static_cast<double>(r.reply_timeout.count()), 1.0, 60000.0)));
+      std::llround(j.numberIn("reply_timeout_ms", static_cast<double>(r.reply_timeout.count()), 1.0, 60000.0)));
   r.max_consecutive_lost =
       static_cast<std::uint32_t>(j.integer("max_consecutive_lost", static_cast<int>(r.max_consecutive_lost)));
   if (r.max_consecutive_lost < 1 || r.max_consecutive_lost > 1000)
@@ -68,10 +63,10 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
     f.amplifiers = j.string("amplifiers");
     if (f.amplifiers.is_relative()) f.amplifiers = setup.file.parent_path() / f.amplifiers;
   }
-  f.rate_hz = positive(j, "rate_hz", f.rate_hz, 1.0, 10000.0);
-  f.link.silence_s = positive(j, "silence_ms", f.link.silence_s * 1e3, 1.0, 60000.0) * 1e-3;
-  f.link.fade_s = positive(j, "fade_ms", f.link.fade_s * 1e3, 1.0, 60000.0) * 1e-3;
-  f.link.period = fromMs(positive(j, "period_ms", static_cast<double>(f.link.period.count()) * 1e-6, 0.1, 1000.0));
+  f.rate_hz = j.numberIn("rate_hz", f.rate_hz, 1.0, 10000.0);
+  f.link.silence_s = j.numberIn("silence_ms", f.link.silence_s * 1e3, 1.0, 60000.0) * 1e-3;
+  f.link.fade_s = j.numberIn("fade_ms", f.link.fade_s * 1e3, 1.0, 60000.0) * 1e-3;
+  f.link.period = fromMs(j.numberIn("period_ms", static_cast<double>(f.link.period.count()) * 1e-6, 0.1, 1000.0));
   return f;
 }
 
@@ -139,8 +134,8 @@ LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
     }
   }
   if (j.has("robot_thread_period_ms"))
-    s.robot_thread_period = fromMs(positive(j, "robot_thread_period_ms", 3.0, 0.1, 1000.0));
-  s.phantom_period = fromMs(1e3 / positive(j, "phantom_rate_hz", 1000.0, 1.0, 10000.0));
+    s.robot_thread_period = fromMs(j.numberIn("robot_thread_period_ms", 3.0, 0.1, 1000.0));
+  s.phantom_period = fromMs(1e3 / j.numberIn("phantom_rate_hz", 1000.0, 1.0, 10000.0));
   if (j.has("force")) s.force = parseForce(j.child("force"), setup);
   if (j.has("simulators")) s.simulators = parseSimulators(j.child("simulators"));
   return s;

@@ -1,7 +1,6 @@
 #include "aramis/control/teleop_link.hpp"
 
 #include "aramis/control/simulated_setup.hpp"
-#include "aramis/kinematics/trocar.hpp"
 #include "aramis/teleop/script_player.hpp"
 
 namespace aramis::control {
@@ -93,12 +92,7 @@ void TeleopLink::addMeasuredForces(const teleop::TeleopOutput& done) {
     const teleop::TrackCommand& tc = done.tracks[i];
     const int id = static_cast<int>(i) + 1;
     if (!tc.present || run_.tracks[id].empty()) continue;
-    const ForceSample f = unit_->force(id);
-    const kin::ArmKinematics& arm = kinematics_.at(id);
-    const kin::Matrix3 basis_r_gauge =
-        arm.trocar().instrumentFrames(arm.flangePose(tc.joints.robot), tc.joints.instrument)[0].linear();
-    run_.tracks[id].back().force =
-        kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+    run_.tracks[id].back().force = basisForce(kinematics_.at(id), tc.joints, unit_->force(id));
   }
 }
 

@@ -152,6 +152,11 @@ nlohmann::ordered_json measureStats(const Measure& m, const std::vector<std::str
 
 }  // namespace
 
+bool csvSafeName(const std::string& v) {
+  return !v.empty() && v.find_first_of(",\r\n") == std::string::npos && v.front() != '#' && io::validUtf8(v) &&
+         io::splitCsvLine(v).front() == v;
+}
+
 std::vector<MeasureRow> readMeasureRows(const std::filesystem::path& file) { return Reader(file).read(); }
 
 MeasureTable readMeasuresCsv(const std::filesystem::path& file) { return tableOf(readMeasureRows(file), file); }

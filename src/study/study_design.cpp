@@ -5,9 +5,8 @@
 #include <random>
 #include <set>
 
-#include "aramis/io/csv.hpp"
-#include "aramis/io/utf8.hpp"
 #include "aramis/model/json_reader.hpp"
+#include "aramis/study/measures.hpp"
 
 namespace aramis::study {
 
@@ -38,9 +37,7 @@ void onlyKeys(const JsonReader& r, const std::vector<std::string>& known) {
 std::string csvName(const JsonReader& r) {
   if (!r.raw().is_string()) r.fail("expected a name string");
   const std::string v = r.raw().get<std::string>();
-  if (v.empty() || v.find_first_of(",\r\n") != std::string::npos || v.front() == '#' || !io::validUtf8(v) ||
-      io::splitCsvLine(v).front() != v)
-    r.fail("'" + v + "': a name is non-empty UTF-8 without commas, line breaks, a leading '#' or surrounding spaces");
+  if (!csvSafeName(v)) r.fail("'" + v + "': a name is " + kCsvNameRule);
   return v;
 }
 

@@ -105,6 +105,10 @@ struct ForceSample {
   bool valid = false;  // a reading within the silence limit
 };
 
+// A force sample as format 1 has forces: in the basis frame, f_0 = basis_R_G f_G with G the instrument frame
+// after its roll at joints q (docs/kinematics.md "Force transformation"), times the feedback gain.
+kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f);
+
 struct ForceLinkOptions {
   std::chrono::nanoseconds period{1000000};  // the force-acquisition thread's period
   double silence_s = 0.05;                   // no reading for this long: forces invalid, feedback fades out

@@ -34,6 +34,12 @@ std::vector<MeasureRow> readMeasureRows(const std::filesystem::path& file);
 // Writes MEASURES.csv (header, then the rows; shortest round-trip numbers). False on a write error.
 bool writeMeasureRows(std::FILE* out, const std::vector<MeasureRow>& rows);
 
+// Whether a subject, condition, task or measure name can stand in MEASURES.csv (and a schedule) as it is:
+// non-empty UTF-8 without commas, line breaks, a leading '#' or surrounding spaces.
+bool csvSafeName(const std::string& name);
+inline constexpr const char* kCsvNameRule =
+    "non-empty UTF-8 without commas, line breaks, a leading '#' or surrounding spaces";
+
 // Reads MEASURES.csv. io::CsvError naming the file and the line (bad header or row, a value that is not a
 // finite number, a name that is empty or not UTF-8, a row given twice) or the subject and measure whose block
 // lacks a condition.
