@@ -316,15 +316,17 @@ TEST_F(ServerFixture, ServerThatStopsAnsweringTripsTheWatchdog) {
   }
 }
 
+// A 200 ms server cycle: this test is about the garbage, not the deadline, and a 60 ms one was missed once by a
+// test thread that TSan on a loaded 2-core machine held back longer than that.
 TEST_F(ServerFixture, GarbageOnTheLineIsCountedAndIgnored) {
-  startServer(60ms);
+  startServer(200ms);
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
   const kin::Joints q = link.readJoints();
   link.startRealTime();
   std::uint64_t replies = 0;
-  for (int i = 0; i < 200; ++i) {
+  for (int i = 0; i < 400; ++i) {
     if (i % 10 == 0) server->injectNoise("\xff\xfe junk $ACK 1 2*7F\r\n$ACK x y z*00\r\n");
     if (link.tick(q).reply) ++replies;
     std::this_thread::sleep_for(4ms);
