@@ -114,12 +114,9 @@ int importJigsaws(const Args& args) {
   return kExitOk;
 }
 
-skill::VobsBackend vobsBackend(const Args& args, std::unique_ptr<osmesa::OsmesaVobs>& gl) {
+skill::VobsBackend vobsBackend(const Args& args, std::unique_ptr<osmesa::OsmesaVobs>& gl, int threads) {
   const std::string backend = args.get("backend").value_or("cpu");
-  if (backend == "cpu") {  // one worker per core, kept for every map of the skill
-    auto cpu = std::make_shared<fluid::CpuVobs>();
-    return [cpu](const fluid::VirtualObstacleProblem& p) { return cpu->compute(p); };
-  }
+  if (backend == "cpu") return skill::cpuVobsBackend(threads);  // apply.threads workers, kept for every map
   if (backend != "osmesa") throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
   gl = std::make_unique<osmesa::OsmesaVobs>();
   osmesa::OsmesaVobs* ctx = gl.get();
@@ -137,7 +134,7 @@ int apply(const Args& args) {
   std::optional<io::AtomicFile> preview;
   if (const auto png = args.get("preview")) preview.emplace(*png);
   std::unique_ptr<osmesa::OsmesaVobs> gl;
-  const skill::VobsBackend vobs = vobsBackend(args, gl);
+  const skill::VobsBackend vobs = vobsBackend(args, gl, settings.threads);
   const auto store = openDb(url);
   skill::KnowledgeBase kb(*store);
   const nlohmann::json knowledge = kb.knowledge(task);

@@ -4,10 +4,12 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "aramis/fluid/pressure_poisson.hpp"
+
 namespace aramis::fluid {
 
-NavierStokes2D::NavierStokes2D(const FlagGrid& flags, const FluidParams& params, RowPool& pool)
-    : imax_(flags.width()), jmax_(flags.height()), params_(params), pool_(pool) {
+NavierStokes2D::NavierStokes2D(const FlagGrid& flags, const FluidParams& params)
+    : imax_(flags.width()), jmax_(flags.height()), params_(params) {
   if (imax_ < 2 || jmax_ < 2) throw std::invalid_argument("fluid grid needs at least 2 x 2 cells");
   const std::size_t n = idx(imax_ + 1, jmax_ + 1) + 1;
   fluid_.assign(n, 0);
@@ -28,8 +30,10 @@ NavierStokes2D::NavierStokes2D(const FlagGrid& flags, const FluidParams& params,
   fu_target_.assign(n, 0.0);
   fv_weight_.assign(n, 0.0);
   fv_target_.assign(n, 0.0);
-  row_sum_.assign(static_cast<std::size_t>(jmax_) + 2, 0.0);
+  pressure_ = std::make_unique<PressurePoisson>(fluid_, imax_, jmax_);
 }
+
+NavierStokes2D::~NavierStokes2D() = default;
 
 double NavierStokes2D::stableTimeStep() const {
   double umax = 0.0, vmax = 0.0;
@@ -68,7 +72,7 @@ void NavierStokes2D::setMassSource(std::vector<double> source) {
 // Normal velocities vanish on faces touching an obstacle or the wall; a face between two obstacle cells
 // mirrors the fluid face beside it (the neighbour rule leaves at most one such fluid face).
 void NavierStokes2D::applyVelocityBoundary() {
-  pool_.forRows(0, jmax_ + 2, [this](int j) {
+  for (int j = 0; j <= jmax_ + 1; ++j)
     for (int i = 0; i <= imax_ + 1; ++i) {
       const std::size_t k = idx(i, j);
       if (i <= imax_ && !uFace(i, j)) {
@@ -92,12 +96,11 @@ void NavierStokes2D::applyVelocityBoundary() {
         v_[k] = value;
       }
     }
-  });
 }
 
 void NavierStokes2D::tentativeVelocities(double dt) {
   const double nu = 1.0 / params_.reynolds, gm = params_.gamma;
-  pool_.forRows(0, jmax_ + 2, [&](int j) {
+  for (int j = 0; j <= jmax_ + 1; ++j)
     for (int i = 0; i <= imax_ + 1; ++i) {
       const std::size_t k = idx(i, j);
       f_[k] = u_[k];
@@ -127,11 +130,10 @@ void NavierStokes2D::tentativeVelocities(double dt) {
         g_[k] = vc + dt * (nu * lap - duvdx - dv2dy);
       }
     }
-  });
 }
 
 void NavierStokes2D::applyForcing() {
-  pool_.forRows(1, jmax_ + 1, [this](int j) {
+  for (int j = 1; j <= jmax_; ++j)
     for (int i = 1; i <= imax_; ++i) {
       const std::size_t k = idx(i, j);
       if (fu_weight_[k] > 0.0 && uFace(i, j)) {
@@ -144,82 +146,24 @@ void NavierStokes2D::applyForcing() {
       }
       fu_weight_[k] = fu_target_[k] = fv_weight_[k] = fv_target_[k] = 0.0;
     }
-  });
 }
 
-// Residual of the Neumann problem: only fluid neighbours enter the stencil (eps coefficients of NaSt2D).
-double NavierStokes2D::residualRms() const {
-  pool_.forRows(1, jmax_ + 1, [this](int j) {
-    double sum = 0.0;
-    for (int i = 1; i <= imax_; ++i) {
-      if (!fluid(i, j)) continue;
-      const double pc = p_[idx(i, j)];
-      double lap = 0.0;
-      if (fluid(i + 1, j)) lap += p_[idx(i + 1, j)] - pc;
-      if (fluid(i - 1, j)) lap += p_[idx(i - 1, j)] - pc;
-      if (fluid(i, j + 1)) lap += p_[idx(i, j + 1)] - pc;
-      if (fluid(i, j - 1)) lap += p_[idx(i, j - 1)] - pc;
-      const double r = lap - rhs_[idx(i, j)];
-      sum += r * r;
-    }
-    row_sum_[static_cast<std::size_t>(j)] = sum;
-  });
-  double total = 0.0;
-  for (int j = 1; j <= jmax_; ++j) total += row_sum_[static_cast<std::size_t>(j)];  // rows in order
-  return std::sqrt(total / std::max(1, fluid_cells_));
-}
-
-int NavierStokes2D::solvePressure(double dt, double& residual) {
-  double mean_rhs = 0.0;
+void NavierStokes2D::solvePressure(double dt) {
   for (int j = 1; j <= jmax_; ++j)
     for (int i = 1; i <= imax_; ++i) {
       const std::size_t k = idx(i, j);
       rhs_[k] = fluid(i, j) ? ((f_[k] - f_[idx(i - 1, j)] + g_[k] - g_[idx(i, j - 1)]) - source_[k]) / dt : 0.0;
-      mean_rhs += rhs_[k];
     }
-  // Remove the round-off of the compatibility condition (sum of rhs = 0) of the Neumann problem.
-  mean_rhs /= std::max(1, fluid_cells_);
-  for (int j = 1; j <= jmax_; ++j)
-    for (int i = 1; i <= imax_; ++i)
-      if (fluid(i, j)) rhs_[idx(i, j)] -= mean_rhs;
-  double rhs_rms = 0.0;
-  for (double r : rhs_) rhs_rms += r * r;
-  rhs_rms = std::sqrt(rhs_rms / std::max(1, fluid_cells_));
-  const double target = params_.sor_tolerance * rhs_rms;
-  const double omega = params_.omega;
-  int it = 0;
-  residual = residualRms();
-  while (it < params_.sor_max_iterations && residual > target) {
-    for (int colour = 0; colour < 2; ++colour) {
-      pool_.forRows(1, jmax_ + 1, [&, colour](int j) {
-        for (int i = 1 + ((j + 1 + colour) & 1); i <= imax_; i += 2) {
-          if (!fluid(i, j)) continue;
-          double sum = 0.0;
-          int n = 0;
-          if (fluid(i + 1, j)) sum += p_[idx(i + 1, j)], ++n;
-          if (fluid(i - 1, j)) sum += p_[idx(i - 1, j)], ++n;
-          if (fluid(i, j + 1)) sum += p_[idx(i, j + 1)], ++n;
-          if (fluid(i, j - 1)) sum += p_[idx(i, j - 1)], ++n;
-          if (n == 0) continue;
-          double& pc = p_[idx(i, j)];
-          pc = (1.0 - omega) * pc + omega * (sum - rhs_[idx(i, j)]) / n;
-        }
-      });
-    }
-    ++it;
-    if (it % params_.sor_check_every == 0 || it == params_.sor_max_iterations) residual = residualRms();
-  }
-  return it;
+  pressure_->solve(rhs_, p_);
 }
 
 void NavierStokes2D::correctVelocities(double dt) {
-  pool_.forRows(1, jmax_ + 1, [&](int j) {
+  for (int j = 1; j <= jmax_; ++j)
     for (int i = 1; i <= imax_; ++i) {
       const std::size_t k = idx(i, j);
       if (uFace(i, j)) u_[k] = f_[k] - dt * (p_[idx(i + 1, j)] - p_[k]);
       if (vFace(i, j)) v_[k] = g_[k] - dt * (p_[idx(i, j + 1)] - p_[k]);
     }
-  });
 }
 
 StepReport NavierStokes2D::step(double dt) {
@@ -228,7 +172,7 @@ StepReport NavierStokes2D::step(double dt) {
   applyVelocityBoundary();
   tentativeVelocities(dt);
   applyForcing();
-  report.sor_iterations = solvePressure(dt, report.residual);
+  solvePressure(dt);
   correctVelocities(dt);
   applyVelocityBoundary();
   time_ += dt;

@@ -2,6 +2,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/row_pool.cpp
   ${CMAKE_CURRENT_LIST_DIR}/flag_grid.cpp
   ${CMAKE_CURRENT_LIST_DIR}/navier_stokes.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/pressure_poisson.cpp
   ${CMAKE_CURRENT_LIST_DIR}/stirring_path.cpp
   ${CMAKE_CURRENT_LIST_DIR}/particle_tracer.cpp
   ${CMAKE_CURRENT_LIST_DIR}/path_detour.cpp

@@ -9,13 +9,12 @@
 namespace aramis::fluid {
 
 StirredFlow::StirredFlow(const FlagGrid& flags, const StirringPath& path, const FluidParams& fluid,
-                         const StirringParams& stirring, int threads)
+                         const StirringParams& stirring)
     : flags_(flags),
       path_(detourAroundObstacles(path, flags, stirring.detour_clearance_cells)),
       fluid_params_(fluid),
       params_(stirring),
-      pool_(threads),
-      solver_(flags_, fluid_params_, pool_),
+      solver_(flags_, fluid_params_),
       sink_(projectIntoFluid(flags_, path.end())),
       target_end_(path.end()),
       paced_(path_.samples().size() != path.samples().size() ||
@@ -113,13 +112,12 @@ TracedPath StirredFlow::run() {
     setOutflow(clock + rate * dt);
     u0 = solver_.uField();
     v0 = solver_.vField();
-    const StepReport r = solver_.step(dt);
+    solver_.step(dt);
     particle = tracer.advance(u0, v0, solver_.uField(), solver_.vField(), t, t + dt, particle);
     t += dt;
     clock += rate * dt;
     out.samples.push_back({t, particle});
     ++out.steps;
-    out.sor_iterations += r.sor_iterations;
     // The outflow absorbs the particle once it is open: that stops the particle at the right place (5.8).
     if (outflowFraction(clock) >= 0.5 && (particle - sink_).norm() <= params_.absorb_radius_cells) {
       out.absorbed = true;
@@ -166,11 +164,11 @@ double turningNumber(const std::vector<PathSample>& points, double step) {
 }
 
 StirredRun stirAroundObstacles(const FlagGrid& flags, const StirringPath& path, const std::vector<double>& clearances,
-                               const FluidParams& fluid, StirringParams stirring, int threads) {
+                               const FluidParams& fluid, StirringParams stirring) {
   StirredRun run;
   for (const double clearance : clearances) {
     stirring.detour_clearance_cells = clearance;
-    StirredFlow flow(flags, path, fluid, stirring, threads);
+    StirredFlow flow(flags, path, fluid, stirring);
     run.traced = flow.run();
     run.stirred = flow.stirringPath().samples();
     run.clearance_cells = clearance;

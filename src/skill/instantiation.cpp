@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <mutex>
+#include <thread>
 
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/json_reader.hpp"
@@ -361,12 +363,37 @@ void attempt(Context& c, SkillResult& result) {
 
 }  // namespace inst
 
-VobsBackend cpuVobsBackend(int threads) {
-  return [threads](const fluid::VirtualObstacleProblem& p) { return fluid::computeSamplesCpu(p, threads); };
+int workerThreads(int threads) {
+  return threads > 0 ? threads : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
 }
 
+VobsBackend cpuVobsBackend(int threads) {
+  // One pool for every map of the back end (its threads started once); maps are computed one at a time.
+  struct Shared {
+    std::mutex mutex;
+    fluid::CpuVobs vobs;
+    explicit Shared(int n) : vobs(n) {}
+  };
+  auto shared = std::make_shared<Shared>(workerThreads(threads));
+  return [shared](const fluid::VirtualObstacleProblem& p) {
+    const std::lock_guard<std::mutex> lock(shared->mutex);
+    return shared->vobs.compute(p);
+  };
+}
+
+namespace {
+
+ApplySettings withWorkers(ApplySettings s) {
+  s.threads = workerThreads(s.threads);
+  return s;
+}
+
+}  // namespace
+
 Instantiator::Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs)
-    : task_(task), settings_(std::move(settings)), vobs_(std::move(vobs)) {}
+    : task_(task),
+      settings_(withWorkers(std::move(settings))),
+      vobs_(vobs ? std::move(vobs) : cpuVobsBackend(settings_.threads)) {}
 
 SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& scene) const {
   using Clock = std::chrono::steady_clock;

@@ -2,11 +2,16 @@
 // track trocar and robot IK within the joint limits (continuous with the previous sample), the joint speed limits
 // of the robot and instrument descriptions, the Cartesian tip speed limit of the planning settings, the scene
 // obstacles no tip may enter, and the collision model of the whole set-up (tracks outside the task at their
-// scene pose, or home).
+// scene pose, or home). The tracks' IK and the samples' collision tests are spread over apply.threads workers; the
+// refusal is the one a single thread finds first (the first track in id order, the earliest sample).
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <exception>
+#include <functional>
 #include <optional>
 #include <sstream>
+#include <thread>
 
 #include "aramis/collision/collision_model.hpp"
 #include "instantiation_detail.hpp"
@@ -130,6 +135,91 @@ bool allowedContact(const Context& c, const collision::SetupCollisionModel& mode
   return allowedWristContact(c.settings, model, p.a, p.b);
 }
 
+namespace {
+
+// Runs body(begin, end) over `threads` contiguous chunks of [0, n) on their own threads (the first on the
+// caller's); an exception of a chunk is rethrown after all have ended, the lowest chunk's first.
+void forChunks(int threads, std::size_t n, const std::function<void(std::size_t, std::size_t)>& body) {
+  const std::size_t t =
+      std::clamp<std::size_t>(static_cast<std::size_t>(std::max(threads, 1)), 1, std::max<std::size_t>(n, 1));
+  std::vector<std::exception_ptr> errors(t);
+  const auto run = [&](std::size_t k) {
+    try {
+      body(n * k / t, n * (k + 1) / t);
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  };
+  std::vector<std::thread> workers;
+  workers.reserve(t - 1);
+  for (std::size_t k = 1; k < t; ++k) workers.emplace_back(run, k);
+  run(0);
+  for (std::thread& w : workers) w.join();
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+}
+
+// IK of every track (each on its own worker): the refusal is that of the first track in id order, as when they
+// are solved one after the other.
+std::map<int, std::vector<kin::ArmJoints>> solveTracks(const Context& c, const io::Recording& rec,
+                                                       const std::vector<InstantiatedPrimitive>& prims) {
+  std::vector<int> ids;
+  for (const auto& entry : rec.tracks) ids.push_back(entry.first);
+  std::vector<std::vector<kin::ArmJoints>> solved(ids.size());
+  std::vector<std::exception_ptr> errors(ids.size());
+  forChunks(c.settings.threads, ids.size(), [&](std::size_t b, std::size_t e) {
+    for (std::size_t k = b; k < e; ++k) {
+      try {
+        solved[k] = solveTrack(c, ids[k], rec.tracks.at(ids[k]), prims);
+      } catch (...) {
+        errors[k] = std::current_exception();
+      }
+    }
+  });
+  for (const std::exception_ptr& e : errors)
+    if (e) std::rethrow_exception(e);
+  std::map<int, std::vector<kin::ArmJoints>> joints;
+  for (std::size_t k = 0; k < ids.size(); ++k) joints[ids[k]] = std::move(solved[k]);
+  return joints;
+}
+
+collision::TrackJoints jointsAt(const collision::TrackJoints& fixed,
+                                const std::map<int, std::vector<kin::ArmJoints>>& joints, std::size_t i) {
+  collision::TrackJoints tj = fixed;
+  for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
+  return tj;
+}
+
+// The first colliding pair the settings do not allow at sample i, if any.
+std::optional<collision::PartPair> forbiddenContact(const Context& c, collision::SetupCollisionModel& model,
+                                                    const collision::TrackJoints& tj) {
+  if (!model.collides(tj)) return std::nullopt;
+  const collision::CollisionReport report = model.check(tj);
+  const auto allowed = [&](const collision::PartPair& p) { return allowedContact(c, model, p); };
+  const auto it = std::find_if_not(report.pairs.begin(), report.pairs.end(), allowed);
+  if (it == report.pairs.end()) return std::nullopt;
+  return *it;
+}
+
+// The first sample with a forbidden contact (n if none), the samples split over the workers (a model each).
+std::size_t firstForbiddenContact(const Context& c, const collision::TrackJoints& fixed,
+                                  const std::map<int, std::vector<kin::ArmJoints>>& joints, std::size_t n) {
+  std::atomic<std::size_t> first{n};
+  forChunks(c.settings.threads, n, [&](std::size_t b, std::size_t e) {
+    collision::SetupCollisionModel model(c.scene.setup);
+    for (std::size_t i = b; i < e && i < first.load(std::memory_order_relaxed); ++i) {
+      if (!forbiddenContact(c, model, jointsAt(fixed, joints, i))) continue;
+      std::size_t seen = first.load(std::memory_order_relaxed);
+      while (i < seen && !first.compare_exchange_weak(seen, i, std::memory_order_relaxed)) {
+      }
+      return;
+    }
+  });
+  return first.load();
+}
+
+}  // namespace
+
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
   collision::SetupCollisionModel model(c.scene.setup);
   collision::TrackJoints fixed = model.homeJoints();
@@ -139,38 +229,28 @@ void checkSkill(const Context& c, const io::Recording& rec, const std::vector<In
     if (!s.ok) throw Refusal("track " + std::to_string(t.id) + ": its scene pose is not reachable (" + s.message + ")");
     fixed[static_cast<std::size_t>(t.id - 1)] = s.joints;
   }
-  std::map<int, std::vector<kin::ArmJoints>> joints;
-  for (const auto& [id, samples] : rec.tracks) joints[id] = solveTrack(c, id, samples, prims);
+  const std::map<int, std::vector<kin::ArmJoints>> joints = solveTracks(c, rec, prims);
   const std::size_t n = rec.tracks.empty() ? 0 : rec.tracks.begin()->second.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    collision::TrackJoints tj = fixed;
-    for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
-    if (!model.collides(tj)) continue;
-    const collision::CollisionReport report = model.check(tj);
-    const auto allowed = [&](const collision::PartPair& p) { return allowedContact(c, model, p); };
-    const auto it = std::find_if_not(report.pairs.begin(), report.pairs.end(), allowed);
-    if (it == report.pairs.end()) continue;
-    const collision::PartPair& pair = *it;
-    const double t = rec.tracks.begin()->second[i].t;
-    const int track = pair.a.scene() ? pair.b.track : pair.a.track;
-    // A robot link of a task track in the pair depends on the track's posture: another start posture may miss it.
-    int posture_track = 0;
-    for (const collision::PartRef& r : {pair.a, pair.b})
-      if (!r.scene() && !model.instrumentPart(r) && joints.count(r.track) && !posture_track) posture_track = r.track;
-    std::vector<double> times;
-    std::vector<collision::TrackJoints> all;
-    times.reserve(n);
-    all.reserve(n);
-    for (std::size_t k = 0; k < n; ++k) {
-      times.push_back(rec.tracks.begin()->second[k].t);
-      collision::TrackJoints tk = fixed;
-      for (const auto& [id, js] : joints) tk[static_cast<std::size_t>(id - 1)] = js[k];
-      all.push_back(tk);
-    }
-    throw CollisionRefusal(
-        where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " + model.partName(pair.b),
-        posture_track, pair, i, std::move(times), std::move(all));
+  const std::size_t i = firstForbiddenContact(c, fixed, joints, n);
+  if (i >= n) return;
+  const collision::PartPair pair = *forbiddenContact(c, model, jointsAt(fixed, joints, i));
+  const double t = rec.tracks.begin()->second[i].t;
+  const int track = pair.a.scene() ? pair.b.track : pair.a.track;
+  // A robot link of a task track in the pair depends on the track's posture: another start posture may miss it.
+  int posture_track = 0;
+  for (const collision::PartRef& r : {pair.a, pair.b})
+    if (!r.scene() && !model.instrumentPart(r) && joints.count(r.track) && !posture_track) posture_track = r.track;
+  std::vector<double> times;
+  std::vector<collision::TrackJoints> all;
+  times.reserve(n);
+  all.reserve(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    times.push_back(rec.tracks.begin()->second[k].t);
+    all.push_back(jointsAt(fixed, joints, k));
   }
+  throw CollisionRefusal(
+      where(c, track, t, prims) + at(t) + ": collision " + model.partName(pair.a) + " / " + model.partName(pair.b),
+      posture_track, pair, i, std::move(times), std::move(all));
 }
 
 }  // namespace aramis::skill::inst

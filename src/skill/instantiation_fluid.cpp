@@ -261,8 +261,8 @@ fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane&
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
                        plane.toGrid(l.points[i])});
   const auto t = std::chrono::steady_clock::now();
-  fluid::StirredRun run = fluid::stirAroundObstacles(flags, fluid::StirringPath(samples),
-                                                     c.settings.detour_clearances_cells, {}, {}, c.settings.threads);
+  fluid::StirredRun run =
+      fluid::stirAroundObstacles(flags, fluid::StirringPath(samples), c.settings.detour_clearances_cells);
   (*c.timing)["fluid"] += msSince(t);
   return run;
 }

@@ -101,7 +101,7 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
   if (s.cycle_s < 0.0 || s.cycle_s > 0.0071) r.child("cycle_s").fail("must be within 0..0.0071 s (0: the robot cycle)");
   s.instrument_contacts = r.boolean("instrument_contacts", s.instrument_contacts);
   s.threads = r.integer("threads", s.threads);
-  if (s.threads < 1 || s.threads > 64) r.child("threads").fail("must be within 1..64");
+  if (s.threads < 0 || s.threads > 64) r.child("threads").fail("must be within 0..64 (0: one per core)");
   s.max_postures_tried = r.integer("max_postures_tried", s.max_postures_tried);
   if (s.max_postures_tried < 1 || s.max_postures_tried > 64) r.child("max_postures_tried").fail("must be within 1..64");
   s.max_slowdown = r.number("max_slowdown", s.max_slowdown);

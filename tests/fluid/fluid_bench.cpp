@@ -1,6 +1,7 @@
 // Benchmarks of the fluid layer (docs/fluid.md): one virtual-obstacle map per back end (50 x 50 cells,
-// 5 x 5 sub-cells: 62,500 samples) and one fluid instantiation of a 2D path at 50 x 50 (solver run and
-// particle trace), plus one solver time step. Figures: --benchmark_repetitions=10, p50/p99.
+// 5 x 5 sub-cells: 62,500 samples) and fluid instantiations of a 2D path at 50 x 50 (solver run and
+// particle trace; one that reaches its end, one that runs to its time bound), plus one solver time step. Figures:
+// --benchmark_repetitions=10, p50/p99.
 #include <benchmark/benchmark.h>
 
 #include <cmath>
@@ -91,35 +92,37 @@ fluid::StirringPath windingPath() {
   return fluid::StirringPath(s);
 }
 
-void BM_FluidInstantiation50(benchmark::State& state) {
+// One stirred flow on a 50 x 50 grid with a 6 x 6 obstacle block at column x0. At x0 = 10 the block sits on
+// the loop, the path is led round it and the particle reaches the end (about 210 steps): the work of a 2d
+// primitive with an obstacle in the way. At x0 = 36 the path starts inside the block: the particle never
+// catches up with the paced group and the run goes on to its time bound (3 x the path, about 605 steps), the
+// most a refused primitive costs (this was the only case measured before 2026-12-22).
+void fluidInstantiation(benchmark::State& state, int x0) {
   fluid::FlagGrid flags(50, 50);
   for (int y = 22; y < 28; ++y)
-    for (int x = 36; x < 42; ++x) flags.setObstacle(x, y);
+    for (int x = x0; x < x0 + 6; ++x) flags.setObstacle(x, y);
   const fluid::StirringPath path = windingPath();
-  const int threads = static_cast<int>(state.range(0));
-  int steps = 0;
+  fluid::TracedPath t;
   for (auto _ : state) {
-    fluid::StirredFlow flow(flags, path, {}, {}, threads);
-    const fluid::TracedPath t = flow.run();
-    steps = t.steps;
+    fluid::StirredFlow flow(flags, path);
+    t = flow.run();
     benchmark::DoNotOptimize(t);
   }
-  state.counters["steps"] = steps;
+  state.counters["steps"] = t.steps;
+  state.counters["reached_end"] = t.reached_end ? 1 : 0;
 }
-BENCHMARK(BM_FluidInstantiation50)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+void BM_FluidInstantiation50(benchmark::State& state) { fluidInstantiation(state, 10); }
+BENCHMARK(BM_FluidInstantiation50)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+void BM_FluidInstantiation50TimeBound(benchmark::State& state) { fluidInstantiation(state, 36); }
+BENCHMARK(BM_FluidInstantiation50TimeBound)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
 
 void BM_FluidStep50(benchmark::State& state) {
   const fluid::FlagGrid flags(50, 50);
-  fluid::RowPool pool(1);
-  fluid::NavierStokes2D ns(flags, {}, pool);
-  int sor = 0, steps = 0;
+  fluid::NavierStokes2D ns(flags, {});
   for (auto _ : state) {
     for (int i = 20; i < 30; ++i) ns.addUForcing(i, 25, 1.0, 10.0);
-    const fluid::StepReport r = ns.step(ns.stableTimeStep());
-    sor += r.sor_iterations;
-    ++steps;
+    benchmark::DoNotOptimize(ns.step(ns.stableTimeStep()));
   }
-  state.counters["sor_per_step"] = steps ? static_cast<double>(sor) / steps : 0.0;
 }
 BENCHMARK(BM_FluidStep50)->Unit(benchmark::kMicrosecond)->Apply(bench::withPercentiles);
 

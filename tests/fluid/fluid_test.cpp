@@ -1,8 +1,10 @@
 // The fluid layer (thesis 5.7.4, 5.8; docs/fluid.md): physics invariants of the staggered-grid solver, the
 // analytic Poiseuille profile as an independent reference, and the properties the instantiation relies on
-// (traced particles stay in the fluid, go around obstacles, reach the end; results independent of threads).
+// (traced particles stay in the fluid, go around obstacles, reach the end), and the direct pressure solve
+// against a dense least-squares reference.
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -12,6 +14,7 @@
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/fluid/navier_stokes.hpp"
 #include "aramis/fluid/particle_tracer.hpp"
+#include "aramis/fluid/pressure_poisson.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
 
 namespace aramis::fluid {
@@ -44,10 +47,7 @@ TEST(NavierStokes, DivergenceFreeAfterProjection) {
   for (int c = 0; c < 20; ++c) {
     const FlagGrid flags = randomObstacles(rnd, 30, 24, 6);
     FluidParams params;
-    params.sor_tolerance = 1e-12;
-    params.sor_max_iterations = 5000;
-    RowPool pool(1);
-    NavierStokes2D ns(flags, params, pool);
+    NavierStokes2D ns(flags, params);
     for (int s = 0; s < 5; ++s) {
       for (int k = 0; k < 30; ++k) {
         const int i = static_cast<int>(rnd.uniform(1, 30)), j = static_cast<int>(rnd.uniform(1, 24));
@@ -71,8 +71,7 @@ TEST(NavierStokes, NoSlipOnObstacleFaces) {
   test::Random rnd(2);
   for (int c = 0; c < 20; ++c) {
     const FlagGrid flags = randomObstacles(rnd, 28, 28, 8);
-    RowPool pool(1);
-    NavierStokes2D ns(flags, FluidParams{}, pool);
+    NavierStokes2D ns(flags, FluidParams{});
     for (int s = 0; s < 5; ++s) {
       for (int k = 0; k < 30; ++k) {
         const int i = static_cast<int>(rnd.uniform(1, 28)), j = static_cast<int>(rnd.uniform(1, 28));
@@ -116,10 +115,7 @@ TEST(NavierStokes, PoiseuilleProfile) {
   params.reynolds = 2.0;
   params.tau = 0.8;
   params.dt_max = 10.0;
-  params.sor_tolerance = 1e-10;
-  params.sor_max_iterations = 20000;
-  RowPool pool(1);
-  NavierStokes2D ns(flags, params, pool);
+  NavierStokes2D ns(flags, params);
   std::vector<double> source(ns.uField().size(), 0.0);
   for (int j = 1; j <= height; ++j) {
     source[ns.idx(1, j)] = flux / height;
@@ -270,20 +266,54 @@ TEST(StirredFlow, GoesAroundAnObstacleOnThePath) {
   EXPECT_TRUE(traced.reached_end) << traced.end_distance_cells;
 }
 
-TEST(StirredFlow, IdenticalWithOneAndTwoThreads) {
-  test::Random rnd(6);
-  const FlagGrid flags = randomObstacles(rnd, 50, 50, 8);
-  const StirringPath path = straightPath(projectIntoFluid(flags, {5, 10}), {45, 40}, 2.0);
-  StirredFlow one(flags, path, {}, {}, 1);
-  StirredFlow two(flags, path, {}, {}, 2);
-  const TracedPath a = one.run(), b = two.run();
-  ASSERT_EQ(a.samples.size(), b.samples.size());
-  for (std::size_t k = 0; k < a.samples.size(); ++k) {
-    ASSERT_EQ(a.samples[k].t_s, b.samples[k].t_s);
-    ASSERT_EQ(a.samples[k].xy, b.samples[k].xy) << k;
+// The direct pressure solve against an independent dense reference: the minimum-norm least-squares solution
+// of the same Neumann stencil (complete orthogonal decomposition) on random grids, whose obstacles also cut
+// off regions of fluid. Both satisfy every cell's equation (the right side's mean removed per region), and
+// they may differ only by a constant per region: every pressure difference between fluid neighbours agrees.
+TEST(PressurePoisson, MatchesADenseLeastSquaresReferenceOnEveryRegion) {
+  test::Random rnd(7);
+  int multi_region = 0;
+  for (int c = 0; c < 30; ++c) {
+    const int w = 6 + static_cast<int>(rnd.uniform(0, 10)), h = 5 + static_cast<int>(rnd.uniform(0, 10));
+    std::vector<std::uint8_t> fluid(static_cast<std::size_t>((w + 2) * (h + 2)), 0);
+    const auto at = [w](int i, int j) { return static_cast<std::size_t>(j * (w + 2) + i); };
+    for (int j = 1; j <= h; ++j)
+      for (int i = 1; i <= w; ++i) fluid[at(i, j)] = rnd.uniform(0, 1) < 0.3 ? 0 : 1;
+    const PressurePoisson solver(fluid, w, h);
+    multi_region += solver.regions() > 1 ? 1 : 0;
+    std::vector<double> rhs(fluid.size(), 0.0), p(fluid.size(), 0.0);
+    std::vector<int> unknown(fluid.size(), -1);
+    int n = 0;
+    for (std::size_t k = 0; k < fluid.size(); ++k) {
+      if (fluid[k]) unknown[k] = n++, rhs[k] = rnd.uniform(-3, 3);
+    }
+    solver.solve(rhs, p);
+    // Reference: lap x = rhs - (the projection of rhs onto the stencil's null space), by least squares.
+    Eigen::MatrixXd lap = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd b(n);
+    const int stride = w + 2;
+    for (std::size_t k = 0; k < fluid.size(); ++k) {
+      if (!fluid[k]) continue;
+      b[unknown[k]] = rhs[k];
+      for (const std::size_t nb : {k + 1, k - 1, k + stride, k - stride})
+        if (fluid[nb]) lap(unknown[k], unknown[nb]) += 1.0, lap(unknown[k], unknown[k]) -= 1.0;
+    }
+    const Eigen::VectorXd x = lap.completeOrthogonalDecomposition().solve(b);
+    const Eigen::VectorXd compatible = lap * x;  // rhs less its mean per region
+    for (std::size_t k = 0; k < fluid.size(); ++k) {
+      if (!fluid[k]) continue;
+      double lp = 0.0;
+      for (const std::size_t nb : {k + 1, k - 1, k + stride, k - stride})
+        if (fluid[nb]) lp += p[nb] - p[k];
+      ASSERT_NEAR(lp, compatible[unknown[k]], 1e-9) << "case " << c << " cell " << k;
+      for (const std::size_t nb : {k + 1, k + stride}) {
+        if (fluid[nb]) {
+          ASSERT_NEAR(p[nb] - p[k], x[unknown[nb]] - x[unknown[k]], 1e-9) << "case " << c;
+        }
+      }
+    }
   }
-  EXPECT_EQ(one.solver().uField(), two.solver().uField());
-  EXPECT_EQ(one.solver().vField(), two.solver().vField());
+  EXPECT_GT(multi_region, 5);  // the cut-off regions were exercised
 }
 
 }  // namespace

@@ -79,3 +79,8 @@ target_compile_definitions(aramis_skill_sample_tests PRIVATE ARAMIS_KNOT_SAMPLE_
                                                              ARAMIS_KNOT_SCENE_DIR="${PROJECT_SOURCE_DIR}/tests/data/knot-demos-sample")
 aramis_warnings(aramis_skill_sample_tests)
 gtest_discover_tests(aramis_skill_sample_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
+if(ARAMIS_BUILD_BENCHMARKS)
+  # applyKnotSample*: a demonstration of the sample learnt and applied in its own scenes (scene1: a sphere on 1.2).
+  target_compile_definitions(aramis_apply_bench PRIVATE ARAMIS_KNOT_SAMPLE_DIR="${ARAMIS_KNOT_SAMPLE_DIR}"
+                                                        ARAMIS_KNOT_SCENE_DIR="${PROJECT_SOURCE_DIR}/tests/data/knot-demos-sample")
+endif()

@@ -1,5 +1,8 @@
 // skill apply (docs/skill.md "Instantiation"): one 2d primitive by the fluid (grid, virtual obstacles, scene
-// obstacles, stirred flow, trace, timing) and a complete knot apply including both maps and the check.
+// obstacles, stirred flow, trace, timing) and a complete knot apply including both maps and the check: on the
+// synthesizer's demonstration in its own scene (nothing in the way: the learned paths are kept, no fluid runs),
+// and on the independent generator's demo00 (tests/data/knot-demos-sample) in its scene0 (moved) and scene1
+// (moved, a sphere on 1.2: the fluid runs round it).
 #include <benchmark/benchmark.h>
 
 #include "../../src/skill/instantiation_detail.hpp"
@@ -46,16 +49,55 @@ void instantiateOne2d(benchmark::State& state) {
 }
 BENCHMARK(instantiateOne2d)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
 
+// Arg: apply.threads (the maps' and the final check's workers).
+ApplySettings withThreads(ApplySettings s, const benchmark::State& state) {
+  s.threads = static_cast<int>(state.range(0));
+  return s;
+}
+
 void applyKnot(benchmark::State& state) {
   Fixture& f = fixture();
-  const Instantiator inst(f.learned.task, f.learned.settings);
+  const Instantiator inst(f.learned.task, withThreads(f.learned.settings, state));
   bench::cycleCases(state, f.scenes.size(), [&](std::size_t i) {
     const SkillResult r = inst.apply(f.learned.knowledge, f.scenes[i]);
     if (!r.ok) state.SkipWithError(r.reason.c_str());
     benchmark::DoNotOptimize(r.duration);
   });
 }
-BENCHMARK(applyKnot)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+BENCHMARK(applyKnot)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+
+struct SampleFixture {
+  fs::path dir = tempDir("bench-sample");
+  Task task = loadTaskNamed("knot-tying");
+  nlohmann::json knowledge;
+  SampleFixture() {
+    const io::Recording rec = io::readTrajectoryCsv(fs::path(ARAMIS_KNOT_SAMPLE_DIR) / "demo00_valid.csv");
+    const LearnOutcome out = learnDemonstration(task, rec);
+    const auto store = storage::openStore("sqlite:" + (dir / "kb.sqlite").string());
+    KnowledgeBase kb(*store);
+    kb.save(task, "demo00_valid", rec, out);
+    knowledge = kb.knowledge(task);
+  }
+};
+
+void applyKnotSample(benchmark::State& state, int scene) {
+  static SampleFixture f;
+  const Instantiator inst(f.task, withThreads(loadApplySettings(f.task), state));
+  const Scene s =
+      Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / ("demo00_valid.scene" + std::to_string(scene) + ".json"));
+  std::map<std::string, double> timing;
+  for (auto _ : state) {
+    const SkillResult r = inst.apply(f.knowledge, s);
+    if (!r.ok) state.SkipWithError(r.reason.c_str());
+    timing = r.timing_ms;
+    benchmark::DoNotOptimize(r.duration);
+  }
+  for (const auto& [name, ms] : timing) state.counters[name + "_ms"] = ms;
+}
+void applyKnotSampleMoved(benchmark::State& state) { applyKnotSample(state, 0); }
+BENCHMARK(applyKnotSampleMoved)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
+void applyKnotSampleSphere(benchmark::State& state) { applyKnotSample(state, 1); }
+BENCHMARK(applyKnotSampleSphere)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
 
 }  // namespace
 

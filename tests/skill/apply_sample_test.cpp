@@ -170,5 +170,40 @@ TEST(SkillApplySampleRoute, TheSyncPartnerHeldBackKeepsTheShaftsApartWhereTheDem
   fs::remove_all(dir);
 }
 
+// apply.threads spreads the maps and the final check over workers: the skill is the same sample for sample with 1
+// and 3 workers (more than the tracks, so that one runs without a track), and so is the refusal, which the check
+// finds at the earliest colliding sample whichever worker tests it.
+TEST(SkillApplySampleThreads, TheSkillAndTheRefusalDoNotDependOnTheWorkers) {
+  const Task task = loadTaskNamed("knot-tying");
+  const fs::path dir = tempDir("sample_threads");
+  const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
+  const Scene scene = Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json");
+  for (const double retract : {loadApplySettings(task).sync_retract_mm, 0.0}) {
+    std::vector<SkillResult> results;
+    for (const int threads : {1, 3}) {
+      ApplySettings settings = loadApplySettings(task);
+      settings.threads = threads;
+      settings.sync_retract_mm = retract;
+      results.push_back(Instantiator(task, settings).apply(knowledge, scene));
+    }
+    const SkillResult &one = results[0], &three = results[1];
+    ASSERT_EQ(one.ok, three.ok);
+    EXPECT_EQ(one.ok, retract > 0.0) << one.reason;  // without the hold-back: refused by a collision
+    EXPECT_EQ(one.reason, three.reason);
+    ASSERT_EQ(one.recording.tracks.size(), three.recording.tracks.size());
+    for (const auto& [id, samples] : one.recording.tracks) {
+      const auto& other = three.recording.tracks.at(id);
+      ASSERT_EQ(samples.size(), other.size()) << "track " << id;
+      for (std::size_t k = 0; k < samples.size(); ++k) {
+        ASSERT_EQ(samples[k].t, other[k].t);
+        ASSERT_EQ(samples[k].position, other[k].position) << "track " << id << " sample " << k;
+        ASSERT_EQ(samples[k].orientation.coeffs(), other[k].orientation.coeffs());
+        ASSERT_EQ(samples[k].grip, other[k].grip);
+      }
+    }
+  }
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace aramis::skill::apply_test

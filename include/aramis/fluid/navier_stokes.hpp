@@ -1,7 +1,7 @@
 #pragma once
 // 2D incompressible Navier-Stokes (thesis eq. 5.23-5.25) on a staggered (MAC) grid in the manner of NaSt2D
 // (Griebel, Dornseifer, Neunhoeffer): explicit tentative velocities F, G with donor-cell mixing of the
-// convective terms, a pressure Poisson equation solved by red-black SOR, the velocity correction
+// convective terms, a pressure Poisson equation solved directly (pressure_poisson.hpp), the velocity correction
 // u = F - dt dp/dx, v = G - dt dp/dy, and the adaptive time step of the stability conditions.
 // docs/fluid.md has the equations and boundary conditions.
 //
@@ -15,33 +15,32 @@
 // it vanishes on the wall. Forcing (the stirring) and a mass source field (the outflow sink) enter
 // through addForcing() and setMassSource().
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "aramis/fluid/flag_grid.hpp"
-#include "aramis/fluid/row_pool.hpp"
 
 namespace aramis::fluid {
 
+class PressurePoisson;
+
 struct FluidParams {
-  double reynolds = 5.0;         // 1 / viscosity in grid units: low, so that no small vortices form (5.8)
-  double tau = 0.5;              // safety factor of the time-step conditions
-  double dt_max = 0.05;          // s
-  double gamma = 0.9;            // donor-cell mixing of the convective terms (0 central, 1 upwind)
-  double omega = 1.85;           // SOR relaxation
-  double sor_tolerance = 1e-3;   // RMS residual of the pressure equation relative to the RMS of its right side
-  int sor_max_iterations = 300;  // per time step
-  int sor_check_every = 5;       // iterations between residual evaluations
+  double reynolds = 5.0;  // 1 / viscosity in grid units: low, so that no small vortices form (5.8)
+  double tau = 0.5;       // safety factor of the time-step conditions
+  double dt_max = 0.05;   // s
+  double gamma = 0.9;     // donor-cell mixing of the convective terms (0 central, 1 upwind)
 };
 
 struct StepReport {
   double dt = 0.0;
-  int sor_iterations = 0;
-  double residual = 0.0;
 };
 
 class NavierStokes2D {
  public:
-  NavierStokes2D(const FlagGrid& flags, const FluidParams& params, RowPool& pool);
+  NavierStokes2D(const FlagGrid& flags, const FluidParams& params);
+  ~NavierStokes2D();
+  NavierStokes2D(const NavierStokes2D&) = delete;
+  NavierStokes2D& operator=(const NavierStokes2D&) = delete;
 
   int imax() const { return imax_; }
   int jmax() const { return jmax_; }
@@ -78,18 +77,16 @@ class NavierStokes2D {
   void applyVelocityBoundary();
   void tentativeVelocities(double dt);
   void applyForcing();
-  int solvePressure(double dt, double& residual);
-  double residualRms() const;
+  void solvePressure(double dt);
   void correctVelocities(double dt);
 
   int imax_, jmax_;
   FluidParams params_;
-  RowPool& pool_;
   std::vector<std::uint8_t> fluid_;
   int fluid_cells_ = 0;
   std::vector<double> u_, v_, f_, g_, p_, rhs_, source_;
   std::vector<double> fu_weight_, fu_target_, fv_weight_, fv_target_;
-  mutable std::vector<double> row_sum_;  // per-row partial sums, combined in row order
+  std::unique_ptr<PressurePoisson> pressure_;  // factored once: the obstacles do not change
   double time_ = 0.0;
 };
 

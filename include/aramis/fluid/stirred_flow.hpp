@@ -43,7 +43,6 @@ struct TracedPath {
   bool absorbed = false;  // the particle ended in the outflow (else the simulated time ran out)
   double end_distance_cells = 0.0;
   int steps = 0;
-  int sor_iterations = 0;          // summed over the steps
   double max_lag_cells = 0.0;      // the particle's largest arc-length lag behind the group's lead point
   double waited_s = 0.0;           // simulated time by which the pacing held the group back
   bool finished_straight = false;  // the last sample is the path's end, reached by a straight line (end_reach_cells)
@@ -52,7 +51,7 @@ struct TracedPath {
 class StirredFlow {
  public:
   StirredFlow(const FlagGrid& flags, const StirringPath& path, const FluidParams& fluid = {},
-              const StirringParams& stirring = {}, int threads = 1);
+              const StirringParams& stirring = {});
 
   // Runs the simulation from the path's start time until the open outflow absorbs the particle, at most until
   // the group's clock reaches the path's end time plus settle_s (or the time bound), and traces the particle.
@@ -75,7 +74,6 @@ class StirredFlow {
   StirringPath path_;
   FluidParams fluid_params_;
   StirringParams params_;
-  RowPool pool_;
   NavierStokes2D solver_;
   Vec2 sink_;
   Vec2 target_end_;  // the given path's end (the detour keeps it)
@@ -96,7 +94,7 @@ struct StirredRun {
   bool accepted = false;
 };
 StirredRun stirAroundObstacles(const FlagGrid& flags, const StirringPath& path, const std::vector<double>& clearances,
-                               const FluidParams& fluid = {}, StirringParams stirring = {}, int threads = 1);
+                               const FluidParams& fluid = {}, StirringParams stirring = {});
 
 // Turning number of a polyline: the total change of its heading over 2 pi, the polyline resampled every `step`
 // cells of arc length first (the trace's tiny steps while it waits carry no heading).

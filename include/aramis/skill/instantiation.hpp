@@ -49,7 +49,7 @@ struct ApplySettings {
   double elongation = 0.25;               // force-controlled pull: planned beyond the learned end by this fraction
   double cycle_s = 0.0;                   // output sample period; 0: the shortest robot cycle of the set-up
   bool instrument_contacts = false;       // an instrument's wrist may touch another instrument (thread round a jaw)
-  int threads = 1;                        // fluid solver threads
+  int threads = 0;                        // workers of the virtual-obstacle maps and the final check; 0: one per core
   int max_postures_tried = 8;             // instantiations tried from other start postures after a posture refusal
   double max_slowdown = 3.0;              // a piece too fast for a joint is slowed down by at most this factor
   double slowdown_margin = 0.05;          // ... by the needed factor times (1 + margin)
@@ -95,12 +95,16 @@ struct SkillResult {
 
 // The virtual-obstacle back end: samples of one problem (fluid::computeSamplesCpu or the OSMesa pass).
 using VobsBackend = std::function<fluid::SampleMap(const fluid::VirtualObstacleProblem&)>;
-VobsBackend cpuVobsBackend(int threads = 1);
+// The CPU back end on a pool of `threads` workers kept across maps (0: one per core).
+VobsBackend cpuVobsBackend(int threads = 0);
+// threads, or one per core where threads is 0.
+int workerThreads(int threads);
 
 class Instantiator {
  public:
   // `knowledge`: KnowledgeBase::knowledge(task) (schema aramis.knowledge/1).
-  Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs = cpuVobsBackend());
+  // Without a back end: cpuVobsBackend(settings.threads). settings.threads 0 is resolved to one per core.
+  Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs = {});
 
   SkillResult apply(const nlohmann::json& knowledge, const Scene& scene) const;
 

@@ -43,9 +43,9 @@ struct CancelledApply : std::runtime_error {
 };
 
 // The CPU back end, counting the maps (progress) and giving up when cancelled.
-skill::VobsBackend progressBackend(TaskProgress& progress, int maps) {
+skill::VobsBackend progressBackend(TaskProgress& progress, int maps, int threads) {
   auto done = std::make_shared<std::atomic<int>>(0);
-  const skill::VobsBackend cpu = skill::cpuVobsBackend(1);
+  const skill::VobsBackend cpu = skill::cpuVobsBackend(threads);
   return [&progress, maps, done, cpu](const fluid::VirtualObstacleProblem& p) {
     if (progress.cancelled()) throw CancelledApply();
     fluid::SampleMap samples = cpu(p);
@@ -265,7 +265,8 @@ BackgroundTask* SkillApplyPanel::apply() {
   const int maps = count2d(task_);
   job_ = new BackgroundTask(this, tr("Applying the skill"),
                             [task = task_, settings, knowledge, scene = *scene_, maps, out](TaskProgress& progress) {
-                              const skill::Instantiator inst(task, settings, progressBackend(progress, maps));
+                              const skill::Instantiator inst(task, settings,
+                                                             progressBackend(progress, maps, settings.threads));
                               *out = inst.apply(knowledge, scene);
                               progress.setFraction(1.0);
                             });
