@@ -9,6 +9,8 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/grid_plane.cpp)
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/virtual_obstacles.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_kernel.cpp)
-# The CPU instance of shaders/vobs_kernel.glsl must do the shader's binary32 operations, unfused.
-set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_kernel.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")
+  ${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_kernel.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_lanes.cpp)
+# The CPU instances of shaders/vobs_kernel.glsl must do the shader's binary32 operations, unfused.
+set_source_files_properties(${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_kernel.cpp ${CMAKE_CURRENT_LIST_DIR}/vobs_cpu_lanes.cpp
+                            PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")

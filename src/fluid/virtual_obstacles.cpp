@@ -399,8 +399,7 @@ SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool
   SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
   const float* data = problem.data().data();
   pool.forRows(0, n, [&](int b) {
-    std::uint8_t* row = out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n);
-    for (int a = 0; a < n; ++a) row[a] = static_cast<std::uint8_t>(detail::kernelSample(data, a, b));
+    detail::kernelRow(data, b, n, out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n));
   });
   return out;
 }

@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cstdio>
+#include <cstring>
 
+#include "../../src/fluid/vobs_cpu_kernel.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
 #include "vobs_scenes.hpp"
 
@@ -163,6 +165,61 @@ TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
   EXPECT_GT(obstacles, 0);
   EXPECT_LT(obstacles, samples);
   EXPECT_LE(disagree, samples / 100);
+}
+
+// The CPU back end runs the kernel four samples at a time in SSE lanes (vobs_cpu_lanes.cpp): on every sample
+// it computes the scalar kernel's floats, so the joints of each lane equal the scalar kernel's bit for bit
+// (where both solve) and so does the map, on grids of 20 to 200 mm (unreachable and colliding samples),
+// tracks 1-3, with and without scene obstacles and with split part records. Rows of 38 samples: the last
+// group of four is partly filled.
+TEST(VirtualObstacles, LaneKernelEqualsTheScalarKernelBitForBit) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  test::Random rnd(16);
+  const double sizes[] = {20.0, 60.0, 120.0, 200.0};
+  int scenes = 0, solved = 0;
+  long obstacles = 0, samples = 0;
+  for (int attempt = 0; attempt < 400 && scenes < 12; ++attempt) {
+    auto c = test::randomVobsCase(rnd, setup, 19, 40.0, scenes % 3 == 1 ? 3 : 0, sizes[scenes % 4]);
+    if (!c) continue;
+    if (scenes % 3 == 2) test::addSceneBoxes(rnd, *c, 14, 40.0);
+    const VirtualObstacleProblem problem(c->scene, 1 + scenes % 3, c->plane, 2,
+                                         scenes % 3 == 2 ? VobsPairs::AllSelected : VobsPairs::Reachable);
+    const float* data = problem.data().data();
+    const int n = problem.samples();
+    const SampleMap map = computeSamplesCpu(problem, 1);
+    const VobsBranch br = problem.branch();
+    for (int b = 0; b < n; ++b)
+      for (int a0 = 0; a0 < n; a0 += detail::kKernelLanes) {
+        std::array<std::array<float, 3>, detail::kKernelLanes> v{};
+        for (int l = 0; l < detail::kKernelLanes; ++l) {
+          const kin::Vector3 p = c->plane.toBasis({(std::min(a0 + l, n - 1) + 0.5) / 2.0, (b + 0.5) / 2.0});
+          v[static_cast<std::size_t>(l)] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                                            static_cast<float>(p.z())};
+        }
+        const auto lanes = detail::kernelSolveArmLanes(data, v);
+        for (int l = 0; l < detail::kKernelLanes; ++l) {
+          const auto k = static_cast<std::size_t>(l);
+          const detail::KernelArm one = detail::kernelSolveArm(data, v[k], br.shoulder, br.elbow, br.wrist_flip);
+          ASSERT_EQ(one.ok, lanes[k].ok) << "scene " << scenes << " sample " << a0 + l << ", " << b;
+          if (!one.ok) continue;
+          solved += a0 + l < n;
+          EXPECT_EQ(0, std::memcmp(one.q.data(), lanes[k].q.data(), sizeof one.q)) << "scene " << scenes;
+        }
+        for (int a = a0; a < std::min(a0 + detail::kKernelLanes, n); ++a) {
+          const bool got =
+              map[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] != 0;
+          ASSERT_EQ(sampleObstacle(problem, a, b), got) << "scene " << scenes << " sample " << a << ", " << b;
+          obstacles += got;
+          ++samples;
+        }
+      }
+    ++scenes;
+  }
+  std::printf("[ info ] %d scenes, %ld samples (%d solved tips), %ld obstacle samples\n", scenes, samples, solved,
+              obstacles);
+  EXPECT_EQ(scenes, 12);
+  EXPECT_GT(obstacles, samples / 10);
+  EXPECT_GT(solved, samples / 2);
 }
 
 TEST(VirtualObstacles, CellIsObstacleWhenAnySubCellIs) {
