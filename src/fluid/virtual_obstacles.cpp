@@ -398,8 +398,10 @@ SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool
   const int n = problem.samples();
   SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
   const float* data = problem.data().data();
+  const std::vector<float> splats = detail::kernelLaneSplats(problem.data());
   pool.forRows(0, n, [&](int b) {
-    detail::kernelRow(data, b, n, out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n));
+    detail::kernelRow(data, splats.data(), b, n,
+                      out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n));
   });
   return out;
 }

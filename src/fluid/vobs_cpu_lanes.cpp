@@ -12,6 +12,7 @@
 #include <bit>
 #include <climits>
 #include <cstdint>
+#include <vector>
 
 #include "vobs_cpu_kernel.hpp"
 #include "vobs_glsl_kernel.hpp"
@@ -32,6 +33,9 @@ bool anyBits(vi v) { return any(v != 0); }
 bool all(vi m) { return _mm_movemask_ps(std::bit_cast<vf>(m)) == 0xf; }
 vf sqrtv(vf x) { return _mm_sqrt_ps(x); }
 vf absf(vf x) { return sel(x < 0.0f, -x, x); }
+// |x| where only a comparison reads it: the sign bit cleared (absf gives -0 for -0 and keeps a NaN's sign;
+// neither changes a comparison).
+vf absCmp(vf x) { return std::bit_cast<vf>(std::bit_cast<vi>(x) & splati(INT32_MAX)); }
 vf maxf(vf a, vf b) { return sel(a > b, a, b); }
 vf minf(vf a, vf b) { return sel(a < b, a, b); }
 
@@ -103,7 +107,7 @@ struct PartLanes {  // the scalar kernel's Box, one per lane
 
 class Lanes {
  public:
-  explicit Lanes(const float* data) : d_(data) {}
+  Lanes(const float* data, const float* splats) : d_(data), s_(splats) {}
 
   // vobsSample of the samples (a[l], b): 1 in lane l where it is an obstacle.
   vi samples(const vf& a, float b) const {
@@ -121,8 +125,9 @@ class Lanes {
   }
 
  private:
-  float D(int k) const { return d_[k]; }  // NOLINT(readability-identifier-naming): the kernel's DATA
-  V3 readV(int k) const { return {splat(D(k)), splat(D(k + 1)), splat(D(k + 2))}; }
+  float D(int k) const { return d_[k]; }                  // NOLINT(readability-identifier-naming): the kernel's DATA
+  vf S(int k) const { return _mm_loadu_ps(s_ + 4 * k); }  // NOLINT(readability-identifier-naming): D(k) x 4
+  V3 readV(int k) const { return {S(k), S(k + 1), S(k + 2)}; }
   M3 readM(int k) const { return {readV(k), readV(k + 3), readV(k + 6)}; }
   vi within(vf v, int k) const { return (v >= D(k)) & (v <= D(k + 1)); }
 
@@ -144,6 +149,7 @@ class Lanes {
   vi testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const;
 
   const float* d_;
+  const float* s_;  // kernelLaneSplats(data)
 };
 
 vi Lanes::insideObstacle(const V3& v) const {
@@ -159,7 +165,7 @@ vi Lanes::insideObstacle(const V3& v) const {
       inside |= dot3(d, d) <= r * r;
     } else {
       const V3 l = mulTV(readM(k + 8), d);
-      inside |= (absf(l.x) <= D(k + 5)) & (absf(l.y) <= D(k + 6)) & (absf(l.z) <= D(k + 7));
+      inside |= (absCmp(l.x) <= D(k + 5)) & (absCmp(l.y) <= D(k + 6)) & (absCmp(l.z) <= D(k + 7));
     }
   }
   return inside;
@@ -179,7 +185,7 @@ vi Lanes::solveTrocar(const V3& v, ArmLanes& st) const {
   ok &= yn > 0.0f;
   const vf yaw = atan2f(ys, yc);
   const V3 u = comb3(yc / yn, r.c0, ys / yn, r.c2);
-  const V3 l_point = sub3(v, scale3(splat(D(VO_WRIST)), u));
+  const V3 l_point = sub3(v, scale3(S(VO_WRIST), u));
   const V3 shaft = sub3(l_point, port);
   const vf ins = sqrtv(dot3(shaft, shaft));
   ok &= (ins >= D(VO_INS_MIN)) & (ins <= D(VO_INS_MAX));
@@ -211,7 +217,7 @@ vi Lanes::solveTrocar(const V3& v, ArmLanes& st) const {
   const vf zero = splat(0.0f);
   const M3 rz{{cf, sf, zero}, {-sf, cf, zero}, {zero, zero, splat(1.0f)}};
   st.flange_r = mulMM(mulMM(ref, rz), readM(VO_TILT_T));
-  st.flange_p = sub3(l_point, scale3(splat(D(VO_SHAFT)), s));
+  st.flange_p = sub3(l_point, scale3(S(VO_SHAFT), s));
   return ok;
 }
 
@@ -304,7 +310,7 @@ PartLanes Lanes::partBox(int k, const M3& r, const V3& p) const {
   mine.a1 = br.c1;
   mine.a2 = br.c2;
   mine.h = readV(k + 13);
-  mine.r = splat(D(k + 16));
+  mine.r = S(k + 16);
   const V3& h = mine.h;
   mine.e.x = absf(mine.a0.x) * h.x + absf(mine.a1.x) * h.y + absf(mine.a2.x) * h.z;
   mine.e.y = absf(mine.a0.y) * h.x + absf(mine.a1.y) * h.y + absf(mine.a2.y) * h.z;
@@ -326,7 +332,7 @@ vi Lanes::candidates(const PartLanes& mine, int k, int& g, vi hit) const {
     const int m = int(D(g + 1));
     g = g + 2;
     const V3 db = sub3(readV(kb), mine.c);  // spheresApart(mine.c, mine.r, body centre, body radius, tol)
-    const vf sb = mine.r + D(kb + 3) + tol;
+    const vf sb = mine.r + S(kb + 3) + tol;
     const vi near = ~hit & ~(dot3(db, db) > sb * sb);
     if (!any(near)) {
       bit = m < 32 ? bit << m : 0u;
@@ -335,8 +341,8 @@ vi Lanes::candidates(const PartLanes& mine, int k, int& g, vi hit) const {
     }
     for (int n = 0; n < m; ++n) {  // aabbsApart(mine, entry centre, entry half extents, tol)
       const V3 d = sub3(readV(e + 1), mine.c);
-      const vi apart = (absf(d.x) > mine.e.x + D(e + 4) + tol) | (absf(d.y) > mine.e.y + D(e + 5) + tol) |
-                       (absf(d.z) > mine.e.z + D(e + 6) + tol);
+      const vi apart = (absCmp(d.x) > mine.e.x + S(e + 4) + tol) | (absCmp(d.y) > mine.e.y + S(e + 5) + tol) |
+                       (absCmp(d.z) > mine.e.z + S(e + 6) + tol);
       cand |= near & ~apart & splati(static_cast<std::int32_t>(bit));
       bit = bit << 1;
       e = e + VO_ENTRY_SIZE;
@@ -403,10 +409,10 @@ vi Lanes::armCollides(const ArmLanes& st, vi hit) const {
     const V3 x = comb3(st.ct[i], r.c0, st.st[i], r.c1);
     const V3 y = sub3(scale3(st.ct[i], r.c1), scale3(st.st[i], r.c0));
     const V3 z = r.c2;
-    p = add3(p, comb3(splat(D(k + 3)), z, splat(D(k + 2)), x));
+    p = add3(p, comb3(S(k + 3), z, S(k + 2), x));
     r.c0 = x;
-    r.c1 = comb3(splat(D(k)), y, splat(D(k + 1)), z);
-    r.c2 = sub3(scale3(splat(D(k)), z), scale3(splat(D(k + 1)), y));
+    r.c1 = comb3(S(k), y, S(k + 1), z);
+    r.c2 = sub3(scale3(S(k), z), scale3(S(k + 1), y));
     hit = framePartsCollide(i + 1, r, p, g, hit);
   }
   r = mulMM(r, readM(VO_TILT));
@@ -415,7 +421,7 @@ vi Lanes::armCollides(const ArmLanes& st, vi hit) const {
   r.c0 = ix;
   r.c1 = iy;
   hit = framePartsCollide(7, r, p, g, hit);
-  p = add3(p, scale3(splat(D(VO_SHAFT)), r.c2));
+  p = add3(p, scale3(S(VO_SHAFT), r.c2));
   M3 w;
   w.c0 = comb3(st.cp, r.c2, st.sp, r.c0);
   w.c1 = sub3(scale3(st.cp, r.c0), scale3(st.sp, r.c2));
@@ -431,15 +437,21 @@ vf laneColumns(int a0, int n) {  // columns a0 .. a0 + 3, the ones past the row 
 
 }  // namespace
 
-void kernelRow(const float* data, int b, int n, std::uint8_t* row) {
-  const Lanes lanes(data);
+std::vector<float> kernelLaneSplats(const std::vector<float>& data) {
+  std::vector<float> out(data.size() * kKernelLanes);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = data[k / kKernelLanes];
+  return out;
+}
+
+void kernelRow(const float* data, const float* splats, int b, int n, std::uint8_t* row) {
+  const Lanes lanes(data, splats);
   for (int a0 = 0; a0 < n; a0 += kKernelLanes) {
     const vi hit = lanes.samples(laneColumns(a0, n), static_cast<float>(b));
     for (int l = 0; l < kKernelLanes && a0 + l < n; ++l) row[a0 + l] = hit[l] ? 1 : 0;
   }
 }
 
-std::array<KernelArm, kKernelLanes> kernelSolveArmLanes(const float* data,
+std::array<KernelArm, kKernelLanes> kernelSolveArmLanes(const std::vector<float>& data,
                                                         const std::array<std::array<float, 3>, kKernelLanes>& v) {
   V3 p;
   for (int l = 0; l < kKernelLanes; ++l) {
@@ -448,7 +460,8 @@ std::array<KernelArm, kKernelLanes> kernelSolveArmLanes(const float* data,
     p.z[l] = v[static_cast<std::size_t>(l)][2];
   }
   ArmLanes st;
-  const vi ok = Lanes(data).solveArm(p, st);
+  const std::vector<float> splats = kernelLaneSplats(data);
+  const vi ok = Lanes(data.data(), splats.data()).solveArm(p, st);
   std::array<KernelArm, kKernelLanes> out;
   for (int l = 0; l < kKernelLanes; ++l) {
     KernelArm& arm = out[static_cast<std::size_t>(l)];

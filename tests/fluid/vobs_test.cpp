@@ -196,7 +196,7 @@ TEST(VirtualObstacles, LaneKernelEqualsTheScalarKernelBitForBit) {
           v[static_cast<std::size_t>(l)] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
                                             static_cast<float>(p.z())};
         }
-        const auto lanes = detail::kernelSolveArmLanes(data, v);
+        const auto lanes = detail::kernelSolveArmLanes(problem.data(), v);
         for (int l = 0; l < detail::kKernelLanes; ++l) {
           const auto k = static_cast<std::size_t>(l);
           const detail::KernelArm one = detail::kernelSolveArm(data, v[k], br.shoulder, br.elbow, br.wrist_flip);
