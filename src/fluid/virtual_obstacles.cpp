@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numeric>
 #include <thread>
 
 #include "aramis/collision/collision_model.hpp"
@@ -394,12 +395,27 @@ bool sampleObstacle(const VirtualObstacleProblem& problem, int a, int b) {
   return detail::kernelSample(problem.data().data(), a, b) != 0;
 }
 
+namespace {
+
+// A stride coprime with n near n / golden ratio: i -> i * stride mod n visits every row once and deals each
+// of the pool's contiguous chunks of i rows from all over the grid, so that a region of cheap samples
+// (unreachable, inside an obstacle) or of dear ones does not land on one thread.
+int vobsRowStride(int n) {
+  int s = std::max(1, static_cast<int>(0.618 * n));
+  while (std::gcd(s, n) != 1) ++s;
+  return s;
+}
+
+}  // namespace
+
 SampleMap computeSamplesCpu(const VirtualObstacleProblem& problem, RowPool& pool) {
   const int n = problem.samples();
   SampleMap out(static_cast<std::size_t>(n) * static_cast<std::size_t>(n), 0);
   const float* data = problem.data().data();
   const std::vector<float> splats = detail::kernelLaneSplats(problem.data());
-  pool.forRows(0, n, [&](int b) {
+  const long stride = vobsRowStride(n);
+  pool.forRows(0, n, [&](int i) {
+    const auto b = static_cast<int>(i * stride % n);
     detail::kernelRow(data, splats.data(), b, n,
                       out.data() + static_cast<std::size_t>(b) * static_cast<std::size_t>(n));
   });
