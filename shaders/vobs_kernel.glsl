@@ -4,7 +4,8 @@
 // of the moving arm is left to the full check of the instantiated skill); scene obstacles by containment.
 //
 // This one file is both GLSL 4.50 (the fragment shader of the OSMesa back end prepends the GLSL prelude) and
-// C++ (src/fluid/vobs_cpu_kernel.cpp includes it inside a struct with a C++ prelude). Both preludes define
+// C++ (src/fluid/vobs_glsl_kernel.hpp includes it inside a struct with a C++ prelude; the CPU back end runs
+// src/fluid/vobs_cpu_lanes.cpp, which mirrors it function by function in SSE lanes). Both preludes define
 //   P            "precise" in GLSL (no fused or reassociated arithmetic), empty in C++
 //   INOUT(T)     an in/out parameter ("inout T" / "T&")
 //   DATA(k)      float k of the problem buffer (a uniform block / a std::vector<float>)
