@@ -6,7 +6,10 @@
 // masks (a failed lane goes on with meaningless floats that no later answer uses), its branches selects.
 // The separating-axis test of the few candidate pairs runs per lane in the scalar kernel itself
 // (vobs_glsl_kernel.hpp). Tested against the scalar kernel, joints and maps, bit for bit (vobs_test.cpp).
+// Without SSE2 (a build for another architecture) the same entry points run the scalar kernel per sample.
+#if defined(__SSE2__)
 #include <emmintrin.h>
+#endif
 
 #include <algorithm>
 #include <bit>
@@ -18,6 +21,14 @@
 #include "vobs_glsl_kernel.hpp"
 
 namespace aramis::fluid::detail {
+
+std::vector<float> kernelLaneSplats(const std::vector<float>& data) {
+  std::vector<float> out(data.size() * kKernelLanes);
+  for (std::size_t k = 0; k < out.size(); ++k) out[k] = data[k / kKernelLanes];
+  return out;
+}
+
+#if defined(__SSE2__)
 
 namespace {
 
@@ -437,12 +448,6 @@ vf laneColumns(int a0, int n) {  // columns a0 .. a0 + 3, the ones past the row 
 
 }  // namespace
 
-std::vector<float> kernelLaneSplats(const std::vector<float>& data) {
-  std::vector<float> out(data.size() * kKernelLanes);
-  for (std::size_t k = 0; k < out.size(); ++k) out[k] = data[k / kKernelLanes];
-  return out;
-}
-
 void kernelRow(const float* data, const float* splats, int b, int n, std::uint8_t* row) {
   const Lanes lanes(data, splats);
   for (int a0 = 0; a0 < n; a0 += kKernelLanes) {
@@ -470,5 +475,22 @@ std::array<KernelArm, kKernelLanes> kernelSolveArmLanes(const std::vector<float>
   }
   return out;
 }
+
+#else  // no SSE2: the scalar kernel, sample by sample (the same answers)
+
+void kernelRow(const float* data, const float* /*splats*/, int b, int n, std::uint8_t* row) {
+  for (int a = 0; a < n; ++a) row[a] = static_cast<std::uint8_t>(kernelSample(data, a, b));
+}
+
+std::array<KernelArm, kKernelLanes> kernelSolveArmLanes(const std::vector<float>& data,
+                                                        const std::array<std::array<float, 3>, kKernelLanes>& v) {
+  std::array<KernelArm, kKernelLanes> out;
+  for (std::size_t l = 0; l < out.size(); ++l)
+    out[l] = kernelSolveArm(data.data(), v[l], static_cast<int>(data[VO_BRANCH]), static_cast<int>(data[VO_BRANCH + 1]),
+                            static_cast<int>(data[VO_BRANCH + 2]));
+  return out;
+}
+
+#endif
 
 }  // namespace aramis::fluid::detail
