@@ -1,6 +1,7 @@
 // aramis-cli study (docs/study.md): the task measures of recorded runs and the statistics of a
 // repeated-measures study over them.
 //   study stats --in MEASURES.csv --out STATS.json
+//   study report --in MEASURES.csv --out DIR [--title TEXT]
 //   study measures --db URL --session ID --subject S --condition C --out MEASURES.csv [--append]
 #include <algorithm>
 #include <cstdint>
@@ -15,6 +16,7 @@
 #include "aramis/io/utf8.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/study/measures.hpp"
+#include "aramis/study/report.hpp"
 #include "aramis/study/run_measures.hpp"
 #include "aramis/study/study_design.hpp"
 #include "cli.hpp"
@@ -35,6 +37,26 @@ int stats(const Args& args) {
   summary["ok"] = true;
   summary["measures"] = table.measures.size();
   summary["conditions"] = table.conditions;
+  summary["out"] = out;
+  std::printf("%s\n", summary.dump().c_str());
+  return kExitOk;
+}
+
+// study report: stats.json, a box plot per measure (SVG, CSV) and report.html in DIR, all or nothing.
+int report(const Args& args) {
+  const std::string in = args.require("in"), out = args.require("out");
+  const study::MeasureTable table = study::readMeasuresCsv(in);
+  const std::string title =
+      args.get("title").value_or("Study report: " + std::filesystem::path(in).filename().string());
+  if (!io::validUtf8(title)) throw UsageError("--title: not UTF-8");
+  const std::vector<study::ReportFile> files = study::studyReport(table, title);
+  study::writeReportDirectory(out, files);
+  nlohmann::ordered_json summary;
+  summary["ok"] = true;
+  summary["measures"] = table.measures.size();
+  summary["conditions"] = table.conditions;
+  summary["subjects"] = study::tableSubjects(table).size();
+  summary["files"] = files.size();
   summary["out"] = out;
   std::printf("%s\n", summary.dump().c_str());
   return kExitOk;
@@ -156,12 +178,13 @@ int scheduleRuns(const Args& args) {
 
 int runStudy(const Args& args) {
   static const std::map<std::string, int (*)(const Args&)> verbs = {
-      {"stats", stats}, {"measures", measures}, {"schedule", scheduleRuns}, {"enter", enter}};
+      {"stats", stats}, {"report", report}, {"measures", measures}, {"schedule", scheduleRuns}, {"enter", enter}};
   if (args.positional().size() != 1)
-    throw UsageError("study needs one verb: schedule, enter, measures or stats (aramis-cli study --help)");
+    throw UsageError("study needs one verb: schedule, enter, measures, stats or report (aramis-cli study --help)");
   const auto it = verbs.find(args.positional()[0]);
   if (it == verbs.end())
-    throw UsageError("unknown study verb '" + args.positional()[0] + "' (known: schedule, enter, measures, stats)");
+    throw UsageError("unknown study verb '" + args.positional()[0] +
+                     "' (known: schedule, enter, measures, stats, report)");
   return it->second(args);
 }
 
@@ -175,6 +198,7 @@ Command studyCommand() {
       "  aramis-cli study schedule --study STUDY.json --seed N --out SCHEDULE.csv\n"
       "  aramis-cli study enter --db URL --session ID --entries '{\"knot_quality\": 4, ...}'\n"
       "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n"
+      "  aramis-cli study report --in MEASURES.csv --out DIR [--title TEXT]\n"
       "  aramis-cli study measures --db URL --session ID [--subject S --condition C] --out MEASURES.csv [--append]\n"
       "                            [--force-threshold N]\n\n"
       "schedule (docs/study.md \"Study files\"): the runs of the study in order, one row run,subject,task,\n"
@@ -191,6 +215,12 @@ Command studyCommand() {
       "{\"ok\":true,\"measures\",\"conditions\",\"out\"}.\n"
       "Exit 2 naming the file and line (or the subject) on a malformed file, a repeated row or an incomplete\n"
       "block (a subject missing a condition); nothing is written then.\n"
+      "report (docs/study.md \"Report\"): DIR (new, or an empty directory; anything else is exit 2) gets\n"
+      "stats.json (what stats writes), per measure box_NAME.svg and box_NAME.csv (the box by condition: n, min,\n"
+      "q1, median, q3, max, whiskers within 1.5 IQR, outliers; quartiles by linear interpolation) and report.html\n"
+      "(the design, the Friedman and Wilcoxon tables, the plots). NAME: the measure's name, anything outside\n"
+      "[A-Za-z0-9._-] as '_'. Written into a temporary sibling renamed at the end: all or nothing. stdout:\n"
+      "{\"ok\":true,\"measures\",\"conditions\",\"subjects\",\"files\",\"out\"}. Exit 2 as stats.\n"
       "measures (docs/study.md \"Task measures\"): the task measures of one recorded session (completion time,\n"
       "per track path length, peak and mean force, time above --force-threshold (2 N), per activity code how\n"
       "often and how long) as MEASURES.csv rows of subject S under condition C (default: the session's tags, a\n"
@@ -199,7 +229,8 @@ Command studyCommand() {
       "entry_NAME rows.\n"
       "enter: numbers the operator gives after a run, stored with the session (tags \"entries\"), merged by name.\n"
       "stdout: {\"ok\":true,\"session\",\"measures\",\"rows\",\"out\"}.\n",
-      {"in", "out", "db", "session", "subject", "condition", "task", "force-threshold", "study", "seed", "entries"},
+      {"in", "out", "db", "session", "subject", "condition", "task", "force-threshold", "study", "seed", "entries",
+       "title"},
       {"append"},
       runStudy,
   };

@@ -1,0 +1,185 @@
+// The HTML report of a study and its directory of files (docs/study.md "Report").
+#include "aramis/study/report.hpp"
+
+#include <stdlib.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cstdio>
+#include <fstream>
+#include <set>
+#include <system_error>
+
+#include "aramis/io/csv.hpp"
+#include "aramis/study/box_plot.hpp"
+
+namespace aramis::study {
+
+namespace {
+
+std::string safeStem(const std::string& name) {
+  std::string stem;
+  for (char c : name) {
+    const auto u = static_cast<unsigned char>(c);
+    if (std::isalnum(u) || c == '.' || c == '_' || c == '-')
+      stem += c;
+    else if (u < 0x80 || u >= 0xC0)  // a UTF-8 continuation byte adds nothing
+      stem += '_';
+    if (stem.size() >= 100) break;
+  }
+  return stem;
+}
+
+std::string lower(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return s;
+}
+
+std::string number(const nlohmann::ordered_json& v) {
+  if (!v.is_number()) return xmlEscape(v.dump());
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.6g", v.get<double>());
+  return buf;
+}
+
+std::string cells(const std::vector<std::string>& values, const char* tag) {
+  std::string s = "<tr>";
+  for (const std::string& v : values) s += std::string("<") + tag + ">" + v + "</" + tag + ">";
+  return s + "</tr>\n";
+}
+
+std::string nameList(const std::vector<std::string>& names) {
+  std::string s;
+  for (std::size_t i = 0; i < names.size(); ++i) s += (i ? ", " : "") + ("<span>" + xmlEscape(names[i]) + "</span>");
+  return s;
+}
+
+std::string measureSection(const nlohmann::ordered_json& st, const std::string& name, const std::string& stem,
+                           const std::string& svg) {
+  const auto& f = st.at("friedman");
+  std::string s = "<section class=\"measure\">\n<h2>" + xmlEscape(name) + "</h2>\n<table class=\"friedman\">\n";
+  s += cells({"Friedman \u03c7\u00b2", "df", "p", "n", "k"}, "th");
+  s += cells({number(f.at("statistic")), std::to_string(f.at("k").get<int>() - 1), number(f.at("p")), number(f.at("n")),
+              number(f.at("k"))},
+             "td");
+  s += "</table>\n<table class=\"wilcoxon\">\n";
+  s += cells({"a", "b", "statistic", "p", "p_holm", "effect size", "n", "method"}, "th");
+  for (const auto& w : st.at("wilcoxon"))
+    s += cells({xmlEscape(w.at("a").get<std::string>()), xmlEscape(w.at("b").get<std::string>()),
+                number(w.at("statistic")), number(w.at("p")), number(w.at("p_holm")), number(w.at("effect_size")),
+                number(w.at("n")), xmlEscape(w.at("method").get<std::string>())},
+               "td");
+  s += "</table>\n<figure>\n" + svg + "<figcaption><a href=\"box_" + xmlEscape(stem) + ".svg\">box_" + xmlEscape(stem) +
+       ".svg</a>, <a href=\"box_" + xmlEscape(stem) + ".csv\">box_" + xmlEscape(stem) +
+       ".csv</a></figcaption>\n</figure>\n</section>\n";
+  return s;
+}
+
+const char* kPageStyle =
+    "<style>body{font-family:sans-serif;max-width:60em;margin:1em auto}table{border-collapse:collapse;"
+    "margin:0.5em 0}td,th{border:1px solid #999;padding:2px 8px;text-align:right}th{background:#eee}"
+    "figure{margin:0.5em 0}</style>\n";
+
+}  // namespace
+
+std::vector<std::string> reportFileStems(const std::vector<std::string>& names) {
+  std::vector<std::string> stems;
+  std::set<std::string> used;
+  for (const std::string& name : names) {
+    const std::string base = safeStem(name);
+    std::string stem = base;
+    for (int i = 2; used.count(lower(stem)); ++i) stem = base + "_" + std::to_string(i);
+    used.insert(lower(stem));
+    stems.push_back(stem);
+  }
+  return stems;
+}
+
+std::vector<std::string> tableSubjects(const MeasureTable& table) {
+  std::vector<std::string> subjects;
+  for (const Measure& m : table.measures)
+    for (const std::string& s : m.subjects)
+      if (std::find(subjects.begin(), subjects.end(), s) == subjects.end()) subjects.push_back(s);
+  return subjects;
+}
+
+std::string reportHtml(const MeasureTable& table, const nlohmann::ordered_json& stats, const std::string& title,
+                       const std::vector<std::string>& stems, const std::vector<std::string>& svgs) {
+  const std::vector<std::string> subjects = tableSubjects(table);
+  std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\"/>\n<title>" + xmlEscape(title) +
+                  "</title>\n" + kPageStyle + "</head>\n<body>\n<h1>" + xmlEscape(title) + "</h1>\n";
+  s += "<p class=\"conditions\">Conditions (" + std::to_string(table.conditions.size()) +
+       "): " + nameList(table.conditions) + "</p>\n";
+  s += "<p class=\"subjects\">Subjects (" + std::to_string(subjects.size()) + "): " + nameList(subjects) + "</p>\n";
+  s += "<p>Per measure: the Friedman test over the conditions, pairwise Wilcoxon signed-rank tests with "
+       "Holm's adjustment and the matched-pairs rank-biserial correlation as effect size (stats.json). Boxes: "
+       "quartiles by linear interpolation (numpy's default), whiskers to the most extreme value within 1.5 IQR, "
+       "circles beyond them outliers, one dot per subject.</p>\n";
+  for (std::size_t i = 0; i < table.measures.size(); ++i)
+    s += measureSection(stats.at(table.measures[i].name), table.measures[i].name, stems.at(i), svgs.at(i));
+  return s + "</body>\n</html>\n";
+}
+
+std::vector<ReportFile> studyReport(const MeasureTable& table, const std::string& title) {
+  const nlohmann::ordered_json stats = studyStats(table);
+  std::vector<std::string> names, svgs;
+  for (const Measure& m : table.measures) names.push_back(m.name);
+  const std::vector<std::string> stems = reportFileStems(names);
+  std::vector<ReportFile> files = {{"stats.json", stats.dump(2) + "\n"}};
+  for (std::size_t i = 0; i < table.measures.size(); ++i) {
+    const auto& f = stats.at(names[i]).at("friedman");
+    const BoxPlotInput in{&table.measures[i], table.conditions, f.at("statistic").get<double>(),
+                          f.at("p").get<double>()};
+    svgs.push_back(boxPlotSvg(in));
+    files.push_back({"box_" + stems[i] + ".svg", svgs.back()});
+    files.push_back({"box_" + stems[i] + ".csv", boxPlotCsv(in)});
+  }
+  files.push_back({"report.html", reportHtml(table, stats, title, stems, svgs)});
+  return files;
+}
+
+namespace {
+
+// A temporary directory that is removed unless released.
+struct TempDir {
+  std::filesystem::path path;
+  ~TempDir() {
+    std::error_code ec;
+    if (!path.empty()) std::filesystem::remove_all(path, ec);
+  }
+};
+
+void writeFile(const std::filesystem::path& file, const std::string& text) {
+  std::FILE* f = std::fopen(file.c_str(), "wbx");
+  const bool ok = f && std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
+                  ::fsync(::fileno(f)) == 0;
+  if ((f && std::fclose(f) != 0) || !ok) throw io::OutputError(file.string() + ": write failed");
+}
+
+}  // namespace
+
+void writeReportDirectory(const std::filesystem::path& out, const std::vector<ReportFile>& files) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path dir = out.filename().empty() ? out.parent_path() : out;  // "DIR/" is DIR
+  const fs::path parent = dir.parent_path().empty() ? fs::path(".") : dir.parent_path();
+  if (dir.empty() || !fs::is_directory(parent, ec)) throw io::OutputError(out.string() + ": its folder does not exist");
+  const fs::file_status there = fs::symlink_status(dir, ec);
+  if (fs::exists(there) && (!fs::is_directory(there) || !fs::is_empty(dir, ec)))
+    throw io::OutputError(out.string() + ": exists and is not an empty directory (nothing written)");
+  std::string pattern = (parent / ("." + dir.filename().string() + ".tmp.XXXXXX")).string();
+  if (!::mkdtemp(pattern.data()))
+    throw io::OutputError(out.string() + ": cannot create a temporary directory beside it");
+  TempDir temp{pattern};
+  const ::mode_t mask = ::umask(0);  // mkdtemp made it 0700; the report gets what mkdir would give
+  ::umask(mask);
+  fs::permissions(temp.path, static_cast<fs::perms>(0777 & ~mask), ec);
+  for (const ReportFile& f : files) writeFile(temp.path / f.name, f.text);
+  fs::rename(temp.path, dir, ec);
+  if (ec) throw io::OutputError(out.string() + ": " + ec.message() + " (nothing written)");
+  temp.path.clear();
+}
+
+}  // namespace aramis::study

@@ -1,0 +1,35 @@
+#!/usr/bin/python3
+"""Structure of a study report's SVG and HTML files, for tests/study/study_report_test.cpp.
+
+usage: svg_check.py OUT.json FILE...
+
+Parses each FILE as XML with the standard library (a file that is not well-formed fails the run, exit 1) and
+writes, per file: "boxes", the <g class="box"> elements in document order, each [data-condition, subject
+points, outlier marks]; "elements", the count of each element name (namespace dropped); "text", the
+concatenated character data.
+"""
+import json
+import sys
+import xml.etree.ElementTree as ET
+
+
+def local(tag):
+    return tag.rsplit("}", 1)[-1]
+
+
+def main():
+    out = {}
+    for path in sys.argv[2:]:
+        root = ET.parse(path).getroot()
+        boxes, elements = [], {}
+        for e in root.iter():
+            elements[local(e.tag)] = elements.get(local(e.tag), 0) + 1
+            if local(e.tag) == "g" and e.get("class") == "box":
+                circles = [c.get("class") for c in e.iter() if local(c.tag) == "circle"]
+                boxes.append([e.get("data-condition"), circles.count("subject"), circles.count("outlier")])
+        out[path] = {"boxes": boxes, "elements": elements, "text": "".join(root.itertext())}
+    json.dump(out, open(sys.argv[1], "w"))
+
+
+if __name__ == "__main__":
+    main()
