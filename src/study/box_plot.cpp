@@ -150,7 +150,7 @@ std::string text(double x, double y, const std::string& anchor, const std::strin
 }
 
 std::string valueAxis(const Frame& f, const std::vector<double>& ticks, const std::string& name) {
-  std::string s = "<g class=\"axis\">\n" + line(f.left, f.y(f.lo), f.left, f.y(f.hi), "axis");
+  std::string s = "<g class=\"value-axis\">\n" + line(f.left, f.y(f.lo), f.left, f.y(f.hi), "axis");
   for (double t : ticks) {
     s += line(f.left - 5.0, f.y(t), f.left, f.y(t), "tick");
     s += line(f.left, f.y(t), f.width - f.right, f.y(t), "grid");

@@ -18,6 +18,7 @@
 
 #include "../cli/cli_runner.hpp"
 #include "aramis/study/statistics.hpp"
+#include "oracle_compare.hpp"
 
 namespace aramis::study {
 namespace {
@@ -91,13 +92,9 @@ std::string randomStudy(std::mt19937& rng, int n, int k, double round_to, double
   return csv.str();
 }
 
-void expectClose(double got, double want, const std::string& what) {
-  EXPECT_NEAR(got, want, 1e-9 * std::max(1.0, std::abs(want))) << what;
-}
-
 TEST_F(StudyStats, FriedmanWilcoxonAndHolmEqualSciPyOnRandomStudies) {
   std::mt19937 rng(20261222);
-  int exact = 0, normal = 0;
+  oracle::MethodCounts counts;
   for (int c = 0; c < 24; ++c) {
     const int n = std::vector<int>{3, 5, 8, 12, 20, 35, 51, 60}[static_cast<std::size_t>(c % 8)];
     const int k = 2 + c % 3;
@@ -111,27 +108,11 @@ TEST_F(StudyStats, FriedmanWilcoxonAndHolmEqualSciPyOnRandomStudies) {
     for (const auto& [measure, w] : want.items()) {
       const std::string where = file.filename().string() + " " + measure;
       ASSERT_TRUE(got.contains(measure)) << where;
-      const nlohmann::json& g = got.at(measure);
-      expectClose(g["friedman"]["statistic"], w["friedman"]["statistic"], where + " friedman statistic");
-      expectClose(g["friedman"]["p"], w["friedman"]["p"], where + " friedman p");
-      EXPECT_EQ(g["friedman"]["n"], w["friedman"]["n"]);
-      EXPECT_EQ(g["friedman"]["k"], w["friedman"]["k"]);
-      ASSERT_EQ(g["wilcoxon"].size(), w["wilcoxon"].size()) << where;
-      for (std::size_t i = 0; i < w["wilcoxon"].size(); ++i) {
-        const nlohmann::json &gp = g["wilcoxon"][i], &wp = w["wilcoxon"][i];
-        const std::string pair = where + " " + wp["a"].get<std::string>() + "/" + wp["b"].get<std::string>();
-        EXPECT_EQ(gp["a"], wp["a"]);
-        EXPECT_EQ(gp["b"], wp["b"]);
-        EXPECT_EQ(gp["method"], wp["method"]) << pair;
-        EXPECT_EQ(gp["n"], wp["n"]) << pair;
-        for (const char* key : {"statistic", "p", "p_holm", "effect_size"})
-          expectClose(gp[key], wp[key], pair + " " + key);
-        (gp["method"] == "exact" ? exact : normal) += 1;
-      }
+      oracle::expectMeasureEqualsOracle(got.at(measure), w, where, counts);
     }
   }
-  EXPECT_GT(exact, 10) << "the cases must exercise the exact distribution";
-  EXPECT_GT(normal, 10) << "the cases must exercise the normal approximation";
+  EXPECT_GT(counts.exact, 10) << "the cases must exercise the exact distribution";
+  EXPECT_GT(counts.normal, 10) << "the cases must exercise the normal approximation";
 }
 
 TEST_F(StudyStats, DegenerateStudiesGiveNoEvidenceRatherThanNaN) {
