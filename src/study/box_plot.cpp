@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <map>
 #include <stdexcept>
 
@@ -17,7 +18,9 @@ double quantileSorted(const std::vector<double>& sorted, double p) {
   const double h = static_cast<double>(sorted.size() - 1) * std::clamp(p, 0.0, 1.0);
   const auto lo = static_cast<std::size_t>(std::floor(h));
   if (lo + 1 >= sorted.size()) return sorted.back();
-  return sorted[lo] + (h - static_cast<double>(lo)) * (sorted[lo + 1] - sorted[lo]);
+  const double t = h - static_cast<double>(lo), a = sorted[lo], b = sorted[lo + 1];
+  // The difference form (numpy's); the weighted form where b - a overflows (values near +-max).
+  return std::isfinite(b - a) ? a + t * (b - a) : (1.0 - t) * a + t * b;
 }
 
 BoxStats boxStats(std::vector<double> values) {
@@ -86,18 +89,20 @@ std::string xmlEscape(const std::string& text) {
 }
 
 std::vector<double> axisTicks(double lo, double hi, int count) {
+  constexpr double kMax = std::numeric_limits<double>::max();
   if (!(hi > lo)) {
     const double pad = std::max(std::abs(lo) * 0.1, 1.0);
-    lo -= pad;
-    hi += pad;
+    lo = std::max(lo - pad, -kMax);
+    hi = std::min(hi + pad, kMax);
   }
-  const double raw = (hi - lo) / std::max(count, 1);
+  const double raw = (hi / 2.0 - lo / 2.0) / std::max(count, 1) * 2.0;  // halves: no overflow at +-max
   const double mag = std::pow(10.0, std::floor(std::log10(raw)));
   const double r = raw / mag;
   const double step = (r <= 1.0 ? 1.0 : r <= 2.0 ? 2.0 : r <= 5.0 ? 5.0 : 10.0) * mag;
-  const auto first = static_cast<long long>(std::floor(lo / step)), last = static_cast<long long>(std::ceil(hi / step));
+  if (!std::isfinite(step) || !(step > 0.0)) return {lo, hi};
   std::vector<double> ticks;
-  for (long long i = first; i <= last; ++i) ticks.push_back(static_cast<double>(i) * step);
+  for (double i = std::floor(lo / step); i <= std::ceil(hi / step) && ticks.size() < 1000; i += 1.0)
+    ticks.push_back(std::clamp(i * step, -kMax, kMax));
   return ticks;
 }
 
@@ -124,17 +129,26 @@ std::string fixed(double v) {
   return buf;
 }
 
-std::string label(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
+std::string label(double v, int digits = 6) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.*g", digits, v);
   return buf;
+}
+
+// Significant digits that tell ticks `step` apart up to a magnitude `top` (1000.00002 vs 1000.00004: 9).
+int tickDigits(double top, double step) {
+  if (!(top > 0.0) || !(step > 0.0)) return 6;
+  const double d = std::floor(std::log10(top)) - std::floor(std::log10(step)) + 1.0;
+  return static_cast<int>(std::clamp(d, 1.0, 17.0));
 }
 
 // Where things go: the plot area and the value axis's mapping.
 struct Frame {
   double width = 0.0, height = 420.0, left = 84.0, right = 20.0, top = 64.0, bottom = 64.0;
   double lo = 0.0, hi = 1.0, slot = 0.0;
-  double y(double v) const { return top + (height - top - bottom) * (1.0 - (v - lo) / (hi - lo)); }
+  double y(double v) const {  // halves: no overflow over a range near the largest double
+    return top + (height - top - bottom) * (1.0 - (v / 2.0 - lo / 2.0) / (hi / 2.0 - lo / 2.0));
+  }
   double x(std::size_t j) const { return left + (static_cast<double>(j) + 0.5) * slot; }
 };
 
@@ -151,10 +165,12 @@ std::string text(double x, double y, const std::string& anchor, const std::strin
 
 std::string valueAxis(const Frame& f, const std::vector<double>& ticks, const std::string& name) {
   std::string s = "<g class=\"value-axis\">\n" + line(f.left, f.y(f.lo), f.left, f.y(f.hi), "axis");
+  const double step = ticks.size() > 1 ? ticks[1] - ticks[0] : 0.0;
+  const int digits = tickDigits(std::max(std::abs(ticks.front()), std::abs(ticks.back())), step);
   for (double t : ticks) {
     s += line(f.left - 5.0, f.y(t), f.left, f.y(t), "tick");
     s += line(f.left, f.y(t), f.width - f.right, f.y(t), "grid");
-    s += text(f.left - 8.0, f.y(t) + 4.0, "end", label(t));
+    s += text(f.left - 8.0, f.y(t) + 4.0, "end", label(t, digits));
   }
   const double mid = (f.y(f.lo) + f.y(f.hi)) / 2.0;
   s += text(18.0, mid, "middle", name, " transform=\"rotate(-90 18 " + fixed(mid) + ")\"");
@@ -180,11 +196,13 @@ std::string box(const Frame& f, const BoxPlotInput& in, std::size_t j) {
   s += "<rect class=\"iqr\" x=\"" + fixed(cx - w / 2) + "\" y=\"" + fixed(f.y(b.q3)) + "\" width=\"" + fixed(w) +
        "\" height=\"" + fixed(f.y(b.q1) - f.y(b.q3)) + "\"/>\n";
   s += line(cx - w / 2, f.y(b.median), cx + w / 2, f.y(b.median), "median");
-  for (double v : b.outliers)
-    s += "<circle class=\"outlier\" cx=\"" + fixed(cx) + "\" cy=\"" + fixed(f.y(v)) + "\" r=\"6\"/>\n";
-  for (std::size_t i = 0; i < column.size(); ++i)
-    s += "<circle class=\"subject\" cx=\"" + fixed(cx + jitter(i) * w * 0.35) + "\" cy=\"" + fixed(f.y(column[i])) +
-         "\" r=\"3\"><title>" + xmlEscape(in.measure->subjects[i]) + ": " + label(column[i]) + "</title></circle>\n";
+  for (std::size_t i = 0; i < column.size(); ++i) {  // each subject's dot; an outlier ringed where it lies
+    const std::string x = fixed(cx + jitter(i) * w * 0.35), y = fixed(f.y(column[i]));
+    if (column[i] < b.whisker_lo || column[i] > b.whisker_hi)
+      s += "<circle class=\"outlier\" cx=\"" + x + "\" cy=\"" + y + "\" r=\"6\"/>\n";
+    s += "<circle class=\"subject\" cx=\"" + x + "\" cy=\"" + y + "\" r=\"3\"><title>" +
+         xmlEscape(in.measure->subjects[i]) + ": " + label(column[i]) + "</title></circle>\n";
+  }
   s += text(cx, f.height - f.bottom + 20.0, "middle", xmlEscape(in.conditions[j]));
   s += text(cx, f.height - f.bottom + 36.0, "middle", "n = " + std::to_string(b.n), " class=\"n\"");
   return s + "</g>\n";

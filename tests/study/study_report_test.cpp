@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -66,10 +67,30 @@ TEST(StudyBoxPlot, UnitsTicksAndNames) {
   EXPECT_EQ(axisTicks(0.3, 9.7, 6), (std::vector<double>{0, 2, 4, 6, 8, 10}));
   // One value: padded by 1 to [4, 6], step 0.5.
   EXPECT_EQ(axisTicks(5, 5, 6), (std::vector<double>{4, 4.5, 5, 5.5, 6}));
+  // A range near the largest double: finite ticks that cover it, no overflow.
+  const std::vector<double> huge = axisTicks(-1e308, 1e308, 6);
+  ASSERT_GE(huge.size(), 2U);
+  EXPECT_LE(huge.front(), -1e308);
+  EXPECT_GE(huge.back(), 1e308);
+  for (double t : huge) EXPECT_TRUE(std::isfinite(t)) << t;
+  EXPECT_GE(axisTicks(1.7e308, 1.7e308, 6).size(), 2U);
   EXPECT_EQ(xmlEscape("<script>\"&'"), "&lt;script&gt;&quot;&amp;&#39;");
   const std::string longName(150, 'a');
   EXPECT_EQ(reportFileStems({"a/b", "a_b", "A_B", "knot.time_s", "tempo_\xc3\xbc", longName}),
             (std::vector<std::string>{"a_b", "a_b_2", "A_B_3", "knot.time_s", "tempo__", std::string(100, 'a')}));
+}
+
+// Values at the ends of the double range, or 1e-5 apart at 1000: coordinates stay finite, tick labels distinct.
+TEST(StudyBoxPlot, ExtremeAndCloseValuesPlotFinitely) {
+  Measure m{"x_mm", {"s1", "s2"}, {{-1.7e308, 1.7e308}, {1.7e308, -1.7e308}}};
+  const std::string huge = boxPlotSvg({&m, {"a", "b"}, 0.0, 1.0});
+  EXPECT_EQ(huge.find("nan"), std::string::npos) << huge;
+  EXPECT_EQ(huge.find("inf"), std::string::npos) << huge;
+  m.values = {{1000.00001, 1000.00002}, {1000.00003, 1000.00004}};
+  const std::string close = boxPlotSvg({&m, {"a", "b"}, 0.0, 1.0});
+  EXPECT_NE(close.find(">1000.00002</text>"), std::string::npos) << close;
+  EXPECT_NE(close.find(">1000.00004</text>"), std::string::npos) << close;
+  EXPECT_NE(close.find("x_mm [mm]"), std::string::npos);
 }
 
 class StudyReport : public ::testing::Test {
