@@ -1,14 +1,14 @@
 // The HTML report of a study and its directory of files (docs/study.md "Report").
 #include "aramis/study/report.hpp"
 
-#include <stdlib.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cstdio>
-#include <fstream>
+#include <random>
 #include <set>
 #include <system_error>
 
@@ -158,6 +158,22 @@ void writeFile(const std::filesystem::path& file, const std::string& text) {
   if ((f && std::fclose(f) != 0) || !ok) throw io::OutputError(file.string() + ": write failed");
 }
 
+// DIR.<random>.tmp beside DIR (as io::AtomicFile names its temporaries), made by mkdir, which never follows a
+// link and fails on a name that is there: no other writer holds it. Its mode is what mkdir gives under the
+// umask. Empty when none could be made.
+std::filesystem::path temporaryBeside(const std::filesystem::path& dir) {
+  std::random_device device;
+  for (int attempt = 0; attempt < 100; ++attempt) {
+    char suffix[32];
+    std::snprintf(suffix, sizeof suffix, ".%08x.tmp", device());
+    std::filesystem::path temp = dir;
+    temp += suffix;
+    if (::mkdir(temp.c_str(), 0777) == 0) return temp;
+    if (errno != EEXIST) break;
+  }
+  return {};
+}
+
 }  // namespace
 
 void writeReportDirectory(const std::filesystem::path& out, const std::vector<ReportFile>& files) {
@@ -169,13 +185,8 @@ void writeReportDirectory(const std::filesystem::path& out, const std::vector<Re
   const fs::file_status there = fs::symlink_status(dir, ec);
   if (fs::exists(there) && (!fs::is_directory(there) || !fs::is_empty(dir, ec)))
     throw io::OutputError(out.string() + ": exists and is not an empty directory (nothing written)");
-  std::string pattern = (parent / ("." + dir.filename().string() + ".tmp.XXXXXX")).string();
-  if (!::mkdtemp(pattern.data()))
-    throw io::OutputError(out.string() + ": cannot create a temporary directory beside it");
-  TempDir temp{pattern};
-  const ::mode_t mask = ::umask(0);  // mkdtemp made it 0700; the report gets what mkdir would give
-  ::umask(mask);
-  fs::permissions(temp.path, static_cast<fs::perms>(0777 & ~mask), ec);
+  TempDir temp{temporaryBeside(dir)};
+  if (temp.path.empty()) throw io::OutputError(out.string() + ": cannot create a temporary directory beside it");
   for (const ReportFile& f : files) writeFile(temp.path / f.name, f.text);
   fs::rename(temp.path, dir, ec);
   if (ec) throw io::OutputError(out.string() + ": " + ec.message() + " (nothing written)");

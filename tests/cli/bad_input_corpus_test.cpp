@@ -93,6 +93,17 @@ std::string demoText() {
   return o.str();
 }
 
+// MEASURES.csv of 4 subjects under 3 conditions, two measures (docs/study.md).
+std::string measuresText() {
+  std::ostringstream o;
+  o << "subject,condition,measure,value\n";
+  for (int s = 1; s <= 4; ++s)
+    for (const char* c : {"none", "x1", "x2"})
+      for (const char* m : {"time_s", "peak_force_n_t1"})
+        o << "s" << s << "," << c << "," << m << "," << 10 * s + c[1] % 7 << "\n";
+  return o.str();
+}
+
 std::vector<Subject> subjects() {
   const std::string kf = R"({"track": 1, "interpolation": "spline", "mode": "nonstop",
  "keyframes": [{"t": 0.0, "pose": [20, 1050, 0, 0.254, 0.475, -0.398, -0.743], "grip": 0},
@@ -121,6 +132,8 @@ std::vector<Subject> subjects() {
        "teleop --script IN --setup default --robots model --out OUT"},
       {"vobs", "in.json", fileText(std::string(ARAMIS_TEST_DATA_DIR) + "/scenes/knot_default.json"),
        "vobs --scene IN --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --cells 10 --sub 2 --out OUT"},
+      {"study stats", "in.csv", measuresText(), "study stats --in IN --out OUT"},
+      {"study report", "in.csv", measuresText(), "study report --in IN --out OUT"},
       {"reach", "in.json", fileText(aramis::resolveModel("setups", "default")), "reach --setup IN --samples 5"},
   };
 }
@@ -160,7 +173,7 @@ TEST_P(BadInputCorpus, EveryExitIsInTheContractAndNothingIsLeftBehind) {
       }
       for (const auto& e : fs::directory_iterator(dir))
         EXPECT_NE(e.path().extension(), ".tmp") << s.name << ": temporary " << e.path() << " left behind";
-      fs::remove(dir / "out.file");
+      fs::remove_all(dir / "out.file");  // study report's output is a directory
       for (const char* f : {"s.db", "s.db-wal", "s.db-shm"}) fs::remove(dir / f);
     }
   }

@@ -121,8 +121,7 @@ class StudyReport : public ::testing::Test {
   }
   // No temporary sibling of a report left in dir_.
   void expectNoTemporaries() {
-    for (const auto& e : fs::directory_iterator(dir_))
-      EXPECT_EQ(e.path().filename().string().find(".report"), std::string::npos) << e.path();
+    for (const auto& e : fs::directory_iterator(dir_)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   }
   fs::path dir_;
 };
