@@ -5,7 +5,6 @@
 #include <unistd.h>
 
 #include <algorithm>
-#include <cctype>
 #include <cerrno>
 #include <cstdio>
 #include <random>
@@ -23,7 +22,8 @@ std::string safeStem(const std::string& name) {
   std::string stem;
   for (char c : name) {
     const auto u = static_cast<unsigned char>(c);
-    if (std::isalnum(u) || c == '.' || c == '_' || c == '-')
+    const bool ascii_alnum = (c >= 'A' && c <= 'Z') || (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9');
+    if (ascii_alnum || c == '.' || c == '_' || c == '-')  // ASCII by hand: std::isalnum follows the locale
       stem += c;
     else if (u < 0x80 || u >= 0xC0)  // a UTF-8 continuation byte adds nothing
       stem += '_';
@@ -33,7 +33,8 @@ std::string safeStem(const std::string& name) {
 }
 
 std::string lower(std::string s) {
-  for (char& c : s) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  for (char& c : s)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
   return s;
 }
 
