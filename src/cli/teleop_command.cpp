@@ -68,12 +68,7 @@ struct Recording {
 // One run of a study's schedule (docs/study.md "Study files"): --study FILE --seed N --run K recomputes the
 // schedule and takes its K-th run; the condition's program keys are merged into the program file, and the
 // recorded session is tagged with the study, subject, task, condition and repetition.
-struct StudyRun {
-  study::ScheduledRun run;
-  std::string study;
-  nlohmann::json program_patch = nlohmann::json::object();
-  nlohmann::json tags = nlohmann::json::object();
-};
+using study::StudyRun;
 
 std::optional<StudyRun> studyRun(const Args& args) {
   if (!args.get("study")) {
@@ -85,32 +80,22 @@ std::optional<StudyRun> studyRun(const Args& args) {
   const std::vector<study::ScheduledRun> runs = study::schedule(design, seed);
   if (!args.get("run")) throw UsageError("--study needs --run K (1 .. " + std::to_string(runs.size()) + ")");
   const long long k = args.integer("run", 0, 1, static_cast<long long>(runs.size()));
-  StudyRun r{runs[static_cast<std::size_t>(k - 1)], design.name, {}, {}};
-  for (const study::StudyCondition& c : design.conditions)
-    if (c.name == r.run.condition) r.program_patch = c.program;
-  r.tags = {{"study", design.name},          {"seed", seed},       {"run", r.run.run},
-            {"subject", r.run.subject},      {"task", r.run.task}, {"condition", r.run.condition},
-            {"repetition", r.run.repetition}};
-  return r;
+  return study::studyRun(design, seed, runs[static_cast<std::size_t>(k - 1)]);
 }
 
 // The program file, with a study condition's keys merged in (RFC 7386 merge patch) where there is one.
 teleop::Program loadProgram(const Args& args, const std::optional<StudyRun>& run) {
   const std::string name = args.get("program").value_or("two-arms-manual");
   if (!run) return teleop::Program::loadNamed(name);
-  const std::filesystem::path file = resolveModel("programs", name);
-  nlohmann::json doc = JsonReader::fromFile(file).raw();
-  doc.merge_patch(run->program_patch);
-  return teleop::Program::parse(JsonReader(
-      doc, file.string() + " with the keys of condition '" + run->run.condition + "' (" + args.require("study") + ")"));
+  return teleop::Program::loadNamedWithPatch(
+      name, run->program_patch, "the keys of condition '" + run->run.condition + "' (" + args.require("study") + ")");
 }
 
 std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& setup, const teleop::Program& program,
                                                  const std::string& script, const std::optional<StudyRun>& run) {
   storage::RecorderConfig config;
   config.url = *args.get("db");
-  const std::string fallback =
-      run ? run->study + " run " + std::to_string(run->run.run) : std::filesystem::path(script).stem().string();
+  const std::string fallback = run ? run->sessionName() : std::filesystem::path(script).stem().string();
   config.session.name = args.get("name").value_or(fallback);
   if (run) config.session.tags_json = run->tags.dump();
   config.session.setup = setup.name;

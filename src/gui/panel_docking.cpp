@@ -15,6 +15,7 @@
 #include "panels/online_panel.hpp"
 #include "panels/panel_context.hpp"
 #include "panels/skill_apply_panel.hpp"
+#include "panels/study_panel.hpp"
 #include "panels/task_editor.hpp"
 #include "scene_browser.hpp"
 
@@ -68,10 +69,17 @@ std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window) {
 void dockPanels(MainWindow& window, storage::Store& store) {
   const PanelContext context = panelContext(window, store);
   // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
-  QDockWidget* first = window.addPanel(QObject::tr("Online"), new OnlinePanel(context), Qt::RightDockWidgetArea);
+  auto* online = new OnlinePanel(context);
+  QDockWidget* first = window.addPanel(QObject::tr("Online"), online, Qt::RightDockWidgetArea);
+  // The study panel hands each run to the online panel's master console.
+  auto* study = new StudyPanel(context, [online](const teleop::Program& program, const std::string& data_set,
+                                                 std::function<void(storage::Id)> on_stored) {
+    online->prepareRun(program, data_set, std::move(on_stored));
+  });
   std::vector<QDockWidget*> docks{first};
   for (QDockWidget* dock :
        {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
+        window.addPanel(QObject::tr("Study"), study, Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Trajectories and learning"), new LearningPanel(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Apply skill"), skillApplyPanel(window, context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Task editor"), new TaskEditor, Qt::RightDockWidgetArea)}) {

@@ -305,7 +305,8 @@ nlohmann::json combineKnowledge(const Task& task, const std::vector<DemoFeatures
             from.push_back(pointsFrom(f->at("partner_points")));
             to.push_back(pointsFrom(f->at("points")));
           }
-        k["partner"] = fs.front()->value("partner", "");
+        const nlohmann::json& first = *fs.front();
+        k["partner"] = first.contains("partner") ? first.at("partner") : nlohmann::json("");
         if (!from.empty()) k.update(syncMapping(from, to));
       } else {
         for (const char* which : {"start", "end"}) {

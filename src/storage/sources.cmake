@@ -44,6 +44,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/mysql_connection.cpp
   ${CMAKE_CURRENT_LIST_DIR}/sample_spool.cpp
   ${CMAKE_CURRENT_LIST_DIR}/recorder.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/session_import.cpp
   ${_aramis_schema_cpp})
 # Linked by src/CMakeLists.txt (PRIVATE: no other layer sees these headers).
 list(APPEND ARAMIS_CORE_PRIVATE_LIBRARIES SQLite::SQLite3 PkgConfig::MARIADB)

@@ -140,4 +140,14 @@ std::vector<ScheduledRun> schedule(const StudyDesign& design, std::uint64_t seed
   return out;
 }
 
+StudyRun studyRun(const StudyDesign& design, std::uint64_t seed, const ScheduledRun& run) {
+  StudyRun r{run, design.name, nlohmann::json::object(), nlohmann::json::object()};
+  for (const StudyCondition& c : design.conditions)
+    if (c.name == run.condition) r.program_patch = c.program;
+  r.tags = {{"study", design.name},        {"seed", seed},     {"run", run.run},
+            {"subject", run.subject},      {"task", run.task}, {"condition", run.condition},
+            {"repetition", run.repetition}};
+  return r;
+}
+
 }  // namespace aramis::study

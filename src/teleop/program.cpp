@@ -189,4 +189,12 @@ Program Program::parse(const JsonReader& root) {
 
 Program Program::loadNamed(const std::string& name_or_path) { return load(resolveModel("programs", name_or_path)); }
 
+Program Program::loadNamedWithPatch(const std::string& name_or_path, const nlohmann::json& patch,
+                                    const std::string& what) {
+  const std::filesystem::path file = resolveModel("programs", name_or_path);
+  nlohmann::json doc = JsonReader::fromFile(file).raw();
+  doc.merge_patch(patch);
+  return parse(JsonReader(doc, file.string() + " with " + what));
+}
+
 }  // namespace aramis::teleop

@@ -45,4 +45,16 @@ struct ScheduledRun {
 // The subjects' rows come from a shuffle seeded by `seed`: the same seed gives the same schedule.
 std::vector<ScheduledRun> schedule(const StudyDesign& design, std::uint64_t seed);
 
+// One run of the schedule as the console plays it: the condition's program keys (merged into the session's
+// program file) and the tags of its recording {"study", "seed", "run", "subject", "task", "condition",
+// "repetition"} (docs/study.md).
+struct StudyRun {
+  ScheduledRun run;
+  std::string study;
+  nlohmann::json program_patch = nlohmann::json::object();
+  nlohmann::json tags = nlohmann::json::object();
+  std::string sessionName() const { return study + " run " + std::to_string(run.run); }
+};
+StudyRun studyRun(const StudyDesign& design, std::uint64_t seed, const ScheduledRun& run);
+
 }  // namespace aramis::study

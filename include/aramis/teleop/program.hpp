@@ -75,6 +75,10 @@ struct Program {
   static Program parse(const JsonReader& root);
   // "two-arms-manual" or a path.
   static Program loadNamed(const std::string& name_or_path);
+  // The named program file with `patch` merged in (RFC 7386 merge patch: an object merges key by key, anything
+  // else replaces), checked as a program file; messages name the file and `what` (e.g. the study condition).
+  static Program loadNamedWithPatch(const std::string& name_or_path, const nlohmann::json& patch,
+                                    const std::string& what);
 };
 
 }  // namespace aramis::teleop

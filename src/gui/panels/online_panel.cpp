@@ -2,6 +2,7 @@
 
 #include <QCheckBox>
 #include <QComboBox>
+#include <QDoubleSpinBox>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QGroupBox>
@@ -14,6 +15,7 @@
 #include <QVBoxLayout>
 #include <cmath>
 #include <map>
+#include <utility>
 
 #include "aramis/control/teleop_link.hpp"
 #include "aramis/model/config_error.hpp"
@@ -140,7 +142,14 @@ void OnlinePanel::buildUi() {
   activity_box_ = new QComboBox;
   connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int i) { activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt(); });
-  for (QCheckBox* b : {simulation_only_, collision_, measure_, feedback_}) ol->addRow(b);
+  amplification_ = new QDoubleSpinBox;
+  amplification_->setObjectName("feedback_amplification");
+  amplification_->setRange(0.0, 10.0);
+  amplification_->setSingleStep(0.5);
+  amplification_->setDecimals(2);
+  amplification_->setPrefix(QStringLiteral("x "));
+  for (QCheckBox* b : {simulation_only_, collision_, measure_}) ol->addRow(b);
+  ol->addRow(feedback_, amplification_);
   ol->addRow(write_, data_set_);
   ol->addRow(tr("Current activity"), activity_box_);
   layout->addWidget(options);
@@ -184,8 +193,32 @@ void OnlinePanel::setProgram(const std::string& name_or_path) {
   program_ = teleop::Program::loadNamed(name_or_path);
   program_box_->setCurrentText(QString::fromStdString(std::filesystem::path(name_or_path).stem().string()));
   setOptions(program_.options);
+  amplification_->setValue(program_.force_feedback.amplification);
   activity_box_->clear();
   for (const auto& [code, label] : program_.activities) activity_box_->addItem(QString::fromStdString(label), code);
+  on_stored_ = nullptr;
+}
+
+void OnlinePanel::setFeedbackAmplification(double gain) {
+  if (running()) throw ConfigError("the amplification cannot change while a session runs");
+  if (!(gain >= 0.0 && gain <= 10.0)) throw ConfigError("force-feedback amplification must be within 0..10");
+  amplification_->setValue(gain);
+}
+
+double OnlinePanel::feedbackAmplification() const { return amplification_->value(); }
+
+void OnlinePanel::prepareRun(const teleop::Program& program, const std::string& data_set,
+                             std::function<void(storage::Id)> on_stored) {
+  if (running()) throw ConfigError("a study run cannot be prepared while a session runs");
+  program_ = program;
+  teleop::ProgramOptions o = program.options;
+  o.write_data = true;
+  o.data_set = data_set;
+  setOptions(o);
+  amplification_->setValue(program.force_feedback.amplification);
+  activity_box_->clear();
+  for (const auto& [code, label] : program_.activities) activity_box_->addItem(QString::fromStdString(label), code);
+  on_stored_ = std::move(on_stored);
 }
 
 void OnlinePanel::setScript(const std::filesystem::path& file) {
@@ -239,6 +272,7 @@ void OnlinePanel::start() {
   if (o.write_data && o.data_set.empty()) throw ConfigError("write data needs a data-set name");
   teleop::Program program = program_;
   program.options = o;
+  program.force_feedback.amplification = amplification_->value();
   console_ = std::make_unique<Console>(program, *script_);
   session_ = std::make_unique<teleop::TeleopSession>(context_.setup, program, 1000.0);
   link_.reset();
@@ -361,6 +395,7 @@ void OnlinePanel::finish() {
     try {
       stored_ = context_.store.importTrajectory(o.data_set, run_);
       context_.say("stored the session as '" + o.data_set + "'");
+      if (on_stored_) std::exchange(on_stored_, nullptr)(*stored_);
     } catch (const std::exception& e) {
       context_.say(std::string("the session could not be stored: ") + e.what());
     }
@@ -377,10 +412,12 @@ void OnlinePanel::showPhase() {
     if (phase_->text().isEmpty()) phase_->setText(tr("idle"));
     start_->setEnabled(true);
     program_box_->setEnabled(true);
+    amplification_->setEnabled(true);
     return;
   }
   start_->setEnabled(false);
   program_box_->setEnabled(false);
+  amplification_->setEnabled(false);
   phase_->setText(tr("%1 at %2 s").arg(QString::fromLatin1(teleop::toString(session_->phase()))).arg(t_s_, 0, 'f', 2));
 }
 

@@ -16,7 +16,10 @@
 // forces" is on.
 // With "write data" the session's tip trajectories (format 1, forces included) are stored under the data-set
 // name when the session ends, so that they appear in the trajectory & learning panel.
+// The force-feedback amplification is chosen by hand before a session (the program's value by default), or by a
+// study's condition (prepareRun: the study panel hands over the condition's program and tags the stored run).
 #include <QWidget>
+#include <functional>
 #include <memory>
 #include <optional>
 
@@ -28,6 +31,7 @@
 
 class QCheckBox;
 class QComboBox;
+class QDoubleSpinBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -54,6 +58,12 @@ class OnlinePanel : public QWidget {
   void setOptions(const teleop::ProgramOptions& options);
   void setForceFeedback(bool on);  // also while running
   void setActivity(int code);
+  void setFeedbackAmplification(double gain);  // before a session (0..10)
+  double feedbackAmplification() const;
+  // A run of a study: the condition's program (its options included), written as `data_set`; once stored,
+  // on_stored gets the recording's session (once). ConfigError while a session runs.
+  void prepareRun(const teleop::Program& program, const std::string& data_set,
+                  std::function<void(storage::Id)> on_stored);
 
   // Start: the session moves the instruments in; once they are in, the masters connect (the script's
   // startstop pedal, or at once when the script has none). Stop: retract; the session ends when they are out.
@@ -95,6 +105,7 @@ class OnlinePanel : public QWidget {
   int activity_ = 0;
   io::Recording run_;
   std::optional<storage::Id> stored_;
+  std::function<void(storage::Id)> on_stored_;
   std::size_t cycles_ = 0, blocked_ = 0;
 
   QComboBox* program_box_ = nullptr;
@@ -104,6 +115,7 @@ class OnlinePanel : public QWidget {
   QCheckBox* collision_ = nullptr;
   QCheckBox* measure_ = nullptr;
   QCheckBox* feedback_ = nullptr;
+  QDoubleSpinBox* amplification_ = nullptr;
   QCheckBox* write_ = nullptr;
   QLineEdit* data_set_ = nullptr;
   QComboBox* activity_box_ = nullptr;

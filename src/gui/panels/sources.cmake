@@ -1,6 +1,7 @@
 # The panels of the GUI (key-frame editor, trajectory & learning panel, task editor, online GUI, plots):
 # docs/gui-panels.md. Included by src/gui/CMakeLists.txt before aramis_gui is defined.
 list(APPEND ARAMIS_GUI_SOURCES
+  panels/box_plot_widget.cpp
   panels/decomposition_timeline.cpp
   panels/keyframe_editor.cpp
   panels/keyframe_timeline.cpp
@@ -10,4 +11,5 @@ list(APPEND ARAMIS_GUI_SOURCES
   panels/panel_context.cpp
   panels/plot_widget.cpp
   panels/skill_apply_panel.cpp
+  panels/study_panel.cpp
   panels/task_editor.cpp)

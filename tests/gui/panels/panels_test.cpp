@@ -22,14 +22,18 @@
 #include <map>
 #include <set>
 
+#include "aramis/model/config_error.hpp"
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/learner.hpp"
+#include "aramis/study/run_measures.hpp"
 #include "background_task.hpp"
+#include "panels/box_plot_widget.hpp"
 #include "panels/decomposition_timeline.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
 #include "panels/plot_widget.hpp"
+#include "panels/study_panel.hpp"
 #include "panels/task_editor.hpp"
 #include "trajectory/plan_support.hpp"
 
@@ -743,6 +747,89 @@ class PanelsTest : public QObject {
     QVERIFY(*std::max_element(series[0].y.begin(), series[0].y.end()) > 0.5);
     screenshot(panel, "online");
     std::filesystem::remove(script);
+  }
+
+  // The study panel walks through the shipped force-feedback study (6 subjects x 2 tasks x 3 levels): the
+  // schedule holds every subject, task and condition once; the current run is prepared on a real online panel
+  // (the condition's feedback level and amplification reach its options), played there, stored and tagged with
+  // the run, and the next run becomes current; a MEASURES.csv is shown as box plots whose numbers follow the
+  // quartile definition (worked by hand below). Screenshot: panel_study.png.
+  void studyRun() {
+    Fixture f;
+    gui::OnlinePanel online(f.context());
+    gui::StudyPanel study(f.context(), [&online](const teleop::Program& p, const std::string& data_set,
+                                                 std::function<void(storage::Id)> on_stored) {
+      online.prepareRun(p, data_set, std::move(on_stored));
+    });
+    study.resize(640, 820);
+    study.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&study));
+    study.loadStudy(resolveModel("studies", "force-feedback"), 7);
+    QCOMPARE(study.runs().size(), std::size_t{36});
+    std::set<std::string> cells;
+    for (const study::ScheduledRun& r : study.runs()) cells.insert(r.subject + "/" + r.task + "/" + r.condition);
+    QCOMPARE(cells.size(), std::size_t{36});
+    QCOMPARE(study.findChild<QTableWidget*>("schedule")->rowCount(), 36);
+    const study::ScheduledRun first = study.runs()[0], second = study.runs()[1];
+    const auto script = temp("study_console.csv");
+    writeScript(script, 3.0);
+    online.setScript(script);
+    QTest::mouseClick(buttonNamed(study, "prepare_run"), Qt::LeftButton);
+    QCOMPARE(online.findChild<QCheckBox*>("force_feedback")->isChecked(), first.condition != "none");
+    if (first.condition != "none") QCOMPARE(online.feedbackAmplification(), first.condition == "x2" ? 2.0 : 1.0);
+    QTest::mouseClick(buttonNamed(online, "start"), Qt::LeftButton);
+    online.advance(online.program().move_in_s + 1.5);
+    QTest::mouseClick(buttonNamed(online, "stop"), Qt::LeftButton);
+    online.advance(online.program().move_in_s + 1.0);
+    QVERIFY(!online.running());
+    QVERIFY(online.storedRun().has_value());
+    QVERIFY(study.sessionOf(0).has_value());
+    nlohmann::json tags;
+    for (const storage::SessionInfo& s : f.store->listSessions())
+      if (s.id == *study.sessionOf(0)) tags = nlohmann::json::parse(s.tags_json);
+    // The session holds the console run's samples, so the run's measures come from it as from a teleop --db run.
+    std::map<int, std::vector<storage::SampleRow>> samples;
+    for (const auto& [track, list] : online.run().tracks) {
+      samples[track] = f.store->loadSamples(*study.sessionOf(0), track);
+      QCOMPARE(samples[track].size(), list.size());
+    }
+    const auto measures = study::runMeasures(samples);
+    QVERIFY(!measures.empty() && measures[0].first == "completion_time_s");
+    double t0 = 1e300, t1 = -1e300;  // docs/study.md: last sample time minus first, over every track
+    for (const auto& [track, list] : online.run().tracks)
+      t0 = std::min(t0, list.front().t), t1 = std::max(t1, list.back().t);
+    QVERIFY(t1 - t0 > 1.0);
+    QVERIFY(std::abs(measures[0].second - (t1 - t0)) < 1e-9);
+    QCOMPARE(tags.value("subject", ""), first.subject);
+    QCOMPARE(tags.value("condition", ""), first.condition);
+    QCOMPARE(tags.value("run", 0), 1);
+    QCOMPARE(tags.value("seed", 0), 7);
+    QVERIFY(study.currentRun() == std::optional<std::size_t>(1));
+    QVERIFY(study.findChild<QLabel*>("current_run")->text().contains(QString::fromStdString(second.subject)));
+    // Box plots: condition x1 holds 10, 12, 14, 16, 30: q1 = 12, median 14, q3 = 16 (type 7 on 5 values lands on
+    // ranks), IQR 4, so 30 > 16 + 6 is an outlier and the upper whisker ends at 16.
+    const auto csv = temp("measures.csv");
+    {
+      std::ofstream out(csv);
+      out << "subject,condition,measure,value\n";
+      const double none[] = {20, 21, 19, 22, 24}, x1[] = {10, 12, 14, 16, 30}, x2[] = {8, 9, 7, 11, 10};
+      for (int k = 0; k < 5; ++k)
+        out << "s" << k + 1 << ",none,knot.completion_time_s," << none[k] << "\ns" << k + 1
+            << ",x1,knot.completion_time_s," << x1[k] << "\ns" << k + 1 << ",x2,knot.completion_time_s," << x2[k]
+            << "\n";
+    }
+    study.loadMeasures(csv);
+    const auto& boxes = study.boxPlot()->boxes();
+    QCOMPARE(boxes.size(), std::size_t{3});
+    QCOMPARE(boxes[1].q1, 12.0);
+    QCOMPARE(boxes[1].median, 14.0);
+    QCOMPARE(boxes[1].q3, 16.0);
+    QCOMPARE(boxes[1].whisker_hi, 16.0);
+    QCOMPARE(boxes[1].outliers, std::vector<double>{30.0});
+    QCOMPARE(boxes[0].median, 21.0);
+    checkedScreenshot(study, "study");
+    std::filesystem::remove(script);
+    std::filesystem::remove(csv);
   }
 };
 
