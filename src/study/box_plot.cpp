@@ -198,10 +198,12 @@ std::string box(const Frame& f, const BoxPlotInput& in, std::size_t j) {
   s += line(cx - w / 2, f.y(b.median), cx + w / 2, f.y(b.median), "median");
   for (std::size_t i = 0; i < column.size(); ++i) {  // each subject's dot; an outlier ringed where it lies
     const std::string x = fixed(cx + jitter(i) * w * 0.35), y = fixed(f.y(column[i]));
+    std::string at = " cx=\"";
+    at.append(x).append("\" cy=\"").append(y).append("\"");
     if (column[i] < b.whisker_lo || column[i] > b.whisker_hi)
-      s += "<circle class=\"outlier\" cx=\"" + x + "\" cy=\"" + y + "\" r=\"6\"/>\n";
-    s += "<circle class=\"subject\" cx=\"" + x + "\" cy=\"" + y + "\" r=\"3\"><title>" +
-         xmlEscape(in.measure->subjects[i]) + ": " + label(column[i]) + "</title></circle>\n";
+      s.append("<circle class=\"outlier\"").append(at).append(" r=\"6\"/>\n");
+    s.append("<circle class=\"subject\"").append(at).append(" r=\"3\"><title>");
+    s.append(xmlEscape(in.measure->subjects[i])).append(": ").append(label(column[i])).append("</title></circle>\n");
   }
   s += text(cx, f.height - f.bottom + 20.0, "middle", xmlEscape(in.conditions[j]));
   s += text(cx, f.height - f.bottom + 36.0, "middle", "n = " + std::to_string(b.n), " class=\"n\"");
