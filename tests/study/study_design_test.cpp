@@ -14,6 +14,7 @@
 #include "../cli/cli_runner.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/study/study_design.hpp"
+#include "study_temp_dir.hpp"
 
 namespace aramis::study {
 namespace {
@@ -92,20 +93,9 @@ TEST(StudyDesign, EverySubjectGetsEveryRunOnceAndPositionsAreBalanced) {
   }
 }
 
-class StudyFiles : public ::testing::Test {
+class StudyFiles : public StudyTempDir {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("aramis_study_files_" + std::string(::testing::UnitTest::GetInstance()->current_test_info()->name()) +
-            std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path write(const std::string& text) {
-    std::ofstream(dir_ / "study.json") << text;
-    return dir_ / "study.json";
-  }
-  fs::path dir_;
+  fs::path write(const std::string& text) const { return StudyTempDir::write("study.json", text); }
 };
 
 TEST_F(StudyFiles, TheShippedStudyLoadsAndMalformedOnesAreRefusedNamingTheKey) {

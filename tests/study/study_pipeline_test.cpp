@@ -20,6 +20,7 @@
 #include "aramis/storage/store.hpp"
 #include "aramis/study/measures.hpp"
 #include "oracle_compare.hpp"
+#include "study_temp_dir.hpp"
 
 namespace aramis::study {
 namespace {
@@ -27,15 +28,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::runCli;
 
-class StudyPipeline : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("aramis_study_pipeline_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class StudyPipeline : public StudyTempDir {};
 
 // Subject k's stylus: a circle-ish stroke whose size depends on the subject (the subject-specific noise).
 void writeScript(const fs::path& file, int subject) {

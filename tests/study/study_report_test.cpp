@@ -16,6 +16,7 @@
 #include "../cli/cli_runner.hpp"
 #include "aramis/study/box_plot.hpp"
 #include "aramis/study/report.hpp"
+#include "study_temp_dir.hpp"
 
 namespace aramis::study {
 namespace {
@@ -93,24 +94,8 @@ TEST(StudyBoxPlot, ExtremeAndCloseValuesPlotFinitely) {
   EXPECT_NE(close.find("x_mm [mm]"), std::string::npos);
 }
 
-class StudyReport : public ::testing::Test {
+class StudyReport : public StudyTempDir {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("aramis_study_report_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-  static std::string read(const fs::path& file) {
-    std::ifstream in(file);
-    std::stringstream s;
-    s << in.rdbuf();
-    return s.str();
-  }
   // svg_check.py's view of the files (empty when a file is not well-formed XML).
   nlohmann::json structure(const std::vector<fs::path>& files) {
     std::string cmd = std::string("/usr/bin/python3 ") + ARAMIS_STUDY_SVG_CHECK + " " + (dir_ / "check.json").string();
@@ -123,7 +108,6 @@ class StudyReport : public ::testing::Test {
   void expectNoTemporaries() {
     for (const auto& e : fs::directory_iterator(dir_)) EXPECT_NE(e.path().extension(), ".tmp") << e.path();
   }
-  fs::path dir_;
 };
 
 // Names an attacker could write: markup, ampersands, quotes, a slash and a non-ASCII letter.

@@ -19,6 +19,7 @@
 #include "../cli/cli_runner.hpp"
 #include "aramis/study/statistics.hpp"
 #include "oracle_compare.hpp"
+#include "study_temp_dir.hpp"
 
 namespace aramis::study {
 namespace {
@@ -28,19 +29,8 @@ using test::runCli;
 
 const char* kPython = "/usr/bin/python3";  // the Debian interpreter, where python3-scipy is installed
 
-class StudyStats : public ::testing::Test {
+class StudyStats : public StudyTempDir {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("aramis_study_" + std::to_string(::getpid()));
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return dir_ / name;
-  }
-
   nlohmann::json oracle(const fs::path& measures) {
     const fs::path out = dir_ / "oracle.json";
     const std::string cmd = std::string(kPython) + " " + ARAMIS_STUDY_ORACLE + " " + measures.string() + " " +
@@ -61,8 +51,6 @@ class StudyStats : public ::testing::Test {
     std::ifstream in(out);
     return run.code == 0 ? nlohmann::json::parse(in) : nlohmann::json();
   }
-
-  fs::path dir_;
 };
 
 // A study: `n` subjects, `k` conditions with shifted means, two measures; `round_to` > 0 rounds the values
