@@ -10,6 +10,8 @@ add_executable(aramis-cli
   robot_command.cpp
   rt_bench_command.cpp
   skill_command.cpp
+  skill_support.cpp
+  skill_evaluate_command.cpp
   keyframes_command.cpp
   study_command.cpp)
 # aramis_osmesa for `vobs --backend osmesa` (GL through OSMesa, no display; still no Qt or Coin)

@@ -21,29 +21,11 @@
 #include "aramis/skill/skill_preview.hpp"
 #include "aramis/storage/store.hpp"
 #include "cli.hpp"
+#include "skill_support.hpp"
 
 namespace aramis::cli {
 
 namespace {
-
-void print(const nlohmann::ordered_json& j) { std::printf("%s\n", j.dump().c_str()); }
-
-io::Recording readDemo(const std::string& file) {
-  try {
-    return io::readTrajectoryCsv(file);
-  } catch (const io::CsvError& e) {
-    throw UsageError(e.what());
-  }
-}
-
-std::unique_ptr<storage::Store> openDb(const std::string& url) {
-  try {
-    return storage::openStore(url);
-  } catch (const storage::StoreError& e) {
-    if (e.kind() == storage::StoreError::Kind::kBadUrl) throw UsageError(std::string("--db: ") + e.what());
-    throw;
-  }
-}
 
 int learn(const Args& args) {
   const skill::Task task = skill::loadTaskNamed(args.require("task"));  // ConfigError: exit 2
@@ -60,7 +42,7 @@ int learn(const Args& args) {
     nlohmann::ordered_json out;
     out["accepted"] = false;
     out["reason"] = outcome.reason;
-    print(out);
+    printJson(out);
     return kExitRejected;
   }
   const auto store = openDb(url);
@@ -71,7 +53,7 @@ int learn(const Args& args) {
   out["accepted"] = true;
   out["demonstration"] = id;
   out["primitives"] = skill::primitivesJson(outcome.decomposition);
-  print(out);
+  printJson(out);
   return kExitOk;
 }
 
@@ -80,7 +62,7 @@ int list(const Args& args) {
   skill::KnowledgeBase kb(*store);
   nlohmann::ordered_json out;
   out["demonstrations"] = kb.list();
-  print(out);
+  printJson(out);
   return kExitOk;
 }
 
@@ -88,7 +70,7 @@ int knowledge(const Args& args) {
   const skill::Task task = skill::loadTaskNamed(args.require("task"));
   const auto store = openDb(args.require("db"));
   skill::KnowledgeBase kb(*store);
-  print(kb.knowledge(task));
+  printJson(kb.knowledge(task));
   return kExitOk;
 }
 
@@ -110,17 +92,8 @@ int importJigsaws(const Args& args) {
   summary["rows"] = rec.rowCount();
   summary["tracks"] = rec.tracks.size();
   summary["out"] = out;
-  print(summary);
+  printJson(summary);
   return kExitOk;
-}
-
-skill::VobsBackend vobsBackend(const Args& args, std::unique_ptr<osmesa::OsmesaVobs>& gl, int threads) {
-  const std::string backend = args.get("backend").value_or("cpu");
-  if (backend == "cpu") return skill::cpuVobsBackend(threads);  // apply.threads workers, kept for every map
-  if (backend != "osmesa") throw UsageError("--backend must be cpu or osmesa, got '" + backend + "'");
-  gl = std::make_unique<osmesa::OsmesaVobs>();
-  osmesa::OsmesaVobs* ctx = gl.get();
-  return [ctx](const fluid::VirtualObstacleProblem& p) { return ctx->compute(p); };
 }
 
 int apply(const Args& args) {
@@ -136,13 +109,10 @@ int apply(const Args& args) {
   std::unique_ptr<osmesa::OsmesaVobs> gl;
   const skill::VobsBackend vobs = vobsBackend(args, gl, settings.threads);
   const auto store = openDb(url);
-  skill::KnowledgeBase kb(*store);
-  const nlohmann::json knowledge = kb.knowledge(task);
-  if (knowledge.value("demonstrations", 0) == 0)
-    throw UsageError("--db: the knowledge base holds no demonstrations of task '" + task.name + "'");
+  const nlohmann::json knowledge = taskKnowledge(*store, task);
   const skill::SkillResult result = skill::Instantiator(task, settings, vobs).apply(knowledge, scene);
   if (!result.ok) {
-    print(skill::resultJson(result));
+    printJson(skill::resultJson(result));
     return kExitUnsafe;
   }
   if (!io::writeTrajectoryCsv(out.handle(), result.recording))
@@ -154,15 +124,18 @@ int apply(const Args& args) {
   }
   out.commit();
   if (preview) preview->commit();
-  print(skill::resultJson(result));
+  printJson(skill::resultJson(result));
   return kExitOk;
 }
 
 int runSkill(const Args& args) {
   static const std::map<std::string, int (*)(const Args&)> verbs = {
-      {"learn", learn}, {"list", list}, {"knowledge", knowledge}, {"import-jigsaws", importJigsaws}, {"apply", apply}};
+      {"learn", learn}, {"list", list},        {"knowledge", knowledge},   {"import-jigsaws", importJigsaws},
+      {"apply", apply}, {"place", skillPlace}, {"evaluate", skillEvaluate}};
   if (args.positional().size() != 1)
-    throw UsageError("skill needs one verb: learn, list, knowledge, import-jigsaws or apply (aramis-cli skill --help)");
+    throw UsageError(
+        "skill needs one verb: learn, list, knowledge, import-jigsaws, apply, place or evaluate (aramis-cli skill "
+        "--help)");
   const auto it = verbs.find(args.positional()[0]);
   if (it == verbs.end()) throw UsageError("unknown skill verb '" + args.positional()[0] + "'");
   return it->second(args);
@@ -181,7 +154,12 @@ Command skillCommand() {
       "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30]\n"
       "                         [--grip-close-fraction 0.25] [--grip-open-fraction 0.6] [--grip-closed-below RAD]\n"
       "  aramis-cli skill apply --task TASK.json|NAME --db URL --scene SCENE.json --out SKILL.csv\n"
-      "                         [--preview FILE.png] [--backend cpu|osmesa]\n\n"
+      "                         [--preview FILE.png] [--backend cpu|osmesa]\n"
+      "  aramis-cli skill place --task TASK --db URL --out SCENE.json [--demo DEMO.csv] [--seed 1] [--index 0]\n"
+      "                         [--tilt-deg 0] [--shift-mm 0] [--obstacles none|alternate|all]\n"
+      "  aramis-cli skill evaluate --task TASK --db URL [--out DIR] [--demo DEMO.csv] [--setup default]\n"
+      "                         [--placements 30] [--seed 1] [--tilt-deg 20] [--shift-mm 25]\n"
+      "                         [--obstacles alternate|none|all] [--backend cpu|osmesa]\n\n"
       "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
       "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
       "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
@@ -198,9 +176,35 @@ Command skillCommand() {
       "poses, 2d tasklets by the fluid with virtual and scene obstacles, relations with waiting times), checks\n"
       "IK, speeds and collisions, and writes every track in format 1 at the robot cycle from t=0. Exit 0 with\n"
       "{\"ok\":true,\"duration\",\"primitives\",\"timing_ms\"}; exit 4 with {\"ok\":false,\"reason\"} and no file;\n"
-      "exit 2 on bad input (file and key named). --preview: a PNG of the tip paths, obstacles and ports.\n",
-      {"task", "demo", "db", "name", "in", "out", "rate", "grip-closed-below", "grip-close-fraction",
-       "grip-open-fraction", "scene", "preview", "backend"},
+      "exit 2 on bad input (file and key named). --preview: a PNG of the tip paths, obstacles and ports.\n"
+      "place: a scene for apply, the demonstration's initial condition (--demo, else the task's first accepted\n"
+      "demonstration) carried into the set-up's situs (situs_center, situs_task_x), then placement --index\n"
+      "of the seeded sequence (tilt about a random axis, shift, obstacles on a learned 2d path); the defaults give\n"
+      "the situs placement itself. evaluate (thesis 6.2): apply at --placements such placements, every criterion\n"
+      "of docs/skill.md checked at each, durations against the learned ones, the sync mapping's held-out errors;\n"
+      "the summary on stdout, and with --out a new directory with evaluation.json, placements.csv, durations.csv,\n"
+      "evaluation.svg and every placement's scene_NNN.json (docs/skill.md \"Evaluation\").\n",
+      {"task",
+       "demo",
+       "db",
+       "name",
+       "in",
+       "out",
+       "rate",
+       "grip-closed-below",
+       "grip-close-fraction",
+       "grip-open-fraction",
+       "scene",
+       "preview",
+       "backend",
+       "setup",
+       "seed",
+       "index",
+       "tilt-deg",
+       "shift-mm",
+       "obstacles",
+       "max-draws",
+       "placements"},
       {},
       runSkill};
 }

@@ -82,6 +82,16 @@ const Track& SetUp::track(int id) const {
   throw ConfigError("set-up '" + name + "' has no track " + std::to_string(id));
 }
 
+// A direction that can be a task frame's x: not zero, not within 2.5 deg of basis up or down (the frame's y is
+// orthogonalised towards up).
+kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
+  const kin::Vector3 v = vec3(root, key);
+  if (!(v.norm() > 1e-9)) root.child(key).fail("a direction of length 0");
+  if (std::abs(v.normalized().y()) > 0.999)
+    root.child(key).fail("parallel to basis up (the task frame's y needs another direction)");
+  return v.normalized();
+}
+
 SetUp SetUp::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
   root.expectSchema("aramis.setup/1");
@@ -89,6 +99,7 @@ SetUp SetUp::load(const std::filesystem::path& file) {
   s.name = root.string("name");
   s.file = file;
   if (root.has("situs_center")) s.situs_center_mm = vec3(root, "situs_center");
+  if (root.has("situs_task_x")) s.situs_task_x = taskAxis(root, "situs_task_x");
   const JsonReader tracks = root.child("tracks");
   std::set<int> ids;
   for (std::size_t i = 0; i < tracks.size(); ++i) {

@@ -21,4 +21,9 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_schedule.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_detour.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp
+  # Skill evaluation (issue 20, thesis 6.2): placements in a set-up and the criteria at each.
+  ${CMAKE_CURRENT_LIST_DIR}/placement.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/evaluation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/evaluation_run.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/evaluation_plot.cpp)

@@ -12,7 +12,8 @@
 namespace aramis::test {
 namespace {
 
-const std::string kScene = std::string(ARAMIS_TEST_DATA_DIR) + "/scenes/knot_default.json";
+// A hand-made scene whose sphere lies 6 mm along +x from track 1's tip (the grid below is centred there).
+const std::string kScene = std::string(ARAMIS_TEST_DATA_DIR) + "/scenes/vobs_sphere_box.json";
 const std::string kGrid = "\"12.1458 1040.1031 18.8516 0 1 0 1 0 0 20\"";
 
 std::string tempPath(const std::string& name) {

@@ -21,9 +21,11 @@ aramis_warnings(aramis_skill_tests)
 gtest_discover_tests(aramis_skill_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
 
 # Skill transfer II (issue 9, docs/skill.md "Instantiation"): skill::Instantiator and aramis-cli skill apply.
-add_executable(aramis_skill_apply_tests ../unit/test_main.cpp apply_test.cpp apply_route_test.cpp apply_cli_test.cpp)
+add_executable(aramis_skill_apply_tests ../unit/test_main.cpp apply_test.cpp apply_route_test.cpp apply_cli_test.cpp
+  evaluation_test.cpp)
 target_link_libraries(aramis_skill_apply_tests PRIVATE aramis_core GTest::gtest)
-target_compile_definitions(aramis_skill_apply_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
+target_compile_definitions(aramis_skill_apply_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
+                                                            ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(aramis_skill_apply_tests aramis-cli)
 aramis_warnings(aramis_skill_apply_tests)
 gtest_discover_tests(aramis_skill_apply_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)

@@ -41,6 +41,10 @@ struct SetUp {
   std::string name;
   std::filesystem::path file;
   kin::Vector3 situs_center_mm = kin::Vector3(0.0, 1050.0, 0.0);
+  // The task frame's x axis (unit; from the first learned track's start towards the second's) of a task lying
+  // as the patient lies in this set-up: where a placement of a learned skill (skill/placement.hpp) starts from,
+  // with the task's centre at situs_center_mm. The frame's y follows basis up, so x is all that orients it.
+  kin::Vector3 situs_task_x = kin::Vector3::UnitX();
   std::vector<Track> tracks;
   std::vector<SceneBox> scene;
 
