@@ -25,14 +25,14 @@ namespace {
 constexpr int kPlayPeriodMs = 40;
 constexpr double kPathStepS = 0.01;  // overlay vertex spacing along the instantiated paths
 
-QTableWidgetItem* cell(const QString& text) {
+QTableWidgetItem* readOnlyCell(const QString& text) {
   auto* item = new QTableWidgetItem(text);
   item->setFlags(Qt::ItemIsSelectable | Qt::ItemIsEnabled);
   return item;
 }
 
 // The sample of a track at time t: the last one at or before t.
-const io::TrajectorySample& sampleAt(const std::vector<io::TrajectorySample>& s, double t) {
+const io::TrajectorySample& sampleAtOrBefore(const std::vector<io::TrajectorySample>& s, double t) {
   const auto it = std::upper_bound(s.begin(), s.end(), t, [](double v, const auto& x) { return v < x.t; });
   return it == s.begin() ? s.front() : *(it - 1);
 }
@@ -319,11 +319,11 @@ void SkillApplyPanel::showResult() {
   for (const skill::InstantiatedPrimitive& p : r.primitives) {
     const int row = primitives_->rowCount();
     primitives_->insertRow(row);
-    primitives_->setItem(row, 0, cell(QString::number(p.id.track)));
-    primitives_->setItem(row, 1, cell(QString::fromStdString(p.id.str())));
-    primitives_->setItem(row, 2, cell(QString::fromLatin1(skill::toString(p.type))));
-    primitives_->setItem(row, 3, cell(QString::number(p.t0, 'f', 3)));
-    primitives_->setItem(row, 4, cell(QString::number(p.t1, 'f', 3)));
+    primitives_->setItem(row, 0, readOnlyCell(QString::number(p.id.track)));
+    primitives_->setItem(row, 1, readOnlyCell(QString::fromStdString(p.id.str())));
+    primitives_->setItem(row, 2, readOnlyCell(QString::fromLatin1(skill::toString(p.type))));
+    primitives_->setItem(row, 3, readOnlyCell(QString::number(p.t0, 'f', 3)));
+    primitives_->setItem(row, 4, readOnlyCell(QString::number(p.t1, 'f', 3)));
   }
   std::vector<OverlayLine> lines;
   for (const auto& [track, samples] : r.recording.tracks) {
@@ -384,7 +384,7 @@ void SkillApplyPanel::playStep() {
   const SetUp& setup = scene_->setup;
   for (const auto& [track, samples] : result_->recording.tracks) {
     if (!play_joints_.count(track) || samples.empty()) continue;
-    const io::TrajectorySample& s = sampleAt(samples, play_t_);
+    const io::TrajectorySample& s = sampleAtOrBefore(samples, play_t_);
     const kin::ArmSolution sol =
         setup.track(track).kinematics().solve(kin::Pose{s.position, s.orientation}.toTransform(), play_joints_[track]);
     if (sol.ok) play_joints_[track] = sol.joints;
