@@ -1,6 +1,7 @@
 # ---- aramis_gui: the Qt widgets and windows of the application (views from aramis_view, SoQt glue), as a
 # library so that the QTest GUI tests drive the same classes; aramis: the executable (main.cpp only).
-find_package(Qt5 REQUIRED COMPONENTS Widgets OpenGL Test)
+# Charts: the study figures (panels/chart_widget.hpp), for this library only (libqt5charts5-dev).
+find_package(Qt5 REQUIRED COMPONENTS Widgets OpenGL Test Charts)
 find_package(SoQt REQUIRED)
 
 set(ARAMIS_GUI_SOURCES
@@ -20,7 +21,7 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
 
 add_library(aramis_gui STATIC ${ARAMIS_GUI_SOURCES})
 target_include_directories(aramis_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aramis_gui PUBLIC aramis_view aramis_core SoQt::SoQt Qt5::Widgets Qt5::OpenGL)
+target_link_libraries(aramis_gui PUBLIC aramis_view aramis_core SoQt::SoQt Qt5::Widgets Qt5::OpenGL Qt5::Charts)
 # No Qt keyword macros (emit, signals, slots): the domain headers use such words; write Q_EMIT, Q_SLOTS.
 target_compile_definitions(aramis_gui PUBLIC QT_NO_KEYWORDS)
 set_target_properties(aramis_gui PROPERTIES AUTOMOC ON)

@@ -72,10 +72,10 @@ void dockPanels(MainWindow& window, storage::Store& store) {
   auto* online = new OnlinePanel(context);
   QDockWidget* first = window.addPanel(QObject::tr("Online"), online, Qt::RightDockWidgetArea);
   // The study panel hands each run to the online panel's master console.
-  auto* study = new StudyPanel(context, [online](const teleop::Program& program, const std::string& data_set,
-                                                 std::function<void(storage::Id)> on_stored) {
-    online->prepareRun(program, data_set, std::move(on_stored));
-  });
+  auto* study = new StudyPanel(
+      context, [online](const teleop::Program& program, const std::string& data_set, RunStored on_stored) {
+        online->prepareRun(program, data_set, std::move(on_stored));
+      });
   std::vector<QDockWidget*> docks{first};
   for (QDockWidget* dock :
        {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),

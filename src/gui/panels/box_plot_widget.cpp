@@ -1,100 +1,112 @@
 #include "panels/box_plot_widget.hpp"
 
-#include <QPainter>
+#include <QtCharts/QBoxPlotSeries>
+#include <QtCharts/QChart>
+#include <QtCharts/QScatterSeries>
 #include <algorithm>
 #include <cmath>
 
-#include "panels/plot_widget.hpp"
-
 namespace aramis::gui {
 
-BoxPlotWidget::BoxPlotWidget(QWidget* parent) : QWidget(parent) {
-  setMinimumSize(240, 160);
-  setAutoFillBackground(true);
+namespace {
+
+// The lowest and highest of the plotted values ({0, 1} when there are none).
+std::pair<double, double> valueExtent(const std::vector<std::vector<double>>& points) {
+  double lo = 0.0, hi = 1.0;
+  bool first = true;
+  for (const std::vector<double>& p : points)
+    for (double v : p) {
+      lo = first ? v : std::min(lo, v), hi = first ? v : std::max(hi, v);
+      first = false;
+    }
+  return {lo, hi};
 }
+
+QtCharts::QScatterSeries* pointSeries(const QString& name, double size, const QBrush& brush, const QPen& pen) {
+  auto* s = new QtCharts::QScatterSeries;
+  s->setName(name);
+  s->setMarkerShape(QtCharts::QScatterSeries::MarkerShapeCircle);
+  s->setMarkerSize(size);
+  s->setBrush(brush);
+  s->setPen(pen);
+  return s;
+}
+
+}  // namespace
+
+BoxPlotWidget::BoxPlotWidget(QWidget* parent) : ChartWidget(parent) { clear(); }
+
+double BoxPlotWidget::jitter(std::size_t k) { return 0.12 * (static_cast<double>(k % 5) / 2.0 - 1.0); }
 
 void BoxPlotWidget::setMeasure(const QString& title, const std::vector<QString>& conditions,
                                const std::vector<std::vector<double>>& values) {
-  title_ = title;
-  conditions_ = conditions;
   points_.assign(conditions.size(), {});
   for (const std::vector<double>& subject : values)
     for (std::size_t c = 0; c < subject.size() && c < points_.size(); ++c)
       if (std::isfinite(subject[c])) points_[c].push_back(subject[c]);
   boxes_.clear();
-  lo_ = 0.0, hi_ = 1.0;
-  bool first = true;
-  for (const std::vector<double>& p : points_) {
-    boxes_.push_back(p.empty() ? study::BoxStats{} : study::boxStats(p));
-    for (double v : p) {
-      lo_ = first ? v : std::min(lo_, v), hi_ = first ? v : std::max(hi_, v);
-      first = false;
-    }
+  for (const std::vector<double>& p : points_) boxes_.push_back(p.empty() ? study::BoxStats{} : study::boxStats(p));
+  computeFriedman(values, conditions.size());
+  box_series_ = nullptr, points_series_ = outlier_series_ = nullptr;
+  if (conditions.empty()) {
+    reset(tr("no measures"));
+    return;
   }
-  if (!(hi_ > lo_)) hi_ = lo_ + 1.0;
-  const double pad = 0.05 * (hi_ - lo_);
-  lo_ -= pad, hi_ += pad;
-  update();
+  reset(chartTitle(title, friedmanLine()));
+  QStringList names;
+  for (const QString& c : conditions) names << c;
+  addCategoryAxis(names);
+  const auto [lo, hi] = valueExtent(points_);
+  const double pad = 0.05 * (hi > lo ? hi - lo : 1.0);
+  const std::string unit = study::measureUnit(title.toStdString());
+  addValueAxis(unit.empty() ? title : title + " [" + QString::fromStdString(unit) + "]", lo - pad, hi + pad,
+               Qt::AlignLeft);
+  addBoxes(conditions);
+  addPoints();
 }
 
 void BoxPlotWidget::clear() { setMeasure({}, {}, {}); }
 
-double BoxPlotWidget::yOf(double v, const QRectF& area) const {
-  return area.bottom() - (v - lo_) / (hi_ - lo_) * area.height();
+void BoxPlotWidget::addBoxes(const std::vector<QString>& conditions) {
+  box_series_ = new QtCharts::QBoxPlotSeries;
+  box_series_->setBoxWidth(0.5);
+  for (std::size_t c = 0; c < conditions.size(); ++c) {
+    // A condition without values keeps its place with an empty box, so the boxes stay under their names.
+    QtCharts::QBoxSet* set = boxSet(boxes_[c], conditions[c], chartColor(c));
+    if (boxes_[c].n == 0) set->setBrush(Qt::NoBrush), set->setPen(Qt::NoPen);
+    box_series_->append(set);
+  }
+  addSeries(box_series_);
 }
 
-void BoxPlotWidget::drawAxis(QPainter& p, const QRectF& area) const {
-  p.setPen(palette().color(QPalette::WindowText));
-  p.drawLine(area.bottomLeft(), area.topLeft());
-  for (double t : study::axisTicks(lo_, hi_, 5)) {
-    if (t < lo_ - 1e-12 * std::abs(hi_ - lo_) || t > hi_ + 1e-12 * std::abs(hi_ - lo_)) continue;
-    const double y = yOf(t, area);
-    p.drawLine(QPointF(area.left() - 4, y), QPointF(area.left(), y));
-    p.drawText(QRectF(0, y - 8, area.left() - 6, 16), Qt::AlignRight | Qt::AlignVCenter, QString::number(t, 'g', 4));
-  }
-  p.drawText(QRectF(area.left(), 2, area.width(), 18), Qt::AlignCenter, title_);
+void BoxPlotWidget::addPoints() {
+  points_series_ = pointSeries(tr("subjects"), 6.0, QColor(40, 40, 40), Qt::NoPen);
+  outlier_series_ = pointSeries(tr("outliers"), 12.0, Qt::NoBrush, QPen(Qt::red, 1.5));
+  for (std::size_t c = 0; c < points_.size(); ++c)
+    for (std::size_t k = 0; k < points_[c].size(); ++k) {
+      const double v = points_[c][k], x = static_cast<double>(c) + jitter(k);
+      points_series_->append(x, v);
+      if (v < boxes_[c].whisker_lo || v > boxes_[c].whisker_hi) outlier_series_->append(x, v);
+    }
+  addSeries(points_series_);
+  addSeries(outlier_series_);
 }
 
-void BoxPlotWidget::drawBox(QPainter& p, std::size_t c, const QRectF& area) const {
-  const double slot = area.width() / static_cast<double>(conditions_.size());
-  const double x = area.left() + slot * (static_cast<double>(c) + 0.5), w = std::min(slot * 0.5, 60.0);
-  const QColor colour = trackColor(static_cast<int>(c % 4) + 1);
-  p.setPen(palette().color(QPalette::WindowText));
-  p.drawText(QRectF(x - slot / 2, area.bottom() + 4, slot, 18), Qt::AlignCenter, conditions_[c]);
-  const study::BoxStats& b = boxes_[c];
-  if (b.n == 0) return;
-  p.setPen(QPen(colour.darker(140), 1.5));
-  p.drawLine(QPointF(x, yOf(b.whisker_lo, area)), QPointF(x, yOf(b.q1, area)));
-  p.drawLine(QPointF(x, yOf(b.q3, area)), QPointF(x, yOf(b.whisker_hi, area)));
-  for (double v : {b.whisker_lo, b.whisker_hi})
-    p.drawLine(QPointF(x - w / 4, yOf(v, area)), QPointF(x + w / 4, yOf(v, area)));
-  p.setBrush(colour.lighter(160));
-  p.drawRect(QRectF(QPointF(x - w / 2, yOf(b.q3, area)), QPointF(x + w / 2, yOf(b.q1, area))));
-  p.setPen(QPen(colour.darker(180), 2.5));
-  p.drawLine(QPointF(x - w / 2, yOf(b.median, area)), QPointF(x + w / 2, yOf(b.median, area)));
-  for (std::size_t k = 0; k < points_[c].size(); ++k) {  // subjects side by side, a fixed spread
-    const double v = points_[c][k];
-    const QPointF at(x + w * 0.35 * (static_cast<double>(k % 5) / 2.0 - 1.0), yOf(v, area));
-    p.setPen(Qt::NoPen);
-    p.setBrush(colour.darker(150));
-    p.drawEllipse(at, 2.5, 2.5);
-    if (v >= b.whisker_lo && v <= b.whisker_hi) continue;
-    p.setBrush(Qt::NoBrush);
-    p.setPen(QPen(Qt::red, 1.5));  // an outlier: ringed
-    p.drawEllipse(at, 5.0, 5.0);
-  }
+void BoxPlotWidget::computeFriedman(const std::vector<std::vector<double>>& values, std::size_t conditions) {
+  friedman_.reset();
+  if (conditions < 2 || values.empty()) return;
+  for (const std::vector<double>& block : values)
+    if (block.size() != conditions ||
+        !std::all_of(block.begin(), block.end(), [](double v) { return std::isfinite(v); }))
+      return;
+  friedman_ = study::friedman(values);
 }
 
-void BoxPlotWidget::paintEvent(QPaintEvent*) {
-  QPainter p(this);
-  p.setRenderHint(QPainter::Antialiasing);
-  const QRectF area(QPointF(56, 24), QPointF(width() - 12.0, height() - 26.0));
-  if (conditions_.empty() || area.width() < 10 || area.height() < 10) {
-    p.drawText(rect(), Qt::AlignCenter, tr("no measures"));
-    return;
-  }
-  drawAxis(p, area);
-  for (std::size_t c = 0; c < conditions_.size(); ++c) drawBox(p, c, area);
+QString BoxPlotWidget::friedmanLine() const {
+  if (!friedman_) return {};
+  return tr("Friedman χ²(%1) = %2, p = %3")
+      .arg(friedman_->k - 1)
+      .arg(QString::number(friedman_->statistic, 'g', 6), QString::number(friedman_->p, 'g', 6));
 }
 
 }  // namespace aramis::gui

@@ -11,6 +11,7 @@
 #include <QLineEdit>
 #include <QMessageBox>
 #include <QPushButton>
+#include <QShortcut>
 #include <QTimer>
 #include <QVBoxLayout>
 #include <cmath>
@@ -138,8 +139,10 @@ void OnlinePanel::buildUi() {
   connect(feedback_, &QCheckBox::toggled, this, [this](bool on) { setForceFeedback(on); });
   write_ = new QCheckBox(tr("Write data"));
   data_set_ = new QLineEdit;
+  data_set_->setObjectName("data_set");
   data_set_->setPlaceholderText(tr("data-set name"));
   activity_box_ = new QComboBox;
+  activity_box_->setObjectName("activity");
   connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int i) { activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt(); });
   amplification_ = new QDoubleSpinBox;
@@ -185,7 +188,26 @@ void OnlinePanel::buildUi() {
   timer_ = new QTimer(this);
   timer_->setInterval(static_cast<int>(kTick_s * 1000.0));
   connect(timer_, &QTimer::timeout, this, [this] { advance(kTick_s); });
+  addActivityShortcuts();
   showPhase();
+}
+
+// Digit d chooses activity code d while the focus is in the panel; a text field keeps its digits (it takes
+// them before any shortcut), a digit the program has no activity for is ignored with a status line.
+void OnlinePanel::addActivityShortcuts() {
+  activity_box_->setToolTip(tr("keys 0-9 choose the activity of that code"));
+  for (int d = 0; d <= 9; ++d) {
+    auto* key = new QShortcut(QKeySequence(Qt::Key_0 + d), this);
+    key->setContext(Qt::WidgetWithChildrenShortcut);
+    connect(key, &QShortcut::activated, this, [this, d] {
+      if (activity_box_->findData(d) >= 0) {
+        setActivity(d);
+        context_.say("activity " + activity_box_->currentText().toStdString());
+      } else {
+        context_.say("program '" + program_.name + "' has no activity " + std::to_string(d));
+      }
+    });
+  }
 }
 
 void OnlinePanel::setProgram(const std::string& name_or_path) {
@@ -207,8 +229,7 @@ void OnlinePanel::setFeedbackAmplification(double gain) {
 
 double OnlinePanel::feedbackAmplification() const { return amplification_->value(); }
 
-void OnlinePanel::prepareRun(const teleop::Program& program, const std::string& data_set,
-                             std::function<void(storage::Id)> on_stored) {
+void OnlinePanel::prepareRun(const teleop::Program& program, const std::string& data_set, RunStored on_stored) {
   if (running()) throw ConfigError("a study run cannot be prepared while a session runs");
   program_ = program;
   teleop::ProgramOptions o = program.options;
@@ -289,6 +310,7 @@ void OnlinePanel::start() {
   connected_ = stopping_ = last_startstop_ = false;
   cycles_ = blocked_ = 0;
   run_ = {};
+  run_activity_.clear();
   stored_.reset();
   // The force progression: the instruments' measured forces (when measured), then the masters' fed-back ones.
   std::vector<PlotSeries> series;
@@ -362,12 +384,7 @@ void OnlinePanel::step(double t) {
   if (out.flags.collision_blocked) ++blocked_;
   if (t + 1e-9 >= next_sample_s_) {
     next_sample_s_ = t + kSampleEvery_s;
-    if (out.phase == teleop::SessionPhase::Operating) {
-      teleop::appendToRecording(out, run_);
-      for (std::size_t i = 0; i < out.tracks.size(); ++i)
-        if (out.tracks[i].present && in.gauge_force_n[i])
-          run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
-    }
+    if (out.phase == teleop::SessionPhase::Operating) record(out, in);
     // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
     std::size_t series = 0;
     if (plot_forces_)
@@ -383,6 +400,16 @@ void OnlinePanel::step(double t) {
   if (ended || out.phase == teleop::SessionPhase::Stopped) finish();
 }
 
+// One row of the run per track (the measured forces included) and the activity when it changed.
+void OnlinePanel::record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in) {
+  teleop::appendToRecording(out, run_);
+  for (std::size_t i = 0; i < out.tracks.size(); ++i)
+    if (out.tracks[i].present && in.gauge_force_n[i])
+      run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
+  if (run_activity_.empty() || run_activity_.back().second != out.activity)
+    run_activity_.emplace_back(out.t_s, out.activity);
+}
+
 void OnlinePanel::finish() {
   timer_->stop();
   const teleop::ProgramOptions o = session_->program().options;
@@ -395,7 +422,7 @@ void OnlinePanel::finish() {
     try {
       stored_ = context_.store.importTrajectory(o.data_set, run_);
       context_.say("stored the session as '" + o.data_set + "'");
-      if (on_stored_) std::exchange(on_stored_, nullptr)(*stored_);
+      if (on_stored_) std::exchange(on_stored_, nullptr)(*stored_, run_activity_);
     } catch (const std::exception& e) {
       context_.say(std::string("the session could not be stored: ") + e.what());
     }

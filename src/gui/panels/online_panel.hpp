@@ -18,6 +18,8 @@
 // name when the session ends, so that they appear in the trajectory & learning panel.
 // The force-feedback amplification is chosen by hand before a session (the program's value by default), or by a
 // study's condition (prepareRun: the study panel hands over the condition's program and tags the stored run).
+// The current-activity annotation goes with every cycle into the session (and the robots' unit) and is kept over
+// the run (runActivity), so that a study run's stored session carries it; the digit keys choose it.
 #include <QWidget>
 #include <functional>
 #include <memory>
@@ -57,13 +59,16 @@ class OnlinePanel : public QWidget {
   teleop::ProgramOptions options() const;             // as the check boxes say
   void setOptions(const teleop::ProgramOptions& options);
   void setForceFeedback(bool on);  // also while running
+  // The current-activity annotation (one of the program's activities; ConfigError otherwise), also while running.
+  // The digit keys 0..9 choose the code of that number while the panel has the focus (not in a text field).
   void setActivity(int code);
+  int activity() const { return activity_; }
   void setFeedbackAmplification(double gain);  // before a session (0..10)
   double feedbackAmplification() const;
   // A run of a study: the condition's program (its options included), written as `data_set`; once stored,
-  // on_stored gets the recording's session (once). ConfigError while a session runs.
-  void prepareRun(const teleop::Program& program, const std::string& data_set,
-                  std::function<void(storage::Id)> on_stored);
+  // on_stored gets the stored trajectory and the run's activity annotation (once). ConfigError while a session
+  // runs.
+  void prepareRun(const teleop::Program& program, const std::string& data_set, RunStored on_stored);
 
   // Start: the session moves the instruments in; once they are in, the masters connect (the script's
   // startstop pedal, or at once when the script has none). Stop: retract; the session ends when they are out.
@@ -79,6 +84,8 @@ class OnlinePanel : public QWidget {
   double time() const { return t_s_; }
 
   const io::Recording& run() const { return run_; }  // of the running or last session
+  // The activity annotation over run(): each change of the code while operating, at the sample it applies to.
+  const storage::ActivityTimeline& runActivity() const { return run_activity_; }
   std::optional<storage::Id> storedRun() const { return stored_; }
   std::size_t cycles() const { return cycles_; }
   std::size_t collisionBlockedCycles() const { return blocked_; }
@@ -87,6 +94,8 @@ class OnlinePanel : public QWidget {
  private:
   struct Console;
   void buildUi();
+  void addActivityShortcuts();
+  void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
   void step(double t);
   void finish();
   void showPhase();
@@ -104,8 +113,9 @@ class OnlinePanel : public QWidget {
   bool plot_forces_ = false;  // the force plot has one series per track before the masters' ones
   int activity_ = 0;
   io::Recording run_;
+  storage::ActivityTimeline run_activity_;
   std::optional<storage::Id> stored_;
-  std::function<void(storage::Id)> on_stored_;
+  RunStored on_stored_;
   std::size_t cycles_ = 0, blocked_ = 0;
 
   QComboBox* program_box_ = nullptr;

@@ -9,6 +9,7 @@
 
 #include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/storage/session_import.hpp"
 #include "aramis/storage/store.hpp"
 
 class SoSeparator;
@@ -16,6 +17,10 @@ class SoSeparator;
 namespace aramis::gui {
 
 class SetupModel;
+
+// What a console run hands on once it is stored (OnlinePanel::prepareRun, StudyPanel): the stored trajectory and
+// the current-activity annotation the operator chose during the run, in the trajectory's time.
+using RunStored = std::function<void(storage::Id trajectory, const storage::ActivityTimeline& activity)>;
 
 struct PanelContext {
   const SetUp& setup;

@@ -2,7 +2,9 @@
 # docs/gui-panels.md. Included by src/gui/CMakeLists.txt before aramis_gui is defined.
 list(APPEND ARAMIS_GUI_SOURCES
   panels/box_plot_widget.cpp
+  panels/chart_widget.cpp
   panels/decomposition_timeline.cpp
+  panels/force_progression_chart.cpp
   panels/keyframe_editor.cpp
   panels/keyframe_timeline.cpp
   panels/learning_panel.cpp

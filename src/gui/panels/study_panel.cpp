@@ -169,15 +169,17 @@ void StudyPanel::prepareCurrentRun(const std::string& program) {
   const teleop::Program p = teleop::Program::loadNamedWithPatch(
       program, run.program_patch, "the keys of condition '" + run.run.condition + "' (study " + run.study + ")");
   if (!prepare_) throw ConfigError("no master console to run on");
-  prepare_(p, run.sessionName(), [this, i, run, program = p.name](storage::Id trajectory) {
-    storage::SessionInfo info;
-    info.name = run.sessionName();
-    info.setup = context_.setup.name;
-    info.program = program;
-    info.operator_name = "ARAMIS study panel";
-    info.tags_json = run.tags.dump();
-    markStored(i, storage::storeRecordingAsSession(context_.store, info, context_.store.loadTrajectory(trajectory)));
-  });
+  prepare_(p, run.sessionName(),
+           [this, i, run, program = p.name](storage::Id trajectory, const storage::ActivityTimeline& activity) {
+             storage::SessionInfo info;
+             info.name = run.sessionName();
+             info.setup = context_.setup.name;
+             info.program = program;
+             info.operator_name = "ARAMIS study panel";
+             info.tags_json = run.tags.dump();
+             const io::Recording recording = context_.store.loadTrajectory(trajectory);
+             markStored(i, storage::storeRecordingAsSession(context_.store, info, recording, activity));
+           });
   context_.say("run " + std::to_string(run.run.run) + " prepared on the console: start it there");
 }
 

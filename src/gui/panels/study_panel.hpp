@@ -31,8 +31,7 @@ namespace aramis::gui {
 class BoxPlotWidget;
 
 // Hands a run to the master console: the program, the data-set name, and what to do once it is stored.
-using PrepareConsole =
-    std::function<void(const teleop::Program&, const std::string& data_set, std::function<void(storage::Id)>)>;
+using PrepareConsole = std::function<void(const teleop::Program&, const std::string& data_set, RunStored)>;
 
 class StudyPanel : public QWidget {
  public:

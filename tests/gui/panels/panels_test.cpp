@@ -9,18 +9,29 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDoubleSpinBox>
 #include <QLabel>
+#include <QLineEdit>
 #include <QMimeData>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QToolTip>
+#include <QtCharts/QAreaSeries>
+#include <QtCharts/QBoxPlotSeries>
+#include <QtCharts/QChart>
+#include <QtCharts/QLegend>
+#include <QtCharts/QLegendMarker>
+#include <QtCharts/QLineSeries>
+#include <QtCharts/QScatterSeries>
+#include <QtCharts/QValueAxis>
 #include <QtTest/QtTest>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <set>
+#include <tuple>
 
 #include "aramis/model/config_error.hpp"
 #include "aramis/skill/demo_synth.hpp"
@@ -29,6 +40,7 @@
 #include "background_task.hpp"
 #include "panels/box_plot_widget.hpp"
 #include "panels/decomposition_timeline.hpp"
+#include "panels/force_progression_chart.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
@@ -217,6 +229,107 @@ void writeScript(const std::filesystem::path& file, double seconds) {
     const double t = i / 100.0;
     out << t << ",phantom-right," << 10.0 * std::sin(1.3 * t) << "," << 6.0 * std::sin(0.7 * t) << ","
         << 8.0 * std::cos(0.9 * t) - 8.0 << ",1,0,0,0," << (t >= 1.0 ? 1 : 0) << "\n";
+  }
+}
+
+// Makes `window` the active window, so that its shortcuts take keys.
+bool activate(QWidget& window) {
+  window.activateWindow();
+  QApplication::setActiveWindow(&window);
+  return QTest::qWaitForWindowActive(&window);
+}
+
+// The operator presses `key` with the focus on `focus` (a widget of the active window).
+void pressKey(QWidget* focus, Qt::Key key) {
+  focus->setFocus(Qt::OtherFocusReason);
+  QTest::keyClick(focus, key);
+}
+
+// Pixels of `image` within `box` that are `colour` (within 8 per channel: antialiasing).
+long pixelsOf(const QImage& image, const QRect& box, const QColor& colour) {
+  return countPixels(image.copy(box), [&](const QColor& c) {
+    return std::abs(c.red() - colour.red()) <= 8 && std::abs(c.green() - colour.green()) <= 8 &&
+           std::abs(c.blue() - colour.blue()) <= 8;
+  });
+}
+
+// The value axis of a chart (the one titled `title`).
+QtCharts::QValueAxis* valueAxisTitled(QtCharts::QChart& chart, const QString& title) {
+  for (QtCharts::QAbstractAxis* a : chart.axes())
+    if (a->titleText() == title) return qobject_cast<QtCharts::QValueAxis*>(a);
+  return nullptr;
+}
+
+// The box-plot chart of the hand-worked MEASURES.csv of studyRun (`values` per condition, subjects in order):
+// one box per condition with the hand-worked quartiles, every subject's value as a point beside its box, the one
+// outlier ringed, the value axis titled with the measure and its unit, and the Friedman line worked by hand.
+void checkBoxChart(gui::BoxPlotWidget& plot, const std::vector<std::vector<double>>& values) {
+  QtCharts::QBoxPlotSeries* boxes = plot.boxSeries();
+  QVERIFY(boxes && plot.chart()->series().contains(boxes));
+  QCOMPARE(boxes->count(), 3);
+  const QStringList names{"none", "x1", "x2"};
+  for (int c = 0; c < 3; ++c) QCOMPARE(boxes->boxSets()[c]->label(), names[c]);
+  const QtCharts::QBoxSet& x1 = *boxes->boxSets()[1];  // 10, 12, 14, 16, 30: whiskers 10..16, box 12..16
+  const double expected[] = {10.0, 12.0, 14.0, 16.0, 16.0};
+  for (int k = 0; k < 5; ++k) QCOMPARE(x1.at(k), expected[k]);
+  QCOMPARE(boxes->boxSets()[0]->at(QtCharts::QBoxSet::Median), 21.0);
+  const QVector<QPointF> points = plot.subjectPoints()->pointsVector();
+  QCOMPARE(points.size(), 15);
+  for (int c = 0, i = 0; c < 3; ++c)
+    for (double v : values[static_cast<std::size_t>(c)]) {
+      QVERIFY(std::abs(points[i].x() - c) <= 0.2);
+      QCOMPARE(points[i++].y(), v);
+    }
+  const QVector<QPointF> outliers = plot.outlierPoints()->pointsVector();
+  QCOMPARE(outliers.size(), 1);
+  QCOMPARE(outliers[0].y(), 30.0);
+  QVERIFY(std::abs(outliers[0].x() - 1.0) <= 0.2);
+  QtCharts::QValueAxis* axis = valueAxisTitled(*plot.chart(), "knot.completion_time_s [s]");
+  QVERIFY(axis);
+  QVERIFY(axis->min() <= 7.0 && axis->max() >= 30.0);
+  // Ranks within subjects: none 3,3,3,3,2; x1 2,2,2,2,3; x2 1 each: sums 14, 11, 5, so chi2 = 0.2 * 342 - 60 =
+  // 8.4 with 2 degrees of freedom, p = exp(-4.2).
+  QVERIFY(plot.friedman().has_value());
+  QVERIFY(std::abs(plot.friedman()->statistic - 8.4) < 1e-12);
+  QVERIFY(std::abs(plot.friedman()->p - std::exp(-4.2)) < 1e-12);
+  QVERIFY2(plot.chart()->title().contains(QString::fromUtf8("Friedman χ²(2) = 8.4, p = 0.0149956")),
+           qPrintable(plot.chart()->title()));
+}
+
+// The labels of the legend's visible markers.
+QStringList visibleLegend(QtCharts::QChart& chart) {
+  QStringList labels;
+  for (QtCharts::QLegendMarker* m : chart.legend()->markers())
+    if (m->isVisible()) labels << m->label();
+  return labels;
+}
+
+// Three conditions' force curves over normalized time, each band a different width.
+std::vector<gui::ForceCurve> forceCurves() {
+  std::vector<gui::ForceCurve> curves;
+  for (int c = 0; c < 3; ++c) {
+    gui::ForceCurve k;
+    k.condition = std::vector<std::string>{"none", "x1", "x2"}[static_cast<std::size_t>(c)];
+    for (int i = 0; i <= 20; ++i) {
+      const double t = i / 20.0, mean = 0.5 + (c + 1) * std::sin(std::acos(-1.0) * t);
+      k.t.push_back(t);
+      k.mean.push_back(mean);
+      k.low.push_back(mean - 0.3);
+      k.high.push_back(mean + 0.2 * (c + 1));
+    }
+    curves.push_back(k);
+  }
+  return curves;
+}
+
+// The points of a line series equal (t[i], y[i]).
+void checkPoints(const QtCharts::QLineSeries* line, const std::vector<double>& t, const std::vector<double>& y) {
+  QVERIFY(line);
+  const QVector<QPointF> p = line->pointsVector();
+  QCOMPARE(static_cast<std::size_t>(p.size()), t.size());
+  for (int i = 0; i < p.size(); ++i) {
+    QCOMPARE(p[i].x(), t[static_cast<std::size_t>(i)]);
+    QCOMPARE(p[i].y(), y[static_cast<std::size_t>(i)]);
   }
 }
 
@@ -757,10 +870,10 @@ class PanelsTest : public QObject {
   void studyRun() {
     Fixture f;
     gui::OnlinePanel online(f.context());
-    gui::StudyPanel study(f.context(), [&online](const teleop::Program& p, const std::string& data_set,
-                                                 std::function<void(storage::Id)> on_stored) {
-      online.prepareRun(p, data_set, std::move(on_stored));
-    });
+    gui::StudyPanel study(f.context(),
+                          [&online](const teleop::Program& p, const std::string& data_set, gui::RunStored on_stored) {
+                            online.prepareRun(p, data_set, std::move(on_stored));
+                          });
     study.resize(640, 820);
     study.show();
     QVERIFY(QTest::qWaitForWindowExposed(&study));
@@ -777,8 +890,20 @@ class PanelsTest : public QObject {
     QTest::mouseClick(buttonNamed(study, "prepare_run"), Qt::LeftButton);
     QCOMPARE(online.findChild<QCheckBox*>("force_feedback")->isChecked(), first.condition != "none");
     if (first.condition != "none") QCOMPARE(online.feedbackAmplification(), first.condition == "x2" ? 2.0 : 1.0);
+    // The operator annotates the run on the online panel's keys: suture (2) for 0.5 s, knot (3) for 0.7 s, none.
+    online.show();
+    QVERIFY(activate(online));
     QTest::mouseClick(buttonNamed(online, "start"), Qt::LeftButton);
-    online.advance(online.program().move_in_s + 1.5);
+    online.advance(online.program().move_in_s + 0.3);
+    QVERIFY(online.phase() == teleop::SessionPhase::Operating);
+    std::map<int, double> pressed_at;
+    const std::tuple<Qt::Key, int, double> presses[] = {{Qt::Key_2, 2, 0.5}, {Qt::Key_3, 3, 0.7}, {Qt::Key_0, 0, 0.3}};
+    for (const auto& [key, code, hold] : presses) {
+      pressKey(buttonNamed(online, "stop"), key);
+      QCOMPARE(online.activity(), code);
+      pressed_at[code] = online.time();
+      online.advance(hold);
+    }
     QTest::mouseClick(buttonNamed(online, "stop"), Qt::LeftButton);
     online.advance(online.program().move_in_s + 1.0);
     QVERIFY(!online.running());
@@ -800,6 +925,14 @@ class PanelsTest : public QObject {
       t0 = std::min(t0, list.front().t), t1 = std::max(t1, list.back().t);
     QVERIFY(t1 - t0 > 1.0);
     QVERIFY(std::abs(measures[0].second - (t1 - t0)) < 1e-9);
+    // The keys' annotation is in the stored samples: each code entered once, held from its key to the next.
+    const std::map<std::string, double> by_name(measures.begin(), measures.end());
+    QCOMPARE(by_name.count("activity_count_c2"), std::size_t{1});
+    QCOMPARE(by_name.at("activity_count_c2"), 1.0);
+    QCOMPARE(by_name.at("activity_count_c3"), 1.0);
+    QVERIFY(std::abs(by_name.at("activity_time_s_c2") - (pressed_at[3] - pressed_at[2])) < 0.011);
+    QVERIFY(std::abs(by_name.at("activity_time_s_c3") - (pressed_at[0] - pressed_at[3])) < 0.011);
+    QCOMPARE(by_name.count("activity_count_c1"), std::size_t{0});
     QCOMPARE(tags.value("subject", ""), first.subject);
     QCOMPARE(tags.value("condition", ""), first.condition);
     QCOMPARE(tags.value("run", 0), 1);
@@ -827,9 +960,99 @@ class PanelsTest : public QObject {
     QCOMPARE(boxes[1].whisker_hi, 16.0);
     QCOMPARE(boxes[1].outliers, std::vector<double>{30.0});
     QCOMPARE(boxes[0].median, 21.0);
+    checkBoxChart(*study.boxPlot(), {{20, 21, 19, 22, 24}, {10, 12, 14, 16, 30}, {8, 9, 7, 11, 10}});
     checkedScreenshot(study, "study");
+    // What the screenshot shows: the schedule, the current run and the box plot with its boxes' colours.
+    const QImage shot("panel_study.png");
+    QVERIFY(study.findChild<QTableWidget*>("schedule")->isVisible());
+    QVERIFY(!study.findChild<QLabel*>("current_run")->text().isEmpty());
+    for (std::size_t c = 0; c < 3; ++c)
+      QVERIFY(pixelsOf(shot, study.boxPlot()->geometry(), gui::chartColor(c).lighter(160)) > 100);
     std::filesystem::remove(script);
     std::filesystem::remove(csv);
+  }
+  // The activity keys of the online panel: a digit chooses the activity of that code (before and during a
+  // session), a digit the program has no activity for changes nothing, a text field keeps its digits; the run
+  // keeps each change at the sample it applies to.
+  void onlineActivityKeys() {
+    Fixture f;
+    gui::OnlinePanel panel(f.context());
+    panel.resize(700, 700);
+    panel.show();
+    QVERIFY(activate(panel));
+    auto* data_set = panel.findChild<QLineEdit*>("data_set");
+    pressKey(data_set, Qt::Key_3);
+    QCOMPARE(data_set->text(), QString("3"));
+    QCOMPARE(panel.activity(), 0);
+    pressKey(buttonNamed(panel, "start"), Qt::Key_2);
+    QCOMPARE(panel.activity(), 2);
+    QCOMPARE(panel.findChild<QComboBox*>("activity")->currentText(), QString("suture"));
+    pressKey(buttonNamed(panel, "start"), Qt::Key_7);  // two-arms-manual has codes 0..4
+    QCOMPARE(panel.activity(), 2);
+    const auto script = temp("keys_console.csv");
+    writeScript(script, 3.0);
+    panel.setScript(script);
+    QTest::mouseClick(buttonNamed(panel, "start"), Qt::LeftButton);
+    panel.advance(panel.program().move_in_s + 0.3);
+    QVERIFY(panel.phase() == teleop::SessionPhase::Operating);
+    panel.advance(0.2);
+    pressKey(buttonNamed(panel, "stop"), Qt::Key_4);
+    const double at = panel.time();
+    panel.advance(0.4);
+    QTest::mouseClick(buttonNamed(panel, "stop"), Qt::LeftButton);
+    panel.advance(panel.program().move_in_s + 1.0);
+    QVERIFY(!panel.running());
+    const storage::ActivityTimeline& a = panel.runActivity();
+    QCOMPARE(a.size(), std::size_t{2});
+    QCOMPARE(a[0].second, 2);
+    QCOMPARE(a[0].first, panel.run().tracks.at(1).front().t);
+    QCOMPARE(a[1].second, 4);
+    QVERIFY(a[1].first >= at - 1e-9 && a[1].first < at + 0.011);
+    std::filesystem::remove(script);
+  }
+
+  // The force-progression chart draws the curves it is given: per condition the mean line and the band between
+  // low and high, point for point, the conditions (not the bands) in the legend; refused curves leave it as it
+  // was. Screenshot: panel_force_progression.png.
+  void forceProgressionChart() {
+    gui::ForceProgressionChart chart;
+    chart.resize(480, 320);
+    chart.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&chart));
+    const std::vector<gui::ForceCurve> curves = forceCurves();
+    chart.setCurves("grasp force", curves);
+    QCOMPARE(chart.curveCount(), std::size_t{3});
+    for (std::size_t c = 0; c < 3; ++c) {
+      checkPoints(chart.meanLine(c), curves[c].t, curves[c].mean);
+      checkPoints(chart.band(c)->upperSeries(), curves[c].t, curves[c].high);
+      checkPoints(chart.band(c)->lowerSeries(), curves[c].t, curves[c].low);
+      QCOMPARE(chart.meanLine(c)->name(), QString::fromStdString(curves[c].condition));
+      QCOMPARE(chart.meanLine(c)->pen().color(), gui::chartColor(c));
+    }
+    QTRY_COMPARE(visibleLegend(*chart.chart()), (QStringList{"none", "x1", "x2"}));  // laid out on events
+    QtCharts::QValueAxis* force = valueAxisTitled(*chart.chart(), "force [N]");
+    QVERIFY(force && force->min() <= 0.2 && force->max() >= 4.1);  // low of none 0.2, high of x2 3.5 + 0.6
+    QtCharts::QValueAxis* time = valueAxisTitled(*chart.chart(), "normalized time");
+    QVERIFY(time && time->min() == 0.0 && time->max() == 1.0);
+    screenshot(chart, "force_progression");
+    const QImage shot("panel_force_progression.png");
+    for (std::size_t c = 0; c < 3; ++c) {  // each band, translucent over the white plot area
+      const QColor line = gui::chartColor(c);
+      const auto over_white = [](int v) { return (v * 60 + 255 * 195) / 255; };
+      const QColor band(over_white(line.red()), over_white(line.green()), over_white(line.blue()));
+      QVERIFY2(pixelsOf(shot, shot.rect(), band) > 200, qPrintable(band.name()));
+    }
+    std::vector<gui::ForceCurve> bad = curves;
+    bad[1].low.pop_back();
+    QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+    bad = curves;
+    std::swap(bad[2].t[3], bad[2].t[4]);
+    QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+    QCOMPARE(chart.curveCount(), std::size_t{3});
+    checkPoints(chart.meanLine(2), curves[2].t, curves[2].mean);
+    chart.clear();
+    QCOMPARE(chart.curveCount(), std::size_t{0});
+    QVERIFY(chart.chart()->series().isEmpty());
   }
 };
 
