@@ -333,6 +333,64 @@ void checkPoints(const QtCharts::QLineSeries* line, const std::vector<double>& t
   }
 }
 
+// The operator annotates a run on the online panel's keys (operating, its window active): suture (2) for 0.5 s,
+// knot (3) for 0.7 s, then none (0) for 0.3 s; `pressed_at` gets the panel's time at each key by code.
+void annotateByKeys(gui::OnlinePanel& online, std::map<int, double>& pressed_at) {
+  const std::tuple<Qt::Key, int, double> presses[] = {{Qt::Key_2, 2, 0.5}, {Qt::Key_3, 3, 0.7}, {Qt::Key_0, 0, 0.3}};
+  for (const auto& [key, code, hold] : presses) {
+    pressKey(buttonNamed(online, "stop"), key);
+    QCOMPARE(online.activity(), code);
+    pressed_at[code] = online.time();
+    online.advance(hold);
+  }
+}
+
+// The keys' annotation (annotateByKeys) is in the stored samples: each code entered once, held from its key to
+// the next; code 1 never chosen.
+void checkActivityMeasures(const std::vector<std::pair<std::string, double>>& measures,
+                           const std::map<int, double>& pressed_at) {
+  const std::map<std::string, double> by_name(measures.begin(), measures.end());
+  QCOMPARE(by_name.count("activity_count_c2"), std::size_t{1});
+  QCOMPARE(by_name.at("activity_count_c2"), 1.0);
+  QCOMPARE(by_name.at("activity_count_c3"), 1.0);
+  QVERIFY(std::abs(by_name.at("activity_time_s_c2") - (pressed_at.at(3) - pressed_at.at(2))) < 0.011);
+  QVERIFY(std::abs(by_name.at("activity_time_s_c3") - (pressed_at.at(0) - pressed_at.at(3))) < 0.011);
+  QCOMPARE(by_name.count("activity_count_c1"), std::size_t{0});
+}
+
+// panel_study.png is worth looking at and shows the schedule, the current run and the box plot with the boxes'
+// colours.
+void checkStudyScreenshot(gui::StudyPanel& study) {
+  checkedScreenshot(study, "study");
+  const QImage shot("panel_study.png");
+  QVERIFY(study.findChild<QTableWidget*>("schedule")->isVisible());
+  QVERIFY(!study.findChild<QLabel*>("current_run")->text().isEmpty());
+  for (std::size_t c = 0; c < 3; ++c)
+    QVERIFY(pixelsOf(shot, study.boxPlot()->geometry(), gui::chartColor(c).lighter(160)) > 100);
+}
+
+// Each of three bands, translucent (alpha 60) over the white plot area, is seen in the screenshot.
+void checkBandsShown(const QImage& shot) {
+  for (std::size_t c = 0; c < 3; ++c) {
+    const QColor line = gui::chartColor(c);
+    const auto over_white = [](int v) { return (v * 60 + 255 * 195) / 255; };
+    const QColor band(over_white(line.red()), over_white(line.green()), over_white(line.blue()));
+    QVERIFY2(pixelsOf(shot, shot.rect(), band) > 200, qPrintable(band.name()));
+  }
+}
+
+// Curves of unequal length or with t out of order are refused; the chart keeps the curves it had.
+void checkRefusedCurves(gui::ForceProgressionChart& chart, const std::vector<gui::ForceCurve>& curves) {
+  std::vector<gui::ForceCurve> bad = curves;
+  bad[1].low.pop_back();
+  QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+  bad = curves;
+  std::swap(bad[2].t[3], bad[2].t[4]);
+  QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+  QCOMPARE(chart.curveCount(), curves.size());
+  checkPoints(chart.meanLine(2), curves[2].t, curves[2].mean);
+}
+
 }  // namespace
 
 class PanelsTest : public QObject {
@@ -897,13 +955,8 @@ class PanelsTest : public QObject {
     online.advance(online.program().move_in_s + 0.3);
     QVERIFY(online.phase() == teleop::SessionPhase::Operating);
     std::map<int, double> pressed_at;
-    const std::tuple<Qt::Key, int, double> presses[] = {{Qt::Key_2, 2, 0.5}, {Qt::Key_3, 3, 0.7}, {Qt::Key_0, 0, 0.3}};
-    for (const auto& [key, code, hold] : presses) {
-      pressKey(buttonNamed(online, "stop"), key);
-      QCOMPARE(online.activity(), code);
-      pressed_at[code] = online.time();
-      online.advance(hold);
-    }
+    annotateByKeys(online, pressed_at);
+    QVERIFY(!QTest::currentTestFailed());
     QTest::mouseClick(buttonNamed(online, "stop"), Qt::LeftButton);
     online.advance(online.program().move_in_s + 1.0);
     QVERIFY(!online.running());
@@ -925,14 +978,7 @@ class PanelsTest : public QObject {
       t0 = std::min(t0, list.front().t), t1 = std::max(t1, list.back().t);
     QVERIFY(t1 - t0 > 1.0);
     QVERIFY(std::abs(measures[0].second - (t1 - t0)) < 1e-9);
-    // The keys' annotation is in the stored samples: each code entered once, held from its key to the next.
-    const std::map<std::string, double> by_name(measures.begin(), measures.end());
-    QCOMPARE(by_name.count("activity_count_c2"), std::size_t{1});
-    QCOMPARE(by_name.at("activity_count_c2"), 1.0);
-    QCOMPARE(by_name.at("activity_count_c3"), 1.0);
-    QVERIFY(std::abs(by_name.at("activity_time_s_c2") - (pressed_at[3] - pressed_at[2])) < 0.011);
-    QVERIFY(std::abs(by_name.at("activity_time_s_c3") - (pressed_at[0] - pressed_at[3])) < 0.011);
-    QCOMPARE(by_name.count("activity_count_c1"), std::size_t{0});
+    checkActivityMeasures(measures, pressed_at);
     QCOMPARE(tags.value("subject", ""), first.subject);
     QCOMPARE(tags.value("condition", ""), first.condition);
     QCOMPARE(tags.value("run", 0), 1);
@@ -961,13 +1007,7 @@ class PanelsTest : public QObject {
     QCOMPARE(boxes[1].outliers, std::vector<double>{30.0});
     QCOMPARE(boxes[0].median, 21.0);
     checkBoxChart(*study.boxPlot(), {{20, 21, 19, 22, 24}, {10, 12, 14, 16, 30}, {8, 9, 7, 11, 10}});
-    checkedScreenshot(study, "study");
-    // What the screenshot shows: the schedule, the current run and the box plot with its boxes' colours.
-    const QImage shot("panel_study.png");
-    QVERIFY(study.findChild<QTableWidget*>("schedule")->isVisible());
-    QVERIFY(!study.findChild<QLabel*>("current_run")->text().isEmpty());
-    for (std::size_t c = 0; c < 3; ++c)
-      QVERIFY(pixelsOf(shot, study.boxPlot()->geometry(), gui::chartColor(c).lighter(160)) > 100);
+    checkStudyScreenshot(study);
     std::filesystem::remove(script);
     std::filesystem::remove(csv);
   }
@@ -1035,21 +1075,8 @@ class PanelsTest : public QObject {
     QtCharts::QValueAxis* time = valueAxisTitled(*chart.chart(), "normalized time");
     QVERIFY(time && time->min() == 0.0 && time->max() == 1.0);
     screenshot(chart, "force_progression");
-    const QImage shot("panel_force_progression.png");
-    for (std::size_t c = 0; c < 3; ++c) {  // each band, translucent over the white plot area
-      const QColor line = gui::chartColor(c);
-      const auto over_white = [](int v) { return (v * 60 + 255 * 195) / 255; };
-      const QColor band(over_white(line.red()), over_white(line.green()), over_white(line.blue()));
-      QVERIFY2(pixelsOf(shot, shot.rect(), band) > 200, qPrintable(band.name()));
-    }
-    std::vector<gui::ForceCurve> bad = curves;
-    bad[1].low.pop_back();
-    QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
-    bad = curves;
-    std::swap(bad[2].t[3], bad[2].t[4]);
-    QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
-    QCOMPARE(chart.curveCount(), std::size_t{3});
-    checkPoints(chart.meanLine(2), curves[2].t, curves[2].mean);
+    checkBandsShown(QImage("panel_force_progression.png"));
+    checkRefusedCurves(chart, curves);
     chart.clear();
     QCOMPARE(chart.curveCount(), std::size_t{0});
     QVERIFY(chart.chart()->series().isEmpty());
