@@ -1,6 +1,7 @@
 // aramis-cli skill place / skill evaluate (docs/skill.md "Placements" and "Evaluation"): a learned skill placed
 // in the set-up the way a researcher lays the patient, and instantiated at N such placements with every
 // criterion checked.
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -119,9 +120,9 @@ std::string durationsCsv(const skill::Evaluation& e) {
   std::string out = "placement,tasklet,learned_s,instantiated_s\n";
   for (const skill::PlacementOutcome& o : e.outcomes)
     for (const skill::TaskletDuration& d : o.tasklets) {
-      char row[160];
-      std::snprintf(row, sizeof row, "%d,%s,%.4f,%.4f\n", o.placement.index, d.id.c_str(), d.learned_s,
-                    d.instantiated_s);
+      char learned[32] = "", row[160];
+      if (!std::isnan(d.learned_s)) std::snprintf(learned, sizeof learned, "%.4f", d.learned_s);
+      std::snprintf(row, sizeof row, "%d,%s,%s,%.4f\n", o.placement.index, d.id.c_str(), learned, d.instantiated_s);
       out += row;
     }
   return out;

@@ -1,5 +1,6 @@
 // The evaluation's figure (evaluation.hpp evaluationSvg): hand-written SVG 1.1.
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <map>
 #include <string>
@@ -80,7 +81,7 @@ std::string durationPanel(const Evaluation& e) {
     for (const TaskletDuration& d : o.tasklets) {
       by_id[d.id].learned = d.learned_s;
       by_id[d.id].inst.push_back(d.instantiated_s);
-      hi = std::max({hi, d.learned_s, d.instantiated_s});
+      hi = std::max({hi, std::isnan(d.learned_s) ? 0.0 : d.learned_s, d.instantiated_s});
     }
   std::string out = text(kDurX, kTop - 14, "duration per tasklet, 0 .. " + num2(hi) + " s (diamond: learned)");
   std::size_t i = 0;
@@ -92,8 +93,9 @@ std::string durationPanel(const Evaluation& e) {
     out += "<line x1=\"" + num(xOf(r.inst.front())) + "\" x2=\"" + num(xOf(r.inst.back())) + "\" y1=\"" + num(y) +
            "\" y2=\"" + num(y) + "\" stroke=\"#4477aa\" stroke-width=\"6\"/>\n";
     out += rect(xOf(r.inst[r.inst.size() / 2]) - 1.5, y - 7, 3, 14, "#222222");
-    const double lx = xOf(r.learned);
-    out += "<path d=\"M" + num(lx) + "," + num(y - 6) + " l6,6 l-6,6 l-6,-6 z\" fill=\"#cc6677\"/></g>\n";
+    if (!std::isnan(r.learned))
+      out += "<path d=\"M" + num(xOf(r.learned)) + "," + num(y - 6) + " l6,6 l-6,6 l-6,-6 z\" fill=\"#cc6677\"/>";
+    out += "</g>\n";
   }
   return out;
 }

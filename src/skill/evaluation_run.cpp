@@ -1,6 +1,7 @@
 // The evaluation loop and its JSON (evaluation.hpp).
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <map>
 #include <string>
@@ -17,7 +18,8 @@ std::vector<TaskletDuration> durations(const SkillResult& r, const nlohmann::jso
   for (const InstantiatedPrimitive& p : r.primitives) {
     const std::string id = p.id.str();
     const auto k = tasklets.find(id);
-    const double learned = k != tasklets.end() && k->contains("duration_s") ? k->at("duration_s").get<double>() : 0.0;
+    const bool known = k != tasklets.end() && k->contains("duration_s") && k->at("duration_s").is_number();
+    const double learned = known ? k->at("duration_s").get<double>() : std::nan("");
     out.push_back({id, learned, p.t1 - p.t0});
   }
   return out;
