@@ -1,7 +1,7 @@
 // aramis-cli study (docs/study.md): the task measures of recorded runs and the statistics of a
 // repeated-measures study over them.
 //   study stats --in MEASURES.csv --out STATS.json
-//   study report --in MEASURES.csv --out DIR [--title TEXT]
+//   study report --in MEASURES.csv --out DIR [--title TEXT] [--study STUDY.json] [--db URL]
 //   study measures --db URL --session ID --subject S --condition C --out MEASURES.csv [--append]
 #include <algorithm>
 #include <cstdint>
@@ -15,6 +15,8 @@
 #include "aramis/io/csv.hpp"
 #include "aramis/io/utf8.hpp"
 #include "aramis/storage/store.hpp"
+#include "aramis/study/force_progression.hpp"
+#include "aramis/study/group_plot.hpp"
 #include "aramis/study/measures.hpp"
 #include "aramis/study/report.hpp"
 #include "aramis/study/run_measures.hpp"
@@ -42,20 +44,44 @@ int stats(const Args& args) {
   return kExitOk;
 }
 
-// study report: stats.json, a box plot per measure (SVG, CSV) and report.html in DIR, all or nothing.
+// --study: the study file's groups (its subjects and conditions must include the table's); --db: the force
+// progressions of the stored runs of the measures.
+study::ReportOptions reportOptions(const Args& args, const study::MeasureTable& table, const std::string& in) {
+  study::ReportOptions options;
+  if (const auto file = args.get("study")) {
+    const study::StudyDesign design = study::loadStudy(*file);
+    study::checkTableOfStudy(table, design, in, *file);
+    options.groups = design.groups;
+  }
+  if (const auto url = args.get("db")) {
+    auto store = storage::openStore(*url);
+    options.forces = study::forceProgressions(*store, table);
+    if (options.forces.empty())
+      throw UsageError("--db " + store->url() +
+                       ": no stored session with forces is a run of the measures (tags subject, condition and task "
+                       "as in " + in + ", samples with a non-zero force)");
+  }
+  return options;
+}
+
+// study report: stats.json, a box plot per measure (SVG, PNG, CSV), per group (--study) and the force progressions
+// (--db), and report.html in DIR, all or nothing.
 int report(const Args& args) {
   const std::string in = args.require("in"), out = args.require("out");
   const study::MeasureTable table = study::readMeasuresCsv(in);
   const std::string title =
       args.get("title").value_or("Study report: " + std::filesystem::path(in).filename().string());
   if (!io::validUtf8(title)) throw UsageError("--title: not UTF-8");
-  const std::vector<study::ReportFile> files = study::studyReport(table, title);
+  const study::ReportOptions options = reportOptions(args, table, in);
+  const std::vector<study::ReportFile> files = study::studyReport(table, title, options);
   study::writeReportDirectory(out, files);
   nlohmann::ordered_json summary;
   summary["ok"] = true;
   summary["measures"] = table.measures.size();
   summary["conditions"] = table.conditions;
   summary["subjects"] = study::tableSubjects(table).size();
+  summary["groups"] = options.groups.size();
+  summary["force_progressions"] = options.forces.size();
   summary["files"] = files.size();
   summary["out"] = out;
   std::printf("%s\n", summary.dump().c_str());
@@ -95,9 +121,7 @@ int measures(const Args& args) {
   // A run of a study with several tasks: its measures are named per task ("knot.completion_time_s").
   const std::string prefix =
       tags.contains("task") && tags.at("task").is_string() ? measureName(args, "task", tags) + "." : "";
-  std::map<int, std::vector<storage::SampleRow>> samples;
-  for (int track = 1; track <= 16; ++track)
-    if (auto list = store->loadSamples(id, track); !list.empty()) samples.emplace(track, std::move(list));
+  const auto samples = study::loadSessionSamples(*store, id);
   if (samples.empty()) throw UsageError("--session " + std::to_string(id) + ": the session has no samples");
   auto values = study::runMeasures(samples, options);
   if (tags.contains("entries") && tags.at("entries").is_object())
@@ -198,7 +222,7 @@ Command studyCommand() {
       "  aramis-cli study schedule --study STUDY.json --seed N --out SCHEDULE.csv\n"
       "  aramis-cli study enter --db URL --session ID --entries '{\"knot_quality\": 4, ...}'\n"
       "  aramis-cli study stats --in MEASURES.csv --out STATS.json\n"
-      "  aramis-cli study report --in MEASURES.csv --out DIR [--title TEXT]\n"
+      "  aramis-cli study report --in MEASURES.csv --out DIR [--title TEXT] [--study STUDY.json] [--db URL]\n"
       "  aramis-cli study measures --db URL --session ID [--subject S --condition C] --out MEASURES.csv [--append]\n"
       "                            [--force-threshold N]\n\n"
       "schedule (docs/study.md \"Study files\"): the runs of the study in order, one row run,subject,task,\n"
@@ -216,11 +240,16 @@ Command studyCommand() {
       "Exit 2 naming the file and line (or the subject) on a malformed file, a repeated row or an incomplete\n"
       "block (a subject missing a condition); nothing is written then.\n"
       "report (docs/study.md \"Report\"): DIR (new, or an empty directory; anything else is exit 2) gets\n"
-      "stats.json (what stats writes), per measure box_NAME.svg and box_NAME.csv (the box by condition: n, min,\n"
+      "stats.json (what stats writes), per measure box_NAME.svg, .png and .csv (the box by condition: n, min,\n"
       "q1, median, q3, max, whiskers within 1.5 IQR, outliers; quartiles by linear interpolation) and report.html\n"
-      "(the design, the Friedman and Wilcoxon tables, the plots). NAME: the measure's name, anything outside\n"
-      "[A-Za-z0-9._-] as '_'. Written into a temporary sibling renamed at the end: all or nothing. stdout:\n"
-      "{\"ok\":true,\"measures\",\"conditions\",\"subjects\",\"files\",\"out\"}. Exit 2 as stats.\n"
+      "(the design, the Friedman and Wilcoxon tables, the plots). With --study (its groups): per completion-time\n"
+      "measure groups_NAME.svg/.png/.csv, a box per group and condition, and a table of n, median, mean; every\n"
+      "subject and condition of MEASURES.csv must be the study's. With --db: per task forces[_TASK].svg/.png/.csv,\n"
+      "per condition and track the mean |f| of its stored runs over normalised time (0 .. 1, 200 points) with a\n"
+      "min .. max band. NAME: the measure's name, anything outside [A-Za-z0-9._-] as '_'. Written into a\n"
+      "temporary sibling renamed at the end: all or nothing. stdout: {\"ok\":true,\"measures\",\"conditions\",\n"
+      "\"subjects\",\"groups\",\"force_progressions\",\"files\",\"out\"}. Exit 2 as stats, on a bad study file, a\n"
+      "subject or condition not in it, and a store without runs of the measures.\n"
       "measures (docs/study.md \"Task measures\"): the task measures of one recorded session (completion time,\n"
       "per track path length, peak and mean force, time above --force-threshold (2 N), per activity code how\n"
       "often and how long) as MEASURES.csv rows of subject S under condition C (default: the session's tags, a\n"

@@ -79,4 +79,11 @@ std::vector<std::pair<std::string, double>> runMeasures(const std::map<int, std:
   return out;
 }
 
+std::map<int, std::vector<storage::SampleRow>> loadSessionSamples(storage::Store& store, storage::Id session) {
+  std::map<int, std::vector<storage::SampleRow>> samples;
+  for (int track = 1; track <= 16; ++track)
+    if (auto list = store.loadSamples(session, track); !list.empty()) samples.emplace(track, std::move(list));
+  return samples;
+}
+
 }  // namespace aramis::study

@@ -1,9 +1,12 @@
 #include "aramis/study/study_design.hpp"
 
 #include <algorithm>
+#include <fstream>
+#include <map>
 #include <numeric>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include "aramis/model/json_reader.hpp"
 #include "aramis/study/measures.hpp"
@@ -68,19 +71,11 @@ std::vector<std::string> subjects(const JsonReader& r) {
   return out;
 }
 
-}  // namespace
-
-StudyDesign loadStudy(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
-  root.expectSchema("aramis.study/1");
-  onlyKeys(root, {"schema", "name", "comment", "subjects", "tasks", "conditions", "repetitions"});
-  StudyDesign d;
-  d.name = root.string("name");
-  d.subjects = subjects(root.child("subjects"));
-  d.tasks = names(root.child("tasks"), "tasks", 1);
-  const JsonReader conditions = root.child("conditions");
+// "conditions": [{"name": ..., "program": {...}}, ...], at least two, names distinct.
+std::vector<StudyCondition> conditionList(const JsonReader& conditions) {
   if (!conditions.raw().is_array() || conditions.size() < 2)
     conditions.fail("needs an array of at least 2 conditions (the tests compare conditions)");
+  std::vector<StudyCondition> out;
   std::set<std::string> seen;
   for (std::size_t i = 0; i < conditions.size(); ++i) {
     const JsonReader c = conditions.element(i);
@@ -92,8 +87,67 @@ StudyDesign loadStudy(const std::filesystem::path& file) {
       if (!c.child("program").isObject()) c.child("program").fail("expected an object of program keys");
       sc.program = c.child("program").raw();
     }
-    d.conditions.push_back(std::move(sc));
+    out.push_back(std::move(sc));
   }
+  return out;
+}
+
+// The keys of the top-level object `key` in the order the file gives them (nlohmann::json sorts an object's keys;
+// the file was read and checked by JsonReader already: depth, duplicates).
+std::vector<std::string> keysInFileOrder(const std::filesystem::path& file, const JsonReader& object) {
+  std::ifstream in(file);
+  std::stringstream text;
+  text << in.rdbuf();
+  const auto doc = nlohmann::ordered_json::parse(text.str(), nullptr, false);
+  std::vector<std::string> keys;
+  if (doc.is_object() && doc.contains("groups") && doc.at("groups").is_object())
+    for (const auto& item : doc.at("groups").items()) keys.push_back(item.key());
+  if (keys.size() == object.raw().size()) return keys;
+  keys.clear();  // the file changed under us: sorted, as the tree has them
+  for (const auto& item : object.raw().items()) keys.push_back(item.key());
+  return keys;
+}
+
+using GroupOf = std::map<std::string, std::string>;  // subject -> its group
+
+StudyGroup group(const JsonReader& groups, const std::string& name, const std::set<std::string>& subjects,
+                 GroupOf& group_of) {
+  const JsonReader list = groups.child(name);
+  if (!csvSafeName(name)) list.fail("'" + name + "': a group's name is " + kCsvNameRule);
+  StudyGroup g{name, names(list, "subjects", 1)};
+  for (std::size_t i = 0; i < g.subjects.size(); ++i) {
+    const std::string& s = g.subjects[i];
+    if (!subjects.count(s)) list.element(i).fail("'" + s + "' is not a subject of the study");
+    const auto [it, fresh] = group_of.emplace(s, name);
+    if (!fresh) list.element(i).fail("'" + s + "' is in group '" + it->second + "' already (one group at most)");
+  }
+  return g;
+}
+
+// "groups": {"novice": ["s1", ...], ...}: each subject of the study in one group at most.
+std::vector<StudyGroup> groups(const std::filesystem::path& file, const JsonReader& r,
+                               const std::vector<std::string>& subjects) {
+  if (!r.isObject() || r.raw().empty())
+    r.fail("expected an object of subject lists by group name, e.g. {\"novice\": [\"s1\", \"s2\"]}");
+  const std::set<std::string> known(subjects.begin(), subjects.end());
+  GroupOf group_of;
+  std::vector<StudyGroup> out;
+  for (const std::string& name : keysInFileOrder(file, r)) out.push_back(group(r, name, known, group_of));
+  return out;
+}
+
+}  // namespace
+
+StudyDesign loadStudy(const std::filesystem::path& file) {
+  const JsonReader root = JsonReader::fromFile(file);
+  root.expectSchema("aramis.study/1");
+  onlyKeys(root, {"schema", "name", "comment", "subjects", "tasks", "conditions", "repetitions", "groups"});
+  StudyDesign d;
+  d.name = root.string("name");
+  d.subjects = subjects(root.child("subjects"));
+  d.tasks = names(root.child("tasks"), "tasks", 1);
+  d.conditions = conditionList(root.child("conditions"));
+  if (root.has("groups")) d.groups = groups(file, root.child("groups"), d.subjects);
   d.repetitions = root.integer("repetitions", 1);
   if (d.repetitions < 1 || d.repetitions > 100) root.child("repetitions").fail("must be a whole number 1 .. 100");
   const double runs = static_cast<double>(d.subjects.size()) * static_cast<double>(d.tasks.size()) *

@@ -10,6 +10,7 @@
 #include <set>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include "../cli/cli_runner.hpp"
 #include "aramis/model/config_error.hpp"
@@ -127,6 +128,51 @@ TEST_F(StudyFiles, TheShippedStudyLoadsAndMalformedOnesAreRefusedNamingTheKey) {
       EXPECT_NE(std::string(e.what()).find("study.json"), std::string::npos) << e.what();
     }
   }
+}
+
+// "groups": subject lists by group name, kept in the file's order (not the sorted order a JSON object has), each
+// subject of the study in one group at most; a subject in none is in no group.
+TEST_F(StudyFiles, GroupsKeepTheFileOrderAndBadOnesAreRefusedNamingThem) {
+  const std::string head = R"({"schema": "aramis.study/1", "name": "x", "tasks": ["knot"],
+      "subjects": ["s1", "s2", "s3", "s4", "s5"], "conditions": [{"name": "c1"}, {"name": "c2"}], )";
+  const StudyDesign d = loadStudy(write(head + R"("groups": {"young": ["s3", "s1"], "expert": ["s2"],
+      "robotic": ["s4"]}})"));
+  ASSERT_EQ(d.groups.size(), 3U);
+  EXPECT_EQ(d.groups[0].name, "young");
+  EXPECT_EQ(d.groups[0].subjects, (std::vector<std::string>{"s3", "s1"}));
+  EXPECT_EQ(d.groups[1].name, "expert");
+  EXPECT_EQ(d.groups[2].name, "robotic");
+  EXPECT_EQ(d.groups[2].subjects, std::vector<std::string>{"s4"});
+  EXPECT_TRUE(loadStudy(write(head + R"("repetitions": 1})")).groups.empty());
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"("groups": {"a": ["s1", "s9"]}})", "'s9' is not a subject of the study"},
+      {R"("groups": {"a": ["s1"], "b": ["s2", "s1"]}})", "'s1' is in group 'a' already"},
+      {R"("groups": {"a": ["s1", "s1"]}})", "'s1' is named twice"},
+      {R"("groups": {"a,b": ["s1"]}})", "'a,b': a group's name is"},
+      {R"("groups": {" a": ["s1"]}})", "a group's name is"},
+      {R"("groups": {"a": []}})", "needs at least 1 subjects"},
+      {R"("groups": {"a": "s1"}})", "groups.a"},
+      {R"("groups": {"a": [1]}})", "expected a name string"},
+      {R"("groups": {"a": [null, "s1"]}})", "expected a name string"},
+      {R"("groups": {"a": {"s1": true}}})", "expected an array of subjects"},
+      {R"("groups": ["s1", "s2"]})", "expected an object of subject lists"},
+      {R"("groups": {}})", "expected an object of subject lists"},
+      {R"("groups": 3})", "groups"},
+  };
+  for (const auto& [tail, needle] : cases) {
+    try {
+      (void)loadStudy(write(head + tail));
+      ADD_FAILURE() << "accepted: " << tail;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("study.json"), std::string::npos) << e.what();
+    }
+  }
+  // Through the CLI: exit 2 naming the subject.
+  const fs::path bad = write(head + R"("groups": {"a": ["s1", "nobody"]}})");
+  EXPECT_EQ(test::runCli("study schedule --study " + bad.string() + " --seed 1 --out " + (dir_ / "s.csv").string()).code,
+            2);
+  EXPECT_NE(test::cliStderr().find("'nobody' is not a subject of the study"), std::string::npos) << test::cliStderr();
 }
 
 TEST_F(StudyFiles, TheCommandWritesTheScheduleAndRefusesBadInput) {

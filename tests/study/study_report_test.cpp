@@ -130,7 +130,8 @@ TEST_F(StudyReport, WritesEscapedPlotsTablesAndTheStatsOfStudyStats) {
   const fs::path in = write("m.csv", hostileStudy()), out = dir_ / "report";
   const auto run = runCli("study report --in " + in.string() + " --out " + out.string() + " --title 'A & <B>'");
   ASSERT_EQ(run.code, 0) << test::cliStderr();
-  EXPECT_EQ(nlohmann::json::parse(run.out).at("files"), 6);
+  EXPECT_EQ(nlohmann::json::parse(run.out).at("files"), 8);  // stats, 2 x box (svg, png, csv), page
+  EXPECT_TRUE(fs::exists(out / "box_time_s.png"));
   ASSERT_EQ(runCli("study stats --in " + in.string() + " --out " + (dir_ / "stats.json").string()).code, 0);
   EXPECT_EQ(read(out / "stats.json"), read(dir_ / "stats.json"));
   // By hand (see BoxStatisticsFollowTheDefinition): 20..23 with 40 beyond the fence 23 + 1.5 * 2.

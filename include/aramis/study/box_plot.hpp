@@ -35,6 +35,13 @@ struct BoxPlotInput {
   double friedman_statistic = 0.0, friedman_p = 1.0;
 };
 
+// `n,min,q1,median,q3,max,whisker_lo,whisker_hi,outliers` of one box (shortest round-trip numbers, outliers
+// ';'-separated): the cells the box CSVs share.
+std::string boxStatsCells(const BoxStats& b);
+
+// The value axis's label: the measure's name and its unit in brackets, escaped ("time_s [s]").
+std::string axisName(const std::string& measure);
+
 // `condition,n,min,q1,median,q3,max,whisker_lo,whisker_hi,outliers`, outliers ';'-separated; conditions in
 // order.
 std::string boxPlotCsv(const BoxPlotInput& in);

@@ -1,13 +1,16 @@
 #pragma once
-// The report of a study (`aramis-cli study report`, docs/study.md "Report"): STATS.json, a box plot per measure
-// (SVG and CSV) and one self-contained HTML page bundling the design, the tables and the plots, written into a
-// directory all at once.
+// The report of a study (`aramis-cli study report`, docs/study.md "Report"): STATS.json, a box plot per measure,
+// with a study file's groups a plot of each completion time per group, with a store the force progressions per
+// task, every figure as SVG, PNG and CSV, and one self-contained HTML page bundling the design, the tables and the
+// plots, written into a directory all at once.
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "aramis/study/force_progression.hpp"
 #include "aramis/study/measures.hpp"
+#include "aramis/study/study_design.hpp"
 
 namespace aramis::study {
 
@@ -17,19 +20,23 @@ std::vector<std::string> reportFileStems(const std::vector<std::string>& names);
 
 struct ReportFile {
   std::string name;  // within the report's directory
-  std::string text;
+  std::string text;  // the bytes (a PNG's too)
 };
 
 // The subjects of the table, in order of first appearance over its measures.
 std::vector<std::string> tableSubjects(const MeasureTable& table);
 
-// The HTML page: title, conditions, subjects, per measure the Friedman row, the Wilcoxon table and the inlined
-// box plot (svgs[i], linked to box_STEM.svg / .csv). Every name escaped.
-std::string reportHtml(const MeasureTable& table, const nlohmann::ordered_json& stats, const std::string& title,
-                       const std::vector<std::string>& stems, const std::vector<std::string>& svgs);
+// What the report adds to the box plots by condition.
+struct ReportOptions {
+  std::vector<StudyGroup> groups;          // groups_NAME per completion-time measure; none when empty
+  std::vector<ForceProgression> forces;    // forces_TASK per task of these; none when empty
+};
 
-// stats.json (as `study stats` writes it), box_STEM.svg and box_STEM.csv per measure, report.html.
-std::vector<ReportFile> studyReport(const MeasureTable& table, const std::string& title);
+// stats.json (as `study stats` writes it), box_STEM.svg/.png/.csv per measure, groups_STEM.svg/.png/.csv per
+// completion-time measure (with groups), forces[_TASK].svg/.png/.csv per task (with forces), report.html. Every
+// PNG is its SVG rendered (svgToPng): io::OutputError naming the PNG when that fails.
+std::vector<ReportFile> studyReport(const MeasureTable& table, const std::string& title,
+                                    const ReportOptions& options = {});
 
 // Writes the files into `dir`, which must not exist or be an empty directory, through a temporary sibling
 // directory renamed onto `dir` at the end: either every file is there or nothing is. io::OutputError naming

@@ -22,4 +22,7 @@ struct MeasureOptions {
 std::vector<std::pair<std::string, double>> runMeasures(const std::map<int, std::vector<storage::SampleRow>>& samples,
                                                         const MeasureOptions& options = {});
 
+// The samples of a recorded session by track (tracks 1 .. 16, those with samples), each in time order.
+std::map<int, std::vector<storage::SampleRow>> loadSessionSamples(storage::Store& store, storage::Id session);
+
 }  // namespace aramis::study

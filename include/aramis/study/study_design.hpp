@@ -17,12 +17,19 @@ struct StudyCondition {
   nlohmann::json program = nlohmann::json::object();  // program keys this condition sets (docs/formats/program.md)
 };
 
+// A group of subjects compared with the others (young, experienced, robot-experienced surgeons, ...).
+struct StudyGroup {
+  std::string name;
+  std::vector<std::string> subjects;  // as the file lists them; each a subject of the study, in one group only
+};
+
 struct StudyDesign {
   std::string name;
   std::vector<std::string> subjects;
   std::vector<std::string> tasks;
   std::vector<StudyCondition> conditions;
   int repetitions = 1;
+  std::vector<StudyGroup> groups;  // in file order; empty without "groups" (a subject in none is in no group)
 };
 
 // Reads a study file (schema aramis.study/1); ConfigError naming the file and the key.
