@@ -59,7 +59,8 @@ study::ReportOptions reportOptions(const Args& args, const study::MeasureTable& 
     if (options.forces.empty())
       throw UsageError("--db " + store->url() +
                        ": no stored session with forces is a run of the measures (tags subject, condition and task "
-                       "as in " + in + ", samples with a non-zero force)");
+                       "as in " +
+                       in + ", samples with a non-zero force)");
   }
   return options;
 }

@@ -129,6 +129,7 @@ std::vector<ForceProgression> forceProgressions(const std::vector<ForceRun>& run
                                                 int points) {
   if (points < 2 || points > 100000) throw std::invalid_argument("forceProgressions: points must be 2 .. 100000");
   std::vector<double> u;
+  u.reserve(static_cast<std::size_t>(points));
   for (int i = 0; i < points; ++i) u.push_back(static_cast<double>(i) / static_cast<double>(points - 1));
   std::vector<ForceProgression> out;
   for (const RunSelection::Task& task : selection.tasks)

@@ -15,21 +15,32 @@ namespace aramis::study {
 bool isCompletionTime(const std::string& measure) {
   static const std::string kName = "completion_time_s";
   if (measure == kName) return true;
-  return measure.size() > kName.size() + 1 && measure.compare(measure.size() - kName.size(), kName.size(), kName) == 0 &&
+  return measure.size() > kName.size() + 1 &&
+         measure.compare(measure.size() - kName.size(), kName.size(), kName) == 0 &&
          measure[measure.size() - kName.size() - 1] == '.';
 }
+
+namespace {
+
+// "MEASURES.csv: subject 's7' is not a subject of the study STUDY.json"
+io::CsvError notInStudy(const std::string& measures_file, const char* what, const std::string& name,
+                        const std::string& study_file) {
+  std::string message = measures_file;
+  message.append(": ").append(what).append(" '").append(name).append("' is not a ").append(what);
+  return io::CsvError(message.append(" of the study ").append(study_file));
+}
+
+}  // namespace
 
 void checkTableOfStudy(const MeasureTable& table, const StudyDesign& design, const std::string& measures_file,
                        const std::string& study_file) {
   const std::set<std::string> subjects(design.subjects.begin(), design.subjects.end());
   for (const std::string& s : tableSubjects(table))
-    if (!subjects.count(s))
-      throw io::CsvError(measures_file + ": subject '" + s + "' is not a subject of the study " + study_file);
+    if (!subjects.count(s)) throw notInStudy(measures_file, "subject", s, study_file);
   std::set<std::string> conditions;
   for (const StudyCondition& c : design.conditions) conditions.insert(c.name);
   for (const std::string& c : table.conditions)
-    if (!conditions.count(c))
-      throw io::CsvError(measures_file + ": condition '" + c + "' is not a condition of the study " + study_file);
+    if (!conditions.count(c)) throw notInStudy(measures_file, "condition", c, study_file);
 }
 
 double GroupCell::mean() const {

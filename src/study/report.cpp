@@ -188,8 +188,8 @@ class ReportBuilder {
     std::copy_if(options_.forces.begin(), options_.forces.end(), std::back_inserter(of_task),
                  [&](const ForceProgression& p) { return p.task == task; });
     const std::string heading = task.empty() ? "" : "<h3>" + xmlEscape(task) + "</h3>\n";
-    return heading + figure(stem.empty() ? "forces" : "forces_" + stem, forcePlotSvg(task, of_task),
-                            forcePlotCsv(of_task));
+    return heading +
+           figure(stem.empty() ? "forces" : "forces_" + stem, forcePlotSvg(task, of_task), forcePlotCsv(of_task));
   }
 
   std::string page(const std::string& title, const std::string& body) const {
@@ -211,8 +211,11 @@ class ReportBuilder {
   std::string groupsLine() const {
     std::string s;
     for (const StudyGroup& g : options_.groups)
-      s.append("<p class=\"group\">Group ").append(xmlEscape(g.name)).append(": ").append(nameList(g.subjects)).append(
-          "</p>\n");
+      s.append("<p class=\"group\">Group ")
+          .append(xmlEscape(g.name))
+          .append(": ")
+          .append(nameList(g.subjects))
+          .append("</p>\n");
     return s;
   }
 
@@ -224,8 +227,7 @@ class ReportBuilder {
 
 }  // namespace
 
-std::vector<ReportFile> studyReport(const MeasureTable& table, const std::string& title,
-                                    const ReportOptions& options) {
+std::vector<ReportFile> studyReport(const MeasureTable& table, const std::string& title, const ReportOptions& options) {
   return ReportBuilder(table, options).build(title);
 }
 

@@ -27,8 +27,7 @@ struct Frame {
 };
 
 std::string line(double x1, double y1, double x2, double y2, const std::string& cls);
-std::string text(double x, double y, const std::string& anchor, const std::string& body,
-                 const std::string& extra = "");
+std::string text(double x, double y, const std::string& anchor, const std::string& body, const std::string& extra = "");
 
 // The value axis at the left with `ticks` (gridlines across), labelled `name` (escaped already).
 std::string valueAxis(const Frame& f, const std::vector<double>& ticks, const std::string& name);
@@ -45,7 +44,8 @@ double jitter(std::size_t i);
 std::string boxGlyph(const Frame& f, double cx, double w, const std::vector<double>& values,
                      const std::vector<std::string>& subjects, const std::string& fill = "");
 
-// A legend in the right margin (f.right wide, from f.top down): a swatch of colours[i] and names[i] (escaped here) per entry.
+// A legend in the right margin (f.right wide, from f.top down): a swatch of colours[i] and names[i] (escaped here) per
+// entry.
 std::string legend(const Frame& f, const std::vector<std::string>& names, const std::vector<std::string>& colours);
 
 // The same with a line sample per entry, stroked in colours[i] and dashed by dashes[i] (an SVG dash array, ""

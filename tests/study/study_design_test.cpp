@@ -170,8 +170,8 @@ TEST_F(StudyFiles, GroupsKeepTheFileOrderAndBadOnesAreRefusedNamingThem) {
   }
   // Through the CLI: exit 2 naming the subject.
   const fs::path bad = write(head + R"("groups": {"a": ["s1", "nobody"]}})");
-  EXPECT_EQ(test::runCli("study schedule --study " + bad.string() + " --seed 1 --out " + (dir_ / "s.csv").string()).code,
-            2);
+  EXPECT_EQ(
+      test::runCli("study schedule --study " + bad.string() + " --seed 1 --out " + (dir_ / "s.csv").string()).code, 2);
   EXPECT_NE(test::cliStderr().find("'nobody' is not a subject of the study"), std::string::npos) << test::cliStderr();
 }
 

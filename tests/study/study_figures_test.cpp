@@ -112,7 +112,8 @@ TEST(StudyPng, RendersTheSvgAtItsSizeAndRefusesBrokenSvgNamingTheFile) {
   EXPECT_EQ(decoded.at(55, 35), 0xFF102030U);  // opaque, the rectangle's colour
   expectBoxDrawn(svg, file);
   fs::remove(file);
-  for (const char* bad : {"<svg", "not svg at all", R"(<svg xmlns="http://www.w3.org/2000/svg" width="0" height="0"/>)"}) {
+  for (const char* bad :
+       {"<svg", "not svg at all", R"(<svg xmlns="http://www.w3.org/2000/svg" width="0" height="0"/>)"}) {
     try {
       (void)svgToPng(bad, "box_bad.png");
       ADD_FAILURE() << "rendered " << bad;
@@ -145,7 +146,8 @@ const std::vector<std::string> kGroupConditions = {"none", "x1"};
 
 // Subject i under condition j: a value the test knows.
 double timeOf(std::size_t subject, std::size_t condition) {
-  return 30.0 + 7.0 * std::fmod(1.7 * static_cast<double>(subject * subject), 5.0) - 4.0 * static_cast<double>(condition);
+  return 30.0 + 7.0 * std::fmod(1.7 * static_cast<double>(subject * subject), 5.0) -
+         4.0 * static_cast<double>(condition);
 }
 
 // The groups' rows against numbers from the values: n, mean, q1, median, q3 per group and condition.
@@ -199,7 +201,8 @@ struct Piece {
   double t, fx, fy;
 };
 
-storage::Id storeRun(storage::Store& store, const nlohmann::json& tags, const std::map<int, std::vector<Piece>>& tracks) {
+storage::Id storeRun(storage::Store& store, const nlohmann::json& tags,
+                     const std::map<int, std::vector<Piece>>& tracks) {
   storage::SessionInfo info;
   info.name = "run";
   info.tags_json = tags.dump();
@@ -308,7 +311,8 @@ class StudyFigures : public StudyTempDir {
   fs::path study(const std::string& groups, const std::string& name = "study.json") {
     return write(name, R"({"schema": "aramis.study/1", "name": "f", "tasks": ["knot"],
       "subjects": {"count": 6}, "conditions": [{"name": "none"}, {"name": "x1"}, {"name": "x2"}],
-      "groups": )" + groups + "}");
+      "groups": )" + groups +
+                           "}");
   }
   // Under "none": s1's run 2 N throughout, s2's 1 N then 3 N (as storeKnownRuns' "a").
   std::string store() {
@@ -375,8 +379,9 @@ TEST_F(StudyFigures, ReportWithStudyAndStoreDrawsGroupsAndForcesAsSvgPngAndCsv) 
   EXPECT_EQ(page.at("group_boxes").size(), 4U);
   EXPECT_EQ(page.at("curves").size(), 2U);
   const std::string html = read(out / "report.html");
-  for (const std::string link : {"href=\"box_knot.completion_time_s.png\"", "href=\"groups_knot.completion_time_s.png\"",
-                                 "href=\"forces_knot.png\"", "href=\"forces_knot.csv\"", "<table class=\"groups\">"})
+  for (const std::string link :
+       {"href=\"box_knot.completion_time_s.png\"", "href=\"groups_knot.completion_time_s.png\"",
+        "href=\"forces_knot.png\"", "href=\"forces_knot.csv\"", "<table class=\"groups\">"})
     EXPECT_NE(html.find(link), std::string::npos) << link;
 }
 
@@ -390,8 +395,9 @@ TEST_F(StudyFigures, PageTableAndRefusalsOfStudyAndStore) {
       << test::cliStderr();
   const std::string html = read(out / "report.html");
   std::smatch row;
-  ASSERT_TRUE(std::regex_search(html, row, std::regex("<tr><td>g</td><td>x1</td><td>([^<]*)</td><td>([^<]*)</td>"
-                                                      "<td>([^<]*)</td></tr>")))
+  ASSERT_TRUE(std::regex_search(html, row,
+                                std::regex("<tr><td>g</td><td>x1</td><td>([^<]*)</td><td>([^<]*)</td>"
+                                           "<td>([^<]*)</td></tr>")))
       << html;
   const std::vector<double> v = {timeOf(1, 1), timeOf(3, 1)};  // s2, s4 under x1
   EXPECT_EQ(row[1], "2");

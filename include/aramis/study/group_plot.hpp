@@ -18,7 +18,7 @@ bool isCompletionTime(const std::string& measure);
 // Every subject and condition of the table must be one of the study's: io::CsvError naming the first that is
 // not, `measures_file` and `study_file`. (A subject in no group is fine: it is in no group's boxes.)
 void checkTableOfStudy(const MeasureTable& table, const StudyDesign& design, const std::string& measures_file,
-                          const std::string& study_file);
+                       const std::string& study_file);
 
 struct GroupPlotInput {
   const Measure* measure = nullptr;

@@ -28,8 +28,8 @@ std::vector<std::string> tableSubjects(const MeasureTable& table);
 
 // What the report adds to the box plots by condition.
 struct ReportOptions {
-  std::vector<StudyGroup> groups;          // groups_NAME per completion-time measure; none when empty
-  std::vector<ForceProgression> forces;    // forces_TASK per task of these; none when empty
+  std::vector<StudyGroup> groups;        // groups_NAME per completion-time measure; none when empty
+  std::vector<ForceProgression> forces;  // forces_TASK per task of these; none when empty
 };
 
 // stats.json (as `study stats` writes it), box_STEM.svg/.png/.csv per measure, groups_STEM.svg/.png/.csv per
