@@ -219,7 +219,7 @@ std::vector<Vec> densify(const std::vector<Vec>& pts, double step) {
   std::vector<Vec> out{pts.front()};
   for (std::size_t i = 1; i < pts.size(); ++i) {
     const int n = std::max(1, static_cast<int>(std::ceil((pts[i] - pts[i - 1]).norm() / step)));
-    for (int k = 1; k <= n; ++k) out.push_back(pts[i - 1] + (pts[i] - pts[i - 1]) * (static_cast<double>(k) / n));
+    for (int k = 1; k <= n; ++k) out.emplace_back(pts[i - 1] + (pts[i] - pts[i - 1]) * (static_cast<double>(k) / n));
   }
   return out;
 }

@@ -29,7 +29,7 @@ std::vector<Eigen::Vector3d> learnedPath2d(const nlohmann::json& k) {
   const nlohmann::json& plane = k.at("plane");
   const Vec c = vec3Of(plane.at("centroid")), u = vec3Of(plane.at("u")), v = vec3Of(plane.at("v"));
   std::vector<Vec> out;
-  for (const auto& p : k.at("path2d")) out.push_back(c + p.at(0).get<double>() * u + p.at(1).get<double>() * v);
+  for (const auto& p : k.at("path2d")) out.emplace_back(c + p.at(0).get<double>() * u + p.at(1).get<double>() * v);
   return out;
 }
 

@@ -44,7 +44,7 @@ double windingNumber(const std::vector<Eigen::Vector3d>& p, const std::vector<Ei
                      const std::vector<Eigen::Vector3d>& axis);
 
 struct TaskletDuration {
-  std::string id;  // "1.3"
+  std::string id;          // "1.3"
   double learned_s = 0.0;  // NaN where the knowledge has none (sync and programmed tasklets)
   double instantiated_s = 0.0;
 };
