@@ -402,6 +402,8 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   inst::Context c(task_, settings_, knowledge, scene, vobs_);
   c.fluids = &result.fluids;
   c.timing = &result.timing_ms;
+  std::map<std::string, fluid::StirredRun> fluid_runs;
+  c.fluid_runs = &fluid_runs;
   c.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;
   for (const TrackDef& t : task_.tracks) {
     const SceneTrackState& s = scene.track(t.id);  // ConfigError naming the scene file when missing

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "aramis/collision/collision_model.hpp"
+#include "aramis/fluid/stirred_flow.hpp"
 #include "aramis/skill/instantiation.hpp"
 
 namespace aramis::skill::inst {
@@ -136,6 +137,10 @@ struct Context {
   std::map<std::string, double> sync_retract_mm;    // sync tasklets held back along their jaw axis (retractSyncAt)
   std::vector<FluidInstance>* fluids = nullptr;     // 2d primitives' grids
   std::map<std::string, double>* timing = nullptr;  // accumulated ms
+  // The fluid runs of this apply by their inputs (fluidRunKey): a run is a function of the grid, the stirring path
+  // and the detour clearances alone, and the start postures tried in turn often give the same grid again (the map
+  // of both wrist branches, a grid whose scene obstacles block the way), so each is simulated once.
+  std::map<std::string, fluid::StirredRun>* fluid_runs = nullptr;
 
   const nlohmann::json& learned(const TaskletDef& def) const;  // Refusal when missing
   Vec toBasis(const Vec& task_p) const { return basis_T_task * task_p; }

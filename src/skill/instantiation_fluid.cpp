@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <optional>
 #include <sstream>
@@ -246,6 +247,23 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   return flags;
 }
 
+// Everything a fluid run depends on, byte for byte: the grid's cells, the stirring samples, the clearances.
+std::string fluidRunKey(const fluid::FlagGrid& flags, const std::vector<fluid::PathSample>& samples,
+                        const std::vector<double>& clearances) {
+  std::string key = std::to_string(flags.width()) + "x" + std::to_string(flags.height()) + ":";
+  for (int iy = 0; iy < flags.height(); ++iy)
+    for (int ix = 0; ix < flags.width(); ++ix) key.push_back(flags.obstacle(ix, iy) ? '1' : '0');
+  auto bytes = [&key](double v) {
+    char b[sizeof v];
+    std::memcpy(b, &v, sizeof v);
+    key.append(b, sizeof v);
+  };
+  for (const fluid::PathSample& p : samples)
+    for (const double v : {p.t_s, p.xy.x(), p.xy.y()}) bytes(v);
+  for (const double v : clearances) bytes(v);
+  return key;
+}
+
 // The fluid stirred along the learned path over `flags`, round obstacles on the path with each detour clearance of
 // the settings in turn until the particle reaches the learned end (a wider detour keeps the group off the no-slip
 // walls, a narrower one passes where a wide one finds no way; docs/fluid.md).
@@ -261,9 +279,13 @@ fluid::StirredRun stir(Context& c, const LearnedPath& l, const fluid::GridPlane&
     samples.push_back({slow * l.duration * static_cast<double>(i) / static_cast<double>(l.points.size() - 1),
                        plane.toGrid(l.points[i])});
   const auto t = std::chrono::steady_clock::now();
+  const std::string key = fluidRunKey(flags, samples, c.settings.detour_clearances_cells);
+  if (c.fluid_runs)
+    if (const auto it = c.fluid_runs->find(key); it != c.fluid_runs->end()) return it->second;
   fluid::StirredRun run =
       fluid::stirAroundObstacles(flags, fluid::StirringPath(samples), c.settings.detour_clearances_cells);
   (*c.timing)["fluid"] += msSince(t);
+  if (c.fluid_runs) c.fluid_runs->emplace(key, run);
   return run;
 }
 
