@@ -11,6 +11,7 @@
 #include "aramis/skill/evaluation.hpp"
 #include "aramis/skill/placement.hpp"
 #include "aramis/study/report.hpp"
+#include "aramis/study/svg_png.hpp"
 #include "aramis/trajectory/planning_config.hpp"
 #include "skill_support.hpp"
 
@@ -128,11 +129,13 @@ std::string durationsCsv(const skill::Evaluation& e) {
   return out;
 }
 
-std::vector<study::ReportFile> evaluationFiles(const skill::Evaluation& e) {
+std::vector<study::ReportFile> evaluationFiles(const skill::Evaluation& e, const std::string& dir) {
+  const std::string svg = skill::evaluationSvg(e);
   std::vector<study::ReportFile> files{{"evaluation.json", skill::evaluationJson(e).dump(2) + "\n"},
                                        {"placements.csv", placementsCsv(e)},
                                        {"durations.csv", durationsCsv(e)},
-                                       {"evaluation.svg", skill::evaluationSvg(e)}};
+                                       {"evaluation.svg", svg},
+                                       {"evaluation.png", study::svgToPng(svg, dir + "/evaluation.png")}};
   for (const skill::PlacementOutcome& o : e.outcomes) {
     char name[48];
     std::snprintf(name, sizeof name, "scene_%03d.json", o.placement.index);
@@ -175,7 +178,7 @@ int skillEvaluate(const Args& args) {
   } catch (const std::runtime_error& err) {
     throw UsageError(err.what());
   }
-  if (const auto dir = args.get("out")) study::writeReportDirectory(*dir, evaluationFiles(e));
+  if (const auto dir = args.get("out")) study::writeReportDirectory(*dir, evaluationFiles(e, *dir));
   nlohmann::ordered_json summary = skill::evaluationJson(e);
   summary.erase("outcomes");
   printJson(summary);

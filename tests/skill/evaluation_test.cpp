@@ -358,6 +358,7 @@ TEST_F(SkillEvaluateCli, EvaluateWritesEveryPlacementAndItsScenesReproduce) {
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);
   EXPECT_NE(fileText(path("ev/evaluation.svg")).find("<svg"), std::string::npos);
+  EXPECT_EQ(fileText(path("ev/evaluation.png")).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   // `skill place` draws the same sequence: its placement 3 is evaluate's.
   const auto p =
       runCli("skill place --task knot-tying --db " + db() +
