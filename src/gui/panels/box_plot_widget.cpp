@@ -10,18 +10,6 @@ namespace aramis::gui {
 
 namespace {
 
-// The lowest and highest of the plotted values ({0, 1} when there are none).
-std::pair<double, double> valueExtent(const std::vector<std::vector<double>>& points) {
-  double lo = 0.0, hi = 1.0;
-  bool first = true;
-  for (const std::vector<double>& p : points)
-    for (double v : p) {
-      lo = first ? v : std::min(lo, v), hi = first ? v : std::max(hi, v);
-      first = false;
-    }
-  return {lo, hi};
-}
-
 QtCharts::QScatterSeries* pointSeries(const QString& name, double size, const QBrush& brush, const QPen& pen) {
   auto* s = new QtCharts::QScatterSeries;
   s->setName(name);
@@ -56,11 +44,9 @@ void BoxPlotWidget::setMeasure(const QString& title, const std::vector<QString>&
   QStringList names;
   for (const QString& c : conditions) names << c;
   addCategoryAxis(names);
-  const auto [lo, hi] = valueExtent(points_);
+  const auto [lo, hi] = chartValueRange(points_);
   const double pad = 0.05 * (hi > lo ? hi - lo : 1.0);
-  const std::string unit = study::measureUnit(title.toStdString());
-  addValueAxis(unit.empty() ? title : title + " [" + QString::fromStdString(unit) + "]", lo - pad, hi + pad,
-               Qt::AlignLeft);
+  addValueAxis(measureAxisTitle(title), lo - pad, hi + pad, Qt::AlignLeft);
   addBoxes(conditions);
   addPoints();
 }

@@ -7,6 +7,7 @@
 #include <QtCharts/QBoxSet>
 #include <QtCharts/QChart>
 #include <QtCharts/QValueAxis>
+#include <algorithm>
 #include <vector>
 
 #include "panels/plot_widget.hpp"
@@ -63,6 +64,22 @@ QtCharts::QBoxSet* boxSet(const study::BoxStats& b, const QString& label, const 
   set->setBrush(colour.lighter(160));
   set->setPen(QPen(colour.darker(160), 1.5));
   return set;
+}
+
+QString measureAxisTitle(const QString& measure) {
+  const std::string unit = study::measureUnit(measure.toStdString());
+  return unit.empty() ? measure : measure + " [" + QString::fromStdString(unit) + "]";
+}
+
+std::pair<double, double> chartValueRange(const std::vector<std::vector<double>>& values) {
+  double lo = 0.0, hi = 1.0;
+  bool first = true;
+  for (const std::vector<double>& p : values)
+    for (double v : p) {
+      lo = first ? v : std::min(lo, v), hi = first ? v : std::max(hi, v);
+      first = false;
+    }
+  return {lo, hi};
 }
 
 QString chartTitle(const QString& name, const QString& detail) {

@@ -3,13 +3,15 @@
 // figure shares (no animation, so a chart is complete as soon as it is set; antialiased; the legend hidden
 // unless a figure shows one) and the pieces the figures are built from: a value axis over the ticks of
 // study::axisTicks, a category axis, the colour of the i-th condition and a QBoxSet from study::BoxStats.
-// BoxPlotWidget (one measure by condition) and ForceProgressionChart (force over normalized time, a line and a
-// band per condition) derive from it; boxes grouped by subject group would be one QBoxPlotSeries per group of
-// boxSet()s over the same category axis.
+// BoxPlotWidget (one measure by condition), ForceProgressionChart (force over normalized time, a line and a band
+// per condition) and GroupBoxChart (one QBoxPlotSeries of boxSet()s per subject group over one category axis)
+// derive from it.
 #include <QColor>
 #include <QString>
 #include <QStringList>
 #include <QtCharts/QChartView>
+#include <utility>
+#include <vector>
 
 #include "aramis/study/box_plot.hpp"
 
@@ -44,6 +46,10 @@ class ChartWidget : public QtCharts::QChartView {
 QColor chartColor(std::size_t i);
 // A box of QBoxPlotSeries: whiskers, quartiles and median of `b`, filled and outlined in `colour`.
 QtCharts::QBoxSet* boxSet(const study::BoxStats& b, const QString& label, const QColor& colour);
+// The title of a measure's value axis: its name and, when study::measureUnit knows it, the unit in brackets.
+QString measureAxisTitle(const QString& measure);
+// The lowest and highest of every value ({0, 1} when there are none).
+std::pair<double, double> chartValueRange(const std::vector<std::vector<double>>& values);
 // The title of a figure: `name` (escaped) and, when not empty, `detail` on a second, smaller line.
 QString chartTitle(const QString& name, const QString& detail = {});
 

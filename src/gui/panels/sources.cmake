@@ -13,5 +13,7 @@ list(APPEND ARAMIS_GUI_SOURCES
   panels/panel_context.cpp
   panels/plot_widget.cpp
   panels/skill_apply_panel.cpp
+  panels/group_box_chart.cpp
+  panels/study_figures.cpp
   panels/study_panel.cpp
   panels/task_editor.cpp)

@@ -1,6 +1,5 @@
 #include "panels/study_panel.hpp"
 
-#include <QComboBox>
 #include <QFileDialog>
 #include <QFormLayout>
 #include <QHBoxLayout>
@@ -15,7 +14,8 @@
 
 #include "aramis/model/config_error.hpp"
 #include "aramis/storage/session_import.hpp"
-#include "panels/box_plot_widget.hpp"
+#include "aramis/study/force_progression.hpp"
+#include "panels/study_figures.hpp"
 
 namespace aramis::gui {
 
@@ -43,6 +43,12 @@ StudyPanel::StudyPanel(const PanelContext& context, PrepareConsole prepare, QWid
 
 void StudyPanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
+  buildForm(layout);
+  buildRun(layout);
+  buildFigures(layout);
+}
+
+void StudyPanel::buildForm(QVBoxLayout* layout) {
   auto* form = new QFormLayout;
   auto* file_row = new QHBoxLayout;
   study_edit_ = new QLineEdit;
@@ -69,6 +75,9 @@ void StudyPanel::buildUi() {
   seed_row->addWidget(draw, 1);
   form->addRow(tr("Seed"), seed_row);
   layout->addLayout(form);
+}
+
+void StudyPanel::buildRun(QVBoxLayout* layout) {
   table_ = new QTableWidget(0, 6);
   table_->setObjectName("schedule");
   table_->setHorizontalHeaderLabels({tr("Run"), tr("Subject"), tr("Task"), tr("Condition"), tr("Rep."), tr("Session")});
@@ -91,27 +100,23 @@ void StudyPanel::buildUi() {
   buttons->addWidget(prepare_button_, 1);
   buttons->addWidget(skip);
   layout->addLayout(buttons);
-  auto* measures_row = new QHBoxLayout;
+}
+
+void StudyPanel::buildFigures(QVBoxLayout* layout) {
   auto* load = new QPushButton(tr("Measures..."));
   connect(load, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Measures"), {}, tr("Measures (*.csv)"));
     if (!f.isEmpty()) guarded(this, tr("Measures"), [this, f] { loadMeasures(f.toStdString()); });
   });
-  measure_box_ = new QComboBox;
-  measure_box_->setObjectName("measure");
-  connect(measure_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
-    if (i >= 0) showMeasure(static_cast<std::size_t>(i));
-  });
-  measures_row->addWidget(load);
-  measures_row->addWidget(measure_box_, 1);
-  layout->addLayout(measures_row);
-  box_plot_ = new BoxPlotWidget;
-  layout->addWidget(box_plot_, 1);
+  layout->addWidget(load, 0, Qt::AlignLeft);
+  figures_ = new StudyFigures;
+  layout->addWidget(figures_, 2);
 }
 
 void StudyPanel::loadStudy(const std::filesystem::path& file, std::uint64_t seed) {
   study::StudyDesign design = study::loadStudy(file);
   runs_ = study::schedule(design, seed);
+  figures_->setGroups(design.groups);
   design_ = std::move(design);
   seed_ = seed;
   study_edit_->setText(q(file.string()));
@@ -211,18 +216,10 @@ void StudyPanel::advance() {
 void StudyPanel::loadMeasures(const std::filesystem::path& file) { setMeasures(study::readMeasuresCsv(file)); }
 
 void StudyPanel::setMeasures(study::MeasureTable table) {
-  measures_ = std::move(table);
-  measure_box_->clear();
-  for (const study::Measure& m : measures_.measures) measure_box_->addItem(q(m.name));
-  if (measures_.measures.empty()) box_plot_->clear();
+  std::vector<study::ForceProgression> forces = study::forceProgressions(context_.store, table);
+  figures_->setTable(std::move(table), std::move(forces));
 }
 
-void StudyPanel::showMeasure(std::size_t index) {
-  if (index >= measures_.measures.size()) return;
-  const study::Measure& m = measures_.measures[index];
-  std::vector<QString> conditions;
-  for (const std::string& c : measures_.conditions) conditions.push_back(q(c));
-  box_plot_->setMeasure(q(m.name), conditions, m.values);
-}
+BoxPlotWidget* StudyPanel::boxPlot() const { return figures_->boxPlot(); }
 
 }  // namespace aramis::gui

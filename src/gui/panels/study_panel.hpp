@@ -6,7 +6,8 @@
 // has stored it, it is also stored as a recorded session tagged with the run (study, seed, run, subject, task,
 // condition, repetition) as `aramis-cli teleop --study --db` tags it, so that `aramis-cli study measures` measures
 // it; the run is marked done and the next run becomes current. A MEASURES.csv (from
-// `aramis-cli study measures`) is shown as a box plot per measure by condition.
+// `aramis-cli study measures`) is shown in StudyFigures: a box plot per measure by condition, the force
+// progression of the table's recorded runs in the store and the completion times per group of the study file.
 #include <QWidget>
 #include <filesystem>
 #include <functional>
@@ -19,16 +20,17 @@
 #include "aramis/teleop/program.hpp"
 #include "panels/panel_context.hpp"
 
-class QComboBox;
 class QLabel;
 class QLineEdit;
 class QPushButton;
 class QSpinBox;
 class QTableWidget;
+class QVBoxLayout;
 
 namespace aramis::gui {
 
 class BoxPlotWidget;
+class StudyFigures;
 
 // Hands a run to the master console: the program, the data-set name, and what to do once it is stored.
 using PrepareConsole = std::function<void(const teleop::Program&, const std::string& data_set, RunStored)>;
@@ -49,9 +51,10 @@ class StudyPanel : public QWidget {
   std::optional<storage::Id> sessionOf(std::size_t i) const { return sessions_[i]; }
 
   void loadMeasures(const std::filesystem::path& file);  // MEASURES.csv; ConfigError naming file and line
+  // The figures of `table`, its force progressions from the panel's store (study::forceProgressions).
   void setMeasures(study::MeasureTable table);
-  void showMeasure(std::size_t index);
-  BoxPlotWidget* boxPlot() const { return box_plot_; }
+  StudyFigures* figures() const { return figures_; }
+  BoxPlotWidget* boxPlot() const;
 
  private:
   void buildUi();
@@ -59,6 +62,9 @@ class StudyPanel : public QWidget {
   void markStored(std::size_t run, storage::Id session);
   void advance();
   void showCurrent();
+  void buildForm(QVBoxLayout* layout);
+  void buildRun(QVBoxLayout* layout);
+  void buildFigures(QVBoxLayout* layout);
 
   PanelContext context_;
   PrepareConsole prepare_;
@@ -68,15 +74,13 @@ class StudyPanel : public QWidget {
   std::vector<std::optional<storage::Id>> sessions_;
   std::vector<bool> skipped_;
   std::optional<std::size_t> current_;
-  study::MeasureTable measures_;
 
   QLineEdit* study_edit_ = nullptr;
   QSpinBox* seed_box_ = nullptr;
   QTableWidget* table_ = nullptr;
   QLabel* current_label_ = nullptr;
   QPushButton* prepare_button_ = nullptr;
-  QComboBox* measure_box_ = nullptr;
-  BoxPlotWidget* box_plot_ = nullptr;
+  StudyFigures* figures_ = nullptr;
 };
 
 }  // namespace aramis::gui

@@ -8,7 +8,7 @@ target_include_directories(aramis_gui_panels_tests PRIVATE ${PROJECT_SOURCE_DIR}
 set_target_properties(aramis_gui_panels_tests PROPERTIES AUTOMOC ON)
 aramis_warnings(aramis_gui_panels_tests)
 foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert learnFromTable learnTimeline timelinePrepareRefused timelineCrowded learnCancel
-             taskByDragAndDrop taskRoundTrip onlineRun studyRun onlineActivityKeys forceProgressionChart)
+             taskByDragAndDrop taskRoundTrip onlineRun studyRun studyFigures onlineActivityKeys forceProgressionChart)
   add_test(NAME gui_panels_${test} COMMAND aramis_gui_panels_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(gui_panels_${test} PROPERTIES LABELS "gui" TIMEOUT 180

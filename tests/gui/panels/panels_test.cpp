@@ -36,15 +36,19 @@
 #include "aramis/model/config_error.hpp"
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/learner.hpp"
+#include "aramis/study/force_progression.hpp"
+#include "aramis/study/group_plot.hpp"
 #include "aramis/study/run_measures.hpp"
 #include "background_task.hpp"
 #include "panels/box_plot_widget.hpp"
 #include "panels/decomposition_timeline.hpp"
 #include "panels/force_progression_chart.hpp"
+#include "panels/group_box_chart.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
 #include "panels/plot_widget.hpp"
+#include "panels/study_figures.hpp"
 #include "panels/study_panel.hpp"
 #include "panels/task_editor.hpp"
 #include "trajectory/plan_support.hpp"
@@ -304,18 +308,21 @@ QStringList visibleLegend(QtCharts::QChart& chart) {
   return labels;
 }
 
-// Three conditions' force curves over normalized time, each band a different width.
-std::vector<gui::ForceCurve> forceCurves() {
-  std::vector<gui::ForceCurve> curves;
+// Three conditions' force progressions of one task and track over normalized time, each band a different width.
+std::vector<study::ForceProgression> threeProgressions() {
+  std::vector<study::ForceProgression> curves;
   for (int c = 0; c < 3; ++c) {
-    gui::ForceCurve k;
+    study::ForceProgression k;
+    k.task = "knot";
     k.condition = std::vector<std::string>{"none", "x1", "x2"}[static_cast<std::size_t>(c)];
+    k.track = 1;
+    k.runs = 5;
     for (int i = 0; i <= 20; ++i) {
-      const double t = i / 20.0, mean = 0.5 + (c + 1) * std::sin(std::acos(-1.0) * t);
-      k.t.push_back(t);
+      const double u = i / 20.0, mean = 0.5 + (c + 1) * std::sin(std::acos(-1.0) * u);
+      k.u.push_back(u);
       k.mean.push_back(mean);
-      k.low.push_back(mean - 0.3);
-      k.high.push_back(mean + 0.2 * (c + 1));
+      k.min.push_back(mean - 0.3);
+      k.max.push_back(mean + 0.2 * (c + 1));
     }
     curves.push_back(k);
   }
@@ -358,6 +365,9 @@ void checkActivityMeasures(const std::vector<std::pair<std::string, double>>& me
   QCOMPARE(by_name.count("activity_count_c1"), std::size_t{0});
 }
 
+// Where `w` lies within `panel`.
+QRect geometryIn(QWidget& panel, QWidget& w) { return {w.mapTo(&panel, QPoint(0, 0)), w.size()}; }
+
 // panel_study.png is worth looking at and shows the schedule, the current run and the box plot with the boxes'
 // colours.
 void checkStudyScreenshot(gui::StudyPanel& study) {
@@ -366,7 +376,7 @@ void checkStudyScreenshot(gui::StudyPanel& study) {
   QVERIFY(study.findChild<QTableWidget*>("schedule")->isVisible());
   QVERIFY(!study.findChild<QLabel*>("current_run")->text().isEmpty());
   for (std::size_t c = 0; c < 3; ++c)
-    QVERIFY(pixelsOf(shot, study.boxPlot()->geometry(), gui::chartColor(c).lighter(160)) > 100);
+    QVERIFY(pixelsOf(shot, geometryIn(study, *study.boxPlot()), gui::chartColor(c).lighter(160)) > 100);
 }
 
 // Each of three bands, translucent (alpha 60) over the white plot area, is seen in the screenshot.
@@ -379,18 +389,137 @@ void checkBandsShown(const QImage& shot) {
   }
 }
 
-// Curves of unequal length or with t out of order are refused; the chart keeps the curves it had.
-void checkRefusedCurves(gui::ForceProgressionChart& chart, const std::vector<gui::ForceCurve>& curves) {
-  std::vector<gui::ForceCurve> bad = curves;
-  bad[1].low.pop_back();
-  QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+// Curves of unequal length or with u out of order are refused; the chart keeps the curves it had.
+void checkRefusedCurves(gui::ForceProgressionChart& chart, const std::vector<study::ForceProgression>& curves) {
+  std::vector<study::ForceProgression> bad = curves;
+  bad[1].min.pop_back();
+  QVERIFY_EXCEPTION_THROWN(chart.setProgressions("bad", bad), std::invalid_argument);
   bad = curves;
-  std::swap(bad[2].t[3], bad[2].t[4]);
-  QVERIFY_EXCEPTION_THROWN(chart.setCurves("bad", bad), std::invalid_argument);
+  std::swap(bad[2].u[3], bad[2].u[4]);
+  QVERIFY_EXCEPTION_THROWN(chart.setProgressions("bad", bad), std::invalid_argument);
   QCOMPARE(chart.curveCount(), curves.size());
-  checkPoints(chart.meanLine(2), curves[2].t, curves[2].mean);
+  checkPoints(chart.meanLine(2), curves[2].u, curves[2].mean);
 }
 
+// A recorded run of task knot stored directly, its track 1 holding the force (fx, 0, 0) of each piece from its
+// time to the next piece's.
+struct ForcePiece {
+  double t, fx;
+};
+void storeForceRun(storage::Store& store, const nlohmann::json& tags, const std::vector<ForcePiece>& pieces) {
+  storage::SessionInfo info;
+  info.name = "figures run";
+  info.tags_json = tags.dump();
+  const storage::Id id = store.startSession(info);
+  std::vector<storage::SampleRow> rows;
+  for (const ForcePiece& p : pieces) {
+    storage::SampleRow r;
+    r.track = 1;
+    r.seq = static_cast<std::int64_t>(rows.size());
+    r.t = p.t;
+    r.force[0] = p.fx;
+    rows.push_back(r);
+  }
+  store.insertSamples(id, rows.data(), rows.size());
+}
+
+nlohmann::json knotTags(const std::string& subject, const std::string& condition, const std::string& task = "knot") {
+  return {{"study", "figures"}, {"subject", subject}, {"condition", condition}, {"task", task}};
+}
+
+// Under none: s1 2 N throughout, s2 1 N for the first half of its run, then 3 N; under x1: s3 4 N, s4 3 N; under
+// x2: s5 0.5 N, s6 1.5 N. Not the table's: another task, an untagged session.
+void storeFigureRuns(storage::Store& store) {
+  storeForceRun(store, knotTags("s1", "none"), {{10, 2}, {12, 2}, {14, 2}});
+  storeForceRun(store, knotTags("s2", "none"), {{0, 1}, {1, 3}, {2, 3}});
+  storeForceRun(store, knotTags("s3", "x1"), {{0, 4}, {3, 4}});
+  storeForceRun(store, knotTags("s4", "x1"), {{0, 3}, {2, 3}});
+  storeForceRun(store, knotTags("s5", "x2"), {{0, 0.5}, {1, 0.5}});
+  storeForceRun(store, knotTags("s6", "x2"), {{0, 1.5}, {5, 1.5}});
+  storeForceRun(store, knotTags("s1", "none", "stenosis"), {{0, 50}, {1, 50}});
+  storeForceRun(store, nlohmann::json::object(), {{0, 50}, {1, 50}});
+}
+
+// A study of six subjects, task knot, conditions none, x1, x2, with `groups` (a JSON member) or without.
+std::filesystem::path figuresStudy(const std::string& name, const std::string& groups) {
+  const auto file = temp(name);
+  std::ofstream(file) << R"({"schema": "aramis.study/1", "name": "figures", "tasks": ["knot"],
+    "subjects": {"count": 6, "prefix": "s"}, "conditions": [{"name": "none"}, {"name": "x1"}, {"name": "x2"}])"
+                      << groups << "}";
+  return file;
+}
+
+// knot.completion_time_s of s1 .. s6 under none, x1, x2, and a measure that is not a completion time.
+study::MeasureTable figuresTable() {
+  study::MeasureTable t;
+  t.conditions = {"none", "x1", "x2"};
+  const std::vector<std::string> subjects{"s1", "s2", "s3", "s4", "s5", "s6"};
+  t.measures.push_back({"knot.completion_time_s",
+                        subjects,
+                        {{30, 20, 18}, {12, 10, 9}, {34, 25, 21}, {14, 11, 8}, {40, 28, 19}, {11, 9, 10}}});
+  t.measures.push_back(
+      {"knot.peak_force_n_t1", subjects, {{2, 3, 4}, {1, 2, 3}, {2, 2, 2}, {3, 3, 3}, {1, 1, 1}, {2, 4, 6}}});
+  return t;
+}
+
+// The force chart draws study::forceProgressions of the same store and table, curve for curve and point for
+// point; the hand-worked values of condition none (s1 2 N; s2 1 N, then 3 N): 1.5 N before half time, 2.5 N after.
+void checkForceFigure(gui::StudyFigures& figures, storage::Store& store, const study::MeasureTable& table) {
+  const std::vector<study::ForceProgression> p = study::forceProgressions(store, table);
+  QCOMPARE(p.size(), std::size_t{3});
+  QCOMPARE(figures.tasks(), std::vector<std::string>{"knot"});
+  gui::ForceProgressionChart& chart = *figures.forceChart();
+  QCOMPARE(chart.curveCount(), p.size());
+  for (std::size_t c = 0; c < p.size(); ++c) {
+    checkPoints(chart.meanLine(c), p[c].u, p[c].mean);
+    checkPoints(chart.band(c)->upperSeries(), p[c].u, p[c].max);
+    checkPoints(chart.band(c)->lowerSeries(), p[c].u, p[c].min);
+    QCOMPARE(chart.meanLine(c)->name(), QString::fromStdString(p[c].condition));
+  }
+  const QVector<QPointF> none = chart.meanLine(0)->pointsVector();
+  QCOMPARE(none.front().y(), 1.5);
+  QCOMPARE(none.back().y(), 2.5);
+  QCOMPARE(chart.band(0)->upperSeries()->pointsVector().back().y(), 3.0);
+  QTRY_COMPARE(visibleLegend(*chart.chart()), (QStringList{"none", "x1", "x2"}));
+}
+
+// The group chart's boxes are the study layer's: study::groupCells of the completion time and the study's groups,
+// study::boxStats of each; a series per group named in the legend.
+void checkGroupFigure(gui::GroupBoxChart& chart, const study::MeasureTable& table, const study::StudyDesign& design) {
+  const std::vector<study::GroupCell> cells = study::groupCells({&table.measures[0], table.conditions, design.groups});
+  QCOMPARE(chart.groupCount(), std::size_t{2});
+  QCOMPARE(chart.cells().size(), cells.size());
+  for (std::size_t g = 0; g < 2; ++g) {
+    QtCharts::QBoxPlotSeries* series = chart.groupSeries(g);
+    QCOMPARE(series->name(), QString::fromStdString(design.groups[g].name));
+    QCOMPARE(series->count(), 3);
+    for (std::size_t j = 0; j < 3; ++j) {
+      const study::BoxStats b = study::boxStats(cells[g * 3 + j].values);
+      const QtCharts::QBoxSet& set = *series->boxSets()[static_cast<int>(j)];
+      QCOMPARE(set.label(), QString::fromStdString(table.conditions[j]));
+      const double expected[] = {b.whisker_lo, b.q1, b.median, b.q3, b.whisker_hi};
+      for (int k = 0; k < 5; ++k) QCOMPARE(set.at(k), expected[k]);
+    }
+  }
+  QCOMPARE(chart.groupSeries(0)->boxSets()[0]->at(QtCharts::QBoxSet::Median), 34.0);  // novice none: 30, 34, 40
+  QCOMPARE(chart.groupSeries(1)->boxSets()[2]->at(QtCharts::QBoxSet::Median), 9.0);   // expert x2: 9, 8, 10
+  QTRY_COMPARE(visibleLegend(*chart.chart()), (QStringList{"novice", "expert"}));
+}
+
+// Each tab of the figures in a screenshot worth looking at (panel_study_TAB.png), its chart's colours in it.
+void checkFigureScreenshots(gui::StudyPanel& study) {
+  gui::StudyFigures& figures = *study.figures();
+  figures.setCurrentIndex(0);
+  checkedScreenshot(study, "study_boxes");
+  figures.setCurrentIndex(1);
+  checkedScreenshot(study, "study_forces");
+  checkBandsShown(QImage("panel_study_forces.png"));
+  figures.setCurrentIndex(2);
+  checkedScreenshot(study, "study_groups");
+  const QImage shot("panel_study_groups.png");
+  for (std::size_t g = 0; g < 2; ++g)
+    QVERIFY(pixelsOf(shot, geometryIn(study, *figures.groupChart()), gui::chartColor(g).lighter(160)) > 100);
+}
 }  // namespace
 
 class PanelsTest : public QObject {
@@ -1011,6 +1140,38 @@ class PanelsTest : public QObject {
     std::filesystem::remove(script);
     std::filesystem::remove(csv);
   }
+  // The study panel's figures of a measures table (docs/study.md "The study panel"): the force progression of
+  // the table's runs in the panel's store and the completion times per group of the study file are the study
+  // layer's numbers (the same as `aramis-cli study report`'s); without groups in the study file the tab says so.
+  // Screenshots: panel_study_boxes.png, panel_study_forces.png, panel_study_groups.png.
+  void studyFigures() {
+    Fixture f;
+    storeFigureRuns(*f.store);
+    gui::StudyPanel study(f.context(), {});
+    study.resize(640, 820);
+    study.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&study));
+    const auto grouped =
+        figuresStudy("grouped.json", R"(, "groups": {"novice": ["s1", "s3", "s5"], "expert": ["s2", "s4", "s6"]})");
+    const auto ungrouped = figuresStudy("ungrouped.json", "");
+    study.loadStudy(grouped, 1);
+    const study::MeasureTable table = figuresTable();
+    study.setMeasures(table);
+    gui::StudyFigures& figures = *study.figures();
+    QCOMPARE(figures.count(), 3);
+    QCOMPARE(figures.completionTimes(), std::vector<std::size_t>{0});
+    checkForceFigure(figures, *f.store, table);
+    checkGroupFigure(*figures.groupChart(), table, study::loadStudy(grouped));
+    checkFigureScreenshots(study);
+    study.loadStudy(ungrouped, 1);
+    QCOMPARE(figures.groupChart()->groupCount(), std::size_t{0});
+    QVERIFY2(figures.groupChart()->chart()->title().contains("no groups"),
+             qPrintable(figures.groupChart()->chart()->title()));
+    study.loadStudy(grouped, 1);
+    QCOMPARE(figures.groupChart()->groupCount(), std::size_t{2});
+    std::filesystem::remove(grouped);
+    std::filesystem::remove(ungrouped);
+  }
   // The activity keys of the online panel: a digit chooses the activity of that code (before and during a
   // session), a digit the program has no activity for changes nothing, a text field keeps its digits; the run
   // keeps each change at the sample it applies to.
@@ -1059,13 +1220,13 @@ class PanelsTest : public QObject {
     chart.resize(480, 320);
     chart.show();
     QVERIFY(QTest::qWaitForWindowExposed(&chart));
-    const std::vector<gui::ForceCurve> curves = forceCurves();
-    chart.setCurves("grasp force", curves);
+    const std::vector<study::ForceProgression> curves = threeProgressions();
+    chart.setProgressions("grasp force", curves);
     QCOMPARE(chart.curveCount(), std::size_t{3});
     for (std::size_t c = 0; c < 3; ++c) {
-      checkPoints(chart.meanLine(c), curves[c].t, curves[c].mean);
-      checkPoints(chart.band(c)->upperSeries(), curves[c].t, curves[c].high);
-      checkPoints(chart.band(c)->lowerSeries(), curves[c].t, curves[c].low);
+      checkPoints(chart.meanLine(c), curves[c].u, curves[c].mean);
+      checkPoints(chart.band(c)->upperSeries(), curves[c].u, curves[c].max);
+      checkPoints(chart.band(c)->lowerSeries(), curves[c].u, curves[c].min);
       QCOMPARE(chart.meanLine(c)->name(), QString::fromStdString(curves[c].condition));
       QCOMPARE(chart.meanLine(c)->pen().color(), gui::chartColor(c));
     }
