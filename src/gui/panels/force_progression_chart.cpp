@@ -30,8 +30,7 @@ std::pair<double, double> forceExtent(const std::vector<study::ForceProgression>
   return chartValueRange(values);
 }
 
-// Where `value` first appears among the values `of` gives the progressions: a curve's colour (condition) or dash
-// (track).
+// Where progression i's `of` (its condition or track) first appears among the progressions': its colour or dash.
 template <class Of>
 std::size_t rankOf(const std::vector<study::ForceProgression>& progressions, std::size_t i, Of of) {
   std::vector<decltype(of(progressions[i]))> seen;
@@ -42,6 +41,7 @@ std::size_t rankOf(const std::vector<study::ForceProgression>& progressions, std
 
 std::size_t trackCount(const std::vector<study::ForceProgression>& progressions) {
   std::vector<int> tracks;
+  tracks.reserve(progressions.size());
   for (const study::ForceProgression& p : progressions) tracks.push_back(p.track);
   std::sort(tracks.begin(), tracks.end());
   return static_cast<std::size_t>(std::unique(tracks.begin(), tracks.end()) - tracks.begin());

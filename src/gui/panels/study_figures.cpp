@@ -19,7 +19,7 @@ QString figureText(const std::string& s) { return QString::fromStdString(s); }
 
 QString taskLabel(const std::string& task) { return task.empty() ? QObject::tr("(no task)") : figureText(task); }
 
-// `choice`'s index, given to `show` whenever the user picks another.
+// A combo box named `name` that hands the index the user picks to `show`.
 template <class Show>
 QComboBox* choiceBox(QWidget* owner, const char* name, Show show) {
   auto* box = new QComboBox;
