@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -12,7 +13,7 @@ namespace aramis::skill {
 
 namespace {
 
-constexpr double kRowH = 22.0, kTop = 40.0, kBarX = 170.0, kBarW = 220.0, kDurX = 560.0, kDurW = 260.0;
+constexpr double kRowH = 22.0, kTop = 50.0, kBarX = 170.0, kBarW = 220.0, kDurX = 560.0, kDurW = 260.0;
 
 std::string num(double a) {
   char b[64];
@@ -22,7 +23,7 @@ std::string num(double a) {
 
 std::string num2(double a) {
   char b[64];
-  std::snprintf(b, sizeof b, "%.2f", a);
+  std::snprintf(b, sizeof b, "%.3f", a);
   return b;
 }
 
@@ -100,17 +101,39 @@ std::string durationPanel(const Evaluation& e) {
   return out;
 }
 
+// Per sync tasklet, the held-out RMS of the affine map and of the network (thesis fig. 6.2, 6.3), as two bars.
+std::string syncPanel(const Evaluation& e, double top) {
+  double hi = 1e-9;
+  for (const SyncError& s : e.sync) hi = std::max({hi, s.affine_rms_mm, s.network_rms_mm});
+  std::string out = text(kBarX, top, "sync mapping, held-out RMS (mm): affine (blue) against network (red)");
+  for (std::size_t i = 0; i < e.sync.size(); ++i) {
+    const SyncError& s = e.sync[i];
+    const double y = top + 8 + static_cast<double>(i) * kRowH * 2;
+    out += "<g class=\"sync\">" + text(kBarX - 6, y + 18, s.id, "end");
+    out += rect(kBarX, y + 3, kBarW * s.affine_rms_mm / hi, kRowH - 6, "#4477aa") +
+           text(kBarX + kBarW * s.affine_rms_mm / hi + 6, y + 14, num2(s.affine_rms_mm));
+    out += rect(kBarX, y + kRowH + 3, kBarW * s.network_rms_mm / hi, kRowH - 6, "#cc6677") +
+           text(kBarX + kBarW * s.network_rms_mm / hi + 6, y + kRowH + 14, num2(s.network_rms_mm)) + "</g>\n";
+  }
+  return out;
+}
+
 }  // namespace
 
 std::string evaluationSvg(const Evaluation& e) {
   const std::vector<Bar> bs = bars(e);
-  const double h = kTop + kRowH * static_cast<double>(std::max<std::size_t>(bs.size(), 12)) + 20;
+  std::set<std::string> tasklets;
+  for (const PlacementOutcome& o : e.outcomes)
+    for (const TaskletDuration& d : o.tasklets) tasklets.insert(d.id);
+  const double rows = static_cast<double>(std::max(bs.size(), tasklets.size()));
+  const double sync_top = kTop + kRowH * rows + 24;
+  const double h = sync_top + 16 + 2 * kRowH * static_cast<double>(e.sync.size()) + 12;
   std::string out = "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"900\" height=\"" + num(h) +
                     "\" font-family=\"sans-serif\" font-size=\"11\">\n" + rect(0, 0, 900, h, "#ffffff");
   out += text(10, 16,
               "Skill evaluation: " + std::to_string(e.successes()) + " of " + std::to_string(e.outcomes.size()) +
                   " placements succeed, " + std::to_string(e.refusals()) + " refused");
-  return out + barPanel(bs) + durationPanel(e) + "</svg>\n";
+  return out + barPanel(bs) + durationPanel(e) + syncPanel(e, sync_top) + "</svg>\n";
 }
 
 }  // namespace aramis::skill

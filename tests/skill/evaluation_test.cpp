@@ -357,7 +357,17 @@ TEST_F(SkillEvaluateCli, EvaluateWritesEveryPlacementAndItsScenesReproduce) {
   int rows = -1;
   while (std::getline(csv, line)) ++rows;
   EXPECT_EQ(rows, 4);
-  EXPECT_NE(fileText(path("ev/evaluation.svg")).find("<svg"), std::string::npos);
+  // The figure: a bar per criterion plus the overall one, a range per tasklet, two bars per sync tasklet.
+  const std::string svg = fileText(path("ev/evaluation.svg"));
+  auto groups = [&svg](const std::string& cls) {
+    std::size_t n = 0;
+    for (std::size_t at = svg.find(cls); at != std::string::npos; at = svg.find(cls, at + 1)) ++n;
+    return n;
+  };
+  EXPECT_EQ(groups("class=\"criterion\""), full.at("criteria").size() + 1);
+  EXPECT_EQ(groups("class=\"duration\""), full.at("durations").size());
+  EXPECT_EQ(groups("class=\"sync\""), full.at("sync").size());
+  EXPECT_GE(full.at("sync").size(), 1U);
   EXPECT_EQ(fileText(path("ev/evaluation.png")).substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8));
   // `skill place` draws the same sequence: its placement 3 is evaluate's.
   const auto p =
