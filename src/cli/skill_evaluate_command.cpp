@@ -35,8 +35,17 @@ skill::PlacementObstacles obstaclesOf(const Args& args, const std::string& fallb
   throw UsageError("--obstacles must be none, alternate or all, got '" + v + "'");
 }
 
+skill::PlacementBase baseOf(const Args& args) {
+  const std::string v = args.get("base").value_or("auto");
+  if (v == "auto") return skill::PlacementBase::kAuto;
+  if (v == "situs") return skill::PlacementBase::kSitus;
+  if (v == "demonstration") return skill::PlacementBase::kDemonstration;
+  throw UsageError("--base must be auto, situs or demonstration, got '" + v + "'");
+}
+
 skill::PlacementOptions placementOptions(const Args& args, double tilt, double shift, const std::string& obstacles) {
   skill::PlacementOptions o;
+  o.base = baseOf(args);
   o.tilt_max_deg = args.numberIn("tilt-deg", tilt, 0.0, 90.0);
   o.shift_max_mm = args.numberIn("shift-mm", shift, 0.0, 200.0);
   o.obstacles = obstaclesOf(args, obstacles);
@@ -160,6 +169,7 @@ int skillPlace(const Args& args) {
   summary["tilt_deg"] = placement.tilt_deg;
   summary["shift_mm"] = placement.shift_mm.norm();
   summary["obstacles"] = placement.scene.obstacles.size();
+  summary["base"] = placement.from_demonstration ? "demonstration" : "situs";
   summary["out"] = args.require("out");
   printJson(summary);
   return kExitOk;

@@ -105,6 +105,25 @@ bool TrocarKinematics::solveBranch(const Transform& tip, double sign, TrocarSolu
   return true;
 }
 
+namespace {
+
+// The shaft roll turned by whole turns to the one nearest `hint` within the limits: the same pose, reached by
+// turning on instead of spinning back through 360 degrees where the roll passes +-180 (the EndoWrist rolls
+// +-270 deg). Unchanged where no turn lies within the limits.
+double rollNear(double roll, double hint, const JointLimits& limits) {
+  double best = roll;
+  bool found = limits.contains(roll);
+  for (int k = -2; k <= 2; ++k) {
+    const double r = roll + 2.0 * kPi * k;
+    if (!limits.contains(r) || (found && std::abs(r - hint) >= std::abs(best - hint))) continue;
+    best = r;
+    found = true;
+  }
+  return best;
+}
+
+}  // namespace
+
 TrocarSolution TrocarKinematics::solve(const Transform& basis_T_tip, const InstrumentJoints& hint) const {
   TrocarSolution best;
   const Matrix3& r = basis_T_tip.linear();
@@ -119,6 +138,7 @@ TrocarSolution TrocarKinematics::solve(const Transform& basis_T_tip, const Instr
     if (!geometry_.has_wrist && sign < 0.0) break;  // one solution without a wrist
     TrocarSolution s;
     if (!solveBranch(basis_T_tip, sign, s)) continue;
+    if (std::isfinite(hint.roll_rad)) s.joints.roll_rad = rollNear(s.joints.roll_rad, hint.roll_rad, geometry_.roll);
     s.status = classify(s);
     const double cost =
         std::abs(wrapAngle(s.joints.yaw_rad - hint.yaw_rad)) + std::abs(wrapAngle(s.joints.pitch_rad - hint.pitch_rad));

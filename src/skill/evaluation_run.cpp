@@ -88,6 +88,7 @@ nlohmann::ordered_json outcomeJson(const PlacementOutcome& o) {
   j["shift_mm"] = {p.shift_mm.x(), p.shift_mm.y(), p.shift_mm.z()};
   j["obstacles"] = p.scene.obstacles.size();
   j["draws"] = p.draws;
+  j["base"] = p.from_demonstration ? "demonstration" : "situs";
   j["instantiated"] = o.instantiated;
   j["success"] = o.success;
   if (!o.instantiated) j["reason"] = o.reason;

@@ -120,6 +120,22 @@ nlohmann::ordered_json obstacleJson(const SceneObstacle& o) {
   return j;
 }
 
+// Whether the set-up's arms reach every track's first recorded pose (the demonstration was made on it); a
+// programmed track's with its jaws along the port, as it is placed.
+bool recordedStartsReachable(const Task& task, const io::Recording& demo, const SetUp& setup) {
+  for (const auto& [id, samples] : demo.tracks) {
+    const Track* track = nullptr;
+    for (const Track& t : setup.tracks)
+      if (t.id == id) track = &t;
+    if (!track || samples.empty()) return false;
+    const TrackDef* def = task.track(id);
+    const Vec p = samples.front().position;
+    const Quat q = def && def->learned ? samples.front().orientation : alongPort(track->port_mm, p);
+    if (!track->kinematics().solve(poseOf(p, q), {track->home, {}}).ok) return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohmann::json& knowledge,
@@ -146,6 +162,8 @@ TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohman
     if (!(def && def->learned)) out.along_port.push_back(id);
   }
   out.centre = middleOf(learnedPoints(knowledge));
+  out.recorded_basis_T_task = pr.basis_T_task;
+  out.recorded_reachable = recordedStartsReachable(task, demo, setup);
   return out;
 }
 
@@ -202,17 +220,18 @@ double uniform(std::mt19937_64& rng, double lo, double hi) {
 Placement PlacementDrawer::next() {
   Placement p;
   p.index = index_++;
-  const Eigen::Isometry3d situs = situsPlacement(setup_, start_.centre);
+  const Eigen::Isometry3d from = base(p.from_demonstration);
+  const Vec pivot = from * start_.centre;
   for (p.draws = 1; p.draws <= options_.max_draws; ++p.draws) {
     p.tilt_axis = unitVector(rng_);
     p.tilt_deg = uniform(rng_, 0.0, options_.tilt_max_deg);
     p.shift_mm = unitVector(rng_) * uniform(rng_, 0.0, options_.shift_max_mm);
     Eigen::Isometry3d move = Eigen::Isometry3d::Identity();
-    move.translate(setup_.situs_center_mm + p.shift_mm);
+    move.translate(pivot + p.shift_mm);
     move.rotate(Eigen::AngleAxisd(p.tilt_deg * kPi / 180.0, p.tilt_axis));
-    move.translate(-setup_.situs_center_mm);
+    move.translate(-pivot);
     // The frame apply rebuilds from the moved tips (its y follows basis up again): the scene is the start in it.
-    const Eigen::Isometry3d moved = move * situs;
+    const Eigen::Isometry3d moved = move * from;
     p.basis_T_task = taskFrame(moved.translation(), moved * Vec::UnitX());
     p.scene = sceneAt(start_, setup_, p.basis_T_task);
     if (!reachable(p.scene)) continue;
@@ -222,6 +241,12 @@ Placement PlacementDrawer::next() {
   }
   throw std::runtime_error("placement " + std::to_string(p.index) + ": no reachable start in " +
                            std::to_string(options_.max_draws) + " draws");
+}
+
+Eigen::Isometry3d PlacementDrawer::base(bool& from_demonstration) const {
+  from_demonstration = options_.base == PlacementBase::kDemonstration ||
+                       (options_.base == PlacementBase::kAuto && start_.recorded_reachable);
+  return from_demonstration ? start_.recorded_basis_T_task : situsPlacement(setup_, start_.centre);
 }
 
 bool PlacementDrawer::reachable(const Scene& scene) const {

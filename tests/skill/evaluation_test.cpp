@@ -150,8 +150,10 @@ TEST_F(SkillPlacement, WhereTheDemonstrationWasRecordedDoesNotMatter) {
   for (const char* sub : {"still", "moved"}) fs::create_directories(*dir_ / sub);
   const Learned l = learnDefault(*dir_ / "still", still);
   const Learned m = learnDefault(*dir_ / "moved", moved);
-  PlacementDrawer a = drawerOf(l, PlacementOptions{}, 3);
-  PlacementDrawer b = drawerOf(m, PlacementOptions{}, 3);
+  PlacementOptions situs;
+  situs.base = PlacementBase::kSitus;
+  PlacementDrawer a = drawerOf(l, situs, 3);
+  PlacementDrawer b = drawerOf(m, situs, 3);
   for (int i = 0; i < 4; ++i) {
     const Placement p = a.next(), q = b.next();
     for (const auto& [id, t] : p.scene.tracks) {
@@ -163,6 +165,32 @@ TEST_F(SkillPlacement, WhereTheDemonstrationWasRecordedDoesNotMatter) {
       EXPECT_LT((p.scene.obstacles[k].center_mm - q.scene.obstacles[k].center_mm).norm(), 1e-6);
     }
   }
+}
+
+TEST_F(SkillPlacement, ADemonstrationMadeOnTheSetUpIsPlacedFromWhereItLay) {
+  // Recorded in the set-up (the acceptance run's placement): its starts are reachable, so placements move it from
+  // where it lay; synth-demo's default frame (120 mm above the basis origin) is not, so those start at the situs.
+  SynthOptions o = demoOptions(100, reachablePlacement(aramis::SetUp::loadNamed("default")));
+  const fs::path sub = *dir_ / "recorded";
+  fs::create_directories(sub);
+  const Learned recorded = learnDefault(sub, o);
+  PlacementOptions still;
+  still.tilt_max_deg = 0.0;
+  still.shift_max_mm = 0.0;
+  still.obstacles = PlacementObstacles::kNone;
+  const Placement p = drawerOf(recorded, still, 1).next();
+  EXPECT_TRUE(p.from_demonstration);
+  const PrepareResult pr = prepare(recorded.task, recorded.demo);
+  for (int id : {1, 2}) {
+    const Signal& s = pr.prepared.signals.at(id);
+    EXPECT_LT((p.scene.track(id).basis_T_tip.translation() - s.positionAt(pr.prepared.spans.at(id).t0)).norm(), 1e-9);
+  }
+  EXPECT_FALSE(drawerOf(*learned_, still, 1).next().from_demonstration);
+  still.base = PlacementBase::kSitus;
+  EXPECT_FALSE(drawerOf(recorded, still, 1).next().from_demonstration);
+  still.base = PlacementBase::kDemonstration;  // where no arm reaches: no placement
+  PlacementDrawer out_of_reach = drawerOf(*learned_, still, 1);
+  EXPECT_THROW(out_of_reach.next(), std::runtime_error);
 }
 
 TEST_F(SkillPlacement, OptionsOutOfRangeAndAnUnpreparedDemonstrationAreRefused) {
@@ -380,8 +408,8 @@ TEST_F(SkillEvaluateCli, EvaluateWritesEveryPlacementAndItsScenesReproduce) {
 
 TEST_F(SkillEvaluateCli, BadArgumentsAreExit2AndWriteNothing) {
   const std::string base = "skill evaluate --task knot-tying --db " + db() + " --out " + path("bad") + " ";
-  for (const char* extra :
-       {"--obstacles some", "--placements 0", "--tilt-deg 91", "--shift-mm -1", "--seed x", "--backend vulkan"}) {
+  for (const char* extra : {"--obstacles some", "--base here", "--placements 0", "--tilt-deg 91", "--shift-mm -1",
+                            "--seed x", "--backend vulkan"}) {
     const auto r = runCli(base + extra);
     EXPECT_EQ(r.code, 2) << extra;
     EXPECT_FALSE(fs::exists(path("bad"))) << extra;

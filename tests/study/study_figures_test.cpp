@@ -14,7 +14,6 @@
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numeric>
-#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,15 +41,32 @@ std::uint32_t bigEndian(const std::string& bytes, std::size_t at) {
   return v;
 }
 
-// The number attribute `name` of the first element `tag` (with `cls` as its class when given) of an SVG.
+// The number attribute `name` of the first element `tag` (with `cls` as its class when given) of an SVG. Plain
+// string search: GCC 12's std::regex trips -Wmaybe-uninitialized under the sanitizers' -O1.
 double svgAttribute(const std::string& svg, const std::string& tag, const std::string& cls, const std::string& name) {
-  const std::regex element("<" + tag + (cls.empty() ? "" : " class=\"" + cls + "\"") + "[^>]*>");
-  std::smatch m;
-  if (!std::regex_search(svg, m, element)) return std::nan("");
-  const std::regex attribute(" " + name + "=\"([-0-9.]+)\"");
-  std::smatch a;
-  const std::string e = m.str();
-  return std::regex_search(e, a, attribute) ? std::stod(a[1]) : std::nan("");
+  const std::string open = "<" + tag + (cls.empty() ? std::string() : " class=\"" + cls + "\"");
+  std::size_t at = svg.find(open);
+  while (at != std::string::npos && svg[at + open.size()] != ' ' && svg[at + open.size()] != '>' &&
+         svg[at + open.size()] != '/')
+    at = svg.find(open, at + 1);
+  if (at == std::string::npos) return std::nan("");
+  const std::string e = svg.substr(at, svg.find('>', at) - at);
+  const std::size_t v = e.find(" " + name + "=\"");
+  return v == std::string::npos ? std::nan("") : std::stod(e.substr(v + name.size() + 3));
+}
+
+// The cells of the first table row of `html` that starts with `lead` (cells after it, up to </tr>).
+std::vector<std::string> rowAfter(const std::string& html, const std::string& lead) {
+  std::vector<std::string> cells;
+  std::size_t at = html.find(lead);
+  if (at == std::string::npos) return cells;
+  const std::size_t end = html.find("</tr>", at);
+  for (at += lead.size(); at < end;) {
+    const std::size_t close = html.find("</td>", at);
+    cells.push_back(html.substr(at, close - at));
+    at = close + std::string("</td><td>").size();
+  }
+  return cells;
 }
 
 // A decoded PNG: its ARGB pixels.
@@ -394,11 +410,9 @@ TEST_F(StudyFigures, PageTableAndRefusalsOfStudyAndStore) {
             0)
       << test::cliStderr();
   const std::string html = read(out / "report.html");
-  std::smatch row;
-  ASSERT_TRUE(std::regex_search(html, row,
-                                std::regex("<tr><td>g</td><td>x1</td><td>([^<]*)</td><td>([^<]*)</td>"
-                                           "<td>([^<]*)</td></tr>")))
-      << html;
+  const std::vector<std::string> cells = rowAfter(html, "<tr><td>g</td><td>x1</td><td>");
+  ASSERT_EQ(cells.size(), 3U) << html;
+  const std::vector<std::string> row = {"", cells[0], cells[1], cells[2]};
   const std::vector<double> v = {timeOf(1, 1), timeOf(3, 1)};  // s2, s4 under x1
   EXPECT_EQ(row[1], "2");
   EXPECT_NEAR(std::stod(row[2]), percentile(v, 0.5), 1e-5 * percentile(v, 0.5));  // 6 significant digits

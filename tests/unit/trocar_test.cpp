@@ -163,3 +163,39 @@ TEST(ForceTransform, GaugeForcesKeepMagnitudeAndFollowTheShaft) {
     EXPECT_TRUE((phantom * in_phantom).isApprox(basis, 1e-12));
   }
 }
+
+TEST(Trocar, ShaftRollTurnsOnThroughPlusMinus180InsteadOfSpinningBack) {
+  // The tip turned about its own view axis through 360 deg in 1 deg steps, each solved from the previous joints:
+  // the shaft roll (EndoWrist +-270 deg; here it starts at 90) moves by about 1 deg per step through 180 up to the
+  // end of its range, never by a whole turn before it, and every step still reaches its pose.
+  const InstrumentGeometry g = endowrist();
+  const TrocarKinematics trocar(g, kPort, Excentricity{}, false);
+  const Vector3 tip_p(20.0, 1050.0, 10.0);
+  const Vector3 x = (tip_p - kPort).normalized();
+  Transform tip = Transform::Identity();
+  tip.translation() = tip_p;
+  InstrumentJoints previous{};
+  double travelled = 0.0;
+  for (int deg = 0; deg <= 360; ++deg) {
+    tip.linear().col(0) = x;
+    const Vector3 y = (Eigen::AngleAxisd(deg * kPi / 180.0, x) * x.unitOrthogonal()).normalized();
+    tip.linear().col(1) = y;
+    tip.linear().col(2) = x.cross(y);
+    const TrocarSolution s = trocar.solve(tip, previous);
+    if (!s.ok()) break;  // the roll range ends (+-270 deg)
+    const PoseError e = poseError(trocar.tipPose(s.basis_T_flange, s.joints), tip);
+    ASSERT_LT(e.position_mm, kPositionTolMm) << deg;
+    ASSERT_LT(e.orientation_rad, kAngleTolRad) << deg;
+    if (deg > 0) {
+      const double step = std::abs(s.joints.roll_rad - previous.roll_rad);
+      // Past the end of the range the same pose takes the other turn: that is the one jump allowed.
+      if (step > 2.0 * kPi / 180.0 && std::abs(previous.roll_rad) > g.roll.max_rad - 2.0 * kPi / 180.0) break;
+      ASSERT_LT(step, 2.0 * kPi / 180.0) << "at " << deg << " deg: " << previous.roll_rad << " -> "
+                                         << s.joints.roll_rad;
+      travelled += step;
+    }
+    previous = s.joints;
+  }
+  EXPECT_GT(travelled, 179.0 * kPi / 180.0);  // from 90 deg to the end of the range, past 180 on the way
+  EXPECT_LE(std::abs(previous.roll_rad), g.roll.max_rad + 1e-12);
+}
