@@ -195,7 +195,9 @@ stage_asan_build() {
 # they run once, in the main build, and the sanitizer stages leave them out to keep the suite within its time budget.
 stage_asan_ctest() {
   # The source checks (label "checks") do not depend on the configuration and already ran in the main build.
+  # tools/lsan.supp: third-party caches kept for the process's life (fontconfig), not leaks of ours.
   ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
+    LSAN_OPTIONS="suppressions=$ROOT/tools/lsan.supp:print_suppressions=0" \
     ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$|^slow$' 2>&1 |
     tee "$ASAN_BUILD_DIR/ctest.log"
 }
