@@ -93,11 +93,7 @@ skill::Placement drawn(skill::PlacementDrawer& d, int index) {
 skill::CriteriaLimits limitsOf(const skill::Instantiator& inst, const SetUp& setup) {
   skill::CriteriaLimits l;
   l.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(inst.settings().planning).tip_speed_max_mm_s;
-  l.max_gap_s = inst.settings().cycle_s;
-  if (l.max_gap_s > 0.0) return l;
-  l.max_gap_s = 0.0071;
-  for (const skill::TrackDef& t : inst.task().tracks)
-    l.max_gap_s = std::min(l.max_gap_s, setup.track(t.id).robot.controller_cycle_s);
+  l.max_gap_s = skill::sampleCycle(inst.settings(), setup, inst.task());
   return l;
 }
 

@@ -227,13 +227,6 @@ std::vector<InstantiatedPrimitive> primitiveList(const Task& task, const std::ma
   return out;
 }
 
-double cycleOf(const ApplySettings& s, const Scene& scene, const Task& task) {
-  if (s.cycle_s > 0.0) return s.cycle_s;
-  double cycle = 0.0071;
-  for (const TrackDef& t : task.tracks) cycle = std::min(cycle, scene.setup.track(t.id).robot.controller_cycle_s);
-  return cycle;
-}
-
 }  // namespace
 
 // The first tasklet of a track that a hold-back of its sync tasklet k changes: the learned linear tasklet before it
@@ -334,7 +327,7 @@ void attempt(Context& c, SkillResult& result) {
     result.primitives = primitiveList(c.task, c.done);
     result.timing_ms["schedule"] += msSince(t);
     t = Clock::now();
-    result.recording = sampleTracks(c.task, c.initial, c.done, cycleOf(c.settings, c.scene, c.task));
+    result.recording = sampleTracks(c.task, c.initial, c.done, sampleCycle(c.settings, c.scene.setup, c.task));
     result.timing_ms["sample"] += msSince(t);
     t = Clock::now();
     try {
@@ -394,6 +387,13 @@ Instantiator::Instantiator(const Task& task, ApplySettings settings, VobsBackend
     : task_(task),
       settings_(withWorkers(std::move(settings))),
       vobs_(vobs ? std::move(vobs) : cpuVobsBackend(settings_.threads)) {}
+
+double sampleCycle(const ApplySettings& s, const SetUp& setup, const Task& task) {
+  if (s.cycle_s > 0.0) return s.cycle_s;
+  double cycle = 0.0071;
+  for (const TrackDef& t : task.tracks) cycle = std::min(cycle, setup.track(t.id).robot.controller_cycle_s);
+  return cycle;
+}
 
 SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& scene) const {
   using Clock = std::chrono::steady_clock;

@@ -117,6 +117,10 @@ class Instantiator {
   VobsBackend vobs_;
 };
 
+// The period of the instantiated samples: the settings' cycle_s, else the shortest controller cycle of the task's
+// tracks in the set-up (at most 7.1 ms).
+double sampleCycle(const ApplySettings& s, const SetUp& setup, const Task& task);
+
 // The formats.md 3.4 stdout object of a result: {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}}
 // or {"ok":false,"reason":".."}.
 nlohmann::ordered_json resultJson(const SkillResult& result);
