@@ -12,7 +12,7 @@
 #include <string>
 #include <thread>
 
-#include "aramis/control/simulated_robots.hpp"
+#include "aramis/control/launcher.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/setup.hpp"
@@ -20,6 +20,7 @@
 #include "aramis/trajectory/plan_checker.hpp"
 #include "aramis/trajectory/trajectory_executor.hpp"
 #include "cli.hpp"
+#include "robot_execution.hpp"
 
 namespace aramis::cli {
 
@@ -77,56 +78,8 @@ traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
   }
 }
 
-// Streams a checked plan to one aramis-simrobot per track behind the ControlUnit, in real time, and reports
-// how closely the robots ended on the plan's last set-points.
-nlohmann::ordered_json executeOnSimulatedRobots(const SetUp& setup, const traj::PlanCheck& check, int& exit_code) {
-  const traj::JointTrajectory trajectory(check);
-  traj::Setpoints sp;
-  trajectory.setpoint(0, sp);
-  control::ControlUnit unit(setup);
-  control::SimulatedRobotsOptions options;
-  for (const Track& t : setup.tracks)
-    if (sp.active[static_cast<std::size_t>(t.id - 1)])
-      options.initial[t.id] = sp.joints[static_cast<std::size_t>(t.id - 1)].robot;
-  control::SimulatedRobots robots(unit, options);
-  unit.useCollisionGate();
-  unit.start();
-  robots.waitStreaming();
-  const auto start = std::chrono::steady_clock::now();
-  for (std::size_t k = 0; k < trajectory.cycles() && !unit.emergencyStopped(); ++k) {
-    std::this_thread::sleep_until(start +
-                                  std::chrono::duration<double>(static_cast<double>(k) * trajectory.cycleSeconds()));
-    trajectory.setpoint(k, sp);
-    for (const Track& t : setup.tracks)
-      if (sp.active[static_cast<std::size_t>(t.id - 1)])
-        unit.command(t.id, sp.joints[static_cast<std::size_t>(t.id - 1)].robot);
-  }
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let the controllers settle on the last set-point
-  double worst = 0.0;
-  for (const Track& t : setup.tracks) {
-    if (!sp.active[static_cast<std::size_t>(t.id - 1)]) continue;
-    const control::RobotSample r = unit.robot(t.id);
-    for (int j = 0; j < kin::kRobotDof; ++j)
-      worst = std::max(worst, std::abs(r.measured[static_cast<std::size_t>(j)] -
-                                       sp.joints[static_cast<std::size_t>(t.id - 1)].robot[j]));
-  }
-  const bool stopped = unit.emergencyStopped();
-  const std::string reason = stopped ? unit.stopReason() : "";
-  unit.stop();
-  robots.servosOff();
-  nlohmann::ordered_json e;
-  e["cycles"] = trajectory.cycles();
-  e["final_error_deg"] = kin::rad2deg(worst);
-  if (stopped) {
-    e["stopped"] = reason;
-    exit_code = kExitLinkLost;
-  }
-  return e;
-}
-
 int runKeyframes(const Args& args) {
-  if (args.get("execute") && *args.get("execute") != "sim")
-    throw UsageError("--execute takes 'sim' (the simulated robots of the set-up)");
+  if (const auto where = args.get("execute")) simulatedExecution(*where, "--execute");
   // Opened first (an unwritable --out fails before any work) and committed last: a refused plan or a failed
   // execution leaves no file.
   io::AtomicFile out(args.require("out"));
@@ -167,12 +120,9 @@ int runKeyframes(const Args& args) {
   int exit_code = kExitOk;
   if (const auto where = args.get("execute")) {
     try {
-      summary["executed"] = executeOnSimulatedRobots(setup, check, exit_code);
-    } catch (const hal::LinkError& e) {
+      summary["executed"] = executeOnRobots(setup, check, *where == "sim", exit_code);
+    } catch (const control::LaunchError& e) {
       std::cerr << "aramis-cli: " << e.what() << "\n";
-      return kExitLinkLost;
-    } catch (const sim::SimulatorUnavailable& e) {
-      std::cerr << "aramis-cli: simulated robots: " << e.what() << "\n";
       return kExitLinkLost;
     }
   }
@@ -187,7 +137,7 @@ Command keyframesCommand() {
   return {"keyframes",
           "interpolate and check a key-frame plan, write its trajectory",
           "usage: aramis-cli keyframes --in KF.json|--from-db ID --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
-          "                            [--planning NAME|FILE] [--db URL [--save NAME]] [--execute sim]\n\n"
+          "                            [--planning NAME|FILE] [--db URL [--save NAME]] [--execute sim|setup]\n\n"
           "KF.json (formats.md 5, docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
           "\"mode\":\"nonstop\"|\"stop\",\"keyframes\":[{\"t\":0,\"pose\":[x,y,z,qw,qx,qy,qz],\"grip\":0},...]}, or\n"
           "{\"plans\":[...]} for several tracks. Poses are the tip frame V in the basis frame (mm, unit quaternion).\n"
@@ -202,9 +152,12 @@ Command keyframesCommand() {
           "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n"
           "--db URL (formats.md 2: sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
           "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n"
-          "--execute sim: after the checks pass, streams the joint trajectory in real time through the ControlUnit\n"
-          "to one aramis-simrobot per track (starting at the plan's first set-point) and adds\n"
-          "\"executed\":{\"cycles\":N,\"final_error_deg\":E} (exit 5 if a robot stops answering or is stopped).\n",
+          "--execute sim|setup: after the checks pass, streams the joint trajectory in real time through the\n"
+          "ControlUnit, with sim to one aramis-simrobot per track (started at the plan's first set-point), with setup\n"
+          "to exactly the robots the set-up file's links name (real controllers, simulators only where it says so;\n"
+          "docs/formats/setup.md), and adds \"executed\":{\"cycles\":N,\"final_error_deg\":E}. Exit 5, before any\n"
+          "robot moved, when a robot cannot be connected or stands elsewhere than the plan's first set-point (the\n"
+          "message names the track and its set-up key), and when a robot stops answering or is stopped.\n",
           {"in", "out", "setup", "cycle-ms", "planning", "db", "save", "from-db", "execute"},
           {},
           runKeyframes};

@@ -1,6 +1,6 @@
-// aramis-cli rt-bench (formats.md 3.10): runs the ControlUnit with the default
-// simulated set-up (one aramis-simrobot process per track, free ports) and two
-// PHANToM threads, and prints the loop periods of the robot and PHANToM threads.
+// aramis-cli rt-bench (docs/cli.md): runs the ControlUnit on the devices the set-up file names (the default
+// set-up: one aramis-simrobot process per track on free ports, the simulated force chain and the two simulated
+// PHANToMs of links.phantoms), through the Launcher, and prints the loop periods of the robot and PHANToM threads.
 #include <cmath>
 #include <cstdio>
 #include <memory>
@@ -8,33 +8,12 @@
 #include <vector>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/control/simulated_setup.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/control/launcher.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
 
 namespace {
-
-// Stand-in PHANToM for the benchmark: a stylus at rest (the simulated devices of the PHANToM branch replace it).
-class RestingPhantom final : public hal::PhantomDevice {
- public:
-  explicit RestingPhantom(std::string name) : name_(std::move(name)) {}
-  std::string name() const override { return name_; }
-  void open() override {}
-  void close() noexcept override {}
-  hal::StylusState servoFrame(const kin::Vector3& /*force_N*/) override {
-    hal::StylusState s;
-    s.frame = ++frame_;
-    s.t_s = static_cast<double>(frame_) * 1e-3;
-    return s;
-  }
-  double peakForceN() const override { return 8.5; }
-
- private:
-  std::string name_;
-  std::uint64_t frame_ = 0;
-};
 
 void printSummary(const char* key, const control::PeriodSummary& s) {
   std::printf("\"%s\":{\"p50\":%.3f,\"p99\":%.3f,\"max\":%.3f}", key, s.p50_ms, s.p99_ms, s.max_ms);
@@ -50,19 +29,19 @@ int runRtBench(const Args& args) {
     if (args.get("max-lost")) r.max_consecutive_lost = maxLost(args);
     if (args.get("reply-timeout-ms")) r.reply_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
   }
+  const std::string robots = args.get("robots").value_or("setup");
+  if (robots != "setup" && robots != "sim") throw UsageError("--robots must be setup or sim");
+  if (robots == "sim") links.simulateAll();
   control::ControlUnit unit(setup, links.unitOptions());
-  std::unique_ptr<control::SimulatedSetUp> sims;
+  control::LaunchOptions lo;
+  lo.pedals = false;
+  control::Launcher launcher(setup, links, lo);
   try {
-    sims = std::make_unique<control::SimulatedSetUp>(unit, links);
-  } catch (const hal::LinkError& e) {
+    launcher.launch(unit);
+  } catch (const control::LaunchError& e) {
     std::fprintf(stderr, "aramis-cli: %s\n", e.what());
     return kExitLinkLost;
   }
-  unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-right"));
-  unit.attachPhantom(std::make_unique<RestingPhantom>("phantom-left"));
-  unit.useCollisionGate();
-  unit.start();
-  sims->waitReady();
   // A small motion of the last robot joint of every track, commanded at 100 Hz from this (non-real-time) thread.
   const std::int64_t t0 = control::monotonicNs();
   for (;;) {
@@ -77,7 +56,8 @@ int runRtBench(const Args& args) {
   }
   const bool estop = unit.emergencyStopped();
   unit.stop();
-  sims->servosOff();
+  launcher.detach();
+  launcher.servosOff();
   std::printf("{");
   printSummary("robot_period_ms", unit.robotPeriodsAll());
   std::printf(",");
@@ -91,19 +71,23 @@ int runRtBench(const Args& args) {
 }  // namespace
 
 Command rtBenchCommand() {
-  return {"rt-bench",
-          "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
-          "usage: aramis-cli rt-bench --seconds S [--setup default] [--max-lost 10] [--reply-timeout-ms 500]\n\n"
-          "Starts the simulators the set-up's link settings name (one aramis-simrobot per track on free ports, the\n"
-          "simulated amplifier and aramis-forced), connects a MELFA link to each robot, runs\n"
-          "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, two PHANToM threads at 1 kHz,\n"
-          "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
-          "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"
-          "\"other\"}.\n"
-          "Exit 5 when a link failed or the central stop fired (then \"stopped\" names the reason).\n",
-          {"seconds", "setup", "max-lost", "reply-timeout-ms"},
-          {},
-          runRtBench};
+  return {
+      "rt-bench",
+      "loop periods of the ControlUnit's robot and PHANToM threads on the simulated set-up",
+      "usage: aramis-cli rt-bench --seconds S [--setup default] [--robots setup|sim] [--max-lost 10]\n"
+      "                          [--reply-timeout-ms 500]\n\n"
+      "Connects the devices the set-up file's links name (--robots sim: every one simulated; the default set-up\n"
+      "simulates them all: one aramis-simrobot per track on free ports, the simulated amplifier and\n"
+      "aramis-forced, the simulated PHANToMs of links.phantoms), runs\n"
+      "the ControlUnit (robot threads every 3 ms for the 7.11 ms controller, a PHANToM thread per master at 1 kHz,\n"
+      "collision gate on) for S seconds with a small motion of every robot's last joint, and prints\n"
+      "{\"robot_period_ms\":{\"p50\":..,\"p99\":..,\"max\":..},\"phantom_period_ms\":{...},\"sched\":\"fifo\"|"
+      "\"other\"}.\n"
+      "Exit 5 when a device cannot be connected (naming it and its set-up key) or the central stop fired (then\n"
+      "\"stopped\" names the reason).\n",
+      {"seconds", "setup", "robots", "max-lost", "reply-timeout-ms"},
+      {},
+      runRtBench};
 }
 
 }  // namespace aramis::cli

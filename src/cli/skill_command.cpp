@@ -9,6 +9,7 @@
 #include <optional>
 #include <string>
 
+#include "aramis/control/launcher.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
@@ -20,7 +21,11 @@
 #include "aramis/skill/learner.hpp"
 #include "aramis/skill/skill_preview.hpp"
 #include "aramis/storage/store.hpp"
+#include "aramis/trajectory/plan_checker.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+#include "aramis/trajectory/recorded_plan.hpp"
 #include "cli.hpp"
+#include "robot_execution.hpp"
 #include "skill_support.hpp"
 
 namespace aramis::cli {
@@ -96,8 +101,32 @@ int importJigsaws(const Args& args) {
   return kExitOk;
 }
 
+// skill apply --execute: the instantiated skill as a key-frame program through the planner's checks, then on the
+// robots like keyframes --execute. Exit 4 when the checks refuse it, 5 when a robot cannot be used.
+int executeSkill(const skill::SkillResult& result, const Scene& scene, const skill::ApplySettings& settings,
+                 const std::string& where, nlohmann::ordered_json& summary) {
+  const bool simulated = simulatedExecution(where, "--execute");
+  collision::CollisionRules rules;
+  rules.instrument_wrist_contacts = settings.instrument_contacts;  // the contacts the instantiation allowed
+  traj::PlanChecker checker(scene.setup, traj::PlanningConfig::loadNamed("default"), rules);
+  const traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(result.recording));
+  if (!check.ok()) {
+    summary["executed"] = {{"ok", false}, {"reason", check.problems().front()}};
+    return kExitUnsafe;
+  }
+  int exit_code = kExitOk;
+  try {
+    summary["executed"] = executeOnRobots(scene.setup, check, simulated, exit_code, rules);
+  } catch (const control::LaunchError& e) {
+    std::fprintf(stderr, "aramis-cli: %s\n", e.what());
+    return kExitLinkLost;
+  }
+  return exit_code;
+}
+
 int apply(const Args& args) {
   const skill::Task task = skill::loadTaskNamed(args.require("task"));  // ConfigError: exit 2
+  if (const auto where = args.get("execute")) simulatedExecution(*where, "--execute");
   const skill::ApplySettings settings = skill::loadApplySettings(task);
   const std::string url = args.require("db");
   const Scene scene = Scene::load(args.require("scene"));
@@ -124,8 +153,10 @@ int apply(const Args& args) {
   }
   out.commit();
   if (preview) preview->commit();
-  printJson(skill::resultJson(result));
-  return kExitOk;
+  auto summary = skill::resultJson(result);
+  const int code = args.get("execute") ? executeSkill(result, scene, settings, *args.get("execute"), summary) : kExitOk;
+  printJson(summary);
+  return code;
 }
 
 int runSkill(const Args& args) {
@@ -154,7 +185,7 @@ Command skillCommand() {
       "  aramis-cli skill import-jigsaws --in KINEMATICS.csv --out DEMO.csv [--rate 30]\n"
       "                         [--grip-close-fraction 0.25] [--grip-open-fraction 0.6] [--grip-closed-below RAD]\n"
       "  aramis-cli skill apply --task TASK.json|NAME --db URL --scene SCENE.json --out SKILL.csv\n"
-      "                         [--preview FILE.png] [--backend cpu|osmesa]\n"
+      "                         [--preview FILE.png] [--backend cpu|osmesa] [--execute sim|setup]\n"
       "  aramis-cli skill place --task TASK --db URL --out SCENE.json [--demo DEMO.csv] [--seed 1] [--index 0]\n"
       "                         [--tilt-deg 0] [--shift-mm 0] [--obstacles none|alternate|all]\n"
       "                         [--base auto|situs|demonstration]\n"
@@ -179,6 +210,10 @@ Command skillCommand() {
       "IK, speeds and collisions, and writes every track in format 1 at the robot cycle from t=0. Exit 0 with\n"
       "{\"ok\":true,\"duration\",\"primitives\",\"timing_ms\"}; exit 4 with {\"ok\":false,\"reason\"} and no file;\n"
       "exit 2 on bad input (file and key named). --preview: a PNG of the tip paths, obstacles and ports.\n"
+      "--execute sim|setup: then runs it on the robots as keyframes --execute does (the instantiated tips as a\n"
+      "linear key-frame program every 20 ms, through the planner's reach, speed and collision checks, streamed\n"
+      "through the ControlUnit; the summary gets \"executed\"); exit 4 when the checks refuse it, 5 when a robot\n"
+      "cannot be connected, stands elsewhere than the skill's start or stops.\n"
       "place: a scene for apply, the demonstration's initial condition (--demo, else the task's first accepted\n"
       "demonstration) as it lay where it was made on this set-up, else carried into the set-up's situs\n"
       "(situs_center, situs_task_x) (--base), then placement --index\n"
@@ -207,7 +242,8 @@ Command skillCommand() {
        "shift-mm",
        "obstacles",
        "max-draws",
-       "placements"},
+       "placements",
+       "execute"},
       {},
       runSkill};
 }

@@ -12,6 +12,7 @@
 #include <optional>
 #include <thread>
 
+#include "aramis/control/launcher.hpp"
 #include "aramis/control/teleop_link.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/io/trajectory_csv.hpp"
@@ -134,6 +135,34 @@ void printSummary(const teleop::PlayReport& r, const std::string& program) {
   std::printf(",\"step_us\":{\"p50\":%.2f,\"p99\":%.2f}", percentile(r.step_us, 0.5), percentile(r.step_us, 0.99));
 }
 
+void printPostures(const char* key, const std::map<int, kin::Joints>& postures) {
+  std::printf(",\"%s\":{", key);
+  bool first = true;
+  for (const auto& [track, q] : postures) {
+    std::printf("%s\"%d\":[", first ? "" : ",", track);
+    for (int j = 0; j < kin::kRobotDof; ++j) std::printf("%s%.9g", j ? "," : "", kin::rad2deg(q[j]));
+    std::printf("]");
+    first = false;
+  }
+  std::printf("}");
+}
+
+// Where the robots started (the session's retracted postures), where they ended (measured) and how many ticks
+// their threads ran.
+void printRobots(const std::map<int, kin::Joints>& start, control::TeleopLink* link) {
+  if (!link || !link->robots()) return;
+  std::map<int, kin::Joints> end;
+  std::uint64_t ticks = 0;
+  for (const auto& [track, q] : start) {
+    const control::RobotSample r = link->unit().robot(track);
+    for (int j = 0; j < kin::kRobotDof; ++j) end[track][j] = r.measured[static_cast<std::size_t>(j)];
+    ticks += r.ticks;
+  }
+  printPostures("start_deg", start);
+  printPostures("final_deg", end);
+  std::printf(",\"robot_ticks\":%llu", static_cast<unsigned long long>(ticks));
+}
+
 void printRecording(const storage::Recorder* recorder) {
   if (recorder) {
     const storage::RecorderCounters c = recorder->counters();
@@ -155,7 +184,9 @@ int runTeleop(const Args& args) {
     throw UsageError("--rate must lie in (0, 1000] Hz");
   const std::string out = args.require("out");
   const std::string robots = args.get("robots").value_or("sim");
-  if (robots != "sim" && robots != "model") throw UsageError("--robots must be sim or model");
+  if (robots != "sim" && robots != "model" && robots != "setup")
+    throw UsageError("--robots must be sim, setup or model");
+  const bool on_robots = robots != "model";
   const bool forces = args.flag("measure-forces") || program.options.measure_forces;
   // --db: with the simulated robots the unit's robot threads record every tick (what the robots did); with
   // --robots model the session thread records every cycle (what was commanded).
@@ -163,7 +194,7 @@ int runTeleop(const Args& args) {
   std::unique_ptr<storage::Recorder> unit_recorder;
   if (args.get("db")) {
     auto recorder = startRecorder(args, setup, program, args.require("script"), run);
-    if (robots == "sim") {
+    if (on_robots) {
       unit_recorder = std::move(recorder);
     } else {
       recording.recorder = std::move(recorder);
@@ -172,13 +203,15 @@ int runTeleop(const Args& args) {
   }
   teleop::PlayReport report;
   std::unique_ptr<control::TeleopLink> link;
+  std::map<int, kin::Joints> start;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
     if (args.flag("force-feedback")) session.setForceFeedback(true);
-    if (robots == "sim" || forces) {
+    if (on_robots || forces) {
       control::TeleopLinkOptions lo;
-      lo.initial = retractedPostures(session, script.start_s());
-      lo.robots = robots == "sim";
+      lo.initial = start = retractedPostures(session, script.start_s());
+      lo.robots = on_robots;
+      lo.simulated = robots != "setup";
       lo.forces = forces;
       lo.force_profile = args.get("force-profile").value_or("");
       lo.recorder = std::move(unit_recorder);
@@ -195,6 +228,9 @@ int runTeleop(const Args& args) {
     if (link) link->stop();
   } catch (const std::invalid_argument& e) {
     throw UsageError(args.require("script") + ": " + e.what());
+  } catch (const control::LaunchError& e) {
+    std::fprintf(stderr, "aramis-cli: %s\n", e.what());
+    return kExitLinkLost;
   } catch (const hal::LinkError& e) {
     std::fprintf(stderr, "aramis-cli: %s\n", e.what());
     return kExitLinkLost;
@@ -206,6 +242,7 @@ int runTeleop(const Args& args) {
   }
   io::writeTrajectoryCsv(out, link && link->robots() ? link->run() : report.run);
   printSummary(report, program.name);
+  printRobots(start, link.get());
   printRecording(link && link->recorder() ? link->recorder() : recording.recorder.get());
   return kExitOk;
 }
@@ -217,7 +254,7 @@ Command teleopCommand() {
       "teleop",
       "play a master-console script against the set-up's robots (formats.md 4)",
       "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
-      "                         [--rate HZ] [--db URL [--name NAME]] [--robots sim|model]\n"
+      "                         [--rate HZ] [--db URL [--name NAME]] [--robots sim|setup|model]\n"
       "                         [--measure-forces [--force-profile SPEC]] [--force-feedback]\n"
       "                         [--study STUDY.json --run K [--seed N]]\n\n"
       "SCRIPT.csv: t,device,x,y,z,qw,qx,qy,qz,button with device phantom-left, phantom-right or\n"
@@ -236,7 +273,12 @@ Command teleopCommand() {
       "--study: run K of the study's schedule for seed N (aramis-cli study schedule): the condition's program keys\n"
       "are merged into the program, and with --db the session is tagged with study, seed, run, subject, task,\n"
       "condition and repetition (docs/study.md).\n"
-      "Every simulator address, port and rate comes from the set-up's link settings.\n",
+      "--robots sim (default): every robot simulated (aramis-simrobot, started at the session's retracted\n"
+      "posture); setup: exactly the robots the set-up file's links name (docs/formats/setup.md), each of which\n"
+      "must stand at the retracted posture; model: the session's commands only, no robot.\n"
+      "Exit 5, before any robot moved, when a robot cannot be connected or stands elsewhere (the message names\n"
+      "the track and its set-up key), and when a robot stops answering or is stopped.\n"
+      "Every address, port and rate comes from the set-up's link settings.\n",
       {"script", "setup", "out", "program", "rate", "db", "name", "robots", "force-profile", "study", "seed", "run"},
       {"measure-forces", "force-feedback"},
       runTeleop};

@@ -132,7 +132,11 @@ bool SetupCollisionModel::pairSelected(int box_a, int box_b) const {
   const Arm& arm_b = arms_[bb];
   const PartShape& pa = arm_a.parts[static_cast<std::size_t>(box_a - arm_a.first_box)];
   const PartShape& pb = arm_b.parts[static_cast<std::size_t>(box_b - arm_b.first_box)];
-  if (ba != bb) return rules_.instrument_vs_instrument || !(pa.instrument() && pb.instrument());
+  if (ba != bb) {
+    if (!(pa.instrument() && pb.instrument())) return true;
+    const bool wrist = pa.name == "wrist" || pb.name == "wrist";
+    return rules_.instrument_vs_instrument && !(rules_.instrument_wrist_contacts && wrist);
+  }
   if (!rules_.self_collision) return false;
   const int ra = arm_a.frame_rank[static_cast<std::size_t>(pa.frame)];
   const int rb = arm_a.frame_rank[static_cast<std::size_t>(pb.frame)];

@@ -128,9 +128,9 @@ void ControlUnit::setGate(GateFactory factory) {
   gate_factory_ = std::move(factory);
 }
 
-void ControlUnit::useCollisionGate() {
+void ControlUnit::useCollisionGate(const collision::CollisionRules& rules) {
   const SetUp* s = &setup_;
-  setGate([s] { return std::make_unique<CollisionGate>(*s); });
+  setGate([s, rules] { return std::make_unique<CollisionGate>(*s, rules); });
 }
 
 ControlUnit::RobotSlot& ControlUnit::slot(int track) const {

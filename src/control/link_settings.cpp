@@ -5,6 +5,9 @@
 #include <cmath>
 #include <initializer_list>
 
+#include "aramis/hal/evdev_pedals.hpp"
+#include "aramis/model/config_error.hpp"
+
 namespace aramis::control {
 
 namespace {
@@ -36,7 +39,22 @@ std::chrono::nanoseconds fromMs(double ms) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(ms * 1e6)));
 }
 
-RobotLinkSettings parseRobot(const JsonReader& j, RobotLinkSettings r) {
+hal::KukaLinkConfig parseKuka(const JsonReader& j, const SetUp& setup, hal::KukaLinkConfig k) {
+  if (j.has("kuka_link")) {
+    std::filesystem::path file = j.string("kuka_link");
+    if (file.is_relative()) file = setup.file.parent_path() / file;
+    k = hal::KukaLinkConfig::load(file);
+  }
+  k.device = j.string("serial", k.device);
+  if (k.device.empty()) j.child("serial").fail("a serial device path");
+  k.baud = j.integer("baud", k.baud);
+  if (k.baud < 1200 || k.baud > 4000000) j.child("baud").fail("a baud rate 1200 .. 4000000");
+  return k;
+}
+
+RobotLinkSettings parseRobot(const JsonReader& j, const SetUp& setup, RobotLinkSettings r) {
+  r.simulated = j.boolean("simulated", r.simulated);
+  r.kuka = parseKuka(j, setup, r.kuka);
   r.controller = ipv4(j, "controller", r.controller);
   r.tcp_port = port(j, "tcp_port", r.tcp_port);
   r.udp_port = port(j, "udp_port", r.udp_port);
@@ -50,8 +68,8 @@ RobotLinkSettings parseRobot(const JsonReader& j, RobotLinkSettings r) {
 }
 
 ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
-  onlyKeys(
-      j, {"measure", "receive_host", "udp_port", "can", "amplifiers", "rate_hz", "silence_ms", "fade_ms", "period_ms"});
+  onlyKeys(j, {"measure", "receive_host", "udp_port", "can", "forwarder", "amplifiers", "rate_hz", "silence_ms",
+               "fade_ms", "period_ms"});
   ForceLinkSettings f;
   f.measure = j.boolean("measure", f.measure);
   f.receive_host = ipv4(j, "receive_host", f.receive_host);
@@ -59,6 +77,9 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
   f.can = j.string("can", f.can);
   if (f.can.rfind("socketcan:", 0) != 0 && f.can.rfind("seqpacket:", 0) != 0)
     j.child("can").fail("expected socketcan:IFACE or seqpacket:PATH, not '" + f.can + "'");
+  f.forwarder = j.string("forwarder", f.forwarder);
+  if (f.forwarder != "remote" && f.forwarder != "local")
+    j.child("forwarder").fail("expected remote (on the second computer) or local, not '" + f.forwarder + "'");
   if (j.has("amplifiers")) {
     f.amplifiers = j.string("amplifiers");
     if (f.amplifiers.is_relative()) f.amplifiers = setup.file.parent_path() / f.amplifiers;
@@ -68,6 +89,56 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
   f.link.fade_s = j.numberIn("fade_ms", f.link.fade_s * 1e3, 1.0, 60000.0) * 1e-3;
   f.link.period = fromMs(j.numberIn("period_ms", static_cast<double>(f.link.period.count()) * 1e-6, 0.1, 1000.0));
   return f;
+}
+
+std::vector<PhantomLinkSettings> parsePhantoms(const JsonReader& list) {
+  std::vector<PhantomLinkSettings> out;
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader e = list.element(i);
+    onlyKeys(e, {"device"});
+    PhantomLinkSettings p;
+    p.key = "links.phantoms[" + std::to_string(i) + "]";
+    try {
+      p.device = resolveModel("devices", e.string("device"));
+    } catch (const ConfigError& error) {
+      e.child("device").fail(error.what());
+    }
+    out.push_back(p);
+  }
+  return out;
+}
+
+// A key code: a number, or one of the names of linux/input-event-codes.h a foot switch sends (KEY_A..KEY_Z,
+// KEY_F1..KEY_F12, BTN_0..BTN_9, KEY_SPACE, KEY_ENTER, KEY_LEFT/RIGHT/UP/DOWN, BTN_LEFT/RIGHT/MIDDLE).
+int keyCode(const JsonReader& j) {
+  if (j.raw().is_number_integer()) {
+    const auto v = j.raw().get<long long>();
+    if (v < 1 || v > 0x2ff) j.fail("a key code 1 .. 767");
+    return static_cast<int>(v);
+  }
+  if (!j.raw().is_string()) j.fail("a key code (number) or key name (string)");
+  const auto name = j.raw().get<std::string>();
+  const int code = hal::evdevKeyCode(name);
+  if (code < 0) j.fail("unknown key name '" + name + "' (a number, KEY_A..KEY_Z, KEY_F1..KEY_F12, BTN_0..BTN_9, ...)");
+  return code;
+}
+
+PedalLinkSettings parsePedals(const JsonReader& j) {
+  onlyKeys(j, {"simulated", "device", "keys"});
+  PedalLinkSettings p;
+  p.simulated = j.boolean("simulated", !j.has("device"));
+  if (!p.simulated) {
+    p.device = j.string("device");
+    if (p.device.empty()) j.child("device").fail("an input event device path (/dev/input/...)");
+  }
+  if (!j.has("keys")) {
+    p.keys = hal::defaultPedalKeys();
+    return p;
+  }
+  const JsonReader keys = j.child("keys");
+  if (!keys.raw().is_object()) keys.fail("expected an object {pedal: key}");
+  for (const auto& item : keys.raw().items()) p.keys.emplace_back(item.key(), keyCode(keys.child(item.key())));
+  return p;
 }
 
 SimulatorSettings parseSimulators(const JsonReader& j) {
@@ -103,41 +174,62 @@ ControlUnitOptions LinkSettings::unitOptions(ControlUnitOptions base) const {
   return base;
 }
 
-LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
-  onlyKeys(j,
-           {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force", "simulators"});
-  LinkSettings s;
+void LinkSettings::simulateAll() {
+  for (auto& r : robots) r.simulated = true;
+  simulators.robots = simulators.amplifier = true;
+  for (auto& p : phantoms) p.simulated = true;
+  pedals.simulated = true;
+}
+
+namespace {
+
+void parseRobots(const JsonReader& j, const SetUp& setup, bool simulated, std::vector<RobotLinkSettings>& out) {
   RobotLinkSettings defaults;
+  defaults.simulated = simulated;
   if (j.has("robot_defaults")) {
     const JsonReader d = j.child("robot_defaults");
-    onlyKeys(d, {"controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost"});
-    defaults = parseRobot(d, defaults);
+    onlyKeys(d, {"simulated", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost",
+                 "serial", "baud", "kuka_link"});
+    defaults = parseRobot(d, setup, defaults);
   }
   for (const Track& t : setup.tracks) {
     RobotLinkSettings r = defaults;
     r.track = t.id;
-    s.robots.push_back(r);
+    r.key = "links.robots[track " + std::to_string(t.id) + "]";
+    out.push_back(r);
   }
-  if (j.has("robots")) {
-    const JsonReader list = j.child("robots");
-    for (std::size_t i = 0; i < list.size(); ++i) {
-      const JsonReader e = list.element(i);
-      onlyKeys(e, {"track", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost"});
-      const int track = e.integer("track");
-      bool found = false;
-      for (auto& r : s.robots) {
-        if (r.track != track) continue;
-        r = parseRobot(e, r);
-        found = true;
-      }
-      if (!found) e.child("track").fail("the set-up has no track " + std::to_string(track));
+  if (!j.has("robots")) return;
+  const JsonReader list = j.child("robots");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader e = list.element(i);
+    onlyKeys(e, {"track", "simulated", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost",
+                 "serial", "baud", "kuka_link"});
+    const int track = e.integer("track");
+    bool found = false;
+    for (auto& r : out) {
+      if (r.track != track) continue;
+      r = parseRobot(e, setup, r);
+      found = true;
     }
+    if (!found) e.child("track").fail("the set-up has no track " + std::to_string(track));
   }
+}
+
+}  // namespace
+
+LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
+  onlyKeys(j, {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force",
+               "simulators", "phantoms", "pedals"});
+  LinkSettings s;
+  if (j.has("simulators")) s.simulators = parseSimulators(j.child("simulators"));
+  parseRobots(j, setup, s.simulators.robots, s.robots);
+  if (j.has("phantoms")) s.phantoms = parsePhantoms(j.child("phantoms"));
+  if (j.has("pedals")) s.pedals = parsePedals(j.child("pedals"));
+  if (!j.has("pedals")) s.pedals.keys = hal::defaultPedalKeys();
   if (j.has("robot_thread_period_ms"))
     s.robot_thread_period = fromMs(j.numberIn("robot_thread_period_ms", 3.0, 0.1, 1000.0));
   s.phantom_period = fromMs(1e3 / j.numberIn("phantom_rate_hz", 1000.0, 1.0, 10000.0));
   if (j.has("force")) s.force = parseForce(j.child("force"), setup);
-  if (j.has("simulators")) s.simulators = parseSimulators(j.child("simulators"));
   return s;
 }
 

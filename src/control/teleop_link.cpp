@@ -1,6 +1,6 @@
 #include "aramis/control/teleop_link.hpp"
 
-#include "aramis/control/simulated_setup.hpp"
+#include "aramis/control/launcher.hpp"
 #include "aramis/teleop/script_player.hpp"
 
 namespace aramis::control {
@@ -10,19 +10,25 @@ TeleopLink::TeleopLink(const SetUp& setup, TeleopLinkOptions options)
       owned_(std::make_unique<ControlUnit>(setup, links_->unitOptions())),
       unit_(owned_.get()),
       robots_(options.robots) {
-  SimulatedSetUpOptions sim;
-  sim.initial = options.initial;
-  sim.robots = options.robots;
-  sim.forces = options.forces;
-  sim.force_profile = options.force_profile;
-  sims_ = std::make_unique<SimulatedSetUp>(*unit_, *links_, sim);
-  forces_ = sims_->forces();
+  if (options.simulated) links_->simulateAll();
+  LaunchOptions lo;
+  lo.initial = options.initial;
+  lo.robots = options.robots;
+  lo.forces = options.forces;
+  lo.force_profile = options.force_profile;
+  lo.masters = lo.pedals = lo.instruments = false;  // the session's masters and pedals are its script's
+  launcher_ = std::make_unique<Launcher>(setup, *links_, lo);
+  launcher_->connectAll();
+  launcher_->servosOn();
+  launcher_->attach(*unit_);
+  forces_ = launcher_->forces();
   if (robots_) {
     unit_->useCollisionGate();
     if (options.recorder) unit_->attachRecorder(std::move(options.recorder));
   }
   unit_->start();
-  sims_->waitReady();
+  launcher_->waitReady();
+  if (robots_) launcher_->requireStartPosture(options.initial, options.start_tolerance_deg);
   bindKinematics();
 }
 
@@ -32,7 +38,7 @@ TeleopLink::TeleopLink(ControlUnit& unit, bool robots)
 }
 
 TeleopLink::~TeleopLink() {
-  sims_.reset();  // stops the owned unit, servos off, simulators ended
+  launcher_.reset();  // stops the owned unit, servos off, links closed, simulators ended
 }
 
 void TeleopLink::bindKinematics() {

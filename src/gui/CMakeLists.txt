@@ -14,7 +14,7 @@ set(ARAMIS_GUI_SOURCES
   scene_browser.cpp
   scene_snapshot.cpp
   setup_model.cpp
-  simulated_setup_model.cpp
+  room_setup_model.cpp
   so_console_views.cpp)
 # Panels (key-frame editor, learning panel, task editor, online GUI, plots) list their files here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
@@ -30,5 +30,6 @@ aramis_warnings(aramis_gui)
 add_executable(aramis main.cpp)
 target_link_libraries(aramis PRIVATE aramis_gui)
 aramis_warnings(aramis)
-# The application starts one simulated robot controller per track (control::SimulatedRobots finds it beside).
+# The application starts one simulated robot controller per track where the set-up says so (control::Launcher finds
+# it beside).
 add_dependencies(aramis aramis-simrobot)

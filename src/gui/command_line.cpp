@@ -79,6 +79,8 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       options.stereo = parseStereoMode(take_value());
     } else if (name == "--offline") {
       options.offline = true;
+    } else if (name == "--connect") {
+      options.connect = true;
     } else if (name == "--db") {
       options.db = take_value();
       if (options.db.empty()) throw UsageError("--db expects a store URL (sqlite:PATH or mysql://...)");
@@ -108,7 +110,7 @@ std::string defaultStoreUrl() {
 std::string usage(const std::string& program) {
   std::ostringstream os;
   os << "Usage: " << program << " [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS]\n"
-     << "       [--stereo MODE] [--offline] [--db URL]\n"
+     << "       [--stereo MODE] [--offline] [--connect] [--db URL]\n"
      << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
      << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
      << "  --screenshot FILE.png  write a picture of the main window before quitting\n"
@@ -118,6 +120,9 @@ std::string usage(const std::string& program) {
      << "                         interleaved-rows, interleaved-columns (also in the View menu)\n"
      << "  --offline              do not start the simulated robot controllers: the robots hold the\n"
      << "                         set-up's home postures and commands take effect at once\n"
+     << "  --connect              connect every device the set-up names and switch the servos on at\n"
+     << "                         the start, without asking (a set-up whose devices are all simulated\n"
+     << "                         always starts so; else the devices view connects them)\n"
      << "  --db URL               the store of recordings, key-frame plans and the knowledge base:\n"
      << "                         sqlite:PATH or mysql://USER@HOST/DB (default: sqlite: in the user's\n"
      << "                         data folder, " << defaultStoreUrl() << ")\n"

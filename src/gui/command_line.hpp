@@ -1,7 +1,7 @@
 #pragma once
 // Command line of the GUI application (shared/spec/formats.md 6):
 //   aramis [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS] [--stereo MODE]
-//          [--offline] [--help]
+//          [--offline] [--connect] [--help]
 // Parsed without Qt so that --help and argument errors need no display.
 #include <filesystem>
 #include <optional>
@@ -27,6 +27,7 @@ struct GuiOptions {
   std::optional<std::filesystem::path> screenshot;  // PNG of the main window written before quitting
   std::optional<double> quit_after_s;               // quit this long after the start
   StereoMode stereo = StereoMode::Off;
+  bool connect = false;  // connect every device and switch the servos on at the start, without asking
   bool offline = false;  // no simulated robot controllers: the models hold the set-up's home postures
   std::string db;        // store URL (formats.md 2); empty: the embedded SQLite file, defaultStoreUrl()
   bool help = false;

@@ -19,7 +19,7 @@
 #include "command_line.hpp"
 #include "main_window.hpp"
 #include "panel_docking.hpp"
-#include "simulated_setup_model.hpp"
+#include "room_setup_model.hpp"
 
 namespace {
 
@@ -28,13 +28,19 @@ constexpr int kExitUsage = 2;
 
 using Clock = std::chrono::steady_clock;
 
-// The live simulated set-up, or (with --offline, or when it cannot start) the offline model.
+// The set-up's devices: started at once when every one is simulated (or with --connect), else left for the
+// devices view to connect; with --offline, or when a simulated set-up cannot start, the offline model.
 std::unique_ptr<aramis::gui::SetupModel> makeModel(const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
                                                    const std::vector<aramis::gui::ConsolePlacement>& console) {
   if (!options.offline) {
+    const bool simulated = aramis::gui::RoomSetupModel::allSimulated(setup);
     try {
-      return std::make_unique<aramis::gui::SimulatedSetupModel>(setup, console);
+      return std::make_unique<aramis::gui::RoomSetupModel>(setup, console, simulated || options.connect);
     } catch (const std::exception& e) {
+      if (!simulated) {
+        std::cerr << "aramis: " << e.what() << "; connect the devices in the devices view\n";
+        return std::make_unique<aramis::gui::RoomSetupModel>(setup, console, false);
+      }
       std::cerr << "aramis: the simulated set-up did not start (" << e.what() << "); showing it offline\n";
     }
   }
@@ -48,7 +54,7 @@ int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui:
   int exit_code = 0;
   {
     aramis::gui::MainWindow window(makeModel(setup, options, console));
-    aramis::gui::dockPanels(window, store);
+    aramis::gui::dockPanels(window, store, options.db.empty() ? aramis::gui::defaultStoreUrl() : options.db);
     if (options.stereo != aramis::gui::StereoMode::Off && !window.setStereo(options.stereo))
       std::cerr << "aramis: stereo mode " << aramis::gui::toString(options.stereo)
                 << " is not available with this display; stereo is off\n";

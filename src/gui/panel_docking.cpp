@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "main_window.hpp"
+#include "panels/devices_panel.hpp"
 #include "panels/keyframe_editor.hpp"
 #include "panels/learning_panel.hpp"
 #include "panels/online_panel.hpp"
@@ -66,8 +67,9 @@ std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window) {
   return out;
 }
 
-void dockPanels(MainWindow& window, storage::Store& store) {
-  const PanelContext context = panelContext(window, store);
+void dockPanels(MainWindow& window, storage::Store& store, const std::string& store_url) {
+  PanelContext context = panelContext(window, store);
+  context.store_url = store_url;
   // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
   auto* online = new OnlinePanel(context);
   QDockWidget* first = window.addPanel(QObject::tr("Online"), online, Qt::RightDockWidgetArea);
@@ -77,8 +79,9 @@ void dockPanels(MainWindow& window, storage::Store& store) {
         online->prepareRun(program, data_set, std::move(on_stored));
       });
   std::vector<QDockWidget*> docks{first};
+  QDockWidget* devices = window.addPanel(QObject::tr("Devices"), new DevicesPanel(context), Qt::RightDockWidgetArea);
   for (QDockWidget* dock :
-       {window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
+       {devices, window.addPanel(QObject::tr("Key-frames"), new KeyFrameEditor(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Study"), study, Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Trajectories and learning"), new LearningPanel(context), Qt::RightDockWidgetArea),
         window.addPanel(QObject::tr("Apply skill"), skillApplyPanel(window, context), Qt::RightDockWidgetArea),
@@ -88,6 +91,11 @@ void dockPanels(MainWindow& window, storage::Store& store) {
   }
   first->raise();
   for (QDockWidget* dock : docks) dock->hide();
+  // A set-up with real devices starts disconnected: the devices view is where the user connects them.
+  if (window.model().launcher() != nullptr && !window.model().servosOn()) {
+    devices->show();
+    devices->raise();
+  }
 }
 
 }  // namespace aramis::gui

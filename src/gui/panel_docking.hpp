@@ -22,6 +22,7 @@ PanelContext panelContext(MainWindow& window, storage::Store& store);
 std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window);
 
 // `store` must outlive the window's panels.
-void dockPanels(MainWindow& window, storage::Store& store);
+// `store_url`: the store's URL (unmasked), for the unit's recorder of a console session; empty: none.
+void dockPanels(MainWindow& window, storage::Store& store, const std::string& store_url = {});
 
 }  // namespace aramis::gui

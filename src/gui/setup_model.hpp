@@ -4,6 +4,8 @@
 // Models never know their views: the main window reads them on its timer (updateGUI).
 // No Qt here. Every method is called from the GUI thread.
 #include <cstddef>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -13,10 +15,12 @@
 #include "aramis/kinematics/phantom.hpp"
 #include "aramis/kinematics/trocar.hpp"
 #include "aramis/model/setup.hpp"
+#include "aramis/storage/recorder.hpp"
 
 namespace aramis::control {
 class ControlUnit;
-}
+class Launcher;
+}  // namespace aramis::control
 
 namespace aramis::gui {
 
@@ -24,6 +28,12 @@ struct TrackState {
   kin::Joints measured = kin::Joints::Zero();   // what the robot reports
   kin::Joints commanded = kin::Joints::Zero();  // what was sent to it (after limits and gating)
   hal::InstrumentJoints instrument;             // the instrument's servo joints (read back)
+};
+
+// What a recording through the unit's recorder stored (SetupModel::stopRecording).
+struct RecordingSummary {
+  storage::Id session = 0;
+  storage::RecorderCounters counters;
 };
 
 struct PhantomState {
@@ -63,6 +73,14 @@ class SetupModel {
   // The running control unit behind the robots (the online panel binds its teleoperation to it); nullptr when
   // there is none (offline, servos off).
   virtual control::ControlUnit* controlUnit() { return nullptr; }
+  // The devices behind the model (the devices view connects them one by one); nullptr offline.
+  virtual control::Launcher* launcher() { return nullptr; }
+  // Recording through the unit's recorder, like aramis-cli teleop --db: every robot tick of every track. The
+  // running unit is replaced by one with `recorder` attached (the links and servos stay, the arms hold where
+  // they are); false when the model cannot record (offline, servos off). controlUnit() changes.
+  virtual bool startRecording(std::unique_ptr<storage::Recorder> /*recorder*/) { return false; }
+  // Ends it: the recorder drains into the store; the unit goes on without one. Empty when none was running.
+  virtual std::optional<RecordingSummary> stopRecording() { return std::nullopt; }
 };
 
 // The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as

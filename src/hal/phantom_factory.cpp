@@ -43,7 +43,7 @@ std::filesystem::path relativeTo(const std::filesystem::path& file, const std::s
 
 }  // namespace
 
-std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file) {
+std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file, bool simulated) {
   const JsonReader root = JsonReader::fromFile(device_file);
   root.expectSchema("aramis.phantom-device/1");
   const std::string name = root.string("name");
@@ -51,7 +51,7 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
     root.child("name").fail("expected phantom-left or phantom-right");
   const kin::PhantomGeometry geometry =
       loadPhantomGeometry(resolveModel("phantoms", root.string("model", "premium15")));
-  const std::string backend = root.string("backend");
+  const std::string backend = simulated ? "simulated" : root.string("backend");
   if (backend == "simulated") {
     SimulatedPhantomConfig c;
     c.name = name;

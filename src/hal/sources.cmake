@@ -13,6 +13,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/kernel_driver_phantom.cpp
   ${CMAKE_CURRENT_LIST_DIR}/phantom_factory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_pedals.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/evdev_pedals.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_instrument.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mxt_packet.cpp
   ${CMAKE_CURRENT_LIST_DIR}/r3_protocol.cpp

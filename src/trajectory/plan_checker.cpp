@@ -156,8 +156,8 @@ const TrackSamples* PlanCheck::track(int id) const {
   return nullptr;
 }
 
-PlanChecker::PlanChecker(const SetUp& setup, const PlanningConfig& config)
-    : setup_(setup), config_(config), collisions_(setup_) {}
+PlanChecker::PlanChecker(const SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules)
+    : setup_(setup), config_(config), collisions_(setup_, std::move(rules)) {}
 
 double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
   double cycle = 0.0;

@@ -54,8 +54,8 @@
 #include "device_widgets.hpp"
 #include "main_window.hpp"
 #include "robot_widget.hpp"
+#include "room_setup_model.hpp"
 #include "scene_browser.hpp"
-#include "simulated_setup_model.hpp"
 #include "so_console_views.hpp"
 
 namespace aramis::gui {
@@ -94,8 +94,8 @@ SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
 // ---- the live simulated set-up ----------------------------------------------------------------------------
 
 TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
-  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
-  SimulatedSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
+  RoomSetupModel& live = *model;
   MainWindow w(std::move(model));
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
@@ -150,8 +150,8 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
 }
 
 TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
-  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
-  SimulatedSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
+  RoomSetupModel& live = *model;
   MainWindow w(std::move(model));
   QRobotWidget* robot = w.openRobotWidget(2);
   robot->setConfirm([](const QString&) { return true; });
@@ -187,8 +187,8 @@ std::optional<std::pair<kin::Joints, kin::Joints>> meetingPostures(const SetUp& 
 }
 
 TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
-  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
-  SimulatedSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
+  RoomSetupModel& live = *model;
   MainWindow w(std::move(model));
   QRobotWidget* robot = w.openRobotWidget(1);
   const auto meet = meetingPostures(live.setup());
@@ -204,16 +204,29 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
   collision::TrackJoints joints = reference.homeJoints();
   for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = live.track(id).measured;
   EXPECT_FALSE(reference.collides(joints));
-  robot->servosBox()->setChecked(true);  // servos on: fresh simulators where the robots stopped
+  robot->servosBox()->setChecked(true);  // servos on: a new unit on the same controllers, which held
   EXPECT_TRUE(live.servosOn());
   EXPECT_EQ(live.status().rfind("streaming", 0), 0u) << live.status();
-  for (const int id : {1, 2})
-    EXPECT_LT(maxAbsDeg(live.track(id).measured, kin::Joints(joints[static_cast<std::size_t>(id - 1)].robot)), 0.05);
+  // The controllers hold where they stopped: the last command sent, at most one controller cycle at full joint
+  // speed beyond the halted unit's last reading (the encoders report a command one cycle later), and nothing
+  // moves once the servos are on again.
+  std::map<int, kin::Joints> held;
+  for (const int id : {1, 2}) {
+    const Track& t = live.setup().track(id);
+    held[id] = live.track(id).measured;
+    for (int j = 0; j < kin::kRobotDof; ++j) {
+      const double one_cycle = t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
+      EXPECT_LE(std::abs(held[id][j] - joints[static_cast<std::size_t>(id - 1)].robot[j]), one_cycle + 1e-9)
+          << "track " << id << " joint " << j + 1;
+    }
+  }
+  QTest::qWait(200);
+  for (const int id : {1, 2}) EXPECT_LT(maxAbsDeg(live.track(id).measured, held[id]), 1e-6) << "nothing jumps";
 }
 
 TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
-  auto model = std::make_unique<SimulatedSetupModel>(defaultSetup(), loadConsole());
-  SimulatedSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
+  RoomSetupModel& live = *model;
   MainWindow w(std::move(model));
   ASSERT_EQ(live.phantomCount(), 2u);
   QPhantomWidget* p = w.openPhantomWidget(0);

@@ -28,8 +28,8 @@
 #include "main_window.hpp"
 #include "panel_docking.hpp"
 #include "panels/skill_apply_panel.hpp"
+#include "room_setup_model.hpp"
 #include "scene_browser.hpp"
-#include "simulated_setup_model.hpp"
 
 namespace aramis::gui {
 namespace {

@@ -9,6 +9,9 @@ add_executable(aramis_hal_tests
   control_unit_test.cpp
   force_acquisition_test.cpp
   simulated_setup_test.cpp
+  launcher_test.cpp
+  room_cli_test.cpp
+  evdev_pedals_test.cpp
   cli_robot_test.cpp)
 target_link_libraries(aramis_hal_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
 # The wire-format units are private to src/hal.

@@ -18,7 +18,11 @@
 #include <thread>
 #include <vector>
 
+#include <functional>
+#include <nlohmann/json.hpp>
+
 #include "aramis/kinematics/frame.hpp"
+#include "aramis/model/setup.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
 
 #ifndef ARAMIS_SIMROBOT
@@ -72,6 +76,32 @@ class Sim {
  private:
   std::filesystem::path err_;
   std::unique_ptr<sim::SimRobotProcess> proc_;
+};
+
+// A copy of the default set-up file with its "links" object edited, in a temporary directory.
+class EditedSetUp {
+ public:
+  explicit EditedSetUp(const std::function<void(nlohmann::json&)>& edit) {
+    const aramis::SetUp base = aramis::SetUp::loadNamed("default");
+    std::ifstream in(base.file);
+    nlohmann::json j = nlohmann::json::parse(in);
+    edit(j);
+    static int n = 0;
+    file_ = std::filesystem::temp_directory_path() /
+            ("aramis_links_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".json");
+    std::ofstream(file_) << j.dump(2);
+  }
+  ~EditedSetUp() {
+    std::error_code ec;
+    std::filesystem::remove(file_, ec);
+  }
+  EditedSetUp(const EditedSetUp&) = delete;
+  EditedSetUp& operator=(const EditedSetUp&) = delete;
+  SetUp load() const { return SetUp::load(file_); }
+  std::string file() const { return file_.string(); }
+
+ private:
+  std::filesystem::path file_;
 };
 
 // Log lines of a link or ControlUnit, collected from any thread.

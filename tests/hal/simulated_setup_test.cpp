@@ -1,5 +1,5 @@
 // The simulated set-up (docs/control.md): the link settings of the set-up file are read and schema-checked, and
-// SimulatedSetUp starts every simulator they name (one aramis-simrobot per track, aramis-simamp feeding CAN frames
+// the Launcher starts every simulator they name (one aramis-simrobot per track, aramis-simamp feeding CAN frames
 // over a seqpacket socket, aramis-forced forwarding over UDP) so that forces arrive end to end in the ControlUnit's
 // force exchange, the offset reset travels back through the forwarder, a dead forwarder puts the force path in its
 // silent state, and no helper process survives.
@@ -11,7 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
-#include "aramis/control/simulated_setup.hpp"
+#include "aramis/control/launcher.hpp"
 #include "aramis/model/config_error.hpp"
 #include "hal_test_support.hpp"
 
@@ -31,32 +31,6 @@ control::ControlUnitOptions quiet(LogSink& sink, const control::LinkSettings& li
 }
 
 bool processGone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
-
-// A copy of the default set-up file with its "links" object edited, in a temporary directory.
-class EditedSetUp {
- public:
-  explicit EditedSetUp(const std::function<void(nlohmann::json&)>& edit) {
-    const aramis::SetUp base = aramis::SetUp::loadNamed("default");
-    std::ifstream in(base.file);
-    nlohmann::json j = nlohmann::json::parse(in);
-    edit(j);
-    static int n = 0;
-    file_ = std::filesystem::temp_directory_path() /
-            ("aramis_links_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".json");
-    std::ofstream(file_) << j.dump(2);
-  }
-  ~EditedSetUp() {
-    std::error_code ec;
-    std::filesystem::remove(file_, ec);
-  }
-  EditedSetUp(const EditedSetUp&) = delete;
-  EditedSetUp& operator=(const EditedSetUp&) = delete;
-  SetUp load() const { return SetUp::load(file_); }
-  std::string file() const { return file_.string(); }
-
- private:
-  std::filesystem::path file_;
-};
 
 std::string configError(const EditedSetUp& s) {
   try {
@@ -121,6 +95,30 @@ TEST(LinkSettings, RefusesUnknownKeysAndBadValuesNamingFileAndKey) {
       {[](nlohmann::json& j) { j["links"]["force"]["silence_ms"] = 0; }, "silence_ms"},
       {[](nlohmann::json& j) { j["links"]["simulators"]["instruments"] = nlohmann::json::array({5}); }, "1..4"},
       {[](nlohmann::json& j) { j["links"]["simulators"]["robots"] = "yes"; }, "true or false"},
+      {[](nlohmann::json& j) { j["links"]["robots"][0]["simulated"] = 1; }, "simulated"},
+      {[](nlohmann::json& j) { j["links"]["robots"][0]["baud"] = 7; }, "baud"},
+      {[](nlohmann::json& j) { j["links"]["robots"][0]["serial"] = ""; }, "serial"},
+      {[](nlohmann::json& j) { j["links"]["force"]["forwarder"] = "elsewhere"; }, "forwarder"},
+      {[](nlohmann::json& j) {
+         j["links"]["pedals"] = {{"device", "/dev/input/event9"}, {"keys", {{"clutch", "KEY_NOPE"}}}};
+       },
+       "KEY_NOPE"},
+      {[](nlohmann::json& j) {
+         j["links"]["pedals"] = {{"keys", {{"clutch", 100000}}}};
+       },
+       "key code"},
+      {[](nlohmann::json& j) {
+         j["links"]["pedals"] = {{"simulated", false}};
+       },
+       "device"},
+      {[](nlohmann::json& j) {
+         j["links"]["phantoms"] = nlohmann::json::array({{{"device", "no-such-device"}}});
+       },
+       "no-such-device"},
+      {[](nlohmann::json& j) {
+         j["links"]["phantoms"] = nlohmann::json::array({{{"node", "/dev/x"}}});
+       },
+       "unknown key 'node'"},
   };
   for (const auto& [edit, expected] : cases) {
     EditedSetUp s(edit);
@@ -137,12 +135,16 @@ TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
   std::vector<pid_t> helpers;
   {
     control::ControlUnit unit(setup, quiet(sink, links));
-    control::SimulatedSetUpOptions o;
+    control::LaunchOptions o;
     o.force_profile = "constant:1.5,-2,0.25";
-    control::SimulatedSetUp sims(unit, links, o);
+    control::Launcher sims(setup, links, o);
+    sims.connectAll();
+    sims.servosOn();
+    sims.attach(unit);
     ASSERT_TRUE(sims.forces());
     helpers = sims.helperPids();
-    ASSERT_EQ(helpers.size(), 2U);
+    ASSERT_EQ(helpers.size(), setup.tracks.size() + 2U)
+        << "one aramis-simrobot per track, aramis-simamp, aramis-forced";
     unit.start();
     sims.waitReady();
     for (const Track& t : setup.tracks) EXPECT_TRUE(unit.robot(t.id).running) << "track " << t.id;
@@ -176,10 +178,12 @@ TEST(SimulatedSetUp, DeadForwarderPutsTheForcePathInItsSilentState) {
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   control::ControlUnit unit(setup, quiet(sink, links));
-  control::SimulatedSetUpOptions o;
+  control::LaunchOptions o;
   o.robots = false;
   o.force_profile = "constant:1,1,1";
-  control::SimulatedSetUp sims(unit, links, o);
+  control::Launcher sims(setup, links, o);
+  sims.connectAll();
+  sims.attach(unit);
   const std::vector<pid_t> helpers = sims.helperPids();
   ASSERT_EQ(helpers.size(), 2U);
   unit.start();
@@ -195,12 +199,18 @@ TEST(SimulatedSetUp, NoHelperSurvivesAFailedStart) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(setup);
   links.force.receive_host = "127.0.0.1";
-  LogSink sink;
-  control::ControlUnit unit(setup, quiet(sink, links));
-  control::SimulatedSetUpOptions o;
+  control::LaunchOptions o;
   o.robots = false;
-  o.force_profile = "nonsense:1";  // aramis-simamp refuses it: the constructor throws, nothing is left running
-  EXPECT_THROW(control::SimulatedSetUp(unit, links, o), std::runtime_error);
+  o.force_profile = "nonsense:1";  // aramis-simamp refuses it: connecting throws, nothing is left running
+  control::Launcher sims(setup, links, o);
+  try {
+    sims.connectAll();
+    ADD_FAILURE() << "a refused force profile connected";
+  } catch (const control::LaunchError& e) {
+    EXPECT_EQ(e.key().rfind("links.force", 0), 0U) << e.what();
+  }
+  EXPECT_TRUE(sims.helperPids().empty());
+  EXPECT_EQ(sims.device(sims.size() - 2).state, control::DeviceState::Fault);
 }
 
 }  // namespace

@@ -81,6 +81,24 @@ TEST_F(SkillApplyCli, WritesAFormat1SkillThatMeetsEveryCriterionAndAPreview) {
   EXPECT_GT(fs::file_size(path("skill.png")), 800U * 600U * 3U);
 }
 
+TEST_F(SkillApplyCli, ExecutesTheInstantiatedKnotOnTheRobots) {
+  // The skill as a key-frame program through the planner's checks, streamed to one aramis-simrobot per track
+  // (started where the skill starts): the robots end on the skill's last set-points.
+  const std::string scene = writeScene(path("exec.json"), demoScene(*first_));
+  const auto r = runCli(apply(scene, path("exec.csv"), " --execute sim"));
+  ASSERT_EQ(r.code, 0) << r.out << test::cliStderr();
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_TRUE(j.contains("executed")) << r.out;
+  const auto& e = j.at("executed");
+  EXPECT_FALSE(e.contains("stopped")) << r.out;
+  EXPECT_LT(e.at("final_error_deg").get<double>(), 0.05) << r.out;
+  const double cycle_s = 7.11e-3;
+  EXPECT_NEAR(e.at("cycles").get<double>() * cycle_s, j.at("duration").get<double>(), 0.05) << r.out;
+  EXPECT_EQ(e.at("final_deg").size(), io::readTrajectoryCsv(path("exec.csv")).tracks.size())
+      << "every arm of the skill";
+  EXPECT_EQ(runCli(apply(scene, path("exec2.csv"), " --execute robots")).code, 2);
+}
+
 TEST_F(SkillApplyCli, NoSafeInstantiationIsExit4WithTheReasonAndNoFile) {
   SceneSpec spec = demoScene(*first_);
   const std::string kb = runCli("skill knowledge --task knot-tying --db " + db()).out;

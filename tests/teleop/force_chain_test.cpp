@@ -9,7 +9,7 @@
 #include <functional>
 #include <thread>
 
-#include "aramis/control/simulated_setup.hpp"
+#include "aramis/control/launcher.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "teleop_test_support.hpp"
 
@@ -46,16 +46,19 @@ class ForceChain : public ::testing::Test {
     o.lock_memory = false;
     o.log = [](const std::string& line) { std::fprintf(stderr, "unit: %s\n", line.c_str()); };
     unit_ = new control::ControlUnit(*setup_, o);
-    control::SimulatedSetUpOptions so;
+    control::LaunchOptions so;
     so.robots = false;
     so.force_profile = "constant:0.4,-0.3,0.2";
-    sims_ = new control::SimulatedSetUp(*unit_, *links_, so);
+    sims_ = new control::Launcher(*setup_, *links_, so);
+    sims_->connectAll();
+    sims_->attach(*unit_);
     unit_->start();
     sims_->waitReady();
     // Valid, and faded in: the session below runs faster than real time.
     ASSERT_TRUE(waitFor([] { return unit_->force(1).gain == 1.0; }));
   }
   static void TearDownTestSuite() {
+    unit_->stop();
     delete sims_;
     delete unit_;
     delete links_;
@@ -94,13 +97,13 @@ class ForceChain : public ::testing::Test {
   static aramis::SetUp* setup_;
   static control::LinkSettings* links_;
   static control::ControlUnit* unit_;
-  static control::SimulatedSetUp* sims_;
+  static control::Launcher* sims_;
 };
 
 aramis::SetUp* ForceChain::setup_ = nullptr;
 control::LinkSettings* ForceChain::links_ = nullptr;
 control::ControlUnit* ForceChain::unit_ = nullptr;
-control::SimulatedSetUp* ForceChain::sims_ = nullptr;
+control::Launcher* ForceChain::sims_ = nullptr;
 
 TEST_F(ForceChain, ContactForcesComeBackWithTheChosenAmplification) {
   for (const double amplification : {1.0, 2.0, 3.0}) {

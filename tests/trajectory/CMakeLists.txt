@@ -6,7 +6,8 @@ add_executable(aramis_trajectory_tests
   interpolation_test.cpp
   plan_checker_test.cpp
   keyframes_cli_test.cpp
-  keyframe_store_test.cpp)
+  keyframe_store_test.cpp
+  recorded_plan_test.cpp)
 target_link_libraries(aramis_trajectory_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_trajectory_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_trajectory_tests aramis-cli)

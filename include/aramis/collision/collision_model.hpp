@@ -80,6 +80,10 @@ struct CollisionReport {
 struct CollisionRules {
   bool self_collision = true;            // non-adjacent parts of one arm
   bool instrument_vs_instrument = true;  // shaft and wrist of one track against those of another
+  // Two instruments' parts of which one is a wrist are not tested: a skill whose instruments touch at the jaws
+  // (knot tying, skill::ApplySettings::instrument_contacts, docs/skill.md) is executed with the contacts its
+  // instantiation allowed.
+  bool instrument_wrist_contacts = false;
   // Scene objects the instruments enter through their ports: tested against robot links only.
   std::vector<std::string> body_names = {"patient"};
   double tolerance_mm = kTouchToleranceMm;  // closed-box slack of intersects()

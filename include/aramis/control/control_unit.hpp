@@ -145,7 +145,7 @@ class ControlUnit {
   void attachInstrument(int track, std::unique_ptr<hal::Instrument> instrument);
   hal::Instrument* instrument(int track) const;  // nullptr when the track has none
   void setGate(GateFactory factory);             // called once per robot thread at start(); empty: no gating
-  void useCollisionGate();                       // setGate with a CollisionGate of the set-up
+  void useCollisionGate(const collision::CollisionRules& rules = {});  // setGate with a CollisionGate of the set-up
   // Before start(): the force sensor the force-acquisition thread polls (at most one).
   void attachForceSensor(std::unique_ptr<hal::ForceSensor> sensor, ForceLinkOptions options = {});
   hal::ForceSensor* forceSensor() const { return force_sensor_.get(); }

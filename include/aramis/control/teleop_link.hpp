@@ -11,9 +11,11 @@
 //     measured joints and the tip from them, the instrument joints as commanded) and sampled into run().
 //
 // Two ways to get a unit:
-//   - owned (CLI): TeleopLink(setup, options) builds a ControlUnit from the set-up's link settings, starts the
-//     simulators (control::SimulatedSetUp) with the collision gate, attaches the recorder (robot threads push
-//     every tick: measured joints, tip, force, activity) and starts the unit;
+//   - owned (CLI): TeleopLink(setup, options) builds a ControlUnit from the set-up's link settings, connects its
+//     devices through the Launcher (every one simulated, or exactly what the set-up file names) with the
+//     collision gate, attaches the recorder (robot threads push every tick: measured joints, tip, force,
+//     activity) and starts the unit; a robot that does not stand at the session's start posture is refused
+//     before anything moves;
 //   - bound (GUI): TeleopLink(unit, robots) uses a ControlUnit that is already running (its owner keeps it and
 //     its simulators); no recorder can be attached to a running unit, the caller stores run() instead.
 // Not thread-safe: one session thread calls takeForces() and command().
@@ -30,11 +32,13 @@
 
 namespace aramis::control {
 
-class SimulatedSetUp;
+class Launcher;
 
 struct TeleopLinkOptions {
-  std::map<int, kin::Joints> initial;           // where the simulated robots start (the session's retracted posture)
-  bool robots = true;                           // stream to the simulated robots; false: the session's commands only
+  std::map<int, kin::Joints> initial;           // where the robots start (the session's retracted posture)
+  bool robots = true;                           // stream to the robots; false: the session's commands only
+  bool simulated = true;                        // every device simulated; false: what the set-up file names
+  double start_tolerance_deg = 0.5;             // a real robot farther than this from `initial` is refused
   bool forces = false;                          // start the force chain ("measure forces")
   std::string force_profile;                    // the simulated contact force (aramis-simamp --profile), "" default
   std::unique_ptr<storage::Recorder> recorder;  // attached to the unit before it starts (robots only)
@@ -42,7 +46,8 @@ struct TeleopLinkOptions {
 
 class TeleopLink {
  public:
-  // Owned unit: throws std::runtime_error / hal::LinkError when the simulated set-up does not come up.
+  // Owned unit: throws LaunchError (a device the set-up names cannot be connected, or a robot stands elsewhere
+  // than `initial`) before anything moved.
   TeleopLink(const SetUp& setup, TeleopLinkOptions options);
   // A running unit: `robots` false leaves the robots alone (simulation only); forces are taken when the unit has
   // a force sensor.
@@ -78,7 +83,7 @@ class TeleopLink {
   std::unique_ptr<LinkSettings> links_;  // owned unit only
   std::unique_ptr<ControlUnit> owned_;
   ControlUnit* unit_ = nullptr;
-  std::unique_ptr<SimulatedSetUp> sims_;
+  std::unique_ptr<Launcher> launcher_;
   bool robots_ = true;
   bool forces_ = false;
   std::map<int, kin::ArmKinematics> kinematics_;

@@ -13,7 +13,8 @@
 namespace aramis::hal {
 
 // Throws ConfigError naming the file and the key for a bad file (unknown backend, missing
-// calibration, unreadable script, ...). Relative paths in the file are relative to it.
-std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file);
+// calibration, unreadable script, ...). Relative paths in the file are relative to it. `simulated`: the
+// simulated master of the file's PHANToM model whatever its backend (every device simulated).
+std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file, bool simulated = false);
 
 }  // namespace aramis::hal

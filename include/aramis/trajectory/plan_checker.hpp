@@ -15,7 +15,8 @@ namespace aramis::traj {
 
 class PlanChecker {
  public:
-  PlanChecker(const SetUp& setup, const PlanningConfig& config);
+  // `rules`: what the collision pass tests (default: every pair; a skill's execution allows its contacts).
+  PlanChecker(const SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules = {});
 
   // The robot cycle of a program: the shortest controller cycle of the robots bearing its tracks.
   double robotCycle(const KeyFrameProgram& program) const;

@@ -297,6 +297,8 @@ void OnlinePanel::start() {
   console_ = std::make_unique<Console>(program, *script_);
   session_ = std::make_unique<teleop::TeleopSession>(context_.setup, program, 1000.0);
   link_.reset();
+  recorded_.reset();
+  if (o.write_data && !o.simulation_only) startUnitRecording(program);
   control::ControlUnit* unit = o.simulation_only || !context_.robots ? nullptr : context_.robots->controlUnit();
   if (unit && !unit->emergencyStopped()) {
     link_ = std::make_unique<control::TeleopLink>(*unit, true);
@@ -410,6 +412,35 @@ void OnlinePanel::record(const teleop::TeleopOutput& out, const teleop::ConsoleI
     run_activity_.emplace_back(out.t_s, out.activity);
 }
 
+// The unit is restarted with a recorder of its own connection to the store (the arms hold meanwhile), so that
+// every robot tick of every track is stored while the session runs, as aramis-cli teleop --db does.
+void OnlinePanel::startUnitRecording(const teleop::Program& program) {
+  if (!context_.robots || context_.store_url.empty() || !context_.robots->servosOn()) return;
+  storage::RecorderConfig config;
+  config.url = context_.store_url;
+  config.session.name = program.options.data_set;
+  config.session.setup = context_.setup.name;
+  config.session.program = program.name;
+  config.session.operator_name = "aramis GUI";
+  config.tracks.clear();
+  for (const Track& t : context_.setup.tracks) config.tracks.push_back(t.id);
+  try {
+    recording_ = context_.robots->startRecording(std::make_unique<storage::Recorder>(
+        config, storage::Recorder::Connector{}, [this](const std::string& line) { context_.say(line); }));
+  } catch (const std::exception& e) {
+    context_.say(std::string("the session is not recorded per robot tick: ") + e.what());
+  }
+}
+
+void OnlinePanel::stopUnitRecording() {
+  if (!recording_ || !context_.robots) return;
+  recording_ = false;
+  recorded_ = context_.robots->stopRecording();
+  if (recorded_)
+    context_.say("recorded " + std::to_string(recorded_->counters.stored) + " robot samples (" +
+                 std::to_string(recorded_->counters.lost) + " lost) as session " + std::to_string(recorded_->session));
+}
+
 void OnlinePanel::finish() {
   timer_->stop();
   const teleop::ProgramOptions o = session_->program().options;
@@ -417,6 +448,7 @@ void OnlinePanel::finish() {
   session_.reset();
   console_.reset();
   link_.reset();  // the unit and its robots stay with the main window's model
+  stopUnitRecording();
   done_ = nullptr;
   if (o.write_data && !run_.empty()) {
     try {

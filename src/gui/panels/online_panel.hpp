@@ -30,6 +30,7 @@
 #include "aramis/teleop/script_player.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "panels/panel_context.hpp"
+#include "setup_model.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -87,6 +88,9 @@ class OnlinePanel : public QWidget {
   // The activity annotation over run(): each change of the code while operating, at the sample it applies to.
   const storage::ActivityTimeline& runActivity() const { return run_activity_; }
   std::optional<storage::Id> storedRun() const { return stored_; }
+  // The last session's recording through the unit's recorder (write data, robots, a store URL): every robot
+  // tick of every track.
+  std::optional<RecordingSummary> recordedRun() const { return recorded_; }
   std::size_t cycles() const { return cycles_; }
   std::size_t collisionBlockedCycles() const { return blocked_; }
   PlotWidget* forcePlot() const { return force_plot_; }
@@ -115,7 +119,11 @@ class OnlinePanel : public QWidget {
   io::Recording run_;
   storage::ActivityTimeline run_activity_;
   std::optional<storage::Id> stored_;
+  std::optional<RecordingSummary> recorded_;
+  bool recording_ = false;
   RunStored on_stored_;
+  void startUnitRecording(const teleop::Program& program);
+  void stopUnitRecording();
   std::size_t cycles_ = 0, blocked_ = 0;
 
   QComboBox* program_box_ = nullptr;

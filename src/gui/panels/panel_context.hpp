@@ -35,6 +35,9 @@ struct PanelContext {
   std::function<void(const std::string& message)> status;
   // The main window's robots: the online panel drives their ControlUnit (nullptr or no unit: simulation only).
   SetupModel* robots = nullptr;
+  // The store's URL (unmasked) for a recorder of its own (the unit's recorder of a console session); empty: the
+  // session is stored only through the trajectory import when it ends.
+  std::string store_url = {};
 
   void showJoints(int track, const kin::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);

@@ -4,6 +4,7 @@ list(APPEND ARAMIS_GUI_SOURCES
   panels/box_plot_widget.cpp
   panels/chart_widget.cpp
   panels/decomposition_timeline.cpp
+  panels/devices_panel.cpp
   panels/force_progression_chart.cpp
   panels/keyframe_editor.cpp
   panels/keyframe_timeline.cpp

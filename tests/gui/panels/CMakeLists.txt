@@ -21,9 +21,24 @@ target_link_libraries(aramis_gui_online_panel_tests PRIVATE aramis_gui Qt5::Test
 set_target_properties(aramis_gui_online_panel_tests PROPERTIES AUTOMOC ON)
 add_dependencies(aramis_gui_online_panel_tests aramis-simrobot aramis-simamp aramis-forced)
 aramis_warnings(aramis_gui_online_panel_tests)
-foreach(test onlineDrivesTheSimulatedRobots onlineWithoutRobotsIsSimulationOnly)
+foreach(test onlineDrivesTheSimulatedRobots onlineRecordsEveryRobotTick onlineWithoutRobotsIsSimulationOnly)
   add_test(NAME gui_online_panel_${test} COMMAND aramis_gui_online_panel_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(gui_online_panel_${test} PROPERTIES LABELS "gui" TIMEOUT 180
+                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
+endforeach()
+
+# The devices view on hand-started controllers (tests/gui/panels/devices_panel_test.cpp, tests/hal/room_support.hpp).
+add_executable(aramis_gui_devices_panel_tests devices_panel_test.cpp)
+target_link_libraries(aramis_gui_devices_panel_tests PRIVATE aramis_gui Qt5::Test)
+target_include_directories(aramis_gui_devices_panel_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/hal)
+target_compile_definitions(aramis_gui_devices_panel_tests PRIVATE ARAMIS_SIMROBOT="$<TARGET_FILE:aramis-simrobot>")
+set_target_properties(aramis_gui_devices_panel_tests PROPERTIES AUTOMOC ON)
+add_dependencies(aramis_gui_devices_panel_tests aramis-simrobot aramis-simamp aramis-forced)
+aramis_warnings(aramis_gui_devices_panel_tests)
+foreach(test devicesConnectTheHandStartedRoom devicesMissingControllerThenSimulate)
+  add_test(NAME gui_devices_panel_${test} COMMAND aramis_gui_devices_panel_tests ${test} -platform xcb
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(gui_devices_panel_${test} PROPERTIES LABELS "gui" TIMEOUT 180
                        ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
 endforeach()

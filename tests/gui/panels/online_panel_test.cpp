@@ -1,5 +1,5 @@
 // QTest GUI test of the online panel (fig. 3.19) bound to the live simulated set-up: the panel drives the main
-// window's robots through control::TeleopLink on the SimulatedSetupModel's running ControlUnit. A scripted
+// window's robots through control::TeleopLink on the RoomSetupModel's running ControlUnit. A scripted
 // console session started from the panel's buttons moves the simulated robot of track 1 (its measured joints,
 // read back from the model, change and end where the panel's run says), the force plot fills from the unit's
 // force chain, and the emergency-stop button halts every robot within a robot-thread period. Screenshot:
@@ -18,7 +18,7 @@
 #include "aramis/control/control_unit.hpp"
 #include "panels/online_panel.hpp"
 #include "panels/plot_widget.hpp"
-#include "simulated_setup_model.hpp"
+#include "room_setup_model.hpp"
 
 using namespace aramis;
 
@@ -75,7 +75,7 @@ class OnlinePanelTest : public QObject {
  private Q_SLOTS:
   void onlineDrivesTheSimulatedRobots() {
     const SetUp setup = SetUp::loadNamed("default");
-    gui::SimulatedSetupModel model(setup, gui::loadConsole());
+    gui::RoomSetupModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     const std::filesystem::path db = temp("store.sqlite");
     std::filesystem::remove(db);
@@ -139,6 +139,48 @@ class OnlinePanelTest : public QObject {
     QTest::qWait(200);
     QCOMPARE(maxAbsDeg(halted, model.track(1).measured), 0.0);
     QVERIFY(!model.servosOn());
+    std::filesystem::remove(script);
+    store.reset();
+    std::filesystem::remove(db);
+  }
+
+  // "Write data" on the robots: the unit's recorder stores every robot tick of every track while the session
+  // runs (SetupModel::startRecording), as aramis-cli teleop --db does; nothing lost, and the store holds them.
+  void onlineRecordsEveryRobotTick() {
+    const SetUp setup = SetUp::loadNamed("default");
+    gui::RoomSetupModel model(setup, gui::loadConsole());
+    const std::filesystem::path db = temp("ticks.sqlite");
+    std::filesystem::remove(db);
+    auto store = storage::openStore("sqlite:" + db.string());
+    gui::PanelContext context{setup, *store, nullptr, {}, {}, {}};
+    context.robots = &model;
+    context.store_url = "sqlite:" + db.string();
+    gui::OnlinePanel panel(context);
+    const auto script = temp("ticks.csv");
+    writeScript(script, 30.0);
+    panel.setScript(script);
+    teleop::ProgramOptions o = panel.options();
+    o.simulation_only = false;
+    o.write_data = true;
+    o.data_set = "gui-ticks";
+    panel.setOptions(o);
+    QVERIFY(model.controlUnit()->recorder() == nullptr);
+    panel.start();
+    QVERIFY(panel.drivesRobots());
+    QVERIFY2(model.controlUnit()->recorder() != nullptr, "the unit was replaced by one with the recorder");
+    QVERIFY(runUntil([&] { return panel.phase() == teleop::SessionPhase::Operating; }, 60.0));
+    const double t0 = panel.time();
+    QVERIFY(runUntil([&] { return panel.time() > t0 + 1.0; }, 60.0));
+    panel.stop();
+    QVERIFY(runUntil([&] { return !panel.running(); }, 30.0));
+    QVERIFY(model.servosOn());
+    QVERIFY2(model.controlUnit()->recorder() == nullptr, "the unit goes on without the recorder");
+    const auto rec = panel.recordedRun();
+    QVERIFY(rec.has_value());
+    QVERIFY2(rec->counters.generated > 4 * 300, "more than a second of ticks on four tracks");
+    QCOMPARE(rec->counters.lost, std::int64_t{0});
+    QCOMPARE(rec->counters.stored, rec->counters.generated);
+    QCOMPARE(store->countSamples(rec->session), rec->counters.stored);
     std::filesystem::remove(script);
     store.reset();
     std::filesystem::remove(db);

@@ -1,16 +1,17 @@
-#include "simulated_setup_model.hpp"
+#include "room_setup_model.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 #include <string>
 
 #include "aramis/control/control_unit.hpp"
+#include "aramis/control/launcher.hpp"
 #include "aramis/control/link_settings.hpp"
-#include "aramis/control/simulated_setup.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
 #include "aramis/model/config_error.hpp"
+#include "aramis/model/json_reader.hpp"
 
 namespace aramis::gui {
 
@@ -41,56 +42,109 @@ kin::Joints clampToLimits(const Track& t, const kin::Joints& q) {
 
 }  // namespace
 
-SimulatedSetupModel::SimulatedSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console)
+RoomSetupModel::RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
     : setup_(setup), console_(console), forces_(console.size(), kin::Vector3::Zero()) {
-  start({});
+  // Addresses, ports and rates from the set-up's link settings (docs/formats/setup.md); the PHANToMs of
+  // links.phantoms, else the console file's devices.
+  control::LinkSettings links = control::LinkSettings::load(setup_);
+  if (links.phantoms.empty())
+    for (std::size_t i = 0; i < console_.size(); ++i)
+      links.phantoms.push_back({resolveModel("devices", console_[i].device), "console " + std::to_string(i)});
+  control::LaunchOptions lo;
+  lo.instruments = true;
+  launcher_ = std::make_unique<control::Launcher>(setup_, std::move(links), lo);
+  if (start_now) start();
 }
 
-SimulatedSetupModel::~SimulatedSetupModel() { stop(); }
+RoomSetupModel::~RoomSetupModel() {
+  stop();
+  launcher_.reset();
+}
 
-void SimulatedSetupModel::start(const std::map<int, kin::Joints>& initial) {
-  // Addresses, ports and rates from the set-up's link settings (docs/formats/setup.md); every simulator they name
-  // (robot controllers, the amplifier and the force forwarder) is started by control::SimulatedSetUp.
-  const control::LinkSettings links = control::LinkSettings::load(setup_);
+bool RoomSetupModel::allSimulated(const SetUp& setup) {
+  const control::LinkSettings links = control::LinkSettings::load(setup);
+  for (const auto& r : links.robots)
+    if (!r.simulated) return false;
+  for (const auto& p : links.phantoms)
+    if (!p.simulated && JsonReader::fromFile(p.device).string("backend") != "simulated") return false;
+  return (!links.force.measure || links.simulators.amplifier) && links.pedals.simulated;
+}
+
+void RoomSetupModel::start(std::unique_ptr<storage::Recorder> recorder) {
   control::ControlUnitOptions options;
   options.realtime = false;     // a desktop process: normal scheduling, no SCHED_FIFO warnings
   options.lock_memory = false;  // and no mlockall of the whole Qt/GL process
-  auto unit = std::make_unique<control::ControlUnit>(setup_, links.unitOptions(options));
-  control::SimulatedSetUpOptions sim_options;
-  sim_options.initial = initial;
-  auto robots = std::make_unique<control::SimulatedSetUp>(*unit, links, sim_options);
-  for (const Track& t : setup_.tracks)
-    unit->attachInstrument(t.id, std::make_unique<hal::SimulatedInstrument>(t.instrument));
-  for (const ConsolePlacement& p : console_) {
-    auto device = hal::makePhantomDevice(resolveModel("devices", p.device));
-    device->open();
-    unit->attachPhantom(std::move(device));
-  }
+  auto unit = std::make_unique<control::ControlUnit>(setup_, launcher_->settings().unitOptions(options));
+  launcher_->connectAll();
+  launcher_->servosOn();
+  launcher_->attach(*unit);
   unit->useCollisionGate();
+  if (recorder) unit->attachRecorder(std::move(recorder));
   unit->start();
-  robots->waitReady();
   unit_ = std::move(unit);
-  robots_ = std::move(robots);
+  try {
+    launcher_->waitReady();
+  } catch (...) {
+    stop();
+    throw;
+  }
 }
 
-void SimulatedSetupModel::stop() {
+void RoomSetupModel::stop(bool servos_off) {
   if (!unit_) return;
   for (const Track& t : setup_.tracks) last_[t.id] = toJoints(unit_->robot(t.id).measured);
   unit_->stop();
-  robots_->servosOff();
-  robots_.reset();  // the simulator processes end before the unit that holds their links
+  launcher_->detach();
+  if (servos_off) launcher_->servosOff();
   unit_.reset();
 }
 
-void SimulatedSetupModel::setServos(bool on) {
-  if (on == servosOn()) return;
-  stop();  // also after an emergency stop: the halted unit is replaced
-  if (on) start(last_);
+bool RoomSetupModel::startRecording(std::unique_ptr<storage::Recorder> recorder) {
+  if (!servosOn() || unit_->recorder() != nullptr) return false;
+  stop(false);
+  try {
+    start(std::move(recorder));
+  } catch (const std::exception& e) {
+    error_ = e.what();
+    return false;
+  }
+  return true;
 }
 
-bool SimulatedSetupModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
+std::optional<RecordingSummary> RoomSetupModel::stopRecording() {
+  if (!unit_ || unit_->recorder() == nullptr) return std::nullopt;
+  const bool estopped = unit_->emergencyStopped();
+  unit_->stop();  // the robot threads end, then the recorder drains into the store
+  RecordingSummary summary{unit_->recorder()->session(), unit_->recorder()->counters()};
+  stop(estopped);
+  if (!estopped) {
+    try {
+      start();
+    } catch (const std::exception& e) {
+      error_ = e.what();
+    }
+  }
+  return summary;
+}
 
-TrackState SimulatedSetupModel::track(int track_id) const {
+void RoomSetupModel::setServos(bool on) {
+  if (!on) {
+    stop();  // also a halted unit (after an emergency stop) is cleared
+    return;
+  }
+  if (servosOn()) return;
+  stop();  // after an emergency stop: the halted unit is replaced
+  try {
+    error_.clear();
+    start();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
+bool RoomSetupModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
+
+TrackState RoomSetupModel::track(int track_id) const {
   const Track& t = setup_.track(track_id);
   TrackState s;
   if (!unit_) {
@@ -105,18 +159,18 @@ TrackState SimulatedSetupModel::track(int track_id) const {
   return s;
 }
 
-void SimulatedSetupModel::command(int track_id, const kin::Joints& q) {
+void RoomSetupModel::command(int track_id, const kin::Joints& q) {
   const Track& t = setup_.track(track_id);
   if (unit_ && !unit_->emergencyStopped()) unit_->command(t.id, clampToLimits(t, q));
 }
 
-void SimulatedSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
+void RoomSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
   setup_.track(track_id);
   if (!unit_) return;
   if (hal::Instrument* instrument = unit_->instrument(track_id)) instrument->write(q);
 }
 
-PhantomState SimulatedSetupModel::phantom(std::size_t index) const {
+PhantomState RoomSetupModel::phantom(std::size_t index) const {
   PhantomState s;
   s.name = console_.at(index).device;
   s.basis_T_p = console_.at(index).basis_T_p;
@@ -133,15 +187,22 @@ PhantomState SimulatedSetupModel::phantom(std::size_t index) const {
   return s;
 }
 
-void SimulatedSetupModel::setPhantomForce(std::size_t index, const kin::Vector3& force_N) {
+void RoomSetupModel::setPhantomForce(std::size_t index, const kin::Vector3& force_N) {
   forces_.at(index) = force_N;
   if (unit_ && index < unit_->phantomCount()) unit_->setForce(index, force_N);
 }
 
-std::string SimulatedSetupModel::status() const {
-  if (!unit_) return "servos off";
+std::string RoomSetupModel::status() const {
+  if (!unit_) return error_.empty() ? "servos off" : "servos off: " + error_;
   if (unit_->emergencyStopped()) return "stopped: " + unit_->stopReason();
-  return "streaming to " + std::to_string(setup_.tracks.size()) + " simulated robots";
+  std::size_t simulated = 0, robots = 0;
+  for (const control::DeviceStatus& d : launcher_->devices()) {
+    if (d.kind != control::DeviceKind::Robot) continue;
+    ++robots;
+    simulated += d.simulated ? 1 : 0;
+  }
+  if (simulated == robots) return "streaming to " + std::to_string(robots) + " simulated robots";
+  return "streaming to " + std::to_string(robots) + " robots (" + std::to_string(simulated) + " simulated)";
 }
 
 // ---- OfflineSetupModel ----------------------------------------------------------------------------------

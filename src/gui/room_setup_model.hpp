@@ -1,10 +1,11 @@
 #pragma once
-// The GUI's models over the simulated set-up (thesis 3.5):
-//  * SimulatedSetupModel: the default simulated set-up for real. control::SimulatedSetUp starts every
-//    simulator the set-up's link settings name (one aramis-simrobot per track, the simulated amplifier and
-//    aramis-forced forwarding its forces); a ControlUnit streams to them with the collision gate, with a
-//    simulated instrument per track and the console's simulated PHANToMs. The adapter between the GUI and
-//    the control layer.
+// The GUI's models over the set-up (thesis 3.5):
+//  * RoomSetupModel: the devices the set-up file's links name, real or simulated, through control::Launcher
+//    (docs/control.md "Launching the set-up"): robot controllers, the PHANToMs of links.phantoms (else the
+//    console file's), the force chain and the pedals; a ControlUnit streams to the robots with the collision
+//    gate and a simulated instrument per track while the servos are on. The launcher (and so every link and
+//    simulator, with its posture) lives as long as the model; a unit lives from servos on to servos off. The
+//    adapter between the GUI and the control layer.
 //  * OfflineSetupModel: no processes; commands take effect at once (within the joint limits). For
 //    deterministic pictures (--offline) and for tests of views that need no robot controller.
 #include <map>
@@ -15,17 +16,18 @@
 
 namespace aramis::control {
 class ControlUnit;
-class SimulatedSetUp;
+class Launcher;
 }  // namespace aramis::control
 
 namespace aramis::gui {
 
-class SimulatedSetupModel final : public SetupModel {
+class RoomSetupModel final : public SetupModel {
  public:
-  // Starts the simulators and the control unit and waits until every robot streams; throws
-  // std::runtime_error (or hal::LinkError) when the simulated set-up would not come up.
-  SimulatedSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console);
-  ~SimulatedSetupModel() override;
+  // `start`: connect every device, switch the servos on and start the unit now (what a set-up whose devices are
+  // all simulated wants); throws control::LaunchError naming the device and its set-up key. Without it every
+  // device stays disconnected until the devices view (or setServos) connects it.
+  RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start = true);
+  ~RoomSetupModel() override;
 
   const SetUp& setup() const override { return setup_; }
   TrackState track(int track_id) const override;
@@ -39,17 +41,23 @@ class SimulatedSetupModel final : public SetupModel {
   void setPhantomForce(std::size_t index, const kin::Vector3& force_N) override;
   std::string status() const override;
   control::ControlUnit* controlUnit() override { return unit_.get(); }
+  control::Launcher* launcher() override { return launcher_.get(); }
+  bool startRecording(std::unique_ptr<storage::Recorder> recorder) override;
+  std::optional<RecordingSummary> stopRecording() override;
+  // Whether every device the set-up names is simulated (then the application starts them without asking).
+  static bool allSimulated(const SetUp& setup);
 
  private:
-  void start(const std::map<int, kin::Joints>& initial);
-  void stop();
+  void start(std::unique_ptr<storage::Recorder> recorder = {});  // throws control::LaunchError
+  void stop(bool servos_off = true);
 
   SetUp setup_;
   std::vector<ConsolePlacement> console_;
   std::vector<kin::Vector3> forces_;
   std::map<int, kin::Joints> last_;  // measured joints when the servos went off
+  std::string error_;                // why the servos could not be switched on
+  std::unique_ptr<control::Launcher> launcher_;
   std::unique_ptr<control::ControlUnit> unit_;
-  std::unique_ptr<control::SimulatedSetUp> robots_;
 };
 
 class OfflineSetupModel final : public SetupModel {
