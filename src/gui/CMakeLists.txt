@@ -12,10 +12,12 @@ set(ARAMIS_GUI_SOURCES
   panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp
+  scene_object_tracker.cpp
   scene_snapshot.cpp
   setup_model.cpp
   simulated_setup_model.cpp
-  so_console_views.cpp)
+  so_console_views.cpp
+  transform_editor.cpp)
 # Panels (key-frame editor, learning panel, task editor, online GUI, plots) list their files here.
 include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
 

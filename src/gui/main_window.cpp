@@ -20,6 +20,7 @@
 #include "device_widgets.hpp"
 #include "robot_widget.hpp"
 #include "scene_browser.hpp"
+#include "scene_object_tracker.hpp"
 #include "scene_snapshot.hpp"
 #include "so_console_views.hpp"
 
@@ -77,6 +78,8 @@ MainWindow::MainWindow(std::unique_ptr<SetupModel> model, QWidget* parent)
           [this](const QPoint& at) { browser_->showContextMenu(viewer_->getGLWidget()->mapToGlobal(at)); });
 
   browser_ = new SceneBrowser(stage_, objects_, this);
+  scene_objects_ = std::make_unique<SceneObjectTracker>(stage_, objects_);
+  scene_objects_->setOnChange([this](const collision::SceneObjects& objects) { sceneObjectsChanged(objects); });
   browser_->setItemMenuHook([this](SoNode* node, QMenu& menu) { addDeviceMenuEntries(node, menu); });
   buildMenus();
   auto* browser_dock = new QDockWidget(tr("Scene browser"), this);
@@ -105,6 +108,7 @@ MainWindow::~MainWindow() {
   delete action;
   delete browser_;  // holds references into the stage
   browser_ = nullptr;
+  scene_objects_.reset();  // so does the tracker
   // The other docks (panels, device widgets) too, before the stage: panel previews hang under its overlay.
   for (QDockWidget* dock : findChildren<QDockWidget*>(QString(), Qt::FindDirectChildrenOnly)) delete dock;
   docks_.clear();
@@ -310,6 +314,17 @@ void MainWindow::updateCollisions() {
   }
   collision_model_.check(joints, collision_report_);
   collision_view_->setBoxes(collision_model_.worldBoxes());
+}
+
+const collision::SceneObjects& MainWindow::sceneObjects() {
+  scene_objects_->refresh();
+  return scene_objects_->objects();
+}
+
+void MainWindow::sceneObjectsChanged(const collision::SceneObjects& objects) {
+  collision_model_ = collision::SetupCollisionModel(collision::withSceneObjects(model_->setup(), objects.objects()));
+  model_->setSceneObjects(objects.objects());
+  if (collision_view_->visible()) updateCollisions();
 }
 
 void MainWindow::showPreview(int track_id, const kin::Joints& q) {

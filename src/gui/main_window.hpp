@@ -17,6 +17,7 @@
 #include <QTimer>
 
 #include "aramis/collision/collision_model.hpp"
+#include "aramis/collision/scene_objects.hpp"
 #include "command_line.hpp"
 #include "setup_model.hpp"
 
@@ -39,6 +40,7 @@ class QInstrumentWidget;
 class QPhantomWidget;
 class QRobotWidget;
 class SceneBrowser;
+class SceneObjectTracker;
 class SoCollisionBoxesView;
 class SoPhantomView;
 
@@ -79,6 +81,10 @@ class MainWindow : public QMainWindow {
   StereoMode stereo() const { return stereo_; }
 
   SceneBrowser& sceneBrowser() { return *browser_; }
+  // The scene browser's objects as collision obstacles, collected now (a change the node sensor has not yet
+  // reported is taken in first). Every change goes to the collision-box view's model, to the robots' collision
+  // gate (SetupModel::setSceneObjects) and, through PanelContext::scene_objects, to the panels' checks.
+  const collision::SceneObjects& sceneObjects();
   const view::SoSetupView& setupView() const { return *setup_view_; }
   const SoPhantomView& phantomView(std::size_t index) const { return *phantom_views_.at(index); }
   SoQtExaminerViewer& viewer() { return *viewer_; }
@@ -94,6 +100,7 @@ class MainWindow : public QMainWindow {
   void addDeviceMenuEntries(SoNode* node, QMenu& menu);
   QDockWidget* dockFor(const QString& key, const QString& title, QWidget* widget);
   void updateCollisions();
+  void sceneObjectsChanged(const collision::SceneObjects& objects);
 
   std::unique_ptr<SetupModel> model_;
   std::unique_ptr<view::SoSetupView> setup_view_;
@@ -106,6 +113,7 @@ class MainWindow : public QMainWindow {
   SoSeparator* overlay_ = nullptr;  // the panels' previews
   SoQtExaminerViewer* viewer_ = nullptr;
   SceneBrowser* browser_ = nullptr;
+  std::unique_ptr<SceneObjectTracker> scene_objects_;  // of objects_
   QMenu* panels_menu_ = nullptr;
   QAction* boxes_action_ = nullptr;
   std::map<StereoMode, QAction*> stereo_actions_;

@@ -2,10 +2,7 @@
 // Docks the work panels of src/gui/panels (key-frame editor, trajectory & learning panel, task editor, online
 // GUI) in the main window, each built from a PanelContext bound to the window: previews go into its overlay
 // group, shown joints into its preview state, the tip of a track is the forward kinematics of the model's
-// measured joints (docs/gui-panels.md).
-#include <vector>
-
-#include "aramis/model/scene.hpp"
+// measured joints, the scene objects are the scene browser's (MainWindow::sceneObjects, docs/gui-panels.md).
 #include "aramis/storage/store.hpp"
 #include "panels/panel_context.hpp"
 
@@ -15,11 +12,6 @@ class MainWindow;
 
 // The context the docked panels are built from (tests build a panel against a real window with it).
 PanelContext panelContext(MainWindow& window, storage::Store& store);
-
-// The user's scene objects of the 3D view (each top-level child of the scene browser's editable group) as
-// scene obstacles: boxes, their axis-aligned bounding boxes in the basis frame (mm). The apply panel's "Scene
-// from set-up" takes them.
-std::vector<SceneObstacle> sceneObjectObstacles(MainWindow& window);
 
 // `store` must outlive the window's panels.
 void dockPanels(MainWindow& window, storage::Store& store);

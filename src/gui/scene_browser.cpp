@@ -26,6 +26,7 @@
 #include <QVBoxLayout>
 
 #include "aramis/io/csv.hpp"
+#include "transform_editor.hpp"
 
 namespace aramis::gui {
 
@@ -144,7 +145,8 @@ SceneBrowser::SceneBrowser(SoSelection* selection, SoSeparator* editable, QWidge
     : QWidget(parent),
       selection_(selection),
       editable_(editable),
-      tree_(new SceneTree(this, [this](QTreeWidgetItem* target, int where) { onDrop(target, where); })) {
+      tree_(new SceneTree(this, [this](QTreeWidgetItem* target, int where) { onDrop(target, where); })),
+      transform_editor_(new TransformEditor(this)) {
   setObjectName("scene_browser");
   selection_->ref();
   editable_->ref();
@@ -155,6 +157,7 @@ SceneBrowser::SceneBrowser(SoSelection* selection, SoSeparator* editable, QWidge
   tree_->setSelectionMode(QAbstractItemView::ExtendedSelection);
   tree_->setContextMenuPolicy(Qt::CustomContextMenu);
   layout->addWidget(tree_);
+  layout->addWidget(transform_editor_);
   connect(tree_, &QTreeWidget::itemSelectionChanged, this, [this] { onTreeSelectionChanged(); });
   connect(tree_, &QTreeWidget::customContextMenuRequested, this,
           [this](const QPoint& at) { showContextMenu(tree_->viewport()->mapToGlobal(at)); });
@@ -164,6 +167,7 @@ SceneBrowser::SceneBrowser(SoSelection* selection, SoSeparator* editable, QWidge
 }
 
 SceneBrowser::~SceneBrowser() {
+  transform_editor_->setTarget(nullptr);
   selection_->removeSelectionCallback(&SceneBrowser::selectionCB, this);
   selection_->removeDeselectionCallback(&SceneBrowser::deselectionCB, this);
   if (clipboard_ != nullptr) clipboard_->unref();
@@ -241,6 +245,7 @@ void SceneBrowser::selectNode(SoNode* node) {
 }
 
 void SceneBrowser::onTreeSelectionChanged() {
+  editSelectedTransform();
   if (syncing_) return;
   syncing_ = true;
   selection_->deselectAll();
@@ -283,6 +288,45 @@ void SceneBrowser::onUnpicked() {
   syncing_ = true;
   tree_->clearSelection();
   syncing_ = false;
+}
+
+void SceneBrowser::editSelectedTransform() {
+  const std::vector<SoNode*> nodes = selectedNodes();
+  SoNode* node = nodes.empty() ? nullptr : nodes.front();
+  if (SoTransform* transform = transformOf(node)) {
+    transform_editor_->setTarget(transform);
+  } else if (objectOf(node) != nullptr) {
+    // An object without a transform of its own (a group, an import, a loaded file's): it gets one, the identity,
+    // when its pose is first edited; the tree shows it after that edit.
+    transform_editor_->setTarget(nullptr, [this, node] {
+      SoTransform* made = transformOf(node, true);
+      QMetaObject::invokeMethod(
+          this, [this] { rebuild(); }, Qt::QueuedConnection);
+      return made;
+    });
+  } else {
+    transform_editor_->setTarget(nullptr);
+  }
+}
+
+SoSeparator* SceneBrowser::objectOf(SoNode* node) const {
+  if (node == nullptr || !editable(node)) return nullptr;
+  SoNode* object = node;
+  while (object != nullptr && !object->isOfType(SoSeparator::getClassTypeId())) object = parentOf(object);
+  return object == nullptr || object == editable_ ? nullptr : static_cast<SoSeparator*>(object);
+}
+
+SoTransform* SceneBrowser::transformOf(SoNode* node, bool create) {
+  if (node == nullptr || !editable(node)) return nullptr;
+  if (node->isOfType(SoTransform::getClassTypeId())) return static_cast<SoTransform*>(node);
+  SoSeparator* group = objectOf(node);
+  if (group == nullptr) return nullptr;
+  if (group->getNumChildren() > 0 && group->getChild(0)->isOfType(SoTransform::getClassTypeId()))
+    return static_cast<SoTransform*>(group->getChild(0));
+  if (!create) return nullptr;
+  auto* transform = new SoTransform;
+  group->insertChild(transform, 0);
+  return transform;
 }
 
 // ---- edits ----------------------------------------------------------------------------------------------

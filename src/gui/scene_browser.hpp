@@ -4,7 +4,10 @@
 // (cube, sphere, cylinder, cone) and VRML / Open Inventor files, group, move in the hierarchy, copy and
 // paste, delete, and save and load as an Open Inventor (.iv) file. Selection is kept in sync with the 3D
 // view's SoSelection both ways; the context menu of the selected item offers these edits plus whatever
-// the owner adds for the devices (setItemMenuHook).
+// the owner adds for the devices (setItemMenuHook). Below the tree the pose editor (TransformEditor) moves and
+// turns the selected object: it edits the object's own SoTransform, the first child of its separator (an object
+// without one, a group or an import, gets the identity there when its pose is first edited). docs/gui.md
+// "Scene browser".
 #include <functional>
 #include <string>
 #include <vector>
@@ -20,8 +23,11 @@ class SoNode;
 class SoPath;
 class SoSelection;
 class SoSeparator;
+class SoTransform;
 
 namespace aramis::gui {
+
+class TransformEditor;
 
 class SceneBrowser : public QWidget {
  public:
@@ -36,6 +42,7 @@ class SceneBrowser : public QWidget {
   SceneBrowser& operator=(const SceneBrowser&) = delete;
 
   QTreeWidget* tree() const { return tree_; }
+  TransformEditor* transformEditor() const { return transform_editor_; }
   SoSeparator* editableRoot() const { return editable_; }
   void setItemMenuHook(MenuHook hook) { menu_hook_ = std::move(hook); }
 
@@ -65,10 +72,17 @@ class SceneBrowser : public QWidget {
   void showContextMenu(const QPoint& global_pos);
   void fillContextMenu(QMenu& menu);
   bool editable(SoNode* node) const;  // below (not equal to) the editable group
+  // The object an editable node belongs to: the nearest separator at or above it below the editable group.
+  SoSeparator* objectOf(SoNode* node) const;
+  // The SoTransform that places an editable node: the node itself when it is one, else the first child of its
+  // object when that is a transform (with `create`, an identity transform is inserted there when it is not).
+  // nullptr for nodes outside the editable group.
+  SoTransform* transformOf(SoNode* node, bool create = false);
 
  private:
   void addItems(QTreeWidgetItem* parent_item, SoNode* node, bool editable);
   void onTreeSelectionChanged();
+  void editSelectedTransform();                     // the pose editor on the current item's object
   void onDrop(QTreeWidgetItem* target, int where);  // where: a DropPlace (scene_browser.cpp)
   void onPicked(SoPath* path);
   void onUnpicked();
@@ -82,6 +96,7 @@ class SceneBrowser : public QWidget {
   SoSelection* selection_;
   SoSeparator* editable_;
   QTreeWidget* tree_;
+  TransformEditor* transform_editor_;
   SoNode* clipboard_ = nullptr;
   MenuHook menu_hook_;
   QString message_;

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "aramis/collision/scene_objects.hpp"
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/kinematics/frame.hpp"
@@ -63,6 +64,10 @@ class SetupModel {
   // The running control unit behind the robots (the online panel binds its teleoperation to it); nullptr when
   // there is none (offline, servos off).
   virtual control::ControlUnit* controlUnit() { return nullptr; }
+  // The user's scene objects (the scene browser's) for the robots' collision gate: the running control unit's
+  // gate and that of every unit started later test the commanded joints against them too. Without robots
+  // (offline) nothing is gated and this does nothing.
+  virtual void setSceneObjects(const std::vector<collision::SceneObject>& /*objects*/) {}
 };
 
 // The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as

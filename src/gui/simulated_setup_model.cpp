@@ -6,6 +6,7 @@
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/link_settings.hpp"
+#include "aramis/control/scene_gate.hpp"
 #include "aramis/control/simulated_setup.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
@@ -42,7 +43,10 @@ kin::Joints clampToLimits(const Track& t, const kin::Joints& q) {
 }  // namespace
 
 SimulatedSetupModel::SimulatedSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console)
-    : setup_(setup), console_(console), forces_(console.size(), kin::Vector3::Zero()) {
+    : setup_(setup),
+      console_(console),
+      forces_(console.size(), kin::Vector3::Zero()),
+      scene_board_(std::make_shared<control::SceneObstacleBoard>()) {
   start({});
 }
 
@@ -66,7 +70,7 @@ void SimulatedSetupModel::start(const std::map<int, kin::Joints>& initial) {
     device->open();
     unit->attachPhantom(std::move(device));
   }
-  unit->useCollisionGate();
+  unit->setGate(control::sceneCollisionGates(setup_, scene_board_));
   unit->start();
   robots->waitReady();
   unit_ = std::move(unit);
@@ -86,6 +90,10 @@ void SimulatedSetupModel::setServos(bool on) {
   if (on == servosOn()) return;
   stop();  // also after an emergency stop: the halted unit is replaced
   if (on) start(last_);
+}
+
+void SimulatedSetupModel::setSceneObjects(const std::vector<collision::SceneObject>& objects) {
+  scene_board_->publish(objects);
 }
 
 bool SimulatedSetupModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }

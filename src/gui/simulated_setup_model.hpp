@@ -2,7 +2,8 @@
 // The GUI's models over the simulated set-up (thesis 3.5):
 //  * SimulatedSetupModel: the default simulated set-up for real. control::SimulatedSetUp starts every
 //    simulator the set-up's link settings name (one aramis-simrobot per track, the simulated amplifier and
-//    aramis-forced forwarding its forces); a ControlUnit streams to them with the collision gate, with a
+//    aramis-forced forwarding its forces); a ControlUnit streams to them with the collision gate (the set-up's
+//    scene and the user's scene objects: control::SceneCollisionGate on the model's board), with a
 //    simulated instrument per track and the console's simulated PHANToMs. The adapter between the GUI and
 //    the control layer.
 //  * OfflineSetupModel: no processes; commands take effect at once (within the joint limits). For
@@ -15,6 +16,7 @@
 
 namespace aramis::control {
 class ControlUnit;
+class SceneObstacleBoard;
 class SimulatedSetUp;
 }  // namespace aramis::control
 
@@ -39,6 +41,8 @@ class SimulatedSetupModel final : public SetupModel {
   void setPhantomForce(std::size_t index, const kin::Vector3& force_N) override;
   std::string status() const override;
   control::ControlUnit* controlUnit() override { return unit_.get(); }
+  // Published on the gate's board (control/scene_gate.hpp), the running unit's gate and later ones read it.
+  void setSceneObjects(const std::vector<collision::SceneObject>& objects) override;
 
  private:
   void start(const std::map<int, kin::Joints>& initial);
@@ -47,7 +51,8 @@ class SimulatedSetupModel final : public SetupModel {
   SetUp setup_;
   std::vector<ConsolePlacement> console_;
   std::vector<kin::Vector3> forces_;
-  std::map<int, kin::Joints> last_;  // measured joints when the servos went off
+  std::map<int, kin::Joints> last_;                           // measured joints when the servos went off
+  std::shared_ptr<control::SceneObstacleBoard> scene_board_;  // outlives the units: a restart gates with it too
   std::unique_ptr<control::ControlUnit> unit_;
   std::unique_ptr<control::SimulatedSetUp> robots_;
 };

@@ -8,6 +8,7 @@ add_executable(aramis_collision_tests
   ../unit/test_main.cpp
   obb_test.cpp
   collision_model_test.cpp
+  scene_objects_test.cpp
   obb_cli_test.cpp)
 target_link_libraries(aramis_collision_tests PRIVATE aramis_core GTest::gtest fcl)
 target_include_directories(aramis_collision_tests SYSTEM PRIVATE ${FCL_INCLUDE_DIRS})

@@ -58,3 +58,11 @@ target_compile_definitions(aramis_gui_skill_apply_tests PRIVATE ARAMIS_GUI_ARTIF
 aramis_warnings(aramis_gui_skill_apply_tests)
 gtest_discover_tests(aramis_gui_skill_apply_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS "gui" TIMEOUT 300 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+
+# The scene browser's objects as collision obstacles (pose editor, object boxes, collision-box view, key-frame
+# check) in a real main window.
+add_executable(aramis_gui_scene_objects_tests scene_objects_test.cpp)
+target_link_libraries(aramis_gui_scene_objects_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+aramis_warnings(aramis_gui_scene_objects_tests)
+gtest_discover_tests(aramis_gui_scene_objects_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")

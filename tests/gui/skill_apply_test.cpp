@@ -5,7 +5,8 @@
 // moves the robots of the 3D view so that their tips (forward kinematics of the shown joints) lie on the paths;
 // a scene with an obstacle on a learned goal is refused with the instantiator's reason; cancel stops the
 // instantiation between its virtual-obstacle maps; the scene from the set-up takes the tips of the view and the
-// scene objects as obstacles. Screenshots: gui_skill_apply*.png in the build folder.
+// scene objects as obstacles; a scene browser's cube put on a learned goal with the pose editor refuses the skill.
+// Screenshots: gui_skill_apply*.png in the build folder.
 #include <gtest/gtest.h>
 
 #include <Inventor/Qt/SoQt.h>
@@ -17,6 +18,7 @@
 
 #include <QApplication>
 #include <QDockWidget>
+#include <QDoubleSpinBox>
 #include <QPushButton>
 #include <QTableWidget>
 #include <QTest>
@@ -30,6 +32,7 @@
 #include "panels/skill_apply_panel.hpp"
 #include "scene_browser.hpp"
 #include "simulated_setup_model.hpp"
+#include "transform_editor.hpp"
 
 namespace aramis::gui {
 namespace {
@@ -197,6 +200,39 @@ TEST_F(SkillApplyPanelTest, AnObstacleOnALearnedGoalIsRefusedWithTheReason) {
   keepScreenshot("gui_skill_apply_refused");
 }
 
+// A cube of the scene browser, shrunk and put on a learned goal with the browser's pose editor, refuses the skill
+// like a scene file's obstacle; moved away with the editor it no longer does.
+TEST_F(SkillApplyPanelTest, ASceneObjectOnALearnedGoalIsRefusedAndMovedAwayItIsNot) {
+  const at::SceneSpec spec = at::demoScene(learned_->first_demo);
+  const Eigen::Isometry3d frame = at::frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
+  const at::Vec goal = at::learnedPath(learned_->knowledge.at("tasklets").at("1.3"), frame).back();
+  panel_->loadScene(sceneFile(spec, "object_on_goal"));
+  SceneBrowser& browser = window_->sceneBrowser();
+  browser.selectNode(browser.editableRoot());
+  auto* cube = static_cast<SoSeparator*>(browser.insertShape(SceneBrowser::Shape::Cube));
+  SoSearchAction find;
+  find.setType(SoCube::getClassTypeId());
+  find.apply(cube);
+  ASSERT_NE(find.getPath(), nullptr);
+  auto* shape = static_cast<SoCube*>(find.getPath()->getTail());
+  shape->width = shape->height = shape->depth = 8.0f;
+  TransformEditor& editor = *browser.transformEditor();
+  ASSERT_NE(editor.target(), nullptr) << "the inserted cube is selected and its pose edited";
+  editor.setPose(goal, kin::Vector3(10.0, 20.0, 30.0));
+  applyThroughTheButton();
+  ASSERT_TRUE(panel_->result().has_value());
+  EXPECT_FALSE(panel_->result()->ok);
+  const std::string shown = panel_->message().toStdString();
+  EXPECT_NE(shown.find("refused"), std::string::npos) << shown;
+  EXPECT_NE(shown.find("obstacle"), std::string::npos) << shown;
+  EXPECT_EQ(panel_->overlay().markerCount(), spec.poses.size() + 1) << "the start tips and the cube";
+
+  editor.field(TransformEditor::Y)->setValue(goal.y() - 3000.0);  // below the floor: away from everything
+  applyThroughTheButton();
+  ASSERT_TRUE(panel_->result().has_value());
+  EXPECT_TRUE(panel_->result()->ok) << panel_->result()->reason;
+}
+
 TEST_F(SkillApplyPanelTest, CancelStopsTheInstantiationBetweenItsMaps) {
   panel_->loadScene(sceneFile(at::demoScene(learned_->first_demo), "cancel"));
   QPushButton* button = panel_->findChild<QPushButton*>("apply_skill");
@@ -246,10 +282,12 @@ TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
   shape->width = static_cast<float>(size.x());
   shape->height = static_cast<float>(size.y());
   shape->depth = static_cast<float>(size.z());
-  panel_->setObstacleSource([this] { return sceneObjectObstacles(*window_); });
   panel_->sceneFromSetup();
   ASSERT_TRUE(panel_->scene().has_value());
-  const Scene& scene = *panel_->scene();
+  EXPECT_TRUE(panel_->scene()->obstacles.empty()) << "the scene objects join when applied, where they are then";
+  const std::optional<Scene> applied = panel_->appliedScene();
+  ASSERT_TRUE(applied.has_value());
+  const Scene& scene = *applied;
   ASSERT_EQ(scene.obstacles.size(), 1U);
   EXPECT_TRUE(scene.obstacles[0].type == SceneObstacle::Type::Box);
   EXPECT_LT((scene.obstacles[0].center_mm - where).norm(), 1e-3);

@@ -7,6 +7,7 @@ add_executable(aramis_hal_tests
   sim_client_test.cpp
   link_test.cpp
   control_unit_test.cpp
+  scene_gate_test.cpp
   force_acquisition_test.cpp
   simulated_setup_test.cpp
   cli_robot_test.cpp)

@@ -419,6 +419,14 @@ void KeyFrameEditor::insertFromStore(storage::Id plan, double from_s, double to_
   refreshFields();
 }
 
+void KeyFrameEditor::syncSceneObjects() {
+  const collision::SceneObjects* objects = context_.sceneObjects();
+  const std::uint64_t revision = objects == nullptr ? 0 : objects->revision();
+  if (revision == scene_revision_) return;
+  checker_ = traj::PlanChecker(context_.setupWithSceneObjects(), checker_.config());
+  scene_revision_ = revision;
+}
+
 bool KeyFrameEditor::preview() {
   const traj::KeyFrameProgram p = program();
   if (p.plans.empty()) {
@@ -426,6 +434,7 @@ bool KeyFrameEditor::preview() {
     return false;
   }
   try {
+    syncSceneObjects();
     check_ = checker_.check(p);
   } catch (const std::exception& e) {
     check_.reset();

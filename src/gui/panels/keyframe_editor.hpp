@@ -3,10 +3,12 @@
 // set-up a key-frame plan (traj::KeyFramePlan) on a timeline; add, delete and move key-frames; include or leave
 // out each robot; interpolation (spline, linear) and mode (stop, non-stop) per track; save and load key-frame
 // files (formats.md 5), save plans to the store and insert stored parts into the plan (traj::insertPart).
-// Preview runs the PlanChecker over the included plans: its message (reach, collision, speed limits with the time
+// Preview runs the PlanChecker (the set-up's scene with the scene browser's objects, PanelContext::scene_objects)
+// over the included plans: its message (reach, collision, speed limits with the time
 // a segment needs more) is shown, the tip paths go into the 3D overlay, the robots follow the sampled joints
 // through PanelContext::show_joints, and the tip speed of every track is plotted against the limit.
 #include <QWidget>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -87,9 +89,11 @@ class KeyFrameEditor : public QWidget {
   void plotSpeeds(const traj::PlanCheck& check);
   void report(const QString& text, bool problem);
   traj::KeyFramePlan& editPlan();
+  void syncSceneObjects();  // the checker with the scene objects of now (rebuilt when they changed)
 
   PanelContext context_;
   traj::PlanChecker checker_;
+  std::uint64_t scene_revision_ = 0;         // of the scene objects the checker has
   std::map<int, traj::KeyFramePlan> plans_;  // every track of the set-up
   std::set<int> included_;
   int edit_track_ = 1;

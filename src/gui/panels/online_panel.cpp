@@ -295,7 +295,8 @@ void OnlinePanel::start() {
   program.options = o;
   program.force_feedback.amplification = amplification_->value();
   console_ = std::make_unique<Console>(program, *script_);
-  session_ = std::make_unique<teleop::TeleopSession>(context_.setup, program, 1000.0);
+  session_setup_ = context_.setupWithSceneObjects();  // the session's collision blocking sees the scene objects
+  session_ = std::make_unique<teleop::TeleopSession>(session_setup_, program, 1000.0);
   link_.reset();
   control::ControlUnit* unit = o.simulation_only || !context_.robots ? nullptr : context_.robots->controlUnit();
   if (unit && !unit->emergencyStopped()) {

@@ -10,4 +10,9 @@ kin::Pose PanelContext::tipOf(int track) const {
   return kin::Pose::fromTransform(t.kinematics().tipPose(kin::ArmJoints{t.home, {}}));
 }
 
+SetUp PanelContext::setupWithSceneObjects() const {
+  const collision::SceneObjects* objects = sceneObjects();
+  return objects == nullptr ? setup : collision::withSceneObjects(setup, objects->objects());
+}
+
 }  // namespace aramis::gui

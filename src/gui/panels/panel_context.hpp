@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "aramis/collision/scene_objects.hpp"
 #include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/session_import.hpp"
@@ -35,6 +36,10 @@ struct PanelContext {
   std::function<void(const std::string& message)> status;
   // The main window's robots: the online panel drives their ControlUnit (nullptr or no unit: simulation only).
   SetupModel* robots = nullptr;
+  // The user's scene objects now (the scene browser's, collision/scene_objects.hpp); empty or null: none. The
+  // checks a panel runs (key-frame check, skill apply, a console run's collision blocking) add them to the
+  // set-up's scene (docs/gui.md "The scene objects are collision obstacles").
+  std::function<const collision::SceneObjects*()> scene_objects = nullptr;
 
   void showJoints(int track, const kin::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);
@@ -42,6 +47,10 @@ struct PanelContext {
   void say(const std::string& message) const {
     if (status) status(message);
   }
+  // scene_objects() or nullptr.
+  const collision::SceneObjects* sceneObjects() const { return scene_objects ? scene_objects() : nullptr; }
+  // The set-up with the scene objects in its scene.
+  SetUp setupWithSceneObjects() const;
   // current_tip, or the tip at the track's home posture.
   kin::Pose tipOf(int track) const;
 };

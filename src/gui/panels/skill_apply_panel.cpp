@@ -208,10 +208,18 @@ void SkillApplyPanel::sceneFromSetup() {
   }
   if (!s.tracks.empty()) s.thread_end_mm = s.tracks.rbegin()->second.basis_T_tip.translation();
   s.obstacles = obstacles_;
-  if (obstacle_source_)
-    for (const SceneObstacle& o : obstacle_source_()) s.obstacles.push_back(o);
   scene_ = std::move(s);
   showScene();
+}
+
+std::optional<Scene> SkillApplyPanel::appliedScene() const {
+  if (!scene_) return std::nullopt;
+  std::optional<Scene> s = scene_;
+  if (const collision::SceneObjects* objects = context_.sceneObjects()) {
+    for (const SceneObstacle& o : collision::sceneObstacles(objects->objects())) s->obstacles.push_back(o);
+    s->setup = collision::withSceneObjects(std::move(s->setup), objects->objects());
+  }
+  return s;
 }
 
 void SkillApplyPanel::showScene() {
@@ -219,18 +227,18 @@ void SkillApplyPanel::showScene() {
   primitives_->setRowCount(0);
   stopPlay();
   std::vector<OverlayMarker> markers;
-  if (scene_) {
-    for (const auto& [id, state] : scene_->tracks)
+  if (const std::optional<Scene> scene = appliedScene()) {
+    for (const auto& [id, state] : scene->tracks)
       markers.push_back({state.basis_T_tip.translation(), toSbColor(id), 2.5f});
-    for (const SceneObstacle& o : scene_->obstacles)
+    for (const SceneObstacle& o : scene->obstacles)
       markers.push_back(
           {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
            static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
     scene_label_->setText(
         tr("%1: %2 tracks, %3 obstacles")
-            .arg(scene_->file.empty() ? tr("the set-up now") : QString::fromStdString(scene_->file.string()))
-            .arg(scene_->tracks.size())
-            .arg(scene_->obstacles.size()));
+            .arg(scene->file.empty() ? tr("the set-up now") : QString::fromStdString(scene->file.string()))
+            .arg(scene->tracks.size())
+            .arg(scene->obstacles.size()));
   }
   overlay_->show({}, markers);
 }
@@ -262,9 +270,10 @@ BackgroundTask* SkillApplyPanel::apply() {
   primitives_->setRowCount(0);
   say(tr("applying %1 ...").arg(QString::fromStdString(task_.name)));
   auto out = std::make_shared<skill::SkillResult>();
+  applied_ = appliedScene();
   const int maps = count2d(task_);
   job_ = new BackgroundTask(this, tr("Applying the skill"),
-                            [task = task_, settings, knowledge, scene = *scene_, maps, out](TaskProgress& progress) {
+                            [task = task_, settings, knowledge, scene = *applied_, maps, out](TaskProgress& progress) {
                               const skill::Instantiator inst(task, settings,
                                                              progressBackend(progress, maps, settings.threads));
                               *out = inst.apply(knowledge, scene);
@@ -339,7 +348,7 @@ void SkillApplyPanel::showResult() {
   for (const skill::FluidInstance& f : r.fluids)
     if (f.traced.size() > 1) lines.push_back({f.traced, SbColor(1.0f, 1.0f, 1.0f)});
   std::vector<OverlayMarker> markers;
-  for (const SceneObstacle& o : scene_->obstacles)
+  for (const SceneObstacle& o : applied_->obstacles)
     markers.push_back(
         {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
          static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});

@@ -3,11 +3,11 @@
 // knowledge the store holds for it, a scene (formats.md 3.4) taken from the set-up as it stands (every task
 // track's tip frame V now, through PanelContext::tipOf) or loaded from a SCENE.json with its obstacles, and
 // skill::Instantiator run off the GUI thread (BackgroundTask: progress per virtual-obstacle map, cancel between
-// maps). The result: each track's instantiated tip path and the fluid paths in the 3D overlay, the scene
-// obstacles as spheres, the primitives table and the duration / timing summary, and a playback that moves the
-// robots and instruments of the 3D view along the skill through trocar and robot IK (like Replay). A refusal
-// shows the instantiator's reason (track, tasklet, cause). "Save skill" writes the skill in format 1
-// (io::writeTrajectoryCsv, atomic).
+// maps); the scene browser's objects join whichever scene as obstacles and collision boxes (appliedScene). The
+// result: each track's instantiated tip path and the fluid paths in the 3D overlay, the scene obstacles as spheres, the
+// primitives table and the duration / timing summary, and a playback that moves the robots and instruments of the 3D
+// view along the skill through trocar and robot IK (like Replay). A refusal shows the instantiator's reason (track,
+// tasklet, cause). "Save skill" writes the skill in format 1 (io::writeTrajectoryCsv, atomic).
 #include <QWidget>
 #include <filesystem>
 #include <functional>
@@ -42,13 +42,15 @@ class SkillApplyPanel : public QWidget {
   // Throws ConfigError (file and key named) for a task or scene that does not load; the panel keeps the old.
   void setTask(const std::string& name_or_path);
   void loadScene(const std::filesystem::path& file);
-  // The scene of the set-up now: each task track's current tip (closed grip where the task starts closed),
-  // the obstacles of the last loaded scene and those of the obstacle source (the 3D view's scene objects).
+  // The scene of the set-up now: each task track's current tip (closed grip where the task starts closed) and
+  // the obstacles of the last loaded scene.
   void sceneFromSetup();
-  using ObstacleSource = std::function<std::vector<SceneObstacle>()>;
-  void setObstacleSource(ObstacleSource source) { obstacle_source_ = std::move(source); }
   const skill::Task& task() const { return task_; }
   const std::optional<Scene>& scene() const { return scene_; }
+  // What apply() instantiates: scene() with the scene objects of now (PanelContext::scene_objects) as box
+  // obstacles no tip may enter and as collision boxes of its set-up (robot links and instruments are tested
+  // against them); nullopt without a scene.
+  std::optional<Scene> appliedScene() const;
   // Demonstrations the store holds for the task (re-read by refresh()).
   int demonstrations() const { return demonstrations_; }
   void refresh();
@@ -87,7 +89,7 @@ class SkillApplyPanel : public QWidget {
   std::unique_ptr<OverlayLayer> overlay_;
   std::optional<Scene> scene_;
   std::vector<SceneObstacle> obstacles_;  // of the last loaded scene
-  ObstacleSource obstacle_source_;
+  std::optional<Scene> applied_;          // what the last apply() instantiated (appliedScene() then)
   int demonstrations_ = 0;
   std::optional<skill::SkillResult> result_;
   BackgroundTask* job_ = nullptr;
