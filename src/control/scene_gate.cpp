@@ -8,21 +8,18 @@ namespace aramis::control {
 
 namespace {
 
+// Centre (3), axes (9, column-major: Eigen's own order) and half extents (3).
 void packBox(const collision::Obb& box, std::array<double, 15>& g) {
-  for (int i = 0; i < 3; ++i) {
-    g[static_cast<std::size_t>(i)] = box.center[i];
-    g[static_cast<std::size_t>(12 + i)] = box.half[i];
-    for (int k = 0; k < 3; ++k) g[static_cast<std::size_t>(3 + 3 * i + k)] = box.axes(k, i);
-  }
+  Eigen::Map<kin::Vector3>(g.data()) = box.center;
+  Eigen::Map<kin::Matrix3>(g.data() + 3) = box.axes;
+  Eigen::Map<kin::Vector3>(g.data() + 12) = box.half;
 }
 
 collision::Obb unpackBox(const std::array<double, 15>& g) {
   collision::Obb box;
-  for (int i = 0; i < 3; ++i) {
-    box.center[i] = g[static_cast<std::size_t>(i)];
-    box.half[i] = g[static_cast<std::size_t>(12 + i)];
-    for (int k = 0; k < 3; ++k) box.axes(k, i) = g[static_cast<std::size_t>(3 + 3 * i + k)];
-  }
+  box.center = Eigen::Map<const kin::Vector3>(g.data());
+  box.axes = Eigen::Map<const kin::Matrix3>(g.data() + 3);
+  box.half = Eigen::Map<const kin::Vector3>(g.data() + 12);
   return box;
 }
 

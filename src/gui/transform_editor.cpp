@@ -20,7 +20,8 @@ constexpr double kSameRotation = 1e-4;  // rotation matrices this close keep the
 kin::Matrix3 rotationOfSb(const SbRotation& r) {
   float x = 0, y = 0, z = 0, w = 1;
   r.getValue(x, y, z, w);
-  return kin::Quaternion(w, x, y, z).normalized().toRotationMatrix();
+  const auto d = [](float v) { return static_cast<double>(v); };
+  return kin::Quaternion(d(w), d(x), d(y), d(z)).normalized().toRotationMatrix();
 }
 
 }  // namespace
@@ -85,8 +86,8 @@ void TransformEditor::attach(SoTransform* transform) {
 void TransformEditor::setPose(const kin::Vector3& position_mm, const kin::Vector3& roll_pitch_yaw_deg) {
   updating_ = true;
   for (int i = 0; i < 3; ++i) {
-    fields_[static_cast<std::size_t>(i)]->setValue(position_mm[i]);
-    fields_[static_cast<std::size_t>(Roll + i)]->setValue(roll_pitch_yaw_deg[i]);
+    field(static_cast<Field>(X + i))->setValue(position_mm[i]);
+    field(static_cast<Field>(Roll + i))->setValue(roll_pitch_yaw_deg[i]);
   }
   updating_ = false;
   writeTarget();
@@ -120,10 +121,12 @@ void TransformEditor::readTarget() {
   const kin::Vector3 rpy = same_rotation ? shown : rollPitchYawOf(r);
   updating_ = true;
   for (int i = 0; i < 3; ++i) {
-    const QSignalBlocker block_position(fields_[static_cast<std::size_t>(i)]);
-    const QSignalBlocker block_angle(fields_[static_cast<std::size_t>(Roll + i)]);
-    fields_[static_cast<std::size_t>(i)]->setValue(static_cast<double>(t[i]));
-    fields_[static_cast<std::size_t>(Roll + i)]->setValue(rpy[i]);
+    QDoubleSpinBox* position = field(static_cast<Field>(X + i));
+    QDoubleSpinBox* angle = field(static_cast<Field>(Roll + i));
+    const QSignalBlocker block_position(position);
+    const QSignalBlocker block_angle(angle);
+    position->setValue(static_cast<double>(t[i]));
+    angle->setValue(rpy[i]);
   }
   updating_ = false;
 }

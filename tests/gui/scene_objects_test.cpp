@@ -204,6 +204,22 @@ TEST(SceneObjects, TheCollisionBoxViewShowsEachObject) {
       << "the loaded cube is where it was saved";
 }
 
+// Where the browser puts new objects nothing of the set-up at home is: inserting one never stops the robots.
+TEST(SceneObjects, NewObjectsAppearClearOfTheArmsAtHome) {
+  auto w = offlineWindow();
+  SceneBrowser& browser = w->sceneBrowser();
+  for (int i = 0; i < 5; ++i) {
+    for (const SceneBrowser::Shape shape : {SceneBrowser::Shape::Cube, SceneBrowser::Shape::Sphere}) {
+      browser.selectNode(browser.editableRoot());
+      browser.insertShape(shape);
+    }
+  }
+  ASSERT_EQ(w->sceneObjects().objects().size(), 10U);
+  w->setCollisionBoxesVisible(true);
+  w->updateGUI();
+  EXPECT_FALSE(w->collisionReport().collision()) << w->collisionReport().pairs.size() << " colliding pairs";
+}
+
 TEST(SceneObjects, TheKeyFrameCheckerRefusesASegmentThroughACubeUntilItIsMovedAway) {
   auto w = offlineWindow();
   const std::filesystem::path db =
