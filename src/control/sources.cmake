@@ -6,4 +6,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/launcher.cpp
   ${CMAKE_CURRENT_LIST_DIR}/launcher_robot.cpp
   ${CMAKE_CURRENT_LIST_DIR}/launcher_devices.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/teleop_link.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/teleop_link.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/scene_gate.cpp)

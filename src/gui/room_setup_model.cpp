@@ -7,6 +7,7 @@
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/launcher.hpp"
 #include "aramis/control/link_settings.hpp"
+#include "aramis/control/scene_gate.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
@@ -43,7 +44,10 @@ kin::Joints clampToLimits(const Track& t, const kin::Joints& q) {
 }  // namespace
 
 RoomSetupModel::RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
-    : setup_(setup), console_(console), forces_(console.size(), kin::Vector3::Zero()) {
+    : setup_(setup),
+      console_(console),
+      forces_(console.size(), kin::Vector3::Zero()),
+      scene_board_(std::make_shared<control::SceneObstacleBoard>()) {
   // Addresses, ports and rates from the set-up's link settings (docs/formats/setup.md); the PHANToMs of
   // links.phantoms, else the console file's devices.
   control::LinkSettings links = control::LinkSettings::load(setup_);
@@ -78,7 +82,7 @@ void RoomSetupModel::start(std::unique_ptr<storage::Recorder> recorder) {
   launcher_->connectAll();
   launcher_->servosOn();
   launcher_->attach(*unit);
-  unit->useCollisionGate();
+  unit->setGate(control::sceneCollisionGates(setup_, scene_board_));
   if (recorder) unit->attachRecorder(std::move(recorder));
   unit->start();
   unit_ = std::move(unit);
@@ -125,6 +129,10 @@ std::optional<RecordingSummary> RoomSetupModel::stopRecording() {
     }
   }
   return summary;
+}
+
+void RoomSetupModel::setSceneObjects(const std::vector<collision::SceneObject>& objects) {
+  scene_board_->publish(objects);
 }
 
 void RoomSetupModel::setServos(bool on) {

@@ -3,7 +3,8 @@
 //  * RoomSetupModel: the devices the set-up file's links name, real or simulated, through control::Launcher
 //    (docs/control.md "Launching the set-up"): robot controllers, the PHANToMs of links.phantoms (else the
 //    console file's), the force chain and the pedals; a ControlUnit streams to the robots with the collision
-//    gate and a simulated instrument per track while the servos are on. The launcher (and so every link and
+//    gate (the set-up's scene and the user's scene objects: control::SceneCollisionGate on the model's
+//    board) and a simulated instrument per track while the servos are on. The launcher (and so every link and
 //    simulator, with its posture) lives as long as the model; a unit lives from servos on to servos off. The
 //    adapter between the GUI and the control layer.
 //  * OfflineSetupModel: no processes; commands take effect at once (within the joint limits). For
@@ -17,6 +18,7 @@
 namespace aramis::control {
 class ControlUnit;
 class Launcher;
+class SceneObstacleBoard;
 }  // namespace aramis::control
 
 namespace aramis::gui {
@@ -46,6 +48,8 @@ class RoomSetupModel final : public SetupModel {
   std::optional<RecordingSummary> stopRecording() override;
   // Whether every device the set-up names is simulated (then the application starts them without asking).
   static bool allSimulated(const SetUp& setup);
+  // Published on the gate's board (control/scene_gate.hpp), the running unit's gate and later ones read it.
+  void setSceneObjects(const std::vector<collision::SceneObject>& objects) override;
 
  private:
   void start(std::unique_ptr<storage::Recorder> recorder = {});  // throws control::LaunchError
@@ -57,6 +61,7 @@ class RoomSetupModel final : public SetupModel {
   std::map<int, kin::Joints> last_;  // measured joints when the servos went off
   std::string error_;                // why the servos could not be switched on
   std::unique_ptr<control::Launcher> launcher_;
+  std::shared_ptr<control::SceneObstacleBoard> scene_board_;  // outlives the units: a restart gates with it too
   std::unique_ptr<control::ControlUnit> unit_;
 };
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "aramis/collision/scene_objects.hpp"
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
 #include "aramis/kinematics/frame.hpp"
@@ -81,6 +82,10 @@ class SetupModel {
   virtual bool startRecording(std::unique_ptr<storage::Recorder> /*recorder*/) { return false; }
   // Ends it: the recorder drains into the store; the unit goes on without one. Empty when none was running.
   virtual std::optional<RecordingSummary> stopRecording() { return std::nullopt; }
+  // The user's scene objects (the scene browser's) for the robots' collision gate: the running control unit's
+  // gate and that of every unit started later test the commanded joints against them too. Without robots
+  // (offline) nothing is gated and this does nothing.
+  virtual void setSceneObjects(const std::vector<collision::SceneObject>& /*objects*/) {}
 };
 
 // The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as

@@ -3,7 +3,7 @@
 // docs/formats/setup.md): where each robot controller is and how fast its thread
 // runs, the PHANToM rate, where the forwarded forces arrive and which CAN source
 // the forwarder reads, and which simulators stand in for the hardware. The
-// ControlUnit and the launchers (SimulatedSetUp, aramis-cli) read every address,
+// ControlUnit and control::Launcher (every command and the GUI) read every address,
 // port and rate from here; none is a constant in code.
 #include <chrono>
 #include <cstdint>
