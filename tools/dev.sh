@@ -215,7 +215,7 @@ stage_tsan_ctest() {
   # The layers with threads: lock-free exchange, recorder, robot links and ControlUnit, devices, teleoperation.
   TSAN_OPTIONS="halt_on_error=1:second_deadlock_stack=1" \
     ctest --test-dir "$TSAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" \
-    -L '^(concurrency|storage|hal|devices|teleop)$' -LE '^checks$|^slow$' 2>&1 |
+    -L '^(concurrency|storage|hal|control|devices|teleop)$' -LE '^checks$|^slow$' 2>&1 |
     tee "$TSAN_BUILD_DIR/ctest.log"
 }
 

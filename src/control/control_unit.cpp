@@ -43,10 +43,28 @@ std::string CollisionGate::check(const collision::TrackJoints& commanded) {
 
 // ---- slots ----
 
+struct ControlUnit::Playback {
+  std::shared_ptr<const traj::JointTrajectory> trajectory;
+  std::uint64_t id = 0;
+};
+
+// What one robot thread knows of its playback: the trajectory taken up, the command cycle it started at, and the
+// last command() it had seen then (older commands are not taken up again after the playback).
+struct ControlUnit::PlayState {
+  const Playback* current = nullptr;
+  std::uint64_t origin = 0;
+  std::uint64_t command_seq = 0;
+  JointCommand command;
+  std::uint64_t length = 0;            // index of the last set-point: the trajectory's duration in controller cycles
+  std::uint64_t cycle = 0, index = 0;  // this tick's set-point: its command cycle and index since the origin
+};
+
 struct ControlUnit::RobotSlot {
   int track = 0;
   std::unique_ptr<hal::Robot> robot;
   concurrency::Seqlock<JointCommand> command;
+  std::atomic<std::uint64_t> command_seq{0};
+  std::atomic<const Playback*> playback{nullptr};  // what the robot thread plays; owned by playbacks_
   concurrency::Seqlock<RobotSample> sample;
   PeriodHistogram periods;
   std::unique_ptr<CycleGate> gate;
@@ -183,6 +201,9 @@ void ControlUnit::stop() {
     if (s->thread.joinable()) s->thread.join();
   if (force_thread_.joinable()) force_thread_.join();
   if (recorder_) recorder_->stop();  // every producer has stopped: drain and end the session
+  const std::lock_guard<std::mutex> lock(playback_mutex_);
+  for (auto& s : robots_) s->playback.store(nullptr, std::memory_order_release);
+  playbacks_.clear();  // the loops ended: no thread reads them any more
 }
 
 void ControlUnit::waitRobotsHalted() {
@@ -204,7 +225,37 @@ std::string ControlUnit::stopReason() const {
   return std::string(reason_.data());
 }
 
-void ControlUnit::command(int track, const kin::Joints& q) { slot(track).command.store({toArray(q), true}); }
+void ControlUnit::command(int track, const kin::Joints& q) {
+  RobotSlot& s = slot(track);
+  s.command.store({toArray(q), s.command_seq.fetch_add(1, std::memory_order_relaxed) + 1, true});
+}
+
+std::uint64_t ControlUnit::play(std::shared_ptr<const traj::JointTrajectory> trajectory) {
+  if (!trajectory || trajectory->cycles() == 0) throw std::invalid_argument("ControlUnit::play: an empty trajectory");
+  std::vector<RobotSlot*> driven;
+  for (int track = 1; track <= traj::kExecutorTracks; ++track)
+    if (trajectory->drives(track)) driven.push_back(&slot(track));  // throws for a track without a robot
+  if (driven.empty()) throw std::invalid_argument("ControlUnit::play: the trajectory drives no track");
+  const std::lock_guard<std::mutex> lock(playback_mutex_);
+  if (!started_ || stop_.load(std::memory_order_acquire))
+    throw std::logic_error("ControlUnit::play while the unit is not running");
+  auto p = std::make_unique<Playback>();
+  p->trajectory = std::move(trajectory);
+  p->id = ++playback_ids_;
+  const Playback* raw = p.get();
+  playbacks_.push_back(std::move(p));
+  // Release: a robot thread that loads the pointer sees the trajectory it points to.
+  for (RobotSlot* s : driven) s->playback.store(raw, std::memory_order_release);
+  return raw->id;
+}
+
+void ControlUnit::cancelPlayback(std::uint64_t id) {
+  const std::lock_guard<std::mutex> lock(playback_mutex_);
+  for (auto& s : robots_) {
+    const Playback* p = s->playback.load(std::memory_order_acquire);
+    if (p && p->id == id) s->playback.store(nullptr, std::memory_order_release);  // play() holds the same lock
+  }
+}
 
 RobotSample ControlUnit::robot(int track) const { return slot(track).sample.load(); }
 
@@ -272,7 +323,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
 
   const std::int64_t t0_ns = monotonicNs();
   PeriodicTimer timer(s.period);
-  JointCommand cmd;
+  PlayState play;
   RobotSample other_sample;
   bool first = true;
   for (;;) {
@@ -287,10 +338,16 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       robot.stopRealTime();
       break;
     }
-    // Target: the latest command, held; limited to the joint limits and the speed limit per controller cycle.
-    // Bounded reads: a writer preempted mid-store (a lower-priority thread) only delays the new value a period.
-    s.command.tryLoad(cmd);
-    kin::Joints q = cmd.valid ? toJoints(cmd.q) : sent;
+    // Target: the trajectory played or the latest command, held; limited to the joint limits and the speed limit
+    // per controller cycle.
+    kin::Joints q;
+    try {
+      q = target(s, play, sent, cycle_s, sample);
+    } catch (const std::exception& e) {
+      emergencyStop("track " + std::to_string(s.track) + ": " + e.what());
+      robot.safeStop();
+      break;
+    }
     for (int j = 0; j < kin::kRobotDof; ++j) {
       const kin::JointLimits& lim = desc.chain.limits(j);
       const double step = lim.max_speed_rad_s * cycle_s * options_.speed_margin;
@@ -323,12 +380,18 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       break;
     }
     if (r.sent) sent = q;
+    if (r.sent && play.current) {
+      sample.command_cycle = play.cycle;
+      sample.playback_cycle = play.index;
+      sample.playback_done = play.index >= play.length;
+    }
     sample.measured = toArray(r.measured);
     sample.commanded = toArray(sent);
     ++sample.ticks;
     sample.controller_cycle = r.controller_cycle;
     sample.lost = r.lost;
     sample.late = r.late;
+    sample.idle = r.idle;
     sample.link = robot.state();
     s.sample.store(sample);
     if (s.producer) record(s, sample, t0_ns);
@@ -339,6 +402,36 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   s.halted.store(true, std::memory_order_release);
   if (estop_.load(std::memory_order_acquire))
     log("track " + std::to_string(s.track) + " robot thread halted (central stop: " + stopReason() + ")");
+}
+
+// The set-point of this tick: the trajectory taken up (a new pointer is taken up here, at a tick, so a trajectory
+// replaces another between two commands) sampled at the controller time of the cycle the command will be used in;
+// else the latest command() (bounded read: a writer preempted mid-store only delays the new value a period), else
+// the last command sent.
+kin::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kin::Joints& sent, double cycle_s,
+                                RobotSample& sample) {
+  s.command.tryLoad(play.command);
+  const Playback* p = s.playback.load(std::memory_order_acquire);
+  if (p != play.current) {
+    play.current = p;
+    play.command_seq = play.command.seq;
+    if (p) {
+      play.origin = s.robot->commandCycle();
+      // 1e-9: a duration of whole controller cycles is not one cycle longer for its rounding.
+      play.length = static_cast<std::uint64_t>(std::ceil(p->trajectory->duration() / cycle_s - 1e-9));
+    }
+    sample.playback_cycle = 0;
+    sample.playback_length = play.length;
+    sample.playback_done = false;
+  }
+  sample.playback = p ? p->id : 0;
+  if (!p) {
+    const JointCommand& c = play.command;
+    return c.valid && c.seq > play.command_seq ? toJoints(c.q) : sent;
+  }
+  play.cycle = s.robot->commandCycle();
+  play.index = play.cycle - play.origin;
+  return p->trajectory->at(s.track, static_cast<double>(play.index) * cycle_s).robot;
 }
 
 kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f) {

@@ -5,4 +5,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/child_process.cpp
   ${CMAKE_CURRENT_LIST_DIR}/link_settings.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_setup.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/teleop_link.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/teleop_link.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory_player.cpp)

@@ -164,6 +164,8 @@ void KukaKR6::startRealTime() {
   const Status s = queryState();
   if (!s.servo) throw LinkError(name() + ": startRealTime needs the servos on");
   request("RT 1", "OK");
+  rt_at_ = Clock::now();
+  pending_reply_ = false;
   state_ = LinkState::RealTime;
   last_sent_ = s.joints;
   measured_ = s.joints;
@@ -219,11 +221,9 @@ CycleResult KukaKR6::tick(const kin::Joints& command) {
   }
 
   CycleResult result;
-  pump();
-  while (auto frame = reader_.next()) {
-    const auto t = kuka::tokens(*frame);
-    if (!t.empty()) handleRealTimeFrame(t, result);
-  }
+  result.reply = pending_reply_;
+  pending_reply_ = false;
+  drainFrames(result);
   const double silent_s = std::chrono::duration<double>(now - last_ack_).count();
   if (silent_s > config_.watchdog_cycles * cycle_s)
     fail("no reply from the server for " + std::to_string(static_cast<int>(silent_s * 1000)) + " ms (watchdog " +
@@ -244,6 +244,30 @@ CycleResult KukaKR6::tick(const kin::Joints& command) {
   result.lost = lost_;
   result.late = late_;
   return result;
+}
+
+void KukaKR6::drainFrames(CycleResult& result) {
+  pump();
+  while (auto frame = reader_.next()) {
+    const auto t = kuka::tokens(*frame);
+    if (!t.empty()) handleRealTimeFrame(t, result);
+  }
+}
+
+// The server takes the newest POS at each poll and numbers its polls consecutively (ACK <cycle>, the first poll is 1,
+// one cycle after RT 1; docs/protocols/kuka.md). With every ACK read off the line now, a POS sent now is taken at
+// the poll after the last acknowledged one, or later by the polls whose ACK is overdue.
+std::uint64_t KukaKR6::commandCycle() {
+  requireState(LinkState::RealTime, "commandCycle");
+  CycleResult read;
+  drainFrames(read);
+  pending_reply_ = pending_reply_ || read.reply;
+  const double cycle_s = description_.controller_cycle_s;
+  const auto since = [&](Clock::time_point t) {
+    return static_cast<std::uint64_t>(std::floor(std::chrono::duration<double>(Clock::now() - t).count() / cycle_s));
+  };
+  if (!have_cycle_) return 1 + since(rt_at_);
+  return controller_cycle_ + 1 + since(last_ack_);
 }
 
 void KukaKR6::stopRealTime() noexcept {

@@ -253,6 +253,7 @@ struct Mitsubishi6SL::Impl {
       awaiting = false;
       got = true;
       ++stats.replies;
+      stats.idle += packet->tcount;
       consecutive_lost = 0;
       if (packet->monitor[0].type == static_cast<std::uint16_t>(mxt::DataType::JointEncoder))
         measured = fromWire(mxt::jointsOf(packet->monitor[0].data));
@@ -314,6 +315,7 @@ struct Mitsubishi6SL::Impl {
     r.controller_cycle = controller_cycle;
     r.lost = static_cast<std::uint32_t>(stats.lost);
     r.late = static_cast<std::uint32_t>(stats.late);
+    r.idle = stats.idle;
     return r;
   }
 
@@ -462,6 +464,14 @@ kin::Joints Mitsubishi6SL::readJoints() {
 
 void Mitsubishi6SL::startRealTime() { impl_->startRealTime(); }
 CycleResult Mitsubishi6SL::tick(const kin::Joints& command) { return impl_->tick(command); }
+
+// tick() increments CCount once per MOVE packet, and sends one packet per controller cycle (docs/protocols/melfa.md
+// "What the link does"), so the next packet's CCount numbers the controller cycle it will be used in. A cycle
+// without a packet (a reply counted lost) is not counted: the trajectory then resumes where it was, one cycle later.
+std::uint64_t Mitsubishi6SL::commandCycle() {
+  impl_->requireState(LinkState::RealTime, "commandCycle");
+  return static_cast<std::uint64_t>(impl_->ccount) + 1;
+}
 void Mitsubishi6SL::stopRealTime() noexcept { impl_->stopRealTime(); }
 
 void Mitsubishi6SL::safeStop() noexcept {

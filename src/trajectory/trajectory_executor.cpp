@@ -1,5 +1,7 @@
 #include "aramis/trajectory/trajectory_executor.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <string>
 
 namespace aramis::traj {
@@ -29,6 +31,29 @@ bool JointTrajectory::setpoint(std::size_t cycle, Setpoints& out) const {
     out.grip[i] = grip_[i][cycle];
   }
   return true;
+}
+
+kin::ArmJoints JointTrajectory::at(int track, double t) const {
+  const std::vector<kin::ArmJoints>& q = joints(track);
+  const std::size_t n = q.size();
+  if (n == 1 || !(t > 0.0)) return q.front();
+  if (t >= duration()) return q.back();
+  // The samples lie every cycle_s from the first (sampleTimes; only the last step may be shorter).
+  const double at_s = times_.front() + t;
+  auto k = static_cast<std::size_t>(std::floor(t / cycle_s_));
+  k = std::min(k, n - 2);
+  while (k > 0 && times_[k] > at_s) --k;
+  while (k + 2 < n && times_[k + 1] <= at_s) ++k;
+  const double span = times_[k + 1] - times_[k];
+  const double f = span > 0.0 ? std::clamp((at_s - times_[k]) / span, 0.0, 1.0) : 0.0;
+  const kin::ArmJoints& a = q[k];
+  const kin::ArmJoints& b = q[k + 1];
+  kin::ArmJoints out;
+  out.robot = a.robot + f * (b.robot - a.robot);
+  out.instrument.yaw_rad = a.instrument.yaw_rad + f * (b.instrument.yaw_rad - a.instrument.yaw_rad);
+  out.instrument.pitch_rad = a.instrument.pitch_rad + f * (b.instrument.pitch_rad - a.instrument.pitch_rad);
+  out.instrument.roll_rad = a.instrument.roll_rad + f * (b.instrument.roll_rad - a.instrument.roll_rad);
+  return out;
 }
 
 const std::vector<kin::ArmJoints>& JointTrajectory::joints(int track) const {

@@ -255,6 +255,35 @@ TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
   EXPECT_EQ(link.state(), hal::LinkState::Disconnected);
 }
 
+// commandCycle() names the server poll that takes the POS sent next (docs/protocols/kuka.md): every command carries
+// its predicted poll in A6 (0.01 deg per poll), and each ACK reports the joints the poll moved to, so its A6 tells
+// which prediction that poll took.
+TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
+  startServer(60ms);
+  hal::KukaKR6 link(robot, linkConfig());
+  link.connect();
+  link.servosOn();
+  const kin::Joints start = link.readJoints();
+  link.startRealTime();
+  const double unit = 0.01 * kin::kPi / 180.0;
+  std::uint64_t acks = 0, matched = 0, last_cycle = 0;
+  const auto t0 = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - t0 < 1500ms) {
+    kin::Joints cmd = start;
+    cmd[5] += unit * static_cast<double>(link.commandCycle());
+    const hal::CycleResult r = link.tick(cmd);
+    if (r.reply && r.controller_cycle != last_cycle) {
+      last_cycle = r.controller_cycle;
+      ++acks;
+      if (std::llround((r.measured[5] - start[5]) / unit) == static_cast<long long>(r.controller_cycle)) ++matched;
+    }
+    std::this_thread::sleep_for(4ms);
+  }
+  link.stopRealTime();
+  EXPECT_GE(acks, 15U);
+  EXPECT_EQ(matched, acks) << "every poll took the position predicted for it";
+}
+
 // Runs ticks every 4 ms until one throws; returns the message ("" if none within 2 s).
 std::string tickUntilFault(hal::KukaKR6& link, const kin::Joints& q) {
   const auto end = std::chrono::steady_clock::now() + 2s;

@@ -36,10 +36,12 @@ class RecordingRobot final : public hal::Robot {
     r.sent = true;
     r.reply = true;
     r.measured = q_;
+    r.controller_cycle = ++cycle_;
     q_ = command;
     return r;
   }
   void stopRealTime() noexcept override { state_ = hal::LinkState::Connected; }
+  std::uint64_t commandCycle() override { return cycle_ + 1; }  // one command per tick, each its own cycle
   void safeStop() noexcept override {
     end_sent.store(true);
     state_ = hal::LinkState::Connected;
@@ -52,6 +54,7 @@ class RecordingRobot final : public hal::Robot {
  private:
   RobotDescription desc_;
   kin::Joints q_;
+  std::uint64_t cycle_ = 0;
   std::atomic<hal::LinkState> state_{hal::LinkState::Connected};
 };
 

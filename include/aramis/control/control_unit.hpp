@@ -20,6 +20,13 @@
 // invalid the gain ramps down to 0 over fade_s (the last force fades out), and
 // back up when readings return. The link going silent and coming back is logged.
 //
+// Set-points on the controller's clock (docs/control.md): play() hands the robot threads a traj::JointTrajectory
+// that each samples itself at the controller time of the cycle its command will be used in
+// (hal::Robot::commandCycle() since the trajectory was taken up, times the controller cycle), so every controller
+// cycle gets the same step of a constant-speed motion whatever the phase of the robot thread. The unit keeps every
+// trajectory it was given alive until stop(); a loop reads one atomic pointer per tick (acquire) and never locks.
+// TrajectoryPlayer (trajectory_player.hpp) is the front end.
+//
 // Recording: an attached storage::Recorder gets one sample per robot-thread tick
 // of each track (measured joints and tip pose, commanded-joint flag bits, the
 // track's force and the current-activity annotation); its writer thread is the
@@ -29,6 +36,7 @@
 #include <chrono>
 #include <functional>
 #include <memory>
+#include <mutex>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -44,6 +52,7 @@
 #include "aramis/hal/robot.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/recorder.hpp"
+#include "aramis/trajectory/trajectory_executor.hpp"
 
 namespace aramis::control {
 
@@ -51,6 +60,7 @@ using JointArray = std::array<double, kin::kRobotDof>;
 
 struct JointCommand {
   JointArray q{};
+  std::uint64_t seq = 0;  // command() calls so far on the track
   bool valid = false;
 };
 
@@ -61,8 +71,16 @@ struct RobotSample {
   std::uint64_t ticks = 0;
   std::uint64_t controller_cycle = 0;
   std::uint32_t lost = 0, late = 0;
+  std::uint64_t idle = 0;  // controller cycles without a command, as the controller reports them (CycleResult)
   hal::LinkState link = hal::LinkState::Disconnected;
   bool running = false;
+  // Trajectory playback (play()): its id (0: none, the command() path), the controller cycle the sent command is
+  // used in, and the index of that set-point in controller cycles since the trajectory was taken up.
+  std::uint64_t playback = 0;
+  std::uint64_t command_cycle = 0;
+  std::uint64_t playback_cycle = 0;
+  std::uint64_t playback_length = 0;  // index of the trajectory's last set-point (its duration in controller cycles)
+  bool playback_done = false;         // the last set-point was sent; it holds from then on
 };
 
 struct PhantomSample {
@@ -165,6 +183,13 @@ class ControlUnit {
 
   // Exchange. command(): one writer thread per track; setForce(): one writer per PHANToM.
   void command(int track, const kin::Joints& q);
+  // After start(), any thread: every track the trajectory drives (each needs a robot) plays it from the robot
+  // thread's next tick, replacing what it played or was commanded; after the end its last set-point holds. The
+  // limits and the gate apply as to command(). Returns the playback id (> 0) that RobotSample::playback shows.
+  std::uint64_t play(std::shared_ptr<const traj::JointTrajectory> trajectory);
+  // The tracks still playing `id` leave it at their next tick and hold the last command sent; a command() given
+  // after that moves them again (commands given before play() are not taken up again).
+  void cancelPlayback(std::uint64_t id);
   RobotSample robot(int track) const;
   void setForce(std::size_t phantom, const kin::Vector3& force_N);
   PhantomSample phantom(std::size_t index) const;
@@ -195,6 +220,9 @@ class ControlUnit {
  private:
   struct RobotSlot;
   struct PhantomSlot;
+  struct Playback;
+  struct PlayState;
+  kin::Joints target(RobotSlot& slot, PlayState& play, const kin::Joints& sent, double cycle_s, RobotSample& sample);
   void robotLoop(RobotSlot& slot);
   void phantomLoop(PhantomSlot& slot);
   void forceLoop();
@@ -222,6 +250,9 @@ class ControlUnit {
   std::atomic<bool> force_reset_{false};
   std::atomic<int> activity_{0};
   std::unique_ptr<storage::Recorder> recorder_;
+  std::mutex playback_mutex_;  // play() and cancelPlayback() against each other and stop(); never in a loop
+  std::vector<std::unique_ptr<const Playback>> playbacks_;  // every trajectory given, alive until stop()
+  std::uint64_t playback_ids_ = 0;
   bool started_ = false;
 };
 

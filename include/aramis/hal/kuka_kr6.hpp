@@ -54,6 +54,7 @@ class KukaKR6 final : public Robot {
   void startRealTime() override;
   CycleResult tick(const kin::Joints& command) override;
   void stopRealTime() noexcept override;
+  std::uint64_t commandCycle() override;  // the server poll that will take the next POS
   void safeStop() noexcept override;
   std::chrono::nanoseconds controllerCycle() const override;
 
@@ -68,7 +69,8 @@ class KukaKR6 final : public Robot {
   std::vector<std::string> request(const std::string& body, const std::string& expect);
   Status queryState();
   void send(const std::string& body);
-  void pump();  // reads the line into the frame reader
+  void pump();                            // reads the line into the frame reader
+  void drainFrames(CycleResult& result);  // pump() and every complete real-time frame
   void handleRealTimeFrame(const std::vector<std::string>& t, CycleResult& result);
   [[noreturn]] void fail(const std::string& what);
   void requireState(LinkState wanted, const char* operation) const;
@@ -87,6 +89,8 @@ class KukaKR6 final : public Robot {
   // Real-time mode.
   using Clock = std::chrono::steady_clock;
   Clock::time_point last_ack_{}, last_send_{};
+  Clock::time_point rt_at_{};   // "OK RT 1": the first poll is one server cycle later
+  bool pending_reply_ = false;  // an ACK that commandCycle() read before the tick
   kin::Joints last_sent_ = kin::Joints::Zero();
   kin::Joints measured_ = kin::Joints::Zero();
   std::uint64_t controller_cycle_ = 0;

@@ -56,6 +56,7 @@ struct MxtStats {
   std::uint64_t malformed = 0;    // wrong size or command from the controller's address
   std::uint64_t foreign = 0;      // datagrams from any other address, ignored
   std::uint64_t end_sent = 0;     // END packets
+  std::uint64_t idle = 0;         // controller cycles without a packet: the sum of the replies' TCount
   std::uint32_t last_ccount = 0;  // CCount of the last packet sent
 };
 
@@ -78,6 +79,7 @@ class Mitsubishi6SL final : public Robot {
   void startRealTime() override;
   CycleResult tick(const kin::Joints& command) override;
   void stopRealTime() noexcept override;
+  std::uint64_t commandCycle() override;  // the CCount of the next MOVE packet
   void safeStop() noexcept override;
   std::chrono::nanoseconds controllerCycle() const override;
 

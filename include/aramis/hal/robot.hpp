@@ -35,6 +35,8 @@ struct CycleResult {
   std::uint64_t controller_cycle = 0;          // the controller's cycle counter of `measured`
   std::uint32_t lost = 0;                      // replies the link counts as lost so far
   std::uint32_t late = 0;                      // controller cycles without a command so far
+  std::uint64_t idle = 0;  // controller cycles without a command so far as the controller reports them (MELFA
+                           // TCount of the replies; 0 where the controller does not tell)
 };
 
 // Any failure of a link: names the robot, the operation and the cause. After it
@@ -70,6 +72,14 @@ class Robot {
   virtual void startRealTime() = 0;
   virtual CycleResult tick(const kin::Joints& command) = 0;
   virtual void stopRealTime() noexcept = 0;
+
+  // Real-time mode: the controller cycle in which the command of the next tick() will be used, on the counter of
+  // CycleResult::controller_cycle (docs/control.md "Set-points on the controller's clock"). MELFA: the CCount the
+  // next MOVE packet carries (one packet per controller cycle, docs/protocols/melfa.md); Kuka: the server poll that
+  // will take the next POS (docs/protocols/kuka.md). A trajectory sampled at this cycle times controllerCycle()
+  // moves the same distance in every controller cycle whatever the phase of the robot thread. May read what the
+  // controller sent so far (never blocks); throws LinkError like tick().
+  virtual std::uint64_t commandCycle() = 0;
 
   // The safe state on any fault or emergency stop: end real-time mode (END packet),
   // servos off. Never throws, never blocks longer than the reply timeout.

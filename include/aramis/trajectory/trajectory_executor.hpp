@@ -53,6 +53,13 @@ class JointTrajectory final : public TrajectoryExecutor {
   const std::vector<double>& times() const { return times_; }
   // The joints of one track (id 1..4) at every cycle; empty when the program does not drive it.
   const std::vector<kin::ArmJoints>& joints(int track) const;
+  bool drives(int track) const { return !joints(track).empty(); }
+  // First set-point to last, s.
+  double duration() const { return times_.empty() ? 0.0 : times_.back() - times_.front(); }
+  // The set-point of a driven track at t s after the first one, linear between the sampled set-points (robot and
+  // instrument joints), the first before 0, the last from duration() on. O(1), no allocation: the ControlUnit's
+  // robot threads sample it at their controller's cycles (docs/control.md "Set-points on the controller's clock").
+  kin::ArmJoints at(int track, double t) const;
 
  private:
   double cycle_s_ = 0.0;
