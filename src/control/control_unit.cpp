@@ -25,6 +25,24 @@ kin::Joints toJoints(const JointArray& a) {
   return q;
 }
 
+InstrumentArray servoArray(const hal::InstrumentJoints& q) {
+  return {q.shaft_roll_rad, q.wrist_rad, q.finger1_rad, q.finger2_rad};
+}
+
+hal::InstrumentJoints servoOf(const InstrumentArray& a) { return {a[0], a[1], a[2], a[3]}; }
+
+// Each servo joint within its range of the description (docs/formats/instrument.md; the mapping of
+// hal/simulated_instrument.hpp); no wrist: wrist and fingers 0; a non-finite value: the range's nearest end to 0.
+InstrumentArray withinRanges(const InstrumentDescription& d, InstrumentArray q) {
+  const kin::InstrumentGeometry& g = d.geometry;
+  const auto in = [](double v, const kin::JointLimits& l) {
+    return std::clamp(std::isfinite(v) ? v : 0.0, l.min_rad, l.max_rad);
+  };
+  q[0] = in(q[0], g.roll);
+  for (std::size_t k = 1; k < 4; ++k) q[k] = d.has_wrist ? in(q[k], k == 1 ? g.pitch : g.yaw) : 0.0;
+  return q;
+}
+
 }  // namespace
 
 // ---- CollisionGate ----
@@ -55,6 +73,9 @@ struct ControlUnit::PlayState {
   std::uint64_t origin = 0;
   std::uint64_t command_seq = 0;
   JointCommand command;
+  std::uint64_t instrument_seq = 0;  // the same for commandInstrument()
+  InstrumentCommand instrument_command;
+  kin::InstrumentJoints instrument;    // this tick's instrument set-point of the trajectory
   std::uint64_t length = 0;            // index of the last set-point: the trajectory's duration in controller cycles
   std::uint64_t cycle = 0, index = 0;  // this tick's set-point: its command cycle and index since the origin
 };
@@ -65,6 +86,9 @@ struct ControlUnit::RobotSlot {
   concurrency::Seqlock<JointCommand> command;
   std::atomic<std::uint64_t> command_seq{0};
   std::atomic<const Playback*> playback{nullptr};  // what the robot thread plays; owned by playbacks_
+  hal::Instrument* instrument = nullptr;           // the track's instrument (owned by instruments_), set at start()
+  concurrency::Seqlock<InstrumentCommand> instrument_command;
+  std::atomic<std::uint64_t> instrument_seq{0};
   concurrency::Seqlock<RobotSample> sample;
   PeriodHistogram periods;
   std::unique_ptr<CycleGate> gate;
@@ -175,6 +199,7 @@ void ControlUnit::start() {
     s->period =
         options_.robot_period.count() > 0 ? options_.robot_period : robotThreadPeriod(s->robot->controllerCycle());
     if (gate_factory_) s->gate = gate_factory_();
+    s->instrument = instrument(s->track);
     if (recorder_) {
       try {
         s->producer = &recorder_->producer(s->track);
@@ -186,6 +211,7 @@ void ControlUnit::start() {
     RobotSample initial;
     initial.commanded = toArray(setup_.track(s->track).home);
     initial.measured = initial.commanded;
+    initial.has_instrument = s->instrument != nullptr;
     s->sample.store(initial);
   }
   for (auto& s : robots_) s->thread = std::thread([this, p = s.get()] { robotLoop(*p); });
@@ -228,6 +254,11 @@ std::string ControlUnit::stopReason() const {
 void ControlUnit::command(int track, const kin::Joints& q) {
   RobotSlot& s = slot(track);
   s.command.store({toArray(q), s.command_seq.fetch_add(1, std::memory_order_relaxed) + 1, true});
+}
+
+void ControlUnit::commandInstrument(int track, const hal::InstrumentJoints& q) {
+  RobotSlot& s = slot(track);
+  s.instrument_command.store({servoArray(q), s.instrument_seq.fetch_add(1, std::memory_order_relaxed) + 1, true});
 }
 
 std::uint64_t ControlUnit::play(std::shared_ptr<const traj::JointTrajectory> trajectory) {
@@ -305,6 +336,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   try {
     robot.startRealTime();
     sent = robot.readJoints();
+    if (s.instrument) sample.instrument_measured = sample.instrument_commanded = servoArray(s.instrument->read());
   } catch (const std::exception& e) {
     emergencyStop("track " + std::to_string(s.track) + ": " + e.what());
     robot.safeStop();
@@ -348,28 +380,16 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       robot.safeStop();
       break;
     }
+    const InstrumentArray qi = s.instrument ? instrumentTarget(s, play, sample) : InstrumentArray{};
     for (int j = 0; j < kin::kRobotDof; ++j) {
       const kin::JointLimits& lim = desc.chain.limits(j);
       const double step = lim.max_speed_rad_s * cycle_s * options_.speed_margin;
       q[j] = std::clamp(q[j], lim.min_rad, lim.max_rad);
       q[j] = std::clamp(q[j], sent[j] - step, sent[j] + step);
     }
-    if (s.gate) {
-      for (const auto& other : robots_) {
-        if (other->track < 1 || other->track > collision::kMaxTracks) continue;
-        const auto i = static_cast<std::size_t>(other->track - 1);
-        if (other.get() == &s) {
-          all[i].robot = q;
-        } else if (other->sample.tryLoad(other_sample)) {
-          all[i].robot = toJoints(other_sample.commanded);
-        }
-      }
-      const std::string why = s.gate->check(all);
-      if (!why.empty()) {
-        emergencyStop("track " + std::to_string(s.track) + ": " + why);
-        robot.safeStop();
-        break;
-      }
+    if (s.gate && !gateAllows(s, q, qi, all, other_sample)) {
+      robot.safeStop();
+      break;
     }
     hal::CycleResult r;
     try {
@@ -393,6 +413,11 @@ void ControlUnit::robotLoop(RobotSlot& s) {
     sample.late = r.late;
     sample.idle = r.idle;
     sample.link = robot.state();
+    // The instrument gets its command with the robot command it was gated with.
+    if (s.instrument && !driveInstrument(s, qi, r.sent, sample)) {
+      robot.safeStop();
+      break;
+    }
     s.sample.store(sample);
     if (s.producer) record(s, sample, t0_ns);
   }
@@ -415,6 +440,7 @@ kin::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kin::Joints
   if (p != play.current) {
     play.current = p;
     play.command_seq = play.command.seq;
+    play.instrument_seq = play.instrument_command.seq;
     if (p) {
       play.origin = s.robot->commandCycle();
       // 1e-9: a duration of whole controller cycles is not one cycle longer for its rounding.
@@ -431,7 +457,59 @@ kin::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kin::Joints
   }
   play.cycle = s.robot->commandCycle();
   play.index = play.cycle - play.origin;
-  return p->trajectory->at(s.track, static_cast<double>(play.index) * cycle_s).robot;
+  const kin::ArmJoints a = p->trajectory->at(s.track, static_cast<double>(play.index) * cycle_s);
+  play.instrument = a.instrument;
+  return a.robot;
+}
+
+// The instrument's set-point: the trajectory's instrument joints while one plays (the jaws keep their opening),
+// else the latest commandInstrument() not older than the last playback, else the last command; within the ranges.
+InstrumentArray ControlUnit::instrumentTarget(RobotSlot& s, PlayState& play, const RobotSample& sample) const {
+  s.instrument_command.tryLoad(play.instrument_command);
+  InstrumentArray qi = sample.instrument_commanded;
+  if (play.current) {
+    qi = servoArray(hal::servoJoints(play.instrument, 0.5 * (qi[2] - qi[3])));
+  } else if (play.instrument_command.valid && play.instrument_command.seq > play.instrument_seq) {
+    qi = play.instrument_command.q;
+  }
+  return withinRanges(s.instrument->description(), qi);
+}
+
+// The gate on the commanded joints of all tracks: this one's command (robot and instrument), the others' last sent
+// commands, home for tracks without a link. false after it triggered the central stop.
+bool ControlUnit::gateAllows(RobotSlot& s, const kin::Joints& q, const InstrumentArray& qi, collision::TrackJoints& all,
+                             RobotSample& scratch) {
+  for (const auto& other : robots_) {
+    if (other->track < 1 || other->track > collision::kMaxTracks) continue;
+    const auto i = static_cast<std::size_t>(other->track - 1);
+    if (other.get() == &s) {
+      all[i].robot = q;
+      if (s.instrument) all[i].instrument = hal::armJoints(servoOf(qi));
+    } else if (other->sample.tryLoad(scratch)) {
+      all[i].robot = toJoints(scratch.commanded);
+      if (scratch.has_instrument) all[i].instrument = hal::armJoints(servoOf(scratch.instrument_commanded));
+    }
+  }
+  const std::string why = s.gate->check(all);
+  if (why.empty()) return true;
+  emergencyStop("track " + std::to_string(s.track) + ": " + why);
+  return false;
+}
+
+// Writes the gated instrument command when the robot's went out, reads the instrument back. false after a failure
+// of the instrument link triggered the central stop.
+bool ControlUnit::driveInstrument(RobotSlot& s, const InstrumentArray& qi, bool write, RobotSample& sample) {
+  try {
+    if (write) {
+      s.instrument->write(servoOf(qi));
+      sample.instrument_commanded = qi;
+    }
+    sample.instrument_measured = servoArray(s.instrument->read());
+  } catch (const std::exception& e) {
+    emergencyStop("track " + std::to_string(s.track) + " instrument: " + e.what());
+    return false;
+  }
+  return true;
 }
 
 kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f) {
@@ -439,7 +517,8 @@ kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, 
   return kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
 }
 
-// One recorded sample per tick: measured joints and the tip pose from them, the track's force, the annotation.
+// One recorded sample per tick: measured robot and instrument joints and the tip pose from them, the track's force,
+// the annotation.
 void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t0_ns) {
   storage::SampleRow row;
   row.t = static_cast<double>(monotonicNs() - t0_ns) * 1e-9;
@@ -447,6 +526,11 @@ void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t
   q.robot = toJoints(sample.measured);
   row.has_joints = true;
   for (int j = 0; j < kin::kRobotDof; ++j) row.joints[j] = q.robot[j];
+  if (sample.has_instrument) {
+    q.instrument = hal::armJoints(servoOf(sample.instrument_measured));
+    row.has_instrument = true;
+    std::copy(sample.instrument_measured.begin(), sample.instrument_measured.end(), std::begin(row.instrument));
+  }
   const kin::Transform tip = s.kinematics->tipPose(q);
   const kin::Quaternion r(tip.linear());
   const kin::Vector3& p = tip.translation();

@@ -101,7 +101,9 @@ TrackState SimulatedSetupModel::track(int track_id) const {
   const control::RobotSample r = unit_->robot(t.id);
   s.measured = toJoints(r.measured);
   s.commanded = toJoints(r.commanded);
-  if (hal::Instrument* instrument = unit_->instrument(t.id)) s.instrument = instrument->read();
+  if (r.has_instrument)
+    s.instrument = {r.instrument_measured[0], r.instrument_measured[1], r.instrument_measured[2],
+                    r.instrument_measured[3]};
   return s;
 }
 
@@ -113,7 +115,7 @@ void SimulatedSetupModel::command(int track_id, const kin::Joints& q) {
 void SimulatedSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
   setup_.track(track_id);
   if (!unit_) return;
-  if (hal::Instrument* instrument = unit_->instrument(track_id)) instrument->write(q);
+  if (unit_->instrument(track_id) && !unit_->emergencyStopped()) unit_->commandInstrument(track_id, q);
 }
 
 PhantomState SimulatedSetupModel::phantom(std::size_t index) const {

@@ -16,8 +16,8 @@ using Kind = StoreError::Kind;
 
 const char* const kSampleColumns =
     "session_id, track, seq, t, x, y, z, qw, qx, qy, qz, j1, j2, j3, j4, j5, j6, grip, fx, fy, fz, pedals, "
-    "switches, activity";
-constexpr std::size_t kSampleColumnCount = 24;
+    "switches, activity, i_roll, i_wrist, i_finger1, i_finger2";
+constexpr std::size_t kSampleColumnCount = 28;
 const char* const kTrajectoryRowColumns =
     "trajectory_id, row_index, track, t, x, y, z, qw, qx, qy, qz, grip, fx, fy, fz";
 constexpr std::size_t kTrajectoryRowColumnCount = 15;
@@ -361,6 +361,11 @@ class SqlStore final : public Store {
       r.pedals = static_cast<std::uint32_t>(s.getInt(c++));
       r.switches = static_cast<std::uint32_t>(s.getInt(c++));
       r.activity = static_cast<std::int32_t>(s.getInt(c++));
+      r.has_instrument = !s.isNull(c);
+      for (double& v : r.instrument) {
+        v = r.has_instrument ? s.getDouble(c) : 0.0;
+        ++c;
+      }
       out.push_back(r);
     }
     return out;
@@ -399,8 +404,9 @@ class SqlStore final : public Store {
   // MariaDB: one bulk execution of the one-row INSERT over columnar arrays (array binding).
   bool bulkInsertSamples(Id session, const SampleRow* rows, std::size_t count, const char* suffix) {
     std::vector<std::vector<std::int64_t>> ints(6, std::vector<std::int64_t>(count));
-    std::vector<std::vector<double>> doubles(18, std::vector<double>(count));
+    std::vector<std::vector<double>> doubles(22, std::vector<double>(count));
     std::vector<char> joint_null(count);
+    std::vector<char> instrument_null(count);
     for (std::size_t i = 0; i < count; ++i) {
       const SampleRow& r = rows[i];
       ints[0][i] = session;
@@ -415,8 +421,11 @@ class SqlStore final : public Store {
       doubles[14][i] = r.grip;
       for (std::size_t k = 0; k < 3; ++k) doubles[15 + k][i] = r.force[k];
       joint_null[i] = r.has_joints ? 0 : 1;
+      for (std::size_t k = 0; k < 4; ++k) doubles[18 + k][i] = r.has_instrument ? r.instrument[k] : 0.0;
+      instrument_null[i] = r.has_instrument ? 0 : 1;
     }
-    // Column order of kSampleColumns: 3 ints, t and the pose, 6 nullable joints, grip and force, 3 ints.
+    // Column order of kSampleColumns: 3 ints, t and the pose, 6 nullable joints, grip and force, 3 ints, 4 nullable
+    // instrument joints.
     std::vector<BulkColumn> cols;
     cols.reserve(kSampleColumnCount);
     for (std::size_t k = 0; k < 3; ++k) cols.push_back({ints[k].data(), nullptr, nullptr});
@@ -424,6 +433,7 @@ class SqlStore final : public Store {
     for (std::size_t k = 8; k < 14; ++k) cols.push_back({nullptr, doubles[k].data(), joint_null.data()});
     for (std::size_t k = 14; k < 18; ++k) cols.push_back({nullptr, doubles[k].data(), nullptr});
     for (std::size_t k = 3; k < 6; ++k) cols.push_back({ints[k].data(), nullptr, nullptr});
+    for (std::size_t k = 18; k < 22; ++k) cols.push_back({nullptr, doubles[k].data(), instrument_null.data()});
     return c_->bulkExecute(insertSql("samples", kSampleColumns, kSampleColumnCount, 1, suffix), cols, count);
   }
 
@@ -449,6 +459,12 @@ class SqlStore final : public Store {
                    st.bindInt(p++, r.pedals);
                    st.bindInt(p++, r.switches);
                    st.bindInt(p++, r.activity);
+                   for (double v : r.instrument) {
+                     if (r.has_instrument)
+                       st.bindDouble(p++, v);
+                     else
+                       st.bindNull(p++);
+                   }
                  });
     });
   }

@@ -9,6 +9,7 @@
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/storage/store.hpp"
 #include "hal_test_support.hpp"
 
@@ -394,6 +395,131 @@ TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
       ASSERT_NEAR(rows[i].pose[2], p.z(), 1e-6);
     }
   }
+  std::filesystem::remove(db);
+}
+
+// The instrument joints through the instrument interface (docs/control.md "Instruments"): a probe placed in the scene
+// where the wrist of track 1 reaches only when it is bent. The robot joints alone (home, instrument straight) are
+// free; the gate stops the wrist command before the instrument gets it.
+TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
+  aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const InstrumentDescription& inst = setup.track(1).instrument;
+  ASSERT_TRUE(inst.has_wrist);
+  // Independently of the ControlUnit: the wrist box of track 1 at a bent wrist, from the collision model itself.
+  hal::InstrumentJoints bent;
+  collision::TrackJoints joints{};
+  bool placed = false;
+  for (const double f : {0.9, -0.9, 0.6, -0.6}) {
+    bent = {};
+    bent.wrist_rad = f * (f > 0 ? inst.geometry.pitch.max_rad : -inst.geometry.pitch.min_rad);
+    collision::SetupCollisionModel probe_model(setup);
+    joints = probe_model.homeJoints();
+    joints[0].instrument = hal::armJoints(bent);
+    probe_model.update(joints);
+    for (const collision::WorldBox& b : probe_model.worldBoxes()) {
+      // The instrument's wrist (the robot's wrist link has the same name).
+      if (b.part.track != 1 || !probe_model.instrumentPart(b.part) || probe_model.partName(b.part) != "right.wrist")
+        continue;
+      // A 1 mm probe at an end of the bent wrist box, on its long axis.
+      int axis = 0;
+      b.box.half.maxCoeff(&axis);
+      for (const double side : {1.0, -1.0}) {
+        SceneBox probe;
+        probe.name = "probe";
+        probe.basis_T_box = kin::translation(b.box.center + side * b.box.axes.col(axis) * b.box.half[axis]);
+        probe.half_extent_mm = kin::Vector3(1.0, 1.0, 1.0);
+        aramis::SetUp with = setup;
+        with.scene.push_back(probe);
+        collision::SetupCollisionModel check(with);
+        if (!check.collides(check.homeJoints()) && check.collides(joints)) {
+          setup = with;
+          placed = true;
+          break;
+        }
+      }
+      break;
+    }
+    if (placed) break;
+  }
+  ASSERT_TRUE(placed) << "no wrist angle reaches a probe that the straight wrist misses";
+  LogSink sink;
+  control::ControlUnit unit(setup, quietOptions(sink));
+  std::vector<RecordingRobot*> robots;
+  for (const Track& t : setup.tracks) {
+    auto r = std::make_unique<RecordingRobot>(t);
+    robots.push_back(r.get());
+    unit.attachRobot(t.id, std::move(r));
+  }
+  unit.attachInstrument(1, std::make_unique<hal::SimulatedInstrument>(setup.track(1).instrument));
+  unit.useCollisionGate();
+  unit.start();
+  ASSERT_TRUE(waitFor([&] { return unit.robot(1).ticks > 10; }));
+  EXPECT_FALSE(unit.emergencyStopped()) << unit.stopReason();
+  unit.commandInstrument(1, bent);
+  ASSERT_TRUE(waitFor([&] { return unit.emergencyStopped(); })) << "no stop on a colliding wrist command";
+  unit.waitRobotsHalted();
+  EXPECT_NE(unit.stopReason().find("predicted collision right.wrist / scene.probe"), std::string::npos)
+      << unit.stopReason();
+  const control::RobotSample s = unit.robot(1);
+  for (int j = 0; j < kin::kRobotDof; ++j)
+    EXPECT_EQ(s.commanded[static_cast<std::size_t>(j)], setup.track(1).home[j]) << "the robot joints never moved";
+  ASSERT_TRUE(s.has_instrument);
+  EXPECT_EQ(s.instrument_commanded[1], 0.0) << "the colliding wrist command was never given";
+  const auto* sim = dynamic_cast<hal::SimulatedInstrument*>(unit.instrument(1));
+  ASSERT_NE(sim, nullptr);
+  EXPECT_EQ(sim->target().wrist_rad, 0.0);
+  for (auto* r : robots) EXPECT_TRUE(r->end_sent.load());
+  unit.stop();
+}
+
+// Commanded instrument joints reach the instrument from the robot thread; the measured ones come back in the
+// samples and in every recorded row.
+TEST(ControlUnit, RecordedSamplesCarryTheInstrumentJoints) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const auto db = std::filesystem::temp_directory_path() / ("aramis_cu_inst_" + std::to_string(::getpid()) + ".db");
+  std::filesystem::remove(db);
+  LogSink sink;
+  const InstrumentDescription& inst = setup.track(1).instrument;
+  hal::InstrumentJoints cmd;
+  cmd.shaft_roll_rad = 0.5 * inst.geometry.roll.max_rad;
+  cmd.wrist_rad = 0.3 * inst.geometry.pitch.max_rad;
+  cmd.finger1_rad = 0.4 * inst.geometry.yaw.max_rad;
+  cmd.finger2_rad = 0.2 * inst.geometry.yaw.min_rad;
+  storage::Id session = 0;
+  control::RobotSample last;
+  {
+    control::ControlUnit unit(setup, quietOptions(sink));
+    unit.attachRobot(1, std::make_unique<RecordingRobot>(setup.track(1)));
+    unit.attachInstrument(1, std::make_unique<hal::SimulatedInstrument>(inst));
+    storage::RecorderConfig rc;
+    rc.url = "sqlite:" + db.string();
+    rc.session.name = "instrument";
+    rc.tracks = {1};
+    unit.attachRecorder(std::make_unique<storage::Recorder>(rc));
+    session = unit.recorder()->session();
+    unit.start();
+    unit.commandInstrument(1, cmd);
+    const auto reached = [&] {
+      const control::RobotSample s = unit.robot(1);
+      return std::abs(s.instrument_measured[0] - cmd.shaft_roll_rad) < 1e-9 &&
+             std::abs(s.instrument_measured[1] - cmd.wrist_rad) < 1e-9 &&
+             std::abs(s.instrument_measured[2] - cmd.finger1_rad) < 1e-9 &&
+             std::abs(s.instrument_measured[3] - cmd.finger2_rad) < 1e-9;
+    };
+    ASSERT_TRUE(waitFor(reached)) << "the instrument reaches its command";
+    unit.stop();
+    last = unit.robot(1);
+  }
+  ASSERT_TRUE(last.has_instrument);
+  EXPECT_EQ(last.instrument_commanded[1], cmd.wrist_rad);
+  const auto store = storage::openStore("sqlite:" + db.string());
+  const auto rows = store->loadSamples(session, 1);
+  ASSERT_EQ(rows.size(), last.ticks);
+  ASSERT_GT(rows.size(), 2U);
+  for (const auto& row : rows) ASSERT_TRUE(row.has_instrument);
+  const storage::SampleRow& end = rows.back();
+  for (std::size_t k = 0; k < 4; ++k) EXPECT_EQ(end.instrument[k], last.instrument_measured[k]) << "joint " << k;
+  EXPECT_NE(rows.front().instrument[1], end.instrument[1]) << "the wrist moved during the recording";
   std::filesystem::remove(db);
 }
 

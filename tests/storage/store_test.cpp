@@ -68,6 +68,8 @@ SampleRow randomSample(test::Random& rnd, int track, std::int64_t seq) {
   s.pedals = static_cast<std::uint32_t>(rnd.uniform(0.0, 16.0));
   s.switches = static_cast<std::uint32_t>(rnd.uniform(0.0, 4e9));
   s.activity = static_cast<std::int32_t>(rnd.uniform(-5.0, 50.0));
+  s.has_instrument = rnd.uniform(0.0, 1.0) < 0.5;  // schema 3
+  for (double& v : s.instrument) v = s.has_instrument ? rnd.uniform(-3.0, 3.0) : 0.0;
   return s;
 }
 
@@ -77,6 +79,8 @@ bool sameSample(const SampleRow& a, const SampleRow& b) {
   for (int i = 0; i < 7; ++i) same = same && a.pose[i] == b.pose[i];
   for (int i = 0; i < 6 && a.has_joints; ++i) same = same && a.joints[i] == b.joints[i];
   for (int i = 0; i < 3; ++i) same = same && a.force[i] == b.force[i];
+  same = same && a.has_instrument == b.has_instrument;
+  for (int i = 0; i < 4 && a.has_instrument; ++i) same = same && a.instrument[i] == b.instrument[i];
   return same;
 }
 

@@ -27,8 +27,16 @@
 // trajectory it was given alive until stop(); a loop reads one atomic pointer per tick (acquire) and never locks.
 // TrajectoryPlayer (trajectory_player.hpp) is the front end.
 //
+// Instruments (docs/control.md "Instruments"): an attached hal::Instrument is driven by the robot thread of its
+// track, not by a loop of its own. Its command goes through the same tick as the robot's: the collision gate checks
+// the robot and instrument joints of one command together (a wrist or jaw command that collides is never given, nor
+// one that only collides with the robot posture it goes with), the instrument gets it only when the robot's link
+// sent its part, and the central stop ends both in the same tick. The servo link must then answer within a tick
+// like the robot's (the simulated instrument is a computation). commandInstrument() in, RobotSample's instrument
+// joints out, through the same single-writer seqlocks as the robot joints.
+//
 // Recording: an attached storage::Recorder gets one sample per robot-thread tick
-// of each track (measured joints and tip pose, commanded-joint flag bits, the
+// of each track (measured robot and instrument joints and tip pose, commanded-joint flag bits, the
 // track's force and the current-activity annotation); its writer thread is the
 // unit's recorder thread, stopped (drained) by stop() after the loops ended.
 #include <array>
@@ -57,6 +65,14 @@
 namespace aramis::control {
 
 using JointArray = std::array<double, kin::kRobotDof>;
+// An instrument's servo joints in hal::InstrumentJoints order: shaft roll, wrist, finger 1, finger 2 (rad).
+using InstrumentArray = std::array<double, 4>;
+
+struct InstrumentCommand {
+  InstrumentArray q{};
+  std::uint64_t seq = 0;  // commandInstrument() calls so far on the track
+  bool valid = false;
+};
 
 struct JointCommand {
   JointArray q{};
@@ -79,6 +95,11 @@ struct RobotSample {
   std::uint64_t playback = 0;
   std::uint64_t command_cycle = 0;
   std::uint64_t playback_cycle = 0;
+  // The track's instrument (has_instrument: one is attached and driven): read back this tick, and the command it
+  // was last given (after clamping to the description's ranges and gating).
+  bool has_instrument = false;
+  InstrumentArray instrument_measured{};
+  InstrumentArray instrument_commanded{};
   std::uint64_t playback_length = 0;  // index of the trajectory's last set-point (its duration in controller cycles)
   bool playback_done = false;         // the last set-point was sent; it holds from then on
 };
@@ -102,8 +123,8 @@ class CycleGate {
   virtual std::string check(const collision::TrackJoints& commanded) = 0;
 };
 
-// The collision gate: SetupCollisionModel::collides on the commanded joints (instrument joints at 0 until the
-// instrument links fill them). One per robot thread (the model is a workspace, not thread-safe).
+// The collision gate: SetupCollisionModel::collides on the commanded joints, robot and instrument (tracks without a
+// driven instrument: instrument joints 0). One per robot thread (the model is a workspace, not thread-safe).
 class CollisionGate final : public CycleGate {
  public:
   explicit CollisionGate(const SetUp& setup, collision::CollisionRules rules = {});
@@ -159,11 +180,14 @@ class ControlUnit {
   // Before start(): the link of a track (connected, servos on) and the PHANToMs (opened).
   void attachRobot(int track, std::unique_ptr<hal::Robot> robot);
   void attachPhantom(std::unique_ptr<hal::PhantomDevice> device);
-  // The instrument servo link of a track: owned here; driven by the instrument branch's loop (not yet a thread).
+  // The instrument servo link of a track: owned here, driven by the track's robot thread (a track without a robot
+  // leaves its instrument alone).
   void attachInstrument(int track, std::unique_ptr<hal::Instrument> instrument);
-  hal::Instrument* instrument(int track) const;  // nullptr when the track has none
-  void setGate(GateFactory factory);             // called once per robot thread at start(); empty: no gating
-  void useCollisionGate();                       // setGate with a CollisionGate of the set-up
+  // nullptr when the track has none. While the unit runs only description() may be called: use
+  // commandInstrument() and robot(track)'s instrument joints.
+  hal::Instrument* instrument(int track) const;
+  void setGate(GateFactory factory);  // called once per robot thread at start(); empty: no gating
+  void useCollisionGate();            // setGate with a CollisionGate of the set-up
   // Before start(): the force sensor the force-acquisition thread polls (at most one).
   void attachForceSensor(std::unique_ptr<hal::ForceSensor> sensor, ForceLinkOptions options = {});
   hal::ForceSensor* forceSensor() const { return force_sensor_.get(); }
@@ -183,6 +207,8 @@ class ControlUnit {
 
   // Exchange. command(): one writer thread per track; setForce(): one writer per PHANToM.
   void command(int track, const kin::Joints& q);
+  // The track's instrument joints (one writer thread per track), taken up by its robot thread like command().
+  void commandInstrument(int track, const hal::InstrumentJoints& q);
   // After start(), any thread: every track the trajectory drives (each needs a robot) plays it from the robot
   // thread's next tick, replacing what it played or was commanded; after the end its last set-point holds. The
   // limits and the gate apply as to command(). Returns the playback id (> 0) that RobotSample::playback shows.
@@ -202,8 +228,8 @@ class ControlUnit {
   void resetForceOffsets() noexcept { force_reset_.store(true, std::memory_order_release); }
   // The current-activity annotation recorded with every sample (fig. 3.19), any thread.
   void setActivity(int activity) noexcept { activity_.store(activity, std::memory_order_relaxed); }
-  // The track's commanded grip (0 open .. 1 closed), recorded with its samples; any thread. The robot thread does
-  // not drive the instrument, so whoever commands the gripper says what it commanded.
+  // The track's commanded grip (0 open .. 1 closed), recorded with its samples; any thread. The jaw angles alone do
+  // not say what grip was meant, so whoever commands the gripper says what it commanded.
   void setGrip(int track, double grip);
   std::size_t phantomCount() const { return phantoms_.size(); }
   std::vector<int> tracks() const;
@@ -223,6 +249,10 @@ class ControlUnit {
   struct Playback;
   struct PlayState;
   kin::Joints target(RobotSlot& slot, PlayState& play, const kin::Joints& sent, double cycle_s, RobotSample& sample);
+  InstrumentArray instrumentTarget(RobotSlot& slot, PlayState& play, const RobotSample& sample) const;
+  bool gateAllows(RobotSlot& slot, const kin::Joints& q, const InstrumentArray& qi, collision::TrackJoints& all,
+                  RobotSample& scratch);
+  bool driveInstrument(RobotSlot& slot, const InstrumentArray& qi, bool write, RobotSample& sample);
   void robotLoop(RobotSlot& slot);
   void phantomLoop(PhantomSlot& slot);
   void forceLoop();

@@ -28,4 +28,20 @@ class Instrument {
   virtual double gripOpening() = 0;
 };
 
+// The arm model's instrument joints (kinematics/trocar.hpp, the collision model) from the servo joints, as
+// hal/simulated_instrument.hpp maps them onto the description: shaft roll -> roll, wrist -> pitch, the mean of the
+// two fingers -> yaw (docs/formats/instrument.md).
+inline kin::InstrumentJoints armJoints(const InstrumentJoints& servo) {
+  kin::InstrumentJoints j;
+  j.roll_rad = servo.shaft_roll_rad;
+  j.pitch_rad = servo.wrist_rad;
+  j.yaw_rad = 0.5 * (servo.finger1_rad + servo.finger2_rad);
+  return j;
+}
+
+// The servo joints for arm-model joints with the jaws opened by half_opening_rad on each side of the yaw.
+inline InstrumentJoints servoJoints(const kin::InstrumentJoints& arm, double half_opening_rad) {
+  return {arm.roll_rad, arm.pitch_rad, arm.yaw_rad + half_opening_rad, arm.yaw_rad - half_opening_rad};
+}
+
 }  // namespace aramis::hal

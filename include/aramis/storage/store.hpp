@@ -99,6 +99,10 @@ struct SampleRow {
   double pose[7] = {0, 0, 0, 1, 0, 0, 0};  // x, y, z (mm), qw, qx, qy, qz
   bool has_joints = false;
   double joints[6] = {0, 0, 0, 0, 0, 0};  // rad; NULL in the store when !has_joints
+  // The instrument's servo joints as measured (hal::InstrumentJoints order: shaft roll, wrist, finger 1, finger 2;
+  // rad); NULL in the store when !has_instrument (schema 3, docs/formats/database.md).
+  bool has_instrument = false;
+  double instrument[4] = {0, 0, 0, 0};
   double grip = 0.0;
   double force[3] = {0, 0, 0};  // N
   std::uint32_t pedals = 0;     // bit i = pedal i pressed
