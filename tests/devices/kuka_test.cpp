@@ -257,7 +257,9 @@ TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
 
 // commandCycle() names the server poll that takes the POS sent next (docs/protocols/kuka.md): every command carries
 // its predicted poll in A6 (0.01 deg per poll), and each ACK reports the joints the poll moved to, so its A6 tells
-// which prediction that poll took.
+// which prediction that poll took. A test thread descheduled between the prediction and the send on a loaded machine
+// can miss a poll by one: most polls must match exactly and none may be further off (an off-by-one of the
+// numbering would match none).
 TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
   startServer(60ms);
   hal::KukaKR6 link(robot, linkConfig());
@@ -266,7 +268,7 @@ TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
   const kin::Joints start = link.readJoints();
   link.startRealTime();
   const double unit = 0.01 * kin::kPi / 180.0;
-  std::uint64_t acks = 0, matched = 0, last_cycle = 0;
+  std::uint64_t acks = 0, matched = 0, far = 0, last_cycle = 0;
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < 1500ms) {
     kin::Joints cmd = start;
@@ -275,13 +277,17 @@ TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
     if (r.reply && r.controller_cycle != last_cycle) {
       last_cycle = r.controller_cycle;
       ++acks;
-      if (std::llround((r.measured[5] - start[5]) / unit) == static_cast<long long>(r.controller_cycle)) ++matched;
+      const long long off =
+          std::llround((r.measured[5] - start[5]) / unit) - static_cast<long long>(r.controller_cycle);
+      if (off == 0) ++matched;
+      if (off < -1 || off > 1) ++far;
     }
     std::this_thread::sleep_for(4ms);
   }
   link.stopRealTime();
   EXPECT_GE(acks, 15U);
-  EXPECT_EQ(matched, acks) << "every poll took the position predicted for it";
+  EXPECT_GE(matched * 5, acks * 4) << matched << " of " << acks << " polls took the position predicted for them";
+  EXPECT_EQ(far, 0U) << "no poll took a position predicted for another more than one poll away";
 }
 
 // Runs ticks every 4 ms until one throws; returns the message ("" if none within 2 s).

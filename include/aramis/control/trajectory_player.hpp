@@ -9,12 +9,13 @@
 // anything moves. Then progress() (0..1, any thread: a GUI progress bar), cancel() (every track holds where it
 // is), finished() and wait() (the result: cycles, final error per track, the stop reason if the unit stopped).
 //
-// Usage (keyframes --execute, skill execution):
-//   const traj::JointTrajectory trajectory(check);                 // a checked plan (PlanRefused otherwise)
-//   control::TrajectoryPlayer player(unit, std::make_shared<const traj::JointTrajectory>(check));
-//   player.start();                                                 // throws PlaybackRefused, nothing moved
-//   while (!player.finished()) showProgress(player.progress());    // any thread
-//   const control::PlaybackResult r = player.wait();               // r.stop_reason non-empty: e-stop, fault, gate
+// Usage (keyframes --execute, skill execution), on a started unit whose tracks stand at the first set-point:
+//   auto trajectory = std::make_shared<const traj::JointTrajectory>(check);  // a checked plan (else PlanRefused)
+//   control::TrajectoryPlayer player(unit, trajectory);
+//   player.start();                                       // throws PlaybackRefused: nothing moved
+//   while (!player.finished()) showProgress(player.progress());  // any thread; cancel() from any thread too
+//   const control::PlaybackResult r = player.wait();      // r.stop_reason non-empty: e-stop, link fault, gate
+// (The player checks the posture at start(); the unit itself takes any trajectory up, within its speed limits.)
 #include <atomic>
 #include <chrono>
 #include <cstdint>
