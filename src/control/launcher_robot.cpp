@@ -30,6 +30,7 @@ class BorrowedRobot final : public hal::Robot {
   void stopRealTime() noexcept override { link_.stopRealTime(); }
   void safeStop() noexcept override { link_.safeStop(); }
   std::chrono::nanoseconds controllerCycle() const override { return link_.controllerCycle(); }
+  std::uint64_t commandCycle() override { return link_.commandCycle(); }
 
  private:
   hal::Robot& link_;

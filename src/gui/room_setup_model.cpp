@@ -82,7 +82,7 @@ void RoomSetupModel::start(std::unique_ptr<storage::Recorder> recorder) {
   launcher_->connectAll();
   launcher_->servosOn();
   launcher_->attach(*unit);
-  unit->setGate(control::sceneCollisionGates(setup_, scene_board_));
+  unit->setGate(control::sceneCollisionGates(setup_, scene_board_, rules_));
   if (recorder) unit->attachRecorder(std::move(recorder));
   unit->start();
   unit_ = std::move(unit);
@@ -131,6 +131,21 @@ std::optional<RecordingSummary> RoomSetupModel::stopRecording() {
   return summary;
 }
 
+void RoomSetupModel::setCollisionRules(const collision::CollisionRules& rules) {
+  const bool same = rules.self_collision == rules_.self_collision &&
+                    rules.instrument_vs_instrument == rules_.instrument_vs_instrument &&
+                    rules.instrument_wrist_contacts == rules_.instrument_wrist_contacts &&
+                    rules.body_names == rules_.body_names && rules.tolerance_mm == rules_.tolerance_mm;
+  rules_ = rules;
+  if (same || !servosOn() || unit_->recorder() != nullptr) return;
+  stop(false);
+  try {
+    start();
+  } catch (const std::exception& e) {
+    error_ = e.what();
+  }
+}
+
 void RoomSetupModel::setSceneObjects(const std::vector<collision::SceneObject>& objects) {
   scene_board_->publish(objects);
 }
@@ -163,7 +178,9 @@ TrackState RoomSetupModel::track(int track_id) const {
   const control::RobotSample r = unit_->robot(t.id);
   s.measured = toJoints(r.measured);
   s.commanded = toJoints(r.commanded);
-  if (hal::Instrument* instrument = unit_->instrument(t.id)) s.instrument = instrument->read();
+  if (r.has_instrument)
+    s.instrument = {r.instrument_measured[0], r.instrument_measured[1], r.instrument_measured[2],
+                    r.instrument_measured[3]};
   return s;
 }
 
@@ -175,7 +192,7 @@ void RoomSetupModel::command(int track_id, const kin::Joints& q) {
 void RoomSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
   setup_.track(track_id);
   if (!unit_) return;
-  if (hal::Instrument* instrument = unit_->instrument(track_id)) instrument->write(q);
+  if (unit_->instrument(track_id) && !unit_->emergencyStopped()) unit_->commandInstrument(track_id, q);
 }
 
 PhantomState RoomSetupModel::phantom(std::size_t index) const {

@@ -45,6 +45,7 @@ class RoomSetupModel final : public SetupModel {
   control::ControlUnit* controlUnit() override { return unit_.get(); }
   control::Launcher* launcher() override { return launcher_.get(); }
   bool startRecording(std::unique_ptr<storage::Recorder> recorder) override;
+  void setCollisionRules(const collision::CollisionRules& rules) override;
   std::optional<RecordingSummary> stopRecording() override;
   // Whether every device the set-up names is simulated (then the application starts them without asking).
   static bool allSimulated(const SetUp& setup);
@@ -61,7 +62,8 @@ class RoomSetupModel final : public SetupModel {
   std::map<int, kin::Joints> last_;  // measured joints when the servos went off
   std::string error_;                // why the servos could not be switched on
   std::unique_ptr<control::Launcher> launcher_;
-  std::shared_ptr<control::SceneObstacleBoard> scene_board_;  // outlives the units: a restart gates with it too
+  std::shared_ptr<control::SceneObstacleBoard> scene_board_;
+  collision::CollisionRules rules_;  // of the gate  // outlives the units: a restart gates with it too
   std::unique_ptr<control::ControlUnit> unit_;
 };
 

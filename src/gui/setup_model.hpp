@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "aramis/collision/collision_model.hpp"
 #include "aramis/collision/scene_objects.hpp"
 #include "aramis/hal/instrument.hpp"
 #include "aramis/hal/phantom_device.hpp"
@@ -82,6 +83,9 @@ class SetupModel {
   virtual bool startRecording(std::unique_ptr<storage::Recorder> /*recorder*/) { return false; }
   // Ends it: the recorder drains into the store; the unit goes on without one. Empty when none was running.
   virtual std::optional<RecordingSummary> stopRecording() { return std::nullopt; }
+  // The collision rules of the robots' gate (a skill runs with the contacts its instantiation allowed): a
+  // running unit is replaced by one gated so (the arms hold meanwhile). controlUnit() may change.
+  virtual void setCollisionRules(const collision::CollisionRules& /*rules*/) {}
   // The user's scene objects (the scene browser's) for the robots' collision gate: the running control unit's
   // gate and that of every unit started later test the commanded joints against them too. Without robots
   // (offline) nothing is gated and this does nothing.

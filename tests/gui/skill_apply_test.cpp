@@ -25,6 +25,7 @@
 
 #include "../skill/apply_support.hpp"
 #include "../unit/test_support.hpp"
+#include "aramis/control/control_unit.hpp"
 #include "aramis/view/so_robot_view.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "main_window.hpp"
@@ -173,6 +174,73 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   const auto file = *dir_ / "skill.csv";
   ASSERT_TRUE(panel_->saveSkill(file)) << panel_->message().toStdString();
   EXPECT_EQ(io::readTrajectoryCsv(file).rowCount(), r.recording.rowCount());
+}
+
+// The applied knot on four simulated controllers from the GUI (docs/gui-panels.md "Running on the robots"): the
+// bar moves the arms to the skill's start, then plays the checked skill through the window's running ControlUnit;
+// while it runs every track's measured joints lie between the plan's set-points of the last three controller
+// cycles (0.01 deg slack), and the arms end on the last set-points.
+TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFollowThePlan) {
+  auto live = std::make_unique<RoomSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole());
+  RoomSetupModel& model = *live;
+  MainWindow window(std::move(live));
+  PanelContext context = panelContext(window, *store_);
+  auto* panel = new SkillApplyPanel(context);
+  window.addPanel("Apply skill", panel, Qt::RightDockWidgetArea)->show();
+  const at::SceneSpec spec = at::demoScene(learned_->first_demo);
+  panel->loadScene(sceneFile(spec, "robots"));
+  ASSERT_NE(panel->apply(), nullptr);
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !panel->applying(); }, 120000));
+  ASSERT_TRUE(panel->result() && panel->result()->ok) << panel->message().toStdString();
+  RobotExecutionBar& bar = *panel->robotBar();
+  QStringList asked;
+  bar.setConfirm([&](const QString& q) {
+    asked << q;
+    return true;
+  });
+  ASSERT_TRUE(bar.moveToStart()) << bar.message().toStdString();
+  ASSERT_TRUE(QTest::qWaitFor([&] { return !bar.running(); }, 60000));
+  ASSERT_TRUE(bar.message().contains("done")) << bar.message().toStdString();
+  std::string why;
+  const std::optional<traj::PlanCheck> plan = panel->executionPlan(why);
+  ASSERT_TRUE(plan.has_value()) << why;
+  QTest::mouseClick(bar.runButton(), Qt::LeftButton);
+  ASSERT_EQ(asked.size(), 1);
+  ASSERT_TRUE(bar.running()) << bar.message().toStdString();
+  control::ControlUnit& unit = *model.controlUnit();
+  double worst_rad = 0.0;
+  std::size_t compared = 0;
+  while (bar.running()) {
+    for (const traj::TrackSamples& s : plan->tracks) {
+      if (!s.planned) continue;
+      const control::RobotSample r = unit.robot(s.track);
+      // The encoders report the command of the previous controller cycle, and a reply may come a cycle late: the
+      // measured joints lie between the plan's set-points of the last three cycles.
+      if (r.playback == 0 || r.playback_cycle < 3 || r.playback_cycle >= s.joints.size()) continue;
+      for (int j = 0; j < kin::kRobotDof; ++j) {
+        double lo = 1e300, hi = -1e300;
+        for (std::size_t k = r.playback_cycle - 3; k <= r.playback_cycle; ++k) {
+          lo = std::min(lo, s.joints[k].robot[j]);
+          hi = std::max(hi, s.joints[k].robot[j]);
+        }
+        const double m = r.measured[static_cast<std::size_t>(j)];
+        worst_rad = std::max({worst_rad, lo - m, m - hi});
+      }
+      ++compared;
+    }
+    QTest::qWait(7);
+  }
+  EXPECT_GT(compared, 100U);
+  EXPECT_LT(kin::rad2deg(worst_rad), 0.01) << "measured within the plan's set-points of the last three cycles";
+  EXPECT_TRUE(bar.message().contains("done")) << bar.message().toStdString();
+  EXPECT_NEAR(bar.progress(), 1.0, 1e-9);
+  for (const traj::TrackSamples& s : plan->tracks) {
+    if (!s.planned) continue;
+    const control::RobotSample r = unit.robot(s.track);
+    for (int j = 0; j < kin::kRobotDof; ++j)
+      EXPECT_LT(kin::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - s.joints.back().robot[j])), 0.05)
+          << "track " << s.track << " joint " << j + 1;
+  }
 }
 
 TEST_F(SkillApplyPanelTest, AnObstacleOnALearnedGoalIsRefusedWithTheReason) {

@@ -165,6 +165,13 @@ void KeyFrameEditor::buildUi() {
   message_->setWordWrap(true);
   run->addWidget(message_, 1);
   layout->addLayout(run);
+  // The plan on the robots: checked afresh (Preview) when the button is pressed.
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) -> std::optional<traj::PlanCheck> {
+    if (preview() && check_ && check_->ok()) return check_;
+    why = message_->text().toStdString();
+    return std::nullopt;
+  });
+  layout->addWidget(robots_);
 
   speed_plot_ = new PlotWidget(tr("t [s]"), tr("tip mm/s"));
   layout->addWidget(speed_plot_, 1);

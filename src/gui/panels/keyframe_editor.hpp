@@ -18,6 +18,7 @@
 #include "panels/keyframe_timeline.hpp"
 #include "panels/overlay.hpp"
 #include "panels/panel_context.hpp"
+#include "panels/robot_execution_bar.hpp"
 
 class QCheckBox;
 class QComboBox;
@@ -73,6 +74,8 @@ class KeyFrameEditor : public QWidget {
   // Puts the robots at the sampled posture nearest to t (the preview must have run).
   void showAt(double t_s);
   void play();  // runs showAt along the preview at real time
+  // Runs the checked plan on the main window's robots (docs/gui-panels.md "Running on the robots").
+  RobotExecutionBar* robotBar() const { return robots_; }
   bool playing() const;
   const OverlayLayer& overlay() const { return *overlay_; }
   PlotWidget* speedPlot() const { return speed_plot_; }
@@ -99,6 +102,7 @@ class KeyFrameEditor : public QWidget {
   int edit_track_ = 1;
   std::optional<KeyFrameRef> selection_;
   std::optional<traj::PlanCheck> check_;
+  RobotExecutionBar* robots_ = nullptr;
   std::unique_ptr<OverlayLayer> overlay_;
   double play_t_ = 0.0;
   bool updating_ = false;  // fields are being filled from the model

@@ -17,6 +17,9 @@
 #include <set>
 
 #include "aramis/skill/features.hpp"
+#include "aramis/trajectory/plan_checker.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+#include "aramis/trajectory/recorded_plan.hpp"
 #include "background_task.hpp"
 #include "panels/decomposition_timeline.hpp"
 
@@ -162,6 +165,9 @@ void LearningPanel::buildUi() {
   split->setCollapsible(1, false);
   layout->addWidget(split, 1);
   layout->addLayout(buttons);
+  // Teach-In: the shown recording on the robots, through the planner's checks (docs/gui-panels.md).
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) { return replayPlan(why); });
+  layout->addWidget(robots_);
   hints_label_ = new QLabel;
   hints_label_->setWordWrap(true);
   layout->addWidget(hints_label_);
@@ -394,6 +400,27 @@ void LearningPanel::replay() {
   replay_joints_.clear();
   for (const Track& t : context_.setup.tracks) replay_joints_[t.id] = kin::ArmJoints{t.home, {}};
   replay_timer_->start();
+}
+
+// The shown recording (its tracks the set-up has) as a linear key-frame program every 20 ms, checked with the
+// scene objects of now.
+std::optional<traj::PlanCheck> LearningPanel::replayPlan(std::string& why) const {
+  io::Recording rec;
+  for (const auto& [track, samples] : recording_.tracks)
+    if (kinematics_.count(track) && samples.size() >= 2) rec.tracks[track] = samples;
+  if (rec.empty()) {
+    why = "select a trajectory first";
+    return std::nullopt;
+  }
+  try {
+    traj::PlanChecker checker(context_.setupWithSceneObjects(), traj::PlanningConfig::loadNamed("default"));
+    traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(rec));
+    if (check.ok()) return check;
+    why = check.problems().front();
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  return std::nullopt;
 }
 
 void LearningPanel::stopReplay() {

@@ -17,6 +17,7 @@
 #include "aramis/skill/learner.hpp"
 #include "panels/overlay.hpp"
 #include "panels/panel_context.hpp"
+#include "panels/robot_execution_bar.hpp"
 
 class QLabel;
 class QLineEdit;
@@ -57,6 +58,9 @@ class LearningPanel : public QWidget {
   void replay();
   void stopReplay();
   bool replaying() const;
+  // Teach-In on the robots: the shown recording through the planner's checks, run by the bar.
+  std::optional<traj::PlanCheck> replayPlan(std::string& why) const;
+  RobotExecutionBar* robotBar() const { return robots_; }
 
   QTableWidget* trajectoryTable() const { return trajectories_; }
   QTableWidget* primitiveTable() const { return primitives_; }
@@ -84,7 +88,8 @@ class LearningPanel : public QWidget {
   skill::Task task_;
   std::unique_ptr<OverlayLayer> overlay_;
   std::optional<storage::Id> shown_;
-  io::Recording recording_;               // the shown trajectory
+  io::Recording recording_;  // the shown trajectory
+  RobotExecutionBar* robots_ = nullptr;
   std::map<int, skill::Signal> signals_;  // its tracks, low-passed on a uniform grid
   std::map<storage::Id, LearnResult> results_;
   bool hints_ = false;

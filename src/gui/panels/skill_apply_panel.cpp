@@ -17,6 +17,9 @@
 
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/skill/knowledge_base.hpp"
+#include "aramis/trajectory/plan_checker.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+#include "aramis/trajectory/recorded_plan.hpp"
 
 namespace aramis::gui {
 
@@ -161,6 +164,10 @@ void SkillApplyPanel::buildUi() {
   summary_->setWordWrap(true);
   summary_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   layout->addWidget(summary_);
+  // The applied skill on the robots: the instantiated tips through the planner's checks with the contacts the
+  // instantiation allowed (docs/gui-panels.md "Running on the robots").
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) { return executionPlan(why); });
+  layout->addWidget(robots_);
 
   play_timer_ = new QTimer(this);
   play_timer_->setInterval(kPlayPeriodMs);
@@ -404,6 +411,25 @@ void SkillApplyPanel::playStep() {
     return;
   }
   play_t_ = std::min(result_->duration, play_t_ + kPlayPeriodMs / 1000.0);
+}
+
+std::optional<traj::PlanCheck> SkillApplyPanel::executionPlan(std::string& why) const {
+  if (!result_ || !result_->ok || !applied_) {
+    why = "apply the skill first";
+    return std::nullopt;
+  }
+  try {
+    collision::CollisionRules rules;
+    rules.instrument_wrist_contacts = skill::loadApplySettings(task_).instrument_contacts;
+    robots_->setRules(rules);
+    traj::PlanChecker checker(applied_->setup, traj::PlanningConfig::loadNamed("default"), rules);
+    traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(result_->recording));
+    if (check.ok()) return check;
+    why = check.problems().front();
+  } catch (const std::exception& e) {
+    why = e.what();
+  }
+  return std::nullopt;
 }
 
 bool SkillApplyPanel::saveSkill(const std::filesystem::path& file) {

@@ -21,6 +21,7 @@
 #include "background_task.hpp"
 #include "panels/overlay.hpp"
 #include "panels/panel_context.hpp"
+#include "panels/robot_execution_bar.hpp"
 
 class QLabel;
 class QLineEdit;
@@ -72,6 +73,9 @@ class SkillApplyPanel : public QWidget {
   const std::map<int, kin::ArmJoints>& shownJoints() const { return play_joints_; }
 
   bool saveSkill(const std::filesystem::path& file);  // format 1; false (message()) when there is no skill
+  // The applied skill as a checked plan for the robots (empty with `why`); run by robotBar().
+  std::optional<traj::PlanCheck> executionPlan(std::string& why) const;
+  RobotExecutionBar* robotBar() const { return robots_; }
 
   QTableWidget* primitiveTable() const { return primitives_; }
   const OverlayLayer& overlay() const { return *overlay_; }
@@ -92,6 +96,7 @@ class SkillApplyPanel : public QWidget {
   std::optional<Scene> applied_;          // what the last apply() instantiated (appliedScene() then)
   int demonstrations_ = 0;
   std::optional<skill::SkillResult> result_;
+  RobotExecutionBar* robots_ = nullptr;
   BackgroundTask* job_ = nullptr;
   double play_t_ = 0.0;
   std::map<int, kin::ArmJoints> play_joints_;

@@ -13,6 +13,7 @@ list(APPEND ARAMIS_GUI_SOURCES
   panels/overlay.cpp
   panels/panel_context.cpp
   panels/plot_widget.cpp
+  panels/robot_execution_bar.cpp
   panels/skill_apply_panel.cpp
   panels/group_box_chart.cpp
   panels/study_figures.cpp
