@@ -29,8 +29,8 @@
 #include "main_window.hpp"
 #include "panel_docking.hpp"
 #include "panels/keyframe_editor.hpp"
-#include "scene_browser.hpp"
 #include "room_setup_model.hpp"
+#include "scene_browser.hpp"
 #include "so_console_views.hpp"
 #include "transform_editor.hpp"
 
