@@ -8,6 +8,8 @@
 #include <Inventor/nodes/SoSelection.h>
 #include <Inventor/nodes/SoSeparator.h>
 #include <Inventor/nodes/SoSwitch.h>
+#include <cmath>
+
 #include <QActionGroup>
 #include <QDockWidget>
 #include <QFileDialog>
@@ -339,7 +341,11 @@ void MainWindow::updateGUI() {
   for (const int id : setup_view_->trackIds()) {
     const auto preview = previews_.find(id);
     const bool previewing = preview != previews_.end() && preview->second.since.elapsed() < kPreviewHoldMs;
-    setup_view_->setJoints(id, previewing ? preview->second.q : model_->track(id).measured);
+    const TrackState state = model_->track(id);
+    setup_view_->setJoints(id, previewing ? preview->second.q : state.measured);
+    // The instrument as measured: roll, wrist, the jaws' mean angle and their opening (docs/gui.md).
+    setup_view_->setInstrumentJoints(id, armInstrumentJoints(state.instrument),
+                                     std::abs(state.instrument.finger1_rad - state.instrument.finger2_rad));
   }
   for (std::size_t i = 0; i < phantom_views_.size(); ++i) {
     const PhantomState p = model_->phantom(i);

@@ -61,6 +61,12 @@ std::size_t SoSetupView::index(int track_id) const {
 
 void SoSetupView::setJoints(int track_id, const kin::Joints& q) { robot(track_id).setJoints(q); }
 
+void SoSetupView::setInstrumentJoints(int track_id, const kin::InstrumentJoints& joints, double opening_rad) {
+  instrument(track_id).setJoints(joints, opening_rad);
+}
+
+SoInstrumentView& SoSetupView::instrument(int track_id) { return *instruments_[index(track_id)]; }
+
 SoRobotView& SoSetupView::robot(int track_id) { return *robots_[index(track_id)]; }
 
 const SoRobotView& SoSetupView::robot(int track_id) const { return *robots_[index(track_id)]; }

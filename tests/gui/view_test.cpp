@@ -11,8 +11,10 @@
 #include <Inventor/nodes/SoTransform.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <string>
 
+#include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/view/coin_conversions.hpp"
 #include "aramis/view/so_setup_view.hpp"
@@ -171,6 +173,56 @@ TEST_F(ViewTest, DrawnShaftPassesThroughThePortAndEndsInTheWrist) {
     const kin::Vector3 shaft = (drawn_wrist - flange).normalized();
     const kin::Vector3 to_port = track.port_mm - flange;
     EXPECT_LT((to_port - to_port.dot(shaft) * shaft).norm(), kToleranceMm) << track.name << ": port off the shaft";
+  }
+}
+
+// The world frame of a named separator's first child (its placing transform) under the track's robot view.
+kin::Transform placedFrame(SoNode* root, const char* name) {
+  SoSearchAction search;
+  search.setName(SbName(name));
+  search.apply(root);
+  if (search.getPath() == nullptr) throw std::runtime_error(std::string("no node named ") + name);
+  SoPath* path = search.getPath()->copy();
+  path->ref();
+  path->append(0);
+  SoGetMatrixAction get_matrix(SbViewportRegion(640, 480));
+  get_matrix.apply(path);
+  path->unref();
+  return toTransform(get_matrix.getMatrix());
+}
+
+TEST_F(ViewTest, DrawnInstrumentFollowsItsJointsAsTheKinematicsHasThem) {
+  // Random robot and instrument joints: the drawn wrist joint L and jaw frame V are the frames of the arm's
+  // kinematics (tipPose / instrumentFrames) for the same joints, the wrist link's length apart.
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  SoSetupView view(setup);
+  std::srand(20261224);
+  const auto uniform = [](double lo, double hi) {
+    return lo + (hi - lo) * std::rand() / static_cast<double>(RAND_MAX);
+  };
+  for (int trial = 0; trial < 40; ++trial) {
+    const Track& track = setup.tracks[static_cast<std::size_t>(trial) % setup.tracks.size()];
+    kin::ArmJoints q;
+    q.robot = track.home;
+    for (int j = 0; j < kin::kRobotDof; ++j) q.robot[j] += kin::deg2rad(uniform(-20.0, 20.0));
+    q.instrument.roll_rad = kin::deg2rad(uniform(-170.0, 170.0));
+    q.instrument.pitch_rad = kin::deg2rad(uniform(-60.0, 60.0));
+    q.instrument.yaw_rad = kin::deg2rad(uniform(-60.0, 60.0));
+    const double opening = kin::deg2rad(uniform(0.0, 50.0));
+    view.setJoints(track.id, q.robot);
+    view.setInstrumentJoints(track.id, q.instrument, opening);
+    const kin::ArmKinematics arm = track.kinematics();
+    SoNode* root = view.robot(track.id).root();
+    if (!track.instrument.has_wrist) {  // the endoscope: its tip is the shaft's end
+      EXPECT_LT((placedFrame(root, "wrist").translation() - arm.tipPose(q).translation()).norm(), kToleranceMm);
+      continue;
+    }
+    expectPoseNear(placedFrame(root, "jaws"), arm.tipPose(q), track.name + " jaw frame V");
+    const kin::Vector3 drawn_l = placedFrame(root, "wrist").translation();
+    const kin::Vector3 tip = arm.tipPose(q).translation();
+    EXPECT_NEAR((tip - drawn_l).norm(), track.instrument.geometry.wrist_length_mm, kToleranceMm) << track.name;
+    const kin::InstrumentJoints& shown = view.instrument(track.id).joints();
+    EXPECT_EQ(shown.yaw_rad, q.instrument.yaw_rad);
   }
 }
 

@@ -28,6 +28,9 @@ class SoSetupView {
 
   // Throws std::out_of_range for a track id the set-up does not have.
   void setJoints(int track_id, const kin::Joints& q);
+  // The track's instrument joints and jaw opening (its instrument view).
+  void setInstrumentJoints(int track_id, const kin::InstrumentJoints& joints, double opening_rad = 0.0);
+  SoInstrumentView& instrument(int track_id);
   SoRobotView& robot(int track_id);
   const SoRobotView& robot(int track_id) const;
   const std::vector<int>& trackIds() const { return track_ids_; }
