@@ -17,7 +17,9 @@
 #include <QLabel>
 #include <QMenuBar>
 #include <QStatusBar>
+#include <QToolBar>
 
+#include "aramis/control/control_unit.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "device_widgets.hpp"
 #include "robot_widget.hpp"
@@ -213,6 +215,28 @@ void MainWindow::buildMenus() {
   });
 
   panels_menu_ = menuBar()->addMenu(tr("&Panels"));
+  buildEmergencyStop();
+}
+
+// The e-stop is always at hand: a red action on a toolbar that cannot be moved or closed, and Ctrl+Space from
+// anywhere in the window. It stops every robot through the unit's central stop (docs/control.md).
+void MainWindow::buildEmergencyStop() {
+  QToolBar* bar = addToolBar(tr("Emergency stop"));
+  bar->setObjectName("estop-toolbar");
+  bar->setMovable(false);
+  bar->toggleViewAction()->setEnabled(false);
+  estop_action_ = bar->addAction(tr("EMERGENCY STOP"));
+  estop_action_->setObjectName("estop");
+  estop_action_->setShortcut(QKeySequence(QStringLiteral("Ctrl+Space")));
+  estop_action_->setShortcutContext(Qt::WindowShortcut);
+  connect(estop_action_, &QAction::triggered, this, [this] { emergencyStop(); });
+  if (QWidget* button = bar->widgetForAction(estop_action_))
+    button->setStyleSheet("background: #c02020; color: white; font-weight: bold; padding: 4px 12px;");
+}
+
+void MainWindow::emergencyStop() {
+  if (control::ControlUnit* unit = model_->controlUnit()) unit->emergencyStop("emergency stop (toolbar)");
+  statusBar()->showMessage(tr("EMERGENCY STOP"));
 }
 
 void MainWindow::addDeviceMenuEntries(SoNode* node, QMenu& menu) {

@@ -91,12 +91,16 @@ class MainWindow : public QMainWindow {
   SoSelection* sceneRoot() const { return stage_; }
 
   void updateGUI();  // timer slot: copy the models' state into the views and widgets
+  // The toolbar's emergency stop (also Ctrl+Space): the running unit's central stop.
+  void emergencyStop();
+  QAction* emergencyStopAction() const { return estop_action_; }
   // The window with the current 3D scene (see scene_snapshot.hpp); null on failure.
   QImage screenshot();
 
  private:
   void buildScene();
   void buildMenus();
+  void buildEmergencyStop();
   void addDeviceMenuEntries(SoNode* node, QMenu& menu);
   QDockWidget* dockFor(const QString& key, const QString& title, QWidget* widget);
   void updateCollisions();
@@ -116,6 +120,7 @@ class MainWindow : public QMainWindow {
   std::unique_ptr<SceneObjectTracker> scene_objects_;  // of objects_
   QMenu* panels_menu_ = nullptr;
   QAction* boxes_action_ = nullptr;
+  QAction* estop_action_ = nullptr;
   std::map<StereoMode, QAction*> stereo_actions_;
   StereoMode stereo_ = StereoMode::Off;
   std::map<QString, QDockWidget*> docks_;

@@ -43,9 +43,11 @@
 #include <QTest>
 #include <QThread>
 #include <QTimer>
+#include <QToolBar>
 #include <QTreeWidget>
 
 #include "../unit/test_support.hpp"
+#include "aramis/control/control_unit.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/phantom_description.hpp"
 #include "aramis/view/so_robot_view.hpp"
@@ -184,6 +186,34 @@ std::optional<std::pair<kin::Joints, kin::Joints>> meetingPostures(const SetUp& 
     }
   }
   return std::nullopt;
+}
+
+TEST(LiveSetup, TheToolbarEmergencyStopHaltsEveryRobotAtOnce) {
+  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
+  RoomSetupModel& live = *model;
+  MainWindow w(std::move(model));
+  w.show();
+  ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
+  ASSERT_NE(w.emergencyStopAction(), nullptr);
+  auto* bar = w.findChild<QToolBar*>("estop-toolbar");
+  ASSERT_NE(bar, nullptr);
+  EXPECT_TRUE(bar->isVisible()) << "always at hand";
+  ASSERT_TRUE(live.servosOn());
+  kin::Joints q = live.setup().track(1).home;
+  q[0] += 1.0;  // a long way (57 deg) at the joint's speed limit
+  live.command(1, q);
+  EXPECT_EQ(w.emergencyStopAction()->shortcut(), QKeySequence(QStringLiteral("Ctrl+Space")));
+  QWidget* button = bar->widgetForAction(w.emergencyStopAction());
+  ASSERT_NE(button, nullptr);
+  QTest::mouseClick(button, Qt::LeftButton);  // the red button, as a user clicks it
+  ASSERT_TRUE(live.controlUnit()->emergencyStopped());
+  EXPECT_EQ(live.controlUnit()->stopReason(), "emergency stop (toolbar)");
+  QTest::qWait(50);  // well past one robot-thread period
+  const kin::Joints halted = live.track(1).measured;
+  QTest::qWait(200);
+  EXPECT_LT(maxAbsDeg(halted, live.track(1).measured), 1e-9) << "nothing moves after the stop";
+  EXPECT_GT(maxAbsDeg(q, halted), 1.0) << "stopped short of the target";
+  EXPECT_FALSE(live.servosOn());
 }
 
 TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
