@@ -21,8 +21,6 @@
 #include "aramis/skill/learner.hpp"
 #include "aramis/skill/skill_preview.hpp"
 #include "aramis/storage/store.hpp"
-#include "aramis/trajectory/plan_checker.hpp"
-#include "aramis/trajectory/planning_config.hpp"
 #include "aramis/trajectory/recorded_plan.hpp"
 #include "cli.hpp"
 #include "robot_execution.hpp"
@@ -108,8 +106,7 @@ int executeSkill(const skill::SkillResult& result, const Scene& scene, const ski
   const bool simulated = simulatedExecution(where, "--execute");
   collision::CollisionRules rules;
   rules.instrument_wrist_contacts = settings.instrument_contacts;  // the contacts the instantiation allowed
-  traj::PlanChecker checker(scene.setup, traj::PlanningConfig::loadNamed("default"), rules);
-  const traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(result.recording));
+  const traj::PlanCheck check = traj::checkRecording(scene.setup, result.recording, rules);
   if (!check.ok()) {
     summary["executed"] = {{"ok", false}, {"reason", check.problems().front()}};
     return kExitUnsafe;

@@ -3,6 +3,9 @@
 #include <cmath>
 #include <string>
 
+#include "aramis/trajectory/plan_checker.hpp"
+#include "aramis/trajectory/planning_config.hpp"
+
 namespace aramis::traj {
 
 namespace {
@@ -43,6 +46,11 @@ KeyFrameProgram keyFramesFromRecording(const io::Recording& recording, double ev
   KeyFrameProgram program;
   for (const auto& [track, samples] : recording.tracks) program.plans.push_back(trackPlan(track, samples, every_s));
   return program;
+}
+
+PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording, const collision::CollisionRules& rules) {
+  PlanChecker checker(setup, PlanningConfig::loadNamed("default"), rules);
+  return checker.check(keyFramesFromRecording(recording));
 }
 
 }  // namespace aramis::traj

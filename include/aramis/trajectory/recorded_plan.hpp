@@ -8,13 +8,22 @@
 // within the sagitta of each chord (0.04 mm for a 5 mm radius at 60 mm/s; tests/trajectory/recorded_plan_test.cpp).
 #include <stdexcept>
 
+#include "aramis/collision/collision_model.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "aramis/model/setup.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
+#include "aramis/trajectory/plan_check.hpp"
 
 namespace aramis::traj {
 
 // Throws std::invalid_argument for an empty recording, a track with fewer than two samples or times that do
 // not increase (naming the track and the sample).
 KeyFrameProgram keyFramesFromRecording(const io::Recording& recording, double every_s = 0.02);
+
+// keyFramesFromRecording through the planner's checks on `setup` (the default planning settings, models/planning/)
+// with `rules` (a skill's allowed contacts): the one path by which a Teach-In replay and a skill's execution, from
+// the command line and from the GUI, become a plan the robots may run. Throws as keyFramesFromRecording.
+PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording,
+                         const collision::CollisionRules& rules = {});
 
 }  // namespace aramis::traj

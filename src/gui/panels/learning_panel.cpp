@@ -17,8 +17,6 @@
 #include <set>
 
 #include "aramis/skill/features.hpp"
-#include "aramis/trajectory/plan_checker.hpp"
-#include "aramis/trajectory/planning_config.hpp"
 #include "aramis/trajectory/recorded_plan.hpp"
 #include "background_task.hpp"
 #include "panels/decomposition_timeline.hpp"
@@ -413,8 +411,7 @@ std::optional<traj::PlanCheck> LearningPanel::replayPlan(std::string& why) const
     return std::nullopt;
   }
   try {
-    traj::PlanChecker checker(context_.setupWithSceneObjects(), traj::PlanningConfig::loadNamed("default"));
-    traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(rec));
+    traj::PlanCheck check = traj::checkRecording(context_.setupWithSceneObjects(), rec);
     if (check.ok()) return check;
     why = check.problems().front();
   } catch (const std::exception& e) {

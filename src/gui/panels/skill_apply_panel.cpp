@@ -17,8 +17,6 @@
 
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/skill/knowledge_base.hpp"
-#include "aramis/trajectory/plan_checker.hpp"
-#include "aramis/trajectory/planning_config.hpp"
 #include "aramis/trajectory/recorded_plan.hpp"
 
 namespace aramis::gui {
@@ -422,8 +420,7 @@ std::optional<traj::PlanCheck> SkillApplyPanel::executionPlan(std::string& why) 
     collision::CollisionRules rules;
     rules.instrument_wrist_contacts = skill::loadApplySettings(task_).instrument_contacts;
     robots_->setRules(rules);
-    traj::PlanChecker checker(applied_->setup, traj::PlanningConfig::loadNamed("default"), rules);
-    traj::PlanCheck check = checker.check(traj::keyFramesFromRecording(result_->recording));
+    traj::PlanCheck check = traj::checkRecording(applied_->setup, result_->recording, rules);
     if (check.ok()) return check;
     why = check.problems().front();
   } catch (const std::exception& e) {
