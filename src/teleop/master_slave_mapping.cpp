@@ -63,9 +63,13 @@ MappedTip MasterSlaveMapping::command(const kin::Transform& phantom_T_stylus, co
   return out;
 }
 
+kin::Matrix3 MasterSlaveMapping::stylusOrientation(const kin::Transform& phantom_T_stylus) const {
+  return params_.basis_R_phantom * phantom_T_stylus.linear() * stylusToInstrumentRotation();
+}
+
 double MasterSlaveMapping::orientationError(const kin::Transform& phantom_T_stylus,
                                             const kin::Transform& basis_T_tip) const {
-  const kin::Quaternion a(map(phantom_T_stylus).linear());
+  const kin::Quaternion a(stylusOrientation(phantom_T_stylus));
   const kin::Quaternion b(basis_T_tip.linear());
   return a.angularDistance(b);
 }

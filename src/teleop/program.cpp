@@ -1,6 +1,7 @@
 #include "aramis/teleop/program.hpp"
 
 #include <algorithm>
+#include <array>
 #include <set>
 
 #include "aramis/model/json_reader.hpp"
@@ -8,8 +9,6 @@
 namespace aramis::teleop {
 
 namespace {
-
-const std::set<std::string> kRoles = {"startstop", "clutch", "offset", "estop"};
 
 MasterConnection parseConnection(const JsonReader& j) {
   MasterConnection c;
@@ -136,12 +135,25 @@ void parseSections(const JsonReader& root, Program& p) {
     const JsonReader s = root.child("snap");
     p.snap.align_threshold_rad =
         kin::deg2rad(s.numberIn("align_threshold_deg", kin::rad2deg(p.snap.align_threshold_rad), 0.01, 180.0));
+    p.snap.align_speed_rad_s =
+        kin::deg2rad(s.numberIn("align_speed_deg_s", kin::rad2deg(p.snap.align_speed_rad_s), 0.0, 720.0));
   }
   p.move_in_s = root.numberIn("move_in_s", p.move_in_s, 0.01, 60.0);
   p.retract_depth_mm = root.numberIn("retract_depth_mm", p.retract_depth_mm, 0.1, 300.0);
 }
 
+constexpr std::array<const char*, kPedalRoles> kPedalRoleNames = {"startstop", "clutch", "offset", "estop", "snap"};
 }  // namespace
+
+std::optional<PedalRole> pedalRole(const std::string& name) {
+  for (std::size_t i = 0; i < kPedalRoleNames.size(); ++i)
+    if (name == kPedalRoleNames[i]) return static_cast<PedalRole>(i);
+  return std::nullopt;
+}
+
+const char* toString(PedalRole role) {
+  return role >= 0 && role < kPedalRoles ? kPedalRoleNames[static_cast<std::size_t>(role)] : "unknown";
+}
 
 const char* toString(CameraMode m) {
   switch (m) {
@@ -174,7 +186,7 @@ Program Program::parse(const JsonReader& root) {
   checkConnections(conns, p.connections);
   const JsonReader pedals = root.child("pedals");
   for (const auto& [role, name] : pedals.raw().items()) {
-    if (!kRoles.count(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop)");
+    if (!pedalRole(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop, snap)");
     p.pedals[role] = pedals.string(role);
   }
   if (p.pedal("estop").empty()) pedals.fail("every program needs an estop pedal");

@@ -44,12 +44,7 @@ class ConsoleState {
   }
 
  private:
-  static PedalRole roleOf(const std::string& role) {
-    if (role == "startstop") return kStartStop;
-    if (role == "clutch") return kClutch;
-    if (role == "offset") return kOffset;
-    return kEstop;
-  }
+  static PedalRole roleOf(const std::string& role) { return pedalRole(role).value_or(kEstop); }
 
   static std::size_t masterIndex(const Program& program, const std::string& device) {
     for (std::size_t i = 0; i < program.connections.size(); ++i)

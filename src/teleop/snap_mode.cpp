@@ -23,6 +23,7 @@ SnapMode::SnapMode(std::vector<int> tracks, int first, const SnapParams& params)
     throw std::invalid_argument("snap mode: track " + std::to_string(first) + " is not among the master's tracks");
   index_ = static_cast<std::size_t>(it - tracks_.begin());
   if (!(params.align_threshold_rad > 0.0)) throw std::invalid_argument("snap mode: threshold must be positive");
+  if (!(params.align_speed_rad_s >= 0.0)) throw std::invalid_argument("snap mode: align speed must not be negative");
 }
 
 void SnapMode::connect() {
@@ -31,21 +32,28 @@ void SnapMode::connect() {
 
 void SnapMode::disconnect() { state_ = SnapState::Disconnected; }
 
-void SnapMode::update(bool clutch_pressed, bool at_initial_posture, double orientation_error_rad) {
-  const bool press = clutch_pressed && !clutch_was_pressed_;
-  clutch_was_pressed_ = clutch_pressed;
+void SnapMode::selectNext() {
+  index_ = (index_ + 1) % tracks_.size();
+  state_ = SnapState::Returning;
+}
+
+void SnapMode::update(const SnapPedals& pedals, bool at_initial_posture, double orientation_error_rad) {
+  const bool press = pedals.clutch && !clutch_was_pressed_;
+  const bool snap = pedals.snap && !snap_was_pressed_;
+  clutch_was_pressed_ = pedals.clutch;
+  snap_was_pressed_ = pedals.snap;
   just_engaged_ = false;
   last_error_ = orientation_error_rad;
   switch (state_) {
     case SnapState::Disconnected: break;
     case SnapState::Engaged:
-      if (press) state_ = SnapState::Declutched;
+      if (snap)
+        selectNext();
+      else if (press)
+        state_ = SnapState::Declutched;
       break;
     case SnapState::Declutched:
-      if (press) {
-        index_ = (index_ + 1) % tracks_.size();
-        state_ = SnapState::Returning;
-      }
+      if (press || snap) selectNext();
       break;
     case SnapState::Returning:
       if (at_initial_posture) state_ = SnapState::Aligning;

@@ -166,13 +166,25 @@ bool TeleopSession::pressed(const ConsoleInput& in, PedalRole role) {
   return edge;
 }
 
+// The orientation an instrument can take at `position`: an instrument without a wrist (the endoscope) looks along
+// its shaft, so x_V is turned onto the port line (only the roll about it is free).
+kin::Matrix3 TeleopSession::followable(const TrackState& ts, const kin::Vector3& position, const kin::Matrix3& r) {
+  if (ts.has_wrist) return r;
+  const kin::Vector3 axis = (position - ts.kinematics->trocar().port()).normalized();
+  return kin::Quaternion::FromTwoVectors(r.col(0), axis).toRotationMatrix() * r;
+}
+
+// The snap-mode error of a master against a track: stylus and instrument orientation, the stylus' as the
+// instrument could follow it.
+double TeleopSession::alignmentError(const MasterState& ms, const TrackState& ts) const {
+  if (!ms.seen) return kin::kPi;
+  const kin::Matrix3 wanted = followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus));
+  return kin::Quaternion(wanted).angularDistance(kin::Quaternion(ts.tip.linear()));
+}
+
 bool TeleopSession::solve(TrackState& ts, const kin::Transform& requested) {
   kin::Transform tip = requested;
-  if (!ts.has_wrist) {
-    // An instrument without a wrist (the endoscope) looks along its shaft: turn x_V onto the port line.
-    const kin::Vector3 axis = (tip.translation() - ts.kinematics->trocar().port()).normalized();
-    tip.linear() = kin::Quaternion::FromTwoVectors(tip.linear().col(0), axis).toRotationMatrix() * tip.linear();
-  }
+  tip.linear() = followable(ts, tip.translation(), tip.linear());
   const kin::ArmSolution s = ts.kinematics->solve(tip, ts.joints);
   if (!s.ok) return false;
   ts.tip = tip;
@@ -216,12 +228,10 @@ void TeleopSession::moveTowards(TrackState& ts, const kin::Transform& target, do
 void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt) {
   MasterState& ms = masters_[m];
   TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
-  const bool clutch = in.pedals[kClutch];
-  const double error = ms.seen ? ms.mapping.orientationError(ms.stylus, ts.tip) : kin::kPi;
-  ms.snap.update(clutch, ts.at_initial, error);
+  const double error = alignmentError(ms, ts);
+  ms.snap.update(SnapPedals{in.pedals[kClutch], in.pedals[kSnap]}, ts.at_initial, error);
   TrackState& target = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];  // may have switched
   out_.snap[m] = ms.snap.state();
-  out_.alignment_error_rad[m] = ms.snap.lastOrientationError();
   if (ms.snap.state() == SnapState::Returning) {
     moveTowards(target, target.initial_tip, in.t_s);
     return;
@@ -229,6 +239,10 @@ void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt)
   target.motion_start_s = -1.0;
   target.at_initial = false;
   if (!ms.seen) return;
+  if (ms.snap.state() == SnapState::Aligning) {
+    alignInstrument(target, ms, dt);
+    return;
+  }
   if (ms.snap.justEngaged()) ms.pending_engage = true;
   if (!ms.snap.drives()) return;
   if (ms.pending_engage) {
@@ -245,6 +259,33 @@ void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt)
   tc.speed_limited = cmd.speed_limited;
   tc.workspace_limited = cmd.workspace_limited;
   tc.unreachable = !solve(target, cmd.basis_T_tip);
+}
+
+// Aligning: the instrument holds its position and turns its wrist towards the stylus at the program's align
+// speed, so that the switch completes with a stylus at rest as well as one the operator turns. An orientation the
+// instrument cannot take stops the turn where it is; the operator then aligns the rest (the cue shows it).
+void TeleopSession::alignInstrument(TrackState& ts, const MasterState& ms, double dt) {
+  const double speed = program_.snap.align_speed_rad_s;
+  if (speed <= 0.0) return;
+  // Normalised: a tip orientation a few 1e-7 off orthonormal would otherwise grow with every turn.
+  const kin::Quaternion from = kin::Quaternion(ts.tip.linear()).normalized();
+  const kin::Quaternion to =
+      kin::Quaternion(followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus))).normalized();
+  const double angle = from.angularDistance(to);
+  if (angle < 1e-12) return;
+  kin::Transform next = ts.tip;
+  next.linear() = from.slerp(std::min(1.0, speed * dt / angle), to).normalized().toRotationMatrix();
+  (void)solve(ts, next);  // unreachable: the instrument keeps its last pose (solve changes nothing)
+}
+
+// The cue of each master after the cycle's motion and gating: what the instrument and the stylus really differ by.
+void TeleopSession::showAlignment() {
+  for (std::size_t m = 0; m < masters_.size(); ++m) {
+    const MasterState& ms = masters_[m];
+    const TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
+    out_.master_track[m] = ms.snap.track();
+    out_.alignment_error_rad[m] = alignmentError(ms, ts);
+  }
 }
 
 // The camera keeps the tips of the instruments the masters drive in view (CameraFollow).
@@ -359,6 +400,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
     case SessionPhase::Retracting: stepMotion(in.t_s, false); break;
   }
   if (phase_ != SessionPhase::Stopped) gateCollisions();
+  showAlignment();
   for (const TrackState& ts : tracks_) {
     const auto i = static_cast<std::size_t>(std::max(ts.id, 1) - 1);
     if (!ts.present) continue;

@@ -149,7 +149,8 @@ TEST(TeleopSession, NoInstrumentMotionWhileDeclutched) {
 }
 
 TEST(TeleopSession, SnapSwitchReturnsTheManipulatorAndClutchesInOnlyWhenAligned) {
-  const Program program = Program::loadNamed("four-arms-snap");
+  Program program = Program::loadNamed("four-arms-snap");
+  program.snap.align_speed_rad_s = 0.0;  // the thesis' snap mode: the operator alone aligns
   TeleopSession s(defaultSetup(), program, kRate);
   Driver d{s};
   bool clutch = false;
@@ -173,13 +174,11 @@ TEST(TeleopSession, SnapSwitchReturnsTheManipulatorAndClutchesInOnlyWhenAligned)
   d.runUntil(d.t + 0.5);
   EXPECT_EQ(s.last().snap[0], SnapState::Aligning);
   // Turn the stylus onto the instrument's orientation step by step: clutch-in exactly below the threshold.
-  // Connecting reset the PHANToM onto track 1 (stylus at identity then): mapped orientation of a
-  // stylus R is R_P R Ry R_reset with R_reset = (R_P Ry)^T R_tip1; solve it for track 3's orientation.
+  // The cue compares the stylus as held (R_P R Ry, whatever reset the connection made) with the instrument.
   const kin::Matrix3 rp = program.mapping.basis_R_phantom, ry = stylusToInstrumentRotation();
-  const kin::Matrix3 reset = (rp * ry).transpose() * s.initialTip(1).linear();
-  const kin::Matrix3 target = rp.transpose() * s.initialTip(3).linear() * reset.transpose() * ry.transpose();
+  const kin::Matrix3 target = rp.transpose() * s.initialTip(3).linear() * ry.transpose();
   const double expected_error =
-      kin::Quaternion(rp * stylus.linear() * ry * reset).angularDistance(kin::Quaternion(s.initialTip(3).linear()));
+      kin::Quaternion(rp * stylus.linear() * ry).angularDistance(kin::Quaternion(s.initialTip(3).linear()));
   EXPECT_NEAR(error, expected_error, 1e-9);
   const kin::Quaternion q0(stylus.linear()), q1(target);
   bool engaged = false;

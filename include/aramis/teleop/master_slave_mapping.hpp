@@ -47,8 +47,11 @@ class MasterSlaveMapping {
   // `previous` and kept inside the workspace sphere.
   MappedTip command(const kin::Transform& phantom_T_stylus, const kin::Transform& previous, double dt_s) const;
 
-  // Orientation difference (equivalent angle-axis angle, rad) between the stylus mapped to the
-  // basis and an instrument orientation: the snap-mode criterion (thesis 3.4.2).
+  // The stylus' orientation in the basis frame as the operator holds it: 0_P R * P_V R, without the rotation a
+  // PHANToM reset appended at an earlier clutch-in (what the snap-mode cue compares, thesis 3.4.2).
+  kin::Matrix3 stylusOrientation(const kin::Transform& phantom_T_stylus) const;
+  // Orientation difference (equivalent angle-axis angle, rad) between stylusOrientation() and an instrument
+  // orientation: the snap-mode criterion and cue (thesis 3.4.2).
   double orientationError(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip) const;
 
   const MappingParams& params() const { return params_; }

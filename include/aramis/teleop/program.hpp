@@ -6,6 +6,7 @@
 // and snap-mode parameters.
 #include <filesystem>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,12 @@
 #include "aramis/teleop/tremor_canceller.hpp"
 
 namespace aramis::teleop {
+
+// What a pedal does in a session (ConsoleInput::pedals is indexed by it).
+enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kSnap = 4, kPedalRoles = 5 };
+// The program file's role names (docs/formats/program.md "pedals"): startstop, clutch, offset, estop, snap.
+std::optional<PedalRole> pedalRole(const std::string& name);
+const char* toString(PedalRole role);
 
 struct MasterConnection {
   std::string master;       // "phantom-right", "phantom-left"

@@ -4,11 +4,12 @@
 //   Declutched --clutch--> Returning: the next manipulator of the master's list is
 //       selected and returns to its initial posture (one the stylus can easily
 //       resemble)
-//   Returning --manipulator at its initial posture--> Aligning: the operator moves the
-//       stylus; the equivalent angle-axis difference between stylus and instrument is
-//       shown
+//   Engaged or Declutched --snap pedal--> Returning with the next manipulator at once
+//   Returning --manipulator at its initial posture--> Aligning: the equivalent angle-axis
+//       difference between stylus and instrument is shown; the instrument's wrist turns
+//       towards the stylus at align_speed (0: the operator alone aligns, as in the thesis)
 //   Aligning --difference below the threshold--> Engaged (clutched in automatically)
-// The pedal is edge-triggered (a press, not the held state, switches). The class
+// The pedals are edge-triggered (a press, not the held state, switches). The class
 // is a pure state machine; the caller moves the manipulators and reports back.
 #include <string>
 #include <vector>
@@ -20,6 +21,15 @@ const char* toString(SnapState s);
 
 struct SnapParams {
   double align_threshold_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  // How fast the selected instrument turns towards the stylus while aligning (rad/s); 0: it holds still and the
+  // operator aligns the stylus (thesis 3.4.2), which never completes with a stylus the operator does not move.
+  double align_speed_rad_s = 90.0 * 3.14159265358979323846 / 180.0;
+};
+
+// The pedal levels of one cycle for snap mode.
+struct SnapPedals {
+  bool clutch = false;
+  bool snap = false;  // go to the next manipulator at once
 };
 
 class SnapMode {
@@ -32,9 +42,12 @@ class SnapMode {
   void connect();
   void disconnect();
 
-  // Per cycle: the clutch pedal level, whether the selected manipulator has reached its
-  // initial posture (Returning), and the current stylus/instrument orientation difference.
-  void update(bool clutch_pressed, bool at_initial_posture, double orientation_error_rad);
+  // Per cycle: the pedal levels, whether the selected manipulator has reached its initial posture
+  // (Returning), and the current stylus/instrument orientation difference.
+  void update(const SnapPedals& pedals, bool at_initial_posture, double orientation_error_rad);
+  void update(bool clutch_pressed, bool at_initial_posture, double orientation_error_rad) {
+    update(SnapPedals{clutch_pressed, false}, at_initial_posture, orientation_error_rad);
+  }
 
   SnapState state() const { return state_; }
   int track() const { return tracks_[index_]; }  // the selected (driven or to-be-driven) manipulator
@@ -47,7 +60,8 @@ class SnapMode {
   std::size_t index_ = 0;
   SnapParams params_;
   SnapState state_ = SnapState::Disconnected;
-  bool clutch_was_pressed_ = false;
+  void selectNext();
+  bool clutch_was_pressed_ = false, snap_was_pressed_ = false;
   bool just_engaged_ = false;
   double last_error_ = 0.0;
 };

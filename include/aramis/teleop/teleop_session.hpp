@@ -37,8 +37,6 @@ inline constexpr int kMaxTracks = collision::kMaxTracks;
 enum class SessionPhase { Idle, MovingIn, Ready, Operating, Retracting, Stopped };
 const char* toString(SessionPhase p);
 
-enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kPedalRoles = 4 };
-
 struct MasterInput {
   bool present = false;  // a stylus sample this cycle (else the last one holds)
   kin::Transform phantom_T_stylus = kin::Transform::Identity();
@@ -76,7 +74,10 @@ struct TeleopOutput {
   std::array<TrackCommand, kMaxTracks> tracks{};
   std::array<kin::Vector3, kMaxMasters> master_force_n{};  // frame P of each master
   std::array<SnapState, kMaxMasters> snap{};
-  std::array<double, kMaxMasters> alignment_error_rad{};  // what the operator sees while aligning
+  // The snap-mode cue: the angle between each master's stylus (MasterSlaveMapping::stylusOrientation) and the
+  // instrument it drives or is about to drive, after this cycle's motion (pi before its first stylus sample).
+  std::array<double, kMaxMasters> alignment_error_rad{};
+  std::array<int, kMaxMasters> master_track{};  // the manipulator each master drives or is about to drive
   CycleFlags flags;
   int activity = 0;
 };
@@ -112,10 +113,14 @@ class TeleopSession {
   void beginRetraction(double t);
   void stepOperating(const ConsoleInput& in, double dt);
   void stepMaster(std::size_t m, const ConsoleInput& in, double dt);
+  void alignInstrument(TrackState& ts, const MasterState& ms, double dt);
+  void showAlignment();
   void stepCameraFollow(double dt);
   void setUpCameraFollow();
   void moveTowards(TrackState& ts, const kin::Transform& target, double dt);
   bool solve(TrackState& ts, const kin::Transform& tip);
+  static kin::Matrix3 followable(const TrackState& ts, const kin::Vector3& position, const kin::Matrix3& r);
+  double alignmentError(const MasterState& ms, const TrackState& ts) const;
   void gateCollisions();
   void feedBackForces(const ConsoleInput& in, double dt);
   bool pressed(const ConsoleInput& in, PedalRole role);

@@ -35,12 +35,8 @@ constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the fo
 // and each pedal's state hold until its next row.
 struct OnlinePanel::Console {
   Console(const teleop::Program& program, const teleop::ConsoleScript& s) : script(s) {
-    const std::map<std::string, teleop::PedalRole> roles = {{"startstop", teleop::kStartStop},
-                                                            {"clutch", teleop::kClutch},
-                                                            {"offset", teleop::kOffset},
-                                                            {"estop", teleop::kEstop}};
     for (const auto& [role, pedal] : program.pedals)
-      if (roles.count(role)) pedal_role["pedal-" + pedal] = roles.at(role);
+      if (const auto r = teleop::pedalRole(role)) pedal_role["pedal-" + pedal] = *r;
     for (std::size_t i = 0; i < program.connections.size() && i < teleop::kMaxMasters; ++i)
       master[program.connections[i].master] = i;
     for (const io::MasterScriptRow& e : script.rows) {
