@@ -110,16 +110,6 @@ std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& 
 }
 
 // The joints of every track in the session's first (retracted) posture: where the simulators start.
-std::map<int, kin::Joints> retractedPostures(teleop::TeleopSession& session, double t) {
-  teleop::ConsoleInput in;
-  in.t_s = t;
-  const teleop::TeleopOutput& out = session.step(in);
-  std::map<int, kin::Joints> q;
-  for (std::size_t i = 0; i < out.tracks.size(); ++i)
-    if (out.tracks[i].present) q[static_cast<int>(i) + 1] = out.tracks[i].joints.robot;
-  return q;
-}
-
 void printSummary(const teleop::PlayReport& r, const std::string& program) {
   const std::size_t rows = r.run.rowCount();
   std::printf(
@@ -209,7 +199,7 @@ int runTeleop(const Args& args) {
     if (args.flag("force-feedback")) session.setForceFeedback(true);
     if (on_robots || forces) {
       control::TeleopLinkOptions lo;
-      lo.initial = start = retractedPostures(session, script.start_s());
+      lo.initial = start = session.startPostures();
       lo.robots = on_robots;
       lo.simulated = robots != "setup";
       lo.forces = forces;

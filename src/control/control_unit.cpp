@@ -296,6 +296,8 @@ void ControlUnit::setForce(std::size_t phantom, const kin::Vector3& f) {
 
 PhantomSample ControlUnit::phantom(std::size_t index) const { return phantoms_.at(index)->sample.load(); }
 
+std::string ControlUnit::phantomName(std::size_t index) const { return phantoms_.at(index)->device->name(); }
+
 std::optional<kin::Vector3> ControlUnit::feedbackForce(int instrument) const {
   const ForceSample f = force(instrument);
   if (!(f.gain > 0.0)) return std::nullopt;
@@ -626,6 +628,7 @@ void ControlUnit::phantomLoop(PhantomSlot& s) {
     out.button = st.button;
     out.in_inkwell = st.in_inkwell;
     out.frame = st.frame;
+    out.published_ns = monotonicNs();
     s.sample.store(out);
   }
 }

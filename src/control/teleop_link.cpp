@@ -16,11 +16,17 @@ TeleopLink::TeleopLink(const SetUp& setup, TeleopLinkOptions options)
   lo.robots = options.robots;
   lo.forces = options.forces;
   lo.force_profile = options.force_profile;
-  lo.masters = lo.pedals = lo.instruments = false;  // the session's masters and pedals are its script's
+  lo.masters = options.masters;  // without: the session's masters and pedals are its script's
+  lo.pedals = options.pedals;
+  lo.instruments = false;
   launcher_ = std::make_unique<Launcher>(setup, *links_, lo);
   launcher_->connectAll();
   launcher_->servosOn();
   launcher_->attach(*unit_);
+  for (auto& device : options.phantoms) {
+    device->open();
+    unit_->attachPhantom(std::move(device));
+  }
   forces_ = launcher_->forces();
   if (robots_) {
     unit_->useCollisionGate();

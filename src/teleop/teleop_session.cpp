@@ -43,6 +43,7 @@ struct TeleopSession::TrackState {
   kin::Transform initial_tip = kin::Transform::Identity(), retracted_tip = kin::Transform::Identity();
   kin::Transform tip = kin::Transform::Identity();  // current command
   kin::ArmJoints joints;
+  kin::Joints retracted_robot = kin::Joints::Zero();  // the robot joints of the retracted posture
   double grip = 0.0;
   kin::Transform motion_from = kin::Transform::Identity();  // start of a return to the initial posture
   kin::Transform phase_from = kin::Transform::Identity(), phase_to = kin::Transform::Identity();  // move-in/out
@@ -113,11 +114,14 @@ void TeleopSession::setUpCameraFollow() {
 
 // The instruments are outside the situs until start(): the retracted posture must be reachable and free.
 void TeleopSession::startRetracted() {
-  for (TrackState& ts : tracks_)
-    if (ts.present && !solve(ts, ts.retracted_tip))
+  for (TrackState& ts : tracks_) {
+    if (!ts.present) continue;
+    if (!solve(ts, ts.retracted_tip))
       throw std::invalid_argument("set-up '" + setup_.name + "': track " + std::to_string(ts.id) +
                                   " cannot reach its retracted posture (retract_depth_mm " +
                                   std::to_string(program_.retract_depth_mm) + ")");
+    ts.retracted_robot = ts.joints.robot;
+  }
   if (!collision_) return;
   collision::TrackJoints joints{};
   for (const TrackState& ts : tracks_)
@@ -137,6 +141,13 @@ kin::Transform TeleopSession::initialTip(int track) const {
 
 kin::Transform TeleopSession::retractedTip(int track) const {
   return tracks_.at(static_cast<std::size_t>(track - 1)).retracted_tip;
+}
+
+std::map<int, kin::Joints> TeleopSession::startPostures() const {
+  std::map<int, kin::Joints> q;
+  for (const TrackState& ts : tracks_)
+    if (ts.present) q[ts.id] = ts.retracted_robot;
+  return q;
 }
 
 void TeleopSession::setForceFeedback(bool on) {

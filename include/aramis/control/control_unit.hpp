@@ -110,6 +110,7 @@ struct PhantomSample {
   std::array<double, 3> joints_rad{};
   bool button = false, in_inkwell = false;
   std::uint64_t frame = 0;
+  std::int64_t published_ns = 0;  // monotonicNs() when the PHANToM thread published it (latency measurements)
 };
 
 struct ForceCommand {
@@ -219,6 +220,7 @@ class ControlUnit {
   RobotSample robot(int track) const;
   void setForce(std::size_t phantom, const kin::Vector3& force_N);
   PhantomSample phantom(std::size_t index) const;
+  std::string phantomName(std::size_t index) const;  // the device's name ("phantom-right")
   // The force exchange (any thread); an instrument outside 1..4 or without a sensor gives an invalid sample.
   ForceSample force(int instrument) const;
   // What force feedback should use for an instrument: its force times the gain, nothing once the gain is 0.

@@ -22,6 +22,7 @@
 #include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/link_settings.hpp"
@@ -42,6 +43,11 @@ struct TeleopLinkOptions {
   bool forces = false;                          // start the force chain ("measure forces")
   std::string force_profile;                    // the simulated contact force (aramis-simamp --profile), "" default
   std::unique_ptr<storage::Recorder> recorder;  // attached to the unit before it starts (robots only)
+  // The live console (ConsoleLoop): the set-up's PHANToMs (links.phantoms) and pedal device (links.pedals) through
+  // the launcher, and any further master devices, attached to the unit before it starts.
+  bool masters = false;
+  bool pedals = false;
+  std::vector<std::unique_ptr<hal::PhantomDevice>> phantoms;
 };
 
 class TeleopLink {
@@ -67,6 +73,7 @@ class TeleopLink {
 
   bool robots() const { return robots_; }
   ControlUnit& unit() { return *unit_; }
+  Launcher* launcher() const { return launcher_.get(); }  // the owned unit's devices (nullptr when bound)
   storage::Recorder* recorder() const { return unit_->recorder(); }
   // Ends the owned unit's loops (drains its recorder); nothing for a bound unit.
   void stop();

@@ -19,6 +19,7 @@
 // collision gating: a cycle whose commands would collide (or that cannot be
 // solved) keeps the previous commands and is flagged.
 #include <array>
+#include <map>
 #include <memory>
 #include <optional>
 #include <string>
@@ -102,6 +103,8 @@ class TeleopSession {
   // Commands of a track at its initial (home) and retracted postures, for tests and views.
   kin::Transform initialTip(int track) const;
   kin::Transform retractedTip(int track) const;
+  // Where the robots must stand before start(): every track's robot joints at its retracted posture.
+  std::map<int, kin::Joints> startPostures() const;
 
  private:
   struct TrackState;

@@ -1,0 +1,141 @@
+#include "aramis/control/console_loop.hpp"
+
+#include <cstring>
+#include <stdexcept>
+
+#include "aramis/control/control_unit.hpp"
+#include "aramis/control/teleop_link.hpp"
+
+namespace aramis::control {
+
+namespace {
+
+kin::Transform stylusPose(const PhantomSample& s) {
+  Eigen::Matrix4d m;
+  std::memcpy(m.data(), s.pose.data(), sizeof(double) * 16);
+  kin::Transform t = kin::Transform::Identity();
+  t.matrix() = m;
+  return t;
+}
+
+int phantomIndex(const ControlUnit& unit, const std::string& master) {
+  for (std::size_t i = 0; i < unit.phantomCount(); ++i)
+    if (unit.phantomName(i) == master) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+ConsoleLoop::ConsoleLoop(teleop::TeleopSession& session, TeleopLink& link, ControlUnit& unit,
+                         std::vector<const hal::FootPedals*> pedals, ConsoleLoopOptions options)
+    : session_(session), link_(link), unit_(unit), options_(std::move(options)) {
+  const teleop::Program& program = session.program();
+  for (const teleop::MasterConnection& c : program.connections) {
+    const int index = phantomIndex(unit, c.master);
+    if (index < 0)
+      throw std::invalid_argument("program '" + program.name + "' connects " + c.master +
+                                  ", which the running unit lacks (set-up key links.phantoms)");
+    phantom_of_master_.push_back(index);
+  }
+  for (int r = 0; r < teleop::kPedalRoles; ++r) {
+    const std::string name = program.pedal(teleop::toString(static_cast<teleop::PedalRole>(r)));
+    if (name.empty()) continue;
+    for (const hal::FootPedals* p : pedals) {
+      if (!p) continue;
+      const std::vector<std::string> names = p->names();
+      if (std::find(names.begin(), names.end(), name) != names.end())
+        pedal_sources_[static_cast<std::size_t>(r)].push_back({p, name});
+    }
+  }
+  if (!(options_.period.count() > 0)) throw std::invalid_argument("console loop: the period must be positive");
+}
+
+ConsoleLoop::~ConsoleLoop() { stop(); }
+
+void ConsoleLoop::start() {
+  if (thread_.joinable()) return;
+  if (session_.phase() != teleop::SessionPhase::Idle)
+    throw std::logic_error("console loop: the session must be idle at the start");
+  session_.start(0.0);
+  thread_ = std::thread([this] { run(); });
+}
+
+void ConsoleLoop::stop() {
+  stop_.store(true, std::memory_order_release);
+  if (thread_.joinable()) thread_.join();
+}
+
+ConsoleSnapshot ConsoleLoop::snapshot() const {
+  const std::lock_guard<std::mutex> lock(snapshot_mutex_);
+  return snapshot_;
+}
+
+void ConsoleLoop::readPedals(teleop::ConsoleInput& in) {
+  for (std::size_t r = 0; r < pedal_sources_.size(); ++r)
+    for (const PedalSource& s : pedal_sources_[r]) in.pedals[r] = in.pedals[r] || s.pedals->pressed(s.name);
+  if (estop_.load(std::memory_order_acquire)) in.pedals[teleop::kEstop] = true;
+  // Stop: a press of the startstop pedal while operating (a release first when it is held).
+  if (retract_.load(std::memory_order_acquire) && session_.phase() == teleop::SessionPhase::Operating)
+    in.pedals[teleop::kStartStop] = !last_startstop_;
+  last_startstop_ = in.pedals[teleop::kStartStop];
+}
+
+// The console at session time t: the newest sample of every master (the last one holds while none is new) and
+// the pedals; `newest_stamp_ns` is when the newest of the samples used was published.
+teleop::ConsoleInput ConsoleLoop::input(double t, std::int64_t& newest_stamp_ns) {
+  teleop::ConsoleInput in;
+  in.t_s = t;
+  in.activity = activity_.load(std::memory_order_relaxed);
+  newest_stamp_ns = 0;
+  for (std::size_t m = 0; m < phantom_of_master_.size(); ++m) {
+    const PhantomSample s = unit_.phantom(static_cast<std::size_t>(phantom_of_master_[m]));
+    if (s.published_ns == 0) continue;  // the PHANToM thread has not served a frame yet
+    in.masters[m] = {true, stylusPose(s), s.button};
+    if (s.frame != last_frame_[m]) newest_stamp_ns = std::max(newest_stamp_ns, s.published_ns);
+    last_frame_[m] = s.frame;
+  }
+  readPedals(in);
+  if (session_.program().options.measure_forces && link_.forces()) link_.takeForces(in);
+  return in;
+}
+
+void ConsoleLoop::publish(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in) {
+  std::unique_lock<std::mutex> lock(snapshot_mutex_, std::try_to_lock);
+  if (!lock.owns_lock()) return;  // a reader is copying: the next cycle publishes
+  snapshot_.out = out;
+  snapshot_.masters = in.masters;
+  snapshot_.pedals = in.pedals;
+  snapshot_.cycles = cycles_;
+}
+
+void ConsoleLoop::run() {
+  if (options_.realtime) requestFifo(options_.priority, "console", options_.log);
+  PeriodicTimer timer(options_.period);
+  const std::int64_t t0 = monotonicNs();
+  bool first = true, started = false;
+  while (!stop_.load(std::memory_order_acquire)) {
+    const auto elapsed = timer.wait();
+    if (!first) periods_.add(elapsed);
+    first = false;
+    const int feedback = feedback_.exchange(-1, std::memory_order_acq_rel);
+    if (feedback >= 0) session_.setForceFeedback(feedback == 1);
+    std::int64_t stamp = 0;
+    const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
+    const teleop::TeleopOutput& out = link_.command(session_.step(in));
+    const std::int64_t done = monotonicNs();
+    bool drives = false;
+    for (const teleop::TrackCommand& tc : out.tracks) drives = drives || tc.driven;
+    if (drives && stamp > 0) latency_.add(std::chrono::nanoseconds(done - stamp));
+    for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
+      unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), out.master_force_n[m]);
+    ++cycles_;
+    publish(out, in);
+    started = started || out.phase != teleop::SessionPhase::Idle;
+    if ((started && out.phase == teleop::SessionPhase::Idle) || out.phase == teleop::SessionPhase::Stopped)
+      ended_.store(true, std::memory_order_release);
+  }
+  for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
+    unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), kin::Vector3::Zero());
+}
+
+}  // namespace aramis::control
