@@ -92,6 +92,15 @@ kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
   return v.normalized();
 }
 
+PatientSurface parseSurface(const JsonReader& r) {
+  PatientSurface s;
+  s.point_mm = vec3(r, "point");
+  const kin::Vector3 n = vec3(r, "normal");
+  if (!(n.norm() > 1e-9)) r.child("normal").fail("a direction of length 0");
+  s.normal = n.normalized();
+  return s;
+}
+
 SetUp SetUp::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
   root.expectSchema("aramis.setup/1");
@@ -106,6 +115,7 @@ SetUp SetUp::load(const std::filesystem::path& file) {
     s.tracks.push_back(parseTrack(tracks.element(i)));
     if (!ids.insert(s.tracks.back().id).second) tracks.element(i).fail("duplicate track id");
   }
+  if (root.has("patient_surface")) s.patient_surface = parseSurface(root.child("patient_surface"));
   if (root.has("scene")) {
     const JsonReader scene = root.child("scene");
     for (std::size_t i = 0; i < scene.size(); ++i) s.scene.push_back(parseBox(scene.element(i)));

@@ -66,6 +66,7 @@ ProgramOptions parseOptions(const JsonReader& j) {
   o.measure_forces = j.boolean("measure_forces", o.measure_forces);
   o.force_feedback = j.boolean("force_feedback", o.force_feedback);
   o.write_data = j.boolean("write_data", o.write_data);
+  o.virtual_contacts = j.boolean("virtual_contacts", o.virtual_contacts);
   o.data_set = j.string("data_set", "");
   return o;
 }
@@ -130,6 +131,12 @@ void parseSections(const JsonReader& root, Program& p) {
     p.force_feedback.amplification = f.numberIn("amplification", p.force_feedback.amplification, 1e-3, 100.0);
     p.force_feedback.fade_in_s = f.numberIn("fade_in_s", p.force_feedback.fade_in_s, 0.0, 60.0);
     p.force_feedback.peak_force_n = f.numberIn("peak_force_n", p.force_feedback.peak_force_n, 0.0, 50.0);
+  }
+  if (root.has("contacts")) {
+    const JsonReader c = root.child("contacts");
+    p.contacts.hardness_per_mm = c.numberIn("hardness_per_mm", p.contacts.hardness_per_mm, 0.01, 20.0);
+    p.contacts.max_force_n = c.numberIn("max_force_n", p.contacts.max_force_n, 0.0, 20.0);
+    p.contacts.reach_mm = c.numberIn("reach_mm", p.contacts.reach_mm, 0.0, 100.0);
   }
   if (root.has("snap")) {
     const JsonReader s = root.child("snap");

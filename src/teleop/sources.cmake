@@ -7,4 +7,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/snap_mode.cpp
   ${CMAKE_CURRENT_LIST_DIR}/teleop_session.cpp
   ${CMAKE_CURRENT_LIST_DIR}/camera_follow.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/tremor_canceller.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/tremor_canceller.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/virtual_contacts.cpp)

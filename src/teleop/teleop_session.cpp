@@ -91,6 +91,8 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
                         ForceFeedback(program.force_feedback, program.mapping.basis_R_phantom)});
   }
   setForceFeedback(program.options.force_feedback);
+  setContactObjects({});
+  contacts_on_ = program.options.virtual_contacts;
   setUpCameraFollow();
   startRetracted();
 }
@@ -148,6 +150,12 @@ std::map<int, kin::Joints> TeleopSession::startPostures() const {
   for (const TrackState& ts : tracks_)
     if (ts.present) q[ts.id] = ts.retracted_robot;
   return q;
+}
+
+void TeleopSession::setContactObjects(const std::vector<collision::Obb>& boxes) {
+  std::vector<PatientSurface> surfaces;
+  if (setup_.patient_surface) surfaces.push_back(*setup_.patient_surface);
+  contacts_ = VirtualContacts(boxes, std::move(surfaces), program_.contacts);
 }
 
 void TeleopSession::setForceFeedback(bool on) {
@@ -359,6 +367,23 @@ void TeleopSession::feedBackForces(const ConsoleInput& in, double dt) {
         ts.kinematics->trocar().instrumentFrames(flange, ts.joints.instrument)[0].linear();
     out_.master_force_n[m] = ms.force.step(*f, basis_r_gauge, dt);
   }
+  addContactForces();
+}
+
+// The virtual contacts on each driven tip, carried into the master's frame P (0_P R^T: a push of the tip along n
+// is a push of the stylus along 0_P R^T n) and added to the fed-back force within the device's peak force.
+void TeleopSession::addContactForces() {
+  for (std::size_t m = 0; m < masters_.size(); ++m) {
+    MasterState& ms = masters_[m];
+    if (!contacts_on_ || !ms.snap.drives()) continue;
+    const TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
+    const kin::Vector3 f = contacts_.force(ts.tip.translation());
+    out_.contact_force_n[m] = f;
+    kin::Vector3 total = out_.master_force_n[m] + program_.mapping.basis_R_phantom.transpose() * f;
+    const double peak = program_.force_feedback.peak_force_n;
+    if (total.norm() > peak) total *= peak / total.norm();
+    out_.master_force_n[m] = total;
+  }
 }
 
 void TeleopSession::stepOperating(const ConsoleInput& in, double dt) {
@@ -375,6 +400,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   out_.activity = in.activity;
   for (TrackCommand& tc : out_.tracks) tc = {};
   out_.master_force_n.fill(kin::Vector3::Zero());  // Eigen vectors are not zeroed by {}: no force outside Operating
+  out_.contact_force_n.fill(kin::Vector3::Zero());
   for (std::size_t m = 0; m < masters_.size(); ++m) {
     if (!in.masters[m].present) continue;
     masters_[m].stylus = in.masters[m].phantom_T_stylus;

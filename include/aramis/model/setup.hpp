@@ -3,6 +3,7 @@
 // with which instrument bears which track, where it stands on the gantry, its
 // port, its calibration, and the fixed scene objects.
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,13 @@ struct Track {
   kin::ArmKinematics kinematics() const;
 };
 
+// The patient's surface for the masters' virtual contacts (teleop/virtual_contacts.hpp): the tissue below the situs
+// as a plane through `point_mm` with the unit `normal` pointing out of the tissue (towards the instruments).
+struct PatientSurface {
+  kin::Vector3 point_mm = kin::Vector3::Zero();
+  kin::Vector3 normal = kin::Vector3::UnitY();
+};
+
 struct SetUp {
   std::string name;
   std::filesystem::path file;
@@ -47,6 +55,7 @@ struct SetUp {
   kin::Vector3 situs_task_x = kin::Vector3::UnitX();
   std::vector<Track> tracks;
   std::vector<SceneBox> scene;
+  std::optional<PatientSurface> patient_surface;  // key `patient_surface`
 
   const Track& track(int id) const;  // throws ConfigError for an unknown id
   static SetUp load(const std::filesystem::path& file);

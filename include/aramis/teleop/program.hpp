@@ -15,6 +15,7 @@
 #include "aramis/teleop/master_slave_mapping.hpp"
 #include "aramis/teleop/snap_mode.hpp"
 #include "aramis/teleop/tremor_canceller.hpp"
+#include "aramis/teleop/virtual_contacts.hpp"
 
 namespace aramis::teleop {
 
@@ -55,7 +56,8 @@ struct ProgramOptions {
   bool measure_forces = false;
   bool force_feedback = false;  // switchable while running
   bool write_data = false;
-  std::string data_set;  // name of the recording when write_data
+  bool virtual_contacts = false;  // the scene's obstacles and the patient's surface felt at the masters (switchable)
+  std::string data_set;           // name of the recording when write_data
 };
 
 struct Program {
@@ -68,6 +70,7 @@ struct Program {
   TremorFilterParams tremor;
   ForceFeedbackParams force_feedback;
   SnapParams snap;
+  VirtualContactParams contacts;
   double move_in_s = 2.0;                 // duration of the move into the situs (and of the retraction)
   double retract_depth_mm = 60.0;         // retracted posture: the tip this far beyond the port, on the shaft line
   std::map<int, std::string> activities;  // current-activity annotation codes (3.4.1)

@@ -73,7 +73,8 @@ struct TeleopOutput {
   double t_s = 0.0;
   SessionPhase phase = SessionPhase::Idle;
   std::array<TrackCommand, kMaxTracks> tracks{};
-  std::array<kin::Vector3, kMaxMasters> master_force_n{};  // frame P of each master
+  std::array<kin::Vector3, kMaxMasters> master_force_n{};   // frame P of each master: fed back + contact
+  std::array<kin::Vector3, kMaxMasters> contact_force_n{};  // the virtual contacts' part, basis frame
   std::array<SnapState, kMaxMasters> snap{};
   // The snap-mode cue: the angle between each master's stylus (MasterSlaveMapping::stylusOrientation) and the
   // instrument it drives or is about to drive, after this cycle's motion (pi before its first stylus sample).
@@ -95,6 +96,12 @@ class TeleopSession {
   void start(double t_s);
   const TeleopOutput& step(const ConsoleInput& in);
   void setForceFeedback(bool on);  // switchable while running
+  // Virtual contacts (docs/teleop.md "Virtual contacts"): the patient's surface of the set-up and these obstacle
+  // boxes (the scene's objects, basis frame), felt at the masters while `on` (switchable while running; the
+  // program's options.virtual_contacts at the start).
+  void setContactObjects(const std::vector<collision::Obb>& boxes);
+  void setVirtualContacts(bool on) { contacts_on_ = on; }
+  bool virtualContacts() const { return contacts_on_; }
 
   SessionPhase phase() const { return phase_; }
   const TeleopOutput& last() const { return out_; }
@@ -126,11 +133,14 @@ class TeleopSession {
   double alignmentError(const MasterState& ms, const TrackState& ts) const;
   void gateCollisions();
   void feedBackForces(const ConsoleInput& in, double dt);
+  void addContactForces();
   bool pressed(const ConsoleInput& in, PedalRole role);
 
   const SetUp& setup_;
   Program program_;
   std::unique_ptr<collision::SetupCollisionModel> collision_;
+  VirtualContacts contacts_;
+  bool contacts_on_ = false;
   std::optional<CameraFollow> follow_;  // program camera mode "follow"
   std::vector<kin::Vector3> follow_tips_;
   std::vector<TrackState> tracks_;  // by track id - 1 (absent ids have present = false)
