@@ -250,6 +250,15 @@ hal::FootPedals* Launcher::pedals() const {
   return nullptr;
 }
 
+std::shared_ptr<hal::HandStylus> Launcher::handStylus(std::size_t master_index) const {
+  std::size_t k = 0;
+  for (const auto& d : devices_) {
+    if (d->kind != DeviceKind::Master) continue;
+    if (k++ == master_index) return handStylusOf(*d);
+  }
+  return nullptr;
+}
+
 bool Launcher::forces() const {
   for (const auto& d : devices_)
     if (d->kind == DeviceKind::Forces && d->connected()) return true;

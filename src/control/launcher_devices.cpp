@@ -41,7 +41,8 @@ class BorrowedForceSensor final : public hal::ForceSensor {
 
 class MasterDevice final : public Launcher::Device {
  public:
-  explicit MasterDevice(const PhantomLinkSettings& p) : p_(p) {
+  MasterDevice(const PhantomLinkSettings& p, bool hand) : p_(p) {
+    if (hand) hand_ = std::make_shared<hal::HandStylus>();
     kind = DeviceKind::Master;
     name = p.device.stem().string();
     key = p.key;
@@ -51,10 +52,11 @@ class MasterDevice final : public Launcher::Device {
   void connect() override {
     if (device_) return;
     try {
-      auto device = hal::makePhantomDevice(p_.device, p_.simulated);
-      name = device->name();
-      device->open();
-      device_ = std::move(device);
+      hal::MadePhantomDevice made = hal::makePhantomDevice(p_.device, {p_.simulated, hand_});
+      name = made.device->name();
+      made.device->open();
+      device_ = std::move(made.device);
+      following_ = made.hand != nullptr;
     } catch (const std::exception& e) {
       throw LaunchError(name, key + ".device", e.what());
     }
@@ -71,11 +73,16 @@ class MasterDevice final : public Launcher::Device {
     if (!device_) return fault.empty() ? DeviceState::Disconnected : DeviceState::Fault;
     return unit != nullptr ? DeviceState::RealTime : DeviceState::Connected;
   }
-  std::string where() const override { return (simulated ? "simulated, " : "") + p_.device.string(); }
+  std::string where() const override {
+    return (simulated ? "simulated, " : "") + std::string(hand() ? "by hand, " : "") + p_.device.string();
+  }
+  std::shared_ptr<hal::HandStylus> hand() const { return device_ && following_ ? hand_ : nullptr; }
 
  private:
   PhantomLinkSettings p_;
   std::unique_ptr<hal::PhantomDevice> device_;
+  std::shared_ptr<hal::HandStylus> hand_;  // with LaunchOptions::hand_masters, kept across reconnects
+  bool following_ = false;                 // device_ follows hand_
 };
 
 std::string joinInstruments(const std::vector<int>& v) {
@@ -276,8 +283,8 @@ class PedalDevice final : public Launcher::Device {
 
 }  // namespace
 
-std::unique_ptr<Launcher::Device> makeMasterDevice(const DeviceContext& /*c*/, const PhantomLinkSettings& p) {
-  return std::make_unique<MasterDevice>(p);
+std::unique_ptr<Launcher::Device> makeMasterDevice(const DeviceContext& c, const PhantomLinkSettings& p) {
+  return std::make_unique<MasterDevice>(p, c.options.hand_masters);
 }
 std::unique_ptr<Launcher::Device> makeForceDevice(const DeviceContext& c) { return std::make_unique<ForceDevice>(c); }
 std::unique_ptr<Launcher::Device> makePedalDevice(const DeviceContext& c) {
@@ -287,6 +294,11 @@ std::unique_ptr<Launcher::Device> makePedalDevice(const DeviceContext& c) {
 hal::FootPedals* pedalsOf(const Launcher::Device& d) {
   const auto* p = dynamic_cast<const PedalDevice*>(&d);
   return p ? p->pedals() : nullptr;
+}
+
+std::shared_ptr<hal::HandStylus> handStylusOf(const Launcher::Device& d) {
+  const auto* m = dynamic_cast<const MasterDevice*>(&d);
+  return m ? m->hand() : nullptr;
 }
 
 std::uint16_t forcePortOf(const Launcher::Device& d) {

@@ -43,6 +43,7 @@ std::unique_ptr<Launcher::Device> makeMasterDevice(const DeviceContext& c, const
 std::unique_ptr<Launcher::Device> makeForceDevice(const DeviceContext& c);
 std::unique_ptr<Launcher::Device> makePedalDevice(const DeviceContext& c);
 hal::FootPedals* pedalsOf(const Launcher::Device& d);
+std::shared_ptr<hal::HandStylus> handStylusOf(const Launcher::Device& d);  // a master's, if it follows one
 std::uint16_t forcePortOf(const Launcher::Device& d);
 
 }  // namespace aramis::control

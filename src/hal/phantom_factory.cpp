@@ -41,9 +41,46 @@ std::filesystem::path relativeTo(const std::filesystem::path& file, const std::s
   return path.is_absolute() ? path : file.parent_path() / path;
 }
 
+// The simulated back end: a script's rows, a HandStylus (`hand` and no script) or the rest pose.
+MadePhantomDevice makeSimulatedPhantom(const JsonReader& root, const std::filesystem::path& device_file,
+                                       const std::string& name, const kin::PhantomGeometry& geometry,
+                                       const std::shared_ptr<HandStylus>& hand) {
+  SimulatedPhantomConfig c;
+  c.name = name;
+  c.geometry = geometry;
+  c.workspace_center_mm = defaultWorkspaceCenter(geometry);
+  std::vector<io::MasterScriptRow> rows;
+  bool scripted = false;
+  if (root.has("simulated")) {
+    const JsonReader sim = root.child("simulated");
+    if (sim.has("workspace_center_mm")) {
+      const auto v = sim.numbers<3>("workspace_center_mm");
+      c.workspace_center_mm = kin::Vector3(v[0], v[1], v[2]);
+    }
+    const double capacity = sim.numberIn("record_capacity", static_cast<double>(c.record_capacity), 0, 1e7);
+    if (capacity != std::floor(capacity)) sim.child("record_capacity").fail("must be a whole number");
+    c.record_capacity = static_cast<std::size_t>(capacity);
+    if (sim.has("script")) {
+      scripted = true;
+      try {
+        rows = io::readMasterScript(relativeTo(device_file, sim.string("script")));
+      } catch (const io::CsvError& e) {
+        sim.child("script").fail(e.what());
+      }
+    }
+  }
+  if (hand && !scripted) return {std::make_unique<SimulatedPhantom>(c, handScript(hand)), hand};
+  return {std::make_unique<SimulatedPhantom>(c, rows), nullptr};
+}
+
 }  // namespace
 
 std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file, bool simulated) {
+  return makePhantomDevice(device_file, PhantomDeviceOptions{simulated, nullptr}).device;
+}
+
+MadePhantomDevice makePhantomDevice(const std::filesystem::path& device_file, const PhantomDeviceOptions& options) {
+  const bool simulated = options.simulated;
   const JsonReader root = JsonReader::fromFile(device_file);
   root.expectSchema("aramis.phantom-device/1");
   const std::string name = root.string("name");
@@ -52,31 +89,7 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
   const kin::PhantomGeometry geometry =
       loadPhantomGeometry(resolveModel("phantoms", root.string("model", "premium15")));
   const std::string backend = simulated ? "simulated" : root.string("backend");
-  if (backend == "simulated") {
-    SimulatedPhantomConfig c;
-    c.name = name;
-    c.geometry = geometry;
-    c.workspace_center_mm = defaultWorkspaceCenter(geometry);
-    std::vector<io::MasterScriptRow> rows;
-    if (root.has("simulated")) {
-      const JsonReader sim = root.child("simulated");
-      if (sim.has("workspace_center_mm")) {
-        const auto v = sim.numbers<3>("workspace_center_mm");
-        c.workspace_center_mm = kin::Vector3(v[0], v[1], v[2]);
-      }
-      const double capacity = sim.numberIn("record_capacity", static_cast<double>(c.record_capacity), 0, 1e7);
-      if (capacity != std::floor(capacity)) sim.child("record_capacity").fail("must be a whole number");
-      c.record_capacity = static_cast<std::size_t>(capacity);
-      if (sim.has("script")) {
-        try {
-          rows = io::readMasterScript(relativeTo(device_file, sim.string("script")));
-        } catch (const io::CsvError& e) {
-          sim.child("script").fail(e.what());
-        }
-      }
-    }
-    return std::make_unique<SimulatedPhantom>(c, rows);
-  }
+  if (backend == "simulated") return makeSimulatedPhantom(root, device_file, name, geometry, options.hand);
   if (backend == "kernel") {
     const JsonReader k = root.child("kernel");
     KernelPhantomConfig c;
@@ -91,9 +104,10 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
     const double limit = k.number("dac_limit", 2047);
     if (!(limit > 0) || limit > 2147483647.0) k.child("dac_limit").fail("must be a positive 32-bit value");
     c.calibration.dac_limit = static_cast<std::int32_t>(limit);
-    return std::make_unique<KernelDriverPhantom>(c);
+    return {std::make_unique<KernelDriverPhantom>(c), nullptr};
   }
-  if (backend == "openhaptics-unavailable") return std::make_unique<UnavailablePhantom>(name, geometry.max_force_n);
+  if (backend == "openhaptics-unavailable")
+    return {std::make_unique<UnavailablePhantom>(name, geometry.max_force_n), nullptr};
   root.child("backend").fail("unknown backend '" + backend + "' (simulated, kernel, openhaptics-unavailable)");
 }
 

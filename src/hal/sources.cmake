@@ -13,6 +13,8 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/kernel_driver_phantom.cpp
   ${CMAKE_CURRENT_LIST_DIR}/phantom_factory.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_pedals.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/hand_stylus.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/space_navigator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evdev_pedals.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_instrument.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mxt_packet.cpp

@@ -13,6 +13,8 @@ add_executable(aramis_hal_tests
   launcher_test.cpp
   room_cli_test.cpp
   evdev_pedals_test.cpp
+  hand_stylus_test.cpp
+  space_navigator_test.cpp
   cli_robot_test.cpp)
 target_link_libraries(aramis_hal_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
 # The wire-format units are private to src/hal.

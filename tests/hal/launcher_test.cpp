@@ -10,10 +10,14 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <map>
 #include <memory>
 
 #include "aramis/control/launcher.hpp"
+#include "aramis/model/config_error.hpp"
+#include "aramis/model/phantom_description.hpp"
 #include "room_support.hpp"
 
 namespace aramis::test {
@@ -194,6 +198,85 @@ TEST(Launcher, TheDefaultSetUpIsSimulatedThroughTheSamePath) {
     EXPECT_NE(std::string(e.what()).find("joint 2"), std::string::npos) << e.what();
   }
   EXPECT_GT(unit.robot(1).ticks, 0U);
+}
+
+// The pose of master `i` that the unit publishes, as an offset from the device's workspace centre.
+kin::Vector3 publishedOffset(const control::ControlUnit& unit, std::size_t i) {
+  const control::PhantomSample s = unit.phantom(i);
+  const kin::Vector3 centre = hal::defaultWorkspaceCenter(loadPhantomGeometry(resolveModel("phantoms", "premium15")));
+  return kin::Vector3(s.pose[12], s.pose[13], s.pose[14]) - centre;
+}
+
+// Waits until master `i` has served `frames` more servo frames than now.
+bool waitFrames(const control::ControlUnit& unit, std::size_t i, std::uint64_t frames) {
+  const std::uint64_t from = unit.phantom(i).frame;
+  return waitFor([&] { return unit.phantom(i).frame >= from + frames; });
+}
+
+TEST(Launcher, HandMastersFollowTheirHandStylusAndAScriptedMasterItsScript) {
+  const std::filesystem::path dir =
+      std::filesystem::temp_directory_path() / ("aramis_hand_masters_" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "left.csv") << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-left,5,-7,3,1,0,0,0,1\n";
+  std::ofstream(dir / "left.json") << R"({"schema": "aramis.phantom-device/1", "name": "phantom-left",
+    "backend": "simulated", "simulated": {"script": "left.csv", "record_capacity": 100}})";
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  control::LinkSettings links = control::LinkSettings::load(setup);
+  links.phantoms = {{resolveModel("devices", "phantom-right"), "links.phantoms[0]"},
+                    {dir / "left.json", "links.phantoms[1]"}};
+  control::LaunchOptions o;
+  o.robots = o.forces = o.pedals = false;
+  o.hand_masters = true;
+  LogSink sink;
+  control::ControlUnit unit(setup, quietUnit(sink, links));
+  control::Launcher launcher(setup, links, o);
+  EXPECT_EQ(launcher.handStylus(0), nullptr) << "not connected yet";
+  launcher.connectAll();
+  const std::shared_ptr<hal::HandStylus> right = launcher.handStylus(0);
+  ASSERT_NE(right, nullptr) << "a simulated master without a script follows a HandStylus";
+  EXPECT_EQ(launcher.handStylus(1), nullptr) << "a scripted master does not";
+  EXPECT_EQ(launcher.handStylus(2), nullptr);
+  EXPECT_NE(launcher.device(0).where.find("by hand"), std::string::npos) << launcher.device(0).where;
+  launcher.attach(unit);
+  unit.start();
+  ASSERT_TRUE(waitFrames(unit, 0, 3));
+  ASSERT_TRUE(waitFrames(unit, 1, 3)) << "both PHANToM threads serve";
+  EXPECT_TRUE(publishedOffset(unit, 0).isZero(1e-9)) << "at rest in the centre";
+  const kin::Vector3 scripted(5.0, -7.0, 3.0);
+  EXPECT_TRUE(publishedOffset(unit, 1).isApprox(scripted, 1e-9)) << publishedOffset(unit, 1).transpose();
+
+  right->moveBy({10.0, -20.0, 5.0});
+  right->setButton(true);
+  // Frame n+2 began after frame n was published, which is after the move: it carries the new pose.
+  ASSERT_TRUE(waitFrames(unit, 0, 2));
+  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kin::Vector3(10.0, -20.0, 5.0), 1e-9))
+      << publishedOffset(unit, 0).transpose();
+  EXPECT_TRUE(unit.phantom(0).button);
+  right->moveBy({0.0, 0.0, -100.0});
+  ASSERT_TRUE(waitFrames(unit, 0, 2));
+  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kin::Vector3(10.0, -20.0, -40.0), 1e-9)) << "the box's floor";
+  EXPECT_TRUE(publishedOffset(unit, 1).isApprox(scripted, 1e-9)) << "the scripted master is unaffected";
+  EXPECT_TRUE(unit.phantom(1).button);
+
+  unit.stop();
+  launcher.detach();
+  launcher.disconnectAll();
+  launcher.connectAll();
+  EXPECT_EQ(launcher.handStylus(0), right) << "the same stylus across a reconnect";
+  std::filesystem::remove_all(dir);
+}
+
+TEST(Launcher, WithoutHandMastersNoMasterFollowsAHandStylus) {
+  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const control::LinkSettings links = control::LinkSettings::load(setup);
+  control::LaunchOptions o;
+  o.robots = o.forces = o.pedals = false;
+  control::Launcher launcher(setup, links, o);
+  launcher.connectAll();
+  ASSERT_EQ(launcher.size(), 2U);
+  EXPECT_EQ(launcher.handStylus(0), nullptr);
+  EXPECT_EQ(launcher.handStylus(1), nullptr);
+  EXPECT_EQ(launcher.device(0).where.find("by hand"), std::string::npos);
 }
 
 }  // namespace

@@ -36,6 +36,7 @@
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/link_settings.hpp"
 #include "aramis/hal/foot_pedals.hpp"
+#include "aramis/hal/hand_stylus.hpp"
 
 namespace aramis::control {
 
@@ -74,6 +75,7 @@ struct LaunchOptions {
   bool masters = true;                         // false: no PHANToMs even if links.phantoms names some
   bool pedals = true;                          // false: no pedal device
   bool instruments = true;                     // a simulated instrument per track (the instrument interface)
+  bool hand_masters = false;                   // a simulated master without a script follows a hal::HandStylus
   std::string force_profile;                   // overrides simulators.force_profile when not empty
   std::filesystem::path log_dir;               // where the simulators' stderr goes (empty: inherited)
   std::chrono::milliseconds force_wait{1000};  // a real force source must deliver within this after connect
@@ -121,6 +123,11 @@ class Launcher {
   void launch(ControlUnit& unit, const collision::CollisionRules& rules = {});
 
   hal::FootPedals* pedals() const;  // nullptr without a pedal device
+  // With LaunchOptions::hand_masters: the stylus that master `master_index` (the order of links.phantoms) follows, once
+  // connected as a simulated master whose device file names no script; the same object across reconnects of that
+  // master. nullptr for a real or scripted master, one not connected, without the option, or an index past the
+  // masters. The GUI thread writes it; the unit's PHANToM thread reads it (hal/hand_stylus.hpp).
+  std::shared_ptr<hal::HandStylus> handStylus(std::size_t master_index) const;
   const LinkSettings& settings() const { return settings_; }
   const SetUp& setup() const { return setup_; }
   bool forces() const;                    // a force device is connected

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <memory>
 
+#include "aramis/hal/hand_stylus.hpp"
 #include "aramis/hal/phantom_device.hpp"
 
 namespace aramis::hal {
@@ -16,5 +17,15 @@ namespace aramis::hal {
 // calibration, unreadable script, ...). Relative paths in the file are relative to it. `simulated`: the
 // simulated master of the file's PHANToM model whatever its backend (every device simulated).
 std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& device_file, bool simulated = false);
+
+struct PhantomDeviceOptions {
+  bool simulated = false;            // as above
+  std::shared_ptr<HandStylus> hand;  // set: a simulated master whose file names no script follows it
+};
+struct MadePhantomDevice {
+  std::unique_ptr<PhantomDevice> device;
+  std::shared_ptr<HandStylus> hand;  // options.hand if the device follows it; nullptr for a real or scripted master
+};
+MadePhantomDevice makePhantomDevice(const std::filesystem::path& device_file, const PhantomDeviceOptions& options);
 
 }  // namespace aramis::hal
