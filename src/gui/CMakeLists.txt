@@ -9,6 +9,7 @@ set(ARAMIS_GUI_SOURCES
   command_line.cpp
   device_widgets.cpp
   main_window.cpp
+  master_pad.cpp
   panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp

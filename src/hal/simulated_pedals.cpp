@@ -7,6 +7,12 @@ namespace aramis::hal {
 
 std::vector<std::string> standardPedals() { return {kPedalStartStop, kPedalClutch, kPedalOffset, kPedalEmergencyStop}; }
 
+std::vector<std::string> consolePedals() {
+  std::vector<std::string> names = standardPedals();
+  names.emplace_back(kPedalSnap);
+  return names;
+}
+
 namespace {
 void addName(std::vector<std::string>& names, const std::string& n) {
   if (std::find(names.begin(), names.end(), n) == names.end()) names.push_back(n);

@@ -10,6 +10,8 @@ inline constexpr const char* kPedalStartStop = "startstop";
 inline constexpr const char* kPedalClutch = "clutch";
 inline constexpr const char* kPedalOffset = "offset";
 inline constexpr const char* kPedalEmergencyStop = "estop";
+// Snap mode (thesis 3.4.2): switch the master to the next manipulator (the master pad's N key; a set-up may name it).
+inline constexpr const char* kPedalSnap = "snap";
 
 class FootPedals {
  public:

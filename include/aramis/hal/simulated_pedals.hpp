@@ -18,6 +18,8 @@ namespace aramis::hal {
 
 // startstop, clutch, offset, estop.
 std::vector<std::string> standardPedals();
+// The console's on-screen pedal set (the GUI's master pad): standardPedals() and snap.
+std::vector<std::string> consolePedals();
 
 class ScriptedFootPedals final : public FootPedals {
  public:

@@ -42,3 +42,17 @@ foreach(test devicesConnectTheHandStartedRoom devicesMissingControllerThenSimula
   set_tests_properties(gui_devices_panel_${test} PROPERTIES LABELS "gui" TIMEOUT 180
                        ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
 endforeach()
+
+# The master pad: hand-driven masters and on-screen pedals (tests/gui/panels/master_pad_test.cpp).
+add_executable(aramis_gui_master_pad_tests master_pad_test.cpp)
+target_link_libraries(aramis_gui_master_pad_tests PRIVATE aramis_gui Qt5::Test)
+set_target_properties(aramis_gui_master_pad_tests PROPERTIES AUTOMOC ON)
+aramis_warnings(aramis_gui_master_pad_tests)
+foreach(test padDragMovesTheStylusInThePadPlane padWheelAndKeysMoveInDepth padSpaceHoldsTheStylusButton
+             padTabSwitchesTheActiveMaster padPedalKeysPressAndReleaseTheirPedals padPedalButtonsPressAndShowTheirPedals
+             padEmergencyStopButtonAndCtrlSpaceCallBack padCentreReturnsTheActiveStylus)
+  add_test(NAME gui_master_pad_${test} COMMAND aramis_gui_master_pad_tests ${test} -platform xcb
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(gui_master_pad_${test} PROPERTIES LABELS "gui" TIMEOUT 60
+                       ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endforeach()
