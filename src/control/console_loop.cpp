@@ -1,10 +1,12 @@
 #include "aramis/control/console_loop.hpp"
 
+#include <algorithm>
 #include <cstring>
 #include <stdexcept>
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/teleop_link.hpp"
+#include "aramis/teleop/script_player.hpp"
 
 namespace aramis::control {
 
@@ -48,6 +50,7 @@ ConsoleLoop::ConsoleLoop(teleop::TeleopSession& session, TeleopLink& link, Contr
     }
   }
   if (!(options_.period.count() > 0)) throw std::invalid_argument("console loop: the period must be positive");
+
 }
 
 ConsoleLoop::~ConsoleLoop() { stop(); }
@@ -105,7 +108,20 @@ void ConsoleLoop::publish(const teleop::TeleopOutput& out, const teleop::Console
   snapshot_.out = out;
   snapshot_.masters = in.masters;
   snapshot_.pedals = in.pedals;
+  snapshot_.gauge_force_n = in.gauge_force_n;
   snapshot_.cycles = cycles_;
+}
+
+void ConsoleLoop::record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in) {
+  if (!(options_.record_every_s > 0.0) || out.phase != teleop::SessionPhase::Operating) return;
+  if (out.t_s + 1e-9 < next_row_s_) return;
+  next_row_s_ = out.t_s + options_.record_every_s;
+  teleop::appendToRecording(out, run_);
+  for (std::size_t i = 0; i < out.tracks.size(); ++i)
+    if (out.tracks[i].present && in.gauge_force_n[i])
+      run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
+  if (run_activity_.empty() || run_activity_.back().second != out.activity)
+    run_activity_.emplace_back(out.t_s, out.activity);
 }
 
 void ConsoleLoop::run() {
@@ -119,6 +135,8 @@ void ConsoleLoop::run() {
     first = false;
     const int feedback = feedback_.exchange(-1, std::memory_order_acq_rel);
     if (feedback >= 0) session_.setForceFeedback(feedback == 1);
+    const int contacts = contacts_.exchange(-1, std::memory_order_acq_rel);
+    if (contacts >= 0) session_.setVirtualContacts(contacts == 1);
     std::int64_t stamp = 0;
     const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
     const teleop::TeleopOutput& out = link_.command(session_.step(in));
@@ -129,6 +147,7 @@ void ConsoleLoop::run() {
     for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
       unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), out.master_force_n[m]);
     ++cycles_;
+    record(out, in);
     publish(out, in);
     started = started || out.phase != teleop::SessionPhase::Idle;
     if ((started && out.phase == teleop::SessionPhase::Idle) || out.phase == teleop::SessionPhase::Stopped)

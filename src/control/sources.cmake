@@ -8,5 +8,6 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/launcher_devices.cpp
   ${CMAKE_CURRENT_LIST_DIR}/teleop_link.cpp
   ${CMAKE_CURRENT_LIST_DIR}/console_loop.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/live_console.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_gate.cpp
   ${CMAKE_CURRENT_LIST_DIR}/trajectory_player.cpp)

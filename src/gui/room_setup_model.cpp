@@ -56,6 +56,7 @@ RoomSetupModel::RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlac
       links.phantoms.push_back({resolveModel("devices", console_[i].device), "console " + std::to_string(i)});
   control::LaunchOptions lo;
   lo.instruments = true;
+  lo.hand_masters = true;  // a simulated master without a script is driven by hand (the online panel's master pad)
   launcher_ = std::make_unique<control::Launcher>(setup_, std::move(links), lo);
   if (start_now) start();
 }

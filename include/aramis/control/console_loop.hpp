@@ -20,12 +20,14 @@
 #include <cstdint>
 #include <functional>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "aramis/control/loop_timing.hpp"
 #include "aramis/hal/foot_pedals.hpp"
+#include "aramis/io/trajectory_csv.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 
 namespace aramis::control {
@@ -38,6 +40,9 @@ struct ConsoleLoopOptions {
   bool realtime = true;                      // ask for SCHED_FIFO
   int priority = 75;                         // between the PHANToM (70) and the robot threads (80)
   std::function<void(const std::string&)> log = [](const std::string&) {};
+  // The run (format 1) of the operating phase: one row per track every `record_every_s` (0: none), the measured
+  // forces included (the rows grow amortised: an allocation now and then, as the link's own run does).
+  double record_every_s = 0.0;
 };
 
 // What the GUI shows of the running console (copied out whole).
@@ -45,6 +50,7 @@ struct ConsoleSnapshot {
   teleop::TeleopOutput out;                                        // the last cycle as the robots did it
   std::array<teleop::MasterInput, teleop::kMaxMasters> masters{};  // the styli the session saw
   std::array<bool, teleop::kPedalRoles> pedals{};                  // by role, after OR-ing the sources
+  std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> gauge_force_n{};  // the measured forces used
   std::uint64_t cycles = 0;
 };
 
@@ -66,6 +72,7 @@ class ConsoleLoop {
   ConsoleSnapshot snapshot() const;
   void setActivity(int code) { activity_.store(code, std::memory_order_relaxed); }
   void setForceFeedback(bool on) { feedback_.store(on ? 1 : 0, std::memory_order_release); }
+  void setVirtualContacts(bool on) { contacts_.store(on ? 1 : 0, std::memory_order_release); }
   void requestRetract() { retract_.store(true, std::memory_order_release); }      // the Stop button
   void requestEmergencyStop() { estop_.store(true, std::memory_order_release); }  // the red button
   // The session went back to Idle after running, or stopped on the emergency stop.
@@ -75,6 +82,9 @@ class ConsoleLoop {
   PeriodSummary latency() const { return latency_.summary(); }
   PeriodSummary periods() const { return periods_.summary(); }
   std::uint64_t cycles() const { return cycles_; }
+  const io::Recording& run() const { return run_; }  // options.record_every_s
+  // Each change of the activity annotation while operating, at the sample it applies to.
+  const std::vector<std::pair<double, std::int32_t>>& runActivity() const { return run_activity_; }
 
  private:
   struct PedalSource {
@@ -85,6 +95,7 @@ class ConsoleLoop {
   teleop::ConsoleInput input(double t, std::int64_t& newest_stamp_ns);
   void readPedals(teleop::ConsoleInput& in);
   void publish(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
+  void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
 
   teleop::TeleopSession& session_;
   TeleopLink& link_;
@@ -95,13 +106,16 @@ class ConsoleLoop {
   std::array<std::uint64_t, teleop::kMaxMasters> last_frame_{};
   std::thread thread_;
   std::atomic<bool> stop_{false}, retract_{false}, estop_{false}, ended_{false};
-  std::atomic<int> activity_{0}, feedback_{-1};
+  std::atomic<int> activity_{0}, feedback_{-1}, contacts_{-1};
   bool last_startstop_ = false;
   mutable std::mutex snapshot_mutex_;
   ConsoleSnapshot snapshot_;
   PeriodHistogram latency_{std::chrono::microseconds(50000)};
   PeriodHistogram periods_{std::chrono::microseconds(50000)};
   std::uint64_t cycles_ = 0;
+  io::Recording run_;
+  std::vector<std::pair<double, std::int32_t>> run_activity_;
+  double next_row_s_ = 0.0;
 };
 
 }  // namespace aramis::control
