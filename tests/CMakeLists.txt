@@ -25,7 +25,8 @@ add_executable(aramis_unit_tests
   unit/config_ranges_test.cpp
   unit/phantom_test.cpp
   unit/calibration_test.cpp
-  unit/trajectory_csv_test.cpp)
+  unit/trajectory_csv_test.cpp
+  unit/endoscope_camera_test.cpp)
 target_link_libraries(aramis_unit_tests PRIVATE aramis_core GTest::gtest ${orocos_kdl_LIBRARIES})
 target_include_directories(aramis_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
 target_compile_definitions(aramis_unit_tests PRIVATE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")

@@ -15,6 +15,22 @@ double positive(const JsonReader& root, const std::string& key, bool allow_zero 
   return v;
 }
 
+// A camera's view cone and stereo baseline (docs/formats/instrument.md): only on an instrument without a wrist.
+void readCamera(const JsonReader& root, InstrumentDescription& d) {
+  if (root.has("field_of_view")) {
+    if (d.has_wrist) root.child("field_of_view").fail("only an instrument without a wrist (a camera) has a view");
+    const double fov = root.number("field_of_view");
+    if (!(fov > 0.0 && fov < 180.0)) root.child("field_of_view").fail("must lie in (0, 180) deg");
+    d.field_of_view_deg = fov;
+  }
+  if (root.has("stereo_baseline")) {
+    if (d.has_wrist) root.child("stereo_baseline").fail("only an instrument without a wrist (a camera) has optics");
+    const double b = root.number("stereo_baseline");
+    if (!(b > 0.0 && b <= 30.0)) root.child("stereo_baseline").fail("must lie in (0, 30] mm");
+    d.stereo_baseline_mm = b;
+  }
+}
+
 }  // namespace
 
 InstrumentDescription InstrumentDescription::load(const std::filesystem::path& file) {
@@ -33,12 +49,7 @@ InstrumentDescription InstrumentDescription::load(const std::filesystem::path& f
   d.geometry.yaw = readJointLimits(joints.child("yaw"), !d.has_wrist);
   d.geometry.pitch = readJointLimits(joints.child("pitch"), !d.has_wrist);
   d.geometry.roll = readJointLimits(joints.child("roll"), false);
-  // A camera's view cone (read where it is used: teleop::cameraFieldOfViewDeg); checked here on every load.
-  if (root.has("field_of_view")) {
-    if (d.has_wrist) root.child("field_of_view").fail("only an instrument without a wrist (a camera) has a view");
-    const double fov = root.number("field_of_view");
-    if (!(fov > 0.0 && fov < 180.0)) root.child("field_of_view").fail("must lie in (0, 180) deg");
-  }
+  readCamera(root, d);
   if (d.geometry.min_insertion_mm + d.geometry.min_outside_mm >= d.geometry.shaft_length_mm)
     root.fail("min_insertion + min_outside must be shorter than the shaft");
   return d;

@@ -109,6 +109,34 @@ TEST_F(ConfigRanges, RobotAndInstrument) {
                {{"/shaft_length", 1e7, "shaft_length"},
                 {"/shaft_diameter", -8.0, "shaft_diameter"},
                 {"/joints/roll/max_speed", 1e9, "max_speed"}});
+  // The camera's view cone and stereo baseline: (0, 180) deg and (0, 30] mm.
+  expectRanges(readJson(kModels / "instruments" / "endoscope.json"), "endoscope.json",
+               [](const fs::path& f) { (void)InstrumentDescription::load(f); },
+               {{"/field_of_view", 180.0, "field_of_view"},
+                {"/stereo_baseline", 0.0, "stereo_baseline"},
+                {"/stereo_baseline", -5.5, "stereo_baseline"},
+                {"/stereo_baseline", 30.5, "stereo_baseline"},
+                {"/stereo_baseline", 1e9, "stereo_baseline"},
+                {"/stereo_baseline", "5.5", "stereo_baseline"}});
+  // A baseline belongs to a camera: refused on an instrument with a wrist.
+  json wristed = readJson(kModels / "instruments" / "endowrist.json");
+  wristed["stereo_baseline"] = 5.5;
+  EXPECT_THROW((void)InstrumentDescription::load(write("wristed.json", wristed)), ConfigError);
+}
+
+TEST_F(ConfigRanges, EndoscopeCameraKeysAreReadAsShipped) {
+  const json shipped = readJson(kModels / "instruments" / "endoscope.json");
+  const InstrumentDescription d = InstrumentDescription::load(write("endoscope.json", shipped));
+  ASSERT_TRUE(d.field_of_view_deg.has_value());
+  ASSERT_TRUE(d.stereo_baseline_mm.has_value());
+  EXPECT_DOUBLE_EQ(*d.field_of_view_deg, shipped.at("field_of_view").get<double>());
+  EXPECT_DOUBLE_EQ(*d.stereo_baseline_mm, shipped.at("stereo_baseline").get<double>());
+  json mono = shipped;
+  mono.erase("stereo_baseline");
+  EXPECT_FALSE(InstrumentDescription::load(write("mono.json", mono)).stereo_baseline_mm.has_value());
+  EXPECT_FALSE(
+      InstrumentDescription::load(write("endowrist.json", readJson(kModels / "instruments" / "endowrist.json")))
+          .field_of_view_deg.has_value());
 }
 
 TEST_F(ConfigRanges, SetUpAndItsLinks) {
