@@ -8,7 +8,9 @@ set(ARAMIS_GUI_SOURCES
   background_task.cpp
   command_line.cpp
   device_widgets.cpp
+  endoscope_view.cpp
   main_window.cpp
+  overlay_painter.cpp
   panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp

@@ -31,7 +31,37 @@ constexpr std::pair<StereoMode, const char*> kStereoNames[] = {
     {StereoMode::InterleavedColumns, "interleaved-columns"},
 };
 
+constexpr std::pair<ViewChoice, const char*> kViewNames[] = {
+    {ViewChoice::Overview, "overview"},
+    {ViewChoice::Endoscope, "endoscope"},
+    {ViewChoice::EndoscopeStereo, "endoscope-stereo"},
+};
+
+constexpr int kMaxBenchFrames = 100000;
+
+int parseFrames(const std::string& text) {
+  int value = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
+  if (ec != std::errc() || ptr != end || value < 1 || value > kMaxBenchFrames)
+    throw UsageError("--bench-frames expects a whole number of frames in 1 .. " + std::to_string(kMaxBenchFrames) +
+                     ", not '" + text + "'");
+  return value;
+}
+
 }  // namespace
+
+ViewChoice parseViewChoice(const std::string& text) {
+  for (const auto& [view, name] : kViewNames)
+    if (text == name) return view;
+  throw UsageError("--view expects overview, endoscope or endoscope-stereo, not '" + text + "'");
+}
+
+const char* toString(ViewChoice view) {
+  for (const auto& [v, name] : kViewNames)
+    if (v == view) return name;
+  return "overview";
+}
 
 StereoMode parseStereoMode(const std::string& text) {
   for (const auto& [mode, name] : kStereoNames)
@@ -48,7 +78,7 @@ const char* toString(StereoMode mode) {
 
 std::optional<double> GuiOptions::quitTime() const {
   if (quit_after_s) return quit_after_s;
-  if (screenshot) return kScreenshotOnlyDelayS;
+  if (screenshot || bench_frames) return kScreenshotOnlyDelayS;
   return std::nullopt;
 }
 
@@ -77,6 +107,10 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       options.screenshot = file;
     } else if (name == "--stereo") {
       options.stereo = parseStereoMode(take_value());
+    } else if (name == "--view") {
+      options.view = parseViewChoice(take_value());
+    } else if (name == "--bench-frames") {
+      options.bench_frames = parseFrames(take_value());
     } else if (name == "--offline") {
       options.offline = true;
     } else if (name == "--connect") {
@@ -90,6 +124,8 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       throw UsageError("unknown argument '" + args[i] + "'");
     }
   }
+  if (options.bench_frames && options.view == ViewChoice::Overview)
+    throw UsageError("--bench-frames measures the endoscope's view: give --view endoscope or endoscope-stereo");
   return options;
 }
 
@@ -109,15 +145,20 @@ std::string defaultStoreUrl() {
 
 std::string usage(const std::string& program) {
   std::ostringstream os;
-  os << "Usage: " << program << " [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS]\n"
-     << "       [--stereo MODE] [--offline] [--connect] [--db URL]\n"
+  os << "Usage: " << program << " [--setup NAME_OR_PATH] [--view VIEW] [--screenshot FILE.png] [--quit-after SECONDS]\n"
+     << "       [--stereo MODE] [--bench-frames N] [--offline] [--connect] [--db URL]\n"
      << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
      << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
-     << "  --screenshot FILE.png  write a picture of the main window before quitting\n"
+     << "  --view VIEW            overview (default), endoscope or endoscope-stereo: with endoscope*\n"
+     << "                         the endoscope's view opens (mono, or left | right side by side) and\n"
+     << "                         --screenshot writes its image instead of the main window\n"
+     << "  --screenshot FILE.png  write a picture of the main window (or of the --view) before quitting\n"
      << "                         (after --quit-after, else after " << kScreenshotOnlyDelayS << " s)\n"
      << "  --quit-after SECONDS   quit this long after the start\n"
      << "  --stereo MODE          stereo for the console's 3D screen: off, anaglyph, quad-buffer,\n"
      << "                         interleaved-rows, interleaved-columns (also in the View menu)\n"
+     << "  --bench-frames N       render N frames of the endoscope's --view as fast as it can, print\n"
+     << "                         their p50 / p99 frame times as JSON on stdout and quit\n"
      << "  --offline              do not start the simulated robot controllers: the robots hold the\n"
      << "                         set-up's home postures and commands take effect at once\n"
      << "  --connect              connect every device the set-up names and switch the servos on at\n"

@@ -1,7 +1,7 @@
 #pragma once
 // Command line of the GUI application (shared/spec/formats.md 6):
-//   aramis [--setup NAME_OR_PATH] [--screenshot FILE.png] [--quit-after SECONDS] [--stereo MODE]
-//          [--offline] [--connect] [--help]
+//   aramis [--setup NAME_OR_PATH] [--view VIEW] [--screenshot FILE.png] [--quit-after SECONDS]
+//          [--stereo MODE] [--bench-frames N] [--offline] [--connect] [--help]
 // Parsed without Qt so that --help and argument errors need no display.
 #include <filesystem>
 #include <optional>
@@ -22,17 +22,26 @@ enum class StereoMode { Off, Anaglyph, QuadBuffer, InterleavedRows, InterleavedC
 StereoMode parseStereoMode(const std::string& text);
 const char* toString(StereoMode mode);
 
+// What --screenshot and --bench-frames picture: the main window (overview), the endoscope's view (mono), or the
+// endoscope's left and right images side by side.
+enum class ViewChoice { Overview, Endoscope, EndoscopeStereo };
+// "overview", "endoscope", "endoscope-stereo"; throws UsageError.
+ViewChoice parseViewChoice(const std::string& text);
+const char* toString(ViewChoice view);
+
 struct GuiOptions {
   std::string setup = "default";                    // set-up name or file
   std::optional<std::filesystem::path> screenshot;  // PNG of the main window written before quitting
   std::optional<double> quit_after_s;               // quit this long after the start
   StereoMode stereo = StereoMode::Off;
-  bool connect = false;  // connect every device and switch the servos on at the start, without asking
-  bool offline = false;  // no simulated robot controllers: the models hold the set-up's home postures
-  std::string db;        // store URL (formats.md 2); empty: the embedded SQLite file, defaultStoreUrl()
+  ViewChoice view = ViewChoice::Overview;  // endoscope*: the endoscope's view opens at the start
+  std::optional<int> bench_frames;         // render this many endoscope frames, print their times (JSON), quit
+  bool connect = false;                    // connect every device and switch the servos on at the start, without asking
+  bool offline = false;                    // no simulated robot controllers: the models hold the set-up's home postures
+  std::string db;  // store URL (formats.md 2); empty: the embedded SQLite file, defaultStoreUrl()
   bool help = false;
 
-  // When to quit: --quit-after, else shortly after the start when only a screenshot is asked for.
+  // When to quit: --quit-after, else shortly after the start when only a screenshot (or a benchmark) is asked for.
   std::optional<double> quitTime() const;
 };
 

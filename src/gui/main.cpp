@@ -13,10 +13,13 @@
 #include <Inventor/Qt/SoQt.h>
 #include <QApplication>
 #include <QTimer>
+#include <algorithm>
+#include <cmath>
 
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/store.hpp"
 #include "command_line.hpp"
+#include "endoscope_view.hpp"
 #include "main_window.hpp"
 #include "panel_docking.hpp"
 #include "room_setup_model.hpp"
@@ -47,6 +50,53 @@ std::unique_ptr<aramis::gui::SetupModel> makeModel(const aramis::SetUp& setup, c
   return std::make_unique<aramis::gui::OfflineSetupModel>(setup, console);
 }
 
+// The endoscope's view of --view endoscope / endoscope-stereo (side by side); null for the overview.
+aramis::gui::EndoscopeView* openRequestedView(aramis::gui::MainWindow& window, aramis::gui::ViewChoice view) {
+  if (view == aramis::gui::ViewChoice::Overview) return nullptr;
+  aramis::gui::EndoscopeView* endo = window.openEndoscopeView();
+  if (!endo->hasCamera()) std::cerr << "aramis: the set-up has no camera instrument: the endoscope's view is empty\n";
+  if (view == aramis::gui::ViewChoice::EndoscopeStereo && endo->hasCamera() &&
+      !endo->setMode(aramis::gui::EndoscopeMode::SideBySide))
+    std::cerr << "aramis: the endoscope has no stereo_baseline: its view stays mono\n";
+  return endo;
+}
+
+double percentile(std::vector<double> v, double q) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const auto at = static_cast<std::size_t>(std::ceil(q * static_cast<double>(v.size())));
+  return v[std::clamp<std::size_t>(at, 1, v.size()) - 1];
+}
+
+// --bench-frames: the endoscope's frame times as one JSON object on stdout.
+void printBench(aramis::gui::EndoscopeView& endo, int frames) {
+  const std::string renderer = endo.glRenderer();
+  const std::vector<double> ms = endo.benchFrames(frames);
+  const double p50 = percentile(ms, 0.5), p99 = percentile(ms, 0.99);
+  const QSize eye = endo.eyeSize();
+  std::printf(
+      "{\"view\": \"endoscope\", \"mode\": \"%s\", \"frames\": %zu, \"eye_width\": %d, \"eye_height\": %d, "
+      "\"p50_ms\": %.3f, \"p99_ms\": %.3f, \"fps_at_p50\": %.1f, \"renderer\": \"%s\"}\n",
+      aramis::gui::toString(endo.mode()), ms.size(), eye.width(), eye.height(), p50, p99, p50 > 0 ? 1000.0 / p50 : 0.0,
+      renderer.c_str());
+  std::fflush(stdout);
+}
+
+// At --quit-after: the benchmark, the screenshot (of the main window or of the endoscope's view), then quit.
+int finish(aramis::gui::MainWindow& window, aramis::gui::EndoscopeView* endo, const aramis::gui::GuiOptions& options) {
+  int exit_code = 0;
+  window.updateGUI();
+  if (options.bench_frames && endo != nullptr) printBench(*endo, *options.bench_frames);
+  if (options.screenshot) {
+    const QImage picture = endo != nullptr ? endo->grabFrame() : window.screenshot();
+    if (picture.isNull() || !picture.save(QString::fromStdString(options.screenshot->string()), "PNG")) {
+      std::cerr << "aramis: could not write the screenshot " << *options.screenshot << "\n";
+      exit_code = kExitScreenshotFailed;
+    }
+  }
+  return exit_code;
+}
+
 int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
            const std::vector<aramis::gui::ConsolePlacement>& console, aramis::storage::Store& store,
            Clock::time_point started) {
@@ -59,20 +109,14 @@ int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui:
       std::cerr << "aramis: stereo mode " << aramis::gui::toString(options.stereo)
                 << " is not available with this display; stereo is off\n";
     window.show();
+    aramis::gui::EndoscopeView* endo = openRequestedView(window, options.view);
     QTimer::singleShot(0, &window, [&] {
       const double ready_s = std::chrono::duration<double>(Clock::now() - started).count();
       std::fprintf(stderr, "aramis: ready in %.2f s (%s)\n", ready_s, window.model().status().c_str());
     });
     if (const auto quit_s = options.quitTime()) {
       QTimer::singleShot(static_cast<int>(*quit_s * 1000.0), &window, [&] {
-        if (options.screenshot) {
-          window.updateGUI();
-          const QImage picture = window.screenshot();
-          if (picture.isNull() || !picture.save(QString::fromStdString(options.screenshot->string()), "PNG")) {
-            std::cerr << "aramis: could not write the screenshot " << *options.screenshot << "\n";
-            exit_code = kExitScreenshotFailed;
-          }
-        }
+        exit_code = finish(window, endo, options);
         QApplication::quit();
       });
     }

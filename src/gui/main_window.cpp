@@ -13,15 +13,18 @@
 #include <QActionGroup>
 #include <QDockWidget>
 #include <QFileDialog>
+#include <QGuiApplication>
 #include <QKeySequence>
 #include <QLabel>
 #include <QMenuBar>
+#include <QScreen>
 #include <QStatusBar>
 #include <QToolBar>
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "device_widgets.hpp"
+#include "endoscope_view.hpp"
 #include "robot_widget.hpp"
 #include "scene_browser.hpp"
 #include "scene_object_tracker.hpp"
@@ -107,6 +110,8 @@ MainWindow::MainWindow(std::unique_ptr<SetupModel> model, QWidget* parent)
 
 MainWindow::~MainWindow() {
   update_timer_.stop();
+  delete endoscope_;  // its GL context and its references into the stage go first
+  endoscope_ = nullptr;
   SoGLRenderAction* action = viewer_->getGLRenderAction();
   delete viewer_;  // a SoQt component, not a QObject: before Qt deletes its parent widget
   delete action;
@@ -179,6 +184,16 @@ void MainWindow::buildMenus() {
   boxes_action_->setCheckable(true);
   connect(boxes_action_, &QAction::toggled, this, [this](bool on) { setCollisionBoxesVisible(on); });
   view->addAction(tr("&Home"), this, [this] { viewer_->resetToHomePosition(); });
+  view->addAction(tr("&Endoscope"), this, [this] { openEndoscopeView(); });
+  // The endoscope's view full screen on a chosen screen (the console's 3D screen is usually the second).
+  QMenu* endo_full = view->addMenu(tr("Endoscope &full screen"));
+  connect(endo_full, &QMenu::aboutToShow, this, [this, endo_full] {
+    endo_full->clear();
+    const QList<QScreen*> screens = QGuiApplication::screens();
+    for (int i = 0; i < screens.size(); ++i)
+      endo_full->addAction(QString("Screen %1 (%2)").arg(i + 1).arg(screens[i]->name()), this,
+                           [this, screen = screens[i]] { openEndoscopeView()->showFullScreenOn(screen); });
+  });
   QMenu* stereo = view->addMenu(tr("&Stereo"));
   auto* stereo_group = new QActionGroup(this);
   for (const StereoMode mode : {StereoMode::Off, StereoMode::Anaglyph, StereoMode::QuadBuffer,
@@ -376,6 +391,7 @@ void MainWindow::updateGUI() {
     phantom_views_[i]->setStylus(p.stylus.pose, p.stylus.button);
   }
   if (collision_view_->visible()) updateCollisions();
+  if (endoscope_ != nullptr && endoscope_->isVisible()) endoscope_->refresh();
   for (auto& [id, w] : robot_widgets_) w->refresh();
   for (auto& [id, w] : instrument_widgets_) w->refresh();
   for (auto& [i, w] : phantom_widgets_) w->refresh();
@@ -383,6 +399,14 @@ void MainWindow::updateGUI() {
   if (collision_view_->visible() && collision_report_.collision())
     status += QString(" | %1 colliding pairs").arg(collision_report_.pairs.size());
   status_model_->setText(status);
+}
+
+EndoscopeView* MainWindow::openEndoscopeView() {
+  if (endoscope_ == nullptr) endoscope_ = new EndoscopeView(stage_, *model_, this);
+  endoscope_->show();
+  endoscope_->raise();
+  endoscope_->refresh();
+  return endoscope_;
 }
 
 QImage MainWindow::screenshot() { return grabWindowWithScene(*this, *viewer_); }

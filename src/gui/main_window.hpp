@@ -36,6 +36,7 @@ class SoSetupView;
 
 namespace aramis::gui {
 
+class EndoscopeView;
 class QInstrumentWidget;
 class QPhantomWidget;
 class QRobotWidget;
@@ -87,6 +88,10 @@ class MainWindow : public QMainWindow {
   const collision::SceneObjects& sceneObjects();
   const view::SoSetupView& setupView() const { return *setup_view_; }
   const SoPhantomView& phantomView(std::size_t index) const { return *phantom_views_.at(index); }
+  // The endoscope's view (the surgeon's view, View > Endoscope): created on first use and shown; it renders
+  // sceneRoot() through the camera track's endoscope and is refreshed by updateGUI while visible.
+  EndoscopeView* openEndoscopeView();
+  EndoscopeView* endoscopeView() const { return endoscope_; }  // null until opened
   SoQtExaminerViewer& viewer() { return *viewer_; }
   SoSelection* sceneRoot() const { return stage_; }
 
@@ -116,6 +121,7 @@ class MainWindow : public QMainWindow {
   SoSeparator* objects_ = nullptr;  // the user's scene objects (scene browser)
   SoSeparator* overlay_ = nullptr;  // the panels' previews
   SoQtExaminerViewer* viewer_ = nullptr;
+  EndoscopeView* endoscope_ = nullptr;
   SceneBrowser* browser_ = nullptr;
   std::unique_ptr<SceneObjectTracker> scene_objects_;  // of objects_
   QMenu* panels_menu_ = nullptr;

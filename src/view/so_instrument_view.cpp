@@ -55,9 +55,11 @@ void SoInstrumentView::buildWrist() {
   wrist->setName(SbName("wrist"));
   wrist_ = new SoTransform;  // I -> L
   wrist->addChild(wrist_);
-  wrist->addChild(makeSphere(SbVec3f(0.0f, 0.0f, 0.0f), 1.3f * radius_));
   root_->addChild(wrist);
+  // A camera (no wrist) ends in its optics: nothing is drawn around them, so that the endoscope's view, which
+  // looks out of this frame, is not inside a sphere. The frame stays (the shaft's end, where views find the tip).
   if (!has_wrist_) return;
+  wrist->addChild(makeSphere(SbVec3f(0.0f, 0.0f, 0.0f), 1.3f * radius_));
   const auto l = static_cast<float>(wrist_length_mm_);
   wrist->addChild(makeSegment(SbVec3f(0.0f, 0.0f, 0.0f), SbVec3f(l, 0.0f, 0.0f), 0.6f * radius_));
   auto* jaws = new SoSeparator;

@@ -67,6 +67,8 @@ void SoSetupView::setInstrumentJoints(int track_id, const kin::InstrumentJoints&
 
 SoInstrumentView& SoSetupView::instrument(int track_id) { return *instruments_[index(track_id)]; }
 
+const SoInstrumentView& SoSetupView::instrument(int track_id) const { return *instruments_.at(index(track_id)); }
+
 SoRobotView& SoSetupView::robot(int track_id) { return *robots_[index(track_id)]; }
 
 const SoRobotView& SoSetupView::robot(int track_id) const { return *robots_[index(track_id)]; }

@@ -19,6 +19,20 @@ add_test(NAME gui_screenshot
           ${CMAKE_CURRENT_BINARY_DIR}/gui_screenshot.png 1200 800)
 set_tests_properties(gui_screenshot PROPERTIES LABELS "gui" TIMEOUT 60)
 
+# The endoscope's view (EndoscopeView::kDefaultWidth x kDefaultHeight, src/gui/endoscope_view.hpp), mono and the
+# stereo pair side by side in one picture of the same size; the main window's screenshot contract is unchanged.
+add_test(NAME gui_endoscope_screenshot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_endoscope_screenshot_test.sh $<TARGET_FILE:aramis>
+          $<TARGET_FILE:aramis_screenshot_check> endoscope ${CMAKE_CURRENT_BINARY_DIR}/gui_endoscope_screenshot.png 1024 576)
+add_test(NAME gui_endoscope_stereo_screenshot
+  COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_endoscope_screenshot_test.sh $<TARGET_FILE:aramis>
+          $<TARGET_FILE:aramis_screenshot_check> endoscope-stereo
+          ${CMAKE_CURRENT_BINARY_DIR}/gui_endoscope_stereo_screenshot.png 1024 576)
+add_test(NAME gui_endoscope_bad_view COMMAND sh -c "\"$0\" --view endoscopy; test $? -eq 2" $<TARGET_FILE:aramis>)
+set_tests_properties(gui_endoscope_screenshot gui_endoscope_stereo_screenshot PROPERTIES LABELS "gui" TIMEOUT 60
+  ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+set_tests_properties(gui_endoscope_bad_view PROPERTIES LABELS "gui")
+
 # Command-line contract: exit status 2 for bad arguments and set-ups that fail to load (no display needed).
 add_test(NAME gui_bad_arguments COMMAND sh -c "\"$0\" --no-such-option; test $? -eq 2" $<TARGET_FILE:aramis>)
 add_test(NAME gui_bad_setup COMMAND sh -c "\"$0\" --setup /nonexistent/setup.json; test $? -eq 2" $<TARGET_FILE:aramis>)
@@ -65,4 +79,13 @@ add_executable(aramis_gui_scene_objects_tests scene_objects_test.cpp)
 target_link_libraries(aramis_gui_scene_objects_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
 aramis_warnings(aramis_gui_scene_objects_tests)
 gtest_discover_tests(aramis_gui_scene_objects_tests DISCOVERY_MODE PRE_TEST
+  PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
+
+# The endoscope's view (src/gui/endoscope_view.hpp) in a real main window: instruments where the camera model puts
+# their tips, stereo disparity, the console overlay, modes, full screen. Screenshots gui_endoscope_*.png.
+add_executable(aramis_gui_endoscope_tests endoscope_view_test.cpp)
+target_link_libraries(aramis_gui_endoscope_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_compile_definitions(aramis_gui_endoscope_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
+aramis_warnings(aramis_gui_endoscope_tests)
+gtest_discover_tests(aramis_gui_endoscope_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")

@@ -31,6 +31,7 @@ class SoSetupView {
   // The track's instrument joints and jaw opening (its instrument view).
   void setInstrumentJoints(int track_id, const kin::InstrumentJoints& joints, double opening_rad = 0.0);
   SoInstrumentView& instrument(int track_id);
+  const SoInstrumentView& instrument(int track_id) const;
   SoRobotView& robot(int track_id);
   const SoRobotView& robot(int track_id) const;
   const std::vector<int>& trackIds() const { return track_ids_; }

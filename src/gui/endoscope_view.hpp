@@ -1,0 +1,113 @@
+#pragma once
+// The endoscope's view (the surgeon's view, docs/gui.md "The endoscope view"): the main window's own scene
+// graph (set-up, robots, instruments, console, scene objects, the panels' overlay; shared, not copied) seen
+// through an SoPerspectiveCamera at the camera track's measured tip pose (kin::EndoscopeCamera), mono or in
+// stereo, with the console overlay (ConsoleOverlay) drawn over each eye. The main window refreshes it from its
+// update timer (MainWindow::updateGUI, kUpdatePeriodMs).
+//
+// Modes: mono; anaglyph (red left, cyan right); side by side (left | right, each eye half the width, for
+// HMDs); quad-buffer (needs a stereo GL visual); interleaved rows / columns (stencil; needs a stencil buffer).
+// setMode() returns false where the GL context cannot do a mode, and the view stays as it was. Stereo modes
+// need a stereo endoscope (its instrument's `stereo_baseline`).
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <QImage>
+#include <QSize>
+#include <QWidget>
+
+#include "aramis/kinematics/arm_kinematics.hpp"
+#include "aramis/kinematics/endoscope_camera.hpp"
+#include "console_overlay.hpp"
+#include "setup_model.hpp"
+
+class QAction;
+class QLabel;
+class QScreen;
+class SoGroup;
+
+namespace aramis::gui {
+
+enum class EndoscopeMode { Mono, Anaglyph, SideBySide, QuadBuffer, InterleavedRows, InterleavedColumns };
+const char* toString(EndoscopeMode mode);
+
+class EndoscopeCanvas;
+struct EndoscopeScene;
+
+class EndoscopeView : public QWidget {
+ public:
+  static constexpr int kDefaultWidth = 1024;
+  static constexpr int kDefaultHeight = 576;
+
+  // `scene_root`: the main window's scene (MainWindow::sceneRoot()); its children other than cameras are drawn.
+  // Coin must be initialised. A top-level window unless `parent` embeds it.
+  EndoscopeView(SoGroup* scene_root, const SetupModel& model, QWidget* parent = nullptr);
+  ~EndoscopeView() override;
+  EndoscopeView(const EndoscopeView&) = delete;
+  EndoscopeView& operator=(const EndoscopeView&) = delete;
+
+  // The first track whose instrument has a `field_of_view`; 0 when the set-up has none (the view says so).
+  int cameraTrack() const { return camera_track_; }
+  bool hasCamera() const { return camera_track_ != 0; }
+  // The camera at the measured joints of the last refresh(); empty without a camera.
+  std::optional<kin::EndoscopeCamera> camera() const { return camera_; }
+
+  bool setMode(EndoscopeMode mode);
+  EndoscopeMode mode() const { return mode_; }
+  // The distance of the optics (mm); the instrument's stereo_baseline, 0 for a mono endoscope. Tests vary it.
+  void setBaselineMm(double baseline_mm);
+  double baselineMm() const { return baseline_mm_; }
+
+  void setOverlay(const ConsoleOverlay& overlay);
+  const ConsoleOverlay& overlay() const { return overlay_; }
+  bool estopBannerShown() const { return hasCamera() && overlay_.estop; }
+
+  // The camera from the model's measured joints (robot and instrument), then a repaint.
+  void refresh();
+  // A frame rendered now and read back, at the canvas' size (side by side: left | right); null without a camera.
+  QImage grabFrame();
+  // The size of one eye's image in pixels (half the width side by side).
+  QSize eyeSize() const;
+  // Renders `frames` frames as fast as it can (refresh, render, finish, swap); each one's time in ms.
+  std::vector<double> benchFrames(int frames);
+  // GL_RENDERER of the canvas' context ("" without a camera).
+  std::string glRenderer();
+
+  // Full screen on `screen` (null: the primary one); showNormal() leaves it.
+  void showFullScreenOn(QScreen* screen);
+  // The second screen when there is one (the console's 3D screen), else the primary one.
+  static QScreen* preferredScreen();
+  QAction* fullScreenAction() const { return full_screen_action_; }
+
+ private:
+  friend class EndoscopeCanvas;
+  void buildActions();
+  void placeCamera(kin::Eye eye, double aspect);
+  void paintFrame();  // GL context current
+  void renderEye(kin::Eye eye, const QRect& viewport);
+  void renderStereo();
+  void drawOverlay(const QRect& viewport);
+  int glQuery(unsigned int what);
+  bool useCanvas(bool stereo);
+  void releaseCanvas();  // glGetIntegerv / glGetBooleanv in the canvas' context; 0 without one
+
+  const SetupModel& model_;
+  int camera_track_ = 0;
+  double fov_deg_ = 0.0;
+  double baseline_mm_ = 0.0;
+  std::optional<kin::ArmKinematics> arm_;
+  std::optional<kin::EndoscopeCamera> camera_;
+  std::unique_ptr<EndoscopeScene> scene_;
+  EndoscopeCanvas* canvas_ = nullptr;
+  QLabel* no_camera_ = nullptr;
+  EndoscopeMode mode_ = EndoscopeMode::Mono;
+  ConsoleOverlay overlay_;
+  bool overlay_dirty_ = true;
+  QAction* full_screen_action_ = nullptr;
+  std::map<EndoscopeMode, QAction*> mode_actions_;
+};
+
+}  // namespace aramis::gui
