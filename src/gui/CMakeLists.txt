@@ -8,8 +8,10 @@ set(ARAMIS_GUI_SOURCES
   background_task.cpp
   command_line.cpp
   device_widgets.cpp
+  endoscope_view.cpp
   main_window.cpp
   master_pad.cpp
+  overlay_painter.cpp
   panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp
