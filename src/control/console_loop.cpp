@@ -50,7 +50,6 @@ ConsoleLoop::ConsoleLoop(teleop::TeleopSession& session, TeleopLink& link, Contr
     }
   }
   if (!(options_.period.count() > 0)) throw std::invalid_argument("console loop: the period must be positive");
-
 }
 
 ConsoleLoop::~ConsoleLoop() { stop(); }
@@ -60,7 +59,7 @@ void ConsoleLoop::start() {
   if (session_.phase() != teleop::SessionPhase::Idle)
     throw std::logic_error("console loop: the session must be idle at the start");
   session_.start(0.0);
-  thread_ = std::thread([this] { run(); });
+  thread_ = std::thread([this] { serve(); });
 }
 
 void ConsoleLoop::stop() {
@@ -124,37 +123,48 @@ void ConsoleLoop::record(const teleop::TeleopOutput& out, const teleop::ConsoleI
     run_activity_.emplace_back(out.t_s, out.activity);
 }
 
-void ConsoleLoop::run() {
+void ConsoleLoop::serve() {
   if (options_.realtime) requestFifo(options_.priority, "console", options_.log);
   PeriodicTimer timer(options_.period);
   const std::int64_t t0 = monotonicNs();
-  bool first = true, started = false;
+  bool first = true;
   while (!stop_.load(std::memory_order_acquire)) {
     const auto elapsed = timer.wait();
     if (!first) periods_.add(elapsed);
     first = false;
-    const int feedback = feedback_.exchange(-1, std::memory_order_acq_rel);
-    if (feedback >= 0) session_.setForceFeedback(feedback == 1);
-    const int contacts = contacts_.exchange(-1, std::memory_order_acq_rel);
-    if (contacts >= 0) session_.setVirtualContacts(contacts == 1);
-    std::int64_t stamp = 0;
-    const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
-    const teleop::TeleopOutput& out = link_.command(session_.step(in));
-    const std::int64_t done = monotonicNs();
-    bool drives = false;
-    for (const teleop::TrackCommand& tc : out.tracks) drives = drives || tc.driven;
-    if (drives && stamp > 0) latency_.add(std::chrono::nanoseconds(done - stamp));
-    for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
-      unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), out.master_force_n[m]);
-    ++cycles_;
-    record(out, in);
-    publish(out, in);
-    started = started || out.phase != teleop::SessionPhase::Idle;
-    if ((started && out.phase == teleop::SessionPhase::Idle) || out.phase == teleop::SessionPhase::Stopped)
+    try {
+      cycle(t0);
+    } catch (const std::exception& e) {  // a device or source that fails: the safe state, not a dead thread
+      unit_.emergencyStop(std::string("console loop: ") + e.what());
       ended_.store(true, std::memory_order_release);
+      break;
+    }
   }
   for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
     unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), kin::Vector3::Zero());
+}
+
+void ConsoleLoop::cycle(std::int64_t t0) {
+  const int feedback = feedback_.exchange(-1, std::memory_order_acq_rel);
+  if (feedback >= 0) session_.setForceFeedback(feedback == 1);
+  const int contacts = contacts_.exchange(-1, std::memory_order_acq_rel);
+  if (contacts >= 0) session_.setVirtualContacts(contacts == 1);
+  std::int64_t stamp = 0;
+  const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
+  const teleop::TeleopOutput& out = link_.command(session_.step(in));
+  const std::int64_t done = monotonicNs();
+  bool drives = false;
+  for (const teleop::TrackCommand& tc : out.tracks) drives = drives || tc.driven;
+  if (drives && stamp > 0) latency_.add(std::chrono::nanoseconds(done - stamp));
+  for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
+    unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), out.master_force_n[m]);
+  ++cycles_;
+  if (out.flags.collision_blocked) ++blocked_;
+  record(out, in);
+  publish(out, in);
+  started_ = started_ || out.phase != teleop::SessionPhase::Idle;
+  if ((started_ && out.phase == teleop::SessionPhase::Idle) || out.phase == teleop::SessionPhase::Stopped)
+    ended_.store(true, std::memory_order_release);
 }
 
 }  // namespace aramis::control

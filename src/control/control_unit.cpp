@@ -560,7 +560,10 @@ void ControlUnit::forceLoop() {
   bool silent = false;
   while (!stop_.load(std::memory_order_acquire)) {
     timer.wait();
-    if (force_reset_.exchange(false, std::memory_order_acq_rel)) sensor.resetOffsets();
+    if (force_reset_.exchange(false, std::memory_order_acq_rel)) {
+      sensor.resetOffsets();
+      force_resets_.fetch_add(1, std::memory_order_acq_rel);
+    }
     try {
       sensor.poll();
     } catch (const std::exception& e) {

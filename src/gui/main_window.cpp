@@ -402,11 +402,19 @@ void MainWindow::updateGUI() {
 }
 
 EndoscopeView* MainWindow::openEndoscopeView() {
-  if (endoscope_ == nullptr) endoscope_ = new EndoscopeView(stage_, *model_, this);
+  if (endoscope_ == nullptr) {
+    endoscope_ = new EndoscopeView(stage_, *model_, this);
+    endoscope_->setOverlay(console_overlay_);
+  }
   endoscope_->show();
   endoscope_->raise();
   endoscope_->refresh();
   return endoscope_;
+}
+
+void MainWindow::setConsoleOverlay(const ConsoleOverlay& overlay) {
+  console_overlay_ = overlay;
+  if (endoscope_ != nullptr) endoscope_->setOverlay(overlay);
 }
 
 QImage MainWindow::screenshot() { return grabWindowWithScene(*this, *viewer_); }

@@ -19,6 +19,7 @@
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/collision/scene_objects.hpp"
 #include "command_line.hpp"
+#include "console_overlay.hpp"
 #include "setup_model.hpp"
 
 class QAction;
@@ -92,6 +93,8 @@ class MainWindow : public QMainWindow {
   // sceneRoot() through the camera track's endoscope and is refreshed by updateGUI while visible.
   EndoscopeView* openEndoscopeView();
   EndoscopeView* endoscopeView() const { return endoscope_; }  // null until opened
+  // The console's state drawn over the endoscope view (kept for a view opened later).
+  void setConsoleOverlay(const ConsoleOverlay& overlay);
   SoQtExaminerViewer& viewer() { return *viewer_; }
   SoSelection* sceneRoot() const { return stage_; }
 
@@ -120,6 +123,7 @@ class MainWindow : public QMainWindow {
   SoSelection* stage_ = nullptr;    // camera, set-up, console, boxes, scene objects, overlay
   SoSeparator* objects_ = nullptr;  // the user's scene objects (scene browser)
   SoSeparator* overlay_ = nullptr;  // the panels' previews
+  ConsoleOverlay console_overlay_;
   SoQtExaminerViewer* viewer_ = nullptr;
   EndoscopeView* endoscope_ = nullptr;
   SceneBrowser* browser_ = nullptr;

@@ -47,9 +47,9 @@ struct ConsoleLoopOptions {
 
 // What the GUI shows of the running console (copied out whole).
 struct ConsoleSnapshot {
-  teleop::TeleopOutput out;                                        // the last cycle as the robots did it
-  std::array<teleop::MasterInput, teleop::kMaxMasters> masters{};  // the styli the session saw
-  std::array<bool, teleop::kPedalRoles> pedals{};                  // by role, after OR-ing the sources
+  teleop::TeleopOutput out;                                                     // the last cycle as the robots did it
+  std::array<teleop::MasterInput, teleop::kMaxMasters> masters{};               // the styli the session saw
+  std::array<bool, teleop::kPedalRoles> pedals{};                               // by role, after OR-ing the sources
   std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> gauge_force_n{};  // the measured forces used
   std::uint64_t cycles = 0;
 };
@@ -82,6 +82,7 @@ class ConsoleLoop {
   PeriodSummary latency() const { return latency_.summary(); }
   PeriodSummary periods() const { return periods_.summary(); }
   std::uint64_t cycles() const { return cycles_; }
+  std::uint64_t collisionBlockedCycles() const { return blocked_; }
   const io::Recording& run() const { return run_; }  // options.record_every_s
   // Each change of the activity annotation while operating, at the sample it applies to.
   const std::vector<std::pair<double, std::int32_t>>& runActivity() const { return run_activity_; }
@@ -91,7 +92,8 @@ class ConsoleLoop {
     const hal::FootPedals* pedals;
     std::string name;
   };
-  void run();
+  void serve();  // the thread
+  void cycle(std::int64_t t0);
   teleop::ConsoleInput input(double t, std::int64_t& newest_stamp_ns);
   void readPedals(teleop::ConsoleInput& in);
   void publish(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
@@ -107,12 +109,12 @@ class ConsoleLoop {
   std::thread thread_;
   std::atomic<bool> stop_{false}, retract_{false}, estop_{false}, ended_{false};
   std::atomic<int> activity_{0}, feedback_{-1}, contacts_{-1};
-  bool last_startstop_ = false;
+  bool last_startstop_ = false, started_ = false;
   mutable std::mutex snapshot_mutex_;
   ConsoleSnapshot snapshot_;
   PeriodHistogram latency_{std::chrono::microseconds(50000)};
   PeriodHistogram periods_{std::chrono::microseconds(50000)};
-  std::uint64_t cycles_ = 0;
+  std::uint64_t cycles_ = 0, blocked_ = 0;
   io::Recording run_;
   std::vector<std::pair<double, std::int32_t>> run_activity_;
   double next_row_s_ = 0.0;

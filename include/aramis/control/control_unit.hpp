@@ -228,6 +228,8 @@ class ControlUnit {
   bool forceLinkSilent() const { return force_silent_.load(std::memory_order_acquire); }
   // The offset-reset pedal: the force thread asks the sensor to zero its offsets (any thread, never blocks).
   void resetForceOffsets() noexcept { force_reset_.store(true, std::memory_order_release); }
+  // How many offset resets the force thread has handed to the sensor.
+  std::uint64_t forceOffsetResets() const { return force_resets_.load(std::memory_order_acquire); }
   // The current-activity annotation recorded with every sample (fig. 3.19), any thread.
   void setActivity(int activity) noexcept { activity_.store(activity, std::memory_order_relaxed); }
   // The track's commanded grip (0 open .. 1 closed), recorded with its samples; any thread. The jaw angles alone do
@@ -280,6 +282,7 @@ class ControlUnit {
   std::thread force_thread_;
   std::atomic<bool> force_silent_{false};
   std::atomic<bool> force_reset_{false};
+  std::atomic<std::uint64_t> force_resets_{0};
   std::atomic<int> activity_{0};
   std::unique_ptr<storage::Recorder> recorder_;
   std::mutex playback_mutex_;  // play() and cancelPlayback() against each other and stop(); never in a loop

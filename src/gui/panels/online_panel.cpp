@@ -18,9 +18,13 @@
 #include <map>
 #include <utility>
 
+#include "aramis/control/launcher.hpp"
+#include "aramis/control/live_console.hpp"
 #include "aramis/control/teleop_link.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/teleop/script_player.hpp"
+#include "console_overlay.hpp"
+#include "master_pad.hpp"
 #include "panels/plot_widget.hpp"
 #include "setup_model.hpp"
 
@@ -82,7 +86,7 @@ OnlinePanel::OnlinePanel(const PanelContext& context, QWidget* parent) : QWidget
   setProgram("two-arms-manual");
 }
 
-OnlinePanel::~OnlinePanel() = default;
+OnlinePanel::~OnlinePanel() { live_.reset(); }
 
 void OnlinePanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
@@ -112,7 +116,19 @@ void OnlinePanel::buildUi() {
   });
   script_row->addWidget(script_edit_, 1);
   script_row->addWidget(browse);
-  form->addRow(tr("Master console"), script_row);
+  masters_box_ = new QComboBox;
+  masters_box_->setObjectName("masters");
+  masters_box_->addItem(tr("live: the set-up's PHANToMs and pedals"));
+  masters_box_->addItem(tr("console script"));
+  connect(masters_box_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
+    try {
+      setMasterSource(i == 0 ? MasterSource::Live : MasterSource::Script);
+    } catch (const std::exception& e) {
+      QMessageBox::warning(this, tr("Masters"), QString::fromStdString(e.what()));
+    }
+  });
+  form->addRow(tr("Masters"), masters_box_);
+  form->addRow(tr("Console script"), script_row);
   force_edit_ = new QLineEdit;
   force_edit_->setPlaceholderText(tr("force profile, e.g. sine:1.5,0.4"));
   connect(force_edit_, &QLineEdit::editingFinished, this, [this] {
@@ -133,21 +149,28 @@ void OnlinePanel::buildUi() {
   feedback_ = new QCheckBox(tr("Force feedback"));
   feedback_->setObjectName("force_feedback");
   connect(feedback_, &QCheckBox::toggled, this, [this](bool on) { setForceFeedback(on); });
+  contacts_ = new QCheckBox(tr("Virtual contacts"));
+  contacts_->setObjectName("virtual_contacts");
+  connect(contacts_, &QCheckBox::toggled, this, [this](bool on) {
+    if (live_) live_->loop().setVirtualContacts(on);
+  });
   write_ = new QCheckBox(tr("Write data"));
   data_set_ = new QLineEdit;
   data_set_->setObjectName("data_set");
   data_set_->setPlaceholderText(tr("data-set name"));
   activity_box_ = new QComboBox;
   activity_box_->setObjectName("activity");
-  connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this,
-          [this](int i) { activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt(); });
+  connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
+    activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt();
+    if (live_) live_->loop().setActivity(activity_);
+  });
   amplification_ = new QDoubleSpinBox;
   amplification_->setObjectName("feedback_amplification");
   amplification_->setRange(0.0, 10.0);
   amplification_->setSingleStep(0.5);
   amplification_->setDecimals(2);
   amplification_->setPrefix(QStringLiteral("x "));
-  for (QCheckBox* b : {simulation_only_, collision_, measure_}) ol->addRow(b);
+  for (QCheckBox* b : {simulation_only_, collision_, measure_, contacts_}) ol->addRow(b);
   ol->addRow(feedback_, amplification_);
   ol->addRow(write_, data_set_);
   ol->addRow(tr("Current activity"), activity_box_);
@@ -178,6 +201,11 @@ void OnlinePanel::buildUi() {
   buttons->addWidget(phase_, 1);
   layout->addLayout(buttons);
 
+  pad_holder_ = new QWidget;
+  pad_holder_->setLayout(new QVBoxLayout);
+  pad_holder_->layout()->setContentsMargins(0, 0, 0, 0);
+  layout->addWidget(pad_holder_);
+  rebuildPad();
   force_plot_ = new PlotWidget(tr("t [s]"), tr("force N"));
   layout->addWidget(force_plot_, 1);
 
@@ -241,6 +269,40 @@ void OnlinePanel::prepareRun(const teleop::Program& program, const std::string& 
 void OnlinePanel::setScript(const std::filesystem::path& file) {
   script_ = teleop::ConsoleScript::read(file);
   script_edit_->setText(QString::fromStdString(file.string()));
+  setMasterSource(MasterSource::Script);
+}
+
+void OnlinePanel::setMasterSource(MasterSource source) {
+  if (running()) throw ConfigError("the masters cannot change while a session runs");
+  source_ = source;
+  masters_box_->setCurrentIndex(source == MasterSource::Live ? 0 : 1);
+}
+
+// The pad: pedal buttons always; a pad area for every master the set-up's launcher drives by hand.
+void OnlinePanel::rebuildPad() {
+  std::vector<PadMaster> masters;
+  const control::Launcher* launcher = context_.robots ? context_.robots->launcher() : nullptr;
+  if (launcher) {
+    std::size_t index = 0;
+    for (const control::DeviceStatus& d : launcher->devices()) {
+      if (d.kind != control::DeviceKind::Master) continue;
+      if (auto stylus = launcher->handStylus(index)) masters.push_back({d.name, stylus});
+      ++index;
+    }
+  }
+  if (pad_) {
+    pad_->hide();
+    pad_->deleteLater();  // it may be in one of its own slots
+  }
+  pad_ = new MasterPad(
+      std::move(masters), pedals_, [this] { emergencyStop(); }, launcher ? launcher->pedals() : nullptr);
+  pad_->setObjectName("master_pad");
+  pad_holder_->layout()->addWidget(pad_);
+}
+
+std::optional<teleop::TeleopOutput> OnlinePanel::liveOutput() const {
+  if (!live_) return std::nullopt;
+  return live_->loop().snapshot().out;
 }
 
 void OnlinePanel::setForceProfile(const std::string& spec) {
@@ -256,6 +318,7 @@ teleop::ProgramOptions OnlinePanel::options() const {
   o.measure_forces = measure_->isChecked();
   o.force_feedback = feedback_->isChecked();
   o.write_data = write_->isChecked();
+  o.virtual_contacts = contacts_->isChecked();
   o.data_set = data_set_->text().toStdString();
   return o;
 }
@@ -266,35 +329,46 @@ void OnlinePanel::setOptions(const teleop::ProgramOptions& o) {
   measure_->setChecked(o.measure_forces);
   feedback_->setChecked(o.force_feedback);
   write_->setChecked(o.write_data);
+  contacts_->setChecked(o.virtual_contacts);
   data_set_->setText(QString::fromStdString(o.data_set));
 }
 
 void OnlinePanel::setForceFeedback(bool on) {
   if (feedback_->isChecked() != on) feedback_->setChecked(on);
   if (session_) session_->setForceFeedback(on);
+  if (live_) live_->loop().setForceFeedback(on);
 }
 
 void OnlinePanel::setActivity(int code) {
   const int i = activity_box_->findData(code);
   if (i < 0) throw ConfigError("program '" + program_.name + "' has no activity " + std::to_string(code));
   activity_box_->setCurrentIndex(i);
+  if (live_) live_->loop().setActivity(code);
 }
 
-teleop::SessionPhase OnlinePanel::phase() const { return session_ ? session_->phase() : teleop::SessionPhase::Idle; }
+teleop::SessionPhase OnlinePanel::phase() const {
+  if (live_) return live_->loop().snapshot().out.phase;
+  return session_ ? session_->phase() : teleop::SessionPhase::Idle;
+}
 
 void OnlinePanel::start() {
   if (running()) return;
-  if (!script_) throw ConfigError("no master console: choose a console script first");
+  if (source_ == MasterSource::Script && !script_)
+    throw ConfigError("no master console: choose a console script first, or the live masters");
   const teleop::ProgramOptions o = options();
   if (o.write_data && o.data_set.empty()) throw ConfigError("write data needs a data-set name");
   teleop::Program program = program_;
   program.options = o;
   program.force_feedback.amplification = amplification_->value();
-  console_ = std::make_unique<Console>(program, *script_);
   session_setup_ = context_.setupWithSceneObjects();  // the session's collision blocking sees the scene objects
-  session_ = std::make_unique<teleop::TeleopSession>(session_setup_, program, 1000.0);
   link_.reset();
   recorded_.reset();
+  if (source_ == MasterSource::Live) {
+    startLive(program);
+    return;
+  }
+  console_ = std::make_unique<Console>(program, *script_);
+  session_ = std::make_unique<teleop::TeleopSession>(session_setup_, program, 1000.0);
   if (o.write_data && !o.simulation_only) startUnitRecording(program);
   control::ControlUnit* unit = o.simulation_only || !context_.robots ? nullptr : context_.robots->controlUnit();
   if (unit && !unit->emergencyStopped()) {
@@ -302,6 +376,14 @@ void OnlinePanel::start() {
   } else if (!o.simulation_only) {
     context_.say("no running robots: the session runs as simulation only");
   }
+  resetRun(program, o.measure_forces && (forces_ || (link_ && link_->forces())));
+  session_->start(t_s_);
+  timer_->start();
+  showPhase();
+}
+
+// The force progression: the instruments' measured forces (when measured), then the masters' fed-back ones.
+void OnlinePanel::resetRun(const teleop::Program& program, bool plot_forces) {
   done_ = nullptr;
   estop_pending_ = false;
   t_s_ = 0.0;
@@ -311,9 +393,8 @@ void OnlinePanel::start() {
   run_ = {};
   run_activity_.clear();
   stored_.reset();
-  // The force progression: the instruments' measured forces (when measured), then the masters' fed-back ones.
   std::vector<PlotSeries> series;
-  plot_forces_ = o.measure_forces && (forces_ || (link_ && link_->forces()));
+  plot_forces_ = plot_forces;
   if (plot_forces_)
     for (const Track& t : context_.setup.tracks)
       series.push_back({tr("instrument %1").arg(t.id), trackColor(t.id), {}, {}});
@@ -321,28 +402,108 @@ void OnlinePanel::start() {
     series.push_back({tr("fed back to %1").arg(QString::fromStdString(c.master)), Qt::darkGray, {}, {}});
   force_plot_->clear();
   force_plot_->setSeries(std::move(series));
-  session_->start(t_s_);
+}
+
+// Live: the session runs in the console loop's real-time thread on the running unit; the panel polls it.
+void OnlinePanel::startLive(const teleop::Program& program) {
+  control::ControlUnit* unit = context_.robots ? context_.robots->controlUnit() : nullptr;
+  if (!unit || unit->phantomCount() == 0 || unit->emergencyStopped())
+    throw ConfigError(
+        "the live masters need the set-up's devices running: connect them and switch the servos on "
+        "(Devices panel), or choose a console script");
+  control::LiveConsoleOptions lo;
+  lo.robots = !program.options.simulation_only;
+  lo.pedals.push_back(&pedals_);
+  if (const control::Launcher* launcher = context_.robots->launcher())
+    if (launcher->pedals()) lo.pedals.push_back(launcher->pedals());
+  if (const collision::SceneObjects* objects = context_.sceneObjects())
+    for (const collision::SceneObject& o : objects->objects()) lo.contact_boxes.push_back(o.box);
+  lo.loop.record_every_s = kSampleEvery_s;
+  if (program.options.write_data && lo.robots) startUnitRecording(program);
+  try {
+    live_ = std::make_unique<control::LiveConsole>(session_setup_, program, *unit, std::move(lo));
+  } catch (const std::invalid_argument& e) {
+    stopUnitRecording();
+    throw ConfigError(e.what());
+  }
+  resetRun(program, program.options.measure_forces && unit->forceSensor() != nullptr);
+  rebuildPad();
+  live_->loop().setActivity(activity_);
+  live_->start();
+  pad_->setFocus();
   timer_->start();
+  context_.say("live console: press the start/stop pedal (Return on the master pad) once the instruments are in");
   showPhase();
 }
 
+void OnlinePanel::pollLive() {
+  const control::ConsoleSnapshot snap = live_->loop().snapshot();
+  const teleop::TeleopOutput& out = snap.out;
+  t_s_ = out.t_s;
+  cycles_ = snap.cycles;
+  if (!live_->robots())
+    for (std::size_t i = 0; i < out.tracks.size(); ++i)
+      if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
+  plot(out.t_s, out, snap.gauge_force_n);
+  showOverlay(out);
+  if (live_->loop().ended()) finish();
+}
+
+void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
+                       const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge) {
+  // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
+  std::size_t series = 0;
+  if (plot_forces_)
+    for (const Track& tr : context_.setup.tracks) {
+      const auto& f = gauge[static_cast<std::size_t>(tr.id - 1)];
+      if (f) force_plot_->appendPoint(series, t, f->norm());
+      ++series;
+    }
+  const std::size_t masters = std::min<std::size_t>(program_.connections.size(), teleop::kMaxMasters);
+  for (std::size_t m = 0; m < masters; ++m) force_plot_->appendPoint(series++, t, out.master_force_n[m].norm());
+}
+
+// What the endoscope view draws over the image: each master's arm, snap state and alignment, the forces, the stop.
+void OnlinePanel::showOverlay(const teleop::TeleopOutput& out) {
+  if (!context_.show_overlay) return;
+  ConsoleOverlay o;
+  const teleop::Program& program = live_ ? live_->program() : session_->program();
+  for (std::size_t m = 0; m < program.connections.size() && m < teleop::kMaxMasters; ++m)
+    o.masters.push_back({program.connections[m].master, out.master_track[m], teleop::toString(out.snap[m]),
+                         out.alignment_error_rad[m], program.snap.align_threshold_rad, out.master_force_n[m].norm()});
+  o.estop = out.phase == teleop::SessionPhase::Stopped;
+  context_.show_overlay(o);
+}
+
 void OnlinePanel::stop() {
+  if (live_) live_->loop().requestRetract();
   if (running()) stopping_ = true;
 }
 
 void OnlinePanel::emergencyStop() {
   if (!running()) return;
+  if (live_) {
+    live_->loop().requestEmergencyStop();  // the loop's next cycle (1 ms); the unit stops the robots with it
+    if (control::ControlUnit* unit = context_.robots ? context_.robots->controlUnit() : nullptr)
+      if (live_->robots()) unit->emergencyStop(control::TeleopLink::kPedalReason);
+    return;
+  }
   estop_pending_ = true;
   advance(0.001);  // at once, not at the next timer tick
 }
 
 void OnlinePanel::advance(double seconds) {
+  if (live_) {
+    pollLive();
+    return;
+  }
   const auto n = static_cast<long>(std::lround(seconds * 1000.0));
   for (long k = 0; k < n && session_; ++k) step(t_s_ + 0.001);
   if (!session_ || !done_) return;
   const teleop::TeleopOutput& out = *done_;
   for (std::size_t i = 0; i < out.tracks.size(); ++i)
     if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
+  showOverlay(out);
   showPhase();
 }
 
@@ -384,16 +545,7 @@ void OnlinePanel::step(double t) {
   if (t + 1e-9 >= next_sample_s_) {
     next_sample_s_ = t + kSampleEvery_s;
     if (out.phase == teleop::SessionPhase::Operating) record(out, in);
-    // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
-    std::size_t series = 0;
-    if (plot_forces_)
-      for (const Track& tr : context_.setup.tracks) {
-        const auto& f = in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)];
-        if (f) force_plot_->appendPoint(series, t, f->norm());
-        ++series;
-      }
-    for (std::size_t m = 0; m < session_->program().connections.size() && m < teleop::kMaxMasters; ++m)
-      force_plot_->appendPoint(series++, t, out.master_force_n[m].norm());
+    plot(t, out, in.gauge_force_n);
   }
   const bool ended = before != teleop::SessionPhase::Idle && out.phase == teleop::SessionPhase::Idle;
   if (ended || out.phase == teleop::SessionPhase::Stopped) finish();
@@ -440,10 +592,23 @@ void OnlinePanel::stopUnitRecording() {
 
 void OnlinePanel::finish() {
   timer_->stop();
-  const teleop::ProgramOptions o = session_->program().options;
-  const teleop::SessionPhase last = session_->phase();
-  session_.reset();
-  console_.reset();
+  teleop::ProgramOptions o;
+  teleop::SessionPhase last = teleop::SessionPhase::Idle;
+  if (live_) {
+    live_->finish();  // the loop thread ends: what it recorded is the panel's now
+    o = live_->program().options;
+    last = live_->loop().snapshot().out.phase;
+    run_ = live_->loop().run();
+    run_activity_ = live_->loop().runActivity();
+    cycles_ = live_->loop().cycles();
+    blocked_ = live_->loop().collisionBlockedCycles();
+    live_.reset();
+  } else {
+    o = session_->program().options;
+    last = session_->phase();
+    session_.reset();
+    console_.reset();
+  }
   link_.reset();  // the unit and its robots stay with the main window's model
   stopUnitRecording();
   done_ = nullptr;
@@ -464,7 +629,7 @@ void OnlinePanel::finish() {
 }
 
 void OnlinePanel::showPhase() {
-  if (!session_) {
+  if (!running()) {
     if (phase_->text().isEmpty()) phase_->setText(tr("idle"));
     start_->setEnabled(true);
     program_box_->setEnabled(true);
@@ -474,7 +639,7 @@ void OnlinePanel::showPhase() {
   start_->setEnabled(false);
   program_box_->setEnabled(false);
   amplification_->setEnabled(false);
-  phase_->setText(tr("%1 at %2 s").arg(QString::fromLatin1(teleop::toString(session_->phase()))).arg(t_s_, 0, 'f', 2));
+  phase_->setText(tr("%1 at %2 s").arg(QString::fromLatin1(teleop::toString(phase()))).arg(t_s_, 0, 'f', 2));
 }
 
 }  // namespace aramis::gui

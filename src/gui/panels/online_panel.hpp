@@ -5,15 +5,18 @@
 // phase, and the force progression of the session (fig. 2.8): the measured force of every instrument and the
 // force fed back to every master, over time.
 //
-// The session runs on the GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick.
-// Unless "simulation only" is chosen, the panel drives the main window's robots: a control::TeleopLink bound to
-// the SetupModel's running ControlUnit (PanelContext::robots) streams every cycle's joints to the robot
-// threads, takes the measured forces from the unit's force exchange ("measure forces"), passes the activity,
-// the offset pedal and the emergency stop on; the run and the 3D view then show what the robots did (their
-// measured joints). Without a unit (OfflineSetupModel, servos off) it runs "simulation only". The master console
-// is a console script (formats.md 4): the recorded or scripted styli and pedals; the instruments' measured forces
-// come from the unit's force chain, or without robots from a force profile (sim::ForceProfile) when "measure
-// forces" is on.
+// Masters (MasterSource): live, the default, takes the running set-up's PHANToMs (simulated ones without a script
+// driven by hand on the panel's MasterPad) and pedals (the pad's and the set-up's pedal device, OR-ed); the session
+// then runs in a control::LiveConsole's real-time loop on the model's running ControlUnit and the panel polls it
+// every 20 ms (docs/teleop.md "The live console"). With a console script (formats.md 4) the session runs on the
+// GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick. Unless "simulation only" is
+// chosen, the panel drives the main window's robots: a control::TeleopLink bound to the SetupModel's running
+// ControlUnit (PanelContext::robots) streams every cycle's joints to the robot threads, takes the measured forces
+// from the unit's force exchange ("measure forces"), passes the activity, the offset pedal and the emergency stop
+// on; the run and the 3D view then show what the robots did (their measured joints). A scripted session without
+// a unit (OfflineSetupModel, servos off) runs "simulation only"; the instruments' measured forces come from the
+// unit's force chain, or without robots from a force profile (sim::ForceProfile) when "measure forces" is on.
+// Every poll also draws the console's state over the endoscope view (PanelContext::show_overlay).
 // With "write data" the session's tip trajectories (format 1, forces included) are stored under the data-set
 // name when the session ends, so that they appear in the trajectory & learning panel.
 // The force-feedback amplification is chosen by hand before a session (the program's value by default), or by a
@@ -25,6 +28,7 @@
 #include <memory>
 #include <optional>
 
+#include "aramis/hal/simulated_pedals.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/sim/force_profile.hpp"
 #include "aramis/teleop/script_player.hpp"
@@ -41,12 +45,18 @@ class QPushButton;
 class QTimer;
 
 namespace aramis::control {
+class LiveConsole;
 class TeleopLink;
-}
+}  // namespace aramis::control
 
 namespace aramis::gui {
 
+class MasterPad;
 class PlotWidget;
+
+// Where a session's masters and pedals come from: the set-up's running devices (the PHANToMs of links.phantoms,
+// simulated ones driven by hand on the master pad; the pedal device and the pad's pedals), or a console script.
+enum class MasterSource { Live, Script };
 
 class OnlinePanel : public QWidget {
  public:
@@ -55,9 +65,17 @@ class OnlinePanel : public QWidget {
 
   void setProgram(const std::string& name_or_path);
   const teleop::Program& program() const { return program_; }
-  void setScript(const std::filesystem::path& file);  // the master console (formats.md 4)
-  void setForceProfile(const std::string& spec);      // "" : no force measurement source
-  teleop::ProgramOptions options() const;             // as the check boxes say
+  void setScript(const std::filesystem::path& file);  // the master console (formats.md 4); switches to Script
+  void setMasterSource(MasterSource source);          // not while a session runs
+  MasterSource masterSource() const { return source_; }
+  // The pad of the live console (pedal buttons and keys; a pad area per hand-driven master once a live session
+  // started); the pedals it presses are pedals().
+  MasterPad* masterPad() const { return pad_; }
+  hal::MemoryFootPedals& pedals() { return pedals_; }
+  // Live: the latest cycle of the running session (the panel polls it on its timer).
+  std::optional<teleop::TeleopOutput> liveOutput() const;
+  void setForceProfile(const std::string& spec);  // "" : no force measurement source
+  teleop::ProgramOptions options() const;         // as the check boxes say
   void setOptions(const teleop::ProgramOptions& options);
   void setForceFeedback(bool on);  // also while running
   // The current-activity annotation (one of the program's activities; ConfigError otherwise), also while running.
@@ -77,7 +95,7 @@ class OnlinePanel : public QWidget {
   void stop();
   // The emergency-stop pedal: the session freezes and, with robots, the unit halts them and the servos go off.
   void emergencyStop();
-  bool running() const { return session_ != nullptr; }
+  bool running() const { return session_ != nullptr || live_ != nullptr; }
   bool drivesRobots() const { return link_ != nullptr; }  // the running session streams to the robots
   teleop::SessionPhase phase() const;
   // Steps the running session by `seconds` of simulated time (what the timer does every 20 ms).
@@ -100,6 +118,13 @@ class OnlinePanel : public QWidget {
   void buildUi();
   void addActivityShortcuts();
   void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
+  void resetRun(const teleop::Program& program, bool plot_forces);
+  void startLive(const teleop::Program& program);
+  void pollLive();
+  void rebuildPad();
+  void showOverlay(const teleop::TeleopOutput& out);
+  void plot(double t, const teleop::TeleopOutput& out,
+            const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
   void step(double t);
   void finish();
   void showPhase();
@@ -112,6 +137,9 @@ class OnlinePanel : public QWidget {
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<Console> console_;
   std::unique_ptr<control::TeleopLink> link_;
+  hal::MemoryFootPedals pedals_{hal::consolePedals()};  // before live_: the loop reads it until live_ goes
+  std::unique_ptr<control::LiveConsole> live_;
+  MasterSource source_ = MasterSource::Live;
   const teleop::TeleopOutput* done_ = nullptr;  // the last cycle as the robots did it (valid until the next step)
   double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
   bool connected_ = false, stopping_ = false, last_startstop_ = false, estop_pending_ = false;
@@ -129,6 +157,10 @@ class OnlinePanel : public QWidget {
 
   QComboBox* program_box_ = nullptr;
   QLineEdit* script_edit_ = nullptr;
+  QComboBox* masters_box_ = nullptr;
+  QWidget* pad_holder_ = nullptr;
+  MasterPad* pad_ = nullptr;
+  QCheckBox* contacts_ = nullptr;
   QLineEdit* force_edit_ = nullptr;
   QCheckBox* simulation_only_ = nullptr;
   QCheckBox* collision_ = nullptr;

@@ -17,6 +17,8 @@ class SoSeparator;
 
 namespace aramis::gui {
 
+struct ConsoleOverlay;
+
 class SetupModel;
 
 // What a console run hands on once it is stored (OnlinePanel::prepareRun, StudyPanel): the stored trajectory and
@@ -43,6 +45,8 @@ struct PanelContext {
   // The store's URL (unmasked) for a recorder of its own (the unit's recorder of a console session); empty: the
   // session is stored only through the trajectory import when it ends.
   std::string store_url = {};
+  // Draws the console's state over the endoscope view (docs/gui.md "Overlays"); empty: no view.
+  std::function<void(const ConsoleOverlay&)> show_overlay = nullptr;
 
   void showJoints(int track, const kin::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);

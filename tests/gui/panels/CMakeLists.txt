@@ -53,6 +53,20 @@ foreach(test padDragMovesTheStylusInThePadPlane padWheelAndKeysMoveInDepth padSp
              padEmergencyStopButtonAndCtrlSpaceCallBack padCentreReturnsTheActiveStylus)
   add_test(NAME gui_master_pad_${test} COMMAND aramis_gui_master_pad_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
-  set_tests_properties(gui_master_pad_${test} PROPERTIES LABELS "gui" TIMEOUT 60
+  # Real pointer events through the window system: alone on the display, so that no other test's window takes them.
+  set_tests_properties(gui_master_pad_${test} PROPERTIES LABELS "gui" TIMEOUT 60 RUN_SERIAL TRUE
                        ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+endforeach()
+
+# The live console operated by hand on the master pad (tests/gui/panels/live_console_test.cpp).
+add_executable(aramis_gui_live_console_tests live_console_test.cpp)
+target_link_libraries(aramis_gui_live_console_tests PRIVATE aramis_gui Qt5::Test)
+set_target_properties(aramis_gui_live_console_tests PROPERTIES AUTOMOC ON)
+add_dependencies(aramis_gui_live_console_tests aramis-simrobot aramis-simamp aramis-forced)
+aramis_warnings(aramis_gui_live_console_tests)
+foreach(test liveCycleByMouseAndKeys)
+  add_test(NAME gui_live_console_${test} COMMAND aramis_gui_live_console_tests ${test} -platform xcb
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(gui_live_console_${test} PROPERTIES LABELS "gui" TIMEOUT 180 RUN_SERIAL TRUE
+                       ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
 endforeach()
