@@ -12,6 +12,7 @@ set(ARAMIS_GUI_SOURCES
   main_window.cpp
   master_pad.cpp
   overlay_painter.cpp
+  console_bench.cpp
   panel_docking.cpp
   robot_widget.cpp
   scene_browser.cpp

@@ -111,6 +111,10 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       options.view = parseViewChoice(take_value());
     } else if (name == "--bench-frames") {
       options.bench_frames = parseFrames(take_value());
+    } else if (name == "--console-bench") {
+      options.console_bench_s = parseSeconds(take_value());
+      if (!(*options.console_bench_s >= 1.0 && *options.console_bench_s <= 600.0))
+        throw UsageError("--console-bench expects 1 .. 600 seconds");
     } else if (name == "--offline") {
       options.offline = true;
     } else if (name == "--connect") {
@@ -124,6 +128,10 @@ GuiOptions parseCommandLine(const std::vector<std::string>& args) {
       throw UsageError("unknown argument '" + args[i] + "'");
     }
   }
+  if (options.console_bench_s && options.view == ViewChoice::Overview)
+    throw UsageError("--console-bench draws the endoscope's view: give --view endoscope or endoscope-stereo");
+  if (options.console_bench_s && (options.bench_frames || options.quit_after_s || options.screenshot))
+    throw UsageError("--console-bench quits by itself: no --bench-frames, --quit-after or --screenshot with it");
   if (options.bench_frames && options.view == ViewChoice::Overview)
     throw UsageError("--bench-frames measures the endoscope's view: give --view endoscope or endoscope-stereo");
   return options;
@@ -146,7 +154,7 @@ std::string defaultStoreUrl() {
 std::string usage(const std::string& program) {
   std::ostringstream os;
   os << "Usage: " << program << " [--setup NAME_OR_PATH] [--view VIEW] [--screenshot FILE.png] [--quit-after SECONDS]\n"
-     << "       [--stereo MODE] [--bench-frames N] [--offline] [--connect] [--db URL]\n"
+     << "       [--stereo MODE] [--bench-frames N] [--console-bench SECONDS] [--offline] [--connect] [--db URL]\n"
      << "ARAMIS four-arm surgical robot: simulation GUI.\n\n"
      << "  --setup NAME_OR_PATH   set-up to show: a name under models/setups/ or a file (default: default)\n"
      << "  --view VIEW            overview (default), endoscope or endoscope-stereo: with endoscope*\n"
@@ -159,6 +167,10 @@ std::string usage(const std::string& program) {
      << "                         interleaved-rows, interleaved-columns (also in the View menu)\n"
      << "  --bench-frames N       render N frames of the endoscope's --view as fast as it can, print\n"
      << "                         their p50 / p99 frame times as JSON on stdout and quit\n"
+     << "  --console-bench SECONDS a live session (two-arms-manual, the right master moved by hand on a\n"
+     << "                         circle) for SECONDS while the endoscope's --view renders frame after\n"
+     << "                         frame; prints the stylus-to-joint-command latency and the frame\n"
+     << "                         times (p50 / p99) as JSON on stdout and quits\n"
      << "  --offline              do not start the simulated robot controllers: the robots hold the\n"
      << "                         set-up's home postures and commands take effect at once\n"
      << "  --connect              connect every device the set-up names and switch the servos on at\n"

@@ -1,7 +1,7 @@
 #pragma once
 // Command line of the GUI application (shared/spec/formats.md 6):
 //   aramis [--setup NAME_OR_PATH] [--view VIEW] [--screenshot FILE.png] [--quit-after SECONDS]
-//          [--stereo MODE] [--bench-frames N] [--offline] [--connect] [--help]
+//          [--stereo MODE] [--bench-frames N] [--console-bench SECONDS] [--offline] [--connect] [--help]
 // Parsed without Qt so that --help and argument errors need no display.
 #include <filesystem>
 #include <optional>
@@ -35,6 +35,7 @@ struct GuiOptions {
   std::optional<double> quit_after_s;               // quit this long after the start
   StereoMode stereo = StereoMode::Off;
   ViewChoice view = ViewChoice::Overview;  // endoscope*: the endoscope's view opens at the start
+  std::optional<double> console_bench_s;   // a live session this long with the endoscope drawing: latency + frames
   std::optional<int> bench_frames;         // render this many endoscope frames, print their times (JSON), quit
   bool connect = false;                    // connect every device and switch the servos on at the start, without asking
   bool offline = false;                    // no simulated robot controllers: the models hold the set-up's home postures

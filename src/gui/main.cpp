@@ -19,6 +19,7 @@
 #include "aramis/model/setup.hpp"
 #include "aramis/storage/store.hpp"
 #include "command_line.hpp"
+#include "console_bench.hpp"
 #include "endoscope_view.hpp"
 #include "main_window.hpp"
 #include "panel_docking.hpp"
@@ -114,6 +115,12 @@ int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui:
       const double ready_s = std::chrono::duration<double>(Clock::now() - started).count();
       std::fprintf(stderr, "aramis: ready in %.2f s (%s)\n", ready_s, window.model().status().c_str());
     });
+    if (options.console_bench_s && endo != nullptr) {
+      aramis::gui::startConsoleBench(window, *endo, *options.console_bench_s, [&](int code) {
+        exit_code = code;
+        QApplication::quit();
+      });
+    }
     if (const auto quit_s = options.quitTime()) {
       QTimer::singleShot(static_cast<int>(*quit_s * 1000.0), &window, [&] {
         exit_code = finish(window, endo, options);

@@ -32,6 +32,15 @@ add_test(NAME gui_endoscope_bad_view COMMAND sh -c "\"$0\" --view endoscopy; tes
 set_tests_properties(gui_endoscope_screenshot gui_endoscope_stereo_screenshot PROPERTIES LABELS "gui" TIMEOUT 60
   ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
 set_tests_properties(gui_endoscope_bad_view PROPERTIES LABELS "gui")
+# --console-bench: a live session on the simulated set-up with the endoscope's view rendering; the JSON line must
+# report driving cycles (latency measured) and rendered frames (the figures are docs/teleop.md's, not asserted).
+add_test(NAME gui_console_bench
+  COMMAND sh -c "out=$(\"$0\" --view endoscope --console-bench 2 --db sqlite:$1) && echo \"$out\" && echo \"$out\" | grep -q '\"cycles\": [1-9]' && echo \"$out\" | grep -q '\"frames\": [1-9]'"
+          $<TARGET_FILE:aramis> ${CMAKE_CURRENT_BINARY_DIR}/gui_console_bench.sqlite)
+set_tests_properties(gui_console_bench PROPERTIES LABELS "gui" TIMEOUT 120 RUN_SERIAL TRUE
+  ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
+add_test(NAME gui_console_bench_needs_a_view COMMAND sh -c "\"$0\" --console-bench 2; test $? -eq 2" $<TARGET_FILE:aramis>)
+set_tests_properties(gui_console_bench_needs_a_view PROPERTIES LABELS "gui")
 
 # Command-line contract: exit status 2 for bad arguments and set-ups that fail to load (no display needed).
 add_test(NAME gui_bad_arguments COMMAND sh -c "\"$0\" --no-such-option; test $? -eq 2" $<TARGET_FILE:aramis>)

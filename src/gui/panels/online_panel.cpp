@@ -602,6 +602,7 @@ void OnlinePanel::finish() {
     run_activity_ = live_->loop().runActivity();
     cycles_ = live_->loop().cycles();
     blocked_ = live_->loop().collisionBlockedCycles();
+    latency_ = live_->loop().latency();
     live_.reset();
   } else {
     o = session_->program().options;

@@ -28,6 +28,7 @@
 #include <memory>
 #include <optional>
 
+#include "aramis/control/loop_timing.hpp"
 #include "aramis/hal/simulated_pedals.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/sim/force_profile.hpp"
@@ -74,6 +75,8 @@ class OnlinePanel : public QWidget {
   hal::MemoryFootPedals& pedals() { return pedals_; }
   // Live: the latest cycle of the running session (the panel polls it on its timer).
   std::optional<teleop::TeleopOutput> liveOutput() const;
+  // The last live session's stylus-sample-to-joint-command latency (docs/teleop.md "The live console").
+  std::optional<control::PeriodSummary> liveLatency() const { return latency_; }
   void setForceProfile(const std::string& spec);  // "" : no force measurement source
   teleop::ProgramOptions options() const;         // as the check boxes say
   void setOptions(const teleop::ProgramOptions& options);
@@ -140,6 +143,7 @@ class OnlinePanel : public QWidget {
   hal::MemoryFootPedals pedals_{hal::consolePedals()};  // before live_: the loop reads it until live_ goes
   std::unique_ptr<control::LiveConsole> live_;
   MasterSource source_ = MasterSource::Live;
+  std::optional<control::PeriodSummary> latency_;
   const teleop::TeleopOutput* done_ = nullptr;  // the last cycle as the robots did it (valid until the next step)
   double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
   bool connected_ = false, stopping_ = false, last_startstop_ = false, estop_pending_ = false;
