@@ -14,7 +14,8 @@ add_executable(aramis-cli
   skill_evaluate_command.cpp
   keyframes_command.cpp
   robot_execution.cpp
-  study_command.cpp)
+  study_command.cpp
+  console_command.cpp)
 # aramis_osmesa for `vobs --backend osmesa` (GL through OSMesa, no display; still no Qt or Coin)
 target_link_libraries(aramis-cli PRIVATE aramis_core aramis_osmesa)
 aramis_warnings(aramis-cli)

@@ -68,6 +68,7 @@ Command ikCommand();
 Command obbCommand();
 Command reachCommand();
 Command teleopCommand();
+Command consoleCommand();
 Command dbCommand();  // db_command.cpp; storeExitCode maps a StoreError to the exit code
 int storeExitCode(const storage::StoreError& e);
 Command robotCommand();

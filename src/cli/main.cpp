@@ -24,6 +24,7 @@ const std::vector<Command>& commands() {
       reachCommand(),
       vobsCommand(),
       teleopCommand(),
+      consoleCommand(),
       dbCommand(),
       robotCommand(),
       rtBenchCommand(),

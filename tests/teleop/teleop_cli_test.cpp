@@ -337,3 +337,31 @@ TEST(TeleopCli, ARecordedSessionExportsInFormatOneAndReimportsEqual) {
             2);
   EXPECT_FALSE(std::filesystem::exists(again));
 }
+
+// aramis-cli console: the live console on the set-up's devices (every robot simulated), connected when the
+// instruments are in; the JSON reports the latency over driving cycles, the run holds the operating phase of every
+// track (the simulated masters rest, so the driven tips rest where the move-in left them).
+TEST(ConsoleCli, RunsTheLiveConsoleAndReportsItsLatency) {
+  const auto run = temp("console_run.csv");
+  const auto r = runCli("console --seconds 1 --robots sim --connect --out " + run.string());
+  ASSERT_EQ(r.code, 0) << cliStderr();
+  EXPECT_NE(r.out.find("\"final_phase\":\"operating\""), std::string::npos) << r.out;
+  const auto at = r.out.find("\"latency_ms\":{");
+  ASSERT_NE(at, std::string::npos) << r.out;
+  const auto count = r.out.find("\"count\":", at);
+  ASSERT_NE(count, std::string::npos);
+  EXPECT_GT(std::stoll(r.out.substr(count + 8)), 100) << "latency measured over the driving cycles: " << r.out;
+  const aramis::io::Recording rec = aramis::io::readTrajectoryCsv(run);
+  ASSERT_EQ(rec.tracks.size(), 4U);
+  for (const auto& [track, rows] : rec.tracks) {
+    ASSERT_GT(rows.size(), 50U) << "track " << track << ": about 100 rows per second of operation";
+    for (const auto& row : rows) ASSERT_LT((row.position - rows.front().position).norm(), 0.5) << "track " << track;
+  }
+  std::filesystem::remove(run);
+}
+
+TEST(ConsoleCli, BadArgumentsExit2) {
+  EXPECT_EQ(runCli("console --seconds 0").code, 2);
+  EXPECT_EQ(runCli("console --seconds 1 --robots maybe").code, 2);
+  EXPECT_EQ(runCli("console --seconds 1 --program /nonexistent/program.json").code, 2);
+}
