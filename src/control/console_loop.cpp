@@ -29,7 +29,7 @@ int phantomIndex(const ControlUnit& unit, const std::string& master) {
 }  // namespace
 
 ConsoleLoop::ConsoleLoop(teleop::TeleopSession& session, TeleopLink& link, ControlUnit& unit,
-                         std::vector<const hal::FootPedals*> pedals, ConsoleLoopOptions options)
+                         const std::vector<const hal::FootPedals*>& pedals, ConsoleLoopOptions options)
     : session_(session), link_(link), unit_(unit), options_(std::move(options)) {
   const teleop::Program& program = session.program();
   for (const teleop::MasterConnection& c : program.connections) {

@@ -3,13 +3,13 @@
 namespace aramis::control {
 
 LiveConsole::LiveConsole(const SetUp& setup, const teleop::Program& program, ControlUnit& unit,
-                         LiveConsoleOptions options)
+                         const LiveConsoleOptions& options)
     : setup_(setup) {
   const double rate_hz = 1e9 / static_cast<double>(options.loop.period.count());
   session_ = std::make_unique<teleop::TeleopSession>(setup_, program, rate_hz);
   session_->setContactObjects(options.contact_boxes);
   link_ = std::make_unique<TeleopLink>(unit, options.robots);
-  loop_ = std::make_unique<ConsoleLoop>(*session_, *link_, unit, std::move(options.pedals), options.loop);
+  loop_ = std::make_unique<ConsoleLoop>(*session_, *link_, unit, options.pedals, options.loop);
 }
 
 LiveConsole::~LiveConsole() {

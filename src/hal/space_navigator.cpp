@@ -114,8 +114,8 @@ void SpaceNavigator::take(const SpaceNavigatorEvent& e, HandStylus& stylus) {
   pressed_stylus_ = down;
 }
 
-void SpaceNavigator::lost(const std::string& why, HandStylus& stylus) {
-  const std::string reason = why;
+void SpaceNavigator::lost(std::string why, HandStylus& stylus) {
+  const std::string reason = std::move(why);  // a copy: `why` may be fault_, which close() clears
   close();
   fault_ = reason;
   if (pressed_stylus_) stylus.setButton(false);

@@ -60,7 +60,7 @@ class ConsoleLoop {
   // std::invalid_argument naming the master when the unit has no such PHANToM). `pedals`: sources to OR (each may
   // lack some names). The session must be Idle; start() starts it.
   ConsoleLoop(teleop::TeleopSession& session, TeleopLink& link, ControlUnit& unit,
-              std::vector<const hal::FootPedals*> pedals, ConsoleLoopOptions options = {});
+              const std::vector<const hal::FootPedals*>& pedals, ConsoleLoopOptions options = {});
   ~ConsoleLoop();  // stop()
   ConsoleLoop(const ConsoleLoop&) = delete;
   ConsoleLoop& operator=(const ConsoleLoop&) = delete;

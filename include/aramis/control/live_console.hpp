@@ -13,7 +13,7 @@
 namespace aramis::control {
 
 struct LiveConsoleOptions {
-  bool robots = true;                       // stream to the robots (false: simulation only, the unit's masters)
+  bool robots = true;                          // stream to the robots (false: simulation only, the unit's masters)
   std::vector<const hal::FootPedals*> pedals;  // OR-ed pedal sources
   std::vector<collision::Obb> contact_boxes;   // the scene's obstacles for the virtual contacts
   ConsoleLoopOptions loop;
@@ -22,7 +22,7 @@ struct LiveConsoleOptions {
 class LiveConsole {
  public:
   // Throws std::invalid_argument (a program master the unit lacks, a set-up the program does not fit).
-  LiveConsole(const SetUp& setup, const teleop::Program& program, ControlUnit& unit, LiveConsoleOptions options);
+  LiveConsole(const SetUp& setup, const teleop::Program& program, ControlUnit& unit, const LiveConsoleOptions& options);
   ~LiveConsole();
   LiveConsole(const LiveConsole&) = delete;
   LiveConsole& operator=(const LiveConsole&) = delete;

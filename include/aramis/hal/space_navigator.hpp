@@ -75,7 +75,7 @@ class SpaceNavigator {
  private:
   bool readPending();  // false: the connection ended
   void take(const SpaceNavigatorEvent& e, HandStylus& stylus);
-  void lost(const std::string& why, HandStylus& stylus);
+  void lost(std::string why, HandStylus& stylus);  // by value: `why` may be fault_ itself
   void drive(HandStylus& stylus, double elapsed_s) const;
 
   SpaceNavigatorConfig config_;
