@@ -413,8 +413,15 @@ EndoscopeView* MainWindow::openEndoscopeView() {
 }
 
 void MainWindow::setConsoleOverlay(const ConsoleOverlay& overlay) {
+  const std::string run = console_overlay_.skill_run;
   console_overlay_ = overlay;
-  if (endoscope_ != nullptr) endoscope_->setOverlay(overlay);
+  if (console_overlay_.skill_run.empty()) console_overlay_.skill_run = run;
+  if (endoscope_ != nullptr) endoscope_->setOverlay(console_overlay_);
+}
+
+void MainWindow::setRunState(const std::string& state) {
+  console_overlay_.skill_run = state;
+  if (endoscope_ != nullptr) endoscope_->setOverlay(console_overlay_);
 }
 
 QImage MainWindow::screenshot() { return grabWindowWithScene(*this, *viewer_); }

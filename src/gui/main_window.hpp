@@ -94,7 +94,10 @@ class MainWindow : public QMainWindow {
   EndoscopeView* openEndoscopeView();
   EndoscopeView* endoscopeView() const { return endoscope_; }  // null until opened
   // The console's state drawn over the endoscope view (kept for a view opened later).
+  // The console's part (masters, forces, e-stop) comes from the online panel; the skill-run line from the panel that
+  // runs a plan on the robots (setRunState): each keeps the other's.
   void setConsoleOverlay(const ConsoleOverlay& overlay);
+  void setRunState(const std::string& state);
   SoQtExaminerViewer& viewer() { return *viewer_; }
   SoSelection* sceneRoot() const { return stage_; }
 

@@ -29,13 +29,15 @@ PanelContext panelContext(MainWindow& window, storage::Store& store) {
       },
       [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); },
       &window.model(),
-      [&window]() -> const collision::SceneObjects* { return &window.sceneObjects(); }};
+      [&window]() -> const collision::SceneObjects* { return &window.sceneObjects(); },
+      {},
+      [&window](const ConsoleOverlay& overlay) { window.setConsoleOverlay(overlay); },
+      [&window](const std::string& state) { window.setRunState(state); }};
 }
 
 void dockPanels(MainWindow& window, storage::Store& store, const std::string& store_url) {
   PanelContext context = panelContext(window, store);
   context.store_url = store_url;
-  context.show_overlay = [&window](const ConsoleOverlay& overlay) { window.setConsoleOverlay(overlay); };
   // One tabbed dock on the right, closed at start so that the 3D view has the window; the Panels menu opens it.
   auto* online = new OnlinePanel(context);
   QDockWidget* first = window.addPanel(QObject::tr("Online"), online, Qt::RightDockWidgetArea);

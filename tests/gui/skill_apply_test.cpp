@@ -185,6 +185,8 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   RoomSetupModel& model = *live;
   MainWindow window(std::move(live));
   PanelContext context = panelContext(window, *store_);
+  std::string run_state;  // what the endoscope's overlay would show (not drawn here)
+  context.show_run_state = [&run_state](const std::string& state) { run_state = state; };
   auto* panel = new SkillApplyPanel(context);
   window.addPanel("Apply skill", panel, Qt::RightDockWidgetArea)->show();
   const at::SceneSpec spec = at::demoScene(learned_->first_demo);
@@ -210,7 +212,9 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   control::ControlUnit& unit = *model.controlUnit();
   double worst_rad = 0.0;
   std::size_t compared = 0;
+  bool progress_shown = false;
   while (bar.running()) {
+    progress_shown = progress_shown || run_state.find(" %") != std::string::npos;
     for (const traj::TrackSamples& s : plan->tracks) {
       if (!s.planned) continue;
       const control::RobotSample r = unit.robot(s.track);
@@ -234,6 +238,8 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   EXPECT_LT(kin::rad2deg(worst_rad), 0.01) << "measured within the plan's set-points of the last three cycles";
   EXPECT_TRUE(bar.message().contains("done")) << bar.message().toStdString();
   EXPECT_NEAR(bar.progress(), 1.0, 1e-9);
+  EXPECT_TRUE(progress_shown) << "the endoscope's overlay showed the run's progress";
+  EXPECT_EQ(run_state, bar.message().toStdString()) << "and then its result";
   for (const traj::TrackSamples& s : plan->tracks) {
     if (!s.planned) continue;
     const control::RobotSample r = unit.robot(s.track);

@@ -445,7 +445,7 @@ void OnlinePanel::pollLive() {
     for (std::size_t i = 0; i < out.tracks.size(); ++i)
       if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
   plot(out.t_s, out, snap.gauge_force_n);
-  showOverlay(out);
+  showOverlay(out, snap.gauge_force_n);
   if (live_->loop().ended()) finish();
 }
 
@@ -464,13 +464,16 @@ void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
 }
 
 // What the endoscope view draws over the image: each master's arm, snap state and alignment, the forces, the stop.
-void OnlinePanel::showOverlay(const teleop::TeleopOutput& out) {
+void OnlinePanel::showOverlay(const teleop::TeleopOutput& out,
+                              const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge) {
   if (!context_.show_overlay) return;
   ConsoleOverlay o;
   const teleop::Program& program = live_ ? live_->program() : session_->program();
   for (std::size_t m = 0; m < program.connections.size() && m < teleop::kMaxMasters; ++m)
     o.masters.push_back({program.connections[m].master, out.master_track[m], teleop::toString(out.snap[m]),
                          out.alignment_error_rad[m], program.snap.align_threshold_rad, out.master_force_n[m].norm()});
+  for (std::size_t i = 0; i < gauge.size(); ++i)
+    if (gauge[i]) o.instrument_force_n[static_cast<int>(i) + 1] = gauge[i]->norm();
   o.estop = out.phase == teleop::SessionPhase::Stopped;
   context_.show_overlay(o);
 }
@@ -503,7 +506,7 @@ void OnlinePanel::advance(double seconds) {
   const teleop::TeleopOutput& out = *done_;
   for (std::size_t i = 0; i < out.tracks.size(); ++i)
     if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
-  showOverlay(out);
+  showOverlay(out, last_gauge_);
   showPhase();
 }
 
@@ -546,6 +549,7 @@ void OnlinePanel::step(double t) {
     next_sample_s_ = t + kSampleEvery_s;
     if (out.phase == teleop::SessionPhase::Operating) record(out, in);
     plot(t, out, in.gauge_force_n);
+    last_gauge_ = in.gauge_force_n;
   }
   const bool ended = before != teleop::SessionPhase::Idle && out.phase == teleop::SessionPhase::Idle;
   if (ended || out.phase == teleop::SessionPhase::Stopped) finish();

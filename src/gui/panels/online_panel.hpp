@@ -125,7 +125,8 @@ class OnlinePanel : public QWidget {
   void startLive(const teleop::Program& program);
   void pollLive();
   void rebuildPad();
-  void showOverlay(const teleop::TeleopOutput& out);
+  void showOverlay(const teleop::TeleopOutput& out,
+                   const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
   void plot(double t, const teleop::TeleopOutput& out,
             const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
   void step(double t);
@@ -144,6 +145,7 @@ class OnlinePanel : public QWidget {
   std::unique_ptr<control::LiveConsole> live_;
   MasterSource source_ = MasterSource::Live;
   std::optional<control::PeriodSummary> latency_;
+  std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> last_gauge_{};  // the scripted session's last forces
   const teleop::TeleopOutput* done_ = nullptr;  // the last cycle as the robots did it (valid until the next step)
   double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
   bool connected_ = false, stopping_ = false, last_startstop_ = false, estop_pending_ = false;

@@ -47,12 +47,17 @@ struct PanelContext {
   std::string store_url = {};
   // Draws the console's state over the endoscope view (docs/gui.md "Overlays"); empty: no view.
   std::function<void(const ConsoleOverlay&)> show_overlay = nullptr;
+  // The state of a plan or skill running on the robots, for the same overlay ("" : none runs).
+  std::function<void(const std::string&)> show_run_state = nullptr;
 
   void showJoints(int track, const kin::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);
   }
   void say(const std::string& message) const {
     if (status) status(message);
+  }
+  void showRunState(const std::string& state) const {
+    if (show_run_state) show_run_state(state);
   }
   // scene_objects() or nullptr.
   const collision::SceneObjects* sceneObjects() const { return scene_objects ? scene_objects() : nullptr; }

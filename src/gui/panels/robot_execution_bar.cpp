@@ -165,6 +165,7 @@ void RobotExecutionBar::stop() {
 void RobotExecutionBar::poll() {
   if (!player_) return;
   bar_->setValue(static_cast<int>(std::lround(player_->progress() * 1000.0)));
+  context_.showRunState(what_.toStdString() + " " + std::to_string(std::lround(player_->progress() * 100.0)) + " %");
   if (!player_->finished()) return;
   timer_.stop();
   const control::PlaybackResult r = player_->wait();
@@ -182,6 +183,7 @@ void RobotExecutionBar::poll() {
             .arg(r.cycles)
             .arg(worst, 0, 'f', 3));
   }
+  context_.showRunState(message_->text().toStdString());
   start_->setEnabled(true);
   run_->setEnabled(true);
   stop_->setEnabled(false);

@@ -15,6 +15,7 @@
 #include <filesystem>
 
 #include "aramis/control/control_unit.hpp"
+#include "console_overlay.hpp"
 #include "master_pad.hpp"
 #include "panels/online_panel.hpp"
 #include "room_setup_model.hpp"
@@ -75,6 +76,8 @@ class LiveConsoleTest : public QObject {
     auto store = storage::openStore("sqlite:" + db.string());
     gui::PanelContext context{setup, *store, nullptr, {}, {}, {}};
     context.robots = &model;
+    gui::ConsoleOverlay overlay;  // what the endoscope's view would draw
+    context.show_overlay = [&overlay](const gui::ConsoleOverlay& o) { overlay = o; };
     gui::OnlinePanel panel(context);
     panel.setProgram("four-arms-snap");
     panel.resize(900, 900);
@@ -115,6 +118,10 @@ class LiveConsoleTest : public QObject {
     tap(pad, Qt::Key_C);
     QVERIFY(waitUntil([&] { return panel.liveOutput()->master_track[0] == 3; }, 2.0));
     QCOMPARE(panel.liveOutput()->master_track[1], 4);
+    QTest::qWait(60);  // a poll of the panel
+    QCOMPARE(overlay.masters.size(), std::size_t{2});
+    QCOMPARE(overlay.masters[1].device, std::string("phantom-left"));
+    QCOMPARE(overlay.masters[1].track, 4);
     QVERIFY2(waitUntil(
                  [&] {
                    const auto out = panel.liveOutput();
@@ -154,6 +161,7 @@ class LiveConsoleTest : public QObject {
     QTest::mouseClick(pad->findChild<QPushButton*>("pedal_estop"), Qt::LeftButton);
     QVERIFY(waitUntil([&] { return !panel.running(); }, 2.0));
     QVERIFY(model.controlUnit() == nullptr || model.controlUnit()->emergencyStopped());
+    QVERIFY2(overlay.estop, "the overlay shows the stop");
     QTest::qWait(50);
     const kin::Joints halted = model.track(1).measured;
     QTest::qWait(200);
