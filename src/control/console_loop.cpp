@@ -115,12 +115,7 @@ void ConsoleLoop::record(const teleop::TeleopOutput& out, const teleop::ConsoleI
   if (!(options_.record_every_s > 0.0) || out.phase != teleop::SessionPhase::Operating) return;
   if (out.t_s + 1e-9 < next_row_s_) return;
   next_row_s_ = out.t_s + options_.record_every_s;
-  teleop::appendToRecording(out, run_);
-  for (std::size_t i = 0; i < out.tracks.size(); ++i)
-    if (out.tracks[i].present && in.gauge_force_n[i])
-      run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
-  if (run_activity_.empty() || run_activity_.back().second != out.activity)
-    run_activity_.emplace_back(out.t_s, out.activity);
+  teleop::appendCycle(out, in, run_, run_activity_);
 }
 
 void ConsoleLoop::serve() {

@@ -101,6 +101,15 @@ void appendToRecording(const TeleopOutput& out, io::Recording& run) {
   }
 }
 
+void appendCycle(const TeleopOutput& out, const ConsoleInput& in, io::Recording& run,
+                 std::vector<std::pair<double, std::int32_t>>& activity) {
+  appendToRecording(out, run);
+  for (std::size_t i = 0; i < out.tracks.size(); ++i)
+    if (out.tracks[i].present && in.gauge_force_n[i])
+      run.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
+  if (activity.empty() || activity.back().second != out.activity) activity.emplace_back(out.t_s, out.activity);
+}
+
 namespace {
 
 void count(const TeleopOutput& out, PlayReport& report) {

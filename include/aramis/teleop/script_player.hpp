@@ -4,8 +4,10 @@
 // instruments move into the situs before t = 0, the masters connect on the
 // script's startstop pedal (or at t = 0 when the script never presses it), and
 // what the instruments did is sampled in format 1 in the script's time base.
+#include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "aramis/io/master_script.hpp"
@@ -47,6 +49,10 @@ struct PlayReport {
 
 // One format-1 row per present track of a cycle output (tip pose and grip), appended to `run`.
 void appendToRecording(const TeleopOutput& out, io::Recording& run);
+// The same with the cycle's measured forces in the rows, and the activity code appended to `activity` when it
+// changed (the run of a live or scripted console session).
+void appendCycle(const TeleopOutput& out, const ConsoleInput& in, io::Recording& run,
+                 std::vector<std::pair<double, std::int32_t>>& activity);
 
 // Called after every session step with its output (the binding to robots or a recorder).
 using CycleSink = std::function<void(const TeleopOutput&)>;

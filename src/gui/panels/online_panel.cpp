@@ -557,12 +557,7 @@ void OnlinePanel::step(double t) {
 
 // One row of the run per track (the measured forces included) and the activity when it changed.
 void OnlinePanel::record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in) {
-  teleop::appendToRecording(out, run_);
-  for (std::size_t i = 0; i < out.tracks.size(); ++i)
-    if (out.tracks[i].present && in.gauge_force_n[i])
-      run_.tracks[static_cast<int>(i) + 1].back().force = *in.gauge_force_n[i];
-  if (run_activity_.empty() || run_activity_.back().second != out.activity)
-    run_activity_.emplace_back(out.t_s, out.activity);
+  teleop::appendCycle(out, in, run_, run_activity_);
 }
 
 // The unit is restarted with a recorder of its own connection to the store (the arms hold meanwhile), so that
