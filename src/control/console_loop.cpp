@@ -72,6 +72,36 @@ ConsoleSnapshot ConsoleLoop::snapshot() const {
   return snapshot_;
 }
 
+void ConsoleLoop::offerSkill(std::uint32_t request, std::shared_ptr<const teleop::SkillPlan> plan) {
+  const std::lock_guard<std::mutex> lock(skill_mutex_);
+  skill_mail_ = {true, true, false, request, std::move(plan)};
+}
+
+void ConsoleLoop::refuseSkill(std::uint32_t request) {
+  const std::lock_guard<std::mutex> lock(skill_mutex_);
+  skill_mail_ = {true, false, false, request, nullptr};
+}
+
+void ConsoleLoop::cancelSkill() {
+  const std::lock_guard<std::mutex> lock(skill_mutex_);
+  skill_mail_ = {true, false, true, 0, nullptr};
+}
+
+// The loop never waits for the skill's thread: a message being written is taken in a later cycle.
+void ConsoleLoop::deliverSkillMail() {
+  std::unique_lock<std::mutex> lock(skill_mutex_, std::try_to_lock);
+  if (!lock.owns_lock() || !skill_mail_.pending) return;
+  SkillMail mail = std::move(skill_mail_);
+  skill_mail_ = {};
+  lock.unlock();
+  if (mail.cancel)
+    session_.cancelSkill();
+  else if (mail.offer)
+    (void)session_.offerSkill(mail.request, std::move(mail.plan));
+  else
+    session_.refuseSkill(mail.request);
+}
+
 void ConsoleLoop::readPedals(teleop::ConsoleInput& in) {
   for (std::size_t r = 0; r < pedal_sources_.size(); ++r)
     for (const PedalSource& s : pedal_sources_[r]) in.pedals[r] = in.pedals[r] || s.pedals->pressed(s.name);
@@ -144,6 +174,7 @@ void ConsoleLoop::cycle(std::int64_t t0) {
   if (feedback >= 0) session_.setForceFeedback(feedback == 1);
   const int contacts = contacts_.exchange(-1, std::memory_order_acq_rel);
   if (contacts >= 0) session_.setVirtualContacts(contacts == 1);
+  deliverSkillMail();
   std::int64_t stamp = 0;
   const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
   const teleop::TeleopOutput& out = link_.command(session_.step(in));

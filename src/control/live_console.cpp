@@ -10,9 +10,11 @@ LiveConsole::LiveConsole(const SetUp& setup, const teleop::Program& program, Con
   session_->setContactObjects(options.contact_boxes);
   link_ = std::make_unique<TeleopLink>(unit, options.robots);
   loop_ = std::make_unique<ConsoleLoop>(*session_, *link_, unit, options.pedals, options.loop);
+  if (options.skill) trigger_ = std::make_unique<SkillTrigger>(*loop_, *options.skill, options.skill_log);
 }
 
 LiveConsole::~LiveConsole() {
+  trigger_.reset();
   if (loop_) loop_->stop();
 }
 

@@ -10,4 +10,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/console_loop.cpp
   ${CMAKE_CURRENT_LIST_DIR}/live_console.cpp
   ${CMAKE_CURRENT_LIST_DIR}/scene_gate.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/trajectory_player.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/trajectory_player.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/skill_trigger.cpp)

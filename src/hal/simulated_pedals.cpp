@@ -10,6 +10,7 @@ std::vector<std::string> standardPedals() { return {kPedalStartStop, kPedalClutc
 std::vector<std::string> consolePedals() {
   std::vector<std::string> names = standardPedals();
   names.emplace_back(kPedalSnap);
+  names.emplace_back(kPedalSkill);
   return names;
 }
 

@@ -117,6 +117,18 @@ TremorFilterParams parseTremor(const JsonReader& j) {
   return t;
 }
 
+SkillSettings parseSkill(const JsonReader& j) {
+  SkillSettings s;
+  s.task = j.string("task");
+  if (s.task.empty()) j.child("task").fail("names no task");
+  SkillExecutionParams& e = s.execution;
+  e.release_fraction = j.numberIn("release_force_fraction", e.release_fraction, 0.05, 5.0);
+  e.blend_speed_mm_s = j.numberIn("blend_speed_mm_s", e.blend_speed_mm_s, 0.1, 100.0);
+  e.blend_min_s = j.numberIn("blend_min_s", e.blend_min_s, 0.0, 10.0);
+  s.start_tolerance_mm = j.numberIn("start_tolerance_mm", s.start_tolerance_mm, 0.01, 10.0);
+  return s;
+}
+
 void parseSections(const JsonReader& root, Program& p) {
   if (root.has("camera")) p.camera = parseCamera(root.child("camera"));
   if (root.has("options")) p.options = parseOptions(root.child("options"));
@@ -145,11 +157,13 @@ void parseSections(const JsonReader& root, Program& p) {
     p.snap.align_speed_rad_s =
         kin::deg2rad(s.numberIn("align_speed_deg_s", kin::rad2deg(p.snap.align_speed_rad_s), 0.0, 720.0));
   }
+  if (root.has("skill")) p.skill = parseSkill(root.child("skill"));
   p.move_in_s = root.numberIn("move_in_s", p.move_in_s, 0.01, 60.0);
   p.retract_depth_mm = root.numberIn("retract_depth_mm", p.retract_depth_mm, 0.1, 300.0);
 }
 
-constexpr std::array<const char*, kPedalRoles> kPedalRoleNames = {"startstop", "clutch", "offset", "estop", "snap"};
+constexpr std::array<const char*, kPedalRoles> kPedalRoleNames = {"startstop", "clutch", "offset",
+                                                                  "estop",     "snap",   "skill"};
 }  // namespace
 
 std::optional<PedalRole> pedalRole(const std::string& name) {
@@ -193,7 +207,7 @@ Program Program::parse(const JsonReader& root) {
   checkConnections(conns, p.connections);
   const JsonReader pedals = root.child("pedals");
   for (const auto& [role, name] : pedals.raw().items()) {
-    if (!pedalRole(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop, snap)");
+    if (!pedalRole(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop, snap, skill)");
     p.pedals[role] = pedals.string(role);
   }
   if (p.pedal("estop").empty()) pedals.fail("every program needs an estop pedal");

@@ -35,6 +35,31 @@ const char* toString(SessionPhase p) {
   return "unknown";
 }
 
+const char* toString(SkillState s) {
+  switch (s) {
+    case SkillState::None: return "none";
+    case SkillState::Requested: return "requested";
+    case SkillState::Preview: return "preview";
+    case SkillState::Running: return "running";
+  }
+  return "unknown";
+}
+
+const char* toString(SkillEnd e) {
+  switch (e) {
+    case SkillEnd::None: return "none";
+    case SkillEnd::Completed: return "completed";
+    case SkillEnd::Cancelled: return "cancelled";
+    case SkillEnd::Refused: return "refused";
+    case SkillEnd::Unreachable: return "unreachable";
+    case SkillEnd::Collision: return "collision";
+    case SkillEnd::Moved: return "moved";
+    case SkillEnd::Retracted: return "retracted";
+    case SkillEnd::EmergencyStop: return "emergency-stop";
+  }
+  return "unknown";
+}
+
 struct TeleopSession::TrackState {
   int id = 0;
   bool present = false;
@@ -302,6 +327,7 @@ void TeleopSession::showAlignment() {
   for (std::size_t m = 0; m < masters_.size(); ++m) {
     const MasterState& ms = masters_[m];
     const TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
+    out_.snap[m] = ms.snap.state();
     out_.master_track[m] = ms.snap.track();
     out_.alignment_error_rad[m] = alignmentError(ms, ts);
   }
@@ -386,6 +412,23 @@ void TeleopSession::addContactForces() {
   }
 }
 
+// Operating: the masters drive, or the skill holds or moves the instruments (manual input blocked).
+void TeleopSession::stepOperatingPhase(const ConsoleInput& in, double dt, bool startstop) {
+  const bool skill_press = pressed(in, kSkill);
+  const bool snap_press = pressed(in, kSnap);
+  if (startstop) {
+    endSkill(SkillEnd::Retracted);
+    for (MasterState& ms : masters_) ms.snap.disconnect();
+    beginRetraction(in.t_s);
+    return;
+  }
+  if (out_.skill.state == SkillState::None && !(skill_press && requestSkill())) {
+    stepOperating(in, dt);
+    return;
+  }
+  stepSkill(in, dt, skill_press, snap_press);
+}
+
 void TeleopSession::stepOperating(const ConsoleInput& in, double dt) {
   for (std::size_t m = 0; m < masters_.size(); ++m) stepMaster(m, in, dt);
   stepCameraFollow(dt);
@@ -410,6 +453,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   const bool startstop = pressed(in, kStartStop);
   out_.flags.reset_force_offsets = pressed(in, kOffset);
   if (estop && phase_ != SessionPhase::Stopped) {
+    endSkill(SkillEnd::EmergencyStop);
     setPhase(SessionPhase::Stopped, in.t_s);
     out_.flags.estop = true;
   }
@@ -426,17 +470,11 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
         }
       }
       break;
-    case SessionPhase::Operating:
-      if (startstop) {
-        for (MasterState& ms : masters_) ms.snap.disconnect();
-        beginRetraction(in.t_s);
-        break;
-      }
-      stepOperating(in, dt);
-      break;
+    case SessionPhase::Operating: stepOperatingPhase(in, dt, startstop); break;
     case SessionPhase::Retracting: stepMotion(in.t_s, false); break;
   }
   if (phase_ != SessionPhase::Stopped) gateCollisions();
+  if (out_.flags.collision_blocked && out_.skill.state == SkillState::Running) endSkill(SkillEnd::Collision);
   showAlignment();
   for (const TrackState& ts : tracks_) {
     const auto i = static_cast<std::size_t>(std::max(ts.id, 1) - 1);
@@ -449,6 +487,90 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   }
   out_.phase = phase_;
   return out_;
+}
+
+// The skill pedal: every master lets go and the instruments hold until the plan is offered.
+bool TeleopSession::requestSkill() {
+  if (program_.skill.task.empty()) return false;
+  SkillStatus& st = out_.skill;
+  st.state = SkillState::Requested;
+  ++st.request;
+  st.time_s = st.duration_s = 0.0;
+  st.release_count = 0;
+  for (MasterState& ms : masters_) ms.snap.disconnect();
+  return true;
+}
+
+bool TeleopSession::offerSkill(std::uint32_t request, std::shared_ptr<const SkillPlan> plan) {
+  if (out_.skill.state != SkillState::Requested || request != out_.skill.request || !plan) return false;
+  for (const SkillTrackPlan& t : plan->tracks)
+    if (t.track < 1 || t.track > kMaxTracks || !tracks_[static_cast<std::size_t>(t.track - 1)].present) return false;
+  if (plan->releases() > static_cast<std::size_t>(kMaxSkillReleases)) return false;
+  offered_ = std::move(plan);
+  out_.skill.state = SkillState::Preview;
+  out_.skill.duration_s = offered_->duration();
+  return true;
+}
+
+void TeleopSession::refuseSkill(std::uint32_t request) {
+  if (out_.skill.state == SkillState::Requested && request == out_.skill.request) endSkill(SkillEnd::Refused);
+}
+
+void TeleopSession::stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool snap_press) {
+  if (snap_press) {
+    endSkill(SkillEnd::Cancelled);
+    return;
+  }
+  if (out_.skill.state == SkillState::Preview && skill_press) confirmSkill();
+  if (out_.skill.state == SkillState::Running) runSkill(in, dt);
+}
+
+// Confirmed: the plan starts where the instruments hold (they have not moved since the request).
+void TeleopSession::confirmSkill() {
+  for (const SkillTrackPlan& t : offered_->tracks) {
+    const TrackState& ts = tracks_[static_cast<std::size_t>(t.track - 1)];
+    if ((ts.tip.translation() - t.tip.front().translation()).norm() > program_.skill.start_tolerance_mm) {
+      endSkill(SkillEnd::Moved, t.track);
+      return;
+    }
+  }
+  execution_.emplace(offered_, program_.skill.execution);
+  out_.skill.state = SkillState::Running;
+}
+
+void TeleopSession::runSkill(const ConsoleInput& in, double dt) {
+  execution_->step(dt, in.gauge_force_n);
+  SkillStatus& st = out_.skill;
+  st.time_s = execution_->time();
+  const std::vector<ReleaseOutcome>& releases = execution_->releases();
+  st.release_count = static_cast<int>(releases.size());
+  std::copy(releases.begin(), releases.end(), st.releases.begin());
+  for (const SkillTrackPlan& t : offered_->tracks) {
+    TrackState& ts = tracks_[static_cast<std::size_t>(t.track - 1)];
+    TrackCommand& tc = out_.tracks[static_cast<std::size_t>(t.track - 1)];
+    tc.skill = true;
+    if (!solve(ts, execution_->tip(t.track))) {
+      tc.unreachable = true;
+      endSkill(SkillEnd::Unreachable, t.track);
+      return;
+    }
+    ts.grip = execution_->grip(t.track);
+  }
+  if (execution_->done()) endSkill(SkillEnd::Completed);
+}
+
+// Back to the masters in snap mode: each aligns with its manipulator before it drives (not after a retraction
+// or an emergency stop, which end the operation).
+void TeleopSession::endSkill(SkillEnd how, int track) {
+  SkillStatus& st = out_.skill;
+  if (st.state == SkillState::None) return;
+  st.state = SkillState::None;
+  st.last_end = how;
+  st.end_track = track;
+  execution_.reset();
+  offered_.reset();
+  if (how == SkillEnd::Retracted || how == SkillEnd::EmergencyStop) return;
+  for (MasterState& ms : masters_) ms.snap.align();
 }
 
 }  // namespace aramis::teleop

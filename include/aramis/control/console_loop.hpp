@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <optional>
 #include <string>
@@ -75,6 +76,10 @@ class ConsoleLoop {
   void setVirtualContacts(bool on) { contacts_.store(on ? 1 : 0, std::memory_order_release); }
   void requestRetract() { retract_.store(true, std::memory_order_release); }      // the Stop button
   void requestEmergencyStop() { estop_.store(true, std::memory_order_release); }  // the red button
+  // The skill's answers to the session's request (SkillTrigger), handed to the session in the next cycle.
+  void offerSkill(std::uint32_t request, std::shared_ptr<const teleop::SkillPlan> plan);
+  void refuseSkill(std::uint32_t request);
+  void cancelSkill();  // a request, a preview or a run: the instruments hold, the masters align
   // The session went back to Idle after running, or stopped on the emergency stop.
   bool ended() const { return ended_.load(std::memory_order_acquire); }
 
@@ -98,6 +103,13 @@ class ConsoleLoop {
   void readPedals(teleop::ConsoleInput& in);
   void publish(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
   void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
+  void deliverSkillMail();
+
+  struct SkillMail {
+    bool pending = false, offer = false, cancel = false;
+    std::uint32_t request = 0;
+    std::shared_ptr<const teleop::SkillPlan> plan;
+  };
 
   teleop::TeleopSession& session_;
   TeleopLink& link_;
@@ -110,6 +122,8 @@ class ConsoleLoop {
   std::atomic<bool> stop_{false}, retract_{false}, estop_{false}, ended_{false};
   std::atomic<int> activity_{0}, feedback_{-1}, contacts_{-1};
   bool last_startstop_ = false, started_ = false;
+  std::mutex skill_mutex_;
+  SkillMail skill_mail_;
   mutable std::mutex snapshot_mutex_;
   ConsoleSnapshot snapshot_;
   PeriodHistogram latency_{std::chrono::microseconds(50000)};

@@ -4,10 +4,12 @@
 // panel and `aramis-cli teleop --live`. Constructed Idle; start() moves the instruments in and the loop runs until
 // the object goes (or finish()); the masters connect on the startstop pedal.
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "aramis/collision/obb.hpp"
 #include "aramis/control/console_loop.hpp"
+#include "aramis/control/skill_trigger.hpp"
 #include "aramis/control/teleop_link.hpp"
 
 namespace aramis::control {
@@ -17,6 +19,9 @@ struct LiveConsoleOptions {
   std::vector<const hal::FootPedals*> pedals;  // OR-ed pedal sources
   std::vector<collision::Obb> contact_boxes;   // the scene's obstacles for the virtual contacts
   ConsoleLoopOptions loop;
+  // The program's skill on the skill pedal (its task, learned knowledge and scene); none: the pedal does nothing.
+  std::optional<SkillBinding> skill;
+  std::function<void(const std::string&)> skill_log;
 };
 
 class LiveConsole {
@@ -33,12 +38,14 @@ class LiveConsole {
   const ConsoleLoop& loop() const { return *loop_; }
   bool robots() const { return link_->robots(); }
   const teleop::Program& program() const { return session_->program(); }
+  const SkillTrigger* skill() const { return trigger_.get(); }
 
  private:
   SetUp setup_;  // the session refers to it
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<TeleopLink> link_;
   std::unique_ptr<ConsoleLoop> loop_;
+  std::unique_ptr<SkillTrigger> trigger_;  // after loop_: it goes first
 };
 
 }  // namespace aramis::control

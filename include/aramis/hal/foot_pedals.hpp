@@ -12,6 +12,7 @@ inline constexpr const char* kPedalOffset = "offset";
 inline constexpr const char* kPedalEmergencyStop = "estop";
 // Snap mode (thesis 3.4.2): switch the master to the next manipulator (the master pad's N key; a set-up may name it).
 inline constexpr const char* kPedalSnap = "snap";
+inline constexpr const char* kPedalSkill = "skill";
 
 class FootPedals {
  public:

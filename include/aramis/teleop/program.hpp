@@ -13,6 +13,7 @@
 #include "aramis/model/json_reader.hpp"
 #include "aramis/teleop/force_feedback.hpp"
 #include "aramis/teleop/master_slave_mapping.hpp"
+#include "aramis/teleop/skill_execution.hpp"
 #include "aramis/teleop/snap_mode.hpp"
 #include "aramis/teleop/tremor_canceller.hpp"
 #include "aramis/teleop/virtual_contacts.hpp"
@@ -20,8 +21,8 @@
 namespace aramis::teleop {
 
 // What a pedal does in a session (ConsoleInput::pedals is indexed by it).
-enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kSnap = 4, kPedalRoles = 5 };
-// The program file's role names (docs/formats/program.md "pedals"): startstop, clutch, offset, estop, snap.
+enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kSnap = 4, kSkill = 5, kPedalRoles = 6 };
+// The program file's role names (docs/formats/program.md "pedals"): startstop, clutch, offset, estop, snap, skill.
 std::optional<PedalRole> pedalRole(const std::string& name);
 const char* toString(PedalRole role);
 
@@ -60,10 +61,18 @@ struct ProgramOptions {
   std::string data_set;           // name of the recording when write_data
 };
 
+// The learned skill on the `skill` pedal (docs/teleop.md "The knot on a foot switch"): the task whose knowledge
+// is instantiated at the instruments' poses, and how the run releases on force.
+struct SkillSettings {
+  std::string task;  // a task name or file (models/tasks); "" : the skill pedal does nothing
+  SkillExecutionParams execution;
+  double start_tolerance_mm = 0.5;  // confirming needs every plan track within this of its first sample
+};
+
 struct Program {
   std::string name;
   std::vector<MasterConnection> connections;
-  std::map<std::string, std::string> pedals;  // role (startstop, clutch, offset, estop) -> pedal name
+  std::map<std::string, std::string> pedals;  // role (startstop, clutch, offset, estop, snap, skill) -> pedal name
   CameraSettings camera;
   ProgramOptions options;
   MappingParams mapping;
@@ -71,6 +80,7 @@ struct Program {
   ForceFeedbackParams force_feedback;
   SnapParams snap;
   VirtualContactParams contacts;
+  SkillSettings skill;
   double move_in_s = 2.0;                 // duration of the move into the situs (and of the retraction)
   double retract_depth_mm = 60.0;         // retracted posture: the tip this far beyond the port, on the shaft line
   std::map<int, std::string> activities;  // current-activity annotation codes (3.4.1)

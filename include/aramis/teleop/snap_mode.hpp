@@ -41,6 +41,9 @@ class SnapMode {
   // 3.4.1 step 3, so the master is Engaged at once) or disconnect.
   void connect();
   void disconnect();
+  // Hand back after an automatic motion (a skill run): connected again, the selected manipulator aligning with the
+  // stylus before it drives (it stays where the motion left it).
+  void align() { state_ = SnapState::Aligning; }
 
   // Per cycle: the pedal levels, whether the selected manipulator has reached its initial posture
   // (Returning), and the current stylus/instrument orientation difference.

@@ -14,11 +14,19 @@
 //   Operating --startstop press--> Retracting --done--> Idle
 //   any --estop pressed--> Stopped: every command frozen, emergencyStop() reported;
 //       the caller halts every robot within one cycle and switches the servos off.
+// The skill pedal while operating (docs/teleop.md "The knot on a foot switch", thesis 5.7.6): every master lets go
+// and the instruments hold (Requested) while the caller instantiates the program's skill at their poses and offers
+// the plan (offerSkill) or refuses (refuseSkill); the preview waits for the skill pedal again (Preview), then the
+// session plays the plan on the instruments (Running: manual input blocked, trocar IK and collision gating as
+// ever, grippers opening on the measured force). The snap pedal cancels at any of these steps (the instruments
+// hold where they are). Afterwards every master aligns in snap mode before it drives again. The emergency stop
+// and the startstop pedal work throughout.
 // Per cycle in Operating: tremor cancellation on the stylus position, the
 // master-slave mapping with speed and workspace limits, trocar and robot IK, and
 // collision gating: a cycle whose commands would collide (or that cannot be
 // solved) keeps the previous commands and is flagged.
 #include <array>
+#include <cstdint>
 #include <map>
 #include <memory>
 #include <optional>
@@ -34,6 +42,7 @@ namespace aramis::teleop {
 
 inline constexpr int kMaxMasters = 4;
 inline constexpr int kMaxTracks = collision::kMaxTracks;
+inline constexpr int kMaxSkillReleases = 4;
 
 enum class SessionPhase { Idle, MovingIn, Ready, Operating, Retracting, Stopped };
 const char* toString(SessionPhase p);
@@ -60,6 +69,25 @@ struct TrackCommand {
   double grip = 0.0;    // 0 open, 1 closed: the stylus button of the driving master
   bool speed_limited = false, workspace_limited = false;
   bool unreachable = false;  // IK failed: the previous command holds
+  bool skill = false;        // the skill moves it this cycle
+};
+
+enum class SkillState { None, Requested, Preview, Running };
+// How the last skill ended: run to its end, cancelled (snap pedal), refused by the instantiation, a plan pose the
+// instrument cannot reach, a cycle that would collide, an instrument no longer at the plan's start on confirming,
+// the startstop pedal (retraction), the emergency stop.
+enum class SkillEnd { None, Completed, Cancelled, Refused, Unreachable, Collision, Moved, Retracted, EmergencyStop };
+const char* toString(SkillState s);
+const char* toString(SkillEnd e);
+
+struct SkillStatus {
+  SkillState state = SkillState::None;
+  std::uint32_t request = 0;              // the number of the latest request: offerSkill/refuseSkill answer this one
+  double time_s = 0.0, duration_s = 0.0;  // of the plan offered or running
+  SkillEnd last_end = SkillEnd::None;
+  int end_track = 0;                                         // the track that ended it (unreachable, collision, moved)
+  std::array<ReleaseOutcome, kMaxSkillReleases> releases{};  // of the run now or the last one
+  int release_count = 0;
 };
 
 struct CycleFlags {
@@ -81,6 +109,7 @@ struct TeleopOutput {
   std::array<double, kMaxMasters> alignment_error_rad{};
   std::array<int, kMaxMasters> master_track{};  // the manipulator each master drives or is about to drive
   CycleFlags flags;
+  SkillStatus skill;
   int activity = 0;
 };
 
@@ -102,6 +131,13 @@ class TeleopSession {
   void setContactObjects(const std::vector<collision::Obb>& boxes);
   void setVirtualContacts(bool on) { contacts_on_ = on; }
   bool virtualContacts() const { return contacts_on_; }
+
+  // The skill's answers, from the thread that steps the session. offerSkill takes a plan for the current request
+  // (false, and nothing changes, for a stale request or a plan whose tracks the set-up lacks); refuseSkill hands
+  // back to the masters; cancelSkill ends a request, a preview or a run (the instruments hold).
+  bool offerSkill(std::uint32_t request, std::shared_ptr<const SkillPlan> plan);
+  void refuseSkill(std::uint32_t request);
+  void cancelSkill() { endSkill(SkillEnd::Cancelled); }
 
   SessionPhase phase() const { return phase_; }
   const TeleopOutput& last() const { return out_; }
@@ -135,6 +171,12 @@ class TeleopSession {
   void feedBackForces(const ConsoleInput& in, double dt);
   void addContactForces();
   bool pressed(const ConsoleInput& in, PedalRole role);
+  bool requestSkill();
+  void stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool snap_press);
+  void confirmSkill();
+  void runSkill(const ConsoleInput& in, double dt);
+  void endSkill(SkillEnd how, int track = 0);
+  void stepOperatingPhase(const ConsoleInput& in, double dt, bool startstop);
 
   const SetUp& setup_;
   Program program_;
@@ -149,6 +191,8 @@ class TeleopSession {
   double phase_start_s_ = 0.0, last_t_s_ = 0.0;
   std::array<bool, kPedalRoles> pedal_was_{};
   std::array<kin::ArmJoints, kMaxTracks> previous_joints_{};
+  std::shared_ptr<const SkillPlan> offered_;
+  std::optional<SkillExecution> execution_;
   TeleopOutput out_;
 };
 
