@@ -177,7 +177,10 @@ void ConsoleLoop::cycle(std::int64_t t0) {
   deliverSkillMail();
   std::int64_t stamp = 0;
   const teleop::ConsoleInput in = input(1e-9 * static_cast<double>(monotonicNs() - t0), stamp);
-  const teleop::TeleopOutput& out = link_.command(session_.step(in));
+  const teleop::TeleopOutput& stepped = session_.step(in);
+  if (unit_.instrumentContactsAllowed() != stepped.skill.instrument_contacts)
+    unit_.allowInstrumentContacts(stepped.skill.instrument_contacts);  // before the cycle's commands go out
+  const teleop::TeleopOutput& out = link_.command(stepped);
   const std::int64_t done = monotonicNs();
   bool drives = false;
   for (const teleop::TrackCommand& tc : out.tracks) drives = drives || tc.driven;

@@ -47,16 +47,25 @@ InstrumentArray withinRanges(const InstrumentDescription& d, InstrumentArray q) 
 
 // ---- CollisionGate ----
 
-CollisionGate::CollisionGate(const SetUp& setup, collision::CollisionRules rules) : model_(setup, std::move(rules)) {
+namespace {
+collision::CollisionRules withWristContacts(collision::CollisionRules rules) {
+  rules.instrument_wrist_contacts = true;
+  return rules;
+}
+}  // namespace
+
+CollisionGate::CollisionGate(const SetUp& setup, collision::CollisionRules rules)
+    : model_(setup, rules), contacts_model_(setup, withWristContacts(rules)) {
   model_.check(model_.homeJoints(), report_);  // sizes the report's storage before the loop
 }
 
 std::string CollisionGate::check(const collision::TrackJoints& commanded) {
-  if (!model_.collides(commanded)) return {};
-  model_.check(commanded, report_);
+  collision::SetupCollisionModel& model = contacts_ ? contacts_model_ : model_;
+  if (!model.collides(commanded)) return {};
+  model.check(commanded, report_);
   if (!report_.collision()) return {};
   const auto& p = report_.pairs.front();
-  return "predicted collision " + model_.partName(p.a) + " / " + model_.partName(p.b);
+  return "predicted collision " + model.partName(p.a) + " / " + model.partName(p.b);
 }
 
 // ---- slots ----
@@ -492,6 +501,7 @@ bool ControlUnit::gateAllows(RobotSlot& s, const kin::Joints& q, const Instrumen
       if (scratch.has_instrument) all[i].instrument = hal::armJoints(servoOf(scratch.instrument_commanded));
     }
   }
+  s.gate->allowInstrumentContacts(contacts_.load(std::memory_order_acquire));
   const std::string why = s.gate->check(all);
   if (why.empty()) return true;
   emergencyStop("track " + std::to_string(s.track) + ": " + why);

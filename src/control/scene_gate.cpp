@@ -83,6 +83,7 @@ void SceneCollisionGate::refresh() {
   std::uint64_t version = 0;
   if (!board_->tryRead(objects, version)) return;  // overlapped by publications: next cycle
   gate_ = std::make_unique<CollisionGate>(collision::withSceneObjects(*setup_, objects), rules_);
+  gate_->allowInstrumentContacts(contacts_);
   objects_ = std::move(objects);
   seen_ = version;
 }

@@ -53,10 +53,12 @@ double planCycle(const std::vector<io::TrajectorySample>& s, int track) {
 
 }  // namespace
 
-teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task& task) {
+teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task& task,
+                            const skill::ApplySettings& settings) {
   if (!result.ok) throw std::invalid_argument("skill plan: the instantiation refused: " + result.reason);
   teleop::SkillPlan plan;
   plan.task = task.name;
+  plan.instrument_contacts = settings.instrument_contacts;
   for (const auto& [id, samples] : result.recording.tracks) {
     const double cycle = planCycle(samples, id);
     if (plan.cycle_s == 0.0) plan.cycle_s = cycle;
@@ -145,7 +147,7 @@ void SkillTrigger::answer(std::uint32_t request, const teleop::TeleopOutput& out
   std::shared_ptr<const teleop::SkillPlan> plan;
   if (result->ok) {
     try {
-      plan = std::make_shared<const teleop::SkillPlan>(skillPlan(*result, binding_.task));
+      plan = std::make_shared<const teleop::SkillPlan>(skillPlan(*result, binding_.task, binding_.settings));
     } catch (const std::exception& e) {
       result->ok = false;
       result->reason = e.what();

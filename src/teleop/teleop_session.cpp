@@ -92,6 +92,11 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
   if (program.connections.size() > static_cast<std::size_t>(kMaxMasters))
     throw std::invalid_argument("program '" + program.name + "' connects more than 4 masters");
   if (program_.options.collision_detection) collision_ = std::make_unique<collision::SetupCollisionModel>(setup);
+  if (collision_ && !program_.skill.task.empty()) {
+    collision::CollisionRules contacts;
+    contacts.instrument_wrist_contacts = true;
+    contact_collision_ = std::make_unique<collision::SetupCollisionModel>(setup, contacts);
+  }
   for (const Track& t : setup.tracks) {
     TrackState& ts = tracks_[static_cast<std::size_t>(t.id - 1)];
     ts.id = t.id;
@@ -354,16 +359,17 @@ void TeleopSession::stepCameraFollow(double dt) {
 // camera that keeps steering into a collision would freeze the whole session).
 void TeleopSession::gateCollisions() {
   if (!collision_) return;
+  collision::SetupCollisionModel& model = out_.skill.instrument_contacts ? *contact_collision_ : *collision_;
   collision::TrackJoints joints{};
   for (const TrackState& ts : tracks_)
     if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
-  if (!collision_->collides(joints)) return;
+  if (!model.collides(joints)) return;
   if (follow_) {
     const auto cam = static_cast<std::size_t>(program_.camera.track - 1);
     TrackState& camera = tracks_[cam];
     if (camera.joints.robot != previous_joints_[cam].robot) {
       joints[cam] = previous_joints_[cam];
-      if (!collision_->collides(joints)) {
+      if (!model.collides(joints)) {
         camera.joints = previous_joints_[cam];
         camera.tip = camera.kinematics->tipPose(camera.joints);
         return;
@@ -475,6 +481,7 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   }
   if (phase_ != SessionPhase::Stopped) gateCollisions();
   if (out_.flags.collision_blocked && out_.skill.state == SkillState::Running) endSkill(SkillEnd::Collision);
+  releaseInstrumentContacts();
   showAlignment();
   for (const TrackState& ts : tracks_) {
     const auto i = static_cast<std::size_t>(std::max(ts.id, 1) - 1);
@@ -535,6 +542,7 @@ void TeleopSession::confirmSkill() {
     }
   }
   execution_.emplace(offered_, program_.skill.execution);
+  out_.skill.instrument_contacts = offered_->instrument_contacts && contact_collision_ != nullptr;
   out_.skill.state = SkillState::Running;
 }
 
@@ -557,6 +565,16 @@ void TeleopSession::runSkill(const ConsoleInput& in, double dt) {
     ts.grip = execution_->grip(t.track);
   }
   if (execution_->done()) endSkill(SkillEnd::Completed);
+}
+
+// After a skill whose wrists may touch: the strict rules again once the instruments are apart (until then the
+// masters may move them, with the skill's rules).
+void TeleopSession::releaseInstrumentContacts() {
+  if (!out_.skill.instrument_contacts || out_.skill.state == SkillState::Running) return;
+  collision::TrackJoints joints{};
+  for (const TrackState& ts : tracks_)
+    if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
+  if (!collision_->collides(joints)) out_.skill.instrument_contacts = false;
 }
 
 // Back to the masters in snap mode: each aligns with its manipulator before it drives (not after a retraction

@@ -122,6 +122,9 @@ class CycleGate {
  public:
   virtual ~CycleGate() = default;
   virtual std::string check(const collision::TrackJoints& commanded) = 0;
+  // Whether a wrist may touch another instrument in the checks that follow (the contacts a running skill's
+  // instantiation allowed, ControlUnit::allowInstrumentContacts); gates without such a rule ignore it.
+  virtual void allowInstrumentContacts(bool /*allowed*/) {}
 };
 
 // The collision gate: SetupCollisionModel::collides on the commanded joints, robot and instrument (tracks without a
@@ -130,10 +133,12 @@ class CollisionGate final : public CycleGate {
  public:
   explicit CollisionGate(const SetUp& setup, collision::CollisionRules rules = {});
   std::string check(const collision::TrackJoints& commanded) override;
+  void allowInstrumentContacts(bool allowed) override { contacts_ = allowed; }
 
  private:
-  collision::SetupCollisionModel model_;
+  collision::SetupCollisionModel model_, contacts_model_;  // the rules, and the rules with wrist contacts allowed
   collision::CollisionReport report_;
+  bool contacts_ = false;
 };
 
 // What the force-acquisition thread publishes per instrument (1..4).
@@ -227,6 +232,10 @@ class ControlUnit {
   std::optional<kin::Vector3> feedbackForce(int instrument) const;
   bool forceLinkSilent() const { return force_silent_.load(std::memory_order_acquire); }
   // The offset-reset pedal: the force thread asks the sensor to zero its offsets (any thread, never blocks).
+  // Any thread: the collision gate lets a wrist touch another instrument from now on (a skill that ties a thread
+  // round a jaw, as its instantiation allowed), or no longer. Read by each robot thread before its check.
+  void allowInstrumentContacts(bool allowed) noexcept { contacts_.store(allowed, std::memory_order_release); }
+  bool instrumentContactsAllowed() const noexcept { return contacts_.load(std::memory_order_acquire); }
   void resetForceOffsets() noexcept { force_reset_.store(true, std::memory_order_release); }
   // How many offset resets the force thread has handed to the sensor.
   std::uint64_t forceOffsetResets() const { return force_resets_.load(std::memory_order_acquire); }
@@ -266,6 +275,7 @@ class ControlUnit {
 
   SetUp setup_;
   ControlUnitOptions options_;
+  std::atomic<bool> contacts_{false};
   GateFactory gate_factory_;
   std::vector<std::unique_ptr<RobotSlot>> robots_;
   std::vector<std::unique_ptr<PhantomSlot>> phantoms_;

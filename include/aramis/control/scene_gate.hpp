@@ -67,6 +67,7 @@ class SceneCollisionGate final : public CycleGate {
   SceneCollisionGate(std::shared_ptr<const SetUp> setup, std::shared_ptr<const SceneObstacleBoard> board,
                      collision::CollisionRules rules = {});
   std::string check(const collision::TrackJoints& commanded) override;
+  void allowInstrumentContacts(bool allowed) override { gate_->allowInstrumentContacts(contacts_ = allowed); }
   // The objects of the snapshot in use and its version.
   std::size_t objectCount() const { return objects_.size(); }
   std::uint64_t version() const { return seen_; }
@@ -80,6 +81,7 @@ class SceneCollisionGate final : public CycleGate {
   std::vector<collision::SceneObject> objects_;
   std::uint64_t seen_ = 0;
   std::unique_ptr<CollisionGate> gate_;
+  bool contacts_ = false;
 };
 
 // For ControlUnit::setGate: one SceneCollisionGate per robot thread, all reading `board`.

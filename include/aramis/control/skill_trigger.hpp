@@ -38,7 +38,8 @@ struct SkillBinding {
 };
 
 // Throws std::invalid_argument when the result is not a skill (refused, or no samples).
-teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task& task);
+teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task& task,
+                            const skill::ApplySettings& settings);
 // The scene at the session's commands: every task track's tip now, the task's initial grips, the thread end where
 // the last task track holds it, the binding's obstacles.
 Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out);

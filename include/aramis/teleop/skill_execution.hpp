@@ -43,6 +43,8 @@ struct SkillPlan {
   std::string task;
   double cycle_s = 0.0;
   std::vector<SkillTrackPlan> tracks;
+  // A wrist may touch another instrument while it runs (the instantiation allowed it: the thread round a jaw).
+  bool instrument_contacts = false;
   std::size_t samples() const;   // the longest track's sample count
   double duration() const;       // (samples - 1) * cycle_s
   std::size_t releases() const;  // over all tracks

@@ -88,6 +88,9 @@ struct SkillStatus {
   int end_track = 0;                                         // the track that ended it (unreachable, collision, moved)
   std::array<ReleaseOutcome, kMaxSkillReleases> releases{};  // of the run now or the last one
   int release_count = 0;
+  // The collision gate lets a wrist touch another instrument: while a plan that allows it runs, and after it
+  // until the instruments are apart (the caller tells the robots' gate: ControlUnit::allowInstrumentContacts).
+  bool instrument_contacts = false;
 };
 
 struct CycleFlags {
@@ -168,6 +171,7 @@ class TeleopSession {
   static kin::Matrix3 followable(const TrackState& ts, const kin::Vector3& position, const kin::Matrix3& r);
   double alignmentError(const MasterState& ms, const TrackState& ts) const;
   void gateCollisions();
+  void releaseInstrumentContacts();
   void feedBackForces(const ConsoleInput& in, double dt);
   void addContactForces();
   bool pressed(const ConsoleInput& in, PedalRole role);
@@ -181,6 +185,7 @@ class TeleopSession {
   const SetUp& setup_;
   Program program_;
   std::unique_ptr<collision::SetupCollisionModel> collision_;
+  std::unique_ptr<collision::SetupCollisionModel> contact_collision_;  // wrist contacts allowed (a skill's)
   VirtualContacts contacts_;
   bool contacts_on_ = false;
   std::optional<CameraFollow> follow_;  // program camera mode "follow"
