@@ -168,7 +168,7 @@ void SkillTrigger::answer(std::uint32_t request, const teleop::TeleopOutput& out
   std::ostringstream s;
   s.precision(3);
   s << "skill " << binding_.task.name << ": preview (" << plan->duration()
-    << " s); press the skill pedal to run it, the snap pedal to cancel";
+    << " s); press the skill pedal to run it, the clutch to cancel";
   setStatus(s.str());
 }
 

@@ -109,7 +109,8 @@ struct PedalKey {
 constexpr PedalKey kPadPedalKeys[] = {{hal::kPedalStartStop, Qt::Key_Return, "startstop (Return)"},
                                       {hal::kPedalClutch, Qt::Key_C, "clutch (C, held)"},
                                       {hal::kPedalOffset, Qt::Key_O, "offset (O)"},
-                                      {hal::kPedalSnap, Qt::Key_N, "snap (N)"}};
+                                      {hal::kPedalSnap, Qt::Key_N, "snap (N)"},
+                                      {hal::kPedalSkill, Qt::Key_K, "skill (K)"}};
 
 const char* padPedalOfKey(int key) {
   if (key == Qt::Key_Enter) key = Qt::Key_Return;

@@ -422,6 +422,7 @@ void TeleopSession::addContactForces() {
 void TeleopSession::stepOperatingPhase(const ConsoleInput& in, double dt, bool startstop) {
   const bool skill_press = pressed(in, kSkill);
   const bool snap_press = pressed(in, kSnap);
+  const bool clutch_press = pressed(in, kClutch);
   if (startstop) {
     endSkill(SkillEnd::Retracted);
     for (MasterState& ms : masters_) ms.snap.disconnect();
@@ -432,7 +433,7 @@ void TeleopSession::stepOperatingPhase(const ConsoleInput& in, double dt, bool s
     stepOperating(in, dt);
     return;
   }
-  stepSkill(in, dt, skill_press, snap_press);
+  stepSkill(in, dt, skill_press, snap_press || clutch_press);
 }
 
 void TeleopSession::stepOperating(const ConsoleInput& in, double dt) {
@@ -523,8 +524,8 @@ void TeleopSession::refuseSkill(std::uint32_t request) {
   if (out_.skill.state == SkillState::Requested && request == out_.skill.request) endSkill(SkillEnd::Refused);
 }
 
-void TeleopSession::stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool snap_press) {
-  if (snap_press) {
+void TeleopSession::stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool cancel_press) {
+  if (cancel_press) {
     endSkill(SkillEnd::Cancelled);
     return;
   }

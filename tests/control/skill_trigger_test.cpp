@@ -61,22 +61,6 @@ bool waitFor(F done, std::chrono::milliseconds timeout) {
   return true;
 }
 
-// The default set-up whose task tracks' home postures put their tips at the scene's poses (the robot joints of the
-// IK solution; the instruments' joints, 0 at home, turn the jaws and move the tip by the wrist's length).
-SetUp setupAt(const at::SceneSpec& scene) {
-  SetUp s = SetUp::loadNamed("default");
-  for (Track& t : s.tracks) {
-    const auto it = scene.poses.find(t.id);
-    if (it == scene.poses.end()) continue;
-    kin::Transform tip = kin::Transform::Identity();
-    tip.matrix() = it->second.matrix();
-    const kin::ArmSolution sol = t.kinematics().solve(tip, kin::ArmJoints{t.home, {}});
-    if (!sol.ok) throw std::runtime_error("track " + std::to_string(t.id) + ": the scene pose is out of reach");
-    t.home = sol.joints.robot;
-  }
-  return s;
-}
-
 struct Console {
   SetUp setup;
   teleop::Program program;
@@ -86,7 +70,7 @@ struct Console {
   std::unique_ptr<control::LiveConsole> live;
 
   Console(const at::LearnedSkill& learned, const at::SceneSpec& scene, const std::vector<SceneObstacle>& obstacles)
-      : setup(setupAt(scene)),
+      : setup(at::setupWithHomesAt(scene)),
         program(teleop::Program::loadNamedWithPatch("two-arms-manual",
                                                     {{"pedals", {{"skill", "skill"}, {"snap", "snap"}}},
                                                      {"skill", {{"task", "knot-tying"}}},
@@ -235,7 +219,7 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
 TEST_F(LiveSkill, ARefusalHandsBackAtOnceWithTheReason) {
   const at::SceneSpec scene = at::demoScene(learned_->first_demo);
   // The task frame of the tips as the session holds them: the home postures with the instruments' joints at 0.
-  const aramis::SetUp setup = setupAt(scene);
+  const aramis::SetUp setup = at::setupWithHomesAt(scene);
   std::array<kin::Vector3, 2> home;
   for (int id : {1, 2}) {
     kin::ArmJoints q;

@@ -134,6 +134,22 @@ inline SceneSpec demoScene(const io::Recording& demo) {
 }
 
 // The scene moved rigidly: rotated by `angle` about `axis` through `pivot`, then translated.
+// The default set-up whose task tracks' home postures put their tips at the scene's poses (the robot joints of the
+// IK solution; the instruments' joints, 0 at home, turn the jaws and move the tip by the wrist's length).
+inline aramis::SetUp setupWithHomesAt(const SceneSpec& scene) {
+  aramis::SetUp s = aramis::SetUp::loadNamed("default");
+  for (aramis::Track& t : s.tracks) {
+    const auto it = scene.poses.find(t.id);
+    if (it == scene.poses.end()) continue;
+    kin::Transform tip = kin::Transform::Identity();
+    tip.matrix() = it->second.matrix();
+    const kin::ArmSolution sol = t.kinematics().solve(tip, kin::ArmJoints{t.home, {}});
+    if (!sol.ok) throw std::runtime_error("track " + std::to_string(t.id) + ": the scene pose is out of reach");
+    t.home = sol.joints.robot;
+  }
+  return s;
+}
+
 inline SceneSpec moved(const SceneSpec& in, const Vec& axis, double angle, const Vec& pivot, const Vec& shift) {
   Eigen::Isometry3d m = Eigen::Isometry3d::Identity();
   m.translate(pivot + shift);

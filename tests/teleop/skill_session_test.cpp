@@ -218,10 +218,10 @@ TEST(SkillSession, TheSkillPedalHoldsThePreviewWaitsAndTheRunFollowsThePlanThenT
   EXPECT_GT((r.tip(1) - handed).norm(), 2.0) << "the master drives its instrument again";
 }
 
-TEST(SkillSession, SnapCancelsRefusalsHandBackAndAMovedStartIsNotRun) {
+TEST(SkillSession, SnapOrClutchCancelRefusalsHandBackAndAMovedStartIsNotRun) {
   SkillRun r;
   r.operate();
-  // Cancelled while it is being instantiated, and in the preview.
+  // Cancelled while it is being instantiated (the snap pedal), and in the preview (the clutch).
   for (const bool offered : {false, true}) {
     r.press(kSkill);
     const std::uint32_t request = r.session().last().skill.request;
@@ -236,7 +236,7 @@ TEST(SkillSession, SnapCancelsRefusalsHandBackAndAMovedStartIsNotRun) {
       const kin::Transform away(Eigen::AngleAxisd(kin::deg2rad(45.0), kin::Vector3(1, 1, 0).normalized()));
       r.stylus[m] = [away](double) { return away; };
     }
-    r.press(kSnap);
+    r.press(offered ? kClutch : kSnap);
     EXPECT_EQ(r.session().last().skill.state, SkillState::None);
     EXPECT_EQ(r.session().last().skill.last_end, SkillEnd::Cancelled);
     EXPECT_EQ(r.session().last().snap[0], SnapState::Aligning);
@@ -305,8 +305,8 @@ TEST(SkillSession, AnUnreachablePoseStopsTheRunWhereItIsAndTheEstopEndsIt) {
 }
 
 TEST(SkillSession, WithoutASkillInTheProgramThePedalDoesNothing) {
-  SkillRun r(Program::loadNamedWithPatch("two-arms-manual", {{"pedals", {{"skill", "skill"}}}, {"move_in_s", 0.3}},
-                                         "no skill"));
+  SkillRun r(Program::loadNamedWithPatch(
+      "two-arms-manual", {{"pedals", {{"skill", "skill"}}}, {"skill", nullptr}, {"move_in_s", 0.3}}, "no skill"));
   r.operate();
   r.press(kSkill);
   EXPECT_EQ(r.session().last().skill.state, SkillState::None);

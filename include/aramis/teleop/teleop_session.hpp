@@ -18,10 +18,9 @@
 // and the instruments hold (Requested) while the caller instantiates the program's skill at their poses and offers
 // the plan (offerSkill) or refuses (refuseSkill); the preview waits for the skill pedal again (Preview), then the
 // session plays the plan on the instruments (Running: manual input blocked, trocar IK and collision gating as
-// ever, grippers opening on the measured force). The snap pedal cancels at any of these steps (the instruments
-// hold where they are). Afterwards every master aligns in snap mode before it drives again. The emergency stop
-// and the startstop pedal work throughout.
-// Per cycle in Operating: tremor cancellation on the stylus position, the
+// ever, grippers opening on the measured force). The clutch or the snap pedal cancels at any of these steps (the
+// instruments hold where they are). Afterwards every master aligns in snap mode before it drives again. The emergency
+// stop and the startstop pedal work throughout. Per cycle in Operating: tremor cancellation on the stylus position, the
 // master-slave mapping with speed and workspace limits, trocar and robot IK, and
 // collision gating: a cycle whose commands would collide (or that cannot be
 // solved) keeps the previous commands and is flagged.
@@ -73,8 +72,8 @@ struct TrackCommand {
 };
 
 enum class SkillState { None, Requested, Preview, Running };
-// How the last skill ended: run to its end, cancelled (snap pedal), refused by the instantiation, a plan pose the
-// instrument cannot reach, a cycle that would collide, an instrument no longer at the plan's start on confirming,
+// How the last skill ended: run to its end, cancelled (clutch or snap pedal), refused by the instantiation, a plan pose
+// the instrument cannot reach, a cycle that would collide, an instrument no longer at the plan's start on confirming,
 // the startstop pedal (retraction), the emergency stop.
 enum class SkillEnd { None, Completed, Cancelled, Refused, Unreachable, Collision, Moved, Retracted, EmergencyStop };
 const char* toString(SkillState s);
@@ -176,7 +175,7 @@ class TeleopSession {
   void addContactForces();
   bool pressed(const ConsoleInput& in, PedalRole role);
   bool requestSkill();
-  void stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool snap_press);
+  void stepSkill(const ConsoleInput& in, double dt, bool skill_press, bool cancel_press);
   void confirmSkill();
   void runSkill(const ConsoleInput& in, double dt);
   void endSkill(SkillEnd how, int track = 0);

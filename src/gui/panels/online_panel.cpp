@@ -22,9 +22,11 @@
 #include "aramis/control/live_console.hpp"
 #include "aramis/control/teleop_link.hpp"
 #include "aramis/model/config_error.hpp"
+#include "aramis/skill/knowledge_base.hpp"
 #include "aramis/teleop/script_player.hpp"
 #include "console_overlay.hpp"
 #include "master_pad.hpp"
+#include "panels/overlay.hpp"
 #include "panels/plot_widget.hpp"
 #include "setup_model.hpp"
 
@@ -206,6 +208,11 @@ void OnlinePanel::buildUi() {
   pad_holder_->layout()->setContentsMargins(0, 0, 0, 0);
   layout->addWidget(pad_holder_);
   rebuildPad();
+  skill_label_ = new QLabel;
+  skill_label_->setObjectName("skill_status");
+  skill_label_->setWordWrap(true);
+  layout->addWidget(skill_label_);
+  skill_overlay_ = std::make_unique<OverlayLayer>(context_.overlay, "online.skill");
   force_plot_ = new PlotWidget(tr("t [s]"), tr("force N"));
   layout->addWidget(force_plot_, 1);
 
@@ -419,6 +426,7 @@ void OnlinePanel::startLive(const teleop::Program& program) {
   if (const collision::SceneObjects* objects = context_.sceneObjects())
     for (const collision::SceneObject& o : objects->objects()) lo.contact_boxes.push_back(o.box);
   lo.loop.record_every_s = kSampleEvery_s;
+  lo.skill = skillBinding(program);
   if (program.options.write_data && lo.robots) startUnitRecording(program);
   try {
     live_ = std::make_unique<control::LiveConsole>(session_setup_, program, *unit, std::move(lo));
@@ -446,7 +454,74 @@ void OnlinePanel::pollLive() {
       if (out.tracks[i].present) context_.showJoints(static_cast<int>(i) + 1, out.tracks[i].joints);
   plot(out.t_s, out, snap.gauge_force_n);
   showOverlay(out, snap.gauge_force_n);
+  pollSkill(out);
   if (live_->loop().ended()) finish();
+}
+
+// The program's skill with the store's knowledge of it, the session's set-up and the scene objects as obstacles;
+// none (said) where the program names none or nothing is learned.
+std::optional<control::SkillBinding> OnlinePanel::skillBinding(const teleop::Program& program) {
+  skill_status_.clear();
+  skill_generation_ = 0;
+  skill_state_ = teleop::SkillState::None;
+  skill_label_->clear();
+  skill_overlay_->clear();
+  if (program.skill.task.empty() || program.pedal("skill").empty()) return std::nullopt;
+  control::SkillBinding b;
+  try {
+    b.task = skill::loadTaskNamed(program.skill.task);
+    b.knowledge = skill::KnowledgeBase(context_.store).knowledge(b.task);
+    b.settings = skill::loadApplySettings(b.task);
+  } catch (const std::exception& e) {  // ConfigError names the file and key
+    skill_label_->setText(tr("skill pedal off: %1").arg(QString::fromStdString(e.what())));
+    return std::nullopt;
+  }
+  if (b.knowledge.value("demonstrations", 0) == 0) {
+    skill_label_->setText(
+        tr("skill pedal off: the store holds no demonstrations of task '%1'").arg(QString::fromStdString(b.task.name)));
+    return std::nullopt;
+  }
+  b.setup = session_setup_;
+  if (const collision::SceneObjects* objects = context_.sceneObjects())
+    b.obstacles = collision::sceneObstacles(objects->objects());
+  return b;
+}
+
+const control::SkillTrigger* OnlinePanel::skillTrigger() const { return live_ ? live_->skill() : nullptr; }
+
+QString OnlinePanel::skillStatus() const { return QString::fromStdString(skill_status_); }
+
+// What the skill does: its line (panel, status bar, the endoscope's run state) and, from the preview to the end of
+// the run, the instantiated paths in the 3D view.
+void OnlinePanel::pollSkill(const teleop::TeleopOutput& out) {
+  const control::SkillTrigger* trigger = skillTrigger();
+  if (!trigger) return;
+  const std::string status = trigger->status();
+  if (status != skill_status_) {
+    skill_status_ = status;
+    skill_label_->setText(QString::fromStdString(status));
+    context_.say(status);
+    if (context_.show_run_state) context_.show_run_state(out.skill.state == teleop::SkillState::None ? "" : status);
+  }
+  const bool shown = out.skill.state == teleop::SkillState::Preview || out.skill.state == teleop::SkillState::Running;
+  if (shown && trigger->generation() != skill_generation_) {
+    skill_generation_ = trigger->generation();
+    std::vector<OverlayLine> lines;
+    if (const auto result = trigger->result(); result && result->ok)
+      for (const auto& [track, samples] : result->recording.tracks) {
+        OverlayLine line{{}, toSbColor(track)};
+        for (std::size_t i = 0; i < samples.size(); i += 10) line.points.push_back(samples[i].position);
+        if (!samples.empty()) line.points.push_back(samples.back().position);
+        lines.push_back(std::move(line));
+      }
+    skill_overlay_->show(lines);
+  }
+  if (!shown && skill_state_ != out.skill.state) {
+    skill_overlay_->clear();
+    skill_generation_ = 0;
+    if (context_.show_run_state) context_.show_run_state("");
+  }
+  skill_state_ = out.skill.state;
 }
 
 void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
@@ -603,6 +678,7 @@ void OnlinePanel::finish() {
     blocked_ = live_->loop().collisionBlockedCycles();
     latency_ = live_->loop().latency();
     live_.reset();
+    skill_overlay_->clear();
   } else {
     o = session_->program().options;
     last = session_->phase();

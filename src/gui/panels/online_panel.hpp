@@ -17,6 +17,10 @@
 // a unit (OfflineSetupModel, servos off) runs "simulation only"; the instruments' measured forces come from the
 // unit's force chain, or without robots from a force profile (sim::ForceProfile) when "measure forces" is on.
 // Every poll also draws the console's state over the endoscope view (PanelContext::show_overlay).
+// The learned skill on the skill pedal (K on the pad; docs/teleop.md "The knot on a foot switch"): where the live
+// program names a skill task and the store holds demonstrations of it, a control::SkillTrigger instantiates it at
+// the held tips when the pedal asks; the panel shows what it does (a line, the endoscope overlay's run state) and
+// the instantiated paths in the 3D view while the preview waits for the pedal and while it runs.
 // With "write data" the session's tip trajectories (format 1, forces included) are stored under the data-set
 // name when the session ends, so that they appear in the trajectory & learning panel.
 // The force-feedback amplification is chosen by hand before a session (the program's value by default), or by a
@@ -48,11 +52,14 @@ class QTimer;
 namespace aramis::control {
 class LiveConsole;
 class TeleopLink;
+class SkillTrigger;
+struct SkillBinding;
 }  // namespace aramis::control
 
 namespace aramis::gui {
 
 class MasterPad;
+class OverlayLayer;
 class PlotWidget;
 
 // Where a session's masters and pedals come from: the set-up's running devices (the PHANToMs of links.phantoms,
@@ -115,6 +122,11 @@ class OnlinePanel : public QWidget {
   std::size_t cycles() const { return cycles_; }
   std::size_t collisionBlockedCycles() const { return blocked_; }
   PlotWidget* forcePlot() const { return force_plot_; }
+  // The skill on the skill pedal of the running live session (null: none), the line the panel shows of it, and
+  // the 3D overlay of its instantiated paths.
+  const control::SkillTrigger* skillTrigger() const;
+  QString skillStatus() const;
+  const OverlayLayer& skillOverlay() const { return *skill_overlay_; }
 
  private:
   struct Console;
@@ -124,6 +136,8 @@ class OnlinePanel : public QWidget {
   void resetRun(const teleop::Program& program, bool plot_forces);
   void startLive(const teleop::Program& program);
   void pollLive();
+  std::optional<control::SkillBinding> skillBinding(const teleop::Program& program);
+  void pollSkill(const teleop::TeleopOutput& out);
   void rebuildPad();
   void showOverlay(const teleop::TeleopOutput& out,
                    const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
@@ -143,6 +157,11 @@ class OnlinePanel : public QWidget {
   std::unique_ptr<control::TeleopLink> link_;
   hal::MemoryFootPedals pedals_{hal::consolePedals()};  // before live_: the loop reads it until live_ goes
   std::unique_ptr<control::LiveConsole> live_;
+  std::unique_ptr<OverlayLayer> skill_overlay_;
+  std::uint64_t skill_generation_ = 0;
+  teleop::SkillState skill_state_ = teleop::SkillState::None;
+  std::string skill_status_;
+  QLabel* skill_label_ = nullptr;
   MasterSource source_ = MasterSource::Live;
   std::optional<control::PeriodSummary> latency_;
   std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> last_gauge_{};  // the scripted session's last forces

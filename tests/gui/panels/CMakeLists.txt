@@ -60,11 +60,11 @@ endforeach()
 
 # The live console operated by hand on the master pad (tests/gui/panels/live_console_test.cpp).
 add_executable(aramis_gui_live_console_tests live_console_test.cpp)
-target_link_libraries(aramis_gui_live_console_tests PRIVATE aramis_gui Qt5::Test)
+target_link_libraries(aramis_gui_live_console_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
 set_target_properties(aramis_gui_live_console_tests PROPERTIES AUTOMOC ON)
 add_dependencies(aramis_gui_live_console_tests aramis-simrobot aramis-simamp aramis-forced)
 aramis_warnings(aramis_gui_live_console_tests)
-foreach(test liveCycleByMouseAndKeys)
+foreach(test liveCycleByMouseAndKeys knotOnTheSkillPedal)
   add_test(NAME gui_live_console_${test} COMMAND aramis_gui_live_console_tests ${test} -platform xcb
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(gui_live_console_${test} PROPERTIES LABELS "gui" TIMEOUT 180 RUN_SERIAL TRUE

@@ -5,19 +5,27 @@
 // (no motion while declutched), offset reset, snap the left master to the fourth arm (the camera) and move it,
 // e-stop. The instruments follow (their measured joints through forward kinematics) and the recorded samples
 // show it. Screenshot: panel_live_console.png.
+// The knot on the skill pedal (docs/teleop.md "The knot on a foot switch"): with a knot learnt into the store and
+// the instruments where its demonstration began, K on the pad instantiates it at the held tips, the panel shows the
+// preview's paths and its line, K again runs it on the robots (their measured tips move along it), the panel says
+// how it ended and the masters align in snap mode. Screenshot: panel_live_skill.png.
 #define QTEST_QPA_MOUSE_HANDLING
 #include <unistd.h>
 
 #include <QApplication>
 #include <QElapsedTimer>
+#include <QLabel>
 #include <QPushButton>
 #include <QtTest/QtTest>
 #include <filesystem>
 
+#include "../../skill/apply_support.hpp"
 #include "aramis/control/control_unit.hpp"
+#include "aramis/control/skill_trigger.hpp"
 #include "console_overlay.hpp"
 #include "master_pad.hpp"
 #include "panels/online_panel.hpp"
+#include "panels/overlay.hpp"
 #include "room_setup_model.hpp"
 
 using namespace aramis;
@@ -174,6 +182,70 @@ class LiveConsoleTest : public QObject {
     QVERIFY2(travelled(run.tracks.at(4)) > 1.5, qPrintable(QString::number(travelled(run.tracks.at(4)))));
     store.reset();
     std::filesystem::remove(db);
+  }
+
+  void knotOnTheSkillPedal() {
+    namespace at = skill::apply_test;
+    const std::filesystem::path dir = at::tempDir("gui_live_skill");
+    const at::LearnedSkill learned = at::learnKnot(dir, 1);
+    const SetUp setup = at::setupWithHomesAt(at::demoScene(learned.first_demo));
+    gui::RoomSetupModel model(setup, gui::loadConsole());
+    QVERIFY(model.controlUnit() != nullptr);
+    auto store = storage::openStore(learned.db_url);
+    gui::PanelContext context{setup, *store, nullptr, {}, {}, {}};
+    context.robots = &model;
+    std::vector<std::string> run_states;
+    context.show_run_state = [&run_states](const std::string& s) { run_states.push_back(s); };
+    gui::OnlinePanel panel(context);
+    panel.setProgram("two-arms-manual");
+    QVERIFY(!panel.program().skill.task.empty());
+    panel.resize(900, 900);
+    panel.show();
+    QVERIFY(QTest::qWaitForWindowExposed(&panel));
+    QTest::mouseClick(panel.findChild<QPushButton*>("start"), Qt::LeftButton);
+    QVERIFY(panel.running());
+    QVERIFY(panel.skillTrigger() != nullptr);
+    gui::MasterPad* pad = panel.masterPad();
+    QVERIFY(waitUntil([&] { return panel.phase() == teleop::SessionPhase::Ready; }, 20.0));
+    tap(pad, Qt::Key_Return);
+    QVERIFY(waitUntil([&] { return panel.phase() == teleop::SessionPhase::Operating; }, 5.0));
+    QTest::qWait(200);
+
+    tap(pad, Qt::Key_K);  // the skill pedal: instantiate at the held tips
+    QVERIFY2(waitUntil([&] { return panel.liveOutput()->skill.state == teleop::SkillState::Preview; }, 60.0),
+             qPrintable(panel.skillStatus()));
+    QVERIFY(waitUntil([&] { return panel.skillOverlay().vertexCount() > 100; }, 2.0));
+    QVERIFY2(panel.skillStatus().contains("preview"), qPrintable(panel.skillStatus()));
+    QVERIFY(panel.findChild<QLabel*>("skill_status")->text().contains("preview"));
+    QVERIFY(!run_states.empty() && QString::fromStdString(run_states.back()).contains("preview"));
+    panel.grab().save("panel_live_skill.png");
+    const kin::Vector3 start = measuredTip(model, 1);
+    const double duration = panel.liveOutput()->skill.duration_s;
+    QVERIFY(duration > 1.0);
+
+    tap(pad, Qt::Key_K);  // confirm: the robots run it
+    QVERIFY(waitUntil([&] { return panel.liveOutput()->skill.state == teleop::SkillState::Running; }, 2.0));
+    double farthest = 0.0;
+    QVERIFY2(waitUntil(
+                 [&] {
+                   farthest = std::max(farthest, (measuredTip(model, 1) - start).norm());
+                   return panel.liveOutput()->skill.state == teleop::SkillState::None;
+                 },
+                 duration + 30.0),
+             qPrintable(panel.skillStatus()));
+    QVERIFY2(panel.liveOutput()->skill.last_end == teleop::SkillEnd::Completed,
+             teleop::toString(panel.liveOutput()->skill.last_end));
+    QVERIFY2(farthest > 10.0, qPrintable(QString::number(farthest)));  // the knot moves the right tip about
+    QVERIFY(waitUntil([&] { return panel.skillStatus().contains("completed"); }, 2.0));
+    QVERIFY(waitUntil([&] { return panel.skillOverlay().vertexCount() == 0; }, 2.0));
+    const teleop::SnapState right = panel.liveOutput()->snap[0];
+    QVERIFY(right == teleop::SnapState::Aligning || right == teleop::SnapState::Engaged);
+    QVERIFY(!model.controlUnit()->emergencyStopped());
+
+    QTest::mouseClick(pad->findChild<QPushButton*>("pedal_estop"), Qt::LeftButton);
+    QVERIFY(waitUntil([&] { return !panel.running(); }, 2.0));
+    store.reset();
+    std::filesystem::remove_all(dir);
   }
 };
 
