@@ -9,6 +9,10 @@
 //   P            "precise" in GLSL (no fused or reassociated arithmetic), empty in C++
 //   INOUT(T)     an in/out parameter ("inout T" / "T&")
 //   DATA(k)      float k of the problem buffer (a uniform block / a std::vector<float>)
+//   FETCH4(k)    floats k .. k + 3 of the same buffer as a vec4, k a multiple of 4 (a texel of a buffer
+//                texture over the same memory / four DATA reads): for reads at offsets that come from loop
+//                variables or the buffer, which llvmpipe gathers lane by lane, one float at a time, from
+//                the uniform block but one texel at a time from a texture
 //   vec3         GLSL's vec3 / a float struct with the same component-wise operators
 //   VO_EXIT_IF(hit), VO_SEPARATES(c)   early returns in C++ (a sample's tests stop at the first answer);
 //                in GLSL nothing / a flag, so that the loops' control flow stays uniform over a SIMD group
@@ -40,20 +44,19 @@
 #define VO_IK 129        // s1, s3, s4, s5, d1, a1, a2, d6, lateral, forearm, cos phi_v, sin phi_v, c6 (3)
 #define VO_BRANCH 144    // shoulder (0/1), elbow (0/1), wrist flip (0/1)
 #define VO_TOL 147       // SAT touch tolerance (mm)
-#define VO_COUNTS 148    // parts, other boxes, bodies, length of the group list, obstacles
-#define VO_FRAME_PARTS 153  // first part of each of the 9 frames, then the part count (10): parts are sorted
-                            // by frame so that the frames are built in one unrolled loop without arrays
-#define VO_LISTS 163     // then, in this order:
-#define VO_PART_SIZE 19  //   parts: frame, rotation columns (9), translation (3), half (3), bounding radius,
-                         //   offset of its entry list, number of its groups (at most 32 entries: a part
-                         //   with more is listed as several records)
-#define VO_BOX_SIZE 19   //   other boxes (basis frame): centre (3), axes (9), half (3), bounding radius,
-                         //   AABB half extents (3)
-#define VO_BODY_SIZE 4   //   bodies (groups of other boxes): bounding sphere centre (3), radius
-                         //   groups, ordered by part record: body k, count m >= 1 of its entries
+#define VO_COUNTS 148    // part records, other boxes, obstacles
+#define VO_FRAME_PARTS 151  // first part record of each of the 9 frames, then the record count (10): records
+                            // are sorted by frame so that the frames are built in one loop without arrays
+#define VO_LISTS 164     // (a multiple of 4) then, in this order, the records read by FETCH4 at multiples of 4:
+#define VO_PART_SIZE 20  //   part records: (rotation column 0, translation x), (column 1, y), (column 2, z),
+                         //   (half (3), bounding radius), (offset of its entry list, number of entries (1 to
+                         //   32: a part with more is listed as several records), frame, 0)
+#define VO_BOX_SIZE 20   //   other boxes (basis frame): (centre, bounding radius), (axis 0, half x),
+                         //   (axis 1, half y), (axis 2, half z), (AABB half extents (3), 0)
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
-#define VO_ENTRY_SIZE 7  //   entry lists, per part record in group order: other-box index, the box's centre
-                         //   (3) and AABB half extents (3) (copies: stage 1 reads them without the index)
+#define VO_ENTRY_SIZE 8  //   entry lists (at the next multiple of 4), per part record: (the other box's centre,
+                         //   AABB half extent x), (AABB half extents y, z, the box's index, 0) (copies:
+                         //   stage 1 reads them as two FETCH4 without the index)
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -349,13 +352,6 @@ bool solveRobot(int sh, int el, int fl, INOUT(ArmState) st) {
   return jointValue(3, c4, sn4, st) && jointValue(4, c5, sn5, st) && jointValue(5, c6, sn6, st);
 }
 
-// Bounding spheres apart by more than tol: the boxes cannot touch (a conservative early out).
-bool spheresApart(vec3 a, float ra, vec3 b, float rb, float tol) {
-  vec3 d = sub3(b, a);
-  P float s = ra + rb + tol;
-  return dot3(d, d) > s * s;
-}
-
 vec3 aabbHalf(Box b) {
   P float x = absf(b.a0.x) * b.h.x + absf(b.a1.x) * b.h.y + absf(b.a2.x) * b.h.z;
   P float y = absf(b.a0.y) * b.h.x + absf(b.a1.y) * b.h.y + absf(b.a2.y) * b.h.z;
@@ -370,15 +366,23 @@ bool aabbsApart(Box a, vec3 c, vec3 e, float tol) {
   return absf(d.x) > a.e.x + e.x + tol || absf(d.y) > a.e.y + e.y + tol || absf(d.z) > a.e.z + e.z + tol;
 }
 
+vec3 xyz(vec4 t) { return vec3(t.x, t.y, t.z); }
+
+// An other box's record (k a multiple of 4): five texels.
 Box readBox(int k) {
+  vec4 t0 = FETCH4(k);
+  vec4 t1 = FETCH4(k + 4);
+  vec4 t2 = FETCH4(k + 8);
+  vec4 t3 = FETCH4(k + 12);
+  vec4 t4 = FETCH4(k + 16);
   Box b;
-  b.c = readV(k);
-  b.a0 = readV(k + 3);
-  b.a1 = readV(k + 6);
-  b.a2 = readV(k + 9);
-  b.h = readV(k + 12);
-  b.r = DATA(k + 15);
-  b.e = readV(k + 16);
+  b.c = xyz(t0);
+  b.r = t0.w;
+  b.a0 = xyz(t1);
+  b.a1 = xyz(t2);
+  b.a2 = xyz(t3);
+  b.h = vec3(t1.w, t2.w, t3.w);
+  b.e = xyz(t4);
   return b;
 }
 
@@ -484,9 +488,8 @@ bool boxesOverlap(Box a, Box b, float tol) {
 }
 
 bool insideObstacle(vec3 v) {
-  int n = int(DATA(VO_COUNTS + 4));
-  int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS)) + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1)) +
-             VO_BODY_SIZE * int(DATA(VO_COUNTS + 2)) + int(DATA(VO_COUNTS + 3));
+  int n = int(DATA(VO_COUNTS + 2));
+  int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS)) + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1));
   for (int i = 0; i < n; ++i) {
     int k = base + VO_OBST_SIZE * i;
     vec3 d = sub3(v, readV(k + 1));
@@ -507,50 +510,54 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
   return solveRobot(sh, el, fl, st);
 }
 
-// The parts on frame f (r, p) against the other boxes their groups list; g walks the group list in part order.
-// `hit` in, hit out. Two stages per part: (1) the bounding-sphere and AABB tests of every listed pair mark
-// the pair's bit in `cand` (bit n: the part's n-th entry, whose other box is at its entry list + n); the
-// loops' control flow and g never depend on the sample, so the shader walks the lists with uniform
-// indices; (2) the separating-axis test of the marked pairs only, lowest bit first, until one overlaps.
-// llvmpipe runs both sides of every `if` (masked) and leaves a loop only when none of a SIMD group's
-// fragments goes on: stage 2 costs as many separating-axis tests as the busiest fragment of the group has
-// candidates, not one per listed pair. VO_EXIT_IF is the early return of the C++ instance. Either way the
+// The parts on frame f (r, p) against the other boxes their records list. `hit` in, hit out. Two stages per
+// part record: (1) the AABB tests of every listed pair mark the pair's bit in `cand` (bit n: the record's n-th
+// entry); the loops' control flow never depends on the sample, and the records and entries are read as
+// texels (FETCH4); (2) the separating-axis test of the marked pairs only, lowest bit first, until one
+// overlaps. llvmpipe runs both sides of every `if` (masked) and leaves a loop only when none of a SIMD
+// group's fragments goes on: stage 2 costs as many separating-axis tests as the busiest fragment of the group
+// has candidates, not one per listed pair. VO_EXIT_IF is the early return of the C++ instance. Either way the
 // answer is the same: whether any listed pair overlaps.
-bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body_base, float tol, bool hit) {
+bool framePartsCollide(int f, M3 r, vec3 p, int box_base, float tol, bool hit) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
   for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
-    M3 br = mulMM(r, readM(k + 1));
+    vec4 t0 = FETCH4(k);
+    vec4 t1 = FETCH4(k + 4);
+    vec4 t2 = FETCH4(k + 8);
+    vec4 t3 = FETCH4(k + 12);
+    vec4 t4 = FETCH4(k + 16);
+    M3 pr;
+    pr.c0 = xyz(t0);
+    pr.c1 = xyz(t1);
+    pr.c2 = xyz(t2);
+    M3 br = mulMM(r, pr);
     Box mine;
-    mine.c = add3(mulMV(r, readV(k + 10)), p);
+    mine.c = add3(mulMV(r, vec3(t0.w, t1.w, t2.w)), p);
     mine.a0 = br.c0;
     mine.a1 = br.c1;
     mine.a2 = br.c2;
-    mine.h = readV(k + 13);
-    mine.r = DATA(k + 16);
+    mine.h = xyz(t3);
+    mine.r = t3.w;
     mine.e = aabbHalf(mine);
-    int entries = int(DATA(k + 17));
-    int groups = int(DATA(k + 18));
+    int entries = int(t4.x);
+    int m = int(t4.y);
     int e = entries;
     uint cand = 0u;
     uint bit = 1u;
-    for (int q = 0; q < groups; ++q) {
-      int kb = body_base + VO_BODY_SIZE * int(DATA(g));
-      int m = int(DATA(g + 1));
-      g = g + 2;
-      bool near = !hit && !spheresApart(mine.c, mine.r, readV(kb), DATA(kb + 3), tol);
-      int n = 0;
-      do {  // m >= 1: the test at the end spares llvmpipe a masked pass through the body
-        if (near && !aabbsApart(mine, readV(e + 1), readV(e + 4), tol)) cand = cand | bit;
-        bit = bit << 1;
-        e = e + VO_ENTRY_SIZE;
-        ++n;
-      } while (n < m);
-    }
+    int n = 0;
+    do {  // m >= 1: the test at the end spares llvmpipe a masked pass through the body
+      vec4 e0 = FETCH4(e);
+      vec4 e1 = FETCH4(e + 4);
+      if (!hit && !aabbsApart(mine, xyz(e0), vec3(e0.w, e1.x, e1.y), tol)) cand = cand | bit;
+      bit = bit << 1;
+      e = e + VO_ENTRY_SIZE;
+      ++n;
+    } while (n < m);
     while (cand != 0u && !hit) {
-      int n = findLSB(cand);
+      int c = findLSB(cand);
       cand = cand & (cand - 1u);
-      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + VO_ENTRY_SIZE * n))), tol);
+      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + VO_ENTRY_SIZE * c + 6))), tol);
     }
     VO_EXIT_IF(hit)
   }
@@ -562,12 +569,10 @@ bool framePartsCollide(int f, M3 r, vec3 p, INOUT(int) g, int box_base, int body
 // after the other and the parts on each are tested as soon as their frame is known.
 bool armCollides(ArmState st) {
   int box_base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS));
-  int body_base = box_base + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1));
-  int g = body_base + VO_BODY_SIZE * int(DATA(VO_COUNTS + 2));
   float tol = DATA(VO_TOL);
   M3 r = readM(VO_BASIS_FROM_CHAIN);
   vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  bool hit = framePartsCollide(0, r, p, g, box_base, body_base, tol, false);
+  bool hit = framePartsCollide(0, r, p, box_base, tol, false);
   VO_EXIT_IF(hit)
   for (int i = 0; i < 6; ++i) {
     int k = VO_DH + 9 * i;
@@ -580,7 +585,7 @@ bool armCollides(ArmState st) {
     r.c0 = x;
     r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
     r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
-    hit = framePartsCollide(i + 1, r, p, g, box_base, body_base, tol, hit);
+    hit = framePartsCollide(i + 1, r, p, box_base, tol, hit);
     VO_EXIT_IF(hit)
   }
   r = mulMM(r, readM(VO_TILT));
@@ -590,7 +595,7 @@ bool armCollides(ArmState st) {
   vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  hit = framePartsCollide(7, r, p, g, box_base, body_base, tol, hit);
+  hit = framePartsCollide(7, r, p, box_base, tol, hit);
   VO_EXIT_IF(hit)
   P float cp = st.cp;
   P float sp = st.sp;
@@ -599,7 +604,7 @@ bool armCollides(ArmState st) {
   w.c0 = comb3(cp, r.c2, sp, r.c0);
   w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
   w.c2 = r.c1;
-  return framePartsCollide(8, w, p, g, box_base, body_base, tol, hit);
+  return framePartsCollide(8, w, p, box_base, tol, hit);
 }
 
 vec3 samplePoint(int a, int b) {

@@ -9,6 +9,11 @@ layout(std140, binding = 0) uniform VobsData {
   vec4 vo_data[4096];
 };
 #define DATA(k) vo_data[(k) >> 2][(k) & 3]
+// The same memory as a buffer texture of RGBA32F texels (OsmesaVobs binds both): llvmpipe reads a uniform-block
+// element at a constant offset once per SIMD group, but at an offset from a loop variable or from the buffer
+// one float per fragment at a time; a texel fetch loads a fragment's four floats at once.
+layout(binding = 0) uniform samplerBuffer vo_tex;
+#define FETCH4(k) texelFetch(vo_tex, (k) >> 2)
 // No early returns in GLSL: the fragments of a SIMD group run every test anyway, and sample-dependent
 // control flow inside the list loops would make their indices non-uniform (per-lane gathers).
 #define VO_EXIT_IF(hit)

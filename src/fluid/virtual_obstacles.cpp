@@ -19,8 +19,8 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
-              kCounts = 148, kFrameParts = 153, kLists = 163, kPartSize = 19, kBoxSize = 19, kBodySize = 4,
-              kObstacleSize = 17, kEntrySize = 7;
+              kCounts = 148, kFrameParts = 151, kLists = 164, kPartSize = 20, kBoxSize = 20, kObstacleSize = 17,
+              kEntrySize = 8;
 constexpr int kMaxEntriesPerRecord = 32;    // the kernel's candidate mask (one uint per part record)
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
@@ -241,55 +241,33 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   std::vector<const collision::WorldBox*> others;
   for (const collision::WorldBox& b : model.worldBoxes())
     if (b.part.track != track_id) others.push_back(&b);
-  // Bodies: each other arm, each scene object; a bounding sphere around each box and each body (padded so
-  // that binary32 rounding cannot make them smaller than the boxes).
+  // A bounding sphere around each box (padded so that binary32 rounding cannot make it smaller than the box):
+  // the broad phase's and the records' radii.
   auto boxRadius = [](const kin::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; };
-  std::vector<int> body_of(others.size());
-  std::vector<std::pair<int, int>> body_keys;  // (track, scene index or -1)
-  for (std::size_t j = 0; j < others.size(); ++j) {
-    const collision::PartRef r = others[j]->part;
-    const std::pair<int, int> key = r.scene() ? std::pair{0, r.index} : std::pair{r.track, -1};
-    auto it = std::find(body_keys.begin(), body_keys.end(), key);
-    if (it == body_keys.end()) it = body_keys.insert(body_keys.end(), key);
-    body_of[j] = static_cast<int>(it - body_keys.begin());
-  }
   // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
   // bounding spheres lie outside it are not listed for that part (neither back end tests them).
   // The kernel marks a part's candidate pairs in one 32-bit mask: a part with more entries is listed as
   // several records (the same box, consecutive, on the same frame), each with at most 32.
-  struct Group {
-    int body;
-    std::vector<int> boxes;
-  };
   struct Record {
     std::size_t part;
-    std::vector<Group> groups;
-    int entries = 0;
+    std::vector<int> boxes;
   };
   std::vector<Record> records;
   const ReachBalls reach(plane, track, basis_T_chain.translation());
   for (std::size_t i = 0; i < sorted.size(); ++i) {
     const collision::PartRef mine{track_id, order[i]};
     const collision::PartShape& part = sorted[i];
-    records.push_back({i, {}, 0});
-    for (std::size_t k = 0; k < body_keys.size(); ++k) {
-      std::vector<int> js;
-      for (std::size_t j = 0; j < others.size(); ++j)
-        if (body_of[j] == static_cast<int>(k) && model.tested(mine, others[j]->part) &&
-            !(allowed && allowed(model, mine, others[j]->part)) &&
-            (pairs == VobsPairs::AllSelected ||
-             reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
-          js.push_back(static_cast<int>(j));
-      pairs_ += static_cast<int>(js.size());
-      for (int j : js) {
-        if (records.back().entries == kMaxEntriesPerRecord) records.push_back({i, {}, 0});
-        Record& r = records.back();
-        if (r.groups.empty() || r.groups.back().body != static_cast<int>(k))
-          r.groups.push_back({static_cast<int>(k), {}});
-        r.groups.back().boxes.push_back(j);
-        ++r.entries;
-      }
+    records.push_back({i, {}});
+    for (std::size_t j = 0; j < others.size(); ++j) {
+      if (!model.tested(mine, others[j]->part) || (allowed && allowed(model, mine, others[j]->part)) ||
+          (pairs == VobsPairs::Reachable &&
+           !reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
+        continue;
+      ++pairs_;
+      if (static_cast<int>(records.back().boxes.size()) == kMaxEntriesPerRecord) records.push_back({i, {}});
+      records.back().boxes.push_back(static_cast<int>(j));
     }
+    if (records.back().boxes.empty()) records.pop_back();  // a part with no pair needs no record
   }
   for (int f = 0; f <= collision::kArmFrames; ++f) {
     int first = 0;
@@ -297,30 +275,31 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
       ++first;
     w.at(kFrameParts + f, first);
   }
-  std::vector<float> groups;
-  for (const Record& r : records)
-    for (const Group& gr : r.groups)
-      groups.insert(groups.end(), {static_cast<float>(gr.body), static_cast<float>(gr.boxes.size())});
   w.at(kCounts, static_cast<double>(records.size()));
   w.at(kCounts + 1, static_cast<double>(others.size()));
-  w.at(kCounts + 2, static_cast<double>(body_keys.size()));
-  w.at(kCounts + 3, static_cast<double>(groups.size()));
-  w.at(kCounts + 4, static_cast<double>(scene.obstacles.size()));
-  // The entry lists follow the obstacles (the last block of the buffer).
-  int entry_list = kLists + kPartSize * static_cast<int>(records.size()) + kBoxSize * static_cast<int>(others.size()) +
-                   kBodySize * static_cast<int>(body_keys.size()) + static_cast<int>(groups.size()) +
-                   kObstacleSize * static_cast<int>(scene.obstacles.size());
-  data_.resize(kLists);
+  w.at(kCounts + 2, static_cast<double>(scene.obstacles.size()));
+  // The entry lists follow the obstacles (the last block of the buffer), at a multiple of 4 (FETCH4).
+  int entry_list = (kLists + kPartSize * static_cast<int>(records.size()) +
+                    kBoxSize * static_cast<int>(others.size()) + kObstacleSize * static_cast<int>(scene.obstacles.size()) +
+                    3) /
+                   4 * 4;
+  const int entries_begin = entry_list;
+  data_.resize(kLists, 0.0f);
   for (const Record& r : records) {
     const collision::PartShape& p = sorted[r.part];
-    w.push(p.frame);
-    w.pushMat(p.frame_T_box.linear());
-    w.pushVec(p.frame_T_box.translation());
+    const kin::Matrix3 rot = p.frame_T_box.linear();
+    const kin::Vector3 t = p.frame_T_box.translation();
+    for (int c = 0; c < 3; ++c) {
+      w.pushVec(rot.col(c));
+      w.push(t[c]);
+    }
     w.pushVec(p.half_mm);
     w.push(boxRadius(p.half_mm));
     w.push(entry_list);
-    w.push(static_cast<double>(r.groups.size()));
-    entry_list += kEntrySize * r.entries;
+    w.push(static_cast<double>(r.boxes.size()));
+    w.push(p.frame);
+    w.push(0.0);
+    entry_list += kEntrySize * static_cast<int>(r.boxes.size());
   }
   // AABB half extents of the other boxes, padded like the radii (in the box records and the entry lists)
   std::vector<kin::Vector3> aabb(others.size());
@@ -329,25 +308,14 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   for (std::size_t j = 0; j < others.size(); ++j) {
     const collision::WorldBox* b = others[j];
     w.pushVec(b->box.center);
-    w.pushMat(b->box.axes);
-    w.pushVec(b->box.half);
     w.push(boxRadius(b->box.half));
+    for (int c = 0; c < 3; ++c) {
+      w.pushVec(b->box.axes.col(c));
+      w.push(b->box.half[c]);
+    }
     w.pushVec(aabb[j]);
+    w.push(0.0);
   }
-  for (std::size_t k = 0; k < body_keys.size(); ++k) {
-    kin::Vector3 centre = kin::Vector3::Zero();
-    int n = 0;
-    for (std::size_t j = 0; j < others.size(); ++j)
-      if (body_of[j] == static_cast<int>(k)) centre += others[j]->box.center, ++n;
-    centre /= n;
-    double radius = 0.0;
-    for (std::size_t j = 0; j < others.size(); ++j)
-      if (body_of[j] == static_cast<int>(k))
-        radius = std::max(radius, (others[j]->box.center - centre).norm() + boxRadius(others[j]->box.half));
-    w.pushVec(centre);
-    w.push(radius * (1.0 + 1e-5) + 1e-2);
-  }
-  data_.insert(data_.end(), groups.begin(), groups.end());
   for (const SceneObstacle& o : scene.obstacles) {
     w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
     w.pushVec(o.center_mm);
@@ -355,13 +323,14 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.pushVec(o.half_mm);
     w.pushMat(o.orientation.toRotationMatrix());
   }
+  data_.resize(static_cast<std::size_t>(entries_begin), 0.0f);
   for (const Record& r : records)
-    for (const Group& gr : r.groups)
-      for (int j : gr.boxes) {
-        w.push(j);
-        w.pushVec(others[static_cast<std::size_t>(j)]->box.center);
-        w.pushVec(aabb[static_cast<std::size_t>(j)]);
-      }
+    for (int j : r.boxes) {
+      w.pushVec(others[static_cast<std::size_t>(j)]->box.center);
+      w.pushVec(aabb[static_cast<std::size_t>(j)]);
+      w.push(j);
+      w.push(0.0);
+    }
   if (static_cast<int>(data_.size()) != entry_list)
     throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");
 

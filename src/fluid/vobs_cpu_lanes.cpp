@@ -154,9 +154,9 @@ class Lanes {
   vi solveWrist(const M3& tr, const vf& c1, const vf& sn1, const vf& c23, const vf& s23, int fl, ArmLanes& st) const;
   vi jointValue(int j, vf c, vf s, ArmLanes& st) const;
   vi armCollides(const ArmLanes& st, vi hit) const;
-  vi framePartsCollide(int f, const M3& r, const V3& p, int& g, vi hit) const;
+  vi framePartsCollide(int f, const M3& r, const V3& p, vi hit) const;
   PartLanes partBox(int k, const M3& r, const V3& p) const;
-  vi candidates(const PartLanes& mine, int k, int& g, vi hit) const;
+  vi candidates(const PartLanes& mine, int k, vi hit) const;
   vi testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const;
 
   const float* d_;
@@ -164,9 +164,8 @@ class Lanes {
 };
 
 vi Lanes::insideObstacle(const V3& v) const {
-  const int n = int(D(VO_COUNTS + 4));
-  const int base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS)) + VO_BOX_SIZE * int(D(VO_COUNTS + 1)) +
-                   VO_BODY_SIZE * int(D(VO_COUNTS + 2)) + int(D(VO_COUNTS + 3));
+  const int n = int(D(VO_COUNTS + 2));
+  const int base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS)) + VO_BOX_SIZE * int(D(VO_COUNTS + 1));
   vi inside = splati(0);
   for (int i = 0; i < n; ++i) {
     const int k = base + VO_OBST_SIZE * i;
@@ -313,15 +312,16 @@ vi Lanes::solveWrist(const M3& tr, const vf& c1, const vf& sn1, const vf& c23, c
   return ok & jointValue(3, c4, sn4, st) & jointValue(4, c5, sn5, st) & jointValue(5, c6, sn6, st);
 }
 
+// The part record at k (the kernel's texels: (column 0, t.x), (column 1, t.y), (column 2, t.z), (half, radius)).
 PartLanes Lanes::partBox(int k, const M3& r, const V3& p) const {
-  const M3 br = mulMM(r, readM(k + 1));
+  const M3 br = mulMM(r, M3{readV(k), readV(k + 4), readV(k + 8)});
   PartLanes mine;
-  mine.c = add3(mulMV(r, readV(k + 10)), p);
+  mine.c = add3(mulMV(r, V3{S(k + 3), S(k + 7), S(k + 11)}), p);
   mine.a0 = br.c0;
   mine.a1 = br.c1;
   mine.a2 = br.c2;
-  mine.h = readV(k + 13);
-  mine.r = S(k + 16);
+  mine.h = readV(k + 12);
+  mine.r = S(k + 15);
   const V3& h = mine.h;
   mine.e.x = absf(mine.a0.x) * h.x + absf(mine.a1.x) * h.y + absf(mine.a2.x) * h.z;
   mine.e.y = absf(mine.a0.y) * h.x + absf(mine.a1.y) * h.y + absf(mine.a2.y) * h.z;
@@ -329,35 +329,20 @@ PartLanes Lanes::partBox(int k, const M3& r, const V3& p) const {
   return mine;
 }
 
-// Stage 1 of framePartsCollide for part record k: each lane's candidate mask (body sphere and AABB tests).
-vi Lanes::candidates(const PartLanes& mine, int k, int& g, vi hit) const {
+// Stage 1 of framePartsCollide for part record k: each lane's candidate mask (the AABB tests).
+vi Lanes::candidates(const PartLanes& mine, int k, vi hit) const {
   const float tol = D(VO_TOL);
-  const int box_base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS));
-  const int body_base = box_base + VO_BOX_SIZE * int(D(VO_COUNTS + 1));
-  const int groups = int(D(k + 18));
-  int e = int(D(k + 17));
+  const int m = int(D(k + 17));
+  int e = int(D(k + 16));
   vi cand = splati(0);
   std::uint32_t bit = 1u;
-  for (int q = 0; q < groups; ++q) {
-    const int kb = body_base + VO_BODY_SIZE * int(D(g));
-    const int m = int(D(g + 1));
-    g = g + 2;
-    const V3 db = sub3(readV(kb), mine.c);  // spheresApart(mine.c, mine.r, body centre, body radius, tol)
-    const vf sb = mine.r + S(kb + 3) + tol;
-    const vi near = ~hit & ~(dot3(db, db) > sb * sb);
-    if (!any(near)) {
-      bit = m < 32 ? bit << m : 0u;
-      e = e + VO_ENTRY_SIZE * m;
-      continue;
-    }
-    for (int n = 0; n < m; ++n) {  // aabbsApart(mine, entry centre, entry half extents, tol)
-      const V3 d = sub3(readV(e + 1), mine.c);
-      const vi apart = (absCmp(d.x) > mine.e.x + S(e + 4) + tol) | (absCmp(d.y) > mine.e.y + S(e + 5) + tol) |
-                       (absCmp(d.z) > mine.e.z + S(e + 6) + tol);
-      cand |= near & ~apart & splati(static_cast<std::int32_t>(bit));
-      bit = bit << 1;
-      e = e + VO_ENTRY_SIZE;
-    }
+  for (int n = 0; n < m; ++n) {  // aabbsApart(mine, entry centre, entry half extents, tol)
+    const V3 d = sub3(readV(e), mine.c);
+    const vi apart = (absCmp(d.x) > mine.e.x + S(e + 3) + tol) | (absCmp(d.y) > mine.e.y + S(e + 4) + tol) |
+                     (absCmp(d.z) > mine.e.z + S(e + 5) + tol);
+    cand |= ~hit & ~apart & splati(static_cast<std::int32_t>(bit));
+    bit = bit << 1;
+    e = e + VO_ENTRY_SIZE;
   }
   return cand;
 }
@@ -367,7 +352,7 @@ vi Lanes::candidates(const PartLanes& mine, int k, int& g, vi hit) const {
 vi Lanes::testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const {
   const float tol = D(VO_TOL);
   const int box_base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS));
-  const int entries = int(D(k + 17));
+  const int entries = int(D(k + 16));
   glsl::Kernel scalar{d_};
   for (int l = 0; l < kKernelLanes; ++l) {
     auto c = static_cast<std::uint32_t>(cand[l]);
@@ -385,23 +370,20 @@ vi Lanes::testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const {
       const int n = std::countr_zero(c);
       c = c & (c - 1u);
       lane_hit =
-          scalar.boxesOverlap(b, scalar.readBox(box_base + VO_BOX_SIZE * int(D(entries + VO_ENTRY_SIZE * n))), tol);
+          scalar.boxesOverlap(b, scalar.readBox(box_base + VO_BOX_SIZE * int(D(entries + VO_ENTRY_SIZE * n + 6))), tol);
     }
     if (lane_hit) hit[l] = -1;
   }
   return hit;
 }
 
-vi Lanes::framePartsCollide(int f, const M3& r, const V3& p, int& g, vi hit) const {
+vi Lanes::framePartsCollide(int f, const M3& r, const V3& p, vi hit) const {
   const int parts_end = int(D(VO_FRAME_PARTS + f + 1));
   for (int i = int(D(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
+    if (all(hit)) return hit;  // every lane has its answer
     const int k = VO_LISTS + VO_PART_SIZE * i;
-    if (all(hit)) {  // every lane has its answer: skip the records, keep the group walk in step
-      g = g + 2 * int(D(k + 18));
-      continue;
-    }
     const PartLanes mine = partBox(k, r, p);
-    const vi cand = candidates(mine, k, g, hit);
+    const vi cand = candidates(mine, k, hit);
     if (anyBits(cand)) hit = testCandidates(mine, k, cand, hit);
   }
   return hit;
@@ -409,12 +391,9 @@ vi Lanes::framePartsCollide(int f, const M3& r, const V3& p, int& g, vi hit) con
 
 // armCollides: `hit` comes in true in the lanes that need no answer, goes out true where the arm collides.
 vi Lanes::armCollides(const ArmLanes& st, vi hit) const {
-  const int box_base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS));
-  const int body_base = box_base + VO_BOX_SIZE * int(D(VO_COUNTS + 1));
-  int g = body_base + VO_BODY_SIZE * int(D(VO_COUNTS + 2));
   M3 r = readM(VO_BASIS_FROM_CHAIN);
   V3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  hit = framePartsCollide(0, r, p, g, hit);
+  hit = framePartsCollide(0, r, p, hit);
   for (int i = 0; i < 6; ++i) {
     const int k = VO_DH + 9 * i;
     const V3 x = comb3(st.ct[i], r.c0, st.st[i], r.c1);
@@ -424,20 +403,20 @@ vi Lanes::armCollides(const ArmLanes& st, vi hit) const {
     r.c0 = x;
     r.c1 = comb3(S(k), y, S(k + 1), z);
     r.c2 = sub3(scale3(S(k), z), scale3(S(k + 1), y));
-    hit = framePartsCollide(i + 1, r, p, g, hit);
+    hit = framePartsCollide(i + 1, r, p, hit);
   }
   r = mulMM(r, readM(VO_TILT));
   const V3 ix = comb3(st.cr, r.c0, st.sr, r.c1);
   const V3 iy = sub3(scale3(st.cr, r.c1), scale3(st.sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  hit = framePartsCollide(7, r, p, g, hit);
+  hit = framePartsCollide(7, r, p, hit);
   p = add3(p, scale3(S(VO_SHAFT), r.c2));
   M3 w;
   w.c0 = comb3(st.cp, r.c2, st.sp, r.c0);
   w.c1 = sub3(scale3(st.cp, r.c0), scale3(st.sp, r.c2));
   w.c2 = r.c1;
-  return framePartsCollide(8, w, p, g, hit);
+  return framePartsCollide(8, w, p, hit);
 }
 
 vf laneColumns(int a0, int n) {  // columns a0 .. a0 + 3, the ones past the row repeating its last

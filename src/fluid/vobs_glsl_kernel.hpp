@@ -15,6 +15,10 @@ struct vec3 {  // NOLINT(readability-identifier-naming): GLSL's name
   vec3(float a, float b, float c) : x(a), y(b), z(c) {}
 };
 
+struct vec4 {  // NOLINT(readability-identifier-naming): GLSL's name (only FETCH4 makes one)
+  float x = 0.0f, y = 0.0f, z = 0.0f, w = 0.0f;
+};
+
 struct Kernel {
   using uint = std::uint32_t;  // NOLINT(readability-identifier-naming): GLSL's name
   const float* data_;
@@ -25,6 +29,7 @@ struct Kernel {
 #define P
 #define INOUT(T) T&
 #define DATA(k) data_[k]
+#define FETCH4(k) vec4{data_[k], data_[(k) + 1], data_[(k) + 2], data_[(k) + 3]}
 #define VO_EXIT_IF(hit) \
   if (hit) return true;
 #define VO_SEPARATES(c) \
@@ -33,6 +38,7 @@ struct Kernel {
 #undef P
 #undef INOUT
 #undef DATA
+#undef FETCH4
 #undef VO_EXIT_IF
 #undef VO_SEPARATES
 };

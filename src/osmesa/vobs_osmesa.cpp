@@ -59,6 +59,7 @@ struct OsmesaVobs::Impl {
   OSMesaContext context = nullptr;
   std::vector<unsigned char> backing = std::vector<unsigned char>(4);  // 1 x 1 default framebuffer
   GLuint program = 0, vao = 0, ssbo = 0,                               // ssbo: the problem's uniform buffer
+      buffer_texture = 0,                                              // the same buffer as RGBA32F texels
       texture = 0, framebuffer = 0;
   int size = 0;  // current render-target side
 };
@@ -106,6 +107,10 @@ OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::mak
   const std::vector<float> zeros(kBlockFloats, 0.0f);
   glBindBuffer(GL_UNIFORM_BUFFER, impl_->ssbo);
   glBufferData(GL_UNIFORM_BUFFER, static_cast<GLsizeiptr>(zeros.size() * sizeof(float)), zeros.data(), GL_DYNAMIC_DRAW);
+  // The same buffer as the samplerBuffer of vobs_prelude.frag (FETCH4: the list reads), texture unit 0.
+  glGenTextures(1, &impl_->buffer_texture);
+  glBindTexture(GL_TEXTURE_BUFFER, impl_->buffer_texture);
+  glTexBuffer(GL_TEXTURE_BUFFER, GL_RGBA32F, impl_->ssbo);
   glGenFramebuffers(1, &impl_->framebuffer);
 }
 
@@ -114,6 +119,7 @@ OsmesaVobs::~OsmesaVobs() {
   OSMesaMakeCurrent(impl_->context, impl_->backing.data(), GL_UNSIGNED_BYTE, 1, 1);
   if (impl_->texture) glDeleteTextures(1, &impl_->texture);
   glDeleteFramebuffers(1, &impl_->framebuffer);
+  glDeleteTextures(1, &impl_->buffer_texture);
   glDeleteBuffers(1, &impl_->ssbo);
   glDeleteVertexArrays(1, &impl_->vao);
   glDeleteProgram(impl_->program);
@@ -152,6 +158,8 @@ fluid::SampleMap OsmesaVobs::compute(const fluid::VirtualObstacleProblem& proble
   glBindBuffer(GL_UNIFORM_BUFFER, g.ssbo);
   glBufferSubData(GL_UNIFORM_BUFFER, 0, static_cast<GLsizeiptr>(data.size() * sizeof(float)), data.data());
   glBindBufferBase(GL_UNIFORM_BUFFER, 0, g.ssbo);
+  glActiveTexture(GL_TEXTURE0);
+  glBindTexture(GL_TEXTURE_BUFFER, g.buffer_texture);
   glUseProgram(g.program);
   glBindVertexArray(g.vao);
   glViewport(0, 0, n, n);
