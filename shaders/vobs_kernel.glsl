@@ -44,19 +44,18 @@
 #define VO_IK 129        // s1, s3, s4, s5, d1, a1, a2, d6, lateral, forearm, cos phi_v, sin phi_v, c6 (3)
 #define VO_BRANCH 144    // shoulder (0/1), elbow (0/1), wrist flip (0/1)
 #define VO_TOL 147       // SAT touch tolerance (mm)
-#define VO_COUNTS 148    // part records, other boxes, obstacles
+#define VO_COUNTS 148    // part records, entries (listed pairs), obstacles
 #define VO_FRAME_PARTS 151  // first part record of each of the 9 frames, then the record count (10): records
                             // are sorted by frame so that the frames are built in one loop without arrays
 #define VO_LISTS 164     // (a multiple of 4) then, in this order, the records read by FETCH4 at multiples of 4:
 #define VO_PART_SIZE 20  //   part records: (rotation column 0, translation x), (column 1, y), (column 2, z),
                          //   (half (3), bounding radius), (offset of its entry list, number of entries (1 to
                          //   32: a part with more is listed as several records), frame, 0)
-#define VO_BOX_SIZE 20   //   other boxes (basis frame): (centre, bounding radius), (axis 0, half x),
-                         //   (axis 1, half y), (axis 2, half z), (AABB half extents (3), 0)
+#define VO_ENTRY_SIZE 20 //   entry lists, per part record: the other box (basis frame) as (centre, AABB half
+                         //   extent x), (AABB half extents y, z, the box's index among the other boxes,
+                         //   bounding radius), (axis 0, half x), (axis 1, half y), (axis 2, half z): stage 1
+                         //   reads the first two texels, stage 2 the box (a copy per listed pair)
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
-#define VO_ENTRY_SIZE 8  //   entry lists (at the next multiple of 4), per part record: (the other box's centre,
-                         //   AABB half extent x), (AABB half extents y, z, the box's index, 0) (copies:
-                         //   stage 1 reads them as two FETCH4 without the index)
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -368,8 +367,8 @@ bool aabbsApart(Box a, vec3 c, vec3 e, float tol) {
 
 vec3 xyz(vec4 t) { return vec3(t.x, t.y, t.z); }
 
-// An other box's record (k a multiple of 4): five texels.
-Box readBox(int k) {
+// The other box of the entry at k (a multiple of 4): five texels.
+Box readEntry(int k) {
   vec4 t0 = FETCH4(k);
   vec4 t1 = FETCH4(k + 4);
   vec4 t2 = FETCH4(k + 8);
@@ -377,12 +376,12 @@ Box readBox(int k) {
   vec4 t4 = FETCH4(k + 16);
   Box b;
   b.c = xyz(t0);
-  b.r = t0.w;
-  b.a0 = xyz(t1);
-  b.a1 = xyz(t2);
-  b.a2 = xyz(t3);
-  b.h = vec3(t1.w, t2.w, t3.w);
-  b.e = xyz(t4);
+  b.e = vec3(t0.w, t1.x, t1.y);
+  b.r = t1.w;
+  b.a0 = xyz(t2);
+  b.a1 = xyz(t3);
+  b.a2 = xyz(t4);
+  b.h = vec3(t2.w, t3.w, t4.w);
   return b;
 }
 
@@ -489,7 +488,7 @@ bool boxesOverlap(Box a, Box b, float tol) {
 
 bool insideObstacle(vec3 v) {
   int n = int(DATA(VO_COUNTS + 2));
-  int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS)) + VO_BOX_SIZE * int(DATA(VO_COUNTS + 1));
+  int base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS));
   for (int i = 0; i < n; ++i) {
     int k = base + VO_OBST_SIZE * i;
     vec3 d = sub3(v, readV(k + 1));
@@ -518,7 +517,7 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
 // group's fragments goes on: stage 2 costs as many separating-axis tests as the busiest fragment of the group
 // has candidates, not one per listed pair. VO_EXIT_IF is the early return of the C++ instance. Either way the
 // answer is the same: whether any listed pair overlaps.
-bool framePartsCollide(int f, M3 r, vec3 p, int box_base, float tol, bool hit) {
+bool framePartsCollide(int f, M3 r, vec3 p, float tol, bool hit) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
   for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
@@ -557,7 +556,7 @@ bool framePartsCollide(int f, M3 r, vec3 p, int box_base, float tol, bool hit) {
     while (cand != 0u && !hit) {
       int c = findLSB(cand);
       cand = cand & (cand - 1u);
-      hit = boxesOverlap(mine, readBox(box_base + VO_BOX_SIZE * int(DATA(entries + VO_ENTRY_SIZE * c + 6))), tol);
+      hit = boxesOverlap(mine, readEntry(entries + VO_ENTRY_SIZE * c), tol);
     }
     VO_EXIT_IF(hit)
   }
@@ -568,11 +567,10 @@ bool framePartsCollide(int f, M3 r, vec3 p, int box_base, float tol, bool hit) {
 // (collision_model.cpp armFrames: 0 base, 1..6 links, 7 instrument base I, 8 wrist joint L) are built one
 // after the other and the parts on each are tested as soon as their frame is known.
 bool armCollides(ArmState st) {
-  int box_base = VO_LISTS + VO_PART_SIZE * int(DATA(VO_COUNTS));
   float tol = DATA(VO_TOL);
   M3 r = readM(VO_BASIS_FROM_CHAIN);
   vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  bool hit = framePartsCollide(0, r, p, box_base, tol, false);
+  bool hit = framePartsCollide(0, r, p, tol, false);
   VO_EXIT_IF(hit)
   for (int i = 0; i < 6; ++i) {
     int k = VO_DH + 9 * i;
@@ -585,7 +583,7 @@ bool armCollides(ArmState st) {
     r.c0 = x;
     r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
     r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
-    hit = framePartsCollide(i + 1, r, p, box_base, tol, hit);
+    hit = framePartsCollide(i + 1, r, p, tol, hit);
     VO_EXIT_IF(hit)
   }
   r = mulMM(r, readM(VO_TILT));
@@ -595,7 +593,7 @@ bool armCollides(ArmState st) {
   vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  hit = framePartsCollide(7, r, p, box_base, tol, hit);
+  hit = framePartsCollide(7, r, p, tol, hit);
   VO_EXIT_IF(hit)
   P float cp = st.cp;
   P float sp = st.sp;
@@ -604,7 +602,7 @@ bool armCollides(ArmState st) {
   w.c0 = comb3(cp, r.c2, sp, r.c0);
   w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
   w.c2 = r.c1;
-  return framePartsCollide(8, w, p, box_base, tol, hit);
+  return framePartsCollide(8, w, p, tol, hit);
 }
 
 vec3 samplePoint(int a, int b) {

@@ -19,8 +19,7 @@ namespace {
 constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21, kWrist = 22, kInsMin = 23,
               kInsMax = 24, kYaw = 25, kPitch = 27, kRoll = 29, kTrocarSign = 31, kRobotRoll = 32, kTiltT = 33,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
-              kCounts = 148, kFrameParts = 151, kLists = 164, kPartSize = 20, kBoxSize = 20, kObstacleSize = 17,
-              kEntrySize = 8;
+              kCounts = 148, kFrameParts = 151, kLists = 164, kPartSize = 20, kObstacleSize = 17, kEntrySize = 20;
 constexpr int kMaxEntriesPerRecord = 32;    // the kernel's candidate mask (one uint per part record)
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
@@ -276,13 +275,12 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.at(kFrameParts + f, first);
   }
   w.at(kCounts, static_cast<double>(records.size()));
-  w.at(kCounts + 1, static_cast<double>(others.size()));
+  w.at(kCounts + 1, static_cast<double>(pairs_));
   w.at(kCounts + 2, static_cast<double>(scene.obstacles.size()));
   // The entry lists follow the obstacles (the last block of the buffer), at a multiple of 4 (FETCH4).
-  int entry_list = (kLists + kPartSize * static_cast<int>(records.size()) +
-                    kBoxSize * static_cast<int>(others.size()) + kObstacleSize * static_cast<int>(scene.obstacles.size()) +
-                    3) /
-                   4 * 4;
+  int entry_list =
+      (kLists + kPartSize * static_cast<int>(records.size()) + kObstacleSize * static_cast<int>(scene.obstacles.size()) + 3) /
+      4 * 4;
   const int entries_begin = entry_list;
   data_.resize(kLists, 0.0f);
   for (const Record& r : records) {
@@ -301,21 +299,6 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.push(0.0);
     entry_list += kEntrySize * static_cast<int>(r.boxes.size());
   }
-  // AABB half extents of the other boxes, padded like the radii (in the box records and the entry lists)
-  std::vector<kin::Vector3> aabb(others.size());
-  for (std::size_t j = 0; j < others.size(); ++j)
-    aabb[j] = (others[j]->box.axes.cwiseAbs() * others[j]->box.half) * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3);
-  for (std::size_t j = 0; j < others.size(); ++j) {
-    const collision::WorldBox* b = others[j];
-    w.pushVec(b->box.center);
-    w.push(boxRadius(b->box.half));
-    for (int c = 0; c < 3; ++c) {
-      w.pushVec(b->box.axes.col(c));
-      w.push(b->box.half[c]);
-    }
-    w.pushVec(aabb[j]);
-    w.push(0.0);
-  }
   for (const SceneObstacle& o : scene.obstacles) {
     w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
     w.pushVec(o.center_mm);
@@ -326,10 +309,17 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   data_.resize(static_cast<std::size_t>(entries_begin), 0.0f);
   for (const Record& r : records)
     for (int j : r.boxes) {
-      w.pushVec(others[static_cast<std::size_t>(j)]->box.center);
-      w.pushVec(aabb[static_cast<std::size_t>(j)]);
+      const collision::Obb& b = others[static_cast<std::size_t>(j)]->box;
+      // AABB half extents, padded like the radii
+      const kin::Vector3 aabb = (b.axes.cwiseAbs() * b.half) * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3);
+      w.pushVec(b.center);
+      w.pushVec(aabb);
       w.push(j);
-      w.push(0.0);
+      w.push(boxRadius(b.half));
+      for (int c = 0; c < 3; ++c) {
+        w.pushVec(b.axes.col(c));
+        w.push(b.half[c]);
+      }
     }
   if (static_cast<int>(data_.size()) != entry_list)
     throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");

@@ -165,7 +165,7 @@ class Lanes {
 
 vi Lanes::insideObstacle(const V3& v) const {
   const int n = int(D(VO_COUNTS + 2));
-  const int base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS)) + VO_BOX_SIZE * int(D(VO_COUNTS + 1));
+  const int base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS));
   vi inside = splati(0);
   for (int i = 0; i < n; ++i) {
     const int k = base + VO_OBST_SIZE * i;
@@ -351,7 +351,6 @@ vi Lanes::candidates(const PartLanes& mine, int k, vi hit) const {
 // overlaps (the order does not change whether any does).
 vi Lanes::testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const {
   const float tol = D(VO_TOL);
-  const int box_base = VO_LISTS + VO_PART_SIZE * int(D(VO_COUNTS));
   const int entries = int(D(k + 16));
   glsl::Kernel scalar{d_};
   for (int l = 0; l < kKernelLanes; ++l) {
@@ -370,7 +369,7 @@ vi Lanes::testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const {
       const int n = std::countr_zero(c);
       c = c & (c - 1u);
       lane_hit =
-          scalar.boxesOverlap(b, scalar.readBox(box_base + VO_BOX_SIZE * int(D(entries + VO_ENTRY_SIZE * n + 6))), tol);
+          scalar.boxesOverlap(b, scalar.readEntry(entries + VO_ENTRY_SIZE * n), tol);
     }
     if (lane_hit) hit[l] = -1;
   }

@@ -36,10 +36,8 @@ void BM_VobsMapCpu(benchmark::State& state) {
   const auto& p = problem();
   fluid::CpuVobs cpu(static_cast<int>(state.range(0)));  // its threads kept across maps
   for (auto _ : state) benchmark::DoNotOptimize(cpu.compute(p));
-  // The problem's size (kernel layout VO_COUNTS): moving parts, other boxes, bodies, tested pairs.
-  state.counters["parts"] = static_cast<double>(p.data()[148]);
-  state.counters["boxes"] = static_cast<double>(p.data()[149]);
-  state.counters["bodies"] = static_cast<double>(p.data()[150]);
+  // The problem's size (kernel layout VO_COUNTS): part records, tested pairs.
+  state.counters["records"] = static_cast<double>(p.data()[148]);
   state.counters["pairs"] = p.pairCount();
 }
 BENCHMARK(BM_VobsMapCpu)
