@@ -14,9 +14,8 @@
 //                variables or the buffer, which llvmpipe gathers lane by lane, one float at a time, from
 //                the uniform block but one texel at a time from a texture
 //   vec3         GLSL's vec3 / a float struct with the same component-wise operators
-//   VO_EXIT_IF(hit), VO_SEPARATES(c)   early returns in C++ (a sample's tests stop at the first answer);
-//                in GLSL nothing / a flag, so that the loops' control flow stays uniform over a SIMD group
-//                (the answer is the same: only the amount of work differs)
+//   VO_SEPARATES(c)  the separating-axis test's early return in C++; in GLSL a flag, so that the control flow
+//                stays uniform over a SIMD group (the answer is the same: only the amount of work differs)
 // and nothing else is used but + - * / sqrt floor and comparisons, all correctly rounded IEEE binary32 in both
 // (llvmpipe and x86-64 SSE, C++ compiled with -ffp-contract=off), in the same order: the maps are equal bit
 // for bit. Keep it that way: no built-in trigonometry, dot, normalize, length, min/max of vectors, fma.
@@ -56,6 +55,7 @@
                          //   bounding radius), (axis 0, half x), (axis 1, half y), (axis 2, half z): stage 1
                          //   reads the first two texels, stage 2 the box (a copy per listed pair)
 #define VO_OBST_SIZE 17  //   obstacles: type (0 sphere, 1 box), centre (3), radius, half (3), rotation columns (9)
+#define VO_MAX_RECORDS 32  // part records at most (stage 2 keeps one bit per record with candidates)
 #define VO_PI 3.14159265f
 #define VO_TWO_PI 6.28318531f
 
@@ -509,100 +509,166 @@ bool solveArm(vec3 v, int sh, int el, int fl, INOUT(ArmState) st) {
   return solveRobot(sh, el, fl, st);
 }
 
-// The parts on frame f (r, p) against the other boxes their records list. `hit` in, hit out. Two stages per
-// part record: (1) the AABB tests of every listed pair mark the pair's bit in `cand` (bit n: the record's n-th
-// entry); the loops' control flow never depends on the sample, and the records and entries are read as
-// texels (FETCH4); (2) the separating-axis test of the marked pairs only, lowest bit first, until one
-// overlaps. llvmpipe runs both sides of every `if` (masked) and leaves a loop only when none of a SIMD
-// group's fragments goes on: stage 2 costs as many separating-axis tests as the busiest fragment of the group
-// has candidates, not one per listed pair. VO_EXIT_IF is the early return of the C++ instance. Either way the
-// answer is the same: whether any listed pair overlaps.
-bool framePartsCollide(int f, M3 r, vec3 p, float tol, bool hit) {
+// The box of part record k on its frame (r, p), with its axis-aligned half extents.
+Box partBox(int k, M3 r, vec3 p) {
+  vec4 t0 = FETCH4(k);
+  vec4 t1 = FETCH4(k + 4);
+  vec4 t2 = FETCH4(k + 8);
+  vec4 t3 = FETCH4(k + 12);
+  M3 pr;
+  pr.c0 = xyz(t0);
+  pr.c1 = xyz(t1);
+  pr.c2 = xyz(t2);
+  M3 br = mulMM(r, pr);
+  Box mine;
+  mine.c = add3(mulMV(r, vec3(t0.w, t1.w, t2.w)), p);
+  mine.a0 = br.c0;
+  mine.a1 = br.c1;
+  mine.a2 = br.c2;
+  mine.h = xyz(t3);
+  mine.r = t3.w;
+  mine.e = aabbHalf(mine);
+  return mine;
+}
+
+// The candidate masks of the part records (bit n of vo_cands[i]: the n-th entry of record i passed the AABB
+// test). A global in GLSL, a member of the kernel's struct in C++: an array passed as an inout parameter is
+// copied in and out at every call in GLSL (measured: about 14 ms of the warm map on llvmpipe).
+uint vo_cands[VO_MAX_RECORDS];
+
+// Stage 1 for the part records on frame f (r, p): the AABB tests of every listed pair; the records with a
+// candidate get their bit in `recs`. The loops' control flow never depends on the sample (llvmpipe leaves a
+// loop only when none of a SIMD group's fragments goes on, and runs both sides of every `if`, masked).
+void frameCandidates(int f, M3 r, vec3 p, float tol, INOUT(uint) recs) {
   int parts_end = int(DATA(VO_FRAME_PARTS + f + 1));
   for (int i = int(DATA(VO_FRAME_PARTS + f)); i < parts_end; ++i) {
     int k = VO_LISTS + VO_PART_SIZE * i;
-    vec4 t0 = FETCH4(k);
-    vec4 t1 = FETCH4(k + 4);
-    vec4 t2 = FETCH4(k + 8);
-    vec4 t3 = FETCH4(k + 12);
+    Box mine = partBox(k, r, p);
     vec4 t4 = FETCH4(k + 16);
-    M3 pr;
-    pr.c0 = xyz(t0);
-    pr.c1 = xyz(t1);
-    pr.c2 = xyz(t2);
-    M3 br = mulMM(r, pr);
-    Box mine;
-    mine.c = add3(mulMV(r, vec3(t0.w, t1.w, t2.w)), p);
-    mine.a0 = br.c0;
-    mine.a1 = br.c1;
-    mine.a2 = br.c2;
-    mine.h = xyz(t3);
-    mine.r = t3.w;
-    mine.e = aabbHalf(mine);
-    int entries = int(t4.x);
     int m = int(t4.y);
-    int e = entries;
+    int e = int(t4.x);
     uint cand = 0u;
     uint bit = 1u;
     int n = 0;
     do {  // m >= 1: the test at the end spares llvmpipe a masked pass through the body
       vec4 e0 = FETCH4(e);
       vec4 e1 = FETCH4(e + 4);
-      if (!hit && !aabbsApart(mine, xyz(e0), vec3(e0.w, e1.x, e1.y), tol)) cand = cand | bit;
+      if (!aabbsApart(mine, xyz(e0), vec3(e0.w, e1.x, e1.y), tol)) cand = cand | bit;
       bit = bit << 1;
       e = e + VO_ENTRY_SIZE;
       ++n;
     } while (n < m);
-    while (cand != 0u && !hit) {
-      int c = findLSB(cand);
-      cand = cand & (cand - 1u);
-      hit = boxesOverlap(mine, readEntry(entries + VO_ENTRY_SIZE * c), tol);
-    }
-    VO_EXIT_IF(hit)
+    vo_cands[i] = cand;
+    if (cand != 0u) recs = recs | (1u << uint(i));
   }
-  return hit;
 }
 
-// Whether the arm in state st collides with another arm or the fixed scene. The frames the boxes hang on
-// (collision_model.cpp armFrames: 0 base, 1..6 links, 7 instrument base I, 8 wrist joint L) are built one
-// after the other and the parts on each are tested as soon as their frame is known.
-bool armCollides(ArmState st) {
-  float tol = DATA(VO_TOL);
-  M3 r = readM(VO_BASIS_FROM_CHAIN);
-  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
-  bool hit = framePartsCollide(0, r, p, tol, false);
-  VO_EXIT_IF(hit)
-  for (int i = 0; i < 6; ++i) {
-    int k = VO_DH + 9 * i;
-    P float ct = st.ct[i];
-    P float sn = st.st[i];
-    vec3 x = comb3(ct, r.c0, sn, r.c1);
-    vec3 y = sub3(scale3(ct, r.c1), scale3(sn, r.c0));
-    vec3 z = r.c2;
-    p = add3(p, comb3(DATA(k + 3), z, DATA(k + 2), x));
-    r.c0 = x;
-    r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
-    r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
-    hit = framePartsCollide(i + 1, r, p, tol, hit);
-    VO_EXIT_IF(hit)
-  }
-  r = mulMM(r, readM(VO_TILT));
+// Frame j + 1 (link frames 1..6) from frame j (r, p): joint j's DH row.
+void linkFrame(int j, ArmState st, INOUT(M3) r, INOUT(vec3) p) {
+  int k = VO_DH + 9 * j;
+  P float ct = st.ct[j];
+  P float sn = st.st[j];
+  vec3 x = comb3(ct, r.c0, sn, r.c1);
+  vec3 y = sub3(scale3(ct, r.c1), scale3(sn, r.c0));
+  vec3 z = r.c2;
+  p = add3(p, comb3(DATA(k + 3), z, DATA(k + 2), x));
+  r.c0 = x;
+  r.c1 = comb3(DATA(k), y, DATA(k + 1), z);
+  r.c2 = sub3(scale3(DATA(k), z), scale3(DATA(k + 1), y));
+}
+
+// Frame 7 (instrument base I, at the flange) from frame 6: the tilt and the instrument's roll.
+M3 instrumentFrame(ArmState st, M3 r6) {
+  M3 r = mulMM(r6, readM(VO_TILT));
   P float cr = st.cr;
   P float sr = st.sr;
   vec3 ix = comb3(cr, r.c0, sr, r.c1);
   vec3 iy = sub3(scale3(cr, r.c1), scale3(sr, r.c0));
   r.c0 = ix;
   r.c1 = iy;
-  hit = framePartsCollide(7, r, p, tol, hit);
-  VO_EXIT_IF(hit)
+  return r;
+}
+
+// Frame 8 (wrist joint L) from frame 7 (r7, p): along the shaft, turned by the pitch; p becomes its origin.
+M3 wristFrame(ArmState st, M3 r7, INOUT(vec3) p) {
   P float cp = st.cp;
   P float sp = st.sp;
-  p = add3(p, scale3(DATA(VO_SHAFT), r.c2));
+  p = add3(p, scale3(DATA(VO_SHAFT), r7.c2));
   M3 w;
-  w.c0 = comb3(cp, r.c2, sp, r.c0);
-  w.c1 = sub3(scale3(cp, r.c0), scale3(sp, r.c2));
-  w.c2 = r.c1;
-  return framePartsCollide(8, w, p, tol, hit);
+  w.c0 = comb3(cp, r7.c2, sp, r7.c0);
+  w.c1 = sub3(scale3(cp, r7.c0), scale3(sp, r7.c2));
+  w.c2 = r7.c1;
+  return w;
+}
+
+// Frame f of the arm in state st (collision_model.cpp armFrames: 0 base, 1..6 links, 7 instrument base I,
+// 8 wrist joint L), by the same operations as armCollides (the same floats).
+void armFrame(int f, ArmState st, INOUT(M3) fr, INOUT(vec3) fp) {
+  M3 r = readM(VO_BASIS_FROM_CHAIN);
+  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
+  fr = r;
+  fp = p;
+  for (int j = 0; j < 6; ++j) {
+    linkFrame(j, st, r, p);
+    if (f == j + 1) {
+      fr = r;
+      fp = p;
+    }
+  }
+  r = instrumentFrame(st, r);
+  if (f == 7) fr = r;
+  if (f >= 7) fp = p;
+  M3 w = wristFrame(st, r, p);
+  if (f == 8) {
+    fr = w;
+    fp = p;
+  }
+}
+
+// Stage 2: the separating-axis tests of the candidates of every record (recs: the records with candidates),
+// one pair per pass, lowest record and entry first, until one overlaps. One loop for the whole arm: llvmpipe
+// runs a loop's body at least once, masked, even where no fragment of the SIMD group enters it, so a loop per
+// record cost a separating-axis pass per record (about 7 ms of the warm map); here a SIMD group without
+// candidates pays one pass and a group with some as many as its busiest fragment has candidates. Each pass
+// rebuilds its pair's frame and part box from the joints (the same operations, so the same floats as in
+// stage 1).
+bool candidatesOverlap(ArmState st, uint recs, float tol) {
+  bool hit = false;
+  while (recs != 0u && !hit) {
+    int i = findLSB(recs);
+    uint c = vo_cands[i];
+    int n = findLSB(c);
+    c = c & (c - 1u);
+    vo_cands[i] = c;
+    if (c == 0u) recs = recs & (recs - 1u);
+    int k = VO_LISTS + VO_PART_SIZE * i;
+    vec4 t4 = FETCH4(k + 16);
+    M3 r;
+    vec3 p;
+    armFrame(int(t4.z), st, r, p);
+    hit = boxesOverlap(partBox(k, r, p), readEntry(int(t4.x) + VO_ENTRY_SIZE * n), tol);
+  }
+  return hit;
+}
+
+// Whether the arm in state st collides with another arm or the fixed scene: the frames the boxes hang on are
+// built one after the other, the part records on each get their candidates (stage 1), then the candidates
+// their separating-axis tests (stage 2). Either order gives the same answer: whether any listed pair overlaps.
+bool armCollides(ArmState st) {
+  float tol = DATA(VO_TOL);
+  uint recs = 0u;
+  M3 r = readM(VO_BASIS_FROM_CHAIN);
+  vec3 p = readV(VO_BASIS_FROM_CHAIN + 9);
+  frameCandidates(0, r, p, tol, recs);
+  for (int j = 0; j < 6; ++j) {
+    linkFrame(j, st, r, p);
+    frameCandidates(j + 1, r, p, tol, recs);
+  }
+  r = instrumentFrame(st, r);
+  frameCandidates(7, r, p, tol, recs);
+  M3 w = wristFrame(st, r, p);
+  frameCandidates(8, w, p, tol, recs);
+  return candidatesOverlap(st, recs, tol);
 }
 
 vec3 samplePoint(int a, int b) {

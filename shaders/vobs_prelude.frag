@@ -14,8 +14,6 @@ layout(std140, binding = 0) uniform VobsData {
 // one float per fragment at a time; a texel fetch loads a fragment's four floats at once.
 layout(binding = 0) uniform samplerBuffer vo_tex;
 #define FETCH4(k) texelFetch(vo_tex, (k) >> 2)
-// No early returns in GLSL: the fragments of a SIMD group run every test anyway, and sample-dependent
-// control flow inside the list loops would make their indices non-uniform (per-lane gathers).
-#define VO_EXIT_IF(hit)
+// No early return in the separating-axis test: the fragments of a SIMD group run every axis anyway.
 #define VO_SEPARATES(c) \
   if (c) apart = true;

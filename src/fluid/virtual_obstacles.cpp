@@ -21,6 +21,7 @@ constexpr int kOrigin = 0, kDu = 3, kDv = 6, kTipR = 9, kPort = 18, kShaft = 21,
               kTilt = 42, kRobotFromBasis = 51, kBasisFromChain = 63, kDh = 75, kIk = 129, kBranch = 144, kTol = 147,
               kCounts = 148, kFrameParts = 151, kLists = 164, kPartSize = 20, kObstacleSize = 17, kEntrySize = 20;
 constexpr int kMaxEntriesPerRecord = 32;    // the kernel's candidate mask (one uint per part record)
+constexpr int kMaxRecords = 32;             // VO_MAX_RECORDS: one bit per record in stage 2
 constexpr double kTouchToleranceMm = 1e-3;  // SAT slack of the binary32 kernel
 
 class Writer {
@@ -268,6 +269,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     }
     if (records.back().boxes.empty()) records.pop_back();  // a part with no pair needs no record
   }
+  if (static_cast<int>(records.size()) > kMaxRecords)
+    throw std::invalid_argument("virtual-obstacle problem: " + std::to_string(records.size()) +
+                                " part records (more than " + std::to_string(kMaxRecords) + " pairs per part)");
   for (int f = 0; f <= collision::kArmFrames; ++f) {
     int first = 0;
     while (first < static_cast<int>(records.size()) && sorted[records[static_cast<std::size_t>(first)].part].frame < f)
@@ -278,9 +282,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   w.at(kCounts + 1, static_cast<double>(pairs_));
   w.at(kCounts + 2, static_cast<double>(scene.obstacles.size()));
   // The entry lists follow the obstacles (the last block of the buffer), at a multiple of 4 (FETCH4).
-  int entry_list =
-      (kLists + kPartSize * static_cast<int>(records.size()) + kObstacleSize * static_cast<int>(scene.obstacles.size()) + 3) /
-      4 * 4;
+  int entry_list = (kLists + kPartSize * static_cast<int>(records.size()) +
+                    kObstacleSize * static_cast<int>(scene.obstacles.size()) + 3) /
+                   4 * 4;
   const int entries_begin = entry_list;
   data_.resize(kLists, 0.0f);
   for (const Record& r : records) {

@@ -368,8 +368,7 @@ vi Lanes::testCandidates(const PartLanes& mine, int k, vi cand, vi hit) const {
     while (c != 0u && !lane_hit) {
       const int n = std::countr_zero(c);
       c = c & (c - 1u);
-      lane_hit =
-          scalar.boxesOverlap(b, scalar.readEntry(entries + VO_ENTRY_SIZE * n), tol);
+      lane_hit = scalar.boxesOverlap(b, scalar.readEntry(entries + VO_ENTRY_SIZE * n), tol);
     }
     if (lane_hit) hit[l] = -1;
   }

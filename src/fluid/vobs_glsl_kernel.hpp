@@ -22,6 +22,7 @@ struct vec4 {  // NOLINT(readability-identifier-naming): GLSL's name (only FETCH
 struct Kernel {
   using uint = std::uint32_t;  // NOLINT(readability-identifier-naming): GLSL's name
   const float* data_;
+  explicit Kernel(const float* data) : data_(data) {}  // the kernel's own members (vo_cands) need no value
   static float sqrt(float v) { return std::sqrt(v); }
   static float floor(float v) { return std::floor(v); }
   static int findLSB(uint v) { return std::countr_zero(v); }  // v != 0 (GLSL gives -1 for 0)
@@ -29,9 +30,8 @@ struct Kernel {
 #define P
 #define INOUT(T) T&
 #define DATA(k) data_[k]
-#define FETCH4(k) vec4{data_[k], data_[(k) + 1], data_[(k) + 2], data_[(k) + 3]}
-#define VO_EXIT_IF(hit) \
-  if (hit) return true;
+#define FETCH4(k) \
+  vec4 { data_[k], data_[(k) + 1], data_[(k) + 2], data_[(k) + 3] }
 #define VO_SEPARATES(c) \
   if (c) return false;
 #include "../../shaders/vobs_kernel.glsl"
@@ -39,7 +39,6 @@ struct Kernel {
 #undef INOUT
 #undef DATA
 #undef FETCH4
-#undef VO_EXIT_IF
 #undef VO_SEPARATES
 };
 
