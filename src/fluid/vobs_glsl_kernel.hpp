@@ -15,9 +15,14 @@ struct vec3 {  // NOLINT(readability-identifier-naming): GLSL's name
   vec3(float a, float b, float c) : x(a), y(b), z(c) {}
 };
 
+struct vec4 {  // NOLINT(readability-identifier-naming): GLSL's name (only FETCH4 makes one)
+  float x = 0.0f, y = 0.0f, z = 0.0f, w = 0.0f;
+};
+
 struct Kernel {
   using uint = std::uint32_t;  // NOLINT(readability-identifier-naming): GLSL's name
   const float* data_;
+  explicit Kernel(const float* data) : data_(data) {}  // the kernel's own members (vo_cands) need no value
   static float sqrt(float v) { return std::sqrt(v); }
   static float floor(float v) { return std::floor(v); }
   static int findLSB(uint v) { return std::countr_zero(v); }  // v != 0 (GLSL gives -1 for 0)
@@ -25,15 +30,15 @@ struct Kernel {
 #define P
 #define INOUT(T) T&
 #define DATA(k) data_[k]
-#define VO_EXIT_IF(hit) \
-  if (hit) return true;
+#define FETCH4(k) \
+  vec4 { data_[k], data_[(k) + 1], data_[(k) + 2], data_[(k) + 3] }
 #define VO_SEPARATES(c) \
   if (c) return false;
 #include "../../shaders/vobs_kernel.glsl"
 #undef P
 #undef INOUT
 #undef DATA
-#undef VO_EXIT_IF
+#undef FETCH4
 #undef VO_SEPARATES
 };
 
