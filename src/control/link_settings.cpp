@@ -141,6 +141,30 @@ PedalLinkSettings parsePedals(const JsonReader& j) {
   return p;
 }
 
+std::string videoDevice(const JsonReader& j, const std::string& key) {
+  const std::string device = j.string(key);
+  if (device.empty() || device.front() != '/')
+    j.child(key).fail("a V4L2 device path (/dev/videoN), not '" + device + "'");
+  return device;
+}
+
+EndoscopeVideoSettings parseEndoscopeVideo(const JsonReader& j) {
+  onlyKeys(j, {"left", "right", "width", "height", "lost_after_ms"});
+  EndoscopeVideoSettings v;
+  if (!j.has("left")) j.fail("'left' names the left (or only) optic's V4L2 device");
+  v.left = videoDevice(j, "left");
+  if (j.has("right")) v.right = videoDevice(j, "right");
+  if (v.right == v.left) j.child("right").fail("the right optic's device is the left one's ('" + v.left + "')");
+  for (const auto& [key, value] : {std::pair{"width", &v.width}, std::pair{"height", &v.height}}) {
+    *value = j.integer(key, *value);
+    if (*value < 16 || *value > 8192) j.child(key).fail("a size in pixels 16 .. 8192, not " + std::to_string(*value));
+  }
+  const int lost = j.integer("lost_after_ms", static_cast<int>(v.lost_after.count()));
+  if (lost < 20 || lost > 60000) j.child("lost_after_ms").fail("20 .. 60000 ms, not " + std::to_string(lost));
+  v.lost_after = std::chrono::milliseconds(lost);
+  return v;
+}
+
 SimulatorSettings parseSimulators(const JsonReader& j) {
   onlyKeys(j, {"robots", "amplifier", "force_profile", "instruments"});
   SimulatorSettings s;
@@ -162,6 +186,16 @@ SimulatorSettings parseSimulators(const JsonReader& j) {
 
 }  // namespace
 
+hal::V4l2CameraConfig EndoscopeVideoSettings::camera(bool right_optic) const {
+  hal::V4l2CameraConfig c;
+  c.device = right_optic ? right : left;
+  c.key = std::string("links.endoscope_video.") + (right_optic ? "right" : "left");
+  c.width = width;
+  c.height = height;
+  c.lost_after = lost_after;
+  return c;
+}
+
 const RobotLinkSettings& LinkSettings::robot(int track) const {
   for (const auto& r : robots)
     if (r.track == track) return r;
@@ -179,6 +213,7 @@ void LinkSettings::simulateAll() {
   simulators.robots = simulators.amplifier = true;
   for (auto& p : phantoms) p.simulated = true;
   pedals.simulated = true;
+  endoscope_video = {};
 }
 
 namespace {
@@ -219,13 +254,14 @@ void parseRobots(const JsonReader& j, const SetUp& setup, bool simulated, std::v
 
 LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
   onlyKeys(j, {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force",
-               "simulators", "phantoms", "pedals"});
+               "simulators", "phantoms", "pedals", "endoscope_video"});
   LinkSettings s;
   if (j.has("simulators")) s.simulators = parseSimulators(j.child("simulators"));
   parseRobots(j, setup, s.simulators.robots, s.robots);
   if (j.has("phantoms")) s.phantoms = parsePhantoms(j.child("phantoms"));
   if (j.has("pedals")) s.pedals = parsePedals(j.child("pedals"));
   if (!j.has("pedals")) s.pedals.keys = hal::defaultPedalKeys();
+  if (j.has("endoscope_video")) s.endoscope_video = parseEndoscopeVideo(j.child("endoscope_video"));
   if (j.has("robot_thread_period_ms"))
     s.robot_thread_period = fromMs(j.numberIn("robot_thread_period_ms", 3.0, 0.1, 1000.0));
   s.phantom_period = fromMs(1e3 / j.numberIn("phantom_rate_hz", 1000.0, 1.0, 10000.0));

@@ -8,6 +8,7 @@ set(ARAMIS_GUI_SOURCES
   background_task.cpp
   command_line.cpp
   device_widgets.cpp
+  endoscope_video.cpp
   endoscope_view.cpp
   main_window.cpp
   master_pad.cpp

@@ -21,8 +21,12 @@
 #include <QScreen>
 #include <QVBoxLayout>
 #include <QWindow>
+#include <array>
+#include <cstdint>
+#include <utility>
 
 #include "aramis/view/coin_conversions.hpp"
+#include "endoscope_video.hpp"
 #include "overlay_painter.hpp"
 
 namespace aramis::gui {
@@ -100,20 +104,52 @@ void markRightEyeStencil(bool rows, const QSize& size, const QPoint& on_screen) 
   glPopAttrib();
 }
 
-void drawTexturedQuad(GLuint texture) {
+// The texture's columns u0 .. u1 over the unit square.
+void drawTexturedQuad(GLuint texture, float u0 = 0.0f, float u1 = 1.0f) {
   glBindTexture(GL_TEXTURE_2D, texture);
   glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, GL_REPLACE);
   glBegin(GL_QUADS);  // the image's first row (top) is the texture's row 0
-  glTexCoord2f(0.0f, 1.0f);
+  glTexCoord2f(u0, 1.0f);
   glVertex2f(0.0f, 0.0f);
-  glTexCoord2f(1.0f, 1.0f);
+  glTexCoord2f(u1, 1.0f);
   glVertex2f(1.0f, 0.0f);
-  glTexCoord2f(1.0f, 0.0f);
+  glTexCoord2f(u1, 0.0f);
   glVertex2f(1.0f, 1.0f);
-  glTexCoord2f(0.0f, 0.0f);
+  glTexCoord2f(u0, 0.0f);
   glVertex2f(0.0f, 1.0f);
   glEnd();
   glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+// `texture` over `viewport` (GL pixels). An overlay is blended (premultiplied alpha) over every pixel, stencil
+// off; an eye's video image is opaque and keeps the mode's stencil test, colour mask and draw buffer.
+void drawScreenQuad(GLuint texture, const QRect& viewport, bool overlay, float u0 = 0.0f, float u1 = 1.0f) {
+  glPushAttrib(GL_ALL_ATTRIB_BITS);
+  glViewport(viewport.x(), viewport.y(), viewport.width(), viewport.height());
+  glMatrixMode(GL_PROJECTION);
+  glPushMatrix();
+  glLoadIdentity();
+  glOrtho(0.0, 1.0, 0.0, 1.0, -1.0, 1.0);
+  glMatrixMode(GL_MODELVIEW);
+  glPushMatrix();
+  glLoadIdentity();
+  glDisable(GL_DEPTH_TEST);
+  glDisable(GL_LIGHTING);
+  glDisable(GL_CULL_FACE);
+  if (overlay) {
+    glDisable(GL_STENCIL_TEST);
+    glEnable(GL_BLEND);
+    glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
+  } else {
+    glDisable(GL_BLEND);
+  }
+  glEnable(GL_TEXTURE_2D);
+  drawTexturedQuad(texture, u0, u1);
+  glMatrixMode(GL_PROJECTION);
+  glPopMatrix();
+  glMatrixMode(GL_MODELVIEW);
+  glPopMatrix();
+  glPopAttrib();
 }
 
 }  // namespace
@@ -174,6 +210,8 @@ struct EndoscopeScene {
   std::unique_ptr<SoGLRenderAction> action;
   GLuint overlay_texture = 0;
   QSize overlay_size;
+  std::array<GLuint, 2> video_textures{};         // left, right eye
+  std::array<std::uint64_t, 2> video_uploaded{};  // EndoscopeVideo::frameCount of each texture's image
 };
 
 class EndoscopeCanvas : public QGLWidget {
@@ -231,6 +269,9 @@ void EndoscopeView::releaseCanvas() {
   canvas_->makeCurrent();
   if (scene_->overlay_texture != 0) glDeleteTextures(1, &scene_->overlay_texture);
   scene_->overlay_texture = 0;
+  for (GLuint& t : scene_->video_textures)
+    if (t != 0) glDeleteTextures(1, &t);
+  scene_->video_textures = {};
   SoContextHandler::destructingContext(scene_->action->getCacheContext());
   canvas_->doneCurrent();
 }
@@ -325,6 +366,25 @@ void EndoscopeView::setBaselineMm(double baseline_mm) {
   refresh();
 }
 
+void EndoscopeView::setVideo(std::unique_ptr<EndoscopeVideo> video) {
+  video_ = std::move(video);
+  video_live_ = false;
+  video_notice_.clear();
+  pollVideo();
+  overlay_dirty_ = true;
+  if (canvas_ != nullptr) canvas_->update();
+}
+
+void EndoscopeView::pollVideo() {
+  if (!video_) return;
+  video_->poll();
+  video_live_ = video_->live();
+  const QString notice = QString::fromStdString(video_->notice());
+  if (notice == video_notice_) return;
+  video_notice_ = notice;
+  overlay_dirty_ = true;
+}
+
 void EndoscopeView::setOverlay(const ConsoleOverlay& overlay) {
   overlay_ = overlay;
   overlay_dirty_ = true;
@@ -335,6 +395,7 @@ void EndoscopeView::refresh() {
   if (!arm_) return;
   const TrackState s = model_.track(camera_track_);
   camera_.emplace(arm_->tipPose(kin::ArmJoints{s.measured, armInstrumentJoints(s.instrument)}), fov_deg_, baseline_mm_);
+  pollVideo();
   if (canvas_ != nullptr && isVisible()) canvas_->update();
 }
 
@@ -354,6 +415,41 @@ void EndoscopeView::placeCamera(kin::Eye eye, double aspect) {
   scene_->light->direction = view::toSbVec3f(pose.linear().col(0));
 }
 
+void EndoscopeView::drawEye(kin::Eye eye, const QRect& viewport) {
+  if (video_live_)
+    drawVideoEye(eye == kin::Eye::Right, viewport);
+  else
+    renderEye(eye, viewport);
+}
+
+unsigned int EndoscopeView::videoTexture(bool right) {
+  const auto i = static_cast<std::size_t>(right ? 1 : 0);
+  GLuint& texture = scene_->video_textures[i];
+  const std::uint64_t frames = video_->frameCount(right);
+  if (texture != 0 && scene_->video_uploaded[i] == frames) return texture;
+  QImage image = video_->image(right);
+  if (image.format() != QImage::Format_RGB888) image = image.convertToFormat(QImage::Format_RGB888);
+  if (texture == 0) glGenTextures(1, &texture);
+  glBindTexture(GL_TEXTURE_2D, texture);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, GL_CLAMP_TO_EDGE);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, GL_CLAMP_TO_EDGE);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 4);  // QImage rows are padded to 4 bytes
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_RGB8, image.width(), image.height(), 0, GL_RGB, GL_UNSIGNED_BYTE,
+               image.constBits());
+  glBindTexture(GL_TEXTURE_2D, 0);
+  scene_->video_uploaded[i] = frames;
+  return texture;
+}
+
+// The optic's image at the eye's height (fitToEyeHeight: the rendering's field), colour mask, draw buffer and
+// stencil test as the mode set them (anaglyph, quad-buffer, interleaved).
+void EndoscopeView::drawVideoEye(bool right, const QRect& viewport) {
+  const EyeImageFit fit = fitToEyeHeight(video_->image(right).size(), viewport);
+  drawScreenQuad(videoTexture(right), fit.rect, false, static_cast<float>(fit.u0), static_cast<float>(fit.u1));
+}
+
 void EndoscopeView::renderEye(kin::Eye eye, const QRect& viewport) {
   placeCamera(eye, static_cast<double>(viewport.width()) / std::max(1, viewport.height()));
   const QSize s = canvas_->size() * canvas_->devicePixelRatio();
@@ -370,19 +466,19 @@ void EndoscopeView::renderStereo() {
   switch (mode_) {
     case EndoscopeMode::Anaglyph:
       glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
-      renderEye(kin::Eye::Left, full);
+      drawEye(kin::Eye::Left, full);
       glClear(GL_DEPTH_BUFFER_BIT);
       glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
-      renderEye(kin::Eye::Right, full);
+      drawEye(kin::Eye::Right, full);
       glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
       break;
     case EndoscopeMode::QuadBuffer:
       glDrawBuffer(GL_BACK_LEFT);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      renderEye(kin::Eye::Left, full);
+      drawEye(kin::Eye::Left, full);
       glDrawBuffer(GL_BACK_RIGHT);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      renderEye(kin::Eye::Right, full);
+      drawEye(kin::Eye::Right, full);
       glDrawBuffer(GL_BACK);  // the overlay into both
       break;
     default: {  // interleaved rows or columns
@@ -390,9 +486,9 @@ void EndoscopeView::renderStereo() {
       glEnable(GL_STENCIL_TEST);
       glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
       glStencilFunc(GL_EQUAL, 0, 1);
-      renderEye(kin::Eye::Left, full);
+      drawEye(kin::Eye::Left, full);
       glStencilFunc(GL_EQUAL, 1, 1);
-      renderEye(kin::Eye::Right, full);
+      drawEye(kin::Eye::Right, full);
       glDisable(GL_STENCIL_TEST);
     }
   }
@@ -408,13 +504,13 @@ void EndoscopeView::paintFrame() {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   if (mode_ == EndoscopeMode::Mono) {
-    renderEye(kin::Eye::Centre, full);
+    drawEye(kin::Eye::Centre, full);
     drawOverlay(full);
   } else if (mode_ == EndoscopeMode::SideBySide) {
     const QRect left(0, 0, s.width() / 2, s.height());
     const QRect right(s.width() / 2, 0, s.width() - s.width() / 2, s.height());
-    renderEye(kin::Eye::Left, left);
-    renderEye(kin::Eye::Right, right);
+    drawEye(kin::Eye::Left, left);
+    drawEye(kin::Eye::Right, right);
     drawOverlay(left);
     drawOverlay(right);
   } else {
@@ -426,10 +522,10 @@ void EndoscopeView::paintFrame() {
 // The overlay, painted by QPainter into an image of the eye's size (again only when it or the size changed),
 // drawn as one blended texture over the eye's viewport.
 void EndoscopeView::drawOverlay(const QRect& viewport) {
-  if (overlayEmpty(overlay_)) return;
+  if (overlayEmpty(overlay_) && video_notice_.isEmpty()) return;
   const QSize eye = eyeSize();
   if (overlay_dirty_ || scene_->overlay_size != eye || scene_->overlay_texture == 0) {
-    const QImage image = overlayImage(overlay_, eye);
+    const QImage image = overlayImage(overlay_, eye, video_notice_);
     if (scene_->overlay_texture == 0) glGenTextures(1, &scene_->overlay_texture);
     glBindTexture(GL_TEXTURE_2D, scene_->overlay_texture);
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_NEAREST);
@@ -441,28 +537,7 @@ void EndoscopeView::drawOverlay(const QRect& viewport) {
     scene_->overlay_size = eye;
     overlay_dirty_ = false;
   }
-  glPushAttrib(GL_ALL_ATTRIB_BITS);
-  glViewport(viewport.x(), viewport.y(), viewport.width(), viewport.height());
-  glMatrixMode(GL_PROJECTION);
-  glPushMatrix();
-  glLoadIdentity();
-  glOrtho(0.0, 1.0, 0.0, 1.0, -1.0, 1.0);
-  glMatrixMode(GL_MODELVIEW);
-  glPushMatrix();
-  glLoadIdentity();
-  glDisable(GL_DEPTH_TEST);
-  glDisable(GL_LIGHTING);
-  glDisable(GL_CULL_FACE);
-  glDisable(GL_STENCIL_TEST);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_ONE, GL_ONE_MINUS_SRC_ALPHA);  // premultiplied alpha
-  glEnable(GL_TEXTURE_2D);
-  drawTexturedQuad(scene_->overlay_texture);
-  glMatrixMode(GL_PROJECTION);
-  glPopMatrix();
-  glMatrixMode(GL_MODELVIEW);
-  glPopMatrix();
-  glPopAttrib();
+  drawScreenQuad(scene_->overlay_texture, viewport, true);
 }
 
 QImage EndoscopeView::grabFrame() {

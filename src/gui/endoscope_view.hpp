@@ -9,6 +9,11 @@
 // HMDs); quad-buffer (needs a stereo GL visual); interleaved rows / columns (stencil; needs a stencil buffer).
 // setMode() returns false where the GL context cannot do a mode, and the view stays as it was. Stereo modes
 // need a stereo endoscope (its instrument's `stereo_baseline`).
+//
+// Where the set-up names a real endoscope's video (links.endoscope_video, setVideo()), each eye shows its optic's
+// camera image instead of the rendering (mono: the left optic), in every mode, with the same overlays; while the
+// video is not live (lost, not yet delivering, not opened) the eyes show the rendering and the view says, over
+// each eye, that this is the simulation and why (videoNotice()).
 #include <map>
 #include <memory>
 #include <optional>
@@ -17,6 +22,7 @@
 
 #include <QImage>
 #include <QSize>
+#include <QString>
 #include <QWidget>
 
 #include "aramis/kinematics/arm_kinematics.hpp"
@@ -35,6 +41,7 @@ enum class EndoscopeMode { Mono, Anaglyph, SideBySide, QuadBuffer, InterleavedRo
 const char* toString(EndoscopeMode mode);
 
 class EndoscopeCanvas;
+class EndoscopeVideo;
 struct EndoscopeScene;
 
 class EndoscopeView : public QWidget {
@@ -61,6 +68,14 @@ class EndoscopeView : public QWidget {
   void setBaselineMm(double baseline_mm);
   double baselineMm() const { return baseline_mm_; }
 
+  // The real endoscope's video (EndoscopeVideo::openForSetUp); null: the rendering only. Polled by refresh().
+  void setVideo(std::unique_ptr<EndoscopeVideo> video);
+  const EndoscopeVideo* video() const { return video_.get(); }
+  // The eyes show the video (as of the last refresh()).
+  bool showsVideo() const { return video_live_; }
+  // What the view says over the simulation while the video is set but not live; "" otherwise.
+  const QString& videoNotice() const { return video_notice_; }
+
   void setOverlay(const ConsoleOverlay& overlay);
   const ConsoleOverlay& overlay() const { return overlay_; }
   bool estopBannerShown() const { return hasCamera() && overlay_.estop; }
@@ -86,8 +101,12 @@ class EndoscopeView : public QWidget {
   friend class EndoscopeCanvas;
   void buildActions();
   void placeCamera(kin::Eye eye, double aspect);
-  void paintFrame();  // GL context current
+  void paintFrame();                                  // GL context current
+  void drawEye(kin::Eye eye, const QRect& viewport);  // the video's image while it is live, else the rendering
   void renderEye(kin::Eye eye, const QRect& viewport);
+  void drawVideoEye(bool right, const QRect& viewport);
+  unsigned int videoTexture(bool right);  // the eye's image as a texture, uploaded again when a frame came
+  void pollVideo();
   void renderStereo();
   void drawOverlay(const QRect& viewport);
   int glQuery(unsigned int what);
@@ -105,6 +124,9 @@ class EndoscopeView : public QWidget {
   QLabel* no_camera_ = nullptr;
   EndoscopeMode mode_ = EndoscopeMode::Mono;
   ConsoleOverlay overlay_;
+  std::unique_ptr<EndoscopeVideo> video_;
+  bool video_live_ = false;
+  QString video_notice_;
   bool overlay_dirty_ = true;
   QAction* full_screen_action_ = nullptr;
   std::map<EndoscopeMode, QAction*> mode_actions_;

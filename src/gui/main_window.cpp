@@ -24,6 +24,7 @@
 #include "aramis/control/control_unit.hpp"
 #include "aramis/view/so_setup_view.hpp"
 #include "device_widgets.hpp"
+#include "endoscope_video.hpp"
 #include "endoscope_view.hpp"
 #include "robot_widget.hpp"
 #include "scene_browser.hpp"
@@ -405,6 +406,7 @@ EndoscopeView* MainWindow::openEndoscopeView() {
   if (endoscope_ == nullptr) {
     endoscope_ = new EndoscopeView(stage_, *model_, this);
     endoscope_->setOverlay(console_overlay_);
+    endoscope_->setVideo(EndoscopeVideo::openForSetUp(model_->setup()));  // where links.endoscope_video names it
   }
   endoscope_->show();
   endoscope_->raise();

@@ -106,12 +106,34 @@ void paintOverlay(QPainter& painter, const ConsoleOverlay& overlay, const QSize&
   painter.restore();
 }
 
-QImage overlayImage(const ConsoleOverlay& overlay, const QSize& eye) {
+QImage overlayImage(const ConsoleOverlay& overlay, const QSize& eye, const QString& notice) {
   QImage image(eye, QImage::Format_ARGB32_Premultiplied);
   image.fill(Qt::transparent);
   QPainter painter(&image);
   paintOverlay(painter, overlay, eye);
+  if (!notice.isEmpty()) paintVideoNotice(painter, notice, eye);
   return image;
+}
+
+QColor videoNoticeColor() { return QColor(255, 190, 0); }
+
+QRect videoNoticeRect(const QString& notice, const QSize& eye) {
+  const int m = margin(eye);
+  const QFontMetrics fm(overlayFont(eye, true));
+  const QRect text =
+      fm.boundingRect(QRect(0, 0, eye.width() - 4 * m, eye.height()), Qt::AlignHCenter | Qt::TextWordWrap, notice);
+  const int w = std::min(eye.width() - 2 * m, text.width() + 2 * m), h = text.height() + m;
+  return {(eye.width() - w) / 2, eye.height() * 2 / 3 - h / 2, w, h};
+}
+
+void paintVideoNotice(QPainter& painter, const QString& notice, const QSize& eye) {
+  const QRect plate = videoNoticeRect(notice, eye);
+  painter.save();
+  painter.fillRect(plate, QColor(0, 0, 0, 190));
+  painter.setFont(overlayFont(eye, true));
+  painter.setPen(videoNoticeColor());
+  painter.drawText(plate.adjusted(margin(eye), 0, -margin(eye), 0), Qt::AlignCenter | Qt::TextWordWrap, notice);
+  painter.restore();
 }
 
 }  // namespace aramis::gui

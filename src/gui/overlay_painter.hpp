@@ -7,6 +7,7 @@
 #include <QImage>
 #include <QRect>
 #include <QSize>
+#include <QString>
 #include <vector>
 
 #include "console_overlay.hpp"
@@ -24,7 +25,14 @@ OverlayLayout layoutOverlay(const ConsoleOverlay& overlay, const QSize& eye);
 QColor cueColor(AlignmentCue cue);
 QColor estopColor();
 void paintOverlay(QPainter& painter, const ConsoleOverlay& overlay, const QSize& eye);
-// The overlay on a transparent image of the eye's size (premultiplied ARGB).
-QImage overlayImage(const ConsoleOverlay& overlay, const QSize& eye);
+// The overlay on a transparent image of the eye's size (premultiplied ARGB), with the video notice where one is
+// given (`notice` empty: none).
+QImage overlayImage(const ConsoleOverlay& overlay, const QSize& eye, const QString& notice = {});
+
+// The endoscope video's notice while the view falls back to the simulation (EndoscopeVideo::notice): amber text
+// on a dark plate across the eye, centred, two thirds down (clear of the banner, forces and master lines).
+QRect videoNoticeRect(const QString& notice, const QSize& eye);
+QColor videoNoticeColor();
+void paintVideoNotice(QPainter& painter, const QString& notice, const QSize& eye);
 
 }  // namespace aramis::gui

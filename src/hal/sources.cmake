@@ -16,6 +16,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/hand_stylus.cpp
   ${CMAKE_CURRENT_LIST_DIR}/space_navigator.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evdev_pedals.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/v4l2_camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_instrument.cpp
   ${CMAKE_CURRENT_LIST_DIR}/mxt_packet.cpp
   ${CMAKE_CURRENT_LIST_DIR}/r3_protocol.cpp

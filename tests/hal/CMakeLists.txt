@@ -13,6 +13,7 @@ add_executable(aramis_hal_tests
   launcher_test.cpp
   room_cli_test.cpp
   evdev_pedals_test.cpp
+  v4l2_camera_test.cpp
   hand_stylus_test.cpp
   space_navigator_test.cpp
   cli_robot_test.cpp)

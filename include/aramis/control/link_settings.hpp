@@ -13,6 +13,7 @@
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/hal/kuka_kr6.hpp"
+#include "aramis/hal/v4l2_camera.hpp"
 #include "aramis/model/json_reader.hpp"
 #include "aramis/model/setup.hpp"
 
@@ -48,6 +49,21 @@ struct PedalLinkSettings {
   std::vector<std::pair<std::string, int>> keys;  // pedal name -> input event key code
 };
 
+// A real endoscope's video (docs/protocols/v4l2.md): the V4L2 capture node of each optic, shown by the endoscope
+// view instead of the rendered scene (docs/gui.md "The endoscope view"). No left node: no video, the view renders.
+struct EndoscopeVideoSettings {
+  std::string left;   // e.g. /dev/video0; "" without video
+  std::string right;  // "" for a mono endoscope
+  int width = 1280;   // the size asked of each camera
+  int height = 720;
+  std::chrono::milliseconds lost_after{500};  // a camera without a frame for this long is lost
+
+  bool enabled() const { return !left.empty(); }
+  bool stereo() const { return !right.empty(); }
+  // The camera of the left or right optic, named by its key ("links.endoscope_video.left").
+  hal::V4l2CameraConfig camera(bool right_optic) const;
+};
+
 struct ForceLinkSettings {
   bool measure = true;                     // start force acquisition with the unit
   std::string receive_host = "127.0.0.1";  // where the control computer receives the datagrams (formats.md 3.9)
@@ -74,11 +90,12 @@ struct LinkSettings {
   SimulatorSettings simulators;
   std::vector<PhantomLinkSettings> phantoms;  // empty: the application's own choice (the GUI's console file)
   PedalLinkSettings pedals;
+  EndoscopeVideoSettings endoscope_video;
 
   const RobotLinkSettings& robot(int track) const;  // throws ConfigError for a track without settings
   // The unit's loop options from these settings (rates and periods); the rest as `base`.
   ControlUnitOptions unitOptions(ControlUnitOptions base = {}) const;
-  // Every device by its simulator, whatever the file says (aramis-cli's `sim` choices).
+  // Every device by its simulator, whatever the file says (aramis-cli's `sim` choices; no endoscope video).
   void simulateAll();
 
   // The set-up's "links" object; every key optional, unknown keys refused (ConfigError naming file and key).
