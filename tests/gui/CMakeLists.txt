@@ -86,8 +86,9 @@ gtest_discover_tests(aramis_gui_scene_objects_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
 
 # The endoscope's view (src/gui/endoscope_view.hpp) in a real main window: instruments where the camera model puts
-# their tips, stereo disparity, the console overlay, modes, full screen. Screenshots gui_endoscope_*.png.
-add_executable(aramis_gui_endoscope_tests endoscope_view_test.cpp)
+# their tips, stereo disparity, the console overlay, modes, full screen; a real endoscope's video from synthetic optics
+# (endoscope_video_test.cpp). Screenshots gui_endoscope_*.png.
+add_executable(aramis_gui_endoscope_tests endoscope_view_test.cpp endoscope_video_test.cpp)
 target_link_libraries(aramis_gui_endoscope_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
 target_compile_definitions(aramis_gui_endoscope_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
 aramis_warnings(aramis_gui_endoscope_tests)
