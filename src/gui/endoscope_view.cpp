@@ -36,6 +36,7 @@ namespace {
 constexpr float kNearMm = 1.0f;
 constexpr float kFarMm = 5000.0f;
 constexpr float kEndoLightIntensity = 1.0f;  // the endoscope brings its own light along its view axis
+constexpr std::uint64_t kNeverUploaded = ~std::uint64_t{0};
 
 constexpr std::pair<EndoscopeMode, const char*> kEndoscopeModeNames[] = {
     {EndoscopeMode::Mono, "mono"},
@@ -368,6 +369,7 @@ void EndoscopeView::setBaselineMm(double baseline_mm) {
 
 void EndoscopeView::setVideo(std::unique_ptr<EndoscopeVideo> video) {
   video_ = std::move(video);
+  if (scene_) scene_->video_uploaded.fill(kNeverUploaded);  // another video: its frame counts start again
   video_live_ = false;
   video_notice_.clear();
   pollVideo();

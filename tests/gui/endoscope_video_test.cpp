@@ -19,8 +19,8 @@
 #include "endoscope_video.hpp"
 #include "endoscope_view.hpp"
 #include "main_window.hpp"
-#include "room_setup_model.hpp"
 #include "overlay_painter.hpp"
+#include "room_setup_model.hpp"
 
 namespace aramis::gui {
 namespace {
