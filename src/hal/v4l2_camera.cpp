@@ -27,23 +27,38 @@ constexpr std::array<std::pair<PixelFormat, std::uint32_t>, 4> kCameraFormats{{
 std::uint8_t clampToByte(int v) { return static_cast<std::uint8_t>(std::clamp(v, 0, 255)); }
 
 // BT.601 limited range in 8.8 fixed point: 298 = 1.164 * 256, 409 = 1.596 * 256, 100 = 0.391 * 256,
-// 208 = 0.813 * 256, 516 = 2.018 * 256; +128 rounds.
-void yuvToRgbPixel(int y, int u, int v, std::uint8_t* rgb) {
-  const int c = 298 * (y - 16) + 128, d = u - 128, e = v - 128;
-  rgb[0] = clampToByte((c + 409 * e) >> 8);
-  rgb[1] = clampToByte((c - 100 * d - 208 * e) >> 8);
-  rgb[2] = clampToByte((c + 516 * d) >> 8);
+// 208 = 0.813 * 256, 516 = 2.018 * 256; +128 rounds. The chroma terms are shared by a YUYV pair.
+struct ChromaTerms {
+  int r, g, b;
+};
+
+ChromaTerms chromaTerms(int u, int v) {
+  const int d = u - 128, e = v - 128;
+  return {409 * e, -100 * d - 208 * e, 516 * d};
+}
+
+void lumaToRgb(int y, const ChromaTerms& t, std::uint8_t* rgb) {
+  const int c = 298 * (y - 16) + 128;
+  rgb[0] = clampToByte((c + t.r) >> 8);
+  rgb[1] = clampToByte((c + t.g) >> 8);
+  rgb[2] = clampToByte((c + t.b) >> 8);
+}
+
+// Y0 U Y1 V: two pixels share U and V; an odd width's last pixel takes the first luma of its pair.
+void convertYuyvRow(const std::uint8_t* s, std::size_t width, std::uint8_t* d) {
+  std::size_t x = 0;
+  for (; x + 1 < width; x += 2, s += 4, d += 6) {
+    const ChromaTerms t = chromaTerms(s[1], s[3]);
+    lumaToRgb(s[0], t, d);
+    lumaToRgb(s[2], t, d + 3);
+  }
+  if (x < width) lumaToRgb(s[0], chromaTerms(s[1], s[3]), d);
 }
 
 void convertCameraRow(PixelFormat format, const std::uint8_t* s, int width, std::uint8_t* d) {
   const auto w = static_cast<std::size_t>(width);
   switch (format) {
-    case PixelFormat::Yuyv:  // Y0 U Y1 V: two pixels share U and V
-      for (std::size_t x = 0; x < w; ++x) {
-        const std::uint8_t* pair = s + 4 * (x / 2);
-        yuvToRgbPixel(pair[2 * (x % 2)], pair[1], pair[3], d + 3 * x);
-      }
-      return;
+    case PixelFormat::Yuyv: convertYuyvRow(s, w, d); return;
     case PixelFormat::Rgb24: std::copy(s, s + 3 * w, d); return;
     case PixelFormat::Bgr24:
       for (std::size_t x = 0; x < w; ++x) {
