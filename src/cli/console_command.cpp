@@ -14,6 +14,7 @@
 #include "aramis/hal/simulated_pedals.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "cli.hpp"
+#include "skill_support.hpp"
 
 namespace aramis::cli {
 
@@ -38,6 +39,21 @@ void pressWhenReady(control::LiveConsole& live, hal::MemoryFootPedals& pedals, b
   }
 }
 
+// --db: the program's skill on the skill pedal, with the store's knowledge of its task (docs/teleop.md "The knot on
+// a foot switch"); its status lines go to stderr.
+std::optional<control::SkillBinding> skillBinding(const Args& args, const teleop::Program& program,
+                                                  const SetUp& setup) {
+  const std::optional<std::string> url = args.get("db");
+  if (!url) return std::nullopt;
+  if (program.skill.task.empty()) throw UsageError("--db: program '" + program.name + "' names no skill");
+  control::SkillBinding b;
+  b.task = skill::loadTaskNamed(program.skill.task);  // ConfigError: exit 2
+  b.knowledge = taskKnowledge(*openDb(*url), b.task);
+  b.settings = skill::loadApplySettings(b.task);
+  b.setup = setup;
+  return b;
+}
+
 int runConsole(const Args& args) {
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 86400)) throw UsageError("--seconds must be in (0, 86400]");
@@ -46,6 +62,7 @@ int runConsole(const Args& args) {
   const std::string robots = args.get("robots").value_or("setup");
   if (robots != "setup" && robots != "sim") throw UsageError("--robots must be setup or sim");
   const std::optional<std::string> out = args.get("out");
+  std::optional<control::SkillBinding> skill = skillBinding(args, program, setup);
   control::TeleopLinkOptions lo;
   lo.initial = teleop::TeleopSession(setup, program, 1000.0).startPostures();
   lo.simulated = robots == "sim";
@@ -60,6 +77,8 @@ int runConsole(const Args& args) {
     co.pedals = {&own};
     if (link->launcher()->pedals()) co.pedals.push_back(link->launcher()->pedals());
     co.loop.record_every_s = 0.01;
+    co.skill = std::move(skill);
+    co.skill_log = [](const std::string& line) { std::fprintf(stderr, "aramis-cli: %s\n", line.c_str()); };
     live = std::make_unique<control::LiveConsole>(setup, program, link->unit(), std::move(co));
   } catch (const control::LaunchError& e) {
     std::fprintf(stderr, "aramis-cli: %s\n", e.what());
@@ -94,6 +113,13 @@ int runConsole(const Args& args) {
               static_cast<unsigned long long>(live->loop().cycles()));
   printPeriod("latency_ms", live->loop().latency());
   printPeriod("period_ms", live->loop().periods());
+  if (const control::SkillTrigger* trigger = live->skill())
+    std::printf(",\"skill\":%s", nlohmann::json{{"task", program.skill.task},
+                                                {"instantiations", trigger->instantiations()},
+                                                {"last_end", teleop::toString(last.out.skill.last_end)},
+                                                {"status", trigger->status()}}
+                                     .dump()
+                                     .c_str());
   std::printf("}\n");
   if (stopped) {
     std::fprintf(stderr, "aramis-cli: robots stopped: %s\n", reason.c_str());
@@ -108,7 +134,7 @@ Command consoleCommand() {
   return {"console",
           "the live master console on the set-up's devices, without the GUI (docs/teleop.md)",
           "usage: aramis-cli console --seconds S [--setup SETUP] [--program NAME|FILE] [--robots setup|sim]\n"
-          "                          [--out RUN.csv] [--connect]\n\n"
+          "                          [--out RUN.csv] [--connect] [--db URL]\n\n"
           "Connects the devices the set-up file's links name (robots, the PHANToMs of links.phantoms, the pedal\n"
           "device of links.pedals; --robots sim: every robot simulated) and runs the program's session in the\n"
           "console loop (1 kHz): the instruments move in, the masters connect on the startstop pedal (--connect:\n"
@@ -117,8 +143,10 @@ Command consoleCommand() {
           "{\"ok\":..,\"final_phase\":..,\"cycles\":..,\n"
           "\"latency_ms\":{\"p50\":..,\"p99\":..,\"max\":..,\"count\":..},\"period_ms\":{..}}: latency from a stylus\n"
           "sample to the joint command, over the cycles a master drives. --out: the operating run (format 1).\n"
+          "--db URL: the program's skill on the skill pedal with the store's knowledge (its lines on stderr; stdout\n"
+          "gains \"skill\":{\"task\",\"instantiations\",\"last_end\",\"status\"}).\n"
           "Exit 5 when a device cannot be connected (the message names it and its set-up key) or a robot stops.\n",
-          {"seconds", "setup", "program", "robots", "out"},
+          {"seconds", "setup", "program", "robots", "out", "db"},
           {"connect"},
           runConsole};
 }

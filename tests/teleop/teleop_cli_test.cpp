@@ -364,4 +364,14 @@ TEST(ConsoleCli, BadArgumentsExit2) {
   EXPECT_EQ(runCli("console --seconds 0").code, 2);
   EXPECT_EQ(runCli("console --seconds 1 --robots maybe").code, 2);
   EXPECT_EQ(runCli("console --seconds 1 --program /nonexistent/program.json").code, 2);
+  // --db: a store without demonstrations of the program's skill task, a program without a skill, a bad URL.
+  const auto db = temp("console_empty.sqlite");
+  std::filesystem::remove(db);
+  const auto empty = runCli("console --seconds 1 --robots sim --db sqlite:" + db.string());
+  EXPECT_EQ(empty.code, 2);
+  EXPECT_NE(cliStderr().find("no demonstrations of task 'knot-tying'"), std::string::npos) << cliStderr();
+  EXPECT_EQ(runCli("console --seconds 1 --program two-arms-camera-follow --db sqlite:" + db.string()).code, 2);
+  EXPECT_NE(cliStderr().find("names no skill"), std::string::npos) << cliStderr();
+  EXPECT_EQ(runCli("console --seconds 1 --db nosuchscheme:x").code, 2);
+  std::filesystem::remove(db);
 }
