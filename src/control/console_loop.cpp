@@ -127,7 +127,9 @@ teleop::ConsoleInput ConsoleLoop::input(double t, std::int64_t& newest_stamp_ns)
     last_frame_[m] = s.frame;
   }
   readPedals(in);
-  if (session_.program().options.measure_forces && link_.forces()) link_.takeForces(in);
+  // A running skill needs the measured forces for its releases, whatever the program's "measure forces" says.
+  const bool skill = session_.last().skill.state == teleop::SkillState::Running;
+  if ((session_.program().options.measure_forces || skill) && link_.forces()) link_.takeForces(in);
   return in;
 }
 

@@ -74,7 +74,8 @@ struct Console {
         program(teleop::Program::loadNamedWithPatch("two-arms-manual",
                                                     {{"pedals", {{"skill", "skill"}, {"snap", "snap"}}},
                                                      {"skill", {{"task", "knot-tying"}}},
-                                                     {"options", {{"measure_forces", true}}},
+                                                     // "measure forces" off: the run measures them anyway
+                                                     {"options", {{"measure_forces", false}}},
                                                      {"move_in_s", 0.5}},
                                                     "the live skill test")) {
     teleop::TeleopSession probe(setup, program, 1000.0);
