@@ -56,6 +56,7 @@ int learn(const Args& args) {
   out["accepted"] = true;
   out["demonstration"] = id;
   out["primitives"] = skill::primitivesJson(outcome.decomposition);
+  if (outcome.retry > 0) out["retry"] = outcome.retry;  // accepted with the task's retry N (docs/formats/task.md)
   printJson(out);
   return kExitOk;
 }

@@ -5,7 +5,9 @@
 
 namespace aramis::skill {
 
-LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording) {
+namespace {
+
+LearnOutcome learnOnce(const Task& task, const io::Recording& recording) {
   LearnOutcome out;
   const PrepareResult prepared = prepare(task, recording);
   if (!prepared.reason.empty()) {
@@ -23,6 +25,23 @@ LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording
     out.features.push_back(extractFeatures(task, out.prepared, p, out.decomposition.primitives));
   out.accepted = true;
   return out;
+}
+
+}  // namespace
+
+LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording) {
+  LearnOutcome first = learnOnce(task, recording);
+  if (first.accepted || task.retries.empty()) return first;
+  Task again = task;
+  for (std::size_t i = 0; i < task.retries.size(); ++i) {
+    again.thresholds = task.retries[i];
+    LearnOutcome out = learnOnce(again, recording);
+    if (!out.accepted) continue;
+    out.retry = static_cast<int>(i) + 1;
+    return out;
+  }
+  first.reason += " (rejected with each of the task's " + std::to_string(task.retries.size()) + " retries too)";
+  return first;
 }
 
 nlohmann::ordered_json primitivesJson(const Decomposition& d) {

@@ -220,11 +220,25 @@ void parseClusterChoices(const JsonReader& r, Thresholds& t) {
 
 void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (!r.raw().is_object()) r.fail("expected an object");
-  static const std::set<std::string> known = {
-      "cluster_radius_mm",    "cluster_min_s",     "turn_runs",          "turn_disturbances", "turn_step_mm",
-      "turn_epsilon_rad",     "tremor_sigma_s",    "resample_dt_s",      "grip_level",        "plane_rms_mm",
-      "linear_max_deviation", "sync_tolerance_s",  "before_tolerance_s", "initial_hold_s",    "resample_points",
-      "cluster_levels",       "cluster_reference", "turn_prominence_rad"};
+  static const std::set<std::string> known = {"cluster_radius_mm",
+                                              "cluster_min_s",
+                                              "turn_runs",
+                                              "turn_disturbances",
+                                              "turn_step_mm",
+                                              "turn_epsilon_rad",
+                                              "tremor_sigma_s",
+                                              "resample_dt_s",
+                                              "grip_level",
+                                              "plane_rms_mm",
+                                              "linear_max_deviation",
+                                              "sync_tolerance_s",
+                                              "before_tolerance_s",
+                                              "initial_hold_s",
+                                              "resample_points",
+                                              "cluster_levels",
+                                              "cluster_reference",
+                                              "turn_prominence_rad",
+                                              "retry"};
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown threshold '" + key + "'");
   // Ranges (docs/formats/task.md): wide enough for any recording of a surgical task, narrow enough that no
@@ -250,6 +264,21 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
   if (t.turn_disturbances < 0 || t.turn_disturbances > 1000) r.child("turn_disturbances").fail("must be 0 .. 1000");
   if (t.resample_points < 8 || t.resample_points > 100000) r.child("resample_points").fail("must be 8 .. 100000");
   parseClusterChoices(r, t);
+}
+
+// thresholds.retry: each element changes some keys of the task's thresholds; retries do not nest.
+void parseRetries(const JsonReader& thresholds, Task& task) {
+  if (!thresholds.has("retry")) return;
+  const JsonReader list = thresholds.child("retry");
+  if (!list.raw().is_array()) list.fail("expected an array of threshold objects");
+  if (list.size() > 32) list.fail("at most 32 retries");
+  for (std::size_t i = 0; i < list.size(); ++i) {
+    const JsonReader r = list.element(i);
+    if (r.has("retry")) r.child("retry").fail("retries do not nest");
+    Thresholds t = task.thresholds;
+    parseThresholds(r, t);
+    task.retries.push_back(t);
+  }
 }
 
 // Nodes: the start and end instants of every tasklet. Equal instants are merged
@@ -376,7 +405,10 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
   task.source = source;
   task.name = root.string("name");
   task.description = root.string("description", "");
-  if (root.has("thresholds")) parseThresholds(root.child("thresholds"), task.thresholds);
+  if (root.has("thresholds")) {
+    parseThresholds(root.child("thresholds"), task.thresholds);
+    parseRetries(root.child("thresholds"), task);
+  }
   const JsonReader tracks = root.child("tracks");
   if (tracks.size() == 0) tracks.fail("a task needs at least one track");
   std::set<int> seen;

@@ -17,6 +17,7 @@
 #include "../cli/cli_runner.hpp"
 #include "aramis/skill/decomposition.hpp"
 #include "aramis/skill/events.hpp"
+#include "aramis/model/config_error.hpp"
 #include "aramis/skill/jigsaws.hpp"
 
 namespace aramis::skill {
@@ -124,6 +125,61 @@ TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundar
   // (docs/skill.md gives the figures per trial and what is missed). The floors keep what is reached.
   EXPECT_GE(all.recall(), 0.72);
   EXPECT_GE(all.precision(), 0.74);
+}
+
+// The rests the tasklets end on depend on the cluster thresholds (radius, duration). The shipped task carries a
+// list of retries (docs/formats/task.md "Retries"): with its base thresholds changed to settings under which some
+// trials are rejected, the retries still accept every trial, and the pooled recall does not fall.
+TEST_F(SkillJigsaws, ThresholdVariationsAreCarriedByTheTasksRetries) {
+  const std::vector<std::string> trials = {"Knot_Tying_B001", "Knot_Tying_C002", "Knot_Tying_E003", "Knot_Tying_G003"};
+  for (const std::string& trial : trials)
+    ASSERT_EQ(runCli("skill import-jigsaws --in " + (kData / (trial + ".csv")).string() + " --out " +
+                     (dir_ / (trial + ".csv")).string())
+                  .code,
+              0);
+  const nlohmann::json shipped = nlohmann::json::parse(std::ifstream(resolveModel("tasks", "jigsaws-knot-tying")));
+  ASSERT_TRUE(shipped.at("thresholds").contains("retry"));
+  struct Tally {
+    int accepted = 0;
+    Score score;
+  };
+  const auto run = [&](double radius, double duration, bool retries) {
+    nlohmann::json task = shipped;
+    task["thresholds"]["cluster_radius_mm"] = radius;
+    task["thresholds"]["cluster_min_s"] = duration;
+    if (!retries) task["thresholds"].erase("retry");
+    const fs::path file = dir_ / "varied.json";
+    std::ofstream(file) << task.dump();
+    Tally tally;
+    for (const std::string& trial : trials) {
+      const auto learned =
+          runCli("skill learn --task " + file.string() + " --demo " + (dir_ / (trial + ".csv")).string() +
+                 " --db sqlite:" + (dir_ / "varied.sqlite").string());
+      const std::vector<double> truth = transcribedBoundaries(trial);
+      tally.score.transcribed += truth.size();
+      if (learned.code != 0) continue;
+      ++tally.accepted;
+      const Score s = score(detectedBoundaries(nlohmann::json::parse(learned.out)), truth);
+      tally.score.matched += s.matched;
+      tally.score.detected += s.detected;
+    }
+    return tally;
+  };
+  int with = 0, without = 0;
+  double recall_with = 0.0, recall_without = 0.0;
+  for (const auto& [radius, duration] :
+       std::vector<std::pair<double, double>>{{1.5, 0.15}, {2.0, 0.2}, {2.5, 0.15}, {1.0, 0.3}}) {
+    const Tally a = run(radius, duration, true), b = run(radius, duration, false);
+    std::printf("cluster %.1f mm / %.2f s: with retries %d of 4 accepted, recall %.2f; without %d, recall %.2f\n",
+                radius, duration, a.accepted, a.score.recall(), b.accepted, b.score.recall());
+    EXPECT_EQ(a.accepted, 4) << radius << " mm, " << duration << " s";
+    with += a.accepted;
+    without += b.accepted;
+    recall_with += a.score.recall();
+    recall_without += b.score.recall();
+  }
+  EXPECT_LT(without, with) << "these settings reject some trials without the retries";
+  EXPECT_GE(recall_with, recall_without);
 }
 
 TEST_F(SkillJigsaws, TheScoringCountsEachBoundaryOnce) {
@@ -318,6 +374,35 @@ TEST(SkillJigsawsLanguage, ALeadInWithUnknownKeysOrBadValuesIsRefusedNamingTheKe
   EXPECT_NE(refusal(R"({"grip": 1, "lead_in": {"min_duration_s": -1}})").find("min_duration_s"), std::string::npos);
   EXPECT_NE(refusal(R"({"grip": 1, "hold": 2})").find("unknown key 'hold'"), std::string::npos);
   EXPECT_EQ(refusal(R"({"grip": 1, "lead_in": {}})"), "accepted");
+}
+
+// thresholds.retry: each element the task's thresholds with some keys changed (checked like them); the learner
+// tries them in order after a rejection and says which one accepted.
+TEST(SkillTaskRetries, RetriesAreThresholdSetsCheckedLikeTheTasksAndTriedInOrder) {
+  nlohmann::json doc = nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t",
+      "thresholds": {"cluster_radius_mm": 1.5, "retry": [{"cluster_radius_mm": 2.5}, {"cluster_min_s": 0.4}]},
+      "tracks": [{"track": 1, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "recording_end"}]}]})");
+  const Task task = parseTask(doc, "inline");
+  ASSERT_EQ(task.retries.size(), 2U);
+  EXPECT_EQ(task.retries[0].cluster_radius_mm, 2.5);
+  EXPECT_EQ(task.retries[0].cluster_min_s, task.thresholds.cluster_min_s) << "the other keys are the task's";
+  EXPECT_EQ(task.retries[1].cluster_radius_mm, 1.5);
+  EXPECT_EQ(task.retries[1].cluster_min_s, 0.4);
+  const auto refused = [&](const nlohmann::json& retry, const std::string& what) {
+    nlohmann::json bad = doc;
+    bad["thresholds"]["retry"] = retry;
+    try {
+      parseTask(bad, "inline");
+      ADD_FAILURE() << "accepted " << retry.dump();
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  refused(nlohmann::json::object(), "thresholds.retry: expected an array");
+  refused(nlohmann::json::array({{{"retry", nlohmann::json::array()}}}), "retries do not nest");
+  refused(nlohmann::json::array({{{"cluster_radius", 2.0}}}), "unknown threshold 'cluster_radius'");
+  refused(nlohmann::json::array({{{"cluster_radius_mm", -1.0}}}), "cluster_radius_mm");
+  refused(nlohmann::json::array({17}), "expected an object");
 }
 
 }  // namespace

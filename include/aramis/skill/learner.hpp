@@ -19,8 +19,12 @@ struct LearnOutcome {
   std::vector<nlohmann::json> features;  // one per primitive, same order
   Prepared prepared;                     // the resampled tracks, spans and detected events (when prepare passed)
   bool prepared_ok = false;              // prepare passed (events and spans are set)
+  int retry = 0;                         // accepted with the task's thresholds (0) or with its retry N (1-based)
 };
 
+// Prepares, decomposes and extracts the features with the task's thresholds; where that rejects the demonstration,
+// again with each of the task's retries in order (Task::retries): the first accepted wins. A rejection reports the
+// reason of the task's own thresholds.
 LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording);
 
 // The primitives list of formats.md 3.3: [{"track":1,"index":1,"type":"linear","t0":..,"t1":..},...], each

@@ -98,6 +98,9 @@ struct Task {
   std::vector<TrackDef> tracks;
   std::vector<Relation> relations;
   Thresholds thresholds;
+  // `thresholds.retry` (docs/formats/task.md "Retries"): further threshold sets, each the task's thresholds with
+  // some keys changed, tried in order when a demonstration is rejected with `thresholds` (learnDemonstration).
+  std::vector<Thresholds> retries;
 
   const TrackDef* track(int id) const;
   const TaskletDef* tasklet(const TaskletRef& ref) const;
