@@ -1,5 +1,5 @@
 #pragma once
-// aramis-cli plumbing: exit codes of formats.md 3, argument parsing, and the
+// aramis-cli plumbing: exit codes of docs/cli.md, argument parsing, and the
 // command table. Each subcommand lives in its own *_command.cpp.
 #include <map>
 #include <optional>

@@ -1,4 +1,4 @@
-// aramis-cli db (formats.md 3.7): import and export of format-1 trajectories,
+// aramis-cli db (docs/storage.md "aramis-cli db"): import and export of format-1 trajectories,
 // listings of the store, and record-bench, which drives the real recorder with
 // synthetic samples at the online mode's rates.
 #include <fcntl.h>

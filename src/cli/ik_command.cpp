@@ -1,4 +1,4 @@
-// aramis-cli ik (formats.md 3.1): flange poses in the robot base frame to joints.
+// aramis-cli ik (docs/cli.md "ik"): flange poses in the robot base frame to joints.
 #include <cmath>
 #include <cstdio>
 #include <iostream>

@@ -1,4 +1,4 @@
-// aramis-cli keyframes (formats.md 5): a key-frame program interpolated, checked (IK, joint and tip speed
+// aramis-cli keyframes (docs/formats/keyframes.md): a key-frame program interpolated, checked (IK, joint and tip speed
 // limits, collisions of all tracks) and written as a format-1 trajectory at the robot cycle.
 #include <nlohmann/json.hpp>
 
@@ -54,7 +54,7 @@ io::Recording toRecording(const traj::PlanCheck& check) {
 std::unique_ptr<storage::Store> openDb(const Args& args) {
   const auto url = args.get("db");
   if (!url) {
-    if (args.get("save") || args.get("from-db")) throw UsageError("--save and --from-db need --db URL (formats.md 2)");
+    if (args.get("save") || args.get("from-db")) throw UsageError("--save and --from-db need --db URL (docs/cli.md)");
     return nullptr;
   }
   try {
@@ -138,19 +138,19 @@ Command keyframesCommand() {
           "interpolate and check a key-frame plan, write its trajectory",
           "usage: aramis-cli keyframes --in KF.json|--from-db ID --out TRAJ.csv [--setup NAME|FILE] [--cycle-ms C]\n"
           "                            [--planning NAME|FILE] [--db URL [--save NAME]] [--execute sim|setup]\n\n"
-          "KF.json (formats.md 5, docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
+          "KF.json (docs/formats/keyframes.md): {\"track\":1,\"interpolation\":\"spline\"|\"linear\",\n"
           "\"mode\":\"nonstop\"|\"stop\",\"keyframes\":[{\"t\":0,\"pose\":[x,y,z,qw,qx,qy,qz],\"grip\":0},...]}, or\n"
           "{\"plans\":[...]} for several tracks. Poses are the tip frame V in the basis frame (mm, unit quaternion).\n"
           "The plan is interpolated (docs/trajectory.md), sampled every C ms (default: the robot cycle,\n"
           "controller.cycle_ms of the robot description; C may only be shorter), and every sample is checked:\n"
           "trocar and robot IK within the joint limits, the joint speed limits (joints[].max_speed) and the tip\n"
           "speed limit of the planning settings (models/planning/default.json), collisions of all tracks (tracks\n"
-          "without a plan stay at their home posture). TRAJ.csv is format 1 (formats.md 1) at that cycle.\n"
+          "without a plan stay at their home posture). TRAJ.csv is format 1 at that cycle.\n"
           "stdout: {\"ok\":true,\"duration\":S,\"samples\":N,\"segments\":K,\"tracks\":T,\"cycle_ms\":C}, or\n"
           "{\"ok\":false,\"reason\":\"...\"} with exit 4 when a segment is unreachable, collides or is too fast: the\n"
           "reason names the track, the segment (key-frame i..i+1) and what to change (for a speed limit the time\n"
           "the segment needs more); nothing is written then. Exit 2 on malformed input (file and key named).\n"
-          "--db URL (formats.md 2: sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
+          "--db URL (sqlite:PATH or mysql://...) with --save NAME stores the program in the database\n"
           "when it passes (the summary then has \"plan_id\"); --from-db ID plans a stored program instead of --in.\n"
           "--execute sim|setup: after the checks pass, streams the joint trajectory in real time through the\n"
           "ControlUnit, with sim to one aramis-simrobot per track (started at the plan's first set-point), with setup\n"

@@ -1,4 +1,4 @@
-// aramis-cli: the headless command line of ARAMIS (formats.md 3).
+// aramis-cli: the headless command line of ARAMIS (docs/cli.md).
 #include <algorithm>
 #include <cstdio>
 #include <exception>

@@ -1,4 +1,4 @@
-// aramis-cli obb (formats.md 3.2): the exact closed-box test on pairs of oriented boxes, CSV in, CSV out.
+// aramis-cli obb (docs/cli.md "obb"): the exact closed-box test on pairs of oriented boxes, CSV in, CSV out.
 #include <cmath>
 #include <cstdio>
 #include <string>

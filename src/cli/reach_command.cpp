@@ -1,4 +1,4 @@
-// aramis-cli reach: how much of the required surgical workspace (hardware.md:
+// aramis-cli reach: how much of the required surgical workspace (docs/kinematics.md "The default set-up":
 // tips within 60 mm of the situs centre, jaw axis within 40 deg of the port
 // line) a set-up reaches with full trocar + robot IK, per track.
 #include <cstdio>

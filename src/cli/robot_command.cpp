@@ -1,4 +1,4 @@
-// aramis-cli robot (formats.md 3.8): opens the data link of a robot controller,
+// aramis-cli robot (docs/cli.md "robot"): opens the data link of a robot controller,
 // switches servos on, streams a small joint-space sine around the current posture
 // in real-time mode, ends real-time mode and switches servos off.
 #include <arpa/inet.h>

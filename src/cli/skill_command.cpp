@@ -1,6 +1,6 @@
-// aramis-cli skill (formats.md 3.3): learning demonstrations into the knowledge base.
+// aramis-cli skill (docs/cli.md "skill"): learning demonstrations into the knowledge base.
 // One command, dispatched on its first positional word: learn, list, knowledge,
-// import-jigsaws, apply (formats.md 3.4, instantiation.hpp).
+// import-jigsaws, apply (docs/skill.md "Instantiation", instantiation.hpp).
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -190,7 +190,7 @@ Command skillCommand() {
       "                         [--placements 30] [--seed 1] [--tilt-deg 20] [--shift-mm 25]\n"
       "                         [--obstacles alternate|none|all] [--base auto|situs|demonstration]\n"
       "                         [--backend cpu|osmesa]\n\n"
-      "learn (formats.md 3.3): checks the demonstration (format 1) against the task, decomposes it into\n"
+      "learn (docs/cli.md): checks the demonstration (format 1) against the task, decomposes it into\n"
       "primitives, extracts their features and stores them in the knowledge base (URL: sqlite:PATH or\n"
       "mysql://USER[:PASSWORD]@HOST[:PORT]/DB). Exit 0 with {\"accepted\":true,\"demonstration\":ID,\n"
       "\"primitives\":[{\"track\",\"index\",\"type\",\"t0\",\"t1\"},...]} (t0/t1 in the CSV's time base); exit 3 with\n"
@@ -202,7 +202,7 @@ Command skillCommand() {
       "track 1, SLAVE_LEFT -> track 2, m -> mm, rotation matrix -> quaternion, t = row / --rate; grip from each\n"
       "arm's gripper angle range over the trial: closed below min + close-fraction * range, open again above\n"
       "min + open-fraction * range; --grip-closed-below RAD: a fixed threshold instead (docs/skill.md).\n"
-      "apply (formats.md 3.4): instantiates the learned task in the scene (task frame from the scene's initial\n"
+      "apply (docs/skill.md): instantiates the learned task in the scene (task frame from the scene's initial\n"
       "poses, 2d tasklets by the fluid with virtual and scene obstacles, relations with waiting times), checks\n"
       "IK, speeds and collisions, and writes every track in format 1 at the robot cycle from t=0. Exit 0 with\n"
       "{\"ok\":true,\"duration\",\"primitives\",\"timing_ms\"}; exit 4 with {\"ok\":false,\"reason\"} and no file;\n"
@@ -218,7 +218,7 @@ Command skillCommand() {
       "the situs placement itself. evaluate (thesis 6.2): apply at --placements such placements, every criterion\n"
       "of docs/skill.md checked at each, durations against the learned ones, the sync mapping's held-out errors;\n"
       "the summary on stdout, and with --out a new directory with evaluation.json, placements.csv, durations.csv,\n"
-      "evaluation.svg and every placement's scene_NNN.json (docs/skill.md \"Evaluation\").\n",
+      "evaluation.svg and every placement's scene_NNN.json (docs/skill.md \"Placements and evaluation\").\n",
       {"task",
        "demo",
        "db",

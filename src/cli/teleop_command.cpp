@@ -1,4 +1,4 @@
-// aramis-cli teleop (formats.md 4): plays a master-console script through the
+// aramis-cli teleop (docs/formats/console-script.md): plays a master-console script through the
 // same TeleopSession the GUI runs, against the set-up's robots, and writes what
 // the instruments did in format 1.
 #include <algorithm>
@@ -242,7 +242,7 @@ int runTeleop(const Args& args) {
 Command teleopCommand() {
   return {
       "teleop",
-      "play a master-console script against the set-up's robots (formats.md 4)",
+      "play a master-console script against the set-up's robots (docs/formats/console-script.md)",
       "usage: aramis-cli teleop --script SCRIPT.csv --setup SETUP --out RUN.csv [--program NAME|FILE]\n"
       "                         [--rate HZ] [--db URL [--name NAME]] [--robots sim|setup|model]\n"
       "                         [--measure-forces [--force-profile SPEC]] [--force-feedback]\n"

@@ -1,4 +1,4 @@
-// aramis-cli vobs (formats.md 3.5): the virtual-obstacle map of a fluid grid (thesis 5.7.5) by the CPU
+// aramis-cli vobs (docs/cli.md "vobs"): the virtual-obstacle map of a fluid grid (thesis 5.7.5) by the CPU
 // reference or the GLSL pass on OSMesa; MAP.pgm of the samples, the cell summary on stdout.
 #include <chrono>
 #include <cmath>
@@ -98,7 +98,7 @@ Command vobsCommand() {
       "virtual-obstacle map of a fluid grid (CPU or GLSL on OSMesa)",
       "usage: aramis-cli vobs --scene SCENE.json --track N --grid \"CX CY CZ NX NY NZ UX UY UZ SIZE\" --out MAP.pgm\n"
       "                       [--backend cpu|osmesa] [--cells 50] [--sub 5] [--threads N]\n\n"
-      "The virtual obstacles of thesis 5.7.5 (formats.md 3.5, docs/fluid.md): a square grid of side SIZE mm\n"
+      "The virtual obstacles of thesis 5.7.5 (docs/cli.md, docs/fluid.md): a square grid of side SIZE mm\n"
       "centred at C, normal N, first axis U (made orthogonal to N), V = N x U, of cells x cells cells with\n"
       "sub x sub samples each. At every sample the tip of track N is placed with the orientation of its\n"
       "scene pose; trocar and robot IK are solved on the branch of the scene pose and the arm is tested for\n"

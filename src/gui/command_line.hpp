@@ -1,5 +1,5 @@
 #pragma once
-// Command line of the GUI application (shared/spec/formats.md 6):
+// Command line of the GUI application (docs/gui.md):
 //   aramis [--setup NAME_OR_PATH] [--view VIEW] [--screenshot FILE.png] [--quit-after SECONDS]
 //          [--stereo MODE] [--bench-frames N] [--console-bench SECONDS] [--offline] [--connect] [--help]
 // Parsed without Qt so that --help and argument errors need no display.
@@ -39,7 +39,7 @@ struct GuiOptions {
   std::optional<int> bench_frames;         // render this many endoscope frames, print their times (JSON), quit
   bool connect = false;                    // connect every device and switch the servos on at the start, without asking
   bool offline = false;                    // no simulated robot controllers: the models hold the set-up's home postures
-  std::string db;  // store URL (formats.md 2); empty: the embedded SQLite file, defaultStoreUrl()
+  std::string db;  // store URL (docs/formats/database.md); empty: the embedded SQLite file, defaultStoreUrl()
   bool help = false;
 
   // When to quit: --quit-after, else shortly after the start when only a screenshot (or a benchmark) is asked for.

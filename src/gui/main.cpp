@@ -1,6 +1,6 @@
 // aramis: the Qt/Coin3D GUI of the ARAMIS four-arm surgical robot. On start it runs the default simulated
 // set-up for real (one simulated robot controller per track behind the ControlUnit, the console's
-// simulated PHANToMs); formats.md 6 and docs/gui.md for the command line.
+// simulated PHANToMs); docs/gui.md for the command line.
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>

@@ -1,5 +1,5 @@
 #pragma once
-// Pictures of the GUI for --screenshot (formats.md 6): the main window as Qt
+// Pictures of the GUI for --screenshot (docs/gui.md): the main window as Qt
 // paints it, with the 3D view read back from the viewer's own GL widget. The
 // scene is rendered once more into the widget's back buffer and read from there
 // before any buffer swap, because what a front buffer holds after a swap is

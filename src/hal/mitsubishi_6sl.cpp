@@ -21,7 +21,7 @@ namespace {
 
 using net::Clock;
 
-constexpr std::uint8_t kServoOnBit = 0x20;  // DSTATE run-status byte (hardware.md)
+constexpr std::uint8_t kServoOnBit = 0x20;  // DSTATE run-status byte (docs/protocols/melfa.md)
 
 double rad2deg(double r) { return r * 180.0 / kin::kPi; }
 double deg2rad(double d) { return d * kin::kPi / 180.0; }

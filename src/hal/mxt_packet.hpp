@@ -1,7 +1,7 @@
 #pragma once
-// The MELFA real-time external control packet ("MXT", hardware.md): 196 bytes,
+// The MELFA real-time external control packet ("MXT", docs/protocols/melfa.md): 196 bytes,
 // little-endian, exchanged over UDP once per controller cycle. Encoded and decoded
-// byte by byte at the offsets of hardware.md, never through a struct's memory
+// byte by byte at the offsets of docs/protocols/melfa.md, never through a struct's memory
 // layout, so the wire format does not depend on the compiler or on sizeof(long).
 #include <array>
 #include <cstddef>
@@ -16,7 +16,7 @@ inline constexpr std::size_t kDataWords = 10;  // the 40-byte data union as 32-b
 inline constexpr std::size_t kMonitorBlocks = 3;
 inline constexpr std::size_t kJointSlots = 8;  // JOINT: 8 float32, rad (6 used by a six-axis robot)
 
-// Offsets of hardware.md.
+// Offsets of docs/protocols/melfa.md.
 inline constexpr std::size_t kOffCommand = 0, kOffSendType = 2, kOffRecvType = 4, kOffData = 8, kOffSendIoType = 48,
                              kOffRecvIoType = 50, kOffBitTop = 52, kOffBitMask = 54, kOffIoData = 56, kOffTCount = 58,
                              kOffCCount = 60;

@@ -1,5 +1,5 @@
 #pragma once
-// The MELFA data-link text protocol "R3" over TCP (hardware.md): a request is
+// The MELFA data-link text protocol "R3" over TCP (docs/protocols/melfa.md): a request is
 // `<robot>;<slot>;<COMMAND><args>` of at most 255 bytes with no terminator; the
 // reply is `QoK<answer>`, `Qok<answer>` (a controller error is active) or
 // `QeR<error number>`. Requests and replies alternate strictly, so one message is

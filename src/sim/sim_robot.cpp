@@ -26,7 +26,7 @@ using hal::net::Clock;
 namespace mxt = hal::mxt;
 namespace r3 = hal::r3;
 
-constexpr std::uint8_t kRunning = 0x01;  // DSTATE run-status bits (0x20 from hardware.md; the others assumed)
+constexpr std::uint8_t kRunning = 0x01;  // DSTATE run-status bits (0x20 of docs/protocols/melfa.md; the others assumed)
 constexpr std::uint8_t kServoOn = 0x20;
 constexpr std::uint8_t kErrorBit = 0x80;
 

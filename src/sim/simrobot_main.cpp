@@ -1,4 +1,4 @@
-// aramis-simrobot: a simulated robot controller as a separate process (formats.md 3.6).
+// aramis-simrobot: a simulated robot controller as a separate process (docs/hal.md "The simulator").
 //   aramis-simrobot --model melfa6sl --bind 127.0.0.1 --tcp PORT --udp PORT [--cycle-ms 7.11] [faults]
 // Port 0 picks a free port; the chosen ports are printed on stdout as one JSON line
 // {"tcp":P,"udp":Q} once the sockets are bound. SIGTERM or SIGINT ends it.

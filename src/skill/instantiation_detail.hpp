@@ -202,7 +202,7 @@ void schedule(const Task& task, std::map<std::string, TaskletInstance>& instance
 // again: the waits of the other tracks follow from the new timing.
 bool slowDownAt(Context& c, const JointSpeedRefusal& e, std::map<std::string, double>& stretch);
 
-// The tracks sampled every cycle_s from 0 to the end of the last tasklet (formats.md 1 rows).
+// The tracks sampled every cycle_s from 0 to the end of the last tasklet (rows of docs/formats/trajectory.md).
 io::Recording sampleTracks(const Task& task, const std::map<int, TrackState>& initial,
                            const std::map<std::string, TaskletInstance>& instances, double cycle_s);
 

@@ -1,4 +1,4 @@
-# Skill transfer I (issue 8, docs/skill.md): task patterns, event detection, decomposition,
+# Skill transfer I (docs/skill.md): task patterns, event detection, decomposition,
 # features, the knowledge-base interface, the demonstration synthesizer and the JIGSAWS importer.
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/task.cpp
@@ -11,7 +11,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/learner.cpp
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
   ${CMAKE_CURRENT_LIST_DIR}/jigsaws.cpp
-  # Skill transfer II (issue 9): instantiation of a learned task in a new scene (skill apply).
+  # Skill transfer II (docs/skill.md "Instantiation"): instantiation of a learned task in a new scene (skill apply).
   ${CMAKE_CURRENT_LIST_DIR}/instantiation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_settings.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_linear.cpp
@@ -22,7 +22,7 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_check.cpp
   ${CMAKE_CURRENT_LIST_DIR}/instantiation_detour.cpp
   ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp
-  # Skill evaluation (issue 20, thesis 6.2): placements in a set-up and the criteria at each.
+  # Skill evaluation (thesis 6.2, docs/skill.md "Placements and evaluation"): placements in a set-up and the criteria at each.
   ${CMAKE_CURRENT_LIST_DIR}/placement.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evaluation.cpp
   ${CMAKE_CURRENT_LIST_DIR}/evaluation_run.cpp

@@ -384,7 +384,7 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
     const JsonReader tr = tracks.element(i);
     TrackDef t;
     t.id = tr.integer("track");
-    if (t.id < 1 || t.id > 4) tr.child("track").fail("track must be 1..4 (formats.md 1)");
+    if (t.id < 1 || t.id > 4) tr.child("track").fail("track must be 1..4 (docs/formats/trajectory.md)");
     if (!seen.insert(t.id).second) tr.child("track").fail("track " + std::to_string(t.id) + " is defined twice");
     t.name = tr.string("name", "");
     t.learned = tr.boolean("learned", true);

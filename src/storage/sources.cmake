@@ -1,4 +1,4 @@
-# Storage layer (issue 4, docs/storage.md): the Store API over SQLite (libsqlite3) and MySQL/MariaDB
+# Storage layer (docs/storage.md): the Store API over SQLite (libsqlite3) and MySQL/MariaDB
 # (MariaDB Connector/C), the schema migrations of sql/ embedded at configure time, and the recorder.
 find_package(SQLite3 REQUIRED)
 find_package(PkgConfig REQUIRED)

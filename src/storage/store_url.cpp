@@ -1,4 +1,4 @@
-// formats.md 2 store URLs; passwords never leave this file unmasked except to the driver.
+// Store URLs (docs/formats/database.md); passwords never leave this file unmasked except to the driver.
 #include "aramis/storage/store_url.hpp"
 
 #include <cstdlib>

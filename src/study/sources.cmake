@@ -1,4 +1,4 @@
-# Studies (issue 20, docs/study.md): task measures and the non-parametric statistics over them.
+# Studies (docs/study.md): task measures and the non-parametric statistics over them.
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/statistics.cpp
   ${CMAKE_CURRENT_LIST_DIR}/measures.cpp

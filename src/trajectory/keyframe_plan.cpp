@@ -16,7 +16,7 @@ const char* toString(Mode m) { return m == Mode::Stop ? "stop" : "nonstop"; }
 
 namespace {
 
-constexpr double kQuaternionTolerance = 1e-3;  // formats.md 1 and 5
+constexpr double kQuaternionTolerance = 1e-3;  // docs/formats/trajectory.md, docs/formats/keyframes.md
 // Key-frames at most an hour after the plan's first (a checked plan samples every controller cycle: 0.5 million
 // set-points at 7.11 ms) and at least 1 ms apart (a segment shorter than any controller cycle has no set-point
 // to check).
@@ -81,7 +81,8 @@ void KeyFramePlan::validate(const std::string& context) const {
   const auto fail = [&](const std::string& where, const std::string& what) {
     throw ConfigError(context + where + ": " + what);
   };
-  if (track < 1 || track > 4) fail(".track", "must be 1..4 (formats.md 1), found " + std::to_string(track));
+  if (track < 1 || track > 4)
+    fail(".track", "must be 1..4 (docs/formats/trajectory.md), found " + std::to_string(track));
   if (keyframes.size() < 2)
     fail(".keyframes", "a plan needs at least two key-frames, found " + std::to_string(keyframes.size()));
   for (std::size_t i = 0; i < keyframes.size(); ++i) {
@@ -131,7 +132,7 @@ KeyFramePlan parsePlan(const JsonReader& node) {
   KeyFramePlan plan;
   const double track = node.number("track");
   if (track != std::floor(track) || track < 1 || track > 4)
-    node.child("track").fail("must be 1..4 (formats.md 1: 1 right, 2 left, 3 assistant, 4 camera)");
+    node.child("track").fail("must be 1..4 (docs/formats/trajectory.md: 1 right, 2 left, 3 assistant, 4 camera)");
   plan.track = static_cast<int>(track);
   plan.interpolation =
       choice(node, "interpolation", "spline", "linear") == "linear" ? Interpolation::Linear : Interpolation::Spline;

@@ -1,5 +1,5 @@
-// Bad input on the real aramis-cli (docs/cli.md "Exit codes", docs/formats/json.md): every class of the input
-// sweep of issue 23 gives exit 2 (or the documented code) with a message naming what is wrong, and loses nothing.
+// Bad input on the real aramis-cli (docs/cli.md "Exit codes", docs/formats/json.md): every class of bad
+// input gives exit 2 (or the documented code) with a message naming what is wrong, and loses nothing.
 // Each test fails if its class comes back.
 #include <gtest/gtest.h>
 #include <sys/wait.h>

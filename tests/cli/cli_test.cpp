@@ -1,4 +1,4 @@
-// aramis-cli contracts (formats.md 3, 3.1) exercised on the real binary.
+// aramis-cli contracts (docs/cli.md "Exit codes (every command)", "ik") exercised on the real binary.
 #include <gtest/gtest.h>
 
 #include <cstdio>

@@ -1,4 +1,4 @@
-# Collision detection (issue 3, docs/collision.md): OBB SAT against FCL, the set-up model, aramis-cli obb.
+# Collision detection (docs/collision.md): OBB SAT against FCL, the set-up model, aramis-cli obb.
 # FCL (libfcl-dev) is a test-only reference: linked here, never into aramis_core or aramis-cli. Its CMake
 # config is used (not pkg-config, which would add -std=c++11); its headers are SYSTEM so that -Werror
 # applies to our code only.

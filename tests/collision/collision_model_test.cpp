@@ -1,4 +1,4 @@
-// The collision model of a set-up (thesis 3.2, issue 3): the boxes from the description files cover the
+// The collision model of a set-up (thesis 3.2, docs/collision.md): the boxes from the description files cover the
 // arms, the pair rules, the broad phase loses nothing (against brute force and against an FCL model of the
 // same boxes with FCL's own broad phase), and the minimum separation is the exact minimum.
 #include <fcl/broadphase/broadphase_dynamic_AABB_tree.h>

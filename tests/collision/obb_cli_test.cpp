@@ -1,4 +1,4 @@
-// aramis-cli obb (formats.md 3.2) on the real binary: the answers of the library for every pair family, the
+// aramis-cli obb (docs/cli.md "obb") on the real binary: the answers of the library for every pair family, the
 // header and summary, and malformed input refused with file and line and nothing written.
 #include <gtest/gtest.h>
 

@@ -1,7 +1,7 @@
 #pragma once
 // Test-only references for the OBB tests and benchmarks: FCL's box-box collide and distance on the same boxes,
 // the thesis' corner-and-edge test (kept as the documented example of what not to do), and a generator of
-// random box pairs with the degenerate families of issue 3 (flat, needle, point, nested, identical, crossed
+// random box pairs with the degenerate families (flat, needle, point, nested, identical, crossed
 // bars, needle through plate in both orders, parallel and nearly parallel edges, near touching).
 #include <fcl/geometry/shape/box.h>
 #include <fcl/narrowphase/collision.h>

@@ -1,4 +1,4 @@
-// The exact OBB test (thesis 3.2, issue 3): hand-made cases with known answers, the thesis' corner-and-edge
+// The exact OBB test (thesis 3.2, docs/collision.md): hand-made cases with known answers, the thesis' corner-and-edge
 // test as a counter-example, touching pairs built to a known distance, and at least 1,000,000 random pairs
 // (with every degenerate family) against FCL's box-box collide.
 #include <gtest/gtest.h>

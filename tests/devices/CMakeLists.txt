@@ -1,4 +1,4 @@
-# Device links, simulators and force acquisition (issue 5; label "devices"). Every test runs over a real
+# Device links, simulators and force acquisition (label "devices"). Every test runs over a real
 # pseudo-terminal, Unix socket or UDP loopback; the tools under test are the real binaries.
 find_package(Threads REQUIRED)
 add_executable(aramis_devices_tests

@@ -1,5 +1,5 @@
-// Amplifier frame decoding and the forwarded datagram (formats.md 3.9), checked against
-// values computed here from the spec text, not from the encoder under test.
+// Amplifier frame decoding and the forwarded datagram (docs/protocols/force.md), checked against
+// values computed here from the text of docs/protocols/force.md, not from the encoder under test.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -14,7 +14,7 @@
 namespace aramis::hal {
 namespace {
 
-// A measurement frame built byte by byte as formats.md 3.9 states it: 4 x uint16, high byte first.
+// A measurement frame built byte by byte as docs/protocols/force.md states it: 4 x uint16, high byte first.
 can_frame handBuilt(std::uint32_t id, std::uint16_t x, std::uint16_t y, std::uint16_t z, std::uint16_t spare,
                     std::uint8_t dlc = 8) {
   can_frame f{};
@@ -133,7 +133,7 @@ TEST(ForceDecoder, BadAmplifierFilesNameTheKey) {
   std::filesystem::remove_all(dir);
 }
 
-// Independent little-endian reader of the formats.md 3.9 datagram.
+// Independent little-endian reader of the datagram of docs/protocols/force.md.
 struct SpecDatagram {
   std::uint32_t magic = 0, seq = 0;
   double t = 0;

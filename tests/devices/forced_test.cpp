@@ -1,4 +1,4 @@
-// aramis-forced end to end (formats.md 3.9): aramis-simamp (or a test-side source) ->
+// aramis-forced end to end (docs/protocols/force.md): aramis-simamp (or a test-side source) ->
 // Unix SOCK_SEQPACKET -> aramis-forced -> UDP -> a receiver in this file that parses
 // the datagram with its own reader written from the spec. Faults: stall, flood,
 // malformed frames, a source that goes away; the UdpForceSensor on the receiving side.
@@ -29,7 +29,7 @@ struct Received {
   float f[3];
 };
 
-// Parses a formats.md 3.9 datagram with one entry; false on anything else.
+// Parses a datagram of docs/protocols/force.md with one entry; false on anything else.
 bool parseOne(const std::uint8_t* b, std::size_t n, Received& r) {
   auto u = [&](std::size_t at, int bytes) {
     std::uint64_t v = 0;

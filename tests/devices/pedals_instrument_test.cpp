@@ -1,4 +1,4 @@
-// Foot pedals (scripted from formats.md 4, and the in-memory set of the GUI) and the
+// Foot pedals (scripted from docs/formats/console-script.md, and the in-memory set of the GUI) and the
 // simulated instrument's rate-limited servos.
 #include <gtest/gtest.h>
 

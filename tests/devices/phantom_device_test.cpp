@@ -1,6 +1,6 @@
-// PHANToM back ends (thesis 3.1.3, A.5, A.6; hardware.md "PHANToM"): the simulated device
-// against the arm FK as hardware.md prints it, forces against the 8.5 N peak, replay of
-// formats.md 4 scripts, the kernel-driver back end's failures, and the configured factory.
+// PHANToM back ends (thesis 3.1.3, A.5, A.6; docs/protocols/phantom.md): the simulated device
+// against the arm FK as docs/protocols/phantom.md states it, forces against the 8.5 N peak, replay of
+// docs/formats/console-script.md scripts, the kernel-driver back end's failures, and the configured factory.
 #include <fcntl.h>
 #include <gtest/gtest.h>
 
@@ -20,7 +20,8 @@
 namespace aramis::test {
 namespace {
 
-// hardware.md: x = c1 (l1 c2 + l2 s3), y = s1 (l1 c2 + l2 s3), z = l1 s2 - l2 c3; upside down flips x and y.
+// docs/protocols/phantom.md: x = c1 (l1 c2 + l2 s3), y = s1 (l1 c2 + l2 s3), z = l1 s2 - l2 c3; upside down flips x and
+// y.
 kin::Vector3 specFk(const kin::Vector3& q, bool upside_down) {
   const double l1 = 209.55, l2 = 169.545;
   const double d = l1 * std::cos(q[1]) + l2 * std::sin(q[2]);
@@ -151,8 +152,8 @@ TEST(SimulatedPhantom, ReplaysTheRowsOfItsDeviceHoldingEachPose) {
   std::filesystem::remove_all(dir);
 }
 
-// Activity rows (formats.md 4, the current-activity annotation in `button`) and the time order a player applies
-// rows in: stable for equal times, whatever the order of the devices in the file.
+// Activity rows (docs/formats/console-script.md, the current-activity annotation in `button`) and the time order a
+// player applies rows in: stable for equal times, whatever the order of the devices in the file.
 TEST(MasterScript, ActivityRowsAndTimeOrder) {
   const auto dir = makeTempDir("script");
   std::ofstream(dir / "s.csv") << "t,device,x,y,z,qw,qx,qy,qz,button\n"

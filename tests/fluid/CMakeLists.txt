@@ -1,4 +1,4 @@
-# Fluid solver, stirring, particle tracing and virtual obstacles (issue 9, docs/fluid.md).
+# Fluid solver, stirring, particle tracing and virtual obstacles (docs/fluid.md).
 add_executable(aramis_fluid_tests
   ../unit/test_main.cpp
   fluid_test.cpp
@@ -14,7 +14,7 @@ target_link_libraries(aramis_vobs_osmesa_tests PRIVATE aramis_osmesa GTest::gtes
 aramis_warnings(aramis_vobs_osmesa_tests)
 aramis_discover_tests(aramis_vobs_osmesa_tests "fluid." 900 fluid osmesa slow)
 
-# aramis-cli vobs (formats.md 3.5) and the scene loader (formats.md 3.4).
+# aramis-cli vobs (docs/cli.md "vobs") and the scene loader (docs/formats/scene.md).
 add_executable(aramis_vobs_cli_tests ../unit/test_main.cpp vobs_cli_test.cpp)
 target_link_libraries(aramis_vobs_cli_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_vobs_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"

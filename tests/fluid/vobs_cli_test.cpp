@@ -1,4 +1,4 @@
-// aramis-cli vobs against formats.md 3.5: the PGM of the samples, the JSON summary, both back ends equal,
+// aramis-cli vobs against docs/cli.md "vobs": the PGM of the samples, the JSON summary, both back ends equal,
 // exit 2 naming the problem for malformed input, nothing written then. Also the scene loader's errors.
 #include <gtest/gtest.h>
 

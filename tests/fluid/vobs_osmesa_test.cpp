@@ -1,6 +1,6 @@
 // The two back ends of the virtual-obstacle map: the GLSL pass on OSMesa (llvmpipe) and the CPU reference
-// produce the same samples, bit for bit, on random reachable scenes (formats.md 3.5; issue 9 acceptance:
-// at least 20 scenes). Runs without a display.
+// produce the same samples, bit for bit, on random reachable scenes (docs/cli.md "vobs"; at least 20
+// scenes). Runs without a display.
 #include <gtest/gtest.h>
 
 #include <cstdio>

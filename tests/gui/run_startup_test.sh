@@ -3,7 +3,7 @@
 # simulated set-up (simulated robot controllers started, the ControlUnit streaming), quit as soon as the
 # window is up. Records the application's own "ready in" figure and the wall time of the whole run
 # (start, ready, quit: an upper bound of the start-up) in OUT.json; fails when the set-up did not come
-# up live or the wall time exceeds the acceptance bound of issue 10 (10 s on a fresh machine).
+# up live or the wall time exceeds the acceptance bound (10 s on a fresh machine).
 #   run_startup_test.sh ARAMIS OUT.json
 set -euo pipefail
 aramis="$1" out="$2"

@@ -1,4 +1,4 @@
-// Checks a screenshot of the GUI (formats.md 6):
+// Checks a screenshot of the GUI (docs/gui.md):
 //   aramis_screenshot_check FILE.png WIDTH HEIGHT [overview|endoscope]
 // The picture must have the given size, must not be uniform (many colours, not
 // mostly black), and the 3D scene must be in it. overview (the main window): enough

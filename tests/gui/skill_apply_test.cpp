@@ -1,12 +1,12 @@
 // "Applying a learned skill with its preview" (SkillApplyPanel, fig. 3.27) in a real main window under Xvfb:
 // a knot skill learnt from a synthesized demonstration (tests/skill/apply_support.hpp) applied in the
-// demonstration's scene through the panel's button, checked against the criteria of knot-task.md computed
-// independently of the instantiation code (expectCorrect); the overlay holds the instantiated paths, the preview
-// moves the robots of the 3D view so that their tips (forward kinematics of the shown joints) lie on the paths;
-// a scene with an obstacle on a learned goal is refused with the instantiator's reason; cancel stops the
-// instantiation between its virtual-obstacle maps; the scene from the set-up takes the tips of the view and the
-// scene objects as obstacles; a scene browser's cube put on a learned goal with the pose editor refuses the skill.
-// Screenshots: gui_skill_apply*.png in the build folder.
+// demonstration's scene through the panel's button, checked against the criteria of docs/skill.md "What a correct
+// instantiation shows" computed independently of the instantiation code (expectCorrect); the overlay holds the
+// instantiated paths, the preview moves the robots of the 3D view so that their tips (forward kinematics of the shown
+// joints) lie on the paths; a scene with an obstacle on a learned goal is refused with the instantiator's reason;
+// cancel stops the instantiation between its virtual-obstacle maps; the scene from the set-up takes the tips of the
+// view and the scene objects as obstacles; a scene browser's cube put on a learned goal with the pose editor refuses
+// the skill. Screenshots: gui_skill_apply*.png in the build folder.
 #include <gtest/gtest.h>
 
 #include <Inventor/Qt/SoQt.h>
@@ -129,7 +129,8 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   ASSERT_TRUE(panel_->result().has_value()) << panel_->message().toStdString();
   const skill::SkillResult& r = *panel_->result();
   ASSERT_TRUE(r.ok) << r.reason;
-  // The skill itself meets knot-task.md's criteria (computed by apply_support, not by the instantiator).
+  // The skill itself meets the criteria of docs/skill.md "What a correct instantiation shows" (computed by
+  // apply_support, not by the instantiator).
   at::expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "gui demonstration scene");
   EXPECT_TRUE(panel_->message().startsWith("ok")) << panel_->message().toStdString();
   EXPECT_EQ(static_cast<std::size_t>(panel_->primitiveTable()->rowCount()), r.primitives.size());

@@ -1,4 +1,4 @@
-# HAL, simulated controller and ControlUnit over real loopback sockets (label "hal", issue 5). Every test has a
+# HAL, simulated controller and ControlUnit over real loopback sockets (label "hal"). Every test has a
 # TIMEOUT: a hang is a failure, never a stuck suite.
 find_package(Threads REQUIRED)
 add_executable(aramis_hal_tests

@@ -1,4 +1,4 @@
-// aramis-cli robot (formats.md 3.8) and rt-bench (3.10) on the real binaries.
+// aramis-cli robot (docs/cli.md "robot") and rt-bench (docs/cli.md "rt-bench") on the real binaries.
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 

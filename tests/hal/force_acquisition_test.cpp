@@ -1,4 +1,4 @@
-// The ControlUnit's force-acquisition thread (design.md, docs/control.md): it polls the force sensor, publishes
+// The ControlUnit's force-acquisition thread (docs/control.md): it polls the force sensor, publishes
 // each instrument's reading through the single-writer exchange, forwards the offset reset, and puts the force path
 // in its defined state when the link goes silent (forces invalid, feedback gain faded out to 0, a log line) and
 // back when readings return. A scripted sensor stands in for the UDP link here; simulated_setup_test.cpp runs the

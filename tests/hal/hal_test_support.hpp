@@ -1,6 +1,7 @@
 #pragma once
 // Helpers of the hal suite: a simulated controller process on free ports with its stderr in a file, a log sink
-// for the link's log lines, and an independent R3 client written from hardware.md (raw strings on a socket).
+// for the link's log lines, and an independent R3 client written from docs/protocols/melfa.md (raw strings on a
+// socket).
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <poll.h>
@@ -125,7 +126,7 @@ class LogSink {
   std::vector<std::string> lines_;
 };
 
-// The independent R3 client: `1;1;<command>` on a TCP socket, one reply per request (hardware.md).
+// The independent R3 client: `1;1;<command>` on a TCP socket, one reply per request (docs/protocols/melfa.md).
 class RawR3 {
  public:
   explicit RawR3(std::uint16_t port) {

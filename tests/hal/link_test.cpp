@@ -1,4 +1,4 @@
-// Mitsubishi6SL against the real aramis-simrobot process over loopback, and the fault cases of issue 5: a
+// Mitsubishi6SL against the real aramis-simrobot process over loopback, and its fault cases: a
 // controller that stops answering, answers late, drops, reorders or duplicates replies, sends malformed or foreign
 // datagrams. Each ends in the safe state with a log line naming robot, cause and cycle, or keeps working.
 #include <gtest/gtest.h>

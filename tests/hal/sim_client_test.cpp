@@ -1,4 +1,4 @@
-// aramis-simrobot against a small client written here from hardware.md alone: its own byte-level MXT packet
+// aramis-simrobot against a small client written here from docs/protocols/melfa.md alone: its own byte-level MXT packet
 // builder (little-endian writes at the stated offsets) and raw R3 strings. Nothing of src/hal is used.
 #include <gtest/gtest.h>
 
@@ -13,7 +13,7 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kCycleS = 0.00711;
-// hardware.md: J1 speed limit 250 deg/s; home (the robot file's) is 0, 0, 90, 0, 90, 0 deg.
+// docs/protocols/melfa.md: J1 speed limit 250 deg/s; home (the robot file's) is 0, 0, 90, 0, 90, 0 deg.
 const double kHome[6] = {0, 0, 90 * kDeg, 0, 90 * kDeg, 0};
 
 struct Wire {
@@ -90,7 +90,7 @@ class RawUdp {
 };
 
 bool startProgram(RawR3& r3) {
-  // The start sequence of hardware.md with the program upload.
+  // The start sequence of docs/protocols/melfa.md with the program upload.
   for (const char* c : {"OPEN=TEST", "NEW", "LOAD=MXTT", "ECLR"}) EXPECT_EQ(r3.ask(c).substr(0, 3), "QoK") << c;
   EXPECT_EQ(r3.ask("EMDAT1 OPEN \"ENET:2\" AS #1\x0b"
                    "2 MXT 1,1,0\x0b"

@@ -20,7 +20,7 @@ namespace {
 
 using std::chrono::milliseconds;
 
-constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (formats.md 3.9)
+constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (docs/protocols/force.md)
 
 control::ControlUnitOptions quiet(LogSink& sink, const control::LinkSettings& links) {
   control::ControlUnitOptions o;

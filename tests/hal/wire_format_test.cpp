@@ -1,5 +1,5 @@
-// The MXT packet and the R3 strings against hardware.md: offsets checked byte by byte with a reader written here,
-// round trips over many random packets, and the 255-byte limit.
+// The MXT packet and the R3 strings against docs/protocols/melfa.md: offsets checked byte by byte with a reader written
+// here, round trips over many random packets, and the 255-byte limit.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -12,7 +12,7 @@
 namespace aramis::hal {
 namespace {
 
-// Little-endian reads from hardware.md's offsets, independent of mxt_packet.cpp.
+// Little-endian reads from the offsets of docs/protocols/melfa.md, independent of mxt_packet.cpp.
 std::uint32_t le(const mxt::Bytes& b, std::size_t off, int bytes) {
   std::uint32_t v = 0;
   for (int i = bytes - 1; i >= 0; --i) v = (v << 8U) | b[off + static_cast<std::size_t>(i)];

@@ -1,7 +1,7 @@
-# Skill transfer I (issue 8, docs/skill.md): task patterns, events, decomposition, features,
+# Skill transfer I (docs/skill.md): task patterns, events, decomposition, features,
 # the acceptance run on synthesized demonstrations, aramis-cli skill and the knowledge base; the
 # synthesizer's widened space and the sweep of the learning over it, the independent sample and
-# the JIGSAWS knot-tying trials (tests/data/jigsaws) through the real CLI (issue 17).
+# the JIGSAWS knot-tying trials (tests/data/jigsaws) through the real CLI.
 add_executable(aramis_skill_tests
   ../unit/test_main.cpp
   skill_task_test.cpp
@@ -20,7 +20,7 @@ add_dependencies(aramis_skill_tests aramis-cli)
 aramis_warnings(aramis_skill_tests)
 gtest_discover_tests(aramis_skill_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
 
-# Skill transfer II (issue 9, docs/skill.md "Instantiation"): skill::Instantiator and aramis-cli skill apply.
+# Skill transfer II (docs/skill.md "Instantiation"): skill::Instantiator and aramis-cli skill apply.
 add_executable(aramis_skill_apply_tests ../unit/test_main.cpp apply_test.cpp apply_route_test.cpp apply_cli_test.cpp
   evaluation_test.cpp)
 target_link_libraries(aramis_skill_apply_tests PRIVATE aramis_core GTest::gtest)
@@ -74,7 +74,7 @@ foreach(_gz IN LISTS _knot_sample_gz)
 endforeach()
 
 # Issue 17 (docs/skill.md "Learn, then apply"): each valid demonstration of the sample learnt and applied in both of
-# its scenes, every criterion of spec/knot-task.md checked by apply_support.hpp.
+# its scenes, every criterion of docs/skill.md "What a correct instantiation shows" checked by apply_support.hpp.
 add_executable(aramis_skill_sample_tests ../unit/test_main.cpp apply_sample_test.cpp)
 target_link_libraries(aramis_skill_sample_tests PRIVATE aramis_core GTest::gtest)
 target_compile_definitions(aramis_skill_sample_tests PRIVATE ARAMIS_KNOT_SAMPLE_DIR="${ARAMIS_KNOT_SAMPLE_DIR}"

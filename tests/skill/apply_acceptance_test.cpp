@@ -1,6 +1,6 @@
 // Issue 9 acceptance (label slow): knot skills learnt from synthesized demonstrations, applied in 30 new scenes
 // (seeded: rotated up to 20 degrees about a random axis through the situs centre, moved up to 25 mm, every
-// second one with a sphere or a box on a learned 2d path), every point of spec/knot-task.md's "What a correct
+// second one with a sphere or a box on a learned 2d path), every point of docs/skill.md's "What a correct
 // instantiation shows" checked by apply_support.hpp's independent code.
 #include <gtest/gtest.h>
 
@@ -12,9 +12,9 @@ namespace {
 
 // All 30 passed from 2026-12-13 (docs/skill.md "Status"): the fluid paced round obstacles on the winding, start
 // postures on every robot branch, colliding link and linear moves led round, a sync partner held back along its jaw.
-// Since issue 17's learning (2026-12-20: the events moved to where the hands really stop, so the learned paths
-// changed) scene 3 is refused: 1.3's fluid ends 3.3 cells short round its box. At most that one refusal is allowed,
-// and it must name the track and the tasklet; every instantiated scene meets every criterion.
+// With the events where the hands really stop (docs/skill.md "Preparation and event detection"), scene 3 is
+// refused: 1.3's fluid ends 3.3 cells short round its box. At most that one refusal is allowed, and it must name the
+// track and the tasklet; every instantiated scene meets every criterion.
 TEST(SkillApplyAcceptance, ThirtyNewScenesMeetEveryCriterion) {
   const fs::path dir = tempDir("acceptance");
   const LearnedSkill learned = learnKnot(dir, 3);

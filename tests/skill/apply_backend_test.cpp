@@ -1,4 +1,4 @@
-// aramis-cli skill apply --backend cpu|osmesa (formats.md 3.4, docs/fluid.md): the demonstration skill learnt
+// aramis-cli skill apply --backend cpu|osmesa (docs/cli.md "skill", docs/fluid.md): the demonstration skill learnt
 // with `skill learn`, applied in the demonstration's scene and in a moved one with each virtual-obstacle back
 // end; both must write the same SKILL.csv, byte for byte (the maps are equal bit for bit, so everything
 // instantiated from them is too).

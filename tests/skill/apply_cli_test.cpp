@@ -1,6 +1,6 @@
-// aramis-cli skill apply (formats.md 3.4) through the real binary: demonstrations learnt with `skill learn`
-// into SQLite, a moved scene, the SKILL.csv checked against every criterion of spec/knot-task.md, the preview,
-// exit 4 with no file, exit 2 naming file and key.
+// aramis-cli skill apply (docs/cli.md "skill") through the real binary: demonstrations learnt with `skill learn`
+// into SQLite, a moved scene, the SKILL.csv checked against every criterion of docs/skill.md "What a correct
+// instantiation shows", the preview, exit 4 with no file, exit 2 naming file and key.
 #include <gtest/gtest.h>
 
 #include "../cli/cli_runner.hpp"

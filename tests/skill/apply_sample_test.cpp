@@ -20,7 +20,7 @@ namespace {
 
 Vec vec3(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()}; }
 
-// The scene file (formats.md 3.4) as the criteria's SceneSpec, read here rather than through the instantiator.
+// The scene file (docs/formats/scene.md) as the criteria's SceneSpec, read here rather than through the instantiator.
 SceneSpec specOf(const fs::path& file) {
   nlohmann::json j;
   std::ifstream(file) >> j;

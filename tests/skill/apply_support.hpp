@@ -1,7 +1,7 @@
 #pragma once
 // Shared by the skill-apply tests: knot skills learnt from synthesized demonstrations into a SQLite knowledge
 // base, new scenes (rotated, moved, with or without an obstacle on a learned 2d path), and the criteria of
-// spec/knot-task.md "What a correct instantiation shows", computed here independently of the instantiation code
+// docs/skill.md "What a correct instantiation shows", computed here independently of the instantiation code
 // (own task frame, own winding number, own discrete Frechet distance, own obstacle containment).
 #include <gtest/gtest.h>
 
@@ -178,8 +178,8 @@ inline std::string writeScene(const fs::path& file, const SceneSpec& s) {
 
 // ---- Independent criteria ----
 
-// The task frame of spec/knot-task.md, written out again: origin at track 1's start, x towards track 2's start,
-// y orthogonalised towards basis up (+y).
+// The task frame of docs/skill.md "The shipped knot task", written out again: origin at track 1's start, x towards
+// track 2's start, y orthogonalised towards basis up (+y).
 inline Eigen::Isometry3d frameOf(const Vec& right, const Vec& left) {
   const Vec x = (left - right).normalized();
   const Vec y = (Vec::UnitY() - Vec::UnitY().dot(x) * x).normalized();

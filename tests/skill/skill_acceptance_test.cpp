@@ -1,4 +1,4 @@
-// Acceptance of issue 8 on synthesized knot-tying demonstrations (docs/skill.md):
+// Acceptance of the learning on synthesized knot-tying demonstrations (docs/skill.md):
 // across rates, task-frame poses, tremor, speed variation, idle chunks and time
 // origins, every valid demonstration is accepted with each tasklet's end inside its
 // ground-truth window, every faulty one is rejected naming the right tasklet, and the

@@ -1,4 +1,4 @@
-// aramis-cli skill (formats.md 3.3) on the real binary, the knowledge base in SQLite,
+// aramis-cli skill (docs/cli.md "skill") on the real binary, the knowledge base in SQLite,
 // and the JIGSAWS importer on a hand-made 76-column fixture (tests/data/skill).
 #include <gtest/gtest.h>
 #include <unistd.h>

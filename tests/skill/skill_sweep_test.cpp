@@ -1,4 +1,4 @@
-// The learning swept over the synthesizer's widened space (issue 17, docs/skill.md "Sweep"): regions of
+// The learning swept over the synthesizer's widened space (docs/skill.md "Sweep"): regions of
 // tip speed x loops x rate x sync scale, plus one region per fault, a few seeds each. Every
 // demonstration is decomposed by the search (decompose) and by the thesis' greedy scan
 // (decomposeGreedy), both after prepare as in learnDemonstration, and each answer is judged against

@@ -1,4 +1,4 @@
-// The synthesizer's widened parameters (issue 17, docs/skill.md "Synthesizer"), checked on the
+// The synthesizer's widened parameters (docs/skill.md "Synthesizer"), checked on the
 // recordings it writes: the tip speed it is asked for, equal-time and jittered rows, the truth
 // windows against the recorded motion at every speed and rate, the winding kept around the moving
 // left tip by the scaled, rotated and flipped copies, the faults over the speed range, and the

@@ -1,4 +1,4 @@
-# Storage layer (issue 4, docs/storage.md). The suite runs against SQLite and against a private MariaDB server
+# Storage layer (docs/storage.md). The suite runs against SQLite and against a private MariaDB server
 # that the ctest fixture below starts (mariadb_server.sh: own data directory, socket and loopback port) and
 # stops afterwards; the MariaDB cases fail, never skip, when its env file is missing.
 find_package(SQLite3 REQUIRED)

@@ -1,4 +1,4 @@
-// aramis-cli db against both back ends (formats.md 3.7): a hand-written CSV
+// aramis-cli db against both back ends (docs/storage.md "aramis-cli db"): a hand-written CSV
 // comes back from export with the same numbers to 6 significant digits
 // (compared by an independent parse of both files), malformed files import
 // nothing (checked with raw SQL), and store errors map to their exit codes
@@ -149,7 +149,7 @@ TYPED_TEST(DbCli, RecordBenchStoresEverySample) {
   EXPECT_EQ(this->backend.scalar("SELECT COUNT(*) FROM samples WHERE session_id = " +
                                  std::to_string(j["session"].get<long long>())),
             1500);
-  // The key order of formats.md 3.7.
+  // The key order of docs/storage.md "aramis-cli db".
   const std::vector<std::string> keys = {"generated", "stored", "lost", "max_queue", "reconnects"};
   for (std::size_t k = 1; k < keys.size(); ++k)
     EXPECT_LT(run.out.find("\"" + keys[k - 1] + "\""), run.out.find("\"" + keys[k] + "\"")) << run.out;

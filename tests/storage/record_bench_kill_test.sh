@@ -1,5 +1,5 @@
 #!/bin/bash
-# Acceptance test of issue 4: aramis-cli db record-bench at 4 tracks x 1 kHz for
+# Acceptance test of the recorder (docs/storage.md): aramis-cli db record-bench at 4 tracks x 1 kHz for
 # 60 s against a private MariaDB server that is killed with SIGKILL and
 # restarted (same data directory and port) twice during the run. Asserts
 # lost == 0, stored == generated == 240000, and counts the rows of the session

@@ -1,4 +1,4 @@
-# Studies (issue 20, docs/study.md): aramis-cli study stats against SciPy, the oracle
+# Studies (docs/study.md): aramis-cli study stats against SciPy, the oracle
 # (scipy_oracle.py, run with the system python3 and python3-scipy; tests only); study report's files parsed as
 # XML by svg_check.py (python3's standard library), its PNGs decoded with cairo.
 find_package(PkgConfig REQUIRED)

@@ -21,7 +21,7 @@ using kin::Vector3;
 namespace {
 
 using test::kRate;
-constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (formats.md 3.9)
+constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (docs/protocols/force.md)
 const Vector3 kContact(0.4, -0.3, 0.2);      // the simulated contact force, gauge frame G
 
 template <class Pred>

@@ -1,4 +1,4 @@
-// aramis-cli teleop (formats.md 4) on the real binary: a scripted console drives
+// aramis-cli teleop (docs/formats/console-script.md) on the real binary: a scripted console drives
 // the instruments, the tips follow the scaled stylus (checked against the script
 // and the thesis' mapping, independently of the session code), the stylus button
 // closes the gripper, the emergency stop freezes everything, bad scripts are refused.
@@ -188,8 +188,8 @@ TEST(TeleopCli, EveryRobotTickOfEveryTrackIsRecorded) {
   EXPECT_EQ(rows, generated);
 }
 
-// The current-activity annotation (fig. 3.19): `activity` rows of the script (formats.md 4, the number in
-// `button`) are recorded with every sample, holding until the next activity row.
+// The current-activity annotation (fig. 3.19): `activity` rows of the script (docs/formats/console-script.md, the
+// number in `button`) are recorded with every sample, holding until the next activity row.
 TEST(TeleopCli, ActivityAnnotationIsRecordedWithEverySample) {
   const auto script = temp("act.csv"), run = temp("act_run.csv"), db = temp("act.db");
   std::filesystem::remove(db);

@@ -1,4 +1,4 @@
-// Tremor cancellation (issue 6 acceptance): a tremor component in the 8-12 Hz band
+// Tremor cancellation (docs/teleop.md "Tremor cancellation"): a tremor component in the 8-12 Hz band
 // is attenuated by at least 20 dB while 1 Hz intended motion passes with less than
 // 1 dB loss and less than 30 ms delay, at 100 Hz to 1 kHz sampling; a plain 4 Hz
 // Butterworth low-pass, measured the same way, cannot do both.

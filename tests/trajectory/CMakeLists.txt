@@ -1,4 +1,4 @@
-# Key-frame trajectory planning (issue 7, docs/trajectory.md): interpolation properties, plan files, the
+# Key-frame trajectory planning (docs/trajectory.md): interpolation properties, plan files, the
 # IK/speed/collision checks on the default set-up, aramis-cli keyframes.
 add_executable(aramis_trajectory_tests
   ../unit/test_main.cpp

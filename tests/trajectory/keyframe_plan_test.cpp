@@ -1,5 +1,5 @@
-// Key-frame plan files (formats.md 5 and the "plans" extension): random plans survive a save/load round trip,
-// malformed files are refused naming the file and the key, and inserting a stored part shifts times as
+// Key-frame plan files (docs/formats/keyframes.md, with the "plans" extension): random plans survive a save/load round
+// trip, malformed files are refused naming the file and the key, and inserting a stored part shifts times as
 // documented.
 #include "aramis/trajectory/keyframe_plan.hpp"
 

@@ -1,5 +1,5 @@
-// Key-frame plans in the database (formats.md 2, Store::saveKeyframePlan / loadKeyframePlan on SQLite): random
-// programs survive the round trip through the store, and aramis-cli keyframes --db/--save/--from-db plans a
+// Key-frame plans in the database (docs/formats/database.md, Store::saveKeyframePlan / loadKeyframePlan on SQLite):
+// random programs survive the round trip through the store, and aramis-cli keyframes --db/--save/--from-db plans a
 // stored program exactly as the file it came from.
 #include <gtest/gtest.h>
 #include <unistd.h>

@@ -1,5 +1,5 @@
-// aramis-cli keyframes (formats.md 5) on the real binary: a reachable plan gives a format-1 trajectory at the
-// robot cycle through its key-frames; a too-fast, colliding or unreachable plan exits 4 naming the segment and
+// aramis-cli keyframes (docs/formats/keyframes.md) on the real binary: a reachable plan gives a format-1 trajectory at
+// the robot cycle through its key-frames; a too-fast, colliding or unreachable plan exits 4 naming the segment and
 // writes nothing; malformed input exits 2 naming the file and the key.
 #include <gtest/gtest.h>
 #include <unistd.h>

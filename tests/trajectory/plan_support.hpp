@@ -1,7 +1,7 @@
 #pragma once
 // Random key-frame plans for the trajectory tests: free poses for the interpolation properties, and plans the
-// default set-up can run (hardware.md: tips within 60 mm of the situs centre, jaw axis within 40 deg of the
-// port line; we stay inside that with margin and keep the rotation between key-frames moderate).
+// default set-up can run (docs/kinematics.md "The default set-up": tips within 60 mm of the situs centre, jaw axis
+// within 40 deg of the port line; we stay inside that with margin and keep the rotation between key-frames moderate).
 #include <cmath>
 
 #include "../unit/test_support.hpp"

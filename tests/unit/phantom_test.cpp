@@ -1,5 +1,5 @@
 // Property tests of the PHANToM Premium 1.5 kinematics and force mapping (thesis 3.1.3,
-// A.5). References are independent of the code under test: the hardware.md formula
+// A.5). References are independent of the code under test: the formula of docs/protocols/phantom.md
 // written out again, central finite differences of FK, and virtual work.
 #include "aramis/kinematics/phantom.hpp"
 
@@ -38,7 +38,7 @@ PhantomArmJoints randomJoints(aramis::test::Random& rnd, const PhantomGeometry& 
   return q;
 }
 
-// hardware.md, written out independently of the code under test.
+// docs/protocols/phantom.md, written out independently of the code under test.
 Vector3 referenceWrist(const PhantomArmJoints& q, bool upside_down) {
   const double reach = kL1 * std::cos(q[1]) + kL2 * std::sin(q[2]);
   const double flip = upside_down ? -1.0 : 1.0;

@@ -1,4 +1,4 @@
-// The default set-up (hardware.md) as shipped: it loads, and it reaches the
+// The default set-up (docs/kinematics.md "The default set-up") as shipped: it loads, and it reaches the
 // required surgical workspace with full trocar + robot IK on every track.
 #include "aramis/model/setup.hpp"
 

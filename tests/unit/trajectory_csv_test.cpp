@@ -1,4 +1,4 @@
-// Format 1 (formats.md): random recordings survive a write/read round trip to
+// Format 1 (docs/formats/trajectory.md): random recordings survive a write/read round trip to
 // 9 significant digits, rows come out sorted by t then track, and each kind of
 // malformed input is refused with the file, the line and the problem.
 #include "aramis/io/trajectory_csv.hpp"

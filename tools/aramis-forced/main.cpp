@@ -1,4 +1,4 @@
-// aramis-forced: force acquisition on the thesis' second computer (formats.md 3.9,
+// aramis-forced: force acquisition on the thesis' second computer (docs/protocols/force.md,
 // docs/protocols/force.md). Reads strain-gauge amplifier frames and forwards
 // calibrated forces over UDP to the control computer.
 //   aramis-forced --can SOURCE --udp HOST:PORT [--rate HZ] [--config FILE] [--stall-ms MS]
@@ -30,7 +30,7 @@ constexpr const char* kUsage =
     "usage: aramis-forced --can SOURCE --udp HOST:PORT [--rate HZ] [--config FILE] [--stall-ms MS]\n"
     "  SOURCE      socketcan:IFACE (SocketCAN raw socket) or seqpacket:PATH (Unix SOCK_SEQPACKET socket\n"
     "              carrying one struct can_frame per packet)\n"
-    "  HOST:PORT   where the force datagrams go (formats.md 3.9)\n"
+    "  HOST:PORT   where the force datagrams go (docs/protocols/force.md)\n"
     "  --rate HZ   nominal frame rate per instrument (default 1220); frames above 2 x HZ are dropped\n"
     "  --config    amplifier file, schema aramis.amplifiers/1 (default: instruments 1..3 at 0x610/0x620/0x630,\n"
     "              full scale 10 N, offset 0)\n"

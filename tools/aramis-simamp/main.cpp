@@ -1,7 +1,7 @@
 // aramis-simamp: a simulated strain-gauge amplifier set (docs/protocols/force.md). It
 // listens on a Unix SOCK_SEQPACKET socket and sends each connected client raw struct
 // can_frame records, one per packet, as a SocketCAN raw socket would deliver them:
-// one measurement frame per instrument every 1/RATE s (formats.md 3.9), forces from a
+// one measurement frame per instrument every 1/RATE s (docs/protocols/force.md), forces from a
 // scripted profile.
 //   aramis-simamp --seqpacket PATH [--rate 1220] [--instruments 1,2,3] [--profile sine:1,0.5]
 //                 [--seconds S] [--stall-after S --stall-for S] [--bad-every N]

@@ -1,4 +1,4 @@
-// synth-demo: a synthetic knot-tying demonstration (spec/knot-task.md) in format 1 and
+// synth-demo: a synthetic knot-tying demonstration (docs/skill.md "The shipped knot task") in format 1 and
 // its ground truth (each learned tasklet's true end-time window), docs/skill.md.
 //   synth-demo --out DEMO.csv [--truth TRUTH.json] [--seed N] [--rate HZ] [--rpy-deg R,P,Y |
 //              --rotation QW,QX,QY,QZ] [--translation X,Y,Z] [--speed-variation F] [--tremor MM]

@@ -3,7 +3,7 @@
 // collision obstacles: named oriented boxes in the basis frame. Every check built from a SetUp sees them through
 // withSceneObjects(): they join the set-up's fixed scene boxes, so robot links and instruments are tested against
 // them by the rules of collision_model.hpp (docs/collision.md "Scene objects"). The skill instantiation also gets
-// them through sceneObstacles(): regions no instrument tip may enter (docs/formats/scene.md "obstacles").
+// them through sceneObstacles(): regions no instrument tip may enter (docs/formats/scene.md, key `obstacles`).
 #include <cstdint>
 #include <string>
 #include <vector>

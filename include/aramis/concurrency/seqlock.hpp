@@ -1,6 +1,6 @@
 #pragma once
-// Single-writer seqlock for small trivially copyable values (design.md,
-// "ControlUnit and threads"): one thread publishes, any number read the latest
+// Single-writer seqlock for small trivially copyable values (docs/architecture.md
+// "Threads"): one thread publishes, any number read the latest
 // complete value without locks or allocation. The payload is kept in
 // atomic words framed by the sequence counter (after H.-J. Boehm, "Can seqlocks
 // get along with programming language memory models?", 2012), with release

@@ -1,5 +1,5 @@
 #pragma once
-// ControlUnit (thesis 3.5, design.md "ControlUnit and threads", docs/control.md):
+// ControlUnit (thesis 3.5, docs/architecture.md "Threads", docs/control.md):
 // owns the set-up and the device models and runs the real-time loops: one thread
 // per robot link (period robotThreadPeriod(controller cycle): 3 ms for a 7.11 ms
 // controller), one per PHANToM at 1 kHz at lower priority. Threads exchange data

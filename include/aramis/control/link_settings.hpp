@@ -66,7 +66,7 @@ struct EndoscopeVideoSettings {
 
 struct ForceLinkSettings {
   bool measure = true;                     // start force acquisition with the unit
-  std::string receive_host = "127.0.0.1";  // where the control computer receives the datagrams (formats.md 3.9)
+  std::string receive_host = "127.0.0.1";  // where the datagrams are received (docs/protocols/force.md)
   std::uint16_t udp_port = 0;              // 0: an ephemeral port, handed to the forwarder
   std::string can = "socketcan:can0";      // the forwarder's CAN source (hardware)
   std::string forwarder = "remote";        // remote: aramis-forced runs on the second computer; local: started here

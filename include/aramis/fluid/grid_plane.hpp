@@ -1,6 +1,6 @@
 #pragma once
 // Where a fluid grid lies in the basis frame (thesis 5.7.4: the grid is placed on the learned plane in the
-// new task frame; formats.md 3.5: "CX CY CZ NX NY NZ UX UY UZ SIZE"): a square of side `size_mm` centred at
+// new task frame; docs/cli.md "vobs": "CX CY CZ NX NY NZ UX UY UZ SIZE"): a square of side `size_mm` centred at
 // `centre`, normal `normal`, first in-plane axis U (the component of the given axis orthogonal to the
 // normal, normalised) and V = N x U. Grid coordinates (x, y) in [0, cells] x [0, cells] map onto it with
 // x along U and y along V; (0, 0) is the corner centre - size/2 (U + V).

@@ -1,5 +1,5 @@
 #pragma once
-// Virtual obstacles (thesis 5.7.5, formats.md 3.5, docs/fluid.md): for every sub-cell sample of a fluid grid
+// Virtual obstacles (thesis 5.7.5, docs/cli.md "vobs", docs/fluid.md): for every sub-cell sample of a fluid grid
 // the tip of one track is placed there with the orientation of its scene pose, trocar and robot IK are
 // solved and the arm is tested for collisions with the other arms (at their scene poses), the fixed scene
 // and itself; samples inside a scene obstacle and unreachable samples count as colliding. A cell is an

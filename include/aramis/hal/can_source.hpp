@@ -1,5 +1,5 @@
 #pragma once
-// Where aramis-forced reads CAN frames from (formats.md 3.9):
+// Where aramis-forced reads CAN frames from (docs/protocols/force.md):
 //   socketcan:IFACE   a SocketCAN raw socket bound to the interface (a real bus, vcan)
 //   seqpacket:PATH    a Unix SOCK_SEQPACKET socket at PATH carrying raw `struct can_frame`
 //                     records, one per packet, as a raw CAN socket does (tests, tunnels)

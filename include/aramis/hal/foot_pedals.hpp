@@ -1,6 +1,6 @@
 #pragma once
 // Foot pedals of the master console (thesis 2.7, 3.4.1, 3.4.2). Pedals are named
-// (formats.md 4): startstop, clutch, offset, estop, plus any a set-up defines.
+// (docs/formats/console-script.md): startstop, clutch, offset, estop, plus any a set-up defines.
 #include <string>
 #include <vector>
 

@@ -1,6 +1,6 @@
 #pragma once
-// Strain-gauge amplifier frames on the CAN bus (thesis 2.6, 3.3.5; formats.md 3.9;
-// hardware.md "Strain-gauge amplifiers"): decoding and calibration.
+// Strain-gauge amplifier frames on the CAN bus (thesis 2.6, 3.3.5;
+// docs/protocols/force.md): decoding and calibration.
 //
 // Frame layout (default set-up): instrument k (1..3) sends measurements with the
 // standard 11-bit CAN ID 0x600 + 0x10*k and exactly 8 data bytes: four channels
@@ -22,7 +22,7 @@
 namespace aramis::hal {
 
 struct AmplifierChannelSet {
-  int instrument = 1;                              // 1..3 (formats.md 1 tracks)
+  int instrument = 1;                              // 1..3 (the tracks of docs/formats/trajectory.md)
   std::uint32_t can_id = 0x610;                    // standard 11-bit identifier of the measurement frames
   std::array<double, 3> full_scale_n{10, 10, 10};  // x, y, z
   std::array<double, 3> offset_n{0, 0, 0};         // subtracted after scaling
@@ -31,7 +31,7 @@ struct AmplifierChannelSet {
 struct AmplifierConfig {
   std::vector<AmplifierChannelSet> instruments;
 
-  // Instruments 1..3 with the IDs of formats.md 3.9 and the default calibration.
+  // Instruments 1..3 with the IDs of docs/protocols/force.md and the default calibration.
   static AmplifierConfig defaults();
   // Throws ConfigError naming the file and key (unknown instrument, duplicate ID, ID above 0x7FF, ...).
   static AmplifierConfig load(const std::filesystem::path& file);

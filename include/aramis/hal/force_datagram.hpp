@@ -1,5 +1,5 @@
 #pragma once
-// The forwarded force datagram of formats.md 3.9 (aramis-forced -> control computer),
+// The forwarded force datagram of docs/protocols/force.md (aramis-forced -> control computer),
 // little-endian, packed:
 //   u32 magic 0x46465241, u32 seq, f64 t (s, sender clock), u16 count,
 //   count x {u16 instrument, f32 fx, f32 fy, f32 fz}   (N, gauge frame G)

@@ -1,7 +1,7 @@
 #pragma once
 // The force-acquisition loop of the thesis' second computer (thesis 2.8, 3.4.1):
 // reads amplifier frames from a CanSource, calibrates them and forwards one
-// datagram (formats.md 3.9) per accepted measurement frame to the control computer.
+// datagram (docs/protocols/force.md) per accepted measurement frame to the control computer.
 // aramis-forced is a thin main() around it (docs/protocols/force.md).
 //
 // Faults keep it running: a stalled source is reported once per stall and again when

@@ -1,6 +1,6 @@
 #pragma once
 // Force acquisition (thesis 2.6, 3.3.5, 3.4.1): calibrated forces per instrument
-// in the gauge frame G, as forwarded by aramis-forced (formats.md 3.9).
+// in the gauge frame G, as forwarded by aramis-forced (docs/protocols/force.md).
 #include <cstdint>
 #include <optional>
 

@@ -2,7 +2,7 @@
 // Mitsubishi6SL (thesis 3.5): a MELFA RV-6SL on a CRn-500/CR750/CR800 controller.
 // The data link is the R3 text protocol over TCP (servos, program, status); the
 // real-time link streams joints in 196-byte MXT packets over UDP, one per
-// controller cycle (hardware.md; docs/protocols/melfa.md names every fact used).
+// controller cycle (docs/protocols/melfa.md names every fact used).
 //
 // Safety: every R3 request has a reply timeout; tick() never blocks (non-blocking
 // UDP) and counts a reply lost when none came within `lost_after_cycles`; after

@@ -1,7 +1,7 @@
 #pragma once
-// A PHANToM back end chosen by configuration (formats.md 3.6): a device file with
+// A PHANToM back end chosen by configuration (docs/hal.md "The simulator"): a device file with
 // schema "aramis.phantom-device/1" (docs/formats/phantom-device.md) whose "backend" is
-//   simulated                 SimulatedPhantom (optional "script": a formats.md 4 script)
+//   simulated                 SimulatedPhantom (optional "script": docs/formats/console-script.md)
 //   kernel                    KernelDriverPhantom (the ported driver of thesis A.6)
 //   openhaptics-unavailable   a placeholder whose open() fails with a LinkError saying
 //                             that the OpenHaptics HD API is not part of this build

@@ -47,7 +47,7 @@ std::string errnoText(int error);
 // that lines of concurrent threads and processes do not interleave.
 void logLine(const std::string& component, const std::string& message);
 
-// Seconds of CLOCK_MONOTONIC (the sender clock of the force datagrams, formats.md 3.9).
+// Seconds of CLOCK_MONOTONIC (the sender clock of the force datagrams, docs/protocols/force.md).
 double monotonicSeconds();
 
 }  // namespace aramis::hal

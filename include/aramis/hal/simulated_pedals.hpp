@@ -1,6 +1,6 @@
 #pragma once
 // Foot pedals without hardware (thesis 2.4, 3.4.1):
-//   ScriptedFootPedals  replays the pedal-NAME rows of a master-console script (formats.md 4):
+//   ScriptedFootPedals  replays the pedal-NAME rows of a master-console script (docs/formats/console-script.md):
 //                       a pedal holds its state from its row until its next row, released
 //                       before its first row; the replay time is set with advanceTo().
 //   MemoryFootPedals    an in-memory pedal set that a GUI (or a test) presses and releases.

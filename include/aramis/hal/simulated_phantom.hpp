@@ -1,11 +1,11 @@
 #pragma once
-// A simulated PHANToM (thesis 3.1.3; formats.md 3.6): the stylus follows a script
-// (a function of time, or the rows of a master-console script / recording of formats.md 4
+// A simulated PHANToM (thesis 3.1.3; docs/hal.md "The simulator"): the stylus follows a script
+// (a function of time, or the rows of a master-console script / recording of docs/formats/console-script.md
 // for this device, each pose holding until the next row), and every force the
 // controller asks for is recorded.
 //
 // Device clock: servo frame n is at t = n / servo_rate_hz (deterministic, no wall clock).
-// Script positions are offsets from the device's workspace centre (formats.md 4: "around
+// Script positions are offsets from the device's workspace centre (docs/formats/console-script.md: "around
 // the device's workspace centre at the origin of P"); StylusState::pose and the joints are
 // in the kinematic frame P of kinematics/phantom.hpp, i.e. centre + script position.
 // Joints come from PhantomKinematics IK (nearest to the previous solution); a pose

@@ -1,6 +1,6 @@
 #pragma once
 // The control computer's end of force acquisition (thesis 3.4.1 "Measure Forces"):
-// receives the datagrams of aramis-forced (formats.md 3.9) on a non-blocking UDP
+// receives the datagrams of aramis-forced (docs/protocols/force.md) on a non-blocking UDP
 // socket and publishes the newest reading of each instrument through a Seqlock, so
 // that the PHANToM and recorder threads read it without locks.
 //

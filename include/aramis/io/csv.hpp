@@ -1,7 +1,7 @@
 #pragma once
-// Strict CSV tables of numbers (formats.md): a fixed header, '#' comment lines,
-// every cell a finite number unless the column allows it empty. Errors name the
-// file, the line and the problem; a table is read whole or not at all.
+// Strict CSV tables of numbers (docs/formats/trajectory.md, docs/formats/console-script.md): a fixed header, '#'
+// comment lines, every cell a finite number unless the column allows it empty. Errors name the file, the line and the
+// problem; a table is read whole or not at all.
 #include <cstdio>
 #include <filesystem>
 #include <fstream>

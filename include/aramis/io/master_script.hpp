@@ -1,5 +1,5 @@
 #pragma once
-// The master-console script of formats.md 4 (a recorded or scripted console):
+// The master-console script of docs/formats/console-script.md (a recorded or scripted console):
 //   t,device,x,y,z,qw,qx,qy,qz,button
 // device: phantom-left | phantom-right | pedal-NAME | activity. Stylus poses in the
 // PHANToM frame P (mm, unit quaternion); pedal and activity rows leave x..qz empty.

@@ -1,5 +1,5 @@
 #pragma once
-// Trajectory / demonstration CSV, formats.md 1: all tracks of one recording in
+// Trajectory / demonstration CSV, docs/formats/trajectory.md: all tracks of one recording in
 // one file, header `t,track,x,y,z,qw,qx,qy,qz,grip,fx,fy,fz`. Reading is all or
 // nothing: any malformed row throws CsvError naming the file, the line and the
 // problem. Writing emits rows sorted by t, then track, with 9 significant digits.
@@ -11,7 +11,7 @@
 
 namespace aramis::io {
 
-// Track numbers of formats.md 1.
+// Track numbers of docs/formats/trajectory.md.
 enum TrackId : int { kTrackRight = 1, kTrackLeft = 2, kTrackAssistant = 3, kTrackCamera = 4 };
 inline constexpr int kMinTrack = 1;
 inline constexpr int kMaxTrack = 4;
@@ -35,7 +35,7 @@ struct Recording {
 // The header line, without a newline.
 const std::vector<std::string>& trajectoryHeader();
 
-// Tolerance on |q| - 1 before a quaternion is an error (formats.md 1); accepted
+// Tolerance on |q| - 1 before a quaternion is an error (docs/formats/trajectory.md); accepted
 // quaternions are normalized.
 inline constexpr double kUnitQuaternionTolerance = 1e-3;
 

@@ -2,7 +2,7 @@
 // Serial chains from Denavit-Hartenberg tables (thesis A.2).
 //
 // Joint values exchanged with controllers are the controller's joint angles q;
-// the DH angle is theta = sign * q + offset (hardware.md).
+// the DH angle is theta = sign * q + offset (docs/kinematics.md "DH chains").
 #include <array>
 #include <string>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
 // PHANToM Premium 1.5: arm kinematics, stylus pose and force feedback
-// (thesis 3.1.3, A.5; hardware.md "PHANToM (Premium 1.5)").
+// (thesis 3.1.3, A.5; docs/protocols/phantom.md "Device facts").
 //
 // Frames and joints
 // -----------------
@@ -20,7 +20,7 @@
 // positions, Jacobians, forces and the stylus orientation alike, so every quantity
 // exchanged with callers is in the (mounted) device frame P.
 //
-// l3 = 31.75 mm is part of the device data (hardware.md) but enters neither the
+// l3 = 31.75 mm is part of the device data (docs/protocols/phantom.md) but enters neither the
 // arm FK above nor the stylus pose: positions refer to the fulcrum (A.5, d = 0).
 //
 // Stylus orientation (convention chosen here, thesis A.5 "the same kinematic chain

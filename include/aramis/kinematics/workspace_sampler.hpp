@@ -1,6 +1,6 @@
 #pragma once
 // Samples of the surgical workspace that the default set-up must reach
-// (hardware.md): tip positions within a radius of the situs centre whose jaw
+// (docs/kinematics.md "The default set-up"): tip positions within a radius of the situs centre whose jaw
 // axis x_V lies within a cone around the line from the port to the tip, with
 // any roll about x_V. Used by the reach check, tests and benchmarks.
 #include <random>

@@ -1,5 +1,5 @@
 #pragma once
-// A scene (formats.md 3.4 SCENE.json, docs/formats/scene.md): the initial condition of a task (each track's
+// A scene (SCENE.json, docs/formats/scene.md): the initial condition of a task (each track's
 // tip pose and grip, thesis 5.7.4), the loose end of the thread, obstacles no instrument tip may enter and,
 // optionally, ports and robots that replace those of the default set-up.
 #include <filesystem>

@@ -25,7 +25,7 @@ struct SceneBox {
 };
 
 struct Track {
-  int id = 0;            // 1 right, 2 left, 3 assistant, 4 camera (formats.md 1)
+  int id = 0;            // 1 right, 2 left, 3 assistant, 4 camera (docs/formats/trajectory.md)
   std::string name;      // "right"
   kin::Vector3 port_mm;  // trocar point in the basis frame
   RobotDescription robot;

@@ -1,5 +1,5 @@
 #pragma once
-// How much of the required surgical workspace (hardware.md; WorkspaceSpec) one
+// How much of the required surgical workspace (docs/kinematics.md "The default set-up"; WorkspaceSpec) one
 // track of a set-up reaches with full trocar + robot IK. Used by
 // `aramis-cli reach` and tools/setup-reach.
 #include <cstdint>

@@ -1,7 +1,7 @@
 #pragma once
 // The simulated strain-gauge amplifier (aramis-simamp, docs/protocols/force.md):
 // scripted force profiles and the encoding of measurement frames exactly as the
-// amplifiers send them (formats.md 3.9).
+// amplifiers send them (docs/protocols/force.md).
 #include <linux/can.h>
 
 #include <array>

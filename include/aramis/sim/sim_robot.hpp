@@ -1,5 +1,5 @@
 #pragma once
-// A simulated MELFA controller (formats.md 3.6, docs/protocols/melfa.md): the R3 data
+// A simulated MELFA controller (docs/hal.md "The simulator", docs/protocols/melfa.md): the R3 data
 // link over TCP and the MXT real-time protocol over UDP, a kinematic joint model
 // with the joint and speed limits of the robot description, servo state, the
 // controller program and its Mxt mode, and its own interpolation cycle. Run by

@@ -1,5 +1,5 @@
 #pragma once
-// Synthetic knot-tying demonstrations (spec/knot-task.md) in format 1 with ground truth:
+// Synthetic knot-tying demonstrations (docs/skill.md "The shipped knot task") in format 1 with ground truth:
 // the true end-time window of every learned tasklet. Used by tools/synth-demo and the
 // acceptance tests (docs/skill.md). Geometry is built in the task frame and mapped into
 // the basis by a rigid pose; human-like speed variation, 8-12 Hz tremor, idle chunks at
@@ -39,7 +39,7 @@ struct SynthOptions {
   bool toggle = false;             // an unintended close/open of the left gripper on the way to the thread (2.3)
   bool truncate_in_grasp = false;  // with truncated: the recording stops during 2.3 (before the close) instead
 
-  // The widened space (issue 17, docs/skill.md "Synthesizer"). Every default keeps the demonstrations above
+  // The widened space (docs/skill.md "Synthesizer"). Every default keeps the demonstrations above
   // unchanged (same random draws), so the tests that rely on them see the same recordings.
   double speed_mm_s = 0.0;                  // tip speed of 1.1, 1.2+1.3, 1.4, 2.1, 2.3 (8..30; 0: the fixed durations)
   SpeedStyle style = SpeedStyle::kMinJerk;  // how 1.2+1.3 (and 1.4) run at that speed

@@ -66,7 +66,7 @@ struct TrackSpan {
   double t0 = 0.0, t1 = 0.0;
 };
 
-// The task frame of knot-task.md: origin at the first learned track's start, x towards
+// The task frame of docs/skill.md "The shipped knot task": origin at the first learned track's start, x towards
 // the second learned track's start, y orthogonalised towards basis up (+y, Coin).
 Eigen::Isometry3d taskFrame(const Eigen::Vector3d& first, const Eigen::Vector3d& second);
 

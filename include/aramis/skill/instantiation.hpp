@@ -1,6 +1,6 @@
 #pragma once
-// Instantiation of a learned task in a new scene (thesis 5.7.4-5.7.6, 5.8; formats.md 3.4): the task frame is
-// rebuilt from the scene's initial poses, every tasklet is instantiated by its type (linear, force-controlled,
+// Instantiation of a learned task in a new scene (thesis 5.7.4-5.7.6, 5.8; docs/skill.md "Instantiation"): the task
+// frame is rebuilt from the scene's initial poses, every tasklet is instantiated by its type (linear, force-controlled,
 // synchronized, 2d by the fluid, and the programmed tasklets of non-learned tracks), the tracks are
 // synchronized by the task's relations with waiting times, the whole skill is sampled at the robot cycle and
 // checked (IK, joint and Cartesian speed limits, collisions, scene obstacles) before it is offered. Where no safe
@@ -121,8 +121,8 @@ class Instantiator {
 // tracks in the set-up (at most 7.1 ms).
 double sampleCycle(const ApplySettings& s, const SetUp& setup, const Task& task);
 
-// The formats.md 3.4 stdout object of a result: {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}}
-// or {"ok":false,"reason":".."}.
+// The `skill apply` stdout object (docs/cli.md "skill") of a result:
+// {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}} or {"ok":false,"reason":".."}.
 nlohmann::ordered_json resultJson(const SkillResult& result);
 
 }  // namespace aramis::skill

@@ -23,8 +23,8 @@ struct LearnOutcome {
 
 LearnOutcome learnDemonstration(const Task& task, const io::Recording& recording);
 
-// The primitives list of formats.md 3.3: [{"track":1,"index":1,"type":"linear","t0":..,"t1":..},...], each
+// The primitives list of docs/cli.md "skill": [{"track":1,"index":1,"type":"linear","t0":..,"t1":..},...], each
 // extended by "why" (which candidate was chosen and the figures of its checks).
-nlohmann::ordered_json primitivesJson(const Decomposition& d);  // keys in formats.md order
+nlohmann::ordered_json primitivesJson(const Decomposition& d);  // keys in the order of docs/cli.md "skill"
 
 }  // namespace aramis::skill

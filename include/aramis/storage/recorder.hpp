@@ -29,7 +29,7 @@
 namespace aramis::storage {
 
 struct RecorderConfig {
-  std::string url;                      // store URL (formats.md 2)
+  std::string url;                      // store URL (docs/formats/database.md)
   SessionInfo session;                  // the session row written at start
   std::vector<int> tracks{1, 2, 3, 4};  // one producer per track
   std::size_t ring_capacity = 32768;    // samples per producer ring (32 s at 1 kHz)

@@ -1,7 +1,7 @@
 #pragma once
 // aramis::storage::Store: the one API over the recording and knowledge-base
 // store (thesis 3.4.1, 3.4.5, 5.7.3), with an SQLite and a MySQL/MariaDB back
-// end selected by the URL of formats.md 2 (store_url.hpp). Opening applies the
+// end selected by the URL of docs/formats/database.md (store_url.hpp). Opening applies the
 // schema migrations of sql/ and refuses a store of a newer or foreign schema.
 // Every statement is prepared and parameterized. Each write method is one
 // transaction: it lands whole or not at all. Errors are StoreError.
@@ -74,7 +74,7 @@ struct KnowledgeEntry {
 struct SkillRecord {
   Id id = 0;
   std::string task_name;
-  std::string scene_json;   // SCENE.json of formats.md 3.4
+  std::string scene_json;   // SCENE.json of docs/formats/scene.md
   std::string result_json;  // the instantiation's summary (primitives, timing, ...)
   double created = 0.0;
 };
@@ -168,7 +168,7 @@ class Store {
   virtual std::vector<EventRecord> loadEvents(Id session) = 0;
 };
 
-// Opens (and creates or migrates) the store named by a formats.md 2 URL.
+// Opens (and creates or migrates) the store named by a URL of docs/formats/database.md.
 std::unique_ptr<Store> openStore(const std::string& url);
 std::unique_ptr<Store> openStore(const StoreUrl& url);
 

@@ -9,7 +9,7 @@ namespace aramis::storage {
 class StoreError : public std::runtime_error {
  public:
   enum class Kind {
-    kBadUrl,          // the URL does not follow formats.md 2
+    kBadUrl,          // the URL does not follow docs/formats/database.md
     kUnreachable,     // no server answers, or the connection was lost
     kBadCredentials,  // the server refused the user or password
     kSchemaVersion,   // the store was written by a newer ARAMIS (schema version above ours)

@@ -1,5 +1,5 @@
 #pragma once
-// The store URL of formats.md 2:
+// The store URL of docs/formats/database.md:
 //   sqlite:PATH                                       embedded file, created if absent
 //   mysql://USER[:PASSWORD]@HOST[:PORT]/DATABASE      MySQL/MariaDB server (port 3306 by default)
 // Without a password in the URL, ARAMIS_DB_PASSWORD supplies it. USER and

@@ -1,5 +1,5 @@
 #pragma once
-// Task measures of one recorded run (issue 20, docs/study.md "Task measures"), computed from the stored
+// Task measures of one recorded run (docs/study.md "Task measures"), computed from the stored
 // samples of its session: completion time, path length per instrument, peak and mean force, time above a
 // force threshold, and per activity code of the annotation how often it was entered and for how long.
 #include <map>

@@ -22,7 +22,7 @@ namespace aramis::teleop {
 
 // What a pedal does in a session (ConsoleInput::pedals is indexed by it).
 enum PedalRole : int { kStartStop = 0, kClutch = 1, kOffset = 2, kEstop = 3, kSnap = 4, kSkill = 5, kPedalRoles = 6 };
-// The program file's role names (docs/formats/program.md "pedals"): startstop, clutch, offset, estop, snap, skill.
+// The program file's role names (docs/formats/program.md, key `pedals`): startstop, clutch, offset, estop, snap, skill.
 std::optional<PedalRole> pedalRole(const std::string& name);
 const char* toString(PedalRole role);
 

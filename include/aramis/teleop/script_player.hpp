@@ -1,5 +1,5 @@
 #pragma once
-// Plays a master-console script (formats.md 4) through a TeleopSession at the
+// Plays a master-console script (docs/formats/console-script.md) through a TeleopSession at the
 // PHANToM rate, the way `aramis-cli teleop` and the GUI's replay do: the
 // instruments move into the situs before t = 0, the masters connect on the
 // script's startstop pedal (or at t = 0 when the script never presses it), and
@@ -16,8 +16,8 @@
 
 namespace aramis::teleop {
 
-// A master-console script (formats.md 4) as the player applies it: the rows of io::readMasterScript, the one
-// reader of the format, in time order (stable for equal times).
+// A master-console script (docs/formats/console-script.md) as the player applies it: the rows of io::readMasterScript,
+// the one reader of the format, in time order (stable for equal times).
 struct ConsoleScript {
   std::vector<io::MasterScriptRow> rows;
   double start_s() const { return rows.empty() ? 0.0 : rows.front().t_s; }

@@ -1,6 +1,6 @@
 #pragma once
-// Physiological-tremor cancellation for the master console (issue 6; thesis
-// 3.4.1). A plain low-pass cannot remove an 8-12 Hz tremor without delaying the
+// Physiological-tremor cancellation for the master console (thesis
+// 3.4.1, docs/teleop.md "Tremor cancellation"). A plain low-pass cannot remove an 8-12 Hz tremor without delaying the
 // intended motion; an adaptive canceller can, because it subtracts a model of
 // the tremor instead of smoothing the signal.
 //

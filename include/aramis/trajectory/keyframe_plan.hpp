@@ -1,5 +1,5 @@
 #pragma once
-// Key-frame plans of thesis 3.4.4 as data (formats.md 5, docs/formats/keyframes.md): per track a timeline of
+// Key-frame plans of thesis 3.4.4 as data (docs/formats/keyframes.md): per track a timeline of
 // key-frames {t, pose of the virtual instrument frame V in the basis frame 0, grip}, the interpolation policy
 // and whether the motion stops at each key-frame. Loading is all or nothing: errors name the file and the key
 // (ConfigError, "KF.json.keyframes[2].pose: ...").
@@ -32,12 +32,12 @@ struct Tcb {
 struct KeyFrame {
   double t = 0.0;     // s on the plan's timeline
   kin::Pose pose;     // frame V, basis frame 0, mm and unit quaternion
-  double grip = 0.0;  // 0 open, 1 closed; a step at t (formats.md 1)
+  double grip = 0.0;  // 0 open, 1 closed; a step at t (docs/formats/trajectory.md)
   Tcb tcb;
 };
 
 struct KeyFramePlan {
-  int track = 1;  // formats.md 1: 1 right, 2 left, 3 assistant, 4 camera
+  int track = 1;  // docs/formats/trajectory.md: 1 right, 2 left, 3 assistant, 4 camera
   Interpolation interpolation = Interpolation::Spline;
   Mode mode = Mode::NonStop;
   std::vector<KeyFrame> keyframes;  // strictly increasing t

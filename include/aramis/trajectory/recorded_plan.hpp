@@ -1,5 +1,5 @@
 #pragma once
-// A recorded or instantiated motion as a key-frame program (docs/trajectory.md "Executing a recording"), so that
+// A recorded or instantiated motion as a key-frame program (docs/trajectory.md "Execution"), so that
 // a Teach-In replay of a demonstration and an instantiated skill go through the same checks (reach, joint and
 // tip speed, collisions) and the same execution as a planned program (PlanChecker -> JointTrajectory ->
 // control::TrajectoryPlayer): one linear non-stop plan per track, a key-frame every `every_s` of the

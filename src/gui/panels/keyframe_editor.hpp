@@ -2,7 +2,7 @@
 // The key-frame editor of thesis 3.4.4 (fig. 3.25) with the trajectory display of fig. 3.26: per track of the
 // set-up a key-frame plan (traj::KeyFramePlan) on a timeline; add, delete and move key-frames; include or leave
 // out each robot; interpolation (spline, linear) and mode (stop, non-stop) per track; save and load key-frame
-// files (formats.md 5), save plans to the store and insert stored parts into the plan (traj::insertPart).
+// files (docs/formats/keyframes.md), save plans to the store and insert stored parts into the plan (traj::insertPart).
 // Preview runs the PlanChecker (the set-up's scene with the scene browser's objects, PanelContext::scene_objects)
 // over the included plans: its message (reach, collision, speed limits with the time
 // a segment needs more) is shown, the tip paths go into the 3D overlay, the robots follow the sampled joints

@@ -105,7 +105,7 @@ void OnlinePanel::buildUi() {
   form->addRow(tr("Program"), program_box_);
   auto* script_row = new QHBoxLayout;
   script_edit_ = new QLineEdit;
-  script_edit_->setPlaceholderText(tr("console script (formats.md 4)"));
+  script_edit_->setPlaceholderText(tr("console script (docs/formats/console-script.md)"));
   auto* browse = new QPushButton(tr("..."));
   connect(browse, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Console script"), {}, tr("Scripts (*.csv)"));

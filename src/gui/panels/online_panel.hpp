@@ -8,9 +8,9 @@
 // Masters (MasterSource): live, the default, takes the running set-up's PHANToMs (simulated ones without a script
 // driven by hand on the panel's MasterPad) and pedals (the pad's and the set-up's pedal device, OR-ed); the session
 // then runs in a control::LiveConsole's real-time loop on the model's running ControlUnit and the panel polls it
-// every 20 ms (docs/teleop.md "The live console"). With a console script (formats.md 4) the session runs on the
-// GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick. Unless "simulation only" is
-// chosen, the panel drives the main window's robots: a control::TeleopLink bound to the SetupModel's running
+// every 20 ms (docs/teleop.md "The live console"). With a console script (docs/formats/console-script.md) the session
+// runs on the GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick. Unless "simulation
+// only" is chosen, the panel drives the main window's robots: a control::TeleopLink bound to the SetupModel's running
 // ControlUnit (PanelContext::robots) streams every cycle's joints to the robot threads, takes the measured forces
 // from the unit's force exchange ("measure forces"), passes the activity, the offset pedal and the emergency stop
 // on; the run and the 3D view then show what the robots did (their measured joints). A scripted session without
@@ -73,7 +73,7 @@ class OnlinePanel : public QWidget {
 
   void setProgram(const std::string& name_or_path);
   const teleop::Program& program() const { return program_; }
-  void setScript(const std::filesystem::path& file);  // the master console (formats.md 4); switches to Script
+  void setScript(const std::filesystem::path& file);  // docs/formats/console-script.md; switches to Script
   void setMasterSource(MasterSource source);          // not while a session runs
   MasterSource masterSource() const { return source_; }
   // The pad of the live console (pedal buttons and keys; a pad area per hand-driven master once a live session

@@ -44,7 +44,8 @@ class PlotWidget : public QWidget {
   std::vector<PlotLimit> limits_;
 };
 
-// One colour per track (formats.md 1: 1 right, 2 left, 3 assistant, 4 camera), shared by plots and overlay lines.
+// One colour per track (docs/formats/trajectory.md: 1 right, 2 left, 3 assistant, 4 camera), shared by plots and
+// overlay lines.
 QColor trackColor(int track);
 
 }  // namespace aramis::gui

@@ -104,7 +104,7 @@ void SkillApplyPanel::buildUi() {
   auto* scene_row = new QHBoxLayout;
   scene_edit_ = new QLineEdit;
   scene_edit_->setObjectName("apply_scene");
-  scene_edit_->setPlaceholderText(tr("SCENE.json (formats.md 3.4)"));
+  scene_edit_->setPlaceholderText(tr("SCENE.json (docs/formats/scene.md)"));
   auto* load_button = new QPushButton(tr("Load scene..."));
   connect(load_button, &QPushButton::clicked, this, [this] {
     QString file = scene_edit_->text();

@@ -1,6 +1,6 @@
 #pragma once
 // "Applying a learned skill with its preview" (thesis 3.4.5, fig. 3.27; 5.7.4-5.7.6): a task file and the
-// knowledge the store holds for it, a scene (formats.md 3.4) taken from the set-up as it stands (every task
+// knowledge the store holds for it, a scene (docs/formats/scene.md) taken from the set-up as it stands (every task
 // track's tip frame V now, through PanelContext::tipOf) or loaded from a SCENE.json with its obstacles, and
 // skill::Instantiator run off the GUI thread (BackgroundTask: progress per virtual-obstacle map, cancel between
 // maps); the scene browser's objects join whichever scene as obstacles and collision boxes (appliedScene). The

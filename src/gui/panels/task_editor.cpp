@@ -204,7 +204,8 @@ void TaskEditor::buildUi() {
 }
 
 QListWidget* TaskEditor::addTrack(int id, const std::string& name, bool learned, int initial_grip) {
-  if (id < 1 || id > 4) throw ConfigError("track " + std::to_string(id) + ": must be 1..4 (formats.md 1)");
+  if (id < 1 || id > 4)
+    throw ConfigError("track " + std::to_string(id) + ": must be 1..4 (docs/formats/trajectory.md)");
   if (trackList(id)) throw ConfigError("track " + std::to_string(id) + " is already in the task");
   TrackUi t;
   t.id = id;
