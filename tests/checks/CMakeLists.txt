@@ -1,4 +1,4 @@
-# Code-base checks (label "checks"): formatting, clang-tidy and the layering rule. They read the sources, not the
+# Code-base checks (label "checks"): formatting, clang-tidy, the layering rule and the doc references. They read the sources, not the
 # configuration, so tools/dev.sh runs them once, in the main build (ctest -LE checks elsewhere).
 find_program(ARAMIS_CLANG_FORMAT clang-format)
 find_program(ARAMIS_CLANG_TIDY clang-tidy)
@@ -23,4 +23,8 @@ aramis_warnings(aramis_layering_probe)
 add_test(NAME layering
   COMMAND bash ${ARAMIS_CHECKS_DIR}/check_layering.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:aramis_layering_probe>)
 
-set_tests_properties(format tidy layering PROPERTIES LABELS "checks")
+# Every docs/<name>.md the sources cite exists, and nothing cites the specification files kept outside the
+# repository (docs/contracts.md).
+add_test(NAME docrefs COMMAND bash ${ARAMIS_CHECKS_DIR}/check_docrefs.sh ${PROJECT_SOURCE_DIR})
+
+set_tests_properties(format tidy layering docrefs PROPERTIES LABELS "checks")

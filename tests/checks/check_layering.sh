@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Layering check (ctest "layering", label "checks"): models and algorithms never include Qt widgets or Coin.
 #   check_layering.sh REPO_ROOT [CORE_PROBE_EXECUTABLE]
-# Rules (docs/architecture.md, spec "Layers"):
+# Rules (docs/architecture.md "Layers and targets"):
 #   1. src/ and include/aramis/ outside the view and gui folders include no Qt and no Coin (Inventor) header.
 #   2. Only src/view, include/aramis/view and src/gui include Coin (Inventor/...) headers.
 #   3. Only src/gui includes Qt widget headers (QtWidgets, any header of the QtWidgets module) or SoQt (Inventor/Qt/).
