@@ -54,7 +54,7 @@ collision::CollisionRules withWristContacts(collision::CollisionRules rules) {
 }
 }  // namespace
 
-CollisionGate::CollisionGate(const SetUp& setup, collision::CollisionRules rules)
+CollisionGate::CollisionGate(const SetUp& setup, const collision::CollisionRules& rules)
     : model_(setup, rules), contacts_model_(setup, withWristContacts(rules)) {
   model_.check(model_.homeJoints(), report_);  // sizes the report's storage before the loop
 }

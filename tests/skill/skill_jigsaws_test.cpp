@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "../cli/cli_runner.hpp"
+#include "aramis/model/config_error.hpp"
 #include "aramis/skill/decomposition.hpp"
 #include "aramis/skill/events.hpp"
-#include "aramis/model/config_error.hpp"
 #include "aramis/skill/jigsaws.hpp"
 
 namespace aramis::skill {

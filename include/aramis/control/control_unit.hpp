@@ -131,7 +131,7 @@ class CycleGate {
 // driven instrument: instrument joints 0). One per robot thread (the model is a workspace, not thread-safe).
 class CollisionGate final : public CycleGate {
  public:
-  explicit CollisionGate(const SetUp& setup, collision::CollisionRules rules = {});
+  explicit CollisionGate(const SetUp& setup, const collision::CollisionRules& rules = {});
   std::string check(const collision::TrackJoints& commanded) override;
   void allowInstrumentContacts(bool allowed) override { contacts_ = allowed; }
 
