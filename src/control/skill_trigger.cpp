@@ -6,6 +6,10 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <sys/resource.h>
+#include <sys/syscall.h>
+#include <unistd.h>
+
 #include "aramis/control/console_loop.hpp"
 
 namespace aramis::control {
@@ -13,6 +17,13 @@ namespace aramis::control {
 namespace {
 
 constexpr auto kSkillPoll = std::chrono::milliseconds(5);
+constexpr int kSkillNice = 10;  // below the robot, PHANToM and console threads (and any process at nice 0)
+
+// The calling thread (Linux: nice is per thread, and threads it creates inherit it) at a lower priority.
+bool lowerThisThread(int nice) {
+  const auto tid = static_cast<id_t>(::syscall(SYS_gettid));
+  return ::setpriority(PRIO_PROCESS, tid, nice) == 0;
+}
 
 kin::Transform planTip(const io::TrajectorySample& s) {
   kin::Transform t = kin::Transform::Identity();
@@ -94,7 +105,8 @@ Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out) {
 
 SkillTrigger::SkillTrigger(ConsoleLoop& loop, SkillBinding binding, std::function<void(const std::string&)> log)
     : loop_(loop), binding_(std::move(binding)), log_(std::move(log)) {
-  instantiator_ = std::make_unique<skill::Instantiator>(binding_.task, binding_.settings, binding_.vobs);
+  // One worker unless the task file asks for more: the other core stays with the real-time threads.
+  if (binding_.settings.threads == 0) binding_.settings.threads = 1;
   status_ = "skill " + binding_.task.name + ": press the skill pedal while operating";
   thread_ = std::thread([this] { serve(); });
 }
@@ -122,7 +134,12 @@ void SkillTrigger::setStatus(const std::string& s) {
   if (log_) log_(s);
 }
 
+// The instantiation runs at nice 10 on this thread and the pool it creates (made here, so that its workers
+// inherit the priority): where the robot threads cannot have SCHED_FIFO (no privilege), the skill's computation
+// must not starve their UDP links.
 void SkillTrigger::serve() {
+  if (!lowerThisThread(kSkillNice) && log_) log_("skill: could not lower the instantiation's priority");
+  instantiator_ = std::make_unique<skill::Instantiator>(binding_.task, binding_.settings, binding_.vobs);
   while (!stop_.load(std::memory_order_acquire)) {
     const ConsoleSnapshot snap = loop_.snapshot();
     const teleop::SkillStatus& st = snap.out.skill;

@@ -4,6 +4,8 @@
 // takes the instruments' tips as they hold, instantiates the program's task there (skill::Instantiator, the scene's
 // obstacles and collision boxes included) and offers the plan to the session, which shows the preview and waits
 // for the pedal to confirm; a refusal hands back to the masters with the instantiator's reason in status().
+// The instantiation runs at nice 10 with one worker (unless the task's apply.threads asks for more), so that it
+// never takes the cores of the robot, PHANToM and console threads where those cannot run SCHED_FIFO.
 //
 // skillPlan() turns an instantiated skill into the plan the session plays: the tracks' samples, and for every
 // force tasklet that ends with the gripper opening, the pull's samples, where the plan itself opens and the
