@@ -155,8 +155,10 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
   }
   c.press("skill");
   ASSERT_TRUE(waitFor([&] { return c.out().skill.state == teleop::SkillState::Running; }, 2s));
-  // While it runs, the robots' measured joints follow the commands (one controller cycle behind at most).
-  double worst_deg = 0.0;
+  // While it runs, the robots' measured joints follow the commands: they trail the session's command by the
+  // pipeline (taken at the robot thread's next tick, reported one controller cycle later), at most two controller
+  // cycles at the joint's speed limit.
+  double worst_deg = 0.0, worst_ratio = 0.0;
   int samples = 0;
   const bool ended = waitFor(
       [&] {
@@ -165,9 +167,13 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
         for (int id : {1, 2, 3}) {
           const control::RobotSample r = c.link->unit().robot(id);
           const kin::Joints& commanded = o.tracks[static_cast<std::size_t>(id - 1)].joints.robot;
-          for (int j = 0; j < 6; ++j)
-            worst_deg =
-                std::max(worst_deg, kin::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - commanded[j])));
+          const aramis::Track& t = c.setup.track(id);
+          for (int j = 0; j < 6; ++j) {
+            const double lag = 2.0 * t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
+            const double error = std::abs(r.measured[static_cast<std::size_t>(j)] - commanded[j]);
+            worst_deg = std::max(worst_deg, kin::rad2deg(error));
+            worst_ratio = std::max(worst_ratio, error / lag);
+          }
         }
         ++samples;
         return false;
@@ -177,7 +183,7 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
   const teleop::SkillStatus st = c.out().skill;
   EXPECT_EQ(st.last_end, teleop::SkillEnd::Completed) << c.live->skill()->status();
   EXPECT_GT(samples, 100);
-  EXPECT_LT(worst_deg, 2.0) << "the robots follow the skill";
+  EXPECT_LT(worst_ratio, 1.0) << "the robots follow the skill (" << worst_deg << " deg at worst)";
   ASSERT_EQ(st.release_count, 2);
   for (int i = 0; i < 2; ++i) {
     const teleop::ReleaseOutcome& r = st.releases[static_cast<std::size_t>(i)];
