@@ -14,6 +14,7 @@ gtest_discover_tests(aramis_control_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "c
 # processes with the simulated force chain (docs/teleop.md "The knot on a foot switch").
 add_executable(aramis_console_skill_tests ../unit/test_main.cpp skill_trigger_test.cpp)
 target_link_libraries(aramis_console_skill_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
+target_compile_definitions(aramis_console_skill_tests PRIVATE ARAMIS_SIMROBOT="$<TARGET_FILE:aramis-simrobot>")
 add_dependencies(aramis_console_skill_tests aramis-simrobot aramis-simamp aramis-forced)
 aramis_warnings(aramis_console_skill_tests)
 gtest_discover_tests(aramis_console_skill_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "control." PROPERTIES LABELS

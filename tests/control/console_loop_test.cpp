@@ -9,6 +9,7 @@
 #include <memory>
 #include <thread>
 
+#include "../hal/hal_test_support.hpp"  // waitFor
 #include "aramis/control/console_loop.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/teleop_link.hpp"
@@ -35,17 +36,6 @@ std::unique_ptr<hal::SimulatedPhantom> movableMaster(const std::string& name,
     s.pose = kin::translation(kin::Vector3(0.0, 0.0, offset_z->load(std::memory_order_relaxed)));
     return s;
   });
-}
-
-// Polls until `done` or the timeout; false on timeout.
-template <class F>
-bool waitFor(F done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
 }
 
 TEST(ConsoleLoop, LiveMastersDriveTheRobotsFeelTheForceAndTheEstopPedalStopsAll) {

@@ -12,6 +12,7 @@
 #include <mutex>
 #include <thread>
 
+#include "../hal/hal_test_support.hpp"  // waitFor
 #include "../skill/apply_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/live_console.hpp"
@@ -49,16 +50,6 @@ std::unique_ptr<hal::SimulatedPhantom> heldMaster(const std::string& name, std::
   c.geometry = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
   c.workspace_center_mm = hal::defaultWorkspaceCenter(c.geometry);
   return std::make_unique<hal::SimulatedPhantom>(c, [held](double) { return held->sample(); });
-}
-
-template <class F>
-bool waitFor(F done, std::chrono::milliseconds timeout) {
-  const auto end = std::chrono::steady_clock::now() + timeout;
-  while (!done()) {
-    if (std::chrono::steady_clock::now() > end) return false;
-    std::this_thread::sleep_for(2ms);
-  }
-  return true;
 }
 
 struct Console {
