@@ -2,8 +2,9 @@ cmake_minimum_required(VERSION 3.22)
 project(aramis VERSION 0.1.0 LANGUAGES CXX)
 
 # ARAMIS: control, planning and skill-transfer system of a four-arm surgical robot.
-# Layering (docs/architecture.md): aramis_core is headless (Eigen + JSON only);
-# aramis_view adds Coin3D; the GUI adds Qt widgets and SoQt. The build enforces it.
+# Layering (docs/architecture.md): one static library per headless layer (aramis::kinematics ... aramis::control,
+# together aramis::core); aramis::view adds Coin3D; the GUI adds Qt widgets and SoQt. The build enforces the graph
+# (cmake/AramisLayers.cmake).
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -37,8 +38,11 @@ find_package(nlohmann_json 3 REQUIRED)
 set(ARAMIS_SOURCE_DATA_DIR "${CMAKE_CURRENT_SOURCE_DIR}")
 
 add_subdirectory(src)
+aramis_write_layer_graph(${PROJECT_BINARY_DIR}/aramis-layers.txt)
 add_subdirectory(tools)
 if(ARAMIS_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+
+include(cmake/AramisInstall.cmake)

@@ -16,30 +16,30 @@ endfunction()
 # Test-only references (never linked into the product): Orocos KDL for numeric IK.
 find_package(orocos_kdl REQUIRED)
 
-add_executable(aramis_unit_tests
-  unit/test_main.cpp
-  unit/frame_test.cpp
-  unit/robot_ik_test.cpp
-  unit/trocar_test.cpp
-  unit/setup_test.cpp
-  unit/config_ranges_test.cpp
-  unit/phantom_test.cpp
-  unit/calibration_test.cpp
-  unit/trajectory_csv_test.cpp
-  unit/endoscope_camera_test.cpp)
-target_link_libraries(aramis_unit_tests PRIVATE aramis_core GTest::gtest ${orocos_kdl_LIBRARIES})
-target_include_directories(aramis_unit_tests SYSTEM PRIVATE ${orocos_kdl_INCLUDE_DIRS})
-target_compile_definitions(aramis_unit_tests PRIVATE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-aramis_warnings(aramis_unit_tests)
-gtest_discover_tests(aramis_unit_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "unit")
+# The test-support targets (tests/support): helpers shared by the test folders, included as "NAME.hpp", and the
+# private headers of src/ that tests exercise, included as "LAYER/NAME.hpp". aramis_test_main adds GoogleTest's
+# main. Every test and benchmark program links one of them; none reaches another folder by a relative path.
+add_library(aramis_test_support INTERFACE)
+target_include_directories(aramis_test_support INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/support ${PROJECT_SOURCE_DIR}/src)
+target_link_libraries(aramis_test_support INTERFACE aramis_core)
+target_compile_definitions(aramis_test_support INTERFACE ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
+add_library(aramis_test_main STATIC support/test_main.cpp)
+target_link_libraries(aramis_test_main PUBLIC aramis_test_support GTest::gtest)
+aramis_warnings(aramis_test_main)
+
+# The tests of the lowest layers (label "unit").
+add_subdirectory(kinematics)
+add_subdirectory(io)
+add_subdirectory(model)
+
 if(ARAMIS_BUILD_GUI)
   add_subdirectory(gui)
 endif()
 
 # Command-line contracts on the real aramis-cli binary.
-add_executable(aramis_cli_tests unit/test_main.cpp cli/cli_test.cpp cli/bad_input_test.cpp cli/json_reader_test.cpp
+add_executable(aramis_cli_tests cli/cli_test.cpp cli/bad_input_test.cpp cli/json_reader_test.cpp
                                  cli/atomic_file_test.cpp cli/bad_input_corpus_test.cpp)
-target_link_libraries(aramis_cli_tests PRIVATE aramis_core GTest::gtest)
+target_link_libraries(aramis_cli_tests PRIVATE aramis_test_main)
 target_compile_definitions(aramis_cli_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
                                                    ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
 add_dependencies(aramis_cli_tests aramis-cli)

@@ -28,7 +28,9 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/panels/sources.cmake OPTIONAL)
 
 add_library(aramis_gui STATIC ${ARAMIS_GUI_SOURCES})
 target_include_directories(aramis_gui PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(aramis_gui PUBLIC aramis_view aramis_core SoQt::SoQt Qt5::Widgets Qt5::OpenGL Qt5::Charts)
+target_link_libraries(aramis_gui PUBLIC aramis_control aramis_study aramis_view SoQt::SoQt Qt5::Widgets Qt5::OpenGL Qt5::Charts)
+# In the layer graph (docs/architecture.md) beside the library layers; its headers stay in src/gui.
+set_property(GLOBAL APPEND PROPERTY ARAMIS_LAYERS gui)
 # No Qt keyword macros (emit, signals, slots): the domain headers use such words; write Q_EMIT, Q_SLOTS.
 target_compile_definitions(aramis_gui PUBLIC QT_NO_KEYWORDS)
 set_target_properties(aramis_gui PROPERTIES AUTOMOC ON)

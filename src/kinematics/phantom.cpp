@@ -16,7 +16,7 @@ constexpr double kLimitTolRad = 1e-9;  // IK results this close to a limit are c
 constexpr double kFadeSnap = 1e-9;     // relative: a summed elapsed time this close to the duration ends the ramp
 constexpr int kMaxEquivalents = 4;     // 2*pi representatives per joint kept by the IK
 
-void require(bool condition, const std::string& what) {
+void requireGeometry(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument("PHANToM geometry: " + what);
 }
 
@@ -53,14 +53,14 @@ const char* toString(ServoStatus s) {
 
 PhantomKinematics::PhantomKinematics(const PhantomGeometry& geometry)
     : geometry_(geometry), flip_(geometry.upside_down ? -1.0 : 1.0) {
-  require(std::isfinite(geometry.l1_mm) && geometry.l1_mm > 0.0, "l1 must be positive");
-  require(std::isfinite(geometry.l2_mm) && geometry.l2_mm > 0.0, "l2 must be positive");
-  require(std::isfinite(geometry.l3_mm) && geometry.l3_mm >= 0.0, "l3 must not be negative");
-  for (const JointLimits& l : geometry.limits) require(validLimits(l), "joint limits need min < max");
-  require(std::isfinite(geometry.max_force_n) && geometry.max_force_n > 0.0, "max force must be positive");
-  require(std::isfinite(geometry.singularity_radius_mm) && geometry.singularity_radius_mm >= 0.0,
-          "singularity radius must not be negative");
-  require(std::isfinite(geometry.servo_rate_hz) && geometry.servo_rate_hz > 0.0, "servo rate must be positive");
+  requireGeometry(std::isfinite(geometry.l1_mm) && geometry.l1_mm > 0.0, "l1 must be positive");
+  requireGeometry(std::isfinite(geometry.l2_mm) && geometry.l2_mm > 0.0, "l2 must be positive");
+  requireGeometry(std::isfinite(geometry.l3_mm) && geometry.l3_mm >= 0.0, "l3 must not be negative");
+  for (const JointLimits& l : geometry.limits) requireGeometry(validLimits(l), "joint limits need min < max");
+  requireGeometry(std::isfinite(geometry.max_force_n) && geometry.max_force_n > 0.0, "max force must be positive");
+  requireGeometry(std::isfinite(geometry.singularity_radius_mm) && geometry.singularity_radius_mm >= 0.0,
+                  "singularity radius must not be negative");
+  requireGeometry(std::isfinite(geometry.servo_rate_hz) && geometry.servo_rate_hz > 0.0, "servo rate must be positive");
 }
 
 // Upright -> mounted frame (and back: the flip about z_P is its own inverse).

@@ -14,7 +14,7 @@ constexpr double kSingular = 1e-10;  // below this |sin| a branch pair degenerat
 
 bool isRightAngle(double alpha) { return std::abs(std::abs(alpha) - kPi / 2.0) < 1e-9; }
 
-void require(bool condition, const std::string& what) {
+void requireSphericalWrist(bool condition, const std::string& what) {
   if (!condition) throw std::invalid_argument("closed-form IK needs a spherical-wrist arm: " + what);
 }
 
@@ -46,15 +46,15 @@ const char* toString(IkStatus s) {
 
 SphericalWristIk::SphericalWristIk(const DhChain& chain) : chain_(chain), base_inv_(chain.base().inverse()) {
   const auto& r = chain.standardRows();
-  require(isRightAngle(r[0].alpha_rad), "alpha_1 must be +-90 deg");
-  require(std::abs(r[1].alpha_rad) < 1e-9, "alpha_2 must be 0 (parallel shoulder and elbow axes)");
-  require(isRightAngle(r[2].alpha_rad), "alpha_3 must be +-90 deg");
-  require(isRightAngle(r[3].alpha_rad), "alpha_4 must be +-90 deg");
-  require(isRightAngle(r[4].alpha_rad), "alpha_5 must be +-90 deg");
-  require(r[3].a_mm == 0.0 && r[4].a_mm == 0.0 && r[4].d_mm == 0.0 && r[5].a_mm == 0.0,
-          "a_4, a_5, d_5 and a_6 must be 0 (axes 4-6 meet in one point)");
-  require(r[1].a_mm > 0.0, "a_2 (upper arm) must be positive");
-  for (const DhRow& row : r) require(row.sign == 1.0 || row.sign == -1.0, "joint sign must be +1 or -1");
+  requireSphericalWrist(isRightAngle(r[0].alpha_rad), "alpha_1 must be +-90 deg");
+  requireSphericalWrist(std::abs(r[1].alpha_rad) < 1e-9, "alpha_2 must be 0 (parallel shoulder and elbow axes)");
+  requireSphericalWrist(isRightAngle(r[2].alpha_rad), "alpha_3 must be +-90 deg");
+  requireSphericalWrist(isRightAngle(r[3].alpha_rad), "alpha_4 must be +-90 deg");
+  requireSphericalWrist(isRightAngle(r[4].alpha_rad), "alpha_5 must be +-90 deg");
+  requireSphericalWrist(r[3].a_mm == 0.0 && r[4].a_mm == 0.0 && r[4].d_mm == 0.0 && r[5].a_mm == 0.0,
+                        "a_4, a_5, d_5 and a_6 must be 0 (axes 4-6 meet in one point)");
+  requireSphericalWrist(r[1].a_mm > 0.0, "a_2 (upper arm) must be positive");
+  for (const DhRow& row : r) requireSphericalWrist(row.sign == 1.0 || row.sign == -1.0, "joint sign must be +1 or -1");
   s1_ = std::sin(r[0].alpha_rad);
   s3_ = std::sin(r[2].alpha_rad);
   s4_ = std::sin(r[3].alpha_rad);

@@ -14,17 +14,42 @@
 #ifndef ARAMIS_SOURCE_DATA_DIR
 #define ARAMIS_SOURCE_DATA_DIR ""
 #endif
+#ifndef ARAMIS_BUILD_DIR
+#define ARAMIS_BUILD_DIR ""
+#endif
+#ifndef ARAMIS_INSTALL_DATA_DIR
+#define ARAMIS_INSTALL_DATA_DIR ""
+#endif
 
 namespace aramis {
 
+namespace {
+
+bool hasModels(const std::filesystem::path& dir) {
+  std::error_code ec;
+  return !dir.empty() && std::filesystem::is_directory(dir / "models", ec);
+}
+
+bool isBelow(const std::filesystem::path& file, const std::filesystem::path& dir) {
+  if (dir.empty()) return false;
+  const auto rel = file.lexically_relative(dir);
+  return !rel.empty() && *rel.begin() != "..";
+}
+
+}  // namespace
+
+// docs/architecture.md "Data files and the data directory": a binary of the build tree reads the source tree; an
+// installed one its prefix's share/aramis (relocatable), then the configured install location.
 std::filesystem::path dataDir() {
   if (const char* env = std::getenv("ARAMIS_DATA_DIR"); env && *env) return env;
   const std::filesystem::path source = ARAMIS_SOURCE_DATA_DIR;
-  if (!source.empty() && std::filesystem::exists(source / "models")) return source;
   std::error_code ec;
   const auto exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec) return exe.parent_path().parent_path() / "share" / "aramis";
-  return ".";
+  if (!ec && isBelow(exe, ARAMIS_BUILD_DIR) && hasModels(source)) return source;
+  const auto beside = ec ? std::filesystem::path{} : exe.parent_path().parent_path() / "share" / "aramis";
+  for (const std::filesystem::path& dir : {beside, std::filesystem::path{ARAMIS_INSTALL_DATA_DIR}, source})
+    if (hasModels(dir)) return dir;
+  return beside.empty() ? std::filesystem::path{"."} : beside;
 }
 
 std::filesystem::path resolveModel(const std::string& kind, const std::string& name_or_path) {
@@ -255,6 +280,13 @@ std::array<double, 4> JsonReader::unitQuaternion(const std::string& key) const {
   if (std::abs(norm - 1.0) > 1e-3) child(key).fail("not a unit quaternion (length " + std::to_string(norm) + ")");
   for (double& c : q) c /= norm;
   return q;
+}
+
+kin::Vector3 roomPoint(const JsonReader& j, const std::string& key) {
+  const auto v = j.numbers<3>(key);
+  for (double x : v)
+    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
+  return {v[0], v[1], v[2]};
 }
 
 }  // namespace aramis

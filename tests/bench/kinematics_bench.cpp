@@ -9,11 +9,11 @@
 #include <algorithm>
 #include <vector>
 
-#include "../unit/kdl_reference.hpp"
-#include "../unit/test_support.hpp"
 #include "aramis/kinematics/workspace_sampler.hpp"
 #include "aramis/model/setup.hpp"
 #include "bench_support.hpp"
+#include "kdl_reference.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::kin;

@@ -23,8 +23,17 @@ aramis_warnings(aramis_layering_probe)
 add_test(NAME layering
   COMMAND bash ${ARAMIS_CHECKS_DIR}/check_layering.sh ${PROJECT_SOURCE_DIR} $<TARGET_FILE:aramis_layering_probe>)
 
+# The layer targets' graph equals docs/architecture.md "Layer targets", and each layer's compilation reaches only the
+# headers of the layers it may use (check_layers.py reads aramis-layers.txt and compile_commands.json).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME layers COMMAND ${Python3_EXECUTABLE} ${ARAMIS_CHECKS_DIR}/check_layers.py ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+
+# cmake --install into a temporary prefix and a project of one's own on find_package(aramis) (tests/package).
+add_test(NAME package COMMAND bash ${ARAMIS_CHECKS_DIR}/check_package.sh ${PROJECT_SOURCE_DIR} ${CMAKE_BINARY_DIR})
+set_tests_properties(package PROPERTIES TIMEOUT 300)
+
 # Every docs/<name>.md the sources cite exists, and nothing cites the specification files kept outside the
 # repository (docs/contracts.md).
 add_test(NAME docrefs COMMAND bash ${ARAMIS_CHECKS_DIR}/check_docrefs.sh ${PROJECT_SOURCE_DIR})
 
-set_tests_properties(format tidy layering docrefs PROPERTIES LABELS "checks")
+set_tests_properties(format tidy layering layers package docrefs PROPERTIES LABELS "checks")

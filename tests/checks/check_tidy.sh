@@ -62,9 +62,10 @@ if ((${#units[@]} == 0)); then
   echo "tidy: no sources to check" >&2
   exit 1
 fi
-# Diagnostics in the project's own files only (sources included by a batch, and include/aramis), never in the
+# Diagnostics in the project's own files only (sources included by a batch, and include/aramis, which the layers
+# reach through BUILD_DIR/layer-include, docs/architecture.md "Layers and targets"), never in the
 # build tree's generated files (moc output, the batches themselves, whose only content is #include lines).
-header_filter="^$root/(include/aramis|src|tools)/"
+header_filter="^($root/(include/aramis|src|tools)|$build/layer-include)/"
 files=("${units[@]}")
 
 logs="$(mktemp -d)"

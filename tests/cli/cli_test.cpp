@@ -6,10 +6,10 @@
 #include <fstream>
 #include <sstream>
 
-#include "../unit/test_support.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/model/robot_description.hpp"
 #include "cli_runner.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::kin;

@@ -5,12 +5,11 @@
 find_package(fcl REQUIRED CONFIG)
 
 add_executable(aramis_collision_tests
-  ../unit/test_main.cpp
   obb_test.cpp
   collision_model_test.cpp
   scene_objects_test.cpp
   obb_cli_test.cpp)
-target_link_libraries(aramis_collision_tests PRIVATE aramis_core GTest::gtest fcl)
+target_link_libraries(aramis_collision_tests PRIVATE aramis_test_main fcl)
 target_include_directories(aramis_collision_tests SYSTEM PRIVATE ${FCL_INCLUDE_DIRS})
 target_compile_definitions(aramis_collision_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_collision_tests aramis-cli)
@@ -20,7 +19,7 @@ gtest_discover_tests(aramis_collision_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX 
 if(ARAMIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(aramis_collision_bench collision_bench.cpp)
-  target_link_libraries(aramis_collision_bench PRIVATE aramis_core benchmark::benchmark fcl)
+  target_link_libraries(aramis_collision_bench PRIVATE aramis_test_support benchmark::benchmark fcl)
   target_include_directories(aramis_collision_bench SYSTEM PRIVATE ${FCL_INCLUDE_DIRS})
   aramis_warnings(aramis_collision_bench)
   # Smoke run in the suite; the figures in docs/collision.md come from --benchmark_repetitions=10.

@@ -9,9 +9,9 @@
 #include <algorithm>
 #include <vector>
 
-#include "../bench/bench_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/kinematics/workspace_sampler.hpp"
+#include "bench_support.hpp"
 #include "obb_reference.hpp"
 
 using namespace aramis;

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/collision/obb.hpp"
+#include "cli_runner.hpp"
 #include "obb_reference.hpp"
 
 using namespace aramis;

@@ -12,8 +12,8 @@
 #include <string>
 #include <utility>
 
-#include "../unit/test_support.hpp"
 #include "aramis/collision/obb.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 

@@ -9,9 +9,9 @@
 #include <array>
 #include <limits>
 
-#include "../unit/test_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/collision/scene_objects.hpp"
+#include "test_support.hpp"
 
 namespace aramis::collision {
 namespace {

@@ -11,11 +11,11 @@
 #include <thread>
 #include <vector>
 
-#include "../hal/hal_test_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
 #include "aramis/trajectory/keyframe_trajectory.hpp"
 #include "aramis/trajectory/trajectory_executor.hpp"
+#include "hal_test_support.hpp"
 
 namespace aramis::test {
 

@@ -9,7 +9,6 @@
 #include <memory>
 #include <thread>
 
-#include "../hal/hal_test_support.hpp"  // waitFor
 #include "aramis/control/console_loop.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/teleop_link.hpp"
@@ -17,6 +16,7 @@
 #include "aramis/hal/simulated_phantom.hpp"
 #include "aramis/model/phantom_description.hpp"
 #include "aramis/model/setup.hpp"
+#include "hal_test_support.hpp"  // waitFor
 
 namespace aramis::test {
 namespace {

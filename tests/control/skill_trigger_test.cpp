@@ -12,13 +12,13 @@
 #include <mutex>
 #include <thread>
 
-#include "../hal/hal_test_support.hpp"  // waitFor
-#include "../skill/apply_support.hpp"
+#include "apply_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/live_console.hpp"
 #include "aramis/hal/simulated_pedals.hpp"
 #include "aramis/hal/simulated_phantom.hpp"
 #include "aramis/model/phantom_description.hpp"
+#include "hal_test_support.hpp"  // waitFor
 
 namespace aramis::test {
 namespace {

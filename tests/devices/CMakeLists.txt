@@ -2,13 +2,12 @@
 # pseudo-terminal, Unix socket or UDP loopback; the tools under test are the real binaries.
 find_package(Threads REQUIRED)
 add_executable(aramis_devices_tests
-  ../unit/test_main.cpp
   force_decoder_test.cpp
   forced_test.cpp
   kuka_test.cpp
   phantom_device_test.cpp
   pedals_instrument_test.cpp)
-target_link_libraries(aramis_devices_tests PRIVATE aramis_core GTest::gtest Threads::Threads)
+target_link_libraries(aramis_devices_tests PRIVATE aramis_test_main Threads::Threads)
 target_compile_definitions(aramis_devices_tests PRIVATE
   ARAMIS_FORCED="$<TARGET_FILE:aramis-forced>"
   ARAMIS_SIMAMP="$<TARGET_FILE:aramis-simamp>"

@@ -5,11 +5,11 @@
 #include <cstring>
 #include <fstream>
 
-#include "../unit/test_support.hpp"
 #include "aramis/hal/force_amplifier.hpp"
 #include "aramis/hal/force_datagram.hpp"
 #include "aramis/model/config_error.hpp"
 #include "device_test_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::hal {
 namespace {

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <thread>
 
-#include "../unit/test_support.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/hal/simulated_pedals.hpp"
 #include "device_test_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 namespace {

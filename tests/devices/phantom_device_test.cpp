@@ -7,7 +7,6 @@
 #include <cmath>
 #include <fstream>
 
-#include "../unit/test_support.hpp"
 #include "aramis/hal/kernel_driver_phantom.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/robot.hpp"
@@ -16,6 +15,7 @@
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/phantom_description.hpp"
 #include "device_test_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 namespace {

@@ -8,10 +8,10 @@
 #include <cstdlib>
 #include <filesystem>
 
-#include "../bench/bench_support.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
 #include "aramis/osmesa/vobs_osmesa.hpp"
+#include "bench_support.hpp"
 #include "vobs_scenes.hpp"
 
 namespace {

@@ -9,13 +9,13 @@
 #include <cmath>
 #include <limits>
 
-#include "../unit/test_support.hpp"
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/fluid/navier_stokes.hpp"
 #include "aramis/fluid/particle_tracer.hpp"
 #include "aramis/fluid/pressure_poisson.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
+#include "test_support.hpp"
 
 namespace aramis::fluid {
 namespace {

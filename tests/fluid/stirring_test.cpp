@@ -5,10 +5,10 @@
 #include <cmath>
 #include <limits>
 
-#include "../unit/test_support.hpp"
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/fluid/path_detour.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
+#include "test_support.hpp"
 
 namespace aramis::fluid {
 namespace {

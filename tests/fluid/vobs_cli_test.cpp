@@ -5,9 +5,9 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/fluid/flag_grid.hpp"
 #include "aramis/model/scene.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::test {
 namespace {

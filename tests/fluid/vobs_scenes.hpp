@@ -5,11 +5,11 @@
 // `obstacles` scene obstacles (spheres and boxes of 1-4 mm) scattered around the grid centre.
 #include <optional>
 
-#include "../unit/test_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/kinematics/workspace_sampler.hpp"
 #include "aramis/model/scene.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 

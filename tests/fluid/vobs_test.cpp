@@ -5,8 +5,8 @@
 #include <cstdio>
 #include <cstring>
 
-#include "../../src/fluid/vobs_cpu_kernel.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
+#include "fluid/vobs_cpu_kernel.hpp"
 #include "vobs_scenes.hpp"
 
 namespace aramis::fluid {

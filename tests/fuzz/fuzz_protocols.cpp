@@ -7,14 +7,14 @@
 #include <cstring>
 #include <span>
 
-#include "../../src/hal/mxt_packet.hpp"
-#include "../../src/hal/r3_protocol.hpp"
 #include "aramis/hal/force_amplifier.hpp"
 #include "aramis/hal/force_datagram.hpp"
 #include "aramis/hal/kuka_protocol.hpp"
 #include "aramis/storage/store_error.hpp"
 #include "aramis/storage/store_url.hpp"
 #include "fuzz_support.hpp"
+#include "hal/mxt_packet.hpp"
+#include "hal/r3_protocol.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::span<const std::uint8_t> bytes(data, size);

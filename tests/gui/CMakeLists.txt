@@ -4,13 +4,13 @@
 # COIN_GLXGLUE_NO_PBUFFERS=1), or the scripts start their own.
 
 add_executable(aramis_view_tests view_test.cpp)
-target_link_libraries(aramis_view_tests PRIVATE aramis_view GTest::gtest_main)
+target_link_libraries(aramis_view_tests PRIVATE aramis_test_support aramis_view GTest::gtest_main)
 aramis_warnings(aramis_view_tests)
 gtest_discover_tests(aramis_view_tests DISCOVERY_MODE PRE_TEST PROPERTIES LABELS "gui")
 
 find_package(Qt5 REQUIRED COMPONENTS Gui Test)
 add_executable(aramis_screenshot_check screenshot_check.cpp)
-target_link_libraries(aramis_screenshot_check PRIVATE Qt5::Gui)
+target_link_libraries(aramis_screenshot_check PRIVATE aramis_test_support Qt5::Gui)
 aramis_warnings(aramis_screenshot_check)
 
 # The main window's size in pixels (src/gui/main_window.cpp).
@@ -47,7 +47,7 @@ set_tests_properties(gui_help PROPERTIES LABELS "gui" PASS_REGULAR_EXPRESSION "-
 # QTest-driven tests of the application's windows (real windows: ctest runs inside xvfb-run -a). The
 # screenshots they keep land in this build folder (gui_*.png).
 add_executable(aramis_gui_tests gui_test.cpp)
-target_link_libraries(aramis_gui_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_link_libraries(aramis_gui_tests PRIVATE aramis_test_support aramis_gui Qt5::Test GTest::gtest)
 target_compile_definitions(aramis_gui_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(aramis_gui_tests aramis-simrobot)
 aramis_warnings(aramis_gui_tests)
@@ -69,9 +69,9 @@ set_tests_properties(gui_stereo_bad_mode PROPERTIES LABELS "gui")
 add_subdirectory(panels)
 
 # Applying a learned skill with its preview (SkillApplyPanel) in a real main window; learns a synthesized knot
-# demonstration first (tests/skill/apply_support.hpp). Screenshots gui_skill_apply_*.png.
+# demonstration first (tests/support/apply_support.hpp). Screenshots gui_skill_apply_*.png.
 add_executable(aramis_gui_skill_apply_tests skill_apply_test.cpp)
-target_link_libraries(aramis_gui_skill_apply_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_link_libraries(aramis_gui_skill_apply_tests PRIVATE aramis_test_support aramis_gui Qt5::Test GTest::gtest)
 target_compile_definitions(aramis_gui_skill_apply_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
 aramis_warnings(aramis_gui_skill_apply_tests)
 gtest_discover_tests(aramis_gui_skill_apply_tests DISCOVERY_MODE PRE_TEST
@@ -80,7 +80,7 @@ gtest_discover_tests(aramis_gui_skill_apply_tests DISCOVERY_MODE PRE_TEST
 # The scene browser's objects as collision obstacles (pose editor, object boxes, collision-box view, key-frame
 # check) in a real main window.
 add_executable(aramis_gui_scene_objects_tests scene_objects_test.cpp)
-target_link_libraries(aramis_gui_scene_objects_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_link_libraries(aramis_gui_scene_objects_tests PRIVATE aramis_test_support aramis_gui Qt5::Test GTest::gtest)
 aramis_warnings(aramis_gui_scene_objects_tests)
 gtest_discover_tests(aramis_gui_scene_objects_tests DISCOVERY_MODE PRE_TEST
   PROPERTIES LABELS "gui" TIMEOUT 120 ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1")
@@ -89,7 +89,7 @@ gtest_discover_tests(aramis_gui_scene_objects_tests DISCOVERY_MODE PRE_TEST
 # their tips, stereo disparity, the console overlay, modes, full screen; a real endoscope's video from synthetic optics
 # (endoscope_video_test.cpp). Screenshots gui_endoscope_*.png.
 add_executable(aramis_gui_endoscope_tests endoscope_view_test.cpp endoscope_video_test.cpp)
-target_link_libraries(aramis_gui_endoscope_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_link_libraries(aramis_gui_endoscope_tests PRIVATE aramis_test_support aramis_gui Qt5::Test GTest::gtest)
 target_compile_definitions(aramis_gui_endoscope_tests PRIVATE ARAMIS_GUI_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
 aramis_warnings(aramis_gui_endoscope_tests)
 gtest_discover_tests(aramis_gui_endoscope_tests DISCOVERY_MODE PRE_TEST

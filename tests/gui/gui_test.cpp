@@ -46,7 +46,6 @@
 #include <QToolBar>
 #include <QTreeWidget>
 
-#include "../unit/test_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/phantom_description.hpp"
@@ -59,6 +58,7 @@
 #include "room_setup_model.hpp"
 #include "scene_browser.hpp"
 #include "so_console_views.hpp"
+#include "test_support.hpp"
 
 namespace aramis::gui {
 namespace {

@@ -24,7 +24,6 @@
 #include <QTest>
 #include <QTreeWidget>
 
-#include "../unit/test_support.hpp"
 #include "aramis/storage/store.hpp"
 #include "main_window.hpp"
 #include "panel_docking.hpp"
@@ -32,6 +31,7 @@
 #include "room_setup_model.hpp"
 #include "scene_browser.hpp"
 #include "so_console_views.hpp"
+#include "test_support.hpp"
 #include "transform_editor.hpp"
 
 namespace aramis::gui {

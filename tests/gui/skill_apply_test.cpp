@@ -1,5 +1,5 @@
 // "Applying a learned skill with its preview" (SkillApplyPanel, fig. 3.27) in a real main window under Xvfb:
-// a knot skill learnt from a synthesized demonstration (tests/skill/apply_support.hpp) applied in the
+// a knot skill learnt from a synthesized demonstration (tests/support/apply_support.hpp) applied in the
 // demonstration's scene through the panel's button, checked against the criteria of docs/skill.md "What a correct
 // instantiation shows" computed independently of the instantiation code (expectCorrect); the overlay holds the
 // instantiated paths, the preview moves the robots of the 3D view so that their tips (forward kinematics of the shown
@@ -23,8 +23,7 @@
 #include <QTableWidget>
 #include <QTest>
 
-#include "../skill/apply_support.hpp"
-#include "../unit/test_support.hpp"
+#include "apply_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/view/so_robot_view.hpp"
 #include "aramis/view/so_setup_view.hpp"
@@ -33,6 +32,7 @@
 #include "panels/skill_apply_panel.hpp"
 #include "room_setup_model.hpp"
 #include "scene_browser.hpp"
+#include "test_support.hpp"
 #include "transform_editor.hpp"
 
 namespace aramis::gui {

@@ -2,7 +2,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_runner.hpp"
+#include "cli_runner.hpp"
 #include "hal_test_support.hpp"
 
 namespace aramis::test {

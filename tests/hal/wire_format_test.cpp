@@ -5,9 +5,9 @@
 #include <cstring>
 #include <random>
 
-#include "../unit/test_support.hpp"
 #include "hal/mxt_packet.hpp"
 #include "hal/r3_protocol.hpp"
+#include "test_support.hpp"
 
 namespace aramis::hal {
 namespace {

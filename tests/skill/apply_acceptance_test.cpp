@@ -4,8 +4,8 @@
 // instantiation shows" checked by apply_support.hpp's independent code.
 #include <gtest/gtest.h>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <sstream>
 
-#include "../cli/cli_runner.hpp"
 #include "apply_support.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -5,9 +5,9 @@
 // (moved, a sphere on 1.2: the fluid runs round it).
 #include <benchmark/benchmark.h>
 
-#include "../../src/skill/instantiation_detail.hpp"
-#include "../bench/bench_support.hpp"
 #include "apply_support.hpp"
+#include "bench_support.hpp"
+#include "skill/instantiation_detail.hpp"
 
 namespace {
 

@@ -3,8 +3,8 @@
 // instantiation shows", the preview, exit 4 with no file, exit 2 naming file and key.
 #include <gtest/gtest.h>
 
-#include "../cli/cli_runner.hpp"
 #include "apply_support.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -12,11 +12,11 @@
 #include <iostream>
 #include <string>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/fluid/stirred_flow.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -12,8 +12,8 @@
 // tested on a foreign demonstration that needs it (apply_sample_test.cpp, SkillApplySampleRoute).
 #include <gtest/gtest.h>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -8,8 +8,8 @@
 #include <set>
 #include <sstream>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -3,10 +3,10 @@
 // task in the schedule, refusals, the settings of the task file and the preview encoder.
 #include <gtest/gtest.h>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/skill/skill_preview.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -13,10 +13,10 @@
 #include <string>
 #include <vector>
 
-#include "../unit/test_support.hpp"
 #include "apply_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/fluid/virtual_obstacles.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -10,11 +10,11 @@
 #include <sstream>
 #include <tuple>
 
-#include "../cli/cli_runner.hpp"
 #include "apply_support.hpp"
 #include "aramis/skill/evaluation.hpp"
 #include "aramis/skill/events.hpp"
 #include "aramis/skill/placement.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill::apply_test {
 namespace {

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <iostream>
 
-#include "../unit/test_support.hpp"
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/features.hpp"
 #include "aramis/skill/learner.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill {
 namespace {

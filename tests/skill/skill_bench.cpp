@@ -1,9 +1,9 @@
 // Learning one knot-tying demonstration (prepare, decompose, features), docs/skill.md.
 #include <benchmark/benchmark.h>
 
-#include "../bench/bench_support.hpp"
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/learner.hpp"
+#include "bench_support.hpp"
 
 namespace {
 

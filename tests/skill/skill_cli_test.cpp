@@ -7,12 +7,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/skill/demo_synth.hpp"
 #include "aramis/skill/jigsaws.hpp"
 #include "aramis/skill/knowledge_base.hpp"
 #include "aramis/skill/learner.hpp"
 #include "aramis/storage/store.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill {
 namespace {

@@ -5,11 +5,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "../unit/test_support.hpp"
 #include "aramis/skill/decomposition.hpp"
 #include "aramis/skill/events.hpp"
 #include "aramis/skill/features.hpp"
 #include "aramis/skill/sync_network.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill {
 namespace {

@@ -14,11 +14,11 @@
 #include <string>
 #include <vector>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/skill/decomposition.hpp"
 #include "aramis/skill/events.hpp"
 #include "aramis/skill/jigsaws.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill {
 namespace {
@@ -139,7 +139,7 @@ TEST_F(SkillJigsaws, ThresholdVariationsAreCarriedByTheTasksRetries) {
               0);
   const nlohmann::json shipped = nlohmann::json::parse(std::ifstream(resolveModel("tasks", "jigsaws-knot-tying")));
   ASSERT_TRUE(shipped.at("thresholds").contains("retry"));
-  struct Tally {
+  struct RetryTally {
     int accepted = 0;
     Score score;
   };
@@ -150,7 +150,7 @@ TEST_F(SkillJigsaws, ThresholdVariationsAreCarriedByTheTasksRetries) {
     if (!retries) task["thresholds"].erase("retry");
     const fs::path file = dir_ / "varied.json";
     std::ofstream(file) << task.dump();
-    Tally tally;
+    RetryTally tally;
     for (const std::string& trial : trials) {
       const auto learned =
           runCli("skill learn --task " + file.string() + " --demo " + (dir_ / (trial + ".csv")).string() +
@@ -169,7 +169,7 @@ TEST_F(SkillJigsaws, ThresholdVariationsAreCarriedByTheTasksRetries) {
   double recall_with = 0.0, recall_without = 0.0;
   for (const auto& [radius, duration] :
        std::vector<std::pair<double, double>>{{1.5, 0.15}, {2.0, 0.2}, {2.5, 0.15}, {1.0, 0.3}}) {
-    const Tally a = run(radius, duration, true), b = run(radius, duration, false);
+    const RetryTally a = run(radius, duration, true), b = run(radius, duration, false);
     std::printf("cluster %.1f mm / %.2f s: with retries %d of 4 accepted, recall %.2f; without %d, recall %.2f\n",
                 radius, duration, a.accepted, a.score.recall(), b.accepted, b.score.recall());
     EXPECT_EQ(a.accepted, 4) << radius << " mm, " << duration << " s";

@@ -13,11 +13,11 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/skill/decomposition.hpp"
 #include "aramis/skill/learner.hpp"
 #include "aramis/skill/task.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::skill {
 namespace {

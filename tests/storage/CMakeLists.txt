@@ -14,14 +14,11 @@ add_test(NAME storage.mariadb.stop COMMAND ${ARAMIS_MARIADB_SCRIPT} stop ${ARAMI
 set_tests_properties(storage.mariadb.stop PROPERTIES FIXTURES_CLEANUP mariadb LABELS "storage" TIMEOUT 60)
 
 add_executable(aramis_storage_tests
-  ../unit/test_main.cpp
-  spsc_ring_test.cpp
   store_test.cpp
   store_errors_test.cpp
   recorder_test.cpp
   db_cli_test.cpp)
-target_link_libraries(aramis_storage_tests PRIVATE aramis_core GTest::gtest SQLite::SQLite3 PkgConfig::MARIADB_TEST)
-target_include_directories(aramis_storage_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/unit ${PROJECT_SOURCE_DIR}/tests/cli)
+target_link_libraries(aramis_storage_tests PRIVATE aramis_test_main SQLite::SQLite3 PkgConfig::MARIADB_TEST)
 target_compile_definitions(aramis_storage_tests PRIVATE ARAMIS_TEST_MARIADB_ENV="${ARAMIS_MARIADB_DIR}/env"
                                                         ARAMIS_CLI="$<TARGET_FILE:aramis-cli>")
 add_dependencies(aramis_storage_tests aramis-cli)
@@ -45,9 +42,8 @@ set_tests_properties(storage.record_bench_survives_server_kills PROPERTIES
 if(ARAMIS_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
   add_executable(aramis_storage_bench storage_bench.cpp)
-  target_link_libraries(aramis_storage_bench PRIVATE aramis_core benchmark::benchmark)
-  target_include_directories(aramis_storage_bench PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench)
-  target_compile_definitions(aramis_storage_bench PRIVATE ARAMIS_TEST_MARIADB_ENV="${ARAMIS_MARIADB_DIR}/env"
+  target_link_libraries(aramis_storage_bench PRIVATE aramis_test_support benchmark::benchmark)
+    target_compile_definitions(aramis_storage_bench PRIVATE ARAMIS_TEST_MARIADB_ENV="${ARAMIS_MARIADB_DIR}/env"
                                                           ARAMIS_MARIADB_SCRIPT="${ARAMIS_MARIADB_SCRIPT}")
   aramis_warnings(aramis_storage_bench)
   # Smoke run against the fixture's server; the figures in docs/storage.md come from full runs.

@@ -11,10 +11,10 @@
 #include <map>
 #include <string>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/study/measures.hpp"
 #include "aramis/study/run_measures.hpp"
+#include "cli_runner.hpp"
 
 namespace aramis::study {
 namespace {

@@ -12,9 +12,9 @@
 #include <tuple>
 #include <vector>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/study/study_design.hpp"
+#include "cli_runner.hpp"
 #include "study_temp_dir.hpp"
 
 namespace aramis::study {

@@ -18,13 +18,13 @@
 #include <string>
 #include <vector>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/io/csv.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/study/force_progression.hpp"
 #include "aramis/study/group_plot.hpp"
 #include "aramis/study/report.hpp"
 #include "aramis/study/svg_png.hpp"
+#include "cli_runner.hpp"
 #include "study_temp_dir.hpp"
 
 namespace aramis::study {

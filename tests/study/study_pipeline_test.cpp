@@ -16,9 +16,9 @@
 #include <string>
 #include <vector>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/study/measures.hpp"
+#include "cli_runner.hpp"
 #include "oracle_compare.hpp"
 #include "study_temp_dir.hpp"
 

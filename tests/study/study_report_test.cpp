@@ -13,9 +13,9 @@
 #include <sstream>
 #include <string>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/study/box_plot.hpp"
 #include "aramis/study/report.hpp"
+#include "cli_runner.hpp"
 #include "study_temp_dir.hpp"
 
 namespace aramis::study {

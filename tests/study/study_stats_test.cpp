@@ -16,8 +16,8 @@
 #include <sstream>
 #include <string>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/study/statistics.hpp"
+#include "cli_runner.hpp"
 #include "oracle_compare.hpp"
 #include "study_temp_dir.hpp"
 

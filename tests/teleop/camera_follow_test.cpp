@@ -12,12 +12,12 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../unit/test_support.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/instrument_description.hpp"
 #include "aramis/teleop/camera_follow.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "teleop_test_support.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

@@ -3,10 +3,10 @@
 // written out independently here.
 #include <gtest/gtest.h>
 
-#include "../unit/test_support.hpp"
 #include "aramis/teleop/force_feedback.hpp"
 #include "aramis/teleop/master_slave_mapping.hpp"
 #include "aramis/teleop/snap_mode.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

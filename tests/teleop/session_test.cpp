@@ -10,9 +10,9 @@
 #include <algorithm>
 #include <functional>
 
-#include "../unit/test_support.hpp"
 #include "signal_fit.hpp"
 #include "teleop_test_support.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

@@ -6,8 +6,8 @@
 
 #include <cmath>
 
-#include "../unit/test_support.hpp"
 #include "aramis/teleop/skill_execution.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

@@ -7,9 +7,9 @@
 #include <cmath>
 #include <functional>
 
-#include "../unit/test_support.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "teleop_test_support.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

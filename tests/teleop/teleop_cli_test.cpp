@@ -8,9 +8,9 @@
 #include <fstream>
 #include <set>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/storage/store.hpp"
+#include "cli_runner.hpp"
 
 using aramis::test::cliStderr;
 using aramis::test::runCli;

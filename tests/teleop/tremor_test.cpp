@@ -8,8 +8,8 @@
 
 #include <numbers>
 
-#include "../unit/test_support.hpp"
 #include "signal_fit.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

@@ -9,10 +9,10 @@
 
 #include <cmath>
 
-#include "../unit/test_support.hpp"
 #include "aramis/kinematics/phantom.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "teleop_test_support.hpp"
+#include "test_support.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;

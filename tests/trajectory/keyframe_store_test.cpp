@@ -8,9 +8,9 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
+#include "cli_runner.hpp"
 #include "plan_support.hpp"
 
 using namespace aramis;

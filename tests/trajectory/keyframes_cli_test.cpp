@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/io/trajectory_csv.hpp"
+#include "cli_runner.hpp"
 #include "plan_support.hpp"
 
 using namespace aramis;

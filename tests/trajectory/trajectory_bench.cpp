@@ -4,9 +4,9 @@
 // speed limits). Run with --benchmark_repetitions=10 for the p50/p99 rows.
 #include <benchmark/benchmark.h>
 
-#include "../bench/bench_support.hpp"
 #include "aramis/collision/collision_model.hpp"
 #include "aramis/trajectory/plan_checker.hpp"
+#include "bench_support.hpp"
 #include "plan_support.hpp"
 
 using namespace aramis;

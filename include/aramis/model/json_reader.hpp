@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "aramis/kinematics/frame.hpp"
 #include "aramis/model/config_error.hpp"
 
 namespace aramis {
@@ -85,5 +86,11 @@ std::array<double, N> JsonReader::numbers(const std::string& key) const {
   for (std::size_t i = 0; i < N; ++i) out[i] = arr.element(i).asNumber();
   return out;
 }
+
+// Positions and extents in mm lie within 10 m of the basis origin (docs/formats/setup.md, docs/formats/scene.md).
+inline constexpr double kRoomMm = 1e4;
+
+// The [x, y, z] position at `key`, in mm, each coordinate within +-kRoomMm.
+kin::Vector3 roomPoint(const JsonReader& j, const std::string& key);
 
 }  // namespace aramis

@@ -3,8 +3,7 @@
 # panel_<name>.png in this build folder.
 find_package(Qt5 REQUIRED COMPONENTS Test)
 add_executable(aramis_gui_panels_tests panels_test.cpp)
-target_link_libraries(aramis_gui_panels_tests PRIVATE aramis_gui Qt5::Test)
-target_include_directories(aramis_gui_panels_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests)
+target_link_libraries(aramis_gui_panels_tests PRIVATE aramis_test_support aramis_gui Qt5::Test)
 set_target_properties(aramis_gui_panels_tests PROPERTIES AUTOMOC ON)
 aramis_warnings(aramis_gui_panels_tests)
 foreach(test keyframesAddAndPreview keyframesTooFast keyframesDragSaveLoadInsert learnFromTable learnTimeline timelinePrepareRefused timelineCrowded learnCancel
@@ -17,7 +16,7 @@ endforeach()
 
 # The online panel driving the live simulated set-up (tests/gui/panels/online_panel_test.cpp).
 add_executable(aramis_gui_online_panel_tests online_panel_test.cpp)
-target_link_libraries(aramis_gui_online_panel_tests PRIVATE aramis_gui Qt5::Test)
+target_link_libraries(aramis_gui_online_panel_tests PRIVATE aramis_test_support aramis_gui Qt5::Test)
 set_target_properties(aramis_gui_online_panel_tests PROPERTIES AUTOMOC ON)
 add_dependencies(aramis_gui_online_panel_tests aramis-simrobot aramis-simamp aramis-forced)
 aramis_warnings(aramis_gui_online_panel_tests)
@@ -28,10 +27,9 @@ foreach(test onlineDrivesTheSimulatedRobots onlineRecordsEveryRobotTick onlineWi
                        ENVIRONMENT "COIN_GLXGLUE_NO_PBUFFERS=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp;ARAMIS_SIMROBOT=$<TARGET_FILE:aramis-simrobot>;ARAMIS_SIMAMP=$<TARGET_FILE:aramis-simamp>;ARAMIS_FORCED=$<TARGET_FILE:aramis-forced>")
 endforeach()
 
-# The devices view on hand-started controllers (tests/gui/panels/devices_panel_test.cpp, tests/hal/room_support.hpp).
+# The devices view on hand-started controllers (tests/gui/panels/devices_panel_test.cpp, tests/support/room_support.hpp).
 add_executable(aramis_gui_devices_panel_tests devices_panel_test.cpp)
-target_link_libraries(aramis_gui_devices_panel_tests PRIVATE aramis_gui Qt5::Test)
-target_include_directories(aramis_gui_devices_panel_tests PRIVATE ${PROJECT_SOURCE_DIR}/src ${PROJECT_SOURCE_DIR}/tests/hal)
+target_link_libraries(aramis_gui_devices_panel_tests PRIVATE aramis_test_support aramis_gui Qt5::Test)
 target_compile_definitions(aramis_gui_devices_panel_tests PRIVATE ARAMIS_SIMROBOT="$<TARGET_FILE:aramis-simrobot>")
 set_target_properties(aramis_gui_devices_panel_tests PROPERTIES AUTOMOC ON)
 add_dependencies(aramis_gui_devices_panel_tests aramis-simrobot aramis-simamp aramis-forced)
@@ -45,7 +43,7 @@ endforeach()
 
 # The master pad: hand-driven masters and on-screen pedals (tests/gui/panels/master_pad_test.cpp).
 add_executable(aramis_gui_master_pad_tests master_pad_test.cpp)
-target_link_libraries(aramis_gui_master_pad_tests PRIVATE aramis_gui Qt5::Test)
+target_link_libraries(aramis_gui_master_pad_tests PRIVATE aramis_test_support aramis_gui Qt5::Test)
 set_target_properties(aramis_gui_master_pad_tests PROPERTIES AUTOMOC ON)
 aramis_warnings(aramis_gui_master_pad_tests)
 foreach(test padDragMovesTheStylusInThePadPlane padWheelAndKeysMoveInDepth padSpaceHoldsTheStylusButton
@@ -60,7 +58,7 @@ endforeach()
 
 # The live console operated by hand on the master pad (tests/gui/panels/live_console_test.cpp).
 add_executable(aramis_gui_live_console_tests live_console_test.cpp)
-target_link_libraries(aramis_gui_live_console_tests PRIVATE aramis_gui Qt5::Test GTest::gtest)
+target_link_libraries(aramis_gui_live_console_tests PRIVATE aramis_test_support aramis_gui Qt5::Test GTest::gtest)
 set_target_properties(aramis_gui_live_console_tests PROPERTIES AUTOMOC ON)
 add_dependencies(aramis_gui_live_console_tests aramis-simrobot aramis-simamp aramis-forced)
 aramis_warnings(aramis_gui_live_console_tests)

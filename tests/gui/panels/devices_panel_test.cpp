@@ -1,7 +1,7 @@
 // QTest GUI test of the devices view (docs/gui-panels.md "Devices") on the real operating room of one machine:
 // four aramis-simrobot processes started by hand as controllers on the network and the force computer's
 // aramis-simamp -> aramis-forced, named by a set-up file with every simulator switch off
-// (tests/hal/room_support.hpp). The GUI's model does not connect such a set-up by itself; the view's buttons
+// (tests/support/room_support.hpp). The GUI's model does not connect such a set-up by itself; the view's buttons
 // connect every device, switch the servos on after the confirmation, the robots follow commands on their
 // hand-started controllers exactly as on the built-in simulated set-up, the e-stop halts them, and a missing
 // controller shows its set-up key on its row until the user chooses to simulate it. Screenshot:

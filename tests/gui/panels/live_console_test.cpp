@@ -19,7 +19,7 @@
 #include <QtTest/QtTest>
 #include <filesystem>
 
-#include "../../skill/apply_support.hpp"
+#include "apply_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/skill_trigger.hpp"
 #include "console_overlay.hpp"

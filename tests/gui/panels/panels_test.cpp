@@ -51,7 +51,7 @@
 #include "panels/study_figures.hpp"
 #include "panels/study_panel.hpp"
 #include "panels/task_editor.hpp"
-#include "trajectory/plan_support.hpp"
+#include "plan_support.hpp"
 
 using namespace aramis;
 using aramis::gui::KeyFrameEditor;

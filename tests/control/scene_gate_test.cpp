@@ -9,10 +9,10 @@
 #include <atomic>
 #include <thread>
 
-#include "../unit/test_support.hpp"
 #include "aramis/control/scene_gate.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
 #include "hal_test_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 namespace {

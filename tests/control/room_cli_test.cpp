@@ -8,9 +8,9 @@
 #include <cmath>
 #include <fstream>
 
-#include "../cli/cli_runner.hpp"
 #include "aramis/control/launcher.hpp"
 #include "aramis/kinematics/arm_kinematics.hpp"
+#include "cli_runner.hpp"
 #include "room_support.hpp"
 
 namespace aramis::test {

@@ -8,9 +8,9 @@
 #include <atomic>
 #include <thread>
 
-#include "../unit/test_support.hpp"
 #include "aramis/control/control_unit.hpp"
 #include "hal_test_support.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 namespace {

@@ -4,9 +4,9 @@
 // within 40 deg of the port line; we stay inside that with margin and keep the rotation between key-frames moderate).
 #include <cmath>
 
-#include "../unit/test_support.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/trajectory/keyframe_plan.hpp"
+#include "test_support.hpp"
 
 namespace aramis::test {
 

@@ -16,7 +16,6 @@
 #include <string>
 #include <vector>
 
-#include "../unit/test_support.hpp"
 #include "aramis/fluid/grid_plane.hpp"
 #include "aramis/io/trajectory_csv.hpp"
 #include "aramis/model/scene.hpp"
@@ -27,6 +26,7 @@
 #include "aramis/skill/learner.hpp"
 #include "aramis/storage/store.hpp"
 #include "aramis/trajectory/planning_config.hpp"
+#include "test_support.hpp"
 
 namespace aramis::skill::apply_test {
 
