@@ -49,7 +49,7 @@ std::optional<control::SkillBinding> skillBinding(const Args& args, const teleop
   control::SkillBinding b;
   b.task = skill::loadTaskNamed(program.skill.task);  // ConfigError: exit 2
   b.knowledge = taskKnowledge(*openDb(*url), b.task);
-  b.settings = skill::loadApplySettings(b.task);
+  b.settings = skill::loadInstantiationSettings(b.task);
   b.setup = setup;
   return b;
 }

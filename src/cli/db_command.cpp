@@ -96,7 +96,7 @@ io::TrajectorySample formatOneSample(const storage::SampleRow& s) {
   io::TrajectorySample out;
   out.t = s.t;
   out.position = {s.pose[0], s.pose[1], s.pose[2]};
-  out.orientation = kin::Quaternion(s.pose[3], s.pose[4], s.pose[5], s.pose[6]);
+  out.orientation = kinematics::Quaternion(s.pose[3], s.pose[4], s.pose[5], s.pose[6]);
   out.grip = s.grip;
   out.force = {s.force[0], s.force[1], s.force[2]};
   return out;

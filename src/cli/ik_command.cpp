@@ -13,22 +13,22 @@ namespace {
 
 const std::vector<std::string> kPoseHeader = {"x", "y", "z", "qw", "qx", "qy", "qz"};
 
-std::vector<kin::Transform> readPoses(const std::string& file) {
+std::vector<kinematics::Transform> readPoses(const std::string& file) {
   std::vector<io::CsvRow> rows;
   try {
     rows = io::readNumericCsv(file, kPoseHeader);
   } catch (const io::CsvError& e) {
     throw UsageError(e.what());
   }
-  std::vector<kin::Transform> poses;
+  std::vector<kinematics::Transform> poses;
   poses.reserve(rows.size());
   for (const io::CsvRow& r : rows) {
-    const kin::Quaternion q(r.values[3], r.values[4], r.values[5], r.values[6]);
+    const kinematics::Quaternion q(r.values[3], r.values[4], r.values[5], r.values[6]);
     if (std::abs(q.norm() - 1.0) > 1e-3)
       throw UsageError(file + ":" + std::to_string(r.line) + ": quaternion norm " + std::to_string(q.norm()) +
                        " is not 1 (tolerance 1e-3)");
-    poses.push_back(
-        kin::makeTransform(q.normalized().toRotationMatrix(), kin::Vector3(r.values[0], r.values[1], r.values[2])));
+    poses.push_back(kinematics::makeTransform(q.normalized().toRotationMatrix(),
+                                              kinematics::Vector3(r.values[0], r.values[1], r.values[2])));
   }
   return poses;
 }
@@ -39,36 +39,36 @@ struct Counts {
 
 // The first pose takes the robot's preferred branch (thesis A.3) nearest to its
 // home posture; every later pose the solution nearest to the previous one.
-kin::IkResult solveInSequence(const kin::SphericalWristIk& ik, const RobotDescription& robot,
-                              const kin::Transform& pose, const kin::Joints* previous) {
+kinematics::IkResult solveInSequence(const kinematics::SphericalWristIk& ik, const RobotDescription& robot,
+                                     const kinematics::Transform& pose, const kinematics::Joints* previous) {
   if (previous) return ik.solveNearest(pose, *previous);
-  kin::IkResult r = ik.solveBranch(pose, robot.preferred_branch, robot.home);
+  kinematics::IkResult r = ik.solveBranch(pose, robot.preferred_branch, robot.home);
   return r.ok() ? r : ik.solveNearest(pose, robot.home);
 }
 
 int runIk(const Args& args) {
   const RobotDescription robot = RobotDescription::loadNamed(args.require("robot"));
-  const std::vector<kin::Transform> poses = readPoses(args.require("in"));
-  const kin::SphericalWristIk ik(robot.chain);
+  const std::vector<kinematics::Transform> poses = readPoses(args.require("in"));
+  const kinematics::SphericalWristIk ik(robot.chain);
   io::AtomicFile out(args.require("out"));
   std::fprintf(out.handle(), "ok,j1,j2,j3,j4,j5,j6\n");
   Counts counts;
-  kin::Joints last;
+  kinematics::Joints last;
   bool have_last = false;
-  for (const kin::Transform& pose : poses) {
-    const kin::IkResult r = solveInSequence(ik, robot, pose, have_last ? &last : nullptr);
+  for (const kinematics::Transform& pose : poses) {
+    const kinematics::IkResult r = solveInSequence(ik, robot, pose, have_last ? &last : nullptr);
     if (!r.ok()) {
       std::fprintf(out.handle(), "0,,,,,,\n");
-      if (r.status == kin::IkStatus::Unreachable)
+      if (r.status == kinematics::IkStatus::Unreachable)
         ++counts.unreachable;
-      else if (r.status == kin::IkStatus::OutOfLimits)
+      else if (r.status == kinematics::IkStatus::OutOfLimits)
         ++counts.out_of_limits;
       else
         ++counts.invalid;
       continue;
     }
     std::fprintf(out.handle(), "1");
-    for (int j = 0; j < kin::kRobotDof; ++j) std::fprintf(out.handle(), ",%.17g", r.q[j]);
+    for (int j = 0; j < kinematics::kRobotDof; ++j) std::fprintf(out.handle(), ",%.17g", r.q[j]);
     std::fprintf(out.handle(), "\n");
     last = r.q;
     have_last = true;

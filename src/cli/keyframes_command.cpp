@@ -26,13 +26,13 @@ namespace aramis::cli {
 
 namespace {
 
-io::Recording toRecording(const traj::PlanCheck& check) {
+io::Recording toRecording(const trajectory::PlanCheck& check) {
   io::Recording rec;
-  for (const traj::TrackSamples& t : check.tracks) {
+  for (const trajectory::TrackSamples& t : check.tracks) {
     if (!t.planned) continue;
     std::vector<io::TrajectorySample>& rows = rec.tracks[t.track];
     rows.reserve(t.poses.size());
-    for (const traj::PoseSample& p : t.poses) {
+    for (const trajectory::PoseSample& p : t.poses) {
       io::TrajectorySample s;
       s.t = p.t;
       s.position = p.position_mm;
@@ -65,14 +65,14 @@ std::unique_ptr<storage::Store> openDb(const Args& args) {
 }
 
 // The program from --in KF.json or from the store (--from-db ID).
-traj::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
+trajectory::KeyFrameProgram loadProgram(const Args& args, storage::Store* db) {
   const auto id = args.get("from-db");
   if (args.get("in") && id) throw UsageError("give either --in or --from-db, not both");
-  if (!id) return traj::loadKeyFrames(args.require("in"));
+  if (!id) return trajectory::loadKeyFrames(args.require("in"));
   const long long number = args.integer("from-db", 0, 1, std::numeric_limits<storage::Id>::max());
   try {
-    const storage::KeyframePlanRecord rec = db->loadKeyframePlan(static_cast<storage::Id>(number));
-    return traj::parseKeyFrames(rec.json, "db key-frame plan " + *id + " ('" + rec.name + "')");
+    const storage::KeyFramePlanRecord rec = db->loadKeyframePlan(static_cast<storage::Id>(number));
+    return trajectory::parseKeyFrames(rec.json, "db key-frame plan " + *id + " ('" + rec.name + "')");
   } catch (const storage::StoreError& e) {
     rethrowStoreError(e);
   }
@@ -84,13 +84,14 @@ int runKeyframes(const Args& args) {
   // execution leaves no file.
   io::AtomicFile out(args.require("out"));
   const std::unique_ptr<storage::Store> db = openDb(args);
-  const traj::KeyFrameProgram program = loadProgram(args, db.get());
+  const trajectory::KeyFrameProgram program = loadProgram(args, db.get());
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
-  const traj::PlanningConfig config = traj::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
+  const trajectory::PlanningConfig config =
+      trajectory::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
   // 0.1 ms: far below any controller's cycle, and a bound on the samples a checked plan may need.
   const double cycle_ms = args.numberIn("cycle-ms", 0.0, 0.1, 1000.0);
-  traj::PlanChecker checker(setup, config);
-  const traj::PlanCheck check = checker.check(program, cycle_ms / 1000.0);
+  trajectory::PlanChecker checker(setup, config);
+  const trajectory::PlanCheck check = checker.check(program, cycle_ms / 1000.0);
   if (!check.ok()) {
     const std::vector<std::string> problems = check.problems();
     for (const std::string& p : problems) std::cerr << "aramis-cli: " << p << "\n";
@@ -104,7 +105,7 @@ int runKeyframes(const Args& args) {
     // One record per program; track 0 marks a program of several tracks (the "plans" form).
     const int track = program.plans.size() == 1 ? program.plans.front().track : 0;
     try {
-      saved = db->saveKeyframePlan(*name, track, traj::keyFramesJson(program));
+      saved = db->saveKeyframePlan(*name, track, trajectory::keyFramesJson(program));
     } catch (const storage::StoreError& e) {
       rethrowStoreError(e);
     }

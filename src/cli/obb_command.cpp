@@ -20,14 +20,14 @@ collision::Obb parseBox(const std::string& file, const io::CsvRow& row, std::siz
   const std::vector<double>& v = row.values;
   const std::string where = file + ":" + std::to_string(row.line) + ": ";
   const std::string box = first == 0 ? "A" : "B";
-  const kin::Quaternion q(v[first + 3], v[first + 4], v[first + 5], v[first + 6]);
+  const kinematics::Quaternion q(v[first + 3], v[first + 4], v[first + 5], v[first + 6]);
   if (std::abs(q.norm() - 1.0) > 1e-3)
     throw UsageError(where + "quaternion of box " + box + " has norm " + std::to_string(q.norm()) +
                      ", not 1 (tolerance 1e-3)");
   collision::Obb b;
-  b.center = kin::Vector3(v[first], v[first + 1], v[first + 2]);
+  b.center = kinematics::Vector3(v[first], v[first + 1], v[first + 2]);
   b.axes = q.normalized().toRotationMatrix();
-  b.half = kin::Vector3(v[first + 7], v[first + 8], v[first + 9]);
+  b.half = kinematics::Vector3(v[first + 7], v[first + 8], v[first + 9]);
   // 1e9 mm (1000 km): beyond it the separating-axis products overflow double precision near 1e308 and a
   // test on such boxes would report nonsense.
   for (std::size_t i = 0; i < 10; ++i)

@@ -14,8 +14,8 @@ int runReach(const Args& args) {
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
   const double samples = args.number("samples", 10000);
   if (samples < 1 || samples > 1e7) throw UsageError("--samples must be between 1 and 10000000");
-  const kin::WorkspaceSpec spec{setup.situs_center_mm, args.numberIn("radius", 60.0, 0.1, 1000.0),
-                                kin::deg2rad(args.numberIn("cone-deg", 40.0, 0.0, 180.0))};
+  const kinematics::WorkspaceSpec spec{setup.situs_center_mm, args.numberIn("radius", 60.0, 0.1, 1000.0),
+                                       kinematics::deg2rad(args.numberIn("cone-deg", 40.0, 0.0, 180.0))};
   std::printf("{\"setup\":\"%s\",\"tracks\":[", setup.name.c_str());
   bool all = true;
   for (std::size_t i = 0; i < setup.tracks.size(); ++i) {

@@ -15,7 +15,7 @@ namespace aramis::cli {
 
 namespace {
 
-constexpr double kAmplitudeRad = 3.0 * kin::kPi / 180.0;  // per joint
+constexpr double kAmplitudeRad = 3.0 * kinematics::kPi / 180.0;  // per joint
 constexpr double kFrequencyHz = 0.5;
 
 struct RunSummary {
@@ -91,7 +91,7 @@ int runRobot(const Args& args) {
   try {
     link.connect();
     link.servosOn();
-    const kin::Joints q0 = link.readJoints();
+    const kinematics::Joints q0 = link.readJoints();
     link.startRealTime();
     control::PeriodicTimer timer(control::robotThreadPeriod(link.controllerCycle()));
     const std::int64_t t0 = control::monotonicNs();
@@ -100,11 +100,11 @@ int runRobot(const Args& args) {
       timer.wait();
       const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
       if (t >= seconds) break;
-      kin::Joints q = q0;
-      for (int j = 0; j < kin::kRobotDof; ++j) {
-        const kin::JointLimits& lim = desc.chain.limits(j);
-        q[j] =
-            std::clamp(q0[j] + kAmplitudeRad * std::sin(2.0 * kin::kPi * kFrequencyHz * t), lim.min_rad, lim.max_rad);
+      kinematics::Joints q = q0;
+      for (int j = 0; j < kinematics::kRobotDof; ++j) {
+        const kinematics::JointLimits& lim = desc.chain.limits(j);
+        q[j] = std::clamp(q0[j] + kAmplitudeRad * std::sin(2.0 * kinematics::kPi * kFrequencyHz * t), lim.min_rad,
+                          lim.max_rad);
       }
       const hal::CycleResult r = link.tick(q);
       if (r.sent) {

@@ -20,10 +20,10 @@ bool simulatedExecution(const std::string& where, const std::string& option) {
 // names), in real time, and reports how closely the robots ended on the plan's last set-points. Throws
 // control::LaunchError (exit 5) before anything moved when a robot cannot be connected or does not stand at the
 // plan's first set-point.
-nlohmann::ordered_json executeOnRobots(const SetUp& setup, const traj::PlanCheck& check, bool simulated, int& exit_code,
-                                       const collision::CollisionRules& rules) {
-  const auto trajectory = std::make_shared<const traj::JointTrajectory>(check);
-  traj::Setpoints sp;
+nlohmann::ordered_json executeOnRobots(const SetUp& setup, const trajectory::PlanCheck& check, bool simulated,
+                                       int& exit_code, const collision::CollisionRules& rules) {
+  const auto trajectory = std::make_shared<const trajectory::JointTrajectory>(check);
+  trajectory::Setpoints sp;
   trajectory->setpoint(0, sp);
   control::LinkSettings links = control::LinkSettings::load(setup);
   if (simulated) links.simulateAll();
@@ -46,9 +46,9 @@ nlohmann::ordered_json executeOnRobots(const SetUp& setup, const traj::PlanCheck
   for (const auto& [track, q] : options.initial) {
     const control::RobotSample r = unit.robot(track);
     nlohmann::json q0 = nlohmann::json::array(), q1 = nlohmann::json::array();
-    for (int j = 0; j < kin::kRobotDof; ++j) {
-      q0.push_back(kin::rad2deg(q[j]));
-      q1.push_back(kin::rad2deg(r.measured[static_cast<std::size_t>(j)]));
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
+      q0.push_back(kinematics::rad2deg(q[j]));
+      q1.push_back(kinematics::rad2deg(r.measured[static_cast<std::size_t>(j)]));
     }
     start_deg[std::to_string(track)] = q0;
     final_deg[std::to_string(track)] = q1;

@@ -48,8 +48,8 @@ int runRtBench(const Args& args) {
     const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
     if (t >= seconds || unit.emergencyStopped()) break;
     for (const Track& tr : setup.tracks) {
-      kin::Joints q = tr.home;
-      q[5] += 0.02 * std::sin(2.0 * kin::kPi * 0.5 * t);
+      kinematics::Joints q = tr.home;
+      q[5] += 0.02 * std::sin(2.0 * kinematics::kPi * 0.5 * t);
       unit.command(tr.id, q);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));

@@ -102,12 +102,12 @@ int importJigsaws(const Args& args) {
 
 // skill apply --execute: the instantiated skill as a key-frame program through the planner's checks, then on the
 // robots like keyframes --execute. Exit 4 when the checks refuse it, 5 when a robot cannot be used.
-int executeSkill(const skill::SkillResult& result, const Scene& scene, const skill::ApplySettings& settings,
+int executeSkill(const skill::SkillResult& result, const Scene& scene, const skill::InstantiationSettings& settings,
                  const std::string& where, nlohmann::ordered_json& summary) {
   const bool simulated = simulatedExecution(where, "--execute");
   collision::CollisionRules rules;
   rules.instrument_wrist_contacts = settings.instrument_contacts;  // the contacts the instantiation allowed
-  const traj::PlanCheck check = traj::checkRecording(scene.setup, result.recording, rules);
+  const trajectory::PlanCheck check = trajectory::checkRecording(scene.setup, result.recording, rules);
   if (!check.ok()) {
     summary["executed"] = {{"ok", false}, {"reason", check.problems().front()}};
     return kExitUnsafe;
@@ -125,7 +125,7 @@ int executeSkill(const skill::SkillResult& result, const Scene& scene, const ski
 int apply(const Args& args) {
   const skill::Task task = skill::loadTaskNamed(args.require("task"));  // ConfigError: exit 2
   if (const auto where = args.get("execute")) simulatedExecution(*where, "--execute");
-  const skill::ApplySettings settings = skill::loadApplySettings(task);
+  const skill::InstantiationSettings settings = skill::loadInstantiationSettings(task);
   const std::string url = args.require("db");
   const Scene scene = Scene::load(args.require("scene"));
   // Both outputs are opened (and so checked) before any work, and committed together after it: an unwritable

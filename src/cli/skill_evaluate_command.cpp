@@ -92,7 +92,7 @@ skill::Placement drawn(skill::PlacementDrawer& d, int index) {
 
 skill::CriteriaLimits limitsOf(const skill::Instantiator& inst, const SetUp& setup) {
   skill::CriteriaLimits l;
-  l.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(inst.settings().planning).tip_speed_max_mm_s;
+  l.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed(inst.settings().planning).tip_speed_max_mm_s;
   l.max_gap_s = skill::sampleCycle(inst.settings(), setup, inst.task());
   return l;
 }
@@ -173,7 +173,7 @@ int skillPlace(const Args& args) {
 
 int skillEvaluate(const Args& args) {
   const Placing p = placing(args);
-  const skill::ApplySettings settings = skill::loadApplySettings(p.task);
+  const skill::InstantiationSettings settings = skill::loadInstantiationSettings(p.task);
   std::unique_ptr<osmesa::OsmesaVobs> gl;
   const skill::Instantiator inst(p.task, settings, vobsBackend(args, gl, settings.threads));
   skill::PlacementDrawer d = drawer(args, p, placementOptions(args, 20.0, 25.0, "alternate"));

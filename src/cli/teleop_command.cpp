@@ -44,12 +44,12 @@ teleop::ConsoleScript loadScript(const std::string& file) {
 storage::SampleRow sampleOf(const teleop::TrackCommand& tc, const teleop::TeleopOutput& out, double t0) {
   storage::SampleRow row;
   row.t = out.t_s - t0;
-  const kin::Vector3& p = tc.basis_T_tip.translation();
-  const kin::Quaternion q(tc.basis_T_tip.linear());
+  const kinematics::Vector3& p = tc.basis_T_tip.translation();
+  const kinematics::Quaternion q(tc.basis_T_tip.linear());
   const double pose[7] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
   std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
   row.has_joints = true;
-  for (int j = 0; j < kin::kRobotDof; ++j) row.joints[j] = tc.joints.robot[j];
+  for (int j = 0; j < kinematics::kRobotDof; ++j) row.joints[j] = tc.joints.robot[j];
   row.grip = tc.grip;
   row.switches = (tc.driven ? 1U : 0U) | (out.flags.collision_blocked ? 2U : 0U) | (out.flags.estop ? 4U : 0U);
   row.activity = out.activity;
@@ -125,12 +125,12 @@ void printSummary(const teleop::PlayReport& r, const std::string& program) {
   std::printf(",\"step_us\":{\"p50\":%.2f,\"p99\":%.2f}", percentile(r.step_us, 0.5), percentile(r.step_us, 0.99));
 }
 
-void printPostures(const char* key, const std::map<int, kin::Joints>& postures) {
+void printPostures(const char* key, const std::map<int, kinematics::Joints>& postures) {
   std::printf(",\"%s\":{", key);
   bool first = true;
   for (const auto& [track, q] : postures) {
     std::printf("%s\"%d\":[", first ? "" : ",", track);
-    for (int j = 0; j < kin::kRobotDof; ++j) std::printf("%s%.9g", j ? "," : "", kin::rad2deg(q[j]));
+    for (int j = 0; j < kinematics::kRobotDof; ++j) std::printf("%s%.9g", j ? "," : "", kinematics::rad2deg(q[j]));
     std::printf("]");
     first = false;
   }
@@ -139,13 +139,13 @@ void printPostures(const char* key, const std::map<int, kin::Joints>& postures) 
 
 // Where the robots started (the session's retracted postures), where they ended (measured) and how many ticks
 // their threads ran.
-void printRobots(const std::map<int, kin::Joints>& start, control::TeleopLink* link) {
+void printRobots(const std::map<int, kinematics::Joints>& start, control::TeleopLink* link) {
   if (!link || !link->robots()) return;
-  std::map<int, kin::Joints> end;
+  std::map<int, kinematics::Joints> end;
   std::uint64_t ticks = 0;
   for (const auto& [track, q] : start) {
     const control::RobotSample r = link->unit().robot(track);
-    for (int j = 0; j < kin::kRobotDof; ++j) end[track][j] = r.measured[static_cast<std::size_t>(j)];
+    for (int j = 0; j < kinematics::kRobotDof; ++j) end[track][j] = r.measured[static_cast<std::size_t>(j)];
     ticks += r.ticks;
   }
   printPostures("start_deg", start);
@@ -193,7 +193,7 @@ int runTeleop(const Args& args) {
   }
   teleop::PlayReport report;
   std::unique_ptr<control::TeleopLink> link;
-  std::map<int, kin::Joints> start;
+  std::map<int, kinematics::Joints> start;
   try {
     teleop::TeleopSession session(setup, program, options.session_rate_hz);
     if (args.flag("force-feedback")) session.setForceFeedback(true);

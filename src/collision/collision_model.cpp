@@ -32,24 +32,25 @@ std::vector<PartShape> armParts(const RobotDescription& robot, const InstrumentD
   const double l = instrument.geometry.shaft_length_mm;
   // Shaft: along z of the instrument base frame I, from the flange (z = 0) to the wrist joint L (z = l).
   parts.push_back(
-      {"shaft", kInstrumentBaseFrame, kin::translation(Vector3(0.0, 0.0, 0.5 * l)), Vector3(r, r, 0.5 * l)});
+      {"shaft", kInstrumentBaseFrame, kinematics::translation(Vector3(0.0, 0.0, 0.5 * l)), Vector3(r, r, 0.5 * l)});
   if (instrument.has_wrist) {
     // Wrist: along x of frame L, from one radius behind L to one radius beyond the tip V (x = w).
     const double w = instrument.geometry.wrist_length_mm;
-    parts.push_back({"wrist", kWristFrame, kin::translation(Vector3(0.5 * w, 0.0, 0.0)), Vector3(0.5 * w + r, r, r)});
+    parts.push_back(
+        {"wrist", kWristFrame, kinematics::translation(Vector3(0.5 * w, 0.0, 0.0)), Vector3(0.5 * w + r, r, r)});
   }
   return parts;
 }
 
-SetupCollisionModel::SetupCollisionModel(const SetUp& setup, CollisionRules rules) : rules_(std::move(rules)) {
+SetUpCollisionModel::SetUpCollisionModel(const SetUp& setup, CollisionRules rules) : rules_(std::move(rules)) {
   int first = 0;
   for (const Track& t : setup.tracks) {
     std::vector<PartShape> parts = armParts(t.robot, t.instrument);
     const auto ranks = frameRanks(parts);
     const int count = static_cast<int>(parts.size());
-    std::array<DhLink, kin::kRobotDof> links{};
+    std::array<DhLink, kinematics::kRobotDof> links{};
     for (std::size_t i = 0; i < links.size(); ++i) {
-      const kin::DhRow& row = t.robot.chain.standardRows()[i];
+      const kinematics::DhRow& row = t.robot.chain.standardRows()[i];
       links[i] = {std::cos(row.alpha_rad), std::sin(row.alpha_rad), row.a_mm, row.d_mm, row.sign, row.offset_rad};
     }
     std::vector<std::uint8_t> rotated(parts.size());
@@ -70,7 +71,7 @@ SetupCollisionModel::SetupCollisionModel(const SetUp& setup, CollisionRules rule
   update(homeJoints());
 }
 
-PartRef SetupCollisionModel::addSceneObject(const std::string& name, const Obb& box, bool body) {
+PartRef SetUpCollisionModel::addSceneObject(const std::string& name, const Obb& box, bool body) {
   const PartRef ref{0, static_cast<int>(scene_.size())};
   scene_.push_back({name, body || isBody(name, rules_.body_names)});
   boxes_.push_back({ref, box, false});
@@ -79,7 +80,7 @@ PartRef SetupCollisionModel::addSceneObject(const std::string& name, const Obb& 
 }
 
 // Bodies, box AABBs of the fixed scene and the selected pairs grouped by body pair.
-void SetupCollisionModel::rebuildPairs() {
+void SetUpCollisionModel::rebuildPairs() {
   const int boxes = static_cast<int>(boxes_.size());
   if (boxes > 65535) throw std::length_error("collision model: too many boxes");
   const int arms = static_cast<int>(arms_.size());
@@ -115,7 +116,7 @@ void SetupCollisionModel::rebuildPairs() {
   }
 }
 
-bool SetupCollisionModel::pairSelected(int box_a, int box_b) const {
+bool SetUpCollisionModel::pairSelected(int box_a, int box_b) const {
   if (box_a == box_b) return false;
   const int arms = static_cast<int>(arms_.size());
   const int ba = box_body_[box_a], bb = box_body_[box_b];
@@ -143,9 +144,9 @@ bool SetupCollisionModel::pairSelected(int box_a, int box_b) const {
   return std::abs(ra - rb) > 1;  // same or consecutive box-carrying frames: always in contact
 }
 
-TrackJoints SetupCollisionModel::homeJoints() const {
+TrackJoints SetUpCollisionModel::homeJoints() const {
   TrackJoints joints{};
-  for (const Arm& a : arms_) joints[static_cast<std::size_t>(a.track_id - 1)] = kin::ArmJoints{a.home, {}};
+  for (const Arm& a : arms_) joints[static_cast<std::size_t>(a.track_id - 1)] = kinematics::ArmJoints{a.home, {}};
   return joints;
 }
 
@@ -154,7 +155,7 @@ TrackJoints SetupCollisionModel::homeJoints() const {
 // Rx columns 1 and 2), then the instrument frames of TrocarKinematics::instrumentFrames (trocar.hpp):
 // I = F * E * Rz(roll) and L = I * Tz(l) * W0 * Rz(pitch), W0 = [e_z e_x e_y]. Tests hold both to the
 // kinematics classes.
-void SetupCollisionModel::armFrames(const Arm& arm, const kin::ArmJoints& joints,
+void SetUpCollisionModel::armFrames(const Arm& arm, const kinematics::ArmJoints& joints,
                                     std::array<Frame, kArmFrames>& frames) {
   Matrix3 r = arm.basis_T_base.linear();
   Vector3 p = arm.basis_T_base.translation();
@@ -189,7 +190,7 @@ void SetupCollisionModel::armFrames(const Arm& arm, const kin::ArmJoints& joints
   w.r.col(2) = r.col(1);
 }
 
-void SetupCollisionModel::update(const TrackJoints& joints) {
+void SetUpCollisionModel::update(const TrackJoints& joints) {
   std::array<Frame, kArmFrames> frames;
   for (std::size_t a = 0; a < arms_.size(); ++a) {
     const Arm& arm = arms_[a];
@@ -215,7 +216,7 @@ void SetupCollisionModel::update(const TrackJoints& joints) {
 // other body's AABB (so that a pair is only looked at when both boxes are near the other body), then the two
 // boxes' AABBs. Returns the number of OBB tests.
 template <class OnHit>
-int SetupCollisionModel::narrowPhase(OnHit&& on_hit) {
+int SetUpCollisionModel::narrowPhase(OnHit&& on_hit) {
   const double tol = rules_.tolerance_mm;
   int tested = 0;
   for (const PairGroup& g : groups_) {
@@ -238,7 +239,7 @@ int SetupCollisionModel::narrowPhase(OnHit&& on_hit) {
   return tested;
 }
 
-void SetupCollisionModel::check(const TrackJoints& joints, CollisionReport& report, bool separation) {
+void SetUpCollisionModel::check(const TrackJoints& joints, CollisionReport& report, bool separation) {
   update(joints);
   if (report.pairs.capacity() < pairs_.size()) report.pairs.reserve(pairs_.size());
   report.pairs.clear();
@@ -259,13 +260,13 @@ void SetupCollisionModel::check(const TrackJoints& joints, CollisionReport& repo
   findMinSeparation(report);
 }
 
-CollisionReport SetupCollisionModel::check(const TrackJoints& joints, bool separation) {
+CollisionReport SetUpCollisionModel::check(const TrackJoints& joints, bool separation) {
   CollisionReport report;
   check(joints, report, separation);
   return report;
 }
 
-bool SetupCollisionModel::collides(const TrackJoints& joints) {
+bool SetUpCollisionModel::collides(const TrackJoints& joints) {
   update(joints);
   for (WorldBox& b : boxes_) b.colliding = false;
   bool hit = false;
@@ -279,7 +280,7 @@ bool SetupCollisionModel::collides(const TrackJoints& joints) {
 
 // Branch and bound over all selected pairs: the AABB distance of the bodies and of the boxes and the SAT gap
 // are lower bounds of the exact distance, so a pair is only measured when it could beat the best so far.
-void SetupCollisionModel::findMinSeparation(CollisionReport& report) const {
+void SetUpCollisionModel::findMinSeparation(CollisionReport& report) const {
   double best = std::numeric_limits<double>::infinity();
   for (const PairGroup& g : groups_) {
     if (g.body_a != g.body_b && body_aabbs_[g.body_a].distance(body_aabbs_[g.body_b]) >= best) continue;
@@ -297,7 +298,7 @@ void SetupCollisionModel::findMinSeparation(CollisionReport& report) const {
   report.min_separation_mm = best;
 }
 
-int SetupCollisionModel::boxIndex(PartRef part) const {
+int SetUpCollisionModel::boxIndex(PartRef part) const {
   if (part.scene()) {
     const int first_scene = static_cast<int>(boxes_.size() - scene_.size());
     if (part.index < 0 || part.index >= static_cast<int>(scene_.size()))
@@ -314,22 +315,22 @@ int SetupCollisionModel::boxIndex(PartRef part) const {
   throw std::out_of_range("collision model: no track " + std::to_string(part.track));
 }
 
-const WorldBox& SetupCollisionModel::worldBox(PartRef part) const { return boxes_[boxIndex(part)]; }
+const WorldBox& SetUpCollisionModel::worldBox(PartRef part) const { return boxes_[boxIndex(part)]; }
 
-std::string SetupCollisionModel::partName(PartRef part) const {
+std::string SetUpCollisionModel::partName(PartRef part) const {
   const int b = boxIndex(part);
   if (part.scene()) return "scene." + scene_[static_cast<std::size_t>(part.index)].name;
   const Arm& arm = arms_[box_body_[b]];
   return arm.name + "." + arm.parts[static_cast<std::size_t>(part.index)].name;
 }
 
-bool SetupCollisionModel::instrumentPart(PartRef part) const {
+bool SetUpCollisionModel::instrumentPart(PartRef part) const {
   const int b = boxIndex(part);
   if (part.scene()) return false;
   const Arm& arm = arms_[box_body_[b]];
   return arm.parts[static_cast<std::size_t>(part.index)].instrument();
 }
 
-bool SetupCollisionModel::tested(PartRef a, PartRef b) const { return pairSelected(boxIndex(a), boxIndex(b)); }
+bool SetUpCollisionModel::tested(PartRef a, PartRef b) const { return pairSelected(boxIndex(a), boxIndex(b)); }
 
 }  // namespace aramis::collision

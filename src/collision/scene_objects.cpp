@@ -38,7 +38,7 @@ SetUp withSceneObjects(SetUp setup, const std::vector<SceneObject>& objects) {
   for (const SceneObject& o : objects) {
     SceneBox& box = setup.scene.emplace_back();
     box.name = o.name;
-    box.basis_T_box = kin::makeTransform(o.box.axes, o.box.center);
+    box.basis_T_box = kinematics::makeTransform(o.box.axes, o.box.center);
     box.half_extent_mm = o.box.half;
   }
   return setup;
@@ -52,7 +52,7 @@ std::vector<SceneObstacle> sceneObstacles(const std::vector<SceneObject>& object
     obstacle.type = SceneObstacle::Type::Box;
     obstacle.center_mm = o.box.center;
     obstacle.half_mm = o.box.half;
-    obstacle.orientation = kin::Quaternion(o.box.axes).normalized();
+    obstacle.orientation = kinematics::Quaternion(o.box.axes).normalized();
     obstacle.radius_mm = 0.0;
   }
   return out;

@@ -12,10 +12,10 @@ namespace aramis::control {
 
 namespace {
 
-kin::Transform stylusPose(const PhantomSample& s) {
+kinematics::Transform stylusPose(const PhantomSample& s) {
   Eigen::Matrix4d m;
   std::memcpy(m.data(), s.pose.data(), sizeof(double) * 16);
-  kin::Transform t = kin::Transform::Identity();
+  kinematics::Transform t = kinematics::Transform::Identity();
   t.matrix() = m;
   return t;
 }
@@ -168,7 +168,7 @@ void ConsoleLoop::serve() {
     }
   }
   for (std::size_t m = 0; m < phantom_of_master_.size(); ++m)
-    unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), kin::Vector3::Zero());
+    unit_.setForce(static_cast<std::size_t>(phantom_of_master_[m]), kinematics::Vector3::Zero());
 }
 
 void ConsoleLoop::cycle(std::int64_t t0) {

@@ -13,29 +13,29 @@ namespace aramis::control {
 
 namespace {
 
-JointArray toArray(const kin::Joints& q) {
+JointArray toArray(const kinematics::Joints& q) {
   JointArray a{};
-  for (int i = 0; i < kin::kRobotDof; ++i) a[static_cast<std::size_t>(i)] = q[i];
+  for (int i = 0; i < kinematics::kRobotDof; ++i) a[static_cast<std::size_t>(i)] = q[i];
   return a;
 }
 
-kin::Joints toJoints(const JointArray& a) {
-  kin::Joints q;
-  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = a[static_cast<std::size_t>(i)];
+kinematics::Joints toJoints(const JointArray& a) {
+  kinematics::Joints q;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) q[i] = a[static_cast<std::size_t>(i)];
   return q;
 }
 
-InstrumentArray servoArray(const hal::InstrumentJoints& q) {
+InstrumentArray servoArray(const hal::InstrumentServos& q) {
   return {q.shaft_roll_rad, q.wrist_rad, q.finger1_rad, q.finger2_rad};
 }
 
-hal::InstrumentJoints servoOf(const InstrumentArray& a) { return {a[0], a[1], a[2], a[3]}; }
+hal::InstrumentServos servoOf(const InstrumentArray& a) { return {a[0], a[1], a[2], a[3]}; }
 
 // Each servo joint within its range of the description (docs/formats/instrument.md; the mapping of
 // hal/simulated_instrument.hpp); no wrist: wrist and fingers 0; a non-finite value: the range's nearest end to 0.
 InstrumentArray withinRanges(const InstrumentDescription& d, InstrumentArray q) {
-  const kin::InstrumentGeometry& g = d.geometry;
-  const auto in = [](double v, const kin::JointLimits& l) {
+  const kinematics::InstrumentGeometry& g = d.geometry;
+  const auto in = [](double v, const kinematics::JointLimits& l) {
     return std::clamp(std::isfinite(v) ? v : 0.0, l.min_rad, l.max_rad);
   };
   q[0] = in(q[0], g.roll);
@@ -60,7 +60,7 @@ CollisionGate::CollisionGate(const SetUp& setup, const collision::CollisionRules
 }
 
 std::string CollisionGate::check(const collision::TrackJoints& commanded) {
-  collision::SetupCollisionModel& model = contacts_ ? contacts_model_ : model_;
+  collision::SetUpCollisionModel& model = contacts_ ? contacts_model_ : model_;
   if (!model.collides(commanded)) return {};
   model.check(commanded, report_);
   if (!report_.collision()) return {};
@@ -71,7 +71,7 @@ std::string CollisionGate::check(const collision::TrackJoints& commanded) {
 // ---- slots ----
 
 struct ControlUnit::Playback {
-  std::shared_ptr<const traj::JointTrajectory> trajectory;
+  std::shared_ptr<const trajectory::JointTrajectory> trajectory;
   std::uint64_t id = 0;
 };
 
@@ -84,7 +84,7 @@ struct ControlUnit::PlayState {
   JointCommand command;
   std::uint64_t instrument_seq = 0;  // the same for commandInstrument()
   InstrumentCommand instrument_command;
-  kin::InstrumentJoints instrument;    // this tick's instrument set-point of the trajectory
+  kinematics::InstrumentJoints instrument;  // this tick's instrument set-point of the trajectory
   std::uint64_t length = 0;            // index of the last set-point: the trajectory's duration in controller cycles
   std::uint64_t cycle = 0, index = 0;  // this tick's set-point: its command cycle and index since the origin
 };
@@ -104,9 +104,9 @@ struct ControlUnit::RobotSlot {
   std::chrono::nanoseconds period{};
   std::thread thread;
   std::atomic<bool> halted{false};
-  std::atomic<double> grip{0.0};                    // the commanded grip, for the recording
-  storage::Recorder::Producer* producer = nullptr;  // this thread's recorder hand-off (nullptr: not recorded)
-  std::unique_ptr<kin::ArmKinematics> kinematics;   // tip pose of the recorded samples
+  std::atomic<double> grip{0.0};                          // the commanded grip, for the recording
+  storage::Recorder::Producer* producer = nullptr;        // this thread's recorder hand-off (nullptr: not recorded)
+  std::unique_ptr<kinematics::ArmKinematics> kinematics;  // tip pose of the recorded samples
 };
 
 struct ControlUnit::PhantomSlot {
@@ -212,7 +212,7 @@ void ControlUnit::start() {
     if (recorder_) {
       try {
         s->producer = &recorder_->producer(s->track);
-        s->kinematics = std::make_unique<kin::ArmKinematics>(setup_.track(s->track).kinematics());
+        s->kinematics = std::make_unique<kinematics::ArmKinematics>(setup_.track(s->track).kinematics());
       } catch (const std::out_of_range&) {
         s->producer = nullptr;  // the recorder does not record this track
       }
@@ -260,20 +260,20 @@ std::string ControlUnit::stopReason() const {
   return std::string(reason_.data());
 }
 
-void ControlUnit::command(int track, const kin::Joints& q) {
+void ControlUnit::command(int track, const kinematics::Joints& q) {
   RobotSlot& s = slot(track);
   s.command.store({toArray(q), s.command_seq.fetch_add(1, std::memory_order_relaxed) + 1, true});
 }
 
-void ControlUnit::commandInstrument(int track, const hal::InstrumentJoints& q) {
+void ControlUnit::commandInstrument(int track, const hal::InstrumentServos& q) {
   RobotSlot& s = slot(track);
   s.instrument_command.store({servoArray(q), s.instrument_seq.fetch_add(1, std::memory_order_relaxed) + 1, true});
 }
 
-std::uint64_t ControlUnit::play(std::shared_ptr<const traj::JointTrajectory> trajectory) {
+std::uint64_t ControlUnit::play(std::shared_ptr<const trajectory::JointTrajectory> trajectory) {
   if (!trajectory || trajectory->cycles() == 0) throw std::invalid_argument("ControlUnit::play: an empty trajectory");
   std::vector<RobotSlot*> driven;
-  for (int track = 1; track <= traj::kExecutorTracks; ++track)
+  for (int track = 1; track <= trajectory::kExecutorTracks; ++track)
     if (trajectory->drives(track)) driven.push_back(&slot(track));  // throws for a track without a robot
   if (driven.empty()) throw std::invalid_argument("ControlUnit::play: the trajectory drives no track");
   const std::lock_guard<std::mutex> lock(playback_mutex_);
@@ -299,7 +299,7 @@ void ControlUnit::cancelPlayback(std::uint64_t id) {
 
 RobotSample ControlUnit::robot(int track) const { return slot(track).sample.load(); }
 
-void ControlUnit::setForce(std::size_t phantom, const kin::Vector3& f) {
+void ControlUnit::setForce(std::size_t phantom, const kinematics::Vector3& f) {
   phantoms_.at(phantom)->force.store({{f.x(), f.y(), f.z()}});
 }
 
@@ -307,10 +307,10 @@ PhantomSample ControlUnit::phantom(std::size_t index) const { return phantoms_.a
 
 std::string ControlUnit::phantomName(std::size_t index) const { return phantoms_.at(index)->device->name(); }
 
-std::optional<kin::Vector3> ControlUnit::feedbackForce(int instrument) const {
+std::optional<kinematics::Vector3> ControlUnit::feedbackForce(int instrument) const {
   const ForceSample f = force(instrument);
   if (!(f.gain > 0.0)) return std::nullopt;
-  return kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]) * f.gain;
+  return kinematics::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]) * f.gain;
 }
 
 ForceSample ControlUnit::force(int instrument) const {
@@ -343,7 +343,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   const RobotDescription& desc = robot.description();
   const double cycle_s = std::chrono::duration<double>(robot.controllerCycle()).count();
   RobotSample sample = s.sample.load();
-  kin::Joints sent;
+  kinematics::Joints sent;
   try {
     robot.startRealTime();
     sent = robot.readJoints();
@@ -383,7 +383,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
     }
     // Target: the trajectory played or the latest command, held; limited to the joint limits and the speed limit
     // per controller cycle.
-    kin::Joints q;
+    kinematics::Joints q;
     try {
       q = target(s, play, sent, cycle_s, sample);
     } catch (const std::exception& e) {
@@ -392,8 +392,8 @@ void ControlUnit::robotLoop(RobotSlot& s) {
       break;
     }
     const InstrumentArray qi = s.instrument ? instrumentTarget(s, play, sample) : InstrumentArray{};
-    for (int j = 0; j < kin::kRobotDof; ++j) {
-      const kin::JointLimits& lim = desc.chain.limits(j);
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
+      const kinematics::JointLimits& lim = desc.chain.limits(j);
       const double step = lim.max_speed_rad_s * cycle_s * options_.speed_margin;
       q[j] = std::clamp(q[j], lim.min_rad, lim.max_rad);
       q[j] = std::clamp(q[j], sent[j] - step, sent[j] + step);
@@ -444,8 +444,8 @@ void ControlUnit::robotLoop(RobotSlot& s) {
 // replaces another between two commands) sampled at the controller time of the cycle the command will be used in;
 // else the latest command() (bounded read: a writer preempted mid-store only delays the new value a period), else
 // the last command sent.
-kin::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kin::Joints& sent, double cycle_s,
-                                RobotSample& sample) {
+kinematics::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kinematics::Joints& sent, double cycle_s,
+                                       RobotSample& sample) {
   s.command.tryLoad(play.command);
   const Playback* p = s.playback.load(std::memory_order_acquire);
   if (p != play.current) {
@@ -468,7 +468,7 @@ kin::Joints ControlUnit::target(RobotSlot& s, PlayState& play, const kin::Joints
   }
   play.cycle = s.robot->commandCycle();
   play.index = play.cycle - play.origin;
-  const kin::ArmJoints a = p->trajectory->at(s.track, static_cast<double>(play.index) * cycle_s);
+  const kinematics::ArmJoints a = p->trajectory->at(s.track, static_cast<double>(play.index) * cycle_s);
   play.instrument = a.instrument;
   return a.robot;
 }
@@ -488,8 +488,8 @@ InstrumentArray ControlUnit::instrumentTarget(RobotSlot& s, PlayState& play, con
 
 // The gate on the commanded joints of all tracks: this one's command (robot and instrument), the others' last sent
 // commands, home for tracks without a link. false after it triggered the central stop.
-bool ControlUnit::gateAllows(RobotSlot& s, const kin::Joints& q, const InstrumentArray& qi, collision::TrackJoints& all,
-                             RobotSample& scratch) {
+bool ControlUnit::gateAllows(RobotSlot& s, const kinematics::Joints& q, const InstrumentArray& qi,
+                             collision::TrackJoints& all, RobotSample& scratch) {
   for (const auto& other : robots_) {
     if (other->track < 1 || other->track > collision::kMaxTracks) continue;
     const auto i = static_cast<std::size_t>(other->track - 1);
@@ -524,9 +524,12 @@ bool ControlUnit::driveInstrument(RobotSlot& s, const InstrumentArray& qi, bool 
   return true;
 }
 
-kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f) {
-  const kin::Matrix3 basis_r_gauge = arm.trocar().instrumentFrames(arm.flangePose(q.robot), q.instrument)[0].linear();
-  return kin::gaugeToBasis(basis_r_gauge, kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) * f.gain;
+kinematics::Vector3 basisForce(const kinematics::ArmKinematics& arm, const kinematics::ArmJoints& q,
+                               const ForceSample& f) {
+  const kinematics::Matrix3 basis_r_gauge =
+      arm.trocar().instrumentFrames(arm.flangePose(q.robot), q.instrument)[0].linear();
+  return kinematics::gaugeToBasis(basis_r_gauge, kinematics::Vector3(f.force_N[0], f.force_N[1], f.force_N[2])) *
+         f.gain;
 }
 
 // One recorded sample per tick: measured robot and instrument joints and the tip pose from them, the track's force,
@@ -534,22 +537,22 @@ kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, 
 void ControlUnit::record(RobotSlot& s, const RobotSample& sample, std::int64_t t0_ns) {
   storage::SampleRow row;
   row.t = static_cast<double>(monotonicNs() - t0_ns) * 1e-9;
-  kin::ArmJoints q;
+  kinematics::ArmJoints q;
   q.robot = toJoints(sample.measured);
   row.has_joints = true;
-  for (int j = 0; j < kin::kRobotDof; ++j) row.joints[j] = q.robot[j];
+  for (int j = 0; j < kinematics::kRobotDof; ++j) row.joints[j] = q.robot[j];
   if (sample.has_instrument) {
     q.instrument = hal::armJoints(servoOf(sample.instrument_measured));
     row.has_instrument = true;
     std::copy(sample.instrument_measured.begin(), sample.instrument_measured.end(), std::begin(row.instrument));
   }
-  const kin::Transform tip = s.kinematics->tipPose(q);
-  const kin::Quaternion r(tip.linear());
-  const kin::Vector3& p = tip.translation();
+  const kinematics::Transform tip = s.kinematics->tipPose(q);
+  const kinematics::Quaternion r(tip.linear());
+  const kinematics::Vector3& p = tip.translation();
   const double pose[7] = {p.x(), p.y(), p.z(), r.w(), r.x(), r.y(), r.z()};
   std::copy(std::begin(pose), std::end(pose), std::begin(row.pose));
   const ForceSample f = force(s.track);
-  const kin::Vector3 f0 = basisForce(*s.kinematics, q, f);
+  const kinematics::Vector3 f0 = basisForce(*s.kinematics, q, f);
   for (int i = 0; i < 3; ++i) row.force[i] = f0[i];
   row.switches = (f.valid ? 1U : 0U) | (estop_.load(std::memory_order_relaxed) ? 4U : 0U);
   row.activity = activity_.load(std::memory_order_relaxed);
@@ -624,9 +627,9 @@ void ControlUnit::phantomLoop(PhantomSlot& s) {
     first = false;
     s.force.tryLoad(f);
     // After the central stop the devices output no force.
-    const kin::Vector3 force = estop_.load(std::memory_order_acquire)
-                                   ? kin::Vector3::Zero()
-                                   : kin::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]);
+    const kinematics::Vector3 force = estop_.load(std::memory_order_acquire)
+                                          ? kinematics::Vector3::Zero()
+                                          : kinematics::Vector3(f.force_N[0], f.force_N[1], f.force_N[2]);
     hal::StylusState st;
     try {
       st = s.device->servoFrame(force);

@@ -220,12 +220,12 @@ bool Launcher::forcesArrived() const {
   return false;
 }
 
-void Launcher::requireStartPosture(const std::map<int, kin::Joints>& start, double tolerance_deg) const {
+void Launcher::requireStartPosture(const std::map<int, kinematics::Joints>& start, double tolerance_deg) const {
   if (!unit_) return;
   for (const auto& [track, q] : start) {
     const RobotSample r = unit_->robot(track);
-    for (int j = 0; j < kin::kRobotDof; ++j) {
-      const double off = kin::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - q[j]));
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
+      const double off = kinematics::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - q[j]));
       if (off <= tolerance_deg) continue;
       unit_->stop();
       throw LaunchError("track " + std::to_string(track), settings_.robot(track).key,

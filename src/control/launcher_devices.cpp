@@ -21,7 +21,7 @@ class BorrowedPhantom final : public hal::PhantomDevice {
   std::string name() const override { return device_.name(); }
   void open() override {}            // opened by the launcher
   void close() noexcept override {}  // closed by the launcher
-  hal::StylusState servoFrame(const kin::Vector3& force_N) override { return device_.servoFrame(force_N); }
+  hal::StylusState servoFrame(const kinematics::Vector3& force_N) override { return device_.servoFrame(force_N); }
   double peakForceN() const override { return device_.peakForceN(); }
 
  private:

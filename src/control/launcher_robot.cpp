@@ -24,9 +24,9 @@ class BorrowedRobot final : public hal::Robot {
   void servosOn() override { link_.servosOn(); }
   void servosOff() override { link_.servosOff(); }
   bool servosAreOn() override { return link_.servosAreOn(); }
-  kin::Joints readJoints() override { return link_.readJoints(); }
+  kinematics::Joints readJoints() override { return link_.readJoints(); }
   void startRealTime() override { link_.startRealTime(); }
-  hal::CycleResult tick(const kin::Joints& command) override { return link_.tick(command); }
+  hal::CycleResult tick(const kinematics::Joints& command) override { return link_.tick(command); }
   void stopRealTime() noexcept override { link_.stopRealTime(); }
   void safeStop() noexcept override { link_.safeStop(); }
   std::chrono::nanoseconds controllerCycle() const override { return link_.controllerCycle(); }
@@ -36,9 +36,9 @@ class BorrowedRobot final : public hal::Robot {
   hal::Robot& link_;
 };
 
-std::string jointDegrees(const kin::Joints& q) {
+std::string jointDegrees(const kinematics::Joints& q) {
   std::string out;
-  for (int j = 0; j < kin::kRobotDof; ++j) out += (j ? "," : "") + std::to_string(kin::rad2deg(q[j]));
+  for (int j = 0; j < kinematics::kRobotDof; ++j) out += (j ? "," : "") + std::to_string(kinematics::rad2deg(q[j]));
   return out;
 }
 
@@ -136,7 +136,7 @@ class RobotDevice final : public Launcher::Device {
  private:
   bool kuka() const { return track_.robot.name == "kr6"; }
 
-  kin::Joints initial() const {
+  kinematics::Joints initial() const {
     const auto it = c_.options.initial.find(track);
     return it == c_.options.initial.end() ? track_.home : it->second;
   }

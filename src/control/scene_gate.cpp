@@ -10,16 +10,16 @@ namespace {
 
 // Centre (3), axes (9, column-major: Eigen's own order) and half extents (3).
 void packBox(const collision::Obb& box, std::array<double, 15>& g) {
-  Eigen::Map<kin::Vector3>(g.data()) = box.center;
-  Eigen::Map<kin::Matrix3>(g.data() + 3) = box.axes;
-  Eigen::Map<kin::Vector3>(g.data() + 12) = box.half;
+  Eigen::Map<kinematics::Vector3>(g.data()) = box.center;
+  Eigen::Map<kinematics::Matrix3>(g.data() + 3) = box.axes;
+  Eigen::Map<kinematics::Vector3>(g.data() + 12) = box.half;
 }
 
 collision::Obb unpackBox(const std::array<double, 15>& g) {
   collision::Obb box;
-  box.center = Eigen::Map<const kin::Vector3>(g.data());
-  box.axes = Eigen::Map<const kin::Matrix3>(g.data() + 3);
-  box.half = Eigen::Map<const kin::Vector3>(g.data() + 12);
+  box.center = Eigen::Map<const kinematics::Vector3>(g.data());
+  box.axes = Eigen::Map<const kinematics::Matrix3>(g.data() + 3);
+  box.half = Eigen::Map<const kinematics::Vector3>(g.data() + 12);
   return box;
 }
 

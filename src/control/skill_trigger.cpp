@@ -25,8 +25,8 @@ bool lowerThisThread(int nice) {
   return ::setpriority(PRIO_PROCESS, tid, nice) == 0;
 }
 
-kin::Transform planTip(const io::TrajectorySample& s) {
-  kin::Transform t = kin::Transform::Identity();
+kinematics::Transform planTip(const io::TrajectorySample& s) {
+  kinematics::Transform t = kinematics::Transform::Identity();
   t.linear() = s.orientation.normalized().toRotationMatrix();
   t.translation() = s.position;
   return t;
@@ -65,7 +65,7 @@ double planCycle(const std::vector<io::TrajectorySample>& s, int track) {
 }  // namespace
 
 teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task& task,
-                            const skill::ApplySettings& settings) {
+                            const skill::InstantiationSettings& settings) {
   if (!result.ok) throw std::invalid_argument("skill plan: the instantiation refused: " + result.reason);
   teleop::SkillPlan plan;
   plan.task = task.name;

@@ -84,7 +84,7 @@ const teleop::TeleopOutput& TeleopLink::command(const teleop::TeleopOutput& out)
       const int id = static_cast<int>(i) + 1;
       const RobotSample r = unit_->robot(id);
       teleop::TrackCommand& m = measured_.tracks[i];
-      for (int k = 0; k < kin::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];
+      for (int k = 0; k < kinematics::kRobotDof; ++k) m.joints.robot[k] = r.measured[static_cast<std::size_t>(k)];
       m.basis_T_tip = kinematics_.at(id).tipPose(m.joints);
     }
     done = &measured_;

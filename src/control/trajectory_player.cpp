@@ -7,11 +7,11 @@
 
 namespace aramis::control {
 
-TrajectoryPlayer::TrajectoryPlayer(ControlUnit& unit, std::shared_ptr<const traj::JointTrajectory> trajectory,
+TrajectoryPlayer::TrajectoryPlayer(ControlUnit& unit, std::shared_ptr<const trajectory::JointTrajectory> trajectory,
                                    TrajectoryPlayerOptions options)
     : unit_(unit), trajectory_(std::move(trajectory)), options_(options) {
   if (!trajectory_ || trajectory_->cycles() == 0) throw std::invalid_argument("TrajectoryPlayer: empty trajectory");
-  for (int track = 1; track <= traj::kExecutorTracks; ++track)
+  for (int track = 1; track <= trajectory::kExecutorTracks; ++track)
     if (trajectory_->drives(track)) tracks_.push_back(track);
   if (tracks_.empty()) throw std::invalid_argument("TrajectoryPlayer: the trajectory drives no track");
 }
@@ -25,9 +25,9 @@ void TrajectoryPlayer::start() {
     if (!s.running || unit_.emergencyStopped())
       throw PlaybackRefused("track " + std::to_string(track) + " (" + t.name + ") is not running" +
                             (unit_.emergencyStopped() ? " (central stop: " + unit_.stopReason() + ")" : ""));
-    const kin::Joints& first = trajectory_->joints(track).front().robot;
-    for (int j = 0; j < kin::kRobotDof; ++j) {
-      const double off_deg = kin::rad2deg(std::abs(s.measured[static_cast<std::size_t>(j)] - first[j]));
+    const kinematics::Joints& first = trajectory_->joints(track).front().robot;
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
+      const double off_deg = kinematics::rad2deg(std::abs(s.measured[static_cast<std::size_t>(j)] - first[j]));
       if (!(off_deg <= options_.start_tolerance_deg)) {
         char buf[200];
         std::snprintf(buf, sizeof buf,
@@ -107,13 +107,13 @@ PlaybackResult TrajectoryPlayer::wait() {
   for (const int track : tracks_) {
     const RobotSample s = unit_.robot(track);
     r.cycles = std::max(r.cycles, s.playback_cycle + 1);
-    const kin::Joints& last = trajectory_->joints(track).back().robot;
+    const kinematics::Joints& last = trajectory_->joints(track).back().robot;
     double worst = 0.0;
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       const auto i = static_cast<std::size_t>(j);
       worst = std::max(worst, std::abs(s.measured[i] - (r.completed ? last[j] : s.commanded[i])));
     }
-    r.final_error.push_back({track, kin::rad2deg(worst)});
+    r.final_error.push_back({track, kinematics::rad2deg(worst)});
   }
   return r;
 }

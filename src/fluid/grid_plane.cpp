@@ -6,8 +6,8 @@
 
 namespace aramis::fluid {
 
-GridPlane::GridPlane(const kin::Vector3& centre_mm, const kin::Vector3& normal, const kin::Vector3& axis_u,
-                     double size_mm, int cells)
+GridPlane::GridPlane(const kinematics::Vector3& centre_mm, const kinematics::Vector3& normal,
+                     const kinematics::Vector3& axis_u, double size_mm, int cells)
     : centre_(centre_mm), size_(size_mm), cells_(cells) {
   if (!centre_mm.allFinite() || !normal.allFinite() || !axis_u.allFinite() || !std::isfinite(size_mm))
     throw std::invalid_argument("grid: non-finite value");
@@ -15,7 +15,7 @@ GridPlane::GridPlane(const kin::Vector3& centre_mm, const kin::Vector3& normal, 
   if (!(size_mm > 0.0)) throw std::invalid_argument("grid: SIZE must be positive");
   if (cells < 1) throw std::invalid_argument("grid: cells must be positive");
   normal_ = normal.normalized();
-  const kin::Vector3 u = axis_u - axis_u.dot(normal_) * normal_;
+  const kinematics::Vector3 u = axis_u - axis_u.dot(normal_) * normal_;
   if (u.norm() < 1e-6 * std::max(1.0, axis_u.norm())) throw std::invalid_argument("grid: axis U is parallel to N");
   u_ = u.normalized();
   v_ = normal_.cross(u_);
@@ -34,17 +34,19 @@ GridPlane GridPlane::parse(const std::string& text, int cells) {
   return GridPlane({x[0], x[1], x[2]}, {x[3], x[4], x[5]}, {x[6], x[7], x[8]}, x[9], cells);
 }
 
-kin::Vector3 GridPlane::toBasis(const Vec2& grid_xy) const {
+kinematics::Vector3 GridPlane::toBasis(const Vec2& grid_xy) const {
   const double h = cellSize();
   return centre_ + (grid_xy.x() * h - 0.5 * size_) * u_ + (grid_xy.y() * h - 0.5 * size_) * v_;
 }
 
-Vec2 GridPlane::toGrid(const kin::Vector3& point_mm) const {
-  const kin::Vector3 d = point_mm - centre_;
+Vec2 GridPlane::toGrid(const kinematics::Vector3& point_mm) const {
+  const kinematics::Vector3 d = point_mm - centre_;
   const double h = cellSize();
   return {(d.dot(u_) + 0.5 * size_) / h, (d.dot(v_) + 0.5 * size_) / h};
 }
 
-double GridPlane::distanceFromPlane(const kin::Vector3& point_mm) const { return (point_mm - centre_).dot(normal_); }
+double GridPlane::distanceFromPlane(const kinematics::Vector3& point_mm) const {
+  return (point_mm - centre_).dot(normal_);
+}
 
 }  // namespace aramis::fluid

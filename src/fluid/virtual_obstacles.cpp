@@ -31,17 +31,17 @@ class Writer {
     if (static_cast<std::size_t>(k) >= d_.size()) d_.resize(static_cast<std::size_t>(k) + 1, 0.0f);
     d_[static_cast<std::size_t>(k)] = static_cast<float>(v);
   }
-  void vec(int k, const kin::Vector3& v) {
+  void vec(int k, const kinematics::Vector3& v) {
     for (int i = 0; i < 3; ++i) at(k + i, v[i]);
   }
-  void mat(int k, const kin::Matrix3& m) {  // columns
+  void mat(int k, const kinematics::Matrix3& m) {  // columns
     for (int c = 0; c < 3; ++c) vec(k + 3 * c, m.col(c));
   }
   void push(double v) { d_.push_back(static_cast<float>(v)); }
-  void pushVec(const kin::Vector3& v) {
+  void pushVec(const kinematics::Vector3& v) {
     for (int i = 0; i < 3; ++i) push(v[i]);
   }
-  void pushMat(const kin::Matrix3& m) {
+  void pushMat(const kinematics::Matrix3& m) {
     for (int c = 0; c < 3; ++c) pushVec(m.col(c));
   }
 
@@ -49,8 +49,8 @@ class Writer {
   std::vector<float>& d_;
 };
 
-kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
-  const kin::ArmSolution s = track.kinematics().solve(scene.track(track.id).basis_T_tip, {track.home, {}});
+kinematics::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
+  const kinematics::ArmSolution s = track.kinematics().solve(scene.track(track.id).basis_T_tip, {track.home, {}});
   if (!s.ok)
     throw VobsError(scene.file.string() + ".tracks." + std::to_string(track.id) + ".pose: not reachable (" + s.message +
                     ")");
@@ -67,8 +67,8 @@ kin::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
 // |t| + r of that origin.
 class ReachBalls {
  public:
-  ReachBalls(const GridPlane& plane, const Track& track, const kin::Vector3& base) : base_(base) {
-    const kin::InstrumentGeometry& g = track.instrument.geometry;
+  ReachBalls(const GridPlane& plane, const Track& track, const kinematics::Vector3& base) : base_(base) {
+    const kinematics::InstrumentGeometry& g = track.instrument.geometry;
     const auto& rows = track.robot.chain.standardRows();
     rows_ = rows;
     port_ = track.port_mm;
@@ -76,10 +76,10 @@ class ReachBalls {
     grid_radius_ = 0.5 * plane.size() * std::sqrt(2.0);
     wrist_ = g.wrist_length_mm;
     flangeBall(g);
-    for (int f = 0; f <= kin::kRobotDof; ++f) {
+    for (int f = 0; f <= kinematics::kRobotDof; ++f) {
       double from_base = 0.0, from_flange = flange_radius_;
-      for (int j = 0; j < kin::kRobotDof; ++j) {
-        const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
+      for (int j = 0; j < kinematics::kRobotDof; ++j) {
+        const kinematics::DhRow& r = rows[static_cast<std::size_t>(j)];
         (j < f ? from_base : from_flange) += std::hypot(r.a_mm, r.d_mm);
       }
       base_radius_[static_cast<std::size_t>(f)] = from_base;
@@ -91,18 +91,18 @@ class ReachBalls {
   // Whether a part (frame, offset t from the frame's origin, bounding radius pr) may come within reach of
   // the sphere (c, r). Seen from the flange, a link part is also within |t - d_f z| + |a_f| of the next
   // frame's origin (origin_f+1 = origin_f + d_f z_f + a_f x_f+1, x_f+1 normal to z_f).
-  bool mayTouch(const collision::PartShape& part, double pr, const kin::Vector3& c, double r) const {
+  bool mayTouch(const collision::PartShape& part, double pr, const kinematics::Vector3& c, double r) const {
     const int frame = part.frame;
-    const kin::Vector3 t = part.frame_T_box.translation();
+    const kinematics::Vector3 t = part.frame_T_box.translation();
     const double slack = pr + r + kMarginMm;
     const auto f = static_cast<std::size_t>(frame);
     if (frame == collision::kWristFrame) return (c - grid_centre_).norm() <= grid_radius_ + wrist_ + slack;
-    if (frame <= kin::kRobotDof && (c - base_).norm() > base_radius_[f] + t.norm() + slack) return false;
+    if (frame <= kinematics::kRobotDof && (c - base_).norm() > base_radius_[f] + t.norm() + slack) return false;
     double from_flange = port_radius_[f] + t.norm();
-    if (frame < kin::kRobotDof) {
-      const kin::DhRow& row = rows_[f];
-      from_flange = std::min(from_flange,
-                             port_radius_[f + 1] + (t - row.d_mm * kin::Vector3::UnitZ()).norm() + std::abs(row.a_mm));
+    if (frame < kinematics::kRobotDof) {
+      const kinematics::DhRow& row = rows_[f];
+      from_flange = std::min(
+          from_flange, port_radius_[f + 1] + (t - row.d_mm * kinematics::Vector3::UnitZ()).norm() + std::abs(row.a_mm));
     }
     return (c - flange_centre_).norm() <= from_flange + slack;
   }
@@ -113,9 +113,9 @@ class ReachBalls {
   // grid's ball (axis -a, half angle theta), the flange in the opposite cone. Ball around port + mu a with
   // mu = lambda_max cos theta: |lambda u - mu a|^2 <= lambda^2 + mu^2 - 2 lambda mu cos theta, largest at an
   // end of the lambda range. Without a cone (the port inside the grid's ball), the ball around the port.
-  void flangeBall(const kin::InstrumentGeometry& g) {
+  void flangeBall(const kinematics::InstrumentGeometry& g) {
     const double lo = g.min_outside_mm, hi = g.shaft_length_mm - g.min_insertion_mm;
-    const kin::Vector3 to_grid = grid_centre_ - port_;
+    const kinematics::Vector3 to_grid = grid_centre_ - port_;
     const double dist = to_grid.norm(), reach = grid_radius_ + wrist_;
     flange_centre_ = port_;
     flange_radius_ = hi;
@@ -128,10 +128,10 @@ class ReachBalls {
   }
 
   static constexpr double kMarginMm = 1.0;  // far above the binary32 kernel's rounding and its SAT slack
-  kin::Vector3 base_, port_, grid_centre_, flange_centre_;
+  kinematics::Vector3 base_, port_, grid_centre_, flange_centre_;
   double grid_radius_ = 0.0, wrist_ = 0.0, flange_radius_ = 0.0;
   std::array<double, collision::kArmFrames> base_radius_{}, port_radius_{};
-  std::array<kin::DhRow, kin::kRobotDof> rows_{};
+  std::array<kinematics::DhRow, kinematics::kRobotDof> rows_{};
 };
 
 }  // namespace
@@ -152,9 +152,9 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   collision::TrackJoints joints;
   for (const Track& t : scene.setup.tracks)
     joints[static_cast<std::size_t>(t.id - 1)] =
-        scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{t.home, {}};
-  const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
-  collision::SetupCollisionModel model(scene.setup);
+        scene.tracks.count(t.id) ? solveScenePose(scene, t) : kinematics::ArmJoints{t.home, {}};
+  const kinematics::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
+  collision::SetUpCollisionModel model(scene.setup);
   model.update(joints);
 
   Writer w(data_);
@@ -162,10 +162,10 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   w.vec(kOrigin, plane.centre() - 0.5 * plane.size() * (plane.axisU() + plane.axisV()));
   w.vec(kDu, step * plane.axisU());
   w.vec(kDv, step * plane.axisV());
-  const kin::Transform& tip = scene.track(track_id).basis_T_tip;
+  const kinematics::Transform& tip = scene.track(track_id).basis_T_tip;
   w.mat(kTipR, tip.linear());
   w.vec(kPort, track.port_mm);
-  const kin::InstrumentGeometry& g = track.instrument.geometry;
+  const kinematics::InstrumentGeometry& g = track.instrument.geometry;
   w.at(kShaft, g.shaft_length_mm);
   w.at(kWrist, g.wrist_length_mm);
   w.at(kInsMin, g.min_insertion_mm);
@@ -177,25 +177,25 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   w.at(kRoll, g.roll.min_rad);
   w.at(kRoll + 1, g.roll.max_rad);
   {  // the trocar branch of the scene pose: the sign of the pitch axis that reproduces its yaw
-    const kin::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
+    const kinematics::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
     const double yaw_plus = std::atan2(-pa.dot(tip.linear().col(0)), pa.dot(tip.linear().col(2)));
-    w.at(kTrocarSign, std::abs(kin::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
+    w.at(kTrocarSign, std::abs(kinematics::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
   }
   w.at(kRobotRoll, track.robot_roll ? 1.0 : 0.0);
-  const kin::Matrix3 tilt = track.excentricity.tilt(g.shaft_length_mm);
+  const kinematics::Matrix3 tilt = track.excentricity.tilt(g.shaft_length_mm);
   w.mat(kTiltT, tilt.transpose());
   w.mat(kTilt, tilt);
-  const kin::DhChain& chain = track.robot.chain;
-  const kin::Transform basis_T_robot = track.mounting.basisTRobot();
-  const kin::Transform chain_T_basis = chain.base().inverse() * basis_T_robot.inverse();
+  const kinematics::DhChain& chain = track.robot.chain;
+  const kinematics::Transform basis_T_robot = track.mounting.basisTRobot();
+  const kinematics::Transform chain_T_basis = chain.base().inverse() * basis_T_robot.inverse();
   w.mat(kRobotFromBasis, chain_T_basis.linear());
   w.vec(kRobotFromBasis + 9, chain_T_basis.translation());
-  const kin::Transform basis_T_chain = basis_T_robot * chain.base();
+  const kinematics::Transform basis_T_chain = basis_T_robot * chain.base();
   w.mat(kBasisFromChain, basis_T_chain.linear());
   w.vec(kBasisFromChain + 9, basis_T_chain.translation());
   const auto& rows = chain.standardRows();
-  for (int j = 0; j < kin::kRobotDof; ++j) {
-    const kin::DhRow& r = rows[static_cast<std::size_t>(j)];
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
+    const kinematics::DhRow& r = rows[static_cast<std::size_t>(j)];
     const int k = kDh + 9 * j;
     w.at(k, std::cos(r.alpha_rad));
     w.at(k + 1, std::sin(r.alpha_rad));
@@ -243,7 +243,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     if (b.part.track != track_id) others.push_back(&b);
   // A bounding sphere around each box (padded so that binary32 rounding cannot make it smaller than the box):
   // the broad phase's and the records' radii.
-  auto boxRadius = [](const kin::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; };
+  auto boxRadius = [](const kinematics::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; };
   // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
   // bounding spheres lie outside it are not listed for that part (neither back end tests them).
   // The kernel marks a part's candidate pairs in one 32-bit mask: a part with more entries is listed as
@@ -289,8 +289,8 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   data_.resize(kLists, 0.0f);
   for (const Record& r : records) {
     const collision::PartShape& p = sorted[r.part];
-    const kin::Matrix3 rot = p.frame_T_box.linear();
-    const kin::Vector3 t = p.frame_T_box.translation();
+    const kinematics::Matrix3 rot = p.frame_T_box.linear();
+    const kinematics::Vector3 t = p.frame_T_box.translation();
     for (int c = 0; c < 3; ++c) {
       w.pushVec(rot.col(c));
       w.push(t[c]);
@@ -315,7 +315,8 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     for (int j : r.boxes) {
       const collision::Obb& b = others[static_cast<std::size_t>(j)]->box;
       // AABB half extents, padded like the radii
-      const kin::Vector3 aabb = (b.axes.cwiseAbs() * b.half) * (1.0 + 1e-5) + kin::Vector3::Constant(1e-3);
+      const kinematics::Vector3 aabb =
+          (b.axes.cwiseAbs() * b.half) * (1.0 + 1e-5) + kinematics::Vector3::Constant(1e-3);
       w.pushVec(b.center);
       w.pushVec(aabb);
       w.push(j);
@@ -338,7 +339,7 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     const detail::KernelArm arm = detail::kernelSolveArm(data_.data(), v, b & 1, (b >> 1) & 1, (b >> 2) & 1);
     if (!arm.ok) continue;
     double d = 0.0;
-    for (int j = 0; j < kin::kRobotDof; ++j)
+    for (int j = 0; j < kinematics::kRobotDof; ++j)
       d += std::pow(static_cast<double>(arm.q[static_cast<std::size_t>(j)]) - ref.robot[j], 2);
     if (d < best) {
       best = d;

@@ -56,7 +56,8 @@ struct Bench {
     operating = true;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - operating_since).count();
     const double a = 2.0 * 3.14159265358979323846 * kHz * t;
-    stylus->setPose(kin::translation(kin::Vector3(0.0, kRadiusMm * std::sin(a), kRadiusMm * (std::cos(a) - 1.0))));
+    stylus->setPose(
+        kinematics::translation(kinematics::Vector3(0.0, kRadiusMm * std::sin(a), kRadiusMm * (std::cos(a) - 1.0))));
     const std::vector<double> one = endoscope.benchFrames(1);
     frame_ms.insert(frame_ms.end(), one.begin(), one.end());
     if (t >= seconds) {

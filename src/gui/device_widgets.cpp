@@ -16,11 +16,13 @@ namespace aramis::gui {
 namespace {
 
 int instrumentSteps(double rad) {
-  return static_cast<int>(std::lround(kin::rad2deg(rad) * QInstrumentWidget::kStepsPerDeg));
+  return static_cast<int>(std::lround(kinematics::rad2deg(rad) * QInstrumentWidget::kStepsPerDeg));
 }
-double instrumentRad(int steps) { return kin::deg2rad(static_cast<double>(steps) / QInstrumentWidget::kStepsPerDeg); }
+double instrumentRad(int steps) {
+  return kinematics::deg2rad(static_cast<double>(steps) / QInstrumentWidget::kStepsPerDeg);
+}
 
-double jointOf(const hal::InstrumentJoints& q, int joint) {
+double jointOf(const hal::InstrumentServos& q, int joint) {
   switch (joint) {
     case QInstrumentWidget::kWrist: return q.wrist_rad;
     case QInstrumentWidget::kFinger1: return q.finger1_rad;
@@ -31,7 +33,7 @@ double jointOf(const hal::InstrumentJoints& q, int joint) {
 
 }  // namespace
 
-QInstrumentWidget::QInstrumentWidget(SetupModel& model, int track_id, QWidget* parent)
+QInstrumentWidget::QInstrumentWidget(SetUpModel& model, int track_id, QWidget* parent)
     : QWidget(parent), model_(model), track_id_(track_id) {
   setObjectName(QString("instrument_widget_%1").arg(track_id));
   const InstrumentDescription& d = model_.setup().track(track_id_).instrument;
@@ -40,8 +42,9 @@ QInstrumentWidget::QInstrumentWidget(SetupModel& model, int track_id, QWidget* p
   auto* box = new QGroupBox(tr("Servo joints (deg)"), this);
   auto* grid = new QGridLayout(box);
   const char* names[kJoints] = {"wrist", "finger1", "finger2", "shaft_roll"};
-  const kin::JointLimits* limits[kJoints] = {&d.geometry.pitch, &d.geometry.yaw, &d.geometry.yaw, &d.geometry.roll};
-  const hal::InstrumentJoints now = model_.track(track_id_).instrument;
+  const kinematics::JointLimits* limits[kJoints] = {&d.geometry.pitch, &d.geometry.yaw, &d.geometry.yaw,
+                                                    &d.geometry.roll};
+  const hal::InstrumentServos now = model_.track(track_id_).instrument;
   for (int j = 0; j < kJoints; ++j) {
     const auto i = static_cast<std::size_t>(j);
     auto* s = new QSlider(Qt::Horizontal, box);
@@ -63,18 +66,18 @@ QInstrumentWidget::QInstrumentWidget(SetupModel& model, int track_id, QWidget* p
   refresh();
 }
 
-hal::InstrumentJoints QInstrumentWidget::sliderJoints() const {
+hal::InstrumentServos QInstrumentWidget::sliderJoints() const {
   const auto v = [this](int j) { return instrumentRad(sliders_[static_cast<std::size_t>(j)]->value()); };
   return {v(kShaftRoll), v(kWrist), v(kFinger1), v(kFinger2)};
 }
 
 void QInstrumentWidget::refresh() {
-  const hal::InstrumentJoints now = model_.track(track_id_).instrument;
+  const hal::InstrumentServos now = model_.track(track_id_).instrument;
   for (int j = 0; j < kJoints; ++j)
-    values_[static_cast<std::size_t>(j)]->setText(QString("%1").arg(kin::rad2deg(jointOf(now, j)), 6, 'f', 1));
+    values_[static_cast<std::size_t>(j)]->setText(QString("%1").arg(kinematics::rad2deg(jointOf(now, j)), 6, 'f', 1));
 }
 
-QPhantomWidget::QPhantomWidget(SetupModel& model, std::size_t index, QWidget* parent)
+QPhantomWidget::QPhantomWidget(SetUpModel& model, std::size_t index, QWidget* parent)
     : QWidget(parent), model_(model), index_(index) {
   setObjectName(QString("phantom_widget_%1").arg(index));
   auto* layout = new QVBoxLayout(this);
@@ -102,13 +105,14 @@ QPhantomWidget::QPhantomWidget(SetupModel& model, std::size_t index, QWidget* pa
   auto* apply = new QPushButton(tr("Apply"), box);
   apply->setObjectName("apply_force");
   connect(apply, &QPushButton::clicked, this, [this] {
-    model_.setPhantomForce(index_, kin::Vector3(force_in_[0]->value(), force_in_[1]->value(), force_in_[2]->value()));
+    model_.setPhantomForce(index_,
+                           kinematics::Vector3(force_in_[0]->value(), force_in_[1]->value(), force_in_[2]->value()));
     refresh();
   });
   auto* zero = new QPushButton(tr("Zero"), box);
   connect(zero, &QPushButton::clicked, this, [this] {
     for (QDoubleSpinBox* s : force_in_) s->setValue(0.0);
-    model_.setPhantomForce(index_, kin::Vector3::Zero());
+    model_.setPhantomForce(index_, kinematics::Vector3::Zero());
     refresh();
   });
   row->addWidget(apply);
@@ -122,15 +126,15 @@ QString QPhantomWidget::poseText() const { return pose_->text(); }
 
 void QPhantomWidget::refresh() {
   const PhantomState s = model_.phantom(index_);
-  const kin::Vector3 p = s.stylus.pose.translation();
-  const kin::Vector3 rpy = s.stylus.pose.linear().eulerAngles(2, 1, 0);  // z, y, x
+  const kinematics::Vector3 p = s.stylus.pose.translation();
+  const kinematics::Vector3 rpy = s.stylus.pose.linear().eulerAngles(2, 1, 0);  // z, y, x
   pose_->setText(QString("Stylus at (%1, %2, %3) mm, rpy (%4, %5, %6) deg")
                      .arg(p.x(), 0, 'f', 1)
                      .arg(p.y(), 0, 'f', 1)
                      .arg(p.z(), 0, 'f', 1)
-                     .arg(kin::rad2deg(rpy[2]), 0, 'f', 1)
-                     .arg(kin::rad2deg(rpy[1]), 0, 'f', 1)
-                     .arg(kin::rad2deg(rpy[0]), 0, 'f', 1));
+                     .arg(kinematics::rad2deg(rpy[2]), 0, 'f', 1)
+                     .arg(kinematics::rad2deg(rpy[1]), 0, 'f', 1)
+                     .arg(kinematics::rad2deg(rpy[0]), 0, 'f', 1));
   buttons_->setText(QString("Button %1, %2")
                         .arg(s.stylus.button ? "pressed" : "released")
                         .arg(s.stylus.in_inkwell ? "in the inkwell" : "out of the inkwell"));

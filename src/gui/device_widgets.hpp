@@ -1,5 +1,5 @@
 #pragma once
-// Context widgets of the devices other than the robots (thesis 3.5), bound to the SetupModel interface:
+// Context widgets of the devices other than the robots (thesis 3.5), bound to the SetUpModel interface:
 //  * QInstrumentWidget: the instrument's servo joints (wrist, the two fingers, shaft rotation) as sliders in
 //    degrees within the ranges of the instrument description; each change is commanded at once (the
 //    instrument's servos are rate limited), refresh() shows where the joints are.
@@ -23,13 +23,13 @@ class QInstrumentWidget : public QWidget {
   static constexpr double kStepsPerDeg = 10.0;
   enum Joint { kWrist = 0, kFinger1, kFinger2, kShaftRoll, kJoints };
 
-  QInstrumentWidget(SetupModel& model, int track_id, QWidget* parent = nullptr);
+  QInstrumentWidget(SetUpModel& model, int track_id, QWidget* parent = nullptr);
   void refresh();
   QSlider* slider(int joint) const { return sliders_.at(static_cast<std::size_t>(joint)); }
-  hal::InstrumentJoints sliderJoints() const;
+  hal::InstrumentServos sliderJoints() const;
 
  private:
-  SetupModel& model_;
+  SetUpModel& model_;
   int track_id_;
   std::array<QSlider*, kJoints> sliders_{};
   std::array<QLabel*, kJoints> values_{};
@@ -37,12 +37,12 @@ class QInstrumentWidget : public QWidget {
 
 class QPhantomWidget : public QWidget {
  public:
-  QPhantomWidget(SetupModel& model, std::size_t index, QWidget* parent = nullptr);
+  QPhantomWidget(SetUpModel& model, std::size_t index, QWidget* parent = nullptr);
   void refresh();
   QString poseText() const;
 
  private:
-  SetupModel& model_;
+  SetUpModel& model_;
   std::size_t index_;
   QLabel* pose_ = nullptr;
   QLabel* buttons_ = nullptr;

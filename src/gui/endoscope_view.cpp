@@ -229,7 +229,7 @@ class EndoscopeCanvas : public QGLWidget {
   bool stereo_;
 };
 
-EndoscopeView::EndoscopeView(SoGroup* scene_root, const SetupModel& model, QWidget* parent)
+EndoscopeView::EndoscopeView(SoGroup* scene_root, const SetUpModel& model, QWidget* parent)
     : QWidget(parent), model_(model) {
   setWindowFlag(Qt::Window, true);
   setWindowTitle(QString::fromUtf8("ARAMIS — endoscope"));
@@ -396,7 +396,8 @@ void EndoscopeView::setOverlay(const ConsoleOverlay& overlay) {
 void EndoscopeView::refresh() {
   if (!arm_) return;
   const TrackState s = model_.track(camera_track_);
-  camera_.emplace(arm_->tipPose(kin::ArmJoints{s.measured, armInstrumentJoints(s.instrument)}), fov_deg_, baseline_mm_);
+  camera_.emplace(arm_->tipPose(kinematics::ArmJoints{s.measured, armInstrumentJoints(s.instrument)}), fov_deg_,
+                  baseline_mm_);
   pollVideo();
   if (canvas_ != nullptr && isVisible()) canvas_->update();
 }
@@ -407,8 +408,8 @@ QSize EndoscopeView::eyeSize() const {
   return mode_ == EndoscopeMode::SideBySide ? QSize(s.width() / 2, s.height()) : s;
 }
 
-void EndoscopeView::placeCamera(kin::Eye eye, double aspect) {
-  const kin::Transform pose = camera_->eyePose(eye);
+void EndoscopeView::placeCamera(kinematics::Eye eye, double aspect) {
+  const kinematics::Transform pose = camera_->eyePose(eye);
   SoPerspectiveCamera* c = scene_->camera;
   c->position = view::toSbVec3f(pose.translation());
   c->orientation = view::toSbRotation(camera_->glRotation());
@@ -417,9 +418,9 @@ void EndoscopeView::placeCamera(kin::Eye eye, double aspect) {
   scene_->light->direction = view::toSbVec3f(pose.linear().col(0));
 }
 
-void EndoscopeView::drawEye(kin::Eye eye, const QRect& viewport) {
+void EndoscopeView::drawEye(kinematics::Eye eye, const QRect& viewport) {
   if (video_live_)
-    drawVideoEye(eye == kin::Eye::Right, viewport);
+    drawVideoEye(eye == kinematics::Eye::Right, viewport);
   else
     renderEye(eye, viewport);
 }
@@ -452,7 +453,7 @@ void EndoscopeView::drawVideoEye(bool right, const QRect& viewport) {
   drawScreenQuad(videoTexture(right), fit.rect, false, static_cast<float>(fit.u0), static_cast<float>(fit.u1));
 }
 
-void EndoscopeView::renderEye(kin::Eye eye, const QRect& viewport) {
+void EndoscopeView::renderEye(kinematics::Eye eye, const QRect& viewport) {
   placeCamera(eye, static_cast<double>(viewport.width()) / std::max(1, viewport.height()));
   const QSize s = canvas_->size() * canvas_->devicePixelRatio();
   SbViewportRegion region(static_cast<short>(s.width()), static_cast<short>(s.height()));
@@ -468,19 +469,19 @@ void EndoscopeView::renderStereo() {
   switch (mode_) {
     case EndoscopeMode::Anaglyph:
       glColorMask(GL_TRUE, GL_FALSE, GL_FALSE, GL_TRUE);
-      drawEye(kin::Eye::Left, full);
+      drawEye(kinematics::Eye::Left, full);
       glClear(GL_DEPTH_BUFFER_BIT);
       glColorMask(GL_FALSE, GL_TRUE, GL_TRUE, GL_TRUE);
-      drawEye(kin::Eye::Right, full);
+      drawEye(kinematics::Eye::Right, full);
       glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
       break;
     case EndoscopeMode::QuadBuffer:
       glDrawBuffer(GL_BACK_LEFT);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      drawEye(kin::Eye::Left, full);
+      drawEye(kinematics::Eye::Left, full);
       glDrawBuffer(GL_BACK_RIGHT);
       glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-      drawEye(kin::Eye::Right, full);
+      drawEye(kinematics::Eye::Right, full);
       glDrawBuffer(GL_BACK);  // the overlay into both
       break;
     default: {  // interleaved rows or columns
@@ -488,9 +489,9 @@ void EndoscopeView::renderStereo() {
       glEnable(GL_STENCIL_TEST);
       glStencilOp(GL_KEEP, GL_KEEP, GL_KEEP);
       glStencilFunc(GL_EQUAL, 0, 1);
-      drawEye(kin::Eye::Left, full);
+      drawEye(kinematics::Eye::Left, full);
       glStencilFunc(GL_EQUAL, 1, 1);
-      drawEye(kin::Eye::Right, full);
+      drawEye(kinematics::Eye::Right, full);
       glDisable(GL_STENCIL_TEST);
     }
   }
@@ -506,13 +507,13 @@ void EndoscopeView::paintFrame() {
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT | GL_STENCIL_BUFFER_BIT);
   glEnable(GL_DEPTH_TEST);
   if (mode_ == EndoscopeMode::Mono) {
-    drawEye(kin::Eye::Centre, full);
+    drawEye(kinematics::Eye::Centre, full);
     drawOverlay(full);
   } else if (mode_ == EndoscopeMode::SideBySide) {
     const QRect left(0, 0, s.width() / 2, s.height());
     const QRect right(s.width() / 2, 0, s.width() - s.width() / 2, s.height());
-    drawEye(kin::Eye::Left, left);
-    drawEye(kin::Eye::Right, right);
+    drawEye(kinematics::Eye::Left, left);
+    drawEye(kinematics::Eye::Right, right);
     drawOverlay(left);
     drawOverlay(right);
   } else {

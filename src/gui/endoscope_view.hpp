@@ -1,7 +1,7 @@
 #pragma once
 // The endoscope's view (the surgeon's view, docs/gui.md "The endoscope view"): the main window's own scene
 // graph (set-up, robots, instruments, console, scene objects, the panels' overlay; shared, not copied) seen
-// through an SoPerspectiveCamera at the camera track's measured tip pose (kin::EndoscopeCamera), mono or in
+// through an SoPerspectiveCamera at the camera track's measured tip pose (kinematics::EndoscopeCamera), mono or in
 // stereo, with the console overlay (ConsoleOverlay) drawn over each eye. The main window refreshes it from its
 // update timer (MainWindow::updateGUI, kUpdatePeriodMs).
 //
@@ -51,7 +51,7 @@ class EndoscopeView : public QWidget {
 
   // `scene_root`: the main window's scene (MainWindow::sceneRoot()); its children other than cameras are drawn.
   // Coin must be initialised. A top-level window unless `parent` embeds it.
-  EndoscopeView(SoGroup* scene_root, const SetupModel& model, QWidget* parent = nullptr);
+  EndoscopeView(SoGroup* scene_root, const SetUpModel& model, QWidget* parent = nullptr);
   ~EndoscopeView() override;
   EndoscopeView(const EndoscopeView&) = delete;
   EndoscopeView& operator=(const EndoscopeView&) = delete;
@@ -60,7 +60,7 @@ class EndoscopeView : public QWidget {
   int cameraTrack() const { return camera_track_; }
   bool hasCamera() const { return camera_track_ != 0; }
   // The camera at the measured joints of the last refresh(); empty without a camera.
-  std::optional<kin::EndoscopeCamera> camera() const { return camera_; }
+  std::optional<kinematics::EndoscopeCamera> camera() const { return camera_; }
 
   bool setMode(EndoscopeMode mode);
   EndoscopeMode mode() const { return mode_; }
@@ -100,10 +100,10 @@ class EndoscopeView : public QWidget {
  private:
   friend class EndoscopeCanvas;
   void buildActions();
-  void placeCamera(kin::Eye eye, double aspect);
-  void paintFrame();                                  // GL context current
-  void drawEye(kin::Eye eye, const QRect& viewport);  // the video's image while it is live, else the rendering
-  void renderEye(kin::Eye eye, const QRect& viewport);
+  void placeCamera(kinematics::Eye eye, double aspect);
+  void paintFrame();                                         // GL context current
+  void drawEye(kinematics::Eye eye, const QRect& viewport);  // the video's image while it is live, else the rendering
+  void renderEye(kinematics::Eye eye, const QRect& viewport);
   void drawVideoEye(bool right, const QRect& viewport);
   unsigned int videoTexture(bool right);  // the eye's image as a texture, uploaded again when a frame came
   void pollVideo();
@@ -113,12 +113,12 @@ class EndoscopeView : public QWidget {
   bool useCanvas(bool stereo);
   void releaseCanvas();  // glGetIntegerv / glGetBooleanv in the canvas' context; 0 without one
 
-  const SetupModel& model_;
+  const SetUpModel& model_;
   int camera_track_ = 0;
   double fov_deg_ = 0.0;
   double baseline_mm_ = 0.0;
-  std::optional<kin::ArmKinematics> arm_;
-  std::optional<kin::EndoscopeCamera> camera_;
+  std::optional<kinematics::ArmKinematics> arm_;
+  std::optional<kinematics::EndoscopeCamera> camera_;
   std::unique_ptr<EndoscopeScene> scene_;
   EndoscopeCanvas* canvas_ = nullptr;
   QLabel* no_camera_ = nullptr;

@@ -34,21 +34,21 @@ using Clock = std::chrono::steady_clock;
 
 // The set-up's devices: started at once when every one is simulated (or with --connect), else left for the
 // devices view to connect; with --offline, or when a simulated set-up cannot start, the offline model.
-std::unique_ptr<aramis::gui::SetupModel> makeModel(const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
+std::unique_ptr<aramis::gui::SetUpModel> makeModel(const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
                                                    const std::vector<aramis::gui::ConsolePlacement>& console) {
   if (!options.offline) {
-    const bool simulated = aramis::gui::RoomSetupModel::allSimulated(setup);
+    const bool simulated = aramis::gui::RoomSetUpModel::allSimulated(setup);
     try {
-      return std::make_unique<aramis::gui::RoomSetupModel>(setup, console, simulated || options.connect);
+      return std::make_unique<aramis::gui::RoomSetUpModel>(setup, console, simulated || options.connect);
     } catch (const std::exception& e) {
       if (!simulated) {
         std::cerr << "aramis: " << e.what() << "; connect the devices in the devices view\n";
-        return std::make_unique<aramis::gui::RoomSetupModel>(setup, console, false);
+        return std::make_unique<aramis::gui::RoomSetUpModel>(setup, console, false);
       }
       std::cerr << "aramis: the simulated set-up did not start (" << e.what() << "); showing it offline\n";
     }
   }
-  return std::make_unique<aramis::gui::OfflineSetupModel>(setup, console);
+  return std::make_unique<aramis::gui::OfflineSetUpModel>(setup, console);
 }
 
 // The endoscope's view of --view endoscope / endoscope-stereo (side by side); null for the overview.

@@ -60,7 +60,7 @@ SoQtViewer::StereoType coinStereo(StereoMode mode) {
 
 }  // namespace
 
-MainWindow::MainWindow(std::unique_ptr<SetupModel> model, QWidget* parent)
+MainWindow::MainWindow(std::unique_ptr<SetUpModel> model, QWidget* parent)
     : QMainWindow(parent),
       model_(std::move(model)),
       setup_view_(std::make_unique<view::SoSetupView>(model_->setup())),
@@ -289,7 +289,7 @@ QDockWidget* MainWindow::addPanel(const QString& title, QWidget* panel, Qt::Dock
   return dock;
 }
 
-kin::Joints MainWindow::trackJoints(int track_id) const { return model_->track(track_id).measured; }
+kinematics::Joints MainWindow::trackJoints(int track_id) const { return model_->track(track_id).measured; }
 
 QRobotWidget* MainWindow::openRobotWidget(int track_id) {
   const QString key = QString("robot_%1").arg(track_id);
@@ -364,12 +364,12 @@ const collision::SceneObjects& MainWindow::sceneObjects() {
 }
 
 void MainWindow::sceneObjectsChanged(const collision::SceneObjects& objects) {
-  collision_model_ = collision::SetupCollisionModel(collision::withSceneObjects(model_->setup(), objects.objects()));
+  collision_model_ = collision::SetUpCollisionModel(collision::withSceneObjects(model_->setup(), objects.objects()));
   model_->setSceneObjects(objects.objects());
   if (collision_view_->visible()) updateCollisions();
 }
 
-void MainWindow::showPreview(int track_id, const kin::Joints& q) {
+void MainWindow::showPreview(int track_id, const kinematics::Joints& q) {
   (void)model_->track(track_id);  // std::out_of_range for a track the set-up lacks
   Preview& p = previews_[track_id];
   p.q = q;

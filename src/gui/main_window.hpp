@@ -3,7 +3,7 @@
 // examiner viewer over the set-up view, the console's PHANToMs, the collision boxes on demand, the user's
 // scene objects and the panels' overlay), the scene browser dock, the device widgets and the panels.
 // The views pull the model state on a timer (updateGUI): the models never know their views, and widgets
-// talk to the models only through the SetupModel interface (setup_model.hpp).
+// talk to the models only through the SetUpModel interface (setup_model.hpp).
 //
 // Panels dock through addPanel(); they put previews and trajectory displays under overlayRoot() and read
 // the joint state of each track through model() / trackJoints().
@@ -51,7 +51,7 @@ class MainWindow : public QMainWindow {
   static constexpr int kUpdatePeriodMs = 33;  // updateGUI at 30 Hz
 
   // Coin must be initialised (SoQt::init) before.
-  explicit MainWindow(std::unique_ptr<SetupModel> model, QWidget* parent = nullptr);
+  explicit MainWindow(std::unique_ptr<SetUpModel> model, QWidget* parent = nullptr);
   ~MainWindow() override;
   MainWindow(const MainWindow&) = delete;
   MainWindow& operator=(const MainWindow&) = delete;
@@ -62,13 +62,13 @@ class MainWindow : public QMainWindow {
   // A group in the 3D scene for previews and trajectory displays (drawn after the set-up, not editable in
   // the scene browser).
   SoSeparator* overlayRoot() const { return overlay_; }
-  SetupModel& model() { return *model_; }
-  const SetupModel& model() const { return *model_; }
+  SetUpModel& model() { return *model_; }
+  const SetUpModel& model() const { return *model_; }
   // The measured joints of a track (throws std::out_of_range for an unknown track).
-  kin::Joints trackJoints(int track_id) const;
+  kinematics::Joints trackJoints(int track_id) const;
   // Shows a track's robot at `q` in the 3D view instead of the model's measured joints (a panel's preview or
   // replay: the view, never the robot) until kPreviewHoldMs pass without a new preview of that track.
-  void showPreview(int track_id, const kin::Joints& q);
+  void showPreview(int track_id, const kinematics::Joints& q);
   static constexpr qint64 kPreviewHoldMs = 1500;
 
   // ---- views and widgets ----
@@ -85,7 +85,7 @@ class MainWindow : public QMainWindow {
   SceneBrowser& sceneBrowser() { return *browser_; }
   // The scene browser's objects as collision obstacles, collected now (a change the node sensor has not yet
   // reported is taken in first). Every change goes to the collision-box view's model, to the robots' collision
-  // gate (SetupModel::setSceneObjects) and, through PanelContext::scene_objects, to the panels' checks.
+  // gate (SetUpModel::setSceneObjects) and, through PanelContext::scene_objects, to the panels' checks.
   const collision::SceneObjects& sceneObjects();
   const view::SoSetupView& setupView() const { return *setup_view_; }
   const SoPhantomView& phantomView(std::size_t index) const { return *phantom_views_.at(index); }
@@ -117,11 +117,11 @@ class MainWindow : public QMainWindow {
   void updateCollisions();
   void sceneObjectsChanged(const collision::SceneObjects& objects);
 
-  std::unique_ptr<SetupModel> model_;
+  std::unique_ptr<SetUpModel> model_;
   std::unique_ptr<view::SoSetupView> setup_view_;
   std::vector<std::unique_ptr<SoPhantomView>> phantom_views_;
   std::unique_ptr<SoCollisionBoxesView> collision_view_;
-  collision::SetupCollisionModel collision_model_;
+  collision::SetUpCollisionModel collision_model_;
   collision::CollisionReport collision_report_;
   SoSelection* stage_ = nullptr;    // camera, set-up, console, boxes, scene objects, overlay
   SoSeparator* objects_ = nullptr;  // the user's scene objects (scene browser)
@@ -143,7 +143,7 @@ class MainWindow : public QMainWindow {
   QLabel* status_model_ = nullptr;
   QTimer update_timer_;
   struct Preview {
-    kin::Joints q;
+    kinematics::Joints q;
     QElapsedTimer since;
   };
   std::map<int, Preview> previews_;  // by track

@@ -77,8 +77,8 @@ void MasterPadArea::paintEvent(QPaintEvent*) {
   p.setPen(QPen(active_ ? QColor(30, 90, 200) : QColor(150, 150, 150), active_ ? 3 : 1));
   p.drawRect(rect().adjusted(1, 1, -2, -2));
   const hal::StylusSample s = master_.stylus->sample();
-  const kin::Vector3 box = master_.stylus->halfExtent();
-  const kin::Vector3 at = s.pose.translation();
+  const kinematics::Vector3 box = master_.stylus->halfExtent();
+  const kinematics::Vector3 at = s.pose.translation();
   // The pad's plane: -y_P to the right, z_P up; depth x_P as a bar on the right edge.
   const QRectF plane = QRectF(rect()).adjusted(12, 24, -28, -12);
   const double u = (-at.y() / box.y() + 1.0) / 2.0, v = (1.0 - at.z() / box.z()) / 2.0;
@@ -242,13 +242,13 @@ void MasterPad::centreActive() {
 void MasterPad::dragged(std::size_t master, Qt::MouseButton button, QPoint delta) {
   hal::HandStylus& s = *masters_.at(master).stylus;
   const double dx = delta.x(), up = -delta.y();  // screen y grows downwards
-  if (button == Qt::LeftButton) s.moveBy(kin::Vector3(0.0, -dx, up) * options_.mm_per_pixel);
-  if (button == Qt::RightButton) s.rotateBy(kin::Vector3(0.0, -up, -dx) * options_.rad_per_pixel);
+  if (button == Qt::LeftButton) s.moveBy(kinematics::Vector3(0.0, -dx, up) * options_.mm_per_pixel);
+  if (button == Qt::RightButton) s.rotateBy(kinematics::Vector3(0.0, -up, -dx) * options_.rad_per_pixel);
   refresh();
 }
 
 void MasterPad::wheeled(std::size_t master, int eighths) {
-  masters_.at(master).stylus->moveBy(kin::Vector3(eighths / 120.0 * options_.mm_per_step, 0.0, 0.0));
+  masters_.at(master).stylus->moveBy(kinematics::Vector3(eighths / 120.0 * options_.mm_per_step, 0.0, 0.0));
   refresh();
 }
 
@@ -371,7 +371,7 @@ QString MasterPad::positionText(std::size_t master) const {
 void MasterPad::refresh() {
   for (std::size_t i = 0; i < masters_.size(); ++i) {
     const hal::StylusSample s = masters_[i].stylus->sample();
-    const kin::Vector3 p = s.pose.translation();
+    const kinematics::Vector3 p = s.pose.translation();
     positions_[i]->setText(QString("%1%2: x %3  y %4  z %5 mm, button %6")
                                .arg(QString::fromStdString(masters_[i].name), i == active_ ? tr(" (active)") : "")
                                .arg(p.x(), 0, 'f', 1)

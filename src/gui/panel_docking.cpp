@@ -22,10 +22,10 @@ PanelContext panelContext(MainWindow& window, storage::Store& store) {
       setup,
       store,
       window.overlayRoot(),
-      [&window](int track, const kin::ArmJoints& joints) { window.showPreview(track, joints.robot); },
-      [&window](int track) -> std::optional<kin::Pose> {
-        const kin::ArmJoints joints{window.model().track(track).measured, {}};
-        return kin::Pose::fromTransform(window.model().setup().track(track).kinematics().tipPose(joints));
+      [&window](int track, const kinematics::ArmJoints& joints) { window.showPreview(track, joints.robot); },
+      [&window](int track) -> std::optional<kinematics::Pose> {
+        const kinematics::ArmJoints joints{window.model().track(track).measured, {}};
+        return kinematics::Pose::fromTransform(window.model().setup().track(track).kinematics().tipPose(joints));
       },
       [&window](const std::string& message) { window.statusBar()->showMessage(QString::fromStdString(message)); },
       &window.model(),

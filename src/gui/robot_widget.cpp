@@ -19,17 +19,19 @@ namespace aramis::gui {
 
 namespace {
 
-int toSteps(double rad) { return static_cast<int>(std::lround(kin::rad2deg(rad) * QRobotWidget::kSliderStepsPerDeg)); }
-double toRad(int steps) { return kin::deg2rad(static_cast<double>(steps) / QRobotWidget::kSliderStepsPerDeg); }
+int toSteps(double rad) {
+  return static_cast<int>(std::lround(kinematics::rad2deg(rad) * QRobotWidget::kSliderStepsPerDeg));
+}
+double toRad(int steps) { return kinematics::deg2rad(static_cast<double>(steps) / QRobotWidget::kSliderStepsPerDeg); }
 
-hal::InstrumentJoints servoJoints(const kin::InstrumentJoints& j, const hal::InstrumentJoints& current) {
+hal::InstrumentServos servoJoints(const kinematics::InstrumentJoints& j, const hal::InstrumentServos& current) {
   const double half_opening = 0.5 * (current.finger1_rad - current.finger2_rad);
   return {j.roll_rad, j.pitch_rad, j.yaw_rad + half_opening, j.yaw_rad - half_opening};
 }
 
 }  // namespace
 
-QRobotWidget::QRobotWidget(SetupModel& model, int track_id, QWidget* parent)
+QRobotWidget::QRobotWidget(SetUpModel& model, int track_id, QWidget* parent)
     : QWidget(parent), model_(model), track_id_(track_id), arm_(model.setup().track(track_id).kinematics()) {
   setObjectName(QString("robot_widget_%1").arg(track_id));
   confirm_ = [this](const QString& question) {
@@ -55,18 +57,19 @@ void QRobotWidget::buildJoints() {
   auto* box = new QGroupBox(tr("Joints (deg)"), this);
   auto* grid = new QGridLayout(box);
   const Track& t = model_.setup().track(track_id_);
-  for (int j = 0; j < kin::kRobotDof; ++j) {
-    const kin::JointLimits& l = t.robot.chain.limits(j);
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
+    const kinematics::JointLimits& l = t.robot.chain.limits(j);
     const std::string& name = t.robot.joint_names[j];
     grid->addWidget(new QLabel(name.empty() ? QString("J%1").arg(j + 1) : QString::fromStdString(name)), j, 0);
     auto* s = new QSlider(Qt::Horizontal, box);
     s->setObjectName(QString("joint%1").arg(j + 1));
-    s->setRange(static_cast<int>(std::ceil(kin::rad2deg(l.min_rad) * kSliderStepsPerDeg)),
-                static_cast<int>(std::floor(kin::rad2deg(l.max_rad) * kSliderStepsPerDeg)));
+    s->setRange(static_cast<int>(std::ceil(kinematics::rad2deg(l.min_rad) * kSliderStepsPerDeg)),
+                static_cast<int>(std::floor(kinematics::rad2deg(l.max_rad) * kSliderStepsPerDeg)));
     s->setSingleStep(10);
     s->setPageStep(100);
-    s->setToolTip(
-        QString("%1 .. %2 deg").arg(kin::rad2deg(l.min_rad), 0, 'f', 1).arg(kin::rad2deg(l.max_rad), 0, 'f', 1));
+    s->setToolTip(QString("%1 .. %2 deg")
+                      .arg(kinematics::rad2deg(l.min_rad), 0, 'f', 1)
+                      .arg(kinematics::rad2deg(l.max_rad), 0, 'f', 1));
     connect(s, &QSlider::valueChanged, this, [this, j] { onSliderMoved(j); });
     sliders_[static_cast<std::size_t>(j)] = s;
     grid->addWidget(s, j, 1);
@@ -101,7 +104,7 @@ void QRobotWidget::buildJoints() {
   row->addStretch(1);
   row->addWidget(reset);
   row->addWidget(move_);
-  grid->addLayout(row, kin::kRobotDof, 0, 1, 3);
+  grid->addLayout(row, kinematics::kRobotDof, 0, 1, 3);
   layout()->addWidget(box);
 }
 
@@ -127,24 +130,25 @@ QWidget* QRobotWidget::buildCartesian() {
   go->setObjectName("cartesian_move");
   connect(go, &QPushButton::clicked, this, [this] {
     const auto v = [this](int i) { return delta_[static_cast<std::size_t>(i)]->value(); };
-    const kin::Matrix3 r =
-        kin::rotZ(kin::deg2rad(v(5))) * kin::rotY(kin::deg2rad(v(4))) * kin::rotX(kin::deg2rad(v(3)));
-    moveTip(kin::makeTransform(r, kin::Vector3(v(0), v(1), v(2))), frame_->currentIndex() == 1);
+    const kinematics::Matrix3 r = kinematics::rotZ(kinematics::deg2rad(v(5))) *
+                                  kinematics::rotY(kinematics::deg2rad(v(4))) *
+                                  kinematics::rotX(kinematics::deg2rad(v(3)));
+    moveTip(kinematics::makeTransform(r, kinematics::Vector3(v(0), v(1), v(2))), frame_->currentIndex() == 1);
   });
   form->addWidget(frame_, 2, 0, 1, 3);
   form->addWidget(go, 2, 3, 1, 3);
   return box;
 }
 
-void QRobotWidget::setSliders(const kin::Joints& q) {
+void QRobotWidget::setSliders(const kinematics::Joints& q) {
   updating_ = true;
-  for (int j = 0; j < kin::kRobotDof; ++j) sliders_[static_cast<std::size_t>(j)]->setValue(toSteps(q[j]));
+  for (int j = 0; j < kinematics::kRobotDof; ++j) sliders_[static_cast<std::size_t>(j)]->setValue(toSteps(q[j]));
   updating_ = false;
 }
 
-kin::Joints QRobotWidget::sliderJoints() const {
-  kin::Joints q;
-  for (int j = 0; j < kin::kRobotDof; ++j) q[j] = toRad(sliders_[static_cast<std::size_t>(j)]->value());
+kinematics::Joints QRobotWidget::sliderJoints() const {
+  kinematics::Joints q;
+  for (int j = 0; j < kinematics::kRobotDof; ++j) q[j] = toRad(sliders_[static_cast<std::size_t>(j)]->value());
   return q;
 }
 
@@ -162,9 +166,9 @@ void QRobotWidget::onSliderMoved(int /*joint*/) {
 bool QRobotWidget::confirmed(const QString& question) { return !confirm_ || confirm_(question); }
 
 bool QRobotWidget::moveToSliders() {
-  const kin::Joints target = sliderJoints();
-  const kin::Joints from = model_.track(track_id_).measured;
-  const double largest = kin::rad2deg((target - from).cwiseAbs().maxCoeff());
+  const kinematics::Joints target = sliderJoints();
+  const kinematics::Joints from = model_.track(track_id_).measured;
+  const double largest = kinematics::rad2deg((target - from).cwiseAbs().maxCoeff());
   if (!confirmed(QString("Move robot %1 to the slider posture (largest joint change %2 deg)?")
                      .arg(track_id_)
                      .arg(largest, 0, 'f', 1))) {
@@ -177,19 +181,19 @@ bool QRobotWidget::moveToSliders() {
   return true;
 }
 
-kin::ArmJoints QRobotWidget::currentArmJoints() const {
+kinematics::ArmJoints QRobotWidget::currentArmJoints() const {
   const TrackState s = model_.track(track_id_);
   return {s.measured, armInstrumentJoints(s.instrument)};
 }
 
-bool QRobotWidget::moveTip(const kin::Transform& delta, bool tool_frame) {
-  const kin::ArmJoints current = currentArmJoints();
-  const kin::Transform tip = arm_.tipPose(current);
+bool QRobotWidget::moveTip(const kinematics::Transform& delta, bool tool_frame) {
+  const kinematics::ArmJoints current = currentArmJoints();
+  const kinematics::Transform tip = arm_.tipPose(current);
   // A basis-frame move turns about the tip (not the basis origin) and shifts along the basis axes.
-  const kin::Transform target =
-      tool_frame ? kin::Transform(tip * delta)
-                 : kin::makeTransform(delta.linear() * tip.linear(), tip.translation() + delta.translation());
-  const kin::ArmSolution s = arm_.solve(target, current);
+  const kinematics::Transform target =
+      tool_frame ? kinematics::Transform(tip * delta)
+                 : kinematics::makeTransform(delta.linear() * tip.linear(), tip.translation() + delta.translation());
+  const kinematics::ArmSolution s = arm_.solve(target, current);
   if (!s.ok) {
     message_->setText(QString("No solution: %1").arg(QString::fromStdString(s.message)));
     return false;
@@ -217,11 +221,11 @@ QString QRobotWidget::lastMessage() const { return message_->text(); }
 void QRobotWidget::refresh() {
   const TrackState s = model_.track(track_id_);
   if (!pending_ && !realtime_->isChecked() && !sliders_[0]->isSliderDown()) setSliders(s.measured);
-  for (int j = 0; j < kin::kRobotDof; ++j) {
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
     const auto i = static_cast<std::size_t>(j);
     values_[i]->setText(QString("%1 (at %2)")
                             .arg(static_cast<double>(sliders_[i]->value()) / kSliderStepsPerDeg, 7, 'f', 1)
-                            .arg(kin::rad2deg(s.measured[j]), 7, 'f', 1));
+                            .arg(kinematics::rad2deg(s.measured[j]), 7, 'f', 1));
   }
   updating_ = true;
   servos_->setChecked(model_.servosOn());

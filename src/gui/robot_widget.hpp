@@ -4,7 +4,7 @@
 // frame (tip frame V) through the arm's IK (trocar constraint included); servos on and off.
 // Real-time slider motion is off by default: moving a slider then only sets a target, and "Move" sends it
 // after a confirmation dialog (offline move). With "Real-time" on, every slider change is commanded at once.
-// The widget talks to the robot through the SetupModel interface only; refresh() pulls the model state.
+// The widget talks to the robot through the SetUpModel interface only; refresh() pulls the model state.
 #include <array>
 #include <functional>
 
@@ -29,19 +29,19 @@ class QRobotWidget : public QWidget {
   using Confirm = std::function<bool(const QString& question)>;
   static constexpr double kSliderStepsPerDeg = 10.0;  // slider resolution: 0.1 deg
 
-  QRobotWidget(SetupModel& model, int track_id, QWidget* parent = nullptr);
+  QRobotWidget(SetUpModel& model, int track_id, QWidget* parent = nullptr);
 
   int trackId() const { return track_id_; }
   void setConfirm(Confirm confirm) { confirm_ = std::move(confirm); }
   void refresh();  // from the main window's update timer
 
   // The joint targets the sliders show (rad).
-  kin::Joints sliderJoints() const;
+  kinematics::Joints sliderJoints() const;
   // Moves to the sliders' targets (asks first); false when refused or not confirmed.
   bool moveToSliders();
   // Moves the tip by `delta` (translation mm, rotation) in the basis frame or the tool frame; the new joints
   // go to the sliders and, after confirmation, to the robot. False (with a message) when the IK fails.
-  bool moveTip(const kin::Transform& delta, bool tool_frame);
+  bool moveTip(const kinematics::Transform& delta, bool tool_frame);
   QString lastMessage() const;
 
   QSlider* slider(int joint) const { return sliders_.at(static_cast<std::size_t>(joint)); }
@@ -52,18 +52,18 @@ class QRobotWidget : public QWidget {
   void buildJoints();
   QWidget* buildCartesian();
   void onSliderMoved(int joint);
-  void setSliders(const kin::Joints& q);
+  void setSliders(const kinematics::Joints& q);
   bool confirmed(const QString& question);
-  kin::ArmJoints currentArmJoints() const;
+  kinematics::ArmJoints currentArmJoints() const;
 
-  SetupModel& model_;
+  SetUpModel& model_;
   int track_id_;
-  kin::ArmKinematics arm_;
+  kinematics::ArmKinematics arm_;
   Confirm confirm_;
   bool pending_ = false;  // sliders changed by hand and not yet sent
   bool updating_ = false;
-  std::array<QSlider*, kin::kRobotDof> sliders_{};
-  std::array<QLabel*, kin::kRobotDof> values_{};
+  std::array<QSlider*, kinematics::kRobotDof> sliders_{};
+  std::array<QLabel*, kinematics::kRobotDof> values_{};
   QCheckBox* realtime_ = nullptr;
   QCheckBox* servos_ = nullptr;
   QPushButton* move_ = nullptr;

@@ -20,22 +20,22 @@ namespace {
 
 std::string unknownTrack(int track_id) { return "the set-up has no track " + std::to_string(track_id); }
 
-kin::Joints toJoints(const control::JointArray& a) {
-  kin::Joints q;
-  for (int j = 0; j < kin::kRobotDof; ++j) q[j] = a[static_cast<std::size_t>(j)];
+kinematics::Joints toJoints(const control::JointArray& a) {
+  kinematics::Joints q;
+  for (int j = 0; j < kinematics::kRobotDof; ++j) q[j] = a[static_cast<std::size_t>(j)];
   return q;
 }
 
-kin::Transform poseOf(const std::array<double, 16>& m) {
-  kin::Transform t = kin::Transform::Identity();
+kinematics::Transform poseOf(const std::array<double, 16>& m) {
+  kinematics::Transform t = kinematics::Transform::Identity();
   for (std::size_t k = 0; k < m.size(); ++k) t.matrix()(static_cast<int>(k % 4), static_cast<int>(k / 4)) = m[k];
   return t;
 }
 
-kin::Joints clampToLimits(const Track& t, const kin::Joints& q) {
-  kin::Joints out = q;
-  for (int j = 0; j < kin::kRobotDof; ++j) {
-    const kin::JointLimits& l = t.robot.chain.limits(j);
+kinematics::Joints clampToLimits(const Track& t, const kinematics::Joints& q) {
+  kinematics::Joints out = q;
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
+    const kinematics::JointLimits& l = t.robot.chain.limits(j);
     out[j] = std::clamp(q[j], l.min_rad, l.max_rad);
   }
   return out;
@@ -43,10 +43,10 @@ kin::Joints clampToLimits(const Track& t, const kin::Joints& q) {
 
 }  // namespace
 
-RoomSetupModel::RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
+RoomSetUpModel::RoomSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
     : setup_(setup),
       console_(console),
-      forces_(console.size(), kin::Vector3::Zero()),
+      forces_(console.size(), kinematics::Vector3::Zero()),
       scene_board_(std::make_shared<control::SceneObstacleBoard>()) {
   // Addresses, ports and rates from the set-up's link settings (docs/formats/setup.md); the PHANToMs of
   // links.phantoms, else the console file's devices.
@@ -61,12 +61,12 @@ RoomSetupModel::RoomSetupModel(const SetUp& setup, const std::vector<ConsolePlac
   if (start_now) start();
 }
 
-RoomSetupModel::~RoomSetupModel() {
+RoomSetUpModel::~RoomSetUpModel() {
   stop();
   launcher_.reset();
 }
 
-bool RoomSetupModel::allSimulated(const SetUp& setup) {
+bool RoomSetUpModel::allSimulated(const SetUp& setup) {
   const control::LinkSettings links = control::LinkSettings::load(setup);
   for (const auto& r : links.robots)
     if (!r.simulated) return false;
@@ -75,7 +75,7 @@ bool RoomSetupModel::allSimulated(const SetUp& setup) {
   return (!links.force.measure || links.simulators.amplifier) && links.pedals.simulated;
 }
 
-void RoomSetupModel::start(std::unique_ptr<storage::Recorder> recorder) {
+void RoomSetUpModel::start(std::unique_ptr<storage::Recorder> recorder) {
   control::ControlUnitOptions options;
   options.realtime = false;     // a desktop process: normal scheduling, no SCHED_FIFO warnings
   options.lock_memory = false;  // and no mlockall of the whole Qt/GL process
@@ -95,7 +95,7 @@ void RoomSetupModel::start(std::unique_ptr<storage::Recorder> recorder) {
   }
 }
 
-void RoomSetupModel::stop(bool servos_off) {
+void RoomSetUpModel::stop(bool servos_off) {
   if (!unit_) return;
   for (const Track& t : setup_.tracks) last_[t.id] = toJoints(unit_->robot(t.id).measured);
   unit_->stop();
@@ -104,7 +104,7 @@ void RoomSetupModel::stop(bool servos_off) {
   unit_.reset();
 }
 
-bool RoomSetupModel::startRecording(std::unique_ptr<storage::Recorder> recorder) {
+bool RoomSetUpModel::startRecording(std::unique_ptr<storage::Recorder> recorder) {
   if (!servosOn() || unit_->recorder() != nullptr) return false;
   stop(false);
   try {
@@ -116,7 +116,7 @@ bool RoomSetupModel::startRecording(std::unique_ptr<storage::Recorder> recorder)
   return true;
 }
 
-std::optional<RecordingSummary> RoomSetupModel::stopRecording() {
+std::optional<RecordingSummary> RoomSetUpModel::stopRecording() {
   if (!unit_ || unit_->recorder() == nullptr) return std::nullopt;
   const bool estopped = unit_->emergencyStopped();
   unit_->stop();  // the robot threads end, then the recorder drains into the store
@@ -132,7 +132,7 @@ std::optional<RecordingSummary> RoomSetupModel::stopRecording() {
   return summary;
 }
 
-void RoomSetupModel::setCollisionRules(const collision::CollisionRules& rules) {
+void RoomSetUpModel::setCollisionRules(const collision::CollisionRules& rules) {
   const bool same = rules.self_collision == rules_.self_collision &&
                     rules.instrument_vs_instrument == rules_.instrument_vs_instrument &&
                     rules.instrument_wrist_contacts == rules_.instrument_wrist_contacts &&
@@ -147,11 +147,11 @@ void RoomSetupModel::setCollisionRules(const collision::CollisionRules& rules) {
   }
 }
 
-void RoomSetupModel::setSceneObjects(const std::vector<collision::SceneObject>& objects) {
+void RoomSetUpModel::setSceneObjects(const std::vector<collision::SceneObject>& objects) {
   scene_board_->publish(objects);
 }
 
-void RoomSetupModel::setServos(bool on) {
+void RoomSetUpModel::setServos(bool on) {
   if (!on) {
     stop();  // also a halted unit (after an emergency stop) is cleared
     return;
@@ -166,9 +166,9 @@ void RoomSetupModel::setServos(bool on) {
   }
 }
 
-bool RoomSetupModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
+bool RoomSetUpModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
 
-TrackState RoomSetupModel::track(int track_id) const {
+TrackState RoomSetUpModel::track(int track_id) const {
   const Track& t = setup_.track(track_id);
   TrackState s;
   if (!unit_) {
@@ -185,18 +185,18 @@ TrackState RoomSetupModel::track(int track_id) const {
   return s;
 }
 
-void RoomSetupModel::command(int track_id, const kin::Joints& q) {
+void RoomSetUpModel::command(int track_id, const kinematics::Joints& q) {
   const Track& t = setup_.track(track_id);
   if (unit_ && !unit_->emergencyStopped()) unit_->command(t.id, clampToLimits(t, q));
 }
 
-void RoomSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
+void RoomSetUpModel::commandInstrument(int track_id, const hal::InstrumentServos& q) {
   setup_.track(track_id);
   if (!unit_) return;
   if (unit_->instrument(track_id) && !unit_->emergencyStopped()) unit_->commandInstrument(track_id, q);
 }
 
-PhantomState RoomSetupModel::phantom(std::size_t index) const {
+PhantomState RoomSetUpModel::phantom(std::size_t index) const {
   PhantomState s;
   s.name = console_.at(index).device;
   s.basis_T_p = console_.at(index).basis_T_p;
@@ -206,19 +206,19 @@ PhantomState RoomSetupModel::phantom(std::size_t index) const {
   const control::PhantomSample p = unit_->phantom(index);
   s.stylus.t_s = p.t_s;
   s.stylus.pose = poseOf(p.pose);
-  s.stylus.joints_rad = kin::Vector3(p.joints_rad[0], p.joints_rad[1], p.joints_rad[2]);
+  s.stylus.joints_rad = kinematics::Vector3(p.joints_rad[0], p.joints_rad[1], p.joints_rad[2]);
   s.stylus.button = p.button;
   s.stylus.in_inkwell = p.in_inkwell;
   s.stylus.frame = p.frame;
   return s;
 }
 
-void RoomSetupModel::setPhantomForce(std::size_t index, const kin::Vector3& force_N) {
+void RoomSetUpModel::setPhantomForce(std::size_t index, const kinematics::Vector3& force_N) {
   forces_.at(index) = force_N;
   if (unit_ && index < unit_->phantomCount()) unit_->setForce(index, force_N);
 }
 
-std::string RoomSetupModel::status() const {
+std::string RoomSetUpModel::status() const {
   if (!unit_) return error_.empty() ? "servos off" : "servos off: " + error_;
   if (unit_->emergencyStopped()) return "stopped: " + unit_->stopReason();
   std::size_t simulated = 0, robots = 0;
@@ -231,9 +231,9 @@ std::string RoomSetupModel::status() const {
   return "streaming to " + std::to_string(robots) + " robots (" + std::to_string(simulated) + " simulated)";
 }
 
-// ---- OfflineSetupModel ----------------------------------------------------------------------------------
+// ---- OfflineSetUpModel ----------------------------------------------------------------------------------
 
-OfflineSetupModel::OfflineSetupModel(const SetUp& setup, const std::vector<ConsolePlacement>& console) : setup_(setup) {
+OfflineSetUpModel::OfflineSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console) : setup_(setup) {
   for (const Track& t : setup_.tracks) tracks_[t.id] = TrackState{t.home, t.home, {}};
   for (const ConsolePlacement& p : console) {
     // At rest in the middle of the device's workspace (the simulated device's own rest pose).
@@ -241,34 +241,34 @@ OfflineSetupModel::OfflineSetupModel(const SetUp& setup, const std::vector<Conso
     s.name = p.device;
     s.basis_T_p = p.basis_T_p;
     s.peak_force_n = p.geometry.max_force_n;
-    s.stylus.pose = kin::translation(hal::defaultWorkspaceCenter(p.geometry));
+    s.stylus.pose = kinematics::translation(hal::defaultWorkspaceCenter(p.geometry));
     phantoms_.push_back(s);
   }
 }
 
-TrackState& OfflineSetupModel::state(int track_id) {
+TrackState& OfflineSetUpModel::state(int track_id) {
   const auto it = tracks_.find(track_id);
   if (it == tracks_.end()) throw std::out_of_range(unknownTrack(track_id));
   return it->second;
 }
 
-TrackState OfflineSetupModel::track(int track_id) const {
+TrackState OfflineSetUpModel::track(int track_id) const {
   const auto it = tracks_.find(track_id);
   if (it == tracks_.end()) throw std::out_of_range(unknownTrack(track_id));
   return it->second;
 }
 
-void OfflineSetupModel::command(int track_id, const kin::Joints& q) {
+void OfflineSetUpModel::command(int track_id, const kinematics::Joints& q) {
   TrackState& s = state(track_id);
   if (!servos_) return;
   s.commanded = s.measured = clampToLimits(setup_.track(track_id), q);
 }
 
-void OfflineSetupModel::commandInstrument(int track_id, const hal::InstrumentJoints& q) {
+void OfflineSetUpModel::commandInstrument(int track_id, const hal::InstrumentServos& q) {
   state(track_id).instrument = q;
 }
 
-void OfflineSetupModel::setPhantomForce(std::size_t index, const kin::Vector3& force_N) {
+void OfflineSetUpModel::setPhantomForce(std::size_t index, const kinematics::Vector3& force_N) {
   phantoms_.at(index).force_N = force_N;
 }
 

@@ -47,8 +47,8 @@ bool boxAt(SoPath* path, collision::Obb& box) {
   float x0 = 0, y0 = 0, z0 = 0, x1 = 0, y1 = 0, z1 = 0;
   xf.getBounds(x0, y0, z0, x1, y1, z1);
   const auto d = [](float v) { return static_cast<double>(v); };
-  box = collision::mappedBox(affineOf(xf.getTransform()), kin::Vector3(d(x0), d(y0), d(z0)),
-                             kin::Vector3(d(x1), d(y1), d(z1)));
+  box = collision::mappedBox(affineOf(xf.getTransform()), kinematics::Vector3(d(x0), d(y0), d(z0)),
+                             kinematics::Vector3(d(x1), d(y1), d(z1)));
   return true;
 }
 

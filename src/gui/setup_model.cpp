@@ -5,14 +5,14 @@
 
 namespace aramis::gui {
 
-std::vector<int> SetupModel::trackIds() const {
+std::vector<int> SetUpModel::trackIds() const {
   std::vector<int> ids;
   for (const Track& t : setup().tracks) ids.push_back(t.id);
   return ids;
 }
 
-kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo) {
-  kin::InstrumentJoints j;
+kinematics::InstrumentJoints armInstrumentJoints(const hal::InstrumentServos& servo) {
+  kinematics::InstrumentJoints j;
   j.roll_rad = servo.shaft_roll_rad;
   j.pitch_rad = servo.wrist_rad;
   j.yaw_rad = 0.5 * (servo.finger1_rad + servo.finger2_rad);
@@ -29,7 +29,7 @@ std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path) {
     const auto base = p.numbers<3>("base_mm");
     const std::string device = p.string("device");
     const JsonReader device_file = JsonReader::fromFile(resolveModel("devices", device));
-    out.push_back({device, kin::translation(kin::Vector3(base[0], base[1], base[2])),
+    out.push_back({device, kinematics::translation(kinematics::Vector3(base[0], base[1], base[2])),
                    loadPhantomGeometry(resolveModel("phantoms", device_file.string("model", "premium15")))});
   }
   return out;

@@ -27,31 +27,31 @@ class Launcher;
 namespace aramis::gui {
 
 struct TrackState {
-  kin::Joints measured = kin::Joints::Zero();   // what the robot reports
-  kin::Joints commanded = kin::Joints::Zero();  // what was sent to it (after limits and gating)
-  hal::InstrumentJoints instrument;             // the instrument's servo joints (read back)
+  kinematics::Joints measured = kinematics::Joints::Zero();   // what the robot reports
+  kinematics::Joints commanded = kinematics::Joints::Zero();  // what was sent to it (after limits and gating)
+  hal::InstrumentServos instrument;                           // the instrument's servo joints (read back)
 };
 
-// What a recording through the unit's recorder stored (SetupModel::stopRecording).
+// What a recording through the unit's recorder stored (SetUpModel::stopRecording).
 struct RecordingSummary {
   storage::Id session = 0;
   storage::RecorderCounters counters;
 };
 
 struct PhantomState {
-  std::string name;                                       // "phantom-right"
-  kin::Transform basis_T_p = kin::Transform::Identity();  // where the device stands in the 3D view
-  hal::StylusState stylus;                                // pose in the device frame P
-  kin::Vector3 force_N = kin::Vector3::Zero();            // the force last asked for
-  double peak_force_n = 0.0;                              // the device's peak force
+  std::string name;                                                     // "phantom-right"
+  kinematics::Transform basis_T_p = kinematics::Transform::Identity();  // where the device stands in the 3D view
+  hal::StylusState stylus;                                              // pose in the device frame P
+  kinematics::Vector3 force_N = kinematics::Vector3::Zero();            // the force last asked for
+  double peak_force_n = 0.0;                                            // the device's peak force
 };
 
-class SetupModel {
+class SetUpModel {
  public:
-  virtual ~SetupModel() = default;
-  SetupModel() = default;
-  SetupModel(const SetupModel&) = delete;
-  SetupModel& operator=(const SetupModel&) = delete;
+  virtual ~SetUpModel() = default;
+  SetUpModel() = default;
+  SetUpModel(const SetUpModel&) = delete;
+  SetUpModel& operator=(const SetUpModel&) = delete;
 
   virtual const SetUp& setup() const = 0;
   std::vector<int> trackIds() const;
@@ -59,8 +59,8 @@ class SetupModel {
   // Throws std::out_of_range for a track the set-up lacks.
   virtual TrackState track(int track_id) const = 0;
   // The target posture of a robot; it moves there within its joint and speed limits.
-  virtual void command(int track_id, const kin::Joints& q) = 0;
-  virtual void commandInstrument(int track_id, const hal::InstrumentJoints& q) = 0;
+  virtual void command(int track_id, const kinematics::Joints& q) = 0;
+  virtual void commandInstrument(int track_id, const hal::InstrumentServos& q) = 0;
 
   // Servo power of all robots (the control unit switches every link together).
   virtual bool servosOn() const = 0;
@@ -68,7 +68,7 @@ class SetupModel {
 
   virtual std::size_t phantomCount() const = 0;
   virtual PhantomState phantom(std::size_t index) const = 0;
-  virtual void setPhantomForce(std::size_t index, const kin::Vector3& force_N) = 0;
+  virtual void setPhantomForce(std::size_t index, const kinematics::Vector3& force_N) = 0;
 
   // One line for the status bar: "streaming", "stopped: <reason>", "offline".
   virtual std::string status() const = 0;
@@ -94,14 +94,14 @@ class SetupModel {
 
 // The instrument joints of the arm model (kinematics/trocar.hpp) from the instrument's servo joints, as
 // hal/simulated_instrument.hpp maps them: shaft roll -> roll, wrist -> pitch, the mean of the fingers -> yaw.
-kin::InstrumentJoints armInstrumentJoints(const hal::InstrumentJoints& servo);
+kinematics::InstrumentJoints armInstrumentJoints(const hal::InstrumentServos& servo);
 
 // The PHANToMs of the master console as the GUI shows them (models/gui/console.json,
 // docs/formats/gui-console.md): device file and base position in the basis frame.
 struct ConsolePlacement {
   std::string device;  // a name under models/devices/ or a path
-  kin::Transform basis_T_p = kin::Transform::Identity();
-  kin::PhantomGeometry geometry;  // of the device's "model" (models/phantoms/)
+  kinematics::Transform basis_T_p = kinematics::Transform::Identity();
+  kinematics::PhantomGeometry geometry;  // of the device's "model" (models/phantoms/)
 };
 // Throws ConfigError naming the file and key.
 std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path = "console");

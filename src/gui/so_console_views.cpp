@@ -30,7 +30,8 @@ constexpr float kArmRadiusMm = 8.0f;
 
 }  // namespace
 
-SoPhantomView::SoPhantomView(const std::string& device_name, const kin::Transform& basis_T_p) : root_(new SoSeparator) {
+SoPhantomView::SoPhantomView(const std::string& device_name, const kinematics::Transform& basis_T_p)
+    : root_(new SoSeparator) {
   root_->ref();
   std::string name = device_name;  // Coin names take letters, digits and underscores
   std::replace_if(
@@ -74,12 +75,12 @@ SoPhantomView::SoPhantomView(const std::string& device_name, const kin::Transfor
   stylus_group->addChild(tip_material_);
   stylus_group->addChild(view::makeSphere(SbVec3f(0.0f, 0.0f, -0.4f * kStylusLengthMm), 1.6f * kStylusRadiusMm));
   root_->addChild(stylus_group);
-  setStylus(kin::Transform::Identity(), false);
+  setStylus(kinematics::Transform::Identity(), false);
 }
 
 SoPhantomView::~SoPhantomView() { root_->unref(); }
 
-void SoPhantomView::setStylus(const kin::Transform& p_T_stylus, bool button) {
+void SoPhantomView::setStylus(const kinematics::Transform& p_T_stylus, bool button) {
   stylus_->translation = view::toSbVec3f(p_T_stylus.translation());
   stylus_->rotation = view::toSbRotation(p_T_stylus.linear());
   const SbVec3f tip = view::toSbVec3f(p_T_stylus.translation());

@@ -3,7 +3,7 @@
 // into them on its timer):
 //  * SoPhantomView: a PHANToM of the master console: its base, the arm to the stylus and the stylus pen
 //    along z of the stylus frame, placed at basis_T_p.
-//  * SoCollisionBoxesView: the oriented boxes of collision::SetupCollisionModel, drawn as transparent
+//  * SoCollisionBoxesView: the oriented boxes of collision::SetUpCollisionModel, drawn as transparent
 //    boxes, red where they collided in the last check.
 #include <string>
 #include <vector>
@@ -22,13 +22,13 @@ namespace aramis::gui {
 class SoPhantomView {
  public:
   // The root is named after the device ("phantom-right" -> "phantom_right"), the stylus "<name>_stylus".
-  SoPhantomView(const std::string& device_name, const kin::Transform& basis_T_p);
+  SoPhantomView(const std::string& device_name, const kinematics::Transform& basis_T_p);
   ~SoPhantomView();
   SoPhantomView(const SoPhantomView&) = delete;
   SoPhantomView& operator=(const SoPhantomView&) = delete;
 
   SoSeparator* root() const { return root_; }
-  void setStylus(const kin::Transform& p_T_stylus, bool button);
+  void setStylus(const kinematics::Transform& p_T_stylus, bool button);
   SoTransform* stylusTransform() const { return stylus_; }
 
  private:

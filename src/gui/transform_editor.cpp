@@ -17,11 +17,11 @@ namespace {
 
 constexpr double kSameRotation = 1e-4;  // rotation matrices this close keep the fields' angles
 
-kin::Matrix3 rotationOfSb(const SbRotation& r) {
+kinematics::Matrix3 rotationOfSb(const SbRotation& r) {
   float x = 0, y = 0, z = 0, w = 1;
   r.getValue(x, y, z, w);
   const auto d = [](float v) { return static_cast<double>(v); };
-  return kin::Quaternion(d(w), d(x), d(y), d(z)).normalized().toRotationMatrix();
+  return kinematics::Quaternion(d(w), d(x), d(y), d(z)).normalized().toRotationMatrix();
 }
 
 }  // namespace
@@ -83,7 +83,7 @@ void TransformEditor::attach(SoTransform* transform) {
   }
 }
 
-void TransformEditor::setPose(const kin::Vector3& position_mm, const kin::Vector3& roll_pitch_yaw_deg) {
+void TransformEditor::setPose(const kinematics::Vector3& position_mm, const kinematics::Vector3& roll_pitch_yaw_deg) {
   updating_ = true;
   for (int i = 0; i < 3; ++i) {
     field(static_cast<Field>(X + i))->setValue(position_mm[i]);
@@ -93,14 +93,15 @@ void TransformEditor::setPose(const kin::Vector3& position_mm, const kin::Vector
   writeTarget();
 }
 
-kin::Matrix3 TransformEditor::rotationOf(const kin::Vector3& rpy_deg) {
-  const kin::Vector3 a = rpy_deg * kin::deg2rad(1.0);
-  return (Eigen::AngleAxisd(a.z(), kin::Vector3::UnitZ()) * Eigen::AngleAxisd(a.y(), kin::Vector3::UnitY()) *
-          Eigen::AngleAxisd(a.x(), kin::Vector3::UnitX()))
+kinematics::Matrix3 TransformEditor::rotationOf(const kinematics::Vector3& rpy_deg) {
+  const kinematics::Vector3 a = rpy_deg * kinematics::deg2rad(1.0);
+  return (Eigen::AngleAxisd(a.z(), kinematics::Vector3::UnitZ()) *
+          Eigen::AngleAxisd(a.y(), kinematics::Vector3::UnitY()) *
+          Eigen::AngleAxisd(a.x(), kinematics::Vector3::UnitX()))
       .toRotationMatrix();
 }
 
-kin::Vector3 TransformEditor::rollPitchYawOf(const kin::Matrix3& r) {
+kinematics::Vector3 TransformEditor::rollPitchYawOf(const kinematics::Matrix3& r) {
   const double pitch = std::asin(std::clamp(-r(2, 0), -1.0, 1.0));
   double roll = 0.0, yaw = 0.0;
   if (std::abs(r(2, 0)) < 1.0 - 1e-12) {
@@ -109,16 +110,16 @@ kin::Vector3 TransformEditor::rollPitchYawOf(const kin::Matrix3& r) {
   } else {  // gimbal lock: yaw 0, the roll takes the turn about the common axis
     roll = std::atan2(-r(1, 2), r(1, 1));
   }
-  return kin::Vector3(roll, pitch, yaw) * kin::rad2deg(1.0);
+  return kinematics::Vector3(roll, pitch, yaw) * kinematics::rad2deg(1.0);
 }
 
 void TransformEditor::readTarget() {
   if (target_ == nullptr) return;
   const SbVec3f t = target_->translation.getValue();
-  const kin::Matrix3 r = rotationOfSb(target_->rotation.getValue());
-  const kin::Vector3 shown(field(Roll)->value(), field(Pitch)->value(), field(Yaw)->value());
+  const kinematics::Matrix3 r = rotationOfSb(target_->rotation.getValue());
+  const kinematics::Vector3 shown(field(Roll)->value(), field(Pitch)->value(), field(Yaw)->value());
   const bool same_rotation = (rotationOf(shown) - r).cwiseAbs().maxCoeff() < kSameRotation;
-  const kin::Vector3 rpy = same_rotation ? shown : rollPitchYawOf(r);
+  const kinematics::Vector3 rpy = same_rotation ? shown : rollPitchYawOf(r);
   updating_ = true;
   for (int i = 0; i < 3; ++i) {
     QDoubleSpinBox* position = field(static_cast<Field>(X + i));
@@ -138,8 +139,8 @@ void TransformEditor::writeTarget() {
     attach(create());
   }
   if (target_ == nullptr) return;
-  const kin::Vector3 p(field(X)->value(), field(Y)->value(), field(Z)->value());
-  const kin::Vector3 rpy(field(Roll)->value(), field(Pitch)->value(), field(Yaw)->value());
+  const kinematics::Vector3 p(field(X)->value(), field(Y)->value(), field(Z)->value());
+  const kinematics::Vector3 rpy(field(Roll)->value(), field(Pitch)->value(), field(Yaw)->value());
   target_->translation = view::toSbVec3f(p);
   target_->rotation = view::toSbRotation(rotationOf(rpy));
 }

@@ -35,12 +35,12 @@ class TransformEditor : public QWidget {
   void setTarget(SoTransform* transform, Creator create = {});
   SoTransform* target() const { return target_; }
   // What typing into the fields does: sets them (rotation in deg) and writes the target.
-  void setPose(const kin::Vector3& position_mm, const kin::Vector3& roll_pitch_yaw_deg);
+  void setPose(const kinematics::Vector3& position_mm, const kinematics::Vector3& roll_pitch_yaw_deg);
   QDoubleSpinBox* field(Field f) const { return fields_[static_cast<std::size_t>(f)]; }
 
   // R = Rz(yaw) Ry(pitch) Rx(roll) and back (pitch in [-90, 90] deg; at +-90 the roll takes all of the turn).
-  static kin::Matrix3 rotationOf(const kin::Vector3& roll_pitch_yaw_deg);
-  static kin::Vector3 rollPitchYawOf(const kin::Matrix3& rotation);
+  static kinematics::Matrix3 rotationOf(const kinematics::Vector3& roll_pitch_yaw_deg);
+  static kinematics::Vector3 rollPitchYawOf(const kinematics::Matrix3& rotation);
 
  private:
   void attach(SoTransform* transform);

@@ -4,21 +4,21 @@
 
 namespace aramis::hal {
 
-kin::Vector3 defaultHandStylusBox() { return {40.0, 60.0, 40.0}; }
+kinematics::Vector3 defaultHandStylusBox() { return {40.0, 60.0, 40.0}; }
 
-HandStylus::HandStylus(const kin::Vector3& half_extent_mm) : half_extent_(half_extent_mm) {
+HandStylus::HandStylus(const kinematics::Vector3& half_extent_mm) : half_extent_(half_extent_mm) {
   if (!half_extent_.allFinite() || (half_extent_.array() <= 0.0).any())
     throw std::invalid_argument("HandStylus: every half extent of the workspace box must be > 0 mm");
   const std::lock_guard<std::mutex> lock(mutex_);
   publish();
 }
 
-kin::Vector3 HandStylus::clamp(const kin::Vector3& offset_mm) const {
+kinematics::Vector3 HandStylus::clamp(const kinematics::Vector3& offset_mm) const {
   return offset_mm.cwiseMax(-half_extent_).cwiseMin(half_extent_);
 }
 
 void HandStylus::set(const StylusSample& sample) {
-  const kin::Vector3 p = sample.pose.translation();
+  const kinematics::Vector3 p = sample.pose.translation();
   const Eigen::Quaterniond q(sample.pose.linear());
   if (!p.allFinite() || !q.coeffs().allFinite() || q.norm() < 1e-9) return;
   const std::lock_guard<std::mutex> lock(mutex_);
@@ -28,7 +28,7 @@ void HandStylus::set(const StylusSample& sample) {
   publish();
 }
 
-void HandStylus::setPose(const kin::Transform& pose) {
+void HandStylus::setPose(const kinematics::Transform& pose) {
   StylusSample s;
   s.pose = pose;
   {
@@ -38,14 +38,14 @@ void HandStylus::setPose(const kin::Transform& pose) {
   set(s);
 }
 
-void HandStylus::moveBy(const kin::Vector3& delta_mm) {
+void HandStylus::moveBy(const kinematics::Vector3& delta_mm) {
   if (!delta_mm.allFinite()) return;
   const std::lock_guard<std::mutex> lock(mutex_);
   current_.position_mm = clamp(current_.position_mm + delta_mm);
   publish();
 }
 
-void HandStylus::rotateBy(const kin::Vector3& axis_angle_rad) {
+void HandStylus::rotateBy(const kinematics::Vector3& axis_angle_rad) {
   if (!axis_angle_rad.allFinite()) return;
   const double angle = axis_angle_rad.norm();
   if (angle == 0.0) return;
@@ -82,7 +82,8 @@ void HandStylus::publish() {
 StylusSample HandStylus::toSample(const Published& p) {
   const Eigen::Quaterniond q(p.quaternion[0], p.quaternion[1], p.quaternion[2], p.quaternion[3]);
   StylusSample s;
-  s.pose = kin::makeTransform(q.toRotationMatrix(), kin::Vector3(p.position_mm[0], p.position_mm[1], p.position_mm[2]));
+  s.pose = kinematics::makeTransform(q.toRotationMatrix(),
+                                     kinematics::Vector3(p.position_mm[0], p.position_mm[1], p.position_mm[2]));
   s.button = p.button;
   return s;
 }

@@ -32,14 +32,15 @@ void KernelDriverPhantom::open() {
 
 void KernelDriverPhantom::close() noexcept {
   if (!fd_.valid()) return;
-  PhnForces off = motorValues(kin::Vector3::Zero(), config_.calibration, false);
+  PhnForces off = motorValues(kinematics::Vector3::Zero(), config_.calibration, false);
   if (::ioctl(fd_.get(), kPhnIocSetForces, &off) < 0)
     logLine("phantom", config_.name + ": could not zero the motors on close: " + errnoText(errno));
   fd_.reset();
 }
 
-kin::PhantomEncoders KernelDriverPhantom::anglesFromCounts(const PhnEncoders& e, const KernelPhantomCalibration& c) {
-  kin::PhantomEncoders q;
+kinematics::PhantomEncoders KernelDriverPhantom::anglesFromCounts(const PhnEncoders& e,
+                                                                  const KernelPhantomCalibration& c) {
+  kinematics::PhantomEncoders q;
   for (int i = 0; i < 6; ++i) {
     const auto k = static_cast<std::size_t>(i);
     q[i] = c.counts_per_rad[k] != 0.0 ? (e.count[k] - c.zero_counts[k]) / c.counts_per_rad[k] : 0.0;
@@ -47,7 +48,8 @@ kin::PhantomEncoders KernelDriverPhantom::anglesFromCounts(const PhnEncoders& e,
   return q;
 }
 
-PhnForces KernelDriverPhantom::motorValues(const kin::Vector3& sigma, const KernelPhantomCalibration& c, bool enable) {
+PhnForces KernelDriverPhantom::motorValues(const kinematics::Vector3& sigma, const KernelPhantomCalibration& c,
+                                           bool enable) {
   PhnForces f{};
   for (int i = 0; i < 3; ++i) {
     const double v = std::round(sigma[i] * c.dac_per_sigma[static_cast<std::size_t>(i)]);
@@ -65,10 +67,10 @@ PhnEncoders KernelDriverPhantom::readEncoders() {
   return e;
 }
 
-StylusState KernelDriverPhantom::servoFrame(const kin::Vector3& force_N) {
+StylusState KernelDriverPhantom::servoFrame(const kinematics::Vector3& force_N) {
   if (!fd_.valid()) throw LinkError(config_.name + ": servoFrame on a closed device");
   const PhnEncoders e = readEncoders();
-  const kin::PhantomEncoders q = anglesFromCounts(e, config_.calibration);
+  const kinematics::PhantomEncoders q = anglesFromCounts(e, config_.calibration);
   StylusState s;
   s.frame = ++frame_;
   s.t_s = monotonicSeconds() - t0_;
@@ -76,8 +78,8 @@ StylusState KernelDriverPhantom::servoFrame(const kin::Vector3& force_N) {
   s.pose = kinematics_.stylusPose(q);
   s.button = (e.buttons & 1U) != 0U;
   s.in_inkwell = (e.buttons & 2U) != 0U;
-  const kin::ServoTorques servo = kinematics_.servoTorques(force_N, s.joints_rad);
-  PhnForces out = motorValues(servo.on() ? servo.sigma : kin::Vector3::Zero(), config_.calibration, servo.on());
+  const kinematics::ServoTorques servo = kinematics_.servoTorques(force_N, s.joints_rad);
+  PhnForces out = motorValues(servo.on() ? servo.sigma : kinematics::Vector3::Zero(), config_.calibration, servo.on());
   if (::ioctl(fd_.get(), kPhnIocSetForces, &out) < 0)
     throw LinkError(config_.name + ": force ioctl on " + config_.device + " failed: " + errnoText(errno));
   return s;

@@ -154,7 +154,7 @@ bool KukaKR6::servosAreOn() {
   return queryState().servo;
 }
 
-kin::Joints KukaKR6::readJoints() {
+kinematics::Joints KukaKR6::readJoints() {
   requireState(LinkState::Connected, "readJoints");
   return queryState().joints;
 }
@@ -205,7 +205,7 @@ void KukaKR6::handleRealTimeFrame(const std::vector<std::string>& t, CycleResult
   }
 }
 
-CycleResult KukaKR6::tick(const kin::Joints& command) {
+CycleResult KukaKR6::tick(const kinematics::Joints& command) {
   requireState(LinkState::RealTime, "tick");
   const auto now = Clock::now();
   if (!command.allFinite()) fail("non-finite joint command");
@@ -214,7 +214,7 @@ CycleResult KukaKR6::tick(const kin::Joints& command) {
   const double cycle_s = description_.controller_cycle_s;
   const double send_period_s = config_.send_period_fraction * cycle_s;
   const double since_send = std::chrono::duration<double>(now - last_send_).count();
-  for (int i = 0; i < kin::kRobotDof; ++i) {
+  for (int i = 0; i < kinematics::kRobotDof; ++i) {
     const double allowed = description_.chain.limits(i).max_speed_rad_s * std::max(since_send, send_period_s);
     if (std::abs(command[i] - last_sent_[i]) > allowed * 1.05 + 1e-9)
       fail("command faster than the speed limit of " + description_.joint_names[i]);

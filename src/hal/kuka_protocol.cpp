@@ -97,38 +97,38 @@ std::vector<std::string> tokens(std::string_view body) {
   return out;
 }
 
-std::string jointsToken(const kin::Joints& q_rad) {
+std::string jointsToken(const kinematics::Joints& q_rad) {
   std::string out;
   char buffer[32];
-  for (int i = 0; i < kin::kRobotDof; ++i) {
-    std::snprintf(buffer, sizeof buffer, "%s%.4f", i ? " " : "", kin::rad2deg(q_rad[i]));
+  for (int i = 0; i < kinematics::kRobotDof; ++i) {
+    std::snprintf(buffer, sizeof buffer, "%s%.4f", i ? " " : "", kinematics::rad2deg(q_rad[i]));
     out += buffer;
   }
   return out;
 }
 
-std::optional<kin::Joints> parseJoints(const std::vector<std::string>& t, std::size_t first) {
-  if (t.size() < first + kin::kRobotDof) return std::nullopt;
-  kin::Joints q;
-  for (int i = 0; i < kin::kRobotDof; ++i) {
+std::optional<kinematics::Joints> parseJoints(const std::vector<std::string>& t, std::size_t first) {
+  if (t.size() < first + kinematics::kRobotDof) return std::nullopt;
+  kinematics::Joints q;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) {
     double deg = 0.0;
     if (!io::parseFinite(t[first + static_cast<std::size_t>(i)], deg)) return std::nullopt;
-    q[i] = kin::deg2rad(deg);
+    q[i] = kinematics::deg2rad(deg);
   }
   return q;
 }
 
-int firstJointOutsideLimits(const RobotDescription& robot, const kin::Joints& q) {
-  for (int i = 0; i < kin::kRobotDof; ++i)
+int firstJointOutsideLimits(const RobotDescription& robot, const kinematics::Joints& q) {
+  for (int i = 0; i < kinematics::kRobotDof; ++i)
     if (!std::isfinite(q[i]) || !robot.chain.limits(i).contains(q[i], 1e-9)) return i;
   return -1;
 }
 
-std::string describeLimitViolation(const RobotDescription& robot, const kin::Joints& q, int joint) {
-  const kin::JointLimits& l = robot.chain.limits(joint);
+std::string describeLimitViolation(const RobotDescription& robot, const kinematics::Joints& q, int joint) {
+  const kinematics::JointLimits& l = robot.chain.limits(joint);
   char text[160];
   std::snprintf(text, sizeof text, "%s = %.4f deg outside [%.4g, %.4g] deg", robot.joint_names[joint].c_str(),
-                kin::rad2deg(q[joint]), kin::rad2deg(l.min_rad), kin::rad2deg(l.max_rad));
+                kinematics::rad2deg(q[joint]), kinematics::rad2deg(l.min_rad), kinematics::rad2deg(l.max_rad));
   return text;
 }
 

@@ -23,30 +23,30 @@ using net::Clock;
 
 constexpr std::uint8_t kServoOnBit = 0x20;  // DSTATE run-status byte (docs/protocols/melfa.md)
 
-double rad2deg(double r) { return r * 180.0 / kin::kPi; }
-double deg2rad(double d) { return d * kin::kPi / 180.0; }
+double rad2deg(double r) { return r * 180.0 / kinematics::kPi; }
+double deg2rad(double d) { return d * kinematics::kPi / 180.0; }
 
-mxt::JointValues toWire(const kin::Joints& q) {
+mxt::JointValues toWire(const kinematics::Joints& q) {
   mxt::JointValues v{};
-  for (int i = 0; i < kin::kRobotDof; ++i) v[static_cast<std::size_t>(i)] = static_cast<float>(q[i]);
+  for (int i = 0; i < kinematics::kRobotDof; ++i) v[static_cast<std::size_t>(i)] = static_cast<float>(q[i]);
   return v;
 }
 
-kin::Joints fromWire(const mxt::JointValues& v) {
-  kin::Joints q;
-  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = static_cast<double>(v[static_cast<std::size_t>(i)]);
+kinematics::Joints fromWire(const mxt::JointValues& v) {
+  kinematics::Joints q;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) q[i] = static_cast<double>(v[static_cast<std::size_t>(i)]);
   return q;
 }
 
 // "J1;<deg>;J2;<deg>;...": the six joint angles in degrees (docs/protocols/melfa.md, assumed layout).
-std::optional<kin::Joints> parseJposf(const std::string& answer) {
+std::optional<kinematics::Joints> parseJposf(const std::string& answer) {
   std::vector<std::string> fields;
   std::stringstream ss(answer);
   for (std::string f; std::getline(ss, f, ';');) fields.push_back(f);
-  kin::Joints q = kin::Joints::Zero();
+  kinematics::Joints q = kinematics::Joints::Zero();
   int found = 0;
   for (std::size_t i = 0; i + 1 < fields.size(); ++i) {
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       if (fields[i] != "J" + std::to_string(j + 1)) continue;
       char* end = nullptr;
       const double v = std::strtod(fields[i + 1].c_str(), &end);
@@ -55,7 +55,7 @@ std::optional<kin::Joints> parseJposf(const std::string& answer) {
       ++found;
     }
   }
-  if (found != kin::kRobotDof) return std::nullopt;
+  if (found != kinematics::kRobotDof) return std::nullopt;
   return q;
 }
 
@@ -81,8 +81,8 @@ struct Mitsubishi6SL::Impl {
   std::uint32_t consecutive_lost = 0;
   std::uint32_t consecutive_malformed = 0;
   std::uint64_t controller_cycle = 0;
-  kin::Joints last_command = kin::Joints::Zero();
-  kin::Joints measured = kin::Joints::Zero();
+  kinematics::Joints last_command = kinematics::Joints::Zero();
+  kinematics::Joints measured = kinematics::Joints::Zero();
   std::chrono::nanoseconds cycle{};
 
   Impl(RobotDescription d, Mitsubishi6SLConfig c) : desc(std::move(d)), cfg(std::move(c)) {
@@ -135,7 +135,7 @@ struct Mitsubishi6SL::Impl {
     return reply->answer;
   }
 
-  void sendPacket(mxt::Command command, const kin::Joints* joints) {
+  void sendPacket(mxt::Command command, const kinematics::Joints* joints) {
     mxt::Packet p;
     p.command = static_cast<std::uint16_t>(command);
     p.send_type = static_cast<std::uint16_t>(joints ? mxt::DataType::Joint : mxt::DataType::None);
@@ -264,10 +264,10 @@ struct Mitsubishi6SL::Impl {
     return got;
   }
 
-  void checkCommand(const kin::Joints& q) {
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+  void checkCommand(const kinematics::Joints& q) {
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       if (!std::isfinite(q[j])) fault("command of " + desc.joint_names[j] + " is not a finite number");
-      const kin::JointLimits& lim = desc.chain.limits(j);
+      const kinematics::JointLimits& lim = desc.chain.limits(j);
       if (!lim.contains(q[j])) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "joint limit: %s command %.3f deg outside [%.1f, %.1f] deg",
@@ -286,7 +286,7 @@ struct Mitsubishi6SL::Impl {
     }
   }
 
-  CycleResult tick(const kin::Joints& command) {
+  CycleResult tick(const kinematics::Joints& command) {
     requireState(LinkState::RealTime, "tick");
     const auto now = Clock::now();
     receive();
@@ -452,7 +452,7 @@ bool Mitsubishi6SL::servosAreOn() {
   return m.servos_on;
 }
 
-kin::Joints Mitsubishi6SL::readJoints() {
+kinematics::Joints Mitsubishi6SL::readJoints() {
   Impl& m = *impl_;
   if (m.state == LinkState::RealTime) return m.measured;
   m.requireState(LinkState::Connected, "readJoints");
@@ -463,7 +463,7 @@ kin::Joints Mitsubishi6SL::readJoints() {
 }
 
 void Mitsubishi6SL::startRealTime() { impl_->startRealTime(); }
-CycleResult Mitsubishi6SL::tick(const kin::Joints& command) { return impl_->tick(command); }
+CycleResult Mitsubishi6SL::tick(const kinematics::Joints& command) { return impl_->tick(command); }
 
 // tick() increments CCount once per MOVE packet, and sends one packet per controller cycle (docs/protocols/melfa.md
 // "What the link does"), so the next packet's CCount numbers the controller cycle it will be used in. A cycle

@@ -23,7 +23,7 @@ class UnavailablePhantom final : public PhantomDevice {
                     "(it is not in the package registries); use backend 'simulated' or 'kernel'");
   }
   void close() noexcept override {}
-  StylusState servoFrame(const kin::Vector3& /*force_N*/) override { throw LinkError(name_ + ": not open"); }
+  StylusState servoFrame(const kinematics::Vector3& /*force_N*/) override { throw LinkError(name_ + ": not open"); }
   double peakForceN() const override { return peak_; }
 
  private:
@@ -43,7 +43,7 @@ std::filesystem::path relativeTo(const std::filesystem::path& file, const std::s
 
 // The simulated back end: a script's rows, a HandStylus (`hand` and no script) or the rest pose.
 MadePhantomDevice makeSimulatedPhantom(const JsonReader& root, const std::filesystem::path& device_file,
-                                       const std::string& name, const kin::PhantomGeometry& geometry,
+                                       const std::string& name, const kinematics::PhantomGeometry& geometry,
                                        const std::shared_ptr<HandStylus>& hand) {
   SimulatedPhantomConfig c;
   c.name = name;
@@ -55,7 +55,7 @@ MadePhantomDevice makeSimulatedPhantom(const JsonReader& root, const std::filesy
     const JsonReader sim = root.child("simulated");
     if (sim.has("workspace_center_mm")) {
       const auto v = sim.numbers<3>("workspace_center_mm");
-      c.workspace_center_mm = kin::Vector3(v[0], v[1], v[2]);
+      c.workspace_center_mm = kinematics::Vector3(v[0], v[1], v[2]);
     }
     const double capacity = sim.numberIn("record_capacity", static_cast<double>(c.record_capacity), 0, 1e7);
     if (capacity != std::floor(capacity)) sim.child("record_capacity").fail("must be a whole number");
@@ -86,7 +86,7 @@ MadePhantomDevice makePhantomDevice(const std::filesystem::path& device_file, co
   const std::string name = root.string("name");
   if (name != "phantom-left" && name != "phantom-right")
     root.child("name").fail("expected phantom-left or phantom-right");
-  const kin::PhantomGeometry geometry =
+  const kinematics::PhantomGeometry geometry =
       loadPhantomGeometry(resolveModel("phantoms", root.string("model", "premium15")));
   const std::string backend = simulated ? "simulated" : root.string("backend");
   if (backend == "simulated") return makeSimulatedPhantom(root, device_file, name, geometry, options.hand);

@@ -9,8 +9,8 @@
 
 namespace aramis::hal {
 
-kin::Vector3 defaultWorkspaceCenter(const kin::PhantomGeometry& geometry) {
-  return kin::PhantomKinematics(geometry).forward({0.0, kin::deg2rad(20.0), kin::deg2rad(40.0)});
+kinematics::Vector3 defaultWorkspaceCenter(const kinematics::PhantomGeometry& geometry) {
+  return kinematics::PhantomKinematics(geometry).forward({0.0, kinematics::deg2rad(20.0), kinematics::deg2rad(40.0)});
 }
 
 SimulatedPhantom::SimulatedPhantom(SimulatedPhantomConfig config, StylusScript script)
@@ -50,33 +50,33 @@ void SimulatedPhantom::open() {
   forces_.clear();
   forces_.reserve(config_.record_capacity);
   not_recorded_ = 0;
-  const kin::PhantomIkResult rest = kinematics_.inverse(config_.workspace_center_mm);
+  const kinematics::PhantomIkResult rest = kinematics_.inverse(config_.workspace_center_mm);
   if (!rest.ok())
     throw LinkError(config_.name + ": the workspace centre (" + std::to_string(config_.workspace_center_mm.x()) + ", " +
                     std::to_string(config_.workspace_center_mm.y()) + ", " +
                     std::to_string(config_.workspace_center_mm.z()) + ") mm is outside the device's workspace");
   last_ = {};
-  last_.pose = kin::translation(config_.workspace_center_mm);
+  last_.pose = kinematics::translation(config_.workspace_center_mm);
   last_.joints_rad = rest.q;
 }
 
 void SimulatedPhantom::close() noexcept {
   if (!open_) return;
   if (forces_.size() < config_.record_capacity)
-    forces_.push_back({static_cast<double>(frame_) / config_.geometry.servo_rate_hz, kin::Vector3::Zero(),
-                       kin::Vector3::Zero()});  // forces to zero first
+    forces_.push_back({static_cast<double>(frame_) / config_.geometry.servo_rate_hz, kinematics::Vector3::Zero(),
+                       kinematics::Vector3::Zero()});  // forces to zero first
   open_ = false;
 }
 
-StylusState SimulatedPhantom::servoFrame(const kin::Vector3& force_N) {
+StylusState SimulatedPhantom::servoFrame(const kinematics::Vector3& force_N) {
   if (!open_) throw LinkError(config_.name + ": servoFrame on a closed device");
   ++frame_;
   const double t = static_cast<double>(frame_) / config_.geometry.servo_rate_hz;
   const StylusSample sample = script_(t);
-  const kin::Vector3 p = config_.workspace_center_mm + sample.pose.translation();
-  const kin::PhantomIkResult ik = kinematics_.inverseNearest(p, last_.joints_rad);
+  const kinematics::Vector3 p = config_.workspace_center_mm + sample.pose.translation();
+  const kinematics::PhantomIkResult ik = kinematics_.inverseNearest(p, last_.joints_rad);
   if (ik.ok()) {
-    last_.pose = kin::makeTransform(sample.pose.rotation(), p);
+    last_.pose = kinematics::makeTransform(sample.pose.rotation(), p);
     last_.joints_rad = ik.q;
     if (outside_now_)
       logLine("phantom", config_.name + ": stylus back inside the workspace at t = " + std::to_string(t));
@@ -94,8 +94,8 @@ StylusState SimulatedPhantom::servoFrame(const kin::Vector3& force_N) {
 
   const bool finite = force_N.allFinite();
   if (!finite) ++invalid_forces_;
-  ForceRecord rec{t, finite ? force_N : kin::Vector3::Zero(), kin::Vector3::Zero()};
-  const kin::ServoTorques servo = kinematics_.servoTorques(rec.requested_n, last_.joints_rad);
+  ForceRecord rec{t, finite ? force_N : kinematics::Vector3::Zero(), kinematics::Vector3::Zero()};
+  const kinematics::ServoTorques servo = kinematics_.servoTorques(rec.requested_n, last_.joints_rad);
   if (servo.on()) rec.applied_n = servo.force_n;
   if (forces_.size() < config_.record_capacity)
     forces_.push_back(rec);

@@ -96,7 +96,7 @@ std::optional<ForceReading> UdpForceSensor::latest(int instrument) {
   if (s.valid == 0 || monotonicSeconds() - s.recv_s > config_.staleness_s) return std::nullopt;
   ForceReading r;
   r.instrument = instrument;
-  r.force_N = kin::Vector3(s.fx, s.fy, s.fz);
+  r.force_N = kinematics::Vector3(s.fx, s.fy, s.fz);
   r.t_s = s.t_s;
   r.seq = s.seq;
   return r;

@@ -90,8 +90,8 @@ std::vector<MasterScriptRow> readMasterScript(const std::filesystem::path& file)
       if (std::abs(norm - 1.0) > 1e-3)
         throw CsvError(where + "quaternion (qw,qx,qy,qz) has norm " + std::to_string(norm) + ", expected 1");
       row.has_pose = true;
-      row.pose.position_mm = kin::Vector3(v[0], v[1], v[2]);
-      row.pose.orientation = kin::Quaternion(v[3], v[4], v[5], v[6]).normalized();
+      row.pose.position_mm = kinematics::Vector3(v[0], v[1], v[2]);
+      row.pose.orientation = kinematics::Quaternion(v[3], v[4], v[5], v[6]).normalized();
     }
     if (auto it = last_t.find(row.device); it != last_t.end() && !(row.t_s > it->second))
       throw CsvError(where + "time " + formatNumber(row.t_s) + " of " + row.device + " does not increase (previous " +

@@ -1,6 +1,6 @@
 #include "aramis/kinematics/arm_kinematics.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 ArmKinematics::ArmKinematics(const DhChain& chain, const RobotMounting& mounting, const InstrumentGeometry& instrument,
                              const Vector3& port_mm, const Excentricity& excentricity, bool robot_roll)
@@ -33,4 +33,4 @@ Transform ArmKinematics::tipPose(const ArmJoints& joints) const {
   return trocar_.tipPose(flangePose(joints.robot), joints.instrument);
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

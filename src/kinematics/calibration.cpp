@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 namespace {
 
@@ -74,4 +74,4 @@ CalibrationResult calibrateMounting(const RobotMounting& nominal, const Transfor
   return out;
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -3,7 +3,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 namespace {
 
@@ -78,4 +78,4 @@ std::string DhChain::limitViolation(const Joints& q) const {
   return {};
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 bool ImagePoint::visible() const { return in_front && std::abs(u) <= 1.0 && std::abs(v) <= 1.0; }
 
@@ -50,4 +50,4 @@ PixelPoint toPixel(const ImagePoint& p, double width_px, double height_px) {
   return {0.5 * (p.u + 1.0) * width_px, 0.5 * (1.0 - p.v) * height_px};
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 Matrix3 rotX(double angle_rad) { return Eigen::AngleAxisd(angle_rad, Vector3::UnitX()).toRotationMatrix(); }
 Matrix3 rotY(double angle_rad) { return Eigen::AngleAxisd(angle_rad, Vector3::UnitY()).toRotationMatrix(); }
@@ -67,4 +67,4 @@ Transform RobotMounting::toRobot(const Transform& basis_T_x) const { return basi
 
 Transform RobotMounting::toBasis(const Transform& robot_T_x) const { return basisTRobot() * robot_T_x; }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

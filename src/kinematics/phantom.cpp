@@ -6,7 +6,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 namespace {
 
@@ -302,4 +302,4 @@ double contactForce(double penetration_mm, double hardness_per_mm, double max_fo
   return max_force_n * contactSigmoid(penetration_mm, hardness_per_mm);
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

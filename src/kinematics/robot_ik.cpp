@@ -6,7 +6,7 @@
 #include <sstream>
 #include <stdexcept>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 namespace {
 
@@ -305,4 +305,4 @@ std::string SphericalWristIk::failureMessage(const Transform& robot_T_flange, Ik
   return os.str();
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <sstream>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 namespace {
 
@@ -198,4 +198,4 @@ Vector3 basisToPhantom(const Matrix3& basis_R_phantom, const Vector3& force_basi
   return basis_R_phantom.transpose() * force_basis_n;
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

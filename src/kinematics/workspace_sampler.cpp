@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 WorkspaceSampler::WorkspaceSampler(const WorkspaceSpec& spec, const Vector3& port_mm, std::uint64_t seed)
     : spec_(spec), port_(port_mm), gen_(seed) {}
@@ -41,4 +41,4 @@ Transform WorkspaceSampler::next(bool cone) {
   return makeTransform(r, tip);
 }
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

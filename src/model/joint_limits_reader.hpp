@@ -7,11 +7,11 @@
 namespace aramis {
 
 // allow_fixed: min == max is accepted (a joint an instrument does not have).
-inline kin::JointLimits readJointLimits(const JsonReader& j, bool allow_fixed = false) {
-  kin::JointLimits l;
-  l.min_rad = kin::deg2rad(j.numberIn("min", -720.0, 720.0));
-  l.max_rad = kin::deg2rad(j.numberIn("max", -720.0, 720.0));
-  l.max_speed_rad_s = kin::deg2rad(j.numberIn("max_speed", 0.0, 3600.0));
+inline kinematics::JointLimits readJointLimits(const JsonReader& j, bool allow_fixed = false) {
+  kinematics::JointLimits l;
+  l.min_rad = kinematics::deg2rad(j.numberIn("min", -720.0, 720.0));
+  l.max_rad = kinematics::deg2rad(j.numberIn("max", -720.0, 720.0));
+  l.max_speed_rad_s = kinematics::deg2rad(j.numberIn("max_speed", 0.0, 3600.0));
   if (l.min_rad > l.max_rad || (!allow_fixed && l.min_rad == l.max_rad)) j.fail("min must be below max");
   if (l.max_speed_rad_s <= 0.0) j.child("max_speed").fail("must be positive");
   return l;

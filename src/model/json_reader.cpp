@@ -282,7 +282,7 @@ std::array<double, 4> JsonReader::unitQuaternion(const std::string& key) const {
   return q;
 }
 
-kin::Vector3 roomPoint(const JsonReader& j, const std::string& key) {
+kinematics::Vector3 roomPoint(const JsonReader& j, const std::string& key) {
   const auto v = j.numbers<3>(key);
   for (double x : v)
     if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");

@@ -16,33 +16,33 @@ double positive(const JsonReader& node, const std::string& key, double hi) {
   return v;
 }
 
-kin::JointLimits parseLimits(const JsonReader& joint) {
-  kin::JointLimits l;
-  l.min_rad = kin::deg2rad(joint.numberIn("min", -360.0, 360.0));
-  l.max_rad = kin::deg2rad(joint.numberIn("max", -360.0, 360.0));
+kinematics::JointLimits parseLimits(const JsonReader& joint) {
+  kinematics::JointLimits l;
+  l.min_rad = kinematics::deg2rad(joint.numberIn("min", -360.0, 360.0));
+  l.max_rad = kinematics::deg2rad(joint.numberIn("max", -360.0, 360.0));
   if (l.min_rad >= l.max_rad) joint.fail("min must be below max");
   return l;
 }
 
 }  // namespace
 
-kin::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file) {
+kinematics::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
   root.expectSchema("aramis.phantom/1");
-  kin::PhantomGeometry g;
+  kinematics::PhantomGeometry g;
   const JsonReader lengths = root.child("lengths_mm");
   g.l1_mm = positive(lengths, "l1", 2000.0);
   g.l2_mm = positive(lengths, "l2", 2000.0);
   g.l3_mm = lengths.numberIn("l3", 0.0, 2000.0);
   const JsonReader joints = root.child("joints");
-  if (joints.size() != kin::kPhantomArmDof) joints.fail("expected 3 joints (q1, q2, q3)");
+  if (joints.size() != kinematics::kPhantomArmDof) joints.fail("expected 3 joints (q1, q2, q3)");
   for (std::size_t i = 0; i < g.limits.size(); ++i) g.limits[i] = parseLimits(joints.element(i));
   g.upside_down = root.boolean("upside_down");
   g.max_force_n = positive(root, "max_force_n", 100.0);
   g.singularity_radius_mm = root.numberIn("singularity_radius_mm", 0.0, 1000.0);
   if (root.has("servo_rate_hz")) g.servo_rate_hz = root.numberIn("servo_rate_hz", 1.0, 10000.0);
   try {
-    const kin::PhantomKinematics check(g);
+    const kinematics::PhantomKinematics check(g);
   } catch (const std::invalid_argument& e) {
     root.fail(e.what());
   }

@@ -9,27 +9,27 @@ namespace aramis {
 
 namespace {
 
-kin::DhConvention parseConvention(const JsonReader& dh) {
+kinematics::DhConvention parseConvention(const JsonReader& dh) {
   const std::string c = dh.string("convention");
-  if (c == "standard") return kin::DhConvention::Standard;
-  if (c == "modified") return kin::DhConvention::Modified;
+  if (c == "standard") return kinematics::DhConvention::Standard;
+  if (c == "modified") return kinematics::DhConvention::Modified;
   dh.child("convention").fail("must be 'standard' or 'modified', not '" + c + "'");
 }
 
-kin::DhRow parseRow(const JsonReader& row, const JsonReader& joint) {
-  kin::DhRow r;
+kinematics::DhRow parseRow(const JsonReader& row, const JsonReader& joint) {
+  kinematics::DhRow r;
   r.a_mm = row.number("a");
-  r.alpha_rad = kin::deg2rad(row.number("alpha"));
+  r.alpha_rad = kinematics::deg2rad(row.number("alpha"));
   r.d_mm = row.number("d");
-  r.offset_rad = kin::deg2rad(row.number("offset", 0.0));
+  r.offset_rad = kinematics::deg2rad(row.number("offset", 0.0));
   r.sign = row.number("sign", 1.0);
   if (r.sign != 1.0 && r.sign != -1.0) row.child("sign").fail("must be +1 or -1");
   r.limits = readJointLimits(joint);
   return r;
 }
 
-kin::Branch parseBranch(const JsonReader& b) {
-  kin::Branch out;
+kinematics::Branch parseBranch(const JsonReader& b) {
+  kinematics::Branch out;
   const std::string shoulder = b.string("shoulder", "front");
   const std::string elbow = b.string("elbow", "up");
   const std::string wrist = b.string("wrist", "no-flip");
@@ -46,18 +46,18 @@ kin::Branch parseBranch(const JsonReader& b) {
 LinkBox parseLinkBox(const JsonReader& j) {
   LinkBox b;
   const double link = j.number("link");
-  if (link < 0.0 || link > kin::kRobotDof || link != std::floor(link))
+  if (link < 0.0 || link > kinematics::kRobotDof || link != std::floor(link))
     j.child("link").fail("must be a link index 0 (base) .. 6 (flange)");
   b.link = static_cast<int>(link);
   b.name = j.string("name", "link" + std::to_string(b.link));
   const auto c = j.numbers<3>("center");
   const auto h = j.numbers<3>("half");
-  b.link_T_box = kin::translation(kin::Vector3(c[0], c[1], c[2]));
-  b.half_mm = kin::Vector3(h[0], h[1], h[2]);
+  b.link_T_box = kinematics::translation(kinematics::Vector3(c[0], c[1], c[2]));
+  b.half_mm = kinematics::Vector3(h[0], h[1], h[2]);
   if ((b.half_mm.array() < 0.0).any()) j.child("half").fail("half extents must not be negative");
   if (j.has("quaternion")) {
     const auto q = j.unitQuaternion("quaternion");
-    b.link_T_box.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    b.link_T_box.linear() = kinematics::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
   }
   return b;
 }
@@ -74,19 +74,19 @@ RobotDescription RobotDescription::load(const std::filesystem::path& file) {
   const JsonReader dh = root.child("dh");
   const JsonReader rows = dh.child("rows");
   const JsonReader joints = root.child("joints");
-  if (rows.size() != kin::kRobotDof) rows.fail("expected 6 rows");
-  if (joints.size() != kin::kRobotDof) joints.fail("expected 6 joints");
-  std::array<kin::DhRow, kin::kRobotDof> parsed;
-  for (int i = 0; i < kin::kRobotDof; ++i) {
+  if (rows.size() != kinematics::kRobotDof) rows.fail("expected 6 rows");
+  if (joints.size() != kinematics::kRobotDof) joints.fail("expected 6 joints");
+  std::array<kinematics::DhRow, kinematics::kRobotDof> parsed;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) {
     const auto idx = static_cast<std::size_t>(i);
     parsed[idx] = parseRow(rows.element(idx), joints.element(idx));
     d.joint_names[i] = joints.element(idx).string("name", "J" + std::to_string(i + 1));
   }
-  d.chain = kin::DhChain(parseConvention(dh), parsed);
+  d.chain = kinematics::DhChain(parseConvention(dh), parsed);
   if (root.has("preferred_branch")) d.preferred_branch = parseBranch(root.child("preferred_branch"));
   if (root.has("home")) {
-    const auto home = root.numbers<kin::kRobotDof>("home");
-    for (int i = 0; i < kin::kRobotDof; ++i) d.home[i] = kin::deg2rad(home[static_cast<std::size_t>(i)]);
+    const auto home = root.numbers<kinematics::kRobotDof>("home");
+    for (int i = 0; i < kinematics::kRobotDof; ++i) d.home[i] = kinematics::deg2rad(home[static_cast<std::size_t>(i)]);
     if (const std::string v = d.chain.limitViolation(d.home); !v.empty()) root.child("home").fail(v);
   }
   if (root.has("controller"))
@@ -96,7 +96,7 @@ RobotDescription RobotDescription::load(const std::filesystem::path& file) {
     for (std::size_t i = 0; i < boxes.size(); ++i) d.collision_boxes.push_back(parseLinkBox(boxes.element(i)));
   }
   try {
-    kin::SphericalWristIk check(d.chain);
+    kinematics::SphericalWristIk check(d.chain);
   } catch (const std::invalid_argument& e) {
     dh.fail(e.what());
   }

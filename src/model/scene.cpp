@@ -24,8 +24,8 @@ SceneTrackState parseTrack(const JsonReader& j, int id) {
   const double norm = std::sqrt(p[3] * p[3] + p[4] * p[4] + p[5] * p[5] + p[6] * p[6]);
   if (std::abs(norm - 1.0) > 1e-3)
     j.child("pose").fail("quaternion qw,qx,qy,qz is not a unit quaternion (length " + std::to_string(norm) + ")");
-  const kin::Quaternion q(p[3] / norm, p[4] / norm, p[5] / norm, p[6] / norm);
-  s.basis_T_tip = kin::makeTransform(q.toRotationMatrix(), {p[0], p[1], p[2]});
+  const kinematics::Quaternion q(p[3] / norm, p[4] / norm, p[5] / norm, p[6] / norm);
+  s.basis_T_tip = kinematics::makeTransform(q.toRotationMatrix(), {p[0], p[1], p[2]});
   const double grip = j.number("grip");
   if (grip != 0.0 && grip != 1.0) j.child("grip").fail("grip must be 0 (open) or 1 (closed)");
   s.grip_closed = grip == 1.0;
@@ -46,7 +46,7 @@ SceneObstacle parseObstacle(const JsonReader& j) {
     if ((o.half_mm.array() <= 0.0).any()) j.child("half").fail("half extents must be positive");
     if (j.has("q")) {
       const auto q = j.unitQuaternion("q");
-      o.orientation = kin::Quaternion(q[0], q[1], q[2], q[3]);
+      o.orientation = kinematics::Quaternion(q[0], q[1], q[2], q[3]);
     }
   } else {
     j.child("type").fail("unknown obstacle type '" + type + "' (sphere or box)");
@@ -64,17 +64,17 @@ void applyRobot(const JsonReader& j, Track& track) {
   }
   if (j.has("mount")) {
     const JsonReader m = j.child("mount");
-    kin::Transform t = kin::translation(roomPoint(m, "position"));
+    kinematics::Transform t = kinematics::translation(roomPoint(m, "position"));
     if (m.has("quaternion")) {
       const auto q = m.unitQuaternion("quaternion");
-      t.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
+      t.linear() = kinematics::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
     }
     track.mounting.basis_T_mount = t;
-    track.mounting.displacement = kin::Transform::Identity();
+    track.mounting.displacement = kinematics::Transform::Identity();
   }
   if (j.has("home")) {
-    const auto v = j.numbers<kin::kRobotDof>("home");
-    for (int i = 0; i < kin::kRobotDof; ++i) track.home[i] = kin::deg2rad(v[static_cast<std::size_t>(i)]);
+    const auto v = j.numbers<kinematics::kRobotDof>("home");
+    for (int i = 0; i < kinematics::kRobotDof; ++i) track.home[i] = kinematics::deg2rad(v[static_cast<std::size_t>(i)]);
   }
   if (const std::string v = track.robot.chain.limitViolation(track.home); !v.empty())
     j.fail("home posture of the robot: " + v);
@@ -88,18 +88,19 @@ Track& setupTrack(SetUp& setup, const JsonReader& where, int id) {
 
 }  // namespace
 
-bool SceneObstacle::contains(const kin::Vector3& p_mm) const {
+bool SceneObstacle::contains(const kinematics::Vector3& p_mm) const {
   if (type == Type::Sphere) return (p_mm - center_mm).squaredNorm() <= radius_mm * radius_mm;
-  const kin::Vector3 local = orientation.conjugate() * (p_mm - center_mm);
+  const kinematics::Vector3 local = orientation.conjugate() * (p_mm - center_mm);
   return (local.array().abs() <= half_mm.array()).all();
 }
 
-kin::Transform SceneObstacle::basisTBox() const {
-  return kin::makeTransform(type == Type::Box ? orientation.toRotationMatrix() : kin::Matrix3::Identity(), center_mm);
+kinematics::Transform SceneObstacle::basisTBox() const {
+  return kinematics::makeTransform(type == Type::Box ? orientation.toRotationMatrix() : kinematics::Matrix3::Identity(),
+                                   center_mm);
 }
 
-kin::Vector3 SceneObstacle::boundingHalf() const {
-  return type == Type::Box ? half_mm : kin::Vector3::Constant(radius_mm);
+kinematics::Vector3 SceneObstacle::boundingHalf() const {
+  return type == Type::Box ? half_mm : kinematics::Vector3::Constant(radius_mm);
 }
 
 const SceneTrackState& Scene::track(int id) const {
@@ -108,7 +109,7 @@ const SceneTrackState& Scene::track(int id) const {
   return it->second;
 }
 
-bool Scene::insideObstacle(const kin::Vector3& p_mm) const {
+bool Scene::insideObstacle(const kinematics::Vector3& p_mm) const {
   for (const SceneObstacle& o : obstacles)
     if (o.contains(p_mm)) return true;
   return false;

@@ -10,19 +10,19 @@ namespace aramis {
 namespace {
 
 // {"position": [x,y,z], "quaternion": [w,x,y,z]} (quaternion optional).
-kin::Transform parseFrame(const JsonReader& j, const std::string& position_key) {
-  kin::Transform t = kin::translation(roomPoint(j, position_key));
+kinematics::Transform parseFrame(const JsonReader& j, const std::string& position_key) {
+  kinematics::Transform t = kinematics::translation(roomPoint(j, position_key));
   if (j.has("quaternion")) {
     const auto q = j.unitQuaternion("quaternion");
-    t.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
+    t.linear() = kinematics::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
   }
   return t;
 }
 
-kin::Joints parseJointsDeg(const JsonReader& j, const std::string& key) {
-  const auto v = j.numbers<kin::kRobotDof>(key);
-  kin::Joints q;
-  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = kin::deg2rad(v[static_cast<std::size_t>(i)]);
+kinematics::Joints parseJointsDeg(const JsonReader& j, const std::string& key) {
+  const auto v = j.numbers<kinematics::kRobotDof>(key);
+  kinematics::Joints q;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) q[i] = kinematics::deg2rad(v[static_cast<std::size_t>(i)]);
   return q;
 }
 
@@ -62,8 +62,8 @@ SceneBox parseBox(const JsonReader& j) {
 
 }  // namespace
 
-kin::ArmKinematics Track::kinematics() const {
-  return kin::ArmKinematics(robot.chain, mounting, instrument.geometry, port_mm, excentricity, robot_roll);
+kinematics::ArmKinematics Track::kinematics() const {
+  return kinematics::ArmKinematics(robot.chain, mounting, instrument.geometry, port_mm, excentricity, robot_roll);
 }
 
 const Track& SetUp::track(int id) const {
@@ -74,8 +74,8 @@ const Track& SetUp::track(int id) const {
 
 // A direction that can be a task frame's x: not zero, not within 2.5 deg of basis up or down (the frame's y is
 // orthogonalised towards up).
-kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
-  const kin::Vector3 v = roomPoint(root, key);
+kinematics::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
+  const kinematics::Vector3 v = roomPoint(root, key);
   if (!(v.norm() > 1e-9)) root.child(key).fail("a direction of length 0");
   if (std::abs(v.normalized().y()) > 0.999)
     root.child(key).fail("parallel to basis up (the task frame's y needs another direction)");
@@ -85,7 +85,7 @@ kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
 PatientSurface parseSurface(const JsonReader& r) {
   PatientSurface s;
   s.point_mm = roomPoint(r, "point");
-  const kin::Vector3 n = roomPoint(r, "normal");
+  const kinematics::Vector3 n = roomPoint(r, "normal");
   if (!(n.norm() > 1e-9)) r.child("normal").fail("a direction of length 0");
   s.normal = n.normalized();
   return s;

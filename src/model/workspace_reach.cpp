@@ -2,13 +2,14 @@
 
 namespace aramis {
 
-WorkspaceReach measureReach(const Track& track, const kin::WorkspaceSpec& spec, int samples, std::uint64_t seed) {
-  const kin::ArmKinematics arm = track.kinematics();
-  kin::WorkspaceSampler sampler(spec, track.port_mm, seed);
-  const kin::ArmJoints home{track.home, {}};
+WorkspaceReach measureReach(const Track& track, const kinematics::WorkspaceSpec& spec, int samples,
+                            std::uint64_t seed) {
+  const kinematics::ArmKinematics arm = track.kinematics();
+  kinematics::WorkspaceSampler sampler(spec, track.port_mm, seed);
+  const kinematics::ArmJoints home{track.home, {}};
   WorkspaceReach r;
   for (; r.samples < samples; ++r.samples) {
-    const kin::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), home);
+    const kinematics::ArmSolution s = arm.solve(sampler.next(track.instrument.has_wrist), home);
     if (s.ok) {
       ++r.solved;
     } else if (r.first_failure.empty()) {

@@ -64,8 +64,8 @@ std::array<double, 3> ForceProfile::at(double t_s, int instrument) const {
   switch (kind_) {
     case Kind::Constant: return {p_[0], p_[1], p_[2]};
     case Kind::Sine: {
-      const double w = 2.0 * kin::kPi * p_[1];
-      const double phase = instrument * kin::kPi / 4.0;
+      const double w = 2.0 * kinematics::kPi * p_[1];
+      const double phase = instrument * kinematics::kPi / 4.0;
       return {p_[0] * std::sin(w * t_s + phase), p_[0] * std::cos(w * t_s + phase),
               0.5 * p_[0] * std::sin(2.0 * w * t_s + phase)};
     }

@@ -160,7 +160,7 @@ void KukaServer::poll() {
   }
   fresh_ = false;
   const double dt = std::chrono::duration<double>(cycle_).count();
-  for (int i = 0; i < kin::kRobotDof; ++i) {
+  for (int i = 0; i < kinematics::kRobotDof; ++i) {
     const double step = robot_.chain.limits(i).max_speed_rad_s * dt;
     measured_[i] += std::clamp(target_[i] - measured_[i], -step, step);
   }

@@ -30,7 +30,7 @@ constexpr std::uint8_t kRunning = 0x01;  // DSTATE run-status bits (0x20 of docs
 constexpr std::uint8_t kServoOn = 0x20;
 constexpr std::uint8_t kErrorBit = 0x80;
 
-double rad2deg(double r) { return r * 180.0 / kin::kPi; }
+double rad2deg(double r) { return r * 180.0 / kinematics::kPi; }
 
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
@@ -71,8 +71,8 @@ struct SimRobot::Impl {
   bool mxt_active = false;
 
   // Kinematic model: the commanded joints and the encoders one cycle behind.
-  kin::Joints command;
-  kin::Joints encoder;
+  kinematics::Joints command;
+  kinematics::Joints encoder;
 
   // Real-time channel.
   std::optional<mxt::Packet> pending;
@@ -183,15 +183,15 @@ struct SimRobot::Impl {
     if (cmd == "JPOSF") {
       std::string s;
       char buf[48];
-      for (int j = 0; j < kin::kRobotDof; ++j) {
+      for (int j = 0; j < kinematics::kRobotDof; ++j) {
         std::snprintf(buf, sizeof buf, "%sJ%d;%.5f", j ? ";" : "", j + 1, rad2deg(encoder[j]));
         s += buf;
       }
       return ok(s);
     }
     if (cmd == "PPOSF") {
-      const kin::Transform t = desc.chain.forward(encoder);
-      const kin::Vector3 abc = t.rotation().eulerAngles(2, 1, 0);  // C, B, A (R = Rz(C) Ry(B) Rx(A))
+      const kinematics::Transform t = desc.chain.forward(encoder);
+      const kinematics::Vector3 abc = t.rotation().eulerAngles(2, 1, 0);  // C, B, A (R = Rz(C) Ry(B) Rx(A))
       char buf[200];
       std::snprintf(buf, sizeof buf, "X;%.3f;Y;%.3f;Z;%.3f;A;%.4f;B;%.4f;C;%.4f", t.translation().x(),
                     t.translation().y(), t.translation().z(), rad2deg(abc[2]), rad2deg(abc[1]), rad2deg(abc[0]));
@@ -326,8 +326,8 @@ struct SimRobot::Impl {
       case mxt::DataType::Pose:
       case mxt::DataType::PoseFiltered:
       case mxt::DataType::PoseEncoder: {
-        const kin::Transform t = desc.chain.forward(type == 7 ? encoder : command);
-        const kin::Vector3 cba = t.rotation().eulerAngles(2, 1, 0);
+        const kinematics::Transform t = desc.chain.forward(type == 7 ? encoder : command);
+        const kinematics::Vector3 cba = t.rotation().eulerAngles(2, 1, 0);
         const mxt::JointValues v = {static_cast<float>(t.translation().x()),
                                     static_cast<float>(t.translation().y()),
                                     static_cast<float>(t.translation().z()),
@@ -343,9 +343,9 @@ struct SimRobot::Impl {
     }
   }
 
-  static mxt::JointValues wire(const kin::Joints& q) {
+  static mxt::JointValues wire(const kinematics::Joints& q) {
     mxt::JointValues v{};
-    for (int i = 0; i < kin::kRobotDof; ++i) v[static_cast<std::size_t>(i)] = static_cast<float>(q[i]);
+    for (int i = 0; i < kinematics::kRobotDof; ++i) v[static_cast<std::size_t>(i)] = static_cast<float>(q[i]);
     return v;
   }
 
@@ -357,10 +357,10 @@ struct SimRobot::Impl {
     }
     const mxt::JointValues v = mxt::jointsOf(p.data);
     const double cycle_s = std::chrono::duration<double>(cycle).count();
-    kin::Joints q;
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+    kinematics::Joints q;
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       q[j] = static_cast<double>(v[static_cast<std::size_t>(j)]);
-      const kin::JointLimits& lim = desc.chain.limits(j);
+      const kinematics::JointLimits& lim = desc.chain.limits(j);
       char buf[160];
       if (!std::isfinite(q[j]) || !lim.contains(q[j], 1e-6)) {
         std::snprintf(buf, sizeof buf, "joint limit: %s command %.3f deg (cycle %llu)", desc.joint_names[j].c_str(),

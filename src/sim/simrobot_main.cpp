@@ -47,17 +47,17 @@ std::uint16_t port(const std::map<std::string, std::string>& a, const std::strin
   return static_cast<std::uint16_t>(v);
 }
 
-aramis::kin::Joints jointsDeg(const std::string& text) {
-  aramis::kin::Joints q;
+aramis::kinematics::Joints jointsDeg(const std::string& text) {
+  aramis::kinematics::Joints q;
   std::size_t at = 0;
-  for (int j = 0; j < aramis::kin::kRobotDof; ++j) {
+  for (int j = 0; j < aramis::kinematics::kRobotDof; ++j) {
     const std::size_t comma = text.find(',', at);
     const std::string field = text.substr(at, comma == std::string::npos ? std::string::npos : comma - at);
     char* end = nullptr;
     const double v = std::strtod(field.c_str(), &end);
-    if (field.empty() || *end != '\0' || (j < aramis::kin::kRobotDof - 1 && comma == std::string::npos))
+    if (field.empty() || *end != '\0' || (j < aramis::kinematics::kRobotDof - 1 && comma == std::string::npos))
       throw std::invalid_argument("--initial-deg needs six comma-separated numbers (deg), not '" + text + "'");
-    q[j] = v * aramis::kin::kPi / 180.0;
+    q[j] = v * aramis::kinematics::kPi / 180.0;
     at = comma + 1;
   }
   return q;

@@ -121,40 +121,41 @@ Scene sceneWithStartPostures(const Context& c) {
   return scene;
 }
 
-std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transform& basis_T_tip) {
-  const kin::ArmKinematics arm = track.kinematics();
-  const kin::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
+std::vector<kinematics::ArmJoints> startPostures(const Track& track, const kinematics::Transform& basis_T_tip) {
+  const kinematics::ArmKinematics arm = track.kinematics();
+  const kinematics::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
   if (!nearest.ok) return {};
-  std::vector<kin::ArmJoints> out{nearest.joints};
-  kin::IkSolutions all;
+  std::vector<kinematics::ArmJoints> out{nearest.joints};
+  kinematics::IkSolutions all;
   arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
-  const kin::Branch b = arm.robotIk().classify(nearest.joints.robot);
-  std::vector<kin::Joints> others;
-  for (const kin::IkSolution& s : all)
+  const kinematics::Branch b = arm.robotIk().classify(nearest.joints.robot);
+  std::vector<kinematics::Joints> others;
+  for (const kinematics::IkSolution& s : all)
     if (s.branch.shoulder_back == b.shoulder_back && s.branch.elbow_down == b.elbow_down &&
         (s.q - nearest.joints.robot).norm() > 1e-6)
       others.push_back(s.q);
-  std::sort(others.begin(), others.end(), [&](const kin::Joints& x, const kin::Joints& y) {
+  std::sort(others.begin(), others.end(), [&](const kinematics::Joints& x, const kinematics::Joints& y) {
     return (x - track.home).norm() < (y - track.home).norm();
   });
-  for (const kin::Joints& q : others) out.push_back({q, nearest.joints.instrument});
+  for (const kinematics::Joints& q : others) out.push_back({q, nearest.joints.instrument});
   return out;
 }
 
-std::vector<kin::ArmJoints> startPosturesAllBranches(const Track& track, const kin::Transform& basis_T_tip) {
-  std::vector<kin::ArmJoints> out = startPostures(track, basis_T_tip);
+std::vector<kinematics::ArmJoints> startPosturesAllBranches(const Track& track,
+                                                            const kinematics::Transform& basis_T_tip) {
+  std::vector<kinematics::ArmJoints> out = startPostures(track, basis_T_tip);
   if (out.empty()) return out;
-  const kin::ArmKinematics arm = track.kinematics();
-  const kin::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
-  kin::IkSolutions all;
+  const kinematics::ArmKinematics arm = track.kinematics();
+  const kinematics::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
+  kinematics::IkSolutions all;
   arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
-  const kin::Branch b = arm.robotIk().classify(nearest.joints.robot);
+  const kinematics::Branch b = arm.robotIk().classify(nearest.joints.robot);
   // Per other shoulder/elbow branch, its solutions nearest home first; the branches in the order of their best.
-  std::vector<std::vector<kin::Joints>> branches;
-  for (const kin::IkSolution& s : all) {
+  std::vector<std::vector<kinematics::Joints>> branches;
+  for (const kinematics::IkSolution& s : all) {
     if (s.branch.shoulder_back == b.shoulder_back && s.branch.elbow_down == b.elbow_down) continue;
-    const auto same = [&](const std::vector<kin::Joints>& list) {
-      const kin::Branch o = arm.robotIk().classify(list.front());
+    const auto same = [&](const std::vector<kinematics::Joints>& list) {
+      const kinematics::Branch o = arm.robotIk().classify(list.front());
       return o.shoulder_back == s.branch.shoulder_back && o.elbow_down == s.branch.elbow_down;
     };
     const auto it = std::find_if(branches.begin(), branches.end(), same);
@@ -163,14 +164,15 @@ std::vector<kin::ArmJoints> startPosturesAllBranches(const Track& track, const k
     else
       it->push_back(s.q);
   }
-  const auto home_distance = [&](const kin::Joints& q) { return (q - track.home).norm(); };
+  const auto home_distance = [&](const kinematics::Joints& q) { return (q - track.home).norm(); };
   for (auto& list : branches)
-    std::sort(list.begin(), list.end(),
-              [&](const kin::Joints& x, const kin::Joints& y) { return home_distance(x) < home_distance(y); });
+    std::sort(list.begin(), list.end(), [&](const kinematics::Joints& x, const kinematics::Joints& y) {
+      return home_distance(x) < home_distance(y);
+    });
   std::sort(branches.begin(), branches.end(),
             [&](const auto& x, const auto& y) { return home_distance(x.front()) < home_distance(y.front()); });
   for (const auto& list : branches)
-    for (const kin::Joints& q : list) out.push_back({q, nearest.joints.instrument});
+    for (const kinematics::Joints& q : list) out.push_back({q, nearest.joints.instrument});
   return out;
 }
 
@@ -251,7 +253,7 @@ void reinstantiateFrom(Context& c, const TrackDef& track, std::size_t from) {
   }
 }
 
-bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model) {
+bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetUpCollisionModel& model) {
   const auto shaft = [&](const collision::PartRef& r) {
     const std::string n = r.scene() ? std::string() : model.partName(r);
     return model.instrumentPart(r) && n.size() >= 6 && n.compare(n.size() - 6, 6, ".shaft") == 0;
@@ -339,7 +341,7 @@ void attempt(Context& c, SkillResult& result) {
       // partner's is held back along its jaw axis; then the skill is scheduled and checked again.
       result.timing_ms["check"] += msSince(t);
       if (detourLinkAt(c, e, detours)) continue;
-      if (retractSyncAt(c, e, collision::SetupCollisionModel(c.scene.setup))) continue;
+      if (retractSyncAt(c, e, collision::SetUpCollisionModel(c.scene.setup))) continue;
       throw Refusal(
           std::string(e.what()) + (inLinkMove(c, e) ? linkDetourFailure(c) : std::string()) + syncRetractFailure(c),
           e.postureTrack());
@@ -376,19 +378,19 @@ VobsBackend cpuVobsBackend(int threads) {
 
 namespace {
 
-ApplySettings withWorkers(ApplySettings s) {
+InstantiationSettings withWorkers(InstantiationSettings s) {
   s.threads = workerThreads(s.threads);
   return s;
 }
 
 }  // namespace
 
-Instantiator::Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs)
+Instantiator::Instantiator(const Task& task, InstantiationSettings settings, VobsBackend vobs)
     : task_(task),
       settings_(withWorkers(std::move(settings))),
       vobs_(vobs ? std::move(vobs) : cpuVobsBackend(settings_.threads)) {}
 
-double sampleCycle(const ApplySettings& s, const SetUp& setup, const Task& task) {
+double sampleCycle(const InstantiationSettings& s, const SetUp& setup, const Task& task) {
   if (s.cycle_s > 0.0) return s.cycle_s;
   double cycle = 0.0071;
   for (const TrackDef& t : task.tracks) cycle = std::min(cycle, setup.track(t.id).robot.controller_cycle_s);
@@ -404,7 +406,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   c.timing = &result.timing_ms;
   std::map<std::string, fluid::StirredRun> fluid_runs;
   c.fluid_runs = &fluid_runs;
-  c.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;
+  c.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;
   for (const TrackDef& t : task_.tracks) {
     const SceneTrackState& s = scene.track(t.id);  // ConfigError naming the scene file when missing
     c.initial[t.id] = {s.basis_T_tip.translation(), inst::Quat(s.basis_T_tip.linear()).normalized(),
@@ -425,7 +427,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   // Start postures per track (the scene gives tip poses, not joints): the one nearest home first; a refusal that
   // names a track's posture (a joint limit or speed along its motion, its fluid blocked) is retried from that
   // track's next posture, so that a wrist on the wrong side of its singularity does not refuse a feasible scene.
-  std::map<int, std::vector<kin::ArmJoints>> postures;
+  std::map<int, std::vector<kinematics::ArmJoints>> postures;
   std::map<int, std::size_t> choice;
   for (const TrackDef& t : task_.tracks)
     postures[t.id] = inst::startPosturesAllBranches(scene.setup.track(t.id), scene.track(t.id).basis_T_tip);

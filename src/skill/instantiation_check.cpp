@@ -39,21 +39,21 @@ std::string at(double t) {
   return s.str();
 }
 
-void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::ArmJoints& b, double dt,
+void checkJointSpeeds(const Track& track, const kinematics::ArmJoints& a, const kinematics::ArmJoints& b, double dt,
                       const std::string& place, double t) {
   const int id = track.id;
   const double t_mid = t - 0.5 * dt;
-  for (int j = 0; j < kin::kRobotDof; ++j) {
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
     const double v = std::abs(b.robot[j] - a.robot[j]) / dt;
     const double limit = track.robot.chain.limits(j).max_speed_rad_s;
     if (v > limit)
       throw JointSpeedRefusal(place + at(t) + ": joint " + track.robot.joint_names[j] + " too fast (" +
-                                  std::to_string(kin::rad2deg(v)) + " deg/s, limit " +
-                                  std::to_string(kin::rad2deg(limit)) + "): a posture change or singularity",
+                                  std::to_string(kinematics::rad2deg(v)) + " deg/s, limit " +
+                                  std::to_string(kinematics::rad2deg(limit)) + "): a posture change or singularity",
                               id, t_mid, v / limit);
   }
   if (!track.instrument.has_wrist) return;
-  const kin::InstrumentGeometry& g = track.instrument.geometry;
+  const kinematics::InstrumentGeometry& g = track.instrument.geometry;
   const double yaw = std::abs(b.instrument.yaw_rad - a.instrument.yaw_rad) / dt;
   const double pitch = std::abs(b.instrument.pitch_rad - a.instrument.pitch_rad) / dt;
   const double roll = std::abs(b.instrument.roll_rad - a.instrument.roll_rad) / dt;
@@ -61,20 +61,22 @@ void checkJointSpeeds(const Track& track, const kin::ArmJoints& a, const kin::Ar
       std::max({yaw / g.yaw.max_speed_rad_s, pitch / g.pitch.max_speed_rad_s, roll / g.roll.max_speed_rad_s});
   if (ratio > 1.0)
     throw JointSpeedRefusal(place + at(t) + ": instrument wrist joints too fast (yaw " +
-                                std::to_string(kin::rad2deg(yaw)) + ", pitch " + std::to_string(kin::rad2deg(pitch)) +
-                                ", roll " + std::to_string(kin::rad2deg(roll)) + " deg/s)",
+                                std::to_string(kinematics::rad2deg(yaw)) + ", pitch " +
+                                std::to_string(kinematics::rad2deg(pitch)) + ", roll " +
+                                std::to_string(kinematics::rad2deg(roll)) + " deg/s)",
                             id, t_mid, ratio);
 }
 
 // IK of every sample of one track, with the speed and obstacle checks on the way.
-std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vector<io::TrajectorySample>& samples,
-                                       const std::vector<InstantiatedPrimitive>& prims) {
+std::vector<kinematics::ArmJoints> solveTrack(const Context& c, int id,
+                                              const std::vector<io::TrajectorySample>& samples,
+                                              const std::vector<InstantiatedPrimitive>& prims) {
   const Track& track = c.scene.setup.track(id);
-  const kin::ArmKinematics arm = track.kinematics();
-  std::vector<kin::ArmJoints> joints;
+  const kinematics::ArmKinematics arm = track.kinematics();
+  std::vector<kinematics::ArmJoints> joints;
   joints.reserve(samples.size());
   const auto start = c.start_joints.find(id);
-  kin::ArmJoints current = start != c.start_joints.end() ? start->second : kin::ArmJoints{track.home, {}};
+  kinematics::ArmJoints current = start != c.start_joints.end() ? start->second : kinematics::ArmJoints{track.home, {}};
   // A joint speed above its limit is thrown once the piece where it happened ends, with the worst ratio over
   // that piece, so that one slow-down of the piece (slowDownAt) can cover all of it.
   std::optional<JointSpeedRefusal> too_fast;
@@ -82,10 +84,10 @@ std::vector<kin::ArmJoints> solveTrack(const Context& c, int id, const std::vect
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const io::TrajectorySample& s = samples[i];
     if (too_fast && where(c, id, s.t, prims) != too_fast_place) throw JointSpeedRefusal(*too_fast);
-    kin::Transform pose = kin::Transform::Identity();
+    kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = s.orientation.toRotationMatrix();
     pose.translation() = s.position;
-    const kin::ArmSolution sol = arm.solve(pose, current);
+    const kinematics::ArmSolution sol = arm.solve(pose, current);
     // Any other refusal in the piece comes after a joint speed refusal found before it.
     const auto refuse = [&](const Refusal& r) {
       if (too_fast) throw JointSpeedRefusal(*too_fast);
@@ -125,13 +127,13 @@ bool endsWith(const std::string& n, const std::string& suffix) {
 
 }  // namespace
 
-bool allowedWristContact(const ApplySettings& s, const collision::SetupCollisionModel& model,
+bool allowedWristContact(const InstantiationSettings& s, const collision::SetUpCollisionModel& model,
                          const collision::PartRef& a, const collision::PartRef& b) {
   if (!s.instrument_contacts || !model.instrumentPart(a) || !model.instrumentPart(b)) return false;
   return endsWith(model.partName(a), ".wrist") || endsWith(model.partName(b), ".wrist");
 }
 
-bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p) {
+bool allowedContact(const Context& c, const collision::SetUpCollisionModel& model, const collision::PartPair& p) {
   return allowedWristContact(c.settings, model, p.a, p.b);
 }
 
@@ -161,11 +163,11 @@ void forChunks(int threads, std::size_t n, const std::function<void(std::size_t,
 
 // IK of every track (each on its own worker): the refusal is that of the first track in id order, as when they
 // are solved one after the other.
-std::map<int, std::vector<kin::ArmJoints>> solveTracks(const Context& c, const io::Recording& rec,
-                                                       const std::vector<InstantiatedPrimitive>& prims) {
+std::map<int, std::vector<kinematics::ArmJoints>> solveTracks(const Context& c, const io::Recording& rec,
+                                                              const std::vector<InstantiatedPrimitive>& prims) {
   std::vector<int> ids;
   for (const auto& entry : rec.tracks) ids.push_back(entry.first);
-  std::vector<std::vector<kin::ArmJoints>> solved(ids.size());
+  std::vector<std::vector<kinematics::ArmJoints>> solved(ids.size());
   std::vector<std::exception_ptr> errors(ids.size());
   forChunks(c.settings.threads, ids.size(), [&](std::size_t b, std::size_t e) {
     for (std::size_t k = b; k < e; ++k) {
@@ -178,20 +180,20 @@ std::map<int, std::vector<kin::ArmJoints>> solveTracks(const Context& c, const i
   });
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
-  std::map<int, std::vector<kin::ArmJoints>> joints;
+  std::map<int, std::vector<kinematics::ArmJoints>> joints;
   for (std::size_t k = 0; k < ids.size(); ++k) joints[ids[k]] = std::move(solved[k]);
   return joints;
 }
 
 collision::TrackJoints jointsAt(const collision::TrackJoints& fixed,
-                                const std::map<int, std::vector<kin::ArmJoints>>& joints, std::size_t i) {
+                                const std::map<int, std::vector<kinematics::ArmJoints>>& joints, std::size_t i) {
   collision::TrackJoints tj = fixed;
   for (const auto& [id, js] : joints) tj[static_cast<std::size_t>(id - 1)] = js[i];
   return tj;
 }
 
 // The first colliding pair the settings do not allow at sample i, if any.
-std::optional<collision::PartPair> forbiddenContact(const Context& c, collision::SetupCollisionModel& model,
+std::optional<collision::PartPair> forbiddenContact(const Context& c, collision::SetUpCollisionModel& model,
                                                     const collision::TrackJoints& tj) {
   if (!model.collides(tj)) return std::nullopt;
   const collision::CollisionReport report = model.check(tj);
@@ -203,10 +205,10 @@ std::optional<collision::PartPair> forbiddenContact(const Context& c, collision:
 
 // The first sample with a forbidden contact (n if none), the samples split over the workers (a model each).
 std::size_t firstForbiddenContact(const Context& c, const collision::TrackJoints& fixed,
-                                  const std::map<int, std::vector<kin::ArmJoints>>& joints, std::size_t n) {
+                                  const std::map<int, std::vector<kinematics::ArmJoints>>& joints, std::size_t n) {
   std::atomic<std::size_t> first{n};
   forChunks(c.settings.threads, n, [&](std::size_t b, std::size_t e) {
-    collision::SetupCollisionModel model(c.scene.setup);
+    collision::SetUpCollisionModel model(c.scene.setup);
     for (std::size_t i = b; i < e && i < first.load(std::memory_order_relaxed); ++i) {
       if (!forbiddenContact(c, model, jointsAt(fixed, joints, i))) continue;
       std::size_t seen = first.load(std::memory_order_relaxed);
@@ -221,15 +223,15 @@ std::size_t firstForbiddenContact(const Context& c, const collision::TrackJoints
 }  // namespace
 
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
-  collision::SetupCollisionModel model(c.scene.setup);
+  collision::SetUpCollisionModel model(c.scene.setup);
   collision::TrackJoints fixed = model.homeJoints();
   for (const Track& t : c.scene.setup.tracks) {
     if (rec.tracks.count(t.id) || !c.scene.tracks.count(t.id)) continue;
-    const kin::ArmSolution s = t.kinematics().solve(c.scene.track(t.id).basis_T_tip, {t.home, {}});
+    const kinematics::ArmSolution s = t.kinematics().solve(c.scene.track(t.id).basis_T_tip, {t.home, {}});
     if (!s.ok) throw Refusal("track " + std::to_string(t.id) + ": its scene pose is not reachable (" + s.message + ")");
     fixed[static_cast<std::size_t>(t.id - 1)] = s.joints;
   }
-  const std::map<int, std::vector<kin::ArmJoints>> joints = solveTracks(c, rec, prims);
+  const std::map<int, std::vector<kinematics::ArmJoints>> joints = solveTracks(c, rec, prims);
   const std::size_t n = rec.tracks.empty() ? 0 : rec.tracks.begin()->second.size();
   const std::size_t i = firstForbiddenContact(c, fixed, joints, n);
   if (i >= n) return;

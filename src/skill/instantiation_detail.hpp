@@ -122,21 +122,21 @@ struct TaskletInstance {
 
 // What the per-type functions read and write.
 struct Context {
-  Context(const Task& t, const ApplySettings& s, const nlohmann::json& k, const Scene& sc, const VobsBackend& v)
+  Context(const Task& t, const InstantiationSettings& s, const nlohmann::json& k, const Scene& sc, const VobsBackend& v)
       : task(t), settings(s), knowledge(k), scene(sc), vobs(v) {}
   const Task& task;
-  const ApplySettings& settings;
+  const InstantiationSettings& settings;
   const nlohmann::json& knowledge;  // aramis.knowledge/1
   const Scene& scene;
   const VobsBackend& vobs;
   Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
   double tip_speed_max_mm_s = 150.0;
-  std::map<int, TrackState> initial;                // scene state per track
-  std::map<int, kin::ArmJoints> start_joints;       // the posture chosen at the scene pose, per track
-  std::map<std::string, TaskletInstance> done;      // instantiated so far, by id
-  std::map<std::string, double> sync_retract_mm;    // sync tasklets held back along their jaw axis (retractSyncAt)
-  std::vector<FluidInstance>* fluids = nullptr;     // 2d primitives' grids
-  std::map<std::string, double>* timing = nullptr;  // accumulated ms
+  std::map<int, TrackState> initial;                  // scene state per track
+  std::map<int, kinematics::ArmJoints> start_joints;  // the posture chosen at the scene pose, per track
+  std::map<std::string, TaskletInstance> done;        // instantiated so far, by id
+  std::map<std::string, double> sync_retract_mm;      // sync tasklets held back along their jaw axis (retractSyncAt)
+  std::vector<FluidInstance>* fluids = nullptr;       // 2d primitives' grids
+  std::map<std::string, double>* timing = nullptr;    // accumulated ms
   // The fluid runs of this apply by their inputs (fluidRunKey): a run is a function of the grid, the stirring path
   // and the detour clearances alone, and the start postures tried in turn often give the same grid again (the map
   // of both wrist branches, a grid whose scene obstacles block the way), so each is simulated once.
@@ -155,12 +155,13 @@ Scene sceneWithStartPostures(const Context& c);
 // The robot postures at a track's scene pose that a skill may start from: the solution nearest the set-up's home
 // first, then the other in-limit solutions of the same shoulder and elbow branch (wrist flipped, joint turns of
 // 2 pi), nearest home first. Empty when the pose is not reachable.
-std::vector<kin::ArmJoints> startPostures(const Track& track, const kin::Transform& basis_T_tip);
+std::vector<kinematics::ArmJoints> startPostures(const Track& track, const kinematics::Transform& basis_T_tip);
 // The start postures a skill is tried from: startPostures, then the in-limit solutions of the other shoulder and
 // elbow branches (branch by branch, the branch whose best solution lies nearest home first; within a branch
 // nearest home first). Near the wrist singularity of one elbow branch the other may hold the wrist far from it
 // (scene 2 of the acceptance run: J5 -5 deg elbow down, -103 deg elbow up, docs/skill.md "Status").
-std::vector<kin::ArmJoints> startPosturesAllBranches(const Track& track, const kin::Transform& basis_T_tip);
+std::vector<kinematics::ArmJoints> startPosturesAllBranches(const Track& track,
+                                                            const kinematics::Transform& basis_T_tip);
 
 // "track 2 (left), tasklet 2.3 (linear)"
 std::string describe(const Task& task, const TaskletRef& id);
@@ -211,10 +212,10 @@ void checkSkill(const Context& c, const io::Recording& recording, const std::vec
 
 // Whether the settings allow this colliding pair: with apply.instrument_contacts, an instrument's wrist (the jaws)
 // touching another instrument (the thread wound round a jaw, a hand-over); shaft against shaft never.
-bool allowedContact(const Context& c, const collision::SetupCollisionModel& model, const collision::PartPair& p);
+bool allowedContact(const Context& c, const collision::SetUpCollisionModel& model, const collision::PartPair& p);
 // The part of that rule that needs no boxes: with apply.instrument_contacts, an instrument's wrist against another
 // instrument. The virtual-obstacle maps leave these pairs out, as the final check allows them.
-bool allowedWristContact(const ApplySettings& s, const collision::SetupCollisionModel& model,
+bool allowedWristContact(const InstantiationSettings& s, const collision::SetUpCollisionModel& model,
                          const collision::PartRef& a, const collision::PartRef& b);
 
 // Leads the link move (a tasklet's lead-in) of a task track of the refusal's pair that runs at its time round the
@@ -233,7 +234,7 @@ bool detourLinkAt(Context& c, const CollisionRefusal& e, std::map<std::string, i
 // apply.sync_retract_mm in all), which moves the shaft's end away from where the other shaft crosses while leaving
 // every winding number around the jaw axis unchanged (the axis is moved along itself); those tasklets and the
 // rest of the track are instantiated again. Returns false (nothing changed) otherwise.
-bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetupCollisionModel& model);
+bool retractSyncAt(Context& c, const CollisionRefusal& e, const collision::SetUpCollisionModel& model);
 
 // Milliseconds since t0 (the timing_ms entries of the result).
 inline double msSince(std::chrono::steady_clock::time_point t0) {

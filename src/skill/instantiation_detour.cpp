@@ -39,24 +39,24 @@ std::size_t indexNear(const std::vector<double>& times, double t) {
 // sample reachable (continuous IK, no joint step the slow-down could not absorb), outside the scene obstacles, the
 // refused pair at least the clearance apart, and no other collision that the settings refuse.
 bool clearPiece(const Context& c, const CollisionRefusal& e, int track_id, double t0, const Piece& piece,
-                double clearance, collision::SetupCollisionModel& model, collision::CollisionReport& report) {
+                double clearance, collision::SetUpCollisionModel& model, collision::CollisionReport& report) {
   const Track& track = c.scene.setup.track(track_id);
-  const kin::ArmKinematics arm = track.kinematics();
+  const kinematics::ArmKinematics arm = track.kinematics();
   const auto slot = static_cast<std::size_t>(track_id - 1);
   const double dt = e.times().size() > 1 ? e.times()[1] - e.times()[0] : 0.0071;
-  kin::ArmJoints q = e.joints()[indexNear(e.times(), t0)][slot];
+  kinematics::ArmJoints q = e.joints()[indexNear(e.times(), t0)][slot];
   const int steps = std::max(1, static_cast<int>(std::ceil(piece.duration() / dt)));
   for (int s = 0; s <= steps; ++s) {
     const double tau = std::min(piece.duration(), s * dt);
     const Waypoint w = piece.at(tau);
     for (const SceneObstacle& o : c.scene.obstacles)
       if (o.contains(w.p)) return false;
-    kin::Transform pose = kin::Transform::Identity();
+    kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = w.q.toRotationMatrix();
     pose.translation() = w.p;
-    const kin::ArmSolution sol = arm.solve(pose, q);
+    const kinematics::ArmSolution sol = arm.solve(pose, q);
     if (!sol.ok) return false;
-    for (int j = 0; j < kin::kRobotDof; ++j)
+    for (int j = 0; j < kinematics::kRobotDof; ++j)
       if (std::abs(sol.joints.robot[j] - q.robot[j]) >
           track.robot.chain.limits(j).max_speed_rad_s * dt * c.settings.max_slowdown)
         return false;
@@ -86,7 +86,7 @@ std::optional<Piece> bestDetour(const Context& c, const CollisionRefusal& e, int
       vias.emplace_back((via - a).norm() + (b - via).norm(), via);
     }
   std::stable_sort(vias.begin(), vias.end(), [](const auto& x, const auto& y) { return x.first < y.first; });
-  collision::SetupCollisionModel model(c.scene.setup);
+  collision::SetUpCollisionModel model(c.scene.setup);
   collision::CollisionReport report;
   // Where the link starts or ends closer than the clearance (a learned pose next to the part), that distance is
   // the least the detour keeps.

@@ -39,7 +39,7 @@ LearnedPath learnedPath(const Context& c, const nlohmann::json& k) {
   return l;
 }
 
-fluid::GridPlane gridFor(const LearnedPath& l, const ApplySettings& s) {
+fluid::GridPlane gridFor(const LearnedPath& l, const InstantiationSettings& s) {
   Eigen::Vector2d lo = l.uv.front(), hi = l.uv.front();
   for (const auto& p : l.uv) {
     lo = lo.cwiseMin(p);
@@ -182,11 +182,11 @@ std::optional<Scene> otherWristScene(const Scene& scene, int track_id) {
       std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(), [&](const Track& t) { return t.id == track_id; });
   if (it == out.setup.tracks.end()) return std::nullopt;
   Track& track = *it;
-  const std::vector<kin::ArmJoints> postures = startPostures(track, scene.track(track_id).basis_T_tip);
+  const std::vector<kinematics::ArmJoints> postures = startPostures(track, scene.track(track_id).basis_T_tip);
   if (postures.empty()) return std::nullopt;
-  const kin::ArmKinematics arm = track.kinematics();
+  const kinematics::ArmKinematics arm = track.kinematics();
   const bool flip = arm.robotIk().classify(postures.front().robot).wrist_flip;
-  for (const kin::ArmJoints& q : postures)
+  for (const kinematics::ArmJoints& q : postures)
     if (arm.robotIk().classify(q.robot).wrist_flip != flip) {
       track.home = q.robot;
       return out;
@@ -212,10 +212,10 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
   // With `without_allowed`, contacts the final check allows (an instrument's wrist against another instrument)
   // make no obstacle.
-  const ApplySettings& settings = c.settings;
+  const InstantiationSettings& settings = c.settings;
   fluid::VobsAllowedPair allowed;
   if (without_allowed)
-    allowed = [&settings](const collision::SetupCollisionModel& model, const collision::PartRef& mine,
+    allowed = [&settings](const collision::SetUpCollisionModel& model, const collision::PartRef& mine,
                           const collision::PartRef& other) {
       return allowedWristContact(settings, model, mine, other);
     };

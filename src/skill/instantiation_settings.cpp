@@ -65,7 +65,7 @@ std::vector<double> detourClearances(const JsonReader& r) {
   return out;
 }
 
-void parseTop(const JsonReader& r, ApplySettings& s) {
+void parseTop(const JsonReader& r, InstantiationSettings& s) {
   onlyKeys(r, {"cells",
                "sub",
                "grid_margin_mm",
@@ -122,10 +122,10 @@ void parseTop(const JsonReader& r, ApplySettings& s) {
 
 }  // namespace
 
-ApplySettings parseApplySettings(const nlohmann::json& doc, const std::string& source) {
+InstantiationSettings parseInstantiationSettings(const nlohmann::json& doc, const std::string& source) {
   const Task task = parseTask(doc, source);
   const JsonReader root(doc, source);
-  ApplySettings s;
+  InstantiationSettings s;
   if (root.has("apply")) parseTop(root.child("apply"), s);
   const JsonReader tracks = root.child("tracks");
   for (std::size_t i = 0; i < tracks.size(); ++i) {
@@ -139,9 +139,9 @@ ApplySettings parseApplySettings(const nlohmann::json& doc, const std::string& s
   return s;
 }
 
-ApplySettings loadApplySettings(const Task& task) {
+InstantiationSettings loadInstantiationSettings(const Task& task) {
   const JsonReader r = JsonReader::fromFile(task.source);
-  return parseApplySettings(r.raw(), task.source);
+  return parseInstantiationSettings(r.raw(), task.source);
 }
 
 }  // namespace aramis::skill

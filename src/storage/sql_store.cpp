@@ -113,17 +113,17 @@ class SqlStore final : public Store {
       return s.lastInsertId();
     });
   }
-  KeyframePlanRecord loadKeyframePlan(Id id) override {
+  KeyFramePlanRecord loadKeyframePlan(Id id) override {
     SqlStatement& s = stmt("SELECT id, name, track, plan_json FROM keyframe_plans WHERE id = ?");
     s.bindInt(0, id);
     s.execute();
     if (!s.next()) notFound("key-frame plan " + std::to_string(id));
     return {s.getInt(0), s.getText(1), static_cast<int>(s.getInt(2)), s.getText(3)};
   }
-  std::vector<KeyframePlanRecord> listKeyframePlans() override {
+  std::vector<KeyFramePlanRecord> listKeyframePlans() override {
     SqlStatement& s = stmt("SELECT id, name, track FROM keyframe_plans ORDER BY id");
     s.execute();
-    std::vector<KeyframePlanRecord> out;
+    std::vector<KeyFramePlanRecord> out;
     while (s.next()) out.push_back({s.getInt(0), s.getText(1), static_cast<int>(s.getInt(2)), {}});
     return out;
   }

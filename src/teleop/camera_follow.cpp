@@ -12,7 +12,7 @@
 namespace aramis::teleop {
 
 namespace {
-constexpr double kGoalAngleTol = 0.2 * kin::kPi / 180.0;  // the goal counts as reached within these
+constexpr double kGoalAngleTol = 0.2 * kinematics::kPi / 180.0;  // the goal counts as reached within these
 constexpr double kGoalDepthTol_mm = 0.5;
 }  // namespace
 
@@ -24,13 +24,13 @@ std::optional<double> cameraFieldOfViewDeg(const std::string& instrument_name_or
   return root.number("field_of_view");
 }
 
-CameraFollow::CameraFollow(const CameraSettings& settings, const kin::Vector3& port, double field_of_view_deg,
+CameraFollow::CameraFollow(const CameraSettings& settings, const kinematics::Vector3& port, double field_of_view_deg,
                            double min_depth_mm)
     : settings_(settings),
       port_(port),
-      half_fov_(kin::deg2rad(0.5 * field_of_view_deg)),
-      start_angle_(half_fov_ - kin::deg2rad(settings.follow_margin_deg)),
-      stop_angle_(start_angle_ - kin::deg2rad(settings.follow_deadband_deg)),
+      half_fov_(kinematics::deg2rad(0.5 * field_of_view_deg)),
+      start_angle_(half_fov_ - kinematics::deg2rad(settings.follow_margin_deg)),
+      stop_angle_(start_angle_ - kinematics::deg2rad(settings.follow_deadband_deg)),
       min_depth_mm_(min_depth_mm) {
   if (!(stop_angle_ > 0.0))
     throw std::invalid_argument("camera follow: follow_margin_deg + follow_deadband_deg (" +
@@ -39,26 +39,27 @@ CameraFollow::CameraFollow(const CameraSettings& settings, const kin::Vector3& p
                                 std::to_string(0.5 * field_of_view_deg) + " deg)");
 }
 
-double CameraFollow::angleFromAxis(const kin::Transform& camera, const kin::Vector3& p) {
-  const kin::Vector3 to = p - camera.translation();
+double CameraFollow::angleFromAxis(const kinematics::Transform& camera, const kinematics::Vector3& p) {
+  const kinematics::Vector3 to = p - camera.translation();
   const double n = to.norm();
-  if (n < 1e-9) return kin::kPi;
+  if (n < 1e-9) return kinematics::kPi;
   return std::acos(std::clamp(camera.linear().col(0).normalized().dot(to / n), -1.0, 1.0));
 }
 
-double CameraFollow::worstAngle(const kin::Transform& camera, const std::vector<kin::Vector3>& tips) const {
+double CameraFollow::worstAngle(const kinematics::Transform& camera,
+                                const std::vector<kinematics::Vector3>& tips) const {
   double worst = 0.0;
-  for (const kin::Vector3& t : tips) worst = std::max(worst, angleFromAxis(camera, t));
+  for (const kinematics::Vector3& t : tips) worst = std::max(worst, angleFromAxis(camera, t));
   return worst;
 }
 
 // Depth along `axis` from the port at which every tip lies within the stop angle, seen from the camera tip.
-double CameraFollow::goalDepth(const kin::Vector3& mid, const kin::Vector3& axis,
-                               const std::vector<kin::Vector3>& tips) const {
+double CameraFollow::goalDepth(const kinematics::Vector3& mid, const kinematics::Vector3& axis,
+                               const std::vector<kinematics::Vector3>& tips) const {
   double distance = settings_.follow_distance_mm;  // camera tip to the midpoint
   const double tan_stop = std::tan(stop_angle_);
-  for (const kin::Vector3& t : tips) {
-    const kin::Vector3 v = t - mid;
+  for (const kinematics::Vector3& t : tips) {
+    const kinematics::Vector3 v = t - mid;
     const double along = v.dot(axis);
     const double across = (v - along * axis).norm();
     distance = std::max(distance, across / tan_stop - along);
@@ -66,16 +67,17 @@ double CameraFollow::goalDepth(const kin::Vector3& mid, const kin::Vector3& axis
   return std::max(min_depth_mm_, (mid - port_).dot(axis) - distance);
 }
 
-kin::Transform CameraFollow::step(const kin::Transform& camera, const std::vector<kin::Vector3>& tips, double dt) {
+kinematics::Transform CameraFollow::step(const kinematics::Transform& camera,
+                                         const std::vector<kinematics::Vector3>& tips, double dt) {
   if (tips.empty()) return camera;
   const double worst = worstAngle(camera, tips);
   if (!following_ && worst > start_angle_) following_ = true;
   if (!following_) return camera;
-  kin::Vector3 mid = kin::Vector3::Zero();
-  for (const kin::Vector3& t : tips) mid += t;
+  kinematics::Vector3 mid = kinematics::Vector3::Zero();
+  for (const kinematics::Vector3& t : tips) mid += t;
   mid /= static_cast<double>(tips.size());
-  const kin::Vector3 d = (camera.translation() - port_).normalized();
-  const kin::Vector3 goal_d = (mid - port_).normalized();
+  const kinematics::Vector3 d = (camera.translation() - port_).normalized();
+  const kinematics::Vector3 goal_d = (mid - port_).normalized();
   const double depth = (camera.translation() - port_).norm();
   const double goal_depth = goalDepth(mid, goal_d, tips);
   const double turn = std::acos(std::clamp(d.dot(goal_d), -1.0, 1.0));
@@ -84,17 +86,17 @@ kin::Transform CameraFollow::step(const kin::Transform& camera, const std::vecto
     return camera;
   }
   // Turn about the port towards goal_d, at most the turn rate; move along the shaft at most the speed.
-  const double turn_now = std::min(turn, kin::deg2rad(settings_.follow_turn_deg_s) * dt);
-  kin::Vector3 d_next = d;
+  const double turn_now = std::min(turn, kinematics::deg2rad(settings_.follow_turn_deg_s) * dt);
+  kinematics::Vector3 d_next = d;
   if (turn > 1e-12) {
-    kin::Vector3 about = d.cross(goal_d);
+    kinematics::Vector3 about = d.cross(goal_d);
     if (about.norm() < 1e-12) about = d.unitOrthogonal();
     d_next = Eigen::AngleAxisd(turn_now, about.normalized()) * d;
   }
   const double max_move = settings_.follow_speed_mm_s * dt;
   const double depth_next = depth + std::clamp(goal_depth - depth, -max_move, max_move);
-  kin::Transform next = camera;
-  next.linear() = kin::Quaternion::FromTwoVectors(d, d_next).toRotationMatrix() * camera.linear();
+  kinematics::Transform next = camera;
+  next.linear() = kinematics::Quaternion::FromTwoVectors(d, d_next).toRotationMatrix() * camera.linear();
   next.translation() = port_ + depth_next * d_next;
   return next;
 }

@@ -152,10 +152,10 @@ void parseSections(const JsonReader& root, Program& p) {
   }
   if (root.has("snap")) {
     const JsonReader s = root.child("snap");
-    p.snap.align_threshold_rad =
-        kin::deg2rad(s.numberIn("align_threshold_deg", kin::rad2deg(p.snap.align_threshold_rad), 0.01, 180.0));
+    p.snap.align_threshold_rad = kinematics::deg2rad(
+        s.numberIn("align_threshold_deg", kinematics::rad2deg(p.snap.align_threshold_rad), 0.01, 180.0));
     p.snap.align_speed_rad_s =
-        kin::deg2rad(s.numberIn("align_speed_deg_s", kin::rad2deg(p.snap.align_speed_rad_s), 0.0, 720.0));
+        kinematics::deg2rad(s.numberIn("align_speed_deg_s", kinematics::rad2deg(p.snap.align_speed_rad_s), 0.0, 720.0));
   }
   if (root.has("skill")) p.skill = parseSkill(root.child("skill"));
   p.move_in_s = root.numberIn("move_in_s", p.move_in_s, 0.01, 60.0);

@@ -95,7 +95,7 @@ void appendToRecording(const TeleopOutput& out, io::Recording& run) {
     io::TrajectorySample s;
     s.t = out.t_s;
     s.position = tc.basis_T_tip.translation();
-    s.orientation = kin::Quaternion(tc.basis_T_tip.linear()).normalized();
+    s.orientation = kinematics::Quaternion(tc.basis_T_tip.linear()).normalized();
     s.grip = tc.grip;
     run.tracks[static_cast<int>(i) + 1].push_back(s);
   }

@@ -84,7 +84,7 @@ const SkillExecution::TrackRun& SkillExecution::runOf(int track) const {
   throw std::out_of_range("skill execution: track " + std::to_string(track) + " is not in the plan");
 }
 
-const kin::Transform& SkillExecution::tip(int track) const { return runOf(track).tip; }
+const kinematics::Transform& SkillExecution::tip(int track) const { return runOf(track).tip; }
 double SkillExecution::grip(int track) const { return runOf(track).grip; }
 
 double SkillExecution::progress() const {
@@ -93,21 +93,21 @@ double SkillExecution::progress() const {
 }
 
 // The plan between its samples: positions linear, orientations slerped (u in samples, clamped to the plan).
-kin::Transform SkillExecution::planAt(const SkillTrackPlan& p, double u) const {
+kinematics::Transform SkillExecution::planAt(const SkillTrackPlan& p, double u) const {
   const double last = static_cast<double>(p.tip.size() - 1);
   const double c = std::clamp(u, 0.0, last);
   const auto i = static_cast<std::size_t>(std::floor(c));
   if (i + 1 >= p.tip.size()) return p.tip.back();
   const double s = c - static_cast<double>(i);
-  const kin::Transform& a = p.tip[i];
-  const kin::Transform& b = p.tip[i + 1];
-  kin::Transform out = kin::Transform::Identity();
+  const kinematics::Transform& a = p.tip[i];
+  const kinematics::Transform& b = p.tip[i + 1];
+  kinematics::Transform out = kinematics::Transform::Identity();
   out.translation() = (1.0 - s) * a.translation() + s * b.translation();
-  out.linear() = kin::Quaternion(a.linear()).slerp(s, kin::Quaternion(b.linear())).toRotationMatrix();
+  out.linear() = kinematics::Quaternion(a.linear()).slerp(s, kinematics::Quaternion(b.linear())).toRotationMatrix();
   return out;
 }
 
-void SkillExecution::step(double dt, const std::array<std::optional<kin::Vector3>, kMaxTracks>& force_n) {
+void SkillExecution::step(double dt, const std::array<std::optional<kinematics::Vector3>, kMaxTracks>& force_n) {
   if (done_) return;
   t_ += std::max(0.0, dt);
   const double u = t_ / plan_->cycle_s;
@@ -119,7 +119,7 @@ void SkillExecution::step(double dt, const std::array<std::optional<kin::Vector3
   done_ = all_done;
 }
 
-void SkillExecution::stepTrack(TrackRun& run, double u, const std::optional<kin::Vector3>& force) {
+void SkillExecution::stepTrack(TrackRun& run, double u, const std::optional<kinematics::Vector3>& force) {
   const double last = static_cast<double>(run.plan->tip.size() - 1);
   const auto sample = static_cast<std::size_t>(std::floor(std::clamp(u, 0.0, last)));
   checkReleases(run, sample, force);
@@ -127,7 +127,7 @@ void SkillExecution::stepTrack(TrackRun& run, double u, const std::optional<kin:
 }
 
 // A pull opens on the measured force, or where the plan opens at the latest.
-void SkillExecution::checkReleases(TrackRun& run, std::size_t sample, const std::optional<kin::Vector3>& force) {
+void SkillExecution::checkReleases(TrackRun& run, std::size_t sample, const std::optional<kinematics::Vector3>& force) {
   const std::vector<SkillRelease>& releases = run.plan->releases;
   for (std::size_t i = 0; i < releases.size(); ++i) {
     ReleaseOutcome& o = outcomes_[run.first_outcome + i];
@@ -149,7 +149,7 @@ void SkillExecution::checkReleases(TrackRun& run, std::size_t sample, const std:
 }
 
 void SkillExecution::command(TrackRun& run, std::size_t sample, double u) {
-  const kin::Transform planned = planAt(*run.plan, u);
+  const kinematics::Transform planned = planAt(*run.plan, u);
   run.tip = planned;
   run.grip = run.plan->grip[sample];
   if (sample < run.open_until) run.grip = 0.0;  // opened by force before the plan opens

@@ -11,13 +11,13 @@ namespace {
 // Smooth start and stop: 0 -> 1 with zero slope at both ends.
 double smoothProgress(double u) {
   const double c = std::clamp(u, 0.0, 1.0);
-  return 0.5 - 0.5 * std::cos(kin::kPi * c);
+  return 0.5 - 0.5 * std::cos(kinematics::kPi * c);
 }
 
-kin::Transform interpolate(const kin::Transform& a, const kin::Transform& b, double s) {
-  kin::Transform out = kin::Transform::Identity();
+kinematics::Transform interpolate(const kinematics::Transform& a, const kinematics::Transform& b, double s) {
+  kinematics::Transform out = kinematics::Transform::Identity();
   out.translation() = (1.0 - s) * a.translation() + s * b.translation();
-  out.linear() = kin::Quaternion(a.linear()).slerp(s, kin::Quaternion(b.linear())).toRotationMatrix();
+  out.linear() = kinematics::Quaternion(a.linear()).slerp(s, kinematics::Quaternion(b.linear())).toRotationMatrix();
   return out;
 }
 
@@ -64,15 +64,17 @@ struct TeleopSession::TrackState {
   int id = 0;
   bool present = false;
   bool has_wrist = true;
-  std::optional<kin::ArmKinematics> kinematics;
-  kin::Transform initial_tip = kin::Transform::Identity(), retracted_tip = kin::Transform::Identity();
-  kin::Transform tip = kin::Transform::Identity();  // current command
-  kin::ArmJoints joints;
-  kin::Joints retracted_robot = kin::Joints::Zero();  // the robot joints of the retracted posture
+  std::optional<kinematics::ArmKinematics> kinematics;
+  kinematics::Transform initial_tip = kinematics::Transform::Identity(),
+                        retracted_tip = kinematics::Transform::Identity();
+  kinematics::Transform tip = kinematics::Transform::Identity();  // current command
+  kinematics::ArmJoints joints;
+  kinematics::Joints retracted_robot = kinematics::Joints::Zero();  // the robot joints of the retracted posture
   double grip = 0.0;
-  kin::Transform motion_from = kin::Transform::Identity();  // start of a return to the initial posture
-  kin::Transform phase_from = kin::Transform::Identity(), phase_to = kin::Transform::Identity();  // move-in/out
-  double motion_start_s = -1.0;  // < 0: no return in progress
+  kinematics::Transform motion_from = kinematics::Transform::Identity();  // start of a return to the initial posture
+  kinematics::Transform phase_from = kinematics::Transform::Identity(),
+                        phase_to = kinematics::Transform::Identity();  // move-in/out
+  double motion_start_s = -1.0;                                        // < 0: no return in progress
   bool at_initial = false;
 };
 
@@ -82,7 +84,7 @@ struct TeleopSession::MasterState {
   MasterSlaveMapping mapping;
   TremorCanceller3 tremor;
   ForceFeedback force;
-  kin::Transform stylus = kin::Transform::Identity();
+  kinematics::Transform stylus = kinematics::Transform::Identity();
   bool seen = false;
   bool pending_engage = false;  // connected or clutched in: reset the mapping on the next stylus sample
 };
@@ -91,11 +93,11 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
     : setup_(setup), program_(program), tracks_(kMaxTracks) {
   if (program.connections.size() > static_cast<std::size_t>(kMaxMasters))
     throw std::invalid_argument("program '" + program.name + "' connects more than 4 masters");
-  if (program_.options.collision_detection) collision_ = std::make_unique<collision::SetupCollisionModel>(setup);
+  if (program_.options.collision_detection) collision_ = std::make_unique<collision::SetUpCollisionModel>(setup);
   if (collision_ && !program_.skill.task.empty()) {
     collision::CollisionRules contacts;
     contacts.instrument_wrist_contacts = true;
-    contact_collision_ = std::make_unique<collision::SetupCollisionModel>(setup, contacts);
+    contact_collision_ = std::make_unique<collision::SetUpCollisionModel>(setup, contacts);
   }
   for (const Track& t : setup.tracks) {
     TrackState& ts = tracks_[static_cast<std::size_t>(t.id - 1)];
@@ -105,7 +107,7 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
     ts.has_wrist = t.instrument.has_wrist;
     ts.joints.robot = t.home;
     ts.initial_tip = ts.kinematics->tipPose(ts.joints);
-    const kin::Vector3 axis = (ts.initial_tip.translation() - t.port_mm).normalized();
+    const kinematics::Vector3 axis = (ts.initial_tip.translation() - t.port_mm).normalized();
     ts.retracted_tip = ts.initial_tip;
     ts.retracted_tip.translation() = t.port_mm + axis * program_.retract_depth_mm;
     ts.tip = ts.initial_tip;
@@ -167,16 +169,16 @@ void TeleopSession::startRetracted() {
 
 TeleopSession::~TeleopSession() = default;
 
-kin::Transform TeleopSession::initialTip(int track) const {
+kinematics::Transform TeleopSession::initialTip(int track) const {
   return tracks_.at(static_cast<std::size_t>(track - 1)).initial_tip;
 }
 
-kin::Transform TeleopSession::retractedTip(int track) const {
+kinematics::Transform TeleopSession::retractedTip(int track) const {
   return tracks_.at(static_cast<std::size_t>(track - 1)).retracted_tip;
 }
 
-std::map<int, kin::Joints> TeleopSession::startPostures() const {
-  std::map<int, kin::Joints> q;
+std::map<int, kinematics::Joints> TeleopSession::startPostures() const {
+  std::map<int, kinematics::Joints> q;
   for (const TrackState& ts : tracks_)
     if (ts.present) q[ts.id] = ts.retracted_robot;
   return q;
@@ -217,24 +219,25 @@ bool TeleopSession::pressed(const ConsoleInput& in, PedalRole role) {
 
 // The orientation an instrument can take at `position`: an instrument without a wrist (the endoscope) looks along
 // its shaft, so x_V is turned onto the port line (only the roll about it is free).
-kin::Matrix3 TeleopSession::followable(const TrackState& ts, const kin::Vector3& position, const kin::Matrix3& r) {
+kinematics::Matrix3 TeleopSession::followable(const TrackState& ts, const kinematics::Vector3& position,
+                                              const kinematics::Matrix3& r) {
   if (ts.has_wrist) return r;
-  const kin::Vector3 axis = (position - ts.kinematics->trocar().port()).normalized();
-  return kin::Quaternion::FromTwoVectors(r.col(0), axis).toRotationMatrix() * r;
+  const kinematics::Vector3 axis = (position - ts.kinematics->trocar().port()).normalized();
+  return kinematics::Quaternion::FromTwoVectors(r.col(0), axis).toRotationMatrix() * r;
 }
 
 // The snap-mode error of a master against a track: stylus and instrument orientation, the stylus' as the
 // instrument could follow it.
 double TeleopSession::alignmentError(const MasterState& ms, const TrackState& ts) const {
-  if (!ms.seen) return kin::kPi;
-  const kin::Matrix3 wanted = followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus));
-  return kin::Quaternion(wanted).angularDistance(kin::Quaternion(ts.tip.linear()));
+  if (!ms.seen) return kinematics::kPi;
+  const kinematics::Matrix3 wanted = followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus));
+  return kinematics::Quaternion(wanted).angularDistance(kinematics::Quaternion(ts.tip.linear()));
 }
 
-bool TeleopSession::solve(TrackState& ts, const kin::Transform& requested) {
-  kin::Transform tip = requested;
+bool TeleopSession::solve(TrackState& ts, const kinematics::Transform& requested) {
+  kinematics::Transform tip = requested;
   tip.linear() = followable(ts, tip.translation(), tip.linear());
-  const kin::ArmSolution s = ts.kinematics->solve(tip, ts.joints);
+  const kinematics::ArmSolution s = ts.kinematics->solve(tip, ts.joints);
   if (!s.ok) return false;
   ts.tip = tip;
   ts.joints = s.joints;
@@ -245,7 +248,7 @@ void TeleopSession::stepMotion(double t, bool inward) {
   const double s = smoothProgress((t - phase_start_s_) / std::max(program_.move_in_s, 1e-6));
   for (TrackState& ts : tracks_) {
     if (!ts.present) continue;
-    const kin::Transform target =
+    const kinematics::Transform target =
         inward ? interpolate(ts.retracted_tip, ts.initial_tip, s) : interpolate(ts.initial_tip, ts.retracted_tip, s);
     out_.tracks[static_cast<std::size_t>(ts.id - 1)].unreachable = !solve(ts, target);
   }
@@ -256,7 +259,7 @@ void TeleopSession::stepMotion(double t, bool inward) {
 void TeleopSession::beginRetraction(double t) {
   for (TrackState& ts : tracks_) {
     if (!ts.present) continue;
-    const kin::Vector3 port = setup_.track(ts.id).port_mm;
+    const kinematics::Vector3 port = setup_.track(ts.id).port_mm;
     ts.phase_from = ts.tip;
     ts.phase_to = ts.tip;
     ts.phase_to.translation() = port + (ts.tip.translation() - port).normalized() * program_.retract_depth_mm;
@@ -264,7 +267,7 @@ void TeleopSession::beginRetraction(double t) {
   setPhase(SessionPhase::Retracting, t);
 }
 
-void TeleopSession::moveTowards(TrackState& ts, const kin::Transform& target, double t) {
+void TeleopSession::moveTowards(TrackState& ts, const kinematics::Transform& target, double t) {
   if (ts.motion_start_s < 0.0) {
     ts.motion_start_s = t;
     ts.motion_from = ts.tip;
@@ -299,7 +302,7 @@ void TeleopSession::stepMaster(std::size_t m, const ConsoleInput& in, double dt)
     ms.tremor.settle(ms.stylus.translation());
     ms.pending_engage = false;
   }
-  kin::Transform filtered = ms.stylus;
+  kinematics::Transform filtered = ms.stylus;
   filtered.translation() = ms.tremor.step(ms.stylus.translation());
   const MappedTip cmd = ms.mapping.command(filtered, target.tip, dt);
   TrackCommand& tc = out_.tracks[static_cast<std::size_t>(target.id - 1)];
@@ -317,12 +320,13 @@ void TeleopSession::alignInstrument(TrackState& ts, const MasterState& ms, doubl
   const double speed = program_.snap.align_speed_rad_s;
   if (speed <= 0.0) return;
   // Normalised: a tip orientation a few 1e-7 off orthonormal would otherwise grow with every turn.
-  const kin::Quaternion from = kin::Quaternion(ts.tip.linear()).normalized();
-  const kin::Quaternion to =
-      kin::Quaternion(followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus))).normalized();
+  const kinematics::Quaternion from = kinematics::Quaternion(ts.tip.linear()).normalized();
+  const kinematics::Quaternion to =
+      kinematics::Quaternion(followable(ts, ts.tip.translation(), ms.mapping.stylusOrientation(ms.stylus)))
+          .normalized();
   const double angle = from.angularDistance(to);
   if (angle < 1e-12) return;
-  kin::Transform next = ts.tip;
+  kinematics::Transform next = ts.tip;
   next.linear() = from.slerp(std::min(1.0, speed * dt / angle), to).normalized().toRotationMatrix();
   (void)solve(ts, next);  // unreachable: the instrument keeps its last pose (solve changes nothing)
 }
@@ -344,12 +348,12 @@ void TeleopSession::stepCameraFollow(double dt) {
   const int id = program_.camera.track;
   TrackState& camera = tracks_[static_cast<std::size_t>(id - 1)];
   if (out_.tracks[static_cast<std::size_t>(id - 1)].driven) return;
-  std::vector<kin::Vector3>& tips = follow_tips_;  // reserved: no allocation in the cycle
+  std::vector<kinematics::Vector3>& tips = follow_tips_;  // reserved: no allocation in the cycle
   tips.clear();
   for (const MasterState& ms : masters_)
     if (ms.snap.track() != id)
       tips.emplace_back(tracks_[static_cast<std::size_t>(ms.snap.track() - 1)].tip.translation());
-  const kin::Transform next = follow_->step(camera.tip, tips, dt);
+  const kinematics::Transform next = follow_->step(camera.tip, tips, dt);
   if (next.matrix() == camera.tip.matrix()) return;
   out_.tracks[static_cast<std::size_t>(id - 1)].unreachable = !solve(camera, next);
 }
@@ -359,7 +363,7 @@ void TeleopSession::stepCameraFollow(double dt) {
 // camera that keeps steering into a collision would freeze the whole session).
 void TeleopSession::gateCollisions() {
   if (!collision_) return;
-  collision::SetupCollisionModel& model = out_.skill.instrument_contacts ? *contact_collision_ : *collision_;
+  collision::SetUpCollisionModel& model = out_.skill.instrument_contacts ? *contact_collision_ : *collision_;
   collision::TrackJoints joints{};
   for (const TrackState& ts : tracks_)
     if (ts.present) joints[static_cast<std::size_t>(ts.id - 1)] = ts.joints;
@@ -390,12 +394,12 @@ void TeleopSession::feedBackForces(const ConsoleInput& in, double dt) {
     const int id = ms.snap.track();
     const auto& f = in.gauge_force_n[static_cast<std::size_t>(id - 1)];
     if (!ms.snap.drives() || !f) {
-      out_.master_force_n[m] = ms.force.step(kin::Vector3::Zero(), kin::Matrix3::Identity(), dt);
+      out_.master_force_n[m] = ms.force.step(kinematics::Vector3::Zero(), kinematics::Matrix3::Identity(), dt);
       continue;
     }
     const TrackState& ts = tracks_[static_cast<std::size_t>(id - 1)];
-    const kin::Transform flange = ts.kinematics->flangePose(ts.joints.robot);
-    const kin::Matrix3 basis_r_gauge =
+    const kinematics::Transform flange = ts.kinematics->flangePose(ts.joints.robot);
+    const kinematics::Matrix3 basis_r_gauge =
         ts.kinematics->trocar().instrumentFrames(flange, ts.joints.instrument)[0].linear();
     out_.master_force_n[m] = ms.force.step(*f, basis_r_gauge, dt);
   }
@@ -409,9 +413,9 @@ void TeleopSession::addContactForces() {
     MasterState& ms = masters_[m];
     if (!contacts_on_ || !ms.snap.drives()) continue;
     const TrackState& ts = tracks_[static_cast<std::size_t>(ms.snap.track() - 1)];
-    const kin::Vector3 f = contacts_.force(ts.tip.translation());
+    const kinematics::Vector3 f = contacts_.force(ts.tip.translation());
     out_.contact_force_n[m] = f;
-    kin::Vector3 total = out_.master_force_n[m] + program_.mapping.basis_R_phantom.transpose() * f;
+    kinematics::Vector3 total = out_.master_force_n[m] + program_.mapping.basis_R_phantom.transpose() * f;
     const double peak = program_.force_feedback.peak_force_n;
     if (total.norm() > peak) total *= peak / total.norm();
     out_.master_force_n[m] = total;
@@ -449,8 +453,9 @@ const TeleopOutput& TeleopSession::step(const ConsoleInput& in) {
   out_.t_s = in.t_s;
   out_.activity = in.activity;
   for (TrackCommand& tc : out_.tracks) tc = {};
-  out_.master_force_n.fill(kin::Vector3::Zero());  // Eigen vectors are not zeroed by {}: no force outside Operating
-  out_.contact_force_n.fill(kin::Vector3::Zero());
+  out_.master_force_n.fill(
+      kinematics::Vector3::Zero());  // Eigen vectors are not zeroed by {}: no force outside Operating
+  out_.contact_force_n.fill(kinematics::Vector3::Zero());
   for (std::size_t m = 0; m < masters_.size(); ++m) {
     if (!in.masters[m].present) continue;
     masters_[m].stylus = in.masters[m].phantom_T_stylus;

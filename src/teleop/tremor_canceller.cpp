@@ -137,12 +137,12 @@ TremorCanceller3::TremorCanceller3(const TremorFilterParams& params, double rate
     : enabled_(params.enabled),
       axes_{TremorCanceller(params, rate_hz), TremorCanceller(params, rate_hz), TremorCanceller(params, rate_hz)} {}
 
-kin::Vector3 TremorCanceller3::step(const kin::Vector3& x) {
+kinematics::Vector3 TremorCanceller3::step(const kinematics::Vector3& x) {
   if (!enabled_) return x;
   return {axes_[0].step(x.x()), axes_[1].step(x.y()), axes_[2].step(x.z())};
 }
 
-void TremorCanceller3::settle(const kin::Vector3& x) {
+void TremorCanceller3::settle(const kinematics::Vector3& x) {
   for (int i = 0; i < 3; ++i) axes_[static_cast<std::size_t>(i)].settle(x[i]);
 }
 

@@ -9,7 +9,7 @@
 
 #include "aramis/io/csv.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 const char* toString(Interpolation i) { return i == Interpolation::Linear ? "linear" : "spline"; }
 const char* toString(Mode m) { return m == Mode::Stop ? "stop" : "nonstop"; }
@@ -45,10 +45,10 @@ KeyFrame parseKeyFrame(const JsonReader& kf) {
   KeyFrame out;
   out.t = kf.number("t");
   const auto p = kf.numbers<7>("pose");
-  const kin::Quaternion q(p[3], p[4], p[5], p[6]);
+  const kinematics::Quaternion q(p[3], p[4], p[5], p[6]);
   if (std::abs(q.norm() - 1.0) > kQuaternionTolerance)
     kf.child("pose").fail("quaternion qw,qx,qy,qz has length " + std::to_string(q.norm()) + ", not 1 (tolerance 1e-3)");
-  out.pose.position_mm = kin::Vector3(p[0], p[1], p[2]);
+  out.pose.position_mm = kinematics::Vector3(p[0], p[1], p[2]);
   out.pose.orientation = q.normalized();
   out.grip = kf.number("grip", 0.0);
   out.tcb = parseTcb(kf);
@@ -64,8 +64,8 @@ nlohmann::ordered_json toJson(const KeyFramePlan& plan) {
   for (const KeyFrame& k : plan.keyframes) {
     nlohmann::ordered_json e;
     e["t"] = k.t;
-    const kin::Vector3& p = k.pose.position_mm;
-    const kin::Quaternion& q = k.pose.orientation;
+    const kinematics::Vector3& p = k.pose.position_mm;
+    const kinematics::Quaternion& q = k.pose.orientation;
     e["pose"] = {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()};
     e["grip"] = k.grip;
     if (!k.tcb.zero()) e["tcb"] = {k.tcb.tension, k.tcb.continuity, k.tcb.bias};
@@ -219,4 +219,4 @@ KeyFramePlan insertPart(const KeyFramePlan& into, const KeyFramePlan& part, doub
   return out;
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

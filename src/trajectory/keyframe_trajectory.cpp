@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 namespace {
 
-kin::Matrix3 skew(const kin::Vector3& v) {
-  kin::Matrix3 m;
+kinematics::Matrix3 skew(const kinematics::Vector3& v) {
+  kinematics::Matrix3 m;
   m << 0.0, -v.z(), v.y(), v.z(), 0.0, -v.x(), -v.y(), v.x(), 0.0;
   return m;
 }
@@ -32,9 +32,9 @@ struct Hermite {
 // Kochanek-Bartels velocities at an interior key-frame from the chord velocities before (in) and after (out):
 // the velocity arriving at the key-frame and the one leaving it (equal when continuity = 0).
 struct TcbVelocity {
-  kin::Vector3 arriving, leaving;
+  kinematics::Vector3 arriving, leaving;
 };
-TcbVelocity tcbVelocity(const Tcb& k, const kin::Vector3& before, const kin::Vector3& after) {
+TcbVelocity tcbVelocity(const Tcb& k, const kinematics::Vector3& before, const kinematics::Vector3& after) {
   const double t = 1.0 - k.tension;
   const double c = k.continuity, b = k.bias;
   return {0.5 * t * ((1.0 - c) * (1.0 + b) * before + (1.0 + c) * (1.0 - b) * after),
@@ -43,29 +43,30 @@ TcbVelocity tcbVelocity(const Tcb& k, const kin::Vector3& before, const kin::Vec
 
 }  // namespace
 
-kin::Transform PoseSample::transform() const { return kin::Pose{position_mm, orientation}.toTransform(); }
+kinematics::Transform PoseSample::transform() const { return kinematics::Pose{position_mm, orientation}.toTransform(); }
 
-kin::Quaternion expRotation(const kin::Vector3& v) {
+kinematics::Quaternion expRotation(const kinematics::Vector3& v) {
   const double angle = v.norm();
-  if (angle < 1e-12) return kin::Quaternion(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
-  return kin::Quaternion(Eigen::AngleAxisd(angle, v / angle));
+  if (angle < 1e-12) return kinematics::Quaternion(1.0, 0.5 * v.x(), 0.5 * v.y(), 0.5 * v.z()).normalized();
+  return kinematics::Quaternion(Eigen::AngleAxisd(angle, v / angle));
 }
 
-kin::Vector3 logRotation(const kin::Quaternion& q_in) {
-  kin::Quaternion q = q_in.normalized();
+kinematics::Vector3 logRotation(const kinematics::Quaternion& q_in) {
+  kinematics::Quaternion q = q_in.normalized();
   if (q.w() < 0.0) q.coeffs() = -q.coeffs();
-  const kin::Vector3 v = q.vec();
+  const kinematics::Vector3 v = q.vec();
   const double s = v.norm();
   if (s < 1e-12) return 2.0 * v;
   return 2.0 * std::atan2(s, q.w()) * v / s;
 }
 
-kin::Matrix3 rightJacobian(const kin::Vector3& v) {
+kinematics::Matrix3 rightJacobian(const kinematics::Vector3& v) {
   const double theta = v.norm();
-  const kin::Matrix3 k = skew(v);
-  if (theta < 1e-5) return kin::Matrix3::Identity() - 0.5 * k + (1.0 / 6.0) * k * k;
+  const kinematics::Matrix3 k = skew(v);
+  if (theta < 1e-5) return kinematics::Matrix3::Identity() - 0.5 * k + (1.0 / 6.0) * k * k;
   const double t2 = theta * theta;
-  return kin::Matrix3::Identity() - (1.0 - std::cos(theta)) / t2 * k + (theta - std::sin(theta)) / (t2 * theta) * k * k;
+  return kinematics::Matrix3::Identity() - (1.0 - std::cos(theta)) / t2 * k +
+         (theta - std::sin(theta)) / (t2 * theta) * k * k;
 }
 
 KeyFrameTrajectory::KeyFrameTrajectory(const KeyFramePlan& plan, const InterpolationSettings& settings) : plan_(plan) {
@@ -81,7 +82,7 @@ void KeyFrameTrajectory::build(const InterpolationSettings& settings) {
   const bool linear = plan_.interpolation == Interpolation::Linear;
   // Chord velocities of each segment: position and rotation vector (the rotation vector of q_i^-1 q_{i+1} is
   // the same in the frames of q_i and q_{i+1}, so it can be compared at either key-frame).
-  std::vector<kin::Vector3> chord(n), rot(n), rot_chord(n);
+  std::vector<kinematics::Vector3> chord(n), rot(n), rot_chord(n);
   for (std::size_t i = 0; i < n; ++i) {
     const double dt = kf[i + 1].t - kf[i].t;
     chord[i] = (kf[i + 1].pose.position_mm - kf[i].pose.position_mm) / dt;
@@ -89,7 +90,7 @@ void KeyFrameTrajectory::build(const InterpolationSettings& settings) {
     rot_chord[i] = rot[i] / dt;
   }
   // Velocities (curve time) leaving key-frame i and arriving at key-frame i+1, per segment.
-  std::vector<kin::Vector3> leave(n), arrive(n), leave_rot(n), arrive_rot(n);
+  std::vector<kinematics::Vector3> leave(n), arrive(n), leave_rot(n), arrive_rot(n);
   for (std::size_t i = 0; i < n; ++i) {
     if (linear) {
       leave[i] = arrive[i] = chord[i];
@@ -152,10 +153,10 @@ PoseSample KeyFrameTrajectory::at(double t) const {
   out.segment = i;
   // Eq. 3.9 with tangents a' = T m0, b' = T m1 (velocities times the segment duration), eq. 3.14 for the speed.
   out.position_mm = h.h1 * s.p0 + h.h2 * s.p1 + h.h3 * T * s.m0 + h.h4 * T * s.m1;
-  const kin::Vector3 dp_dtau = (h.d1 * s.p0 + h.d2 * s.p1 + h.d3 * T * s.m0 + h.d4 * T * s.m1) / T;
+  const kinematics::Vector3 dp_dtau = (h.d1 * s.p0 + h.d2 * s.p1 + h.d3 * T * s.m0 + h.d4 * T * s.m1) / T;
   out.velocity_mm_s = dp_dtau * rate;
-  const kin::Vector3 hr = h.h2 * s.r + h.h3 * T * s.w0 + h.h4 * T * s.w1;
-  const kin::Vector3 dh_dtau = (h.d2 * s.r + h.d3 * T * s.w0 + h.d4 * T * s.w1) / T;
+  const kinematics::Vector3 hr = h.h2 * s.r + h.h3 * T * s.w0 + h.h4 * T * s.w1;
+  const kinematics::Vector3 dh_dtau = (h.d2 * s.r + h.d3 * T * s.w0 + h.d4 * T * s.w1) / T;
   out.orientation = (s.q0 * expRotation(hr)).normalized();
   out.angular_velocity_rad_s = out.orientation * (rightJacobian(hr) * dh_dtau * rate);
   const std::vector<KeyFrame>& kf = plan_.keyframes;
@@ -176,4 +177,4 @@ std::vector<double> sampleTimes(double start_s, double end_s, double cycle_s) {
   return times;
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -5,7 +5,7 @@
 #include <cstdio>
 #include <optional>
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 namespace {
 
@@ -23,24 +23,24 @@ std::string fixed(double value, int decimals) {
 // The trocar solution's roll lies in (-pi, pi]; a roll joint with a wider range takes the 2 pi equivalent nearest
 // the previous sample (the same tip pose), so that a motion through +-180 deg does not jump a full turn.
 // False when the continuous roll would leave the joint's range (the solver's value is then a full turn away).
-bool unwrapRoll(double& roll, double previous, const kin::JointLimits& limits) {
-  const double turn = 2.0 * kin::kPi;
+bool unwrapRoll(double& roll, double previous, const kinematics::JointLimits& limits) {
+  const double turn = 2.0 * kinematics::kPi;
   const double nearest = roll + turn * std::round((previous - roll) / turn);
   if (limits.contains(nearest)) {
     roll = nearest;
     return true;
   }
-  return std::abs(roll - previous) <= kin::kPi;
+  return std::abs(roll - previous) <= kinematics::kPi;
 }
 
 // An instrument without a wrist (the endoscope) looks along its shaft: its x_V must lie on the line from the
 // port to the tip. Interpolated orientations between key-frames on that line leave it slightly; the minimal
 // rotation that takes x_V back onto it keeps the roll about the view axis.
-void alignWithPort(PoseSample& p, const kin::Vector3& port) {
-  const kin::Vector3 axis = p.position_mm - port;
+void alignWithPort(PoseSample& p, const kinematics::Vector3& port) {
+  const kinematics::Vector3 axis = p.position_mm - port;
   if (axis.norm() < 1e-9) return;
-  const kin::Vector3 x_v = p.orientation * kin::Vector3::UnitX();
-  p.orientation = (kin::Quaternion::FromTwoVectors(x_v, axis.normalized()) * p.orientation).normalized();
+  const kinematics::Vector3 x_v = p.orientation * kinematics::Vector3::UnitX();
+  p.orientation = (kinematics::Quaternion::FromTwoVectors(x_v, axis.normalized()) * p.orientation).normalized();
 }
 
 }  // namespace
@@ -48,7 +48,7 @@ void alignWithPort(PoseSample& p, const kin::Vector3& port) {
 struct PlanChecker::TrackPass {
   KeyFrameTrajectory trajectory;
   std::vector<PoseSample> poses;
-  std::vector<kin::ArmJoints> joints;
+  std::vector<kinematics::ArmJoints> joints;
   std::vector<unsigned char> solved;
   // First IK failure per segment: sample index (or -1) and the stage's message.
   std::vector<std::ptrdiff_t> first_failure;
@@ -169,26 +169,27 @@ double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
 }
 
 PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, const Track& track,
-                                                   const std::vector<double>& times, const kin::ArmJoints* seed) const {
+                                                   const std::vector<double>& times,
+                                                   const kinematics::ArmJoints* seed) const {
   TrackPass pass{KeyFrameTrajectory(plan, config_.interpolation), {}, {}, {}, {}, {}};
-  const kin::ArmKinematics arm = track.kinematics();
+  const kinematics::ArmKinematics arm = track.kinematics();
   pass.poses.reserve(times.size());
   pass.joints.reserve(times.size());
   pass.solved.reserve(times.size());
   pass.first_failure.assign(plan.segments(), -1);
   pass.failure_reason.resize(plan.segments());
-  kin::ArmJoints current = seed ? *seed : kin::ArmJoints{track.home, {}};
+  kinematics::ArmJoints current = seed ? *seed : kinematics::ArmJoints{track.home, {}};
   for (std::size_t k = 0; k < times.size(); ++k) {
     pass.poses.push_back(pass.trajectory.at(times[k]));
     if (!track.instrument.has_wrist) alignWithPort(pass.poses.back(), track.port_mm);
     const PoseSample& p = pass.poses.back();
-    kin::ArmSolution s = arm.solve(p.transform(), current);
+    kinematics::ArmSolution s = arm.solve(p.transform(), current);
     if (s.ok && k > 0 &&
         !unwrapRoll(s.joints.instrument.roll_rad, current.instrument.roll_rad, track.instrument.geometry.roll)) {
       s.ok = false;
       s.message = "instrument roll would turn past the end of its range [" +
-                  fixed(kin::rad2deg(track.instrument.geometry.roll.min_rad), 0) + ", " +
-                  fixed(kin::rad2deg(track.instrument.geometry.roll.max_rad), 0) + "] deg";
+                  fixed(kinematics::rad2deg(track.instrument.geometry.roll.min_rad), 0) + ", " +
+                  fixed(kinematics::rad2deg(track.instrument.geometry.roll.max_rad), 0) + "] deg";
     }
     if (s.ok) current = s.joints;
     pass.joints.push_back(current);
@@ -203,8 +204,8 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
 
 void PlanChecker::speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
                             SegmentVerdict* verdicts) const {
-  const kin::DhChain& chain = track.robot.chain;
-  const kin::InstrumentGeometry& ig = track.instrument.geometry;
+  const kinematics::DhChain& chain = track.robot.chain;
+  const kinematics::InstrumentGeometry& ig = track.instrument.geometry;
   const auto consider = [&](SegmentVerdict& v, double speed, double limit, const std::string& name, double t,
                             double unit) {
     const double ratio = speed / limit;
@@ -215,16 +216,16 @@ void PlanChecker::speedPass(const Track& track, const TrackPass& pass, const std
     v.peak_speed = speed * unit;
     v.limit_speed = limit * unit;
   };
-  const double deg = kin::rad2deg(1.0);
+  const double deg = kinematics::rad2deg(1.0);
   for (std::size_t k = 0; k + 1 < times.size(); ++k) {
     if (!pass.solved[k] || !pass.solved[k + 1]) continue;
     const double dt = times[k + 1] - times[k];
     const double mid = 0.5 * (times[k] + times[k + 1]);
     if (mid < pass.trajectory.startTime() || mid > pass.trajectory.endTime()) continue;
     SegmentVerdict& v = verdicts[pass.trajectory.segmentAt(mid)];
-    const kin::ArmJoints& a = pass.joints[k];
-    const kin::ArmJoints& b = pass.joints[k + 1];
-    for (int j = 0; j < kin::kRobotDof; ++j)
+    const kinematics::ArmJoints& a = pass.joints[k];
+    const kinematics::ArmJoints& b = pass.joints[k + 1];
+    for (int j = 0; j < kinematics::kRobotDof; ++j)
       consider(v, std::abs(b.robot[j] - a.robot[j]) / dt, chain.limits(j).max_speed_rad_s, track.robot.joint_names[j],
                mid, deg);
     if (track.instrument.has_wrist) {
@@ -346,7 +347,7 @@ SegmentVerdict PlanChecker::alone(const KeyFramePlan& plan, std::size_t segment,
   SegmentVerdict v;
   if (inside.size() < 2) return v;
   // The posture the plan holds just before the segment: the IK branch the segment really starts on.
-  const kin::ArmJoints* seed = first > 0 ? &pass.joints[first - 1] : nullptr;
+  const kinematics::ArmJoints* seed = first > 0 ? &pass.joints[first - 1] : nullptr;
   const TrackPass own_pass = kinematicsPass(own, track, inside, seed);
   v.reachable = own_pass.first_failure[0] < 0;
   speedPass(track, own_pass, inside, &v);
@@ -435,7 +436,7 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
     if (program.plan(t.id)) continue;
     TrackSamples ts;
     ts.track = t.id;
-    ts.joints.assign(out.times.size(), kin::ArmJoints{t.home, {}});
+    ts.joints.assign(out.times.size(), kinematics::ArmJoints{t.home, {}});
     out.tracks.push_back(std::move(ts));
   }
   std::sort(out.tracks.begin(), out.tracks.end(), [](const auto& a, const auto& b) { return a.track < b.track; });
@@ -443,4 +444,4 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
   return out;
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -2,7 +2,7 @@
 
 #include "aramis/model/json_reader.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 PlanningConfig PlanningConfig::load(const std::filesystem::path& file) {
   const JsonReader root = JsonReader::fromFile(file);
@@ -22,4 +22,4 @@ PlanningConfig PlanningConfig::loadNamed(const std::string& name_or_path) {
   return load(resolveModel("planning", name_or_path));
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

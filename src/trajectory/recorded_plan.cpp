@@ -6,7 +6,7 @@
 #include "aramis/trajectory/plan_checker.hpp"
 #include "aramis/trajectory/planning_config.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 namespace {
 
@@ -53,4 +53,4 @@ PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording, con
   return checker.check(keyFramesFromRecording(recording));
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

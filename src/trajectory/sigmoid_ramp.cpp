@@ -4,7 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 namespace {
 
@@ -50,4 +50,4 @@ double SigmoidRamp::rate(double t) const {
   return c_;
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <string>
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 JointTrajectory::JointTrajectory(const PlanCheck& check) : cycle_s_(check.cycle_s), times_(check.times) {
   if (!check.ok()) {
@@ -33,8 +33,8 @@ bool JointTrajectory::setpoint(std::size_t cycle, Setpoints& out) const {
   return true;
 }
 
-kin::ArmJoints JointTrajectory::at(int track, double t) const {
-  const std::vector<kin::ArmJoints>& q = joints(track);
+kinematics::ArmJoints JointTrajectory::at(int track, double t) const {
+  const std::vector<kinematics::ArmJoints>& q = joints(track);
   const std::size_t n = q.size();
   if (n == 1 || !(t > 0.0)) return q.front();
   if (t >= duration()) return q.back();
@@ -46,9 +46,9 @@ kin::ArmJoints JointTrajectory::at(int track, double t) const {
   while (k + 2 < n && times_[k + 1] <= at_s) ++k;
   const double span = times_[k + 1] - times_[k];
   const double f = span > 0.0 ? std::clamp((at_s - times_[k]) / span, 0.0, 1.0) : 0.0;
-  const kin::ArmJoints& a = q[k];
-  const kin::ArmJoints& b = q[k + 1];
-  kin::ArmJoints out;
+  const kinematics::ArmJoints& a = q[k];
+  const kinematics::ArmJoints& b = q[k + 1];
+  kinematics::ArmJoints out;
   out.robot = a.robot + f * (b.robot - a.robot);
   out.instrument.yaw_rad = a.instrument.yaw_rad + f * (b.instrument.yaw_rad - a.instrument.yaw_rad);
   out.instrument.pitch_rad = a.instrument.pitch_rad + f * (b.instrument.pitch_rad - a.instrument.pitch_rad);
@@ -56,10 +56,10 @@ kin::ArmJoints JointTrajectory::at(int track, double t) const {
   return out;
 }
 
-const std::vector<kin::ArmJoints>& JointTrajectory::joints(int track) const {
-  static const std::vector<kin::ArmJoints> none;
+const std::vector<kinematics::ArmJoints>& JointTrajectory::joints(int track) const {
+  static const std::vector<kinematics::ArmJoints> none;
   if (track < 1 || track > kExecutorTracks) return none;
   return joints_[static_cast<std::size_t>(track - 1)];
 }
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

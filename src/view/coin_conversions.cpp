@@ -5,7 +5,7 @@
 
 namespace aramis::view {
 
-SbMatrix toSbMatrix(const kin::Transform& a_T_b) {
+SbMatrix toSbMatrix(const kinematics::Transform& a_T_b) {
   const Eigen::Matrix4d& m = a_T_b.matrix();
   SbMatrix s;
   for (int r = 0; r < 4; ++r) {
@@ -14,27 +14,27 @@ SbMatrix toSbMatrix(const kin::Transform& a_T_b) {
   return s;
 }
 
-kin::Transform toTransform(const SbMatrix& s) {
+kinematics::Transform toTransform(const SbMatrix& s) {
   Eigen::Matrix4d m;
   for (int r = 0; r < 4; ++r) {
     for (int c = 0; c < 4; ++c) m(r, c) = static_cast<double>(s[c][r]);
   }
-  kin::Transform t = kin::Transform::Identity();
+  kinematics::Transform t = kinematics::Transform::Identity();
   t.linear() = m.topLeftCorner<3, 3>();
   t.translation() = m.topRightCorner<3, 1>();
   return t;
 }
 
-SbVec3f toSbVec3f(const kin::Vector3& v) {
+SbVec3f toSbVec3f(const kinematics::Vector3& v) {
   return {static_cast<float>(v.x()), static_cast<float>(v.y()), static_cast<float>(v.z())};
 }
 
-kin::Vector3 toVector3(const SbVec3f& v) {
+kinematics::Vector3 toVector3(const SbVec3f& v) {
   return {static_cast<double>(v[0]), static_cast<double>(v[1]), static_cast<double>(v[2])};
 }
 
-SbRotation toSbRotation(const kin::Matrix3& rotation) {
-  const kin::Quaternion q(rotation);
+SbRotation toSbRotation(const kinematics::Matrix3& rotation) {
+  const kinematics::Quaternion q(rotation);
   // SbRotation takes (x, y, z, w).
   return {static_cast<float>(q.x()), static_cast<float>(q.y()), static_cast<float>(q.z()), static_cast<float>(q.w())};
 }

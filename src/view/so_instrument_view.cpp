@@ -15,19 +15,19 @@ namespace {
 
 constexpr double kJawFraction = 0.45;  // drawn jaw length, of the wrist link
 
-void setTransform(SoTransform* node, const kin::Transform& t) {
+void setTransform(SoTransform* node, const kinematics::Transform& t) {
   node->translation = toSbVec3f(t.translation());
   node->rotation = toSbRotation(t.linear());
 }
 
 }  // namespace
 
-SoInstrumentView::SoInstrumentView(const InstrumentDescription& instrument, const kin::Excentricity& excentricity,
-                                   const InstrumentViewStyle& style)
-    : flange_T_instrument_(
-          kin::makeTransform(excentricity.tilt(instrument.geometry.shaft_length_mm), kin::Vector3::Zero())),
+SoInstrumentView::SoInstrumentView(const InstrumentDescription& instrument,
+                                   const kinematics::Excentricity& excentricity, const InstrumentViewStyle& style)
+    : flange_T_instrument_(kinematics::makeTransform(excentricity.tilt(instrument.geometry.shaft_length_mm),
+                                                     kinematics::Vector3::Zero())),
       // The frames along the instrument do not depend on the port: any port gives them in the flange frame.
-      kinematics_(instrument.geometry, kin::Vector3::Zero(), excentricity),
+      kinematics_(instrument.geometry, kinematics::Vector3::Zero(), excentricity),
       has_wrist_(instrument.has_wrist),
       wrist_length_mm_(instrument.geometry.wrist_length_mm),
       root_(new SoSeparator) {
@@ -40,7 +40,8 @@ SoInstrumentView::SoInstrumentView(const InstrumentDescription& instrument, cons
   radius_ = static_cast<float>(0.5 * instrument.shaft_diameter_mm);
   // The instrument's drive housing on the flange, then the shaft along z_I.
   root_->addChild(makeMaterial(style.housing_color, 0.4f));
-  root_->addChild(makeBox(kin::translation(kin::Vector3(0.0, 0.0, 30.0)), kin::Vector3(40.0, 30.0, 30.0)));
+  root_->addChild(
+      makeBox(kinematics::translation(kinematics::Vector3(0.0, 0.0, 30.0)), kinematics::Vector3(40.0, 30.0, 30.0)));
   root_->addChild(makeMaterial(style.shaft_color, 0.9f));
   root_->addChild(makeSegment(SbVec3f(0.0f, 0.0f, 0.0f), SbVec3f(0.0f, 0.0f, length), radius_));
   root_->addChild(makeMaterial(style.wrist_color, 0.5f));
@@ -77,9 +78,10 @@ void SoInstrumentView::buildWrist() {
   wrist->addChild(jaws);
 }
 
-void SoInstrumentView::setJoints(const kin::InstrumentJoints& joints, double opening_rad) {
+void SoInstrumentView::setJoints(const kinematics::InstrumentJoints& joints, double opening_rad) {
   joints_ = joints;
-  const std::array<kin::Transform, 3> f = kinematics_.instrumentFrames(kin::Transform::Identity(), joints);
+  const std::array<kinematics::Transform, 3> f =
+      kinematics_.instrumentFrames(kinematics::Transform::Identity(), joints);
   setTransform(base_, f[0]);
   setTransform(wrist_, f[0].inverse() * f[1]);
   if (!has_wrist_) return;
@@ -90,8 +92,9 @@ void SoInstrumentView::setJoints(const kin::InstrumentJoints& joints, double ope
   const double back = kJawFraction * wrist_length_mm_;
   for (int k = 0; k < 2; ++k) {
     const double a = k == 0 ? half : -half;
-    const kin::Matrix3 r = Eigen::AngleAxisd(a, kin::Vector3::UnitY()).toRotationMatrix();
-    setTransform(fingers_[static_cast<std::size_t>(k)], kin::makeTransform(r, r * kin::Vector3(-back, 0.0, 0.0)));
+    const kinematics::Matrix3 r = Eigen::AngleAxisd(a, kinematics::Vector3::UnitY()).toRotationMatrix();
+    setTransform(fingers_[static_cast<std::size_t>(k)],
+                 kinematics::makeTransform(r, r * kinematics::Vector3(-back, 0.0, 0.0)));
   }
 }
 

@@ -48,7 +48,7 @@ SoSeparator* makeSphere(const SbVec3f& center, float radius_mm) {
   return group;
 }
 
-SoSeparator* makeBox(const kin::Transform& frame_T_box, const kin::Vector3& half_extent_mm) {
+SoSeparator* makeBox(const kinematics::Transform& frame_T_box, const kinematics::Vector3& half_extent_mm) {
   auto* group = new SoSeparator;
   auto* place = new SoTransform;
   place->translation = toSbVec3f(frame_T_box.translation());

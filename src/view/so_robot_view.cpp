@@ -11,22 +11,22 @@ namespace aramis::view {
 
 namespace {
 
-void place(SoTransform* node, const kin::Transform& basis_T_x) {
+void place(SoTransform* node, const kinematics::Transform& basis_T_x) {
   node->translation = toSbVec3f(basis_T_x.translation());
   node->rotation = toSbRotation(basis_T_x.linear());
 }
 
 }  // namespace
 
-SoRobotView::SoRobotView(const kin::DhChain& chain, const kin::Transform& basis_T_robot, const std::string& name,
-                         const RobotViewStyle& style)
+SoRobotView::SoRobotView(const kinematics::DhChain& chain, const kinematics::Transform& basis_T_robot,
+                         const std::string& name, const RobotViewStyle& style)
     : chain_(chain), basis_T_robot_(basis_T_robot), root_(new SoSeparator) {
   root_->ref();
   root_->setName(SbName(name.c_str()));
   SoMaterial* link_material = makeMaterial(style.link_color, 0.5f);
   SoMaterial* joint_material = makeMaterial(style.joint_color, 0.6f);
   const auto& rows = chain_.standardRows();
-  for (int i = 0; i <= kin::kRobotDof; ++i) {
+  for (int i = 0; i <= kinematics::kRobotDof; ++i) {
     // Frame i carries: the joint sphere at its origin, the a_i segment that ends
     // there (along x_i, standard DH) and the d_{i+1} segment that starts there
     // (along z_i). Both are rigid in frame i whatever the joint angles.
@@ -40,13 +40,13 @@ SoRobotView::SoRobotView(const kin::DhChain& chain, const kin::Transform& basis_
       frame->addChild(
           makeSegment(SbVec3f(0.0f, 0.0f, -style.base_height_mm), SbVec3f(0.0f, 0.0f, 0.0f), style.base_radius_mm));
     }
-    if (i < kin::kRobotDof) frame->addChild(makeSphere(SbVec3f(0.0f, 0.0f, 0.0f), style.joint_radius_mm));
+    if (i < kinematics::kRobotDof) frame->addChild(makeSphere(SbVec3f(0.0f, 0.0f, 0.0f), style.joint_radius_mm));
     frame->addChild(link_material);
     if (i > 0) {
       const auto a = static_cast<float>(rows[static_cast<std::size_t>(i - 1)].a_mm);
       frame->addChild(makeSegment(SbVec3f(-a, 0.0f, 0.0f), SbVec3f(0.0f, 0.0f, 0.0f), style.link_radius_mm));
     }
-    if (i < kin::kRobotDof) {
+    if (i < kinematics::kRobotDof) {
       const auto d = static_cast<float>(rows[static_cast<std::size_t>(i)].d_mm);
       frame->addChild(makeSegment(SbVec3f(0.0f, 0.0f, 0.0f), SbVec3f(0.0f, 0.0f, d), style.link_radius_mm));
     } else {
@@ -63,7 +63,7 @@ SoRobotView::SoRobotView(const kin::DhChain& chain, const kin::Transform& basis_
 
 SoRobotView::~SoRobotView() { root_->unref(); }
 
-void SoRobotView::setJoints(const kin::Joints& q) {
+void SoRobotView::setJoints(const kinematics::Joints& q) {
   joints_ = q;
   const auto robot_T_links = chain_.linkFrames(q);
   for (std::size_t i = 0; i < robot_T_links.size(); ++i) place(link_transforms_[i], basis_T_robot_ * robot_T_links[i]);

@@ -15,7 +15,8 @@ SoSceneView::SoSceneView(const SetUp& setup, const SceneViewStyle& style) : root
     // The floor of the operating room: the basis frame lies at the foot of the table.
     const double half = static_cast<double>(style.floor_half_extent_mm);
     root_->addChild(makeMaterial(SbColor(0.50f, 0.56f, 0.54f), 0.1f));
-    root_->addChild(makeBox(kin::translation(kin::Vector3(0.0, -5.0, 0.0)), kin::Vector3(half, 5.0, half)));
+    root_->addChild(
+        makeBox(kinematics::translation(kinematics::Vector3(0.0, -5.0, 0.0)), kinematics::Vector3(half, 5.0, half)));
   }
   for (const SceneBox& box : setup.scene) {
     auto* group = new SoSeparator;

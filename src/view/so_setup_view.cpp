@@ -59,9 +59,9 @@ std::size_t SoSetupView::index(int track_id) const {
   throw std::out_of_range("set-up view has no track " + std::to_string(track_id));
 }
 
-void SoSetupView::setJoints(int track_id, const kin::Joints& q) { robot(track_id).setJoints(q); }
+void SoSetupView::setJoints(int track_id, const kinematics::Joints& q) { robot(track_id).setJoints(q); }
 
-void SoSetupView::setInstrumentJoints(int track_id, const kin::InstrumentJoints& joints, double opening_rad) {
+void SoSetupView::setInstrumentJoints(int track_id, const kinematics::InstrumentJoints& joints, double opening_rad) {
   instrument(track_id).setJoints(joints, opening_rad);
 }
 
@@ -79,7 +79,7 @@ SoPerspectiveCamera* makeOverviewCamera(const SetUp& setup, float aspect) {
   // In front of the table (its foot end, +z), to the right and well above it.
   camera->position = target + SbVec3f(1300.0f, 1500.0f, 3000.0f);
   camera->pointAt(target, SbVec3f(0.0f, 1.0f, 0.0f));
-  camera->heightAngle = static_cast<float>(kin::deg2rad(40.0));
+  camera->heightAngle = static_cast<float>(kinematics::deg2rad(40.0));
   camera->aspectRatio = aspect;
   camera->nearDistance = 100.0f;
   camera->farDistance = 20000.0f;

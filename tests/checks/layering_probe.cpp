@@ -3,6 +3,6 @@
 #include "aramis/kinematics/frame.hpp"
 
 int main() {
-  const aramis::kin::Matrix3 rotation = aramis::kin::rotZ(aramis::kin::deg2rad(90.0));
+  const aramis::kinematics::Matrix3 rotation = aramis::kinematics::rotZ(aramis::kinematics::deg2rad(90.0));
   return rotation(0, 0) > 0.5 ? 1 : 0;
 }

@@ -12,7 +12,7 @@
 #include "test_support.hpp"
 
 using namespace aramis;
-using namespace aramis::kin;
+using namespace aramis::kinematics;
 
 namespace {
 

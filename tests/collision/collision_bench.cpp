@@ -90,20 +90,21 @@ struct SetupCase {
 const SetupCase& setupCase() {
   static const SetupCase c = [] {
     SetupCase s;
-    std::vector<kin::ArmKinematics> arms;
-    std::vector<kin::WorkspaceSampler> samplers;
+    std::vector<kinematics::ArmKinematics> arms;
+    std::vector<kinematics::WorkspaceSampler> samplers;
     for (const Track& t : s.setup.tracks) {
       arms.push_back(t.kinematics());
-      samplers.emplace_back(kin::WorkspaceSpec{s.setup.situs_center_mm, 60.0, kin::deg2rad(40.0)}, t.port_mm,
-                            static_cast<std::uint64_t>(60 + t.id));
+      samplers.emplace_back(kinematics::WorkspaceSpec{s.setup.situs_center_mm, 60.0, kinematics::deg2rad(40.0)},
+                            t.port_mm, static_cast<std::uint64_t>(60 + t.id));
     }
-    const SetupCollisionModel model(s.setup);
+    const SetUpCollisionModel model(s.setup);
     while (s.postures.size() < kCases) {
       TrackJoints j = model.homeJoints();
       bool ok = true;
       for (std::size_t a = 0; a < arms.size(); ++a) {
         const auto id = static_cast<std::size_t>(s.setup.tracks[a].id - 1);
-        const kin::ArmSolution sol = arms[a].solve(samplers[a].next(s.setup.tracks[a].instrument.has_wrist), j[id]);
+        const kinematics::ArmSolution sol =
+            arms[a].solve(samplers[a].next(s.setup.tracks[a].instrument.has_wrist), j[id]);
         ok = ok && sol.ok;
         j[id] = sol.joints;
       }
@@ -116,7 +117,7 @@ const SetupCase& setupCase() {
 
 void BM_SetupCheck(benchmark::State& state) {
   const SetupCase& c = setupCase();
-  SetupCollisionModel model(c.setup);
+  SetUpCollisionModel model(c.setup);
   CollisionReport report;
   long collisions = 0, obb_tests = 0;
   perCase(state, [&](std::size_t i) {
@@ -131,13 +132,13 @@ void BM_SetupCheck(benchmark::State& state) {
 
 void BM_SetupCollides(benchmark::State& state) {
   const SetupCase& c = setupCase();
-  SetupCollisionModel model(c.setup);
+  SetUpCollisionModel model(c.setup);
   perCase(state, [&](std::size_t i) { benchmark::DoNotOptimize(model.collides(c.postures[i])); });
 }
 
 void BM_SetupUpdateOnly(benchmark::State& state) {
   const SetupCase& c = setupCase();
-  SetupCollisionModel model(c.setup);
+  SetUpCollisionModel model(c.setup);
   perCase(state, [&](std::size_t i) {
     model.update(c.postures[i]);
     benchmark::DoNotOptimize(model.worldBoxes().data());
@@ -146,7 +147,7 @@ void BM_SetupUpdateOnly(benchmark::State& state) {
 
 void BM_SetupMinSeparation(benchmark::State& state) {
   const SetupCase& c = setupCase();
-  SetupCollisionModel model(c.setup);
+  SetUpCollisionModel model(c.setup);
   CollisionReport report;
   perCase(state, [&](std::size_t i) {
     model.check(c.postures[i], report, true);

@@ -36,9 +36,9 @@ const SetUp& defaultSetup() {
 TrackJoints randomJoints(const SetUp& setup, Random& rnd) {
   TrackJoints j{};
   for (const Track& t : setup.tracks) {
-    kin::ArmJoints& a = j[static_cast<std::size_t>(t.id - 1)];
+    kinematics::ArmJoints& a = j[static_cast<std::size_t>(t.id - 1)];
     a.robot = rnd.jointsWithin(t.robot.chain);
-    const kin::InstrumentGeometry& g = t.instrument.geometry;
+    const kinematics::InstrumentGeometry& g = t.instrument.geometry;
     a.instrument = {rnd.uniform(g.yaw.min_rad, g.yaw.max_rad), rnd.uniform(g.pitch.min_rad, g.pitch.max_rad),
                     rnd.uniform(g.roll.min_rad, g.roll.max_rad)};
   }
@@ -60,18 +60,18 @@ std::set<RefPair> reported(const CollisionReport& r) {
   return out;
 }
 
-std::vector<PartRef> allParts(const SetupCollisionModel& m) {
+std::vector<PartRef> allParts(const SetUpCollisionModel& m) {
   std::vector<PartRef> out;
   for (const WorldBox& b : m.worldBoxes()) out.push_back(b.part);
   return out;
 }
 
 // Box of a part in the world, straight from the kinematics (independent of the model's update()).
-Obb worldBoxOf(const Track& t, const PartShape& part, const kin::ArmJoints& j) {
-  const kin::ArmKinematics arm = t.kinematics();
-  const kin::Transform flange = arm.flangePose(j.robot);
-  kin::Transform frame;
-  if (part.frame <= kin::kRobotDof) {
+Obb worldBoxOf(const Track& t, const PartShape& part, const kinematics::ArmJoints& j) {
+  const kinematics::ArmKinematics arm = t.kinematics();
+  const kinematics::Transform flange = arm.flangePose(j.robot);
+  kinematics::Transform frame;
+  if (part.frame <= kinematics::kRobotDof) {
     frame = t.mounting.basisTRobot() * t.robot.chain.linkFrames(j.robot)[static_cast<std::size_t>(part.frame)];
   } else {
     frame = arm.trocar().instrumentFrames(flange, j.instrument)[part.frame == kInstrumentBaseFrame ? 0 : 1];
@@ -145,7 +145,7 @@ TEST(RobotCollisionBoxes, CoverTheDhSkeletonWith25MmOfMaterial) {
     const auto& rows = robot.chain.standardRows();
     Random rnd(21);
     for (int c = 0; c < 300; ++c) {
-      const kin::Joints q = rnd.jointsWithin(robot.chain);
+      const kinematics::Joints q = rnd.jointsWithin(robot.chain);
       const auto frames = robot.chain.linkFrames(q);
       std::vector<Obb> boxes;
       for (const LinkBox& b : robot.collision_boxes)
@@ -153,11 +153,11 @@ TEST(RobotCollisionBoxes, CoverTheDhSkeletonWith25MmOfMaterial) {
       const auto covered = [&](const Vector3& p) {
         return std::any_of(boxes.begin(), boxes.end(), [&](const Obb& b) { return b.contains(p, 1e-9); });
       };
-      for (int i = 0; i <= kin::kRobotDof; ++i) {
-        const kin::Transform& f = frames[static_cast<std::size_t>(i)];
+      for (int i = 0; i <= kinematics::kRobotDof; ++i) {
+        const kinematics::Transform& f = frames[static_cast<std::size_t>(i)];
         std::vector<Vector3> skeleton;
         const double a = i > 0 ? rows[static_cast<std::size_t>(i - 1)].a_mm : 0.0;
-        const double d = i < kin::kRobotDof ? rows[static_cast<std::size_t>(i)].d_mm : 0.0;
+        const double d = i < kinematics::kRobotDof ? rows[static_cast<std::size_t>(i)].d_mm : 0.0;
         for (int k = 0; k <= 20; ++k) {
           skeleton.push_back(f * Vector3(-a * k / 20.0, 0, 0));
           skeleton.push_back(f * Vector3(0, 0, d * k / 20.0));
@@ -174,9 +174,9 @@ TEST(RobotCollisionBoxes, CoverTheDhSkeletonWith25MmOfMaterial) {
   }
 }
 
-TEST(SetupCollisionModel, PartsFromTheDescriptionsAndTheScene) {
+TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   const Track& right = setup.track(1);
   const auto parts = armParts(right.robot, right.instrument);
   ASSERT_EQ(parts.size(), right.robot.collision_boxes.size() + 2);  // + shaft and wrist
@@ -210,8 +210,9 @@ TEST(SetupCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   aramis::SetUp tilted = setup;
   tilted.tracks[0].excentricity = {1.5, -2.0};
   tilted.tracks[3].excentricity = {-0.7, 0.4};
-  tilted.tracks[1].robot.collision_boxes[2].link_T_box.linear() = kin::rotZ(0.3) * kin::rotX(-0.2);  // a turned box
-  SetupCollisionModel tilted_model(tilted);
+  tilted.tracks[1].robot.collision_boxes[2].link_T_box.linear() =
+      kinematics::rotZ(0.3) * kinematics::rotX(-0.2);  // a turned box
+  SetUpCollisionModel tilted_model(tilted);
   for (int c = 0; c < 50; ++c) {
     const TrackJoints j = randomJoints(tilted, rnd);
     tilted_model.update(j);
@@ -226,8 +227,8 @@ TEST(SetupCollisionModel, PartsFromTheDescriptionsAndTheScene) {
     }
   }
   // The shaft box runs from the flange to the wrist joint L, the wrist box from L to beyond the tip V.
-  const kin::ArmJoints home{right.home, {}};
-  const kin::ArmKinematics arm = right.kinematics();
+  const kinematics::ArmJoints home{right.home, {}};
+  const kinematics::ArmKinematics arm = right.kinematics();
   const auto inst = arm.trocar().instrumentFrames(arm.flangePose(home.robot), home.instrument);
   model.update(model.homeJoints());
   const Obb& shaft = model.worldBox({1, 6}).box;
@@ -240,9 +241,9 @@ TEST(SetupCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   EXPECT_TRUE(model.worldBox({1, 5}).box.contains(inst[0].translation(), -25.0));
 }
 
-TEST(SetupCollisionModel, PairRules) {
+TEST(SetUpCollisionModel, PairRules) {
   const aramis::SetUp& setup = defaultSetup();
-  const SetupCollisionModel model(setup);
+  const SetUpCollisionModel model(setup);
   const int base = 0, shoulder = 1, upper = 2, elbow = 3, forearm = 4, wrist5 = 5, shaft = 6, wrist = 7;
   const int table = 0, patient = 2, beam = 3;
   // Adjacent parts of one arm are always in contact: never tested; non-adjacent ones are.
@@ -290,7 +291,7 @@ TEST(SetupCollisionModel, PairRules) {
   rules.self_collision = false;
   rules.instrument_vs_instrument = false;
   rules.body_names = {"patient", "table"};
-  const SetupCollisionModel custom(setup, rules);
+  const SetUpCollisionModel custom(setup, rules);
   EXPECT_FALSE(custom.tested({1, base}, {1, upper}));
   EXPECT_FALSE(custom.tested({1, shaft}, {2, wrist}));
   EXPECT_TRUE(custom.tested({1, shaft}, {2, forearm}));
@@ -300,9 +301,9 @@ TEST(SetupCollisionModel, PairRules) {
 
 // The broad phase loses nothing: the report equals the brute-force list of selected pairs whose world boxes
 // intersect, collides() agrees, and the view flags mark exactly the boxes of colliding pairs.
-TEST(SetupCollisionModel, ReportEqualsBruteForceOverRandomPostures) {
+TEST(SetUpCollisionModel, ReportEqualsBruteForceOverRandomPostures) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   Random rnd(23);
   CollisionReport report;
@@ -332,9 +333,9 @@ TEST(SetupCollisionModel, ReportEqualsBruteForceOverRandomPostures) {
 
 // Issue 3 acceptance: robot-robot checks over random joint configurations of the default set-up agree with an
 // FCL model of the same boxes, through FCL's own broad phase (dynamic AABB tree) and narrow phase.
-TEST(SetupCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
+TEST(SetUpCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   std::vector<std::shared_ptr<fcl::Boxd>> shapes;
   std::vector<std::unique_ptr<fcl::CollisionObjectd>> objects;
@@ -346,7 +347,7 @@ TEST(SetupCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
   }
   struct Hits {
     const std::vector<PartRef>* parts;
-    const SetupCollisionModel* model;
+    const SetUpCollisionModel* model;
     std::set<RefPair> pairs;
   };
   const auto callback = [](fcl::CollisionObjectd* o1, fcl::CollisionObjectd* o2, void* data) {
@@ -394,9 +395,9 @@ TEST(SetupCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
 }
 
 // The minimum separation is the brute-force minimum of the exact distances over the selected pairs.
-TEST(SetupCollisionModel, MinimumSeparationIsTheExactMinimum) {
+TEST(SetUpCollisionModel, MinimumSeparationIsTheExactMinimum) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   Random rnd(25);
   CollisionReport report;
@@ -423,9 +424,9 @@ TEST(SetupCollisionModel, MinimumSeparationIsTheExactMinimum) {
   EXPECT_GT(free, kConfigurations / 100);
 }
 
-TEST(SetupCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
+TEST(SetUpCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   // The home postures of the default set-up are collision free, with a margin.
   const CollisionReport home = model.check(model.homeJoints(), true);
   for (const PartPair& p : home.pairs) ADD_FAILURE() << model.partName(p.a) << " - " << model.partName(p.b);
@@ -433,14 +434,15 @@ TEST(SetupCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
   // Each track alone over its required workspace (tips within 60 mm of the situs centre, jaw within 40 deg
   // of the port line): never against itself or the scene.
   for (const Track& t : setup.tracks) {
-    const kin::ArmKinematics arm = t.kinematics();
-    kin::WorkspaceSampler sampler(kin::WorkspaceSpec{setup.situs_center_mm, 60.0, kin::deg2rad(40.0)}, t.port_mm,
-                                  static_cast<std::uint64_t>(40 + t.id));
+    const kinematics::ArmKinematics arm = t.kinematics();
+    kinematics::WorkspaceSampler sampler(
+        kinematics::WorkspaceSpec{setup.situs_center_mm, 60.0, kinematics::deg2rad(40.0)}, t.port_mm,
+        static_cast<std::uint64_t>(40 + t.id));
     const auto id = static_cast<std::size_t>(t.id - 1);
     int solved = 0;
     for (int k = 0; k < kConfigurations / 6; ++k) {
       TrackJoints j = model.homeJoints();
-      const kin::ArmSolution s = arm.solve(sampler.next(t.instrument.has_wrist), j[id]);
+      const kinematics::ArmSolution s = arm.solve(sampler.next(t.instrument.has_wrist), j[id]);
       if (!s.ok) continue;
       ++solved;
       j[id] = s.joints;
@@ -455,9 +457,9 @@ TEST(SetupCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
   }
 }
 
-TEST(SetupCollisionModel, InsertedObstacles) {
+TEST(SetUpCollisionModel, InsertedObstacles) {
   const aramis::SetUp& setup = defaultSetup();
-  SetupCollisionModel model(setup);
+  SetUpCollisionModel model(setup);
   const std::size_t before = model.pairCount();
   model.update(model.homeJoints());
   // A small box at the right robot's elbow: hits it; marked as a body it is still tested against robots.

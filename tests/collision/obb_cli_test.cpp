@@ -24,7 +24,7 @@ const char* kHeader = "ax,ay,az,aqw,aqx,aqy,aqz,ahx,ahy,ahz,bx,by,bz,bqw,bqx,bqy
 
 // A box as the CLI sees it: the quaternion of its axes printed to 17 digits and read back normalised.
 std::string row(const Obb& b, Obb* as_read) {
-  const kin::Quaternion q(b.axes);
+  const kinematics::Quaternion q(b.axes);
   char line[512];
   std::snprintf(line, sizeof line, "%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", b.center.x(),
                 b.center.y(), b.center.z(), q.w(), q.x(), q.y(), q.z(), b.half.x(), b.half.y(), b.half.z());

@@ -18,8 +18,8 @@
 namespace aramis::test {
 
 using collision::Obb;
-using kin::Matrix3;
-using kin::Vector3;
+using kinematics::Matrix3;
+using kinematics::Vector3;
 
 inline fcl::Transform3d fclPose(const Obb& box) {
   fcl::Transform3d t = fcl::Transform3d::Identity();

@@ -35,7 +35,7 @@ Obb rotated(const Vector3& center, const Matrix3& axes, const Vector3& half) { r
 std::string describe(const Obb& b) {
   std::ostringstream os;
   os.precision(17);
-  os << "c=(" << b.center.transpose() << ") q=(" << kin::Quaternion(b.axes).coeffs().transpose() << ") h=("
+  os << "c=(" << b.center.transpose() << ") q=(" << kinematics::Quaternion(b.axes).coeffs().transpose() << ") h=("
      << b.half.transpose() << ")";
   return os.str();
 }
@@ -60,8 +60,8 @@ TEST(Obb, AxisAlignedFacesTouchAtExactlyTheirSum) {
 TEST(Obb, EdgeAgainstEdgeNeedsTheCrossProductAxes) {
   // Two bars rotated 45 deg about different axes whose edges pass each other: the face axes all overlap,
   // only u_x x v_y separates them (a classic SAT case).
-  const Matrix3 ra = Eigen::AngleAxisd(kin::kPi / 4, Vector3::UnitX()).toRotationMatrix();
-  const Matrix3 rb = Eigen::AngleAxisd(kin::kPi / 4, Vector3::UnitY()).toRotationMatrix();
+  const Matrix3 ra = Eigen::AngleAxisd(kinematics::kPi / 4, Vector3::UnitX()).toRotationMatrix();
+  const Matrix3 rb = Eigen::AngleAxisd(kinematics::kPi / 4, Vector3::UnitY()).toRotationMatrix();
   const Obb a = rotated({0, 0, 0}, ra, {3, 1, 1});
   const double edge = std::sqrt(2.0);  // the edges of a and b stick out sqrt(2) along z
   for (const double gap : {-0.01, 0.01}) {
@@ -115,7 +115,7 @@ TEST(Obb, NeedleThroughPlateInBothOrdersWhereTheThesisTestMissesOne) {
   // A needle tilted 20 deg from the plate normal pierces the plate near its centre: no corner of either box
   // lies inside the other, the plate's edges are far from the needle, only the needle's edges cross the
   // plate's faces.
-  const Matrix3 tilt = Eigen::AngleAxisd(kin::deg2rad(20.0), Vector3::UnitX()).toRotationMatrix();
+  const Matrix3 tilt = Eigen::AngleAxisd(kinematics::deg2rad(20.0), Vector3::UnitX()).toRotationMatrix();
   const Obb plate = rotated({0, 0, 0}, Matrix3::Identity(), {50, 50, 1});
   const Obb needle = rotated({2, 3, 0}, tilt, {0.2, 0.2, 30});
   EXPECT_TRUE(intersects(plate, needle));

@@ -88,7 +88,7 @@ SceneObject touching(const Obb& link, int axis, double gap, double half) {
 
 TEST(SceneObjects, AnObjectTouchingARobotLinkCollidesAndOneMillimetreAwayDoesNot) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  SetupCollisionModel bare(setup);
+  SetUpCollisionModel bare(setup);
   const TrackJoints home = bare.homeJoints();
   ASSERT_FALSE(bare.collides(home));
   bare.update(home);
@@ -99,7 +99,7 @@ TEST(SceneObjects, AnObjectTouchingARobotLinkCollidesAndOneMillimetreAwayDoesNot
     for (int axis = 0; axis < 3; ++axis) {
       for (const double gap : {0.0, 1.0}) {
         const SceneObject object = touching(w.box, axis, gap, 10.0);
-        SetupCollisionModel with(withSceneObjects(setup, {object}));
+        SetUpCollisionModel with(withSceneObjects(setup, {object}));
         const CollisionReport report = with.check(home);
         const auto ours = std::find_if(report.pairs.begin(), report.pairs.end(), [&](const PartPair& p) {
           return (p.a == w.part && with.partName(p.b) == "scene.cube_1") ||
@@ -127,7 +127,7 @@ TEST(SceneObjects, TheyJoinTheSetUpsSceneByName) {
   }
   const aramis::SetUp with = withSceneObjects(setup, objects);
   ASSERT_EQ(with.scene.size(), setup.scene.size() + objects.size());
-  SetupCollisionModel model(with);
+  SetUpCollisionModel model(with);
   model.update(model.homeJoints());
   for (std::size_t i = 0; i < objects.size(); ++i) {
     const PartRef ref{0, static_cast<int>(setup.scene.size() + i)};

@@ -1,6 +1,6 @@
 #pragma once
 // Helpers of the control suite: one track of the default set-up behind a Mitsubishi6SL link to a real
-// aramis-simrobot process, a joint-space ramp as a traj::JointTrajectory, and a trace of what the controller
+// aramis-simrobot process, a joint-space ramp as a trajectory::JointTrajectory, and a trace of what the controller
 // reported per controller cycle (CCount) with the per-cycle joint steps computed from it.
 #include <algorithm>
 #include <atomic>
@@ -31,19 +31,20 @@ inline control::ControlUnitOptions clockTestOptions(LogSink& sink) {
 
 // One track moving one joint at constant speed from `from`, sampled every cycle_s (a checked plan's shape: a
 // PlanCheck without segment problems, its samples made here directly in joint space).
-inline std::shared_ptr<const traj::JointTrajectory> jointRamp(const SetUp& setup, int track, const kin::Joints& from,
-                                                              int joint, double speed_rad_s, double duration_s,
-                                                              double cycle_s) {
-  traj::PlanCheck check;
+inline std::shared_ptr<const trajectory::JointTrajectory> jointRamp(const SetUp& setup, int track,
+                                                                    const kinematics::Joints& from, int joint,
+                                                                    double speed_rad_s, double duration_s,
+                                                                    double cycle_s) {
+  trajectory::PlanCheck check;
   check.cycle_s = cycle_s;
-  check.times = traj::sampleTimes(0.0, duration_s, cycle_s);
+  check.times = trajectory::sampleTimes(0.0, duration_s, cycle_s);
   for (const Track& t : setup.tracks) {
-    traj::TrackSamples s;
+    trajectory::TrackSamples s;
     s.track = t.id;
     s.planned = t.id == track;
     if (s.planned) {
       for (const double time : check.times) {
-        kin::ArmJoints q;
+        kinematics::ArmJoints q;
         q.robot = from;
         q.robot[joint] += speed_rad_s * time;
         s.joints.push_back(q);
@@ -53,12 +54,13 @@ inline std::shared_ptr<const traj::JointTrajectory> jointRamp(const SetUp& setup
     }
     check.tracks.push_back(std::move(s));
   }
-  return std::make_shared<const traj::JointTrajectory>(check);
+  return std::make_shared<const trajectory::JointTrajectory>(check);
 }
 
-inline std::vector<std::string> initialDegrees(const kin::Joints& q) {
+inline std::vector<std::string> initialDegrees(const kinematics::Joints& q) {
   std::string deg;
-  for (int j = 0; j < kin::kRobotDof; ++j) deg += (j ? "," : "") + std::to_string(q[j] * 180.0 / kin::kPi);
+  for (int j = 0; j < kinematics::kRobotDof; ++j)
+    deg += (j ? "," : "") + std::to_string(q[j] * 180.0 / kinematics::kPi);
   return {"--initial-deg", deg};
 }
 
@@ -88,7 +90,7 @@ struct SimTrack {
     if (!waitFor([&] { return unit.robot(track).controller_cycle >= 5; }, std::chrono::milliseconds(10000)))
       throw std::runtime_error("the simulated controller does not stream: " + sink.all());
     const control::RobotSample s = unit.robot(track);
-    for (int j = 0; j < kin::kRobotDof; ++j) start[j] = s.commanded[static_cast<std::size_t>(j)];
+    for (int j = 0; j < kinematics::kRobotDof; ++j) start[j] = s.commanded[static_cast<std::size_t>(j)];
   }
   ~SimTrack() { unit.stop(); }
   SimTrack(const SimTrack&) = delete;
@@ -100,7 +102,7 @@ struct SimTrack {
   Sim sim;
   control::ControlUnit unit;
   double cycle_s = 0.0;
-  kin::Joints start = kin::Joints::Zero();
+  kinematics::Joints start = kinematics::Joints::Zero();
 };
 
 // Per-controller-cycle step figures: mean step (rad), the smallest and largest step over the mean.
@@ -111,7 +113,7 @@ struct StepFigures {
   double ripplePct() const { return 100.0 * std::max(max_ratio - 1.0, 1.0 - min_ratio); }
   void print(const char* what) const {
     std::printf("%s: %zu cycles, mean step %.5f deg, min/max ratio %.4f / %.4f (p05/p95 %.4f / %.4f), ripple %.3f %%\n",
-                what, count, mean * 180.0 / kin::kPi, min_ratio, max_ratio, p05_ratio, p95_ratio, ripplePct());
+                what, count, mean * 180.0 / kinematics::kPi, min_ratio, max_ratio, p05_ratio, p95_ratio, ripplePct());
   }
 };
 

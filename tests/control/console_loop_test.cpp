@@ -33,7 +33,7 @@ std::unique_ptr<hal::SimulatedPhantom> movableMaster(const std::string& name,
   c.record_capacity = 200000;
   return std::make_unique<hal::SimulatedPhantom>(c, [offset_z](double) {
     hal::StylusSample s;
-    s.pose = kin::translation(kin::Vector3(0.0, 0.0, offset_z->load(std::memory_order_relaxed)));
+    s.pose = kinematics::translation(kinematics::Vector3(0.0, 0.0, offset_z->load(std::memory_order_relaxed)));
     return s;
   });
 }
@@ -70,10 +70,10 @@ TEST(ConsoleLoop, LiveMastersDriveTheRobotsFeelTheForceAndTheEstopPedalStopsAll)
   ASSERT_TRUE(waitFor([&] { return phase() == teleop::SessionPhase::Operating; }, 2s));
   pedals.set("startstop", false);
   std::this_thread::sleep_for(300ms);
-  const kin::Vector3 before = loop.snapshot().out.tracks[0].basis_T_tip.translation();
+  const kinematics::Vector3 before = loop.snapshot().out.tracks[0].basis_T_tip.translation();
   right_z->store(20.0);  // +z_P maps to -x_0, times the motion scale
-  const kin::Vector3 expected =
-      before + program.mapping.motion_scale * program.mapping.basis_R_phantom * kin::Vector3(0.0, 0.0, 20.0);
+  const kinematics::Vector3 expected =
+      before + program.mapping.motion_scale * program.mapping.basis_R_phantom * kinematics::Vector3(0.0, 0.0, 20.0);
   EXPECT_TRUE(
       waitFor([&] { return (loop.snapshot().out.tracks[0].basis_T_tip.translation() - expected).norm() < 1.0; }, 5s))
       << "the measured tip of track 1 follows the stylus: at "

@@ -29,9 +29,9 @@ class RecordingRobot final : public hal::Robot {
   void servosOn() override {}
   void servosOff() override {}
   bool servosAreOn() override { return true; }
-  kin::Joints readJoints() override { return q_; }
+  kinematics::Joints readJoints() override { return q_; }
   void startRealTime() override { state_ = hal::LinkState::RealTime; }
-  hal::CycleResult tick(const kin::Joints& command) override {
+  hal::CycleResult tick(const kinematics::Joints& command) override {
     ticks.fetch_add(1);
     hal::CycleResult r;
     r.sent = true;
@@ -54,7 +54,7 @@ class RecordingRobot final : public hal::Robot {
 
  private:
   RobotDescription desc_;
-  kin::Joints q_;
+  kinematics::Joints q_;
   std::uint64_t cycle_ = 0;
   std::atomic<hal::LinkState> state_{hal::LinkState::Connected};
 };
@@ -65,7 +65,7 @@ class CountingPhantom final : public hal::PhantomDevice {
   std::string name() const override { return "phantom-test"; }
   void open() override {}
   void close() noexcept override {}
-  hal::StylusState servoFrame(const kin::Vector3& /*force*/) override {
+  hal::StylusState servoFrame(const kinematics::Vector3& /*force*/) override {
     hal::StylusState s;
     ++frame_;
     s.frame = frame_;
@@ -109,8 +109,8 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
   while ((control::monotonicNs() - t0 < 200000000LL || !ran()) && control::monotonicNs() - t0 < 10000000000LL) {
     const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
     for (const Track& tr : setup.tracks) {
-      kin::Joints q = tr.home;
-      q[5] += 0.05 * std::sin(2 * kin::kPi * t);
+      kinematics::Joints q = tr.home;
+      q[5] += 0.05 * std::sin(2 * kinematics::kPi * t);
       unit.command(tr.id, q);
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -151,7 +151,7 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
   for (int id : {1, 2}) {
     const Track& t = setup.track(id);
     std::string home;
-    for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kin::kPi);
+    for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
     sims.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", home}));
     hal::Mitsubishi6SLConfig cfg;
     cfg.name = t.name;
@@ -190,7 +190,7 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
 
 TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  collision::SetupCollisionModel model(setup);
+  collision::SetUpCollisionModel model(setup);
   // Independently of the ControlUnit: find a J1 offset of track 1 that collides with the others at home.
   collision::TrackJoints joints = model.homeJoints();
   ASSERT_FALSE(model.collides(joints));
@@ -216,7 +216,7 @@ TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
   }
   unit.useCollisionGate();
   unit.start();
-  kin::Joints target = setup.track(1).home;
+  kinematics::Joints target = setup.track(1).home;
   target[0] += hit * 1.5;
   unit.command(1, target);
   for (int i = 0; i < 5000 && !unit.emergencyStopped(); ++i) std::this_thread::sleep_for(std::chrono::milliseconds(1));
@@ -240,7 +240,7 @@ TEST(ControlUnit, CommandsAreLimitedToJointAndSpeedLimits) {
   const Track& t = setup.track(1);
   unit.attachRobot(1, std::make_unique<RecordingRobot>(t));
   unit.start();
-  kin::Joints far = t.home;
+  kinematics::Joints far = t.home;
   far[0] = 10.0;  // beyond +170 deg
   unit.command(1, far);
   const double step = t.robot.chain.limits(0).max_speed_rad_s * 0.00711;
@@ -273,11 +273,11 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
     std::uint64_t n = 0;
     while (!done.load()) {
       for (const Track& t : setup.tracks) {
-        kin::Joints q = t.home;
+        kinematics::Joints q = t.home;
         q[5] += 1e-3 * static_cast<double>(n % 100);
         unit.command(t.id, q);
       }
-      unit.setForce(0, kin::Vector3(1, 2, 3));
+      unit.setForce(0, kinematics::Vector3(1, 2, 3));
       ++n;
     }
   });
@@ -380,16 +380,16 @@ TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
     const auto rows = store->loadSamples(session, track);
     ASSERT_EQ(rows.size(), ticks[track - 1]) << "one sample per tick, track " << track;
     ASSERT_GT(rows.size(), 10U);
-    const kin::ArmKinematics k = setup.track(track).kinematics();
+    const kinematics::ArmKinematics k = setup.track(track).kinematics();
     for (std::size_t i = 0; i < rows.size(); ++i) {
       ASSERT_EQ(rows[i].activity, 2);
       ASSERT_TRUE(rows[i].has_joints);
       if (i > 0) {
         ASSERT_GE(rows[i].t, rows[i - 1].t);
       }
-      kin::ArmJoints q;
-      for (int j = 0; j < kin::kRobotDof; ++j) q.robot[j] = rows[i].joints[j];
-      const kin::Vector3 p = k.tipPose(q).translation();
+      kinematics::ArmJoints q;
+      for (int j = 0; j < kinematics::kRobotDof; ++j) q.robot[j] = rows[i].joints[j];
+      const kinematics::Vector3 p = k.tipPose(q).translation();
       ASSERT_NEAR(rows[i].pose[0], p.x(), 1e-6);
       ASSERT_NEAR(rows[i].pose[1], p.y(), 1e-6);
       ASSERT_NEAR(rows[i].pose[2], p.z(), 1e-6);
@@ -406,13 +406,13 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
   const InstrumentDescription& inst = setup.track(1).instrument;
   ASSERT_TRUE(inst.has_wrist);
   // Independently of the ControlUnit: the wrist box of track 1 at a bent wrist, from the collision model itself.
-  hal::InstrumentJoints bent;
+  hal::InstrumentServos bent;
   collision::TrackJoints joints{};
   bool placed = false;
   for (const double f : {0.9, -0.9, 0.6, -0.6}) {
     bent = {};
     bent.wrist_rad = f * (f > 0 ? inst.geometry.pitch.max_rad : -inst.geometry.pitch.min_rad);
-    collision::SetupCollisionModel probe_model(setup);
+    collision::SetUpCollisionModel probe_model(setup);
     joints = probe_model.homeJoints();
     joints[0].instrument = hal::armJoints(bent);
     probe_model.update(joints);
@@ -426,11 +426,11 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
       for (const double side : {1.0, -1.0}) {
         SceneBox probe;
         probe.name = "probe";
-        probe.basis_T_box = kin::translation(b.box.center + side * b.box.axes.col(axis) * b.box.half[axis]);
-        probe.half_extent_mm = kin::Vector3(1.0, 1.0, 1.0);
+        probe.basis_T_box = kinematics::translation(b.box.center + side * b.box.axes.col(axis) * b.box.half[axis]);
+        probe.half_extent_mm = kinematics::Vector3(1.0, 1.0, 1.0);
         aramis::SetUp with = setup;
         with.scene.push_back(probe);
-        collision::SetupCollisionModel check(with);
+        collision::SetUpCollisionModel check(with);
         if (!check.collides(check.homeJoints()) && check.collides(joints)) {
           setup = with;
           placed = true;
@@ -461,7 +461,7 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
   EXPECT_NE(unit.stopReason().find("predicted collision right.wrist / scene.probe"), std::string::npos)
       << unit.stopReason();
   const control::RobotSample s = unit.robot(1);
-  for (int j = 0; j < kin::kRobotDof; ++j)
+  for (int j = 0; j < kinematics::kRobotDof; ++j)
     EXPECT_EQ(s.commanded[static_cast<std::size_t>(j)], setup.track(1).home[j]) << "the robot joints never moved";
   ASSERT_TRUE(s.has_instrument);
   EXPECT_EQ(s.instrument_commanded[1], 0.0) << "the colliding wrist command was never given";
@@ -480,7 +480,7 @@ TEST(ControlUnit, RecordedSamplesCarryTheInstrumentJoints) {
   std::filesystem::remove(db);
   LogSink sink;
   const InstrumentDescription& inst = setup.track(1).instrument;
-  hal::InstrumentJoints cmd;
+  hal::InstrumentServos cmd;
   cmd.shaft_roll_rad = 0.5 * inst.geometry.roll.max_rad;
   cmd.wrist_rad = 0.3 * inst.geometry.pitch.max_rad;
   cmd.finger1_rad = 0.4 * inst.geometry.yaw.max_rad;

@@ -24,7 +24,7 @@ class ScriptedForceSensor final : public hal::ForceSensor {
     if (silent.load() || instrument != 1) return std::nullopt;
     hal::ForceReading r;
     r.instrument = 1;
-    r.force_N = kin::Vector3(fx.load(), fy.load(), fz.load());
+    r.force_N = kinematics::Vector3(fx.load(), fy.load(), fz.load());
     r.seq = seq.fetch_add(1);
     return r;
   }

@@ -64,12 +64,12 @@ TEST(Launcher, DrivesHandStartedControllersExactlyAsTheSetUpFileNamesThem) {
   launcher.waitReady();
   for (const Track& t : setup.tracks) {
     EXPECT_EQ(launcher.device(indexOf(launcher, DeviceKind::Robot, t.id)).state, DeviceState::RealTime);
-    kin::Joints q = t.home;
+    kinematics::Joints q = t.home;
     q[5] += 2.0 * kDeg;
     unit.command(t.id, q);
   }
   for (const Track& t : setup.tracks) {
-    kin::Joints q = t.home;
+    kinematics::Joints q = t.home;
     q[5] += 2.0 * kDeg;
     EXPECT_TRUE(waitFor([&] { return std::abs(unit.robot(t.id).measured[5] - q[5]) < 0.01 * kDeg; }))
         << "track " << t.id << " follows on its hand-started controller";
@@ -188,7 +188,7 @@ TEST(Launcher, TheDefaultSetUpIsSimulatedThroughTheSamePath) {
   EXPECT_FALSE(launcher.pedals()->pressed("clutch"));
   EXPECT_TRUE(waitFor([&] { return unit.phantom(0).frame > 10; })) << "the PHANToM thread serves the master";
   EXPECT_NO_THROW(launcher.requireStartPosture({{1, setup.track(1).home}}));
-  kin::Joints away = setup.track(2).home;
+  kinematics::Joints away = setup.track(2).home;
   away[1] += 3.0 * kDeg;
   try {
     launcher.requireStartPosture({{2, away}});
@@ -201,10 +201,11 @@ TEST(Launcher, TheDefaultSetUpIsSimulatedThroughTheSamePath) {
 }
 
 // The pose of master `i` that the unit publishes, as an offset from the device's workspace centre.
-kin::Vector3 publishedOffset(const control::ControlUnit& unit, std::size_t i) {
+kinematics::Vector3 publishedOffset(const control::ControlUnit& unit, std::size_t i) {
   const control::PhantomSample s = unit.phantom(i);
-  const kin::Vector3 centre = hal::defaultWorkspaceCenter(loadPhantomGeometry(resolveModel("phantoms", "premium15")));
-  return kin::Vector3(s.pose[12], s.pose[13], s.pose[14]) - centre;
+  const kinematics::Vector3 centre =
+      hal::defaultWorkspaceCenter(loadPhantomGeometry(resolveModel("phantoms", "premium15")));
+  return kinematics::Vector3(s.pose[12], s.pose[13], s.pose[14]) - centre;
 }
 
 // Waits until master `i` has served `frames` more servo frames than now.
@@ -242,19 +243,19 @@ TEST(Launcher, HandMastersFollowTheirHandStylusAndAScriptedMasterItsScript) {
   ASSERT_TRUE(waitFrames(unit, 0, 3));
   ASSERT_TRUE(waitFrames(unit, 1, 3)) << "both PHANToM threads serve";
   EXPECT_TRUE(publishedOffset(unit, 0).isZero(1e-9)) << "at rest in the centre";
-  const kin::Vector3 scripted(5.0, -7.0, 3.0);
+  const kinematics::Vector3 scripted(5.0, -7.0, 3.0);
   EXPECT_TRUE(publishedOffset(unit, 1).isApprox(scripted, 1e-9)) << publishedOffset(unit, 1).transpose();
 
   right->moveBy({10.0, -20.0, 5.0});
   right->setButton(true);
   // Frame n+2 began after frame n was published, which is after the move: it carries the new pose.
   ASSERT_TRUE(waitFrames(unit, 0, 2));
-  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kin::Vector3(10.0, -20.0, 5.0), 1e-9))
+  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kinematics::Vector3(10.0, -20.0, 5.0), 1e-9))
       << publishedOffset(unit, 0).transpose();
   EXPECT_TRUE(unit.phantom(0).button);
   right->moveBy({0.0, 0.0, -100.0});
   ASSERT_TRUE(waitFrames(unit, 0, 2));
-  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kin::Vector3(10.0, -20.0, -40.0), 1e-9)) << "the box's floor";
+  EXPECT_TRUE(publishedOffset(unit, 0).isApprox(kinematics::Vector3(10.0, -20.0, -40.0), 1e-9)) << "the box's floor";
   EXPECT_TRUE(publishedOffset(unit, 1).isApprox(scripted, 1e-9)) << "the scripted master is unaffected";
   EXPECT_TRUE(unit.phantom(1).button);
 

@@ -24,22 +24,22 @@ std::filesystem::path temp(const std::string& name) {
 void writePlan(const std::filesystem::path& file) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Track& t = setup.track(1);
-  const kin::Transform tip = t.kinematics().tipPose(kin::ArmJoints{t.home, {}});
+  const kinematics::Transform tip = t.kinematics().tipPose(kinematics::ArmJoints{t.home, {}});
   const Eigen::Quaterniond q(tip.rotation());
   nlohmann::json frames = nlohmann::json::array();
   for (int k = 0; k < 2; ++k) {
-    const kin::Vector3 p = tip.translation() + k * kin::Vector3(4.0, -3.0, 0.0);
+    const kinematics::Vector3 p = tip.translation() + k * kinematics::Vector3(4.0, -3.0, 0.0);
     frames.push_back({{"t", 1.5 * k}, {"pose", {p.x(), p.y(), p.z(), q.w(), q.x(), q.y(), q.z()}}, {"grip", 0}});
   }
   std::ofstream(file)
       << nlohmann::json{{"track", 1}, {"interpolation", "spline"}, {"mode", "nonstop"}, {"keyframes", frames}}.dump();
 }
 
-std::map<int, kin::Joints> joints(const nlohmann::json& by_track) {
-  std::map<int, kin::Joints> out;
+std::map<int, kinematics::Joints> joints(const nlohmann::json& by_track) {
+  std::map<int, kinematics::Joints> out;
   for (const auto& [track, values] : by_track.items()) {
-    kin::Joints q;
-    for (int j = 0; j < kin::kRobotDof; ++j) q[j] = values.at(static_cast<std::size_t>(j)).get<double>() * kDeg;
+    kinematics::Joints q;
+    for (int j = 0; j < kinematics::kRobotDof; ++j) q[j] = values.at(static_cast<std::size_t>(j)).get<double>() * kDeg;
     out[std::stoi(track)] = q;
   }
   return out;
@@ -87,7 +87,7 @@ TEST(RoomCli, KeyframesRefuseAMissingControllerOrARobotElsewhereWithExit5) {
     EXPECT_FALSE(std::filesystem::exists(out));
   }
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  kin::Joints away = setup.track(1).home;
+  kinematics::Joints away = setup.track(1).home;
   away[0] += 5.0 * kDeg;
   HandStartedRoom room({}, {{1, away}});
   const CliRun r = runCli("keyframes --setup " + room.file() + " --in " + plan.string() + " --out " +
@@ -110,7 +110,7 @@ void writeScript(const std::filesystem::path& file) {
   std::ofstream out(file);
   out << "t,device,x,y,z,qw,qx,qy,qz,button\n";
   for (int i = 0; i <= 300; ++i) {
-    const double t = i / 100.0, a = std::min(t, 1.2) * 2.0 * kin::kPi / 1.2;
+    const double t = i / 100.0, a = std::min(t, 1.2) * 2.0 * kinematics::kPi / 1.2;
     out << t << ",phantom-right," << 10.0 * std::sin(a) << "," << 10.0 * (1.0 - std::cos(a)) << ",0,1,0,0,0,0\n";
   }
 }

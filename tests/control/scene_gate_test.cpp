@@ -19,17 +19,17 @@ namespace {
 
 using collision::SceneObject;
 
-SceneObject cubeAt(const std::string& name, const kin::Vector3& centre, double half) {
+SceneObject cubeAt(const std::string& name, const kinematics::Vector3& centre, double half) {
   collision::Obb box;
   box.center = centre;
-  box.half = kin::Vector3::Constant(half);
+  box.half = kinematics::Vector3::Constant(half);
   return {name, box};
 }
 
 // Where a part of track `track` lies at `joints` (the bare set-up's model).
 collision::Obb partBox(const aramis::SetUp& setup, const collision::TrackJoints& joints, int track,
                        const std::string& part) {
-  collision::SetupCollisionModel model(setup);
+  collision::SetUpCollisionModel model(setup);
   model.update(joints);
   const std::vector<collision::PartShape> parts =
       collision::armParts(setup.track(track).robot, setup.track(track).instrument);
@@ -51,7 +51,7 @@ TEST(SceneGate, TheBoardHandsTheObjectsOverIntact) {
     o.box.axes = rnd.rotation().toRotationMatrix();
     objects.push_back(o);
   }
-  objects.push_back(cubeAt(std::string(60, 'n'), kin::Vector3::Zero(), 1.0));  // a long name is cut
+  objects.push_back(cubeAt(std::string(60, 'n'), kinematics::Vector3::Zero(), 1.0));  // a long name is cut
   const std::uint64_t before = board.version();
   board.publish(objects);
   EXPECT_EQ(board.version(), before + 1);
@@ -82,12 +82,12 @@ TEST(SceneGate, ObjectsBeyondTheCapacityAreMergedIntoABoxHoldingThemAll) {
   for (std::size_t i = 0; i + 1 < read.size(); ++i) EXPECT_TRUE(read[i] == objects[i]);
   EXPECT_EQ(read.back().name, "merged");
   for (std::size_t i = read.size() - 1; i < n; ++i)
-    for (const kin::Vector3& c : objects[i].box.corners()) EXPECT_TRUE(read.back().box.contains(c, 1e-9)) << i;
+    for (const kinematics::Vector3& c : objects[i].box.corners()) EXPECT_TRUE(read.back().box.contains(c, 1e-9)) << i;
 }
 
 TEST(SceneGate, AGateSeesEachPublicationAtItsNextCheck) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  collision::SetupCollisionModel bare(setup);
+  collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   ASSERT_FALSE(bare.collides(home));
   const collision::Obb link = partBox(setup, home, 1, firstLink(setup));
@@ -98,7 +98,7 @@ TEST(SceneGate, AGateSeesEachPublicationAtItsNextCheck) {
   const std::string why = gate.check(home);
   EXPECT_NE(why.find("scene.cube_1"), std::string::npos) << why;
   EXPECT_EQ(gate.objectCount(), 1U);
-  board->publish({cubeAt("cube_1", link.center + kin::Vector3(0, 5000, 0), 5.0)});
+  board->publish({cubeAt("cube_1", link.center + kinematics::Vector3(0, 5000, 0), 5.0)});
   EXPECT_EQ(gate.check(home), "") << "moved away";
   board->publish({});
   EXPECT_EQ(gate.check(home), "");
@@ -107,7 +107,7 @@ TEST(SceneGate, AGateSeesEachPublicationAtItsNextCheck) {
 
 TEST(SceneGate, PublicationsRacingChecksInOtherThreadsStayConsistent) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  collision::SetupCollisionModel bare(setup);
+  collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   const collision::Obb link = partBox(setup, home, 1, firstLink(setup));
   auto board = std::make_shared<control::SceneObstacleBoard>();
@@ -127,7 +127,7 @@ TEST(SceneGate, PublicationsRacingChecksInOtherThreadsStayConsistent) {
     });
   for (int i = 0; i < 400; ++i) {
     board->publish(
-        {cubeAt(i % 2 ? "on_link" : "away", i % 2 ? link.center : link.center + kin::Vector3(0, 5000, 0), 5.0)});
+        {cubeAt(i % 2 ? "on_link" : "away", i % 2 ? link.center : link.center + kinematics::Vector3(0, 5000, 0), 5.0)});
     std::this_thread::sleep_for(std::chrono::microseconds(200));
   }
   done.store(true, std::memory_order_release);
@@ -140,7 +140,7 @@ TEST(SceneGate, PublicationsRacingChecksInOtherThreadsStayConsistent) {
 // the unit runs: the gate stops before a command that reaches it is sent.
 TEST(SceneGate, AControlUnitStopsBeforeTheInstrumentMeetsAPublishedObject) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  collision::SetupCollisionModel bare(setup);
+  collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   // A J1 move of track 1 free of the other arms all the way (the bare model, sampled finely).
   double delta = 0.0;
@@ -161,7 +161,7 @@ TEST(SceneGate, AControlUnitStopsBeforeTheInstrumentMeetsAPublishedObject) {
   mid[0].robot[0] += 0.5 * delta;
   target[0].robot[0] += delta;
   const SceneObject cube = cubeAt("cube_1", partBox(setup, mid, 1, "shaft").center, 15.0);
-  collision::SetupCollisionModel with(collision::withSceneObjects(setup, {cube}));
+  collision::SetUpCollisionModel with(collision::withSceneObjects(setup, {cube}));
   ASSERT_TRUE(with.collides(mid));
   ASSERT_FALSE(with.collides(home)) << "the cube must be on the way, not at the start";
   ASSERT_FALSE(with.collides(target));
@@ -174,7 +174,7 @@ TEST(SceneGate, AControlUnitStopsBeforeTheInstrumentMeetsAPublishedObject) {
   control::ControlUnit unit(setup, options);
   const Track& t = setup.track(1);
   std::string initial;
-  for (int j = 0; j < 6; ++j) initial += (j ? "," : "") + std::to_string(t.home[j] * 180 / kin::kPi);
+  for (int j = 0; j < 6; ++j) initial += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
   Sim sim({"--initial-deg", initial});
   hal::Mitsubishi6SLConfig cfg;
   cfg.name = t.name;

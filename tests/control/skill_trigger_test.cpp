@@ -29,14 +29,14 @@ using namespace std::chrono_literals;
 // A stylus held still at the orientation the test sets (any thread).
 struct HeldStylus {
   std::mutex mutex;
-  kin::Matrix3 r = kin::Matrix3::Identity();
-  void set(const kin::Matrix3& to) {
+  kinematics::Matrix3 r = kinematics::Matrix3::Identity();
+  void set(const kinematics::Matrix3& to) {
     const std::lock_guard<std::mutex> lock(mutex);
     r = to;
   }
   hal::StylusSample sample() {
     const std::lock_guard<std::mutex> lock(mutex);
-    kin::Transform pose = kin::Transform::Identity();
+    kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = r;
     hal::StylusSample s;
     s.pose = pose;
@@ -139,7 +139,7 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
   const teleop::SkillPlan plan = control::skillPlan(*result, learned_->task, learned_->settings);
   ASSERT_EQ(plan.releases(), 2U) << "the knot's two pulls (1.5 and 2.4) open on force";
   for (int id : {1, 2}) {
-    const kin::Vector3 now = c.out().tracks[static_cast<std::size_t>(id - 1)].basis_T_tip.translation();
+    const kinematics::Vector3 now = c.out().tracks[static_cast<std::size_t>(id - 1)].basis_T_tip.translation();
     EXPECT_LT((now - held.tracks[static_cast<std::size_t>(id - 1)].basis_T_tip.translation()).norm(), 1e-6)
         << "the preview holds track " << id;
     EXPECT_LT((plan.track(id)->tip.front().translation() - now).norm(), 1e-3) << "the plan starts at track " << id;
@@ -157,12 +157,12 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
         if (o.skill.state != teleop::SkillState::Running) return true;
         for (int id : {1, 2, 3}) {
           const control::RobotSample r = c.link->unit().robot(id);
-          const kin::Joints& commanded = o.tracks[static_cast<std::size_t>(id - 1)].joints.robot;
+          const kinematics::Joints& commanded = o.tracks[static_cast<std::size_t>(id - 1)].joints.robot;
           const aramis::Track& t = c.setup.track(id);
           for (int j = 0; j < 6; ++j) {
             const double lag = 2.0 * t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
             const double error = std::abs(r.measured[static_cast<std::size_t>(j)] - commanded[j]);
-            worst_deg = std::max(worst_deg, kin::rad2deg(error));
+            worst_deg = std::max(worst_deg, kinematics::rad2deg(error));
             worst_ratio = std::max(worst_ratio, error / lag);
           }
         }
@@ -218,11 +218,11 @@ TEST_F(LiveSkill, ARefusalHandsBackAtOnceWithTheReason) {
   const at::SceneSpec scene = at::demoScene(learned_->first_demo);
   // The task frame of the tips as the session holds them: the home postures with the instruments' joints at 0.
   const aramis::SetUp setup = at::setupWithHomesAt(scene);
-  std::array<kin::Vector3, 2> home;
+  std::array<kinematics::Vector3, 2> home;
   for (int id : {1, 2}) {
-    kin::ArmJoints q;
+    kinematics::ArmJoints q;
     q.robot = setup.track(id).home;
-    const kin::Transform tip = setup.track(id).kinematics().tipPose(q);
+    const kinematics::Transform tip = setup.track(id).kinematics().tipPose(q);
     home[static_cast<std::size_t>(id - 1)] = tip.translation();
   }
   const Eigen::Isometry3d frame = at::frameOf(home[0], home[1]);

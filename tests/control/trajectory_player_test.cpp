@@ -81,7 +81,7 @@ TEST(ControllerClock, PlanCycleWriterFigures) {
 
 TEST(TrajectoryPlayer, RefusesAStartAwayFromTheMeasuredPostureAndNothingMoves) {
   SimTrack rig;
-  kin::Joints off = rig.start;
+  kinematics::Joints off = rig.start;
   off[1] += 2.0 * kDeg;
   const auto ramp = jointRamp(rig.setup, kTrack, off, kJoint, 20.0 * kDeg, 0.5, rig.cycle_s);
   control::TrajectoryPlayer player(rig.unit, ramp);
@@ -98,7 +98,7 @@ TEST(TrajectoryPlayer, RefusesAStartAwayFromTheMeasuredPostureAndNothingMoves) {
   ASSERT_TRUE(waitFor([&] { return rig.unit.robot(kTrack).controller_cycle > c0 + 20; }));
   const control::RobotSample s = rig.unit.robot(kTrack);
   EXPECT_EQ(s.playback, 0U);
-  for (int j = 0; j < kin::kRobotDof; ++j) {
+  for (int j = 0; j < kinematics::kRobotDof; ++j) {
     EXPECT_NEAR(s.measured[static_cast<std::size_t>(j)], rig.start[j], 1e-5) << "joint " << j;
     EXPECT_NEAR(s.commanded[static_cast<std::size_t>(j)], rig.start[j], 1e-9) << "joint " << j;
   }
@@ -187,7 +187,7 @@ TEST(TrajectoryPlayer, EmergencyStopDuringPlaybackIsReported) {
 // The robot thread's sampling: the set-points themselves at whole plan cycles, linear between them, held at the ends.
 TEST(ControllerClock, JointTrajectorySamplesBetweenSetPoints) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const kin::Joints home = setup.track(kTrack).home;
+  const kinematics::Joints home = setup.track(kTrack).home;
   const auto ramp = jointRamp(setup, kTrack, home, kJoint, 10.0 * kDeg, 0.1, 0.005);
   const auto& q = ramp->joints(kTrack);
   ASSERT_GE(q.size(), 3U);

@@ -223,18 +223,18 @@ TEST_F(ServerFixture, LinkStreamsAgainstTheSimulatedServer) {
   EXPECT_FALSE(link.servosAreOn());
   link.servosOn();
   EXPECT_TRUE(link.servosAreOn());
-  const kin::Joints start = link.readJoints();
+  const kinematics::Joints start = link.readJoints();
   EXPECT_LT((start - robot.home).norm(), 1e-5);
   link.startRealTime();
   EXPECT_EQ(link.state(), hal::LinkState::RealTime);
   const auto t0 = std::chrono::steady_clock::now();
   std::uint64_t replies = 0, last_cycle = 0;
-  kin::Joints cmd = start;
+  kinematics::Joints cmd = start;
   hal::CycleResult r;
   while (std::chrono::steady_clock::now() - t0 < 1000ms) {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     cmd = start;
-    cmd[0] += 0.05 * std::sin(2 * kin::kPi * t);  // 0.31 rad/s peak, well within A1's speed
+    cmd[0] += 0.05 * std::sin(2 * kinematics::kPi * t);  // 0.31 rad/s peak, well within A1's speed
     r = link.tick(cmd);
     if (r.reply) {
       ++replies;
@@ -265,13 +265,13 @@ TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
-  const kin::Joints start = link.readJoints();
+  const kinematics::Joints start = link.readJoints();
   link.startRealTime();
-  const double unit = 0.01 * kin::kPi / 180.0;
+  const double unit = 0.01 * kinematics::kPi / 180.0;
   std::uint64_t acks = 0, matched = 0, far = 0, last_cycle = 0;
   const auto t0 = std::chrono::steady_clock::now();
   while (std::chrono::steady_clock::now() - t0 < 1500ms) {
-    kin::Joints cmd = start;
+    kinematics::Joints cmd = start;
     cmd[5] += unit * static_cast<double>(link.commandCycle());
     const hal::CycleResult r = link.tick(cmd);
     if (r.reply && r.controller_cycle != last_cycle) {
@@ -291,7 +291,7 @@ TEST_F(ServerFixture, CommandCycleNamesThePollThatTakesThePosition) {
 }
 
 // Runs ticks every 4 ms until one throws; returns the message ("" if none within 2 s).
-std::string tickUntilFault(hal::KukaKR6& link, const kin::Joints& q) {
+std::string tickUntilFault(hal::KukaKR6& link, const kinematics::Joints& q) {
   const auto end = std::chrono::steady_clock::now() + 2s;
   while (std::chrono::steady_clock::now() < end) {
     try {
@@ -309,7 +309,7 @@ TEST_F(ServerFixture, MissedCycleEndsInTheSafeState) {
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
-  const kin::Joints q = link.readJoints();
+  const kinematics::Joints q = link.readJoints();
   link.startRealTime();
   for (int i = 0; i < 20; ++i) {
     link.tick(q);
@@ -330,7 +330,7 @@ TEST_F(ServerFixture, ServerThatStopsAnsweringTripsTheWatchdog) {
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
-  const kin::Joints q = link.readJoints();
+  const kinematics::Joints q = link.readJoints();
   link.startRealTime();
   for (int i = 0; i < 10; ++i) {
     link.tick(q);
@@ -358,7 +358,7 @@ TEST_F(ServerFixture, GarbageOnTheLineIsCountedAndIgnored) {
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
-  const kin::Joints q = link.readJoints();
+  const kinematics::Joints q = link.readJoints();
   link.startRealTime();
   std::uint64_t replies = 0;
   for (int i = 0; i < 400; ++i) {
@@ -377,11 +377,11 @@ TEST_F(ServerFixture, CommandsBeyondJointOrSpeedLimitsAreRefused) {
   hal::KukaKR6 link(robot, linkConfig());
   link.connect();
   link.servosOn();
-  kin::Joints q = link.readJoints();
+  kinematics::Joints q = link.readJoints();
   link.startRealTime();
   link.tick(q);
-  kin::Joints beyond = q;
-  beyond[1] = kin::deg2rad(36.0);  // A2 max 35 deg
+  kinematics::Joints beyond = q;
+  beyond[1] = kinematics::deg2rad(36.0);  // A2 max 35 deg
   try {
     link.tick(beyond);
     ADD_FAILURE() << "sent a command outside the limits";
@@ -396,7 +396,7 @@ TEST_F(ServerFixture, CommandsBeyondJointOrSpeedLimitsAreRefused) {
   q = link.readJoints();
   link.startRealTime();
   link.tick(q);
-  kin::Joints jump = q;
+  kinematics::Joints jump = q;
   jump[0] += 0.5;  // 0.5 rad within one tick: far above 152 deg/s
   EXPECT_THROW(link.tick(jump), hal::LinkError);
   EXPECT_NE(link.lastFault().find("speed limit of A1"), std::string::npos) << link.lastFault();
@@ -443,7 +443,7 @@ TEST(KukaLink, AgainstTheSimkukaTool) {
   hal::KukaKR6 link(kr6, c);
   link.connect();
   link.servosOn();
-  const kin::Joints q = link.readJoints();
+  const kinematics::Joints q = link.readJoints();
   link.startRealTime();
   int replies = 0;
   for (int i = 0; i < 100; ++i) {

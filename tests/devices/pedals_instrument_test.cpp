@@ -65,18 +65,18 @@ TEST(SimulatedInstrument, ServosFollowCommandsWithinRangesAndSpeeds) {
   const auto desc = InstrumentDescription::loadNamed("endowrist");
   double now = 0.0;
   hal::SimulatedInstrument tool(desc, [&] { return now; });
-  const kin::InstrumentGeometry& g = desc.geometry;
+  const kinematics::InstrumentGeometry& g = desc.geometry;
   Random rng(71);
-  hal::InstrumentJoints prev = tool.read();
+  hal::InstrumentServos prev = tool.read();
   for (int i = 0; i < 2000; ++i) {
     if (i % 50 == 0) tool.write({rng.uniform(-6, 6), rng.uniform(-3, 3), rng.uniform(-3, 3), rng.uniform(-3, 3)});
-    const hal::InstrumentJoints target = tool.target();
+    const hal::InstrumentServos target = tool.target();
     EXPECT_TRUE(g.roll.contains(target.shaft_roll_rad) && g.pitch.contains(target.wrist_rad) &&
                 g.yaw.contains(target.finger1_rad) && g.yaw.contains(target.finger2_rad))
         << "targets clamped to the description's ranges";
     const double dt = rng.uniform(0.0005, 0.01);
     now += dt;
-    const hal::InstrumentJoints q = tool.read();
+    const hal::InstrumentServos q = tool.read();
     EXPECT_LE(std::abs(q.shaft_roll_rad - prev.shaft_roll_rad), g.roll.max_speed_rad_s * dt + 1e-12);
     EXPECT_LE(std::abs(q.wrist_rad - prev.wrist_rad), g.pitch.max_speed_rad_s * dt + 1e-12);
     EXPECT_LE(std::abs(q.finger1_rad - prev.finger1_rad), g.yaw.max_speed_rad_s * dt + 1e-12);
@@ -85,9 +85,9 @@ TEST(SimulatedInstrument, ServosFollowCommandsWithinRangesAndSpeeds) {
     EXPECT_LE(grip, 1.0);
     prev = q;
   }
-  tool.write({0.5, 0.2, kin::deg2rad(45), kin::deg2rad(-45)});
+  tool.write({0.5, 0.2, kinematics::deg2rad(45), kinematics::deg2rad(-45)});
   now += 10.0;
-  const hal::InstrumentJoints q = tool.read();
+  const hal::InstrumentServos q = tool.read();
   EXPECT_DOUBLE_EQ(q.shaft_roll_rad, 0.5);
   EXPECT_DOUBLE_EQ(q.wrist_rad, 0.2);
   EXPECT_NEAR(tool.gripOpening(), 90.0 / 180.0, 1e-12) << "jaws 90 deg apart of a 180 deg yaw span";
@@ -98,7 +98,7 @@ TEST(SimulatedInstrument, EndoscopeHasNoWrist) {
   hal::SimulatedInstrument scope(InstrumentDescription::loadNamed("endoscope"), [&] { return now; });
   scope.write({0.3, 1.0, 1.0, -1.0});
   now += 10.0;
-  const hal::InstrumentJoints q = scope.read();
+  const hal::InstrumentServos q = scope.read();
   EXPECT_DOUBLE_EQ(q.shaft_roll_rad, 0.3);
   EXPECT_EQ(q.wrist_rad, 0.0);
   EXPECT_EQ(q.finger1_rad, 0.0);

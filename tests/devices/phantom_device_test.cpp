@@ -22,7 +22,7 @@ namespace {
 
 // docs/protocols/phantom.md: x = c1 (l1 c2 + l2 s3), y = s1 (l1 c2 + l2 s3), z = l1 s2 - l2 c3; upside down flips x and
 // y.
-kin::Vector3 specFk(const kin::Vector3& q, bool upside_down) {
+kinematics::Vector3 specFk(const kinematics::Vector3& q, bool upside_down) {
   const double l1 = 209.55, l2 = 169.545;
   const double d = l1 * std::cos(q[1]) + l2 * std::sin(q[2]);
   const double s = upside_down ? -1.0 : 1.0;
@@ -41,19 +41,20 @@ TEST(SimulatedPhantom, ScriptedStylusJointsReproduceThePoseBySpecFk) {
   const auto config = premium();
   hal::SimulatedPhantom device(config, [](double t) {
     hal::StylusSample s;
-    s.pose = kin::translation({60.0 * std::cos(2 * kin::kPi * t), 60.0 * std::sin(2 * kin::kPi * t), 30.0 * t});
+    s.pose = kinematics::translation(
+        {60.0 * std::cos(2 * kinematics::kPi * t), 60.0 * std::sin(2 * kinematics::kPi * t), 30.0 * t});
     s.button = t > 0.5;
     return s;
   });
   device.open();
   for (int n = 1; n <= 1000; ++n) {
-    const hal::StylusState s = device.servoFrame(kin::Vector3::Zero());
+    const hal::StylusState s = device.servoFrame(kinematics::Vector3::Zero());
     const double t = n / 1000.0;
     ASSERT_EQ(s.frame, static_cast<std::uint64_t>(n));
     EXPECT_DOUBLE_EQ(s.t_s, t);
-    const kin::Vector3 expected =
-        config.workspace_center_mm +
-        kin::Vector3(60.0 * std::cos(2 * kin::kPi * t), 60.0 * std::sin(2 * kin::kPi * t), 30.0 * t);
+    const kinematics::Vector3 expected =
+        config.workspace_center_mm + kinematics::Vector3(60.0 * std::cos(2 * kinematics::kPi * t),
+                                                         60.0 * std::sin(2 * kinematics::kPi * t), 30.0 * t);
     EXPECT_LT((s.pose.translation() - expected).norm(), 1e-9);
     EXPECT_LT((specFk(s.joints_rad, true) - expected).norm(), 1e-6) << "t = " << t;
     EXPECT_EQ(s.button, t > 0.5);
@@ -64,14 +65,14 @@ TEST(SimulatedPhantom, ScriptedStylusJointsReproduceThePoseBySpecFk) {
 TEST(SimulatedPhantom, PosesOutsideTheWorkspaceAreRefused) {
   hal::SimulatedPhantom device(premium(), [](double t) {
     hal::StylusSample s;
-    s.pose = kin::translation({t < 0.1 ? 10.0 : 2000.0, 0, 0});
+    s.pose = kinematics::translation({t < 0.1 ? 10.0 : 2000.0, 0, 0});
     return s;
   });
   device.open();
   hal::StylusState last_inside;
-  for (int n = 1; n < 100; ++n) last_inside = device.servoFrame(kin::Vector3::Zero());
+  for (int n = 1; n < 100; ++n) last_inside = device.servoFrame(kinematics::Vector3::Zero());
   for (int n = 0; n < 50; ++n) {
-    const hal::StylusState s = device.servoFrame(kin::Vector3::Zero());
+    const hal::StylusState s = device.servoFrame(kinematics::Vector3::Zero());
     EXPECT_LT((s.pose.translation() - last_inside.pose.translation()).norm(), 1e-12) << "holds the last pose";
     EXPECT_TRUE(s.joints_rad.allFinite());
   }
@@ -82,9 +83,9 @@ TEST(SimulatedPhantom, ForcesAreRecordedAndClampedToThePeakForce) {
   hal::SimulatedPhantom device(premium(), hal::StylusScript{});
   device.open();
   Random rng(61);
-  std::vector<kin::Vector3> asked;
+  std::vector<kinematics::Vector3> asked;
   for (int i = 0; i < 2000; ++i) {
-    const kin::Vector3 f = rng.unitVector() * rng.uniform(0.0, 20.0);
+    const kinematics::Vector3 f = rng.unitVector() * rng.uniform(0.0, 20.0);
     asked.push_back(f);
     device.servoFrame(f);
   }
@@ -100,10 +101,10 @@ TEST(SimulatedPhantom, ForcesAreRecordedAndClampedToThePeakForce) {
       EXPECT_NEAR(r.applied_n.norm(), 8.5, 1e-9);
     EXPECT_LT(r.applied_n.cross(asked[i]).norm(), 1e-9 * (1 + asked[i].norm())) << "direction kept";
   }
-  device.servoFrame(kin::Vector3(NAN, 0, 0));
-  EXPECT_EQ(device.forces().back().applied_n, kin::Vector3::Zero()) << "a non-finite request displays nothing";
+  device.servoFrame(kinematics::Vector3(NAN, 0, 0));
+  EXPECT_EQ(device.forces().back().applied_n, kinematics::Vector3::Zero()) << "a non-finite request displays nothing";
   EXPECT_EQ(device.invalidForces(), 1U);
-  for (int i = 0; i < 5000; ++i) device.servoFrame(kin::Vector3::UnitX());
+  for (int i = 0; i < 5000; ++i) device.servoFrame(kinematics::Vector3::UnitX());
   EXPECT_GT(device.forcesNotRecorded(), 0U) << "bounded recording, counted overflow";
 
   const auto dir = makeTempDir("phantom");
@@ -136,17 +137,17 @@ TEST(SimulatedPhantom, ReplaysTheRowsOfItsDeviceHoldingEachPose) {
   hal::SimulatedPhantom device(config, rows);
   device.open();
   for (int n = 1; n <= 60; ++n) {
-    const hal::StylusState s = device.servoFrame(kin::Vector3::Zero());
+    const hal::StylusState s = device.servoFrame(kinematics::Vector3::Zero());
     const double t = n / 1000.0;
-    kin::Vector3 offset(0, 0, 0);
+    kinematics::Vector3 offset(0, 0, 0);
     bool button = false;
     if (t >= 0.0105) offset = {20, -10, 5}, button = true;
     if (t >= 0.040) offset = {-30, 0, 10}, button = false;
     EXPECT_LT((s.pose.translation() - config.workspace_center_mm - offset).norm(), 1e-9) << "t = " << t;
     EXPECT_EQ(s.button, button) << "t = " << t;
     if (t >= 0.0105 && t < 0.040) {
-      const kin::Quaternion expected = kin::Quaternion(0.7071068, 0.7071068, 0, 0).normalized();
-      EXPECT_NEAR(kin::Quaternion(s.pose.rotation()).angularDistance(expected), 0, 1e-6);
+      const kinematics::Quaternion expected = kinematics::Quaternion(0.7071068, 0.7071068, 0, 0).normalized();
+      EXPECT_NEAR(kinematics::Quaternion(s.pose.rotation()).angularDistance(expected), 0, 1e-6);
     }
   }
   std::filesystem::remove_all(dir);
@@ -222,7 +223,7 @@ TEST(KernelDriverPhantom, AbsentOrForeignDeviceNodesAreClearErrors) {
   } catch (const hal::LinkError& e) {
     EXPECT_NE(std::string(e.what()).find("does not answer the encoder ioctl"), std::string::npos) << e.what();
   }
-  EXPECT_THROW(foreign.servoFrame(kin::Vector3::Zero()), hal::LinkError);
+  EXPECT_THROW(foreign.servoFrame(kinematics::Vector3::Zero()), hal::LinkError);
   std::filesystem::remove_all(dir);
 }
 
@@ -233,7 +234,7 @@ TEST(KernelDriverPhantom, CountsAndMotorValuesFollowTheCalibration) {
   cal.dac_per_sigma = {300, 300, 150};
   cal.dac_limit = 2047;
   hal::PhnEncoders e{{1010, 20 - 1000, 30 + 4000, 250, -250, 0}, 1, 1};
-  const kin::PhantomEncoders q = hal::KernelDriverPhantom::anglesFromCounts(e, cal);
+  const kinematics::PhantomEncoders q = hal::KernelDriverPhantom::anglesFromCounts(e, cal);
   EXPECT_DOUBLE_EQ(q[0], 1.0);
   EXPECT_DOUBLE_EQ(q[1], 1.0);
   EXPECT_DOUBLE_EQ(q[2], 2.0);
@@ -257,8 +258,8 @@ TEST(PhantomFactory, BackendIsChosenByTheDeviceFile) {
   auto sim = hal::makePhantomDevice(dir / "sim.json");
   EXPECT_EQ(sim->name(), "phantom-right");
   sim->open();
-  for (int i = 0; i < 20; ++i) sim->servoFrame(kin::Vector3::Zero());
-  EXPECT_TRUE(sim->servoFrame(kin::Vector3::Zero()).button) << "the script's row at 0.0105 s";
+  for (int i = 0; i < 20; ++i) sim->servoFrame(kinematics::Vector3::Zero());
+  EXPECT_TRUE(sim->servoFrame(kinematics::Vector3::Zero()).button) << "the script's row at 0.0105 s";
   sim->close();
 
   std::ofstream(dir / "kernel.json") << R"({"schema": "aramis.phantom-device/1", "name": "phantom-left",
@@ -303,7 +304,7 @@ TEST(PhantomFactory, ShippedDeviceFilesOpen) {
     auto device = hal::makePhantomDevice(resolveModel("devices", name));
     EXPECT_EQ(device->name(), name);
     device->open();
-    const hal::StylusState s = device->servoFrame(kin::Vector3::Zero());
+    const hal::StylusState s = device->servoFrame(kinematics::Vector3::Zero());
     EXPECT_TRUE(s.pose.translation().allFinite());
     device->close();
   }

@@ -172,12 +172,12 @@ TEST(NeighbourRule, RepairedGridsSatisfyItAndKeepEveryObstacle) {
 TEST(GridPlane, MapsBothWays) {
   test::Random rnd(4);
   for (int c = 0; c < 1000; ++c) {
-    const kin::Vector3 n = rnd.unitVector(), a = rnd.unitVector();
+    const kinematics::Vector3 n = rnd.unitVector(), a = rnd.unitVector();
     if (std::abs(n.dot(a)) > 0.99) continue;
-    const GridPlane plane(kin::Vector3(rnd.uniform(-100, 100), rnd.uniform(900, 1100), rnd.uniform(-100, 100)), n, a,
-                          rnd.uniform(10, 40), 50);
+    const GridPlane plane(kinematics::Vector3(rnd.uniform(-100, 100), rnd.uniform(900, 1100), rnd.uniform(-100, 100)),
+                          n, a, rnd.uniform(10, 40), 50);
     const Vec2 g(rnd.uniform(0, 50), rnd.uniform(0, 50));
-    const kin::Vector3 p = plane.toBasis(g);
+    const kinematics::Vector3 p = plane.toBasis(g);
     ASSERT_LT((plane.toGrid(p) - g).norm(), 1e-9);
     ASSERT_LT(std::abs(plane.distanceFromPlane(p)), 1e-9);
     ASSERT_NEAR(plane.axisU().dot(plane.normal()), 0.0, 1e-12);

@@ -93,8 +93,8 @@ TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
   EXPECT_FALSE(s.track(2).grip_closed);
   ASSERT_EQ(s.obstacles.size(), 2u);
   EXPECT_TRUE(s.insideObstacle(s.obstacles[0].center_mm));
-  EXPECT_TRUE(s.insideObstacle(s.obstacles[1].center_mm + kin::Vector3(1.4, -1.4, 1.4)));
-  EXPECT_FALSE(s.insideObstacle(s.obstacles[1].center_mm + kin::Vector3(1.6, 0, 0)));
+  EXPECT_TRUE(s.insideObstacle(s.obstacles[1].center_mm + kinematics::Vector3(1.4, -1.4, 1.4)));
+  EXPECT_FALSE(s.insideObstacle(s.obstacles[1].center_mm + kinematics::Vector3(1.6, 0, 0)));
   EXPECT_EQ(s.setup.name, "default");
 
   const std::string file = tempPath("scene.json");
@@ -127,8 +127,8 @@ TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
   std::ofstream(file) << R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [1,2,3],
     "ports": {"1": [5, 1100, 6]}, "robots": {"1": {"mount": {"position": [500, 2100, 500], "quaternion": [0, 1, 0, 0]}}}})";
   const Scene moved = Scene::load(file);
-  EXPECT_EQ(moved.setup.track(1).port_mm, kin::Vector3(5, 1100, 6));
-  EXPECT_EQ(moved.setup.track(1).mounting.basis_T_mount.translation(), kin::Vector3(500, 2100, 500));
+  EXPECT_EQ(moved.setup.track(1).port_mm, kinematics::Vector3(5, 1100, 6));
+  EXPECT_EQ(moved.setup.track(1).mounting.basis_T_mount.translation(), kinematics::Vector3(500, 2100, 500));
   std::filesystem::remove(file);
 }
 

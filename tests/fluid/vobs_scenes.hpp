@@ -27,30 +27,30 @@ inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, i
   for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
   for (int id = 1; id <= 3; ++id) {
     const Track& t = setup.track(id);
-    kin::WorkspaceSpec spec;
+    kinematics::WorkspaceSpec spec;
     spec.situs_center_mm = setup.situs_center_mm;
     spec.radius_mm = radius_mm;
-    spec.cone_half_angle_rad = kin::deg2rad(25.0);
-    kin::WorkspaceSampler sampler(spec, t.port_mm, rnd.engine()());
-    const kin::Transform tip = sampler.next(true);
-    const kin::ArmSolution s = t.kinematics().solve(tip, {t.home, {}});
+    spec.cone_half_angle_rad = kinematics::deg2rad(25.0);
+    kinematics::WorkspaceSampler sampler(spec, t.port_mm, rnd.engine()());
+    const kinematics::Transform tip = sampler.next(true);
+    const kinematics::ArmSolution s = t.kinematics().solve(tip, {t.home, {}});
     if (!s.ok) return std::nullopt;
     joints[static_cast<std::size_t>(id - 1)] = s.joints;
     scene.tracks[id] = {id, tip, id != 2};
   }
-  collision::SetupCollisionModel model(setup);
+  collision::SetUpCollisionModel model(setup);
   if (model.collides(joints)) return std::nullopt;
-  const kin::Vector3 c = scene.tracks[1].basis_T_tip.translation();
+  const kinematics::Vector3 c = scene.tracks[1].basis_T_tip.translation();
   scene.thread_end_mm = scene.tracks[3].basis_T_tip.translation();
-  kin::Vector3 n = kin::Vector3::UnitY() + 0.5 * rnd.unitVector();
-  const kin::Vector3 u = n.cross(rnd.unitVector());
+  kinematics::Vector3 n = kinematics::Vector3::UnitY() + 0.5 * rnd.unitVector();
+  const kinematics::Vector3 u = n.cross(rnd.unitVector());
   const double spread = size_mm / 20.0;
   for (int k = 0; k < obstacles; ++k) {
     SceneObstacle o;
     o.type = rnd.uniform(0, 1) < 0.5 ? SceneObstacle::Type::Sphere : SceneObstacle::Type::Box;
-    o.center_mm = c + spread * kin::Vector3(rnd.uniform(-6, 6), rnd.uniform(-2, 2), rnd.uniform(-6, 6));
+    o.center_mm = c + spread * kinematics::Vector3(rnd.uniform(-6, 6), rnd.uniform(-2, 2), rnd.uniform(-6, 6));
     o.radius_mm = rnd.uniform(1, 4);
-    o.half_mm = kin::Vector3(rnd.uniform(1, 4), rnd.uniform(1, 4), rnd.uniform(1, 4));
+    o.half_mm = kinematics::Vector3(rnd.uniform(1, 4), rnd.uniform(1, 4), rnd.uniform(1, 4));
     o.orientation = rnd.rotation();
     scene.obstacles.push_back(o);
   }
@@ -73,11 +73,11 @@ inline void addSceneBoxes(Random& rnd, VobsCase& c, int count, double spread_mm 
     b.name = "clutter-" + std::to_string(added);
     b.basis_T_box.linear() = rnd.rotation().toRotationMatrix();
     b.basis_T_box.translation() =
-        c.plane.centre() + kin::Vector3(rnd.uniform(-spread_mm, spread_mm), rnd.uniform(-spread_mm, spread_mm),
-                                        rnd.uniform(-spread_mm, spread_mm));
-    b.half_extent_mm = kin::Vector3(rnd.uniform(1, 3), rnd.uniform(1, 3), rnd.uniform(1, 3));
+        c.plane.centre() + kinematics::Vector3(rnd.uniform(-spread_mm, spread_mm), rnd.uniform(-spread_mm, spread_mm),
+                                               rnd.uniform(-spread_mm, spread_mm));
+    b.half_extent_mm = kinematics::Vector3(rnd.uniform(1, 3), rnd.uniform(1, 3), rnd.uniform(1, 3));
     setup.scene.push_back(b);
-    if (collision::SetupCollisionModel(setup).collides(joints))
+    if (collision::SetUpCollisionModel(setup).collides(joints))
       setup.scene.pop_back();
     else
       ++added;

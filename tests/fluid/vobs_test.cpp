@@ -1,5 +1,5 @@
 // Virtual obstacles, CPU reference (thesis 5.7.5): against an independent double-precision evaluation of the
-// same question with ArmKinematics and SetupCollisionModel, thread independence, the cell rule.
+// same question with ArmKinematics and SetUpCollisionModel, thread independence, the cell rule.
 #include <gtest/gtest.h>
 
 #include <cstdio>
@@ -13,13 +13,13 @@ namespace aramis::fluid {
 namespace {
 
 // The same question asked with the double-precision model: tip at the sample with the scene orientation,
-// ArmKinematics from the scene joints, SetupCollisionModel with every other arm at its scene pose.
+// ArmKinematics from the scene joints, SetUpCollisionModel with every other arm at its scene pose.
 bool referenceObstacle(const test::VobsCase& c, int track, const collision::TrackJoints& scene_joints,
-                       collision::SetupCollisionModel& model, const kin::Vector3& p) {
+                       collision::SetUpCollisionModel& model, const kinematics::Vector3& p) {
   if (c.scene.insideObstacle(p)) return true;
-  kin::Transform tip = c.scene.track(track).basis_T_tip;
+  kinematics::Transform tip = c.scene.track(track).basis_T_tip;
   tip.translation() = p;
-  const kin::ArmSolution s =
+  const kinematics::ArmSolution s =
       c.scene.setup.track(track).kinematics().solve(tip, scene_joints[static_cast<std::size_t>(track - 1)]);
   if (!s.ok) return true;
   collision::TrackJoints joints = scene_joints;
@@ -47,12 +47,12 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
           setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
     collision::CollisionRules rules;
     rules.self_collision = false;  // the map leaves self collision to the check of the instantiated skill
-    collision::SetupCollisionModel model(setup, rules);
+    collision::SetUpCollisionModel model(setup, rules);
     const SampleMap map = computeSamplesCpu(problem, 1);
     const int n = problem.samples();
     for (int b = 0; b < n; ++b)
       for (int a = 0; a < n; ++a) {
-        const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
+        const kinematics::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
         const bool ref = referenceObstacle(*c, 1, joints, model, p);
         const bool got =
             map[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] != 0;
@@ -81,7 +81,7 @@ TEST(VirtualObstacles, SamePoseIsFreeAndThreadsDoNotMatter) {
     EXPECT_EQ(computeSamplesCpu(problem, 1), computeSamplesCpu(problem, 2));
     // the grid centre is track 1's scene pose: reachable and collision free
     const int mid = problem.samples() / 2;
-    const kin::Vector3 centre = c->plane.toBasis({(mid + 0.5) / 5.0, (mid + 0.5) / 5.0});
+    const kinematics::Vector3 centre = c->plane.toBasis({(mid + 0.5) / 5.0, (mid + 0.5) / 5.0});
     if ((centre - c->plane.centre()).norm() < 0.3) {
       EXPECT_FALSE(sampleObstacle(problem, mid, mid));
     }
@@ -146,11 +146,11 @@ TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
           c->scene.setup.track(id).kinematics().solve(st.basis_T_tip, {c->scene.setup.track(id).home, {}}).joints;
     collision::CollisionRules rules;
     rules.self_collision = false;
-    collision::SetupCollisionModel model(c->scene.setup, rules);
+    collision::SetUpCollisionModel model(c->scene.setup, rules);
     const int n = all.samples();
     for (int b = 0; b < n; ++b)
       for (int a = 0; a < n; ++a) {
-        const kin::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
+        const kinematics::Vector3 p = c->plane.toBasis({(a + 0.5) / 3.0, (b + 0.5) / 3.0});
         const bool got =
             map[static_cast<std::size_t>(b) * static_cast<std::size_t>(n) + static_cast<std::size_t>(a)] != 0;
         disagree += referenceObstacle(*c, 1, joints, model, p) != got;
@@ -192,7 +192,7 @@ TEST(VirtualObstacles, LaneKernelEqualsTheScalarKernelBitForBit) {
       for (int a0 = 0; a0 < n; a0 += detail::kKernelLanes) {
         std::array<std::array<float, 3>, detail::kKernelLanes> v{};
         for (int l = 0; l < detail::kKernelLanes; ++l) {
-          const kin::Vector3 p = c->plane.toBasis({(std::min(a0 + l, n - 1) + 0.5) / 2.0, (b + 0.5) / 2.0});
+          const kinematics::Vector3 p = c->plane.toBasis({(std::min(a0 + l, n - 1) + 0.5) / 2.0, (b + 0.5) / 2.0});
           v[static_cast<std::size_t>(l)] = {static_cast<float>(p.x()), static_cast<float>(p.y()),
                                             static_cast<float>(p.z())};
         }

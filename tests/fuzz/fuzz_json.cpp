@@ -25,7 +25,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   } catch (const aramis::ConfigError&) {
   }
   try {
-    (void)aramis::traj::parseKeyFrames(text, "fuzz.json");
+    (void)aramis::trajectory::parseKeyFrames(text, "fuzz.json");
   } catch (const aramis::ConfigError&) {
   }
   // The same bytes as a scene, a set-up and a robot file.

@@ -87,7 +87,7 @@ struct VideoFixture {
 VideoFixture videoFixture() {
   VideoFixture f;
   f.window = std::make_unique<MainWindow>(
-      std::make_unique<OfflineSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+      std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
   f.window->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(f.window.get()));
   f.view = f.window->openEndoscopeView();
@@ -109,9 +109,9 @@ void keep(const QImage& picture, const std::string& file) {
 
 ConsoleOverlay testOverlay() {
   ConsoleOverlay o;
-  const double threshold = kin::deg2rad(10.0);
-  o.masters.push_back({"phantom-right", 1, "engaged", kin::deg2rad(3.0), threshold, 0.4});
-  o.masters.push_back({"phantom-left", 2, "aligning", kin::deg2rad(30.0), threshold, 1.2});
+  const double threshold = kinematics::deg2rad(10.0);
+  o.masters.push_back({"phantom-right", 1, "engaged", kinematics::deg2rad(3.0), threshold, 0.4});
+  o.masters.push_back({"phantom-left", 2, "aligning", kinematics::deg2rad(30.0), threshold, 1.2});
   o.instrument_force_n = {{1, 0.8}, {2, 2.4}};
   o.estop = true;
   o.skill_run = "knot: step 2 of 5";

@@ -1,6 +1,6 @@
 // The endoscope's view (src/gui/endoscope_view.hpp) in a real main window over the offline default set-up
 // (the robots at their home postures): the instruments appear where the headless camera model
-// (kin::EndoscopeCamera) puts their tips, the stereo pair's shift of a marker at a known depth is f b / Z, the
+// (kinematics::EndoscopeCamera) puts their tips, the stereo pair's shift of a marker at a known depth is f b / Z, the
 // overlay's alignment cue and E-STOP banner, modes and the set-up without a camera. Screenshots
 // gui_endoscope_*.png stay in the build folder.
 #include <gtest/gtest.h>
@@ -40,7 +40,7 @@ namespace {
 const std::filesystem::path kEndoArtifacts = ARAMIS_GUI_ARTIFACTS;
 
 std::unique_ptr<MainWindow> offlineEndoWindow(const SetUp& setup) {
-  auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetupModel>(setup, loadConsole()));
+  auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetUpModel>(setup, loadConsole()));
   w->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
   return w;
@@ -110,15 +110,17 @@ TEST(EndoscopeView, ShowsBothInstrumentsWhereTheCameraModelPutsTheirTips) {
   keepEndoPicture(with, "gui_endoscope_mono");
   ASSERT_TRUE(endo.camera().has_value());
   // The camera where the model puts it: the camera track's tip pose from its own kinematics.
-  const kin::Transform expected_tip = setup.track(4).kinematics().tipPose(kin::ArmJoints{w->trackJoints(4), {}});
+  const kinematics::Transform expected_tip =
+      setup.track(4).kinematics().tipPose(kinematics::ArmJoints{w->trackJoints(4), {}});
   EXPECT_LT((endo.camera()->tipPose().translation() - expected_tip.translation()).norm(), 1e-9);
   const double aspect = static_cast<double>(with.width()) / with.height();
   for (const int track : {1, 2}) {
-    const kin::Transform tip = setup.track(track).kinematics().tipPose(kin::ArmJoints{w->trackJoints(track), {}});
-    const kin::ImagePoint at = endo.camera()->project(tip.translation(), aspect);
+    const kinematics::Transform tip =
+        setup.track(track).kinematics().tipPose(kinematics::ArmJoints{w->trackJoints(track), {}});
+    const kinematics::ImagePoint at = endo.camera()->project(tip.translation(), aspect);
     ASSERT_TRUE(at.visible()) << "track " << track << ": its tip is outside the endoscope's field (u " << at.u << ", v "
                               << at.v << ", depth " << at.depth_mm << " mm)";
-    const kin::PixelPoint px = kin::toPixel(at, with.width(), with.height());
+    const kinematics::PixelPoint px = kinematics::toPixel(at, with.width(), with.height());
     QImage without;
     {
       const HiddenNode hide(w->sceneRoot(), w->setupView().instrument(track).root());
@@ -133,16 +135,17 @@ TEST(EndoscopeView, ShowsBothInstrumentsWhereTheCameraModelPutsTheirTips) {
     EXPECT_GE(changed, 13 * 13 / 5) << "track " << track << ": no instrument drawn at its tip, pixel (" << x << ", "
                                     << y << ")";
     const int other = track == 1 ? 2 : 1;
-    const kin::Transform other_tip = setup.track(other).kinematics().tipPose(kin::ArmJoints{w->trackJoints(other), {}});
-    const kin::PixelPoint opx =
-        kin::toPixel(endo.camera()->project(other_tip.translation(), aspect), with.width(), with.height());
+    const kinematics::Transform other_tip =
+        setup.track(other).kinematics().tipPose(kinematics::ArmJoints{w->trackJoints(other), {}});
+    const kinematics::PixelPoint opx =
+        kinematics::toPixel(endo.camera()->project(other_tip.translation(), aspect), with.width(), with.height());
     EXPECT_EQ(changedPixels(with, without, static_cast<int>(opx.x), static_cast<int>(opx.y), 6), 0)
         << "hiding instrument " << track << " changed the picture at instrument " << other << "'s tip";
   }
 }
 
 // A small uniformly coloured sphere (no lighting: one colour) under the main window's overlay group.
-SoSeparator* makeMarker(const kin::Vector3& at_mm, double radius_mm) {
+SoSeparator* makeMarker(const kinematics::Vector3& at_mm, double radius_mm) {
   auto* marker = new SoSeparator;
   auto* model = new SoLightModel;
   model->model = SoLightModel::BASE_COLOR;
@@ -192,9 +195,9 @@ TEST(EndoscopeView, StereoPairShiftsAMarkerAtKnownDepthByFocalLengthTimesBaselin
   const double fov_deg = setup.track(4).instrument.field_of_view_deg.value();
   EXPECT_DOUBLE_EQ(endo.baselineMm(), baseline);
   // The marker on the endoscope's view axis, Z mm in front of its optics (in the plane of both optics).
-  const kin::Transform tip = setup.track(4).kinematics().tipPose(kin::ArmJoints{w->trackJoints(4), {}});
+  const kinematics::Transform tip = setup.track(4).kinematics().tipPose(kinematics::ArmJoints{w->trackJoints(4), {}});
   constexpr double kDepthMm = 40.0;
-  SoSeparator* marker = makeMarker(tip * kin::Vector3(kDepthMm, 0.0, 0.0), 2.0);
+  SoSeparator* marker = makeMarker(tip * kinematics::Vector3(kDepthMm, 0.0, 0.0), 2.0);
   w->overlayRoot()->addChild(marker);
   for (const double b : {baseline, 0.001}) {
     endo.setBaselineMm(b);
@@ -208,7 +211,7 @@ TEST(EndoscopeView, StereoPairShiftsAMarkerAtKnownDepthByFocalLengthTimesBaselin
     ASSERT_GT(right.pixels, 20) << "baseline " << b << ": the marker is not in the right image";
     // f in pixels from the vertical field of view and the eye's height; the left optic sits on the image's
     // left, so the marker lies right of centre in the left image and left of it in the right one.
-    const double f_px = 0.5 * pair.height() / std::tan(kin::deg2rad(0.5 * fov_deg));
+    const double f_px = 0.5 * pair.height() / std::tan(kinematics::deg2rad(0.5 * fov_deg));
     const double expected = f_px * b / kDepthMm;
     constexpr double kTolerancePx = 1.0;
     EXPECT_NEAR(left.x - right.x, expected, kTolerancePx) << "baseline " << b;
@@ -225,9 +228,9 @@ bool isRed(QRgb c) { return qRed(c) > 150 && qGreen(c) < 60 && qBlue(c) < 60; }
 
 ConsoleOverlay consoleOverlay(double error_left_deg, double error_right_deg, bool estop) {
   ConsoleOverlay o;
-  const double threshold = kin::deg2rad(10.0);
-  o.masters.push_back({"phantom-right", 1, "aligning", kin::deg2rad(error_left_deg), threshold, 0.4});
-  o.masters.push_back({"phantom-left", 2, "aligning", kin::deg2rad(error_right_deg), threshold, 1.2});
+  const double threshold = kinematics::deg2rad(10.0);
+  o.masters.push_back({"phantom-right", 1, "aligning", kinematics::deg2rad(error_left_deg), threshold, 0.4});
+  o.masters.push_back({"phantom-left", 2, "aligning", kinematics::deg2rad(error_right_deg), threshold, 1.2});
   o.instrument_force_n = {{1, 0.8}, {2, 2.4}};
   o.estop = estop;
   o.skill_run = "knot: step 2 of 5";

@@ -68,7 +68,7 @@ const std::filesystem::path kArtifacts = ARAMIS_GUI_ARTIFACTS;
 SetUp defaultSetup() { return SetUp::loadNamed("default"); }
 
 std::unique_ptr<MainWindow> offlineWindow() {
-  auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetupModel>(defaultSetup(), loadConsole()));
+  auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetUpModel>(defaultSetup(), loadConsole()));
   w->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
   return w;
@@ -83,7 +83,9 @@ void keepScreenshot(MainWindow& w, const std::string& name) {
   EXPECT_TRUE(picture.save(QString::fromStdString((kArtifacts / (name + ".png")).string()), "PNG"));
 }
 
-double maxAbsDeg(const kin::Joints& a, const kin::Joints& b) { return kin::rad2deg((a - b).cwiseAbs().maxCoeff()); }
+double maxAbsDeg(const kinematics::Joints& a, const kinematics::Joints& b) {
+  return kinematics::rad2deg((a - b).cwiseAbs().maxCoeff());
+}
 
 // The rotation a robot view's link-1 transform holds, as a matrix, for comparing before and after.
 SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
@@ -96,8 +98,8 @@ SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
 // ---- the live simulated set-up ----------------------------------------------------------------------------
 
 TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
-  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
-  RoomSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetUpModel>(defaultSetup(), loadConsole());
+  RoomSetUpModel& live = *model;
   MainWindow w(std::move(model));
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
@@ -108,7 +110,7 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   robot->setConfirm([&](const QString&) { return ++asked > 1; });  // the first move is refused, then allowed
   EXPECT_FALSE(robot->realtimeBox()->isChecked()) << "real-time slider motion is off by default";
 
-  const kin::Joints before = live.track(track).measured;
+  const kinematics::Joints before = live.track(track).measured;
   // Joint 6 (the flange roll): it turns the instrument about its own axis, far from the other arms.
   constexpr int kJoint = 5;
   const SbMatrix view_before = linkMatrix(w.setupView().robot(track), kJoint + 1);
@@ -116,8 +118,8 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   s->setFocus();
   const auto key = s->maximum() - s->value() > 300 ? Qt::Key_PageUp : Qt::Key_PageDown;
   for (int i = 0; i < 2; ++i) QTest::keyClick(s, key);  // 2 x 10 deg
-  const double target_rad = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
-  ASSERT_GT(std::abs(target_rad - before[kJoint]), kin::deg2rad(15.0));
+  const double target_rad = kinematics::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
+  ASSERT_GT(std::abs(target_rad - before[kJoint]), kinematics::deg2rad(15.0));
 
   // Offline move: nothing happens until "Move" is confirmed.
   QTest::qWait(300);
@@ -131,10 +133,10 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   QTest::mouseClick(move, Qt::LeftButton);
   EXPECT_EQ(asked, 2);
   EXPECT_TRUE(QTest::qWaitFor(
-      [&] { return std::abs(live.track(track).measured[kJoint] - target_rad) < kin::deg2rad(0.05); }, 8000))
-      << "joint 6 at " << kin::rad2deg(live.track(track).measured[kJoint]) << " deg, target "
-      << kin::rad2deg(target_rad) << "; " << live.status();
-  for (int j = 0; j < kJoint; ++j) EXPECT_NEAR(live.track(track).measured[j], before[j], kin::deg2rad(0.05));
+      [&] { return std::abs(live.track(track).measured[kJoint] - target_rad) < kinematics::deg2rad(0.05); }, 8000))
+      << "joint 6 at " << kinematics::rad2deg(live.track(track).measured[kJoint]) << " deg, target "
+      << kinematics::rad2deg(target_rad) << "; " << live.status();
+  for (int j = 0; j < kJoint; ++j) EXPECT_NEAR(live.track(track).measured[j], before[j], kinematics::deg2rad(0.05));
   w.updateGUI();
   // The view follows the model: its joints are the measured ones and link 6's transform turned.
   EXPECT_LT(maxAbsDeg(w.setupView().robot(track).joints(), live.track(track).measured), 1e-9);
@@ -144,23 +146,23 @@ TEST(LiveSetup, JointSliderMovesTheSimulatedRobotAndItsView) {
   // Real-time mode: a slider change is commanded at once, without asking.
   robot->realtimeBox()->setChecked(true);
   QTest::keyClick(s, key == Qt::Key_PageUp ? Qt::Key_PageDown : Qt::Key_PageUp);
-  const double rt_target = kin::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
+  const double rt_target = kinematics::deg2rad(static_cast<double>(s->value()) / QRobotWidget::kSliderStepsPerDeg);
   EXPECT_NE(rt_target, target_rad);
   EXPECT_TRUE(QTest::qWaitFor(
-      [&] { return std::abs(live.track(track).measured[kJoint] - rt_target) < kin::deg2rad(0.05); }, 8000));
+      [&] { return std::abs(live.track(track).measured[kJoint] - rt_target) < kinematics::deg2rad(0.05); }, 8000));
   EXPECT_EQ(asked, 2);
 }
 
 TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
-  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
-  RoomSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetUpModel>(defaultSetup(), loadConsole());
+  RoomSetUpModel& live = *model;
   MainWindow w(std::move(model));
   QRobotWidget* robot = w.openRobotWidget(2);
   robot->setConfirm([](const QString&) { return true; });
   robot->realtimeBox()->setChecked(true);
   QSlider* roll = robot->slider(5);  // joint 6: clear of the other arms
   roll->setValue(roll->value() + (roll->maximum() - roll->value() > 100 ? 80 : -80));
-  const kin::Joints target = robot->sliderJoints();
+  const kinematics::Joints target = robot->sliderJoints();
   ASSERT_TRUE(QTest::qWaitFor([&] { return maxAbsDeg(live.track(2).measured, target) < 0.05; }, 8000));
   robot->servosBox()->setChecked(false);
   EXPECT_FALSE(live.servosOn());
@@ -172,13 +174,13 @@ TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
 
 // Joint-1 postures of the right and left arms, turned towards each other from home, at which the set-up's
 // collision model first reports a collision (the independent search the tests drive towards).
-std::optional<std::pair<kin::Joints, kin::Joints>> meetingPostures(const SetUp& setup) {
-  collision::SetupCollisionModel model(setup);
+std::optional<std::pair<kinematics::Joints, kinematics::Joints>> meetingPostures(const SetUp& setup) {
+  collision::SetUpCollisionModel model(setup);
   for (const double sign : {+1.0, -1.0}) {
     for (int k = 1; k <= 180; ++k) {
       collision::TrackJoints joints = model.homeJoints();
-      joints[0].robot[0] += sign * kin::deg2rad(k);
-      joints[1].robot[0] -= sign * kin::deg2rad(k);
+      joints[0].robot[0] += sign * kinematics::deg2rad(k);
+      joints[1].robot[0] -= sign * kinematics::deg2rad(k);
       if (!setup.track(1).robot.chain.limits(0).contains(joints[0].robot[0]) ||
           !setup.track(2).robot.chain.limits(0).contains(joints[1].robot[0]))
         break;
@@ -189,8 +191,8 @@ std::optional<std::pair<kin::Joints, kin::Joints>> meetingPostures(const SetUp& 
 }
 
 TEST(LiveSetup, TheToolbarEmergencyStopHaltsEveryRobotAtOnce) {
-  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
-  RoomSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetUpModel>(defaultSetup(), loadConsole());
+  RoomSetUpModel& live = *model;
   MainWindow w(std::move(model));
   w.show();
   ASSERT_TRUE(QTest::qWaitForWindowExposed(&w));
@@ -199,7 +201,7 @@ TEST(LiveSetup, TheToolbarEmergencyStopHaltsEveryRobotAtOnce) {
   ASSERT_NE(bar, nullptr);
   EXPECT_TRUE(bar->isVisible()) << "always at hand";
   ASSERT_TRUE(live.servosOn());
-  kin::Joints q = live.setup().track(1).home;
+  kinematics::Joints q = live.setup().track(1).home;
   q[0] += 1.0;  // a long way (57 deg) at the joint's speed limit
   live.command(1, q);
   EXPECT_EQ(w.emergencyStopAction()->shortcut(), QKeySequence(QStringLiteral("Ctrl+Space")));
@@ -209,7 +211,7 @@ TEST(LiveSetup, TheToolbarEmergencyStopHaltsEveryRobotAtOnce) {
   ASSERT_TRUE(live.controlUnit()->emergencyStopped());
   EXPECT_EQ(live.controlUnit()->stopReason(), "emergency stop (toolbar)");
   QTest::qWait(50);  // well past one robot-thread period
-  const kin::Joints halted = live.track(1).measured;
+  const kinematics::Joints halted = live.track(1).measured;
   QTest::qWait(200);
   EXPECT_LT(maxAbsDeg(halted, live.track(1).measured), 1e-9) << "nothing moves after the stop";
   EXPECT_GT(maxAbsDeg(q, halted), 1.0) << "stopped short of the target";
@@ -217,8 +219,8 @@ TEST(LiveSetup, TheToolbarEmergencyStopHaltsEveryRobotAtOnce) {
 }
 
 TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
-  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
-  RoomSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetUpModel>(defaultSetup(), loadConsole());
+  RoomSetUpModel& live = *model;
   MainWindow w(std::move(model));
   QRobotWidget* robot = w.openRobotWidget(1);
   const auto meet = meetingPostures(live.setup());
@@ -230,7 +232,7 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
   w.updateGUI();
   EXPECT_FALSE(robot->servosBox()->isChecked());
   // The robots stopped short of the collision: their measured joints are collision free.
-  collision::SetupCollisionModel reference(live.setup());
+  collision::SetUpCollisionModel reference(live.setup());
   collision::TrackJoints joints = reference.homeJoints();
   for (const int id : {1, 2, 3, 4}) joints[static_cast<std::size_t>(id - 1)].robot = live.track(id).measured;
   EXPECT_FALSE(reference.collides(joints));
@@ -240,11 +242,11 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
   // The controllers hold where they stopped: the last command sent, at most one controller cycle at full joint
   // speed beyond the halted unit's last reading (the encoders report a command one cycle later), and nothing
   // moves once the servos are on again.
-  std::map<int, kin::Joints> held;
+  std::map<int, kinematics::Joints> held;
   for (const int id : {1, 2}) {
     const Track& t = live.setup().track(id);
     held[id] = live.track(id).measured;
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       const double one_cycle = t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
       EXPECT_LE(std::abs(held[id][j] - joints[static_cast<std::size_t>(id - 1)].robot[j]), one_cycle + 1e-9)
           << "track " << id << " joint " << j + 1;
@@ -255,14 +257,14 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
 }
 
 TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
-  auto model = std::make_unique<RoomSetupModel>(defaultSetup(), loadConsole());
-  RoomSetupModel& live = *model;
+  auto model = std::make_unique<RoomSetUpModel>(defaultSetup(), loadConsole());
+  RoomSetUpModel& live = *model;
   MainWindow w(std::move(model));
   ASSERT_EQ(live.phantomCount(), 2u);
   QPhantomWidget* p = w.openPhantomWidget(0);
   ASSERT_TRUE(QTest::qWaitFor([&] { return live.phantom(0).stylus.frame > 10; }, 3000)) << "the PHANToM thread runs";
   p->refresh();
-  const kin::Vector3 at = live.phantom(0).stylus.pose.translation();
+  const kinematics::Vector3 at = live.phantom(0).stylus.pose.translation();
   EXPECT_TRUE(p->poseText().contains(QString::number(at.x(), 'f', 1))) << p->poseText().toStdString();
   // The test force is bounded by the device's peak force (models/phantoms/premium15.json).
   const double peak = loadPhantomGeometry(resolveModel("phantoms", "premium15")).max_force_n;
@@ -274,27 +276,27 @@ TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
   // The stylus view follows the model: its transform holds the stylus pose in P, under the device's place.
   w.updateGUI();
   const SbVec3f drawn = w.phantomView(0).stylusTransform()->translation.getValue();
-  const kin::Vector3 now = live.phantom(0).stylus.pose.translation();
+  const kinematics::Vector3 now = live.phantom(0).stylus.pose.translation();
   for (int k = 0; k < 3; ++k) EXPECT_NEAR(static_cast<double>(drawn[k]), now[k], 1e-3);
 }
 
 // ---- widgets over the offline model -----------------------------------------------------------------------
 
 TEST(RobotWidget, SlidersSpanTheJointLimitsOfTheRobotDescription) {
-  OfflineSetupModel model(defaultSetup(), loadConsole());
+  OfflineSetUpModel model(defaultSetup(), loadConsole());
   test::Random random(10);
   for (const Track& t : model.setup().tracks) {
     QRobotWidget w(model, t.id);
     w.realtimeBox()->setChecked(true);
-    for (int j = 0; j < kin::kRobotDof; ++j) {
-      const kin::JointLimits& l = t.robot.chain.limits(j);
-      EXPECT_NEAR(w.slider(j)->minimum() / QRobotWidget::kSliderStepsPerDeg, kin::rad2deg(l.min_rad), 0.1);
-      EXPECT_NEAR(w.slider(j)->maximum() / QRobotWidget::kSliderStepsPerDeg, kin::rad2deg(l.max_rad), 0.1);
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
+      const kinematics::JointLimits& l = t.robot.chain.limits(j);
+      EXPECT_NEAR(w.slider(j)->minimum() / QRobotWidget::kSliderStepsPerDeg, kinematics::rad2deg(l.min_rad), 0.1);
+      EXPECT_NEAR(w.slider(j)->maximum() / QRobotWidget::kSliderStepsPerDeg, kinematics::rad2deg(l.max_rad), 0.1);
     }
     for (int k = 0; k < 20; ++k) {  // anything asked beyond the range stays within the limits
-      const int j = static_cast<int>(random.uniform(0.0, kin::kRobotDof - 1e-9));
+      const int j = static_cast<int>(random.uniform(0.0, kinematics::kRobotDof - 1e-9));
       w.slider(j)->setValue(static_cast<int>(random.uniform(-4000.0, 4000.0)));
-      const kin::Joints q = model.track(t.id).measured;
+      const kinematics::Joints q = model.track(t.id).measured;
       EXPECT_TRUE(t.robot.chain.limits(j).contains(q[j], 1e-9)) << "track " << t.id << " joint " << j + 1;
       EXPECT_NEAR(q[j], w.sliderJoints()[j], 1e-12);
     }
@@ -302,20 +304,20 @@ TEST(RobotWidget, SlidersSpanTheJointLimitsOfTheRobotDescription) {
 }
 
 TEST(RobotWidget, TipMovesInBasisAndToolFrameGoThroughTheArmIk) {
-  OfflineSetupModel model(defaultSetup(), loadConsole());
+  OfflineSetUpModel model(defaultSetup(), loadConsole());
   test::Random random(11);
   for (const int track : {1, 2}) {
     const Track& t = model.setup().track(track);
-    const kin::ArmKinematics arm = t.kinematics();
+    const kinematics::ArmKinematics arm = t.kinematics();
     // Into the situs first: the tip 60 mm beyond the port on the line to the situs centre.
-    const kin::Vector3 dir = (model.setup().situs_center_mm - t.port_mm).normalized();
-    const kin::Vector3 y = kin::Vector3::UnitY().cross(dir).normalized();
-    kin::Matrix3 r;
+    const kinematics::Vector3 dir = (model.setup().situs_center_mm - t.port_mm).normalized();
+    const kinematics::Vector3 y = kinematics::Vector3::UnitY().cross(dir).normalized();
+    kinematics::Matrix3 r;
     r << dir, y, dir.cross(y);
-    const kin::ArmSolution in = arm.solve(kin::makeTransform(r, t.port_mm + 60.0 * dir), {t.home, {}});
+    const kinematics::ArmSolution in = arm.solve(kinematics::makeTransform(r, t.port_mm + 60.0 * dir), {t.home, {}});
     ASSERT_TRUE(in.ok) << in.message;
     model.command(track, in.joints.robot);
-    hal::InstrumentJoints servo{in.joints.instrument.roll_rad, in.joints.instrument.pitch_rad,
+    hal::InstrumentServos servo{in.joints.instrument.roll_rad, in.joints.instrument.pitch_rad,
                                 in.joints.instrument.yaw_rad, in.joints.instrument.yaw_rad};
     model.commandInstrument(track, servo);
     QRobotWidget w(model, track);
@@ -323,34 +325,35 @@ TEST(RobotWidget, TipMovesInBasisAndToolFrameGoThroughTheArmIk) {
     w.setConfirm([&](const QString&) { return ++asked > 0; });
     for (int k = 0; k < 6; ++k) {
       const bool tool = k % 2 == 1;
-      const kin::Transform before =
+      const kinematics::Transform before =
           arm.tipPose({model.track(track).measured, armInstrumentJoints(model.track(track).instrument)});
-      const kin::Vector3 d = 4.0 * random.unitVector();
-      const kin::Transform delta = kin::translation(d);
+      const kinematics::Vector3 d = 4.0 * random.unitVector();
+      const kinematics::Transform delta = kinematics::translation(d);
       ASSERT_TRUE(w.moveTip(delta, tool)) << w.lastMessage().toStdString();
-      const kin::Transform after =
+      const kinematics::Transform after =
           arm.tipPose({model.track(track).measured, armInstrumentJoints(model.track(track).instrument)});
-      const kin::Vector3 expected = tool ? kin::Vector3(before * d) : kin::Vector3(before.translation() + d);
+      const kinematics::Vector3 expected =
+          tool ? kinematics::Vector3(before * d) : kinematics::Vector3(before.translation() + d);
       EXPECT_LT((after.translation() - expected).norm(), 1e-3) << "track " << track << " move " << k;
-      EXPECT_LT(kin::rotationAngle(after.linear(), before.linear()), 1e-6);
+      EXPECT_LT(kinematics::rotationAngle(after.linear(), before.linear()), 1e-6);
     }
     EXPECT_EQ(asked, 6) << "every Cartesian move is confirmed first";
   }
 }
 
 TEST(InstrumentWidget, SlidersCommandTheInstrumentWithinItsRanges) {
-  OfflineSetupModel model(defaultSetup(), loadConsole());
+  OfflineSetUpModel model(defaultSetup(), loadConsole());
   QInstrumentWidget w(model, 1);
   const InstrumentDescription& d = model.setup().track(1).instrument;
   w.slider(QInstrumentWidget::kWrist)->setValue(w.slider(QInstrumentWidget::kWrist)->maximum() + 500);
   w.slider(QInstrumentWidget::kFinger1)->setValue(200);
   w.slider(QInstrumentWidget::kFinger2)->setValue(-150);
   w.slider(QInstrumentWidget::kShaftRoll)->setValue(300);
-  const hal::InstrumentJoints q = model.track(1).instrument;
-  EXPECT_NEAR(q.wrist_rad, d.geometry.pitch.max_rad, kin::deg2rad(0.1));
-  EXPECT_NEAR(q.finger1_rad, kin::deg2rad(20.0), 1e-9);
-  EXPECT_NEAR(q.finger2_rad, kin::deg2rad(-15.0), 1e-9);
-  EXPECT_NEAR(q.shaft_roll_rad, kin::deg2rad(30.0), 1e-9);
+  const hal::InstrumentServos q = model.track(1).instrument;
+  EXPECT_NEAR(q.wrist_rad, d.geometry.pitch.max_rad, kinematics::deg2rad(0.1));
+  EXPECT_NEAR(q.finger1_rad, kinematics::deg2rad(20.0), 1e-9);
+  EXPECT_NEAR(q.finger2_rad, kinematics::deg2rad(-15.0), 1e-9);
+  EXPECT_NEAR(q.shaft_roll_rad, kinematics::deg2rad(30.0), 1e-9);
 }
 
 // ---- scene browser ----------------------------------------------------------------------------------------
@@ -718,7 +721,7 @@ TEST(SceneBrowser, ARealMouseDragInTheTreeReparentsTheItem) {
 
 TEST(CollisionBoxes, HighlightWhenTwoArmsAreDrivenTogether) {
   auto w = offlineWindow();
-  SetupModel& model = w->model();
+  SetUpModel& model = w->model();
   w->setCollisionBoxesVisible(true);
   w->updateGUI();
   const SoCollisionBoxesView& view = w->collisionBoxes();
@@ -731,7 +734,7 @@ TEST(CollisionBoxes, HighlightWhenTwoArmsAreDrivenTogether) {
   QRobotWidget* left = w->openRobotWidget(2);
   right->realtimeBox()->setChecked(true);
   left->realtimeBox()->setChecked(true);
-  collision::SetupCollisionModel reference(model.setup());
+  collision::SetUpCollisionModel reference(model.setup());
   bool met = false;
   for (int step = 0; step < 180 && !met; ++step) {
     for (QRobotWidget* r : {right, left}) {
@@ -749,7 +752,7 @@ TEST(CollisionBoxes, HighlightWhenTwoArmsAreDrivenTogether) {
   if (!met) {  // the other way round
     for (QRobotWidget* r : {right, left})
       r->slider(0)->setValue(
-          static_cast<int>(std::lround(kin::rad2deg(model.setup().track(r->trackId()).home[0]) * 10)));
+          static_cast<int>(std::lround(kinematics::rad2deg(model.setup().track(r->trackId()).home[0]) * 10)));
     for (int step = 0; step < 180 && !met; ++step) {
       for (QRobotWidget* r : {right, left}) {
         QSlider* s = r->slider(0);

@@ -41,7 +41,7 @@ constexpr double kFloatTolMm = 1e-2;  // SoTransform and SoCube hold floats
 
 std::unique_ptr<MainWindow> offlineWindow() {
   auto w = std::make_unique<MainWindow>(
-      std::make_unique<OfflineSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+      std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
   w->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
   return w;
@@ -62,29 +62,30 @@ SoCube* cubeOf(SoNode* object) {
 }
 
 // R = Rz(yaw) Ry(pitch) Rx(roll), written here without the editor's code.
-kin::Matrix3 rpy(double roll_deg, double pitch_deg, double yaw_deg) {
-  const double d = kin::kPi / 180.0;
-  return (Eigen::AngleAxisd(yaw_deg * d, kin::Vector3::UnitZ()) *
-          Eigen::AngleAxisd(pitch_deg * d, kin::Vector3::UnitY()) *
-          Eigen::AngleAxisd(roll_deg * d, kin::Vector3::UnitX()))
+kinematics::Matrix3 rpy(double roll_deg, double pitch_deg, double yaw_deg) {
+  const double d = kinematics::kPi / 180.0;
+  return (Eigen::AngleAxisd(yaw_deg * d, kinematics::Vector3::UnitZ()) *
+          Eigen::AngleAxisd(pitch_deg * d, kinematics::Vector3::UnitY()) *
+          Eigen::AngleAxisd(roll_deg * d, kinematics::Vector3::UnitX()))
       .toRotationMatrix();
 }
 
 // The 8 corners of the box +-half placed by (r, t).
-std::array<kin::Vector3, 8> corners(const kin::Matrix3& r, const kin::Vector3& t, const kin::Vector3& half) {
-  std::array<kin::Vector3, 8> out;
+std::array<kinematics::Vector3, 8> corners(const kinematics::Matrix3& r, const kinematics::Vector3& t,
+                                           const kinematics::Vector3& half) {
+  std::array<kinematics::Vector3, 8> out;
   for (int k = 0; k < 8; ++k) {
-    const kin::Vector3 s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
+    const kinematics::Vector3 s((k & 1) ? 1.0 : -1.0, (k & 2) ? 1.0 : -1.0, (k & 4) ? 1.0 : -1.0);
     out[static_cast<std::size_t>(k)] = t + r * s.cwiseProduct(half);
   }
   return out;
 }
 
-double farthestCorner(const collision::Obb& box, const std::array<kin::Vector3, 8>& reference) {
+double farthestCorner(const collision::Obb& box, const std::array<kinematics::Vector3, 8>& reference) {
   double worst = 0.0;
-  for (const kin::Vector3& c : box.corners()) {
+  for (const kinematics::Vector3& c : box.corners()) {
     double best = std::numeric_limits<double>::infinity();
-    for (const kin::Vector3& r : reference) best = std::min(best, (r - c).norm());
+    for (const kinematics::Vector3& r : reference) best = std::min(best, (r - c).norm());
     worst = std::max(worst, best);
   }
   return worst;
@@ -110,19 +111,19 @@ TEST(SceneObjects, TheEditorMovesAndTurnsTheCubeAndItsBoxFollows) {
   ASSERT_EQ(editor.target(), cube->getChild(0)) << "the cube's own transform";
   test::Random rnd(41);
   for (int i = 0; i < 20; ++i) {
-    const kin::Vector3 p(rnd.uniform(-800, 800), rnd.uniform(500, 1800), rnd.uniform(-800, 800));
-    const kin::Vector3 a(rnd.uniform(-179, 179), rnd.uniform(-89, 89), rnd.uniform(-179, 179));
+    const kinematics::Vector3 p(rnd.uniform(-800, 800), rnd.uniform(500, 1800), rnd.uniform(-800, 800));
+    const kinematics::Vector3 a(rnd.uniform(-179, 179), rnd.uniform(-89, 89), rnd.uniform(-179, 179));
     for (int k = 0; k < 3; ++k) {
       typeInto(editor.field(static_cast<TransformEditor::Field>(TransformEditor::X + k)), p[k]);
       typeInto(editor.field(static_cast<TransformEditor::Field>(TransformEditor::Roll + k)), a[k]);
     }
     auto* transform = static_cast<SoTransform*>(cube->getChild(0));
     const SbVec3f t = transform->translation.getValue();
-    EXPECT_LT((kin::Vector3(t[0], t[1], t[2]) - p).norm(), kFloatTolMm);
+    EXPECT_LT((kinematics::Vector3(t[0], t[1], t[2]) - p).norm(), kFloatTolMm);
     const collision::SceneObject* object = objectNamed(w->sceneObjects(), cube);
     ASSERT_NE(object, nullptr);
     const double half = 0.5 * static_cast<double>(cubeOf(cube)->width.getValue());
-    EXPECT_LT(farthestCorner(object->box, corners(rpy(a.x(), a.y(), a.z()), p, kin::Vector3::Constant(half))),
+    EXPECT_LT(farthestCorner(object->box, corners(rpy(a.x(), a.y(), a.z()), p, kinematics::Vector3::Constant(half))),
               kFloatTolMm)
         << "pose " << i;
   }
@@ -153,21 +154,22 @@ TEST(SceneObjects, AGroupsTransformMovesEveryObjectInIt) {
   TransformEditor& editor = *browser.transformEditor();
   EXPECT_EQ(editor.target(), nullptr) << "a group gets its transform with its first pose edit";
   EXPECT_TRUE(editor.field(TransformEditor::X)->isEnabled());
-  const kin::Vector3 gp(100, -200, 300), ga(30, -20, 75);
+  const kinematics::Vector3 gp(100, -200, 300), ga(30, -20, 75);
   editor.setPose(gp, ga);
   ASSERT_NE(editor.target(), nullptr);
   EXPECT_EQ(static_cast<SoGroup*>(group)->getChild(0), editor.target()) << "the group's first child";
   const collision::SceneObjects& objects = w->sceneObjects();
   ASSERT_EQ(objects.objects().size(), 2U) << "a group of objects is its objects";
-  const kin::Matrix3 gr = rpy(ga.x(), ga.y(), ga.z());
+  const kinematics::Matrix3 gr = rpy(ga.x(), ga.y(), ga.z());
   for (SoNode* node : {cube, sphere}) {
     auto* own = static_cast<SoTransform*>(static_cast<SoSeparator*>(node)->getChild(0));
     const SbVec3f t = own->translation.getValue();
-    const kin::Vector3 centre = gp + gr * kin::Vector3(t[0], t[1], t[2]);  // its own transform only translates
+    const kinematics::Vector3 centre =
+        gp + gr * kinematics::Vector3(t[0], t[1], t[2]);  // its own transform only translates
     const collision::SceneObject* object = objectNamed(objects, node);
     ASSERT_NE(object, nullptr);
     // The cube's box is the cube, the sphere's the cube around it: both 100 mm wide.
-    EXPECT_LT(farthestCorner(object->box, corners(gr, centre, kin::Vector3::Constant(50.0))), kFloatTolMm)
+    EXPECT_LT(farthestCorner(object->box, corners(gr, centre, kinematics::Vector3::Constant(50.0))), kFloatTolMm)
         << node->getName().getString();
   }
 }
@@ -183,7 +185,7 @@ TEST(SceneObjects, TheCollisionBoxViewShowsEachObject) {
   SoNode* cube = browser.insertShape(SceneBrowser::Shape::Cube);
   // Through the tracker's node sensor: no explicit refresh.
   EXPECT_TRUE(QTest::qWaitFor([&] { return w->collisionBoxes().boxCount() == before + 1; }, 2000));
-  browser.transformEditor()->setPose(kin::Vector3(0, 1500, 0), kin::Vector3(0, 0, 45));
+  browser.transformEditor()->setPose(kinematics::Vector3(0, 1500, 0), kinematics::Vector3(0, 0, 45));
   runSensors();
   w->updateGUI();
   EXPECT_EQ(w->collisionBoxes().boxCount(), before + 1);
@@ -198,8 +200,8 @@ TEST(SceneObjects, TheCollisionBoxViewShowsEachObject) {
   std::filesystem::remove(file);
   const collision::SceneObjects& objects = w->sceneObjects();
   ASSERT_EQ(objects.objects().size(), 1U);
-  EXPECT_LT(farthestCorner(objects.objects().front().box,
-                           corners(rpy(0, 0, 45), kin::Vector3(0, 1500, 0), kin::Vector3::Constant(50.0))),
+  EXPECT_LT(farthestCorner(objects.objects().front().box, corners(rpy(0, 0, 45), kinematics::Vector3(0, 1500, 0),
+                                                                  kinematics::Vector3::Constant(50.0))),
             kFloatTolMm)
       << "the loaded cube is where it was saved";
 }
@@ -228,16 +230,17 @@ TEST(SceneObjects, TheKeyFrameCheckerRefusesASegmentThroughACubeUntilItIsMovedAw
   const auto store = storage::openStore("sqlite:" + db.string());
   const PanelContext context = panelContext(*w, *store);
   KeyFrameEditor editor(context);
-  const kin::Pose start = context.tipOf(1);
-  editor.addKeyFrame(1, traj::KeyFrame{0.0, start, 0.0, {}});
+  const kinematics::Pose start = context.tipOf(1);
+  editor.addKeyFrame(1, trajectory::KeyFrame{0.0, start, 0.0, {}});
   for (const Track& t : w->model().setup().tracks) editor.setIncluded(t.id, t.id == 1);
   // A 30 mm move of the tip that passes without the cube (the other arms rest at home: some directions meet them).
-  kin::Pose end = start;
+  kinematics::Pose end = start;
   bool passes = false;
-  for (const kin::Vector3& d : {kin::Vector3(-30, 0, 0), kin::Vector3(0, 0, 30), kin::Vector3(0, 0, -30),
-                                kin::Vector3(0, -30, 0), kin::Vector3(30, 0, 0), kin::Vector3(0, 30, 0)}) {
+  for (const kinematics::Vector3& d :
+       {kinematics::Vector3(-30, 0, 0), kinematics::Vector3(0, 0, 30), kinematics::Vector3(0, 0, -30),
+        kinematics::Vector3(0, -30, 0), kinematics::Vector3(30, 0, 0), kinematics::Vector3(0, 30, 0)}) {
     end.position_mm = start.position_mm + d;
-    editor.addKeyFrame(1, traj::KeyFrame{4.0, end, 0.0, {}});  // replaces the one at 4 s
+    editor.addKeyFrame(1, trajectory::KeyFrame{4.0, end, 0.0, {}});  // replaces the one at 4 s
     if ((passes = editor.preview())) break;
   }
   ASSERT_TRUE(passes) << "no free 30 mm move without the cube: " << editor.message().toStdString();
@@ -249,12 +252,12 @@ TEST(SceneObjects, TheKeyFrameCheckerRefusesASegmentThroughACubeUntilItIsMovedAw
   SoNode* cube = browser.insertShape(SceneBrowser::Shape::Cube);
   SoCube* shape = cubeOf(cube);
   shape->width = shape->height = shape->depth = 8.0f;
-  const kin::Vector3 middle = 0.5 * (start.position_mm + end.position_mm);
-  browser.transformEditor()->setPose(middle, kin::Vector3::Zero());
+  const kinematics::Vector3 middle = 0.5 * (start.position_mm + end.position_mm);
+  browser.transformEditor()->setPose(middle, kinematics::Vector3::Zero());
   EXPECT_FALSE(editor.preview());
   ASSERT_TRUE(editor.lastCheck().has_value());
   bool through_cube = false;
-  for (const traj::SegmentVerdict& v : editor.lastCheck()->segments)
+  for (const trajectory::SegmentVerdict& v : editor.lastCheck()->segments)
     through_cube |= !v.collision_free && v.colliding_parts.find(cube->getName().getString()) != std::string::npos;
   EXPECT_TRUE(through_cube) << editor.message().toStdString();
 

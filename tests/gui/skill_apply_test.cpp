@@ -56,13 +56,13 @@ class SkillApplyPanelTest : public ::testing::Test {
   void SetUp() override {
     store_ = storage::openStore(learned_->db_url);
     window_ = std::make_unique<MainWindow>(
-        std::make_unique<OfflineSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+        std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
     window_->resize(1400, 900);
     window_->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
     PanelContext context = panelContext(*window_, *store_);
     const auto show = context.show_joints;
-    context.show_joints = [this, show](int track, const kin::ArmJoints& joints) {
+    context.show_joints = [this, show](int track, const kinematics::ArmJoints& joints) {
       show(track, joints);
       ++show_calls_;
     };
@@ -114,7 +114,7 @@ SbMatrix linkMatrix(const view::SoRobotView& robot, int link) {
   return m;
 }
 
-double nearestOnPath(const std::vector<io::TrajectorySample>& path, const kin::Vector3& p) {
+double nearestOnPath(const std::vector<io::TrajectorySample>& path, const kinematics::Vector3& p) {
   double best = 1e300;
   for (const io::TrajectorySample& s : path) best = std::min(best, (s.position - p).norm());
   return best;
@@ -141,7 +141,7 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   ASSERT_GE(lines.size(), r.recording.tracks.size());
   std::size_t line = 0;
   for (const auto& [track, samples] : r.recording.tracks) {
-    const std::vector<kin::Vector3>& pts = lines[line++].points;
+    const std::vector<kinematics::Vector3>& pts = lines[line++].points;
     ASSERT_GT(pts.size(), 100U) << "track " << track;
     EXPECT_LT((pts.front() - samples.front().position).norm(), 1e-9);
     EXPECT_LT((pts.back() - samples.back().position).norm(), 1e-9);
@@ -165,7 +165,7 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   for (const auto& [track, joints] : panel_->shownJoints()) {
     if (!r.recording.tracks.count(track)) continue;
-    const kin::Vector3 tip = setup.track(track).kinematics().tipPose(joints).translation();
+    const kinematics::Vector3 tip = setup.track(track).kinematics().tipPose(joints).translation();
     EXPECT_LT(nearestOnPath(r.recording.tracks.at(track), tip), 0.5) << "track " << track;
   }
   keepScreenshot("gui_skill_apply_preview");
@@ -182,8 +182,8 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
 // while it runs every track's measured joints lie between the plan's set-points of the last three controller
 // cycles (0.01 deg slack), and the arms end on the last set-points.
 TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFollowThePlan) {
-  auto live = std::make_unique<RoomSetupModel>(aramis::SetUp::loadNamed("default"), loadConsole());
-  RoomSetupModel& model = *live;
+  auto live = std::make_unique<RoomSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole());
+  RoomSetUpModel& model = *live;
   MainWindow window(std::move(live));
   PanelContext context = panelContext(window, *store_);
   std::string run_state;  // what the endoscope's overlay would show (not drawn here)
@@ -205,7 +205,7 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   ASSERT_TRUE(QTest::qWaitFor([&] { return !bar.running(); }, 60000));
   ASSERT_TRUE(bar.message().contains("done")) << bar.message().toStdString();
   std::string why;
-  const std::optional<traj::PlanCheck> plan = panel->executionPlan(why);
+  const std::optional<trajectory::PlanCheck> plan = panel->executionPlan(why);
   ASSERT_TRUE(plan.has_value()) << why;
   QTest::mouseClick(bar.runButton(), Qt::LeftButton);
   ASSERT_EQ(asked.size(), 1);
@@ -216,13 +216,13 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   bool progress_shown = false;
   while (bar.running()) {
     progress_shown = progress_shown || run_state.find(" %") != std::string::npos;
-    for (const traj::TrackSamples& s : plan->tracks) {
+    for (const trajectory::TrackSamples& s : plan->tracks) {
       if (!s.planned) continue;
       const control::RobotSample r = unit.robot(s.track);
       // The encoders report the command of the previous controller cycle, and a reply may come a cycle late: the
       // measured joints lie between the plan's set-points of the last three cycles.
       if (r.playback == 0 || r.playback_cycle < 3 || r.playback_cycle >= s.joints.size()) continue;
-      for (int j = 0; j < kin::kRobotDof; ++j) {
+      for (int j = 0; j < kinematics::kRobotDof; ++j) {
         double lo = 1e300, hi = -1e300;
         for (std::size_t k = r.playback_cycle - 3; k <= r.playback_cycle; ++k) {
           lo = std::min(lo, s.joints[k].robot[j]);
@@ -236,16 +236,16 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
     QTest::qWait(7);
   }
   EXPECT_GT(compared, 100U);
-  EXPECT_LT(kin::rad2deg(worst_rad), 0.01) << "measured within the plan's set-points of the last three cycles";
+  EXPECT_LT(kinematics::rad2deg(worst_rad), 0.01) << "measured within the plan's set-points of the last three cycles";
   EXPECT_TRUE(bar.message().contains("done")) << bar.message().toStdString();
   EXPECT_NEAR(bar.progress(), 1.0, 1e-9);
   EXPECT_TRUE(progress_shown) << "the endoscope's overlay showed the run's progress";
   EXPECT_EQ(run_state, bar.message().toStdString()) << "and then its result";
-  for (const traj::TrackSamples& s : plan->tracks) {
+  for (const trajectory::TrackSamples& s : plan->tracks) {
     if (!s.planned) continue;
     const control::RobotSample r = unit.robot(s.track);
-    for (int j = 0; j < kin::kRobotDof; ++j)
-      EXPECT_LT(kin::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - s.joints.back().robot[j])), 0.05)
+    for (int j = 0; j < kinematics::kRobotDof; ++j)
+      EXPECT_LT(kinematics::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - s.joints.back().robot[j])), 0.05)
           << "track " << s.track << " joint " << j + 1;
   }
 }
@@ -293,7 +293,7 @@ TEST_F(SkillApplyPanelTest, ASceneObjectOnALearnedGoalIsRefusedAndMovedAwayItIsN
   shape->width = shape->height = shape->depth = 8.0f;
   TransformEditor& editor = *browser.transformEditor();
   ASSERT_NE(editor.target(), nullptr) << "the inserted cube is selected and its pose edited";
-  editor.setPose(goal, kin::Vector3(10.0, 20.0, 30.0));
+  editor.setPose(goal, kinematics::Vector3(10.0, 20.0, 30.0));
   applyThroughTheButton();
   ASSERT_TRUE(panel_->result().has_value());
   EXPECT_FALSE(panel_->result()->ok);
@@ -344,8 +344,8 @@ TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
   browser.selectNode(browser.editableRoot());
   auto* cube = static_cast<SoSeparator*>(browser.insertShape(SceneBrowser::Shape::Cube));
   test::Random rnd(31);
-  const kin::Vector3 where = rnd.unitVector() * rnd.uniform(0.0, 300.0) + kin::Vector3(0, 1200, 0);
-  const kin::Vector3 size(rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0));
+  const kinematics::Vector3 where = rnd.unitVector() * rnd.uniform(0.0, 300.0) + kinematics::Vector3(0, 1200, 0);
+  const kinematics::Vector3 size(rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0), rnd.uniform(5.0, 60.0));
   static_cast<SoTransform*>(cube->getChild(0))
       ->translation.setValue(static_cast<float>(where.x()), static_cast<float>(where.y()),
                              static_cast<float>(where.z()));
@@ -372,7 +372,8 @@ TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
   EXPECT_EQ(scene.tracks.size(), panel_->task().tracks.size());
   for (const auto& [id, state] : scene.tracks) {
     const Track& t = window_->model().setup().track(id);
-    const kin::Transform tip = t.kinematics().tipPose(kin::ArmJoints{window_->model().track(id).measured, {}});
+    const kinematics::Transform tip =
+        t.kinematics().tipPose(kinematics::ArmJoints{window_->model().track(id).measured, {}});
     EXPECT_LT((tip.translation() - state.basis_T_tip.translation()).norm(), 1e-9) << "track " << id;
   }
   // Whatever the instantiator makes of the home postures, the panel shows it: a skill or a refusal with reason.

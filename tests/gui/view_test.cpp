@@ -32,7 +32,7 @@ class ViewTest : public ::testing::Test {
 };
 
 // The matrix a path's nodes accumulate, as Coin's actions see it (basis_T_node).
-kin::Transform accumulated(SoNode* root, const std::string& name) {
+kinematics::Transform accumulated(SoNode* root, const std::string& name) {
   SoSearchAction search;
   search.setName(SbName(name.c_str()));
   search.setInterest(SoSearchAction::FIRST);
@@ -44,26 +44,28 @@ kin::Transform accumulated(SoNode* root, const std::string& name) {
   return toTransform(get_matrix.getMatrix());
 }
 
-kin::Transform nodeTransform(const SoTransform& node) {
+kinematics::Transform nodeTransform(const SoTransform& node) {
   SbMatrix m;
   m.setTransform(node.translation.getValue(), node.rotation.getValue(), node.scaleFactor.getValue(),
                  node.scaleOrientation.getValue(), node.center.getValue());
   return toTransform(m);
 }
 
-void expectPoseNear(const kin::Transform& actual, const kin::Transform& expected, const std::string& what) {
-  const kin::PoseError e = kin::poseError(actual, expected);
+void expectPoseNear(const kinematics::Transform& actual, const kinematics::Transform& expected,
+                    const std::string& what) {
+  const kinematics::PoseError e = kinematics::poseError(actual, expected);
   EXPECT_LT(e.position_mm, kToleranceMm) << what;
   EXPECT_LT(e.orientation_rad, kToleranceRad) << what;
 }
 
 TEST_F(ViewTest, SbMatrixIsTheTransposeOfTheEigenMatrix) {
-  const kin::Transform t = kin::makeTransform(kin::rotZ(0.3) * kin::rotX(-1.1), kin::Vector3(120.0, -40.0, 2100.0));
+  const kinematics::Transform t = kinematics::makeTransform(kinematics::rotZ(0.3) * kinematics::rotX(-1.1),
+                                                            kinematics::Vector3(120.0, -40.0, 2100.0));
   const SbMatrix m = toSbMatrix(t);
   EXPECT_FLOAT_EQ(m[3][0], 120.0f);  // translation in row 3 (row-vector convention)
   EXPECT_FLOAT_EQ(m[3][2], 2100.0f);
   EXPECT_FLOAT_EQ(m[0][3], 0.0f);
-  const kin::Vector3 p(10.0, 20.0, -30.0);
+  const kinematics::Vector3 p(10.0, 20.0, -30.0);
   SbVec3f coin;
   m.multVecMatrix(toSbVec3f(p), coin);
   EXPECT_LT((toVector3(coin) - t * p).norm(), 1e-3);
@@ -84,27 +86,27 @@ TEST_F(ViewTest, LastLinkTransformFollowsTheFlangeOfForwardKinematics) {
   SoSetupView view(setup);
   for (const Track& track : setup.tracks) {
     const std::string flange = "track" + std::to_string(track.id) + "_link6";
-    const kin::Transform basis_T_robot = track.mounting.basisTRobot();
-    SoTransform* last_link = view.robot(track.id).linkTransform(kin::kRobotDof);
+    const kinematics::Transform basis_T_robot = track.mounting.basisTRobot();
+    SoTransform* last_link = view.robot(track.id).linkTransform(kinematics::kRobotDof);
 
     // Built at home.
-    const kin::Transform home_flange = basis_T_robot * track.robot.chain.forward(track.home);
+    const kinematics::Transform home_flange = basis_T_robot * track.robot.chain.forward(track.home);
     expectPoseNear(nodeTransform(*last_link), home_flange, flange + " at home");
 
     // Moved: the node follows, both as a field value and as Coin's accumulated matrix.
-    kin::Joints q = track.home;
-    q += kin::Joints(0.2, -0.15, 0.1, 0.4, -0.3, 0.7);
+    kinematics::Joints q = track.home;
+    q += kinematics::Joints(0.2, -0.15, 0.1, 0.4, -0.3, 0.7);
     ASSERT_TRUE(track.robot.chain.withinLimits(q));
     view.setJoints(track.id, q);
-    const kin::Transform moved_flange = basis_T_robot * track.robot.chain.forward(q);
-    ASSERT_GT(kin::poseError(moved_flange, home_flange).position_mm, 10.0);
+    const kinematics::Transform moved_flange = basis_T_robot * track.robot.chain.forward(q);
+    ASSERT_GT(kinematics::poseError(moved_flange, home_flange).position_mm, 10.0);
     expectPoseNear(nodeTransform(*last_link), moved_flange, flange + " moved");
     expectPoseNear(accumulated(view.root(), flange), moved_flange, flange + " in the scene graph");
     expectPoseNear(toTransform(toSbMatrix(moved_flange)), moved_flange, "conversion");
 
     // Every link frame, not only the last.
     const auto links = track.robot.chain.linkFrames(q);
-    for (int i = 0; i <= kin::kRobotDof; ++i) {
+    for (int i = 0; i <= kinematics::kRobotDof; ++i) {
       expectPoseNear(nodeTransform(*view.robot(track.id).linkTransform(i)),
                      basis_T_robot * links[static_cast<std::size_t>(i)], flange + " link " + std::to_string(i));
     }
@@ -145,14 +147,15 @@ TEST_F(ViewTest, DrawnShaftPassesThroughThePortAndEndsInTheWrist) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   SoSetupView view(setup);
   for (const Track& track : setup.tracks) {
-    const kin::Vector3 tip = setup.situs_center_mm;
-    const kin::Vector3 x = (tip - track.port_mm).normalized();  // jaws along the port-to-tip line
-    const kin::Vector3 y = x.unitOrthogonal();
-    kin::Matrix3 basis_R_tip;
+    const kinematics::Vector3 tip = setup.situs_center_mm;
+    const kinematics::Vector3 x = (tip - track.port_mm).normalized();  // jaws along the port-to-tip line
+    const kinematics::Vector3 y = x.unitOrthogonal();
+    kinematics::Matrix3 basis_R_tip;
     basis_R_tip << x, y, x.cross(y);
-    kin::ArmJoints current;
+    kinematics::ArmJoints current;
     current.robot = track.home;
-    const kin::ArmSolution solution = track.kinematics().solve(kin::makeTransform(basis_R_tip, tip), current);
+    const kinematics::ArmSolution solution =
+        track.kinematics().solve(kinematics::makeTransform(basis_R_tip, tip), current);
     ASSERT_TRUE(solution.ok) << track.name << ": " << solution.message;
     view.setJoints(track.id, solution.joints.robot);
 
@@ -166,18 +169,18 @@ TEST_F(ViewTest, DrawnShaftPassesThroughThePortAndEndsInTheWrist) {
     SoGetMatrixAction get_matrix(SbViewportRegion(640, 480));
     get_matrix.apply(to_wrist);
     to_wrist->unref();
-    const kin::Vector3 drawn_wrist = toTransform(get_matrix.getMatrix()).translation();
+    const kinematics::Vector3 drawn_wrist = toTransform(get_matrix.getMatrix()).translation();
     EXPECT_LT((drawn_wrist - solution.trocar.wrist_point_mm).norm(), kToleranceMm) << track.name;
 
-    const kin::Vector3 flange = solution.basis_T_flange.translation();
-    const kin::Vector3 shaft = (drawn_wrist - flange).normalized();
-    const kin::Vector3 to_port = track.port_mm - flange;
+    const kinematics::Vector3 flange = solution.basis_T_flange.translation();
+    const kinematics::Vector3 shaft = (drawn_wrist - flange).normalized();
+    const kinematics::Vector3 to_port = track.port_mm - flange;
     EXPECT_LT((to_port - to_port.dot(shaft) * shaft).norm(), kToleranceMm) << track.name << ": port off the shaft";
   }
 }
 
 // The world frame of a named separator's first child (its placing transform) under the track's robot view.
-kin::Transform placedFrame(SoNode* root, const char* name) {
+kinematics::Transform placedFrame(SoNode* root, const char* name) {
   SoSearchAction search;
   search.setName(SbName(name));
   search.apply(root);
@@ -202,26 +205,26 @@ TEST_F(ViewTest, DrawnInstrumentFollowsItsJointsAsTheKinematicsHasThem) {
   };
   for (int trial = 0; trial < 40; ++trial) {
     const Track& track = setup.tracks[static_cast<std::size_t>(trial) % setup.tracks.size()];
-    kin::ArmJoints q;
+    kinematics::ArmJoints q;
     q.robot = track.home;
-    for (int j = 0; j < kin::kRobotDof; ++j) q.robot[j] += kin::deg2rad(uniform(-20.0, 20.0));
-    q.instrument.roll_rad = kin::deg2rad(uniform(-170.0, 170.0));
-    q.instrument.pitch_rad = kin::deg2rad(uniform(-60.0, 60.0));
-    q.instrument.yaw_rad = kin::deg2rad(uniform(-60.0, 60.0));
-    const double opening = kin::deg2rad(uniform(0.0, 50.0));
+    for (int j = 0; j < kinematics::kRobotDof; ++j) q.robot[j] += kinematics::deg2rad(uniform(-20.0, 20.0));
+    q.instrument.roll_rad = kinematics::deg2rad(uniform(-170.0, 170.0));
+    q.instrument.pitch_rad = kinematics::deg2rad(uniform(-60.0, 60.0));
+    q.instrument.yaw_rad = kinematics::deg2rad(uniform(-60.0, 60.0));
+    const double opening = kinematics::deg2rad(uniform(0.0, 50.0));
     view.setJoints(track.id, q.robot);
     view.setInstrumentJoints(track.id, q.instrument, opening);
-    const kin::ArmKinematics arm = track.kinematics();
+    const kinematics::ArmKinematics arm = track.kinematics();
     SoNode* root = view.robot(track.id).root();
     if (!track.instrument.has_wrist) {  // the endoscope: its tip is the shaft's end
       EXPECT_LT((placedFrame(root, "wrist").translation() - arm.tipPose(q).translation()).norm(), kToleranceMm);
       continue;
     }
     expectPoseNear(placedFrame(root, "jaws"), arm.tipPose(q), track.name + " jaw frame V");
-    const kin::Vector3 drawn_l = placedFrame(root, "wrist").translation();
-    const kin::Vector3 tip = arm.tipPose(q).translation();
+    const kinematics::Vector3 drawn_l = placedFrame(root, "wrist").translation();
+    const kinematics::Vector3 tip = arm.tipPose(q).translation();
     EXPECT_NEAR((tip - drawn_l).norm(), track.instrument.geometry.wrist_length_mm, kToleranceMm) << track.name;
-    const kin::InstrumentJoints& shown = view.instrument(track.id).joints();
+    const kinematics::InstrumentJoints& shown = view.instrument(track.id).joints();
     EXPECT_EQ(shown.yaw_rad, q.instrument.yaw_rad);
   }
 }

@@ -44,8 +44,8 @@ struct Rig {
         timer.wait();
         const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
         if (t > seconds) return {};
-        kin::Joints q = q0;
-        q[0] += 1.0 * kDeg * std::sin(2 * kin::kPi * 0.8 * t);
+        kinematics::Joints q = q0;
+        q[0] += 1.0 * kDeg * std::sin(2 * kinematics::kPi * 0.8 * t);
         last = link->tick(q);
         ++ticks;
         if (last.sent) commanded = q;
@@ -57,7 +57,7 @@ struct Rig {
   LogSink sink;
   Sim sim;
   std::unique_ptr<hal::Mitsubishi6SL> link;
-  kin::Joints q0 = kin::Joints::Zero(), commanded = kin::Joints::Zero();
+  kinematics::Joints q0 = kinematics::Joints::Zero(), commanded = kinematics::Joints::Zero();
   hal::CycleResult last;
   int ticks = 0;
 };
@@ -82,7 +82,8 @@ TEST(MelfaLink, StreamsOneCommandPerControllerCycleAndStops) {
   EXPECT_EQ(s.foreign, 0U);
   EXPECT_EQ(s.malformed, 0U);
   // The encoders report the command of one cycle before: within one cycle's motion of the last command.
-  EXPECT_LT(std::abs(rig.last.measured[0] - rig.commanded[0]), 2 * 1.0 * kDeg * 2 * kin::kPi * 0.8 * 0.00711 + 1e-5);
+  EXPECT_LT(std::abs(rig.last.measured[0] - rig.commanded[0]),
+            2 * 1.0 * kDeg * 2 * kinematics::kPi * 0.8 * 0.00711 + 1e-5);
   rig.link->stopRealTime();
   EXPECT_EQ(rig.link->state(), hal::LinkState::Connected);
   EXPECT_EQ(rig.link->stats().end_sent, 1U);
@@ -202,7 +203,7 @@ TEST(MelfaLinkFaults, ForeignRepliesAloneAreNoReplies) {
 TEST(MelfaLinkFaults, JointLimitViolationIsRefusedWithTheSafeState) {
   Rig rig({"--initial-deg", "169.5,0,90,0,90,0"});
   rig.start();
-  kin::Joints q = rig.q0;
+  kinematics::Joints q = rig.q0;
   q[0] = 170.2 * kDeg;
   std::string e;
   try {
@@ -225,7 +226,7 @@ TEST(MelfaLinkFaults, JointLimitViolationIsRefusedWithTheSafeState) {
 TEST(MelfaLinkFaults, SpeedLimitViolationIsRefusedWithTheSafeState) {
   Rig rig;
   rig.start();
-  kin::Joints q = rig.q0;
+  kinematics::Joints q = rig.q0;
   q[3] += 360 * kDeg * 0.00711;  // J4 at 360 deg/s, limit 352
   std::string e;
   try {

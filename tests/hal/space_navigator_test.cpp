@@ -84,7 +84,7 @@ TEST(SpaceNavigator, WithoutADaemonOpenSaysWhyAndNothingThrows) {
   EXPECT_NE(nav.fault().find("is spacenavd running?"), std::string::npos) << nav.fault();
   hal::HandStylus hand;
   EXPECT_EQ(nav.poll(hand, 0.05), 0);
-  EXPECT_TRUE(hand.sample().pose.isApprox(kin::Transform::Identity()));
+  EXPECT_TRUE(hand.sample().pose.isApprox(kinematics::Transform::Identity()));
   EXPECT_EQ(hal::SpaceNavigatorConfig{}.socket_path, "/var/run/spnav.sock");
 }
 
@@ -97,20 +97,22 @@ TEST(SpaceNavigator, ADeflectionMovesTheStylusAtTheDocumentedSpeedUntilThePuckIs
   daemon.send(spnavMotion({100, 0, -50, 0, 0, 0}));
   EXPECT_EQ(nav.poll(hand, 0.05), 1);
   // device x (right) -> -y_P, device z (away) -> x_P; 0.2 mm/s per unit for 0.05 s.
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(-0.5, -1.0, 0.0), 1e-12))
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(-0.5, -1.0, 0.0), 1e-12))
       << hand.sample().pose.translation().transpose();
   EXPECT_EQ(nav.poll(hand, 0.05), 0) << "no new event";
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(-1.0, -2.0, 0.0), 1e-12))
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(-1.0, -2.0, 0.0), 1e-12))
       << "the deflection holds";
   daemon.send(spnavMotion({0, 0, 0, 0, 0, 0}));
   nav.poll(hand, 0.05);
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(-1.0, -2.0, 0.0), 1e-12)) << "let go: it stops";
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(-1.0, -2.0, 0.0), 1e-12))
+      << "let go: it stops";
   daemon.send(spnavMotion({15, -15, 15, 0, 0, 0}));
   nav.poll(hand, 0.05);
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(-1.0, -2.0, 0.0), 1e-12)) << "in the dead band";
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(-1.0, -2.0, 0.0), 1e-12))
+      << "in the dead band";
   daemon.send(spnavMotion({0, 200, 0, 0, 0, 0}));
   nav.poll(hand, 5.0);
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(-1.0, -2.0, 4.0), 1e-12))
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(-1.0, -2.0, 4.0), 1e-12))
       << "a long pause counts as 0.1 s";
 }
 
@@ -124,7 +126,7 @@ TEST(SpaceNavigator, ARotationTurnsTheStylusAboutTheMappedAxisOfP) {
   nav.poll(hand, 0.1);
   const Eigen::AngleAxisd turned(hand.sample().pose.linear());
   EXPECT_NEAR(turned.angle(), 250 * 0.002 * 0.1, 1e-12);
-  EXPECT_TRUE(turned.axis().isApprox(kin::Vector3::UnitZ(), 1e-9)) << turned.axis().transpose();
+  EXPECT_TRUE(turned.axis().isApprox(kinematics::Vector3::UnitZ(), 1e-9)) << turned.axis().transpose();
   EXPECT_TRUE(hand.sample().pose.translation().isZero()) << "a pure rotation does not move the stylus";
 }
 
@@ -163,7 +165,7 @@ TEST(SpaceNavigator, AnEventSplitAcrossReadsIsTakenWhenItsRestArrives) {
   EXPECT_EQ(nav.poll(hand, 0.01), 0);
   daemon.send(motion.substr(20));
   EXPECT_EQ(nav.poll(hand, 0.01), 1);
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kin::Vector3(300 * 0.2 * 0.01, 0.0, 0.0), 1e-12));
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(kinematics::Vector3(300 * 0.2 * 0.01, 0.0, 0.0), 1e-12));
 }
 
 TEST(SpaceNavigator, ADisconnectMidStreamStopsTheStylusReleasesItsButtonAndAllowsAReconnect) {
@@ -176,7 +178,7 @@ TEST(SpaceNavigator, ADisconnectMidStreamStopsTheStylusReleasesItsButtonAndAllow
   nav.poll(hand, 0.01);
   daemon.send(spnavButton(true, 0) + spnavMotion({0, 0, 0, 0, 0, 0}).substr(0, 9));
   daemon.hangUp();
-  const kin::Vector3 before = hand.sample().pose.translation();
+  const kinematics::Vector3 before = hand.sample().pose.translation();
   EXPECT_EQ(nav.poll(hand, 0.05), 1) << "the press before the cut is taken, the partial event dropped";
   EXPECT_FALSE(nav.connected());
   EXPECT_NE(nav.fault().find("closed the connection"), std::string::npos) << nav.fault();
@@ -188,7 +190,7 @@ TEST(SpaceNavigator, ADisconnectMidStreamStopsTheStylusReleasesItsButtonAndAllow
   daemon.accept();
   daemon.send(spnavMotion({0, 100, 0, 0, 0, 0}));
   EXPECT_EQ(nav.poll(hand, 0.01), 1);
-  EXPECT_TRUE(hand.sample().pose.translation().isApprox(before + kin::Vector3(0.0, 0.0, 0.2), 1e-12));
+  EXPECT_TRUE(hand.sample().pose.translation().isApprox(before + kinematics::Vector3(0.0, 0.0, 0.2), 1e-12));
 }
 
 }  // namespace

@@ -9,7 +9,7 @@
 #include "aramis/kinematics/endoscope_camera.hpp"
 #include "test_support.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 namespace {
 
 struct EndoCase {
@@ -145,4 +145,4 @@ TEST(EndoscopeCamera, RefusesAFieldOfViewOrBaselineOutOfRange) {
 }
 
 }  // namespace
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -4,7 +4,7 @@
 
 #include "test_support.hpp"
 
-using namespace aramis::kin;
+using namespace aramis::kinematics;
 
 TEST(Frame, PermutationMapsCoinUpToRobotUp) {
   // A.1: the robot frame has z up where the basis/mounting frame has y up.

@@ -15,7 +15,7 @@
 #include "test_support.hpp"
 
 using namespace aramis;
-using namespace aramis::kin;
+using namespace aramis::kinematics;
 using aramis::test::kPositionTolMm;
 using aramis::test::kPropertyCases;
 

@@ -11,7 +11,7 @@
 #include "test_support.hpp"
 
 using namespace aramis;
-using namespace aramis::kin;
+using namespace aramis::kinematics;
 
 TEST(DefaultSetup, HasTheFourPortsOfTheHardwareNotes) {
   const aramis::SetUp s = aramis::SetUp::loadNamed("default");

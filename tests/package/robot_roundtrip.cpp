@@ -9,11 +9,11 @@
 int main(int argc, char** argv) {
   try {
     const auto robot = aramis::RobotDescription::loadNamed(argc > 1 ? argv[1] : "melfa6sl");
-    aramis::kin::Joints q = robot.home;
+    aramis::kinematics::Joints q = robot.home;
     q[1] += 0.3;
     q[4] += 0.4;
-    const aramis::kin::Transform target = robot.chain.forward(q);
-    const aramis::kin::SphericalWristIk ik(robot.chain);
+    const aramis::kinematics::Transform target = robot.chain.forward(q);
+    const aramis::kinematics::SphericalWristIk ik(robot.chain);
     const auto solution = ik.solveNearest(target, robot.home);
     if (!solution.ok()) {
       std::fprintf(stderr, "ik: %s\n", solution.message.c_str());

@@ -50,7 +50,7 @@ void instantiateOne2d(benchmark::State& state) {
 BENCHMARK(instantiateOne2d)->Unit(benchmark::kMillisecond)->Apply(bench::withPercentiles);
 
 // Arg: apply.threads (the maps' and the final check's workers).
-ApplySettings withThreads(ApplySettings s, const benchmark::State& state) {
+InstantiationSettings withThreads(InstantiationSettings s, const benchmark::State& state) {
   s.threads = static_cast<int>(state.range(0));
   return s;
 }
@@ -82,7 +82,7 @@ struct SampleFixture {
 
 void applyKnotSample(benchmark::State& state, int scene) {
   static SampleFixture f;
-  const Instantiator inst(f.task, withThreads(loadApplySettings(f.task), state));
+  const Instantiator inst(f.task, withThreads(loadInstantiationSettings(f.task), state));
   const Scene s =
       Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / ("demo00_valid.scene" + std::to_string(scene) + ".json"));
   std::map<std::string, double> timing;

@@ -42,13 +42,13 @@ void print(const fluid::FlagGrid& flags, const fluid::StirringPath& stirred, con
 // track (every arm at its scene pose from the IK solution nearest home, the right tip moved to the primitive's
 // start, as the instantiator's first map).
 fluid::FlagGrid cellsOf(const Scene& scene, const fluid::GridPlane& plane, const std::vector<Vec>& path,
-                        const ApplySettings& st, bool vobs) {
+                        const InstantiationSettings& st, bool vobs) {
   fluid::FlagGrid flags(plane.cells(), plane.cells());
   if (vobs) {
     Scene s = scene;
     for (Track& t : s.setup.tracks) {
       if (!scene.tracks.count(t.id)) continue;
-      const kin::ArmSolution sol = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
+      const kinematics::ArmSolution sol = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
       if (sol.ok) t.home = sol.joints.robot;
     }
     s.tracks[1].basis_T_tip.translation() = plane.toBasis(plane.toGrid(path.front()));
@@ -75,7 +75,7 @@ fluid::FlagGrid cellsOf(const Scene& scene, const fluid::GridPlane& plane, const
 
 void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const Scene& scene, const char* id, bool vobs,
               const std::string& title) {
-  const ApplySettings& st = learned.settings;
+  const InstantiationSettings& st = learned.settings;
   const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
   const nlohmann::json& k = learned.knowledge.at("tasklets").at(id);
   const fluid::GridPlane plane = gridOf(k, frame, st);

@@ -37,7 +37,7 @@ class SkillApplyRoute : public ::testing::Test {
     for (int k = 0; k <= i; ++k) spec = acceptanceScene(*learned_, setup, rnd, k);
     return spec;
   }
-  static SkillResult apply(const SceneSpec& spec, const ApplySettings& settings, const std::string& name) {
+  static SkillResult apply(const SceneSpec& spec, const InstantiationSettings& settings, const std::string& name) {
     const Scene s = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
     return Instantiator(learned_->task, settings).apply(learned_->knowledge, s);
   }
@@ -50,7 +50,7 @@ class SkillApplyRoute : public ::testing::Test {
     return r;
   }
   // Scene i with a mechanism switched off (`off`): refused, the reason naming every one of `names`.
-  static void expectRefusedWithout(int i, const ApplySettings& off, const std::vector<std::string>& names) {
+  static void expectRefusedWithout(int i, const InstantiationSettings& off, const std::vector<std::string>& names) {
     const SkillResult refused = apply(scene(i), off, "scene" + std::to_string(i) + "_off");
     ASSERT_FALSE(refused.ok);
     for (const std::string& name : names) EXPECT_NE(refused.reason.find(name), std::string::npos) << refused.reason;
@@ -58,7 +58,7 @@ class SkillApplyRoute : public ::testing::Test {
   // The first of the acceptance scenes that needed a mechanism in the runs of docs/skill.md ("Status") which,
   // with the mechanism switched off, is refused naming every one of `names`: which scene needs a route depends
   // on the learned skill (the events' timing moves the learned ends by a few millimetres), the mechanism does not.
-  static int sceneNeeding(int preferred, const ApplySettings& off, const std::vector<std::string>& names) {
+  static int sceneNeeding(int preferred, const InstantiationSettings& off, const std::vector<std::string>& names) {
     std::vector<int> order{preferred};
     for (int i : {13, 18, 26, 7, 15, 19, 2, 20, 3, 11, 23, 27})
       if (i != preferred) order.push_back(i);
@@ -77,8 +77,8 @@ class SkillApplyRoute : public ::testing::Test {
 fs::path* SkillApplyRoute::dir_ = nullptr;
 LearnedSkill* SkillApplyRoute::learned_ = nullptr;
 
-kin::Transform poseOf(const io::TrajectorySample& s) {
-  kin::Transform p = kin::Transform::Identity();
+kinematics::Transform poseOf(const io::TrajectorySample& s) {
+  kinematics::Transform p = kinematics::Transform::Identity();
   p.linear() = s.orientation.toRotationMatrix();
   p.translation() = s.position;
   return p;
@@ -86,16 +86,17 @@ kin::Transform poseOf(const io::TrajectorySample& s) {
 
 // The largest joint step over the track's samples divided by what the joint's speed limit allows per sample,
 // following nearest-solution IK from `start`; infinity where a sample is out of reach.
-double worstStepRatio(const Track& track, const std::vector<io::TrajectorySample>& samples, const kin::Joints& start) {
-  const kin::ArmKinematics arm = track.kinematics();
-  kin::ArmJoints current{start, {}};
+double worstStepRatio(const Track& track, const std::vector<io::TrajectorySample>& samples,
+                      const kinematics::Joints& start) {
+  const kinematics::ArmKinematics arm = track.kinematics();
+  kinematics::ArmJoints current{start, {}};
   double worst = 0.0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    const kin::ArmSolution sol = arm.solve(poseOf(samples[i]), current);
+    const kinematics::ArmSolution sol = arm.solve(poseOf(samples[i]), current);
     if (!sol.ok) return std::numeric_limits<double>::infinity();
     if (i > 0) {
       const double dt = samples[i].t - samples[i - 1].t;
-      for (int j = 0; j < kin::kRobotDof; ++j)
+      for (int j = 0; j < kinematics::kRobotDof; ++j)
         worst = std::max(worst, std::abs(sol.joints.robot[j] - current.robot[j]) /
                                     (track.robot.chain.limits(j).max_speed_rad_s * dt));
     }
@@ -117,14 +118,14 @@ TEST_F(SkillApplyRoute, StartPostureOnAnotherElbowBranchKeepsTheWristOffItsSingu
   expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 2");
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Track& right = setup.track(1);
-  const kin::ArmKinematics arm = right.kinematics();
-  const kin::ArmSolution at_home = arm.solve(poseOf(r.recording.tracks.at(1).front()), {right.home, {}});
+  const kinematics::ArmKinematics arm = right.kinematics();
+  const kinematics::ArmSolution at_home = arm.solve(poseOf(r.recording.tracks.at(1).front()), {right.home, {}});
   ASSERT_TRUE(at_home.ok);
-  kin::IkSolutions all;
+  kinematics::IkSolutions all;
   arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * at_home.basis_T_flange, all);
-  const kin::Branch home = arm.robotIk().classify(at_home.joints.robot);
+  const kinematics::Branch home = arm.robotIk().classify(at_home.joints.robot);
   double best_home = std::numeric_limits<double>::infinity(), best_other = best_home;
-  for (const kin::IkSolution& s : all) {
+  for (const kinematics::IkSolution& s : all) {
     const double ratio = worstStepRatio(right, r.recording.tracks.at(1), s.q);
     const bool home_branch = s.branch.shoulder_back == home.shoulder_back && s.branch.elbow_down == home.elbow_down;
     (home_branch ? best_home : best_other) = std::min(home_branch ? best_home : best_other, ratio);
@@ -167,8 +168,8 @@ double separatingGap(const Box& a, const Box& b) {
 // The shaft as the set-up's collision boxes describe it (docs/collision.md): a square prism of the shaft diameter
 // along z of the instrument base frame I, from the flange to the wrist joint L; the frames from the trocar
 // kinematics of the tip pose.
-Box shaftBox(const kin::TrocarKinematics& trocar, const kin::Transform& basis_T_flange,
-             const kin::InstrumentJoints& joints, double diameter) {
+Box shaftBox(const kinematics::TrocarKinematics& trocar, const kinematics::Transform& basis_T_flange,
+             const kinematics::InstrumentJoints& joints, double diameter) {
   const auto frames = trocar.instrumentFrames(basis_T_flange, joints);
   const Vec from = frames[0].translation(), to = frames[1].translation();
   return {0.5 * (from + to), frames[0].linear(), Vec(0.5 * diameter, 0.5 * diameter, 0.5 * (to - from).norm())};
@@ -181,7 +182,7 @@ Box shaftBox(const kin::TrocarKinematics& trocar, const kin::Transform& basis_T_
 // camera's at every sample, while along the straight move between the same two poses they overlap; with detours
 // switched off the scene is refused naming that pair.
 TEST_F(SkillApplyRoute, DISABLED_LinkMoveIsLedRoundAnotherInstrumentsShaft) {
-  ApplySettings off = learned_->settings;
+  InstantiationSettings off = learned_->settings;
   off.link_detour_mm = 0.0;
   const int i = sceneNeeding(26, off, {"right.shaft / camera.shaft"});
   const SkillResult r = applied(i);
@@ -189,11 +190,11 @@ TEST_F(SkillApplyRoute, DISABLED_LinkMoveIsLedRoundAnotherInstrumentsShaft) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Track& right = setup.track(1);
   const Track& camera = setup.track(4);
-  const kin::ArmKinematics right_arm = right.kinematics(), camera_arm = camera.kinematics();
+  const kinematics::ArmKinematics right_arm = right.kinematics(), camera_arm = camera.kinematics();
   const Box cam =
       shaftBox(camera_arm.trocar(), camera_arm.flangePose(camera.home), {}, camera.instrument.shaft_diameter_mm);
-  const auto gap = [&](const kin::Transform& tip) {
-    const kin::TrocarSolution s = right_arm.trocar().solve(tip);
+  const auto gap = [&](const kinematics::Transform& tip) {
+    const kinematics::TrocarSolution s = right_arm.trocar().solve(tip);
     return separatingGap(shaftBox(right_arm.trocar(), s.basis_T_flange, s.joints, right.instrument.shaft_diameter_mm),
                          cam);
   };
@@ -209,9 +210,9 @@ double closestShafts(const io::Recording& rec) {
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
   const Track& right = setup.track(1);
   const Track& left = setup.track(2);
-  const kin::ArmKinematics ra = right.kinematics(), la = left.kinematics();
-  const auto box = [](const kin::ArmKinematics& arm, const Track& t, const io::TrajectorySample& s) {
-    const kin::TrocarSolution sol = arm.trocar().solve(poseOf(s));
+  const kinematics::ArmKinematics ra = right.kinematics(), la = left.kinematics();
+  const auto box = [](const kinematics::ArmKinematics& arm, const Track& t, const io::TrajectorySample& s) {
+    const kinematics::TrocarSolution sol = arm.trocar().solve(poseOf(s));
     return shaftBox(arm.trocar(), sol.basis_T_flange, sol.joints, t.instrument.shaft_diameter_mm);
   };
   double closest = std::numeric_limits<double>::infinity();
@@ -228,7 +229,7 @@ double closestShafts(const io::Recording& rec) {
 // winding number by the test's own code), the two shaft boxes apart at every sample by the test's own
 // separating-axis test, and without the hold-back (sync_retract_mm 0) the scene refused naming the two shafts.
 TEST_F(SkillApplyRoute, DISABLED_SyncPartnerHeldBackAlongItsJawAxisKeepsTheShaftsApart) {
-  ApplySettings off = learned_->settings;
+  InstantiationSettings off = learned_->settings;
   off.sync_retract_mm = 0.0;
   const int i = sceneNeeding(18, off, {"tasklet 1.3 (2d)", "right.shaft / left.shaft"});
   const SkillResult r = applied(i);
@@ -241,7 +242,7 @@ TEST_F(SkillApplyRoute, DISABLED_SyncPartnerHeldBackAlongItsJawAxisKeepsTheShaft
 // their middle (their learned ends kept). Checked: every criterion, the shaft boxes apart at every sample, and
 // with neither detours nor the hold-back the scene refused naming the two shafts.
 TEST_F(SkillApplyRoute, DISABLED_LinearMoveIsLedRoundThePartnersShaft) {
-  ApplySettings off = learned_->settings;
+  InstantiationSettings off = learned_->settings;
   off.link_detour_mm = 0.0;
   off.sync_retract_mm = 0.0;
   const int i = sceneNeeding(13, off, {"right.shaft / left.shaft"});

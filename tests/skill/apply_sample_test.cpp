@@ -107,7 +107,7 @@ TEST_P(SkillApplySample, LearntThenAppliedInBothScenesMeetsEveryCriterion) {
   const fs::path dir = tempDir("sample_" + demo);
   const nlohmann::json knowledge = learnSample(task, demo, dir);
   ASSERT_TRUE(knowledge.contains("tasklets"));
-  const Instantiator inst(task, loadApplySettings(task), cpuVobsBackend(1));
+  const Instantiator inst(task, loadInstantiationSettings(task), cpuVobsBackend(1));
   for (const int s : {0, 1}) {
     const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / (demo + ".scene" + std::to_string(s) + ".json");
     const SceneSpec spec = specOf(file);
@@ -129,7 +129,7 @@ INSTANTIATE_TEST_SUITE_P(Valid, SkillApplySample,
 // of its shaft.
 TEST(SkillApplySampleRelease, TheAssistantDrawsBackAlongItsPortLineOnceOpen) {
   const Task task = loadTaskNamed("knot-tying");
-  const ApplySettings settings = loadApplySettings(task);
+  const InstantiationSettings settings = loadInstantiationSettings(task);
   const double withdraw = settings.programmed.at("3.3").withdraw_mm;
   ASSERT_GT(withdraw, 0.0);
   const fs::path dir = tempDir("sample_release");
@@ -155,14 +155,14 @@ TEST(SkillApplySampleRelease, TheAssistantDrawsBackAlongItsPortLineOnceOpen) {
 // tests/skill/apply_route_test.cpp.)
 TEST(SkillApplySampleRoute, TheSyncPartnerHeldBackKeepsTheShaftsApartWhereTheDemonstrationCrossedThem) {
   const Task task = loadTaskNamed("knot-tying");
-  const ApplySettings settings = loadApplySettings(task);
+  const InstantiationSettings settings = loadInstantiationSettings(task);
   const fs::path dir = tempDir("sample_holdback");
   const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
   const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json";
   const SkillResult held = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
   ASSERT_TRUE(held.ok) << held.reason;
   expectCorrect(held.recording, held.primitives, specOf(file), knowledge, "demo07 scene0");
-  ApplySettings off = settings;
+  InstantiationSettings off = settings;
   off.sync_retract_mm = 0.0;
   const SkillResult refused = Instantiator(task, off, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
   ASSERT_FALSE(refused.ok);
@@ -178,10 +178,10 @@ TEST(SkillApplySampleThreads, TheSkillAndTheRefusalDoNotDependOnTheWorkers) {
   const fs::path dir = tempDir("sample_threads");
   const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
   const Scene scene = Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json");
-  for (const double retract : {loadApplySettings(task).sync_retract_mm, 0.0}) {
+  for (const double retract : {loadInstantiationSettings(task).sync_retract_mm, 0.0}) {
     std::vector<SkillResult> results;
     for (const int threads : {1, 3}) {
-      ApplySettings settings = loadApplySettings(task);
+      InstantiationSettings settings = loadInstantiationSettings(task);
       settings.threads = threads;
       settings.sync_retract_mm = retract;
       results.push_back(Instantiator(task, settings).apply(knowledge, scene));

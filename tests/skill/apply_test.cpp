@@ -87,21 +87,21 @@ TEST(SkillApplyPosture, MovedSceneStartsFromTheWristPostureThatStaysWithinTheJoi
   fs::remove_all(dir);
   ASSERT_TRUE(r.ok) << r.reason;
   expectCorrect(r.recording, r.primitives, spec, learned.knowledge, "moved scene");
-  const kin::ArmKinematics arm = setup.track(1).kinematics();
-  kin::ArmJoints current{setup.track(1).home, {}};
+  const kinematics::ArmKinematics arm = setup.track(1).kinematics();
+  kinematics::ArmJoints current{setup.track(1).home, {}};
   double worst_step = 0.0;
   bool first = true;
   for (const io::TrajectorySample& s : r.recording.tracks.at(1)) {
-    kin::Transform pose = kin::Transform::Identity();
+    kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = s.orientation.toRotationMatrix();
     pose.translation() = s.position;
-    const kin::ArmSolution sol = arm.solve(pose, current);
+    const kinematics::ArmSolution sol = arm.solve(pose, current);
     if (!sol.ok) break;  // out of reach from this posture: no continuous motion either
     if (!first) worst_step = std::max(worst_step, (sol.joints.robot - current.robot).cwiseAbs().maxCoeff());
     first = false;
     current = sol.joints;
   }
-  EXPECT_GT(kin::rad2deg(worst_step), 90.0) << "the posture nearest home would have carried the skill";
+  EXPECT_GT(kinematics::rad2deg(worst_step), 90.0) << "the posture nearest home would have carried the skill";
 }
 
 TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
@@ -140,15 +140,15 @@ TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
 
 // Robot joint speeds of one track's samples (rad/s, per joint, between sample i-1 and i), by nearest-solution IK
 // from the posture nearest home: written here again rather than taken from the instantiator's check.
-std::vector<kin::Joints> jointSpeeds(const Track& track, const std::vector<io::TrajectorySample>& samples) {
-  const kin::ArmKinematics arm = track.kinematics();
-  kin::ArmJoints current{track.home, {}};
-  std::vector<kin::Joints> out;
+std::vector<kinematics::Joints> jointSpeeds(const Track& track, const std::vector<io::TrajectorySample>& samples) {
+  const kinematics::ArmKinematics arm = track.kinematics();
+  kinematics::ArmJoints current{track.home, {}};
+  std::vector<kinematics::Joints> out;
   for (std::size_t i = 0; i < samples.size(); ++i) {
-    kin::Transform pose = kin::Transform::Identity();
+    kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = samples[i].orientation.toRotationMatrix();
     pose.translation() = samples[i].position;
-    const kin::ArmSolution sol = arm.solve(pose, current);
+    const kinematics::ArmSolution sol = arm.solve(pose, current);
     EXPECT_TRUE(sol.ok) << "sample " << i << ": " << sol.message;
     if (!sol.ok) return out;
     if (i > 0) out.push_back((sol.joints.robot - current.robot).cwiseAbs() / (samples[i].t - samples[i - 1].t));
@@ -165,14 +165,14 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
   const SkillResult fast = run(spec, "speed_fast");
   ASSERT_TRUE(fast.ok) << fast.reason;
   const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const std::vector<kin::Joints> v0 = jointSpeeds(setup.track(1), fast.recording.tracks.at(1));
+  const std::vector<kinematics::Joints> v0 = jointSpeeds(setup.track(1), fast.recording.tracks.at(1));
   ASSERT_FALSE(v0.empty());
   // The joint nearest its limit, its fastest sample interval and the primitive that holds it.
   int joint = 0;
   std::size_t worst = 0;
   double worst_ratio = 0.0;
   for (std::size_t i = 0; i < v0.size(); ++i)
-    for (int j = 0; j < kin::kRobotDof; ++j) {
+    for (int j = 0; j < kinematics::kRobotDof; ++j) {
       const double ratio = v0[i][j] / setup.track(1).robot.chain.limits(j).max_speed_rad_s;
       if (ratio > worst_ratio) {
         worst_ratio = ratio;
@@ -189,7 +189,7 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
 
   // The same robot with that joint's limit lowered, as a robot file the scene names for track 1.
   nlohmann::json robot = nlohmann::json::parse(std::ifstream(aramis::resolveModel("robots", "melfa6sl")));
-  robot["joints"][static_cast<std::size_t>(joint)]["max_speed"] = kin::rad2deg(limit);
+  robot["joints"][static_cast<std::size_t>(joint)]["max_speed"] = kinematics::rad2deg(limit);
   const fs::path robot_file = *dir_ / "slow_robot.json";
   std::ofstream(robot_file) << robot.dump(2);
   const fs::path scene_file = writeScene(*dir_ / "speed_slow.json", spec);
@@ -201,10 +201,10 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
   const SkillResult slow = Instantiator(learned_->task, learned_->settings).apply(learned_->knowledge, scene);
   ASSERT_TRUE(slow.ok) << slow.reason;
 
-  const std::vector<kin::Joints> v1 = jointSpeeds(scene.setup.track(1), slow.recording.tracks.at(1));
+  const std::vector<kinematics::Joints> v1 = jointSpeeds(scene.setup.track(1), slow.recording.tracks.at(1));
   ASSERT_EQ(v1.size() + 1, slow.recording.tracks.at(1).size());
   for (std::size_t i = 0; i < v1.size(); ++i)
-    for (int j = 0; j < kin::kRobotDof; ++j)
+    for (int j = 0; j < kinematics::kRobotDof; ++j)
       ASSERT_LE(v1[i][j], scene.setup.track(1).robot.chain.limits(j).max_speed_rad_s * (1.0 + 1e-9))
           << "joint " << j + 1 << " at t=" << slow.recording.tracks.at(1)[i + 1].t;
   // The primitive took at least the factor the speed had to come down by (1 / 0.6, less 5 % for the sampling).
@@ -274,7 +274,7 @@ TEST_F(SkillApply, ResultJsonFollowsFormats34) {
 TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   const Task task = loadTaskNamed("knot-tying");
   nlohmann::json doc = nlohmann::json::parse(std::ifstream(task.source));
-  const ApplySettings s = parseApplySettings(doc, "knot.json");
+  const InstantiationSettings s = parseInstantiationSettings(doc, "knot.json");
   EXPECT_TRUE(s.instrument_contacts);
   EXPECT_EQ(s.cells, 50);
   EXPECT_GE(s.max_slowdown, 1.0);
@@ -282,7 +282,7 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   EXPECT_EQ(s.programmed.at("3.2").target_end, (TaskletRef{2, 3}));
   auto expectError = [&](nlohmann::json d, const std::string& part) {
     try {
-      parseApplySettings(d, "knot.json");
+      parseInstantiationSettings(d, "knot.json");
       ADD_FAILURE() << "accepted, expected " << part;
     } catch (const ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
@@ -306,14 +306,15 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
   bad["apply"]["detour_clearances_cells"] = nlohmann::json::array();
   expectError(bad, "knot.json.apply.detour_clearances_cells");
   doc["apply"]["detour_clearances_cells"] = {2.0};
-  EXPECT_EQ(parseApplySettings(doc, "knot.json").detour_clearances_cells, std::vector<double>{2.0});
+  EXPECT_EQ(parseInstantiationSettings(doc, "knot.json").detour_clearances_cells, std::vector<double>{2.0});
   bad = doc;
   for (const char* key : {"link_detour_mm", "link_detour_clearance_mm", "sync_retract_mm"}) {
     bad = doc;
     bad["apply"][key] = -1.0;
     expectError(bad, std::string("knot.json.apply.") + key);
     bad["apply"][key] = 0.0;  // 0 switches the mechanism off
-    EXPECT_EQ(parseApplySettings(bad, "knot.json").link_detour_mm, std::string(key) == "link_detour_mm" ? 0.0 : 16.0);
+    EXPECT_EQ(parseInstantiationSettings(bad, "knot.json").link_detour_mm,
+              std::string(key) == "link_detour_mm" ? 0.0 : 16.0);
   }
   bad = doc;
   bad["tracks"][2]["tasklets"][1]["apply"]["target_end_of"] = "9.9";

@@ -2,9 +2,10 @@
 // the 30-scene acceptance run the fluid of 1.2 found its way blocked although the learned path looked free. Here the
 // virtual-obstacle map the instantiator builds for 1.2 and 1.3 (binary32 kernel, fluid::computeSamplesCpu) is
 // compared, at the centre of every cell, with the double-precision collision model of the whole set-up
-// (collision::SetupCollisionModel, trocar and robot IK of kin::ArmKinematics) for the same tip pose: the right tip at
-// the cell centre with its scene orientation, the other arms at their scene poses. Each cell's cause in the model is
-// counted (unreachable and why, scene obstacle, the first colliding pair), so the output says what fills the map.
+// (collision::SetUpCollisionModel, trocar and robot IK of kinematics::ArmKinematics) for the same tip pose: the right
+// tip at the cell centre with its scene orientation, the other arms at their scene poses. Each cell's cause in the
+// model is counted (unreachable and why, scene obstacle, the first colliding pair), so the output says what fills the
+// map.
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -22,29 +23,29 @@ namespace aramis::skill::apply_test {
 namespace {
 
 // What the double-precision model says about the right tip at `p` with orientation `r`: "free" or the cause.
-std::string modelCause(const Scene& scene, collision::SetupCollisionModel& model, const collision::TrackJoints& fixed,
-                       const kin::ArmJoints& seed, const Vec& p, const Eigen::Matrix3d& r,
+std::string modelCause(const Scene& scene, collision::SetUpCollisionModel& model, const collision::TrackJoints& fixed,
+                       const kinematics::ArmJoints& seed, const Vec& p, const Eigen::Matrix3d& r,
                        const fluid::VobsBranch& branch) {
   for (const SceneObstacle& o : scene.obstacles)
     if (o.contains(p)) return "scene obstacle";
-  kin::Transform pose = kin::Transform::Identity();
+  kinematics::Transform pose = kinematics::Transform::Identity();
   pose.linear() = r;
   pose.translation() = p;
-  const kin::ArmSolution sol = scene.setup.track(1).kinematics().solve(pose, seed);
+  const kinematics::ArmSolution sol = scene.setup.track(1).kinematics().solve(pose, seed);
   if (!sol.ok) return "unreachable: " + sol.message.substr(0, sol.message.find_first_of("(0123456789"));
   collision::TrackJoints tj = fixed;
   tj[0] = sol.joints;
   const collision::CollisionReport report = model.check(tj);
   if (report.pairs.empty()) {
     // Free with the nearest solution; which wrist branch is that, and has the kernel's branch one within limits?
-    const kin::ArmKinematics arm = scene.setup.track(1).kinematics();
-    kin::IkSolutions all;
+    const kinematics::ArmKinematics arm = scene.setup.track(1).kinematics();
+    kinematics::IkSolutions all;
     arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * sol.basis_T_flange, all);
     bool kernel_branch = false;
-    for (const kin::IkSolution& q : all)
+    for (const kinematics::IkSolution& q : all)
       kernel_branch |= q.branch.shoulder_back == (branch.shoulder != 0) && q.branch.elbow_down == (branch.elbow != 0) &&
                        q.branch.wrist_flip == (branch.wrist_flip != 0);
-    const kin::Branch used = arm.robotIk().classify(sol.joints.robot);
+    const kinematics::Branch used = arm.robotIk().classify(sol.joints.robot);
     return std::string("free (nearest solution ") + (used.wrist_flip ? "wrist flipped" : "wrist not flipped") +
            (kernel_branch ? "; the kernel's branch has an in-limit solution)"
                           : "; no in-limit solution in the kernel's branch)");
@@ -68,17 +69,17 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
     const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
 
     // Every arm at its scene pose, from the IK solution nearest home (the instantiator's first start posture).
-    collision::SetupCollisionModel model(scene.setup);
+    collision::SetUpCollisionModel model(scene.setup);
     collision::TrackJoints fixed = model.homeJoints();
     Scene problem_scene = scene;
     for (Track& t : problem_scene.setup.tracks) {
       if (!scene.tracks.count(t.id)) continue;
-      const kin::ArmSolution s = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
+      const kinematics::ArmSolution s = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
       ASSERT_TRUE(s.ok) << "track " << t.id << ": " << s.message;
       fixed[static_cast<std::size_t>(t.id - 1)] = s.joints;
       t.home = s.joints.robot;
     }
-    const kin::ArmJoints right_start = fixed[0];
+    const kinematics::ArmJoints right_start = fixed[0];
     const Eigen::Matrix3d right_r = scene.track(1).basis_T_tip.linear();
 
     for (const char* id : {"1.2", "1.3"}) {
@@ -99,15 +100,15 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
       bool has_other = false;
       for (Track& t : s2.setup.tracks) {
         if (t.id != 1) continue;
-        const kin::ArmKinematics arm = t.kinematics();
-        const kin::ArmSolution nearest = arm.solve(s.tracks[1].basis_T_tip, {t.home, {}});
+        const kinematics::ArmKinematics arm = t.kinematics();
+        const kinematics::ArmSolution nearest = arm.solve(s.tracks[1].basis_T_tip, {t.home, {}});
         ASSERT_TRUE(nearest.ok) << nearest.message;
-        const kin::Branch own = arm.robotIk().classify(nearest.joints.robot);
-        kin::IkSolutions all;
+        const kinematics::Branch own = arm.robotIk().classify(nearest.joints.robot);
+        kinematics::IkSolutions all;
         arm.robotIk().solveAll(arm.mounting().basisTRobot().inverse() * nearest.basis_T_flange, all);
-        const kin::Joints home = t.home;
+        const kinematics::Joints home = t.home;
         double best = 1e300;
-        for (const kin::IkSolution& q : all)
+        for (const kinematics::IkSolution& q : all)
           if (q.branch.shoulder_back == own.shoulder_back && q.branch.elbow_down == own.elbow_down &&
               q.branch.wrist_flip != own.wrist_flip && (q.q - home).norm() < best) {
             best = (q.q - home).norm();

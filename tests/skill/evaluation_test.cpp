@@ -216,7 +216,7 @@ class SkillCriteria : public SkillPlacement {
  protected:
   static CriteriaLimits limits() {
     CriteriaLimits c;
-    c.tip_speed_max_mm_s = traj::PlanningConfig::loadNamed("default").tip_speed_max_mm_s;
+    c.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed("default").tip_speed_max_mm_s;
     return c;
   }
   static std::set<std::string> failing(const SkillResult& r, const Scene& s) {
@@ -228,7 +228,7 @@ class SkillCriteria : public SkillPlacement {
 };
 
 TEST_F(SkillCriteria, AgreeWithTheTestsOwnChecksOnPlacedScenes) {
-  const Instantiator inst(learned_->task, loadApplySettings(learned_->task));
+  const Instantiator inst(learned_->task, loadInstantiationSettings(learned_->task));
   PlacementDrawer d = drawerOf(*learned_, PlacementOptions{}, 11);
   int ok = 0;
   for (int i = 0; i < 6; ++i) {
@@ -251,7 +251,7 @@ TEST_F(SkillCriteria, EachFailsWhenItsPropertyIsBroken) {
       sceneAt(taskStartOf(learned_->task, learned_->demo, learned_->knowledge, setup), setup,
               situsPlacement(setup, taskStartOf(learned_->task, learned_->demo, learned_->knowledge, setup).centre));
   const SkillResult good =
-      Instantiator(learned_->task, loadApplySettings(learned_->task)).apply(learned_->knowledge, scene);
+      Instantiator(learned_->task, loadInstantiationSettings(learned_->task)).apply(learned_->knowledge, scene);
   ASSERT_TRUE(good.ok) << good.reason;
   ASSERT_TRUE(failing(good, scene).empty());
   auto span = [&](int track, int index) { return spanOf(good.primitives, track, index); };

@@ -40,8 +40,8 @@ class FlakyStore final : public Store {
   Id saveKeyframePlan(const std::string& n, int t, const std::string& j) override {
     return up().saveKeyframePlan(n, t, j);
   }
-  KeyframePlanRecord loadKeyframePlan(Id id) override { return up().loadKeyframePlan(id); }
-  std::vector<KeyframePlanRecord> listKeyframePlans() override { return up().listKeyframePlans(); }
+  KeyFramePlanRecord loadKeyframePlan(Id id) override { return up().loadKeyframePlan(id); }
+  std::vector<KeyFramePlanRecord> listKeyframePlans() override { return up().listKeyframePlans(); }
   void saveTask(const std::string& n, const std::string& j) override { up().saveTask(n, j); }
   std::string loadTask(const std::string& n) override { return up().loadTask(n); }
   std::vector<std::string> listTasks() override { return up().listTasks(); }

@@ -79,7 +79,7 @@ inline SynthOptions demoOptions(std::uint64_t seed, const Eigen::Isometry3d& pla
 // Knot skills learnt from `count` synthesized demonstrations, stored in SQLite, combined.
 struct LearnedSkill {
   Task task;
-  ApplySettings settings;
+  InstantiationSettings settings;
   nlohmann::json knowledge;
   std::string db_url;
   io::Recording first_demo;
@@ -88,7 +88,7 @@ struct LearnedSkill {
 inline LearnedSkill learnKnot(const fs::path& dir, int count) {
   LearnedSkill s;
   s.task = loadTaskNamed("knot-tying");
-  s.settings = loadApplySettings(s.task);
+  s.settings = loadInstantiationSettings(s.task);
   s.db_url = "sqlite:" + (dir / "kb.sqlite").string();
   fs::remove(dir / "kb.sqlite");
   const auto store = storage::openStore(s.db_url);
@@ -141,9 +141,9 @@ inline aramis::SetUp setupWithHomesAt(const SceneSpec& scene) {
   for (aramis::Track& t : s.tracks) {
     const auto it = scene.poses.find(t.id);
     if (it == scene.poses.end()) continue;
-    kin::Transform tip = kin::Transform::Identity();
+    kinematics::Transform tip = kinematics::Transform::Identity();
     tip.matrix() = it->second.matrix();
-    const kin::ArmSolution sol = t.kinematics().solve(tip, kin::ArmJoints{t.home, {}});
+    const kinematics::ArmSolution sol = t.kinematics().solve(tip, kinematics::ArmJoints{t.home, {}});
     if (!sol.ok) throw std::runtime_error("track " + std::to_string(t.id) + ": the scene pose is out of reach");
     t.home = sol.joints.robot;
   }
@@ -203,7 +203,8 @@ inline std::vector<Vec> learnedPath(const nlohmann::json& k, const Eigen::Isomet
 
 // The fluid grid of a learned 2d primitive in a scene, built like the instantiator's (docs/skill.md, step 4): the
 // learned plane in the scene's task frame, square around the learned path plus the margin.
-inline fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d& frame, const ApplySettings& s) {
+inline fluid::GridPlane gridOf(const nlohmann::json& k, const Eigen::Isometry3d& frame,
+                               const InstantiationSettings& s) {
   auto v = [](const nlohmann::json& j) { return Vec(j[0].get<double>(), j[1].get<double>(), j[2].get<double>()); };
   const nlohmann::json& pl = k.at("plane");
   const Vec c = frame * v(pl.at("centroid"));
@@ -367,7 +368,7 @@ inline std::size_t indexAt(const std::vector<io::TrajectorySample>& s, double t)
 inline void expectCorrect(const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims,
                           const SceneSpec& scene, const nlohmann::json& knowledge, const std::string& label) {
   SCOPED_TRACE(label);
-  const double vmax = traj::PlanningConfig::loadNamed("default").tip_speed_max_mm_s;
+  const double vmax = trajectory::PlanningConfig::loadNamed("default").tip_speed_max_mm_s;
   ASSERT_EQ(rec.tracks.size(), 3U);
   // 1. start at the scene's pose and grip; 2. continuity, robot cycle, speed limit.
   for (const auto& [id, s] : rec.tracks) {

@@ -32,7 +32,7 @@
 
 namespace aramis::test {
 
-inline constexpr double kDeg = kin::kPi / 180.0;
+inline constexpr double kDeg = kinematics::kPi / 180.0;
 
 // Polls pred every 2 ms until it holds or the timeout passes; returns its last value.
 template <class Pred>

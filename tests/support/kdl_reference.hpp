@@ -11,7 +11,7 @@
 
 namespace aramis::test {
 
-inline KDL::Chain kdlChain(const kin::DhChain& chain) {
+inline KDL::Chain kdlChain(const kinematics::DhChain& chain) {
   KDL::Chain c;
   const auto& base = chain.base();
   KDL::Frame b(KDL::Rotation(base(0, 0), base(0, 1), base(0, 2), base(1, 0), base(1, 1), base(1, 2), base(2, 0),
@@ -26,13 +26,13 @@ inline KDL::Chain kdlChain(const kin::DhChain& chain) {
   return c;
 }
 
-inline KDL::Frame toKdl(const kin::Transform& t) {
+inline KDL::Frame toKdl(const kinematics::Transform& t) {
   return KDL::Frame(KDL::Rotation(t(0, 0), t(0, 1), t(0, 2), t(1, 0), t(1, 1), t(1, 2), t(2, 0), t(2, 1), t(2, 2)),
                     KDL::Vector(t(0, 3) / 1000.0, t(1, 3) / 1000.0, t(2, 3) / 1000.0));
 }
 
-inline kin::Transform fromKdl(const KDL::Frame& f) {
-  kin::Transform t = kin::Transform::Identity();
+inline kinematics::Transform fromKdl(const KDL::Frame& f) {
+  kinematics::Transform t = kinematics::Transform::Identity();
   for (int r = 0; r < 3; ++r) {
     for (int c = 0; c < 3; ++c) t(r, c) = f.M(r, c);
     t(r, 3) = f.p(r) * 1000.0;
@@ -40,15 +40,15 @@ inline kin::Transform fromKdl(const KDL::Frame& f) {
   return t;
 }
 
-inline KDL::JntArray toKdl(const kin::Joints& q) {
-  KDL::JntArray a(kin::kRobotDof);
-  for (int i = 0; i < kin::kRobotDof; ++i) a(static_cast<unsigned>(i)) = q[i];
+inline KDL::JntArray toKdl(const kinematics::Joints& q) {
+  KDL::JntArray a(kinematics::kRobotDof);
+  for (int i = 0; i < kinematics::kRobotDof; ++i) a(static_cast<unsigned>(i)) = q[i];
   return a;
 }
 
-inline kin::Joints fromKdl(const KDL::JntArray& a) {
-  kin::Joints q;
-  for (int i = 0; i < kin::kRobotDof; ++i) q[i] = a(static_cast<unsigned>(i));
+inline kinematics::Joints fromKdl(const KDL::JntArray& a) {
+  kinematics::Joints q;
+  for (int i = 0; i < kinematics::kRobotDof; ++i) q[i] = a(static_cast<unsigned>(i));
   return q;
 }
 

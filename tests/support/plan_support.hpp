@@ -11,41 +11,43 @@
 namespace aramis::test {
 
 // Every interpolation and every key-frame mode, for tests that run over all combinations.
-inline constexpr traj::Interpolation kInterpolations[] = {traj::Interpolation::Linear, traj::Interpolation::Spline};
-inline constexpr traj::Mode kModes[] = {traj::Mode::Stop, traj::Mode::NonStop};
+inline constexpr trajectory::Interpolation kInterpolations[] = {trajectory::Interpolation::Linear,
+                                                                trajectory::Interpolation::Spline};
+inline constexpr trajectory::Mode kModes[] = {trajectory::Mode::Stop, trajectory::Mode::NonStop};
 
 // A pose whose jaw axis x_V lies within cone_rad of the line from the port to the tip, rolled by `roll`.
-inline kin::Pose tipPose(const kin::Vector3& port, const kin::Vector3& tip, double tilt_rad, double tilt_dir_rad,
-                         double roll_rad) {
-  const kin::Vector3 axis = (tip - port).normalized();
-  const kin::Vector3 helper = std::abs(axis.x()) < 0.9 ? kin::Vector3::UnitX() : kin::Vector3::UnitY();
-  const kin::Vector3 e1 = axis.cross(helper).normalized();
-  const kin::Vector3 e2 = axis.cross(e1);
-  const kin::Vector3 x_v =
+inline kinematics::Pose tipPose(const kinematics::Vector3& port, const kinematics::Vector3& tip, double tilt_rad,
+                                double tilt_dir_rad, double roll_rad) {
+  const kinematics::Vector3 axis = (tip - port).normalized();
+  const kinematics::Vector3 helper =
+      std::abs(axis.x()) < 0.9 ? kinematics::Vector3::UnitX() : kinematics::Vector3::UnitY();
+  const kinematics::Vector3 e1 = axis.cross(helper).normalized();
+  const kinematics::Vector3 e2 = axis.cross(e1);
+  const kinematics::Vector3 x_v =
       std::cos(tilt_rad) * axis + std::sin(tilt_rad) * (std::cos(tilt_dir_rad) * e1 + std::sin(tilt_dir_rad) * e2);
-  const kin::Vector3 h2 = std::abs(x_v.x()) < 0.9 ? kin::Vector3::UnitX() : kin::Vector3::UnitY();
-  const kin::Vector3 y0 = x_v.cross(h2).normalized();
-  const kin::Vector3 y_v = Eigen::AngleAxisd(roll_rad, x_v) * y0;
-  kin::Matrix3 r;
+  const kinematics::Vector3 h2 = std::abs(x_v.x()) < 0.9 ? kinematics::Vector3::UnitX() : kinematics::Vector3::UnitY();
+  const kinematics::Vector3 y0 = x_v.cross(h2).normalized();
+  const kinematics::Vector3 y_v = Eigen::AngleAxisd(roll_rad, x_v) * y0;
+  kinematics::Matrix3 r;
   r.col(0) = x_v;
   r.col(1) = y_v;
   r.col(2) = x_v.cross(y_v);
-  return {tip, kin::Quaternion(r).normalized()};
+  return {tip, kinematics::Quaternion(r).normalized()};
 }
 
 // A plan of `count` key-frames with arbitrary poses (interpolation properties need no robot).
-inline traj::KeyFramePlan freePlan(Random& rnd, int count, traj::Interpolation i, traj::Mode m) {
-  traj::KeyFramePlan plan;
+inline trajectory::KeyFramePlan freePlan(Random& rnd, int count, trajectory::Interpolation i, trajectory::Mode m) {
+  trajectory::KeyFramePlan plan;
   plan.track = 1 + static_cast<int>(rnd.uniform(0.0, 3.999));
   plan.interpolation = i;
   plan.mode = m;
   double t = rnd.uniform(-2.0, 2.0);
-  kin::Quaternion q = rnd.rotation();
+  kinematics::Quaternion q = rnd.rotation();
   for (int k = 0; k < count; ++k) {
-    traj::KeyFrame kf;
+    trajectory::KeyFrame kf;
     kf.t = t;
-    kf.pose.position_mm = kin::Vector3(0.0, 1050.0, 0.0) + rnd.unitVector() * rnd.uniform(0.0, 80.0);
-    q = (q * kin::Quaternion(Eigen::AngleAxisd(rnd.uniform(0.0, 2.5), rnd.unitVector()))).normalized();
+    kf.pose.position_mm = kinematics::Vector3(0.0, 1050.0, 0.0) + rnd.unitVector() * rnd.uniform(0.0, 80.0);
+    q = (q * kinematics::Quaternion(Eigen::AngleAxisd(rnd.uniform(0.0, 2.5), rnd.unitVector()))).normalized();
     kf.pose.orientation = q;
     kf.grip = rnd.uniform(0.0, 1.0) < 0.5 ? 0.0 : 1.0;
     plan.keyframes.push_back(kf);
@@ -55,31 +57,31 @@ inline traj::KeyFramePlan freePlan(Random& rnd, int count, traj::Interpolation i
 }
 
 // Where the track's tip is at its home posture (the default set-up's instruments rest in the situs there).
-inline kin::Vector3 homeTip(const Track& track) {
-  return track.kinematics().tipPose(kin::ArmJoints{track.home, {}}).translation();
+inline kinematics::Vector3 homeTip(const Track& track) {
+  return track.kinematics().tipPose(kinematics::ArmJoints{track.home, {}}).translation();
 }
 
 // A plan the default set-up reaches, slow enough for every speed limit: tips within `radius` of `centre` (use
 // homeTip(track) so that the tracks at home stay clear of it), the jaw axis within 15 deg of the port line, the roll
 // within +-0.5 rad of a random base roll.
-inline traj::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const kin::Vector3& centre, int count,
-                                        traj::Interpolation i, traj::Mode m, double radius_mm = 12.0,
-                                        double min_step_s = 1.5) {
-  traj::KeyFramePlan plan;
+inline trajectory::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const kinematics::Vector3& centre,
+                                              int count, trajectory::Interpolation i, trajectory::Mode m,
+                                              double radius_mm = 12.0, double min_step_s = 1.5) {
+  trajectory::KeyFramePlan plan;
   plan.track = track.id;
   plan.interpolation = i;
   plan.mode = m;
-  const double base_roll = rnd.uniform(-kin::kPi, kin::kPi);
+  const double base_roll = rnd.uniform(-kinematics::kPi, kinematics::kPi);
   double t = 0.0;
   for (int k = 0; k < count; ++k) {
-    kin::Vector3 d;
-    do d = kin::Vector3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1));
+    kinematics::Vector3 d;
+    do d = kinematics::Vector3(rnd.uniform(-1, 1), rnd.uniform(-1, 1), rnd.uniform(-1, 1));
     while (d.squaredNorm() > 1.0);
-    traj::KeyFrame kf;
+    trajectory::KeyFrame kf;
     kf.t = t;
     // An instrument without a wrist (the camera) can only look along its port line.
-    const double tilt = track.instrument.has_wrist ? kin::deg2rad(rnd.uniform(0.0, 15.0)) : 0.0;
-    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, tilt, rnd.uniform(0.0, 2.0 * kin::kPi),
+    const double tilt = track.instrument.has_wrist ? kinematics::deg2rad(rnd.uniform(0.0, 15.0)) : 0.0;
+    kf.pose = tipPose(track.port_mm, centre + radius_mm * d, tilt, rnd.uniform(0.0, 2.0 * kinematics::kPi),
                       base_roll + rnd.uniform(-0.5, 0.5));
     kf.grip = k % 2 == 0 ? 0.0 : 1.0;
     plan.keyframes.push_back(kf);

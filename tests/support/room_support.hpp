@@ -32,9 +32,9 @@ inline std::uint16_t deadPort(int type) {
   return ntohs(a.sin_port);
 }
 
-inline std::string degreesOf(const kin::Joints& q) {
+inline std::string degreesOf(const kinematics::Joints& q) {
   std::string out;
-  for (int j = 0; j < kin::kRobotDof; ++j) out += (j ? "," : "") + std::to_string(q[j] / kDeg);
+  for (int j = 0; j < kinematics::kRobotDof; ++j) out += (j ? "," : "") + std::to_string(q[j] / kDeg);
   return out;
 }
 
@@ -51,11 +51,11 @@ class HandStartedRoom {
  public:
   // `start`: where a track's controller starts (default its home posture); `more` edits the file further.
   explicit HandStartedRoom(const std::function<void(nlohmann::json&)>& more = {},
-                           const std::map<int, kin::Joints>& start = {}) {
+                           const std::map<int, kinematics::Joints>& start = {}) {
     const aramis::SetUp base = aramis::SetUp::loadNamed("default");
     for (const Track& t : base.tracks) {
       const auto it = start.find(t.id);
-      const kin::Joints q = it == start.end() ? t.home : it->second;
+      const kinematics::Joints q = it == start.end() ? t.home : it->second;
       controllers_.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", degreesOf(q)}));
     }
     force_port_ = deadPort(SOCK_DGRAM);

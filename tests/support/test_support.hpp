@@ -17,19 +17,19 @@ class Random {
  public:
   explicit Random(std::uint64_t salt = 0) : gen_(testSeed() ^ (salt * 0x9E3779B97F4A7C15ULL)) {}
   double uniform(double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(gen_); }
-  kin::Vector3 unitVector() {
+  kinematics::Vector3 unitVector() {
     std::normal_distribution<double> n(0.0, 1.0);
-    kin::Vector3 v(n(gen_), n(gen_), n(gen_));
+    kinematics::Vector3 v(n(gen_), n(gen_), n(gen_));
     return v.normalized();
   }
-  kin::Quaternion rotation() {
+  kinematics::Quaternion rotation() {
     std::normal_distribution<double> n(0.0, 1.0);
-    kin::Quaternion q(n(gen_), n(gen_), n(gen_), n(gen_));
+    kinematics::Quaternion q(n(gen_), n(gen_), n(gen_), n(gen_));
     return q.normalized();
   }
-  kin::Joints jointsWithin(const kin::DhChain& chain, double margin_rad = 0.0) {
-    kin::Joints q;
-    for (int i = 0; i < kin::kRobotDof; ++i)
+  kinematics::Joints jointsWithin(const kinematics::DhChain& chain, double margin_rad = 0.0) {
+    kinematics::Joints q;
+    for (int i = 0; i < kinematics::kRobotDof; ++i)
       q[i] = uniform(chain.limits(i).min_rad + margin_rad, chain.limits(i).max_rad - margin_rad);
     return q;
   }

@@ -21,7 +21,7 @@
 
 using namespace aramis;
 using namespace aramis::teleop;
-using kin::Vector3;
+using kinematics::Vector3;
 
 namespace {
 
@@ -34,7 +34,7 @@ double fieldOfViewFromFile() {
 }
 
 // Angle of p from the x axis of frame `camera`, from its origin.
-double offAxis(const kin::Transform& camera, const Vector3& p) {
+double offAxis(const kinematics::Transform& camera, const Vector3& p) {
   const Vector3 to = (p - camera.translation()).normalized();
   return std::acos(std::clamp(to.dot(camera.linear().col(0)), -1.0, 1.0));
 }
@@ -52,15 +52,15 @@ struct StylusPath {
       p.amp2[i] = rng.uniform(1.0, 6.0);
       p.f1[i] = rng.uniform(0.15, 0.5);
       p.f2[i] = rng.uniform(0.5, 1.2);
-      p.phase[i] = rng.uniform(0.0, 2.0 * kin::kPi);
+      p.phase[i] = rng.uniform(0.0, 2.0 * kinematics::kPi);
     }
     return p;
   }
   Vector3 at(double u) const {
-    Vector3 v = sweep * std::sin(2.0 * kin::kPi * sweep_hz * u);
+    Vector3 v = sweep * std::sin(2.0 * kinematics::kPi * sweep_hz * u);
     for (int i = 0; i < 3; ++i)
-      v[i] += amp1[i] * (std::sin(2.0 * kin::kPi * f1[i] * u + phase[i]) - std::sin(phase[i])) +
-              amp2[i] * std::sin(2.0 * kin::kPi * f2[i] * u);
+      v[i] += amp1[i] * (std::sin(2.0 * kinematics::kPi * f1[i] * u + phase[i]) - std::sin(phase[i])) +
+              amp2[i] * std::sin(2.0 * kinematics::kPi * f2[i] * u);
     return v;
   }
 };
@@ -76,9 +76,9 @@ FollowRun runCase(std::uint64_t salt, double seconds) {
   const Program program = Program::loadNamed("two-arms-camera-follow");
   TeleopSession s(defaultSetup(), program, kRate);
   const int cam = program.camera.track;
-  const kin::ArmKinematics cam_kin = defaultSetup().track(cam).kinematics();
-  const kin::ArmKinematics right_kin = defaultSetup().track(1).kinematics();
-  const kin::ArmKinematics left_kin = defaultSetup().track(2).kinematics();
+  const kinematics::ArmKinematics cam_kin = defaultSetup().track(cam).kinematics();
+  const kinematics::ArmKinematics right_kin = defaultSetup().track(1).kinematics();
+  const kinematics::ArmKinematics left_kin = defaultSetup().track(2).kinematics();
   const Vector3 common = rng.unitVector() * rng.uniform(25.0, 50.0);
   const StylusPath right = StylusPath::random(rng, common), left = StylusPath::random(rng, common);
   double t = 0.0;
@@ -92,14 +92,14 @@ FollowRun runCase(std::uint64_t salt, double seconds) {
     in.t_s = t;
     const double u = std::max(0.0, t - connect);
     in.masters[0].present = in.masters[1].present = true;
-    in.masters[0].phantom_T_stylus = kin::translation(right.at(u));
-    in.masters[1].phantom_T_stylus = kin::translation(left.at(u));
+    in.masters[0].phantom_T_stylus = kinematics::translation(right.at(u));
+    in.masters[1].phantom_T_stylus = kinematics::translation(left.at(u));
     in.pedals[kStartStop] = t >= connect && t < connect + 0.002;
     const TeleopOutput& out = s.step(in);
     if (out.phase != SessionPhase::Operating) continue;
     ++run.cycles;
     if (out.flags.collision_blocked) ++run.blocked;
-    const kin::Transform camera = cam_kin.tipPose(out.tracks[static_cast<std::size_t>(cam - 1)].joints);
+    const kinematics::Transform camera = cam_kin.tipPose(out.tracks[static_cast<std::size_t>(cam - 1)].joints);
     const Vector3 r = right_kin.tipPose(out.tracks[0].joints).translation();
     const Vector3 l = left_kin.tipPose(out.tracks[1].joints).translation();
     run.worst_rad = std::max({run.worst_rad, offAxis(camera, r), offAxis(camera, l)});
@@ -113,13 +113,13 @@ FollowRun runCase(std::uint64_t salt, double seconds) {
 }  // namespace
 
 TEST(CameraFollow, BothTipsStayInViewOverRandomScriptedMotions) {
-  const double half_fov = kin::deg2rad(0.5 * fieldOfViewFromFile());
+  const double half_fov = kinematics::deg2rad(0.5 * fieldOfViewFromFile());
   double moved = 0.0;
   for (std::uint64_t c = 0; c < 6; ++c) {
     const FollowRun run = runCase(c, 8.0);
     ASSERT_GT(run.cycles, 7000U) << "case " << c;
-    EXPECT_LT(run.worst_rad, half_fov) << "case " << c << ": a tip left the view (deg " << kin::rad2deg(run.worst_rad)
-                                       << ")";
+    EXPECT_LT(run.worst_rad, half_fov) << "case " << c << ": a tip left the view (deg "
+                                       << kinematics::rad2deg(run.worst_rad) << ")";
     // The collision gate may hold the session where the random motion drives an arm into another (the camera
     // holds first, docs/teleop.md); most of the run must move, or the check would be trivially true.
     EXPECT_LT(run.blocked, run.cycles / 2) << "case " << c;
@@ -138,10 +138,10 @@ TEST(CameraFollow, TremorInsideTheViewDoesNotMoveTheCamera) {
   for (int c = 0; c < 200; ++c) {
     // A camera 80 mm deep along a random direction into the situs (-z), two tips inside half the stop cone.
     const Vector3 d = (Vector3(0, 0, -1) + 0.3 * rng.unitVector()).normalized();
-    kin::Transform camera = kin::Transform::Identity();
-    camera.linear() = kin::Quaternion::FromTwoVectors(Vector3::UnitX(), d).toRotationMatrix();
+    kinematics::Transform camera = kinematics::Transform::Identity();
+    camera.linear() = kinematics::Quaternion::FromTwoVectors(Vector3::UnitX(), d).toRotationMatrix();
     camera.translation() = cam.port_mm + 80.0 * d;
-    const double inside = 0.5 * (follow.halfFieldOfViewRad() - kin::deg2rad(program.camera.follow_margin_deg));
+    const double inside = 0.5 * (follow.halfFieldOfViewRad() - kinematics::deg2rad(program.camera.follow_margin_deg));
     std::vector<Vector3> tips;
     for (int k = 0; k < 2; ++k) {
       const Vector3 across = d.cross(rng.unitVector()).normalized();
@@ -150,8 +150,8 @@ TEST(CameraFollow, TremorInsideTheViewDoesNotMoveTheCamera) {
     }
     for (int k = 0; k < 500; ++k) {
       std::vector<Vector3> trembling = tips;
-      for (Vector3& p : trembling) p += 0.3 * std::sin(2.0 * kin::kPi * 10.0 * k / kRate) * Vector3::UnitY();
-      const kin::Transform next = follow.step(camera, trembling, 1.0 / kRate);
+      for (Vector3& p : trembling) p += 0.3 * std::sin(2.0 * kinematics::kPi * 10.0 * k / kRate) * Vector3::UnitY();
+      const kinematics::Transform next = follow.step(camera, trembling, 1.0 / kRate);
       ASSERT_TRUE(next.matrix() == camera.matrix()) << "case " << c << " cycle " << k;
     }
   }

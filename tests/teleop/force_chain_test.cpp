@@ -15,8 +15,8 @@
 
 using namespace aramis;
 using namespace aramis::teleop;
-using kin::Transform;
-using kin::Vector3;
+using kinematics::Transform;
+using kinematics::Vector3;
 
 namespace {
 

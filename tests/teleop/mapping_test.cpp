@@ -10,14 +10,14 @@
 
 using namespace aramis;
 using namespace aramis::teleop;
-using kin::Matrix3;
-using kin::Transform;
-using kin::Vector3;
+using kinematics::Matrix3;
+using kinematics::Transform;
+using kinematics::Vector3;
 
 namespace {
 
 Transform randomStylus(aramis::test::Random& rnd) {
-  return kin::makeTransform(rnd.rotation().toRotationMatrix(), rnd.unitVector() * rnd.uniform(0.0, 120.0));
+  return kinematics::makeTransform(rnd.rotation().toRotationMatrix(), rnd.unitVector() * rnd.uniform(0.0, 120.0));
 }
 
 // 0_V T = 0_P T * P_V T * Y_V T as 4x4 matrices, with the -90 degree stylus rotation about y.
@@ -44,7 +44,7 @@ TEST(MasterSlaveMapping, EqualsTheThesisProductAndPointsXvAlongTheStylus) {
     p.motion_scale = rnd.uniform(0.1, 2.0);
     p.instrument_offset_mm = rnd.unitVector() * rnd.uniform(0.0, 20.0);
     MasterSlaveMapping m(p);
-    const Transform tip0 = kin::makeTransform(rnd.rotation().toRotationMatrix(), rnd.unitVector() * 1000.0);
+    const Transform tip0 = kinematics::makeTransform(rnd.rotation().toRotationMatrix(), rnd.unitVector() * 1000.0);
     const Transform s0 = randomStylus(rnd), s1 = randomStylus(rnd);
     m.engage(s0, tip0);
     ASSERT_LT((m.map(s0).translation() - tip0.translation()).norm(), 1e-9) << "no jump at clutch-in";
@@ -76,8 +76,8 @@ TEST(MasterSlaveMapping, CommandRespectsSpeedAndWorkspaceLimits) {
   p.max_tip_speed_mm_s = 100.0;
   p.workspace_radius_mm = 50.0;
   MasterSlaveMapping m(p);
-  m.engage(Transform::Identity(), kin::translation(p.workspace_centre_mm));
-  Transform previous = kin::translation(p.workspace_centre_mm);
+  m.engage(Transform::Identity(), kinematics::translation(p.workspace_centre_mm));
+  Transform previous = kinematics::translation(p.workspace_centre_mm);
   for (int i = 0; i < 5000; ++i) {
     const double dt = rnd.uniform(0.0005, 0.01);
     const MappedTip c = m.command(randomStylus(rnd), previous, dt);

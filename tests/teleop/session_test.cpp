@@ -16,8 +16,8 @@
 
 using namespace aramis;
 using namespace aramis::teleop;
-using kin::Transform;
-using kin::Vector3;
+using kinematics::Transform;
+using kinematics::Vector3;
 
 namespace {
 
@@ -40,7 +40,7 @@ struct Driver {
   }
 };
 
-Transform stylusAt(const Vector3& p) { return kin::translation(p); }
+Transform stylusAt(const Vector3& p) { return kinematics::translation(p); }
 
 // Moves in, then presses startstop; `connected_at` (if given) is set to the time of the press.
 void moveInAndConnect(TeleopSession& s, Driver& d, double* connected_at = nullptr) {
@@ -72,7 +72,8 @@ TEST(TeleopSession, MovesInThenTipsFollowTheScaledStylus) {
   double t_connect = 1e9;  // the stylus rests at the origin of P until the masters are connected
   auto stylus = [&](double t) {
     const double u = std::max(0.0, t - t_connect);
-    return Vector3(20.0 * std::sin(2 * kin::kPi * 0.5 * u), 10.0 * std::sin(2 * kin::kPi * 0.3 * u), 5.0 * u);
+    return Vector3(20.0 * std::sin(2 * kinematics::kPi * 0.5 * u), 10.0 * std::sin(2 * kinematics::kPi * 0.3 * u),
+                   5.0 * u);
   };
   d.input = [&](ConsoleInput& in) {
     in.masters[0] = {true, stylusAt(stylus(in.t_s)), false};
@@ -92,7 +93,7 @@ TEST(TeleopSession, MovesInThenTipsFollowTheScaledStylus) {
     const Vector3 expected =
         tip0 + program.mapping.motion_scale * program.mapping.basis_R_phantom * (stylus(out.t_s) - stylus0);
     errors.push_back((out.tracks[0].basis_T_tip.translation() - expected).norm());
-    const kin::ArmKinematics k = defaultSetup().track(1).kinematics();
+    const kinematics::ArmKinematics k = defaultSetup().track(1).kinematics();
     ASSERT_LT((k.tipPose(out.tracks[0].joints).translation() - out.tracks[0].basis_T_tip.translation()).norm(), 1e-6)
         << "the joints reach the commanded tip";
     ASSERT_TRUE(out.tracks[0].driven);
@@ -107,8 +108,8 @@ TEST(TeleopSession, MovesInThenTipsFollowTheScaledStylus) {
 TEST(TeleopSession, TremorOfTheStylusDoesNotReachTheTip) {
   TeleopSession s(defaultSetup(), Program::loadNamed("two-arms-manual"), kRate);
   Driver d{s};
-  auto motion = [](double t) { return 20.0 * std::sin(2 * kin::kPi * 1.0 * t); };
-  auto tremor = [](double t) { return 0.4 * std::sin(2 * kin::kPi * 10.0 * t + 0.3); };
+  auto motion = [](double t) { return 20.0 * std::sin(2 * kinematics::kPi * 1.0 * t); };
+  auto tremor = [](double t) { return 0.4 * std::sin(2 * kinematics::kPi * 10.0 * t + 0.3); };
   d.input = [&](ConsoleInput& in) {
     in.masters[0] = {true, stylusAt(Vector3(0, 0, motion(in.t_s) + tremor(in.t_s))), false};
   };
@@ -175,12 +176,12 @@ TEST(TeleopSession, SnapSwitchReturnsTheManipulatorAndClutchesInOnlyWhenAligned)
   EXPECT_EQ(s.last().snap[0], SnapState::Aligning);
   // Turn the stylus onto the instrument's orientation step by step: clutch-in exactly below the threshold.
   // The cue compares the stylus as held (R_P R Ry, whatever reset the connection made) with the instrument.
-  const kin::Matrix3 rp = program.mapping.basis_R_phantom, ry = stylusToInstrumentRotation();
-  const kin::Matrix3 target = rp.transpose() * s.initialTip(3).linear() * ry.transpose();
-  const double expected_error =
-      kin::Quaternion(rp * stylus.linear() * ry).angularDistance(kin::Quaternion(s.initialTip(3).linear()));
+  const kinematics::Matrix3 rp = program.mapping.basis_R_phantom, ry = stylusToInstrumentRotation();
+  const kinematics::Matrix3 target = rp.transpose() * s.initialTip(3).linear() * ry.transpose();
+  const double expected_error = kinematics::Quaternion(rp * stylus.linear() * ry)
+                                    .angularDistance(kinematics::Quaternion(s.initialTip(3).linear()));
   EXPECT_NEAR(error, expected_error, 1e-9);
-  const kin::Quaternion q0(stylus.linear()), q1(target);
+  const kinematics::Quaternion q0(stylus.linear()), q1(target);
   bool engaged = false;
   for (int i = 0; i <= 100 && !engaged; ++i) {
     stylus.linear() = q0.slerp(i / 100.0, q1).toRotationMatrix();
@@ -222,7 +223,7 @@ TEST(TeleopSession, EmergencyStopFreezesEveryCommand) {
 
 TEST(TeleopSession, NeverCommandsACollision) {
   TeleopSession s(defaultSetup(), Program::loadNamed("two-arms-manual"), kRate);
-  collision::SetupCollisionModel reference(defaultSetup());
+  collision::SetUpCollisionModel reference(defaultSetup());
   Driver d{s};
   // Drive the right tip towards the left one and beyond: the stylus moves along +z_P = -x_0.
   d.input = [&](ConsoleInput& in) { in.masters[0] = {true, stylusAt(Vector3(0, 0, 40.0 * in.t_s)), false}; };

@@ -14,10 +14,10 @@ using namespace aramis::teleop;
 
 namespace {
 
-using Forces = std::array<std::optional<kin::Vector3>, SkillExecution::kMaxTracks>;
+using Forces = std::array<std::optional<kinematics::Vector3>, SkillExecution::kMaxTracks>;
 
-kin::Transform pose(const kin::Vector3& p, const kin::Quaternion& q) {
-  kin::Transform t = kin::Transform::Identity();
+kinematics::Transform pose(const kinematics::Vector3& p, const kinematics::Quaternion& q) {
+  kinematics::Transform t = kinematics::Transform::Identity();
   t.linear() = q.toRotationMatrix();
   t.translation() = p;
   return t;
@@ -31,12 +31,12 @@ SkillPlan randomPlan(test::Random& rnd, std::size_t samples, double cycle) {
   for (int id = 1; id <= 3; ++id) {
     SkillTrackPlan t;
     t.track = id;
-    const kin::Vector3 c = rnd.unitVector() * 100.0, a = rnd.unitVector() * rnd.uniform(2.0, 20.0);
-    const kin::Vector3 axis = rnd.unitVector();
+    const kinematics::Vector3 c = rnd.unitVector() * 100.0, a = rnd.unitVector() * rnd.uniform(2.0, 20.0);
+    const kinematics::Vector3 axis = rnd.unitVector();
     const double w = rnd.uniform(0.5, 3.0);
     for (std::size_t i = 0; i < samples; ++i) {
       const double s = static_cast<double>(i) * cycle;
-      t.tip.push_back(pose(c + a * std::sin(w * s), kin::Quaternion(Eigen::AngleAxisd(0.3 * s, axis))));
+      t.tip.push_back(pose(c + a * std::sin(w * s), kinematics::Quaternion(Eigen::AngleAxisd(0.3 * s, axis))));
       t.grip.push_back(std::fmod(s * w, 2.0) < 1.0 ? 1.0 : 0.0);
     }
     plan.tracks.push_back(std::move(t));
@@ -47,7 +47,7 @@ SkillPlan randomPlan(test::Random& rnd, std::size_t samples, double cycle) {
 // Track 1 pulls from p0 along `dir` over `pull_mm` (1.25 x the learned length: the elongation), opens at the far
 // end, returns to the learned end and rests; the learned force is `force_n`.
 struct Pull {
-  kin::Vector3 p0 = kin::Vector3::Zero(), dir = kin::Vector3::UnitX();
+  kinematics::Vector3 p0 = kinematics::Vector3::Zero(), dir = kinematics::Vector3::UnitX();
   double learned_mm = 8.0, force_n = 2.0;
   std::size_t rest = 40, out = 300, back = 60, after = 200;
 };
@@ -58,8 +58,8 @@ SkillPlan pullPlan(const Pull& p, double cycle) {
   plan.cycle_s = cycle;
   SkillTrackPlan t;
   t.track = 1;
-  const kin::Quaternion q(Eigen::AngleAxisd(0.4, kin::Vector3::UnitY()));
-  const auto add = [&](const kin::Vector3& x, double grip) {
+  const kinematics::Quaternion q(Eigen::AngleAxisd(0.4, kinematics::Vector3::UnitY()));
+  const auto add = [&](const kinematics::Vector3& x, double grip) {
     t.tip.push_back(pose(x, q));
     t.grip.push_back(grip);
   };
@@ -76,7 +76,7 @@ SkillPlan pullPlan(const Pull& p, double cycle) {
   r.end = t.tip.size() - 1;
   r.force_n = p.force_n;
   for (std::size_t i = 1; i <= p.after; ++i)
-    add(p.p0 + p.dir * p.learned_mm + kin::Vector3(0, 0, 0.05 * static_cast<double>(i)), 0.0);
+    add(p.p0 + p.dir * p.learned_mm + kinematics::Vector3(0, 0, 0.05 * static_cast<double>(i)), 0.0);
   t.releases.push_back(r);
   plan.tracks.push_back(std::move(t));
   return plan;
@@ -100,13 +100,14 @@ TEST(SkillExecution, PlaysEveryTrackOfRandomPlansAtTheSessionRate) {
       const auto i = static_cast<std::size_t>(std::floor(u));
       const std::size_t j = std::min(i + 1, plan->samples() - 1);
       for (const SkillTrackPlan& tp : plan->tracks) {
-        const kin::Vector3 want = tp.tip[i].translation() +
-                                  (u - static_cast<double>(i)) * (tp.tip[j].translation() - tp.tip[i].translation());
+        const kinematics::Vector3 want =
+            tp.tip[i].translation() +
+            (u - static_cast<double>(i)) * (tp.tip[j].translation() - tp.tip[i].translation());
         ASSERT_LT((run.tip(tp.track).translation() - want).norm(), 1e-9) << "plan " << k << " t " << t;
         const double angle_ij =
-            kin::Quaternion(tp.tip[i].linear()).angularDistance(kin::Quaternion(tp.tip[j].linear()));
-        const double angle =
-            kin::Quaternion(run.tip(tp.track).linear()).angularDistance(kin::Quaternion(tp.tip[i].linear()));
+            kinematics::Quaternion(tp.tip[i].linear()).angularDistance(kinematics::Quaternion(tp.tip[j].linear()));
+        const double angle = kinematics::Quaternion(run.tip(tp.track).linear())
+                                 .angularDistance(kinematics::Quaternion(tp.tip[i].linear()));
         ASSERT_LE(angle, angle_ij + 1e-9);
         ASSERT_EQ(run.grip(tp.track), tp.grip[i]);
       }
@@ -119,11 +120,11 @@ TEST(SkillExecution, PlaysEveryTrackOfRandomPlansAtTheSessionRate) {
 
 // The spring: the thread is slack for `slack_mm` along the pull, then tightens by `n_per_mm`.
 struct Thread {
-  kin::Vector3 p0, dir;
+  kinematics::Vector3 p0, dir;
   double slack_mm, n_per_mm;
-  kin::Vector3 force(const kin::Vector3& tip) const {
+  kinematics::Vector3 force(const kinematics::Vector3& tip) const {
     const double d = (tip - p0).dot(dir) - slack_mm;
-    return d > 0.0 ? kin::Vector3(-dir * d * n_per_mm) : kin::Vector3::Zero();
+    return d > 0.0 ? kinematics::Vector3(-dir * d * n_per_mm) : kinematics::Vector3::Zero();
   }
 };
 
@@ -145,7 +146,7 @@ TEST(SkillExecution, APullOpensWhenTheMeasuredForceReachesTheLearnedOneThenHolds
     const Thread thread{p.p0, p.dir, reach_mm - 1.0, params.release_fraction * p.force_n};
     const double dt = 0.001;
     bool opened = false;
-    kin::Vector3 held = kin::Vector3::Zero(), last = run.tip(1).translation();
+    kinematics::Vector3 held = kinematics::Vector3::Zero(), last = run.tip(1).translation();
     double opened_at = -1.0;
     const double plan_speed = std::max(1.25 * p.learned_mm / static_cast<double>(p.out), 0.05) / cycle;
     const double step_bound = (plan_speed + 1.875 * params.blend_speed_mm_s + 1.0) * dt;
@@ -154,7 +155,7 @@ TEST(SkillExecution, APullOpensWhenTheMeasuredForceReachesTheLearnedOneThenHolds
       f[0] = thread.force(run.tip(1).translation());
       const bool over = f[0]->norm() >= params.release_fraction * p.force_n;
       run.step(dt, f);
-      const kin::Vector3 now = run.tip(1).translation();
+      const kinematics::Vector3 now = run.tip(1).translation();
       ASSERT_LT((now - last).norm(), step_bound) << "no jump, case " << k << " t " << run.time();
       last = now;
       if (!opened && over) {
@@ -191,7 +192,7 @@ TEST(SkillExecution, WithoutTheForceThePlanOpensAtItsLatestMoment) {
     const SkillRelease& r = plan->tracks[0].releases[0];
     while (!run.done()) {
       Forces f{};
-      if (measured) f[0] = kin::Vector3(0.1, 0.0, 0.0);  // far below the learned 2 N
+      if (measured) f[0] = kinematics::Vector3(0.1, 0.0, 0.0);  // far below the learned 2 N
       run.step(0.001, f);
       const auto sample = static_cast<std::size_t>(std::floor(run.time() / plan->cycle_s));
       if (sample < plan->samples()) {

@@ -59,25 +59,26 @@ class SkillRun {
       if (each && !each(out)) return;
     }
   }
-  kin::Vector3 tip(int id) const {
+  kinematics::Vector3 tip(int id) const {
     return session_.last().tracks[static_cast<std::size_t>(id - 1)].basis_T_tip.translation();
   }
   TeleopSession& session() { return session_; }
   double time() const { return t_; }
 
   // Each master's stylus over time.
-  std::array<std::function<kin::Transform(double)>, 2> stylus{[](double) { return kin::Transform::Identity(); },
-                                                              [](double) { return kin::Transform::Identity(); }};
+  std::array<std::function<kinematics::Transform(double)>, 2> stylus{
+      [](double) { return kinematics::Transform::Identity(); },
+      [](double) { return kinematics::Transform::Identity(); }};
   // Both styli held still, each as its instrument is turned now (snap mode then clutches in at once).
   void holdStyliAligned() {
     for (std::size_t m = 0; m < 2; ++m) {
-      kin::Transform s = kin::Transform::Identity();
+      kinematics::Transform s = kinematics::Transform::Identity();
       s.linear() = program_.mapping.basis_R_phantom.transpose() * session_.last().tracks[m].basis_T_tip.linear() *
                    stylusToInstrumentRotation().transpose();
       stylus[m] = [s](double) { return s; };
     }
   }
-  std::function<std::array<std::optional<kin::Vector3>, kMaxTracks>(const TeleopOutput&)> force;
+  std::function<std::array<std::optional<kinematics::Vector3>, kMaxTracks>(const TeleopOutput&)> force;
   std::array<bool, kPedalRoles> pedals{};
 
  private:
@@ -96,12 +97,13 @@ SkillPlan circlePlan(const TeleopOutput& now, double radius, double turn_rad = 0
   for (int id : {1, 2}) {
     SkillTrackPlan t;
     t.track = id;
-    const kin::Transform start = now.tracks[static_cast<std::size_t>(id - 1)].basis_T_tip;
+    const kinematics::Transform start = now.tracks[static_cast<std::size_t>(id - 1)].basis_T_tip;
     for (std::size_t i = 0; i < loop; ++i) {
-      const double a = 2.0 * kin::kPi * static_cast<double>(i) / static_cast<double>(loop);
-      kin::Transform x = start;
-      x.translation() += radius * kin::Vector3(std::cos(a) - 1.0, std::sin(a), 0.0);
-      x.linear() = start.linear() * Eigen::AngleAxisd(turn_rad * std::sin(a), kin::Vector3::UnitZ()).toRotationMatrix();
+      const double a = 2.0 * kinematics::kPi * static_cast<double>(i) / static_cast<double>(loop);
+      kinematics::Transform x = start;
+      x.translation() += radius * kinematics::Vector3(std::cos(a) - 1.0, std::sin(a), 0.0);
+      x.linear() =
+          start.linear() * Eigen::AngleAxisd(turn_rad * std::sin(a), kinematics::Vector3::UnitZ()).toRotationMatrix();
       t.tip.push_back(x);
       t.grip.push_back(1.0);
     }
@@ -109,8 +111,8 @@ SkillPlan circlePlan(const TeleopOutput& now, double radius, double turn_rad = 0
     r.tasklet = std::to_string(id) + ".5";
     r.begin = t.tip.size();
     for (std::size_t i = 1; i <= pull; ++i) {
-      kin::Transform x = start;
-      x.translation() += kin::Vector3(-10.0 * static_cast<double>(i) / static_cast<double>(pull), 0, 0);
+      kinematics::Transform x = start;
+      x.translation() += kinematics::Vector3(-10.0 * static_cast<double>(i) / static_cast<double>(pull), 0, 0);
       t.tip.push_back(x);
       t.grip.push_back(i == pull ? 0.0 : 1.0);
     }
@@ -131,7 +133,8 @@ TEST(SkillSession, TheSkillPedalHoldsThePreviewWaitsAndTheRunFollowsThePlanThenT
   ASSERT_EQ(r.session().last().skill.state, SkillState::Requested);
   const std::uint32_t request = r.session().last().skill.request;
   // The styli move: nothing follows while the skill has the instruments.
-  for (auto& s : r.stylus) s = [](double t) { return kin::translation(kin::Vector3(20.0 * std::sin(t), 15.0, -10.0)); };
+  for (auto& s : r.stylus)
+    s = [](double t) { return kinematics::translation(kinematics::Vector3(20.0 * std::sin(t), 15.0, -10.0)); };
   r.run(0.3, [&](const TeleopOutput& out) {
     EXPECT_EQ(out.snap[0], SnapState::Disconnected);
     for (int id : {1, 2}) {
@@ -151,16 +154,17 @@ TEST(SkillSession, TheSkillPedalHoldsThePreviewWaitsAndTheRunFollowsThePlanThenT
   EXPECT_NEAR(r.session().last().skill.duration_s, plan->duration(), 1e-12);
   EXPECT_LT((r.tip(1) - before.tracks[0].basis_T_tip.translation()).norm(), 1e-9) << "the preview holds";
   // A thread that tightens once track 1 has pulled 4 mm: the gripper opens there, not at the end of the pull.
-  const kin::Vector3 start1 = plan->tracks[0].tip.front().translation();
+  const kinematics::Vector3 start1 = plan->tracks[0].tip.front().translation();
   r.force = [&](const TeleopOutput& out) {
-    std::array<std::optional<kin::Vector3>, kMaxTracks> f{};
+    std::array<std::optional<kinematics::Vector3>, kMaxTracks> f{};
     const double pulled = (start1 - out.tracks[0].basis_T_tip.translation()).x();
-    f[0] = kin::Vector3(std::max(0.0, pulled - 4.0) * 2.0, 0, 0);
+    f[0] = kinematics::Vector3(std::max(0.0, pulled - 4.0) * 2.0, 0, 0);
     return f;
   };
   r.press(kSkill);
   ASSERT_EQ(r.session().last().skill.state, SkillState::Running);
-  const std::array<kin::ArmKinematics, 2> k{defaultSetup().track(1).kinematics(), defaultSetup().track(2).kinematics()};
+  const std::array<kinematics::ArmKinematics, 2> k{defaultSetup().track(1).kinematics(),
+                                                   defaultSetup().track(2).kinematics()};
   double skill_t = r.session().last().skill.time_s, opened_pulled = -1.0;
   int cycles = 0;
   r.run(plan->duration() + 2.0, [&](const TeleopOutput& out) {
@@ -173,7 +177,7 @@ TEST(SkillSession, TheSkillPedalHoldsThePreviewWaitsAndTheRunFollowsThePlanThenT
       const TrackCommand& tc = out.tracks[static_cast<std::size_t>(id - 1)];
       EXPECT_TRUE(tc.skill);
       EXPECT_FALSE(tc.driven) << "no master drives during the run";
-      const kin::Transform fk = k[static_cast<std::size_t>(id - 1)].tipPose(tc.joints);
+      const kinematics::Transform fk = k[static_cast<std::size_t>(id - 1)].tipPose(tc.joints);
       EXPECT_LT((fk.translation() - tc.basis_T_tip.translation()).norm(), 1e-6) << "the joints put the tip there";
       const double u = std::min(out.skill.time_s / plan->cycle_s, static_cast<double>(plan->samples() - 1));
       const auto i = static_cast<std::size_t>(u);
@@ -208,11 +212,11 @@ TEST(SkillSession, TheSkillPedalHoldsThePreviewWaitsAndTheRunFollowsThePlanThenT
     return false;
   });
   ASSERT_GE(engaged_at, 0.0) << "the masters clutch in after the skill";
-  const kin::Vector3 handed = r.tip(1);
+  const kinematics::Vector3 handed = r.tip(1);
   const double t0 = r.time();
-  const kin::Transform held_stylus = r.stylus[0](t0);
+  const kinematics::Transform held_stylus = r.stylus[0](t0);
   r.stylus[0] = [t0, held_stylus](double t) {
-    return kin::translation(kin::Vector3(0, 0, 20.0 * (t - t0))) * held_stylus;
+    return kinematics::translation(kinematics::Vector3(0, 0, 20.0 * (t - t0))) * held_stylus;
   };
   r.run(0.4);
   EXPECT_GT((r.tip(1) - handed).norm(), 2.0) << "the master drives its instrument again";
@@ -233,7 +237,8 @@ TEST(SkillSession, SnapOrClutchCancelRefusalsHandBackAndAMovedStartIsNotRun) {
     }
     // The styli turned 45 deg away from their instruments: snap mode aligns them before they drive.
     for (std::size_t m = 0; m < 2; ++m) {
-      const kin::Transform away(Eigen::AngleAxisd(kin::deg2rad(45.0), kin::Vector3(1, 1, 0).normalized()));
+      const kinematics::Transform away(
+          Eigen::AngleAxisd(kinematics::deg2rad(45.0), kinematics::Vector3(1, 1, 0).normalized()));
       r.stylus[m] = [away](double) { return away; };
     }
     r.press(offered ? kClutch : kSnap);
@@ -258,10 +263,10 @@ TEST(SkillSession, SnapOrClutchCancelRefusalsHandBackAndAMovedStartIsNotRun) {
   // A plan that starts 3 mm from where the instrument holds is not run.
   r.press(kSkill);
   SkillPlan moved = circlePlan(r.session().last(), 5.0);
-  for (kin::Transform& x : moved.tracks[1].tip) x.translation() += kin::Vector3(0, 3.0, 0);
+  for (kinematics::Transform& x : moved.tracks[1].tip) x.translation() += kinematics::Vector3(0, 3.0, 0);
   ASSERT_TRUE(r.session().offerSkill(r.session().last().skill.request, std::make_shared<const SkillPlan>(moved)));
   r.run(0.01);
-  const kin::Vector3 held = r.tip(2);
+  const kinematics::Vector3 held = r.tip(2);
   r.press(kSkill);
   EXPECT_EQ(r.session().last().skill.last_end, SkillEnd::Moved);
   EXPECT_EQ(r.session().last().skill.end_track, 2);
@@ -274,14 +279,14 @@ TEST(SkillSession, AnUnreachablePoseStopsTheRunWhereItIsAndTheEstopEndsIt) {
   r.press(kSkill);
   SkillPlan far = circlePlan(r.session().last(), 5.0);
   for (std::size_t i = 100; i < far.tracks[0].tip.size(); ++i)
-    far.tracks[0].tip[i].translation() += kin::Vector3(0, 0, 900.0);
+    far.tracks[0].tip[i].translation() += kinematics::Vector3(0, 0, 900.0);
   ASSERT_TRUE(r.session().offerSkill(r.session().last().skill.request, std::make_shared<const SkillPlan>(far)));
   r.run(0.01);
   r.press(kSkill);
   r.run(2.0, [](const TeleopOutput& out) { return out.skill.state == SkillState::Running; });
   EXPECT_EQ(r.session().last().skill.last_end, SkillEnd::Unreachable);
   EXPECT_EQ(r.session().last().skill.end_track, 1);
-  const kin::Vector3 stopped = r.tip(1);
+  const kinematics::Vector3 stopped = r.tip(1);
   r.run(0.2);
   EXPECT_LT((r.tip(1) - stopped).norm(), 1e-9) << "holds where it stopped; the master aligns first";
   r.run(1.5);
@@ -299,7 +304,7 @@ TEST(SkillSession, AnUnreachablePoseStopsTheRunWhereItIsAndTheEstopEndsIt) {
   r.run(0.002);
   EXPECT_EQ(r.session().phase(), SessionPhase::Stopped);
   EXPECT_EQ(r.session().last().skill.last_end, SkillEnd::EmergencyStop);
-  const kin::Vector3 at_stop = r.tip(1);
+  const kinematics::Vector3 at_stop = r.tip(1);
   r.run(0.5);
   EXPECT_LT((r.tip(1) - at_stop).norm(), 1e-12);
 }

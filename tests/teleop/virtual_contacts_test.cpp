@@ -21,25 +21,25 @@ namespace {
 
 collision::Obb randomBox(aramis::test::Random& rnd) {
   collision::Obb b;
-  b.center = kin::Vector3(rnd.uniform(-50, 50), rnd.uniform(-50, 50), rnd.uniform(-50, 50));
+  b.center = kinematics::Vector3(rnd.uniform(-50, 50), rnd.uniform(-50, 50), rnd.uniform(-50, 50));
   b.axes = rnd.rotation().toRotationMatrix();
-  b.half = kin::Vector3(rnd.uniform(2, 30), rnd.uniform(2, 30), rnd.uniform(2, 30));
+  b.half = kinematics::Vector3(rnd.uniform(2, 30), rnd.uniform(2, 30), rnd.uniform(2, 30));
   return b;
 }
 
 // The largest excess of a point over the box's slabs: 0 on the surface, < 0 inside.
-double slabExcess(const collision::Obb& b, const kin::Vector3& p) {
+double slabExcess(const collision::Obb& b, const kinematics::Vector3& p) {
   return ((b.axes.transpose() * (p - b.center)).cwiseAbs() - b.half).maxCoeff();
 }
 
 // The distance to the nearest of points sampled on the six faces (an upper bound of the true distance).
-double sampledSurfaceDistance(const collision::Obb& b, const kin::Vector3& p, int n) {
+double sampledSurfaceDistance(const collision::Obb& b, const kinematics::Vector3& p, int n) {
   double best = 1e300;
   for (int axis = 0; axis < 3; ++axis)
     for (double side : {-1.0, 1.0})
       for (int i = 0; i <= n; ++i)
         for (int j = 0; j <= n; ++j) {
-          kin::Vector3 l;
+          kinematics::Vector3 l;
           const int u = (axis + 1) % 3, v = (axis + 2) % 3;
           l[axis] = side * b.half[axis];
           l[u] = b.half[u] * (2.0 * i / n - 1.0);
@@ -55,10 +55,11 @@ TEST(VirtualContacts, PenetrationLandsOnTheNearestSurfacePoint) {
   aramis::test::Random rnd(305);
   for (int k = 0; k < 400; ++k) {
     const collision::Obb b = randomBox(rnd);
-    const kin::Vector3 p = b.center + kin::Vector3(rnd.uniform(-60, 60), rnd.uniform(-60, 60), rnd.uniform(-60, 60));
+    const kinematics::Vector3 p =
+        b.center + kinematics::Vector3(rnd.uniform(-60, 60), rnd.uniform(-60, 60), rnd.uniform(-60, 60));
     const Penetration pen = penetration(b, p);
     ASSERT_NEAR(pen.normal.norm(), 1.0, 1e-9);
-    const kin::Vector3 on_surface = p + pen.depth_mm * pen.normal;  // out by the depth inside, in by it outside
+    const kinematics::Vector3 on_surface = p + pen.depth_mm * pen.normal;  // out by the depth inside, in by it outside
     ASSERT_NEAR(slabExcess(b, on_surface), 0.0, 1e-9) << "case " << k;
     ASSERT_EQ(pen.depth_mm > 0.0, slabExcess(b, p) < 0.0) << "inside iff the depth is positive";
     const double sampled = sampledSurfaceDistance(b, p, 40);
@@ -69,12 +70,12 @@ TEST(VirtualContacts, PenetrationLandsOnTheNearestSurfacePoint) {
 }
 
 TEST(VirtualContacts, ForceFollowsTheSigmoidAlongTheNormalAndEndsBeyondReach) {
-  const PatientSurface floor{kin::Vector3(0, 100, 0), kin::Vector3(0, 1, 0)};
+  const PatientSurface floor{kinematics::Vector3(0, 100, 0), kinematics::Vector3(0, 1, 0)};
   const VirtualContactParams params{0.5, 3.0, 10.0};
   const VirtualContacts contacts({}, std::vector<PatientSurface>{floor}, params);
   double previous = 0.0;
   for (double y = 120.0; y >= 80.0; y -= 0.25) {
-    const kin::Vector3 f = contacts.force(kin::Vector3(7, y, -3));
+    const kinematics::Vector3 f = contacts.force(kinematics::Vector3(7, y, -3));
     const double depth = 100.0 - y;
     if (depth < -params.reach_mm) {
       ASSERT_EQ(f.norm(), 0.0) << "nothing beyond the reach, y " << y;
@@ -86,7 +87,7 @@ TEST(VirtualContacts, ForceFollowsTheSigmoidAlongTheNormalAndEndsBeyondReach) {
     ASSERT_GE(f.y(), previous) << "rises monotonically into the tissue";
     previous = f.y();
   }
-  EXPECT_NEAR(contacts.force(kin::Vector3(0, 100, 0)).y(), 1.5, 1e-12) << "half the force at the surface";
+  EXPECT_NEAR(contacts.force(kinematics::Vector3(0, 100, 0)).y(), 1.5, 1e-12) << "half the force at the surface";
 }
 
 TEST(VirtualContacts, TheMasterFeelsThePatientSurfaceUnderTheDrivenTip) {
@@ -101,7 +102,7 @@ TEST(VirtualContacts, TheMasterFeelsThePatientSurfaceUnderTheDrivenTip) {
   const auto step = [&] {
     ConsoleInput in;
     in.t_s = t;
-    in.masters[0] = {true, kin::translation(kin::Vector3(0, stylus_y, 0)), false};
+    in.masters[0] = {true, kinematics::translation(kinematics::Vector3(0, stylus_y, 0)), false};
     in.pedals[kStartStop] = startstop;
     t += 1.0 / aramis::test::kRate;
     return s.step(in);
@@ -117,11 +118,11 @@ TEST(VirtualContacts, TheMasterFeelsThePatientSurfaceUnderTheDrivenTip) {
   for (int i = 0; i < 3000; ++i) {
     stylus_y -= 0.05;  // 50 mm/s down: the tip goes down at half that
     const TeleopOutput& out = step();
-    const kin::Vector3 tip = out.tracks[0].basis_T_tip.translation();
+    const kinematics::Vector3 tip = out.tracks[0].basis_T_tip.translation();
     const double depth = -(tip - setup.patient_surface->point_mm).dot(setup.patient_surface->normal);
     deepest = std::max(deepest, depth);
-    const kin::Vector3 felt_in_basis = program.mapping.basis_R_phantom * out.master_force_n[0];
-    const kin::Vector3 expected = reference.force(tip);
+    const kinematics::Vector3 felt_in_basis = program.mapping.basis_R_phantom * out.master_force_n[0];
+    const kinematics::Vector3 expected = reference.force(tip);
     ASSERT_LT((felt_in_basis - expected).norm(), 1e-9) << "at depth " << depth;
     if (depth > 0.0) {
       ASSERT_GT(felt_in_basis.dot(setup.patient_surface->normal), 1.4) << "pushed out of the tissue";

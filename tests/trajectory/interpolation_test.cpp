@@ -11,16 +11,16 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
 constexpr int kPlans = 400;
 
-double angleBetween(const kin::Quaternion& a, const kin::Quaternion& b) { return a.angularDistance(b); }
+double angleBetween(const kinematics::Quaternion& a, const kinematics::Quaternion& b) { return a.angularDistance(b); }
 
 // Body angular velocity from two orientations h apart (finite difference, basis frame).
-kin::Vector3 angularRate(const kin::Quaternion& a, const kin::Quaternion& b, double h) {
+kinematics::Vector3 angularRate(const kinematics::Quaternion& a, const kinematics::Quaternion& b, double h) {
   const Eigen::AngleAxisd d(a.conjugate() * b);
   return a * (d.axis() * d.angle() / h);
 }
@@ -54,13 +54,13 @@ TEST(KeyFrameInterpolation, VelocityContinuousAtInteriorKeyFramesInNonStopSpline
     for (std::size_t k = 1; k + 1 < plan.keyframes.size(); ++k) {
       const double t = plan.keyframes[k].t;
       const PoseSample before = traj.at(t - h), at = traj.at(t), after = traj.at(t + h);
-      const kin::Vector3 v_left = (at.position_mm - before.position_mm) / h;
-      const kin::Vector3 v_right = (after.position_mm - at.position_mm) / h;
+      const kinematics::Vector3 v_left = (at.position_mm - before.position_mm) / h;
+      const kinematics::Vector3 v_right = (after.position_mm - at.position_mm) / h;
       const double scale = 1.0 + v_left.norm();
       // One-sided differences differ by O(h * acceleration) on either side; a kink would differ by O(v).
       ASSERT_LT((v_left - v_right).norm(), 1e-2 * scale) << "plan " << c << " key-frame " << k;
-      const kin::Vector3 w_left = angularRate(before.orientation, at.orientation, h);
-      const kin::Vector3 w_right = angularRate(at.orientation, after.orientation, h);
+      const kinematics::Vector3 w_left = angularRate(before.orientation, at.orientation, h);
+      const kinematics::Vector3 w_right = angularRate(at.orientation, after.orientation, h);
       ASSERT_LT((w_left - w_right).norm(), 1e-2 * (1.0 + w_left.norm())) << "plan " << c << " key-frame " << k;
       // The analytic velocities of the samples agree with the differences.
       ASSERT_LT((at.velocity_mm_s - v_right).norm(), 1e-2 * scale);
@@ -81,9 +81,9 @@ TEST(KeyFrameInterpolation, AnalyticVelocityMatchesFiniteDifferencesEverywhere) 
           const double t = rnd.uniform(plan.startTime() + 2 * h, plan.endTime() - 2 * h);
           const PoseSample a = traj.at(t - h), b = traj.at(t + h), s = traj.at(t);
           if (a.segment != b.segment) continue;  // linear non-stop has kinks at the key-frames
-          const kin::Vector3 v = (b.position_mm - a.position_mm) / (2 * h);
+          const kinematics::Vector3 v = (b.position_mm - a.position_mm) / (2 * h);
           ASSERT_LT((s.velocity_mm_s - v).norm(), 1e-4 * (1.0 + v.norm())) << "plan " << c << " t " << t;
-          const kin::Vector3 w = angularRate(a.orientation, b.orientation, 2 * h);
+          const kinematics::Vector3 w = angularRate(a.orientation, b.orientation, 2 * h);
           ASSERT_LT((s.angular_velocity_rad_s - w).norm(), 1e-4 * (1.0 + w.norm())) << "plan " << c << " t " << t;
         }
       }
@@ -201,7 +201,7 @@ TEST(KeyFrameInterpolation, OrientationsAreUnitAndLinearModeIsTheSlerpOfTheKeyFr
         // The fraction of the straight path covered is the slerp parameter.
         const double f = (s.position_mm - a.pose.position_mm).norm() / length;
         ASSERT_LT((s.position_mm - (a.pose.position_mm + f * (b.pose.position_mm - a.pose.position_mm))).norm(), 1e-9);
-        const kin::Quaternion ref = a.pose.orientation.slerp(f, b.pose.orientation);
+        const kinematics::Quaternion ref = a.pose.orientation.slerp(f, b.pose.orientation);
         ASSERT_LT(angleBetween(s.orientation, ref), 1e-7) << "plan " << c << " t " << t;
       }
     }
@@ -251,12 +251,12 @@ TEST(KeyFrameInterpolation, SampleTimesRunAtTheCycleAndIncludeTheEnd) {
 TEST(SO3, ExpLogAndTheRightJacobian) {
   test::Random rnd(80);
   for (int c = 0; c < 2000; ++c) {
-    const kin::Vector3 v = rnd.unitVector() * rnd.uniform(0.0, 3.1);
+    const kinematics::Vector3 v = rnd.unitVector() * rnd.uniform(0.0, 3.1);
     ASSERT_LT((logRotation(expRotation(v)) - v).norm(), 1e-9);
     // J_r maps h' to the body angular velocity of exp(h): compare with a finite difference.
-    const kin::Vector3 dv = rnd.unitVector();
+    const kinematics::Vector3 dv = rnd.unitVector();
     const double h = 1e-7;
-    const kin::Vector3 fd = logRotation(expRotation(v).conjugate() * expRotation(v + h * dv)) / h;
+    const kinematics::Vector3 fd = logRotation(expRotation(v).conjugate() * expRotation(v + h * dv)) / h;
     ASSERT_LT((rightJacobian(v) * dv - fd).norm(), 1e-5) << "case " << c;
   }
 }

@@ -12,7 +12,7 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
@@ -99,7 +99,7 @@ TEST(KeyFramePlanFile, ReadsTheFormat5Example) {
   EXPECT_EQ(p.plans[0].mode, Mode::Stop);
   ASSERT_EQ(p.plans[0].keyframes.size(), 2u);
   EXPECT_EQ(p.plans[0].keyframes[1].t, 1.5);
-  EXPECT_EQ(p.plans[0].keyframes[1].pose.position_mm, kin::Vector3(10, 1050, 0));
+  EXPECT_EQ(p.plans[0].keyframes[1].pose.position_mm, kinematics::Vector3(10, 1050, 0));
   EXPECT_EQ(p.plans[0].keyframes[1].pose.orientation.x(), 1.0);
   EXPECT_EQ(p.plans[0].keyframes[1].grip, 1.0);
 }

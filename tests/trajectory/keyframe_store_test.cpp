@@ -14,7 +14,7 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
@@ -51,7 +51,7 @@ TEST(KeyFrameStore, ProgramsSurviveTheSqliteStore) {
           program);
     }
     for (const auto& [id, program] : saved) {
-      const storage::KeyframePlanRecord rec = store->loadKeyframePlan(id);
+      const storage::KeyFramePlanRecord rec = store->loadKeyframePlan(id);
       const KeyFrameProgram back = parseKeyFrames(rec.json, "db");
       ASSERT_EQ(back.plans.size(), program.plans.size());
       // The store keeps the text as given, and it reads back to the same key-frames (17 significant digits in
@@ -97,7 +97,7 @@ TEST(KeyFrameStore, CliSavesAndPlansAStoredProgram) {
   EXPECT_EQ(readText(a), readText(b));
   {
     const auto store = storage::openStore(url);
-    const storage::KeyframePlanRecord rec = store->loadKeyframePlan(id);
+    const storage::KeyFramePlanRecord rec = store->loadKeyframePlan(id);
     EXPECT_EQ(rec.name, "knot-approach");
     EXPECT_EQ(rec.track, 3);
   }

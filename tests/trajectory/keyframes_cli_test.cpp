@@ -12,7 +12,7 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
@@ -96,7 +96,7 @@ TEST_F(KeyframesCli, UnreachableAndCollidingPlansExit4) {
   test::Random rnd(93);
   KeyFramePlan plan =
       test::reachablePlan(rnd, setup.track(2), test::homeTip(setup.track(2)), 2, Interpolation::Spline, Mode::NonStop);
-  plan.keyframes[1].pose.position_mm = setup.situs_center_mm - kin::Vector3(0, 450, 0);
+  plan.keyframes[1].pose.position_mm = setup.situs_center_mm - kinematics::Vector3(0, 450, 0);
   saveKeyFrames(path("kf.json"), KeyFrameProgram{{plan}});
   auto r = test::runCli("keyframes --in " + path("kf.json") + " --out " + path("traj.csv"));
   ASSERT_EQ(r.code, 4);
@@ -107,15 +107,15 @@ TEST_F(KeyframesCli, UnreachableAndCollidingPlansExit4) {
   // Two tracks planned together (the "plans" extension): the right tip driven onto the left shaft.
   const Track& right = setup.track(1);
   const Track& left = setup.track(2);
-  const kin::Vector3 left_tip = setup.situs_center_mm + kin::Vector3(-15, 0, 0);
-  const kin::Vector3 target = left_tip - 25.0 * (left_tip - left.port_mm).normalized();
-  const kin::Pose lp = test::tipPose(left.port_mm, left_tip, 0, 0, 0);
+  const kinematics::Vector3 left_tip = setup.situs_center_mm + kinematics::Vector3(-15, 0, 0);
+  const kinematics::Vector3 target = left_tip - 25.0 * (left_tip - left.port_mm).normalized();
+  const kinematics::Pose lp = test::tipPose(left.port_mm, left_tip, 0, 0, 0);
   const KeyFramePlan hold{2, Interpolation::Linear, Mode::Stop, {{0.0, lp, 0, {}}, {3.0, lp, 0, {}}}};
   const KeyFramePlan drive{
       1,
       Interpolation::Spline,
       Mode::NonStop,
-      {{0.0, test::tipPose(right.port_mm, setup.situs_center_mm + kin::Vector3(30, 0, 0), 0, 0, 0), 0, {}},
+      {{0.0, test::tipPose(right.port_mm, setup.situs_center_mm + kinematics::Vector3(30, 0, 0), 0, 0, 0), 0, {}},
        {3.0, test::tipPose(right.port_mm, target, 0, 0, 0), 0, {}}}};
   saveKeyFrames(path("both.json"), KeyFrameProgram{{drive, hold}});
   r = test::runCli("keyframes --in " + path("both.json") + " --out " + path("traj.csv"));

@@ -10,7 +10,7 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
@@ -62,15 +62,15 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
           ASSERT_NEAR(check.cycle_s, track.robot.controller_cycle_s, 1e-15);
           const JointTrajectory joints(check);
           ASSERT_EQ(joints.cycles(), check.times.size());
-          const kin::ArmKinematics arm = track.kinematics();
+          const kinematics::ArmKinematics arm = track.kinematics();
           const TrackSamples* ts = check.track(track.id);
           ASSERT_TRUE(ts && ts->planned);
           Setpoints sp;
           for (std::size_t k = 0; k < joints.cycles(); k += 7) {
             ASSERT_TRUE(joints.setpoint(k, sp));
             ASSERT_TRUE(sp.active[static_cast<std::size_t>(track.id - 1)]);
-            const kin::Transform fk = arm.tipPose(sp.joints[static_cast<std::size_t>(track.id - 1)]);
-            const kin::PoseError e = kin::poseError(fk, ts->poses[k].transform());
+            const kinematics::Transform fk = arm.tipPose(sp.joints[static_cast<std::size_t>(track.id - 1)]);
+            const kinematics::PoseError e = kinematics::poseError(fk, ts->poses[k].transform());
             ASSERT_LT(e.position_mm, 1e-6) << "sample " << k;
             ASSERT_LT(e.orientation_rad, 1e-8) << "sample " << k;
             ASSERT_TRUE(setup.track(track.id).robot.chain.withinLimits(
@@ -132,18 +132,20 @@ TEST(PlanChecker, PlanDrivingATipIntoAnotherInstrumentIsRefusedNamingTheParts) {
   PlanChecker checker = makeChecker();
   const Track& right = setup.track(1);
   const Track& left = setup.track(2);
-  const kin::Vector3 s = setup.situs_center_mm;
+  const kinematics::Vector3 s = setup.situs_center_mm;
   test::Random rnd(83);
   for (int c = 0; c < 8; ++c) {
     // The left instrument holds still with its jaws on its port line; the right tip is driven onto the left
     // shaft, 10 to 25 mm behind the left wrist.
     // Both below and behind the situs centre (z < 0), away from the camera, which looks in from z > 0.
-    const kin::Vector3 left_tip = s + kin::Vector3(rnd.uniform(-25, -10), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
-    const kin::Vector3 dir = (left_tip - left.port_mm).normalized();
-    const kin::Vector3 target = left_tip - (9.0 + rnd.uniform(10.0, 25.0)) * dir;
-    const kin::Pose left_pose = test::tipPose(left.port_mm, left_tip, 0.0, 0.0, 0.0);
+    const kinematics::Vector3 left_tip =
+        s + kinematics::Vector3(rnd.uniform(-25, -10), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
+    const kinematics::Vector3 dir = (left_tip - left.port_mm).normalized();
+    const kinematics::Vector3 target = left_tip - (9.0 + rnd.uniform(10.0, 25.0)) * dir;
+    const kinematics::Pose left_pose = test::tipPose(left.port_mm, left_tip, 0.0, 0.0, 0.0);
     KeyFramePlan hold{2, Interpolation::Linear, Mode::Stop, {{0.0, left_pose, 0.0, {}}, {4.0, left_pose, 0.0, {}}}};
-    const kin::Vector3 start = s + kin::Vector3(rnd.uniform(20, 35), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
+    const kinematics::Vector3 start =
+        s + kinematics::Vector3(rnd.uniform(20, 35), rnd.uniform(-10, 0), rnd.uniform(-15, -5));
     KeyFramePlan drive{1,
                        c % 2 ? Interpolation::Spline : Interpolation::Linear,
                        c % 2 ? Mode::NonStop : Mode::Stop,
@@ -175,7 +177,7 @@ TEST(PlanChecker, UnreachablePlanIsRefused) {
     KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3, Interpolation::Spline,
                                             c % 2 ? Mode::Stop : Mode::NonStop);
     // The last key-frame 450 mm below the situs centre: deeper than the shaft reaches through the port.
-    plan.keyframes[2].pose.position_mm = setup.situs_center_mm - kin::Vector3(0.0, 450.0, 0.0);
+    plan.keyframes[2].pose.position_mm = setup.situs_center_mm - kinematics::Vector3(0.0, 450.0, 0.0);
     const PlanCheck check = checker.check(single(plan));
     ASSERT_FALSE(check.ok());
     ASSERT_EQ(check.segments[1].problem(), Problem::Unreachable) << allProblems(check);
@@ -192,11 +194,13 @@ TEST(PlanChecker, UnreachablePlanIsRefused) {
 
 // Four key-frames of the right track: 0 -> 1 a slow move, 1 -> 2 a turn of `turn_deg` about `axis` (frame V) in
 // `turn_s`, 2 -> 3 a slow move holding the turned orientation. Positions near the documented example pose.
-KeyFramePlan turnPlan(test::Random& rnd, Interpolation in, double turn_deg, const kin::Vector3& axis, double turn_s) {
-  const kin::Quaternion q0 = kin::Quaternion(0.254, 0.475, -0.398, -0.743).normalized();
-  const kin::Quaternion q1 = q0 * kin::Quaternion(Eigen::AngleAxisd(kin::deg2rad(turn_deg), axis.normalized()));
+KeyFramePlan turnPlan(test::Random& rnd, Interpolation in, double turn_deg, const kinematics::Vector3& axis,
+                      double turn_s) {
+  const kinematics::Quaternion q0 = kinematics::Quaternion(0.254, 0.475, -0.398, -0.743).normalized();
+  const kinematics::Quaternion q1 =
+      q0 * kinematics::Quaternion(Eigen::AngleAxisd(kinematics::deg2rad(turn_deg), axis.normalized()));
   const auto at = [&](double x, double y, double z) {
-    return kin::Vector3(x + rnd.uniform(-3, 3), y + rnd.uniform(-3, 3), z + rnd.uniform(-3, 3));
+    return kinematics::Vector3(x + rnd.uniform(-3, 3), y + rnd.uniform(-3, 3), z + rnd.uniform(-3, 3));
   };
   KeyFramePlan plan;
   plan.track = 1;
@@ -219,7 +223,7 @@ TEST(PlanChecker, AProblemTheNeighboursSplineTangentsCauseIsBlamedOnTheNeighbour
   test::Random rnd(85);
   int induced = 0;
   for (int c = 0; c < 8; ++c) {
-    const kin::Vector3 axis = c % 2 ? kin::Vector3::UnitX() : kin::Vector3::UnitZ();
+    const kinematics::Vector3 axis = c % 2 ? kinematics::Vector3::UnitX() : kinematics::Vector3::UnitZ();
     const double deg = c % 2 ? 180.0 : 90.0;
     const double turn_s = rnd.uniform(0.03, 0.08);
     const PlanCheck check = checker.check(single(turnPlan(rnd, Interpolation::Spline, deg, axis, turn_s)));

@@ -10,7 +10,7 @@
 #include "aramis/trajectory/keyframe_trajectory.hpp"
 #include "aramis/trajectory/recorded_plan.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 namespace {
 
 struct Arc {
@@ -94,4 +94,4 @@ TEST(RecordedPlan, RefusesMalformedRecordingsNamingTrackAndSample) {
 }
 
 }  // namespace
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

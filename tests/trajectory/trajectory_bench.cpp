@@ -10,7 +10,7 @@
 #include "plan_support.hpp"
 
 using namespace aramis;
-using namespace aramis::traj;
+using namespace aramis::trajectory;
 
 namespace {
 
@@ -57,14 +57,14 @@ void BM_Interpolate20s4Tracks(benchmark::State& state) {
 
 void BM_Ik20s4Tracks(benchmark::State& state) {
   const PlanCheck& c = checked();
-  std::vector<kin::ArmKinematics> arms;
+  std::vector<kinematics::ArmKinematics> arms;
   for (const Track& t : setUp().tracks) arms.push_back(t.kinematics());
   for (auto _ : state) {
     for (std::size_t a = 0; a < arms.size(); ++a) {
       const TrackSamples& ts = c.tracks[a];
-      kin::ArmJoints current{setUp().tracks[a].home, {}};
+      kinematics::ArmJoints current{setUp().tracks[a].home, {}};
       for (const PoseSample& p : ts.poses) {
-        const kin::ArmSolution s = arms[a].solve(p.transform(), current);
+        const kinematics::ArmSolution s = arms[a].solve(p.transform(), current);
         if (s.ok) current = s.joints;
         benchmark::DoNotOptimize(current);
       }
@@ -74,7 +74,7 @@ void BM_Ik20s4Tracks(benchmark::State& state) {
 
 void BM_Collision20s4Tracks(benchmark::State& state) {
   const PlanCheck& c = checked();
-  collision::SetupCollisionModel model(setUp());
+  collision::SetUpCollisionModel model(setUp());
   collision::CollisionReport report;
   for (auto _ : state) {
     collision::TrackJoints joints = model.homeJoints();

@@ -13,8 +13,8 @@ using namespace aramis;
 
 namespace {
 
-WorkspaceReach evaluate(const Track& track, const kin::Vector3& situs, int samples) {
-  return measureReach(track, {situs, 60.0, kin::deg2rad(40.0)}, samples, 7);
+WorkspaceReach evaluate(const Track& track, const kinematics::Vector3& situs, int samples) {
+  return measureReach(track, {situs, 60.0, kinematics::deg2rad(40.0)}, samples, 7);
 }
 
 void search(SetUp& setup, int id, int samples) {
@@ -22,13 +22,13 @@ void search(SetUp& setup, int id, int samples) {
   for (Track& t : setup.tracks)
     if (t.id == id) track = &t;
   if (!track) throw ConfigError("no track " + std::to_string(id));
-  const kin::Vector3 start = track->mounting.basis_T_mount.translation();
+  const kinematics::Vector3 start = track->mounting.basis_T_mount.translation();
   int best = -1;
-  kin::Vector3 best_pos = start;
+  kinematics::Vector3 best_pos = start;
   for (double dx = -400; dx <= 400; dx += 100)
     for (double dy = -300; dy <= 300; dy += 100)
       for (double dz = -400; dz <= 400; dz += 100) {
-        track->mounting.basis_T_mount.translation() = start + kin::Vector3(dx, dy, dz);
+        track->mounting.basis_T_mount.translation() = start + kinematics::Vector3(dx, dy, dz);
         const WorkspaceReach r = evaluate(*track, setup.situs_center_mm, samples);
         if (r.solved > best) {
           best = r.solved;

@@ -32,14 +32,14 @@ namespace aramis::collision {
 
 inline constexpr int kMaxTracks = 4;
 // Joints of every track, indexed by track id - 1 (track 1, right, is element 0). Ids a set-up lacks are ignored.
-using TrackJoints = std::array<kin::ArmJoints, kMaxTracks>;
+using TrackJoints = std::array<kinematics::ArmJoints, kMaxTracks>;
 
 // Frames a part can hang on: robot links 0 (base) .. 6 (flange), then the instrument frames of
 // TrocarKinematics::instrumentFrames: I (instrument base on the flange, z along the shaft) and L (wrist
 // joint at the shaft end, x along the wrist link).
-inline constexpr int kInstrumentBaseFrame = kin::kRobotDof + 1;
-inline constexpr int kWristFrame = kin::kRobotDof + 2;
-inline constexpr int kArmFrames = kin::kRobotDof + 3;
+inline constexpr int kInstrumentBaseFrame = kinematics::kRobotDof + 1;
+inline constexpr int kWristFrame = kinematics::kRobotDof + 2;
+inline constexpr int kArmFrames = kinematics::kRobotDof + 3;
 
 // A box rigid in one frame of an arm.
 struct PartShape {
@@ -81,7 +81,7 @@ struct CollisionRules {
   bool self_collision = true;            // non-adjacent parts of one arm
   bool instrument_vs_instrument = true;  // shaft and wrist of one track against those of another
   // Two instruments' parts of which one is a wrist are not tested: a skill whose instruments touch at the jaws
-  // (knot tying, skill::ApplySettings::instrument_contacts, docs/skill.md) is executed with the contacts its
+  // (knot tying, skill::InstantiationSettings::instrument_contacts, docs/skill.md) is executed with the contacts its
   // instantiation allowed.
   bool instrument_wrist_contacts = false;
   // Scene objects the instruments enter through their ports: tested against robot links only.
@@ -96,9 +96,9 @@ struct WorldBox {
   bool colliding = false;
 };
 
-class SetupCollisionModel {
+class SetUpCollisionModel {
  public:
-  explicit SetupCollisionModel(const SetUp& setup, CollisionRules rules = {});
+  explicit SetUpCollisionModel(const SetUp& setup, CollisionRules rules = {});
 
   // An obstacle inserted into the scene (basis frame); `body` marks it as entered by the instruments like
   // the patient. Rebuilds the pair lists: not for the hot path. Returns its PartRef.
@@ -139,11 +139,11 @@ class SetupCollisionModel {
     int track_id;
     std::string name;
     Transform basis_T_base;  // basis_T_robot * the chain's fixed base transform
-    std::array<DhLink, kin::kRobotDof> links;
+    std::array<DhLink, kinematics::kRobotDof> links;
     Matrix3 flange_R_instrument;  // the excentricity tilt E of trocar.hpp (F_R_I)
     bool tilted;                  // E is not the identity
     double shaft_length_mm;
-    kin::Joints home;
+    kinematics::Joints home;
     std::array<int, kArmFrames> frame_rank;  // position among the frames carrying boxes (adjacency rule)
     std::vector<PartShape> parts;
     std::vector<std::uint8_t> part_rotated;  // frame_T_box has a rotation (else the box axes are the frame's)
@@ -160,7 +160,7 @@ class SetupCollisionModel {
     int begin, end;
   };
 
-  static void armFrames(const Arm& arm, const kin::ArmJoints& joints, std::array<Frame, kArmFrames>& frames);
+  static void armFrames(const Arm& arm, const kinematics::ArmJoints& joints, std::array<Frame, kArmFrames>& frames);
   void rebuildPairs();
   int boxIndex(PartRef part) const;
   bool pairSelected(int box_a, int box_b) const;

@@ -17,9 +17,9 @@
 
 namespace aramis::collision {
 
-using kin::Matrix3;
-using kin::Transform;
-using kin::Vector3;
+using kinematics::Matrix3;
+using kinematics::Transform;
+using kinematics::Vector3;
 
 // Default slack of the closed-box test: boxes whose gap along a separating axis is at most this count as
 // touching (1 nm: far below any mechanical meaning, about six orders of magnitude above the rounding of

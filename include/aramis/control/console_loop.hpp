@@ -48,10 +48,10 @@ struct ConsoleLoopOptions {
 
 // What the GUI shows of the running console (copied out whole).
 struct ConsoleSnapshot {
-  teleop::TeleopOutput out;                                                     // the last cycle as the robots did it
-  std::array<teleop::MasterInput, teleop::kMaxMasters> masters{};               // the styli the session saw
-  std::array<bool, teleop::kPedalRoles> pedals{};                               // by role, after OR-ing the sources
-  std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> gauge_force_n{};  // the measured forces used
+  teleop::TeleopOutput out;                                        // the last cycle as the robots did it
+  std::array<teleop::MasterInput, teleop::kMaxMasters> masters{};  // the styli the session saw
+  std::array<bool, teleop::kPedalRoles> pedals{};                  // by role, after OR-ing the sources
+  std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks> gauge_force_n{};  // the measured forces used
   std::uint64_t cycles = 0;
 };
 

@@ -20,7 +20,7 @@
 // invalid the gain ramps down to 0 over fade_s (the last force fades out), and
 // back up when readings return. The link going silent and coming back is logged.
 //
-// Set-points on the controller's clock (docs/control.md): play() hands the robot threads a traj::JointTrajectory
+// Set-points on the controller's clock (docs/control.md): play() hands the robot threads a trajectory::JointTrajectory
 // that each samples itself at the controller time of the cycle its command will be used in
 // (hal::Robot::commandCycle() since the trajectory was taken up, times the controller cycle), so every controller
 // cycle gets the same step of a constant-speed motion whatever the phase of the robot thread. The unit keeps every
@@ -64,8 +64,8 @@
 
 namespace aramis::control {
 
-using JointArray = std::array<double, kin::kRobotDof>;
-// An instrument's servo joints in hal::InstrumentJoints order: shaft roll, wrist, finger 1, finger 2 (rad).
+using JointArray = std::array<double, kinematics::kRobotDof>;
+// An instrument's servo joints in hal::InstrumentServos order: shaft roll, wrist, finger 1, finger 2 (rad).
 using InstrumentArray = std::array<double, 4>;
 
 struct InstrumentCommand {
@@ -127,7 +127,7 @@ class CycleGate {
   virtual void allowInstrumentContacts(bool /*allowed*/) {}
 };
 
-// The collision gate: SetupCollisionModel::collides on the commanded joints, robot and instrument (tracks without a
+// The collision gate: SetUpCollisionModel::collides on the commanded joints, robot and instrument (tracks without a
 // driven instrument: instrument joints 0). One per robot thread (the model is a workspace, not thread-safe).
 class CollisionGate final : public CycleGate {
  public:
@@ -136,7 +136,7 @@ class CollisionGate final : public CycleGate {
   void allowInstrumentContacts(bool allowed) override { contacts_ = allowed; }
 
  private:
-  collision::SetupCollisionModel model_, contacts_model_;  // the rules, and the rules with wrist contacts allowed
+  collision::SetUpCollisionModel model_, contacts_model_;  // the rules, and the rules with wrist contacts allowed
   collision::CollisionReport report_;
   bool contacts_ = false;
 };
@@ -152,7 +152,8 @@ struct ForceSample {
 
 // A force sample as format 1 has forces: in the basis frame, f_0 = basis_R_G f_G with G the instrument frame
 // after its roll at joints q (docs/kinematics.md "Force transformation"), times the feedback gain.
-kin::Vector3 basisForce(const kin::ArmKinematics& arm, const kin::ArmJoints& q, const ForceSample& f);
+kinematics::Vector3 basisForce(const kinematics::ArmKinematics& arm, const kinematics::ArmJoints& q,
+                               const ForceSample& f);
 
 struct ForceLinkOptions {
   std::chrono::nanoseconds period{1000000};  // the force-acquisition thread's period
@@ -212,24 +213,24 @@ class ControlUnit {
   void waitRobotsHalted();
 
   // Exchange. command(): one writer thread per track; setForce(): one writer per PHANToM.
-  void command(int track, const kin::Joints& q);
+  void command(int track, const kinematics::Joints& q);
   // The track's instrument joints (one writer thread per track), taken up by its robot thread like command().
-  void commandInstrument(int track, const hal::InstrumentJoints& q);
+  void commandInstrument(int track, const hal::InstrumentServos& q);
   // After start(), any thread: every track the trajectory drives (each needs a robot) plays it from the robot
   // thread's next tick, replacing what it played or was commanded; after the end its last set-point holds. The
   // limits and the gate apply as to command(). Returns the playback id (> 0) that RobotSample::playback shows.
-  std::uint64_t play(std::shared_ptr<const traj::JointTrajectory> trajectory);
+  std::uint64_t play(std::shared_ptr<const trajectory::JointTrajectory> trajectory);
   // The tracks still playing `id` leave it at their next tick and hold the last command sent; a command() given
   // after that moves them again (commands given before play() are not taken up again).
   void cancelPlayback(std::uint64_t id);
   RobotSample robot(int track) const;
-  void setForce(std::size_t phantom, const kin::Vector3& force_N);
+  void setForce(std::size_t phantom, const kinematics::Vector3& force_N);
   PhantomSample phantom(std::size_t index) const;
   std::string phantomName(std::size_t index) const;  // the device's name ("phantom-right")
   // The force exchange (any thread); an instrument outside 1..4 or without a sensor gives an invalid sample.
   ForceSample force(int instrument) const;
   // What force feedback should use for an instrument: its force times the gain, nothing once the gain is 0.
-  std::optional<kin::Vector3> feedbackForce(int instrument) const;
+  std::optional<kinematics::Vector3> feedbackForce(int instrument) const;
   bool forceLinkSilent() const { return force_silent_.load(std::memory_order_acquire); }
   // The offset-reset pedal: the force thread asks the sensor to zero its offsets (any thread, never blocks).
   // Any thread: the collision gate lets a wrist touch another instrument from now on (a skill that ties a thread
@@ -261,9 +262,10 @@ class ControlUnit {
   struct PhantomSlot;
   struct Playback;
   struct PlayState;
-  kin::Joints target(RobotSlot& slot, PlayState& play, const kin::Joints& sent, double cycle_s, RobotSample& sample);
+  kinematics::Joints target(RobotSlot& slot, PlayState& play, const kinematics::Joints& sent, double cycle_s,
+                            RobotSample& sample);
   InstrumentArray instrumentTarget(RobotSlot& slot, PlayState& play, const RobotSample& sample) const;
-  bool gateAllows(RobotSlot& slot, const kin::Joints& q, const InstrumentArray& qi, collision::TrackJoints& all,
+  bool gateAllows(RobotSlot& slot, const kinematics::Joints& q, const InstrumentArray& qi, collision::TrackJoints& all,
                   RobotSample& scratch);
   bool driveInstrument(RobotSlot& slot, const InstrumentArray& qi, bool write, RobotSample& sample);
   void robotLoop(RobotSlot& slot);

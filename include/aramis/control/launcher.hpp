@@ -69,7 +69,7 @@ class LaunchError : public std::runtime_error {
 };
 
 struct LaunchOptions {
-  std::map<int, kin::Joints> initial;          // where simulated robots start; default the set-up's home posture
+  std::map<int, kinematics::Joints> initial;   // where simulated robots start; default the set-up's home posture
   bool robots = true;                          // false: no robot devices
   bool forces = true;                          // false: no force device even if links.force.measure
   bool masters = true;                         // false: no PHANToMs even if links.phantoms names some
@@ -114,7 +114,7 @@ class Launcher {
   // After waitReady() and before the first command: every track of `start` measures its posture within
   // `tolerance_deg` on every joint, else the unit is stopped and LaunchError names the track, joint and offset
   // (a robot elsewhere would be driven to the start at its speed limit by the first command).
-  void requireStartPosture(const std::map<int, kin::Joints>& start, double tolerance_deg = 0.5) const;
+  void requireStartPosture(const std::map<int, kinematics::Joints>& start, double tolerance_deg = 0.5) const;
   void detach();  // after the attached unit stopped (the links stay connected)
   ControlUnit* attached() const { return unit_; }
 

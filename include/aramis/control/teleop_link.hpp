@@ -36,7 +36,7 @@ namespace aramis::control {
 class Launcher;
 
 struct TeleopLinkOptions {
-  std::map<int, kin::Joints> initial;           // where the robots start (the session's retracted posture)
+  std::map<int, kinematics::Joints> initial;    // where the robots start (the session's retracted posture)
   bool robots = true;                           // stream to the robots; false: the session's commands only
   bool simulated = true;                        // every device simulated; false: what the set-up file names
   double start_tolerance_deg = 0.5;             // a real robot farther than this from `initial` is refused
@@ -93,7 +93,7 @@ class TeleopLink {
   std::unique_ptr<Launcher> launcher_;
   bool robots_ = true;
   bool forces_ = false;
-  std::map<int, kin::ArmKinematics> kinematics_;
+  std::map<int, kinematics::ArmKinematics> kinematics_;
   io::Recording run_;
   teleop::TeleopOutput measured_;
   double run_from_s_ = -1e300, run_every_s_ = 0.001, next_row_s_ = -1e300;

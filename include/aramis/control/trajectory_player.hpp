@@ -1,5 +1,5 @@
 #pragma once
-// TrajectoryPlayer: executes a traj::JointTrajectory on a running ControlUnit with set-points on the controller's
+// TrajectoryPlayer: executes a trajectory::JointTrajectory on a running ControlUnit with set-points on the controller's
 // clock (ControlUnit::play, docs/control.md "Set-points on the controller's clock"): each robot thread samples the
 // trajectory at the controller time of the cycle its command is used in, so a constant-speed motion moves the same
 // step in every controller cycle. The unit's joint and speed limits and its collision gate apply as to any command.
@@ -10,7 +10,7 @@
 // is), finished() and wait() (the result: cycles, final error per track, the stop reason if the unit stopped).
 //
 // Usage (keyframes --execute, skill execution), on a started unit whose tracks stand at the first set-point:
-//   auto trajectory = std::make_shared<const traj::JointTrajectory>(check);  // a checked plan (else PlanRefused)
+//   auto trajectory = std::make_shared<const trajectory::JointTrajectory>(check);  // a checked plan (else PlanRefused)
 //   control::TrajectoryPlayer player(unit, trajectory);
 //   player.start();                                       // throws PlaybackRefused: nothing moved
 //   while (!player.finished()) showProgress(player.progress());  // any thread; cancel() from any thread too
@@ -61,7 +61,7 @@ struct TrajectoryPlayerOptions {
 
 class TrajectoryPlayer {
  public:
-  TrajectoryPlayer(ControlUnit& unit, std::shared_ptr<const traj::JointTrajectory> trajectory,
+  TrajectoryPlayer(ControlUnit& unit, std::shared_ptr<const trajectory::JointTrajectory> trajectory,
                    TrajectoryPlayerOptions options = {});
   ~TrajectoryPlayer() = default;
   TrajectoryPlayer(const TrajectoryPlayer&) = delete;
@@ -83,7 +83,7 @@ class TrajectoryPlayer {
   bool unitStopped() const;
 
   ControlUnit& unit_;
-  std::shared_ptr<const traj::JointTrajectory> trajectory_;
+  std::shared_ptr<const trajectory::JointTrajectory> trajectory_;
   TrajectoryPlayerOptions options_;
   std::vector<int> tracks_;  // driven tracks, ascending
   std::atomic<std::uint64_t> id_{0};

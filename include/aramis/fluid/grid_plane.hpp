@@ -14,25 +14,25 @@ namespace aramis::fluid {
 class GridPlane {
  public:
   // Throws std::invalid_argument for a zero normal, an axis parallel to it, a non-positive size or cells.
-  GridPlane(const kin::Vector3& centre_mm, const kin::Vector3& normal, const kin::Vector3& axis_u, double size_mm,
-            int cells);
+  GridPlane(const kinematics::Vector3& centre_mm, const kinematics::Vector3& normal, const kinematics::Vector3& axis_u,
+            double size_mm, int cells);
   // Parses "CX CY CZ NX NY NZ UX UY UZ SIZE" (ten numbers); throws std::invalid_argument naming the problem.
   static GridPlane parse(const std::string& text, int cells);
 
-  kin::Vector3 toBasis(const Vec2& grid_xy) const;  // grid coordinates -> point on the plane (mm)
-  Vec2 toGrid(const kin::Vector3& point_mm) const;  // orthogonal projection onto the plane -> grid coordinates
-  double distanceFromPlane(const kin::Vector3& point_mm) const;
+  kinematics::Vector3 toBasis(const Vec2& grid_xy) const;  // grid coordinates -> point on the plane (mm)
+  Vec2 toGrid(const kinematics::Vector3& point_mm) const;  // orthogonal projection onto the plane -> grid coordinates
+  double distanceFromPlane(const kinematics::Vector3& point_mm) const;
 
-  const kin::Vector3& centre() const { return centre_; }
-  const kin::Vector3& normal() const { return normal_; }
-  const kin::Vector3& axisU() const { return u_; }
-  const kin::Vector3& axisV() const { return v_; }
+  const kinematics::Vector3& centre() const { return centre_; }
+  const kinematics::Vector3& normal() const { return normal_; }
+  const kinematics::Vector3& axisU() const { return u_; }
+  const kinematics::Vector3& axisV() const { return v_; }
   double size() const { return size_; }
   int cells() const { return cells_; }
   double cellSize() const { return size_ / cells_; }
 
  private:
-  kin::Vector3 centre_, normal_, u_, v_;
+  kinematics::Vector3 centre_, normal_, u_, v_;
   double size_;
   int cells_;
 };

@@ -39,7 +39,7 @@ enum class VobsPairs { Reachable, AllSelected };
 
 // Pairs (a part of the moving arm, another box) that the caller allows to touch (e.g. an instrument's wrist
 // against another instrument where the task allows such contacts): not listed, so they never make an obstacle.
-using VobsAllowedPair = std::function<bool(const collision::SetupCollisionModel& model, const collision::PartRef& mine,
+using VobsAllowedPair = std::function<bool(const collision::SetUpCollisionModel& model, const collision::PartRef& mine,
                                            const collision::PartRef& other)>;
 
 // Everything the kernel reads, flattened into the float buffer of the layout in vobs_kernel.glsl.

@@ -9,10 +9,10 @@
 namespace aramis::hal {
 
 struct ForceReading {
-  int instrument = 0;                           // 1..3
-  kin::Vector3 force_N = kin::Vector3::Zero();  // gauge frame G
-  double t_s = 0.0;                             // sender clock
-  std::uint32_t seq = 0;                        // datagram sequence number
+  int instrument = 0;                                         // 1..3
+  kinematics::Vector3 force_N = kinematics::Vector3::Zero();  // gauge frame G
+  double t_s = 0.0;                                           // sender clock
+  std::uint32_t seq = 0;                                      // datagram sequence number
 };
 
 class ForceSensor {

@@ -27,12 +27,12 @@
 namespace aramis::hal {
 
 // (40, 60, 40) mm: half extents in x_P, y_P, z_P of the box the hand stylus stays in (80 x 120 x 80 mm).
-kin::Vector3 defaultHandStylusBox();
+kinematics::Vector3 defaultHandStylusBox();
 
 class HandStylus {
  public:
   // `half_extent_mm`: the box around the centre; each component > 0 (else std::invalid_argument).
-  explicit HandStylus(const kin::Vector3& half_extent_mm = defaultHandStylusBox());
+  explicit HandStylus(const kinematics::Vector3& half_extent_mm = defaultHandStylusBox());
   HandStylus(const HandStylus&) = delete;
   HandStylus& operator=(const HandStylus&) = delete;
 
@@ -40,12 +40,12 @@ class HandStylus {
   // The whole sample: position clamped into the box, orientation re-orthonormalised.
   void set(const StylusSample& sample);
   // Pose only (the button stays).
-  void setPose(const kin::Transform& pose);
+  void setPose(const kinematics::Transform& pose);
   // Moves the position by `delta_mm` (frame P), clamped into the box per axis.
-  void moveBy(const kin::Vector3& delta_mm);
+  void moveBy(const kinematics::Vector3& delta_mm);
   // Turns the stylus about its own point by the rotation vector `axis_angle_rad` (axis in frame P times the angle):
   // R <- Rot(axis, angle) R. The position does not change.
-  void rotateBy(const kin::Vector3& axis_angle_rad);
+  void rotateBy(const kinematics::Vector3& axis_angle_rad);
   void setButton(bool down);
   // Back to the rest pose: the centre of the workspace and the identity orientation; the button stays.
   void centre();
@@ -58,9 +58,9 @@ class HandStylus {
   // Grows by one with every change published: a view redraws when it moves.
   std::uint64_t version() const;
 
-  const kin::Vector3& halfExtent() const { return half_extent_; }
+  const kinematics::Vector3& halfExtent() const { return half_extent_; }
   // `offset_mm` clamped into the box.
-  kin::Vector3 clamp(const kin::Vector3& offset_mm) const;
+  kinematics::Vector3 clamp(const kinematics::Vector3& offset_mm) const;
 
  private:
   // What the seqlock carries: trivially copyable.
@@ -70,14 +70,14 @@ class HandStylus {
     bool button;
   };
   struct Current {
-    kin::Vector3 position_mm = kin::Vector3::Zero();
+    kinematics::Vector3 position_mm = kinematics::Vector3::Zero();
     Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
     bool button = false;
   };
   void publish();  // with mutex_ held
   static StylusSample toSample(const Published& p);
 
-  kin::Vector3 half_extent_;
+  kinematics::Vector3 half_extent_;
   std::mutex mutex_;  // serialises the writers; guards current_ and the store side of published_
   Current current_;
   concurrency::Seqlock<Published> published_;

@@ -6,7 +6,7 @@
 
 namespace aramis::hal {
 
-struct InstrumentJoints {
+struct InstrumentServos {
   double shaft_roll_rad = 0.0;
   double wrist_rad = 0.0;
   double finger1_rad = 0.0;
@@ -22,8 +22,8 @@ class Instrument {
 
   virtual const InstrumentDescription& description() const = 0;
   // Commands the servo joints (clamped to the description's ranges); throws hal::LinkError on a link failure.
-  virtual void write(const InstrumentJoints& q) = 0;
-  virtual InstrumentJoints read() = 0;
+  virtual void write(const InstrumentServos& q) = 0;
+  virtual InstrumentServos read() = 0;
   // Opening of the jaws, 0 closed .. 1 fully open, derived from the fingers.
   virtual double gripOpening() = 0;
 };
@@ -31,8 +31,8 @@ class Instrument {
 // The arm model's instrument joints (kinematics/trocar.hpp, the collision model) from the servo joints, as
 // hal/simulated_instrument.hpp maps them onto the description: shaft roll -> roll, wrist -> pitch, the mean of the
 // two fingers -> yaw (docs/formats/instrument.md).
-inline kin::InstrumentJoints armJoints(const InstrumentJoints& servo) {
-  kin::InstrumentJoints j;
+inline kinematics::InstrumentJoints armJoints(const InstrumentServos& servo) {
+  kinematics::InstrumentJoints j;
   j.roll_rad = servo.shaft_roll_rad;
   j.pitch_rad = servo.wrist_rad;
   j.yaw_rad = 0.5 * (servo.finger1_rad + servo.finger2_rad);
@@ -40,7 +40,7 @@ inline kin::InstrumentJoints armJoints(const InstrumentJoints& servo) {
 }
 
 // The servo joints for arm-model joints with the jaws opened by half_opening_rad on each side of the yaw.
-inline InstrumentJoints servoJoints(const kin::InstrumentJoints& arm, double half_opening_rad) {
+inline InstrumentServos servoJoints(const kinematics::InstrumentJoints& arm, double half_opening_rad) {
   return {arm.roll_rad, arm.pitch_rad, arm.yaw_rad + half_opening_rad, arm.yaw_rad - half_opening_rad};
 }
 

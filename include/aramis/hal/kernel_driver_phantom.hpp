@@ -41,7 +41,7 @@ struct KernelPhantomCalibration {
 struct KernelPhantomConfig {
   std::string name = "phantom-right";
   std::string device = "/dev/phantom0";
-  kin::PhantomGeometry geometry;
+  kinematics::PhantomGeometry geometry;
   KernelPhantomCalibration calibration;
 };
 
@@ -55,17 +55,17 @@ class KernelDriverPhantom final : public PhantomDevice {
   // does not answer the encoder ioctl (not the ported driver).
   void open() override;
   void close() noexcept override;
-  StylusState servoFrame(const kin::Vector3& force_N) override;
+  StylusState servoFrame(const kinematics::Vector3& force_N) override;
   double peakForceN() const override { return config_.geometry.max_force_n; }
 
   // The mapping from encoder counts to joint angles and from servo factors to motor values.
-  static kin::PhantomEncoders anglesFromCounts(const PhnEncoders& e, const KernelPhantomCalibration& c);
-  static PhnForces motorValues(const kin::Vector3& sigma, const KernelPhantomCalibration& c, bool enable);
+  static kinematics::PhantomEncoders anglesFromCounts(const PhnEncoders& e, const KernelPhantomCalibration& c);
+  static PhnForces motorValues(const kinematics::Vector3& sigma, const KernelPhantomCalibration& c, bool enable);
 
  private:
   PhnEncoders readEncoders();
   KernelPhantomConfig config_;
-  kin::PhantomKinematics kinematics_;
+  kinematics::PhantomKinematics kinematics_;
   UniqueFd fd_;
   std::uint64_t frame_ = 0;
   double t0_ = 0.0;

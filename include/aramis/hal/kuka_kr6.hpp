@@ -49,10 +49,10 @@ class KukaKR6 final : public Robot {
   void servosOn() override;
   void servosOff() override;
   bool servosAreOn() override;
-  kin::Joints readJoints() override;
+  kinematics::Joints readJoints() override;
 
   void startRealTime() override;
-  CycleResult tick(const kin::Joints& command) override;
+  CycleResult tick(const kinematics::Joints& command) override;
   void stopRealTime() noexcept override;
   std::uint64_t commandCycle() override;  // the server poll that will take the next POS
   void safeStop() noexcept override;
@@ -64,7 +64,7 @@ class KukaKR6 final : public Robot {
   struct Status {
     bool real_time = false;
     bool servo = false;
-    kin::Joints joints = kin::Joints::Zero();
+    kinematics::Joints joints = kinematics::Joints::Zero();
   };
   std::vector<std::string> request(const std::string& body, const std::string& expect);
   Status queryState();
@@ -91,8 +91,8 @@ class KukaKR6 final : public Robot {
   Clock::time_point last_ack_{}, last_send_{};
   Clock::time_point rt_at_{};   // "OK RT 1": the first poll is one server cycle later
   bool pending_reply_ = false;  // an ACK that commandCycle() read before the tick
-  kin::Joints last_sent_ = kin::Joints::Zero();
-  kin::Joints measured_ = kin::Joints::Zero();
+  kinematics::Joints last_sent_ = kinematics::Joints::Zero();
+  kinematics::Joints measured_ = kinematics::Joints::Zero();
   std::uint64_t controller_cycle_ = 0;
   std::uint32_t seq_ = 0;
   std::uint32_t lost_ = 0;

@@ -41,13 +41,13 @@ class FrameReader {
 
 std::vector<std::string> tokens(std::string_view body);
 // "A1 .. A6" in degrees with 4 decimals, from joints in radians.
-std::string jointsToken(const kin::Joints& q_rad);
+std::string jointsToken(const kinematics::Joints& q_rad);
 // Six degree tokens starting at `first` -> radians; empty on a malformed number.
-std::optional<kin::Joints> parseJoints(const std::vector<std::string>& t, std::size_t first);
+std::optional<kinematics::Joints> parseJoints(const std::vector<std::string>& t, std::size_t first);
 
 // Index of the first joint outside the robot's limits (or non-finite), -1 if none.
-int firstJointOutsideLimits(const RobotDescription& robot, const kin::Joints& q);
+int firstJointOutsideLimits(const RobotDescription& robot, const kinematics::Joints& q);
 // "A2 = 36.0 deg outside [-155, 35] deg" for that joint.
-std::string describeLimitViolation(const RobotDescription& robot, const kin::Joints& q, int joint);
+std::string describeLimitViolation(const RobotDescription& robot, const kinematics::Joints& q, int joint);
 
 }  // namespace aramis::hal::kuka

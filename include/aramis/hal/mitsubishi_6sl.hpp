@@ -74,10 +74,10 @@ class Mitsubishi6SL final : public Robot {
   void servosOn() override;
   void servosOff() override;
   bool servosAreOn() override;
-  kin::Joints readJoints() override;
+  kinematics::Joints readJoints() override;
 
   void startRealTime() override;
-  CycleResult tick(const kin::Joints& command) override;
+  CycleResult tick(const kinematics::Joints& command) override;
   void stopRealTime() noexcept override;
   std::uint64_t commandCycle() override;  // the CCount of the next MOVE packet
   void safeStop() noexcept override;

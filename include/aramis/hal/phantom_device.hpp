@@ -14,11 +14,11 @@
 namespace aramis::hal {
 
 struct StylusState {
-  double t_s = 0.0;                                  // device clock
-  kin::Transform pose = kin::Transform::Identity();  // stylus frame in the PHANToM frame P, mm
-  kin::Vector3 joints_rad = kin::Vector3::Zero();    // q1..q3 of the arm (thesis A.5)
-  bool button = false;                               // stylus switch
-  bool in_inkwell = false;                           // resting in its holder (calibration position)
+  double t_s = 0.0;                                                // device clock
+  kinematics::Transform pose = kinematics::Transform::Identity();  // stylus frame in the PHANToM frame P, mm
+  kinematics::Vector3 joints_rad = kinematics::Vector3::Zero();    // q1..q3 of the arm (thesis A.5)
+  bool button = false;                                             // stylus switch
+  bool in_inkwell = false;                                         // resting in its holder (calibration position)
   std::uint64_t frame = 0;
 };
 
@@ -34,7 +34,7 @@ class PhantomDevice {
   virtual void close() noexcept = 0;     // forces to zero first
   // One servo frame: applies `force_N` (frame P, already limited by the caller to the
   // device's peak force; the device clamps again) and returns the new stylus state.
-  virtual StylusState servoFrame(const kin::Vector3& force_N) = 0;
+  virtual StylusState servoFrame(const kinematics::Vector3& force_N) = 0;
   virtual double peakForceN() const = 0;  // 8.5 N for the Premium 1.5
 };
 

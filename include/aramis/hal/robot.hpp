@@ -29,12 +29,12 @@ const char* toString(LinkState s);
 
 // The outcome of one real-time tick (one call per robot-thread period).
 struct CycleResult {
-  bool sent = false;                           // a command packet went out in this tick
-  bool reply = false;                          // a controller reply arrived in this tick
-  kin::Joints measured = kin::Joints::Zero();  // latest joints the controller reported
-  std::uint64_t controller_cycle = 0;          // the controller's cycle counter of `measured`
-  std::uint32_t lost = 0;                      // replies the link counts as lost so far
-  std::uint32_t late = 0;                      // controller cycles without a command so far
+  bool sent = false;                                         // a command packet went out in this tick
+  bool reply = false;                                        // a controller reply arrived in this tick
+  kinematics::Joints measured = kinematics::Joints::Zero();  // latest joints the controller reported
+  std::uint64_t controller_cycle = 0;                        // the controller's cycle counter of `measured`
+  std::uint32_t lost = 0;                                    // replies the link counts as lost so far
+  std::uint32_t late = 0;                                    // controller cycles without a command so far
   std::uint64_t idle = 0;  // controller cycles without a command so far as the controller reports them (MELFA
                            // TCount of the replies; 0 where the controller does not tell)
 };
@@ -63,14 +63,14 @@ class Robot {
   virtual void servosOn() = 0;             // throws LinkError
   virtual void servosOff() = 0;
   virtual bool servosAreOn() = 0;
-  virtual kin::Joints readJoints() = 0;  // over the data link (not in real-time mode)
+  virtual kinematics::Joints readJoints() = 0;  // over the data link (not in real-time mode)
 
   // Real-time mode: startRealTime() prepares the controller (program, first packet);
   // tick() is called every robot-thread period with the joints to command (already
   // limited and collision-gated by the caller; the link re-checks the joint and
   // speed limits and refuses to send a violating command with LinkError).
   virtual void startRealTime() = 0;
-  virtual CycleResult tick(const kin::Joints& command) = 0;
+  virtual CycleResult tick(const kinematics::Joints& command) = 0;
   virtual void stopRealTime() noexcept = 0;
 
   // Real-time mode: the controller cycle in which the command of the next tick() will be used, on the counter of

@@ -20,17 +20,17 @@ class SimulatedInstrument final : public Instrument {
   explicit SimulatedInstrument(InstrumentDescription description, std::function<double()> clock = {});
 
   const InstrumentDescription& description() const override { return description_; }
-  void write(const InstrumentJoints& q) override;
-  InstrumentJoints read() override;
+  void write(const InstrumentServos& q) override;
+  InstrumentServos read() override;
   double gripOpening() override;
-  InstrumentJoints target() const { return target_; }
+  InstrumentServos target() const { return target_; }
 
  private:
   void advance();
-  InstrumentJoints clamp(const InstrumentJoints& q) const;
+  InstrumentServos clamp(const InstrumentServos& q) const;
   InstrumentDescription description_;
   std::function<double()> clock_;
-  InstrumentJoints current_{}, target_{};
+  InstrumentServos current_{}, target_{};
   double last_t_ = 0.0;
 };
 

@@ -24,26 +24,27 @@
 namespace aramis::hal {
 
 struct StylusSample {
-  kin::Transform pose = kin::Transform::Identity();  // offset from the workspace centre (position) and orientation in P
+  kinematics::Transform pose =
+      kinematics::Transform::Identity();  // offset from the workspace centre (position) and orientation in P
   bool button = false;
 };
 using StylusScript = std::function<StylusSample(double t_s)>;
 
 struct ForceRecord {
   double t_s = 0.0;
-  kin::Vector3 requested_n = kin::Vector3::Zero();  // what servoFrame() was given (0 if not finite)
-  kin::Vector3 applied_n = kin::Vector3::Zero();    // after the clamp and the servo mapping
+  kinematics::Vector3 requested_n = kinematics::Vector3::Zero();  // what servoFrame() was given (0 if not finite)
+  kinematics::Vector3 applied_n = kinematics::Vector3::Zero();    // after the clamp and the servo mapping
 };
 
 struct SimulatedPhantomConfig {
   std::string name = "phantom-right";
-  kin::PhantomGeometry geometry;
-  kin::Vector3 workspace_center_mm = kin::Vector3::Zero();  // in P; see defaultWorkspaceCenter()
-  std::size_t record_capacity = 600000;                     // forces kept (10 min at 1 kHz), reserved at open()
+  kinematics::PhantomGeometry geometry;
+  kinematics::Vector3 workspace_center_mm = kinematics::Vector3::Zero();  // in P; see defaultWorkspaceCenter()
+  std::size_t record_capacity = 600000;  // forces kept (10 min at 1 kHz), reserved at open()
 };
 
 // FK of the arm posture q = (0, 20, 40) deg: a central, well-conditioned point of the workspace.
-kin::Vector3 defaultWorkspaceCenter(const kin::PhantomGeometry& geometry);
+kinematics::Vector3 defaultWorkspaceCenter(const kinematics::PhantomGeometry& geometry);
 
 class SimulatedPhantom final : public PhantomDevice {
  public:
@@ -54,7 +55,7 @@ class SimulatedPhantom final : public PhantomDevice {
   std::string name() const override { return config_.name; }
   void open() override;
   void close() noexcept override;
-  StylusState servoFrame(const kin::Vector3& force_N) override;
+  StylusState servoFrame(const kinematics::Vector3& force_N) override;
   double peakForceN() const override { return config_.geometry.max_force_n; }
 
   const std::vector<ForceRecord>& forces() const { return forces_; }
@@ -67,7 +68,7 @@ class SimulatedPhantom final : public PhantomDevice {
 
  private:
   SimulatedPhantomConfig config_;
-  kin::PhantomKinematics kinematics_;
+  kinematics::PhantomKinematics kinematics_;
   StylusScript script_;
   bool open_ = false;
   std::uint64_t frame_ = 0;

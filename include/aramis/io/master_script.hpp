@@ -22,7 +22,7 @@ struct MasterScriptRow {
   double t_s = 0.0;
   std::string device;  // "phantom-right", "pedal-clutch", ...
   bool has_pose = false;
-  kin::Pose pose;  // frame P, when has_pose
+  kinematics::Pose pose;  // frame P, when has_pose
   bool button = false;
   bool is_pedal = false;     // device "pedal-NAME"
   bool is_activity = false;  // device "activity"

@@ -9,7 +9,7 @@
 #include "aramis/kinematics/robot_ik.hpp"
 #include "aramis/kinematics/trocar.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 struct ArmJoints {
   Joints robot = Joints::Zero();
@@ -46,4 +46,4 @@ class ArmKinematics {
   TrocarKinematics trocar_;
 };
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

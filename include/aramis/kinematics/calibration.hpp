@@ -14,7 +14,7 @@
 
 #include "aramis/kinematics/frame.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 struct RigidFit {
   bool ok = false;
@@ -43,4 +43,4 @@ CalibrationResult calibrateMounting(const RobotMounting& nominal, const Transfor
                                     const std::vector<Vector3>& trihedron_points_calib,
                                     const std::vector<Vector3>& touched_points_robot);
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

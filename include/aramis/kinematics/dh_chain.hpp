@@ -9,7 +9,7 @@
 
 #include "aramis/kinematics/frame.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 inline constexpr int kRobotDof = 6;
 using Joints = Eigen::Matrix<double, kRobotDof, 1>;
@@ -69,4 +69,4 @@ class DhChain {
   Transform base_ = Transform::Identity();
 };
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

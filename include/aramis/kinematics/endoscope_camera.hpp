@@ -13,7 +13,7 @@
 // * Normalised image coordinates: u to the right, v up, both -1 .. 1 over the image, (0, 0) at its centre.
 #include "aramis/kinematics/frame.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 enum class Eye { Centre, Left, Right };
 
@@ -56,4 +56,4 @@ struct PixelPoint {
 };
 PixelPoint toPixel(const ImagePoint& p, double width_px, double height_px);
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -6,7 +6,7 @@
 // a_T_c = a_T_b * b_T_c. Units: millimetres and radians.
 #include <Eigen/Geometry>
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 using Vector3 = Eigen::Vector3d;
 using Matrix3 = Eigen::Matrix3d;
@@ -65,4 +65,4 @@ struct RobotMounting {
   Transform toBasis(const Transform& robot_T_x) const;
 };
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

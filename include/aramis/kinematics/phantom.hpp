@@ -61,7 +61,7 @@
 #include "aramis/kinematics/dh_chain.hpp"
 #include "aramis/kinematics/robot_ik.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 using PhantomArmJoints = Eigen::Vector3d;             // q1, q2, q3 (rad)
 using PhantomEncoders = Eigen::Matrix<double, 6, 1>;  // q1, q2, q3 arm, q4, q5, q6 gimbal (rad)
@@ -219,4 +219,4 @@ double contactSigmoid(double penetration_mm, double hardness_per_mm);
 // at the surface the thesis profile already displays half the force.
 double contactForce(double penetration_mm, double hardness_per_mm, double max_force_n);
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -16,7 +16,7 @@
 
 #include "aramis/kinematics/dh_chain.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 struct Branch {
   bool shoulder_back = false;  // wrist centre behind joint 1 (column turned 180 deg)
@@ -147,4 +147,4 @@ class SphericalWristIk {
   double reach_min_ = 0.0, reach_max_ = 0.0;
 };
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -15,7 +15,7 @@
 
 #include "aramis/kinematics/dh_chain.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 struct InstrumentGeometry {
   double shaft_length_mm = 430.0;  // l: flange to wrist joint L
@@ -99,4 +99,4 @@ const char* toString(TrocarStatus s);
 Vector3 gaugeToBasis(const Matrix3& basis_R_gauge, const Vector3& force_gauge_n);
 Vector3 basisToPhantom(const Matrix3& basis_R_phantom, const Vector3& force_basis_n);
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -7,7 +7,7 @@
 
 #include "aramis/kinematics/frame.hpp"
 
-namespace aramis::kin {
+namespace aramis::kinematics {
 
 struct WorkspaceSpec {
   Vector3 situs_center_mm = Vector3(0.0, 1050.0, 0.0);
@@ -28,4 +28,4 @@ class WorkspaceSampler {
   std::mt19937_64 gen_;
 };
 
-}  // namespace aramis::kin
+}  // namespace aramis::kinematics

@@ -11,7 +11,7 @@ namespace aramis {
 
 struct InstrumentDescription {
   std::string name;
-  kin::InstrumentGeometry geometry;  // lengths, joint ranges, insertion bounds
+  kinematics::InstrumentGeometry geometry;  // lengths, joint ranges, insertion bounds
   double shaft_diameter_mm = 8.0;
   bool has_wrist = true;  // an endoscope has none
   // A camera's (no wrist) full opening angle of its view cone about x_V, deg (`field_of_view`).

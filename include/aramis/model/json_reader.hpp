@@ -91,6 +91,6 @@ std::array<double, N> JsonReader::numbers(const std::string& key) const {
 inline constexpr double kRoomMm = 1e4;
 
 // The [x, y, z] position at `key`, in mm, each coordinate within +-kRoomMm.
-kin::Vector3 roomPoint(const JsonReader& j, const std::string& key);
+kinematics::Vector3 roomPoint(const JsonReader& j, const std::string& key);
 
 }  // namespace aramis

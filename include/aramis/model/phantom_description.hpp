@@ -14,6 +14,6 @@ namespace aramis {
 
 // Throws ConfigError naming the file and the key when a value is missing or wrong.
 // Usage: loadPhantomGeometry(resolveModel("phantoms", "premium15")).
-kin::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file);
+kinematics::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file);
 
 }  // namespace aramis

@@ -14,19 +14,19 @@ namespace aramis {
 struct LinkBox {
   std::string name;  // "upper-arm"; default "link<i>"
   int link = 0;
-  kin::Transform link_T_box = kin::Transform::Identity();
-  kin::Vector3 half_mm = kin::Vector3::Zero();
+  kinematics::Transform link_T_box = kinematics::Transform::Identity();
+  kinematics::Vector3 half_mm = kinematics::Vector3::Zero();
 };
 
 struct RobotDescription {
   std::string name;    // "melfa6sl"
   std::string vendor;  // "Mitsubishi"
   std::string model;   // "RV-6SL"
-  kin::DhChain chain;
-  kin::Branch preferred_branch;  // the branch used when no current posture is known
-  kin::Joints home = kin::Joints::Zero();
+  kinematics::DhChain chain;
+  kinematics::Branch preferred_branch;  // the branch used when no current posture is known
+  kinematics::Joints home = kinematics::Joints::Zero();
   double controller_cycle_s = 0.00711;
-  std::string joint_names[kin::kRobotDof];
+  std::string joint_names[kinematics::kRobotDof];
   std::vector<LinkBox> collision_boxes;  // "collision" (docs/formats/robot.md); empty when the file has none
 
   static RobotDescription load(const std::filesystem::path& file);

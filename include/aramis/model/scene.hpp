@@ -14,34 +14,34 @@ namespace aramis {
 
 struct SceneTrackState {
   int id = 0;
-  kin::Transform basis_T_tip = kin::Transform::Identity();  // frame V, basis frame 0
+  kinematics::Transform basis_T_tip = kinematics::Transform::Identity();  // frame V, basis frame 0
   bool grip_closed = false;
 };
 
 struct SceneObstacle {
   enum class Type { Sphere, Box };
   Type type = Type::Sphere;
-  kin::Vector3 center_mm = kin::Vector3::Zero();
-  double radius_mm = 0.0;                                     // sphere
-  kin::Vector3 half_mm = kin::Vector3::Zero();                // box
-  kin::Quaternion orientation = kin::Quaternion::Identity();  // box
+  kinematics::Vector3 center_mm = kinematics::Vector3::Zero();
+  double radius_mm = 0.0;                                                   // sphere
+  kinematics::Vector3 half_mm = kinematics::Vector3::Zero();                // box
+  kinematics::Quaternion orientation = kinematics::Quaternion::Identity();  // box
 
   // Closed containment of a point (mm, basis frame).
-  bool contains(const kin::Vector3& p_mm) const;
+  bool contains(const kinematics::Vector3& p_mm) const;
   // The box itself, or the cube around the sphere (for the collision model of the robots).
-  kin::Transform basisTBox() const;
-  kin::Vector3 boundingHalf() const;
+  kinematics::Transform basisTBox() const;
+  kinematics::Vector3 boundingHalf() const;
 };
 
 struct Scene {
   std::filesystem::path file;
   std::map<int, SceneTrackState> tracks;  // by track id
-  kin::Vector3 thread_end_mm = kin::Vector3::Zero();
+  kinematics::Vector3 thread_end_mm = kinematics::Vector3::Zero();
   std::vector<SceneObstacle> obstacles;
   SetUp setup;  // the default set-up ("default") with the scene's ports and robots applied
 
   const SceneTrackState& track(int id) const;  // throws ConfigError naming the file
-  bool insideObstacle(const kin::Vector3& p_mm) const;
+  bool insideObstacle(const kinematics::Vector3& p_mm) const;
 
   // Throws ConfigError "FILE.key[index].key: problem" for malformed input. `setup` names the set-up the
   // optional "ports" and "robots" modify.

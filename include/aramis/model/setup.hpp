@@ -19,40 +19,40 @@ namespace aramis {
 // A fixed box of the scene (table, patient surface, gantry beam).
 struct SceneBox {
   std::string name;
-  kin::Transform basis_T_box = kin::Transform::Identity();  // centre and orientation
-  kin::Vector3 half_extent_mm = kin::Vector3::Zero();
+  kinematics::Transform basis_T_box = kinematics::Transform::Identity();  // centre and orientation
+  kinematics::Vector3 half_extent_mm = kinematics::Vector3::Zero();
   std::string color = "#a0a0a0";
 };
 
 struct Track {
-  int id = 0;            // 1 right, 2 left, 3 assistant, 4 camera (docs/formats/trajectory.md)
-  std::string name;      // "right"
-  kin::Vector3 port_mm;  // trocar point in the basis frame
+  int id = 0;                   // 1 right, 2 left, 3 assistant, 4 camera (docs/formats/trajectory.md)
+  std::string name;             // "right"
+  kinematics::Vector3 port_mm;  // trocar point in the basis frame
   RobotDescription robot;
   InstrumentDescription instrument;
-  kin::RobotMounting mounting;  // gantry position and calibration displacement
-  kin::Excentricity excentricity;
-  kin::Joints home = kin::Joints::Zero();  // posture before moving into the situs
-  bool robot_roll = false;                 // the robot's last axis turns the shaft
+  kinematics::RobotMounting mounting;  // gantry position and calibration displacement
+  kinematics::Excentricity excentricity;
+  kinematics::Joints home = kinematics::Joints::Zero();  // posture before moving into the situs
+  bool robot_roll = false;                               // the robot's last axis turns the shaft
 
-  kin::ArmKinematics kinematics() const;
+  kinematics::ArmKinematics kinematics() const;
 };
 
 // The patient's surface for the masters' virtual contacts (teleop/virtual_contacts.hpp): the tissue below the situs
 // as a plane through `point_mm` with the unit `normal` pointing out of the tissue (towards the instruments).
 struct PatientSurface {
-  kin::Vector3 point_mm = kin::Vector3::Zero();
-  kin::Vector3 normal = kin::Vector3::UnitY();
+  kinematics::Vector3 point_mm = kinematics::Vector3::Zero();
+  kinematics::Vector3 normal = kinematics::Vector3::UnitY();
 };
 
 struct SetUp {
   std::string name;
   std::filesystem::path file;
-  kin::Vector3 situs_center_mm = kin::Vector3(0.0, 1050.0, 0.0);
+  kinematics::Vector3 situs_center_mm = kinematics::Vector3(0.0, 1050.0, 0.0);
   // The task frame's x axis (unit; from the first learned track's start towards the second's) of a task lying
   // as the patient lies in this set-up: where a placement of a learned skill (skill/placement.hpp) starts from,
   // with the task's centre at situs_center_mm. The frame's y follows basis up, so x is all that orients it.
-  kin::Vector3 situs_task_x = kin::Vector3::UnitX();
+  kinematics::Vector3 situs_task_x = kinematics::Vector3::UnitX();
   std::vector<Track> tracks;
   std::vector<SceneBox> scene;
   std::optional<PatientSurface> patient_surface;  // key `patient_surface`

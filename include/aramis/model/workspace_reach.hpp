@@ -19,6 +19,6 @@ struct WorkspaceReach {
 
 // Samples tip poses (the camera, without a wrist, looks along the port line)
 // and solves each from the track's home posture.
-WorkspaceReach measureReach(const Track& track, const kin::WorkspaceSpec& spec, int samples, std::uint64_t seed);
+WorkspaceReach measureReach(const Track& track, const kinematics::WorkspaceSpec& spec, int samples, std::uint64_t seed);
 
 }  // namespace aramis

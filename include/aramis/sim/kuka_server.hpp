@@ -74,8 +74,8 @@ class KukaServer {
 
   // Server thread only.
   hal::kuka::FrameReader reader_;
-  kin::Joints measured_;
-  kin::Joints target_;
+  kinematics::Joints measured_;
+  kinematics::Joints target_;
   std::uint32_t target_seq_ = 0;
   bool fresh_ = false;  // a new position arrived since the previous poll
   std::uint64_t cycle_count_ = 0;

@@ -29,9 +29,9 @@ struct SimRobotOptions {
   std::string bind = "127.0.0.1";
   std::uint16_t tcp_port = 10001;  // 0: any free port
   std::uint16_t udp_port = 10000;
-  double cycle_ms = 0.0;               // 0: the robot description's controller cycle
-  double servo_on_delay_ms = 50;       // SRVON takes effect this much later (brakes released)
-  std::optional<kin::Joints> initial;  // joints at start; default: the robot description's home
+  double cycle_ms = 0.0;                      // 0: the robot description's controller cycle
+  double servo_on_delay_ms = 50;              // SRVON takes effect this much later (brakes released)
+  std::optional<kinematics::Joints> initial;  // joints at start; default: the robot description's home
   SimFaults faults;
 };
 

@@ -37,7 +37,7 @@ struct ProgrammedSettings {
 };
 
 // The task file's instantiation settings (top-level key "apply" and per-tasklet "apply").
-struct ApplySettings {
+struct InstantiationSettings {
   int cells = 50;                      // fluid grid cells per side (thesis 5.7.5: 50)
   int sub = 5;                         // virtual-obstacle sub-cells per cell side (5)
   double grid_margin_mm = 12.0;        // free border of the fluid grid around the learned path
@@ -62,8 +62,8 @@ struct ApplySettings {
 
 // Reads the "apply" keys of a task file (the file the task was loaded from: Task::source). Throws ConfigError
 // naming file and key.
-ApplySettings loadApplySettings(const Task& task);
-ApplySettings parseApplySettings(const nlohmann::json& task_doc, const std::string& source);
+InstantiationSettings loadInstantiationSettings(const Task& task);
+InstantiationSettings parseInstantiationSettings(const nlohmann::json& task_doc, const std::string& source);
 
 // One instantiated tasklet in the output time base.
 struct InstantiatedPrimitive {
@@ -104,22 +104,22 @@ class Instantiator {
  public:
   // `knowledge`: KnowledgeBase::knowledge(task) (schema aramis.knowledge/1).
   // Without a back end: cpuVobsBackend(settings.threads). settings.threads 0 is resolved to one per core.
-  Instantiator(const Task& task, ApplySettings settings, VobsBackend vobs = {});
+  Instantiator(const Task& task, InstantiationSettings settings, VobsBackend vobs = {});
 
   SkillResult apply(const nlohmann::json& knowledge, const Scene& scene) const;
 
   const Task& task() const { return task_; }
-  const ApplySettings& settings() const { return settings_; }
+  const InstantiationSettings& settings() const { return settings_; }
 
  private:
   Task task_;
-  ApplySettings settings_;
+  InstantiationSettings settings_;
   VobsBackend vobs_;
 };
 
 // The period of the instantiated samples: the settings' cycle_s, else the shortest controller cycle of the task's
 // tracks in the set-up (at most 7.1 ms).
-double sampleCycle(const ApplySettings& s, const SetUp& setup, const Task& task);
+double sampleCycle(const InstantiationSettings& s, const SetUp& setup, const Task& task);
 
 // The `skill apply` stdout object (docs/cli.md "skill") of a result:
 // {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}} or {"ok":false,"reason":".."}.

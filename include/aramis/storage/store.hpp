@@ -30,7 +30,7 @@ struct TrajectoryInfo {
 };
 
 // ---- key-frame plans (format 5 JSON text) ----
-struct KeyframePlanRecord {
+struct KeyFramePlanRecord {
   Id id = 0;
   std::string name;
   int track = 0;
@@ -99,7 +99,7 @@ struct SampleRow {
   double pose[7] = {0, 0, 0, 1, 0, 0, 0};  // x, y, z (mm), qw, qx, qy, qz
   bool has_joints = false;
   double joints[6] = {0, 0, 0, 0, 0, 0};  // rad; NULL in the store when !has_joints
-  // The instrument's servo joints as measured (hal::InstrumentJoints order: shaft roll, wrist, finger 1, finger 2;
+  // The instrument's servo joints as measured (hal::InstrumentServos order: shaft roll, wrist, finger 1, finger 2;
   // rad); NULL in the store when !has_instrument (schema 3, docs/formats/database.md).
   bool has_instrument = false;
   double instrument[4] = {0, 0, 0, 0};
@@ -136,8 +136,8 @@ class Store {
 
   // key-frame plans
   virtual Id saveKeyframePlan(const std::string& name, int track, const std::string& json) = 0;
-  virtual KeyframePlanRecord loadKeyframePlan(Id id) = 0;
-  virtual std::vector<KeyframePlanRecord> listKeyframePlans() = 0;
+  virtual KeyFramePlanRecord loadKeyframePlan(Id id) = 0;
+  virtual std::vector<KeyFramePlanRecord> listKeyframePlans() = 0;
 
   // tasks (saving a name again replaces its text)
   virtual void saveTask(const std::string& name, const std::string& json) = 0;

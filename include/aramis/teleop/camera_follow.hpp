@@ -29,22 +29,25 @@ std::optional<double> cameraFieldOfViewDeg(const std::string& instrument_name_or
 class CameraFollow {
  public:
   // Throws std::invalid_argument when margin + dead band leave no room inside half the field of view.
-  CameraFollow(const CameraSettings& settings, const kin::Vector3& port, double field_of_view_deg, double min_depth_mm);
+  CameraFollow(const CameraSettings& settings, const kinematics::Vector3& port, double field_of_view_deg,
+               double min_depth_mm);
 
   // The camera tip for the next cycle of `dt` s; `camera` is the camera tip now (x_V along the port line).
-  kin::Transform step(const kin::Transform& camera, const std::vector<kin::Vector3>& tips, double dt);
+  kinematics::Transform step(const kinematics::Transform& camera, const std::vector<kinematics::Vector3>& tips,
+                             double dt);
   bool following() const { return following_; }
   double halfFieldOfViewRad() const { return half_fov_; }
 
   // Angle of point p from the view axis x_V of the camera tip frame, seen from the camera tip (rad).
-  static double angleFromAxis(const kin::Transform& camera, const kin::Vector3& p);
+  static double angleFromAxis(const kinematics::Transform& camera, const kinematics::Vector3& p);
 
  private:
-  double worstAngle(const kin::Transform& camera, const std::vector<kin::Vector3>& tips) const;
-  double goalDepth(const kin::Vector3& mid, const kin::Vector3& axis, const std::vector<kin::Vector3>& tips) const;
+  double worstAngle(const kinematics::Transform& camera, const std::vector<kinematics::Vector3>& tips) const;
+  double goalDepth(const kinematics::Vector3& mid, const kinematics::Vector3& axis,
+                   const std::vector<kinematics::Vector3>& tips) const;
 
   CameraSettings settings_;
-  kin::Vector3 port_;
+  kinematics::Vector3 port_;
   double half_fov_ = 0.0, start_angle_ = 0.0, stop_angle_ = 0.0, min_depth_mm_ = 0.0;
   bool following_ = false;
 };

@@ -13,21 +13,21 @@
 namespace aramis::teleop {
 
 struct MappingParams {
-  kin::Matrix3 basis_R_phantom = kin::Matrix3::Identity();   // rotation of 0_P T
-  double motion_scale = 0.5;                                 // tip mm per stylus mm
-  kin::Vector3 instrument_offset_mm = kin::Vector3::Zero();  // Y_V T (stylus frame)
+  kinematics::Matrix3 basis_R_phantom = kinematics::Matrix3::Identity();   // rotation of 0_P T
+  double motion_scale = 0.5;                                               // tip mm per stylus mm
+  kinematics::Vector3 instrument_offset_mm = kinematics::Vector3::Zero();  // Y_V T (stylus frame)
   double max_tip_speed_mm_s = 150.0;
-  kin::Vector3 workspace_centre_mm = kin::Vector3(0.0, 1050.0, 0.0);
+  kinematics::Vector3 workspace_centre_mm = kinematics::Vector3(0.0, 1050.0, 0.0);
   double workspace_radius_mm = 80.0;
 };
 
 // The thesis' 0_P T rotation: x_P -> z_0, y_P -> y_0, z_P -> -x_0.
-kin::Matrix3 thesisBasisRPhantom();
+kinematics::Matrix3 thesisBasisRPhantom();
 // Ry(-90 deg): carries x onto the stylus' pointing axis z.
-kin::Matrix3 stylusToInstrumentRotation();
+kinematics::Matrix3 stylusToInstrumentRotation();
 
 struct MappedTip {
-  kin::Transform basis_T_tip = kin::Transform::Identity();
+  kinematics::Transform basis_T_tip = kinematics::Transform::Identity();
   bool speed_limited = false;
   bool workspace_limited = false;
 };
@@ -39,28 +39,30 @@ class MasterSlaveMapping {
   // Clutch-in: choose the translation of 0_P T so that the stylus maps onto `basis_T_tip` now.
   // With reset_orientation (the PHANToM reset of thesis 3.4.2 at connection and snap clutch-in),
   // also a rotation appended to P_V T so that the orientations agree now.
-  void engage(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip,
+  void engage(const kinematics::Transform& phantom_T_stylus, const kinematics::Transform& basis_T_tip,
               bool reset_orientation = false);
   // The virtual instrument pose for a stylus pose, without limits.
-  kin::Transform map(const kin::Transform& phantom_T_stylus) const;
+  kinematics::Transform map(const kinematics::Transform& phantom_T_stylus) const;
   // The pose to command this cycle: the mapped pose, moved at most max speed * dt from
   // `previous` and kept inside the workspace sphere.
-  MappedTip command(const kin::Transform& phantom_T_stylus, const kin::Transform& previous, double dt_s) const;
+  MappedTip command(const kinematics::Transform& phantom_T_stylus, const kinematics::Transform& previous,
+                    double dt_s) const;
 
   // The stylus' orientation in the basis frame as the operator holds it: 0_P R * P_V R, without the rotation a
   // PHANToM reset appended at an earlier clutch-in (what the snap-mode cue compares, thesis 3.4.2).
-  kin::Matrix3 stylusOrientation(const kin::Transform& phantom_T_stylus) const;
+  kinematics::Matrix3 stylusOrientation(const kinematics::Transform& phantom_T_stylus) const;
   // Orientation difference (equivalent angle-axis angle, rad) between stylusOrientation() and an instrument
   // orientation: the snap-mode criterion and cue (thesis 3.4.2).
-  double orientationError(const kin::Transform& phantom_T_stylus, const kin::Transform& basis_T_tip) const;
+  double orientationError(const kinematics::Transform& phantom_T_stylus,
+                          const kinematics::Transform& basis_T_tip) const;
 
   const MappingParams& params() const { return params_; }
-  const kin::Vector3& placement() const { return basis_p_phantom_; }
+  const kinematics::Vector3& placement() const { return basis_p_phantom_; }
 
  private:
   MappingParams params_;
-  kin::Vector3 basis_p_phantom_ = kin::Vector3::Zero();  // translation of 0_P T
-  kin::Matrix3 orientation_reset_ = kin::Matrix3::Identity();
+  kinematics::Vector3 basis_p_phantom_ = kinematics::Vector3::Zero();  // translation of 0_P T
+  kinematics::Matrix3 orientation_reset_ = kinematics::Matrix3::Identity();
 };
 
 }  // namespace aramis::teleop

@@ -34,8 +34,8 @@ struct SkillRelease {
 
 struct SkillTrackPlan {
   int track = 0;
-  std::vector<kin::Transform> tip;  // basis frame, per sample
-  std::vector<double> grip;         // 0 open, 1 closed, per sample
+  std::vector<kinematics::Transform> tip;  // basis frame, per sample
+  std::vector<double> grip;                // 0 open, 1 closed, per sample
   std::vector<SkillRelease> releases;
 };
 
@@ -75,9 +75,9 @@ class SkillExecution {
   explicit SkillExecution(std::shared_ptr<const SkillPlan> plan, SkillExecutionParams params = {});
 
   // One cycle of `dt` seconds; `force_n` by track id - 1 (nullopt where not measured: only the plan opens).
-  void step(double dt, const std::array<std::optional<kin::Vector3>, kMaxTracks>& force_n);
+  void step(double dt, const std::array<std::optional<kinematics::Vector3>, kMaxTracks>& force_n);
   // The commanded tip and grip of a plan track after the last step (its first sample before the first step).
-  const kin::Transform& tip(int track) const;
+  const kinematics::Transform& tip(int track) const;
   double grip(int track) const;
   bool done() const { return done_; }
   double time() const { return t_; }
@@ -90,19 +90,19 @@ class SkillExecution {
   struct TrackRun {
     const SkillTrackPlan* plan = nullptr;
     std::size_t first_outcome = 0;  // its releases' entries in outcomes_
-    kin::Transform tip = kin::Transform::Identity();
+    kinematics::Transform tip = kinematics::Transform::Identity();
     double grip = 0.0;
     bool holding = false;  // opened by force: holds until hold_end
     std::size_t hold_end = 0, open_until = 0;
-    kin::Vector3 hold_at = kin::Vector3::Zero();
+    kinematics::Vector3 hold_at = kinematics::Vector3::Zero();
     bool blending = false;  // the hold's offset fades out
     double blend_start_s = 0.0, blend_s = 0.0;
-    kin::Vector3 offset = kin::Vector3::Zero();
+    kinematics::Vector3 offset = kinematics::Vector3::Zero();
   };
-  void stepTrack(TrackRun& run, double u, const std::optional<kin::Vector3>& force);
-  void checkReleases(TrackRun& run, std::size_t sample, const std::optional<kin::Vector3>& force);
+  void stepTrack(TrackRun& run, double u, const std::optional<kinematics::Vector3>& force);
+  void checkReleases(TrackRun& run, std::size_t sample, const std::optional<kinematics::Vector3>& force);
   void command(TrackRun& run, std::size_t sample, double u);
-  kin::Transform planAt(const SkillTrackPlan& p, double u) const;
+  kinematics::Transform planAt(const SkillTrackPlan& p, double u) const;
   const TrackRun& runOf(int track) const;
 
   std::shared_ptr<const SkillPlan> plan_;

@@ -48,22 +48,22 @@ const char* toString(SessionPhase p);
 
 struct MasterInput {
   bool present = false;  // a stylus sample this cycle (else the last one holds)
-  kin::Transform phantom_T_stylus = kin::Transform::Identity();
+  kinematics::Transform phantom_T_stylus = kinematics::Transform::Identity();
   bool button = false;
 };
 
 struct ConsoleInput {
   double t_s = 0.0;
-  std::array<MasterInput, kMaxMasters> masters{};                       // in the program's connection order
-  std::array<bool, kPedalRoles> pedals{};                               // by PedalRole
-  std::array<std::optional<kin::Vector3>, kMaxTracks> gauge_force_n{};  // by track id - 1
-  int activity = 0;                                                     // current-activity annotation (3.4.1)
+  std::array<MasterInput, kMaxMasters> masters{};                              // in the program's connection order
+  std::array<bool, kPedalRoles> pedals{};                                      // by PedalRole
+  std::array<std::optional<kinematics::Vector3>, kMaxTracks> gauge_force_n{};  // by track id - 1
+  int activity = 0;                                                            // current-activity annotation (3.4.1)
 };
 
 struct TrackCommand {
   bool present = false;  // the set-up has this track
-  kin::Transform basis_T_tip = kin::Transform::Identity();
-  kin::ArmJoints joints;
+  kinematics::Transform basis_T_tip = kinematics::Transform::Identity();
+  kinematics::ArmJoints joints;
   bool driven = false;  // a master drives it this cycle
   double grip = 0.0;    // 0 open, 1 closed: the stylus button of the driving master
   bool speed_limited = false, workspace_limited = false;
@@ -103,8 +103,8 @@ struct TeleopOutput {
   double t_s = 0.0;
   SessionPhase phase = SessionPhase::Idle;
   std::array<TrackCommand, kMaxTracks> tracks{};
-  std::array<kin::Vector3, kMaxMasters> master_force_n{};   // frame P of each master: fed back + contact
-  std::array<kin::Vector3, kMaxMasters> contact_force_n{};  // the virtual contacts' part, basis frame
+  std::array<kinematics::Vector3, kMaxMasters> master_force_n{};   // frame P of each master: fed back + contact
+  std::array<kinematics::Vector3, kMaxMasters> contact_force_n{};  // the virtual contacts' part, basis frame
   std::array<SnapState, kMaxMasters> snap{};
   // The snap-mode cue: the angle between each master's stylus (MasterSlaveMapping::stylusOrientation) and the
   // instrument it drives or is about to drive, after this cycle's motion (pi before its first stylus sample).
@@ -146,10 +146,10 @@ class TeleopSession {
   const Program& program() const { return program_; }
   double retractDepthMm() const { return program_.retract_depth_mm; }
   // Commands of a track at its initial (home) and retracted postures, for tests and views.
-  kin::Transform initialTip(int track) const;
-  kin::Transform retractedTip(int track) const;
+  kinematics::Transform initialTip(int track) const;
+  kinematics::Transform retractedTip(int track) const;
   // Where the robots must stand before start(): every track's robot joints at its retracted posture.
-  std::map<int, kin::Joints> startPostures() const;
+  std::map<int, kinematics::Joints> startPostures() const;
 
  private:
   struct TrackState;
@@ -165,9 +165,10 @@ class TeleopSession {
   void showAlignment();
   void stepCameraFollow(double dt);
   void setUpCameraFollow();
-  void moveTowards(TrackState& ts, const kin::Transform& target, double dt);
-  bool solve(TrackState& ts, const kin::Transform& tip);
-  static kin::Matrix3 followable(const TrackState& ts, const kin::Vector3& position, const kin::Matrix3& r);
+  void moveTowards(TrackState& ts, const kinematics::Transform& target, double dt);
+  bool solve(TrackState& ts, const kinematics::Transform& tip);
+  static kinematics::Matrix3 followable(const TrackState& ts, const kinematics::Vector3& position,
+                                        const kinematics::Matrix3& r);
   double alignmentError(const MasterState& ms, const TrackState& ts) const;
   void gateCollisions();
   void releaseInstrumentContacts();
@@ -183,18 +184,18 @@ class TeleopSession {
 
   const SetUp& setup_;
   Program program_;
-  std::unique_ptr<collision::SetupCollisionModel> collision_;
-  std::unique_ptr<collision::SetupCollisionModel> contact_collision_;  // wrist contacts allowed (a skill's)
+  std::unique_ptr<collision::SetUpCollisionModel> collision_;
+  std::unique_ptr<collision::SetUpCollisionModel> contact_collision_;  // wrist contacts allowed (a skill's)
   VirtualContacts contacts_;
   bool contacts_on_ = false;
   std::optional<CameraFollow> follow_;  // program camera mode "follow"
-  std::vector<kin::Vector3> follow_tips_;
+  std::vector<kinematics::Vector3> follow_tips_;
   std::vector<TrackState> tracks_;  // by track id - 1 (absent ids have present = false)
   std::vector<MasterState> masters_;
   SessionPhase phase_ = SessionPhase::Idle;
   double phase_start_s_ = 0.0, last_t_s_ = 0.0;
   std::array<bool, kPedalRoles> pedal_was_{};
-  std::array<kin::ArmJoints, kMaxTracks> previous_joints_{};
+  std::array<kinematics::ArmJoints, kMaxTracks> previous_joints_{};
   std::shared_ptr<const SkillPlan> offered_;
   std::optional<SkillExecution> execution_;
   TeleopOutput out_;

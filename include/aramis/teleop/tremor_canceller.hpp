@@ -80,8 +80,8 @@ class TremorCanceller {
 class TremorCanceller3 {
  public:
   TremorCanceller3(const TremorFilterParams& params, double rate_hz);
-  kin::Vector3 step(const kin::Vector3& x);
-  void settle(const kin::Vector3& x);
+  kinematics::Vector3 step(const kinematics::Vector3& x);
+  void settle(const kinematics::Vector3& x);
   bool enabled() const { return enabled_; }
 
  private:

@@ -11,7 +11,7 @@
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/json_reader.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 // The longest plan or program, first key-frame to last (docs/formats/keyframes.md).
 inline constexpr double kMaxPlanSpan = 3600.0;
@@ -30,9 +30,9 @@ struct Tcb {
 };
 
 struct KeyFrame {
-  double t = 0.0;     // s on the plan's timeline
-  kin::Pose pose;     // frame V, basis frame 0, mm and unit quaternion
-  double grip = 0.0;  // 0 open, 1 closed; a step at t (docs/formats/trajectory.md)
+  double t = 0.0;         // s on the plan's timeline
+  kinematics::Pose pose;  // frame V, basis frame 0, mm and unit quaternion
+  double grip = 0.0;      // 0 open, 1 closed; a step at t (docs/formats/trajectory.md)
   Tcb tcb;
 };
 
@@ -81,4 +81,4 @@ void saveKeyFrames(const std::filesystem::path& file, const KeyFrameProgram& pro
 KeyFramePlan insertPart(const KeyFramePlan& into, const KeyFramePlan& part, double from_s, double to_s, double at_s,
                         double gap_s);
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -24,7 +24,7 @@
 #include "aramis/trajectory/keyframe_plan.hpp"
 #include "aramis/trajectory/sigmoid_ramp.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 struct InterpolationSettings {
   double ramp_s = 0.3;     // t_a = t_d of eq. 3.8, at most half of the segment that ramps
@@ -33,13 +33,13 @@ struct InterpolationSettings {
 
 struct PoseSample {
   double t = 0.0;
-  kin::Vector3 position_mm = kin::Vector3::Zero();
-  kin::Quaternion orientation = kin::Quaternion::Identity();
-  kin::Vector3 velocity_mm_s = kin::Vector3::Zero();
-  kin::Vector3 angular_velocity_rad_s = kin::Vector3::Zero();  // basis frame
+  kinematics::Vector3 position_mm = kinematics::Vector3::Zero();
+  kinematics::Quaternion orientation = kinematics::Quaternion::Identity();
+  kinematics::Vector3 velocity_mm_s = kinematics::Vector3::Zero();
+  kinematics::Vector3 angular_velocity_rad_s = kinematics::Vector3::Zero();  // basis frame
   double grip = 0.0;
   std::size_t segment = 0;  // key-frame segment..segment+1
-  kin::Transform transform() const;
+  kinematics::Transform transform() const;
 };
 
 class KeyFrameTrajectory {
@@ -58,9 +58,9 @@ class KeyFrameTrajectory {
  private:
   struct Segment {
     double t0 = 0.0, duration = 1.0;
-    kin::Vector3 p0, p1, m0, m1;  // end points and curve-time tangents (mm/s)
-    kin::Quaternion q0;
-    kin::Vector3 r, w0, w1;  // rotation vector of q0^-1 q1 and the tangents of h (rad/s)
+    kinematics::Vector3 p0, p1, m0, m1;  // end points and curve-time tangents (mm/s)
+    kinematics::Quaternion q0;
+    kinematics::Vector3 r, w0, w1;  // rotation vector of q0^-1 q1 and the tangents of h (rad/s)
     SigmoidRamp ramp;
   };
   void build(const InterpolationSettings& settings);
@@ -73,8 +73,8 @@ class KeyFrameTrajectory {
 std::vector<double> sampleTimes(double start_s, double end_s, double cycle_s);
 
 // SO(3) helpers of the rotation spline (exposed for tests).
-kin::Quaternion expRotation(const kin::Vector3& rotation_vector);
-kin::Vector3 logRotation(const kin::Quaternion& q);  // shortest: angle in [0, pi]
-kin::Matrix3 rightJacobian(const kin::Vector3& rotation_vector);
+kinematics::Quaternion expRotation(const kinematics::Vector3& rotation_vector);
+kinematics::Vector3 logRotation(const kinematics::Quaternion& q);  // shortest: angle in [0, pi]
+kinematics::Matrix3 rightJacobian(const kinematics::Vector3& rotation_vector);
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

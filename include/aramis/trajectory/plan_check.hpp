@@ -10,7 +10,7 @@
 #include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/trajectory/keyframe_trajectory.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 enum class Problem { None, Unreachable, Collision, TooFast };
 const char* toString(Problem p);
@@ -26,7 +26,7 @@ struct SegmentVerdict {
   double unreachable_at_s = 0.0;
   std::string unreachable_reason;
 
-  // Collision (SetupCollisionModel, all tracks): the first colliding sample and its parts.
+  // Collision (SetUpCollisionModel, all tracks): the first colliding sample and its parts.
   bool collision_free = true;
   double collision_at_s = 0.0;
   std::string colliding_parts;  // "right.wrist / left.shaft"
@@ -63,10 +63,10 @@ struct SegmentVerdict {
 
 struct TrackSamples {
   int track = 0;
-  bool planned = false;                // false: the track stays at its home posture
-  std::vector<PoseSample> poses;       // at PlanCheck::times (planned tracks only)
-  std::vector<kin::ArmJoints> joints;  // at PlanCheck::times
-  std::vector<unsigned char> solved;   // IK solved at that time (planned tracks)
+  bool planned = false;                       // false: the track stays at its home posture
+  std::vector<PoseSample> poses;              // at PlanCheck::times (planned tracks only)
+  std::vector<kinematics::ArmJoints> joints;  // at PlanCheck::times
+  std::vector<unsigned char> solved;          // IK solved at that time (planned tracks)
 };
 
 struct PlanCheck {
@@ -82,4 +82,4 @@ struct PlanCheck {
   double duration() const { return times.empty() ? 0.0 : times.back() - times.front(); }
 };
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -2,7 +2,7 @@
 // The checks every key-frame program passes before it may run (thesis 3.4.4): every sample through the
 // track's ArmKinematics (trocar and robot IK, joint limits), the joint speed limits of the robot and instrument
 // descriptions and the Cartesian tip speed limit of the planning settings, and the collision check of all tracks
-// at every sample (SetupCollisionModel; tracks without a plan stay at their home posture). A segment that is too
+// at every sample (SetUpCollisionModel; tracks without a plan stay at their home posture). A segment that is too
 // fast gets the factor by which its duration must grow: found by replanning the track with its worst segment
 // stretched until no segment is too fast, so that applying the suggestions does make the track pass.
 #include "aramis/collision/collision_model.hpp"
@@ -11,7 +11,7 @@
 #include "aramis/trajectory/plan_check.hpp"
 #include "aramis/trajectory/planning_config.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 class PlanChecker {
  public:
@@ -31,7 +31,7 @@ class PlanChecker {
   struct TrackPass;
   // IK of every sample, each seeded by the last solved one (the first by `seed`, default the home posture).
   TrackPass kinematicsPass(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
-                           const kin::ArmJoints* seed = nullptr) const;
+                           const kinematics::ArmJoints* seed = nullptr) const;
   // Peak speed ratio per segment into verdicts[first .. first + segments).
   void speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
                  SegmentVerdict* verdicts) const;
@@ -48,7 +48,7 @@ class PlanChecker {
 
   SetUp setup_;
   PlanningConfig config_;
-  collision::SetupCollisionModel collisions_;
+  collision::SetUpCollisionModel collisions_;
 };
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

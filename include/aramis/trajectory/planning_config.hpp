@@ -7,7 +7,7 @@
 
 #include "aramis/trajectory/keyframe_trajectory.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 struct PlanningConfig {
   InterpolationSettings interpolation;
@@ -18,4 +18,4 @@ struct PlanningConfig {
   static PlanningConfig loadNamed(const std::string& name_or_path);
 };
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -14,7 +14,7 @@
 #include "aramis/trajectory/keyframe_plan.hpp"
 #include "aramis/trajectory/plan_check.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 // Throws std::invalid_argument for an empty recording, a track with fewer than two samples or times that do
 // not increase (naming the track and the sample).
@@ -26,4 +26,4 @@ KeyFrameProgram keyFramesFromRecording(const io::Recording& recording, double ev
 PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording,
                          const collision::CollisionRules& rules = {});
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

@@ -10,7 +10,7 @@
 // t in [0, T] to the curve time tau(t) in [0, T]: dtau/dt = c F(t / t_a) during the ramp-in, c in between and
 // c F((T - t) / t_d) during the ramp-out, with c = T / (T - t_a/2 - t_d/2) so that tau(T) = T (every
 // key-frame is reached exactly at its time). All in closed form (softplus), no numeric integration.
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 class SigmoidRamp {
  public:
@@ -34,4 +34,4 @@ class SigmoidRamp {
   double duration_ = 1.0, ramp_in_ = 0.0, ramp_out_ = 0.0, n_ = 6.0, c_ = 1.0;
 };
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

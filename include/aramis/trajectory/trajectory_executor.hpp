@@ -14,7 +14,7 @@
 #include "aramis/kinematics/arm_kinematics.hpp"
 #include "aramis/trajectory/plan_check.hpp"
 
-namespace aramis::traj {
+namespace aramis::trajectory {
 
 class PlanRefused : public std::runtime_error {
  public:
@@ -27,7 +27,7 @@ inline constexpr int kExecutorTracks = 4;
 struct Setpoints {
   double t = 0.0;  // plan time of the cycle
   std::array<bool, kExecutorTracks> active{};
-  std::array<kin::ArmJoints, kExecutorTracks> joints{};  // controller joints q and instrument joints
+  std::array<kinematics::ArmJoints, kExecutorTracks> joints{};  // controller joints q and instrument joints
   std::array<double, kExecutorTracks> grip{};
 };
 
@@ -52,20 +52,20 @@ class JointTrajectory final : public TrajectoryExecutor {
 
   const std::vector<double>& times() const { return times_; }
   // The joints of one track (id 1..4) at every cycle; empty when the program does not drive it.
-  const std::vector<kin::ArmJoints>& joints(int track) const;
+  const std::vector<kinematics::ArmJoints>& joints(int track) const;
   bool drives(int track) const { return !joints(track).empty(); }
   // First set-point to last, s.
   double duration() const { return times_.empty() ? 0.0 : times_.back() - times_.front(); }
   // The set-point of a driven track at t s after the first one, linear between the sampled set-points (robot and
   // instrument joints), the first before 0, the last from duration() on. O(1), no allocation: the ControlUnit's
   // robot threads sample it at their controller's cycles (docs/control.md "Set-points on the controller's clock").
-  kin::ArmJoints at(int track, double t) const;
+  kinematics::ArmJoints at(int track, double t) const;
 
  private:
   double cycle_s_ = 0.0;
   std::vector<double> times_;
-  std::array<std::vector<kin::ArmJoints>, kExecutorTracks> joints_;
+  std::array<std::vector<kinematics::ArmJoints>, kExecutorTracks> joints_;
   std::array<std::vector<double>, kExecutorTracks> grip_;
 };
 
-}  // namespace aramis::traj
+}  // namespace aramis::trajectory

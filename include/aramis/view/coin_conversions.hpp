@@ -13,11 +13,11 @@
 
 namespace aramis::view {
 
-SbMatrix toSbMatrix(const kin::Transform& a_T_b);
-kin::Transform toTransform(const SbMatrix& m);
-SbVec3f toSbVec3f(const kin::Vector3& v);
-kin::Vector3 toVector3(const SbVec3f& v);
-SbRotation toSbRotation(const kin::Matrix3& rotation);
+SbMatrix toSbMatrix(const kinematics::Transform& a_T_b);
+kinematics::Transform toTransform(const SbMatrix& m);
+SbVec3f toSbVec3f(const kinematics::Vector3& v);
+kinematics::Vector3 toVector3(const SbVec3f& v);
+SbRotation toSbRotation(const kinematics::Matrix3& rotation);
 
 // "#rrggbb" (set-up and style files) to a Coin colour; throws std::invalid_argument.
 SbColor parseColor(const std::string& hex_rgb);

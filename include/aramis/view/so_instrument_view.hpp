@@ -3,7 +3,7 @@
 // the flange along z of the instrument frame I (= flange frame tilted by the excentricity, thesis 3.3.6, and
 // turned by the shaft roll) of the shaft length; the wrist joint L at its end (a sphere, turned by the wrist
 // pitch), the wrist link from L to the tip V, and at V the two jaws turned by their mean angle (yaw) and opened by
-// their difference. The frames are those of kin::TrocarKinematics::instrumentFrames, so the view shows what the
+// their difference. The frames are those of kinematics::TrocarKinematics::instrumentFrames, so the view shows what the
 // kinematics and the collision boxes use. The wrist's separator is named "wrist" (its first child places it at
 // L), the jaws' "jaws" (its first child places it at V).
 #include <Inventor/SbColor.h>
@@ -26,7 +26,7 @@ struct InstrumentViewStyle {
 
 class SoInstrumentView {
  public:
-  SoInstrumentView(const InstrumentDescription& instrument, const kin::Excentricity& excentricity,
+  SoInstrumentView(const InstrumentDescription& instrument, const kinematics::Excentricity& excentricity,
                    const InstrumentViewStyle& style = {});
   ~SoInstrumentView();
   SoInstrumentView(const SoInstrumentView&) = delete;
@@ -35,20 +35,20 @@ class SoInstrumentView {
   // Drawn in the flange frame; add it under SoRobotView::flangeGroup().
   SoSeparator* root() const { return root_; }
   // flange_T_instrument (the excentricity tilt).
-  const kin::Transform& flangeTInstrument() const { return flange_T_instrument_; }
+  const kinematics::Transform& flangeTInstrument() const { return flange_T_instrument_; }
   // The instrument's joints (roll, wrist pitch, jaw yaw) and the jaws' opening (finger difference, rad).
-  void setJoints(const kin::InstrumentJoints& joints, double opening_rad = 0.0);
-  const kin::InstrumentJoints& joints() const { return joints_; }
+  void setJoints(const kinematics::InstrumentJoints& joints, double opening_rad = 0.0);
+  const kinematics::InstrumentJoints& joints() const { return joints_; }
 
  private:
   void buildWrist();
 
-  kin::Transform flange_T_instrument_;
-  kin::TrocarKinematics kinematics_;
+  kinematics::Transform flange_T_instrument_;
+  kinematics::TrocarKinematics kinematics_;
   bool has_wrist_ = false;
   double wrist_length_mm_ = 0.0;
   float radius_ = 0.0f;
-  kin::InstrumentJoints joints_;
+  kinematics::InstrumentJoints joints_;
   SoSeparator* root_;
   SoTransform* base_ = nullptr;
   SoTransform* wrist_ = nullptr;

@@ -18,6 +18,6 @@ SoMaterial* makeMaterial(const SbColor& diffuse, float shininess = 0.3f, float t
 SoSeparator* makeSegment(const SbVec3f& from, const SbVec3f& to, float radius_mm);
 SoSeparator* makeSphere(const SbVec3f& center, float radius_mm);
 // A box with its centre and orientation at frame_T_box.
-SoSeparator* makeBox(const kin::Transform& frame_T_box, const kin::Vector3& half_extent_mm);
+SoSeparator* makeBox(const kinematics::Transform& frame_T_box, const kinematics::Vector3& half_extent_mm);
 
 }  // namespace aramis::view

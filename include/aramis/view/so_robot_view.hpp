@@ -28,7 +28,7 @@ struct RobotViewStyle {
 class SoRobotView {
  public:
   // name prefixes the node names ("<name>_link3") so tests and pickers find them.
-  SoRobotView(const kin::DhChain& chain, const kin::Transform& basis_T_robot, const std::string& name,
+  SoRobotView(const kinematics::DhChain& chain, const kinematics::Transform& basis_T_robot, const std::string& name,
               const RobotViewStyle& style = {});
   ~SoRobotView();
   SoRobotView(const SoRobotView&) = delete;
@@ -38,19 +38,19 @@ class SoRobotView {
   // Tools hang here: children are drawn in the flange frame (link 6).
   SoSeparator* flangeGroup() const { return flange_group_; }
 
-  void setJoints(const kin::Joints& q);
-  const kin::Joints& joints() const { return joints_; }
-  const kin::Transform& basisTRobot() const { return basis_T_robot_; }
+  void setJoints(const kinematics::Joints& q);
+  const kinematics::Joints& joints() const { return joints_; }
+  const kinematics::Transform& basisTRobot() const { return basis_T_robot_; }
   // basis_T_link_i for i = 0 (base) .. 6 (flange).
   SoTransform* linkTransform(int i) const { return link_transforms_.at(static_cast<std::size_t>(i)); }
 
  private:
-  kin::DhChain chain_;
-  kin::Transform basis_T_robot_;
-  kin::Joints joints_ = kin::Joints::Zero();
+  kinematics::DhChain chain_;
+  kinematics::Transform basis_T_robot_;
+  kinematics::Joints joints_ = kinematics::Joints::Zero();
   SoSeparator* root_;
   SoSeparator* flange_group_ = nullptr;
-  std::array<SoTransform*, kin::kRobotDof + 1> link_transforms_{};
+  std::array<SoTransform*, kinematics::kRobotDof + 1> link_transforms_{};
 };
 
 }  // namespace aramis::view

@@ -27,9 +27,9 @@ class SoSetupView {
   SoSeparator* root() const { return root_; }
 
   // Throws std::out_of_range for a track id the set-up does not have.
-  void setJoints(int track_id, const kin::Joints& q);
+  void setJoints(int track_id, const kinematics::Joints& q);
   // The track's instrument joints and jaw opening (its instrument view).
-  void setInstrumentJoints(int track_id, const kin::InstrumentJoints& joints, double opening_rad = 0.0);
+  void setInstrumentJoints(int track_id, const kinematics::InstrumentJoints& joints, double opening_rad = 0.0);
   SoInstrumentView& instrument(int track_id);
   const SoInstrumentView& instrument(int track_id) const;
   SoRobotView& robot(int track_id);

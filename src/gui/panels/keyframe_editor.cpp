@@ -51,7 +51,7 @@ bool guarded(QWidget* parent, const QString& what, F&& f) {
 KeyFrameEditor::KeyFrameEditor(const PanelContext& context, const std::string& planning, QWidget* parent)
     : QWidget(parent),
       context_(context),
-      checker_(context.setup, traj::PlanningConfig::loadNamed(planning)),
+      checker_(context.setup, trajectory::PlanningConfig::loadNamed(planning)),
       overlay_(std::make_unique<OverlayLayer>(context.overlay, "keyframes_preview")) {
   for (const Track& t : context_.setup.tracks) {
     plans_[t.id].track = t.id;
@@ -77,16 +77,16 @@ void KeyFrameEditor::buildUi() {
   top->addWidget(new QLabel(tr("Edit track")));
   top->addWidget(track_box_);
   interpolation_box_ = new QComboBox;
-  interpolation_box_->addItem(tr("spline"), static_cast<int>(traj::Interpolation::Spline));
-  interpolation_box_->addItem(tr("linear"), static_cast<int>(traj::Interpolation::Linear));
+  interpolation_box_->addItem(tr("spline"), static_cast<int>(trajectory::Interpolation::Spline));
+  interpolation_box_->addItem(tr("linear"), static_cast<int>(trajectory::Interpolation::Linear));
   connect(interpolation_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
-    if (!updating_) setInterpolation(static_cast<traj::Interpolation>(interpolation_box_->itemData(i).toInt()));
+    if (!updating_) setInterpolation(static_cast<trajectory::Interpolation>(interpolation_box_->itemData(i).toInt()));
   });
   mode_box_ = new QComboBox;
-  mode_box_->addItem(tr("non-stop"), static_cast<int>(traj::Mode::NonStop));
-  mode_box_->addItem(tr("stop"), static_cast<int>(traj::Mode::Stop));
+  mode_box_->addItem(tr("non-stop"), static_cast<int>(trajectory::Mode::NonStop));
+  mode_box_->addItem(tr("stop"), static_cast<int>(trajectory::Mode::Stop));
   connect(mode_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
-    if (!updating_) setMode(static_cast<traj::Mode>(mode_box_->itemData(i).toInt()));
+    if (!updating_) setMode(static_cast<trajectory::Mode>(mode_box_->itemData(i).toInt()));
   });
   top->addWidget(new QLabel(tr("Interpolation")));
   top->addWidget(interpolation_box_);
@@ -166,7 +166,7 @@ void KeyFrameEditor::buildUi() {
   run->addWidget(message_, 1);
   layout->addLayout(run);
   // The plan on the robots: checked afresh (Preview) when the button is pressed.
-  robots_ = new RobotExecutionBar(context_, [this](std::string& why) -> std::optional<traj::PlanCheck> {
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) -> std::optional<trajectory::PlanCheck> {
     if (preview() && check_ && check_->ok()) return check_;
     why = message_->text().toStdString();
     return std::nullopt;
@@ -239,7 +239,7 @@ QWidget* KeyFrameEditor::buildInsertRow() {
   return box;
 }
 
-traj::KeyFramePlan& KeyFrameEditor::editPlan() { return plans_.at(edit_track_); }
+trajectory::KeyFramePlan& KeyFrameEditor::editPlan() { return plans_.at(edit_track_); }
 
 void KeyFrameEditor::setEditTrack(int track) {
   context_.setup.track(track);  // ConfigError for a track the set-up lacks
@@ -260,26 +260,26 @@ void KeyFrameEditor::setIncluded(int track, bool on) {
   refreshTimeline();
 }
 
-void KeyFrameEditor::setInterpolation(traj::Interpolation interpolation) {
+void KeyFrameEditor::setInterpolation(trajectory::Interpolation interpolation) {
   editPlan().interpolation = interpolation;
   refreshFields();
 }
 
-void KeyFrameEditor::setMode(traj::Mode mode) {
+void KeyFrameEditor::setMode(trajectory::Mode mode) {
   editPlan().mode = mode;
   refreshFields();
 }
 
 std::size_t KeyFrameEditor::addKeyFrame(double t_s) {
-  traj::KeyFrame kf;
+  trajectory::KeyFrame kf;
   kf.t = t_s;
   kf.pose = context_.tipOf(edit_track_);
   kf.grip = kf_grip_->value();
   return addKeyFrame(edit_track_, kf);
 }
 
-std::size_t KeyFrameEditor::addKeyFrame(int track, const traj::KeyFrame& keyframe) {
-  std::vector<traj::KeyFrame>& kfs = plans_.at(track).keyframes;
+std::size_t KeyFrameEditor::addKeyFrame(int track, const trajectory::KeyFrame& keyframe) {
+  std::vector<trajectory::KeyFrame>& kfs = plans_.at(track).keyframes;
   const auto same =
       std::find_if(kfs.begin(), kfs.end(), [&](const auto& k) { return std::abs(k.t - keyframe.t) < 1e-3; });
   std::size_t index = 0;
@@ -298,7 +298,7 @@ std::size_t KeyFrameEditor::addKeyFrame(int track, const traj::KeyFrame& keyfram
 }
 
 void KeyFrameEditor::deleteKeyFrame(const KeyFrameRef& ref) {
-  std::vector<traj::KeyFrame>& kfs = plans_.at(ref.track).keyframes;
+  std::vector<trajectory::KeyFrame>& kfs = plans_.at(ref.track).keyframes;
   if (ref.index >= kfs.size()) return;
   kfs.erase(kfs.begin() + static_cast<std::ptrdiff_t>(ref.index));
   check_.reset();
@@ -306,7 +306,7 @@ void KeyFrameEditor::deleteKeyFrame(const KeyFrameRef& ref) {
 }
 
 double KeyFrameEditor::moveKeyFrame(const KeyFrameRef& ref, double t_s) {
-  std::vector<traj::KeyFrame>& kfs = plans_.at(ref.track).keyframes;
+  std::vector<trajectory::KeyFrame>& kfs = plans_.at(ref.track).keyframes;
   double lo = -1e300, hi = 1e300;
   if (ref.index > 0) lo = kfs[ref.index - 1].t + kMinGap_s;
   if (ref.index + 1 < kfs.size()) hi = kfs[ref.index + 1].t - kMinGap_s;
@@ -324,8 +324,8 @@ void KeyFrameEditor::select(std::optional<KeyFrameRef> ref) {
   refreshFields();
 }
 
-traj::KeyFrameProgram KeyFrameEditor::program() const {
-  traj::KeyFrameProgram p;
+trajectory::KeyFrameProgram KeyFrameEditor::program() const {
+  trajectory::KeyFrameProgram p;
   for (const auto& [track, plan] : plans_)
     if (included(track) && !plan.keyframes.empty()) p.plans.push_back(plan);
   return p;
@@ -339,13 +339,13 @@ void KeyFrameEditor::refreshTimeline() {
 
 void KeyFrameEditor::refreshFields() {
   updating_ = true;
-  const traj::KeyFramePlan& plan = plans_.at(edit_track_);
+  const trajectory::KeyFramePlan& plan = plans_.at(edit_track_);
   interpolation_box_->setCurrentIndex(interpolation_box_->findData(static_cast<int>(plan.interpolation)));
   mode_box_->setCurrentIndex(mode_box_->findData(static_cast<int>(plan.mode)));
   const bool has = selection_ && selection_->index < plans_.at(selection_->track).keyframes.size();
   for (QDoubleSpinBox* s : {kf_time_, kf_pos_[0], kf_pos_[1], kf_pos_[2]}) s->setEnabled(has);
   if (has) {
-    const traj::KeyFrame& k = plans_.at(selection_->track).keyframes[selection_->index];
+    const trajectory::KeyFrame& k = plans_.at(selection_->track).keyframes[selection_->index];
     kf_time_->setValue(k.t);
     for (int i = 0; i < 3; ++i) kf_pos_[i]->setValue(k.pose.position_mm[i]);
     kf_grip_->setValue(k.grip);
@@ -355,7 +355,7 @@ void KeyFrameEditor::refreshFields() {
 
 void KeyFrameEditor::applyFields() {
   if (updating_ || !selection_) return;
-  traj::KeyFrame& k = plans_.at(selection_->track).keyframes.at(selection_->index);
+  trajectory::KeyFrame& k = plans_.at(selection_->track).keyframes.at(selection_->index);
   for (int i = 0; i < 3; ++i) k.pose.position_mm[i] = kf_pos_[i]->value();
   k.grip = kf_grip_->value();
   check_.reset();
@@ -363,15 +363,15 @@ void KeyFrameEditor::applyFields() {
 }
 
 void KeyFrameEditor::save(const std::filesystem::path& file) const {
-  const traj::KeyFrameProgram p = program();
-  for (const traj::KeyFramePlan& plan : p.plans) plan.validate("track " + std::to_string(plan.track));
-  traj::saveKeyFrames(file, p);
+  const trajectory::KeyFrameProgram p = program();
+  for (const trajectory::KeyFramePlan& plan : p.plans) plan.validate("track " + std::to_string(plan.track));
+  trajectory::saveKeyFrames(file, p);
 }
 
 void KeyFrameEditor::load(const std::filesystem::path& file) {
-  const traj::KeyFrameProgram p = traj::loadKeyFrames(file);  // all or nothing
-  for (const traj::KeyFramePlan& plan : p.plans) context_.setup.track(plan.track);
-  for (const traj::KeyFramePlan& plan : p.plans) {
+  const trajectory::KeyFrameProgram p = trajectory::loadKeyFrames(file);  // all or nothing
+  for (const trajectory::KeyFramePlan& plan : p.plans) context_.setup.track(plan.track);
+  for (const trajectory::KeyFramePlan& plan : p.plans) {
     plans_[plan.track] = plan;
     setIncluded(plan.track, true);
   }
@@ -383,40 +383,41 @@ void KeyFrameEditor::load(const std::filesystem::path& file) {
 }
 
 storage::Id KeyFrameEditor::saveToStore(const std::string& name) {
-  const traj::KeyFrameProgram p = program();
+  const trajectory::KeyFrameProgram p = program();
   if (p.plans.empty()) throw ConfigError("the plan has no key-frames to store");
-  for (const traj::KeyFramePlan& plan : p.plans) plan.validate("track " + std::to_string(plan.track));
+  for (const trajectory::KeyFramePlan& plan : p.plans) plan.validate("track " + std::to_string(plan.track));
   const int track = p.plans.size() == 1 ? p.plans.front().track : 0;  // 0: several tracks (keyframes_command)
-  const storage::Id id = context_.store.saveKeyframePlan(name, track, traj::keyFramesJson(p));
+  const storage::Id id = context_.store.saveKeyframePlan(name, track, trajectory::keyFramesJson(p));
   refreshStoredPlans();
   return id;
 }
 
 void KeyFrameEditor::refreshStoredPlans() {
   stored_box_->clear();
-  for (const storage::KeyframePlanRecord& r : context_.store.listKeyframePlans())
+  for (const storage::KeyFramePlanRecord& r : context_.store.listKeyframePlans())
     stored_box_->addItem(tr("#%1 %2 (track %3)").arg(r.id).arg(QString::fromStdString(r.name)).arg(r.track),
                          QVariant::fromValue<qlonglong>(r.id));
 }
 
 void KeyFrameEditor::insertFromStore(storage::Id plan, double from_s, double to_s, double at_s, double gap_s) {
-  const storage::KeyframePlanRecord rec = context_.store.loadKeyframePlan(plan);
-  const traj::KeyFrameProgram stored = traj::parseKeyFrames(rec.json, "stored plan " + std::to_string(plan));
-  const traj::KeyFramePlan* part = stored.plan(edit_track_);
+  const storage::KeyFramePlanRecord rec = context_.store.loadKeyframePlan(plan);
+  const trajectory::KeyFrameProgram stored =
+      trajectory::parseKeyFrames(rec.json, "stored plan " + std::to_string(plan));
+  const trajectory::KeyFramePlan* part = stored.plan(edit_track_);
   if (!part) part = &stored.plans.front();
-  traj::KeyFramePlan into = editPlan();
-  traj::KeyFramePlan result;
+  trajectory::KeyFramePlan into = editPlan();
+  trajectory::KeyFramePlan result;
   if (into.keyframes.empty()) {
     // Nothing to insert into: the part itself, moved to at_s, in this track's settings.
     result = into;
-    for (const traj::KeyFrame& k : part->keyframes)
+    for (const trajectory::KeyFrame& k : part->keyframes)
       if (k.t >= from_s - 1e-9 && k.t <= to_s + 1e-9) {
         result.keyframes.push_back(k);
         result.keyframes.back().t += at_s - from_s;
       }
     result.validate("insert");
   } else {
-    result = traj::insertPart(into, *part, from_s, to_s, at_s, gap_s);
+    result = trajectory::insertPart(into, *part, from_s, to_s, at_s, gap_s);
   }
   result.track = edit_track_;
   editPlan() = result;
@@ -430,12 +431,12 @@ void KeyFrameEditor::syncSceneObjects() {
   const collision::SceneObjects* objects = context_.sceneObjects();
   const std::uint64_t revision = objects == nullptr ? 0 : objects->revision();
   if (revision == scene_revision_) return;
-  checker_ = traj::PlanChecker(context_.setupWithSceneObjects(), checker_.config());
+  checker_ = trajectory::PlanChecker(context_.setupWithSceneObjects(), checker_.config());
   scene_revision_ = revision;
 }
 
 bool KeyFrameEditor::preview() {
-  const traj::KeyFrameProgram p = program();
+  const trajectory::KeyFrameProgram p = program();
   if (p.plans.empty()) {
     report(tr("no key-frames in the included tracks"), true);
     return false;
@@ -475,27 +476,27 @@ void KeyFrameEditor::report(const QString& text, bool problem) {
 
 QString KeyFrameEditor::message() const { return message_->text(); }
 
-void KeyFrameEditor::showPaths(const traj::PlanCheck& check) {
+void KeyFrameEditor::showPaths(const trajectory::PlanCheck& check) {
   std::vector<OverlayLine> lines;
   std::vector<OverlayMarker> markers;
-  for (const traj::TrackSamples& ts : check.tracks) {
+  for (const trajectory::TrackSamples& ts : check.tracks) {
     if (!ts.planned) continue;
     OverlayLine line;
     line.color = toSbColor(ts.track);
-    for (const traj::PoseSample& s : ts.poses) line.points.push_back(s.position_mm);
+    for (const trajectory::PoseSample& s : ts.poses) line.points.push_back(s.position_mm);
     lines.push_back(std::move(line));
-    for (const traj::KeyFrame& k : plans_.at(ts.track).keyframes)
+    for (const trajectory::KeyFrame& k : plans_.at(ts.track).keyframes)
       markers.push_back({k.pose.position_mm, toSbColor(ts.track), 1.5f});
   }
   overlay_->show(lines, markers);
 }
 
-void KeyFrameEditor::plotSpeeds(const traj::PlanCheck& check) {
+void KeyFrameEditor::plotSpeeds(const trajectory::PlanCheck& check) {
   std::vector<PlotSeries> series;
-  for (const traj::TrackSamples& ts : check.tracks) {
+  for (const trajectory::TrackSamples& ts : check.tracks) {
     if (!ts.planned) continue;
     PlotSeries s{tr("track %1").arg(ts.track), trackColor(ts.track), {}, {}};
-    for (const traj::PoseSample& p : ts.poses) {
+    for (const trajectory::PoseSample& p : ts.poses) {
       s.x.push_back(p.t);
       s.y.push_back(p.velocity_mm_s.norm());
     }
@@ -509,7 +510,7 @@ void KeyFrameEditor::showAt(double t_s) {
   if (!check_ || check_->times.empty()) return;
   const auto it = std::lower_bound(check_->times.begin(), check_->times.end(), t_s);
   const std::size_t i = std::min(static_cast<std::size_t>(it - check_->times.begin()), check_->times.size() - 1);
-  for (const traj::TrackSamples& ts : check_->tracks)
+  for (const trajectory::TrackSamples& ts : check_->tracks)
     if (i < ts.joints.size()) context_.showJoints(ts.track, ts.joints[i]);
   timeline_->setCursor(check_->times[i]);
 }

@@ -18,7 +18,7 @@ KeyFrameTimeline::KeyFrameTimeline(QWidget* parent) : QWidget(parent) {
   setMouseTracking(false);
 }
 
-void KeyFrameTimeline::setPlans(const std::map<int, traj::KeyFramePlan>* plans, std::vector<int> rows) {
+void KeyFrameTimeline::setPlans(const std::map<int, trajectory::KeyFramePlan>* plans, std::vector<int> rows) {
   plans_ = plans;
   rows_ = std::move(rows);
   setMinimumHeight(kTop + static_cast<int>(std::max<std::size_t>(rows_.size(), 2)) * kRowHeight + 20);
@@ -42,7 +42,7 @@ std::pair<double, double> KeyFrameTimeline::span() const {
     for (int track : rows_) {
       const auto it = plans_->find(track);
       if (it == plans_->end()) continue;
-      for (const traj::KeyFrame& k : it->second.keyframes) t0 = std::min(t0, k.t), t1 = std::max(t1, k.t);
+      for (const trajectory::KeyFrame& k : it->second.keyframes) t0 = std::min(t0, k.t), t1 = std::max(t1, k.t);
     }
   return {t0, t1 + 0.1 * (t1 - t0) + 0.5};
 }
@@ -64,7 +64,7 @@ int KeyFrameTimeline::rowY(std::size_t row) const { return kTop + static_cast<in
 QPoint KeyFrameTimeline::markerPosition(const KeyFrameRef& ref) const {
   const auto row = std::find(rows_.begin(), rows_.end(), ref.track);
   if (!plans_ || row == rows_.end()) return {-1, -1};
-  const traj::KeyFramePlan& plan = plans_->at(ref.track);
+  const trajectory::KeyFramePlan& plan = plans_->at(ref.track);
   return {xOf(plan.keyframes.at(ref.index).t), rowY(static_cast<std::size_t>(row - rows_.begin()))};
 }
 
@@ -87,7 +87,7 @@ void KeyFrameTimeline::paintEvent(QPaintEvent*) {
     p.setPen(QPen(trackColor(track), 2.0));
     p.drawLine(kTimelineLeft, rowY(r), width() - kTimelineRight, rowY(r));
     if (!plans_ || !plans_->count(track)) continue;
-    const traj::KeyFramePlan& plan = plans_->at(track);
+    const trajectory::KeyFramePlan& plan = plans_->at(track);
     for (std::size_t i = 0; i < plan.keyframes.size(); ++i) {
       const bool selected = selection_ && *selection_ == KeyFrameRef{track, i};
       p.setBrush(selected ? QColor(Qt::yellow) : trackColor(track));

@@ -22,7 +22,7 @@ class KeyFrameTimeline : public QWidget {
   explicit KeyFrameTimeline(QWidget* parent = nullptr);
 
   // The plans of the included tracks, by track id.
-  void setPlans(const std::map<int, traj::KeyFramePlan>* plans, std::vector<int> rows);
+  void setPlans(const std::map<int, trajectory::KeyFramePlan>* plans, std::vector<int> rows);
   void setSelection(std::optional<KeyFrameRef> selection);
   void setCursor(double t_s);
   std::optional<KeyFrameRef> selection() const { return selection_; }
@@ -47,7 +47,7 @@ class KeyFrameTimeline : public QWidget {
   int xOf(double t) const;
   int rowY(std::size_t row) const;
 
-  const std::map<int, traj::KeyFramePlan>* plans_ = nullptr;
+  const std::map<int, trajectory::KeyFramePlan>* plans_ = nullptr;
   std::vector<int> rows_;
   std::optional<KeyFrameRef> selection_;
   double cursor_s_ = 0.0;

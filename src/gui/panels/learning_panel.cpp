@@ -291,7 +291,7 @@ void LearningPanel::redrawOverlay() {
   overlay_->show(lines, markers);
 }
 
-std::vector<kin::Vector3> LearningPanel::spline(int track, double t0, double t1) const {
+std::vector<kinematics::Vector3> LearningPanel::spline(int track, double t0, double t1) const {
   const skill::Signal& s = signals_.at(track);
   std::vector<double> keep;
   if (shown_ && results_.count(*shown_)) {
@@ -396,13 +396,13 @@ void LearningPanel::replay() {
   replay_t_ = 1e300;
   for (const auto& [track, s] : recording_.tracks) replay_t_ = std::min(replay_t_, s.front().t);
   replay_joints_.clear();
-  for (const Track& t : context_.setup.tracks) replay_joints_[t.id] = kin::ArmJoints{t.home, {}};
+  for (const Track& t : context_.setup.tracks) replay_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
   replay_timer_->start();
 }
 
 // The shown recording (its tracks the set-up has) as a linear key-frame program every 20 ms, checked with the
 // scene objects of now.
-std::optional<traj::PlanCheck> LearningPanel::replayPlan(std::string& why) const {
+std::optional<trajectory::PlanCheck> LearningPanel::replayPlan(std::string& why) const {
   io::Recording rec;
   for (const auto& [track, samples] : recording_.tracks)
     if (kinematics_.count(track) && samples.size() >= 2) rec.tracks[track] = samples;
@@ -411,7 +411,7 @@ std::optional<traj::PlanCheck> LearningPanel::replayPlan(std::string& why) const
     return std::nullopt;
   }
   try {
-    traj::PlanCheck check = traj::checkRecording(context_.setupWithSceneObjects(), rec);
+    trajectory::PlanCheck check = trajectory::checkRecording(context_.setupWithSceneObjects(), rec);
     if (check.ok()) return check;
     why = check.problems().front();
   } catch (const std::exception& e) {
@@ -432,8 +432,8 @@ void LearningPanel::replayStep() {
     end = std::max(end, samples.back().t);
     if (!replay_joints_.count(track)) continue;  // a track the set-up lacks
     const io::TrajectorySample& s = sampleAt(samples, replay_t_);
-    const kin::Transform tip = kin::Pose{s.position, s.orientation}.toTransform();
-    const kin::ArmSolution sol = kinematics_.at(track).solve(tip, replay_joints_[track]);
+    const kinematics::Transform tip = kinematics::Pose{s.position, s.orientation}.toTransform();
+    const kinematics::ArmSolution sol = kinematics_.at(track).solve(tip, replay_joints_[track]);
     if (sol.ok) replay_joints_[track] = sol.joints;
     context_.showJoints(track, replay_joints_[track]);
   }

@@ -59,7 +59,7 @@ class LearningPanel : public QWidget {
   void stopReplay();
   bool replaying() const;
   // Teach-In on the robots: the shown recording through the planner's checks, run by the bar.
-  std::optional<traj::PlanCheck> replayPlan(std::string& why) const;
+  std::optional<trajectory::PlanCheck> replayPlan(std::string& why) const;
   RobotExecutionBar* robotBar() const { return robots_; }
 
   QTableWidget* trajectoryTable() const { return trajectories_; }
@@ -79,7 +79,7 @@ class LearningPanel : public QWidget {
   void showTimeline();  // the shown trajectory's result (or its empty lanes) on the time line
   void redrawOverlay();
   // The spline of a track over [t0, t1] (skill::smoothPath through the low-passed track, the events kept).
-  std::vector<kin::Vector3> spline(int track, double t0, double t1) const;
+  std::vector<kinematics::Vector3> spline(int track, double t0, double t1) const;
   void replayStep();
   void learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out);
   storage::Id saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome);
@@ -95,8 +95,8 @@ class LearningPanel : public QWidget {
   bool hints_ = false;
   BackgroundTask* job_ = nullptr;
   double replay_t_ = 0.0;
-  std::map<int, kin::ArmJoints> replay_joints_;
-  std::map<int, kin::ArmKinematics> kinematics_;  // of every track of the set-up
+  std::map<int, kinematics::ArmJoints> replay_joints_;
+  std::map<int, kinematics::ArmKinematics> kinematics_;  // of every track of the set-up
 
   QTableWidget* trajectories_ = nullptr;
   QTableWidget* primitives_ = nullptr;

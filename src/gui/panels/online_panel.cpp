@@ -471,7 +471,7 @@ std::optional<control::SkillBinding> OnlinePanel::skillBinding(const teleop::Pro
   try {
     b.task = skill::loadTaskNamed(program.skill.task);
     b.knowledge = skill::KnowledgeBase(context_.store).knowledge(b.task);
-    b.settings = skill::loadApplySettings(b.task);
+    b.settings = skill::loadInstantiationSettings(b.task);
   } catch (const std::exception& e) {  // ConfigError names the file and key
     skill_label_->setText(tr("skill pedal off: %1").arg(QString::fromStdString(e.what())));
     return std::nullopt;
@@ -525,7 +525,7 @@ void OnlinePanel::pollSkill(const teleop::TeleopOutput& out) {
 }
 
 void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
-                       const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge) {
+                       const std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks>& gauge) {
   // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
   std::size_t series = 0;
   if (plot_forces_)
@@ -540,7 +540,7 @@ void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
 
 // What the endoscope view draws over the image: each master's arm, snap state and alignment, the forces, the stop.
 void OnlinePanel::showOverlay(const teleop::TeleopOutput& out,
-                              const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge) {
+                              const std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks>& gauge) {
   if (!context_.show_overlay) return;
   ConsoleOverlay o;
   const teleop::Program& program = live_ ? live_->program() : session_->program();
@@ -609,7 +609,7 @@ void OnlinePanel::step(double t) {
   } else if (session_->program().options.measure_forces && forces_) {
     for (const Track& tr : context_.setup.tracks) {
       const std::array<double, 3> f = forces_->at(t, tr.id);
-      in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kin::Vector3(f[0], f[1], f[2]);
+      in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kinematics::Vector3(f[0], f[1], f[2]);
     }
   }
   if (estop_pending_) in.pedals[teleop::kEstop] = true;

@@ -10,11 +10,11 @@
 // then runs in a control::LiveConsole's real-time loop on the model's running ControlUnit and the panel polls it
 // every 20 ms (docs/teleop.md "The live console"). With a console script (docs/formats/console-script.md) the session
 // runs on the GUI thread: a timer steps it at the program's servo rate (1 kHz), 20 ms per tick. Unless "simulation
-// only" is chosen, the panel drives the main window's robots: a control::TeleopLink bound to the SetupModel's running
+// only" is chosen, the panel drives the main window's robots: a control::TeleopLink bound to the SetUpModel's running
 // ControlUnit (PanelContext::robots) streams every cycle's joints to the robot threads, takes the measured forces
 // from the unit's force exchange ("measure forces"), passes the activity, the offset pedal and the emergency stop
 // on; the run and the 3D view then show what the robots did (their measured joints). A scripted session without
-// a unit (OfflineSetupModel, servos off) runs "simulation only"; the instruments' measured forces come from the
+// a unit (OfflineSetUpModel, servos off) runs "simulation only"; the instruments' measured forces come from the
 // unit's force chain, or without robots from a force profile (sim::ForceProfile) when "measure forces" is on.
 // Every poll also draws the console's state over the endoscope view (PanelContext::show_overlay).
 // The learned skill on the skill pedal (K on the pad; docs/teleop.md "The knot on a foot switch"): where the live
@@ -140,9 +140,9 @@ class OnlinePanel : public QWidget {
   void pollSkill(const teleop::TeleopOutput& out);
   void rebuildPad();
   void showOverlay(const teleop::TeleopOutput& out,
-                   const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
+                   const std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks>& gauge);
   void plot(double t, const teleop::TeleopOutput& out,
-            const std::array<std::optional<kin::Vector3>, teleop::kMaxTracks>& gauge);
+            const std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks>& gauge);
   void step(double t);
   void finish();
   void showPhase();
@@ -164,7 +164,8 @@ class OnlinePanel : public QWidget {
   QLabel* skill_label_ = nullptr;
   MasterSource source_ = MasterSource::Live;
   std::optional<control::PeriodSummary> latency_;
-  std::array<std::optional<kin::Vector3>, teleop::kMaxTracks> last_gauge_{};  // the scripted session's last forces
+  std::array<std::optional<kinematics::Vector3>, teleop::kMaxTracks>
+      last_gauge_{};                            // the scripted session's last forces
   const teleop::TeleopOutput* done_ = nullptr;  // the last cycle as the robots did it (valid until the next step)
   double t_s_ = 0.0, script_offset_s_ = 0.0, next_sample_s_ = 0.0;
   bool connected_ = false, stopping_ = false, last_startstop_ = false, estop_pending_ = false;

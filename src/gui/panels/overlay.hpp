@@ -14,12 +14,12 @@ class SoSeparator;
 namespace aramis::gui {
 
 struct OverlayLine {
-  std::vector<kin::Vector3> points;
+  std::vector<kinematics::Vector3> points;
   SbColor color{1.0f, 1.0f, 0.0f};
 };
 
 struct OverlayMarker {
-  kin::Vector3 position = kin::Vector3::Zero();
+  kinematics::Vector3 position = kinematics::Vector3::Zero();
   SbColor color{1.0f, 0.0f, 1.0f};
   float radius_mm = 2.0f;
 };

@@ -2,12 +2,12 @@
 
 namespace aramis::gui {
 
-kin::Pose PanelContext::tipOf(int track) const {
+kinematics::Pose PanelContext::tipOf(int track) const {
   if (current_tip) {
-    if (const std::optional<kin::Pose> p = current_tip(track)) return *p;
+    if (const std::optional<kinematics::Pose> p = current_tip(track)) return *p;
   }
   const Track& t = setup.track(track);
-  return kin::Pose::fromTransform(t.kinematics().tipPose(kin::ArmJoints{t.home, {}}));
+  return kinematics::Pose::fromTransform(t.kinematics().tipPose(kinematics::ArmJoints{t.home, {}}));
 }
 
 SetUp PanelContext::setupWithSceneObjects() const {

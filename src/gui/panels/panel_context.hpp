@@ -19,7 +19,7 @@ namespace aramis::gui {
 
 struct ConsoleOverlay;
 
-class SetupModel;
+class SetUpModel;
 
 // What a console run hands on once it is stored (OnlinePanel::prepareRun, StudyPanel): the stored trajectory and
 // the current-activity annotation the operator chose during the run, in the trajectory's time.
@@ -31,13 +31,13 @@ struct PanelContext {
   // Group of the 3D view that previews go into (trajectory lines, event hints); may be null.
   SoSeparator* overlay = nullptr;
   // Moves the track's robot and instrument in the 3D view (preview and replay; the model, not the robot).
-  std::function<void(int track, const kin::ArmJoints& joints)> show_joints;
+  std::function<void(int track, const kinematics::ArmJoints& joints)> show_joints;
   // The pose of the track's tip frame V in the 3D view now (a new key-frame takes it); empty: the home tip.
-  std::function<std::optional<kin::Pose>(int track)> current_tip;
+  std::function<std::optional<kinematics::Pose>(int track)> current_tip;
   // A line for the status bar.
   std::function<void(const std::string& message)> status;
   // The main window's robots: the online panel drives their ControlUnit (nullptr or no unit: simulation only).
-  SetupModel* robots = nullptr;
+  SetUpModel* robots = nullptr;
   // The user's scene objects now (the scene browser's, collision/scene_objects.hpp); empty or null: none. The
   // checks a panel runs (key-frame check, skill apply, a console run's collision blocking) add them to the
   // set-up's scene (docs/gui.md "The scene objects are collision obstacles").
@@ -50,7 +50,7 @@ struct PanelContext {
   // The state of a plan or skill running on the robots, for the same overlay ("" : none runs).
   std::function<void(const std::string&)> show_run_state = nullptr;
 
-  void showJoints(int track, const kin::ArmJoints& joints) const {
+  void showJoints(int track, const kinematics::ArmJoints& joints) const {
     if (show_joints) show_joints(track, joints);
   }
   void say(const std::string& message) const {
@@ -64,7 +64,7 @@ struct PanelContext {
   // The set-up with the scene objects in its scene.
   SetUp setupWithSceneObjects() const;
   // current_tip, or the tip at the track's home posture.
-  kin::Pose tipOf(int track) const;
+  kinematics::Pose tipOf(int track) const;
 };
 
 }  // namespace aramis::gui

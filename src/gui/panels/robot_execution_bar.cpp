@@ -20,7 +20,7 @@ namespace {
 
 constexpr int kPollMs = 50;
 constexpr double kApproachMmPerS = 20.0;
-constexpr double kApproachRadPerS = 30.0 * kin::kPi / 180.0;
+constexpr double kApproachRadPerS = 30.0 * kinematics::kPi / 180.0;
 constexpr double kApproachMinS = 1.0;
 
 QString text(const std::string& s) { return QString::fromStdString(s); }
@@ -67,20 +67,22 @@ void RobotExecutionBar::say(const QString& t) {
 
 // A linear key-frame plan per driven track from its measured tip to the plan's first pose, slow enough for both
 // the tip speed and the turn, through the same checks as any plan.
-std::optional<traj::PlanCheck> RobotExecutionBar::approach(const traj::PlanCheck& plan, std::string& why) const {
-  traj::KeyFrameProgram program;
-  for (const traj::TrackSamples& s : plan.tracks) {
+std::optional<trajectory::PlanCheck> RobotExecutionBar::approach(const trajectory::PlanCheck& plan,
+                                                                 std::string& why) const {
+  trajectory::KeyFrameProgram program;
+  for (const trajectory::TrackSamples& s : plan.tracks) {
     if (!s.planned || s.poses.empty()) continue;
     const Track& t = context_.setup.track(s.track);
-    const kin::Transform now = t.kinematics().tipPose(kin::ArmJoints{context_.robots->track(t.id).measured, {}});
-    const kin::Pose from = kin::Pose::fromTransform(now);
-    const kin::Pose to{s.poses.front().position_mm, s.poses.front().orientation};
+    const kinematics::Transform now =
+        t.kinematics().tipPose(kinematics::ArmJoints{context_.robots->track(t.id).measured, {}});
+    const kinematics::Pose from = kinematics::Pose::fromTransform(now);
+    const kinematics::Pose to{s.poses.front().position_mm, s.poses.front().orientation};
     const double duration = std::max({kApproachMinS, (to.position_mm - from.position_mm).norm() / kApproachMmPerS,
                                       from.orientation.angularDistance(to.orientation) / kApproachRadPerS});
-    traj::KeyFramePlan p;
+    trajectory::KeyFramePlan p;
     p.track = t.id;
-    p.interpolation = traj::Interpolation::Linear;
-    p.mode = traj::Mode::Stop;
+    p.interpolation = trajectory::Interpolation::Linear;
+    p.mode = trajectory::Mode::Stop;
     p.keyframes = {{0.0, from, s.poses.front().grip, {}}, {duration, to, s.poses.front().grip, {}}};
     program.plans.push_back(p);
   }
@@ -88,8 +90,8 @@ std::optional<traj::PlanCheck> RobotExecutionBar::approach(const traj::PlanCheck
     why = "the plan drives no robot";
     return std::nullopt;
   }
-  traj::PlanChecker checker(context_.setup, traj::PlanningConfig::loadNamed("default"), rules_);
-  traj::PlanCheck check = checker.check(program);
+  trajectory::PlanChecker checker(context_.setup, trajectory::PlanningConfig::loadNamed("default"), rules_);
+  trajectory::PlanCheck check = checker.check(program);
   if (!check.ok()) {
     why = "the way to the start: " + check.problems().front();
     return std::nullopt;
@@ -99,7 +101,7 @@ std::optional<traj::PlanCheck> RobotExecutionBar::approach(const traj::PlanCheck
 
 bool RobotExecutionBar::moveToStart() {
   std::string why;
-  const std::optional<traj::PlanCheck> plan = source_ ? source_(why) : std::nullopt;
+  const std::optional<trajectory::PlanCheck> plan = source_ ? source_(why) : std::nullopt;
   if (!plan) {
     say(text(why));
     return false;
@@ -108,7 +110,7 @@ bool RobotExecutionBar::moveToStart() {
     say(tr("no running robots: switch the servos on in the devices view"));
     return false;
   }
-  const std::optional<traj::PlanCheck> way = approach(*plan, why);
+  const std::optional<trajectory::PlanCheck> way = approach(*plan, why);
   if (!way) {
     say(text(why));
     return false;
@@ -118,7 +120,7 @@ bool RobotExecutionBar::moveToStart() {
 
 bool RobotExecutionBar::run() {
   std::string why;
-  const std::optional<traj::PlanCheck> plan = source_ ? source_(why) : std::nullopt;
+  const std::optional<trajectory::PlanCheck> plan = source_ ? source_(why) : std::nullopt;
   if (!plan) {
     say(text(why));
     return false;
@@ -132,7 +134,7 @@ bool RobotExecutionBar::run() {
   return play(*plan, tr("running on the robots"));
 }
 
-bool RobotExecutionBar::play(const traj::PlanCheck& check, const QString& what) {
+bool RobotExecutionBar::play(const trajectory::PlanCheck& check, const QString& what) {
   if (player_) return false;
   context_.robots->setCollisionRules(rules_);  // the gate allows what the checks allowed
   if (!context_.robots->controlUnit()) {
@@ -140,8 +142,8 @@ bool RobotExecutionBar::play(const traj::PlanCheck& check, const QString& what) 
     return false;
   }
   try {
-    auto player = std::make_unique<control::TrajectoryPlayer>(*context_.robots->controlUnit(),
-                                                              std::make_shared<const traj::JointTrajectory>(check));
+    auto player = std::make_unique<control::TrajectoryPlayer>(
+        *context_.robots->controlUnit(), std::make_shared<const trajectory::JointTrajectory>(check));
     player->start();
     player_ = std::move(player);
   } catch (const std::exception& e) {

@@ -36,7 +36,7 @@ namespace aramis::gui {
 class RobotExecutionBar : public QWidget {
  public:
   // The checked plan to run, or empty with `why` set.
-  using Source = std::function<std::optional<traj::PlanCheck>(std::string& why)>;
+  using Source = std::function<std::optional<trajectory::PlanCheck>(std::string& why)>;
   using Confirm = std::function<bool(const QString& question)>;
 
   RobotExecutionBar(const PanelContext& context, Source source, QWidget* parent = nullptr);
@@ -57,9 +57,9 @@ class RobotExecutionBar : public QWidget {
   QPushButton* runButton() const { return run_; }
 
  private:
-  bool play(const traj::PlanCheck& check, const QString& what);
+  bool play(const trajectory::PlanCheck& check, const QString& what);
   void poll();
-  std::optional<traj::PlanCheck> approach(const traj::PlanCheck& plan, std::string& why) const;
+  std::optional<trajectory::PlanCheck> approach(const trajectory::PlanCheck& plan, std::string& why) const;
   void say(const QString& text);
 
   PanelContext context_;

@@ -256,10 +256,10 @@ BackgroundTask* SkillApplyPanel::apply() {
   }
   // The store and the task's apply settings are read here, on the GUI thread; the worker only computes.
   nlohmann::json knowledge;
-  skill::ApplySettings settings;
+  skill::InstantiationSettings settings;
   try {
     knowledge = skill::KnowledgeBase(context_.store).knowledge(task_);
-    settings = skill::loadApplySettings(task_);
+    settings = skill::loadInstantiationSettings(task_);
   } catch (const std::exception& e) {  // ConfigError names file and key
     say(QString::fromStdString(e.what()), true);
     return nullptr;
@@ -383,7 +383,7 @@ void SkillApplyPanel::play() {
   if (!result_ || !result_->ok || result_->recording.empty()) return;
   play_t_ = 0.0;
   play_joints_.clear();
-  for (const Track& t : scene_->setup.tracks) play_joints_[t.id] = kin::ArmJoints{t.home, {}};
+  for (const Track& t : scene_->setup.tracks) play_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
   playStep();
   play_timer_->start();
 }
@@ -399,8 +399,8 @@ void SkillApplyPanel::playStep() {
   for (const auto& [track, samples] : result_->recording.tracks) {
     if (!play_joints_.count(track) || samples.empty()) continue;
     const io::TrajectorySample& s = sampleAtOrBefore(samples, play_t_);
-    const kin::ArmSolution sol =
-        setup.track(track).kinematics().solve(kin::Pose{s.position, s.orientation}.toTransform(), play_joints_[track]);
+    const kinematics::ArmSolution sol = setup.track(track).kinematics().solve(
+        kinematics::Pose{s.position, s.orientation}.toTransform(), play_joints_[track]);
     if (sol.ok) play_joints_[track] = sol.joints;
     context_.showJoints(track, play_joints_[track]);
   }
@@ -411,16 +411,16 @@ void SkillApplyPanel::playStep() {
   play_t_ = std::min(result_->duration, play_t_ + kPlayPeriodMs / 1000.0);
 }
 
-std::optional<traj::PlanCheck> SkillApplyPanel::executionPlan(std::string& why) const {
+std::optional<trajectory::PlanCheck> SkillApplyPanel::executionPlan(std::string& why) const {
   if (!result_ || !result_->ok || !applied_) {
     why = "apply the skill first";
     return std::nullopt;
   }
   try {
     collision::CollisionRules rules;
-    rules.instrument_wrist_contacts = skill::loadApplySettings(task_).instrument_contacts;
+    rules.instrument_wrist_contacts = skill::loadInstantiationSettings(task_).instrument_contacts;
     robots_->setRules(rules);
-    traj::PlanCheck check = traj::checkRecording(applied_->setup, result_->recording, rules);
+    trajectory::PlanCheck check = trajectory::checkRecording(applied_->setup, result_->recording, rules);
     if (check.ok()) return check;
     why = check.problems().front();
   } catch (const std::exception& e) {

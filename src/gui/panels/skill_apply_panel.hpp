@@ -70,11 +70,11 @@ class SkillApplyPanel : public QWidget {
   bool playing() const;
   double playTime() const { return play_t_; }
   // The joints shown last per track (the IK of the skill at playTime()).
-  const std::map<int, kin::ArmJoints>& shownJoints() const { return play_joints_; }
+  const std::map<int, kinematics::ArmJoints>& shownJoints() const { return play_joints_; }
 
   bool saveSkill(const std::filesystem::path& file);  // format 1; false (message()) when there is no skill
   // The applied skill as a checked plan for the robots (empty with `why`); run by robotBar().
-  std::optional<traj::PlanCheck> executionPlan(std::string& why) const;
+  std::optional<trajectory::PlanCheck> executionPlan(std::string& why) const;
   RobotExecutionBar* robotBar() const { return robots_; }
 
   QTableWidget* primitiveTable() const { return primitives_; }
@@ -99,7 +99,7 @@ class SkillApplyPanel : public QWidget {
   RobotExecutionBar* robots_ = nullptr;
   BackgroundTask* job_ = nullptr;
   double play_t_ = 0.0;
-  std::map<int, kin::ArmJoints> play_joints_;
+  std::map<int, kinematics::ArmJoints> play_joints_;
 
   QLineEdit* task_edit_ = nullptr;
   QLineEdit* scene_edit_ = nullptr;

@@ -51,11 +51,11 @@ std::unique_ptr<storage::Store> tempStore(const char* name) {
 QString cell(const gui::DevicesPanel& p, int row, int column) { return p.table()->item(row, column)->text(); }
 
 // Commands joint 6 of every track 2 deg off home and returns the measured postures once they got there.
-std::map<int, kin::Joints> moveWrists(gui::SetupModel& model) {
-  std::map<int, kin::Joints> target, measured;
+std::map<int, kinematics::Joints> moveWrists(gui::SetUpModel& model) {
+  std::map<int, kinematics::Joints> target, measured;
   for (const Track& t : model.setup().tracks) {
     target[t.id] = t.home;
-    target[t.id][5] += 2.0 * kin::kPi / 180.0;
+    target[t.id][5] += 2.0 * kinematics::kPi / 180.0;
     model.command(t.id, target[t.id]);
   }
   for (const Track& t : model.setup().tracks) {
@@ -74,8 +74,8 @@ class DevicesPanelTest : public QObject {
   void devicesConnectTheHandStartedRoom() {
     test::HandStartedRoom room;
     const SetUp setup = room.setup();
-    QVERIFY(!gui::RoomSetupModel::allSimulated(setup));
-    gui::RoomSetupModel model(setup, gui::loadConsole(), false);
+    QVERIFY(!gui::RoomSetUpModel::allSimulated(setup));
+    gui::RoomSetUpModel model(setup, gui::loadConsole(), false);
     QVERIFY2(model.controlUnit() == nullptr, "a set-up with real devices does not connect by itself");
     auto store = tempStore("a");
     gui::PanelContext context{setup, *store, nullptr, {}, {}, {}};
@@ -110,13 +110,13 @@ class DevicesPanelTest : public QObject {
       return cell(panel, 0, gui::DevicesPanel::kState) == "real time";
     }));
     QVERIFY2(!buttonNamed(panel, "connect-0")->isEnabled(), "no reconnecting while the servos are on");
-    const std::map<int, kin::Joints> room_end = moveWrists(model);
+    const std::map<int, kinematics::Joints> room_end = moveWrists(model);
     // The same commands on the built-in simulated set-up end in the same postures.
     {
-      gui::RoomSetupModel simulated(SetUp::loadNamed("default"), gui::loadConsole());
-      const std::map<int, kin::Joints> sim_end = moveWrists(simulated);
+      gui::RoomSetUpModel simulated(SetUp::loadNamed("default"), gui::loadConsole());
+      const std::map<int, kinematics::Joints> sim_end = moveWrists(simulated);
       for (const auto& [track, q] : room_end)
-        QVERIFY2(kin::rad2deg((q - sim_end.at(track)).cwiseAbs().maxCoeff()) < 0.01, "same end posture");
+        QVERIFY2(kinematics::rad2deg((q - sim_end.at(track)).cwiseAbs().maxCoeff()) < 0.01, "same end posture");
     }
     panel.refresh();
     QVERIFY(panel.grab().toImage().save("panel_devices.png"));
@@ -134,7 +134,7 @@ class DevicesPanelTest : public QObject {
   void devicesMissingControllerThenSimulate() {
     const std::uint16_t dead = test::deadPort(SOCK_STREAM);
     test::HandStartedRoom room([dead](nlohmann::json& j) { j["links"]["robots"][2]["tcp_port"] = dead; });
-    gui::RoomSetupModel model(room.setup(), gui::loadConsole(), false);
+    gui::RoomSetUpModel model(room.setup(), gui::loadConsole(), false);
     auto store = tempStore("b");
     gui::PanelContext context{model.setup(), *store, nullptr, {}, {}, {}};
     context.robots = &model;

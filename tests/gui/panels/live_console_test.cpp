@@ -44,8 +44,8 @@ bool waitUntil(Done done, double seconds) {
 }
 
 // Track `id`'s tip where its robot's measured joints put it.
-kin::Vector3 measuredTip(const gui::SetupModel& model, int id) {
-  const kin::ArmJoints q{model.track(id).measured, {}};
+kinematics::Vector3 measuredTip(const gui::SetUpModel& model, int id) {
+  const kinematics::ArmJoints q{model.track(id).measured, {}};
   return model.setup().track(id).kinematics().tipPose(q).translation();
 }
 
@@ -76,7 +76,7 @@ class LiveConsoleTest : public QObject {
  private Q_SLOTS:
   void liveCycleByMouseAndKeys() {
     const SetUp setup = SetUp::loadNamed("default");
-    gui::RoomSetupModel model(setup, gui::loadConsole());
+    gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     const std::filesystem::path db =
         std::filesystem::temp_directory_path() / ("aramis_live_" + std::to_string(::getpid()) + ".sqlite");
@@ -107,7 +107,7 @@ class LiveConsoleTest : public QObject {
     QWidget* left = pad->findChild<QWidget*>("pad_phantom-left");
     QVERIFY(right && left);
     QTest::qWait(300);
-    const kin::Vector3 tip1 = measuredTip(model, 1);
+    const kinematics::Vector3 tip1 = measuredTip(model, 1);
     drag(right, QPoint(60, 100), QPoint(160, 100));
     QVERIFY2(waitUntil([&] { return measuredTip(model, 1).y() < tip1.y() - 4.0; }, 5.0),
              "the right instrument follows the drag");
@@ -117,7 +117,7 @@ class LiveConsoleTest : public QObject {
     tap(pad, Qt::Key_C);
     QVERIFY(waitUntil([&] { return panel.liveOutput()->snap[0] == teleop::SnapState::Declutched; }, 2.0));
     QTest::qWait(300);
-    const kin::Vector3 held = measuredTip(model, 1);
+    const kinematics::Vector3 held = measuredTip(model, 1);
     drag(right, QPoint(160, 100), QPoint(60, 60));
     QTest::qWait(500);
     QVERIFY2((measuredTip(model, 1) - held).norm() < 0.2, "no instrument motion while declutched");
@@ -142,7 +142,7 @@ class LiveConsoleTest : public QObject {
     QTest::keyClick(pad, Qt::Key_Tab);
     QCOMPARE(pad->activeMaster(), std::size_t{1});
     QTest::qWait(200);
-    const kin::Vector3 tip4 = measuredTip(model, 4);
+    const kinematics::Vector3 tip4 = measuredTip(model, 4);
     drag(left, QPoint(60, 100), QPoint(60, 20));  // 80 px up: +z_P by 8 mm, the camera tip -x_0 by 4 mm
     QVERIFY2(waitUntil([&] { return (measuredTip(model, 4) - tip4).norm() > 1.5; }, 5.0), "the camera follows");
 
@@ -157,7 +157,7 @@ class LiveConsoleTest : public QObject {
     QVERIFY(waitUntil([&] { return panel.liveOutput()->master_track[0] == 1; }, 2.0));
     QCOMPARE(panel.liveOutput()->master_track[1], 2);
     QVERIFY(waitUntil([&] { return panel.liveOutput()->snap[0] == teleop::SnapState::Engaged; }, 8.0));
-    const kin::Vector3 back = measuredTip(model, 1);
+    const kinematics::Vector3 back = measuredTip(model, 1);
     QTest::keyClick(pad, Qt::Key_Tab);
     QCOMPARE(pad->activeMaster(), std::size_t{0});
     drag(right, QPoint(60, 100), QPoint(60, 160));  // 60 px down: -z_P by 6 mm, the tip +x_0 by 3 mm
@@ -171,9 +171,9 @@ class LiveConsoleTest : public QObject {
     QVERIFY(model.controlUnit() == nullptr || model.controlUnit()->emergencyStopped());
     QVERIFY2(overlay.estop, "the overlay shows the stop");
     QTest::qWait(50);
-    const kin::Joints halted = model.track(1).measured;
+    const kinematics::Joints halted = model.track(1).measured;
     QTest::qWait(200);
-    QCOMPARE(kin::rad2deg((halted - model.track(1).measured).cwiseAbs().maxCoeff()), 0.0);
+    QCOMPARE(kinematics::rad2deg((halted - model.track(1).measured).cwiseAbs().maxCoeff()), 0.0);
 
     // The recorded samples show what happened: track 1 moved while the right master drove it, track 4 after the snap.
     const io::Recording& run = panel.run();
@@ -189,7 +189,7 @@ class LiveConsoleTest : public QObject {
     const std::filesystem::path dir = at::tempDir("gui_live_skill");
     const at::LearnedSkill learned = at::learnKnot(dir, 1);
     const SetUp setup = at::setupWithHomesAt(at::demoScene(learned.first_demo));
-    gui::RoomSetupModel model(setup, gui::loadConsole());
+    gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     auto store = storage::openStore(learned.db_url);
     gui::PanelContext context{setup, *store, nullptr, {}, {}, {}};
@@ -219,7 +219,7 @@ class LiveConsoleTest : public QObject {
     QVERIFY(panel.findChild<QLabel*>("skill_status")->text().contains("preview"));
     QVERIFY(!run_states.empty() && QString::fromStdString(run_states.back()).contains("preview"));
     panel.grab().save("panel_live_skill.png");
-    const kin::Vector3 start = measuredTip(model, 1);
+    const kinematics::Vector3 start = measuredTip(model, 1);
     const double duration = panel.liveOutput()->skill.duration_s;
     QVERIFY(duration > 1.0);
 

@@ -56,9 +56,11 @@ struct PadFixture {
   }
 };
 
-kin::Vector3 at(const hal::HandStylus& s) { return s.sample().pose.translation(); }
-bool near(const kin::Vector3& a, const kin::Vector3& b) { return (a - b).norm() < 1e-9; }
-bool upright(const hal::HandStylus& s) { return s.sample().pose.linear().isApprox(kin::Matrix3::Identity(), 1e-12); }
+kinematics::Vector3 at(const hal::HandStylus& s) { return s.sample().pose.translation(); }
+bool near(const kinematics::Vector3& a, const kinematics::Vector3& b) { return (a - b).norm() < 1e-9; }
+bool upright(const hal::HandStylus& s) {
+  return s.sample().pose.linear().isApprox(kinematics::Matrix3::Identity(), 1e-12);
+}
 
 void drag(QWidget* w, Qt::MouseButton b, QPoint from, const std::vector<QPoint>& path) {
   QTest::mousePress(w, b, Qt::NoModifier, from);
@@ -90,7 +92,7 @@ class MasterPadTest : public QObject {
     QTest::mouseRelease(a, Qt::LeftButton, Qt::NoModifier, QPoint(150, 80));
     QVERIFY2(near(at(*f.right), {0.0, -5.0, 2.0}), "20 px up: +z_P by 2 mm");
     QVERIFY(upright(*f.right));
-    QVERIFY(near(at(*f.left), kin::Vector3::Zero()));
+    QVERIFY(near(at(*f.left), kinematics::Vector3::Zero()));
     QTest::mouseMove(a, QPoint(10, 10));
     QVERIFY2(near(at(*f.right), {0.0, -5.0, 2.0}), "a move without a button does nothing");
     QVERIFY(f.pad->positionText(0).contains("y -5.0"));
@@ -112,7 +114,7 @@ class MasterPadTest : public QObject {
     QTest::keyClick(f.pad.get(), Qt::Key_S);
     QVERIFY(near(at(*f.right), {-1.0, 0.0, 0.0}));
     QVERIFY(upright(*f.right));
-    QVERIFY(near(at(*f.left), kin::Vector3::Zero()));
+    QVERIFY(near(at(*f.left), kinematics::Vector3::Zero()));
     QVERIFY(f.pressed().empty());
   }
 
@@ -127,7 +129,7 @@ class MasterPadTest : public QObject {
     QVERIFY(!f.right->sample().button);
     QVERIFY(!f.left->sample().button);
     QVERIFY(f.pressed().empty());
-    QVERIFY(near(at(*f.right), kin::Vector3::Zero()));
+    QVERIFY(near(at(*f.right), kinematics::Vector3::Zero()));
   }
 
   void padTabSwitchesTheActiveMaster() {
@@ -141,22 +143,22 @@ class MasterPadTest : public QObject {
     QTest::keyClick(f.pad.get(), Qt::Key_E);
     QVERIFY2(near(at(*f.left), {1.0, 0.0, 0.0}), "the keys now move phantom-left");
     const Eigen::AngleAxisd roll(f.left->sample().pose.linear());
-    QVERIFY(std::abs(roll.angle() - 0.05) < 1e-12 && roll.axis().isApprox(kin::Vector3::UnitX(), 1e-9));
-    QVERIFY(near(at(*f.right), kin::Vector3::Zero()) && upright(*f.right));
+    QVERIFY(std::abs(roll.angle() - 0.05) < 1e-12 && roll.axis().isApprox(kinematics::Vector3::UnitX(), 1e-9));
+    QVERIFY(near(at(*f.right), kinematics::Vector3::Zero()) && upright(*f.right));
     QTest::keyClick(f.pad.get(), Qt::Key_Tab);
     QCOMPARE(f.pad->activeMaster(), std::size_t{0});
     // A click into a pad chooses it; a right drag turns it: 40 px right = yaw -0.2 rad about z_P.
     drag(f.area("phantom-left"), Qt::RightButton, QPoint(60, 90), {QPoint(80, 90), QPoint(100, 90)});
     QCOMPARE(f.pad->activeMaster(), std::size_t{1});
-    const Eigen::AngleAxisd turn(Eigen::AngleAxisd(-0.2, kin::Vector3::UnitZ()) *
-                                 Eigen::AngleAxisd(0.05, kin::Vector3::UnitX()));
+    const Eigen::AngleAxisd turn(Eigen::AngleAxisd(-0.2, kinematics::Vector3::UnitZ()) *
+                                 Eigen::AngleAxisd(0.05, kinematics::Vector3::UnitX()));
     QVERIFY(f.left->sample().pose.linear().isApprox(turn.toRotationMatrix(), 1e-12));
     QVERIFY2(near(at(*f.left), {1.0, 0.0, 0.0}), "turning does not move it");
     QTest::keyClick(f.pad.get(), Qt::Key_Q);  // about -x_P, applied in frame P (on the left)
-    const kin::Matrix3 rolled =
-        Eigen::AngleAxisd(-0.05, kin::Vector3::UnitX()).toRotationMatrix() * turn.toRotationMatrix();
+    const kinematics::Matrix3 rolled =
+        Eigen::AngleAxisd(-0.05, kinematics::Vector3::UnitX()).toRotationMatrix() * turn.toRotationMatrix();
     QVERIFY(f.left->sample().pose.linear().isApprox(rolled, 1e-12));
-    QVERIFY(near(at(*f.right), kin::Vector3::Zero()) && upright(*f.right));
+    QVERIFY(near(at(*f.right), kinematics::Vector3::Zero()) && upright(*f.right));
   }
 
   void padPedalKeysPressAndReleaseTheirPedals() {
@@ -177,7 +179,7 @@ class MasterPadTest : public QObject {
       f.pad->refresh();
       QVERIFY(!f.pad->shownPressed(pedal));
     }
-    QVERIFY(near(at(*f.right), kin::Vector3::Zero()) && !f.right->sample().button);
+    QVERIFY(near(at(*f.right), kinematics::Vector3::Zero()) && !f.right->sample().button);
     QCOMPARE(f.estops, 0);
   }
 
@@ -223,9 +225,9 @@ class MasterPadTest : public QObject {
     PadFixture f;
     drag(f.area("phantom-right"), Qt::LeftButton, QPoint(50, 50), {QPoint(90, 20)});
     drag(f.area("phantom-right"), Qt::RightButton, QPoint(50, 50), {QPoint(90, 20)});
-    QVERIFY(!near(at(*f.right), kin::Vector3::Zero()) && !upright(*f.right));
+    QVERIFY(!near(at(*f.right), kinematics::Vector3::Zero()) && !upright(*f.right));
     QTest::mouseClick(f.button("centre"), Qt::LeftButton);
-    QVERIFY(near(at(*f.right), kin::Vector3::Zero()) && upright(*f.right));
+    QVERIFY(near(at(*f.right), kinematics::Vector3::Zero()) && upright(*f.right));
     for (int i = 0; i < 100; ++i) QTest::keyClick(f.pad.get(), Qt::Key_W);
     QVERIFY2(near(at(*f.right), {40.0, 0.0, 0.0}), "the stylus stops at its box");
   }

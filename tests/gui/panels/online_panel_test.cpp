@@ -1,5 +1,5 @@
 // QTest GUI test of the online panel (fig. 3.19) bound to the live simulated set-up: the panel drives the main
-// window's robots through control::TeleopLink on the RoomSetupModel's running ControlUnit. A scripted
+// window's robots through control::TeleopLink on the RoomSetUpModel's running ControlUnit. A scripted
 // console session started from the panel's buttons moves the simulated robot of track 1 (its measured joints,
 // read back from the model, change and end where the panel's run says), the force plot fills from the unit's
 // force chain, and the emergency-stop button halts every robot within a robot-thread period. Screenshot:
@@ -57,7 +57,9 @@ bool runUntil(Done done, double seconds) {
   return true;
 }
 
-double maxAbsDeg(const kin::Joints& a, const kin::Joints& b) { return kin::rad2deg((a - b).cwiseAbs().maxCoeff()); }
+double maxAbsDeg(const kinematics::Joints& a, const kinematics::Joints& b) {
+  return kinematics::rad2deg((a - b).cwiseAbs().maxCoeff());
+}
 
 void screenshot(QWidget& w, const QString& name) {
   w.repaint();
@@ -75,7 +77,7 @@ class OnlinePanelTest : public QObject {
  private Q_SLOTS:
   void onlineDrivesTheSimulatedRobots() {
     const SetUp setup = SetUp::loadNamed("default");
-    gui::RoomSetupModel model(setup, gui::loadConsole());
+    gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     const std::filesystem::path db = temp("store.sqlite");
     std::filesystem::remove(db);
@@ -94,7 +96,7 @@ class OnlinePanelTest : public QObject {
     o.measure_forces = true;
     o.force_feedback = true;
     panel.setOptions(o);
-    const kin::Joints before = model.track(1).measured;
+    const kinematics::Joints before = model.track(1).measured;
 
     QTest::mouseClick(buttonNamed(panel, "start"), Qt::LeftButton);
     QVERIFY(panel.running());
@@ -104,7 +106,7 @@ class OnlinePanelTest : public QObject {
     QVERIFY(runUntil([&] { return panel.time() > t_operating + 3.0; }, 60.0));
     // The simulated robot moved (its controller reports new joints), and it is where the panel's run says: the
     // run's last tip is the forward kinematics of the joints measured in the panel's last cycle.
-    const kin::Joints during = model.track(1).measured;
+    const kinematics::Joints during = model.track(1).measured;
     QVERIFY2(maxAbsDeg(before, during) > 1.0, "track 1's robot moved");
     const io::Recording& run = panel.run();
     QVERIFY(run.tracks.count(1) && run.tracks.at(1).size() > 100);
@@ -135,7 +137,7 @@ class OnlinePanelTest : public QObject {
     QVERIFY(unit == nullptr || unit->emergencyStopped());
     if (unit) QCOMPARE(QString::fromStdString(unit->stopReason()), QString("emergency-stop pedal"));
     QTest::qWait(50);  // well past one robot-thread period (3 ms)
-    const kin::Joints halted = model.track(1).measured;
+    const kinematics::Joints halted = model.track(1).measured;
     QTest::qWait(200);
     QCOMPARE(maxAbsDeg(halted, model.track(1).measured), 0.0);
     QVERIFY(!model.servosOn());
@@ -145,10 +147,10 @@ class OnlinePanelTest : public QObject {
   }
 
   // "Write data" on the robots: the unit's recorder stores every robot tick of every track while the session
-  // runs (SetupModel::startRecording), as aramis-cli teleop --db does; nothing lost, and the store holds them.
+  // runs (SetUpModel::startRecording), as aramis-cli teleop --db does; nothing lost, and the store holds them.
   void onlineRecordsEveryRobotTick() {
     const SetUp setup = SetUp::loadNamed("default");
-    gui::RoomSetupModel model(setup, gui::loadConsole());
+    gui::RoomSetUpModel model(setup, gui::loadConsole());
     const std::filesystem::path db = temp("ticks.sqlite");
     std::filesystem::remove(db);
     auto store = storage::openStore("sqlite:" + db.string());
@@ -189,7 +191,7 @@ class OnlinePanelTest : public QObject {
   // With the main window's robots absent (no unit) the panel runs "simulation only".
   void onlineWithoutRobotsIsSimulationOnly() {
     const SetUp setup = SetUp::loadNamed("default");
-    gui::OfflineSetupModel model(setup, gui::loadConsole());
+    gui::OfflineSetUpModel model(setup, gui::loadConsole());
     const std::filesystem::path db = temp("store2.sqlite");
     std::filesystem::remove(db);
     auto store = storage::openStore("sqlite:" + db.string());

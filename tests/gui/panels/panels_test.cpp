@@ -77,9 +77,9 @@ struct Fixture {
   std::filesystem::path db = temp("store.sqlite");
   std::unique_ptr<storage::Store> store;
   SoSeparator* overlay = new SoSeparator;
-  std::map<int, kin::ArmJoints> shown;  // last joints per track
+  std::map<int, kinematics::ArmJoints> shown;  // last joints per track
   std::size_t show_calls = 0;
-  std::optional<kin::Pose> next_tip;
+  std::optional<kinematics::Pose> next_tip;
 
   Fixture() {
     std::filesystem::remove(db);
@@ -94,7 +94,7 @@ struct Fixture {
   gui::PanelContext context() {
     gui::PanelContext c{setup, *store, nullptr, {}, {}, {}};
     c.overlay = overlay;
-    c.show_joints = [this](int track, const kin::ArmJoints& j) {
+    c.show_joints = [this](int track, const kinematics::ArmJoints& j) {
       shown[track] = j;
       ++show_calls;
     };
@@ -116,15 +116,15 @@ QPushButton* buttonNamed(QWidget& w, const char* name) {
 }
 
 // The spin boxes hold milliseconds.
-traj::KeyFramePlan roundTimes(traj::KeyFramePlan plan) {
-  for (traj::KeyFrame& k : plan.keyframes) k.t = std::round(k.t * 1000.0) / 1000.0;
+trajectory::KeyFramePlan roundTimes(trajectory::KeyFramePlan plan) {
+  for (trajectory::KeyFrame& k : plan.keyframes) k.t = std::round(k.t * 1000.0) / 1000.0;
   return plan;
 }
 
 // Adds the key-frames of `plan` through the editor's controls: time spin box, current tip (the hook), Add.
-void addThroughUi(KeyFrameEditor& editor, Fixture& f, const traj::KeyFramePlan& plan) {
+void addThroughUi(KeyFrameEditor& editor, Fixture& f, const trajectory::KeyFramePlan& plan) {
   editor.setEditTrack(plan.track);
-  for (const traj::KeyFrame& k : plan.keyframes) {
+  for (const trajectory::KeyFrame& k : plan.keyframes) {
     f.next_tip = k.pose;
     spinNamed(editor, "new_time")->setValue(k.t);
     QTest::mouseClick(buttonNamed(editor, "add_keyframe"), Qt::LeftButton);
@@ -541,13 +541,13 @@ class PanelsTest : public QObject {
     for (int round = 0; round < 3; ++round) {
       const Track& track = f.setup.tracks.at(static_cast<std::size_t>(round) % f.setup.tracks.size());
       if (!track.instrument.has_wrist) continue;
-      const traj::KeyFramePlan plan = roundTimes(
-          test::reachablePlan(rnd, track, test::homeTip(track), 4, traj::Interpolation::Spline, traj::Mode::NonStop));
+      const trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
+          rnd, track, test::homeTip(track), 4, trajectory::Interpolation::Spline, trajectory::Mode::NonStop));
       for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
       editor.deleteKeyFrame({track.id, 0});
       while (!editor.plans().at(track.id).keyframes.empty()) editor.deleteKeyFrame({track.id, 0});
       addThroughUi(editor, f, plan);
-      const traj::KeyFramePlan& got = editor.plans().at(track.id);
+      const trajectory::KeyFramePlan& got = editor.plans().at(track.id);
       QCOMPARE(got.keyframes.size(), plan.keyframes.size());
       for (std::size_t i = 0; i < got.keyframes.size(); ++i) {
         QCOMPARE(got.keyframes[i].t, plan.keyframes[i].t);
@@ -560,13 +560,13 @@ class PanelsTest : public QObject {
       QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
       QVERIFY2(editor.lastCheck() && editor.lastCheck()->ok(), qPrintable(editor.message()));
       QVERIFY(editor.message().startsWith("ok"));
-      const traj::PlanCheck& check = *editor.lastCheck();
+      const trajectory::PlanCheck& check = *editor.lastCheck();
       QCOMPARE(editor.overlay().vertexCount(), check.times.size());
       QCOMPARE(editor.overlay().markerCount(), plan.keyframes.size());
       QVERIFY(f.overlay->getNumChildren() > 0);
       QVERIFY(f.show_calls >= f.setup.tracks.size());
       // The shown joints put the tip on the first key-frame (forward kinematics, independent of the planner).
-      const kin::Vector3 tip = track.kinematics().tipPose(f.shown.at(track.id)).translation();
+      const kinematics::Vector3 tip = track.kinematics().tipPose(f.shown.at(track.id)).translation();
       QVERIFY2((tip - plan.keyframes.front().pose.position_mm).norm() < 0.5,
                qPrintable(QString::number((tip - plan.keyframes.front().pose.position_mm).norm())));
       // Speed profile: one series, its peak within the limit it is drawn against.
@@ -596,23 +596,23 @@ class PanelsTest : public QObject {
     test::Random rnd(202);
     const Track& track = f.setup.tracks.front();
     for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
-    traj::KeyFramePlan plan = roundTimes(
-        test::reachablePlan(rnd, track, test::homeTip(track), 3, traj::Interpolation::Linear, traj::Mode::Stop, 12.0));
+    trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
+        rnd, track, test::homeTip(track), 3, trajectory::Interpolation::Linear, trajectory::Mode::Stop, 12.0));
     plan.keyframes[1].t = plan.keyframes[0].t + 0.05;  // ~12 mm in 50 ms, ramped: beyond 150 mm/s
-    plan.keyframes[1].pose.position_mm = plan.keyframes[0].pose.position_mm + kin::Vector3(12.0, 0.0, 0.0);
+    plan.keyframes[1].pose.position_mm = plan.keyframes[0].pose.position_mm + kinematics::Vector3(12.0, 0.0, 0.0);
     plan.keyframes[1].pose.orientation = plan.keyframes[0].pose.orientation;
     addThroughUi(editor, f, plan);
     QTest::mouseClick(buttonNamed(editor, "preview"), Qt::LeftButton);
     QVERIFY(editor.lastCheck().has_value());
     QVERIFY(!editor.lastCheck()->ok());
     // The message is what an independent checker says about the same program.
-    traj::PlanChecker reference(f.setup, traj::PlanningConfig::loadNamed("default"));
-    const traj::PlanCheck ref = reference.check(editor.program());
+    trajectory::PlanChecker reference(f.setup, trajectory::PlanningConfig::loadNamed("default"));
+    const trajectory::PlanCheck ref = reference.check(editor.program());
     QVERIFY(!ref.ok());
     QStringList lines;
     for (const std::string& p : ref.problems()) lines << QString::fromStdString(p);
     QCOMPARE(editor.message(), lines.join('\n'));
-    QVERIFY(ref.segments.at(0).problem() == traj::Problem::TooFast);
+    QVERIFY(ref.segments.at(0).problem() == trajectory::Problem::TooFast);
     QVERIFY(editor.message().contains("segment 0..1"));
     QVERIFY(editor.message().contains("% of its limit"));
     QVERIFY(editor.findChild<QLabel*>("check_message")->isVisible());
@@ -629,19 +629,19 @@ class PanelsTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&editor));
     test::Random rnd(303);
     const Track& track = f.setup.tracks.front();
-    const traj::KeyFramePlan plan = roundTimes(
-        test::reachablePlan(rnd, track, test::homeTip(track), 4, traj::Interpolation::Spline, traj::Mode::NonStop));
+    const trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
+        rnd, track, test::homeTip(track), 4, trajectory::Interpolation::Spline, trajectory::Mode::NonStop));
     addThroughUi(editor, f, plan);
     gui::KeyFrameTimeline* timeline = editor.timeline();
     for (int k = 0; k < 10; ++k) {
       const std::size_t index = 1 + static_cast<std::size_t>(rnd.uniform(0.0, 1.999));
       const QPoint from = timeline->markerPosition({track.id, index});
       const QPoint to = from + QPoint(static_cast<int>(rnd.uniform(-200.0, 200.0)), 0);
-      const std::vector<traj::KeyFrame> before = editor.plans().at(track.id).keyframes;
+      const std::vector<trajectory::KeyFrame> before = editor.plans().at(track.id).keyframes;
       QTest::mousePress(timeline, Qt::LeftButton, {}, from);
       QTest::mouseMove(timeline, to);
       QTest::mouseRelease(timeline, Qt::LeftButton, {}, to);
-      const std::vector<traj::KeyFrame>& after = editor.plans().at(track.id).keyframes;
+      const std::vector<trajectory::KeyFrame>& after = editor.plans().at(track.id).keyframes;
       QCOMPARE(after.size(), before.size());
       QVERIFY(editor.timeline()->selection() == (KeyFrameRef{track.id, index}));
       for (std::size_t i = 0; i + 1 < after.size(); ++i) QVERIFY(after[i + 1].t - after[i].t >= 0.01 - 1e-9);
@@ -652,18 +652,18 @@ class PanelsTest : public QObject {
       const double lo = before[index - 1].t + 0.01, hi = before[index + 1].t - 0.01;
       QVERIFY(std::abs(after[index].t - std::clamp(wanted, lo, hi)) < 0.02);
     }
-    editor.setInterpolation(traj::Interpolation::Linear);
-    editor.setMode(traj::Mode::Stop);
+    editor.setInterpolation(trajectory::Interpolation::Linear);
+    editor.setMode(trajectory::Mode::Stop);
     const auto file = temp("kf.json");
     editor.save(file);
-    const traj::KeyFrameProgram saved = traj::loadKeyFrames(file);
+    const trajectory::KeyFrameProgram saved = trajectory::loadKeyFrames(file);
     QCOMPARE(saved.plans.size(), std::size_t{1});
-    QVERIFY(saved.plans[0].interpolation == traj::Interpolation::Linear);
-    QVERIFY(saved.plans[0].mode == traj::Mode::Stop);
+    QVERIFY(saved.plans[0].interpolation == trajectory::Interpolation::Linear);
+    QVERIFY(saved.plans[0].mode == trajectory::Mode::Stop);
     Fixture g;
     KeyFrameEditor other(g.context());
     other.load(file);
-    const traj::KeyFramePlan& loaded = other.plans().at(track.id);
+    const trajectory::KeyFramePlan& loaded = other.plans().at(track.id);
     QCOMPARE(loaded.keyframes.size(), editor.plans().at(track.id).keyframes.size());
     for (std::size_t i = 0; i < loaded.keyframes.size(); ++i) {
       QVERIFY(std::abs(loaded.keyframes[i].t - editor.plans().at(track.id).keyframes[i].t) < 1e-6);
@@ -674,10 +674,10 @@ class PanelsTest : public QObject {
     std::filesystem::remove(file);
     // Store and insert: the stored plan's middle part goes into the plan at its end.
     const storage::Id id = editor.saveToStore("part");
-    const traj::KeyFramePlan into = editor.plans().at(track.id);
+    const trajectory::KeyFramePlan into = editor.plans().at(track.id);
     const double from_s = into.keyframes[1].t, to_s = into.keyframes[2].t, at_s = into.keyframes.back().t + 1.0;
     editor.insertFromStore(id, from_s, to_s, at_s, 1.0);
-    const traj::KeyFramePlan expect = traj::insertPart(into, into, from_s, to_s, at_s, 1.0);
+    const trajectory::KeyFramePlan expect = trajectory::insertPart(into, into, from_s, to_s, at_s, 1.0);
     QCOMPARE(editor.plans().at(track.id).keyframes.size(), expect.keyframes.size());
     QCOMPARE(editor.plans().at(track.id).keyframes.size(), into.keyframes.size() + 2);
     screenshot(editor, "keyframes_timeline");
@@ -1035,7 +1035,7 @@ class PanelsTest : public QObject {
     const sim::ForceProfile profile = sim::ForceProfile::parse("sine:1.5,0.5");
     for (const auto& s : right) {
       const std::array<double, 3> fp = profile.at(s.t, 1);
-      QVERIFY((s.force - kin::Vector3(fp[0], fp[1], fp[2])).norm() < 1e-9);
+      QVERIFY((s.force - kinematics::Vector3(fp[0], fp[1], fp[2])).norm() < 1e-9);
     }
     QVERIFY(panel.storedRun().has_value());
     const io::Recording stored = f.store->loadTrajectory(*panel.storedRun());
