@@ -66,8 +66,8 @@ struct Mitsubishi6SL::Impl {
   Mitsubishi6SLConfig cfg;
   LinkState state = LinkState::Disconnected;
   std::string last_fault;
-  net::Fd tcp;
-  net::Fd udp;
+  UniqueFd tcp;
+  UniqueFd udp;
   sockaddr_in tcp_addr{};
   sockaddr_in udp_addr{};
   bool uploaded = false;
@@ -339,7 +339,7 @@ struct Mitsubishi6SL::Impl {
     const auto deadline = last_send + cfg.realtime_timeout;
     auto resend = last_send + cycle;
     while (awaiting) {
-      const bool readable = net::waitReadable(udp.get(), std::min(deadline, resend));
+      const bool readable = waitReadable(udp.get(), std::min(deadline, resend));
       if (readable) receive();
       if (!awaiting) break;
       if (Clock::now() >= deadline)
@@ -363,7 +363,7 @@ struct Mitsubishi6SL::Impl {
       // The controller confirms END with one last reply; wait for it at most as long as for any reply.
       awaiting = true;
       const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(cycle * cfg.lost_after_cycles);
-      while (awaiting && net::waitReadable(udp.get(), deadline)) receive();
+      while (awaiting && waitReadable(udp.get(), deadline)) receive();
     } catch (...) {
     }
     awaiting = false;

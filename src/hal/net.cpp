@@ -1,7 +1,6 @@
 #include "net.hpp"
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/tcp.h>
 #include <poll.h>
 #include <sys/socket.h>
@@ -27,11 +26,6 @@ const sockaddr* asAddr(const sockaddr_in& a) { return reinterpret_cast<const soc
 std::runtime_error sysError(const std::string& what) { return std::runtime_error(what + ": " + std::strerror(errno)); }
 
 }  // namespace
-
-void Fd::reset() noexcept {
-  if (fd_ >= 0) ::close(fd_);
-  fd_ = -1;
-}
 
 sockaddr_in resolve(const std::string& host, std::uint16_t port) {
   sockaddr_in a{};
@@ -60,15 +54,10 @@ std::uint16_t localPort(int fd) {
   return ntohs(a.sin_port);
 }
 
-void setNonBlocking(int fd) {
-  const int flags = ::fcntl(fd, F_GETFL, 0);
-  if (flags < 0 || ::fcntl(fd, F_SETFL, flags | O_NONBLOCK) != 0) throw sysError("fcntl O_NONBLOCK");
-}
-
-Fd tcpConnect(const sockaddr_in& to, std::chrono::milliseconds timeout) {
-  Fd fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
+UniqueFd tcpConnect(const sockaddr_in& to, std::chrono::milliseconds timeout) {
+  UniqueFd fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) throw sysError("socket");
-  setNonBlocking(fd.get());
+  setNonBlocking(fd.get(), "socket");
   const int one = 1;
   ::setsockopt(fd.get(), IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
   if (::connect(fd.get(), asAddr(to), sizeof to) != 0) {
@@ -89,14 +78,14 @@ Fd tcpConnect(const sockaddr_in& to, std::chrono::milliseconds timeout) {
   return fd;
 }
 
-Fd tcpListen(const sockaddr_in& at) {
-  Fd fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
+UniqueFd tcpListen(const sockaddr_in& at) {
+  UniqueFd fd(::socket(AF_INET, SOCK_STREAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) throw sysError("socket");
   const int one = 1;
   ::setsockopt(fd.get(), SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);
   if (::bind(fd.get(), asAddr(at), sizeof at) != 0) throw sysError("bind TCP " + toString(at));
   if (::listen(fd.get(), 4) != 0) throw sysError("listen");
-  setNonBlocking(fd.get());
+  setNonBlocking(fd.get(), "socket");
   return fd;
 }
 
@@ -137,11 +126,11 @@ std::optional<std::string> recvSome(int fd, std::size_t max, Clock::time_point d
   }
 }
 
-Fd udpBind(const sockaddr_in& at) {
-  Fd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+UniqueFd udpBind(const sockaddr_in& at) {
+  UniqueFd fd(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
   if (!fd.valid()) throw sysError("socket");
   if (::bind(fd.get(), asAddr(at), sizeof at) != 0) throw sysError("bind UDP " + toString(at));
-  setNonBlocking(fd.get());
+  setNonBlocking(fd.get(), "socket");
   return fd;
 }
 
@@ -155,16 +144,6 @@ long recvFrom(int fd, std::span<std::uint8_t> buffer, sockaddr_in& from) {
   const ssize_t n = ::recvfrom(fd, buffer.data(), buffer.size(), MSG_TRUNC, asAddr(from), &len);
   if (n < 0) return -1;
   return static_cast<long>(n);
-}
-
-bool waitReadable(int fd, Clock::time_point deadline) {
-  for (;;) {
-    pollfd p{fd, POLLIN, 0};
-    const int r = ::poll(&p, 1, remainingMs(deadline));
-    if (r > 0) return true;
-    if (r == 0) return false;
-    if (errno != EINTR) return false;
-  }
 }
 
 }  // namespace aramis::hal::net

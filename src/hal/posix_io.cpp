@@ -15,9 +15,8 @@ void UniqueFd::reset(int fd) noexcept {
   fd_ = fd;
 }
 
-bool waitReadable(int fd, std::chrono::nanoseconds timeout) {
+bool waitReadable(int fd, std::chrono::steady_clock::time_point deadline) {
   using Clock = std::chrono::steady_clock;
-  const auto deadline = Clock::now() + timeout;
   for (;;) {
     const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - Clock::now());
     pollfd p{fd, POLLIN, 0};
@@ -28,6 +27,10 @@ bool waitReadable(int fd, std::chrono::nanoseconds timeout) {
     if (n == 0) return false;
     if (errno != EINTR) return true;  // let the caller's read report the error
   }
+}
+
+bool waitReadable(int fd, std::chrono::nanoseconds timeout) {
+  return waitReadable(fd, std::chrono::steady_clock::now() + timeout);
 }
 
 void setNonBlocking(int fd, const std::string& what) {

@@ -49,8 +49,8 @@ struct SimRobot::Impl {
 
   RobotDescription desc;
   SimRobotOptions opt;
-  hal::net::Fd listener, udp, foreign_udp;
-  std::vector<hal::net::Fd> clients;
+  hal::UniqueFd listener, udp, foreign_udp;
+  std::vector<hal::UniqueFd> clients;
   std::chrono::nanoseconds cycle{};
   std::mt19937_64 rng;
 
@@ -469,7 +469,7 @@ struct SimRobot::Impl {
       receiveUdp(now);
       for (std::size_t i = 0; i + 2 < fds.size(); ++i)
         if (fds[i + 2].revents & (POLLIN | POLLHUP | POLLERR)) serveClient(i, now);
-      std::erase_if(clients, [](const hal::net::Fd& c) { return !c.valid(); });
+      std::erase_if(clients, [](const hal::UniqueFd& c) { return !c.valid(); });
       if (now >= next_cycle) {
         controllerCycle(now);
         next_cycle += cycle;

@@ -22,6 +22,7 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "aramis/hal/posix_io.hpp"
 #include "aramis/kinematics/frame.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
@@ -145,8 +146,7 @@ class RawR3 {
   std::string ask(const std::string& command) {
     const std::string req = "1;1;" + command;
     if (::send(fd_, req.data(), req.size(), MSG_NOSIGNAL) != static_cast<ssize_t>(req.size())) return "";
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, 1000) <= 0) return "";
+    if (!hal::waitReadable(fd_, std::chrono::milliseconds(1000))) return "";
     char buf[512];
     const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
     return n > 0 ? std::string(buf, static_cast<std::size_t>(n)) : "";

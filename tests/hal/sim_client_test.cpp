@@ -74,8 +74,7 @@ class RawUdp {
   }  // NOLINT
   // The next datagram within `ms`, or false.
   bool receive(Wire& w, int ms, long* size = nullptr) {
-    pollfd p{fd_, POLLIN, 0};
-    if (::poll(&p, 1, ms) <= 0) return false;
+    if (!hal::waitReadable(fd_, std::chrono::milliseconds(ms))) return false;
     unsigned char buf[512];
     const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
     if (size) *size = static_cast<long>(n);

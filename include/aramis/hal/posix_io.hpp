@@ -1,6 +1,7 @@
 #pragma once
-// Small POSIX helpers shared by the device links and simulators: an owning file
-// descriptor, waiting for readability with a deadline, and one-line log messages.
+// Small POSIX helpers shared by the device links and simulators (the one copy of each):
+// an owning file descriptor, waiting for readability with a deadline, O_NONBLOCK, and
+// one-line log messages. The sockets of src/hal/net.hpp build on these.
 #include <chrono>
 #include <string>
 
@@ -33,8 +34,10 @@ class UniqueFd {
   int fd_ = -1;
 };
 
-// Waits until `fd` is readable or `timeout` passes (EINTR restarts with the rest of the time).
+// Waits until `fd` is readable or `deadline` (EINTR restarts with the rest of the time).
 // Returns true when readable (or hung up / in error: the next read tells which).
+bool waitReadable(int fd, std::chrono::steady_clock::time_point deadline);
+// The same with a timeout from now.
 bool waitReadable(int fd, std::chrono::nanoseconds timeout);
 
 // Sets O_NONBLOCK; throws std::system_error naming `what` on failure.
