@@ -8,7 +8,6 @@
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/hal/simulated_pedals.hpp"
 #include "aramis/hal/udp_force_sensor.hpp"
-#include "child_process.hpp"
 #include "launcher_devices.hpp"
 
 namespace aramis::control {
@@ -175,18 +174,13 @@ class ForceDevice final : public Launcher::Device {
   }
 
   void startForwarder(const std::string& can) {
-    std::vector<std::string> argv{ChildProcess::locate("aramis-forced", "ARAMIS_FORCED").string(),
-                                  "--can",
-                                  can,
-                                  "--udp",
-                                  f_.receive_host + ":" + std::to_string(port_),
-                                  "--rate",
-                                  std::to_string(f_.rate_hz)};
+    std::vector<std::string> args{
+        "--can", can, "--udp", f_.receive_host + ":" + std::to_string(port_), "--rate", std::to_string(f_.rate_hz)};
     if (!f_.amplifiers.empty()) {
-      argv.emplace_back("--config");
-      argv.push_back(f_.amplifiers.string());
+      args.emplace_back("--config");
+      args.push_back(f_.amplifiers.string());
     }
-    forwarder_ = std::make_unique<ChildProcess>(argv, logFile("aramis-forced"));
+    forwarder_ = startHelper("aramis-forced", "ARAMIS_FORCED", args, logFile("aramis-forced"));
   }
 
   void startSimulatedChain() {
@@ -196,11 +190,10 @@ class ForceDevice final : public Launcher::Device {
     const std::string socket = (dir_ / "amplifier.sock").string();
     const std::string profile =
         c_.options.force_profile.empty() ? c_.settings.simulators.force_profile : c_.options.force_profile;
-    amplifier_ = std::make_unique<ChildProcess>(
-        std::vector<std::string>{ChildProcess::locate("aramis-simamp", "ARAMIS_SIMAMP").string(), "--seqpacket", socket,
-                                 "--rate", std::to_string(f_.rate_hz), "--instruments",
-                                 joinInstruments(c_.settings.simulators.instruments), "--profile", profile},
-        logFile("aramis-simamp"));
+    amplifier_ = startHelper("aramis-simamp", "ARAMIS_SIMAMP",
+                             {"--seqpacket", socket, "--rate", std::to_string(f_.rate_hz), "--instruments",
+                              joinInstruments(c_.settings.simulators.instruments), "--profile", profile},
+                             logFile("aramis-simamp"));
     amplifier_->waitForLine("seqpacket", std::chrono::milliseconds(5000));
     startForwarder("seqpacket:" + socket);
   }
@@ -237,7 +230,7 @@ class ForceDevice final : public Launcher::Device {
   ForceLinkSettings f_;
   DeviceContext c_;
   std::unique_ptr<hal::UdpForceSensor> sensor_;
-  std::unique_ptr<ChildProcess> amplifier_, forwarder_;
+  std::unique_ptr<hal::ChildProcess> amplifier_, forwarder_;
   std::filesystem::path dir_;
   std::uint16_t port_ = 0;
 };
@@ -304,6 +297,17 @@ std::shared_ptr<hal::HandStylus> handStylusOf(const Launcher::Device& d) {
 std::uint16_t forcePortOf(const Launcher::Device& d) {
   const auto* f = dynamic_cast<const ForceDevice*>(&d);
   return f ? f->port() : 0;
+}
+
+std::unique_ptr<hal::ChildProcess> startHelper(const std::string& program, const char* env_var,
+                                               std::vector<std::string> args, const std::filesystem::path& log) {
+  args.insert(args.begin(), hal::ChildProcess::locate(program, env_var).string());
+  hal::ChildProcessOptions options;
+  options.capture_stdout = true;
+  options.stderr_file = log;
+  options.append_stderr = true;
+  options.die_with_parent = true;
+  return std::make_unique<hal::ChildProcess>(std::move(args), options);
 }
 
 }  // namespace aramis::control

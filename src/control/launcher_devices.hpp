@@ -1,10 +1,13 @@
 #pragma once
 // The devices of a Launcher (include/aramis/control/launcher.hpp), one class per kind; private to the control
 // layer. Each owns its link (and its simulator, if any) and hands a ControlUnit a borrowing proxy.
+#include <filesystem>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "aramis/control/launcher.hpp"
+#include "aramis/hal/child_process.hpp"
 
 namespace aramis::control {
 
@@ -45,5 +48,11 @@ std::unique_ptr<Launcher::Device> makePedalDevice(const DeviceContext& c);
 hal::FootPedals* pedalsOf(const Launcher::Device& d);
 std::shared_ptr<hal::HandStylus> handStylusOf(const Launcher::Device& d);  // a master's, if it follows one
 std::uint16_t forcePortOf(const Launcher::Device& d);
+
+// A helper program of the simulated set-up (aramis-simamp, aramis-forced, aramis-simkuka), found by
+// hal::ChildProcess::locate(program, env_var) and started with `args`: stdout read until its ready line, stderr
+// appended to `log` (empty: inherited), SIGTERM when the thread that started it ends.
+std::unique_ptr<hal::ChildProcess> startHelper(const std::string& program, const char* env_var,
+                                               std::vector<std::string> args, const std::filesystem::path& log);
 
 }  // namespace aramis::control

@@ -5,7 +5,6 @@
 #include "aramis/hal/kuka_kr6.hpp"
 #include "aramis/hal/mitsubishi_6sl.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
-#include "child_process.hpp"
 #include "launcher_devices.hpp"
 
 namespace aramis::control {
@@ -173,9 +172,7 @@ class RobotDevice final : public Launcher::Device {
     hal::KukaLinkConfig cfg = r_.kuka;
     if (simulated) {
       try {
-        kuka_sim_ = std::make_unique<ChildProcess>(
-            std::vector<std::string>{ChildProcess::locate("aramis-simkuka", "ARAMIS_SIMKUKA").string(), "--pty"},
-            logFile("aramis-simkuka"));
+        kuka_sim_ = startHelper("aramis-simkuka", "ARAMIS_SIMKUKA", {"--pty"}, logFile("aramis-simkuka"));
         const std::string line = kuka_sim_->waitForLine("pty", std::chrono::milliseconds(5000));
         const auto at = line.find("/dev/");
         cfg.device = line.substr(at, line.find('"', at) - at);
@@ -192,7 +189,7 @@ class RobotDevice final : public Launcher::Device {
   DeviceContext c_;
   std::unique_ptr<hal::Robot> link_;
   std::unique_ptr<sim::SimRobotProcess> melfa_sim_;
-  std::unique_ptr<ChildProcess> kuka_sim_;
+  std::unique_ptr<hal::ChildProcess> kuka_sim_;
   std::string kuka_device_;
   bool servos_ = false;
 };

@@ -1,7 +1,6 @@
 list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/loop_timing.cpp
   ${CMAKE_CURRENT_LIST_DIR}/control_unit.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/child_process.cpp
   ${CMAKE_CURRENT_LIST_DIR}/link_settings.cpp
   ${CMAKE_CURRENT_LIST_DIR}/launcher.cpp
   ${CMAKE_CURRENT_LIST_DIR}/launcher_robot.cpp

@@ -21,4 +21,5 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/mxt_packet.cpp
   ${CMAKE_CURRENT_LIST_DIR}/r3_protocol.cpp
   ${CMAKE_CURRENT_LIST_DIR}/net.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/mitsubishi_6sl.cpp)
+  ${CMAKE_CURRENT_LIST_DIR}/mitsubishi_6sl.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/child_process.cpp)

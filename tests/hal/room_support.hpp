@@ -14,7 +14,7 @@
 
 #include "aramis/control/control_unit.hpp"
 #include "aramis/control/link_settings.hpp"
-#include "control/child_process.hpp"
+#include "aramis/hal/child_process.hpp"
 #include "hal_test_support.hpp"
 
 namespace aramis::test {
@@ -95,18 +95,24 @@ class HandStartedRoom {
     if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("no temporary directory");
     dir_ = pattern;
     const std::string socket = (dir_ / "amp.sock").string();
-    amplifier_ = std::make_unique<control::ChildProcess>(std::vector<std::string>{
-        control::ChildProcess::locate("aramis-simamp", "ARAMIS_SIMAMP").string(), "--seqpacket", socket, "--rate",
-        "1220", "--instruments", "1,2,3", "--profile", "constant:0.5,-1,2"});
+    hal::ChildProcessOptions options;
+    options.capture_stdout = true;
+    options.die_with_parent = true;
+    amplifier_ = std::make_unique<hal::ChildProcess>(
+        std::vector<std::string>{hal::ChildProcess::locate("aramis-simamp", "ARAMIS_SIMAMP").string(), "--seqpacket",
+                                 socket, "--rate", "1220", "--instruments", "1,2,3", "--profile", "constant:0.5,-1,2"},
+        options);
     amplifier_->waitForLine("seqpacket", std::chrono::milliseconds(5000));
-    forwarder_ = std::make_unique<control::ChildProcess>(std::vector<std::string>{
-        control::ChildProcess::locate("aramis-forced", "ARAMIS_FORCED").string(), "--can", "seqpacket:" + socket,
-        "--udp", "127.0.0.1:" + std::to_string(force_port_), "--rate", "1220"});
+    forwarder_ = std::make_unique<hal::ChildProcess>(
+        std::vector<std::string>{hal::ChildProcess::locate("aramis-forced", "ARAMIS_FORCED").string(), "--can",
+                                 "seqpacket:" + socket, "--udp", "127.0.0.1:" + std::to_string(force_port_), "--rate",
+                                 "1220"},
+        options);
   }
 
   std::vector<std::unique_ptr<Sim>> controllers_;
   std::filesystem::path dir_;
-  std::unique_ptr<control::ChildProcess> amplifier_, forwarder_;
+  std::unique_ptr<hal::ChildProcess> amplifier_, forwarder_;
   std::uint16_t force_port_ = 0;
   std::unique_ptr<EditedSetUp> file_;
 };

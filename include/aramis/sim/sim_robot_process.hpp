@@ -1,14 +1,17 @@
 #pragma once
 // Starts aramis-simrobot as a child process on free ports and ends it (SIGTERM,
-// then SIGKILL): for aramis-cli rt-bench and the tests.
+// then SIGKILL): for aramis-cli rt-bench and the tests. The process is a hal::ChildProcess.
 #include <sys/types.h>
 
 #include <chrono>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "aramis/hal/child_process.hpp"
 
 namespace aramis::sim {
 
@@ -21,9 +24,9 @@ class SimulatorUnavailable : public std::runtime_error {
 
 class SimRobotProcess {
  public:
-  // Runs `executable --model melfa6sl --bind 127.0.0.1 --tcp 0 --udp 0 --parent-pid <this> <extra>` (the child
-  // ends with this process) and waits (up to `timeout`) for its
-  // port line. stderr goes to `stderr_file` when given. Throws std::runtime_error.
+  // Runs `executable --model melfa6sl --bind 127.0.0.1 --tcp 0 --udp 0 <extra>` with PR_SET_PDEATHSIG (the child
+  // ends with the thread that started it, as --parent-pid would) and waits (up to `timeout`) for its port line.
+  // stderr goes to `stderr_file` (truncated) when given. Throws SimulatorUnavailable.
   SimRobotProcess(const std::filesystem::path& executable, const std::vector<std::string>& extra = {},
                   const std::filesystem::path& stderr_file = {},
                   std::chrono::milliseconds timeout = std::chrono::milliseconds(5000));
@@ -33,7 +36,7 @@ class SimRobotProcess {
 
   std::uint16_t tcpPort() const { return tcp_; }
   std::uint16_t udpPort() const { return udp_; }
-  pid_t pid() const { return pid_; }
+  pid_t pid() const;
   // SIGTERM and wait; returns the exit status (or -1).
   int stop();
 
@@ -41,7 +44,7 @@ class SimRobotProcess {
   static std::filesystem::path locate();
 
  private:
-  pid_t pid_ = -1;
+  std::unique_ptr<hal::ChildProcess> process_;
   std::uint16_t tcp_ = 0, udp_ = 0;
 };
 
