@@ -9,71 +9,61 @@
 
 namespace aramis::teleop {
 
-namespace {
+ScriptConsole::ScriptConsole(const Program& program, ConsoleScript script) : script_(std::move(script)) {
+  for (const auto& [role, name] : program.pedals) pedal_role_[name] = pedalRole(role).value_or(kEstop);
+  for (std::size_t i = 0; i < program.connections.size() && i < static_cast<std::size_t>(kMaxMasters); ++i)
+    masters_.push_back(program.connections[i].master);
+  for (const io::MasterScriptRow& e : script_.rows) check(program, e);
+}
 
-// Maps script devices onto the session's console input.
-class ConsoleState {
- public:
-  ConsoleState(const Program& program, const ConsoleScript& script) {
-    for (const auto& [role, name] : program.pedals) pedal_role_[name] = roleOf(role);
-    for (const io::MasterScriptRow& e : script.rows) check(program, e);
-    program_ = &program;
+ConsoleInput ScriptConsole::advanceTo(double t, double tolerance_s) {
+  while (next_ < script_.rows.size() && script_.rows[next_].t_s <= t + tolerance_s) apply(script_.rows[next_++]);
+  return at(t);
+}
+
+ConsoleInput ScriptConsole::at(double t) const {
+  ConsoleInput in = input_;
+  in.t_s = t;
+  for (std::size_t m = 0; m < seen_.size(); ++m) in.masters[m].present = seen_[m];
+  return in;
+}
+
+void ScriptConsole::apply(const io::MasterScriptRow& e) {
+  if (e.is_activity) {
+    input_.activity = e.activity;
+    return;
   }
-
-  void apply(const io::MasterScriptRow& e) {
-    if (e.is_activity) {
-      input_.activity = e.activity;
-      return;
-    }
-    if (e.is_pedal) {
-      const auto it = pedal_role_.find(e.device.substr(6));
-      if (it != pedal_role_.end()) input_.pedals[static_cast<std::size_t>(it->second)] = e.button;
-      return;
-    }
-    const std::size_t m = masterIndex(*program_, e.device);
-    input_.masters[m].phantom_T_stylus = e.pose.toTransform();
-    input_.masters[m].button = e.button;
-    seen_[m] = true;
+  if (e.is_pedal) {
+    const auto it = pedal_role_.find(e.device.substr(6));
+    if (it != pedal_role_.end()) input_.pedals[static_cast<std::size_t>(it->second)] = e.button;
+    return;
   }
+  const std::size_t m = masterIndex(e.device);
+  input_.masters[m].phantom_T_stylus = e.pose.toTransform();
+  input_.masters[m].button = e.button;
+  seen_[m] = true;
+}
 
-  ConsoleInput at(double t) {
-    ConsoleInput in = input_;
-    in.t_s = t;
-    for (std::size_t m = 0; m < seen_.size(); ++m) in.masters[m].present = seen_[m];
-    return in;
+std::size_t ScriptConsole::masterIndex(const std::string& device) const {
+  for (std::size_t i = 0; i < masters_.size(); ++i)
+    if (masters_[i] == device) return i;
+  return masters_.size();
+}
+
+void ScriptConsole::check(const Program& program, const io::MasterScriptRow& e) const {
+  const std::string where = "script line " + std::to_string(e.line) + ": ";
+  if (e.is_activity) {
+    if (e.activity != 0 && !program.activities.empty() && !program.activities.count(e.activity))
+      throw std::invalid_argument(where + "activity " + std::to_string(e.activity) +
+                                  " is not an activity code of program '" + program.name + "'");
+    return;
   }
-
- private:
-  static PedalRole roleOf(const std::string& role) { return pedalRole(role).value_or(kEstop); }
-
-  static std::size_t masterIndex(const Program& program, const std::string& device) {
-    for (std::size_t i = 0; i < program.connections.size(); ++i)
-      if (program.connections[i].master == device) return i;
-    return program.connections.size();
-  }
-
-  void check(const Program& program, const io::MasterScriptRow& e) const {
-    const std::string at = "script line " + std::to_string(e.line) + ": ";
-    if (e.is_activity) {
-      if (e.activity != 0 && !program.activities.empty() && !program.activities.count(e.activity))
-        throw std::invalid_argument(at + "activity " + std::to_string(e.activity) +
-                                    " is not an activity code of program '" + program.name + "'");
-      return;
-    }
-    if (e.is_pedal && !pedal_role_.count(e.device.substr(6)))
-      throw std::invalid_argument(at + "pedal '" + e.device.substr(6) + "' has no role in program '" + program.name +
-                                  "'");
-    if (!e.is_pedal && masterIndex(program, e.device) >= program.connections.size())
-      throw std::invalid_argument(at + "program '" + program.name + "' does not connect " + e.device);
-  }
-
-  std::map<std::string, PedalRole> pedal_role_;
-  const Program* program_ = nullptr;
-  ConsoleInput input_;
-  std::array<bool, kMaxMasters> seen_{};
-};
-
-}  // namespace
+  if (e.is_pedal && !pedal_role_.count(e.device.substr(6)))
+    throw std::invalid_argument(where + "pedal '" + e.device.substr(6) + "' has no role in program '" + program.name +
+                                "'");
+  if (!e.is_pedal && masterIndex(e.device) >= masters_.size())
+    throw std::invalid_argument(where + "program '" + program.name + "' does not connect " + e.device);
+}
 
 bool ConsoleScript::hasPedal(const std::string& name) const {
   for (const io::MasterScriptRow& e : rows)
@@ -129,7 +119,7 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
                       const CycleSink& sink) {
   if (!(options.session_rate_hz > 0.0) || !(options.output_rate_hz > 0.0))
     throw std::invalid_argument("play: rates must be positive");
-  ConsoleState console(session.program(), script);
+  ScriptConsole console(session.program(), script);
   PlayReport report;
   report.auto_connected = !script.hasPedal(session.program().pedal("startstop"));
   const double dt = 1.0 / options.session_rate_hz;
@@ -161,15 +151,13 @@ PlayReport playScript(TeleopSession& session, const ConsoleScript& script, const
     const TeleopOutput& out = session.step(in);
     if (sink) sink(out);
   }
-  std::size_t next = 0;
   const auto cycles = static_cast<long>(std::floor((script.end_s() - t0) / dt + 1e-9)) + 1;
   const double output_every = options.session_rate_hz / options.output_rate_hz;
   double next_output = 0.0;
   report.step_us.reserve(static_cast<std::size_t>(cycles));
   for (long k = 0; k < cycles; ++k) {
     const double t = t0 + static_cast<double>(k) * dt;
-    while (next < script.rows.size() && script.rows[next].t_s <= t + 1e-12) console.apply(script.rows[next++]);
-    ConsoleInput in = console.at(t);
+    ConsoleInput in = console.advanceTo(t);
     if (report.auto_connected && k == 0) in.pedals[kStartStop] = true;
     if (options.before_step) options.before_step(in);
     pace();

@@ -4,8 +4,10 @@
 // instruments move into the situs before t = 0, the masters connect on the
 // script's startstop pedal (or at t = 0 when the script never presses it), and
 // what the instruments did is sampled in format 1 in the script's time base.
+#include <array>
 #include <cstdint>
 #include <functional>
+#include <map>
 #include <string>
 #include <utility>
 #include <vector>
@@ -25,6 +27,34 @@ struct ConsoleScript {
   bool hasPedal(const std::string& name) const;
   // Throws io::CsvError naming the file and line; a script without rows is refused.
   static ConsoleScript read(const std::filesystem::path& file);
+};
+
+// The script's devices on a session's console input, as playScript and the GUI's Online panel apply them: each
+// stylus's pose and each pedal's state hold until the device's next row; `activity` rows set the activity.
+class ScriptConsole {
+ public:
+  // Throws std::invalid_argument naming the script line for a device or pedal `program` does not know, or an
+  // activity code it does not list. Keeps a copy of the script.
+  ScriptConsole(const Program& program, ConsoleScript script);
+
+  const ConsoleScript& script() const { return script_; }
+
+  // Applies the rows up to script time `t` (within `tolerance_s`) not applied yet; the console then, t_s = t.
+  ConsoleInput advanceTo(double t, double tolerance_s = 1e-12);
+  // The console as the rows applied so far left it, t_s = t.
+  ConsoleInput at(double t) const;
+
+ private:
+  void apply(const io::MasterScriptRow& e);
+  std::size_t masterIndex(const std::string& device) const;
+  void check(const Program& program, const io::MasterScriptRow& e) const;
+
+  ConsoleScript script_;
+  std::vector<std::string> masters_;             // the program's connections' masters, in order
+  std::map<std::string, PedalRole> pedal_role_;  // by pedal name (the device without "pedal-")
+  std::size_t next_ = 0;
+  ConsoleInput input_;
+  std::array<bool, kMaxMasters> seen_{};
 };
 
 struct PlayOptions {

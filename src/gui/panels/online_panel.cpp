@@ -37,46 +37,6 @@ constexpr double kTick_s = 0.02;         // one timer tick of simulated time
 constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the force plot
 }  // namespace
 
-// The script's devices on the session's console input (as teleop::playScript maps them): each device's pose
-// and each pedal's state hold until its next row.
-struct OnlinePanel::Console {
-  Console(const teleop::Program& program, const teleop::ConsoleScript& s) : script(s) {
-    for (const auto& [role, pedal] : program.pedals)
-      if (const auto r = teleop::pedalRole(role)) pedal_role["pedal-" + pedal] = *r;
-    for (std::size_t i = 0; i < program.connections.size() && i < teleop::kMaxMasters; ++i)
-      master[program.connections[i].master] = i;
-    for (const io::MasterScriptRow& e : script.rows) {
-      const bool known = e.is_activity || (e.is_pedal ? pedal_role.count(e.device) > 0 : master.count(e.device) > 0);
-      if (!known)
-        throw ConfigError("console script line " + std::to_string(e.line) + ": program '" + program.name + "' has no " +
-                          e.device);
-    }
-  }
-  // The console at script time t.
-  teleop::ConsoleInput at(double t) {
-    for (; next < script.rows.size() && script.rows[next].t_s <= t + 1e-9; ++next) {
-      const io::MasterScriptRow& e = script.rows[next];
-      if (e.is_activity) continue;
-      if (e.is_pedal) {
-        input.pedals[static_cast<std::size_t>(pedal_role.at(e.device))] = e.button;
-      } else {
-        teleop::MasterInput& m = input.masters[master.at(e.device)];
-        m.present = true;
-        m.phantom_T_stylus = e.pose.toTransform();
-        m.button = e.button;
-      }
-    }
-    return input;
-  }
-  bool hasStartStop(const teleop::Program& program) const { return script.hasPedal(program.pedal("startstop")); }
-
-  teleop::ConsoleScript script;
-  std::map<std::string, teleop::PedalRole> pedal_role;
-  std::map<std::string, std::size_t> master;
-  std::size_t next = 0;
-  teleop::ConsoleInput input;
-};
-
 OnlinePanel::OnlinePanel(const PanelContext& context, QWidget* parent) : QWidget(parent), context_(context) {
   buildUi();
   const std::filesystem::path dir = resolveModel("programs", "two-arms-manual").parent_path();
@@ -374,7 +334,7 @@ void OnlinePanel::start() {
     startLive(program);
     return;
   }
-  console_ = std::make_unique<Console>(program, *script_);
+  console_ = std::make_unique<teleop::ScriptConsole>(program, *script_);
   session_ = std::make_unique<teleop::TeleopSession>(session_setup_, program, 1000.0);
   if (o.write_data && !o.simulation_only) startUnitRecording(program);
   control::ControlUnit* unit = o.simulation_only || !context_.robots ? nullptr : context_.robots->controlUnit();
@@ -597,13 +557,15 @@ void OnlinePanel::step(double t) {
   const bool connect_now = before == teleop::SessionPhase::Ready && !connected_;
   if (connect_now) {
     connected_ = true;
-    script_offset_s_ = t - console_->script.start_s();
+    script_offset_s_ = t - console_->script().start_s();
   }
   teleop::ConsoleInput in;
-  if (connected_) in = console_->at(t - script_offset_s_);
+  // The panel's clock sums ticks: a row is due within 1e-9 s.
+  if (connected_) in = console_->advanceTo(t - script_offset_s_, 1e-9);
   in.t_s = t;
   in.activity = activity_;
-  if (connect_now && !console_->hasStartStop(session_->program())) in.pedals[teleop::kStartStop] = true;
+  if (connect_now && !console_->script().hasPedal(session_->program().pedal("startstop")))
+    in.pedals[teleop::kStartStop] = true;
   if (session_->program().options.measure_forces && link_ && link_->forces()) {
     link_->takeForces(in);
   } else if (session_->program().options.measure_forces && forces_) {

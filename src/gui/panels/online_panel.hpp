@@ -129,7 +129,6 @@ class OnlinePanel : public QWidget {
   const OverlayLayer& skillOverlay() const { return *skill_overlay_; }
 
  private:
-  struct Console;
   void buildUi();
   void addActivityShortcuts();
   void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
@@ -153,7 +152,7 @@ class OnlinePanel : public QWidget {
   std::optional<sim::ForceProfile> forces_;
   SetUp session_setup_;  // the set-up of the running session: with the scene objects at its start
   std::unique_ptr<teleop::TeleopSession> session_;
-  std::unique_ptr<Console> console_;
+  std::unique_ptr<teleop::ScriptConsole> console_;
   std::unique_ptr<control::TeleopLink> link_;
   hal::MemoryFootPedals pedals_{hal::consolePedals()};  // before live_: the loop reads it until live_ goes
   std::unique_ptr<control::LiveConsole> live_;
