@@ -7,8 +7,12 @@ namespace aramis::skill {
 
 storage::Id KnowledgeBase::save(const Task& task, const std::string& name, const io::Recording& recording,
                                 const LearnOutcome& learned) {
+  return save(task, store_.importTrajectory(name, recording), learned);
+}
+
+storage::Id KnowledgeBase::save(const Task& task, storage::Id trajectory, const LearnOutcome& learned) {
   storage::DemonstrationRecord rec;
-  rec.trajectory_id = store_.importTrajectory(name, recording);
+  rec.trajectory_id = trajectory;
   rec.task_name = task.name;
   rec.accepted = true;
   for (std::size_t i = 0; i < learned.decomposition.primitives.size(); ++i) {

@@ -18,6 +18,8 @@ class KnowledgeBase {
   // Imports the recording under `name` and saves the demonstration; returns its id.
   storage::Id save(const Task& task, const std::string& name, const io::Recording& recording,
                    const LearnOutcome& learned);
+  // Saves the demonstration of a trajectory the store already holds (`trajectory`, its id); returns its id.
+  storage::Id save(const Task& task, storage::Id trajectory, const LearnOutcome& learned);
   // The combined knowledge of a task (features.hpp combineKnowledge).
   nlohmann::json knowledge(const Task& task);
   // Every stored demonstration: id, task, trajectory, primitive count.

@@ -17,6 +17,7 @@
 #include <set>
 
 #include "aramis/skill/features.hpp"
+#include "aramis/skill/knowledge_base.hpp"
 #include "aramis/trajectory/recorded_plan.hpp"
 #include "background_task.hpp"
 #include "panels/decomposition_timeline.hpp"
@@ -339,7 +340,7 @@ void LearningPanel::learned(bool cancelled, const std::shared_ptr<std::vector<Le
   for (LearnResult& r : *out) {
     if (r.outcome.accepted) {
       try {
-        r.demonstration = saveDemonstration(r.trajectory, r.outcome);
+        r.demonstration = skill::KnowledgeBase(context_.store).save(task_, r.trajectory, r.outcome);
       } catch (const std::exception& e) {
         lines << tr("#%1: not saved: %2").arg(r.trajectory).arg(QString::fromStdString(e.what()));
       }
@@ -355,26 +356,6 @@ void LearningPanel::learned(bool cancelled, const std::shared_ptr<std::vector<Le
   if (shown_) showPrimitives(*shown_);
   showTimeline();
   redrawOverlay();
-}
-
-storage::Id LearningPanel::saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome) {
-  // As skill::KnowledgeBase::save, against the trajectory that is already stored.
-  storage::DemonstrationRecord rec;
-  rec.trajectory_id = trajectory;
-  rec.task_name = task_.name;
-  rec.accepted = true;
-  for (std::size_t i = 0; i < outcome.decomposition.primitives.size(); ++i) {
-    const skill::PrimitiveSpan& p = outcome.decomposition.primitives[i];
-    storage::PrimitiveRecord pr;
-    pr.track = p.id.track;
-    pr.index = p.id.index;
-    pr.type = storage::parsePrimitiveType(skill::toString(p.type));
-    pr.t0 = p.t0;
-    pr.t1 = p.t1;
-    pr.features_json = outcome.features[i].dump();
-    rec.primitives.push_back(pr);
-  }
-  return context_.store.saveDemonstration(rec);
 }
 
 void LearningPanel::selectPrimitives(const std::vector<int>& rows) {

@@ -82,7 +82,6 @@ class LearningPanel : public QWidget {
   std::vector<kin::Vector3> spline(int track, double t0, double t1) const;
   void replayStep();
   void learned(bool cancelled, const std::shared_ptr<std::vector<LearnResult>>& out);
-  storage::Id saveDemonstration(storage::Id trajectory, const skill::LearnOutcome& outcome);
 
   PanelContext context_;
   skill::Task task_;
