@@ -5,6 +5,7 @@
 
 #include "aramis/fluid/particle_tracer.hpp"
 #include "aramis/fluid/path_detour.hpp"
+#include "aramis/kinematics/frame.hpp"
 
 namespace aramis::fluid {
 
@@ -38,7 +39,7 @@ void StirredFlow::stir(double t_s, double dt) {
     const double s = lead - (k - params_.group_lead * (n - 1)) * params_.group_spacing_cells;
     if (s < 0.0 || s > path_.length()) continue;
     // A smooth window over the group: full weight at its centre, falling off towards both ends.
-    const double window = std::pow(std::sin(3.14159265358979323846 * (k + 0.5) / n), 2.0);
+    const double window = std::pow(std::sin(kin::kPi * (k + 0.5) / n), 2.0);
     // Thesis 5.7.4: a stirring point outside the fluid is projected to the nearest fluid point.
     const Vec2 p = projectIntoFluid(flags_, path_.pointAtArc(s));
     const Vec2 vel = speed * path_.tangentAtArc(s);
@@ -160,7 +161,7 @@ double turningNumber(const std::vector<PathSample>& points, double step) {
     const Vec2 a = resampled[k - 1] - resampled[k - 2], b = resampled[k] - resampled[k - 1];
     total += std::atan2(a.x() * b.y() - a.y() * b.x(), a.dot(b));
   }
-  return total / (2.0 * 3.14159265358979323846);
+  return total / (2.0 * kin::kPi);
 }
 
 StirredRun stirAroundObstacles(const FlagGrid& flags, const StirringPath& path, const std::vector<double>& clearances,

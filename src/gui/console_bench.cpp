@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "aramis/control/launcher.hpp"
+#include "aramis/kinematics/frame.hpp"
 #include "endoscope_view.hpp"
 #include "main_window.hpp"
 #include "panels/online_panel.hpp"
@@ -55,7 +56,7 @@ struct Bench {
     if (!operating) operating_since = std::chrono::steady_clock::now();
     operating = true;
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - operating_since).count();
-    const double a = 2.0 * 3.14159265358979323846 * kHz * t;
+    const double a = 2.0 * kin::kPi * kHz * t;
     stylus->setPose(kin::translation(kin::Vector3(0.0, kRadiusMm * std::sin(a), kRadiusMm * (std::cos(a) - 1.0))));
     const std::vector<double> one = endoscope.benchFrames(1);
     frame_ms.insert(frame_ms.end(), one.begin(), one.end());

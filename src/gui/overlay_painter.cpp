@@ -7,11 +7,11 @@
 #include <algorithm>
 #include <cmath>
 
+#include "aramis/kinematics/frame.hpp"
+
 namespace aramis::gui {
 
 namespace {
-
-constexpr double kRadToDeg = 180.0 / 3.14159265358979323846;
 
 int lineHeight(const QSize& eye) { return std::max(14, eye.height() / 26); }
 int margin(const QSize& eye) { return std::max(6, eye.height() / 60); }
@@ -27,7 +27,7 @@ QString masterText(const MasterOverlay& m) {
   const QString arm = m.track > 0 ? QString("arm %1").arg(m.track) : QString("no arm");
   return QString::fromUtf8("%1 \u2192 %2 | %3 | %4\u00b0 | %5 N")
       .arg(QString::fromStdString(m.device), arm, QString::fromStdString(m.snap_state))
-      .arg(m.alignment_error_rad * kRadToDeg, 0, 'f', 1)
+      .arg(kin::rad2deg(m.alignment_error_rad), 0, 'f', 1)
       .arg(m.force_n, 0, 'f', 1);
 }
 

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "aramis/kinematics/frame.hpp"
 #include "mxt_packet.hpp"
 #include "net.hpp"
 #include "r3_protocol.hpp"
@@ -22,9 +23,6 @@ namespace {
 using net::Clock;
 
 constexpr std::uint8_t kServoOnBit = 0x20;  // DSTATE run-status byte (docs/protocols/melfa.md)
-
-double rad2deg(double r) { return r * 180.0 / kin::kPi; }
-double deg2rad(double d) { return d * kin::kPi / 180.0; }
 
 mxt::JointValues toWire(const kin::Joints& q) {
   mxt::JointValues v{};
@@ -51,7 +49,7 @@ std::optional<kin::Joints> parseJposf(const std::string& answer) {
       char* end = nullptr;
       const double v = std::strtod(fields[i + 1].c_str(), &end);
       if (end == fields[i + 1].c_str() || !std::isfinite(v)) return std::nullopt;
-      q[j] = deg2rad(v);
+      q[j] = kin::deg2rad(v);
       ++found;
     }
   }
@@ -271,7 +269,8 @@ struct Mitsubishi6SL::Impl {
       if (!lim.contains(q[j])) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "joint limit: %s command %.3f deg outside [%.1f, %.1f] deg",
-                      desc.joint_names[j].c_str(), rad2deg(q[j]), rad2deg(lim.min_rad), rad2deg(lim.max_rad));
+                      desc.joint_names[j].c_str(), kin::rad2deg(q[j]), kin::rad2deg(lim.min_rad),
+                      kin::rad2deg(lim.max_rad));
         fault(buf);
       }
       const double cycle_s = std::chrono::duration<double>(cycle).count();
@@ -279,8 +278,8 @@ struct Mitsubishi6SL::Impl {
       if (speed > lim.max_speed_rad_s * (1.0 + cfg.speed_tolerance)) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "speed limit: %s step %.4f deg in one %.2f ms cycle = %.1f deg/s > %.1f deg/s",
-                      desc.joint_names[j].c_str(), rad2deg(q[j] - last_command[j]), cycle_s * 1e3, rad2deg(speed),
-                      rad2deg(lim.max_speed_rad_s));
+                      desc.joint_names[j].c_str(), kin::rad2deg(q[j] - last_command[j]), cycle_s * 1e3,
+                      kin::rad2deg(speed), kin::rad2deg(lim.max_speed_rad_s));
         fault(buf);
       }
     }

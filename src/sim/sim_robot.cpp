@@ -30,8 +30,6 @@ constexpr std::uint8_t kRunning = 0x01;  // DSTATE run-status bits (0x20 of docs
 constexpr std::uint8_t kServoOn = 0x20;
 constexpr std::uint8_t kErrorBit = 0x80;
 
-double rad2deg(double r) { return r * 180.0 / kin::kPi; }
-
 std::string upper(std::string s) {
   for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
   return s;
@@ -184,7 +182,7 @@ struct SimRobot::Impl {
       std::string s;
       char buf[48];
       for (int j = 0; j < kin::kRobotDof; ++j) {
-        std::snprintf(buf, sizeof buf, "%sJ%d;%.5f", j ? ";" : "", j + 1, rad2deg(encoder[j]));
+        std::snprintf(buf, sizeof buf, "%sJ%d;%.5f", j ? ";" : "", j + 1, kin::rad2deg(encoder[j]));
         s += buf;
       }
       return ok(s);
@@ -194,7 +192,8 @@ struct SimRobot::Impl {
       const kin::Vector3 abc = t.rotation().eulerAngles(2, 1, 0);  // C, B, A (R = Rz(C) Ry(B) Rx(A))
       char buf[200];
       std::snprintf(buf, sizeof buf, "X;%.3f;Y;%.3f;Z;%.3f;A;%.4f;B;%.4f;C;%.4f", t.translation().x(),
-                    t.translation().y(), t.translation().z(), rad2deg(abc[2]), rad2deg(abc[1]), rad2deg(abc[0]));
+                    t.translation().y(), t.translation().z(), kin::rad2deg(abc[2]), kin::rad2deg(abc[1]),
+                    kin::rad2deg(abc[0]));
       return ok(buf);
     }
     if (cmd == "ERROR") return ok(std::to_string(error));
@@ -364,14 +363,14 @@ struct SimRobot::Impl {
       char buf[160];
       if (!std::isfinite(q[j]) || !lim.contains(q[j], 1e-6)) {
         std::snprintf(buf, sizeof buf, "joint limit: %s command %.3f deg (cycle %llu)", desc.joint_names[j].c_str(),
-                      rad2deg(q[j]), static_cast<unsigned long long>(cycles));
+                      kin::rad2deg(q[j]), static_cast<unsigned long long>(cycles));
         raise(kErrorJointLimit, buf);
         return false;
       }
       const double speed = std::abs(q[j] - command[j]) / cycle_s;
       if (speed > lim.max_speed_rad_s * (1.0 + 1e-6) + 1e-3) {
         std::snprintf(buf, sizeof buf, "speed limit: %s at %.1f deg/s > %.1f deg/s (cycle %llu)",
-                      desc.joint_names[j].c_str(), rad2deg(speed), rad2deg(lim.max_speed_rad_s),
+                      desc.joint_names[j].c_str(), kin::rad2deg(speed), kin::rad2deg(lim.max_speed_rad_s),
                       static_cast<unsigned long long>(cycles));
         raise(kErrorSpeedLimit, buf);
         return false;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <optional>
 
+#include "aramis/kinematics/frame.hpp"
 #include "instantiation_detail.hpp"
 
 namespace aramis::skill::inst {
@@ -81,7 +82,7 @@ std::optional<Piece> bestDetour(const Context& c, const CollisionRefusal& e, int
   std::vector<std::pair<double, Vec>> vias;
   for (double d = 2.0; d <= c.settings.link_detour_mm + 1e-9; d += 2.0)
     for (int k = 0; k < 8; ++k) {
-      const double phi = 2.0 * M_PI * k / 8.0;
+      const double phi = 2.0 * kin::kPi * k / 8.0;
       const Vec via = mid + d * (std::cos(phi) * e1 + std::sin(phi) * e2);
       vias.emplace_back((via - a).norm() + (b - via).norm(), via);
     }

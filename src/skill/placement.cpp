@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "aramis/kinematics/frame.hpp"
 #include "aramis/skill/events.hpp"
 
 namespace aramis::skill {
@@ -15,7 +16,6 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 using Quat = Eigen::Quaterniond;
-constexpr double kPi = 3.14159265358979323846;
 // An obstacle's centre keeps this far from every 2d primitive's ends: the cube's half diagonal (2.6 mm) plus
 // the growth of obstacle cells (apply.obstacle_clearance_mm 1 and half a cell diagonal) and a margin. Nearer, the
 // placement would be infeasible by construction (a start or learned end inside an obstacle refuses).
@@ -228,7 +228,7 @@ Placement PlacementDrawer::next() {
     p.shift_mm = unitVector(rng_) * uniform(rng_, 0.0, options_.shift_max_mm);
     Eigen::Isometry3d move = Eigen::Isometry3d::Identity();
     move.translate(pivot + p.shift_mm);
-    move.rotate(Eigen::AngleAxisd(p.tilt_deg * kPi / 180.0, p.tilt_axis));
+    move.rotate(Eigen::AngleAxisd(kin::deg2rad(p.tilt_deg), p.tilt_axis));
     move.translate(-pivot);
     // The frame apply rebuilds from the moved tips (its y follows basis up again): the scene is the start in it.
     const Eigen::Isometry3d moved = move * from;

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "aramis/io/csv.hpp"
+#include "aramis/kinematics/frame.hpp"
 
 namespace aramis::skill {
 
@@ -85,7 +86,7 @@ void drawObstacles(Canvas& cv, const View& v, const Scene& scene) {
     const Eigen::Vector2d c = v.pixel(o.center_mm);
     const double rp = r * v.scale();
     for (int k = 0; k < 360; ++k) {
-      const double a = k * 3.14159265358979323846 / 180.0;
+      const double a = kin::deg2rad(k);
       cv.disc(c + rp * Eigen::Vector2d(std::cos(a), std::sin(a)), 1.0, {230, 60, 60});
     }
   }

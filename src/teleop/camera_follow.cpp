@@ -12,7 +12,7 @@
 namespace aramis::teleop {
 
 namespace {
-constexpr double kGoalAngleTol = 0.2 * kin::kPi / 180.0;  // the goal counts as reached within these
+constexpr double kGoalAngleTol = kin::deg2rad(0.2);  // the goal counts as reached within these
 constexpr double kGoalDepthTol_mm = 0.5;
 }  // namespace
 

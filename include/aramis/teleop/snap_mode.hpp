@@ -14,16 +14,18 @@
 #include <string>
 #include <vector>
 
+#include "aramis/kinematics/frame.hpp"
+
 namespace aramis::teleop {
 
 enum class SnapState { Disconnected, Engaged, Declutched, Returning, Aligning };
 const char* toString(SnapState s);
 
 struct SnapParams {
-  double align_threshold_rad = 10.0 * 3.14159265358979323846 / 180.0;
+  double align_threshold_rad = kin::deg2rad(10.0);
   // How fast the selected instrument turns towards the stylus while aligning (rad/s); 0: it holds still and the
   // operator aligns the stylus (thesis 3.4.2), which never completes with a stylus the operator does not move.
-  double align_speed_rad_s = 90.0 * 3.14159265358979323846 / 180.0;
+  double align_speed_rad_s = kin::deg2rad(90.0);
 };
 
 // The pedal levels of one cycle for snap mode.

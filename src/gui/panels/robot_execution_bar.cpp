@@ -20,7 +20,7 @@ namespace {
 
 constexpr int kPollMs = 50;
 constexpr double kApproachMmPerS = 20.0;
-constexpr double kApproachRadPerS = 30.0 * kin::kPi / 180.0;
+constexpr double kApproachRadPerS = kin::deg2rad(30.0);
 constexpr double kApproachMinS = 1.0;
 
 QString text(const std::string& s) { return QString::fromStdString(s); }
