@@ -1,6 +1,5 @@
 add_executable(aramis-cli
   main.cpp
-  args.cpp
   ik_command.cpp
   obb_command.cpp
   reach_command.cpp

@@ -1,11 +1,13 @@
 #pragma once
-// aramis-cli plumbing: exit codes of docs/cli.md, argument parsing, and the
+// aramis-cli plumbing: exit codes of docs/cli.md, argument parsing (io::CommandLine), and the
 // command table. Each subcommand lives in its own *_command.cpp.
 #include <map>
 #include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
+
+#include "aramis/io/command_line.hpp"
 
 namespace aramis::storage {
 class StoreError;
@@ -22,35 +24,10 @@ enum ExitCode : int {
 };
 
 // Bad arguments or malformed input: printed on stderr, exit 2.
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using UsageError = io::UsageError;
 
-// `--key value` options and `--flag`s, parsed against what a command declares.
-class Args {
- public:
-  Args(const std::vector<std::string>& argv, const std::vector<std::string>& options,
-       const std::vector<std::string>& flags);
-  bool help() const { return help_; }
-  bool flag(const std::string& name) const;
-  std::optional<std::string> get(const std::string& name) const;
-  std::string require(const std::string& name) const;
-  double number(const std::string& name, double fallback) const;
-  // A number within [lo, hi] (UsageError naming the option, the value and the range).
-  double numberIn(const std::string& name, double fallback, double lo, double hi) const;
-  // A whole number within [lo, hi], written as digits (no sign, fraction or exponent); the message quotes the
-  // text as given ("99999999999999999999", not an overflowed value).
-  long long integer(const std::string& name, long long fallback, long long lo, long long hi) const;
-  const std::vector<std::string>& positional() const { return positional_; }
-  const std::map<std::string, std::string>& values() const { return values_; }
-
- private:
-  std::map<std::string, std::string> values_;
-  std::vector<std::string> flags_set_;
-  std::vector<std::string> positional_;
-  bool help_ = false;
-};
+// `--key value` (or `--key=value`) options and `--flag`s, parsed against what a command declares.
+using Args = io::CommandLine;
 
 struct Command {
   std::string name;

@@ -1,27 +1,18 @@
 #include "command_line.hpp"
 
-#include <charconv>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <sstream>
 #include <utility>
 
+#include "aramis/io/command_line.hpp"
+
 namespace aramis::gui {
 
 namespace {
 
 constexpr double kScreenshotOnlyDelayS = 1.0;
-
-double parseSeconds(const std::string& text) {
-  double value = 0.0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || !std::isfinite(value) || value < 0.0) {
-    throw UsageError("--quit-after expects a non-negative number of seconds, not '" + text + "'");
-  }
-  return value;
-}
 
 constexpr std::pair<StereoMode, const char*> kStereoNames[] = {
     {StereoMode::Off, "off"},
@@ -39,14 +30,28 @@ constexpr std::pair<ViewChoice, const char*> kViewNames[] = {
 
 constexpr int kMaxBenchFrames = 100000;
 
-int parseFrames(const std::string& text) {
-  int value = 0;
-  const char* end = text.data() + text.size();
-  const auto [ptr, ec] = std::from_chars(text.data(), end, value);
-  if (ec != std::errc() || ptr != end || value < 1 || value > kMaxBenchFrames)
-    throw UsageError("--bench-frames expects a whole number of frames in 1 .. " + std::to_string(kMaxBenchFrames) +
-                     ", not '" + text + "'");
-  return value;
+// A non-empty value of `name`, or nullopt when it is not given (`what` says what it names).
+std::optional<std::string> nonEmpty(const io::CommandLine& cl, const std::string& name, const std::string& what) {
+  const auto v = cl.get(name);
+  if (v && v->empty()) throw UsageError("--" + name + " expects " + what);
+  return v;
+}
+
+std::optional<double> seconds(const io::CommandLine& cl, const std::string& name) {
+  if (!cl.has(name)) return std::nullopt;
+  const double s = cl.number(name, 0.0);
+  if (s < 0.0)
+    throw UsageError("option --" + name + ": expects a non-negative number of seconds, got '" + *cl.get(name) + "'");
+  return s;
+}
+
+void checkBenchmarks(const GuiOptions& options) {
+  if (options.console_bench_s && options.view == ViewChoice::Overview)
+    throw UsageError("--console-bench draws the endoscope's view: give --view endoscope or endoscope-stereo");
+  if (options.console_bench_s && (options.bench_frames || options.quit_after_s || options.screenshot))
+    throw UsageError("--console-bench quits by itself: no --bench-frames, --quit-after or --screenshot with it");
+  if (options.bench_frames && options.view == ViewChoice::Overview)
+    throw UsageError("--bench-frames measures the endoscope's view: give --view endoscope or endoscope-stereo");
 }
 
 }  // namespace
@@ -83,57 +88,24 @@ std::optional<double> GuiOptions::quitTime() const {
 }
 
 GuiOptions parseCommandLine(const std::vector<std::string>& args) {
+  const io::CommandLine cl(
+      args, {"setup", "screenshot", "stereo", "view", "bench-frames", "console-bench", "db", "quit-after"},
+      {"offline", "connect"});
+  if (!cl.positional().empty()) throw UsageError("unknown argument '" + cl.positional().front() + "'");
   GuiOptions options;
-  for (std::size_t i = 0; i < args.size(); ++i) {
-    std::string name = args[i];
-    std::optional<std::string> value;
-    if (const auto eq = name.find('='); name.rfind("--", 0) == 0 && eq != std::string::npos) {
-      value = name.substr(eq + 1);
-      name.resize(eq);
-    }
-    const auto take_value = [&]() -> std::string {
-      if (value) return *value;
-      if (i + 1 >= args.size()) throw UsageError(name + " expects a value");
-      return args[++i];
-    };
-    if (name == "--help" || name == "-h") {
-      options.help = true;
-    } else if (name == "--setup") {
-      options.setup = take_value();
-      if (options.setup.empty()) throw UsageError("--setup expects a set-up name or file");
-    } else if (name == "--screenshot") {
-      const std::string file = take_value();
-      if (file.empty()) throw UsageError("--screenshot expects a file name");
-      options.screenshot = file;
-    } else if (name == "--stereo") {
-      options.stereo = parseStereoMode(take_value());
-    } else if (name == "--view") {
-      options.view = parseViewChoice(take_value());
-    } else if (name == "--bench-frames") {
-      options.bench_frames = parseFrames(take_value());
-    } else if (name == "--console-bench") {
-      options.console_bench_s = parseSeconds(take_value());
-      if (!(*options.console_bench_s >= 1.0 && *options.console_bench_s <= 600.0))
-        throw UsageError("--console-bench expects 1 .. 600 seconds");
-    } else if (name == "--offline") {
-      options.offline = true;
-    } else if (name == "--connect") {
-      options.connect = true;
-    } else if (name == "--db") {
-      options.db = take_value();
-      if (options.db.empty()) throw UsageError("--db expects a store URL (sqlite:PATH or mysql://...)");
-    } else if (name == "--quit-after") {
-      options.quit_after_s = parseSeconds(take_value());
-    } else {
-      throw UsageError("unknown argument '" + args[i] + "'");
-    }
-  }
-  if (options.console_bench_s && options.view == ViewChoice::Overview)
-    throw UsageError("--console-bench draws the endoscope's view: give --view endoscope or endoscope-stereo");
-  if (options.console_bench_s && (options.bench_frames || options.quit_after_s || options.screenshot))
-    throw UsageError("--console-bench quits by itself: no --bench-frames, --quit-after or --screenshot with it");
-  if (options.bench_frames && options.view == ViewChoice::Overview)
-    throw UsageError("--bench-frames measures the endoscope's view: give --view endoscope or endoscope-stereo");
+  options.help = cl.help();
+  options.setup = nonEmpty(cl, "setup", "a set-up name or file").value_or(options.setup);
+  if (const auto file = nonEmpty(cl, "screenshot", "a file name")) options.screenshot = *file;
+  if (const auto mode = cl.get("stereo")) options.stereo = parseStereoMode(*mode);
+  if (const auto view = cl.get("view")) options.view = parseViewChoice(*view);
+  if (cl.has("bench-frames"))
+    options.bench_frames = static_cast<int>(cl.integer("bench-frames", 0, 1, kMaxBenchFrames));
+  if (cl.has("console-bench")) options.console_bench_s = cl.numberIn("console-bench", 0.0, 1.0, 600.0);
+  options.offline = cl.flag("offline");
+  options.connect = cl.flag("connect");
+  options.db = nonEmpty(cl, "db", "a store URL (sqlite:PATH or mysql://...)").value_or("");
+  options.quit_after_s = seconds(cl, "quit-after");
+  checkBenchmarks(options);
   return options;
 }
 

@@ -9,12 +9,11 @@
 #include <string>
 #include <vector>
 
+#include "aramis/io/command_line.hpp"
+
 namespace aramis::gui {
 
-class UsageError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
+using UsageError = io::UsageError;  // parsed by io::CommandLine
 
 // Coin3D stereo modes for the console's 3D screen (SoQtViewer::setStereoType).
 enum class StereoMode { Off, Anaglyph, QuadBuffer, InterleavedRows, InterleavedColumns };

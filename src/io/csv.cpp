@@ -127,6 +127,11 @@ std::string formatNumber(double value) {
   return s;
 }
 
+std::string formatRange(double value, double lo, double hi) {
+  // Shortest round-trip text: every digit that tells two values apart (1e-12 steps stay visible), and 0.1 is 0.1.
+  return formatNumber(value) + " is outside the allowed range [" + formatNumber(lo) + ", " + formatNumber(hi) + "]";
+}
+
 namespace {
 
 // Inputs that no output may replace: device and inode of the existing ones, and the absolute path of each.

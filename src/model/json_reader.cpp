@@ -123,12 +123,6 @@ std::string describe(const nlohmann::json& node) {
 
 }  // namespace
 
-std::string formatRange(double value, double lo, double hi) {
-  // Shortest round-trip text: every digit that tells two values apart (1e-12 steps stay visible), and 0.1 is 0.1.
-  return io::formatNumber(value) + " is outside the allowed range [" + io::formatNumber(lo) + ", " +
-         io::formatNumber(hi) + "]";
-}
-
 bool parseCanonicalInt(const std::string& text, int& out) {
   if (text.empty() || text.size() > 9 || (text.size() > 1 && text[0] == '0')) return false;
   int v = 0;

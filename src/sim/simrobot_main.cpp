@@ -9,9 +9,11 @@
 #include <cstdio>
 #include <cstdlib>
 #include <iostream>
-#include <map>
+#include <limits>
 #include <string>
 
+#include "aramis/io/command_line.hpp"
+#include "aramis/kinematics/frame.hpp"
 #include "aramis/sim/sim_robot.hpp"
 
 namespace {
@@ -30,23 +32,6 @@ const char* kUsage =
     "Fault injection (tests): drop, delay, duplicate, reorder or garble replies, send copies from a\n"
     "foreign port, or fall silent S seconds after the first UDP packet.\n";
 
-double number(const std::map<std::string, std::string>& a, const std::string& key, double fallback) {
-  const auto it = a.find(key);
-  if (it == a.end()) return fallback;
-  char* end = nullptr;
-  const double v = std::strtod(it->second.c_str(), &end);
-  if (end == it->second.c_str() || *end != '\0')
-    throw std::invalid_argument("--" + key + ": not a number: " + it->second);
-  return v;
-}
-
-std::uint16_t port(const std::map<std::string, std::string>& a, const std::string& key, double fallback) {
-  const double v = number(a, key, fallback);
-  if (v < 0 || v > 65535 || v != static_cast<double>(static_cast<int>(v)))
-    throw std::invalid_argument("--" + key + " must be a port number 0..65535");
-  return static_cast<std::uint16_t>(v);
-}
-
 aramis::kin::Joints jointsDeg(const std::string& text) {
   aramis::kin::Joints q;
   std::size_t at = 0;
@@ -57,59 +42,51 @@ aramis::kin::Joints jointsDeg(const std::string& text) {
     const double v = std::strtod(field.c_str(), &end);
     if (field.empty() || *end != '\0' || (j < aramis::kin::kRobotDof - 1 && comma == std::string::npos))
       throw std::invalid_argument("--initial-deg needs six comma-separated numbers (deg), not '" + text + "'");
-    q[j] = v * aramis::kin::kPi / 180.0;
+    q[j] = aramis::kin::deg2rad(v);
     at = comma + 1;
   }
   return q;
 }
 
+// The simulator's options from the command line; throws io::UsageError (bad option) or std::invalid_argument.
+aramis::sim::SimRobotOptions simOptions(const aramis::io::CommandLine& cl) {
+  aramis::sim::SimRobotOptions opt;
+  opt.bind = cl.value("bind", "127.0.0.1");
+  opt.tcp_port = static_cast<std::uint16_t>(cl.integer("tcp", 10001, 0, 65535));
+  opt.udp_port = static_cast<std::uint16_t>(cl.integer("udp", 10000, 0, 65535));
+  opt.cycle_ms = cl.numberIn("cycle-ms", 0.0, 0.0, 1000.0);
+  opt.servo_on_delay_ms = cl.number("servo-on-delay-ms", 50.0);
+  auto& f = opt.faults;
+  f.drop_pct = cl.number("drop-pct", 0);
+  f.delay_ms = cl.number("delay-ms", 0);
+  f.duplicate_pct = cl.number("duplicate-pct", 0);
+  f.reorder_pct = cl.number("reorder-pct", 0);
+  f.garbage_pct = cl.number("garbage-pct", 0);
+  f.foreign_pct = cl.number("foreign-pct", 0);
+  f.silent_after_s = cl.number("silent-after", -1);
+  f.seed = static_cast<std::uint64_t>(cl.number("seed", 1));
+  if (const auto deg = cl.get("initial-deg")) opt.initial = jointsDeg(*deg);
+  return opt;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> args;
-  const std::string known[] = {
-      "model",        "bind",     "tcp",           "udp",         "cycle-ms",    "servo-on-delay-ms",
-      "drop-pct",     "delay-ms", "duplicate-pct", "reorder-pct", "garbage-pct", "foreign-pct",
-      "silent-after", "seed",     "initial-deg"};
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
+  try {
+    const aramis::io::CommandLine cl(
+        aramis::io::CommandLine::arguments(argc, argv),
+        {"model", "bind", "tcp", "udp", "cycle-ms", "servo-on-delay-ms", "drop-pct", "delay-ms", "duplicate-pct",
+         "reorder-pct", "garbage-pct", "foreign-pct", "silent-after", "seed", "initial-deg", "parent-pid"});
+    if (cl.help()) {
       std::printf("%s", kUsage);
       return 0;
     }
-    bool ok = a.rfind("--", 0) == 0 && i + 1 < argc;
-    if (ok) {
-      ok = false;
-      for (const auto& k : known) ok = ok || a.substr(2) == k;
-    }
-    if (!ok) {
-      std::cerr << "aramis-simrobot: unknown option or missing value: " << a << "\n" << kUsage;
-      return 2;
-    }
-    args[a.substr(2)] = argv[++i];
-  }
-  try {
-    const std::string model = args.count("model") ? args["model"] : "melfa6sl";
+    cl.noPositional();
+    const std::string model = cl.value("model", "melfa6sl");
     if (model != "melfa6sl") throw std::invalid_argument("--model: only melfa6sl is simulated, not '" + model + "'");
-    aramis::sim::SimRobotOptions opt;
-    opt.bind = args.count("bind") ? args["bind"] : "127.0.0.1";
-    opt.tcp_port = port(args, "tcp", 10001);
-    opt.udp_port = port(args, "udp", 10000);
-    opt.cycle_ms = number(args, "cycle-ms", 0.0);
-    if (opt.cycle_ms < 0 || opt.cycle_ms > 1000) throw std::invalid_argument("--cycle-ms must be in (0, 1000]");
-    opt.servo_on_delay_ms = number(args, "servo-on-delay-ms", 50.0);
-    auto& f = opt.faults;
-    f.drop_pct = number(args, "drop-pct", 0);
-    f.delay_ms = number(args, "delay-ms", 0);
-    f.duplicate_pct = number(args, "duplicate-pct", 0);
-    f.reorder_pct = number(args, "reorder-pct", 0);
-    f.garbage_pct = number(args, "garbage-pct", 0);
-    f.foreign_pct = number(args, "foreign-pct", 0);
-    f.silent_after_s = number(args, "silent-after", -1);
-    f.seed = static_cast<std::uint64_t>(number(args, "seed", 1));
-    if (args.count("initial-deg")) opt.initial = jointsDeg(args["initial-deg"]);
-    if (args.count("parent-pid")) {
-      const auto parent = static_cast<pid_t>(number(args, "parent-pid", 0));
+    const aramis::sim::SimRobotOptions opt = simOptions(cl);
+    if (cl.has("parent-pid")) {
+      const auto parent = static_cast<pid_t>(cl.integer("parent-pid", 0, 1, std::numeric_limits<pid_t>::max()));
       ::prctl(PR_SET_PDEATHSIG, SIGTERM);
       if (::getppid() != parent) return 0;  // the parent is already gone
     }
@@ -120,6 +97,9 @@ int main(int argc, char** argv) {
     std::fflush(stdout);
     sim.run(g_stop);
     return 0;
+  } catch (const aramis::io::UsageError& e) {
+    std::cerr << "aramis-simrobot: " << e.what() << "\n" << kUsage;
+    return 2;
   } catch (const std::invalid_argument& e) {
     std::cerr << "aramis-simrobot: " << e.what() << "\n";
     return 2;

@@ -10,11 +10,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
-#include <map>
 #include <string>
 
 #include "aramis/hal/force_forwarder.hpp"
 #include "aramis/hal/robot.hpp"
+#include "aramis/io/command_line.hpp"
+#include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
 
 namespace {
@@ -42,45 +43,52 @@ constexpr const char* kUsage =
   std::exit(2);
 }
 
-double positiveNumber(const std::string& key, const std::string& text) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !(v > 0.0)) usage(key + " expects a positive number, not '" + text + "'");
-  return v;
+// The options, or usage() on a bad command line.
+aramis::io::CommandLine parse(int argc, char** argv) {
+  try {
+    aramis::io::CommandLine cl(aramis::io::CommandLine::arguments(argc, argv),
+                               {"can", "udp", "rate", "config", "stall-ms"});
+    if (cl.help()) {
+      std::cout << kUsage;
+      std::exit(0);
+    }
+    cl.noPositional();
+    if (!cl.has("can")) usage("--can SOURCE is required");
+    if (!cl.has("udp")) usage("--udp HOST:PORT is required");
+    return cl;
+  } catch (const aramis::io::UsageError& e) {
+    usage(e.what());
+  }
+}
+
+aramis::hal::ForwarderConfig forwarderConfig(const aramis::io::CommandLine& cl) {
+  aramis::hal::ForwarderConfig config;
+  const std::string udp = cl.require("udp");
+  const auto colon = udp.rfind(':');
+  double port = 0.0;
+  if (colon == std::string::npos || colon == 0 || !aramis::io::parseFinite(udp.substr(colon + 1), port) ||
+      !(port >= 1.0 && port <= 65535.0) || port != static_cast<double>(static_cast<int>(port)))
+    usage("--udp expects HOST:PORT (port 1..65535), not '" + udp + "'");
+  config.udp_host = udp.substr(0, colon);
+  config.udp_port = static_cast<std::uint16_t>(port);
+  try {
+    config.rate_hz = cl.positive("rate", config.rate_hz);
+    if (cl.has("stall-ms")) config.stall_timeout_s = cl.positive("stall-ms", 100.0) / 1000.0;
+  } catch (const aramis::io::UsageError& e) {
+    usage(e.what());
+  }
+  return config;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::map<std::string, std::string> opts;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
-      std::cout << kUsage;
-      return 0;
-    }
-    if (a != "--can" && a != "--udp" && a != "--rate" && a != "--config" && a != "--stall-ms")
-      usage("unknown option '" + a + "'");
-    if (i + 1 >= argc) usage(a + " needs a value");
-    opts[a] = argv[++i];
-  }
-  if (!opts.count("--can")) usage("--can SOURCE is required");
-  if (!opts.count("--udp")) usage("--udp HOST:PORT is required");
-
-  aramis::hal::ForwarderConfig config;
-  const std::string udp = opts["--udp"];
-  const auto colon = udp.rfind(':');
-  if (colon == std::string::npos || colon == 0) usage("--udp expects HOST:PORT, not '" + udp + "'");
-  config.udp_host = udp.substr(0, colon);
-  const double port = positiveNumber("--udp port", udp.substr(colon + 1));
-  if (port > 65535 || port != static_cast<double>(static_cast<int>(port))) usage("--udp port out of range");
-  config.udp_port = static_cast<std::uint16_t>(port);
-  if (opts.count("--rate")) config.rate_hz = positiveNumber("--rate", opts["--rate"]);
-  if (opts.count("--stall-ms")) config.stall_timeout_s = positiveNumber("--stall-ms", opts["--stall-ms"]) / 1000.0;
+  const aramis::io::CommandLine cl = parse(argc, argv);
+  const aramis::hal::ForwarderConfig config = forwarderConfig(cl);
 
   aramis::hal::AmplifierConfig amplifiers = aramis::hal::AmplifierConfig::defaults();
   try {
-    if (opts.count("--config")) amplifiers = aramis::hal::AmplifierConfig::load(opts["--config"]);
+    if (const auto file = cl.get("config")) amplifiers = aramis::hal::AmplifierConfig::load(*file);
   } catch (const aramis::ConfigError& e) {
     std::cerr << "aramis-forced: " << e.what() << "\n";
     return 2;
@@ -91,7 +99,7 @@ int main(int argc, char** argv) {
   std::signal(SIGUSR1, onReset);
   std::signal(SIGPIPE, SIG_IGN);
   try {
-    aramis::hal::ForceForwarder forwarder(aramis::hal::openCanSource(opts["--can"]), std::move(amplifiers), config);
+    aramis::hal::ForceForwarder forwarder(aramis::hal::openCanSource(cl.require("can")), std::move(amplifiers), config);
     forwarder.run(g_stop, g_reset);
     std::cout << forwarder.summaryJson() << std::endl;
   } catch (const std::invalid_argument& e) {

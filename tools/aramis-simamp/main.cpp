@@ -19,13 +19,14 @@
 #include <cstdlib>
 #include <cstring>
 #include <iostream>
-#include <map>
 #include <sstream>
 #include <string>
 #include <thread>
 #include <vector>
 
 #include "aramis/hal/posix_io.hpp"
+#include "aramis/io/command_line.hpp"
+#include "aramis/io/csv.hpp"
 #include "aramis/sim/force_profile.hpp"
 
 namespace {
@@ -43,13 +44,6 @@ constexpr const char* kUsage =
   std::exit(2);
 }
 
-double number(const std::string& key, const std::string& text, double min) {
-  char* end = nullptr;
-  const double v = std::strtod(text.c_str(), &end);
-  if (end == text.c_str() || *end != '\0' || !(v >= min)) usage(key + ": bad value '" + text + "'");
-  return v;
-}
-
 struct Options {
   std::string path;
   double rate = 1220.0;
@@ -60,41 +54,41 @@ struct Options {
   long bad_every = 0;
 };
 
+std::vector<int> instrumentList(const std::string& text) {
+  std::vector<int> out;
+  std::stringstream in(text);
+  for (std::string item; std::getline(in, item, ',');) {
+    double k = 0.0;
+    if (!aramis::io::parseFinite(item, k) || k < 1 || k > 4 || k != static_cast<double>(static_cast<int>(k)))
+      usage("--instruments: 1..4 only, not '" + item + "'");
+    out.push_back(static_cast<int>(k));
+  }
+  if (out.empty()) usage("--instruments: at least one");
+  return out;
+}
+
 Options parse(int argc, char** argv) {
   Options o;
-  std::map<std::string, std::string> opts;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
+  try {
+    const aramis::io::CommandLine cl(
+        aramis::io::CommandLine::arguments(argc, argv),
+        {"seqpacket", "rate", "instruments", "profile", "seconds", "stall-after", "stall-for", "bad-every"});
+    if (cl.help()) {
       std::cout << kUsage;
       std::exit(0);
     }
-    static const char* known[] = {"--seqpacket", "--rate",        "--instruments", "--profile",
-                                  "--seconds",   "--stall-after", "--stall-for",   "--bad-every"};
-    bool ok = false;
-    for (const char* k : known) ok = ok || a == k;
-    if (!ok) usage("unknown option '" + a + "'");
-    if (i + 1 >= argc) usage(a + " needs a value");
-    opts[a] = argv[++i];
-  }
-  if (!opts.count("--seqpacket")) usage("--seqpacket PATH is required");
-  o.path = opts["--seqpacket"];
-  if (opts.count("--rate")) o.rate = number("--rate", opts["--rate"], 1e-3);
-  if (opts.count("--profile")) o.profile = opts["--profile"];
-  if (opts.count("--seconds")) o.seconds = number("--seconds", opts["--seconds"], 0.0);
-  if (opts.count("--stall-after")) o.stall_after = number("--stall-after", opts["--stall-after"], 0.0);
-  if (opts.count("--stall-for")) o.stall_for = number("--stall-for", opts["--stall-for"], 0.0);
-  if (opts.count("--bad-every")) o.bad_every = static_cast<long>(number("--bad-every", opts["--bad-every"], 1.0));
-  if (opts.count("--instruments")) {
-    o.instruments.clear();
-    std::stringstream in(opts["--instruments"]);
-    std::string item;
-    while (std::getline(in, item, ',')) {
-      const double k = number("--instruments", item, 1.0);
-      if (k > 4 || k != static_cast<double>(static_cast<int>(k))) usage("--instruments: 1..4 only");
-      o.instruments.push_back(static_cast<int>(k));
-    }
-    if (o.instruments.empty()) usage("--instruments: at least one");
+    cl.noPositional();
+    if (!cl.has("seqpacket")) usage("--seqpacket PATH is required");
+    o.path = cl.require("seqpacket");
+    o.rate = cl.atLeast("rate", o.rate, 1e-3);
+    o.profile = cl.value("profile", o.profile);
+    o.seconds = cl.atLeast("seconds", o.seconds, 0.0);
+    o.stall_after = cl.atLeast("stall-after", o.stall_after, 0.0);
+    o.stall_for = cl.atLeast("stall-for", o.stall_for, 0.0);
+    o.bad_every = static_cast<long>(cl.atLeast("bad-every", 0.0, 1.0));
+    if (const auto list = cl.get("instruments")) o.instruments = instrumentList(*list);
+  } catch (const aramis::io::UsageError& e) {
+    usage(e.what());
   }
   return o;
 }

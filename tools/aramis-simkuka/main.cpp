@@ -11,6 +11,7 @@
 #include <string>
 #include <thread>
 
+#include "aramis/io/command_line.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/sim/kuka_server.hpp"
 
@@ -26,40 +27,26 @@ constexpr const char* kUsage = "usage: aramis-simkuka --pty [--cycle-ms 20] [--m
   std::exit(2);
 }
 
-double positive(const std::string& key, const char* text) {
-  char* end = nullptr;
-  const double v = std::strtod(text, &end);
-  if (end == text || *end != '\0' || !(v > 0)) usage(key + " expects a positive number");
-  return v;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool pty = false;
   double cycle_ms = 20.0, seconds = 0.0;
   std::string model = "kr6";
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--help" || a == "-h") {
+  try {
+    const aramis::io::CommandLine cl(aramis::io::CommandLine::arguments(argc, argv), {"cycle-ms", "seconds", "model"},
+                                     {"pty"});
+    if (cl.help()) {
       std::cout << kUsage;
       return 0;
     }
-    if (a == "--pty") {
-      pty = true;
-      continue;
-    }
-    if (i + 1 >= argc) usage(a + " needs a value");
-    if (a == "--cycle-ms")
-      cycle_ms = positive(a, argv[++i]);
-    else if (a == "--seconds")
-      seconds = positive(a, argv[++i]);
-    else if (a == "--model")
-      model = argv[++i];
-    else
-      usage("unknown option '" + a + "'");
+    cl.noPositional();
+    if (!cl.flag("pty")) usage("--pty is required (the only transport so far)");
+    cycle_ms = cl.positive("cycle-ms", cycle_ms);
+    seconds = cl.positive("seconds", seconds);
+    model = cl.value("model", model);
+  } catch (const aramis::io::UsageError& e) {
+    usage(e.what());
   }
-  if (!pty) usage("--pty is required (the only transport so far)");
   std::signal(SIGINT, onStop);
   std::signal(SIGTERM, onStop);
   try {

@@ -5,6 +5,7 @@
 #include <iostream>
 #include <string>
 
+#include "aramis/io/command_line.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/model/workspace_reach.hpp"
@@ -43,20 +44,22 @@ void search(SetUp& setup, int id, int samples) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  constexpr const char* kUsage = "usage: setup-reach [--setup NAME] [--samples N] [--search TRACK]\n";
   std::string setup_name = "default";
   int samples = 2000, search_track = 0;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    if (a == "--setup" && i + 1 < argc)
-      setup_name = argv[++i];
-    else if (a == "--samples" && i + 1 < argc)
-      samples = std::atoi(argv[++i]);
-    else if (a == "--search" && i + 1 < argc)
-      search_track = std::atoi(argv[++i]);
-    else {
-      std::cerr << "usage: setup-reach [--setup NAME] [--samples N] [--search TRACK]\n";
-      return 2;
+  try {
+    const io::CommandLine cl(io::CommandLine::arguments(argc, argv), {"setup", "samples", "search"});
+    if (cl.help()) {
+      std::cout << kUsage;
+      return 0;
     }
+    cl.noPositional();
+    setup_name = cl.value("setup", setup_name);
+    samples = static_cast<int>(cl.integer("samples", samples, 1, 10000000));
+    search_track = static_cast<int>(cl.integer("search", search_track, 1, 100));
+  } catch (const io::UsageError& e) {
+    std::cerr << "setup-reach: " << e.what() << "\n" << kUsage;
+    return 2;
   }
   try {
     SetUp setup = SetUp::loadNamed(setup_name);

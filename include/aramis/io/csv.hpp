@@ -44,6 +44,8 @@ bool parseFinite(const std::string& text, double& out);
 // needs and no more, so a unix-time stamp at 1 kHz keeps its milliseconds.
 void appendNumber(std::string& line, double value);
 std::string formatNumber(double value);
+// "VALUE is outside the allowed range [LO, HI]" with every digit of each.
+std::string formatRange(double value, double lo, double hi);
 
 // An output that cannot be written: the target is an input of this run, its folder is missing or not
 // writable, or the disk filled up. The message names the file (aramis-cli: exit 2).

@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
 
 namespace aramis {
@@ -22,8 +23,7 @@ inline constexpr double kMaxJsonMagnitude = 1e12;  // |number| read through Json
 nlohmann::json parseJson(std::istream& in, const std::string& context);
 nlohmann::json parseJson(const std::string& text, const std::string& context);
 
-// "VALUE is outside the allowed range [LO, HI]" with every digit of each.
-std::string formatRange(double value, double lo, double hi);
+using io::formatRange;  // "VALUE is outside the allowed range [LO, HI]" (aramis/io/csv.hpp)
 
 // A key or id written as a number ("1", "12"): digits only, no sign, space or leading zero; false otherwise.
 bool parseCanonicalInt(const std::string& text, int& out);
