@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <optional>
 #include <thread>
 
 #include "aramis/collision/collision_model.hpp"
@@ -134,35 +135,34 @@ class ReachBalls {
   std::array<kin::DhRow, kin::kRobotDof> rows_{};
 };
 
-}  // namespace
-
-VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
-                                               VobsPairs pairs, const VobsAllowedPair& allowed)
-    : cells_(plane.cells()), sub_(sub) {
+const Track& checkedTrack(const Scene& scene, int track_id, int cells, int sub) {
   if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
-  if (cells_ * sub_ > 4096) throw std::invalid_argument("at most 4096 samples per side");
+  if (cells * sub > 4096) throw std::invalid_argument("at most 4096 samples per side");
   if (!scene.tracks.count(track_id))
     throw std::invalid_argument("track " + std::to_string(track_id) + " has no pose in " + scene.file.string());
   const Track& track = scene.setup.track(track_id);
   if (!track.instrument.geometry.has_wrist)
     throw std::invalid_argument("track " + std::to_string(track_id) +
                                 ": the virtual-obstacle kernel needs a wristed instrument");
+  return track;
+}
 
-  // Every arm at its scene pose (home where the scene gives none); the target's pose fixes branch and 2 pi turns.
+// Every arm at its scene pose (home where the scene gives none); the target's pose fixes branch and 2 pi turns.
+collision::TrackJoints scenePoses(const Scene& scene) {
   collision::TrackJoints joints;
   for (const Track& t : scene.setup.tracks)
     joints[static_cast<std::size_t>(t.id - 1)] =
         scene.tracks.count(t.id) ? solveScenePose(scene, t) : kin::ArmJoints{t.home, {}};
-  const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
-  collision::SetupCollisionModel model(scene.setup);
-  model.update(joints);
+  return joints;
+}
 
-  Writer w(data_);
-  const double step = plane.size() / samples();
+// The grid, the target tip's orientation, the port and the instrument's geometry and joint ranges.
+void writeGridAndInstrument(Writer& w, const GridPlane& plane, int samples, const kin::Transform& tip,
+                            const Track& track) {
+  const double step = plane.size() / samples;
   w.vec(kOrigin, plane.centre() - 0.5 * plane.size() * (plane.axisU() + plane.axisV()));
   w.vec(kDu, step * plane.axisU());
   w.vec(kDv, step * plane.axisV());
-  const kin::Transform& tip = scene.track(track_id).basis_T_tip;
   w.mat(kTipR, tip.linear());
   w.vec(kPort, track.port_mm);
   const kin::InstrumentGeometry& g = track.instrument.geometry;
@@ -176,15 +176,22 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   w.at(kPitch + 1, g.pitch.max_rad);
   w.at(kRoll, g.roll.min_rad);
   w.at(kRoll + 1, g.roll.max_rad);
-  {  // the trocar branch of the scene pose: the sign of the pitch axis that reproduces its yaw
-    const kin::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
-    const double yaw_plus = std::atan2(-pa.dot(tip.linear().col(0)), pa.dot(tip.linear().col(2)));
-    w.at(kTrocarSign, std::abs(kin::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
-  }
+}
+
+// The trocar branch of the scene pose (the sign of the pitch axis that reproduces its yaw), the robot's roll
+// and the excentricity tilt.
+void writeTrocar(Writer& w, const kin::Transform& tip, const Track& track, const kin::ArmJoints& ref) {
+  const kin::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
+  const double yaw_plus = std::atan2(-pa.dot(tip.linear().col(0)), pa.dot(tip.linear().col(2)));
+  w.at(kTrocarSign, std::abs(kin::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
   w.at(kRobotRoll, track.robot_roll ? 1.0 : 0.0);
-  const kin::Matrix3 tilt = track.excentricity.tilt(g.shaft_length_mm);
+  const kin::Matrix3 tilt = track.excentricity.tilt(track.instrument.geometry.shaft_length_mm);
   w.mat(kTiltT, tilt.transpose());
   w.mat(kTilt, tilt);
+}
+
+// The chain's frames in the basis and its DH rows with the scene pose's joints; returns basis_T_chain.
+kin::Transform writeChain(Writer& w, const Track& track, const kin::ArmJoints& ref) {
   const kin::DhChain& chain = track.robot.chain;
   const kin::Transform basis_T_robot = track.mounting.basisTRobot();
   const kin::Transform chain_T_basis = chain.base().inverse() * basis_T_robot.inverse();
@@ -207,6 +214,12 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.at(k + 7, r.limits.max_rad);
     w.at(k + 8, ref.robot[j]);
   }
+  return basis_T_chain;
+}
+
+// The constants of the kernel's closed-form IK, and the SAT tolerance.
+void writeIkConstants(Writer& w, const kin::DhChain& chain) {
+  const auto& rows = chain.standardRows();
   const double s3 = std::sin(rows[2].alpha_rad), d4 = rows[3].d_mm, a3 = rows[2].a_mm;
   const double phi_v = std::atan2(-s3 * d4, a3);
   const double ik[] = {std::sin(rows[0].alpha_rad),
@@ -226,44 +239,65 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
                        std::cos(rows[5].alpha_rad)};
   for (int i = 0; i < 15; ++i) w.at(kIk + i, ik[i]);
   w.at(kTol, kTouchToleranceMm);
+}
 
-  // Lists: the arm's parts, the other boxes (other arms and the fixed scene), the pairs the rules select.
-  // Parts sorted by the frame they hang on (the kernel builds the frames in order); PartRef keeps the index.
+// A bounding sphere around each box (padded so that binary32 rounding cannot make it smaller than the box):
+// the broad phase's and the records' radii.
+double boxRadius(const kin::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; }
+
+// The arm's parts sorted by the frame they hang on (the kernel builds the frames in order); `order` keeps each
+// one's index in armParts (its PartRef).
+struct SortedParts {
+  std::vector<int> order;
+  std::vector<collision::PartShape> parts;
+};
+
+SortedParts sortedArmParts(const Track& track) {
   const std::vector<collision::PartShape> all_parts = collision::armParts(track.robot, track.instrument);
-  std::vector<int> order(all_parts.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-  std::stable_sort(order.begin(), order.end(), [&](int x, int y) {
+  SortedParts out;
+  out.order.resize(all_parts.size());
+  for (std::size_t i = 0; i < out.order.size(); ++i) out.order[i] = static_cast<int>(i);
+  std::stable_sort(out.order.begin(), out.order.end(), [&](int x, int y) {
     return all_parts[static_cast<std::size_t>(x)].frame < all_parts[static_cast<std::size_t>(y)].frame;
   });
-  std::vector<collision::PartShape> sorted;
-  sorted.reserve(order.size());
-  for (int i : order) sorted.push_back(all_parts[static_cast<std::size_t>(i)]);
-  std::vector<const collision::WorldBox*> others;
-  for (const collision::WorldBox& b : model.worldBoxes())
-    if (b.part.track != track_id) others.push_back(&b);
-  // A bounding sphere around each box (padded so that binary32 rounding cannot make it smaller than the box):
-  // the broad phase's and the records' radii.
-  auto boxRadius = [](const kin::Vector3& half) { return half.norm() * (1.0 + 1e-5) + 1e-3; };
-  // Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
-  // bounding spheres lie outside it are not listed for that part (neither back end tests them).
-  // The kernel marks a part's candidate pairs in one 32-bit mask: a part with more entries is listed as
-  // several records (the same box, consecutive, on the same frame), each with at most 32.
-  struct Record {
-    std::size_t part;
-    std::vector<int> boxes;
-  };
-  std::vector<Record> records;
-  const ReachBalls reach(plane, track, basis_T_chain.translation());
-  for (std::size_t i = 0; i < sorted.size(); ++i) {
-    const collision::PartRef mine{track_id, order[i]};
-    const collision::PartShape& part = sorted[i];
+  out.parts.reserve(out.order.size());
+  for (int i : out.order) out.parts.push_back(all_parts[static_cast<std::size_t>(i)]);
+  return out;
+}
+
+// One part record of the kernel: a part (index into SortedParts::parts) and at most 32 of the other boxes.
+struct VobsRecord {
+  std::size_t part;
+  std::vector<int> boxes;
+};
+
+struct PairSelection {
+  const collision::SetupCollisionModel& model;
+  const std::vector<const collision::WorldBox*>& others;
+  const ReachBalls& reach;
+  VobsPairs pairs;
+  const VobsAllowedPair& allowed;
+};
+
+// Per-map broad phase: a ball that holds each part for every sample of the grid; the other boxes whose
+// bounding spheres lie outside it are not listed for that part (neither back end tests them).
+// The kernel marks a part's candidate pairs in one 32-bit mask: a part with more entries is listed as
+// several records (the same box, consecutive, on the same frame), each with at most 32. `pair_count` counts
+// the listed pairs.
+std::vector<VobsRecord> partRecords(const SortedParts& sorted, int track_id, const PairSelection& sel,
+                                    int& pair_count) {
+  std::vector<VobsRecord> records;
+  for (std::size_t i = 0; i < sorted.parts.size(); ++i) {
+    const collision::PartRef mine{track_id, sorted.order[i]};
+    const collision::PartShape& part = sorted.parts[i];
     records.push_back({i, {}});
-    for (std::size_t j = 0; j < others.size(); ++j) {
-      if (!model.tested(mine, others[j]->part) || (allowed && allowed(model, mine, others[j]->part)) ||
-          (pairs == VobsPairs::Reachable &&
-           !reach.mayTouch(part, boxRadius(part.half_mm), others[j]->box.center, boxRadius(others[j]->box.half))))
+    for (std::size_t j = 0; j < sel.others.size(); ++j) {
+      const collision::WorldBox& other = *sel.others[j];
+      if (!sel.model.tested(mine, other.part) || (sel.allowed && sel.allowed(sel.model, mine, other.part)) ||
+          (sel.pairs == VobsPairs::Reachable &&
+           !sel.reach.mayTouch(part, boxRadius(part.half_mm), other.box.center, boxRadius(other.box.half))))
         continue;
-      ++pairs_;
+      ++pair_count;
       if (static_cast<int>(records.back().boxes.size()) == kMaxEntriesPerRecord) records.push_back({i, {}});
       records.back().boxes.push_back(static_cast<int>(j));
     }
@@ -272,23 +306,28 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
   if (static_cast<int>(records.size()) > kMaxRecords)
     throw std::invalid_argument("virtual-obstacle problem: " + std::to_string(records.size()) +
                                 " part records (more than " + std::to_string(kMaxRecords) + " pairs per part)");
+  return records;
+}
+
+// The first record of each frame, and the counts of records, pairs and obstacles.
+void writeCounts(Writer& w, const std::vector<VobsRecord>& records, const SortedParts& sorted, int pair_count,
+                 std::size_t obstacles) {
   for (int f = 0; f <= collision::kArmFrames; ++f) {
     int first = 0;
-    while (first < static_cast<int>(records.size()) && sorted[records[static_cast<std::size_t>(first)].part].frame < f)
+    while (first < static_cast<int>(records.size()) &&
+           sorted.parts[records[static_cast<std::size_t>(first)].part].frame < f)
       ++first;
     w.at(kFrameParts + f, first);
   }
   w.at(kCounts, static_cast<double>(records.size()));
-  w.at(kCounts + 1, static_cast<double>(pairs_));
-  w.at(kCounts + 2, static_cast<double>(scene.obstacles.size()));
-  // The entry lists follow the obstacles (the last block of the buffer), at a multiple of 4 (FETCH4).
-  int entry_list = (kLists + kPartSize * static_cast<int>(records.size()) +
-                    kObstacleSize * static_cast<int>(scene.obstacles.size()) + 3) /
-                   4 * 4;
-  const int entries_begin = entry_list;
-  data_.resize(kLists, 0.0f);
-  for (const Record& r : records) {
-    const collision::PartShape& p = sorted[r.part];
+  w.at(kCounts + 1, static_cast<double>(pair_count));
+  w.at(kCounts + 2, static_cast<double>(obstacles));
+}
+
+// The part records from kLists on, each naming where its entries start (`entry_list`, advanced past them).
+void pushRecords(Writer& w, const std::vector<VobsRecord>& records, const SortedParts& sorted, int& entry_list) {
+  for (const VobsRecord& r : records) {
+    const collision::PartShape& p = sorted.parts[r.part];
     const kin::Matrix3 rot = p.frame_T_box.linear();
     const kin::Vector3 t = p.frame_T_box.translation();
     for (int c = 0; c < 3; ++c) {
@@ -303,15 +342,21 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
     w.push(0.0);
     entry_list += kEntrySize * static_cast<int>(r.boxes.size());
   }
-  for (const SceneObstacle& o : scene.obstacles) {
+}
+
+void pushObstacles(Writer& w, const std::vector<SceneObstacle>& obstacles) {
+  for (const SceneObstacle& o : obstacles) {
     w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
     w.pushVec(o.center_mm);
     w.push(o.radius_mm);
     w.pushVec(o.half_mm);
     w.pushMat(o.orientation.toRotationMatrix());
   }
-  data_.resize(static_cast<std::size_t>(entries_begin), 0.0f);
-  for (const Record& r : records)
+}
+
+void pushEntries(Writer& w, const std::vector<VobsRecord>& records,
+                 const std::vector<const collision::WorldBox*>& others) {
+  for (const VobsRecord& r : records)
     for (int j : r.boxes) {
       const collision::Obb& b = others[static_cast<std::size_t>(j)]->box;
       // AABB half extents, padded like the radii
@@ -325,30 +370,73 @@ VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id,
         w.push(b.half[c]);
       }
     }
-  if (static_cast<int>(data_.size()) != entry_list)
-    throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");
+}
 
-  // The robot branch: of the kernel's eight, the one whose joints at the scene pose are nearest the set-up's
-  // solution (the double-precision ArmKinematics), so that both back ends and the CPU model agree on it.
-  const std::array<float, 3> v{static_cast<float>(tip.translation().x()), static_cast<float>(tip.translation().y()),
-                               static_cast<float>(tip.translation().z())};
+// The robot branch: of the kernel's eight, the one whose joints at the scene pose are nearest the set-up's
+// solution (the double-precision ArmKinematics), so that both back ends and the CPU model agree on it.
+VobsBranch kernelBranch(const std::vector<float>& data, const kin::Vector3& tip, const kin::ArmJoints& ref,
+                        int track_id) {
+  const std::array<float, 3> v{static_cast<float>(tip.x()), static_cast<float>(tip.y()), static_cast<float>(tip.z())};
   double best = std::numeric_limits<double>::infinity();
-  bool found = false;
+  std::optional<VobsBranch> branch;
   for (int b = 0; b < 8; ++b) {
-    const detail::KernelArm arm = detail::kernelSolveArm(data_.data(), v, b & 1, (b >> 1) & 1, (b >> 2) & 1);
+    const detail::KernelArm arm = detail::kernelSolveArm(data.data(), v, b & 1, (b >> 1) & 1, (b >> 2) & 1);
     if (!arm.ok) continue;
     double d = 0.0;
     for (int j = 0; j < kin::kRobotDof; ++j)
       d += std::pow(static_cast<double>(arm.q[static_cast<std::size_t>(j)]) - ref.robot[j], 2);
     if (d < best) {
       best = d;
-      branch_ = {b & 1, (b >> 1) & 1, (b >> 2) & 1};
-      found = true;
+      branch = VobsBranch{b & 1, (b >> 1) & 1, (b >> 2) & 1};
     }
   }
-  if (!found || best > 1e-4)
+  if (!branch || best > 1e-4)
     throw VobsError("track " + std::to_string(track_id) +
                     ": the binary32 kernel does not reproduce the scene pose's IK");
+  return *branch;
+}
+
+}  // namespace
+
+VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
+                                               VobsPairs pairs, const VobsAllowedPair& allowed)
+    : cells_(plane.cells()), sub_(sub) {
+  const Track& track = checkedTrack(scene, track_id, cells_, sub_);
+  const collision::TrackJoints joints = scenePoses(scene);
+  const kin::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
+  collision::SetupCollisionModel model(scene.setup);
+  model.update(joints);
+
+  Writer w(data_);
+  const kin::Transform& tip = scene.track(track_id).basis_T_tip;
+  writeGridAndInstrument(w, plane, samples(), tip, track);
+  writeTrocar(w, tip, track, ref);
+  const kin::Transform basis_T_chain = writeChain(w, track, ref);
+  writeIkConstants(w, track.robot.chain);
+
+  // Lists: the arm's parts, the other boxes (other arms and the fixed scene), the pairs the rules select.
+  const SortedParts sorted = sortedArmParts(track);
+  std::vector<const collision::WorldBox*> others;
+  for (const collision::WorldBox& b : model.worldBoxes())
+    if (b.part.track != track_id) others.push_back(&b);
+  const ReachBalls reach(plane, track, basis_T_chain.translation());
+  const std::vector<VobsRecord> records =
+      partRecords(sorted, track_id, PairSelection{model, others, reach, pairs, allowed}, pairs_);
+  writeCounts(w, records, sorted, pairs_, scene.obstacles.size());
+  // The entry lists follow the obstacles (the last block of the buffer), at a multiple of 4 (FETCH4).
+  int entry_list = (kLists + kPartSize * static_cast<int>(records.size()) +
+                    kObstacleSize * static_cast<int>(scene.obstacles.size()) + 3) /
+                   4 * 4;
+  const int entries_begin = entry_list;
+  data_.resize(kLists, 0.0f);
+  pushRecords(w, records, sorted, entry_list);
+  pushObstacles(w, scene.obstacles);
+  data_.resize(static_cast<std::size_t>(entries_begin), 0.0f);
+  pushEntries(w, records, others);
+  if (static_cast<int>(data_.size()) != entry_list)
+    throw std::logic_error("virtual-obstacle problem buffer: layout mismatch");
+
+  branch_ = kernelBranch(data_, tip.translation(), ref, track_id);
   w.at(kBranch, branch_.shoulder);
   w.at(kBranch + 1, branch_.elbow);
   w.at(kBranch + 2, branch_.wrist_flip);
