@@ -34,18 +34,6 @@ QDoubleSpinBox* spin(double lo, double hi, double step, int decimals, const QStr
   return s;
 }
 
-// Runs `f`, turning a failure into a message box; true when it succeeded.
-template <class F>
-bool guarded(QWidget* parent, const QString& what, F&& f) {
-  try {
-    f();
-    return true;
-  } catch (const std::exception& e) {
-    QMessageBox::warning(parent, what, QString::fromStdString(e.what()));
-    return false;
-  }
-}
-
 }  // namespace
 
 KeyFrameEditor::KeyFrameEditor(const PanelContext& context, const std::string& planning, QWidget* parent)

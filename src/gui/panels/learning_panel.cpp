@@ -92,21 +92,35 @@ LearningPanel::~LearningPanel() {
 
 void LearningPanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
-  auto* task_row = new QHBoxLayout;
   task_edit_ = new QLineEdit;
-  auto* task_button = new QPushButton(tr("Use task"));
-  connect(task_button, &QPushButton::clicked, this, [this] {
-    try {
-      setTask(task_edit_->text().toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Task"), QString::fromStdString(e.what()));
-    }
-  });
-  task_row->addWidget(new QLabel(tr("Task")));
-  task_row->addWidget(task_edit_, 1);
-  task_row->addWidget(task_button);
-  layout->addLayout(task_row);
+  layout->addLayout(taskRow(this, task_edit_, [this](const std::string& task) { setTask(task); }));
+  buildTables();
+  auto* split = new QSplitter(Qt::Vertical);
+  split->addWidget(trajectories_);
+  split->addWidget(timelineBox());
+  split->addWidget(primitives_);
+  split->addWidget(features_);
+  split->setCollapsible(1, false);
+  layout->addWidget(split, 1);
+  layout->addLayout(buttonRow());
+  // Teach-In: the shown recording on the robots, through the planner's checks (docs/gui-panels.md).
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) { return replayPlan(why); });
+  layout->addWidget(robots_);
+  hints_label_ = new QLabel;
+  hints_label_->setWordWrap(true);
+  layout->addWidget(hints_label_);
+  status_ = new QLabel;
+  status_->setObjectName("learn_status");
+  status_->setWordWrap(true);
+  layout->addWidget(status_);
 
+  replay_timer_ = new QTimer(this);
+  replay_timer_->setInterval(40);
+  connect(replay_timer_, &QTimer::timeout, this, [this] { replayStep(); });
+}
+
+// The store's trajectories, the primitives of the shown one and the features of the selected primitives.
+void LearningPanel::buildTables() {
   trajectories_ = table({tr("id"), tr("name"), tr("rows"), tr("recorded")});
   trajectories_->setObjectName("trajectories");
   connect(trajectories_->selectionModel(), &QItemSelectionModel::selectionChanged, this, [this] {
@@ -125,9 +139,13 @@ void LearningPanel::buildUi() {
   features_ = new QPlainTextEdit;
   features_->setReadOnly(true);
   features_->setPlaceholderText(tr("features of the selected primitives"));
-  auto* timeline_box = new QWidget;
-  auto* timeline_layout = new QVBoxLayout(timeline_box);
-  timeline_layout->setContentsMargins(0, 0, 0, 0);
+}
+
+// The decomposition timeline, why the learning refused, and the detail of the timeline's pointed-at bar.
+QWidget* LearningPanel::timelineBox() {
+  auto* box = new QWidget;
+  auto* box_layout = new QVBoxLayout(box);
+  box_layout->setContentsMargins(0, 0, 0, 0);
   timeline_ = new DecompositionTimeline;
   timeline_->setObjectName("decomposition_timeline");
   why_ = new QLabel;
@@ -139,9 +157,12 @@ void LearningPanel::buildUi() {
   timeline_detail_->setWordWrap(true);
   timeline_detail_->setTextInteractionFlags(Qt::TextSelectableByMouse);
   timeline_->on_explain = [this](const QString& text) { timeline_detail_->setText(text); };
-  for (QWidget* w : std::initializer_list<QWidget*>{timeline_, why_, timeline_detail_}) timeline_layout->addWidget(w);
-  timeline_layout->addStretch();
+  for (QWidget* w : std::initializer_list<QWidget*>{timeline_, why_, timeline_detail_}) box_layout->addWidget(w);
+  box_layout->addStretch();
+  return box;
+}
 
+QHBoxLayout* LearningPanel::buttonRow() {
   auto* buttons = new QHBoxLayout;
   auto* refresh_button = new QPushButton(tr("Refresh"));
   connect(refresh_button, &QPushButton::clicked, this, [this] { refresh(); });
@@ -155,29 +176,7 @@ void LearningPanel::buildUi() {
   for (QWidget* w : std::initializer_list<QWidget*>{refresh_button, replay_button, learn_button, hints})
     buttons->addWidget(w);
   buttons->addStretch();
-
-  auto* split = new QSplitter(Qt::Vertical);
-  split->addWidget(trajectories_);
-  split->addWidget(timeline_box);
-  split->addWidget(primitives_);
-  split->addWidget(features_);
-  split->setCollapsible(1, false);
-  layout->addWidget(split, 1);
-  layout->addLayout(buttons);
-  // Teach-In: the shown recording on the robots, through the planner's checks (docs/gui-panels.md).
-  robots_ = new RobotExecutionBar(context_, [this](std::string& why) { return replayPlan(why); });
-  layout->addWidget(robots_);
-  hints_label_ = new QLabel;
-  hints_label_->setWordWrap(true);
-  layout->addWidget(hints_label_);
-  status_ = new QLabel;
-  status_->setObjectName("learn_status");
-  status_->setWordWrap(true);
-  layout->addWidget(status_);
-
-  replay_timer_ = new QTimer(this);
-  replay_timer_->setInterval(40);
-  connect(replay_timer_, &QTimer::timeout, this, [this] { replayStep(); });
+  return buttons;
 }
 
 void LearningPanel::refresh() {

@@ -19,6 +19,7 @@
 #include "panels/panel_context.hpp"
 #include "panels/robot_execution_bar.hpp"
 
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QPlainTextEdit;
@@ -74,6 +75,9 @@ class LearningPanel : public QWidget {
 
  private:
   void buildUi();
+  void buildTables();
+  QWidget* timelineBox();
+  QHBoxLayout* buttonRow();
   void showRecording(storage::Id id);
   void showPrimitives(storage::Id id);
   void showTimeline();  // the shown trajectory's result (or its empty lanes) on the time line

@@ -52,117 +52,9 @@ OnlinePanel::~OnlinePanel() { live_.reset(); }
 
 void OnlinePanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
-  auto* form = new QFormLayout;
-  program_box_ = new QComboBox;
-  program_box_->setObjectName("program");
-  connect(program_box_, &QComboBox::textActivated, this, [this](const QString& name) {
-    try {
-      setProgram(name.toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Program"), QString::fromStdString(e.what()));
-    }
-  });
-  form->addRow(tr("Program"), program_box_);
-  auto* script_row = new QHBoxLayout;
-  script_edit_ = new QLineEdit;
-  script_edit_->setPlaceholderText(tr("console script (docs/formats/console-script.md)"));
-  auto* browse = new QPushButton(tr("..."));
-  connect(browse, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Console script"), {}, tr("Scripts (*.csv)"));
-    if (f.isEmpty()) return;
-    try {
-      setScript(f.toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Console script"), QString::fromStdString(e.what()));
-    }
-  });
-  script_row->addWidget(script_edit_, 1);
-  script_row->addWidget(browse);
-  masters_box_ = new QComboBox;
-  masters_box_->setObjectName("masters");
-  masters_box_->addItem(tr("live: the set-up's PHANToMs and pedals"));
-  masters_box_->addItem(tr("console script"));
-  connect(masters_box_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
-    try {
-      setMasterSource(i == 0 ? MasterSource::Live : MasterSource::Script);
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Masters"), QString::fromStdString(e.what()));
-    }
-  });
-  form->addRow(tr("Masters"), masters_box_);
-  form->addRow(tr("Console script"), script_row);
-  force_edit_ = new QLineEdit;
-  force_edit_->setPlaceholderText(tr("force profile, e.g. sine:1.5,0.4"));
-  connect(force_edit_, &QLineEdit::editingFinished, this, [this] {
-    try {
-      setForceProfile(force_edit_->text().toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Force profile"), QString::fromStdString(e.what()));
-    }
-  });
-  form->addRow(tr("Measured forces"), force_edit_);
-  layout->addLayout(form);
-
-  auto* options = new QGroupBox(tr("Options"));
-  auto* ol = new QFormLayout(options);
-  simulation_only_ = new QCheckBox(tr("Simulation only"));
-  collision_ = new QCheckBox(tr("Collision detection"));
-  measure_ = new QCheckBox(tr("Measure forces"));
-  feedback_ = new QCheckBox(tr("Force feedback"));
-  feedback_->setObjectName("force_feedback");
-  connect(feedback_, &QCheckBox::toggled, this, [this](bool on) { setForceFeedback(on); });
-  contacts_ = new QCheckBox(tr("Virtual contacts"));
-  contacts_->setObjectName("virtual_contacts");
-  connect(contacts_, &QCheckBox::toggled, this, [this](bool on) {
-    if (live_) live_->loop().setVirtualContacts(on);
-  });
-  write_ = new QCheckBox(tr("Write data"));
-  data_set_ = new QLineEdit;
-  data_set_->setObjectName("data_set");
-  data_set_->setPlaceholderText(tr("data-set name"));
-  activity_box_ = new QComboBox;
-  activity_box_->setObjectName("activity");
-  connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
-    activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt();
-    if (live_) live_->loop().setActivity(activity_);
-  });
-  amplification_ = new QDoubleSpinBox;
-  amplification_->setObjectName("feedback_amplification");
-  amplification_->setRange(0.0, 10.0);
-  amplification_->setSingleStep(0.5);
-  amplification_->setDecimals(2);
-  amplification_->setPrefix(QStringLiteral("x "));
-  for (QCheckBox* b : {simulation_only_, collision_, measure_, contacts_}) ol->addRow(b);
-  ol->addRow(feedback_, amplification_);
-  ol->addRow(write_, data_set_);
-  ol->addRow(tr("Current activity"), activity_box_);
-  layout->addWidget(options);
-
-  auto* buttons = new QHBoxLayout;
-  start_ = new QPushButton(tr("Start"));
-  start_->setObjectName("start");
-  stop_ = new QPushButton(tr("Stop (start/stop pedal)"));
-  stop_->setObjectName("stop");
-  estop_ = new QPushButton(tr("Emergency stop"));
-  estop_->setObjectName("estop");
-  estop_->setStyleSheet("QPushButton { color: white; background: #b00000; font-weight: bold; }");
-  connect(estop_, &QPushButton::clicked, this, [this] { emergencyStop(); });
-  connect(start_, &QPushButton::clicked, this, [this] {
-    try {
-      start();
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Start"), QString::fromStdString(e.what()));
-    }
-  });
-  connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
-  phase_ = new QLabel;
-  phase_->setObjectName("phase");
-  buttons->addWidget(start_);
-  buttons->addWidget(stop_);
-  buttons->addWidget(estop_);
-  buttons->addWidget(phase_, 1);
-  layout->addLayout(buttons);
-
+  layout->addLayout(sourceForm());
+  layout->addWidget(optionsBox());
+  layout->addLayout(buttonRow());
   pad_holder_ = new QWidget;
   pad_holder_->setLayout(new QVBoxLayout);
   pad_holder_->layout()->setContentsMargins(0, 0, 0, 0);
@@ -181,6 +73,109 @@ void OnlinePanel::buildUi() {
   connect(timer_, &QTimer::timeout, this, [this] { advance(kTick_s); });
   addActivityShortcuts();
   showPhase();
+}
+
+// The program, the masters (live or a console script) and the force profile of the measured forces.
+QFormLayout* OnlinePanel::sourceForm() {
+  auto* form = new QFormLayout;
+  program_box_ = new QComboBox;
+  program_box_->setObjectName("program");
+  connect(program_box_, &QComboBox::textActivated, this,
+          [this](const QString& name) { guarded(this, tr("Program"), [&] { setProgram(name.toStdString()); }); });
+  form->addRow(tr("Program"), program_box_);
+  masters_box_ = new QComboBox;
+  masters_box_->setObjectName("masters");
+  masters_box_->addItem(tr("live: the set-up's PHANToMs and pedals"));
+  masters_box_->addItem(tr("console script"));
+  connect(masters_box_, qOverload<int>(&QComboBox::activated), this, [this](int i) {
+    guarded(this, tr("Masters"), [&] { setMasterSource(i == 0 ? MasterSource::Live : MasterSource::Script); });
+  });
+  form->addRow(tr("Masters"), masters_box_);
+  form->addRow(tr("Console script"), scriptRow());
+  force_edit_ = new QLineEdit;
+  force_edit_->setPlaceholderText(tr("force profile, e.g. sine:1.5,0.4"));
+  connect(force_edit_, &QLineEdit::editingFinished, this, [this] {
+    guarded(this, tr("Force profile"), [this] { setForceProfile(force_edit_->text().toStdString()); });
+  });
+  form->addRow(tr("Measured forces"), force_edit_);
+  return form;
+}
+
+QHBoxLayout* OnlinePanel::scriptRow() {
+  auto* row = new QHBoxLayout;
+  script_edit_ = new QLineEdit;
+  script_edit_->setPlaceholderText(tr("console script (docs/formats/console-script.md)"));
+  auto* browse = new QPushButton(tr("..."));
+  connect(browse, &QPushButton::clicked, this, [this] {
+    const QString f = QFileDialog::getOpenFileName(this, tr("Console script"), {}, tr("Scripts (*.csv)"));
+    if (!f.isEmpty()) guarded(this, tr("Console script"), [&] { setScript(f.toStdString()); });
+  });
+  row->addWidget(script_edit_, 1);
+  row->addWidget(browse);
+  return row;
+}
+
+QGroupBox* OnlinePanel::optionsBox() {
+  auto* options = new QGroupBox(tr("Options"));
+  auto* ol = new QFormLayout(options);
+  simulation_only_ = new QCheckBox(tr("Simulation only"));
+  collision_ = new QCheckBox(tr("Collision detection"));
+  measure_ = new QCheckBox(tr("Measure forces"));
+  feedback_ = new QCheckBox(tr("Force feedback"));
+  feedback_->setObjectName("force_feedback");
+  connect(feedback_, &QCheckBox::toggled, this, [this](bool on) { setForceFeedback(on); });
+  contacts_ = new QCheckBox(tr("Virtual contacts"));
+  contacts_->setObjectName("virtual_contacts");
+  connect(contacts_, &QCheckBox::toggled, this, [this](bool on) {
+    if (live_) live_->loop().setVirtualContacts(on);
+  });
+  write_ = new QCheckBox(tr("Write data"));
+  data_set_ = new QLineEdit;
+  data_set_->setObjectName("data_set");
+  data_set_->setPlaceholderText(tr("data-set name"));
+  buildActivityAndAmplification();
+  for (QCheckBox* b : {simulation_only_, collision_, measure_, contacts_}) ol->addRow(b);
+  ol->addRow(feedback_, amplification_);
+  ol->addRow(write_, data_set_);
+  ol->addRow(tr("Current activity"), activity_box_);
+  return options;
+}
+
+void OnlinePanel::buildActivityAndAmplification() {
+  activity_box_ = new QComboBox;
+  activity_box_->setObjectName("activity");
+  connect(activity_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this](int i) {
+    activity_ = i < 0 ? 0 : activity_box_->itemData(i).toInt();
+    if (live_) live_->loop().setActivity(activity_);
+  });
+  amplification_ = new QDoubleSpinBox;
+  amplification_->setObjectName("feedback_amplification");
+  amplification_->setRange(0.0, 10.0);
+  amplification_->setSingleStep(0.5);
+  amplification_->setDecimals(2);
+  amplification_->setPrefix(QStringLiteral("x "));
+}
+
+// Start, Stop, Emergency stop and the session's phase.
+QHBoxLayout* OnlinePanel::buttonRow() {
+  auto* buttons = new QHBoxLayout;
+  start_ = new QPushButton(tr("Start"));
+  start_->setObjectName("start");
+  stop_ = new QPushButton(tr("Stop (start/stop pedal)"));
+  stop_->setObjectName("stop");
+  estop_ = new QPushButton(tr("Emergency stop"));
+  estop_->setObjectName("estop");
+  estop_->setStyleSheet("QPushButton { color: white; background: #b00000; font-weight: bold; }");
+  connect(estop_, &QPushButton::clicked, this, [this] { emergencyStop(); });
+  connect(start_, &QPushButton::clicked, this, [this] { guarded(this, tr("Start"), [this] { start(); }); });
+  connect(stop_, &QPushButton::clicked, this, [this] { stop(); });
+  phase_ = new QLabel;
+  phase_->setObjectName("phase");
+  buttons->addWidget(start_);
+  buttons->addWidget(stop_);
+  buttons->addWidget(estop_);
+  buttons->addWidget(phase_, 1);
+  return buttons;
 }
 
 // Digit d chooses activity code d while the focus is in the panel; a text field keeps its digits (it takes

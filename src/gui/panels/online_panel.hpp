@@ -44,6 +44,9 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
+class QGroupBox;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -130,6 +133,11 @@ class OnlinePanel : public QWidget {
 
  private:
   void buildUi();
+  QFormLayout* sourceForm();
+  QHBoxLayout* scriptRow();
+  QGroupBox* optionsBox();
+  void buildActivityAndAmplification();
+  QHBoxLayout* buttonRow();
   void addActivityShortcuts();
   void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
   void resetRun(const teleop::Program& program, bool plot_forces);

@@ -1,5 +1,12 @@
 #include "panels/panel_context.hpp"
 
+#include <QHBoxLayout>
+#include <QLabel>
+#include <QLineEdit>
+#include <QMessageBox>
+#include <QPushButton>
+#include <QString>
+
 namespace aramis::gui {
 
 kin::Pose PanelContext::tipOf(int track) const {
@@ -13,6 +20,28 @@ kin::Pose PanelContext::tipOf(int track) const {
 SetUp PanelContext::setupWithSceneObjects() const {
   const collision::SceneObjects* objects = sceneObjects();
   return objects == nullptr ? setup : collision::withSceneObjects(setup, objects->objects());
+}
+
+bool guarded(QWidget* parent, const QString& what, const std::function<void()>& action) {
+  try {
+    action();
+    return true;
+  } catch (const std::exception& e) {
+    QMessageBox::warning(parent, what, QString::fromStdString(e.what()));
+    return false;
+  }
+}
+
+QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const std::string&)>& use) {
+  auto* row = new QHBoxLayout;
+  auto* button = new QPushButton(QObject::tr("Use task"));
+  QObject::connect(button, &QPushButton::clicked, panel, [panel, edit, use] {
+    guarded(panel, QObject::tr("Task"), [&] { use(edit->text().toStdString()); });
+  });
+  row->addWidget(new QLabel(QObject::tr("Task")));
+  row->addWidget(edit, 1);
+  row->addWidget(button);
+  return row;
 }
 
 }  // namespace aramis::gui

@@ -13,6 +13,10 @@
 #include "aramis/storage/session_import.hpp"
 #include "aramis/storage/store.hpp"
 
+class QHBoxLayout;
+class QLineEdit;
+class QString;
+class QWidget;
 class SoSeparator;
 
 namespace aramis::gui {
@@ -66,5 +70,13 @@ struct PanelContext {
   // current_tip, or the tip at the track's home posture.
   kin::Pose tipOf(int track) const;
 };
+
+// Runs a panel's action (a button, a field's edit): what it throws is shown in a warning box titled `what` (over
+// `parent`), not thrown into Qt's event loop. True when it succeeded.
+bool guarded(QWidget* parent, const QString& what, const std::function<void()>& action);
+
+// "Task [edit] [Use task]" of the panels that work on a task (docs/formats/task.md): the button calls `use` with the
+// edit's text, guarded (a refusal titled "Task").
+QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const std::string&)>& use);
 
 }  // namespace aramis::gui

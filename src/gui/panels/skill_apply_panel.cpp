@@ -82,26 +82,26 @@ SkillApplyPanel::~SkillApplyPanel() {
 
 void SkillApplyPanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
-  auto* task_row = new QHBoxLayout;
   task_edit_ = new QLineEdit;
   task_edit_->setObjectName("apply_task");
-  auto* task_button = new QPushButton(tr("Use task"));
-  connect(task_button, &QPushButton::clicked, this, [this] {
-    try {
-      setTask(task_edit_->text().toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Task"), QString::fromStdString(e.what()));
-    }
-  });
-  task_row->addWidget(new QLabel(tr("Task")));
-  task_row->addWidget(task_edit_, 1);
-  task_row->addWidget(task_button);
-  layout->addLayout(task_row);
+  layout->addLayout(taskRow(this, task_edit_, [this](const std::string& task) { setTask(task); }));
   knowledge_label_ = new QLabel;
   knowledge_label_->setObjectName("apply_knowledge");
   layout->addWidget(knowledge_label_);
+  layout->addLayout(sceneRow());
+  scene_label_ = new QLabel(tr("no scene"));
+  scene_label_->setWordWrap(true);
+  layout->addWidget(scene_label_);
+  layout->addLayout(runRow());
+  buildResults(layout);
+  play_timer_ = new QTimer(this);
+  play_timer_->setInterval(kPlayPeriodMs);
+  connect(play_timer_, &QTimer::timeout, this, [this] { playStep(); });
+}
 
-  auto* scene_row = new QHBoxLayout;
+// "Scene [SCENE.json] [Load scene...] [Scene from set-up]".
+QHBoxLayout* SkillApplyPanel::sceneRow() {
+  auto* row = new QHBoxLayout;
   scene_edit_ = new QLineEdit;
   scene_edit_->setObjectName("apply_scene");
   scene_edit_->setPlaceholderText(tr("SCENE.json (docs/formats/scene.md)"));
@@ -109,26 +109,21 @@ void SkillApplyPanel::buildUi() {
   connect(load_button, &QPushButton::clicked, this, [this] {
     QString file = scene_edit_->text();
     if (file.isEmpty()) file = QFileDialog::getOpenFileName(this, tr("Scene"), {}, tr("Scenes (*.json)"));
-    if (file.isEmpty()) return;
-    try {
-      loadScene(file.toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Scene"), QString::fromStdString(e.what()));
-    }
+    if (!file.isEmpty()) guarded(this, tr("Scene"), [&] { loadScene(file.toStdString()); });
   });
   auto* setup_button = new QPushButton(tr("Scene from set-up"));
   setup_button->setObjectName("scene_from_setup");
   connect(setup_button, &QPushButton::clicked, this, [this] { sceneFromSetup(); });
-  scene_row->addWidget(new QLabel(tr("Scene")));
-  scene_row->addWidget(scene_edit_, 1);
-  scene_row->addWidget(load_button);
-  scene_row->addWidget(setup_button);
-  layout->addLayout(scene_row);
-  scene_label_ = new QLabel(tr("no scene"));
-  scene_label_->setWordWrap(true);
-  layout->addWidget(scene_label_);
+  row->addWidget(new QLabel(tr("Scene")));
+  row->addWidget(scene_edit_, 1);
+  row->addWidget(load_button);
+  row->addWidget(setup_button);
+  return row;
+}
 
-  auto* run_row = new QHBoxLayout;
+// Apply, Cancel, the progress, Preview and Save skill.
+QHBoxLayout* SkillApplyPanel::runRow() {
+  auto* row = new QHBoxLayout;
   apply_button_ = new QPushButton(tr("Apply skill"));
   apply_button_->setObjectName("apply_skill");
   connect(apply_button_, &QPushButton::clicked, this, [this] { apply(); });
@@ -148,9 +143,12 @@ void SkillApplyPanel::buildUi() {
     if (!file.isEmpty()) saveSkill(file.toStdString());
   });
   for (QWidget* w : std::initializer_list<QWidget*>{apply_button_, cancel_button_, progress_, play_button, save_button})
-    run_row->addWidget(w);
-  layout->addLayout(run_row);
+    row->addWidget(w);
+  return row;
+}
 
+// The instantiated primitives, the summary and the robots' bar.
+void SkillApplyPanel::buildResults(QVBoxLayout* layout) {
   primitives_ = new QTableWidget(0, 5);
   primitives_->setObjectName("apply_primitives");
   primitives_->setHorizontalHeaderLabels({tr("track"), tr("tasklet"), tr("type"), tr("t0 [s]"), tr("t1 [s]")});
@@ -166,10 +164,6 @@ void SkillApplyPanel::buildUi() {
   // instantiation allowed (docs/gui-panels.md "Running on the robots").
   robots_ = new RobotExecutionBar(context_, [this](std::string& why) { return executionPlan(why); });
   layout->addWidget(robots_);
-
-  play_timer_ = new QTimer(this);
-  play_timer_->setInterval(kPlayPeriodMs);
-  connect(play_timer_, &QTimer::timeout, this, [this] { playStep(); });
 }
 
 void SkillApplyPanel::refresh() {

@@ -23,12 +23,14 @@
 #include "panels/panel_context.hpp"
 #include "panels/robot_execution_bar.hpp"
 
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QProgressBar;
 class QPushButton;
 class QTableWidget;
 class QTimer;
+class QVBoxLayout;
 
 namespace aramis::gui {
 
@@ -82,6 +84,9 @@ class SkillApplyPanel : public QWidget {
 
  private:
   void buildUi();
+  QHBoxLayout* sceneRow();
+  QHBoxLayout* runRow();
+  void buildResults(QVBoxLayout* layout);
   void showScene();
   void applied(BackgroundTask::Outcome outcome, const QString& error, const std::shared_ptr<skill::SkillResult>& out);
   void showResult();

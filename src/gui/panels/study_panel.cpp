@@ -23,16 +23,6 @@ namespace {
 
 QString q(const std::string& s) { return QString::fromStdString(s); }
 
-// Runs an action of a button; a refusal is shown, not thrown into Qt's event loop.
-template <class F>
-void guarded(QWidget* parent, const QString& title, F f) {
-  try {
-    f();
-  } catch (const std::exception& e) {
-    QMessageBox::warning(parent, title, QString::fromStdString(e.what()));
-  }
-}
-
 }  // namespace
 
 StudyPanel::StudyPanel(const PanelContext& context, PrepareConsole prepare, QWidget* parent)
