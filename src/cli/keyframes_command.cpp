@@ -51,7 +51,7 @@ io::Recording toRecording(const traj::PlanCheck& check) {
   throw;
 }
 
-std::unique_ptr<storage::Store> openDb(const Args& args) {
+std::unique_ptr<storage::Store> openPlanStore(const Args& args) {
   const auto url = args.get("db");
   if (!url) {
     if (args.get("save") || args.get("from-db")) throw UsageError("--save and --from-db need --db URL (docs/cli.md)");
@@ -83,7 +83,7 @@ int runKeyframes(const Args& args) {
   // Opened first (an unwritable --out fails before any work) and committed last: a refused plan or a failed
   // execution leaves no file.
   io::AtomicFile out(args.require("out"));
-  const std::unique_ptr<storage::Store> db = openDb(args);
+  const std::unique_ptr<storage::Store> db = openPlanStore(args);
   const traj::KeyFrameProgram program = loadProgram(args, db.get());
   const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
   const traj::PlanningConfig config = traj::PlanningConfig::loadNamed(args.get("planning").value_or("default"));

@@ -3,20 +3,11 @@
 #include <cmath>
 
 #include "aramis/model/json_reader.hpp"
+#include "room_point.hpp"
 
 namespace aramis {
 
 namespace {
-
-// Positions and extents in mm, within 10 m of the basis origin (docs/formats/scene.md).
-constexpr double kRoomMm = 1e4;
-
-kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
-  const auto v = j.numbers<3>(key);
-  for (double x : v)
-    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
-  return {v[0], v[1], v[2]};
-}
 
 int trackId(const JsonReader& where, const std::string& key) {
   int id = 0;
@@ -45,14 +36,14 @@ SceneTrackState parseTrack(const JsonReader& j, int id) {
 SceneObstacle parseObstacle(const JsonReader& j) {
   SceneObstacle o;
   const std::string type = j.string("type");
-  o.center_mm = vec3(j, "center");
+  o.center_mm = roomPoint(j, "center");
   if (type == "sphere") {
     o.type = SceneObstacle::Type::Sphere;
     o.radius_mm = j.numberIn("radius", 0.0, kRoomMm);
     if (!(o.radius_mm > 0.0)) j.child("radius").fail("radius must be positive");
   } else if (type == "box") {
     o.type = SceneObstacle::Type::Box;
-    o.half_mm = vec3(j, "half");
+    o.half_mm = roomPoint(j, "half");
     if ((o.half_mm.array() <= 0.0).any()) j.child("half").fail("half extents must be positive");
     if (j.has("q")) {
       const auto q = j.unitQuaternion("q");
@@ -74,7 +65,7 @@ void applyRobot(const JsonReader& j, Track& track) {
   }
   if (j.has("mount")) {
     const JsonReader m = j.child("mount");
-    kin::Transform t = kin::translation(vec3(m, "position"));
+    kin::Transform t = kin::translation(roomPoint(m, "position"));
     if (m.has("quaternion")) {
       const auto q = m.unitQuaternion("quaternion");
       t.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
@@ -136,7 +127,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::string& setup) {
     const int id = trackId(tracks, item.key());
     s.tracks[id] = parseTrack(tracks.child(item.key()), id);
   }
-  s.thread_end_mm = vec3(root, "thread_end");
+  s.thread_end_mm = roomPoint(root, "thread_end");
   if (root.has("obstacles")) {
     const JsonReader obstacles = root.child("obstacles");
     for (std::size_t i = 0; i < obstacles.size(); ++i) s.obstacles.push_back(parseObstacle(obstacles.element(i)));
@@ -150,7 +141,7 @@ Scene Scene::load(const std::filesystem::path& file, const std::string& setup) {
     const JsonReader ports = root.child("ports");
     if (!ports.raw().is_object()) ports.fail("expected an object {\"1\": [x, y, z], ...}");
     for (const auto& item : ports.raw().items())
-      setupTrack(s.setup, ports, trackId(ports, item.key())).port_mm = vec3(ports, item.key());
+      setupTrack(s.setup, ports, trackId(ports, item.key())).port_mm = roomPoint(ports, item.key());
   }
   if (root.has("robots")) {
     const JsonReader robots = root.child("robots");

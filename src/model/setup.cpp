@@ -4,24 +4,15 @@
 #include <set>
 
 #include "aramis/model/json_reader.hpp"
+#include "room_point.hpp"
 
 namespace aramis {
 
 namespace {
 
-// Positions and extents in mm: within 10 m of the basis origin (docs/formats/setup.md).
-constexpr double kRoomMm = 1e4;
-
-kin::Vector3 vec3(const JsonReader& j, const std::string& key) {
-  const auto v = j.numbers<3>(key);
-  for (double x : v)
-    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
-  return {v[0], v[1], v[2]};
-}
-
 // {"position": [x,y,z], "quaternion": [w,x,y,z]} (quaternion optional).
 kin::Transform parseFrame(const JsonReader& j, const std::string& position_key) {
-  kin::Transform t = kin::translation(vec3(j, position_key));
+  kin::Transform t = kin::translation(roomPoint(j, position_key));
   if (j.has("quaternion")) {
     const auto q = j.unitQuaternion("quaternion");
     t.linear() = kin::Quaternion(q[0], q[1], q[2], q[3]).toRotationMatrix();
@@ -41,7 +32,7 @@ Track parseTrack(const JsonReader& j) {
   t.id = j.integer("id");
   if (t.id < 1 || t.id > 4) j.child("id").fail("track ids are 1 (right), 2 (left), 3 (assistant), 4 (camera)");
   t.name = j.string("name");
-  t.port_mm = vec3(j, "port");
+  t.port_mm = roomPoint(j, "port");
   try {
     t.robot = RobotDescription::loadNamed(j.string("robot"));
     t.instrument = InstrumentDescription::loadNamed(j.string("instrument"));
@@ -64,7 +55,7 @@ SceneBox parseBox(const JsonReader& j) {
   SceneBox b;
   b.name = j.string("name");
   b.basis_T_box = parseFrame(j, "center");
-  b.half_extent_mm = vec3(j, "half");
+  b.half_extent_mm = roomPoint(j, "half");
   if ((b.half_extent_mm.array() <= 0.0).any()) j.child("half").fail("half extents must be positive");
   b.color = j.string("color", b.color);
   return b;
@@ -85,7 +76,7 @@ const Track& SetUp::track(int id) const {
 // A direction that can be a task frame's x: not zero, not within 2.5 deg of basis up or down (the frame's y is
 // orthogonalised towards up).
 kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
-  const kin::Vector3 v = vec3(root, key);
+  const kin::Vector3 v = roomPoint(root, key);
   if (!(v.norm() > 1e-9)) root.child(key).fail("a direction of length 0");
   if (std::abs(v.normalized().y()) > 0.999)
     root.child(key).fail("parallel to basis up (the task frame's y needs another direction)");
@@ -94,8 +85,8 @@ kin::Vector3 taskAxis(const JsonReader& root, const std::string& key) {
 
 PatientSurface parseSurface(const JsonReader& r) {
   PatientSurface s;
-  s.point_mm = vec3(r, "point");
-  const kin::Vector3 n = vec3(r, "normal");
+  s.point_mm = roomPoint(r, "point");
+  const kin::Vector3 n = roomPoint(r, "normal");
   if (!(n.norm() > 1e-9)) r.child("normal").fail("a direction of length 0");
   s.normal = n.normalized();
   return s;
@@ -107,7 +98,7 @@ SetUp SetUp::load(const std::filesystem::path& file) {
   SetUp s;
   s.name = root.string("name");
   s.file = file;
-  if (root.has("situs_center")) s.situs_center_mm = vec3(root, "situs_center");
+  if (root.has("situs_center")) s.situs_center_mm = roomPoint(root, "situs_center");
   if (root.has("situs_task_x")) s.situs_task_x = taskAxis(root, "situs_task_x");
   const JsonReader tracks = root.child("tracks");
   std::set<int> ids;
