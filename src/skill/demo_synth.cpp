@@ -1,9 +1,10 @@
 #include "aramis/skill/demo_synth.hpp"
 
+#include "aramis/kinematics/frame.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
-#include <numbers>
 #include <random>
 #include <stdexcept>
 
@@ -12,7 +13,7 @@ namespace aramis::skill {
 namespace {
 
 using Vec = Eigen::Vector3d;
-constexpr double kPi = std::numbers::pi;
+using kin::kPi;
 
 double minJerk(double u) {
   u = std::clamp(u, 0.0, 1.0);
@@ -257,8 +258,8 @@ class KnotBuilder {
     r_ = 12.0 + 2.0 * uni();            // winding radius
     if (o_.radius_mm > 0) r_ = o_.radius_mm;
     C_ = W_ - Vec(r_, 0, 0);  // first tangential contact (leftmost point of the loop)
-    double tilt = (35.0 + 10 * uni()) * kPi / 180.0;
-    if (o_.side_tilt_deg > 0) tilt = o_.side_tilt_deg * kPi / 180.0;
+    double tilt = kin::deg2rad(35.0 + 10 * uni());
+    if (o_.side_tilt_deg > 0) tilt = kin::deg2rad(o_.side_tilt_deg);
     const Vec yp(0, std::cos(tilt), std::sin(tilt));  // the sidestep's plane is spanned by x and yp
     R1_ = C_ - (35.0 + 5 * uni()) * Vec::UnitX() - 5.0 * yp;
     T_ = o_.thread_end + jitter(3.0);  // loose thread end, held by the assistant
@@ -340,7 +341,7 @@ class KnotBuilder {
     const double k = o_.sync_scale;
     Eigen::Matrix3d mirror = -Eigen::Matrix3d::Identity();  // point mirror (in the winding plane and along z)
     if (o_.sync_flip) mirror(1, 1) = 1.0;                   // reflection about the plane's y axis instead
-    const Eigen::Matrix3d M = Eigen::AngleAxisd(o_.sync_rotation_deg * kPi / 180.0, Vec::UnitZ()) * mirror;
+    const Eigen::Matrix3d M = Eigen::AngleAxisd(kin::deg2rad(o_.sync_rotation_deg), Vec::UnitZ()) * mirror;
     Vec drift = Vec::Zero();
     if (o_.left_drift_mm > 0) {
       const double a = std::uniform_real_distribution<double>(0.0, 2 * kPi)(rng2_);
@@ -533,8 +534,10 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
   return KnotBuilder(o).build();
 }
 
-SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
-  SynthOptions o;
+namespace {
+
+// The numbers and flags of a synth spec (docs/skill.md "Synthesized demonstrations"); absent keys keep o's.
+void readSynthScalars(const nlohmann::json& j, SynthOptions& o) {
   auto num = [&](const char* key, double& v) {
     if (j.contains(key)) v = j.at(key).get<double>();
   };
@@ -568,6 +571,17 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
   num("dwell", o.dwell_s);
   num("time_jitter", o.time_jitter);
   num("hesitation_s", o.hesitation_s);
+}
+
+// `key`'s array of exactly n numbers, or std::invalid_argument "<what>".
+std::vector<double> synthNumbers(const nlohmann::json& j, const char* key, std::size_t n, const std::string& what) {
+  auto v = j.at(key).get<std::vector<double>>();
+  if (v.size() != n) throw std::invalid_argument(what);
+  return v;
+}
+
+// The speed style, the thread's end and the task frame's pose.
+void readSynthFrame(const nlohmann::json& j, SynthOptions& o) {
   if (j.contains("style")) {
     const std::string style = j.at("style").get<std::string>();
     if (style != "min-jerk" && style != "constant")
@@ -575,27 +589,31 @@ SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
     o.style = style == "constant" ? SpeedStyle::kConstant : SpeedStyle::kMinJerk;
   }
   if (j.contains("thread_end")) {
-    const auto v = j.at("thread_end").get<std::vector<double>>();
-    if (v.size() != 3) throw std::invalid_argument("thread_end needs 3 numbers x,y,z (task frame, mm)");
+    const auto v = synthNumbers(j, "thread_end", 3, "thread_end needs 3 numbers x,y,z (task frame, mm)");
     o.thread_end = Vec(v[0], v[1], v[2]);
   }
   if (j.contains("rotation")) {
-    const auto q = j.at("rotation").get<std::vector<double>>();
-    if (q.size() != 4) throw std::invalid_argument("rotation needs 4 numbers qw,qx,qy,qz");
+    const auto q = synthNumbers(j, "rotation", 4, "rotation needs 4 numbers qw,qx,qy,qz");
     o.rotation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
   }
   if (j.contains("rpy_deg")) {
-    const auto a = j.at("rpy_deg").get<std::vector<double>>();
-    if (a.size() != 3) throw std::invalid_argument("rpy_deg needs 3 numbers");
-    const double d = kPi / 180.0;
-    o.rotation = Eigen::AngleAxisd(a[2] * d, Vec::UnitY()) * Eigen::AngleAxisd(a[1] * d, Vec::UnitZ()) *
-                 Eigen::AngleAxisd(a[0] * d, Vec::UnitX());
+    const auto a = synthNumbers(j, "rpy_deg", 3, "rpy_deg needs 3 numbers");
+    o.rotation = Eigen::AngleAxisd(kin::deg2rad(a[2]), Vec::UnitY()) *
+                 Eigen::AngleAxisd(kin::deg2rad(a[1]), Vec::UnitZ()) *
+                 Eigen::AngleAxisd(kin::deg2rad(a[0]), Vec::UnitX());
   }
   if (j.contains("translation")) {
-    const auto v = j.at("translation").get<std::vector<double>>();
-    if (v.size() != 3) throw std::invalid_argument("translation needs 3 numbers");
+    const auto v = synthNumbers(j, "translation", 3, "translation needs 3 numbers");
     o.translation = Vec(v[0], v[1], v[2]);
   }
+}
+
+}  // namespace
+
+SynthOptions synthOptionsFromJson(const nlohmann::json& j) {
+  SynthOptions o;
+  readSynthScalars(j, o);
+  readSynthFrame(j, o);
   checkOptions(o);
   return o;
 }

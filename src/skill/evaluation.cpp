@@ -2,6 +2,8 @@
 // instantiation shows", computed from the instantiated samples.
 #include "aramis/skill/evaluation.hpp"
 
+#include "aramis/kinematics/frame.hpp"
+
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,7 +19,7 @@ namespace {
 
 using Vec = Eigen::Vector3d;
 using Samples = std::vector<io::TrajectorySample>;
-constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTwoPi = 2.0 * kin::kPi;
 constexpr double kStartTolMm = 1e-3, kStartTolRad = 1e-4;
 
 std::optional<InstantiatedPrimitive> primitive(const SkillResult& r, int track, int index) {

@@ -1,8 +1,9 @@
 #include "aramis/teleop/tremor_canceller.hpp"
 
+#include "aramis/kinematics/frame.hpp"
+
 #include <algorithm>
 #include <cmath>
-#include <numbers>
 #include <stdexcept>
 #include <string>
 
@@ -10,7 +11,7 @@ namespace aramis::teleop {
 
 namespace {
 
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
+constexpr double kTwoPi = 2.0 * kin::kPi;
 
 void require(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument("tremor filter: " + what);
@@ -85,8 +86,8 @@ void TremorCanceller::adapt(double error, double phase) {
   const double psi = std::atan2(w_cos_[0], w_sin_[0]);
   if (std::hypot(w_sin_[0], w_cos_[0]) > params_.amplitude_floor_mm) {
     double rotation = psi - last_psi_;
-    if (rotation > std::numbers::pi) rotation -= kTwoPi;
-    if (rotation < -std::numbers::pi) rotation += kTwoPi;
+    if (rotation > kin::kPi) rotation -= kTwoPi;
+    if (rotation < -kin::kPi) rotation += kTwoPi;
     omega_ = std::clamp(omega_ + mu_frequency_ * rotation, omega_min_, omega_max_);
   }
   last_psi_ = psi;
