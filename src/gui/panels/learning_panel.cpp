@@ -93,7 +93,7 @@ LearningPanel::~LearningPanel() {
 void LearningPanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
   task_edit_ = new QLineEdit;
-  layout->addLayout(taskRow(this, task_edit_, [this](const std::string& task) { setTask(task); }));
+  layout->addLayout(taskRow(this, task_edit_, [this](const QString& task) { setTask(task.toStdString()); }));
   buildTables();
   auto* split = new QSplitter(Qt::Vertical);
   split->addWidget(trajectories_);

@@ -102,17 +102,11 @@ QFormLayout* OnlinePanel::sourceForm() {
 }
 
 QHBoxLayout* OnlinePanel::scriptRow() {
-  auto* row = new QHBoxLayout;
   script_edit_ = new QLineEdit;
   script_edit_->setPlaceholderText(tr("console script (docs/formats/console-script.md)"));
-  auto* browse = new QPushButton(tr("..."));
-  connect(browse, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Console script"), {}, tr("Scripts (*.csv)"));
-    if (!f.isEmpty()) guarded(this, tr("Console script"), [&] { setScript(f.toStdString()); });
+  return fileRow(this, script_edit_, tr("Console script"), tr("Scripts (*.csv)"), [this](const QString& f) {
+    guarded(this, tr("Console script"), [&] { setScript(f.toStdString()); });
   });
-  row->addWidget(script_edit_, 1);
-  row->addWidget(browse);
-  return row;
 }
 
 QGroupBox* OnlinePanel::optionsBox() {

@@ -1,5 +1,6 @@
 #include "panels/panel_context.hpp"
 
+#include <QFileDialog>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QLineEdit>
@@ -32,15 +33,27 @@ bool guarded(QWidget* parent, const QString& what, const std::function<void()>& 
   }
 }
 
-QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const std::string&)>& use) {
+QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const QString&)>& use) {
   auto* row = new QHBoxLayout;
   auto* button = new QPushButton(QObject::tr("Use task"));
-  QObject::connect(button, &QPushButton::clicked, panel, [panel, edit, use] {
-    guarded(panel, QObject::tr("Task"), [&] { use(edit->text().toStdString()); });
-  });
+  QObject::connect(button, &QPushButton::clicked, panel,
+                   [panel, edit, use] { guarded(panel, QObject::tr("Task"), [&] { use(edit->text()); }); });
   row->addWidget(new QLabel(QObject::tr("Task")));
   row->addWidget(edit, 1);
   row->addWidget(button);
+  return row;
+}
+
+QHBoxLayout* fileRow(QWidget* panel, QLineEdit* edit, const QString& title, const QString& filter,
+                     const std::function<void(const QString&)>& chosen) {
+  auto* row = new QHBoxLayout;
+  auto* browse = new QPushButton(QObject::tr("..."));
+  QObject::connect(browse, &QPushButton::clicked, panel, [panel, title, filter, chosen] {
+    const QString f = QFileDialog::getOpenFileName(panel, title, {}, filter);
+    if (!f.isEmpty()) chosen(f);
+  });
+  row->addWidget(edit, 1);
+  row->addWidget(browse);
   return row;
 }
 

@@ -77,6 +77,10 @@ bool guarded(QWidget* parent, const QString& what, const std::function<void()>& 
 
 // "Task [edit] [Use task]" of the panels that work on a task (docs/formats/task.md): the button calls `use` with the
 // edit's text, guarded (a refusal titled "Task").
-QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const std::string&)>& use);
+QHBoxLayout* taskRow(QWidget* panel, QLineEdit* edit, const std::function<void(const QString&)>& use);
+
+// "[edit] [...]": the button opens a file dialog (`title`, `filter`) and calls `chosen` with the file picked.
+QHBoxLayout* fileRow(QWidget* panel, QLineEdit* edit, const QString& title, const QString& filter,
+                     const std::function<void(const QString&)>& chosen);
 
 }  // namespace aramis::gui

@@ -84,7 +84,7 @@ void SkillApplyPanel::buildUi() {
   auto* layout = new QVBoxLayout(this);
   task_edit_ = new QLineEdit;
   task_edit_->setObjectName("apply_task");
-  layout->addLayout(taskRow(this, task_edit_, [this](const std::string& task) { setTask(task); }));
+  layout->addLayout(taskRow(this, task_edit_, [this](const QString& task) { setTask(task.toStdString()); }));
   knowledge_label_ = new QLabel;
   knowledge_label_->setObjectName("apply_knowledge");
   layout->addWidget(knowledge_label_);

@@ -40,17 +40,10 @@ void StudyPanel::buildUi() {
 
 void StudyPanel::buildForm(QVBoxLayout* layout) {
   auto* form = new QFormLayout;
-  auto* file_row = new QHBoxLayout;
   study_edit_ = new QLineEdit;
   study_edit_->setPlaceholderText(tr("study file (aramis.study/1)"));
-  auto* browse = new QPushButton(tr("..."));
-  connect(browse, &QPushButton::clicked, this, [this] {
-    const QString f = QFileDialog::getOpenFileName(this, tr("Study"), {}, tr("Studies (*.json)"));
-    if (!f.isEmpty()) study_edit_->setText(f);
-  });
-  file_row->addWidget(study_edit_, 1);
-  file_row->addWidget(browse);
-  form->addRow(tr("Study"), file_row);
+  form->addRow(tr("Study"), fileRow(this, study_edit_, tr("Study"), tr("Studies (*.json)"),
+                                    [this](const QString& f) { study_edit_->setText(f); }));
   seed_box_ = new QSpinBox;
   seed_box_->setRange(0, 1000000000);
   seed_box_->setValue(1);
