@@ -536,7 +536,8 @@ SynthDemo synthesizeKnotDemo(const SynthOptions& o) {
 
 namespace {
 
-// The numbers and flags of a synth spec (docs/skill.md "Synthesized demonstrations"); absent keys keep o's.
+// The numbers and flags of a synth spec (docs/skill.md "Synthesizer (demo_synth.hpp, tools/synth-demo)"); absent keys
+// keep o's.
 void readSynthScalars(const nlohmann::json& j, SynthOptions& o) {
   auto num = [&](const char* key, double& v) {
     if (j.contains(key)) v = j.at(key).get<double>();

@@ -4,7 +4,7 @@
 // and positional arguments (anything not starting with "--"). Every mistake is a UsageError whose message names
 // the option: "unknown option '--x'", "option --x needs a value", "option --x is given twice", "option --x takes
 // no value", "missing required option --x", "option --x: expects a number, got 'abc'", "option --x: 7 is outside
-// the allowed range [0, 5]". The programs print it and exit 2 (docs/cli.md "Exit codes").
+// the allowed range [0, 5]". The programs print it and exit 2 (docs/cli.md "Exit codes (every command)").
 #include <map>
 #include <optional>
 #include <stdexcept>
