@@ -9,7 +9,6 @@
 #include <QHBoxLayout>
 #include <QInputDialog>
 #include <QLabel>
-#include <QMessageBox>
 #include <QPushButton>
 #include <QTimer>
 #include <QVBoxLayout>
@@ -56,6 +55,40 @@ KeyFrameEditor::~KeyFrameEditor() = default;
 
 void KeyFrameEditor::buildUi() {
   auto* layout = new QVBoxLayout(this);
+  layout->addLayout(topRow());
+  layout->addLayout(robotsRow());
+  timeline_ = new KeyFrameTimeline;
+  timeline_->on_selected = [this](std::optional<KeyFrameRef> ref) { select(ref); };
+  timeline_->on_moved = [this](const KeyFrameRef& ref, double t) { moveKeyFrame(ref, t); };
+  layout->addWidget(timeline_);
+
+  layout->addLayout(editRow());
+  layout->addWidget(fieldsBox());
+  layout->addWidget(buildFileRow());
+  layout->addWidget(buildInsertRow());
+  layout->addLayout(runRow());
+  // The plan on the robots: checked afresh (Preview) when the button is pressed.
+  robots_ = new RobotExecutionBar(context_, [this](std::string& why) -> std::optional<traj::PlanCheck> {
+    if (preview() && check_ && check_->ok()) return check_;
+    why = message_->text().toStdString();
+    return std::nullopt;
+  });
+  layout->addWidget(robots_);
+
+  speed_plot_ = new PlotWidget(tr("t [s]"), tr("tip mm/s"));
+  layout->addWidget(speed_plot_, 1);
+
+  play_timer_ = new QTimer(this);
+  play_timer_->setInterval(40);
+  connect(play_timer_, &QTimer::timeout, this, [this] {
+    if (!check_ || play_t_ > check_->times.back()) return play_timer_->stop();
+    showAt(play_t_);
+    play_t_ += 0.04;
+  });
+}
+
+// The edited track, its interpolation and its mode.
+QHBoxLayout* KeyFrameEditor::topRow() {
   auto* top = new QHBoxLayout;
   track_box_ = new QComboBox;
   for (const Track& t : context_.setup.tracks)
@@ -81,8 +114,11 @@ void KeyFrameEditor::buildUi() {
   top->addWidget(new QLabel(tr("Mode")));
   top->addWidget(mode_box_);
   top->addStretch();
-  layout->addLayout(top);
+  return top;
+}
 
+// Which robots the plan drives.
+QHBoxLayout* KeyFrameEditor::robotsRow() {
   auto* robots = new QHBoxLayout;
   robots->addWidget(new QLabel(tr("Robots in the plan:")));
   for (const Track& t : context_.setup.tracks) {
@@ -93,13 +129,11 @@ void KeyFrameEditor::buildUi() {
     robots->addWidget(box);
   }
   robots->addStretch();
-  layout->addLayout(robots);
+  return robots;
+}
 
-  timeline_ = new KeyFrameTimeline;
-  timeline_->on_selected = [this](std::optional<KeyFrameRef> ref) { select(ref); };
-  timeline_->on_moved = [this](const KeyFrameRef& ref, double t) { moveKeyFrame(ref, t); };
-  layout->addWidget(timeline_);
-
+// "at [time] [Add key-frame] [Delete]".
+QHBoxLayout* KeyFrameEditor::editRow() {
   auto* edit = new QHBoxLayout;
   new_time_ = spin(-1e4, 1e4, 0.5, 3, tr(" s"));
   new_time_->setObjectName("new_time");
@@ -117,8 +151,11 @@ void KeyFrameEditor::buildUi() {
   edit->addWidget(add);
   edit->addWidget(del);
   edit->addStretch();
-  layout->addLayout(edit);
+  return edit;
+}
 
+// The selected key-frame's time, position and grip.
+QGroupBox* KeyFrameEditor::fieldsBox() {
   auto* fields = new QGroupBox(tr("Selected key-frame"));
   auto* form = new QHBoxLayout(fields);
   kf_time_ = spin(-1e4, 1e4, 0.1, 3, tr(" s"));
@@ -135,11 +172,11 @@ void KeyFrameEditor::buildUi() {
   form->addWidget(kf_grip_);
   for (QDoubleSpinBox* s : {kf_time_, kf_pos_[0], kf_pos_[1], kf_pos_[2], kf_grip_})
     connect(s, &QDoubleSpinBox::editingFinished, this, [this] { applyFields(); });
-  layout->addWidget(fields);
+  return fields;
+}
 
-  layout->addWidget(buildFileRow());
-  layout->addWidget(buildInsertRow());
-
+// Preview, Play and the planner's message.
+QHBoxLayout* KeyFrameEditor::runRow() {
   auto* run = new QHBoxLayout;
   auto* preview_button = new QPushButton(tr("Preview"));
   preview_button->setObjectName("preview");
@@ -152,25 +189,7 @@ void KeyFrameEditor::buildUi() {
   message_->setObjectName("check_message");
   message_->setWordWrap(true);
   run->addWidget(message_, 1);
-  layout->addLayout(run);
-  // The plan on the robots: checked afresh (Preview) when the button is pressed.
-  robots_ = new RobotExecutionBar(context_, [this](std::string& why) -> std::optional<traj::PlanCheck> {
-    if (preview() && check_ && check_->ok()) return check_;
-    why = message_->text().toStdString();
-    return std::nullopt;
-  });
-  layout->addWidget(robots_);
-
-  speed_plot_ = new PlotWidget(tr("t [s]"), tr("tip mm/s"));
-  layout->addWidget(speed_plot_, 1);
-
-  play_timer_ = new QTimer(this);
-  play_timer_->setInterval(40);
-  connect(play_timer_, &QTimer::timeout, this, [this] {
-    if (!check_ || play_t_ > check_->times.back()) return play_timer_->stop();
-    showAt(play_t_);
-    play_t_ += 0.04;
-  });
+  return run;
 }
 
 QWidget* KeyFrameEditor::buildFileRow() {

@@ -23,6 +23,8 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QGroupBox;
+class QHBoxLayout;
 class QLabel;
 class QPushButton;
 class QTimer;
@@ -83,6 +85,11 @@ class KeyFrameEditor : public QWidget {
 
  private:
   void buildUi();
+  QHBoxLayout* topRow();
+  QHBoxLayout* robotsRow();
+  QHBoxLayout* editRow();
+  QGroupBox* fieldsBox();
+  QHBoxLayout* runRow();
   QWidget* buildFileRow();
   QWidget* buildInsertRow();
   void refreshTimeline();

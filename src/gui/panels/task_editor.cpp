@@ -10,7 +10,6 @@
 #include <QHeaderView>
 #include <QLabel>
 #include <QLineEdit>
-#include <QMessageBox>
 #include <QPushButton>
 #include <QScrollArea>
 #include <QSpinBox>
@@ -22,6 +21,7 @@
 
 #include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
+#include "panels/panel_context.hpp"
 
 namespace aramis::gui {
 
@@ -72,6 +72,28 @@ TaskEditor::TaskEditor(QWidget* parent) : QWidget(parent) { buildUi(); }
 
 void TaskEditor::buildUi() {
   auto* layout = new QHBoxLayout(this);
+  layout->addLayout(paletteColumn());
+  auto* middle = new QVBoxLayout;
+  middle->addLayout(headRow());
+  auto* tracks = new QWidget;
+  track_layout_ = new QVBoxLayout(tracks);
+  track_layout_->addStretch();
+  auto* scroll = new QScrollArea;
+  scroll->setWidget(tracks);
+  scroll->setWidgetResizable(true);
+  middle->addWidget(scroll, 1);
+  middle->addLayout(trackButtons());
+  addRelations(middle);
+  message_ = new QLabel;
+  message_->setObjectName("task_message");
+  message_->setWordWrap(true);
+  middle->addWidget(message_);
+  layout->addLayout(middle, 1);
+  layout->addWidget(taskletForm());
+}
+
+// The tasklet types to drag onto a track.
+QVBoxLayout* TaskEditor::paletteColumn() {
   auto* left = new QVBoxLayout;
   left->addWidget(new QLabel(tr("Tasklets (drag onto a track)")));
   palette_ = new QListWidget;
@@ -86,9 +108,11 @@ void TaskEditor::buildUi() {
     item->setData(kUidRole, 0);
   }
   left->addWidget(palette_);
-  layout->addLayout(left);
+  return left;
+}
 
-  auto* middle = new QVBoxLayout;
+// The task's name and description.
+QHBoxLayout* TaskEditor::headRow() {
   auto* head = new QHBoxLayout;
   name_ = new QLineEdit("new-task");
   description_ = new QLineEdit;
@@ -96,14 +120,11 @@ void TaskEditor::buildUi() {
   head->addWidget(name_);
   head->addWidget(new QLabel(tr("Description")));
   head->addWidget(description_, 1);
-  middle->addLayout(head);
-  auto* tracks = new QWidget;
-  track_layout_ = new QVBoxLayout(tracks);
-  track_layout_->addStretch();
-  auto* scroll = new QScrollArea;
-  scroll->setWidget(tracks);
-  scroll->setWidgetResizable(true);
-  middle->addWidget(scroll, 1);
+  return head;
+}
+
+// Add track, Save..., Load...
+QHBoxLayout* TaskEditor::trackButtons() {
   auto* track_buttons = new QHBoxLayout;
   auto* add_track = new QPushButton(tr("Add track"));
   connect(add_track, &QPushButton::clicked, this, [this] {
@@ -113,29 +134,22 @@ void TaskEditor::buildUi() {
   auto* save_button = new QPushButton(tr("Save..."));
   connect(save_button, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getSaveFileName(this, tr("Save task"), {}, tr("Tasks (*.json)"));
-    if (f.isEmpty()) return;
-    try {
-      save(f.toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Save task"), QString::fromStdString(e.what()));
-    }
+    if (!f.isEmpty()) guarded(this, tr("Save task"), [&] { save(f.toStdString()); });
   });
   auto* load_button = new QPushButton(tr("Load..."));
   connect(load_button, &QPushButton::clicked, this, [this] {
     const QString f = QFileDialog::getOpenFileName(this, tr("Load task"), {}, tr("Tasks (*.json)"));
-    if (f.isEmpty()) return;
-    try {
-      load(f.toStdString());
-    } catch (const std::exception& e) {
-      QMessageBox::warning(this, tr("Load task"), QString::fromStdString(e.what()));
-    }
+    if (!f.isEmpty()) guarded(this, tr("Load task"), [&] { load(f.toStdString()); });
   });
   track_buttons->addWidget(add_track);
   track_buttons->addWidget(save_button);
   track_buttons->addWidget(load_button);
   track_buttons->addStretch();
-  middle->addLayout(track_buttons);
+  return track_buttons;
+}
 
+// The relations between tracks: the table and the row that adds or removes one.
+void TaskEditor::addRelations(QVBoxLayout* middle) {
   relation_table_ = new QTableWidget(0, 3);
   relation_table_->setHorizontalHeaderLabels({tr("tasklet"), tr("relation"), tr("tasklet")});
   relation_table_->horizontalHeader()->setStretchLastSection(true);
@@ -161,12 +175,10 @@ void TaskEditor::buildUi() {
   });
   for (QWidget* w : std::initializer_list<QWidget*>{rel_a_, rel_op_, rel_b_, add_rel, del_rel}) rel_row->addWidget(w);
   middle->addLayout(rel_row);
-  message_ = new QLabel;
-  message_->setObjectName("task_message");
-  message_->setWordWrap(true);
-  middle->addWidget(message_);
-  layout->addLayout(middle, 1);
+}
 
+// The selected tasklet's end event, sync partner and thresholds.
+QGroupBox* TaskEditor::taskletForm() {
   auto* form_box = new QGroupBox(tr("Tasklet"));
   auto* form = new QFormLayout(form_box);
   selected_label_ = new QLabel(tr("(none selected)"));
@@ -193,6 +205,11 @@ void TaskEditor::buildUi() {
   form->addRow(tr("Loops around track"), loops_around_);
   form->addRow(tr("Stop force [N]"), stop_force_);
   form->addRow(tr("Doc"), doc_);
+  connectTaskletForm();
+  return form_box;
+}
+
+void TaskEditor::connectTaskletForm() {
   connect(end_box_, &QComboBox::currentTextChanged, this, [this] { applyForm(); });
   connect(end_ref_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { applyForm(); });
   connect(partner_box_, qOverload<int>(&QComboBox::currentIndexChanged), this, [this] { applyForm(); });
@@ -200,7 +217,6 @@ void TaskEditor::buildUi() {
     connect(s, qOverload<double>(&QDoubleSpinBox::valueChanged), this, [this] { applyForm(); });
   connect(loops_around_, qOverload<int>(&QSpinBox::valueChanged), this, [this] { applyForm(); });
   connect(doc_, &QLineEdit::editingFinished, this, [this] { applyForm(); });
-  layout->addWidget(form_box);
 }
 
 QListWidget* TaskEditor::addTrack(int id, const std::string& name, bool learned, int initial_grip) {

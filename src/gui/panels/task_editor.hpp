@@ -16,6 +16,7 @@ class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
 class QGroupBox;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QSpinBox;
@@ -79,6 +80,12 @@ class TaskEditor : public QWidget {
     QListWidget* list = nullptr;
   };
   void buildUi();
+  QVBoxLayout* paletteColumn();
+  QHBoxLayout* headRow();
+  QHBoxLayout* trackButtons();
+  void addRelations(QVBoxLayout* middle);
+  QGroupBox* taskletForm();
+  void connectTaskletForm();
   void renumber();  // ids and texts after every drop or move
   void select(QListWidgetItem* item);
   void applyForm();
