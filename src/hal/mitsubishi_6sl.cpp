@@ -11,6 +11,7 @@
 #include <sstream>
 #include <thread>
 
+#include "aramis/kinematics/frame.hpp"
 #include "mxt_packet.hpp"
 #include "net.hpp"
 #include "r3_protocol.hpp"
@@ -22,9 +23,6 @@ namespace {
 using net::Clock;
 
 constexpr std::uint8_t kServoOnBit = 0x20;  // DSTATE run-status byte (docs/protocols/melfa.md)
-
-double rad2deg(double r) { return r * 180.0 / kinematics::kPi; }
-double deg2rad(double d) { return d * kinematics::kPi / 180.0; }
 
 mxt::JointValues toWire(const kinematics::Joints& q) {
   mxt::JointValues v{};
@@ -51,7 +49,7 @@ std::optional<kinematics::Joints> parseJposf(const std::string& answer) {
       char* end = nullptr;
       const double v = std::strtod(fields[i + 1].c_str(), &end);
       if (end == fields[i + 1].c_str() || !std::isfinite(v)) return std::nullopt;
-      q[j] = deg2rad(v);
+      q[j] = kinematics::deg2rad(v);
       ++found;
     }
   }
@@ -66,8 +64,8 @@ struct Mitsubishi6SL::Impl {
   Mitsubishi6SLConfig cfg;
   LinkState state = LinkState::Disconnected;
   std::string last_fault;
-  net::Fd tcp;
-  net::Fd udp;
+  UniqueFd tcp;
+  UniqueFd udp;
   sockaddr_in tcp_addr{};
   sockaddr_in udp_addr{};
   bool uploaded = false;
@@ -271,7 +269,8 @@ struct Mitsubishi6SL::Impl {
       if (!lim.contains(q[j])) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "joint limit: %s command %.3f deg outside [%.1f, %.1f] deg",
-                      desc.joint_names[j].c_str(), rad2deg(q[j]), rad2deg(lim.min_rad), rad2deg(lim.max_rad));
+                      desc.joint_names[j].c_str(), kinematics::rad2deg(q[j]), kinematics::rad2deg(lim.min_rad),
+                      kinematics::rad2deg(lim.max_rad));
         fault(buf);
       }
       const double cycle_s = std::chrono::duration<double>(cycle).count();
@@ -279,8 +278,8 @@ struct Mitsubishi6SL::Impl {
       if (speed > lim.max_speed_rad_s * (1.0 + cfg.speed_tolerance)) {
         char buf[160];
         std::snprintf(buf, sizeof buf, "speed limit: %s step %.4f deg in one %.2f ms cycle = %.1f deg/s > %.1f deg/s",
-                      desc.joint_names[j].c_str(), rad2deg(q[j] - last_command[j]), cycle_s * 1e3, rad2deg(speed),
-                      rad2deg(lim.max_speed_rad_s));
+                      desc.joint_names[j].c_str(), kinematics::rad2deg(q[j] - last_command[j]), cycle_s * 1e3,
+                      kinematics::rad2deg(speed), kinematics::rad2deg(lim.max_speed_rad_s));
         fault(buf);
       }
     }
@@ -339,7 +338,7 @@ struct Mitsubishi6SL::Impl {
     const auto deadline = last_send + cfg.realtime_timeout;
     auto resend = last_send + cycle;
     while (awaiting) {
-      const bool readable = net::waitReadable(udp.get(), std::min(deadline, resend));
+      const bool readable = waitReadable(udp.get(), std::min(deadline, resend));
       if (readable) receive();
       if (!awaiting) break;
       if (Clock::now() >= deadline)
@@ -363,7 +362,7 @@ struct Mitsubishi6SL::Impl {
       // The controller confirms END with one last reply; wait for it at most as long as for any reply.
       awaiting = true;
       const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(cycle * cfg.lost_after_cycles);
-      while (awaiting && net::waitReadable(udp.get(), deadline)) receive();
+      while (awaiting && waitReadable(udp.get(), deadline)) receive();
     } catch (...) {
     }
     awaiting = false;

@@ -148,12 +148,6 @@ std::string describe(const nlohmann::json& node) {
 
 }  // namespace
 
-std::string formatRange(double value, double lo, double hi) {
-  // Shortest round-trip text: every digit that tells two values apart (1e-12 steps stay visible), and 0.1 is 0.1.
-  return io::formatNumber(value) + " is outside the allowed range [" + io::formatNumber(lo) + ", " +
-         io::formatNumber(hi) + "]";
-}
-
 bool parseCanonicalInt(const std::string& text, int& out) {
   if (text.empty() || text.size() > 9 || (text.size() > 1 && text[0] == '0')) return false;
   int v = 0;
@@ -280,13 +274,6 @@ std::array<double, 4> JsonReader::unitQuaternion(const std::string& key) const {
   if (std::abs(norm - 1.0) > 1e-3) child(key).fail("not a unit quaternion (length " + std::to_string(norm) + ")");
   for (double& c : q) c /= norm;
   return q;
-}
-
-kinematics::Vector3 roomPoint(const JsonReader& j, const std::string& key) {
-  const auto v = j.numbers<3>(key);
-  for (double x : v)
-    if (!(std::abs(x) <= kRoomMm)) j.child(key).fail("coordinates must lie within +-10000 mm");
-  return {v[0], v[1], v[2]};
 }
 
 }  // namespace aramis

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "aramis/model/json_reader.hpp"
+#include "room_point.hpp"
 
 namespace aramis {
 

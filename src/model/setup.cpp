@@ -4,6 +4,7 @@
 #include <set>
 
 #include "aramis/model/json_reader.hpp"
+#include "room_point.hpp"
 
 namespace aramis {
 

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "aramis/kinematics/frame.hpp"
+#include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
 
 namespace aramis {
@@ -23,8 +23,7 @@ inline constexpr double kMaxJsonMagnitude = 1e12;  // |number| read through Json
 nlohmann::json parseJson(std::istream& in, const std::string& context);
 nlohmann::json parseJson(const std::string& text, const std::string& context);
 
-// "VALUE is outside the allowed range [LO, HI]" with every digit of each.
-std::string formatRange(double value, double lo, double hi);
+using io::formatRange;  // "VALUE is outside the allowed range [LO, HI]" (aramis/io/csv.hpp)
 
 // A key or id written as a number ("1", "12"): digits only, no sign, space or leading zero; false otherwise.
 bool parseCanonicalInt(const std::string& text, int& out);
@@ -86,11 +85,5 @@ std::array<double, N> JsonReader::numbers(const std::string& key) const {
   for (std::size_t i = 0; i < N; ++i) out[i] = arr.element(i).asNumber();
   return out;
 }
-
-// Positions and extents in mm lie within 10 m of the basis origin (docs/formats/setup.md, docs/formats/scene.md).
-inline constexpr double kRoomMm = 1e4;
-
-// The [x, y, z] position at `key`, in mm, each coordinate within +-kRoomMm.
-kinematics::Vector3 roomPoint(const JsonReader& j, const std::string& key);
 
 }  // namespace aramis

@@ -44,6 +44,9 @@
 class QCheckBox;
 class QComboBox;
 class QDoubleSpinBox;
+class QFormLayout;
+class QGroupBox;
+class QHBoxLayout;
 class QLabel;
 class QLineEdit;
 class QPushButton;
@@ -129,8 +132,12 @@ class OnlinePanel : public QWidget {
   const OverlayLayer& skillOverlay() const { return *skill_overlay_; }
 
  private:
-  struct Console;
   void buildUi();
+  QFormLayout* sourceForm();
+  QHBoxLayout* scriptRow();
+  QGroupBox* optionsBox();
+  void buildActivityAndAmplification();
+  QHBoxLayout* buttonRow();
   void addActivityShortcuts();
   void record(const teleop::TeleopOutput& out, const teleop::ConsoleInput& in);
   void resetRun(const teleop::Program& program, bool plot_forces);
@@ -153,7 +160,7 @@ class OnlinePanel : public QWidget {
   std::optional<sim::ForceProfile> forces_;
   SetUp session_setup_;  // the set-up of the running session: with the scene objects at its start
   std::unique_ptr<teleop::TeleopSession> session_;
-  std::unique_ptr<Console> console_;
+  std::unique_ptr<teleop::ScriptConsole> console_;
   std::unique_ptr<control::TeleopLink> link_;
   hal::MemoryFootPedals pedals_{hal::consolePedals()};  // before live_: the loop reads it until live_ goes
   std::unique_ptr<control::LiveConsole> live_;
