@@ -42,7 +42,7 @@ void pressWhenReady(control::LiveConsole& live, hal::MemoryFootPedals& pedals, b
 // --db: the program's skill on the skill pedal, with the store's knowledge of its task (docs/teleop.md "The knot on
 // a foot switch"); its status lines go to stderr.
 std::optional<control::SkillBinding> skillBinding(const Args& args, const teleop::Program& program,
-                                                  const SetUp& setup) {
+                                                  const model::SetUp& setup) {
   const std::optional<std::string> url = args.get("db");
   if (!url) return std::nullopt;
   if (program.skill.task.empty()) throw UsageError("--db: program '" + program.name + "' names no skill");
@@ -57,7 +57,7 @@ std::optional<control::SkillBinding> skillBinding(const Args& args, const teleop
 int runConsole(const Args& args) {
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 86400)) throw UsageError("--seconds must be in (0, 86400]");
-  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const model::SetUp setup = model::SetUp::loadNamed(args.get("setup").value_or("default"));
   const teleop::Program program = teleop::Program::loadNamed(args.get("program").value_or("two-arms-manual"));
   const std::string robots = args.get("robots").value_or("setup");
   if (robots != "setup" && robots != "sim") throw UsageError("--robots must be setup or sim");

@@ -39,7 +39,7 @@ struct Counts {
 
 // The first pose takes the robot's preferred branch (thesis A.3) nearest to its
 // home posture; every later pose the solution nearest to the previous one.
-kinematics::IkResult solveInSequence(const kinematics::SphericalWristIk& ik, const RobotDescription& robot,
+kinematics::IkResult solveInSequence(const kinematics::SphericalWristIk& ik, const model::RobotDescription& robot,
                                      const kinematics::Transform& pose, const kinematics::Joints* previous) {
   if (previous) return ik.solveNearest(pose, *previous);
   kinematics::IkResult r = ik.solveBranch(pose, robot.preferred_branch, robot.home);
@@ -47,7 +47,7 @@ kinematics::IkResult solveInSequence(const kinematics::SphericalWristIk& ik, con
 }
 
 int runIk(const Args& args) {
-  const RobotDescription robot = RobotDescription::loadNamed(args.require("robot"));
+  const model::RobotDescription robot = model::RobotDescription::loadNamed(args.require("robot"));
   const std::vector<kinematics::Transform> poses = readPoses(args.require("in"));
   const kinematics::SphericalWristIk ik(robot.chain);
   io::AtomicFile out(args.require("out"));

@@ -85,7 +85,7 @@ int runKeyframes(const Args& args) {
   io::AtomicFile out(args.require("out"));
   const std::unique_ptr<storage::Store> db = openPlanStore(args);
   const trajectory::KeyFrameProgram program = loadProgram(args, db.get());
-  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const model::SetUp setup = model::SetUp::loadNamed(args.get("setup").value_or("default"));
   const trajectory::PlanningConfig config =
       trajectory::PlanningConfig::loadNamed(args.get("planning").value_or("default"));
   // 0.1 ms: far below any controller's cycle, and a bound on the samples a checked plan may need.

@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   } catch (const UsageError& e) {
     std::cerr << "aramis-cli: " << e.what() << "\n";
     return kExitBadInput;
-  } catch (const aramis::ConfigError& e) {
+  } catch (const aramis::model::ConfigError& e) {
     std::cerr << "aramis-cli: " << e.what() << "\n";
     return kExitBadInput;
   } catch (const aramis::io::CsvError& e) {

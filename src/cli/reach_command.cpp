@@ -11,7 +11,7 @@ namespace aramis::cli {
 namespace {
 
 int runReach(const Args& args) {
-  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const model::SetUp setup = model::SetUp::loadNamed(args.get("setup").value_or("default"));
   const double samples = args.number("samples", 10000);
   if (samples < 1 || samples > 1e7) throw UsageError("--samples must be between 1 and 10000000");
   const kinematics::WorkspaceSpec spec{setup.situs_center_mm, args.numberIn("radius", 60.0, 0.1, 1000.0),
@@ -19,8 +19,9 @@ int runReach(const Args& args) {
   std::printf("{\"setup\":\"%s\",\"tracks\":[", setup.name.c_str());
   bool all = true;
   for (std::size_t i = 0; i < setup.tracks.size(); ++i) {
-    const Track& t = setup.tracks[i];
-    const WorkspaceReach r = measureReach(t, spec, static_cast<int>(samples), 1000 + static_cast<std::uint64_t>(t.id));
+    const model::Track& t = setup.tracks[i];
+    const model::WorkspaceReach r =
+        model::measureReach(t, spec, static_cast<int>(samples), 1000 + static_cast<std::uint64_t>(t.id));
     all = all && r.complete();
     std::printf("%s{\"track\":%d,\"name\":\"%s\",\"samples\":%d,\"solved\":%d}", i ? "," : "", t.id, t.name.c_str(),
                 r.samples, r.solved);

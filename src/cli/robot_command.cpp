@@ -8,7 +8,7 @@
 #include <cstdio>
 
 #include "aramis/control/loop_timing.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "cli.hpp"
 
 namespace aramis::cli {
@@ -84,7 +84,7 @@ int runRobot(const Args& args) {
   cfg.cycle_ms = cycle_ms;
   cfg.max_consecutive_lost = maxLost(args);
   cfg.reply_timeout = cfg.realtime_timeout = std::chrono::milliseconds(replyTimeoutMs(args));
-  const RobotDescription desc = RobotDescription::loadNamed(model);
+  const model::RobotDescription desc = model::RobotDescription::loadNamed(model);
   hal::Mitsubishi6SL link(desc, cfg);
   control::PeriodHistogram periods;
   RunSummary sum;

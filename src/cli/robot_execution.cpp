@@ -20,7 +20,7 @@ bool simulatedExecution(const std::string& where, const std::string& option) {
 // names), in real time, and reports how closely the robots ended on the plan's last set-points. Throws
 // control::LaunchError (exit 5) before anything moved when a robot cannot be connected or does not stand at the
 // plan's first set-point.
-nlohmann::ordered_json executeOnRobots(const SetUp& setup, const trajectory::PlanCheck& check, bool simulated,
+nlohmann::ordered_json executeOnRobots(const model::SetUp& setup, const trajectory::PlanCheck& check, bool simulated,
                                        int& exit_code, const collision::CollisionRules& rules) {
   const auto trajectory = std::make_shared<const trajectory::JointTrajectory>(check);
   trajectory::Setpoints sp;
@@ -30,7 +30,7 @@ nlohmann::ordered_json executeOnRobots(const SetUp& setup, const trajectory::Pla
   control::ControlUnit unit(setup, links.unitOptions());
   control::LaunchOptions options;
   options.forces = options.masters = options.pedals = options.instruments = false;
-  for (const Track& t : setup.tracks)
+  for (const model::Track& t : setup.tracks)
     if (sp.active[static_cast<std::size_t>(t.id - 1)])
       options.initial[t.id] = sp.joints[static_cast<std::size_t>(t.id - 1)].robot;
   control::Launcher launcher(setup, links, options);

@@ -17,7 +17,7 @@ bool simulatedExecution(const std::string& where, const std::string& option);
 // (exit_code kExitLinkLost when a robot stopped). Throws control::LaunchError (exit 5) before anything moved
 // when a robot cannot be connected or does not stand at the plan's first set-point.
 // `rules`: the collision gate's (a skill's allowed contacts; default every pair).
-nlohmann::ordered_json executeOnRobots(const SetUp& setup, const trajectory::PlanCheck& check, bool simulated,
+nlohmann::ordered_json executeOnRobots(const model::SetUp& setup, const trajectory::PlanCheck& check, bool simulated,
                                        int& exit_code, const collision::CollisionRules& rules = {});
 
 }  // namespace aramis::cli

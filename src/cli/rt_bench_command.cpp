@@ -22,7 +22,7 @@ void printSummary(const char* key, const control::PeriodSummary& s) {
 int runRtBench(const Args& args) {
   const double seconds = args.number("seconds", -1);
   if (!(seconds > 0 && seconds <= 3600)) throw UsageError("--seconds must be in (0, 3600]");
-  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const model::SetUp setup = model::SetUp::loadNamed(args.get("setup").value_or("default"));
   // Every address, port and rate from the set-up's link settings; the options override the link watchdogs.
   control::LinkSettings links = control::LinkSettings::load(setup);
   for (auto& r : links.robots) {
@@ -47,7 +47,7 @@ int runRtBench(const Args& args) {
   for (;;) {
     const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
     if (t >= seconds || unit.emergencyStopped()) break;
-    for (const Track& tr : setup.tracks) {
+    for (const model::Track& tr : setup.tracks) {
       kinematics::Joints q = tr.home;
       q[5] += 0.02 * std::sin(2.0 * kinematics::kPi * 0.5 * t);
       unit.command(tr.id, q);

@@ -102,8 +102,9 @@ int importJigsaws(const Args& args) {
 
 // skill apply --execute: the instantiated skill as a key-frame program through the planner's checks, then on the
 // robots like keyframes --execute. Exit 4 when the checks refuse it, 5 when a robot cannot be used.
-int executeSkill(const skill::SkillResult& result, const Scene& scene, const skill::InstantiationSettings& settings,
-                 const std::string& where, nlohmann::ordered_json& summary) {
+int executeSkill(const skill::SkillResult& result, const model::Scene& scene,
+                 const skill::InstantiationSettings& settings, const std::string& where,
+                 nlohmann::ordered_json& summary) {
   const bool simulated = simulatedExecution(where, "--execute");
   collision::CollisionRules rules;
   rules.instrument_wrist_contacts = settings.instrument_contacts;  // the contacts the instantiation allowed
@@ -127,7 +128,7 @@ int apply(const Args& args) {
   if (const auto where = args.get("execute")) simulatedExecution(*where, "--execute");
   const skill::InstantiationSettings settings = skill::loadInstantiationSettings(task);
   const std::string url = args.require("db");
-  const Scene scene = Scene::load(args.require("scene"));
+  const model::Scene scene = model::Scene::load(args.require("scene"));
   // Both outputs are opened (and so checked) before any work, and committed together after it: an unwritable
   // --preview costs no skill file, and nothing is written when the instantiation fails.
   io::AtomicFile out(args.require("out"));

@@ -57,14 +57,14 @@ struct Placing {
   skill::Task task;
   std::unique_ptr<storage::Store> store;
   nlohmann::json knowledge;
-  SetUp setup;
+  model::SetUp setup;
 };
 
 Placing placing(const Args& args) {
   Placing p{skill::loadTaskNamed(args.require("task")),
             openDb(args.require("db")),
             {},
-            SetUp::loadNamed(args.get("setup").value_or("default"))};
+            model::SetUp::loadNamed(args.get("setup").value_or("default"))};
   p.knowledge = taskKnowledge(*p.store, p.task);
   return p;
 }
@@ -90,7 +90,7 @@ skill::Placement drawn(skill::PlacementDrawer& d, int index) {
   }
 }
 
-skill::CriteriaLimits limitsOf(const skill::Instantiator& inst, const SetUp& setup) {
+skill::CriteriaLimits limitsOf(const skill::Instantiator& inst, const model::SetUp& setup) {
   skill::CriteriaLimits l;
   l.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed(inst.settings().planning).tip_speed_max_mm_s;
   l.max_gap_s = skill::sampleCycle(inst.settings(), setup, inst.task());

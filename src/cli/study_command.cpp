@@ -154,7 +154,7 @@ int measures(const Args& args) {
 // and after, ...), numbers by name, stored with the session (its tags' "entries"); study measures reports them.
 int enter(const Args& args) {
   const long long id = args.integer("session", 0, 1, std::numeric_limits<storage::Id>::max());
-  const JsonReader entries = JsonReader::fromText(args.require("entries"), "--entries");
+  const model::JsonReader entries = model::JsonReader::fromText(args.require("entries"), "--entries");
   if (!entries.isObject() || entries.raw().empty())
     entries.fail("expected an object of numbers by name, e.g. {\"knot_quality\": 4, \"breaking_force_n\": 12.5}");
   auto store = storage::openStore(args.require("db"));

@@ -92,8 +92,9 @@ teleop::Program loadProgram(const Args& args, const std::optional<StudyRun>& run
       name, run->program_patch, "the keys of condition '" + run->run.condition + "' (" + args.require("study") + ")");
 }
 
-std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& setup, const teleop::Program& program,
-                                                 const std::string& script, const std::optional<StudyRun>& run) {
+std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const model::SetUp& setup,
+                                                 const teleop::Program& program, const std::string& script,
+                                                 const std::optional<StudyRun>& run) {
   storage::RecorderConfig config;
   config.url = *args.get("db");
   const std::string fallback = run ? run->sessionName() : std::filesystem::path(script).stem().string();
@@ -103,7 +104,7 @@ std::unique_ptr<storage::Recorder> startRecorder(const Args& args, const SetUp& 
   config.session.program = program.name;
   config.session.operator_name = "aramis-cli teleop";
   config.tracks.clear();
-  for (const Track& t : setup.tracks) config.tracks.push_back(t.id);
+  for (const model::Track& t : setup.tracks) config.tracks.push_back(t.id);
   return std::make_unique<storage::Recorder>(config, storage::Recorder::Connector{}, [](const std::string& line) {
     std::fprintf(stderr, "%s\n", line.c_str());
   });
@@ -165,7 +166,7 @@ void printRecording(const storage::Recorder* recorder) {
 
 int runTeleop(const Args& args) {
   const teleop::ConsoleScript script = loadScript(args.require("script"));
-  const SetUp setup = SetUp::loadNamed(args.get("setup").value_or("default"));
+  const model::SetUp setup = model::SetUp::loadNamed(args.get("setup").value_or("default"));
   const std::optional<StudyRun> run = studyRun(args);
   const teleop::Program program = loadProgram(args, run);
   teleop::PlayOptions options;

@@ -66,7 +66,7 @@ int runVobs(const Args& args) {
       throw UsageError(std::string("--grid: ") + e.what());
     }
   }();
-  const Scene scene = Scene::load(scene_file);
+  const model::Scene scene = model::Scene::load(scene_file);
   if (!scene.tracks.count(track)) throw UsageError(scene_file + ".tracks: no pose for track " + std::to_string(track));
 
   std::unique_ptr<osmesa::OsmesaVobs> gpu;

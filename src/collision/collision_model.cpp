@@ -25,9 +25,9 @@ std::array<int, kArmFrames> frameRanks(const std::vector<PartShape>& parts) {
 
 }  // namespace
 
-std::vector<PartShape> armParts(const RobotDescription& robot, const InstrumentDescription& instrument) {
+std::vector<PartShape> armParts(const model::RobotDescription& robot, const model::InstrumentDescription& instrument) {
   std::vector<PartShape> parts;
-  for (const LinkBox& b : robot.collision_boxes) parts.push_back({b.name, b.link, b.link_T_box, b.half_mm});
+  for (const model::LinkBox& b : robot.collision_boxes) parts.push_back({b.name, b.link, b.link_T_box, b.half_mm});
   const double r = 0.5 * instrument.shaft_diameter_mm;
   const double l = instrument.geometry.shaft_length_mm;
   // Shaft: along z of the instrument base frame I, from the flange (z = 0) to the wrist joint L (z = l).
@@ -42,9 +42,9 @@ std::vector<PartShape> armParts(const RobotDescription& robot, const InstrumentD
   return parts;
 }
 
-SetUpCollisionModel::SetUpCollisionModel(const SetUp& setup, CollisionRules rules) : rules_(std::move(rules)) {
+SetUpCollisionModel::SetUpCollisionModel(const model::SetUp& setup, CollisionRules rules) : rules_(std::move(rules)) {
   int first = 0;
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     std::vector<PartShape> parts = armParts(t.robot, t.instrument);
     const auto ranks = frameRanks(parts);
     const int count = static_cast<int>(parts.size());
@@ -63,7 +63,7 @@ SetUpCollisionModel::SetUpCollisionModel(const SetUp& setup, CollisionRules rule
     first += count;
   }
   for (std::size_t k = 0; k < setup.scene.size(); ++k) {
-    const SceneBox& s = setup.scene[k];
+    const model::SceneBox& s = setup.scene[k];
     scene_.push_back({s.name, isBody(s.name, rules_.body_names)});
     boxes_.push_back({PartRef{0, static_cast<int>(k)}, Obb::fromPose(s.basis_T_box, s.half_extent_mm), false});
   }

@@ -34,9 +34,9 @@ bool SceneObjects::assign(std::vector<SceneObject> objects) {
   return true;
 }
 
-SetUp withSceneObjects(SetUp setup, const std::vector<SceneObject>& objects) {
+model::SetUp withSceneObjects(model::SetUp setup, const std::vector<SceneObject>& objects) {
   for (const SceneObject& o : objects) {
-    SceneBox& box = setup.scene.emplace_back();
+    model::SceneBox& box = setup.scene.emplace_back();
     box.name = o.name;
     box.basis_T_box = kinematics::makeTransform(o.box.axes, o.box.center);
     box.half_extent_mm = o.box.half;
@@ -44,12 +44,12 @@ SetUp withSceneObjects(SetUp setup, const std::vector<SceneObject>& objects) {
   return setup;
 }
 
-std::vector<SceneObstacle> sceneObstacles(const std::vector<SceneObject>& objects) {
-  std::vector<SceneObstacle> out;
+std::vector<model::SceneObstacle> sceneObstacles(const std::vector<SceneObject>& objects) {
+  std::vector<model::SceneObstacle> out;
   out.reserve(objects.size());
   for (const SceneObject& o : objects) {
-    SceneObstacle& obstacle = out.emplace_back();
-    obstacle.type = SceneObstacle::Type::Box;
+    model::SceneObstacle& obstacle = out.emplace_back();
+    obstacle.type = model::SceneObstacle::Type::Box;
     obstacle.center_mm = o.box.center;
     obstacle.half_mm = o.box.half;
     obstacle.orientation = kinematics::Quaternion(o.box.axes).normalized();

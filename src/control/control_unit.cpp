@@ -33,7 +33,7 @@ hal::InstrumentServos servoOf(const InstrumentArray& a) { return {a[0], a[1], a[
 
 // Each servo joint within its range of the description (docs/formats/instrument.md; the mapping of
 // hal/simulated_instrument.hpp); no wrist: wrist and fingers 0; a non-finite value: the range's nearest end to 0.
-InstrumentArray withinRanges(const InstrumentDescription& d, InstrumentArray q) {
+InstrumentArray withinRanges(const model::InstrumentDescription& d, InstrumentArray q) {
   const kinematics::InstrumentGeometry& g = d.geometry;
   const auto in = [](double v, const kinematics::JointLimits& l) {
     return std::clamp(std::isfinite(v) ? v : 0.0, l.min_rad, l.max_rad);
@@ -54,7 +54,7 @@ collision::CollisionRules withWristContacts(collision::CollisionRules rules) {
 }
 }  // namespace
 
-CollisionGate::CollisionGate(const SetUp& setup, const collision::CollisionRules& rules)
+CollisionGate::CollisionGate(const model::SetUp& setup, const collision::CollisionRules& rules)
     : model_(setup, rules), contacts_model_(setup, withWristContacts(rules)) {
   model_.check(model_.homeJoints(), report_);  // sizes the report's storage before the loop
 }
@@ -117,7 +117,7 @@ struct ControlUnit::PhantomSlot {
   std::thread thread;
 };
 
-ControlUnit::ControlUnit(SetUp setup, ControlUnitOptions options)
+ControlUnit::ControlUnit(model::SetUp setup, ControlUnitOptions options)
     : setup_(std::move(setup)),
       options_(std::move(options)),
       forces_(std::make_unique<concurrency::Seqlock<ForceSample>[]>(kForceInstruments + 1)) {
@@ -180,7 +180,7 @@ void ControlUnit::setGate(GateFactory factory) {
 }
 
 void ControlUnit::useCollisionGate(const collision::CollisionRules& rules) {
-  const SetUp* s = &setup_;
+  const model::SetUp* s = &setup_;
   setGate([s, rules] { return std::make_unique<CollisionGate>(*s, rules); });
 }
 
@@ -340,7 +340,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
   const std::string name = "robot-track" + std::to_string(s.track);
   if (!options_.realtime || !requestFifo(options_.robot_priority, name, options_.log)) not_fifo_.fetch_add(1);
   hal::Robot& robot = *s.robot;
-  const RobotDescription& desc = robot.description();
+  const model::RobotDescription& desc = robot.description();
   const double cycle_s = std::chrono::duration<double>(robot.controllerCycle()).count();
   RobotSample sample = s.sample.load();
   kinematics::Joints sent;
@@ -361,7 +361,7 @@ void ControlUnit::robotLoop(RobotSlot& s) {
 
   // Other tracks not driven here stay at their home posture in the gate's view.
   collision::TrackJoints all{};
-  for (const Track& t : setup_.tracks)
+  for (const model::Track& t : setup_.tracks)
     if (t.id >= 1 && t.id <= collision::kMaxTracks) all[static_cast<std::size_t>(t.id - 1)].robot = t.home;
 
   const std::int64_t t0_ns = monotonicNs();

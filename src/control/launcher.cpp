@@ -35,7 +35,7 @@ LaunchError::LaunchError(std::string device, std::string key, const std::string&
       device_(std::move(device)),
       key_(std::move(key)) {}
 
-Launcher::Launcher(const SetUp& setup, LinkSettings settings, LaunchOptions options)
+Launcher::Launcher(const model::SetUp& setup, LinkSettings settings, LaunchOptions options)
     : setup_(setup), settings_(std::move(settings)), options_(std::move(options)) {
   const DeviceContext c{setup_, settings_, options_};
   if (options_.robots)
@@ -180,7 +180,7 @@ void Launcher::attach(ControlUnit& unit) {
   if (unit_) throw std::logic_error("Launcher: already attached to a unit");
   for (auto& d : devices_) d->attach(unit);
   if (options_.instruments)
-    for (const Track& t : setup_.tracks)
+    for (const model::Track& t : setup_.tracks)
       unit.attachInstrument(t.id, std::make_unique<hal::SimulatedInstrument>(t.instrument));
   unit_ = &unit;
 }

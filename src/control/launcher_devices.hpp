@@ -36,7 +36,7 @@ struct Launcher::Device {
 };
 
 struct DeviceContext {
-  const SetUp& setup;
+  const model::SetUp& setup;
   const LinkSettings& settings;
   const LaunchOptions& options;
 };

@@ -2,8 +2,8 @@
 // simulator of either, speaking the same protocol (aramis-simrobot, aramis-simkuka).
 #include <string>
 
-#include "aramis/hal/kuka_kr6.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/kuka/kuka_kr6.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
 #include "launcher_devices.hpp"
 
@@ -15,7 +15,7 @@ namespace {
 class BorrowedRobot final : public hal::Robot {
  public:
   explicit BorrowedRobot(hal::Robot& link) : link_(link) {}
-  const RobotDescription& description() const override { return link_.description(); }
+  const model::RobotDescription& description() const override { return link_.description(); }
   hal::LinkState state() const override { return link_.state(); }
   std::string lastFault() const override { return link_.lastFault(); }
   void connect() override { link_.connect(); }
@@ -184,7 +184,7 @@ class RobotDevice final : public Launcher::Device {
     link_ = std::make_unique<hal::KukaKR6>(track_.robot, cfg);
   }
 
-  const Track& track_;
+  const model::Track& track_;
   RobotLinkSettings r_;
   DeviceContext c_;
   std::unique_ptr<hal::Robot> link_;

@@ -13,7 +13,7 @@ namespace aramis::control {
 namespace {
 
 // Refuses keys outside `known` (a typo must not silently fall back to a default).
-void onlyKeys(const JsonReader& j, std::initializer_list<const char*> known) {
+void onlyKeys(const model::JsonReader& j, std::initializer_list<const char*> known) {
   if (!j.raw().is_object()) j.fail("expected an object");
   for (const auto& item : j.raw().items()) {
     bool ok = false;
@@ -22,13 +22,13 @@ void onlyKeys(const JsonReader& j, std::initializer_list<const char*> known) {
   }
 }
 
-std::uint16_t port(const JsonReader& j, const std::string& key, std::uint16_t fallback) {
+std::uint16_t port(const model::JsonReader& j, const std::string& key, std::uint16_t fallback) {
   const double v = j.number(key, fallback);
   if (v < 0 || v > 65535 || v != std::floor(v)) j.child(key).fail("a port is a whole number 0..65535");
   return static_cast<std::uint16_t>(v);
 }
 
-std::string ipv4(const JsonReader& j, const std::string& key, const std::string& fallback) {
+std::string ipv4(const model::JsonReader& j, const std::string& key, const std::string& fallback) {
   std::string v = j.string(key, fallback);
   in_addr a{};
   if (::inet_pton(AF_INET, v.c_str(), &a) != 1) j.child(key).fail("'" + v + "' is not an IPv4 address");
@@ -39,7 +39,7 @@ std::chrono::nanoseconds fromMs(double ms) {
   return std::chrono::nanoseconds(static_cast<std::int64_t>(std::llround(ms * 1e6)));
 }
 
-hal::KukaLinkConfig parseKuka(const JsonReader& j, const SetUp& setup, hal::KukaLinkConfig k) {
+hal::KukaLinkConfig parseKuka(const model::JsonReader& j, const model::SetUp& setup, hal::KukaLinkConfig k) {
   if (j.has("kuka_link")) {
     std::filesystem::path file = j.string("kuka_link");
     if (file.is_relative()) file = setup.file.parent_path() / file;
@@ -52,7 +52,7 @@ hal::KukaLinkConfig parseKuka(const JsonReader& j, const SetUp& setup, hal::Kuka
   return k;
 }
 
-RobotLinkSettings parseRobot(const JsonReader& j, const SetUp& setup, RobotLinkSettings r) {
+RobotLinkSettings parseRobot(const model::JsonReader& j, const model::SetUp& setup, RobotLinkSettings r) {
   r.simulated = j.boolean("simulated", r.simulated);
   r.kuka = parseKuka(j, setup, r.kuka);
   r.controller = ipv4(j, "controller", r.controller);
@@ -67,7 +67,7 @@ RobotLinkSettings parseRobot(const JsonReader& j, const SetUp& setup, RobotLinkS
   return r;
 }
 
-ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
+ForceLinkSettings parseForce(const model::JsonReader& j, const model::SetUp& setup) {
   onlyKeys(j, {"measure", "receive_host", "udp_port", "can", "forwarder", "amplifiers", "rate_hz", "silence_ms",
                "fade_ms", "period_ms"});
   ForceLinkSettings f;
@@ -91,16 +91,16 @@ ForceLinkSettings parseForce(const JsonReader& j, const SetUp& setup) {
   return f;
 }
 
-std::vector<PhantomLinkSettings> parsePhantoms(const JsonReader& list) {
+std::vector<PhantomLinkSettings> parsePhantoms(const model::JsonReader& list) {
   std::vector<PhantomLinkSettings> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader e = list.element(i);
+    const model::JsonReader e = list.element(i);
     onlyKeys(e, {"device"});
     PhantomLinkSettings p;
     p.key = "links.phantoms[" + std::to_string(i) + "]";
     try {
-      p.device = resolveModel("devices", e.string("device"));
-    } catch (const ConfigError& error) {
+      p.device = model::resolveModel("devices", e.string("device"));
+    } catch (const model::ConfigError& error) {
       e.child("device").fail(error.what());
     }
     out.push_back(p);
@@ -110,7 +110,7 @@ std::vector<PhantomLinkSettings> parsePhantoms(const JsonReader& list) {
 
 // A key code: a number, or one of the names of linux/input-event-codes.h a foot switch sends (KEY_A..KEY_Z,
 // KEY_F1..KEY_F12, BTN_0..BTN_9, KEY_SPACE, KEY_ENTER, KEY_LEFT/RIGHT/UP/DOWN, BTN_LEFT/RIGHT/MIDDLE).
-int keyCode(const JsonReader& j) {
+int keyCode(const model::JsonReader& j) {
   if (j.raw().is_number_integer()) {
     const auto v = j.raw().get<long long>();
     if (v < 1 || v > 0x2ff) j.fail("a key code 1 .. 767");
@@ -123,7 +123,7 @@ int keyCode(const JsonReader& j) {
   return code;
 }
 
-PedalLinkSettings parsePedals(const JsonReader& j) {
+PedalLinkSettings parsePedals(const model::JsonReader& j) {
   onlyKeys(j, {"simulated", "device", "keys"});
   PedalLinkSettings p;
   p.simulated = j.boolean("simulated", !j.has("device"));
@@ -135,20 +135,20 @@ PedalLinkSettings parsePedals(const JsonReader& j) {
     p.keys = hal::defaultPedalKeys();
     return p;
   }
-  const JsonReader keys = j.child("keys");
+  const model::JsonReader keys = j.child("keys");
   if (!keys.raw().is_object()) keys.fail("expected an object {pedal: key}");
   for (const auto& item : keys.raw().items()) p.keys.emplace_back(item.key(), keyCode(keys.child(item.key())));
   return p;
 }
 
-std::string videoDevice(const JsonReader& j, const std::string& key) {
+std::string videoDevice(const model::JsonReader& j, const std::string& key) {
   const std::string device = j.string(key);
   if (device.empty() || device.front() != '/')
     j.child(key).fail("a V4L2 device path (/dev/videoN), not '" + device + "'");
   return device;
 }
 
-EndoscopeVideoSettings parseEndoscopeVideo(const JsonReader& j) {
+EndoscopeVideoSettings parseEndoscopeVideo(const model::JsonReader& j) {
   onlyKeys(j, {"left", "right", "width", "height", "lost_after_ms"});
   EndoscopeVideoSettings v;
   if (!j.has("left")) j.fail("'left' names the left (or only) optic's V4L2 device");
@@ -165,14 +165,14 @@ EndoscopeVideoSettings parseEndoscopeVideo(const JsonReader& j) {
   return v;
 }
 
-SimulatorSettings parseSimulators(const JsonReader& j) {
+SimulatorSettings parseSimulators(const model::JsonReader& j) {
   onlyKeys(j, {"robots", "amplifier", "force_profile", "instruments"});
   SimulatorSettings s;
   s.robots = j.boolean("robots", s.robots);
   s.amplifier = j.boolean("amplifier", s.amplifier);
   s.force_profile = j.string("force_profile", s.force_profile);
   if (j.has("instruments")) {
-    const JsonReader a = j.child("instruments");
+    const model::JsonReader a = j.child("instruments");
     s.instruments.clear();
     for (std::size_t i = 0; i < a.size(); ++i) {
       const double k = a.element(i).asNumber();
@@ -199,7 +199,7 @@ hal::V4l2CameraConfig EndoscopeVideoSettings::camera(bool right_optic) const {
 const RobotLinkSettings& LinkSettings::robot(int track) const {
   for (const auto& r : robots)
     if (r.track == track) return r;
-  throw ConfigError("no link settings for track " + std::to_string(track));
+  throw model::ConfigError("no link settings for track " + std::to_string(track));
 }
 
 ControlUnitOptions LinkSettings::unitOptions(ControlUnitOptions base) const {
@@ -218,25 +218,26 @@ void LinkSettings::simulateAll() {
 
 namespace {
 
-void parseRobots(const JsonReader& j, const SetUp& setup, bool simulated, std::vector<RobotLinkSettings>& out) {
+void parseRobots(const model::JsonReader& j, const model::SetUp& setup, bool simulated,
+                 std::vector<RobotLinkSettings>& out) {
   RobotLinkSettings defaults;
   defaults.simulated = simulated;
   if (j.has("robot_defaults")) {
-    const JsonReader d = j.child("robot_defaults");
+    const model::JsonReader d = j.child("robot_defaults");
     onlyKeys(d, {"simulated", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost",
                  "serial", "baud", "kuka_link"});
     defaults = parseRobot(d, setup, defaults);
   }
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     RobotLinkSettings r = defaults;
     r.track = t.id;
     r.key = "links.robots[track " + std::to_string(t.id) + "]";
     out.push_back(r);
   }
   if (!j.has("robots")) return;
-  const JsonReader list = j.child("robots");
+  const model::JsonReader list = j.child("robots");
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader e = list.element(i);
+    const model::JsonReader e = list.element(i);
     onlyKeys(e, {"track", "simulated", "controller", "tcp_port", "udp_port", "reply_timeout_ms", "max_consecutive_lost",
                  "serial", "baud", "kuka_link"});
     const int track = e.integer("track");
@@ -252,7 +253,7 @@ void parseRobots(const JsonReader& j, const SetUp& setup, bool simulated, std::v
 
 }  // namespace
 
-LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
+LinkSettings LinkSettings::parse(const model::JsonReader& j, const model::SetUp& setup) {
   onlyKeys(j, {"comment", "robot_defaults", "robots", "robot_thread_period_ms", "phantom_rate_hz", "force",
                "simulators", "phantoms", "pedals", "endoscope_video"});
   LinkSettings s;
@@ -269,11 +270,12 @@ LinkSettings LinkSettings::parse(const JsonReader& j, const SetUp& setup) {
   return s;
 }
 
-LinkSettings LinkSettings::load(const SetUp& setup) {
+LinkSettings LinkSettings::load(const model::SetUp& setup) {
   if (setup.file.empty())
-    return parse(JsonReader(nlohmann::json::object(), "set-up '" + setup.name + "': links"), setup);
-  const JsonReader root = JsonReader::fromFile(setup.file);
-  if (!root.has("links")) return parse(JsonReader(nlohmann::json::object(), setup.file.string() + ": links"), setup);
+    return parse(model::JsonReader(nlohmann::json::object(), "set-up '" + setup.name + "': links"), setup);
+  const model::JsonReader root = model::JsonReader::fromFile(setup.file);
+  if (!root.has("links"))
+    return parse(model::JsonReader(nlohmann::json::object(), setup.file.string() + ": links"), setup);
   return parse(root.child("links"), setup);
 }
 

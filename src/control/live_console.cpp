@@ -2,7 +2,7 @@
 
 namespace aramis::control {
 
-LiveConsole::LiveConsole(const SetUp& setup, const teleop::Program& program, ControlUnit& unit,
+LiveConsole::LiveConsole(const model::SetUp& setup, const teleop::Program& program, ControlUnit& unit,
                          const LiveConsoleOptions& options)
     : setup_(setup) {
   const double rate_hz = 1e9 / static_cast<double>(options.loop.period.count());

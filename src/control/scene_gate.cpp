@@ -69,7 +69,7 @@ bool SceneObstacleBoard::tryRead(std::vector<collision::SceneObject>& out, std::
 
 // ---- SceneCollisionGate ----
 
-SceneCollisionGate::SceneCollisionGate(std::shared_ptr<const SetUp> setup,
+SceneCollisionGate::SceneCollisionGate(std::shared_ptr<const model::SetUp> setup,
                                        std::shared_ptr<const SceneObstacleBoard> board, collision::CollisionRules rules)
     : setup_(std::move(setup)), board_(std::move(board)), rules_(std::move(rules)) {
   if (!setup_ || !board_) throw std::invalid_argument("SceneCollisionGate: no set-up or no board");
@@ -93,9 +93,9 @@ std::string SceneCollisionGate::check(const collision::TrackJoints& commanded) {
   return gate_->check(commanded);
 }
 
-GateFactory sceneCollisionGates(const SetUp& setup, std::shared_ptr<const SceneObstacleBoard> board,
+GateFactory sceneCollisionGates(const model::SetUp& setup, std::shared_ptr<const SceneObstacleBoard> board,
                                 collision::CollisionRules rules) {
-  auto shared = std::make_shared<const SetUp>(setup);
+  auto shared = std::make_shared<const model::SetUp>(setup);
   return [shared, board = std::move(board), rules = std::move(rules)] {
     return std::make_unique<SceneCollisionGate>(shared, board, rules);
   };

@@ -89,8 +89,8 @@ teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task&
   return plan;
 }
 
-Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out) {
-  Scene s;
+model::Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out) {
+  model::Scene s;
   s.setup = binding.setup;
   for (const skill::TrackDef& t : binding.task.tracks) {
     if (t.id < 1 || t.id > teleop::kMaxTracks) continue;

@@ -5,7 +5,7 @@
 
 namespace aramis::control {
 
-TeleopLink::TeleopLink(const SetUp& setup, TeleopLinkOptions options)
+TeleopLink::TeleopLink(const model::SetUp& setup, TeleopLinkOptions options)
     : links_(std::make_unique<LinkSettings>(LinkSettings::load(setup))),
       owned_(std::make_unique<ControlUnit>(setup, links_->unitOptions())),
       unit_(owned_.get()),
@@ -48,7 +48,7 @@ TeleopLink::~TeleopLink() {
 }
 
 void TeleopLink::bindKinematics() {
-  for (const Track& t : unit_->setup().tracks) kinematics_.emplace(t.id, t.kinematics());
+  for (const model::Track& t : unit_->setup().tracks) kinematics_.emplace(t.id, t.kinematics());
 }
 
 bool TeleopLink::forces() const { return forces_; }

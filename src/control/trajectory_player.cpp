@@ -21,7 +21,7 @@ void TrajectoryPlayer::start() {
   if (id_.load(std::memory_order_acquire) != 0) throw std::logic_error("TrajectoryPlayer::start twice");
   for (const int track : tracks_) {
     const RobotSample s = unit_.robot(track);  // throws for a track without a robot
-    const Track& t = unit_.setup().track(track);
+    const model::Track& t = unit_.setup().track(track);
     if (!s.running || unit_.emergencyStopped())
       throw PlaybackRefused("track " + std::to_string(track) + " (" + t.name + ") is not running" +
                             (unit_.emergencyStopped() ? " (central stop: " + unit_.stopReason() + ")" : ""));

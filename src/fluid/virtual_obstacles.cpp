@@ -50,7 +50,7 @@ class Writer {
   std::vector<float>& d_;
 };
 
-kinematics::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
+kinematics::ArmJoints solveScenePose(const model::Scene& scene, const model::Track& track) {
   const kinematics::ArmSolution s = track.kinematics().solve(scene.track(track.id).basis_T_tip, {track.home, {}});
   if (!s.ok)
     throw VobsError(scene.file.string() + ".tracks." + std::to_string(track.id) + ".pose: not reachable (" + s.message +
@@ -68,7 +68,7 @@ kinematics::ArmJoints solveScenePose(const Scene& scene, const Track& track) {
 // |t| + r of that origin.
 class ReachBalls {
  public:
-  ReachBalls(const GridPlane& plane, const Track& track, const kinematics::Vector3& base) : base_(base) {
+  ReachBalls(const GridPlane& plane, const model::Track& track, const kinematics::Vector3& base) : base_(base) {
     const kinematics::InstrumentGeometry& g = track.instrument.geometry;
     const auto& rows = track.robot.chain.standardRows();
     rows_ = rows;
@@ -135,12 +135,12 @@ class ReachBalls {
   std::array<kinematics::DhRow, kinematics::kRobotDof> rows_{};
 };
 
-const Track& checkedTrack(const Scene& scene, int track_id, int cells, int sub) {
+const model::Track& checkedTrack(const model::Scene& scene, int track_id, int cells, int sub) {
   if (sub < 1) throw std::invalid_argument("sub-cells per cell must be positive");
   if (cells * sub > 4096) throw std::invalid_argument("at most 4096 samples per side");
   if (!scene.tracks.count(track_id))
     throw std::invalid_argument("track " + std::to_string(track_id) + " has no pose in " + scene.file.string());
-  const Track& track = scene.setup.track(track_id);
+  const model::Track& track = scene.setup.track(track_id);
   if (!track.instrument.geometry.has_wrist)
     throw std::invalid_argument("track " + std::to_string(track_id) +
                                 ": the virtual-obstacle kernel needs a wristed instrument");
@@ -148,9 +148,9 @@ const Track& checkedTrack(const Scene& scene, int track_id, int cells, int sub) 
 }
 
 // Every arm at its scene pose (home where the scene gives none); the target's pose fixes branch and 2 pi turns.
-collision::TrackJoints scenePoses(const Scene& scene) {
+collision::TrackJoints scenePoses(const model::Scene& scene) {
   collision::TrackJoints joints;
-  for (const Track& t : scene.setup.tracks)
+  for (const model::Track& t : scene.setup.tracks)
     joints[static_cast<std::size_t>(t.id - 1)] =
         scene.tracks.count(t.id) ? solveScenePose(scene, t) : kinematics::ArmJoints{t.home, {}};
   return joints;
@@ -158,7 +158,7 @@ collision::TrackJoints scenePoses(const Scene& scene) {
 
 // The grid, the target tip's orientation, the port and the instrument's geometry and joint ranges.
 void writeGridAndInstrument(Writer& w, const GridPlane& plane, int samples, const kinematics::Transform& tip,
-                            const Track& track) {
+                            const model::Track& track) {
   const double step = plane.size() / samples;
   w.vec(kOrigin, plane.centre() - 0.5 * plane.size() * (plane.axisU() + plane.axisV()));
   w.vec(kDu, step * plane.axisU());
@@ -180,7 +180,8 @@ void writeGridAndInstrument(Writer& w, const GridPlane& plane, int samples, cons
 
 // The trocar branch of the scene pose (the sign of the pitch axis that reproduces its yaw), the robot's roll
 // and the excentricity tilt.
-void writeTrocar(Writer& w, const kinematics::Transform& tip, const Track& track, const kinematics::ArmJoints& ref) {
+void writeTrocar(Writer& w, const kinematics::Transform& tip, const model::Track& track,
+                 const kinematics::ArmJoints& ref) {
   const kinematics::Vector3 pa = tip.linear().col(1).cross(tip.translation() - track.port_mm).normalized();
   const double yaw_plus = std::atan2(-pa.dot(tip.linear().col(0)), pa.dot(tip.linear().col(2)));
   w.at(kTrocarSign, std::abs(kinematics::wrapAngle(yaw_plus - ref.instrument.yaw_rad)) < 1e-6 ? 1.0 : -1.0);
@@ -191,7 +192,7 @@ void writeTrocar(Writer& w, const kinematics::Transform& tip, const Track& track
 }
 
 // The chain's frames in the basis and its DH rows with the scene pose's joints; returns basis_T_chain.
-kinematics::Transform writeChain(Writer& w, const Track& track, const kinematics::ArmJoints& ref) {
+kinematics::Transform writeChain(Writer& w, const model::Track& track, const kinematics::ArmJoints& ref) {
   const kinematics::DhChain& chain = track.robot.chain;
   const kinematics::Transform basis_T_robot = track.mounting.basisTRobot();
   const kinematics::Transform chain_T_basis = chain.base().inverse() * basis_T_robot.inverse();
@@ -252,7 +253,7 @@ struct SortedParts {
   std::vector<collision::PartShape> parts;
 };
 
-SortedParts sortedArmParts(const Track& track) {
+SortedParts sortedArmParts(const model::Track& track) {
   const std::vector<collision::PartShape> all_parts = collision::armParts(track.robot, track.instrument);
   SortedParts out;
   out.order.resize(all_parts.size());
@@ -344,9 +345,9 @@ void pushRecords(Writer& w, const std::vector<VobsRecord>& records, const Sorted
   }
 }
 
-void pushObstacles(Writer& w, const std::vector<SceneObstacle>& obstacles) {
-  for (const SceneObstacle& o : obstacles) {
-    w.push(o.type == SceneObstacle::Type::Sphere ? 0.0 : 1.0);
+void pushObstacles(Writer& w, const std::vector<model::SceneObstacle>& obstacles) {
+  for (const model::SceneObstacle& o : obstacles) {
+    w.push(o.type == model::SceneObstacle::Type::Sphere ? 0.0 : 1.0);
     w.pushVec(o.center_mm);
     w.push(o.radius_mm);
     w.pushVec(o.half_mm);
@@ -399,10 +400,10 @@ VobsBranch kernelBranch(const std::vector<float>& data, const kinematics::Vector
 
 }  // namespace
 
-VirtualObstacleProblem::VirtualObstacleProblem(const Scene& scene, int track_id, const GridPlane& plane, int sub,
+VirtualObstacleProblem::VirtualObstacleProblem(const model::Scene& scene, int track_id, const GridPlane& plane, int sub,
                                                VobsPairs pairs, const VobsAllowedPair& allowed)
     : cells_(plane.cells()), sub_(sub) {
-  const Track& track = checkedTrack(scene, track_id, cells_, sub_);
+  const model::Track& track = checkedTrack(scene, track_id, cells_, sub_);
   const collision::TrackJoints joints = scenePoses(scene);
   const kinematics::ArmJoints& ref = joints[static_cast<std::size_t>(track_id - 1)];
   collision::SetUpCollisionModel model(scene.setup);

@@ -36,7 +36,7 @@ double jointOf(const hal::InstrumentServos& q, int joint) {
 QInstrumentWidget::QInstrumentWidget(SetUpModel& model, int track_id, QWidget* parent)
     : QWidget(parent), model_(model), track_id_(track_id) {
   setObjectName(QString("instrument_widget_%1").arg(track_id));
-  const InstrumentDescription& d = model_.setup().track(track_id_).instrument;
+  const model::InstrumentDescription& d = model_.setup().track(track_id_).instrument;
   auto* layout = new QVBoxLayout(this);
   layout->addWidget(new QLabel(QString("Track %1: %2").arg(track_id_).arg(QString::fromStdString(d.name))));
   auto* box = new QGroupBox(tr("Servo joints (deg)"), this);

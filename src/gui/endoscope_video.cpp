@@ -43,10 +43,10 @@ std::unique_ptr<EndoscopeVideo> EndoscopeVideo::open(const control::EndoscopeVid
                                           settings.stereo() ? openV4l2Source(settings.camera(true)) : nullptr);
 }
 
-std::unique_ptr<EndoscopeVideo> EndoscopeVideo::openForSetUp(const SetUp& setup) {
+std::unique_ptr<EndoscopeVideo> EndoscopeVideo::openForSetUp(const model::SetUp& setup) {
   try {
     return open(control::LinkSettings::load(setup).endoscope_video);
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     return std::make_unique<EndoscopeVideo>(std::make_unique<FailedVideoSource>(e.what()));
   }
 }

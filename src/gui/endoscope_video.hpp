@@ -15,7 +15,7 @@
 
 #include "aramis/hal/v4l2_camera.hpp"
 
-namespace aramis {
+namespace aramis::model {
 struct SetUp;
 }
 
@@ -83,7 +83,7 @@ class EndoscopeVideo {
   static std::unique_ptr<EndoscopeVideo> open(const control::EndoscopeVideoSettings& settings);
   // The cameras of the set-up's links.endoscope_video; null without that key. Bad settings (ConfigError) become
   // a failed source, so that the view says so instead of the application refusing to start.
-  static std::unique_ptr<EndoscopeVideo> openForSetUp(const SetUp& setup);
+  static std::unique_ptr<EndoscopeVideo> openForSetUp(const model::SetUp& setup);
 
   // Polls every source; true when an image changed.
   bool poll();

@@ -233,7 +233,7 @@ EndoscopeView::EndoscopeView(SoGroup* scene_root, const SetUpModel& model, QWidg
     : QWidget(parent), model_(model) {
   setWindowFlag(Qt::Window, true);
   setWindowTitle(QString::fromUtf8("ARAMIS — endoscope"));
-  for (const Track& t : model_.setup().tracks) {
+  for (const model::Track& t : model_.setup().tracks) {
     if (!t.instrument.field_of_view_deg) continue;
     camera_track_ = t.id;
     fov_deg_ = *t.instrument.field_of_view_deg;

@@ -34,7 +34,8 @@ using Clock = std::chrono::steady_clock;
 
 // The set-up's devices: started at once when every one is simulated (or with --connect), else left for the
 // devices view to connect; with --offline, or when a simulated set-up cannot start, the offline model.
-std::unique_ptr<aramis::gui::SetUpModel> makeModel(const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
+std::unique_ptr<aramis::gui::SetUpModel> makeModel(const aramis::model::SetUp& setup,
+                                                   const aramis::gui::GuiOptions& options,
                                                    const std::vector<aramis::gui::ConsolePlacement>& console) {
   if (!options.offline) {
     const bool simulated = aramis::gui::RoomSetUpModel::allSimulated(setup);
@@ -98,7 +99,7 @@ int finish(aramis::gui::MainWindow& window, aramis::gui::EndoscopeView* endo, co
   return exit_code;
 }
 
-int runGui(int argc, char** argv, const aramis::SetUp& setup, const aramis::gui::GuiOptions& options,
+int runGui(int argc, char** argv, const aramis::model::SetUp& setup, const aramis::gui::GuiOptions& options,
            const std::vector<aramis::gui::ConsolePlacement>& console, aramis::storage::Store& store,
            Clock::time_point started) {
   SoQt::init(argc, argv, "aramis", "Aramis");
@@ -149,11 +150,11 @@ int main(int argc, char** argv) {
     std::cout << aramis::gui::usage(program);
     return 0;
   }
-  aramis::SetUp setup;
+  aramis::model::SetUp setup;
   std::vector<aramis::gui::ConsolePlacement> console;
   std::unique_ptr<aramis::storage::Store> store;
   try {
-    setup = aramis::SetUp::loadNamed(options.setup);
+    setup = aramis::model::SetUp::loadNamed(options.setup);
     console = aramis::gui::loadConsole();
   } catch (const std::exception& e) {
     std::cerr << "aramis: cannot load set-up '" << options.setup << "': " << e.what() << "\n";

@@ -211,7 +211,7 @@ void MainWindow::buildMenus() {
   }
 
   QMenu* devices = menuBar()->addMenu(tr("&Devices"));
-  for (const Track& t : model_->setup().tracks) {
+  for (const model::Track& t : model_->setup().tracks) {
     const QString name = QString("%1 (track %2)").arg(QString::fromStdString(t.name)).arg(t.id);
     devices->addAction(tr("Robot %1...").arg(name), this, [this, id = t.id] { openRobotWidget(id); });
     devices->addAction(tr("Instrument %1...").arg(name), this, [this, id = t.id] { openInstrumentWidget(id); });

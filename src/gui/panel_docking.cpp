@@ -17,7 +17,7 @@
 namespace aramis::gui {
 
 PanelContext panelContext(MainWindow& window, storage::Store& store) {
-  const SetUp& setup = window.model().setup();
+  const model::SetUp& setup = window.model().setup();
   return PanelContext{
       setup,
       store,

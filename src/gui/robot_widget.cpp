@@ -38,7 +38,7 @@ QRobotWidget::QRobotWidget(SetUpModel& model, int track_id, QWidget* parent)
     return QMessageBox::question(this, tr("Move the robot"), question) == QMessageBox::Yes;
   };
   auto* layout = new QVBoxLayout(this);
-  const Track& t = model_.setup().track(track_id_);
+  const model::Track& t = model_.setup().track(track_id_);
   layout->addWidget(new QLabel(QString("Track %1 (%2): %3 with %4")
                                    .arg(t.id)
                                    .arg(QString::fromStdString(t.name), QString::fromStdString(t.robot.model),
@@ -56,7 +56,7 @@ QRobotWidget::QRobotWidget(SetUpModel& model, int track_id, QWidget* parent)
 void QRobotWidget::buildJoints() {
   auto* box = new QGroupBox(tr("Joints (deg)"), this);
   auto* grid = new QGridLayout(box);
-  const Track& t = model_.setup().track(track_id_);
+  const model::Track& t = model_.setup().track(track_id_);
   for (int j = 0; j < kinematics::kRobotDof; ++j) {
     const kinematics::JointLimits& l = t.robot.chain.limits(j);
     const std::string& name = t.robot.joint_names[j];

@@ -32,7 +32,7 @@ kinematics::Transform poseOf(const std::array<double, 16>& m) {
   return t;
 }
 
-kinematics::Joints clampToLimits(const Track& t, const kinematics::Joints& q) {
+kinematics::Joints clampToLimits(const model::Track& t, const kinematics::Joints& q) {
   kinematics::Joints out = q;
   for (int j = 0; j < kinematics::kRobotDof; ++j) {
     const kinematics::JointLimits& l = t.robot.chain.limits(j);
@@ -43,7 +43,7 @@ kinematics::Joints clampToLimits(const Track& t, const kinematics::Joints& q) {
 
 }  // namespace
 
-RoomSetUpModel::RoomSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
+RoomSetUpModel::RoomSetUpModel(const model::SetUp& setup, const std::vector<ConsolePlacement>& console, bool start_now)
     : setup_(setup),
       console_(console),
       forces_(console.size(), kinematics::Vector3::Zero()),
@@ -53,7 +53,7 @@ RoomSetUpModel::RoomSetUpModel(const SetUp& setup, const std::vector<ConsolePlac
   control::LinkSettings links = control::LinkSettings::load(setup_);
   if (links.phantoms.empty())
     for (std::size_t i = 0; i < console_.size(); ++i)
-      links.phantoms.push_back({resolveModel("devices", console_[i].device), "console " + std::to_string(i)});
+      links.phantoms.push_back({model::resolveModel("devices", console_[i].device), "console " + std::to_string(i)});
   control::LaunchOptions lo;
   lo.instruments = true;
   lo.hand_masters = true;  // a simulated master without a script is driven by hand (the online panel's master pad)
@@ -66,12 +66,12 @@ RoomSetUpModel::~RoomSetUpModel() {
   launcher_.reset();
 }
 
-bool RoomSetUpModel::allSimulated(const SetUp& setup) {
+bool RoomSetUpModel::allSimulated(const model::SetUp& setup) {
   const control::LinkSettings links = control::LinkSettings::load(setup);
   for (const auto& r : links.robots)
     if (!r.simulated) return false;
   for (const auto& p : links.phantoms)
-    if (!p.simulated && JsonReader::fromFile(p.device).string("backend") != "simulated") return false;
+    if (!p.simulated && model::JsonReader::fromFile(p.device).string("backend") != "simulated") return false;
   return (!links.force.measure || links.simulators.amplifier) && links.pedals.simulated;
 }
 
@@ -97,7 +97,7 @@ void RoomSetUpModel::start(std::unique_ptr<storage::Recorder> recorder) {
 
 void RoomSetUpModel::stop(bool servos_off) {
   if (!unit_) return;
-  for (const Track& t : setup_.tracks) last_[t.id] = toJoints(unit_->robot(t.id).measured);
+  for (const model::Track& t : setup_.tracks) last_[t.id] = toJoints(unit_->robot(t.id).measured);
   unit_->stop();
   launcher_->detach();
   if (servos_off) launcher_->servosOff();
@@ -169,7 +169,7 @@ void RoomSetUpModel::setServos(bool on) {
 bool RoomSetUpModel::servosOn() const { return unit_ != nullptr && !unit_->emergencyStopped(); }
 
 TrackState RoomSetUpModel::track(int track_id) const {
-  const Track& t = setup_.track(track_id);
+  const model::Track& t = setup_.track(track_id);
   TrackState s;
   if (!unit_) {
     const auto it = last_.find(t.id);
@@ -186,7 +186,7 @@ TrackState RoomSetUpModel::track(int track_id) const {
 }
 
 void RoomSetUpModel::command(int track_id, const kinematics::Joints& q) {
-  const Track& t = setup_.track(track_id);
+  const model::Track& t = setup_.track(track_id);
   if (unit_ && !unit_->emergencyStopped()) unit_->command(t.id, clampToLimits(t, q));
 }
 
@@ -233,8 +233,9 @@ std::string RoomSetUpModel::status() const {
 
 // ---- OfflineSetUpModel ----------------------------------------------------------------------------------
 
-OfflineSetUpModel::OfflineSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console) : setup_(setup) {
-  for (const Track& t : setup_.tracks) tracks_[t.id] = TrackState{t.home, t.home, {}};
+OfflineSetUpModel::OfflineSetUpModel(const model::SetUp& setup, const std::vector<ConsolePlacement>& console)
+    : setup_(setup) {
+  for (const model::Track& t : setup_.tracks) tracks_[t.id] = TrackState{t.home, t.home, {}};
   for (const ConsolePlacement& p : console) {
     // At rest in the middle of the device's workspace (the simulated device's own rest pose).
     PhantomState s;

@@ -28,10 +28,10 @@ class RoomSetUpModel final : public SetUpModel {
   // `start`: connect every device, switch the servos on and start the unit now (what a set-up whose devices are
   // all simulated wants); throws control::LaunchError naming the device and its set-up key. Without it every
   // device stays disconnected until the devices view (or setServos) connects it.
-  RoomSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console, bool start = true);
+  RoomSetUpModel(const model::SetUp& setup, const std::vector<ConsolePlacement>& console, bool start = true);
   ~RoomSetUpModel() override;
 
-  const SetUp& setup() const override { return setup_; }
+  const model::SetUp& setup() const override { return setup_; }
   TrackState track(int track_id) const override;
   void command(int track_id, const kinematics::Joints& q) override;
   void commandInstrument(int track_id, const hal::InstrumentServos& q) override;
@@ -48,7 +48,7 @@ class RoomSetUpModel final : public SetUpModel {
   void setCollisionRules(const collision::CollisionRules& rules) override;
   std::optional<RecordingSummary> stopRecording() override;
   // Whether every device the set-up names is simulated (then the application starts them without asking).
-  static bool allSimulated(const SetUp& setup);
+  static bool allSimulated(const model::SetUp& setup);
   // Published on the gate's board (control/scene_gate.hpp), the running unit's gate and later ones read it.
   void setSceneObjects(const std::vector<collision::SceneObject>& objects) override;
 
@@ -56,7 +56,7 @@ class RoomSetUpModel final : public SetUpModel {
   void start(std::unique_ptr<storage::Recorder> recorder = {});  // throws control::LaunchError
   void stop(bool servos_off = true);
 
-  SetUp setup_;
+  model::SetUp setup_;
   std::vector<ConsolePlacement> console_;
   std::vector<kinematics::Vector3> forces_;
   std::map<int, kinematics::Joints> last_;  // measured joints when the servos went off
@@ -69,9 +69,9 @@ class RoomSetUpModel final : public SetUpModel {
 
 class OfflineSetUpModel final : public SetUpModel {
  public:
-  OfflineSetUpModel(const SetUp& setup, const std::vector<ConsolePlacement>& console);
+  OfflineSetUpModel(const model::SetUp& setup, const std::vector<ConsolePlacement>& console);
 
-  const SetUp& setup() const override { return setup_; }
+  const model::SetUp& setup() const override { return setup_; }
   TrackState track(int track_id) const override;
   void command(int track_id, const kinematics::Joints& q) override;
   void commandInstrument(int track_id, const hal::InstrumentServos& q) override;
@@ -84,7 +84,7 @@ class OfflineSetUpModel final : public SetUpModel {
 
  private:
   TrackState& state(int track_id);
-  SetUp setup_;
+  model::SetUp setup_;
   std::map<int, TrackState> tracks_;
   std::vector<PhantomState> phantoms_;
   bool servos_ = true;

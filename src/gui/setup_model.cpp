@@ -7,7 +7,7 @@ namespace aramis::gui {
 
 std::vector<int> SetUpModel::trackIds() const {
   std::vector<int> ids;
-  for (const Track& t : setup().tracks) ids.push_back(t.id);
+  for (const model::Track& t : setup().tracks) ids.push_back(t.id);
   return ids;
 }
 
@@ -20,17 +20,18 @@ kinematics::InstrumentJoints armInstrumentJoints(const hal::InstrumentServos& se
 }
 
 std::vector<ConsolePlacement> loadConsole(const std::string& name_or_path) {
-  const JsonReader root = JsonReader::fromFile(resolveModel("gui", name_or_path));
+  const model::JsonReader root = model::JsonReader::fromFile(model::resolveModel("gui", name_or_path));
   root.expectSchema("aramis.gui-console/1");
-  const JsonReader list = root.child("phantoms");
+  const model::JsonReader list = root.child("phantoms");
   std::vector<ConsolePlacement> out;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader p = list.element(i);
+    const model::JsonReader p = list.element(i);
     const auto base = p.numbers<3>("base_mm");
     const std::string device = p.string("device");
-    const JsonReader device_file = JsonReader::fromFile(resolveModel("devices", device));
-    out.push_back({device, kinematics::translation(kinematics::Vector3(base[0], base[1], base[2])),
-                   loadPhantomGeometry(resolveModel("phantoms", device_file.string("model", "premium15")))});
+    const model::JsonReader device_file = model::JsonReader::fromFile(model::resolveModel("devices", device));
+    out.push_back(
+        {device, kinematics::translation(kinematics::Vector3(base[0], base[1], base[2])),
+         model::loadPhantomGeometry(model::resolveModel("phantoms", device_file.string("model", "premium15")))});
   }
   return out;
 }

@@ -53,7 +53,7 @@ class SetUpModel {
   SetUpModel(const SetUpModel&) = delete;
   SetUpModel& operator=(const SetUpModel&) = delete;
 
-  virtual const SetUp& setup() const = 0;
+  virtual const model::SetUp& setup() const = 0;
   std::vector<int> trackIds() const;
 
   // Throws std::out_of_range for a track the set-up lacks.

@@ -12,8 +12,8 @@ namespace {
 
 constexpr std::uint32_t kStandardIdMax = 0x7FF;
 
-std::uint32_t readCanId(const JsonReader& entry) {
-  const JsonReader id = entry.child("can_id");
+std::uint32_t readCanId(const model::JsonReader& entry) {
+  const model::JsonReader id = entry.child("can_id");
   if (id.raw().is_string()) {
     const std::string text = id.raw().get<std::string>();
     std::size_t used = 0;
@@ -33,9 +33,9 @@ std::uint32_t readCanId(const JsonReader& entry) {
   return static_cast<std::uint32_t>(value);
 }
 
-std::array<double, 3> readTriple(const JsonReader& entry, const std::string& key, double fallback) {
+std::array<double, 3> readTriple(const model::JsonReader& entry, const std::string& key, double fallback) {
   if (!entry.has(key)) return {fallback, fallback, fallback};
-  const JsonReader node = entry.child(key);
+  const model::JsonReader node = entry.child(key);
   if (node.raw().is_number()) {
     const double v = node.raw().get<double>();
     return {v, v, v};
@@ -57,15 +57,15 @@ AmplifierConfig AmplifierConfig::defaults() {
 }
 
 AmplifierConfig AmplifierConfig::load(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
+  const model::JsonReader root = model::JsonReader::fromFile(file);
   root.expectSchema("aramis.amplifiers/1");
-  const JsonReader list = root.child("instruments");
+  const model::JsonReader list = root.child("instruments");
   if (list.size() == 0) list.fail("at least one instrument is needed");
   AmplifierConfig config;
   std::set<int> instruments;
   std::set<std::uint32_t> ids;
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader entry = list.element(i);
+    const model::JsonReader entry = list.element(i);
     AmplifierChannelSet set;
     const double k = entry.number("instrument");
     if (k < 1 || k > 4 || k != static_cast<double>(static_cast<int>(k)))

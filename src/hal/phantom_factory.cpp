@@ -32,7 +32,7 @@ class UnavailablePhantom final : public PhantomDevice {
 };
 
 template <std::size_t N>
-std::array<double, N> triple(const JsonReader& r, const std::string& key) {
+std::array<double, N> triple(const model::JsonReader& r, const std::string& key) {
   return r.numbers<N>(key);
 }
 
@@ -42,7 +42,7 @@ std::filesystem::path relativeTo(const std::filesystem::path& file, const std::s
 }
 
 // The simulated back end: a script's rows, a HandStylus (`hand` and no script) or the rest pose.
-MadePhantomDevice makeSimulatedPhantom(const JsonReader& root, const std::filesystem::path& device_file,
+MadePhantomDevice makeSimulatedPhantom(const model::JsonReader& root, const std::filesystem::path& device_file,
                                        const std::string& name, const kinematics::PhantomGeometry& geometry,
                                        const std::shared_ptr<HandStylus>& hand) {
   SimulatedPhantomConfig c;
@@ -52,7 +52,7 @@ MadePhantomDevice makeSimulatedPhantom(const JsonReader& root, const std::filesy
   std::vector<io::MasterScriptRow> rows;
   bool scripted = false;
   if (root.has("simulated")) {
-    const JsonReader sim = root.child("simulated");
+    const model::JsonReader sim = root.child("simulated");
     if (sim.has("workspace_center_mm")) {
       const auto v = sim.numbers<3>("workspace_center_mm");
       c.workspace_center_mm = kinematics::Vector3(v[0], v[1], v[2]);
@@ -81,17 +81,17 @@ std::unique_ptr<PhantomDevice> makePhantomDevice(const std::filesystem::path& de
 
 MadePhantomDevice makePhantomDevice(const std::filesystem::path& device_file, const PhantomDeviceOptions& options) {
   const bool simulated = options.simulated;
-  const JsonReader root = JsonReader::fromFile(device_file);
+  const model::JsonReader root = model::JsonReader::fromFile(device_file);
   root.expectSchema("aramis.phantom-device/1");
   const std::string name = root.string("name");
   if (name != "phantom-left" && name != "phantom-right")
     root.child("name").fail("expected phantom-left or phantom-right");
   const kinematics::PhantomGeometry geometry =
-      loadPhantomGeometry(resolveModel("phantoms", root.string("model", "premium15")));
+      model::loadPhantomGeometry(model::resolveModel("phantoms", root.string("model", "premium15")));
   const std::string backend = simulated ? "simulated" : root.string("backend");
   if (backend == "simulated") return makeSimulatedPhantom(root, device_file, name, geometry, options.hand);
   if (backend == "kernel") {
-    const JsonReader k = root.child("kernel");
+    const model::JsonReader k = root.child("kernel");
     KernelPhantomConfig c;
     c.name = name;
     c.geometry = geometry;

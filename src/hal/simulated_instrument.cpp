@@ -14,7 +14,7 @@ double within(double v, const kinematics::JointLimits& l) {
 }
 }  // namespace
 
-SimulatedInstrument::SimulatedInstrument(InstrumentDescription description, std::function<double()> clock)
+SimulatedInstrument::SimulatedInstrument(model::InstrumentDescription description, std::function<double()> clock)
     : description_(std::move(description)),
       clock_(clock ? std::move(clock) : std::function<double()>(monotonicSeconds)) {
   current_ = target_ = clamp({});

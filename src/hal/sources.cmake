@@ -7,8 +7,8 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/force_forwarder.cpp
   ${CMAKE_CURRENT_LIST_DIR}/udp_force_sensor.cpp
   ${CMAKE_CURRENT_LIST_DIR}/serial_port.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/kuka_protocol.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/kuka_kr6.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kuka/kuka_protocol.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/kuka/kuka_kr6.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_phantom.cpp
   ${CMAKE_CURRENT_LIST_DIR}/kernel_driver_phantom.cpp
   ${CMAKE_CURRENT_LIST_DIR}/phantom_factory.cpp
@@ -18,8 +18,8 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/evdev_pedals.cpp
   ${CMAKE_CURRENT_LIST_DIR}/v4l2_camera.cpp
   ${CMAKE_CURRENT_LIST_DIR}/simulated_instrument.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/mxt_packet.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/r3_protocol.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/melfa/mxt_packet.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/melfa/r3_protocol.cpp
   ${CMAKE_CURRENT_LIST_DIR}/net.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/mitsubishi_6sl.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/melfa/mitsubishi_6sl.cpp
   ${CMAKE_CURRENT_LIST_DIR}/child_process.cpp)

@@ -3,7 +3,7 @@
 #include "aramis/model/json_reader.hpp"
 #include "joint_limits_reader.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -59,4 +59,4 @@ InstrumentDescription InstrumentDescription::loadNamed(const std::string& name_o
   return load(resolveModel("instruments", name_or_path));
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -4,7 +4,7 @@
 #include "aramis/kinematics/dh_chain.hpp"
 #include "aramis/model/json_reader.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 // allow_fixed: min == max is accepted (a joint an instrument does not have).
 inline kinematics::JointLimits readJointLimits(const JsonReader& j, bool allow_fixed = false) {
@@ -17,4 +17,4 @@ inline kinematics::JointLimits readJointLimits(const JsonReader& j, bool allow_f
   return l;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

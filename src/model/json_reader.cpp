@@ -21,7 +21,7 @@
 #define ARAMIS_INSTALL_DATA_DIR ""
 #endif
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -276,4 +276,4 @@ std::array<double, 4> JsonReader::unitQuaternion(const std::string& key) const {
   return q;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -5,7 +5,7 @@
 
 #include "aramis/model/json_reader.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -49,4 +49,4 @@ kinematics::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& fil
   return g;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

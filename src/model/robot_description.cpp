@@ -5,7 +5,7 @@
 #include "aramis/model/json_reader.hpp"
 #include "joint_limits_reader.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -107,4 +107,4 @@ RobotDescription RobotDescription::loadNamed(const std::string& name_or_path) {
   return load(resolveModel("robots", name_or_path));
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -7,7 +7,7 @@
 #include "aramis/kinematics/frame.hpp"
 #include "aramis/model/json_reader.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 inline constexpr double kRoomMm = 1e4;
 
@@ -19,4 +19,4 @@ inline kinematics::Vector3 roomPoint(const JsonReader& j, const std::string& key
   return {v[0], v[1], v[2]};
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

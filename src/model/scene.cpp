@@ -5,7 +5,7 @@
 #include "aramis/model/json_reader.hpp"
 #include "room_point.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -154,4 +154,4 @@ Scene Scene::load(const std::filesystem::path& file, const std::string& setup) {
   return s;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

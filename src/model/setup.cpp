@@ -6,7 +6,7 @@
 #include "aramis/model/json_reader.hpp"
 #include "room_point.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 namespace {
 
@@ -116,4 +116,4 @@ SetUp SetUp::load(const std::filesystem::path& file) {
 
 SetUp SetUp::loadNamed(const std::string& name_or_path) { return load(resolveModel("setups", name_or_path)); }
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -1,6 +1,6 @@
 #include "aramis/model/workspace_reach.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 WorkspaceReach measureReach(const Track& track, const kinematics::WorkspaceSpec& spec, int samples,
                             std::uint64_t seed) {
@@ -19,4 +19,4 @@ WorkspaceReach measureReach(const Track& track, const kinematics::WorkspaceSpec&
   return r;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

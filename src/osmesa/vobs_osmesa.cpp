@@ -69,7 +69,7 @@ OsmesaVobs::OsmesaVobs(const std::filesystem::path& shader_dir) : impl_(std::mak
   // process creates the driver screen; an LP_NUM_THREADS already set wins).
   if (const unsigned cores = std::thread::hardware_concurrency(); cores > 0)
     setenv("LP_NUM_THREADS", std::to_string(cores).c_str(), 0);  // NOLINT(concurrency-mt-unsafe): before GL starts
-  const std::filesystem::path dir = shader_dir.empty() ? dataDir() / "shaders" : shader_dir;
+  const std::filesystem::path dir = shader_dir.empty() ? model::dataDir() / "shaders" : shader_dir;
   const int attributes[] = {OSMESA_FORMAT,
                             OSMESA_RGBA,
                             OSMESA_DEPTH_BITS,

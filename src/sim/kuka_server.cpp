@@ -34,7 +34,7 @@ PseudoTerminal PseudoTerminal::open() {
   return pty;
 }
 
-KukaServer::KukaServer(RobotDescription robot, hal::UniqueFd line, std::chrono::microseconds cycle)
+KukaServer::KukaServer(model::RobotDescription robot, hal::UniqueFd line, std::chrono::microseconds cycle)
     : robot_(std::move(robot)), line_(std::move(line)), cycle_(cycle), measured_(robot_.home), target_(robot_.home) {}
 
 KukaServer::~KukaServer() { stop(); }

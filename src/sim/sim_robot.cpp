@@ -14,9 +14,9 @@
 #include <stdexcept>
 #include <vector>
 
-#include "../hal/mxt_packet.hpp"
 #include "../hal/net.hpp"
-#include "../hal/r3_protocol.hpp"
+#include "aramis/hal/melfa/mxt_packet.hpp"
+#include "aramis/hal/melfa/r3_protocol.hpp"
 
 namespace aramis::sim {
 
@@ -45,7 +45,7 @@ struct SimRobot::Impl {
     bool foreign = false;
   };
 
-  RobotDescription desc;
+  model::RobotDescription desc;
   SimRobotOptions opt;
   hal::UniqueFd listener, udp, foreign_udp;
   std::vector<hal::UniqueFd> clients;
@@ -81,7 +81,7 @@ struct SimRobot::Impl {
   std::deque<Outgoing> outbox;
   std::optional<Clock::time_point> first_udp;
 
-  Impl(RobotDescription d, SimRobotOptions o) : desc(std::move(d)), opt(std::move(o)), rng(opt.faults.seed) {
+  Impl(model::RobotDescription d, SimRobotOptions o) : desc(std::move(d)), opt(std::move(o)), rng(opt.faults.seed) {
     const double ms = opt.cycle_ms > 0 ? opt.cycle_ms : desc.controller_cycle_s * 1e3;
     cycle = std::chrono::nanoseconds(static_cast<long long>(std::llround(ms * 1e6)));
     listener = hal::net::tcpListen(hal::net::resolve(opt.bind, opt.tcp_port));
@@ -481,7 +481,7 @@ struct SimRobot::Impl {
   }
 };
 
-SimRobot::SimRobot(RobotDescription robot, SimRobotOptions options)
+SimRobot::SimRobot(model::RobotDescription robot, SimRobotOptions options)
     : impl_(std::make_unique<Impl>(std::move(robot), std::move(options))) {}
 SimRobot::~SimRobot() = default;
 std::uint16_t SimRobot::tcpPort() const { return hal::net::localPort(impl_->listener.get()); }

@@ -90,7 +90,7 @@ int main(int argc, char** argv) {
       ::prctl(PR_SET_PDEATHSIG, SIGTERM);
       if (::getppid() != parent) return 0;  // the parent is already gone
     }
-    aramis::sim::SimRobot sim(aramis::RobotDescription::loadNamed(model), opt);
+    aramis::sim::SimRobot sim(aramis::model::RobotDescription::loadNamed(model), opt);
     std::signal(SIGTERM, onSignal);
     std::signal(SIGINT, onSignal);
     std::printf("{\"tcp\":%u,\"udp\":%u}\n", sim.tcpPort(), sim.udpPort());

@@ -47,7 +47,7 @@ CriterionResult notApplying(int id, const std::string& name, const std::string& 
 }
 
 // 1. Every track starts at the scene's pose and grip.
-CriterionResult startsAtScene(const SkillResult& r, const Scene& scene) {
+CriterionResult startsAtScene(const SkillResult& r, const model::Scene& scene) {
   CriterionResult c{1, "start_pose", true, true, 0.0, kStartTolMm, ""};
   for (const auto& [id, t] : scene.tracks) {
     const Samples* s = trackOf(r, id);
@@ -182,7 +182,8 @@ std::vector<TwoD> twoDs(const SkillResult& r, const nlohmann::json& knowledge) {
 }
 
 // 6. No tip in a scene obstacle; the 2d primitives end within 2 mm of their learned end.
-std::vector<CriterionResult> obstaclesAndEnds(const SkillResult& r, const Scene& scene, const std::vector<TwoD>& ds) {
+std::vector<CriterionResult> obstaclesAndEnds(const SkillResult& r, const model::Scene& scene,
+                                              const std::vector<TwoD>& ds) {
   CriterionResult inside{6, "samples_in_obstacles", true, true, 0.0, 0.0, ""};
   for (const auto& [id, s] : r.recording.tracks)
     for (const io::TrajectorySample& x : s)
@@ -203,7 +204,7 @@ std::vector<CriterionResult> obstaclesAndEnds(const SkillResult& r, const Scene&
 }
 
 // 7. Without obstacles each 2d primitive stays within 2 mm (discrete Frechet) of the learned one.
-CriterionResult shapeKept(const Scene& scene, const std::vector<TwoD>& ds) {
+CriterionResult shapeKept(const model::Scene& scene, const std::vector<TwoD>& ds) {
   if (!scene.obstacles.empty()) return notApplying(7, "2d_frechet_mm", "the scene has obstacles");
   if (ds.empty()) return notApplying(7, "2d_frechet_mm", "no 2d tasklet");
   CriterionResult out{7, "2d_frechet_mm", true, true, 0.0, 2.0, ""};
@@ -267,7 +268,7 @@ double windingNumber(const std::vector<Vec>& p, const std::vector<Vec>& c, const
   return total / kTwoPi;
 }
 
-std::vector<CriterionResult> checkCriteria(const SkillResult& result, const Scene& scene,
+std::vector<CriterionResult> checkCriteria(const SkillResult& result, const model::Scene& scene,
                                            const nlohmann::json& knowledge, const CriteriaLimits& limits) {
   std::vector<CriterionResult> out{startsAtScene(result, scene)};
   for (CriterionResult& c : continuity(result, limits)) out.push_back(std::move(c));

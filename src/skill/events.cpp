@@ -36,9 +36,10 @@ Signal resampleTrack(int track, const std::vector<io::TrajectorySample>& raw, co
   const double t0 = raw.front().t;
   const double t1 = raw.back().t;
   if (t1 - t0 > kMaxDemonstrationSpanS)
-    throw ConfigError("demonstration track " + std::to_string(track) + " spans " + io::formatNumber(t1 - t0) +
-                      " s (t " + io::formatNumber(t0) + " .. " + io::formatNumber(t1) + "); learning reads at most " +
-                      io::formatNumber(kMaxDemonstrationSpanS) + " s: is a time stamp wrong?");
+    throw model::ConfigError("demonstration track " + std::to_string(track) + " spans " + io::formatNumber(t1 - t0) +
+                             " s (t " + io::formatNumber(t0) + " .. " + io::formatNumber(t1) +
+                             "); learning reads at most " + io::formatNumber(kMaxDemonstrationSpanS) +
+                             " s: is a time stamp wrong?");
   const auto n = static_cast<std::size_t>(std::floor((t1 - t0) / s.dt + 1e-9)) + 1;
   const double sigma = th.tremor_sigma_s;
   const double reach = 3.0 * sigma;

@@ -20,7 +20,7 @@ storage::Id KnowledgeBase::save(const Task& task, storage::Id trajectory, const 
     storage::PrimitiveRecord pr;
     pr.track = p.id.track;
     pr.index = p.id.index;
-    pr.type = storage::parsePrimitiveType(toString(p.type));
+    pr.type = toString(p.type);
     pr.t0 = p.t0;
     pr.t1 = p.t1;
     pr.features_json = learned.features[i].dump();
@@ -35,8 +35,8 @@ nlohmann::json KnowledgeBase::knowledge(const Task& task) {
     if (!d.accepted) continue;
     DemoFeatures f;
     for (const storage::PrimitiveRecord& p : d.primitives)
-      f[std::to_string(p.track) + "." + std::to_string(p.index)] =
-          parseJson(p.features_json, "knowledge of task '" + task.name + "', demonstration " + std::to_string(d.id));
+      f[std::to_string(p.track) + "." + std::to_string(p.index)] = model::parseJson(
+          p.features_json, "knowledge of task '" + task.name + "', demonstration " + std::to_string(d.id));
     demos.push_back(std::move(f));
   }
   return combineKnowledge(task, demos);

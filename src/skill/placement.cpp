@@ -89,28 +89,28 @@ void need(bool ok, const std::string& what) {
   if (!ok) throw std::invalid_argument(what);
 }
 
-SceneObstacle sphereAt(const Vec& c) {
-  SceneObstacle o;
-  o.type = SceneObstacle::Type::Sphere;
+model::SceneObstacle sphereAt(const Vec& c) {
+  model::SceneObstacle o;
+  o.type = model::SceneObstacle::Type::Sphere;
   o.center_mm = c;
   o.radius_mm = 2.0;
   return o;
 }
 
-SceneObstacle cubeAt(const Vec& c) {
-  SceneObstacle o;
-  o.type = SceneObstacle::Type::Box;
+model::SceneObstacle cubeAt(const Vec& c) {
+  model::SceneObstacle o;
+  o.type = model::SceneObstacle::Type::Box;
   o.center_mm = c;
   o.half_mm = Vec::Constant(1.5);
   return o;
 }
 
-nlohmann::ordered_json obstacleJson(const SceneObstacle& o) {
+nlohmann::ordered_json obstacleJson(const model::SceneObstacle& o) {
   const Vec& c = o.center_mm;
   nlohmann::ordered_json j;
-  j["type"] = o.type == SceneObstacle::Type::Sphere ? "sphere" : "box";
+  j["type"] = o.type == model::SceneObstacle::Type::Sphere ? "sphere" : "box";
   j["center"] = {c.x(), c.y(), c.z()};
-  if (o.type == SceneObstacle::Type::Sphere) {
+  if (o.type == model::SceneObstacle::Type::Sphere) {
     j["radius"] = o.radius_mm;
     return j;
   }
@@ -122,10 +122,10 @@ nlohmann::ordered_json obstacleJson(const SceneObstacle& o) {
 
 // Whether the set-up's arms reach every track's first recorded pose (the demonstration was made on it); a
 // programmed track's with its jaws along the port, as it is placed.
-bool recordedStartsReachable(const Task& task, const io::Recording& demo, const SetUp& setup) {
+bool recordedStartsReachable(const Task& task, const io::Recording& demo, const model::SetUp& setup) {
   for (const auto& [id, samples] : demo.tracks) {
-    const Track* track = nullptr;
-    for (const Track& t : setup.tracks)
+    const model::Track* track = nullptr;
+    for (const model::Track& t : setup.tracks)
       if (t.id == id) track = &t;
     if (!track || samples.empty()) return false;
     const TrackDef* def = task.track(id);
@@ -139,7 +139,7 @@ bool recordedStartsReachable(const Task& task, const io::Recording& demo, const 
 }  // namespace
 
 TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohmann::json& knowledge,
-                      const SetUp& setup) {
+                      const model::SetUp& setup) {
   const PrepareResult prepared = prepare(task, demo);
   need(prepared.reason.empty(), "the demonstration does not prepare: " + prepared.reason);
   const Prepared& pr = prepared.prepared;
@@ -167,18 +167,18 @@ TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohman
   return out;
 }
 
-Eigen::Isometry3d situsPlacement(const SetUp& setup, const Eigen::Vector3d& task_centre) {
+Eigen::Isometry3d situsPlacement(const model::SetUp& setup, const Eigen::Vector3d& task_centre) {
   Eigen::Isometry3d out = taskFrame(Vec::Zero(), setup.situs_task_x);
   out.translation() = setup.situs_center_mm - out.linear() * task_centre;
   return out;
 }
 
-Scene sceneAt(const TaskStart& start, const SetUp& setup, const Eigen::Isometry3d& basis_T_task) {
-  Scene scene;
+model::Scene sceneAt(const TaskStart& start, const model::SetUp& setup, const Eigen::Isometry3d& basis_T_task) {
+  model::Scene scene;
   scene.setup = setup;
   scene.thread_end_mm = setup.situs_center_mm;
   for (const auto& [id, task_T_tip] : start.task_T_tip) {
-    SceneTrackState t;
+    model::SceneTrackState t;
     t.id = id;
     t.basis_T_tip = basis_T_task * task_T_tip;
     if (std::find(start.along_port.begin(), start.along_port.end(), id) != start.along_port.end())
@@ -190,7 +190,7 @@ Scene sceneAt(const TaskStart& start, const SetUp& setup, const Eigen::Isometry3
   return scene;
 }
 
-PlacementDrawer::PlacementDrawer(const nlohmann::json& knowledge, TaskStart start, SetUp setup,
+PlacementDrawer::PlacementDrawer(const nlohmann::json& knowledge, TaskStart start, model::SetUp setup,
                                  PlacementOptions options, std::uint64_t seed)
     : knowledge_(knowledge), start_(std::move(start)), setup_(std::move(setup)), options_(options), rng_(seed) {
   need(std::isfinite(options_.tilt_max_deg) && options_.tilt_max_deg >= 0.0 && options_.tilt_max_deg <= 90.0,
@@ -249,9 +249,9 @@ Eigen::Isometry3d PlacementDrawer::base(bool& from_demonstration) const {
   return from_demonstration ? start_.recorded_basis_T_task : situsPlacement(setup_, start_.centre);
 }
 
-bool PlacementDrawer::reachable(const Scene& scene) const {
+bool PlacementDrawer::reachable(const model::Scene& scene) const {
   for (const auto& [id, t] : scene.tracks) {
-    const Track& track = setup_.track(id);
+    const model::Track& track = setup_.track(id);
     if (!track.kinematics().solve(t.basis_T_tip, {track.home, {}}).ok) return false;
   }
   return true;
@@ -278,7 +278,7 @@ void PlacementDrawer::addObstacle(Placement& p) {
   }
 }
 
-nlohmann::ordered_json sceneJson(const Scene& scene) {
+nlohmann::ordered_json sceneJson(const model::Scene& scene) {
   nlohmann::ordered_json j;
   j["schema"] = "aramis.scene/1";
   for (const auto& [id, t] : scene.tracks) {
@@ -290,7 +290,7 @@ nlohmann::ordered_json sceneJson(const Scene& scene) {
   const Vec& e = scene.thread_end_mm;
   j["thread_end"] = {e.x(), e.y(), e.z()};
   j["obstacles"] = nlohmann::ordered_json::array();
-  for (const SceneObstacle& o : scene.obstacles) j["obstacles"].push_back(obstacleJson(o));
+  for (const model::SceneObstacle& o : scene.obstacles) j["obstacles"].push_back(obstacleJson(o));
   return j;
 }
 

@@ -80,9 +80,9 @@ void drawFluidCells(Canvas& cv, const View& v, const SkillResult& r) {
                   {205, 205, 205});
 }
 
-void drawObstacles(Canvas& cv, const View& v, const Scene& scene) {
-  for (const SceneObstacle& o : scene.obstacles) {
-    const double r = o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.half_mm.norm();
+void drawObstacles(Canvas& cv, const View& v, const model::Scene& scene) {
+  for (const model::SceneObstacle& o : scene.obstacles) {
+    const double r = o.type == model::SceneObstacle::Type::Sphere ? o.radius_mm : o.half_mm.norm();
     const Eigen::Vector2d c = v.pixel(o.center_mm);
     const double rp = r * v.scale();
     for (int k = 0; k < 360; ++k) {
@@ -92,8 +92,8 @@ void drawObstacles(Canvas& cv, const View& v, const Scene& scene) {
   }
 }
 
-void drawPorts(Canvas& cv, const View& v, const Scene& scene, int w, int h) {
-  for (const Track& t : scene.setup.tracks) {
+void drawPorts(Canvas& cv, const View& v, const model::Scene& scene, int w, int h) {
+  for (const model::Track& t : scene.setup.tracks) {
     Eigen::Vector2d p = v.pixel(t.port_mm);
     p = p.cwiseMax(Eigen::Vector2d(4, 4)).cwiseMin(Eigen::Vector2d(w - 5, h - 5));
     const Rgb c = kTrackColours[(t.id - 1) % 4];
@@ -159,7 +159,7 @@ std::vector<std::uint8_t> zlibStored(const std::vector<std::uint8_t>& raw) {
 
 }  // namespace
 
-RgbImage renderSkillPreview(const SkillResult& result, const Scene& scene, int width, int height) {
+RgbImage renderSkillPreview(const SkillResult& result, const model::Scene& scene, int width, int height) {
   RgbImage img{width, height, std::vector<std::uint8_t>(3 * static_cast<std::size_t>(width * height), 255)};
   const View view(result, width, height);
   Canvas cv(img);
@@ -189,7 +189,7 @@ std::vector<std::uint8_t> encodePng(const RgbImage& img) {
   return out;
 }
 
-void writeSkillPreview(const std::filesystem::path& file, const SkillResult& result, const Scene& scene) {
+void writeSkillPreview(const std::filesystem::path& file, const SkillResult& result, const model::Scene& scene) {
   const std::vector<std::uint8_t> png = encodePng(renderSkillPreview(result, scene));
   io::AtomicFile out(file);
   if (std::fwrite(png.data(), 1, png.size(), out.handle()) != png.size())

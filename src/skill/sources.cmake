@@ -12,15 +12,15 @@ list(APPEND ARAMIS_CORE_SOURCES
   ${CMAKE_CURRENT_LIST_DIR}/knowledge_base.cpp
   ${CMAKE_CURRENT_LIST_DIR}/jigsaws.cpp
   # Skill transfer II (docs/skill.md "Instantiation"): instantiation of a learned task in a new scene (skill apply).
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_settings.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_linear.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_sync.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_fluid.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_programmed.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_schedule.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_check.cpp
-  ${CMAKE_CURRENT_LIST_DIR}/instantiation_detour.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_settings.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_linear.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_sync.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_fluid.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_programmed.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_schedule.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_check.cpp
+  ${CMAKE_CURRENT_LIST_DIR}/instantiation/instantiation_detour.cpp
   ${CMAKE_CURRENT_LIST_DIR}/skill_preview.cpp
   # Skill evaluation (thesis 6.2, docs/skill.md "Placements and evaluation"): placements in a set-up and the criteria at each.
   ${CMAKE_CURRENT_LIST_DIR}/placement.cpp

@@ -80,17 +80,17 @@ const TaskletDef& Task::taskletAt(const TaskletRef& ref) const {
 
 namespace {
 
-TaskletRef parseRef(const JsonReader& r, const std::string& text) {
+TaskletRef parseRef(const model::JsonReader& r, const std::string& text) {
   const auto dot = text.find('.');
   TaskletRef ref;
-  if (dot == std::string::npos || !parseCanonicalInt(text.substr(0, dot), ref.track) ||
-      !parseCanonicalInt(text.substr(dot + 1), ref.index)) {
+  if (dot == std::string::npos || !model::parseCanonicalInt(text.substr(0, dot), ref.track) ||
+      !model::parseCanonicalInt(text.substr(dot + 1), ref.index)) {
     r.fail("'" + text + "' is not a tasklet id of the form TRACK.INDEX (e.g. \"1.3\")");
   }
   return ref;
 }
 
-TaskletType parseType(const JsonReader& r, const std::string& s) {
+TaskletType parseType(const model::JsonReader& r, const std::string& s) {
   static const std::map<std::string, TaskletType> types = {{"linear", TaskletType::kLinear},
                                                            {"2d", TaskletType::k2d},
                                                            {"force", TaskletType::kForce},
@@ -101,12 +101,12 @@ TaskletType parseType(const JsonReader& r, const std::string& s) {
   return it->second;
 }
 
-void parseEnd(const JsonReader& r, TaskletDef& def) {
-  const JsonReader end = r.child("end");
+void parseEnd(const model::JsonReader& r, TaskletDef& def) {
+  const model::JsonReader end = r.child("end");
   if (end.raw().is_object()) {
     if (!end.has("synced")) end.fail("an end object must be {\"synced\": \"TRACK.INDEX\"}");
     def.end = EventType::kSynced;
-    const JsonReader ref = end.child("synced");
+    const model::JsonReader ref = end.child("synced");
     if (!ref.raw().is_string()) ref.fail("expected a tasklet id string");
     def.end_ref = parseRef(ref, ref.raw().get<std::string>());
     return;
@@ -128,7 +128,7 @@ void parseEnd(const JsonReader& r, TaskletDef& def) {
   def.end = it->second;
 }
 
-GripRule parseGripRule(const JsonReader& r) {
+GripRule parseGripRule(const model::JsonReader& r) {
   static const std::map<std::string, GripRule> rules = {{"held", GripRule::kHeld},
                                                         {"any", GripRule::kAny},
                                                         {"ends_closed", GripRule::kEndsClosed},
@@ -142,9 +142,9 @@ GripRule parseGripRule(const JsonReader& r) {
 
 // "loops_around": TRACK, or {"track": TRACK, "registered": false} for a track whose frame is
 // not registered to this one's (the loop is measured relative to its motion).
-void parseLoopsAround(const JsonReader& r, TaskletDef& def) {
+void parseLoopsAround(const model::JsonReader& r, TaskletDef& def) {
   if (!r.has("loops_around")) return;
-  const JsonReader l = r.child("loops_around");
+  const model::JsonReader l = r.child("loops_around");
   if (l.raw().is_number()) {
     def.loops_around = l.asInteger();
     return;
@@ -158,11 +158,11 @@ void parseLoopsAround(const JsonReader& r, TaskletDef& def) {
 
 // "initial": {"grip": G, "lead_in": {"label", "doc", "min_duration_s"}}: the optional reach into
 // the initial state, primitive TRACK.0 (task.md "Lead-in").
-std::optional<TaskletDef> parseLeadIn(const JsonReader& initial, const TrackDef& t) {
+std::optional<TaskletDef> parseLeadIn(const model::JsonReader& initial, const TrackDef& t) {
   for (const auto& [key, value] : initial.raw().items())
     if (key != "grip" && key != "lead_in") initial.fail("unknown key '" + key + "' (known: grip, lead_in)");
   if (!initial.has("lead_in")) return std::nullopt;
-  const JsonReader r = initial.child("lead_in");
+  const model::JsonReader r = initial.child("lead_in");
   if (!r.raw().is_object()) r.fail("expected an object {\"label\", \"doc\", \"min_duration_s\"}");
   for (const auto& [key, value] : r.raw().items())
     if (key != "label" && key != "doc" && key != "min_duration_s")
@@ -178,7 +178,7 @@ std::optional<TaskletDef> parseLeadIn(const JsonReader& initial, const TrackDef&
   return def;
 }
 
-TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
+TaskletDef parseTasklet(const model::JsonReader& r, int track, int index) {
   TaskletDef def;
   const std::string id = r.string("id");
   def.id = parseRef(r.child("id"), id);
@@ -188,7 +188,7 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
   def.type = parseType(r.child("type"), r.string("type"));
   parseEnd(r, def);
   if (r.has("partner")) {
-    const JsonReader p = r.child("partner");
+    const model::JsonReader p = r.child("partner");
     if (!p.raw().is_string()) p.fail("expected a tasklet id string");
     def.partner = parseRef(p, p.raw().get<std::string>());
   }
@@ -206,7 +206,7 @@ TaskletDef parseTasklet(const JsonReader& r, int track, int index) {
 }
 
 // The cluster keys of the multi-radius detection (docs/formats/task.md); the result must not hinge on them.
-void parseClusterChoices(const JsonReader& r, Thresholds& t) {
+void parseClusterChoices(const model::JsonReader& r, Thresholds& t) {
   t.cluster_levels = r.integer("cluster_levels", t.cluster_levels);
   if (t.cluster_levels < 1 || t.cluster_levels > 8) r.child("cluster_levels").fail("must be 1 .. 8");
   const std::string ref = r.string("cluster_reference", "centroid");
@@ -218,7 +218,7 @@ void parseClusterChoices(const JsonReader& r, Thresholds& t) {
     r.child("cluster_reference").fail("expected \"centroid\" or \"first_sample\", got \"" + ref + "\"");
 }
 
-void parseThresholds(const JsonReader& r, Thresholds& t) {
+void parseThresholds(const model::JsonReader& r, Thresholds& t) {
   if (!r.raw().is_object()) r.fail("expected an object");
   static const std::set<std::string> known = {"cluster_radius_mm",
                                               "cluster_min_s",
@@ -267,13 +267,13 @@ void parseThresholds(const JsonReader& r, Thresholds& t) {
 }
 
 // thresholds.retry: each element changes some keys of the task's thresholds; retries do not nest.
-void parseRetries(const JsonReader& thresholds, Task& task) {
+void parseRetries(const model::JsonReader& thresholds, Task& task) {
   if (!thresholds.has("retry")) return;
-  const JsonReader list = thresholds.child("retry");
+  const model::JsonReader list = thresholds.child("retry");
   if (!list.raw().is_array()) list.fail("expected an array of threshold objects");
   if (list.size() > 32) list.fail("at most 32 retries");
   for (std::size_t i = 0; i < list.size(); ++i) {
-    const JsonReader r = list.element(i);
+    const model::JsonReader r = list.element(i);
     if (r.has("retry")) r.child("retry").fail("retries do not nest");
     Thresholds t = task.thresholds;
     parseThresholds(r, t);
@@ -296,7 +296,7 @@ class PrecedenceCheck {
       }
   }
 
-  void run(const JsonReader& where) {
+  void run(const model::JsonReader& where) {
     for (const TrackDef& t : task_.tracks)
       for (const TaskletDef& d : t.tasklets)
         if (d.end_ref) unite(end(d.id), end(*d.end_ref));
@@ -358,12 +358,12 @@ class PrecedenceCheck {
   std::vector<int> parent_;
 };
 
-void checkReferences(const Task& task, const JsonReader& root) {
+void checkReferences(const Task& task, const model::JsonReader& root) {
   for (std::size_t ti = 0; ti < task.tracks.size(); ++ti) {
     const TrackDef& t = task.tracks[ti];
     for (std::size_t k = 0; k < t.tasklets.size(); ++k) {
       const TaskletDef& d = t.tasklets[k];
-      const JsonReader r = root.child("tracks").element(ti).child("tasklets").element(k);
+      const model::JsonReader r = root.child("tracks").element(ti).child("tasklets").element(k);
       if (d.end_ref) {
         const TaskletDef* ref = task.tasklet(*d.end_ref);
         if (!ref) r.child("end").fail("synced event of unknown tasklet " + d.end_ref->str());
@@ -388,7 +388,7 @@ void checkReferences(const Task& task, const JsonReader& root) {
   }
   for (std::size_t i = 0; i < task.relations.size(); ++i) {
     const Relation& rel = task.relations[i];
-    const JsonReader r = root.child("relations").element(i);
+    const model::JsonReader r = root.child("relations").element(i);
     if (!task.tasklet(rel.a)) r.fail("relation " + rel.str() + ": unknown tasklet " + rel.a.str());
     if (!task.tasklet(rel.b)) r.fail("relation " + rel.str() + ": unknown tasklet " + rel.b.str());
     if (rel.a.track == rel.b.track) r.fail("relation " + rel.str() + " must relate tasklets of different tracks");
@@ -399,7 +399,7 @@ void checkReferences(const Task& task, const JsonReader& root) {
 
 Task parseTask(const nlohmann::json& doc, const std::string& source) {
   const nlohmann::json expanded = expandTask(doc, source);
-  const JsonReader root(expanded, source);
+  const model::JsonReader root(expanded, source);
   root.expectSchema("aramis.task/1");
   Task task;
   task.source = source;
@@ -409,11 +409,11 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
     parseThresholds(root.child("thresholds"), task.thresholds);
     parseRetries(root.child("thresholds"), task);
   }
-  const JsonReader tracks = root.child("tracks");
+  const model::JsonReader tracks = root.child("tracks");
   if (tracks.size() == 0) tracks.fail("a task needs at least one track");
   std::set<int> seen;
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const JsonReader tr = tracks.element(i);
+    const model::JsonReader tr = tracks.element(i);
     TrackDef t;
     t.id = tr.integer("track");
     if (t.id < 1 || t.id > 4) tr.child("track").fail("track must be 1..4 (docs/formats/trajectory.md)");
@@ -423,16 +423,16 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
     t.initial_grip = tr.child("initial").integer("grip");
     if (t.initial_grip != 0 && t.initial_grip != 1) tr.child("initial").child("grip").fail("must be 0 or 1");
     t.lead_in = parseLeadIn(tr.child("initial"), t);
-    const JsonReader list = tr.child("tasklets");
+    const model::JsonReader list = tr.child("tasklets");
     if (list.size() == 0) list.fail("a track needs at least one tasklet");
     for (std::size_t k = 0; k < list.size(); ++k)
       t.tasklets.push_back(parseTasklet(list.element(k), t.id, static_cast<int>(k) + 1));
     task.tracks.push_back(std::move(t));
   }
   if (root.has("relations")) {
-    const JsonReader rels = root.child("relations");
+    const model::JsonReader rels = root.child("relations");
     for (std::size_t i = 0; i < rels.size(); ++i) {
-      const JsonReader r = rels.element(i);
+      const model::JsonReader r = rels.element(i);
       if (r.size() != 3) r.fail("a relation is [\"A\", \"<\"|\"=\"|\"!=\", \"B\"]");
       const auto& raw = r.raw();
       if (!raw[0].is_string() || !raw[1].is_string() || !raw[2].is_string()) r.fail("relation entries are strings");
@@ -457,10 +457,10 @@ Task parseTask(const nlohmann::json& doc, const std::string& source) {
 }
 
 Task loadTask(const std::filesystem::path& file) {
-  const JsonReader r = JsonReader::fromFile(file);
+  const model::JsonReader r = model::JsonReader::fromFile(file);
   return parseTask(r.raw(), file.string());
 }
 
-Task loadTaskNamed(const std::string& name_or_path) { return loadTask(resolveModel("tasks", name_or_path)); }
+Task loadTaskNamed(const std::string& name_or_path) { return loadTask(model::resolveModel("tasks", name_or_path)); }
 
 }  // namespace aramis::skill

@@ -31,7 +31,7 @@ struct CopyContext {
 
 bool looksLikeId(const std::string& s) { return s.find('.') != std::string::npos; }
 
-void checkLabelName(const JsonReader& r, const std::string& label) {
+void checkLabelName(const model::JsonReader& r, const std::string& label) {
   if (label.empty() || looksLikeId(label) || label.find('#') != std::string::npos)
     r.fail("label '" + label + "' must be a non-empty name without '.' or '#'");
 }
@@ -41,7 +41,7 @@ class Expander {
   explicit Expander(const json& doc, const std::string& source) : root_(doc, source), out_(doc) {}
 
   json run() {
-    const JsonReader tracks = root_.child("tracks");
+    const model::JsonReader tracks = root_.child("tracks");
     for (std::size_t ti = 0; ti < tracks.size(); ++ti) numberTrack(tracks.element(ti), ti);
     for (std::size_t ti = 0; ti < tracks.size(); ++ti) resolveTrack(ti);
     if (root_.has("relations")) out_["relations"] = expandRelations(root_.child("relations"));
@@ -50,19 +50,19 @@ class Expander {
 
  private:
   struct Placed {
-    JsonReader where;
+    model::JsonReader where;
     CopyContext ctx;
   };
 
   // Pass 1: flattens the track's tasklets, numbers them and records the labels.
-  void numberTrack(const JsonReader& tr, std::size_t ti) {
+  void numberTrack(const model::JsonReader& tr, std::size_t ti) {
     if (!tr.raw().is_object() || !tr.has("tasklets") || !tr.has("track")) return;  // parseTask names it
-    const JsonReader list = tr.child("tasklets");
+    const model::JsonReader list = tr.child("tasklets");
     if (!list.raw().is_array()) return;
     const int track = tr.integer("track");
     json flat = json::array();
     for (std::size_t k = 0; k < list.size(); ++k) {
-      const JsonReader item = list.element(k);
+      const model::JsonReader item = list.element(k);
       if (item.raw().is_object() && item.has("repeat")) {
         expandBlock(item, track, flat, ti);
       } else {
@@ -72,19 +72,19 @@ class Expander {
     out_["tracks"][ti]["tasklets"] = flat;
   }
 
-  void expandBlock(const JsonReader& block, int track, json& flat, std::size_t ti) {
+  void expandBlock(const model::JsonReader& block, int track, json& flat, std::size_t ti) {
     for (const auto& [key, value] : block.raw().items())
       if (key != "repeat" && key != "tasklets" && key != "doc")
         block.fail("unknown key '" + key + "' in a repeat block (known: repeat, tasklets, doc)");
-    const JsonReader n = block.child("repeat");
+    const model::JsonReader n = block.child("repeat");
     if (!n.raw().is_number_integer() || n.asInteger() < 1)
       n.fail("expected the number of copies, an integer of at least 1");
     const int count = n.asInteger();
-    const JsonReader inner = block.child("tasklets");
+    const model::JsonReader inner = block.child("tasklets");
     if (!inner.raw().is_array() || inner.size() == 0) inner.fail("a repeat block needs a non-empty tasklets array");
     for (int copy = 1; copy <= count; ++copy)
       for (std::size_t k = 0; k < inner.size(); ++k) {
-        const JsonReader item = inner.element(k);
+        const model::JsonReader item = inner.element(k);
         if (item.raw().is_object() && item.has("repeat")) item.fail("repeat blocks do not nest");
         if (item.raw().is_object() && item.has("id"))
           item.child("id").fail("tasklets inside a repeat are numbered by the parser: give a \"label\" instead");
@@ -92,12 +92,12 @@ class Expander {
       }
   }
 
-  void add(const JsonReader& item, int track, json& flat, std::size_t ti, const CopyContext& ctx) {
+  void add(const model::JsonReader& item, int track, json& flat, std::size_t ti, const CopyContext& ctx) {
     json t = item.raw();
     const std::string id = std::to_string(track) + "." + std::to_string(flat.size() + 1);
     if (t.is_object() && !t.contains("id")) t["id"] = id;
     if (t.is_object() && t.contains("label")) {
-      const JsonReader l = item.child("label");
+      const model::JsonReader l = item.child("label");
       if (!l.raw().is_string()) l.fail("expected a label string");
       const std::string label = l.raw().get<std::string>();
       if (ctx.copy <= 1) checkLabelName(l, label);
@@ -129,7 +129,7 @@ class Expander {
 
   // An id stays; LABEL#K is that copy; LABEL is the label's only tasklet, or its copy in
   // the same repetition when both are repeated the same number of times.
-  std::string resolve(const JsonReader& r, const std::string& ref, const CopyContext& ctx) const {
+  std::string resolve(const model::JsonReader& r, const std::string& ref, const CopyContext& ctx) const {
     if (looksLikeId(ref)) return ref;
     const auto [label, copy] = split(r, ref);
     const LabelInfo& info = lookup(r, label);
@@ -150,22 +150,22 @@ class Expander {
     return info.ids[static_cast<std::size_t>(ctx.copy - 1)];
   }
 
-  std::pair<std::string, std::optional<int>> split(const JsonReader& r, const std::string& ref) const {
+  std::pair<std::string, std::optional<int>> split(const model::JsonReader& r, const std::string& ref) const {
     const auto hash = ref.find('#');
     if (hash == std::string::npos) return {ref, std::nullopt};
     int k = 0;
-    if (!parseCanonicalInt(ref.substr(hash + 1), k)) r.fail("'" + ref + "' is not LABEL#COPY (e.g. \"loop#2\")");
+    if (!model::parseCanonicalInt(ref.substr(hash + 1), k)) r.fail("'" + ref + "' is not LABEL#COPY (e.g. \"loop#2\")");
     return {ref.substr(0, hash), k};
   }
 
-  const LabelInfo& lookup(const JsonReader& r, const std::string& label) const {
+  const LabelInfo& lookup(const model::JsonReader& r, const std::string& label) const {
     const auto it = labels_.find(label);
     if (it == labels_.end()) r.fail("unknown tasklet or label '" + label + "' (ids are TRACK.INDEX, e.g. \"1.3\")");
     return it->second;
   }
 
   // How many copies a relation side stands for: 0 for one tasklet, N for a repeated label.
-  std::size_t copiesOf(const JsonReader& r, const json& side) const {
+  std::size_t copiesOf(const model::JsonReader& r, const json& side) const {
     if (!side.is_string()) return 0;
     const std::string ref = side.get<std::string>();
     if (looksLikeId(ref) || ref.find('#') != std::string::npos) return 0;
@@ -173,11 +173,11 @@ class Expander {
     return info.repeated ? info.ids.size() : 0;
   }
 
-  json expandRelations(const JsonReader& rels) const {
+  json expandRelations(const model::JsonReader& rels) const {
     if (!rels.raw().is_array()) return rels.raw();
     json out = json::array();
     for (std::size_t i = 0; i < rels.size(); ++i) {
-      const JsonReader r = rels.element(i);
+      const model::JsonReader r = rels.element(i);
       const json& raw = r.raw();
       if (!raw.is_array() || raw.size() != 3 || !raw[0].is_string() || !raw[2].is_string()) {
         out.push_back(raw);  // parseTask refuses it with its own message
@@ -199,7 +199,7 @@ class Expander {
     return out;
   }
 
-  JsonReader root_;
+  model::JsonReader root_;
   json out_;
   std::map<std::string, LabelInfo> labels_;
   std::map<std::size_t, std::vector<Placed>> placed_;

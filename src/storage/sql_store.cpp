@@ -179,7 +179,9 @@ class SqlStore final : public Store {
         p.bindInt(0, id);
         p.bindInt(1, r.track);
         p.bindInt(2, r.index);
-        p.bindText(3, primitiveTypeName(r.type));
+        if (!storablePrimitiveType(r.type))
+          throw StoreError(Kind::kBadInput, "unknown primitive type '" + r.type + "' (linear, 2d, force or sync)");
+        p.bindText(3, r.type);
         p.bindDouble(4, r.t0);
         p.bindDouble(5, r.t1);
         p.bindText(6, r.features_json.empty() ? "{}" : r.features_json);
@@ -214,8 +216,8 @@ class SqlStore final : public Store {
       p.bindInt(0, d.id);
       p.execute();
       while (p.next())
-        d.primitives.push_back({static_cast<int>(p.getInt(0)), static_cast<int>(p.getInt(1)),
-                                parsePrimitiveType(p.getText(2)), p.getDouble(3), p.getDouble(4), p.getText(5)});
+        d.primitives.push_back({static_cast<int>(p.getInt(0)), static_cast<int>(p.getInt(1)), p.getText(2),
+                                p.getDouble(3), p.getDouble(4), p.getText(5)});
     }
     return out;
   }
@@ -542,22 +544,8 @@ class SqlStore final : public Store {
 
 }  // namespace
 
-const char* primitiveTypeName(PrimitiveType type) {
-  switch (type) {
-    case PrimitiveType::kLinear: return "linear";
-    case PrimitiveType::k2d: return "2d";
-    case PrimitiveType::kForce: return "force";
-    case PrimitiveType::kSync: return "sync";
-  }
-  return "linear";
-}
-
-PrimitiveType parsePrimitiveType(const std::string& name) {
-  if (name == "linear") return PrimitiveType::kLinear;
-  if (name == "2d") return PrimitiveType::k2d;
-  if (name == "force") return PrimitiveType::kForce;
-  if (name == "sync") return PrimitiveType::kSync;
-  throw StoreError(Kind::kBadInput, "unknown primitive type '" + name + "' (linear, 2d, force or sync)");
+bool storablePrimitiveType(const std::string& name) {
+  return name == "linear" || name == "2d" || name == "force" || name == "sync";
 }
 
 std::unique_ptr<Store> openStore(const StoreUrl& url) {

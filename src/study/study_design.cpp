@@ -27,7 +27,7 @@ std::string joined(const std::vector<std::string>& names) {
   return list;
 }
 
-void onlyKeys(const JsonReader& r, const std::vector<std::string>& known) {
+void onlyKeys(const model::JsonReader& r, const std::vector<std::string>& known) {
   const auto& items = r.raw().items();
   const auto unknown = std::find_if(items.begin(), items.end(), [&](const auto& item) {
     return std::find(known.begin(), known.end(), item.key()) == known.end();
@@ -37,14 +37,14 @@ void onlyKeys(const JsonReader& r, const std::vector<std::string>& known) {
 
 // A name as the schedule and MEASURES.csv hold it: non-empty UTF-8 without commas, line breaks, a leading '#'
 // or surrounding spaces.
-std::string csvName(const JsonReader& r) {
+std::string csvName(const model::JsonReader& r) {
   if (!r.raw().is_string()) r.fail("expected a name string");
   const std::string v = r.raw().get<std::string>();
   if (!csvSafeName(v)) r.fail("'" + v + "': a name is " + kCsvNameRule);
   return v;
 }
 
-std::vector<std::string> names(const JsonReader& list, const char* what, std::size_t at_least) {
+std::vector<std::string> names(const model::JsonReader& list, const char* what, std::size_t at_least) {
   if (!list.raw().is_array()) list.fail(std::string("expected an array of ") + what);
   if (list.size() < at_least) list.fail(std::string("needs at least ") + std::to_string(at_least) + " " + what);
   std::vector<std::string> out;
@@ -57,7 +57,7 @@ std::vector<std::string> names(const JsonReader& list, const char* what, std::si
 }
 
 // "subjects": ["s1", ...] or {"count": N, "prefix": "s"} (s1 .. sN).
-std::vector<std::string> subjects(const JsonReader& r) {
+std::vector<std::string> subjects(const model::JsonReader& r) {
   if (r.raw().is_array()) return names(r, "subjects", 1);
   if (!r.raw().is_object()) r.fail("expected an array of names or {\"count\": N, \"prefix\": \"s\"}");
   onlyKeys(r, {"count", "prefix"});
@@ -67,18 +67,18 @@ std::vector<std::string> subjects(const JsonReader& r) {
   std::vector<std::string> out;
   for (int i = 1; i <= count; ++i) out.push_back(prefix + std::to_string(i));
   nlohmann::json check = out;
-  (void)names(JsonReader(check, r.context()), "subjects", 1);  // the prefix makes valid names
+  (void)names(model::JsonReader(check, r.context()), "subjects", 1);  // the prefix makes valid names
   return out;
 }
 
 // "conditions": [{"name": ..., "program": {...}}, ...], at least two, names distinct.
-std::vector<StudyCondition> conditionList(const JsonReader& conditions) {
+std::vector<StudyCondition> conditionList(const model::JsonReader& conditions) {
   if (!conditions.raw().is_array() || conditions.size() < 2)
     conditions.fail("needs an array of at least 2 conditions (the tests compare conditions)");
   std::vector<StudyCondition> out;
   std::set<std::string> seen;
   for (std::size_t i = 0; i < conditions.size(); ++i) {
-    const JsonReader c = conditions.element(i);
+    const model::JsonReader c = conditions.element(i);
     if (!c.raw().is_object()) c.fail("expected {\"name\": ..., \"program\": {...}}");
     onlyKeys(c, {"name", "program", "comment"});
     StudyCondition sc{csvName(c.child("name")), nlohmann::json::object()};
@@ -94,7 +94,7 @@ std::vector<StudyCondition> conditionList(const JsonReader& conditions) {
 
 // The keys of the top-level object `key` in the order the file gives them (nlohmann::json sorts an object's keys;
 // the file was read and checked by JsonReader already: depth, duplicates).
-std::vector<std::string> keysInFileOrder(const std::filesystem::path& file, const JsonReader& object) {
+std::vector<std::string> keysInFileOrder(const std::filesystem::path& file, const model::JsonReader& object) {
   std::ifstream in(file);
   std::stringstream text;
   text << in.rdbuf();
@@ -110,9 +110,9 @@ std::vector<std::string> keysInFileOrder(const std::filesystem::path& file, cons
 
 using GroupOf = std::map<std::string, std::string>;  // subject -> its group
 
-StudyGroup group(const JsonReader& groups, const std::string& name, const std::set<std::string>& subjects,
+StudyGroup group(const model::JsonReader& groups, const std::string& name, const std::set<std::string>& subjects,
                  GroupOf& group_of) {
-  const JsonReader list = groups.child(name);
+  const model::JsonReader list = groups.child(name);
   if (!csvSafeName(name)) list.fail("'" + name + "': a group's name is " + kCsvNameRule);
   StudyGroup g{name, names(list, "subjects", 1)};
   for (std::size_t i = 0; i < g.subjects.size(); ++i) {
@@ -125,7 +125,7 @@ StudyGroup group(const JsonReader& groups, const std::string& name, const std::s
 }
 
 // "groups": {"novice": ["s1", ...], ...}: each subject of the study in one group at most.
-std::vector<StudyGroup> groups(const std::filesystem::path& file, const JsonReader& r,
+std::vector<StudyGroup> groups(const std::filesystem::path& file, const model::JsonReader& r,
                                const std::vector<std::string>& subjects) {
   if (!r.isObject() || r.raw().empty())
     r.fail("expected an object of subject lists by group name, e.g. {\"novice\": [\"s1\", \"s2\"]}");
@@ -139,7 +139,7 @@ std::vector<StudyGroup> groups(const std::filesystem::path& file, const JsonRead
 }  // namespace
 
 StudyDesign loadStudy(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
+  const model::JsonReader root = model::JsonReader::fromFile(file);
   root.expectSchema("aramis.study/1");
   onlyKeys(root, {"schema", "name", "comment", "subjects", "tasks", "conditions", "repetitions", "groups"});
   StudyDesign d;

@@ -17,9 +17,9 @@ constexpr double kGoalDepthTol_mm = 0.5;
 }  // namespace
 
 std::optional<double> cameraFieldOfViewDeg(const std::string& instrument_name_or_path) {
-  const std::filesystem::path file = resolveModel("instruments", instrument_name_or_path);
-  (void)InstrumentDescription::load(file);  // the format's checks, field_of_view included
-  const JsonReader root = JsonReader::fromFile(file);
+  const std::filesystem::path file = model::resolveModel("instruments", instrument_name_or_path);
+  (void)model::InstrumentDescription::load(file);  // the format's checks, field_of_view included
+  const model::JsonReader root = model::JsonReader::fromFile(file);
   if (!root.has("field_of_view")) return std::nullopt;
   return root.number("field_of_view");
 }

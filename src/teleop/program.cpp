@@ -10,10 +10,10 @@ namespace aramis::teleop {
 
 namespace {
 
-MasterConnection parseConnection(const JsonReader& j) {
+MasterConnection parseConnection(const model::JsonReader& j) {
   MasterConnection c;
   c.master = j.string("master");
-  const JsonReader tracks = j.child("tracks");
+  const model::JsonReader tracks = j.child("tracks");
   for (std::size_t i = 0; i < tracks.size(); ++i) {
     const double t = tracks.element(i).asNumber();
     if (t != static_cast<int>(t) || t < 1 || t > 4) tracks.element(i).fail("track ids are 1..4");
@@ -26,7 +26,7 @@ MasterConnection parseConnection(const JsonReader& j) {
   return c;
 }
 
-void checkConnections(const JsonReader& j, const std::vector<MasterConnection>& all) {
+void checkConnections(const model::JsonReader& j, const std::vector<MasterConnection>& all) {
   std::set<std::string> masters;
   std::set<int> firsts;
   for (const MasterConnection& c : all) {
@@ -35,7 +35,7 @@ void checkConnections(const JsonReader& j, const std::vector<MasterConnection>& 
   }
 }
 
-CameraSettings parseCamera(const JsonReader& j) {
+CameraSettings parseCamera(const model::JsonReader& j) {
   CameraSettings c;
   c.track = j.integer("track");
   const std::string mode = j.string("mode", "fixed");
@@ -59,7 +59,7 @@ CameraSettings parseCamera(const JsonReader& j) {
   return c;
 }
 
-ProgramOptions parseOptions(const JsonReader& j) {
+ProgramOptions parseOptions(const model::JsonReader& j) {
   ProgramOptions o;
   o.simulation_only = j.boolean("simulation_only", o.simulation_only);
   o.collision_detection = j.boolean("collision_detection", o.collision_detection);
@@ -71,14 +71,14 @@ ProgramOptions parseOptions(const JsonReader& j) {
   return o;
 }
 
-MappingParams parseMapping(const JsonReader& j) {
+MappingParams parseMapping(const model::JsonReader& j) {
   MappingParams m;
   m.basis_R_phantom = thesisBasisRPhantom();
   if (j.has("basis_R_phantom")) {
-    const JsonReader rows = j.child("basis_R_phantom");
+    const model::JsonReader rows = j.child("basis_R_phantom");
     if (rows.size() != 3) rows.fail("expected 3 rows");
     for (std::size_t r = 0; r < 3; ++r) {
-      const JsonReader row = rows.element(r);
+      const model::JsonReader row = rows.element(r);
       if (row.size() != 3) row.fail("expected 3 numbers");
       for (std::size_t c = 0; c < 3; ++c)
         m.basis_R_phantom(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(c)) = row.element(c).asNumber();
@@ -99,7 +99,7 @@ MappingParams parseMapping(const JsonReader& j) {
   return m;
 }
 
-TremorFilterParams parseTremor(const JsonReader& j) {
+TremorFilterParams parseTremor(const model::JsonReader& j) {
   TremorFilterParams t;
   t.enabled = j.boolean("enabled", t.enabled);
   t.highpass_hz = j.number("highpass_hz", t.highpass_hz);
@@ -117,7 +117,7 @@ TremorFilterParams parseTremor(const JsonReader& j) {
   return t;
 }
 
-SkillSettings parseSkill(const JsonReader& j) {
+SkillSettings parseSkill(const model::JsonReader& j) {
   SkillSettings s;
   s.task = j.string("task");
   if (s.task.empty()) j.child("task").fail("names no task");
@@ -129,7 +129,7 @@ SkillSettings parseSkill(const JsonReader& j) {
   return s;
 }
 
-void parseSections(const JsonReader& root, Program& p) {
+void parseSections(const model::JsonReader& root, Program& p) {
   if (root.has("camera")) p.camera = parseCamera(root.child("camera"));
   if (root.has("options")) p.options = parseOptions(root.child("options"));
   if (root.has("mapping"))
@@ -138,20 +138,20 @@ void parseSections(const JsonReader& root, Program& p) {
     p.mapping.basis_R_phantom = thesisBasisRPhantom();
   if (root.has("tremor")) p.tremor = parseTremor(root.child("tremor"));
   if (root.has("force_feedback")) {
-    const JsonReader f = root.child("force_feedback");
+    const model::JsonReader f = root.child("force_feedback");
     // Ranges (docs/formats/program.md): the PHANToM's own force limit is a few newtons.
     p.force_feedback.amplification = f.numberIn("amplification", p.force_feedback.amplification, 1e-3, 100.0);
     p.force_feedback.fade_in_s = f.numberIn("fade_in_s", p.force_feedback.fade_in_s, 0.0, 60.0);
     p.force_feedback.peak_force_n = f.numberIn("peak_force_n", p.force_feedback.peak_force_n, 0.0, 50.0);
   }
   if (root.has("contacts")) {
-    const JsonReader c = root.child("contacts");
+    const model::JsonReader c = root.child("contacts");
     p.contacts.hardness_per_mm = c.numberIn("hardness_per_mm", p.contacts.hardness_per_mm, 0.01, 20.0);
     p.contacts.max_force_n = c.numberIn("max_force_n", p.contacts.max_force_n, 0.0, 20.0);
     p.contacts.reach_mm = c.numberIn("reach_mm", p.contacts.reach_mm, 0.0, 100.0);
   }
   if (root.has("snap")) {
-    const JsonReader s = root.child("snap");
+    const model::JsonReader s = root.child("snap");
     p.snap.align_threshold_rad = kinematics::deg2rad(
         s.numberIn("align_threshold_deg", kinematics::rad2deg(p.snap.align_threshold_rad), 0.01, 180.0));
     p.snap.align_speed_rad_s =
@@ -196,23 +196,23 @@ std::string Program::pedal(const std::string& role) const {
   return it == pedals.end() ? std::string() : it->second;
 }
 
-Program Program::load(const std::filesystem::path& file) { return parse(JsonReader::fromFile(file)); }
+Program Program::load(const std::filesystem::path& file) { return parse(model::JsonReader::fromFile(file)); }
 
-Program Program::parse(const JsonReader& root) {
+Program Program::parse(const model::JsonReader& root) {
   root.expectSchema("aramis.program/1");
   Program p;
   p.name = root.string("name");
-  const JsonReader conns = root.child("connections");
+  const model::JsonReader conns = root.child("connections");
   for (std::size_t i = 0; i < conns.size(); ++i) p.connections.push_back(parseConnection(conns.element(i)));
   checkConnections(conns, p.connections);
-  const JsonReader pedals = root.child("pedals");
+  const model::JsonReader pedals = root.child("pedals");
   for (const auto& [role, name] : pedals.raw().items()) {
     if (!pedalRole(role)) pedals.child(role).fail("unknown pedal role (startstop, clutch, offset, estop, snap, skill)");
     p.pedals[role] = pedals.string(role);
   }
   if (p.pedal("estop").empty()) pedals.fail("every program needs an estop pedal");
   if (root.has("activities")) {
-    const JsonReader a = root.child("activities");
+    const model::JsonReader a = root.child("activities");
     for (std::size_t i = 0; i < a.size(); ++i)
       p.activities[a.element(i).integer("code")] = a.element(i).string("label");
   }
@@ -220,14 +220,16 @@ Program Program::parse(const JsonReader& root) {
   return p;
 }
 
-Program Program::loadNamed(const std::string& name_or_path) { return load(resolveModel("programs", name_or_path)); }
+Program Program::loadNamed(const std::string& name_or_path) {
+  return load(model::resolveModel("programs", name_or_path));
+}
 
 Program Program::loadNamedWithPatch(const std::string& name_or_path, const nlohmann::json& patch,
                                     const std::string& what) {
-  const std::filesystem::path file = resolveModel("programs", name_or_path);
-  nlohmann::json doc = JsonReader::fromFile(file).raw();
+  const std::filesystem::path file = model::resolveModel("programs", name_or_path);
+  nlohmann::json doc = model::JsonReader::fromFile(file).raw();
   doc.merge_patch(patch);
-  return parse(JsonReader(doc, file.string() + " with " + what));
+  return parse(model::JsonReader(doc, file.string() + " with " + what));
 }
 
 }  // namespace aramis::teleop

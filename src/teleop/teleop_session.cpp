@@ -89,7 +89,7 @@ struct TeleopSession::MasterState {
   bool pending_engage = false;  // connected or clutched in: reset the mapping on the next stylus sample
 };
 
-TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double rate_hz)
+TeleopSession::TeleopSession(const model::SetUp& setup, const Program& program, double rate_hz)
     : setup_(setup), program_(program), tracks_(kMaxTracks) {
   if (program.connections.size() > static_cast<std::size_t>(kMaxMasters))
     throw std::invalid_argument("program '" + program.name + "' connects more than 4 masters");
@@ -99,7 +99,7 @@ TeleopSession::TeleopSession(const SetUp& setup, const Program& program, double 
     contacts.instrument_wrist_contacts = true;
     contact_collision_ = std::make_unique<collision::SetUpCollisionModel>(setup, contacts);
   }
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     TrackState& ts = tracks_[static_cast<std::size_t>(t.id - 1)];
     ts.id = t.id;
     ts.present = true;
@@ -136,7 +136,7 @@ void TeleopSession::setUpCameraFollow() {
   if (cam.track < 1 || cam.track > kMaxTracks || !tracks_[static_cast<std::size_t>(cam.track - 1)].present)
     throw std::invalid_argument("program '" + program_.name + "': the camera track " + std::to_string(cam.track) +
                                 " is not in set-up '" + setup_.name + "'");
-  const Track& t = setup_.track(cam.track);
+  const model::Track& t = setup_.track(cam.track);
   const std::optional<double> fov = cameraFieldOfViewDeg(t.instrument.name);
   if (!fov)
     throw std::invalid_argument("program '" + program_.name +
@@ -185,7 +185,7 @@ std::map<int, kinematics::Joints> TeleopSession::startPostures() const {
 }
 
 void TeleopSession::setContactObjects(const std::vector<collision::Obb>& boxes) {
-  std::vector<PatientSurface> surfaces;
+  std::vector<model::PatientSurface> surfaces;
   if (setup_.patient_surface) surfaces.push_back(*setup_.patient_surface);
   contacts_ = VirtualContacts(boxes, std::move(surfaces), program_.contacts);
 }

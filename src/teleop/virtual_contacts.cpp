@@ -27,11 +27,11 @@ Penetration penetration(const collision::Obb& box, const kinematics::Vector3& p)
   return out;
 }
 
-Penetration penetration(const PatientSurface& surface, const kinematics::Vector3& p) {
+Penetration penetration(const model::PatientSurface& surface, const kinematics::Vector3& p) {
   return {-(p - surface.point_mm).dot(surface.normal), surface.normal};
 }
 
-VirtualContacts::VirtualContacts(std::vector<collision::Obb> boxes, std::vector<PatientSurface> surfaces,
+VirtualContacts::VirtualContacts(std::vector<collision::Obb> boxes, std::vector<model::PatientSurface> surfaces,
                                  const VirtualContactParams& params)
     : boxes_(std::move(boxes)), surfaces_(std::move(surfaces)), params_(params) {
   if (!(params.hardness_per_mm > 0.0 && params.max_force_n >= 0.0 && params.reach_mm >= 0.0))
@@ -46,7 +46,7 @@ kinematics::Vector3 VirtualContacts::push(const Penetration& p) const {
 kinematics::Vector3 VirtualContacts::force(const kinematics::Vector3& tip_mm) const {
   kinematics::Vector3 f = kinematics::Vector3::Zero();
   for (const collision::Obb& b : boxes_) f += push(penetration(b, tip_mm));
-  for (const PatientSurface& s : surfaces_) f += push(penetration(s, tip_mm));
+  for (const model::PatientSurface& s : surfaces_) f += push(penetration(s, tip_mm));
   return f;
 }
 

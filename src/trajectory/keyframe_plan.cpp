@@ -22,25 +22,25 @@ constexpr double kQuaternionTolerance = 1e-3;  // docs/formats/trajectory.md, do
 // to check).
 constexpr double kMinKeyFrameGap = 1e-3;
 
-void rejectUnknownKeys(const JsonReader& node, const std::set<std::string>& known) {
+void rejectUnknownKeys(const model::JsonReader& node, const std::set<std::string>& known) {
   if (!node.raw().is_object()) node.fail("expected an object");
   for (const auto& item : node.raw().items())
     if (!known.contains(item.key())) node.fail("unknown key '" + item.key() + "'");
 }
 
-std::string choice(const JsonReader& node, const std::string& key, const std::string& a, const std::string& b) {
+std::string choice(const model::JsonReader& node, const std::string& key, const std::string& a, const std::string& b) {
   const std::string v = node.string(key);
   if (v != a && v != b) node.child(key).fail("expected \"" + a + "\" or \"" + b + "\", found \"" + v + "\"");
   return v;
 }
 
-Tcb parseTcb(const JsonReader& kf) {
+Tcb parseTcb(const model::JsonReader& kf) {
   if (!kf.has("tcb")) return {};
   const auto v = kf.numbers<3>("tcb");
   return {v[0], v[1], v[2]};
 }
 
-KeyFrame parseKeyFrame(const JsonReader& kf) {
+KeyFrame parseKeyFrame(const model::JsonReader& kf) {
   rejectUnknownKeys(kf, {"t", "pose", "grip", "tcb"});
   KeyFrame out;
   out.t = kf.number("t");
@@ -79,7 +79,7 @@ nlohmann::ordered_json toJson(const KeyFramePlan& plan) {
 
 void KeyFramePlan::validate(const std::string& context) const {
   const auto fail = [&](const std::string& where, const std::string& what) {
-    throw ConfigError(context + where + ": " + what);
+    throw model::ConfigError(context + where + ": " + what);
   };
   if (track < 1 || track > 4)
     fail(".track", "must be 1..4 (docs/formats/trajectory.md), found " + std::to_string(track));
@@ -127,7 +127,7 @@ const KeyFramePlan* KeyFrameProgram::plan(int track) const {
   return nullptr;
 }
 
-KeyFramePlan parsePlan(const JsonReader& node) {
+KeyFramePlan parsePlan(const model::JsonReader& node) {
   rejectUnknownKeys(node, {"track", "interpolation", "mode", "keyframes", "comment"});
   KeyFramePlan plan;
   const double track = node.number("track");
@@ -137,21 +137,21 @@ KeyFramePlan parsePlan(const JsonReader& node) {
   plan.interpolation =
       choice(node, "interpolation", "spline", "linear") == "linear" ? Interpolation::Linear : Interpolation::Spline;
   plan.mode = choice(node, "mode", "nonstop", "stop") == "stop" ? Mode::Stop : Mode::NonStop;
-  const JsonReader kfs = node.child("keyframes");
+  const model::JsonReader kfs = node.child("keyframes");
   for (std::size_t i = 0; i < kfs.size(); ++i) plan.keyframes.push_back(parseKeyFrame(kfs.element(i)));
   plan.validate(node.context());
   return plan;
 }
 
 KeyFrameProgram parseKeyFrames(const std::string& json_text, const std::string& context) {
-  const JsonReader root = JsonReader::fromText(json_text, context);
+  const model::JsonReader root = model::JsonReader::fromText(json_text, context);
   KeyFrameProgram program;
   if (root.has("plans")) {
     rejectUnknownKeys(root, {"plans", "comment"});
-    const JsonReader plans = root.child("plans");
+    const model::JsonReader plans = root.child("plans");
     if (plans.size() == 0) plans.fail("needs at least one plan");
     for (std::size_t i = 0; i < plans.size(); ++i) {
-      const JsonReader p = plans.element(i);
+      const model::JsonReader p = plans.element(i);
       program.plans.push_back(parsePlan(p));
       for (std::size_t k = 0; k < i; ++k)
         if (program.plans[k].track == program.plans[i].track)
@@ -166,7 +166,7 @@ KeyFrameProgram parseKeyFrames(const std::string& json_text, const std::string& 
 
 KeyFrameProgram loadKeyFrames(const std::filesystem::path& file) {
   std::ifstream in(file);
-  if (!in) throw ConfigError(file.string() + ": cannot open file");
+  if (!in) throw model::ConfigError(file.string() + ": cannot open file");
   std::stringstream text;
   text << in.rdbuf();
   return parseKeyFrames(text.str(), file.string());
@@ -193,14 +193,15 @@ void saveKeyFrames(const std::filesystem::path& file, const KeyFrameProgram& pro
 KeyFramePlan insertPart(const KeyFramePlan& into, const KeyFramePlan& part, double from_s, double to_s, double at_s,
                         double gap_s) {
   const std::string context = "insert";
-  if (!(to_s >= from_s)) throw ConfigError(context + ": part end " + std::to_string(to_s) + " s is before its start");
-  if (!(gap_s >= 0.0)) throw ConfigError(context + ": gap must not be negative");
+  if (!(to_s >= from_s))
+    throw model::ConfigError(context + ": part end " + std::to_string(to_s) + " s is before its start");
+  if (!(gap_s >= 0.0)) throw model::ConfigError(context + ": gap must not be negative");
   std::vector<KeyFrame> inserted;
   for (const KeyFrame& k : part.keyframes)
     if (k.t >= from_s && k.t <= to_s) inserted.push_back(k);
   if (inserted.empty())
-    throw ConfigError(context + ": the part has no key-frame between " + std::to_string(from_s) + " and " +
-                      std::to_string(to_s) + " s");
+    throw model::ConfigError(context + ": the part has no key-frame between " + std::to_string(from_s) + " and " +
+                             std::to_string(to_s) + " s");
   KeyFramePlan out = into;
   out.keyframes.clear();
   const double shift_later = (to_s - from_s) + gap_s;

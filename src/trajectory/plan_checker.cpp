@@ -156,7 +156,7 @@ const TrackSamples* PlanCheck::track(int id) const {
   return nullptr;
 }
 
-PlanChecker::PlanChecker(const SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules)
+PlanChecker::PlanChecker(const model::SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules)
     : setup_(setup), config_(config), collisions_(setup_, std::move(rules)) {}
 
 double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
@@ -168,7 +168,7 @@ double PlanChecker::robotCycle(const KeyFrameProgram& program) const {
   return cycle;
 }
 
-PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, const Track& track,
+PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, const model::Track& track,
                                                    const std::vector<double>& times,
                                                    const kinematics::ArmJoints* seed) const {
   TrackPass pass{KeyFrameTrajectory(plan, config_.interpolation), {}, {}, {}, {}, {}};
@@ -202,7 +202,7 @@ PlanChecker::TrackPass PlanChecker::kinematicsPass(const KeyFramePlan& plan, con
   return pass;
 }
 
-void PlanChecker::speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
+void PlanChecker::speedPass(const model::Track& track, const TrackPass& pass, const std::vector<double>& times,
                             SegmentVerdict* verdicts) const {
   const kinematics::DhChain& chain = track.robot.chain;
   const kinematics::InstrumentGeometry& ig = track.instrument.geometry;
@@ -277,7 +277,7 @@ void PlanChecker::collisionPass(PlanCheck& check) {
   }
 }
 
-void PlanChecker::suggestTimes(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+void PlanChecker::suggestTimes(const KeyFramePlan& plan, const model::Track& track, double start_s, double cycle_s,
                                SegmentVerdict* verdicts) const {
   // Replan with the worst too-fast segment stretched by its ratio (and 1 %), until no segment is too fast. One
   // segment at a time, worst first: in non-stop mode a key-frame's tangent depends on both segments beside it,
@@ -332,7 +332,7 @@ void PlanChecker::suggestTimes(const KeyFramePlan& plan, const Track& track, dou
   }
 }
 
-SegmentVerdict PlanChecker::alone(const KeyFramePlan& plan, std::size_t segment, const Track& track,
+SegmentVerdict PlanChecker::alone(const KeyFramePlan& plan, std::size_t segment, const model::Track& track,
                                   const std::vector<double>& times, const TrackPass& pass) const {
   KeyFramePlan own = plan;
   own.mode = Mode::Stop;
@@ -354,7 +354,7 @@ SegmentVerdict PlanChecker::alone(const KeyFramePlan& plan, std::size_t segment,
   return v;
 }
 
-void PlanChecker::markInduced(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+void PlanChecker::markInduced(const KeyFramePlan& plan, const model::Track& track, const std::vector<double>& times,
                               const TrackPass& pass, SegmentVerdict* verdicts) const {
   const std::size_t n = plan.segments();
   if (plan.interpolation != Interpolation::Spline || plan.mode != Mode::NonStop || n < 2) return;
@@ -386,15 +386,15 @@ void PlanChecker::markInduced(const KeyFramePlan& plan, const Track& track, cons
 }
 
 PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
-  if (program.plans.empty()) throw ConfigError("key-frame program: no plan");
+  if (program.plans.empty()) throw model::ConfigError("key-frame program: no plan");
   const double robot_cycle = robotCycle(program);
   if (cycle_s <= 0.0) cycle_s = robot_cycle;
   if (cycle_s > robot_cycle * (1.0 + 1e-9))
-    throw ConfigError("cycle " + fixed(cycle_s * 1000.0, 3) + " ms is longer than the robot cycle " +
-                      fixed(robot_cycle * 1000.0, 3) + " ms: the checks must see every set-point");
+    throw model::ConfigError("cycle " + fixed(cycle_s * 1000.0, 3) + " ms is longer than the robot cycle " +
+                             fixed(robot_cycle * 1000.0, 3) + " ms: the checks must see every set-point");
   if (!(program.endTime() - program.startTime() <= kMaxPlanSpan))
-    throw ConfigError("key-frame program spans " + fixed(program.endTime() - program.startTime(), 3) +
-                      " s from its first to its last key-frame; at most " + fixed(kMaxPlanSpan, 0) + " s");
+    throw model::ConfigError("key-frame program spans " + fixed(program.endTime() - program.startTime(), 3) +
+                             " s from its first to its last key-frame; at most " + fixed(kMaxPlanSpan, 0) + " s");
   PlanCheck out;
   out.cycle_s = cycle_s;
   out.times = sampleTimes(program.startTime(), program.endTime(), cycle_s);
@@ -404,7 +404,7 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
             [&](std::size_t a, std::size_t b) { return program.plans[a].track < program.plans[b].track; });
   for (const std::size_t pi : sorted) {
     const KeyFramePlan& plan = program.plans[pi];
-    const Track& track = setup_.track(plan.track);
+    const model::Track& track = setup_.track(plan.track);
     TrackPass pass = kinematicsPass(plan, track, out.times);
     const std::size_t first = out.segments.size();
     for (std::size_t s = 0; s < plan.segments(); ++s) {
@@ -432,7 +432,7 @@ PlanCheck PlanChecker::check(const KeyFrameProgram& program, double cycle_s) {
     ts.solved = std::move(pass.solved);
     out.tracks.push_back(std::move(ts));
   }
-  for (const Track& t : setup_.tracks) {
+  for (const model::Track& t : setup_.tracks) {
     if (program.plan(t.id)) continue;
     TrackSamples ts;
     ts.track = t.id;

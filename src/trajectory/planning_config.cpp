@@ -5,7 +5,7 @@
 namespace aramis::trajectory {
 
 PlanningConfig PlanningConfig::load(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
+  const model::JsonReader root = model::JsonReader::fromFile(file);
   root.expectSchema("aramis.planning/1");
   PlanningConfig c;
   c.interpolation.ramp_s = root.number("ramp_s");
@@ -19,7 +19,7 @@ PlanningConfig PlanningConfig::load(const std::filesystem::path& file) {
 }
 
 PlanningConfig PlanningConfig::loadNamed(const std::string& name_or_path) {
-  return load(resolveModel("planning", name_or_path));
+  return load(model::resolveModel("planning", name_or_path));
 }
 
 }  // namespace aramis::trajectory

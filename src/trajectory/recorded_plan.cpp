@@ -48,7 +48,8 @@ KeyFrameProgram keyFramesFromRecording(const io::Recording& recording, double ev
   return program;
 }
 
-PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording, const collision::CollisionRules& rules) {
+PlanCheck checkRecording(const model::SetUp& setup, const io::Recording& recording,
+                         const collision::CollisionRules& rules) {
   PlanChecker checker(setup, PlanningConfig::loadNamed("default"), rules);
   return checker.check(keyFramesFromRecording(recording));
 }

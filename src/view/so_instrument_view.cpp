@@ -22,7 +22,7 @@ void setTransform(SoTransform* node, const kinematics::Transform& t) {
 
 }  // namespace
 
-SoInstrumentView::SoInstrumentView(const InstrumentDescription& instrument,
+SoInstrumentView::SoInstrumentView(const model::InstrumentDescription& instrument,
                                    const kinematics::Excentricity& excentricity, const InstrumentViewStyle& style)
     : flange_T_instrument_(kinematics::makeTransform(excentricity.tilt(instrument.geometry.shaft_length_mm),
                                                      kinematics::Vector3::Zero())),

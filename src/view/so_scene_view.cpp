@@ -8,7 +8,7 @@
 
 namespace aramis::view {
 
-SoSceneView::SoSceneView(const SetUp& setup, const SceneViewStyle& style) : root_(new SoSeparator) {
+SoSceneView::SoSceneView(const model::SetUp& setup, const SceneViewStyle& style) : root_(new SoSeparator) {
   root_->ref();
   root_->setName(SbName("scene"));
   if (style.draw_floor) {
@@ -18,7 +18,7 @@ SoSceneView::SoSceneView(const SetUp& setup, const SceneViewStyle& style) : root
     root_->addChild(
         makeBox(kinematics::translation(kinematics::Vector3(0.0, -5.0, 0.0)), kinematics::Vector3(half, 5.0, half)));
   }
-  for (const SceneBox& box : setup.scene) {
+  for (const model::SceneBox& box : setup.scene) {
     auto* group = new SoSeparator;
     group->setName(SbName(("box_" + box.name).c_str()));  // SbName turns '-' into '_'
     group->addChild(makeMaterial(parseColor(box.color), 0.2f));
@@ -28,7 +28,8 @@ SoSceneView::SoSceneView(const SetUp& setup, const SceneViewStyle& style) : root
   auto* ports = new SoSeparator;
   ports->setName(SbName("ports"));
   ports->addChild(makeMaterial(SbColor(0.20f, 0.85f, 0.30f), 0.5f));
-  for (const Track& track : setup.tracks) ports->addChild(makeSphere(toSbVec3f(track.port_mm), style.port_radius_mm));
+  for (const model::Track& track : setup.tracks)
+    ports->addChild(makeSphere(toSbVec3f(track.port_mm), style.port_radius_mm));
   root_->addChild(ports);
 }
 

@@ -22,7 +22,7 @@ SoDirectionalLight* makeLight(const SbVec3f& direction, float intensity) {
 
 }  // namespace
 
-SoSetupView::SoSetupView(const SetUp& setup) : root_(new SoSeparator) {
+SoSetupView::SoSetupView(const model::SetUp& setup) : root_(new SoSeparator) {
   root_->ref();
   root_->setName(SbName("setup"));
   // Operating-room lights: a strong one from above and in front, a weak fill from behind.
@@ -31,7 +31,7 @@ SoSetupView::SoSetupView(const SetUp& setup) : root_(new SoSeparator) {
 
   scene_ = std::make_unique<SoSceneView>(setup);
   root_->addChild(scene_->root());
-  for (const Track& track : setup.tracks) {
+  for (const model::Track& track : setup.tracks) {
     const std::string name = "track" + std::to_string(track.id);
     auto robot = std::make_unique<SoRobotView>(track.robot.chain, track.mounting.basisTRobot(), name);
     auto instrument = std::make_unique<SoInstrumentView>(track.instrument, track.excentricity);
@@ -73,7 +73,7 @@ SoRobotView& SoSetupView::robot(int track_id) { return *robots_[index(track_id)]
 
 const SoRobotView& SoSetupView::robot(int track_id) const { return *robots_[index(track_id)]; }
 
-SoPerspectiveCamera* makeOverviewCamera(const SetUp& setup, float aspect) {
+SoPerspectiveCamera* makeOverviewCamera(const model::SetUp& setup, float aspect) {
   auto* camera = new SoPerspectiveCamera;
   const SbVec3f target = toSbVec3f(setup.situs_center_mm) + SbVec3f(0.0f, 350.0f, 0.0f);
   // In front of the table (its foot end, +z), to the right and well above it.

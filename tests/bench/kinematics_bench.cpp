@@ -23,13 +23,13 @@ namespace {
 constexpr int kPoses = 1024;
 
 struct RobotCase {
-  RobotDescription robot;
+  model::RobotDescription robot;
   std::vector<Transform> poses;
   std::vector<Joints> seeds;  // the posture of the previous cycle, near the answer
 };
 
 RobotCase makeRobotCase(const std::string& name) {
-  RobotCase c{RobotDescription::loadNamed(name), {}, {}};
+  RobotCase c{model::RobotDescription::loadNamed(name), {}, {}};
   aramis::test::Random rnd(77);
   for (int i = 0; i < kPoses; ++i) {
     const Joints q = rnd.jointsWithin(c.robot.chain, 0.1);
@@ -83,7 +83,7 @@ void BM_KdlLma(benchmark::State& state, const std::string& name) {
 }
 
 struct ArmCase {
-  SetUp setup = SetUp::loadNamed("default");
+  model::SetUp setup = model::SetUp::loadNamed("default");
   std::vector<Transform> tips;
 };
 

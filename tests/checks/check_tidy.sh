@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# clang-tidy check (ctest "tidy", label "checks"): .clang-tidy's checks, all errors, over src/*/*.cpp and tools/*/*.cpp
+# clang-tidy check (ctest "tidy", label "checks"): .clang-tidy's checks, all errors, over src/**/*.cpp and tools/**/*.cpp
 # (one run per unity batch where the build compiles them in batches).
 #   check_tidy.sh REPO_ROOT BUILD_DIR
 # Uses BUILD_DIR/compile_commands.json; a source that this configuration does not compile (view and gui when
@@ -22,7 +22,7 @@ command -v "$CLANG_TIDY" >/dev/null || {
 }
 
 cd "$root"
-# What to run clang-tidy on: the project's own sources (src/*/*.cpp, tools/*/*.cpp). A unity build
+# What to run clang-tidy on: the project's own sources (src/**/*.cpp, tools/**/*.cpp). A unity build
 # (ARAMIS_UNITY_BUILD, the default of tools/dev.sh) compiles them in batches, build/.../unity_N_cxx.cxx, each
 # including up to 8 sources: tidy then runs once per batch, parsing the shared headers once, and reports what it
 # finds in each included source through the header filter below. A source compiled on its own is run alone.
@@ -52,7 +52,8 @@ for e in "${entries[@]}"; do
 done
 skipped=()
 total=0
-for f in src/*/*.cpp tools/*/*.cpp; do
+shopt -s globstar
+for f in src/**/*.cpp tools/**/*.cpp; do
   [[ -e "$f" ]] || continue
   total=$((total + 1))
   [[ -n "${covered[$f]:-}" ]] || skipped+=("$f")

@@ -124,7 +124,7 @@ std::vector<Subject> subjects() {
       {"keyframes", "in.json", kf, "keyframes --in IN --out OUT"},
       {"db import", "in.csv", demoText(), "db import --db sqlite:DIR/s.db IN"},
       {"skill learn (demo)", "in.csv", demoText(), "skill learn --task knot-tying --demo IN --db sqlite:DIR/s.db"},
-      {"skill learn (task)", "in.json", fileText(aramis::resolveModel("tasks", "knot-tying")),
+      {"skill learn (task)", "in.json", fileText(aramis::model::resolveModel("tasks", "knot-tying")),
        "skill learn --task IN --demo DIR/demo.csv --db sqlite:DIR/s.db"},
       {"skill import-jigsaws", "in.csv", jigsaws, "skill import-jigsaws --in IN --out OUT"},
       {"teleop", "in.csv",
@@ -134,7 +134,7 @@ std::vector<Subject> subjects() {
        "vobs --scene IN --track 1 --grid \"0 1050 0 0 0 1 1 0 0 60\" --cells 10 --sub 2 --out OUT"},
       {"study stats", "in.csv", measuresText(), "study stats --in IN --out OUT"},
       {"study report", "in.csv", measuresText(), "study report --in IN --out OUT"},
-      {"reach", "in.json", fileText(aramis::resolveModel("setups", "default")), "reach --setup IN --samples 5"},
+      {"reach", "in.json", fileText(aramis::model::resolveModel("setups", "default")), "reach --setup IN --samples 5"},
   };
 }
 

@@ -76,7 +76,7 @@ std::string readText(const std::filesystem::path& file) {
 }
 
 nlohmann::ordered_json shippedModel(const std::string& kind, const std::string& name) {
-  return nlohmann::ordered_json::parse(readText(aramis::resolveModel(kind, name)));
+  return nlohmann::ordered_json::parse(readText(aramis::model::resolveModel(kind, name)));
 }
 
 std::string nested(int levels) { return std::string(levels, '[') + "1" + std::string(levels, ']'); }

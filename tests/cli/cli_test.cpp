@@ -51,7 +51,7 @@ TEST(Cli, HelpEverywhereAndExitCodes) {
 class CliIk : public CliDir, public ::testing::WithParamInterface<std::string> {};
 
 TEST_P(CliIk, JointsReproduceEveryReachablePose) {
-  const RobotDescription robot = RobotDescription::loadNamed(GetParam());
+  const model::RobotDescription robot = model::RobotDescription::loadNamed(GetParam());
   aramis::test::Random rnd(40);
   std::ostringstream poses;
   poses << "# random in-limit postures\nx,y,z,qw,qx,qy,qz\n";

@@ -7,8 +7,8 @@
 
 #include "aramis/model/json_reader.hpp"
 
-using aramis::ConfigError;
-using aramis::JsonReader;
+using aramis::model::ConfigError;
+using aramis::model::JsonReader;
 
 namespace {
 
@@ -16,8 +16,8 @@ std::string nestedArrays(int levels) { return std::string(levels, '[') + std::st
 
 std::string errorOf(const std::string& text) {
   try {
-    JsonReader::fromText(text, "t.json");
-  } catch (const ConfigError& e) {
+    model::JsonReader::fromText(text, "t.json");
+  } catch (const model::ConfigError& e) {
     return e.what();
   }
   return {};
@@ -26,8 +26,8 @@ std::string errorOf(const std::string& text) {
 }  // namespace
 
 TEST(JsonReader, DepthIsBoundedAtTheDocumentedLimit) {
-  EXPECT_EQ(errorOf(nestedArrays(aramis::kMaxJsonDepth)), "");
-  const std::string e = errorOf(nestedArrays(aramis::kMaxJsonDepth + 1));
+  EXPECT_EQ(errorOf(nestedArrays(aramis::model::kMaxJsonDepth)), "");
+  const std::string e = errorOf(nestedArrays(aramis::model::kMaxJsonDepth + 1));
   EXPECT_NE(e.find("t.json: JSON nested deeper than 64 levels"), std::string::npos) << e;
   for (const int levels : {1000, 100000, 1000000})
     EXPECT_NE(errorOf(nestedArrays(levels)).find("nested deeper"), std::string::npos) << levels;
@@ -43,23 +43,23 @@ TEST(JsonReader, DuplicateKeysAnywhereAreRefusedWithTheirPath) {
 }
 
 TEST(JsonReader, NumbersHaveExactTypesAndBoundedMagnitude) {
-  const JsonReader r = JsonReader::fromText(
+  const model::JsonReader r = model::JsonReader::fromText(
       R"({"i": 3, "f": 1.5, "w": 2.0, "s": "1", "b": true, "big": 1e300, "neg": -4, "huge": 1e10})", "t.json");
   EXPECT_EQ(r.integer("i"), 3);
   EXPECT_EQ(r.integer("w"), 2);
   EXPECT_EQ(r.integer("neg"), -4);
-  EXPECT_THROW(r.integer("f"), ConfigError);
-  EXPECT_THROW(r.integer("s"), ConfigError);
-  EXPECT_THROW(r.integer("huge"), ConfigError);  // beyond int
-  EXPECT_THROW(r.number("big"), ConfigError);
-  EXPECT_THROW(r.boolean("i"), ConfigError);
+  EXPECT_THROW(r.integer("f"), model::ConfigError);
+  EXPECT_THROW(r.integer("s"), model::ConfigError);
+  EXPECT_THROW(r.integer("huge"), model::ConfigError);  // beyond int
+  EXPECT_THROW(r.number("big"), model::ConfigError);
+  EXPECT_THROW(r.boolean("i"), model::ConfigError);
   EXPECT_TRUE(r.boolean("b"));
   EXPECT_FALSE(r.boolean("missing", false));
   EXPECT_DOUBLE_EQ(r.numberIn("f", 1.0, 2.0), 1.5);
   try {
     r.numberIn("f", 2.0, 3.0);
     FAIL();
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("t.json.f: 1.5 is outside the allowed range [2, 3]"), std::string::npos)
         << e.what();
   }
@@ -67,14 +67,14 @@ TEST(JsonReader, NumbersHaveExactTypesAndBoundedMagnitude) {
 
 TEST(JsonReader, CanonicalIntegersOnly) {
   int v = 0;
-  for (const char* ok : {"0", "1", "4", "123456789"}) EXPECT_TRUE(aramis::parseCanonicalInt(ok, v)) << ok;
+  for (const char* ok : {"0", "1", "4", "123456789"}) EXPECT_TRUE(aramis::model::parseCanonicalInt(ok, v)) << ok;
   for (const char* bad : {"", "01", " 1", "1 ", "+1", "-1", "1.0", "1e2", "x", "1234567890"})
-    EXPECT_FALSE(aramis::parseCanonicalInt(bad, v)) << bad;
+    EXPECT_FALSE(aramis::model::parseCanonicalInt(bad, v)) << bad;
 }
 
 // Children share the tree: a reader and its child stay valid after the parent is gone.
 TEST(JsonReader, ChildrenOutliveTheirParent) {
-  JsonReader leaf = JsonReader::fromText(R"({"a": {"b": [1, 2, {"c": "x"}]}})", "t.json");
+  model::JsonReader leaf = model::JsonReader::fromText(R"({"a": {"b": [1, 2, {"c": "x"}]}})", "t.json");
   leaf = leaf.child("a").child("b").element(2);
   EXPECT_EQ(leaf.string("c"), "x");
   EXPECT_EQ(leaf.context(), "t.json.a.b[2]");
@@ -89,9 +89,9 @@ TEST(JsonReader, RandomBytesGiveAConfigErrorOrADocument) {
     for (int k = 0; k < 3; ++k)
       if (!s.empty()) s[rng() % s.size()] = static_cast<char>(rng() % 256);
     try {
-      const JsonReader r = JsonReader::fromText(s, "fuzz");
+      const model::JsonReader r = model::JsonReader::fromText(s, "fuzz");
       (void)r.has("tracks");
-    } catch (const ConfigError&) {
+    } catch (const model::ConfigError&) {
     }
   }
   SUCCEED() << "no exception other than ConfigError escaped 3000 mutated documents";

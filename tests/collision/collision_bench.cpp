@@ -83,7 +83,7 @@ void BM_ThesisCornerEdge(benchmark::State& state) {
 // Postures of the default set-up with every track at a random tip of its required workspace (the situation
 // of teleoperation and of the planners).
 struct SetupCase {
-  aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   std::vector<TrackJoints> postures;
 };
 
@@ -92,7 +92,7 @@ const SetupCase& setupCase() {
     SetupCase s;
     std::vector<kinematics::ArmKinematics> arms;
     std::vector<kinematics::WorkspaceSampler> samplers;
-    for (const Track& t : s.setup.tracks) {
+    for (const model::Track& t : s.setup.tracks) {
       arms.push_back(t.kinematics());
       samplers.emplace_back(kinematics::WorkspaceSpec{s.setup.situs_center_mm, 60.0, kinematics::deg2rad(40.0)},
                             t.port_mm, static_cast<std::uint64_t>(60 + t.id));

@@ -27,15 +27,15 @@ namespace {
 
 constexpr int kConfigurations = 3000;
 
-const SetUp& defaultSetup() {
-  static const SetUp s = SetUp::loadNamed("default");
+const model::SetUp& defaultSetup() {
+  static const model::SetUp s = model::SetUp::loadNamed("default");
   return s;
 }
 
 // Random joints within the limits for every track (robot and instrument), the same generator everywhere.
-TrackJoints randomJoints(const SetUp& setup, Random& rnd) {
+TrackJoints randomJoints(const model::SetUp& setup, Random& rnd) {
   TrackJoints j{};
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     kinematics::ArmJoints& a = j[static_cast<std::size_t>(t.id - 1)];
     a.robot = rnd.jointsWithin(t.robot.chain);
     const kinematics::InstrumentGeometry& g = t.instrument.geometry;
@@ -67,7 +67,7 @@ std::vector<PartRef> allParts(const SetUpCollisionModel& m) {
 }
 
 // Box of a part in the world, straight from the kinematics (independent of the model's update()).
-Obb worldBoxOf(const Track& t, const PartShape& part, const kinematics::ArmJoints& j) {
+Obb worldBoxOf(const model::Track& t, const PartShape& part, const kinematics::ArmJoints& j) {
   const kinematics::ArmKinematics arm = t.kinematics();
   const kinematics::Transform flange = arm.flangePose(j.robot);
   kinematics::Transform frame;
@@ -88,16 +88,16 @@ std::filesystem::path writeJson(const std::string& name, const nlohmann::json& j
 }  // namespace
 
 TEST(RobotCollisionBoxes, AreReadFromTheDescriptionWithErrorsNamingTheKey) {
-  const RobotDescription melfa = RobotDescription::loadNamed("melfa6sl");
+  const model::RobotDescription melfa = model::RobotDescription::loadNamed("melfa6sl");
   ASSERT_EQ(melfa.collision_boxes.size(), 6u);
   for (int i = 0; i < 6; ++i) {
     EXPECT_EQ(melfa.collision_boxes[static_cast<std::size_t>(i)].link, i);  // base .. wrist, no flange box
     EXPECT_TRUE((melfa.collision_boxes[static_cast<std::size_t>(i)].half_mm.array() > 0.0).all());
   }
   EXPECT_EQ(melfa.collision_boxes[2].name, "upper-arm");
-  EXPECT_EQ(RobotDescription::loadNamed("kr6").collision_boxes.size(), 6u);
+  EXPECT_EQ(model::RobotDescription::loadNamed("kr6").collision_boxes.size(), 6u);
 
-  std::ifstream in(resolveModel("robots", "melfa6sl"));
+  std::ifstream in(model::resolveModel("robots", "melfa6sl"));
   const nlohmann::json good = nlohmann::json::parse(in);
   const auto expectError = [&](const char* what, const std::function<void(nlohmann::json&)>& edit,
                                const std::string& fragment) {
@@ -105,9 +105,9 @@ TEST(RobotCollisionBoxes, AreReadFromTheDescriptionWithErrorsNamingTheKey) {
     edit(j);
     const auto path = writeJson(std::string("robot_") + what, j);
     try {
-      RobotDescription::load(path);
+      model::RobotDescription::load(path);
       ADD_FAILURE() << what << ": accepted";
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << what << ": " << e.what();
     }
     std::filesystem::remove(path);
@@ -133,7 +133,7 @@ TEST(RobotCollisionBoxes, AreReadFromTheDescriptionWithErrorsNamingTheKey) {
   nlohmann::json none = good;
   none.erase("collision");
   const auto path = writeJson("robot_none", none);
-  EXPECT_TRUE(RobotDescription::load(path).collision_boxes.empty());
+  EXPECT_TRUE(model::RobotDescription::load(path).collision_boxes.empty());
   std::filesystem::remove(path);
 }
 
@@ -141,14 +141,14 @@ TEST(RobotCollisionBoxes, AreReadFromTheDescriptionWithErrorsNamingTheKey) {
 // at least 25 mm of material around it in every direction, in any posture.
 TEST(RobotCollisionBoxes, CoverTheDhSkeletonWith25MmOfMaterial) {
   for (const char* name : {"melfa6sl", "kr6"}) {
-    const RobotDescription robot = RobotDescription::loadNamed(name);
+    const model::RobotDescription robot = model::RobotDescription::loadNamed(name);
     const auto& rows = robot.chain.standardRows();
     Random rnd(21);
     for (int c = 0; c < 300; ++c) {
       const kinematics::Joints q = rnd.jointsWithin(robot.chain);
       const auto frames = robot.chain.linkFrames(q);
       std::vector<Obb> boxes;
-      for (const LinkBox& b : robot.collision_boxes)
+      for (const model::LinkBox& b : robot.collision_boxes)
         boxes.push_back(Obb::fromPose(frames[static_cast<std::size_t>(b.link)] * b.link_T_box, b.half_mm));
       const auto covered = [&](const Vector3& p) {
         return std::any_of(boxes.begin(), boxes.end(), [&](const Obb& b) { return b.contains(p, 1e-9); });
@@ -175,9 +175,9 @@ TEST(RobotCollisionBoxes, CoverTheDhSkeletonWith25MmOfMaterial) {
 }
 
 TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
-  const Track& right = setup.track(1);
+  const model::Track& right = setup.track(1);
   const auto parts = armParts(right.robot, right.instrument);
   ASSERT_EQ(parts.size(), right.robot.collision_boxes.size() + 2);  // + shaft and wrist
   EXPECT_EQ(parts[6].name, "shaft");
@@ -194,7 +194,7 @@ TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   for (int c = 0; c < 200; ++c) {
     const TrackJoints j = randomJoints(setup, rnd);
     model.update(j);
-    for (const Track& t : setup.tracks) {
+    for (const model::Track& t : setup.tracks) {
       const auto shapes = armParts(t.robot, t.instrument);
       for (std::size_t i = 0; i < shapes.size(); ++i) {
         const Obb expect = worldBoxOf(t, shapes[i], j[static_cast<std::size_t>(t.id - 1)]);
@@ -207,7 +207,7 @@ TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   }
   // The same with calibrated excentricities (the instrument frame I tilted against the flange, thesis 3.3.6)
   // and a box turned in its link frame.
-  aramis::SetUp tilted = setup;
+  aramis::model::SetUp tilted = setup;
   tilted.tracks[0].excentricity = {1.5, -2.0};
   tilted.tracks[3].excentricity = {-0.7, 0.4};
   tilted.tracks[1].robot.collision_boxes[2].link_T_box.linear() =
@@ -216,7 +216,7 @@ TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
   for (int c = 0; c < 50; ++c) {
     const TrackJoints j = randomJoints(tilted, rnd);
     tilted_model.update(j);
-    for (const Track& t : tilted.tracks) {
+    for (const model::Track& t : tilted.tracks) {
       const auto shapes = armParts(t.robot, t.instrument);
       for (std::size_t i = 0; i < shapes.size(); ++i) {
         const Obb expect = worldBoxOf(t, shapes[i], j[static_cast<std::size_t>(t.id - 1)]);
@@ -242,7 +242,7 @@ TEST(SetUpCollisionModel, PartsFromTheDescriptionsAndTheScene) {
 }
 
 TEST(SetUpCollisionModel, PairRules) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   const SetUpCollisionModel model(setup);
   const int base = 0, shoulder = 1, upper = 2, elbow = 3, forearm = 4, wrist5 = 5, shaft = 6, wrist = 7;
   const int table = 0, patient = 2, beam = 3;
@@ -302,7 +302,7 @@ TEST(SetUpCollisionModel, PairRules) {
 // The broad phase loses nothing: the report equals the brute-force list of selected pairs whose world boxes
 // intersect, collides() agrees, and the view flags mark exactly the boxes of colliding pairs.
 TEST(SetUpCollisionModel, ReportEqualsBruteForceOverRandomPostures) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   Random rnd(23);
@@ -334,7 +334,7 @@ TEST(SetUpCollisionModel, ReportEqualsBruteForceOverRandomPostures) {
 // Issue 3 acceptance: robot-robot checks over random joint configurations of the default set-up agree with an
 // FCL model of the same boxes, through FCL's own broad phase (dynamic AABB tree) and narrow phase.
 TEST(SetUpCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   std::vector<std::shared_ptr<fcl::Boxd>> shapes;
@@ -396,7 +396,7 @@ TEST(SetUpCollisionModel, AgreesWithAnFclModelOfTheSameBoxes) {
 
 // The minimum separation is the brute-force minimum of the exact distances over the selected pairs.
 TEST(SetUpCollisionModel, MinimumSeparationIsTheExactMinimum) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
   const auto parts = allParts(model);
   Random rnd(25);
@@ -425,7 +425,7 @@ TEST(SetUpCollisionModel, MinimumSeparationIsTheExactMinimum) {
 }
 
 TEST(SetUpCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
   // The home postures of the default set-up are collision free, with a margin.
   const CollisionReport home = model.check(model.homeJoints(), true);
@@ -433,7 +433,7 @@ TEST(SetUpCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
   EXPECT_GT(home.min_separation_mm, 10.0);
   // Each track alone over its required workspace (tips within 60 mm of the situs centre, jaw within 40 deg
   // of the port line): never against itself or the scene.
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     const kinematics::ArmKinematics arm = t.kinematics();
     kinematics::WorkspaceSampler sampler(
         kinematics::WorkspaceSpec{setup.situs_center_mm, 60.0, kinematics::deg2rad(40.0)}, t.port_mm,
@@ -458,7 +458,7 @@ TEST(SetUpCollisionModel, HomeAndWorkspacePosturesKeepTheRobotsClear) {
 }
 
 TEST(SetUpCollisionModel, InsertedObstacles) {
-  const aramis::SetUp& setup = defaultSetup();
+  const aramis::model::SetUp& setup = defaultSetup();
   SetUpCollisionModel model(setup);
   const std::size_t before = model.pairCount();
   model.update(model.homeJoints());

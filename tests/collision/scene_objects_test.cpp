@@ -87,7 +87,7 @@ SceneObject touching(const Obb& link, int axis, double gap, double half) {
 }
 
 TEST(SceneObjects, AnObjectTouchingARobotLinkCollidesAndOneMillimetreAwayDoesNot) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   SetUpCollisionModel bare(setup);
   const TrackJoints home = bare.homeJoints();
   ASSERT_FALSE(bare.collides(home));
@@ -118,14 +118,14 @@ TEST(SceneObjects, AnObjectTouchingARobotLinkCollidesAndOneMillimetreAwayDoesNot
 }
 
 TEST(SceneObjects, TheyJoinTheSetUpsSceneByName) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(9);
   std::vector<SceneObject> objects;
   for (int i = 0; i < 3; ++i) {
     const Eigen::Affine3d a = randomPose(rnd);
     objects.push_back({"object_" + std::to_string(i), mappedBox(a, -Vector3::Constant(20), Vector3::Constant(20))});
   }
-  const aramis::SetUp with = withSceneObjects(setup, objects);
+  const aramis::model::SetUp with = withSceneObjects(setup, objects);
   ASSERT_EQ(with.scene.size(), setup.scene.size() + objects.size());
   SetUpCollisionModel model(with);
   model.update(model.homeJoints());
@@ -142,7 +142,7 @@ TEST(SceneObjects, AsSkillObstaclesTheyContainWhatTheirBoxesContain) {
   for (int i = 0; i < 200; ++i) {
     const Eigen::Affine3d a = randomPose(rnd);
     const SceneObject o{"o", mappedBox(a, -Vector3(30, 10, 5), Vector3(30, 10, 5))};
-    const SceneObstacle obstacle = sceneObstacles({o}).front();
+    const model::SceneObstacle obstacle = sceneObstacles({o}).front();
     for (int k = 0; k < 50; ++k) {
       const Vector3 p = o.box.center + rnd.unitVector() * rnd.uniform(0.0, 40.0);
       // Away from the surface (rounding decides there): both say the same.

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "aramis/trajectory/keyframe_trajectory.hpp"
 #include "aramis/trajectory/trajectory_executor.hpp"
 #include "hal_test_support.hpp"
@@ -31,14 +31,14 @@ inline control::ControlUnitOptions clockTestOptions(LogSink& sink) {
 
 // One track moving one joint at constant speed from `from`, sampled every cycle_s (a checked plan's shape: a
 // PlanCheck without segment problems, its samples made here directly in joint space).
-inline std::shared_ptr<const trajectory::JointTrajectory> jointRamp(const SetUp& setup, int track,
+inline std::shared_ptr<const trajectory::JointTrajectory> jointRamp(const model::SetUp& setup, int track,
                                                                     const kinematics::Joints& from, int joint,
                                                                     double speed_rad_s, double duration_s,
                                                                     double cycle_s) {
   trajectory::PlanCheck check;
   check.cycle_s = cycle_s;
   check.times = trajectory::sampleTimes(0.0, duration_s, cycle_s);
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     trajectory::TrackSamples s;
     s.track = t.id;
     s.planned = t.id == track;
@@ -68,11 +68,11 @@ inline std::vector<std::string> initialDegrees(const kinematics::Joints& q) {
 // robot thread holds once it streams (the command it sends).
 struct SimTrack {
   explicit SimTrack(int track_id = 1)
-      : setup(SetUp::loadNamed("default")),
+      : setup(model::SetUp::loadNamed("default")),
         track(track_id),
         sim(initialDegrees(setup.track(track_id).home)),
         unit(setup, clockTestOptions(sink)) {
-    const Track& t = setup.track(track);
+    const model::Track& t = setup.track(track);
     hal::Mitsubishi6SLConfig cfg;
     cfg.name = t.name;
     cfg.tcp_port = sim.tcp();
@@ -96,7 +96,7 @@ struct SimTrack {
   SimTrack(const SimTrack&) = delete;
   SimTrack& operator=(const SimTrack&) = delete;
 
-  SetUp setup;
+  model::SetUp setup;
   int track;
   LogSink sink;
   Sim sim;

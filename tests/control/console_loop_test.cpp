@@ -28,7 +28,7 @@ std::unique_ptr<hal::SimulatedPhantom> movableMaster(const std::string& name,
                                                      std::shared_ptr<std::atomic<double>> offset_z) {
   hal::SimulatedPhantomConfig c;
   c.name = name;
-  c.geometry = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
+  c.geometry = model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15"));
   c.workspace_center_mm = hal::defaultWorkspaceCenter(c.geometry);
   c.record_capacity = 200000;
   return std::make_unique<hal::SimulatedPhantom>(c, [offset_z](double) {
@@ -39,7 +39,7 @@ std::unique_ptr<hal::SimulatedPhantom> movableMaster(const std::string& name,
 }
 
 TEST(ConsoleLoop, LiveMastersDriveTheRobotsFeelTheForceAndTheEstopPedalStopsAll) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   teleop::Program program = teleop::Program::loadNamed("two-arms-manual");
   program.options.measure_forces = true;
   program.options.force_feedback = true;
@@ -99,7 +99,7 @@ TEST(ConsoleLoop, LiveMastersDriveTheRobotsFeelTheForceAndTheEstopPedalStopsAll)
 }
 
 TEST(ConsoleLoop, AProgramMasterTheUnitLacksIsNamed) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const teleop::Program program = teleop::Program::loadNamed("two-arms-manual");
   teleop::TeleopSession session(setup, program, 1000.0);
   control::TeleopLinkOptions lo;

@@ -8,7 +8,7 @@
 #include <thread>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "aramis/hal/simulated_instrument.hpp"
 #include "aramis/storage/store.hpp"
 #include "hal_test_support.hpp"
@@ -20,8 +20,8 @@ namespace {
 // the test reads while it runs are atomics).
 class RecordingRobot final : public hal::Robot {
  public:
-  explicit RecordingRobot(const Track& t) : desc_(t.robot), q_(t.home) {}
-  const RobotDescription& description() const override { return desc_; }
+  explicit RecordingRobot(const model::Track& t) : desc_(t.robot), q_(t.home) {}
+  const model::RobotDescription& description() const override { return desc_; }
   hal::LinkState state() const override { return state_.load(); }
   std::string lastFault() const override { return {}; }
   void connect() override { state_ = hal::LinkState::Connected; }
@@ -53,7 +53,7 @@ class RecordingRobot final : public hal::Robot {
   std::atomic<bool> end_sent{false};
 
  private:
-  RobotDescription desc_;
+  model::RobotDescription desc_;
   kinematics::Joints q_;
   std::uint64_t cycle_ = 0;
   std::atomic<hal::LinkState> state_{hal::LinkState::Connected};
@@ -90,11 +90,11 @@ control::ControlUnitOptions quietOptions(LogSink& sink) {
 }
 
 TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
   std::vector<RecordingRobot*> robots;
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     auto r = std::make_unique<RecordingRobot>(t);
     robots.push_back(r.get());
     unit.attachRobot(t.id, std::move(r));
@@ -108,7 +108,7 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
   };
   while ((control::monotonicNs() - t0 < 200000000LL || !ran()) && control::monotonicNs() - t0 < 10000000000LL) {
     const double t = static_cast<double>(control::monotonicNs() - t0) * 1e-9;
-    for (const Track& tr : setup.tracks) {
+    for (const model::Track& tr : setup.tracks) {
       kinematics::Joints q = tr.home;
       q[5] += 0.05 * std::sin(2 * kinematics::kPi * t);
       unit.command(tr.id, q);
@@ -119,10 +119,10 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
   std::vector<std::uint64_t> at_stop;
   for (auto* r : robots) at_stop.push_back(r->ticks.load());
   std::vector<control::RobotSample> samples_at_stop;
-  for (const Track& tr : setup.tracks) samples_at_stop.push_back(unit.robot(tr.id));
+  for (const model::Track& tr : setup.tracks) samples_at_stop.push_back(unit.robot(tr.id));
   // Commands keep coming after the stop: they must not move anything.
   for (int i = 0; i < 20; ++i) {
-    for (const Track& tr : setup.tracks) unit.command(tr.id, tr.home);
+    for (const model::Track& tr : setup.tracks) unit.command(tr.id, tr.home);
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   unit.waitRobotsHalted();
@@ -143,13 +143,13 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
 }
 
 TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
   std::vector<std::unique_ptr<Sim>> sims;
   std::vector<hal::Mitsubishi6SL*> links;
   for (int id : {1, 2}) {
-    const Track& t = setup.track(id);
+    const model::Track& t = setup.track(id);
     std::string home;
     for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
     sims.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", home}));
@@ -189,7 +189,7 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
 }
 
 TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   collision::SetUpCollisionModel model(setup);
   // Independently of the ControlUnit: find a J1 offset of track 1 that collides with the others at home.
   collision::TrackJoints joints = model.homeJoints();
@@ -209,7 +209,7 @@ TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
   std::vector<RecordingRobot*> robots;
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     auto r = std::make_unique<RecordingRobot>(t);
     robots.push_back(r.get());
     unit.attachRobot(t.id, std::move(r));
@@ -234,10 +234,10 @@ TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
 }
 
 TEST(ControlUnit, CommandsAreLimitedToJointAndSpeedLimits) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
-  const Track& t = setup.track(1);
+  const model::Track& t = setup.track(1);
   unit.attachRobot(1, std::make_unique<RecordingRobot>(t));
   unit.start();
   kinematics::Joints far = t.home;
@@ -258,13 +258,13 @@ TEST(ControlUnit, CommandsAreLimitedToJointAndSpeedLimits) {
 }
 
 TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   auto o = quietOptions(sink);
   o.robot_period = std::chrono::microseconds(500);
   o.phantom_period = std::chrono::microseconds(200);
   control::ControlUnit unit(setup, o);
-  for (const Track& t : setup.tracks) unit.attachRobot(t.id, std::make_unique<RecordingRobot>(t));
+  for (const model::Track& t : setup.tracks) unit.attachRobot(t.id, std::make_unique<RecordingRobot>(t));
   unit.attachPhantom(std::make_unique<CountingPhantom>());
   unit.attachPhantom(std::make_unique<CountingPhantom>());
   unit.start();
@@ -272,7 +272,7 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
   std::thread writer([&] {
     std::uint64_t n = 0;
     while (!done.load()) {
-      for (const Track& t : setup.tracks) {
+      for (const model::Track& t : setup.tracks) {
         kinematics::Joints q = t.home;
         q[5] += 1e-3 * static_cast<double>(n % 100);
         unit.command(t.id, q);
@@ -295,7 +295,7 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
           if (s.frame < last_frame[p]) torn.fetch_add(1);
           last_frame[p] = s.frame;
         }
-        for (const Track& t : setup.tracks) {
+        for (const model::Track& t : setup.tracks) {
           const control::RobotSample s = unit.robot(t.id);
           if (s.ticks < last_ticks[t.id]) torn.fetch_add(1);
           last_ticks[t.id] = s.ticks;
@@ -307,7 +307,7 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
   // At least 0.7 s and until every loop ran a few hundred times (a loaded machine or TSan is slower).
   const std::int64_t t0 = control::monotonicNs();
   auto enough = [&] {
-    for (const Track& t : setup.tracks)
+    for (const model::Track& t : setup.tracks)
       if (unit.robot(t.id).ticks < 200) return false;
     return unit.phantom(0).frame > 200 && unit.phantom(1).frame > 200;
   };
@@ -318,13 +318,13 @@ TEST(ControlUnit, ExchangeUnderLoadIsConsistent) {
   for (auto& r : readers) r.join();
   unit.stop();
   EXPECT_EQ(torn.load(), 0);
-  for (const Track& t : setup.tracks) EXPECT_GT(unit.robotPeriods(t.id).count, 100U);
+  for (const model::Track& t : setup.tracks) EXPECT_GT(unit.robotPeriods(t.id).count, 100U);
   EXPECT_GT(unit.phantom(0).frame, 100U);
   EXPECT_GT(unit.phantomPeriods(0).count, 100U);
 }
 
 TEST(ControlUnit, FallsBackToSchedOtherWhenNotAskedOrNotPermitted) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   auto o = quietOptions(sink);
   o.realtime = false;
@@ -349,7 +349,7 @@ TEST(ControlUnit, RobotThreadPeriodFollowsTheControllerCycle) {
 // The recorder hosted by the unit: every tick of every robot thread is one stored sample of its track, with the
 // measured joints, their tip pose and the current-activity annotation set from another thread.
 TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const auto db = std::filesystem::temp_directory_path() / ("aramis_cu_rec_" + std::to_string(::getpid()) + ".db");
   std::filesystem::remove(db);
   LogSink sink;
@@ -402,8 +402,8 @@ TEST(ControlUnit, RecorderIsFedFromTheRobotThreads) {
 // where the wrist of track 1 reaches only when it is bent. The robot joints alone (home, instrument straight) are
 // free; the gate stops the wrist command before the instrument gets it.
 TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
-  aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const InstrumentDescription& inst = setup.track(1).instrument;
+  aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::InstrumentDescription& inst = setup.track(1).instrument;
   ASSERT_TRUE(inst.has_wrist);
   // Independently of the ControlUnit: the wrist box of track 1 at a bent wrist, from the collision model itself.
   hal::InstrumentServos bent;
@@ -424,11 +424,11 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
       int axis = 0;
       b.box.half.maxCoeff(&axis);
       for (const double side : {1.0, -1.0}) {
-        SceneBox probe;
+        model::SceneBox probe;
         probe.name = "probe";
         probe.basis_T_box = kinematics::translation(b.box.center + side * b.box.axes.col(axis) * b.box.half[axis]);
         probe.half_extent_mm = kinematics::Vector3(1.0, 1.0, 1.0);
-        aramis::SetUp with = setup;
+        aramis::model::SetUp with = setup;
         with.scene.push_back(probe);
         collision::SetUpCollisionModel check(with);
         if (!check.collides(check.homeJoints()) && check.collides(joints)) {
@@ -445,7 +445,7 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
   std::vector<RecordingRobot*> robots;
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     auto r = std::make_unique<RecordingRobot>(t);
     robots.push_back(r.get());
     unit.attachRobot(t.id, std::move(r));
@@ -475,11 +475,11 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
 // Commanded instrument joints reach the instrument from the robot thread; the measured ones come back in the
 // samples and in every recorded row.
 TEST(ControlUnit, RecordedSamplesCarryTheInstrumentJoints) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const auto db = std::filesystem::temp_directory_path() / ("aramis_cu_inst_" + std::to_string(::getpid()) + ".db");
   std::filesystem::remove(db);
   LogSink sink;
-  const InstrumentDescription& inst = setup.track(1).instrument;
+  const model::InstrumentDescription& inst = setup.track(1).instrument;
   hal::InstrumentServos cmd;
   cmd.shaft_roll_rad = 0.5 * inst.geometry.roll.max_rad;
   cmd.wrist_rad = 0.3 * inst.geometry.pitch.max_rad;

@@ -51,7 +51,7 @@ struct Unit {
   LogSink sink;
   control::ControlUnit unit;
   ScriptedForceSensor* sensor = nullptr;
-  explicit Unit(control::ForceLinkOptions o = {}) : unit(SetUp::loadNamed("default"), quiet(sink)) {
+  explicit Unit(control::ForceLinkOptions o = {}) : unit(model::SetUp::loadNamed("default"), quiet(sink)) {
     auto s = std::make_unique<ScriptedForceSensor>();
     sensor = s.get();
     unit.attachForceSensor(std::move(s), o);
@@ -130,7 +130,7 @@ TEST(ForceAcquisition, OffsetResetIsForwardedOncePerRequest) {
 
 TEST(ForceAcquisition, RefusesBadOptionsAndASecondSensor) {
   LogSink sink;
-  control::ControlUnit unit(SetUp::loadNamed("default"), quiet(sink));
+  control::ControlUnit unit(model::SetUp::loadNamed("default"), quiet(sink));
   control::ForceLinkOptions bad;
   bad.silence_s = 0.0;
   EXPECT_THROW(unit.attachForceSensor(std::make_unique<ScriptedForceSensor>(), bad), std::invalid_argument);

@@ -41,7 +41,7 @@ std::size_t indexOf(const control::Launcher& l, DeviceKind kind, int track = 0) 
 
 TEST(Launcher, DrivesHandStartedControllersExactlyAsTheSetUpFileNamesThem) {
   HandStartedRoom room;
-  const aramis::SetUp setup = room.setup();
+  const aramis::model::SetUp setup = room.setup();
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   control::ControlUnit unit(setup, quietUnit(sink, links));
@@ -62,13 +62,13 @@ TEST(Launcher, DrivesHandStartedControllersExactlyAsTheSetUpFileNamesThem) {
   unit.useCollisionGate();
   unit.start();
   launcher.waitReady();
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     EXPECT_EQ(launcher.device(indexOf(launcher, DeviceKind::Robot, t.id)).state, DeviceState::RealTime);
     kinematics::Joints q = t.home;
     q[5] += 2.0 * kDeg;
     unit.command(t.id, q);
   }
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     kinematics::Joints q = t.home;
     q[5] += 2.0 * kDeg;
     EXPECT_TRUE(waitFor([&] { return std::abs(unit.robot(t.id).measured[5] - q[5]) < 0.01 * kDeg; }))
@@ -87,7 +87,7 @@ TEST(Launcher, DrivesHandStartedControllersExactlyAsTheSetUpFileNamesThem) {
 TEST(Launcher, RefusesAMissingControllerNamingTrackAndKeyBeforeAnythingMoves) {
   const std::uint16_t dead = deadPort(SOCK_STREAM);
   HandStartedRoom room([dead](nlohmann::json& j) { j["links"]["robots"][1]["tcp_port"] = dead; });
-  const aramis::SetUp setup = room.setup();
+  const aramis::model::SetUp setup = room.setup();
   control::LaunchOptions o = noConsole();
   o.forces = false;
   control::Launcher launcher(setup, control::LinkSettings::load(setup), o);
@@ -116,7 +116,7 @@ TEST(Launcher, RefusesAMissingCanInterfaceNamingTheKey) {
     j["links"]["force"]["forwarder"] = "local";
     j["links"]["force"]["can"] = "socketcan:aramisnone7";
   });
-  const aramis::SetUp setup = room.setup();
+  const aramis::model::SetUp setup = room.setup();
   control::LaunchOptions o = noConsole();
   o.robots = false;
   control::Launcher launcher(setup, control::LinkSettings::load(setup), o);
@@ -131,7 +131,7 @@ TEST(Launcher, RefusesAMissingCanInterfaceNamingTheKey) {
 }
 
 TEST(Launcher, RefusesAForceComputerThatSendsNothing) {
-  const aramis::SetUp plain = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp plain = aramis::model::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(plain);
   links.simulators.amplifier = false;
   links.force.forwarder = "remote";
@@ -155,7 +155,7 @@ TEST(Launcher, RefusesAMissingPhantomDeviceNodeNamingTheKey) {
   std::ofstream(device) << R"({"schema": "aramis.phantom-device/1", "name": "phantom-right", "backend": "kernel",
     "kernel": {"device": "/dev/aramis-no-phantom", "counts_per_rad": [1, 1, 1, 1, 1, 1],
                "zero_counts": [0, 0, 0, 0, 0, 0], "dac_per_sigma": [1, 1, 1]}})";
-  const aramis::SetUp plain = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp plain = aramis::model::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(plain);
   links.phantoms = {{device, "links.phantoms[0]"}};
   control::LaunchOptions o;
@@ -175,7 +175,7 @@ TEST(Launcher, RefusesAMissingPhantomDeviceNodeNamingTheKey) {
 }
 
 TEST(Launcher, TheDefaultSetUpIsSimulatedThroughTheSamePath) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   control::ControlUnit unit(setup, quietUnit(sink, links));
@@ -204,7 +204,7 @@ TEST(Launcher, TheDefaultSetUpIsSimulatedThroughTheSamePath) {
 kinematics::Vector3 publishedOffset(const control::ControlUnit& unit, std::size_t i) {
   const control::PhantomSample s = unit.phantom(i);
   const kinematics::Vector3 centre =
-      hal::defaultWorkspaceCenter(loadPhantomGeometry(resolveModel("phantoms", "premium15")));
+      hal::defaultWorkspaceCenter(model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15")));
   return kinematics::Vector3(s.pose[12], s.pose[13], s.pose[14]) - centre;
 }
 
@@ -221,9 +221,9 @@ TEST(Launcher, HandMastersFollowTheirHandStylusAndAScriptedMasterItsScript) {
   std::ofstream(dir / "left.csv") << "t,device,x,y,z,qw,qx,qy,qz,button\n0,phantom-left,5,-7,3,1,0,0,0,1\n";
   std::ofstream(dir / "left.json") << R"({"schema": "aramis.phantom-device/1", "name": "phantom-left",
     "backend": "simulated", "simulated": {"script": "left.csv", "record_capacity": 100}})";
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(setup);
-  links.phantoms = {{resolveModel("devices", "phantom-right"), "links.phantoms[0]"},
+  links.phantoms = {{model::resolveModel("devices", "phantom-right"), "links.phantoms[0]"},
                     {dir / "left.json", "links.phantoms[1]"}};
   control::LaunchOptions o;
   o.robots = o.forces = o.pedals = false;
@@ -268,7 +268,7 @@ TEST(Launcher, HandMastersFollowTheirHandStylusAndAScriptedMasterItsScript) {
 }
 
 TEST(Launcher, WithoutHandMastersNoMasterFollowsAHandStylus) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   control::LaunchOptions o;
   o.robots = o.forces = o.pedals = false;

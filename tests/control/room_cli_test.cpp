@@ -22,8 +22,8 @@ std::filesystem::path temp(const std::string& name) {
 
 // A short key-frame plan of the right instrument: from its home tip 4 mm along x and 3 mm down, in 1.5 s.
 void writePlan(const std::filesystem::path& file) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& t = setup.track(1);
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& t = setup.track(1);
   const kinematics::Transform tip = t.kinematics().tipPose(kinematics::ArmJoints{t.home, {}});
   const Eigen::Quaterniond q(tip.rotation());
   nlohmann::json frames = nlohmann::json::array();
@@ -86,7 +86,7 @@ TEST(RoomCli, KeyframesRefuseAMissingControllerOrARobotElsewhereWithExit5) {
     EXPECT_NE(cliStderr().find("links.robots[track 1].controller"), std::string::npos) << cliStderr();
     EXPECT_FALSE(std::filesystem::exists(out));
   }
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   kinematics::Joints away = setup.track(1).home;
   away[0] += 5.0 * kDeg;
   HandStartedRoom room({}, {{1, away}});

@@ -10,7 +10,7 @@
 #include <thread>
 
 #include "aramis/control/scene_gate.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "hal_test_support.hpp"
 #include "test_support.hpp"
 
@@ -27,7 +27,7 @@ SceneObject cubeAt(const std::string& name, const kinematics::Vector3& centre, d
 }
 
 // Where a part of track `track` lies at `joints` (the bare set-up's model).
-collision::Obb partBox(const aramis::SetUp& setup, const collision::TrackJoints& joints, int track,
+collision::Obb partBox(const aramis::model::SetUp& setup, const collision::TrackJoints& joints, int track,
                        const std::string& part) {
   collision::SetUpCollisionModel model(setup);
   model.update(joints);
@@ -38,7 +38,7 @@ collision::Obb partBox(const aramis::SetUp& setup, const collision::TrackJoints&
 }
 
 // The first robot link box of track 1 (armParts lists the robot's boxes before the instrument's).
-std::string firstLink(const aramis::SetUp& setup) {
+std::string firstLink(const aramis::model::SetUp& setup) {
   return collision::armParts(setup.track(1).robot, setup.track(1).instrument).front().name;
 }
 
@@ -86,13 +86,13 @@ TEST(SceneGate, ObjectsBeyondTheCapacityAreMergedIntoABoxHoldingThemAll) {
 }
 
 TEST(SceneGate, AGateSeesEachPublicationAtItsNextCheck) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   ASSERT_FALSE(bare.collides(home));
   const collision::Obb link = partBox(setup, home, 1, firstLink(setup));
   auto board = std::make_shared<control::SceneObstacleBoard>();
-  control::SceneCollisionGate gate(std::make_shared<const aramis::SetUp>(setup), board);
+  control::SceneCollisionGate gate(std::make_shared<const aramis::model::SetUp>(setup), board);
   EXPECT_EQ(gate.check(home), "");
   board->publish({cubeAt("cube_1", link.center, 5.0)});
   const std::string why = gate.check(home);
@@ -106,7 +106,7 @@ TEST(SceneGate, AGateSeesEachPublicationAtItsNextCheck) {
 }
 
 TEST(SceneGate, PublicationsRacingChecksInOtherThreadsStayConsistent) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   const collision::Obb link = partBox(setup, home, 1, firstLink(setup));
@@ -139,7 +139,7 @@ TEST(SceneGate, PublicationsRacingChecksInOtherThreadsStayConsistent) {
 // Track 1 streams to a real simulated controller; the instrument shaft is driven through a cube published while
 // the unit runs: the gate stops before a command that reaches it is sent.
 TEST(SceneGate, AControlUnitStopsBeforeTheInstrumentMeetsAPublishedObject) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   collision::SetUpCollisionModel bare(setup);
   const collision::TrackJoints home = bare.homeJoints();
   // A J1 move of track 1 free of the other arms all the way (the bare model, sampled finely).
@@ -172,7 +172,7 @@ TEST(SceneGate, AControlUnitStopsBeforeTheInstrumentMeetsAPublishedObject) {
   options.lock_memory = false;
   options.log = sink.fn();
   control::ControlUnit unit(setup, options);
-  const Track& t = setup.track(1);
+  const model::Track& t = setup.track(1);
   std::string initial;
   for (int j = 0; j < 6; ++j) initial += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
   Sim sim({"--initial-deg", initial});

@@ -35,17 +35,17 @@ bool processGone(pid_t pid) { return ::kill(pid, 0) == -1 && errno == ESRCH; }
 std::string configError(const EditedSetUp& s) {
   try {
     control::LinkSettings::load(s.load());
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     return e.what();
   }
   return {};
 }
 
 TEST(LinkSettings, DefaultSetUpNamesEveryLinkAndSimulator) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const control::LinkSettings l = control::LinkSettings::load(setup);
   ASSERT_EQ(l.robots.size(), setup.tracks.size());
-  for (const Track& t : setup.tracks) {
+  for (const model::Track& t : setup.tracks) {
     const control::RobotLinkSettings& r = l.robot(t.id);
     EXPECT_EQ(r.controller, "192.168.0.1" + std::to_string(t.id));
     EXPECT_EQ(r.tcp_port, 10001);
@@ -129,7 +129,7 @@ TEST(LinkSettings, RefusesUnknownKeysAndBadValuesNamingFileAndKey) {
 }
 
 TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   std::vector<pid_t> helpers;
@@ -147,7 +147,7 @@ TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
         << "one aramis-simrobot per track, aramis-simamp, aramis-forced";
     unit.start();
     sims.waitReady();
-    for (const Track& t : setup.tracks) EXPECT_TRUE(unit.robot(t.id).running) << "track " << t.id;
+    for (const model::Track& t : setup.tracks) EXPECT_TRUE(unit.robot(t.id).running) << "track " << t.id;
     for (int k : links.simulators.instruments) {
       const control::ForceSample f = unit.force(k);
       ASSERT_TRUE(f.valid) << "instrument " << k;
@@ -174,7 +174,7 @@ TEST(SimulatedSetUp, DefaultSetUpRunsCompleteAndDeliversForcesEndToEnd) {
 }
 
 TEST(SimulatedSetUp, DeadForwarderPutsTheForcePathInItsSilentState) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const control::LinkSettings links = control::LinkSettings::load(setup);
   LogSink sink;
   control::ControlUnit unit(setup, quiet(sink, links));
@@ -196,7 +196,7 @@ TEST(SimulatedSetUp, DeadForwarderPutsTheForcePathInItsSilentState) {
 }
 
 TEST(SimulatedSetUp, NoHelperSurvivesAFailedStart) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   control::LinkSettings links = control::LinkSettings::load(setup);
   links.force.receive_host = "127.0.0.1";
   control::LaunchOptions o;

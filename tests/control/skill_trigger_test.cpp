@@ -47,20 +47,21 @@ struct HeldStylus {
 std::unique_ptr<hal::SimulatedPhantom> heldMaster(const std::string& name, std::shared_ptr<HeldStylus> held) {
   hal::SimulatedPhantomConfig c;
   c.name = name;
-  c.geometry = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
+  c.geometry = model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15"));
   c.workspace_center_mm = hal::defaultWorkspaceCenter(c.geometry);
   return std::make_unique<hal::SimulatedPhantom>(c, [held](double) { return held->sample(); });
 }
 
 struct Console {
-  SetUp setup;
+  model::SetUp setup;
   teleop::Program program;
   std::unique_ptr<control::TeleopLink> link;
   hal::MemoryFootPedals pedals{hal::consolePedals()};
   std::array<std::shared_ptr<HeldStylus>, 2> styli{std::make_shared<HeldStylus>(), std::make_shared<HeldStylus>()};
   std::unique_ptr<control::LiveConsole> live;
 
-  Console(const at::LearnedSkill& learned, const at::SceneSpec& scene, const std::vector<SceneObstacle>& obstacles)
+  Console(const at::LearnedSkill& learned, const at::SceneSpec& scene,
+          const std::vector<model::SceneObstacle>& obstacles)
       : setup(at::setupWithHomesAt(scene)),
         program(teleop::Program::loadNamedWithPatch("two-arms-manual",
                                                     {{"pedals", {{"skill", "skill"}, {"snap", "snap"}}},
@@ -158,7 +159,7 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
         for (int id : {1, 2, 3}) {
           const control::RobotSample r = c.link->unit().robot(id);
           const kinematics::Joints& commanded = o.tracks[static_cast<std::size_t>(id - 1)].joints.robot;
-          const aramis::Track& t = c.setup.track(id);
+          const aramis::model::Track& t = c.setup.track(id);
           for (int j = 0; j < 6; ++j) {
             const double lag = 2.0 * t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
             const double error = std::abs(r.measured[static_cast<std::size_t>(j)] - commanded[j]);
@@ -217,7 +218,7 @@ TEST_F(LiveSkill, TheKnotOnTheSkillPedalRunsOnTheRobotsOpensOnForceAndHandsBackI
 TEST_F(LiveSkill, ARefusalHandsBackAtOnceWithTheReason) {
   const at::SceneSpec scene = at::demoScene(learned_->first_demo);
   // The task frame of the tips as the session holds them: the home postures with the instruments' joints at 0.
-  const aramis::SetUp setup = at::setupWithHomesAt(scene);
+  const aramis::model::SetUp setup = at::setupWithHomesAt(scene);
   std::array<kinematics::Vector3, 2> home;
   for (int id : {1, 2}) {
     kinematics::ArmJoints q;
@@ -227,7 +228,7 @@ TEST_F(LiveSkill, ARefusalHandsBackAtOnceWithTheReason) {
   }
   const Eigen::Isometry3d frame = at::frameOf(home[0], home[1]);
   const at::Vec goal = at::learnedPath(learned_->knowledge.at("tasklets").at("1.3"), frame).back();
-  SceneObstacle on_goal;  // a 4 mm ball on the learned end of the winding
+  model::SceneObstacle on_goal;  // a 4 mm ball on the learned end of the winding
   on_goal.center_mm = goal;
   on_goal.radius_mm = 4.0;
   Console c(*learned_, scene, {on_goal});

@@ -11,7 +11,7 @@
 #include <thread>
 
 #include "aramis/control/trajectory_player.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "clock_test_support.hpp"
 
 namespace aramis::test {
@@ -186,7 +186,7 @@ TEST(TrajectoryPlayer, EmergencyStopDuringPlaybackIsReported) {
 
 // The robot thread's sampling: the set-points themselves at whole plan cycles, linear between them, held at the ends.
 TEST(ControllerClock, JointTrajectorySamplesBetweenSetPoints) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const kinematics::Joints home = setup.track(kTrack).home;
   const auto ramp = jointRamp(setup, kTrack, home, kJoint, 10.0 * kDeg, 0.1, 0.005);
   const auto& q = ramp->joints(kTrack);
@@ -199,7 +199,7 @@ TEST(ControllerClock, JointTrajectorySamplesBetweenSetPoints) {
 }
 
 TEST(ControllerClock, PlayNeedsARobotOnEveryDrivenTrack) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   control::ControlUnit unit(setup, clockTestOptions(sink));
   const auto ramp = jointRamp(setup, kTrack, setup.track(kTrack).home, kJoint, 10.0 * kDeg, 0.2, 0.00711);

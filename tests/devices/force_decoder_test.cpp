@@ -117,7 +117,7 @@ TEST(ForceDecoder, BadAmplifierFilesNameTheKey) {
     try {
       AmplifierConfig::load(file);
       ADD_FAILURE() << "accepted " << json;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("bad.json"), std::string::npos) << e.what();
     }

@@ -11,7 +11,7 @@
 #include <sstream>
 #include <thread>
 
-#include "aramis/hal/kuka_kr6.hpp"
+#include "aramis/hal/kuka/kuka_kr6.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/sim/kuka_server.hpp"
 #include "device_test_support.hpp"
@@ -106,7 +106,7 @@ struct ServerFixture : ::testing::Test {
   void SetUp() override { startServer(20ms); }
   void startServer(std::chrono::milliseconds cycle) {
     if (server) server->stop();
-    robot = RobotDescription::loadNamed("kr6");
+    robot = model::RobotDescription::loadNamed("kr6");
     robot.controller_cycle_s = std::chrono::duration<double>(cycle).count();
     auto pty = sim::PseudoTerminal::open();
     path = pty.slave_path;
@@ -120,7 +120,7 @@ struct ServerFixture : ::testing::Test {
     c.device = path;
     return c;
   }
-  RobotDescription robot;
+  model::RobotDescription robot;
   std::string path;
   hal::UniqueFd hold;
   std::unique_ptr<sim::KukaServer> server;
@@ -405,7 +405,7 @@ TEST_F(ServerFixture, CommandsBeyondJointOrSpeedLimitsAreRefused) {
 TEST(KukaLink, AbsentDeviceAndBadSettingsAreClearErrors) {
   hal::KukaLinkConfig c;
   c.device = "/dev/aramis-no-such-tty";
-  hal::KukaKR6 link(RobotDescription::loadNamed("kr6"), c);
+  hal::KukaKR6 link(model::RobotDescription::loadNamed("kr6"), c);
   try {
     link.connect();
     ADD_FAILURE();
@@ -424,7 +424,7 @@ TEST(KukaLink, AbsentDeviceAndBadSettingsAreClearErrors) {
   try {
     hal::KukaLinkConfig::load(dir / "bad.json");
     ADD_FAILURE();
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("baud"), std::string::npos) << e.what();
   }
   std::filesystem::remove_all(dir);
@@ -438,7 +438,7 @@ TEST(KukaLink, AgainstTheSimkukaTool) {
   const auto at = out.find("\"pty\":\"") + 7;
   hal::KukaLinkConfig c;
   c.device = out.substr(at, out.find('"', at) - at);
-  auto kr6 = RobotDescription::loadNamed("kr6");
+  auto kr6 = model::RobotDescription::loadNamed("kr6");
   kr6.controller_cycle_s = 0.060;
   hal::KukaKR6 link(kr6, c);
   link.connect();

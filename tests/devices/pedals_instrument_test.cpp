@@ -62,7 +62,7 @@ TEST(MemoryFootPedals, PressedFromOneThreadSeenFromAnother) {
 }
 
 TEST(SimulatedInstrument, ServosFollowCommandsWithinRangesAndSpeeds) {
-  const auto desc = InstrumentDescription::loadNamed("endowrist");
+  const auto desc = model::InstrumentDescription::loadNamed("endowrist");
   double now = 0.0;
   hal::SimulatedInstrument tool(desc, [&] { return now; });
   const kinematics::InstrumentGeometry& g = desc.geometry;
@@ -95,7 +95,7 @@ TEST(SimulatedInstrument, ServosFollowCommandsWithinRangesAndSpeeds) {
 
 TEST(SimulatedInstrument, EndoscopeHasNoWrist) {
   double now = 0.0;
-  hal::SimulatedInstrument scope(InstrumentDescription::loadNamed("endoscope"), [&] { return now; });
+  hal::SimulatedInstrument scope(model::InstrumentDescription::loadNamed("endoscope"), [&] { return now; });
   scope.write({0.3, 1.0, 1.0, -1.0});
   now += 10.0;
   const hal::InstrumentServos q = scope.read();

@@ -31,7 +31,7 @@ kinematics::Vector3 specFk(const kinematics::Vector3& q, bool upside_down) {
 
 hal::SimulatedPhantomConfig premium() {
   hal::SimulatedPhantomConfig c;
-  c.geometry = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
+  c.geometry = model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15"));
   c.workspace_center_mm = hal::defaultWorkspaceCenter(c.geometry);
   c.record_capacity = 5000;
   return c;
@@ -284,7 +284,7 @@ TEST(PhantomFactory, BackendIsChosenByTheDeviceFile) {
     try {
       hal::makePhantomDevice(dir / "bad.json");
       ADD_FAILURE() << json;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
     }
   };
@@ -301,7 +301,7 @@ TEST(PhantomFactory, BackendIsChosenByTheDeviceFile) {
 
 TEST(PhantomFactory, ShippedDeviceFilesOpen) {
   for (const char* name : {"phantom-right", "phantom-left"}) {
-    auto device = hal::makePhantomDevice(resolveModel("devices", name));
+    auto device = hal::makePhantomDevice(model::resolveModel("devices", name));
     EXPECT_EQ(device->name(), name);
     device->open();
     const hal::StylusState s = device->servoFrame(kinematics::Vector3::Zero());

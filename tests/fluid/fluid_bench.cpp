@@ -20,7 +20,7 @@ using namespace aramis;
 
 const fluid::VirtualObstacleProblem& problem() {
   static const fluid::VirtualObstacleProblem p = [] {
-    const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+    const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
     test::Random rnd(21);
     for (int attempt = 0;; ++attempt) {
       auto c = test::randomVobsCase(rnd, setup, 50, 40.0, true);

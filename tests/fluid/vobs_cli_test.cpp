@@ -87,7 +87,7 @@ TEST(VobsCli, MalformedInputExitsTwoNamingWhatAndWritesNothing) {
 }
 
 TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
-  const Scene s = Scene::load(kScene);
+  const model::Scene s = model::Scene::load(kScene);
   ASSERT_EQ(s.tracks.size(), 3u);
   EXPECT_TRUE(s.track(1).grip_closed);
   EXPECT_FALSE(s.track(2).grip_closed);
@@ -116,9 +116,9 @@ TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
   for (const auto& [text, needle] : cases) {
     std::ofstream(file) << text;
     try {
-      Scene::load(file);
+      model::Scene::load(file);
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       const std::string what = e.what();
       EXPECT_NE(what.find(file), std::string::npos) << what;
       EXPECT_NE(what.find(needle), std::string::npos) << what;
@@ -126,7 +126,7 @@ TEST(SceneFile, LoadsTheFormatAndNamesFileAndKeyOnErrors) {
   }
   std::ofstream(file) << R"({"tracks": {"1": {"pose": [0,0,0,1,0,0,0], "grip": 1}}, "thread_end": [1,2,3],
     "ports": {"1": [5, 1100, 6]}, "robots": {"1": {"mount": {"position": [500, 2100, 500], "quaternion": [0, 1, 0, 0]}}}})";
-  const Scene moved = Scene::load(file);
+  const model::Scene moved = model::Scene::load(file);
   EXPECT_EQ(moved.setup.track(1).port_mm, kinematics::Vector3(5, 1100, 6));
   EXPECT_EQ(moved.setup.track(1).mounting.basis_T_mount.translation(), kinematics::Vector3(500, 2100, 500));
   std::filesystem::remove(file);

@@ -15,7 +15,7 @@ namespace {
 // 24 scenes in four kinds: no scene obstacle, one, five (many obstacle cells), and a 60 mm grid that reaches
 // out of the arm's workspace and into the other arms (many unreachable and colliding samples).
 TEST(VobsBackends, OsmesaEqualsCpuBitForBitOnRandomScenes) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   osmesa::OsmesaVobs gpu;
   test::Random rnd(21);
   int scenes = 0, with_obstacles = 0, crowded = 0, free_maps = 0;
@@ -55,7 +55,7 @@ TEST(VobsBackends, OsmesaEqualsCpuBitForBitOnRandomScenes) {
 // Parts with more than 32 listed pairs (14 small scene boxes around the grid, every selected pair listed):
 // the kernel's split part records, bit for bit in both back ends.
 TEST(VobsBackends, OsmesaEqualsCpuWithSplitPartRecords) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   osmesa::OsmesaVobs gpu;
   test::Random rnd(22);
   int scenes = 0;

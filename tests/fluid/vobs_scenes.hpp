@@ -14,19 +14,19 @@
 namespace aramis::test {
 
 struct VobsCase {
-  Scene scene;
+  model::Scene scene;
   fluid::GridPlane plane;
 };
 
-inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, int cells, double radius_mm = 30.0,
-                                              int obstacles = 0, double size_mm = 20.0) {
-  Scene scene;
+inline std::optional<VobsCase> randomVobsCase(Random& rnd, const model::SetUp& setup, int cells,
+                                              double radius_mm = 30.0, int obstacles = 0, double size_mm = 20.0) {
+  model::Scene scene;
   scene.file = "random-scene";
   scene.setup = setup;
   collision::TrackJoints joints;
-  for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+  for (const model::Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
   for (int id = 1; id <= 3; ++id) {
-    const Track& t = setup.track(id);
+    const model::Track& t = setup.track(id);
     kinematics::WorkspaceSpec spec;
     spec.situs_center_mm = setup.situs_center_mm;
     spec.radius_mm = radius_mm;
@@ -46,8 +46,8 @@ inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, i
   const kinematics::Vector3 u = n.cross(rnd.unitVector());
   const double spread = size_mm / 20.0;
   for (int k = 0; k < obstacles; ++k) {
-    SceneObstacle o;
-    o.type = rnd.uniform(0, 1) < 0.5 ? SceneObstacle::Type::Sphere : SceneObstacle::Type::Box;
+    model::SceneObstacle o;
+    o.type = rnd.uniform(0, 1) < 0.5 ? model::SceneObstacle::Type::Sphere : model::SceneObstacle::Type::Box;
     o.center_mm = c + spread * kinematics::Vector3(rnd.uniform(-6, 6), rnd.uniform(-2, 2), rnd.uniform(-6, 6));
     o.radius_mm = rnd.uniform(1, 4);
     o.half_mm = kinematics::Vector3(rnd.uniform(1, 4), rnd.uniform(1, 4), rnd.uniform(1, 4));
@@ -62,14 +62,14 @@ inline std::optional<VobsCase> randomVobsCase(Random& rnd, const SetUp& setup, i
 // moving arm only): with them every arm part has more than 32 rule-selected pairs (the kernel's part records
 // are split, virtual_obstacles.cpp), and the instrument parts collide with some of them on the grid.
 inline void addSceneBoxes(Random& rnd, VobsCase& c, int count, double spread_mm = 12.0) {
-  SetUp& setup = c.scene.setup;
+  model::SetUp& setup = c.scene.setup;
   collision::TrackJoints joints;
-  for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+  for (const model::Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
   for (const auto& [id, st] : c.scene.tracks)
     joints[static_cast<std::size_t>(id - 1)] =
         setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
   for (int added = 0, tries = 0; added < count && tries < 50 * count; ++tries) {
-    SceneBox b;
+    model::SceneBox b;
     b.name = "clutter-" + std::to_string(added);
     b.basis_T_box.linear() = rnd.rotation().toRotationMatrix();
     b.basis_T_box.translation() =

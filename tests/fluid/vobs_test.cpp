@@ -28,7 +28,7 @@ bool referenceObstacle(const test::VobsCase& c, int track, const collision::Trac
 }
 
 TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(11);
   int scenes = 0, samples = 0, disagree = 0, obstacles = 0;
   for (int attempt = 0; attempt < 200 && scenes < 12; ++attempt) {
@@ -41,7 +41,7 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
     if (!c) continue;
     const VirtualObstacleProblem problem(c->scene, 1, c->plane, 3);
     collision::TrackJoints joints;
-    for (const Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+    for (const model::Track& t : setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
     for (const auto& [id, st] : c->scene.tracks)
       joints[static_cast<std::size_t>(id - 1)] =
           setup.track(id).kinematics().solve(st.basis_T_tip, {setup.track(id).home, {}}).joints;
@@ -71,7 +71,7 @@ TEST(VirtualObstacles, CpuKernelAgreesWithTheDoublePrecisionModel) {
 }
 
 TEST(VirtualObstacles, SamePoseIsFreeAndThreadsDoNotMatter) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(12);
   int scenes = 0;
   for (int attempt = 0; attempt < 200 && scenes < 5; ++attempt) {
@@ -94,7 +94,7 @@ TEST(VirtualObstacles, SamePoseIsFreeAndThreadsDoNotMatter) {
 // the pairs the collision rules select, on grids from 20 mm to 200 mm wide (the wide ones reach out of the
 // workspace and into the other arms, where the bound is tight), tracks 1-3, with and without scene obstacles.
 TEST(VirtualObstacles, ReachableBroadPhaseKeepsTheMap) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(14);
   const double sizes[] = {20.0, 60.0, 120.0, 200.0};
   int scenes = 0, all_pairs = 0, kept_pairs = 0;
@@ -125,7 +125,7 @@ TEST(VirtualObstacles, ReachableBroadPhaseKeepsTheMap) {
 // with every selected pair (split records) is the map of the per-map broad phase and agrees with the
 // double-precision model.
 TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(15);
   int scenes = 0, samples = 0, disagree = 0, obstacles = 0;
   for (int attempt = 0; attempt < 200 && scenes < 4; ++attempt) {
@@ -134,13 +134,13 @@ TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
     test::addSceneBoxes(rnd, *c, 14, 40.0);
     const VirtualObstacleProblem all(c->scene, 1, c->plane, 3, VobsPairs::AllSelected);
     const VirtualObstacleProblem reach(c->scene, 1, c->plane, 3, VobsPairs::Reachable);
-    const Track& track = c->scene.setup.track(1);
+    const model::Track& track = c->scene.setup.track(1);
     const auto parts = static_cast<float>(collision::armParts(track.robot, track.instrument).size());
     EXPECT_GT(all.data()[148], parts) << "no part record was split";  // kernel layout VO_COUNTS: part records
     const SampleMap map = computeSamplesCpu(all, 1);
     ASSERT_EQ(map, computeSamplesCpu(reach, 2)) << "scene " << scenes;
     collision::TrackJoints joints;
-    for (const Track& t : c->scene.setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
+    for (const model::Track& t : c->scene.setup.tracks) joints[static_cast<std::size_t>(t.id - 1)] = {t.home, {}};
     for (const auto& [id, st] : c->scene.tracks)
       joints[static_cast<std::size_t>(id - 1)] =
           c->scene.setup.track(id).kinematics().solve(st.basis_T_tip, {c->scene.setup.track(id).home, {}}).joints;
@@ -173,7 +173,7 @@ TEST(VirtualObstacles, PartsWithMoreThan32PairsAreSplitAndKeepTheMap) {
 // tracks 1-3, with and without scene obstacles and with split part records. Rows of 38 samples: the last
 // group of four is partly filled.
 TEST(VirtualObstacles, LaneKernelEqualsTheScalarKernelBitForBit) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   test::Random rnd(16);
   const double sizes[] = {20.0, 60.0, 120.0, 200.0};
   int scenes = 0, solved = 0;

@@ -29,10 +29,10 @@ add_library(aramis_fuzz_readers STATIC
   ${ARAMIS_ROOT}/src/skill/task_expand.cpp
   ${ARAMIS_ROOT}/src/trajectory/keyframe_plan.cpp
   ${ARAMIS_ROOT}/src/storage/store_url.cpp
-  ${ARAMIS_ROOT}/src/hal/r3_protocol.cpp
-  ${ARAMIS_ROOT}/src/hal/mxt_packet.cpp
+  ${ARAMIS_ROOT}/src/hal/melfa/r3_protocol.cpp
+  ${ARAMIS_ROOT}/src/hal/melfa/mxt_packet.cpp
   ${ARAMIS_ROOT}/src/hal/force_datagram.cpp
-  ${ARAMIS_ROOT}/src/hal/kuka_protocol.cpp
+  ${ARAMIS_ROOT}/src/hal/kuka/kuka_protocol.cpp
   ${ARAMIS_ROOT}/src/hal/force_amplifier.cpp)
 # Scenes, set-ups, robots and instruments: the model layer and the kinematics it builds.
 file(GLOB model_sources ${ARAMIS_ROOT}/src/model/*.cpp ${ARAMIS_ROOT}/src/kinematics/*.cpp)

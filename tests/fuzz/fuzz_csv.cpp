@@ -24,7 +24,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     (void)aramis::skill::importJigsaws(file, aramis::skill::JigsawsOptions{});
   } catch (const aramis::io::CsvError&) {
-  } catch (const aramis::ConfigError&) {
+  } catch (const aramis::model::ConfigError&) {
   }
   try {
     (void)aramis::study::studyStats(aramis::study::readMeasuresCsv(file)).dump();

@@ -17,34 +17,34 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text = aramis::fuzz::text(data, size);
   try {
-    const aramis::JsonReader r = aramis::JsonReader::fromText(text, "fuzz.json");
+    const aramis::model::JsonReader r = aramis::model::JsonReader::fromText(text, "fuzz.json");
     try {
       (void)aramis::skill::parseTask(r.raw(), "fuzz.json");
-    } catch (const aramis::ConfigError&) {
+    } catch (const aramis::model::ConfigError&) {
     }
-  } catch (const aramis::ConfigError&) {
+  } catch (const aramis::model::ConfigError&) {
   }
   try {
     (void)aramis::trajectory::parseKeyFrames(text, "fuzz.json");
-  } catch (const aramis::ConfigError&) {
+  } catch (const aramis::model::ConfigError&) {
   }
   // The same bytes as a scene, a set-up and a robot file.
   const auto& file = aramis::fuzz::writeInput(data, size, ".json");
   try {
-    (void)aramis::Scene::load(file);
-  } catch (const aramis::ConfigError&) {
+    (void)aramis::model::Scene::load(file);
+  } catch (const aramis::model::ConfigError&) {
   }
   try {
-    (void)aramis::SetUp::load(file);
-  } catch (const aramis::ConfigError&) {
+    (void)aramis::model::SetUp::load(file);
+  } catch (const aramis::model::ConfigError&) {
   }
   try {
-    (void)aramis::RobotDescription::load(file);
-  } catch (const aramis::ConfigError&) {
+    (void)aramis::model::RobotDescription::load(file);
+  } catch (const aramis::model::ConfigError&) {
   }
   try {
     (void)aramis::study::schedule(aramis::study::loadStudy(file), 1);
-  } catch (const aramis::ConfigError&) {
+  } catch (const aramis::model::ConfigError&) {
   }
   return 0;
 }

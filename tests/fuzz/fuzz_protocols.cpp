@@ -9,12 +9,12 @@
 
 #include "aramis/hal/force_amplifier.hpp"
 #include "aramis/hal/force_datagram.hpp"
-#include "aramis/hal/kuka_protocol.hpp"
+#include "aramis/hal/kuka/kuka_protocol.hpp"
+#include "aramis/hal/melfa/mxt_packet.hpp"
+#include "aramis/hal/melfa/r3_protocol.hpp"
 #include "aramis/storage/store_error.hpp"
 #include "aramis/storage/store_url.hpp"
 #include "fuzz_support.hpp"
-#include "hal/mxt_packet.hpp"
-#include "hal/r3_protocol.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::span<const std::uint8_t> bytes(data, size);

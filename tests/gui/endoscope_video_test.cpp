@@ -87,7 +87,7 @@ struct VideoFixture {
 VideoFixture videoFixture() {
   VideoFixture f;
   f.window = std::make_unique<MainWindow>(
-      std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+      std::make_unique<OfflineSetUpModel>(aramis::model::SetUp::loadNamed("default"), loadConsole()));
   f.window->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(f.window.get()));
   f.view = f.window->openEndoscopeView();

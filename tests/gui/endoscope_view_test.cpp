@@ -39,7 +39,7 @@ namespace {
 
 const std::filesystem::path kEndoArtifacts = ARAMIS_GUI_ARTIFACTS;
 
-std::unique_ptr<MainWindow> offlineEndoWindow(const SetUp& setup) {
+std::unique_ptr<MainWindow> offlineEndoWindow(const model::SetUp& setup) {
   auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetUpModel>(setup, loadConsole()));
   w->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
@@ -100,7 +100,7 @@ class HiddenNode {
 };
 
 TEST(EndoscopeView, ShowsBothInstrumentsWhereTheCameraModelPutsTheirTips) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   auto w = offlineEndoWindow(setup);
   EndoscopeView& endo = openEndo(*w);
   ASSERT_TRUE(endo.hasCamera());
@@ -187,7 +187,7 @@ Centroid markerCentroid(const QImage& picture, int x0, int x1) {
 }
 
 TEST(EndoscopeView, StereoPairShiftsAMarkerAtKnownDepthByFocalLengthTimesBaselineOverDepth) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   auto w = offlineEndoWindow(setup);
   EndoscopeView& endo = openEndo(*w);
   ASSERT_TRUE(endo.setMode(EndoscopeMode::SideBySide));
@@ -238,7 +238,7 @@ ConsoleOverlay consoleOverlay(double error_left_deg, double error_right_deg, boo
 }
 
 TEST(EndoscopeView, TheAlignmentCueIsGreenExactlyBelowTheThresholdAndTheBannerShowsOnEmergencyStop) {
-  auto w = offlineEndoWindow(aramis::SetUp::loadNamed("default"));
+  auto w = offlineEndoWindow(aramis::model::SetUp::loadNamed("default"));
   EndoscopeView& endo = openEndo(*w);
   const QImage plain = endo.grabFrame();
   for (const EndoscopeMode mode : {EndoscopeMode::Mono, EndoscopeMode::SideBySide}) {
@@ -279,8 +279,8 @@ TEST(EndoscopeView, TheAlignmentCueIsGreenExactlyBelowTheThresholdAndTheBannerSh
 }
 
 TEST(EndoscopeView, ASetUpWithoutACameraInstrumentSaysSoInsteadOfRendering) {
-  aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  for (Track& t : setup.tracks) t.instrument.field_of_view_deg.reset();
+  aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  for (model::Track& t : setup.tracks) t.instrument.field_of_view_deg.reset();
   auto w = offlineEndoWindow(setup);
   EndoscopeView* endo = w->openEndoscopeView();
   ASSERT_NE(endo, nullptr);
@@ -295,7 +295,7 @@ TEST(EndoscopeView, ASetUpWithoutACameraInstrumentSaysSoInsteadOfRendering) {
 }
 
 TEST(EndoscopeView, ModesTheContextCannotDoAreRefusedAndTheViewGoesFullScreen) {
-  auto w = offlineEndoWindow(aramis::SetUp::loadNamed("default"));
+  auto w = offlineEndoWindow(aramis::model::SetUp::loadNamed("default"));
   EndoscopeView& endo = openEndo(*w);
   EXPECT_EQ(w->endoscopeView(), &endo);
   for (const EndoscopeMode m : {EndoscopeMode::Anaglyph, EndoscopeMode::QuadBuffer, EndoscopeMode::InterleavedRows,

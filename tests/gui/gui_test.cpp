@@ -65,7 +65,7 @@ namespace {
 
 const std::filesystem::path kArtifacts = ARAMIS_GUI_ARTIFACTS;
 
-SetUp defaultSetup() { return SetUp::loadNamed("default"); }
+model::SetUp defaultSetup() { return model::SetUp::loadNamed("default"); }
 
 std::unique_ptr<MainWindow> offlineWindow() {
   auto w = std::make_unique<MainWindow>(std::make_unique<OfflineSetUpModel>(defaultSetup(), loadConsole()));
@@ -174,7 +174,7 @@ TEST(LiveSetup, ServosOffAndOnRestartsTheLinksWhereTheRobotsWere) {
 
 // Joint-1 postures of the right and left arms, turned towards each other from home, at which the set-up's
 // collision model first reports a collision (the independent search the tests drive towards).
-std::optional<std::pair<kinematics::Joints, kinematics::Joints>> meetingPostures(const SetUp& setup) {
+std::optional<std::pair<kinematics::Joints, kinematics::Joints>> meetingPostures(const model::SetUp& setup) {
   collision::SetUpCollisionModel model(setup);
   for (const double sign : {+1.0, -1.0}) {
     for (int k = 1; k <= 180; ++k) {
@@ -244,7 +244,7 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
   // moves once the servos are on again.
   std::map<int, kinematics::Joints> held;
   for (const int id : {1, 2}) {
-    const Track& t = live.setup().track(id);
+    const model::Track& t = live.setup().track(id);
     held[id] = live.track(id).measured;
     for (int j = 0; j < kinematics::kRobotDof; ++j) {
       const double one_cycle = t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
@@ -267,7 +267,7 @@ TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
   const kinematics::Vector3 at = live.phantom(0).stylus.pose.translation();
   EXPECT_TRUE(p->poseText().contains(QString::number(at.x(), 'f', 1))) << p->poseText().toStdString();
   // The test force is bounded by the device's peak force (models/phantoms/premium15.json).
-  const double peak = loadPhantomGeometry(resolveModel("phantoms", "premium15")).max_force_n;
+  const double peak = model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15")).max_force_n;
   EXPECT_DOUBLE_EQ(p->findChild<QDoubleSpinBox*>("fx")->maximum(), peak);
   EXPECT_DOUBLE_EQ(live.phantom(0).peak_force_n, peak);
   p->findChild<QDoubleSpinBox*>("fx")->setValue(1.5);
@@ -285,7 +285,7 @@ TEST(LiveSetup, PhantomWidgetShowsTheStylusAndSetsTheForce) {
 TEST(RobotWidget, SlidersSpanTheJointLimitsOfTheRobotDescription) {
   OfflineSetUpModel model(defaultSetup(), loadConsole());
   test::Random random(10);
-  for (const Track& t : model.setup().tracks) {
+  for (const model::Track& t : model.setup().tracks) {
     QRobotWidget w(model, t.id);
     w.realtimeBox()->setChecked(true);
     for (int j = 0; j < kinematics::kRobotDof; ++j) {
@@ -307,7 +307,7 @@ TEST(RobotWidget, TipMovesInBasisAndToolFrameGoThroughTheArmIk) {
   OfflineSetUpModel model(defaultSetup(), loadConsole());
   test::Random random(11);
   for (const int track : {1, 2}) {
-    const Track& t = model.setup().track(track);
+    const model::Track& t = model.setup().track(track);
     const kinematics::ArmKinematics arm = t.kinematics();
     // Into the situs first: the tip 60 mm beyond the port on the line to the situs centre.
     const kinematics::Vector3 dir = (model.setup().situs_center_mm - t.port_mm).normalized();
@@ -344,7 +344,7 @@ TEST(RobotWidget, TipMovesInBasisAndToolFrameGoThroughTheArmIk) {
 TEST(InstrumentWidget, SlidersCommandTheInstrumentWithinItsRanges) {
   OfflineSetUpModel model(defaultSetup(), loadConsole());
   QInstrumentWidget w(model, 1);
-  const InstrumentDescription& d = model.setup().track(1).instrument;
+  const model::InstrumentDescription& d = model.setup().track(1).instrument;
   w.slider(QInstrumentWidget::kWrist)->setValue(w.slider(QInstrumentWidget::kWrist)->maximum() + 500);
   w.slider(QInstrumentWidget::kFinger1)->setValue(200);
   w.slider(QInstrumentWidget::kFinger2)->setValue(-150);
@@ -828,7 +828,7 @@ TEST(MainWindowApi, PanelsDockAndReachTheOverlayAndTheJointState) {
   search.setNode(w->overlayRoot());
   search.apply(w->sceneRoot());
   EXPECT_NE(search.getPath(), nullptr) << "the overlay is part of the 3D scene";
-  for (const Track& t : w->model().setup().tracks) EXPECT_LT(maxAbsDeg(w->trackJoints(t.id), t.home), 1e-12);
+  for (const model::Track& t : w->model().setup().tracks) EXPECT_LT(maxAbsDeg(w->trackJoints(t.id), t.home), 1e-12);
   EXPECT_THROW(w->trackJoints(9), std::exception);
   keepScreenshot(*w, "gui_offline_home");
 }

@@ -41,7 +41,7 @@ constexpr double kFloatTolMm = 1e-2;  // SoTransform and SoCube hold floats
 
 std::unique_ptr<MainWindow> offlineWindow() {
   auto w = std::make_unique<MainWindow>(
-      std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+      std::make_unique<OfflineSetUpModel>(aramis::model::SetUp::loadNamed("default"), loadConsole()));
   w->show();
   EXPECT_TRUE(QTest::qWaitForWindowExposed(w.get()));
   return w;
@@ -232,7 +232,7 @@ TEST(SceneObjects, TheKeyFrameCheckerRefusesASegmentThroughACubeUntilItIsMovedAw
   KeyFrameEditor editor(context);
   const kinematics::Pose start = context.tipOf(1);
   editor.addKeyFrame(1, trajectory::KeyFrame{0.0, start, 0.0, {}});
-  for (const Track& t : w->model().setup().tracks) editor.setIncluded(t.id, t.id == 1);
+  for (const model::Track& t : w->model().setup().tracks) editor.setIncluded(t.id, t.id == 1);
   // A 30 mm move of the tip that passes without the cube (the other arms rest at home: some directions meet them).
   kinematics::Pose end = start;
   bool passes = false;

@@ -56,7 +56,7 @@ class SkillApplyPanelTest : public ::testing::Test {
   void SetUp() override {
     store_ = storage::openStore(learned_->db_url);
     window_ = std::make_unique<MainWindow>(
-        std::make_unique<OfflineSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole()));
+        std::make_unique<OfflineSetUpModel>(aramis::model::SetUp::loadNamed("default"), loadConsole()));
     window_->resize(1400, 900);
     window_->show();
     ASSERT_TRUE(QTest::qWaitForWindowExposed(window_.get()));
@@ -162,7 +162,7 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
   const SbMatrix moved = linkMatrix(window_->setupView().robot(1), 1);
   EXPECT_FALSE(moved.equals(home, 1e-4f)) << "robot 1 did not move in the view";
   EXPECT_GT(show_calls_, 10U);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   for (const auto& [track, joints] : panel_->shownJoints()) {
     if (!r.recording.tracks.count(track)) continue;
     const kinematics::Vector3 tip = setup.track(track).kinematics().tipPose(joints).translation();
@@ -182,7 +182,7 @@ TEST_F(SkillApplyPanelTest, AppliesTheLearnedSkillShowsItsPathsAndPreviewsItInTh
 // while it runs every track's measured joints lie between the plan's set-points of the last three controller
 // cycles (0.01 deg slack), and the arms end on the last set-points.
 TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFollowThePlan) {
-  auto live = std::make_unique<RoomSetUpModel>(aramis::SetUp::loadNamed("default"), loadConsole());
+  auto live = std::make_unique<RoomSetUpModel>(aramis::model::SetUp::loadNamed("default"), loadConsole());
   RoomSetUpModel& model = *live;
   MainWindow window(std::move(live));
   PanelContext context = panelContext(window, *store_);
@@ -360,18 +360,18 @@ TEST_F(SkillApplyPanelTest, TheSceneFromTheSetUpTakesEveryTrackTipNow) {
   panel_->sceneFromSetup();
   ASSERT_TRUE(panel_->scene().has_value());
   EXPECT_TRUE(panel_->scene()->obstacles.empty()) << "the scene objects join when applied, where they are then";
-  const std::optional<Scene> applied = panel_->appliedScene();
+  const std::optional<model::Scene> applied = panel_->appliedScene();
   ASSERT_TRUE(applied.has_value());
-  const Scene& scene = *applied;
+  const model::Scene& scene = *applied;
   ASSERT_EQ(scene.obstacles.size(), 1U);
-  EXPECT_TRUE(scene.obstacles[0].type == SceneObstacle::Type::Box);
+  EXPECT_TRUE(scene.obstacles[0].type == model::SceneObstacle::Type::Box);
   EXPECT_LT((scene.obstacles[0].center_mm - where).norm(), 1e-3);
   EXPECT_LT((scene.obstacles[0].half_mm - 0.5 * size).norm(), 1e-3);
   EXPECT_TRUE(scene.obstacles[0].contains(where));
   EXPECT_EQ(panel_->overlay().markerCount(), scene.tracks.size() + 1) << "start tips and the obstacle";
   EXPECT_EQ(scene.tracks.size(), panel_->task().tracks.size());
   for (const auto& [id, state] : scene.tracks) {
-    const Track& t = window_->model().setup().track(id);
+    const model::Track& t = window_->model().setup().track(id);
     const kinematics::Transform tip =
         t.kinematics().tipPose(kinematics::ArmJoints{window_->model().track(id).measured, {}});
     EXPECT_LT((tip.translation() - state.basis_T_tip.translation()).norm(), 1e-9) << "track " << id;

@@ -81,10 +81,10 @@ TEST_F(ViewTest, ParsesSetupColours) {
 }
 
 TEST_F(ViewTest, LastLinkTransformFollowsTheFlangeOfForwardKinematics) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   ASSERT_FALSE(setup.tracks.empty());
   SoSetupView view(setup);
-  for (const Track& track : setup.tracks) {
+  for (const model::Track& track : setup.tracks) {
     const std::string flange = "track" + std::to_string(track.id) + "_link6";
     const kinematics::Transform basis_T_robot = track.mounting.basisTRobot();
     SoTransform* last_link = view.robot(track.id).linkTransform(kinematics::kRobotDof);
@@ -114,7 +114,7 @@ TEST_F(ViewTest, LastLinkTransformFollowsTheFlangeOfForwardKinematics) {
 }
 
 TEST_F(ViewTest, SceneHasTheSetupBoxesAndOnePortPerTrack) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   SoSetupView view(setup);
   SoSearchAction search;
   search.setName(SbName("ports"));
@@ -144,9 +144,9 @@ TEST_F(ViewTest, SceneHasTheSetupBoxesAndOnePortPerTrack) {
 // the arm kinematics for a tip at the situs, the shaft drawn from the flange ends
 // in the wrist point L of the trocar solution and passes through the port.
 TEST_F(ViewTest, DrawnShaftPassesThroughThePortAndEndsInTheWrist) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   SoSetupView view(setup);
-  for (const Track& track : setup.tracks) {
+  for (const model::Track& track : setup.tracks) {
     const kinematics::Vector3 tip = setup.situs_center_mm;
     const kinematics::Vector3 x = (tip - track.port_mm).normalized();  // jaws along the port-to-tip line
     const kinematics::Vector3 y = x.unitOrthogonal();
@@ -197,14 +197,14 @@ kinematics::Transform placedFrame(SoNode* root, const char* name) {
 TEST_F(ViewTest, DrawnInstrumentFollowsItsJointsAsTheKinematicsHasThem) {
   // Random robot and instrument joints: the drawn wrist joint L and jaw frame V are the frames of the arm's
   // kinematics (tipPose / instrumentFrames) for the same joints, the wrist link's length apart.
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   SoSetupView view(setup);
   std::srand(20261224);
   const auto uniform = [](double lo, double hi) {
     return lo + (hi - lo) * std::rand() / static_cast<double>(RAND_MAX);
   };
   for (int trial = 0; trial < 40; ++trial) {
-    const Track& track = setup.tracks[static_cast<std::size_t>(trial) % setup.tracks.size()];
+    const model::Track& track = setup.tracks[static_cast<std::size_t>(trial) % setup.tracks.size()];
     kinematics::ArmJoints q;
     q.robot = track.home;
     for (int j = 0; j < kinematics::kRobotDof; ++j) q.robot[j] += kinematics::deg2rad(uniform(-20.0, 20.0));

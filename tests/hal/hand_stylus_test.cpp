@@ -14,7 +14,9 @@
 namespace aramis::test {
 namespace {
 
-kinematics::PhantomGeometry handPremium15() { return loadPhantomGeometry(resolveModel("phantoms", "premium15")); }
+kinematics::PhantomGeometry handPremium15() {
+  return model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15"));
+}
 
 TEST(HandStylus, MovesInFramePAndStopsAtEachFaceOfItsBox) {
   hal::HandStylus hand;

@@ -7,7 +7,7 @@
 #include <thread>
 
 #include "aramis/control/loop_timing.hpp"
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "hal_test_support.hpp"
 
 namespace aramis::test {
@@ -27,7 +27,7 @@ struct Rig {
     cfg.max_consecutive_lost = max_lost;
     cfg.realtime_timeout = std::chrono::milliseconds(3000);
     cfg.log = sink.fn();
-    link = std::make_unique<hal::Mitsubishi6SL>(RobotDescription::loadNamed("melfa6sl"), cfg);
+    link = std::make_unique<hal::Mitsubishi6SL>(model::RobotDescription::loadNamed("melfa6sl"), cfg);
   }
   void start() {
     link->connect();
@@ -67,7 +67,7 @@ TEST(MelfaLink, StreamsOneCommandPerControllerCycleAndStops) {
   rig.start();
   EXPECT_EQ(rig.link->state(), hal::LinkState::RealTime);
   EXPECT_TRUE(rig.link->servosAreOn());
-  const RobotDescription d = RobotDescription::loadNamed("melfa6sl");
+  const model::RobotDescription d = model::RobotDescription::loadNamed("melfa6sl");
   EXPECT_LT((rig.q0 - d.home).norm(), 1e-4);
   const std::int64_t t0 = control::monotonicNs();
   ASSERT_EQ(rig.stream(1.0), "");
@@ -132,7 +132,7 @@ TEST(MelfaLinkFaults, RepliesLaterThanTheBudgetAreLostAndEndInTheSafeState) {
   cfg.reply_timeout = std::chrono::milliseconds(3000);
   cfg.realtime_timeout = std::chrono::milliseconds(3000);
   cfg.log = rig.sink.fn();
-  rig.link = std::make_unique<hal::Mitsubishi6SL>(RobotDescription::loadNamed("melfa6sl"), cfg);
+  rig.link = std::make_unique<hal::Mitsubishi6SL>(model::RobotDescription::loadNamed("melfa6sl"), cfg);
   rig.start();  // the first reply comes 40 ms late, within realtime_timeout
   const std::string e = rig.stream(5.0);
   expectSafeState(rig, e, "stopped answering");
@@ -252,7 +252,7 @@ TEST(MelfaLinkFaults, ConnectToNothingFailsCleanly) {
   socklen_t len = sizeof a;
   ::getsockname(holder, reinterpret_cast<sockaddr*>(&a), &len);  // NOLINT
   cfg.tcp_port = ntohs(a.sin_port);
-  hal::Mitsubishi6SL link(RobotDescription::loadNamed("melfa6sl"), cfg);
+  hal::Mitsubishi6SL link(model::RobotDescription::loadNamed("melfa6sl"), cfg);
   EXPECT_THROW(link.connect(), hal::LinkError);
   EXPECT_EQ(link.state(), hal::LinkState::Disconnected);
   EXPECT_NE(sink.all().find("cannot open the link"), std::string::npos);
@@ -279,7 +279,7 @@ TEST(MelfaLinkFaults, DataLinkThatNeverAnswersTimesOut) {
   cfg.tcp_port = sim.tcp();
   cfg.udp_port = sim.udp();
   cfg.reply_timeout = std::chrono::milliseconds(150);
-  hal::Mitsubishi6SL link(RobotDescription::loadNamed("melfa6sl"), cfg);
+  hal::Mitsubishi6SL link(model::RobotDescription::loadNamed("melfa6sl"), cfg);
   try {
     link.connect();
     FAIL() << "OPEN was answered by a silent controller";

@@ -223,7 +223,7 @@ std::string configError(const std::function<void(nlohmann::json&)>& edit, std::s
   if (file != nullptr) *file = s.file();
   try {
     control::LinkSettings::load(s.load());
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     return e.what();
   }
   return {};
@@ -251,7 +251,7 @@ TEST(EndoscopeVideoSettings, LeftRightAndSizeAreReadAndRightIsOptional) {
   EXPECT_FALSE(m.stereo());
   EXPECT_EQ(m.width, 1280) << "the default size";
   EXPECT_EQ(m.lost_after, std::chrono::milliseconds(500));
-  EXPECT_FALSE(control::LinkSettings::load(SetUp::loadNamed("default")).endoscope_video.enabled())
+  EXPECT_FALSE(control::LinkSettings::load(model::SetUp::loadNamed("default")).endoscope_video.enabled())
       << "no key: the view renders";
   control::LinkSettings simulated = control::LinkSettings::load(stereo.load());
   simulated.simulateAll();

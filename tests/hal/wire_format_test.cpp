@@ -5,8 +5,8 @@
 #include <cstring>
 #include <random>
 
-#include "hal/mxt_packet.hpp"
-#include "hal/r3_protocol.hpp"
+#include "aramis/hal/melfa/mxt_packet.hpp"
+#include "aramis/hal/melfa/r3_protocol.hpp"
 #include "test_support.hpp"
 
 namespace aramis::hal {

@@ -52,9 +52,9 @@ TEST(RigidFit, DegenerateInputIsAnError) {
 }
 
 TEST(Calibration, DisplacementRecoveredAndIkCorrectedAfterCalibration) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& reference = setup.track(1);
-  const Track& other = setup.track(2);
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& reference = setup.track(1);
+  const model::Track& other = setup.track(2);
   const SphericalWristIk ik(other.robot.chain);
   aramis::test::Random rnd(31);
   double worst_after = 0.0;

@@ -413,7 +413,7 @@ TEST(PhantomContact, SigmoidIsMonotoneHalfAtZeroAndFiniteForHugeArguments) {
 }
 
 TEST(PhantomDescription, LoadsTheShippedPremium15) {
-  const PhantomGeometry g = loadPhantomGeometry(resolveModel("phantoms", "premium15"));
+  const PhantomGeometry g = model::loadPhantomGeometry(model::resolveModel("phantoms", "premium15"));
   EXPECT_EQ(g.l1_mm, 209.55);
   EXPECT_EQ(g.l2_mm, 169.545);
   EXPECT_EQ(g.l3_mm, 31.75);
@@ -439,9 +439,9 @@ TEST(PhantomDescription, RejectsWrongFilesNamingTheProblem) {
     const auto file = dir / (name + ".json");
     std::ofstream(file) << body;
     try {
-      loadPhantomGeometry(file);
+      model::loadPhantomGeometry(file);
       ADD_FAILURE() << name << ": no error";
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
     }
   };

@@ -20,7 +20,7 @@ namespace {
 
 class RobotIk : public ::testing::TestWithParam<std::string> {
  protected:
-  RobotDescription robot = RobotDescription::loadNamed(GetParam());
+  model::RobotDescription robot = model::RobotDescription::loadNamed(GetParam());
   SphericalWristIk ik{robot.chain};
 };
 
@@ -177,7 +177,7 @@ TEST_P(RobotIk, ClosedFormAgreesWithKdlNumericSolver) {
 INSTANTIATE_TEST_SUITE_P(Robots, RobotIk, ::testing::Values("melfa6sl", "kr6"));
 
 TEST(MelfaTables, ModifiedTableOfThesisEqualsStandardTableOfHardwareNotes) {
-  const RobotDescription melfa = RobotDescription::loadNamed("melfa6sl");
+  const model::RobotDescription melfa = model::RobotDescription::loadNamed("melfa6sl");
   std::array<DhRow, kRobotDof> standard{};
   const double d[] = {350, 0, 0, 425, 0, 85}, a[] = {85, 380, 100, 0, 0, 0}, alpha[] = {-90, 0, -90, 90, 90, 0},
                off[] = {0, -90, -90, 0, 180, 0};
@@ -193,7 +193,7 @@ TEST(MelfaTables, ModifiedTableOfThesisEqualsStandardTableOfHardwareNotes) {
 }
 
 TEST(KukaBranch, PreferredBranchOfThesisA3IsSelectable) {
-  const RobotDescription kr6 = RobotDescription::loadNamed("kr6");
+  const model::RobotDescription kr6 = model::RobotDescription::loadNamed("kr6");
   const SphericalWristIk ik(kr6.chain);
   aramis::test::Random rnd(16);
   int found = 0;

@@ -21,7 +21,7 @@ double distanceToLine(const Vector3& point, const Vector3& origin, const Vector3
   return (point - origin).cross(direction.normalized()).norm();
 }
 
-InstrumentGeometry endowrist() { return InstrumentDescription::loadNamed("endowrist").geometry; }
+InstrumentGeometry endowrist() { return model::InstrumentDescription::loadNamed("endowrist").geometry; }
 
 }  // namespace
 
@@ -138,7 +138,7 @@ TEST(Trocar, BadRequestsAreClearErrors) {
 }
 
 TEST(Trocar, EndoscopeLooksAlongItsShaft) {
-  const TrocarKinematics camera(InstrumentDescription::loadNamed("endoscope").geometry, kPort);
+  const TrocarKinematics camera(model::InstrumentDescription::loadNamed("endoscope").geometry, kPort);
   WorkspaceSampler sampler({}, kPort, 25);
   for (int i = 0; i < 1000; ++i) {
     const Transform tip = sampler.next(false);

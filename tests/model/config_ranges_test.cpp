@@ -15,7 +15,7 @@
 
 #include "aramis/control/link_settings.hpp"
 #include "aramis/hal/force_amplifier.hpp"
-#include "aramis/hal/kuka_kr6.hpp"
+#include "aramis/hal/kuka/kuka_kr6.hpp"
 #include "aramis/hal/phantom_factory.hpp"
 #include "aramis/model/config_error.hpp"
 #include "aramis/model/instrument_description.hpp"
@@ -71,7 +71,7 @@ class ConfigRanges : public ::testing::Test {
       try {
         load(f);
         ADD_FAILURE() << name << c.pointer << " = " << c.value.dump() << " was accepted";
-      } catch (const ConfigError& e) {
+      } catch (const model::ConfigError& e) {
         const std::string what = e.what();
         EXPECT_NE(what.find(c.key), std::string::npos) << c.pointer << ": " << what;
         EXPECT_NE(what.find(name), std::string::npos) << c.pointer << ": " << what;
@@ -84,7 +84,7 @@ class ConfigRanges : public ::testing::Test {
 
 TEST_F(ConfigRanges, PhantomModelAndDevice) {
   expectRanges(readJson(kModels / "phantoms" / "premium15.json"), "phantom.json",
-               [](const fs::path& f) { (void)loadPhantomGeometry(f); },
+               [](const fs::path& f) { (void)model::loadPhantomGeometry(f); },
                {{"/lengths_mm/l1", 1e6, "l1"},
                 {"/lengths_mm/l3", -1.0, "l3"},
                 {"/joints/0/min", -1e5, "min"},
@@ -100,18 +100,18 @@ TEST_F(ConfigRanges, PhantomModelAndDevice) {
 
 TEST_F(ConfigRanges, RobotAndInstrument) {
   expectRanges(readJson(kModels / "robots" / "melfa6sl.json"), "robot.json",
-               [](const fs::path& f) { (void)RobotDescription::load(f); },
+               [](const fs::path& f) { (void)model::RobotDescription::load(f); },
                {{"/joints/0/max_speed", 1e9, "max_speed"},
                 {"/joints/0/max_speed", 0.0, "max_speed"},
                 {"/joints/1/min", -1e6, "min"}});
   expectRanges(readJson(kModels / "instruments" / "endowrist.json"), "instrument.json",
-               [](const fs::path& f) { (void)InstrumentDescription::load(f); },
+               [](const fs::path& f) { (void)model::InstrumentDescription::load(f); },
                {{"/shaft_length", 1e7, "shaft_length"},
                 {"/shaft_diameter", -8.0, "shaft_diameter"},
                 {"/joints/roll/max_speed", 1e9, "max_speed"}});
   // The camera's view cone and stereo baseline: (0, 180) deg and (0, 30] mm.
   expectRanges(readJson(kModels / "instruments" / "endoscope.json"), "endoscope.json",
-               [](const fs::path& f) { (void)InstrumentDescription::load(f); },
+               [](const fs::path& f) { (void)model::InstrumentDescription::load(f); },
                {{"/field_of_view", 180.0, "field_of_view"},
                 {"/stereo_baseline", 0.0, "stereo_baseline"},
                 {"/stereo_baseline", -5.5, "stereo_baseline"},
@@ -121,31 +121,31 @@ TEST_F(ConfigRanges, RobotAndInstrument) {
   // A baseline belongs to a camera: refused on an instrument with a wrist.
   json wristed = readJson(kModels / "instruments" / "endowrist.json");
   wristed["stereo_baseline"] = 5.5;
-  EXPECT_THROW((void)InstrumentDescription::load(write("wristed.json", wristed)), ConfigError);
+  EXPECT_THROW((void)model::InstrumentDescription::load(write("wristed.json", wristed)), model::ConfigError);
 }
 
 TEST_F(ConfigRanges, EndoscopeCameraKeysAreReadAsShipped) {
   const json shipped = readJson(kModels / "instruments" / "endoscope.json");
-  const InstrumentDescription d = InstrumentDescription::load(write("endoscope.json", shipped));
+  const model::InstrumentDescription d = model::InstrumentDescription::load(write("endoscope.json", shipped));
   ASSERT_TRUE(d.field_of_view_deg.has_value());
   ASSERT_TRUE(d.stereo_baseline_mm.has_value());
   EXPECT_DOUBLE_EQ(*d.field_of_view_deg, shipped.at("field_of_view").get<double>());
   EXPECT_DOUBLE_EQ(*d.stereo_baseline_mm, shipped.at("stereo_baseline").get<double>());
   json mono = shipped;
   mono.erase("stereo_baseline");
-  EXPECT_FALSE(InstrumentDescription::load(write("mono.json", mono)).stereo_baseline_mm.has_value());
+  EXPECT_FALSE(model::InstrumentDescription::load(write("mono.json", mono)).stereo_baseline_mm.has_value());
   EXPECT_FALSE(
-      InstrumentDescription::load(write("endowrist.json", readJson(kModels / "instruments" / "endowrist.json")))
+      model::InstrumentDescription::load(write("endowrist.json", readJson(kModels / "instruments" / "endowrist.json")))
           .field_of_view_deg.has_value());
 }
 
 TEST_F(ConfigRanges, SetUpAndItsLinks) {
   const json setup = readJson(kModels / "setups" / "default.json");
-  expectRanges(setup, "setup.json", [](const fs::path& f) { (void)SetUp::load(f); },
+  expectRanges(setup, "setup.json", [](const fs::path& f) { (void)model::SetUp::load(f); },
                {{"/tracks/0/port/0", 1e9, "port"},
                 {"/tracks/0/mount/position/1", -1e8, "position"},
                 {"/tracks/0/excentricity", json{{"dx", 1e6}}, "dx"}});
-  expectRanges(setup, "links.json", [](const fs::path& f) { (void)control::LinkSettings::load(SetUp::load(f)); },
+  expectRanges(setup, "links.json", [](const fs::path& f) { (void)control::LinkSettings::load(model::SetUp::load(f)); },
                {{"/links/robot_thread_period_ms", 1e-6, "robot_thread_period_ms"},
                 {"/links/phantom_rate_hz", 1e9, "phantom_rate_hz"},
                 {"/links/robot_defaults/reply_timeout_ms", 1e-9, "reply_timeout_ms"},
@@ -158,7 +158,7 @@ TEST_F(ConfigRanges, SetUpAndItsLinks) {
 
 TEST_F(ConfigRanges, Scene) {
   expectRanges(readJson(fs::path(ARAMIS_TEST_DATA_DIR) / "scenes" / "knot_default.json"), "scene.json",
-               [](const fs::path& f) { (void)Scene::load(f); },
+               [](const fs::path& f) { (void)model::Scene::load(f); },
                {{"/tracks/1/pose/0", 1e6, "pose"},
                 {"/obstacles/0/radius", 1e7, "radius"},
                 {"/obstacles/0/center/2", -1e9, "center"},

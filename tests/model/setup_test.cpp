@@ -14,21 +14,21 @@ using namespace aramis;
 using namespace aramis::kinematics;
 
 TEST(DefaultSetup, HasTheFourPortsOfTheHardwareNotes) {
-  const aramis::SetUp s = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp s = aramis::model::SetUp::loadNamed("default");
   ASSERT_EQ(s.tracks.size(), 4u);
   EXPECT_TRUE(s.track(1).port_mm.isApprox(Vector3(70, 1140, 60)));
   EXPECT_TRUE(s.track(2).port_mm.isApprox(Vector3(-70, 1140, 60)));
   EXPECT_TRUE(s.track(3).port_mm.isApprox(Vector3(0, 1150, -80)));
   EXPECT_TRUE(s.track(4).port_mm.isApprox(Vector3(0, 1160, 90)));
   EXPECT_TRUE(s.situs_center_mm.isApprox(Vector3(0, 1050, 0)));
-  EXPECT_THROW((void)s.track(7), ConfigError);
+  EXPECT_THROW((void)s.track(7), model::ConfigError);
 }
 
 class DefaultSetupReach : public ::testing::TestWithParam<int> {};
 
 TEST_P(DefaultSetupReach, EveryRequiredTipPoseIsSolvedExactly) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& track = setup.track(GetParam());
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& track = setup.track(GetParam());
   const ArmKinematics arm = track.kinematics();
   // Tracks with a wristed instrument: jaw axis within 40 deg of the port line;
   // the camera (no wrist) looks along the port line.
@@ -57,9 +57,9 @@ TEST(SetupFiles, MalformedFilesNameFileAndKey) {
   };
   const auto expectError = [](const std::filesystem::path& f, const std::string& needle) {
     try {
-      (void)aramis::SetUp::load(f);
+      (void)aramis::model::SetUp::load(f);
       ADD_FAILURE() << "no error for " << f;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find(f.filename().string()), std::string::npos) << e.what();
     }

@@ -8,7 +8,7 @@
 
 int main(int argc, char** argv) {
   try {
-    const auto robot = aramis::RobotDescription::loadNamed(argc > 1 ? argv[1] : "melfa6sl");
+    const auto robot = aramis::model::RobotDescription::loadNamed(argc > 1 ? argv[1] : "melfa6sl");
     aramis::kinematics::Joints q = robot.home;
     q[1] += 0.3;
     q[4] += 0.4;
@@ -20,7 +20,8 @@ int main(int argc, char** argv) {
       return 1;
     }
     const double error_mm = (robot.chain.forward(solution.q).translation() - target.translation()).norm();
-    std::printf("data %s robot %s fk-ik error %.3g mm\n", aramis::dataDir().c_str(), robot.name.c_str(), error_mm);
+    std::printf("data %s robot %s fk-ik error %.3g mm\n", aramis::model::dataDir().c_str(), robot.name.c_str(),
+                error_mm);
     return error_mm < 1e-6 ? 0 : 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "robot_roundtrip: %s\n", e.what());

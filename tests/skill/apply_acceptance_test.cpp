@@ -18,14 +18,14 @@ namespace {
 TEST(SkillApplyAcceptance, ThirtyNewScenesMeetEveryCriterion) {
   const fs::path dir = tempDir("acceptance");
   const LearnedSkill learned = learnKnot(dir, 3);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const Instantiator inst(learned.task, learned.settings);
   test::Random rnd(2026);
   int with_obstacle = 0, ok = 0;
   for (int i = 0; i < 30; ++i) {
     const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
     if (i % 2 == 1) ++with_obstacle;
-    const Scene scene = Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
+    const model::Scene scene = model::Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
     const SkillResult r = inst.apply(learned.knowledge, scene);
     if (!r.ok) {
       EXPECT_NE(r.reason.find("tasklet "), std::string::npos) << "scene " << i << ": " << r.reason;

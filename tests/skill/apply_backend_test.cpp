@@ -25,7 +25,7 @@ std::string slurp(const std::string& file) {
 TEST(SkillApplyBackends, CpuAndOsmesaWriteTheSameSkill) {
   const fs::path dir = tempDir("backend");
   const std::string db = "sqlite:" + (dir / "kb.sqlite").string();
-  const Eigen::Isometry3d place = reachablePlacement(aramis::SetUp::loadNamed("default"));
+  const Eigen::Isometry3d place = reachablePlacement(aramis::model::SetUp::loadNamed("default"));
   const SynthDemo demo = synthesizeKnotDemo(demoOptions(100, place));
   const std::string demo_file = (dir / "demo.csv").string();
   io::writeTrajectoryCsv(demo_file, demo.recording);

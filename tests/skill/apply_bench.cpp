@@ -7,7 +7,7 @@
 
 #include "apply_support.hpp"
 #include "bench_support.hpp"
-#include "skill/instantiation_detail.hpp"
+#include "skill/instantiation/instantiation_detail.hpp"
 
 namespace {
 
@@ -18,10 +18,12 @@ using namespace aramis::skill::apply_test;
 struct Fixture {
   fs::path dir = tempDir("bench");
   LearnedSkill learned = learnKnot(dir, 2);
-  std::vector<Scene> scenes;
+  std::vector<model::Scene> scenes;
   Fixture() { makeScenes(); }
   // The demonstration's own initial condition (moved scenes: the known gap of docs/skill.md).
-  void makeScenes() { scenes.push_back(Scene::load(writeScene(dir / "s0.json", demoScene(learned.first_demo)))); }
+  void makeScenes() {
+    scenes.push_back(model::Scene::load(writeScene(dir / "s0.json", demoScene(learned.first_demo))));
+  }
 };
 
 Fixture& fixture() {
@@ -83,8 +85,8 @@ struct SampleFixture {
 void applyKnotSample(benchmark::State& state, int scene) {
   static SampleFixture f;
   const Instantiator inst(f.task, withThreads(loadInstantiationSettings(f.task), state));
-  const Scene s =
-      Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / ("demo00_valid.scene" + std::to_string(scene) + ".json"));
+  const model::Scene s =
+      model::Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / ("demo00_valid.scene" + std::to_string(scene) + ".json"));
   std::map<std::string, double> timing;
   for (auto _ : state) {
     const SkillResult r = inst.apply(f.knowledge, s);

@@ -15,7 +15,7 @@ class SkillApplyCli : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new fs::path(tempDir("cli"));
-    const Eigen::Isometry3d place = reachablePlacement(aramis::SetUp::loadNamed("default"));
+    const Eigen::Isometry3d place = reachablePlacement(aramis::model::SetUp::loadNamed("default"));
     for (int i = 0; i < 2; ++i) {
       const SynthDemo demo = synthesizeKnotDemo(demoOptions(100 + static_cast<std::uint64_t>(i), place));
       const std::string file = (*dir_ / ("demo" + std::to_string(i) + ".csv")).string();

@@ -41,12 +41,12 @@ void print(const fluid::FlagGrid& flags, const fluid::StirringPath& stirred, con
 // The grid of tasklet `id` in `scene` with the scene obstacles and, with `vobs`, the virtual obstacles of the right
 // track (every arm at its scene pose from the IK solution nearest home, the right tip moved to the primitive's
 // start, as the instantiator's first map).
-fluid::FlagGrid cellsOf(const Scene& scene, const fluid::GridPlane& plane, const std::vector<Vec>& path,
+fluid::FlagGrid cellsOf(const model::Scene& scene, const fluid::GridPlane& plane, const std::vector<Vec>& path,
                         const InstantiationSettings& st, bool vobs) {
   fluid::FlagGrid flags(plane.cells(), plane.cells());
   if (vobs) {
-    Scene s = scene;
-    for (Track& t : s.setup.tracks) {
+    model::Scene s = scene;
+    for (model::Track& t : s.setup.tracks) {
       if (!scene.tracks.count(t.id)) continue;
       const kinematics::ArmSolution sol = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
       if (sol.ok) t.home = sol.joints.robot;
@@ -62,18 +62,19 @@ fluid::FlagGrid cellsOf(const Scene& scene, const fluid::GridPlane& plane, const
   const double inflate = st.obstacle_clearance_mm + 0.5 * std::sqrt(2.0) * plane.cellSize();
   for (int iy = 0; iy < flags.height(); ++iy)
     for (int ix = 0; ix < flags.width(); ++ix)
-      for (const SceneObstacle& o : scene.obstacles) {
+      for (const model::SceneObstacle& o : scene.obstacles) {
         const Vec p = plane.toBasis({ix + 0.5, iy + 0.5});
         const Vec local = o.orientation.conjugate() * (p - o.center_mm);
-        const bool near = o.type == SceneObstacle::Type::Sphere ? (p - o.center_mm).norm() <= o.radius_mm + inflate
-                                                                : (local.cwiseAbs() - o.half_mm).maxCoeff() <= inflate;
+        const bool near = o.type == model::SceneObstacle::Type::Sphere
+                              ? (p - o.center_mm).norm() <= o.radius_mm + inflate
+                              : (local.cwiseAbs() - o.half_mm).maxCoeff() <= inflate;
         if (near) flags.setObstacle(ix, iy);
       }
   fluid::applyNeighbourRule(flags);
   return flags;
 }
 
-void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const Scene& scene, const char* id, bool vobs,
+void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const model::Scene& scene, const char* id, bool vobs,
               const std::string& title) {
   const InstantiationSettings& st = learned.settings;
   const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
@@ -111,14 +112,14 @@ void runFluid(const LearnedSkill& learned, const SceneSpec& spec, const Scene& s
 TEST(SkillApplyDiagnostic, DISABLED_FluidOfTheObstacleScenes) {
   const fs::path dir = tempDir("fluid_diag");
   const LearnedSkill learned = learnKnot(dir, 3);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const char* seed = std::getenv("ARAMIS_SEED");   // another draw than the acceptance run's
   const char* only = std::getenv("ARAMIS_SCENE");  // one scene, obstacle or not
   test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
   for (int i = 0; i < 30; ++i) {
     const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
     if (only != nullptr ? i != std::stoi(only) : i % 2 == 0 && i != 0) continue;
-    const Scene scene = Scene::load(writeScene(dir / "scene.json", spec));
+    const model::Scene scene = model::Scene::load(writeScene(dir / "scene.json", spec));
     for (const char* id : {"1.2", "1.3"}) runFluid(learned, spec, scene, id, true, "scene " + std::to_string(i));
   }
   fs::remove_all(dir);

@@ -32,13 +32,13 @@ class SkillApplyRoute : public ::testing::Test {
   // Scene i of the acceptance run (scenes 0..i drawn in order).
   static SceneSpec scene(int i) {
     test::Random rnd(2026);
-    const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+    const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
     SceneSpec spec;
     for (int k = 0; k <= i; ++k) spec = acceptanceScene(*learned_, setup, rnd, k);
     return spec;
   }
   static SkillResult apply(const SceneSpec& spec, const InstantiationSettings& settings, const std::string& name) {
-    const Scene s = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
+    const model::Scene s = model::Scene::load(writeScene(*dir_ / (name + ".json"), spec));
     return Instantiator(learned_->task, settings).apply(learned_->knowledge, s);
   }
   // Scene i instantiated with the task's settings: every criterion met.
@@ -86,7 +86,7 @@ kinematics::Transform poseOf(const io::TrajectorySample& s) {
 
 // The largest joint step over the track's samples divided by what the joint's speed limit allows per sample,
 // following nearest-solution IK from `start`; infinity where a sample is out of reach.
-double worstStepRatio(const Track& track, const std::vector<io::TrajectorySample>& samples,
+double worstStepRatio(const model::Track& track, const std::vector<io::TrajectorySample>& samples,
                       const kinematics::Joints& start) {
   const kinematics::ArmKinematics arm = track.kinematics();
   kinematics::ArmJoints current{start, {}};
@@ -116,8 +116,8 @@ TEST_F(SkillApplyRoute, StartPostureOnAnotherElbowBranchKeepsTheWristOffItsSingu
   const SkillResult r = apply(spec, learned_->settings, "scene2");
   ASSERT_TRUE(r.ok) << r.reason;
   expectCorrect(r.recording, r.primitives, spec, learned_->knowledge, "scene 2");
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& right = setup.track(1);
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& right = setup.track(1);
   const kinematics::ArmKinematics arm = right.kinematics();
   const kinematics::ArmSolution at_home = arm.solve(poseOf(r.recording.tracks.at(1).front()), {right.home, {}});
   ASSERT_TRUE(at_home.ok);
@@ -187,9 +187,9 @@ TEST_F(SkillApplyRoute, DISABLED_LinkMoveIsLedRoundAnotherInstrumentsShaft) {
   const int i = sceneNeeding(26, off, {"right.shaft / camera.shaft"});
   const SkillResult r = applied(i);
   ASSERT_TRUE(r.ok);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& right = setup.track(1);
-  const Track& camera = setup.track(4);
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& right = setup.track(1);
+  const model::Track& camera = setup.track(4);
   const kinematics::ArmKinematics right_arm = right.kinematics(), camera_arm = camera.kinematics();
   const Box cam =
       shaftBox(camera_arm.trocar(), camera_arm.flangePose(camera.home), {}, camera.instrument.shaft_diameter_mm);
@@ -207,11 +207,11 @@ TEST_F(SkillApplyRoute, DISABLED_LinkMoveIsLedRoundAnotherInstrumentsShaft) {
 // The smallest gap between the right and the left shaft boxes over the instantiated skill (test's own trocar
 // frames and separating-axis test).
 double closestShafts(const io::Recording& rec) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Track& right = setup.track(1);
-  const Track& left = setup.track(2);
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Track& right = setup.track(1);
+  const model::Track& left = setup.track(2);
   const kinematics::ArmKinematics ra = right.kinematics(), la = left.kinematics();
-  const auto box = [](const kinematics::ArmKinematics& arm, const Track& t, const io::TrajectorySample& s) {
+  const auto box = [](const kinematics::ArmKinematics& arm, const model::Track& t, const io::TrajectorySample& s) {
     const kinematics::TrocarSolution sol = arm.trocar().solve(poseOf(s));
     return shaftBox(arm.trocar(), sol.basis_T_flange, sol.joints, t.instrument.shaft_diameter_mm);
   };

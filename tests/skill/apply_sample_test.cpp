@@ -111,7 +111,7 @@ TEST_P(SkillApplySample, LearntThenAppliedInBothScenesMeetsEveryCriterion) {
   for (const int s : {0, 1}) {
     const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / (demo + ".scene" + std::to_string(s) + ".json");
     const SceneSpec spec = specOf(file);
-    const SkillResult r = inst.apply(knowledge, Scene::load(file));
+    const SkillResult r = inst.apply(knowledge, model::Scene::load(file));
     const std::string label = demo + " scene" + std::to_string(s);
     ASSERT_TRUE(r.ok) << label << ": " << r.reason;
     expectCorrect(r.recording, r.primitives, spec, knowledge, label);
@@ -135,12 +135,12 @@ TEST(SkillApplySampleRelease, TheAssistantDrawsBackAlongItsPortLineOnceOpen) {
   const fs::path dir = tempDir("sample_release");
   const nlohmann::json knowledge = learnSample(task, "demo00_valid", dir);
   const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo00_valid.scene0.json";
-  const SkillResult r = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
+  const SkillResult r = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, model::Scene::load(file));
   ASSERT_TRUE(r.ok) << r.reason;
   const auto& assistant = r.recording.tracks.at(3);
   const Span release = spanOf(r.primitives, 3, 3);
   const Vec opened = at(assistant, release.t0).position, last = assistant.back().position;
-  const Vec port = SetUp::loadNamed("default").track(3).port_mm;
+  const Vec port = model::SetUp::loadNamed("default").track(3).port_mm;
   EXPECT_NEAR((port - opened).norm() - (port - last).norm(), withdraw, 1e-6);
   EXPECT_LT((last - opened).cross((port - opened).normalized()).norm(), 1e-6);
   EXPECT_GT(at(assistant, release.t0 - 0.05).grip, 0.5);  // holds the thread end until the release
@@ -159,12 +159,12 @@ TEST(SkillApplySampleRoute, TheSyncPartnerHeldBackKeepsTheShaftsApartWhereTheDem
   const fs::path dir = tempDir("sample_holdback");
   const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
   const fs::path file = fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json";
-  const SkillResult held = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
+  const SkillResult held = Instantiator(task, settings, cpuVobsBackend(1)).apply(knowledge, model::Scene::load(file));
   ASSERT_TRUE(held.ok) << held.reason;
   expectCorrect(held.recording, held.primitives, specOf(file), knowledge, "demo07 scene0");
   InstantiationSettings off = settings;
   off.sync_retract_mm = 0.0;
-  const SkillResult refused = Instantiator(task, off, cpuVobsBackend(1)).apply(knowledge, Scene::load(file));
+  const SkillResult refused = Instantiator(task, off, cpuVobsBackend(1)).apply(knowledge, model::Scene::load(file));
   ASSERT_FALSE(refused.ok);
   EXPECT_NE(refused.reason.find("right.shaft / left.shaft"), std::string::npos) << refused.reason;
   fs::remove_all(dir);
@@ -177,7 +177,7 @@ TEST(SkillApplySampleThreads, TheSkillAndTheRefusalDoNotDependOnTheWorkers) {
   const Task task = loadTaskNamed("knot-tying");
   const fs::path dir = tempDir("sample_threads");
   const nlohmann::json knowledge = learnSample(task, "demo07_valid", dir);
-  const Scene scene = Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json");
+  const model::Scene scene = model::Scene::load(fs::path(ARAMIS_KNOT_SCENE_DIR) / "demo07_valid.scene0.json");
   for (const double retract : {loadInstantiationSettings(task).sync_retract_mm, 0.0}) {
     std::vector<SkillResult> results;
     for (const int threads : {1, 3}) {

@@ -27,7 +27,7 @@ TEST(SkillApplyDiagnostic, DISABLED_ChosenScenesOfTheThirtyPrintTheirResult) {
   }
   const fs::path dir = tempDir("diag");
   const LearnedSkill learned = learnKnot(dir, 3);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const Instantiator inst(learned.task, learned.settings);
   const char* seed = std::getenv("ARAMIS_SEED");
   test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
@@ -35,7 +35,7 @@ TEST(SkillApplyDiagnostic, DISABLED_ChosenScenesOfTheThirtyPrintTheirResult) {
   for (int i = 0; i < 30; ++i) {
     const SceneSpec spec = acceptanceScene(learned, setup, rnd, i);
     if (!chosen.count(i)) continue;
-    const Scene scene = Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
+    const model::Scene scene = model::Scene::load(writeScene(dir / ("scene" + std::to_string(i) + ".json"), spec));
     const SkillResult r = inst.apply(learned.knowledge, scene);
     std::cout << "scene " << i << ": " << (r.ok ? "ok" : r.reason) << std::endl;
     ok += r.ok ? 1 : 0;

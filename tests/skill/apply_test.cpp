@@ -23,7 +23,7 @@ class SkillApply : public ::testing::Test {
     delete dir_;
   }
   static SkillResult run(const SceneSpec& spec, const std::string& name) {
-    const Scene scene = Scene::load(writeScene(*dir_ / (name + ".json"), spec));
+    const model::Scene scene = model::Scene::load(writeScene(*dir_ / (name + ".json"), spec));
     return Instantiator(learned_->task, learned_->settings).apply(learned_->knowledge, scene);
   }
   static SceneSpec base() { return demoScene(learned_->first_demo); }
@@ -52,7 +52,7 @@ TEST_F(SkillApply, DemonstrationSceneMeetsEveryCriterion) {
 // criterion (the full 30-scene run is apply_acceptance_test.cpp, label slow).
 TEST_F(SkillApply, MovedScenesWithAndWithoutAnObstacleMeetEveryCriterion) {
   test::Random rnd(91);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   for (int i = 0; i < 4; ++i) {
     SceneSpec spec = moved(base(), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0, setup.situs_center_mm,
                            rnd.unitVector() * rnd.uniform(0.0, 25.0));
@@ -78,11 +78,11 @@ TEST(SkillApplyPosture, MovedSceneStartsFromTheWristPostureThatStaysWithinTheJoi
   const fs::path dir = tempDir("posture");
   const LearnedSkill learned = learnKnot(dir, 3);  // the acceptance run's knowledge
   test::Random rnd(2026);
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   // The acceptance run's expression, so that the draws come in the same order.
   const SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
                                setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
-  const Scene scene = Scene::load(writeScene(dir / "posture.json", spec));
+  const model::Scene scene = model::Scene::load(writeScene(dir / "posture.json", spec));
   const SkillResult r = Instantiator(learned.task, learned.settings).apply(learned.knowledge, scene);
   fs::remove_all(dir);
   ASSERT_TRUE(r.ok) << r.reason;
@@ -140,7 +140,8 @@ TEST_F(SkillApply, TracksWaitForTheEventsTheirRelationsName) {
 
 // Robot joint speeds of one track's samples (rad/s, per joint, between sample i-1 and i), by nearest-solution IK
 // from the posture nearest home: written here again rather than taken from the instantiator's check.
-std::vector<kinematics::Joints> jointSpeeds(const Track& track, const std::vector<io::TrajectorySample>& samples) {
+std::vector<kinematics::Joints> jointSpeeds(const model::Track& track,
+                                            const std::vector<io::TrajectorySample>& samples) {
   const kinematics::ArmKinematics arm = track.kinematics();
   kinematics::ArmJoints current{track.home, {}};
   std::vector<kinematics::Joints> out;
@@ -164,7 +165,7 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
   const SceneSpec spec = base();
   const SkillResult fast = run(spec, "speed_fast");
   ASSERT_TRUE(fast.ok) << fast.reason;
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const std::vector<kinematics::Joints> v0 = jointSpeeds(setup.track(1), fast.recording.tracks.at(1));
   ASSERT_FALSE(v0.empty());
   // The joint nearest its limit, its fastest sample interval and the primitive that holds it.
@@ -188,7 +189,7 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
   const double limit = 0.6 * v0[worst][joint];
 
   // The same robot with that joint's limit lowered, as a robot file the scene names for track 1.
-  nlohmann::json robot = nlohmann::json::parse(std::ifstream(aramis::resolveModel("robots", "melfa6sl")));
+  nlohmann::json robot = nlohmann::json::parse(std::ifstream(aramis::model::resolveModel("robots", "melfa6sl")));
   robot["joints"][static_cast<std::size_t>(joint)]["max_speed"] = kinematics::rad2deg(limit);
   const fs::path robot_file = *dir_ / "slow_robot.json";
   std::ofstream(robot_file) << robot.dump(2);
@@ -196,7 +197,7 @@ TEST_F(SkillApply, APrimitiveTooFastForAJointIsSlowedDownUnderTheLimit) {
   nlohmann::json scene_doc = nlohmann::json::parse(std::ifstream(scene_file));
   scene_doc["robots"]["1"] = {{"robot", robot_file.string()}};
   std::ofstream(scene_file) << scene_doc.dump(2);
-  const Scene scene = Scene::load(scene_file);
+  const model::Scene scene = model::Scene::load(scene_file);
   ASSERT_NEAR(scene.setup.track(1).robot.chain.limits(joint).max_speed_rad_s, limit, 1e-9);
   const SkillResult slow = Instantiator(learned_->task, learned_->settings).apply(learned_->knowledge, scene);
   ASSERT_TRUE(slow.ok) << slow.reason;
@@ -284,7 +285,7 @@ TEST(SkillApplySettings, TaskFileKeysAreCheckedAndNamed) {
     try {
       parseInstantiationSettings(d, "knot.json");
       ADD_FAILURE() << "accepted, expected " << part;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(part), std::string::npos) << e.what();
     }
   };

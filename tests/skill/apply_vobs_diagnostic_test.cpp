@@ -23,10 +23,10 @@ namespace aramis::skill::apply_test {
 namespace {
 
 // What the double-precision model says about the right tip at `p` with orientation `r`: "free" or the cause.
-std::string modelCause(const Scene& scene, collision::SetUpCollisionModel& model, const collision::TrackJoints& fixed,
-                       const kinematics::ArmJoints& seed, const Vec& p, const Eigen::Matrix3d& r,
-                       const fluid::VobsBranch& branch) {
-  for (const SceneObstacle& o : scene.obstacles)
+std::string modelCause(const model::Scene& scene, collision::SetUpCollisionModel& model,
+                       const collision::TrackJoints& fixed, const kinematics::ArmJoints& seed, const Vec& p,
+                       const Eigen::Matrix3d& r, const fluid::VobsBranch& branch) {
+  for (const model::SceneObstacle& o : scene.obstacles)
     if (o.contains(p)) return "scene obstacle";
   kinematics::Transform pose = kinematics::Transform::Identity();
   pose.linear() = r;
@@ -56,7 +56,7 @@ std::string modelCause(const Scene& scene, collision::SetUpCollisionModel& model
 TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWithTheCollisionModelAtEveryCellCentre) {
   const fs::path dir = tempDir("vobs_diag");
   const LearnedSkill learned = learnKnot(dir, 3);  // the acceptance run's knowledge
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const char* seed = std::getenv("ARAMIS_SEED");   // another draw than the acceptance run's
   const char* only = std::getenv("ARAMIS_SCENE");  // one scene instead of 3, 19, 27
   test::Random rnd(seed != nullptr ? static_cast<std::uint64_t>(std::stoull(seed)) : 2026U);
@@ -65,14 +65,14 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
   const std::vector<int> numbers = only != nullptr ? std::vector<int>{std::stoi(only)} : std::vector<int>{3, 19, 27};
   for (const int number : numbers) {
     const SceneSpec& spec = specs.at(number);
-    const Scene scene = Scene::load(writeScene(dir / "scene.json", spec));
+    const model::Scene scene = model::Scene::load(writeScene(dir / "scene.json", spec));
     const Eigen::Isometry3d frame = frameOf(spec.poses.at(1).translation(), spec.poses.at(2).translation());
 
     // Every arm at its scene pose, from the IK solution nearest home (the instantiator's first start posture).
     collision::SetUpCollisionModel model(scene.setup);
     collision::TrackJoints fixed = model.homeJoints();
-    Scene problem_scene = scene;
-    for (Track& t : problem_scene.setup.tracks) {
+    model::Scene problem_scene = scene;
+    for (model::Track& t : problem_scene.setup.tracks) {
       if (!scene.tracks.count(t.id)) continue;
       const kinematics::ArmSolution s = t.kinematics().solve(scene.track(t.id).basis_T_tip, {t.home, {}});
       ASSERT_TRUE(s.ok) << "track " << t.id << ": " << s.message;
@@ -87,7 +87,7 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
       const fluid::GridPlane plane = gridOf(k, frame, learned.settings);
       const std::vector<Vec> path = learnedPath(k, frame);
       // The instantiator puts the right tip where the primitive starts (orientation kept) for the kernel's branch.
-      Scene s = problem_scene;
+      model::Scene s = problem_scene;
       s.tracks[1].basis_T_tip.translation() = plane.toBasis(plane.toGrid(path.front()));
       const int sub = learned.settings.sub;
       const fluid::VirtualObstacleProblem problem(s, 1, plane, sub);
@@ -96,9 +96,9 @@ TEST(SkillApplyDiagnostic, DISABLED_VirtualObstaclesOfFluidBlockedScenesAgreeWit
       ASSERT_EQ(map.size(), static_cast<std::size_t>(side * side));
       // The map of the other wrist branch: the set-up's home moved to the in-limit posture at the primitive's start
       // with the other sign of sin(theta5) (same shoulder and elbow, nearest home), which the kernel then takes.
-      Scene s2 = s;
+      model::Scene s2 = s;
       bool has_other = false;
-      for (Track& t : s2.setup.tracks) {
+      for (model::Track& t : s2.setup.tracks) {
         if (t.id != 1) continue;
         const kinematics::ArmKinematics arm = t.kinematics();
         const kinematics::ArmSolution nearest = arm.solve(s.tracks[1].basis_T_tip, {t.home, {}});

@@ -42,11 +42,11 @@ Learned learnDefault(const fs::path& dir, const SynthOptions& o = SynthOptions{}
 }
 
 PlacementDrawer drawerOf(const Learned& l, const PlacementOptions& o, std::uint64_t seed) {
-  const SetUp setup = SetUp::loadNamed("default");
+  const model::SetUp setup = model::SetUp::loadNamed("default");
   return {l.knowledge, taskStartOf(l.task, l.demo, l.knowledge, setup), setup, o, seed};
 }
 
-SceneSpec specOf(const Scene& scene) {
+SceneSpec specOf(const model::Scene& scene) {
   SceneSpec s;
   for (const auto& [id, t] : scene.tracks) {
     s.poses[id] = t.basis_T_tip;
@@ -75,13 +75,13 @@ fs::path* SkillPlacement::dir_ = nullptr;
 Learned* SkillPlacement::learned_ = nullptr;
 
 TEST_F(SkillPlacement, TheSetUpsSitusAxisIsTheSearchedPlacementsAxis) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   EXPECT_LT((setup.situs_task_x - reachablePlacement(setup).linear().col(0)).norm(), 1e-8);
 }
 
 TEST_F(SkillPlacement, ScenesAreTheDemonstrationCarriedRigidlyIntoTheFrameApplyRebuilds) {
   const Learned& l = *learned_;
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const PrepareResult pr = prepare(l.task, l.demo);
   ASSERT_TRUE(pr.reason.empty()) << pr.reason;
   const Eigen::Isometry3d demo_frame = pr.prepared.basis_T_task;
@@ -170,7 +170,7 @@ TEST_F(SkillPlacement, WhereTheDemonstrationWasRecordedDoesNotMatter) {
 TEST_F(SkillPlacement, ADemonstrationMadeOnTheSetUpIsPlacedFromWhereItLay) {
   // Recorded in the set-up (the acceptance run's placement): its starts are reachable, so placements move it from
   // where it lay; synth-demo's default frame (120 mm above the basis origin) is not, so those start at the situs.
-  SynthOptions o = demoOptions(100, reachablePlacement(aramis::SetUp::loadNamed("default")));
+  SynthOptions o = demoOptions(100, reachablePlacement(aramis::model::SetUp::loadNamed("default")));
   const fs::path sub = *dir_ / "recorded";
   fs::create_directories(sub);
   const Learned recorded = learnDefault(sub, o);
@@ -194,7 +194,7 @@ TEST_F(SkillPlacement, ADemonstrationMadeOnTheSetUpIsPlacedFromWhereItLay) {
 }
 
 TEST_F(SkillPlacement, OptionsOutOfRangeAndAnUnpreparedDemonstrationAreRefused) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const TaskStart start = taskStartOf(learned_->task, learned_->demo, learned_->knowledge, setup);
   const std::vector<std::tuple<double, double, int>> bad = {
       {-1.0, 0.0, 5}, {91.0, 0.0, 5}, {0.0, 201.0, 5}, {std::nan(""), 0.0, 5}, {0.0, 0.0, 0}};
@@ -219,7 +219,7 @@ class SkillCriteria : public SkillPlacement {
     c.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed("default").tip_speed_max_mm_s;
     return c;
   }
-  static std::set<std::string> failing(const SkillResult& r, const Scene& s) {
+  static std::set<std::string> failing(const SkillResult& r, const model::Scene& s) {
     std::set<std::string> out;
     for (const CriterionResult& c : checkCriteria(r, s, learned_->knowledge, limits()))
       if (c.applies && !c.passed) out.insert(c.name);
@@ -246,8 +246,8 @@ TEST_F(SkillCriteria, AgreeWithTheTestsOwnChecksOnPlacedScenes) {
 }
 
 TEST_F(SkillCriteria, EachFailsWhenItsPropertyIsBroken) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
-  const Scene scene =
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
+  const model::Scene scene =
       sceneAt(taskStartOf(learned_->task, learned_->demo, learned_->knowledge, setup), setup,
               situsPlacement(setup, taskStartOf(learned_->task, learned_->demo, learned_->knowledge, setup).centre));
   const SkillResult good =
@@ -287,8 +287,8 @@ TEST_F(SkillCriteria, EachFailsWhenItsPropertyIsBroken) {
   EXPECT_TRUE(shifted.count("2d_end_mm"));
   EXPECT_TRUE(shifted.count("2d_frechet_mm"));
   // A scene obstacle round a sample: the samples inside count, and the shape criterion no longer applies.
-  Scene blocked = scene;
-  SceneObstacle o;
+  model::Scene blocked = scene;
+  model::SceneObstacle o;
   o.center_mm = good.recording.tracks.at(1)[200].position;
   o.radius_mm = 1.0;
   blocked.obstacles.push_back(o);
@@ -338,7 +338,7 @@ std::string fileText(const std::string& f) {
 }
 
 TEST_F(SkillEvaluateCli, TheShippedExampleSceneTakesTheDefaultDemonstrationsKnot) {
-  const std::string shipped = aramis::resolveModel("scenes", "knot-tying").string();
+  const std::string shipped = aramis::model::resolveModel("scenes", "knot-tying").string();
   EXPECT_EQ(fileText(shipped), fileText(std::string(ARAMIS_TEST_DATA_DIR) + "/scenes/knot_default.json"));
   const auto r =
       runCli("skill apply --task knot-tying --db " + db() + " --scene " + shipped + " --out " + path("ex.csv"));
@@ -351,7 +351,7 @@ TEST_F(SkillEvaluateCli, TheShippedExampleSceneTakesTheDefaultDemonstrationsKnot
                      p.at("t0").get<double>(),
                      p.at("t1").get<double>()});
   const io::Recording rec = io::readTrajectoryCsv(path("ex.csv"));
-  SceneSpec spec = specOf(Scene::load(shipped));
+  SceneSpec spec = specOf(model::Scene::load(shipped));
   ASSERT_EQ(spec.obstacles.size(), 2U);  // a sphere and a cube on the winding's way
   for (auto& [id, p] : spec.poses) {     // the CSV's 9 digits (as in apply_cli_test.cpp)
     p.translation() = rec.tracks.at(id).front().position;

@@ -137,7 +137,8 @@ TEST_F(SkillJigsaws, ThresholdVariationsAreCarriedByTheTasksRetries) {
                      (dir_ / (trial + ".csv")).string())
                   .code,
               0);
-  const nlohmann::json shipped = nlohmann::json::parse(std::ifstream(resolveModel("tasks", "jigsaws-knot-tying")));
+  const nlohmann::json shipped =
+      nlohmann::json::parse(std::ifstream(model::resolveModel("tasks", "jigsaws-knot-tying")));
   ASSERT_TRUE(shipped.at("thresholds").contains("retry"));
   struct RetryTally {
     int accepted = 0;
@@ -394,7 +395,7 @@ TEST(SkillTaskRetries, RetriesAreThresholdSetsCheckedLikeTheTasksAndTriedInOrder
     try {
       parseTask(bad, "inline");
       ADD_FAILURE() << "accepted " << retry.dump();
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
     }
   };

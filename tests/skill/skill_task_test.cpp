@@ -14,7 +14,7 @@ namespace aramis::skill {
 namespace {
 
 nlohmann::json shippedKnot() {
-  std::ifstream in(resolveModel("tasks", "knot-tying"));
+  std::ifstream in(model::resolveModel("tasks", "knot-tying"));
   return nlohmann::json::parse(in);
 }
 
@@ -26,7 +26,7 @@ std::string refusal(const nlohmann::json& doc) {
   std::ofstream(file) << doc.dump(2);
   try {
     loadTask(file);
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(file.string()), std::string::npos) << what;  // the file is named
     return what;

@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <functional>
 #include <mutex>
@@ -191,8 +192,7 @@ TYPED_TEST(StoreSuite, HundredThousandRowDemonstrationRoundTripsUnchanged) {
   DemonstrationRecord d;
   d.trajectory_name = "knot-100k";
   d.task_name = "knot-tying";
-  d.primitives = {{1, 1, PrimitiveType::kLinear, 0.5, 1.5, R"({"p0":[1,2,3]})"},
-                  {2, 1, PrimitiveType::kForce, 1.0, 2.0, R"({"fmax":3.5})"}};
+  d.primitives = {{1, 1, "linear", 0.5, 1.5, R"({"p0":[1,2,3]})"}, {2, 1, "force", 1.0, 2.0, R"({"fmax":3.5})"}};
   const Id demo = store->saveDemonstration(d);
   const auto knowledge = store->loadKnowledge("knot-tying");
   ASSERT_EQ(knowledge.size(), 1U);
@@ -215,7 +215,7 @@ TYPED_TEST(StoreSuite, KnowledgeBaseKeepsDemonstrationsWithTheirPrimitives) {
       PrimitiveRecord p;
       p.track = 1 + i % 3;
       p.index = 1 + i / 3;
-      p.type = static_cast<PrimitiveType>(i % 4);
+      p.type = std::array<const char*, 4>{"linear", "2d", "force", "sync"}[i % 4];
       p.t0 = rnd.uniform(0.0, 10.0);
       p.t1 = p.t0 + rnd.uniform(0.0, 5.0);
       p.features_json = "{\"k\":" + std::to_string(k) + ",\"i\":" + std::to_string(i) + "}";
@@ -259,9 +259,13 @@ TYPED_TEST(StoreSuite, AFailingDemonstrationLeavesNothingBehind) {
   DemonstrationRecord d;
   d.trajectory_id = traj;
   d.task_name = "knot-tying";
-  d.primitives = {{1, 1, PrimitiveType::kLinear, 0, 1, "{}"},
-                  {1, 2, PrimitiveType::k2d, 1, 2, "{}"},
-                  {1, 1, PrimitiveType::kSync, 2, 3, "{}"}};  // the same (track, index) twice
+  d.primitives = {{1, 1, "linear", 0, 1, "{}"},
+                  {1, 2, "2d", 1, 2, "{}"},
+                  {1, 1, "sync", 2, 3, "{}"}};  // the same (track, index) twice
+  EXPECT_EQ(errorKind([&] { store->saveDemonstration(d); }), StoreError::Kind::kBadInput);
+  d.primitives.pop_back();
+  // A tasklet type the schema does not store (a release) is refused before the database sees it.
+  d.primitives.push_back({1, 3, "release", 2, 3, "{}"});
   EXPECT_EQ(errorKind([&] { store->saveDemonstration(d); }), StoreError::Kind::kBadInput);
   d.primitives.pop_back();
   d.trajectory_id = traj + 99;

@@ -123,7 +123,7 @@ TEST_F(StudyFiles, TheShippedStudyLoadsAndMalformedOnesAreRefusedNamingTheKey) {
     try {
       (void)loadStudy(write(text));
       ADD_FAILURE() << "accepted: " << text;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("study.json"), std::string::npos) << e.what();
     }
@@ -163,7 +163,7 @@ TEST_F(StudyFiles, GroupsKeepTheFileOrderAndBadOnesAreRefusedNamingThem) {
     try {
       (void)loadStudy(write(head + tail));
       ADD_FAILURE() << "accepted: " << tail;
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
       EXPECT_NE(std::string(e.what()).find("study.json"), std::string::npos) << e.what();
     }

@@ -46,7 +46,7 @@ inline fs::path tempDir(const std::string& tag) {
 // demonstration is reachable by trocar and robot IK with the wrist within 45 degrees of straight (margin for the
 // moved scenes) and free of collisions except contacts of an instrument's wrist with another instrument (the
 // thread wound round the left jaw, the hand-over), which the knot task allows (apply.instrument_contacts).
-inline Eigen::Isometry3d reachablePlacement(const aramis::SetUp& setup) {
+inline Eigen::Isometry3d reachablePlacement(const aramis::model::SetUp& setup) {
   const Vec centre(45, 10, 5);
   const Eigen::Matrix3d half_turn = Eigen::Vector3d(-1, 1, -1).asDiagonal();
   const Eigen::Matrix3d r =
@@ -93,7 +93,7 @@ inline LearnedSkill learnKnot(const fs::path& dir, int count) {
   fs::remove(dir / "kb.sqlite");
   const auto store = storage::openStore(s.db_url);
   KnowledgeBase kb(*store);
-  const Eigen::Isometry3d place = reachablePlacement(SetUp::loadNamed("default"));
+  const Eigen::Isometry3d place = reachablePlacement(model::SetUp::loadNamed("default"));
   for (int i = 0; i < count; ++i) {
     const SynthDemo demo = synthesizeKnotDemo(demoOptions(100 + static_cast<std::uint64_t>(i), place));
     const LearnOutcome out = learnDemonstration(s.task, demo.recording);
@@ -126,7 +126,7 @@ inline SceneSpec demoScene(const io::Recording& demo) {
     s.grips[id] = samples.front().grip > 0.5 ? 1 : 0;
   }
   s.thread_end = s.poses.at(3).translation();
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const Vec x = (s.thread_end - setup.track(3).port_mm).normalized();
   const Vec y = (Vec::UnitY() - Vec::UnitY().dot(x) * x).normalized();
   s.poses.at(3).linear() << x, y, x.cross(y);
@@ -136,9 +136,9 @@ inline SceneSpec demoScene(const io::Recording& demo) {
 // The scene moved rigidly: rotated by `angle` about `axis` through `pivot`, then translated.
 // The default set-up whose task tracks' home postures put their tips at the scene's poses (the robot joints of the
 // IK solution; the instruments' joints, 0 at home, turn the jaws and move the tip by the wrist's length).
-inline aramis::SetUp setupWithHomesAt(const SceneSpec& scene) {
-  aramis::SetUp s = aramis::SetUp::loadNamed("default");
-  for (aramis::Track& t : s.tracks) {
+inline aramis::model::SetUp setupWithHomesAt(const SceneSpec& scene) {
+  aramis::model::SetUp s = aramis::model::SetUp::loadNamed("default");
+  for (aramis::model::Track& t : s.tracks) {
     const auto it = scene.poses.find(t.id);
     if (it == scene.poses.end()) continue;
     kinematics::Transform tip = kinematics::Transform::Identity();
@@ -243,7 +243,8 @@ inline std::string worstPoint(const std::vector<Vec>& inst, const std::vector<Ve
 // order, so that the scenes 0..i-1 must be drawn first: rotated up to 20 degrees about a random axis through the
 // situs centre, moved up to 25 mm, every second one with a box or a sphere on a learned 2d path (1.2 or 1.3), off the
 // primitives' start and end points.
-inline SceneSpec acceptanceScene(const LearnedSkill& learned, const aramis::SetUp& setup, test::Random& rnd, int i) {
+inline SceneSpec acceptanceScene(const LearnedSkill& learned, const aramis::model::SetUp& setup, test::Random& rnd,
+                                 int i) {
   SceneSpec spec = moved(demoScene(learned.first_demo), rnd.unitVector(), rnd.uniform(0.0, 20.0) * M_PI / 180.0,
                          setup.situs_center_mm, rnd.unitVector() * rnd.uniform(0.0, 25.0));
   if (i % 2 == 1) {

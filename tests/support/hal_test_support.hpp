@@ -84,7 +84,7 @@ class Sim {
 class EditedSetUp {
  public:
   explicit EditedSetUp(const std::function<void(nlohmann::json&)>& edit) {
-    const aramis::SetUp base = aramis::SetUp::loadNamed("default");
+    const aramis::model::SetUp base = aramis::model::SetUp::loadNamed("default");
     std::ifstream in(base.file);
     nlohmann::json j = nlohmann::json::parse(in);
     edit(j);
@@ -99,7 +99,7 @@ class EditedSetUp {
   }
   EditedSetUp(const EditedSetUp&) = delete;
   EditedSetUp& operator=(const EditedSetUp&) = delete;
-  SetUp load() const { return SetUp::load(file_); }
+  model::SetUp load() const { return model::SetUp::load(file_); }
   std::string file() const { return file_.string(); }
 
  private:

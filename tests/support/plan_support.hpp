@@ -57,14 +57,14 @@ inline trajectory::KeyFramePlan freePlan(Random& rnd, int count, trajectory::Int
 }
 
 // Where the track's tip is at its home posture (the default set-up's instruments rest in the situs there).
-inline kinematics::Vector3 homeTip(const Track& track) {
+inline kinematics::Vector3 homeTip(const model::Track& track) {
   return track.kinematics().tipPose(kinematics::ArmJoints{track.home, {}}).translation();
 }
 
 // A plan the default set-up reaches, slow enough for every speed limit: tips within `radius` of `centre` (use
 // homeTip(track) so that the tracks at home stay clear of it), the jaw axis within 15 deg of the port line, the roll
 // within +-0.5 rad of a random base roll.
-inline trajectory::KeyFramePlan reachablePlan(Random& rnd, const Track& track, const kinematics::Vector3& centre,
+inline trajectory::KeyFramePlan reachablePlan(Random& rnd, const model::Track& track, const kinematics::Vector3& centre,
                                               int count, trajectory::Interpolation i, trajectory::Mode m,
                                               double radius_mm = 12.0, double min_step_s = 1.5) {
   trajectory::KeyFramePlan plan;

@@ -52,8 +52,8 @@ class HandStartedRoom {
   // `start`: where a track's controller starts (default its home posture); `more` edits the file further.
   explicit HandStartedRoom(const std::function<void(nlohmann::json&)>& more = {},
                            const std::map<int, kinematics::Joints>& start = {}) {
-    const aramis::SetUp base = aramis::SetUp::loadNamed("default");
-    for (const Track& t : base.tracks) {
+    const aramis::model::SetUp base = aramis::model::SetUp::loadNamed("default");
+    for (const model::Track& t : base.tracks) {
       const auto it = start.find(t.id);
       const kinematics::Joints q = it == start.end() ? t.home : it->second;
       controllers_.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", degreesOf(q)}));
@@ -85,7 +85,7 @@ class HandStartedRoom {
   HandStartedRoom(const HandStartedRoom&) = delete;
   HandStartedRoom& operator=(const HandStartedRoom&) = delete;
 
-  aramis::SetUp setup() const { return file_->load(); }
+  aramis::model::SetUp setup() const { return file_->load(); }
   std::string file() const { return file_->file(); }
   const Sim& controller(std::size_t i) const { return *controllers_.at(i); }
 

@@ -29,7 +29,7 @@ using test::defaultSetup;
 using test::kRate;
 
 double fieldOfViewFromFile() {
-  std::ifstream in(resolveModel("instruments", "endoscope"));
+  std::ifstream in(model::resolveModel("instruments", "endoscope"));
   return nlohmann::json::parse(in).at("field_of_view").get<double>();
 }
 
@@ -131,7 +131,7 @@ TEST(CameraFollow, BothTipsStayInViewOverRandomScriptedMotions) {
 // The dead band: tips that only tremble well inside the view do not move the camera.
 TEST(CameraFollow, TremorInsideTheViewDoesNotMoveTheCamera) {
   const Program program = Program::loadNamed("two-arms-camera-follow");
-  const Track& cam = defaultSetup().track(program.camera.track);
+  const model::Track& cam = defaultSetup().track(program.camera.track);
   CameraFollow follow(program.camera, cam.port_mm, cameraFieldOfViewDeg(cam.instrument.name).value(),
                       cam.instrument.geometry.min_insertion_mm);
   test::Random rng(77);
@@ -159,7 +159,7 @@ TEST(CameraFollow, TremorInsideTheViewDoesNotMoveTheCamera) {
 
 // The field of view is checked on load: only a camera (no wrist) has one, and it lies in (0, 180) deg.
 TEST(CameraFollow, FieldOfViewIsCheckedOnLoad) {
-  std::ifstream in(resolveModel("instruments", "endoscope"));
+  std::ifstream in(model::resolveModel("instruments", "endoscope"));
   const nlohmann::json endoscope = nlohmann::json::parse(in);
   const auto file = std::filesystem::temp_directory_path() / ("aramis_fov_" + std::to_string(::getpid()) + ".json");
   for (const double bad : {0.0, -10.0, 180.0, 200.0}) {
@@ -167,18 +167,18 @@ TEST(CameraFollow, FieldOfViewIsCheckedOnLoad) {
     j["field_of_view"] = bad;
     std::ofstream(file) << j.dump();
     try {
-      (void)InstrumentDescription::load(file);
+      (void)model::InstrumentDescription::load(file);
       ADD_FAILURE() << bad << " deg was accepted";
-    } catch (const ConfigError& e) {
+    } catch (const model::ConfigError& e) {
       EXPECT_NE(std::string(e.what()).find("field_of_view"), std::string::npos) << e.what();
     }
   }
-  std::ifstream win(resolveModel("instruments", "endowrist"));
+  std::ifstream win(model::resolveModel("instruments", "endowrist"));
   nlohmann::json wristed = nlohmann::json::parse(win);
   wristed["field_of_view"] = 70;
   std::ofstream(file) << wristed.dump();
-  EXPECT_THROW((void)InstrumentDescription::load(file), ConfigError);
-  EXPECT_THROW((void)cameraFieldOfViewDeg(file.string()), ConfigError);
+  EXPECT_THROW((void)model::InstrumentDescription::load(file), model::ConfigError);
+  EXPECT_THROW((void)cameraFieldOfViewDeg(file.string()), model::ConfigError);
   EXPECT_FALSE(cameraFieldOfViewDeg("endowrist").has_value());
   EXPECT_DOUBLE_EQ(cameraFieldOfViewDeg("endoscope").value(), endoscope.at("field_of_view").get<double>());
   std::filesystem::remove(file);

@@ -39,7 +39,7 @@ bool waitFor(Pred pred, std::chrono::milliseconds timeout = std::chrono::millise
 class ForceChain : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    setup_ = new aramis::SetUp(aramis::SetUp::loadNamed("default"));
+    setup_ = new aramis::model::SetUp(aramis::model::SetUp::loadNamed("default"));
     links_ = new control::LinkSettings(control::LinkSettings::load(*setup_));
     control::ControlUnitOptions o = links_->unitOptions();
     o.realtime = false;
@@ -94,13 +94,13 @@ class ForceChain : public ::testing::Test {
     ASSERT_EQ(s.phase(), SessionPhase::Operating);
   }
 
-  static aramis::SetUp* setup_;
+  static aramis::model::SetUp* setup_;
   static control::LinkSettings* links_;
   static control::ControlUnit* unit_;
   static control::Launcher* sims_;
 };
 
-aramis::SetUp* ForceChain::setup_ = nullptr;
+aramis::model::SetUp* ForceChain::setup_ = nullptr;
 control::LinkSettings* ForceChain::links_ = nullptr;
 control::ControlUnit* ForceChain::unit_ = nullptr;
 control::Launcher* ForceChain::sims_ = nullptr;

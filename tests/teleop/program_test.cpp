@@ -22,7 +22,7 @@ std::filesystem::path writeProgram(const std::string& body) {
 std::string loadError(const std::string& body) {
   try {
     Program::load(writeProgram(body));
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     return e.what();
   }
   return "";

@@ -8,8 +8,8 @@ namespace aramis::test {
 // The session's cycle rate in these tests (the PHANToM rate of the default links).
 inline constexpr double kRate = 1000.0;
 
-inline const SetUp& defaultSetup() {
-  static const SetUp s = SetUp::loadNamed("default");
+inline const model::SetUp& defaultSetup() {
+  static const model::SetUp s = model::SetUp::loadNamed("default");
   return s;
 }
 

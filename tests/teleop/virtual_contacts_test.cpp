@@ -70,9 +70,9 @@ TEST(VirtualContacts, PenetrationLandsOnTheNearestSurfacePoint) {
 }
 
 TEST(VirtualContacts, ForceFollowsTheSigmoidAlongTheNormalAndEndsBeyondReach) {
-  const PatientSurface floor{kinematics::Vector3(0, 100, 0), kinematics::Vector3(0, 1, 0)};
+  const model::PatientSurface floor{kinematics::Vector3(0, 100, 0), kinematics::Vector3(0, 1, 0)};
   const VirtualContactParams params{0.5, 3.0, 10.0};
-  const VirtualContacts contacts({}, std::vector<PatientSurface>{floor}, params);
+  const VirtualContacts contacts({}, std::vector<model::PatientSurface>{floor}, params);
   double previous = 0.0;
   for (double y = 120.0; y >= 80.0; y -= 0.25) {
     const kinematics::Vector3 f = contacts.force(kinematics::Vector3(7, y, -3));
@@ -91,7 +91,7 @@ TEST(VirtualContacts, ForceFollowsTheSigmoidAlongTheNormalAndEndsBeyondReach) {
 }
 
 TEST(VirtualContacts, TheMasterFeelsThePatientSurfaceUnderTheDrivenTip) {
-  const aramis::SetUp& setup = aramis::test::defaultSetup();
+  const aramis::model::SetUp& setup = aramis::test::defaultSetup();
   ASSERT_TRUE(setup.patient_surface);
   Program program = Program::loadNamed("two-arms-manual");
   program.options.virtual_contacts = true;
@@ -113,7 +113,7 @@ TEST(VirtualContacts, TheMasterFeelsThePatientSurfaceUnderTheDrivenTip) {
   step();
   startstop = false;
   ASSERT_EQ(s.phase(), SessionPhase::Operating);
-  const VirtualContacts reference({}, std::vector<PatientSurface>{*setup.patient_surface}, program.contacts);
+  const VirtualContacts reference({}, std::vector<model::PatientSurface>{*setup.patient_surface}, program.contacts);
   double deepest = -1e300;
   for (int i = 0; i < 3000; ++i) {
     stylus_y -= 0.05;  // 50 mm/s down: the tip goes down at half that

@@ -49,7 +49,7 @@ std::string loadError(const std::string& text) {
   std::ofstream(file) << text;
   try {
     loadKeyFrames(file);
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     std::filesystem::remove(file);
     return e.what();
   }
@@ -141,7 +141,7 @@ TEST(KeyFramePlanFile, MalformedFilesNameTheFileAndTheKey) {
   try {
     loadKeyFrames(tempFile("missing.json"));
     FAIL() << "no error";
-  } catch (const ConfigError& e) {
+  } catch (const model::ConfigError& e) {
     EXPECT_NE(std::string(e.what()).find("cannot open"), std::string::npos);
   }
 }
@@ -178,8 +178,8 @@ TEST(KeyFramePlanFile, InsertingAStoredPartShiftsItAndTheLaterKeyFrames) {
   }
   test::Random rnd2(63);
   const KeyFramePlan a = test::freePlan(rnd2, 3, Interpolation::Spline, Mode::Stop);
-  EXPECT_THROW(insertPart(a, a, a.endTime() + 1, a.endTime() + 2, 0.0, 0.1), ConfigError);  // empty part
+  EXPECT_THROW(insertPart(a, a, a.endTime() + 1, a.endTime() + 2, 0.0, 0.1), model::ConfigError);  // empty part
   // No gap where a key-frame of `into` sits at the insertion time: two key-frames at one time.
-  EXPECT_THROW(insertPart(a, a, a.startTime(), a.endTime(), a.keyframes[1].t, 0.0), ConfigError);
-  EXPECT_THROW(insertPart(a, a, a.startTime(), a.endTime(), a.keyframes[1].t, -1.0), ConfigError);
+  EXPECT_THROW(insertPart(a, a, a.startTime(), a.endTime(), a.keyframes[1].t, 0.0), model::ConfigError);
+  EXPECT_THROW(insertPart(a, a, a.startTime(), a.endTime(), a.keyframes[1].t, -1.0), model::ConfigError);
 }

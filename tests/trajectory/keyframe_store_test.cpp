@@ -76,7 +76,7 @@ TEST(KeyFrameStore, ProgramsSurviveTheSqliteStore) {
 }
 
 TEST(KeyFrameStore, CliSavesAndPlansAStoredProgram) {
-  const aramis::SetUp setup = aramis::SetUp::loadNamed("default");
+  const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   const auto db = tempPath("cli.sqlite");
   const auto kf = tempPath("kf.json"), a = tempPath("a.csv"), b = tempPath("b.csv");
   std::filesystem::remove(db);

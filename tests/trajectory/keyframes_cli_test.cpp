@@ -22,12 +22,12 @@ class KeyframesCli : public ::testing::Test {
     dir = std::filesystem::temp_directory_path() / ("aramis_kfcli_" + std::to_string(::getpid()) + "_" +
                                                     ::testing::UnitTest::GetInstance()->current_test_info()->name());
     std::filesystem::create_directories(dir);
-    setup = aramis::SetUp::loadNamed("default");
+    setup = aramis::model::SetUp::loadNamed("default");
   }
   void TearDown() override { std::filesystem::remove_all(dir); }
   std::string path(const std::string& name) const { return (dir / name).string(); }
   std::filesystem::path dir;
-  aramis::SetUp setup;
+  aramis::model::SetUp setup;
 };
 
 nlohmann::json summary(const std::string& out) { return nlohmann::json::parse(out); }
@@ -105,8 +105,8 @@ TEST_F(KeyframesCli, UnreachableAndCollidingPlansExit4) {
   EXPECT_FALSE(std::filesystem::exists(path("traj.csv")));
 
   // Two tracks planned together (the "plans" extension): the right tip driven onto the left shaft.
-  const Track& right = setup.track(1);
-  const Track& left = setup.track(2);
+  const model::Track& right = setup.track(1);
+  const model::Track& left = setup.track(2);
   const kinematics::Vector3 left_tip = setup.situs_center_mm + kinematics::Vector3(-15, 0, 0);
   const kinematics::Vector3 target = left_tip - 25.0 * (left_tip - left.port_mm).normalized();
   const kinematics::Pose lp = test::tipPose(left.port_mm, left_tip, 0, 0, 0);

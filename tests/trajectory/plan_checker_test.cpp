@@ -14,8 +14,8 @@ using namespace aramis::trajectory;
 
 namespace {
 
-const aramis::SetUp& defaultSetUp() {
-  static const aramis::SetUp s = SetUp::loadNamed("default");
+const aramis::model::SetUp& defaultSetUp() {
+  static const aramis::model::SetUp s = model::SetUp::loadNamed("default");
   return s;
 }
 
@@ -30,8 +30,8 @@ std::string allProblems(const PlanCheck& c) {
 }
 
 // A plan of the track whose segment `fast` covers at least 20 mm in `duration_s`.
-KeyFramePlan planWithFastSegment(test::Random& rnd, const Track& track, Interpolation in, Mode m, std::size_t fast,
-                                 double duration_s) {
+KeyFramePlan planWithFastSegment(test::Random& rnd, const model::Track& track, Interpolation in, Mode m,
+                                 std::size_t fast, double duration_s) {
   for (;;) {
     KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 4, in, m);
     const auto& kf = plan.keyframes;
@@ -46,11 +46,11 @@ KeyFramePlan planWithFastSegment(test::Random& rnd, const Track& track, Interpol
 TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
   test::Random rnd(81);
   PlanChecker checker = makeChecker();
-  const aramis::SetUp& setup = defaultSetUp();
+  const aramis::model::SetUp& setup = defaultSetUp();
   int cases = 0;
   for (const Interpolation in : test::kInterpolations)
     for (const Mode m : test::kModes)
-      for (const Track& track : setup.tracks) {
+      for (const model::Track& track : setup.tracks) {
         for (int c = 0; c < 3; ++c, ++cases) {
           // The camera pivots in its port with a long lever to its elbow, which rests 23 mm from the
           // neighbouring elbows at home: it gets small moves only.
@@ -85,7 +85,7 @@ TEST(PlanChecker, ReachableSlowPlansPassAndTheirJointsRealiseThePoses) {
 TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesItPass) {
   test::Random rnd(82);
   PlanChecker checker = makeChecker();
-  const Track& track = defaultSetUp().track(1);
+  const model::Track& track = defaultSetUp().track(1);
   for (const Interpolation in : test::kInterpolations)
     for (const Mode m : test::kModes)
       for (int c = 0; c < 4; ++c) {
@@ -128,10 +128,10 @@ TEST(PlanChecker, TooFastPlanIsRefusedNamingItsSegmentAndTheSuggestedTimeMakesIt
 }
 
 TEST(PlanChecker, PlanDrivingATipIntoAnotherInstrumentIsRefusedNamingTheParts) {
-  const aramis::SetUp& setup = defaultSetUp();
+  const aramis::model::SetUp& setup = defaultSetUp();
   PlanChecker checker = makeChecker();
-  const Track& right = setup.track(1);
-  const Track& left = setup.track(2);
+  const model::Track& right = setup.track(1);
+  const model::Track& left = setup.track(2);
   const kinematics::Vector3 s = setup.situs_center_mm;
   test::Random rnd(83);
   for (int c = 0; c < 8; ++c) {
@@ -169,11 +169,11 @@ TEST(PlanChecker, PlanDrivingATipIntoAnotherInstrumentIsRefusedNamingTheParts) {
 }
 
 TEST(PlanChecker, UnreachablePlanIsRefused) {
-  const aramis::SetUp& setup = defaultSetUp();
+  const aramis::model::SetUp& setup = defaultSetUp();
   PlanChecker checker = makeChecker();
   test::Random rnd(84);
   for (int c = 0; c < 6; ++c) {
-    const Track& track = setup.tracks[static_cast<std::size_t>(c % 3)];
+    const model::Track& track = setup.tracks[static_cast<std::size_t>(c % 3)];
     KeyFramePlan plan = test::reachablePlan(rnd, track, test::homeTip(track), 3, Interpolation::Spline,
                                             c % 2 ? Mode::Stop : Mode::NonStop);
     // The last key-frame 450 mm below the situs centre: deeper than the shaft reaches through the port.
@@ -258,13 +258,13 @@ TEST(PlanChecker, AProblemTheNeighboursSplineTangentsCauseIsBlamedOnTheNeighbour
 }
 
 TEST(PlanChecker, CycleAndTracksAreChecked) {
-  const aramis::SetUp& setup = defaultSetUp();
+  const aramis::model::SetUp& setup = defaultSetUp();
   PlanChecker checker = makeChecker();
   test::Random rnd(85);
   const KeyFramePlan plan =
       test::reachablePlan(rnd, setup.track(1), test::homeTip(setup.track(1)), 2, Interpolation::Linear, Mode::Stop);
   EXPECT_NEAR(checker.robotCycle(single(plan)), 0.00711, 1e-12);
-  EXPECT_THROW(checker.check(single(plan), 0.02), ConfigError);  // coarser than the robot cycle
+  EXPECT_THROW(checker.check(single(plan), 0.02), model::ConfigError);  // coarser than the robot cycle
   const PlanCheck fine = checker.check(single(plan), 0.005);
   EXPECT_TRUE(fine.ok());
   EXPECT_NEAR(fine.times[1] - fine.times[0], 0.005, 1e-12);

@@ -14,8 +14,8 @@ using namespace aramis::trajectory;
 
 namespace {
 
-const aramis::SetUp& setUp() {
-  static const aramis::SetUp s = aramis::SetUp::loadNamed("default");
+const aramis::model::SetUp& setUp() {
+  static const aramis::model::SetUp s = aramis::model::SetUp::loadNamed("default");
   return s;
 }
 
@@ -24,7 +24,7 @@ const KeyFrameProgram& program() {
   static const KeyFrameProgram p = [] {
     test::Random rnd(101);
     KeyFrameProgram out;
-    for (const Track& t : setUp().tracks) {
+    for (const model::Track& t : setUp().tracks) {
       KeyFramePlan plan =
           test::reachablePlan(rnd, t, test::homeTip(t), 11, Interpolation::Spline, Mode::NonStop, 8.0, 1.5);
       const double scale = 20.0 / plan.endTime();
@@ -58,7 +58,7 @@ void BM_Interpolate20s4Tracks(benchmark::State& state) {
 void BM_Ik20s4Tracks(benchmark::State& state) {
   const PlanCheck& c = checked();
   std::vector<kinematics::ArmKinematics> arms;
-  for (const Track& t : setUp().tracks) arms.push_back(t.kinematics());
+  for (const model::Track& t : setUp().tracks) arms.push_back(t.kinematics());
   for (auto _ : state) {
     for (std::size_t a = 0; a < arms.size(); ++a) {
       const TrackSamples& ts = c.tracks[a];

@@ -89,7 +89,7 @@ int main(int argc, char** argv) {
   aramis::hal::AmplifierConfig amplifiers = aramis::hal::AmplifierConfig::defaults();
   try {
     if (const auto file = cl.get("config")) amplifiers = aramis::hal::AmplifierConfig::load(*file);
-  } catch (const aramis::ConfigError& e) {
+  } catch (const aramis::model::ConfigError& e) {
     std::cerr << "aramis-forced: " << e.what() << "\n";
     return 2;
   }

@@ -50,7 +50,7 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, onStop);
   std::signal(SIGTERM, onStop);
   try {
-    auto robot = aramis::RobotDescription::loadNamed(model);
+    auto robot = aramis::model::RobotDescription::loadNamed(model);
     auto terminal = aramis::sim::PseudoTerminal::open();
     const std::string path = terminal.slave_path;
     aramis::sim::KukaServer server(std::move(robot), std::move(terminal.master),
@@ -67,7 +67,7 @@ int main(int argc, char** argv) {
     const auto c = server.counts();
     std::cout << "{\"cycles\":" << c.cycles << ",\"drops\":" << c.drops << ",\"bad_frames\":" << c.bad_frames << "}"
               << std::endl;
-  } catch (const aramis::ConfigError& e) {
+  } catch (const aramis::model::ConfigError& e) {
     std::cerr << "aramis-simkuka: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {

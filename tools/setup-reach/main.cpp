@@ -14,15 +14,15 @@ using namespace aramis;
 
 namespace {
 
-WorkspaceReach evaluate(const Track& track, const kinematics::Vector3& situs, int samples) {
-  return measureReach(track, {situs, 60.0, kinematics::deg2rad(40.0)}, samples, 7);
+model::WorkspaceReach evaluate(const model::Track& track, const kinematics::Vector3& situs, int samples) {
+  return model::measureReach(track, {situs, 60.0, kinematics::deg2rad(40.0)}, samples, 7);
 }
 
-void search(SetUp& setup, int id, int samples) {
-  Track* track = nullptr;
-  for (Track& t : setup.tracks)
+void search(model::SetUp& setup, int id, int samples) {
+  model::Track* track = nullptr;
+  for (model::Track& t : setup.tracks)
     if (t.id == id) track = &t;
-  if (!track) throw ConfigError("no track " + std::to_string(id));
+  if (!track) throw model::ConfigError("no track " + std::to_string(id));
   const kinematics::Vector3 start = track->mounting.basis_T_mount.translation();
   int best = -1;
   kinematics::Vector3 best_pos = start;
@@ -30,7 +30,7 @@ void search(SetUp& setup, int id, int samples) {
     for (double dy = -300; dy <= 300; dy += 100)
       for (double dz = -400; dz <= 400; dz += 100) {
         track->mounting.basis_T_mount.translation() = start + kinematics::Vector3(dx, dy, dz);
-        const WorkspaceReach r = evaluate(*track, setup.situs_center_mm, samples);
+        const model::WorkspaceReach r = evaluate(*track, setup.situs_center_mm, samples);
         if (r.solved > best) {
           best = r.solved;
           best_pos = track->mounting.basis_T_mount.translation();
@@ -62,13 +62,13 @@ int main(int argc, char** argv) {
     return 2;
   }
   try {
-    SetUp setup = SetUp::loadNamed(setup_name);
+    model::SetUp setup = model::SetUp::loadNamed(setup_name);
     if (search_track) {
       search(setup, search_track, samples);
       return 0;
     }
-    for (const Track& t : setup.tracks) {
-      const WorkspaceReach r = evaluate(t, setup.situs_center_mm, samples);
+    for (const model::Track& t : setup.tracks) {
+      const model::WorkspaceReach r = evaluate(t, setup.situs_center_mm, samples);
       std::cout << "track " << t.id << " (" << t.name << "): " << r.solved << "/" << r.samples
                 << (r.first_failure.empty() ? "" : "  first failure: " + r.first_failure) << "\n";
     }

@@ -54,7 +54,7 @@ struct PartShape {
 // shaft diameter from the flange, z = 0, to the wrist joint, z = shaft length) and, for a wristed
 // instrument, the wrist (frame L: from one shaft radius behind L to one radius beyond the tip V, shaft
 // diameter wide: it covers the wrist joint and the closed jaws).
-std::vector<PartShape> armParts(const RobotDescription& robot, const InstrumentDescription& instrument);
+std::vector<PartShape> armParts(const model::RobotDescription& robot, const model::InstrumentDescription& instrument);
 
 struct PartRef {
   int track = 0;  // 1..4 for a part of that track's arm; 0 for a scene object
@@ -98,7 +98,7 @@ struct WorldBox {
 
 class SetUpCollisionModel {
  public:
-  explicit SetUpCollisionModel(const SetUp& setup, CollisionRules rules = {});
+  explicit SetUpCollisionModel(const model::SetUp& setup, CollisionRules rules = {});
 
   // An obstacle inserted into the scene (basis frame); `body` marks it as entered by the instruments like
   // the patient. Rebuilds the pair lists: not for the hot path. Returns its PartRef.

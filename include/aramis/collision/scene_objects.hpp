@@ -49,8 +49,8 @@ class SceneObjects {
 };
 
 // The set-up with the objects appended to its fixed scene (one SceneBox each, named as the object).
-SetUp withSceneObjects(SetUp setup, const std::vector<SceneObject>& objects);
+model::SetUp withSceneObjects(model::SetUp setup, const std::vector<SceneObject>& objects);
 // The objects as box obstacles of a skill scene (centre, half extents and orientation of each OBB).
-std::vector<SceneObstacle> sceneObstacles(const std::vector<SceneObject>& objects);
+std::vector<model::SceneObstacle> sceneObstacles(const std::vector<SceneObject>& objects);
 
 }  // namespace aramis::collision

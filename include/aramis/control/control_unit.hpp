@@ -131,7 +131,7 @@ class CycleGate {
 // driven instrument: instrument joints 0). One per robot thread (the model is a workspace, not thread-safe).
 class CollisionGate final : public CycleGate {
  public:
-  explicit CollisionGate(const SetUp& setup, const collision::CollisionRules& rules = {});
+  explicit CollisionGate(const model::SetUp& setup, const collision::CollisionRules& rules = {});
   std::string check(const collision::TrackJoints& commanded) override;
   void allowInstrumentContacts(bool allowed) override { contacts_ = allowed; }
 
@@ -177,12 +177,12 @@ struct ControlUnitOptions {
 
 class ControlUnit {
  public:
-  explicit ControlUnit(SetUp setup, ControlUnitOptions options = {});
+  explicit ControlUnit(model::SetUp setup, ControlUnitOptions options = {});
   ~ControlUnit();
   ControlUnit(const ControlUnit&) = delete;
   ControlUnit& operator=(const ControlUnit&) = delete;
 
-  const SetUp& setup() const { return setup_; }
+  const model::SetUp& setup() const { return setup_; }
 
   // Before start(): the link of a track (connected, servos on) and the PHANToMs (opened).
   void attachRobot(int track, std::unique_ptr<hal::Robot> robot);
@@ -275,7 +275,7 @@ class ControlUnit {
   RobotSlot& slot(int track) const;
   void log(const std::string& line) const;
 
-  SetUp setup_;
+  model::SetUp setup_;
   ControlUnitOptions options_;
   std::atomic<bool> contacts_{false};
   GateFactory gate_factory_;

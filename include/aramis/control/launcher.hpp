@@ -84,7 +84,7 @@ struct LaunchOptions {
 class Launcher {
  public:
   // Reads nothing from the network yet: every device starts disconnected.
-  Launcher(const SetUp& setup, LinkSettings settings, LaunchOptions options = {});
+  Launcher(const model::SetUp& setup, LinkSettings settings, LaunchOptions options = {});
   ~Launcher();  // disconnects everything, ends every simulator
   Launcher(const Launcher&) = delete;
   Launcher& operator=(const Launcher&) = delete;
@@ -129,7 +129,7 @@ class Launcher {
   // masters. The GUI thread writes it; the unit's PHANToM thread reads it (hal/hand_stylus.hpp).
   std::shared_ptr<hal::HandStylus> handStylus(std::size_t master_index) const;
   const LinkSettings& settings() const { return settings_; }
-  const SetUp& setup() const { return setup_; }
+  const model::SetUp& setup() const { return setup_; }
   bool forces() const;                    // a force device is connected
   std::uint16_t forcePort() const;        // where the force datagrams arrive (0 without)
   std::vector<pid_t> helperPids() const;  // simulator processes still running
@@ -142,7 +142,7 @@ class Launcher {
   DeviceStatus status(const Device& d) const;
   bool forcesArrived() const;
 
-  SetUp setup_;
+  model::SetUp setup_;
   LinkSettings settings_;
   LaunchOptions options_;
   std::vector<std::unique_ptr<Device>> devices_;

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "aramis/control/control_unit.hpp"
-#include "aramis/hal/kuka_kr6.hpp"
+#include "aramis/hal/kuka/kuka_kr6.hpp"
 #include "aramis/hal/v4l2_camera.hpp"
 #include "aramis/model/json_reader.hpp"
 #include "aramis/model/setup.hpp"
@@ -100,8 +100,8 @@ struct LinkSettings {
 
   // The set-up's "links" object; every key optional, unknown keys refused (ConfigError naming file and key).
   // A set-up made in code (no file) gets the defaults.
-  static LinkSettings load(const SetUp& setup);
-  static LinkSettings parse(const JsonReader& links, const SetUp& setup);
+  static LinkSettings load(const model::SetUp& setup);
+  static LinkSettings parse(const model::JsonReader& links, const model::SetUp& setup);
 };
 
 }  // namespace aramis::control

@@ -27,7 +27,8 @@ struct LiveConsoleOptions {
 class LiveConsole {
  public:
   // Throws std::invalid_argument (a program master the unit lacks, a set-up the program does not fit).
-  LiveConsole(const SetUp& setup, const teleop::Program& program, ControlUnit& unit, const LiveConsoleOptions& options);
+  LiveConsole(const model::SetUp& setup, const teleop::Program& program, ControlUnit& unit,
+              const LiveConsoleOptions& options);
   ~LiveConsole();
   LiveConsole(const LiveConsole&) = delete;
   LiveConsole& operator=(const LiveConsole&) = delete;
@@ -41,7 +42,7 @@ class LiveConsole {
   const SkillTrigger* skill() const { return trigger_.get(); }
 
  private:
-  SetUp setup_;  // the session refers to it
+  model::SetUp setup_;  // the session refers to it
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<TeleopLink> link_;
   std::unique_ptr<ConsoleLoop> loop_;

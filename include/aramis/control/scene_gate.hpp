@@ -64,7 +64,7 @@ class SceneObstacleBoard {
 // objects gate.
 class SceneCollisionGate final : public CycleGate {
  public:
-  SceneCollisionGate(std::shared_ptr<const SetUp> setup, std::shared_ptr<const SceneObstacleBoard> board,
+  SceneCollisionGate(std::shared_ptr<const model::SetUp> setup, std::shared_ptr<const SceneObstacleBoard> board,
                      collision::CollisionRules rules = {});
   std::string check(const collision::TrackJoints& commanded) override;
   void allowInstrumentContacts(bool allowed) override { gate_->allowInstrumentContacts(contacts_ = allowed); }
@@ -75,7 +75,7 @@ class SceneCollisionGate final : public CycleGate {
  private:
   void refresh();
 
-  std::shared_ptr<const SetUp> setup_;
+  std::shared_ptr<const model::SetUp> setup_;
   std::shared_ptr<const SceneObstacleBoard> board_;
   collision::CollisionRules rules_;
   std::vector<collision::SceneObject> objects_;
@@ -85,7 +85,7 @@ class SceneCollisionGate final : public CycleGate {
 };
 
 // For ControlUnit::setGate: one SceneCollisionGate per robot thread, all reading `board`.
-GateFactory sceneCollisionGates(const SetUp& setup, std::shared_ptr<const SceneObstacleBoard> board,
+GateFactory sceneCollisionGates(const model::SetUp& setup, std::shared_ptr<const SceneObstacleBoard> board,
                                 collision::CollisionRules rules = {});
 
 }  // namespace aramis::control

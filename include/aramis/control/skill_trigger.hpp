@@ -34,9 +34,9 @@ struct SkillBinding {
   skill::Task task;
   nlohmann::json knowledge;  // skill::KnowledgeBase::knowledge(task)
   skill::InstantiationSettings settings;
-  skill::VobsBackend vobs;               // empty: the CPU back end on settings.threads
-  SetUp setup;                           // the set-up as the instantiation sees it (the scene's boxes included)
-  std::vector<SceneObstacle> obstacles;  // no tip may enter them
+  skill::VobsBackend vobs;                      // empty: the CPU back end on settings.threads
+  model::SetUp setup;                           // the set-up as the instantiation sees it (the scene's boxes included)
+  std::vector<model::SceneObstacle> obstacles;  // no tip may enter them
 };
 
 // Throws std::invalid_argument when the result is not a skill (refused, or no samples).
@@ -44,7 +44,7 @@ teleop::SkillPlan skillPlan(const skill::SkillResult& result, const skill::Task&
                             const skill::InstantiationSettings& settings);
 // The scene at the session's commands: every task track's tip now, the task's initial grips, the thread end where
 // the last task track holds it, the binding's obstacles.
-Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out);
+model::Scene sceneAt(const SkillBinding& binding, const teleop::TeleopOutput& out);
 
 class SkillTrigger {
  public:

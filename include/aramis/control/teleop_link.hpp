@@ -54,7 +54,7 @@ class TeleopLink {
  public:
   // Owned unit: throws LaunchError (a device the set-up names cannot be connected, or a robot stands elsewhere
   // than `initial`) before anything moved.
-  TeleopLink(const SetUp& setup, TeleopLinkOptions options);
+  TeleopLink(const model::SetUp& setup, TeleopLinkOptions options);
   // A running unit: `robots` false leaves the robots alone (simulation only); forces are taken when the unit has
   // a force sensor.
   TeleopLink(ControlUnit& unit, bool robots);

@@ -47,7 +47,7 @@ class VirtualObstacleProblem {
  public:
   // plane.cells() cells per side, `sub` sub-cells per cell side. Throws VobsError when a scene pose of the
   // set-up cannot be solved, std::invalid_argument for bad sizes or a track that is not in the scene.
-  VirtualObstacleProblem(const Scene& scene, int track, const GridPlane& plane, int sub,
+  VirtualObstacleProblem(const model::Scene& scene, int track, const GridPlane& plane, int sub,
                          VobsPairs pairs = VobsPairs::Reachable, const VobsAllowedPair& allowed = {});
 
   const std::vector<float>& data() const { return data_; }

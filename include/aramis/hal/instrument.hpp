@@ -20,7 +20,7 @@ class Instrument {
   Instrument(const Instrument&) = delete;
   Instrument& operator=(const Instrument&) = delete;
 
-  virtual const InstrumentDescription& description() const = 0;
+  virtual const model::InstrumentDescription& description() const = 0;
   // Commands the servo joints (clamped to the description's ranges); throws hal::LinkError on a link failure.
   virtual void write(const InstrumentServos& q) = 0;
   virtual InstrumentServos read() = 0;

@@ -54,7 +54,7 @@ class Robot {
   Robot& operator=(const Robot&) = delete;
 
   // The robot type: DH chain, joint limits (position and speed), home posture, controller cycle.
-  virtual const RobotDescription& description() const = 0;
+  virtual const model::RobotDescription& description() const = 0;
   virtual LinkState state() const = 0;
   virtual std::string lastFault() const = 0;
 

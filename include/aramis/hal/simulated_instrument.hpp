@@ -17,9 +17,9 @@ namespace aramis::hal {
 class SimulatedInstrument final : public Instrument {
  public:
   // `clock` returns seconds (default: CLOCK_MONOTONIC); tests pass their own.
-  explicit SimulatedInstrument(InstrumentDescription description, std::function<double()> clock = {});
+  explicit SimulatedInstrument(model::InstrumentDescription description, std::function<double()> clock = {});
 
-  const InstrumentDescription& description() const override { return description_; }
+  const model::InstrumentDescription& description() const override { return description_; }
   void write(const InstrumentServos& q) override;
   InstrumentServos read() override;
   double gripOpening() override;
@@ -28,7 +28,7 @@ class SimulatedInstrument final : public Instrument {
  private:
   void advance();
   InstrumentServos clamp(const InstrumentServos& q) const;
-  InstrumentDescription description_;
+  model::InstrumentDescription description_;
   std::function<double()> clock_;
   InstrumentServos current_{}, target_{};
   double last_t_ = 0.0;

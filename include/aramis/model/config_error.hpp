@@ -4,7 +4,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace aramis {
+namespace aramis::model {
 
 class ConfigError : public std::runtime_error {
  public:
@@ -19,4 +19,4 @@ std::filesystem::path dataDir();
 // ("melfa6sl") is looked up as <dataDir>/models/<kind>/<name>.json.
 std::filesystem::path resolveModel(const std::string& kind, const std::string& name_or_path);
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -7,7 +7,7 @@
 
 #include "aramis/kinematics/trocar.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 struct InstrumentDescription {
   std::string name;
@@ -23,4 +23,4 @@ struct InstrumentDescription {
   static InstrumentDescription loadNamed(const std::string& name_or_path);
 };
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -13,7 +13,7 @@
 #include "aramis/io/csv.hpp"
 #include "aramis/model/config_error.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 inline constexpr int kMaxJsonDepth = 64;
 inline constexpr double kMaxJsonMagnitude = 1e12;  // |number| read through JsonReader
@@ -86,4 +86,4 @@ std::array<double, N> JsonReader::numbers(const std::string& key) const {
   return out;
 }
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -10,10 +10,10 @@
 
 #include "aramis/kinematics/phantom.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 // Throws ConfigError naming the file and the key when a value is missing or wrong.
 // Usage: loadPhantomGeometry(resolveModel("phantoms", "premium15")).
 kinematics::PhantomGeometry loadPhantomGeometry(const std::filesystem::path& file);
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -7,7 +7,7 @@
 #include "aramis/kinematics/dh_chain.hpp"
 #include "aramis/kinematics/robot_ik.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 // One collision box of the robot (thesis 3.2, fig. 3.7), rigid in the frame of DH link `link` (0 = base .. 6 =
 // flange, the frames of DhChain::linkFrames): centre and orientation in that frame, half extents in mm.
@@ -34,4 +34,4 @@ struct RobotDescription {
   static RobotDescription loadNamed(const std::string& name_or_path);
 };
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -10,7 +10,7 @@
 #include "aramis/kinematics/frame.hpp"
 #include "aramis/model/setup.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 struct SceneTrackState {
   int id = 0;
@@ -48,4 +48,4 @@ struct Scene {
   static Scene load(const std::filesystem::path& file, const std::string& setup = "default");
 };
 
-}  // namespace aramis
+}  // namespace aramis::model

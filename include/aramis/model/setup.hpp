@@ -14,7 +14,7 @@
 #include "aramis/model/instrument_description.hpp"
 #include "aramis/model/robot_description.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 // A fixed box of the scene (table, patient surface, gantry beam).
 struct SceneBox {
@@ -62,4 +62,4 @@ struct SetUp {
   static SetUp loadNamed(const std::string& name_or_path);  // "default" or a path
 };
 
-}  // namespace aramis
+}  // namespace aramis::model

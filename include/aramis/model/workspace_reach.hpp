@@ -8,7 +8,7 @@
 #include "aramis/kinematics/workspace_sampler.hpp"
 #include "aramis/model/setup.hpp"
 
-namespace aramis {
+namespace aramis::model {
 
 struct WorkspaceReach {
   int samples = 0;
@@ -21,4 +21,4 @@ struct WorkspaceReach {
 // and solves each from the track's home posture.
 WorkspaceReach measureReach(const Track& track, const kinematics::WorkspaceSpec& spec, int samples, std::uint64_t seed);
 
-}  // namespace aramis
+}  // namespace aramis::model

@@ -16,7 +16,7 @@
 #include <string>
 #include <thread>
 
-#include "aramis/hal/kuka_protocol.hpp"
+#include "aramis/hal/kuka/kuka_protocol.hpp"
 #include "aramis/hal/posix_io.hpp"
 #include "aramis/model/robot_description.hpp"
 
@@ -42,7 +42,7 @@ struct KukaServerCounts {
 class KukaServer {
  public:
   // Takes the master side of the line; `cycle` is the poll period (20 ms on the real server).
-  KukaServer(RobotDescription robot, hal::UniqueFd line, std::chrono::microseconds cycle);
+  KukaServer(model::RobotDescription robot, hal::UniqueFd line, std::chrono::microseconds cycle);
   ~KukaServer();
   KukaServer(const KukaServer&) = delete;
   KukaServer& operator=(const KukaServer&) = delete;
@@ -63,7 +63,7 @@ class KukaServer {
   void poll();
   void reply(const std::string& body);
 
-  RobotDescription robot_;
+  model::RobotDescription robot_;
   hal::UniqueFd line_;
   std::chrono::microseconds cycle_;
   std::thread thread_;

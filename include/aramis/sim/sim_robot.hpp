@@ -48,7 +48,7 @@ inline constexpr int kErrorActive = 1020;
 
 class SimRobot {
  public:
-  SimRobot(RobotDescription robot, SimRobotOptions options);  // binds the sockets; throws std::runtime_error
+  SimRobot(model::RobotDescription robot, SimRobotOptions options);  // binds the sockets; throws std::runtime_error
   ~SimRobot();
   SimRobot(const SimRobot&) = delete;
   SimRobot& operator=(const SimRobot&) = delete;

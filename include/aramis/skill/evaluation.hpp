@@ -33,7 +33,7 @@ struct CriteriaLimits {
 };
 
 // Every criterion on one successful instantiation in `scene`. `knowledge`: KnowledgeBase::knowledge(task).
-std::vector<CriterionResult> checkCriteria(const SkillResult& result, const Scene& scene,
+std::vector<CriterionResult> checkCriteria(const SkillResult& result, const model::Scene& scene,
                                            const nlohmann::json& knowledge, const CriteriaLimits& limits);
 
 // The discrete Frechet distance (Eiter and Mannila) of two polylines, each densified to `step` mm first.

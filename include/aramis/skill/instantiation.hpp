@@ -106,7 +106,7 @@ class Instantiator {
   // Without a back end: cpuVobsBackend(settings.threads). settings.threads 0 is resolved to one per core.
   Instantiator(const Task& task, InstantiationSettings settings, VobsBackend vobs = {});
 
-  SkillResult apply(const nlohmann::json& knowledge, const Scene& scene) const;
+  SkillResult apply(const nlohmann::json& knowledge, const model::Scene& scene) const;
 
   const Task& task() const { return task_; }
   const InstantiationSettings& settings() const { return settings_; }
@@ -119,7 +119,7 @@ class Instantiator {
 
 // The period of the instantiated samples: the settings' cycle_s, else the shortest controller cycle of the task's
 // tracks in the set-up (at most 7.1 ms).
-double sampleCycle(const InstantiationSettings& s, const SetUp& setup, const Task& task);
+double sampleCycle(const InstantiationSettings& s, const model::SetUp& setup, const Task& task);
 
 // The `skill apply` stdout object (docs/cli.md "skill") of a result:
 // {"ok":true,"duration":..,"primitives":[..],"timing_ms":{..}} or {"ok":false,"reason":".."}.

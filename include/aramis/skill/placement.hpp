@@ -41,7 +41,8 @@ struct TaskStart {
 // Throws std::invalid_argument naming the reason when the demonstration does not prepare (events.hpp prepare).
 // Learned tracks start where their motion starts (where learning took the task frame from), programmed ones at
 // their first sample with the jaws along the port-to-tip line (the middle of the wrist's range).
-TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohmann::json& knowledge, const SetUp& setup);
+TaskStart taskStartOf(const Task& task, const io::Recording& demo, const nlohmann::json& knowledge,
+                      const model::SetUp& setup);
 
 enum class PlacementObstacles { kNone, kAlternate, kAll };
 // What a placement moves from: the situs placement; the task as the demonstration lay (its own task frame, where
@@ -64,32 +65,32 @@ struct Placement {
   Eigen::Vector3d shift_mm = Eigen::Vector3d::Zero();
   int draws = 0;                    // how many draws it took
   bool from_demonstration = false;  // moved from where the demonstration lay (else from the situs placement)
-  Scene scene;
+  model::Scene scene;
 };
 
 // The placement without tilt and shift: x along setup.situs_task_x, task_centre at setup.situs_center_mm.
-Eigen::Isometry3d situsPlacement(const SetUp& setup, const Eigen::Vector3d& task_centre);
+Eigen::Isometry3d situsPlacement(const model::SetUp& setup, const Eigen::Vector3d& task_centre);
 // The scene of `start` in the task frame `basis_T_task` (no obstacles; the thread end at track 3's tip when the
 // recording has a track 3, else at the situs centre).
-Scene sceneAt(const TaskStart& start, const SetUp& setup, const Eigen::Isometry3d& basis_T_task);
+model::Scene sceneAt(const TaskStart& start, const model::SetUp& setup, const Eigen::Isometry3d& basis_T_task);
 
 class PlacementDrawer {
  public:
   // Throws std::invalid_argument for options out of range.
-  PlacementDrawer(const nlohmann::json& knowledge, TaskStart start, SetUp setup, PlacementOptions options,
+  PlacementDrawer(const nlohmann::json& knowledge, TaskStart start, model::SetUp setup, PlacementOptions options,
                   std::uint64_t seed);
   // Placement i (0, 1, 2, ... in order; the same seed gives the same sequence). Throws std::runtime_error when
   // `max_draws` draws give no reachable start.
   Placement next();
 
  private:
-  bool reachable(const Scene& scene) const;
+  bool reachable(const model::Scene& scene) const;
   Eigen::Isometry3d base(bool& from_demonstration) const;
   void addObstacle(Placement& p);
 
   nlohmann::json knowledge_;
   TaskStart start_;
-  SetUp setup_;
+  model::SetUp setup_;
   PlacementOptions options_;
   std::mt19937_64 rng_;
   int index_ = 0;
@@ -99,6 +100,6 @@ class PlacementDrawer {
 std::vector<Eigen::Vector3d> learnedPath2d(const nlohmann::json& tasklet);
 
 // SCENE.json (docs/formats/scene.md) of a scene: tracks, thread end, obstacles.
-nlohmann::ordered_json sceneJson(const Scene& scene);
+nlohmann::ordered_json sceneJson(const model::Scene& scene);
 
 }  // namespace aramis::skill

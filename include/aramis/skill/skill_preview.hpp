@@ -18,10 +18,10 @@ struct RgbImage {
   std::vector<std::uint8_t> rgb;  // row-major, 3 bytes per pixel
 };
 
-RgbImage renderSkillPreview(const SkillResult& result, const Scene& scene, int width = 800, int height = 600);
+RgbImage renderSkillPreview(const SkillResult& result, const model::Scene& scene, int width = 800, int height = 600);
 // The PNG bytes of an image (signature, IHDR, IDAT of stored deflate blocks, IEND).
 std::vector<std::uint8_t> encodePng(const RgbImage& image);
 // Renders and writes atomically; throws std::runtime_error on an I/O failure.
-void writeSkillPreview(const std::filesystem::path& file, const SkillResult& result, const Scene& scene);
+void writeSkillPreview(const std::filesystem::path& file, const SkillResult& result, const model::Scene& scene);
 
 }  // namespace aramis::skill

@@ -38,19 +38,19 @@ struct KeyFramePlanRecord {
 };
 
 // ---- knowledge base ----
-enum class PrimitiveType { kLinear, k2d, kForce, kSync };
 // Names in the store are UTF-8 (both back ends store utf8mb4 text): io/utf8.hpp checks them.
 using io::firstInvalidUtf8;
 using io::validUtf8;
-const char* primitiveTypeName(PrimitiveType type);          // "linear", "2d", "force", "sync"
-PrimitiveType parsePrimitiveType(const std::string& name);  // throws StoreError(kBadInput)
+// A primitive's type is the name of the tasklet type it fills (skill::TaskletType, docs/formats/task.md); the
+// store keeps the four the schema allows (linear, 2d, force, sync) and refuses others with StoreError(kBadInput).
+bool storablePrimitiveType(const std::string& name);
 
 struct PrimitiveRecord {
   int track = 0;
-  int index = 0;  // 1-based per track; 0 a lead-in (docs/formats/task.md "Lead-in")
-  PrimitiveType type = PrimitiveType::kLinear;
-  double t0 = 0.0, t1 = 0.0;  // in the trajectory's own time base
-  std::string features_json;  // extracted features, JSON text
+  int index = 0;                // 1-based per track; 0 a lead-in (docs/formats/task.md "Lead-in")
+  std::string type = "linear";  // the tasklet type's name: storablePrimitiveType
+  double t0 = 0.0, t1 = 0.0;    // in the trajectory's own time base
+  std::string features_json;    // extracted features, JSON text
 };
 
 struct DemonstrationRecord {

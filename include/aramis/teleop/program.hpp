@@ -92,7 +92,7 @@ struct Program {
   static Program load(const std::filesystem::path& file);
   // The same from a parsed document (a program file with a study condition's keys merged in); the reader's
   // context names it in messages.
-  static Program parse(const JsonReader& root);
+  static Program parse(const model::JsonReader& root);
   // "two-arms-manual" or a path.
   static Program loadNamed(const std::string& name_or_path);
   // The named program file with `patch` merged in (RFC 7386 merge patch: an object merges key by key, anything

@@ -118,7 +118,7 @@ struct TeleopOutput {
 class TeleopSession {
  public:
   // `rate_hz`: the rate step() is called at (the PHANToM servo rate, 1 kHz).
-  TeleopSession(const SetUp& setup, const Program& program, double rate_hz = 1000.0);
+  TeleopSession(const model::SetUp& setup, const Program& program, double rate_hz = 1000.0);
   ~TeleopSession();
   TeleopSession(const TeleopSession&) = delete;
   TeleopSession& operator=(const TeleopSession&) = delete;
@@ -182,7 +182,7 @@ class TeleopSession {
   void endSkill(SkillEnd how, int track = 0);
   void stepOperatingPhase(const ConsoleInput& in, double dt, bool startstop);
 
-  const SetUp& setup_;
+  const model::SetUp& setup_;
   Program program_;
   std::unique_ptr<collision::SetUpCollisionModel> collision_;
   std::unique_ptr<collision::SetUpCollisionModel> contact_collision_;  // wrist contacts allowed (a skill's)

@@ -24,12 +24,12 @@ struct Penetration {
   kinematics::Vector3 normal = kinematics::Vector3::UnitY();
 };
 Penetration penetration(const collision::Obb& box, const kinematics::Vector3& p);
-Penetration penetration(const PatientSurface& surface, const kinematics::Vector3& p);
+Penetration penetration(const model::PatientSurface& surface, const kinematics::Vector3& p);
 
 class VirtualContacts {
  public:
   VirtualContacts() = default;
-  VirtualContacts(std::vector<collision::Obb> boxes, std::vector<PatientSurface> surfaces,
+  VirtualContacts(std::vector<collision::Obb> boxes, std::vector<model::PatientSurface> surfaces,
                   const VirtualContactParams& params);
   // The contact force on a tip at `tip_mm` (basis frame, N): the sum over the objects.
   kinematics::Vector3 force(const kinematics::Vector3& tip_mm) const;
@@ -39,7 +39,7 @@ class VirtualContacts {
  private:
   kinematics::Vector3 push(const Penetration& p) const;
   std::vector<collision::Obb> boxes_;
-  std::vector<PatientSurface> surfaces_;
+  std::vector<model::PatientSurface> surfaces_;
   VirtualContactParams params_;
 };
 

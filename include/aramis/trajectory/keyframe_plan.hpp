@@ -62,7 +62,7 @@ struct KeyFrameProgram {
 };
 
 // One plan object of format 5; errors name the reader's context and the key.
-KeyFramePlan parsePlan(const JsonReader& node);
+KeyFramePlan parsePlan(const model::JsonReader& node);
 
 // Format 5 files: a single plan object, or {"plans": [plan, ...]} with distinct tracks.
 KeyFrameProgram loadKeyFrames(const std::filesystem::path& file);

@@ -16,7 +16,7 @@ namespace aramis::trajectory {
 class PlanChecker {
  public:
   // `rules`: what the collision pass tests (default: every pair; a skill's execution allows its contacts).
-  PlanChecker(const SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules = {});
+  PlanChecker(const model::SetUp& setup, const PlanningConfig& config, collision::CollisionRules rules = {});
 
   // The robot cycle of a program: the shortest controller cycle of the robots bearing its tracks.
   double robotCycle(const KeyFrameProgram& program) const;
@@ -24,29 +24,29 @@ class PlanChecker {
   // cycle_s is longer than the robot cycle (checks must see every set-point the controller gets).
   PlanCheck check(const KeyFrameProgram& program, double cycle_s = 0.0);
 
-  const SetUp& setup() const { return setup_; }
+  const model::SetUp& setup() const { return setup_; }
   const PlanningConfig& config() const { return config_; }
 
  private:
   struct TrackPass;
   // IK of every sample, each seeded by the last solved one (the first by `seed`, default the home posture).
-  TrackPass kinematicsPass(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+  TrackPass kinematicsPass(const KeyFramePlan& plan, const model::Track& track, const std::vector<double>& times,
                            const kinematics::ArmJoints* seed = nullptr) const;
   // Peak speed ratio per segment into verdicts[first .. first + segments).
-  void speedPass(const Track& track, const TrackPass& pass, const std::vector<double>& times,
+  void speedPass(const model::Track& track, const TrackPass& pass, const std::vector<double>& times,
                  SegmentVerdict* verdicts) const;
   void collisionPass(PlanCheck& check);
   // The extra time of every too-fast segment of one track (verdicts[0 .. plan.segments())).
-  void suggestTimes(const KeyFramePlan& plan, const Track& track, double start_s, double cycle_s,
+  void suggestTimes(const KeyFramePlan& plan, const model::Track& track, double start_s, double cycle_s,
                     SegmentVerdict* verdicts) const;
   // SegmentVerdict::induced for the segments of one track whose problem is a neighbour's doing.
-  void markInduced(const KeyFramePlan& plan, const Track& track, const std::vector<double>& times,
+  void markInduced(const KeyFramePlan& plan, const model::Track& track, const std::vector<double>& times,
                    const TrackPass& pass, SegmentVerdict* verdicts) const;
   // One segment between its own two key-frames, at rest at both, from the posture the plan has at its start.
-  SegmentVerdict alone(const KeyFramePlan& plan, std::size_t segment, const Track& track,
+  SegmentVerdict alone(const KeyFramePlan& plan, std::size_t segment, const model::Track& track,
                        const std::vector<double>& times, const TrackPass& pass) const;
 
-  SetUp setup_;
+  model::SetUp setup_;
   PlanningConfig config_;
   collision::SetUpCollisionModel collisions_;
 };

@@ -23,7 +23,7 @@ KeyFrameProgram keyFramesFromRecording(const io::Recording& recording, double ev
 // keyFramesFromRecording through the planner's checks on `setup` (the default planning settings, models/planning/)
 // with `rules` (a skill's allowed contacts): the one path by which a Teach-In replay and a skill's execution, from
 // the command line and from the GUI, become a plan the robots may run. Throws as keyFramesFromRecording.
-PlanCheck checkRecording(const SetUp& setup, const io::Recording& recording,
+PlanCheck checkRecording(const model::SetUp& setup, const io::Recording& recording,
                          const collision::CollisionRules& rules = {});
 
 }  // namespace aramis::trajectory

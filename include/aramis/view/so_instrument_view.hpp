@@ -26,7 +26,7 @@ struct InstrumentViewStyle {
 
 class SoInstrumentView {
  public:
-  SoInstrumentView(const InstrumentDescription& instrument, const kinematics::Excentricity& excentricity,
+  SoInstrumentView(const model::InstrumentDescription& instrument, const kinematics::Excentricity& excentricity,
                    const InstrumentViewStyle& style = {});
   ~SoInstrumentView();
   SoInstrumentView(const SoInstrumentView&) = delete;

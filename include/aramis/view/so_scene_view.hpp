@@ -18,7 +18,7 @@ struct SceneViewStyle {
 
 class SoSceneView {
  public:
-  explicit SoSceneView(const SetUp& setup, const SceneViewStyle& style = {});
+  explicit SoSceneView(const model::SetUp& setup, const SceneViewStyle& style = {});
   ~SoSceneView();
   SoSceneView(const SoSceneView&) = delete;
   SoSceneView& operator=(const SoSceneView&) = delete;

@@ -19,7 +19,7 @@ namespace aramis::view {
 
 class SoSetupView {
  public:
-  explicit SoSetupView(const SetUp& setup);
+  explicit SoSetupView(const model::SetUp& setup);
   ~SoSetupView();
   SoSetupView(const SoSetupView&) = delete;
   SoSetupView& operator=(const SoSetupView&) = delete;
@@ -49,6 +49,6 @@ class SoSetupView {
 // A camera in front of and above the operating table looking at the situs, with
 // the whole set-up in view (aspect: width / height of the viewport). New node,
 // reference count 0.
-SoPerspectiveCamera* makeOverviewCamera(const SetUp& setup, float aspect);
+SoPerspectiveCamera* makeOverviewCamera(const model::SetUp& setup, float aspect);
 
 }  // namespace aramis::view

@@ -40,7 +40,7 @@ KeyFrameEditor::KeyFrameEditor(const PanelContext& context, const std::string& p
       context_(context),
       checker_(context.setup, trajectory::PlanningConfig::loadNamed(planning)),
       overlay_(std::make_unique<OverlayLayer>(context.overlay, "keyframes_preview")) {
-  for (const Track& t : context_.setup.tracks) {
+  for (const model::Track& t : context_.setup.tracks) {
     plans_[t.id].track = t.id;
     included_.insert(t.id);
   }
@@ -91,7 +91,7 @@ void KeyFrameEditor::buildUi() {
 QHBoxLayout* KeyFrameEditor::topRow() {
   auto* top = new QHBoxLayout;
   track_box_ = new QComboBox;
-  for (const Track& t : context_.setup.tracks)
+  for (const model::Track& t : context_.setup.tracks)
     track_box_->addItem(tr("%1 (%2)").arg(t.id).arg(QString::fromStdString(t.name)), t.id);
   connect(track_box_, qOverload<int>(&QComboBox::currentIndexChanged), this,
           [this](int i) { setEditTrack(track_box_->itemData(i).toInt()); });
@@ -121,7 +121,7 @@ QHBoxLayout* KeyFrameEditor::topRow() {
 QHBoxLayout* KeyFrameEditor::robotsRow() {
   auto* robots = new QHBoxLayout;
   robots->addWidget(new QLabel(tr("Robots in the plan:")));
-  for (const Track& t : context_.setup.tracks) {
+  for (const model::Track& t : context_.setup.tracks) {
     auto* box = new QCheckBox(QString::fromStdString(t.name));
     box->setChecked(true);
     connect(box, &QCheckBox::toggled, this, [this, id = t.id](bool on) { setIncluded(id, on); });
@@ -391,7 +391,7 @@ void KeyFrameEditor::load(const std::filesystem::path& file) {
 
 storage::Id KeyFrameEditor::saveToStore(const std::string& name) {
   const trajectory::KeyFrameProgram p = program();
-  if (p.plans.empty()) throw ConfigError("the plan has no key-frames to store");
+  if (p.plans.empty()) throw model::ConfigError("the plan has no key-frames to store");
   for (const trajectory::KeyFramePlan& plan : p.plans) plan.validate("track " + std::to_string(plan.track));
   const int track = p.plans.size() == 1 ? p.plans.front().track : 0;  // 0: several tracks (keyframes_command)
   const storage::Id id = context_.store.saveKeyframePlan(name, track, trajectory::keyFramesJson(p));

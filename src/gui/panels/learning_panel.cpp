@@ -79,7 +79,7 @@ LearningPanel::LearningPanel(const PanelContext& context, const std::string& tas
       context_(context),
       task_(skill::loadTaskNamed(task)),
       overlay_(std::make_unique<OverlayLayer>(context.overlay, "learning_preview")) {
-  for (const Track& t : context_.setup.tracks) kinematics_.emplace(t.id, t.kinematics());
+  for (const model::Track& t : context_.setup.tracks) kinematics_.emplace(t.id, t.kinematics());
   buildUi();
   task_edit_->setText(QString::fromStdString(task));
   refresh();
@@ -375,7 +375,7 @@ void LearningPanel::replay() {
   replay_t_ = 1e300;
   for (const auto& [track, s] : recording_.tracks) replay_t_ = std::min(replay_t_, s.front().t);
   replay_joints_.clear();
-  for (const Track& t : context_.setup.tracks) replay_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
+  for (const model::Track& t : context_.setup.tracks) replay_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
   replay_timer_->start();
 }
 

@@ -38,7 +38,7 @@ constexpr double kSampleEvery_s = 0.01;  // rows of the run and points of the fo
 
 OnlinePanel::OnlinePanel(const PanelContext& context, QWidget* parent) : QWidget(parent), context_(context) {
   buildUi();
-  const std::filesystem::path dir = resolveModel("programs", "two-arms-manual").parent_path();
+  const std::filesystem::path dir = model::resolveModel("programs", "two-arms-manual").parent_path();
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     if (entry.path().extension() == ".json") names.push_back(entry.path().stem().string());
@@ -190,7 +190,7 @@ void OnlinePanel::addActivityShortcuts() {
 }
 
 void OnlinePanel::setProgram(const std::string& name_or_path) {
-  if (running()) throw ConfigError("the program cannot change while a session runs");
+  if (running()) throw model::ConfigError("the program cannot change while a session runs");
   program_ = teleop::Program::loadNamed(name_or_path);
   program_box_->setCurrentText(QString::fromStdString(std::filesystem::path(name_or_path).stem().string()));
   setOptions(program_.options);
@@ -201,15 +201,15 @@ void OnlinePanel::setProgram(const std::string& name_or_path) {
 }
 
 void OnlinePanel::setFeedbackAmplification(double gain) {
-  if (running()) throw ConfigError("the amplification cannot change while a session runs");
-  if (!(gain >= 0.0 && gain <= 10.0)) throw ConfigError("force-feedback amplification must be within 0..10");
+  if (running()) throw model::ConfigError("the amplification cannot change while a session runs");
+  if (!(gain >= 0.0 && gain <= 10.0)) throw model::ConfigError("force-feedback amplification must be within 0..10");
   amplification_->setValue(gain);
 }
 
 double OnlinePanel::feedbackAmplification() const { return amplification_->value(); }
 
 void OnlinePanel::prepareRun(const teleop::Program& program, const std::string& data_set, RunStored on_stored) {
-  if (running()) throw ConfigError("a study run cannot be prepared while a session runs");
+  if (running()) throw model::ConfigError("a study run cannot be prepared while a session runs");
   program_ = program;
   teleop::ProgramOptions o = program.options;
   o.write_data = true;
@@ -228,7 +228,7 @@ void OnlinePanel::setScript(const std::filesystem::path& file) {
 }
 
 void OnlinePanel::setMasterSource(MasterSource source) {
-  if (running()) throw ConfigError("the masters cannot change while a session runs");
+  if (running()) throw model::ConfigError("the masters cannot change while a session runs");
   source_ = source;
   masters_box_->setCurrentIndex(source == MasterSource::Live ? 0 : 1);
 }
@@ -296,7 +296,7 @@ void OnlinePanel::setForceFeedback(bool on) {
 
 void OnlinePanel::setActivity(int code) {
   const int i = activity_box_->findData(code);
-  if (i < 0) throw ConfigError("program '" + program_.name + "' has no activity " + std::to_string(code));
+  if (i < 0) throw model::ConfigError("program '" + program_.name + "' has no activity " + std::to_string(code));
   activity_box_->setCurrentIndex(i);
   if (live_) live_->loop().setActivity(code);
 }
@@ -309,9 +309,9 @@ teleop::SessionPhase OnlinePanel::phase() const {
 void OnlinePanel::start() {
   if (running()) return;
   if (source_ == MasterSource::Script && !script_)
-    throw ConfigError("no master console: choose a console script first, or the live masters");
+    throw model::ConfigError("no master console: choose a console script first, or the live masters");
   const teleop::ProgramOptions o = options();
-  if (o.write_data && o.data_set.empty()) throw ConfigError("write data needs a data-set name");
+  if (o.write_data && o.data_set.empty()) throw model::ConfigError("write data needs a data-set name");
   teleop::Program program = program_;
   program.options = o;
   program.force_feedback.amplification = amplification_->value();
@@ -351,7 +351,7 @@ void OnlinePanel::resetRun(const teleop::Program& program, bool plot_forces) {
   std::vector<PlotSeries> series;
   plot_forces_ = plot_forces;
   if (plot_forces_)
-    for (const Track& t : context_.setup.tracks)
+    for (const model::Track& t : context_.setup.tracks)
       series.push_back({tr("instrument %1").arg(t.id), trackColor(t.id), {}, {}});
   for (const teleop::MasterConnection& c : program.connections)
     series.push_back({tr("fed back to %1").arg(QString::fromStdString(c.master)), Qt::darkGray, {}, {}});
@@ -363,7 +363,7 @@ void OnlinePanel::resetRun(const teleop::Program& program, bool plot_forces) {
 void OnlinePanel::startLive(const teleop::Program& program) {
   control::ControlUnit* unit = context_.robots ? context_.robots->controlUnit() : nullptr;
   if (!unit || unit->phantomCount() == 0 || unit->emergencyStopped())
-    throw ConfigError(
+    throw model::ConfigError(
         "the live masters need the set-up's devices running: connect them and switch the servos on "
         "(Devices panel), or choose a console script");
   control::LiveConsoleOptions lo;
@@ -380,7 +380,7 @@ void OnlinePanel::startLive(const teleop::Program& program) {
     live_ = std::make_unique<control::LiveConsole>(session_setup_, program, *unit, std::move(lo));
   } catch (const std::invalid_argument& e) {
     stopUnitRecording();
-    throw ConfigError(e.what());
+    throw model::ConfigError(e.what());
   }
   resetRun(program, program.options.measure_forces && unit->forceSensor() != nullptr);
   rebuildPad();
@@ -477,7 +477,7 @@ void OnlinePanel::plot(double t, const teleop::TeleopOutput& out,
   // One series per track of the set-up when forces are plotted (a track without a force this cycle: no point).
   std::size_t series = 0;
   if (plot_forces_)
-    for (const Track& tr : context_.setup.tracks) {
+    for (const model::Track& tr : context_.setup.tracks) {
       const auto& f = gauge[static_cast<std::size_t>(tr.id - 1)];
       if (f) force_plot_->appendPoint(series, t, f->norm());
       ++series;
@@ -557,7 +557,7 @@ void OnlinePanel::step(double t) {
   if (session_->program().options.measure_forces && link_ && link_->forces()) {
     link_->takeForces(in);
   } else if (session_->program().options.measure_forces && forces_) {
-    for (const Track& tr : context_.setup.tracks) {
+    for (const model::Track& tr : context_.setup.tracks) {
       const std::array<double, 3> f = forces_->at(t, tr.id);
       in.gauge_force_n[static_cast<std::size_t>(tr.id - 1)] = kinematics::Vector3(f[0], f[1], f[2]);
     }
@@ -596,7 +596,7 @@ void OnlinePanel::startUnitRecording(const teleop::Program& program) {
   config.session.program = program.name;
   config.session.operator_name = "aramis GUI";
   config.tracks.clear();
-  for (const Track& t : context_.setup.tracks) config.tracks.push_back(t.id);
+  for (const model::Track& t : context_.setup.tracks) config.tracks.push_back(t.id);
   try {
     recording_ = context_.robots->startRecording(std::make_unique<storage::Recorder>(
         config, storage::Recorder::Connector{}, [this](const std::string& line) { context_.say(line); }));

@@ -158,7 +158,7 @@ class OnlinePanel : public QWidget {
   teleop::Program program_;
   std::optional<teleop::ConsoleScript> script_;
   std::optional<sim::ForceProfile> forces_;
-  SetUp session_setup_;  // the set-up of the running session: with the scene objects at its start
+  model::SetUp session_setup_;  // the set-up of the running session: with the scene objects at its start
   std::unique_ptr<teleop::TeleopSession> session_;
   std::unique_ptr<teleop::ScriptConsole> console_;
   std::unique_ptr<control::TeleopLink> link_;

@@ -30,7 +30,7 @@ class SetUpModel;
 using RunStored = std::function<void(storage::Id trajectory, const storage::ActivityTimeline& activity)>;
 
 struct PanelContext {
-  const SetUp& setup;
+  const model::SetUp& setup;
   storage::Store& store;
   // Group of the 3D view that previews go into (trajectory lines, event hints); may be null.
   SoSeparator* overlay = nullptr;
@@ -66,7 +66,7 @@ struct PanelContext {
   // scene_objects() or nullptr.
   const collision::SceneObjects* sceneObjects() const { return scene_objects ? scene_objects() : nullptr; }
   // The set-up with the scene objects in its scene.
-  SetUp setupWithSceneObjects() const;
+  model::SetUp setupWithSceneObjects() const;
   // current_tip, or the tip at the track's home posture.
   kinematics::Pose tipOf(int track) const;
 };

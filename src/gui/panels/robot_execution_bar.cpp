@@ -72,7 +72,7 @@ std::optional<trajectory::PlanCheck> RobotExecutionBar::approach(const trajector
   trajectory::KeyFrameProgram program;
   for (const trajectory::TrackSamples& s : plan.tracks) {
     if (!s.planned || s.poses.empty()) continue;
-    const Track& t = context_.setup.track(s.track);
+    const model::Track& t = context_.setup.track(s.track);
     const kinematics::Transform now =
         t.kinematics().tipPose(kinematics::ArmJoints{context_.robots->track(t.id).measured, {}});
     const kinematics::Pose from = kinematics::Pose::fromTransform(now);

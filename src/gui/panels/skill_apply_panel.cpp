@@ -186,19 +186,19 @@ void SkillApplyPanel::setTask(const std::string& name_or_path) {
 }
 
 void SkillApplyPanel::loadScene(const std::filesystem::path& file) {
-  scene_ = Scene::load(file);
+  scene_ = model::Scene::load(file);
   obstacles_ = scene_->obstacles;
   scene_edit_->setText(QString::fromStdString(file.string()));
   showScene();
 }
 
 void SkillApplyPanel::sceneFromSetup() {
-  Scene s;
+  model::Scene s;
   s.setup = context_.setup;
   for (const skill::TrackDef& t : task_.tracks) {
     const auto& tracks = context_.setup.tracks;
-    if (std::none_of(tracks.begin(), tracks.end(), [&t](const Track& x) { return x.id == t.id; })) continue;
-    SceneTrackState state;
+    if (std::none_of(tracks.begin(), tracks.end(), [&t](const model::Track& x) { return x.id == t.id; })) continue;
+    model::SceneTrackState state;
     state.id = t.id;
     state.basis_T_tip = context_.tipOf(t.id).toTransform();
     state.grip_closed = t.initial_grip != 0;
@@ -210,11 +210,11 @@ void SkillApplyPanel::sceneFromSetup() {
   showScene();
 }
 
-std::optional<Scene> SkillApplyPanel::appliedScene() const {
+std::optional<model::Scene> SkillApplyPanel::appliedScene() const {
   if (!scene_) return std::nullopt;
-  std::optional<Scene> s = scene_;
+  std::optional<model::Scene> s = scene_;
   if (const collision::SceneObjects* objects = context_.sceneObjects()) {
-    for (const SceneObstacle& o : collision::sceneObstacles(objects->objects())) s->obstacles.push_back(o);
+    for (const model::SceneObstacle& o : collision::sceneObstacles(objects->objects())) s->obstacles.push_back(o);
     s->setup = collision::withSceneObjects(std::move(s->setup), objects->objects());
   }
   return s;
@@ -225,13 +225,14 @@ void SkillApplyPanel::showScene() {
   primitives_->setRowCount(0);
   stopPlay();
   std::vector<OverlayMarker> markers;
-  if (const std::optional<Scene> scene = appliedScene()) {
+  if (const std::optional<model::Scene> scene = appliedScene()) {
     for (const auto& [id, state] : scene->tracks)
       markers.push_back({state.basis_T_tip.translation(), toSbColor(id), 2.5f});
-    for (const SceneObstacle& o : scene->obstacles)
+    for (const model::SceneObstacle& o : scene->obstacles)
       markers.push_back(
           {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
-           static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
+           static_cast<float>(o.type == model::SceneObstacle::Type::Sphere ? o.radius_mm
+                                                                           : o.boundingHalf().maxCoeff())});
     scene_label_->setText(
         tr("%1: %2 tracks, %3 obstacles")
             .arg(scene->file.empty() ? tr("the set-up now") : QString::fromStdString(scene->file.string()))
@@ -346,10 +347,10 @@ void SkillApplyPanel::showResult() {
   for (const skill::FluidInstance& f : r.fluids)
     if (f.traced.size() > 1) lines.push_back({f.traced, SbColor(1.0f, 1.0f, 1.0f)});
   std::vector<OverlayMarker> markers;
-  for (const SceneObstacle& o : applied_->obstacles)
+  for (const model::SceneObstacle& o : applied_->obstacles)
     markers.push_back(
         {o.center_mm, SbColor(0.9f, 0.2f, 0.1f),
-         static_cast<float>(o.type == SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
+         static_cast<float>(o.type == model::SceneObstacle::Type::Sphere ? o.radius_mm : o.boundingHalf().maxCoeff())});
   overlay_->show(lines, markers);
   QStringList timing;
   for (const auto& [key, ms] : r.timing_ms)
@@ -376,7 +377,7 @@ void SkillApplyPanel::play() {
   if (!result_ || !result_->ok || result_->recording.empty()) return;
   play_t_ = 0.0;
   play_joints_.clear();
-  for (const Track& t : scene_->setup.tracks) play_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
+  for (const model::Track& t : scene_->setup.tracks) play_joints_[t.id] = kinematics::ArmJoints{t.home, {}};
   playStep();
   play_timer_->start();
 }
@@ -388,7 +389,7 @@ void SkillApplyPanel::stopPlay() {
 bool SkillApplyPanel::playing() const { return play_timer_->isActive(); }
 
 void SkillApplyPanel::playStep() {
-  const SetUp& setup = scene_->setup;
+  const model::SetUp& setup = scene_->setup;
   for (const auto& [track, samples] : result_->recording.tracks) {
     if (!play_joints_.count(track) || samples.empty()) continue;
     const io::TrajectorySample& s = sampleAtOrBefore(samples, play_t_);

@@ -49,11 +49,11 @@ class SkillApplyPanel : public QWidget {
   // the obstacles of the last loaded scene.
   void sceneFromSetup();
   const skill::Task& task() const { return task_; }
-  const std::optional<Scene>& scene() const { return scene_; }
+  const std::optional<model::Scene>& scene() const { return scene_; }
   // What apply() instantiates: scene() with the scene objects of now (PanelContext::scene_objects) as box
   // obstacles no tip may enter and as collision boxes of its set-up (robot links and instruments are tested
   // against them); nullopt without a scene.
-  std::optional<Scene> appliedScene() const;
+  std::optional<model::Scene> appliedScene() const;
   // Demonstrations the store holds for the task (re-read by refresh()).
   int demonstrations() const { return demonstrations_; }
   void refresh();
@@ -96,9 +96,9 @@ class SkillApplyPanel : public QWidget {
   PanelContext context_;
   skill::Task task_;
   std::unique_ptr<OverlayLayer> overlay_;
-  std::optional<Scene> scene_;
-  std::vector<SceneObstacle> obstacles_;  // of the last loaded scene
-  std::optional<Scene> applied_;          // what the last apply() instantiated (appliedScene() then)
+  std::optional<model::Scene> scene_;
+  std::vector<model::SceneObstacle> obstacles_;  // of the last loaded scene
+  std::optional<model::Scene> applied_;          // what the last apply() instantiated (appliedScene() then)
   int demonstrations_ = 0;
   std::optional<skill::SkillResult> result_;
   RobotExecutionBar* robots_ = nullptr;

@@ -150,12 +150,12 @@ void StudyPanel::showCurrent() {
 }
 
 void StudyPanel::prepareCurrentRun(const std::string& program) {
-  if (!design_ || !current_) throw ConfigError("no current run: load a study first");
+  if (!design_ || !current_) throw model::ConfigError("no current run: load a study first");
   const std::size_t i = *current_;
   const study::StudyRun run = study::studyRun(*design_, seed_, runs_[i]);
   const teleop::Program p = teleop::Program::loadNamedWithPatch(
       program, run.program_patch, "the keys of condition '" + run.run.condition + "' (study " + run.study + ")");
-  if (!prepare_) throw ConfigError("no master console to run on");
+  if (!prepare_) throw model::ConfigError("no master console to run on");
   prepare_(p, run.sessionName(),
            [this, i, run, program = p.name](storage::Id trajectory, const storage::ActivityTimeline& activity) {
              storage::SessionInfo info;

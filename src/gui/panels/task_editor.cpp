@@ -221,8 +221,8 @@ void TaskEditor::connectTaskletForm() {
 
 QListWidget* TaskEditor::addTrack(int id, const std::string& name, bool learned, int initial_grip) {
   if (id < 1 || id > 4)
-    throw ConfigError("track " + std::to_string(id) + ": must be 1..4 (docs/formats/trajectory.md)");
-  if (trackList(id)) throw ConfigError("track " + std::to_string(id) + " is already in the task");
+    throw model::ConfigError("track " + std::to_string(id) + ": must be 1..4 (docs/formats/trajectory.md)");
+  if (trackList(id)) throw model::ConfigError("track " + std::to_string(id) + " is already in the task");
   TrackUi t;
   t.id = id;
   t.box = new QGroupBox(tr("Track %1").arg(id));
@@ -286,8 +286,8 @@ std::vector<int> TaskEditor::trackIds() const {
 
 QListWidgetItem* TaskEditor::addTasklet(int track, const std::string& type, int row) {
   QListWidget* list = trackList(track);
-  if (!list) throw ConfigError("no track " + std::to_string(track) + " in the task");
-  if (!kTypes.contains(QString::fromStdString(type))) throw ConfigError("unknown tasklet type '" + type + "'");
+  if (!list) throw model::ConfigError("no track " + std::to_string(track) + " in the task");
+  if (!kTypes.contains(QString::fromStdString(type))) throw model::ConfigError("unknown tasklet type '" + type + "'");
   auto* item = new QListWidgetItem;
   item->setData(kTypeRole, QString::fromStdString(type));
   item->setData(kEndRole, type == "release" ? "grip_open" : "cluster");
@@ -338,7 +338,7 @@ QListWidgetItem* TaskEditor::byUid(int uid) const {
 
 void TaskEditor::addRelation(QListWidgetItem* a, const std::string& op, QListWidgetItem* b) {
   if (!a || !b) return;
-  if (!kOps.contains(QString::fromStdString(op))) throw ConfigError("unknown relation '" + op + "'");
+  if (!kOps.contains(QString::fromStdString(op))) throw model::ConfigError("unknown relation '" + op + "'");
   relations_.push_back({a->data(kUidRole), QString::fromStdString(op), b->data(kUidRole)});
   renumber();
 }

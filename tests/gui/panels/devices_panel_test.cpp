@@ -53,12 +53,12 @@ QString cell(const gui::DevicesPanel& p, int row, int column) { return p.table()
 // Commands joint 6 of every track 2 deg off home and returns the measured postures once they got there.
 std::map<int, kinematics::Joints> moveWrists(gui::SetUpModel& model) {
   std::map<int, kinematics::Joints> target, measured;
-  for (const Track& t : model.setup().tracks) {
+  for (const model::Track& t : model.setup().tracks) {
     target[t.id] = t.home;
     target[t.id][5] += 2.0 * kinematics::kPi / 180.0;
     model.command(t.id, target[t.id]);
   }
-  for (const Track& t : model.setup().tracks) {
+  for (const model::Track& t : model.setup().tracks) {
     waitUntil([&] { return std::abs(model.track(t.id).measured[5] - target[t.id][5]) < 1e-5; });
     measured[t.id] = model.track(t.id).measured;
   }
@@ -73,7 +73,7 @@ class DevicesPanelTest : public QObject {
  private Q_SLOTS:
   void devicesConnectTheHandStartedRoom() {
     test::HandStartedRoom room;
-    const SetUp setup = room.setup();
+    const model::SetUp setup = room.setup();
     QVERIFY(!gui::RoomSetUpModel::allSimulated(setup));
     gui::RoomSetUpModel model(setup, gui::loadConsole(), false);
     QVERIFY2(model.controlUnit() == nullptr, "a set-up with real devices does not connect by itself");
@@ -113,7 +113,7 @@ class DevicesPanelTest : public QObject {
     const std::map<int, kinematics::Joints> room_end = moveWrists(model);
     // The same commands on the built-in simulated set-up end in the same postures.
     {
-      gui::RoomSetUpModel simulated(SetUp::loadNamed("default"), gui::loadConsole());
+      gui::RoomSetUpModel simulated(model::SetUp::loadNamed("default"), gui::loadConsole());
       const std::map<int, kinematics::Joints> sim_end = moveWrists(simulated);
       for (const auto& [track, q] : room_end)
         QVERIFY2(kinematics::rad2deg((q - sim_end.at(track)).cwiseAbs().maxCoeff()) < 0.01, "same end posture");

@@ -75,7 +75,7 @@ class LiveConsoleTest : public QObject {
 
  private Q_SLOTS:
   void liveCycleByMouseAndKeys() {
-    const SetUp setup = SetUp::loadNamed("default");
+    const model::SetUp setup = model::SetUp::loadNamed("default");
     gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     const std::filesystem::path db =
@@ -188,7 +188,7 @@ class LiveConsoleTest : public QObject {
     namespace at = skill::apply_test;
     const std::filesystem::path dir = at::tempDir("gui_live_skill");
     const at::LearnedSkill learned = at::learnKnot(dir, 1);
-    const SetUp setup = at::setupWithHomesAt(at::demoScene(learned.first_demo));
+    const model::SetUp setup = at::setupWithHomesAt(at::demoScene(learned.first_demo));
     gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     auto store = storage::openStore(learned.db_url);

@@ -76,7 +76,7 @@ class OnlinePanelTest : public QObject {
 
  private Q_SLOTS:
   void onlineDrivesTheSimulatedRobots() {
-    const SetUp setup = SetUp::loadNamed("default");
+    const model::SetUp setup = model::SetUp::loadNamed("default");
     gui::RoomSetUpModel model(setup, gui::loadConsole());
     QVERIFY(model.controlUnit() != nullptr);
     const std::filesystem::path db = temp("store.sqlite");
@@ -149,7 +149,7 @@ class OnlinePanelTest : public QObject {
   // "Write data" on the robots: the unit's recorder stores every robot tick of every track while the session
   // runs (SetUpModel::startRecording), as aramis-cli teleop --db does; nothing lost, and the store holds them.
   void onlineRecordsEveryRobotTick() {
-    const SetUp setup = SetUp::loadNamed("default");
+    const model::SetUp setup = model::SetUp::loadNamed("default");
     gui::RoomSetUpModel model(setup, gui::loadConsole());
     const std::filesystem::path db = temp("ticks.sqlite");
     std::filesystem::remove(db);
@@ -190,7 +190,7 @@ class OnlinePanelTest : public QObject {
 
   // With the main window's robots absent (no unit) the panel runs "simulation only".
   void onlineWithoutRobotsIsSimulationOnly() {
-    const SetUp setup = SetUp::loadNamed("default");
+    const model::SetUp setup = model::SetUp::loadNamed("default");
     gui::OfflineSetUpModel model(setup, gui::loadConsole());
     const std::filesystem::path db = temp("store2.sqlite");
     std::filesystem::remove(db);

@@ -73,7 +73,7 @@ void screenshot(QWidget& w, const QString& name) {
 
 // The set-up, a fresh store and an overlay, with hooks that record what the panels show.
 struct Fixture {
-  SetUp setup = SetUp::loadNamed("default");
+  model::SetUp setup = model::SetUp::loadNamed("default");
   std::filesystem::path db = temp("store.sqlite");
   std::unique_ptr<storage::Store> store;
   SoSeparator* overlay = new SoSeparator;
@@ -539,11 +539,11 @@ class PanelsTest : public QObject {
     QVERIFY(QTest::qWaitForWindowExposed(&editor));
     test::Random rnd(101);
     for (int round = 0; round < 3; ++round) {
-      const Track& track = f.setup.tracks.at(static_cast<std::size_t>(round) % f.setup.tracks.size());
+      const model::Track& track = f.setup.tracks.at(static_cast<std::size_t>(round) % f.setup.tracks.size());
       if (!track.instrument.has_wrist) continue;
       const trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
           rnd, track, test::homeTip(track), 4, trajectory::Interpolation::Spline, trajectory::Mode::NonStop));
-      for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
+      for (const model::Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
       editor.deleteKeyFrame({track.id, 0});
       while (!editor.plans().at(track.id).keyframes.empty()) editor.deleteKeyFrame({track.id, 0});
       addThroughUi(editor, f, plan);
@@ -594,8 +594,8 @@ class PanelsTest : public QObject {
     editor.show();
     QVERIFY(QTest::qWaitForWindowExposed(&editor));
     test::Random rnd(202);
-    const Track& track = f.setup.tracks.front();
-    for (const Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
+    const model::Track& track = f.setup.tracks.front();
+    for (const model::Track& t : f.setup.tracks) editor.setIncluded(t.id, t.id == track.id);
     trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
         rnd, track, test::homeTip(track), 3, trajectory::Interpolation::Linear, trajectory::Mode::Stop, 12.0));
     plan.keyframes[1].t = plan.keyframes[0].t + 0.05;  // ~12 mm in 50 ms, ramped: beyond 150 mm/s
@@ -628,7 +628,7 @@ class PanelsTest : public QObject {
     editor.show();
     QVERIFY(QTest::qWaitForWindowExposed(&editor));
     test::Random rnd(303);
-    const Track& track = f.setup.tracks.front();
+    const model::Track& track = f.setup.tracks.front();
     const trajectory::KeyFramePlan plan = roundTimes(test::reachablePlan(
         rnd, track, test::homeTip(track), 4, trajectory::Interpolation::Spline, trajectory::Mode::NonStop));
     addThroughUi(editor, f, plan);
@@ -952,7 +952,7 @@ class PanelsTest : public QObject {
     // A refused task writes nothing: a relation within one track.
     const auto refused = temp("refused.json");
     editor.addRelation(editor.tasklet("1.1"), "<", editor.tasklet("1.3"));
-    QVERIFY_EXCEPTION_THROWN(editor.save(refused), ConfigError);
+    QVERIFY_EXCEPTION_THROWN(editor.save(refused), model::ConfigError);
     QVERIFY(!std::filesystem::exists(refused));
     std::filesystem::remove(file);
   }
@@ -1064,7 +1064,7 @@ class PanelsTest : public QObject {
     study.resize(640, 820);
     study.show();
     QVERIFY(QTest::qWaitForWindowExposed(&study));
-    study.loadStudy(resolveModel("studies", "force-feedback"), 7);
+    study.loadStudy(model::resolveModel("studies", "force-feedback"), 7);
     QCOMPARE(study.runs().size(), std::size_t{36});
     std::set<std::string> cells;
     for (const study::ScheduledRun& r : study.runs()) cells.insert(r.subject + "/" + r.task + "/" + r.condition);

@@ -39,8 +39,8 @@ std::string at(double t) {
   return s.str();
 }
 
-void checkJointSpeeds(const Track& track, const kinematics::ArmJoints& a, const kinematics::ArmJoints& b, double dt,
-                      const std::string& place, double t) {
+void checkJointSpeeds(const model::Track& track, const kinematics::ArmJoints& a, const kinematics::ArmJoints& b,
+                      double dt, const std::string& place, double t) {
   const int id = track.id;
   const double t_mid = t - 0.5 * dt;
   for (int j = 0; j < kinematics::kRobotDof; ++j) {
@@ -71,7 +71,7 @@ void checkJointSpeeds(const Track& track, const kinematics::ArmJoints& a, const 
 std::vector<kinematics::ArmJoints> solveTrack(const Context& c, int id,
                                               const std::vector<io::TrajectorySample>& samples,
                                               const std::vector<InstantiatedPrimitive>& prims) {
-  const Track& track = c.scene.setup.track(id);
+  const model::Track& track = c.scene.setup.track(id);
   const kinematics::ArmKinematics arm = track.kinematics();
   std::vector<kinematics::ArmJoints> joints;
   joints.reserve(samples.size());
@@ -225,7 +225,7 @@ std::size_t firstForbiddenContact(const Context& c, const collision::TrackJoints
 void checkSkill(const Context& c, const io::Recording& rec, const std::vector<InstantiatedPrimitive>& prims) {
   collision::SetUpCollisionModel model(c.scene.setup);
   collision::TrackJoints fixed = model.homeJoints();
-  for (const Track& t : c.scene.setup.tracks) {
+  for (const model::Track& t : c.scene.setup.tracks) {
     if (rec.tracks.count(t.id) || !c.scene.tracks.count(t.id)) continue;
     const kinematics::ArmSolution s = t.kinematics().solve(c.scene.track(t.id).basis_T_tip, {t.home, {}});
     if (!s.ok) throw Refusal("track " + std::to_string(t.id) + ": its scene pose is not reachable (" + s.message + ")");

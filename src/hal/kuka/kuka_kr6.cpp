@@ -1,4 +1,4 @@
-#include "aramis/hal/kuka_kr6.hpp"
+#include "aramis/hal/kuka/kuka_kr6.hpp"
 
 #include <cmath>
 #include <thread>
@@ -12,7 +12,7 @@ constexpr const char* kProtocolVersion = "1";
 }
 
 KukaLinkConfig KukaLinkConfig::load(const std::filesystem::path& file) {
-  const JsonReader root = JsonReader::fromFile(file);
+  const model::JsonReader root = model::JsonReader::fromFile(file);
   root.expectSchema("aramis.kuka-link/1");
   KukaLinkConfig c;
   c.device = root.string("device");
@@ -30,7 +30,7 @@ KukaLinkConfig KukaLinkConfig::load(const std::filesystem::path& file) {
   return c;
 }
 
-KukaKR6::KukaKR6(RobotDescription description, KukaLinkConfig config)
+KukaKR6::KukaKR6(model::RobotDescription description, KukaLinkConfig config)
     : description_(std::move(description)), config_(std::move(config)) {}
 
 KukaKR6::~KukaKR6() { disconnect(); }

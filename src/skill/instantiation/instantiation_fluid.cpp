@@ -50,19 +50,20 @@ fluid::GridPlane gridFor(const LearnedPath& l, const InstantiationSettings& s) {
   return fluid::GridPlane(l.centre + mid.x() * l.u + mid.y() * l.v, l.normal, l.u, size, s.cells);
 }
 
-bool nearObstacle(const SceneObstacle& o, const Vec& p, double inflate) {
-  if (o.type == SceneObstacle::Type::Sphere) return (p - o.center_mm).norm() <= o.radius_mm + inflate;
+bool nearObstacle(const model::SceneObstacle& o, const Vec& p, double inflate) {
+  if (o.type == model::SceneObstacle::Type::Sphere) return (p - o.center_mm).norm() <= o.radius_mm + inflate;
   const Vec local = o.orientation.conjugate() * (p - o.center_mm);
   return (local.cwiseAbs() - o.half_mm).maxCoeff() <= inflate;
 }
 
 // Scene obstacles as obstacle cells: a cell whose centre lies within the clearance plus half a cell diagonal.
-void addSceneObstacles(const Scene& scene, const fluid::GridPlane& plane, double clearance, fluid::FlagGrid& flags) {
+void addSceneObstacles(const model::Scene& scene, const fluid::GridPlane& plane, double clearance,
+                       fluid::FlagGrid& flags) {
   const double inflate = clearance + 0.5 * std::sqrt(2.0) * plane.cellSize();
   for (int iy = 0; iy < flags.height(); ++iy)
     for (int ix = 0; ix < flags.width(); ++ix) {
       const Vec p = plane.toBasis({ix + 0.5, iy + 0.5});
-      for (const SceneObstacle& o : scene.obstacles)
+      for (const model::SceneObstacle& o : scene.obstacles)
         if (nearObstacle(o, p, inflate)) flags.setObstacle(ix, iy);
     }
 }
@@ -160,7 +161,7 @@ void checkEndClear(const Context& c, const TaskletDef& def, const fluid::GridPla
                    const char* what, fluid::FlagGrid& scene_cells) {
   auto near = [&](const Vec& p, double grow) {
     return std::any_of(c.scene.obstacles.begin(), c.scene.obstacles.end(),
-                       [&](const SceneObstacle& o) { return nearObstacle(o, p, grow); });
+                       [&](const model::SceneObstacle& o) { return nearObstacle(o, p, grow); });
   };
   if (near(plane.toBasis(g), 0.0))
     throw Refusal(describe(c.task, def.id) + ": its " + what + " lies in a scene obstacle");
@@ -176,12 +177,12 @@ void checkEndClear(const Context& c, const TaskletDef& def, const fluid::GridPla
 // The set-up with the track's home moved to the posture at its (moved) scene pose on the other wrist branch
 // (sin theta5 of the other sign, same shoulder and elbow): the virtual-obstacle kernel takes its robot branch from
 // the solution nearest home, so this scene gives the map of the other wrist branch. Empty when there is none.
-std::optional<Scene> otherWristScene(const Scene& scene, int track_id) {
-  Scene out = scene;
-  const auto it =
-      std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(), [&](const Track& t) { return t.id == track_id; });
+std::optional<model::Scene> otherWristScene(const model::Scene& scene, int track_id) {
+  model::Scene out = scene;
+  const auto it = std::find_if(out.setup.tracks.begin(), out.setup.tracks.end(),
+                               [&](const model::Track& t) { return t.id == track_id; });
   if (it == out.setup.tracks.end()) return std::nullopt;
-  Track& track = *it;
+  model::Track& track = *it;
   const std::vector<kinematics::ArmJoints> postures = startPostures(track, scene.track(track_id).basis_T_tip);
   if (postures.empty()) return std::nullopt;
   const kinematics::ArmKinematics arm = track.kinematics();
@@ -208,7 +209,7 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
   fluid::FlagGrid flags;
   // The kernel takes the robot branch from the track's scene pose; near a wrist singularity that branch need not
   // be the one the motion uses, so the track's pose is moved to where the primitive starts (its orientation kept).
-  Scene scene = sceneWithStartPostures(c);
+  model::Scene scene = sceneWithStartPostures(c);
   scene.tracks[def.id.track].basis_T_tip.translation() = plane.toBasis(start);
   // With `without_allowed`, contacts the final check allows (an instrument's wrist against another instrument)
   // make no obstacle.
@@ -219,13 +220,13 @@ fluid::FlagGrid obstacleCellsFor(Context& c, const TaskletDef& def, const fluid:
                           const collision::PartRef& other) {
       return allowedWristContact(settings, model, mine, other);
     };
-  const auto problem = [&](const Scene& s) {
+  const auto problem = [&](const model::Scene& s) {
     return fluid::VirtualObstacleProblem(s, def.id.track, plane, c.settings.sub, fluid::VobsPairs::Reachable, allowed);
   };
   try {
     fluid::SampleMap samples = c.vobs(problem(scene));
     if (both_wrists)
-      if (const std::optional<Scene> other = otherWristScene(scene, def.id.track)) {
+      if (const std::optional<model::Scene> other = otherWristScene(scene, def.id.track)) {
         const fluid::SampleMap more = c.vobs(problem(*other));
         for (std::size_t i = 0; i < samples.size() && i < more.size(); ++i) samples[i] = samples[i] && more[i];
       }

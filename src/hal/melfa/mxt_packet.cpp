@@ -1,4 +1,4 @@
-#include "mxt_packet.hpp"
+#include "aramis/hal/melfa/mxt_packet.hpp"
 
 #include <bit>
 

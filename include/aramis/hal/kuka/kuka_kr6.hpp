@@ -12,7 +12,7 @@
 #include <memory>
 #include <string>
 
-#include "aramis/hal/kuka_protocol.hpp"
+#include "aramis/hal/kuka/kuka_protocol.hpp"
 #include "aramis/hal/robot.hpp"
 #include "aramis/hal/serial_port.hpp"
 
@@ -37,10 +37,10 @@ struct KukaLinkCounts {
 
 class KukaKR6 final : public Robot {
  public:
-  KukaKR6(RobotDescription description, KukaLinkConfig config);
+  KukaKR6(model::RobotDescription description, KukaLinkConfig config);
   ~KukaKR6() override;
 
-  const RobotDescription& description() const override { return description_; }
+  const model::RobotDescription& description() const override { return description_; }
   LinkState state() const override { return state_; }
   std::string lastFault() const override { return fault_; }
 
@@ -76,7 +76,7 @@ class KukaKR6 final : public Robot {
   void requireState(LinkState wanted, const char* operation) const;
   std::string name() const { return "kuka " + description_.name + " on " + config_.device; }
 
-  RobotDescription description_;
+  model::RobotDescription description_;
   KukaLinkConfig config_;
   std::unique_ptr<SerialPort> port_;
   kuka::FrameReader reader_;

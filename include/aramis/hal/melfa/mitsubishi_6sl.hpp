@@ -62,10 +62,10 @@ struct MxtStats {
 
 class Mitsubishi6SL final : public Robot {
  public:
-  Mitsubishi6SL(RobotDescription description, Mitsubishi6SLConfig config);
+  Mitsubishi6SL(model::RobotDescription description, Mitsubishi6SLConfig config);
   ~Mitsubishi6SL() override;
 
-  const RobotDescription& description() const override;
+  const model::RobotDescription& description() const override;
   LinkState state() const override;
   std::string lastFault() const override;
 

@@ -46,8 +46,8 @@ std::string jointsToken(const kinematics::Joints& q_rad);
 std::optional<kinematics::Joints> parseJoints(const std::vector<std::string>& t, std::size_t first);
 
 // Index of the first joint outside the robot's limits (or non-finite), -1 if none.
-int firstJointOutsideLimits(const RobotDescription& robot, const kinematics::Joints& q);
+int firstJointOutsideLimits(const model::RobotDescription& robot, const kinematics::Joints& q);
 // "A2 = 36.0 deg outside [-155, 35] deg" for that joint.
-std::string describeLimitViolation(const RobotDescription& robot, const kinematics::Joints& q, int joint);
+std::string describeLimitViolation(const model::RobotDescription& robot, const kinematics::Joints& q, int joint);
 
 }  // namespace aramis::hal::kuka

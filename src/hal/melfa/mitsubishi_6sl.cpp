@@ -1,4 +1,4 @@
-#include "aramis/hal/mitsubishi_6sl.hpp"
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 
 #include <sys/socket.h>
 #include <cerrno>
@@ -11,10 +11,10 @@
 #include <sstream>
 #include <thread>
 
+#include "../net.hpp"
+#include "aramis/hal/melfa/mxt_packet.hpp"
+#include "aramis/hal/melfa/r3_protocol.hpp"
 #include "aramis/kinematics/frame.hpp"
-#include "mxt_packet.hpp"
-#include "net.hpp"
-#include "r3_protocol.hpp"
 
 namespace aramis::hal {
 
@@ -60,7 +60,7 @@ std::optional<kinematics::Joints> parseJposf(const std::string& answer) {
 }  // namespace
 
 struct Mitsubishi6SL::Impl {
-  RobotDescription desc;
+  model::RobotDescription desc;
   Mitsubishi6SLConfig cfg;
   LinkState state = LinkState::Disconnected;
   std::string last_fault;
@@ -83,7 +83,7 @@ struct Mitsubishi6SL::Impl {
   kinematics::Joints measured = kinematics::Joints::Zero();
   std::chrono::nanoseconds cycle{};
 
-  Impl(RobotDescription d, Mitsubishi6SLConfig c) : desc(std::move(d)), cfg(std::move(c)) {
+  Impl(model::RobotDescription d, Mitsubishi6SLConfig c) : desc(std::move(d)), cfg(std::move(c)) {
     const double ms = cfg.cycle_ms > 0.0 ? cfg.cycle_ms : desc.controller_cycle_s * 1e3;
     cycle = std::chrono::nanoseconds(static_cast<long long>(std::llround(ms * 1e6)));
     if (!cfg.log) cfg.log = [](const std::string& line) { std::cerr << "aramis: " << line << std::endl; };
@@ -370,12 +370,12 @@ struct Mitsubishi6SL::Impl {
   }
 };
 
-Mitsubishi6SL::Mitsubishi6SL(RobotDescription description, Mitsubishi6SLConfig config)
+Mitsubishi6SL::Mitsubishi6SL(model::RobotDescription description, Mitsubishi6SLConfig config)
     : impl_(std::make_unique<Impl>(std::move(description), std::move(config))) {}
 
 Mitsubishi6SL::~Mitsubishi6SL() { disconnect(); }
 
-const RobotDescription& Mitsubishi6SL::description() const { return impl_->desc; }
+const model::RobotDescription& Mitsubishi6SL::description() const { return impl_->desc; }
 LinkState Mitsubishi6SL::state() const { return impl_->state; }
 std::string Mitsubishi6SL::lastFault() const { return impl_->last_fault; }
 const MxtStats& Mitsubishi6SL::stats() const { return impl_->stats; }

@@ -114,14 +114,14 @@ void applyEndGrip(const TaskletDef& def, Piece& piece) {
   piece = Piece(std::move(pts));
 }
 
-Scene sceneWithStartPostures(const Context& c) {
-  Scene scene = c.scene;
-  for (Track& t : scene.setup.tracks)
+model::Scene sceneWithStartPostures(const Context& c) {
+  model::Scene scene = c.scene;
+  for (model::Track& t : scene.setup.tracks)
     if (const auto it = c.start_joints.find(t.id); it != c.start_joints.end()) t.home = it->second.robot;
   return scene;
 }
 
-std::vector<kinematics::ArmJoints> startPostures(const Track& track, const kinematics::Transform& basis_T_tip) {
+std::vector<kinematics::ArmJoints> startPostures(const model::Track& track, const kinematics::Transform& basis_T_tip) {
   const kinematics::ArmKinematics arm = track.kinematics();
   const kinematics::ArmSolution nearest = arm.solve(basis_T_tip, {track.home, {}});
   if (!nearest.ok) return {};
@@ -141,7 +141,7 @@ std::vector<kinematics::ArmJoints> startPostures(const Track& track, const kinem
   return out;
 }
 
-std::vector<kinematics::ArmJoints> startPosturesAllBranches(const Track& track,
+std::vector<kinematics::ArmJoints> startPosturesAllBranches(const model::Track& track,
                                                             const kinematics::Transform& basis_T_tip) {
   std::vector<kinematics::ArmJoints> out = startPostures(track, basis_T_tip);
   if (out.empty()) return out;
@@ -390,14 +390,14 @@ Instantiator::Instantiator(const Task& task, InstantiationSettings settings, Vob
       settings_(withWorkers(std::move(settings))),
       vobs_(vobs ? std::move(vobs) : cpuVobsBackend(settings_.threads)) {}
 
-double sampleCycle(const InstantiationSettings& s, const SetUp& setup, const Task& task) {
+double sampleCycle(const InstantiationSettings& s, const model::SetUp& setup, const Task& task) {
   if (s.cycle_s > 0.0) return s.cycle_s;
   double cycle = 0.0071;
   for (const TrackDef& t : task.tracks) cycle = std::min(cycle, setup.track(t.id).robot.controller_cycle_s);
   return cycle;
 }
 
-SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& scene) const {
+SkillResult Instantiator::apply(const nlohmann::json& knowledge, const model::Scene& scene) const {
   using Clock = std::chrono::steady_clock;
   const auto t_total = Clock::now();
   SkillResult result;
@@ -408,7 +408,7 @@ SkillResult Instantiator::apply(const nlohmann::json& knowledge, const Scene& sc
   c.fluid_runs = &fluid_runs;
   c.tip_speed_max_mm_s = trajectory::PlanningConfig::loadNamed(settings_.planning).tip_speed_max_mm_s;
   for (const TrackDef& t : task_.tracks) {
-    const SceneTrackState& s = scene.track(t.id);  // ConfigError naming the scene file when missing
+    const model::SceneTrackState& s = scene.track(t.id);  // ConfigError naming the scene file when missing
     c.initial[t.id] = {s.basis_T_tip.translation(), inst::Quat(s.basis_T_tip.linear()).normalized(),
                        s.grip_closed ? 1.0 : 0.0};
   }

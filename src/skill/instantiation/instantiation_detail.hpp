@@ -122,12 +122,13 @@ struct TaskletInstance {
 
 // What the per-type functions read and write.
 struct Context {
-  Context(const Task& t, const InstantiationSettings& s, const nlohmann::json& k, const Scene& sc, const VobsBackend& v)
+  Context(const Task& t, const InstantiationSettings& s, const nlohmann::json& k, const model::Scene& sc,
+          const VobsBackend& v)
       : task(t), settings(s), knowledge(k), scene(sc), vobs(v) {}
   const Task& task;
   const InstantiationSettings& settings;
   const nlohmann::json& knowledge;  // aramis.knowledge/1
-  const Scene& scene;
+  const model::Scene& scene;
   const VobsBackend& vobs;
   Eigen::Isometry3d basis_T_task = Eigen::Isometry3d::Identity();
   double tip_speed_max_mm_s = 150.0;
@@ -150,17 +151,17 @@ struct Context {
 
 // The scene with every track's set-up home replaced by its chosen start posture: the virtual-obstacle problem
 // takes each arm's branch from the IK solution nearest home at the scene pose.
-Scene sceneWithStartPostures(const Context& c);
+model::Scene sceneWithStartPostures(const Context& c);
 
 // The robot postures at a track's scene pose that a skill may start from: the solution nearest the set-up's home
 // first, then the other in-limit solutions of the same shoulder and elbow branch (wrist flipped, joint turns of
 // 2 pi), nearest home first. Empty when the pose is not reachable.
-std::vector<kinematics::ArmJoints> startPostures(const Track& track, const kinematics::Transform& basis_T_tip);
+std::vector<kinematics::ArmJoints> startPostures(const model::Track& track, const kinematics::Transform& basis_T_tip);
 // The start postures a skill is tried from: startPostures, then the in-limit solutions of the other shoulder and
 // elbow branches (branch by branch, the branch whose best solution lies nearest home first; within a branch
 // nearest home first). Near the wrist singularity of one elbow branch the other may hold the wrist far from it
 // (scene 2 of the acceptance run: J5 -5 deg elbow down, -103 deg elbow up, docs/skill.md "Status").
-std::vector<kinematics::ArmJoints> startPosturesAllBranches(const Track& track,
+std::vector<kinematics::ArmJoints> startPosturesAllBranches(const model::Track& track,
                                                             const kinematics::Transform& basis_T_tip);
 
 // "track 2 (left), tasklet 2.3 (linear)"

@@ -41,7 +41,7 @@ std::size_t indexNear(const std::vector<double>& times, double t) {
 // refused pair at least the clearance apart, and no other collision that the settings refuse.
 bool clearPiece(const Context& c, const CollisionRefusal& e, int track_id, double t0, const Piece& piece,
                 double clearance, collision::SetUpCollisionModel& model, collision::CollisionReport& report) {
-  const Track& track = c.scene.setup.track(track_id);
+  const model::Track& track = c.scene.setup.track(track_id);
   const kinematics::ArmKinematics arm = track.kinematics();
   const auto slot = static_cast<std::size_t>(track_id - 1);
   const double dt = e.times().size() > 1 ? e.times()[1] - e.times()[0] : 0.0071;
@@ -50,7 +50,7 @@ bool clearPiece(const Context& c, const CollisionRefusal& e, int track_id, doubl
   for (int s = 0; s <= steps; ++s) {
     const double tau = std::min(piece.duration(), s * dt);
     const Waypoint w = piece.at(tau);
-    for (const SceneObstacle& o : c.scene.obstacles)
+    for (const model::SceneObstacle& o : c.scene.obstacles)
       if (o.contains(w.p)) return false;
     kinematics::Transform pose = kinematics::Transform::Identity();
     pose.linear() = w.q.toRotationMatrix();

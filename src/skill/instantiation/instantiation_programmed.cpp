@@ -32,8 +32,9 @@ Piece strain(const Context& c, const TaskletDef& def, const TrackState& current)
 Piece deliver(const Context& c, const TaskletDef& def, const TrackState& current) {
   const ProgrammedSettings& s = settingsOf(c, def);
   if (!s.target_end)
-    throw ConfigError(c.task.source + ": tasklet " + def.id.str() +
-                      ".apply.target_end_of: a programmed linear tasklet needs the tasklet whose end it goes to");
+    throw model::ConfigError(
+        c.task.source + ": tasklet " + def.id.str() +
+        ".apply.target_end_of: a programmed linear tasklet needs the tasklet whose end it goes to");
   const Vec target = endState(c.done.at(s.target_end->str()).main).p + c.dirToBasis(s.offset_mm);
   const double d = (target - current.p).norm();
   return straightMove(current, target, current.q, std::max(0.2, 1.875 * d / s.speed_mm_s));
@@ -66,8 +67,8 @@ TaskletInstance instantiateProgrammed(Context& c, const TaskletDef& def, const T
     case TaskletType::kRelease: inst.main = release(c, def, current); break;
     case TaskletType::k2d:
     case TaskletType::kSync:
-      throw ConfigError(c.task.source + ": tasklet " + def.id.str() + ": a programmed track has no " +
-                        toString(def.type) + " tasklets");
+      throw model::ConfigError(c.task.source + ": tasklet " + def.id.str() + ": a programmed track has no " +
+                               toString(def.type) + " tasklets");
   }
   if (def.type != TaskletType::kRelease) applyEndGrip(def, inst.main);
   return inst;

@@ -9,25 +9,25 @@ namespace aramis::skill {
 
 namespace {
 
-void onlyKeys(const JsonReader& r, const std::set<std::string>& known) {
+void onlyKeys(const model::JsonReader& r, const std::set<std::string>& known) {
   if (!r.raw().is_object()) r.fail("expected an object");
   for (const auto& [key, value] : r.raw().items())
     if (!known.count(key)) r.fail("unknown key '" + key + "'");
 }
 
-TaskletRef refOf(const JsonReader& r) {
+TaskletRef refOf(const model::JsonReader& r) {
   if (!r.raw().is_string()) r.fail("expected a tasklet id \"TRACK.INDEX\"");
   const std::string s = r.raw().get<std::string>();
   const auto dot = s.find('.');
   int track = 0;
   int index = 0;
-  if (dot == std::string::npos || !parseCanonicalInt(s.substr(0, dot), track) ||
-      !parseCanonicalInt(s.substr(dot + 1), index))
+  if (dot == std::string::npos || !model::parseCanonicalInt(s.substr(0, dot), track) ||
+      !model::parseCanonicalInt(s.substr(dot + 1), index))
     r.fail("expected a tasklet id \"TRACK.INDEX\", got '" + s + "'");
   return {track, index};
 }
 
-ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
+ProgrammedSettings parseProgrammed(const model::JsonReader& r, const Task& task) {
   onlyKeys(r, {"duration_s", "pull_mm", "away_from", "target_end_of", "offset_mm", "speed_mm_s", "withdraw_mm"});
   ProgrammedSettings p;
   // Ranges (docs/formats/task.md): a programmed motion of a surgical task lasts at most minutes and moves at
@@ -54,7 +54,7 @@ ProgrammedSettings parseProgrammed(const JsonReader& r, const Task& task) {
 }
 
 // 1 to 8 clearances (cells, 0..8): the fluid's detours round obstacles, tried in this order.
-std::vector<double> detourClearances(const JsonReader& r) {
+std::vector<double> detourClearances(const model::JsonReader& r) {
   if (!r.raw().is_array() || r.size() < 1 || r.size() > 8) r.fail("must be an array of 1 to 8 numbers");
   std::vector<double> out;
   for (std::size_t i = 0; i < r.size(); ++i) {
@@ -65,7 +65,7 @@ std::vector<double> detourClearances(const JsonReader& r) {
   return out;
 }
 
-void parseTop(const JsonReader& r, InstantiationSettings& s) {
+void parseTop(const model::JsonReader& r, InstantiationSettings& s) {
   onlyKeys(r, {"cells",
                "sub",
                "grid_margin_mm",
@@ -124,14 +124,14 @@ void parseTop(const JsonReader& r, InstantiationSettings& s) {
 
 InstantiationSettings parseInstantiationSettings(const nlohmann::json& doc, const std::string& source) {
   const Task task = parseTask(doc, source);
-  const JsonReader root(doc, source);
+  const model::JsonReader root(doc, source);
   InstantiationSettings s;
   if (root.has("apply")) parseTop(root.child("apply"), s);
-  const JsonReader tracks = root.child("tracks");
+  const model::JsonReader tracks = root.child("tracks");
   for (std::size_t i = 0; i < tracks.size(); ++i) {
-    const JsonReader list = tracks.element(i).child("tasklets");
+    const model::JsonReader list = tracks.element(i).child("tasklets");
     for (std::size_t k = 0; k < list.size(); ++k) {
-      const JsonReader t = list.element(k);
+      const model::JsonReader t = list.element(k);
       if (!t.has("apply")) continue;
       s.programmed[t.string("id")] = parseProgrammed(t.child("apply"), task);
     }
@@ -140,7 +140,7 @@ InstantiationSettings parseInstantiationSettings(const nlohmann::json& doc, cons
 }
 
 InstantiationSettings loadInstantiationSettings(const Task& task) {
-  const JsonReader r = JsonReader::fromFile(task.source);
+  const model::JsonReader r = model::JsonReader::fromFile(task.source);
   return parseInstantiationSettings(r.raw(), task.source);
 }
 

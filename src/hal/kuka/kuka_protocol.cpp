@@ -1,4 +1,4 @@
-#include "aramis/hal/kuka_protocol.hpp"
+#include "aramis/hal/kuka/kuka_protocol.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -118,13 +118,13 @@ std::optional<kinematics::Joints> parseJoints(const std::vector<std::string>& t,
   return q;
 }
 
-int firstJointOutsideLimits(const RobotDescription& robot, const kinematics::Joints& q) {
+int firstJointOutsideLimits(const model::RobotDescription& robot, const kinematics::Joints& q) {
   for (int i = 0; i < kinematics::kRobotDof; ++i)
     if (!std::isfinite(q[i]) || !robot.chain.limits(i).contains(q[i], 1e-9)) return i;
   return -1;
 }
 
-std::string describeLimitViolation(const RobotDescription& robot, const kinematics::Joints& q, int joint) {
+std::string describeLimitViolation(const model::RobotDescription& robot, const kinematics::Joints& q, int joint) {
   const kinematics::JointLimits& l = robot.chain.limits(joint);
   char text[160];
   std::snprintf(text, sizeof text, "%s = %.4f deg outside [%.4g, %.4g] deg", robot.joint_names[joint].c_str(),

@@ -1,4 +1,4 @@
-#include "r3_protocol.hpp"
+#include "aramis/hal/melfa/r3_protocol.hpp"
 
 #include <charconv>
 #include <stdexcept>
