@@ -73,17 +73,7 @@ struct SimTrack {
         sim(initialDegrees(setup.track(track_id).home)),
         unit(setup, clockTestOptions(sink)) {
     const model::Track& t = setup.track(track);
-    hal::Mitsubishi6SLConfig cfg;
-    cfg.name = t.name;
-    cfg.tcp_port = sim.tcp();
-    cfg.udp_port = sim.udp();
-    cfg.max_consecutive_lost = 100;  // a starved simulator on a loaded machine is not a dead one here
-    cfg.reply_timeout = std::chrono::milliseconds(3000);
-    cfg.realtime_timeout = std::chrono::milliseconds(3000);
-    cfg.log = sink.fn();
-    auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
-    link->connect();
-    link->servosOn();
+    auto link = connectedLink(t, sim, sink);
     cycle_s = std::chrono::duration<double>(link->controllerCycle()).count();
     unit.attachRobot(track, std::move(link));
     unit.start();

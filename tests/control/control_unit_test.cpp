@@ -150,20 +150,8 @@ TEST(ControlUnit, EmergencyStopBringsRealLinksToTheSafeState) {
   std::vector<hal::Mitsubishi6SL*> links;
   for (int id : {1, 2}) {
     const model::Track& t = setup.track(id);
-    std::string home;
-    for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
-    sims.push_back(std::make_unique<Sim>(std::vector<std::string>{"--initial-deg", home}));
-    hal::Mitsubishi6SLConfig cfg;
-    cfg.name = t.name;
-    cfg.tcp_port = sims.back()->tcp();
-    cfg.udp_port = sims.back()->udp();
-    cfg.max_consecutive_lost = 100;  // a starved simulator on a loaded machine is not a dead one here
-    cfg.reply_timeout = std::chrono::milliseconds(3000);
-    cfg.realtime_timeout = std::chrono::milliseconds(3000);
-    cfg.log = sink.fn();
-    auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
-    link->connect();
-    link->servosOn();
+    sims.push_back(std::make_unique<Sim>(homeArgs(t)));
+    auto link = connectedLink(t, *sims.back(), sink);
     links.push_back(link.get());
     unit.attachRobot(id, std::move(link));
   }

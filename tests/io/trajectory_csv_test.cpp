@@ -8,6 +8,7 @@
 #include <fstream>
 
 #include "aramis/io/csv.hpp"
+#include "recording_support.hpp"
 #include "test_support.hpp"
 
 using namespace aramis;
@@ -20,24 +21,6 @@ std::filesystem::path tempFile(const std::string& name) {
 }
 
 void writeText(const std::filesystem::path& file, const std::string& text) { std::ofstream(file) << text; }
-
-Recording randomRecording(aramis::test::Random& rnd, int rows_per_track) {
-  Recording r;
-  for (int track = 1; track <= 4; ++track) {
-    double t = rnd.uniform(-5.0, 5.0);
-    for (int i = 0; i < rows_per_track; ++i) {
-      TrajectorySample s;
-      t += rnd.uniform(0.001, 0.01);
-      s.t = t;
-      s.position = rnd.unitVector() * rnd.uniform(0.0, 1500.0);
-      s.orientation = rnd.rotation();
-      s.grip = rnd.uniform(0.0, 1.0) < 0.5 ? 0.0 : 1.0;
-      s.force = rnd.unitVector() * rnd.uniform(0.0, 8.0);
-      r.tracks[track].push_back(s);
-    }
-  }
-  return r;
-}
 
 std::string errorOf(const std::string& body) {
   const std::filesystem::path file = tempFile("bad.csv");
@@ -55,7 +38,7 @@ std::string errorOf(const std::string& body) {
 TEST(TrajectoryCsv, RandomRecordingsRoundTripTo9Digits) {
   aramis::test::Random rnd(70);
   for (int round = 0; round < 20; ++round) {
-    const Recording original = randomRecording(rnd, 50);
+    const Recording original = aramis::test::randomRecording(rnd, 50, 4, 0.001);
     const std::filesystem::path file = tempFile("rt.csv");
     writeTrajectoryCsv(file, original);
     const Recording back = readTrajectoryCsv(file);
@@ -77,7 +60,7 @@ TEST(TrajectoryCsv, RandomRecordingsRoundTripTo9Digits) {
 
 TEST(TrajectoryCsv, WrittenRowsAreSortedByTimeThenTrack) {
   aramis::test::Random rnd(71);
-  const Recording r = randomRecording(rnd, 200);
+  const Recording r = aramis::test::randomRecording(rnd, 200, 4, 0.001);
   const std::vector<TrajectoryRow> rows = sortedRows(r);
   ASSERT_EQ(rows.size(), r.rowCount());
   for (std::size_t i = 1; i < rows.size(); ++i) {

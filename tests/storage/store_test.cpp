@@ -14,6 +14,7 @@
 #include <type_traits>
 
 #include "aramis/storage/store.hpp"
+#include "recording_support.hpp"
 #include "store_backends.hpp"
 #include "test_support.hpp"
 
@@ -21,24 +22,6 @@ using namespace aramis;
 using namespace aramis::storage;
 
 namespace {
-
-io::Recording randomRecording(test::Random& rnd, int rows_per_track, int tracks = 4) {
-  io::Recording r;
-  for (int track = 1; track <= tracks; ++track) {
-    double t = rnd.uniform(-5.0, 5.0);
-    for (int i = 0; i < rows_per_track; ++i) {
-      io::TrajectorySample s;
-      t += rnd.uniform(0.0005, 0.01);
-      s.t = t;
-      s.position = rnd.unitVector() * rnd.uniform(0.0, 1500.0);
-      s.orientation = rnd.rotation();
-      s.grip = rnd.uniform(0.0, 1.0) < 0.5 ? 0.0 : 1.0;
-      s.force = rnd.unitVector() * rnd.uniform(0.0, 8.0);
-      r.tracks[track].push_back(s);
-    }
-  }
-  return r;
-}
 
 // Bit-for-bit equality of two recordings (doubles compared with ==).
 void expectSameRecording(const io::Recording& a, const io::Recording& b) {
@@ -161,7 +144,7 @@ TYPED_TEST(StoreSuite, RandomTrajectoriesRoundTripBitForBit) {
   std::vector<std::pair<Id, io::Recording>> saved;
   for (int round = 0; round < 12; ++round) {
     const int tracks = 1 + round % 4;
-    const io::Recording r = randomRecording(rnd, 1 + round * 37, tracks);
+    const io::Recording r = test::randomRecording(rnd, 1 + round * 37, tracks);
     saved.emplace_back(store->importTrajectory("demo-" + std::to_string(round), r), r);
   }
   for (const auto& [id, r] : saved) expectSameRecording(store->loadTrajectory(id), r);
@@ -178,7 +161,7 @@ TYPED_TEST(StoreSuite, RandomTrajectoriesRoundTripBitForBit) {
 
 TYPED_TEST(StoreSuite, HundredThousandRowDemonstrationRoundTripsUnchanged) {
   test::Random rnd(402);
-  const io::Recording big = randomRecording(rnd, 25000);
+  const io::Recording big = test::randomRecording(rnd, 25000);
   ASSERT_EQ(big.rowCount(), 100000U);
   Id id = 0;
   {
@@ -203,7 +186,7 @@ TYPED_TEST(StoreSuite, HundredThousandRowDemonstrationRoundTripsUnchanged) {
 TYPED_TEST(StoreSuite, KnowledgeBaseKeepsDemonstrationsWithTheirPrimitives) {
   test::Random rnd(403);
   auto store = this->open();
-  const Id traj = store->importTrajectory("demo", randomRecording(rnd, 20));
+  const Id traj = store->importTrajectory("demo", test::randomRecording(rnd, 20));
   std::vector<DemonstrationRecord> saved;
   for (int k = 0; k < 8; ++k) {
     DemonstrationRecord d;
@@ -255,7 +238,7 @@ TYPED_TEST(StoreSuite, KnowledgeBaseKeepsDemonstrationsWithTheirPrimitives) {
 TYPED_TEST(StoreSuite, AFailingDemonstrationLeavesNothingBehind) {
   test::Random rnd(404);
   auto store = this->open();
-  const Id traj = store->importTrajectory("demo", randomRecording(rnd, 5));
+  const Id traj = store->importTrajectory("demo", test::randomRecording(rnd, 5));
   DemonstrationRecord d;
   d.trajectory_id = traj;
   d.task_name = "knot-tying";

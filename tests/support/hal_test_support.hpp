@@ -22,10 +22,12 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "aramis/hal/melfa/mitsubishi_6sl.hpp"
 #include "aramis/hal/posix_io.hpp"
 #include "aramis/kinematics/frame.hpp"
 #include "aramis/model/setup.hpp"
 #include "aramis/sim/sim_robot_process.hpp"
+#include "wait_for.hpp"
 
 #ifndef ARAMIS_SIMROBOT
 #error "ARAMIS_SIMROBOT must name the aramis-simrobot binary"
@@ -34,17 +36,6 @@
 namespace aramis::test {
 
 inline constexpr double kDeg = kinematics::kPi / 180.0;
-
-// Polls pred every 2 ms until it holds or the timeout passes; returns its last value.
-template <class Pred>
-bool waitFor(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return pred();
-}
 
 inline std::string readText(const std::filesystem::path& p) {
   std::ifstream in(p);
@@ -126,6 +117,30 @@ class LogSink {
   mutable std::mutex m_;
   std::vector<std::string> lines_;
 };
+
+// The simulator's arguments for a robot standing at its track's home posture.
+inline std::vector<std::string> homeArgs(const model::Track& t) {
+  std::string home;
+  for (int j = 0; j < 6; ++j) home += (j ? "," : "") + std::to_string(t.home[j] * 180 / kinematics::kPi);
+  return {"--initial-deg", home};
+}
+
+// A MELFA link to a simulator a test started, connected and with the servos on. Its limits are generous: a
+// starved simulator on a loaded machine is not a dead one here.
+inline std::unique_ptr<hal::Mitsubishi6SL> connectedLink(const model::Track& t, const Sim& sim, LogSink& sink) {
+  hal::Mitsubishi6SLConfig cfg;
+  cfg.name = t.name;
+  cfg.tcp_port = sim.tcp();
+  cfg.udp_port = sim.udp();
+  cfg.max_consecutive_lost = 100;
+  cfg.reply_timeout = std::chrono::milliseconds(3000);
+  cfg.realtime_timeout = std::chrono::milliseconds(3000);
+  cfg.log = sink.fn();
+  auto link = std::make_unique<hal::Mitsubishi6SL>(t.robot, cfg);
+  link->connect();
+  link->servosOn();
+  return link;
+}
 
 // The independent R3 client: `1;1;<command>` on a TCP socket, one reply per request (docs/protocols/melfa.md).
 class RawR3 {

@@ -12,6 +12,7 @@
 #include "aramis/control/launcher.hpp"
 #include "aramis/teleop/teleop_session.hpp"
 #include "teleop_test_support.hpp"
+#include "wait_for.hpp"
 
 using namespace aramis;
 using namespace aramis::teleop;
@@ -24,15 +25,7 @@ using test::kRate;
 constexpr double kQuantum = 10.0 / 32768.0;  // one raw step at the default full scale (docs/protocols/force.md)
 const Vector3 kContact(0.4, -0.3, 0.2);      // the simulated contact force, gauge frame G
 
-template <class Pred>
-bool waitFor(Pred pred, std::chrono::milliseconds timeout = std::chrono::milliseconds(5000)) {
-  const auto until = std::chrono::steady_clock::now() + timeout;
-  while (std::chrono::steady_clock::now() < until) {
-    if (pred()) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(2));
-  }
-  return pred();
-}
+using test::waitFor;
 
 // The force chain of the default set-up, started once for the whole suite (robots left out: the session runs
 // on the kinematic model, the forces are real).
