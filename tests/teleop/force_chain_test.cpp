@@ -77,6 +77,16 @@ class ForceChain : public ::testing::Test {
     }
   };
 
+  // The session runs on its own clock, the force link on the real one: where the link stalled for a moment (a loaded
+  // machine; the unit then fades its feedback gain out and in again over ForceLinkOptions::fade_s of real time), wait
+  // until the link is steady again and take one more session cycle, so that the check sees the amplification alone.
+  static void settle(Driver& d) {
+    ASSERT_TRUE(
+        waitFor([] { return unit_->force(1).valid && unit_->force(1).gain == 1.0; }, std::chrono::milliseconds(5000)))
+        << "the force link did not come back";
+    d.runUntil(d.t + 2.0 / kRate);
+  }
+
   static void moveInAndConnect(TeleopSession& s, Driver& d) {
     s.start(d.t);
     d.runUntil(d.t + s.program().move_in_s + 0.01);
@@ -107,6 +117,7 @@ TEST_F(ForceChain, ContactForcesComeBackWithTheChosenAmplification) {
     Driver d{s};
     moveInAndConnect(s, d);
     d.runUntil(d.t + program.force_feedback.fade_in_s + 0.1);
+    settle(d);
     const control::ForceSample sample = unit_->force(1);
     ASSERT_TRUE(sample.valid);
     const std::optional<Vector3> measured = Vector3(sample.force_N[0], sample.force_N[1], sample.force_N[2]);
@@ -119,6 +130,7 @@ TEST_F(ForceChain, ContactForcesComeBackWithTheChosenAmplification) {
     EXPECT_EQ(s.last().master_force_n[0], Vector3::Zero());
     s.setForceFeedback(true);  // and on again: fades back in
     d.runUntil(d.t + program.force_feedback.fade_in_s + 0.1);
+    settle(d);
     EXPECT_NEAR(s.last().master_force_n[0].norm(), amplification * kContact.norm(), amplification * 4 * kQuantum);
   }
 }
