@@ -50,6 +50,7 @@ class RecordingRobot final : public hal::Robot {
   std::chrono::nanoseconds controllerCycle() const override { return std::chrono::microseconds(7110); }
 
   std::atomic<std::uint64_t> ticks{0};
+
   std::atomic<bool> end_sent{false};
 
  private:
@@ -58,6 +59,17 @@ class RecordingRobot final : public hal::Robot {
   std::uint64_t cycle_ = 0;
   std::atomic<hal::LinkState> state_{hal::LinkState::Connected};
 };
+
+// One RecordingRobot per track of the set-up, attached to the unit; the unit owns them.
+std::vector<RecordingRobot*> attachRecordingRobots(control::ControlUnit& unit, const model::SetUp& setup) {
+  std::vector<RecordingRobot*> robots;
+  for (const model::Track& t : setup.tracks) {
+    auto r = std::make_unique<RecordingRobot>(t);
+    robots.push_back(r.get());
+    unit.attachRobot(t.id, std::move(r));
+  }
+  return robots;
+}
 
 // A simulated PHANToM whose every pose entry equals the frame number: a torn read would show mixed entries.
 class CountingPhantom final : public hal::PhantomDevice {
@@ -93,12 +105,7 @@ TEST(ControlUnit, EmergencyStopHaltsEveryRobotThreadWithinOneCycle) {
   const aramis::model::SetUp setup = aramis::model::SetUp::loadNamed("default");
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
-  std::vector<RecordingRobot*> robots;
-  for (const model::Track& t : setup.tracks) {
-    auto r = std::make_unique<RecordingRobot>(t);
-    robots.push_back(r.get());
-    unit.attachRobot(t.id, std::move(r));
-  }
+  const std::vector<RecordingRobot*> robots = attachRecordingRobots(unit, setup);
   unit.start();
   const std::int64_t t0 = control::monotonicNs();
   auto ran = [&] {
@@ -196,12 +203,7 @@ TEST(ControlUnit, CollisionGateStopsBeforeACommandedCollisionIsSent) {
   ASSERT_NE(hit, 0.0) << "no colliding J1 offset found for track 1";
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
-  std::vector<RecordingRobot*> robots;
-  for (const model::Track& t : setup.tracks) {
-    auto r = std::make_unique<RecordingRobot>(t);
-    robots.push_back(r.get());
-    unit.attachRobot(t.id, std::move(r));
-  }
+  const std::vector<RecordingRobot*> robots = attachRecordingRobots(unit, setup);
   unit.useCollisionGate();
   unit.start();
   kinematics::Joints target = setup.track(1).home;
@@ -432,12 +434,7 @@ TEST(ControlUnit, CollisionGateStopsAnInstrumentCommandThatCollides) {
   ASSERT_TRUE(placed) << "no wrist angle reaches a probe that the straight wrist misses";
   LogSink sink;
   control::ControlUnit unit(setup, quietOptions(sink));
-  std::vector<RecordingRobot*> robots;
-  for (const model::Track& t : setup.tracks) {
-    auto r = std::make_unique<RecordingRobot>(t);
-    robots.push_back(r.get());
-    unit.attachRobot(t.id, std::move(r));
-  }
+  const std::vector<RecordingRobot*> robots = attachRecordingRobots(unit, setup);
   unit.attachInstrument(1, std::make_unique<hal::SimulatedInstrument>(setup.track(1).instrument));
   unit.useCollisionGate();
   unit.start();
