@@ -4,8 +4,9 @@
 #   tools/dev.sh deps          install the Debian packages in tools/debian-packages.txt that are missing
 #   tools/dev.sh build         deps + configure build/ (RelWithDebInfo, Ninja) + build
 #   tools/dev.sh run [ARGS]    deps + build + start the GUI (build/src/gui/aramis ARGS); headless under xvfb-run
-#   tools/dev.sh test          deps + build + the whole suite (ctest), the ASan+UBSan and TSan builds and their ctest,
-#                              then the fuzz targets for a bounded time
+#   tools/dev.sh test          deps + the ASan+UBSan build of everything (build-asan/) and the whole suite there
+#                              (ctest), the TSan build of the threaded layers and their tests, then the fuzz targets
+#                              for a bounded time
 #   tools/dev.sh format        apply clang-format to all project C++ files
 #   tools/dev.sh help          this text
 #
@@ -32,7 +33,7 @@ die() {
 }
 
 usage() {
-  sed -n '2,15p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
+  sed -n '2,/^# Nothing outside/p' "${BASH_SOURCE[0]}" | sed 's/^# \{0,1\}//'
 }
 
 # ---------------------------------------------------------------------------------------------------------------
@@ -160,46 +161,43 @@ skip_stage() {
   FAILED=1
 }
 
-stage_build() {
-  configure_main
-  build_dir "$BUILD_DIR"
-}
-
-# The main build's ctest runs what the ASan+UBSan stage cannot: the GUI under Xvfb, the benchmark smoke runs, the
-# source checks and the slow end-to-end runs. Every other test runs in the ASan+UBSan stage (the same code with the
-# sanitizers' checks on top), so the suite runs whole and each test once. `ctest` in build/ by hand runs everything.
-MAIN_LABELS='^(gui|bench|checks|slow)$'
-
-stage_ctest() {
-  # GUI tests need a display: one Xvfb server for the whole run.
-  COIN_GLXGLUE_NO_PBUFFERS="${COIN_GLXGLUE_NO_PBUFFERS:-1}" \
-    xvfb-run -a -s "$XVFB_SCREEN" \
-    ctest --test-dir "$BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -L "$MAIN_LABELS" 2>&1 |
-    tee "$BUILD_DIR/ctest.log"
-}
-
-# Sanitizer builds: -O1 keeps the build and the run quick; -g1 (line tables) is all a sanitizer report needs for
-# file:line in its stack traces, and compiles about a quarter faster than full debug information.
-SANITIZER_FLAGS="-O1 -g1 -DNDEBUG"
-# The sanitizer builds compile in unity batches (ARAMIS_UNITY_BUILD) like the main build.
+# The test command builds the product once, instrumented: build-asan/ holds everything (the layers, the GUI, the
+# tools, the benchmarks and every test program) compiled with AddressSanitizer and UndefinedBehaviorSanitizer, and
+# the whole suite runs there, each test once. An uninstrumented build would only run the same tests without the
+# sanitizers' checks; leaving it out halves the test command's build time (docs/testing.md "Build time").
+# -Og: GCC's optimisation for debugging, which for this code base runs as fast as -O1 (the tests that compute the
+# most in their own code: the OBB check against FCL 7.0 s at -Og, 6.6 s at -O1; the camera-follow test 8.2 s
+# against 7.4 s) and compiles in a quarter to 40% less time (a skill batch 46.8 s of CPU against 62.6 s; a batch of
+# the skill-apply tests 24.7 s against 39.5 s, most of it UBSan's instrumentation), docs/testing.md "Build time".
+# -g1 (line tables) is all a sanitizer report needs for file:line in its stack traces, and compiles about a
+# quarter faster than full debug information.
+SANITIZER_FLAGS="-Og -g1 -DNDEBUG"
 SANITIZER_CMAKE=(-DARAMIS_UNITY_BUILD=ON -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="$SANITIZER_FLAGS")
 
-stage_asan_build() {
-  # ASan+UBSan (cmake/Sanitizers.cmake) on everything headless.
-  configure "$ASAN_BUILD_DIR" -DARAMIS_SANITIZE=address -DARAMIS_BUILD_GUI=OFF -DARAMIS_BUILD_BENCHMARKS=OFF \
+stage_build() {
+  configure "$ASAN_BUILD_DIR" -DARAMIS_SANITIZE=address -DARAMIS_BUILD_GUI=ON -DARAMIS_BUILD_BENCHMARKS=ON \
     -DARAMIS_BUILD_TESTS=ON "${SANITIZER_CMAKE[@]}"
   build_dir "$ASAN_BUILD_DIR"
 }
 
-# Label "slow" marks the long end-to-end runs (the 60 s record-bench under server kills, the OSMesa shader pass);
-# they run once, in the main build, and the sanitizer stages leave them out to keep the suite within its time budget.
-stage_asan_ctest() {
-  # The source checks (label "checks") do not depend on the configuration and already ran in the main build.
-  # tools/lsan.supp: third-party caches kept for the process's life (fontconfig), not leaks of ours.
-  ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1" \
-    LSAN_OPTIONS="suppressions=$ROOT/tools/lsan.supp:print_suppressions=0" \
-    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^checks$|^slow$' 2>&1 |
-    tee "$ASAN_BUILD_DIR/ctest.log"
+# The whole suite under ASan+UBSan, in two runs: every test but the GUI's with leak checks, then the GUI tests
+# (label gui) on one Xvfb server without them. Coin, Qt's D-Bus link and Mesa keep allocations for the process's
+# life (Coin's type system, GL caches and dlopen handles; more than 40 reports per test, all inside those
+# libraries), and a suppression on those libraries would also hide a leak of ours made in a Coin or Qt callback;
+# the GUI tests keep every other check of both sanitizers. tools/lsan.supp: fontconfig's cache, kept likewise.
+SANITIZER_ENV=(ASAN_OPTIONS="detect_leaks=1:abort_on_error=1" UBSAN_OPTIONS="print_stacktrace=1:halt_on_error=1"
+  LSAN_OPTIONS="suppressions=$ROOT/tools/lsan.supp:print_suppressions=0")
+
+stage_ctest() {
+  local status=0
+  env "${SANITIZER_ENV[@]}" \
+    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -LE '^gui$' 2>&1 |
+    tee "$ASAN_BUILD_DIR/ctest.log" || status=1
+  env "${SANITIZER_ENV[@]}" ASAN_OPTIONS="detect_leaks=0:abort_on_error=1" \
+    COIN_GLXGLUE_NO_PBUFFERS="${COIN_GLXGLUE_NO_PBUFFERS:-1}" xvfb-run -a -s "$XVFB_SCREEN" \
+    ctest --test-dir "$ASAN_BUILD_DIR" --output-on-failure --no-tests=error -j "$JOBS" -L '^gui$' 2>&1 |
+    tee "$ASAN_BUILD_DIR/ctest-gui.log" || status=1
+  return "$status"
 }
 
 # ThreadSanitizer stage: the ControlUnit's real-time threads and their lock-free exchange (docs/control.md).
@@ -226,6 +224,29 @@ FUZZ_SECONDS="${ARAMIS_FUZZ_SECONDS:-10}"
 
 stage_fuzz() {
   "$ROOT/tests/fuzz/run_fuzz.sh" "$ROOT" "$FUZZ_BUILD_DIR" "$FUZZ_SECONDS"
+}
+
+# While the ASan suite runs, the TSan and fuzz builds run beside it in the idle scheduling class (chrt --idle): they
+# get only the CPU time the tests leave (the suite keeps about a fifth of two cores idle, waiting on sockets,
+# timers and child processes), and a test that becomes runnable takes its core back at once. The tsan-build and
+# fuzz stages afterwards then find little or nothing left to build; if the idle build failed they build again in
+# the foreground and report the error there.
+IDLE_BUILD_PID=""
+start_idle_builds() {
+  command -v chrt >/dev/null || return 0
+  log "tsan and fuzz builds start beside the suite, in the idle scheduling class ($ASAN_BUILD_DIR/idle-builds.log)"
+  (
+    chrt --idle -p 0 "$BASHPID" >/dev/null
+    stage_tsan_build && "$ROOT/tests/fuzz/run_fuzz.sh" "$ROOT" "$FUZZ_BUILD_DIR" --build-only
+  ) >"$ASAN_BUILD_DIR/idle-builds.log" 2>&1 &
+  IDLE_BUILD_PID=$!
+  trap '[[ -z "$IDLE_BUILD_PID" ]] || kill "$IDLE_BUILD_PID" 2>/dev/null || true' EXIT
+}
+
+wait_idle_builds() {
+  [[ -n "$IDLE_BUILD_PID" ]] || return 0
+  wait "$IDLE_BUILD_PID" || log "the idle build failed; tsan-build and fuzz build in the foreground"
+  IDLE_BUILD_PID=""
 }
 
 print_summary() {
@@ -255,22 +276,26 @@ test_counts() {
 
 cmd_test() {
   local start=$SECONDS
-  rm -f "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log" "$TSAN_BUILD_DIR/ctest.log"
+  rm -f "$ASAN_BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest-gui.log" "$TSAN_BUILD_DIR/ctest.log"
   stage deps cmd_deps
   if ((STAGE_RC != 0)); then
     print_summary
     exit 1
   fi
   stage build stage_build
-  if ((STAGE_RC == 0)); then stage ctest stage_ctest; else skip_stage ctest "build failed"; fi
-  stage asan-build stage_asan_build
-  if ((STAGE_RC == 0)); then stage asan-ctest stage_asan_ctest; else skip_stage asan-ctest "asan-build failed"; fi
+  if ((STAGE_RC == 0)); then
+    start_idle_builds
+    stage ctest stage_ctest
+  else
+    skip_stage ctest "build failed"
+  fi
+  wait_idle_builds
   stage tsan-build stage_tsan_build
   if ((STAGE_RC == 0)); then stage tsan-ctest stage_tsan_ctest; else skip_stage tsan-ctest "tsan-build failed"; fi
   stage fuzz stage_fuzz
   print_summary
   printf 'total %ds\n' "$((SECONDS - start))"
-  test_counts "$BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest.log" "$TSAN_BUILD_DIR/ctest.log"
+  test_counts "$ASAN_BUILD_DIR/ctest.log" "$ASAN_BUILD_DIR/ctest-gui.log" "$TSAN_BUILD_DIR/ctest.log"
   ((FAILED == 0))
 }
 

@@ -2,6 +2,7 @@
 # Builds the libFuzzer targets with clang (tests/fuzz/CMakeLists.txt) and runs each for SECONDS on its corpus in
 # tests/data/fuzz/<target> (the seeds; new inputs found in a run go to a scratch copy, not into the repository).
 #   run_fuzz.sh REPO_ROOT BUILD_DIR SECONDS
+#   run_fuzz.sh REPO_ROOT BUILD_DIR --build-only    (tools/dev.sh test builds beside the suite, runs later)
 # A crash, a sanitizer report, a leak or a timeout (5 s per input) fails the run and keeps the input under
 # BUILD_DIR/findings/ with the fuzzer's log.
 set -euo pipefail
@@ -14,6 +15,7 @@ command -v clang++ >/dev/null || {
 }
 cmake -S "$root/tests/fuzz" -B "$build" -G Ninja -DCMAKE_CXX_COMPILER=clang++ -DCMAKE_BUILD_TYPE= >/dev/null
 cmake --build "$build" -j "${ARAMIS_JOBS:-$(nproc)}"
+[[ "$seconds" != --build-only ]] || exit 0
 mkdir -p "$build/findings"
 status=0
 for target in json csv protocols; do

@@ -241,9 +241,13 @@ TEST_F(SkillApplyPanelTest, TheAppliedKnotRunsOnTheRobotsAndTheMeasuredJointsFol
   EXPECT_NEAR(bar.progress(), 1.0, 1e-9);
   EXPECT_TRUE(progress_shown) << "the endoscope's overlay showed the run's progress";
   EXPECT_EQ(run_state, bar.message().toStdString()) << "and then its result";
+  // The end of the run restores the full collision gate, which restarts the room's ControlUnit: the unit of the
+  // run is gone (ASan found this test reading it), the new one reads the same robots.
+  control::ControlUnit* const after = model.controlUnit();
+  ASSERT_NE(after, nullptr);
   for (const trajectory::TrackSamples& s : plan->tracks) {
     if (!s.planned) continue;
-    const control::RobotSample r = unit.robot(s.track);
+    const control::RobotSample r = after->robot(s.track);
     for (int j = 0; j < kinematics::kRobotDof; ++j)
       EXPECT_LT(kinematics::rad2deg(std::abs(r.measured[static_cast<std::size_t>(j)] - s.joints.back().robot[j])), 0.05)
           << "track " << s.track << " joint " << j + 1;

@@ -1,0 +1,20 @@
+# The linker (ARAMIS_LINKER): "auto" links with lld where the compiler accepts -fuse-ld=lld (Debian package lld)
+# and with the system linker otherwise; "lld", "gold" or "bfd" ask for one (an error if the compiler refuses it);
+# "system" leaves the compiler's default. About 100 programs (the tests, the tools, the GUI) each link the layer
+# libraries with line tables; lld links them in a fraction of GNU ld's time (docs/testing.md "Build time").
+set(ARAMIS_LINKER "auto" CACHE STRING "Linker: auto (lld if usable), lld, gold, bfd or system")
+include(CheckLinkerFlag)
+if(ARAMIS_LINKER STREQUAL "auto")
+  check_linker_flag(CXX "-fuse-ld=lld" ARAMIS_LLD_USABLE)
+  if(ARAMIS_LLD_USABLE)
+    add_link_options(-fuse-ld=lld)
+  endif()
+elseif(ARAMIS_LINKER MATCHES "^(lld|gold|bfd)$")
+  check_linker_flag(CXX "-fuse-ld=${ARAMIS_LINKER}" ARAMIS_LINKER_USABLE_${ARAMIS_LINKER})
+  if(NOT ARAMIS_LINKER_USABLE_${ARAMIS_LINKER})
+    message(FATAL_ERROR "ARAMIS_LINKER=${ARAMIS_LINKER}: the compiler does not accept -fuse-ld=${ARAMIS_LINKER}")
+  endif()
+  add_link_options(-fuse-ld=${ARAMIS_LINKER})
+elseif(NOT ARAMIS_LINKER STREQUAL "system")
+  message(FATAL_ERROR "ARAMIS_LINKER must be auto, lld, gold, bfd or system, not '${ARAMIS_LINKER}'")
+endif()
