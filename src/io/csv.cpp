@@ -1,4 +1,5 @@
 #include "aramis/io/csv.hpp"
+#include "aramis/io/text.hpp"
 
 #include <fcntl.h>
 #include <sys/stat.h>
@@ -23,13 +24,6 @@ namespace aramis::io {
 
 namespace {
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r");
-  return s.substr(b, e - b + 1);
-}
-
 std::string where(const std::filesystem::path& file, int line) {
   return file.string() + ":" + std::to_string(line) + ": ";
 }
@@ -46,7 +40,7 @@ std::vector<std::string> splitCsvLine(const std::string& line) {
   std::vector<std::string> cells;
   std::string cell;
   std::istringstream in(line);
-  while (std::getline(in, cell, ',')) cells.push_back(trim(cell));
+  while (std::getline(in, cell, ',')) cells.push_back(trimmed(cell));
   if (!line.empty() && line.back() == ',') cells.emplace_back();
   return cells;
 }
@@ -85,7 +79,7 @@ void forEachNumericCsvRow(const std::filesystem::path& file, const std::vector<s
     ++number;
     if (number == 1 && line.rfind("\xEF\xBB\xBF", 0) == 0)
       throw CsvError(where(file, 1) + "starts with a UTF-8 byte-order mark; save the file as plain UTF-8 (no BOM)");
-    const std::string t = trim(line);
+    const std::string t = trimmed(line);
     if (t.empty() || t.front() == '#') continue;
     const std::vector<std::string> cells = splitCsvLine(t);
     if (!header_seen) {

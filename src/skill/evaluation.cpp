@@ -227,12 +227,6 @@ std::vector<Vec> densify(const std::vector<Vec>& pts, double step) {
   return out;
 }
 
-double wrapped(double a) {
-  while (a > kTwoPi / 2) a -= kTwoPi;
-  while (a < -kTwoPi / 2) a += kTwoPi;
-  return a;
-}
-
 }  // namespace
 
 double frechetDistance(const std::vector<Vec>& a_in, const std::vector<Vec>& b_in, double step) {
@@ -262,7 +256,7 @@ double windingNumber(const std::vector<Vec>& p, const std::vector<Vec>& c, const
     const Vec e1 = (ref - ref.dot(a) * a).normalized(), e2 = a.cross(e1);
     const Vec d = p[i] - c[i];
     const double angle = std::atan2(d.dot(e2), d.dot(e1));
-    if (i > 0) total += wrapped(angle - last);
+    if (i > 0) total += kinematics::wrapAngle(angle - last);
     last = angle;
   }
   return total / kTwoPi;

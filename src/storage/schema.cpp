@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
+#include "aramis/io/text.hpp"
 #include "aramis/storage/store.hpp"
 
 namespace aramis::storage {
@@ -10,13 +11,6 @@ namespace aramis::storage {
 namespace {
 
 using Kind = StoreError::Kind;
-
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r\n");
-  if (b == std::string::npos) return {};
-  const auto e = s.find_last_not_of(" \t\r\n");
-  return s.substr(b, e - b + 1);
-}
 
 }  // namespace
 
@@ -39,7 +33,7 @@ std::vector<std::string> splitStatements(const std::string& sql) {
   std::size_t start = 0;
   for (std::size_t i = 0; i <= code.size(); ++i) {
     if (i == code.size() || code[i] == ';') {
-      std::string s = trim(code.substr(start, i - start));
+      std::string s = io::trimmed(code.substr(start, i - start));
       if (!s.empty()) out.push_back(std::move(s));
       start = i + 1;
     }
