@@ -303,9 +303,39 @@ class Search {
       if (e > t0) out.push_back({e, e, EventType::kRecordingEnd});
       return out;
     }
+    const Signal& s = demo_.signals.at(d.id.track);
     for (const Event& e : demo_.events.at(d.id.track))
-      if (e.type == d.end && e.t > t0) out.push_back(endCandidate(d, demo_.events.at(d.id.track), e));
+      if (e.type == d.end && e.t > t0 && gripHeldAfter(d, s, e))
+        out.push_back(waitFor(d, endCandidate(d, demo_.events.at(d.id.track), e)));
     return out;
+  }
+
+  // `min_hold_s` (task.md): a grip end counts only where the gripper keeps its new state that long
+  // (a jaw that closes and opens again at once has failed to grasp); held up to the track's end counts.
+  static bool gripHeldAfter(const TaskletDef& d, const Signal& s, const Event& e) {
+    if (d.min_hold_s <= 0.0 || (e.type != EventType::kGripOpen && e.type != EventType::kGripClose)) return true;
+    const int state = e.type == EventType::kGripClose ? 1 : 0;
+    for (std::size_t i = s.index(e.t); i < s.size() && s.t[i] < e.t + d.min_hold_s - 1e-9; ++i)
+      if (s.grip[i] != state) return false;
+    return true;
+  }
+
+  // `waits_for` (task.md): where the other track's event follows this end within the limit, the
+  // tasklet ends at the last such event: the gesture is over when both hands have acted. Where this
+  // tip rests then, `until_departure_s` applies as to the end event: it ends when the tip moves on.
+  Candidate waitFor(const TaskletDef& d, Candidate c) const {
+    if (d.waits_for_track == 0) return c;
+    const auto it = demo_.events.find(d.waits_for_track);
+    if (it == demo_.events.end()) return c;
+    const double from = c.t1;
+    double waited = from;
+    for (const Event& k : it->second)
+      if (k.type == d.waits_for_event && k.t > from && k.t <= from + d.waits_for_s + 1e-9) waited = k.t;
+    if (waited == from) return c;
+    const Candidate moved = endCandidate(d, demo_.events.at(d.id.track), Event{c.type, waited, waited, c.weakness});
+    c.t1 = moved.t1;
+    c.t_leave = std::max(c.t_leave, moved.t_leave);
+    return c;
   }
 
   // Earlier candidates at least as strong as candidate i: the thesis takes the first event,

@@ -101,17 +101,7 @@ TaskletType parseType(const model::JsonReader& r, const std::string& s) {
   return it->second;
 }
 
-void parseEnd(const model::JsonReader& r, TaskletDef& def) {
-  const model::JsonReader end = r.child("end");
-  if (end.raw().is_object()) {
-    if (!end.has("synced")) end.fail("an end object must be {\"synced\": \"TRACK.INDEX\"}");
-    def.end = EventType::kSynced;
-    const model::JsonReader ref = end.child("synced");
-    if (!ref.raw().is_string()) ref.fail("expected a tasklet id string");
-    def.end_ref = parseRef(ref, ref.raw().get<std::string>());
-    return;
-  }
-  if (!end.raw().is_string()) end.fail("expected an event name or {\"synced\": ...}");
+EventType parseEventName(const model::JsonReader& end) {
   static const std::map<std::string, EventType> events = {{"none", EventType::kNone},
                                                           {"cluster", EventType::kCluster},
                                                           {"grip_open", EventType::kGripOpen},
@@ -125,7 +115,44 @@ void parseEnd(const model::JsonReader& r, TaskletDef& def) {
     end.fail("unknown event '" + name +
              "' (known: cluster, departure, grip_open, grip_close, turning_point, recording_end, none, "
              "{\"synced\": id})");
-  def.end = it->second;
+  return it->second;
+}
+
+void parseEnd(const model::JsonReader& r, TaskletDef& def) {
+  const model::JsonReader end = r.child("end");
+  if (end.raw().is_object()) {
+    if (!end.has("synced")) end.fail("an end object must be {\"synced\": \"TRACK.INDEX\"}");
+    def.end = EventType::kSynced;
+    const model::JsonReader ref = end.child("synced");
+    if (!ref.raw().is_string()) ref.fail("expected a tasklet id string");
+    def.end_ref = parseRef(ref, ref.raw().get<std::string>());
+    return;
+  }
+  if (!end.raw().is_string()) end.fail("expected an event name or {\"synced\": ...}");
+  def.end = parseEventName(end);
+}
+
+// "min_hold_s": S (grip ends only) and "waits_for": {"track": N, "event": E, "within_s": S} (task.md).
+void parseHoldAndWait(const model::JsonReader& r, TaskletDef& def) {
+  def.min_hold_s = r.numberIn("min_hold_s", 0.0, 0.0, 60.0);
+  if (def.min_hold_s > 0.0 && def.end != EventType::kGripOpen && def.end != EventType::kGripClose)
+    r.child("min_hold_s").fail("only a grip_open or grip_close end is held");
+  if (!r.has("waits_for")) return;
+  const model::JsonReader w = r.child("waits_for");
+  if (!w.raw().is_object()) w.fail("expected {\"track\": N, \"event\": \"grip_close\", \"within_s\": S}");
+  for (const auto& [key, value] : w.raw().items())
+    if (key != "track" && key != "event" && key != "within_s")
+      w.fail("unknown key '" + key + "' (known: track, event, within_s)");
+  def.waits_for_track = w.integer("track");
+  const model::JsonReader e = w.child("event");
+  if (!e.raw().is_string()) e.fail("expected an event name");
+  def.waits_for_event = parseEventName(e);
+  if (def.waits_for_event != EventType::kGripOpen && def.waits_for_event != EventType::kGripClose &&
+      def.waits_for_event != EventType::kDeparture && def.waits_for_event != EventType::kCluster)
+    e.fail("expected grip_open, grip_close, departure or cluster");
+  def.waits_for_s = w.numberIn("within_s", 1.0, 0.0, 60.0);
+  if (def.end == EventType::kSynced || def.end == EventType::kRecordingEnd || def.end == EventType::kNone)
+    w.fail("a synced, recording_end or none end does not wait");
 }
 
 GripRule parseGripRule(const model::JsonReader& r) {
@@ -202,6 +229,7 @@ TaskletDef parseTasklet(const model::JsonReader& r, int track, int index) {
   if (def.min_duration_s < 0.0) r.child("min_duration_s").fail("must not be negative");
   def.until_departure_s = r.number("until_departure_s", 0.0);
   if (def.until_departure_s < 0.0) r.child("until_departure_s").fail("must not be negative");
+  parseHoldAndWait(r, def);
   return def;
 }
 
@@ -384,6 +412,13 @@ void checkReferences(const Task& task, const model::JsonReader& root) {
       if (t.learned && d.end == EventType::kNone) r.child("end").fail("a learned tasklet needs a delimiting end event");
       if (d.min_loops > 0.0 && !task.track(d.loops_around))
         r.child("loops_around").fail("unknown track " + std::to_string(d.loops_around));
+      if (d.waits_for_track != 0) {
+        const TrackDef* other = task.track(d.waits_for_track);
+        if (!other || !other->learned || d.waits_for_track == d.id.track)
+          r.child("waits_for")
+              .child("track")
+              .fail("expected another learned track of the task, got " + std::to_string(d.waits_for_track));
+      }
     }
   }
   for (std::size_t i = 0; i < task.relations.size(); ++i) {

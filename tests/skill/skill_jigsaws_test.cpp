@@ -292,6 +292,80 @@ TEST(SkillJigsawsLanguage, AnEndEventDuringARestMovesToTheDepartureWithinTheLimi
   EXPECT_DOUBLE_EQ(endWith(0.2), 1.0);  // the departure comes too late
 }
 
+// min_hold_s: a grip end counts only where the gripper keeps its new state that long (a failed grasp
+// reopens at once); waits_for: the end moves to the other track's event that follows within the limit.
+TEST(SkillJigsawsLanguage, AGraspThatReopensAtOnceIsNoEndAndAnEndWaitsForTheOtherHand) {
+  auto closeEnd = [](double hold_s) {
+    nlohmann::json doc = nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+        {"track": 1, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "grip_close", "grip": "any"}]}]})");
+    doc["tracks"][0]["tasklets"][0]["min_hold_s"] = hold_s;
+    const Task task = parseTask(doc, "inline");
+    Prepared demo;
+    Signal s = gridSignal(1, 3.0);
+    for (std::size_t i = 0; i < s.size(); ++i) s.grip[i] = (s.t[i] >= 0.5 && s.t[i] < 0.9) || s.t[i] >= 1.2 ? 1 : 0;
+    demo.signals = {{1, s}};
+    demo.spans = {{1, TrackSpan{0.0, 3.0}}};
+    demo.events = {{1, gripChanges(s)}};
+    const Decomposition d = decompose(task, demo);
+    EXPECT_TRUE(d.accepted) << d.reason;
+    return d.primitives.empty() ? -1.0 : d.primitives[0].t1;
+  };
+  EXPECT_NEAR(closeEnd(0.0), 0.5, 1e-9);  // the first close: the cheapest end
+  EXPECT_NEAR(closeEnd(0.3), 0.5, 1e-9);  // held 0.4 s
+  EXPECT_NEAR(closeEnd(1.0), 1.2, 1e-9);  // reopened after 0.4 s: a failed try; 1.2 s is held to the end
+
+  auto waited = [](double other_close_s, double until_s) {
+    nlohmann::json doc = nlohmann::json::parse(R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+        {"track": 1, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "departure",
+          "waits_for": {"track": 2, "event": "grip_close", "within_s": 1.0}}]},
+        {"track": 2, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "grip_close", "grip": "any"}]}]})");
+    doc["tracks"][0]["tasklets"][0]["until_departure_s"] = until_s;
+    const Task task = parseTask(doc, "inline");
+    Prepared demo;
+    Signal right = gridSignal(1, 4.0), left = gridSignal(2, 4.0);
+    for (std::size_t i = 0; i < left.size(); ++i) left.grip[i] = left.t[i] >= other_close_s ? 1 : 0;
+    demo.signals = {{1, right}, {2, left}};
+    demo.spans = {{1, TrackSpan{0.0, 4.0}}, {2, TrackSpan{0.0, 4.0}}};
+    demo.events = {
+        {1, {{EventType::kCluster, 0.5, 1.0}, {EventType::kDeparture, 1.0, 1.0}, {EventType::kCluster, 1.4, 1.8}}},
+        {2, gripChanges(left)}};
+    const Decomposition d = decompose(task, demo);
+    EXPECT_TRUE(d.accepted) << d.reason;
+    for (const PrimitiveSpan& p : d.primitives)
+      if (p.id == TaskletRef{1, 1}) return p.t1;
+    return -1.0;
+  };
+  EXPECT_NEAR(waited(1.6, 0.0), 1.6, 1e-9);  // the left closes 0.6 s after the right's departure
+  EXPECT_NEAR(waited(1.6, 0.5), 1.8, 1e-9);  // ... while the right rests: it ends when the right moves on
+  EXPECT_NEAR(waited(2.5, 0.5), 1.0, 1e-9);  // 1.5 s after: not waited for
+  EXPECT_NEAR(waited(0.8, 0.5), 1.0, 1e-9);  // before the departure: nothing to wait for
+
+  auto refusal = [](const std::string& extra) {
+    const std::string text = R"({"schema": "aramis.task/1", "name": "t", "tracks": [
+        {"track": 1, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "departure", )" +
+                             extra + R"(}]},
+        {"track": 2, "initial": {"grip": 0}, "tasklets": [{"type": "linear", "end": "grip_close"}]}]})";
+    try {
+      parseTask(nlohmann::json::parse(text), "inline");
+    } catch (const model::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(refusal(R"("min_hold_s": 1.0)").find("only a grip_open or grip_close end is held"), std::string::npos);
+  EXPECT_NE(refusal(R"("waits_for": {"track": 1, "event": "grip_close"})").find("another learned track"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"("waits_for": {"track": 3, "event": "grip_close"})").find("another learned track"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"("waits_for": {"track": 2, "event": "grip_close", "within": 1})").find("unknown key 'within'"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"("waits_for": {"track": 2, "event": "turning_point"})").find("expected grip_open"),
+            std::string::npos);
+  EXPECT_NE(refusal(R"("waits_for": {"track": 2, "event": "grip_close", "within_s": -1})").find("within_s"),
+            std::string::npos);
+  EXPECT_EQ(refusal(R"("waits_for": {"track": 2, "event": "grip_close"})"), "accepted");
+}
+
 // Two tracks: track 1, open, moves along y from 2.5 s to 5 s; track 2 (initial grip `closed`) rests 0.5 s, then moves
 // along x at 20 mm/s, its gripper closed from `closes_at` on (from the start where negative), and
 // opens at 4 s.

@@ -43,7 +43,13 @@ struct TaskletDef {
   bool loops_registered = true;       // false: around the other track's motion, not its position
   GripRule grip = GripRule::kHeld;    // what the gripper must do during the tasklet
   double until_departure_s = 0.0;     // > 0: end where the tip leaves the rest its end event lies in
-  double stop_force_n = 0.0;          // programmed force tasklets
+  double min_hold_s = 0.0;            // grip_open/grip_close ends: the new state must last this long (0: off)
+  // waits_for (task.md): where track `waits_for_track` has a `waits_for_event` within `waits_for_s` after
+  // this tasklet's end event, the tasklet ends at the last such event (the gesture needs the other hand too).
+  int waits_for_track = 0;  // 0: off
+  EventType waits_for_event = EventType::kNone;
+  double waits_for_s = 0.0;
+  double stop_force_n = 0.0;  // programmed force tasklets
   std::string doc;
   std::string label;  // optional name; copies of a repeated tasklet are LABEL#K
 };
