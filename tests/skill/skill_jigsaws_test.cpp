@@ -121,10 +121,11 @@ TEST_F(SkillJigsaws, SampleTrialsAreAcceptedWithPrimitiveEndsOnTheGestureBoundar
     all.transcribed += s.transcribed;
   }
   std::printf("all four: recall %.2f precision %.2f\n", all.recall(), all.precision());
-  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.75 / 0.77 pooled
-  // (docs/skill.md gives the figures per trial and what is missed). The floors keep what is reached.
-  EXPECT_GE(all.recall(), 0.72);
-  EXPECT_GE(all.precision(), 0.74);
+  // Issue 17 aims at 0.8 each on trials kept back; these four reach 0.81 / 0.83 pooled (29 matched,
+  // 35 detected, 36 transcribed; docs/skill.md gives the figures per trial and what is missed). The
+  // floors keep what is reached: one boundary fewer matched falls below either.
+  EXPECT_GE(all.recall(), 0.80);
+  EXPECT_GE(all.precision(), 0.82);
 }
 
 // The rests the tasklets end on depend on the cluster thresholds (radius, duration). The shipped task carries a
