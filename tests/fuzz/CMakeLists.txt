@@ -21,6 +21,7 @@ add_library(aramis_fuzz_readers STATIC
   ${ARAMIS_ROOT}/src/io/trajectory_csv.cpp
   ${ARAMIS_ROOT}/src/io/master_script.cpp
   ${ARAMIS_ROOT}/src/io/utf8.cpp
+  ${ARAMIS_ROOT}/src/io/text.cpp
   ${ARAMIS_ROOT}/src/study/measures.cpp
   ${ARAMIS_ROOT}/src/study/statistics.cpp
   ${ARAMIS_ROOT}/src/study/study_design.cpp

@@ -239,19 +239,23 @@ TEST(LiveSetup, TheCollisionGateStopsTheRobotsAndServosOnRestartsThem) {
   robot->servosBox()->setChecked(true);  // servos on: a new unit on the same controllers, which held
   EXPECT_TRUE(live.servosOn());
   EXPECT_EQ(live.status().rfind("streaming", 0), 0u) << live.status();
-  // The controllers hold where they stopped: the last command sent, at most one controller cycle at full joint
-  // speed beyond the halted unit's last reading (the encoders report a command one cycle later), and nothing
-  // moves once the servos are on again.
+  // The controllers hold where they stopped, and there the arms are collision free too: the last command sent,
+  // at most two controller cycles at full joint speed beyond the halted unit's last reading (the encoders report
+  // a command one cycle later, and under load a reply comes a cycle late, after the halted unit stopped reading:
+  // 1.7 cycles seen under ASan in CI), and nothing moves once the servos are on again.
   std::map<int, kinematics::Joints> held;
+  collision::TrackJoints held_joints = joints;
   for (const int id : {1, 2}) {
     const model::Track& t = live.setup().track(id);
     held[id] = live.track(id).measured;
+    held_joints[static_cast<std::size_t>(id - 1)].robot = held[id];
     for (int j = 0; j < kinematics::kRobotDof; ++j) {
-      const double one_cycle = t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
-      EXPECT_LE(std::abs(held[id][j] - joints[static_cast<std::size_t>(id - 1)].robot[j]), one_cycle + 1e-9)
+      const double two_cycles = 2.0 * t.robot.chain.limits(j).max_speed_rad_s * t.robot.controller_cycle_s;
+      EXPECT_LE(std::abs(held[id][j] - joints[static_cast<std::size_t>(id - 1)].robot[j]), two_cycles + 1e-9)
           << "track " << id << " joint " << j + 1;
     }
   }
+  EXPECT_FALSE(reference.collides(held_joints)) << "where the controllers hold";
   QTest::qWait(200);
   for (const int id : {1, 2}) EXPECT_LT(maxAbsDeg(live.track(id).measured, held[id]), 1e-6) << "nothing jumps";
 }
