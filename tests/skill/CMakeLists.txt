@@ -25,7 +25,7 @@ add_executable(aramis_skill_apply_tests apply_test.cpp apply_route_test.cpp appl
 target_link_libraries(aramis_skill_apply_tests PRIVATE aramis_test_main)
 target_compile_definitions(aramis_skill_apply_tests PRIVATE ARAMIS_CLI="$<TARGET_FILE:aramis-cli>"
                                                             ARAMIS_TEST_DATA_DIR="${PROJECT_SOURCE_DIR}/tests/data")
-add_dependencies(aramis_skill_apply_tests aramis-cli)
+add_dependencies(aramis_skill_apply_tests aramis-cli aramis-simrobot)  # ExecutesTheInstantiatedKnotOnTheRobots
 aramis_warnings(aramis_skill_apply_tests)
 gtest_discover_tests(aramis_skill_apply_tests DISCOVERY_MODE PRE_TEST TEST_PREFIX "skill." PROPERTIES LABELS "skill" TIMEOUT 600)
 # Both virtual-obstacle back ends through aramis-cli skill apply (tests/skill/apply_backend_test.cpp).
